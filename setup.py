@@ -1,0 +1,32 @@
+"""Install planar_kinematics as an ament_python package (colcon) or with pip."""
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = 'planar_kinematics'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test', 'benchmarks']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/config', glob('config/*.yaml')),
+        ('share/' + package_name + '/launch', glob('launch/*.launch.xml')),
+    ],
+    # rclpy and the message packages come from the ROS installation (apt or the
+    # ros-jazzy-* wheels the Makefile installs), so they are not named here.
+    install_requires=['setuptools', 'numpy', 'PyYAML'],
+    zip_safe=True,
+    maintainer='planar_kinematics maintainers',
+    maintainer_email='maintainers@planar-kinematics.example.org',
+    description='Kinematics of planar articulated robots on SE(2), with a ROS 2 node.',
+    license='BSD-3-Clause',
+    tests_require=['pytest'],
+    entry_points={
+        'console_scripts': [
+            'kinematics_node = planar_kinematics.node:main',
+        ],
+    },
+)
