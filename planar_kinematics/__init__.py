@@ -1,0 +1,10 @@
+"""Kinematics of planar articulated robots on SE(2).
+
+The core (:mod:`se2`, :mod:`chain`, :mod:`body_frame`) is pure numpy and never
+imports rclpy; :mod:`planar_kinematics.node` is the ROS 2 adapter.
+"""
+
+from planar_kinematics.body_frame import body_velocities, BodyFrame
+from planar_kinematics.chain import Chain, LinkFrames
+
+__all__ = ['BodyFrame', 'Chain', 'LinkFrames', 'body_velocities']
