@@ -1,4 +1,5 @@
-"""Kinematics of planar articulated robots on SE(2).
+"""
+Kinematics of planar articulated robots on SE(2).
 
 The core (:mod:`se2`, :mod:`chain`, :mod:`body_frame`) is pure numpy and never
 imports rclpy; :mod:`planar_kinematics.node` is the ROS 2 adapter.

@@ -1,4 +1,5 @@
-"""Generalized body frames beta(r) and their body velocity (Hatton & Choset, ch. 2).
+"""
+Generalized body frames beta(r) and their body velocity (Hatton & Choset, ch. 2).
 
 beta(r) is a pose relative to the base link's medial frame g_b (mobile chain) or
 to the fixed frame (fixed chain).  Its body velocity is the notes' eq. (2.63),
@@ -54,7 +55,8 @@ class BodyFrame:
     @classmethod
     def from_description(cls, chain, kind='com_mean', link='', point='medial',
                          offset=(0.0, 0.0, 0.0)):
-        """Validate a body-frame description against a chain and build it.
+        """
+        Validate a body-frame description against a chain and build it.
 
         :param chain: the :class:`~planar_kinematics.chain.Chain`
         :param kind: ``'link'``, ``'centered'`` or ``'com_mean'``
@@ -87,7 +89,8 @@ class BodyFrame:
     # -- the body frame and its shape-induced spatial velocity --------------
 
     def _pose_and_spatial(self, frames, V, r):
-        """Return (beta without offset, v_beta) from link frames and spatial velocities.
+        """
+        Return (beta without offset, v_beta) from link frames and spatial velocities.
 
         ``V`` is per-link spatial velocities ``(..., N, 3)`` or spatial
         Jacobians moved to ``(..., n, N, 3)`` with frames broadcast to match;
@@ -120,7 +123,8 @@ class BodyFrame:
         return se2.compose(beta, self.offset) if self.has_offset else beta
 
     def beta(self, r, frames=None):
-        """Return beta(r), offset included.
+        """
+        Return the body frame's pose at joint values r, offset included.
 
         :param r: joint values ``(..., n)``
         :return: poses ``(..., 3)``
@@ -140,7 +144,8 @@ class BodyFrame:
         return self._with_offset(beta[..., 0, :]), np.swapaxes(v, -1, -2)
 
     def d_beta_d_r(self, r):
-        """Return d beta / d r, the derivative of beta's (x, y, theta) coordinates.
+        """
+        Return d beta / d r, the derivative of beta's (x, y, theta) coordinates.
 
         :param r: joint values ``(..., n)``
         :return: ``(..., 3, n)``
@@ -149,7 +154,8 @@ class BodyFrame:
         return se2.T_eR_g(beta) @ S
 
     def jacobian(self, r):
-        """Return J_beta with xi_beta = J_beta [xi_b; r_dot] (mobile) or J_beta r_dot (fixed).
+        """
+        Return J_beta with xi_beta = J_beta [xi_b; r_dot] (mobile) or J_beta r_dot (fixed).
 
         :param r: joint values ``(..., n)``
         :return: ``(..., 3, 3 + n)`` or ``(..., 3, n)``
@@ -167,7 +173,8 @@ class BodyFrame:
         return self._with_offset(beta), v
 
     def xi_beta(self, r, r_dot, xi_b=None):
-        """Return xi_beta = Ad_beta^-1 (xi_b + v_beta), the notes' eq. (2.63).
+        """
+        Return xi_beta = Ad_beta^-1 (xi_b + v_beta), the notes' eq. (2.63).
 
         :param r: joint values ``(..., n)``
         :param r_dot: joint rates ``(..., n)``
@@ -177,7 +184,8 @@ class BodyFrame:
         return body_velocities(self, r, r_dot, xi_b)[1]
 
     def xi_b_from_xi_beta(self, r, r_dot, xi_beta):
-        """Return xi_b = Ad_beta xi_beta - v_beta: the base's velocity from beta's.
+        """
+        Return xi_b = Ad_beta xi_beta - v_beta: the base's velocity from beta's.
 
         :param r: joint values ``(..., n)``
         :param r_dot: joint rates ``(..., n)``
@@ -191,7 +199,8 @@ class BodyFrame:
 
 
 def body_velocities(body_frame, r, r_dot, xi=None, input_frame='base'):
-    """Return the body velocity of every link frame and of beta: one update.
+    """
+    Return the body velocity of every link frame and of beta: one update.
 
     :param body_frame: the :class:`BodyFrame` (it knows its chain)
     :param r: joint values ``(..., n)``

@@ -1,4 +1,5 @@
-"""Serial planar chains: description, forward kinematics, body-velocity Jacobians.
+"""
+Serial planar chains: description, forward kinematics, body-velocity Jacobians.
 
 Conventions (Hatton & Choset, ch. 2):
 
@@ -69,7 +70,8 @@ def _names(field, names, length=None):
 
 
 class Chain:
-    """A serial chain of N rigid links in the plane.
+    """
+    A serial chain of N rigid links in the plane.
 
     Build it with :meth:`from_description`, which validates every field.
     Everything the per-message path needs is precomputed here.
@@ -119,7 +121,8 @@ class Chain:
     def from_description(cls, link_names, link_lengths, joint_names, joint_types=None,
                          link_masses=None, base=MOBILE, base_link=None,
                          base_pose=(0.0, 0.0, 0.0), modes=None):
-        """Validate a chain description and build the chain.
+        """
+        Validate a chain description and build the chain.
 
         Field names match the node's ``chain.*`` parameters.  Empty
         ``joint_types``, ``link_masses`` or ``base_link`` take their defaults:
@@ -137,7 +140,7 @@ class Chain:
         :raises ValueError: naming the offending field and value
         """
         if base not in BASES:
-            raise ValueError(f"chain.base = {base!r}: must be 'mobile' or 'fixed'")
+            raise ValueError(f'chain.base = {base!r}: must be mobile or fixed')
         link_names = _names('chain.link_names', link_names)
         N = len(link_names)
         if N == 0:
@@ -160,8 +163,8 @@ class Chain:
             raise ValueError(f'chain.joint_types has {len(joint_types)} entries, expected {n}')
         for k, joint_type in enumerate(joint_types):
             if joint_type not in JOINT_TYPES:
-                raise ValueError(f"chain.joint_types[{k}] = {joint_type!r}: must be "
-                                 "'revolute' or 'prismatic'")
+                raise ValueError(f'chain.joint_types[{k}] = {joint_type!r}: must be '
+                                 'revolute or prismatic')
         joint_types = tuple(joint_types)
         if base_link is None or base_link == '':
             b = (N + 1) // 2 - 1
@@ -188,7 +191,8 @@ class Chain:
     # -- forward kinematics ------------------------------------------------
 
     def forward_kinematics(self, r):
-        """Return the poses of every f_i, g_i, h_i (mobile: relative to g_b).
+        """
+        Return the poses of every f_i, g_i, h_i (mobile: relative to g_b).
 
         The angles are cumulative sums of joint angles, never wrapped.
 
@@ -212,7 +216,8 @@ class Chain:
                           np.stack([hx, hy, theta], axis=-1))
 
     def joint_screws(self, frames):
-        """Return each link's preceding-joint screw, as a spatial twist (..., N, 3).
+        """
+        Return each link's preceding-joint screw, as a spatial twist (..., N, 3).
 
         A revolute joint at point p is (p_y, -p_x, 1); a prismatic one along
         unit direction u is (u_x, u_y, 0).  A link with no preceding joint
@@ -227,7 +232,8 @@ class Chain:
                          rev + 0.0 * f[..., 2]], axis=-1)
 
     def spatial_jacobians(self, r, frames=None):
-        """Return each link's shape-induced spatial-velocity Jacobian (..., N, 3, n).
+        """
+        Return each link's shape-induced spatial-velocity Jacobian (..., N, 3, n).
 
         Column j is the joint-j screw, with sign +1 where joint j lies distal of
         the base and proximal of link i, -1 where it lies between link i and a
@@ -241,7 +247,8 @@ class Chain:
         return np.swapaxes(screws, -1, -2)[..., None, :, :] * self._spatial_sign[:, None, :]
 
     def spatial_velocities(self, frames, r_dot):
-        """Return each link's shape-induced spatial velocity V_i (..., N, 3).
+        """
+        Return each link's shape-induced spatial velocity V_i (..., N, 3).
 
         :param frames: :class:`LinkFrames` from :meth:`forward_kinematics`
         :param r_dot: joint rates ``(..., n)``
@@ -255,7 +262,8 @@ class Chain:
     # -- body velocities -----------------------------------------------------
 
     def body_velocities(self, r, r_dot, xi_b=None, frames=None):
-        """Return xi_i = J_i [xi_b; r_dot] for every frame, without forming J.
+        """
+        Return xi_i = J_i [xi_b; r_dot] for every frame, without forming J.
 
         Every frame on link i has the spatial velocity xi_b + V_i (base
         coordinates), so its body velocity is Ad_{p}^-1 (xi_b + V_i).
@@ -272,7 +280,8 @@ class Chain:
         return LinkFrames(*(se2.Ad_inv_apply(p, W) for p in frames))
 
     def jacobians(self, r):
-        """Return every frame's body-velocity Jacobian by iterative assembly.
+        """
+        Return every frame's body-velocity Jacobian by iterative assembly.
 
         The notes' eq. (2.37) run outward from the base link in both directions:
         xi_{f'_{k+1}} = xi_{h_k} + v_k, xi_{f_{k+1}} = Ad^-1_{f_{k+1}, f'_{k+1}} xi_{f'_{k+1}}
@@ -334,7 +343,8 @@ class Chain:
         return np.asarray(s, dtype=float) @ self.modes.T
 
     def mode_jacobians(self, s):
-        """Return Jacobians with respect to the mode rates s_dot (r_dot = B s_dot).
+        """
+        Return Jacobians with respect to the mode rates s_dot (r_dot = B s_dot).
 
         :param s: mode amplitudes ``(..., m)``
         :return: :class:`LinkFrames`, each ``(..., N, 3, 3 + m)`` or ``(..., N, 3, m)``

@@ -1,4 +1,5 @@
-"""The planar rigid-body group SE(2), its Lie algebra and the lifted actions.
+"""
+The planar rigid-body group SE(2), its Lie algebra and the lifted actions.
 
 Poses are (x, y, theta), twists and body velocities are (v_x, v_y, omega); the
 homogeneous matrix of (x, y, theta) is [[R(theta), (x, y)], [0, 0, 1]].
@@ -29,7 +30,8 @@ def _stack3x3(m00, m01, m02, m10, m11, m12, m20, m21, m22):
 
 
 def matrix(g):
-    """Return the homogeneous matrix of poses (x, y, theta).
+    """
+    Return the homogeneous matrix of poses (x, y, theta).
 
     :param g: poses ``(..., 3)``
     :return: matrices ``(..., 3, 3)``
@@ -40,7 +42,8 @@ def matrix(g):
 
 
 def from_matrix(G):
-    """Return (x, y, theta) of homogeneous matrices, theta in (-pi, pi].
+    """
+    Return (x, y, theta) of homogeneous matrices, theta in (-pi, pi].
 
     :param G: matrices ``(..., 3, 3)``
     :return: poses ``(..., 3)``
@@ -50,7 +53,8 @@ def from_matrix(G):
 
 
 def compose(a, b):
-    """Return the group product a b (b expressed in a, placed into a's parent).
+    """
+    Return the group product a b (b expressed in a, placed into a's parent).
 
     :param a: poses ``(..., 3)``
     :param b: poses ``(..., 3)``
@@ -64,7 +68,8 @@ def compose(a, b):
 
 
 def inverse(g):
-    """Return g^-1.
+    """
+    Return g^-1.
 
     :param g: poses ``(..., 3)``
     :return: poses ``(..., 3)``
@@ -75,7 +80,8 @@ def inverse(g):
 
 
 def relative(a, b):
-    """Return a_b = b^-1 a, the pose of a relative to b (the notes' a_{,b}).
+    """
+    Return a_b = b^-1 a, the pose of a relative to b (the notes' a_{,b}).
 
     :param a: poses ``(..., 3)``
     :param b: poses ``(..., 3)``
@@ -85,7 +91,8 @@ def relative(a, b):
 
 
 def hat(xi):
-    """Return the se(2) matrix of a twist (v_x, v_y, omega).
+    """
+    Return the se(2) matrix of a twist (v_x, v_y, omega).
 
     :param xi: twists ``(..., 3)``
     :return: matrices ``(..., 3, 3)``
@@ -95,7 +102,8 @@ def hat(xi):
 
 
 def vee(X):
-    """Return the twist (v_x, v_y, omega) of an se(2) matrix.
+    """
+    Return the twist (v_x, v_y, omega) of an se(2) matrix.
 
     :param X: matrices ``(..., 3, 3)``
     :return: twists ``(..., 3)``
@@ -116,7 +124,8 @@ def _v_coefficients(t):
 
 
 def exp(xi):
-    """Return exp of a twist: the pose reached by following xi for unit time.
+    """
+    Return exp of a twist: the pose reached by following xi for unit time.
 
     :param xi: twists ``(..., 3)``
     :return: poses ``(..., 3)``
@@ -127,7 +136,8 @@ def exp(xi):
 
 
 def log(g):
-    """Return the twist whose exp is g, with omega in (-pi, pi].
+    """
+    Return the twist whose exp is g, with omega in (-pi, pi].
 
     :param g: poses ``(..., 3)``
     :return: twists ``(..., 3)``
@@ -141,7 +151,8 @@ def log(g):
 
 
 def T_eL_g(g):
-    """Return T_e L_g: body velocity xi -> g_dot = (x_dot, y_dot, theta_dot).
+    """
+    Return T_e L_g: body velocity xi -> g_dot = (x_dot, y_dot, theta_dot).
 
     :param g: poses ``(..., 3)``
     :return: ``(..., 3, 3)``
@@ -152,7 +163,8 @@ def T_eL_g(g):
 
 
 def T_gL_ginv(g):
-    """Return T_g L_{g^-1} = (T_e L_g)^-1: g_dot -> body velocity xi.
+    """
+    Return T_g L_{g^-1} = (T_e L_g)^-1: g_dot -> body velocity xi.
 
     :param g: poses ``(..., 3)``
     :return: ``(..., 3, 3)``
@@ -163,7 +175,8 @@ def T_gL_ginv(g):
 
 
 def T_eR_g(g):
-    """Return T_e R_g: spatial velocity xi^s -> g_dot.
+    """
+    Return T_e R_g: spatial velocity xi^s -> g_dot.
 
     :param g: poses ``(..., 3)``
     :return: ``(..., 3, 3)``
@@ -173,7 +186,8 @@ def T_eR_g(g):
 
 
 def T_gR_ginv(g):
-    """Return T_g R_{g^-1} = (T_e R_g)^-1: g_dot -> spatial velocity xi^s.
+    """
+    Return T_g R_{g^-1} = (T_e R_g)^-1: g_dot -> spatial velocity xi^s.
 
     :param g: poses ``(..., 3)``
     :return: ``(..., 3, 3)``
@@ -183,7 +197,8 @@ def T_gR_ginv(g):
 
 
 def Ad(g):
-    """Return Ad_g = (T_g R_{g^-1})(T_e L_g): body velocity -> spatial velocity.
+    """
+    Return Ad_g = (T_g R_{g^-1})(T_e L_g): body velocity -> spatial velocity.
 
     :param g: poses ``(..., 3)``
     :return: ``(..., 3, 3)``
@@ -194,7 +209,8 @@ def Ad(g):
 
 
 def Ad_inv(g):
-    """Return Ad_g^-1 = (T_g L_{g^-1})(T_e R_g) = Ad_{g^-1} (the notes' printed matrix).
+    """
+    Return Ad_g^-1 = (T_g L_{g^-1})(T_e R_g) = Ad_{g^-1} (the notes' printed matrix).
 
     :param g: poses ``(..., 3)``
     :return: ``(..., 3, 3)``
@@ -205,7 +221,8 @@ def Ad_inv(g):
 
 
 def ad(xi):
-    """Return ad_xi, the matrix of the Lie bracket [xi, .] on twists.
+    """
+    Return ad_xi, the matrix of the Lie bracket [xi, .] on twists.
 
     :param xi: twists ``(..., 3)``
     :return: ``(..., 3, 3)``
@@ -215,7 +232,8 @@ def ad(xi):
 
 
 def Ad_inv_apply(g, xi):
-    """Return Ad_g^-1 xi without forming the matrix (the per-message fast path).
+    """
+    Return Ad_g^-1 xi without forming the matrix (the per-message fast path).
 
     :param g: poses ``(..., 3)``
     :param xi: twists ``(..., 3)``
@@ -230,7 +248,8 @@ def Ad_inv_apply(g, xi):
 
 
 def Ad_apply(g, xi):
-    """Return Ad_g xi without forming the matrix.
+    """
+    Return Ad_g xi without forming the matrix.
 
     :param g: poses ``(..., 3)``
     :param xi: twists ``(..., 3)``
