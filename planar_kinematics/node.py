@@ -11,21 +11,19 @@ import sys
 import time
 
 from geometry_msgs.msg import TwistStamped
-from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
-import rclpy
-from rclpy.executors import ExternalShutdownException
-from rclpy.node import Node
-from rclpy.qos_overriding_options import QoSOverridingOptions
-from rclpy.qos import (QoSDurabilityPolicy, QoSHistoryPolicy,
-                       QoSProfile, QoSReliabilityPolicy, qos_profile_sensor_data)
-from sensor_msgs.msg import JointState
-
 import numpy as np
-
 from planar_kinematics.body_frame import body_velocities
 from planar_kinematics.chain import POINTS
 from planar_kinematics.inputs import InputTracker
 from planar_kinematics.parameters import build_config, NODE_NAME, PARAMETERS
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import (qos_profile_sensor_data, QoSDurabilityPolicy, QoSHistoryPolicy,
+                       QoSProfile, QoSReliabilityPolicy)
+from rclpy.qos_overriding_options import QoSOverridingOptions
+from sensor_msgs.msg import JointState
 
 OUTPUT_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
                         reliability=QoSReliabilityPolicy.RELIABLE,

@@ -9,10 +9,9 @@ starts with the parameter's name.
 from dataclasses import dataclass
 import math
 
-import yaml
-
 from planar_kinematics.body_frame import BodyFrame
 from planar_kinematics.chain import Chain, POINTS
+import yaml
 
 NODE_NAME = 'planar_kinematics'
 INPUT_FRAMES = ('base', 'body')
