@@ -19,6 +19,7 @@ from planar_kinematics.parameters import build_config, NODE_NAME, PARAMETERS
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy
 from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.qos import (qos_profile_sensor_data, QoSDurabilityPolicy, QoSHistoryPolicy,
                        QoSProfile, QoSReliabilityPolicy)
@@ -29,6 +30,7 @@ OUTPUT_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
                         reliability=QoSReliabilityPolicy.RELIABLE,
                         durability=QoSDurabilityPolicy.VOLATILE)
 WARN_PERIOD = 2.0  # seconds between two warnings of one kind
+SPIN_STEP = 0.2  # seconds: longest wait before a signal is noticed
 
 
 def _seconds(stamp):
@@ -166,13 +168,30 @@ class KinematicsNode(Node):
         publisher.publish(message)
 
 
+def spin(node):
+    """
+    Spin a node on the EventsExecutor until shutdown, SIGINT or SIGTERM.
+
+    The EventsExecutor costs about half of the default executor per callback.
+    Its spin() stays in C++ and never sees SIGINT, so spin in bounded steps:
+    between two steps Python's signal handling (and rclpy's) gets to run.
+    """
+    executor = EventsExecutor(context=node.context)
+    executor.add_node(node)
+    try:
+        while node.context.ok():
+            executor.spin_once(timeout_sec=SPIN_STEP)
+    finally:
+        executor.remove_node(node)
+
+
 def main(args=None):
     """Run the node until Ctrl-C or shutdown; exit 1 on invalid parameters."""
     rclpy.init(args=args)
     node, status = None, 0
     try:
         node = KinematicsNode()
-        rclpy.spin(node)
+        spin(node)
     except ValueError as error:
         rclpy.logging.get_logger(NODE_NAME).fatal(f'invalid parameters: {error}')
         status = 1

@@ -1,0 +1,50 @@
+"""
+A naive zero-compute relay: the baseline that benchmarks/node_cost.py compares with.
+
+It subscribes to the same inputs as kinematics_node, reads the same params file
+for its topic names, and answers each JointState with a fresh, all-zero
+TwistStamped on every output topic, on rclpy's default SingleThreadedExecutor.
+Run: ``python benchmarks/relay.py --ros-args --params-file PARAMS.yaml``.
+"""
+
+import sys
+
+from geometry_msgs.msg import TwistStamped
+from planar_kinematics.parameters import config_from_file
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.qos import qos_profile_sensor_data
+from sensor_msgs.msg import JointState
+
+
+def main():
+    """Relay until SIGINT."""
+    args = sys.argv
+    config = config_from_file(args[args.index('--params-file') + 1])
+    rclpy.init(args=args)
+    node = rclpy.create_node('planar_kinematics')
+    publishers = [node.create_publisher(TwistStamped, f'link_twists/{frame}', 10)
+                  for _, _, frame in config.link_topics()]
+    publishers.append(node.create_publisher(TwistStamped, 'body_frame/twist', 10))
+
+    def on_joint_state(msg):
+        for publisher in publishers:
+            out = TwistStamped()
+            out.header.stamp = msg.header.stamp
+            publisher.publish(out)
+
+    node.create_subscription(JointState, 'joint_states', on_joint_state,
+                             qos_profile_sensor_data)
+    node.create_subscription(TwistStamped, 'body_twist', lambda msg: None,
+                             qos_profile_sensor_data)
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()
