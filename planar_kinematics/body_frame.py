@@ -87,42 +87,45 @@ class BodyFrame:
         return cls(chain, kind, index, point, offset)
 
     # -- the body frame and its shape-induced spatial velocity --------------
+    #
+    # As in chain.py, positions are complex x + i y and a spatial velocity is
+    # (v complex, omega).  _beta is linear in (V_v, V_w), so the same code gives
+    # v_beta from per-link velocities (..., N) and the Jacobian from per-joint
+    # columns (..., n, N) with the geometry broadcast to match.
 
-    def _pose_and_spatial(self, frames, V, r):
-        """
-        Return (beta without offset, v_beta) from link frames and spatial velocities.
-
-        ``V`` is per-link spatial velocities ``(..., N, 3)`` or spatial
-        Jacobians moved to ``(..., n, N, 3)`` with frames broadcast to match;
-        v_beta is linear in V, so the same code serves both.
-        """
-        if self.kind == LINK:
-            i = self.link
-            return frames._asdict()['fgh'[POINTS.index(self.point)]][..., i, :], V[..., i, :]
-        if self.kind == CENTERED:
-            if self.middle_joint is None:
-                return frames.g[..., self.middle_link, :], V[..., self.middle_link, :]
+    def _beta(self, theta, u, frames, V_v, V_w, r):
+        """Return (z, theta, v, omega) of beta (offset included) and of v_beta."""
+        if self.kind == LINK or (self.kind == CENTERED and self.middle_joint is None):
+            i, point = ((self.link, self.point) if self.kind == LINK
+                        else (self.middle_link, 'medial'))
+            z, angle = frames[POINTS.index(point)][..., i], theta[..., i]
+            v_v, v_w = V_v[..., i], V_w[..., i]
+        elif self.kind == CENTERED:
             k, j = self.middle_link, self.middle_joint
-            half = np.zeros(np.shape(r)[:-1] + (3,))
-            half[..., 2 if self.chain.revolute[j] else 0] = 0.5 * np.asarray(r)[..., j]
-            beta = se2.compose(frames.h[..., k, :], half)
+            half = 0.5 * r[..., j]
+            z, angle = frames[2][..., k], theta[..., k]
+            if self.chain.revolute[j]:
+                angle = angle + half
+            else:
+                z = z + half * u[..., k]
             # beta turns (or slides) at half the joint rate about the same screw.
-            return beta, 0.5 * (V[..., k, :] + V[..., k + 1, :])
-        g = frames.g
-        w = self.weights
-        beta = np.stack([g[..., 0] @ w, g[..., 1] @ w, g[..., 2] @ w], axis=-1)
-        # Transport each link's spatial velocity to beta's origin, then average:
-        # T_beta R_{beta^-1} T_e R_{g_i} V_i = V_i + omega_i (d_y, -d_x, 0), d = beta - g_i.
-        dx = beta[..., None, 0] - g[..., 0]
-        dy = beta[..., None, 1] - g[..., 1]
-        v = np.stack([((V[..., 0] + V[..., 2] * dy) @ w), ((V[..., 1] - V[..., 2] * dx) @ w),
-                      V[..., 2] @ w], axis=-1)
-        return beta, v
+            v_v = 0.5 * (V_v[..., k] + V_v[..., k + 1])
+            v_w = 0.5 * (V_w[..., k] + V_w[..., k + 1])
+        else:
+            g, w = frames[1], self.weights
+            z, angle = g @ w, theta @ w
+            # beta_dot is the weighted mean of the medial points' velocities
+            # V_v + i omega g_i; its spatial velocity moves the reference to z:
+            # v_beta = sum_i w_i (V_v,i + i omega_i (g_i - z)), the notes' T_beta R_{beta^-1}.
+            v_v = (V_v + 1j * V_w * (g - z[..., None])) @ w
+            v_w = V_w @ w
+        if self.has_offset:
+            # A constant right offset moves beta but not its spatial velocity.
+            z = z + np.exp(1j * angle) * complex(self.offset[0], self.offset[1])
+            angle = angle + self.offset[2]
+        return z, angle, v_v, v_w
 
-    def _with_offset(self, beta):
-        return se2.compose(beta, self.offset) if self.has_offset else beta
-
-    def beta(self, r, frames=None):
+    def beta(self, r):
         """
         Return the body frame's pose at joint values r, offset included.
 
@@ -130,18 +133,29 @@ class BodyFrame:
         :return: poses ``(..., 3)``
         """
         r = np.asarray(r, dtype=float)
-        frames = self.chain.forward_kinematics(r) if frames is None else frames
-        zero_V = np.zeros(frames.g.shape)
-        return self._with_offset(self._pose_and_spatial(frames, zero_V, r)[0])
+        theta, u, *frames = self.chain._planar(r)
+        zero = np.zeros(theta.shape)
+        z, angle, _, _ = self._beta(theta, u, frames, zero, zero, r)
+        return np.stack([z.real, z.imag, angle], axis=-1)
 
     def spatial_jacobian(self, r):
-        """Return (beta, T_beta R_{beta^-1} d beta / d r), the latter ``(..., 3, n)``."""
+        """
+        Return (beta, T_beta R_{beta^-1} d beta / d r); the latter is ``(..., 3, n)``.
+
+        Column j is the spatial velocity of beta (base coordinates) per unit r_dot_j.
+        """
+        chain = self.chain
         r = np.asarray(r, dtype=float)
-        frames = self.chain.forward_kinematics(r)
-        S = np.moveaxis(self.chain.spatial_jacobians(r, frames), -1, -3)   # (..., n, N, 3)
-        frames_b = LinkFrames(*(p[..., None, :, :] for p in frames))
-        beta, v = self._pose_and_spatial(frames_b, S, r[..., None, :])
-        return self._with_offset(beta[..., 0, :]), np.swapaxes(v, -1, -2)
+        theta, u, *frames = chain._planar(r)
+        S_v, S_w = chain._screws(u, frames[0])
+        sign = chain._spatial_sign.T                                   # (n, N)
+        V_v = S_v[..., chain.joint_link, None] * sign                  # (..., n, N)
+        V_w = S_w[chain.joint_link, None] * sign
+        z, angle, v_v, v_w = self._beta(theta[..., None, :], u[..., None, :],
+                                        [p[..., None, :] for p in frames], V_v, V_w,
+                                        r[..., None, :])
+        beta = np.stack([z[..., 0].real, z[..., 0].imag, angle[..., 0]], axis=-1)
+        return beta, np.stack(np.broadcast_arrays(v_v.real, v_v.imag, v_w), axis=-2)
 
     def d_beta_d_r(self, r):
         """
@@ -165,12 +179,8 @@ class BodyFrame:
         J_shape = Ad_inv @ S
         if not self.chain.mobile:
             return J_shape
-        return np.concatenate([Ad_inv, J_shape], axis=-1)
-
-    def beta_and_v_beta(self, frames, V, r):
-        """Return (beta with offset, v_beta) from precomputed frames and V_i."""
-        beta, v = self._pose_and_spatial(frames, V, r)
-        return self._with_offset(beta), v
+        return np.concatenate([np.broadcast_to(Ad_inv, J_shape.shape[:-1] + (3,)), J_shape],
+                              axis=-1)
 
     def xi_beta(self, r, r_dot, xi_b=None):
         """
@@ -181,7 +191,7 @@ class BodyFrame:
         :param xi_b: mobile: body velocity of g_b ``(..., 3)``
         :return: ``(..., 3)``
         """
-        return body_velocities(self, r, r_dot, xi_b)[1]
+        return body_velocities(self, r, r_dot, xi_b, points=())[1]
 
     def xi_b_from_xi_beta(self, r, r_dot, xi_beta):
         """
@@ -193,12 +203,22 @@ class BodyFrame:
         :return: ``(..., 3)``
         """
         r = np.asarray(r, dtype=float)
-        frames = self.chain.forward_kinematics(r)
-        beta, v = self.beta_and_v_beta(frames, self.chain.spatial_velocities(frames, r_dot), r)
-        return se2.Ad_apply(beta, xi_beta) - v
+        theta, u, *frames = self.chain._planar(r)
+        V_v, V_w = self.chain._spatial(u, frames[0], r_dot)
+        beta = self._beta(theta, u, frames, V_v, V_w, r)
+        xi_v, xi_w = _base_from_beta(beta, np.asarray(xi_beta, dtype=float))
+        return np.stack(np.broadcast_arrays(xi_v.real, xi_v.imag, xi_w), axis=-1)
 
 
-def body_velocities(body_frame, r, r_dot, xi=None, input_frame='base'):
+def _base_from_beta(beta, xi_beta):
+    """Return xi_b = Ad_beta xi_beta - v_beta as (v complex, omega)."""
+    z, angle, v_v, v_w = beta
+    xi_v = xi_beta[..., 0] + 1j * xi_beta[..., 1]
+    xi_w = xi_beta[..., 2]
+    return np.exp(1j * angle) * xi_v - 1j * xi_w * z - v_v, xi_w - v_w
+
+
+def body_velocities(body_frame, r, r_dot, xi=None, input_frame='base', points=POINTS):
     """
     Return the body velocity of every link frame and of beta: one update.
 
@@ -207,18 +227,24 @@ def body_velocities(body_frame, r, r_dot, xi=None, input_frame='base'):
     :param r_dot: joint rates ``(..., n)``
     :param xi: mobile: input body velocity ``(..., 3)``; ignored for a fixed chain
     :param input_frame: ``'base'`` (xi is xi_b of g_b) or ``'body'`` (xi is xi_beta)
-    :return: (:class:`LinkFrames` of ``(..., N, 3)`` body velocities, xi_beta ``(..., 3)``)
+    :param points: which of ``'proximal'``, ``'medial'``, ``'distal'`` to compute
+    :return: (:class:`LinkFrames` of ``(..., N, 3)`` body velocities, None for a
+        point not asked for; xi_beta ``(..., 3)``)
     """
     chain = body_frame.chain
     r = np.asarray(r, dtype=float)
-    frames = chain.forward_kinematics(r)
-    V = chain.spatial_velocities(frames, r_dot)
-    beta, v_beta = body_frame.beta_and_v_beta(frames, V, r)
+    theta, u, *frames = chain._planar(r)
+    W_v, W_w = chain._spatial(u, frames[0], r_dot)
+    beta = body_frame._beta(theta, u, frames, W_v, W_w, r)
+    z, angle, v_v, v_w = beta
     if chain.mobile:
         xi = np.asarray(xi, dtype=float)
-        xi_b = se2.Ad_apply(beta, xi) - v_beta if input_frame == 'body' else xi
-        W = V + xi_b[..., None, :]
-        v_beta = v_beta + xi_b
-    else:
-        W = V
-    return LinkFrames(*(se2.Ad_inv_apply(p, W) for p in frames)), se2.Ad_inv_apply(beta, v_beta)
+        if input_frame == 'body':
+            xi_v, xi_w = _base_from_beta(beta, xi)
+        else:
+            xi_v, xi_w = xi[..., 0] + 1j * xi[..., 1], xi[..., 2]
+        W_v, W_w = W_v + xi_v[..., None], W_w + xi_w[..., None]
+        v_v, v_w = v_v + xi_v, v_w + xi_w
+    links = LinkFrames(*(chain._body(u, p, W_v, W_w) if point in points else None
+                         for point, p in zip(POINTS, frames)))
+    return links, chain._body(np.exp(1j * angle), z, v_v, v_w)

@@ -40,9 +40,17 @@ LinkFrames = namedtuple('LinkFrames', ['f', 'g', 'h'])
 LinkFrames.__doc__ = 'Per-link proximal (f), medial (g) and distal (h) frames, each (..., N, 3).'
 
 
+def _is_list(values):
+    return isinstance(values, (list, tuple, np.ndarray))
+
+
 def _finite_array(field, values, length=None, positive=False):
     try:
-        array = np.array(values, dtype=float).reshape(-1)
+        if not _is_list(values):
+            raise TypeError
+        array = np.array(values, dtype=float)
+        if array.ndim != 1:
+            raise TypeError
     except (TypeError, ValueError):
         raise ValueError(f'{field} = {values!r}: expected a list of numbers') from None
     if length is not None and array.size != length:
@@ -56,7 +64,7 @@ def _finite_array(field, values, length=None, positive=False):
 
 
 def _names(field, names, length=None):
-    if isinstance(names, str) or not all(isinstance(name, str) for name in names):
+    if not _is_list(names) or not all(isinstance(name, str) for name in names):
         raise ValueError(f'{field} = {names!r}: expected a list of strings')
     names = tuple(names)
     if length is not None and len(names) != length:
@@ -95,25 +103,19 @@ class Chain:
         self.joint_link = np.arange(n) + (1 if self.mobile else 0)
         revolute = np.array([t == REVOLUTE for t in joint_types], dtype=float)
         self.revolute = revolute
-        # Joint -> link incidence, and its cumulative form: theta = r @ _C_theta.
+        # Per link: is its preceding joint revolute / prismatic (a link with none: 0).
         incidence = np.zeros((n, N))
         incidence[np.arange(n), self.joint_link] = 1.0
-        self._incidence = incidence
-        self._delta_of_link = incidence * (1.0 - revolute)[:, None]
-        C = np.cumsum(incidence * revolute[:, None], axis=1)
-        if self.mobile:
-            C = C - C[:, [base_link]]
-        self._C_theta = C
-        # Per link: is its preceding joint revolute / prismatic (a link with none: 0).
         self._link_revolute = revolute @ incidence
         self._link_prismatic = (1.0 - revolute) @ incidence
+        self._link_revolute_i = -1j * self._link_revolute   # revolute screw: v = -i p
         # sign[i, j]: +1 or -1 when joint j lies between the base and link i.
         reached = (self.joint_link[None, :] <= np.arange(N)[:, None]).astype(float)
         if self.mobile:
             reached = reached - (self.joint_link <= base_link)[None, :]
         self._spatial_sign = reached
         self._theta_0 = 0.0 if self.mobile else float(base_pose[2])
-        self._origin = np.zeros(2) if self.mobile else np.array(base_pose[:2], dtype=float)
+        self._origin = 0.0 if self.mobile else complex(base_pose[0], base_pose[1])
         self._half = 0.5 * link_lengths
         self.n_columns = n + (3 if self.mobile else 0)
 
@@ -146,20 +148,22 @@ class Chain:
         if N == 0:
             raise ValueError('chain.link_names is empty: a chain needs at least one link')
         link_lengths = _finite_array('chain.link_lengths', link_lengths, N, positive=True)
-        if link_masses is None or len(link_masses) == 0:
+        if link_masses is None or (_is_list(link_masses) and len(link_masses) == 0):
             link_masses = link_lengths.copy()
         else:
             link_masses = _finite_array('chain.link_masses', link_masses, N, positive=True)
         n = N - 1 if base == MOBILE else N
-        if isinstance(joint_names, str) or len(joint_names) != n:
+        joint_names = _names('chain.joint_names', joint_names)
+        if len(joint_names) != n:
             count = 'N - 1' if base == MOBILE else 'N'
             raise ValueError(
                 f'chain.joint_names has {len(joint_names)} names: a {base} chain of {N} links '
                 f'needs {count} = {n}')
-        joint_names = _names('chain.joint_names', joint_names, n)
-        if joint_types is None or len(joint_types) == 0:
+        if joint_types is None or (_is_list(joint_types) and len(joint_types) == 0):
             joint_types = (REVOLUTE,) * n
-        if isinstance(joint_types, str) or len(joint_types) != n:
+        if not _is_list(joint_types):
+            raise ValueError(f'chain.joint_types = {joint_types!r}: expected a list of strings')
+        if len(joint_types) != n:
             raise ValueError(f'chain.joint_types has {len(joint_types)} entries, expected {n}')
         for k, joint_type in enumerate(joint_types):
             if joint_type not in JOINT_TYPES:
@@ -178,7 +182,11 @@ class Chain:
             raise ValueError(f'chain.base_link = {base_link!r} is not in chain.link_names')
         base_pose = _finite_array('chain.base_pose', base_pose, 3)
         if modes is not None:
-            modes = np.array(modes, dtype=float)
+            try:
+                modes = np.array(modes, dtype=float)
+            except (TypeError, ValueError):
+                raise ValueError(f'modes = {modes!r}: expected an (n, m) matrix of numbers') \
+                    from None
             if modes.ndim == 1:
                 modes = modes[:, None]
             if modes.ndim != 2 or modes.shape[0] != n:
@@ -189,6 +197,45 @@ class Chain:
                    base, b, base_pose, modes)
 
     # -- forward kinematics ------------------------------------------------
+    #
+    # Internally a planar position is the complex number x + i y and a heading
+    # the unit complex u = exp(i theta): rotation is a product, which keeps the
+    # per-message path to a handful of vectorised numpy calls.
+
+    def _per_link(self, q):
+        """Return joint values (..., n) laid out per link (..., N): the link's preceding joint."""
+        if not self.mobile:
+            return q
+        return np.concatenate([np.zeros(q.shape[:-1] + (1,)), q], axis=-1)
+
+    def _relative_to_base(self, a):
+        """Return a (..., N) minus its base-link entry (mobile) or a itself (fixed)."""
+        if not self.mobile:
+            return a
+        return a - a[..., self.base_link:self.base_link + 1]
+
+    def _planar(self, r):
+        """Return (theta, u, f, g, h): angles, headings and complex positions (..., N)."""
+        q = self._per_link(r)
+        theta = self._relative_to_base(np.cumsum(q * self._link_revolute, axis=-1))
+        if self._theta_0:
+            theta = theta + self._theta_0
+        u = np.exp(1j * theta)
+        h = np.cumsum((q * self._link_prismatic + self.link_lengths) * u, axis=-1)
+        half_u = self._half * u
+        g = self._relative_to_base(h - half_u) + self._origin
+        return theta, u, g - half_u, g, g + half_u
+
+    def _screws(self, u, f):
+        """Return each link's preceding-joint screw as (v complex, omega) (..., N)."""
+        return self._link_revolute_i * f + self._link_prismatic * u, self._link_revolute
+
+    def _spatial(self, u, f, r_dot):
+        """Return each link's shape-induced spatial velocity V_i as (v, omega) (..., N)."""
+        rates = self._per_link(np.asarray(r_dot, dtype=float))
+        V_w = self._relative_to_base(np.cumsum(rates * self._link_revolute, axis=-1))
+        S_v = self._link_revolute_i * f + self._link_prismatic * u
+        return self._relative_to_base(np.cumsum(S_v * rates, axis=-1)), V_w
 
     def forward_kinematics(self, r):
         """
@@ -199,21 +246,8 @@ class Chain:
         :param r: joint values ``(..., n)``
         :return: :class:`LinkFrames` of poses, each ``(..., N, 3)``
         """
-        r = np.asarray(r, dtype=float)
-        theta = self._theta_0 + r @ self._C_theta                      # (..., N)
-        c, s = np.cos(theta), np.sin(theta)
-        step = r @ self._delta_of_link + self.link_lengths             # (..., N)
-        hx = np.cumsum(step * c, axis=-1) + self._origin[0]
-        hy = np.cumsum(step * s, axis=-1) + self._origin[1]
-        gx, gy = hx - self._half * c, hy - self._half * s
-        if self.mobile:
-            b = self.base_link
-            ox, oy = gx[..., b:b + 1], gy[..., b:b + 1]
-            hx, hy, gx, gy = hx - ox, hy - oy, gx - ox, gy - oy
-        fx, fy = gx - self._half * c, gy - self._half * s
-        return LinkFrames(np.stack([fx, fy, theta], axis=-1),
-                          np.stack([gx, gy, theta], axis=-1),
-                          np.stack([hx, hy, theta], axis=-1))
+        theta, _, f, g, h = self._planar(np.asarray(r, dtype=float))
+        return LinkFrames(*(np.stack([p.real, p.imag, theta], axis=-1) for p in (f, g, h)))
 
     def joint_screws(self, frames):
         """
@@ -226,10 +260,8 @@ class Chain:
         :param frames: :class:`LinkFrames` from :meth:`forward_kinematics`
         """
         f = frames.f
-        rev, pri = self._link_revolute, self._link_prismatic
-        return np.stack([rev * f[..., 1] + pri * np.cos(f[..., 2]),
-                         -rev * f[..., 0] + pri * np.sin(f[..., 2]),
-                         rev + 0.0 * f[..., 2]], axis=-1)
+        S_v, S_w = self._screws(np.exp(1j * f[..., 2]), f[..., 0] + 1j * f[..., 1])
+        return np.stack([S_v.real, S_v.imag, S_w + 0.0 * f[..., 2]], axis=-1)
 
     def spatial_jacobians(self, r, frames=None):
         """
@@ -253,15 +285,21 @@ class Chain:
         :param frames: :class:`LinkFrames` from :meth:`forward_kinematics`
         :param r_dot: joint rates ``(..., n)``
         """
-        joint_rates = np.asarray(r_dot, dtype=float) @ self._incidence      # (..., N)
-        V = np.cumsum(self.joint_screws(frames) * joint_rates[..., None], axis=-2)
-        if self.mobile:
-            V = V - V[..., self.base_link:self.base_link + 1, :]
-        return V
+        f = frames.f
+        V_v, V_w = self._spatial(np.exp(1j * f[..., 2]), f[..., 0] + 1j * f[..., 1], r_dot)
+        return np.stack([V_v.real, V_v.imag, V_w + 0.0 * f[..., 2]], axis=-1)
 
     # -- body velocities -----------------------------------------------------
 
-    def body_velocities(self, r, r_dot, xi_b=None, frames=None):
+    @staticmethod
+    def _body(u, p, W_v, W_w):
+        # Ad_p^-1 (W): the velocity of point p under the spatial twist W, turned into p.
+        v = np.conj(u) * (W_v + 1j * W_w * p)
+        xi = np.empty(v.shape + (3,))
+        xi[..., 0], xi[..., 1], xi[..., 2] = v.real, v.imag, W_w
+        return xi
+
+    def body_velocities(self, r, r_dot, xi_b=None, points=POINTS):
         """
         Return xi_i = J_i [xi_b; r_dot] for every frame, without forming J.
 
@@ -271,13 +309,18 @@ class Chain:
         :param r: joint values ``(..., n)``
         :param r_dot: joint rates ``(..., n)``
         :param xi_b: mobile: body velocity of g_b ``(..., 3)``; ignored when fixed
-        :return: :class:`LinkFrames` of body velocities, each ``(..., N, 3)``
+        :param points: which of ``'proximal'``, ``'medial'``, ``'distal'`` to compute
+        :return: :class:`LinkFrames` of body velocities, each ``(..., N, 3)``, None
+            for a point not asked for
         """
-        frames = self.forward_kinematics(r) if frames is None else frames
-        W = self.spatial_velocities(frames, r_dot)
+        theta, u, *frames = self._planar(np.asarray(r, dtype=float))
+        W_v, W_w = self._spatial(u, frames[0], r_dot)
         if self.mobile:
-            W = W + np.asarray(xi_b, dtype=float)[..., None, :]
-        return LinkFrames(*(se2.Ad_inv_apply(p, W) for p in frames))
+            xi_b = np.asarray(xi_b, dtype=float)
+            W_v = W_v + (xi_b[..., 0] + 1j * xi_b[..., 1])[..., None]
+            W_w = W_w + xi_b[..., 2:3]
+        return LinkFrames(*(self._body(u, p, W_v, W_w) if point in points else None
+                            for point, p in zip(POINTS, frames)))
 
     def jacobians(self, r):
         """

@@ -11,7 +11,6 @@ import sys
 import time
 
 from geometry_msgs.msg import TwistStamped
-import numpy as np
 from planar_kinematics.body_frame import body_velocities
 from planar_kinematics.chain import POINTS
 from planar_kinematics.inputs import InputTracker
@@ -149,16 +148,18 @@ class KinematicsNode(Node):
                                 ' not publishing (set twist.assume_zero to use zero)')
             return
         xi_links, xi_beta = body_velocities(config.body_frame, inputs.r, inputs.r_dot, xi,
-                                            config.input_frame)
-        if not (np.isfinite(xi_links).all() and np.isfinite(xi_beta).all()):
+                                            config.input_frame, config.publish_frames)
+        twists = [None if x is None else x.tolist() for x in xi_links]
+        xi_beta = xi_beta.tolist()
+        if not all(math.isfinite(v) for v in xi_beta) or not all(
+                math.isfinite(v) for x in twists if x is not None for row in x for v in row):
             self._warn('non_finite', 'kinematics gave a non-finite result: not publishing')
             return
         if stamp.sec == 0 and stamp.nanosec == 0:
             stamp = self.get_clock().now().to_msg()
-        twists = np.asarray(xi_links).tolist()
         for publisher, message, point, i in self._link_topics:
             self._publish(publisher, message, stamp, twists[point][i])
-        self._publish(*self._beta_topic, stamp, xi_beta.tolist())
+        self._publish(*self._beta_topic, stamp, xi_beta)
 
     @staticmethod
     def _publish(publisher, message, stamp, xi):
