@@ -13,6 +13,15 @@ import math
 import numpy as np
 
 
+class Dropped(str):
+    """Why a message was dropped: the text, with a ``kind`` for throttling warnings."""
+
+    def __new__(cls, kind, text):
+        reason = super().__new__(cls, text)
+        reason.kind = kind
+        return reason
+
+
 class InputTracker:
     """Latest r, r_dot and xi of one chain, with velocity estimation and staleness."""
 
@@ -35,6 +44,7 @@ class InputTracker:
         self.xi = None
         self.xi_time = None
         self.complete = n == 0
+        self._saved = None
         if previous is not None:
             for name, j in self.joint_index.items():
                 k = previous.joint_index.get(name)
@@ -59,13 +69,13 @@ class InputTracker:
         :param velocities: one per name, or empty
         """
         if len(positions) != len(names):
-            return (f'{len(names)} names but {len(positions)} positions: '
-                    'name/position length mismatch')
+            return Dropped('positions', f'{len(names)} names but {len(positions)} positions: '
+                                        'name/position length mismatch')
         if len(velocities) not in (0, len(names)):
-            return f'{len(names)} names but {len(velocities)} velocities'
+            return Dropped('velocities', f'{len(names)} names but {len(velocities)} velocities')
         if len(set(names)) != len(names):
             duplicates = sorted({name for name in names if names.count(name) > 1})
-            return f'duplicate joint names {duplicates}'
+            return Dropped('duplicates', f'duplicate joint names {duplicates}')
         chain_joints = [(self.joint_index[name], k) for k, name in enumerate(names)
                         if name in self.joint_index]
         if not chain_joints:
@@ -74,31 +84,44 @@ class InputTracker:
         r = np.asarray(positions, dtype=float)[k]
         if not np.all(np.isfinite(r)):
             bad = [names[kk] for kk, value in zip(k, r) if not math.isfinite(value)]
-            return f'non-finite position of {bad}'
+            return Dropped('position', f'non-finite position of {bad}')
         if len(velocities):
             r_dot = np.asarray(velocities, dtype=float)[k]
             if not np.all(np.isfinite(r_dot)):
                 bad = [names[kk] for kk, value in zip(k, r_dot) if not math.isfinite(value)]
-                return f'non-finite velocity of {bad}'
+                return Dropped('velocity', f'non-finite velocity of {bad}')
             has_r_dot = np.ones(len(j), dtype=bool)
         elif self.config.estimate_velocity:
             dt = t - self.stamp[j]
             known = self.has_r[j]
             if np.any(known & (dt <= 0.0)):
                 bad = [names[kk] for kk, ok in zip(k, known & (dt <= 0.0)) if ok]
-                return (f'stamp {t:.9f} s is not after the previous one of {bad}: '
-                        'cannot estimate velocity')
-            r_dot = np.where(known, (r - self.r[j]) / np.where(known, dt, 1.0), 0.0)
+                return Dropped('stamp', f'stamp {t:.9f} s is not after the previous one of '
+                                        f'{bad}: cannot estimate velocity')
+            with np.errstate(over='ignore'):
+                r_dot = np.where(known, (r - self.r[j]) / np.where(known, dt, 1.0), 0.0)
+            if not np.all(np.isfinite(r_dot)):
+                bad = [names[kk] for kk, value in zip(k, r_dot) if not math.isfinite(value)]
+                return Dropped('velocity', f'estimated velocity of {bad} overflows')
             has_r_dot = known
         else:
             r_dot = np.zeros(len(j))
             has_r_dot = np.ones(len(j), dtype=bool)
+        self._saved = (self.r.copy(), self.r_dot.copy(), self.has_r.copy(),
+                       self.has_r_dot.copy(), self.stamp.copy(), self.complete)
         self.r[j], self.stamp[j], self.has_r[j] = r, t, True
         self.r_dot[j] = r_dot
         self.has_r_dot[j] |= has_r_dot
         if not self.complete:
             self.complete = bool(self.has_r.all() and self.has_r_dot.all())
         return None
+
+    def rollback(self):
+        """Undo the last accepted joint state (its result was unusable): drop it whole."""
+        if self._saved is not None:
+            (self.r, self.r_dot, self.has_r, self.has_r_dot, self.stamp,
+             self.complete) = self._saved
+            self._saved = None
 
     def missing(self):
         """Return the chain joints that still lack a position or a velocity."""
@@ -113,7 +136,8 @@ class InputTracker:
         :param xi: three numbers
         """
         if not all(math.isfinite(v) for v in xi):
-            return f'non-finite component in {tuple(xi)}; the previous twist stays in use'
+            return Dropped('twist', f'non-finite component in {tuple(xi)}; the previous '
+                                    'twist stays in use')
         self.xi = np.array(xi, dtype=float)
         self.xi_time = t
         return None
