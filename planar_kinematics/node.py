@@ -4,13 +4,19 @@ The ROS 2 node: joint states and body twist in, a TwistStamped per link frame ou
 A thin adapter: parameters -> :func:`~planar_kinematics.parameters.build_config`,
 messages -> :class:`~planar_kinematics.inputs.InputTracker`, kinematics ->
 :func:`~planar_kinematics.body_frame.body_velocities`, results -> messages.
+The optional world-frame outputs (odometry, link poses, RViz markers, other
+velocity representations, Jacobians) come from
+:class:`~planar_kinematics.world.WorldOutputs` the same way.
 """
 
 import math
 import sys
 import time
 
-from geometry_msgs.msg import TwistStamped
+from geometry_msgs.msg import Pose, PoseArray, TwistStamped
+from nav_msgs.msg import Odometry
+import numpy as np
+from planar_kinematics import world
 from planar_kinematics.body_frame import body_velocities
 from planar_kinematics.chain import POINTS
 from planar_kinematics.inputs import InputTracker
@@ -20,16 +26,23 @@ import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.qos import (qos_profile_sensor_data, QoSDurabilityPolicy, QoSHistoryPolicy,
                        QoSProfile, QoSReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+from std_srvs.srv import Trigger
+from visualization_msgs.msg import Marker, MarkerArray
 
 OUTPUT_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
                         reliability=QoSReliabilityPolicy.RELIABLE,
                         durability=QoSDurabilityPolicy.VOLATILE)
 WARN_PERIOD = 2.0  # seconds between two warnings of one kind
 SPIN_STEP = 0.2  # seconds: longest wait before a signal is noticed
+MARKER_WIDTH = 0.1  # link marker width and height, per metre of mean link length
+LINK_COLOR = (0.3, 0.5, 0.8, 0.8)
+BODY_FRAME_COLOR = (0.9, 0.2, 0.2, 1.0)
 
 
 def _seconds(stamp):
@@ -51,11 +64,15 @@ class KinematicsNode(Node):
         self._inputs = None
         self._outputs = {}
         self._twist_subscription = None
+        self._world = None
+        self._world_outputs = {}
         self._apply(build_config(self._parameter_values()))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._joint_subscription = self.create_subscription(
             JointState, 'joint_states', self._on_joint_state, qos_profile_sensor_data,
             qos_overriding_options=QoSOverridingOptions.with_default_policies())
+        self._reset_service = self.create_service(Trigger, 'odometry/reset',
+                                                  self._on_odometry_reset)
         chain = self._config.chain
         self.get_logger().info(
             f'{chain.base} chain of {chain.N} links {list(chain.link_names)}, body frame '
@@ -71,6 +88,12 @@ class KinematicsNode(Node):
     def _on_set_parameters(self, changes):
         if not any(p.name in PARAMETERS for p in changes):
             return SetParametersResult(successful=True)
+        for p in changes:
+            if p.name in PARAMETERS and p.type_ == Parameter.Type.NOT_SET:
+                # rclpy would undeclare it; an empty list restores a derived default.
+                return SetParametersResult(
+                    successful=False, reason=f'{p.name} cannot be unset; set it to [] or a '
+                                             'value instead')
         try:
             config = build_config(self._parameter_values(changes))
         except ValueError as error:
@@ -84,6 +107,10 @@ class KinematicsNode(Node):
         prefix = config.frame_prefix
         wanted = {f'link_twists/{frame}': prefix + frame for _, _, frame in config.link_topics()}
         wanted['body_frame/twist'] = prefix + config.body_frame_name
+        if config.representation != world.BODY:
+            # Re-expressed twists are in the reference frame (world.py), not the frame itself.
+            wanted = dict.fromkeys(wanted, config.world_frame if config.odometry_enabled
+                                   else wanted['body_frame/twist'])
         for topic in list(self._outputs):
             if topic not in wanted:
                 self.destroy_publisher(self._outputs.pop(topic)[0])
@@ -104,6 +131,7 @@ class KinematicsNode(Node):
         elif not config.chain.mobile and self._twist_subscription is not None:
             self.destroy_subscription(self._twist_subscription)
             self._twist_subscription = None
+        self._apply_world(config)
         self._inputs = InputTracker(config, previous=self._inputs)
         self._config = config
 
@@ -137,7 +165,7 @@ class KinematicsNode(Node):
         t = self._time_of(stamp)
         reason = inputs.joint_state(t, msg.name, msg.position, msg.velocity)
         if reason is not None:
-            self._warn('joint_states', f'joint_states dropped: {reason}')
+            self._warn(f'joint_states/{reason.kind}', f'joint_states dropped: {reason}')
             return
         if not inputs.complete:
             self._warn('waiting', f'waiting for joint_states of {inputs.missing()}')
@@ -149,17 +177,30 @@ class KinematicsNode(Node):
             return
         xi_links, xi_beta = body_velocities(config.body_frame, inputs.r, inputs.r_dot, xi,
                                             config.input_frame, config.publish_frames)
+        if not (np.isfinite(xi_beta).all()
+                and all(np.isfinite(x).all() for x in xi_links if x is not None)):
+            inputs.rollback()   # drop the message whole: the next one starts from before it
+            self._warn('non_finite', 'joint_states dropped: the kinematics gave a non-finite '
+                                     'result')
+            return
+        update = None
+        if self._world is not None:
+            update = self._world.update(t, inputs.r, xi_links, xi_beta)
+            if update.skipped is not None:
+                self._warn('odometry', f'odometry: {update.skipped}')
+            if config.representation != world.BODY:
+                if update.twists is None:
+                    return
+                xi_links, xi_beta = update.twists
         twists = [None if x is None else x.tolist() for x in xi_links]
         xi_beta = xi_beta.tolist()
-        if not all(math.isfinite(v) for v in xi_beta) or not all(
-                math.isfinite(v) for x in twists if x is not None for row in x for v in row):
-            self._warn('non_finite', 'kinematics gave a non-finite result: not publishing')
-            return
         if stamp.sec == 0 and stamp.nanosec == 0:
             stamp = self.get_clock().now().to_msg()
         for publisher, message, point, i in self._link_topics:
             self._publish(publisher, message, stamp, twists[point][i])
         self._publish(*self._beta_topic, stamp, xi_beta)
+        if update is not None:
+            self._publish_world(stamp, update)
 
     @staticmethod
     def _publish(publisher, message, stamp, xi):
@@ -167,6 +208,146 @@ class KinematicsNode(Node):
         twist = message.twist
         twist.linear.x, twist.linear.y, twist.angular.z = xi
         publisher.publish(message)
+
+    # -- world-frame outputs (planar_kinematics.world) ---------------------
+
+    def _apply_world(self, config):
+        """Create the world-frame publishers a config enables and destroy the others."""
+        body_id = config.frame_prefix + config.body_frame_name
+        messages = {}
+        if config.odometry_enabled:
+            odom = Odometry()
+            odom.header.frame_id = config.world_frame
+            odom.child_frame_id = body_id
+            messages['odom'] = odom
+        if config.publish_link_poses:
+            messages['link_poses'] = _pose_array(body_id, config.chain.N)
+            if config.odometry_enabled:
+                messages['link_poses/world'] = _pose_array(config.world_frame, config.chain.N)
+        if config.publish_markers:
+            messages['markers'] = _markers(config, body_id)
+        jacobian_topics = []
+        if config.publish_jacobians:
+            columns = world.jacobian_columns(config.chain)
+            for point, i, frame in config.link_topics() + [(None, None, 'body_frame')]:
+                messages[f'jacobians/{frame}'] = _jacobian_message(columns)
+                jacobian_topics.append((f'jacobians/{frame}', point, i))
+        for topic in list(self._world_outputs):
+            if topic not in messages:
+                self.destroy_publisher(self._world_outputs.pop(topic)[0])
+        for topic, message in messages.items():
+            publisher = (self._world_outputs[topic][0] if topic in self._world_outputs
+                         else self.create_publisher(type(message), topic, OUTPUT_QOS))
+            self._world_outputs[topic] = (publisher, message)
+        # (publisher, message, point index or None for beta, link index)
+        self._jacobian_topics = [
+            (*self._world_outputs[topic], None if point is None else POINTS.index(point), i)
+            for topic, point, i in jacobian_topics]
+        self._world = world.WorldOutputs(config, self._world) if world.enabled(config) else None
+
+    def _publish_world(self, stamp, update):
+        """Publish the world-frame outputs of one :class:`world.Update`."""
+        outputs = self._world_outputs
+        if 'odom' in outputs and update.pose is not None:
+            publisher, message = outputs['odom']
+            message.header.stamp = stamp
+            _set_pose(message.pose.pose, update.pose.tolist())
+            twist = message.twist.twist
+            twist.linear.x, twist.linear.y, twist.angular.z = update.xi_beta.tolist()
+            publisher.publish(message)
+        for topic, poses in (('link_poses', update.links_beta),
+                             ('link_poses/world', update.links_world)):
+            if topic in outputs and poses is not None:
+                publisher, message = outputs[topic]
+                message.header.stamp = stamp
+                for pose, p in zip(message.poses, poses.tolist()):
+                    _set_pose(pose, p)
+                publisher.publish(message)
+        if 'markers' in outputs:
+            publisher, message = outputs['markers']
+            links = iter(update.links_beta.tolist())
+            for marker in message.markers:
+                marker.header.stamp = stamp
+                if marker.type == Marker.CUBE:
+                    _set_pose(marker.pose, next(links))
+            publisher.publish(message)
+            if message.markers[0].action == Marker.DELETEALL:
+                # Only the first array after a (re)configuration clears old markers.
+                message.markers = message.markers[1:]
+        if update.jacobians is not None:
+            J_links, J_beta = update.jacobians
+            for publisher, message, point, i in self._jacobian_topics:
+                J = J_beta if point is None else J_links[point][i]
+                message.data = J.ravel().tolist()
+                publisher.publish(message)
+
+    def _on_odometry_reset(self, request, response):
+        """Serve odometry/reset (std_srvs/Trigger): back to the identity."""
+        odometry = None if self._world is None else self._world.odometry
+        if odometry is None:
+            response.success = False
+            response.message = 'odometry.enabled is false: nothing to reset'
+        else:
+            odometry.reset()
+            response.success = True
+            response.message = ('odometry reset to the identity: the next joint state starts '
+                                'the integration again')
+            self.get_logger().info(response.message)
+        return response
+
+
+def _set_pose(pose, p):
+    """Set a geometry_msgs/Pose from (x, y, theta): a rotation about z."""
+    pose.position.x, pose.position.y = p[0], p[1]
+    pose.orientation.z, pose.orientation.w = math.sin(0.5 * p[2]), math.cos(0.5 * p[2])
+
+
+def _pose_array(frame_id, count):
+    message = PoseArray()
+    message.header.frame_id = frame_id
+    message.poses = [Pose() for _ in range(count)]
+    return message
+
+
+def _markers(config, frame_id):
+    """
+    Return the MarkerArray of a chain: a CUBE per link (ns links, id = link index).
+
+    Also an ARROW at beta (ns body_frame, id 0), drawn just above the links, and a
+    leading DELETEALL so that the first array after a (re)configuration clears
+    markers of an earlier chain.  Poses are relative to beta and frame_locked.
+    """
+    lengths = config.chain.link_lengths
+    width = MARKER_WIDTH * float(lengths.mean())
+    clear = Marker(action=Marker.DELETEALL)
+    clear.header.frame_id = frame_id
+    markers = [clear]
+    for i, length in enumerate(lengths.tolist()):
+        cube = Marker(ns='links', id=i, type=Marker.CUBE, action=Marker.ADD, frame_locked=True)
+        cube.scale.x, cube.scale.y, cube.scale.z = length, width, width
+        cube.color.r, cube.color.g, cube.color.b, cube.color.a = LINK_COLOR
+        markers.append(cube)
+    arrow = Marker(ns='body_frame', id=0, type=Marker.ARROW, action=Marker.ADD,
+                   frame_locked=True)
+    arrow.pose.position.z = width
+    arrow.pose.orientation.w = 1.0
+    arrow.scale.x, arrow.scale.y, arrow.scale.z = float(lengths.mean()), 0.5 * width, width
+    arrow.color.r, arrow.color.g, arrow.color.b, arrow.color.a = BODY_FRAME_COLOR
+    markers.append(arrow)
+    for marker in markers:
+        marker.header.frame_id = frame_id
+    return MarkerArray(markers=markers)
+
+
+def _jacobian_message(columns):
+    """Return a Float64MultiArray with the row-major layout of a 3 x len(columns) Jacobian."""
+    message = Float64MultiArray()
+    message.layout.dim = [
+        MultiArrayDimension(label='rows:v_x,v_y,omega', size=3, stride=3 * len(columns)),
+        MultiArrayDimension(label='columns:' + ','.join(columns), size=len(columns),
+                            stride=len(columns))]
+    message.layout.data_offset = 0
+    return message
 
 
 def spin(node):

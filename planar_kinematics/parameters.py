@@ -6,15 +6,19 @@ params file the same way.  Every check raises ``ValueError`` whose message
 starts with the parameter's name.
 """
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 import math
+import re
 
 from planar_kinematics.body_frame import BodyFrame
 from planar_kinematics.chain import Chain, POINTS
+from planar_kinematics.world import REPRESENTATIONS
 import yaml
 
 NODE_NAME = 'planar_kinematics'
 INPUT_FRAMES = ('base', 'body')
+TOPIC_TOKEN = re.compile(r'^[A-Za-z_][A-Za-z0-9_]*$')
 
 # name -> (default, description).  A default of None marks a parameter that is
 # required or whose default is derived from others (the description says which).
@@ -52,6 +56,28 @@ PARAMETERS = {
     'publish.frames': (['medial'], 'string[]: which of proximal, medial, distal get a '
                                    'link_twists topic per link'),
     'frame_prefix': ('', 'string: prefix of every published frame id (multi-robot)'),
+    'odometry.enabled': (False, 'bool: integrate the body velocity of beta into its pose in '
+                                'odometry.world_frame (exact SE(2) exponential over each '
+                                'interval between joint-state stamps) and publish odom '
+                                '(nav_msgs/Odometry); needs chain.base mobile'),
+    'odometry.world_frame': ('odom', 'string, non-empty: frame id of the world frame the '
+                                     'odometry integrates in (no frame_prefix added); must '
+                                     'differ from the body frame id'),
+    'publish.link_poses': (False, 'bool: publish link_poses (geometry_msgs/PoseArray, every '
+                                  'link medial frame relative to beta) and, with odometry, '
+                                  'link_poses/world (in odometry.world_frame)'),
+    'publish.markers': (False, 'bool: publish markers (visualization_msgs/MarkerArray for '
+                               'RViz): a CUBE per link and an ARROW for beta, in the frame '
+                               'of beta'),
+    'publish.representation': (
+        'body', 'string: body, spatial or world_aligned: how link_twists/* and '
+                'body_frame/twist express the velocity of a frame: body velocity in the frame '
+                'itself, spatial velocity Ad_g xi, or g_dot = T_e L_g xi (m/s, m/s, rad/s), '
+                'the latter two in odometry.world_frame with odometry, else in beta'),
+    'publish.jacobians': (False, 'bool: publish jacobians/<frame> and jacobians/body_frame '
+                                 '(std_msgs/Float64MultiArray, 3 x (3 + n) mobile or 3 x n '
+                                 'fixed, row-major): body-velocity Jacobians of every '
+                                 'published link frame and of beta'),
 }
 
 
@@ -68,6 +94,12 @@ class Config:
     estimate_velocity: bool
     publish_frames: tuple
     frame_prefix: str
+    odometry_enabled: bool = False
+    world_frame: str = 'odom'
+    publish_link_poses: bool = False
+    publish_markers: bool = False
+    representation: str = 'body'
+    publish_jacobians: bool = False
 
     def link_topics(self):
         """
@@ -95,27 +127,42 @@ def _choice(values, name, allowed):
     return value
 
 
-def _string_list(values, name, required=False):
+def _list(values, name, required):
+    # rclpy gives arrays as list or array.array (over the parameter services).
     value = values.get(name)
-    if value is None or (not required and len(value) == 0):
+    is_list = isinstance(value, Sequence) and not isinstance(value, (str, bytes))
+    if value is None or (not required and is_list and len(value) == 0):
         if required:
             raise ValueError(f'{name} is required ({PARAMETERS[name][1]})')
         return None
-    if isinstance(value, str) or not all(isinstance(v, str) for v in value):
-        raise ValueError(f'{name} = {value!r}: expected a list of strings')
+    if not is_list:
+        raise ValueError(f'{name} = {value!r}: expected a list')
     return list(value)
 
 
+def _string_list(values, name, required=False):
+    value = _list(values, name, required)
+    if value is not None and not all(isinstance(v, str) for v in value):
+        raise ValueError(f'{name} = {value!r}: expected a list of strings')
+    return None if value is None else list(value)
+
+
 def _number_list(values, name, required=False):
-    value = values.get(name)
+    value = _list(values, name, required)
     if value is None:
-        if required:
-            raise ValueError(f'{name} is required ({PARAMETERS[name][1]})')
         return None
-    if isinstance(value, (str, bytes)) or not all(
-            isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+    if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
         raise ValueError(f'{name} = {value!r}: expected a list of numbers')
     return [float(v) for v in value]
+
+
+def _topic_tokens(name, names):
+    # The names become topic-name tokens (link_twists/<link>): ROS allows
+    # letters, digits and underscores, not starting with a digit.
+    for k, token in enumerate(names):
+        if not TOPIC_TOKEN.match(token):
+            raise ValueError(f'{name}[{k}] = {token!r}: must be letters, digits and underscores, '
+                             'not starting with a digit (it is part of a topic name)')
 
 
 def _number(values, name):
@@ -152,6 +199,7 @@ def build_config(values):
         base=_string(values, 'chain.base'),
         base_link=_string(values, 'chain.base_link'),
         base_pose=_number_list(values, 'chain.base_pose', required=True))
+    _topic_tokens('chain.link_names', chain.link_names)
     body_frame = BodyFrame.from_description(
         chain,
         kind=_string(values, 'body_frame.type'),
@@ -171,6 +219,23 @@ def build_config(values):
                              f'{", ".join(POINTS)}')
         if frames.index(point) != k:
             raise ValueError(f'publish.frames[{k}] = {point!r} is a duplicate')
+    prefix = _string(values, 'frame_prefix')
+    odometry_enabled = _bool(values, 'odometry.enabled')
+    world_frame = _string(values, 'odometry.world_frame')
+    if not world_frame.strip():
+        raise ValueError('odometry.world_frame is empty: it is the frame id of the world frame')
+    if odometry_enabled:
+        if not chain.mobile:
+            raise ValueError('odometry.enabled = true: needs chain.base mobile (a fixed '
+                             "chain's poses are already in its fixed frame)")
+        if world_frame == prefix + body_frame_name:
+            raise ValueError(f'odometry.world_frame = {world_frame!r} is the body frame id '
+                             '(frame_prefix + body_frame.name): they must differ')
+    publish_jacobians = _bool(values, 'publish.jacobians')
+    # A medial frame is named after its link, so only a link 'body_frame' could clash.
+    if publish_jacobians and 'medial' in frames and 'body_frame' in chain.link_names:
+        raise ValueError("publish.jacobians = true: the link 'body_frame' would share the "
+                         'topic jacobians/body_frame with beta')
     return Config(
         chain=chain,
         body_frame=body_frame,
@@ -180,7 +245,13 @@ def build_config(values):
         assume_zero=_bool(values, 'twist.assume_zero'),
         estimate_velocity=_bool(values, 'joint_states.estimate_velocity'),
         publish_frames=tuple(frames),
-        frame_prefix=_string(values, 'frame_prefix'))
+        frame_prefix=prefix,
+        odometry_enabled=odometry_enabled,
+        world_frame=world_frame,
+        publish_link_poses=_bool(values, 'publish.link_poses'),
+        publish_markers=_bool(values, 'publish.markers'),
+        representation=_choice(values, 'publish.representation', REPRESENTATIONS),
+        publish_jacobians=publish_jacobians)
 
 
 def _flatten(tree, prefix=''):
