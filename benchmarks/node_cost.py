@@ -41,9 +41,8 @@ def main():
                 print(f'{subject:8} {N:3d} {f["rate"]:8.1f} {1e6 * f["cpu_per_update"]:14.1f} '
                       f'{100 * f["answered"]:8.2f}% {f["p50"]:7.2f} {f["p99"]:7.2f} '
                       f'{f["rss_end"]:8.1f}', flush=True)
-    ratios = '; '.join(
-        f'N={N}: {results["node", N]["cpu_per_update"] / results["relay", N]["cpu_per_update"]:.2f}'
-        for N in args.sizes)
+    cpu = {key: f['cpu_per_update'] for key, f in results.items()}
+    ratios = '; '.join(f'N={N}: {cpu["node", N] / cpu["relay", N]:.2f}' for N in args.sizes)
     answered = min(results['node', N]['answered'] for N in args.sizes)
     print(f'node/relay CPU per update {ratios}; answered: {100 * answered:.2f}%')
 
