@@ -73,7 +73,8 @@ class BodyFrame:
                              "'distal'")
         index = None
         if kind == LINK:
-            if isinstance(link, (int, np.integer)) and 0 <= link < chain.N:
+            if (isinstance(link, (int, np.integer)) and not isinstance(link, bool)
+                    and 0 <= link < chain.N):
                 index = int(link)
             elif link in chain.link_names:
                 index = chain.link_names.index(link)
@@ -202,6 +203,9 @@ class BodyFrame:
         :param xi_beta: body velocity of beta ``(..., 3)``
         :return: ``(..., 3)``
         """
+        if not self.chain.mobile:
+            # The fixed frame does not move: xi_b = 0 whatever beta does.
+            return np.zeros(np.broadcast_shapes(np.shape(r)[:-1], np.shape(xi_beta)[:-1]) + (3,))
         r = np.asarray(r, dtype=float)
         theta, u, *frames = self.chain._planar(r)
         V_v, V_w = self.chain._spatial(u, frames[0], r_dot)
@@ -232,6 +236,8 @@ def body_velocities(body_frame, r, r_dot, xi=None, input_frame='base', points=PO
         point not asked for; xi_beta ``(..., 3)``)
     """
     chain = body_frame.chain
+    if input_frame not in ('base', 'body'):
+        raise ValueError(f"input_frame = {input_frame!r}: must be 'base' or 'body'")
     r = np.asarray(r, dtype=float)
     theta, u, *frames = chain._planar(r)
     W_v, W_w = chain._spatial(u, frames[0], r_dot)

@@ -119,7 +119,8 @@ def _v_coefficients(t):
     t_safe = np.where(small, 1.0, t)
     t2 = t * t
     a = np.where(small, 1.0 - t2 / 6.0 + t2 * t2 / 120.0, np.sin(t_safe) / t_safe)
-    b = np.where(small, t / 2.0 - t * t2 / 24.0, (1.0 - np.cos(t_safe)) / t_safe)
+    # 1 - cos t = 2 sin^2(t/2) without the cancellation of the difference.
+    b = np.where(small, t / 2.0 - t * t2 / 24.0, 2.0 * np.sin(0.5 * t_safe) ** 2 / t_safe)
     return a, b
 
 
