@@ -23,6 +23,10 @@ Every kind may carry a constant offset composed on the right: beta' = beta o.
 A constant right offset leaves v_beta unchanged, so only Ad_beta' changes.
 """
 
+from cmath import rect
+import math
+from operator import mul
+
 import numpy as np
 
 from planar_kinematics import se2
@@ -45,6 +49,8 @@ class BodyFrame:
         self.offset = offset
         self.has_offset = bool(np.any(offset != 0.0))
         self.weights = chain.link_masses / chain.link_masses.sum()
+        self._weight_list = self.weights.tolist()
+        self._offset_list = [float(x) for x in offset]
         N = chain.N
         # The middle joint for an even chain: the one joining links N/2 and N/2 + 1.
         self.middle_link = N // 2 - 1 if N % 2 == 0 else (N - 1) // 2
@@ -213,6 +219,80 @@ class BodyFrame:
         xi_v, xi_w = _base_from_beta(beta, np.asarray(xi_beta, dtype=float))
         return np.stack(np.broadcast_arrays(xi_v.real, xi_v.imag, xi_w), axis=-1)
 
+    # -- one configuration, in pure Python ------------------------------------
+
+    def _beta_of_state(self, state, r, r_dot):
+        """Return beta's pose (z, theta) and body velocity (v, omega) from propagate()."""
+        e, z, theta, v, omega = state
+        if self.kind == LINK or (self.kind == CENTERED and self.middle_joint is None):
+            i, point = ((self.link, self.point) if self.kind == LINK
+                        else (self.middle_link, 'medial'))
+            x = (POINTS.index(point) - 1) * self.chain._half_list[i]
+            zb, tb, wb = z[i] + e[i] * x, theta[i], omega[i]
+            vb = v[i] + 1j * wb * x
+        elif self.kind == CENTERED:
+            k, j = self.middle_link, self.middle_joint
+            x = self.chain._half_list[k]
+            zb, tb, wb = z[k] + e[k] * x, theta[k], omega[k]
+            vb = v[k] + 1j * wb * x                             # h_k
+            q, q_dot = 0.5 * r[j], 0.5 * r_dot[j]
+            if self.chain._revolute_list[j]:
+                vb *= complex(math.cos(q), -math.sin(q))
+                tb, wb = tb + q, wb + q_dot
+            else:
+                vb += q_dot + 1j * wb * q
+                zb += e[k] * q
+        else:
+            w = self._weight_list
+            zb, tb, wb = sum(map(mul, w, z)), sum(map(mul, w, theta)), sum(map(mul, w, omega))
+            # beta_dot is the weighted mean of the medial frames' velocities e_i v_i.
+            vb = sum(map(mul, w, map(mul, e, v))) * rect(1.0, -tb)
+        if self.has_offset:
+            ox, oy, ot = self._offset_list
+            o = complex(ox, oy)
+            zb += complex(math.cos(tb), math.sin(tb)) * o
+            vb = (vb + 1j * wb * o) * complex(math.cos(ot), -math.sin(ot))
+            tb += ot
+        return zb, tb, vb, wb
+
+    def update(self, r, r_dot, xi=(0.0, 0.0, 0.0), input_frame='base', points=POINTS):
+        """
+        Return the body velocity of the link frames and of beta for one configuration.
+
+        The per-message path: plain Python on :meth:`Chain.propagate`, a few
+        microseconds for ten links.  :func:`body_velocities` is the batch path
+        and gives the same numbers.  With ``input_frame='body'`` xi is xi_beta:
+        xi_beta = Ad_beta^-1 xi_b + xi_beta(xi_b = 0) is solved for xi_b.
+
+        :param r: joint values, n floats
+        :param r_dot: joint rates, n floats
+        :param xi: mobile: input body velocity (v_x, v_y, omega); ignored when fixed
+        :param input_frame: ``'base'`` (xi is xi_b of g_b) or ``'body'`` (xi is xi_beta)
+        :param points: which of ``'proximal'``, ``'medial'``, ``'distal'`` to give
+        :return: ({point: [(v_x, v_y, omega) per link]}, (v_x, v_y, omega) of beta)
+        """
+        chain = self.chain
+        if input_frame not in ('base', 'body'):
+            raise ValueError(f"input_frame = {input_frame!r}: must be 'base' or 'body'")
+        if chain.mobile and input_frame == 'body':
+            zb, tb, vb, wb = self._beta_of_state(chain.propagate(r, r_dot), r, r_dot)
+            w_b = xi[2] - wb
+            v_b = (complex(math.cos(tb), math.sin(tb)) * (complex(xi[0], xi[1]) - vb)
+                   - 1j * w_b * zb)
+            xi = (v_b.real, v_b.imag, w_b)
+        state = chain.propagate(r, r_dot, xi)
+        _, _, vb, wb = self._beta_of_state(state, r, r_dot)
+        _, _, _, v, omega = state
+        links = {}
+        for point in points:
+            if point == 'medial':
+                links[point] = [(v_i.real, v_i.imag, w_i) for v_i, w_i in zip(v, omega)]
+                continue
+            sign = 1j if point == 'distal' else -1j
+            links[point] = [((v_i + sign * w_i * h_i).real, (v_i + sign * w_i * h_i).imag, w_i)
+                            for v_i, w_i, h_i in zip(v, omega, chain._half_list)]
+        return links, (vb.real, vb.imag, wb)
+
 
 def _base_from_beta(beta, xi_beta):
     """Return xi_b = Ad_beta xi_beta - v_beta as (v complex, omega)."""
@@ -222,9 +302,19 @@ def _base_from_beta(beta, xi_beta):
     return np.exp(1j * angle) * xi_v - 1j * xi_w * z - v_v, xi_w - v_w
 
 
+# Batches are evaluated this many configurations at a time, so that the
+# temporaries stay in cache (about 2x faster for 10^4 configurations here).
+CHUNK = 1024
+
+
 def body_velocities(body_frame, r, r_dot, xi=None, input_frame='base', points=POINTS):
     """
-    Return the body velocity of every link frame and of beta: one update.
+    Return the body velocity of every link frame and of beta, for a batch.
+
+    The vectorised path (one configuration: :meth:`BodyFrame.update`).  Every
+    frame on link i has the spatial velocity xi_b + V_i in base coordinates,
+    V_i the cumulative sum of the joint screws between the base and link i,
+    so its body velocity is Ad_p^-1 (xi_b + V_i).
 
     :param body_frame: the :class:`BodyFrame` (it knows its chain)
     :param r: joint values ``(..., n)``
@@ -238,13 +328,35 @@ def body_velocities(body_frame, r, r_dot, xi=None, input_frame='base', points=PO
     chain = body_frame.chain
     if input_frame not in ('base', 'body'):
         raise ValueError(f"input_frame = {input_frame!r}: must be 'base' or 'body'")
-    r = np.asarray(r, dtype=float)
+    r, r_dot = np.asarray(r, dtype=float), np.asarray(r_dot, dtype=float)
+    xi = np.zeros(3) if xi is None or not chain.mobile else np.asarray(xi, dtype=float)
+    batch = np.broadcast_shapes(r.shape[:-1], r_dot.shape[:-1], xi.shape[:-1])
+    M = math.prod(batch)
+    if M <= CHUNK:
+        return _body_velocities(body_frame, r, r_dot, xi, input_frame, points)
+    r = np.broadcast_to(r, batch + r.shape[-1:]).reshape(M, -1)
+    r_dot = np.broadcast_to(r_dot, batch + r_dot.shape[-1:]).reshape(M, -1)
+    xi = np.broadcast_to(xi, batch + (3,)).reshape(M, 3)
+    links = [np.empty((M, chain.N, 3)) if point in points else None for point in POINTS]
+    beta = np.empty((M, 3))
+    for k in range(0, M, CHUNK):
+        part = slice(k, k + CHUNK)
+        links_k, beta[part] = _body_velocities(body_frame, r[part], r_dot[part], xi[part],
+                                               input_frame, points)
+        for out, x in zip(links, links_k):
+            if out is not None:
+                out[part] = x
+    return (LinkFrames(*(None if x is None else x.reshape(batch + (chain.N, 3))
+                         for x in links)), beta.reshape(batch + (3,)))
+
+
+def _body_velocities(body_frame, r, r_dot, xi, input_frame, points):
+    chain = body_frame.chain
     theta, u, *frames = chain._planar(r)
     W_v, W_w = chain._spatial(u, frames[0], r_dot)
     beta = body_frame._beta(theta, u, frames, W_v, W_w, r)
     z, angle, v_v, v_w = beta
     if chain.mobile:
-        xi = np.asarray(xi, dtype=float)
         if input_frame == 'body':
             xi_v, xi_w = _base_from_beta(beta, xi)
         else:

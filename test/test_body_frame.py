@@ -321,3 +321,44 @@ def test_link_given_by_index_or_name():
     by_name = BodyFrame.from_description(chain, 'link', link='c', point='proximal')
     by_index = BodyFrame.from_description(chain, 'link', link=2, point='proximal')
     np.testing.assert_allclose(by_name.beta(r), by_index.beta(r), atol=0.0)
+
+
+def _fd_body_velocity(matrix_fn, r, r_dot, xi_b, mobile):
+    """Return J [xi_b; r_dot] with J from finite differences of reference matrices (..., 3)."""
+    xi = np.zeros(np.shape(matrix_fn(r[None]))[1:-2] + (3,))
+    if len(r):
+        xi = xi + ref.body_fd(matrix_fn, r) @ r_dot
+    if mobile:
+        P = matrix_fn(r[None])[0]
+        xi = xi + ref.base_fd(lambda: P) @ xi_b
+    return xi
+
+
+@pytest.mark.parametrize('case', CASES, ids=IDS)
+def test_single_configuration_update_matches_finite_differences(case):
+    # BodyFrame.update is the node's per-message path (plain Python, Chain.propagate):
+    # every link twist and xi_beta against finite differences of the reference FK.
+    base = case[0]
+    _, desc, chain, bf, r, r_dot, xi_b, reference = _setup(*case)
+    mobile = base == 'mobile'
+    links, xi_beta = bf.update(r.tolist(), r_dot.tolist(), xi_b.tolist())
+    frames = {'proximal': 0, 'medial': 1, 'distal': 2}
+    for point, k in frames.items():
+        expected = _fd_body_velocity(lambda R: ref.chain_frames(desc, R)[k], r, r_dot, xi_b,
+                                     mobile)
+        np.testing.assert_allclose(np.array(links[point]), expected, atol=FD_TOL)
+    expected_beta = _fd_body_velocity(lambda R: reference(R)[0], r, r_dot, xi_b, mobile)
+    np.testing.assert_allclose(xi_beta, expected_beta, atol=FD_TOL)
+    if mobile:
+        # Given beta's own velocity instead, the same twists come out.
+        links_b, xi_beta_b = bf.update(r.tolist(), r_dot.tolist(), list(xi_beta), 'body',
+                                       ('medial',))
+        np.testing.assert_allclose(xi_beta_b, xi_beta, atol=TOL)
+        np.testing.assert_allclose(links_b['medial'], links['medial'], atol=TOL)
+        assert set(links_b) == {'medial'}
+
+
+def test_single_configuration_update_rejects_an_unknown_input_frame():
+    chain = Chain.from_description(['a', 'b'], [1.0, 1.0], ['j'])
+    with pytest.raises(ValueError, match="input_frame = 'world'"):
+        BodyFrame.from_description(chain).update([0.1], [0.2], [0.0, 0.0, 0.0], 'world')
