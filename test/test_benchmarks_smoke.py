@@ -1,0 +1,43 @@
+"""
+Smoke-test the benchmark scripts: each runs with --quick and ends in its summary line.
+
+No timing is asserted; the scripts only have to run to completion and print
+their last line in the documented format.
+"""
+
+import os
+import pathlib
+import re
+import subprocess
+import sys
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+BENCHMARKS = ROOT / 'benchmarks'
+RATIO = r'\d+\.\d{2}'
+
+
+def run_quick(script):
+    """Run a benchmark script with --quick; return its stdout lines after checking exit 0."""
+    env = dict(os.environ)
+    env['PYTHONPATH'] = os.pathsep.join(filter(None, [str(ROOT), env.get('PYTHONPATH')]))
+    result = subprocess.run([sys.executable, str(BENCHMARKS / script), '--quick'],
+                            cwd=ROOT, env=env, capture_output=True, text=True, timeout=240)
+    assert result.returncode == 0, \
+        f'{script} --quick exited {result.returncode}:\n{result.stdout}\n{result.stderr}'
+    lines = result.stdout.strip().splitlines()
+    assert lines, f'{script} --quick printed nothing'
+    return lines
+
+
+def test_core_vs_pinocchio_quick():
+    pytest.importorskip('pinocchio')
+    lines = run_quick('core_vs_pinocchio.py')
+    pattern = rf'core/pinocchio single N=10: {RATIO}; batch M=1e4 N=10: {RATIO}'
+    assert re.fullmatch(pattern, lines[-1]), lines[-1]
+
+
+def test_scaling_quick():
+    lines = run_quick('scaling.py')
+    assert re.fullmatch(rf'per-link cost N=300/N=30: {RATIO}', lines[-1]), lines[-1]
