@@ -27,6 +27,9 @@ setup(
     entry_points={
         'console_scripts': [
             'kinematics_node = planar_kinematics.node:main',
+            'gait_driver = planar_kinematics.gait_driver:main',
+            'planar_kinematics_bag = planar_kinematics.bag_tool:main',
+            'planar_kinematics_plot = planar_kinematics.plot_tool:main',
         ],
     },
 )

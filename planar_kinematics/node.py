@@ -2,8 +2,8 @@
 The ROS 2 node: joint states and body twist in, a TwistStamped per link frame out.
 
 A thin adapter: parameters -> :func:`~planar_kinematics.parameters.build_config`,
-messages -> :class:`~planar_kinematics.inputs.InputTracker`, kinematics ->
-:func:`~planar_kinematics.body_frame.body_velocities`, results -> messages.
+messages -> :class:`~planar_kinematics.pipeline.Pipeline` (the per-message
+computation the offline tools share), results -> messages.
 The optional world-frame outputs (odometry, link poses, RViz markers, other
 velocity representations, Jacobians) come from
 :class:`~planar_kinematics.world.WorldOutputs` the same way.
@@ -15,12 +15,11 @@ import time
 
 from geometry_msgs.msg import Pose, PoseArray, TwistStamped
 from nav_msgs.msg import Odometry
-import numpy as np
 from planar_kinematics import world
-from planar_kinematics.body_frame import body_velocities
 from planar_kinematics.chain import POINTS
-from planar_kinematics.inputs import InputTracker
 from planar_kinematics.parameters import build_config, NODE_NAME, PARAMETERS
+from planar_kinematics.pipeline import (DROPPED, frame_ids, NON_FINITE, Pipeline, PUBLISHED,
+                                        STALE, WAITING)
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy
 from rclpy.executors import ExternalShutdownException
@@ -61,10 +60,9 @@ class KinematicsNode(Node):
         self._last_warning = {}
         self._warned_components = False
         self._config = None
-        self._inputs = None
+        self._pipeline = None
         self._outputs = {}
         self._twist_subscription = None
-        self._world = None
         self._world_outputs = {}
         self._apply(build_config(self._parameter_values()))
         self.add_on_set_parameters_callback(self._on_set_parameters)
@@ -104,13 +102,9 @@ class KinematicsNode(Node):
 
     def _apply(self, config):
         """Switch to a validated config: topics, twist subscription, input state."""
-        prefix = config.frame_prefix
-        wanted = {f'link_twists/{frame}': prefix + frame for _, _, frame in config.link_topics()}
-        wanted['body_frame/twist'] = prefix + config.body_frame_name
-        if config.representation != world.BODY:
-            # Re-expressed twists are in the reference frame (world.py), not the frame itself.
-            wanted = dict.fromkeys(wanted, config.world_frame if config.odometry_enabled
-                                   else wanted['body_frame/twist'])
+        link_ids, beta_id = frame_ids(config)
+        wanted = {f'link_twists/{frame}': frame_id for frame, frame_id in link_ids.items()}
+        wanted['body_frame/twist'] = beta_id
         for topic in list(self._outputs):
             if topic not in wanted:
                 self.destroy_publisher(self._outputs.pop(topic)[0])
@@ -132,7 +126,7 @@ class KinematicsNode(Node):
             self.destroy_subscription(self._twist_subscription)
             self._twist_subscription = None
         self._apply_world(config)
-        self._inputs = InputTracker(config, previous=self._inputs)
+        self._pipeline = Pipeline(config, previous=self._pipeline)
         self._config = config
 
     # -- messages --------------------------------------------------------
@@ -149,8 +143,8 @@ class KinematicsNode(Node):
 
     def _on_body_twist(self, msg):
         linear, angular = msg.twist.linear, msg.twist.angular
-        reason = self._inputs.body_twist(self._time_of(msg.header.stamp),
-                                         (linear.x, linear.y, angular.z))
+        reason = self._pipeline.body_twist(self._time_of(msg.header.stamp),
+                                           (linear.x, linear.y, angular.z))
         if reason is not None:
             self._warn('body_twist', f'body_twist dropped: {reason}')
         elif not self._warned_components and (linear.z or angular.x or angular.y):
@@ -160,47 +154,34 @@ class KinematicsNode(Node):
                 'uses only linear.x, linear.y and angular.z; the others are ignored')
 
     def _on_joint_state(self, msg):
-        config, inputs = self._config, self._inputs
         stamp = msg.header.stamp
-        t = self._time_of(stamp)
-        reason = inputs.joint_state(t, msg.name, msg.position, msg.velocity)
-        if reason is not None:
-            self._warn(f'joint_states/{reason.kind}', f'joint_states dropped: {reason}')
+        update = self._pipeline.joint_state(self._time_of(stamp), msg.name, msg.position,
+                                            msg.velocity)
+        if update.world is not None and update.world.skipped is not None:
+            self._warn('odometry', f'odometry: {update.world.skipped}')
+        if update.outcome != PUBLISHED:
+            self._warn_about(update)
             return
-        if not inputs.complete:
-            self._warn('waiting', f'waiting for joint_states of {inputs.missing()}')
-            return
-        xi = inputs.twist_at(t) if config.chain.mobile else None
-        if config.chain.mobile and xi is None:
-            self._warn('stale', f'no body_twist within twist.timeout = {config.twist_timeout} s:'
-                                ' not publishing (set twist.assume_zero to use zero)')
-            return
-        xi_links, xi_beta = body_velocities(config.body_frame, inputs.r, inputs.r_dot, xi,
-                                            config.input_frame, config.publish_frames)
-        if not (np.isfinite(xi_beta).all()
-                and all(np.isfinite(x).all() for x in xi_links if x is not None)):
-            inputs.rollback()   # drop the message whole: the next one starts from before it
-            self._warn('non_finite', 'joint_states dropped: the kinematics gave a non-finite '
-                                     'result')
-            return
-        update = None
-        if self._world is not None:
-            update = self._world.update(t, inputs.r, xi_links, xi_beta)
-            if update.skipped is not None:
-                self._warn('odometry', f'odometry: {update.skipped}')
-            if config.representation != world.BODY:
-                if update.twists is None:
-                    return
-                xi_links, xi_beta = update.twists
-        twists = [None if x is None else x.tolist() for x in xi_links]
-        xi_beta = xi_beta.tolist()
         if stamp.sec == 0 and stamp.nanosec == 0:
             stamp = self.get_clock().now().to_msg()
+        links = update.links
         for publisher, message, point, i in self._link_topics:
-            self._publish(publisher, message, stamp, twists[point][i])
-        self._publish(*self._beta_topic, stamp, xi_beta)
-        if update is not None:
-            self._publish_world(stamp, update)
+            self._publish(publisher, message, stamp, links[point][i])
+        self._publish(*self._beta_topic, stamp, update.beta)
+        if update.world is not None:
+            self._publish_world(stamp, update.world)
+
+    def _warn_about(self, update):
+        if update.outcome == DROPPED:
+            self._warn(f'joint_states/{update.reason.kind}',
+                       f'joint_states dropped: {update.reason}')
+        elif update.outcome == NON_FINITE:
+            self._warn(NON_FINITE, f'joint_states dropped: {update.reason}')
+        elif update.outcome == STALE:
+            self._warn(STALE, f'{update.reason}: not publishing (set twist.assume_zero to '
+                              'use zero)')
+        elif update.outcome == WAITING:
+            self._warn(WAITING, update.reason)
 
     @staticmethod
     def _publish(publisher, message, stamp, xi):
@@ -243,7 +224,6 @@ class KinematicsNode(Node):
         self._jacobian_topics = [
             (*self._world_outputs[topic], None if point is None else POINTS.index(point), i)
             for topic, point, i in jacobian_topics]
-        self._world = world.WorldOutputs(config, self._world) if world.enabled(config) else None
 
     def _publish_world(self, stamp, update):
         """Publish the world-frame outputs of one :class:`world.Update`."""
@@ -283,7 +263,8 @@ class KinematicsNode(Node):
 
     def _on_odometry_reset(self, request, response):
         """Serve odometry/reset (std_srvs/Trigger): back to the identity."""
-        odometry = None if self._world is None else self._world.odometry
+        world_outputs = self._pipeline.world
+        odometry = None if world_outputs is None else world_outputs.odometry
         if odometry is None:
             response.success = False
             response.message = 'odometry.enabled is false: nothing to reset'

@@ -162,7 +162,7 @@ class Harness:
         expected = np.asarray(xi, dtype=float)
 
         def taken():
-            xi = self.node._inputs.xi
+            xi = self.node._pipeline.inputs.xi
             return xi is not None and np.array_equal(xi, expected)
         assert spin_until(self.executor, taken), 'the node did not take the body twist'
 

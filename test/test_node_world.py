@@ -108,8 +108,8 @@ class Harness:
         """Publish a body twist and spin until the node has taken it (white-box sync)."""
         self.probe.send_twist(xi, stamp)
         expected = np.asarray(xi, dtype=float)
-        assert spin_until(self.executor, lambda: self.node._inputs.xi is not None
-                          and np.array_equal(self.node._inputs.xi, expected))
+        assert spin_until(self.executor, lambda: self.node._pipeline.inputs.xi is not None
+                          and np.array_equal(self.node._pipeline.inputs.xi, expected))
 
     def joints(self, r, r_dot, stamp):
         """Publish a complete JointState with rates; return its stamp."""
@@ -213,7 +213,7 @@ def test_world_outputs_are_off_by_default_and_twists_unchanged(harness):
     names = {name for name, _ in h.probe.node.get_topic_names_and_types()}
     assert not {n for n in names if n in ('/odom', '/markers') or n.startswith(
         ('/link_poses', '/jacobians'))}, sorted(names)
-    assert h.node._world is None
+    assert h.node._pipeline.world is None
     response = h.reset()
     assert not response.success and 'odometry.enabled' in response.message
 
@@ -435,5 +435,5 @@ def test_outputs_follow_runtime_parameter_changes(harness):
                            Parameter('odometry.enabled', value=False)])
     assert spin_until(h.executor, lambda: publishers('/odom') == 0
                       and publishers('/jacobians/body_frame') == 0)
-    assert h.node._world is None
+    assert h.node._pipeline.world is None
     spin_for(h.executor, 0.05)

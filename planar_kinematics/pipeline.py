@@ -1,0 +1,124 @@
+"""
+One update without rclpy: the node's per-message computation, messages in, twists out.
+
+:class:`~planar_kinematics.node.KinematicsNode` and the offline tools (bag and
+plot) both run it, so they answer an input stream the same way, to the bit:
+:class:`~planar_kinematics.inputs.InputTracker` takes the message, a mobile
+chain needs a fresh twist, :meth:`~planar_kinematics.body_frame.BodyFrame.update`
+computes the twists (the single-configuration path, plain Python floats ready
+for messages) and, when the config enables them,
+:class:`~planar_kinematics.world.WorldOutputs` adds odometry, poses, Jacobians
+and re-expresses the twists for ``publish.representation``.
+"""
+
+from collections import namedtuple
+import math
+
+import numpy as np
+from planar_kinematics import world
+from planar_kinematics.chain import LinkFrames, POINTS
+from planar_kinematics.inputs import InputTracker
+
+PUBLISHED = 'published'
+DROPPED = 'dropped'         # the JointState itself was bad
+WAITING = 'waiting'         # some chain joint has no position or rate yet
+STALE = 'stale'             # mobile chain without a fresh body twist
+SKIPPED = 'skipped'         # the odometry skipped the stamp: no re-expressed twists
+NON_FINITE = 'non_finite'   # the kinematics gave inf or nan
+
+Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world'])
+Update.__doc__ = (
+    'The outcome of one JointState.  When published: ``links`` a LinkFrames of lists of '
+    '(v_x, v_y, omega) per link (None for points not published), ``beta`` the (v_x, v_y, '
+    'omega) of beta, ``world`` the world.Update or None.  Otherwise a ``reason`` (its '
+    '``kind``, where it has one, names the problem).')
+
+
+def _finite(links, beta):
+    return all(math.isfinite(v) for v in beta) and all(
+        math.isfinite(v) for twists in links if twists is not None
+        for twist in twists for v in twist)
+
+
+class Pipeline:
+    """The input state of one config and the computation of each update."""
+
+    def __init__(self, config, previous=None):
+        """
+        Start with no inputs, or with what ``previous`` knew of same-named joints.
+
+        :param config: :class:`~planar_kinematics.parameters.Config`
+        :param previous: the :class:`Pipeline` of an earlier config, or None
+        """
+        self.config = config
+        self.inputs = InputTracker(config, None if previous is None else previous.inputs)
+        self.world = None
+        if world.enabled(config):
+            self.world = world.WorldOutputs(config, None if previous is None else previous.world)
+
+    def body_twist(self, t, xi):
+        """Take one body twist (v_x, v_y, omega) at t seconds; return None or why dropped."""
+        return self.inputs.body_twist(t, xi)
+
+    def joint_state(self, t, names, positions, velocities):
+        """
+        Take one JointState at t seconds and return what to publish.
+
+        :param names: joint names
+        :param positions: one per name
+        :param velocities: one per name, or empty
+        :return: :class:`Update`
+        """
+        config, inputs = self.config, self.inputs
+        reason = inputs.joint_state(t, names, positions, velocities)
+        if reason is not None:
+            return Update(DROPPED, reason, None, None, None)
+        if not inputs.complete:
+            return Update(WAITING, f'waiting for joint_states of {inputs.missing()}', None,
+                          None, None)
+        xi = (0.0, 0.0, 0.0)
+        if config.chain.mobile:
+            xi = inputs.twist_at(t)
+            if xi is None:
+                return Update(STALE, f'no body_twist within twist.timeout = '
+                                     f'{config.twist_timeout} s', None, None, None)
+            xi = xi.tolist()
+        r = inputs.r.tolist()
+        points, beta = config.body_frame.update(r, inputs.r_dot.tolist(), xi,
+                                                config.input_frame, config.publish_frames)
+        links = LinkFrames(*(points.get(point) for point in POINTS))
+        if not _finite(links, beta):
+            inputs.rollback()   # dropped whole: the next message starts from before it
+            return Update(NON_FINITE, 'the kinematics gave a non-finite result', None, None,
+                          None)
+        update = None
+        if self.world is not None:
+            update = self.world.update(
+                t, inputs.r, LinkFrames(*(None if x is None else np.array(x) for x in links)),
+                np.array(beta))
+            if config.representation != world.BODY:
+                if update.twists is None:
+                    return Update(SKIPPED, f'odometry: {update.skipped}', None, None, update)
+                xi_links, xi_beta = update.twists
+                links = LinkFrames(*(None if x is None else x.tolist() for x in xi_links))
+                beta = xi_beta.tolist()
+        return Update(PUBLISHED, None, links, beta, update)
+
+
+def frame_ids(config):
+    """
+    Return the header frame id of ``link_twists/<frame>`` and of ``body_frame/twist``.
+
+    As the node sets them: the frame itself (with frame_prefix) for body
+    velocities; for another representation, the reference frame (the odometry's
+    world frame, else beta).
+
+    :return: (dict link frame name -> frame id, beta's frame id)
+    """
+    prefix = config.frame_prefix
+    beta = prefix + config.body_frame_name
+    links = {frame: prefix + frame for _, _, frame in config.link_topics()}
+    if config.representation != world.BODY:
+        reference = config.world_frame if config.odometry_enabled else beta
+        return dict.fromkeys(links, reference), reference
+    return links, beta

@@ -1,0 +1,148 @@
+"""
+The demo (``make demo``): a short run end to end, Ctrl-C, and its pure helpers.
+
+The demo runs as a subprocess with this test run's DDS settings; its bag is
+checked against the core: every twist the node published equals
+``body_velocities`` of the joint state with the same stamp and the gait
+driver's constant body twist.
+"""
+
+import os
+import re
+import signal
+import subprocess
+import sys
+
+import numpy as np
+from planar_kinematics import demo
+from planar_kinematics.gait import PARAMETERS as GAIT_PARAMETERS
+from planar_kinematics.parameters import load_params_file
+import pytest
+from tools_support import (alive, children_of, CONFIG, kill_pids, Model, png_size, read_bag,
+                           REPO, ros_env, stamp_of, wait_for, xi_of)
+import yaml
+
+pytestmark = pytest.mark.ros
+
+
+def start_demo(tmp_path, *args):
+    """Start ``python -m planar_kinematics.demo`` with output in files; return the Popen."""
+    out = open(tmp_path / 'demo.stdout', 'w', encoding='utf-8')
+    err = open(tmp_path / 'demo.stderr', 'w', encoding='utf-8')
+    process = subprocess.Popen(
+        [sys.executable, '-m', 'planar_kinematics.demo', '--output-dir', str(tmp_path / 'out'),
+         *args], env=ros_env(), cwd=REPO, stdin=subprocess.DEVNULL, stdout=out, stderr=err)
+    process.files = (out, err)
+    return process
+
+
+def read_output(tmp_path, process):
+    """Return (stdout, stderr) of the demo so far."""
+    for stream in process.files:
+        stream.flush()
+    return ((tmp_path / 'demo.stdout').read_text(encoding='utf-8'),
+            (tmp_path / 'demo.stderr').read_text(encoding='utf-8'))
+
+
+@pytest.fixture
+def demo_processes():
+    """Collect demo processes and their children; kill whatever is left in teardown."""
+    started = {'processes': [], 'pids': []}
+    try:
+        yield started
+    finally:
+        for process in started['processes']:
+            started['pids'] += children_of(process.pid)
+            if process.poll() is None:
+                process.kill()
+                process.wait(timeout=10)
+            for stream in process.files:
+                stream.close()
+        kill_pids(started['pids'])
+
+
+def test_demo_runs_records_and_plots(tmp_path, demo_processes):
+    process = start_demo(tmp_path, '--cycles', '1', '--frequency', '2')
+    demo_processes['processes'].append(process)
+    assert process.wait(timeout=120) == 0, read_output(tmp_path, process)
+    stdout, stderr = read_output(tmp_path, process)
+    assert 'Traceback' not in stderr, stderr
+    assert '\x1b[' not in stdout   # not a terminal: plain lines
+    assert re.search(r'^t = +[0-9.]+ s of 0\.50 s .*\| beta ', stdout, re.M), stdout
+    bag = REPO / re.search(r'^  bag:  (\S+)', stdout, re.M).group(1)
+    png = REPO / re.search(r'^  plot: (\S+)', stdout, re.M).group(1)
+    assert bag.is_dir() and (bag / 'metadata.yaml').is_file()
+    assert png.suffix == '.png' and png_size(png)[0] == 1000
+    assert bag.parent.parent == tmp_path / 'out'
+    assert (tmp_path / 'out' / 'latest').resolve() == bag.parent.resolve()
+
+    model = Model(CONFIG / 'three_link_swimmer.yaml')
+    recorded = read_bag(bag)
+    assert set(model.topics()) | {'/joint_states', '/body_twist'} <= set(recorded)
+    joints = {stamp_of(msg): msg for _, _, msg in recorded['/joint_states']}
+    # 0.5 s at 50 Hz, both ends included (a loaded machine may lose a few ticks).
+    assert 20 <= len(joints) <= 26, len(joints)
+    xi_b = GAIT_PARAMETERS['body_twist'][0]
+    for _, _, msg in recorded['/body_twist']:
+        assert xi_of(msg).tolist() == xi_b
+    for topic, (frame_id, _, _) in model.topics().items():
+        records = recorded[topic]
+        assert len(records) >= len(joints) - 2, topic
+        for _, _, msg in records:
+            joint = joints[stamp_of(msg)]
+            assert list(joint.name) == model.joint_names
+            assert msg.header.frame_id == frame_id
+            np.testing.assert_allclose(
+                xi_of(msg), model.expected(joint.position, joint.velocity, xi_b)[topic],
+                rtol=0, atol=1e-12, err_msg=topic)
+
+
+def test_ctrl_c_stops_everything_cleanly(tmp_path, demo_processes):
+    process = start_demo(tmp_path, '--cycles', '100')
+    demo_processes['processes'].append(process)
+    assert wait_for(lambda: re.search(r'^t = ', read_output(tmp_path, process)[0], re.M)
+                    or process.poll() is not None, 60), read_output(tmp_path, process)
+    assert process.poll() is None, read_output(tmp_path, process)
+    children = children_of(process.pid)
+    demo_processes['pids'] += children
+    assert len(children) == 2, children     # kinematics_node and gait_driver
+    process.send_signal(signal.SIGINT)
+    assert process.wait(timeout=60) == 130
+    stdout, stderr = read_output(tmp_path, process)
+    assert 'Traceback' not in stdout + stderr, stdout + stderr
+    assert 'interrupted; kinematics_node and gait_driver stopped' in stdout
+    assert not [pid for pid in children if alive(pid)]
+    # What was recorded until then is kept, and plotted.
+    bag = REPO / re.search(r'^  bag:  (\S+)', stdout, re.M).group(1)
+    assert read_bag(bag)['/body_frame/twist']
+    png_size(REPO / re.search(r'^  plot: (\S+)', stdout, re.M).group(1))
+
+
+def test_embedded_config_is_the_swimmer_file(tmp_path):
+    path = tmp_path / 'embedded.yaml'
+    path.write_text(demo.EMBEDDED_CONFIG, encoding='utf-8')
+    assert load_params_file(path) == load_params_file(CONFIG / 'three_link_swimmer.yaml')
+    assert yaml.safe_load(demo.EMBEDDED_CONFIG) == yaml.safe_load(
+        (CONFIG / 'three_link_swimmer.yaml').read_text(encoding='utf-8'))
+
+
+def test_config_is_found_in_the_source_tree():
+    assert demo.find_config() == CONFIG / 'three_link_swimmer.yaml'
+
+
+def test_environment_is_kept_or_confined():
+    environ = {}
+    note = demo.ros_environment(environ)
+    assert environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'LOCALHOST'
+    assert 1 <= int(environ['ROS_DOMAIN_ID']) <= 101
+    assert 'localhost only' in note and 'picked' in note
+    environ = {'ROS_AUTOMATIC_DISCOVERY_RANGE': 'SUBNET', 'ROS_DOMAIN_ID': '7'}
+    demo.ros_environment(environ)
+    assert environ == {'ROS_AUTOMATIC_DISCOVERY_RANGE': 'SUBNET', 'ROS_DOMAIN_ID': '7'}
+
+
+def test_command_prefers_the_console_script():
+    assert demo.command('kinematics_node', 'planar_kinematics.node') == [
+        os.path.join(os.path.dirname(sys.executable), 'kinematics_node')]
+    assert demo.command('no_such_script', 'planar_kinematics.node') == [
+        sys.executable, '-m', 'planar_kinematics.node']
