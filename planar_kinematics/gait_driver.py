@@ -11,9 +11,8 @@ import sys
 
 from geometry_msgs.msg import TwistStamped
 from planar_kinematics.gait import gait_from_values, NODE_NAME, PARAMETERS
+from planar_kinematics.node import run
 from rcl_interfaces.msg import ParameterDescriptor
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from sensor_msgs.msg import JointState
@@ -77,22 +76,7 @@ class GaitDriver(Node):
 
 def main(args=None):
     """Run the driver until the gait ends, Ctrl-C or shutdown; exit 1 on bad parameters."""
-    rclpy.init(args=args)
-    node, status = None, 0
-    try:
-        node = GaitDriver()
-        while rclpy.ok() and not node.done:
-            rclpy.spin_once(node, timeout_sec=0.1)
-    except ValueError as error:
-        rclpy.logging.get_logger(NODE_NAME).fatal(f'invalid parameters: {error}')
-        status = 1
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return status
+    return run(GaitDriver, NODE_NAME, args)
 
 
 if __name__ == '__main__':

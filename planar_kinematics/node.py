@@ -342,21 +342,31 @@ def spin(node):
     executor = EventsExecutor(context=node.context)
     executor.add_node(node)
     try:
-        while node.context.ok():
+        while node.context.ok() and not getattr(node, 'done', False):
             executor.spin_once(timeout_sec=SPIN_STEP)
     finally:
         executor.remove_node(node)
 
 
-def main(args=None):
-    """Run the node until Ctrl-C or shutdown; exit 1 on invalid parameters."""
+def run(make_node, name, args=None):
+    """
+    Run a node the Jazzy way: init, spin until done or shutdown, destroy, try_shutdown.
+
+    Ctrl-C and SIGTERM end it with status 0 and no traceback; a ValueError from
+    the node's constructor (invalid parameters) with one fatal log line and 1.
+    A node with a ``done`` attribute stops spinning when it becomes true.
+
+    :param make_node: the node class (or any callable returning a node)
+    :param name: the logger name of the fatal line
+    :return: the process exit status
+    """
     rclpy.init(args=args)
     node, status = None, 0
     try:
-        node = KinematicsNode()
+        node = make_node()
         spin(node)
     except ValueError as error:
-        rclpy.logging.get_logger(NODE_NAME).fatal(f'invalid parameters: {error}')
+        rclpy.logging.get_logger(name).fatal(f'invalid parameters: {error}')
         status = 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -365,6 +375,11 @@ def main(args=None):
             node.destroy_node()
         rclpy.try_shutdown()
     return status
+
+
+def main(args=None):
+    """Run kinematics_node until Ctrl-C or shutdown; exit 1 on invalid parameters."""
+    return run(KinematicsNode, NODE_NAME, args)
 
 
 if __name__ == '__main__':

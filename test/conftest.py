@@ -44,6 +44,7 @@ from rclpy.context import Context
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
+from tools_support import Processes
 import yaml
 
 # -- network confinement: before anything initialises rclpy ---------------------
@@ -492,6 +493,16 @@ def node_process(tmp_path):
     finally:
         for process in started:
             process.stop()
+
+
+@pytest.fixture
+def processes(tmp_path):
+    """Return a :class:`tools_support.Processes`; every process is stopped in teardown."""
+    procs = Processes(tmp_path)
+    try:
+        yield procs
+    finally:
+        procs.stop_all()
 
 
 @pytest.fixture

@@ -17,38 +17,14 @@ import numpy as np
 from planar_kinematics.gait import gait_from_values
 import pytest
 import rclpy
-from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
-from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
-from tools_support import BIN, CONFIG, Processes
+from tools_support import BIN, CONFIG
 
 QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=500,
                  reliability=QoSReliabilityPolicy.RELIABLE,
                  durability=QoSDurabilityPolicy.VOLATILE)
-
-
-@pytest.fixture
-def processes(tmp_path):
-    """Return a :class:`Processes`; every process is stopped in teardown."""
-    procs = Processes(tmp_path)
-    try:
-        yield procs
-    finally:
-        procs.stop_all()
-
-
-@pytest.fixture
-def context():
-    """Return an rclpy context of this test, shut down in teardown."""
-    ctx = Context()
-    rclpy.init(context=ctx, domain_id=int(os.environ['ROS_DOMAIN_ID']),
-               signal_handler_options=SignalHandlerOptions.NO)
-    try:
-        yield ctx
-    finally:
-        rclpy.try_shutdown(context=ctx)
 
 
 # -- the gait -------------------------------------------------------------------------
@@ -104,11 +80,11 @@ def test_bad_gait_parameters_are_named(values, words):
 # -- the executable ---------------------------------------------------------------------
 
 @pytest.mark.ros
-def test_gait_driver_publishes_the_serpenoid(processes, context):
+def test_gait_driver_publishes_the_serpenoid(processes, ros_context):
     ns = f'/gait_test_{os.getpid()}'
     amplitude, frequency, phase, rate, duration = 0.6, 1.25, 0.9, 40.0, 1.0
-    node = rclpy.create_node('gait_probe', context=context, start_parameter_services=False)
-    executor = SingleThreadedExecutor(context=context)
+    node = rclpy.create_node('gait_probe', context=ros_context, start_parameter_services=False)
+    executor = SingleThreadedExecutor(context=ros_context)
     executor.add_node(node)
     joints, twists = [], []
     node.create_subscription(JointState, f'{ns}/joint_states', joints.append, QOS)

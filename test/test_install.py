@@ -19,12 +19,10 @@ from geometry_msgs.msg import TwistStamped
 import numpy as np
 import pytest
 import rclpy
-from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
-from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
-from tools_support import (assert_clean_error, BIN, CONFIG, input_records, Model, Processes,
+from tools_support import (assert_clean_error, BIN, CONFIG, input_records, Model,
                            read_bag, REPO, ros_env, smooth_inputs, write_bag, xi_of)
 
 pytestmark = pytest.mark.ros
@@ -98,37 +96,15 @@ def test_sourcing_the_install_uses_the_installed_package(install):
     assert Path(share) == install / PACKAGE / 'share' / PACKAGE
 
 
-@pytest.fixture
-def processes(tmp_path):
-    """Return a :class:`Processes`; every process is stopped in teardown."""
-    procs = Processes(tmp_path)
-    try:
-        yield procs
-    finally:
-        procs.stop_all()
-
-
-@pytest.fixture
-def context():
-    """Return an rclpy context of this test, shut down in teardown."""
-    ctx = Context()
-    rclpy.init(context=ctx, domain_id=int(os.environ['ROS_DOMAIN_ID']),
-               signal_handler_options=SignalHandlerOptions.NO)
-    try:
-        yield ctx
-    finally:
-        rclpy.try_shutdown(context=ctx)
-
-
-def test_installed_node_publishes_the_core_twists(install, processes, context):
+def test_installed_node_publishes_the_core_twists(install, processes, ros_context):
     config = install / PACKAGE / 'share' / PACKAGE / 'config' / 'three_link_swimmer.yaml'
     model = Model(config)
     ns = f'/installed_{os.getpid()}'
     node = processes.start(sourced(install, f'{PACKAGE}/lib/{PACKAGE}/kinematics_node '
                                             f'--ros-args --params-file {config} '
                                             f'-r __ns:={ns}'), 'node', cwd=install)
-    probe = rclpy.create_node('install_probe', context=context, start_parameter_services=False)
-    executor = SingleThreadedExecutor(context=context)
+    probe = rclpy.create_node('install_probe', context=ros_context, start_parameter_services=False)
+    executor = SingleThreadedExecutor(context=ros_context)
     executor.add_node(probe)
     joint_pub = probe.create_publisher(JointState, f'{ns}/joint_states', QOS)
     twist_pub = probe.create_publisher(TwistStamped, f'{ns}/body_twist', QOS)

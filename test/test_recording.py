@@ -18,10 +18,8 @@ from planar_kinematics.demo import Recorder
 from planar_kinematics.node import KinematicsNode
 import pytest
 import rclpy
-from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
-from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
 from tools_support import (CONFIG, JOINT_STATE, Model, read_bag, run_tool, smooth_inputs,
                            split, stamp_of, TWIST_STAMPED, xi_of)
@@ -32,18 +30,6 @@ pytestmark = pytest.mark.ros
 QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=100,
                  reliability=QoSReliabilityPolicy.RELIABLE,
                  durability=QoSDurabilityPolicy.VOLATILE)
-
-
-@pytest.fixture
-def context():
-    """Return an rclpy context of this test, shut down in teardown."""
-    ctx = Context()
-    rclpy.init(context=ctx, domain_id=int(os.environ['ROS_DOMAIN_ID']),
-               signal_handler_options=SignalHandlerOptions.NO)
-    try:
-        yield ctx
-    finally:
-        rclpy.try_shutdown(context=ctx)
 
 
 def spin_until(executor, predicate, timeout=10.0):
@@ -67,28 +53,28 @@ def world_aligned_swimmer(path):
 @pytest.mark.parametrize('config_name, storage', [('three_link_swimmer.yaml', 'mcap'),
                                                   ('rp_arm.yaml', 'sqlite3'),
                                                   ('world_aligned', 'mcap')])
-def test_bag_holds_what_arrived_live_and_replays_to_it(tmp_path, context, config_name,
+def test_bag_holds_what_arrived_live_and_replays_to_it(tmp_path, ros_context, config_name,
                                                        storage):
     body = config_name != 'world_aligned'
     config = CONFIG / config_name if body else world_aligned_swimmer(tmp_path / 'wa.yaml')
     model = Model(config)
     ns = f'/recording_{os.getpid()}'
     topics = {f'{ns}{topic}': frame for topic, frame in model.topics().items()}
-    node = KinematicsNode(context=context, cli_args=[
+    node = KinematicsNode(context=ros_context, cli_args=[
         '--ros-args', '--params-file', str(config), '-r', f'__ns:={ns}'])
-    probe = rclpy.create_node('recording_probe', context=context,
+    probe = rclpy.create_node('recording_probe', context=ros_context,
                               start_parameter_services=False)
     joint_pub = probe.create_publisher(JointState, f'{ns}/joint_states', QOS)
     twist_pub = probe.create_publisher(TwistStamped, f'{ns}/body_twist', QOS)
     live = {topic: [] for topic in topics}
     live_subscriptions = [probe.create_subscription(TwistStamped, topic, live[topic].append, QOS)
                           for topic in topics]
-    executor = SingleThreadedExecutor(context=context)
+    executor = SingleThreadedExecutor(context=ros_context)
     bag = tmp_path / 'recorded'
     times, r, r_dot, xi = smooth_inputs(model.chain.n, 25, start=300.0, seed=7)
     try:
         with writing(bag, storage) as writer:
-            recorder = Recorder(writer, context=context)
+            recorder = Recorder(writer, context=ros_context)
             for topic in topics:
                 assert recorder.record(topic, TWIST_STAMPED)
             recorder.record(f'{ns}/joint_states', JOINT_STATE)
