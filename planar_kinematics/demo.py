@@ -390,7 +390,8 @@ def run(args, out=sys.stdout):
     bag_path, png_path = run_dir / 'bag', run_dir / 'body_velocities.png'
     chain = config.chain
     print(f'{PROG}: {chain.base} chain {list(chain.link_names)} from {_relative(config_path)}; '
-          f'{args.cycles:g} gait cycles at {args.frequency:g} Hz ({duration:g} s)', file=out)
+          f'{args.cycles:g} gait cycle{"" if args.cycles == 1 else "s"} at '
+          f'{args.frequency:g} Hz ({duration:g} s)', file=out)
 
     children, recorder, interrupted = [], None, False
     context = Context()
