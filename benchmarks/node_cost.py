@@ -18,6 +18,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from ros_driver import measure, snake_params, use_loopback  # noqa: E402
 
+WARMUP = 2.0
+
 
 def main():
     """Measure both subjects for both chain sizes and print the ratios."""
@@ -26,6 +28,7 @@ def main():
                         help='measured seconds per subject and size')
     parser.add_argument('--rate', type=float, default=500.0, help='input rate in Hz')
     parser.add_argument('--sizes', type=int, nargs='+', default=[10, 30])
+    parser.add_argument('--warmup', type=float, default=WARMUP, help='unmeasured seconds first')
     parser.add_argument('--domain', type=int, default=73)
     args = parser.parse_args()
     use_loopback(args.domain)
@@ -36,7 +39,7 @@ def main():
         for N in args.sizes:
             params = snake_params(N, directory)
             for subject in ('relay', 'node'):
-                f = measure(subject, params, args.rate, args.duration)
+                f = measure(subject, params, args.rate, args.duration, warmup=args.warmup)
                 results[subject, N] = f
                 print(f'{subject:8} {N:3d} {f["rate"]:8.1f} {1e6 * f["cpu_per_update"]:14.1f} '
                       f'{100 * f["answered"]:8.2f}% {f["p50"]:7.2f} {f["p99"]:7.2f} '

@@ -17,6 +17,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from ros_driver import measure, snake_params, use_loopback  # noqa: E402
 
+WARMUP = 5.0
+
 
 def main():
     """Run the soak and print its figures."""
@@ -24,12 +26,13 @@ def main():
     parser.add_argument('--duration', type=float, default=600.0, help='measured seconds')
     parser.add_argument('--rate', type=float, default=1000.0, help='input rate in Hz')
     parser.add_argument('--links', type=int, default=10, help='links of the snake')
+    parser.add_argument('--warmup', type=float, default=WARMUP, help='unmeasured seconds first')
     parser.add_argument('--domain', type=int, default=74)
     args = parser.parse_args()
     use_loopback(args.domain)
     with tempfile.TemporaryDirectory() as directory:
         f = measure('node', snake_params(args.links, directory), args.rate, args.duration,
-                    warmup=5.0)
+                    warmup=args.warmup)
     dropped = f['updates'] - round(f['answered'] * f['updates'])
     growth = f['rss_end'] - f['rss_start']
     print(f'inputs {f["updates"]} at {f["rate"]:.1f} Hz over {args.duration:.0f} s, '

@@ -18,11 +18,12 @@ BENCHMARKS = ROOT / 'benchmarks'
 RATIO = r'\d+\.\d{2}'
 
 
-def run_quick(script):
-    """Run a benchmark script with --quick; return its stdout lines after checking exit 0."""
+def run_quick(script, *args):
+    """Run a benchmark script briefly (--quick); return its stdout lines after checking exit 0."""
     env = dict(os.environ)
     env['PYTHONPATH'] = os.pathsep.join(filter(None, [str(ROOT), env.get('PYTHONPATH')]))
-    result = subprocess.run([sys.executable, str(BENCHMARKS / script), '--quick'],
+    args = args or ('--quick',)
+    result = subprocess.run([sys.executable, str(BENCHMARKS / script), *args],
                             cwd=ROOT, env=env, capture_output=True, text=True, timeout=240)
     assert result.returncode == 0, \
         f'{script} --quick exited {result.returncode}:\n{result.stdout}\n{result.stderr}'
@@ -41,3 +42,18 @@ def test_core_vs_pinocchio_quick():
 def test_scaling_quick():
     lines = run_quick('scaling.py')
     assert re.fullmatch(rf'per-link cost N=300/N=30: {RATIO}', lines[-1]), lines[-1]
+
+
+def test_node_cost_briefly():
+    # conftest.py has set a domain of this run's own and LOCALHOST discovery.
+    lines = run_quick('node_cost.py', '--duration', '0.5', '--warmup', '0.3', '--rate', '200',
+                      '--domain', os.environ['ROS_DOMAIN_ID'])
+    pattern = rf'node/relay CPU per update N=10: {RATIO}; N=30: {RATIO}; answered: [\d.]+%'
+    assert re.fullmatch(pattern, lines[-1]), lines[-1]
+
+
+def test_soak_briefly():
+    lines = run_quick('soak.py', '--duration', '0.5', '--warmup', '0.3', '--rate', '200',
+                      '--domain', os.environ['ROS_DOMAIN_ID'])
+    assert re.fullmatch(r'RSS start: [\d.]+ MiB; end: [\d.]+ MiB; growth: [-+][\d.]+ MiB; '
+                        r'dropped: \d+ of \d+', lines[-1]), lines[-1]
