@@ -30,7 +30,7 @@ from operator import mul
 import numpy as np
 
 from planar_kinematics import se2
-from planar_kinematics.chain import _finite_array, LinkFrames, POINTS
+from planar_kinematics.chain import _finite_array, _heading_of_half, LinkFrames, POINTS
 
 LINK = 'link'
 CENTERED = 'centered'
@@ -100,8 +100,13 @@ class BodyFrame:
     # v_beta from per-link velocities (..., N) and the Jacobian from per-joint
     # columns (..., n, N) with the geometry broadcast to match.
 
-    def _beta(self, theta, u, frames, V_v, V_w, r):
-        """Return (z, theta, v, omega) of beta (offset included) and of v_beta."""
+    def _beta(self, theta, u, frames, V_v, V_w, r, P=None):
+        """
+        Return (z, theta, v, omega) of beta (offset included) and of v_beta.
+
+        P, if given, is V_v + i V_w g, the spatial velocities of the medial points,
+        and frames then a :class:`_Frames`.
+        """
         if self.kind == LINK or (self.kind == CENTERED and self.middle_joint is None):
             i, point = ((self.link, self.point) if self.kind == LINK
                         else (self.middle_link, 'medial'))
@@ -119,13 +124,18 @@ class BodyFrame:
             v_v = 0.5 * (V_v[..., k] + V_v[..., k + 1])
             v_w = 0.5 * (V_w[..., k] + V_w[..., k + 1])
         else:
-            g, w = frames[1], self.weights
-            z, angle = g @ w, theta @ w
+            w = self.weights
+            angle, v_w = theta @ w, V_w @ w
             # beta_dot is the weighted mean of the medial points' velocities
             # V_v + i omega g_i; its spatial velocity moves the reference to z:
             # v_beta = sum_i w_i (V_v,i + i omega_i (g_i - z)), the notes' T_beta R_{beta^-1}.
-            v_v = (V_v + 1j * V_w * (g - z[..., None])) @ w
-            v_w = V_w @ w
+            if P is None:
+                g = frames[1]
+                z = g @ w
+                v_v = (V_v + 1j * V_w * (g - z[..., None])) @ w
+            else:
+                z = frames.medial_mean(w)
+                v_v = P @ w - 1j * v_w * z
         if self.has_offset:
             # A constant right offset moves beta but not its spatial velocity.
             z = z + np.exp(1j * angle) * complex(self.offset[0], self.offset[1])
@@ -303,8 +313,8 @@ def _base_from_beta(beta, xi_beta):
 
 
 # Batches are evaluated this many configurations at a time, so that the
-# temporaries stay in cache (about 2x faster for 10^4 configurations here).
-CHUNK = 1024
+# temporaries stay in cache.
+CHUNK = 512
 
 
 def body_velocities(body_frame, r, r_dot, xi=None, input_frame='base', points=POINTS):
@@ -332,8 +342,6 @@ def body_velocities(body_frame, r, r_dot, xi=None, input_frame='base', points=PO
     xi = np.zeros(3) if xi is None or not chain.mobile else np.asarray(xi, dtype=float)
     batch = np.broadcast_shapes(r.shape[:-1], r_dot.shape[:-1], xi.shape[:-1])
     M = math.prod(batch)
-    if M <= CHUNK:
-        return _body_velocities(body_frame, r, r_dot, xi, input_frame, points)
     r = np.broadcast_to(r, batch + r.shape[-1:]).reshape(M, -1)
     r_dot = np.broadcast_to(r_dot, batch + r_dot.shape[-1:]).reshape(M, -1)
     xi = np.broadcast_to(xi, batch + (3,)).reshape(M, 3)
@@ -341,28 +349,64 @@ def body_velocities(body_frame, r, r_dot, xi=None, input_frame='base', points=PO
     beta = np.empty((M, 3))
     for k in range(0, M, CHUNK):
         part = slice(k, k + CHUNK)
-        links_k, beta[part] = _body_velocities(body_frame, r[part], r_dot[part], xi[part],
-                                               input_frame, points)
-        for out, x in zip(links, links_k):
-            if out is not None:
-                out[part] = x
+        _body_velocities(body_frame, r[part], r_dot[part], xi[part], input_frame,
+                         [None if x is None else x[part] for x in links], beta[part])
     return (LinkFrames(*(None if x is None else x.reshape(batch + (chain.N, 3))
                          for x in links)), beta.reshape(batch + (3,)))
 
 
-def _body_velocities(body_frame, r, r_dot, xi, input_frame, points):
+class _Frames:
+    """The f, g, h positions (..., N) of :meth:`Chain._planar`, computed from i g when asked."""
+
+    def __init__(self, chain, u, ig):
+        self._chain, self._u, self._ig, self._frames = chain, u, ig, [None] * 3
+
+    def medial_mean(self, w):
+        """Return the weighted mean g @ w (...)."""
+        return -1j * (self._ig @ w)
+
+    def __getitem__(self, k):
+        if self._frames[k] is None:
+            g = self._frames[1] = -1j * self._ig if self._frames[1] is None else self._frames[1]
+            if k != 1:
+                self._frames[k] = g + (k - 1) * (self._chain._half * self._u)
+        return self._frames[k]
+
+
+def _body_velocities(body_frame, r, r_dot, xi, input_frame, links, beta_out):
+    """Fill links (f, g, h outputs (C, N, 3) or None) and beta_out (C, 3) for one chunk."""
     chain = body_frame.chain
-    theta, u, *frames = chain._planar(r)
-    W_v, W_w = chain._spatial(u, frames[0], r_dot)
-    beta = body_frame._beta(theta, u, frames, W_v, W_w, r)
+    theta = chain._half_angles(r)
+    u = _heading_of_half(np.tan(theta))
+    theta *= 2.0
+    ig, screws = chain._i_medial(u, r)                        # i g, screws per unit rate
+    # The sums of screws times rates over the joints between the base and each link.
+    V_v = chain._joint_sum(screws * r_dot)
+    V_w = chain._angular_rates(r_dot)
+    P = V_w * ig                                               # i omega g
+    P += V_v                                                   # the medial points' velocities
+    beta = body_frame._beta(theta, u, _Frames(chain, u, ig), V_v, V_w, r, P)
     z, angle, v_v, v_w = beta
     if chain.mobile:
         if input_frame == 'body':
             xi_v, xi_w = _base_from_beta(beta, xi)
         else:
-            xi_v, xi_w = xi[..., 0] + 1j * xi[..., 1], xi[..., 2]
-        W_v, W_w = W_v + xi_v[..., None], W_w + xi_w[..., None]
+            xi_v, xi_w = xi[:, 0] + 1j * xi[:, 1], xi[:, 2]
+        P += ig * xi_w[:, None]
+        P += xi_v[:, None]
+        V_w = V_w + xi_w[:, None]                              # not in place: beta may be a view
         v_v, v_w = v_v + xi_v, v_w + xi_w
-    links = LinkFrames(*(chain._body(u, p, W_v, W_w) if point in points else None
-                         for point, p in zip(POINTS, frames)))
-    return links, chain._body(np.exp(1j * angle), z, v_v, v_w)
+    # Ad_g^-1: rotate into the medial frame; f and h differ by -+ omega l / 2 along y.
+    P *= np.conj(u)
+    for k, out in enumerate(links):
+        if out is not None:
+            out[..., 0] = P.real
+            if k == 1:
+                out[..., 1] = P.imag
+            else:
+                np.multiply(V_w, (k - 1) * chain._half, out=out[..., 1])
+                out[..., 1] += P.imag
+            out[..., 2] = V_w
+    e = _heading_of_half(np.tan(0.5 * angle))
+    v = np.conj(e) * (v_v + 1j * v_w * z)
+    beta_out[..., 0], beta_out[..., 1], beta_out[..., 2] = v.real, v.imag, v_w

@@ -91,11 +91,17 @@ def heading(theta):
     :param theta: angles ``(...)``
     :return: unit complex numbers ``(...)``
     """
-    t = np.tan(0.5 * theta)
-    d = 2.0 / (1.0 + t * t)
-    u = np.empty(np.shape(theta), dtype=complex)
-    u.real = d - 1.0
-    u.imag = t * d
+    return _heading_of_half(np.tan(0.5 * theta))
+
+
+def _heading_of_half(t):
+    """Return exp(i theta) from t = tan(theta / 2) (see :func:`heading`)."""
+    u = np.empty(np.shape(t), dtype=complex)
+    d = np.multiply(t, t, out=u.imag)
+    d += 1.0
+    np.divide(2.0, d, out=d)
+    np.subtract(d, 1.0, out=u.real)
+    d *= t
     return u
 
 
@@ -148,6 +154,38 @@ class Chain:
             if self.mobile:
                 T = T - T[:, [base_link]]
             self._triangle, self._triangle_complex = T, T.astype(complex)
+        # For the batch body-velocity path: per-joint forms of the same sums.
+        # Joint j moves link joint_link[j] (a contiguous run of links), so a sum
+        # over joints of x_j times row joint_link[j] of the triangle is the
+        # cumulative sum relative to the base; the revolute angles, and the
+        # positions i g = i (sum_k (delta_k + l_k) u_k - l_i u_i / 2), relative to g_b,
+        # are products with constant matrices.
+        self._joints = slice(int(self.joint_link[0]) if n else 0,
+                             (int(self.joint_link[0]) if n else 0) + n)
+        self._prismatic_joints = np.flatnonzero(revolute == 0.0)
+        self._prismatic_links = self.joint_link[self._prismatic_joints]
+        # Screw times rate: r_dot_j (c_j u_j - rev_j i g_j), the revolute one -i f_j.
+        self._screw_u = (1.0 - revolute) + 0.5j * revolute * link_lengths[self.joint_link]
+        self._screw_g = -revolute
+        if self._triangle is not None:
+            Tj = T[self.joint_link]                                     # (n, N)
+            self._joint_triangle = Tj.astype(complex)
+            self._angle_matrix = revolute[:, None] * Tj
+            self._half_angle_matrix = 0.5 * self._angle_matrix
+            G = link_lengths[:, None] * T - np.diag(self._half)
+            if self.mobile:
+                G[base_link, :] += self._half[base_link]
+            # One product gives i g and the screws per unit rate, c_j u_j - rev_j i g_j.
+            iG = 1j * G
+            screws = -revolute * iG[:, self.joint_link]
+            screws[self.joint_link, np.arange(n)] += self._screw_u
+            self._ig_matrix = np.concatenate([iG, screws], axis=1)             # (N, N + n)
+            iP = 1j * Tj[self._prismatic_joints]
+            # A fixed chain's positions start at the origin of joint 1.
+            self._i_origin = np.concatenate([np.full(N, 1j * self._origin),
+                                             -revolute * 1j * self._origin])
+            self._ig_prismatic_matrix = np.concatenate(
+                [iP, -revolute * iP[:, self.joint_link]], axis=1)
         # Plain-Python copies for propagate().
         self._half_list = self._half.tolist()
         self._ihalf_list = [1j * h for h in self._half_list]
@@ -266,13 +304,56 @@ class Chain:
             theta = theta + self._theta_0
         u = heading(theta)
         half_u = self._half * u
+        g = self._medial_positions(u, q, half_u)
+        return theta, u, g - half_u, g, g + half_u
+
+    def _medial_positions(self, u, q, half_u):
+        """Return g (..., N) from headings u, per-link joint values q and l u / 2."""
         # h_i = sum_{k <= i} (delta_k + l_k) u_k and g_i = h_i - l_i u_i / 2, relative to g_b.
         g = self._cumulative((q * self._link_prismatic + self.link_lengths) * u) - half_u
         if self.mobile:
-            g = g + half_u[..., self.base_link:self.base_link + 1]
+            return g + half_u[..., self.base_link:self.base_link + 1]
+        return g + self._origin
+
+    def _half_angles(self, r):
+        """Return theta / 2 (..., N) for joint values r (..., n)."""
+        if self._triangle is not None:
+            half = r @ self._half_angle_matrix
         else:
-            g = g + self._origin
-        return theta, u, g - half_u, g, g + half_u
+            half = 0.5 * self._cumulative(self._per_link(r) * self._link_revolute)
+        if self._theta_0:
+            half += 0.5 * self._theta_0
+        return half
+
+    def _i_medial(self, u, r):
+        """
+        Return (i g, screws) (..., N), (..., n) from headings u and joint values r.
+
+        i g: i times the medial positions; screws: joint j's screw per unit rate,
+        c_j u_j - rev_j i g_j (revolute: -i f_j, prismatic: u_j).
+        """
+        if self._triangle is None:
+            ig = 1j * self._medial_positions(u, self._per_link(r), self._half * u)
+            joints = self._joints
+            return ig, u[..., joints] * self._screw_u + ig[..., joints] * self._screw_g
+        x = u @ self._ig_matrix
+        p = self._prismatic_joints
+        x += (r[..., p] * u[..., self._prismatic_links]) @ self._ig_prismatic_matrix
+        if not self.mobile:
+            x += self._i_origin
+        return x[..., :self.N], x[..., self.N:]
+
+    def _joint_sum(self, x):
+        """Return the sum over joints j of x_j (..., n, complex) onto the links beyond j."""
+        if self._triangle is not None:
+            return x @ self._joint_triangle
+        return self._cumulative(self._per_link(x))
+
+    def _angular_rates(self, r_dot):
+        """Return each link's shape-induced angular velocity (..., N)."""
+        if self._triangle is not None:
+            return r_dot @ self._angle_matrix
+        return self._cumulative(self._per_link(r_dot) * self._link_revolute)
 
     def _screws(self, u, f):
         """Return each link's preceding-joint screw as (v complex, omega) (..., N)."""
