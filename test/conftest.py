@@ -44,7 +44,7 @@ from rclpy.context import Context
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
-from tools_support import Processes
+from tools_support import Processes, ros_env  # noqa: F401 (for the tests)
 import yaml
 
 # -- network confinement: before anything initialises rclpy ---------------------
@@ -71,16 +71,6 @@ ROSOUT = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=1000,
 CORE_TOLERANCE = 1e-9
 FD_TOLERANCE = 1e-6
 FD_EPS = 1e-5
-
-
-def ros_env(**extra):
-    """Return the environment of a subprocess: loopback DDS, this run's domain."""
-    env = dict(os.environ)
-    env.update(ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', ROS_STATIC_PEERS='',
-               ROS_DOMAIN_ID=str(DOMAIN_ID), PYTHONUNBUFFERED='1',
-               RCUTILS_LOGGING_BUFFERED_STREAM='0')
-    env.update(extra)
-    return env
 
 
 # -- the expected twists ---------------------------------------------------------

@@ -40,9 +40,9 @@ POINT_INDEX = {'proximal': 0, 'medial': 1, 'distal': 2}
 def ros_env(**extra):
     """Return a subprocess environment: DDS on loopback, this run's domain, no colour."""
     env = dict(os.environ)
-    env.update(ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
+    env.update(ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', ROS_STATIC_PEERS='',
                ROS_DOMAIN_ID=os.environ['ROS_DOMAIN_ID'], PYTHONUNBUFFERED='1',
-               RCUTILS_COLORIZED_OUTPUT='0')
+               RCUTILS_COLORIZED_OUTPUT='0', RCUTILS_LOGGING_BUFFERED_STREAM='0')
     env.update(extra)
     return env
 
