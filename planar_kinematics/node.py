@@ -13,7 +13,7 @@ import math
 import sys
 import time
 
-from geometry_msgs.msg import Pose, PoseArray, TwistStamped
+from geometry_msgs.msg import Pose, PoseArray, Transform, Twist, TwistStamped
 from nav_msgs.msg import Odometry
 from planar_kinematics import world
 from planar_kinematics.chain import POINTS
@@ -32,6 +32,7 @@ from rclpy.qos_overriding_options import QoSOverridingOptions
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from std_srvs.srv import Trigger
+from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 from visualization_msgs.msg import Marker, MarkerArray
 
 OUTPUT_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
@@ -64,6 +65,7 @@ class KinematicsNode(Node):
         self._outputs = {}
         self._twist_subscription = None
         self._world_outputs = {}
+        self._aggregate = None
         self._apply(build_config(self._parameter_values()))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._joint_subscription = self.create_subscription(
@@ -126,6 +128,7 @@ class KinematicsNode(Node):
             self.destroy_subscription(self._twist_subscription)
             self._twist_subscription = None
         self._apply_world(config)
+        self._apply_aggregate(config)
         self._pipeline = Pipeline(config, previous=self._pipeline)
         self._config = config
 
@@ -170,6 +173,8 @@ class KinematicsNode(Node):
         self._publish(*self._beta_topic, stamp, update.beta)
         if update.world is not None:
             self._publish_world(stamp, update.world)
+        if update.poses is not None and self._aggregate is not None:
+            self._publish_aggregate(stamp, update)
 
     def _warn_about(self, update):
         if update.outcome == DROPPED:
@@ -188,6 +193,47 @@ class KinematicsNode(Node):
         message.header.stamp = stamp
         twist = message.twist
         twist.linear.x, twist.linear.y, twist.angular.z = xi
+        publisher.publish(message)
+
+    # -- all link frames in one message (publish.aggregate) ----------------
+
+    def _apply_aggregate(self, config):
+        """Create or destroy link_twists_all; one trajectory point, a slot per frame and beta."""
+        if not config.publish_aggregate:
+            if self._aggregate is not None:
+                self.destroy_publisher(self._aggregate[0])
+            self._aggregate = None
+            return
+        prefix = config.frame_prefix
+        message = MultiDOFJointTrajectory()
+        message.header.frame_id = prefix + config.body_frame_name
+        # In the order of _link_topics, then beta.
+        message.joint_names = [prefix + frame for _, _, frame in config.link_topics()] + [
+            prefix + config.body_frame_name]
+        point = MultiDOFJointTrajectoryPoint()
+        point.transforms = [Transform() for _ in message.joint_names]
+        point.velocities = [Twist() for _ in message.joint_names]
+        point.transforms[-1].rotation.w = 1.0   # beta relative to itself
+        message.points = [point]
+        publisher = (self._aggregate[0] if self._aggregate is not None
+                     else self.create_publisher(MultiDOFJointTrajectory, 'link_twists_all',
+                                                OUTPUT_QOS))
+        self._aggregate = (publisher, message)
+
+    def _publish_aggregate(self, stamp, update):
+        publisher, message = self._aggregate
+        message.header.stamp = stamp
+        point = message.points[0]
+        poses = [p.tolist() for p in update.poses]
+        for (_, _, k, i), transform, twist in zip(self._link_topics, point.transforms,
+                                                  point.velocities):
+            x, y, theta = poses[k][i]
+            transform.translation.x, transform.translation.y = x, y
+            transform.rotation.z = math.sin(0.5 * theta)
+            transform.rotation.w = math.cos(0.5 * theta)
+            twist.linear.x, twist.linear.y, twist.angular.z = update.links[k][i]
+        beta = point.velocities[-1]
+        beta.linear.x, beta.linear.y, beta.angular.z = update.beta
         publisher.publish(message)
 
     # -- world-frame outputs (planar_kinematics.world) ---------------------

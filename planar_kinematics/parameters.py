@@ -78,6 +78,11 @@ PARAMETERS = {
                                  '(std_msgs/Float64MultiArray, 3 x (3 + n) mobile or 3 x n '
                                  'fixed, row-major): body-velocity Jacobians of every '
                                  'published link frame and of beta'),
+    'publish.aggregate': (False, 'bool: also publish link_twists_all '
+                                 '(trajectory_msgs/MultiDOFJointTrajectory, one point): '
+                                 'joint_names = the published link frames and beta, '
+                                 'velocities = their twists as on their own topics, '
+                                 'transforms = their poses relative to beta'),
 }
 
 
@@ -100,6 +105,7 @@ class Config:
     publish_markers: bool = False
     representation: str = 'body'
     publish_jacobians: bool = False
+    publish_aggregate: bool = False
 
     def link_topics(self):
         """
@@ -251,7 +257,8 @@ def build_config(values):
         publish_link_poses=_bool(values, 'publish.link_poses'),
         publish_markers=_bool(values, 'publish.markers'),
         representation=_choice(values, 'publish.representation', REPRESENTATIONS),
-        publish_jacobians=publish_jacobians)
+        publish_jacobians=publish_jacobians,
+        publish_aggregate=_bool(values, 'publish.aggregate'))
 
 
 def _flatten(tree, prefix=''):

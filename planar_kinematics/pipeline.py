@@ -26,12 +26,14 @@ STALE = 'stale'             # mobile chain without a fresh body twist
 SKIPPED = 'skipped'         # the odometry skipped the stamp: no re-expressed twists
 NON_FINITE = 'non_finite'   # the kinematics gave inf or nan
 
-Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world'])
+Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'poses'])
 Update.__doc__ = (
     'The outcome of one JointState.  When published: ``links`` a LinkFrames of lists of '
     '(v_x, v_y, omega) per link (None for points not published), ``beta`` the (v_x, v_y, '
-    'omega) of beta, ``world`` the world.Update or None.  Otherwise a ``reason`` (its '
+    'omega) of beta, ``world`` the world.Update or None, ``poses`` (publish.aggregate) a '
+    'LinkFrames of (N, 3) poses relative to beta or None.  Otherwise a ``reason`` (its '
     '``kind``, where it has one, names the problem).')
+_NOTHING = (None, None, None, None)   # links, beta, world, poses of an update not published
 
 
 def _finite(links, beta):
@@ -72,16 +74,15 @@ class Pipeline:
         config, inputs = self.config, self.inputs
         reason = inputs.joint_state(t, names, positions, velocities)
         if reason is not None:
-            return Update(DROPPED, reason, None, None, None)
+            return Update(DROPPED, reason, *_NOTHING)
         if not inputs.complete:
-            return Update(WAITING, f'waiting for joint_states of {inputs.missing()}', None,
-                          None, None)
+            return Update(WAITING, f'waiting for joint_states of {inputs.missing()}', *_NOTHING)
         xi = (0.0, 0.0, 0.0)
         if config.chain.mobile:
             xi = inputs.twist_at(t)
             if xi is None:
                 return Update(STALE, f'no body_twist within twist.timeout = '
-                                     f'{config.twist_timeout} s', None, None, None)
+                                     f'{config.twist_timeout} s', *_NOTHING)
             xi = xi.tolist()
         r = inputs.r.tolist()
         points, beta = config.body_frame.update(r, inputs.r_dot.tolist(), xi,
@@ -89,8 +90,7 @@ class Pipeline:
         links = LinkFrames(*(points.get(point) for point in POINTS))
         if not _finite(links, beta):
             inputs.rollback()   # dropped whole: the next message starts from before it
-            return Update(NON_FINITE, 'the kinematics gave a non-finite result', None, None,
-                          None)
+            return Update(NON_FINITE, 'the kinematics gave a non-finite result', *_NOTHING)
         update = None
         if self.world is not None:
             update = self.world.update(
@@ -98,11 +98,14 @@ class Pipeline:
                 np.array(beta))
             if config.representation != world.BODY:
                 if update.twists is None:
-                    return Update(SKIPPED, f'odometry: {update.skipped}', None, None, update)
+                    return Update(SKIPPED, f'odometry: {update.skipped}', None, None, update,
+                                  None)
                 xi_links, xi_beta = update.twists
                 links = LinkFrames(*(None if x is None else x.tolist() for x in xi_links))
                 beta = xi_beta.tolist()
-        return Update(PUBLISHED, None, links, beta, update)
+        poses = world.poses_in_beta(config.body_frame, inputs.r) if config.publish_aggregate \
+            else None
+        return Update(PUBLISHED, None, links, beta, update, poses)
 
 
 def frame_ids(config):

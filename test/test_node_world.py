@@ -27,6 +27,7 @@ import reference_kinematics as ref
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 from test_world import fd_jacobians, fd_representations
+from trajectory_msgs.msg import MultiDOFJointTrajectory
 from visualization_msgs.msg import Marker, MarkerArray
 
 pytestmark = pytest.mark.ros
@@ -70,6 +71,8 @@ def world_topics(params):
         for topic, _, _, _ in m.link_frames():
             topics['jacobians/' + topic.split('/', 1)[1]] = Float64MultiArray
         topics['jacobians/body_frame'] = Float64MultiArray
+    if params.get('publish.aggregate'):
+        topics['link_twists_all'] = MultiDOFJointTrajectory
     return topics
 
 
@@ -437,3 +440,45 @@ def test_outputs_follow_runtime_parameter_changes(harness):
                       and publishers('/jacobians/body_frame') == 0)
     assert h.node._pipeline.world is None
     spin_for(h.executor, 0.05)
+
+
+# -- every link frame in one message -----------------------------------------------------
+
+def test_aggregate_holds_every_twist_and_pose_in_one_message(harness):
+    params = dict(THREE_LINK, **{'publish.aggregate': True, 'frame_prefix': 'r1/',
+                                 'publish.frames': ['medial', 'distal']})
+    h = harness(params)
+    xi, r, r_dot = np.array([0.3, -0.1, 0.6]), [0.4, -0.7], [0.2, 0.5]
+    h.twist(xi, 1.0)
+    sent = h.joints(r, r_dot, 2.0)
+    twists = h.twists_at(sent)
+    message = h.at('link_twists_all', sent)
+    frames = [frame for _, frame, _, _ in h.model.link_frames()] + ['r1/body']
+    assert message.header.frame_id == 'r1/body'
+    assert list(message.joint_names) == frames
+    (point,) = message.points
+    assert len(point.transforms) == len(point.velocities) == len(frames)
+    # The twists are those of the per-frame topics, in the same order.
+    for (topic, _, _, _), twist in zip(h.model.link_frames() + [('body_frame/twist',) * 4],
+                                       point.velocities):
+        got = (twist.linear.x, twist.linear.y, twist.angular.z)
+        sent_twist = twists[topic].twist
+        assert got == (sent_twist.linear.x, sent_twist.linear.y, sent_twist.angular.z), topic
+    # The medial poses relative to beta, multiplied out by hand; beta is the identity.
+    expected = three_link_medial_in_beta(params, r)
+    medial = [k for k, (_, _, point_name, _) in enumerate(h.model.link_frames())
+              if point_name == 'medial']
+    for i, k in enumerate(medial):
+        transform = point.transforms[k]
+        got = np.array([transform.translation.x, transform.translation.y,
+                        2.0 * math.atan2(transform.rotation.z, transform.rotation.w)])
+        assert_pose(got, ref.xyt(expected[i]))
+    # A distal frame is its medial frame moved l/2 along the link.
+    for i, k in enumerate(medial):
+        transform = point.transforms[k + 3]
+        got = np.array([transform.translation.x, transform.translation.y,
+                        2.0 * math.atan2(transform.rotation.z, transform.rotation.w)])
+        half = params['chain.link_lengths'][i] / 2
+        assert_pose(got, ref.xyt(expected[i] @ ref.trans_x(half)))
+    identity = point.transforms[-1]
+    assert (identity.translation.x, identity.translation.y, identity.rotation.w) == (0, 0, 1)
