@@ -101,3 +101,18 @@ def test_xi_beta_round_trip(case, kind, point, data):
         _close(xi_beta_back, xi_beta, 1e-10)
         for a, b in zip(links, chain.body_velocities(r, r_dot, xi_b)):
             _close(a, b, 1e-10)
+
+
+@PROPERTY_SETTINGS
+@given(chains(), st.sampled_from(['link', 'centered', 'com_mean']), st.data())
+def test_single_configuration_update_equals_jacobian_times_rates(case, kind, data):
+    # BodyFrame.update (plain Python, the node's path) against the iterative Jacobians.
+    desc, r, r_dot, xi_b = case
+    chain = Chain.from_description(**desc)
+    link = data.draw(st.integers(0, chain.N - 1), label='link')
+    bf = BodyFrame.from_description(chain, kind, link=link, point='distal')
+    q_dot = np.concatenate([xi_b, r_dot]) if chain.mobile else r_dot
+    links, xi_beta = bf.update(r.tolist(), r_dot.tolist(), xi_b.tolist())
+    for name, J in zip(('proximal', 'medial', 'distal'), chain.jacobians(r)):
+        _close(np.array(links[name]), J @ q_dot, 1e-9)
+    _close(np.array(xi_beta), bf.jacobian(r) @ q_dot, 1e-9)
