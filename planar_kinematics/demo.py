@@ -17,6 +17,7 @@ from datetime import datetime
 import importlib
 import os
 from pathlib import Path
+import shutil
 import signal
 import subprocess
 import sys
@@ -311,6 +312,13 @@ class LiveTable:
         self._drawn = len(lines)
 
 
+def _executable(name):
+    """Return how to call a console script: its name if on PATH, else its path (the venv's)."""
+    if shutil.which(name):
+        return name
+    return _relative(Path(sys.executable).parent / name)
+
+
 def _relative(path):
     try:
         return str(Path(path).resolve().relative_to(Path.cwd()))
@@ -445,7 +453,8 @@ def run(args, out=sys.stdout):
           'and its inputs)', file=out)
     print(f'  plot: {_relative(png_path)}', file=out)
     print(f'  logs: {_relative(run_dir)}/kinematics_node.log, gait_driver.log', file=out)
-    print(f'replay offline: planar_kinematics_bag --params {_relative(config_path)} '
+    print(f'replay offline: {_executable("planar_kinematics_bag")} '
+          f'--params {_relative(config_path)} '
           f'{_relative(bag_path)} {_relative(run_dir / "replayed")}', file=out)
     return 130 if interrupted else 0
 
