@@ -363,7 +363,7 @@ class Chain:
         """Return each link's shape-induced spatial velocity V_i as (v, omega) (..., N)."""
         rates = self._per_link(np.asarray(r_dot, dtype=float))
         V_w = self._cumulative(rates * self._link_revolute)
-        S_v = self._link_revolute_i * f + self._link_prismatic * u
+        S_v, _ = self._screws(u, f)
         return self._cumulative(S_v * rates), V_w
 
     def forward_kinematics(self, r):
