@@ -13,9 +13,8 @@ import math
 import sys
 import time
 
-from geometry_msgs.msg import Pose, PoseArray, Transform, Twist, TwistStamped
-from nav_msgs.msg import Odometry
-from planar_kinematics import world
+from geometry_msgs.msg import TwistStamped
+from planar_kinematics import messages
 from planar_kinematics.chain import POINTS
 from planar_kinematics.parameters import build_config, NODE_NAME, PARAMETERS
 from planar_kinematics.pipeline import (DROPPED, frame_ids, NON_FINITE, Pipeline, PUBLISHED,
@@ -30,19 +29,14 @@ from rclpy.qos import (qos_profile_sensor_data, QoSDurabilityPolicy, QoSHistoryP
                        QoSProfile, QoSReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from std_srvs.srv import Trigger
-from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
-from visualization_msgs.msg import Marker, MarkerArray
+from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 OUTPUT_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
                         reliability=QoSReliabilityPolicy.RELIABLE,
                         durability=QoSDurabilityPolicy.VOLATILE)
 WARN_PERIOD = 2.0  # seconds between two warnings of one kind
 SPIN_STEP = 0.2  # seconds: longest wait before a signal is noticed
-MARKER_WIDTH = 0.1  # link marker width and height, per metre of mean link length
-LINK_COLOR = (0.3, 0.5, 0.8, 0.8)
-BODY_FRAME_COLOR = (0.9, 0.2, 0.2, 1.0)
 
 
 def _seconds(stamp):
@@ -190,9 +184,7 @@ class KinematicsNode(Node):
 
     @staticmethod
     def _publish(publisher, message, stamp, xi):
-        message.header.stamp = stamp
-        twist = message.twist
-        twist.linear.x, twist.linear.y, twist.angular.z = xi
+        messages.fill_twist_stamped(message, stamp, xi)
         publisher.publish(message)
 
     # -- all link frames in one message (publish.aggregate) ----------------
@@ -204,65 +196,26 @@ class KinematicsNode(Node):
                 self.destroy_publisher(self._aggregate[0])
             self._aggregate = None
             return
-        prefix = config.frame_prefix
-        message = MultiDOFJointTrajectory()
-        message.header.frame_id = prefix + config.body_frame_name
-        # In the order of _link_topics, then beta.
-        message.joint_names = [prefix + frame for _, _, frame in config.link_topics()] + [
-            prefix + config.body_frame_name]
-        point = MultiDOFJointTrajectoryPoint()
-        point.transforms = [Transform() for _ in message.joint_names]
-        point.velocities = [Twist() for _ in message.joint_names]
-        point.transforms[-1].rotation.w = 1.0   # beta relative to itself
-        message.points = [point]
         publisher = (self._aggregate[0] if self._aggregate is not None
                      else self.create_publisher(MultiDOFJointTrajectory, 'link_twists_all',
                                                 OUTPUT_QOS))
-        self._aggregate = (publisher, message)
+        self._aggregate = (publisher, messages.aggregate_message(config))
 
     def _publish_aggregate(self, stamp, update):
         publisher, message = self._aggregate
-        message.header.stamp = stamp
-        point = message.points[0]
-        poses = [p.tolist() for p in update.poses]
-        for (_, _, k, i), transform, twist in zip(self._link_topics, point.transforms,
-                                                  point.velocities):
-            x, y, theta = poses[k][i]
-            transform.translation.x, transform.translation.y = x, y
-            transform.rotation.z = math.sin(0.5 * theta)
-            transform.rotation.w = math.cos(0.5 * theta)
-            twist.linear.x, twist.linear.y, twist.angular.z = update.links[k][i]
-        beta = point.velocities[-1]
-        beta.linear.x, beta.linear.y, beta.angular.z = update.beta
+        slots = [(k, i) for _, _, k, i in self._link_topics]
+        messages.fill_aggregate(message, stamp, slots, update.poses, update.links, update.beta)
         publisher.publish(message)
 
     # -- world-frame outputs (planar_kinematics.world) ---------------------
 
     def _apply_world(self, config):
         """Create the world-frame publishers a config enables and destroy the others."""
-        body_id = config.frame_prefix + config.body_frame_name
-        messages = {}
-        if config.odometry_enabled:
-            odom = Odometry()
-            odom.header.frame_id = config.world_frame
-            odom.child_frame_id = body_id
-            messages['odom'] = odom
-        if config.publish_link_poses:
-            messages['link_poses'] = _pose_array(body_id, config.chain.N)
-            if config.odometry_enabled:
-                messages['link_poses/world'] = _pose_array(config.world_frame, config.chain.N)
-        if config.publish_markers:
-            messages['markers'] = _markers(config, body_id)
-        jacobian_topics = []
-        if config.publish_jacobians:
-            columns = world.jacobian_columns(config.chain)
-            for point, i, frame in config.link_topics() + [(None, None, 'body_frame')]:
-                messages[f'jacobians/{frame}'] = _jacobian_message(columns)
-                jacobian_topics.append((f'jacobians/{frame}', point, i))
+        wanted, jacobian_topics = messages.world_messages(config)
         for topic in list(self._world_outputs):
-            if topic not in messages:
+            if topic not in wanted:
                 self.destroy_publisher(self._world_outputs.pop(topic)[0])
-        for topic, message in messages.items():
+        for topic, message in wanted.items():
             publisher = (self._world_outputs[topic][0] if topic in self._world_outputs
                          else self.create_publisher(type(message), topic, OUTPUT_QOS))
             self._world_outputs[topic] = (publisher, message)
@@ -276,30 +229,19 @@ class KinematicsNode(Node):
         outputs = self._world_outputs
         if 'odom' in outputs and update.pose is not None:
             publisher, message = outputs['odom']
-            message.header.stamp = stamp
-            _set_pose(message.pose.pose, update.pose.tolist())
-            twist = message.twist.twist
-            twist.linear.x, twist.linear.y, twist.angular.z = update.xi_beta.tolist()
+            messages.fill_odometry(message, stamp, update.pose.tolist(), update.xi_beta.tolist())
             publisher.publish(message)
         for topic, poses in (('link_poses', update.links_beta),
                              ('link_poses/world', update.links_world)):
             if topic in outputs and poses is not None:
                 publisher, message = outputs[topic]
-                message.header.stamp = stamp
-                for pose, p in zip(message.poses, poses.tolist()):
-                    _set_pose(pose, p)
+                messages.fill_pose_array(message, stamp, poses.tolist())
                 publisher.publish(message)
         if 'markers' in outputs:
             publisher, message = outputs['markers']
-            links = iter(update.links_beta.tolist())
-            for marker in message.markers:
-                marker.header.stamp = stamp
-                if marker.type == Marker.CUBE:
-                    _set_pose(marker.pose, next(links))
+            messages.fill_markers(message, stamp, update.links_beta.tolist())
             publisher.publish(message)
-            if message.markers[0].action == Marker.DELETEALL:
-                # Only the first array after a (re)configuration clears old markers.
-                message.markers = message.markers[1:]
+            messages.markers_published(message)
         if update.jacobians is not None:
             J_links, J_beta = update.jacobians
             for publisher, message, point, i in self._jacobian_topics:
@@ -321,60 +263,6 @@ class KinematicsNode(Node):
                                 'the integration again')
             self.get_logger().info(response.message)
         return response
-
-
-def _set_pose(pose, p):
-    """Set a geometry_msgs/Pose from (x, y, theta): a rotation about z."""
-    pose.position.x, pose.position.y = p[0], p[1]
-    pose.orientation.z, pose.orientation.w = math.sin(0.5 * p[2]), math.cos(0.5 * p[2])
-
-
-def _pose_array(frame_id, count):
-    message = PoseArray()
-    message.header.frame_id = frame_id
-    message.poses = [Pose() for _ in range(count)]
-    return message
-
-
-def _markers(config, frame_id):
-    """
-    Return the MarkerArray of a chain: a CUBE per link (ns links, id = link index).
-
-    Also an ARROW at beta (ns body_frame, id 0), drawn just above the links, and a
-    leading DELETEALL so that the first array after a (re)configuration clears
-    markers of an earlier chain.  Poses are relative to beta and frame_locked.
-    """
-    lengths = config.chain.link_lengths
-    width = MARKER_WIDTH * float(lengths.mean())
-    clear = Marker(action=Marker.DELETEALL)
-    clear.header.frame_id = frame_id
-    markers = [clear]
-    for i, length in enumerate(lengths.tolist()):
-        cube = Marker(ns='links', id=i, type=Marker.CUBE, action=Marker.ADD, frame_locked=True)
-        cube.scale.x, cube.scale.y, cube.scale.z = length, width, width
-        cube.color.r, cube.color.g, cube.color.b, cube.color.a = LINK_COLOR
-        markers.append(cube)
-    arrow = Marker(ns='body_frame', id=0, type=Marker.ARROW, action=Marker.ADD,
-                   frame_locked=True)
-    arrow.pose.position.z = width
-    arrow.pose.orientation.w = 1.0
-    arrow.scale.x, arrow.scale.y, arrow.scale.z = float(lengths.mean()), 0.5 * width, width
-    arrow.color.r, arrow.color.g, arrow.color.b, arrow.color.a = BODY_FRAME_COLOR
-    markers.append(arrow)
-    for marker in markers:
-        marker.header.frame_id = frame_id
-    return MarkerArray(markers=markers)
-
-
-def _jacobian_message(columns):
-    """Return a Float64MultiArray with the row-major layout of a 3 x len(columns) Jacobian."""
-    message = Float64MultiArray()
-    message.layout.dim = [
-        MultiArrayDimension(label='rows:v_x,v_y,omega', size=3, stride=3 * len(columns)),
-        MultiArrayDimension(label='columns:' + ','.join(columns), size=len(columns),
-                            stride=len(columns))]
-    message.layout.data_offset = 0
-    return message
 
 
 def spin(node):
