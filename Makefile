@@ -14,11 +14,14 @@ export PYTHONDONTWRITEBYTECODE := 1
 
 .PHONY: venv test demo benchmarks clean
 
-$(VENV)/.runtime: requirements.txt setup.py setup.cfg package.xml
+# tf2_msgs has no wheel: interfaces/build.py builds it into the venv unless it imports.
+$(VENV)/.runtime: requirements.txt setup.py setup.cfg package.xml interfaces/build.py \
+		$(wildcard interfaces/*/package.xml interfaces/*/CMakeLists.txt interfaces/*/msg/*.msg)
 	@test -n "$(PYTHON)" || { echo 'make: no CPython 3.10-3.13 found (set PYTHON=...)'; exit 1; }
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -r requirements.txt
+	$(PY) interfaces/build.py
 	$(PY) -m pip install --quiet --no-deps -e .
 	touch $@
 
