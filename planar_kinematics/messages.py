@@ -9,14 +9,21 @@ constant fields set; fillers (``fill_*``, ``set_*``) write one update's numbers
 into it, so the node allocates nothing per update.
 """
 
+from collections import namedtuple
 import math
 
-from geometry_msgs.msg import Pose, PoseArray, Transform, Twist
+from geometry_msgs.msg import Pose, PoseArray, Transform, TransformStamped, Twist
 from nav_msgs.msg import Odometry
 from planar_kinematics import world
+from planar_kinematics.chain import POINTS
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 from visualization_msgs.msg import Marker, MarkerArray
+
+try:
+    from tf2_msgs.msg import TFMessage
+except ImportError:   # no ROS install and no interfaces/build.py run: the node runs without TF
+    TFMessage = None
 
 MARKER_WIDTH = 0.1  # link marker width and height, per metre of mean link length
 LINK_COLOR = (0.3, 0.5, 0.8, 0.8)
@@ -200,3 +207,56 @@ def fill_aggregate(message, stamp, slots, poses, links, beta):
         set_transform(transform, poses[k][i])
         set_twist(twist, links[k][i])
     set_twist(point.velocities[-1], beta)
+
+
+# -- TF (tf.enabled) ---------------------------------------------------------
+
+TfOutput = namedtuple('TfOutput', ['message', 'odom', 'links'])
+TfOutput.__doc__ = """\
+The TFMessage of a config and its parts: ``odom`` the world frame -> beta
+TransformStamped (None without odometry), ``links`` (TransformStamped, point
+index, link index) of every beta -> link frame transform.
+"""
+
+
+def tf_output(config):
+    """
+    Return the :class:`TfOutput` of a config: frame ids set, numbers zero.
+
+    Parents and children as ``config.tf_links_frames()`` says, with frame_prefix;
+    the world frame keeps its name (as on odom).
+    """
+    beta = config.frame_prefix + config.body_frame_name
+    odom = None
+    if config.tf_enabled and config.odometry_enabled:
+        odom = TransformStamped(child_frame_id=beta)
+        odom.header.frame_id = config.world_frame
+    links = []
+    for point, i, frame in config.tf_links_frames():
+        transform = TransformStamped(child_frame_id=config.frame_prefix + frame)
+        transform.header.frame_id = beta
+        links.append((transform, POINTS.index(point), i))
+    return TfOutput(TFMessage(), odom, links)
+
+
+def fill_tf(output, stamp, pose, poses):
+    """
+    Write one update into a :func:`tf_output`'s message; return the message or None if empty.
+
+    :param pose: beta's (x, y, theta) in the world frame, or None (no odometry
+        this update: the world frame -> beta transform is left out)
+    :param poses: LinkFrames of (N, 3) poses relative to beta
+    """
+    transforms = []
+    if output.odom is not None and pose is not None:
+        output.odom.header.stamp = stamp
+        set_transform(output.odom.transform, pose)
+        transforms.append(output.odom)
+    if output.links:
+        poses = [None if p is None else p.tolist() for p in poses]
+        for transform, k, i in output.links:
+            transform.header.stamp = stamp
+            set_transform(transform.transform, poses[k][i])
+            transforms.append(transform)
+    output.message.transforms = transforms
+    return output.message if transforms else None

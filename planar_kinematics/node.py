@@ -35,6 +35,10 @@ from trajectory_msgs.msg import MultiDOFJointTrajectory
 OUTPUT_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
                         reliability=QoSReliabilityPolicy.RELIABLE,
                         durability=QoSDurabilityPolicy.VOLATILE)
+# As tf2_ros's dynamic broadcaster: reliable, volatile, a deep queue.
+TF_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=100,
+                    reliability=QoSReliabilityPolicy.RELIABLE,
+                    durability=QoSDurabilityPolicy.VOLATILE)
 WARN_PERIOD = 2.0  # seconds between two warnings of one kind
 SPIN_STEP = 0.2  # seconds: longest wait before a signal is noticed
 
@@ -60,6 +64,7 @@ class KinematicsNode(Node):
         self._twist_subscription = None
         self._world_outputs = {}
         self._aggregate = None
+        self._tf = None
         self._apply(build_config(self._parameter_values()))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._joint_subscription = self.create_subscription(
@@ -123,6 +128,7 @@ class KinematicsNode(Node):
             self._twist_subscription = None
         self._apply_world(config)
         self._apply_aggregate(config)
+        self._apply_tf(config)
         self._pipeline = Pipeline(config, previous=self._pipeline)
         self._config = config
 
@@ -169,6 +175,8 @@ class KinematicsNode(Node):
             self._publish_world(stamp, update.world)
         if update.poses is not None and self._aggregate is not None:
             self._publish_aggregate(stamp, update)
+        if self._tf is not None:
+            self._publish_tf(stamp, update)
 
     def _warn_about(self, update):
         if update.outcome == DROPPED:
@@ -206,6 +214,36 @@ class KinematicsNode(Node):
         slots = [(k, i) for _, _, k, i in self._link_topics]
         messages.fill_aggregate(message, stamp, slots, update.poses, update.links, update.beta)
         publisher.publish(message)
+
+    # -- TF (tf.enabled) ------------------------------------------------------
+
+    def _apply_tf(self, config):
+        """Create or destroy the /tf publisher; without tf2_msgs say so and run on."""
+        output = messages.tf_output(config) if (
+            config.tf_enabled and messages.TFMessage is not None) else None
+        if output is not None and not (output.odom or output.links):
+            output = None   # tf.links none without odometry: nothing to broadcast
+        if config.tf_enabled and messages.TFMessage is None:
+            self.get_logger().warning(
+                'tf.enabled = true but tf2_msgs is not installed: not broadcasting /tf '
+                '(a ROS install has it; without one, make venv builds it from interfaces/)')
+        if output is None:
+            if self._tf is not None:
+                self.destroy_publisher(self._tf[0])
+            self._tf = None
+            return
+        publisher = (self._tf[0] if self._tf is not None
+                     else self.create_publisher(messages.TFMessage, '/tf', TF_QOS))
+        self._tf = (publisher, output)
+
+    def _publish_tf(self, stamp, update):
+        publisher, output = self._tf
+        pose = None
+        if update.world is not None and update.world.pose is not None:
+            pose = update.world.pose.tolist()
+        message = messages.fill_tf(output, stamp, pose, update.poses)
+        if message is not None:
+            publisher.publish(message)
 
     # -- world-frame outputs (planar_kinematics.world) ---------------------
 

@@ -83,7 +83,15 @@ PARAMETERS = {
                                  'joint_names = the published link frames and beta, '
                                  'velocities = their twists as on their own topics, '
                                  'transforms = their poses relative to beta'),
+    'tf.enabled': (False, 'bool: broadcast TF on /tf (tf2_msgs/TFMessage), stamped like the '
+                          'twists: odometry.world_frame -> beta with odometry.enabled, and '
+                          'beta -> the frames tf.links names'),
+    'tf.links': ('all', 'string: all (beta -> every published link frame), none, or a chain '
+                        'link name (beta -> that link\'s medial frame only: the URDF root '
+                        'link beside robot_state_publisher)'),
 }
+TF_ALL = 'all'
+TF_NONE = 'none'
 
 
 @dataclass(frozen=True)
@@ -106,6 +114,8 @@ class Config:
     representation: str = 'body'
     publish_jacobians: bool = False
     publish_aggregate: bool = False
+    tf_enabled: bool = False
+    tf_links: str = TF_ALL
 
     def link_topics(self):
         """
@@ -117,6 +127,31 @@ class Config:
         return [(point, i, name if point == 'medial' else f'{name}_{point}')
                 for point in self.publish_frames
                 for i, name in enumerate(self.chain.link_names)]
+
+    def _checked_tf(self):
+        # TF needs one tree: no broadcast child may carry beta's or the world's frame id.
+        beta = self.frame_prefix + self.body_frame_name
+        for _, _, frame in self.tf_links_frames():
+            if self.frame_prefix + frame == beta:
+                raise ValueError(f'tf.enabled = true: link frame {frame!r} has the frame id of '
+                                 f'beta ({beta!r}); rename the link or body_frame.name')
+            if self.odometry_enabled and self.frame_prefix + frame == self.world_frame:
+                raise ValueError(f'tf.enabled = true: link frame {frame!r} has the frame id of '
+                                 f'odometry.world_frame ({self.world_frame!r})')
+        return self
+
+    def tf_links_frames(self):
+        """
+        Return (point, link index, frame name) of every frame broadcast under beta on /tf.
+
+        ``tf.links`` all: the published link frames; a link name: its medial frame;
+        none: nothing.
+        """
+        if not self.tf_enabled or self.tf_links == TF_NONE:
+            return []
+        if self.tf_links == TF_ALL:
+            return self.link_topics()
+        return [('medial', self.chain.link_names.index(self.tf_links), self.tf_links)]
 
 
 def _string(values, name):
@@ -242,6 +277,8 @@ def build_config(values):
     if publish_jacobians and 'medial' in frames and 'body_frame' in chain.link_names:
         raise ValueError("publish.jacobians = true: the link 'body_frame' would share the "
                          'topic jacobians/body_frame with beta')
+    tf_enabled = _bool(values, 'tf.enabled')
+    tf_links = _tf_links(values, chain)
     return Config(
         chain=chain,
         body_frame=body_frame,
@@ -258,7 +295,17 @@ def build_config(values):
         publish_markers=_bool(values, 'publish.markers'),
         representation=_choice(values, 'publish.representation', REPRESENTATIONS),
         publish_jacobians=publish_jacobians,
-        publish_aggregate=_bool(values, 'publish.aggregate'))
+        publish_aggregate=_bool(values, 'publish.aggregate'),
+        tf_enabled=tf_enabled,
+        tf_links=tf_links)._checked_tf()
+
+
+def _tf_links(values, chain):
+    tf_links = _string(values, 'tf.links')
+    if tf_links not in (TF_ALL, TF_NONE) and tf_links not in chain.link_names:
+        raise ValueError(f'tf.links = {tf_links!r}: must be all, none or a link of '
+                         f'chain.link_names {list(chain.link_names)}')
+    return tf_links
 
 
 def _flatten(tree, prefix=''):

@@ -30,9 +30,9 @@ Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'p
 Update.__doc__ = (
     'The outcome of one JointState.  When published: ``links`` a LinkFrames of lists of '
     '(v_x, v_y, omega) per link (None for points not published), ``beta`` the (v_x, v_y, '
-    'omega) of beta, ``world`` the world.Update or None, ``poses`` (publish.aggregate) a '
-    'LinkFrames of (N, 3) poses relative to beta or None.  Otherwise a ``reason`` (its '
-    '``kind``, where it has one, names the problem).')
+    'omega) of beta, ``world`` the world.Update or None, ``poses`` (publish.aggregate or '
+    'tf.enabled) a LinkFrames of (N, 3) poses relative to beta or None.  Otherwise a '
+    '``reason`` (its ``kind``, where it has one, names the problem).')
 _NOTHING = (None, None, None, None)   # links, beta, world, poses of an update not published
 
 
@@ -103,8 +103,15 @@ class Pipeline:
                 xi_links, xi_beta = update.twists
                 links = LinkFrames(*(None if x is None else x.tolist() for x in xi_links))
                 beta = xi_beta.tolist()
-        poses = world.poses_in_beta(config.body_frame, inputs.r) if config.publish_aggregate \
-            else None
+        poses = None
+        if config.publish_aggregate or config.tf_enabled:
+            poses = world.poses_in_beta(config.body_frame, inputs.r)
+            # TF and link_twists_all carry these numbers: checked before anything is published.
+            if not all(np.all(np.isfinite(p)) for p in poses) or (
+                    update is not None and update.pose is not None
+                    and not np.all(np.isfinite(update.pose))):
+                inputs.rollback()
+                return Update(NON_FINITE, 'the link poses gave a non-finite result', *_NOTHING)
         return Update(PUBLISHED, None, links, beta, update, poses)
 
 
