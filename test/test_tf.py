@@ -1,0 +1,310 @@
+"""
+TF on /tf: the node as a subprocess, /tf read in this (another) process, and in-process cases.
+
+The done-when test: for both TF uses (alone: beta -> every published link
+frame; beside robot_state_publisher: beta -> the URDF root link only), the
+transforms odom -> beta -> link composed here, with 3x3 matrices written in
+this file, equal the node's link_poses/world to 1e-9, and the proximal and
+distal frames sit at -+ l/2 along their link's medial frame (chain.py's
+definition, not the node's code).  Frame ids carry frame_prefix, the world
+frame does not, and every transform carries the stamp of the twists.
+"""
+
+import math
+import time
+
+from conftest import Probe, spin_for, spin_until, write_params
+from geometry_msgs.msg import PoseArray, TwistStamped
+import numpy as np
+from planar_kinematics import messages
+from planar_kinematics.node import KinematicsNode
+from planar_kinematics.parameters import build_config
+import pytest
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
+from tf2_msgs.msg import TFMessage
+
+pytestmark = pytest.mark.ros
+
+TOL = 1e-9
+DEEP = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=200,
+                  reliability=QoSReliabilityPolicy.RELIABLE,
+                  durability=QoSDurabilityPolicy.VOLATILE)
+SNAKE = {
+    'chain.link_names': ['link1', 'link2', 'link3', 'link4'],
+    'chain.link_lengths': [0.5, 0.75, 0.4, 0.9],
+    'chain.link_masses': [1.0, 2.0, 1.5, 0.5],
+    'chain.joint_names': ['j1', 'j2', 'j3'],
+    'chain.joint_types': ['revolute', 'prismatic', 'revolute'],
+    'body_frame.offset': [0.1, -0.05, 0.3],
+    'twist.timeout': 1000.0,
+    'odometry.enabled': True,
+    'publish.link_poses': True,
+    'frame_prefix': 'robot1/',
+    'tf.enabled': True,
+}
+USES = {
+    'alone': dict(SNAKE, **{'publish.frames': ['proximal', 'medial', 'distal'],
+                            'tf.links': 'all'}),
+    'robot_state_publisher': dict(SNAKE, **{'tf.links': 'link1'}),
+}
+
+
+def matrix(x, y, theta):
+    """Return the homogeneous 3x3 matrix of a planar pose."""
+    c, s = math.cos(theta), math.sin(theta)
+    return np.array([[c, -s, x], [s, c, y], [0.0, 0.0, 1.0]])
+
+
+def planar(position, orientation):
+    """Return the matrix of a planar pose message part, asserting it is planar."""
+    assert position.z == 0.0 and orientation.x == 0.0 and orientation.y == 0.0
+    assert orientation.z ** 2 + orientation.w ** 2 == pytest.approx(1.0, abs=1e-12)
+    return matrix(position.x, position.y, 2.0 * math.atan2(orientation.z, orientation.w))
+
+
+def of_transform(t):
+    """Return the matrix of a geometry_msgs/Transform."""
+    return planar(t.translation, t.rotation)
+
+
+class TfListener:
+    """A probe in the test process: publishes inputs, records /tf, link_poses/world, twists."""
+
+    def __init__(self, context, params):
+        self.params = params
+        self.probe = Probe(context, name='tf_probe')
+        node = self.probe.node
+        self.tf, self.world, self.twists = [], [], []
+        self.subscriptions = [
+            node.create_subscription(TFMessage, '/tf', self.tf.append, DEEP),
+            node.create_subscription(PoseArray, 'link_poses/world', self.world.append, DEEP),
+            node.create_subscription(TwistStamped, 'link_twists/link2', self.twists.append,
+                                     DEEP)]
+        self.executor = SingleThreadedExecutor(context=context)
+        self.executor.add_node(node)
+
+    def matched(self):
+        """Return True when the node's endpoints are matched with the probe's."""
+        return self.probe.matched(topics={}) and all(
+            s.get_publisher_count() > 0 for s in self.subscriptions)
+
+    def destroy(self):
+        """Tear down the executor and the probe."""
+        self.executor.shutdown(timeout_sec=1.0)
+        self.probe.destroy()
+
+    def run(self, process, stamps=8):
+        """Send a twist and joint states with moving joints until `stamps` answers arrive."""
+        assert spin_until(self.executor, lambda: self.matched() or not process.alive(), 20.0), \
+            f'no match with the node:\n{process.output()}'
+        assert process.alive(), process.output()
+        joints = self.params['chain.joint_names']
+        rng = np.random.default_rng(7)
+        r_dot = rng.uniform(-1.0, 1.0, len(joints))
+        deadline = time.monotonic() + 20.0
+        k = 0
+        while len(self.answered()) < stamps and time.monotonic() < deadline:
+            t = 10.0 + k / 16.0
+            self.probe.send_twist((0.3, -0.1, 0.4), t)
+            r = np.array([0.4, 0.2, -0.7]) + (k / 16.0) * r_dot
+            self.probe.send_joints(joints, r, r_dot, t)
+            k += 1
+            spin_for(self.executor, 0.05)
+        spin_for(self.executor, 0.3)
+        assert len(self.answered()) >= stamps, f'only {len(self.answered())} answers'
+
+    def answered(self):
+        """Return the stamps that have /tf, link_poses/world and a twist."""
+        def keys(msgs, stamp_of):
+            return {(s.sec, s.nanosec) for s in map(stamp_of, msgs)}
+        tf = keys(self.tf, lambda m: m.transforms[0].header.stamp)
+        world = keys(self.world, lambda m: m.header.stamp)
+        twists = keys(self.twists, lambda m: m.header.stamp)
+        return sorted(tf & world & twists)
+
+
+@pytest.fixture
+def listener(ros_context):
+    """Return a factory of :class:`TfListener`; destroy them in teardown."""
+    made = []
+
+    def make(params):
+        made.append(TfListener(ros_context, params))
+        return made[-1]
+
+    try:
+        yield make
+    finally:
+        for listener in made:
+            listener.destroy()
+
+
+@pytest.mark.parametrize('use', sorted(USES))
+def test_tf_from_another_process_composes_to_world_poses(node_process, listener, tmp_path,
+                                                         use):
+    params = USES[use]
+    process = node_process('--ros-args', '--params-file',
+                           write_params(tmp_path / 'params.yaml', params))
+    tf = listener(params)
+    tf.run(process)
+    prefix, names = params['frame_prefix'], params['chain.link_names']
+    lengths = params['chain.link_lengths']
+    beta = prefix + 'body'
+    if use == 'alone':
+        children = {prefix + f'{n}{s}': (i, s) for i, n in enumerate(names)
+                    for s in ('_proximal', '', '_distal')}
+    else:
+        children = {prefix + 'link1': (0, '')}
+    by_stamp = {}
+    for message in tf.tf:
+        stamps = {(t.header.stamp.sec, t.header.stamp.nanosec) for t in message.transforms}
+        assert len(stamps) == 1, 'one TFMessage, one stamp'
+        by_stamp[stamps.pop()] = message
+    world = {(m.header.stamp.sec, m.header.stamp.nanosec): m for m in tf.world}
+    for key in tf.answered():
+        message = by_stamp[key]
+        pairs = [(t.header.frame_id, t.child_frame_id) for t in message.transforms]
+        # odom keeps its name; beta and the links carry frame_prefix; no frame twice.
+        assert pairs[0] == ('odom', beta) and len(pairs) == 1 + len(children), pairs
+        assert set(pairs[1:]) == {(beta, c) for c in children}, pairs
+        odom_beta = of_transform(message.transforms[0].transform)
+        for t in message.transforms[1:]:
+            i, suffix = children[t.child_frame_id]
+            composed = odom_beta @ of_transform(t.transform)
+            pose = world[key].poses[i]
+            medial = planar(pose.position, pose.orientation)
+            # chain.py: f_i = g_i (-l_i/2, 0, 0), h_i = g_i (l_i/2, 0, 0).
+            along = {'_proximal': -0.5, '': 0.0, '_distal': 0.5}[suffix] * lengths[i]
+            np.testing.assert_allclose(composed, medial @ matrix(along, 0.0, 0.0), rtol=0,
+                                       atol=TOL, err_msg=f'{t.child_frame_id} at {key}')
+    # The odometry moved: the test did not pass at the identity.
+    last = of_transform(by_stamp[tf.answered()[-1]].transforms[0].transform)
+    assert np.linalg.norm(last[:2, 2]) > 0.05
+    assert 'Traceback' not in process.output()
+
+
+# -- in-process: off by default, none, no tf2_msgs, refusals ------------------------
+
+class Harness:
+    """A KinematicsNode and a probe listening on /tf, on one executor."""
+
+    def __init__(self, context, params):
+        self.node = KinematicsNode(context=context, parameter_overrides=[
+            Parameter(name, value=value) for name, value in params.items()])
+        self.probe = Probe(context, ['link_twists/link2'], name='tf_probe')
+        self.tf = []
+        self.probe.node.create_subscription(TFMessage, '/tf', self.tf.append, DEEP)
+        self.executor = SingleThreadedExecutor(context=context)
+        self.executor.add_node(self.node)
+        self.executor.add_node(self.probe.node)
+        self.joints = params['chain.joint_names']
+
+    def exchange(self, t):
+        """Send a twist and a joint state at t; spin until its twist arrives."""
+        assert spin_until(self.executor, self.probe.matched)
+        stamp = self.probe.send_twist((0.1, 0.0, 0.2), t)
+        self.probe.send_joints(self.joints, [0.1, 0.2, 0.3], [0.0, 0.0, 0.0], t)
+        assert spin_until(self.executor,
+                          lambda: self.probe.outputs_at(stamp, ['link_twists/link2']))
+        spin_for(self.executor, 0.1)
+        return stamp
+
+    def destroy(self):
+        """Tear down."""
+        self.executor.shutdown(timeout_sec=1.0)
+        self.probe.destroy()
+        self.node.destroy_node()
+
+
+@pytest.fixture
+def harness(ros_context):
+    """Return a factory of :class:`Harness`; destroy them in teardown."""
+    made = []
+
+    def make(params):
+        made.append(Harness(ros_context, params))
+        return made[-1]
+
+    try:
+        yield make
+    finally:
+        for h in made:
+            h.destroy()
+
+
+def publishers_of_tf(h):
+    """Return how many publishers /tf has from the node under test."""
+    return len([i for i in h.probe.node.get_publishers_info_by_topic('/tf')
+                if i.node_name == 'planar_kinematics'])
+
+
+def test_tf_is_off_by_default(harness):
+    params = {k: v for k, v in SNAKE.items() if not k.startswith('tf.')}
+    h = harness(params)
+    h.exchange(1.0)
+    assert publishers_of_tf(h) == 0 and h.tf == []
+
+
+def test_tf_links_none_broadcasts_only_odom_to_beta(harness):
+    h = harness(dict(SNAKE, **{'tf.links': 'none'}))
+    stamp = h.exchange(1.0)
+    assert spin_until(h.executor, lambda: h.tf)
+    transforms = h.tf[-1].transforms
+    assert [(t.header.frame_id, t.child_frame_id) for t in transforms] == [
+        ('odom', 'robot1/body')]
+    assert transforms[0].header.stamp == stamp
+
+
+def test_tf_without_odometry_has_beta_as_root(harness):
+    h = harness(dict(SNAKE, **{'odometry.enabled': False}))
+    h.exchange(1.0)
+    assert spin_until(h.executor, lambda: h.tf)
+    assert {t.header.frame_id for t in h.tf[-1].transforms} == {'robot1/body'}
+    assert len(h.tf[-1].transforms) == 4
+
+
+def test_tf_without_tf2_msgs_says_so_once_and_runs_on(harness, monkeypatch):
+    monkeypatch.setattr(messages, 'TFMessage', None)
+    h = harness(SNAKE)
+    h.exchange(1.0)   # the twists still arrive
+    assert spin_until(h.executor, lambda: h.probe.warnings('tf2_msgs'))
+    lines = h.probe.warnings('tf2_msgs')
+    assert len(lines) == 1 and '\n' not in lines[0], lines
+    assert 'tf.enabled' in lines[0] and 'not broadcasting /tf' in lines[0]
+    assert publishers_of_tf(h) == 0
+
+
+def test_tf_enabled_by_parameter_change(harness):
+    params = {k: v for k, v in SNAKE.items() if not k.startswith('tf.')}
+    h = harness(params)
+    h.exchange(1.0)
+    assert h.tf == []
+    result = h.node.set_parameters([Parameter('tf.enabled', value=True),
+                                    Parameter('tf.links', value='link3')])
+    assert all(r.successful for r in result)
+    stamp = h.exchange(2.0)
+    assert spin_until(h.executor, lambda: h.tf)
+    assert [(t.child_frame_id, t.header.stamp) for t in h.tf[-1].transforms] == [
+        ('robot1/body', stamp), ('robot1/link3', stamp)]
+
+
+@pytest.mark.parametrize('changes, words', [
+    ({'tf.links': 'link9'}, ["tf.links = 'link9'", 'link1']),
+    ({'tf.links': 7}, ['tf.links = 7', 'string']),
+    ({'tf.enabled': 'yes'}, ["tf.enabled = 'yes'", 'true or false']),
+    ({'chain.link_names': ['body', 'b', 'c', 'd'], 'frame_prefix': ''},
+     ["'body'", 'frame id of beta']),
+    ({'chain.link_names': ['odom', 'b', 'c', 'd'], 'frame_prefix': ''},
+     ["'odom'", 'odometry.world_frame']),
+])
+def test_tf_parameter_refusals(changes, words):
+    with pytest.raises(ValueError) as error:
+        build_config(dict(SNAKE, **changes))
+    assert all(w in str(error.value) for w in words), str(error.value)
+
+
+def test_clashing_names_are_fine_with_tf_off():
+    build_config(dict(SNAKE, **{'tf.enabled': False, 'frame_prefix': '',
+                                'chain.link_names': ['body', 'b', 'c', 'd']}))
