@@ -465,8 +465,10 @@ def _record(args, config_path, run_dir, executor, recorder, children, duration, 
     # Both at once, so that their start-up and discovery overlap.  The gait
     # waits for two subscribers of joint_states, the node and the recorder, and
     # the recorder subscribes to joint_states last: nothing is missed.
+    # TF on, so that the bag has /tf (beta -> every link frame) for RViz or tf2 offline.
     children.append(Child('kinematics_node',
-                          command('kinematics_node', 'planar_kinematics.node') + params,
+                          command('kinematics_node', 'planar_kinematics.node') + params
+                          + ['-p', 'tf.enabled:=true'],
                           run_dir / 'kinematics_node.log'))
     children.append(Child(
         'gait_driver', command('gait_driver', 'planar_kinematics.gait_driver') + params

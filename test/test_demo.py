@@ -95,6 +95,13 @@ def test_demo_runs_records_and_plots(tmp_path, demo_processes):
             np.testing.assert_allclose(
                 xi_of(msg), model.expected(joint.position, joint.velocity, xi_b)[topic],
                 rtol=0, atol=1e-12, err_msg=topic)
+    # The demo turns TF on: beta -> every published link frame, one TFMessage per update.
+    frames = {frame_id for frame_id, _, _ in model.topics().values()} - {'body'}
+    assert len(recorded['/tf']) >= len(joints) - 2
+    for _, _, msg in recorded['/tf']:
+        assert stamp_of(msg.transforms[0]) in joints
+        assert {t.header.frame_id for t in msg.transforms} == {'body'}
+        assert {t.child_frame_id for t in msg.transforms} == frames
 
 
 def test_ctrl_c_stops_everything_cleanly(tmp_path, demo_processes):
