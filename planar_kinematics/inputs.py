@@ -6,11 +6,25 @@ same input stream the same way.  A message that is bad in any way is dropped
 whole and the reason returned; the state is then as if it never arrived.
 Times are seconds (a message's stamp, or the receiver's clock where the stamp
 is zero).
+
+Bad input: a value that is not finite or beyond +-:data:`MAX_MAGNITUDE` (no
+joint, rate or velocity is that large, and products of such values overflow), or
+a stamp that is not finite or beyond +-:data:`MAX_STAMP`, drops the message.
+Time jumps: a JointState stamped more than :data:`TIME_JUMP_TOLERANCE` before
+the newest one accepted means that time went back (a looped bag, a simulator
+reset, a restarted driver): every input stamped after the new time (plus the
+tolerance) is forgotten and the message is taken as a fresh start.  Smaller
+steps back are taken per message (used with velocities; dropped where a rate
+must be estimated from them).
 """
 
 import math
 
 import numpy as np
+
+MAX_MAGNITUDE = 1e100   # larger positions, rates and twist components are corrupt input
+MAX_STAMP = 1e12        # seconds; ROS stamps stay below 1e10
+TIME_JUMP_TOLERANCE = 1.0   # seconds a JointState may be stamped before the newest one
 
 
 class Dropped(str):
@@ -20,6 +34,19 @@ class Dropped(str):
         reason = super().__new__(cls, text)
         reason.kind = kind
         return reason
+
+
+def _bad_values(names, k, values):
+    """Return the names whose value is not finite or beyond +-MAX_MAGNITUDE."""
+    return [names[kk] for kk, value in zip(k, values)
+            if not (math.isfinite(value) and abs(value) <= MAX_MAGNITUDE)]
+
+
+def bad_stamp(t):
+    """Return why a time t (seconds) is unusable, or None."""
+    if not (math.isfinite(t) and abs(t) <= MAX_STAMP):
+        return Dropped('stamp', f'stamp {t} s is not finite or beyond +-{MAX_STAMP:g} s')
+    return None
 
 
 class InputTracker:
@@ -44,6 +71,8 @@ class InputTracker:
         self.xi = None
         self.xi_time = None
         self.complete = n == 0
+        self.latest = -math.inf   # the newest accepted JointState time
+        self.jumped = None        # seconds the last JointState jumped back, else None
         self._saved = None
         if previous is not None:
             for name, j in self.joint_index.items():
@@ -54,6 +83,7 @@ class InputTracker:
                     self.stamp[j] = previous.stamp[k]
             self.xi, self.xi_time = previous.xi, previous.xi_time
             self.complete = bool(self.has_r.all() and self.has_r_dot.all())
+            self.latest = previous.latest
 
     def joint_state(self, t, names, positions, velocities):
         """
@@ -61,13 +91,16 @@ class InputTracker:
 
         Names not in the chain are ignored.  Without a velocity array the rate
         is estimated from this and the previous stamped position of each joint
-        (when joint_states.estimate_velocity), or taken as zero.
+        (when joint_states.estimate_velocity), or taken as zero.  A stamp more
+        than TIME_JUMP_TOLERANCE before the newest one first forgets every
+        input stamped after it (``jumped`` then holds by how many seconds).
 
         :param t: the message's time in seconds
         :param names: joint names
         :param positions: one per name
         :param velocities: one per name, or empty
         """
+        self.jumped = None
         if len(positions) != len(names):
             return Dropped('positions', f'{len(names)} names but {len(positions)} positions: '
                                         'name/position length mismatch')
@@ -80,16 +113,38 @@ class InputTracker:
                         if name in self.joint_index]
         if not chain_joints:
             return None
+        reason = bad_stamp(t)
+        if reason is not None:
+            return reason
         j, k = (np.array(a, dtype=int) for a in zip(*chain_joints))
         r = np.asarray(positions, dtype=float)[k]
-        if not np.all(np.isfinite(r)):
-            bad = [names[kk] for kk, value in zip(k, r) if not math.isfinite(value)]
-            return Dropped('position', f'non-finite position of {bad}')
+        bad = _bad_values(names, k, r)
+        if bad:
+            return Dropped('position', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) '
+                                       f'position of {bad}')
+        r_dot = None
         if len(velocities):
             r_dot = np.asarray(velocities, dtype=float)[k]
-            if not np.all(np.isfinite(r_dot)):
-                bad = [names[kk] for kk, value in zip(k, r_dot) if not math.isfinite(value)]
-                return Dropped('velocity', f'non-finite velocity of {bad}')
+            bad = _bad_values(names, k, r_dot)
+            if bad:
+                return Dropped('velocity', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) '
+                                           f'velocity of {bad}')
+        saved = self._state()
+        if t < self.latest - TIME_JUMP_TOLERANCE:
+            jumped = self.latest - t
+            self.forget_after(t + TIME_JUMP_TOLERANCE)
+        else:
+            jumped = None
+        reason = self._take(t, names, j, k, r, r_dot)
+        if reason is not None:
+            self._restore(saved)    # dropped whole, the reset too
+            return reason
+        self._saved, self.jumped = saved, jumped
+        return None
+
+    def _take(self, t, names, j, k, r, r_dot):
+        """Estimate the rates if needed and store the values; return None or why dropped."""
+        if r_dot is not None:
             has_r_dot = np.ones(len(j), dtype=bool)
         elif self.config.estimate_velocity:
             dt = t - self.stamp[j]
@@ -98,35 +153,69 @@ class InputTracker:
                 bad = [names[kk] for kk, ok in zip(k, known & (dt <= 0.0)) if ok]
                 return Dropped('stamp', f'stamp {t:.9f} s is not after the previous one of '
                                         f'{bad}: cannot estimate velocity')
-            with np.errstate(over='ignore'):
+            with np.errstate(over='ignore', invalid='ignore'):
                 r_dot = np.where(known, (r - self.r[j]) / np.where(known, dt, 1.0), 0.0)
-            if not np.all(np.isfinite(r_dot)):
-                bad = [names[kk] for kk, value in zip(k, r_dot) if not math.isfinite(value)]
-                return Dropped('velocity', f'estimated velocity of {bad} overflows')
+            bad = _bad_values(names, k, r_dot)
+            if bad:
+                return Dropped('velocity', f'estimated velocity of {bad} overflows (beyond '
+                                           f'+-{MAX_MAGNITUDE:g})')
             has_r_dot = known
         else:
             r_dot = np.zeros(len(j))
             has_r_dot = np.ones(len(j), dtype=bool)
-        self._saved = (self.r.copy(), self.r_dot.copy(), self.has_r.copy(),
-                       self.has_r_dot.copy(), self.stamp.copy(), self.complete)
         self.r[j], self.stamp[j], self.has_r[j] = r, t, True
         self.r_dot[j] = r_dot
         self.has_r_dot[j] |= has_r_dot
         if not self.complete:
             self.complete = bool(self.has_r.all() and self.has_r_dot.all())
+        self.latest = max(self.latest, t)
         return None
+
+    def _state(self):
+        return (self.r.copy(), self.r_dot.copy(), self.has_r.copy(), self.has_r_dot.copy(),
+                self.stamp.copy(), self.complete, self.latest, self.xi, self.xi_time)
+
+    def _restore(self, state):
+        (self.r, self.r_dot, self.has_r, self.has_r_dot, self.stamp, self.complete,
+         self.latest, self.xi, self.xi_time) = state
 
     def rollback(self):
         """Undo the last accepted joint state (its result was unusable): drop it whole."""
         if self._saved is not None:
-            (self.r, self.r_dot, self.has_r, self.has_r_dot, self.stamp,
-             self.complete) = self._saved
+            self._restore(self._saved)
             self._saved = None
+        self.jumped = None
+
+    def forget_after(self, t):
+        """
+        Forget every input stamped after t: time went back to before them.
+
+        Inputs already stamped at (or before) t stay in use, such as the body
+        twist that arrived just before the JointState revealing the jump.
+        """
+        late = self.stamp > t
+        self.has_r[late] = self.has_r_dot[late] = False
+        self.stamp[late] = -math.inf
+        if self.xi_time is not None and self.xi_time > t:
+            self.xi = self.xi_time = None
+        self.complete = bool(self.has_r.all() and self.has_r_dot.all())
+        self.latest = float(self.stamp.max()) if len(self.stamp) else -math.inf
+        self._saved = None
 
     def missing(self):
         """Return the chain joints that still lack a position or a velocity."""
         return [name for name, j in self.joint_index.items()
                 if not (self.has_r[j] and self.has_r_dot[j])]
+
+    def stale(self, timeout):
+        """
+        Return (name, age in s) of each joint last stamped more than timeout before the newest.
+
+        :param timeout: joint_states.timeout in seconds
+        """
+        age = self.latest - self.stamp
+        return [(name, float(age[j])) for name, j in self.joint_index.items()
+                if age[j] > timeout]
 
     def body_twist(self, t, xi):
         """
@@ -135,9 +224,12 @@ class InputTracker:
         :param t: the message's time in seconds
         :param xi: three numbers
         """
-        if not all(math.isfinite(v) for v in xi):
-            return Dropped('twist', f'non-finite component in {tuple(xi)}; the previous '
-                                    'twist stays in use')
+        if not all(math.isfinite(v) and abs(v) <= MAX_MAGNITUDE for v in xi):
+            return Dropped('twist', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) component '
+                                    f'in {tuple(xi)}; the previous twist stays in use')
+        reason = bad_stamp(t)
+        if reason is not None:
+            return Dropped('twist', f'{reason}; the previous twist stays in use')
         self.xi = np.array(xi, dtype=float)
         self.xi_time = t
         return None

@@ -10,18 +10,23 @@ velocity representations, Jacobians) come from
 """
 
 import math
+import signal
 import sys
+import threading
 import time
 
 from geometry_msgs.msg import Pose, PoseArray, Transform, Twist, TwistStamped
 from nav_msgs.msg import Odometry
 from planar_kinematics import world
 from planar_kinematics.chain import POINTS
+from planar_kinematics.inputs import TIME_JUMP_TOLERANCE
 from planar_kinematics.parameters import build_config, NODE_NAME, PARAMETERS
 from planar_kinematics.pipeline import (DROPPED, frame_ids, NON_FINITE, Pipeline, PUBLISHED,
-                                        STALE, WAITING)
+                                        STALE, STALE_JOINTS, WAITING)
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy
+from rclpy.clock import ClockChange, JumpThreshold
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
@@ -73,6 +78,12 @@ class KinematicsNode(Node):
             qos_overriding_options=QoSOverridingOptions.with_default_policies())
         self._reset_service = self.create_service(Trigger, 'odometry/reset',
                                                   self._on_odometry_reset)
+        # A /clock that goes back (use_sim_time) is seen before the next JointState.
+        self._jump_handle = self.get_clock().create_jump_callback(
+            JumpThreshold(min_forward=None,
+                          min_backward=Duration(seconds=-TIME_JUMP_TOLERANCE),
+                          on_clock_change=True),
+            post_callback=self._on_clock_jump)
         chain = self._config.chain
         self.get_logger().info(
             f'{chain.base} chain of {chain.N} links {list(chain.link_names)}, body frame '
@@ -141,12 +152,27 @@ class KinematicsNode(Node):
             self.get_logger().warning(text)
 
     def _time_of(self, stamp):
-        t = _seconds(stamp)
-        return t if t != 0.0 else self.get_clock().now().nanoseconds * 1e-9
+        """Return (seconds, stamp) of a header stamp; a zero stamp takes the node's clock."""
+        if stamp.sec == 0 and stamp.nanosec == 0:
+            now = self.get_clock().now()
+            return now.nanoseconds * 1e-9, now.to_msg()
+        return _seconds(stamp), stamp
+
+    def _on_clock_jump(self, jump):
+        """Reset the inputs and odometry when the clock goes back or changes source."""
+        now = self.get_clock().now().nanoseconds * 1e-9
+        self._pipeline.time_jumped(now)
+        if jump.clock_change in (ClockChange.ROS_TIME_ACTIVATED,
+                                 ClockChange.ROS_TIME_DEACTIVATED):
+            self.get_logger().warning(f'clock changed ({jump.clock_change.name}): inputs and '
+                                      'odometry reset')
+        else:
+            self.get_logger().warning(f'time jumped back by {-jump.delta.nanoseconds * 1e-9:.3f}'
+                                      ' s (clock): inputs and odometry reset')
 
     def _on_body_twist(self, msg):
         linear, angular = msg.twist.linear, msg.twist.angular
-        reason = self._pipeline.body_twist(self._time_of(msg.header.stamp),
+        reason = self._pipeline.body_twist(self._time_of(msg.header.stamp)[0],
                                            (linear.x, linear.y, angular.z))
         if reason is not None:
             self._warn('body_twist', f'body_twist dropped: {reason}')
@@ -157,16 +183,16 @@ class KinematicsNode(Node):
                 'uses only linear.x, linear.y and angular.z; the others are ignored')
 
     def _on_joint_state(self, msg):
-        stamp = msg.header.stamp
-        update = self._pipeline.joint_state(self._time_of(stamp), msg.name, msg.position,
-                                            msg.velocity)
+        t, stamp = self._time_of(msg.header.stamp)
+        update = self._pipeline.joint_state(t, msg.name, msg.position, msg.velocity)
+        if self._pipeline.jumped is not None:
+            self.get_logger().warning(f'time jumped back by {self._pipeline.jumped:.3f} s: '
+                                      'inputs and odometry reset')
         if update.world is not None and update.world.skipped is not None:
             self._warn('odometry', f'odometry: {update.world.skipped}')
         if update.outcome != PUBLISHED:
             self._warn_about(update)
             return
-        if stamp.sec == 0 and stamp.nanosec == 0:
-            stamp = self.get_clock().now().to_msg()
         links = update.links
         for publisher, message, point, i in self._link_topics:
             self._publish(publisher, message, stamp, links[point][i])
@@ -185,6 +211,9 @@ class KinematicsNode(Node):
         elif update.outcome == STALE:
             self._warn(STALE, f'{update.reason}: not publishing (set twist.assume_zero to '
                               'use zero)')
+        elif update.outcome == STALE_JOINTS:
+            self._warn(STALE_JOINTS, f'{update.reason}: not publishing (set '
+                                     'joint_states.hold_stale to hold their last values)')
         elif update.outcome == WAITING:
             self._warn(WAITING, update.reason)
 
@@ -382,16 +411,33 @@ def spin(node):
     Spin a node on the EventsExecutor until shutdown, SIGINT or SIGTERM.
 
     The EventsExecutor costs about half of the default executor per callback.
-    Its spin() stays in C++ and never sees SIGINT, so spin in bounded steps:
-    between two steps Python's signal handling (and rclpy's) gets to run.
+    Its spin() stays in C++ and never sees SIGINT, so spin in bounded steps.
+    In the main thread, SIGINT and SIGTERM only end the loop (they stay
+    ignored afterwards, while the caller tears down): rclpy's own handlers would
+    shut the context down under a running callback ("publisher's context is
+    invalid") or raise KeyboardInterrupt inside the executor's argument
+    conversion (a RuntimeError), so a signal would end in a traceback.
+    Returns normally after a signal.
     """
+    signalled = []
+    previous = {}
+    if threading.current_thread() is threading.main_thread():
+        for signum in (signal.SIGINT, signal.SIGTERM):
+            previous[signum] = signal.signal(signum, lambda signum, _: signalled.append(signum))
     executor = EventsExecutor(context=node.context)
     executor.add_node(node)
     try:
-        while node.context.ok() and not getattr(node, 'done', False):
+        while not signalled and node.context.ok() and not getattr(node, 'done', False):
             executor.spin_once(timeout_sec=SPIN_STEP)
+    except Exception:
+        if not (signalled or not node.context.ok()):
+            raise
+        # Shut down while a callback ran: the process is ending anyway.
     finally:
         executor.remove_node(node)
+        if not signalled:
+            for signum, handler in previous.items():
+                signal.signal(signum, handler)
 
 
 def run(make_node, name, args=None):

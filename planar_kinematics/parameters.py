@@ -53,6 +53,12 @@ PARAMETERS = {
     'joint_states.estimate_velocity': (True, 'bool: when a JointState has no velocity array, '
                                              'estimate r_dot by finite differences of '
                                              'consecutive stamped positions'),
+    'joint_states.timeout': (0.5, 'double, s, > 0: a chain joint whose last JointState is '
+                                  'older than this (header stamps, against the newest '
+                                  'JointState) is stale: the update is not published, or '
+                                  'see joint_states.hold_stale'),
+    'joint_states.hold_stale': (False, 'bool: use a stale joint with its last position and '
+                                       'zero rate instead of not publishing'),
     'publish.frames': (['medial'], 'string[]: which of proximal, medial, distal get a '
                                    'link_twists topic per link'),
     'frame_prefix': ('', 'string: prefix of every published frame id (multi-robot)'),
@@ -99,6 +105,8 @@ class Config:
     estimate_velocity: bool
     publish_frames: tuple
     frame_prefix: str
+    joint_timeout: float = 0.5
+    hold_stale: bool = False
     odometry_enabled: bool = False
     world_frame: str = 'odom'
     publish_link_poses: bool = False
@@ -218,6 +226,9 @@ def build_config(values):
     timeout = _number(values, 'twist.timeout')
     if timeout <= 0.0:
         raise ValueError(f'twist.timeout = {timeout}: must be positive (seconds)')
+    joint_timeout = _number(values, 'joint_states.timeout')
+    if joint_timeout <= 0.0:
+        raise ValueError(f'joint_states.timeout = {joint_timeout}: must be positive (seconds)')
     frames = _string_list(values, 'publish.frames') or []
     for k, point in enumerate(frames):
         if point not in POINTS:
@@ -250,6 +261,8 @@ def build_config(values):
         twist_timeout=timeout,
         assume_zero=_bool(values, 'twist.assume_zero'),
         estimate_velocity=_bool(values, 'joint_states.estimate_velocity'),
+        joint_timeout=joint_timeout,
+        hold_stale=_bool(values, 'joint_states.hold_stale'),
         publish_frames=tuple(frames),
         frame_prefix=prefix,
         odometry_enabled=odometry_enabled,

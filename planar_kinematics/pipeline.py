@@ -9,6 +9,14 @@ computes the twists (the single-configuration path, plain Python floats ready
 for messages) and, when the config enables them,
 :class:`~planar_kinematics.world.WorldOutputs` adds odometry, poses, Jacobians
 and re-expresses the twists for ``publish.representation``.
+
+Nothing non-finite leaves it: :func:`non_finite` checks every number of an
+update (twists, poses, odometry, Jacobians, aggregates, and whatever field is
+added to :class:`Update` or :class:`~planar_kinematics.world.Update` later)
+before :data:`PUBLISHED` is returned, and an update that fails is dropped
+whole, its JointState and the odometry step rolled back.  Stale joints
+(``joint_states.timeout``) and time jumps back
+(:data:`~planar_kinematics.inputs.TIME_JUMP_TOLERANCE`) are decided here too.
 """
 
 from collections import namedtuple
@@ -17,7 +25,7 @@ import math
 import numpy as np
 from planar_kinematics import world
 from planar_kinematics.chain import LinkFrames, POINTS
-from planar_kinematics.inputs import InputTracker
+from planar_kinematics.inputs import InputTracker, TIME_JUMP_TOLERANCE
 
 PUBLISHED = 'published'
 DROPPED = 'dropped'         # the JointState itself was bad
@@ -25,6 +33,7 @@ WAITING = 'waiting'         # some chain joint has no position or rate yet
 STALE = 'stale'             # mobile chain without a fresh body twist
 SKIPPED = 'skipped'         # the odometry skipped the stamp: no re-expressed twists
 NON_FINITE = 'non_finite'   # the kinematics gave inf or nan
+STALE_JOINTS = 'stale_joints'   # some chain joint older than joint_states.timeout
 
 Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'poses'])
 Update.__doc__ = (
@@ -36,10 +45,52 @@ Update.__doc__ = (
 _NOTHING = (None, None, None, None)   # links, beta, world, poses of an update not published
 
 
-def _finite(links, beta):
-    return all(math.isfinite(v) for v in beta) and all(
-        math.isfinite(v) for twists in links if twists is not None
-        for twist in twists for v in twist)
+def _all_finite(value):
+    """Return True when every number in value (nested tuples, lists, arrays) is finite."""
+    if value is None or isinstance(value, (str, bool, int)):
+        return True
+    if isinstance(value, float):
+        return math.isfinite(value)
+    if isinstance(value, np.ndarray):
+        return value.dtype.kind not in 'fc' or bool(np.isfinite(value).all())
+    if isinstance(value, (list, tuple)):
+        if value and type(value[0]) is float:
+            # One sum for a list of floats: inf or nan anywhere (or an overflow) shows.
+            try:
+                return math.isfinite(sum(value))
+            except TypeError:
+                pass
+        return all(_all_finite(v) for v in value)
+    return True
+
+
+def non_finite(update):
+    """
+    Return the dotted name of the first output of an update with a non-finite number.
+
+    Every field of :class:`Update` is walked, nested named tuples (the world
+    outputs, LinkFrames) by field name, so an output added to either is
+    checked without changing this function.  A huge sum counts as overflow.
+
+    :param update: :class:`Update`
+    :return: e.g. ``'world.pose'``, or None when every number is finite
+    """
+    for name, value in zip(update._fields, update):
+        if isinstance(value, tuple) and hasattr(value, '_fields'):
+            inner = non_finite(value)
+            if inner is not None:
+                return f'{name}.{inner}'
+        elif not _all_finite(value):
+            return name
+    return None
+
+
+def _describe(t, names, positions, velocities):
+    """Name the input of a dropped update for the warning (values of at most 8 joints)."""
+    values = ', '.join(f'{name}={float(p):.6g}' for name, p in list(zip(names, positions))[:8])
+    rates = ', '.join(f'{float(v):.6g}' for v in list(velocities)[:8])
+    return f'joint_states at {t:.9f} s ({values}' + (f'; velocities {rates}' if rates else '') \
+        + ')'
 
 
 class Pipeline:
@@ -57,10 +108,34 @@ class Pipeline:
         self.world = None
         if world.enabled(config):
             self.world = world.WorldOutputs(config, None if previous is None else previous.world)
+        # Seconds by which the last JointState jumped back (inputs and odometry were
+        # reset), else None.
+        self.jumped = None
 
     def body_twist(self, t, xi):
         """Take one body twist (v_x, v_y, omega) at t seconds; return None or why dropped."""
         return self.inputs.body_twist(t, xi)
+
+    def time_jumped(self, t):
+        """
+        Time went back to t seconds (a clock jump): forget the inputs after it, reset odometry.
+
+        Inputs stamped up to TIME_JUMP_TOLERANCE after t stay in use.
+        """
+        self.inputs.forget_after(t + TIME_JUMP_TOLERANCE)
+        if self.world is not None and self.world.odometry is not None:
+            self.world.odometry.reset()
+
+    def _odometry_state(self):
+        odometry = None if self.world is None else self.world.odometry
+        if odometry is None:
+            return None
+        return odometry, odometry.pose.copy(), odometry.stamp, odometry.xi
+
+    @staticmethod
+    def _restore_odometry(saved):
+        if saved is not None:
+            odometry, odometry.pose, odometry.stamp, odometry.xi = saved
 
     def joint_state(self, t, names, positions, velocities):
         """
@@ -69,14 +144,30 @@ class Pipeline:
         :param names: joint names
         :param positions: one per name
         :param velocities: one per name, or empty
-        :return: :class:`Update`
+        :return: :class:`Update`; when :data:`PUBLISHED`, every number in it is finite
         """
         config, inputs = self.config, self.inputs
+        self.jumped = None
         reason = inputs.joint_state(t, names, positions, velocities)
         if reason is not None:
             return Update(DROPPED, reason, *_NOTHING)
+        odometry = self._odometry_state()
+        if inputs.jumped is not None:
+            self.jumped = inputs.jumped
+            if odometry is not None:
+                odometry[0].reset()
         if not inputs.complete:
             return Update(WAITING, f'waiting for joint_states of {inputs.missing()}', *_NOTHING)
+        r_dot = inputs.r_dot
+        stale = inputs.stale(config.joint_timeout)
+        if stale:
+            if not config.hold_stale:
+                ages = ', '.join(f'{name} ({age:.3f} s old)' for name, age in stale)
+                return Update(STALE_JOINTS, f'stale joint_states of {ages}: older than '
+                                            f'joint_states.timeout = {config.joint_timeout} s',
+                              *_NOTHING)
+            r_dot = r_dot.copy()
+            r_dot[[inputs.joint_index[name] for name, _ in stale]] = 0.0
         xi = (0.0, 0.0, 0.0)
         if config.chain.mobile:
             xi = inputs.twist_at(t)
@@ -84,13 +175,29 @@ class Pipeline:
                 return Update(STALE, f'no body_twist within twist.timeout = '
                                      f'{config.twist_timeout} s', *_NOTHING)
             xi = xi.tolist()
+        try:
+            with np.errstate(all='ignore'):
+                update = self._compute(t, xi, r_dot)
+            bad = non_finite(update)
+        except (ArithmeticError, ValueError) as error:
+            # A domain error (sin(inf), rect(1, -inf)) is one more non-finite result.
+            bad = f'computation ({error})'
+        if bad is not None:
+            inputs.rollback()   # dropped whole: the next message starts from before it
+            self._restore_odometry(odometry)
+            self.jumped = None
+            return Update(NON_FINITE, f'{_describe(t, names, positions, velocities)}: the '
+                                      f'kinematics gave a non-finite {bad}; dropped',
+                          *_NOTHING)
+        return update
+
+    def _compute(self, t, xi, r_dot):
+        """Return the Update of the current inputs at time t, not yet checked."""
+        config, inputs = self.config, self.inputs
         r = inputs.r.tolist()
-        points, beta = config.body_frame.update(r, inputs.r_dot.tolist(), xi,
+        points, beta = config.body_frame.update(r, r_dot.tolist(), xi,
                                                 config.input_frame, config.publish_frames)
         links = LinkFrames(*(points.get(point) for point in POINTS))
-        if not _finite(links, beta):
-            inputs.rollback()   # dropped whole: the next message starts from before it
-            return Update(NON_FINITE, 'the kinematics gave a non-finite result', *_NOTHING)
         update = None
         if self.world is not None:
             update = self.world.update(

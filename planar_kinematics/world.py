@@ -77,7 +77,9 @@ class Odometry:
 
         The first stamp (and the first after a reset) only starts the
         integration.  A stamp that is not after the last one, or a non-finite
-        stamp or velocity, is skipped: the state is as if it never came.
+        stamp or velocity, is skipped: the state is as if it never came.  An
+        interval whose integration overflows is skipped and the integration
+        restarts at t from the last pose (else every later stamp would overflow).
 
         :param t: the update's time in seconds
         :param xi: beta's body velocity (v_x, v_y, omega) at t
@@ -93,9 +95,18 @@ class Odometry:
             if t <= self.stamp:
                 how = 'repeats' if t == self.stamp else 'is before'
                 return f'stamp {t:.9f} s {how} the last integrated one {self.stamp:.9f} s: skipped'
-            self.pose = integrate(self.pose, self.xi, t - self.stamp)
+            with np.errstate(all='ignore'):
+                pose = integrate(self.pose, self.xi, t - self.stamp)
+            if not np.all(np.isfinite(pose)):
+                # The held velocity over this interval overflows: later stamps would
+                # too, so skip the interval and restart the integration here.
+                held, dt = tuple(self.xi.tolist()), t - self.stamp
+                self.stamp, self.xi = t, xi
+                return (f'integrating {held} over {dt:.9g} s overflows: interval skipped, '
+                        'the integration restarts at this stamp')
             # Wrap so that theta stays small however long the robot turns.
-            self.pose[2] = math.remainder(self.pose[2], 2.0 * math.pi)
+            pose[2] = math.remainder(pose[2], 2.0 * math.pi)
+            self.pose = pose
         self.stamp, self.xi = t, xi
         return None
 

@@ -107,11 +107,12 @@ def test_non_finite_result_drops_the_joint_state_whole(tmp_path):
     model = Model(RP_ARM)
     times, r, r_dot, _ = smooth_inputs(2, 12, seed=6)
     bad = r_dot.copy()
-    bad[5] = [1e308, 1e308]   # finite input, but l * alpha_dot overflows to inf
+    bad[5] = [1e308, 1e308]   # finite input, but l * alpha_dot would overflow to inf
     source = write_bag(tmp_path / 'in', input_records(model, times, r, bad))
     result = run_tool(TOOL, '--params', RP_ARM, source, tmp_path / 'out')
     assert result.returncode == 0, result.stderr
-    assert 'skipped 1 joint state(s): the kinematics gave a non-finite result' in result.stdout
+    assert ('skipped 1 joint state(s): non-finite or huge (beyond +-1e+100) velocity of '
+            "['alpha', 'delta']") in result.stdout
     assert 'Warning' not in result.stderr, result.stderr
     check_outputs(model, tmp_path / 'out', times, r, r_dot, None,
                   indices=[k for k in range(12) if k != 5])
