@@ -12,12 +12,15 @@ velocity representations, Jacobians) come from
 import math
 import sys
 import time
+import traceback
 
 from geometry_msgs.msg import Pose, PoseArray, Transform, Twist, TwistStamped
 from nav_msgs.msg import Odometry
 from planar_kinematics import world
 from planar_kinematics.chain import POINTS
-from planar_kinematics.parameters import build_config, NODE_NAME, PARAMETERS
+from planar_kinematics.parameters import (applies, build_config, check_arguments,
+                                          no_section_message, NODE_NAME, parameter_type,
+                                          PARAMETERS, ros_arguments, unknown_parameters)
 from planar_kinematics.pipeline import (DROPPED, frame_ids, NON_FINITE, Pipeline, PUBLISHED,
                                         STALE, WAITING)
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
@@ -54,10 +57,7 @@ class KinematicsNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
-        for name, (default, description) in PARAMETERS.items():
-            # Dynamic typing lets [1, 2] stand for [1.0, 2.0]; build_config checks types.
-            self.declare_parameter(name, default, ParameterDescriptor(
-                description=description, dynamic_typing=True))
+        self._declare_parameters()
         self._last_warning = {}
         self._warned_components = False
         self._config = None
@@ -77,8 +77,36 @@ class KinematicsNode(Node):
         self.get_logger().info(
             f'{chain.base} chain of {chain.N} links {list(chain.link_names)}, body frame '
             f'{self._config.body_frame.kind}, publishing {len(self._link_topics)} link twists')
+        self._warn_unknown_parameters()
 
     # -- configuration ---------------------------------------------------
+
+    def _declare_parameters(self):
+        """
+        Declare PARAMETERS, each holding a value of its own type from the start.
+
+        Dynamic typing lets a value of a wrong type through to build_config, which
+        names the parameter; but a number where a double is expected is stored as
+        a double (1 -> 1.0, [1, 2] -> [1.0, 2.0], by a pre-set callback, so also
+        when set later), and a required or derived default is an empty value of
+        its type ([] for chain.link_masses: the lengths), never NOT_SET.
+        """
+        for name, (_, description) in PARAMETERS.items():
+            self.declare_parameter(name, None, ParameterDescriptor(
+                description=description, dynamic_typing=True), ignore_override=True)
+        self.add_pre_set_parameters_callback(_typed)
+        # rclpy's parameter overrides of this node (params files, -p, parameter_overrides);
+        # declare_parameter reads the same dict.
+        overrides = self._parameter_overrides
+        self.set_parameters([
+            overrides[name] if name in overrides else _default(name, default)
+            for name, (default, _) in PARAMETERS.items()])
+
+    def _warn_unknown_parameters(self):
+        """Warn once for every override of this node that names no declared parameter."""
+        declared = self.list_parameters([], 0).names
+        for text in unknown_parameters(self._parameter_overrides, declared):
+            self.get_logger().warning(text)
 
     def _parameter_values(self, changes=()):
         values = {name: self.get_parameter(name).value for name in PARAMETERS}
@@ -323,6 +351,42 @@ class KinematicsNode(Node):
         return response
 
 
+_ROS_TYPES = {'bool': Parameter.Type.BOOL, 'double': Parameter.Type.DOUBLE,
+              'string': Parameter.Type.STRING, 'double[]': Parameter.Type.DOUBLE_ARRAY,
+              'string[]': Parameter.Type.STRING_ARRAY}
+_ARRAYS = {Parameter.Type.BYTE_ARRAY, Parameter.Type.BOOL_ARRAY, Parameter.Type.INTEGER_ARRAY,
+           Parameter.Type.DOUBLE_ARRAY, Parameter.Type.STRING_ARRAY}
+
+
+def _default(name, default):
+    """Return a parameter's default as a typed Parameter (None: an empty list)."""
+    kind = _ROS_TYPES[parameter_type(name)]
+    return Parameter(name, kind, [] if default is None else default)
+
+
+def _typed(parameters):
+    """
+    Pre-set callback: numbers where doubles are expected become doubles.
+
+    An integer (list) for a double (list) parameter, and an empty list of any
+    type (or none: rcl gives ``[]`` in a params file as NOT_SET) for a list
+    parameter, are stored with the parameter's own type.  Anything else is left
+    for build_config to accept or name.
+    """
+    out = []
+    for p in parameters:
+        kind = parameter_type(p.name) if p.name in PARAMETERS else None
+        if kind == 'double' and p.type_ == Parameter.Type.INTEGER:
+            p = Parameter(p.name, Parameter.Type.DOUBLE, float(p.value))
+        elif kind == 'double[]' and p.type_ == Parameter.Type.INTEGER_ARRAY:
+            p = Parameter(p.name, Parameter.Type.DOUBLE_ARRAY, [float(v) for v in p.value])
+        elif kind is not None and kind.endswith('[]') and p.type_ in _ARRAYS and not len(
+                p.value):
+            p = Parameter(p.name, _ROS_TYPES[kind], [])
+        out.append(p)
+    return out
+
+
 def _set_pose(pose, p):
     """Set a geometry_msgs/Pose from (x, y, theta): a rotation about z."""
     pose.position.x, pose.position.y = p[0], p[1]
@@ -398,24 +462,47 @@ def run(make_node, name, args=None):
     """
     Run a node the Jazzy way: init, spin until done or shutdown, destroy, try_shutdown.
 
-    Ctrl-C and SIGTERM end it with status 0 and no traceback; a ValueError from
-    the node's constructor (invalid parameters) with one fatal log line and 1.
-    A node with a ``done`` attribute stops spinning when it becomes true.
+    Ctrl-C and SIGTERM end it with status 0 and no traceback.  Every user error
+    at start-up ends it with one fatal log line and status 1: a params file or
+    ``-p`` value rcl would refuse (checked before ``rclpy.init``, which would
+    print a traceback), params files with no section for the node (which keys
+    they have), a ValueError from the node's constructor (invalid parameters).
+    An exception while spinning is a bug, not a parameter error: its traceback
+    and status 1.  A node with a ``done`` attribute stops spinning when it
+    becomes true.
 
     :param make_node: the node class (or any callable returning a node)
-    :param name: the logger name of the fatal line
+    :param name: the node's name, also the logger name of the fatal line
     :return: the process exit status
     """
-    rclpy.init(args=args)
+    logger = rclpy.logging.get_logger(name)
+    arguments = ros_arguments(sys.argv if args is None else args)
+    try:
+        files = check_arguments(arguments)
+    except ValueError as error:
+        logger.fatal(str(error))
+        return 1
+    try:
+        rclpy.init(args=args)
+    except Exception as error:   # rcl's RCLError: what check_arguments did not foresee
+        logger.fatal(f'cannot start: {str(error).splitlines()[0]}')
+        return 1
     node, status = None, 0
     try:
-        node = make_node()
-        spin(node)
-    except ValueError as error:
-        rclpy.logging.get_logger(name).fatal(f'invalid parameters: {error}')
-        status = 1
+        try:
+            node = make_node()
+        except ValueError as error:
+            logger.fatal(_startup_error(error, name, arguments, files))
+            status = 1
+        else:
+            spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception as error:
+        traceback.print_exc()
+        logger.fatal(f'internal error (a bug, please report it with the input): '
+                     f'{type(error).__name__}: {error}')
+        status = 1
     finally:
         if node is not None:
             node.destroy_node()
@@ -423,8 +510,20 @@ def run(make_node, name, args=None):
     return status
 
 
+def _startup_error(error, name, arguments, files):
+    """Return the fatal line of a constructor's ValueError: a misplaced file, or the error."""
+    name = arguments.node_name or name
+    namespace = (arguments.namespace or '/').rstrip('/')
+    fqn = ('' if namespace.startswith('/') or not namespace else '/') + f'{namespace}/{name}'
+    if files and not any(applies(key, fqn) for _, sections in files for key, _ in sections):
+        return no_section_message([path for path, _ in files],
+                                  [key for _, sections in files for key, _ in sections],
+                                  name, fqn)
+    return f'invalid parameters: {error}'
+
+
 def main(args=None):
-    """Run kinematics_node until Ctrl-C or shutdown; exit 1 on invalid parameters."""
+    """Run kinematics_node until Ctrl-C or shutdown; exit 1 on a start-up error."""
     return run(KinematicsNode, NODE_NAME, args)
 
 

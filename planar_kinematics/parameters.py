@@ -2,14 +2,20 @@
 The node's parameters: their table, validation into a :class:`Config`, params files.
 
 Pure Python (no rclpy), so the node, the bag tool and the plot tool read a
-params file the same way.  Every check raises ``ValueError`` whose message
-starts with the parameter's name.
+params file the same way and give the same verdict on it: a file rcl would
+refuse (unreadable, invalid YAML, a list mixing types) is refused here with one
+line, a file with no section for the node says which sections it has, and a
+parameter that is not the node's is warned about with the closest name.  Every
+check raises ``ValueError`` whose message starts with the parameter's name (or
+the file's path).
 """
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+import difflib
 import math
 import re
+import sys
 
 from planar_kinematics.body_frame import BodyFrame
 from planar_kinematics.chain import Chain, POINTS
@@ -17,11 +23,17 @@ from planar_kinematics.world import REPRESENTATIONS
 import yaml
 
 NODE_NAME = 'planar_kinematics'
+# Parameters every rclpy node declares itself (not in PARAMETERS).
+ROS_NODE_PARAMETERS = ('use_sim_time', 'start_type_description_service')
+# Declared by rclpy for the subscriptions' QoS overrides (qos_overriding_options).
+QOS_OVERRIDES = 'qos_overrides.'
 INPUT_FRAMES = ('base', 'body')
 TOPIC_TOKEN = re.compile(r'^[A-Za-z_][A-Za-z0-9_]*$')
 
 # name -> (default, description).  A default of None marks a parameter that is
-# required or whose default is derived from others (the description says which).
+# required or whose default is derived from others (the description says which);
+# the node declares those with an empty value of their type ([] for a list).
+# Each description starts with the parameter's type (see parameter_type).
 PARAMETERS = {
     'chain.link_names': (None, 'string[], required: links 1..N, tail to head; used in topic '
                                'names and frame ids'),
@@ -86,6 +98,19 @@ PARAMETERS = {
 }
 
 
+_TYPE = re.compile(r'^(bool|double|string)(\[\d*\])?[,:]')
+
+
+def parameter_type(name):
+    """
+    Return the type of a parameter: bool, double, string, double[] or string[].
+
+    Read from the start of its description, so that the table states it once.
+    """
+    match = _TYPE.match(PARAMETERS[name][1])
+    return match.group(1) + ('[]' if match.group(2) else '')
+
+
 @dataclass(frozen=True)
 class Config:
     """A validated node configuration."""
@@ -137,7 +162,7 @@ def _list(values, name, required):
     # rclpy gives arrays as list or array.array (over the parameter services).
     value = values.get(name)
     is_list = isinstance(value, Sequence) and not isinstance(value, (str, bytes))
-    if value is None or (not required and is_list and len(value) == 0):
+    if value is None or (is_list and len(value) == 0):
         if required:
             raise ValueError(f'{name} is required ({PARAMETERS[name][1]})')
         return None
@@ -196,8 +221,12 @@ def build_config(values):
     :raises ValueError: whose message names the parameter and the problem
     """
     values = {**{name: default for name, (default, _) in PARAMETERS.items()}, **values}
+    link_names = _string_list(values, 'chain.link_names', required=True)
+    # First, so that a bad name is named rather than a consequence of it
+    # (e.g. chain.base_link not found among the names).
+    _topic_tokens('chain.link_names', link_names)
     chain = Chain.from_description(
-        link_names=_string_list(values, 'chain.link_names', required=True),
+        link_names=link_names,
         link_lengths=_number_list(values, 'chain.link_lengths', required=True),
         joint_names=_string_list(values, 'chain.joint_names', required=True) or [],
         joint_types=_string_list(values, 'chain.joint_types'),
@@ -205,7 +234,6 @@ def build_config(values):
         base=_string(values, 'chain.base'),
         base_link=_string(values, 'chain.base_link'),
         base_pose=_number_list(values, 'chain.base_pose', required=True))
-    _topic_tokens('chain.link_names', chain.link_names)
     body_frame = BodyFrame.from_description(
         chain,
         kind=_string(values, 'body_frame.type'),
@@ -261,6 +289,52 @@ def build_config(values):
         publish_aggregate=_bool(values, 'publish.aggregate'))
 
 
+class _Loader(yaml.SafeLoader):
+    """YAML as rcl reads it: ``1e3`` is a double (PyYAML's YAML 1.1 wants ``1.0e3``)."""
+
+
+_Loader.add_implicit_resolver(
+    'tag:yaml.org,2002:float',
+    re.compile(r'^[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)[eE][-+]?[0-9]+$'),
+    list('-+0123456789.'))
+
+_KINDS = ((bool, 'bool'), (int, 'integer'), (float, 'double'), (str, 'string'))
+
+
+def _kind(value):
+    return next((kind for cls, kind in _KINDS if isinstance(value, cls)), None)
+
+
+def check_value(name, value):
+    """
+    Refuse a parameter value that rcl refuses, with one line saying how to fix it.
+
+    :raises ValueError: for no value, a nested list or map in a list, or a list
+        whose elements are not all of one type
+    """
+    if value is None:
+        raise ValueError(f'{name} has no value: give one (rcl refuses an empty entry)')
+    if not isinstance(value, list):
+        return
+    kinds = [_kind(v) for v in value]
+    if None in kinds:
+        raise ValueError(f'{name} = {value!r}: the elements of a list must be numbers, '
+                         'strings or booleans')
+    if len(set(kinds)) > 1:
+        if set(kinds) == {'integer', 'double'}:
+            k = kinds.index('integer')
+            raise ValueError(f'{name} = {_yaml_list(value)}: write {value[k]}.0 for '
+                             f'{value[k]}: rcl needs all elements of a list to have one type')
+        raise ValueError(f'{name} = {_yaml_list(value)} mixes {kinds[0]} and '
+                         f'{next(k for k in kinds if k != kinds[0])} elements: rcl needs all '
+                         'elements of a list to have one type')
+
+
+def _yaml_list(value):
+    return '[' + ', '.join(str(v).lower() if isinstance(v, bool) else str(v)
+                           for v in value) + ']'
+
+
 def _flatten(tree, prefix=''):
     flat = {}
     for key, value in tree.items():
@@ -272,35 +346,198 @@ def _flatten(tree, prefix=''):
     return flat
 
 
+def read_params_file(path):
+    """
+    Read a ROS 2 params file and check it as rcl would at ``rclpy.init``.
+
+    :param path: a YAML file with ``<node>: ros__parameters: ...``
+    :return: list of (node key, parameter name -> value), in file order; a key
+        is absolute as rcl makes it (``/planar_kinematics``, ``/**``); nested
+        keys are namespaces
+    :raises ValueError: one line, naming the file and the problem
+    """
+    try:
+        with open(path, encoding='utf-8') as stream:
+            document = yaml.load(stream, Loader=_Loader)
+    except OSError as error:
+        raise ValueError(f'{path}: cannot read params file: '
+                         f'{error.strerror or error}') from None
+    except UnicodeDecodeError as error:
+        raise ValueError(f'{path}: cannot read params file: not UTF-8 text ({error.reason})'
+                         ) from None
+    except yaml.YAMLError as error:
+        mark = getattr(error, 'problem_mark', None)
+        where = f' at line {mark.line + 1}, column {mark.column + 1}' if mark else ''
+        problem = getattr(error, 'problem', None) or str(error).splitlines()[0]
+        raise ValueError(f'{path}: invalid YAML: {problem}{where}') from None
+    if document is None:
+        return []
+    if not isinstance(document, dict):
+        raise ValueError(f'{path}: not a ROS 2 params file: expected node names as keys, '
+                         f'e.g. "{NODE_NAME}: ros__parameters: ..."')
+    sections = []
+
+    def walk(tree, keys):
+        for key, value in tree.items():
+            if key == 'ros__parameters' and keys:
+                if not isinstance(value, dict):
+                    raise ValueError(f'{path}: {"/".join(keys)}: ros__parameters must be a '
+                                     'mapping of parameter names to values')
+                flat = _flatten(value)
+                for name, leaf in flat.items():
+                    try:
+                        check_value(name, leaf)
+                    except ValueError as error:
+                        raise ValueError(f'{path}: {error}') from None
+                node = '/'.join(str(k) for k in keys)
+                sections.append((node if node.startswith('/') else '/' + node, flat))
+            elif isinstance(value, dict):
+                walk(value, keys + [str(key)])
+            else:
+                raise ValueError(f'{path}: {"/".join(keys + [str(key)])}: expected '
+                                 '"<node name>: ros__parameters: ..." (a value before '
+                                 'ros__parameters)')
+    walk(document, [])
+    return sections
+
+
+def applies(key, fqn):
+    """
+    Return True when a params file's node key applies to a node.
+
+    As rcl/rclpy match: ``/*`` stands for one name token, ``/**`` for any number.
+
+    :param key: absolute node key of a params file (``/**``, ``/robot/*``)
+    :param fqn: the node's fully qualified name (``/planar_kinematics``)
+    """
+    pattern = re.escape(key).replace(r'/\*\*', r'(/\w+)*').replace(r'/\*', r'(/\w+)')
+    return re.fullmatch(pattern, fqn) is not None
+
+
+def no_section_message(paths, keys, node_name=NODE_NAME, fqn=None):
+    """Return the one line for params files none of whose sections applies to the node."""
+    fqn = fqn or '/' + node_name
+    found = ', '.join(f'"{k.lstrip("/") if k.count("/") == 1 and k != "/**" else k}:"'
+                      for k in keys) or 'none'
+    return (f'{", ".join(str(p) for p in paths)}: no section applies to this node (sections '
+            f'found: {found}); the node is named {node_name} ({fqn}): put its parameters '
+            f'under "{node_name}:" or "/**:", then "ros__parameters:"')
+
+
 def load_params_file(path, node_name=NODE_NAME):
     """
     Read a ROS 2 params file the way the node would see it.
 
-    Sections ``/**``, ``<node_name>`` and ``/<node_name>`` apply, in that order;
+    Every section whose key applies to ``/<node_name>`` (``/**``, ``<node_name>``,
+    ``/<node_name>``, wildcards) applies, later ones over earlier ones, as in rcl;
     nested keys become dotted names.
 
     :param path: a YAML file with ``<node>: ros__parameters: ...``
     :return: parameter name -> value
-    :raises ValueError: when the file is unreadable or has no section for the node
+    :raises ValueError: when the file is unreadable, one rcl would refuse, or one
+        with no section for the node
     """
-    try:
-        with open(path, encoding='utf-8') as stream:
-            document = yaml.safe_load(stream)
-    except (OSError, yaml.YAMLError) as error:
-        raise ValueError(f'{path}: cannot read params file: {error}') from None
-    if not isinstance(document, dict):
-        raise ValueError(f'{path}: not a ROS 2 params file (expected a mapping)')
+    sections = read_params_file(path)
+    fqn = '/' + node_name
     values, found = {}, False
-    for key in ('/**', node_name, '/' + node_name):
-        section = document.get(key)
-        if isinstance(section, dict) and isinstance(section.get('ros__parameters'), dict):
-            values.update(_flatten(section['ros__parameters']))
+    for key, flat in sections:
+        if applies(key, fqn):
+            values.update(flat)
             found = True
     if not found:
-        raise ValueError(f'{path}: no "/**" or "{node_name}" section with ros__parameters')
+        raise ValueError(no_section_message([path], [key for key, _ in sections], node_name))
     return values
 
 
-def config_from_file(path, node_name=NODE_NAME):
-    """Return the validated :class:`Config` of a params file."""
-    return build_config(load_params_file(path, node_name))
+def unknown_parameters(names, declared):
+    """
+    Return one warning per name that is not declared, naming the closest declared one.
+
+    :param names: parameter names given to the node (overrides, a params file)
+    :param declared: the node's declared parameter names
+    """
+    declared = sorted(declared)
+    warnings = []
+    for name in sorted(names):
+        if name in declared:
+            continue
+        close = difflib.get_close_matches(name, declared, n=1, cutoff=0.6)
+        hint = f'did you mean {close[0]}?' if close else f'{NODE_NAME} has no such parameter'
+        warnings.append(f'unknown parameter {name} is ignored: {hint}')
+    return warnings
+
+
+def _warn_on_stderr(text):
+    print(f'warning: {text}', file=sys.stderr)
+
+
+def config_from_file(path, node_name=NODE_NAME, warn=_warn_on_stderr):
+    """
+    Return the validated :class:`Config` of a params file.
+
+    :param warn: called with each warning (unknown parameters); default: stderr
+    """
+    values = load_params_file(path, node_name)
+    # The node declares its QoS override parameters itself; they do not concern the tools.
+    given = [name for name in values if not name.startswith(QOS_OVERRIDES)]
+    for text in unknown_parameters(given, list(PARAMETERS) + list(ROS_NODE_PARAMETERS)):
+        warn(text)
+    return build_config(values)
+
+
+@dataclass
+class RosArguments:
+    """What the ``--ros-args`` of a command line say about parameters and the node's name."""
+
+    params_files: list
+    parameters: list     # (name, value as YAML text) of each -p name:=value
+    node_name: str = None
+    namespace: str = None
+
+
+def ros_arguments(argv):
+    """
+    Return the :class:`RosArguments` of a command line, as rcl will read it.
+
+    Only ``--params-file``, ``-p``/``--param`` and the ``__node``/``__ns``
+    remappings matter here; everything else is left to rcl.
+    """
+    found = RosArguments([], [])
+    inside, words = False, iter(argv or ())
+    for word in words:
+        if word == '--ros-args':
+            inside = True
+        elif word == '--':
+            inside = False
+        elif inside and word == '--params-file':
+            found.params_files.append(next(words, ''))
+        elif inside and word in ('-p', '--param'):
+            name, _, value = next(words, '').partition(':=')
+            found.parameters.append((name.rpartition(':')[2], value))
+        elif inside and word in ('-r', '--remap'):
+            rule = next(words, '')
+            source, _, target = rule.partition(':=')
+            source = source.rpartition(':')[2] if source.count(':') else source
+            if source == '__node' or source == '__name':
+                found.node_name = target
+            elif source == '__ns':
+                found.namespace = target
+    return found
+
+
+def check_arguments(arguments):
+    """
+    Check the params files and ``-p`` values of a command line as rcl would.
+
+    :param arguments: :class:`RosArguments`
+    :return: the sections of each params file, (path, [(node key, values)])
+    :raises ValueError: one line, for what rcl would refuse with a traceback
+    """
+    files = [(path, read_params_file(path)) for path in arguments.params_files]
+    for name, text in arguments.parameters:
+        try:
+            value = yaml.load(text, Loader=_Loader)
+        except yaml.YAMLError:
+            continue   # rcl takes it as a string
+        check_value(name, value)
+    return files

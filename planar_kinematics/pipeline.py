@@ -76,7 +76,7 @@ class Pipeline:
         if reason is not None:
             return Update(DROPPED, reason, *_NOTHING)
         if not inputs.complete:
-            return Update(WAITING, f'waiting for joint_states of {inputs.missing()}', *_NOTHING)
+            return Update(WAITING, _waiting(inputs), *_NOTHING)
         xi = (0.0, 0.0, 0.0)
         if config.chain.mobile:
             xi = inputs.twist_at(t)
@@ -125,3 +125,13 @@ def frame_ids(config):
         reference = config.world_frame if config.odometry_enabled else beta
         return dict.fromkeys(links, reference), reference
     return links, beta
+
+
+def _waiting(inputs):
+    """Say which joints are missing; when they only lack rates, why the rates are missing."""
+    missing = inputs.missing()
+    text = f'waiting for joint_states of {missing}'
+    if all(inputs.has_r[inputs.joint_index[name]] for name in missing):
+        text += (': they have positions but no velocities; a second stamped JointState is '
+                 'needed to estimate the rates')
+    return text
