@@ -24,7 +24,8 @@ setup(
     maintainer_email='maintainers@planar-kinematics.example.org',
     description='Kinematics of planar articulated robots on SE(2), with a ROS 2 node.',
     license='BSD-3-Clause',
-    tests_require=['pytest'],
+    # Test dependencies: requirements-test.txt (tests_require is deprecated in setuptools).
+    extras_require={'test': ['pytest']},
     entry_points={
         'console_scripts': [
             'kinematics_node = planar_kinematics.node:main',

@@ -27,7 +27,7 @@ from geometry_msgs.msg import TwistStamped
 from planar_kinematics import bags
 from planar_kinematics.chain import POINTS
 from planar_kinematics.parameters import config_from_file, NODE_NAME
-from planar_kinematics.plotting import plot_run, plotted_topics
+from planar_kinematics.plotting import COMPONENTS, plot_run, plotted_topics
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
@@ -36,6 +36,7 @@ from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReli
 from rclpy.serialization import deserialize_message
 from rclpy.signals import SignalHandlerOptions
 from rosbags.rosbag2 import WriterError
+from sensor_msgs.msg import JointState
 
 PROG = 'planar_kinematics.demo'
 CONFIG_NAME = 'three_link_swimmer.yaml'
@@ -181,6 +182,7 @@ class Recorder(Node):
         self.counts = {}
         self.subscriptions_by_topic = {}
         self.first_joint_state = None
+        self.first_stamp = None   # s: header stamp of the first joint state
 
     def record(self, topic, type_name):
         """
@@ -209,6 +211,8 @@ class Recorder(Node):
             self.latest[topic] = data
             if topic == '/joint_states' and self.first_joint_state is None:
                 self.first_joint_state = now
+                stamp = deserialize_message(data, JointState).header.stamp
+                self.first_stamp = stamp.sec + 1e-9 * stamp.nanosec
         return record
 
     def node_publications(self, node_name):
@@ -222,15 +226,34 @@ class Recorder(Node):
 
     def twist(self, topic):
         """Return the latest (v_x, v_y, omega) received on ``topic``, or None."""
+        sample = self.sample(topic)
+        return None if sample is None else sample[1]
+
+    def sample(self, topic):
+        """
+        Return the latest sample on ``topic``: (time, (v_x, v_y, omega)), or None.
+
+        The time is the header stamp in seconds after the first joint state's.
+        """
         data = self.latest.get(topic)
         if data is None:
             return None
-        twist = deserialize_message(data, TwistStamped).twist
-        return twist.linear.x, twist.linear.y, twist.angular.z
+        message = deserialize_message(data, TwistStamped)
+        twist, stamp = message.twist, message.header.stamp
+        t = stamp.sec + 1e-9 * stamp.nanosec - (self.first_stamp or 0.0)
+        return t, (twist.linear.x, twist.linear.y, twist.angular.z)
 
 
 def _number(value):
     return '      -' if value is None else f'{value:+7.3f}'
+
+
+def _time(sample):
+    return '      -' if sample is None else f'{sample[0]:7.2f}'
+
+
+OMEGA = '\u03c9'
+UNITS = '(' + ', '.join(label for _, label in COMPONENTS) + ')'
 
 
 class LiveTable:
@@ -260,36 +283,65 @@ class LiveTable:
         return (f't = {t:5.2f} s of {self.duration:.2f} s (cycle {t / self.period:4.2f} of '
                 f'{self.duration / self.period:g})   twists received: {received}')
 
+    def _kind(self):
+        """Return what the numbers are: body velocities, or the representation chosen."""
+        representation = self.config.representation
+        return ('body velocities' if representation == 'body'
+                else f'{representation} velocities')
+
     def table(self):
-        """Return the lines of the table: one row per link, one column group per point."""
+        """
+        Return the lines of the table: one row per link, one column group per point.
+
+        A header names the frames and the components with their units; each row
+        ends with the time of the samples it shows (header stamp, s after the
+        first joint state).
+        """
         points = list(self.config.publish_frames)
         by_key = {(t.point, t.link): t.topic for t in self.topics}
-        cells = ' '.join(f'{"v_x":>7} {"v_y":>7} {"omega":>7}' for _ in points)
-        names = [f'{p:^23}' for p in points]
+        cells = ' '.join(f'{"v_x":>7} {"v_y":>7} {OMEGA:>7}' for _ in points)
+        names = [f'{p + " frames":^23}' for p in points]
         width = max(len(n) for n in self.config.chain.link_names + ('beta',)) + 2
         lines = [self._status(),
+                 f'{self._kind()} of the {", ".join(points)} frames and of beta, '
+                 f'{UNITS}; t: sample time [s]',
                  ' ' * width + ' '.join(names),
-                 f'{"link":<{width}}' + cells]
+                 f'{"link":<{width}}' + cells + f' {"t":>7}']
         for i, name in enumerate(self.config.chain.link_names):
-            row = []
+            row, first = [], None
             for point in points:
-                xi = self.recorder.twist(by_key[(POINTS.index(point), i)])
+                sample = self.recorder.sample(by_key[(POINTS.index(point), i)])
+                first = first or sample
+                xi = None if sample is None else sample[1]
                 row.append(' '.join(_number(v) for v in (xi or (None,) * 3)))
-            lines.append(f'{name:<{width}}' + ' '.join(row))
-        xi = self.recorder.twist(bags.BETA_TOPIC)
-        lines.append(f'{"beta":<{width}}' + ' '.join(_number(v) for v in (xi or (None,) * 3))
+            lines.append(f'{name:<{width}}' + ' '.join(row) + ' ' + _time(first))
+        sample = self.recorder.sample(bags.BETA_TOPIC)
+        xi = None if sample is None else sample[1]
+        beta = ' '.join(_number(v) for v in (xi or (None,) * 3))
+        lines.append(f'{"beta":<{width}}' + f'{beta:<{len(cells)}} ' + _time(sample)
                      + f'   ({self.config.body_frame.kind}, frame {self.config.body_frame_name})')
         return lines
 
+    def header(self):
+        """Return the header line of the plain output: frames, components, units."""
+        topics = plotted_topics(self.config)
+        point = next((t.point for t in topics if t.point is not None), None)
+        frames = f'{POINTS[point]} frames' if point is not None else 'no link frames'
+        return (f'{self._kind()}, {frames} and beta: <frame> v_x v_y {OMEGA} {UNITS}; '
+                'sample at: the stamp of the samples shown')
+
     def line(self):
-        """Return one plain line: beta and every plotted link frame."""
+        """Return one plain line: beta and every plotted link frame, with its sample time."""
         parts = []
         for topic in plotted_topics(self.config):
-            xi = self.recorder.twist(topic.topic)
+            sample = self.recorder.sample(topic.topic)
+            xi = None if sample is None else sample[1]
             label = 'beta' if topic.link is None else topic.frame_id
             parts.append(f'{label} ' + ' '.join(_number(v).strip() for v in
                                                 (xi or (None,) * 3)))
-        return self._status().split('   ')[0] + ' | ' + ' | '.join(parts)
+        sample = self.recorder.sample(bags.BETA_TOPIC)
+        return (self._status().split('   ')[0] + f' | sample at {_time(sample).strip()} s | '
+                + ' | '.join(parts))
 
     def refresh(self, force=False):
         """Redraw if it is time (or ``force``)."""
@@ -301,6 +353,8 @@ class LiveTable:
             started = self.recorder.latest.get(bags.BETA_TOPIC) is not None
             line = self.line() if started else None
             if line is not None and line != self._last_line:
+                if self._last_line is None:
+                    print(self.header(), file=self.stream)
                 print(line, file=self.stream, flush=True)
                 self._last_line = line
             return
@@ -437,8 +491,7 @@ def run(args, out=sys.stdout):
           f'{len(recorder.counts)} topics', file=out)
     try:
         plot_run(png_path, config, bags.read_run(bag_path, config), period=period,
-                 title=f'{chain.N}-link {chain.base} chain, serpenoid gait at '
-                 f'{args.frequency:g} Hz ({config_path.name})')
+                 title=f'{config_path.name}: serpenoid gait at {args.frequency:g} Hz')
     except (bags.BagError, ValueError) as error:
         raise DemoError(f'cannot plot {_relative(bag_path)}: {error}') from None
     latest = output_dir / 'latest'

@@ -92,10 +92,12 @@ class _Snapshots:
         self.spacing = width + max(0.6 * scale, 0.15 * width)
         self.arrow = max(0.3 * scale, 0.08 * width)
         margin = 0.05 * max(width, height) + 0.1 * scale
+        self.scale_bar = scale_bar_length(scale)
         self.x_range = (xs.min() - margin,
                         xs.max() + (len(indices) - 1) * self.spacing + margin)
         self.x_middle = 0.5 * (xs.min() + xs.max())
-        self.y_range = (ys.min() - margin, ys.max() + margin)
+        # Room below the chains for the length scale.
+        self.y_range = (ys.min() - margin - 0.25 * scale, ys.max() + margin)
 
     def aspect(self):
         """Return height / width of the drawing."""
@@ -132,6 +134,8 @@ class _Snapshots:
             ax.annotate(f't = {t:.2f} s', (dx + self.x_middle, self.y_range[1]),
                         xytext=(0, 3), textcoords='offset points', ha='center', va='bottom',
                         fontsize=9, annotation_clip=False)
+        self._draw_ends(ax)
+        self._draw_scale(ax)
         ax.set_xlim(*self.x_range)
         ax.set_ylim(*self.y_range)
         ax.set_aspect('equal', adjustable='box', anchor='S')
@@ -144,6 +148,45 @@ class _Snapshots:
         ax.set_title(f'configurations {where}', fontsize=10, pad=18)
 
 
+    def _draw_ends(self, ax):
+        """Mark the tail (f_1) and the head (h_N) of every snapshot; name them on the first."""
+        for j in range(len(self.times)):
+            dx = j * self.spacing
+            tail, head = self.f[j, 0, :2], self.h[j, -1, :2]
+            ax.plot(tail[0] + dx, tail[1], marker='s', markersize=5, color='0.2',
+                    markerfacecolor='white', linestyle='none')
+            ax.plot(head[0] + dx, head[1], marker='o', markersize=6, color='0.2',
+                    linestyle='none')
+            if j == 0:
+                for point, text in ((tail, 'tail'), (head, 'head')):
+                    ax.annotate(text, (point[0], point[1]), xytext=(0, -10),
+                                textcoords='offset points', ha='center', va='top',
+                                fontsize=8, color='0.2')
+
+    def _draw_scale(self, ax):
+        """Draw a length scale (a bar of a round length in metres) under the first snapshot."""
+        length = self.scale_bar
+        x0, y = self.x_range[0] + 0.02 * (self.x_range[1] - self.x_range[0]), (
+            self.y_range[0] + 0.08 * (self.y_range[1] - self.y_range[0]))
+        ax.plot([x0, x0 + length], [y, y], color='black', linewidth=2,
+                solid_capstyle='butt')
+        ax.annotate(f'{length:g} m', (x0 + length, y), xytext=(4, 0),
+                    textcoords='offset points', ha='left', va='center', fontsize=8)
+
+
+def scale_bar_length(scale):
+    """Return a round length (1, 2 or 5 times a power of ten) at most ``scale`` metres."""
+    power = 10.0 ** np.floor(np.log10(scale))
+    return float(max(m for m in (1.0, 2.0, 5.0) if m * power <= scale * (1 + 1e-12)) * power)
+
+
+def describe(config):
+    """Return a one-line description of a config's chain, for a title."""
+    chain = config.chain
+    return (f'{chain.N}-link {chain.base} chain [{", ".join(chain.link_names)}], body frame '
+            f'{config.body_frame.kind} ({config.body_frame_name})')
+
+
 def plot_run(path, config, run, period=None, snapshots=6, title=None, span=None):
     """
     Draw a run and save it as PNG.
@@ -153,7 +196,8 @@ def plot_run(path, config, run, period=None, snapshots=6, title=None, span=None)
     :param run: :class:`~planar_kinematics.bags.Run`; ``run.joints`` may be None
     :param period: gait period in seconds: the snapshots cover one period
     :param snapshots: how many configurations to draw
-    :param title: figure title
+    :param title: figure title (e.g. naming the bag and params file), above a line
+        describing the chain; None: that line only
     :param span: plot only the first ``span`` seconds (None: everything)
     :return: ``path``
     :raises ValueError: when the run has no twists and no joint states
@@ -215,7 +259,7 @@ def plot_run(path, config, run, period=None, snapshots=6, title=None, span=None)
         figure.legend(handles, labels, loc='outside right center', fontsize=8, frameon=False)
     else:
         axes[0].set_title('no twists in the bag', fontsize=10)
-    if title:
-        figure.suptitle(title, fontsize=11)
+    # Always name the chain, so that a figure says what it shows without its file name.
+    figure.suptitle(f'{title}\n{describe(config)}' if title else describe(config), fontsize=11)
     figure.savefig(path, dpi=100)
     return path
