@@ -69,7 +69,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     parser.add_argument('--force', action='store_true', help='build even when it imports')
     parser.add_argument('--prefix', default=sys.prefix,
-                        help='install prefix (default: this Python\'s, %(default)s)')
+                        help="install prefix (default: this Python's, %(default)s)")
     args = parser.parse_args(argv)
     missing = [tool for tool in ('cmake', 'cc', 'c++') if shutil.which(tool) is None]
     with tempfile.TemporaryDirectory(prefix='planar_kinematics_interfaces_') as work:

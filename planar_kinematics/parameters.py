@@ -105,7 +105,7 @@ PARAMETERS = {
                           'twists: odometry.world_frame -> beta with odometry.enabled, and '
                           'beta -> the frames tf.links names'),
     'tf.links': ('all', 'string: all (beta -> every published link frame), none, or a chain '
-                        'link name (beta -> that link\'s medial frame only: the URDF root '
+                        "link name (beta -> that link's medial frame only: the URDF root "
                         'link beside robot_state_publisher)'),
 }
 TF_ALL = 'all'
