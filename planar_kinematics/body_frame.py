@@ -30,7 +30,8 @@ from operator import mul
 import numpy as np
 
 from planar_kinematics import se2
-from planar_kinematics.chain import _finite_array, _heading_of_half, LinkFrames, POINTS
+from planar_kinematics.chain import _finite_array, LinkFrames, POINTS
+from planar_kinematics.kernels import heading_of_half
 
 LINK = 'link'
 CENTERED = 'centered'
@@ -150,7 +151,7 @@ class BodyFrame:
         :return: poses ``(..., 3)``
         """
         r = np.asarray(r, dtype=float)
-        theta, u, *frames = self.chain._planar(r)
+        theta, u, *frames = self.chain.kernels.planar(r)
         zero = np.zeros(theta.shape)
         z, angle, _, _ = self._beta(theta, u, frames, zero, zero, r)
         return np.stack([z.real, z.imag, angle], axis=-1)
@@ -163,9 +164,9 @@ class BodyFrame:
         """
         chain = self.chain
         r = np.asarray(r, dtype=float)
-        theta, u, *frames = chain._planar(r)
-        S_v, S_w = chain._screws(u, frames[0])
-        sign = chain._spatial_sign.T                                   # (n, N)
+        theta, u, *frames = chain.kernels.planar(r)
+        S_v, S_w = chain.kernels.screws(u, frames[0])
+        sign = chain.kernels.spatial_sign.T                                   # (n, N)
         V_v = S_v[..., chain.joint_link, None] * sign                  # (..., n, N)
         V_w = S_w[chain.joint_link, None] * sign
         z, angle, v_v, v_w = self._beta(theta[..., None, :], u[..., None, :],
@@ -223,8 +224,8 @@ class BodyFrame:
             # The fixed frame does not move: xi_b = 0 whatever beta does.
             return np.zeros(np.broadcast_shapes(np.shape(r)[:-1], np.shape(xi_beta)[:-1]) + (3,))
         r = np.asarray(r, dtype=float)
-        theta, u, *frames = self.chain._planar(r)
-        V_v, V_w = self.chain._spatial(u, frames[0], r_dot)
+        theta, u, *frames = self.chain.kernels.planar(r)
+        V_v, V_w = self.chain.kernels.spatial(u, frames[0], r_dot)
         beta = self._beta(theta, u, frames, V_v, V_w, r)
         xi_v, xi_w = _base_from_beta(beta, np.asarray(xi_beta, dtype=float))
         return np.stack(np.broadcast_arrays(xi_v.real, xi_v.imag, xi_w), axis=-1)
@@ -237,16 +238,16 @@ class BodyFrame:
         if self.kind == LINK or (self.kind == CENTERED and self.middle_joint is None):
             i, point = ((self.link, self.point) if self.kind == LINK
                         else (self.middle_link, 'medial'))
-            x = (POINTS.index(point) - 1) * self.chain._half_list[i]
+            x = (POINTS.index(point) - 1) * self.chain.kernels.half_list[i]
             zb, tb, wb = z[i] + e[i] * x, theta[i], omega[i]
             vb = v[i] + 1j * wb * x
         elif self.kind == CENTERED:
             k, j = self.middle_link, self.middle_joint
-            x = self.chain._half_list[k]
+            x = self.chain.kernels.half_list[k]
             zb, tb, wb = z[k] + e[k] * x, theta[k], omega[k]
             vb = v[k] + 1j * wb * x                             # h_k
             q, q_dot = 0.5 * r[j], 0.5 * r_dot[j]
-            if self.chain._revolute_list[j]:
+            if self.chain.kernels.revolute_list[j]:
                 vb *= complex(math.cos(q), -math.sin(q))
                 tb, wb = tb + q, wb + q_dot
             else:
@@ -300,7 +301,7 @@ class BodyFrame:
                 continue
             sign = 1j if point == 'distal' else -1j
             links[point] = [((v_i + sign * w_i * h_i).real, (v_i + sign * w_i * h_i).imag, w_i)
-                            for v_i, w_i, h_i in zip(v, omega, chain._half_list)]
+                            for v_i, w_i, h_i in zip(v, omega, chain.kernels.half_list)]
         return links, (vb.real, vb.imag, wb)
 
 
@@ -356,7 +357,7 @@ def body_velocities(body_frame, r, r_dot, xi=None, input_frame='base', points=PO
 
 
 class _Frames:
-    """The f, g, h positions (..., N) of :meth:`Chain._planar`, computed from i g when asked."""
+    """The f, g, h positions (..., N) of :meth:`Kernels.planar`, computed from i g when asked."""
 
     def __init__(self, chain, u, ig):
         self._chain, self._u, self._ig, self._frames = chain, u, ig, [None] * 3
@@ -369,20 +370,20 @@ class _Frames:
         if self._frames[k] is None:
             g = self._frames[1] = -1j * self._ig if self._frames[1] is None else self._frames[1]
             if k != 1:
-                self._frames[k] = g + (k - 1) * (self._chain._half * self._u)
+                self._frames[k] = g + (k - 1) * (self._chain.kernels.half * self._u)
         return self._frames[k]
 
 
 def _body_velocities(body_frame, r, r_dot, xi, input_frame, links, beta_out):
     """Fill links (f, g, h outputs (C, N, 3) or None) and beta_out (C, 3) for one chunk."""
     chain = body_frame.chain
-    theta = chain._half_angles(r)
-    u = _heading_of_half(np.tan(theta))
+    theta = chain.kernels.half_angles(r)
+    u = heading_of_half(np.tan(theta))
     theta *= 2.0
-    ig, screws = chain._i_medial(u, r)                        # i g, screws per unit rate
+    ig, screws = chain.kernels.i_medial(u, r)                        # i g, screws per unit rate
     # The sums of screws times rates over the joints between the base and each link.
-    V_v = chain._joint_sum(screws * r_dot)
-    V_w = chain._angular_rates(r_dot)
+    V_v = chain.kernels.joint_sum(screws * r_dot)
+    V_w = chain.kernels.angular_rates(r_dot)
     P = V_w * ig                                               # i omega g
     P += V_v                                                   # the medial points' velocities
     beta = body_frame._beta(theta, u, _Frames(chain, u, ig), V_v, V_w, r, P)
@@ -404,9 +405,9 @@ def _body_velocities(body_frame, r, r_dot, xi, input_frame, links, beta_out):
             if k == 1:
                 out[..., 1] = P.imag
             else:
-                np.multiply(V_w, (k - 1) * chain._half, out=out[..., 1])
+                np.multiply(V_w, (k - 1) * chain.kernels.half, out=out[..., 1])
                 out[..., 1] += P.imag
             out[..., 2] = V_w
-    e = _heading_of_half(np.tan(0.5 * angle))
+    e = heading_of_half(np.tan(0.5 * angle))
     v = np.conj(e) * (v_v + 1j * v_w * z)
     beta_out[..., 0], beta_out[..., 1], beta_out[..., 2] = v.real, v.imag, v_w

@@ -18,9 +18,15 @@ Conventions (Hatton & Choset, ch. 2):
 
 Indices in the API are 0-based (link 0 is the notes' link 1).  Arrays of joint
 values ``r`` have shape ``(..., n)``; link poses and twists ``(..., N, 3)``.
+
+This module is the description and the readable formulation in the notes'
+notation: :meth:`Chain.compose_frames` (forward kinematics by composition) and
+:meth:`Chain.jacobians` (the iterative Jacobians, eq. 2.37).  The fast paths
+(:meth:`Chain.forward_kinematics`, :meth:`Chain.body_velocities`,
+:meth:`Chain.propagate`) run on precomputed tables in
+:mod:`planar_kinematics.kernels`; property tests hold them equal.
 """
 
-from cmath import rect
 from collections import namedtuple
 import math
 import numbers
@@ -28,6 +34,7 @@ import numbers
 import numpy as np
 
 from planar_kinematics import se2
+from planar_kinematics.kernels import Kernels
 
 REVOLUTE = 'revolute'
 PRISMATIC = 'prismatic'
@@ -36,7 +43,6 @@ MOBILE = 'mobile'
 FIXED = 'fixed'
 BASES = (MOBILE, FIXED)
 POINTS = ('proximal', 'medial', 'distal')
-TRIANGLE_MAX_LINKS = 32
 
 LinkFrames = namedtuple('LinkFrames', ['f', 'g', 'h'])
 LinkFrames.__doc__ = 'Per-link proximal (f), medial (g) and distal (h) frames, each (..., N, 3).'
@@ -79,32 +85,6 @@ def _names(field, names, length=None):
     return names
 
 
-def heading(theta):
-    """
-    Return exp(i theta) = cos theta + i sin theta, elementwise.
-
-    By the half-angle tangent t = tan(theta / 2): cos = 2 / (1 + t^2) - 1 and
-    sin = t 2 / (1 + t^2), absolute error ~1e-16.  numpy's float64 cos and sin
-    (and complex exp) are not vectorised in current builds; tan is, so this
-    is several times faster on batches.
-
-    :param theta: angles ``(...)``
-    :return: unit complex numbers ``(...)``
-    """
-    return _heading_of_half(np.tan(0.5 * theta))
-
-
-def _heading_of_half(t):
-    """Return exp(i theta) from t = tan(theta / 2) (see :func:`heading`)."""
-    u = np.empty(np.shape(t), dtype=complex)
-    d = np.multiply(t, t, out=u.imag)
-    d += 1.0
-    np.divide(2.0, d, out=d)
-    np.subtract(d, 1.0, out=u.real)
-    d *= t
-    return u
-
-
 class Chain:
     """
     A serial chain of N rigid links in the plane.
@@ -131,67 +111,9 @@ class Chain:
         self.joint_link = np.arange(n) + (1 if self.mobile else 0)
         revolute = np.array([t == REVOLUTE for t in joint_types], dtype=float)
         self.revolute = revolute
-        # Per link: is its preceding joint revolute / prismatic (a link with none: 0).
-        incidence = np.zeros((n, N))
-        incidence[np.arange(n), self.joint_link] = 1.0
-        self._link_revolute = revolute @ incidence
-        self._link_prismatic = (1.0 - revolute) @ incidence
-        self._link_revolute_i = -1j * self._link_revolute   # revolute screw: v = -i p
-        # sign[i, j]: +1 or -1 when joint j lies between the base and link i.
-        reached = (self.joint_link[None, :] <= np.arange(N)[:, None]).astype(float)
-        if self.mobile:
-            reached = reached - (self.joint_link <= base_link)[None, :]
-        self._spatial_sign = reached
-        self._theta_0 = 0.0 if self.mobile else float(base_pose[2])
-        self._origin = 0.0 if self.mobile else complex(base_pose[0], base_pose[1])
-        self._half = 0.5 * link_lengths
-        # Cumulative sums relative to the base as one product with a triangle
-        # (a @ T)_i = sum_{k <= i} a_k - sum_{k <= b} a_k; only for short chains,
-        # so that the cost stays linear in N.
-        self._triangle = self._triangle_complex = None
-        if N <= TRIANGLE_MAX_LINKS:
-            T = np.triu(np.ones((N, N)))
-            if self.mobile:
-                T = T - T[:, [base_link]]
-            self._triangle, self._triangle_complex = T, T.astype(complex)
-        # For the batch body-velocity path: per-joint forms of the same sums.
-        # Joint j moves link joint_link[j] (a contiguous run of links), so a sum
-        # over joints of x_j times row joint_link[j] of the triangle is the
-        # cumulative sum relative to the base; the revolute angles, and the
-        # positions i g = i (sum_k (delta_k + l_k) u_k - l_i u_i / 2), relative to g_b,
-        # are products with constant matrices.
-        self._joints = slice(int(self.joint_link[0]) if n else 0,
-                             (int(self.joint_link[0]) if n else 0) + n)
-        self._prismatic_joints = np.flatnonzero(revolute == 0.0)
-        self._prismatic_links = self.joint_link[self._prismatic_joints]
-        # Screw times rate: r_dot_j (c_j u_j - rev_j i g_j), the revolute one -i f_j.
-        self._screw_u = (1.0 - revolute) + 0.5j * revolute * link_lengths[self.joint_link]
-        self._screw_g = -revolute
-        if self._triangle is not None:
-            Tj = T[self.joint_link]                                     # (n, N)
-            self._joint_triangle = Tj.astype(complex)
-            self._angle_matrix = revolute[:, None] * Tj
-            self._half_angle_matrix = 0.5 * self._angle_matrix
-            G = link_lengths[:, None] * T - np.diag(self._half)
-            if self.mobile:
-                G[base_link, :] += self._half[base_link]
-            # One product gives i g and the screws per unit rate, c_j u_j - rev_j i g_j.
-            iG = 1j * G
-            screws = -revolute * iG[:, self.joint_link]
-            screws[self.joint_link, np.arange(n)] += self._screw_u
-            self._ig_matrix = np.concatenate([iG, screws], axis=1)             # (N, N + n)
-            iP = 1j * Tj[self._prismatic_joints]
-            # A fixed chain's positions start at the origin of joint 1.
-            self._i_origin = np.concatenate([np.full(N, 1j * self._origin),
-                                             -revolute * 1j * self._origin])
-            self._ig_prismatic_matrix = np.concatenate(
-                [iP, -revolute * iP[:, self.joint_link]], axis=1)
-        # Plain-Python copies for propagate().
-        self._half_list = self._half.tolist()
-        self._ihalf_list = [1j * h for h in self._half_list]
-        self._revolute_list = [bool(x) for x in revolute]
-        self._base_heading = complex(math.cos(self._theta_0), math.sin(self._theta_0))
         self.n_columns = n + (3 if self.mobile else 0)
+        # The precomputed tables and fast paths (planar_kinematics.kernels).
+        self.kernels = Kernels(self)
 
     @classmethod
     def from_description(cls, link_names, link_lengths, joint_names, joint_types=None,
@@ -271,100 +193,51 @@ class Chain:
                    base, b, base_pose, modes)
 
     # -- forward kinematics ------------------------------------------------
-    #
-    # Internally a planar position is the complex number x + i y and a heading
-    # the unit complex u = exp(i theta): rotation is a product, which keeps the
-    # per-message path to a handful of vectorised numpy calls.
 
-    def _per_link(self, q):
-        """Return joint values (..., n) laid out per link (..., N): the link's preceding joint."""
-        if not self.mobile:
-            return q
-        return np.concatenate([np.zeros(q.shape[:-1] + (1,)), q], axis=-1)
+    def compose_frames(self, r):
+        """
+        Return the poses of every f_i, g_i, h_i by the notes' composition of link transforms.
 
-    def _relative_to_base(self, a):
-        """Return a (..., N) minus its base-link entry (mobile) or a itself (fixed)."""
-        if not self.mobile:
-            return a
-        return a - a[..., self.base_link:self.base_link + 1]
+        The readable formulation (the batch kernel :meth:`forward_kinematics`
+        gives the same poses): along a link g_i = f_i (l_i/2, 0, 0) and
+        h_i = f_i (l_i, 0, 0); across joint k, f_{k+1} = h_k (0, 0, alpha_k) or
+        h_k (delta_k, 0, 0), and towards the tail h_k = f_{k+1} (joint k)^-1.
 
-    def _cumulative(self, a):
-        """Return the cumulative sum of a (..., N) over links, relative to the base link."""
-        if self._triangle is None:
-            return self._relative_to_base(np.cumsum(a, axis=-1))
-        # One small matrix product does both, several times faster than
-        # numpy's cumsum along short rows.
-        return a @ (self._triangle_complex if a.dtype.kind == 'c' else self._triangle)
+        :param r: joint values ``(..., n)``
+        :return: :class:`LinkFrames` of poses, each ``(..., N, 3)``
+        """
+        r = np.asarray(r, dtype=float)
+        batch = r.shape[:-1]
+        f, g, h = ([None] * self.N for _ in range(3))
 
-    def _planar(self, r):
-        """Return (theta, u, f, g, h): angles, headings and complex positions (..., N)."""
-        q = self._per_link(r)
-        theta = self._cumulative(q * self._link_revolute)
-        if self._theta_0:
-            theta = theta + self._theta_0
-        u = heading(theta)
-        half_u = self._half * u
-        g = self._medial_positions(u, q, half_u)
-        return theta, u, g - half_u, g, g + half_u
+        def joint(j):
+            # The joint's relative pose: (0, 0, alpha_j) or (delta_j, 0, 0).
+            pose = np.zeros(batch + (3,))
+            pose[..., 2 if self.revolute[j] else 0] = r[..., j]
+            return pose
 
-    def _medial_positions(self, u, q, half_u):
-        """Return g (..., N) from headings u, per-link joint values q and l u / 2."""
-        # h_i = sum_{k <= i} (delta_k + l_k) u_k and g_i = h_i - l_i u_i / 2, relative to g_b.
-        g = self._cumulative((q * self._link_prismatic + self.link_lengths) * u) - half_u
+        def along(x):
+            return np.array([x, 0.0, 0.0])
+
+        def fill_link(i, f_i):
+            f[i] = f_i
+            g[i] = se2.compose(f_i, along(0.5 * self.link_lengths[i]))
+            h[i] = se2.compose(f_i, along(self.link_lengths[i]))
+
         if self.mobile:
-            return g + half_u[..., self.base_link:self.base_link + 1]
-        return g + self._origin
-
-    def _half_angles(self, r):
-        """Return theta / 2 (..., N) for joint values r (..., n)."""
-        if self._triangle is not None:
-            half = r @ self._half_angle_matrix
+            b = self.base_link
+            fill_link(b, np.broadcast_to(along(-0.5 * self.link_lengths[b]), batch + (3,)))
+            for i in range(b + 1, self.N):
+                fill_link(i, se2.compose(h[i - 1], joint(i - 1)))
+            for i in range(b - 1, -1, -1):
+                # h_i = f_{i+1} (joint i)^-1, then f_i = h_i (-l_i, 0, 0).
+                h_i = se2.compose(f[i + 1], se2.inverse(joint(i)))
+                fill_link(i, se2.compose(h_i, along(-self.link_lengths[i])))
         else:
-            half = 0.5 * self._cumulative(self._per_link(r) * self._link_revolute)
-        if self._theta_0:
-            half += 0.5 * self._theta_0
-        return half
-
-    def _i_medial(self, u, r):
-        """
-        Return (i g, screws) (..., N), (..., n) from headings u and joint values r.
-
-        i g: i times the medial positions; screws: joint j's screw per unit rate,
-        c_j u_j - rev_j i g_j (revolute: -i f_j, prismatic: u_j).
-        """
-        if self._triangle is None:
-            ig = 1j * self._medial_positions(u, self._per_link(r), self._half * u)
-            joints = self._joints
-            return ig, u[..., joints] * self._screw_u + ig[..., joints] * self._screw_g
-        x = u @ self._ig_matrix
-        p = self._prismatic_joints
-        x += (r[..., p] * u[..., self._prismatic_links]) @ self._ig_prismatic_matrix
-        if not self.mobile:
-            x += self._i_origin
-        return x[..., :self.N], x[..., self.N:]
-
-    def _joint_sum(self, x):
-        """Return the sum over joints j of x_j (..., n, complex) onto the links beyond j."""
-        if self._triangle is not None:
-            return x @ self._joint_triangle
-        return self._cumulative(self._per_link(x))
-
-    def _angular_rates(self, r_dot):
-        """Return each link's shape-induced angular velocity (..., N)."""
-        if self._triangle is not None:
-            return r_dot @ self._angle_matrix
-        return self._cumulative(self._per_link(r_dot) * self._link_revolute)
-
-    def _screws(self, u, f):
-        """Return each link's preceding-joint screw as (v complex, omega) (..., N)."""
-        return self._link_revolute_i * f + self._link_prismatic * u, self._link_revolute
-
-    def _spatial(self, u, f, r_dot):
-        """Return each link's shape-induced spatial velocity V_i as (v, omega) (..., N)."""
-        rates = self._per_link(np.asarray(r_dot, dtype=float))
-        V_w = self._cumulative(rates * self._link_revolute)
-        S_v, _ = self._screws(u, f)
-        return self._cumulative(S_v * rates), V_w
+            fill_link(0, se2.compose(self.base_pose, joint(0)))
+            for i in range(1, self.N):
+                fill_link(i, se2.compose(h[i - 1], joint(i)))
+        return LinkFrames(*(np.stack(x, axis=-2) for x in (f, g, h)))
 
     def forward_kinematics(self, r):
         """
@@ -375,7 +248,7 @@ class Chain:
         :param r: joint values ``(..., n)``
         :return: :class:`LinkFrames` of poses, each ``(..., N, 3)``
         """
-        theta, _, f, g, h = self._planar(np.asarray(r, dtype=float))
+        theta, _, f, g, h = self.kernels.planar(np.asarray(r, dtype=float))
         return LinkFrames(*(np.stack([p.real, p.imag, theta], axis=-1) for p in (f, g, h)))
 
     def joint_screws(self, frames):
@@ -389,7 +262,7 @@ class Chain:
         :param frames: :class:`LinkFrames` from :meth:`forward_kinematics`
         """
         f = frames.f
-        S_v, S_w = self._screws(np.exp(1j * f[..., 2]), f[..., 0] + 1j * f[..., 1])
+        S_v, S_w = self.kernels.screws(np.exp(1j * f[..., 2]), f[..., 0] + 1j * f[..., 1])
         return np.stack([S_v.real, S_v.imag, S_w + 0.0 * f[..., 2]], axis=-1)
 
     def spatial_jacobians(self, r, frames=None):
@@ -405,7 +278,8 @@ class Chain:
         """
         frames = self.forward_kinematics(r) if frames is None else frames
         screws = self.joint_screws(frames)[..., self.joint_link, :]   # (..., n, 3)
-        return np.swapaxes(screws, -1, -2)[..., None, :, :] * self._spatial_sign[:, None, :]
+        sign = self.kernels.spatial_sign[:, None, :]
+        return np.swapaxes(screws, -1, -2)[..., None, :, :] * sign
 
     def spatial_velocities(self, frames, r_dot):
         """
@@ -415,18 +289,10 @@ class Chain:
         :param r_dot: joint rates ``(..., n)``
         """
         f = frames.f
-        V_v, V_w = self._spatial(np.exp(1j * f[..., 2]), f[..., 0] + 1j * f[..., 1], r_dot)
+        V_v, V_w = self.kernels.spatial(np.exp(1j * f[..., 2]), f[..., 0] + 1j * f[..., 1], r_dot)
         return np.stack([V_v.real, V_v.imag, V_w + 0.0 * f[..., 2]], axis=-1)
 
     # -- body velocities -----------------------------------------------------
-
-    @staticmethod
-    def _body(u, p, W_v, W_w):
-        # Ad_p^-1 (W): the velocity of point p under the spatial twist W, turned into p.
-        v = np.conj(u) * (W_v + 1j * W_w * p)
-        xi = np.empty(v.shape + (3,))
-        xi[..., 0], xi[..., 1], xi[..., 2] = v.real, v.imag, W_w
-        return xi
 
     def body_velocities(self, r, r_dot, xi_b=None, points=POINTS):
         """
@@ -442,13 +308,14 @@ class Chain:
         :return: :class:`LinkFrames` of body velocities, each ``(..., N, 3)``, None
             for a point not asked for
         """
-        theta, u, *frames = self._planar(np.asarray(r, dtype=float))
-        W_v, W_w = self._spatial(u, frames[0], r_dot)
+        kernels = self.kernels
+        theta, u, *frames = kernels.planar(np.asarray(r, dtype=float))
+        W_v, W_w = kernels.spatial(u, frames[0], r_dot)
         if self.mobile:
             xi_b = np.asarray(xi_b, dtype=float)
             W_v = W_v + (xi_b[..., 0] + 1j * xi_b[..., 1])[..., None]
             W_w = W_w + xi_b[..., 2:3]
-        return LinkFrames(*(self._body(u, p, W_v, W_w) if point in points else None
+        return LinkFrames(*(kernels.body(u, p, W_v, W_w) if point in points else None
                             for point, p in zip(POINTS, frames)))
 
     def jacobians(self, r):
@@ -487,7 +354,7 @@ class Chain:
 
         def fill_link(i, known, J_known):
             # Frames on one rigid body: Ad^-1 of their constant relative pose.
-            offsets = {'f': 0.0, 'g': self._half[i], 'h': self.link_lengths[i]}
+            offsets = {'f': 0.0, 'g': 0.5 * self.link_lengths[i], 'h': self.link_lengths[i]}
             for name in 'fgh':
                 J._asdict()[name][..., i, :, :] = along(offsets[name] - offsets[known]) @ J_known
 
@@ -529,55 +396,7 @@ class Chain:
             of g_i (complex, base or fixed frame), angle theta_i, body velocity
             of g_i as linear part v_i (complex) and omega_i
         """
-        N, half, ihalf, revolute = self.N, self._half_list, self._ihalf_list, self._revolute_list
-        e, z, theta, v, omega = [1.0 + 0j] * N, [0j] * N, [0.0] * N, [0j] * N, [0.0] * N
-        if self.mobile:
-            b = self.base_link
-            w0 = float(xi_b[2])
-            v0 = v[b] = complex(xi_b[0], xi_b[1])
-            omega[b] = w0
-            # Distal: start at h_b; joint i - 1 precedes link i.
-            first, ee, zz, t = b + 1, 1.0 + 0j, complex(half[b]), 0.0
-            vv, w = v0 + w0 * ihalf[b], w0
-        else:
-            # The ground ends at "h_0" = base_pose, at rest; joint i precedes link i.
-            first, ee, zz, t, vv, w = 0, self._base_heading, self._origin, self._theta_0, 0j, 0.0
-        joint = -1 if self.mobile else 0
-        for i in range(first, N):
-            j = i + joint
-            q = r[j]
-            if revolute[j]:
-                c = rect(1.0, q)
-                w += r_dot[j]
-                vv, ee, t = vv * c.conjugate(), ee * c, t + q
-            else:
-                vv += r_dot[j] + w * q * 1j
-                zz += ee * q
-            hl, ihl = half[i], ihalf[i]
-            vv += w * ihl
-            zz += ee * hl
-            e[i], z[i], theta[i], v[i], omega[i] = ee, zz, t, vv, w
-            vv += w * ihl
-            zz += ee * hl
-        if self.mobile:
-            # Proximal: start at f_b; joint i joins link i to link i + 1; the steps run backwards.
-            ee, zz, t, vv, w = 1.0 + 0j, complex(-half[b]), 0.0, v0 - w0 * ihalf[b], w0
-            for i in range(b - 1, -1, -1):
-                q = r[i]
-                if revolute[i]:
-                    c = rect(1.0, q)
-                    w -= r_dot[i]
-                    vv, ee, t = vv * c, ee * c.conjugate(), t - q
-                else:
-                    vv -= r_dot[i] + w * q * 1j
-                    zz -= ee * q
-                hl, ihl = half[i], ihalf[i]
-                vv -= w * ihl
-                zz -= ee * hl
-                e[i], z[i], theta[i], v[i], omega[i] = ee, zz, t, vv, w
-                vv -= w * ihl
-                zz -= ee * hl
-        return e, z, theta, v, omega
+        return self.kernels.propagate(r, r_dot, xi_b)
 
     # -- shape modes -----------------------------------------------------------
 
