@@ -29,12 +29,15 @@ velocities to 1e-9 and aborts otherwise.
 Timings use ``time.perf_counter`` with the garbage collector disabled; every
 sample times a block of calls, the core and pinocchio samples are interleaved
 in one run, and the table reports medians over the samples in microseconds per
-update.  The last line is
-``core/pinocchio single N=10: <ratio>; batch M=1e4 N=10: <ratio>``.
+update.  With ``--load`` every core but one runs a busy process during the
+measurement (benchmarks/load.py), as on a robot computer running other nodes.
+The last line is
+``core/pinocchio single N=10: <ratio>; batch M=1e4 N=10: <ratio> (<load>)``.
 
 Run it from the package root with the project's environment::
 
     .venv/bin/python benchmarks/core_vs_pinocchio.py            # full run
+    .venv/bin/python benchmarks/core_vs_pinocchio.py --load     # beside busy cores
     .venv/bin/python benchmarks/core_vs_pinocchio.py --quick    # smoke test
 """
 
@@ -51,6 +54,9 @@ import pinocchio as pin
 import planar_kinematics
 from planar_kinematics.body_frame import body_velocities, BodyFrame
 from planar_kinematics.chain import Chain, POINTS
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from load import busy_cores, busy_count, describe  # noqa: E402, I100
 
 SIZES = (3, 10, 30)
 MEDIAL = ('medial',)
@@ -239,14 +245,23 @@ def main(argv=None):
     parser.add_argument('--quick', action='store_true',
                         help='few repetitions and M = 200 (smoke test)')
     parser.add_argument('--seed', type=int, default=0)
+    parser.add_argument('--load', action='store_true',
+                        help='measure beside one busy process per core but one')
     args = parser.parse_args(argv)
+    with busy_cores(busy_count() if args.load else 0) as load:
+        return measure(args, load)
+
+
+def measure(args, load):
+    """Measure with ``load`` busy processes running; print the table and summary."""
     if args.quick:
         M, single_samples, single_calls, batch_samples, verify_count = 200, 5, 20, 3, 3
     else:
         M, single_samples, single_calls, batch_samples, verify_count = 10_000, 301, 50, 11, 20
     rng = np.random.default_rng(args.seed)
     print(f'pinocchio {pin.__version__}, numpy {np.__version__}, python '
-          f'{sys.version.split()[0]}; mobile all-revolute chains, com_mean body frame')
+          f'{sys.version.split()[0]}; mobile all-revolute chains, com_mean body frame; '
+          f'{describe(load)}')
     print(f'core: {pathlib.Path(planar_kinematics.__file__).parent}')
     print(f'single: median of {single_samples} samples x {single_calls} calls; '
           f'batch: M = {M}, median of {batch_samples} samples')
@@ -293,7 +308,8 @@ def main(argv=None):
           f'batch <= {BATCH_TARGET:g} ({"met" if batch_ratio <= BATCH_TARGET else "MISSED"})')
     if args.quick:
         print(f'--quick: M = {M}, few repetitions; the figures are not meaningful')
-    print(f'core/pinocchio single N=10: {single_ratio:.2f}; batch M=1e4 N=10: {batch_ratio:.2f}')
+    print(f'core/pinocchio single N=10: {single_ratio:.2f}; batch M=1e4 N=10: {batch_ratio:.2f} '
+          f'({describe(load)})')
     return 0
 
 

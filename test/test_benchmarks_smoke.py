@@ -32,11 +32,16 @@ def run_quick(script, *args):
     return lines
 
 
-def test_core_vs_pinocchio_quick():
+LOAD = r'\((idle|loaded \(\d+ busy process(es)?\))\)'
+
+
+@pytest.mark.parametrize('load', [(), ('--load',)], ids=['idle', 'loaded'])
+def test_core_vs_pinocchio_quick(load):
     pytest.importorskip('pinocchio')
-    lines = run_quick('core_vs_pinocchio.py')
-    pattern = rf'core/pinocchio single N=10: {RATIO}; batch M=1e4 N=10: {RATIO}'
+    lines = run_quick('core_vs_pinocchio.py', '--quick', *load)
+    pattern = rf'core/pinocchio single N=10: {RATIO}; batch M=1e4 N=10: {RATIO} {LOAD}'
     assert re.fullmatch(pattern, lines[-1]), lines[-1]
+    assert ('loaded (' in lines[-1]) == bool(load)
 
 
 def test_scaling_quick():
