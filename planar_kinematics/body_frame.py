@@ -254,9 +254,9 @@ class BodyFrame:
                 zb += e[k] * q
         else:
             w = self._weight_list
-            zb, tb, wb = sum(map(mul, w, z)), sum(map(mul, w, theta)), sum(map(mul, w, omega))
+            zb, tb, wb = _sum(map(mul, w, z)), _sum(map(mul, w, theta)), _sum(map(mul, w, omega))
             # beta_dot is the weighted mean of the medial frames' velocities e_i v_i.
-            vb = sum(map(mul, w, map(mul, e, v))) * rect(1.0, -tb)
+            vb = _sum(map(mul, w, map(mul, e, v))) * rect(1.0, -tb)
         if self.has_offset:
             ox, oy, ot = self._offset_list
             o = complex(ox, oy)
@@ -302,6 +302,20 @@ class BodyFrame:
             links[point] = [((v_i + sign * w_i * h_i).real, (v_i + sign * w_i * h_i).imag, w_i)
                             for v_i, w_i, h_i in zip(v, omega, chain._half_list)]
         return links, (vb.real, vb.imag, wb)
+
+
+def _sum(terms):
+    """
+    Return 0 + t_0 + t_1 + ... added from the left.
+
+    Not the builtin sum, whose rounding depends on the Python version (3.12
+    compensates sums of floats): the bag tool's batch (planar_kinematics.lockstep)
+    repeats these additions and must give the same bits.
+    """
+    total = 0.0
+    for term in terms:
+        total += term
+    return total
 
 
 def _base_from_beta(beta, xi_beta):
