@@ -12,6 +12,7 @@ into it, so the node allocates nothing per update.
 from collections import namedtuple
 import math
 
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Pose, PoseArray, Transform, TransformStamped, Twist
 from nav_msgs.msg import Odometry
 from planar_kinematics import world
@@ -260,3 +261,20 @@ def fill_tf(output, stamp, pose, poses):
             transforms.append(transform)
     output.message.transforms = transforms
     return output.message if transforms else None
+
+
+# -- /diagnostics (diagnostics.enabled) --------------------------------------
+
+def diagnostic_array(stamp, name, hardware_id, report):
+    """
+    Return the DiagnosticArray of one :class:`~planar_kinematics.diagnostics.Report`.
+
+    :param name: the status name, ``<node name>: <what>`` as diagnostic_updater names them
+    :param hardware_id: the robot or device, may be empty
+    """
+    status = DiagnosticStatus(level=bytes([report.level]), name=name, message=report.message,
+                              hardware_id=hardware_id,
+                              values=[KeyValue(key=k, value=v) for k, v in report.values])
+    message = DiagnosticArray(status=[status])
+    message.header.stamp = stamp
+    return message

@@ -16,9 +16,11 @@ import threading
 import time
 import traceback
 
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped
 from planar_kinematics import messages
 from planar_kinematics.chain import POINTS
+from planar_kinematics.diagnostics import Health
 from planar_kinematics.inputs import TIME_JUMP_TOLERANCE
 from planar_kinematics.parameters import (applies, build_config, check_arguments,
                                           no_section_message, NODE_NAME, parameter_type,
@@ -27,7 +29,7 @@ from planar_kinematics.pipeline import (DROPPED, frame_ids, NON_FINITE, Pipeline
                                         STALE, STALE_JOINTS, WAITING)
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy
-from rclpy.clock import ClockChange, JumpThreshold
+from rclpy.clock import Clock, ClockChange, ClockType, JumpThreshold
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
@@ -47,6 +49,7 @@ OUTPUT_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
 TF_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=100,
                     reliability=QoSReliabilityPolicy.RELIABLE,
                     durability=QoSDurabilityPolicy.VOLATILE)
+DIAGNOSTICS_PERIOD = 1.0  # s between two /diagnostics, on the steady clock
 WARN_PERIOD = 2.0  # seconds between two warnings of one kind
 SPIN_STEP = 0.2  # seconds: longest wait before a signal is noticed
 
@@ -70,6 +73,9 @@ class KinematicsNode(Node):
         self._world_outputs = {}
         self._aggregate = None
         self._tf = None
+        self._health = Health(time.monotonic())
+        self._sent = 0   # messages published by the current update
+        self._diagnostics = None
         self._apply(build_config(self._parameter_values()))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._joint_subscription = self.create_subscription(
@@ -168,6 +174,7 @@ class KinematicsNode(Node):
         self._apply_world(config)
         self._apply_aggregate(config)
         self._apply_tf(config)
+        self._apply_diagnostics(config)
         self._pipeline = Pipeline(config, previous=self._pipeline)
         self._config = config
 
@@ -202,6 +209,8 @@ class KinematicsNode(Node):
         linear, angular = msg.twist.linear, msg.twist.angular
         reason = self._pipeline.body_twist(self._time_of(msg.header.stamp)[0],
                                            (linear.x, linear.y, angular.z))
+        self._health.body_twist(time.monotonic(), None if reason is None
+                                else f'body_twist/{getattr(reason, "kind", "invalid")}')
         if reason is not None:
             self._warn('body_twist', f'body_twist dropped: {reason}')
         elif not self._warned_components and (linear.z or angular.x or angular.y):
@@ -212,7 +221,10 @@ class KinematicsNode(Node):
 
     def _on_joint_state(self, msg):
         t, stamp = self._time_of(msg.header.stamp)
+        start = time.perf_counter()
         update = self._pipeline.joint_state(t, msg.name, msg.position, msg.velocity)
+        self._health.joint_state(time.monotonic(), _not_published(update),
+                                 time.perf_counter() - start)
         if self._pipeline.jumped is not None:
             self.get_logger().warning(f'time jumped back by {self._pipeline.jumped:.3f} s: '
                                       'inputs and odometry reset')
@@ -231,6 +243,8 @@ class KinematicsNode(Node):
             self._publish_aggregate(stamp, update)
         if self._tf is not None:
             self._publish_tf(stamp, update)
+        self._health.published_message(time.monotonic(), t, self._sent)
+        self._sent = 0
 
     def _warn_about(self, update):
         if update.outcome == DROPPED:
@@ -247,10 +261,10 @@ class KinematicsNode(Node):
         elif update.outcome == WAITING:
             self._warn(WAITING, update.reason)
 
-    @staticmethod
-    def _publish(publisher, message, stamp, xi):
+    def _publish(self, publisher, message, stamp, xi):
         messages.fill_twist_stamped(message, stamp, xi)
         publisher.publish(message)
+        self._sent += 1
 
     # -- all link frames in one message (publish.aggregate) ----------------
 
@@ -271,6 +285,7 @@ class KinematicsNode(Node):
         slots = [(k, i) for _, _, k, i in self._link_topics]
         messages.fill_aggregate(message, stamp, slots, update.poses, update.links, update.beta)
         publisher.publish(message)
+        self._sent += 1
 
     # -- TF (tf.enabled) ------------------------------------------------------
 
@@ -301,6 +316,32 @@ class KinematicsNode(Node):
         message = messages.fill_tf(output, stamp, pose, update.poses)
         if message is not None:
             publisher.publish(message)
+            self._sent += 1
+
+    # -- /diagnostics (diagnostics.enabled) ----------------------------------
+
+    def _apply_diagnostics(self, config):
+        """Create or destroy the /diagnostics publisher and its 1 Hz steady-clock timer."""
+        self._health.configure(config.chain.mobile, config.joint_timeout, config.twist_timeout)
+        if not config.diagnostics_enabled:
+            if self._diagnostics is not None:
+                publisher, timer = self._diagnostics
+                self.destroy_timer(timer)
+                self.destroy_publisher(publisher)
+            self._diagnostics = None
+            return
+        if self._diagnostics is None:
+            # Steady: the report goes on when a simulated /clock stops, as it should then.
+            timer = self.create_timer(DIAGNOSTICS_PERIOD, self._on_diagnostics,
+                                      clock=Clock(clock_type=ClockType.STEADY_TIME))
+            self._diagnostics = (
+                self.create_publisher(DiagnosticArray, '/diagnostics', OUTPUT_QOS), timer)
+
+    def _on_diagnostics(self):
+        report = self._health.report(time.monotonic())
+        self._diagnostics[0].publish(messages.diagnostic_array(
+            self.get_clock().now().to_msg(), f'{self.get_name()}: kinematics',
+            self._config.frame_prefix.strip('/'), report))
 
     # -- world-frame outputs (planar_kinematics.world) ---------------------
 
@@ -326,16 +367,19 @@ class KinematicsNode(Node):
             publisher, message = outputs['odom']
             messages.fill_odometry(message, stamp, update.pose.tolist(), update.xi_beta.tolist())
             publisher.publish(message)
+            self._sent += 1
         for topic, poses in (('link_poses', update.links_beta),
                              ('link_poses/world', update.links_world)):
             if topic in outputs and poses is not None:
                 publisher, message = outputs[topic]
                 messages.fill_pose_array(message, stamp, poses.tolist())
                 publisher.publish(message)
+                self._sent += 1
         if 'markers' in outputs:
             publisher, message = outputs['markers']
             messages.fill_markers(message, stamp, update.links_beta.tolist())
             publisher.publish(message)
+            self._sent += 1
             messages.markers_published(message)
         if update.jacobians is not None:
             J_links, J_beta = update.jacobians
@@ -343,6 +387,7 @@ class KinematicsNode(Node):
                 J = J_beta if point is None else J_links[point][i]
                 message.data = J.ravel().tolist()
                 publisher.publish(message)
+                self._sent += 1
 
     def _on_odometry_reset(self, request, response):
         """Serve odometry/reset (std_srvs/Trigger): back to the identity."""
@@ -394,6 +439,15 @@ def _typed(parameters):
             p = Parameter(p.name, _ROS_TYPES[kind], [])
         out.append(p)
     return out
+
+
+def _not_published(update):
+    """Return None for a published update, else its kind for the diagnostics' counts."""
+    if update.outcome == PUBLISHED:
+        return None
+    if update.outcome == DROPPED:
+        return f'joint_states/{getattr(update.reason, "kind", "invalid")}'
+    return update.outcome
 
 
 def spin(node):

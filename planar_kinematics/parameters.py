@@ -107,6 +107,10 @@ PARAMETERS = {
     'tf.links': ('all', 'string: all (beta -> every published link frame), none, or a chain '
                         "link name (beta -> that link's medial frame only: the URDF root "
                         'link beside robot_state_publisher)'),
+    'diagnostics.enabled': (True, 'bool: publish /diagnostics (diagnostic_msgs/'
+                                  'DiagnosticArray) once a second: input rates, messages '
+                                  'published, dropped by kind, stale inputs, last output, '
+                                  'compute time; level OK, WARN or ERROR'),
 }
 TF_ALL = 'all'
 TF_NONE = 'none'
@@ -149,6 +153,7 @@ class Config:
     publish_aggregate: bool = False
     tf_enabled: bool = False
     tf_links: str = TF_ALL
+    diagnostics_enabled: bool = True
 
     def link_topics(self):
         """
@@ -338,7 +343,8 @@ def build_config(values):
         publish_jacobians=publish_jacobians,
         publish_aggregate=_bool(values, 'publish.aggregate'),
         tf_enabled=tf_enabled,
-        tf_links=tf_links)._checked_tf()
+        tf_links=tf_links,
+        diagnostics_enabled=_bool(values, 'diagnostics.enabled'))._checked_tf()
 
 
 def _tf_links(values, chain):
