@@ -50,6 +50,11 @@ def set_twist(twist, xi):
     twist.linear.x, twist.linear.y, twist.angular.z = xi
 
 
+def _rows(poses):
+    """Return (N, 3) poses as a list of rows, from a list or an array."""
+    return poses.tolist() if hasattr(poses, 'tolist') else poses
+
+
 def fill_twist_stamped(message, stamp, xi):
     """Write one update into a geometry_msgs/TwistStamped."""
     message.header.stamp = stamp
@@ -197,13 +202,13 @@ def fill_aggregate(message, stamp, slots, poses, links, beta):
     Write one update into an :func:`aggregate_message`.
 
     :param slots: (point index, link index) per published link frame, in order
-    :param poses: LinkFrames of (N, 3) poses relative to beta
+    :param poses: LinkFrames of (N, 3) poses relative to beta (arrays or lists of rows)
     :param links: LinkFrames of lists of (v_x, v_y, omega)
     :param beta: (v_x, v_y, omega) of beta
     """
     message.header.stamp = stamp
     point = message.points[0]
-    poses = [p.tolist() for p in poses]
+    poses = [_rows(p) for p in poses]
     for (k, i), transform, twist in zip(slots, point.transforms, point.velocities):
         set_transform(transform, poses[k][i])
         set_twist(twist, links[k][i])
@@ -246,7 +251,7 @@ def fill_tf(output, stamp, pose, poses):
 
     :param pose: beta's (x, y, theta) in the world frame, or None (no odometry
         this update: the world frame -> beta transform is left out)
-    :param poses: LinkFrames of (N, 3) poses relative to beta
+    :param poses: LinkFrames of (N, 3) poses relative to beta (arrays or lists of rows)
     """
     transforms = []
     if output.odom is not None and pose is not None:
@@ -254,7 +259,7 @@ def fill_tf(output, stamp, pose, poses):
         set_transform(output.odom.transform, pose)
         transforms.append(output.odom)
     if output.links:
-        poses = [None if p is None else p.tolist() for p in poses]
+        poses = [_rows(p) for p in poses]
         for transform, k, i in output.links:
             transform.header.stamp = stamp
             set_transform(transform.transform, poses[k][i])

@@ -40,7 +40,7 @@ Update.__doc__ = (
     'The outcome of one JointState.  When published: ``links`` a LinkFrames of lists of '
     '(v_x, v_y, omega) per link (None for points not published), ``beta`` the (v_x, v_y, '
     'omega) of beta, ``world`` the world.Update or None, ``poses`` (publish.aggregate or '
-    'tf.enabled) a LinkFrames of (N, 3) poses relative to beta or None.  Otherwise a '
+    'tf.enabled) a LinkFrames of lists of (x, y, theta) relative to beta per link, or None.  Otherwise a '
     '``reason`` (its ``kind``, where it has one, names the problem).')
 _NOTHING = (None, None, None, None)   # links, beta, world, poses of an update not published
 
@@ -212,13 +212,7 @@ class Pipeline:
                 beta = xi_beta.tolist()
         poses = None
         if config.publish_aggregate or config.tf_enabled:
-            poses = world.poses_in_beta(config.body_frame, inputs.r)
-            # TF and link_twists_all carry these numbers: checked before anything is published.
-            if not all(np.all(np.isfinite(p)) for p in poses) or (
-                    update is not None and update.pose is not None
-                    and not np.all(np.isfinite(update.pose))):
-                inputs.rollback()
-                return Update(NON_FINITE, 'the link poses gave a non-finite result', *_NOTHING)
+            poses = world.poses_in_beta_of(config.body_frame, r)
         return Update(PUBLISHED, None, links, beta, update, poses)
 
 

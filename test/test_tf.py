@@ -308,3 +308,42 @@ def test_tf_parameter_refusals(changes, words):
 def test_clashing_names_are_fine_with_tf_off():
     build_config(dict(SNAKE, **{'tf.enabled': False, 'frame_prefix': '',
                                 'chain.link_names': ['body', 'b', 'c', 'd']}))
+
+
+# -- the per-message poses TF is built from ------------------------------------------
+
+@pytest.mark.parametrize('seed', range(6))
+def test_poses_in_beta_of_equals_the_batch_path(seed):
+    """world.poses_in_beta_of (plain Python, one configuration) vs world.poses_in_beta."""
+    from planar_kinematics import world
+    rng = np.random.default_rng(seed)
+    n_links = int(rng.integers(1, 9))
+    fixed = bool(seed % 2)
+    n_joints = n_links if fixed else n_links - 1
+    names = [f'l{i}' for i in range(n_links)]
+    kind = ['com_mean', 'centered', 'link'][seed % 3]
+    params = {
+        'chain.link_names': names,
+        'chain.link_lengths': rng.uniform(0.2, 1.5, n_links).tolist(),
+        'chain.link_masses': rng.uniform(0.5, 2.0, n_links).tolist(),
+        'chain.joint_names': [f'j{k}' for k in range(n_joints)],
+        'chain.joint_types': rng.choice(['revolute', 'prismatic'], n_joints).tolist(),
+        'chain.base': 'fixed' if fixed else 'mobile',
+        'chain.base_pose': rng.uniform(-1.0, 1.0, 3).tolist(),
+        'body_frame.type': kind,
+        'body_frame.link': names[int(rng.integers(n_links))] if kind == 'link' else '',
+        'body_frame.point': str(rng.choice(['proximal', 'medial', 'distal'])),
+        'body_frame.offset': rng.uniform(-0.5, 0.5, 3).tolist(),
+    }
+    body_frame = build_config(params).body_frame
+    for _ in range(5):
+        r = rng.uniform(-3.0, 3.0, n_joints)
+        expected = world.poses_in_beta(body_frame, r)
+        got = world.poses_in_beta_of(body_frame, r.tolist())
+        for point in range(3):
+            g = np.array(got[point]).reshape(n_links, 3)
+            e = np.asarray(expected[point])
+            np.testing.assert_allclose(g[:, :2], e[:, :2], rtol=0, atol=1e-12)
+            # The same rotation: angles equal modulo 2 pi.
+            np.testing.assert_allclose(np.remainder(g[:, 2] - e[:, 2] + np.pi, 2 * np.pi),
+                                       np.pi, rtol=0, atol=1e-12)
