@@ -40,8 +40,8 @@ Update.__doc__ = (
     'The outcome of one JointState.  When published: ``links`` a LinkFrames of lists of '
     '(v_x, v_y, omega) per link (None for points not published), ``beta`` the (v_x, v_y, '
     'omega) of beta, ``world`` the world.Update or None, ``poses`` (publish.aggregate or '
-    'tf.enabled) a LinkFrames of lists of (x, y, theta) relative to beta per link, or None.  Otherwise a '
-    '``reason`` (its ``kind``, where it has one, names the problem).')
+    'tf.enabled) a LinkFrames of lists of (x, y, theta) relative to beta per link, or '
+    'None.  Otherwise a ``reason`` (its ``kind``, where it has one, names the problem).')
 _NOTHING = (None, None, None, None)   # links, beta, world, poses of an update not published
 
 
