@@ -73,6 +73,7 @@ class KinematicsNode(Node):
         self._world_outputs = {}
         self._aggregate = None
         self._tf = None
+        self._warned_tf = False
         self._health = Health(time.monotonic())
         self._sent = 0   # messages published by the current update
         self._diagnostics = None
@@ -295,7 +296,8 @@ class KinematicsNode(Node):
             config.tf_enabled and messages.TFMessage is not None) else None
         if output is not None and not (output.odom or output.links):
             output = None   # tf.links none without odometry: nothing to broadcast
-        if config.tf_enabled and messages.TFMessage is None:
+        if config.tf_enabled and messages.TFMessage is None and not self._warned_tf:
+            self._warned_tf = True   # once: later parameter changes do not repeat it
             self.get_logger().warning(
                 'tf.enabled = true but tf2_msgs is not installed: not broadcasting /tf '
                 '(a ROS install has it; without one, make venv builds it from interfaces/)')

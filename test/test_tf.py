@@ -274,6 +274,11 @@ def test_tf_without_tf2_msgs_says_so_once_and_runs_on(harness, monkeypatch):
     assert len(lines) == 1 and '\n' not in lines[0], lines
     assert 'tf.enabled' in lines[0] and 'not broadcasting /tf' in lines[0]
     assert publishers_of_tf(h) == 0
+    # A later parameter change does not repeat it.
+    assert all(r.successful for r in h.node.set_parameters([
+        Parameter('twist.timeout', value=500.0)]))
+    h.exchange(2.0)
+    assert len(h.probe.warnings('tf2_msgs')) == 1
 
 
 def test_tf_enabled_by_parameter_change(harness):
