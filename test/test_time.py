@@ -1,6 +1,8 @@
 """
-Time in the node (issue 9, points 5, 6, 7): use_sim_time with a /clock publisher,
-clock jumps, time jumps revealed by stamps, stale joints.
+Time in the node (issue 9, points 5, 6, 7): sim time, clock and stamp jumps, stale joints.
+
+use_sim_time with a /clock publisher, a stopped clock, a /clock that goes
+back, a stamp that jumps back, a driver that goes stale.
 
 One rclpy context per test (conftest), a KinematicsNode with
 ``parameter_overrides``, a probe and a /clock publisher on one executor spun
