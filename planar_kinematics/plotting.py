@@ -147,7 +147,6 @@ class _Snapshots:
                  if chain.mobile else 'in the fixed frame (triangle: joint 1)')
         ax.set_title(f'configurations {where}', fontsize=10, pad=18)
 
-
     def _draw_ends(self, ax):
         """Mark the tail (f_1) and the head (h_N) of every snapshot; name them on the first."""
         for j in range(len(self.times)):

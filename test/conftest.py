@@ -34,6 +34,7 @@ import time
 
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import TwistStamped
+from hypothesis import settings
 import numpy as np
 from planar_kinematics.body_frame import body_velocities, BodyFrame
 from planar_kinematics.chain import Chain
@@ -505,3 +506,27 @@ def ros_context():
         yield context
     finally:
         rclpy.try_shutdown(context=context)
+
+
+# -- hypothesis profiles -------------------------------------------------------------
+
+# fast (default): 50 fixed examples, the same on every run.  thorough: many more
+# examples from a fresh seed each run; a failure prints the falsifying example and
+# a @reproduce_failure(...) line that replays it (also --hypothesis-seed=N).
+# Chosen by PLANAR_KINEMATICS_HYPOTHESIS (fast or thorough);
+# PLANAR_KINEMATICS_HYPOTHESIS_EXAMPLES overrides the thorough count.
+HYPOTHESIS_PROFILE = os.environ.get('PLANAR_KINEMATICS_HYPOTHESIS', 'fast')
+settings.register_profile('fast', max_examples=50, derandomize=True, database=None)
+settings.register_profile(
+    'thorough', max_examples=int(os.environ.get('PLANAR_KINEMATICS_HYPOTHESIS_EXAMPLES', 1000)),
+    derandomize=False, database=None, print_blob=True)
+if HYPOTHESIS_PROFILE not in ('fast', 'thorough'):
+    raise pytest.UsageError(f'PLANAR_KINEMATICS_HYPOTHESIS={HYPOTHESIS_PROFILE!r}: '
+                            'use fast or thorough')
+settings.load_profile(HYPOTHESIS_PROFILE)
+
+
+def pytest_report_header(config):
+    """Name the hypothesis profile in pytest's header."""
+    return f'planar_kinematics hypothesis profile: {HYPOTHESIS_PROFILE} ' \
+           f'({settings.default.max_examples} examples per property)'

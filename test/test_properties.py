@@ -1,5 +1,5 @@
 """
-Property tests over random chains of 1 to 40 links (hypothesis, derandomized).
+Property tests over random chains of 1 to 40 links (hypothesis, profile from conftest).
 
 Every drawn chain has random lengths, masses, joint types, base link, mobile or
 fixed base and base pose; the properties are the defining ones: Jacobian
@@ -14,8 +14,9 @@ from planar_kinematics.chain import Chain
 
 import reference_kinematics as ref
 
-PROPERTY_SETTINGS = settings(max_examples=50, deadline=None, derandomize=True, database=None,
-                             suppress_health_check=[HealthCheck.too_slow])
+# max_examples, derandomize and database come from the hypothesis profile conftest
+# loads (PLANAR_KINEMATICS_HYPOTHESIS: fast, the default, or thorough).
+PROPERTY_SETTINGS = settings(deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 def _floats(low, high):

@@ -138,9 +138,8 @@ def test_exp_and_log_are_accurate_near_the_series_switch(t):
     # Unit forward speed while turning at rate t: exp = (sin t / t, (1 - cos t) / t, t),
     # the reference written with 1 - cos t = 2 sin^2(t / 2), which has no cancellation.
     # A relative check on the small lateral component sees errors that the absolute
-    # tolerances above cannot.  FAILS against the current core for 1e-4 <= |t| < ~1e-2:
-    # se2._v_coefficients evaluates (1 - cos t) / t directly above its 1e-4 series switch,
-    # which loses ~eps / t^2 relative (3e-9 at t = 1e-4, 1.6e-11 at t = 1e-3).
+    # tolerances above cannot: (1 - cos t) / t evaluated directly just above a series
+    # switch would lose ~eps / t^2 relative (3e-9 at t = 1e-4).
     a = np.sinc(t / np.pi)
     b = 2.0 * np.sin(t / 2) ** 2 / t if t else 0.0
     np.testing.assert_allclose(se2.exp([1.0, 0.0, t]), [a, b, t], rtol=1e-12, atol=1e-300)
