@@ -65,6 +65,12 @@ PARAMETERS = {
     'joint_states.estimate_velocity': (True, 'bool: when a JointState has no velocity array, '
                                              'estimate r_dot by finite differences of '
                                              'consecutive stamped positions'),
+    'joint_states.timeout': (0.5, 'double, s, > 0: a chain joint whose last JointState is '
+                                  'older than this (header stamps, against the newest '
+                                  'JointState) is stale: the update is not published, or '
+                                  'see joint_states.hold_stale'),
+    'joint_states.hold_stale': (False, 'bool: use a stale joint with its last position and '
+                                       'zero rate instead of not publishing'),
     'publish.frames': (['medial'], 'string[]: which of proximal, medial, distal get a '
                                    'link_twists topic per link'),
     'frame_prefix': ('', 'string: prefix of every published frame id (multi-robot)'),
@@ -95,7 +101,15 @@ PARAMETERS = {
                                  'joint_names = the published link frames and beta, '
                                  'velocities = their twists as on their own topics, '
                                  'transforms = their poses relative to beta'),
+    'tf.enabled': (False, 'bool: broadcast TF on /tf (tf2_msgs/TFMessage), stamped like the '
+                          'twists: odometry.world_frame -> beta with odometry.enabled, and '
+                          'beta -> the frames tf.links names'),
+    'tf.links': ('all', 'string: all (beta -> every published link frame), none, or a chain '
+                        "link name (beta -> that link's medial frame only: the URDF root "
+                        'link beside robot_state_publisher)'),
 }
+TF_ALL = 'all'
+TF_NONE = 'none'
 
 
 _TYPE = re.compile(r'^(bool|double|string)(\[\d*\])?[,:]')
@@ -124,6 +138,8 @@ class Config:
     estimate_velocity: bool
     publish_frames: tuple
     frame_prefix: str
+    joint_timeout: float = 0.5
+    hold_stale: bool = False
     odometry_enabled: bool = False
     world_frame: str = 'odom'
     publish_link_poses: bool = False
@@ -131,6 +147,8 @@ class Config:
     representation: str = 'body'
     publish_jacobians: bool = False
     publish_aggregate: bool = False
+    tf_enabled: bool = False
+    tf_links: str = TF_ALL
 
     def link_topics(self):
         """
@@ -142,6 +160,31 @@ class Config:
         return [(point, i, name if point == 'medial' else f'{name}_{point}')
                 for point in self.publish_frames
                 for i, name in enumerate(self.chain.link_names)]
+
+    def _checked_tf(self):
+        # TF needs one tree: no broadcast child may carry beta's or the world's frame id.
+        beta = self.frame_prefix + self.body_frame_name
+        for _, _, frame in self.tf_links_frames():
+            if self.frame_prefix + frame == beta:
+                raise ValueError(f'tf.enabled = true: link frame {frame!r} has the frame id of '
+                                 f'beta ({beta!r}); rename the link or body_frame.name')
+            if self.odometry_enabled and self.frame_prefix + frame == self.world_frame:
+                raise ValueError(f'tf.enabled = true: link frame {frame!r} has the frame id of '
+                                 f'odometry.world_frame ({self.world_frame!r})')
+        return self
+
+    def tf_links_frames(self):
+        """
+        Return (point, link index, frame name) of every frame broadcast under beta on /tf.
+
+        ``tf.links`` all: the published link frames; a link name: its medial frame;
+        none: nothing.
+        """
+        if not self.tf_enabled or self.tf_links == TF_NONE:
+            return []
+        if self.tf_links == TF_ALL:
+            return self.link_topics()
+        return [('medial', self.chain.link_names.index(self.tf_links), self.tf_links)]
 
 
 def _string(values, name):
@@ -246,6 +289,9 @@ def build_config(values):
     timeout = _number(values, 'twist.timeout')
     if timeout <= 0.0:
         raise ValueError(f'twist.timeout = {timeout}: must be positive (seconds)')
+    joint_timeout = _number(values, 'joint_states.timeout')
+    if joint_timeout <= 0.0:
+        raise ValueError(f'joint_states.timeout = {joint_timeout}: must be positive (seconds)')
     frames = _string_list(values, 'publish.frames') or []
     for k, point in enumerate(frames):
         if point not in POINTS:
@@ -270,6 +316,8 @@ def build_config(values):
     if publish_jacobians and 'medial' in frames and 'body_frame' in chain.link_names:
         raise ValueError("publish.jacobians = true: the link 'body_frame' would share the "
                          'topic jacobians/body_frame with beta')
+    tf_enabled = _bool(values, 'tf.enabled')
+    tf_links = _tf_links(values, chain)
     return Config(
         chain=chain,
         body_frame=body_frame,
@@ -278,6 +326,8 @@ def build_config(values):
         twist_timeout=timeout,
         assume_zero=_bool(values, 'twist.assume_zero'),
         estimate_velocity=_bool(values, 'joint_states.estimate_velocity'),
+        joint_timeout=joint_timeout,
+        hold_stale=_bool(values, 'joint_states.hold_stale'),
         publish_frames=tuple(frames),
         frame_prefix=prefix,
         odometry_enabled=odometry_enabled,
@@ -286,7 +336,17 @@ def build_config(values):
         publish_markers=_bool(values, 'publish.markers'),
         representation=_choice(values, 'publish.representation', REPRESENTATIONS),
         publish_jacobians=publish_jacobians,
-        publish_aggregate=_bool(values, 'publish.aggregate'))
+        publish_aggregate=_bool(values, 'publish.aggregate'),
+        tf_enabled=tf_enabled,
+        tf_links=tf_links)._checked_tf()
+
+
+def _tf_links(values, chain):
+    tf_links = _string(values, 'tf.links')
+    if tf_links not in (TF_ALL, TF_NONE) and tf_links not in chain.link_names:
+        raise ValueError(f'tf.links = {tf_links!r}: must be all, none or a link of '
+                         f'chain.link_names {list(chain.link_names)}')
+    return tf_links
 
 
 class _Loader(yaml.SafeLoader):
