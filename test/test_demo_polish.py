@@ -35,8 +35,8 @@ class FakeRecorder:
 
     def __init__(self, samples):
         self.samples = samples
-        self.counts = {topic: 1 for topic in samples}
-        self.latest = {topic: b'' for topic in samples}
+        self.counts = dict.fromkeys(samples, 1)
+        self.latest = dict.fromkeys(samples, b'')
         self.first_joint_state = 10_000_000_000
 
     def sample(self, topic):

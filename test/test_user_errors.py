@@ -9,8 +9,11 @@ issue's wording, not taken from the code.
 
 import os
 import re
+import select
+import signal
 import subprocess
 import sys
+import time
 
 from conftest import CONFIG_DIR, model, NODE_NAME, Probe, spin_until, stamp_msg
 import numpy as np
@@ -116,6 +119,17 @@ def test_unusable_params_file_one_line_status_one_same_verdict_as_tools(tmp_path
     assert plot == message
 
 
+def test_integer_lists_and_numbers_are_accepted_by_the_tools(tmp_path):
+    path = write_text(tmp_path / 'ints.yaml', swimmer_text(**{
+        'link_lengths: [1.0, 1.0, 1.0]': 'link_lengths: [1, 2, 1]', 'timeout: 0.5': 'timeout: 2'}))
+    config = config_from_file(path)
+    np.testing.assert_array_equal(config.chain.link_lengths, [1.0, 2.0, 1.0])
+    assert config.twist_timeout == 2.0
+    config = build_config(dict(THREE, **{'chain.base_pose': [0, 1, 0], 'chain.base': 'fixed',
+                                         'chain.joint_names': ['a', 'b', 'c']}))
+    np.testing.assert_array_equal(config.chain.base_pose, [0.0, 1.0, 0.0])
+
+
 def test_mixed_list_refused_by_the_tools_as_by_rcl(tmp_path):
     path = write_text(tmp_path / 'mixed.yaml', swimmer_text(**{
         'timeout: 0.5': 'timeout: 0.5\n    body_frame:\n      offset: [0, 0.5, 0]'}))
@@ -195,12 +209,19 @@ def test_unknown_parameter_warned_by_node_and_tool_alike(tmp_path):
                                env=_env(), stdin=subprocess.DEVNULL)
     lines = []
     try:
-        for line in process.stdout:
-            lines.append(line)
-            if 'timout' in line or len(lines) > 20:
-                break
+        # Read until the warning, the node's exit or a deadline (never block for good).
+        deadline = time.monotonic() + EXIT_TIMEOUT
+        while time.monotonic() < deadline and not any('timout' in x for x in lines):
+            ready, _, _ = select.select([process.stdout], [], [], 0.2)
+            if ready:
+                line = process.stdout.readline()
+                if not line:
+                    break
+                lines.append(line)
+            elif any('link twists' in x for x in lines) and time.monotonic() > deadline - 15:
+                break   # started 5 s ago and said nothing of the misspelt name
     finally:
-        process.send_signal(2)
+        process.send_signal(signal.SIGINT)
         try:
             process.wait(timeout=EXIT_TIMEOUT)
         except subprocess.TimeoutExpired:
