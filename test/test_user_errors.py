@@ -27,7 +27,8 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSReliabilityPolicy
 from rosgraph_msgs.msg import Clock
-from tools_support import BIN, REPO, run_tool
+from tools_support import (BIN, input_records, Model, REPO, run_tool, smooth_inputs,
+                           write_bag)
 import yaml
 
 SWIMMER = os.path.join(CONFIG_DIR, 'three_link_swimmer.yaml')
@@ -522,6 +523,31 @@ def test_readme_offline_commands_name_paths_that_exist_after_setup():
         assert path.name in ('planar_kinematics_bag', 'planar_kinematics_plot'), command
         # The tests run in the venv that make creates: its scripts are where README says.
         assert (BIN / path.name).is_file(), path
+
+
+@pytest.mark.ros
+def test_readme_offline_commands_run_as_written(tmp_path):
+    # A stand-in for the repository after `make demo`: its .venv, config and a
+    # demo_output/latest/bag (here a short swimmer run written by hand).
+    text = (REPO / 'README.md').read_text(encoding='utf-8')
+    section = text.split('## Offline: bags and plots', 1)[1].split('\n## ', 1)[0]
+    block = section.split('```bash', 1)[1].split('```', 1)[0]
+    commands = [line.split() for line in block.strip().splitlines()]
+    assert len(commands) == 2
+    (tmp_path / '.venv').mkdir()
+    (tmp_path / '.venv' / 'bin').symlink_to(BIN, target_is_directory=True)
+    (tmp_path / 'config').symlink_to(CONFIG_DIR, target_is_directory=True)
+    latest = tmp_path / 'demo_output' / 'run_1'
+    latest.mkdir(parents=True)
+    (tmp_path / 'demo_output' / 'latest').symlink_to('run_1', target_is_directory=True)
+    swimmer = Model(SWIMMER)
+    times, r, r_dot, xi = smooth_inputs(2, 30)
+    write_bag(latest / 'bag', input_records(swimmer, times, r, r_dot, xi))
+    for argv in commands:
+        result = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True,
+                                timeout=120, env=_env(), stdin=subprocess.DEVNULL)
+        assert result.returncode == 0, ' '.join(argv) + '\n' + result.stdout + result.stderr
+    assert (tmp_path / 'replayed_bag').is_dir() and (tmp_path / 'run.png').is_file()
 
 
 def test_readme_replays_the_bag_make_demo_leaves():
