@@ -10,14 +10,16 @@ message for the user.
 
 from collections import namedtuple
 import contextlib
+import copy
+import dataclasses
 import functools
-import math
 from pathlib import Path
-import sys
-import time
+import struct
 
 import numpy as np
-from planar_kinematics.chain import POINTS
+from planar_kinematics import world
+from planar_kinematics.chain import LinkFrames, POINTS
+from planar_kinematics.lockstep import Lockstep
 from planar_kinematics.pipeline import frame_ids, Pipeline, PUBLISHED
 from rosbags.rosbag2 import Reader, ReaderError, StoragePlugin, Writer, WriterError
 from rosbags.serde import SerdeError
@@ -27,6 +29,8 @@ JOINT_STATE = 'sensor_msgs/msg/JointState'
 TWIST_STAMPED = 'geometry_msgs/msg/TwistStamped'
 BETA_TOPIC = '/body_frame/twist'
 STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
+# Accepted joint states whose kinematics are computed at once by the bag tool.
+CHUNK = 1024
 
 OutputTopic = namedtuple('OutputTopic', ['topic', 'frame_id', 'point', 'link'])
 OutputTopic.__doc__ = ('One published twist: topic, frame id, point index into LinkFrames '
@@ -108,6 +112,51 @@ def twist_stamped(sec, nanosec, frame_id, xi):
             angular=vector(x=0.0, y=0.0, z=float(xi[2]))))
 
 
+class TwistTemplate:
+    """
+    The CDR bytes of the TwistStamped messages of one output topic, built a chunk at a time.
+
+    A message of one frame id has a constant length: encapsulation header,
+    stamp (int32 sec, uint32 nanosec), the frame id string, padding, then the
+    six doubles of the twist (CDR aligns them to 8 bytes from the end of the
+    encapsulation header).  Only the stamp, v_x, v_y and omega change, so the
+    bytes are a template with those fields filled in for all updates at once
+    (the same bytes as ``serialize_cdr`` of :func:`twist_stamped`, checked by
+    the tests).
+    """
+
+    def __init__(self, topic):
+        """Lay out the bytes of ``topic`` (an :class:`OutputTopic`)."""
+        self.point, self.link = topic.point, topic.link
+        frame = topic.frame_id.encode('utf-8') + b'\0'
+        head = b'\x00\x01\x00\x00' + bytes(8) + struct.pack('<I', len(frame)) + frame
+        offset = len(head) + (-(len(head) - 4) % 8)
+        self.size = offset + 48
+        self.template = np.frombuffer(head.ljust(self.size, b'\0'), dtype=np.uint8)
+        self.dtype = np.dtype({'names': ['sec', 'nanosec', 'twist'],
+                               'formats': ['<i4', '<u4', ('<f8', (6,))],
+                               'offsets': [4, 8, offset], 'itemsize': self.size})
+
+    def messages(self, sec, nanosec, xi):
+        """
+        Return the serialized messages of M updates.
+
+        :param sec: M header stamp seconds
+        :param nanosec: M header stamp nanoseconds
+        :param xi: (M, 3) twists (v_x, v_y, omega)
+        :return: list of M bytes
+        """
+        M, size = len(sec), self.size
+        raw = np.empty((M, size), dtype=np.uint8)
+        raw[:] = self.template
+        fields = raw.reshape(-1).view(self.dtype)
+        fields['sec'], fields['nanosec'] = sec, nanosec
+        twist = fields['twist']
+        twist[:, 0], twist[:, 1], twist[:, 5] = xi[:, 0], xi[:, 1], xi[:, 2]
+        data = raw.tobytes()
+        return [data[k:k + size] for k in range(0, M * size, size)]
+
+
 @contextlib.contextmanager
 def reading(path):
     """
@@ -179,41 +228,6 @@ def connections_of(reader, topic, msgtype, required=True, why=''):
     return found
 
 
-class Progress:
-    """A one-line progress bar on a stream, redrawn at most ten times a second."""
-
-    def __init__(self, total, label, stream=sys.stderr, enabled=True, width=30):
-        self.total = max(int(total), 1)
-        self.label = label
-        self.stream = stream
-        self.enabled = enabled
-        self.width = width
-        self._last = -math.inf
-        self._drawn = False
-
-    def update(self, done, force=False):
-        """Redraw with ``done`` of ``total`` items (throttled unless ``force``)."""
-        if not self.enabled:
-            return
-        now = time.monotonic()
-        if not force and now - self._last < 0.1:
-            return
-        self._last = now
-        fraction = min(done / self.total, 1.0)
-        filled = int(round(fraction * self.width))
-        self.stream.write(f'\r{self.label} [{"#" * filled}{"." * (self.width - filled)}] '
-                          f'{100 * fraction:3.0f}% {done}/{self.total}')
-        self.stream.flush()
-        self._drawn = True
-
-    def finish(self, done):
-        """Draw the final state and end the line."""
-        if self.enabled:
-            self.update(done, force=True)
-            self.stream.write('\n')
-            self.stream.flush()
-
-
 def input_connections(reader, config, joint_topic='/joint_states', twist_topic='/body_twist'):
     """
     Return the (joint state, body twist) connections a replay of ``config`` reads.
@@ -232,52 +246,254 @@ def input_connections(reader, config, joint_topic='/joint_states', twist_topic='
     return joints, twists
 
 
-def replay(reader, config, joint_topic='/joint_states', twist_topic='/body_twist',
-           progress=None, counts=None):
+def _time_of(stamp, timestamp):
+    """Return a message's time in seconds: its header stamp, or its bag time when zero."""
+    return stamp_seconds(stamp) if (stamp.sec or stamp.nanosec) else timestamp * 1e-9
+
+
+def replay_chunks(reader, config, joint_topic='/joint_states', twist_topic='/body_twist',
+                  progress=None, counts=None, chunk=CHUNK):
     """
-    Run the node's per-message computation over a bag's joint states and twists.
+    Run the node's per-message computation over a bag, giving the updates in chunks.
 
     Messages are taken in bag (receive) order, as the node would have received
     them; a message's time is its header stamp, or its bag time when the stamp
-    is zero (the node uses its clock then).
+    is zero (the node uses its clock then).  Every message goes through the
+    node's :class:`~planar_kinematics.pipeline.Pipeline` one by one; only the
+    kinematics of the accepted joint states is deferred and computed for up to
+    ``chunk`` of them at once by :class:`~planar_kinematics.lockstep.Lockstep`,
+    which gives the per-message path's numbers to the bit (see
+    :class:`_Batch`).  A config with world-frame outputs (odometry, a
+    representation other than body, ...) or publish.aggregate runs the
+    per-message pipeline throughout.
 
     :param reader: an open :class:`rosbags.rosbag2.Reader`
     :param config: :class:`~planar_kinematics.parameters.Config`
-    :param progress: a :class:`Progress` over the bag's messages, or None
-    :param counts: a dict to fill with ``joint_states``, ``body_twists`` and
-        ``outcomes`` / ``reasons`` (outcome -> count / first reason), or None
-    :return: iterator of (bag time ns, (sec, nanosec) stamp, LinkFrames of (N, 3), xi_beta)
-    :raises BagError: for a missing or mistyped topic
+    :param progress: a callable taking the number of messages read since its
+        last call, or None
+    :param counts: a dict to fill with ``joint_states``, ``body_twists``,
+        ``outcomes`` / ``reasons`` (outcome -> count / first reason) and
+        ``joint_names`` (every name the joint states carried), or None
+    :return: iterator of :class:`Chunk`
+    :raises BagError: for a missing or mistyped topic, or a bag whose joint
+        states never name some chain joint (the params file does not match it)
     """
     joints, twists = input_connections(reader, config, joint_topic, twist_topic)
     twist_ids = {c.id for c in twists}
-    pipeline = Pipeline(config)
     counts = {} if counts is None else counts
-    counts.update(joint_states=0, body_twists=0, outcomes={}, reasons={})
+    counts.update(joint_states=0, body_twists=0, outcomes={}, reasons={}, joint_names=set())
+    batch = _Batch(config, counts, chunk)
+    names_seen = counts['joint_names']
     done = 0
     for connection, timestamp, data in reader.messages(connections=joints + twists):
         done += 1
-        if progress is not None:
-            progress.update(done)
+        if progress is not None and done % 256 == 0:
+            progress(256)
         msg = deserialize(connection, timestamp, data)
         stamp = msg.header.stamp
-        t = stamp_seconds(stamp) if (stamp.sec or stamp.nanosec) else timestamp * 1e-9
+        t = _time_of(stamp, timestamp)
         if connection.id in twist_ids:
             counts['body_twists'] += 1
-            pipeline.body_twist(t, (msg.twist.linear.x, msg.twist.linear.y,
-                                    msg.twist.angular.z))
+            batch.body_twist(t, (msg.twist.linear.x, msg.twist.linear.y, msg.twist.angular.z))
             continue
         counts['joint_states'] += 1
-        update = pipeline.joint_state(t, list(msg.name), msg.position, msg.velocity)
-        counts['outcomes'][update.outcome] = counts['outcomes'].get(update.outcome, 0) + 1
-        if update.outcome != PUBLISHED:
-            counts['reasons'].setdefault(update.outcome, update.reason)
-            continue
-        sec_nanosec = (stamp.sec, stamp.nanosec) if (stamp.sec or stamp.nanosec) else split_ns(
+        names = list(msg.name)
+        names_seen.update(names)
+        stamp_pair = (stamp.sec, stamp.nanosec) if (stamp.sec or stamp.nanosec) else split_ns(
             timestamp)
-        yield timestamp, sec_nanosec, update.links, update.beta
+        yield from batch.joint_state(t, names, msg.position, msg.velocity, timestamp,
+                                     stamp_pair)
+    yield from batch.flush()
     if progress is not None:
-        progress.finish(done)
+        progress(done % 256)
+    check_joint_names(reader, config, names_seen, counts['joint_states'])
+
+
+def check_joint_names(reader, config, names_seen, joint_states):
+    """
+    Raise when a bag's joint states never name some chain joint: the wrong params file.
+
+    :raises BagError: naming the chain's joints and the bag's
+    """
+    absent = [name for name in config.chain.joint_names if name not in names_seen]
+    if joint_states and absent:
+        raise BagError(
+            f'{reader.path}: the params file does not match the bag: chain joints {absent} '
+            f"are in no joint state (the chain's joints: {list(config.chain.joint_names)}; "
+            f"the bag's: {sorted(names_seen)})")
+
+
+def replay(reader, config, joint_topic='/joint_states', twist_topic='/body_twist',
+           progress=None, counts=None):
+    """
+    Run :func:`replay_chunks` and give its updates one by one.
+
+    :return: iterator of (bag time ns, (sec, nanosec) stamp, LinkFrames of (N, 3), xi_beta)
+    """
+    for part in replay_chunks(reader, config, joint_topic, twist_topic, progress, counts):
+        for m, timestamp in enumerate(part.timestamps):
+            yield (timestamp, (part.sec[m], part.nanosec[m]),
+                   LinkFrames(*(None if x is None else x[m] for x in part.links)), part.beta[m])
+
+
+Chunk = namedtuple('Chunk', ['timestamps', 'sec', 'nanosec', 'links', 'beta'])
+Chunk.__doc__ = ('Consecutive published updates: bag times (ns), header stamps (sec, nanosec '
+                 'lists), a LinkFrames of (M, N, 3) twists (None for a point not published) '
+                 'and (M, 3) xi_beta.')
+
+
+class _Deferred:
+    """
+    Stands in for the body frame in the batch's pipeline: keeps the update's inputs.
+
+    Its placeholder twists are zeros, which the pipeline finds finite and
+    publishes; :class:`_Batch` replaces them by the lockstep kernel's, and sends
+    a row whose true result is not finite through the real pipeline again.
+    """
+
+    def __init__(self, body_frame):
+        self._body_frame = body_frame
+        self.calls = []
+        self._zeros = [(0.0, 0.0, 0.0)] * body_frame.chain.N
+
+    def update(self, r, r_dot, xi=(0.0, 0.0, 0.0), input_frame='base', points=POINTS):
+        """Record one update's inputs; return zero twists."""
+        self.calls.append((r, r_dot, xi))
+        return {point: self._zeros for point in points}, (0.0, 0.0, 0.0)
+
+    def __getattr__(self, name):
+        return getattr(self._body_frame, name)
+
+
+def batchable(config):
+    """Return True when the bag tool may batch ``config``'s kinematics (see replay_chunks)."""
+    return not (world.enabled(config) or config.publish_aggregate)
+
+
+class _Batch:
+    """
+    The pipeline over a bag, its accepted updates' kinematics computed a chunk at a time.
+
+    Each message goes through a :class:`Pipeline` whose body frame is a
+    :class:`_Deferred`, so the input tracking (timeouts, rate estimation,
+    stale twists, dropped messages) runs per message as in the node.  When
+    ``chunk`` updates are pending, or at the end, :class:`Lockstep` computes
+    them at once.  A non-finite row k means the node would have dropped that
+    update and rolled its input back: the pipeline is restored to the chunk's
+    start (a copy), the messages before k are fed again, k goes through the
+    real body frame, and the messages after it are taken again as new.
+    """
+
+    def __init__(self, config, counts, chunk):
+        self.config, self.counts, self.chunk = config, counts, chunk
+        self.deferred = None
+        if batchable(config):
+            self.deferred = _Deferred(config.body_frame)
+            self.lockstep = Lockstep(config.body_frame)
+            self.batch_config = dataclasses.replace(config, body_frame=self.deferred)
+            self.pipeline = Pipeline(self.batch_config)
+        else:
+            self.pipeline = Pipeline(config)
+        self.events = []      # (kind, args, bag time, stamp) since the chunk's start
+        self.outcomes = []    # per event: (outcome, reason) of joint states, None for twists
+        self.start = self._copy()
+
+    def _copy(self):
+        if self.deferred is None:
+            return None
+        memo = {id(self.config): self.config, id(self.batch_config): self.batch_config}
+        return copy.deepcopy(self.pipeline, memo)
+
+    def _count(self, outcome, reason):
+        outcomes = self.counts['outcomes']
+        outcomes[outcome] = outcomes.get(outcome, 0) + 1
+        if outcome != PUBLISHED:
+            self.counts['reasons'].setdefault(outcome, reason)
+
+    def body_twist(self, t, xi):
+        """Take one body twist."""
+        self.pipeline.body_twist(t, xi)
+        if self.deferred is not None:
+            self.events.append(('twist', (t, xi), None, None))
+            self.outcomes.append(None)
+
+    def joint_state(self, t, names, positions, velocities, timestamp, stamp):
+        """Take one joint state; return an iterator of the chunks it completes."""
+        update = self.pipeline.joint_state(t, names, positions, velocities)
+        if self.deferred is None:
+            self._count(update.outcome, update.reason)
+            if update.outcome == PUBLISHED:
+                yield _single(update, timestamp, stamp)
+            return
+        self.events.append(('joint', (t, names, positions, velocities), timestamp, stamp))
+        self.outcomes.append((update.outcome, update.reason))
+        if len(self.deferred.calls) >= self.chunk:
+            yield from self.flush()
+
+    def flush(self):
+        """Compute the pending updates; return an iterator of chunks."""
+        while self.deferred is not None and self.events:
+            calls = self.deferred.calls
+            published = [k for k, o in enumerate(self.outcomes) if o and o[0] == PUBLISHED]
+            if len(published) != len(calls):
+                raise RuntimeError(f'the pipeline published {len(published)} updates of '
+                                   f'{len(calls)} computed: the batch cannot follow it')
+            links = beta = None
+            bad = len(calls)
+            if calls:
+                r, r_dot, xi = (np.array(a, dtype=float) for a in zip(*calls))
+                links, beta = self.lockstep.update(r, r_dot, xi, self.config.input_frame,
+                                                   self.config.publish_frames)
+                finite = np.isfinite(beta).all(axis=1)
+                for x in links.values():
+                    finite &= np.isfinite(x).all(axis=(1, 2))
+                if not finite.all():
+                    bad = int(np.argmin(finite))
+            end = published[bad] if bad < len(calls) else len(self.events)
+            for outcome in self.outcomes[:end]:
+                if outcome is not None:
+                    self._count(*outcome)
+            if bad:
+                rows = [self.events[k] for k in published[:bad]]
+                yield Chunk([e[2] for e in rows], [e[3][0] for e in rows],
+                            [e[3][1] for e in rows],
+                            LinkFrames(*(links[p][:bad] if p in links else None
+                                         for p in POINTS)), beta[:bad])
+            events = self.events
+            self.events, self.outcomes = [], []
+            del calls[:]
+            if end == len(events):
+                self.start = self._copy()
+                return
+            # Row `bad` is not finite: replay up to it, then give it to the real body frame.
+            self.pipeline = self.start
+            for kind, args, _, _ in events[:end]:
+                (self.pipeline.body_twist if kind == 'twist' else self.pipeline.joint_state)(
+                    *args)
+            del calls[:]
+            self.pipeline.config = self.config
+            _, args, timestamp, stamp = events[end]
+            try:
+                update = self.pipeline.joint_state(*args)
+            finally:
+                self.pipeline.config = self.batch_config
+            self._count(update.outcome, update.reason)
+            if update.outcome == PUBLISHED:
+                yield _single(update, timestamp, stamp)
+            self.start = self._copy()
+            for kind, args, timestamp, stamp in events[end + 1:]:
+                if kind == 'twist':
+                    self.body_twist(*args)
+                else:
+                    for part in self.joint_state(*args, timestamp, stamp):
+                        yield part
+
+
+def _single(update, timestamp, stamp):
+    """Return a one-update :class:`Chunk` of a pipeline Update."""
+    return Chunk([timestamp], [stamp[0]], [stamp[1]],
+                 LinkFrames(*(None if x is None else np.array([x], dtype=float)
+                              for x in update.links)), np.array([update.beta], dtype=float))
 
 
 Series = namedtuple('Series', ['t', 'values'])
@@ -320,15 +536,18 @@ def read_run(path, config, joint_topic='/joint_states', twist_topic='/body_twist
         index = {name: j for j, name in enumerate(config.chain.joint_names)}
         joint_t, joint_r = [], []
         # No connections would mean all of them to rosbags: read joints only if present.
+        names_seen, joint_states = set(), 0
         for connection, timestamp, data in (reader.messages(connections=joints) if joints
                                             else ()):
             msg = deserialize(connection, timestamp, data)
+            joint_states += 1
+            names_seen.update(msg.name)
             position = dict(zip(msg.name, msg.position))
             if all(name in position for name in index):
                 stamp = msg.header.stamp
-                joint_t.append(stamp_seconds(stamp) if (stamp.sec or stamp.nanosec)
-                               else timestamp * 1e-9)
+                joint_t.append(_time_of(stamp, timestamp))
                 joint_r.append([position[name] for name in config.chain.joint_names])
+        check_joint_names(reader, config, names_seen, joint_states)
         samples = {topic: ([], []) for topic in wanted}
         if recorded:
             source = 'recorded'

@@ -24,7 +24,7 @@ from planar_kinematics.body_frame import CENTERED, COM_MEAN, LINK
 from planar_kinematics.chain import POINTS
 
 ONE = (1.0, 0.0)
-I = (0.0, 1.0)   # 1j
+IMAG = (0.0, 1.0)   # 1j
 MINUS_I = (-0.0, -1.0)   # -1j: the negation of (0.0, 1.0)
 
 
@@ -133,7 +133,7 @@ class Lockstep:
                 w = w + r_dot[:, j]
                 vv, ee, t = _mul(vv, _conj(c)), _mul(ee, c), t + q
             else:
-                vv = _add(vv, _add(_real(r_dot[:, j]), _mul(_real(w * q), I)))
+                vv = _add(vv, _add(_real(r_dot[:, j]), _mul(_real(w * q), IMAG)))
                 zz = _add(zz, _mul(ee, _real(q)))
             step_v, step_z = _mul(_real(w), ihalf[i]), _mul(ee, _real(half[i]))
             vv, zz = _add(vv, step_v), _add(zz, step_z)
@@ -149,7 +149,7 @@ class Lockstep:
                     w = w - r_dot[:, i]
                     vv, ee, t = _mul(vv, c), _mul(ee, _conj(c)), t - q
                 else:
-                    vv = _sub(vv, _add(_real(r_dot[:, i]), _mul(_real(w * q), I)))
+                    vv = _sub(vv, _add(_real(r_dot[:, i]), _mul(_real(w * q), IMAG)))
                     zz = _sub(zz, _mul(ee, _real(q)))
                 step_v, step_z = _mul(_real(w), ihalf[i]), _mul(ee, _real(half[i]))
                 vv, zz = _sub(vv, step_v), _sub(zz, step_z)
@@ -164,18 +164,18 @@ class Lockstep:
             i, point = (bf.link, bf.point) if bf.kind == LINK else (bf.middle_link, 'medial')
             x = (POINTS.index(point) - 1) * self.half[i]
             zb, tb, wb = _add(z[i], _mul(e[i], _real(x))), theta[i], omega[i]
-            vb = _add(v[i], _mul(_mul(I, _real(wb)), _real(x)))
+            vb = _add(v[i], _mul(_mul(IMAG, _real(wb)), _real(x)))
         elif bf.kind == CENTERED:
             k, j = bf.middle_link, bf.middle_joint
             x = self.half[k]
             zb, tb, wb = _add(z[k], _mul(e[k], _real(x))), theta[k], omega[k]
-            vb = _add(v[k], _mul(_mul(I, _real(wb)), _real(x)))
+            vb = _add(v[k], _mul(_mul(IMAG, _real(wb)), _real(x)))
             q, q_dot = 0.5 * r[:, j], 0.5 * r_dot[:, j]
             if self.revolute[j]:
                 vb = _mul(vb, (np.cos(q), -np.sin(q)))
                 tb, wb = tb + q, wb + q_dot
             else:
-                vb = _add(vb, _add(_real(q_dot), _mul(_mul(I, _real(wb)), _real(q))))
+                vb = _add(vb, _add(_real(q_dot), _mul(_mul(IMAG, _real(wb)), _real(q))))
                 zb = _add(zb, _mul(e[k], _real(q)))
         elif bf.kind == COM_MEAN:
             w = self.weights
@@ -187,7 +187,7 @@ class Lockstep:
         if bf.has_offset:
             o = (self.offset[0], self.offset[1])
             zb = _add(zb, _mul((np.cos(tb), np.sin(tb)), o))
-            vb = _mul(_add(vb, _mul(_mul(I, _real(wb)), o)), self.offset_turn)
+            vb = _mul(_add(vb, _mul(_mul(IMAG, _real(wb)), o)), self.offset_turn)
             tb = tb + self.offset[2]
         return zb, tb, vb, wb
 
@@ -210,7 +210,7 @@ class Lockstep:
                 zb, tb, vb, wb = self._beta_of_state(self.propagate(r, r_dot), r, r_dot)
                 w_b = xi[:, 2] - wb
                 v_b = _sub(_mul((np.cos(tb), np.sin(tb)), _sub((xi[:, 0], xi[:, 1]), vb)),
-                           _mul(_mul(I, _real(w_b)), zb))
+                           _mul(_mul(IMAG, _real(w_b)), zb))
                 xi = np.stack([v_b[0], v_b[1], w_b], axis=-1)
             state = self.propagate(r, r_dot, xi if chain.mobile else None)
             _, _, vb, wb = self._beta_of_state(state, r, r_dot)
@@ -220,7 +220,7 @@ class Lockstep:
                 out = np.empty((M, chain.N, 3))
                 for i, (v_i, w_i) in enumerate(zip(v, omega)):
                     if point != 'medial':
-                        sign = I if point == 'distal' else MINUS_I
+                        sign = IMAG if point == 'distal' else MINUS_I
                         v_i = _add(v_i, _mul(_mul(sign, _real(w_i)), _real(self.half[i])))
                     out[:, i, 0], out[:, i, 1], out[:, i, 2] = v_i[0], v_i[1], w_i
                 links[point] = out

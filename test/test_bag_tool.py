@@ -7,10 +7,16 @@ tool runs as a subprocess, the way users run it.
 """
 
 import numpy as np
+from planar_kinematics.bags import (deserialize, output_topics, reading, replay, replay_chunks,
+                                    split_ns, stamp_seconds)
+from planar_kinematics.bags import twist_stamped as build_twist
+from planar_kinematics.parameters import config_from_file
+from planar_kinematics.pipeline import Pipeline, PUBLISHED
 import pytest
+from rosbags.rosbag2 import Reader
 from tools_support import (assert_clean_error, CONFIG, input_records, JOINT_STATE, joint_state,
                            Model, read_bag, run_tool, smooth_inputs, split, stamp_of,
-                           TWIST_STAMPED, twist_stamped, write_bag, xi_of)
+                           TWIST_STAMPED, twist_stamped, TYPESTORE, write_bag, xi_of)
 import yaml
 
 SWIMMER = CONFIG / 'three_link_swimmer.yaml'
@@ -138,7 +144,8 @@ def test_progress_bar_on_request(tmp_path):
     source = write_bag(tmp_path / 'in', input_records(model, times, r, r_dot, xi))
     result = run_tool(TOOL, '--params', SWIMMER, '--progress', source, tmp_path / 'out')
     assert result.returncode == 0, result.stderr
-    assert 'replaying [' in result.stderr and '100% 40/40' in result.stderr
+    # tqdm's bar, named after the input bag.
+    assert 'in: 100%' in result.stderr and '40/40' in result.stderr
 
 
 # -- errors ------------------------------------------------------------------------------
@@ -189,14 +196,17 @@ def test_wrong_message_type(tmp_path):
                        'expected sensor_msgs/msg/JointState')
 
 
-def test_joint_names_not_in_the_chain(tmp_path):
+@pytest.mark.parametrize('names', [['q1', 'q2'], ['alpha', 'q2']], ids=['none', 'one'])
+def test_params_file_that_does_not_match_the_bag(tmp_path, names):
     times = [1.0, 1.02]
     source = write_bag(tmp_path / 'in', [
-        ('/joint_states', JOINT_STATE, t, joint_state(t, ['q1', 'q2'], [0.1, 0.2], [0.0, 0.0]))
+        ('/joint_states', JOINT_STATE, t, joint_state(t, names, [0.1, 0.2], [0.0, 0.0]))
         for t in times])
     result = run_tool(TOOL, '--params', RP_ARM, source, tmp_path / 'out')
-    assert_clean_error(result, 'no twists computed', "waiting for joint_states of ['alpha', "
-                       "'delta']")
+    line = assert_clean_error(result, 'the params file does not match the bag',
+                              "the chain's joints: ['alpha', 'delta']",
+                              f"the bag's: {sorted(names)}")
+    assert 'no twists computed' not in line
     assert not (tmp_path / 'out').exists()
 
 
@@ -226,3 +236,231 @@ def test_usage_error_without_params(tmp_path, swimmer_bag):
     result = run_tool(TOOL, swimmer_bag, tmp_path / 'out')
     assert result.returncode == 2 and '--params' in result.stderr
     assert 'Traceback' not in result.stderr
+
+
+# -- the batch equals the per-message pipeline, to the bit --------------------------------
+
+def params_file(tmp_path, base, **overrides):
+    """Write a copy of the params file ``base`` with dotted-name overrides; return its path."""
+    with open(base, encoding='utf-8') as stream:
+        document = yaml.safe_load(stream)
+    params = document['/**']['ros__parameters']
+    for name, value in overrides.items():
+        *groups, leaf = name.split('.')
+        node = params
+        for group in groups:
+            node = node.setdefault(group, {})
+        node[leaf] = value
+    path = tmp_path / f'{base.stem}_{len(list(tmp_path.iterdir()))}.yaml'
+    path.write_text(yaml.safe_dump(document), encoding='utf-8')
+    return path
+
+
+def hard_stream(model, count, seed):
+    """
+    Return bag records of a swimmer stream with every kind of message a chunk can hold.
+
+    Good joint states and twists (50 Hz), with: twists that stop (stale) and resume,
+    joint states with a wrong length, a NaN position, duplicate names, a
+    non-finite result (rates of 1e308), partial joint states, zero stamps
+    (bag time used) and joint states without velocities.
+    """
+    rng = np.random.default_rng(seed)
+    times, r, r_dot, xi = smooth_inputs(model.chain.n, count, seed=seed)
+    names = list(model.joint_names)
+    records = []
+    for k, t in enumerate(times):
+        kind = rng.integers(0, 12)
+        gap = 10 <= k % 60 < 50   # twists stop for 0.8 s of each 1.2 s: stale
+        if gap and kind == 5:
+            kind = 9
+        if not gap and kind != 0:
+            stamp = 0.0 if kind == 1 else t
+            msg = twist_stamped(stamp, xi[k])
+            records.append(('/body_twist', TWIST_STAMPED, t, msg))
+        if kind == 5:   # a finite twist that overflows with the rates below
+            records.append(('/body_twist', TWIST_STAMPED, t, twist_stamped(t, (0, 0, 1.7e308))))
+        position, velocity, joint_names = list(r[k]), list(r_dot[k]), list(names)
+        if kind == 2:
+            velocity = velocity[:-1]                      # dropped: wrong length
+        elif kind == 3:
+            position[0] = float('nan')                    # dropped: NaN
+        elif kind == 4:
+            joint_names[-1] = joint_names[0]              # dropped: duplicate names
+        elif kind == 5:
+            velocity = [1.7e308] * len(names)             # finite input, non-finite result
+        elif kind == 6:
+            joint_names, position, velocity = joint_names[:1], position[:1], velocity[:1]
+        elif kind == 7:
+            velocity = []                                 # rates estimated
+        stamp = 0.0 if kind == 8 else t
+        records.append(('/joint_states', JOINT_STATE, t + 1e-6,
+                        joint_state(stamp, joint_names, position, velocity)))
+    return records
+
+
+def per_message(config, source):
+    """Return [(bag time, (sec, nanosec), links, beta)] of the node's per-message Pipeline."""
+    pipeline, out = Pipeline(config), []
+    with reading(source) as reader:
+        for connection, timestamp, data in reader.messages():
+            msg = deserialize(connection, timestamp, data)
+            stamp = msg.header.stamp
+            zero = not (stamp.sec or stamp.nanosec)
+            t = timestamp * 1e-9 if zero else stamp_seconds(stamp)
+            if connection.topic == '/body_twist':
+                pipeline.body_twist(t, (msg.twist.linear.x, msg.twist.linear.y,
+                                        msg.twist.angular.z))
+                continue
+            update = pipeline.joint_state(t, list(msg.name), msg.position, msg.velocity)
+            if update.outcome == PUBLISHED:
+                out.append((timestamp, split_ns(timestamp) if zero else (stamp.sec,
+                                                                         stamp.nanosec),
+                            update.links, update.beta))
+    return out
+
+
+def bits(values):
+    return np.asarray(values, dtype=float).tobytes()
+
+
+@pytest.mark.parametrize('chunk', [1, 2, 7, 64, 1024])
+@pytest.mark.parametrize('overrides', [
+    {}, {'body_frame.type': 'link', 'body_frame.link': 'link1', 'body_frame.point': 'distal',
+         'publish.frames': ['proximal', 'medial', 'distal']},
+    {'body_frame.type': 'centered', 'twist.input_frame': 'body',
+     'body_frame.offset': [0.1, -0.2, 0.3]}], ids=['com_mean', 'link', 'centered_body'])
+def test_batch_equals_the_per_message_pipeline_bit_for_bit(tmp_path, chunk, overrides):
+    params = params_file(tmp_path, SWIMMER, **overrides)
+    config = config_from_file(params)
+    model = Model(SWIMMER)
+    source = write_bag(tmp_path / 'in', hard_stream(model, 400, seed=chunk))
+    expected = per_message(config, source)
+    counts = {}
+    with reading(source) as reader:
+        got = list(replay(reader, config, counts=counts))
+        reader_chunks = list(replay_chunks(reader, config, chunk=chunk))
+    assert max(len(part.timestamps) for part in reader_chunks) <= chunk
+    assert 100 < len(expected) < 400   # the stream published some and skipped some
+    assert counts['outcomes'].get('non_finite', 0) > 0
+    assert counts['outcomes'].get('stale', 0) > 0 and counts['outcomes'].get('dropped', 0) > 0
+    rows = [(part, m) for part in reader_chunks for m in range(len(part.timestamps))]
+    assert len(got) == len(rows) == len(expected)
+    for (timestamp, stamp, links, beta), (part, m), e in zip(got, rows, expected):
+        assert (timestamp, stamp) == (e[0], e[1])
+        assert (timestamp, stamp) == (part.timestamps[m], (part.sec[m], part.nanosec[m]))
+        assert bits(beta) == bits(part.beta[m]) == bits(e[3])
+        for k, twists in enumerate(e[2]):
+            if twists is None:
+                assert links[k] is None and part.links[k] is None
+            else:
+                assert bits(links[k]) == bits(part.links[k][m]) == bits(twists)
+
+
+def test_output_bag_bytes_equal_the_per_message_messages(tmp_path):
+    config = config_from_file(SWIMMER)
+    model = Model(SWIMMER)
+    source = write_bag(tmp_path / 'in', hard_stream(model, 300, seed=11))
+    expected = per_message(config, source)
+    result = run_tool(TOOL, '--params', SWIMMER, source, tmp_path / 'out')
+    assert result.returncode == 0, result.stderr
+    assert f'-> {len(expected)} updates' in result.stdout
+    raw = {}
+    with Reader(tmp_path / 'out') as reader:
+        for connection, timestamp, data in reader.messages():
+            raw.setdefault(connection.topic, []).append((timestamp, bytes(data)))
+    for topic in output_topics(config):
+        records = raw[topic.topic]
+        assert len(records) == len(expected)
+        for (timestamp, data), row in zip(records, expected):
+            bag_time, (sec, nanosec), links, beta = row
+            xi = beta if topic.point is None else links[topic.point][topic.link]
+            assert timestamp == bag_time
+            message = build_twist(sec, nanosec, topic.frame_id, xi)
+            assert data == bytes(TYPESTORE.serialize_cdr(message, TWIST_STAMPED))
+
+
+# -- audit: the zero-stamp fallback, twist.assume_zero, what is not written -----------------
+
+def test_zero_stamps_take_the_bag_time(tmp_path):
+    # Without velocities the rates come from the bag times; outputs carry the bag time.
+    model = Model(RP_ARM)
+    times, r, r_dot, _ = smooth_inputs(2, 30, seed=8)
+    records = [('/joint_states', JOINT_STATE, t, joint_state(0.0, model.joint_names, r[k]))
+               for k, t in enumerate(times)]
+    source = write_bag(tmp_path / 'in', records)
+    result = run_tool(TOOL, '--params', RP_ARM, source, tmp_path / 'out')
+    assert result.returncode == 0, result.stderr
+    out = read_bag(tmp_path / 'out')
+    rates = np.diff(r, axis=0) / np.diff(times)[:, None]
+    for topic in model.topics():
+        assert [stamp_of(msg) for _, _, msg in out[topic]] == [split(t) for t in times[1:]]
+        for (_, _, msg), k in zip(out[topic], range(1, 30)):
+            np.testing.assert_allclose(xi_of(msg), model.expected(r[k], rates[k - 1])[topic],
+                                       atol=1e-9)
+
+
+def test_zero_stamped_twists_are_fresh_by_bag_time(tmp_path):
+    # Stamped joint states at t ~ 100 s; zero-stamped twists must count at their bag time.
+    model = Model(SWIMMER)
+    times, r, r_dot, xi = smooth_inputs(2, 20, seed=9)
+    records = []
+    for k, t in enumerate(times):
+        records.append(('/body_twist', TWIST_STAMPED, t, twist_stamped(0.0, xi[k])))
+        records.append(('/joint_states', JOINT_STATE, t + 1e-6,
+                        joint_state(t, model.joint_names, r[k], r_dot[k])))
+    source = write_bag(tmp_path / 'in', records)
+    result = run_tool(TOOL, '--params', SWIMMER, source, tmp_path / 'out')
+    assert result.returncode == 0, result.stderr
+    check_outputs(model, tmp_path / 'out', times, r, r_dot, xi)
+
+
+def test_assume_zero_needs_no_twist_topic(tmp_path):
+    params = params_file(tmp_path, SWIMMER, **{'twist.assume_zero': True})
+    model = Model(SWIMMER)
+    times, r, r_dot, _ = smooth_inputs(2, 15, seed=10)
+    source = write_bag(tmp_path / 'in', input_records(model, times, r, r_dot, None))
+    result = run_tool(TOOL, '--params', params, source, tmp_path / 'out')
+    assert result.returncode == 0, result.stderr
+    check_outputs(model, tmp_path / 'out', times, r, r_dot, np.zeros((15, 3)))
+
+
+def test_says_which_enabled_outputs_it_does_not_write(tmp_path, swimmer_bag):
+    params = params_file(tmp_path, SWIMMER, **{'odometry.enabled': True,
+                                               'publish.jacobians': True})
+    result = run_tool(TOOL, '--params', params, swimmer_bag, tmp_path / 'out')
+    assert result.returncode == 0, result.stderr
+    warning = [line for line in result.stderr.splitlines() if 'warning' in line]
+    assert len(warning) == 1, result.stderr
+    assert 'odometry' in warning[0] and 'Jacobians' in warning[0]
+    assert 'link poses' not in warning[0] and 'markers' not in warning[0]
+    result = run_tool(TOOL, '--params', SWIMMER, swimmer_bag, tmp_path / 'out2')
+    assert result.returncode == 0 and 'warning' not in result.stderr
+
+
+# -- several bags --------------------------------------------------------------------------
+
+@pytest.mark.parametrize('jobs', ['1', '2'])
+def test_several_bags_into_an_output_dir(tmp_path, jobs):
+    model = Model(SWIMMER)
+    inputs = []
+    for k, count in enumerate((12, 17)):
+        times, r, r_dot, xi = smooth_inputs(2, count, seed=20 + k)
+        inputs.append((write_bag(tmp_path / f'run{k}', input_records(model, times, r, r_dot,
+                                                                     xi)), times, r, r_dot, xi))
+    broken = tmp_path / 'broken'
+    broken.mkdir()
+    result = run_tool(TOOL, '--params', SWIMMER, inputs[0][0], broken, inputs[1][0],
+                      '--output-dir', tmp_path / 'out', '--jobs', jobs)
+    assert result.returncode == 1
+    errors = [line for line in result.stderr.splitlines() if line.strip()]
+    assert len(errors) == 1 and 'broken' in errors[0] and 'not a readable rosbag2' in errors[0]
+    for source, times, r, r_dot, xi in inputs:
+        assert f'{source}: {len(times)} joint states' in result.stdout
+        check_outputs(model, tmp_path / 'out' / source.name, times, r, r_dot, xi)
+    assert not (tmp_path / 'out' / 'broken').exists()
+
+
+def test_two_positionals_without_output_dir_only(tmp_path, swimmer_bag):
+    result = run_tool(TOOL, '--params', SWIMMER, swimmer_bag, swimmer_bag, tmp_path / 'x')
+    assert result.returncode == 2 and '--output-dir' in result.stderr
