@@ -8,12 +8,15 @@ itself: in a com_mean beta, the mass-weighted mean of the medial positions and
 of the link angles is zero.
 """
 
+from matplotlib.figure import Figure
 import numpy as np
+from planar_kinematics import plot_tool
 from planar_kinematics.parameters import config_from_file
 from planar_kinematics.plotting import chain_frames_for_plot, plotted_topics, snapshot_indices
 import pytest
-from tools_support import (assert_clean_error, CONFIG, input_records, Model, png_size,
-                           run_tool, smooth_inputs, TWIST_STAMPED, twist_stamped, write_bag)
+from tools_support import (assert_clean_error, CONFIG, input_records, JOINT_STATE, joint_state,
+                           Model, png_size, run_tool, smooth_inputs, TWIST_STAMPED,
+                           twist_stamped, write_bag)
 
 SWIMMER = CONFIG / 'three_link_swimmer.yaml'
 TOOL = 'planar_kinematics_plot'
@@ -109,3 +112,45 @@ def test_plotted_topics_prefer_medial_frames():
     names = [t.topic for t in plotted_topics(config)]
     assert names == ['/link_twists/link1', '/link_twists/link2', '/link_twists/link3',
                      '/body_frame/twist']
+
+
+def test_params_file_that_does_not_match_the_bag(tmp_path):
+    times = [1.0, 1.02, 1.04]
+    source = write_bag(tmp_path / 'in', [
+        ('/joint_states', JOINT_STATE, t, joint_state(t, ['a', 'b'], [0.1, 0.2], [0.0, 0.0]))
+        for t in times])
+    result = run_tool(TOOL, '--params', SWIMMER, '--bag', source, '--output',
+                      tmp_path / 'x.png')
+    assert_clean_error(result, 'the params file does not match the bag',
+                       "the chain's joints: ['alpha1', 'alpha2']", "the bag's: ['a', 'b']")
+    assert not (tmp_path / 'x.png').exists()
+
+
+def test_each_axis_draws_its_own_component(tmp_path, monkeypatch):
+    # Recorded twists whose three components and topics all differ: each axis,
+    # found by its label, must draw that component of each topic, at its times.
+    config = config_from_file(SWIMMER)
+    times = 100.0 + np.arange(20) / 50.0
+    records, sent = [], {}
+    for number, topic in enumerate(plotted_topics(config)):
+        ramp = np.arange(20)
+        values = np.stack([1.0 + number + 0.01 * ramp, -5.0 - number - 0.02 * ramp,
+                           20.0 + number + 0.03 * ramp], axis=-1)
+        sent[topic.frame_id] = values
+        records += [(topic.topic, TWIST_STAMPED, t, twist_stamped(t, xi, topic.frame_id))
+                    for t, xi in zip(times, values)]
+    source = write_bag(tmp_path / 'twists', records)
+    figures = []
+    monkeypatch.setattr(Figure, 'savefig', lambda self, *a, **k: figures.append(self))
+    assert plot_tool.main(['--params', str(SWIMMER), '--bag', str(source), '--output',
+                           str(tmp_path / 'p.png')]) == 0
+    (figure,) = figures
+    axes = {ax.get_ylabel(): ax for ax in figure.axes if ax.get_ylabel()}
+    for component, label in enumerate(['v_x [m/s]', 'v_y [m/s]', '\u03c9 [rad/s]']):
+        lines = {line.get_label(): line for line in axes[label].get_lines()
+                 if not line.get_label().startswith('_')}
+        assert len(lines) == len(sent)
+        for frame_id, values in sent.items():
+            line = lines.get(frame_id) or lines[f'\u03b2 ({frame_id})']
+            np.testing.assert_allclose(line.get_xdata(), times - times[0], atol=1e-9)
+            np.testing.assert_array_equal(line.get_ydata(), values[:, component])
