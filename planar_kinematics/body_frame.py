@@ -32,6 +32,7 @@ import numpy as np
 from planar_kinematics import se2
 from planar_kinematics.chain import _finite_array, LinkFrames, POINTS
 from planar_kinematics.kernels import heading_of_half
+from planar_kinematics.threads import single_threaded_blas
 
 LINK = 'link'
 CENTERED = 'centered'
@@ -143,6 +144,7 @@ class BodyFrame:
             angle = angle + self.offset[2]
         return z, angle, v_v, v_w
 
+    @single_threaded_blas
     def beta(self, r):
         """
         Return the body frame's pose at joint values r, offset included.
@@ -156,6 +158,7 @@ class BodyFrame:
         z, angle, _, _ = self._beta(theta, u, frames, zero, zero, r)
         return np.stack([z.real, z.imag, angle], axis=-1)
 
+    @single_threaded_blas
     def spatial_jacobian(self, r):
         """
         Return (beta, T_beta R_{beta^-1} d beta / d r); the latter is ``(..., 3, n)``.
@@ -175,6 +178,7 @@ class BodyFrame:
         beta = np.stack([z[..., 0].real, z[..., 0].imag, angle[..., 0]], axis=-1)
         return beta, np.stack(np.broadcast_arrays(v_v.real, v_v.imag, v_w), axis=-2)
 
+    @single_threaded_blas
     def d_beta_d_r(self, r):
         """
         Return d beta / d r, the derivative of beta's (x, y, theta) coordinates.
@@ -185,6 +189,7 @@ class BodyFrame:
         beta, S = self.spatial_jacobian(r)
         return se2.T_eR_g(beta) @ S
 
+    @single_threaded_blas
     def jacobian(self, r):
         """
         Return J_beta with xi_beta = J_beta [xi_b; r_dot] (mobile) or J_beta r_dot (fixed).
@@ -200,6 +205,7 @@ class BodyFrame:
         return np.concatenate([np.broadcast_to(Ad_inv, J_shape.shape[:-1] + (3,)), J_shape],
                               axis=-1)
 
+    @single_threaded_blas
     def xi_beta(self, r, r_dot, xi_b=None):
         """
         Return xi_beta = Ad_beta^-1 (xi_b + v_beta), the notes' eq. (2.63).
@@ -211,6 +217,7 @@ class BodyFrame:
         """
         return body_velocities(self, r, r_dot, xi_b, points=())[1]
 
+    @single_threaded_blas
     def xi_b_from_xi_beta(self, r, r_dot, xi_beta):
         """
         Return xi_b = Ad_beta xi_beta - v_beta: the base's velocity from beta's.
@@ -332,6 +339,7 @@ def _base_from_beta(beta, xi_beta):
 CHUNK = 512
 
 
+@single_threaded_blas
 def body_velocities(body_frame, r, r_dot, xi=None, input_frame='base', points=POINTS):
     """
     Return the body velocity of every link frame and of beta, for a batch.

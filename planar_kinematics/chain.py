@@ -35,6 +35,7 @@ import numpy as np
 
 from planar_kinematics import se2
 from planar_kinematics.kernels import Kernels
+from planar_kinematics.threads import single_threaded_blas
 
 REVOLUTE = 'revolute'
 PRISMATIC = 'prismatic'
@@ -194,6 +195,7 @@ class Chain:
 
     # -- forward kinematics ------------------------------------------------
 
+    @single_threaded_blas
     def compose_frames(self, r):
         """
         Return the poses of every f_i, g_i, h_i by the notes' composition of link transforms.
@@ -239,6 +241,7 @@ class Chain:
                 fill_link(i, se2.compose(h[i - 1], joint(i)))
         return LinkFrames(*(np.stack(x, axis=-2) for x in (f, g, h)))
 
+    @single_threaded_blas
     def forward_kinematics(self, r):
         """
         Return the poses of every f_i, g_i, h_i (mobile: relative to g_b).
@@ -251,6 +254,7 @@ class Chain:
         theta, _, f, g, h = self.kernels.planar(np.asarray(r, dtype=float))
         return LinkFrames(*(np.stack([p.real, p.imag, theta], axis=-1) for p in (f, g, h)))
 
+    @single_threaded_blas
     def joint_screws(self, frames):
         """
         Return each link's preceding-joint screw, as a spatial twist (..., N, 3).
@@ -265,6 +269,7 @@ class Chain:
         S_v, S_w = self.kernels.screws(np.exp(1j * f[..., 2]), f[..., 0] + 1j * f[..., 1])
         return np.stack([S_v.real, S_v.imag, S_w + 0.0 * f[..., 2]], axis=-1)
 
+    @single_threaded_blas
     def spatial_jacobians(self, r, frames=None):
         """
         Return each link's shape-induced spatial-velocity Jacobian (..., N, 3, n).
@@ -281,6 +286,7 @@ class Chain:
         sign = self.kernels.spatial_sign[:, None, :]
         return np.swapaxes(screws, -1, -2)[..., None, :, :] * sign
 
+    @single_threaded_blas
     def spatial_velocities(self, frames, r_dot):
         """
         Return each link's shape-induced spatial velocity V_i (..., N, 3).
@@ -294,6 +300,7 @@ class Chain:
 
     # -- body velocities -----------------------------------------------------
 
+    @single_threaded_blas
     def body_velocities(self, r, r_dot, xi_b=None, points=POINTS):
         """
         Return xi_i = J_i [xi_b; r_dot] for every frame, without forming J.
@@ -318,6 +325,7 @@ class Chain:
         return LinkFrames(*(kernels.body(u, p, W_v, W_w) if point in points else None
                             for point, p in zip(POINTS, frames)))
 
+    @single_threaded_blas
     def jacobians(self, r):
         """
         Return every frame's body-velocity Jacobian by iterative assembly.
@@ -405,6 +413,7 @@ class Chain:
         self._require_modes()
         return np.asarray(s, dtype=float) @ self.modes.T
 
+    @single_threaded_blas
     def mode_jacobians(self, s):
         """
         Return Jacobians with respect to the mode rates s_dot (r_dot = B s_dot).

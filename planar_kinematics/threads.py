@@ -14,34 +14,53 @@ point calling another) limits once.
 import functools
 import threading
 
+import numpy as np
 from threadpoolctl import ThreadpoolController
 
 _state = threading.local()
-_controller = []
+_blas_libraries = []
 
 
 def _blas():
-    """Return the process's ThreadpoolController, built on first use (numpy is loaded then)."""
-    if not _controller:
-        _controller.append(ThreadpoolController())
-    return _controller[0]
+    """Return threadpoolctl's controllers of the loaded BLAS libraries, found on first use."""
+    if not _blas_libraries:
+        found = ThreadpoolController().select(user_api='blas').lib_controllers
+        _blas_libraries.append(list(found))
+    return _blas_libraries[0]
+
+
+def _one_configuration(args):
+    for arg in args:
+        if isinstance(arg, np.ndarray):
+            return arg.ndim < 2
+    return False
 
 
 def single_threaded_blas(function):
     """
     Return ``function`` running with one BLAS thread (and the old count restored after).
 
-    The limit costs about 10 us per call; the single-configuration path does
-    not need it (plain Python, no BLAS).
+    The limit costs about 5 us per call (threadpoolctl's get and set of the
+    library's thread count; its ``limit`` context costs 10 us), so a call whose
+    first array argument is one configuration (``ndim < 2``: BLAS does not
+    thread that) runs unlimited.  The single-configuration path needs none
+    (plain Python, no BLAS).
     """
     @functools.wraps(function)
     def limited(*args, **kwargs):
-        if getattr(_state, 'depth', 0):
+        if getattr(_state, 'depth', 0) or _one_configuration(args):
             return function(*args, **kwargs)
+        libraries = _blas()
+        before = [library.get_num_threads() for library in libraries]
         _state.depth = 1
         try:
-            with _blas().limit(limits=1, user_api='blas'):
-                return function(*args, **kwargs)
+            for library, threads in zip(libraries, before):
+                if threads != 1:
+                    library.set_num_threads(1)
+            return function(*args, **kwargs)
         finally:
             _state.depth = 0
+            for library, threads in zip(libraries, before):
+                if threads != 1:
+                    library.set_num_threads(threads)
     return limited
