@@ -43,4 +43,4 @@ def busy_cores(count):
 
 def describe(count):
     """Return the words a benchmark prints for its load."""
-    return 'idle' if not count else f'loaded ({count} busy process{"es" if count > 1 else ""})'
+    return 'idle' if not count else f'loaded: {count} busy process{"es" if count > 1 else ""}'

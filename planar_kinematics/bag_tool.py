@@ -11,8 +11,8 @@ joint states' stamps)::
     planar_kinematics_bag --params config/three_link_swimmer.yaml INPUT_BAG OUTPUT_BAG
     planar_kinematics_bag --params P.yaml BAG1 BAG2 ... --output-dir DIR [--jobs 2]
 
-The node's other outputs (odometry, poses, markers, Jacobians, link_twists_all)
-are not written; the tool says which of them the params file enables.
+The node's other outputs (odometry, poses, markers, Jacobians, link_twists_all,
+TF) are not written; the tool says which of them the params file enables.
 """
 
 import argparse
@@ -92,7 +92,8 @@ def not_written(config):
                ('poses', config.publish_link_poses and 'link poses (link_poses)'),
                ('markers', config.publish_markers and 'markers'),
                ('jacobians', config.publish_jacobians and 'Jacobians (jacobians/*)'),
-               ('aggregate', config.publish_aggregate and 'link_twists_all')]
+               ('aggregate', config.publish_aggregate and 'link_twists_all'),
+               ('tf', getattr(config, 'tf_enabled', False) and 'TF (tf)')]
     return [text for _, text in outputs if text]
 
 

@@ -264,8 +264,8 @@ def replay_chunks(reader, config, joint_topic='/joint_states', twist_topic='/bod
     ``chunk`` of them at once by :class:`~planar_kinematics.lockstep.Lockstep`,
     which gives the per-message path's numbers to the bit (see
     :class:`_Batch`).  A config with world-frame outputs (odometry, a
-    representation other than body, ...) or publish.aggregate runs the
-    per-message pipeline throughout.
+    representation other than body, ...), publish.aggregate or tf.enabled runs
+    the per-message pipeline throughout.
 
     :param reader: an open :class:`rosbags.rosbag2.Reader`
     :param config: :class:`~planar_kinematics.parameters.Config`
@@ -346,20 +346,21 @@ class _Deferred:
     """
     Stands in for the body frame in the batch's pipeline: keeps the update's inputs.
 
-    Its placeholder twists are zeros, which the pipeline finds finite and
-    publishes; :class:`_Batch` replaces them by the lockstep kernel's, and sends
-    a row whose true result is not finite through the real pipeline again.
+    Its placeholder result (no link twists, a zero beta) is one the pipeline
+    finds finite and publishes (it is not used otherwise without world-frame
+    outputs: :func:`batchable`); :class:`_Batch` replaces it by the lockstep
+    kernel's, and sends a row whose true result is not finite through the real
+    pipeline again.
     """
 
     def __init__(self, body_frame):
         self._body_frame = body_frame
         self.calls = []
-        self._zeros = [(0.0, 0.0, 0.0)] * body_frame.chain.N
 
     def update(self, r, r_dot, xi=(0.0, 0.0, 0.0), input_frame='base', points=POINTS):
-        """Record one update's inputs; return zero twists."""
+        """Record one update's inputs; return the placeholder."""
         self.calls.append((r, r_dot, xi))
-        return {point: self._zeros for point in points}, (0.0, 0.0, 0.0)
+        return {point: [] for point in points}, (0.0, 0.0, 0.0)
 
     def __getattr__(self, name):
         return getattr(self._body_frame, name)
@@ -367,7 +368,8 @@ class _Deferred:
 
 def batchable(config):
     """Return True when the bag tool may batch ``config``'s kinematics (see replay_chunks)."""
-    return not (world.enabled(config) or config.publish_aggregate)
+    return not (world.enabled(config) or config.publish_aggregate
+                or getattr(config, 'tf_enabled', False))
 
 
 class _Batch:

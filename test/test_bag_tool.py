@@ -6,10 +6,14 @@ the inputs the test wrote (or, for the RP arm, the notes' closed form); the
 tool runs as a subprocess, the way users run it.
 """
 
+import math
+
 import numpy as np
 from planar_kinematics.bags import (deserialize, output_topics, reading, replay, replay_chunks,
                                     split_ns, stamp_seconds)
 from planar_kinematics.bags import twist_stamped as build_twist
+from planar_kinematics.body_frame import BodyFrame
+from planar_kinematics.lockstep import Lockstep
 from planar_kinematics.parameters import config_from_file
 from planar_kinematics.pipeline import Pipeline, PUBLISHED
 import pytest
@@ -263,8 +267,8 @@ def hard_stream(model, count, seed):
 
     Good joint states and twists (50 Hz), with: twists that stop (stale) and resume,
     joint states with a wrong length, a NaN position, duplicate names, a
-    non-finite result (rates of 1e308), partial joint states, zero stamps
-    (bag time used) and joint states without velocities.
+    non-finite result (a rate of :data:`POISON`, see :func:`poisoned`), partial
+    joint states, zero stamps (bag time used) and joint states without velocities.
     """
     rng = np.random.default_rng(seed)
     times, r, r_dot, xi = smooth_inputs(model.chain.n, count, seed=seed)
@@ -272,15 +276,10 @@ def hard_stream(model, count, seed):
     records = []
     for k, t in enumerate(times):
         kind = rng.integers(0, 12)
-        gap = 10 <= k % 60 < 50   # twists stop for 0.8 s of each 1.2 s: stale
-        if gap and kind == 5:
-            kind = 9
-        if not gap and kind != 0:
+        if not 10 <= k % 60 < 50 and kind != 0:   # twists stop for 0.8 s of each 1.2 s: stale
             stamp = 0.0 if kind == 1 else t
             msg = twist_stamped(stamp, xi[k])
             records.append(('/body_twist', TWIST_STAMPED, t, msg))
-        if kind == 5:   # a finite twist that overflows with the rates below
-            records.append(('/body_twist', TWIST_STAMPED, t, twist_stamped(t, (0, 0, 1.7e308))))
         position, velocity, joint_names = list(r[k]), list(r_dot[k]), list(names)
         if kind == 2:
             velocity = velocity[:-1]                      # dropped: wrong length
@@ -289,7 +288,7 @@ def hard_stream(model, count, seed):
         elif kind == 4:
             joint_names[-1] = joint_names[0]              # dropped: duplicate names
         elif kind == 5:
-            velocity = [1.7e308] * len(names)             # finite input, non-finite result
+            velocity[0] = POISON                          # a non-finite result (poisoned)
         elif kind == 6:
             joint_names, position, velocity = joint_names[:1], position[:1], velocity[:1]
         elif kind == 7:
@@ -298,6 +297,34 @@ def hard_stream(model, count, seed):
         records.append(('/joint_states', JOINT_STATE, t + 1e-6,
                         joint_state(stamp, joint_names, position, velocity)))
     return records
+
+
+# A joint rate whose update the fixture `poisoned` makes non-finite.
+POISON = 0.123456789
+
+
+@pytest.fixture
+def poisoned(monkeypatch):
+    """
+    Make the kinematics of a rate r_dot_1 = POISON non-finite, in both paths.
+
+    Since inputs beyond 1e100 are dropped at the door, finite inputs no longer
+    overflow the kinematics; this stands in for such a result, so that the
+    batch's redo of a non-finite row (the node drops it and rolls back) is tested.
+    """
+    update, batch = BodyFrame.update, Lockstep.update
+
+    def single(self, r, r_dot, *args, **kwargs):
+        points, beta = update(self, r, r_dot, *args, **kwargs)
+        return points, ((math.nan,) * 3 if r_dot[0] == POISON else beta)
+
+    def lockstep(self, r, r_dot, *args, **kwargs):
+        links, beta = batch(self, r, r_dot, *args, **kwargs)
+        beta[r_dot[:, 0] == POISON] = math.nan
+        return links, beta
+
+    monkeypatch.setattr(BodyFrame, 'update', single)
+    monkeypatch.setattr(Lockstep, 'update', lockstep)
 
 
 def per_message(config, source):
@@ -331,7 +358,8 @@ def bits(values):
          'publish.frames': ['proximal', 'medial', 'distal']},
     {'body_frame.type': 'centered', 'twist.input_frame': 'body',
      'body_frame.offset': [0.1, -0.2, 0.3]}], ids=['com_mean', 'link', 'centered_body'])
-def test_batch_equals_the_per_message_pipeline_bit_for_bit(tmp_path, chunk, overrides):
+def test_batch_equals_the_per_message_pipeline_bit_for_bit(tmp_path, chunk, overrides,
+                                                           poisoned):
     params = params_file(tmp_path, SWIMMER, **overrides)
     config = config_from_file(params)
     model = Model(SWIMMER)

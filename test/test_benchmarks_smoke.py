@@ -32,7 +32,7 @@ def run_quick(script, *args):
     return lines
 
 
-LOAD = r'\((idle|loaded \(\d+ busy process(es)?\))\)'
+LOAD = r'\((idle|loaded: \d+ busy process(es)?)\)'
 
 
 @pytest.mark.parametrize('load', [(), ('--load',)], ids=['idle', 'loaded'])
@@ -41,7 +41,7 @@ def test_core_vs_pinocchio_quick(load):
     lines = run_quick('core_vs_pinocchio.py', '--quick', *load)
     pattern = rf'core/pinocchio single N=10: {RATIO}; batch M=1e4 N=10: {RATIO} {LOAD}'
     assert re.fullmatch(pattern, lines[-1]), lines[-1]
-    assert ('loaded (' in lines[-1]) == bool(load)
+    assert ('(loaded: ' in lines[-1]) == bool(load)
 
 
 def test_scaling_quick():
@@ -62,3 +62,11 @@ def test_soak_briefly():
                       '--domain', os.environ['ROS_DOMAIN_ID'])
     assert re.fullmatch(r'RSS start: [\d.]+ MiB; end: [\d.]+ MiB; growth: [-+][\d.]+ MiB; '
                         r'dropped: \d+ of \d+', lines[-1]), lines[-1]
+
+
+@pytest.mark.parametrize('load', [(), ('--load',)], ids=['idle', 'loaded'])
+def test_bag_throughput_quick(load):
+    lines = run_quick('bag_throughput.py', '--quick', *load)
+    pattern = rf'bag tool/floor CPU N=10, 600 joint states: {RATIO} {LOAD}'
+    assert re.fullmatch(pattern, lines[-1]), lines[-1]
+    assert any(line.startswith('tool ') for line in lines)
