@@ -34,8 +34,13 @@ def use_loopback(domain_id):
     os.environ.setdefault('ROS_DOMAIN_ID', str(domain_id))
 
 
-def snake_params(N, directory):
-    """Write a params file of an N-link snake (medial frames + body frame)."""
+def snake_params(N, directory, input_depth=None, tag=''):
+    """
+    Write a params file of an N-link snake (medial frames + body frame).
+
+    :param input_depth: the joint_states subscription's history depth (a
+        ``qos_overrides`` entry), or None for the node's default
+    """
     names = [f'link{i + 1}' for i in range(N)]
     params = {'/**': {'ros__parameters': {
         'chain': {'link_names': names, 'link_lengths': [0.1] * N,
@@ -43,7 +48,10 @@ def snake_params(N, directory):
         'body_frame': {'type': 'com_mean'},
         'publish': {'frames': ['medial']},
         'twist': {'timeout': 1.0}}}}
-    path = os.path.join(directory, f'snake_{N}.yaml')
+    if input_depth is not None:
+        params['/**']['ros__parameters']['qos_overrides'] = {
+            '/joint_states': {'subscription': {'depth': input_depth}}}
+    path = os.path.join(directory, f'snake_{N}{tag}.yaml')
     with open(path, 'w') as stream:
         yaml.safe_dump(params, stream)
     return path
@@ -66,11 +74,19 @@ def rss_mib(pid):
 
 
 def subject_command(subject, params_file):
-    """Return the command line of a subject: 'node' or 'relay'."""
+    """
+    Return the command line of a subject.
+
+    'node' (kinematics_node as installed), 'relay' (relay.py), or
+    'node:<executor>' (the node on another rclpy executor, node_variant.py).
+    """
     if subject == 'node':
         executable = os.path.join(os.path.dirname(sys.executable), 'kinematics_node')
         command = [executable] if os.path.exists(executable) else [
             sys.executable, '-m', 'planar_kinematics.node']
+    elif subject.startswith('node:'):
+        command = [sys.executable, os.path.join(HERE, 'node_variant.py'),
+                   subject.split(':', 1)[1]]
     else:
         command = [sys.executable, os.path.join(HERE, 'relay.py')]
     return command + ['--ros-args', '--params-file', params_file]
@@ -132,8 +148,8 @@ def measure(subject, params_file, rate, duration, warmup=2.0, domain_id=None):
     """
     Run one subject under load and return its figures.
 
-    :return: dict with cpu_per_update (s), answered (fraction), p50 and p99
-        latency (ms), rss_start and rss_end (MiB), updates
+    :return: dict with cpu_per_update (s), answered (fraction), p50, p99 and
+        p999 latency (ms), rss_start and rss_end (MiB), updates
     """
     config = config_from_file(params_file)
     env = dict(os.environ)
@@ -185,6 +201,7 @@ def measure(subject, params_file, rate, duration, warmup=2.0, domain_id=None):
             'answered': len(latencies) / max(1, len(sent)),
             'p50': 1e3 * float(np.percentile(latencies, 50)) if latencies else math.nan,
             'p99': 1e3 * float(np.percentile(latencies, 99)) if latencies else math.nan,
+            'p999': 1e3 * float(np.percentile(latencies, 99.9)) if latencies else math.nan,
             'rss_start': rss_0,
             'rss_end': rss_1,
         }

@@ -53,8 +53,22 @@ def test_node_cost_briefly():
     # conftest.py has set a domain of this run's own and LOCALHOST discovery.
     lines = run_quick('node_cost.py', '--duration', '0.5', '--warmup', '0.3', '--rate', '200',
                       '--domain', os.environ['ROS_DOMAIN_ID'])
-    pattern = rf'node/relay CPU per update N=10: {RATIO}; N=30: {RATIO}; answered: [\d.]+%'
+    ms = r'(\d+\.\d{2}|nan) ms'
+    pattern = (rf'node/relay CPU per update N=10: {RATIO}; N=30: {RATIO}; answered: [\d.]+%; '
+               rf'p99 N=10: {ms}; N=30: {ms} \(idle\)')
     assert re.fullmatch(pattern, lines[-1]), lines[-1]
+    assert any('p99.9 ms' in line for line in lines)
+
+
+def test_node_cost_alternatives_loaded_briefly():
+    lines = run_quick('node_cost.py', '--duration', '0.5', '--warmup', '0.3', '--rate', '200',
+                      '--sizes', '10', '--load', '--alternatives',
+                      '--domain', os.environ['ROS_DOMAIN_ID'])
+    assert re.fullmatch(r'node/relay CPU per update N=10: \d+\.\d{2}; answered: [\d.]+%; '
+                        rf'p99 N=10: (\d+\.\d{{2}}|nan) ms {LOAD}', lines[-1]), lines[-1]
+    assert '(loaded: ' in lines[-1]
+    labels = {line.split()[0] for line in lines[2:-1]}
+    assert {'relay', 'node', 'depth50', 'single'} <= labels, lines
 
 
 def test_soak_briefly():
