@@ -18,6 +18,7 @@
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>urdfdom_py</exec_depend>
   <!-- bag, plot and demo tools; rosbags has no rosdep key: pip install rosbags -->
   <exec_depend>python3-matplotlib</exec_depend>
 

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import math
 import re
 
+from planar_kinematics import urdf
 from planar_kinematics.body_frame import BodyFrame
 from planar_kinematics.chain import Chain, POINTS
 from planar_kinematics.world import REPRESENTATIONS
@@ -18,7 +19,9 @@ import yaml
 
 NODE_NAME = 'planar_kinematics'
 INPUT_FRAMES = ('base', 'body')
-TOPIC_TOKEN = re.compile(r'^[A-Za-z_][A-Za-z0-9_]*$')
+# One token, or tokens joined by '/' (xacro-prefixed names like snake/link_1).
+TOPIC_TOKEN = re.compile(r'^[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*$')
+DESCRIPTIONS = ('parameters', 'urdf')
 
 # name -> (default, description).  A default of None marks a parameter that is
 # required or whose default is derived from others (the description says which).
@@ -83,6 +86,27 @@ PARAMETERS = {
                                  'joint_names = the published link frames and beta, '
                                  'velocities = their twists as on their own topics, '
                                  'transforms = their poses relative to beta'),
+    'chain.description': ('parameters', 'string: parameters (chain.link_names ... '
+                                        'chain.joint_types) or urdf (the chain from the URDF: '
+                                        'the robot_description parameter when set, else the '
+                                        'robot_description topic)'),
+    'robot_description': ('', 'string: the URDF (xacro expanded), read with '
+                              'chain.description urdf; empty: from the robot_description '
+                              'topic (std_msgs/String, transient local)'),
+    'chain.end_link_length': (0.0, 'double, m, >= 0: chain.description urdf: the length of '
+                                   'the last link (no joint after it); 0: the farthest x of '
+                                   'its box, cylinder or sphere geometry'),
+    'twist.covariance': (False, 'bool: body_twist is geometry_msgs/TwistWithCovarianceStamped '
+                                'and link_twists_cov/<frame>, body_frame/twist_cov '
+                                '(TwistWithCovarianceStamped) and the odometry twist carry '
+                                'its covariance propagated through the kinematics'),
+    'joint_states.velocity_variance': ([0.0], 'double[], >= 0, (rad/s)^2 or (m/s)^2: '
+                                              'variance of each joint rate, one value for '
+                                              'all joints or one per chain joint; used by '
+                                              'twist.covariance'),
+    'odometry.pose_covariance_diagonal': ([0.0] * 6, 'double[6], >= 0: diagonal (x, y, z, '
+                                                     'roll, pitch, yaw) of the odom pose '
+                                                     'covariance, as diff_drive_controller'),
 }
 
 
@@ -106,6 +130,11 @@ class Config:
     representation: str = 'body'
     publish_jacobians: bool = False
     publish_aggregate: bool = False
+    # -1.0 where a URDF joint turns about -z (or slides along -x): alpha = -q.
+    joint_signs: tuple = ()
+    twist_covariance: bool = False
+    velocity_variance: tuple = ()
+    pose_covariance_diagonal: tuple = (0.0,) * 6
 
     def link_topics(self):
         """
@@ -168,7 +197,8 @@ def _topic_tokens(name, names):
     for k, token in enumerate(names):
         if not TOPIC_TOKEN.match(token):
             raise ValueError(f'{name}[{k}] = {token!r}: must be letters, digits and underscores, '
-                             'not starting with a digit (it is part of a topic name)')
+                             "not starting with a digit, or such parts joined by '/' (it is "
+                             'part of a topic name)')
 
 
 def _number(values, name):
@@ -187,25 +217,79 @@ def _bool(values, name):
     return value
 
 
-def build_config(values):
+def _urdf_description(values, robot_description):
+    """
+    Return the chain keywords and joint signs of chain.description urdf.
+
+    :param robot_description: the latest robot_description topic message, or None
+    """
+    text, source = _string(values, 'robot_description'), 'parameter'
+    if not text.strip():
+        if robot_description is None:
+            raise ValueError('robot_description: chain.description = urdf, but the parameter '
+                             'is empty and nothing came on the robot_description topic yet')
+        text, source = robot_description, 'topic'
+    end = _number(values, 'chain.end_link_length')
+    if end < 0.0:
+        raise ValueError(f'chain.end_link_length = {end}: must be >= 0 (0: from geometry)')
+    try:
+        description = urdf.chain_description(text, _string(values, 'chain.base'), end)
+    except ValueError as error:
+        if str(error).startswith('robot_description'):
+            raise
+        raise ValueError(f'robot_description ({source}): {error}') from None
+    return description.chain_keywords(), description.joint_signs
+
+
+def _covariance_options(values, chain):
+    """Return (velocity variances per joint, pose covariance diagonal)."""
+    variance = _number_list(values, 'joint_states.velocity_variance') or [0.0]
+    if len(variance) == 1:
+        variance = variance * chain.n
+    elif len(variance) != chain.n:
+        raise ValueError(f'joint_states.velocity_variance has {len(variance)} values: give one '
+                         f'for all joints or one per chain joint ({chain.n})')
+    diagonal = _number_list(values, 'odometry.pose_covariance_diagonal', required=True)
+    if len(diagonal) != 6:
+        raise ValueError(f'odometry.pose_covariance_diagonal has {len(diagonal)} values, '
+                         'expected 6 (x, y, z, roll, pitch, yaw)')
+    for name, numbers in (('joint_states.velocity_variance', variance),
+                          ('odometry.pose_covariance_diagonal', diagonal)):
+        for k, v in enumerate(numbers):
+            if not math.isfinite(v) or v < 0.0:
+                raise ValueError(f'{name}[{k}] = {v}: must be finite and >= 0')
+    return tuple(variance), tuple(diagonal)
+
+
+def build_config(values, robot_description=None):
     """
     Validate parameter values and build the chain, body frame and node options.
 
     :param values: parameter name -> value; missing names take their defaults
+    :param robot_description: the URDF last received on the robot_description
+        topic, used by chain.description urdf when the parameter is empty
     :return: :class:`Config`
     :raises ValueError: whose message names the parameter and the problem
     """
     values = {**{name: default for name, (default, _) in PARAMETERS.items()}, **values}
+    joint_signs = ()
+    from_urdf = _choice(values, 'chain.description', DESCRIPTIONS) == 'urdf'
+    if from_urdf:
+        description, joint_signs = _urdf_description(values, robot_description)
+    else:
+        description = {
+            'link_names': _string_list(values, 'chain.link_names', required=True),
+            'link_lengths': _number_list(values, 'chain.link_lengths', required=True),
+            'joint_names': _string_list(values, 'chain.joint_names', required=True) or [],
+            'joint_types': _string_list(values, 'chain.joint_types'),
+            'link_masses': _number_list(values, 'chain.link_masses')}
     chain = Chain.from_description(
-        link_names=_string_list(values, 'chain.link_names', required=True),
-        link_lengths=_number_list(values, 'chain.link_lengths', required=True),
-        joint_names=_string_list(values, 'chain.joint_names', required=True) or [],
-        joint_types=_string_list(values, 'chain.joint_types'),
-        link_masses=_number_list(values, 'chain.link_masses'),
+        **description,
         base=_string(values, 'chain.base'),
         base_link=_string(values, 'chain.base_link'),
         base_pose=_number_list(values, 'chain.base_pose', required=True))
-    _topic_tokens('chain.link_names', chain.link_names)
+    _topic_tokens('robot_description link names' if from_urdf else 'chain.link_names',
+                  chain.link_names)
     body_frame = BodyFrame.from_description(
         chain,
         kind=_string(values, 'body_frame.type'),
@@ -242,6 +326,7 @@ def build_config(values):
     if publish_jacobians and 'medial' in frames and 'body_frame' in chain.link_names:
         raise ValueError("publish.jacobians = true: the link 'body_frame' would share the "
                          'topic jacobians/body_frame with beta')
+    variance, pose_diagonal = _covariance_options(values, chain)
     return Config(
         chain=chain,
         body_frame=body_frame,
@@ -258,7 +343,11 @@ def build_config(values):
         publish_markers=_bool(values, 'publish.markers'),
         representation=_choice(values, 'publish.representation', REPRESENTATIONS),
         publish_jacobians=publish_jacobians,
-        publish_aggregate=_bool(values, 'publish.aggregate'))
+        publish_aggregate=_bool(values, 'publish.aggregate'),
+        joint_signs=joint_signs if -1.0 in joint_signs else (),
+        twist_covariance=_bool(values, 'twist.covariance'),
+        velocity_variance=variance,
+        pose_covariance_diagonal=pose_diagonal)
 
 
 def _flatten(tree, prefix=''):

@@ -42,6 +42,15 @@ def _finite(links, beta):
         for twist in twists for v in twist)
 
 
+def _signed(flipped, names, positions, velocities):
+    """Return positions and velocities negated for the joints in flipped."""
+    def sign(values):
+        if len(values) != len(names):
+            return values   # the tracker drops the message and says why
+        return [-v if name in flipped else v for name, v in zip(names, values)]
+    return sign(positions), sign(velocities)
+
+
 class Pipeline:
     """The input state of one config and the computation of each update."""
 
@@ -53,6 +62,9 @@ class Pipeline:
         :param previous: the :class:`Pipeline` of an earlier config, or None
         """
         self.config = config
+        # URDF joints about -z (or along -x): the chain's alpha is -q.
+        self._flipped = frozenset(name for name, sign in zip(config.chain.joint_names,
+                                                             config.joint_signs) if sign < 0.0)
         self.inputs = InputTracker(config, None if previous is None else previous.inputs)
         self.world = None
         if world.enabled(config):
@@ -72,6 +84,8 @@ class Pipeline:
         :return: :class:`Update`
         """
         config, inputs = self.config, self.inputs
+        if self._flipped:
+            positions, velocities = _signed(self._flipped, names, positions, velocities)
         reason = inputs.joint_state(t, names, positions, velocities)
         if reason is not None:
             return Update(DROPPED, reason, *_NOTHING)
