@@ -19,7 +19,7 @@ allow on the diagonal.
 import numpy as np
 from planar_kinematics.body_frame import body_velocities, BodyFrame
 from planar_kinematics.chain import Chain, POINTS
-from planar_kinematics.covariance import covariances, planar_block, PLANAR
+from planar_kinematics.covariance import covariances, PLANAR, planar_block
 import pytest
 
 S = 100_000
@@ -39,23 +39,24 @@ def _check(sample_cov, predicted):
 
 CASES = {
     'mobile, base input, revolute': (
-        dict(link_names=list('abcde'), link_lengths=[0.3, 0.2, 0.25, 0.2, 0.35],
-             joint_names=['j1', 'j2', 'j3', 'j4']),
-        dict(kind='com_mean'), 'base'),
+        {'link_names': list('abcde'), 'link_lengths': [0.3, 0.2, 0.25, 0.2, 0.35],
+         'joint_names': ['j1', 'j2', 'j3', 'j4']},
+        {'kind': 'com_mean'}, 'base'),
     'mobile, body input, prismatic, offset beta': (
-        dict(link_names=list('abcd'), link_lengths=[0.3, 0.2, 0.25, 0.4],
-             joint_names=['j1', 'j2', 'j3'],
-             joint_types=['revolute', 'prismatic', 'revolute'], link_masses=[1, 2, 1, 3],
-             base_link='a'),
-        dict(kind='com_mean', offset=[0.1, -0.05, 0.3]), 'body'),
+        {'link_names': list('abcd'), 'link_lengths': [0.3, 0.2, 0.25, 0.4],
+         'joint_names': ['j1', 'j2', 'j3'],
+         'joint_types': ['revolute', 'prismatic', 'revolute'], 'link_masses': [1, 2, 1, 3],
+         'base_link': 'a'},
+        {'kind': 'com_mean', 'offset': [0.1, -0.05, 0.3]}, 'body'),
     'mobile, body input, link beta': (
-        dict(link_names=list('abc'), link_lengths=[0.5, 0.3, 0.4], joint_names=['j1', 'j2']),
-        dict(kind='link', link='c', point='distal'), 'body'),
+        {'link_names': list('abc'), 'link_lengths': [0.5, 0.3, 0.4],
+         'joint_names': ['j1', 'j2']},
+        {'kind': 'link', 'link': 'c', 'point': 'distal'}, 'body'),
     'fixed arm': (
-        dict(link_names=list('abc'), link_lengths=[0.4, 0.3, 0.2],
-             joint_names=['j1', 'j2', 'j3'], joint_types=['revolute', 'prismatic', 'revolute'],
-             base='fixed', base_pose=[0.2, -0.1, 0.5]),
-        dict(kind='centered'), 'base'),
+        {'link_names': list('abc'), 'link_lengths': [0.4, 0.3, 0.2],
+         'joint_names': ['j1', 'j2', 'j3'], 'joint_types': ['revolute', 'prismatic', 'revolute'],
+         'base': 'fixed', 'base_pose': [0.2, -0.1, 0.5]},
+        {'kind': 'centered'}, 'base'),
 }
 
 
