@@ -20,6 +20,8 @@ import numpy as np
 from planar_kinematics.body_frame import body_velocities, BodyFrame
 from planar_kinematics.chain import Chain, POINTS
 from planar_kinematics.covariance import covariances, PLANAR, planar_block
+from planar_kinematics.parameters import build_config
+from planar_kinematics.pipeline import NON_FINITE, Pipeline, PUBLISHED
 import pytest
 
 S = 100_000
@@ -100,3 +102,69 @@ def test_planar_block_is_x_y_yaw_of_the_ros_6x6():
     assert PLANAR == (0, 1, 5)
     assert np.array_equal(planar_block(full.ravel()),
                           [[0, 1, 5], [6, 7, 11], [30, 31, 35]])
+
+
+# -- the pipeline (what the node publishes) --------------------------------------
+
+PARAMS = {'chain.link_names': ['a', 'b', 'c', 'd'], 'chain.link_lengths': [0.3, 0.2, 0.25, 0.4],
+          'chain.joint_names': ['j1', 'j2', 'j3'], 'twist.covariance': True,
+          'publish.frames': ['proximal', 'medial'],
+          'joint_states.velocity_variance': [0.02, 0.05, 0.01]}
+
+
+def _full(sigma):
+    full = np.zeros((6, 6))
+    full[np.ix_(PLANAR, PLANAR)] = sigma
+    full[2, 2] = full[3, 3] = full[4, 4] = 1e6   # z and roll/pitch: ignored
+    return full.ravel().tolist()
+
+
+@pytest.mark.parametrize('input_frame', ['base', 'body'])
+def test_pipeline_covariances_match_monte_carlo(input_frame):
+    config = build_config({**PARAMS, 'twist.input_frame': input_frame})
+    rng = np.random.default_rng(7)
+    r, r_dot, xi = rng.uniform(-1, 1, 3), rng.normal(size=3), rng.normal(size=3)
+    sigma_xi = _spd(rng, np.array([0.1, 0.2, 0.3]))
+    pipeline = Pipeline(config)
+    assert pipeline.body_twist(1.0, xi.tolist(), _full(sigma_xi)) is None
+    update = pipeline.joint_state(1.0, ['j1', 'j2', 'j3'], r.tolist(), r_dot.tolist())
+    assert update.outcome == PUBLISHED
+    c = update.covariances
+    assert c.links.h is None and c.sigma_links.h is None
+    assert np.allclose(c.links.g, update.links.g) and np.allclose(c.beta, update.beta)
+    variance = np.array(PARAMS['joint_states.velocity_variance'])
+    xi_samples = rng.multivariate_normal(xi, sigma_xi, size=S)
+    r_dot_samples = r_dot + rng.normal(size=(S, 3)) * np.sqrt(variance)
+    links, beta = body_velocities(config.body_frame, r, r_dot_samples, xi_samples, input_frame)
+    for point in (0, 1):
+        for i in range(4):
+            _check(np.cov(links[point][:, i, :], rowvar=False), c.sigma_links[point][i])
+    _check(np.cov(beta, rowvar=False), c.sigma_beta)
+
+
+def test_pipeline_drops_bad_covariances_and_non_finite_results_whole():
+    pipeline = Pipeline(build_config(PARAMS))
+    names = ['j1', 'j2', 'j3']
+    bad = _full(np.eye(3))
+    bad[7] = float('nan')
+    assert pipeline.body_twist(1.0, [0.1, 0, 0], bad).kind == 'covariance'
+    assert pipeline.body_twist(1.0, [0.1, 0, 0], [0.0] * 35).kind == 'covariance'
+    assert pipeline.body_twist(1.0, [0.1, 0, 0], _full(-np.eye(3))).kind == 'covariance'
+    assert pipeline.inputs.xi is None   # none of them was taken
+    # Finite, but M Sigma M^T overflows.
+    assert pipeline.body_twist(1.0, [0.1, 0, 0], _full(1e308 * np.ones((3, 3)))) is None
+    update = pipeline.joint_state(1.0, names, [0.1, 0.2, 0.3], [1.0, 1.0, 1.0])
+    assert update.outcome == NON_FINITE
+    assert not pipeline.inputs.has_r.any()   # rolled back: as if it never came
+    assert pipeline.body_twist(1.1, [0.1, 0, 0], _full(0.01 * np.eye(3))) is None
+    assert pipeline.joint_state(1.1, names, [0.1, 0.2, 0.3], [1, 1, 1]).outcome == PUBLISHED
+
+
+def test_pipeline_assumed_zero_twist_has_only_the_joint_rate_part():
+    config = build_config({**PARAMS, 'twist.assume_zero': True, 'twist.input_frame': 'body'})
+    pipeline = Pipeline(config)
+    update = pipeline.joint_state(1.0, ['j1', 'j2', 'j3'], [0.3, -0.2, 0.5], [0, 0, 0])
+    assert update.outcome == PUBLISHED
+    # Input beta assumed exactly zero: beta's covariance is zero; the links' come from r_dot.
+    assert np.all(update.covariances.sigma_beta == 0.0)
+    assert np.all(np.diag(update.covariances.sigma_links.g[0]) > 0.0)
