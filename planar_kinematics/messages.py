@@ -11,9 +11,10 @@ into it, so the node allocates nothing per update.
 
 import math
 
-from geometry_msgs.msg import Pose, PoseArray, Transform, Twist
+from geometry_msgs.msg import Pose, PoseArray, Transform, Twist, TwistWithCovarianceStamped
 from nav_msgs.msg import Odometry
 from planar_kinematics import world
+from planar_kinematics.covariance import PLANAR
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 from visualization_msgs.msg import Marker, MarkerArray
@@ -200,3 +201,38 @@ def fill_aggregate(message, stamp, slots, poses, links, beta):
         set_transform(transform, poses[k][i])
         set_twist(twist, links[k][i])
     set_twist(point.velocities[-1], beta)
+
+
+# -- covariances (twist.covariance) -------------------------------------------
+
+def twist_with_covariance_message(frame_id):
+    """Return a TwistWithCovarianceStamped in ``frame_id``, its covariance all zero."""
+    message = TwistWithCovarianceStamped()
+    message.header.frame_id = frame_id
+    return message
+
+
+def set_planar_covariance(covariance, sigma):
+    """
+    Write a planar (v_x, v_y, omega) 3 x 3 covariance into a ROS row-major 6 x 6 one.
+
+    Rows and columns x, y and rot z (0, 1, 5); the others stay as they are (zero:
+    a planar chain does not move along z nor about x or y).
+    """
+    rows = sigma.tolist() if hasattr(sigma, 'tolist') else sigma
+    for a, row in zip(PLANAR, rows):
+        for b, value in zip(PLANAR, row):
+            covariance[6 * a + b] = value
+
+
+def set_covariance_diagonal(covariance, diagonal):
+    """Write the diagonal of a row-major 6 x 6 covariance (x, y, z, rot x, rot y, rot z)."""
+    for k, value in enumerate(diagonal):
+        covariance[7 * k] = value
+
+
+def fill_twist_with_covariance(message, stamp, xi, sigma):
+    """Write one update into a TwistWithCovarianceStamped: the twist and its planar block."""
+    message.header.stamp = stamp
+    set_twist(message.twist.twist, xi)
+    set_planar_covariance(message.twist.covariance, sigma)

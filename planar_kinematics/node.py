@@ -13,7 +13,7 @@ import math
 import sys
 import time
 
-from geometry_msgs.msg import TwistStamped
+from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 from planar_kinematics import messages
 from planar_kinematics.chain import POINTS
 from planar_kinematics.parameters import build_config, NODE_NAME, PARAMETERS
@@ -29,9 +29,14 @@ from rclpy.qos import (qos_profile_sensor_data, QoSDurabilityPolicy, QoSHistoryP
                        QoSProfile, QoSReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from sensor_msgs.msg import JointState
+from std_msgs.msg import String
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
+# As robot_state_publisher publishes robot_description: latched for late joiners.
+DESCRIPTION_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=1,
+                             reliability=QoSReliabilityPolicy.RELIABLE,
+                             durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
 OUTPUT_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
                         reliability=QoSReliabilityPolicy.RELIABLE,
                         durability=QoSDurabilityPolicy.VOLATILE)
@@ -60,13 +65,26 @@ class KinematicsNode(Node):
         self._twist_subscription = None
         self._world_outputs = {}
         self._aggregate = None
-        self._apply(build_config(self._parameter_values()))
+        self._covariance_outputs = {}
+        self._description_subscription = None
+        self._robot_description = None   # the latest robot_description from the topic
+        values = self._parameter_values()
+        self._subscribe_description(values)
+        if not self._waits_for_description(values):
+            self._apply(build_config(values))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._joint_subscription = self.create_subscription(
             JointState, 'joint_states', self._on_joint_state, qos_profile_sensor_data,
             qos_overriding_options=QoSOverridingOptions.with_default_policies())
         self._reset_service = self.create_service(Trigger, 'odometry/reset',
                                                   self._on_odometry_reset)
+        if self._config is None:
+            self.get_logger().info('chain.description urdf: waiting for robot_description on '
+                                   f'{self.resolve_topic_name("robot_description")}')
+        else:
+            self._log_chain()
+
+    def _log_chain(self):
         chain = self._config.chain
         self.get_logger().info(
             f'{chain.base} chain of {chain.N} links {list(chain.link_names)}, body frame '
@@ -88,10 +106,16 @@ class KinematicsNode(Node):
                 return SetParametersResult(
                     successful=False, reason=f'{p.name} cannot be unset; set it to [] or a '
                                              'value instead')
+        values = self._parameter_values(changes)
+        if self._waits_for_description(values):
+            # Nothing to validate the chain against yet: taken, checked on arrival.
+            self._subscribe_description(values)
+            return SetParametersResult(successful=True)
         try:
-            config = build_config(self._parameter_values(changes))
+            config = build_config(values, self._robot_description)
         except ValueError as error:
             return SetParametersResult(successful=False, reason=str(error))
+        self._subscribe_description(values)
         self._apply(config)
         self.get_logger().info('parameters changed: ' + ', '.join(p.name for p in changes))
         return SetParametersResult(successful=True)
@@ -114,17 +138,98 @@ class KinematicsNode(Node):
             (*self._outputs[f'link_twists/{frame}'], POINTS.index(point), i)
             for point, i, frame in config.link_topics()]
         self._beta_topic = self._outputs['body_frame/twist']
-        if config.chain.mobile and self._twist_subscription is None:
-            self._twist_subscription = self.create_subscription(
-                TwistStamped, 'body_twist', self._on_body_twist, qos_profile_sensor_data,
-                qos_overriding_options=QoSOverridingOptions.with_default_policies())
-        elif not config.chain.mobile and self._twist_subscription is not None:
+        twist_type = TwistWithCovarianceStamped if config.twist_covariance else TwistStamped
+        if self._twist_subscription is not None and (
+                not config.chain.mobile or self._twist_subscription.msg_type is not twist_type):
             self.destroy_subscription(self._twist_subscription)
             self._twist_subscription = None
+        if config.chain.mobile and self._twist_subscription is None:
+            self._twist_subscription = self.create_subscription(
+                twist_type, 'body_twist', self._on_body_twist, qos_profile_sensor_data,
+                qos_overriding_options=QoSOverridingOptions.with_default_policies())
+        self._apply_covariance(config)
         self._apply_world(config)
         self._apply_aggregate(config)
         self._pipeline = Pipeline(config, previous=self._pipeline)
         self._config = config
+
+    # -- the chain from the URDF (chain.description urdf) -----------------
+
+    def _waits_for_description(self, values):
+        """Whether these values need a robot_description that has not come yet."""
+        return (values['chain.description'] == 'urdf'
+                and not str(values['robot_description']).strip()
+                and self._robot_description is None)
+
+    def _subscribe_description(self, values):
+        """Subscribe to robot_description with chain.description urdf, else unsubscribe."""
+        wanted = values['chain.description'] == 'urdf'
+        if wanted and self._description_subscription is None:
+            self._description_subscription = self.create_subscription(
+                String, 'robot_description', self._on_robot_description, DESCRIPTION_QOS)
+        elif not wanted and self._description_subscription is not None:
+            self.destroy_subscription(self._description_subscription)
+            self._description_subscription = None
+
+    def _on_robot_description(self, msg):
+        """Apply a new URDF from the topic like a validated parameter change."""
+        text = msg.data
+        if text == self._robot_description:
+            return
+        values = self._parameter_values()
+        if values['chain.description'] != 'urdf' or str(values['robot_description']).strip():
+            self._robot_description = text   # the parameter is in use; kept for later
+            return
+        try:
+            config = build_config(values, text)
+        except ValueError as error:
+            keeping = ('keeping the previous chain' if self._config is not None
+                       else 'still waiting for a valid one')
+            self.get_logger().warning(f'robot_description refused, {keeping}: {error}')
+            return
+        first = self._config is None
+        self._robot_description = text
+        self._apply(config)
+        if first:
+            self._log_chain()
+        else:
+            self.get_logger().info('robot_description changed: chain of '
+                                   f'{config.chain.N} links {list(config.chain.link_names)}')
+
+    # -- covariances (twist.covariance) ---------------------------------
+
+    def _apply_covariance(self, config):
+        """Create or destroy link_twists_cov/<frame> and body_frame/twist_cov."""
+        wanted = {}
+        if config.twist_covariance:
+            prefix = config.frame_prefix
+            wanted = {f'link_twists_cov/{frame}': prefix + frame
+                      for _, _, frame in config.link_topics()}
+            wanted['body_frame/twist_cov'] = prefix + config.body_frame_name
+        outputs = self._covariance_outputs
+        for topic in list(outputs):
+            if topic not in wanted:
+                self.destroy_publisher(outputs.pop(topic)[0])
+        for topic, frame_id in wanted.items():
+            publisher = (outputs[topic][0] if topic in outputs else self.create_publisher(
+                TwistWithCovarianceStamped, topic, OUTPUT_QOS))
+            outputs[topic] = (publisher, messages.twist_with_covariance_message(frame_id))
+        # (publisher, message, point index, link index) per link frame, then beta's pair.
+        self._covariance_topics = [
+            (*outputs[f'link_twists_cov/{frame}'], POINTS.index(point), i)
+            for point, i, frame in config.link_topics()] if wanted else []
+        self._covariance_beta = outputs.get('body_frame/twist_cov')
+
+    def _publish_covariances(self, stamp, covariances):
+        """Publish the body velocities with their propagated covariances."""
+        links, sigma = covariances.links, covariances.sigma_links
+        for publisher, message, point, i in self._covariance_topics:
+            messages.fill_twist_with_covariance(message, stamp, links[point][i], sigma[point][i])
+            publisher.publish(message)
+        publisher, message = self._covariance_beta
+        messages.fill_twist_with_covariance(message, stamp, covariances.beta,
+                                            covariances.sigma_beta)
+        publisher.publish(message)
 
     # -- messages --------------------------------------------------------
 
@@ -139,9 +244,12 @@ class KinematicsNode(Node):
         return t if t != 0.0 else self.get_clock().now().nanoseconds * 1e-9
 
     def _on_body_twist(self, msg):
-        linear, angular = msg.twist.linear, msg.twist.angular
+        twist, covariance = msg.twist, None
+        if isinstance(msg, TwistWithCovarianceStamped):
+            twist, covariance = twist.twist, twist.covariance
+        linear, angular = twist.linear, twist.angular
         reason = self._pipeline.body_twist(self._time_of(msg.header.stamp),
-                                           (linear.x, linear.y, angular.z))
+                                           (linear.x, linear.y, angular.z), covariance)
         if reason is not None:
             self._warn('body_twist', f'body_twist dropped: {reason}')
         elif not self._warned_components and (linear.z or angular.x or angular.y):
@@ -151,6 +259,10 @@ class KinematicsNode(Node):
                 'uses only linear.x, linear.y and angular.z; the others are ignored')
 
     def _on_joint_state(self, msg):
+        if self._pipeline is None:
+            self._warn('robot_description', 'joint_states ignored: waiting for '
+                                            'robot_description (chain.description urdf)')
+            return
         stamp = msg.header.stamp
         update = self._pipeline.joint_state(self._time_of(stamp), msg.name, msg.position,
                                             msg.velocity)
@@ -165,8 +277,10 @@ class KinematicsNode(Node):
         for publisher, message, point, i in self._link_topics:
             self._publish(publisher, message, stamp, links[point][i])
         self._publish(*self._beta_topic, stamp, update.beta)
+        if update.covariances is not None:
+            self._publish_covariances(stamp, update.covariances)
         if update.world is not None:
-            self._publish_world(stamp, update.world)
+            self._publish_world(stamp, update.world, update.covariances)
         if update.poses is not None and self._aggregate is not None:
             self._publish_aggregate(stamp, update)
 
@@ -219,17 +333,22 @@ class KinematicsNode(Node):
             publisher = (self._world_outputs[topic][0] if topic in self._world_outputs
                          else self.create_publisher(type(message), topic, OUTPUT_QOS))
             self._world_outputs[topic] = (publisher, message)
+        if 'odom' in wanted:
+            messages.set_covariance_diagonal(wanted['odom'].pose.covariance,
+                                             config.pose_covariance_diagonal)
         # (publisher, message, point index or None for beta, link index)
         self._jacobian_topics = [
             (*self._world_outputs[topic], None if point is None else POINTS.index(point), i)
             for topic, point, i in jacobian_topics]
 
-    def _publish_world(self, stamp, update):
+    def _publish_world(self, stamp, update, covariances=None):
         """Publish the world-frame outputs of one :class:`world.Update`."""
         outputs = self._world_outputs
         if 'odom' in outputs and update.pose is not None:
             publisher, message = outputs['odom']
             messages.fill_odometry(message, stamp, update.pose.tolist(), update.xi_beta.tolist())
+            if covariances is not None:
+                messages.set_planar_covariance(message.twist.covariance, covariances.sigma_beta)
             publisher.publish(message)
         for topic, poses in (('link_poses', update.links_beta),
                              ('link_poses/world', update.links_world)):
@@ -251,7 +370,7 @@ class KinematicsNode(Node):
 
     def _on_odometry_reset(self, request, response):
         """Serve odometry/reset (std_srvs/Trigger): back to the identity."""
-        world_outputs = self._pipeline.world
+        world_outputs = None if self._pipeline is None else self._pipeline.world
         odometry = None if world_outputs is None else world_outputs.odometry
         if odometry is None:
             response.success = False
