@@ -16,13 +16,22 @@ term, a wrong frame) is off by far more than the 2 % that 5 standard errors
 allow on the diagonal.
 """
 
+from conftest import spin_for, spin_until, stamp_msg
+from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
+from nav_msgs.msg import Odometry
 import numpy as np
+from planar_kinematics import messages
 from planar_kinematics.body_frame import body_velocities, BodyFrame
 from planar_kinematics.chain import Chain, POINTS
 from planar_kinematics.covariance import covariances, PLANAR, planar_block
+from planar_kinematics.node import KinematicsNode
 from planar_kinematics.parameters import build_config
 from planar_kinematics.pipeline import NON_FINITE, Pipeline, PUBLISHED
 import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from sensor_msgs.msg import JointState
 
 S = 100_000
 
@@ -168,3 +177,99 @@ def test_pipeline_assumed_zero_twist_has_only_the_joint_rate_part():
     # Input beta assumed exactly zero: beta's covariance is zero; the links' come from r_dot.
     assert np.all(update.covariances.sigma_beta == 0.0)
     assert np.all(np.diag(update.covariances.sigma_links.g[0]) > 0.0)
+
+
+# -- messages -----------------------------------------------------------------------
+
+def test_messages_put_the_planar_block_at_x_y_yaw_and_the_pose_diagonal():
+    sigma = np.array([[1.0, 2.0, 3.0], [2.0, 4.0, 5.0], [3.0, 5.0, 6.0]])
+    message = messages.twist_with_covariance_message('robot/link_1')
+    messages.fill_twist_with_covariance(message, stamp_msg(2.5), [0.1, 0.2, 0.3], sigma)
+    assert message.header.frame_id == 'robot/link_1'
+    assert (message.header.stamp.sec, message.header.stamp.nanosec) == (2, 500000000)
+    assert (message.twist.twist.linear.x, message.twist.twist.linear.y,
+            message.twist.twist.angular.z) == (0.1, 0.2, 0.3)
+    full = np.array(message.twist.covariance).reshape(6, 6)
+    assert full[0, 0] == 1.0 and full[0, 5] == 3.0 and full[5, 1] == 5.0 and full[5, 5] == 6.0
+    assert np.array_equal(planar_block(message.twist.covariance), sigma)
+    assert np.count_nonzero(full) == 9
+    odometry = Odometry()
+    messages.set_covariance_diagonal(odometry.pose.covariance, [1, 2, 3, 4, 5, 6])
+    assert np.array_equal(np.array(odometry.pose.covariance).reshape(6, 6),
+                          np.diag([1.0, 2, 3, 4, 5, 6]))
+
+
+# -- the node -------------------------------------------------------------------------
+
+NODE = {**PARAMS, 'twist.input_frame': 'body', 'odometry.enabled': True,
+        'publish.frames': ['medial'],
+        'odometry.pose_covariance_diagonal': [0.01, 0.02, 1e3, 1e3, 1e3, 0.05]}
+COV_TOPICS = ['link_twists_cov/a', 'link_twists_cov/b', 'link_twists_cov/c',
+              'link_twists_cov/d', 'body_frame/twist_cov']
+
+
+@pytest.mark.ros
+def test_node_publishes_propagated_covariances_and_odometry_covariances(ros_context):
+    node = KinematicsNode(context=ros_context, parameter_overrides=[
+        Parameter(name, value=value) for name, value in NODE.items()])
+    probe = rclpy.create_node('covariance_probe', context=ros_context,
+                              start_parameter_services=False)
+    executor = SingleThreadedExecutor(context=ros_context)
+    try:
+        received = {topic: [] for topic in COV_TOPICS + ['odom', 'link_twists/b']}
+        for topic in received:
+            kind = (Odometry if topic == 'odom' else TwistStamped if topic == 'link_twists/b'
+                    else TwistWithCovarianceStamped)
+            probe.create_subscription(kind, topic, received[topic].append, 10)
+        twists = probe.create_publisher(TwistWithCovarianceStamped, 'body_twist', 10)
+        joints = probe.create_publisher(JointState, 'joint_states', 10)
+        executor.add_node(node)
+        executor.add_node(probe)
+        assert spin_until(executor, lambda: joints.get_subscription_count() > 0
+                          and twists.get_subscription_count() > 0 and all(
+                              probe.count_publishers(t) > 0 for t in received))
+        rng = np.random.default_rng(3)
+        sigma_xi = _spd(rng, np.array([0.1, 0.2, 0.3]))
+        r, r_dot = [0.3, -0.4, 0.8], [0.5, -1.0, 0.25]
+        for k, t in enumerate((1.0, 1.25)):
+            twist = TwistWithCovarianceStamped()
+            twist.header.stamp = stamp_msg(t)
+            twist.twist.twist.linear.x, twist.twist.twist.angular.z = 0.4, 0.1
+            twist.twist.covariance = _full(sigma_xi)
+            twists.publish(twist)
+            assert spin_until(executor, lambda: node._pipeline.inputs.xi_time == t)
+            joints.publish(JointState(header=twist.header, name=['j1', 'j2', 'j3'],
+                                      position=r, velocity=r_dot))
+            assert spin_until(executor, lambda: all(len(v) == k + 1 for v in received.values()))
+        # Independent of the propagation: beta's velocity is the input, so is its covariance.
+        beta = received['body_frame/twist_cov'][-1]
+        assert beta.header.frame_id == 'body'
+        assert np.allclose(planar_block(beta.twist.covariance), sigma_xi, atol=1e-15)
+        odom = received['odom'][-1]
+        assert np.allclose(planar_block(odom.twist.covariance), sigma_xi, atol=1e-15)
+        assert np.array_equal(np.array(odom.pose.covariance).reshape(6, 6),
+                              np.diag(NODE['odometry.pose_covariance_diagonal']))
+        # The links: the Monte Carlo-checked propagation, on the twists of link_twists.
+        config = node._config
+        expected, _ = covariances(config.body_frame, r, sigma_xi,
+                                  PARAMS['joint_states.velocity_variance'], 'body')
+        for i, name in enumerate('abcd'):
+            message = received[f'link_twists_cov/{name}'][-1]
+            assert message.header.frame_id == name
+            assert np.allclose(planar_block(message.twist.covariance), expected.g[i],
+                               rtol=1e-12, atol=1e-15)
+        plain, with_covariance = received['link_twists/b'][-1], received['link_twists_cov/b'][-1]
+        assert plain.twist == with_covariance.twist.twist
+        # An update whose covariance overflows publishes nothing at all.
+        twist.header.stamp = stamp_msg(1.5)
+        twist.twist.covariance = _full(1e308 * np.ones((3, 3)))
+        twists.publish(twist)
+        assert spin_until(executor, lambda: node._pipeline.inputs.xi_time == 1.5)
+        joints.publish(JointState(header=twist.header, name=['j1', 'j2', 'j3'],
+                                  position=r, velocity=r_dot))
+        spin_for(executor, 0.3)
+        assert all(len(v) == 2 for v in received.values())
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        probe.destroy_node()
+        node.destroy_node()
