@@ -273,3 +273,31 @@ def test_node_publishes_propagated_covariances_and_odometry_covariances(ros_cont
         executor.shutdown(timeout_sec=1.0)
         probe.destroy_node()
         node.destroy_node()
+
+
+@pytest.mark.ros
+def test_switching_twist_covariance_at_run_time_changes_the_input_type_and_topics(ros_context):
+    params = {**PARAMS, 'twist.covariance': False}
+    node = KinematicsNode(context=ros_context, parameter_overrides=[
+        Parameter(name, value=value) for name, value in params.items()])
+    try:
+        def body_twist_type():
+            (info,) = node.get_subscriptions_info_by_topic('body_twist')
+            return info.topic_type
+
+        assert body_twist_type() == 'geometry_msgs/msg/TwistStamped'
+        assert not node.get_publishers_info_by_topic('body_frame/twist_cov')
+        result = node.set_parameters([Parameter('twist.covariance', value=True)])[0]
+        assert result.successful, result.reason
+        assert body_twist_type() == 'geometry_msgs/msg/TwistWithCovarianceStamped'
+        assert node.get_publishers_info_by_topic('link_twists_cov/a_proximal')
+        assert node.get_publishers_info_by_topic('body_frame/twist_cov')
+        result = node.set_parameters([Parameter('joint_states.velocity_variance',
+                                                value=[0.1, 0.2])])[0]
+        assert not result.successful
+        assert result.reason.startswith('joint_states.velocity_variance has 2 values')
+        node.set_parameters([Parameter('twist.covariance', value=False)])
+        assert body_twist_type() == 'geometry_msgs/msg/TwistStamped'
+        assert not node.get_publishers_info_by_topic('body_frame/twist_cov')
+    finally:
+        node.destroy_node()
