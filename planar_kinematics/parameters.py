@@ -175,6 +175,8 @@ class Config:
     tf_links: str = TF_ALL
     # -1.0 where a URDF joint turns about -z (or slides along -x): alpha = -q.
     joint_signs: tuple = ()
+    # chain.description urdf: each chain link's URDF frame is its proximal frame f_i.
+    from_urdf: bool = False
     twist_covariance: bool = False
     velocity_variance: tuple = ()
     pose_covariance_diagonal: tuple = (0.0,) * 6
@@ -206,14 +208,16 @@ class Config:
         """
         Return (point, link index, frame name) of every frame broadcast under beta on /tf.
 
-        ``tf.links`` all: the published link frames; a link name: its medial frame;
-        none: nothing.
+        ``tf.links`` all: the published link frames; a link name: its medial frame
+        (with chain.description urdf: its URDF frame, the proximal frame f_i, so that
+        robot_state_publisher's tree hangs under beta); none: nothing.
         """
         if not self.tf_enabled or self.tf_links == TF_NONE:
             return []
         if self.tf_links == TF_ALL:
             return self.link_topics()
-        return [('medial', self.chain.link_names.index(self.tf_links), self.tf_links)]
+        return [('proximal' if self.from_urdf else 'medial',
+                 self.chain.link_names.index(self.tf_links), self.tf_links)]
 
 
 def _string(values, name):
@@ -425,6 +429,7 @@ def build_config(values, robot_description=None):
         tf_enabled=tf_enabled,
         tf_links=tf_links,
         joint_signs=joint_signs if -1.0 in joint_signs else (),
+        from_urdf=from_urdf,
         twist_covariance=_bool(values, 'twist.covariance'),
         velocity_variance=variance,
         pose_covariance_diagonal=pose_diagonal)._checked_tf()

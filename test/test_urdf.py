@@ -11,8 +11,9 @@ reading of the same URDF (its own parser and joint models).
 
 import math
 
+from builtin_interfaces.msg import Time
 import numpy as np
-from planar_kinematics import se2
+from planar_kinematics import messages, se2
 from planar_kinematics.body_frame import BodyFrame
 from planar_kinematics.chain import Chain
 from planar_kinematics.parameters import build_config
@@ -370,3 +371,33 @@ def test_body_frame_of_urdf_chain_is_usable():
                            'body_frame.type': 'com_mean'})
     assert isinstance(config.body_frame, BodyFrame)
     assert np.allclose(config.body_frame.weights, np.array(MASSES) / sum(MASSES))
+
+
+def test_tf_to_the_urdf_root_hangs_robot_state_publishers_tree_on_the_node_frames():
+    """
+    tf.links = the URDF root: beta -> root on /tf, then the URDF's own root -> link_k
+    (pinocchio, as robot_state_publisher would compute them) land on the node's f_k.
+    """
+    text = snake(axes=['0 0 1', '0 0 -1', '0 0 1', '0 0 -1'])
+    config = build_config({'chain.description': 'urdf', 'robot_description': text,
+                           'tf.enabled': True, 'tf.links': 'snake/link_1',
+                           'publish.frames': ['proximal']})
+    assert config.tf_links_frames() == [('proximal', 0, 'snake/link_1')]
+    names = list(config.chain.joint_names)
+    q = np.array([0.4, -0.3, 0.9, 0.2])
+    pipeline = Pipeline(config)
+    pipeline.body_twist(1.0, [0.0, 0.0, 0.0])
+    update = pipeline.joint_state(1.0, names, q.tolist(), [0.0] * 4)
+    assert update.outcome == PUBLISHED
+    message = messages.fill_tf(messages.tf_output(config), Time(sec=1), None, update.poses)
+    (transform,) = message.transforms
+    assert (transform.header.frame_id, transform.child_frame_id) == ('body', 'snake/link_1')
+    t = transform.transform
+    beta_root = [t.translation.x, t.translation.y,
+                 2.0 * math.atan2(t.rotation.z, t.rotation.w)]
+    root_links, _ = _pinocchio_frames(text, dict(zip(names, q)), dict.fromkeys(names, 0.0),
+                                      config.chain.link_names)
+    hung = se2.compose(np.array(beta_root), root_links)
+    f_beta = update.poses.f
+    assert np.allclose(hung[:, :2], f_beta[:, :2], atol=1e-12)
+    assert np.allclose(np.angle(np.exp(1j * (hung[:, 2] - f_beta[:, 2]))), 0.0, atol=1e-12)
