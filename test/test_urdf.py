@@ -375,8 +375,10 @@ def test_body_frame_of_urdf_chain_is_usable():
 
 def test_tf_to_the_urdf_root_hangs_robot_state_publishers_tree_on_the_node_frames():
     """
+    Check that the URDF tree hung under beta at its root lands on the node's frames.
+
     tf.links = the URDF root: beta -> root on /tf, then the URDF's own root -> link_k
-    (pinocchio, as robot_state_publisher would compute them) land on the node's f_k.
+    (pinocchio, as robot_state_publisher would compute them) give the node's f_k.
     """
     text = snake(axes=['0 0 1', '0 0 -1', '0 0 1', '0 0 -1'])
     config = build_config({'chain.description': 'urdf', 'robot_description': text,
