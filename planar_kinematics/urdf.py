@@ -175,7 +175,8 @@ def _joint_type_and_sign(joint):
 
 def _extent(link):
     """Return the farthest x of a link's geometry in its frame, or refuse."""
-    elements = list(link.collisions or []) or list(link.visuals or [])
+    elements = [e for e in list(link.collisions or []) or list(link.visuals or [])
+                if e.geometry is not None]
     far = -math.inf
     for element in elements:
         geometry = element.geometry
@@ -204,21 +205,30 @@ def _extent(link):
     return far
 
 
-def chain_description(text, base=MOBILE, end_link_length=0.0):
-    """
-    Extract the planar serial chain of a URDF.
+def _masses(links, names):
+    """Return the <inertial> masses of the named links, or None when none has one."""
+    masses = []
+    for name in names:
+        inertial = links[name].inertial
+        masses.append(None if inertial is None or inertial.mass is None
+                      else float(inertial.mass))
+    if all(m is None for m in masses):
+        return None
+    for name, m in zip(names, masses):
+        if m is None:
+            raise ValueError(f'link {name!r} has no <inertial> mass while other chain '
+                             'links have: give every chain link a mass, or none')
+        if not math.isfinite(m) or m <= 0.0:
+            raise ValueError(f'link {name!r}: inertial mass = {m} kg: must be positive')
+    return tuple(masses)
 
-    :param text: the URDF (XML) as a string, xacro already expanded
-    :param base: ``'mobile'`` (the root is link 1) or ``'fixed'`` (the root is
-        the ground, the first movable joint is joint 1)
-    :param end_link_length: the last link's length in metres; 0: from its geometry
-    :return: :class:`UrdfChain`
-    :raises ValueError: one line naming the joint or link that is not planar or
-        not serial, or why the text is not a URDF
+
+def _tree(robot):
     """
-    if base not in (MOBILE, FIXED):
-        raise ValueError(f'chain.base = {base!r}: must be mobile or fixed')
-    robot = _parse(text)
+    Check that a URDF is one tree of uniquely named links and joints.
+
+    :return: (link name -> link, link name -> its child joints, the root link's name)
+    """
     links = {}
     for link in robot.links:
         if link.name in links:
@@ -250,6 +260,25 @@ def chain_description(text, base=MOBILE, end_link_length=0.0):
         stray = sorted(set(links) - reached)
         raise ValueError(f'links {stray} are not connected to the root link {roots[0]!r} '
                          '(a cycle)')
+    return links, children, roots[0]
+
+
+def chain_description(text, base=MOBILE, end_link_length=0.0):
+    """
+    Extract the planar serial chain of a URDF.
+
+    :param text: the URDF (XML) as a string, xacro already expanded
+    :param base: ``'mobile'`` (the root is link 1) or ``'fixed'`` (the root is
+        the ground, the first movable joint is joint 1)
+    :param end_link_length: the last link's length in metres; 0: from its geometry
+    :return: :class:`UrdfChain`
+    :raises ValueError: one line naming the joint or link that is not planar or
+        not serial, or why the text is not a URDF
+    """
+    if base not in (MOBILE, FIXED):
+        raise ValueError(f'chain.base = {base!r}: must be mobile or fixed')
+    robot = _parse(text)
+    links, children, root = _tree(robot)
 
     def movable_below(joint):
         # Does the subtree through this joint hold a movable joint?
@@ -262,11 +291,11 @@ def chain_description(text, base=MOBILE, end_link_length=0.0):
         onward = [j for j in children.get(link_name, ()) if movable_below(j)]
         if len(onward) > 1:
             names = ', '.join(repr(j.name) for j in onward)
-            raise ValueError(f'link {link_name!r} branches: joints {names} both lead to '
+            raise ValueError(f'link {link_name!r} branches: joints {names} each lead to '
                              'movable joints (the chain must be serial)')
         return onward[0] if onward else None
 
-    link = roots[0]
+    link = root
     joint = continuing(link)
     if base == FIXED:
         # The root and the links fixed to it are the ground.
@@ -303,22 +332,7 @@ def chain_description(text, base=MOBILE, end_link_length=0.0):
         lengths.append(float(end_link_length))
     else:
         lengths.append(_extent(links[link]))
-    masses = []
-    for name in link_names:
-        inertial = links[name].inertial
-        masses.append(None if inertial is None or inertial.mass is None
-                      else float(inertial.mass))
-    if all(m is None for m in masses):
-        masses = None
-    else:
-        for name, m in zip(link_names, masses):
-            if m is None:
-                raise ValueError(f'link {name!r} has no <inertial> mass while other chain '
-                                 'links have: give every chain link a mass, or none')
-            if not math.isfinite(m) or m <= 0.0:
-                raise ValueError(f'link {name!r}: inertial mass = {m} kg: must be positive')
-        masses = tuple(masses)
     return UrdfChain(robot_name=robot.name, link_names=tuple(link_names),
-                     link_lengths=tuple(lengths), link_masses=masses,
+                     link_lengths=tuple(lengths), link_masses=_masses(links, link_names),
                      joint_names=tuple(joint_names), joint_types=tuple(types),
                      joint_signs=tuple(signs))
