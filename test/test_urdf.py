@@ -98,10 +98,27 @@ def snake(prefix='snake/', lengths=LENGTHS, masses=MASSES, axes=None, types=None
 # -- extraction ---------------------------------------------------------------
 
 
-def test_snake_with_sensors_prefixes_and_a_minus_z_joint():
+ROS2_CONTROL = '''
+<ros2_control name="snake" type="system">
+  <hardware><plugin>mock_components/GenericSystem</plugin></hardware>
+  <joint name="snake/joint_1"><command_interface name="position"/>
+    <state_interface name="position"/><state_interface name="velocity"/></joint>
+</ros2_control>
+<transmission name="snake/transmission_1">
+  <type>transmission_interface/SimpleTransmission</type>
+  <joint name="snake/joint_1"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+  <actuator name="snake/motor_1"><mechanicalReduction>1</mechanicalReduction></actuator>
+</transmission>
+<gazebo><plugin name="gazebo_ros2_control" filename="libgazebo_ros2_control.so"/></gazebo>
+<material name="blue"><color rgba="0 0 1 1"/></material>
+'''
+
+
+def test_snake_with_sensors_prefixes_and_a_minus_z_joint(capsys):
     text = snake(axes=['0 0 1', '0 0 -1', '0 0 1', '0 0 1'],
-                 types=['revolute', 'continuous', 'revolute', 'revolute'])
+                 types=['revolute', 'continuous', 'revolute', 'revolute'], extra=ROS2_CONTROL)
     d = chain_description(text)
+    assert capsys.readouterr().err == ''   # ros2_control, transmission: no parser noise
     assert d.link_names == tuple(f'snake/link_{i}' for i in range(1, 6))
     assert d.joint_names == tuple(f'snake/joint_{k}' for k in range(1, 5))
     assert d.joint_types == ('revolute',) * 4
