@@ -98,7 +98,7 @@ def snake(prefix='snake/', lengths=LENGTHS, masses=MASSES, axes=None, types=None
 # -- extraction ---------------------------------------------------------------
 
 
-ROS2_CONTROL = '''
+ROS2_CONTROL = """
 <ros2_control name="snake" type="system">
   <hardware><plugin>mock_components/GenericSystem</plugin></hardware>
   <joint name="snake/joint_1"><command_interface name="position"/>
@@ -111,7 +111,7 @@ ROS2_CONTROL = '''
 </transmission>
 <gazebo><plugin name="gazebo_ros2_control" filename="libgazebo_ros2_control.so"/></gazebo>
 <material name="blue"><color rgba="0 0 1 1"/></material>
-'''
+"""
 
 
 def test_snake_with_sensors_prefixes_and_a_minus_z_joint(capsys):
