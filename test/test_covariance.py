@@ -23,7 +23,7 @@ import numpy as np
 from planar_kinematics import messages
 from planar_kinematics.body_frame import body_velocities, BodyFrame
 from planar_kinematics.chain import Chain, POINTS
-from planar_kinematics.covariance import covariances, PLANAR, planar_block
+from planar_kinematics.covariance import covariances, linear_maps, PLANAR, planar_block
 from planar_kinematics.node import KinematicsNode
 from planar_kinematics.parameters import build_config
 from planar_kinematics.pipeline import NON_FINITE, Pipeline, PUBLISHED
@@ -94,6 +94,28 @@ def test_propagated_covariance_matches_monte_carlo(case):
     if input_frame == 'body':
         # beta's velocity is the input itself.
         assert np.allclose(predicted_beta, sigma_xi, atol=1e-14)
+
+
+@pytest.mark.parametrize('case', sorted(CASES))
+def test_maps_are_the_iterative_jacobians(case):
+    """A_p = Ad_p^-1 [I S_i] equals Chain.jacobians / BodyFrame.jacobian (eq. 2.37)."""
+    chain_kw, frame_kw, _ = CASES[case]
+    chain = Chain.from_description(**chain_kw)
+    body_frame = BodyFrame.from_description(chain, **frame_kw)
+    r = np.random.default_rng(11).uniform(-1.5, 1.5, chain.n)
+    maps = linear_maps(body_frame, r, 'base')
+    for A, J in zip(maps.links, chain.jacobians(r)):
+        assert np.allclose(A, J, atol=1e-12)
+    assert np.allclose(maps.beta, body_frame.jacobian(r), atol=1e-12)
+    if chain.mobile:
+        # Input xi_beta: the same velocities as through the core's own inverse map.
+        body = linear_maps(body_frame, r, 'body')
+        rng = np.random.default_rng(12)
+        xi_beta, r_dot = rng.normal(size=3), rng.normal(size=chain.n)
+        xi_b = body_frame.xi_b_from_xi_beta(r, r_dot, xi_beta)
+        for A, A_body in zip(maps.links, body.links):
+            assert np.allclose(A_body @ np.concatenate([xi_beta, r_dot]),
+                               A @ np.concatenate([xi_b, r_dot]), atol=1e-12)
 
 
 def test_zero_variances_give_zero_and_points_not_asked_for_are_none():
