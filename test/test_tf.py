@@ -352,3 +352,32 @@ def test_poses_in_beta_of_equals_the_batch_path(seed):
             # The same rotation: angles equal modulo 2 pi.
             np.testing.assert_allclose(np.remainder(g[:, 2] - e[:, 2] + np.pi, 2 * np.pi),
                                        np.pi, rtol=0, atol=1e-12)
+
+
+def test_a_non_finite_link_pose_drops_the_whole_update(harness, monkeypatch):
+    """The reliability rule: TF numbers are checked before anything of the update is sent."""
+    from planar_kinematics import world
+    real = world.poses_in_beta_of
+    calls = {'n': 0}
+
+    def poisoned(body_frame, r):
+        calls['n'] += 1
+        poses = real(body_frame, r)
+        if calls['n'] == 2:   # the second update: one pose angle is NaN
+            poses.g[1] = (poses.g[1][0], poses.g[1][1], math.nan)
+        return poses
+    monkeypatch.setattr(world, 'poses_in_beta_of', poisoned)
+    h = harness(SNAKE)
+    first = h.exchange(1.0)
+    assert spin_until(h.executor, lambda: len(h.tf) == 1)
+    # The poisoned update: no twist, no /tf, one warning naming the poses.
+    bad = h.probe.send_joints(h.joints, [0.2, 0.2, 0.3], [0.0, 0.0, 0.0], 1.5)
+    assert spin_until(h.executor, lambda: h.probe.warnings('poses'))
+    spin_for(h.executor, 0.2)
+    assert h.probe.outputs_at(bad, ['link_twists/link2']) == {}
+    assert len(h.tf) == 1 and h.tf[0].transforms[0].header.stamp == first
+    third = h.exchange(2.0)
+    assert spin_until(h.executor, lambda: len(h.tf) == 2)
+    assert h.tf[1].transforms[0].header.stamp == third
+    assert all(math.isfinite(v) for t in h.tf[1].transforms
+               for v in (t.transform.translation.x, t.transform.rotation.z))
