@@ -10,8 +10,10 @@ velocity representations, Jacobians) come from
 """
 
 import math
+import os
 import signal
 import sys
+import tempfile
 import threading
 import time
 import traceback
@@ -31,6 +33,7 @@ from rclpy.clock import ClockChange, JumpThreshold
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import (qos_profile_sensor_data, QoSDurabilityPolicy, QoSHistoryPolicy,
@@ -455,9 +458,12 @@ def run(make_node, name, args=None):
         logger.fatal(str(error))
         return 1
     try:
-        rclpy.init(args=args)
-    except Exception as error:   # rcl's RCLError: what check_arguments did not foresee
-        logger.fatal(f'cannot start: {str(error).splitlines()[0]}')
+        _init_quietly(args)
+    except (_rclpy.RCLError, _rclpy.UnknownROSArgsError) as error:
+        # What check_arguments did not foresee (a bad --log-level, an unknown argument).
+        what = ('unknown ROS arguments ' if isinstance(error, _rclpy.UnknownROSArgsError)
+                else '')
+        logger.fatal(f'cannot start: {what}{str(error).splitlines()[0]}')
         return 1
     node, status = None, 0
     try:
@@ -480,6 +486,29 @@ def run(make_node, name, args=None):
             node.destroy_node()
         rclpy.try_shutdown()
     return status
+
+
+def _init_quietly(args):
+    """
+    Call rclpy.init; when it fails, drop rcl's own error line (the exception says it all).
+
+    rcl logs "Failed to parse global arguments" on stderr before raising, which
+    would make a second line; what it writes on success is passed on.
+    """
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with tempfile.TemporaryFile() as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            rclpy.init(args=args)
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+        sink.seek(0)
+        said = sink.read()
+    if said:
+        sys.stderr.buffer.write(said)
+        sys.stderr.flush()
 
 
 def _startup_error(error, name, arguments, files):

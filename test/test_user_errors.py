@@ -131,6 +131,17 @@ def test_integer_lists_and_numbers_are_accepted_by_the_tools(tmp_path):
     np.testing.assert_array_equal(config.chain.base_pose, [0.0, 1.0, 0.0])
 
 
+@pytest.mark.ros
+@pytest.mark.parametrize('args, words', [
+    (['--ros-args', '--log-level', 'bogus'], ['log level']),
+    (['--ros-args', '--no-such-option'], ['unknown ROS arguments', '--no-such-option']),
+], ids=['log_level', 'unknown_ros_argument'])
+def test_other_rcl_refusals_are_one_line_too(args, words):
+    message = node_error(run_node(*args))
+    for word in words:
+        assert word in message, message
+
+
 def test_mixed_list_refused_by_the_tools_as_by_rcl(tmp_path):
     path = write_text(tmp_path / 'mixed.yaml', swimmer_text(**{
         'timeout: 0.5': 'timeout: 0.5\n    body_frame:\n      offset: [0, 0.5, 0]'}))
