@@ -12,6 +12,7 @@ into it, so the node allocates nothing per update.
 from collections import namedtuple
 import math
 
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Pose, PoseArray, Transform, TransformStamped, Twist
 from nav_msgs.msg import Odometry
 from planar_kinematics import world
@@ -47,6 +48,11 @@ def set_transform(transform, p):
 def set_twist(twist, xi):
     """Set a geometry_msgs/Twist from (v_x, v_y, omega)."""
     twist.linear.x, twist.linear.y, twist.angular.z = xi
+
+
+def _rows(poses):
+    """Return (N, 3) poses as a list of rows, from a list or an array."""
+    return poses.tolist() if hasattr(poses, 'tolist') else poses
 
 
 def fill_twist_stamped(message, stamp, xi):
@@ -196,13 +202,13 @@ def fill_aggregate(message, stamp, slots, poses, links, beta):
     Write one update into an :func:`aggregate_message`.
 
     :param slots: (point index, link index) per published link frame, in order
-    :param poses: LinkFrames of (N, 3) poses relative to beta
+    :param poses: LinkFrames of (N, 3) poses relative to beta (arrays or lists of rows)
     :param links: LinkFrames of lists of (v_x, v_y, omega)
     :param beta: (v_x, v_y, omega) of beta
     """
     message.header.stamp = stamp
     point = message.points[0]
-    poses = [p.tolist() for p in poses]
+    poses = [_rows(p) for p in poses]
     for (k, i), transform, twist in zip(slots, point.transforms, point.velocities):
         set_transform(transform, poses[k][i])
         set_twist(twist, links[k][i])
@@ -245,7 +251,7 @@ def fill_tf(output, stamp, pose, poses):
 
     :param pose: beta's (x, y, theta) in the world frame, or None (no odometry
         this update: the world frame -> beta transform is left out)
-    :param poses: LinkFrames of (N, 3) poses relative to beta
+    :param poses: LinkFrames of (N, 3) poses relative to beta (arrays or lists of rows)
     """
     transforms = []
     if output.odom is not None and pose is not None:
@@ -253,10 +259,27 @@ def fill_tf(output, stamp, pose, poses):
         set_transform(output.odom.transform, pose)
         transforms.append(output.odom)
     if output.links:
-        poses = [None if p is None else p.tolist() for p in poses]
+        poses = [_rows(p) for p in poses]
         for transform, k, i in output.links:
             transform.header.stamp = stamp
             set_transform(transform.transform, poses[k][i])
             transforms.append(transform)
     output.message.transforms = transforms
     return output.message if transforms else None
+
+
+# -- /diagnostics (diagnostics.enabled) --------------------------------------
+
+def diagnostic_array(stamp, name, hardware_id, report):
+    """
+    Return the DiagnosticArray of one :class:`~planar_kinematics.diagnostics.Report`.
+
+    :param name: the status name, ``<node name>: <what>`` as diagnostic_updater names them
+    :param hardware_id: the robot or device, may be empty
+    """
+    status = DiagnosticStatus(level=bytes([report.level]), name=name, message=report.message,
+                              hardware_id=hardware_id,
+                              values=[KeyValue(key=k, value=v) for k, v in report.values])
+    message = DiagnosticArray(status=[status])
+    message.header.stamp = stamp
+    return message
