@@ -369,6 +369,19 @@ def test_integer_for_a_double_keeps_the_parameter_double(node_of):
 
 
 @pytest.mark.ros
+def test_empty_list_restores_a_derived_default_and_keeps_the_type(node_of):
+    node = node_of(dict(THREE, **{'chain.link_lengths': [1.0, 2.0, 0.5]}))
+    (result,) = node.set_parameters([Parameter('chain.link_masses', value=[3.0, 1.0, 1.0])])
+    assert result.successful, result.reason
+    np.testing.assert_array_equal(node._config.chain.link_masses, [3.0, 1.0, 1.0])
+    # [] as rclpy types it (a byte array): stored as an empty double array.
+    (result,) = node.set_parameters([Parameter('chain.link_masses', value=[])])
+    assert result.successful, result.reason
+    assert node.get_parameter('chain.link_masses').type_ == Parameter.Type.DOUBLE_ARRAY
+    np.testing.assert_array_equal(node._config.chain.link_masses, [1.0, 2.0, 0.5])
+
+
+@pytest.mark.ros
 def test_parameter_descriptions_are_declared(node_of):
     node = node_of(THREE)
     descriptors = node.describe_parameters(list(PARAMETERS))
