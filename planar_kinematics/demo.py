@@ -304,9 +304,9 @@ class LiveTable:
         width = max(len(n) for n in self.config.chain.link_names + ('beta',)) + 2
         lines = [self._status(),
                  f'{self._kind()} of the {", ".join(points)} frames and of beta, '
-                 f'{UNITS}; t: sample time [s]',
+                 f"{UNITS}; t: the stamp of each row's samples",
                  ' ' * width + ' '.join(names),
-                 f'{"link":<{width}}' + cells + f' {"t":>7}']
+                 f'{"link":<{width}}' + cells + f' {"t [s]":>7}']
         for i, name in enumerate(self.config.chain.link_names):
             row, first = [], None
             for point in points:
