@@ -84,3 +84,21 @@ def test_bag_throughput_quick(load):
     pattern = rf'bag tool/floor CPU N=10, 600 joint states: {RATIO} {LOAD}'
     assert re.fullmatch(pattern, lines[-1]), lines[-1]
     assert any(line.startswith('tool ') for line in lines)
+
+
+def test_fleet_briefly():
+    lines = run_quick('fleet.py', '--nodes', '2', '--duration', '0.5', '--warmup', '0.3',
+                      '--domain', os.environ['ROS_DOMAIN_ID'])
+    assert re.fullmatch(rf'fleet K=2 at 200 Hz: answered min [\d.]+%; p99 max (\d+\.\d{{2}}|nan) '
+                        rf'ms; cross-talk: 0 {LOAD}', lines[-1]), lines[-1]
+    assert sum(line.startswith('robot') for line in lines) == 2
+
+
+def test_fleet_check_catches_a_miswired_node():
+    # The last node gets robot0's frame prefix and joint_states: its outputs
+    # answer another namespace's inputs under another robot's prefix.
+    lines = run_quick('fleet.py', '--nodes', '2', '--duration', '0.5', '--warmup', '0.3',
+                      '--miswire', '--domain', os.environ['ROS_DOMAIN_ID'])
+    count = int(re.search(r'cross-talk: (\d+)', lines[-1]).group(1))
+    assert count > 0, lines
+    assert any(line.startswith('CROSS-TALK: robot1') for line in lines), lines
