@@ -110,8 +110,7 @@ def write_chunk(writer, templates, connections, part):
     return len(part.timestamps)
 
 
-def convert(config, source, output, options, stdout=sys.stdout, stderr=sys.stderr,
-            position=None):
+def convert(config, source, output, options, stdout=None, stderr=None, position=None):
     """
     Convert one bag; print its summary on ``stdout``.
 
@@ -120,6 +119,8 @@ def convert(config, source, output, options, stdout=sys.stdout, stderr=sys.stder
     :return: the number of twists written
     :raises BagError: for any bag or topic problem
     """
+    stdout = sys.stdout if stdout is None else stdout
+    stderr = sys.stderr if stderr is None else stderr
     topics = output_topics(config)
     counts = {}
     with reading(source) as reader:

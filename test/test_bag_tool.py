@@ -357,7 +357,9 @@ def bits(values):
     {}, {'body_frame.type': 'link', 'body_frame.link': 'link1', 'body_frame.point': 'distal',
          'publish.frames': ['proximal', 'medial', 'distal']},
     {'body_frame.type': 'centered', 'twist.input_frame': 'body',
-     'body_frame.offset': [0.1, -0.2, 0.3]}], ids=['com_mean', 'link', 'centered_body'])
+     'body_frame.offset': [0.1, -0.2, 0.3]},
+    {'odometry.enabled': True, 'publish.representation': 'world_aligned'}],
+    ids=['com_mean', 'link', 'centered_body', 'per_message_odometry'])
 def test_batch_equals_the_per_message_pipeline_bit_for_bit(tmp_path, chunk, overrides,
                                                            poisoned):
     params = params_file(tmp_path, SWIMMER, **overrides)
