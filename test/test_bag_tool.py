@@ -268,7 +268,9 @@ def hard_stream(model, count, seed):
     Good joint states and twists (50 Hz), with: twists that stop (stale) and resume,
     joint states with a wrong length, a NaN position, duplicate names, a
     non-finite result (a rate of :data:`POISON`, see :func:`poisoned`), partial
-    joint states, zero stamps (bag time used) and joint states without velocities.
+    joint states, zero stamps (bag time used), joint states without velocities,
+    a stretch naming one joint only (the other goes stale) and a time jump back
+    (the stamps restart 10 s earlier at sample 250; the bag times run on).
     """
     rng = np.random.default_rng(seed)
     times, r, r_dot, xi = smooth_inputs(model.chain.n, count, seed=seed)
@@ -276,8 +278,11 @@ def hard_stream(model, count, seed):
     records = []
     for k, t in enumerate(times):
         kind = rng.integers(0, 12)
+        if 300 <= k < 340:
+            kind = 6                                      # joint 2 goes stale
+        t_stamp = t - 10.0 if k >= 250 else t
         if not 10 <= k % 60 < 50 and kind != 0:   # twists stop for 0.8 s of each 1.2 s: stale
-            stamp = 0.0 if kind == 1 else t
+            stamp = 0.0 if kind == 1 else t_stamp
             msg = twist_stamped(stamp, xi[k])
             records.append(('/body_twist', TWIST_STAMPED, t, msg))
         position, velocity, joint_names = list(r[k]), list(r_dot[k]), list(names)
@@ -293,7 +298,7 @@ def hard_stream(model, count, seed):
             joint_names, position, velocity = joint_names[:1], position[:1], velocity[:1]
         elif kind == 7:
             velocity = []                                 # rates estimated
-        stamp = 0.0 if kind == 8 else t
+        stamp = 0.0 if kind == 8 else t_stamp
         records.append(('/joint_states', JOINT_STATE, t + 1e-6,
                         joint_state(stamp, joint_names, position, velocity)))
     return records
@@ -374,7 +379,9 @@ def test_batch_equals_the_per_message_pipeline_bit_for_bit(tmp_path, chunk, over
     assert max(len(part.timestamps) for part in reader_chunks) <= chunk
     assert 100 < len(expected) < 400   # the stream published some and skipped some
     assert counts['outcomes'].get('non_finite', 0) > 0
-    assert counts['outcomes'].get('stale', 0) > 0 and counts['outcomes'].get('dropped', 0) > 0
+    outcomes = counts['outcomes']
+    assert outcomes.get('stale', 0) > 0 and outcomes.get('dropped', 0) > 0
+    assert outcomes.get('stale_joints', 0) > 0, outcomes
     rows = [(part, m) for part in reader_chunks for m in range(len(part.timestamps))]
     assert len(got) == len(rows) == len(expected)
     for (timestamp, stamp, links, beta), (part, m), e in zip(got, rows, expected):
