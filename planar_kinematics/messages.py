@@ -12,10 +12,13 @@ into it, so the node allocates nothing per update.
 from collections import namedtuple
 import math
 
-from geometry_msgs.msg import Pose, PoseArray, Transform, TransformStamped, Twist
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import (Pose, PoseArray, Transform, TransformStamped, Twist,
+                               TwistWithCovarianceStamped)
 from nav_msgs.msg import Odometry
 from planar_kinematics import world
 from planar_kinematics.chain import POINTS
+from planar_kinematics.covariance import PLANAR
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 from visualization_msgs.msg import Marker, MarkerArray
@@ -47,6 +50,11 @@ def set_transform(transform, p):
 def set_twist(twist, xi):
     """Set a geometry_msgs/Twist from (v_x, v_y, omega)."""
     twist.linear.x, twist.linear.y, twist.angular.z = xi
+
+
+def _rows(poses):
+    """Return (N, 3) poses as a list of rows, from a list or an array."""
+    return poses.tolist() if hasattr(poses, 'tolist') else poses
 
 
 def fill_twist_stamped(message, stamp, xi):
@@ -196,13 +204,13 @@ def fill_aggregate(message, stamp, slots, poses, links, beta):
     Write one update into an :func:`aggregate_message`.
 
     :param slots: (point index, link index) per published link frame, in order
-    :param poses: LinkFrames of (N, 3) poses relative to beta
+    :param poses: LinkFrames of (N, 3) poses relative to beta (arrays or lists of rows)
     :param links: LinkFrames of lists of (v_x, v_y, omega)
     :param beta: (v_x, v_y, omega) of beta
     """
     message.header.stamp = stamp
     point = message.points[0]
-    poses = [p.tolist() for p in poses]
+    poses = [_rows(p) for p in poses]
     for (k, i), transform, twist in zip(slots, point.transforms, point.velocities):
         set_transform(transform, poses[k][i])
         set_twist(twist, links[k][i])
@@ -245,7 +253,7 @@ def fill_tf(output, stamp, pose, poses):
 
     :param pose: beta's (x, y, theta) in the world frame, or None (no odometry
         this update: the world frame -> beta transform is left out)
-    :param poses: LinkFrames of (N, 3) poses relative to beta
+    :param poses: LinkFrames of (N, 3) poses relative to beta (arrays or lists of rows)
     """
     transforms = []
     if output.odom is not None and pose is not None:
@@ -253,10 +261,62 @@ def fill_tf(output, stamp, pose, poses):
         set_transform(output.odom.transform, pose)
         transforms.append(output.odom)
     if output.links:
-        poses = [None if p is None else p.tolist() for p in poses]
+        poses = [_rows(p) for p in poses]
         for transform, k, i in output.links:
             transform.header.stamp = stamp
             set_transform(transform.transform, poses[k][i])
             transforms.append(transform)
     output.message.transforms = transforms
     return output.message if transforms else None
+
+
+# -- /diagnostics (diagnostics.enabled) --------------------------------------
+
+def diagnostic_array(stamp, name, hardware_id, report):
+    """
+    Return the DiagnosticArray of one :class:`~planar_kinematics.diagnostics.Report`.
+
+    :param name: the status name, ``<node name>: <what>`` as diagnostic_updater names them
+    :param hardware_id: the robot or device, may be empty
+    """
+    status = DiagnosticStatus(level=bytes([report.level]), name=name, message=report.message,
+                              hardware_id=hardware_id,
+                              values=[KeyValue(key=k, value=v) for k, v in report.values])
+    message = DiagnosticArray(status=[status])
+    message.header.stamp = stamp
+    return message
+
+
+# -- covariances (twist.covariance) -------------------------------------------
+
+def twist_with_covariance_message(frame_id):
+    """Return a TwistWithCovarianceStamped in ``frame_id``, its covariance all zero."""
+    message = TwistWithCovarianceStamped()
+    message.header.frame_id = frame_id
+    return message
+
+
+def set_planar_covariance(covariance, sigma):
+    """
+    Write a planar (v_x, v_y, omega) 3 x 3 covariance into a ROS row-major 6 x 6 one.
+
+    Rows and columns x, y and rot z (0, 1, 5); the others stay as they are (zero:
+    a planar chain does not move along z nor about x or y).
+    """
+    rows = sigma.tolist() if hasattr(sigma, 'tolist') else sigma
+    for a, row in zip(PLANAR, rows):
+        for b, value in zip(PLANAR, row):
+            covariance[6 * a + b] = value
+
+
+def set_covariance_diagonal(covariance, diagonal):
+    """Write the diagonal of a row-major 6 x 6 covariance (x, y, z, rot x, rot y, rot z)."""
+    for k, value in enumerate(diagonal):
+        covariance[7 * k] = value
+
+
+def fill_twist_with_covariance(message, stamp, xi, sigma):
+    """Write one update into a TwistWithCovarianceStamped: the twist and its planar block."""
+    message.header.stamp = stamp
+    set_twist(message.twist.twist, xi)
+    set_planar_covariance(message.twist.covariance, sigma)
