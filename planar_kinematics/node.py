@@ -286,6 +286,7 @@ class KinematicsNode(Node):
         messages.fill_twist_with_covariance(message, stamp, covariances.beta,
                                             covariances.sigma_beta)
         publisher.publish(message)
+        self._sent += len(self._covariance_topics) + 1
 
     # -- messages --------------------------------------------------------
 
