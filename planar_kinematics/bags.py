@@ -507,3 +507,80 @@ def _chunk_of(rows):
                      [row[2].links[k] for row in rows], dtype=float)
                      for k, x in enumerate(first.links))),
                  np.array([row[2].beta for row in rows], dtype=float))
+
+
+Series = namedtuple('Series', ['t', 'values'])
+Series.__doc__ = 'Samples over time: ``t`` (M,) seconds and ``values`` (M, k).'
+
+Run = namedtuple('Run', ['joints', 'twists', 'source'])
+Run.__doc__ = ('What a plot needs: ``joints`` a Series of r (or None), ``twists`` topic -> '
+               'Series of (v_x, v_y, omega), ``source`` how the twists were obtained.')
+
+
+def _series(times, values, width):
+    if not times:
+        return Series(np.zeros(0), np.zeros((0, width)))
+    order = np.argsort(times, kind='stable')
+    return Series(np.asarray(times)[order], np.asarray(values, dtype=float)[order])
+
+
+def read_run(path, config, joint_topic='/joint_states', twist_topic='/body_twist'):
+    """
+    Read what a plot of ``path`` needs: the joint values and the node's twists.
+
+    Twists come from the bag's ``/link_twists/*`` and ``/body_frame/twist``
+    topics when it has them (a bag of node outputs, or the demo's bag), else
+    they are computed from its joint states exactly as :func:`replay` does.
+
+    :raises BagError: when the bag has neither joint states nor twists for ``config``
+    """
+    joint_topic, twist_topic = topic_name(joint_topic), topic_name(twist_topic)
+    wanted = {topic.topic for topic in output_topics(config)}
+    with reading(path) as reader:
+        present = {c.topic for c in reader.connections}
+        joints = connections_of(reader, joint_topic, JOINT_STATE, required=False)
+        recorded = [c for c in reader.connections if c.topic in wanted]
+        for c in recorded:
+            connections_of(reader, c.topic, TWIST_STAMPED)
+        if not joints and not recorded:
+            listing = ', '.join(sorted(present)) or 'none'
+            raise BagError(f'{reader.path}: neither {joint_topic} nor any twist topic of this '
+                           f'params file (e.g. {BETA_TOPIC}); topics in the bag: {listing}')
+        index = {name: j for j, name in enumerate(config.chain.joint_names)}
+        joint_t, joint_r = [], []
+        # No connections would mean all of them to rosbags: read joints only if present.
+        names_seen, joint_states = set(), 0
+        for connection, timestamp, data in (reader.messages(connections=joints) if joints
+                                            else ()):
+            msg = deserialize(connection, timestamp, data)
+            joint_states += 1
+            names_seen.update(msg.name)
+            position = dict(zip(msg.name, msg.position))
+            if all(name in position for name in index):
+                stamp = msg.header.stamp
+                joint_t.append(_time_of(stamp, timestamp))
+                joint_r.append([position[name] for name in config.chain.joint_names])
+        check_joint_names(reader, config, names_seen, joint_states)
+        samples = {topic: ([], []) for topic in wanted}
+        if recorded:
+            source = 'recorded'
+            for connection, timestamp, data in reader.messages(connections=recorded):
+                msg = deserialize(connection, timestamp, data)
+                stamp = msg.header.stamp
+                t, xi = samples[connection.topic]
+                t.append(stamp_seconds(stamp) if (stamp.sec or stamp.nanosec)
+                         else timestamp * 1e-9)
+                xi.append((msg.twist.linear.x, msg.twist.linear.y, msg.twist.angular.z))
+        else:
+            source = 'computed'
+            topics = output_topics(config)
+            for _, (sec, nanosec), links, beta in replay(reader, config, joint_topic,
+                                                         twist_topic):
+                for topic in topics:
+                    t, xi = samples[topic.topic]
+                    t.append(sec + 1e-9 * nanosec)
+                    xi.append(beta if topic.point is None else links[topic.point][topic.link])
+    n = config.chain.n
+    return Run(_series(joint_t, joint_r, n) if joint_t else None,
+               {topic: _series(t, xi, 3) for topic, (t, xi) in samples.items() if t},
+               source)
