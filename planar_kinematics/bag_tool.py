@@ -165,8 +165,9 @@ def _run_one(params, source, output, options, position):
     """Convert one bag in a worker process; return (stdout text, error line or None)."""
     stdout = io.StringIO()
     try:
-        convert(config_from_file(params), source, output, options, stdout=stdout,
-                position=position)
+        # The parent has warned about the params file once already.
+        config = config_from_file(params, warn=lambda text: None)
+        convert(config, source, output, options, stdout=stdout, position=position)
     except ERRORS as error:
         return stdout.getvalue(), f'{PROG}: error: {error}'
     return stdout.getvalue(), None

@@ -488,10 +488,13 @@ def test_several_bags_into_an_output_dir(tmp_path, jobs):
                                                                      xi)), times, r, r_dot, xi))
     broken = tmp_path / 'broken'
     broken.mkdir()
-    result = run_tool(TOOL, '--params', SWIMMER, inputs[0][0], broken, inputs[1][0],
+    misspelt = params_file(tmp_path, SWIMMER, **{'twist.timout': 0.5})
+    result = run_tool(TOOL, '--params', misspelt, inputs[0][0], broken, inputs[1][0],
                       '--output-dir', tmp_path / 'out', '--jobs', jobs)
     assert result.returncode == 1
-    errors = [line for line in result.stderr.splitlines() if line.strip()]
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    assert len([line for line in lines if 'timout' in line]) == 1, lines   # warned once
+    errors = [line for line in lines if 'error' in line]
     assert len(errors) == 1 and 'broken' in errors[0] and 'not a readable rosbag2' in errors[0]
     for source, times, r, r_dot, xi in inputs:
         assert f'{source}: {len(times)} joint states' in result.stdout
