@@ -290,6 +290,11 @@ def measure(args, load):
              lambda: pinocchio_batch(model, data, frame_ids, Q, V)],
             batch_samples, 1, per_call=M)
         rows.append((N, single, batch))
+        if N == 10:
+            # The same batch without the entry point's BLAS limit (numpy's default threads).
+            unlimited = interleaved_medians(
+                [lambda: body_velocities.__wrapped__(bf, r, r_dot, xi, points=MEDIAL)],
+                batch_samples, 1, per_call=M)[0] / batch[2]
     us = 1e6
     print()
     print('times in us per update; ratio = core (g + beta) time / pinocchio time')
@@ -303,6 +308,8 @@ def measure(args, load):
     print('(full/p: the full update, f, g, h of every link + beta, over pinocchio)')
     _, single, batch = next(row for row in rows if row[0] == 10)
     single_ratio, batch_ratio = single[0] / single[2], batch[0] / batch[2]
+    print(f"batch N=10 with numpy's default BLAS threads (no limit): {unlimited:.3f} "
+          '(core / pinocchio)')
     print(f'targets at N=10: single <= {SINGLE_TARGET:g} '
           f'({"met" if single_ratio <= SINGLE_TARGET else "MISSED"}), '
           f'batch <= {BATCH_TARGET:g} ({"met" if batch_ratio <= BATCH_TARGET else "MISSED"})')
