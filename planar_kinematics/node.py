@@ -540,7 +540,10 @@ def run(make_node, name, args=None):
     finally:
         if node is not None:
             node.destroy_node()
-        rclpy.try_shutdown()
+        try:
+            rclpy.try_shutdown()
+        except _rclpy.RCLError:
+            pass   # shut down meanwhile (rclpy's signal handler): the end we wanted
     return status
 
 

@@ -126,6 +126,9 @@ def parameter_type(name):
     Read from the start of its description, so that the table states it once.
     """
     match = _TYPE.match(PARAMETERS[name][1])
+    if match is None:   # a programming error, caught by test_user_errors
+        raise RuntimeError(f'PARAMETERS[{name!r}]: the description must start with the type '
+                           '(bool, double, string, double[] or string[]) and a comma or colon')
     return match.group(1) + ('[]' if match.group(2) else '')
 
 
