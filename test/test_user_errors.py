@@ -99,12 +99,16 @@ def bad_files(tmp_path):
             '/**:': 'kinematics_node:'})), ['kinematics_node', 'named planar_kinematics']),
         'other_node_key': (write_text(tmp_path / 'other.yaml', swimmer_text(**{
             '/**:': 'my_robot:'})), ['my_robot', 'named planar_kinematics']),
+        'directory': (str(tmp_path), [str(tmp_path), 'cannot read']),
+        'no_ros_parameters': (write_text(tmp_path / 'flat.yaml',
+                                         '/**:\n  chain:\n    link_names: [a]\n'),
+                              ['flat.yaml', 'ros__parameters']),
     }
 
 
 @pytest.mark.ros
 @pytest.mark.parametrize('case', ['missing', 'invalid_yaml', 'mixed_list', 'executable_key',
-                                  'other_node_key'])
+                                  'other_node_key', 'directory', 'no_ros_parameters'])
 def test_unusable_params_file_one_line_status_one_same_verdict_as_tools(tmp_path, case):
     path, words = bad_files(tmp_path)[case]
     message = node_error(run_node('--ros-args', '--params-file', path))
