@@ -463,9 +463,9 @@ def read_params_file(path):
             elif isinstance(value, dict):
                 walk(value, keys + [str(key)])
             else:
-                raise ValueError(f'{path}: {"/".join(keys + [str(key)])}: expected '
-                                 '"<node name>: ros__parameters: ..." (a value before '
-                                 'ros__parameters)')
+                raise ValueError(f'{path}: no ros__parameters above '
+                                 f'{"/".join(keys + [str(key)])}: a params file reads '
+                                 '"<node name>: ros__parameters: <parameters>"')
     walk(document, [])
     return sections
 
