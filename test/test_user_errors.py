@@ -27,7 +27,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSReliabilityPolicy
 from rosgraph_msgs.msg import Clock
-from tools_support import (BIN, input_records, Model, REPO, run_tool, smooth_inputs,
+from tools_support import (BIN, input_records, Model, REPO, ros_env, run_tool, smooth_inputs,
                            write_bag)
 import yaml
 
@@ -222,7 +222,7 @@ def test_unknown_parameter_warned_by_node_and_tool_alike(tmp_path):
     env_args = ['--ros-args', '--params-file', path]
     process = subprocess.Popen([str(BIN / 'kinematics_node'), *env_args], cwd=REPO,
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                               env=_env(), stdin=subprocess.DEVNULL)
+                               env=ros_env(), stdin=subprocess.DEVNULL)
     lines = []
     try:
         # Read until the warning, the node's exit or a deadline (never block for good).
@@ -250,11 +250,6 @@ def test_unknown_parameter_warned_by_node_and_tool_alike(tmp_path):
     tool = run_tool('planar_kinematics_bag', '--params', path, tmp_path / 'missing_bag',
                     tmp_path / 'out')
     assert f'warning: {node_text}' in tool.stderr.splitlines(), tool.stderr
-
-
-def _env():
-    from tools_support import ros_env
-    return ros_env()
 
 
 def test_qos_override_parameters_are_not_unknown_to_the_tools(tmp_path):
@@ -314,7 +309,7 @@ def test_computation_error_is_not_reported_as_a_parameter_error():
         '        raise ValueError("math domain error")\n'
         'sys.exit(run(Broken, "broken", ["broken"]))\n')
     result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
-                            timeout=EXIT_TIMEOUT, env=_env(), stdin=subprocess.DEVNULL)
+                            timeout=EXIT_TIMEOUT, env=ros_env(), stdin=subprocess.DEVNULL)
     text = result.stdout + result.stderr
     assert result.returncode == 1, text
     assert 'invalid parameters' not in text, text
@@ -573,7 +568,7 @@ def test_readme_offline_commands_run_as_written(tmp_path):
     write_bag(latest / 'bag', input_records(swimmer, times, r, r_dot, xi))
     for argv in commands:
         result = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True,
-                                timeout=120, env=_env(), stdin=subprocess.DEVNULL)
+                                timeout=120, env=ros_env(), stdin=subprocess.DEVNULL)
         assert result.returncode == 0, ' '.join(argv) + '\n' + result.stdout + result.stderr
     assert (tmp_path / 'replayed_bag').is_dir() and (tmp_path / 'run.png').is_file()
 
@@ -623,7 +618,7 @@ def _run_properties(tmp_path, profile, run):
     script = tmp_path / 'test_profile_probe.py'
     script.write_text(PROPERTY_SCRIPT, encoding='utf-8')
     drawn = tmp_path / f'drawn_{profile}_{run}.txt'
-    env = dict(_env(), PLANAR_KINEMATICS_HYPOTHESIS=profile,
+    env = dict(ros_env(), PLANAR_KINEMATICS_HYPOTHESIS=profile,
                PLANAR_KINEMATICS_HYPOTHESIS_EXAMPLES='120', DRAWN=str(drawn))
     result = subprocess.run(
         [sys.executable, '-m', 'pytest', '-q', '-p', 'no:cacheprovider', '--rootdir',
