@@ -13,10 +13,12 @@ from collections import namedtuple
 import math
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import Pose, PoseArray, Transform, TransformStamped, Twist
+from geometry_msgs.msg import (Pose, PoseArray, Transform, TransformStamped, Twist,
+                               TwistWithCovarianceStamped)
 from nav_msgs.msg import Odometry
 from planar_kinematics import world
 from planar_kinematics.chain import POINTS
+from planar_kinematics.covariance import PLANAR
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 from visualization_msgs.msg import Marker, MarkerArray
@@ -283,3 +285,38 @@ def diagnostic_array(stamp, name, hardware_id, report):
     message = DiagnosticArray(status=[status])
     message.header.stamp = stamp
     return message
+
+
+# -- covariances (twist.covariance) -------------------------------------------
+
+def twist_with_covariance_message(frame_id):
+    """Return a TwistWithCovarianceStamped in ``frame_id``, its covariance all zero."""
+    message = TwistWithCovarianceStamped()
+    message.header.frame_id = frame_id
+    return message
+
+
+def set_planar_covariance(covariance, sigma):
+    """
+    Write a planar (v_x, v_y, omega) 3 x 3 covariance into a ROS row-major 6 x 6 one.
+
+    Rows and columns x, y and rot z (0, 1, 5); the others stay as they are (zero:
+    a planar chain does not move along z nor about x or y).
+    """
+    rows = sigma.tolist() if hasattr(sigma, 'tolist') else sigma
+    for a, row in zip(PLANAR, rows):
+        for b, value in zip(PLANAR, row):
+            covariance[6 * a + b] = value
+
+
+def set_covariance_diagonal(covariance, diagonal):
+    """Write the diagonal of a row-major 6 x 6 covariance (x, y, z, rot x, rot y, rot z)."""
+    for k, value in enumerate(diagonal):
+        covariance[7 * k] = value
+
+
+def fill_twist_with_covariance(message, stamp, xi, sigma):
+    """Write one update into a TwistWithCovarianceStamped: the twist and its planar block."""
+    message.header.stamp = stamp
+    set_twist(message.twist.twist, xi)
+    set_planar_covariance(message.twist.covariance, sigma)

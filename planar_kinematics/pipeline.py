@@ -23,9 +23,10 @@ from collections import namedtuple
 import math
 
 import numpy as np
-from planar_kinematics import world
+from planar_kinematics import covariance, world
 from planar_kinematics.chain import LinkFrames, POINTS
-from planar_kinematics.inputs import InputTracker, TIME_JUMP_TOLERANCE
+from planar_kinematics.covariance import planar_block
+from planar_kinematics.inputs import Dropped, InputTracker, TIME_JUMP_TOLERANCE
 
 PUBLISHED = 'published'
 DROPPED = 'dropped'         # the JointState itself was bad
@@ -35,13 +36,20 @@ SKIPPED = 'skipped'         # the odometry skipped the stamp: no re-expressed tw
 NON_FINITE = 'non_finite'   # the kinematics gave inf or nan
 STALE_JOINTS = 'stale_joints'   # some chain joint older than joint_states.timeout
 
-Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'poses'])
+Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'poses',
+                               'covariances'], defaults=(None,))
 Update.__doc__ = (
     'The outcome of one JointState.  When published: ``links`` a LinkFrames of lists of '
     '(v_x, v_y, omega) per link (None for points not published), ``beta`` the (v_x, v_y, '
     'omega) of beta, ``world`` the world.Update or None, ``poses`` (publish.aggregate or '
     'tf.enabled) a LinkFrames of lists of (x, y, theta) relative to beta per link, or '
-    'None.  Otherwise a ``reason`` (its ``kind``, where it has one, names the problem).')
+    'None, ``covariances`` (twist.covariance) a Covariances or None.  Otherwise a '
+    '``reason`` (its ``kind``, where it has one, names the problem).')
+Covariances = namedtuple('Covariances', ['links', 'beta', 'sigma_links', 'sigma_beta'])
+Covariances.__doc__ = (
+    'Body velocities and their covariances (twist.covariance): ``links`` a LinkFrames of '
+    'lists of (v_x, v_y, omega) (None for points not published), ``beta`` that of beta, '
+    '``sigma_links`` a LinkFrames of (N, 3, 3) arrays, ``sigma_beta`` (3, 3).')
 _NOTHING = (None, None, None, None)   # links, beta, world, poses of an update not published
 
 
@@ -93,6 +101,15 @@ def _describe(t, names, positions, velocities):
         + ')'
 
 
+def _signed(flipped, names, positions, velocities):
+    """Return positions and velocities negated for the joints in flipped."""
+    def sign(values):
+        if len(values) != len(names):
+            return values   # the tracker drops the message and says why
+        return [-v if name in flipped else v for name, v in zip(names, values)]
+    return sign(positions), sign(velocities)
+
+
 class Pipeline:
     """The input state of one config and the computation of each update."""
 
@@ -104,7 +121,12 @@ class Pipeline:
         :param previous: the :class:`Pipeline` of an earlier config, or None
         """
         self.config = config
+        # URDF joints about -z (or along -x): the chain's alpha is -q.
+        self._flipped = frozenset(name for name, sign in zip(config.chain.joint_names,
+                                                             config.joint_signs) if sign < 0.0)
         self.inputs = InputTracker(config, None if previous is None else previous.inputs)
+        # The planar covariance of the latest accepted body twist (twist.covariance).
+        self.sigma_xi = np.zeros((3, 3)) if previous is None else previous.sigma_xi
         self.world = None
         if world.enabled(config):
             self.world = world.WorldOutputs(config, None if previous is None else previous.world)
@@ -112,9 +134,27 @@ class Pipeline:
         # reset), else None.
         self.jumped = None
 
-    def body_twist(self, t, xi):
-        """Take one body twist (v_x, v_y, omega) at t seconds; return None or why dropped."""
-        return self.inputs.body_twist(t, xi)
+    def body_twist(self, t, xi, covariance=None):
+        """
+        Take one body twist (v_x, v_y, omega) at t seconds; return None or why dropped.
+
+        :param covariance: with twist.covariance, the message's row-major 6 x 6
+            covariance (36 numbers), of which the (x, y, yaw) block is used
+        """
+        sigma = None
+        if self.config.twist_covariance and covariance is not None:
+            sigma = planar_block(covariance) if len(covariance) == 36 else None
+            if sigma is None or not np.all(np.isfinite(sigma)):
+                return Dropped('covariance', 'twist covariance must be 36 finite numbers; the '
+                                             'previous twist stays in use')
+            if np.any(np.diag(sigma) < 0.0):
+                return Dropped('covariance', f'negative variance in the twist covariance '
+                                             f'(x, y, yaw) diagonal {np.diag(sigma).tolist()}; '
+                                             'the previous twist stays in use')
+        reason = self.inputs.body_twist(t, xi)
+        if reason is None and sigma is not None:
+            self.sigma_xi = sigma
+        return reason
 
     def time_jumped(self, t):
         """
@@ -148,6 +188,8 @@ class Pipeline:
         """
         config, inputs = self.config, self.inputs
         self.jumped = None
+        if self._flipped:
+            positions, velocities = _signed(self._flipped, names, positions, velocities)
         reason = inputs.joint_state(t, names, positions, velocities)
         if reason is not None:
             return Update(DROPPED, reason, *_NOTHING)
@@ -198,6 +240,10 @@ class Pipeline:
         points, beta = config.body_frame.update(r, r_dot.tolist(), xi,
                                                 config.input_frame, config.publish_frames)
         links = LinkFrames(*(points.get(point) for point in POINTS))
+        covariances = None
+        if config.twist_covariance:
+            # Before the world outputs; checked with everything else by non_finite().
+            covariances = self._covariances(t, r, links, beta)
         update = None
         if self.world is not None:
             update = self.world.update(
@@ -213,7 +259,18 @@ class Pipeline:
         poses = None
         if config.publish_aggregate or config.tf_enabled:
             poses = world.poses_in_beta_of(config.body_frame, r)
-        return Update(PUBLISHED, None, links, beta, update, poses)
+        return Update(PUBLISHED, None, links, beta, update, poses, covariances)
+
+    def _covariances(self, t, r, links, beta):
+        """Return the :class:`Covariances` of one update (not yet checked finite)."""
+        config, inputs = self.config, self.inputs
+        fresh = inputs.xi is not None and abs(t - inputs.xi_time) <= config.twist_timeout
+        # A twist assumed zero (twist.assume_zero) is taken as exact.
+        sigma_xi = self.sigma_xi if fresh else np.zeros((3, 3))
+        sigma_links, sigma_beta = covariance.covariances(
+            config.body_frame, r, sigma_xi, config.velocity_variance, config.input_frame,
+            config.publish_frames)
+        return Covariances(links, beta, sigma_links, sigma_beta)
 
 
 def frame_ids(config):

@@ -525,6 +525,9 @@ def test_readme_parameter_table_matches_the_code():
             assert default is None and 'required' in description, name
             continue
         parsed = yaml.safe_load(text.replace('`', '').replace("''", '""'))
+        if parsed == 'zeros':   # README shorthand for a list of zeros
+            assert isinstance(default, list) and default and not any(default), name
+            continue
         if default is None or (default == '' and parsed != ''):
             # A derived default, described in words in both places.
             assert 'default:' in description or 'empty:' in description, name
@@ -556,7 +559,8 @@ def test_readme_offline_commands_run_as_written(tmp_path):
     section = text.split('## Offline: bags and plots', 1)[1].split('\n## ', 1)[0]
     block = section.split('```bash', 1)[1].split('```', 1)[0]
     commands = [line.split() for line in block.strip().splitlines()]
-    assert len(commands) == 2
+    assert {argv[0] for argv in commands} == {'.venv/bin/planar_kinematics_bag',
+                                              '.venv/bin/planar_kinematics_plot'}
     (tmp_path / '.venv').mkdir()
     (tmp_path / '.venv' / 'bin').symlink_to(BIN, target_is_directory=True)
     (tmp_path / 'config').symlink_to(CONFIG_DIR, target_is_directory=True)
@@ -570,7 +574,12 @@ def test_readme_offline_commands_run_as_written(tmp_path):
         result = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True,
                                 timeout=120, env=ros_env(), stdin=subprocess.DEVNULL)
         assert result.returncode == 0, ' '.join(argv) + '\n' + result.stdout + result.stderr
-    assert (tmp_path / 'replayed_bag').is_dir() and (tmp_path / 'run.png').is_file()
+    for argv in commands:   # what each command names as its output is there
+        outputs = [argv[k + 1] for k, word in enumerate(argv[:-1])
+                   if word in ('--output', '--output-dir')]
+        if argv[0].endswith('_bag') and '--output-dir' not in argv:
+            outputs.append(argv[-1])
+        assert outputs and all((tmp_path / out).exists() for out in outputs), argv
 
 
 def test_readme_replays_the_bag_make_demo_leaves():
