@@ -150,6 +150,9 @@ def parameter_type(name):
     Read from the start of its description, so that the table states it once.
     """
     match = _TYPE.match(PARAMETERS[name][1])
+    if match is None:   # a programming error, caught by test_user_errors
+        raise RuntimeError(f'PARAMETERS[{name!r}]: the description must start with the type '
+                           '(bool, double, string, double[] or string[]) and a comma or colon')
     return match.group(1) + ('[]' if match.group(2) else '')
 
 
@@ -554,9 +557,9 @@ def read_params_file(path):
             elif isinstance(value, dict):
                 walk(value, keys + [str(key)])
             else:
-                raise ValueError(f'{path}: {"/".join(keys + [str(key)])}: expected '
-                                 '"<node name>: ros__parameters: ..." (a value before '
-                                 'ros__parameters)')
+                raise ValueError(f'{path}: no ros__parameters above '
+                                 f'{"/".join(keys + [str(key)])}: a params file reads '
+                                 '"<node name>: ros__parameters: <parameters>"')
     walk(document, [])
     return sections
 
