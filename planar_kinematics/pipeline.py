@@ -54,12 +54,16 @@ def _all_finite(value):
     if isinstance(value, np.ndarray):
         return value.dtype.kind not in 'fc' or bool(np.isfinite(value).all())
     if isinstance(value, (list, tuple)):
-        if value and type(value[0]) is float:
-            # One sum for a list of floats: inf or nan anywhere (or an overflow) shows.
-            try:
+        # One sum for floats, or lists of floats: inf or nan anywhere shows (so would an
+        # overflow, which bounded inputs cannot reach).
+        first = value[0] if value else None
+        try:
+            if type(first) is float:
                 return math.isfinite(sum(value))
-            except TypeError:
-                pass
+            if type(first) in (list, tuple) and first and type(first[0]) is float:
+                return math.isfinite(sum(map(sum, value)))
+        except TypeError:
+            pass
         return all(_all_finite(v) for v in value)
     return True
 
@@ -212,13 +216,8 @@ class Pipeline:
                 beta = xi_beta.tolist()
         poses = None
         if config.publish_aggregate or config.tf_enabled:
+            # TF and link_twists_all carry these; joint_state checks them with the rest.
             poses = world.poses_in_beta(config.body_frame, inputs.r)
-            # TF and link_twists_all carry these numbers: checked before anything is published.
-            if not all(np.all(np.isfinite(p)) for p in poses) or (
-                    update is not None and update.pose is not None
-                    and not np.all(np.isfinite(update.pose))):
-                inputs.rollback()
-                return Update(NON_FINITE, 'the link poses gave a non-finite result', *_NOTHING)
         return Update(PUBLISHED, None, links, beta, update, poses)
 
 
