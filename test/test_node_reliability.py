@@ -200,7 +200,7 @@ def test_random_stream_through_the_process_publishes_only_finite(node_process, r
     assert 'invalid parameters' not in text, text
 
 
-@pytest.mark.parametrize('signum', [signal.SIGINT, signal.SIGTERM])
+@pytest.mark.parametrize('signum', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 def test_signals_while_joint_states_arrive_exit_zero_every_time(node_process, recorder, signum):
     rng = random.Random()
     probe = recorder.probe
