@@ -38,8 +38,11 @@ class Dropped(str):
 
 def _bad_values(names, k, values):
     """Return the names whose value is not finite or beyond +-MAX_MAGNITUDE."""
-    return [names[kk] for kk, value in zip(k, values)
-            if not (math.isfinite(value) and abs(value) <= MAX_MAGNITUDE)]
+    values = values.tolist()
+    if all(-MAX_MAGNITUDE <= v <= MAX_MAGNITUDE for v in values):   # NaN compares False
+        return []
+    return [names[kk] for kk, v in zip(k.tolist(), values)
+            if not -MAX_MAGNITUDE <= v <= MAX_MAGNITUDE]
 
 
 def bad_stamp(t):
@@ -213,6 +216,8 @@ class InputTracker:
 
         :param timeout: joint_states.timeout in seconds
         """
+        if not len(self.stamp) or self.latest - self.stamp.min() <= timeout:
+            return []
         age = self.latest - self.stamp
         return [(name, float(age[j])) for name, j in self.joint_index.items()
                 if age[j] > timeout]

@@ -180,8 +180,11 @@ class Pipeline:
                                      f'{config.twist_timeout} s', *_NOTHING)
             xi = xi.tolist()
         try:
-            with np.errstate(all='ignore'):
+            if self.world is None:   # plain Python floats: no numpy warnings to silence
                 update = self._compute(t, xi, r_dot)
+            else:
+                with np.errstate(all='ignore'):
+                    update = self._compute(t, xi, r_dot)
             bad = non_finite(update)
         except (ArithmeticError, ValueError) as error:
             # A domain error (sin(inf), rect(1, -inf)) is one more non-finite result.
