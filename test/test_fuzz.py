@@ -46,8 +46,8 @@ HISTORY_FREE = ('xi_beta', 'links_beta', 'jacobians')
 
 NASTY = st.sampled_from([math.nan, math.inf, -math.inf, 1e308, -1.5e308, 1e306, 5e-324,
                          -5e-324, 1e100, 1e101, 0.0, -0.0, 2.2250738585072014e-308])
-VALUE = st.one_of(NASTY, st.floats(-4.0, 4.0), st.floats(allow_nan=True,
-                                                          allow_infinity=True))
+VALUE = st.one_of(NASTY, st.floats(-4.0, 4.0),
+                  st.floats(allow_nan=True, allow_infinity=True))
 MODERATE = st.floats(-1.5, 1.5)
 
 

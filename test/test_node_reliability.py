@@ -15,7 +15,7 @@ import time
 
 from builtin_interfaces.msg import Time
 from conftest import Probe, RELIABLE, spin_until
-from geometry_msgs.msg import PoseArray, TwistStamped
+from geometry_msgs.msg import PoseArray
 from nav_msgs.msg import Odometry
 import numpy as np
 import pytest
