@@ -18,7 +18,6 @@ from hypothesis import given, HealthCheck, settings, strategies as st
 import numpy as np
 from planar_kinematics import pipeline as pl
 from planar_kinematics.parameters import build_config
-import pytest
 
 CHAIN = {
     'chain.link_names': ['l1', 'l2', 'l3', 'l4', 'l5'],
@@ -36,10 +35,16 @@ CONFIGS = {
     'spatial_no_odometry': dict(CHAIN, **{'publish.representation': 'spatial',
                                           'odometry.enabled': False,
                                           'twist.input_frame': 'body'}),
+    'covariance': dict(CHAIN, **{'twist.covariance': True,
+                                 'joint_states.velocity_variance': [0.01],
+                                 'odometry.pose_covariance_diagonal': [0.1] * 6}),
 }
+GOOD_COVARIANCE = [0.0] * 36
+for _k in (0, 7, 35):
+    GOOD_COVARIANCE[_k] = 0.04
 JOINTS = CHAIN['chain.joint_names']
 NAMES = JOINTS + ['unknown', 'gripper']
-EXAMPLES = 50
+EXAMPLES = 40   # per configuration and round; rounds until 10^4 messages
 MESSAGES = 10 ** 4
 # Fields of a published update that do not depend on the history (odometry pose).
 HISTORY_FREE = ('xi_beta', 'links_beta', 'jacobians')
@@ -62,7 +67,10 @@ def bad_message(draw, last, next_good):
                          -math.inf, 5e-324]),
         st.floats(0.0, last)))                           # decreasing, far back
     if draw(st.booleans()):
-        return ('twist', t, (draw(VALUE), draw(VALUE), draw(VALUE)))
+        covariance = draw(st.one_of(st.none(), st.just(GOOD_COVARIANCE),
+                                    st.lists(VALUE, min_size=36, max_size=36),
+                                    st.lists(VALUE, max_size=40)))
+        return ('twist', t, (draw(VALUE), draw(VALUE), draw(VALUE)), covariance)
     names = draw(st.lists(st.sampled_from(NAMES), max_size=7))
     n = len(names)
     positions = draw(st.one_of(st.lists(VALUE, min_size=n, max_size=n),
@@ -77,7 +85,7 @@ def stream(draw):
     """Return a list of events: bad messages and ('good', t, r, r_dot, xi)."""
     events, last = [], 100.0
     next_good = last + draw(st.floats(0.01, 0.4))
-    for _ in range(draw(st.integers(30, 80))):
+    for _ in range(draw(st.integers(40, 80))):
         if draw(st.integers(0, 2)) == 0:
             r = draw(st.lists(MODERATE, min_size=4, max_size=4))
             r_dot = draw(st.lists(MODERATE, min_size=4, max_size=4))
@@ -118,44 +126,51 @@ def assert_equal_history_free(update, expected, representation):
                 np.testing.assert_array_equal(a, b)
     for a, b in zip(update.poses, expected.poses):
         np.testing.assert_array_equal(a, b)
+    if expected.covariances is not None:
+        for a, b in zip(update.covariances, expected.covariances):
+            np.testing.assert_array_equal(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
 
 
-@pytest.mark.parametrize('name', sorted(CONFIGS))
-def test_random_streams_never_raise_never_publish_non_finite(name):
-    config = build_config(CONFIGS[name])
-    representation = config.representation
+def test_random_streams_never_raise_never_publish_non_finite():
     counted = [0]
 
-    @settings(max_examples=EXAMPLES, deadline=None, print_blob=True,
-              suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
-    @given(stream())
-    def run(events):
-        p = pl.Pipeline(config)
-        for event in events:
-            if event[0] == 'twist':
-                _, t, xi = event
-                p.body_twist(t, xi)
-                counted[0] += 1
-                continue
-            if event[0] == 'joints':
-                update = p.joint_state(*event[1:])
-                counted[0] += 1
-            else:
-                _, t, r, r_dot, xi = event
-                assert p.body_twist(t, xi) is None
-                update = p.joint_state(t, JOINTS, r, r_dot)
-                counted[0] += 2
-                assert update.outcome == pl.PUBLISHED, (update.outcome, update.reason)
-                fresh = pl.Pipeline(config)
-                fresh.body_twist(t, xi)
-                expected = fresh.joint_state(t, JOINTS, r, r_dot)
-                assert_equal_history_free(update, expected, representation)
-            assert update.outcome in (pl.PUBLISHED, pl.DROPPED, pl.WAITING, pl.STALE,
-                                      pl.STALE_JOINTS, pl.SKIPPED, pl.NON_FINITE)
-            if update.outcome == pl.PUBLISHED:
-                assert_finite(tuple(update))
-                assert pl.non_finite(update) is None
+    def check(config):
+        representation = config.representation
 
-    run()
-    # The three configurations together: at least 10^4 messages.
-    assert counted[0] >= math.ceil(MESSAGES / len(CONFIGS)), counted[0]
+        @settings(max_examples=EXAMPLES, deadline=None, print_blob=True,
+                  suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
+                                         HealthCheck.large_base_example])
+        @given(stream())
+        def run(events):
+            p = pl.Pipeline(config)
+            for event in events:
+                if event[0] == 'twist':
+                    _, t, xi, covariance = event
+                    p.body_twist(t, xi, covariance)
+                    counted[0] += 1
+                    continue
+                if event[0] == 'joints':
+                    update = p.joint_state(*event[1:])
+                    counted[0] += 1
+                else:
+                    _, t, r, r_dot, xi = event
+                    assert p.body_twist(t, xi, GOOD_COVARIANCE) is None
+                    update = p.joint_state(t, JOINTS, r, r_dot)
+                    counted[0] += 2
+                    assert update.outcome == pl.PUBLISHED, (update.outcome, update.reason)
+                    fresh = pl.Pipeline(config)
+                    fresh.body_twist(t, xi, GOOD_COVARIANCE)
+                    expected = fresh.joint_state(t, JOINTS, r, r_dot)
+                    assert_equal_history_free(update, expected, representation)
+                assert update.outcome in (pl.PUBLISHED, pl.DROPPED, pl.WAITING, pl.STALE,
+                                          pl.STALE_JOINTS, pl.SKIPPED, pl.NON_FINITE)
+                if update.outcome == pl.PUBLISHED:
+                    assert_finite(tuple(update))
+                    assert pl.non_finite(update) is None
+        run()
+
+    configs = [build_config(params) for _, params in sorted(CONFIGS.items())]
+    while counted[0] < MESSAGES:
+        for config in configs:
+            check(config)
+    assert counted[0] >= MESSAGES
