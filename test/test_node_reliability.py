@@ -15,6 +15,7 @@ import time
 
 from builtin_interfaces.msg import Time
 from conftest import Probe, RELIABLE, spin_until
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseArray
 from nav_msgs.msg import Odometry
 import numpy as np
@@ -39,6 +40,7 @@ TWIST_TOPICS = ([f'link_twists/{name}{suffix}' for name in LINKS
                  for suffix in ('', '_proximal', '_distal')] + ['body_frame/twist'])
 OTHER_TOPICS = {'odom': Odometry, 'link_poses': PoseArray, 'link_poses/world': PoseArray,
                 'markers': MarkerArray, 'link_twists_all': MultiDOFJointTrajectory,
+                '/diagnostics': DiagnosticArray,
                 **{f'jacobians/{name}': Float64MultiArray for name in LINKS + ['body_frame']}}
 NASTY = [math.nan, math.inf, -math.inf, 1e308, -1.5e308, 1e306, 5e-324, 1e101, 0.0]
 
