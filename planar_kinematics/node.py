@@ -345,8 +345,9 @@ class KinematicsNode(Node):
         self._health.joint_state(time.monotonic(), _not_published(update),
                                  time.perf_counter() - start)
         if self._pipeline.jumped is not None:
-            self.get_logger().warning(f'time jumped back by {self._pipeline.jumped:.3f} s: '
-                                      'inputs and odometry reset')
+            # Throttled too: inputs stamped by two clocks that disagree would jump each time.
+            self._warn('time_jump', f'time jumped back by {self._pipeline.jumped:.3f} s: '
+                                    'inputs and odometry reset')
         if update.world is not None and update.world.skipped is not None:
             self._warn('odometry', f'odometry: {update.world.skipped}')
         if update.outcome != PUBLISHED:
