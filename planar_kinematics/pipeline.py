@@ -62,12 +62,16 @@ def _all_finite(value):
     if isinstance(value, np.ndarray):
         return value.dtype.kind not in 'fc' or bool(np.isfinite(value).all())
     if isinstance(value, (list, tuple)):
-        if value and type(value[0]) is float:
-            # One sum for a list of floats: inf or nan anywhere (or an overflow) shows.
-            try:
+        # One sum for floats, or lists of floats: inf or nan anywhere shows (so would an
+        # overflow, which bounded inputs cannot reach).
+        first = value[0] if value else None
+        try:
+            if type(first) is float:
                 return math.isfinite(sum(value))
-            except TypeError:
-                pass
+            if type(first) in (list, tuple) and first and type(first[0]) is float:
+                return math.isfinite(sum(map(sum, value)))
+        except TypeError:
+            pass
         return all(_all_finite(v) for v in value)
     return True
 
@@ -218,8 +222,11 @@ class Pipeline:
                                      f'{config.twist_timeout} s', *_NOTHING)
             xi = xi.tolist()
         try:
-            with np.errstate(all='ignore'):
+            if self.world is None and not config.twist_covariance:   # plain Python floats
                 update = self._compute(t, xi, r_dot)
+            else:
+                with np.errstate(all='ignore'):
+                    update = self._compute(t, xi, r_dot)
             bad = non_finite(update)
         except (ArithmeticError, ValueError) as error:
             # A domain error (sin(inf), rect(1, -inf)) is one more non-finite result.
@@ -258,6 +265,7 @@ class Pipeline:
                 beta = xi_beta.tolist()
         poses = None
         if config.publish_aggregate or config.tf_enabled:
+            # TF and link_twists_all carry these; joint_state checks them with the rest.
             poses = world.poses_in_beta_of(config.body_frame, r)
         return Update(PUBLISHED, None, links, beta, update, poses, covariances)
 
