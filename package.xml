@@ -20,6 +20,7 @@
   <exec_depend>python3-yaml</exec_depend>
   <!-- bag, plot and demo tools; rosbags has no rosdep key: pip install rosbags -->
   <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -18,7 +18,7 @@ setup(
     # rclpy and the message packages come from the ROS installation (apt or the
     # ros-jazzy-* wheels the Makefile installs), so they are not named here.
     # rosbags and matplotlib serve the bag, plot and demo tools only.
-    install_requires=['setuptools', 'numpy', 'PyYAML', 'rosbags', 'matplotlib'],
+    install_requires=['setuptools', 'numpy', 'PyYAML', 'rosbags', 'matplotlib', 'scipy'],
     zip_safe=True,
     maintainer='planar_kinematics maintainers',
     maintainer_email='maintainers@planar-kinematics.example.org',

@@ -36,19 +36,24 @@ from planar_kinematics.kernels import heading_of_half
 LINK = 'link'
 CENTERED = 'centered'
 COM_MEAN = 'com_mean'
+MIN_PERTURBATION = 'min_perturbation'
 KINDS = (LINK, CENTERED, COM_MEAN)
+STARTS = (COM_MEAN, CENTERED)   # the frames a min_perturbation frame may start from
 
 
 class BodyFrame:
     """A choice of body frame beta(r) for one chain; build with :meth:`from_description`."""
 
-    def __init__(self, chain, kind, link, point, offset):
+    def __init__(self, chain, kind, link, point, offset, table=None, start=COM_MEAN):
         self.chain = chain
         self.kind = kind
         self.link = link
         self.point = point
         self.offset = offset
         self.has_offset = bool(np.any(offset != 0.0))
+        # min_perturbation: beta = (the start frame) E(r) (offset), E tabulated.
+        self.table = table
+        self.start = start if kind == MIN_PERTURBATION else kind
         self.weights = chain.link_masses / chain.link_masses.sum()
         self._weight_list = self.weights.tolist()
         self._offset_list = [float(x) for x in offset]
@@ -56,12 +61,12 @@ class BodyFrame:
         # The middle joint for an even chain: the one joining links N/2 and N/2 + 1.
         self.middle_link = N // 2 - 1 if N % 2 == 0 else (N - 1) // 2
         self.middle_joint = None
-        if kind == CENTERED and N % 2 == 0:
+        if self.start == CENTERED and N % 2 == 0:
             self.middle_joint = int(np.flatnonzero(chain.joint_link == N // 2)[0])
 
     @classmethod
     def from_description(cls, chain, kind='com_mean', link='', point='medial',
-                         offset=(0.0, 0.0, 0.0)):
+                         offset=(0.0, 0.0, 0.0), table=None, start=COM_MEAN):
         """
         Validate a body-frame description against a chain and build it.
 
@@ -70,11 +75,24 @@ class BodyFrame:
         :param link: for ``'link'``: a link name (or 0-based index)
         :param point: for ``'link'``: ``'proximal'``, ``'medial'`` or ``'distal'``
         :param offset: constant pose (x, y, theta) composed on the right
+        :param table: for ``'min_perturbation'``: the :class:`ShapeTable` of E(r),
+            computed above this module (planar_kinematics.min_perturbation)
+        :param start: for ``'min_perturbation'``: ``'com_mean'`` or ``'centered'``, the
+            frame E(r) is composed onto
         :raises ValueError: naming the offending field and value
         """
+        if kind == MIN_PERTURBATION:
+            if not isinstance(table, ShapeTable) or table.m != chain.n:
+                raise ValueError('body_frame.type min_perturbation needs its table of E(r) '
+                                 f'over the {chain.n} shape variables')
+            if start not in STARTS:
+                raise ValueError(f'body_frame.min_perturbation.from = {start!r}: must be '
+                                 'com_mean or centered')
+            return cls(chain, kind, None, point,
+                       _finite_array('body_frame.offset', offset, 3), table, start)
         if kind not in KINDS:
-            raise ValueError(f"body_frame.type = {kind!r}: must be 'link', 'centered' or "
-                             "'com_mean'")
+            raise ValueError(f"body_frame.type = {kind!r}: must be 'link', 'centered', "
+                             "'com_mean' or 'min_perturbation'")
         if point not in POINTS:
             raise ValueError(f"body_frame.point = {point!r}: must be 'proximal', 'medial' or "
                              "'distal'")
@@ -101,19 +119,21 @@ class BodyFrame:
     # v_beta from per-link velocities (..., N) and the Jacobian from per-joint
     # columns (..., n, N) with the geometry broadcast to match.
 
-    def _beta(self, theta, u, frames, V_v, V_w, r, P=None):
+    def _beta(self, theta, u, frames, V_v, V_w, r, P=None, r_dot=None):
         """
         Return (z, theta, v, omega) of beta (offset included) and of v_beta.
 
         P, if given, is V_v + i V_w g, the spatial velocities of the medial points,
-        and frames then a :class:`_Frames`.
+        and frames then a :class:`_Frames`.  r_dot: the rates that gave V (or, for
+        per-joint columns, the identity); a min_perturbation frame needs them.
         """
-        if self.kind == LINK or (self.kind == CENTERED and self.middle_joint is None):
-            i, point = ((self.link, self.point) if self.kind == LINK
+        kind = self.start
+        if kind == LINK or (kind == CENTERED and self.middle_joint is None):
+            i, point = ((self.link, self.point) if kind == LINK
                         else (self.middle_link, 'medial'))
             z, angle = frames[POINTS.index(point)][..., i], theta[..., i]
             v_v, v_w = V_v[..., i], V_w[..., i]
-        elif self.kind == CENTERED:
+        elif kind == CENTERED:
             k, j = self.middle_link, self.middle_joint
             half = 0.5 * r[..., j]
             z, angle = frames[2][..., k], theta[..., k]
@@ -137,11 +157,32 @@ class BodyFrame:
             else:
                 z = frames.medial_mean(w)
                 v_v = P @ w - 1j * v_w * z
+        if self.table is not None:
+            z, angle, v_v, v_w = self._compose_table(z, angle, v_v, v_w, r, r_dot)
         if self.has_offset:
             # A constant right offset moves beta but not its spatial velocity.
             z = z + np.exp(1j * angle) * complex(self.offset[0], self.offset[1])
             angle = angle + self.offset[2]
         return z, angle, v_v, v_w
+
+    def _compose_table(self, z, angle, v_v, v_w, r, r_dot):
+        """
+        Return beta = beta_0 E(r) from beta_0's pose and v_beta_0 (spatial, base coordinates).
+
+        v_beta = v_beta_0 + Ad_{beta_0} (E_dot E^-1), the spatial velocity of E
+        in beta_0 being (E_dot_xy - i E_dot_theta E_xy, E_dot_theta).  Shapes outside
+        the table's grid give nan.
+        """
+        E, dE = self.table.evaluate(r)
+        E_xy, E_theta = E[..., 0] + 1j * E[..., 1], E[..., 2]
+        u_0 = np.exp(1j * angle)
+        if r_dot is not None:
+            E_dot = (dE @ np.asarray(r_dot, dtype=float)[..., None])[..., 0]
+            E_dot_theta = E_dot[..., 2]
+            v_v = v_v + u_0 * (E_dot[..., 0] + 1j * E_dot[..., 1] - 1j * E_dot_theta * E_xy) \
+                - 1j * E_dot_theta * z
+            v_w = v_w + E_dot_theta
+        return z + u_0 * E_xy, angle + E_theta, v_v, v_w
 
     def beta(self, r):
         """
@@ -171,7 +212,7 @@ class BodyFrame:
         V_w = S_w[chain.joint_link, None] * sign
         z, angle, v_v, v_w = self._beta(theta[..., None, :], u[..., None, :],
                                         [p[..., None, :] for p in frames], V_v, V_w,
-                                        r[..., None, :])
+                                        r[..., None, :], r_dot=np.eye(chain.n))
         beta = np.stack([z[..., 0].real, z[..., 0].imag, angle[..., 0]], axis=-1)
         return beta, np.stack(np.broadcast_arrays(v_v.real, v_v.imag, v_w), axis=-2)
 
@@ -226,7 +267,7 @@ class BodyFrame:
         r = np.asarray(r, dtype=float)
         theta, u, *frames = self.chain.kernels.planar(r)
         V_v, V_w = self.chain.kernels.spatial(u, frames[0], r_dot)
-        beta = self._beta(theta, u, frames, V_v, V_w, r)
+        beta = self._beta(theta, u, frames, V_v, V_w, r, r_dot=r_dot)
         xi_v, xi_w = _base_from_beta(beta, np.asarray(xi_beta, dtype=float))
         return np.stack(np.broadcast_arrays(xi_v.real, xi_v.imag, xi_w), axis=-1)
 
@@ -235,13 +276,14 @@ class BodyFrame:
     def _beta_of_state(self, state, r, r_dot):
         """Return beta's pose (z, theta) and body velocity (v, omega) from propagate()."""
         e, z, theta, v, omega = state
-        if self.kind == LINK or (self.kind == CENTERED and self.middle_joint is None):
-            i, point = ((self.link, self.point) if self.kind == LINK
+        kind = self.start
+        if kind == LINK or (kind == CENTERED and self.middle_joint is None):
+            i, point = ((self.link, self.point) if kind == LINK
                         else (self.middle_link, 'medial'))
             x = (POINTS.index(point) - 1) * self.chain.kernels.half_list[i]
             zb, tb, wb = z[i] + e[i] * x, theta[i], omega[i]
             vb = v[i] + 1j * wb * x
-        elif self.kind == CENTERED:
+        elif kind == CENTERED:
             k, j = self.middle_link, self.middle_joint
             x = self.chain.kernels.half_list[k]
             zb, tb, wb = z[k] + e[k] * x, theta[k], omega[k]
@@ -258,6 +300,14 @@ class BodyFrame:
             zb, tb, wb = sum(map(mul, w, z)), sum(map(mul, w, theta)), sum(map(mul, w, omega))
             # beta_dot is the weighted mean of the medial frames' velocities e_i v_i.
             vb = sum(map(mul, w, map(mul, e, v))) * rect(1.0, -tb)
+        if self.table is not None:
+            # beta = beta_0 E: xi_beta = Ad_E^-1 xi_beta_0 + E^-1 E_dot.
+            (ex, ey, et), dE = self.table.evaluate_one(r)
+            e_xy = complex(ex, ey)
+            dx, dy, dt = (sum(map(mul, row, r_dot)) for row in dE)
+            vb = (vb + 1j * wb * e_xy + complex(dx, dy)) * rect(1.0, -et)
+            zb += rect(1.0, tb) * e_xy
+            tb, wb = tb + et, wb + dt
         if self.has_offset:
             ox, oy, ot = self._offset_list
             o = complex(ox, oy)
@@ -303,6 +353,95 @@ class BodyFrame:
             links[point] = [((v_i + sign * w_i * h_i).real, (v_i + sign * w_i * h_i).imag, w_i)
                             for v_i, w_i, h_i in zip(v, omega, chain.kernels.half_list)]
         return links, (vb.real, vb.imag, wb)
+
+
+class ShapeTable:
+    """
+    A pose E(r) tabulated with its gradient on a regular grid over the shape space.
+
+    The grid spans [-range, range] in each of the m shape variables with
+    ``points`` nodes per axis; between nodes E and dE/dr are interpolated
+    multilinearly (each from its own nodal values, so dE/dr is continuous).
+    What E is, and how it is computed, is not this module's business: a
+    min_perturbation frame's table comes from planar_kinematics.min_perturbation.
+    """
+
+    def __init__(self, extent, values, gradients):
+        """
+        Hold a table.
+
+        :param extent: the grid's half-width (range) in every shape variable
+        :param values: E at the nodes ``(points,) * m + (3,)``
+        :param gradients: dE/dr at the nodes ``(points,) * m + (3, m)``
+        """
+        values = np.asarray(values, dtype=float)
+        gradients = np.asarray(gradients, dtype=float)
+        self.m = gradients.shape[-1]
+        self.points = values.shape[0]
+        self.extent = float(extent)
+        self.spacing = 2.0 * self.extent / (self.points - 1)
+        self.values, self.gradients = values, gradients
+        # Plain-Python copies for evaluate_one(): per node, E then dE row-major.
+        flat = np.concatenate([values.reshape(-1, 3), gradients.reshape(-1, 3 * self.m)],
+                              axis=1)
+        self._flat = flat.tolist()
+        self._strides = [self.points ** (self.m - 1 - d) for d in range(self.m)]
+        self._corners = [tuple((c >> (self.m - 1 - d)) & 1 for d in range(self.m))
+                         for c in range(2 ** self.m)]
+
+    def contains(self, r):
+        """Return whether one shape (m floats) lies on the grid (its boundary included)."""
+        limit = self.extent * (1.0 + 1e-12)
+        return all(-limit <= q <= limit for q in r)
+
+    def evaluate(self, r):
+        """
+        Return E(r) ``(..., 3)`` and dE/dr ``(..., 3, m)``; nan for shapes off the grid.
+
+        :param r: shapes ``(..., m)``
+        """
+        r = np.asarray(r, dtype=float)
+        t = (r + self.extent) / self.spacing
+        inside = np.all((t >= -1e-9) & (t <= self.points - 1 + 1e-9), axis=-1)
+        cell = np.clip(np.floor(t), 0, self.points - 2).astype(int)
+        f = np.clip(t - cell, 0.0, 1.0)
+        E = np.zeros(r.shape[:-1] + (3,))
+        dE = np.zeros(r.shape[:-1] + (3, self.m))
+        for corner in self._corners:
+            index = tuple(cell[..., d] + corner[d] for d in range(self.m))
+            weight = np.prod([f[..., d] if corner[d] else 1.0 - f[..., d]
+                              for d in range(self.m)], axis=0)
+            E += weight[..., None] * self.values[index]
+            dE += weight[..., None, None] * self.gradients[index]
+        E[~inside] = np.nan
+        dE[~inside] = np.nan
+        return E, dE
+
+    def evaluate_one(self, r):
+        """
+        Return (E, dE/dr) of one shape on the grid: 3 floats and 3 rows of m floats.
+
+        :raises ValueError: for a shape off the grid
+        """
+        if not self.contains(r):
+            raise ValueError(f'shape {list(r)} is outside the min_perturbation grid '
+                             f'(+-{self.extent} in every shape variable)')
+        cells, fractions = [], []
+        for q in r:
+            t = (q + self.extent) / self.spacing
+            k = min(max(int(math.floor(t)), 0), self.points - 2)
+            cells.append(k)
+            fractions.append(min(max(t - k, 0.0), 1.0))
+        total = [0.0] * (3 + 3 * self.m)
+        for corner in self._corners:
+            weight, node = 1.0, 0
+            for d, c in enumerate(corner):
+                weight *= fractions[d] if c else 1.0 - fractions[d]
+                node += (cells[d] + c) * self._strides[d]
+            if weight:
+                total = [a + weight * b for a, b in zip(total, self._flat[node])]
+        m = self.m
+        return total[:3], [total[3 + m * k:3 + m * (k + 1)] for k in range(3)]
 
 
 def _base_from_beta(beta, xi_beta):
@@ -386,7 +525,7 @@ def _body_velocities(body_frame, r, r_dot, xi, input_frame, links, beta_out):
     V_w = chain.kernels.angular_rates(r_dot)
     P = V_w * ig                                               # i omega g
     P += V_v                                                   # the medial points' velocities
-    beta = body_frame._beta(theta, u, _Frames(chain, u, ig), V_v, V_w, r, P)
+    beta = body_frame._beta(theta, u, _Frames(chain, u, ig), V_v, V_w, r, P, r_dot)
     z, angle, v_v, v_w = beta
     if chain.mobile:
         if input_frame == 'body':
