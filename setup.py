@@ -18,13 +18,15 @@ setup(
     # rclpy and the message packages come from the ROS installation (apt or the
     # ros-jazzy-* wheels the Makefile installs), so they are not named here.
     # rosbags and matplotlib serve the bag, plot and demo tools only.
-    install_requires=['setuptools', 'numpy', 'PyYAML', 'rosbags', 'matplotlib', 'scipy'],
+    install_requires=['setuptools', 'numpy', 'PyYAML', 'rosbags', 'matplotlib', 'threadpoolctl',
+                      'tqdm', 'scipy'],
     zip_safe=True,
     maintainer='planar_kinematics maintainers',
     maintainer_email='maintainers@planar-kinematics.example.org',
     description='Kinematics of planar articulated robots on SE(2), with a ROS 2 node.',
     license='BSD-3-Clause',
-    tests_require=['pytest'],
+    # Test dependencies: requirements-test.txt (tests_require is deprecated in setuptools).
+    extras_require={'test': ['pytest']},
     entry_points={
         'console_scripts': [
             'kinematics_node = planar_kinematics.node:main',

@@ -10,18 +10,25 @@ velocity representations, Jacobians) come from
 """
 
 import math
+import signal
 import sys
+import threading
 import time
+import traceback
 
-from geometry_msgs.msg import Pose, PoseArray, Transform, Twist, TwistStamped
-from nav_msgs.msg import Odometry
-from planar_kinematics import world
+from geometry_msgs.msg import TwistStamped
+from planar_kinematics import messages
 from planar_kinematics.chain import POINTS
-from planar_kinematics.parameters import build_config, NODE_NAME, PARAMETERS
+from planar_kinematics.inputs import TIME_JUMP_TOLERANCE
+from planar_kinematics.parameters import (applies, build_config, check_arguments,
+                                          no_section_message, NODE_NAME, parameter_type,
+                                          PARAMETERS, ros_arguments, unknown_parameters)
 from planar_kinematics.pipeline import (DROPPED, frame_ids, NON_FINITE, Pipeline, PUBLISHED,
-                                        STALE, WAITING)
+                                        STALE, STALE_JOINTS, WAITING)
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy
+from rclpy.clock import ClockChange, JumpThreshold
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
@@ -30,19 +37,18 @@ from rclpy.qos import (qos_profile_sensor_data, QoSDurabilityPolicy, QoSHistoryP
                        QoSProfile, QoSReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from std_srvs.srv import Trigger
-from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
-from visualization_msgs.msg import Marker, MarkerArray
+from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 OUTPUT_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
                         reliability=QoSReliabilityPolicy.RELIABLE,
                         durability=QoSDurabilityPolicy.VOLATILE)
+# As tf2_ros's dynamic broadcaster: reliable, volatile, a deep queue.
+TF_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=100,
+                    reliability=QoSReliabilityPolicy.RELIABLE,
+                    durability=QoSDurabilityPolicy.VOLATILE)
 WARN_PERIOD = 2.0  # seconds between two warnings of one kind
 SPIN_STEP = 0.2  # seconds: longest wait before a signal is noticed
-MARKER_WIDTH = 0.1  # link marker width and height, per metre of mean link length
-LINK_COLOR = (0.3, 0.5, 0.8, 0.8)
-BODY_FRAME_COLOR = (0.9, 0.2, 0.2, 1.0)
 
 
 def _seconds(stamp):
@@ -54,10 +60,7 @@ class KinematicsNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
-        for name, (default, description) in PARAMETERS.items():
-            # Dynamic typing lets [1, 2] stand for [1.0, 2.0]; build_config checks types.
-            self.declare_parameter(name, default, ParameterDescriptor(
-                description=description, dynamic_typing=True))
+        self._declare_parameters()
         self._last_warning = {}
         self._warned_components = False
         self._config = None
@@ -66,6 +69,7 @@ class KinematicsNode(Node):
         self._twist_subscription = None
         self._world_outputs = {}
         self._aggregate = None
+        self._tf = None
         self._apply(build_config(self._parameter_values()))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._joint_subscription = self.create_subscription(
@@ -73,12 +77,46 @@ class KinematicsNode(Node):
             qos_overriding_options=QoSOverridingOptions.with_default_policies())
         self._reset_service = self.create_service(Trigger, 'odometry/reset',
                                                   self._on_odometry_reset)
+        # A /clock that goes back (use_sim_time) is seen before the next JointState.
+        self._jump_handle = self.get_clock().create_jump_callback(
+            JumpThreshold(min_forward=None,
+                          min_backward=Duration(seconds=-TIME_JUMP_TOLERANCE),
+                          on_clock_change=True),
+            post_callback=self._on_clock_jump)
         chain = self._config.chain
         self.get_logger().info(
             f'{chain.base} chain of {chain.N} links {list(chain.link_names)}, body frame '
             f'{self._config.body_frame.kind}, publishing {len(self._link_topics)} link twists')
+        self._warn_unknown_parameters()
 
     # -- configuration ---------------------------------------------------
+
+    def _declare_parameters(self):
+        """
+        Declare PARAMETERS, each holding a value of its own type from the start.
+
+        Dynamic typing lets a value of a wrong type through to build_config, which
+        names the parameter; but a number where a double is expected is stored as
+        a double (1 -> 1.0, [1, 2] -> [1.0, 2.0], by a pre-set callback, so also
+        when set later), and a required or derived default is an empty value of
+        its type ([] for chain.link_masses: the lengths), never NOT_SET.
+        """
+        for name, (_, description) in PARAMETERS.items():
+            self.declare_parameter(name, None, ParameterDescriptor(
+                description=description, dynamic_typing=True), ignore_override=True)
+        self.add_pre_set_parameters_callback(_typed)
+        # rclpy's parameter overrides of this node (params files, -p, parameter_overrides);
+        # declare_parameter reads the same dict.
+        overrides = self._parameter_overrides
+        self.set_parameters([
+            overrides[name] if name in overrides else _default(name, default)
+            for name, (default, _) in PARAMETERS.items()])
+
+    def _warn_unknown_parameters(self):
+        """Warn once for every override of this node that names no declared parameter."""
+        declared = self.list_parameters([], 0).names
+        for text in unknown_parameters(self._parameter_overrides, declared):
+            self.get_logger().warning(text)
 
     def _parameter_values(self, changes=()):
         values = {name: self.get_parameter(name).value for name in PARAMETERS}
@@ -129,6 +167,7 @@ class KinematicsNode(Node):
             self._twist_subscription = None
         self._apply_world(config)
         self._apply_aggregate(config)
+        self._apply_tf(config)
         self._pipeline = Pipeline(config, previous=self._pipeline)
         self._config = config
 
@@ -141,12 +180,27 @@ class KinematicsNode(Node):
             self.get_logger().warning(text)
 
     def _time_of(self, stamp):
-        t = _seconds(stamp)
-        return t if t != 0.0 else self.get_clock().now().nanoseconds * 1e-9
+        """Return (seconds, stamp) of a header stamp; a zero stamp takes the node's clock."""
+        if stamp.sec == 0 and stamp.nanosec == 0:
+            now = self.get_clock().now()
+            return now.nanoseconds * 1e-9, now.to_msg()
+        return _seconds(stamp), stamp
+
+    def _on_clock_jump(self, jump):
+        """Reset the inputs and odometry when the clock goes back or changes source."""
+        now = self.get_clock().now().nanoseconds * 1e-9
+        self._pipeline.time_jumped(now)
+        if jump.clock_change in (ClockChange.ROS_TIME_ACTIVATED,
+                                 ClockChange.ROS_TIME_DEACTIVATED):
+            self.get_logger().warning(f'clock changed ({jump.clock_change.name}): inputs and '
+                                      'odometry reset')
+        else:
+            self.get_logger().warning(f'time jumped back by {-jump.delta.nanoseconds * 1e-9:.3f}'
+                                      ' s (clock): inputs and odometry reset')
 
     def _on_body_twist(self, msg):
         linear, angular = msg.twist.linear, msg.twist.angular
-        reason = self._pipeline.body_twist(self._time_of(msg.header.stamp),
+        reason = self._pipeline.body_twist(self._time_of(msg.header.stamp)[0],
                                            (linear.x, linear.y, angular.z))
         if reason is not None:
             self._warn('body_twist', f'body_twist dropped: {reason}')
@@ -157,16 +211,16 @@ class KinematicsNode(Node):
                 'uses only linear.x, linear.y and angular.z; the others are ignored')
 
     def _on_joint_state(self, msg):
-        stamp = msg.header.stamp
-        update = self._pipeline.joint_state(self._time_of(stamp), msg.name, msg.position,
-                                            msg.velocity)
+        t, stamp = self._time_of(msg.header.stamp)
+        update = self._pipeline.joint_state(t, msg.name, msg.position, msg.velocity)
+        if self._pipeline.jumped is not None:
+            self.get_logger().warning(f'time jumped back by {self._pipeline.jumped:.3f} s: '
+                                      'inputs and odometry reset')
         if update.world is not None and update.world.skipped is not None:
             self._warn('odometry', f'odometry: {update.world.skipped}')
         if update.outcome != PUBLISHED:
             self._warn_about(update)
             return
-        if stamp.sec == 0 and stamp.nanosec == 0:
-            stamp = self.get_clock().now().to_msg()
         links = update.links
         for publisher, message, point, i in self._link_topics:
             self._publish(publisher, message, stamp, links[point][i])
@@ -175,6 +229,8 @@ class KinematicsNode(Node):
             self._publish_world(stamp, update.world)
         if update.poses is not None and self._aggregate is not None:
             self._publish_aggregate(stamp, update)
+        if self._tf is not None:
+            self._publish_tf(stamp, update)
 
     def _warn_about(self, update):
         if update.outcome == DROPPED:
@@ -185,14 +241,15 @@ class KinematicsNode(Node):
         elif update.outcome == STALE:
             self._warn(STALE, f'{update.reason}: not publishing (set twist.assume_zero to '
                               'use zero)')
+        elif update.outcome == STALE_JOINTS:
+            self._warn(STALE_JOINTS, f'{update.reason}: not publishing (set '
+                                     'joint_states.hold_stale to hold their last values)')
         elif update.outcome == WAITING:
             self._warn(WAITING, update.reason)
 
     @staticmethod
     def _publish(publisher, message, stamp, xi):
-        message.header.stamp = stamp
-        twist = message.twist
-        twist.linear.x, twist.linear.y, twist.angular.z = xi
+        messages.fill_twist_stamped(message, stamp, xi)
         publisher.publish(message)
 
     # -- all link frames in one message (publish.aggregate) ----------------
@@ -204,65 +261,56 @@ class KinematicsNode(Node):
                 self.destroy_publisher(self._aggregate[0])
             self._aggregate = None
             return
-        prefix = config.frame_prefix
-        message = MultiDOFJointTrajectory()
-        message.header.frame_id = prefix + config.body_frame_name
-        # In the order of _link_topics, then beta.
-        message.joint_names = [prefix + frame for _, _, frame in config.link_topics()] + [
-            prefix + config.body_frame_name]
-        point = MultiDOFJointTrajectoryPoint()
-        point.transforms = [Transform() for _ in message.joint_names]
-        point.velocities = [Twist() for _ in message.joint_names]
-        point.transforms[-1].rotation.w = 1.0   # beta relative to itself
-        message.points = [point]
         publisher = (self._aggregate[0] if self._aggregate is not None
                      else self.create_publisher(MultiDOFJointTrajectory, 'link_twists_all',
                                                 OUTPUT_QOS))
-        self._aggregate = (publisher, message)
+        self._aggregate = (publisher, messages.aggregate_message(config))
 
     def _publish_aggregate(self, stamp, update):
         publisher, message = self._aggregate
-        message.header.stamp = stamp
-        point = message.points[0]
-        poses = [p.tolist() for p in update.poses]
-        for (_, _, k, i), transform, twist in zip(self._link_topics, point.transforms,
-                                                  point.velocities):
-            x, y, theta = poses[k][i]
-            transform.translation.x, transform.translation.y = x, y
-            transform.rotation.z = math.sin(0.5 * theta)
-            transform.rotation.w = math.cos(0.5 * theta)
-            twist.linear.x, twist.linear.y, twist.angular.z = update.links[k][i]
-        beta = point.velocities[-1]
-        beta.linear.x, beta.linear.y, beta.angular.z = update.beta
+        slots = [(k, i) for _, _, k, i in self._link_topics]
+        messages.fill_aggregate(message, stamp, slots, update.poses, update.links, update.beta)
         publisher.publish(message)
+
+    # -- TF (tf.enabled) ------------------------------------------------------
+
+    def _apply_tf(self, config):
+        """Create or destroy the /tf publisher; without tf2_msgs say so and run on."""
+        output = messages.tf_output(config) if (
+            config.tf_enabled and messages.TFMessage is not None) else None
+        if output is not None and not (output.odom or output.links):
+            output = None   # tf.links none without odometry: nothing to broadcast
+        if config.tf_enabled and messages.TFMessage is None:
+            self.get_logger().warning(
+                'tf.enabled = true but tf2_msgs is not installed: not broadcasting /tf '
+                '(a ROS install has it; without one, make venv builds it from interfaces/)')
+        if output is None:
+            if self._tf is not None:
+                self.destroy_publisher(self._tf[0])
+            self._tf = None
+            return
+        publisher = (self._tf[0] if self._tf is not None
+                     else self.create_publisher(messages.TFMessage, '/tf', TF_QOS))
+        self._tf = (publisher, output)
+
+    def _publish_tf(self, stamp, update):
+        publisher, output = self._tf
+        pose = None
+        if update.world is not None and update.world.pose is not None:
+            pose = update.world.pose.tolist()
+        message = messages.fill_tf(output, stamp, pose, update.poses)
+        if message is not None:
+            publisher.publish(message)
 
     # -- world-frame outputs (planar_kinematics.world) ---------------------
 
     def _apply_world(self, config):
         """Create the world-frame publishers a config enables and destroy the others."""
-        body_id = config.frame_prefix + config.body_frame_name
-        messages = {}
-        if config.odometry_enabled:
-            odom = Odometry()
-            odom.header.frame_id = config.world_frame
-            odom.child_frame_id = body_id
-            messages['odom'] = odom
-        if config.publish_link_poses:
-            messages['link_poses'] = _pose_array(body_id, config.chain.N)
-            if config.odometry_enabled:
-                messages['link_poses/world'] = _pose_array(config.world_frame, config.chain.N)
-        if config.publish_markers:
-            messages['markers'] = _markers(config, body_id)
-        jacobian_topics = []
-        if config.publish_jacobians:
-            columns = world.jacobian_columns(config.chain)
-            for point, i, frame in config.link_topics() + [(None, None, 'body_frame')]:
-                messages[f'jacobians/{frame}'] = _jacobian_message(columns)
-                jacobian_topics.append((f'jacobians/{frame}', point, i))
+        wanted, jacobian_topics = messages.world_messages(config)
         for topic in list(self._world_outputs):
-            if topic not in messages:
+            if topic not in wanted:
                 self.destroy_publisher(self._world_outputs.pop(topic)[0])
-        for topic, message in messages.items():
+        for topic, message in wanted.items():
             publisher = (self._world_outputs[topic][0] if topic in self._world_outputs
                          else self.create_publisher(type(message), topic, OUTPUT_QOS))
             self._world_outputs[topic] = (publisher, message)
@@ -276,30 +324,19 @@ class KinematicsNode(Node):
         outputs = self._world_outputs
         if 'odom' in outputs and update.pose is not None:
             publisher, message = outputs['odom']
-            message.header.stamp = stamp
-            _set_pose(message.pose.pose, update.pose.tolist())
-            twist = message.twist.twist
-            twist.linear.x, twist.linear.y, twist.angular.z = update.xi_beta.tolist()
+            messages.fill_odometry(message, stamp, update.pose.tolist(), update.xi_beta.tolist())
             publisher.publish(message)
         for topic, poses in (('link_poses', update.links_beta),
                              ('link_poses/world', update.links_world)):
             if topic in outputs and poses is not None:
                 publisher, message = outputs[topic]
-                message.header.stamp = stamp
-                for pose, p in zip(message.poses, poses.tolist()):
-                    _set_pose(pose, p)
+                messages.fill_pose_array(message, stamp, poses.tolist())
                 publisher.publish(message)
         if 'markers' in outputs:
             publisher, message = outputs['markers']
-            links = iter(update.links_beta.tolist())
-            for marker in message.markers:
-                marker.header.stamp = stamp
-                if marker.type == Marker.CUBE:
-                    _set_pose(marker.pose, next(links))
+            messages.fill_markers(message, stamp, update.links_beta.tolist())
             publisher.publish(message)
-            if message.markers[0].action == Marker.DELETEALL:
-                # Only the first array after a (re)configuration clears old markers.
-                message.markers = message.markers[1:]
+            messages.markers_published(message)
         if update.jacobians is not None:
             J_links, J_beta = update.jacobians
             for publisher, message, point, i in self._jacobian_topics:
@@ -323,58 +360,40 @@ class KinematicsNode(Node):
         return response
 
 
-def _set_pose(pose, p):
-    """Set a geometry_msgs/Pose from (x, y, theta): a rotation about z."""
-    pose.position.x, pose.position.y = p[0], p[1]
-    pose.orientation.z, pose.orientation.w = math.sin(0.5 * p[2]), math.cos(0.5 * p[2])
+_ROS_TYPES = {'bool': Parameter.Type.BOOL, 'double': Parameter.Type.DOUBLE,
+              'string': Parameter.Type.STRING, 'double[]': Parameter.Type.DOUBLE_ARRAY,
+              'string[]': Parameter.Type.STRING_ARRAY}
+_ARRAYS = {Parameter.Type.BYTE_ARRAY, Parameter.Type.BOOL_ARRAY, Parameter.Type.INTEGER_ARRAY,
+           Parameter.Type.DOUBLE_ARRAY, Parameter.Type.STRING_ARRAY}
 
 
-def _pose_array(frame_id, count):
-    message = PoseArray()
-    message.header.frame_id = frame_id
-    message.poses = [Pose() for _ in range(count)]
-    return message
+def _default(name, default):
+    """Return a parameter's default as a typed Parameter (None: an empty list)."""
+    kind = _ROS_TYPES[parameter_type(name)]
+    return Parameter(name, kind, [] if default is None else default)
 
 
-def _markers(config, frame_id):
+def _typed(parameters):
     """
-    Return the MarkerArray of a chain: a CUBE per link (ns links, id = link index).
+    Pre-set callback: numbers where doubles are expected become doubles.
 
-    Also an ARROW at beta (ns body_frame, id 0), drawn just above the links, and a
-    leading DELETEALL so that the first array after a (re)configuration clears
-    markers of an earlier chain.  Poses are relative to beta and frame_locked.
+    An integer (list) for a double (list) parameter, and an empty list of any
+    type (or none: rcl gives ``[]`` in a params file as NOT_SET) for a list
+    parameter, are stored with the parameter's own type.  Anything else is left
+    for build_config to accept or name.
     """
-    lengths = config.chain.link_lengths
-    width = MARKER_WIDTH * float(lengths.mean())
-    clear = Marker(action=Marker.DELETEALL)
-    clear.header.frame_id = frame_id
-    markers = [clear]
-    for i, length in enumerate(lengths.tolist()):
-        cube = Marker(ns='links', id=i, type=Marker.CUBE, action=Marker.ADD, frame_locked=True)
-        cube.scale.x, cube.scale.y, cube.scale.z = length, width, width
-        cube.color.r, cube.color.g, cube.color.b, cube.color.a = LINK_COLOR
-        markers.append(cube)
-    arrow = Marker(ns='body_frame', id=0, type=Marker.ARROW, action=Marker.ADD,
-                   frame_locked=True)
-    arrow.pose.position.z = width
-    arrow.pose.orientation.w = 1.0
-    arrow.scale.x, arrow.scale.y, arrow.scale.z = float(lengths.mean()), 0.5 * width, width
-    arrow.color.r, arrow.color.g, arrow.color.b, arrow.color.a = BODY_FRAME_COLOR
-    markers.append(arrow)
-    for marker in markers:
-        marker.header.frame_id = frame_id
-    return MarkerArray(markers=markers)
-
-
-def _jacobian_message(columns):
-    """Return a Float64MultiArray with the row-major layout of a 3 x len(columns) Jacobian."""
-    message = Float64MultiArray()
-    message.layout.dim = [
-        MultiArrayDimension(label='rows:v_x,v_y,omega', size=3, stride=3 * len(columns)),
-        MultiArrayDimension(label='columns:' + ','.join(columns), size=len(columns),
-                            stride=len(columns))]
-    message.layout.data_offset = 0
-    return message
+    out = []
+    for p in parameters:
+        kind = parameter_type(p.name) if p.name in PARAMETERS else None
+        if kind == 'double' and p.type_ == Parameter.Type.INTEGER:
+            p = Parameter(p.name, Parameter.Type.DOUBLE, float(p.value))
+        elif kind == 'double[]' and p.type_ == Parameter.Type.INTEGER_ARRAY:
+            p = Parameter(p.name, Parameter.Type.DOUBLE_ARRAY, [float(v) for v in p.value])
+        elif kind is not None and kind.endswith('[]') and p.type_ in _ARRAYS and not len(
+                p.value):
+            p = Parameter(p.name, _ROS_TYPES[kind], [])
+        out.append(p)
+    return out
 
 
 def spin(node):
@@ -382,40 +401,80 @@ def spin(node):
     Spin a node on the EventsExecutor until shutdown, SIGINT or SIGTERM.
 
     The EventsExecutor costs about half of the default executor per callback.
-    Its spin() stays in C++ and never sees SIGINT, so spin in bounded steps:
-    between two steps Python's signal handling (and rclpy's) gets to run.
+    Its spin() stays in C++ and never sees SIGINT, so spin in bounded steps.
+    In the main thread, SIGINT and SIGTERM only end the loop (they stay
+    ignored afterwards, while the caller tears down): rclpy's own handlers would
+    shut the context down under a running callback ("publisher's context is
+    invalid") or raise KeyboardInterrupt inside the executor's argument
+    conversion (a RuntimeError), so a signal would end in a traceback.
+    Returns normally after a signal.
     """
+    signalled = []
+    previous = {}
+    if threading.current_thread() is threading.main_thread():
+        for signum in (signal.SIGINT, signal.SIGTERM):
+            previous[signum] = signal.signal(signum, lambda signum, _: signalled.append(signum))
     executor = EventsExecutor(context=node.context)
     executor.add_node(node)
     try:
-        while node.context.ok() and not getattr(node, 'done', False):
+        while not signalled and node.context.ok() and not getattr(node, 'done', False):
             executor.spin_once(timeout_sec=SPIN_STEP)
+    except Exception:
+        if not (signalled or not node.context.ok()):
+            raise
+        # Shut down while a callback ran: the process is ending anyway.
     finally:
         executor.remove_node(node)
+        if not signalled:
+            for signum, handler in previous.items():
+                signal.signal(signum, handler)
 
 
 def run(make_node, name, args=None):
     """
     Run a node the Jazzy way: init, spin until done or shutdown, destroy, try_shutdown.
 
-    Ctrl-C and SIGTERM end it with status 0 and no traceback; a ValueError from
-    the node's constructor (invalid parameters) with one fatal log line and 1.
-    A node with a ``done`` attribute stops spinning when it becomes true.
+    Ctrl-C and SIGTERM end it with status 0 and no traceback.  Every user error
+    at start-up ends it with one fatal log line and status 1: a params file or
+    ``-p`` value rcl would refuse (checked before ``rclpy.init``, which would
+    print a traceback), params files with no section for the node (which keys
+    they have), a ValueError from the node's constructor (invalid parameters).
+    An exception while spinning is a bug, not a parameter error: its traceback
+    and status 1.  A node with a ``done`` attribute stops spinning when it
+    becomes true.
 
     :param make_node: the node class (or any callable returning a node)
-    :param name: the logger name of the fatal line
+    :param name: the node's name, also the logger name of the fatal line
     :return: the process exit status
     """
-    rclpy.init(args=args)
+    logger = rclpy.logging.get_logger(name)
+    arguments = ros_arguments(sys.argv if args is None else args)
+    try:
+        files = check_arguments(arguments)
+    except ValueError as error:
+        logger.fatal(str(error))
+        return 1
+    try:
+        rclpy.init(args=args)
+    except Exception as error:   # rcl's RCLError: what check_arguments did not foresee
+        logger.fatal(f'cannot start: {str(error).splitlines()[0]}')
+        return 1
     node, status = None, 0
     try:
-        node = make_node()
-        spin(node)
-    except ValueError as error:
-        rclpy.logging.get_logger(name).fatal(f'invalid parameters: {error}')
-        status = 1
+        try:
+            node = make_node()
+        except ValueError as error:
+            logger.fatal(_startup_error(error, name, arguments, files))
+            status = 1
+        else:
+            spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception as error:
+        traceback.print_exc()
+        logger.fatal(f'internal error (a bug, please report it with the input): '
+                     f'{type(error).__name__}: {error}')
+        status = 1
     finally:
         if node is not None:
             node.destroy_node()
@@ -423,8 +482,20 @@ def run(make_node, name, args=None):
     return status
 
 
+def _startup_error(error, name, arguments, files):
+    """Return the fatal line of a constructor's ValueError: a misplaced file, or the error."""
+    name = arguments.node_name or name
+    namespace = (arguments.namespace or '/').rstrip('/')
+    fqn = ('' if namespace.startswith('/') or not namespace else '/') + f'{namespace}/{name}'
+    if files and not any(applies(key, fqn) for _, sections in files for key, _ in sections):
+        return no_section_message([path for path, _ in files],
+                                  [key for _, sections in files for key, _ in sections],
+                                  name, fqn)
+    return f'invalid parameters: {error}'
+
+
 def main(args=None):
-    """Run kinematics_node until Ctrl-C or shutdown; exit 1 on invalid parameters."""
+    """Run kinematics_node until Ctrl-C or shutdown; exit 1 on a start-up error."""
     return run(KinematicsNode, NODE_NAME, args)
 
 
