@@ -169,6 +169,28 @@ def world_messages(config):
     return messages, jacobian_topics
 
 
+# -- the viscous swimmer (publish.connection, publish.power) -------------------
+
+def connection_message(config):
+    """
+    Return the Float64MultiArray of the local connection A_beta: 3 x n, row-major.
+
+    Labelled like the Jacobian topics: rows ``v_x,v_y,omega`` of xi_beta = -A_beta
+    r_dot, a column per joint.
+    """
+    return jacobian_message(list(config.chain.joint_names))
+
+
+def fill_connection(message, A):
+    """Write one update's A_beta ``(3, n)`` into its Float64MultiArray."""
+    message.data = A.ravel().tolist()
+
+
+def fill_power(message, power):
+    """Write one update's dissipated power (W) into a std_msgs/Float64."""
+    message.data = power
+
+
 # -- all link frames in one message (publish.aggregate) ----------------------
 
 def aggregate_message(config):

@@ -193,7 +193,8 @@ def load_or_compute(chain, drag, start, extent, points, log=None):
 
     A cache that cannot be read or written is skipped (with a line to ``log``).
     """
-    path = cache_directory() / f'min_perturbation_{cache_key(chain, drag, start, extent, points)}.npz'
+    key = cache_key(chain, drag, start, extent, points)
+    path = cache_directory() / f'min_perturbation_{key}.npz'
     try:
         with np.load(path) as data:
             table = ShapeTable(float(data['extent']), data['values'], data['gradients'])

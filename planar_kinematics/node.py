@@ -22,9 +22,9 @@ from planar_kinematics.chain import POINTS
 from planar_kinematics.inputs import TIME_JUMP_TOLERANCE
 from planar_kinematics.parameters import (applies, build_config, check_arguments,
                                           no_section_message, NODE_NAME, parameter_type,
-                                          PARAMETERS, ros_arguments, unknown_parameters)
-from planar_kinematics.pipeline import (DROPPED, frame_ids, NON_FINITE, Pipeline, PUBLISHED,
-                                        STALE, STALE_JOINTS, WAITING)
+                                          PARAMETERS, ros_arguments, TOPIC, unknown_parameters)
+from planar_kinematics.pipeline import (DROPPED, frame_ids, NON_FINITE, OUTSIDE_GRID, Pipeline,
+                                        PUBLISHED, STALE, STALE_JOINTS, WAITING)
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy
 from rclpy.clock import ClockChange, JumpThreshold
@@ -37,6 +37,7 @@ from rclpy.qos import (qos_profile_sensor_data, QoSDurabilityPolicy, QoSHistoryP
                        QoSProfile, QoSReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
@@ -70,6 +71,7 @@ class KinematicsNode(Node):
         self._world_outputs = {}
         self._aggregate = None
         self._tf = None
+        self._connection = self._power = None
         self._apply(build_config(self._parameter_values()))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._joint_subscription = self.create_subscription(
@@ -86,7 +88,9 @@ class KinematicsNode(Node):
         chain = self._config.chain
         self.get_logger().info(
             f'{chain.base} chain of {chain.N} links {list(chain.link_names)}, body frame '
-            f'{self._config.body_frame.kind}, publishing {len(self._link_topics)} link twists')
+            f'{self._config.body_frame.kind}, publishing {len(self._link_topics)} link twists'
+            + (', xi from the local connection (viscous swimmer)'
+               if self._config.twist_source != TOPIC else ''))
         self._warn_unknown_parameters()
 
     # -- configuration ---------------------------------------------------
@@ -158,14 +162,17 @@ class KinematicsNode(Node):
             (*self._outputs[f'link_twists/{frame}'], POINTS.index(point), i)
             for point, i, frame in config.link_topics()]
         self._beta_topic = self._outputs['body_frame/twist']
-        if config.chain.mobile and self._twist_subscription is None:
+        # twist.source connection: xi comes from the shape, no body_twist subscription.
+        wants_twist = config.chain.mobile and config.twist_source == TOPIC
+        if wants_twist and self._twist_subscription is None:
             self._twist_subscription = self.create_subscription(
                 TwistStamped, 'body_twist', self._on_body_twist, qos_profile_sensor_data,
                 qos_overriding_options=QoSOverridingOptions.with_default_policies())
-        elif not config.chain.mobile and self._twist_subscription is not None:
+        elif not wants_twist and self._twist_subscription is not None:
             self.destroy_subscription(self._twist_subscription)
             self._twist_subscription = None
         self._apply_world(config)
+        self._apply_physics(config)
         self._apply_aggregate(config)
         self._apply_tf(config)
         self._pipeline = Pipeline(config, previous=self._pipeline)
@@ -231,6 +238,12 @@ class KinematicsNode(Node):
             self._publish_aggregate(stamp, update)
         if self._tf is not None:
             self._publish_tf(stamp, update)
+        if update.connection is not None and self._connection is not None:
+            messages.fill_connection(self._connection[1], update.connection)
+            self._connection[0].publish(self._connection[1])
+        if update.power is not None and self._power is not None:
+            messages.fill_power(self._power[1], update.power)
+            self._power[0].publish(self._power[1])
 
     def _warn_about(self, update):
         if update.outcome == DROPPED:
@@ -246,6 +259,8 @@ class KinematicsNode(Node):
                                      'joint_states.hold_stale to hold their last values)')
         elif update.outcome == WAITING:
             self._warn(WAITING, update.reason)
+        elif update.outcome == OUTSIDE_GRID:
+            self._warn(OUTSIDE_GRID, update.reason)
 
     @staticmethod
     def _publish(publisher, message, stamp, xi):
@@ -271,6 +286,25 @@ class KinematicsNode(Node):
         slots = [(k, i) for _, _, k, i in self._link_topics]
         messages.fill_aggregate(message, stamp, slots, update.poses, update.links, update.beta)
         publisher.publish(message)
+
+    # -- the viscous swimmer (publish.connection, publish.power) -------------
+
+    def _apply_physics(self, config):
+        """Create or destroy the connection and power publishers."""
+        for attribute, wanted, topic, make in (
+                ('_connection', config.publish_connection, 'connection',
+                 lambda: messages.connection_message(config)),
+                ('_power', config.publish_power, 'power', Float64)):
+            current = getattr(self, attribute, None)
+            if not wanted:
+                if current is not None:
+                    self.destroy_publisher(current[0])
+                setattr(self, attribute, None)
+                continue
+            message = make()
+            publisher = (current[0] if current is not None
+                         else self.create_publisher(type(message), topic, OUTPUT_QOS))
+            setattr(self, attribute, (publisher, message))
 
     # -- TF (tf.enabled) ------------------------------------------------------
 
@@ -361,8 +395,8 @@ class KinematicsNode(Node):
 
 
 _ROS_TYPES = {'bool': Parameter.Type.BOOL, 'double': Parameter.Type.DOUBLE,
-              'string': Parameter.Type.STRING, 'double[]': Parameter.Type.DOUBLE_ARRAY,
-              'string[]': Parameter.Type.STRING_ARRAY}
+              'integer': Parameter.Type.INTEGER, 'string': Parameter.Type.STRING,
+              'double[]': Parameter.Type.DOUBLE_ARRAY, 'string[]': Parameter.Type.STRING_ARRAY}
 _ARRAYS = {Parameter.Type.BYTE_ARRAY, Parameter.Type.BOOL_ARRAY, Parameter.Type.INTEGER_ARRAY,
            Parameter.Type.DOUBLE_ARRAY, Parameter.Type.STRING_ARRAY}
 

@@ -17,8 +17,10 @@ import math
 import re
 import sys
 
-from planar_kinematics.body_frame import BodyFrame
+from planar_kinematics.body_frame import BodyFrame, MIN_PERTURBATION
 from planar_kinematics.chain import Chain, POINTS
+from planar_kinematics.connection import Connection, Drag, MODELS
+from planar_kinematics.min_perturbation import min_perturbation_frame
 from planar_kinematics.world import REPRESENTATIONS
 import yaml
 
@@ -50,7 +52,10 @@ PARAMETERS = {
                             'twist describes; empty: the middle link ceil(N/2)'),
     'chain.base_pose': ([0.0, 0.0, 0.0], 'double[3]: fixed chain: pose (x m, y m, theta rad) '
                                          'of joint 1 in the fixed frame'),
-    'body_frame.type': ('com_mean', 'string: link, centered or com_mean'),
+    'body_frame.type': ('com_mean', 'string: link, centered, com_mean or min_perturbation '
+                                    '(the minimum-perturbation frame of the viscous model, '
+                                    'body_frame.min_perturbation.*, physics.drag_ratio; '
+                                    'mobile chains of 2 to 4 links)'),
     'body_frame.link': ('', 'string: the link for body_frame.type link'),
     'body_frame.point': ('medial', 'string: proximal, medial or distal, for body_frame.type '
                                    'link'),
@@ -62,6 +67,17 @@ PARAMETERS = {
     'twist.timeout': (0.5, 'double, s, > 0: a body_twist older than this is stale'),
     'twist.assume_zero': (False, 'bool: with no fresh body_twist use xi = 0 instead of '
                                  'skipping the update'),
+    'twist.source': ('topic', 'string: topic (xi from body_twist) or connection (no body_twist: '
+                              'xi_b = -A(r) r_dot, the local connection of a drag-dominated '
+                              'swimmer, physics.*; needs chain.base mobile)'),
+    'physics.model': ('viscous', 'string: viscous (resistive force theory: link i feels '
+                                 '-c diag(L, k L, k L^3/12) xi_i at its midpoint; no inertia)'),
+    'physics.drag_coefficient': (1.0, 'double, or double[] one per link: c > 0, longitudinal '
+                                      'drag per unit length, N s/m^2 (scales power only, not '
+                                      'the motion)'),
+    'physics.drag_ratio': (2.0, 'double, or double[] one per link: k > 0, lateral over '
+                                'longitudinal drag (2: slender body in a viscous fluid; large: '
+                                'links that cannot slip sideways, a wheeled snake)'),
     'joint_states.estimate_velocity': (True, 'bool: when a JointState has no velocity array, '
                                              'estimate r_dot by finite differences of '
                                              'consecutive stamped positions'),
@@ -107,17 +123,37 @@ PARAMETERS = {
     'tf.links': ('all', 'string: all (beta -> every published link frame), none, or a chain '
                         "link name (beta -> that link's medial frame only: the URDF root "
                         'link beside robot_state_publisher)'),
+    'publish.connection': (False, 'bool: publish connection (std_msgs/Float64MultiArray, '
+                                  '3 x n row-major, labelled like the Jacobian topics): the '
+                                  'local connection A_beta in beta, xi_beta = -A_beta r_dot; '
+                                  'needs chain.base mobile'),
+    'publish.power': (False, 'bool: publish power (std_msgs/Float64): the dissipated power '
+                             'r_dot^T M(r) r_dot of the viscous model, W with c in N s/m^2; '
+                             'needs chain.base mobile'),
+    'body_frame.min_perturbation.from': ('com_mean', 'string: com_mean or centered: the frame '
+                                                     'body_frame.type min_perturbation starts '
+                                                     'from'),
+    'body_frame.min_perturbation.range': (1.0, 'double, rad (m for a prismatic joint), > 0: '
+                                               'the min_perturbation grid spans +-range in '
+                                               'every shape variable; shapes outside are '
+                                               'refused'),
+    'body_frame.min_perturbation.points': (31, 'integer, >= 3: min_perturbation grid nodes '
+                                               'per axis (points^n nodes; 31 x 31 for three '
+                                               'links takes well under a second, cached)'),
 }
 TF_ALL = 'all'
 TF_NONE = 'none'
+TOPIC = 'topic'
+CONNECTION = 'connection'
+TWIST_SOURCES = (TOPIC, CONNECTION)
 
 
-_TYPE = re.compile(r'^(bool|double|string)(\[\d*\])?[,:]')
+_TYPE = re.compile(r'^(bool|double|integer|string)(\[\d*\])?[,:]')
 
 
 def parameter_type(name):
     """
-    Return the type of a parameter: bool, double, string, double[] or string[].
+    Return the type of a parameter: bool, double, integer, string, double[] or string[].
 
     Read from the start of its description, so that the table states it once.
     """
@@ -149,6 +185,11 @@ class Config:
     publish_aggregate: bool = False
     tf_enabled: bool = False
     tf_links: str = TF_ALL
+    twist_source: str = TOPIC
+    drag: object = None           # connection.Drag, mobile chains
+    connection: object = None     # connection.Connection when something needs it
+    publish_connection: bool = False
+    publish_power: bool = False
 
     def link_topics(self):
         """
@@ -277,12 +318,37 @@ def build_config(values):
         base=_string(values, 'chain.base'),
         base_link=_string(values, 'chain.base_link'),
         base_pose=_number_list(values, 'chain.base_pose', required=True))
-    body_frame = BodyFrame.from_description(
-        chain,
-        kind=_string(values, 'body_frame.type'),
-        link=_string(values, 'body_frame.link'),
-        point=_string(values, 'body_frame.point'),
-        offset=_number_list(values, 'body_frame.offset', required=True))
+    _choice(values, 'physics.model', MODELS)
+    drag = Drag.from_description(chain, _per_link_value(values, 'physics.drag_coefficient'),
+                                 _per_link_value(values, 'physics.drag_ratio'))
+    kind = _string(values, 'body_frame.type')
+    if kind == MIN_PERTURBATION:
+        body_frame = min_perturbation_frame(
+            chain, drag, start=_string(values, 'body_frame.min_perturbation.from'),
+            extent=values.get('body_frame.min_perturbation.range'),
+            points=values.get('body_frame.min_perturbation.points'),
+            offset=_number_list(values, 'body_frame.offset', required=True),
+            log=lambda text: print(text, file=sys.stderr))
+    else:
+        body_frame = BodyFrame.from_description(
+            chain,
+            kind=kind,
+            link=_string(values, 'body_frame.link'),
+            point=_string(values, 'body_frame.point'),
+            offset=_number_list(values, 'body_frame.offset', required=True))
+    twist_source = _choice(values, 'twist.source', TWIST_SOURCES)
+    publish_connection = _bool(values, 'publish.connection')
+    publish_power = _bool(values, 'publish.power')
+    for name, wanted in (('twist.source', twist_source == CONNECTION),
+                         ('publish.connection', publish_connection),
+                         ('publish.power', publish_power)):
+        if wanted and not chain.mobile:
+            value = 'connection' if name == 'twist.source' else 'true'
+            raise ValueError(f'{name} = {value}: needs chain.base mobile (a fixed chain does '
+                             'not swim: its base does not move, so it has no local connection)')
+    connection = None
+    if chain.mobile and (twist_source == CONNECTION or publish_connection or publish_power):
+        connection = Connection(chain, drag)
     body_frame_name = _string(values, 'body_frame.name')
     if not body_frame_name.strip():
         raise ValueError('body_frame.name is empty: it is the frame id of the body frame')
@@ -338,7 +404,20 @@ def build_config(values):
         publish_jacobians=publish_jacobians,
         publish_aggregate=_bool(values, 'publish.aggregate'),
         tf_enabled=tf_enabled,
-        tf_links=tf_links)._checked_tf()
+        tf_links=tf_links,
+        twist_source=twist_source,
+        drag=drag,
+        connection=connection,
+        publish_connection=publish_connection,
+        publish_power=publish_power)._checked_tf()
+
+
+def _per_link_value(values, name):
+    # A number for every link, or a list (rclpy: list or array.array) one per link.
+    value = values.get(name)
+    if isinstance(value, Sequence) and not isinstance(value, (str, bytes)):
+        return list(value)
+    return value
 
 
 def _tf_links(values, chain):

@@ -25,7 +25,9 @@ import math
 import numpy as np
 from planar_kinematics import world
 from planar_kinematics.chain import LinkFrames, POINTS
+from planar_kinematics.connection import connection_in_body_frame
 from planar_kinematics.inputs import InputTracker, TIME_JUMP_TOLERANCE
+from planar_kinematics.parameters import CONNECTION
 
 PUBLISHED = 'published'
 DROPPED = 'dropped'         # the JointState itself was bad
@@ -34,14 +36,18 @@ STALE = 'stale'             # mobile chain without a fresh body twist
 SKIPPED = 'skipped'         # the odometry skipped the stamp: no re-expressed twists
 NON_FINITE = 'non_finite'   # the kinematics gave inf or nan
 STALE_JOINTS = 'stale_joints'   # some chain joint older than joint_states.timeout
+OUTSIDE_GRID = 'outside_grid'   # a min_perturbation frame's shape off its grid
 
-Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'poses'])
+Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'poses',
+                               'connection', 'power'], defaults=(None, None))
 Update.__doc__ = (
     'The outcome of one JointState.  When published: ``links`` a LinkFrames of lists of '
     '(v_x, v_y, omega) per link (None for points not published), ``beta`` the (v_x, v_y, '
     'omega) of beta, ``world`` the world.Update or None, ``poses`` (publish.aggregate or '
-    'tf.enabled) a LinkFrames of (N, 3) poses relative to beta or None.  Otherwise a '
-    '``reason`` (its ``kind``, where it has one, names the problem).')
+    'tf.enabled) a LinkFrames of (N, 3) poses relative to beta or None, ``connection`` '
+    '(publish.connection) the (3, n) local connection A_beta or None, ``power`` '
+    '(publish.power) r_dot^T M r_dot in W or None.  Otherwise a ``reason`` (its ``kind``, '
+    'where it has one, names the problem).')
 _NOTHING = (None, None, None, None)   # links, beta, world, poses of an update not published
 
 
@@ -169,7 +175,17 @@ class Pipeline:
             r_dot = r_dot.copy()
             r_dot[[inputs.joint_index[name] for name, _ in stale]] = 0.0
         xi = (0.0, 0.0, 0.0)
-        if config.chain.mobile:
+        table = config.body_frame.table
+        if table is not None and not table.contains(inputs.r.tolist()):
+            inputs.rollback()
+            return Update(OUTSIDE_GRID, f'{_describe(t, names, positions, velocities)}: the '
+                                        'shape is outside the min_perturbation grid (+-'
+                                        f'{table.extent} in every joint: '
+                                        'body_frame.min_perturbation.range); dropped',
+                          *_NOTHING)
+        if config.twist_source == CONNECTION:
+            xi = None   # from the shape: _compute
+        elif config.chain.mobile:
             xi = inputs.twist_at(t)
             if xi is None:
                 return Update(STALE, f'no body_twist within twist.timeout = '
@@ -195,8 +211,21 @@ class Pipeline:
         """Return the Update of the current inputs at time t, not yet checked."""
         config, inputs = self.config, self.inputs
         r = inputs.r.tolist()
+        input_frame = config.input_frame
+        connection = power = None
+        if config.connection is not None:
+            # The viscous swimmer: xi_b = -A(r) r_dot (planar_kinematics.connection).
+            if config.publish_power:
+                A, M = config.connection.metric(inputs.r)
+                power = float(r_dot @ M @ r_dot)
+            else:
+                A = config.connection.local_connection(inputs.r)
+            if config.twist_source == CONNECTION:
+                xi, input_frame = (-(A @ r_dot)).tolist(), 'base'
+            if config.publish_connection:
+                connection = connection_in_body_frame(config.body_frame, inputs.r, A)
         points, beta = config.body_frame.update(r, r_dot.tolist(), xi,
-                                                config.input_frame, config.publish_frames)
+                                                input_frame, config.publish_frames)
         links = LinkFrames(*(points.get(point) for point in POINTS))
         update = None
         if self.world is not None:
@@ -219,7 +248,7 @@ class Pipeline:
                     and not np.all(np.isfinite(update.pose))):
                 inputs.rollback()
                 return Update(NON_FINITE, 'the link poses gave a non-finite result', *_NOTHING)
-        return Update(PUBLISHED, None, links, beta, update, poses)
+        return Update(PUBLISHED, None, links, beta, update, poses, connection, power)
 
 
 def frame_ids(config):

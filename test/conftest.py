@@ -505,3 +505,9 @@ def ros_context():
         yield context
     finally:
         rclpy.try_shutdown(context=context)
+
+
+@pytest.fixture(autouse=True, scope='session')
+def min_perturbation_cache(tmp_path_factory):
+    """Keep min_perturbation tables (and the subprocesses' ones) out of the user's ~/.ros."""
+    os.environ['PLANAR_KINEMATICS_CACHE'] = str(tmp_path_factory.mktemp('min_perturbation'))

@@ -105,7 +105,8 @@ def test_min_perturbation_converges_as_the_grid_is_refined():
     assert changes[2] < 0.5 * changes[1] < 0.25 * changes[0]
     assert changes[2] < 1e-3
     # The minimised norm settles (to the interpolation error of the tabulated gradient).
-    assert abs(norms[3] - norms[2]) < 2e-3 * norms[3] and abs(norms[1] - norms[0]) > 1e-3 * norms[3]
+    assert abs(norms[3] - norms[2]) < 2e-3 * norms[3]
+    assert abs(norms[1] - norms[0]) > 1e-3 * norms[3]
     np.testing.assert_allclose(E[-1][0, 2], 0.0, atol=1e-12)        # E_theta(0) = 0
 
 
