@@ -33,6 +33,7 @@ setup(
             'gait_driver = planar_kinematics.gait_driver:main',
             'planar_kinematics_bag = planar_kinematics.bag_tool:main',
             'planar_kinematics_plot = planar_kinematics.plot_tool:main',
+            'planar_kinematics_gait = planar_kinematics.gait_tool:main',
         ],
     },
 )

@@ -1,9 +1,11 @@
 """
-The serpenoid gait the gait driver plays: parameters, validation, joint trajectory.
+Gaits: the serpenoid the gait driver plays, and an ellipse in shape space.
 
-Joint k (0-based) follows alpha_k(t) = A sin(omega t + k phi), omega = 2 pi f,
-with the analytical rate alpha_dot_k(t) = A omega cos(omega t + k phi); t is
-seconds since the gait started.  Pure Python/numpy (no rclpy), like
+Serpenoid: joint k (0-based) follows alpha_k(t) = A sin(omega t + k phi),
+omega = 2 pi f, with the analytical rate alpha_dot_k(t) = A omega cos(omega t + k phi);
+t is seconds since the gait started.  Ellipse (:class:`Ellipse`): the first two
+shape variables trace an ellipse about a centre, r(t) = c + R(tilt) (a cos omega t,
+b sin omega t), the others stay at the centre; counter-clockwise in (r_1, r_2).  Pure Python/numpy (no rclpy), like
 :mod:`planar_kinematics.parameters`: every check raises ``ValueError`` whose
 message starts with the parameter's name.
 """
@@ -31,6 +33,8 @@ PARAMETERS = {
                                     'published on body_twist for a mobile chain'),
     'wait_for_subscribers': (0, 'integer, >= 0: start the gait clock only once joint_states '
                                 'has this many subscribers'),
+    'twist.source': ('topic', "string: the kinematics node's twist.source (from its params "
+                              'file): body_twist is published only with topic'),
     'chain.joint_names': (None, "string[]: the kinematics node's joint names (from its "
                                 'params file), the default of joint_names'),
     'chain.base': ('mobile', 'string: mobile or fixed; body_twist is published only for '
@@ -138,6 +142,9 @@ def gait_from_values(values):
     base = values.get('chain.base')
     if base not in ('mobile', 'fixed'):
         raise ValueError(f'chain.base = {base!r}: must be mobile or fixed')
+    source = values.get('twist.source')
+    if source not in ('topic', 'connection'):
+        raise ValueError(f'twist.source = {source!r}: must be topic or connection')
     wait = values.get('wait_for_subscribers')
     if isinstance(wait, bool) or not isinstance(wait, int) or wait < 0:
         raise ValueError(f'wait_for_subscribers = {wait!r}: expected an integer >= 0')
@@ -149,5 +156,73 @@ def gait_from_values(values):
         rate=_number(values, 'rate', 0.0, strict=True, maximum=1000.0),
         end_time=end_time,
         body_twist=tuple(float(v) for v in twist),
-        publish_twist=base == 'mobile',
+        publish_twist=base == 'mobile' and source == 'topic',
         wait_for_subscribers=wait)
+
+
+@dataclass(frozen=True)
+class Ellipse:
+    """An ellipse in the plane of the first two shape variables, traced at frequency f."""
+
+    n: int
+    axes: tuple            # (a, b): semi-axes, rad (or m)
+    center: tuple          # n values
+    tilt: float            # rad: the a axis's angle from r_1 towards r_2
+    frequency: float
+
+    @property
+    def omega(self):
+        """Return the angular frequency omega = 2 pi f in rad/s."""
+        return 2.0 * math.pi * self.frequency
+
+    def joints(self, t):
+        """
+        Return (r, r_dot) at t seconds: c + R(tilt) (a cos omega t, b sin omega t) and its rate.
+
+        :param t: time(s) in seconds, scalar or ``(...,)``
+        :return: two arrays ``(..., n)``
+        """
+        t = np.asarray(t, dtype=float)
+        phase = self.omega * t
+        a, b = self.axes
+        c, s = math.cos(self.tilt), math.sin(self.tilt)
+        x, y = a * np.cos(phase), b * np.sin(phase)
+        x_dot, y_dot = -a * self.omega * np.sin(phase), b * self.omega * np.cos(phase)
+        r = np.broadcast_to(np.asarray(self.center, dtype=float), t.shape + (self.n,)).copy()
+        r_dot = np.zeros(t.shape + (self.n,))
+        r[..., 0] += c * x - s * y
+        r[..., 1] += s * x + c * y
+        r_dot[..., 0] = c * x_dot - s * y_dot
+        r_dot[..., 1] = s * x_dot + c * y_dot
+        return r, r_dot
+
+    def describe(self):
+        """Return a one-line summary."""
+        return (f'ellipse in shape space: semi-axes {self.axes[0]:g}, {self.axes[1]:g}, centre '
+                f'{list(self.center)}, tilt {self.tilt:g} rad, f = {self.frequency:g} Hz')
+
+
+def serpenoid(joint_names, amplitude=0.8, frequency=0.5, phase=math.pi / 2):
+    """Return the serpenoid :class:`Gait` over joint_names, checked as the driver checks it."""
+    return gait_from_values({'joint_names': list(joint_names), 'amplitude': amplitude,
+                             'frequency': frequency, 'phase': phase})
+
+
+def ellipse(n, axes=(0.8, 0.8), center=None, tilt=0.0, frequency=0.5):
+    """
+    Return an :class:`Ellipse` gait for n >= 2 shape variables, checked.
+
+    :raises ValueError: naming the offending option
+    """
+    if n < 2:
+        raise ValueError(f'--gait ellipse needs at least two shape variables; the chain has {n}')
+    values = {'axes': axes, 'tilt': tilt, 'frequency': frequency}
+    if len(axes) != 2:
+        raise ValueError(f'axes = {list(axes)}: expected two semi-axes')
+    a, b = (_number({'axes': v}, 'axes') for v in axes)
+    center = [0.0] * n if center is None else list(center)
+    if len(center) != n:
+        raise ValueError(f'center has {len(center)} values, expected {n} (one per joint)')
+    center = tuple(_number({'center': v}, 'center') for v in center)
+    return Ellipse(n=n, axes=(a, b), center=center, tilt=_number(values, 'tilt'),
+                   frequency=_number(values, 'frequency', 0.0, strict=True))

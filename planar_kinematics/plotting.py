@@ -262,3 +262,70 @@ def plot_run(path, config, run, period=None, snapshots=6, title=None, span=None)
     figure.suptitle(f'{title}\n{describe(config)}' if title else describe(config), fontsize=11)
     figure.savefig(path, dpi=100)
     return path
+
+
+# -- the swimmer in the world (twist.source connection, planar_kinematics_gait) ----
+
+def draw_world_path(ax, config, beta, links, period_samples, snapshots_per_cycle=4):
+    """
+    Draw the world-frame path of beta and the chain every so often over the cycles.
+
+    :param beta: world poses of beta ``(K, 3)``
+    :param links: world poses of the links' medial frames ``(K, N, 3)``
+    :param period_samples: samples per gait cycle (None: snapshots spread over all)
+    """
+    chain = config.chain
+    colors = link_colors(chain.N)
+    K = len(beta)
+    step = max(1, (period_samples or K) // snapshots_per_cycle)
+    half = 0.5 * chain.link_lengths
+    for k in range(0, K, step):
+        fade = 0.25 + 0.75 * k / max(K - 1, 1)
+        for i in range(chain.N):
+            x, y, theta = links[k, i]
+            dx, dy = half[i] * np.cos(theta), half[i] * np.sin(theta)
+            ax.plot([x - dx, x + dx], [y - dy, y + dy], color=colors[i], alpha=fade,
+                    linewidth=3, solid_capstyle='round')
+    ax.plot(beta[:, 0], beta[:, 1], color='black', linewidth=1.4, label='\u03b2')
+    if period_samples:
+        ends = beta[::period_samples]
+        ax.plot(ends[:, 0], ends[:, 1], 'o', color='black', markersize=4,
+                label='\u03b2 at each cycle start')
+    ax.set_aspect('equal', adjustable='datalim')
+    ax.grid(True, alpha=0.3)
+    ax.set_xlabel('x [m]')
+    ax.set_ylabel('y [m]')
+    ax.legend(loc='best', fontsize=8, frameon=False)
+
+
+def world_poses(config, r, beta):
+    """Return the world poses of the links' medial frames ``(K, N, 3)`` from beta's ``(K, 3)``."""
+    g = config.chain.forward_kinematics(r).g
+    g_b = se2.compose(beta, se2.inverse(config.body_frame.beta(r)))
+    return se2.compose(g_b[:, None, :], g)
+
+
+def plot_swim(path, config, swim, period_samples, title=None):
+    """
+    Draw a :class:`~planar_kinematics.swim.Swim`: the world path and the power, save as PNG.
+
+    :return: ``path``
+    """
+    figure = Figure(figsize=(10.0, 7.5), layout='constrained')
+    FigureCanvasAgg(figure)
+    grid = figure.add_gridspec(2, 1, height_ratios=[3.0, 1.2])
+    ax = figure.add_subplot(grid[0])
+    draw_world_path(ax, config, swim.beta, swim.links, period_samples)
+    ax.set_title('world-frame path of \u03b2 and the links (from the identity)', fontsize=10)
+    ax = figure.add_subplot(grid[1])
+    middle = 0.5 * (swim.t[:-1] + swim.t[1:])
+    ax.plot(middle, swim.power, color='tab:purple', linewidth=1.4)
+    ax.axhline(swim.mean_power, color='0.4', linestyle='--', linewidth=1.0,
+               label=f'mean {swim.mean_power:.4g} W')
+    ax.set_xlabel('t [s]')
+    ax.set_ylabel('power [W]')
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc='best', fontsize=8, frameon=False)
+    figure.suptitle(f'{title}\n{describe(config)}' if title else describe(config), fontsize=11)
+    figure.savefig(path, dpi=100)
+    return path
