@@ -1,10 +1,14 @@
 """
 ``make demo``: the three-link swimmer on a serpenoid gait, live, recorded and plotted.
 
-Starts ``kinematics_node`` with config/three_link_swimmer.yaml and
-``gait_driver`` with the same params file, shows the body velocities the node
-publishes in a live table, records the node's inputs and outputs into a
-rosbag2 and plots them; it ends by itself after ``--cycles`` gait cycles::
+Starts ``kinematics_node`` with config/swimmer_viscous.yaml (``twist.source:
+connection``: the swimmer's body velocity follows from its shape, xi = -A(r) r_dot,
+and the odometry integrates it) and ``gait_driver`` with the same params file,
+shows the body velocities the node publishes in a live table, records the
+node's inputs and outputs into a rosbag2 and plots them with the world path of
+beta and the links; it prints the net displacement per cycle from the node's
+odometry beside the offline model's (planar_kinematics.swim); it ends by itself
+after ``--cycles`` gait cycles::
 
     python -m planar_kinematics.demo [--cycles 2] [--params config/snake_10.yaml]
 
@@ -15,6 +19,7 @@ of its own unless the environment already sets them.
 import argparse
 from datetime import datetime
 import importlib
+import math
 import os
 from pathlib import Path
 import shutil
@@ -24,10 +29,13 @@ import sys
 import time
 
 from geometry_msgs.msg import TwistStamped
-from planar_kinematics import bags
+import numpy as np
+from planar_kinematics import bags, se2
 from planar_kinematics.chain import POINTS
+from planar_kinematics.gait import serpenoid
 from planar_kinematics.parameters import config_from_file, NODE_NAME
 from planar_kinematics.plotting import COMPONENTS, plot_run, plotted_topics
+from planar_kinematics.swim import describe_displacement, swim
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
@@ -39,8 +47,8 @@ from rosbags.rosbag2 import WriterError
 from sensor_msgs.msg import JointState
 
 PROG = 'planar_kinematics.demo'
-CONFIG_NAME = 'three_link_swimmer.yaml'
-# config/three_link_swimmer.yaml, for when neither the source tree nor an
+CONFIG_NAME = 'swimmer_viscous.yaml'
+# config/swimmer_viscous.yaml, for when neither the source tree nor an
 # installed share directory is at hand (test/test_demo.py checks they agree).
 EMBEDDED_CONFIG = """\
 /**:
@@ -56,10 +64,18 @@ EMBEDDED_CONFIG = """\
       type: com_mean
       name: body
     twist:
-      input_frame: base
-      timeout: 0.5
+      source: connection
+    physics:
+      model: viscous
+      drag_coefficient: 1.0
+      drag_ratio: 2.0
+    odometry:
+      enabled: true
+      world_frame: odom
     publish:
       frames: [proximal, medial, distal]
+      connection: true
+      power: true
 """
 RECORD_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=100,
                         reliability=QoSReliabilityPolicy.RELIABLE,
@@ -490,10 +506,15 @@ def run(args, out=sys.stdout):
     print(f'{PROG}: recorded {sum(recorder.counts.values())} messages on '
           f'{len(recorder.counts)} topics', file=out)
     try:
-        plot_run(png_path, config, bags.read_run(bag_path, config), period=period,
-                 title=f'{config_path.name}: serpenoid gait at {args.frequency:g} Hz')
+        run = bags.read_run(bag_path, config)
+        odometry = read_odometry(bag_path) if config.odometry_enabled else None
+        plot_run(png_path, config, run, period=period,
+                 title=f'{config_path.name}: serpenoid gait at {args.frequency:g} Hz',
+                 world=odometry)
     except (bags.BagError, ValueError) as error:
         raise DemoError(f'cannot plot {_relative(bag_path)}: {error}') from None
+    if odometry is not None and run.joints is not None:
+        print_displacements(config, run.joints.t[0], odometry, args, out)
     latest = output_dir / 'latest'
     try:
         if latest.is_symlink():
@@ -536,7 +557,7 @@ def _record(args, config_path, run_dir, executor, recorder, children, duration, 
         if not recorder.record(topic, type_name):
             print(f'{PROG}: not recording {topic}: type {type_name} unknown here',
                   file=table.stream)
-    if table.config.chain.mobile:
+    if table.config.chain.mobile and table.config.twist_source == 'topic':
         recorder.record('/body_twist', bags.TWIST_STAMPED)
     recorder.record('/joint_states', bags.JOINT_STATE)
     _wait(executor, children, lambda: not driver.running(), duration + STARTUP_TIMEOUT,
@@ -547,6 +568,66 @@ def _record(args, config_path, run_dir, executor, recorder, children, duration, 
     linger = time.monotonic() + LINGER
     _wait(executor, children, lambda: time.monotonic() > linger, 2 * LINGER, 'the last messages')
     table.refresh(force=True)
+
+
+def read_odometry(bag_path):
+    """
+    Return the node's odometry in a bag, or None.
+
+    :return: (stamps ``(K,)``, poses of beta ``(K, 3)`` with theta unwrapped, the body
+        velocities ``(K, 3)`` the odometry holds from each stamp to the next)
+    """
+    t, poses, xis = [], [], []
+    with bags.reading(bag_path) as reader:
+        connections = [c for c in reader.connections if c.topic == '/odom']
+        for connection, timestamp, data in (reader.messages(connections=connections)
+                                            if connections else ()):
+            msg = bags.deserialize(connection, timestamp, data)
+            pose, twist = msg.pose.pose, msg.twist.twist
+            t.append(bags.stamp_seconds(msg.header.stamp))
+            poses.append((pose.position.x, pose.position.y,
+                          2.0 * math.atan2(pose.orientation.z, pose.orientation.w)))
+            xis.append((twist.linear.x, twist.linear.y, twist.angular.z))
+    if not t:
+        return None
+    order = np.argsort(t, kind='stable')
+    poses = np.array(poses)[order]
+    poses[:, 2] = np.unwrap(poses[:, 2])
+    return np.array(t)[order], poses, np.array(xis)[order]
+
+
+def displacements_per_cycle(odometry, t0, period, cycles):
+    """
+    Return g(t0 + k T)^-1 g(t0 + (k + 1) T) for each whole cycle the odometry covers.
+
+    Between stamps the pose follows the odometry's own rule: the velocity of a
+    stamp held up to the next one, g(t) = g_k exp(xi_k (t - t_k)); a cycle may end
+    up to two sample intervals after the last stamp (the gait's last tick).
+    """
+    t, poses, xis = odometry
+    dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
+    ends = t0 + period * np.arange(int(np.floor(cycles + 1e-9)) + 1)
+    ends = ends[(ends >= t[0]) & (ends <= t[-1] + 2.0 * dt + 1e-9)]
+    k = np.clip(np.searchsorted(t, ends, side='right') - 1, 0, len(t) - 1)
+    g = se2.compose(poses[k], se2.exp(xis[k] * (ends - t[k])[:, None]))
+    return se2.relative(g[1:], g[:-1])
+
+
+def print_displacements(config, t0, odometry, args, out):
+    """Print the net displacement per cycle: the node's odometry and the offline model's."""
+    period = 1.0 / args.frequency
+    live = displacements_per_cycle(odometry, t0, period, args.cycles)
+    if not len(live):
+        return
+    length = float(np.sum(config.chain.link_lengths))
+    print(f'{PROG}: net displacement per cycle (in beta at the start of the cycle):', file=out)
+    for k, d in enumerate(live):
+        print(f'  cycle {k + 1} (odometry):  {describe_displacement(d, length)}', file=out)
+    if config.twist_source == 'connection':
+        gait = serpenoid(config.chain.joint_names, frequency=args.frequency)
+        model = swim(config, gait, cycles=1).displacements[0]
+        print(f'  model (planar_kinematics_gait): {describe_displacement(model, length)}',
+              file=out)
 
 
 def main(argv=None):

@@ -2,10 +2,11 @@
 Gaits: the serpenoid the gait driver plays, and an ellipse in shape space.
 
 Serpenoid: joint k (0-based) follows alpha_k(t) = A sin(omega t + k phi),
-omega = 2 pi f, with the analytical rate alpha_dot_k(t) = A omega cos(omega t + k phi);
-t is seconds since the gait started.  Ellipse (:class:`Ellipse`): the first two
-shape variables trace an ellipse about a centre, r(t) = c + R(tilt) (a cos omega t,
-b sin omega t), the others stay at the centre; counter-clockwise in (r_1, r_2).  Pure Python/numpy (no rclpy), like
+omega = 2 pi f, with the analytical rate
+alpha_dot_k(t) = A omega cos(omega t + k phi); t is seconds since the gait
+started.  Ellipse (:class:`Ellipse`): the first two shape variables trace an
+ellipse about a centre, r(t) = c + R(tilt) (a cos omega t, b sin omega t), the
+others stay at the centre; counter-clockwise in (r_1, r_2).  Pure Python/numpy (no rclpy), like
 :mod:`planar_kinematics.parameters`: every check raises ``ValueError`` whose
 message starts with the parameter's name.
 """

@@ -5,7 +5,7 @@ Integrates the reconstruction equation g_dot = g xi_beta, xi_beta = -A_beta(r) r
 (:mod:`planar_kinematics.swim`, the same core as the node's ``twist.source:
 connection``) over cycles of a gait from :mod:`planar_kinematics.gait`::
 
-    planar_kinematics_gait --params config/swimmer_viscous.yaml --gait serpenoid \\
+    planar_kinematics_gait --params config/swimmer_viscous.yaml --gait serpenoid
         --amplitude 0.8 --phase 1.5708 --cycles 2 --output swim.png
     planar_kinematics_gait --params config/swimmer_viscous.yaml --gait ellipse --axes 0.8 0.5
 """

@@ -186,7 +186,7 @@ def describe(config):
             f'{config.body_frame.kind} ({config.body_frame_name})')
 
 
-def plot_run(path, config, run, period=None, snapshots=6, title=None, span=None):
+def plot_run(path, config, run, period=None, snapshots=6, title=None, span=None, world=None):
     """
     Draw a run and save it as PNG.
 
@@ -198,6 +198,8 @@ def plot_run(path, config, run, period=None, snapshots=6, title=None, span=None)
     :param title: figure title (e.g. naming the bag and params file), above a line
         describing the chain; None: that line only
     :param span: plot only the first ``span`` seconds (None: everything)
+    :param world: the odometry of beta, (stamps ``(K,)``, world poses ``(K, 3)``, ...), or None:
+        adds the world-frame path of beta and the links over the run
     :return: ``path``
     :raises ValueError: when the run has no twists and no joint states
     """
@@ -224,11 +226,25 @@ def plot_run(path, config, run, period=None, snapshots=6, title=None, span=None)
         # The drawing spans the plots' width (~80 % of the figure) at equal aspect.
         # (plus room for the title and the time labels above it).
         heights.insert(0, float(np.clip(0.8 * width * snaps.aspect(), 0.35, 3.6)) + 0.45)
+    path_in_world = None
+    if world is not None and joints is not None and len(world[0]):
+        # beta's odometry at the joint-state stamps (the node stamps it with them).
+        beta = np.stack([np.interp(joints.t, world[0], world[1][:, k]) for k in range(3)],
+                        axis=-1)
+        path_in_world = (beta, world_poses(config, joints.values, beta))
+        heights.insert(1 if snaps is not None else 0, 3.2)
     figure = Figure(figsize=(width, sum(heights) + 0.9), layout='constrained')
     FigureCanvasAgg(figure)
     grid = figure.add_gridspec(len(heights), 1, height_ratios=heights)
     if snaps is not None:
         snaps.draw(figure.add_subplot(grid[0]), colors)
+    if path_in_world is not None:
+        ax = figure.add_subplot(grid[1 if snaps is not None else 0])
+        samples = None
+        if period:
+            samples = max(1, int(round(period / max(np.median(np.diff(joints.t)), 1e-9))))
+        draw_world_path(ax, config, *path_in_world, samples)
+        ax.set_title('world-frame path of β (odometry) and the links', fontsize=10)
     axes, first = [], len(heights) - len(COMPONENTS)
     for c, (_, label) in enumerate(COMPONENTS):
         ax = figure.add_subplot(grid[first + c], sharex=axes[0] if axes else None)

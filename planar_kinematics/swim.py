@@ -21,9 +21,9 @@ STEPS_PER_CYCLE = 2000
 Swim = namedtuple('Swim', ['t', 'r', 'beta', 'links', 'displacements', 'mean_power', 'power'])
 Swim.__doc__ = (
     'Gait cycles integrated: sample times ``t`` (K + 1,), shapes ``r`` (K + 1, n), world '
-    'poses of beta ``beta`` (K + 1, 3) from the identity, of the links\' medial frames '
-    '``links`` (K + 1, N, 3), the net displacement of each cycle ``displacements`` '
-    '(cycles, 3) as g(start)^-1 g(end) (in beta at the cycle\'s start), the mean power '
+    'poses of beta ``beta`` (K + 1, 3) from the identity, of the medial frames of the '
+    'links ``links`` (K + 1, N, 3), the net displacement of each cycle ``displacements`` '
+    '(cycles, 3) as g(start)^-1 g(end) (in beta at the start of the cycle), the mean power '
     'over all cycles in W and the power at the step midpoints (K,).')
 
 

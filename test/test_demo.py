@@ -3,8 +3,9 @@ The demo (``make demo``): a short run end to end, Ctrl-C, and its pure helpers.
 
 The demo runs as a subprocess with this test run's DDS settings; its bag is
 checked against the core: every twist the node published equals
-``body_velocities`` of the joint state with the same stamp and the gait
-driver's constant body twist.
+``body_velocities`` of the joint state with the same stamp and the swimmer's
+xi_b = -A(r) r_dot (config/swimmer_viscous.yaml: twist.source connection), and
+the net displacement it prints comes from the recorded odometry.
 """
 
 import os
@@ -15,7 +16,7 @@ import sys
 
 import numpy as np
 from planar_kinematics import demo
-from planar_kinematics.gait import PARAMETERS as GAIT_PARAMETERS
+from planar_kinematics.connection import Drag, local_connection
 from planar_kinematics.parameters import load_params_file
 import pytest
 from tools_support import (alive, children_of, CONFIG, kill_pids, Model, png_size, read_bag,
@@ -76,15 +77,15 @@ def test_demo_runs_records_and_plots(tmp_path, demo_processes):
     assert bag.parent.parent == tmp_path / 'out'
     assert (tmp_path / 'out' / 'latest').resolve() == bag.parent.resolve()
 
-    model = Model(CONFIG / 'three_link_swimmer.yaml')
+    model = Model(CONFIG / 'swimmer_viscous.yaml')
     recorded = read_bag(bag)
-    assert set(model.topics()) | {'/joint_states', '/body_twist'} <= set(recorded)
+    assert set(model.topics()) | {'/joint_states', '/odom', '/connection', '/power'} <= set(
+        recorded)
+    assert '/body_twist' not in recorded   # twist.source connection: the driver sends none
     joints = {stamp_of(msg): msg for _, _, msg in recorded['/joint_states']}
     # 0.5 s at 50 Hz, both ends included (a loaded machine may lose a few ticks).
     assert 20 <= len(joints) <= 26, len(joints)
-    xi_b = GAIT_PARAMETERS['body_twist'][0]
-    for _, _, msg in recorded['/body_twist']:
-        assert xi_of(msg).tolist() == xi_b
+    drag = Drag.from_description(model.chain, 1.0, 2.0)
     for topic, (frame_id, _, _) in model.topics().items():
         records = recorded[topic]
         assert len(records) >= len(joints) - 2, topic
@@ -92,9 +93,18 @@ def test_demo_runs_records_and_plots(tmp_path, demo_processes):
             joint = joints[stamp_of(msg)]
             assert list(joint.name) == model.joint_names
             assert msg.header.frame_id == frame_id
+            xi_b = -local_connection(model.chain, drag, np.array(joint.position)) @ np.array(
+                joint.velocity)
             np.testing.assert_allclose(
                 xi_of(msg), model.expected(joint.position, joint.velocity, xi_b)[topic],
                 rtol=0, atol=1e-12, err_msg=topic)
+    # One cycle at 2 Hz: the swimmer moved forward (+x of beta, towards the head).
+    line = re.search(r'^  cycle 1 \(odometry\): +x = ([-+0-9.]+) m, y = ([-+0-9.]+) m', stdout,
+                     re.M)
+    assert line and float(line.group(1)) > 0.05, stdout
+    model_line = re.search(r'^  model \(planar_kinematics_gait\): x = ([-+0-9.]+) m', stdout,
+                           re.M)
+    assert model_line and abs(float(model_line.group(1)) - float(line.group(1))) < 0.01
 
 
 def test_ctrl_c_stops_everything_cleanly(tmp_path, demo_processes):
@@ -121,13 +131,13 @@ def test_ctrl_c_stops_everything_cleanly(tmp_path, demo_processes):
 def test_embedded_config_is_the_swimmer_file(tmp_path):
     path = tmp_path / 'embedded.yaml'
     path.write_text(demo.EMBEDDED_CONFIG, encoding='utf-8')
-    assert load_params_file(path) == load_params_file(CONFIG / 'three_link_swimmer.yaml')
+    assert load_params_file(path) == load_params_file(CONFIG / 'swimmer_viscous.yaml')
     assert yaml.safe_load(demo.EMBEDDED_CONFIG) == yaml.safe_load(
-        (CONFIG / 'three_link_swimmer.yaml').read_text(encoding='utf-8'))
+        (CONFIG / 'swimmer_viscous.yaml').read_text(encoding='utf-8'))
 
 
 def test_config_is_found_in_the_source_tree():
-    assert demo.find_config() == CONFIG / 'three_link_swimmer.yaml'
+    assert demo.find_config() == CONFIG / 'swimmer_viscous.yaml'
 
 
 def test_environment_is_kept_or_confined():
