@@ -38,6 +38,7 @@ import numbers
 import numpy as np
 
 from planar_kinematics import se2
+from planar_kinematics.kernels import heading_of_half
 
 VISCOUS = 'viscous'
 MODELS = (VISCOUS,)
@@ -202,7 +203,9 @@ class Connection:
     K_i = (Ad^-1_{g_i})^T D_i Ad^-1_{g_i}, Omega = -[sum_i K_i, sum_j C_j s_j] where
     C_j = sum_i sign_ij K_i, and M = sum_i (S_i - A)^T K_i (S_i - A).  K_i has a
     closed form from the rows of Ad^-1_{g_i}: (u_x, u_y, -p_y), (-u_y, u_x, p_x),
-    (0, 0, 1), with u the heading of g_i and p = conj(u) g_i.
+    (0, 0, 1), with u the heading of g_i and p = conj(u) g_i, so its six entries
+    are elementwise products on (..., N) arrays and the 3 x 3 solve is by the
+    adjugate.
     """
 
     def __init__(self, chain, drag):
@@ -216,28 +219,39 @@ class Connection:
         _require_mobile(chain)
         self.chain, self.drag = chain, drag
         lengths = chain.link_lengths
-        self._a = drag.coefficient * lengths                             # (N,)
+        # K is kept in units of the largest c (A does not depend on c; M is scaled back),
+        # so that the adjugate's cubes cannot overflow for any valid c.
+        self._scale = float(drag.coefficient.max())
+        self._a = drag.coefficient / self._scale * lengths                # (N,)
         self._b = self._a * drag.ratio
         self._c = self._b * lengths ** 2 / 12.0
         self._sign = chain.kernels.spatial_sign                          # (N, n)
+        # Plain-Python copies for one configuration (local_connection_one).
+        self._abc = list(zip(self._a.tolist(), self._b.tolist(), self._c.tolist()))
+        self._joint_links = chain.joint_link.tolist()
+        self._revolute = chain.kernels.revolute_list
+        self._zeros = [0.0] * chain.n
 
     def _tables(self, r):
-        """Return K (..., N, 3, 3) and the joint screws s (..., 3, n) at joint values r."""
-        kernels, chain = self.chain.kernels, self.chain
-        theta, u, f, g, h = kernels.planar(r)
-        p = np.conj(u) * g
-        zero, one = np.zeros(u.shape), np.ones(u.shape)
-        row0 = np.stack([u.real, u.imag, -p.imag], axis=-1)           # (..., N, 3)
-        row1 = np.stack([-u.imag, u.real, p.real], axis=-1)
-        row2 = np.stack([zero, zero, one], axis=-1)
-        K = (self._a[:, None, None] * row0[..., :, None] * row0[..., None, :]
-             + self._b[:, None, None] * row1[..., :, None] * row1[..., None, :]
-             + self._c[:, None, None] * row2[..., :, None] * row2[..., None, :])
-        S_v, S_w = kernels.screws(u, f)
-        links = chain.joint_link
-        s = np.stack(np.broadcast_arrays(S_v[..., links].real, S_v[..., links].imag,
-                                         S_w[links]), axis=-2)           # (..., 3, n)
-        return K, s
+        """
+        Return K's six entries (6, ..., N) and the joint screws s (3, ..., n) at joints r.
+
+        The entries are K_00, K_01, K_02, K_11, K_12, K_22 of the symmetric K_i; the
+        screws (v_x, v_y, omega) of joint j in g_b (revolute: -i f_j, prismatic: u_j).
+        """
+        kernels = self.chain.kernels
+        u = heading_of_half(np.tan(kernels.half_angles(r)))
+        ig, screws = kernels.i_medial(u, r)                       # i g (..., N), (..., n)
+        c, s = u.real, u.imag
+        p = np.conj(u) * ig                                       # i conj(u) g = i p
+        p_x, p_y = p.imag, -p.real
+        a, b = self._a, self._b
+        ac, bs, as_, bc = a * c, b * s, a * s, b * c
+        K = np.stack([ac * c + bs * s, (ac - bc) * s, -ac * p_y - bs * p_x,
+                      as_ * s + bc * c, -as_ * p_y + bc * p_x,
+                      a * p_y * p_y + b * p_x * p_x + self._c])    # (6, ..., N)
+        omega = np.broadcast_to(self.chain.revolute, screws.shape)
+        return K, np.stack([screws.real, screws.imag, omega])
 
     def local_connection(self, r):
         """
@@ -249,13 +263,72 @@ class Connection:
         return self._A(*self._tables(np.asarray(r, dtype=float)))
 
     def _A(self, K, s):
+        # C_j = sum_i sign_ij K_i: the six entries times the sign table, one product.
+        C00, C01, C02, C11, C12, C22 = K @ self._sign                    # (..., n) each
+        s0, s1, s2 = s
+        KS = (C00 * s0 + C01 * s1 + C02 * s2, C01 * s0 + C11 * s1 + C12 * s2,
+              C02 * s0 + C12 * s1 + C22 * s2)
+        # (sum_i K_i)^-1 by its adjugate (symmetric 3 x 3).
+        k00, k01, k02, k11, k12, k22 = K.sum(axis=-1)[..., None]
+        m00, m01, m02 = k11 * k22 - k12 * k12, k02 * k12 - k01 * k22, k01 * k12 - k02 * k11
+        m11, m12, m22 = k00 * k22 - k02 * k02, k01 * k02 - k00 * k12, k00 * k11 - k01 * k01
+        determinant = k00 * m00 + k01 * m01 + k02 * m02
+        x, y, w = KS
+        return np.stack([m00 * x + m01 * y + m02 * w, m01 * x + m11 * y + m12 * w,
+                         m02 * x + m12 * y + m22 * w], axis=-2) / determinant[..., None, :]
+
+    def local_connection_one(self, r):
+        """
+        Return A(r) of one configuration as 3 rows of n floats: the node's per-message path.
+
+        The same equations as :meth:`local_connection` in plain Python on
+        :meth:`~planar_kinematics.kernels.Kernels.propagate`'s medial frames: the
+        sums C_j = sum_i sign_ij K_i are suffix sums (joints distal of the base) and
+        minus prefix sums (proximal), a few microseconds where numpy's per-call
+        overhead on one configuration costs tens.
+
+        :param r: n joint values
+        """
         chain = self.chain
-        K_sum = K.sum(axis=-3)                                           # (..., 3, 3)
-        # C_j = sum_i sign_ij K_i as one product over links.
-        C = (np.swapaxes(K.reshape(K.shape[:-2] + (9,)), -1, -2) @ self._sign)
-        C = C.reshape(K.shape[:-3] + (3, 3, chain.n))                   # (..., 3, 3, n)
-        K_S = np.einsum('...abj,...bj->...aj', C, s)
-        return np.linalg.solve(K_sum, K_S)
+        e, z, _, _, _ = chain.kernels.propagate(r, self._zeros)
+        # prefix[i]: the six entries of K summed over the links before i, for i = 0..N.
+        x0 = x1 = x2 = x3 = x4 = x5 = 0.0
+        prefix = [(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)]
+        for (a, b, c), u, g in zip(self._abc, e, z):
+            cos, sin = u.real, u.imag
+            p = u.conjugate() * g
+            p_x, p_y = p.real, p.imag
+            a_cos, b_sin, a_sin, b_cos = a * cos, b * sin, a * sin, b * cos
+            x0 += a_cos * cos + b_sin * sin
+            x1 += (a_cos - b_cos) * sin
+            x2 -= a_cos * p_y + b_sin * p_x
+            x3 += a_sin * sin + b_cos * cos
+            x4 += b_cos * p_x - a_sin * p_y
+            x5 += a * p_y * p_y + b * p_x * p_x + c
+            prefix.append((x0, x1, x2, x3, x4, x5))
+        total = prefix[-1]
+        half, b_link = chain.kernels.half_list, chain.base_link
+        columns = []
+        for L, revolute in zip(self._joint_links, self._revolute):
+            if L > b_link:
+                C = [t - q for t, q in zip(total, prefix[L])]
+            else:
+                C = [-q for q in prefix[L]]
+            if revolute:
+                f = z[L] - e[L] * half[L]
+                s0, s1, s2 = f.imag, -f.real, 1.0
+            else:
+                s0, s1, s2 = e[L].real, e[L].imag, 0.0
+            c00, c01, c02, c11, c12, c22 = C
+            columns.append((c00 * s0 + c01 * s1 + c02 * s2, c01 * s0 + c11 * s1 + c12 * s2,
+                            c02 * s0 + c12 * s1 + c22 * s2))
+        k00, k01, k02, k11, k12, k22 = total
+        m00, m01, m02 = k11 * k22 - k12 * k12, k02 * k12 - k01 * k22, k01 * k12 - k02 * k11
+        m11, m12, m22 = k00 * k22 - k02 * k02, k01 * k02 - k00 * k12, k00 * k11 - k01 * k01
+        inverse = 1.0 / (k00 * m00 + k01 * m01 + k02 * m02)
+        rows = ((m00, m01, m02), (m01, m11, m12), (m02, m12, m22))
+        return [[(m0 * x + m1 * y + m2 * w) * inverse for x, y, w in columns]
+                for m0, m1, m2 in rows]
 
     def in_body_frame(self, body_frame, r):
         """Return A_beta (..., 3, n) in a body frame (xi_beta = -A_beta r_dot)."""
@@ -269,6 +342,10 @@ class Connection:
         """
         K, s = self._tables(np.asarray(r, dtype=float))
         A = self._A(K, s)
-        Y = s[..., None, :, :] * self._sign[:, None, :] - A[..., None, :, :]  # S_i - A
+        k00, k01, k02, k11, k12, k22 = K
+        K = np.stack([np.stack([k00, k01, k02], -1), np.stack([k01, k11, k12], -1),
+                      np.stack([k02, k12, k22], -1)], -2)                # (..., N, 3, 3)
+        S = np.moveaxis(s, 0, -2)                                        # (..., 3, n)
+        Y = S[..., None, :, :] * self._sign[:, None, :] - A[..., None, :, :]  # S_i - A
         M = np.sum(np.swapaxes(Y, -1, -2) @ K @ Y, axis=-3)
-        return A, M
+        return A, self._scale * M

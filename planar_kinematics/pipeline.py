@@ -21,6 +21,7 @@ whole, its JointState and the odometry step rolled back.  Stale joints
 
 from collections import namedtuple
 import math
+from operator import mul
 
 import numpy as np
 from planar_kinematics import world
@@ -215,14 +216,18 @@ class Pipeline:
         connection = power = None
         if config.connection is not None:
             # The viscous swimmer: xi_b = -A(r) r_dot (planar_kinematics.connection).
+            A = None
             if config.publish_power:
                 A, M = config.connection.metric(inputs.r)
                 power = float(r_dot @ M @ r_dot)
-            else:
-                A = config.connection.local_connection(inputs.r)
             if config.twist_source == CONNECTION:
-                xi, input_frame = (-(A @ r_dot)).tolist(), 'base'
+                rows = config.connection.local_connection_one(r) if A is None else A.tolist()
+                rates = r_dot.tolist()
+                xi = [-sum(map(mul, row, rates)) for row in rows]
+                input_frame = 'base'
             if config.publish_connection:
+                if A is None:
+                    A = config.connection.local_connection(inputs.r)
                 connection = connection_in_body_frame(config.body_frame, inputs.r, A)
         points, beta = config.body_frame.update(r, r_dot.tolist(), xi,
                                                 input_frame, config.publish_frames)

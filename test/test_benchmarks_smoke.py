@@ -62,3 +62,10 @@ def test_soak_briefly():
                       '--domain', os.environ['ROS_DOMAIN_ID'])
     assert re.fullmatch(r'RSS start: [\d.]+ MiB; end: [\d.]+ MiB; growth: [-+][\d.]+ MiB; '
                         r'dropped: \d+ of \d+', lines[-1]), lines[-1]
+
+
+def test_connection_quick():
+    lines = run_quick('connection.py', '--quick', '--domain', os.environ['ROS_DOMAIN_ID'])
+    pattern = (rf'connection/topic node CPU N=10: {RATIO}; batch A\(r\)/body velocities '
+               rf'M=512 N=10: {RATIO}; min-perturbation 3 links 11x11: [\d.]+ s')
+    assert re.fullmatch(pattern, lines[-1]), lines[-1]

@@ -291,3 +291,16 @@ def test_a_fixed_chain_has_no_connection():
         local_connection(arm, drag, [0.1, 0.2])
     with pytest.raises(ValueError, match='needs chain.base mobile'):
         Connection(arm, drag)
+
+
+@PROPERTY_SETTINGS
+@given(chains(max_links=40))
+def test_one_configuration_path_equals_the_model(case):
+    desc, r, _, _ = case
+    if desc['base'] != 'mobile' or len(desc['link_names']) < 2:
+        return
+    chain = Chain.from_description(**desc)
+    drag = Drag.from_description(chain, list(np.linspace(0.5, 2.0, chain.N)), 2.5)
+    fast = Connection(chain, drag)
+    _close(np.array(fast.local_connection_one(r.tolist())), local_connection(chain, drag, r),
+           1e-9)

@@ -1,0 +1,126 @@
+"""
+Costs of the viscous swimmer (issue 11): the node with twist.source connection, batched A(r), min-perturbation set-up.
+
+Three figures, each a ratio measured in one run (timings on a shared machine
+are noisy; compare ratios, not absolute times):
+
+1. kinematics_node CPU per update with ``twist.source: connection`` against the
+   same 10-link snake with ``topic`` (target <= 1.3), both fed joint states at
+   a fixed rate by benchmarks/ros_driver.py (the topic node also gets a body
+   twist every tenth message);
+2. the batched local connection A(r) (``Connection.local_connection``) for 10^4
+   shapes of a 10-link chain against the batched body-velocity path
+   (``body_frame.body_velocities``) per configuration (target <= 3), both with
+   one BLAS thread;
+3. the minimum-perturbation set-up of a 3-link chain on a 31 x 31 grid, in
+   seconds (target: a couple of seconds at most).
+
+Run: ``.venv/bin/python benchmarks/connection.py [--duration 10] [--rate 500]``;
+``--quick`` uses tiny sizes (the smoke test).  Last line:
+``connection/topic node CPU N=10: <r>; batch A(r)/body velocities M=<M> N=10: <r>;
+min-perturbation 3 links <P>x<P>: <s> s``.
+"""  # noqa: E501
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+
+import numpy as np
+from planar_kinematics import min_perturbation as mp
+from planar_kinematics.body_frame import body_velocities, BodyFrame
+from planar_kinematics.chain import Chain
+from planar_kinematics.connection import Connection, Drag
+from threadpoolctl import threadpool_limits
+import yaml
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from ros_driver import measure, snake_params, use_loopback  # noqa: E402, I100
+
+
+def best_of(function, repeats):
+    """Return the shortest wall time of ``repeats`` calls, in seconds."""
+    best = float('inf')
+    for _ in range(repeats):
+        start = time.perf_counter()
+        function()
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def node_ratio(args, directory):
+    """Return (topic, connection) CPU seconds per update of the 10-link node."""
+    topic = snake_params(10, directory)
+    with open(topic) as stream:
+        params = yaml.safe_load(stream)
+    params['/**']['ros__parameters']['twist']['source'] = 'connection'
+    connection = os.path.join(directory, 'snake_10_connection.yaml')
+    with open(connection, 'w') as stream:
+        yaml.safe_dump(params, stream)
+    figures = {}
+    for name, path in (('topic', topic), ('connection', connection)):
+        f = measure('node', path, args.rate, args.duration, warmup=args.warmup)
+        figures[name] = f['cpu_per_update']
+        print(f'node twist.source {name:10} CPU {1e6 * f["cpu_per_update"]:8.1f} us/update, '
+              f'answered {100 * f["answered"]:6.2f}%', flush=True)
+    return figures['topic'], figures['connection']
+
+
+def batch_ratio(M, repeats):
+    """Return (body velocities, A(r)) seconds per configuration for M shapes at N = 10."""
+    N = 10
+    chain = Chain.from_description([f'l{i}' for i in range(N)], np.linspace(0.08, 0.12, N),
+                                   [f'j{i}' for i in range(N - 1)])
+    body_frame = BodyFrame.from_description(chain, 'com_mean')
+    connection = Connection(chain, Drag.from_description(chain))
+    rng = np.random.default_rng(0)
+    r = rng.uniform(-1.0, 1.0, (M, chain.n))
+    r_dot = rng.normal(size=(M, chain.n))
+    xi = rng.normal(size=(M, 3))
+    with threadpool_limits(1):
+        body = best_of(lambda: body_velocities(body_frame, r, r_dot, xi), repeats) / M
+        A = best_of(lambda: connection.local_connection(r), repeats) / M
+    print(f'batch M={M} N=10: body velocities {1e6 * body:.2f} us/config, A(r) '
+          f'{1e6 * A:.2f} us/config', flush=True)
+    return body, A
+
+
+def setup_seconds(points, repeats):
+    """Return the min-perturbation set-up time of a 3-link chain (no cache)."""
+    chain = Chain.from_description(['a', 'b', 'c'], [1.0, 1.0, 1.0], ['j1', 'j2'])
+    drag = Drag.from_description(chain)
+    seconds = best_of(lambda: mp.compute_table(chain, drag, 'com_mean', 1.0, points), repeats)
+    print(f'min-perturbation set-up, 3 links, {points}x{points} grid: {seconds:.3f} s',
+          flush=True)
+    return seconds
+
+
+def main():
+    """Measure the three figures and print the summary line."""
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--duration', type=float, default=10.0, help='node: measured seconds')
+    parser.add_argument('--rate', type=float, default=500.0, help='node: input rate in Hz')
+    parser.add_argument('--warmup', type=float, default=2.0, help='node: unmeasured seconds')
+    parser.add_argument('--shapes', type=int, default=10_000, help='batch: configurations')
+    parser.add_argument('--points', type=int, default=31, help='min-perturbation grid')
+    parser.add_argument('--domain', type=int, default=74)
+    parser.add_argument('--quick', action='store_true', help='tiny sizes (smoke test)')
+    args = parser.parse_args()
+    if args.quick:
+        args.duration, args.warmup, args.rate = 0.5, 0.3, 200.0
+        args.shapes, args.points = 512, 11
+    use_loopback(args.domain)
+    repeats = 2 if args.quick else 7
+    body, A = batch_ratio(args.shapes, repeats)
+    seconds = setup_seconds(args.points, 1 if args.quick else 3)
+    with tempfile.TemporaryDirectory() as directory:
+        topic, connection = node_ratio(args, directory)
+    print(f'connection/topic node CPU N=10: {connection / topic:.2f}; batch A(r)/body '
+          f'velocities M={args.shapes} N=10: {A / body:.2f}; min-perturbation 3 links '
+          f'{args.points}x{args.points}: {seconds:.2f} s')
+
+
+if __name__ == '__main__':
+    main()
