@@ -224,7 +224,7 @@ def input_connections(reader, config, joint_topic='/joint_states', twist_topic='
     joints = connections_of(reader, topic_name(joint_topic), JOINT_STATE,
                             why=' (set --joint-states to the JointState topic)')
     twists = []
-    if config.chain.mobile:
+    if config.chain.mobile and config.twist_source == 'topic':   # connection: from the shape
         twists = connections_of(
             reader, topic_name(twist_topic), TWIST_STAMPED, required=not config.assume_zero,
             why=(' (a mobile chain needs the body twist: set --body-twist, or '

@@ -19,7 +19,8 @@ from planar_kinematics.parameters import build_config
 from planar_kinematics.swim import swim
 import pytest
 from scipy.integrate import solve_ivp
-from tools_support import CONFIG, REPO
+from tools_support import (CONFIG, input_records, Model, read_bag, REPO, run_tool, write_bag,
+                           xi_of)
 
 SWIMMER = {
     'chain.link_names': ['a', 'b', 'c', 'd'],
@@ -146,3 +147,24 @@ def test_gait_tool_errors_are_one_line(args, message):
     result = _tool(*args)
     assert result.returncode == 1 and message in result.stderr, result.stderr
     assert 'Traceback' not in result.stderr
+
+
+def test_bag_tool_replays_a_swimmer_without_body_twist(tmp_path):
+    # twist.source connection: the bag has joint states only, as the demo records it.
+    params = CONFIG / 'swimmer_viscous.yaml'
+    model = Model(params)
+    times = np.arange(5) * 0.02 + 1.0
+    r = np.stack([0.5 * np.sin(2 * times), 0.5 * np.cos(2 * times)], axis=-1)
+    r_dot = np.stack([np.cos(2 * times), -np.sin(2 * times)], axis=-1)
+    source = write_bag(tmp_path / 'in', input_records(model, times, r, r_dot))
+    result = run_tool('planar_kinematics_bag', '--params', params, source, tmp_path / 'out')
+    assert result.returncode == 0, result.stderr
+    config = build_config({**{'chain.link_names': ['link1', 'link2', 'link3'],
+                              'chain.link_lengths': [1.0, 1.0, 1.0],
+                              'chain.joint_names': ['alpha1', 'alpha2']}})
+    beta = read_bag(tmp_path / 'out')['/body_frame/twist']
+    assert len(beta) == 5
+    for k, (_, _, msg) in enumerate(beta):
+        A_beta = connection_in_body_frame(config.body_frame, r[k],
+                                          local_connection(config.chain, config.drag, r[k]))
+        np.testing.assert_allclose(xi_of(msg), -A_beta @ r_dot[k], atol=1e-12)
