@@ -21,15 +21,16 @@ written for the stored convention):
    is exactly |A_beta,xy|^2 (the rotation by E_theta does not change its norm).
 
 Both are linear least-squares problems over the nodal values; their normal
-equations are the Galerkin systems, solved with ``scipy.sparse.linalg.spsolve``.
+equations are the Galerkin systems, solved with ``scipy.sparse.linalg.spsolve``
+(2-D grids) or its conjugate gradients (3-D grids).
 The table (E and its gradient at the nodes) is handed to
 :class:`~planar_kinematics.body_frame.BodyFrame` as data and cached to a file
 keyed by the chain, drag ratio and grid (:func:`cache_directory`).
 
 Cost: the grid has points^m nodes and (points - 1)^m 2^m quadrature points,
 at each of which A is evaluated once; the sparse factorisation grows a little
-faster than the node count.  3 links (m = 2), 31 x 31: a fraction of a
-second; 4 links (m = 3), 31^3: tens of seconds and a few hundred MB.
+faster than the node count.  3 links (m = 2), 31 x 31: a few hundredths of
+a second; 4 links (m = 3), 21^3: about 10 s, 31^3: about 30 s and 1 GB (once: cached).
 """
 
 import hashlib
@@ -42,11 +43,28 @@ import numpy as np
 from planar_kinematics.body_frame import BodyFrame, ShapeTable
 from planar_kinematics.connection import Connection
 from scipy import sparse
-from scipy.sparse.linalg import spsolve
+from scipy.sparse.linalg import cg, spsolve
 
 MAX_SHAPE_VARIABLES = 3
 MAX_NODES = 200_000
 CACHE_VERSION = 1
+# Direct solves up to this many unknowns (2-D grids); beyond (3-D grids, whose
+# sparse factors fill in badly) Jacobi-preconditioned conjugate gradients.
+DIRECT_MAX_UNKNOWNS = 20_000
+CG_TOLERANCE = 1e-10
+
+
+def _solve(matrix, rhs):
+    """Solve the symmetric positive definite normal equations with a scipy sparse solver."""
+    matrix = matrix.tocsc() if matrix.shape[0] <= DIRECT_MAX_UNKNOWNS else matrix.tocsr()
+    if matrix.shape[0] <= DIRECT_MAX_UNKNOWNS:
+        return spsolve(matrix, rhs)
+    x, info = cg(matrix, rhs, rtol=CG_TOLERANCE, maxiter=50 * matrix.shape[0],
+                 M=sparse.diags(1.0 / matrix.diagonal()))
+    if info != 0:
+        raise ValueError(f'min_perturbation: the conjugate-gradient solve did not converge '
+                         f'({info} iterations); use fewer body_frame.min_perturbation.points')
+    return x
 
 
 def cache_directory():
@@ -122,7 +140,7 @@ def solve_theta(grid, A_theta):
     pin = grid.nodes // 2
     keep = np.flatnonzero(np.arange(grid.nodes) != pin)
     e = np.zeros(grid.nodes)
-    e[keep] = spsolve(L[keep][:, keep].tocsc(), b[keep])
+    e[keep] = _solve(L[keep][:, keep], b[keep])
     return e - _value_at_origin(grid, e)
 
 
@@ -147,7 +165,7 @@ def solve_translation(grid, A_x, A_y, A_theta):
         rhs.extend([A_x[:, d], A_y[:, d]])
     B = sparse.vstack(blocks).tocsr()
     b = np.concatenate(rhs)
-    e = spsolve((B.T @ B).tocsc(), B.T @ b)
+    e = _solve(B.T @ B, B.T @ b)
     return e[:grid.nodes], e[grid.nodes:]
 
 

@@ -198,3 +198,19 @@ def test_shape_table_interpolates_multilinear_data_exactly():
     E_one, dE_one = table.evaluate_one(r.tolist())
     np.testing.assert_allclose(E_one, W @ r, atol=1e-14)
     np.testing.assert_allclose(dE_one, W, atol=1e-14)
+
+
+def test_three_shape_variables_and_the_iterative_solver(monkeypatch):
+    four = Chain.from_description(['a', 'b', 'c', 'd'], [1.0, 0.8, 0.8, 1.0], ['j1', 'j2', 'j3'])
+    drag = Drag.from_description(four)
+    direct = mp.compute_table(four, drag, 'centered', 0.8, 7)
+    monkeypatch.setattr(mp, 'DIRECT_MAX_UNKNOWNS', 0)      # conjugate gradients everywhere
+    iterative = mp.compute_table(four, drag, 'centered', 0.8, 7)
+    np.testing.assert_allclose(iterative.values, direct.values, atol=1e-7)
+    frame = BodyFrame.from_description(four, 'min_perturbation', table=direct, start='centered')
+    grid = mp.Grid(3, 0.8, 9)
+    connection = Connection(four, drag)
+    start = BodyFrame.from_description(four, 'centered')
+    norms = [grid.integral(np.sum(connection.in_body_frame(f, grid.quadrature) ** 2,
+                                  axis=(-1, -2))) for f in (frame, start)]
+    assert norms[0] < norms[1]
