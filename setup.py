@@ -19,7 +19,7 @@ setup(
     # ros-jazzy-* wheels the Makefile installs), so they are not named here.
     # rosbags and matplotlib serve the bag, plot and demo tools only.
     install_requires=['setuptools', 'numpy', 'PyYAML', 'rosbags', 'matplotlib', 'threadpoolctl',
-                      'tqdm', 'scipy'],
+                      'tqdm', 'urdfdom-py', 'scipy'],
     zip_safe=True,
     maintainer='planar_kinematics maintainers',
     maintainer_email='maintainers@planar-kinematics.example.org',

@@ -16,9 +16,11 @@ import threading
 import time
 import traceback
 
-from geometry_msgs.msg import TwistStamped
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 from planar_kinematics import messages
 from planar_kinematics.chain import POINTS
+from planar_kinematics.diagnostics import Health
 from planar_kinematics.inputs import TIME_JUMP_TOLERANCE
 from planar_kinematics.parameters import (applies, build_config, check_arguments,
                                           no_section_message, NODE_NAME, parameter_type,
@@ -27,7 +29,7 @@ from planar_kinematics.pipeline import (DROPPED, frame_ids, NON_FINITE, OUTSIDE_
                                         PUBLISHED, STALE, STALE_JOINTS, WAITING)
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy
-from rclpy.clock import ClockChange, JumpThreshold
+from rclpy.clock import Clock, ClockChange, ClockType, JumpThreshold
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
@@ -37,10 +39,14 @@ from rclpy.qos import (qos_profile_sensor_data, QoSDurabilityPolicy, QoSHistoryP
                        QoSProfile, QoSReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64
+from std_msgs.msg import Float64, String
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
+# As robot_state_publisher publishes robot_description: latched for late joiners.
+DESCRIPTION_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=1,
+                             reliability=QoSReliabilityPolicy.RELIABLE,
+                             durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
 OUTPUT_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
                         reliability=QoSReliabilityPolicy.RELIABLE,
                         durability=QoSDurabilityPolicy.VOLATILE)
@@ -48,6 +54,7 @@ OUTPUT_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
 TF_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=100,
                     reliability=QoSReliabilityPolicy.RELIABLE,
                     durability=QoSDurabilityPolicy.VOLATILE)
+DIAGNOSTICS_PERIOD = 1.0  # s between two /diagnostics, on the steady clock
 WARN_PERIOD = 2.0  # seconds between two warnings of one kind
 SPIN_STEP = 0.2  # seconds: longest wait before a signal is noticed
 
@@ -72,7 +79,17 @@ class KinematicsNode(Node):
         self._aggregate = None
         self._tf = None
         self._connection = self._power = None
-        self._apply(build_config(self._parameter_values()))
+        self._warned_tf = False
+        self._health = Health(time.monotonic())
+        self._sent = 0   # messages published by the current update
+        self._diagnostics = None
+        self._covariance_outputs = {}
+        self._description_subscription = None
+        self._robot_description = None   # the latest robot_description from the topic
+        values = self._parameter_values()
+        self._subscribe_description(values)
+        if not self._waits_for_description(values):
+            self._apply(build_config(values))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._joint_subscription = self.create_subscription(
             JointState, 'joint_states', self._on_joint_state, qos_profile_sensor_data,
@@ -85,6 +102,13 @@ class KinematicsNode(Node):
                           min_backward=Duration(seconds=-TIME_JUMP_TOLERANCE),
                           on_clock_change=True),
             post_callback=self._on_clock_jump)
+        if self._config is None:
+            self.get_logger().info('chain.description urdf: waiting for robot_description on '
+                                   f'{self.resolve_topic_name("robot_description")}')
+        else:
+            self._log_chain()
+
+    def _log_chain(self):
         chain = self._config.chain
         self.get_logger().info(
             f'{chain.base} chain of {chain.N} links {list(chain.link_names)}, body frame '
@@ -136,10 +160,16 @@ class KinematicsNode(Node):
                 return SetParametersResult(
                     successful=False, reason=f'{p.name} cannot be unset; set it to [] or a '
                                              'value instead')
+        values = self._parameter_values(changes)
+        if self._waits_for_description(values):
+            # Nothing to validate the chain against yet: taken, checked on arrival.
+            self._subscribe_description(values)
+            return SetParametersResult(successful=True)
         try:
-            config = build_config(self._parameter_values(changes))
+            config = build_config(values, self._robot_description)
         except ValueError as error:
             return SetParametersResult(successful=False, reason=str(error))
+        self._subscribe_description(values)
         self._apply(config)
         self.get_logger().info('parameters changed: ' + ', '.join(p.name for p in changes))
         return SetParametersResult(successful=True)
@@ -162,21 +192,103 @@ class KinematicsNode(Node):
             (*self._outputs[f'link_twists/{frame}'], POINTS.index(point), i)
             for point, i, frame in config.link_topics()]
         self._beta_topic = self._outputs['body_frame/twist']
+        twist_type = TwistWithCovarianceStamped if config.twist_covariance else TwistStamped
         # twist.source connection: xi comes from the shape, no body_twist subscription.
         wants_twist = config.chain.mobile and config.twist_source == TOPIC
-        if wants_twist and self._twist_subscription is None:
-            self._twist_subscription = self.create_subscription(
-                TwistStamped, 'body_twist', self._on_body_twist, qos_profile_sensor_data,
-                qos_overriding_options=QoSOverridingOptions.with_default_policies())
-        elif not wants_twist and self._twist_subscription is not None:
+        if self._twist_subscription is not None and (
+                not wants_twist or self._twist_subscription.msg_type is not twist_type):
             self.destroy_subscription(self._twist_subscription)
             self._twist_subscription = None
+        if wants_twist and self._twist_subscription is None:
+            self._twist_subscription = self.create_subscription(
+                twist_type, 'body_twist', self._on_body_twist, qos_profile_sensor_data,
+                qos_overriding_options=QoSOverridingOptions.with_default_policies())
+        self._apply_covariance(config)
         self._apply_world(config)
         self._apply_physics(config)
         self._apply_aggregate(config)
         self._apply_tf(config)
+        self._apply_diagnostics(config)
         self._pipeline = Pipeline(config, previous=self._pipeline)
         self._config = config
+
+    # -- the chain from the URDF (chain.description urdf) -----------------
+
+    def _waits_for_description(self, values):
+        """Whether these values need a robot_description that has not come yet."""
+        return (values['chain.description'] == 'urdf'
+                and not str(values['robot_description']).strip()
+                and self._robot_description is None)
+
+    def _subscribe_description(self, values):
+        """Subscribe to robot_description with chain.description urdf, else unsubscribe."""
+        wanted = values['chain.description'] == 'urdf'
+        if wanted and self._description_subscription is None:
+            self._description_subscription = self.create_subscription(
+                String, 'robot_description', self._on_robot_description, DESCRIPTION_QOS)
+        elif not wanted and self._description_subscription is not None:
+            self.destroy_subscription(self._description_subscription)
+            self._description_subscription = None
+
+    def _on_robot_description(self, msg):
+        """Apply a new URDF from the topic like a validated parameter change."""
+        text = msg.data
+        if text == self._robot_description:
+            return
+        values = self._parameter_values()
+        if values['chain.description'] != 'urdf' or str(values['robot_description']).strip():
+            self._robot_description = text   # the parameter is in use; kept for later
+            return
+        try:
+            config = build_config(values, text)
+        except ValueError as error:
+            keeping = ('keeping the previous chain' if self._config is not None
+                       else 'still waiting for a valid one')
+            self.get_logger().warning(f'robot_description refused, {keeping}: {error}')
+            return
+        first = self._config is None
+        self._robot_description = text
+        self._apply(config)
+        if first:
+            self._log_chain()
+        else:
+            self.get_logger().info('robot_description changed: chain of '
+                                   f'{config.chain.N} links {list(config.chain.link_names)}')
+
+    # -- covariances (twist.covariance) ---------------------------------
+
+    def _apply_covariance(self, config):
+        """Create or destroy link_twists_cov/<frame> and body_frame/twist_cov."""
+        wanted = {}
+        if config.twist_covariance:
+            prefix = config.frame_prefix
+            wanted = {f'link_twists_cov/{frame}': prefix + frame
+                      for _, _, frame in config.link_topics()}
+            wanted['body_frame/twist_cov'] = prefix + config.body_frame_name
+        outputs = self._covariance_outputs
+        for topic in list(outputs):
+            if topic not in wanted:
+                self.destroy_publisher(outputs.pop(topic)[0])
+        for topic, frame_id in wanted.items():
+            publisher = (outputs[topic][0] if topic in outputs else self.create_publisher(
+                TwistWithCovarianceStamped, topic, OUTPUT_QOS))
+            outputs[topic] = (publisher, messages.twist_with_covariance_message(frame_id))
+        # (publisher, message, point index, link index) per link frame, then beta's pair.
+        self._covariance_topics = [
+            (*outputs[f'link_twists_cov/{frame}'], POINTS.index(point), i)
+            for point, i, frame in config.link_topics()] if wanted else []
+        self._covariance_beta = outputs.get('body_frame/twist_cov')
+
+    def _publish_covariances(self, stamp, covariances):
+        """Publish the body velocities with their propagated covariances."""
+        links, sigma = covariances.links, covariances.sigma_links
+        for publisher, message, point, i in self._covariance_topics:
+            messages.fill_twist_with_covariance(message, stamp, links[point][i], sigma[point][i])
+            publisher.publish(message)
+        publisher, message = self._covariance_beta
+        messages.fill_twist_with_covariance(message, stamp, covariances.beta,
+                                            covariances.sigma_beta)
+        publisher.publish(message)
 
     # -- messages --------------------------------------------------------
 
@@ -195,6 +307,8 @@ class KinematicsNode(Node):
 
     def _on_clock_jump(self, jump):
         """Reset the inputs and odometry when the clock goes back or changes source."""
+        if self._pipeline is None:
+            return   # waiting for robot_description: no inputs yet
         now = self.get_clock().now().nanoseconds * 1e-9
         self._pipeline.time_jumped(now)
         if jump.clock_change in (ClockChange.ROS_TIME_ACTIVATED,
@@ -206,9 +320,14 @@ class KinematicsNode(Node):
                                       ' s (clock): inputs and odometry reset')
 
     def _on_body_twist(self, msg):
-        linear, angular = msg.twist.linear, msg.twist.angular
+        twist, covariance = msg.twist, None
+        if isinstance(msg, TwistWithCovarianceStamped):
+            twist, covariance = twist.twist, twist.covariance
+        linear, angular = twist.linear, twist.angular
         reason = self._pipeline.body_twist(self._time_of(msg.header.stamp)[0],
-                                           (linear.x, linear.y, angular.z))
+                                           (linear.x, linear.y, angular.z), covariance)
+        self._health.body_twist(time.monotonic(), None if reason is None
+                                else f'body_twist/{getattr(reason, "kind", "invalid")}')
         if reason is not None:
             self._warn('body_twist', f'body_twist dropped: {reason}')
         elif not self._warned_components and (linear.z or angular.x or angular.y):
@@ -218,8 +337,15 @@ class KinematicsNode(Node):
                 'uses only linear.x, linear.y and angular.z; the others are ignored')
 
     def _on_joint_state(self, msg):
+        if self._pipeline is None:
+            self._warn('robot_description', 'joint_states ignored: waiting for '
+                                            'robot_description (chain.description urdf)')
+            return
         t, stamp = self._time_of(msg.header.stamp)
+        start = time.perf_counter()
         update = self._pipeline.joint_state(t, msg.name, msg.position, msg.velocity)
+        self._health.joint_state(time.monotonic(), _not_published(update),
+                                 time.perf_counter() - start)
         if self._pipeline.jumped is not None:
             self.get_logger().warning(f'time jumped back by {self._pipeline.jumped:.3f} s: '
                                       'inputs and odometry reset')
@@ -232,8 +358,10 @@ class KinematicsNode(Node):
         for publisher, message, point, i in self._link_topics:
             self._publish(publisher, message, stamp, links[point][i])
         self._publish(*self._beta_topic, stamp, update.beta)
+        if update.covariances is not None:
+            self._publish_covariances(stamp, update.covariances)
         if update.world is not None:
-            self._publish_world(stamp, update.world)
+            self._publish_world(stamp, update.world, update.covariances)
         if update.poses is not None and self._aggregate is not None:
             self._publish_aggregate(stamp, update)
         if self._tf is not None:
@@ -241,9 +369,13 @@ class KinematicsNode(Node):
         if update.connection is not None and self._connection is not None:
             messages.fill_connection(self._connection[1], update.connection)
             self._connection[0].publish(self._connection[1])
+            self._sent += 1
         if update.power is not None and self._power is not None:
             messages.fill_power(self._power[1], update.power)
             self._power[0].publish(self._power[1])
+            self._sent += 1
+        self._health.published_message(time.monotonic(), t, self._sent)
+        self._sent = 0
 
     def _warn_about(self, update):
         if update.outcome == DROPPED:
@@ -262,10 +394,10 @@ class KinematicsNode(Node):
         elif update.outcome == OUTSIDE_GRID:
             self._warn(OUTSIDE_GRID, update.reason)
 
-    @staticmethod
-    def _publish(publisher, message, stamp, xi):
+    def _publish(self, publisher, message, stamp, xi):
         messages.fill_twist_stamped(message, stamp, xi)
         publisher.publish(message)
+        self._sent += 1
 
     # -- all link frames in one message (publish.aggregate) ----------------
 
@@ -286,6 +418,7 @@ class KinematicsNode(Node):
         slots = [(k, i) for _, _, k, i in self._link_topics]
         messages.fill_aggregate(message, stamp, slots, update.poses, update.links, update.beta)
         publisher.publish(message)
+        self._sent += 1
 
     # -- the viscous swimmer (publish.connection, publish.power) -------------
 
@@ -314,7 +447,8 @@ class KinematicsNode(Node):
             config.tf_enabled and messages.TFMessage is not None) else None
         if output is not None and not (output.odom or output.links):
             output = None   # tf.links none without odometry: nothing to broadcast
-        if config.tf_enabled and messages.TFMessage is None:
+        if config.tf_enabled and messages.TFMessage is None and not self._warned_tf:
+            self._warned_tf = True   # once: later parameter changes do not repeat it
             self.get_logger().warning(
                 'tf.enabled = true but tf2_msgs is not installed: not broadcasting /tf '
                 '(a ROS install has it; without one, make venv builds it from interfaces/)')
@@ -335,6 +469,32 @@ class KinematicsNode(Node):
         message = messages.fill_tf(output, stamp, pose, update.poses)
         if message is not None:
             publisher.publish(message)
+            self._sent += 1
+
+    # -- /diagnostics (diagnostics.enabled) ----------------------------------
+
+    def _apply_diagnostics(self, config):
+        """Create or destroy the /diagnostics publisher and its 1 Hz steady-clock timer."""
+        self._health.configure(config.chain.mobile, config.joint_timeout, config.twist_timeout)
+        if not config.diagnostics_enabled:
+            if self._diagnostics is not None:
+                publisher, timer = self._diagnostics
+                self.destroy_timer(timer)
+                self.destroy_publisher(publisher)
+            self._diagnostics = None
+            return
+        if self._diagnostics is None:
+            # Steady: the report goes on when a simulated /clock stops, as it should then.
+            timer = self.create_timer(DIAGNOSTICS_PERIOD, self._on_diagnostics,
+                                      clock=Clock(clock_type=ClockType.STEADY_TIME))
+            self._diagnostics = (
+                self.create_publisher(DiagnosticArray, '/diagnostics', OUTPUT_QOS), timer)
+
+    def _on_diagnostics(self):
+        report = self._health.report(time.monotonic())
+        self._diagnostics[0].publish(messages.diagnostic_array(
+            self.get_clock().now().to_msg(), f'{self.get_name()}: kinematics',
+            self._config.frame_prefix.strip('/'), report))
 
     # -- world-frame outputs (planar_kinematics.world) ---------------------
 
@@ -348,28 +508,36 @@ class KinematicsNode(Node):
             publisher = (self._world_outputs[topic][0] if topic in self._world_outputs
                          else self.create_publisher(type(message), topic, OUTPUT_QOS))
             self._world_outputs[topic] = (publisher, message)
+        if 'odom' in wanted:
+            messages.set_covariance_diagonal(wanted['odom'].pose.covariance,
+                                             config.pose_covariance_diagonal)
         # (publisher, message, point index or None for beta, link index)
         self._jacobian_topics = [
             (*self._world_outputs[topic], None if point is None else POINTS.index(point), i)
             for topic, point, i in jacobian_topics]
 
-    def _publish_world(self, stamp, update):
+    def _publish_world(self, stamp, update, covariances=None):
         """Publish the world-frame outputs of one :class:`world.Update`."""
         outputs = self._world_outputs
         if 'odom' in outputs and update.pose is not None:
             publisher, message = outputs['odom']
             messages.fill_odometry(message, stamp, update.pose.tolist(), update.xi_beta.tolist())
+            if covariances is not None:
+                messages.set_planar_covariance(message.twist.covariance, covariances.sigma_beta)
             publisher.publish(message)
+            self._sent += 1
         for topic, poses in (('link_poses', update.links_beta),
                              ('link_poses/world', update.links_world)):
             if topic in outputs and poses is not None:
                 publisher, message = outputs[topic]
                 messages.fill_pose_array(message, stamp, poses.tolist())
                 publisher.publish(message)
+                self._sent += 1
         if 'markers' in outputs:
             publisher, message = outputs['markers']
             messages.fill_markers(message, stamp, update.links_beta.tolist())
             publisher.publish(message)
+            self._sent += 1
             messages.markers_published(message)
         if update.jacobians is not None:
             J_links, J_beta = update.jacobians
@@ -377,10 +545,11 @@ class KinematicsNode(Node):
                 J = J_beta if point is None else J_links[point][i]
                 message.data = J.ravel().tolist()
                 publisher.publish(message)
+                self._sent += 1
 
     def _on_odometry_reset(self, request, response):
         """Serve odometry/reset (std_srvs/Trigger): back to the identity."""
-        world_outputs = self._pipeline.world
+        world_outputs = None if self._pipeline is None else self._pipeline.world
         odometry = None if world_outputs is None else world_outputs.odometry
         if odometry is None:
             response.success = False
@@ -428,6 +597,15 @@ def _typed(parameters):
             p = Parameter(p.name, _ROS_TYPES[kind], [])
         out.append(p)
     return out
+
+
+def _not_published(update):
+    """Return None for a published update, else its kind for the diagnostics' counts."""
+    if update.outcome == PUBLISHED:
+        return None
+    if update.outcome == DROPPED:
+        return f'joint_states/{getattr(update.reason, "kind", "invalid")}'
+    return update.outcome
 
 
 def spin(node):

@@ -32,7 +32,7 @@ def run_quick(script, *args):
     return lines
 
 
-LOAD = r'\((idle|loaded \(\d+ busy process(es)?\))\)'
+LOAD = r'\((idle|loaded: \d+ busy process(es)?)\)'
 
 
 @pytest.mark.parametrize('load', [(), ('--load',)], ids=['idle', 'loaded'])
@@ -41,7 +41,7 @@ def test_core_vs_pinocchio_quick(load):
     lines = run_quick('core_vs_pinocchio.py', '--quick', *load)
     pattern = rf'core/pinocchio single N=10: {RATIO}; batch M=1e4 N=10: {RATIO} {LOAD}'
     assert re.fullmatch(pattern, lines[-1]), lines[-1]
-    assert ('loaded (' in lines[-1]) == bool(load)
+    assert ('(loaded: ' in lines[-1]) == bool(load)
 
 
 def test_scaling_quick():
@@ -53,8 +53,22 @@ def test_node_cost_briefly():
     # conftest.py has set a domain of this run's own and LOCALHOST discovery.
     lines = run_quick('node_cost.py', '--duration', '0.5', '--warmup', '0.3', '--rate', '200',
                       '--domain', os.environ['ROS_DOMAIN_ID'])
-    pattern = rf'node/relay CPU per update N=10: {RATIO}; N=30: {RATIO}; answered: [\d.]+%'
+    ms = r'(\d+\.\d{2}|nan) ms'
+    pattern = (rf'node/relay CPU per update N=10: {RATIO}; N=30: {RATIO}; answered: [\d.]+%; '
+               rf'p99 N=10: {ms}; N=30: {ms} \(idle\)')
     assert re.fullmatch(pattern, lines[-1]), lines[-1]
+    assert any('p99.9 ms' in line for line in lines)
+
+
+def test_node_cost_alternatives_loaded_briefly():
+    lines = run_quick('node_cost.py', '--duration', '0.5', '--warmup', '0.3', '--rate', '200',
+                      '--sizes', '10', '--load', '--alternatives',
+                      '--domain', os.environ['ROS_DOMAIN_ID'])
+    assert re.fullmatch(r'node/relay CPU per update N=10: \d+\.\d{2}; answered: [\d.]+%; '
+                        rf'p99 N=10: (\d+\.\d{{2}}|nan) ms {LOAD}', lines[-1]), lines[-1]
+    assert '(loaded: ' in lines[-1]
+    labels = {line.split()[0] for line in lines[2:-1]}
+    assert {'relay', 'node', 'depth50', 'single'} <= labels, lines
 
 
 def test_soak_briefly():
@@ -62,6 +76,14 @@ def test_soak_briefly():
                       '--domain', os.environ['ROS_DOMAIN_ID'])
     assert re.fullmatch(r'RSS start: [\d.]+ MiB; end: [\d.]+ MiB; growth: [-+][\d.]+ MiB; '
                         r'dropped: \d+ of \d+', lines[-1]), lines[-1]
+
+
+@pytest.mark.parametrize('load', [(), ('--load',)], ids=['idle', 'loaded'])
+def test_bag_throughput_quick(load):
+    lines = run_quick('bag_throughput.py', '--quick', *load)
+    pattern = rf'bag tool/floor CPU N=10, 600 joint states: {RATIO} {LOAD}'
+    assert re.fullmatch(pattern, lines[-1]), lines[-1]
+    assert any(line.startswith('tool ') for line in lines)
 
 
 def test_connection_quick():
