@@ -105,13 +105,15 @@ def test_demo_runs_records_and_plots(tmp_path, demo_processes):
     model_line = re.search(r'^  model \(planar_kinematics_gait\): x = ([-+0-9.]+) m', stdout,
                            re.M)
     assert model_line and abs(float(model_line.group(1)) - float(line.group(1))) < 0.01
-    # The demo turns TF on: beta -> every published link frame, one TFMessage per update.
+    # The demo turns TF on: odom -> beta -> every published link frame, one TFMessage per
+    # update.
     frames = {frame_id for frame_id, _, _ in model.topics().values()} - {'body'}
     assert len(recorded['/tf']) >= len(joints) - 2
     for _, _, msg in recorded['/tf']:
         assert stamp_of(msg.transforms[0]) in joints
-        assert {t.header.frame_id for t in msg.transforms} == {'body'}
-        assert {t.child_frame_id for t in msg.transforms} == frames
+        # With the swimmer's odometry, odom -> body too.
+        assert {t.header.frame_id for t in msg.transforms} == {'body', 'odom'}
+        assert {t.child_frame_id for t in msg.transforms} == frames | {'body'}
 
 
 def test_ctrl_c_stops_everything_cleanly(tmp_path, demo_processes):

@@ -98,3 +98,27 @@ def test_fixed_chain_refuses_connection_at_start(ros_context):
            'twist.source': 'connection'}
     with pytest.raises(ValueError, match='twist.source = connection: needs chain.base mobile'):
         _node(ros_context, arm)
+
+
+def test_min_perturbation_node_warns_about_shapes_off_its_grid(ros_context):
+    params = dict(SWIMMER, **{'body_frame.type': 'min_perturbation',
+                              'body_frame.min_perturbation.range': 0.5,
+                              'body_frame.min_perturbation.points': 11})
+    node = _node(ros_context, params)
+    probe = Probe(ros_context, ['body_frame/twist'])
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(node)
+    executor.add_node(probe.node)
+    try:
+        assert spin_until(executor, lambda: probe.matched(twist=False))
+        names = SWIMMER['chain.joint_names']
+        probe.send_joints(names, [0.9, 0.0], [0.1, 0.1], stamp_msg(1.0))
+        assert spin_until(executor, lambda: probe.warnings('outside the min_perturbation grid'))
+        assert not probe.received['body_frame/twist']
+        inside = probe.send_joints(names, [0.2, -0.1], [0.1, 0.1], stamp_msg(1.5))
+        assert spin_until(executor, lambda: probe.received['body_frame/twist'])
+        assert probe.received['body_frame/twist'][0].header.stamp == inside
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        probe.destroy()
+        node.destroy_node()

@@ -169,9 +169,10 @@ def test_non_finite_result_rolls_back_inputs_and_odometry():
 def test_non_finite_walks_every_field_even_new_ones():
     from collections import namedtuple
     Extra = namedtuple('Extra', ['tf', 'covariance'])
-    Wide = namedtuple('Wide', pl.Update._fields + ('extra',))
-    good = Wide(pl.PUBLISHED, None, [[(0.0, 1.0, 2.0)]], [0.0, 0.0, 0.0], None, None,
-                Extra([[1.0, 2.0]], np.zeros((3, 3))))
+    fields = pl.Update._fields + ('extra',)
+    Wide = namedtuple('Wide', fields, defaults=(None,) * (len(fields) - 2))
+    good = Wide(pl.PUBLISHED, None, links=[[(0.0, 1.0, 2.0)]], beta=[0.0, 0.0, 0.0],
+                extra=Extra([[1.0, 2.0]], np.zeros((3, 3))))
     assert pl.non_finite(good) is None
     bad = good._replace(extra=Extra([[1.0, 2.0]], np.full((3, 3), np.nan)))
     assert pl.non_finite(bad) == 'extra.covariance'

@@ -367,7 +367,7 @@ def test_parameter_descriptions_are_declared(node_of):
 
 
 def test_every_description_states_a_type_matching_the_default():
-    python = {'bool': bool, 'double': float, 'string': str}
+    python = {'bool': bool, 'double': float, 'integer': int, 'string': str}
     for name, (default, description) in PARAMETERS.items():
         kind = parameter_type(name)
         assert len(description) > len(kind) + 10, name
