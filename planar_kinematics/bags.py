@@ -369,7 +369,10 @@ class _Deferred:
 def batchable(config):
     """Return True when the bag tool may batch ``config``'s kinematics (see replay_chunks)."""
     return not (world.enabled(config) or config.publish_aggregate
-                or getattr(config, 'tf_enabled', False))
+                or getattr(config, 'tf_enabled', False)
+                # The swimmer's connection and a tabulated (min_perturbation) frame are
+                # not in the lockstep path: the per-message pipeline runs them.
+                or config.connection is not None or config.body_frame.table is not None)
 
 
 class _Batch:

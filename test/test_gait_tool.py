@@ -15,12 +15,13 @@ from planar_kinematics import gait as gaits
 from planar_kinematics import se2
 from planar_kinematics.connection import connection_in_body_frame, local_connection
 from planar_kinematics.demo import displacements_per_cycle
-from planar_kinematics.parameters import build_config
+from planar_kinematics.parameters import build_config, config_from_file
 from planar_kinematics.swim import swim
 import pytest
 from scipy.integrate import solve_ivp
 from tools_support import (CONFIG, input_records, Model, read_bag, REPO, run_tool, write_bag,
                            xi_of)
+import yaml
 
 SWIMMER = {
     'chain.link_names': ['a', 'b', 'c', 'd'],
@@ -164,6 +165,39 @@ def test_bag_tool_replays_a_swimmer_without_body_twist(tmp_path):
                               'chain.joint_names': ['alpha1', 'alpha2']}})
     beta = read_bag(tmp_path / 'out')['/body_frame/twist']
     assert len(beta) == 5
+    for k, (_, _, msg) in enumerate(beta):
+        A_beta = connection_in_body_frame(config.body_frame, r[k],
+                                          local_connection(config.chain, config.drag, r[k]))
+        np.testing.assert_allclose(xi_of(msg), -A_beta @ r_dot[k], atol=1e-12)
+
+
+@pytest.mark.parametrize('extra', [{}, {'body_frame.type': 'min_perturbation',
+                                        'body_frame.min_perturbation.points': 11}])
+def test_bag_tool_runs_swimmer_configs_without_odometry_per_message(tmp_path, extra):
+    # Without odometry the bag tool would batch; the connection and a tabulated frame
+    # are not in its lockstep path, so it must fall back to the node's pipeline.
+    params = {'chain': {'link_names': ['link1', 'link2', 'link3'],
+                        'link_lengths': [1.0, 1.0, 1.0], 'joint_names': ['alpha1', 'alpha2']},
+              'twist': {'source': 'connection'}}
+    for name, value in extra.items():
+        section, key = name.split('.', 1)
+        node = params.setdefault(section, {})
+        *path, last = key.split('.')
+        for part in path:
+            node = node.setdefault(part, {})
+        node[last] = value
+    path = tmp_path / 'params.yaml'
+    path.write_text(yaml.safe_dump({'/**': {'ros__parameters': params}}), encoding='utf-8')
+    config = config_from_file(path)
+    model = Model(CONFIG / 'swimmer_viscous.yaml')
+    times = np.arange(4) * 0.02 + 1.0
+    r = np.stack([0.5 * np.sin(2 * times), 0.5 * np.cos(2 * times)], axis=-1)
+    r_dot = np.stack([np.cos(2 * times), -np.sin(2 * times)], axis=-1)
+    source = write_bag(tmp_path / 'in', input_records(model, times, r, r_dot))
+    result = run_tool('planar_kinematics_bag', '--params', path, source, tmp_path / 'out')
+    assert result.returncode == 0, result.stderr
+    beta = read_bag(tmp_path / 'out')['/body_frame/twist']
+    assert len(beta) == 4
     for k, (_, _, msg) in enumerate(beta):
         A_beta = connection_in_body_frame(config.body_frame, r[k],
                                           local_connection(config.chain, config.drag, r[k]))
