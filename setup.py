@@ -19,7 +19,7 @@ setup(
     # ros-jazzy-* wheels the Makefile installs), so they are not named here.
     # rosbags and matplotlib serve the bag, plot and demo tools only.
     install_requires=['setuptools', 'numpy', 'PyYAML', 'rosbags', 'matplotlib', 'threadpoolctl',
-                      'tqdm', 'urdfdom-py'],
+                      'tqdm', 'urdfdom-py', 'scipy'],
     zip_safe=True,
     maintainer='planar_kinematics maintainers',
     maintainer_email='maintainers@planar-kinematics.example.org',
@@ -33,6 +33,7 @@ setup(
             'gait_driver = planar_kinematics.gait_driver:main',
             'planar_kinematics_bag = planar_kinematics.bag_tool:main',
             'planar_kinematics_plot = planar_kinematics.plot_tool:main',
+            'planar_kinematics_gait = planar_kinematics.gait_tool:main',
         ],
     },
 )

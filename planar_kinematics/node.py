@@ -26,9 +26,9 @@ from planar_kinematics.diagnostics import Health
 from planar_kinematics.inputs import TIME_JUMP_TOLERANCE
 from planar_kinematics.parameters import (applies, build_config, check_arguments,
                                           no_section_message, NODE_NAME, parameter_type,
-                                          PARAMETERS, ros_arguments, unknown_parameters)
-from planar_kinematics.pipeline import (DROPPED, frame_ids, NON_FINITE, Pipeline, PUBLISHED,
-                                        STALE, STALE_JOINTS, WAITING)
+                                          PARAMETERS, ros_arguments, TOPIC, unknown_parameters)
+from planar_kinematics.pipeline import (DROPPED, frame_ids, NON_FINITE, OUTSIDE_GRID, Pipeline,
+                                        PUBLISHED, STALE, STALE_JOINTS, WAITING)
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy
 from rclpy.clock import Clock, ClockChange, ClockType, JumpThreshold
@@ -42,7 +42,7 @@ from rclpy.qos import (qos_profile_sensor_data, QoSDurabilityPolicy, QoSHistoryP
                        QoSProfile, QoSReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from sensor_msgs.msg import JointState
-from std_msgs.msg import String
+from std_msgs.msg import Float64, String
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
@@ -81,6 +81,7 @@ class KinematicsNode(Node):
         self._world_outputs = {}
         self._aggregate = None
         self._tf = None
+        self._connection = self._power = None
         self._warned_tf = False
         self._health = Health(time.monotonic())
         self._sent = 0   # messages published by the current update
@@ -114,7 +115,9 @@ class KinematicsNode(Node):
         chain = self._config.chain
         self.get_logger().info(
             f'{chain.base} chain of {chain.N} links {list(chain.link_names)}, body frame '
-            f'{self._config.body_frame.kind}, publishing {len(self._link_topics)} link twists')
+            f'{self._config.body_frame.kind}, publishing {len(self._link_topics)} link twists'
+            + (', xi from the local connection (viscous swimmer)'
+               if self._config.twist_source != TOPIC else ''))
         self._warn_unknown_parameters()
 
     # -- configuration ---------------------------------------------------
@@ -193,16 +196,19 @@ class KinematicsNode(Node):
             for point, i, frame in config.link_topics()]
         self._beta_topic = self._outputs['body_frame/twist']
         twist_type = TwistWithCovarianceStamped if config.twist_covariance else TwistStamped
+        # twist.source connection: xi comes from the shape, no body_twist subscription.
+        wants_twist = config.chain.mobile and config.twist_source == TOPIC
         if self._twist_subscription is not None and (
-                not config.chain.mobile or self._twist_subscription.msg_type is not twist_type):
+                not wants_twist or self._twist_subscription.msg_type is not twist_type):
             self.destroy_subscription(self._twist_subscription)
             self._twist_subscription = None
-        if config.chain.mobile and self._twist_subscription is None:
+        if wants_twist and self._twist_subscription is None:
             self._twist_subscription = self.create_subscription(
                 twist_type, 'body_twist', self._on_body_twist, qos_profile_sensor_data,
                 qos_overriding_options=QoSOverridingOptions.with_default_policies())
         self._apply_covariance(config)
         self._apply_world(config)
+        self._apply_physics(config)
         self._apply_aggregate(config)
         self._apply_tf(config)
         self._apply_diagnostics(config)
@@ -365,6 +371,14 @@ class KinematicsNode(Node):
             self._publish_aggregate(stamp, update)
         if self._tf is not None:
             self._publish_tf(stamp, update)
+        if update.connection is not None and self._connection is not None:
+            messages.fill_connection(self._connection[1], update.connection)
+            self._connection[0].publish(self._connection[1])
+            self._sent += 1
+        if update.power is not None and self._power is not None:
+            messages.fill_power(self._power[1], update.power)
+            self._power[0].publish(self._power[1])
+            self._sent += 1
         self._health.published_message(time.monotonic(), t, self._sent)
         self._sent = 0
 
@@ -382,6 +396,8 @@ class KinematicsNode(Node):
                                      'joint_states.hold_stale to hold their last values)')
         elif update.outcome == WAITING:
             self._warn(WAITING, update.reason)
+        elif update.outcome == OUTSIDE_GRID:
+            self._warn(OUTSIDE_GRID, update.reason)
 
     def _publish(self, publisher, message, stamp, xi):
         messages.fill_twist_stamped(message, stamp, xi)
@@ -408,6 +424,25 @@ class KinematicsNode(Node):
         messages.fill_aggregate(message, stamp, slots, update.poses, update.links, update.beta)
         publisher.publish(message)
         self._sent += 1
+
+    # -- the viscous swimmer (publish.connection, publish.power) -------------
+
+    def _apply_physics(self, config):
+        """Create or destroy the connection and power publishers."""
+        for attribute, wanted, topic, make in (
+                ('_connection', config.publish_connection, 'connection',
+                 lambda: messages.connection_message(config)),
+                ('_power', config.publish_power, 'power', Float64)):
+            current = getattr(self, attribute, None)
+            if not wanted:
+                if current is not None:
+                    self.destroy_publisher(current[0])
+                setattr(self, attribute, None)
+                continue
+            message = make()
+            publisher = (current[0] if current is not None
+                         else self.create_publisher(type(message), topic, OUTPUT_QOS))
+            setattr(self, attribute, (publisher, message))
 
     # -- TF (tf.enabled) ------------------------------------------------------
 
@@ -534,8 +569,8 @@ class KinematicsNode(Node):
 
 
 _ROS_TYPES = {'bool': Parameter.Type.BOOL, 'double': Parameter.Type.DOUBLE,
-              'string': Parameter.Type.STRING, 'double[]': Parameter.Type.DOUBLE_ARRAY,
-              'string[]': Parameter.Type.STRING_ARRAY}
+              'integer': Parameter.Type.INTEGER, 'string': Parameter.Type.STRING,
+              'double[]': Parameter.Type.DOUBLE_ARRAY, 'string[]': Parameter.Type.STRING_ARRAY}
 _ARRAYS = {Parameter.Type.BYTE_ARRAY, Parameter.Type.BOOL_ARRAY, Parameter.Type.INTEGER_ARRAY,
            Parameter.Type.DOUBLE_ARRAY, Parameter.Type.STRING_ARRAY}
 

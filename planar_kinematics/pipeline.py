@@ -21,12 +21,15 @@ whole, its JointState and the odometry step rolled back.  Stale joints
 
 from collections import namedtuple
 import math
+from operator import mul
 
 import numpy as np
 from planar_kinematics import covariance, world
 from planar_kinematics.chain import LinkFrames, POINTS
+from planar_kinematics.connection import connection_in_body_frame
 from planar_kinematics.covariance import planar_block
 from planar_kinematics.inputs import Dropped, InputTracker, TIME_JUMP_TOLERANCE
+from planar_kinematics.parameters import CONNECTION
 
 PUBLISHED = 'published'
 DROPPED = 'dropped'         # the JointState itself was bad
@@ -35,16 +38,20 @@ STALE = 'stale'             # mobile chain without a fresh body twist
 SKIPPED = 'skipped'         # the odometry skipped the stamp: no re-expressed twists
 NON_FINITE = 'non_finite'   # the kinematics gave inf or nan
 STALE_JOINTS = 'stale_joints'   # some chain joint older than joint_states.timeout
+OUTSIDE_GRID = 'outside_grid'   # a min_perturbation frame's shape off its grid
 
 Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'poses',
-                               'covariances'], defaults=(None,))
+                               'covariances', 'connection', 'power'],
+                    defaults=(None, None, None))
 Update.__doc__ = (
     'The outcome of one JointState.  When published: ``links`` a LinkFrames of lists of '
     '(v_x, v_y, omega) per link (None for points not published), ``beta`` the (v_x, v_y, '
     'omega) of beta, ``world`` the world.Update or None, ``poses`` (publish.aggregate or '
     'tf.enabled) a LinkFrames of lists of (x, y, theta) relative to beta per link, or '
-    'None, ``covariances`` (twist.covariance) a Covariances or None.  Otherwise a '
-    '``reason`` (its ``kind``, where it has one, names the problem).')
+    'None, ``covariances`` (twist.covariance) a Covariances or None, ``connection`` '
+    '(publish.connection) the (3, n) local connection A_beta or None, ``power`` '
+    '(publish.power) r_dot^T M r_dot in W or None.  Otherwise a ``reason`` (its ``kind``, '
+    'where it has one, names the problem).')
 Covariances = namedtuple('Covariances', ['links', 'beta', 'sigma_links', 'sigma_beta'])
 Covariances.__doc__ = (
     'Body velocities and their covariances (twist.covariance): ``links`` a LinkFrames of '
@@ -215,7 +222,17 @@ class Pipeline:
             r_dot = r_dot.copy()
             r_dot[[inputs.joint_index[name] for name, _ in stale]] = 0.0
         xi = (0.0, 0.0, 0.0)
-        if config.chain.mobile:
+        table = config.body_frame.table
+        if table is not None and not table.contains(inputs.r.tolist()):
+            inputs.rollback()
+            return Update(OUTSIDE_GRID, f'{_describe(t, names, positions, velocities)}: the '
+                                        'shape is outside the min_perturbation grid (+-'
+                                        f'{table.extent} in every joint: '
+                                        'body_frame.min_perturbation.range); dropped',
+                          *_NOTHING)
+        if config.twist_source == CONNECTION:
+            xi = None   # from the shape: _compute
+        elif config.chain.mobile:
             xi = inputs.twist_at(t)
             if xi is None:
                 return Update(STALE, f'no body_twist within twist.timeout = '
@@ -244,8 +261,25 @@ class Pipeline:
         """Return the Update of the current inputs at time t, not yet checked."""
         config, inputs = self.config, self.inputs
         r = inputs.r.tolist()
+        input_frame = config.input_frame
+        connection = power = None
+        if config.connection is not None:
+            # The viscous swimmer: xi_b = -A(r) r_dot (planar_kinematics.connection).
+            A = None
+            if config.publish_power:
+                A, M = config.connection.metric(inputs.r)
+                power = float(r_dot @ M @ r_dot)
+            if config.twist_source == CONNECTION:
+                rows = config.connection.local_connection_one(r) if A is None else A.tolist()
+                rates = r_dot.tolist()
+                xi = [-sum(map(mul, row, rates)) for row in rows]
+                input_frame = 'base'
+            if config.publish_connection:
+                if A is None:
+                    A = config.connection.local_connection(inputs.r)
+                connection = connection_in_body_frame(config.body_frame, inputs.r, A)
         points, beta = config.body_frame.update(r, r_dot.tolist(), xi,
-                                                config.input_frame, config.publish_frames)
+                                                input_frame, config.publish_frames)
         links = LinkFrames(*(points.get(point) for point in POINTS))
         covariances = None
         if config.twist_covariance:
@@ -267,7 +301,8 @@ class Pipeline:
         if config.publish_aggregate or config.tf_enabled:
             # TF and link_twists_all carry these; joint_state checks them with the rest.
             poses = world.poses_in_beta_of(config.body_frame, r)
-        return Update(PUBLISHED, None, links, beta, update, poses, covariances)
+        return Update(PUBLISHED, None, links, beta, update, poses, covariances, connection,
+                      power)
 
     def _covariances(self, t, r, links, beta):
         """Return the :class:`Covariances` of one update (not yet checked finite)."""

@@ -102,3 +102,10 @@ def test_fleet_check_catches_a_miswired_node():
     count = int(re.search(r'cross-talk: (\d+)', lines[-1]).group(1))
     assert count > 0, lines
     assert any(line.startswith('CROSS-TALK: robot1') for line in lines), lines
+
+
+def test_connection_quick():
+    lines = run_quick('connection.py', '--quick', '--domain', os.environ['ROS_DOMAIN_ID'])
+    pattern = (rf'connection/topic node CPU N=10: {RATIO}; batch A\(r\)/body velocities '
+               rf'M=512 N=10: {RATIO}; min-perturbation 3 links 11x11: [\d.]+ s')
+    assert re.fullmatch(pattern, lines[-1]), lines[-1]
