@@ -225,6 +225,8 @@ class Pipeline:
         table = config.body_frame.table
         if table is not None and not table.contains(inputs.r.tolist()):
             inputs.rollback()
+            self._restore_odometry(odometry)   # a time-jump reset is undone with it
+            self.jumped = None
             return Update(OUTSIDE_GRID, f'{_describe(t, names, positions, velocities)}: the '
                                         'shape is outside the min_perturbation grid (+-'
                                         f'{table.extent} in every joint: '
