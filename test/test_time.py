@@ -171,7 +171,7 @@ def test_stamp_jump_back_warns_once_and_answers_a_fresh_start(sim):
         h.probe.send_joints(names, [0.1 + 0.01 * k, 0.2], (), t)
         stamps = h.wait_count(count + k)
     assert stamps[count:] == [(100, 125000000), (100, 250000000), (100, 375000000)]
-    warnings = h.probe.warnings('time jumped back by 100.875 s')
+    warnings = h.wait_warning('time jumped back by 100.875 s')   # /rosout may lag
     assert len(warnings) == 1 and 'inputs and odometry reset' in warnings[0], warnings
     assert len(h.probe.warnings('time jumped back')) == 1
     assert spin_until(h.executor, lambda: h.odom and h.odom[-1].header.stamp.sec == 100)
