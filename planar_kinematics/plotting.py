@@ -182,7 +182,9 @@ def scale_bar_length(scale):
 def describe(config):
     """Return a one-line description of a config's chain, for a title."""
     chain = config.chain
-    return (f'{chain.N}-link {chain.base} chain [{", ".join(chain.link_names)}], body frame '
+    names = chain.link_names
+    links = ', '.join(names) if len(names) <= 6 else f'{names[0]}, ..., {names[-1]}'
+    return (f'{chain.N}-link {chain.base} chain [{links}], body frame '
             f'{config.body_frame.kind} ({config.body_frame_name})')
 
 
