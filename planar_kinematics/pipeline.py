@@ -21,12 +21,15 @@ whole, its JointState and the odometry step rolled back.  Stale joints
 
 from collections import namedtuple
 import math
+from operator import mul
 
 import numpy as np
 from planar_kinematics import covariance, world
 from planar_kinematics.chain import LinkFrames, POINTS
+from planar_kinematics.connection import connection_in_body_frame
 from planar_kinematics.covariance import planar_block
 from planar_kinematics.inputs import Dropped, InputTracker, TIME_JUMP_TOLERANCE
+from planar_kinematics.parameters import CONNECTION
 
 PUBLISHED = 'published'
 DROPPED = 'dropped'         # the JointState itself was bad
@@ -35,16 +38,20 @@ STALE = 'stale'             # mobile chain without a fresh body twist
 SKIPPED = 'skipped'         # the odometry skipped the stamp: no re-expressed twists
 NON_FINITE = 'non_finite'   # the kinematics gave inf or nan
 STALE_JOINTS = 'stale_joints'   # some chain joint older than joint_states.timeout
+OUTSIDE_GRID = 'outside_grid'   # a min_perturbation frame's shape off its grid
 
 Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'poses',
-                               'covariances'], defaults=(None,))
+                               'covariances', 'connection', 'power'],
+                    defaults=(None, None, None))
 Update.__doc__ = (
     'The outcome of one JointState.  When published: ``links`` a LinkFrames of lists of '
     '(v_x, v_y, omega) per link (None for points not published), ``beta`` the (v_x, v_y, '
     'omega) of beta, ``world`` the world.Update or None, ``poses`` (publish.aggregate or '
     'tf.enabled) a LinkFrames of lists of (x, y, theta) relative to beta per link, or '
-    'None, ``covariances`` (twist.covariance) a Covariances or None.  Otherwise a '
-    '``reason`` (its ``kind``, where it has one, names the problem).')
+    'None, ``covariances`` (twist.covariance) a Covariances or None, ``connection`` '
+    '(publish.connection) the (3, n) local connection A_beta or None, ``power`` '
+    '(publish.power) r_dot^T M r_dot in W or None.  Otherwise a ``reason`` (its ``kind``, '
+    'where it has one, names the problem).')
 Covariances = namedtuple('Covariances', ['links', 'beta', 'sigma_links', 'sigma_beta'])
 Covariances.__doc__ = (
     'Body velocities and their covariances (twist.covariance): ``links`` a LinkFrames of '
@@ -62,12 +69,16 @@ def _all_finite(value):
     if isinstance(value, np.ndarray):
         return value.dtype.kind not in 'fc' or bool(np.isfinite(value).all())
     if isinstance(value, (list, tuple)):
-        if value and type(value[0]) is float:
-            # One sum for a list of floats: inf or nan anywhere (or an overflow) shows.
-            try:
+        # One sum for floats, or lists of floats: inf or nan anywhere shows (so would an
+        # overflow, which bounded inputs cannot reach).
+        first = value[0] if value else None
+        try:
+            if type(first) is float:
                 return math.isfinite(sum(value))
-            except TypeError:
-                pass
+            if type(first) in (list, tuple) and first and type(first[0]) is float:
+                return math.isfinite(sum(map(sum, value)))
+        except TypeError:
+            pass
         return all(_all_finite(v) for v in value)
     return True
 
@@ -211,15 +222,28 @@ class Pipeline:
             r_dot = r_dot.copy()
             r_dot[[inputs.joint_index[name] for name, _ in stale]] = 0.0
         xi = (0.0, 0.0, 0.0)
-        if config.chain.mobile:
+        table = config.body_frame.table
+        if table is not None and not table.contains(inputs.r.tolist()):
+            inputs.rollback()
+            return Update(OUTSIDE_GRID, f'{_describe(t, names, positions, velocities)}: the '
+                                        'shape is outside the min_perturbation grid (+-'
+                                        f'{table.extent} in every joint: '
+                                        'body_frame.min_perturbation.range); dropped',
+                          *_NOTHING)
+        if config.twist_source == CONNECTION:
+            xi = None   # from the shape: _compute
+        elif config.chain.mobile:
             xi = inputs.twist_at(t)
             if xi is None:
                 return Update(STALE, f'no body_twist within twist.timeout = '
                                      f'{config.twist_timeout} s', *_NOTHING)
             xi = xi.tolist()
         try:
-            with np.errstate(all='ignore'):
+            if self.world is None and not config.twist_covariance:   # plain Python floats
                 update = self._compute(t, xi, r_dot)
+            else:
+                with np.errstate(all='ignore'):
+                    update = self._compute(t, xi, r_dot)
             bad = non_finite(update)
         except (ArithmeticError, ValueError) as error:
             # A domain error (sin(inf), rect(1, -inf)) is one more non-finite result.
@@ -237,8 +261,25 @@ class Pipeline:
         """Return the Update of the current inputs at time t, not yet checked."""
         config, inputs = self.config, self.inputs
         r = inputs.r.tolist()
+        input_frame = config.input_frame
+        connection = power = None
+        if config.connection is not None:
+            # The viscous swimmer: xi_b = -A(r) r_dot (planar_kinematics.connection).
+            A = None
+            if config.publish_power:
+                A, M = config.connection.metric(inputs.r)
+                power = float(r_dot @ M @ r_dot)
+            if config.twist_source == CONNECTION:
+                rows = config.connection.local_connection_one(r) if A is None else A.tolist()
+                rates = r_dot.tolist()
+                xi = [-sum(map(mul, row, rates)) for row in rows]
+                input_frame = 'base'
+            if config.publish_connection:
+                if A is None:
+                    A = config.connection.local_connection(inputs.r)
+                connection = connection_in_body_frame(config.body_frame, inputs.r, A)
         points, beta = config.body_frame.update(r, r_dot.tolist(), xi,
-                                                config.input_frame, config.publish_frames)
+                                                input_frame, config.publish_frames)
         links = LinkFrames(*(points.get(point) for point in POINTS))
         covariances = None
         if config.twist_covariance:
@@ -258,8 +299,10 @@ class Pipeline:
                 beta = xi_beta.tolist()
         poses = None
         if config.publish_aggregate or config.tf_enabled:
+            # TF and link_twists_all carry these; joint_state checks them with the rest.
             poses = world.poses_in_beta_of(config.body_frame, r)
-        return Update(PUBLISHED, None, links, beta, update, poses, covariances)
+        return Update(PUBLISHED, None, links, beta, update, poses, covariances, connection,
+                      power)
 
     def _covariances(self, t, r, links, beta):
         """Return the :class:`Covariances` of one update (not yet checked finite)."""

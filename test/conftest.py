@@ -530,3 +530,9 @@ def pytest_report_header(config):
     """Name the hypothesis profile in pytest's header."""
     return f'planar_kinematics hypothesis profile: {HYPOTHESIS_PROFILE} ' \
            f'({settings.default.max_examples} examples per property)'
+
+
+@pytest.fixture(autouse=True, scope='session')
+def min_perturbation_cache(tmp_path_factory):
+    """Keep min_perturbation tables (and the subprocesses' ones) out of the user's ~/.ros."""
+    os.environ['PLANAR_KINEMATICS_CACHE'] = str(tmp_path_factory.mktemp('min_perturbation'))
