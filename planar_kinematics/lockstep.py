@@ -23,6 +23,31 @@ import numpy as np
 from planar_kinematics.body_frame import CENTERED, COM_MEAN, LINK
 from planar_kinematics.chain import POINTS
 
+
+def _elementwise(function):
+    """Return ``function`` of Python floats applied to an array, element by element."""
+    def apply(x):
+        x = np.asarray(x, dtype=float)
+        return np.fromiter(map(function, x.ravel().tolist()), float, x.size).reshape(x.shape)
+    return apply
+
+
+def libm_trig(cos=np.cos, sin=np.sin):
+    """
+    Return (cos, sin) over arrays that give the bits of math.cos and math.sin.
+
+    numpy's float64 cos and sin call the C library here, as CPython's math does;
+    where a numpy build has its own (SIMD) versions, that differ in the last bit,
+    the lockstep falls back to math's, element by element (slower, same bits).
+    """
+    x = np.concatenate([np.linspace(-40.0, 40.0, 8001), [1e-300, -2.5e-8, 1e5, 1e22, -3e9]])
+    for ours, theirs in ((cos, math.cos), (sin, math.sin)):
+        if ours(x).tobytes() != np.array([theirs(v) for v in x.tolist()]).tobytes():
+            return _elementwise(math.cos), _elementwise(math.sin)
+    return cos, sin
+
+
+_cos, _sin = libm_trig()
 ONE = (1.0, 0.0)
 IMAG = (0.0, 1.0)   # 1j
 MINUS_I = (-0.0, -1.0)   # -1j: the negation of (0.0, 1.0)
@@ -54,7 +79,7 @@ def _real(x):
 
 def _rect(q):
     """Return cmath.rect(1.0, q) for finite q: (cos q, sin q), (1.0, q) at q == 0."""
-    return np.cos(q), np.sin(q)   # cos(+-0) = 1, sin(+-0) = +-0: the same as rect's branch
+    return _cos(q), _sin(q)   # cos(+-0) = 1, sin(+-0) = +-0: the same as rect's branch
 
 
 def _conj(a):
@@ -172,7 +197,7 @@ class Lockstep:
             vb = _add(v[k], _mul(_mul(IMAG, _real(wb)), _real(x)))
             q, q_dot = 0.5 * r[:, j], 0.5 * r_dot[:, j]
             if self.revolute[j]:
-                vb = _mul(vb, (np.cos(q), -np.sin(q)))
+                vb = _mul(vb, (_cos(q), -_sin(q)))
                 tb, wb = tb + q, wb + q_dot
             else:
                 vb = _add(vb, _add(_real(q_dot), _mul(_mul(IMAG, _real(wb)), _real(q))))
@@ -186,7 +211,7 @@ class Lockstep:
                       _rect(-tb))
         if bf.has_offset:
             o = (self.offset[0], self.offset[1])
-            zb = _add(zb, _mul((np.cos(tb), np.sin(tb)), o))
+            zb = _add(zb, _mul((_cos(tb), _sin(tb)), o))
             vb = _mul(_add(vb, _mul(_mul(IMAG, _real(wb)), o)), self.offset_turn)
             tb = tb + self.offset[2]
         return zb, tb, vb, wb
@@ -209,7 +234,7 @@ class Lockstep:
             if chain.mobile and input_frame == 'body':
                 zb, tb, vb, wb = self._beta_of_state(self.propagate(r, r_dot), r, r_dot)
                 w_b = xi[:, 2] - wb
-                v_b = _sub(_mul((np.cos(tb), np.sin(tb)), _sub((xi[:, 0], xi[:, 1]), vb)),
+                v_b = _sub(_mul((_cos(tb), _sin(tb)), _sub((xi[:, 0], xi[:, 1]), vb)),
                            _mul(_mul(IMAG, _real(w_b)), zb))
                 xi = np.stack([v_b[0], v_b[1], w_b], axis=-1)
             state = self.propagate(r, r_dot, xi if chain.mobile else None)

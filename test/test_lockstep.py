@@ -9,6 +9,8 @@ of body frame with and without an offset, both input frames, and inputs
 with exact zeros.
 """
 
+import math
+
 import numpy as np
 from planar_kinematics.body_frame import body_velocities, BodyFrame
 from planar_kinematics.chain import Chain, POINTS
@@ -70,3 +72,24 @@ def test_the_table_batch_path_differs_in_the_last_bits():
     links, _ = Lockstep(body_frame).update(r, r_dot, xi)
     np.testing.assert_allclose(table.g, links['medial'], rtol=0, atol=1e-13)
     assert (table.g != links['medial']).any()
+
+
+def test_falls_back_to_math_trig_when_numpy_differs(monkeypatch):
+    # A numpy whose cos is off by one ulp somewhere: the lockstep must use math's.
+    from planar_kinematics import lockstep
+    cos, sin = lockstep.libm_trig(cos=lambda x: np.nextafter(np.cos(x), 2.0))
+    x = np.array([0.0, -0.0, 0.3, 2.0, 1e5])
+    assert cos(x).tobytes() == np.array([math.cos(v) for v in x]).tobytes()
+    assert sin(x).tobytes() == np.array([math.sin(v) for v in x]).tobytes()
+    assert lockstep.libm_trig()[0] is np.cos   # this build's numpy gives libm's bits
+    monkeypatch.setattr(lockstep, '_cos', cos)
+    monkeypatch.setattr(lockstep, '_sin', sin)
+    rng = np.random.default_rng(9)
+    body_frame, _ = random_case(rng)
+    r, r_dot, xi = inputs(rng, body_frame.chain.n, 8)
+    links, beta = Lockstep(body_frame).update(r, r_dot, xi, 'body', POINTS)
+    for m in range(len(r)):
+        points, expected = body_frame.update(
+            r[m].tolist(), r_dot[m].tolist(),
+            xi[m].tolist() if body_frame.chain.mobile else (0.0, 0.0, 0.0), 'body', POINTS)
+        assert np.array(expected).tobytes() == beta[m].tobytes()
