@@ -238,7 +238,7 @@ def input_connections(reader, config, joint_topic='/joint_states', twist_topic='
     joints = connections_of(reader, topic_name(joint_topic), JOINT_STATE,
                             why=' (set --joint-states to the JointState topic)')
     twists = []
-    if config.chain.mobile:
+    if config.chain.mobile and config.twist_source == 'topic':   # connection: from the shape
         twists = connections_of(
             reader, topic_name(twist_topic), TWIST_STAMPED, required=not config.assume_zero,
             why=(' (a mobile chain needs the body twist: set --body-twist, or '
@@ -369,7 +369,10 @@ class _Deferred:
 def batchable(config):
     """Return True when the bag tool may batch ``config``'s kinematics (see replay_chunks)."""
     return not (world.enabled(config) or config.publish_aggregate
-                or getattr(config, 'tf_enabled', False))
+                or getattr(config, 'tf_enabled', False)
+                # The swimmer's connection and a tabulated (min_perturbation) frame are
+                # not in the lockstep path: the per-message pipeline runs them.
+                or config.connection is not None or config.body_frame.table is not None)
 
 
 class _Batch:

@@ -10,8 +10,10 @@ velocity representations, Jacobians) come from
 """
 
 import math
+import os
 import signal
 import sys
+import tempfile
 import threading
 import time
 import traceback
@@ -24,22 +26,23 @@ from planar_kinematics.diagnostics import Health
 from planar_kinematics.inputs import TIME_JUMP_TOLERANCE
 from planar_kinematics.parameters import (applies, build_config, check_arguments,
                                           no_section_message, NODE_NAME, parameter_type,
-                                          PARAMETERS, ros_arguments, unknown_parameters)
-from planar_kinematics.pipeline import (DROPPED, frame_ids, NON_FINITE, Pipeline, PUBLISHED,
-                                        STALE, STALE_JOINTS, WAITING)
+                                          PARAMETERS, ros_arguments, TOPIC, unknown_parameters)
+from planar_kinematics.pipeline import (DROPPED, frame_ids, NON_FINITE, OUTSIDE_GRID, Pipeline,
+                                        PUBLISHED, STALE, STALE_JOINTS, WAITING)
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy
 from rclpy.clock import Clock, ClockChange, ClockType, JumpThreshold
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import (qos_profile_sensor_data, QoSDurabilityPolicy, QoSHistoryPolicy,
                        QoSProfile, QoSReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from sensor_msgs.msg import JointState
-from std_msgs.msg import String
+from std_msgs.msg import Float64, String
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
@@ -78,6 +81,7 @@ class KinematicsNode(Node):
         self._world_outputs = {}
         self._aggregate = None
         self._tf = None
+        self._connection = self._power = None
         self._warned_tf = False
         self._health = Health(time.monotonic())
         self._sent = 0   # messages published by the current update
@@ -111,7 +115,9 @@ class KinematicsNode(Node):
         chain = self._config.chain
         self.get_logger().info(
             f'{chain.base} chain of {chain.N} links {list(chain.link_names)}, body frame '
-            f'{self._config.body_frame.kind}, publishing {len(self._link_topics)} link twists')
+            f'{self._config.body_frame.kind}, publishing {len(self._link_topics)} link twists'
+            + (', xi from the local connection (viscous swimmer)'
+               if self._config.twist_source != TOPIC else ''))
         self._warn_unknown_parameters()
 
     # -- configuration ---------------------------------------------------
@@ -190,16 +196,19 @@ class KinematicsNode(Node):
             for point, i, frame in config.link_topics()]
         self._beta_topic = self._outputs['body_frame/twist']
         twist_type = TwistWithCovarianceStamped if config.twist_covariance else TwistStamped
+        # twist.source connection: xi comes from the shape, no body_twist subscription.
+        wants_twist = config.chain.mobile and config.twist_source == TOPIC
         if self._twist_subscription is not None and (
-                not config.chain.mobile or self._twist_subscription.msg_type is not twist_type):
+                not wants_twist or self._twist_subscription.msg_type is not twist_type):
             self.destroy_subscription(self._twist_subscription)
             self._twist_subscription = None
-        if config.chain.mobile and self._twist_subscription is None:
+        if wants_twist and self._twist_subscription is None:
             self._twist_subscription = self.create_subscription(
                 twist_type, 'body_twist', self._on_body_twist, qos_profile_sensor_data,
                 qos_overriding_options=QoSOverridingOptions.with_default_policies())
         self._apply_covariance(config)
         self._apply_world(config)
+        self._apply_physics(config)
         self._apply_aggregate(config)
         self._apply_tf(config)
         self._apply_diagnostics(config)
@@ -283,6 +292,7 @@ class KinematicsNode(Node):
         messages.fill_twist_with_covariance(message, stamp, covariances.beta,
                                             covariances.sigma_beta)
         publisher.publish(message)
+        self._sent += len(self._covariance_topics) + 1
 
     # -- messages --------------------------------------------------------
 
@@ -341,8 +351,9 @@ class KinematicsNode(Node):
         self._health.joint_state(time.monotonic(), _not_published(update),
                                  time.perf_counter() - start)
         if self._pipeline.jumped is not None:
-            self.get_logger().warning(f'time jumped back by {self._pipeline.jumped:.3f} s: '
-                                      'inputs and odometry reset')
+            # Throttled too: inputs stamped by two clocks that disagree would jump each time.
+            self._warn('time_jump', f'time jumped back by {self._pipeline.jumped:.3f} s: '
+                                    'inputs and odometry reset')
         if update.world is not None and update.world.skipped is not None:
             self._warn('odometry', f'odometry: {update.world.skipped}')
         if update.outcome != PUBLISHED:
@@ -360,6 +371,14 @@ class KinematicsNode(Node):
             self._publish_aggregate(stamp, update)
         if self._tf is not None:
             self._publish_tf(stamp, update)
+        if update.connection is not None and self._connection is not None:
+            messages.fill_connection(self._connection[1], update.connection)
+            self._connection[0].publish(self._connection[1])
+            self._sent += 1
+        if update.power is not None and self._power is not None:
+            messages.fill_power(self._power[1], update.power)
+            self._power[0].publish(self._power[1])
+            self._sent += 1
         self._health.published_message(time.monotonic(), t, self._sent)
         self._sent = 0
 
@@ -377,6 +396,8 @@ class KinematicsNode(Node):
                                      'joint_states.hold_stale to hold their last values)')
         elif update.outcome == WAITING:
             self._warn(WAITING, update.reason)
+        elif update.outcome == OUTSIDE_GRID:
+            self._warn(OUTSIDE_GRID, update.reason)
 
     def _publish(self, publisher, message, stamp, xi):
         messages.fill_twist_stamped(message, stamp, xi)
@@ -403,6 +424,25 @@ class KinematicsNode(Node):
         messages.fill_aggregate(message, stamp, slots, update.poses, update.links, update.beta)
         publisher.publish(message)
         self._sent += 1
+
+    # -- the viscous swimmer (publish.connection, publish.power) -------------
+
+    def _apply_physics(self, config):
+        """Create or destroy the connection and power publishers."""
+        for attribute, wanted, topic, make in (
+                ('_connection', config.publish_connection, 'connection',
+                 lambda: messages.connection_message(config)),
+                ('_power', config.publish_power, 'power', Float64)):
+            current = getattr(self, attribute, None)
+            if not wanted:
+                if current is not None:
+                    self.destroy_publisher(current[0])
+                setattr(self, attribute, None)
+                continue
+            message = make()
+            publisher = (current[0] if current is not None
+                         else self.create_publisher(type(message), topic, OUTPUT_QOS))
+            setattr(self, attribute, (publisher, message))
 
     # -- TF (tf.enabled) ------------------------------------------------------
 
@@ -529,8 +569,8 @@ class KinematicsNode(Node):
 
 
 _ROS_TYPES = {'bool': Parameter.Type.BOOL, 'double': Parameter.Type.DOUBLE,
-              'string': Parameter.Type.STRING, 'double[]': Parameter.Type.DOUBLE_ARRAY,
-              'string[]': Parameter.Type.STRING_ARRAY}
+              'integer': Parameter.Type.INTEGER, 'string': Parameter.Type.STRING,
+              'double[]': Parameter.Type.DOUBLE_ARRAY, 'string[]': Parameter.Type.STRING_ARRAY}
 _ARRAYS = {Parameter.Type.BYTE_ARRAY, Parameter.Type.BOOL_ARRAY, Parameter.Type.INTEGER_ARRAY,
            Parameter.Type.DOUBLE_ARRAY, Parameter.Type.STRING_ARRAY}
 
@@ -632,9 +672,12 @@ def run(make_node, name, args=None):
         logger.fatal(str(error))
         return 1
     try:
-        rclpy.init(args=args)
-    except Exception as error:   # rcl's RCLError: what check_arguments did not foresee
-        logger.fatal(f'cannot start: {str(error).splitlines()[0]}')
+        _init_quietly(args)
+    except (_rclpy.RCLError, _rclpy.UnknownROSArgsError) as error:
+        # What check_arguments did not foresee (a bad --log-level, an unknown argument).
+        what = ('unknown ROS arguments ' if isinstance(error, _rclpy.UnknownROSArgsError)
+                else '')
+        logger.fatal(f'cannot start: {what}{str(error).splitlines()[0]}')
         return 1
     node, status = None, 0
     try:
@@ -655,8 +698,34 @@ def run(make_node, name, args=None):
     finally:
         if node is not None:
             node.destroy_node()
-        rclpy.try_shutdown()
+        try:
+            rclpy.try_shutdown()
+        except _rclpy.RCLError:
+            pass   # shut down meanwhile (rclpy's signal handler): the end we wanted
     return status
+
+
+def _init_quietly(args):
+    """
+    Call rclpy.init; when it fails, drop rcl's own error line (the exception says it all).
+
+    rcl logs "Failed to parse global arguments" on stderr before raising, which
+    would make a second line; what it writes on success is passed on.
+    """
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with tempfile.TemporaryFile() as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            rclpy.init(args=args)
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+        sink.seek(0)
+        said = sink.read()
+    if said:
+        sys.stderr.buffer.write(said)
+        sys.stderr.flush()
 
 
 def _startup_error(error, name, arguments, files):

@@ -27,7 +27,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSReliabilityPolicy
 from rosgraph_msgs.msg import Clock
-from tools_support import (BIN, input_records, Model, REPO, run_tool, smooth_inputs,
+from tools_support import (BIN, input_records, Model, REPO, ros_env, run_tool, smooth_inputs,
                            write_bag)
 import yaml
 
@@ -99,12 +99,16 @@ def bad_files(tmp_path):
             '/**:': 'kinematics_node:'})), ['kinematics_node', 'named planar_kinematics']),
         'other_node_key': (write_text(tmp_path / 'other.yaml', swimmer_text(**{
             '/**:': 'my_robot:'})), ['my_robot', 'named planar_kinematics']),
+        'directory': (str(tmp_path), [str(tmp_path), 'cannot read']),
+        'no_ros_parameters': (write_text(tmp_path / 'flat.yaml',
+                                         '/**:\n  chain:\n    link_names: [a]\n'),
+                              ['flat.yaml', 'ros__parameters']),
     }
 
 
 @pytest.mark.ros
 @pytest.mark.parametrize('case', ['missing', 'invalid_yaml', 'mixed_list', 'executable_key',
-                                  'other_node_key'])
+                                  'other_node_key', 'directory', 'no_ros_parameters'])
 def test_unusable_params_file_one_line_status_one_same_verdict_as_tools(tmp_path, case):
     path, words = bad_files(tmp_path)[case]
     message = node_error(run_node('--ros-args', '--params-file', path))
@@ -129,6 +133,17 @@ def test_integer_lists_and_numbers_are_accepted_by_the_tools(tmp_path):
     config = build_config(dict(THREE, **{'chain.base_pose': [0, 1, 0], 'chain.base': 'fixed',
                                          'chain.joint_names': ['a', 'b', 'c']}))
     np.testing.assert_array_equal(config.chain.base_pose, [0.0, 1.0, 0.0])
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize('args, words', [
+    (['--ros-args', '--log-level', 'bogus'], ['log level']),
+    (['--ros-args', '--no-such-option'], ['unknown ROS arguments', '--no-such-option']),
+], ids=['log_level', 'unknown_ros_argument'])
+def test_other_rcl_refusals_are_one_line_too(args, words):
+    message = node_error(run_node(*args))
+    for word in words:
+        assert word in message, message
 
 
 def test_mixed_list_refused_by_the_tools_as_by_rcl(tmp_path):
@@ -207,7 +222,7 @@ def test_unknown_parameter_warned_by_node_and_tool_alike(tmp_path):
     env_args = ['--ros-args', '--params-file', path]
     process = subprocess.Popen([str(BIN / 'kinematics_node'), *env_args], cwd=REPO,
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                               env=_env(), stdin=subprocess.DEVNULL)
+                               env=ros_env(), stdin=subprocess.DEVNULL)
     lines = []
     try:
         # Read until the warning, the node's exit or a deadline (never block for good).
@@ -235,11 +250,6 @@ def test_unknown_parameter_warned_by_node_and_tool_alike(tmp_path):
     tool = run_tool('planar_kinematics_bag', '--params', path, tmp_path / 'missing_bag',
                     tmp_path / 'out')
     assert f'warning: {node_text}' in tool.stderr.splitlines(), tool.stderr
-
-
-def _env():
-    from tools_support import ros_env
-    return ros_env()
 
 
 def test_qos_override_parameters_are_not_unknown_to_the_tools(tmp_path):
@@ -299,7 +309,7 @@ def test_computation_error_is_not_reported_as_a_parameter_error():
         '        raise ValueError("math domain error")\n'
         'sys.exit(run(Broken, "broken", ["broken"]))\n')
     result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
-                            timeout=EXIT_TIMEOUT, env=_env(), stdin=subprocess.DEVNULL)
+                            timeout=EXIT_TIMEOUT, env=ros_env(), stdin=subprocess.DEVNULL)
     text = result.stdout + result.stderr
     assert result.returncode == 1, text
     assert 'invalid parameters' not in text, text
@@ -358,6 +368,19 @@ def test_integer_for_a_double_keeps_the_parameter_double(node_of):
 
 
 @pytest.mark.ros
+def test_empty_list_restores_a_derived_default_and_keeps_the_type(node_of):
+    node = node_of(dict(THREE, **{'chain.link_lengths': [1.0, 2.0, 0.5]}))
+    (result,) = node.set_parameters([Parameter('chain.link_masses', value=[3.0, 1.0, 1.0])])
+    assert result.successful, result.reason
+    np.testing.assert_array_equal(node._config.chain.link_masses, [3.0, 1.0, 1.0])
+    # [] as rclpy types it (a byte array): stored as an empty double array.
+    (result,) = node.set_parameters([Parameter('chain.link_masses', value=[])])
+    assert result.successful, result.reason
+    assert node.get_parameter('chain.link_masses').type_ == Parameter.Type.DOUBLE_ARRAY
+    np.testing.assert_array_equal(node._config.chain.link_masses, [1.0, 2.0, 0.5])
+
+
+@pytest.mark.ros
 def test_parameter_descriptions_are_declared(node_of):
     node = node_of(THREE)
     descriptors = node.describe_parameters(list(PARAMETERS))
@@ -367,7 +390,7 @@ def test_parameter_descriptions_are_declared(node_of):
 
 
 def test_every_description_states_a_type_matching_the_default():
-    python = {'bool': bool, 'double': float, 'string': str}
+    python = {'bool': bool, 'double': float, 'integer': int, 'string': str}
     for name, (default, description) in PARAMETERS.items():
         kind = parameter_type(name)
         assert len(description) > len(kind) + 10, name
@@ -502,6 +525,9 @@ def test_readme_parameter_table_matches_the_code():
             assert default is None and 'required' in description, name
             continue
         parsed = yaml.safe_load(text.replace('`', '').replace("''", '""'))
+        if parsed == 'zeros':   # README shorthand for a list of zeros
+            assert isinstance(default, list) and default and not any(default), name
+            continue
         if default is None or (default == '' and parsed != ''):
             # A derived default, described in words in both places.
             assert 'default:' in description or 'empty:' in description, name
@@ -533,7 +559,8 @@ def test_readme_offline_commands_run_as_written(tmp_path):
     section = text.split('## Offline: bags and plots', 1)[1].split('\n## ', 1)[0]
     block = section.split('```bash', 1)[1].split('```', 1)[0]
     commands = [line.split() for line in block.strip().splitlines()]
-    assert len(commands) == 2
+    assert {argv[0] for argv in commands} == {'.venv/bin/planar_kinematics_bag',
+                                              '.venv/bin/planar_kinematics_plot'}
     (tmp_path / '.venv').mkdir()
     (tmp_path / '.venv' / 'bin').symlink_to(BIN, target_is_directory=True)
     (tmp_path / 'config').symlink_to(CONFIG_DIR, target_is_directory=True)
@@ -545,9 +572,14 @@ def test_readme_offline_commands_run_as_written(tmp_path):
     write_bag(latest / 'bag', input_records(swimmer, times, r, r_dot, xi))
     for argv in commands:
         result = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True,
-                                timeout=120, env=_env(), stdin=subprocess.DEVNULL)
+                                timeout=120, env=ros_env(), stdin=subprocess.DEVNULL)
         assert result.returncode == 0, ' '.join(argv) + '\n' + result.stdout + result.stderr
-    assert (tmp_path / 'replayed_bag').is_dir() and (tmp_path / 'run.png').is_file()
+    for argv in commands:   # what each command names as its output is there
+        outputs = [argv[k + 1] for k, word in enumerate(argv[:-1])
+                   if word in ('--output', '--output-dir')]
+        if argv[0].endswith('_bag') and '--output-dir' not in argv:
+            outputs.append(argv[-1])
+        assert outputs and all((tmp_path / out).exists() for out in outputs), argv
 
 
 def test_readme_replays_the_bag_make_demo_leaves():
@@ -595,7 +627,7 @@ def _run_properties(tmp_path, profile, run):
     script = tmp_path / 'test_profile_probe.py'
     script.write_text(PROPERTY_SCRIPT, encoding='utf-8')
     drawn = tmp_path / f'drawn_{profile}_{run}.txt'
-    env = dict(_env(), PLANAR_KINEMATICS_HYPOTHESIS=profile,
+    env = dict(ros_env(), PLANAR_KINEMATICS_HYPOTHESIS=profile,
                PLANAR_KINEMATICS_HYPOTHESIS_EXAMPLES='120', DRAWN=str(drawn))
     result = subprocess.run(
         [sys.executable, '-m', 'pytest', '-q', '-p', 'no:cacheprovider', '--rootdir',
