@@ -15,6 +15,7 @@ from collections import namedtuple
 import numpy as np
 from planar_kinematics import se2
 from planar_kinematics.connection import Connection, connection_in_body_frame
+from planar_kinematics.inputs import MAX_MAGNITUDE
 
 STEPS_PER_CYCLE = 2000
 
@@ -39,6 +40,29 @@ def swim(config, gait, cycles=1, steps=STEPS_PER_CYCLE):
     :return: :class:`Swim`
     :raises ValueError: for a fixed chain, or a shape the body frame cannot take
     """
+    with np.errstate(all='ignore'):   # overflow is checked on the results, by name
+        return _swim(config, gait, cycles, steps)
+
+
+def _checked(name, values, what):
+    """
+    Return values when every number is finite and at most MAX_MAGNITUDE, else raise.
+
+    The bound keeps a finite but absurd result (a 1e308 m offset) out of the
+    printout and the plot (matplotlib overflows on such axis ranges).
+
+    :param values: an array, or a tuple of arrays of any shapes
+    :raises ValueError: naming the quantity and what probably caused it
+    """
+    for value in values if isinstance(values, tuple) else (values,):
+        value = np.asarray(value)
+        if not np.all(np.isfinite(value)) or np.any(np.abs(value) > MAX_MAGNITUDE):
+            raise ValueError(f'the {name} is not finite (or beyond +-{MAX_MAGNITUDE:g}) '
+                             f'along the gait: {what}')
+    return values
+
+
+def _swim(config, gait, cycles, steps):
     connection = config.connection or Connection(config.chain, config.drag)
     period = 1.0 / gait.frequency
     K = int(cycles) * int(steps)
@@ -48,11 +72,13 @@ def swim(config, gait, cycles=1, steps=STEPS_PER_CYCLE):
     r_mid, r_dot_mid = gait.joints(middle)
     A, M = connection.metric(r_mid)
     A_beta = connection_in_body_frame(config.body_frame, r_mid, A)
+    _checked('gait', (t, r_mid, r_dot_mid), 'its shapes, rates or times (amplitude, '
+             'frequency, cycles)')
     xi = -(A_beta @ r_dot_mid[..., None])[..., 0]                  # (K, 3)
-    if not np.all(np.isfinite(xi)):
-        raise ValueError('the body velocity is not finite along the gait (a shape outside '
-                         'the min_perturbation grid?)')
-    power = np.einsum('ki,kij,kj->k', r_dot_mid, M, r_dot_mid)
+    _checked('body velocity', xi, 'a shape outside the min_perturbation grid, or '
+             'body_frame.offset, rates or drag parameters too large')
+    power = _checked('power', np.einsum('ki,kij,kj->k', r_dot_mid, M, r_dot_mid),
+                     'rates or drag parameters too large')
     steps_exp = se2.exp(xi * dt[:, None])
     beta = np.zeros((K + 1, 3))
     for k in range(K):
@@ -65,7 +91,10 @@ def swim(config, gait, cycles=1, steps=STEPS_PER_CYCLE):
     links = se2.compose(g_b[:, None, :], frames)
     ends = np.arange(0, K + 1, int(steps))
     displacements = se2.relative(beta[ends[1:]], beta[ends[:-1]])
-    mean_power = float(np.sum(power * dt) / (t[-1] - t[0]))
+    _checked('world path', (beta, links), 'body_frame.offset or link lengths too large')
+    _checked('displacement', displacements, 'body_frame.offset or link lengths too large')
+    mean_power = float(_checked('mean power', np.sum(power * dt) / (t[-1] - t[0]),
+                                'rates or drag parameters too large'))
     return Swim(t, r, beta, links, displacements, mean_power, power)
 
 

@@ -150,6 +150,27 @@ def test_gait_tool_errors_are_one_line(args, message):
     assert 'Traceback' not in result.stderr
 
 
+@pytest.mark.parametrize('args, extra, message', [
+    # Finite but huge: the power overflowed to inf, the heading to 1e99 rad (printed).
+    (['--amplitude', '1e200'], {}, 'the gait is not finite'),
+    (['--gait', 'ellipse', '--axes', '1e160', '1'], {}, 'the gait is not finite'),
+    # A 1e308 m offset: matplotlib raised OverflowError with a traceback while plotting.
+    ([], {'offset': [1e308, 0.0, 1e308]}, 'the body velocity is not finite'),
+    # The period overflows: times are inf.
+    (['--frequency', '1e-308', '--cycles', '2'], {}, 'the gait is not finite'),
+])
+def test_gait_tool_refuses_huge_results_in_one_line(tmp_path, args, extra, message):
+    params = yaml.safe_load((CONFIG / 'swimmer_viscous.yaml').read_text())
+    params['/**']['ros__parameters']['body_frame'].update(extra)
+    path = tmp_path / 'params.yaml'
+    path.write_text(yaml.safe_dump(params))
+    result = _tool('--params', str(path), '--steps', '16', '--output', str(tmp_path / 'a.png'),
+                   *args)
+    assert result.returncode == 1 and message in result.stderr, result.stderr
+    assert result.stderr.count('\n') == 1 and 'Traceback' not in result.stderr, result.stderr
+    assert 'nan' not in result.stdout and 'inf' not in result.stdout, result.stdout
+
+
 def test_bag_tool_replays_a_swimmer_without_body_twist(tmp_path):
     # twist.source connection: the bag has joint states only, as the demo records it.
     params = CONFIG / 'swimmer_viscous.yaml'
