@@ -216,11 +216,19 @@ def load_or_compute(chain, drag, start, extent, points, log=None):
     try:
         with np.load(path) as data:
             table = ShapeTable(float(data['extent']), data['values'], data['gradients'])
-        if table.m == chain.n and table.points == points:
+        if table.m == chain.n and table.points == points and _finite(table):
             return table
     except (OSError, ValueError, KeyError):
         pass
-    table = compute_table(chain, drag, start, extent, points)
+    with np.errstate(all='ignore'):   # a non-finite table is refused just below
+        table = compute_table(chain, drag, start, extent, points)
+    if not _finite(table):
+        # Nothing of it could be published (every update would be dropped): refuse the
+        # config instead, and cache nothing.
+        raise ValueError(f'body_frame.min_perturbation.range = {extent:g}: the '
+                         f'minimum-perturbation frame on this grid ({points} points per axis) '
+                         'is not finite; choose a smaller range (or check chain.link_lengths '
+                         'and physics.*)')
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         temporary = path.with_suffix(f'.{os.getpid()}.tmp.npz')
@@ -230,6 +238,11 @@ def load_or_compute(chain, drag, start, extent, points, log=None):
         if log is not None:
             log(f'min_perturbation: cannot cache the table in {path.parent}: {error}')
     return table
+
+
+def _finite(table):
+    """Return True when every value and gradient of a table is finite."""
+    return bool(np.all(np.isfinite(table.values)) and np.all(np.isfinite(table.gradients)))
 
 
 def validate(chain, start, extent, points):

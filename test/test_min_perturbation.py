@@ -214,3 +214,21 @@ def test_three_shape_variables_and_the_iterative_solver(monkeypatch):
     norms = [grid.integral(np.sum(connection.in_body_frame(f, grid.quadrature) ** 2,
                                   axis=(-1, -2))) for f in (frame, start)]
     assert norms[0] < norms[1]
+
+
+def test_a_grid_too_wide_to_give_a_finite_frame_is_refused(cache):
+    # Finite but huge: the grid spacing overflows and the table was all NaN, accepted, so
+    # every update of the node and the bag tool was dropped as non-finite.
+    with pytest.raises(ValueError, match='body_frame.min_perturbation.range = 1e.308'):
+        mp.min_perturbation_frame(SWIMMER, DRAG, extent=1e308, points=5)
+    assert not list(cache.glob('min_perturbation_*.npz'))
+
+
+def test_a_non_finite_cached_table_is_recomputed(cache):
+    frame = mp.min_perturbation_frame(SWIMMER, DRAG, extent=0.5, points=9)
+    (path,) = cache.glob('min_perturbation_*.npz')
+    values = frame.table.values.copy()
+    values[3, 4, 1] = np.nan
+    np.savez(path, extent=0.5, values=values, gradients=frame.table.gradients)
+    again = mp.min_perturbation_frame(SWIMMER, DRAG, extent=0.5, points=9)
+    np.testing.assert_array_equal(again.table.values, frame.table.values)
