@@ -231,6 +231,22 @@ class Connection:
         self._joint_links = chain.joint_link.tolist()
         self._revolute = chain.kernels.revolute_list
         self._zeros = [0.0] * chain.n
+        # Finite but extreme drag or lengths (k = 1e308, L = 1e-300) make Omega_xi
+        # overflow or vanish for every shape: refuse them here, not once per message.
+        with np.errstate(all='ignore'):
+            try:
+                A, M = self.metric(np.zeros(chain.n))
+                finite = np.all(np.isfinite(A)) and np.all(np.isfinite(M)) and all(
+                    math.isfinite(a) for row in self.local_connection_one(self._zeros)
+                    for a in row)
+            except ArithmeticError:
+                finite = False
+        if not finite:
+            raise ValueError(
+                f'physics.drag_ratio {drag.ratio.tolist()}, physics.drag_coefficient '
+                f'{drag.coefficient.tolist()} and chain.link_lengths '
+                f'{chain.link_lengths.tolist()}: the local connection is not finite even at '
+                'the straight shape (the drag matrices overflow or vanish)')
 
     def _tables(self, r):
         """

@@ -284,6 +284,17 @@ def test_per_link_drag_overrides():
     np.testing.assert_allclose(drag.ratio, [2.0, 2.0, 2.0])
 
 
+@pytest.mark.parametrize('lengths, k', [
+    ([1.0, 1.0, 1.0], 1e308),          # k L^3 / 12 fine, the adjugate's products overflow
+    ([1e-300, 1e-300, 1e-300], 2.0),   # L^3 underflows: Omega_xi is singular
+])
+def test_a_connection_that_is_not_finite_even_when_straight_is_refused(lengths, k):
+    # Each was accepted, and every update of the node was then dropped as non-finite.
+    chain = _chain(lengths)
+    with pytest.raises(ValueError, match='local connection is not finite even at the straight'):
+        Connection(chain, Drag.from_description(chain, 1.0, k))
+
+
 def test_a_fixed_chain_has_no_connection():
     arm = Chain.from_description(['a', 'b'], [1.0, 1.0], ['j1', 'j2'], base='fixed')
     drag = Drag.from_description(arm)
