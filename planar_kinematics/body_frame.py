@@ -55,7 +55,13 @@ class BodyFrame:
         # min_perturbation: beta = (the start frame) E(r) (offset), E tabulated.
         self.table = table
         self.start = start if kind == MIN_PERTURBATION else kind
-        self.weights = chain.link_masses / chain.link_masses.sum()
+        masses = chain.link_masses
+        with np.errstate(over='ignore'):
+            total = masses.sum()
+        if not math.isfinite(total):   # huge masses (1e308 kg): the weights are ratios
+            masses = masses / masses.max()
+            total = masses.sum()
+        self.weights = masses / total
         self._weight_list = self.weights.tolist()
         self._offset_list = [float(x) for x in offset]
         N = chain.N

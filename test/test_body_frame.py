@@ -362,3 +362,19 @@ def test_single_configuration_update_rejects_an_unknown_input_frame():
     chain = Chain.from_description(['a', 'b'], [1.0, 1.0], ['j'])
     with pytest.raises(ValueError, match="input_frame = 'world'"):
         BodyFrame.from_description(chain).update([0.1], [0.2], [0.0, 0.0, 0.0], 'world')
+
+
+def test_com_mean_weights_of_huge_masses_are_their_ratios():
+    # Finite masses whose sum overflows: the weights were all 0 (m / inf), so com_mean
+    # silently sat at the origin of the base link's frame with zero velocity.
+    lengths, joints = [0.4, 0.7, 0.5], ['j1', 'j2']
+    r, r_dot = [0.3, -0.6], [0.5, 0.2]
+    frames = [BodyFrame.from_description(
+        Chain.from_description(['a', 'b', 'c'], lengths, joints, link_masses=masses),
+        'com_mean') for masses in ([1e308, 1e308, 5e307], [2.0, 2.0, 1.0])]
+    np.testing.assert_allclose(frames[0].weights, [0.4, 0.4, 0.2], rtol=1e-15)
+    np.testing.assert_allclose(frames[0].beta(r), frames[1].beta(r), rtol=1e-14, atol=1e-15)
+    expected = body_velocities(frames[1], r, r_dot, [0.1, 0.2, 0.3])[1]
+    assert np.abs(expected).max() > 0.1
+    np.testing.assert_allclose(body_velocities(frames[0], r, r_dot, [0.1, 0.2, 0.3])[1],
+                               expected, rtol=1e-14, atol=1e-15)
