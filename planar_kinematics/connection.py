@@ -222,9 +222,10 @@ class Connection:
         # K is kept in units of the largest c (A does not depend on c; M is scaled back),
         # so that the adjugate's cubes cannot overflow for any valid c.
         self._scale = float(drag.coefficient.max())
-        self._a = drag.coefficient / self._scale * lengths                # (N,)
-        self._b = self._a * drag.ratio
-        self._c = self._b * lengths ** 2 / 12.0
+        with np.errstate(all='ignore'):   # overflow: refused below, in one line
+            self._a = drag.coefficient / self._scale * lengths            # (N,)
+            self._b = self._a * drag.ratio
+            self._c = self._b * lengths ** 2 / 12.0
         self._sign = chain.kernels.spatial_sign                          # (N, n)
         # Plain-Python copies for one configuration (local_connection_one).
         self._abc = list(zip(self._a.tolist(), self._b.tolist(), self._c.tolist()))
