@@ -74,7 +74,11 @@ class Health:
         self.body_twists = 0
         self.published = 0
         self.dropped = Counter()
-        self.compute_times = []
+        # A sum, a count and a maximum, not a list: with diagnostics.enabled false no
+        # report ever starts a new window, and a list would grow by one float per message.
+        self.compute_sum = 0.0
+        self.compute_count = 0
+        self.compute_max = 0.0
 
     def joint_state(self, now, outcome=None, compute_time=None):
         """
@@ -91,7 +95,10 @@ class Health:
             self.dropped[outcome] += 1
             self.dropped_total[outcome] += 1
         if compute_time is not None:
-            self.compute_times.append(compute_time)
+            self.compute_sum += compute_time
+            self.compute_count += 1
+            if compute_time > self.compute_max:
+                self.compute_max = compute_time
 
     def body_twist(self, now, dropped=None):
         """Count one body_twist message; ``dropped`` the kind when it was dropped."""
@@ -147,7 +154,7 @@ class Health:
         level, message = self.level(now)
         window = now - self.window_start
         rate = (lambda count: f'{count / window:.1f}') if window > 0.0 else (lambda count: '0')
-        times = self.compute_times
+        count = self.compute_count
         values = [
             ('joint_states rate (Hz)', rate(self.joint_states)),
             ('body_twist rate (Hz)', rate(self.body_twists) if self.mobile else 'not used'),
@@ -163,8 +170,8 @@ class Health:
             ('last output stamp (s)', _seconds(self.last_output_stamp)),
             ('time since last output (s)', _seconds(_age(now, self.last_output))),
             ('compute time mean (ms)',
-             f'{1e3 * sum(times) / len(times):.3f}' if times else 'no updates'),
-            ('compute time max (ms)', f'{1e3 * max(times):.3f}' if times else 'no updates'),
+             f'{1e3 * self.compute_sum / count:.3f}' if count else 'no updates'),
+            ('compute time max (ms)', f'{1e3 * self.compute_max:.3f}' if count else 'no updates'),
             ('window (s)', f'{window:.3f}'),
         ]
         self._start_window(now)

@@ -16,6 +16,7 @@ from planar_kinematics.node import KinematicsNode
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
+import tracemalloc
 
 
 def values(report):
@@ -65,6 +66,22 @@ def test_steady_stream_is_ok_with_rates_counts_and_compute_time():
     v = values(health.report(end2))
     assert v['joint_states rate (Hz)'] == '10.0' and v['messages published'] == '220'
     assert v['window (s)'] == '0.500'
+
+
+def test_counting_without_reports_takes_constant_memory():
+    # diagnostics.enabled false: no report ever starts a new window. The compute times
+    # were kept in a list, one float per message for the node's lifetime (1 kHz: ~100 MB
+    # an hour).
+    health = Health(0.0)
+    stream(health, 0.0, 1.0, rate=1000.0)
+    tracemalloc.start()
+    before = tracemalloc.get_traced_memory()[0]
+    stream(health, 1.0, 20.0, rate=1000.0)
+    grown = tracemalloc.get_traced_memory()[0] - before
+    tracemalloc.stop()
+    assert grown < 20_000, grown
+    v = values(health.report(21.0))
+    assert v['compute time mean (ms)'] == '3.000' and v['compute time max (ms)'] == '4.000'
 
 
 def test_inputs_without_output_for_a_second_is_an_error_naming_the_drops():
