@@ -7,6 +7,8 @@ WARN for no joint_states, a stale input or anything dropped in the window,
 OK otherwise.  Expected counts and rates are those of the made-up streams.
 """
 
+import tracemalloc
+
 from builtin_interfaces.msg import Time
 from conftest import Probe, RELIABLE, spin_until
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
@@ -16,7 +18,6 @@ from planar_kinematics.node import KinematicsNode
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
-import tracemalloc
 
 
 def values(report):

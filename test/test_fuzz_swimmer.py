@@ -18,8 +18,8 @@ import numpy as np
 from planar_kinematics import pipeline as pl
 from planar_kinematics.parameters import build_config
 import pytest
-from test_fuzz import assert_equal_history_free, assert_finite, bad_message, GOOD_COVARIANCE
 import test_fuzz
+from test_fuzz import assert_equal_history_free, assert_finite, bad_message, GOOD_COVARIANCE
 
 URDF = ''.join([
     '<?xml version="1.0"?><robot name="swimmer">',
