@@ -22,6 +22,7 @@ from planar_kinematics.plotting import plot_swim
 from planar_kinematics.swim import describe_displacement, STEPS_PER_CYCLE, swim
 
 PROG = 'planar_kinematics_gait'
+MAX_SAMPLES = 10 ** 6   # cycles x steps: the arrays are held in memory at once
 
 
 def build_parser():
@@ -63,6 +64,10 @@ def main(argv=None):
     if args.output is not None and Path(args.output).suffix.lower() != '.png':
         parser.error(f'--output {args.output}: must end in .png')
     try:
+        if args.cycles * args.steps > MAX_SAMPLES:
+            raise ValueError(f'--cycles {args.cycles} x --steps {args.steps} exceeds '
+                             f'{MAX_SAMPLES} integration steps (all held in memory): fewer '
+                             'cycles or steps')
         config = config_from_file(args.params)
         chain = config.chain
         if not chain.mobile:
@@ -81,6 +86,9 @@ def main(argv=None):
                       title=f'{Path(args.params).name}: {described}')
     except (ValueError, OSError) as error:
         print(f'{PROG}: error: {error}', file=sys.stderr)
+        return 1
+    except MemoryError:
+        print(f'{PROG}: error: out of memory: fewer --cycles or --steps', file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         return 130

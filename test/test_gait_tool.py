@@ -143,6 +143,9 @@ def test_gait_tool_prints_displacement_and_power_and_plots(tmp_path):
     (['--params', 'missing.yaml'], 'cannot read params file'),
     (['--params', str(CONFIG / 'swimmer_viscous.yaml'), '--frequency', '0'],
      'frequency = 0: must be positive'),
+    # Was a numpy MemoryError traceback (1.46 TiB asked for).
+    (['--params', str(CONFIG / 'swimmer_viscous.yaml'), '--cycles', '100000000'],
+     'exceeds 1000000 integration steps'),
 ])
 def test_gait_tool_errors_are_one_line(args, message):
     result = _tool(*args)
