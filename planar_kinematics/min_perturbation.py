@@ -38,12 +38,13 @@ import itertools
 import math
 import os
 from pathlib import Path
+import warnings
 
 import numpy as np
 from planar_kinematics.body_frame import BodyFrame, ShapeTable
 from planar_kinematics.connection import Connection
 from scipy import sparse
-from scipy.sparse.linalg import cg, spsolve
+from scipy.sparse.linalg import cg, MatrixRankWarning, spsolve
 
 MAX_SHAPE_VARIABLES = 3
 MAX_NODES = 200_000
@@ -220,7 +221,9 @@ def load_or_compute(chain, drag, start, extent, points, log=None):
             return table
     except (OSError, ValueError, KeyError):
         pass
-    with np.errstate(all='ignore'):   # a non-finite table is refused just below
+    # A non-finite table (overflow, or scipy's singular-matrix NaNs) is refused just below.
+    with np.errstate(all='ignore'), warnings.catch_warnings():
+        warnings.simplefilter('ignore', MatrixRankWarning)
         table = compute_table(chain, drag, start, extent, points)
     if not _finite(table):
         # Nothing of it could be published (every update would be dropped): refuse the
