@@ -222,15 +222,32 @@ class Connection:
         # K is kept in units of the largest c (A does not depend on c; M is scaled back),
         # so that the adjugate's cubes cannot overflow for any valid c.
         self._scale = float(drag.coefficient.max())
-        self._a = drag.coefficient / self._scale * lengths                # (N,)
-        self._b = self._a * drag.ratio
-        self._c = self._b * lengths ** 2 / 12.0
+        with np.errstate(all='ignore'):   # overflow: refused below, in one line
+            self._a = drag.coefficient / self._scale * lengths            # (N,)
+            self._b = self._a * drag.ratio
+            self._c = self._b * lengths ** 2 / 12.0
         self._sign = chain.kernels.spatial_sign                          # (N, n)
         # Plain-Python copies for one configuration (local_connection_one).
         self._abc = list(zip(self._a.tolist(), self._b.tolist(), self._c.tolist()))
         self._joint_links = chain.joint_link.tolist()
         self._revolute = chain.kernels.revolute_list
         self._zeros = [0.0] * chain.n
+        # Finite but extreme drag or lengths (k = 1e308, L = 1e-300) make Omega_xi
+        # overflow or vanish for every shape: refuse them here, not once per message.
+        with np.errstate(all='ignore'):
+            try:
+                A, M = self.metric(np.zeros(chain.n))
+                finite = np.all(np.isfinite(A)) and np.all(np.isfinite(M)) and all(
+                    math.isfinite(a) for row in self.local_connection_one(self._zeros)
+                    for a in row)
+            except ArithmeticError:
+                finite = False
+        if not finite:
+            raise ValueError(
+                f'physics.drag_ratio {drag.ratio.tolist()}, physics.drag_coefficient '
+                f'{drag.coefficient.tolist()} and chain.link_lengths '
+                f'{chain.link_lengths.tolist()}: the local connection is not finite even at '
+                'the straight shape (the drag matrices overflow or vanish)')
 
     def _tables(self, r):
         """
