@@ -76,6 +76,7 @@ class InputTracker:
         self.complete = n == 0
         self.latest = -math.inf   # the newest accepted JointState time
         self.jumped = None        # seconds the last JointState jumped back, else None
+        self.ignored = False      # the last JointState named no chain joint
         self._saved = None
         if previous is not None:
             for name, j in self.joint_index.items():
@@ -104,6 +105,7 @@ class InputTracker:
         :param velocities: one per name, or empty
         """
         self.jumped = None
+        self.ignored = False
         if len(positions) != len(names):
             return Dropped('positions', f'{len(names)} names but {len(positions)} positions: '
                                         'name/position length mismatch')
@@ -115,6 +117,9 @@ class InputTracker:
         chain_joints = [(self.joint_index[name], k) for k, name in enumerate(names)
                         if name in self.joint_index]
         if not chain_joints:
+            # Another driver's joints: nothing of the chain changed, and its stamp
+            # (unchecked) must not become the time of an update or of the odometry.
+            self.ignored = True
             return None
         reason = bad_stamp(t)
         if reason is not None:

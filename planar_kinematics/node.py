@@ -27,8 +27,8 @@ from planar_kinematics.inputs import TIME_JUMP_TOLERANCE
 from planar_kinematics.parameters import (applies, build_config, check_arguments,
                                           no_section_message, NODE_NAME, parameter_type,
                                           PARAMETERS, ros_arguments, TOPIC, unknown_parameters)
-from planar_kinematics.pipeline import (DROPPED, frame_ids, NON_FINITE, OUTSIDE_GRID, Pipeline,
-                                        PUBLISHED, STALE, STALE_JOINTS, WAITING)
+from planar_kinematics.pipeline import (DROPPED, frame_ids, IGNORED, NON_FINITE, OUTSIDE_GRID,
+                                        Pipeline, PUBLISHED, STALE, STALE_JOINTS, WAITING)
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy
 from rclpy.clock import Clock, ClockChange, ClockType, JumpThreshold
@@ -606,7 +606,7 @@ def _typed(parameters):
 
 def _not_published(update):
     """Return None for a published update, else its kind for the diagnostics' counts."""
-    if update.outcome == PUBLISHED:
+    if update.outcome in (PUBLISHED, IGNORED):   # another driver's joints are not a drop
         return None
     if update.outcome == DROPPED:
         return f'joint_states/{getattr(update.reason, "kind", "invalid")}'

@@ -39,6 +39,7 @@ SKIPPED = 'skipped'         # the odometry skipped the stamp: no re-expressed tw
 NON_FINITE = 'non_finite'   # the kinematics gave inf or nan
 STALE_JOINTS = 'stale_joints'   # some chain joint older than joint_states.timeout
 OUTSIDE_GRID = 'outside_grid'   # a min_perturbation frame's shape off its grid
+IGNORED = 'ignored'         # the JointState names no chain joint: nothing to update
 
 Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'poses',
                                'covariances', 'connection', 'power'],
@@ -204,6 +205,8 @@ class Pipeline:
         reason = inputs.joint_state(t, names, positions, velocities)
         if reason is not None:
             return Update(DROPPED, reason, *_NOTHING)
+        if inputs.ignored:
+            return Update(IGNORED, 'names no chain joint', *_NOTHING)
         odometry = self._odometry_state()
         if inputs.jumped is not None:
             self.jumped = inputs.jumped

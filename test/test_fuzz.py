@@ -163,7 +163,7 @@ def test_random_streams_never_raise_never_publish_non_finite():
                     expected = fresh.joint_state(t, JOINTS, r, r_dot)
                     assert_equal_history_free(update, expected, representation)
                 assert update.outcome in (pl.PUBLISHED, pl.DROPPED, pl.WAITING, pl.STALE,
-                                          pl.STALE_JOINTS, pl.SKIPPED, pl.NON_FINITE)
+                                          pl.STALE_JOINTS, pl.SKIPPED, pl.NON_FINITE, pl.IGNORED)
                 if update.outcome == pl.PUBLISHED:
                     assert_finite(tuple(update))
                     assert pl.non_finite(update) is None

@@ -71,11 +71,6 @@ def stream(draw):
             last, next_good = next_good, next_good + draw(st.floats(0.01, 0.4))
         else:
             event = draw(bad_message(last, next_good))
-            if event[0] == 'joints' and not set(event[2]) & set(JOINTS):
-                # Naming no chain joint, it is not yet checked (see the xfail test below):
-                # kept out of the future here so that the rest is still explored.
-                event = (event[0], min(event[1], last), *event[2:]) \
-                    if event[1] == event[1] else event
             events.append(event)
     return events
 
@@ -126,20 +121,18 @@ def test_hostile_streams_through_the_newer_outputs(name, monkeypatch):
     assert published[0] > 60
 
 
-@pytest.mark.xfail(strict=True, reason='inputs.py: a JointState naming no chain joint is '
-                   'accepted without its stamp checked or counted as the newest, and the '
-                   'pipeline publishes (and integrates odometry) at its stamp')
 @pytest.mark.parametrize('names', [[], ['gripper']])
 @pytest.mark.parametrize('name', ['connection', 'connection_world_aligned'])
 def test_a_far_future_joint_state_naming_no_chain_joint_costs_at_most_one_reset(name, names):
     # Issue 9.6: one bad far-future stamp followed by normal ones costs at most the one
-    # reset.  Here the odometry integrated up to 1e9 s and then skipped every later stamp
-    # as "before the last integrated one": /odom and odom -> beta stopped for good (and
-    # with world_aligned every output), with no time-jump warning.
+    # reset.  A JointState naming no chain joint (another driver's) used to be published
+    # at its stamp: the odometry integrated up to 1e9 s and then skipped every later stamp
+    # as "before the last integrated one", so /odom and odom -> beta stopped for good.
     pipeline = pl.Pipeline(build_config(CONFIGS[name]))
     for t in (101.75, 102.0):
         pipeline.joint_state(t, JOINTS, [0.1, 0.2], [0.3, 0.4])
-    pipeline.joint_state(1e9, names, [0.0] * len(names), [])
+    ignored = pipeline.joint_state(1e9, names, [0.0] * len(names), [])
+    assert ignored.outcome == pl.IGNORED and ignored.links is None
     pipeline.joint_state(102.25, JOINTS, [0.1, 0.2], [0.3, 0.4])
     after = pipeline.joint_state(102.5, JOINTS, [0.1, 0.2], [0.3, 0.4])
     assert after.outcome == pl.PUBLISHED and after.world.pose is not None
