@@ -21,6 +21,7 @@ from planar_kinematics import urdf
 from planar_kinematics.body_frame import BodyFrame, MIN_PERTURBATION
 from planar_kinematics.chain import Chain, POINTS
 from planar_kinematics.connection import Connection, Drag, MODELS
+from planar_kinematics.inputs import MAX_MAGNITUDE
 from planar_kinematics.min_perturbation import min_perturbation_frame
 from planar_kinematics.world import REPRESENTATIONS
 import yaml
@@ -309,7 +310,18 @@ def _number_list(values, name, required=False):
         return None
     if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
         raise ValueError(f'{name} = {value!r}: expected a list of numbers')
+    for k, v in enumerate(value):
+        _check_magnitude(f'{name}[{k}]', v)
     return [float(v) for v in value]
+
+
+def _check_magnitude(name, value):
+    # As for inputs: a finite but huge value (1e308) only overflows later, in every update.
+    if not math.isfinite(value):
+        raise ValueError(f'{name} = {value}: must be finite')
+    if abs(value) > MAX_MAGNITUDE:
+        raise ValueError(f'{name} = {value:g}: beyond +-{MAX_MAGNITUDE:g}, no chain has such '
+                         'a value (products of it overflow)')
 
 
 def _topic_tokens(name, names):
@@ -326,8 +338,7 @@ def _number(values, name):
     value = values.get(name)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ValueError(f'{name} = {value!r}: expected a number')
-    if not math.isfinite(value):
-        raise ValueError(f'{name} = {value}: must be finite')
+    _check_magnitude(name, value)
     return float(value)
 
 

@@ -163,6 +163,13 @@ class Pipeline:
                 return Dropped('covariance', f'negative variance in the twist covariance '
                                              f'(x, y, yaw) diagonal {np.diag(sigma).tolist()}; '
                                              'the previous twist stays in use')
+            # A covariance is symmetric positive semi-definite (up to rounding).
+            scale = float(np.abs(sigma).max())
+            if not np.allclose(sigma, sigma.T, rtol=0.0, atol=1e-9 * scale) or (
+                    scale > 0.0 and np.linalg.eigvalsh(sigma).min() < -1e-9 * scale):
+                return Dropped('covariance', 'the twist covariance (x, y, yaw) block '
+                                             f'{sigma.tolist()} is not symmetric positive '
+                                             'semi-definite; the previous twist stays in use')
         reason = self.inputs.body_twist(t, xi)
         if reason is None and sigma is not None:
             self.sigma_xi = sigma

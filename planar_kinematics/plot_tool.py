@@ -9,6 +9,7 @@ are drawn)::
 """
 
 import argparse
+import math
 from pathlib import Path
 import sys
 
@@ -53,8 +54,8 @@ def main(argv=None):
         parser.error(f'--snapshots {args.snapshots}: must be at least 1')
     for option in ('period', 'span'):
         value = getattr(args, option)
-        if value is not None and not value > 0.0:
-            parser.error(f'--{option} {value}: must be positive (seconds)')
+        if value is not None and not 0.0 < value < math.inf:
+            parser.error(f'--{option} {value}: must be positive and finite (seconds)')
     if Path(args.output).suffix.lower() != '.png':
         parser.error(f'--output {args.output}: must end in .png')
     try:

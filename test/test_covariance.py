@@ -181,6 +181,11 @@ def test_pipeline_drops_bad_covariances_and_non_finite_results_whole():
     assert pipeline.body_twist(1.0, [0.1, 0, 0], bad).kind == 'covariance'
     assert pipeline.body_twist(1.0, [0.1, 0, 0], [0.0] * 35).kind == 'covariance'
     assert pipeline.body_twist(1.0, [0.1, 0, 0], _full(-np.eye(3))).kind == 'covariance'
+    # Not symmetric, and symmetric with a positive diagonal but an eigenvalue -1.
+    assert pipeline.body_twist(1.0, [0.1, 0, 0], _full(np.triu(np.ones((3, 3))))).kind == \
+        'covariance'
+    assert pipeline.body_twist(1.0, [0.1, 0, 0], _full(
+        np.array([[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 1.0]]))).kind == 'covariance'
     assert pipeline.inputs.xi is None   # none of them was taken
     # Finite, but M Sigma M^T overflows.
     assert pipeline.body_twist(1.0, [0.1, 0, 0], _full(1e308 * np.ones((3, 3)))) is None

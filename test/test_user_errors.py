@@ -649,3 +649,18 @@ def test_thorough_profile_has_more_examples_a_fresh_seed_and_a_reproducer(tmp_pa
     for result in (thorough1, thorough2):
         assert result.returncode == 1, result.stdout + result.stderr
         assert '@reproduce_failure' in result.stdout, result.stdout
+
+
+@pytest.mark.parametrize('name, value', [
+    ('body_frame.offset', [1e308, 0.0, 0.0]),
+    ('chain.link_lengths', [1.0, 1e200, 1.0]),
+    ('joint_states.velocity_variance', [1e300]),
+    ('odometry.pose_covariance_diagonal', [0.0, 0.0, 0.0, 0.0, 0.0, 1e308]),
+    ('twist.timeout', 1e150),
+])
+def test_finite_but_huge_parameter_values_are_refused_naming_them(name, value):
+    # Accepted before, they made every update overflow and be dropped (or the plot
+    # tool end on NaN axis limits); refused like the inputs beyond 1e100.
+    params = dict(THREE, **{name: value})
+    with pytest.raises(ValueError, match=re.escape(name) + r'(\[\d\])? = .*beyond'):
+        build_config(params)
