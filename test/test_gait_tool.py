@@ -157,8 +157,9 @@ def test_gait_tool_errors_are_one_line(args, message):
     # Finite but huge: the power overflowed to inf, the heading to 1e99 rad (printed).
     (['--amplitude', '1e200'], {}, 'the gait is not finite'),
     (['--gait', 'ellipse', '--axes', '1e160', '1'], {}, 'the gait is not finite'),
-    # A 1e308 m offset: matplotlib raised OverflowError with a traceback while plotting.
-    ([], {'offset': [1e308, 0.0, 1e308]}, 'the body velocity is not finite'),
+    # A 1e308 m offset: matplotlib raised OverflowError with a traceback while plotting;
+    # now the parameters refuse it (beyond 1e100).
+    ([], {'offset': [1e308, 0.0, 1e308]}, 'body_frame.offset[0] = 1e+308: beyond'),
     # The period overflows: times are inf.
     (['--frequency', '1e-308', '--cycles', '2'], {}, 'the gait is not finite'),
 ])

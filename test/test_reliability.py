@@ -12,7 +12,7 @@ import math
 
 from conftest import expected_fd, model
 import numpy as np
-from planar_kinematics import pipeline as pl, world
+from planar_kinematics import parameters, pipeline as pl, world
 from planar_kinematics.parameters import build_config
 import pytest
 
@@ -144,8 +144,10 @@ def test_odometry_interval_that_overflows_is_skipped_and_integration_restarts():
     np.testing.assert_allclose(odometry.pose, [2.0 ** 1000, 0.0, 0.0], rtol=1e-12)
 
 
-def test_non_finite_result_rolls_back_inputs_and_odometry():
-    # Links of 1e300 m: finite inputs, but the link velocities overflow.
+def test_non_finite_result_rolls_back_inputs_and_odometry(monkeypatch):
+    # Links of 1e300 m: finite inputs, but the link velocities overflow.  The parameters
+    # refuse such lengths (beyond 1e100); lift that bound to reach the pipeline's check.
+    monkeypatch.setattr(parameters, 'MAX_MAGNITUDE', math.inf)
     params = dict(THREE, **{'chain.link_lengths': [1e300, 1e300, 1e300],
                             'odometry.enabled': True, 'body_frame.type': 'link',
                             'body_frame.link': 'link2'})
