@@ -384,34 +384,32 @@ def _sum(terms):
 
 class ShapeTable:
     """
-    A pose E(r) tabulated with its gradient on a regular grid over the shape space.
+    A pose E(r) tabulated on a regular grid over the shape space.
 
     The grid spans [-range, range] in each of the m shape variables with
-    ``points`` nodes per axis; between nodes E and dE/dr are interpolated
-    multilinearly (each from its own nodal values, so dE/dr is continuous).
+    ``points`` nodes per axis; between nodes E is interpolated multilinearly
+    (the Q1 finite element that min_perturbation solves for) and dE/dr is that
+    interpolant's own derivative, so the published xi_beta is exactly the rate of
+    the published beta (within a cell; the derivative jumps across cell faces).
     What E is, and how it is computed, is not this module's business: a
     min_perturbation frame's table comes from planar_kinematics.min_perturbation.
     """
 
-    def __init__(self, extent, values, gradients):
+    def __init__(self, extent, values):
         """
         Hold a table.
 
         :param extent: the grid's half-width (range) in every shape variable
         :param values: E at the nodes ``(points,) * m + (3,)``
-        :param gradients: dE/dr at the nodes ``(points,) * m + (3, m)``
         """
         values = np.asarray(values, dtype=float)
-        gradients = np.asarray(gradients, dtype=float)
-        self.m = gradients.shape[-1]
+        self.m = values.ndim - 1
         self.points = values.shape[0]
         self.extent = float(extent)
         self.spacing = 2.0 * self.extent / (self.points - 1)
-        self.values, self.gradients = values, gradients
-        # Plain-Python copies for evaluate_one(): per node, E then dE row-major.
-        flat = np.concatenate([values.reshape(-1, 3), gradients.reshape(-1, 3 * self.m)],
-                              axis=1)
-        self._flat = flat.tolist()
+        self.values = values
+        # Plain-Python copy for evaluate_one(): E per node, nodes row-major.
+        self._flat = values.reshape(-1, 3).tolist()
         self._strides = [self.points ** (self.m - 1 - d) for d in range(self.m)]
         self._corners = [tuple((c >> (self.m - 1 - d)) & 1 for d in range(self.m))
                          for c in range(2 ** self.m)]
@@ -436,10 +434,14 @@ class ShapeTable:
         dE = np.zeros(r.shape[:-1] + (3, self.m))
         for corner in self._corners:
             index = tuple(cell[..., d] + corner[d] for d in range(self.m))
-            weight = np.prod([f[..., d] if corner[d] else 1.0 - f[..., d]
-                              for d in range(self.m)], axis=0)
-            E += weight[..., None] * self.values[index]
-            dE += weight[..., None, None] * self.gradients[index]
+            # The corner's weight prod_d w_d, and its derivative in r_k (w_k -> +-1/h).
+            w = [f[..., d] if corner[d] else 1.0 - f[..., d] for d in range(self.m)]
+            node = self.values[index]
+            E += np.prod(w, axis=0)[..., None] * node
+            for k in range(self.m):
+                slope = (1.0 if corner[k] else -1.0) / self.spacing
+                others = np.prod([w[d] for d in range(self.m) if d != k] or [1.0], axis=0)
+                dE[..., k] += (slope * others)[..., None] * node
         E[~inside] = np.nan
         dE[~inside] = np.nan
         return E, dE
@@ -453,22 +455,28 @@ class ShapeTable:
         if not self.contains(r):
             raise ValueError(f'shape {list(r)} is outside the min_perturbation grid '
                              f'(+-{self.extent} in every shape variable)')
+        m = self.m
         cells, fractions = [], []
         for q in r:
             t = (q + self.extent) / self.spacing
             k = min(max(int(math.floor(t)), 0), self.points - 2)
             cells.append(k)
             fractions.append(min(max(t - k, 0.0), 1.0))
-        total = [0.0] * (3 + 3 * self.m)
+        E = [0.0, 0.0, 0.0]
+        dE = [[0.0] * m for _ in range(3)]
         for corner in self._corners:
-            weight, node = 1.0, 0
-            for d, c in enumerate(corner):
-                weight *= fractions[d] if c else 1.0 - fractions[d]
-                node += (cells[d] + c) * self._strides[d]
-            if weight:
-                total = [a + weight * b for a, b in zip(total, self._flat[node])]
-        m = self.m
-        return total[:3], [total[3 + m * k:3 + m * (k + 1)] for k in range(3)]
+            w = [fractions[d] if c else 1.0 - fractions[d] for d, c in enumerate(corner)]
+            node = self._flat[sum((cells[d] + c) * self._strides[d]
+                                  for d, c in enumerate(corner))]
+            weight = math.prod(w)
+            for a in range(3):
+                E[a] += weight * node[a]
+            for k in range(m):
+                slope = (1.0 if corner[k] else -1.0) / self.spacing
+                others = math.prod(w[d] for d in range(m) if d != k)
+                for a in range(3):
+                    dE[a][k] += slope * others * node[a]
+        return E, dE
 
 
 def _base_from_beta(beta, xi_beta):

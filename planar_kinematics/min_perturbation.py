@@ -23,7 +23,7 @@ written for the stored convention):
 Both are linear least-squares problems over the nodal values; their normal
 equations are the Galerkin systems, solved with ``scipy.sparse.linalg.spsolve``
 (2-D grids) or its conjugate gradients (3-D grids).
-The table (E and its gradient at the nodes) is handed to
+The table (E at the nodes, interpolated multilinearly: the Q1 solution) is handed to
 :class:`~planar_kinematics.body_frame.BodyFrame` as data and cached to a file
 keyed by the chain, drag ratio and grid (:func:`cache_directory`).
 
@@ -48,7 +48,7 @@ from scipy.sparse.linalg import cg, MatrixRankWarning, spsolve
 
 MAX_SHAPE_VARIABLES = 3
 MAX_NODES = 200_000
-CACHE_VERSION = 1
+CACHE_VERSION = 2   # 2: the table holds E only (dE/dr is its interpolant's derivative)
 # Direct solves up to this many unknowns (2-D grids); beyond (3-D grids, whose
 # sparse factors fill in badly) Jacobi-preconditioned conjugate gradients.
 DIRECT_MAX_UNKNOWNS = 20_000
@@ -146,8 +146,7 @@ def solve_theta(grid, A_theta):
 
 
 def _value_at_origin(grid, e):
-    table = ShapeTable(grid.extent, np.repeat(e.reshape(grid.shape)[..., None], 3, axis=-1),
-                       np.zeros(grid.shape + (3, grid.m)))
+    table = ShapeTable(grid.extent, np.repeat(e.reshape(grid.shape)[..., None], 3, axis=-1))
     return table.evaluate(np.zeros(grid.m))[0][0]
 
 
@@ -189,12 +188,7 @@ def compute_table(chain, drag, start, extent, points):
     e_theta = solve_theta(grid, A[:, 2, :])
     e_x, e_y = solve_translation(grid, A[:, 0, :], A[:, 1, :], A[:, 2, :])
     values = np.stack([e_x, e_y, e_theta], axis=-1).reshape(grid.shape + (3,))
-    if grid.m == 1:
-        gradients = np.gradient(values, grid.spacing, axis=0)[..., None]
-    else:
-        gradients = np.stack(np.gradient(values, grid.spacing, axis=tuple(range(grid.m))),
-                             axis=-1)
-    return ShapeTable(extent, values, gradients)
+    return ShapeTable(extent, values)
 
 
 def cache_key(chain, drag, start, extent, points):
@@ -216,7 +210,7 @@ def load_or_compute(chain, drag, start, extent, points, log=None):
     path = cache_directory() / f'min_perturbation_{key}.npz'
     try:
         with np.load(path) as data:
-            table = ShapeTable(float(data['extent']), data['values'], data['gradients'])
+            table = ShapeTable(float(data['extent']), data['values'])
         if table.m == chain.n and table.points == points and _finite(table):
             return table
     except (OSError, ValueError, KeyError):
@@ -235,7 +229,7 @@ def load_or_compute(chain, drag, start, extent, points, log=None):
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         temporary = path.with_suffix(f'.{os.getpid()}.tmp.npz')
-        np.savez(temporary, extent=extent, values=table.values, gradients=table.gradients)
+        np.savez(temporary, extent=extent, values=table.values)
         os.replace(temporary, path)
     except OSError as error:
         if log is not None:
@@ -244,8 +238,8 @@ def load_or_compute(chain, drag, start, extent, points, log=None):
 
 
 def _finite(table):
-    """Return True when every value and gradient of a table is finite."""
-    return bool(np.all(np.isfinite(table.values)) and np.all(np.isfinite(table.gradients)))
+    """Return True when every value of a table is finite."""
+    return bool(np.all(np.isfinite(table.values)))
 
 
 def validate(chain, start, extent, points):

@@ -104,9 +104,12 @@ def test_min_perturbation_converges_as_the_grid_is_refined():
     changes = [np.max(np.abs(b - a)) for a, b in zip(E, E[1:])]
     assert changes[2] < 0.5 * changes[1] < 0.25 * changes[0]
     assert changes[2] < 1e-3
-    # The minimised norm settles (to the interpolation error of the tabulated gradient).
-    assert abs(norms[3] - norms[2]) < 2e-3 * norms[3]
-    assert abs(norms[1] - norms[0]) > 1e-3 * norms[3]
+    # The minimised norm decreases as the (nested) Q1 spaces grow and settles at second
+    # order: each halving of h shrinks its change about 4 times.
+    steps = np.diff(norms)
+    assert np.all(steps < 0.0), norms
+    assert abs(steps[2]) < 0.35 * abs(steps[1]) < 0.35 ** 2 * abs(steps[0]), steps
+    assert abs(steps[0]) > 1e-3 * norms[3]
     np.testing.assert_allclose(E[-1][0, 2], 0.0, atol=1e-12)        # E_theta(0) = 0
 
 
@@ -122,12 +125,13 @@ def test_tabulated_frame_velocities_agree_across_paths_and_with_finite_differenc
         np.testing.assert_allclose(frame.xi_b_from_xi_beta(r, r_dot, xi_one), xi_b, atol=1e-12)
         _, xi_back = frame.update(r.tolist(), r_dot.tolist(), list(xi_one), 'body', points=())
         np.testing.assert_allclose(xi_back, xi_one, atol=1e-12)
-        # d beta / d r against central differences of the interpolated beta: equal up to
-        # the interpolation of the gradient (O(h) with h = 0.05).
-        eps = 1e-6
+        # d beta / d r is the derivative of the interpolated beta that TF publishes (was
+        # an interpolated gradient table, 2 % of |d beta / d r| off): central differences
+        # inside the cell agree to their own error.
+        eps = 1e-7
         fd = np.stack([(frame.beta(r + eps * e) - frame.beta(r - eps * e)) / (2 * eps)
                        for e in np.eye(2)], axis=-1)
-        np.testing.assert_allclose(frame.d_beta_d_r(r), fd, atol=0.02)
+        np.testing.assert_allclose(frame.d_beta_d_r(r), fd, atol=1e-7)
 
 
 def test_shapes_outside_the_grid():
@@ -184,13 +188,14 @@ def test_min_perturbation_description_is_checked(chain, start, extent, points, m
 
 
 def test_shape_table_interpolates_multilinear_data_exactly():
-    # E linear in r is reproduced exactly between nodes, and so is its gradient.
+    # E linear in r is reproduced exactly between nodes, and so is its gradient (the
+    # interpolant's derivative; no gradient is tabulated).
     extent, points = 0.7, 5
     axis = np.linspace(-extent, extent, points)
     R = np.stack(np.meshgrid(axis, axis, axis, indexing='ij'), axis=-1)
     W = np.array([[0.2, -0.1, 0.3], [0.5, 0.0, -0.4], [0.1, 0.2, 0.3]])
     values = R @ W.T
-    table = ShapeTable(extent, values, np.broadcast_to(W, values.shape + (3,)))
+    table = ShapeTable(extent, values)
     r = np.array([0.13, -0.61, 0.42])
     E, dE = table.evaluate(r)
     np.testing.assert_allclose(E, W @ r, atol=1e-14)
@@ -229,6 +234,6 @@ def test_a_non_finite_cached_table_is_recomputed(cache):
     (path,) = cache.glob('min_perturbation_*.npz')
     values = frame.table.values.copy()
     values[3, 4, 1] = np.nan
-    np.savez(path, extent=0.5, values=values, gradients=frame.table.gradients)
+    np.savez(path, extent=0.5, values=values)
     again = mp.min_perturbation_frame(SWIMMER, DRAG, extent=0.5, points=9)
     np.testing.assert_array_equal(again.table.values, frame.table.values)
