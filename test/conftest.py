@@ -508,6 +508,28 @@ def ros_context():
         rclpy.try_shutdown(context=context)
 
 
+def harness_fixture(harness_class):
+    """
+    Return a ``harness`` fixture: a factory of ``harness_class(ros_context, params)``.
+
+    Every harness it made is destroyed in teardown.
+    """
+    @pytest.fixture
+    def harness(ros_context):
+        made = []
+
+        def make(params):
+            made.append(harness_class(ros_context, params))
+            return made[-1]
+
+        try:
+            yield make
+        finally:
+            for h in made:
+                h.destroy()
+    return harness
+
+
 # -- hypothesis profiles -------------------------------------------------------------
 
 # fast (default): 50 fixed examples, the same on every run.  thorough: many more

@@ -10,7 +10,7 @@ OK otherwise.  Expected counts and rates are those of the made-up streams.
 import tracemalloc
 
 from builtin_interfaces.msg import Time
-from conftest import Probe, RELIABLE, spin_until
+from conftest import harness_fixture, Probe, RELIABLE, spin_until
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from planar_kinematics import messages
 from planar_kinematics.diagnostics import ERROR, Health, OK, WARN
@@ -196,20 +196,7 @@ class Harness:
         self.node.destroy_node()
 
 
-@pytest.fixture
-def harness(ros_context):
-    """Return a factory of :class:`Harness`; destroy them in teardown."""
-    made = []
-
-    def make(params):
-        made.append(Harness(ros_context, params))
-        return made[-1]
-
-    try:
-        yield make
-    finally:
-        for h in made:
-            h.destroy()
+harness = harness_fixture(Harness)
 
 
 @pytest.mark.ros

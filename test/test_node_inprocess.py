@@ -13,8 +13,8 @@ unless a test is about zero stamps.
 
 import math
 
-from conftest import (check_outputs, expected_core, model, Probe, spin_for, spin_until,
-                      stamp_msg)
+from conftest import (check_outputs, expected_core, harness_fixture, model, Probe, spin_for,
+                      spin_until, stamp_msg)
 import numpy as np
 from planar_kinematics.node import KinematicsNode
 import pytest
@@ -184,21 +184,7 @@ class Harness:
             assert all(math.isfinite(v) for v in values), msg
 
 
-@pytest.fixture
-def harness(ros_context):
-    """Return a factory of :class:`Harness`; destroy them all in teardown."""
-    made = []
-
-    def make(params):
-        h = Harness(ros_context, params)
-        made.append(h)
-        return h
-
-    try:
-        yield make
-    finally:
-        for h in made:
-            h.destroy()
+harness = harness_fixture(Harness)
 
 
 def random_state(rng, m):

@@ -14,8 +14,8 @@ differences of world poses (test_world), never from planar_kinematics.world.
 
 import math
 
-from conftest import (check_outputs, expected_fd, model, Probe, RELIABLE, spin_for,
-                      spin_until, stamp_seconds)
+from conftest import (check_outputs, expected_fd, harness_fixture, model, Probe, RELIABLE,
+                      spin_for, spin_until, stamp_seconds)
 from geometry_msgs.msg import PoseArray
 from nav_msgs.msg import Odometry
 import numpy as np
@@ -147,21 +147,7 @@ class Harness:
             self.probe.node.destroy_client(client)
 
 
-@pytest.fixture
-def harness(ros_context):
-    """Return a factory of :class:`Harness`; destroy them all in teardown."""
-    made = []
-
-    def make(params):
-        h = Harness(ros_context, params)
-        made.append(h)
-        return h
-
-    try:
-        yield make
-    finally:
-        for h in made:
-            h.destroy()
+harness = harness_fixture(Harness)
 
 
 def circle(xi, t):

@@ -13,7 +13,7 @@ frame does not, and every transform carries the stamp of the twists.
 import math
 import time
 
-from conftest import Probe, spin_for, spin_until, write_params
+from conftest import harness_fixture, Probe, spin_for, spin_until, write_params
 from geometry_msgs.msg import PoseArray, TwistStamped
 import numpy as np
 from planar_kinematics import messages
@@ -218,20 +218,7 @@ class Harness:
         self.node.destroy_node()
 
 
-@pytest.fixture
-def harness(ros_context):
-    """Return a factory of :class:`Harness`; destroy them in teardown."""
-    made = []
-
-    def make(params):
-        made.append(Harness(ros_context, params))
-        return made[-1]
-
-    try:
-        yield make
-    finally:
-        for h in made:
-            h.destroy()
+harness = harness_fixture(Harness)
 
 
 def publishers_of_tf(h):
