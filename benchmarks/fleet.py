@@ -37,7 +37,8 @@ from planar_kinematics.parameters import config_from_file  # noqa: E402
 import rclpy  # noqa: E402
 from rclpy.experimental import EventsExecutor  # noqa: E402
 from rclpy.qos import qos_profile_sensor_data  # noqa: E402
-from ros_driver import cpu_seconds, snake_params, subject_command, use_loopback  # noqa: E402
+from ros_driver import (cpu_seconds, drive, snake_params, subject_command,  # noqa: E402
+                        use_loopback)
 from sensor_msgs.msg import JointState  # noqa: E402
 
 WARMUP = 2.0
@@ -174,7 +175,6 @@ def run_fleet(K, rate, duration, warmup, directory, miswire=False):
                     log.seek(0)
                     raise RuntimeError(f'a node did not come up:\n{log.read().decode()}')
             executor.spin_once(timeout_sec=0.1)
-        period = 1.0 / rate
         for phase, length in (('warmup', warmup), ('measure', duration)):
             if phase == 'measure':
                 for robot in driver.robots:
@@ -182,16 +182,7 @@ def run_fleet(K, rate, duration, warmup, directory, miswire=False):
                     robot.answers.clear()
                     robot.outputs = 0
                 cpu_0 = [cpu_seconds(p.pid) for p in processes]
-            start = time.perf_counter()
-            next_send = start
-            while time.perf_counter() - start < length:
-                now = time.perf_counter()
-                if now >= next_send:
-                    driver.send()
-                    next_send += period
-                    if now - next_send > 0.1:   # fell far behind: do not burst
-                        next_send = now + period
-                executor.spin_once(timeout_sec=max(0.0, next_send - time.perf_counter()))
+            drive(executor, driver.send, rate, length)
         cpu_1 = [cpu_seconds(p.pid) for p in processes]
         drain = time.perf_counter() + 0.5
         while time.perf_counter() < drain:

@@ -57,6 +57,21 @@ def snake_params(N, directory, input_depth=None, tag=''):
     return path
 
 
+def drive(executor, send, rate, length):
+    """Call send() at rate Hz for length seconds, spinning executor in between (no bursts)."""
+    period = 1.0 / rate
+    start = time.perf_counter()
+    next_send = start
+    while time.perf_counter() - start < length:
+        now = time.perf_counter()
+        if now >= next_send:
+            send()
+            next_send += period
+            if now - next_send > 0.1:   # fell far behind: do not burst
+                next_send = now + period
+        executor.spin_once(timeout_sec=max(0.0, next_send - time.perf_counter()))
+
+
 def cpu_seconds(pid):
     """Return user + system CPU seconds of a process (/proc/<pid>/stat)."""
     with open(f'/proc/{pid}/stat') as stream:
@@ -168,7 +183,6 @@ def measure(subject, params_file, rate, duration, warmup=2.0, domain_id=None):
                 log.seek(0)
                 raise RuntimeError(f'{subject} did not come up:\n{log.read().decode()}')
             executor.spin_once(timeout_sec=0.1)
-        period = 1.0 / rate
         phases = {'warmup': warmup, 'measure': duration}
         figures = {}
         for phase, length in phases.items():
@@ -176,16 +190,7 @@ def measure(subject, params_file, rate, duration, warmup=2.0, domain_id=None):
                 driver.sent.clear()
                 driver.answer_times.clear()
                 cpu_0, rss_0, t_0 = cpu_seconds(process.pid), rss_mib(process.pid), time.time()
-            start = time.perf_counter()
-            next_send = start
-            while time.perf_counter() - start < length:
-                now = time.perf_counter()
-                if now >= next_send:
-                    driver.send()
-                    next_send += period
-                    if now - next_send > 0.1:   # fell far behind: do not burst
-                        next_send = now + period
-                executor.spin_once(timeout_sec=max(0.0, next_send - time.perf_counter()))
+            drive(executor, driver.send, rate, length)
         cpu_1, rss_1 = cpu_seconds(process.pid), rss_mib(process.pid)
         elapsed = time.time() - t_0
         drain = time.perf_counter() + 0.5
