@@ -81,14 +81,14 @@ def bad_message(draw, last, next_good):
 
 
 @st.composite
-def stream(draw):
-    """Return a list of events: bad messages and ('good', t, r, r_dot, xi)."""
+def stream(draw, joints=4, events_between=(40, 80)):
+    """Return a list of events: bad messages and ('good', t, r, r_dot, xi) of ``joints``."""
     events, last = [], 100.0
     next_good = last + draw(st.floats(0.01, 0.4))
-    for _ in range(draw(st.integers(40, 80))):
+    for _ in range(draw(st.integers(*events_between))):
         if draw(st.integers(0, 2)) == 0:
-            r = draw(st.lists(MODERATE, min_size=4, max_size=4))
-            r_dot = draw(st.lists(MODERATE, min_size=4, max_size=4))
+            r = draw(st.lists(MODERATE, min_size=joints, max_size=joints))
+            r_dot = draw(st.lists(MODERATE, min_size=joints, max_size=joints))
             xi = (draw(MODERATE), draw(MODERATE), draw(MODERATE))
             events.append(('good', next_good, r, r_dot, xi))
             last, next_good = next_good, next_good + draw(st.floats(0.01, 0.4))

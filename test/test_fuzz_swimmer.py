@@ -13,13 +13,13 @@ update, every good message answered and equal, in its history-free fields, to a
 fresh pipeline fed only that message's state.
 """
 
-from hypothesis import given, HealthCheck, settings, strategies as st
+from hypothesis import given, HealthCheck, settings
 import numpy as np
 from planar_kinematics import pipeline as pl
 from planar_kinematics.parameters import build_config
 import pytest
 import test_fuzz
-from test_fuzz import assert_equal_history_free, assert_finite, bad_message, GOOD_COVARIANCE
+from test_fuzz import assert_equal_history_free, assert_finite, GOOD_COVARIANCE
 
 URDF = ''.join([
     '<?xml version="1.0"?><robot name="swimmer">',
@@ -55,24 +55,6 @@ CONFIGS = {
            'twist.covariance': True, 'joint_states.velocity_variance': [0.01, 0.3],
            'odometry.pose_covariance_diagonal': [0.1] * 6}),
 }
-MODERATE = st.floats(-1.5, 1.5)
-
-
-@st.composite
-def stream(draw):
-    """Return bad messages (of test_fuzz's strategy) and ('good', t, r, r_dot, xi) events."""
-    events, last = [], 100.0
-    next_good = last + draw(st.floats(0.01, 0.4))
-    for _ in range(draw(st.integers(10, 40))):
-        if draw(st.integers(0, 2)) == 0:
-            events.append(('good', next_good, [draw(MODERATE), draw(MODERATE)],
-                           [draw(MODERATE), draw(MODERATE)],
-                           (draw(MODERATE), draw(MODERATE), draw(MODERATE))))
-            last, next_good = next_good, next_good + draw(st.floats(0.01, 0.4))
-        else:
-            event = draw(bad_message(last, next_good))
-            events.append(event)
-    return events
 
 
 @pytest.fixture(autouse=True)
@@ -90,7 +72,7 @@ def test_hostile_streams_through_the_newer_outputs(name, monkeypatch):
     @settings(max_examples=60, deadline=None, print_blob=True,
               suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
                                      HealthCheck.large_base_example])
-    @given(stream())
+    @given(test_fuzz.stream(joints=2, events_between=(10, 40)))
     def run(events):
         p = pl.Pipeline(config)
         for event in events:
