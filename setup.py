@@ -8,7 +8,7 @@ package_name = 'planar_kinematics'
 setup(
     name=package_name,
     version='0.1.0',
-    packages=find_packages(exclude=['test', 'benchmarks']),
+    packages=find_packages(exclude=['test', 'test.*', 'benchmarks', 'benchmarks.*']),
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
@@ -29,11 +29,11 @@ setup(
     extras_require={'test': ['pytest']},
     entry_points={
         'console_scripts': [
-            'kinematics_node = planar_kinematics.node:main',
-            'gait_driver = planar_kinematics.gait_driver:main',
-            'planar_kinematics_bag = planar_kinematics.bag_tool:main',
-            'planar_kinematics_plot = planar_kinematics.plot_tool:main',
-            'planar_kinematics_gait = planar_kinematics.gait_tool:main',
+            'kinematics_node = planar_kinematics.ros.node:main',
+            'gait_driver = planar_kinematics.ros.gait_driver:main',
+            'planar_kinematics_bag = planar_kinematics.offline.bag_tool:main',
+            'planar_kinematics_plot = planar_kinematics.offline.plot_tool:main',
+            'planar_kinematics_gait = planar_kinematics.offline.gait_tool:main',
         ],
     },
 )

@@ -35,10 +35,10 @@ import tempfile
 import time
 
 import numpy as np
-from planar_kinematics import bag_tool
-from planar_kinematics.bags import (add_connection, output_topics, reading, TWIST_STAMPED,
-                                    twist_stamped, typestore, writing)
-from planar_kinematics.parameters import config_from_file
+from planar_kinematics.offline import bag_tool
+from planar_kinematics.offline.bags import (add_connection, output_topics, reading, TWIST_STAMPED,
+                                            twist_stamped, typestore, writing)
+from planar_kinematics.pipeline.parameters import config_from_file
 import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))

@@ -28,10 +28,10 @@ import tempfile
 import time
 
 import numpy as np
-from planar_kinematics import min_perturbation as mp
-from planar_kinematics.body_frame import body_velocities, BodyFrame
-from planar_kinematics.chain import Chain
-from planar_kinematics.connection import Connection, Drag
+from planar_kinematics.core.body_frame import body_velocities, BodyFrame
+from planar_kinematics.core.chain import Chain
+from planar_kinematics.locomotion import min_perturbation as mp
+from planar_kinematics.locomotion.connection import Connection, Drag
 from threadpoolctl import threadpool_limits
 import yaml
 

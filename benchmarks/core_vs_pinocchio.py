@@ -52,8 +52,8 @@ import numpy as np
 import pinocchio as pin
 
 import planar_kinematics
-from planar_kinematics.body_frame import body_velocities, BodyFrame
-from planar_kinematics.chain import Chain, POINTS
+from planar_kinematics.core.body_frame import body_velocities, BodyFrame
+from planar_kinematics.core.chain import Chain, POINTS
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 from load import busy_cores, busy_count, describe  # noqa: E402, I100

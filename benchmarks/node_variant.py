@@ -8,7 +8,7 @@ kinematics_node on another rclpy executor, for benchmarks/node_cost.py's alterna
 
 import sys
 
-from planar_kinematics import node
+from planar_kinematics.ros import node
 from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
 
 EXECUTORS = {'single': SingleThreadedExecutor, 'multi': MultiThreadedExecutor}

@@ -10,7 +10,7 @@ Run: ``python benchmarks/relay.py --ros-args --params-file PARAMS.yaml``.
 import sys
 
 from geometry_msgs.msg import TwistStamped
-from planar_kinematics.parameters import config_from_file
+from planar_kinematics.pipeline.parameters import config_from_file
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.qos import qos_profile_sensor_data

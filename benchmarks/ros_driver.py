@@ -17,7 +17,7 @@ import time
 
 from geometry_msgs.msg import TwistStamped
 import numpy as np
-from planar_kinematics.parameters import config_from_file
+from planar_kinematics.pipeline.parameters import config_from_file
 import rclpy
 from rclpy.experimental import EventsExecutor
 from rclpy.qos import qos_profile_sensor_data
@@ -98,7 +98,7 @@ def subject_command(subject, params_file):
     if subject == 'node':
         executable = os.path.join(os.path.dirname(sys.executable), 'kinematics_node')
         command = [executable] if os.path.exists(executable) else [
-            sys.executable, '-m', 'planar_kinematics.node']
+            sys.executable, '-m', 'planar_kinematics.ros.node']
     elif subject.startswith('node:'):
         command = [sys.executable, os.path.join(HERE, 'node_variant.py'),
                    subject.split(':', 1)[1]]

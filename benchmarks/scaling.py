@@ -32,8 +32,8 @@ import time
 import numpy as np
 
 import planar_kinematics
-from planar_kinematics.body_frame import BodyFrame
-from planar_kinematics.chain import Chain
+from planar_kinematics.core.body_frame import BodyFrame
+from planar_kinematics.core.chain import Chain
 
 SIZES = (3, 10, 30, 100, 300)
 

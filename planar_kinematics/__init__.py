@@ -2,10 +2,10 @@
 Kinematics of planar articulated robots on SE(2).
 
 The core (:mod:`se2`, :mod:`chain`, :mod:`body_frame`) is pure numpy and never
-imports rclpy; :mod:`planar_kinematics.node` is the ROS 2 adapter.
+imports rclpy; :mod:`planar_kinematics.ros.node` is the ROS 2 adapter.
 """
 
-from planar_kinematics.body_frame import body_velocities, BodyFrame
-from planar_kinematics.chain import Chain, LinkFrames
+from planar_kinematics.core.body_frame import body_velocities, BodyFrame
+from planar_kinematics.core.chain import Chain, LinkFrames
 
 __all__ = ['BodyFrame', 'Chain', 'LinkFrames', 'body_velocities']

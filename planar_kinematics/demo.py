@@ -7,7 +7,7 @@ and the odometry integrates it) and ``gait_driver`` with the same params file,
 shows the body velocities the node publishes in a live table, records the
 node's inputs and outputs into a rosbag2 and plots them with the world path of
 beta and the links; it prints the net displacement per cycle from the node's
-odometry beside the offline model's (planar_kinematics.swim); it ends by itself
+odometry beside the offline model's (planar_kinematics.locomotion.swim); it ends by itself
 after ``--cycles`` gait cycles::
 
     python -m planar_kinematics.demo [--cycles 2] [--params config/snake_10.yaml]
@@ -30,12 +30,13 @@ import time
 
 from geometry_msgs.msg import TwistStamped
 import numpy as np
-from planar_kinematics import bags, se2
-from planar_kinematics.chain import POINTS
-from planar_kinematics.gait import serpenoid
-from planar_kinematics.parameters import config_from_file, NODE_NAME
-from planar_kinematics.plotting import COMPONENTS, plot_run, plotted_topics
-from planar_kinematics.swim import describe_displacement, swim
+from planar_kinematics.core import se2
+from planar_kinematics.core.chain import POINTS
+from planar_kinematics.locomotion.gait import serpenoid
+from planar_kinematics.locomotion.swim import describe_displacement, swim
+from planar_kinematics.offline import bags
+from planar_kinematics.offline.plotting import COMPONENTS, plot_run, plotted_topics
+from planar_kinematics.pipeline.parameters import config_from_file, NODE_NAME
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
@@ -541,11 +542,11 @@ def _record(args, config_path, run_dir, executor, recorder, children, duration, 
     # the recorder subscribes to joint_states last: nothing is missed.
     # TF on, so that the bag has /tf (beta -> every link frame) for RViz or tf2 offline.
     children.append(Child('kinematics_node',
-                          command('kinematics_node', 'planar_kinematics.node') + params
+                          command('kinematics_node', 'planar_kinematics.ros.node') + params
                           + ['-p', 'tf.enabled:=true'],
                           run_dir / 'kinematics_node.log'))
     children.append(Child(
-        'gait_driver', command('gait_driver', 'planar_kinematics.gait_driver') + params
+        'gait_driver', command('gait_driver', 'planar_kinematics.ros.gait_driver') + params
         + ['-p', f'cycles:={args.cycles!r}', '-p', f'frequency:={args.frequency!r}',
            '-p', 'wait_for_subscribers:=2'],
         run_dir / 'gait_driver.log'))

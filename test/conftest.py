@@ -14,7 +14,7 @@ Helpers:
   built with ``Chain.from_description`` / ``BodyFrame.from_description``
   directly (not through the node's parameter code), with the issue's defaults;
 - :func:`expected_core`: the twist every output topic should carry, from
-  :func:`planar_kinematics.body_frame.body_velocities`;
+  :func:`planar_kinematics.core.body_frame.body_velocities`;
 - :func:`expected_fd`: the same, independently, by central finite differences
   of the core's forward kinematics and body-frame pose, with the base moving
   along exp(t xi_b) (plain 3x3 matrices, not the core's SE(2) code);
@@ -36,8 +36,8 @@ from builtin_interfaces.msg import Time
 from geometry_msgs.msg import TwistStamped
 from hypothesis import settings
 import numpy as np
-from planar_kinematics.body_frame import body_velocities, BodyFrame
-from planar_kinematics.chain import Chain
+from planar_kinematics.core.body_frame import body_velocities, BodyFrame
+from planar_kinematics.core.chain import Chain
 import pytest
 from rcl_interfaces.msg import Log
 import rclpy
@@ -45,7 +45,7 @@ from rclpy.context import Context
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
-from tools_support import Processes, ros_env  # noqa: F401 (for the tests)
+from support.tools import Processes, ros_env  # noqa: F401 (for the tests)
 import yaml
 
 # -- network confinement: before anything initialises rclpy ---------------------

@@ -16,10 +16,10 @@ import sys
 
 import numpy as np
 from planar_kinematics import demo
-from planar_kinematics.connection import Drag, local_connection
-from planar_kinematics.parameters import load_params_file
+from planar_kinematics.locomotion.connection import Drag, local_connection
+from planar_kinematics.pipeline.parameters import load_params_file
 import pytest
-from tools_support import (alive, children_of, CONFIG, kill_pids, Model, png_size, read_bag,
+from support.tools import (alive, children_of, CONFIG, kill_pids, Model, png_size, read_bag,
                            REPO, ros_env, stamp_of, wait_for, xi_of)
 import yaml
 
@@ -161,7 +161,7 @@ def test_environment_is_kept_or_confined():
 
 
 def test_command_prefers_the_console_script():
-    assert demo.command('kinematics_node', 'planar_kinematics.node') == [
+    assert demo.command('kinematics_node', 'planar_kinematics.ros.node') == [
         os.path.join(os.path.dirname(sys.executable), 'kinematics_node')]
-    assert demo.command('no_such_script', 'planar_kinematics.node') == [
-        sys.executable, '-m', 'planar_kinematics.node']
+    assert demo.command('no_such_script', 'planar_kinematics.ros.node') == [
+        sys.executable, '-m', 'planar_kinematics.ros.node']

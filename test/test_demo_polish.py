@@ -11,12 +11,12 @@ import os
 
 from matplotlib.figure import Figure
 import numpy as np
-from planar_kinematics import bags
 from planar_kinematics.demo import LiveTable
-from planar_kinematics.parameters import config_from_file
-from planar_kinematics.plotting import plot_run, scale_bar_length
+from planar_kinematics.offline import bags
+from planar_kinematics.offline.plotting import plot_run, scale_bar_length
+from planar_kinematics.pipeline.parameters import config_from_file
 import pytest
-from tools_support import CONFIG
+from support.tools import CONFIG
 
 SWIMMER = os.path.join(CONFIG, 'three_link_swimmer.yaml')
 

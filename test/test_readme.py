@@ -10,7 +10,7 @@ import re
 import subprocess
 import sys
 
-from planar_kinematics.parameters import PARAMETERS
+from planar_kinematics.pipeline.parameters import PARAMETERS
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 README = (ROOT / 'README.md').read_text()

@@ -1,0 +1,588 @@
+"""
+Generalized body frames beta(r) and their body velocity (Hatton & Choset, ch. 2).
+
+beta(r) is a pose relative to the base link's medial frame g_b (mobile chain) or
+to the fixed frame (fixed chain).  Its body velocity is the notes' eq. (2.63),
+
+    xi_beta = Ad_beta^-1 (xi_b + T_beta R_{beta^-1} (d beta / d r) r_dot),
+
+where ``v_beta = T_beta R_{beta^-1} (d beta / d r) r_dot`` is the shape-induced
+spatial velocity of beta in base coordinates, and its inverse is
+xi_b = Ad_beta xi_beta - v_beta.  For a fixed chain xi_b = 0.
+
+Kinds:
+
+- ``link``: a link's proximal, medial or distal frame;
+- ``centered``: odd N, the middle link's medial frame; even N, the middle
+  joint's frame h_k rotated by alpha_k / 2 (revolute) or shifted by delta_k / 2
+  along x (prismatic);
+- ``com_mean``: the mass-weighted mean of the medial positions with the
+  mass-weighted mean of the (unwrapped, cumulative) link orientations.
+
+Every kind may carry a constant offset composed on the right: beta' = beta o.
+A constant right offset leaves v_beta unchanged, so only Ad_beta' changes.
+"""
+
+from cmath import rect
+import math
+from operator import mul
+
+import numpy as np
+
+from planar_kinematics.core import se2
+from planar_kinematics.core.chain import _finite_array, LinkFrames, POINTS
+from planar_kinematics.core.kernels import heading_of_half
+from planar_kinematics.core.threads import single_threaded_blas
+
+LINK = 'link'
+CENTERED = 'centered'
+COM_MEAN = 'com_mean'
+MIN_PERTURBATION = 'min_perturbation'
+KINDS = (LINK, CENTERED, COM_MEAN)
+STARTS = (COM_MEAN, CENTERED)   # the frames a min_perturbation frame may start from
+
+
+class BodyFrame:
+    """A choice of body frame beta(r) for one chain; build with :meth:`from_description`."""
+
+    def __init__(self, chain, kind, link, point, offset, table=None, start=COM_MEAN):
+        self.chain = chain
+        self.kind = kind
+        self.link = link
+        self.point = point
+        self.offset = offset
+        self.has_offset = bool(np.any(offset != 0.0))
+        # min_perturbation: beta = (the start frame) E(r) (offset), E tabulated.
+        self.table = table
+        self.start = start if kind == MIN_PERTURBATION else kind
+        masses = chain.link_masses
+        with np.errstate(over='ignore'):
+            total = masses.sum()
+        if not math.isfinite(total):   # huge masses (1e308 kg): the weights are ratios
+            masses = masses / masses.max()
+            total = masses.sum()
+        self.weights = masses / total
+        self._weight_list = self.weights.tolist()
+        self._offset_list = [float(x) for x in offset]
+        N = chain.N
+        # The middle joint for an even chain: the one joining links N/2 and N/2 + 1.
+        self.middle_link = N // 2 - 1 if N % 2 == 0 else (N - 1) // 2
+        self.middle_joint = None
+        if self.start == CENTERED and N % 2 == 0:
+            self.middle_joint = int(np.flatnonzero(chain.joint_link == N // 2)[0])
+
+    @classmethod
+    def from_description(cls, chain, kind='com_mean', link='', point='medial',
+                         offset=(0.0, 0.0, 0.0), table=None, start=COM_MEAN):
+        """
+        Validate a body-frame description against a chain and build it.
+
+        :param chain: the :class:`~planar_kinematics.core.chain.Chain`
+        :param kind: ``'link'``, ``'centered'`` or ``'com_mean'``
+        :param link: for ``'link'``: a link name (or 0-based index)
+        :param point: for ``'link'``: ``'proximal'``, ``'medial'`` or ``'distal'``
+        :param offset: constant pose (x, y, theta) composed on the right
+        :param table: for ``'min_perturbation'``: the :class:`ShapeTable` of E(r),
+            computed above this module (planar_kinematics.locomotion.min_perturbation)
+        :param start: for ``'min_perturbation'``: ``'com_mean'`` or ``'centered'``, the
+            frame E(r) is composed onto
+        :raises ValueError: naming the offending field and value
+        """
+        if kind == MIN_PERTURBATION:
+            if not isinstance(table, ShapeTable) or table.m != chain.n:
+                raise ValueError('body_frame.type min_perturbation needs its table of E(r) '
+                                 f'over the {chain.n} shape variables')
+            if start not in STARTS:
+                raise ValueError(f'body_frame.min_perturbation.from = {start!r}: must be '
+                                 'com_mean or centered')
+            return cls(chain, kind, None, point,
+                       _finite_array('body_frame.offset', offset, 3), table, start)
+        if kind not in KINDS:
+            raise ValueError(f"body_frame.type = {kind!r}: must be 'link', 'centered', "
+                             "'com_mean' or 'min_perturbation'")
+        if point not in POINTS:
+            raise ValueError(f"body_frame.point = {point!r}: must be 'proximal', 'medial' or "
+                             "'distal'")
+        index = None
+        if kind == LINK:
+            if (isinstance(link, (int, np.integer)) and not isinstance(link, bool)
+                    and 0 <= link < chain.N):
+                index = int(link)
+            elif link in chain.link_names:
+                index = chain.link_names.index(link)
+            elif link == '':
+                raise ValueError("body_frame.link is empty: body_frame.type 'link' needs a "
+                                 'link name from chain.link_names')
+            else:
+                raise ValueError(f'body_frame.link = {link!r} is not in chain.link_names '
+                                 f'{list(chain.link_names)}')
+        offset = _finite_array('body_frame.offset', offset, 3)
+        return cls(chain, kind, index, point, offset)
+
+    # -- the body frame and its shape-induced spatial velocity --------------
+    #
+    # As in chain.py, positions are complex x + i y and a spatial velocity is
+    # (v complex, omega).  _beta is linear in (V_v, V_w), so the same code gives
+    # v_beta from per-link velocities (..., N) and the Jacobian from per-joint
+    # columns (..., n, N) with the geometry broadcast to match.
+
+    def _beta(self, theta, u, frames, V_v, V_w, r, P=None, r_dot=None):
+        """
+        Return (z, theta, v, omega) of beta (offset included) and of v_beta.
+
+        P, if given, is V_v + i V_w g, the spatial velocities of the medial points,
+        and frames then a :class:`_Frames`.  r_dot: the rates that gave V (or, for
+        per-joint columns, the identity); a min_perturbation frame needs them.
+        """
+        kind = self.start
+        if kind == LINK or (kind == CENTERED and self.middle_joint is None):
+            i, point = ((self.link, self.point) if kind == LINK
+                        else (self.middle_link, 'medial'))
+            z, angle = frames[POINTS.index(point)][..., i], theta[..., i]
+            v_v, v_w = V_v[..., i], V_w[..., i]
+        elif kind == CENTERED:
+            k, j = self.middle_link, self.middle_joint
+            half = 0.5 * r[..., j]
+            z, angle = frames[2][..., k], theta[..., k]
+            if self.chain.revolute[j]:
+                angle = angle + half
+            else:
+                z = z + half * u[..., k]
+            # beta turns (or slides) at half the joint rate about the same screw.
+            v_v = 0.5 * (V_v[..., k] + V_v[..., k + 1])
+            v_w = 0.5 * (V_w[..., k] + V_w[..., k + 1])
+        else:
+            w = self.weights
+            angle, v_w = theta @ w, V_w @ w
+            # beta_dot is the weighted mean of the medial points' velocities
+            # V_v + i omega g_i; its spatial velocity moves the reference to z:
+            # v_beta = sum_i w_i (V_v,i + i omega_i (g_i - z)), the notes' T_beta R_{beta^-1}.
+            if P is None:
+                g = frames[1]
+                z = g @ w
+                v_v = (V_v + 1j * V_w * (g - z[..., None])) @ w
+            else:
+                z = frames.medial_mean(w)
+                v_v = P @ w - 1j * v_w * z
+        if self.table is not None:
+            z, angle, v_v, v_w = self._compose_table(z, angle, v_v, v_w, r, r_dot)
+        if self.has_offset:
+            # A constant right offset moves beta but not its spatial velocity.
+            z = z + np.exp(1j * angle) * complex(self.offset[0], self.offset[1])
+            angle = angle + self.offset[2]
+        return z, angle, v_v, v_w
+
+    def _compose_table(self, z, angle, v_v, v_w, r, r_dot):
+        """
+        Return beta = beta_0 E(r) from beta_0's pose and v_beta_0 (spatial, base coordinates).
+
+        v_beta = v_beta_0 + Ad_{beta_0} (E_dot E^-1), the spatial velocity of E
+        in beta_0 being (E_dot_xy - i E_dot_theta E_xy, E_dot_theta).  Shapes outside
+        the table's grid give nan.
+        """
+        E, dE = self.table.evaluate(r)
+        E_xy, E_theta = E[..., 0] + 1j * E[..., 1], E[..., 2]
+        u_0 = np.exp(1j * angle)
+        if r_dot is not None:
+            E_dot = (dE @ np.asarray(r_dot, dtype=float)[..., None])[..., 0]
+            E_dot_theta = E_dot[..., 2]
+            v_v = v_v + u_0 * (E_dot[..., 0] + 1j * E_dot[..., 1] - 1j * E_dot_theta * E_xy) \
+                - 1j * E_dot_theta * z
+            v_w = v_w + E_dot_theta
+        return z + u_0 * E_xy, angle + E_theta, v_v, v_w
+
+    @single_threaded_blas
+    def beta(self, r):
+        """
+        Return the body frame's pose at joint values r, offset included.
+
+        :param r: joint values ``(..., n)``
+        :return: poses ``(..., 3)``
+        """
+        r = np.asarray(r, dtype=float)
+        theta, u, *frames = self.chain.kernels.planar(r)
+        zero = np.zeros(theta.shape)
+        z, angle, _, _ = self._beta(theta, u, frames, zero, zero, r)
+        return np.stack([z.real, z.imag, angle], axis=-1)
+
+    @single_threaded_blas
+    def spatial_jacobian(self, r):
+        """
+        Return (beta, T_beta R_{beta^-1} d beta / d r); the latter is ``(..., 3, n)``.
+
+        Column j is the spatial velocity of beta (base coordinates) per unit r_dot_j.
+        """
+        chain = self.chain
+        r = np.asarray(r, dtype=float)
+        theta, u, *frames = chain.kernels.planar(r)
+        S_v, S_w = chain.kernels.screws(u, frames[0])
+        sign = chain.kernels.spatial_sign.T                                   # (n, N)
+        V_v = S_v[..., chain.joint_link, None] * sign                  # (..., n, N)
+        V_w = S_w[chain.joint_link, None] * sign
+        z, angle, v_v, v_w = self._beta(theta[..., None, :], u[..., None, :],
+                                        [p[..., None, :] for p in frames], V_v, V_w,
+                                        r[..., None, :], r_dot=np.eye(chain.n))
+        beta = np.stack([z[..., 0].real, z[..., 0].imag, angle[..., 0]], axis=-1)
+        return beta, np.stack(np.broadcast_arrays(v_v.real, v_v.imag, v_w), axis=-2)
+
+    @single_threaded_blas
+    def d_beta_d_r(self, r):
+        """
+        Return d beta / d r, the derivative of beta's (x, y, theta) coordinates.
+
+        :param r: joint values ``(..., n)``
+        :return: ``(..., 3, n)``
+        """
+        beta, S = self.spatial_jacobian(r)
+        return se2.T_eR_g(beta) @ S
+
+    @single_threaded_blas
+    def jacobian(self, r):
+        """
+        Return J_beta with xi_beta = J_beta [xi_b; r_dot] (mobile) or J_beta r_dot (fixed).
+
+        :param r: joint values ``(..., n)``
+        :return: ``(..., 3, 3 + n)`` or ``(..., 3, n)``
+        """
+        beta, S = self.spatial_jacobian(r)
+        Ad_inv = se2.Ad_inv(beta)
+        J_shape = Ad_inv @ S
+        if not self.chain.mobile:
+            return J_shape
+        return np.concatenate([np.broadcast_to(Ad_inv, J_shape.shape[:-1] + (3,)), J_shape],
+                              axis=-1)
+
+    @single_threaded_blas
+    def xi_beta(self, r, r_dot, xi_b=None):
+        """
+        Return xi_beta = Ad_beta^-1 (xi_b + v_beta), the notes' eq. (2.63).
+
+        :param r: joint values ``(..., n)``
+        :param r_dot: joint rates ``(..., n)``
+        :param xi_b: mobile: body velocity of g_b ``(..., 3)``
+        :return: ``(..., 3)``
+        """
+        return body_velocities(self, r, r_dot, xi_b, points=())[1]
+
+    @single_threaded_blas
+    def xi_b_from_xi_beta(self, r, r_dot, xi_beta):
+        """
+        Return xi_b = Ad_beta xi_beta - v_beta: the base's velocity from beta's.
+
+        :param r: joint values ``(..., n)``
+        :param r_dot: joint rates ``(..., n)``
+        :param xi_beta: body velocity of beta ``(..., 3)``
+        :return: ``(..., 3)``
+        """
+        if not self.chain.mobile:
+            # The fixed frame does not move: xi_b = 0 whatever beta does.
+            return np.zeros(np.broadcast_shapes(np.shape(r)[:-1], np.shape(xi_beta)[:-1]) + (3,))
+        r = np.asarray(r, dtype=float)
+        theta, u, *frames = self.chain.kernels.planar(r)
+        V_v, V_w = self.chain.kernels.spatial(u, frames[0], r_dot)
+        beta = self._beta(theta, u, frames, V_v, V_w, r, r_dot=r_dot)
+        xi_v, xi_w = _base_from_beta(beta, np.asarray(xi_beta, dtype=float))
+        return np.stack(np.broadcast_arrays(xi_v.real, xi_v.imag, xi_w), axis=-1)
+
+    # -- one configuration, in pure Python ------------------------------------
+
+    def _beta_of_state(self, state, r, r_dot):
+        """Return beta's pose (z, theta) and body velocity (v, omega) from propagate()."""
+        e, z, theta, v, omega = state
+        kind = self.start
+        if kind == LINK or (kind == CENTERED and self.middle_joint is None):
+            i, point = ((self.link, self.point) if kind == LINK
+                        else (self.middle_link, 'medial'))
+            x = (POINTS.index(point) - 1) * self.chain.kernels.half_list[i]
+            zb, tb, wb = z[i] + e[i] * x, theta[i], omega[i]
+            vb = v[i] + 1j * wb * x
+        elif kind == CENTERED:
+            k, j = self.middle_link, self.middle_joint
+            x = self.chain.kernels.half_list[k]
+            zb, tb, wb = z[k] + e[k] * x, theta[k], omega[k]
+            vb = v[k] + 1j * wb * x                             # h_k
+            q, q_dot = 0.5 * r[j], 0.5 * r_dot[j]
+            if self.chain.kernels.revolute_list[j]:
+                vb *= complex(math.cos(q), -math.sin(q))
+                tb, wb = tb + q, wb + q_dot
+            else:
+                vb += q_dot + 1j * wb * q
+                zb += e[k] * q
+        else:
+            w = self._weight_list
+            zb, tb, wb = _sum(map(mul, w, z)), _sum(map(mul, w, theta)), _sum(map(mul, w, omega))
+            # beta_dot is the weighted mean of the medial frames' velocities e_i v_i.
+            vb = _sum(map(mul, w, map(mul, e, v))) * rect(1.0, -tb)
+        if self.table is not None:
+            # beta = beta_0 E: xi_beta = Ad_E^-1 xi_beta_0 + E^-1 E_dot.
+            (ex, ey, et), dE = self.table.evaluate_one(r)
+            e_xy = complex(ex, ey)
+            dx, dy, dt = (_sum(map(mul, row, r_dot)) for row in dE)
+            vb = (vb + 1j * wb * e_xy + complex(dx, dy)) * rect(1.0, -et)
+            zb += rect(1.0, tb) * e_xy
+            tb, wb = tb + et, wb + dt
+        if self.has_offset:
+            ox, oy, ot = self._offset_list
+            o = complex(ox, oy)
+            zb += complex(math.cos(tb), math.sin(tb)) * o
+            vb = (vb + 1j * wb * o) * complex(math.cos(ot), -math.sin(ot))
+            tb += ot
+        return zb, tb, vb, wb
+
+    def update(self, r, r_dot, xi=(0.0, 0.0, 0.0), input_frame='base', points=POINTS):
+        """
+        Return the body velocity of the link frames and of beta for one configuration.
+
+        The per-message path: plain Python on :meth:`Chain.propagate`, a few
+        microseconds for ten links.  :func:`body_velocities` is the batch path
+        and gives the same numbers.  With ``input_frame='body'`` xi is xi_beta:
+        xi_beta = Ad_beta^-1 xi_b + xi_beta(xi_b = 0) is solved for xi_b.
+
+        :param r: joint values, n floats
+        :param r_dot: joint rates, n floats
+        :param xi: mobile: input body velocity (v_x, v_y, omega); ignored when fixed
+        :param input_frame: ``'base'`` (xi is xi_b of g_b) or ``'body'`` (xi is xi_beta)
+        :param points: which of ``'proximal'``, ``'medial'``, ``'distal'`` to give
+        :return: ({point: [(v_x, v_y, omega) per link]}, (v_x, v_y, omega) of beta)
+        """
+        chain = self.chain
+        if input_frame not in ('base', 'body'):
+            raise ValueError(f"input_frame = {input_frame!r}: must be 'base' or 'body'")
+        if chain.mobile and input_frame == 'body':
+            zb, tb, vb, wb = self._beta_of_state(chain.propagate(r, r_dot), r, r_dot)
+            w_b = xi[2] - wb
+            v_b = (complex(math.cos(tb), math.sin(tb)) * (complex(xi[0], xi[1]) - vb)
+                   - 1j * w_b * zb)
+            xi = (v_b.real, v_b.imag, w_b)
+        state = chain.propagate(r, r_dot, xi)
+        _, _, vb, wb = self._beta_of_state(state, r, r_dot)
+        _, _, _, v, omega = state
+        links = {}
+        for point in points:
+            if point == 'medial':
+                links[point] = [(v_i.real, v_i.imag, w_i) for v_i, w_i in zip(v, omega)]
+                continue
+            sign = 1j if point == 'distal' else -1j
+            links[point] = [((v_i + sign * w_i * h_i).real, (v_i + sign * w_i * h_i).imag, w_i)
+                            for v_i, w_i, h_i in zip(v, omega, chain.kernels.half_list)]
+        return links, (vb.real, vb.imag, wb)
+
+
+def _sum(terms):
+    """
+    Return 0 + t_0 + t_1 + ... added from the left.
+
+    Not the builtin sum, whose rounding depends on the Python version (3.12
+    compensates sums of floats): the bag tool's batch (planar_kinematics.offline.lockstep)
+    repeats these additions and must give the same bits.
+    """
+    total = 0.0
+    for term in terms:
+        total += term
+    return total
+
+
+class ShapeTable:
+    """
+    A pose E(r) tabulated on a regular grid over the shape space.
+
+    The grid spans [-range, range] in each of the m shape variables with
+    ``points`` nodes per axis; between nodes E is interpolated multilinearly
+    (the Q1 finite element that min_perturbation solves for) and dE/dr is that
+    interpolant's own derivative, so the published xi_beta is exactly the rate of
+    the published beta (within a cell; the derivative jumps across cell faces).
+    What E is, and how it is computed, is not this module's business: a
+    min_perturbation frame's table comes from planar_kinematics.locomotion.min_perturbation.
+    """
+
+    def __init__(self, extent, values):
+        """
+        Hold a table.
+
+        :param extent: the grid's half-width (range) in every shape variable
+        :param values: E at the nodes ``(points,) * m + (3,)``
+        """
+        values = np.asarray(values, dtype=float)
+        self.m = values.ndim - 1
+        self.points = values.shape[0]
+        self.extent = float(extent)
+        self.spacing = 2.0 * self.extent / (self.points - 1)
+        self.values = values
+        # Plain-Python copy for evaluate_one(): E per node, nodes row-major.
+        self._flat = values.reshape(-1, 3).tolist()
+        self._strides = [self.points ** (self.m - 1 - d) for d in range(self.m)]
+        self._corners = [tuple((c >> (self.m - 1 - d)) & 1 for d in range(self.m))
+                         for c in range(2 ** self.m)]
+
+    def contains(self, r):
+        """Return whether one shape (m floats) lies on the grid (its boundary included)."""
+        limit = self.extent * (1.0 + 1e-12)
+        return all(-limit <= q <= limit for q in r)
+
+    def evaluate(self, r):
+        """
+        Return E(r) ``(..., 3)`` and dE/dr ``(..., 3, m)``; nan for shapes off the grid.
+
+        :param r: shapes ``(..., m)``
+        """
+        r = np.asarray(r, dtype=float)
+        t = (r + self.extent) / self.spacing
+        inside = np.all((t >= -1e-9) & (t <= self.points - 1 + 1e-9), axis=-1)
+        cell = np.clip(np.floor(t), 0, self.points - 2).astype(int)
+        f = np.clip(t - cell, 0.0, 1.0)
+        E = np.zeros(r.shape[:-1] + (3,))
+        dE = np.zeros(r.shape[:-1] + (3, self.m))
+        for corner in self._corners:
+            index = tuple(cell[..., d] + corner[d] for d in range(self.m))
+            # The corner's weight prod_d w_d, and its derivative in r_k (w_k -> +-1/h).
+            w = [f[..., d] if corner[d] else 1.0 - f[..., d] for d in range(self.m)]
+            node = self.values[index]
+            E += np.prod(w, axis=0)[..., None] * node
+            for k in range(self.m):
+                slope = (1.0 if corner[k] else -1.0) / self.spacing
+                others = np.prod([w[d] for d in range(self.m) if d != k] or [1.0], axis=0)
+                dE[..., k] += (slope * others)[..., None] * node
+        E[~inside] = np.nan
+        dE[~inside] = np.nan
+        return E, dE
+
+    def evaluate_one(self, r):
+        """
+        Return (E, dE/dr) of one shape on the grid: 3 floats and 3 rows of m floats.
+
+        :raises ValueError: for a shape off the grid
+        """
+        if not self.contains(r):
+            raise ValueError(f'shape {list(r)} is outside the min_perturbation grid '
+                             f'(+-{self.extent} in every shape variable)')
+        m = self.m
+        cells, fractions = [], []
+        for q in r:
+            t = (q + self.extent) / self.spacing
+            k = min(max(int(math.floor(t)), 0), self.points - 2)
+            cells.append(k)
+            fractions.append(min(max(t - k, 0.0), 1.0))
+        E = [0.0, 0.0, 0.0]
+        dE = [[0.0] * m for _ in range(3)]
+        for corner in self._corners:
+            w = [fractions[d] if c else 1.0 - fractions[d] for d, c in enumerate(corner)]
+            node = self._flat[sum((cells[d] + c) * self._strides[d]
+                                  for d, c in enumerate(corner))]
+            weight = math.prod(w)
+            for a in range(3):
+                E[a] += weight * node[a]
+            for k in range(m):
+                slope = (1.0 if corner[k] else -1.0) / self.spacing
+                others = math.prod(w[d] for d in range(m) if d != k)
+                for a in range(3):
+                    dE[a][k] += slope * others * node[a]
+        return E, dE
+
+
+def _base_from_beta(beta, xi_beta):
+    """Return xi_b = Ad_beta xi_beta - v_beta as (v complex, omega)."""
+    z, angle, v_v, v_w = beta
+    xi_v = xi_beta[..., 0] + 1j * xi_beta[..., 1]
+    xi_w = xi_beta[..., 2]
+    return np.exp(1j * angle) * xi_v - 1j * xi_w * z - v_v, xi_w - v_w
+
+
+# Batches are evaluated this many configurations at a time, so that the
+# temporaries stay in cache.
+CHUNK = 512
+
+
+@single_threaded_blas
+def body_velocities(body_frame, r, r_dot, xi=None, input_frame='base', points=POINTS):
+    """
+    Return the body velocity of every link frame and of beta, for a batch.
+
+    The vectorised path (one configuration: :meth:`BodyFrame.update`).  Every
+    frame on link i has the spatial velocity xi_b + V_i in base coordinates,
+    V_i the cumulative sum of the joint screws between the base and link i,
+    so its body velocity is Ad_p^-1 (xi_b + V_i).
+
+    :param body_frame: the :class:`BodyFrame` (it knows its chain)
+    :param r: joint values ``(..., n)``
+    :param r_dot: joint rates ``(..., n)``
+    :param xi: mobile: input body velocity ``(..., 3)``; ignored for a fixed chain
+    :param input_frame: ``'base'`` (xi is xi_b of g_b) or ``'body'`` (xi is xi_beta)
+    :param points: which of ``'proximal'``, ``'medial'``, ``'distal'`` to compute
+    :return: (:class:`LinkFrames` of ``(..., N, 3)`` body velocities, None for a
+        point not asked for; xi_beta ``(..., 3)``)
+    """
+    chain = body_frame.chain
+    if input_frame not in ('base', 'body'):
+        raise ValueError(f"input_frame = {input_frame!r}: must be 'base' or 'body'")
+    r, r_dot = np.asarray(r, dtype=float), np.asarray(r_dot, dtype=float)
+    xi = np.zeros(3) if xi is None or not chain.mobile else np.asarray(xi, dtype=float)
+    batch = np.broadcast_shapes(r.shape[:-1], r_dot.shape[:-1], xi.shape[:-1])
+    M = math.prod(batch)
+    r = np.broadcast_to(r, batch + r.shape[-1:]).reshape(M, -1)
+    r_dot = np.broadcast_to(r_dot, batch + r_dot.shape[-1:]).reshape(M, -1)
+    xi = np.broadcast_to(xi, batch + (3,)).reshape(M, 3)
+    links = [np.empty((M, chain.N, 3)) if point in points else None for point in POINTS]
+    beta = np.empty((M, 3))
+    for k in range(0, M, CHUNK):
+        part = slice(k, k + CHUNK)
+        _body_velocities(body_frame, r[part], r_dot[part], xi[part], input_frame,
+                         [None if x is None else x[part] for x in links], beta[part])
+    return (LinkFrames(*(None if x is None else x.reshape(batch + (chain.N, 3))
+                         for x in links)), beta.reshape(batch + (3,)))
+
+
+class _Frames:
+    """The f, g, h positions (..., N) of :meth:`Kernels.planar`, computed from i g when asked."""
+
+    def __init__(self, chain, u, ig):
+        self._chain, self._u, self._ig, self._frames = chain, u, ig, [None] * 3
+
+    def medial_mean(self, w):
+        """Return the weighted mean g @ w (...)."""
+        return -1j * (self._ig @ w)
+
+    def __getitem__(self, k):
+        if self._frames[k] is None:
+            g = self._frames[1] = -1j * self._ig if self._frames[1] is None else self._frames[1]
+            if k != 1:
+                self._frames[k] = g + (k - 1) * (self._chain.kernels.half * self._u)
+        return self._frames[k]
+
+
+def _body_velocities(body_frame, r, r_dot, xi, input_frame, links, beta_out):
+    """Fill links (f, g, h outputs (C, N, 3) or None) and beta_out (C, 3) for one chunk."""
+    chain = body_frame.chain
+    theta = chain.kernels.half_angles(r)
+    u = heading_of_half(np.tan(theta))
+    theta *= 2.0
+    ig, screws = chain.kernels.i_medial(u, r)                        # i g, screws per unit rate
+    # The sums of screws times rates over the joints between the base and each link.
+    V_v = chain.kernels.joint_sum(screws * r_dot)
+    V_w = chain.kernels.angular_rates(r_dot)
+    P = V_w * ig                                               # i omega g
+    P += V_v                                                   # the medial points' velocities
+    beta = body_frame._beta(theta, u, _Frames(chain, u, ig), V_v, V_w, r, P, r_dot)
+    z, angle, v_v, v_w = beta
+    if chain.mobile:
+        if input_frame == 'body':
+            xi_v, xi_w = _base_from_beta(beta, xi)
+        else:
+            xi_v, xi_w = xi[:, 0] + 1j * xi[:, 1], xi[:, 2]
+        P += ig * xi_w[:, None]
+        P += xi_v[:, None]
+        V_w = V_w + xi_w[:, None]                              # not in place: beta may be a view
+        v_v, v_w = v_v + xi_v, v_w + xi_w
+    # Ad_g^-1: rotate into the medial frame; f and h differ by -+ omega l / 2 along y.
+    P *= np.conj(u)
+    for k, out in enumerate(links):
+        if out is not None:
+            out[..., 0] = P.real
+            if k == 1:
+                out[..., 1] = P.imag
+            else:
+                np.multiply(V_w, (k - 1) * chain.kernels.half, out=out[..., 1])
+                out[..., 1] += P.imag
+            out[..., 2] = V_w
+    e = heading_of_half(np.tan(0.5 * angle))
+    v = np.conj(e) * (v_v + 1j * v_w * z)
+    beta_out[..., 0], beta_out[..., 1], beta_out[..., 2] = v.real, v.imag, v_w

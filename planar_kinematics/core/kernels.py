@@ -1,0 +1,290 @@
+"""
+Fast kernels of a :class:`~planar_kinematics.core.chain.Chain`: tables, complex numbers.
+
+The readable formulation (the notes' forward kinematics by composition and
+their iterative Jacobians, eq. 2.37) is in :mod:`planar_kinematics.core.chain`;
+this module computes the same quantities faster, and the property tests
+(test/test_kernels.py, test/test_properties.py) hold the two equal on random chains.
+
+Internally a planar position is the complex number x + i y and a heading the
+unit complex u = exp(i theta): a rotation is a product, and a spatial velocity
+is (v complex, omega).  Arrays are laid out per link ``(..., N)`` or per joint
+``(..., n)``; joint j moves link ``joint_link[j]`` (a mobile chain's link 1
+has no preceding joint).  Two paths:
+
+- the batch path, a handful of vectorised numpy calls per chunk of
+  configurations: :meth:`Kernels.planar` and the spatial velocities, with
+  cumulative sums as one product with a constant triangle (N <= 32);
+- the single-configuration path :meth:`Kernels.propagate` on plain Python
+  complex numbers, a few microseconds where numpy's per-call overhead costs tens.
+"""
+
+from cmath import rect
+import math
+
+import numpy as np
+
+TRIANGLE_MAX_LINKS = 32
+
+
+def heading(theta):
+    """
+    Return exp(i theta) = cos theta + i sin theta, elementwise.
+
+    By the half-angle tangent t = tan(theta / 2): cos = 2 / (1 + t^2) - 1 and
+    sin = t 2 / (1 + t^2), absolute error ~1e-16.  numpy's float64 cos and sin
+    (and complex exp) are not vectorised in current builds; tan is, so this
+    is several times faster on batches.
+
+    :param theta: angles ``(...)``
+    :return: unit complex numbers ``(...)``
+    """
+    return heading_of_half(np.tan(0.5 * theta))
+
+
+def heading_of_half(t):
+    """Return exp(i theta) from t = tan(theta / 2) (see :func:`heading`)."""
+    u = np.empty(np.shape(t), dtype=complex)
+    d = np.multiply(t, t, out=u.imag)
+    d += 1.0
+    np.divide(2.0, d, out=d)
+    np.subtract(d, 1.0, out=u.real)
+    d *= t
+    return u
+
+
+class Kernels:
+    """The precomputed tables of one chain and the fast paths that run on them."""
+
+    def __init__(self, chain):
+        """
+        Precompute every table the fast paths need from a validated chain.
+
+        :param chain: the :class:`~planar_kinematics.core.chain.Chain` (its description
+            fields, ``joint_link`` and ``revolute``)
+        """
+        N, n = chain.N, chain.n
+        self.N, self.n, self.mobile = N, n, chain.mobile
+        self.base_link = base_link = chain.base_link
+        self.joint_link = chain.joint_link
+        link_lengths = self.link_lengths = chain.link_lengths
+        revolute = self.revolute = chain.revolute
+        # Per link: is its preceding joint revolute / prismatic (a link with none: 0).
+        incidence = np.zeros((n, N))
+        incidence[np.arange(n), self.joint_link] = 1.0
+        self.link_revolute = revolute @ incidence
+        self.link_prismatic = (1.0 - revolute) @ incidence
+        self._link_revolute_i = -1j * self.link_revolute   # revolute screw: v = -i p
+        # sign[i, j]: +1 or -1 when joint j lies between the base and link i.
+        reached = (self.joint_link[None, :] <= np.arange(N)[:, None]).astype(float)
+        if self.mobile:
+            reached = reached - (self.joint_link <= base_link)[None, :]
+        self.spatial_sign = reached
+        base_pose = chain.base_pose
+        self._theta_0 = 0.0 if self.mobile else float(base_pose[2])
+        self._origin = 0.0 if self.mobile else complex(base_pose[0], base_pose[1])
+        self.half = 0.5 * link_lengths
+        # Cumulative sums relative to the base as one product with a triangle
+        # (a @ T)_i = sum_{k <= i} a_k - sum_{k <= b} a_k; only for short chains,
+        # so that the cost stays linear in N.
+        self._triangle = self._triangle_complex = None
+        if N <= TRIANGLE_MAX_LINKS:
+            T = np.triu(np.ones((N, N)))
+            if self.mobile:
+                T = T - T[:, [base_link]]
+            self._triangle, self._triangle_complex = T, T.astype(complex)
+        # For the batch body-velocity path: per-joint forms of the same sums.
+        # Joint j moves link joint_link[j] (a contiguous run of links), so a sum
+        # over joints of x_j times row joint_link[j] of the triangle is the
+        # cumulative sum relative to the base; the revolute angles, and the
+        # positions i g = i (sum_k (delta_k + l_k) u_k - l_i u_i / 2), relative to g_b,
+        # are products with constant matrices.
+        first = int(self.joint_link[0]) if n else 0
+        self._joints = slice(first, first + n)
+        self._prismatic_joints = np.flatnonzero(revolute == 0.0)
+        self._prismatic_links = self.joint_link[self._prismatic_joints]
+        # Screw times rate: r_dot_j (c_j u_j - rev_j i g_j), the revolute one -i f_j.
+        self._screw_u = (1.0 - revolute) + 0.5j * revolute * link_lengths[self.joint_link]
+        self._screw_g = -revolute
+        if self._triangle is not None:
+            Tj = T[self.joint_link]                                     # (n, N)
+            self._joint_triangle = Tj.astype(complex)
+            self._angle_matrix = revolute[:, None] * Tj
+            self._half_angle_matrix = 0.5 * self._angle_matrix
+            G = link_lengths[:, None] * T - np.diag(self.half)
+            if self.mobile:
+                G[base_link, :] += self.half[base_link]
+            # One product gives i g and the screws per unit rate, c_j u_j - rev_j i g_j.
+            iG = 1j * G
+            screws = -revolute * iG[:, self.joint_link]
+            screws[self.joint_link, np.arange(n)] += self._screw_u
+            self._ig_matrix = np.concatenate([iG, screws], axis=1)             # (N, N + n)
+            iP = 1j * Tj[self._prismatic_joints]
+            # A fixed chain's positions start at the origin of joint 1.
+            self._i_origin = np.concatenate([np.full(N, 1j * self._origin),
+                                             -revolute * 1j * self._origin])
+            self._ig_prismatic_matrix = np.concatenate(
+                [iP, -revolute * iP[:, self.joint_link]], axis=1)
+        # Plain-Python copies for propagate().
+        self.half_list = self.half.tolist()
+        self._ihalf_list = [1j * h for h in self.half_list]
+        self.revolute_list = [bool(x) for x in revolute]
+        self._base_heading = complex(math.cos(self._theta_0), math.sin(self._theta_0))
+
+    # -- the batch path ------------------------------------------------------
+
+    def per_link(self, q):
+        """Return joint values (..., n) laid out per link (..., N): the link's preceding joint."""
+        if not self.mobile:
+            return q
+        return np.concatenate([np.zeros(q.shape[:-1] + (1,), dtype=q.dtype), q], axis=-1)
+
+    def _relative_to_base(self, a):
+        """Return a (..., N) minus its base-link entry (mobile) or a itself (fixed)."""
+        if not self.mobile:
+            return a
+        return a - a[..., self.base_link:self.base_link + 1]
+
+    def cumulative(self, a):
+        """Return the cumulative sum of a (..., N) over links, relative to the base link."""
+        if self._triangle is None:
+            return self._relative_to_base(np.cumsum(a, axis=-1))
+        # One small matrix product does both, several times faster than
+        # numpy's cumsum along short rows.
+        return a @ (self._triangle_complex if a.dtype.kind == 'c' else self._triangle)
+
+    def planar(self, r):
+        """Return (theta, u, f, g, h): angles, headings and complex positions (..., N)."""
+        q = self.per_link(r)
+        theta = self.cumulative(q * self.link_revolute)
+        if self._theta_0:
+            theta = theta + self._theta_0
+        u = heading(theta)
+        half_u = self.half * u
+        g = self._medial_positions(u, q, half_u)
+        return theta, u, g - half_u, g, g + half_u
+
+    def _medial_positions(self, u, q, half_u):
+        """Return g (..., N) from headings u, per-link joint values q and l u / 2."""
+        # h_i = sum_{k <= i} (delta_k + l_k) u_k and g_i = h_i - l_i u_i / 2, relative to g_b.
+        g = self.cumulative((q * self.link_prismatic + self.link_lengths) * u) - half_u
+        if self.mobile:
+            return g + half_u[..., self.base_link:self.base_link + 1]
+        return g + self._origin
+
+    def half_angles(self, r):
+        """Return theta / 2 (..., N) for joint values r (..., n)."""
+        if self._triangle is not None:
+            half = r @ self._half_angle_matrix
+        else:
+            half = 0.5 * self.cumulative(self.per_link(r) * self.link_revolute)
+        if self._theta_0:
+            half += 0.5 * self._theta_0
+        return half
+
+    def i_medial(self, u, r):
+        """
+        Return (i g, screws) (..., N), (..., n) from headings u and joint values r.
+
+        i g: i times the medial positions; screws: joint j's screw per unit rate,
+        c_j u_j - rev_j i g_j (revolute: -i f_j, prismatic: u_j).
+        """
+        if self._triangle is None:
+            ig = 1j * self._medial_positions(u, self.per_link(r), self.half * u)
+            joints = self._joints
+            return ig, u[..., joints] * self._screw_u + ig[..., joints] * self._screw_g
+        x = u @ self._ig_matrix
+        p = self._prismatic_joints
+        x += (r[..., p] * u[..., self._prismatic_links]) @ self._ig_prismatic_matrix
+        if not self.mobile:
+            x += self._i_origin
+        return x[..., :self.N], x[..., self.N:]
+
+    def joint_sum(self, x):
+        """Return the sum over joints j of x_j (..., n, complex) onto the links beyond j."""
+        if self._triangle is not None:
+            return x @ self._joint_triangle
+        return self.cumulative(self.per_link(x))
+
+    def angular_rates(self, r_dot):
+        """Return each link's shape-induced angular velocity (..., N)."""
+        if self._triangle is not None:
+            return r_dot @ self._angle_matrix
+        return self.cumulative(self.per_link(r_dot) * self.link_revolute)
+
+    def screws(self, u, f):
+        """Return each link's preceding-joint screw as (v complex, omega) (..., N)."""
+        return self._link_revolute_i * f + self.link_prismatic * u, self.link_revolute
+
+    def spatial(self, u, f, r_dot):
+        """Return each link's shape-induced spatial velocity V_i as (v, omega) (..., N)."""
+        rates = self.per_link(np.asarray(r_dot, dtype=float))
+        V_w = self.cumulative(rates * self.link_revolute)
+        S_v, _ = self.screws(u, f)
+        return self.cumulative(S_v * rates), V_w
+
+    @staticmethod
+    def body(u, p, W_v, W_w):
+        """Return Ad_p^-1 (W) (..., 3): the velocity of point p under the spatial twist W."""
+        v = np.conj(u) * (W_v + 1j * W_w * p)
+        xi = np.empty(v.shape + (3,))
+        xi[..., 0], xi[..., 1], xi[..., 2] = v.real, v.imag, W_w
+        return xi
+
+    # -- one configuration, in pure Python ------------------------------------
+
+    def propagate(self, r, r_dot, xi_b=(0.0, 0.0, 0.0)):
+        """
+        Return each link's medial frame state for one configuration, by the notes' eq. (2.37).
+
+        See :meth:`~planar_kinematics.core.chain.Chain.propagate`, which calls it.
+        """
+        N, half, ihalf, revolute = self.N, self.half_list, self._ihalf_list, self.revolute_list
+        e, z, theta, v, omega = [1.0 + 0j] * N, [0j] * N, [0.0] * N, [0j] * N, [0.0] * N
+        if self.mobile:
+            b = self.base_link
+            w0 = float(xi_b[2])
+            v0 = v[b] = complex(xi_b[0], xi_b[1])
+            omega[b] = w0
+            # Distal: start at h_b; joint i - 1 precedes link i.
+            first, ee, zz, t = b + 1, 1.0 + 0j, complex(half[b]), 0.0
+            vv, w = v0 + w0 * ihalf[b], w0
+        else:
+            # The ground ends at "h_0" = base_pose, at rest; joint i precedes link i.
+            first, ee, zz, t, vv, w = 0, self._base_heading, self._origin, self._theta_0, 0j, 0.0
+        joint = -1 if self.mobile else 0
+        for i in range(first, N):
+            j = i + joint
+            q = r[j]
+            if revolute[j]:
+                c = rect(1.0, q)
+                w += r_dot[j]
+                vv, ee, t = vv * c.conjugate(), ee * c, t + q
+            else:
+                vv += r_dot[j] + w * q * 1j
+                zz += ee * q
+            hl, ihl = half[i], ihalf[i]
+            vv += w * ihl
+            zz += ee * hl
+            e[i], z[i], theta[i], v[i], omega[i] = ee, zz, t, vv, w
+            vv += w * ihl
+            zz += ee * hl
+        if self.mobile:
+            # Proximal: start at f_b; joint i joins link i to link i + 1; the steps run backwards.
+            ee, zz, t, vv, w = 1.0 + 0j, complex(-half[b]), 0.0, v0 - w0 * ihalf[b], w0
+            for i in range(b - 1, -1, -1):
+                q = r[i]
+                if revolute[i]:
+                    c = rect(1.0, q)
+                    w -= r_dot[i]
+                    vv, ee, t = vv * c, ee * c.conjugate(), t - q
+                else:
+                    vv -= r_dot[i] + w * q * 1j
+                    zz -= ee * q
+                hl, ihl = half[i], ihalf[i]
+                vv -= w * ihl
+                zz -= ee * hl
+                e[i], z[i], theta[i], v[i], omega[i] = ee, zz, t, vv, w
+                vv -= w * ihl
+                zz -= ee * hl
+        return e, z, theta, v, omega

@@ -1,0 +1,229 @@
+"""
+Gaits: the serpenoid the gait driver plays, and an ellipse in shape space.
+
+Serpenoid: joint k (0-based) follows alpha_k(t) = A sin(omega t + k phi),
+omega = 2 pi f, with the analytical rate
+alpha_dot_k(t) = A omega cos(omega t + k phi); t is seconds since the gait
+started.  Ellipse (:class:`Ellipse`): the first two shape variables trace an
+ellipse about a centre, r(t) = c + R(tilt) (a cos omega t, b sin omega t), the
+others stay at the centre; counter-clockwise in (r_1, r_2).  Pure Python/numpy (no rclpy), like
+:mod:`planar_kinematics.pipeline.parameters`: every check raises ``ValueError`` whose
+message starts with the parameter's name.
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+NODE_NAME = 'gait_driver'
+
+# name -> (default, description).  chain.joint_names and chain.base are the
+# kinematics node's parameters, read from the same params file when given.
+PARAMETERS = {
+    'amplitude': (0.8, 'double, rad (or m for a prismatic joint): A in A sin(omega t + k phi)'),
+    'frequency': (0.5, 'double, Hz, > 0: f = omega / (2 pi)'),
+    'phase': (math.pi / 2, 'double, rad: phi, the phase lag from one joint to the next'),
+    'rate': (50.0, 'double, Hz, in (0, 1000]: how often joint_states is published'),
+    'cycles': (0.0, 'double, >= 0: stop after this many gait cycles; 0: run until stopped'),
+    'duration': (0.0, 'double, s, >= 0: stop after this time; 0: run until stopped '
+                      '(set cycles or duration, not both)'),
+    'joint_names': (None, 'string[]: joints to drive, in order k = 0, 1, ...; default: '
+                          'chain.joint_names of the same params file'),
+    'body_twist': ([0.2, 0.0, 0.0], 'double[3]: constant (v_x m/s, v_y m/s, omega rad/s) '
+                                    'published on body_twist for a mobile chain'),
+    'wait_for_subscribers': (0, 'integer, >= 0: start the gait clock only once joint_states '
+                                'has this many subscribers'),
+    'twist.source': ('topic', "string: the kinematics node's twist.source (from its params "
+                              'file): body_twist is published only with topic'),
+    'chain.joint_names': (None, "string[]: the kinematics node's joint names (from its "
+                                'params file), the default of joint_names'),
+    'chain.base': ('mobile', 'string: mobile or fixed; body_twist is published only for '
+                             'a mobile chain'),
+}
+
+
+@dataclass(frozen=True)
+class Gait:
+    """A validated serpenoid gait and what the driver publishes with it."""
+
+    joint_names: tuple
+    amplitude: float
+    frequency: float
+    phase: float
+    rate: float
+    end_time: object        # seconds after the start, or None: run until stopped
+    body_twist: tuple
+    publish_twist: bool
+    wait_for_subscribers: int
+
+    @property
+    def omega(self):
+        """Return the angular frequency omega = 2 pi f in rad/s."""
+        return 2.0 * math.pi * self.frequency
+
+    def joints(self, t):
+        """
+        Return (r, r_dot) at t seconds after the start: the serpenoid and its rate.
+
+        :param t: time(s) in seconds, scalar or ``(...,)``
+        :return: two arrays ``(..., n)``
+        """
+        t = np.asarray(t, dtype=float)[..., None]
+        angle = self.omega * t + self.phase * np.arange(len(self.joint_names))
+        return (self.amplitude * np.sin(angle),
+                self.amplitude * self.omega * np.cos(angle))
+
+    def describe(self):
+        """Return a one-line summary for the log."""
+        end = 'until stopped' if self.end_time is None else (
+            f'for {self.end_time:g} s ({self.end_time * self.frequency:g} cycles)')
+        twist = f', body_twist {self.body_twist}' if self.publish_twist else ''
+        return (f'serpenoid gait on {list(self.joint_names)}: A = {self.amplitude:g}, '
+                f'f = {self.frequency:g} Hz, phi = {self.phase:.4g} rad, at {self.rate:g} Hz '
+                f'{end}{twist}')
+
+
+def _number(values, name, minimum=None, strict=False, maximum=None):
+    value = values.get(name)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f'{name} = {value!r}: expected a number')
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f'{name} = {value}: must be finite')
+    if minimum is not None and (value <= minimum if strict else value < minimum):
+        bound = 'positive' if strict and minimum == 0.0 else f'>= {minimum:g}'
+        raise ValueError(f'{name} = {value:g}: must be {bound}')
+    if maximum is not None and value > maximum:
+        raise ValueError(f'{name} = {value:g}: must be <= {maximum:g}')
+    return value
+
+
+def _names(values, name):
+    value = values.get(name)
+    if value is None or (isinstance(value, (list, tuple)) and len(value) == 0):
+        return None
+    if isinstance(value, str) or not all(isinstance(v, str) for v in value):
+        raise ValueError(f'{name} = {value!r}: expected a list of strings')
+    for k, joint in enumerate(value):
+        if not joint.strip():
+            raise ValueError(f'{name}[{k}] is empty')
+        if list(value).index(joint) != k:
+            raise ValueError(f'{name}[{k}] = {joint!r} is a duplicate')
+    return tuple(value)
+
+
+def gait_from_values(values):
+    """
+    Validate the driver's parameter values and build the :class:`Gait`.
+
+    :param values: parameter name -> value; missing names take their defaults
+    :return: :class:`Gait`
+    :raises ValueError: whose message names the parameter and the problem
+    """
+    values = {**{name: default for name, (default, _) in PARAMETERS.items()}, **values}
+    joint_names = _names(values, 'joint_names') or _names(values, 'chain.joint_names')
+    if joint_names is None:
+        raise ValueError('joint_names is empty and there is no chain.joint_names: pass the '
+                         "chain's params file (--ros-args --params-file "
+                         "config/three_link_swimmer.yaml) or -p joint_names:=\"['a', 'b']\"")
+    frequency = _number(values, 'frequency', 0.0, strict=True)
+    cycles = _number(values, 'cycles', 0.0)
+    duration = _number(values, 'duration', 0.0)
+    if cycles > 0.0 and duration > 0.0:
+        raise ValueError(f'cycles = {cycles:g} and duration = {duration:g}: set one of them, '
+                         'not both (0 means run until stopped)')
+    end_time = cycles / frequency if cycles > 0.0 else (duration if duration > 0.0 else None)
+    twist = values.get('body_twist')
+    if isinstance(twist, (str, bytes)) or not isinstance(twist, (list, tuple)) or len(
+            twist) != 3 or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                   and math.isfinite(v) for v in twist):
+        raise ValueError(f'body_twist = {twist!r}: expected three finite numbers '
+                         '(v_x, v_y, omega)')
+    base = values.get('chain.base')
+    if base not in ('mobile', 'fixed'):
+        raise ValueError(f'chain.base = {base!r}: must be mobile or fixed')
+    source = values.get('twist.source')
+    if source not in ('topic', 'connection'):
+        raise ValueError(f'twist.source = {source!r}: must be topic or connection')
+    wait = values.get('wait_for_subscribers')
+    if isinstance(wait, bool) or not isinstance(wait, int) or wait < 0:
+        raise ValueError(f'wait_for_subscribers = {wait!r}: expected an integer >= 0')
+    return Gait(
+        joint_names=joint_names,
+        amplitude=_number(values, 'amplitude'),
+        frequency=frequency,
+        phase=_number(values, 'phase'),
+        rate=_number(values, 'rate', 0.0, strict=True, maximum=1000.0),
+        end_time=end_time,
+        body_twist=tuple(float(v) for v in twist),
+        publish_twist=base == 'mobile' and source == 'topic',
+        wait_for_subscribers=wait)
+
+
+@dataclass(frozen=True)
+class Ellipse:
+    """An ellipse in the plane of the first two shape variables, traced at frequency f."""
+
+    n: int
+    axes: tuple            # (a, b): semi-axes, rad (or m)
+    center: tuple          # n values
+    tilt: float            # rad: the a axis's angle from r_1 towards r_2
+    frequency: float
+
+    @property
+    def omega(self):
+        """Return the angular frequency omega = 2 pi f in rad/s."""
+        return 2.0 * math.pi * self.frequency
+
+    def joints(self, t):
+        """
+        Return (r, r_dot) at t seconds: c + R(tilt) (a cos omega t, b sin omega t) and its rate.
+
+        :param t: time(s) in seconds, scalar or ``(...,)``
+        :return: two arrays ``(..., n)``
+        """
+        t = np.asarray(t, dtype=float)
+        phase = self.omega * t
+        a, b = self.axes
+        c, s = math.cos(self.tilt), math.sin(self.tilt)
+        x, y = a * np.cos(phase), b * np.sin(phase)
+        x_dot, y_dot = -a * self.omega * np.sin(phase), b * self.omega * np.cos(phase)
+        r = np.broadcast_to(np.asarray(self.center, dtype=float), t.shape + (self.n,)).copy()
+        r_dot = np.zeros(t.shape + (self.n,))
+        r[..., 0] += c * x - s * y
+        r[..., 1] += s * x + c * y
+        r_dot[..., 0] = c * x_dot - s * y_dot
+        r_dot[..., 1] = s * x_dot + c * y_dot
+        return r, r_dot
+
+    def describe(self):
+        """Return a one-line summary."""
+        return (f'ellipse in shape space: semi-axes {self.axes[0]:g}, {self.axes[1]:g}, centre '
+                f'{list(self.center)}, tilt {self.tilt:g} rad, f = {self.frequency:g} Hz')
+
+
+def serpenoid(joint_names, amplitude=0.8, frequency=0.5, phase=math.pi / 2):
+    """Return the serpenoid :class:`Gait` over joint_names, checked as the driver checks it."""
+    return gait_from_values({'joint_names': list(joint_names), 'amplitude': amplitude,
+                             'frequency': frequency, 'phase': phase})
+
+
+def ellipse(n, axes=(0.8, 0.8), center=None, tilt=0.0, frequency=0.5):
+    """
+    Return an :class:`Ellipse` gait for n >= 2 shape variables, checked.
+
+    :raises ValueError: naming the offending option
+    """
+    if n < 2:
+        raise ValueError(f'--gait ellipse needs at least two shape variables; the chain has {n}')
+    values = {'axes': axes, 'tilt': tilt, 'frequency': frequency}
+    if len(axes) != 2:
+        raise ValueError(f'axes = {list(axes)}: expected two semi-axes')
+    a, b = (_number({'axes': v}, 'axes') for v in axes)
+    center = [0.0] * n if center is None else list(center)
+    if len(center) != n:
+        raise ValueError(f'center has {len(center)} values, expected {n} (one per joint)')
+    center = tuple(_number({'center': v}, 'center') for v in center)
+    return Ellipse(n=n, axes=(a, b), center=center, tilt=_number(values, 'tilt'),
+                   frequency=_number(values, 'frequency', 0.0, strict=True))

@@ -1,0 +1,105 @@
+"""
+A drag-dominated swimmer over gait cycles: the reconstruction equation integrated offline.
+
+With the local connection (:mod:`planar_kinematics.locomotion.connection`) the body
+velocity follows from the shape, xi_beta = -A_beta(r) r_dot, and the world pose
+of beta from the reconstruction equation g_dot = g xi_beta (the notes' T_e L_g).
+Here it is integrated over the samples of a gait with the midpoint rule on
+exact SE(2) exponentials, g_{k+1} = g_k exp(xi_beta(t_k + dt / 2) dt) (second
+order, and exactly a rigid motion), with the same core the node uses; the
+dissipated power r_dot^T M r_dot is averaged the same way.
+"""
+
+from collections import namedtuple
+
+import numpy as np
+from planar_kinematics.core import se2
+from planar_kinematics.core.bounds import MAX_MAGNITUDE
+from planar_kinematics.locomotion.connection import Connection, connection_in_body_frame
+
+STEPS_PER_CYCLE = 2000
+
+Swim = namedtuple('Swim', ['t', 'r', 'beta', 'links', 'displacements', 'mean_power', 'power'])
+Swim.__doc__ = (
+    'Gait cycles integrated: sample times ``t`` (K + 1,), shapes ``r`` (K + 1, n), world '
+    'poses of beta ``beta`` (K + 1, 3) from the identity, of the medial frames of the '
+    'links ``links`` (K + 1, N, 3), the net displacement of each cycle ``displacements`` '
+    '(cycles, 3) as g(start)^-1 g(end) (in beta at the start of the cycle), the mean power '
+    'over all cycles in W and the power at the step midpoints (K,).')
+
+
+def swim(config, gait, cycles=1, steps=STEPS_PER_CYCLE):
+    """
+    Integrate the reconstruction equation over ``cycles`` cycles of ``gait``.
+
+    :param config: :class:`~planar_kinematics.pipeline.parameters.Config` (chain, body frame, drag)
+    :param gait: anything with ``frequency`` and ``joints(t) -> (r, r_dot)``, from
+        :mod:`planar_kinematics.locomotion.gait`
+    :param cycles: whole cycles, >= 1
+    :param steps: integration steps per cycle
+    :return: :class:`Swim`
+    :raises ValueError: for a fixed chain, or a shape the body frame cannot take
+    """
+    with np.errstate(all='ignore'):   # overflow is checked on the results, by name
+        return _swim(config, gait, cycles, steps)
+
+
+def _checked(name, values, what):
+    """
+    Return values when every number is finite and at most MAX_MAGNITUDE, else raise.
+
+    The bound keeps a finite but absurd result (a 1e308 m offset) out of the
+    printout and the plot (matplotlib overflows on such axis ranges).
+
+    :param values: an array, or a tuple of arrays of any shapes
+    :raises ValueError: naming the quantity and what probably caused it
+    """
+    for value in values if isinstance(values, tuple) else (values,):
+        value = np.asarray(value)
+        if not np.all(np.isfinite(value)) or np.any(np.abs(value) > MAX_MAGNITUDE):
+            raise ValueError(f'the {name} is not finite (or beyond +-{MAX_MAGNITUDE:g}) '
+                             f'along the gait: {what}')
+    return values
+
+
+def _swim(config, gait, cycles, steps):
+    connection = config.connection or Connection(config.chain, config.drag)
+    period = 1.0 / gait.frequency
+    K = int(cycles) * int(steps)
+    t = np.linspace(0.0, cycles * period, K + 1)
+    dt = np.diff(t)
+    middle = 0.5 * (t[:-1] + t[1:])
+    r_mid, r_dot_mid = gait.joints(middle)
+    A, M = connection.metric(r_mid)
+    A_beta = connection_in_body_frame(config.body_frame, r_mid, A)
+    _checked('gait', (t, r_mid, r_dot_mid), 'its shapes, rates or times (amplitude, '
+             'frequency, cycles)')
+    xi = -(A_beta @ r_dot_mid[..., None])[..., 0]                  # (K, 3)
+    _checked('body velocity', xi, 'a shape outside the min_perturbation grid, or '
+             'body_frame.offset, rates or drag parameters too large')
+    power = _checked('power', np.einsum('ki,kij,kj->k', r_dot_mid, M, r_dot_mid),
+                     'rates or drag parameters too large')
+    steps_exp = se2.exp(xi * dt[:, None])
+    beta = np.zeros((K + 1, 3))
+    for k in range(K):
+        beta[k + 1] = se2.compose(beta[k], steps_exp[k])
+    r, _ = gait.joints(t)
+    frames = config.chain.forward_kinematics(r).g                   # relative to g_b
+    beta_b = config.body_frame.beta(r)                              # beta in g_b
+    # World pose of g_b = beta beta_b^-1, then the links.
+    g_b = se2.compose(beta, se2.inverse(beta_b))
+    links = se2.compose(g_b[:, None, :], frames)
+    ends = np.arange(0, K + 1, int(steps))
+    displacements = se2.relative(beta[ends[1:]], beta[ends[:-1]])
+    _checked('world path', (beta, links), 'body_frame.offset or link lengths too large')
+    _checked('displacement', displacements, 'body_frame.offset or link lengths too large')
+    mean_power = float(_checked('mean power', np.sum(power * dt) / (t[-1] - t[0]),
+                                'rates or drag parameters too large'))
+    return Swim(t, r, beta, links, displacements, mean_power, power)
+
+
+def describe_displacement(d, length):
+    """Return one line for a displacement (x, y, theta) per cycle and a body length."""
+    distance = float(np.hypot(d[0], d[1]))
+    return (f'x = {d[0]:+.5f} m, y = {d[1]:+.5f} m, theta = {d[2]:+.5f} rad '
+            f'({distance:.5f} m = {distance / length:.4f} body lengths)')

@@ -1,0 +1,589 @@
+"""
+rosbag2 input and output for the offline tools, with the rosbags library (no rclpy).
+
+Topic names and frame ids are the node's: ``/link_twists/<frame>`` and
+``/body_frame/twist``, geometry_msgs/msg/TwistStamped, frame ids with
+``frame_prefix``.  Messages are (de)serialized with the ROS 2 Jazzy typestore.
+Every problem with a file or topic raises :class:`BagError` with a one-line
+message for the user.
+"""
+
+from collections import namedtuple
+import contextlib
+import copy
+import dataclasses
+import functools
+from pathlib import Path
+import struct
+
+import numpy as np
+from planar_kinematics.core import world
+from planar_kinematics.core.chain import LinkFrames, POINTS
+from planar_kinematics.offline.lockstep import Lockstep
+from planar_kinematics.pipeline.update import frame_ids, Pipeline, PUBLISHED
+from rosbags.rosbag2 import Reader, ReaderError, StoragePlugin, Writer, WriterError
+from rosbags.serde import SerdeError
+from rosbags.typesys import get_typestore, Stores
+
+JOINT_STATE = 'sensor_msgs/msg/JointState'
+TWIST_STAMPED = 'geometry_msgs/msg/TwistStamped'
+BETA_TOPIC = '/body_frame/twist'
+STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
+# Accepted joint states whose kinematics are computed at once by the bag tool.
+CHUNK = 1024
+
+OutputTopic = namedtuple('OutputTopic', ['topic', 'frame_id', 'point', 'link'])
+OutputTopic.__doc__ = ('One published twist: topic, frame id, point index into LinkFrames '
+                       '(None for beta) and link index (None for beta).')
+
+
+class BagError(Exception):
+    """A bag, topic or message problem, with a message meant for the user."""
+
+
+@functools.lru_cache(maxsize=None)
+def typestore():
+    """Return the ROS 2 Jazzy message types and their CDR (de)serializers, built once."""
+    return get_typestore(Stores.ROS2_JAZZY)
+
+
+def topic_name(name):
+    """
+    Return a topic name with its leading slash ('joint_states' -> '/joint_states').
+
+    :raises BagError: for an empty name
+    """
+    stripped = name.strip().lstrip('/')
+    if not stripped:
+        raise BagError(f'topic name {name!r} is empty')
+    return '/' + stripped
+
+
+def output_topics(config):
+    """
+    Return the :class:`OutputTopic` of every twist the node publishes for ``config``.
+
+    :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
+    """
+    link_ids, beta_id = frame_ids(config)
+    topics = [OutputTopic(f'/link_twists/{frame}', link_ids[frame], POINTS.index(point), i)
+              for point, i, frame in config.link_topics()]
+    topics.append(OutputTopic(BETA_TOPIC, beta_id, None, None))
+    return topics
+
+
+def stamp_seconds(stamp):
+    """Return a builtin_interfaces/Time as seconds."""
+    return stamp.sec + 1e-9 * stamp.nanosec
+
+
+def split_ns(ns):
+    """Return (sec, nanosec) of an integer time in nanoseconds."""
+    return int(ns // 1_000_000_000), int(ns % 1_000_000_000)
+
+
+def deserialize(connection, timestamp, data):
+    """
+    Return the rosbags message of one bag record.
+
+    :raises BagError: when the bytes are not a message of the connection's type
+    """
+    try:
+        return typestore().deserialize_cdr(data, connection.msgtype)
+    except (SerdeError, KeyError, ValueError, IndexError) as error:
+        raise BagError(f'{connection.topic}: the message at bag time {timestamp} ns is not a '
+                       f'valid {connection.msgtype} ({error})') from None
+
+
+def twist_stamped(sec, nanosec, frame_id, xi):
+    """
+    Return a rosbags geometry_msgs/msg/TwistStamped of a planar twist.
+
+    :param xi: (v_x, v_y, omega)
+    """
+    types = typestore().types
+    vector = types['geometry_msgs/msg/Vector3']
+    return types[TWIST_STAMPED](
+        header=types['std_msgs/msg/Header'](
+            stamp=types['builtin_interfaces/msg/Time'](sec=sec, nanosec=nanosec),
+            frame_id=frame_id),
+        twist=types['geometry_msgs/msg/Twist'](
+            linear=vector(x=float(xi[0]), y=float(xi[1]), z=0.0),
+            angular=vector(x=0.0, y=0.0, z=float(xi[2]))))
+
+
+class TwistTemplate:
+    """
+    The CDR bytes of the TwistStamped messages of one output topic, built a chunk at a time.
+
+    A message of one frame id has a constant length: encapsulation header,
+    stamp (int32 sec, uint32 nanosec), the frame id string, padding, then the
+    six doubles of the twist (CDR aligns them to 8 bytes from the end of the
+    encapsulation header).  Only the stamp, v_x, v_y and omega change, so the
+    bytes are a template with those fields filled in for all updates at once
+    (the same bytes as ``serialize_cdr`` of :func:`twist_stamped`, checked by
+    the tests).
+    """
+
+    def __init__(self, topic):
+        """Lay out the bytes of ``topic`` (an :class:`OutputTopic`)."""
+        self.point, self.link = topic.point, topic.link
+        frame = topic.frame_id.encode('utf-8') + b'\0'
+        head = b'\x00\x01\x00\x00' + bytes(8) + struct.pack('<I', len(frame)) + frame
+        offset = len(head) + (-(len(head) - 4) % 8)
+        self.size = offset + 48
+        self.template = np.frombuffer(head.ljust(self.size, b'\0'), dtype=np.uint8)
+        self.dtype = np.dtype({'names': ['sec', 'nanosec', 'twist'],
+                               'formats': ['<i4', '<u4', ('<f8', (6,))],
+                               'offsets': [4, 8, offset], 'itemsize': self.size})
+
+    def messages(self, sec, nanosec, xi):
+        """
+        Return the serialized messages of M updates.
+
+        :param sec: M header stamp seconds
+        :param nanosec: M header stamp nanoseconds
+        :param xi: (M, 3) twists (v_x, v_y, omega)
+        :return: list of M bytes
+        """
+        M, size = len(sec), self.size
+        raw = np.empty((M, size), dtype=np.uint8)
+        raw[:] = self.template
+        fields = raw.reshape(-1).view(self.dtype)
+        fields['sec'], fields['nanosec'] = sec, nanosec
+        twist = fields['twist']
+        twist[:, 0], twist[:, 1], twist[:, 5] = xi[:, 0], xi[:, 1], xi[:, 2]
+        data = raw.tobytes()
+        return [data[k:k + size] for k in range(0, M * size, size)]
+
+
+@contextlib.contextmanager
+def reading(path):
+    """
+    Open a rosbag2 (its directory, or a single .mcap / .db3 file) for reading.
+
+    :return: a context manager giving the open :class:`rosbags.rosbag2.Reader`
+    :raises BagError: when it is missing or not a readable rosbag2
+    """
+    path = Path(path)
+    if not path.exists():
+        raise BagError(f'{path}: no such bag')
+    try:
+        reader = Reader(path)
+        reader.open()
+    except (ReaderError, FileNotFoundError, OSError, ValueError, KeyError) as error:
+        raise BagError(f'{path}: not a readable rosbag2 ({error})') from None
+    try:
+        yield reader
+    finally:
+        reader.close()
+
+
+@contextlib.contextmanager
+def writing(path, storage='mcap'):
+    """
+    Create a new rosbag2 (format version 9) and close it, metadata written, at the end.
+
+    :param storage: ``'mcap'`` or ``'sqlite3'``
+    :return: a context manager giving the open :class:`rosbags.rosbag2.Writer`
+    :raises BagError: when ``path`` exists or cannot be created
+    """
+    path = Path(path)
+    if path.exists():
+        raise BagError(f'{path} exists already: choose a new output path (rosbag2 never '
+                       'overwrites)')
+    try:
+        writer = Writer(path, version=9, storage_plugin=STORAGES[storage])
+        writer.open()
+    except (WriterError, OSError) as error:
+        raise BagError(f'{path}: cannot create bag ({error})') from None
+    try:
+        yield writer
+    finally:
+        writer.close()
+
+
+def add_connection(writer, topic, msgtype):
+    """Add a connection for ``topic`` of ``msgtype`` (a Jazzy type) and return it."""
+    return writer.add_connection(topic, msgtype, typestore=typestore())
+
+
+def connections_of(reader, topic, msgtype, required=True, why=''):
+    """
+    Return the reader's connections on ``topic``, checking their message type.
+
+    :raises BagError: when the topic is missing (and required) or of another type
+    """
+    found = [c for c in reader.connections if c.topic == topic]
+    if not found:
+        if required:
+            listing = ', '.join(sorted({c.topic for c in reader.connections})) or 'none'
+            raise BagError(f'{reader.path}: no topic {topic}{why} (topics in the bag: '
+                           f'{listing})')
+        return []
+    wrong = sorted({c.msgtype for c in found if c.msgtype != msgtype})
+    if wrong:
+        raise BagError(f'{reader.path}: topic {topic} has type {", ".join(wrong)}, expected '
+                       f'{msgtype}')
+    return found
+
+
+def input_connections(reader, config, joint_topic='/joint_states', twist_topic='/body_twist'):
+    """
+    Return the (joint state, body twist) connections a replay of ``config`` reads.
+
+    :raises BagError: when joint states are missing, or a mobile chain's body
+        twist (unless twist.assume_zero), or either has the wrong type
+    """
+    joints = connections_of(reader, topic_name(joint_topic), JOINT_STATE,
+                            why=' (set --joint-states to the JointState topic)')
+    twists = []
+    if config.chain.mobile and config.twist_source == 'topic':   # connection: from the shape
+        twists = connections_of(
+            reader, topic_name(twist_topic), TWIST_STAMPED, required=not config.assume_zero,
+            why=(' (a mobile chain needs the body twist: set --body-twist, or '
+                 'twist.assume_zero: true in the params file)'))
+    return joints, twists
+
+
+def _time_of(stamp, timestamp):
+    """Return a message's time in seconds: its header stamp, or its bag time when zero."""
+    return stamp_seconds(stamp) if (stamp.sec or stamp.nanosec) else timestamp * 1e-9
+
+
+def replay_chunks(reader, config, joint_topic='/joint_states', twist_topic='/body_twist',
+                  progress=None, counts=None, chunk=CHUNK):
+    """
+    Run the node's per-message computation over a bag, giving the updates in chunks.
+
+    Messages are taken in bag (receive) order, as the node would have received
+    them; a message's time is its header stamp, or its bag time when the stamp
+    is zero (the node uses its clock then).  Every message goes through the
+    node's :class:`~planar_kinematics.pipeline.update.Pipeline` one by one; only the
+    kinematics of the accepted joint states is deferred and computed for up to
+    ``chunk`` of them at once by :class:`~planar_kinematics.offline.lockstep.Lockstep`,
+    which gives the per-message path's numbers to the bit (see
+    :class:`_Batch`).  A config with world-frame outputs (odometry, a
+    representation other than body, ...), publish.aggregate or tf.enabled runs
+    the per-message pipeline throughout.
+
+    :param reader: an open :class:`rosbags.rosbag2.Reader`
+    :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
+    :param progress: a callable taking the number of messages read since its
+        last call, or None
+    :param counts: a dict to fill with ``joint_states``, ``body_twists``,
+        ``outcomes`` / ``reasons`` (outcome -> count / first reason) and
+        ``joint_names`` (every name the joint states carried), or None
+    :return: iterator of :class:`Chunk`
+    :raises BagError: for a missing or mistyped topic, or a bag whose joint
+        states never name some chain joint (the params file does not match it)
+    """
+    joints, twists = input_connections(reader, config, joint_topic, twist_topic)
+    twist_ids = {c.id for c in twists}
+    counts = {} if counts is None else counts
+    counts.update(joint_states=0, body_twists=0, outcomes={}, reasons={}, joint_names=set())
+    batch = _Batch(config, counts, chunk)
+    names_seen = counts['joint_names']
+    done = 0
+    for connection, timestamp, data in reader.messages(connections=joints + twists):
+        done += 1
+        if progress is not None and done % 256 == 0:
+            progress(256)
+        msg = deserialize(connection, timestamp, data)
+        stamp = msg.header.stamp
+        t = _time_of(stamp, timestamp)
+        if connection.id in twist_ids:
+            counts['body_twists'] += 1
+            batch.body_twist(t, (msg.twist.linear.x, msg.twist.linear.y, msg.twist.angular.z))
+            continue
+        counts['joint_states'] += 1
+        names = list(msg.name)
+        names_seen.update(names)
+        stamp_pair = (stamp.sec, stamp.nanosec) if (stamp.sec or stamp.nanosec) else split_ns(
+            timestamp)
+        yield from batch.joint_state(t, names, msg.position, msg.velocity, timestamp,
+                                     stamp_pair)
+    yield from batch.flush()
+    if progress is not None:
+        progress(done % 256)
+    check_joint_names(reader, config, names_seen, counts['joint_states'])
+
+
+def check_joint_names(reader, config, names_seen, joint_states):
+    """
+    Raise when a bag's joint states never name some chain joint: the wrong params file.
+
+    :raises BagError: naming the chain's joints and the bag's
+    """
+    absent = [name for name in config.chain.joint_names if name not in names_seen]
+    if joint_states and absent:
+        raise BagError(
+            f'{reader.path}: the params file does not match the bag: chain joints {absent} '
+            f"are in no joint state (the chain's joints: {list(config.chain.joint_names)}; "
+            f"the bag's: {sorted(names_seen)})")
+
+
+def replay(reader, config, joint_topic='/joint_states', twist_topic='/body_twist',
+           progress=None, counts=None):
+    """
+    Run :func:`replay_chunks` and give its updates one by one.
+
+    :return: iterator of (bag time ns, (sec, nanosec) stamp, LinkFrames of (N, 3), xi_beta)
+    """
+    for part in replay_chunks(reader, config, joint_topic, twist_topic, progress, counts):
+        for m, timestamp in enumerate(part.timestamps):
+            yield (timestamp, (part.sec[m], part.nanosec[m]),
+                   LinkFrames(*(None if x is None else x[m] for x in part.links)), part.beta[m])
+
+
+Chunk = namedtuple('Chunk', ['timestamps', 'sec', 'nanosec', 'links', 'beta'])
+Chunk.__doc__ = ('Consecutive published updates: bag times (ns), header stamps (sec, nanosec '
+                 'lists), a LinkFrames of (M, N, 3) twists (None for a point not published) '
+                 'and (M, 3) xi_beta.')
+
+
+class _Deferred:
+    """
+    Stands in for the body frame in the batch's pipeline: keeps the update's inputs.
+
+    Its placeholder result (no link twists, a zero beta) is one the pipeline
+    finds finite and publishes (it is not used otherwise without world-frame
+    outputs: :func:`batchable`); :class:`_Batch` replaces it by the lockstep
+    kernel's, and sends a row whose true result is not finite through the real
+    pipeline again.
+    """
+
+    def __init__(self, body_frame):
+        self._body_frame = body_frame
+        self.calls = []
+
+    def update(self, r, r_dot, xi=(0.0, 0.0, 0.0), input_frame='base', points=POINTS):
+        """Record one update's inputs; return the placeholder."""
+        self.calls.append((r, r_dot, xi))
+        return {point: [] for point in points}, (0.0, 0.0, 0.0)
+
+    def __getattr__(self, name):
+        return getattr(self._body_frame, name)
+
+
+def batchable(config):
+    """Return True when the bag tool may batch ``config``'s kinematics (see replay_chunks)."""
+    return not (world.enabled(config) or config.publish_aggregate
+                or getattr(config, 'tf_enabled', False)
+                # The swimmer's connection and a tabulated (min_perturbation) frame are
+                # not in the lockstep path: the per-message pipeline runs them.
+                or config.connection is not None or config.body_frame.table is not None)
+
+
+class _Batch:
+    """
+    The pipeline over a bag, its accepted updates' kinematics computed a chunk at a time.
+
+    Each message goes through a :class:`Pipeline` whose body frame is a
+    :class:`_Deferred`, so the input tracking (timeouts, rate estimation,
+    stale twists, dropped messages) runs per message as in the node.  When
+    ``chunk`` updates are pending, or at the end, :class:`Lockstep` computes
+    them at once.  A non-finite row k means the node would have dropped that
+    update and rolled its input back: the pipeline is restored to the chunk's
+    start (a copy), the messages before k are fed again, k goes through the
+    real body frame, and the messages after it are taken again as new.
+    """
+
+    def __init__(self, config, counts, chunk):
+        self.config, self.counts, self.chunk = config, counts, chunk
+        self.deferred = None
+        if batchable(config):
+            self.deferred = _Deferred(config.body_frame)
+            self.lockstep = Lockstep(config.body_frame)
+            self.batch_config = dataclasses.replace(config, body_frame=self.deferred)
+            self.pipeline = Pipeline(self.batch_config)
+        else:
+            self.pipeline = Pipeline(config)
+        self.events = []      # (kind, args, bag time, stamp) since the chunk's start
+        self.pending = []     # per-message mode: (bag time, stamp, Update) not yet given
+        self.outcomes = []    # per event: (outcome, reason) of joint states, None for twists
+        self.start = self._copy()
+
+    def _copy(self):
+        if self.deferred is None:
+            return None
+        memo = {id(self.config): self.config, id(self.batch_config): self.batch_config}
+        return copy.deepcopy(self.pipeline, memo)
+
+    def _count(self, outcome, reason):
+        outcomes = self.counts['outcomes']
+        outcomes[outcome] = outcomes.get(outcome, 0) + 1
+        if outcome != PUBLISHED:
+            self.counts['reasons'].setdefault(outcome, reason)
+
+    def body_twist(self, t, xi):
+        """Take one body twist."""
+        self.pipeline.body_twist(t, xi)
+        if self.deferred is not None:
+            self.events.append(('twist', (t, xi), None, None))
+            self.outcomes.append(None)
+
+    def joint_state(self, t, names, positions, velocities, timestamp, stamp):
+        """Take one joint state; return an iterator of the chunks it completes."""
+        update = self.pipeline.joint_state(t, names, positions, velocities)
+        if self.deferred is None:
+            self._count(update.outcome, update.reason)
+            if update.outcome == PUBLISHED:
+                self.pending.append((timestamp, stamp, update))
+                if len(self.pending) >= self.chunk:
+                    yield _chunk_of(self.pending)
+                    self.pending = []
+            return
+        self.events.append(('joint', (t, names, positions, velocities), timestamp, stamp))
+        self.outcomes.append((update.outcome, update.reason))
+        if len(self.deferred.calls) >= self.chunk:
+            yield from self.flush()
+
+    def flush(self):
+        """Compute the pending updates; return an iterator of chunks."""
+        if self.pending:
+            yield _chunk_of(self.pending)
+            self.pending = []
+        while self.deferred is not None and self.events:
+            calls = self.deferred.calls
+            published = [k for k, o in enumerate(self.outcomes) if o and o[0] == PUBLISHED]
+            if len(published) != len(calls):
+                raise RuntimeError(f'the pipeline published {len(published)} updates of '
+                                   f'{len(calls)} computed: the batch cannot follow it')
+            links = beta = None
+            bad = len(calls)
+            if calls:
+                r, r_dot, xi = (np.array(a, dtype=float) for a in zip(*calls))
+                links, beta = self.lockstep.update(r, r_dot, xi, self.config.input_frame,
+                                                   self.config.publish_frames)
+                finite = np.isfinite(beta).all(axis=1)
+                for x in links.values():
+                    finite &= np.isfinite(x).all(axis=(1, 2))
+                if not finite.all():
+                    bad = int(np.argmin(finite))
+            end = published[bad] if bad < len(calls) else len(self.events)
+            for outcome in self.outcomes[:end]:
+                if outcome is not None:
+                    self._count(*outcome)
+            if bad:
+                rows = [self.events[k] for k in published[:bad]]
+                yield Chunk([e[2] for e in rows], [e[3][0] for e in rows],
+                            [e[3][1] for e in rows],
+                            LinkFrames(*(links[p][:bad] if p in links else None
+                                         for p in POINTS)), beta[:bad])
+            events = self.events
+            self.events, self.outcomes = [], []
+            del calls[:]
+            if end == len(events):
+                self.start = self._copy()
+                return
+            # Row `bad` is not finite: replay up to it, then give it to the real body frame.
+            self.pipeline = self.start
+            for kind, args, _, _ in events[:end]:
+                (self.pipeline.body_twist if kind == 'twist' else self.pipeline.joint_state)(
+                    *args)
+            del calls[:]
+            self.pipeline.config = self.config
+            _, args, timestamp, stamp = events[end]
+            try:
+                update = self.pipeline.joint_state(*args)
+            finally:
+                self.pipeline.config = self.batch_config
+            self._count(update.outcome, update.reason)
+            if update.outcome == PUBLISHED:
+                yield _chunk_of([(timestamp, stamp, update)])
+            self.start = self._copy()
+            for kind, args, timestamp, stamp in events[end + 1:]:
+                if kind == 'twist':
+                    self.body_twist(*args)
+                else:
+                    for part in self.joint_state(*args, timestamp, stamp):
+                        yield part
+
+
+def _chunk_of(rows):
+    """Return the :class:`Chunk` of published pipeline Updates [(bag time, stamp, Update)]."""
+    first = rows[0][2]
+    return Chunk([row[0] for row in rows], [row[1][0] for row in rows],
+                 [row[1][1] for row in rows],
+                 LinkFrames(*(None if x is None else np.array(
+                     [row[2].links[k] for row in rows], dtype=float)
+                     for k, x in enumerate(first.links))),
+                 np.array([row[2].beta for row in rows], dtype=float))
+
+
+Series = namedtuple('Series', ['t', 'values'])
+Series.__doc__ = 'Samples over time: ``t`` (M,) seconds and ``values`` (M, k).'
+
+Run = namedtuple('Run', ['joints', 'twists', 'source'])
+Run.__doc__ = ('What a plot needs: ``joints`` a Series of r (or None), ``twists`` topic -> '
+               'Series of (v_x, v_y, omega), ``source`` how the twists were obtained.')
+
+
+def _series(times, values, width):
+    if not times:
+        return Series(np.zeros(0), np.zeros((0, width)))
+    order = np.argsort(times, kind='stable')
+    return Series(np.asarray(times)[order], np.asarray(values, dtype=float)[order])
+
+
+def read_run(path, config, joint_topic='/joint_states', twist_topic='/body_twist'):
+    """
+    Read what a plot of ``path`` needs: the joint values and the node's twists.
+
+    Twists come from the bag's ``/link_twists/*`` and ``/body_frame/twist``
+    topics when it has them (a bag of node outputs, or the demo's bag), else
+    they are computed from its joint states exactly as :func:`replay` does.
+
+    :raises BagError: when the bag has neither joint states nor twists for ``config``
+    """
+    joint_topic, twist_topic = topic_name(joint_topic), topic_name(twist_topic)
+    wanted = {topic.topic for topic in output_topics(config)}
+    with reading(path) as reader:
+        present = {c.topic for c in reader.connections}
+        joints = connections_of(reader, joint_topic, JOINT_STATE, required=False)
+        recorded = [c for c in reader.connections if c.topic in wanted]
+        for c in recorded:
+            connections_of(reader, c.topic, TWIST_STAMPED)
+        if not joints and not recorded:
+            listing = ', '.join(sorted(present)) or 'none'
+            raise BagError(f'{reader.path}: neither {joint_topic} nor any twist topic of this '
+                           f'params file (e.g. {BETA_TOPIC}); topics in the bag: {listing}')
+        index = {name: j for j, name in enumerate(config.chain.joint_names)}
+        joint_t, joint_r = [], []
+        # No connections would mean all of them to rosbags: read joints only if present.
+        names_seen, joint_states = set(), 0
+        for connection, timestamp, data in (reader.messages(connections=joints) if joints
+                                            else ()):
+            msg = deserialize(connection, timestamp, data)
+            joint_states += 1
+            names_seen.update(msg.name)
+            position = dict(zip(msg.name, msg.position))
+            if all(name in position for name in index):
+                stamp = msg.header.stamp
+                joint_t.append(_time_of(stamp, timestamp))
+                joint_r.append([position[name] for name in config.chain.joint_names])
+        check_joint_names(reader, config, names_seen, joint_states)
+        samples = {topic: ([], []) for topic in wanted}
+        if recorded:
+            source = 'recorded'
+            for connection, timestamp, data in reader.messages(connections=recorded):
+                msg = deserialize(connection, timestamp, data)
+                stamp = msg.header.stamp
+                t, xi = samples[connection.topic]
+                t.append(stamp_seconds(stamp) if (stamp.sec or stamp.nanosec)
+                         else timestamp * 1e-9)
+                xi.append((msg.twist.linear.x, msg.twist.linear.y, msg.twist.angular.z))
+        else:
+            source = 'computed'
+            topics = output_topics(config)
+            for _, (sec, nanosec), links, beta in replay(reader, config, joint_topic,
+                                                         twist_topic):
+                for topic in topics:
+                    t, xi = samples[topic.topic]
+                    t.append(sec + 1e-9 * nanosec)
+                    xi.append(beta if topic.point is None else links[topic.point][topic.link])
+    n = config.chain.n
+    return Run(_series(joint_t, joint_r, n) if joint_t else None,
+               {topic: _series(t, xi, 3) for topic, (t, xi) in samples.items() if t},
+               source)

@@ -1,0 +1,110 @@
+"""
+planar_kinematics_gait: a swimmer's net displacement per gait cycle and its mean power.
+
+Integrates the reconstruction equation g_dot = g xi_beta, xi_beta = -A_beta(r) r_dot
+(:mod:`planar_kinematics.locomotion.swim`, the same core as the node's ``twist.source:
+connection``) over cycles of a gait from :mod:`planar_kinematics.locomotion.gait`::
+
+    planar_kinematics_gait --params config/swimmer_viscous.yaml --gait serpenoid
+        --amplitude 0.8 --phase 1.5708 --cycles 2 --output swim.png
+    planar_kinematics_gait --params config/swimmer_viscous.yaml --gait ellipse --axes 0.8 0.5
+"""
+
+import argparse
+import math
+from pathlib import Path
+import sys
+
+import numpy as np
+from planar_kinematics.locomotion import gait as gaits
+from planar_kinematics.locomotion.swim import describe_displacement, STEPS_PER_CYCLE, swim
+from planar_kinematics.offline.plotting import plot_swim
+from planar_kinematics.pipeline.parameters import config_from_file
+
+PROG = 'planar_kinematics_gait'
+MAX_SAMPLES = 10 ** 6   # cycles x steps: the arrays are held in memory at once
+
+
+def build_parser():
+    """Return the command-line parser."""
+    parser = argparse.ArgumentParser(
+        prog=PROG, description='Integrate a viscous swimmer over gait cycles (xi = -A(r) '
+        'r_dot): print the net displacement per cycle and the mean power, plot the path.')
+    parser.add_argument('--params', required=True, metavar='PARAMS.yaml',
+                        help="the node's params file: chain, body frame, physics.*")
+    parser.add_argument('--gait', choices=('serpenoid', 'ellipse'), default='serpenoid',
+                        help='serpenoid: alpha_k = A sin(omega t + k phi); ellipse: the first '
+                        'two joints trace an ellipse (default: %(default)s)')
+    parser.add_argument('--frequency', type=float, default=0.5, help='Hz (default: %(default)s)')
+    parser.add_argument('--amplitude', type=float, default=0.8,
+                        help='serpenoid: A in rad (default: %(default)s)')
+    parser.add_argument('--phase', type=float, default=math.pi / 2,
+                        help='serpenoid: phi in rad (default: pi/2)')
+    parser.add_argument('--axes', type=float, nargs=2, default=(0.8, 0.8), metavar=('A', 'B'),
+                        help='ellipse: semi-axes in rad (default: 0.8 0.8)')
+    parser.add_argument('--center', type=float, nargs='+', default=None,
+                        help='ellipse: centre, one value per joint (default: zeros)')
+    parser.add_argument('--tilt', type=float, default=0.0,
+                        help='ellipse: angle of the first axis from joint 1 towards joint 2, '
+                        'rad (default: 0)')
+    parser.add_argument('--cycles', type=int, default=1, help='cycles (default: %(default)s)')
+    parser.add_argument('--steps', type=int, default=STEPS_PER_CYCLE,
+                        help='integration steps per cycle (default: %(default)s)')
+    parser.add_argument('--output', default=None, metavar='FILE.png',
+                        help='also plot the world path of beta and the links, and the power')
+    return parser
+
+
+def main(argv=None):
+    """Run the command line; exit status 0 on success, 1 on any error (one line on stderr)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.cycles < 1 or args.steps < 8:
+        parser.error('--cycles must be >= 1 and --steps >= 8')
+    if args.output is not None and Path(args.output).suffix.lower() != '.png':
+        parser.error(f'--output {args.output}: must end in .png')
+    try:
+        if args.cycles * args.steps > MAX_SAMPLES:
+            raise ValueError(f'--cycles {args.cycles} x --steps {args.steps} exceeds '
+                             f'{MAX_SAMPLES} integration steps (all held in memory): fewer '
+                             'cycles or steps')
+        config = config_from_file(args.params)
+        chain = config.chain
+        if not chain.mobile:
+            raise ValueError(f'{args.params}: chain.base is fixed: a fixed chain does not swim')
+        if args.gait == 'serpenoid':
+            gait = gaits.serpenoid(chain.joint_names, args.amplitude, args.frequency,
+                                   args.phase)
+        else:
+            gait = gaits.ellipse(chain.n, args.axes, args.center, args.tilt, args.frequency)
+        described = (f'serpenoid gait A = {gait.amplitude:g} rad, phi = {gait.phase:.4g} rad, '
+                     f'f = {gait.frequency:g} Hz' if args.gait == 'serpenoid'
+                     else gait.describe())
+        result = swim(config, gait, args.cycles, args.steps)
+        if args.output is not None:
+            plot_swim(args.output, config, result, args.steps,
+                      title=f'{Path(args.params).name}: {described}')
+    except (ValueError, OSError) as error:
+        print(f'{PROG}: error: {error}', file=sys.stderr)
+        return 1
+    except MemoryError:
+        print(f'{PROG}: error: out of memory: fewer --cycles or --steps', file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        return 130
+    length = float(np.sum(chain.link_lengths))
+    print(f'{PROG}: {described}; body frame {config.body_frame.kind}, drag ratio '
+          f'{", ".join(f"{k:g}" for k in sorted(set(config.drag.ratio.tolist())))}')
+    print('net displacement per cycle (in beta at the start of the cycle):')
+    for k, d in enumerate(result.displacements):
+        print(f'  cycle {k + 1}: {describe_displacement(d, length)}')
+    print(f'mean power: {result.mean_power:.6g} W (c = '
+          f'{", ".join(f"{c:g}" for c in sorted(set(config.drag.coefficient.tolist())))} '
+          'N s/m^2)')
+    if args.output is not None:
+        print(f'plot: {args.output}')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

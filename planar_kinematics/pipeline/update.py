@@ -1,0 +1,357 @@
+"""
+One update without rclpy: the node's per-message computation, messages in, twists out.
+
+:class:`~planar_kinematics.ros.node.KinematicsNode` and the offline tools (bag and
+plot) both run it, so they answer an input stream the same way, to the bit:
+:class:`~planar_kinematics.pipeline.inputs.InputTracker` takes the message, a mobile
+chain needs a fresh twist, :meth:`~planar_kinematics.core.body_frame.BodyFrame.update`
+computes the twists (the single-configuration path, plain Python floats ready
+for messages) and, when the config enables them,
+:class:`~planar_kinematics.core.world.WorldOutputs` adds odometry, poses, Jacobians
+and re-expresses the twists for ``publish.representation``.
+
+Nothing non-finite leaves it: :func:`non_finite` checks every number of an
+update (twists, poses, odometry, Jacobians, aggregates, and whatever field is
+added to :class:`Update` or :class:`~planar_kinematics.core.world.Update` later)
+before :data:`PUBLISHED` is returned, and an update that fails is dropped
+whole, its JointState and the odometry step rolled back.  Stale joints
+(``joint_states.timeout``) and time jumps back
+(:data:`~planar_kinematics.pipeline.inputs.TIME_JUMP_TOLERANCE`) are decided here too.
+"""
+
+from collections import namedtuple
+import math
+from operator import mul
+
+import numpy as np
+from planar_kinematics.core import covariance, world
+from planar_kinematics.core.chain import LinkFrames, POINTS
+from planar_kinematics.core.covariance import planar_block
+from planar_kinematics.locomotion.connection import connection_in_body_frame
+from planar_kinematics.pipeline.inputs import Dropped, InputTracker, TIME_JUMP_TOLERANCE
+from planar_kinematics.pipeline.parameters import CONNECTION
+
+PUBLISHED = 'published'
+DROPPED = 'dropped'         # the JointState itself was bad
+WAITING = 'waiting'         # some chain joint has no position or rate yet
+STALE = 'stale'             # mobile chain without a fresh body twist
+SKIPPED = 'skipped'         # the odometry skipped the stamp: no re-expressed twists
+NON_FINITE = 'non_finite'   # the kinematics gave inf or nan
+STALE_JOINTS = 'stale_joints'   # some chain joint older than joint_states.timeout
+OUTSIDE_GRID = 'outside_grid'   # a min_perturbation frame's shape off its grid
+IGNORED = 'ignored'         # the JointState names no chain joint: nothing to update
+
+Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'poses',
+                               'covariances', 'connection', 'power'],
+                    defaults=(None, None, None))
+Update.__doc__ = (
+    'The outcome of one JointState.  When published: ``links`` a LinkFrames of lists of '
+    '(v_x, v_y, omega) per link (None for points not published), ``beta`` the (v_x, v_y, '
+    'omega) of beta, ``world`` the world.Update or None, ``poses`` (publish.aggregate or '
+    'tf.enabled) a LinkFrames of lists of (x, y, theta) relative to beta per link, or '
+    'None, ``covariances`` (twist.covariance) a Covariances or None, ``connection`` '
+    '(publish.connection) the (3, n) local connection A_beta or None, ``power`` '
+    '(publish.power) r_dot^T M r_dot in W or None.  Otherwise a ``reason`` (its ``kind``, '
+    'where it has one, names the problem).')
+Covariances = namedtuple('Covariances', ['links', 'beta', 'sigma_links', 'sigma_beta'])
+Covariances.__doc__ = (
+    'Body velocities and their covariances (twist.covariance): ``links`` a LinkFrames of '
+    'lists of (v_x, v_y, omega) (None for points not published), ``beta`` that of beta, '
+    '``sigma_links`` a LinkFrames of (N, 3, 3) arrays, ``sigma_beta`` (3, 3).')
+_NOTHING = (None, None, None, None)   # links, beta, world, poses of an update not published
+
+
+def _all_finite(value):
+    """Return True when every number in value (nested tuples, lists, arrays) is finite."""
+    if value is None or isinstance(value, (str, bool, int)):
+        return True
+    if isinstance(value, float):
+        return math.isfinite(value)
+    if isinstance(value, np.ndarray):
+        return value.dtype.kind not in 'fc' or bool(np.isfinite(value).all())
+    if isinstance(value, (list, tuple)):
+        # One sum for floats, or lists of floats: inf or nan anywhere shows (so would an
+        # overflow, which bounded inputs cannot reach).
+        first = value[0] if value else None
+        try:
+            if type(first) is float:
+                return math.isfinite(sum(value))
+            if type(first) in (list, tuple) and first and type(first[0]) is float:
+                return math.isfinite(sum(map(sum, value)))
+        except TypeError:
+            pass
+        return all(_all_finite(v) for v in value)
+    return True
+
+
+def non_finite(update):
+    """
+    Return the dotted name of the first output of an update with a non-finite number.
+
+    Every field of :class:`Update` is walked, nested named tuples (the world
+    outputs, LinkFrames) by field name, so an output added to either is
+    checked without changing this function.  A huge sum counts as overflow.
+
+    :param update: :class:`Update`
+    :return: e.g. ``'world.pose'``, or None when every number is finite
+    """
+    for name, value in zip(update._fields, update):
+        if isinstance(value, tuple) and hasattr(value, '_fields'):
+            inner = non_finite(value)
+            if inner is not None:
+                return f'{name}.{inner}'
+        elif not _all_finite(value):
+            return name
+    return None
+
+
+def _describe(t, names, positions, velocities):
+    """Name the input of a dropped update for the warning (values of at most 8 joints)."""
+    values = ', '.join(f'{name}={float(p):.6g}' for name, p in list(zip(names, positions))[:8])
+    rates = ', '.join(f'{float(v):.6g}' for v in list(velocities)[:8])
+    return f'joint_states at {t:.9f} s ({values}' + (f'; velocities {rates}' if rates else '') \
+        + ')'
+
+
+def _signed(flipped, names, positions, velocities):
+    """Return positions and velocities negated for the joints in flipped."""
+    def sign(values):
+        if len(values) != len(names):
+            return values   # the tracker drops the message and says why
+        return [-v if name in flipped else v for name, v in zip(names, values)]
+    return sign(positions), sign(velocities)
+
+
+class Pipeline:
+    """The input state of one config and the computation of each update."""
+
+    def __init__(self, config, previous=None):
+        """
+        Start with no inputs, or with what ``previous`` knew of same-named joints.
+
+        :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
+        :param previous: the :class:`Pipeline` of an earlier config, or None
+        """
+        self.config = config
+        # URDF joints about -z (or along -x): the chain's alpha is -q.
+        self._flipped = frozenset(name for name, sign in zip(config.chain.joint_names,
+                                                             config.joint_signs) if sign < 0.0)
+        self.inputs = InputTracker(config, None if previous is None else previous.inputs)
+        # The planar covariance of the latest accepted body twist (twist.covariance).
+        self.sigma_xi = np.zeros((3, 3)) if previous is None else previous.sigma_xi
+        self.world = None
+        if world.enabled(config):
+            self.world = world.WorldOutputs(config, None if previous is None else previous.world)
+        # Seconds by which the last JointState jumped back (inputs and odometry were
+        # reset), else None.
+        self.jumped = None
+
+    def body_twist(self, t, xi, covariance=None):
+        """
+        Take one body twist (v_x, v_y, omega) at t seconds; return None or why dropped.
+
+        :param covariance: with twist.covariance, the message's row-major 6 x 6
+            covariance (36 numbers), of which the (x, y, yaw) block is used
+        """
+        sigma = None
+        if self.config.twist_covariance and covariance is not None:
+            sigma = planar_block(covariance) if len(covariance) == 36 else None
+            if sigma is None or not np.all(np.isfinite(sigma)):
+                return Dropped('covariance', 'twist covariance must be 36 finite numbers; the '
+                                             'previous twist stays in use')
+            if np.any(np.diag(sigma) < 0.0):
+                return Dropped('covariance', f'negative variance in the twist covariance '
+                                             f'(x, y, yaw) diagonal {np.diag(sigma).tolist()}; '
+                                             'the previous twist stays in use')
+            # A covariance is symmetric positive semi-definite (up to rounding).
+            scale = float(np.abs(sigma).max())
+            if not np.allclose(sigma, sigma.T, rtol=0.0, atol=1e-9 * scale) or (
+                    scale > 0.0 and np.linalg.eigvalsh(sigma).min() < -1e-9 * scale):
+                return Dropped('covariance', 'the twist covariance (x, y, yaw) block '
+                                             f'{sigma.tolist()} is not symmetric positive '
+                                             'semi-definite; the previous twist stays in use')
+        reason = self.inputs.body_twist(t, xi)
+        if reason is None and sigma is not None:
+            self.sigma_xi = sigma
+        return reason
+
+    def time_jumped(self, t):
+        """
+        Time went back to t seconds (a clock jump): forget the inputs after it, reset odometry.
+
+        Inputs stamped up to TIME_JUMP_TOLERANCE after t stay in use.
+        """
+        self.inputs.forget_after(t + TIME_JUMP_TOLERANCE)
+        if self.world is not None and self.world.odometry is not None:
+            self.world.odometry.reset()
+
+    def _odometry_state(self):
+        odometry = None if self.world is None else self.world.odometry
+        if odometry is None:
+            return None
+        return odometry, odometry.pose.copy(), odometry.stamp, odometry.xi
+
+    @staticmethod
+    def _restore_odometry(saved):
+        if saved is not None:
+            odometry, odometry.pose, odometry.stamp, odometry.xi = saved
+
+    def joint_state(self, t, names, positions, velocities):
+        """
+        Take one JointState at t seconds and return what to publish.
+
+        :param names: joint names
+        :param positions: one per name
+        :param velocities: one per name, or empty
+        :return: :class:`Update`; when :data:`PUBLISHED`, every number in it is finite
+        """
+        config, inputs = self.config, self.inputs
+        self.jumped = None
+        if self._flipped:
+            positions, velocities = _signed(self._flipped, names, positions, velocities)
+        reason = inputs.joint_state(t, names, positions, velocities)
+        if reason is not None:
+            return Update(DROPPED, reason, *_NOTHING)
+        if inputs.ignored:
+            return Update(IGNORED, 'names no chain joint', *_NOTHING)
+        odometry = self._odometry_state()
+        if inputs.jumped is not None:
+            self.jumped = inputs.jumped
+            if odometry is not None:
+                odometry[0].reset()
+        if not inputs.complete:
+            return Update(WAITING, _waiting(inputs), *_NOTHING)
+        r_dot = inputs.r_dot
+        stale = inputs.stale(config.joint_timeout)
+        if stale:
+            if not config.hold_stale:
+                ages = ', '.join(f'{name} ({age:.3f} s old)' for name, age in stale)
+                return Update(STALE_JOINTS, f'stale joint_states of {ages}: older than '
+                                            f'joint_states.timeout = {config.joint_timeout} s',
+                              *_NOTHING)
+            r_dot = r_dot.copy()
+            r_dot[[inputs.joint_index[name] for name, _ in stale]] = 0.0
+        xi = (0.0, 0.0, 0.0)
+        table = config.body_frame.table
+        if table is not None and not table.contains(inputs.r.tolist()):
+            inputs.rollback()
+            self._restore_odometry(odometry)   # a time-jump reset is undone with it
+            self.jumped = None
+            return Update(OUTSIDE_GRID, f'{_describe(t, names, positions, velocities)}: the '
+                                        'shape is outside the min_perturbation grid (+-'
+                                        f'{table.extent} in every joint: '
+                                        'body_frame.min_perturbation.range); dropped',
+                          *_NOTHING)
+        if config.twist_source == CONNECTION:
+            xi = None   # from the shape: _compute
+        elif config.chain.mobile:
+            xi = inputs.twist_at(t)
+            if xi is None:
+                return Update(STALE, f'no body_twist within twist.timeout = '
+                                     f'{config.twist_timeout} s', *_NOTHING)
+            xi = xi.tolist()
+        try:
+            if self.world is None and not config.twist_covariance:   # plain Python floats
+                update = self._compute(t, xi, r_dot)
+            else:
+                with np.errstate(all='ignore'):
+                    update = self._compute(t, xi, r_dot)
+            bad = non_finite(update)
+        except (ArithmeticError, ValueError) as error:
+            # A domain error (sin(inf), rect(1, -inf)) is one more non-finite result.
+            bad = f'computation ({error})'
+        if bad is not None:
+            inputs.rollback()   # dropped whole: the next message starts from before it
+            self._restore_odometry(odometry)
+            self.jumped = None
+            return Update(NON_FINITE, f'{_describe(t, names, positions, velocities)}: the '
+                                      f'kinematics gave a non-finite {bad}; dropped',
+                          *_NOTHING)
+        return update
+
+    def _compute(self, t, xi, r_dot):
+        """Return the Update of the current inputs at time t, not yet checked."""
+        config, inputs = self.config, self.inputs
+        r = inputs.r.tolist()
+        input_frame = config.input_frame
+        connection = power = None
+        if config.connection is not None:
+            # The viscous swimmer: xi_b = -A(r) r_dot (planar_kinematics.locomotion.connection).
+            A = None
+            if config.publish_power:
+                A, M = config.connection.metric(inputs.r)
+                power = float(r_dot @ M @ r_dot)
+            if config.twist_source == CONNECTION:
+                rows = config.connection.local_connection_one(r) if A is None else A.tolist()
+                rates = r_dot.tolist()
+                xi = [-sum(map(mul, row, rates)) for row in rows]
+                input_frame = 'base'
+            if config.publish_connection:
+                if A is None:
+                    A = config.connection.local_connection(inputs.r)
+                connection = connection_in_body_frame(config.body_frame, inputs.r, A)
+        points, beta = config.body_frame.update(r, r_dot.tolist(), xi,
+                                                input_frame, config.publish_frames)
+        links = LinkFrames(*(points.get(point) for point in POINTS))
+        covariances = None
+        if config.twist_covariance:
+            # Before the world outputs; checked with everything else by non_finite().
+            covariances = self._covariances(t, r, links, beta)
+        update = None
+        if self.world is not None:
+            update = self.world.update(
+                t, inputs.r, LinkFrames(*(None if x is None else np.array(x) for x in links)),
+                np.array(beta))
+            if config.representation != world.BODY:
+                if update.twists is None:
+                    return Update(SKIPPED, f'odometry: {update.skipped}', None, None, update,
+                                  None)
+                xi_links, xi_beta = update.twists
+                links = LinkFrames(*(None if x is None else x.tolist() for x in xi_links))
+                beta = xi_beta.tolist()
+        poses = None
+        if config.publish_aggregate or config.tf_enabled:
+            # TF and link_twists_all carry these; joint_state checks them with the rest.
+            poses = world.poses_in_beta_of(config.body_frame, r)
+        return Update(PUBLISHED, None, links, beta, update, poses, covariances, connection,
+                      power)
+
+    def _covariances(self, t, r, links, beta):
+        """Return the :class:`Covariances` of one update (not yet checked finite)."""
+        config, inputs = self.config, self.inputs
+        fresh = inputs.xi is not None and abs(t - inputs.xi_time) <= config.twist_timeout
+        # A twist assumed zero (twist.assume_zero) is taken as exact.
+        sigma_xi = self.sigma_xi if fresh else np.zeros((3, 3))
+        sigma_links, sigma_beta = covariance.covariances(
+            config.body_frame, r, sigma_xi, config.velocity_variance, config.input_frame,
+            config.publish_frames)
+        return Covariances(links, beta, sigma_links, sigma_beta)
+
+
+def frame_ids(config):
+    """
+    Return the header frame id of ``link_twists/<frame>`` and of ``body_frame/twist``.
+
+    As the node sets them: the frame itself (with frame_prefix) for body
+    velocities; for another representation, the reference frame (the odometry's
+    world frame, else beta).
+
+    :return: (dict link frame name -> frame id, beta's frame id)
+    """
+    prefix = config.frame_prefix
+    beta = prefix + config.body_frame_name
+    links = {frame: prefix + frame for _, _, frame in config.link_topics()}
+    if config.representation != world.BODY:
+        reference = config.world_frame if config.odometry_enabled else beta
+        return dict.fromkeys(links, reference), reference
+    return links, beta
+
+
+def _waiting(inputs):
+    """Say which joints are missing; when they only lack rates, why the rates are missing."""
+    missing = inputs.missing()
+    text = f'waiting for joint_states of {missing}'
+    if all(inputs.has_r[inputs.joint_index[name]] for name in missing):
+        text += (': they have positions but no velocities; a second stamped JointState is '
+                 'needed to estimate the rates')
+    return text

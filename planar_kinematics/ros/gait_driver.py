@@ -1,0 +1,83 @@
+"""
+The gait driver node: a serpenoid gait on joint_states, a constant twist on body_twist.
+
+A thin adapter over :mod:`planar_kinematics.locomotion.gait`.  Run it with the chain's
+params file so that it drives the chain's joints::
+
+    gait_driver --ros-args --params-file config/three_link_swimmer.yaml -p cycles:=2
+"""
+
+import sys
+
+from geometry_msgs.msg import TwistStamped
+from planar_kinematics.locomotion.gait import gait_from_values, NODE_NAME, PARAMETERS
+from planar_kinematics.ros.node import run
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.node import Node
+from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
+from sensor_msgs.msg import JointState
+
+QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
+                 reliability=QoSReliabilityPolicy.RELIABLE,
+                 durability=QoSDurabilityPolicy.VOLATILE)
+
+
+class GaitDriver(Node):
+    """Publishes alpha_k(t) = A sin(omega t + k phi) with its rates, at a fixed rate."""
+
+    def __init__(self, **kwargs):
+        super().__init__(NODE_NAME, **kwargs)
+        for name, (default, description) in PARAMETERS.items():
+            self.declare_parameter(name, default, ParameterDescriptor(
+                description=description, dynamic_typing=True, read_only=True))
+        self.gait = gait_from_values(
+            {name: self.get_parameter(name).value for name in PARAMETERS})
+        self.done = False
+        self._start = None
+        self._waiting_logged = False
+        self._joint_state = JointState(name=list(self.gait.joint_names))
+        self._joint_publisher = self.create_publisher(JointState, 'joint_states', QOS)
+        self._twist_publisher = None
+        if self.gait.publish_twist:
+            self._twist = TwistStamped()
+            (self._twist.twist.linear.x, self._twist.twist.linear.y,
+             self._twist.twist.angular.z) = self.gait.body_twist
+            self._twist_publisher = self.create_publisher(TwistStamped, 'body_twist', QOS)
+        self._timer = self.create_timer(1.0 / self.gait.rate, self._tick)
+        self.get_logger().info(self.gait.describe())
+
+    def _tick(self):
+        now = self.get_clock().now()
+        if self._start is None:
+            wanted = self.gait.wait_for_subscribers
+            if self._joint_publisher.get_subscription_count() < wanted:
+                if not self._waiting_logged:
+                    self._waiting_logged = True
+                    self.get_logger().info(f'waiting for {wanted} subscriber(s) of joint_states')
+                return
+            self._start = now
+        t = (now - self._start).nanoseconds * 1e-9
+        if self.gait.end_time is not None and t > self.gait.end_time + 1e-9:
+            if not self.done:
+                self.get_logger().info(f'gait finished after {self.gait.end_time:g} s')
+            self.done = True
+            return
+        r, r_dot = self.gait.joints(t)
+        stamp = now.to_msg()
+        # The twist first, so that the kinematics node has it when the joints arrive.
+        if self._twist_publisher is not None:
+            self._twist.header.stamp = stamp
+            self._twist_publisher.publish(self._twist)
+        self._joint_state.header.stamp = stamp
+        self._joint_state.position = r.tolist()
+        self._joint_state.velocity = r_dot.tolist()
+        self._joint_publisher.publish(self._joint_state)
+
+
+def main(args=None):
+    """Run the driver until the gait ends, Ctrl-C or shutdown; exit 1 on bad parameters."""
+    return run(GaitDriver, NODE_NAME, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

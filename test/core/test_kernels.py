@@ -1,0 +1,84 @@
+"""
+The fast kernels (planar_kinematics.core.kernels) equal the readable formulation in chain.py.
+
+On random chains of 1 to 40 links (both sides of the triangle-table limit of
+32 links): the forward kinematics by composition of link transforms against
+the table-based complex kernel, and the iterative Jacobians (the notes' eq.
+2.37) times the rates against the single-configuration kernel
+(``propagate``) and the batch path of :meth:`Chain.body_velocities`.
+"""
+
+from hypothesis import given
+import numpy as np
+from planar_kinematics.core import se2
+from planar_kinematics.core.chain import Chain
+from planar_kinematics.core.kernels import heading, TRIANGLE_MAX_LINKS
+
+from support.strategies import chains, close as _close, PROPERTY_SETTINGS
+
+
+@PROPERTY_SETTINGS
+@given(chains())
+def test_composed_frames_equal_kernel_forward_kinematics(case):
+    desc, r, _, _ = case
+    chain = Chain.from_description(**desc)
+    readable, fast = chain.compose_frames(r), chain.forward_kinematics(r)
+    for a, b in zip(fast, readable):
+        _close(a, b, 1e-10)
+
+
+@PROPERTY_SETTINGS
+@given(chains())
+def test_propagate_equals_iterative_jacobians(case):
+    desc, r, r_dot, xi_b = case
+    chain = Chain.from_description(**desc)
+    q_dot = np.concatenate([xi_b, r_dot]) if chain.mobile else r_dot
+    e, z, theta, v, omega = chain.propagate(r.tolist(), r_dot.tolist(), xi_b.tolist())
+    xi_g = np.stack([np.real(v), np.imag(v), omega], axis=-1)
+    _close(xi_g, chain.jacobians(r).g @ q_dot, 1e-9)
+    g = chain.compose_frames(r).g
+    _close(np.stack([np.real(z), np.imag(z), theta], axis=-1), g, 1e-9)
+    _close(np.array(e), np.exp(1j * g[:, 2]), 1e-9)
+
+
+@PROPERTY_SETTINGS
+@given(chains())
+def test_batch_body_velocities_equal_iterative_jacobians(case):
+    desc, r, r_dot, xi_b = case
+    chain = Chain.from_description(**desc)
+    rng = np.random.default_rng(chain.N)
+    R = r + 0.3 * rng.standard_normal((4, chain.n))
+    R_dot = r_dot + rng.standard_normal((4, chain.n))
+    Xi = xi_b + rng.standard_normal((4, 3))
+    Q_dot = np.concatenate([Xi, R_dot], axis=-1) if chain.mobile else R_dot
+    J = chain.jacobians(R)
+    for a, b in zip(chain.body_velocities(R, R_dot, Xi), J):
+        _close(a, (b @ Q_dot[:, None, :, None])[..., 0], 1e-9)
+
+
+def test_both_sides_of_the_triangle_limit_agree_with_composition():
+    for N in (TRIANGLE_MAX_LINKS, TRIANGLE_MAX_LINKS + 1):
+        chain = Chain.from_description([f'l{i}' for i in range(N)], np.linspace(0.2, 0.4, N),
+                                       [f'j{i}' for i in range(N - 1)])
+        r = np.random.default_rng(N).uniform(-0.5, 0.5, (3, N - 1))
+        for a, b in zip(chain.forward_kinematics(r), chain.compose_frames(r)):
+            np.testing.assert_allclose(a, b, atol=1e-10)
+
+
+def test_heading_is_exp_i_theta_near_pi_and_zero():
+    theta = np.array([0.0, 1e-9, -1e-7, 1.0, np.pi - 1e-9, -np.pi + 1e-9, 3.0, -3.0, 10.0])
+    np.testing.assert_allclose(heading(theta), np.exp(1j * theta), atol=2e-15)
+
+
+def test_composed_frames_of_a_hand_example():
+    # Two links (1 m, 2 m), a fixed base at (1, 0, pi/2), joints 0.5 and -0.25.
+    chain = Chain.from_description(['a', 'b'], [1.0, 2.0], ['j1', 'j2'], base='fixed',
+                                   base_pose=[1.0, 0.0, np.pi / 2])
+    frames = chain.compose_frames([0.5, -0.25])
+    t1 = np.pi / 2 + 0.5
+    h1 = np.array([1.0 + np.cos(t1), np.sin(t1), t1])
+    np.testing.assert_allclose(frames.h[0], h1, atol=1e-14)
+    t2 = t1 - 0.25
+    np.testing.assert_allclose(frames.g[1], h1 + [np.cos(t2), np.sin(t2), -0.25], atol=1e-14)
+    np.testing.assert_allclose(se2.relative(frames.h[1], frames.f[1]), [2.0, 0.0, 0.0],
+                               atol=1e-14)

@@ -1,0 +1,474 @@
+"""
+World-frame outputs of the core (planar_kinematics.core.world) against closed forms.
+
+Odometry is checked against the closed-form constant-twist motion written out
+here (a circle, and a straight line), and against products of matrix
+exponentials (reference_kinematics) when the twist changes.  Representations
+are checked against their definitions on matrices, link poses against forward
+kinematics multiplied out in reference_kinematics, and the re-expressed twists
+and the Jacobians against finite differences of world poses (chain forward
+kinematics placed by the odometry pose).  No expected value is computed by
+planar_kinematics.core.world.
+"""
+
+import math
+
+import numpy as np
+from planar_kinematics.core import world
+from planar_kinematics.core.body_frame import body_velocities
+from planar_kinematics.pipeline.parameters import build_config, PARAMETERS
+import pytest
+
+from support import reference_kinematics as ref
+
+TOL = 1e-9
+FD_TOL = 1e-6
+EPS = 1e-5
+
+THREE_LINK = {
+    'chain.link_names': ['link1', 'link2', 'link3'],
+    'chain.link_lengths': [1.0, 0.8, 1.2],
+    'chain.link_masses': [1.0, 2.0, 1.5],
+    'chain.joint_names': ['alpha1', 'alpha2'],
+    'chain.base_link': 'link2',
+    'publish.frames': ['proximal', 'medial', 'distal'],
+}
+FOUR_PRISMATIC = {
+    'chain.link_names': ['s1', 's2', 's3', 's4'],
+    'chain.link_lengths': [0.5, 0.75, 0.4, 0.9],
+    'chain.joint_names': ['j1', 'j2', 'j3'],
+    'chain.joint_types': ['revolute', 'prismatic', 'revolute'],
+    'chain.base_link': 's1',
+    'body_frame.type': 'centered',
+    'body_frame.offset': [0.1, -0.2, 0.3],
+    'publish.frames': ['medial', 'distal'],
+}
+FIXED_RP = {
+    'chain.link_names': ['link1', 'link2'],
+    'chain.link_lengths': [1.0, 0.5],
+    'chain.joint_names': ['alpha', 'delta'],
+    'chain.joint_types': ['revolute', 'prismatic'],
+    'chain.base': 'fixed',
+    'chain.base_pose': [0.3, -0.2, 0.5],
+    'body_frame.type': 'link', 'body_frame.link': 'link2', 'body_frame.point': 'distal',
+    'publish.frames': ['medial', 'distal'],
+}
+POINTS = ('proximal', 'medial', 'distal')
+
+
+def _wrap(theta):
+    return math.remainder(theta, 2.0 * math.pi)
+
+
+def _assert_pose(got, expected, tol=TOL):
+    got, expected = np.asarray(got, dtype=float), np.asarray(expected, dtype=float)
+    np.testing.assert_allclose(got[:2], expected[:2], rtol=0, atol=tol)
+    assert abs(_wrap(got[2] - expected[2])) < tol, (got, expected)
+
+
+def _circle(xi, t):
+    """Return exp(t xi) from the identity, written out: the constant-twist circle."""
+    vx, vy, w = xi
+    s, c = math.sin(w * t), math.cos(w * t)
+    return np.array([(vx * s - vy * (1.0 - c)) / w, (vx * (1.0 - c) + vy * s) / w, w * t])
+
+
+# -- integrate and Odometry --------------------------------------------------------
+
+def test_integrate_is_right_multiplication_by_the_matrix_exponential():
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        g = rng.uniform(-2.0, 2.0, 3)
+        xi = rng.uniform(-2.0, 2.0, 3)
+        dt = rng.uniform(0.01, 1.5)
+        expected = ref.xyt(ref.mat(g) @ ref.expm(ref.hat(xi * dt)))
+        _assert_pose(world.integrate(g, xi, dt), expected, 1e-12)
+
+
+@pytest.mark.parametrize('xi', [(0.4, -0.25, 1.3), (-1.1, 0.6, -0.35), (0.0, 0.9, 2.5)])
+def test_odometry_follows_the_closed_form_circle_over_1000_irregular_steps(xi):
+    rng = np.random.default_rng(1)
+    odometry = world.Odometry()
+    t0 = 1234.5
+    t = t0
+    assert odometry.step(t, xi) is None
+    _assert_pose(odometry.pose, (0.0, 0.0, 0.0))
+    for _ in range(1000):
+        t += rng.choice([0.001, 0.01, 0.02]) * rng.uniform(0.1, 1.0)   # irregular dt
+        assert odometry.step(t, xi) is None
+        _assert_pose(odometry.pose, _circle(xi, t - t0))
+    assert abs(odometry.pose[2]) <= math.pi, 'theta is wrapped'
+    assert odometry.stamp == t
+
+
+def test_odometry_from_a_start_pose_and_on_a_straight_line():
+    g0 = np.array([2.0, -1.0, 2.8])
+    xi = (0.3, 0.5, 0.0)
+    odometry = world.Odometry(pose=g0)
+    times = np.cumsum(np.random.default_rng(2).uniform(0.001, 0.05, 300))
+    for t in times:
+        assert odometry.step(t, xi) is None
+    duration = times[-1] - times[0]
+    # omega = 0: the body moves along (v_x, v_y) turned by theta_0.
+    c, s = math.cos(g0[2]), math.sin(g0[2])
+    expected = [g0[0] + duration * (c * xi[0] - s * xi[1]),
+                g0[1] + duration * (s * xi[0] + c * xi[1]), g0[2]]
+    _assert_pose(odometry.pose, expected)
+
+
+def test_odometry_holds_the_previous_twist_over_each_interval():
+    rng = np.random.default_rng(3)
+    odometry = world.Odometry(pose=(0.5, 0.25, -1.0))
+    expected = ref.mat([0.5, 0.25, -1.0])
+    t, held = 10.0, None
+    for _ in range(25):
+        xi = rng.uniform(-1.5, 1.5, 3)
+        dt = rng.uniform(0.01, 0.3)
+        if held is not None:
+            expected = expected @ ref.expm(ref.hat(held * dt))
+        t = t + dt if held is not None else t
+        assert odometry.step(t, xi) is None
+        held = xi
+        _assert_pose(odometry.pose, ref.xyt(expected), 1e-10)
+
+
+def test_out_of_order_repeated_and_non_finite_updates_are_skipped():
+    xi_a, xi_b = np.array([0.5, 0.1, 0.8]), np.array([-0.3, 0.2, -0.4])
+    odometry = world.Odometry()
+    odometry.step(1.0, xi_a)
+    odometry.step(1.5, xi_b)
+    state = (odometry.pose.copy(), odometry.stamp, odometry.xi.copy())
+    bad = [(1.5, xi_a, 'repeats'), (1.25, xi_a, 'before'), (0.0, xi_b, 'before'),
+           (2.0, [math.nan, 0.0, 0.0], 'non-finite'), (math.inf, xi_a, 'not finite'),
+           (math.nan, xi_a, 'not finite')]
+    for t, xi, word in bad:
+        reason = odometry.step(t, xi)
+        assert reason is not None and word in reason and 'skipped' in reason, reason
+        np.testing.assert_array_equal(odometry.pose, state[0])
+        assert odometry.stamp == state[1]
+        np.testing.assert_array_equal(odometry.xi, state[2])
+    # The skipped updates left no trace: the next one integrates from 1.5 with xi_b.
+    assert odometry.step(2.0, xi_a) is None
+    expected = ref.expm(ref.hat(0.5 * xi_a)) @ ref.expm(ref.hat(0.5 * xi_b))
+    _assert_pose(odometry.pose, ref.xyt(expected), 1e-12)
+
+
+def test_reset_returns_to_the_identity_and_restarts_at_the_next_stamp():
+    odometry = world.Odometry()
+    for k in range(5):
+        odometry.step(1.0 + 0.1 * k, (1.0, 0.0, 0.5))
+    assert np.linalg.norm(odometry.pose) > 0.1
+    odometry.reset()
+    np.testing.assert_array_equal(odometry.pose, np.zeros(3))
+    assert odometry.stamp is None and odometry.xi is None
+    # A stamp before the old ones is accepted after a reset (a replayed bag).
+    assert odometry.step(0.5, (0.2, 0.0, 0.0)) is None
+    np.testing.assert_array_equal(odometry.pose, np.zeros(3))
+    assert odometry.step(0.75, (0.0, 0.0, 0.0)) is None
+    _assert_pose(odometry.pose, (0.05, 0.0, 0.0), 1e-15)
+
+
+# -- representations -----------------------------------------------------------------
+
+def _samples(seed, count=30):
+    rng = np.random.default_rng(seed)
+    g = np.column_stack([rng.uniform(-3, 3, (count, 2)), rng.uniform(-math.pi, math.pi, count)])
+    g[:4, 2] = [0.0, 1e-7, math.pi - 1e-9, -math.pi + 1e-9]
+    return g, rng.uniform(-2, 2, (count, 3))
+
+
+def test_body_representation_is_the_body_velocity():
+    g, xi = _samples(4)
+    np.testing.assert_array_equal(world.representation('body', g, xi), xi)
+
+
+def test_spatial_representation_is_the_adjoint_by_its_definition():
+    g, xi = _samples(5)
+    expected = ref.Ad_of(ref.mat(g), xi)                 # hat(Ad_g xi) = G hat(xi) G^-1
+    np.testing.assert_allclose(world.representation('spatial', g, xi), expected, atol=1e-12)
+    # ... and the right-trivialised derivative of g exp(s xi): vee(g_dot g^-1).
+    for p, x in zip(g[:5], xi[:5]):
+        G = ref.mat(p)
+        plus, minus = G @ ref.expm(ref.hat(EPS * x)), G @ ref.expm(ref.hat(-EPS * x))
+        fd = ref.vee(ref.log_near_identity(plus @ ref.inv(minus))) / (2 * EPS)
+        np.testing.assert_allclose(world.representation('spatial', p, x), fd, atol=FD_TOL)
+
+
+def test_world_aligned_representation_is_g_dot():
+    g, xi = _samples(6)
+    got = world.representation('world_aligned', g, xi)
+    for p, x, v in zip(g, xi, got):
+        G = ref.mat(p)
+        plus = ref.xyt(G @ ref.expm(ref.hat(EPS * x)))
+        minus = ref.xyt(G @ ref.expm(ref.hat(-EPS * x)))
+        diff = plus - minus
+        diff[2] = _wrap(diff[2])
+        np.testing.assert_allclose(v, diff / (2 * EPS), atol=FD_TOL)
+        # The notes: xi^s = T_g R_{g^-1} g_dot, with T_g R_{g^-1} written out.
+        T_gR_ginv = np.array([[1.0, 0.0, p[1]], [0.0, 1.0, -p[0]], [0.0, 0.0, 1.0]])
+        np.testing.assert_allclose(T_gR_ginv @ v, world.representation('spatial', p, x),
+                                   atol=1e-12)
+
+
+def test_unknown_representation_is_refused():
+    with pytest.raises(ValueError, match='representation'):
+        world.representation('hybrid', np.zeros(3), np.zeros(3))
+
+
+# -- poses relative to beta ------------------------------------------------------------
+
+def _desc(config):
+    chain = config.chain
+    return {'link_lengths': chain.link_lengths, 'joint_types': chain.joint_types,
+            'base': chain.base, 'base_link': chain.base_link, 'base_pose': chain.base_pose}
+
+
+def _reference_beta(config, r, f, g, h):
+    """Return beta's matrix for the body frames used here, from the reference frames."""
+    bf = config.body_frame
+    if bf.kind == 'link':
+        B = (f, g, h)[POINTS.index(bf.point)][bf.link]
+    elif bf.kind == 'com_mean':
+        w = config.chain.link_masses / config.chain.link_masses.sum()
+        angles = np.unwrap([math.atan2(G[1, 0], G[0, 0]) for G in g])
+        # Link angles are the cumulative joint angles; unwrap keeps them continuous.
+        xy = np.einsum('i,ij->j', w, g[:, :2, 2])
+        B = ref.mat([xy[0], xy[1], float(w @ angles)])
+    else:
+        pytest.skip('no hand-made reference for this body frame')
+    return B @ ref.mat(bf.offset)
+
+
+@pytest.mark.parametrize('params', [
+    dict(THREE_LINK),
+    dict(THREE_LINK, **{'body_frame.type': 'link', 'body_frame.link': 'link3',
+                        'body_frame.point': 'proximal', 'body_frame.offset': [0.2, 0.1, -0.7]}),
+    dict(FIXED_RP),
+])
+def test_poses_in_beta_match_reference_forward_kinematics(params):
+    config = build_config(params)
+    rng = np.random.default_rng(7)
+    for _ in range(5):
+        r = ref.random_joints(rng, config.chain.joint_types)
+        f, g, h = ref.chain_frames(_desc(config), r)
+        B_inv = ref.inv(_reference_beta(config, r, f, g, h))
+        got = world.poses_in_beta(config.body_frame, r)
+        for name, frames in zip('fgh', (f, g, h)):
+            for i in range(config.chain.N):
+                _assert_pose(getattr(got, name)[i], ref.xyt(B_inv @ frames[i]), 1e-12)
+
+
+# -- WorldOutputs: one update ----------------------------------------------------------
+
+def test_defaults_ask_for_nothing_in_the_world_frame():
+    config = build_config(THREE_LINK)
+    assert not world.enabled(config)
+    assert (config.odometry_enabled, config.world_frame, config.publish_link_poses,
+            config.publish_markers, config.representation, config.publish_jacobians) == \
+        (False, 'odom', False, False, 'body', False)
+    update = world.WorldOutputs(config).update(1.0, [0.3, -0.4], *_velocities(
+        config, [0.3, -0.4], [0.1, 0.2], [0.1, 0.0, 0.2]))
+    assert update.pose is None and update.twists is None and update.jacobians is None
+    assert update.links_beta is None and update.links_world is None
+
+
+def _velocities(config, r, r_dot, xi):
+    return body_velocities(config.body_frame, r, r_dot, xi, config.input_frame,
+                           config.publish_frames)
+
+
+def world_poses(config, G, r, r_dot, xi_b, s):
+    """
+    Return matrices of every (point, link) and of beta in the world at time s.
+
+    The base moves as W_b(s) = G beta(r)^-1 exp(s xi_b) (so that beta(0) = G),
+    the shape as r + s r_dot; FK from the chain, placed by the odometry pose G.
+    ``config`` is anything with ``.chain`` and ``.body_frame`` (a Config, or
+    conftest's Model in the node tests).
+    """
+    chain, bf = config.chain, config.body_frame
+    r_s = np.asarray(r) + s * np.asarray(r_dot)
+    W_b = ref.mat(G) @ ref.inv(ref.mat(bf.beta(r))) @ ref.expm(ref.hat(s * np.asarray(xi_b)))
+    frames = chain.forward_kinematics(r_s)
+    out = {(point, i): W_b @ ref.mat(getattr(frames, 'fgh'[k])[i])
+           for k, point in enumerate(POINTS) for i in range(chain.N)}
+    out['beta'] = W_b @ ref.mat(bf.beta(r_s))
+    return out
+
+
+def fd_representations(config, G, r, r_dot, xi_b):
+    """Return key -> (spatial, world_aligned) by central differences of world poses."""
+    P0 = world_poses(config, G, r, r_dot, xi_b, 0.0)
+    plus = world_poses(config, G, r, r_dot, xi_b, EPS)
+    minus = world_poses(config, G, r, r_dot, xi_b, -EPS)
+    out = {}
+    for key in P0:
+        spatial = (ref.vee(ref.log_near_identity(plus[key] @ ref.inv(P0[key])))
+                   - ref.vee(ref.log_near_identity(minus[key] @ ref.inv(P0[key])))) / (2 * EPS)
+        diff = ref.xyt(plus[key]) - ref.xyt(minus[key])
+        diff[2] = _wrap(diff[2])
+        out[key] = (spatial, diff / (2 * EPS))
+    return out
+
+
+@pytest.mark.parametrize('kind', ['spatial', 'world_aligned'])
+@pytest.mark.parametrize('odometry', [True, False])
+@pytest.mark.parametrize('params', [THREE_LINK, FOUR_PRISMATIC])
+def test_represented_twists_match_finite_differences_of_world_poses(params, odometry, kind):
+    config = build_config(dict(params, **{'odometry.enabled': odometry,
+                                          'publish.representation': kind}))
+    rng = np.random.default_rng(8)
+    outputs = world.WorldOutputs(config)
+    G = np.array([1.5, -0.7, 2.9]) if odometry else np.zeros(3)
+    if odometry:
+        outputs.odometry = world.Odometry(pose=G)      # away from the identity
+    for _ in range(3):
+        r = ref.random_joints(rng, config.chain.joint_types)
+        r_dot, xi_b = rng.uniform(-1, 1, config.chain.n), rng.uniform(-1, 1, 3)
+        xi_links, xi_beta = _velocities(config, r, r_dot, xi_b)
+        update = outputs.update(5.0, r, xi_links, xi_beta)
+        if odometry:
+            _assert_pose(update.pose, G, 1e-15)       # the first stamp only starts it
+            outputs.odometry = world.Odometry(pose=G)
+        else:
+            assert update.pose is None
+        fd = fd_representations(config, G, r, r_dot, xi_b)
+        links, beta = update.twists
+        column = 0 if kind == 'spatial' else 1
+        for k, point in enumerate(POINTS):
+            if point not in config.publish_frames:
+                assert links[k] is None
+                continue
+            for i in range(config.chain.N):
+                np.testing.assert_allclose(links[k][i], fd[(point, i)][column], atol=FD_TOL,
+                                           err_msg=f'{kind} {point} {i}')
+        np.testing.assert_allclose(beta, fd['beta'][column], atol=FD_TOL, err_msg='beta')
+        np.testing.assert_array_equal(update.xi_beta, xi_beta)
+
+
+def test_link_poses_in_the_world_are_the_odometry_pose_times_poses_in_beta():
+    config = build_config(dict(THREE_LINK, **{'odometry.enabled': True,
+                                              'publish.link_poses': True}))
+    outputs = world.WorldOutputs(config)
+    xi_b = np.array([0.3, 0.1, 0.9])
+    r, r_dot = np.array([0.4, -0.9]), np.zeros(2)
+    for t in (1.0, 1.25, 1.75):
+        update = outputs.update(t, r, *_velocities(config, r, r_dot, xi_b))
+    # Constant shape: beta moves with constant xi_beta, so G = exp(0.75 xi_beta).
+    xi_beta = _velocities(config, r, r_dot, xi_b)[1]
+    G = ref.expm(ref.hat(0.75 * xi_beta))
+    _assert_pose(update.pose, ref.xyt(G), 1e-12)
+    f, g, h = ref.chain_frames(_desc(config), r)
+    B_inv = ref.inv(_reference_beta(config, r, f, g, h))
+    for i in range(3):
+        _assert_pose(update.links_beta[i], ref.xyt(B_inv @ g[i]), 1e-12)
+        _assert_pose(update.links_world[i], ref.xyt(G @ B_inv @ g[i]), 1e-12)
+    assert update.twists is None and update.jacobians is None
+
+
+def test_a_skipped_stamp_gives_no_world_outputs_but_the_body_frame_ones():
+    config = build_config(dict(THREE_LINK, **{
+        'odometry.enabled': True, 'publish.link_poses': True,
+        'publish.representation': 'spatial'}))
+    outputs = world.WorldOutputs(config)
+    r, r_dot, xi_b = np.array([0.4, -0.9]), np.array([0.1, 0.3]), np.array([0.3, 0.1, 0.9])
+    velocities = _velocities(config, r, r_dot, xi_b)
+    assert outputs.update(2.0, r, *velocities).skipped is None
+    update = outputs.update(2.0, r, *velocities)
+    assert 'repeats' in update.skipped
+    assert update.pose is None and update.links_world is None and update.twists is None
+    assert update.links_beta is not None
+
+
+def test_world_outputs_keep_the_odometry_across_configs_while_it_stays_on():
+    on = build_config(dict(THREE_LINK, **{'odometry.enabled': True}))
+    first = world.WorldOutputs(on)
+    first.odometry.pose = np.array([1.0, 2.0, 0.5])
+    assert world.WorldOutputs(on, first).odometry is first.odometry
+    off = world.WorldOutputs(build_config(dict(THREE_LINK, **{'publish.markers': True})), first)
+    assert off.odometry is None
+    again = world.WorldOutputs(on, off)
+    np.testing.assert_array_equal(again.odometry.pose, np.zeros(3))
+
+
+# -- Jacobians -------------------------------------------------------------------------
+
+def fd_jacobians(config, r):
+    """Return key -> body-velocity Jacobian by central differences of FK, column by column."""
+    chain = config.chain
+    columns = []
+    for c in range(chain.n_columns):
+        unit = np.eye(chain.n_columns)[c]
+        xi_b, r_dot = (unit[:3], unit[3:]) if chain.mobile else (np.zeros(3), unit)
+        plus = world_poses(config, np.zeros(3), r, r_dot, xi_b, EPS)
+        minus = world_poses(config, np.zeros(3), r, r_dot, xi_b, -EPS)
+        columns.append({k: ref.vee(ref.log_near_identity(ref.inv(minus[k]) @ plus[k]))
+                        / (2 * EPS) for k in plus})
+    return {k: np.stack([col[k] for col in columns], axis=-1) for k in columns[0]}
+
+
+@pytest.mark.parametrize('params', [THREE_LINK, FOUR_PRISMATIC, FIXED_RP])
+def test_jacobians_match_finite_differences_of_forward_kinematics(params):
+    config = build_config(dict(params, **{'publish.jacobians': True}))
+    rng = np.random.default_rng(9)
+    r = ref.random_joints(rng, config.chain.joint_types)
+    xi_links, xi_beta = _velocities(config, r, np.zeros(config.chain.n), np.zeros(3))
+    J_links, J_beta = world.WorldOutputs(config).update(0.0, r, xi_links, xi_beta).jacobians
+    fd = fd_jacobians(config, r)
+    width = config.chain.n_columns
+    assert width == (3 + config.chain.n if config.chain.mobile else config.chain.n)
+    for k, point in enumerate(POINTS):
+        for i in range(config.chain.N):
+            assert J_links[k][i].shape == (3, width)
+            np.testing.assert_allclose(J_links[k][i], fd[(point, i)], atol=FD_TOL,
+                                       err_msg=f'{point} {i}')
+    np.testing.assert_allclose(J_beta, fd['beta'], atol=FD_TOL)
+
+
+def test_jacobian_column_labels_follow_the_chain_column_order():
+    assert world.jacobian_columns(build_config(THREE_LINK).chain) == \
+        ['xi_b.v_x', 'xi_b.v_y', 'xi_b.omega', 'alpha1', 'alpha2']
+    assert world.jacobian_columns(build_config(FIXED_RP).chain) == ['alpha', 'delta']
+
+
+# -- parameters ------------------------------------------------------------------------
+
+def test_new_parameters_are_documented_with_their_defaults():
+    expected = {'odometry.enabled': False, 'odometry.world_frame': 'odom',
+                'publish.link_poses': False, 'publish.markers': False,
+                'publish.representation': 'body', 'publish.jacobians': False}
+    for name, default in expected.items():
+        value, description = PARAMETERS[name]
+        assert value == default and type(value) is type(default), name
+        assert description.split(':')[0] in ('bool', 'string', 'string, non-empty'), name
+    for kind in world.REPRESENTATIONS:
+        assert kind in PARAMETERS['publish.representation'][1]
+
+
+@pytest.mark.parametrize('changes, words', [
+    ({'odometry.enabled': 'yes'}, 'odometry.enabled'),
+    ({'odometry.enabled': 1}, 'odometry.enabled'),
+    ({'odometry.world_frame': ''}, 'odometry.world_frame'),
+    ({'odometry.world_frame': 3}, 'odometry.world_frame'),
+    ({'odometry.enabled': True, 'odometry.world_frame': 'body'}, 'odometry.world_frame'),
+    ({'odometry.enabled': True, 'frame_prefix': 'r/', 'odometry.world_frame': 'r/body'},
+     'odometry.world_frame'),
+    ({'publish.link_poses': 'true'}, 'publish.link_poses'),
+    ({'publish.markers': None}, 'publish.markers'),
+    ({'publish.jacobians': 0}, 'publish.jacobians'),
+    ({'publish.representation': 'world'}, 'publish.representation'),
+    ({'publish.representation': ''}, 'publish.representation'),
+    ({'publish.jacobians': True, 'chain.link_names': ['link1', 'link2', 'body_frame']},
+     'publish.jacobians'),
+])
+def test_invalid_world_parameters_are_refused_by_name(changes, words):
+    with pytest.raises(ValueError) as error:
+        build_config(dict(THREE_LINK, **changes))
+    assert str(error.value).startswith(words), str(error.value)
+
+
+def test_odometry_needs_a_mobile_chain():
+    with pytest.raises(ValueError, match='^odometry.enabled.*mobile'):
+        build_config(dict(FIXED_RP, **{'odometry.enabled': True}))
+    config = build_config(dict(FIXED_RP, **{'publish.representation': 'world_aligned'}))
+    assert config.representation == 'world_aligned' and world.enabled(config)

@@ -1,0 +1,238 @@
+"""
+/diagnostics: the health rules with made-up times (no graph), the message, and the node.
+
+The level rules are those of planar_kinematics.pipeline.health' docstring (and the
+README): ERROR when joint_states arrive but nothing was published for 1 s,
+WARN for no joint_states, a stale input or anything dropped in the window,
+OK otherwise.  Expected counts and rates are those of the made-up streams.
+"""
+
+import tracemalloc
+
+from builtin_interfaces.msg import Time
+from conftest import harness_fixture, Probe, RELIABLE, spin_until
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from planar_kinematics.pipeline.health import ERROR, Health, OK, WARN
+from planar_kinematics.ros import messages
+from planar_kinematics.ros.node import KinematicsNode
+import pytest
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+
+
+def values(report):
+    """Return the report's values as a dict."""
+    return dict(report.values)
+
+
+def stream(health, start, seconds, rate=50.0, outcome=None, twist=True, compute=0.002,
+           count=4):
+    """Feed joint states (and twists) at `rate` for `seconds`; return the end time."""
+    n = int(round(seconds * rate))
+    for k in range(n):
+        now = start + k / rate
+        if twist:
+            health.body_twist(now)
+        health.joint_state(now, outcome, compute * (1 + k % 2))
+        if outcome is None:
+            health.published_message(now, 100.0 + now, count)
+    return start + n / rate
+
+
+def test_no_input_yet_is_a_warning():
+    health = Health(0.0)
+    report = health.report(1.0)
+    assert report.level == WARN and report.message == 'no joint_states received yet'
+    v = values(report)
+    assert v['stale inputs'] == 'joint_states, body_twist'
+    assert v['time since last output (s)'] == 'never'
+    assert v['compute time mean (ms)'] == 'no updates'
+
+
+def test_steady_stream_is_ok_with_rates_counts_and_compute_time():
+    health = Health(0.0, twist_timeout=0.5)
+    end = stream(health, 0.0, 1.0)
+    report = health.report(end)
+    assert (report.level, report.message) == (OK, 'publishing')
+    v = values(report)
+    assert v['joint_states rate (Hz)'] == '50.0' and v['body_twist rate (Hz)'] == '50.0'
+    assert v['messages published'] == '200' and v['messages published rate (Hz)'] == '200.0'
+    assert v['updates'] == '50' and v['dropped'] == '0'
+    assert v['stale inputs'] == 'none'
+    assert v['compute time mean (ms)'] == '3.000' and v['compute time max (ms)'] == '4.000'
+    assert float(v['last output stamp (s)']) == pytest.approx(100.98)
+    assert float(v['time since last output (s)']) == pytest.approx(0.02)
+    # A second window starts afresh; the totals go on.
+    end2 = stream(health, end, 0.5, rate=10.0)
+    v = values(health.report(end2))
+    assert v['joint_states rate (Hz)'] == '10.0' and v['messages published'] == '220'
+    assert v['window (s)'] == '0.500'
+
+
+def test_counting_without_reports_takes_constant_memory():
+    # diagnostics.enabled false: no report ever starts a new window. The compute times
+    # were kept in a list, one float per message for the node's lifetime (1 kHz: ~100 MB
+    # an hour).
+    health = Health(0.0)
+    stream(health, 0.0, 1.0, rate=1000.0)
+    tracemalloc.start()
+    before = tracemalloc.get_traced_memory()[0]
+    stream(health, 1.0, 20.0, rate=1000.0)
+    grown = tracemalloc.get_traced_memory()[0] - before
+    tracemalloc.stop()
+    assert grown < 20_000, grown
+    v = values(health.report(21.0))
+    assert v['compute time mean (ms)'] == '3.000' and v['compute time max (ms)'] == '4.000'
+
+
+def test_inputs_without_output_for_a_second_is_an_error_naming_the_drops():
+    health = Health(0.0)
+    end = stream(health, 0.0, 1.2, outcome='stale', twist=False)
+    report = health.report(end)
+    assert report.level == ERROR
+    assert report.message == 'nothing published yet while joint_states arrive (60 stale)'
+    v = values(report)
+    assert v['dropped'] == '60' and v['dropped: stale'] == '60'
+    assert v['stale inputs'] == 'body_twist'
+
+
+def test_output_stopping_is_a_warning_then_an_error():
+    health = Health(0.0)
+    end = stream(health, 0.0, 1.0)
+    health.report(end)
+    end = stream(health, end, 0.5, outcome='non_finite')
+    report = health.report(end)
+    assert report.level == WARN and report.message.startswith('not published in the last')
+    assert '25 non_finite' in report.message
+    end = stream(health, end, 0.6, outcome='non_finite')
+    report = health.report(end)
+    assert report.level == ERROR and report.message.startswith('nothing published for 1.1 s')
+
+
+def test_joint_states_stopping_is_a_warning():
+    health = Health(0.0)
+    end = stream(health, 0.0, 1.0)
+    report = health.report(end + 2.0)
+    assert report.level == WARN and report.message == 'no joint_states for 2.0 s'
+    assert values(report)['joint_states rate (Hz)'] == '16.7'   # 50 in 3 s
+
+
+def test_stale_body_twist_is_a_warning_only_for_a_mobile_chain():
+    mobile = Health(0.0, mobile=True, twist_timeout=0.25)
+    fixed = Health(0.0, mobile=False, twist_timeout=0.25)
+    for health in (mobile, fixed):
+        stream(health, 0.0, 0.2)
+        stream(health, 0.2, 0.8, twist=False)   # twist.assume_zero keeps publishing
+    assert mobile.report(1.0)[:2] == (WARN, 'stale input: body_twist')
+    report = fixed.report(1.0)
+    assert report.level == OK and values(report)['body_twist rate (Hz)'] == 'not used'
+
+
+def test_dropped_body_twists_and_joint_states_are_counted_by_kind():
+    health = Health(0.0)
+    stream(health, 0.0, 0.5)
+    health.body_twist(0.5, dropped='body_twist/twist')
+    health.joint_state(0.5, 'joint_states/length', 0.001)
+    report = health.report(0.52)
+    v = values(report)
+    assert v['dropped: body_twist/twist'] == '1' and v['dropped: joint_states/length'] == '1'
+    assert report.level == WARN
+
+
+def test_diagnostic_array_message():
+    health = Health(0.0)
+    stream(health, 0.0, 1.0)
+    report = health.report(1.0)
+    message = messages.diagnostic_array(Time(sec=3), 'planar_kinematics: kinematics', 'robot1',
+                                        report)
+    assert message.header.stamp == Time(sec=3)
+    assert isinstance(message, DiagnosticArray) and len(message.status) == 1
+    status = message.status[0]
+    assert status.level == DiagnosticStatus.OK and status.name == 'planar_kinematics: kinematics'
+    assert status.hardware_id == 'robot1' and status.message == 'publishing'
+    assert [(kv.key, kv.value) for kv in status.values] == report.values
+    report = Health(0.0).report(1.0)
+    assert messages.diagnostic_array(message.header.stamp, 'n', '', report).status[0].level \
+        == DiagnosticStatus.WARN
+
+
+# -- the node -------------------------------------------------------------------------
+
+THREE_LINK = {
+    'chain.link_names': ['link1', 'link2', 'link3'],
+    'chain.link_lengths': [1.0, 1.0, 1.0],
+    'chain.joint_names': ['alpha1', 'alpha2'],
+    'twist.timeout': 1000.0,
+}
+
+
+class Harness:
+    """A KinematicsNode and a probe listening on /diagnostics, on one executor."""
+
+    def __init__(self, context, params):
+        self.node = KinematicsNode(context=context, parameter_overrides=[
+            Parameter(name, value=value) for name, value in params.items()])
+        self.topics = [f'link_twists/link{i}' for i in (1, 2, 3)] + ['body_frame/twist']
+        self.probe = Probe(context, self.topics, name='diagnostics_probe')
+        self.reports = []
+        self.subscription = self.probe.node.create_subscription(
+            DiagnosticArray, '/diagnostics', self.reports.append, RELIABLE)
+        self.executor = SingleThreadedExecutor(context=context)
+        self.executor.add_node(self.node)
+        self.executor.add_node(self.probe.node)
+
+    def status(self, predicate, timeout=5.0):
+        """Spin until a report's status satisfies predicate; return it."""
+        def found():
+            return [m.status[0] for m in self.reports if predicate(m.status[0])]
+        assert spin_until(self.executor, found, timeout), [
+            (m.status[0].level, m.status[0].message) for m in self.reports]
+        return found()[-1]
+
+    def destroy(self):
+        """Tear down."""
+        self.executor.shutdown(timeout_sec=1.0)
+        self.probe.destroy()
+        self.node.destroy_node()
+
+
+harness = harness_fixture(Harness)
+
+
+@pytest.mark.ros
+def test_node_reports_ok_with_its_counts_then_error_without_body_twist(harness):
+    h = harness(dict(THREE_LINK, **{'frame_prefix': 'robot1/'}))
+    assert spin_until(h.executor, lambda: h.probe.matched() and
+                      h.subscription.get_publisher_count() > 0)
+    h.probe.send_twist((0.1, 0.0, 0.2), 1.0)
+    for k in range(10):
+        h.probe.send_joints(['alpha1', 'alpha2'], [0.1 * k, 0.2], [0.1, 0.0], 1.0 + k / 8.0)
+        spin_until(h.executor, lambda: False, 0.02)
+    assert spin_until(h.executor, lambda: len(h.probe.all_outputs()) == 40)
+    # Every message the node published reached the probe: 10 updates x 4 topics.
+    status = h.status(lambda s: {kv.key: kv.value for kv in s.values}.get(
+        'messages published') == '40')
+    assert status.name == 'planar_kinematics: kinematics' and status.hardware_id == 'robot1'
+    v = {kv.key: kv.value for kv in status.values}
+    assert v['updates'] == '10' and v['dropped'] == '0'
+    assert float(v['last output stamp (s)']) == pytest.approx(1.0 + 9 / 8.0)
+    assert float(v['compute time max (ms)']) > 0.0
+    # Joint states keep coming but the body twist is stale: nothing published -> ERROR.
+    h.node.set_parameters([Parameter('twist.timeout', value=0.1)])
+    for k in range(60):
+        h.probe.send_joints(['alpha1', 'alpha2'], [0.1, 0.2], [0.0, 0.0], 10.0 + k / 16.0)
+        spin_until(h.executor, lambda: False, 0.04)
+        if any(m.status[0].level == DiagnosticStatus.ERROR for m in h.reports):
+            break
+    status = h.status(lambda s: s.level == DiagnosticStatus.ERROR)
+    assert 'while joint_states arrive' in status.message and 'stale' in status.message
+
+
+@pytest.mark.ros
+def test_diagnostics_can_be_disabled(harness):
+    h = harness(dict(THREE_LINK, **{'diagnostics.enabled': False}))
+    spin_until(h.executor, lambda: False, 1.5)
+    assert h.subscription.get_publisher_count() == 0 and h.reports == []
+    h.node.set_parameters([Parameter('diagnostics.enabled', value=True)])
+    h.status(lambda s: s.level == DiagnosticStatus.WARN
+             and s.message == 'no joint_states received yet')

@@ -1,0 +1,165 @@
+"""
+The serpenoid gait and the gait_driver executable.
+
+The gait's definition alpha_k(t) = A sin(omega t + k phi) is checked against
+the formula written out here and its rate against finite differences; the
+executable is run as a subprocess and what it publishes is checked by its
+invariants (amplitude, phase lag between joints, phase advance between
+messages), which hold whatever its start time.
+"""
+
+import math
+import os
+import time
+
+from geometry_msgs.msg import TwistStamped
+import numpy as np
+from planar_kinematics.locomotion.gait import gait_from_values
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
+from sensor_msgs.msg import JointState
+from support.tools import BIN, CONFIG
+
+QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=500,
+                 reliability=QoSReliabilityPolicy.RELIABLE,
+                 durability=QoSDurabilityPolicy.VOLATILE)
+
+
+# -- the gait -------------------------------------------------------------------------
+
+def test_serpenoid_matches_its_definition():
+    gait = gait_from_values({'joint_names': ['a', 'b', 'c'], 'amplitude': 0.7,
+                             'frequency': 0.8, 'phase': 1.1})
+    t = np.array([0.0, 0.31, 1.7, 12.25])
+    r, r_dot = gait.joints(t)
+    omega = 2.0 * math.pi * 0.8
+    for k in range(3):
+        np.testing.assert_allclose(r[:, k], 0.7 * np.sin(omega * t + 1.1 * k), atol=1e-15)
+    h = 1e-6
+    fd = (gait.joints(t + h)[0] - gait.joints(t - h)[0]) / (2 * h)
+    np.testing.assert_allclose(r_dot, fd, atol=1e-7)
+
+
+def test_gait_defaults_and_derived_values():
+    gait = gait_from_values({'chain.joint_names': ['alpha1', 'alpha2']})
+    assert gait.joint_names == ('alpha1', 'alpha2')
+    assert gait.end_time is None and gait.publish_twist
+    gait = gait_from_values({'chain.joint_names': ['q1'], 'joint_names': ['x', 'y'],
+                             'cycles': 3, 'frequency': 2, 'chain.base': 'fixed'})
+    assert gait.joint_names == ('x', 'y')
+    assert gait.end_time == pytest.approx(1.5)
+    assert not gait.publish_twist
+    assert gait_from_values({'joint_names': ['x'], 'duration': 2.5}).end_time == 2.5
+
+
+@pytest.mark.parametrize('values, words', [
+    ({}, ['joint_names is empty', '--params-file']),
+    ({'frequency': 0.0}, ['frequency = 0', 'positive']),
+    ({'frequency': -2}, ['frequency = -2', 'positive']),
+    ({'rate': 5000.0}, ['rate = 5000', '<= 1000']),
+    ({'amplitude': 'big'}, ['amplitude', 'expected a number']),
+    ({'amplitude': float('nan')}, ['amplitude', 'finite']),
+    ({'cycles': 1, 'duration': 2}, ['cycles = 1 and duration = 2', 'not both']),
+    ({'cycles': -1}, ['cycles = -1', '>= 0']),
+    ({'body_twist': [1.0, 2.0]}, ['body_twist', 'three finite numbers']),
+    ({'joint_names': ['a', 'a']}, ['joint_names[1]', 'duplicate']),
+    ({'wait_for_subscribers': -1}, ['wait_for_subscribers']),
+    ({'chain.base': 'floating'}, ['chain.base']),
+])
+def test_bad_gait_parameters_are_named(values, words):
+    if 'joint_names' not in values and values:
+        values = {'joint_names': ['a', 'b'], **values}
+    with pytest.raises(ValueError) as error:
+        gait_from_values(values)
+    for word in words:
+        assert word in str(error.value)
+
+
+# -- the executable ---------------------------------------------------------------------
+
+@pytest.mark.ros
+def test_gait_driver_publishes_the_serpenoid(processes, ros_context):
+    ns = f'/gait_test_{os.getpid()}'
+    amplitude, frequency, phase, rate, duration = 0.6, 1.25, 0.9, 40.0, 1.0
+    node = rclpy.create_node('gait_probe', context=ros_context, start_parameter_services=False)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(node)
+    joints, twists = [], []
+    node.create_subscription(JointState, f'{ns}/joint_states', joints.append, QOS)
+    node.create_subscription(TwistStamped, f'{ns}/body_twist', twists.append, QOS)
+    driver = processes.start(
+        [BIN / 'gait_driver', '--ros-args', '--params-file', CONFIG / 'three_link_swimmer.yaml',
+         '-r', f'__ns:={ns}', '-p', f'amplitude:={amplitude}', '-p', f'frequency:={frequency}',
+         '-p', f'phase:={phase}', '-p', f'rate:={rate}', '-p', f'duration:={duration}',
+         '-p', 'wait_for_subscribers:=1', '-p', 'body_twist:=[0.3, -0.1, 0.05]'], 'driver')
+    try:
+        deadline = time.monotonic() + 30.0
+        while driver.poll() is None and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        for _ in range(20):   # the last messages
+            executor.spin_once(timeout_sec=0.02)
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+    output = processes.output(driver)
+    assert driver.returncode == 0, output
+    assert 'gait finished after 1 s' in output
+    # duration * rate + 1 samples; a loaded machine may lose a few ticks.
+    assert 0.8 * duration * rate <= len(joints) <= duration * rate + 1, len(joints)
+    omega = 2 * math.pi * frequency
+    times, phases = [], []
+    for msg in joints:
+        assert list(msg.name) == ['alpha1', 'alpha2']
+        r, r_dot = np.array(msg.position), np.array(msg.velocity)
+        np.testing.assert_allclose((r / amplitude) ** 2 + (r_dot / (amplitude * omega)) ** 2,
+                                   1.0, atol=1e-9)
+        phases.append(np.arctan2(r / amplitude, r_dot / (amplitude * omega)))
+        # Relative to the first stamp: seconds since 1970 would lose microseconds.
+        first = joints[0].header.stamp
+        times.append((msg.header.stamp.sec - first.sec)
+                     + 1e-9 * (msg.header.stamp.nanosec - first.nanosec))
+    phases, times = np.array(phases), np.array(times)
+
+    def wrapped(angle):
+        return np.angle(np.exp(1j * angle))
+
+    # Joint 1 leads joint 0 by phi; the phase advances by omega per second of stamp.
+    np.testing.assert_allclose(wrapped(phases[:, 1] - phases[:, 0] - phase), 0.0, atol=1e-9)
+    np.testing.assert_allclose(wrapped(np.diff(phases[:, 0]) - omega * np.diff(times)), 0.0,
+                               atol=1e-9)
+    # The first sample is the gait's t = 0: alpha_0 = A sin(0) = 0, rising.
+    assert abs(phases[0, 0]) < 1e-9
+    assert times[-1] - times[0] <= duration + 1e-6
+    assert len(twists) == len(joints)
+    assert {(m.header.stamp.sec, m.header.stamp.nanosec) for m in twists} == {
+        (m.header.stamp.sec, m.header.stamp.nanosec) for m in joints}
+    for msg in twists:
+        assert (msg.twist.linear.x, msg.twist.linear.y, msg.twist.angular.z) == (0.3, -0.1,
+                                                                                 0.05)
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize('args, words', [
+    (['-p', 'frequency:=-1.0'], ['invalid parameters: frequency = -1', 'must be positive']),
+    (['-p', 'cycles:=2', '-p', 'duration:=3.0'], ['not both']),
+    (['-p', 'amplitude:=wide'], ["amplitude = 'wide'", 'expected a number']),
+])
+def test_gait_driver_bad_parameter_is_a_clear_error(processes, args, words):
+    driver = processes.start([BIN / 'gait_driver', '--ros-args', '--params-file',
+                              CONFIG / 'three_link_swimmer.yaml', *args], 'driver')
+    assert driver.wait(timeout=30) == 1
+    output = processes.output(driver)
+    assert 'Traceback' not in output, output
+    for word in words:
+        assert word in output, output
+
+
+@pytest.mark.ros
+def test_gait_driver_without_joint_names_says_how_to_give_them(processes):
+    driver = processes.start([BIN / 'gait_driver'], 'driver')
+    assert driver.wait(timeout=30) == 1
+    output = processes.output(driver)
+    assert 'Traceback' not in output
+    assert 'joint_names is empty' in output and '--params-file' in output, output

@@ -1,0 +1,600 @@
+"""
+In-process tests of KinematicsNode: one rclpy context, node and probe per test.
+
+Each test builds the node with ``parameter_overrides``, a probe node that
+publishes joint states and body twists and records every output twist and
+/rosout line, and spins both in one SingleThreadedExecutor with bounded loops.
+Every published twist is checked against the core (``body_velocities``) and
+against finite differences of the core's forward kinematics (conftest).
+
+Stamps are synthetic (seconds with dyadic fractions, exactly representable)
+unless a test is about zero stamps.
+"""
+
+import math
+
+from conftest import (check_outputs, expected_core, harness_fixture, model, Probe, spin_for,
+                      spin_until, stamp_msg)
+import numpy as np
+from planar_kinematics.ros.node import KinematicsNode
+import pytest
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSDurabilityPolicy, QoSReliabilityPolicy
+
+pytestmark = pytest.mark.ros
+
+NAN, INF = float('nan'), float('inf')
+
+THREE_LINK = {
+    'chain.link_names': ['link1', 'link2', 'link3'],
+    'chain.link_lengths': [1.0, 1.0, 1.0],
+    'chain.joint_names': ['alpha1', 'alpha2'],
+    'chain.base_link': 'link2',
+    'publish.frames': ['proximal', 'medial', 'distal'],
+}
+FIXED_THREE = {
+    'chain.link_names': ['a1_link', 'a2_link', 'a3_link'],
+    'chain.link_lengths': [2.0, 1.0, 0.5],
+    'chain.joint_names': ['a1', 'a2', 'a3'],
+    'chain.base': 'fixed',
+    'chain.base_pose': [0.25, -0.5, 0.75],
+    'body_frame.type': 'link',
+    'body_frame.link': 'a3_link',
+    'body_frame.point': 'distal',
+    'body_frame.name': 'tool',
+    'publish.frames': ['medial', 'distal'],
+}
+MOBILE_FOUR = {
+    'chain.link_names': ['s1', 's2', 's3', 's4'],
+    'chain.link_lengths': [0.5, 0.75, 0.4, 0.9],
+    'chain.link_masses': [1.0, 2.0, 1.5, 0.5],
+    'chain.joint_names': ['j1', 'j2', 'j3'],
+    'publish.frames': ['medial'],
+}
+
+CASES = {
+    'mobile3_com_mean_base_prefix': dict(THREE_LINK, frame_prefix='robot1/'),
+    'mobile4_centered_prismatic_middle_base_first': dict(
+        MOBILE_FOUR, **{'chain.joint_types': ['revolute', 'prismatic', 'revolute'],
+                        'chain.base_link': 's1', 'body_frame.type': 'centered',
+                        'publish.frames': ['medial', 'distal']}),
+    'mobile4_centered_revolute_middle_body': dict(
+        MOBILE_FOUR, **{'body_frame.type': 'centered', 'twist.input_frame': 'body',
+                        'chain.base_link': 's4', 'publish.frames': ['proximal']}),
+    'mobile5_link_distal_offset_body': {
+        'chain.link_names': ['l1', 'l2', 'l3', 'l4', 'l5'],
+        'chain.link_lengths': [0.5, 0.7, 0.4, 0.9, 0.3],
+        'chain.joint_names': ['q1', 'q2', 'q3', 'q4'],
+        'chain.joint_types': ['revolute', 'revolute', 'prismatic', 'revolute'],
+        'body_frame.type': 'link', 'body_frame.link': 'l4', 'body_frame.point': 'distal',
+        'body_frame.offset': [0.1, -0.2, 0.3], 'body_frame.name': 'head',
+        'twist.input_frame': 'body', 'publish.frames': ['proximal', 'medial', 'distal'],
+        'frame_prefix': 'snake/'},
+    'mobile3_centered_odd_body': dict(THREE_LINK, **{'body_frame.type': 'centered',
+                                                     'twist.input_frame': 'body'}),
+    'mobile4_com_mean_offset_body': dict(
+        MOBILE_FOUR, **{'twist.input_frame': 'body', 'body_frame.offset': [0.2, 0.1, -0.4],
+                        'publish.frames': ['proximal', 'distal']}),
+    'mobile3_link_proximal_base': dict(THREE_LINK, **{'body_frame.type': 'link',
+                                                      'body_frame.link': 'link1',
+                                                      'body_frame.point': 'proximal',
+                                                      'chain.base_link': 'link3'}),
+    'fixed_rp_arm': {
+        'chain.link_names': ['link1', 'link2'], 'chain.link_lengths': [1.0, 0.5],
+        'chain.joint_names': ['alpha', 'delta'], 'chain.joint_types': ['revolute', 'prismatic'],
+        'chain.base': 'fixed', 'chain.base_pose': [0.3, -0.2, 0.5],
+        'body_frame.type': 'link', 'body_frame.link': 'link2', 'body_frame.point': 'distal',
+        'body_frame.name': 'tool', 'publish.frames': ['medial', 'distal']},
+    'fixed3_com_mean_offset_prefix': dict(
+        FIXED_THREE, **{'body_frame.type': 'com_mean', 'body_frame.offset': [0.5, 0.25, 1.0],
+                        'chain.link_masses': [3.0, 1.0, 2.0], 'frame_prefix': 'arm/',
+                        'publish.frames': ['proximal', 'medial', 'distal']}),
+    'fixed2_centered_prismatic_middle': {
+        'chain.link_names': ['p1', 'p2'], 'chain.link_lengths': [0.8, 0.6],
+        'chain.joint_names': ['rot', 'slide'], 'chain.joint_types': ['revolute', 'prismatic'],
+        'chain.base': 'fixed', 'chain.base_pose': [-1.0, 2.0, -2.5],
+        'body_frame.type': 'centered', 'publish.frames': ['proximal', 'distal']},
+    'fixed2_centered_revolute_middle': {
+        'chain.link_names': ['p1', 'p2'], 'chain.link_lengths': [0.8, 0.6],
+        'chain.joint_names': ['rot', 'rot2'], 'chain.base': 'fixed',
+        'body_frame.type': 'centered', 'publish.frames': ['medial']},
+}
+
+
+class Harness:
+    """One KinematicsNode, one probe and an executor spinning both."""
+
+    def __init__(self, context, params):
+        self.params = dict(params)
+        self.model = model(params)
+        self.node = KinematicsNode(context=context, parameter_overrides=[
+            Parameter(name, value=value) for name, value in params.items()])
+        self.probe = Probe(context, self.model.topics())
+        self.executor = SingleThreadedExecutor(context=context)
+        self.executor.add_node(self.node)
+        self.executor.add_node(self.probe.node)
+        assert spin_until(self.executor, lambda: self.probe.matched(twist=self.model.mobile)), \
+            'node and probe did not match'
+
+    def destroy(self):
+        """Tear down the executor and both nodes."""
+        self.executor.shutdown(timeout_sec=1.0)
+        self.probe.destroy()
+        self.node.destroy_node()
+
+    def use(self, params):
+        """Switch the expected model (after a runtime parameter change) and listen."""
+        self.params = dict(params)
+        self.model = model(params)
+        self.probe.listen(self.model.topics())
+        assert spin_until(self.executor, lambda: self.probe.matched(twist=self.model.mobile)), \
+            'new output topics did not match'
+
+    def joints(self, r, r_dot=None, stamp=0.0, names=None):
+        """Publish a JointState with every chain joint, or with names; return its stamp."""
+        names = self.model.joint_names if names is None else names
+        velocities = () if r_dot is None else r_dot
+        return self.probe.send_joints(names, r, velocities, stamp)
+
+    def wait(self, stamp, timeout=5.0):
+        """Spin until every output topic has a message with this stamp; return them."""
+        topics = self.model.topics()
+        spin_until(self.executor,
+                   lambda: len(self.probe.outputs_at(stamp, topics)) == len(topics), timeout)
+        return self.probe.outputs_at(stamp, topics)
+
+    def step(self, r, r_dot, stamp, xi=None):
+        """Send one complete JointState and check the answer against the expectations."""
+        sent = self.joints(r, r_dot, stamp)
+        outputs = self.wait(sent)
+        check_outputs(self.model, outputs, r, r_dot, xi, sent)
+        return outputs
+
+    def twist(self, xi, stamp=0.0, **extra):
+        """
+        Publish a body twist and spin until the node has taken it.
+
+        White-box synchronisation only: the node's input tracker is peeked at so
+        that a following JointState cannot overtake the twist.
+        """
+        self.probe.send_twist(xi, stamp, **extra)
+        expected = np.asarray(xi, dtype=float)
+
+        def taken():
+            xi = self.node._pipeline.inputs.xi
+            return xi is not None and np.array_equal(xi, expected)
+        assert spin_until(self.executor, taken), 'the node did not take the body twist'
+
+    def wait_warning(self, *words, timeout=5.0):
+        """Spin until the node logged a warning containing every word; return them."""
+        spin_until(self.executor, lambda: self.probe.warnings(*words), timeout)
+        return self.probe.warnings(*words)
+
+    def no_output_at(self, stamp):
+        """Assert that no output carries this stamp."""
+        got = self.probe.outputs_at(stamp)
+        assert not got, f'unexpected output for stamp {stamp}: {sorted(got)}'
+
+    def all_finite(self):
+        """Assert that every output received so far is finite."""
+        for msg in self.probe.all_outputs():
+            values = [msg.twist.linear.x, msg.twist.linear.y, msg.twist.linear.z,
+                      msg.twist.angular.x, msg.twist.angular.y, msg.twist.angular.z]
+            assert all(math.isfinite(v) for v in values), msg
+
+
+harness = harness_fixture(Harness)
+
+
+def random_state(rng, m):
+    """Return (r, r_dot, xi) away from singular or trivial values."""
+    n = len(m.joint_names)
+    r = rng.uniform(0.2, 1.2, n) * rng.choice([-1.0, 1.0], n)
+    r_dot = rng.uniform(-1.0, 1.0, n)
+    xi = rng.uniform(-1.0, 1.0, 3)
+    return r, r_dot, xi
+
+
+# -- outputs against the core and finite differences ---------------------------------
+
+@pytest.mark.parametrize('case', sorted(CASES))
+def test_outputs_match_core_and_finite_differences(harness, case):
+    h = harness(CASES[case])
+    rng = np.random.default_rng(sorted(CASES).index(case))
+    for k in range(2):
+        r, r_dot, xi = random_state(rng, h.model)
+        t = 100.0 + k * 0.125
+        if h.model.mobile:
+            h.twist(xi, t)
+        h.step(r, r_dot, t, xi if h.model.mobile else None)
+        if h.model.mobile and h.model.input_frame == 'body':
+            beta = h.probe.outputs_at(stamp_msg(t))['body_frame/twist']
+            np.testing.assert_allclose(
+                [beta.twist.linear.x, beta.twist.linear.y, beta.twist.angular.z], xi,
+                atol=1e-12, err_msg='input_frame body: beta must move with the input twist')
+    # Exactly the expected link topics exist.
+    wanted = {'/' + t for t in h.model.topics() if t.startswith('link_twists/')}
+
+    def link_topics():
+        return {name for name, _ in h.probe.node.get_topic_names_and_types()
+                if name.startswith('/link_twists/')}
+    spin_until(h.executor, lambda: link_topics() == wanted, 2.0)
+    assert link_topics() == wanted
+
+
+def test_fixed_chain_ignores_body_twist_topic(harness):
+    h = harness(FIXED_THREE)
+    node = h.probe.node
+    assert spin_until(h.executor, lambda: node.count_subscribers('/joint_states') >= 1)
+    assert node.count_subscribers('/body_twist') == 0
+
+
+def test_qos_of_inputs_and_outputs(harness):
+    h = harness(THREE_LINK)
+    node = h.probe.node
+
+    def info(kind, topic):
+        getter = getattr(node, f'get_{kind}_info_by_topic')
+        return [i for i in getter(topic) if i.node_name == 'planar_kinematics']
+
+    assert spin_until(h.executor, lambda: info('subscriptions', '/body_twist')
+                      and info('subscriptions', '/joint_states')
+                      and info('publishers', '/link_twists/link2')
+                      and info('publishers', '/body_frame/twist'))
+    for topic in ('/joint_states', '/body_twist'):
+        (sub,) = info('subscriptions', topic)
+        assert sub.qos_profile.reliability == QoSReliabilityPolicy.BEST_EFFORT, topic
+    for topic in ('/link_twists/link2', '/link_twists/link1_proximal', '/body_frame/twist'):
+        (pub,) = info('publishers', topic)
+        assert pub.qos_profile.reliability == QoSReliabilityPolicy.RELIABLE, topic
+        assert pub.qos_profile.durability == QoSDurabilityPolicy.VOLATILE, topic
+
+
+# -- joint-state handling ----------------------------------------------------------------
+
+def test_subset_joint_states_with_unrelated_joints(harness):
+    h = harness(MOBILE_FOUR)
+    xi = np.array([0.3, -0.2, 0.5])
+    h.twist(xi, 10.0)
+    a = h.joints([0.3, 5.0], [0.1, 1.0], 10.0, names=['j2', 'gripper'])
+    b = h.joints([-7.0, 0.6, -0.4], [2.0, -0.5, 0.25], 10.125, names=['wheel', 'j3', 'j1'])
+    outputs = h.wait(b)
+    check_outputs(h.model, outputs, [-0.4, 0.3, 0.6], [0.25, 0.1, -0.5], xi, b)
+    c = h.joints([0.9], [-0.75], 10.25, names=['j2'])
+    outputs = h.wait(c)
+    check_outputs(h.model, outputs, [-0.4, 0.9, 0.6], [0.25, -0.75, -0.5], xi, c)
+    h.no_output_at(a)
+
+
+def test_non_finite_value_of_unrelated_joint_is_not_an_error(harness):
+    h = harness(FIXED_THREE)
+    r, r_dot = [0.5, -0.25, 1.0], [0.1, 0.2, -0.3]
+    sent = h.joints(r + [NAN], r_dot + [INF], 5.0, names=['a1', 'a2', 'a3', 'camera_tilt'])
+    check_outputs(h.model, h.wait(sent), r, r_dot, None, sent)
+
+
+def test_velocity_estimated_from_consecutive_stamps(harness):
+    h = harness(CASES['fixed_rp_arm'])
+    q1, q2 = np.array([0.5, 0.25]), np.array([0.625, 0.125])
+    h.joints(q1, None, 20.0)
+    s2 = h.joints(q2, None, 20.25)
+    check_outputs(h.model, h.wait(s2), q2, (q2 - q1) / 0.25, None, s2)
+    # Only alpha moves on: its rate from its own last stamp, delta keeps its rate.
+    s3 = h.joints([0.25], None, 20.75, names=['alpha'])
+    rate = np.array([(0.25 - 0.625) / 0.5, (0.125 - 0.25) / 0.25])
+    check_outputs(h.model, h.wait(s3), [0.25, 0.125], rate, None, s3)
+    # A velocity array wins over the estimate.
+    s4 = h.joints([0.5, 0.5], [1.5, -2.0], 21.0)
+    check_outputs(h.model, h.wait(s4), [0.5, 0.5], [1.5, -2.0], None, s4)
+
+
+def test_repeated_stamp_without_velocity_publishes_nothing_non_finite(harness):
+    h = harness(CASES['fixed_rp_arm'])
+    h.joints([0.5, 0.25], None, 20.0)
+    s2 = h.joints([0.625, 0.125], None, 20.25)
+    h.wait(s2)
+    h.joints([0.75, 0.0], None, 20.25)
+    s4 = h.joints([0.875, 0.25], None, 20.5)
+    outputs = h.wait(s4)
+    assert len(outputs) == len(h.model.topics()), 'no answer after a repeated stamp'
+    h.all_finite()
+
+
+def test_velocity_zero_without_estimation(harness):
+    h = harness(dict(CASES['fixed_rp_arm'], **{'joint_states.estimate_velocity': False}))
+    sent = h.joints([0.5, 0.25], None, 20.0)
+    check_outputs(h.model, h.wait(sent), [0.5, 0.25], [0.0, 0.0], None, sent)
+    sent = h.joints([0.75, 0.5], None, 20.5)
+    check_outputs(h.model, h.wait(sent), [0.75, 0.5], [0.0, 0.0], None, sent)
+
+
+def test_zero_stamp_uses_node_clock(harness):
+    h = harness(dict(THREE_LINK, **{'publish.frames': ['medial']}))
+    xi = np.array([0.1, 0.2, -0.3])
+    before = h.node.get_clock().now().nanoseconds
+    h.twist(xi, 0.0)
+    h.joints([0.4, -0.6], [0.5, 0.25], 0.0)
+    topics = h.model.topics()
+    assert spin_until(h.executor, lambda: all(h.probe.received[t] for t in topics))
+    after = h.node.get_clock().now().nanoseconds
+    outputs = {t: h.probe.received[t][0] for t in topics}
+    stamp = outputs['body_frame/twist'].header.stamp
+    assert before <= stamp.sec * 10 ** 9 + stamp.nanosec <= after
+    check_outputs(h.model, outputs, [0.4, -0.6], [0.5, 0.25], xi, stamp)
+
+
+# -- body twist ----------------------------------------------------------------------
+
+def test_no_twist_publishes_nothing_and_stale_twist_too(harness):
+    h = harness(THREE_LINK)
+    r, r_dot = [0.3, -0.5], [0.2, 0.1]
+    none = h.joints(r, r_dot, 29.0)
+    assert h.wait_warning('twist'), 'no warning about the missing body_twist'
+    xi1 = np.array([0.5, 0.1, -0.2])
+    h.twist(xi1, 30.0)
+    fresh = h.joints(r, r_dot, 30.25)
+    check_outputs(h.model, h.wait(fresh), r, r_dot, xi1, fresh)
+    stale = h.joints(r, r_dot, 30.75)
+    # The next twist is stale for 30.75 too, whichever the node takes first.
+    xi2 = np.array([-0.25, 0.4, 0.3])
+    h.twist(xi2, 31.5)
+    again = h.joints(r, r_dot, 31.625)
+    check_outputs(h.model, h.wait(again), r, r_dot, xi2, again)
+    h.no_output_at(none)
+    h.no_output_at(stale)
+
+
+def test_twist_timeout_parameter(harness):
+    h = harness(dict(THREE_LINK, **{'twist.timeout': 2.0}))
+    xi = np.array([0.5, 0.1, -0.2])
+    h.twist(xi, 30.0)
+    late = h.joints([0.1, 0.2], [0.3, 0.4], 31.5)
+    check_outputs(h.model, h.wait(late), [0.1, 0.2], [0.3, 0.4], xi, late)
+    stale = h.joints([0.1, 0.2], [0.3, 0.4], 32.25)
+    h.twist(xi, 35.0)
+    sentinel = h.joints([0.1, 0.2], [0.3, 0.4], 35.0)
+    h.wait(sentinel)
+    h.no_output_at(stale)
+
+
+def test_assume_zero(harness):
+    h = harness(dict(THREE_LINK, **{'twist.assume_zero': True}))
+    r, r_dot = [0.3, -0.5], [0.2, 0.1]
+    s = h.joints(r, r_dot, 40.0)
+    check_outputs(h.model, h.wait(s), r, r_dot, np.zeros(3), s)
+    xi = np.array([0.5, 0.1, -0.2])
+    h.twist(xi, 41.0)
+    s = h.joints(r, r_dot, 41.25)
+    check_outputs(h.model, h.wait(s), r, r_dot, xi, s)
+    s = h.joints(r, r_dot, 42.0)
+    check_outputs(h.model, h.wait(s), r, r_dot, np.zeros(3), s)
+
+
+@pytest.mark.parametrize('bad', [(NAN, 0.0, 0.0), (0.0, INF, 0.0), (0.0, 0.0, -INF)],
+                         ids=['nan_x', 'inf_y', 'minus_inf_omega'])
+def test_non_finite_twist_keeps_previous(harness, bad):
+    h = harness(THREE_LINK)
+    r, r_dot = [0.3, -0.5], [0.2, 0.1]
+    xi = np.array([0.5, 0.1, -0.2])
+    h.twist(xi, 50.0)
+    s = h.joints(r, r_dot, 50.0)
+    check_outputs(h.model, h.wait(s), r, r_dot, xi, s)
+    h.probe.send_twist(bad, 50.125)
+    assert h.wait_warning('body_twist'), 'no warning about the non-finite body_twist'
+    s = h.joints(r, r_dot, 50.25)
+    check_outputs(h.model, h.wait(s), r, r_dot, xi, s)
+    h.all_finite()
+
+
+def test_ignored_twist_components_warn_once(harness):
+    h = harness(THREE_LINK)
+    r, r_dot = [0.3, -0.5], [0.2, 0.1]
+    xi = np.array([0.5, 0.1, -0.2])
+    h.probe.send_twist(xi, 60.0, linear_z=0.5, angular_x=0.25)
+    assert h.wait_warning('ignored'), 'no warning about the ignored twist components'
+    s = h.joints(r, r_dot, 60.0)
+    check_outputs(h.model, h.wait(s), r, r_dot, xi, s)
+    xi2 = np.array([0.25, 0.5, 0.1])
+    h.twist(xi2, 60.25, angular_y=-1.0)
+    s = h.joints(r, r_dot, 60.25)
+    check_outputs(h.model, h.wait(s), r, r_dot, xi2, s)
+    spin_for(h.executor, 0.3)
+    assert len(h.probe.warnings('ignored')) == 1, h.probe.warnings('ignored')
+
+
+# -- bad joint states --------------------------------------------------------------------
+
+BAD_JOINT_STATES = {
+    # name: (names, positions, velocities, words the warning must contain)
+    'position_length_mismatch': (['a1', 'a2', 'a3'], [0.1, 0.2], [0.0] * 3, ['position']),
+    'velocity_length_mismatch': (['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0] * 2, ['velocit']),
+    'nan_position': (['a1', 'a2', 'a3'], [0.1, NAN, 0.3], [0.0] * 3, ['position', 'a2']),
+    'inf_position': (['a1', 'a2', 'a3'], [-INF, 0.2, 0.3], [], ['position', 'a1']),
+    'nan_velocity': (['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0, 0.0, NAN], ['velocity', 'a3']),
+    'inf_velocity': (['a3', 'a1'], [0.1, 0.2], [INF, 0.0], ['velocity', 'a3']),
+    'duplicate_names': (['a1', 'a2', 'a3', 'a2'], [0.1, 0.2, 0.3, 0.4], [], ['duplicate', 'a2']),
+    # Finite inputs whose result overflows: 2 m lever arm at 1e308 rad/s.
+    'non_finite_result': (['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [1e308, 0.0, 0.0], ['finite']),
+}
+
+
+@pytest.mark.parametrize('case', sorted(BAD_JOINT_STATES))
+def test_bad_joint_state_dropped_with_warning(harness, case):
+    h = harness(FIXED_THREE)
+    names, positions, velocities, words = BAD_JOINT_STATES[case]
+    r, r_dot = np.array([0.5, -0.25, 1.0]), np.array([0.1, 0.2, -0.3])
+    h.step(r, r_dot, 70.0)
+    bad = h.probe.send_joints(names, positions, velocities, 70.125)
+    assert h.wait_warning(*words), \
+        f'no warning containing {words}; warnings: {h.probe.warnings()}'
+    # A subset message: the joints it lacks must still hold the last good values.
+    good = h.joints([0.75], [0.5], 70.25, names=['a2'])
+    check_outputs(h.model, h.wait(good), [0.5, 0.75, 1.0], [0.1, 0.5, -0.3], None, good)
+    h.no_output_at(bad)
+    h.all_finite()
+
+
+def test_distinct_bad_joint_states_each_warned(harness):
+    h = harness(FIXED_THREE)
+    h.step([0.5, -0.25, 1.0], [0.1, 0.2, -0.3], 70.0)
+    h.probe.send_joints(['a1', 'a2', 'a3'], [0.1, 0.2], [], 70.125)
+    assert h.wait_warning('position'), 'no warning about the length mismatch'
+    h.probe.send_joints(['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0, NAN, 0.0], 70.25)
+    assert h.wait_warning('velocity', 'a2'), \
+        ('a second, different problem within the warning period got no warning; warnings: '
+         f'{h.probe.warnings()}')
+
+
+# -- runtime parameters ----------------------------------------------------------------
+
+def set_ok(h, *parameters, atomically=False):
+    """Set parameters on the node; assert success; return the results."""
+    params = [Parameter(name, value=value) for name, value in parameters]
+    if atomically:
+        results = [h.node.set_parameters_atomically(params)]
+    else:
+        results = h.node.set_parameters(params)
+    assert all(r.successful for r in results), [r.reason for r in results]
+    return results
+
+
+ACCEPTED_CHANGES = {
+    # name: (base params, changes as (name, value) pairs, atomically)
+    'link_lengths': (FIXED_THREE, [('chain.link_lengths', [0.5, 1.5, 0.25])], False),
+    'joint_types': (FIXED_THREE, [('chain.joint_types', ['revolute', 'prismatic',
+                                                         'revolute'])], False),
+    'input_frame_body': (THREE_LINK, [('twist.input_frame', 'body')], False),
+    'base_link': (THREE_LINK, [('chain.base_link', 'link1')], False),
+    'body_frame_link': (THREE_LINK, [('body_frame.type', 'link'), ('body_frame.link', 'link3'),
+                                     ('body_frame.point', 'distal')], True),
+    'offset_and_name': (THREE_LINK, [('body_frame.offset', [0.5, -0.25, 0.125]),
+                                     ('body_frame.name', 'beta')], True),
+    'masses': (THREE_LINK, [('chain.link_masses', [1.0, 3.0, 0.5])], False),
+    'frame_prefix': (THREE_LINK, [('frame_prefix', 'r2/')], False),
+    'grow_chain': (FIXED_THREE, [('chain.link_names', ['a1_link', 'a2_link', 'a3_link', 'a4']),
+                                 ('chain.link_lengths', [2.0, 1.0, 0.5, 0.25]),
+                                 ('chain.joint_names', ['a1', 'a2', 'a3', 'a4'])], True),
+    'mobile_to_fixed': (THREE_LINK, [('chain.base', 'fixed'),
+                                     ('chain.joint_names', ['alpha0', 'alpha1', 'alpha2'])],
+                        True),
+    'fixed_to_mobile': (FIXED_THREE, [('chain.base', 'mobile'),
+                                      ('chain.joint_names', ['a2', 'a3'])], True),
+    'publish_frames': (THREE_LINK, [('publish.frames', ['medial', 'distal'])], False),
+}
+
+
+@pytest.mark.parametrize('case', sorted(ACCEPTED_CHANGES))
+def test_runtime_change_applies_to_next_joint_state(harness, case):
+    params, changes, atomically = ACCEPTED_CHANGES[case]
+    params = dict(params, **{'publish.frames': ['medial']}) if case == 'publish_frames' \
+        else params
+    h = harness(params)
+    rng = np.random.default_rng(sorted(ACCEPTED_CHANGES).index(case))
+    r, r_dot, xi = random_state(rng, h.model)
+    if h.model.mobile:
+        h.twist(xi, 80.0)
+    h.step(r, r_dot, 80.0, xi)
+    old = h.model
+    set_ok(h, *changes, atomically=atomically)
+    h.use(dict(params, **dict(changes)))
+    for name, value in changes:
+        assert h.node.get_parameter(name).value == value or list(
+            h.node.get_parameter(name).value) == value
+    r, r_dot, xi = random_state(rng, h.model)
+    if h.model.mobile:
+        h.twist(xi, 80.25)
+    outputs = h.step(r, r_dot, 80.25, xi)
+    # The change must matter: the old configuration would have given other values.
+    if (set(old.topics()) == set(h.model.topics()) and old.frame_ids() == h.model.frame_ids()
+            and old.joint_names == h.model.joint_names):
+        before = expected_core(old, r, r_dot, xi)
+        assert any(np.abs(before[t] - expected_core(h.model, r, r_dot, xi)[t]).max() > 1e-6
+                   for t in outputs), 'test case does not change the output'
+    graph = h.probe.node
+    if case == 'mobile_to_fixed':
+        assert spin_until(h.executor, lambda: graph.count_subscribers('/body_twist') == 0), \
+            'a fixed chain must not subscribe to body_twist'
+    if case == 'fixed_to_mobile':
+        assert spin_until(h.executor, lambda: graph.count_subscribers('/body_twist') == 1)
+    if case in ('grow_chain', 'publish_frames'):
+        wanted = {'/' + t for t in h.model.topics()}
+        assert spin_until(h.executor, lambda: wanted <= {
+            n for n, _ in graph.get_topic_names_and_types()}), 'new output topics missing'
+
+
+def test_publish_frames_removes_topics(harness):
+    h = harness(THREE_LINK)
+    set_ok(h, ('publish.frames', ['distal']))
+    graph = h.probe.node
+
+    def published():
+        return {n for n in ('/link_twists/link2', '/link_twists/link2_proximal',
+                            '/link_twists/link2_distal')
+                if any(i.node_name == 'planar_kinematics'
+                       for i in graph.get_publishers_info_by_topic(n))}
+    assert spin_until(h.executor, lambda: published() == {'/link_twists/link2_distal'}), \
+        published()
+
+
+REJECTED_CHANGES = {
+    # name: (changes, words the reason must contain)
+    'lengths_count': ([('chain.link_lengths', [1.0, 2.0])], ['chain.link_lengths']),
+    'lengths_negative': ([('chain.link_lengths', [1.0, -1.0, 1.0])], ['chain.link_lengths']),
+    'lengths_nan': ([('chain.link_lengths', [1.0, NAN, 1.0])], ['chain.link_lengths']),
+    'lengths_scalar': ([('chain.link_lengths', 1.0)], ['chain.link_lengths']),
+    'joint_names_count': ([('chain.joint_names', ['a1', 'a2'])], ['chain.joint_names']),
+    'joint_type': ([('chain.joint_types', ['revolute', 'hinge', 'revolute'])],
+                   ['chain.joint_types']),
+    'base_enum': ([('chain.base', 'floating')], ['chain.base']),
+    'base_pose_inf': ([('chain.base_pose', [0.0, INF, 0.0])], ['chain.base_pose']),
+    'body_type_enum': ([('body_frame.type', 'tip')], ['body_frame.type']),
+    'body_link_missing': ([('body_frame.link', 'nope')], ['body_frame.link']),
+    'body_point_enum': ([('body_frame.point', 'tip')], ['body_frame.point']),
+    'offset_nan': ([('body_frame.offset', [0.0, 0.0, NAN])], ['body_frame.offset']),
+    'body_name_empty': ([('body_frame.name', '')], ['body_frame.name']),
+    'input_frame_enum': ([('twist.input_frame', 'world')], ['twist.input_frame']),
+    'timeout_negative': ([('twist.timeout', -1.0)], ['twist.timeout']),
+    'timeout_inf': ([('twist.timeout', INF)], ['twist.timeout']),
+    'frames_enum': ([('publish.frames', ['medial', 'tip'])], ['publish.frames']),
+    'link_names_not_a_topic': ([('chain.link_names', ['a-1', 'a-2', 'a-3']),
+                                ('body_frame.link', 'a-3')], ['chain.link_names']),
+    'atomic_inconsistent': ([('chain.link_names', ['a1_link', 'a2_link', 'a3_link', 'a4']),
+                             ('chain.joint_names', ['a1', 'a2', 'a3', 'a4'])],
+                            ['chain.link_lengths']),
+}
+
+
+@pytest.mark.parametrize('case', sorted(REJECTED_CHANGES))
+def test_runtime_change_rejected(harness, case):
+    h = harness(FIXED_THREE)
+    changes, words = REJECTED_CHANGES[case]
+    r, r_dot = np.array([0.5, -0.25, 1.0]), np.array([0.1, 0.2, -0.3])
+    h.step(r, r_dot, 90.0)
+    before = {name: h.node.get_parameter(name).value for name, _ in changes}
+    params = [Parameter(name, value=value) for name, value in changes]
+    try:
+        if len(params) > 1:
+            results = [h.node.set_parameters_atomically(params)]
+        else:
+            results = h.node.set_parameters(params)
+    except Exception as error:
+        pytest.fail(f'set_parameters raised {error!r} instead of returning successful=False')
+    assert [r.successful for r in results] == [False], results
+    reason = results[0].reason
+    for word in words:
+        assert word in reason, f'reason {reason!r} does not name {word}'
+    for name, value in before.items():
+        assert h.node.get_parameter(name).value == value or list(
+            h.node.get_parameter(name).value) == list(value)
+    h.step(r + 0.25, r_dot, 90.25)
+
+
+def test_unsetting_optional_parameter_keeps_node_configurable(harness):
+    h = harness(dict(THREE_LINK, **{'chain.link_masses': [1.0, 2.0, 3.0]}))
+    try:
+        h.node.set_parameters([Parameter('chain.link_masses', Parameter.Type.NOT_SET)])
+        results = h.node.set_parameters([Parameter('twist.timeout', value=1.5)])
+    except Exception as error:
+        pytest.fail(f'set_parameters raised {error!r} after chain.link_masses was unset')
+    assert [r.successful for r in results] == [True], results

@@ -1,0 +1,179 @@
+"""
+The node with chain.description urdf: robot_description from a transient-local topic.
+
+Another node plays robot_state_publisher: it publishes the URDF on
+``robot_description`` (std_msgs/String, transient local, reliable, depth 1)
+once, before or after the kinematics node starts.  The outputs are checked
+against the core and finite differences of an equivalent parameter chain
+(the lengths and masses written into the URDF, conftest's model), with the
+chain's joint values alpha = -q for the URDF's -z joint.
+"""
+
+from conftest import check_outputs, model, Probe, spin_for, spin_until
+import numpy as np
+from pipeline.test_urdf import _joint, _link, LENGTHS, MASSES, snake
+from planar_kinematics.ros.node import KinematicsNode
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
+from std_msgs.msg import String
+
+pytestmark = pytest.mark.ros
+
+LATCHED = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=1,
+                     reliability=QoSReliabilityPolicy.RELIABLE,
+                     durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
+AXES = ['0 0 1', '0 0 -1', '0 0 1', '0 0 1']
+SIGNS = np.array([1.0, -1.0, 1.0, 1.0])
+NODE_PARAMS = {'chain.description': 'urdf', 'publish.frames': ['medial', 'distal']}
+
+
+def _equivalent(prefix='snake/', lengths=LENGTHS):
+    """Return the chain.* parameters the URDF stands for (numbers as written into it)."""
+    N = len(lengths)
+    return {**NODE_PARAMS,
+            'chain.link_names': [f'{prefix}link_{i + 1}' for i in range(N)],
+            'chain.link_lengths': list(lengths), 'chain.link_masses': MASSES[:N],
+            'chain.joint_names': [f'{prefix}joint_{k + 1}' for k in range(N - 1)]}
+
+
+class Description:
+    """A robot_state_publisher stand-in: publishes robot_description, latched."""
+
+    def __init__(self, context):
+        self.node = rclpy.create_node('description_publisher', context=context,
+                                      start_parameter_services=False)
+        self.publisher = self.node.create_publisher(String, 'robot_description', LATCHED)
+
+    def publish(self, text):
+        """Publish one robot_description."""
+        self.publisher.publish(String(data=text))
+
+
+class Graph:
+    """Kinematics node, probe and description publisher in one executor."""
+
+    def __init__(self, context):
+        self.context = context
+        self.executor = SingleThreadedExecutor(context=context)
+        self.description = Description(context)
+        self.executor.add_node(self.description.node)
+        self.node = None
+        self.probe = None
+
+    def start(self, params=NODE_PARAMS):
+        self.node = KinematicsNode(context=self.context, parameter_overrides=[
+            Parameter(name, value=value) for name, value in params.items()])
+        self.executor.add_node(self.node)
+
+    def listen(self, params):
+        self.model = model(params)
+        if self.probe is None:
+            self.probe = Probe(self.context, self.model.topics())
+            self.executor.add_node(self.probe.node)
+        else:
+            self.probe.listen(self.model.topics())
+        topics = self.model.topics()
+        assert spin_until(self.executor, lambda: self.probe.matched(topics, twist=True)), \
+            'node and probe did not match'
+
+    def configured(self, names):
+        return (self.node._config is not None
+                and list(self.node._config.chain.link_names) == list(names))
+
+    def step(self, q, q_dot, xi, stamp):
+        """Send URDF joint values; check the outputs against the equivalent chain."""
+        self.probe.send_twist(xi, stamp)
+        spin_until(self.executor, lambda: self.node._pipeline.inputs.xi_time == stamp)
+        sent = self.probe.send_joints(self.model.joint_names, q, q_dot, stamp)
+        topics = self.model.topics()
+        spin_until(self.executor,
+                   lambda: len(self.probe.outputs_at(sent, topics)) == len(topics))
+        outputs = self.probe.outputs_at(sent, topics)
+        signs = SIGNS[:len(q)]
+        check_outputs(self.model, outputs, signs * np.array(q), signs * np.array(q_dot), xi,
+                      sent)
+
+    def destroy(self):
+        self.executor.shutdown(timeout_sec=1.0)
+        for node in (self.node, self.description.node):
+            if node is not None:
+                node.destroy_node()
+        if self.probe is not None:
+            self.probe.destroy()
+
+
+@pytest.fixture
+def graph(ros_context):
+    g = Graph(ros_context)
+    try:
+        yield g
+    finally:
+        g.destroy()
+
+
+Q = [0.3, -0.6, 0.2, 0.9]
+Q_DOT = [0.5, 1.0, -0.4, 0.2]
+XI = [0.2, -0.1, 0.3]
+
+
+def test_description_published_before_the_node_starts(graph):
+    graph.description.publish(snake(axes=AXES))
+    spin_for(graph.executor, 0.2)
+    graph.start()
+    params = _equivalent()
+    assert spin_until(graph.executor, lambda: graph.configured(params['chain.link_names']))
+    graph.listen(params)
+    graph.step(Q, Q_DOT, XI, 10.0)
+
+
+def test_description_published_after_the_node_starts_then_changed_then_refused(graph):
+    graph.start()
+    spin_for(graph.executor, 0.3)
+    assert graph.node._config is None   # waiting, not failing
+    graph.description.publish(snake(axes=AXES))
+    params = _equivalent()
+    assert spin_until(graph.executor, lambda: graph.configured(params['chain.link_names']))
+    graph.listen(params)
+    graph.step(Q, Q_DOT, XI, 10.0)
+    # A new description (another robot, other lengths, no prefix) replaces the chain.
+    lengths = [0.4, 0.3, 0.5]
+    graph.description.publish(snake(prefix='', lengths=lengths, axes=AXES[:2]))
+    params = _equivalent('', lengths)
+    assert spin_until(graph.executor, lambda: graph.configured(params['chain.link_names']))
+    graph.listen(params)
+    graph.step(Q[:2], Q_DOT[:2], XI, 11.0)
+    # A refused one (a branch) keeps that chain, with one warning naming the link.
+    graph.description.publish(snake(prefix='', lengths=lengths, axes=AXES[:2], extra=_link(
+        'fin', 0.1) + _joint('fin_joint', 'link_2', 'fin', 0.1)))
+    assert spin_until(graph.executor, lambda: graph.probe.warnings('robot_description refused'))
+    spin_for(graph.executor, 0.2)
+    warnings = graph.probe.warnings('robot_description refused')
+    assert len(warnings) == 1 and "link 'link_2' branches" in warnings[0], warnings
+    assert 'keeping the previous chain' in warnings[0]
+    graph.step(Q[:2], Q_DOT[:2], XI, 12.0)
+
+
+def test_joint_states_before_any_description_are_ignored_with_a_warning(graph):
+    graph.start()
+    probe = Probe(graph.context)
+    graph.probe = probe
+    graph.executor.add_node(probe.node)
+    assert spin_until(graph.executor, lambda: probe.joint_pub.get_subscription_count() > 0)
+    probe.send_joints(['snake/joint_1'], [0.1], [0.0], 1.0)
+    assert spin_until(graph.executor, lambda: probe.warnings('waiting for robot_description'))
+
+
+def test_parameter_wins_over_the_topic(graph):
+    lengths = [0.4, 0.3, 0.5]
+    graph.description.publish(snake(axes=AXES))
+    graph.start({**NODE_PARAMS, 'robot_description': snake(prefix='arm_', lengths=lengths,
+                                                           axes=AXES[:2])})
+    params = _equivalent('arm_', lengths)
+    assert graph.configured(params['chain.link_names'])
+    spin_for(graph.executor, 0.3)   # the latched topic arrives and is not used
+    assert graph.configured(params['chain.link_names'])
+    graph.listen(params)
+    graph.step(Q[:2], Q_DOT[:2], XI, 10.0)

@@ -1,0 +1,667 @@
+"""
+Errors a careless user makes, and the edges of the parameter handling (issue 9).
+
+Each start-up user error must end ``kinematics_node`` with status 1 and one
+line naming the problem and the fix, and the offline tools must give the same
+verdict on the same file.  The expected messages are written here from the
+issue's wording, not taken from the code.
+"""
+
+import os
+import re
+import select
+import signal
+import subprocess
+import sys
+import time
+
+from conftest import CONFIG_DIR, model, NODE_NAME, Probe, spin_until, stamp_msg
+import numpy as np
+from planar_kinematics.core.body_frame import body_velocities
+from planar_kinematics.pipeline.parameters import (build_config, config_from_file,
+                                                   load_params_file, parameter_type, PARAMETERS,
+                                                   ros_arguments)
+from planar_kinematics.pipeline.update import Pipeline, PUBLISHED, WAITING
+from planar_kinematics.ros.node import KinematicsNode
+import pytest
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+from support.tools import (BIN, input_records, Model, REPO, ros_env, run_tool, smooth_inputs,
+                           write_bag)
+import yaml
+
+SWIMMER = os.path.join(CONFIG_DIR, 'three_link_swimmer.yaml')
+EXIT_TIMEOUT = 20.0
+THREE = {
+    'chain.link_names': ['link1', 'link2', 'link3'],
+    'chain.link_lengths': [1.0, 1.0, 1.0],
+    'chain.joint_names': ['alpha1', 'alpha2'],
+}
+
+
+def run_node(*args, timeout=EXIT_TIMEOUT):
+    """Run kinematics_node to its exit; return CompletedProcess."""
+    return run_tool('kinematics_node', *args, timeout=timeout)
+
+
+def node_error(result):
+    """Assert status 1 and exactly one line of output (the fatal one); return its message."""
+    text = result.stdout + result.stderr
+    assert result.returncode == 1, text
+    assert 'Traceback' not in text, text
+    lines = [line for line in text.splitlines() if line.strip()]
+    assert len(lines) == 1, text
+    assert '[FATAL]' in lines[0] and f'[{NODE_NAME}]' in lines[0], text
+    return lines[0].split(f'[{NODE_NAME}]: ', 1)[1]
+
+
+def tool_error(result, prog='planar_kinematics_bag'):
+    """Assert a tool's status 1 and its one error line; return the message."""
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    assert result.returncode == 1, result.stdout + result.stderr
+    assert 'Traceback' not in result.stderr, result.stderr
+    assert len(lines) == 1, result.stderr
+    assert lines[0].startswith(f'{prog}: error: '), lines[0]
+    return lines[0][len(f'{prog}: error: '):]
+
+
+def write_text(path, text):
+    """Write a file; return its path as a string."""
+    path.write_text(text, encoding='utf-8')
+    return str(path)
+
+
+def swimmer_text(**replace):
+    """Return config/three_link_swimmer.yaml's text with some lines replaced."""
+    with open(SWIMMER, encoding='utf-8') as stream:
+        text = stream.read()
+    for old, new in replace.items():
+        assert old in text
+        text = text.replace(old, new)
+    return text
+
+
+# -- 8, 10: files the node cannot use: one line, status 1, the tools agree --------------
+
+def bad_files(tmp_path):
+    """Return case -> (path, words the one line must hold)."""
+    return {
+        'missing': (str(tmp_path / 'no_such.yaml'), ['no_such.yaml', 'cannot read']),
+        'invalid_yaml': (write_text(tmp_path / 'invalid.yaml',
+                                    '/**:\n  ros__parameters:\n    chain: [1, 2\n'),
+                         ['invalid.yaml', 'invalid YAML', 'line']),
+        'mixed_list': (write_text(tmp_path / 'mixed.yaml', swimmer_text(**{
+            'link_lengths: [1.0, 1.0, 1.0]': 'link_lengths: [1, 1.5, 1]'})),
+            ['chain.link_lengths', 'write 1.0 for 1',
+             'rcl needs all elements of a list to have one type']),
+        'executable_key': (write_text(tmp_path / 'exe.yaml', swimmer_text(**{
+            '/**:': 'kinematics_node:'})), ['kinematics_node', 'named planar_kinematics']),
+        'other_node_key': (write_text(tmp_path / 'other.yaml', swimmer_text(**{
+            '/**:': 'my_robot:'})), ['my_robot', 'named planar_kinematics']),
+        'directory': (str(tmp_path), [str(tmp_path), 'cannot read']),
+        'no_ros_parameters': (write_text(tmp_path / 'flat.yaml',
+                                         '/**:\n  chain:\n    link_names: [a]\n'),
+                              ['flat.yaml', 'ros__parameters']),
+    }
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize('case', ['missing', 'invalid_yaml', 'mixed_list', 'executable_key',
+                                  'other_node_key', 'directory', 'no_ros_parameters'])
+def test_unusable_params_file_one_line_status_one_same_verdict_as_tools(tmp_path, case):
+    path, words = bad_files(tmp_path)[case]
+    message = node_error(run_node('--ros-args', '--params-file', path))
+    for word in words:
+        assert word in message, message
+    assert '[rcl]' not in message
+    tool = tool_error(run_tool('planar_kinematics_bag', '--params', path,
+                               tmp_path / 'in_bag', tmp_path / 'out_bag'))
+    assert tool == message
+    plot = tool_error(run_tool('planar_kinematics_plot', '--params', path, '--bag',
+                               tmp_path / 'in_bag', '--output', tmp_path / 'x.png'),
+                      'planar_kinematics_plot')
+    assert plot == message
+
+
+def test_integer_lists_and_numbers_are_accepted_by_the_tools(tmp_path):
+    path = write_text(tmp_path / 'ints.yaml', swimmer_text(**{
+        'link_lengths: [1.0, 1.0, 1.0]': 'link_lengths: [1, 2, 1]', 'timeout: 0.5': 'timeout: 2'}))
+    config = config_from_file(path)
+    np.testing.assert_array_equal(config.chain.link_lengths, [1.0, 2.0, 1.0])
+    assert config.twist_timeout == 2.0
+    config = build_config(dict(THREE, **{'chain.base_pose': [0, 1, 0], 'chain.base': 'fixed',
+                                         'chain.joint_names': ['a', 'b', 'c']}))
+    np.testing.assert_array_equal(config.chain.base_pose, [0.0, 1.0, 0.0])
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize('args, words', [
+    (['--ros-args', '--log-level', 'bogus'], ['log level']),
+    (['--ros-args', '--no-such-option'], ['unknown ROS arguments', '--no-such-option']),
+], ids=['log_level', 'unknown_ros_argument'])
+def test_other_rcl_refusals_are_one_line_too(args, words):
+    message = node_error(run_node(*args))
+    for word in words:
+        assert word in message, message
+
+
+def test_mixed_list_refused_by_the_tools_as_by_rcl(tmp_path):
+    path = write_text(tmp_path / 'mixed.yaml', swimmer_text(**{
+        'timeout: 0.5': 'timeout: 0.5\n    body_frame:\n      offset: [0, 0.5, 0]'}))
+    with pytest.raises(ValueError, match=r'body_frame\.offset = \[0, 0\.5, 0\]: write 0\.0 '
+                                         r'for 0: rcl needs all elements'):
+        config_from_file(path)
+
+
+@pytest.mark.ros
+def test_mixed_list_on_the_command_line_is_one_line(tmp_path):
+    message = node_error(run_node('--ros-args', '--params-file', SWIMMER, '-p',
+                                  'chain.link_lengths:=[1, 1.5, 1]'))
+    assert 'chain.link_lengths' in message and 'write 1.0 for 1' in message
+
+
+def test_no_section_names_the_keys_found_and_the_node(tmp_path):
+    path = write_text(tmp_path / 'exe.yaml', swimmer_text(**{'/**:': 'kinematics_node:'}))
+    with pytest.raises(ValueError) as raised:
+        load_params_file(path)
+    message = str(raised.value)
+    assert 'kinematics_node' in message and 'planar_kinematics' in message
+    assert 'chain.link_names' not in message
+
+
+@pytest.mark.parametrize('key', ['/**', 'planar_kinematics', '/planar_kinematics', '/*',
+                                 '/**/planar_kinematics'])
+def test_keys_that_apply_to_the_node(tmp_path, key):
+    path = write_text(tmp_path / 'p.yaml', swimmer_text(**{'/**:': f'"{key}":'}))
+    assert load_params_file(path)['chain.link_names'] == ['link1', 'link2', 'link3']
+
+
+@pytest.mark.parametrize('key', ['robot/planar_kinematics', '/*/planar_kinematics',
+                                 'planar_kinematics_2'])
+def test_keys_that_do_not_apply_to_the_node(tmp_path, key):
+    path = write_text(tmp_path / 'p.yaml', swimmer_text(**{'/**:': f'"{key}":'}))
+    with pytest.raises(ValueError, match='no section applies'):
+        load_params_file(path)
+
+
+def test_ros_arguments_are_read_like_rcl():
+    found = ros_arguments(['exe', 'x', '--ros-args', '--params-file', 'a.yaml', '-p',
+                           'twist.timeout:=1', '-r', '__ns:=/robot', '--', '--params-file',
+                           'not_ros.yaml', '--ros-args', '--remap', '__node:=other'])
+    assert found.params_files == ['a.yaml']
+    assert found.parameters == [('twist.timeout', '1')]
+    assert (found.namespace, found.node_name) == ('/robot', 'other')
+
+
+@pytest.mark.ros
+def test_no_section_for_a_namespaced_node_names_its_full_name(tmp_path):
+    path = write_text(tmp_path / 'p.yaml',
+                      swimmer_text(**{'/**:': '/other_ns/planar_kinematics:'}))
+    message = node_error(run_node('--ros-args', '--params-file', path, '-r', '__ns:=/robot'))
+    assert '/robot/planar_kinematics' in message and '/other_ns/planar_kinematics' in message
+
+
+# -- 9: misspelt parameters --------------------------------------------------------------
+
+def test_unknown_parameters_warned_by_the_tools_with_the_closest_name(tmp_path):
+    path = write_text(tmp_path / 'typo.yaml', swimmer_text(**{
+        'timeout: 0.5': 'timout: 1.5', 'link_lengths:': 'link_lenghts: [1.0, 1.0, 1.0]\n'
+                                                        '      link_lengths:'}))
+    warnings = []
+    config = config_from_file(path, warn=warnings.append)
+    assert config.twist_timeout == 0.5   # the misspelt one is ignored
+    assert len(warnings) == 2, warnings
+    assert any('twist.timout' in w and 'twist.timeout' in w for w in warnings), warnings
+    assert any('chain.link_lenghts' in w and 'chain.link_lengths' in w for w in warnings)
+
+
+@pytest.mark.ros
+def test_unknown_parameter_warned_by_node_and_tool_alike(tmp_path):
+    path = write_text(tmp_path / 'typo.yaml', swimmer_text(**{'timeout: 0.5': 'timout: 1.5'}))
+    env_args = ['--ros-args', '--params-file', path]
+    process = subprocess.Popen([str(BIN / 'kinematics_node'), *env_args], cwd=REPO,
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                               env=ros_env(), stdin=subprocess.DEVNULL)
+    lines = []
+    try:
+        # Read until the warning, the node's exit or a deadline (never block for good).
+        deadline = time.monotonic() + EXIT_TIMEOUT
+        while time.monotonic() < deadline and not any('timout' in x for x in lines):
+            ready, _, _ = select.select([process.stdout], [], [], 0.2)
+            if ready:
+                line = process.stdout.readline()
+                if not line:
+                    break
+                lines.append(line)
+            elif any('link twists' in x for x in lines) and time.monotonic() > deadline - 15:
+                break   # started 5 s ago and said nothing of the misspelt name
+    finally:
+        process.send_signal(signal.SIGINT)
+        try:
+            process.wait(timeout=EXIT_TIMEOUT)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+    warning = [line for line in lines if 'timout' in line]
+    assert len(warning) == 1 and '[WARN]' in warning[0], ''.join(lines)
+    node_text = warning[0].split(f'[{NODE_NAME}]: ', 1)[1].strip()
+    assert 'did you mean twist.timeout?' in node_text
+    tool = run_tool('planar_kinematics_bag', '--params', path, tmp_path / 'missing_bag',
+                    tmp_path / 'out')
+    assert f'warning: {node_text}' in tool.stderr.splitlines(), tool.stderr
+
+
+def test_qos_override_parameters_are_not_unknown_to_the_tools(tmp_path):
+    path = write_text(tmp_path / 'qos.yaml', swimmer_text(**{
+        'timeout: 0.5': 'timeout: 0.5\n    qos_overrides:\n      /joint_states:\n'
+                        '        subscription:\n          reliability: reliable'}))
+    warnings = []
+    config_from_file(path, warn=warnings.append)
+    assert warnings == []
+
+
+# -- 11, 12: the first error, and why it waits ----------------------------------------
+
+def test_dash_in_link_name_is_the_error_reported():
+    values = dict(THREE, **{'chain.link_names': ['link-1', 'link-2', 'link-3'],
+                            'chain.base_link': 'link2'})
+    with pytest.raises(ValueError) as raised:
+        build_config(values)
+    message = str(raised.value)
+    assert message.startswith("chain.link_names[0] = 'link-1'"), message
+    assert 'base_link' not in message
+
+
+def test_waiting_for_rates_says_a_second_stamped_message_is_needed():
+    pipeline = Pipeline(build_config(dict(THREE, **{'twist.assume_zero': True})))
+    update = pipeline.joint_state(10.0, ['alpha1', 'alpha2'], [0.1, 0.2], [])
+    assert update.outcome == WAITING
+    assert 'second stamped' in update.reason and 'estimate' in update.reason, update.reason
+    update = pipeline.joint_state(10.5, ['alpha1', 'alpha2'], [0.2, 0.4], [])
+    assert update.outcome == PUBLISHED
+    # A joint never seen at all: no word of rates.
+    pipeline = Pipeline(build_config(dict(THREE, **{'twist.assume_zero': True})))
+    update = pipeline.joint_state(10.0, ['alpha1'], [0.1], [])
+    assert update.outcome == WAITING and 'second stamped' not in update.reason
+
+
+# -- start-up status and a computation error ---------------------------------------------
+
+@pytest.mark.ros
+def test_invalid_parameter_exits_one():
+    result = run_node('--ros-args', '--params-file', SWIMMER, '-p', 'twist.timeout:=-1.0')
+    assert 'twist.timeout' in node_error(result)
+
+
+@pytest.mark.ros
+def test_computation_error_is_not_reported_as_a_parameter_error():
+    # A node whose callback raises ValueError: a bug, not "invalid parameters".
+    code = (
+        'import sys\n'
+        'from rclpy.node import Node\n'
+        'from planar_kinematics.ros.node import run\n'
+        'class Broken(Node):\n'
+        '    def __init__(self):\n'
+        '        super().__init__("broken")\n'
+        '        self.create_timer(0.01, self.tick)\n'
+        '    def tick(self):\n'
+        '        raise ValueError("math domain error")\n'
+        'sys.exit(run(Broken, "broken", ["broken"]))\n')
+    result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                            timeout=EXIT_TIMEOUT, env=ros_env(), stdin=subprocess.DEVNULL)
+    text = result.stdout + result.stderr
+    assert result.returncode == 1, text
+    assert 'invalid parameters' not in text, text
+    assert 'math domain error' in text and 'internal error' in text, text
+
+
+# -- 14 and the declarations: types, descriptions, QoS overrides ------------------------
+
+@pytest.fixture
+def node_of(ros_context):
+    """Return a factory of KinematicsNode with parameter overrides; destroy them after."""
+    made = []
+
+    def make(params):
+        node = KinematicsNode(context=ros_context, parameter_overrides=[
+            Parameter(name, value=value) for name, value in params.items()])
+        made.append(node)
+        return node
+
+    try:
+        yield make
+    finally:
+        for node in made:
+            node.destroy_node()
+
+
+@pytest.mark.ros
+def test_derived_defaults_are_typed_not_unset(node_of):
+    node = node_of(THREE)
+    expected = {'chain.link_masses': Parameter.Type.DOUBLE_ARRAY,
+                'chain.joint_types': Parameter.Type.STRING_ARRAY,
+                'chain.base_link': Parameter.Type.STRING}
+    for name, kind in expected.items():
+        assert node.get_parameter(name).type_ == kind, name
+        (descriptor,) = node.describe_parameters([name])
+        assert descriptor.type == kind.value, name
+    for name in PARAMETERS:
+        assert node.get_parameter(name).type_ != Parameter.Type.NOT_SET, name
+
+
+@pytest.mark.ros
+def test_integer_for_a_double_keeps_the_parameter_double(node_of):
+    node = node_of(dict(THREE, **{'twist.timeout': 2}))
+    assert node.get_parameter('twist.timeout').type_ == Parameter.Type.DOUBLE
+    assert node.get_parameter('twist.timeout').value == 2.0
+    (result,) = node.set_parameters([Parameter('twist.timeout', value=3)])
+    assert result.successful, result.reason
+    value = node.get_parameter('twist.timeout')
+    assert value.type_ == Parameter.Type.DOUBLE and value.value == 3.0
+    (result,) = node.set_parameters([Parameter('twist.timeout', value=0.25)])
+    assert result.successful, result.reason
+    assert node.get_parameter('twist.timeout').value == 0.25
+    (result,) = node.set_parameters([Parameter('chain.link_masses', value=[1, 2, 3])])
+    assert result.successful, result.reason
+    assert node.get_parameter('chain.link_masses').type_ == Parameter.Type.DOUBLE_ARRAY
+
+
+@pytest.mark.ros
+def test_empty_list_restores_a_derived_default_and_keeps_the_type(node_of):
+    node = node_of(dict(THREE, **{'chain.link_lengths': [1.0, 2.0, 0.5]}))
+    (result,) = node.set_parameters([Parameter('chain.link_masses', value=[3.0, 1.0, 1.0])])
+    assert result.successful, result.reason
+    np.testing.assert_array_equal(node._config.chain.link_masses, [3.0, 1.0, 1.0])
+    # [] as rclpy types it (a byte array): stored as an empty double array.
+    (result,) = node.set_parameters([Parameter('chain.link_masses', value=[])])
+    assert result.successful, result.reason
+    assert node.get_parameter('chain.link_masses').type_ == Parameter.Type.DOUBLE_ARRAY
+    np.testing.assert_array_equal(node._config.chain.link_masses, [1.0, 2.0, 0.5])
+
+
+@pytest.mark.ros
+def test_parameter_descriptions_are_declared(node_of):
+    node = node_of(THREE)
+    descriptors = node.describe_parameters(list(PARAMETERS))
+    for name, descriptor in zip(PARAMETERS, descriptors):
+        assert descriptor.description.strip(), name
+        assert descriptor.description == PARAMETERS[name][1], name
+
+
+def test_every_description_states_a_type_matching_the_default():
+    python = {'bool': bool, 'double': float, 'integer': int, 'string': str}
+    for name, (default, description) in PARAMETERS.items():
+        kind = parameter_type(name)
+        assert len(description) > len(kind) + 10, name
+        if default is None:
+            assert kind.endswith('[]'), name
+        elif kind.endswith('[]'):
+            assert isinstance(default, list), name
+            assert all(isinstance(v, python[kind[:-2]]) for v in default), name
+        else:
+            assert type(default) is python[kind], name
+
+
+@pytest.mark.ros
+def test_qos_override_parameter_takes_effect(node_of, ros_context):
+    node = node_of(dict(THREE, **{
+        'qos_overrides./joint_states.subscription.reliability': 'reliable',
+        'qos_overrides./body_twist.subscription.depth': 3}))
+    probe = Probe(ros_context)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(probe.node)
+    executor.add_node(node)
+    try:
+        def info(topic):
+            return [i for i in probe.node.get_subscriptions_info_by_topic(topic)
+                    if i.node_name == NODE_NAME]
+        assert spin_until(executor, lambda: info('/joint_states') and info('/body_twist'))
+        (joints,) = info('/joint_states')
+        (twist,) = info('/body_twist')
+        assert joints.qos_profile.reliability == QoSReliabilityPolicy.RELIABLE
+        # Depth is not in the discovery data: the subscription's own profile has it.
+        (subscription,) = [s for s in node.subscriptions if s.topic_name == '/body_twist']
+        assert subscription.qos_profile.depth == 3
+        assert twist.qos_profile.reliability == QoSReliabilityPolicy.BEST_EFFORT
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        probe.destroy()
+
+
+@pytest.mark.ros
+def test_integer_lists_are_accepted_where_doubles_are_expected(node_of):
+    params = dict(THREE, **{'chain.link_lengths': [1, 2, 1], 'chain.link_masses': [2, 1, 1],
+                            'body_frame.offset': [0, 1, 0]})
+    node = node_of(params)
+    assert node.get_parameter('chain.link_lengths').value == [1.0, 2.0, 1.0]
+    chain = node._config.chain
+    np.testing.assert_array_equal(chain.link_lengths, [1.0, 2.0, 1.0])
+    np.testing.assert_array_equal(chain.link_masses, [2.0, 1.0, 1.0])
+
+
+# -- the zero-stamp fallback: the node's clock is the time of the message ---------------
+
+@pytest.mark.ros
+def test_zero_stamp_takes_the_clock_for_rates_and_twist_timeout(node_of, ros_context):
+    params = dict(THREE, **{'publish.frames': ['medial'], 'twist.timeout': 0.5})
+    node = node_of(dict(params, use_sim_time=True))
+    probe = Probe(ros_context, model(params).topics())
+    clock = probe.node.create_publisher(Clock, '/clock', 10)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(probe.node)
+    executor.add_node(node)
+    m = model(params)
+
+    def set_clock(t):
+        clock.publish(Clock(clock=stamp_msg(t)))
+        assert spin_until(executor, lambda: node.get_clock().now().nanoseconds ==
+                          round(t * 1e9)), f'the node did not see /clock = {t}'
+
+    def outputs(t):
+        stamp = stamp_msg(t)
+        topics = m.topics()
+        spin_until(executor, lambda: len(probe.outputs_at(stamp, topics)) == len(topics), 3.0)
+        return probe.outputs_at(stamp, topics)
+
+    try:
+        assert spin_until(executor, lambda: probe.matched())
+        xi = [0.1, 0.2, -0.3]
+        set_clock(100.0)
+        probe.send_twist(xi, 0.0)
+        probe.send_joints(['alpha1', 'alpha2'], [0.1, 0.2], (), 0.0)
+        spin_until(executor, lambda: node._pipeline.inputs.has_r.all(), 3.0)
+        set_clock(100.25)
+        probe.send_joints(['alpha1', 'alpha2'], [0.2, 0.0], (), 0.0)
+        got = outputs(100.25)
+        assert len(got) == len(m.topics()), 'no answer at the clock time'
+        # Rates from the clock times: (0.2 - 0.1) / 0.25 and (0.0 - 0.2) / 0.25.
+        r_dot = np.array([0.4, -0.8])
+        _, xi_beta = body_velocities(m.body_frame, np.array([0.2, 0.0]), r_dot, np.array(xi))
+        beta = got['body_frame/twist'].twist
+        np.testing.assert_allclose([beta.linear.x, beta.linear.y, beta.angular.z],
+                                   xi_beta, atol=1e-9)
+        # The twist was taken at 100.0: at 100.75 it is older than twist.timeout.
+        set_clock(100.75)
+        probe.send_joints(['alpha1', 'alpha2'], [0.3, 0.0], (), 0.0)
+        assert not outputs(100.75), 'a twist older than twist.timeout (by clock) was used'
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        probe.destroy()
+
+
+# -- body_frame.point and the README's table ----------------------------------------------
+
+def test_default_body_frame_point_is_medial():
+    pipeline = Pipeline(build_config(dict(THREE, **{
+        'body_frame.type': 'link', 'body_frame.link': 'link3', 'twist.assume_zero': True,
+        'publish.frames': ['proximal', 'medial', 'distal']})))
+    update = pipeline.joint_state(1.0, ['alpha1', 'alpha2'], [0.3, -0.7], [0.5, 0.25])
+    assert update.outcome == PUBLISHED
+    # beta is link3's medial frame: its body velocity is that frame's.
+    np.testing.assert_allclose(update.beta, update.links.g[2], atol=1e-12)
+    assert not np.allclose(update.beta, update.links.h[2])
+
+
+def readme_parameter_rows():
+    """Return name -> (type, default text) from README.md's parameter table."""
+    text = (REPO / 'README.md').read_text(encoding='utf-8')
+    section = text.split('## Parameters', 1)[1].split('\n## ', 1)[0]
+    rows = {}
+    for line in section.splitlines():
+        cells = [c.strip() for c in line.strip().strip('|').split('|')]
+        if len(cells) >= 4 and cells[0].startswith('`'):
+            rows[cells[0].strip('`')] = (cells[1], cells[2])
+    return rows
+
+
+def test_readme_parameter_table_matches_the_code():
+    rows = readme_parameter_rows()
+    assert set(rows) >= set(PARAMETERS), sorted(set(PARAMETERS) - set(rows))
+    for name, (default, description) in PARAMETERS.items():
+        kind, text = rows[name]
+        assert re.sub(r'\[\d+\]', '[]', kind) == parameter_type(name), name
+        if text == 'required':
+            assert default is None and 'required' in description, name
+            continue
+        parsed = yaml.safe_load(text.replace('`', '').replace("''", '""'))
+        if parsed == 'zeros':   # README shorthand for a list of zeros
+            assert isinstance(default, list) and default and not any(default), name
+            continue
+        if default is None or (default == '' and parsed != ''):
+            # A derived default, described in words in both places.
+            assert 'default:' in description or 'empty:' in description, name
+            continue
+        assert parsed == default, f'{name}: README says {text}, the code {default!r}'
+
+
+# -- 16, 17: the README's offline commands, setup.py -----------------------------------
+
+def test_readme_offline_commands_name_paths_that_exist_after_setup():
+    text = (REPO / 'README.md').read_text(encoding='utf-8')
+    # Command lines of code blocks: a line that starts with a tool's name or path.
+    lines = re.findall(r'^\S*planar_kinematics_(?:bag|plot) --[^\n]*', text, re.M)
+    commands = [line.split()[0] for line in lines]
+    assert commands, 'no offline-tool commands in README.md'
+    for command in commands:
+        assert command.startswith('.venv/bin/'), command
+        path = REPO / command
+        assert path.name in ('planar_kinematics_bag', 'planar_kinematics_plot'), command
+        # The tests run in the venv that make creates: its scripts are where README says.
+        assert (BIN / path.name).is_file(), path
+
+
+@pytest.mark.ros
+def test_readme_offline_commands_run_as_written(tmp_path):
+    # A stand-in for the repository after `make demo`: its .venv, config and a
+    # demo_output/latest/bag (here a short swimmer run written by hand).
+    text = (REPO / 'README.md').read_text(encoding='utf-8')
+    section = text.split('## Offline: bags and plots', 1)[1].split('\n## ', 1)[0]
+    block = section.split('```bash', 1)[1].split('```', 1)[0]
+    commands = [line.split() for line in block.strip().splitlines()]
+    assert {argv[0] for argv in commands} == {'.venv/bin/planar_kinematics_bag',
+                                              '.venv/bin/planar_kinematics_plot'}
+    (tmp_path / '.venv').mkdir()
+    (tmp_path / '.venv' / 'bin').symlink_to(BIN, target_is_directory=True)
+    (tmp_path / 'config').symlink_to(CONFIG_DIR, target_is_directory=True)
+    latest = tmp_path / 'demo_output' / 'run_1'
+    latest.mkdir(parents=True)
+    (tmp_path / 'demo_output' / 'latest').symlink_to('run_1', target_is_directory=True)
+    swimmer = Model(SWIMMER)
+    times, r, r_dot, xi = smooth_inputs(2, 30)
+    write_bag(latest / 'bag', input_records(swimmer, times, r, r_dot, xi))
+    for argv in commands:
+        result = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True,
+                                timeout=120, env=ros_env(), stdin=subprocess.DEVNULL)
+        assert result.returncode == 0, ' '.join(argv) + '\n' + result.stdout + result.stderr
+    for argv in commands:   # what each command names as its output is there
+        outputs = [argv[k + 1] for k, word in enumerate(argv[:-1])
+                   if word in ('--output', '--output-dir')]
+        if argv[0].endswith('_bag') and '--output-dir' not in argv:
+            outputs.append(argv[-1])
+        assert outputs and all((tmp_path / out).exists() for out in outputs), argv
+
+
+def test_readme_replays_the_bag_make_demo_leaves():
+    text = (REPO / 'README.md').read_text(encoding='utf-8')
+    assert 'demo_output/latest/bag' in text
+    from planar_kinematics import demo
+    assert demo.build_parser().parse_args([]).output_dir == 'demo_output'
+
+
+def test_setup_py_gives_no_tests_require_warning():
+    source = (REPO / 'setup.py').read_text(encoding='utf-8')
+    assert 'tests_require=' not in source
+    result = subprocess.run([sys.executable, '-W', 'default', 'setup.py', '--name'], cwd=REPO,
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    assert 'tests_require' not in result.stderr and 'Warning' not in result.stderr, \
+        result.stderr
+
+
+# -- hypothesis: a thorough profile with a fresh seed -----------------------------------
+
+PROPERTY_SCRIPT = """
+import os
+
+import conftest  # noqa: F401 loads the profile, as for the suite
+from hypothesis import given, strategies as st
+from support.strategies import PROPERTY_SETTINGS
+
+
+@PROPERTY_SETTINGS
+@given(st.integers(0, 10 ** 12))
+def test_draws(x):
+    with open(os.environ['DRAWN'], 'a') as stream:
+        stream.write(f'{x}\\n')
+
+
+@PROPERTY_SETTINGS
+@given(st.integers(0, 10 ** 12))
+def test_fails(x):
+    assert x < 10 ** 11
+"""
+
+
+def _run_properties(tmp_path, profile, run):
+    script = tmp_path / 'test_profile_probe.py'
+    script.write_text(PROPERTY_SCRIPT, encoding='utf-8')
+    drawn = tmp_path / f'drawn_{profile}_{run}.txt'
+    env = dict(ros_env(), PLANAR_KINEMATICS_HYPOTHESIS=profile,
+               PLANAR_KINEMATICS_HYPOTHESIS_EXAMPLES='120', DRAWN=str(drawn))
+    result = subprocess.run(
+        [sys.executable, '-m', 'pytest', '-q', '-p', 'no:cacheprovider', '--rootdir',
+         str(tmp_path), '-c', os.devnull, '--import-mode=append', str(script)],
+        capture_output=True, text=True, timeout=120, env=env,
+        cwd=str(REPO / 'test'))
+    values = drawn.read_text(encoding='utf-8').split()
+    return result, values
+
+
+def test_thorough_profile_has_more_examples_a_fresh_seed_and_a_reproducer(tmp_path):
+    (fast1, drawn_fast1), (fast2, drawn_fast2) = (
+        _run_properties(tmp_path, 'fast', k) for k in (1, 2))
+    assert len(drawn_fast1) == 50 and drawn_fast1 == drawn_fast2   # fixed and fast
+    (thorough1, drawn1), (thorough2, drawn2) = (
+        _run_properties(tmp_path, 'thorough', k) for k in (1, 2))
+    assert len(drawn1) == len(drawn2) == 120
+    assert drawn1 != drawn2, 'the thorough profile drew the same examples twice'
+    for result in (thorough1, thorough2):
+        assert result.returncode == 1, result.stdout + result.stderr
+        assert '@reproduce_failure' in result.stdout, result.stdout
+
+
+@pytest.mark.parametrize('name, value', [
+    ('body_frame.offset', [1e308, 0.0, 0.0]),
+    ('chain.link_lengths', [1.0, 1e200, 1.0]),
+    ('joint_states.velocity_variance', [1e300]),
+    ('odometry.pose_covariance_diagonal', [0.0, 0.0, 0.0, 0.0, 0.0, 1e308]),
+    ('twist.timeout', 1e150),
+])
+def test_finite_but_huge_parameter_values_are_refused_naming_them(name, value):
+    # Accepted before, they made every update overflow and be dropped (or the plot
+    # tool end on NaN axis limits); refused like the inputs beyond 1e100.
+    params = dict(THREE, **{name: value})
+    with pytest.raises(ValueError, match=re.escape(name) + r'(\[\d\])? = .*beyond'):
+        build_config(params)

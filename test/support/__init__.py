@@ -1,0 +1,1 @@
+"""Test support: strategies, independent oracles, the ROS harness, bag and tool helpers."""
