@@ -25,10 +25,10 @@ def cache(tmp_path, monkeypatch):
     return tmp_path / 'cache'
 
 
-def _norms(frame, extent=1.0, points=61):
+def _norms(frame, extent=1.0, points=61, drag=DRAG):
     """Return int |A_beta row|^2 over the region, rows x, y, theta, on a fine grid."""
     grid = mp.Grid(SWIMMER.n, extent, points)
-    A = Connection(SWIMMER, DRAG).in_body_frame(frame, grid.quadrature)
+    A = Connection(SWIMMER, drag).in_body_frame(frame, grid.quadrature)
     return np.array([grid.integral(np.sum(A[:, k, :] ** 2, axis=-1)) for k in range(3)])
 
 
@@ -159,6 +159,21 @@ def test_table_is_cached_by_chain_and_grid(cache, monkeypatch):
     mp.min_perturbation_frame(other, Drag.from_description(other), extent=0.8, points=15)
     mp.min_perturbation_frame(SWIMMER, DRAG, extent=0.8, points=17)
     assert len(list(cache.glob('min_perturbation_*.npz'))) == 3
+
+
+def test_min_perturbation_cache_key_includes_drag_ratio(cache, tmp_path, monkeypatch):
+    # The drag ratio changes A, so E: a table cached for k = 2 must not serve k = 8 (it was
+    # reused silently, 0.11 off in E, and persisted in ~/.ros across restarts).
+    slender = mp.min_perturbation_frame(SWIMMER, DRAG, extent=0.8, points=15)
+    snake = Drag.from_description(SWIMMER, drag_ratio=8.0)
+    again = mp.min_perturbation_frame(SWIMMER, snake, extent=0.8, points=15)
+    assert len(list(cache.glob('min_perturbation_*.npz'))) == 2
+    # Expected: the same description solved in an empty cache.
+    monkeypatch.setenv('PLANAR_KINEMATICS_CACHE', str(tmp_path / 'empty'))
+    fresh = mp.min_perturbation_frame(SWIMMER, snake, extent=0.8, points=15)
+    np.testing.assert_array_equal(again.table.values, fresh.table.values)
+    # And it is the better frame for k = 8 in the norm it minimises (finer quadrature).
+    assert _norms(again, 0.8, drag=snake).sum() < _norms(slender, 0.8, drag=snake).sum()
 
 
 def test_an_unwritable_cache_is_skipped_with_a_message(tmp_path, monkeypatch):
