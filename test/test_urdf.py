@@ -205,14 +205,11 @@ def _pinocchio_frames(text, q_urdf, v_urdf, names):
     return np.array(poses), np.array(twists)
 
 
-@pytest.mark.parametrize('seed', range(3))
-def test_extracted_chain_moves_like_pinocchio_reads_the_urdf(seed):
-    """Fixed base: every URDF link frame is f_i; signs applied through the pipeline."""
+def _fixed_arm_moves_like_pinocchio(seed, types, axes):
+    """Check a fixed-base arm URDF: every link frame f_i, signs applied through the pipeline."""
     rng = np.random.default_rng(seed)
     lengths = [0.3, 0.2, 0.25, 0.15]
     links = ''.join(_link(f'arm/link_{i + 1}', lengths[i], 0.5 + i) for i in range(4))
-    types = ['revolute', 'continuous', 'prismatic', 'revolute']
-    axes = ['0 0 1', '0 0 -1', '-1 0 0', '0 0 -1']
     joints = _joint('arm/joint_1', 'arm/base', 'arm/link_1', 0.0, types[0], axes[0])
     for k in range(1, 4):
         joints += _joint(f'arm/joint_{k + 1}', f'arm/link_{k}', f'arm/link_{k + 1}',
@@ -230,8 +227,8 @@ def test_extracted_chain_moves_like_pinocchio_reads_the_urdf(seed):
     names = list(chain.joint_names)
     expected_poses, expected_twists = _pinocchio_frames(
         text, dict(zip(names, q)), dict(zip(names, q_dot)), chain.link_names)
-    # The chain's joint values are alpha = sign q.
-    r = np.array(config.joint_signs) * q
+    # The chain's joint values are alpha = sign q (no signs given: all +1).
+    r = np.array(config.joint_signs or [1.0] * 4) * q
     f = chain.forward_kinematics(r).f
     assert np.allclose(f[:, :2], expected_poses[:, :2], atol=1e-12)
     assert np.allclose(np.angle(np.exp(1j * (f[:, 2] - expected_poses[:, 2]))), 0.0,
@@ -240,6 +237,21 @@ def test_extracted_chain_moves_like_pinocchio_reads_the_urdf(seed):
     update = Pipeline(config).joint_state(1.0, names, q.tolist(), q_dot.tolist())
     assert update.outcome == PUBLISHED
     assert np.allclose(update.links.f, expected_twists, atol=1e-12)
+
+
+@pytest.mark.parametrize('seed', range(3))
+def test_extracted_chain_moves_like_pinocchio_reads_the_urdf(seed):
+    """Fixed base: every URDF link frame is f_i; signs applied through the pipeline."""
+    _fixed_arm_moves_like_pinocchio(seed, ['revolute', 'continuous', 'prismatic', 'revolute'],
+                                    ['0 0 1', '0 0 -1', '-1 0 0', '0 0 -1'])
+
+
+@pytest.mark.parametrize('first', ['revolute', 'continuous'])
+def test_fixed_base_urdf_whose_joint_1_turns_about_minus_z_moves_like_pinocchio(first):
+    # Joint 1 of a fixed base is read on its own path (the ground before it): its sign
+    # must be -1 too, or joint 1 turns the wrong way and every pose, twist and TF with it.
+    _fixed_arm_moves_like_pinocchio(5, [first, 'revolute', 'prismatic', 'revolute'],
+                                    ['0 0 -1', '0 0 1', '1 0 0', '0 0 1'])
 
 
 def test_mobile_snake_relative_poses_match_pinocchio():
