@@ -9,6 +9,7 @@ URDF; the kinematics of an extracted chain is checked against pinocchio's
 reading of the same URDF (its own parser and joint models).
 """
 
+import itertools
 import math
 
 from builtin_interfaces.msg import Time
@@ -142,6 +143,42 @@ def test_last_link_length_from_cylinder_box_or_parameter_and_mesh_needs_paramete
     with pytest.raises(ValueError, match=r"^link 'snake/link_5'.*mesh.*chain.end_link_length$"):
         chain_description(snake(geometry='mesh'))
     assert chain_description(snake(geometry='mesh'), end_link_length=0.3).link_lengths[-1] == 0.3
+
+
+def _hand_rotation(roll, pitch, yaw):
+    """Return URDF's R = Rz(yaw) Ry(pitch) Rx(roll), composed from the three axis rotations."""
+    def about(axis, angle):
+        c, s = math.cos(angle), math.sin(angle)
+        i, j = [k for k in range(3) if k != axis]
+        R = np.eye(3)
+        R[i, i], R[i, j], R[j, i], R[j, j] = c, -s, s, c
+        return R if axis != 1 else R.T   # about y: z -> x is the positive sense
+    return about(2, yaw) @ about(1, pitch) @ about(0, roll)
+
+
+@pytest.mark.parametrize('shape', ['box', 'cylinder'])
+def test_last_link_length_from_geometry_under_a_combined_rpy_rotation(shape):
+    # Under a rotation about one axis R and R^T have entries of equal magnitude; about
+    # three axes they do not, so a transposed rotation gives a wrong length.
+    xyz, rpy = np.array([0.05, 0.01, -0.02]), (0.4, -0.7, 1.1)
+    R = _hand_rotation(*rpy)
+    if shape == 'box':
+        size = np.array([0.3, 0.08, 0.06])
+        geometry = '<box size="0.3 0.08 0.06"/>'
+        corners = np.array(list(itertools.product((-0.5, 0.5), repeat=3))) * size
+        expected = np.max(xyz[0] + corners @ R[0])
+    else:
+        geometry = '<cylinder radius="0.04" length="0.3"/>'
+        # The farthest x of the rims at z = +-l/2, sampled finely around the axis.
+        phi = np.linspace(0.0, 2.0 * math.pi, 200_001)
+        rim = np.stack([0.04 * np.cos(phi), 0.04 * np.sin(phi), np.full_like(phi, 0.15)], -1)
+        expected = xyz[0] + max(np.max(rim @ R[0]), np.max(rim * [1, 1, -1] @ R[0]))
+    origin = (f'<origin xyz="{" ".join(map(str, xyz))}" rpy="{" ".join(map(str, rpy))}"/>')
+    text = ('<robot name="two">' + _link('link_1', 0.4)
+            + f'<link name="link_2"><collision>{origin}<geometry>{geometry}</geometry>'
+            '</collision></link>' + _joint('joint_1', 'link_1', 'link_2', 0.4) + '</robot>')
+    assert chain_description(text).link_lengths == pytest.approx([0.4, expected], abs=1e-9)
+    assert R[0, 1] != pytest.approx(R[1, 0], abs=0.05)   # R is not symmetric
 
 
 def test_prismatic_along_minus_x_and_no_masses():
