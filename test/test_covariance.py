@@ -206,6 +206,36 @@ def test_pipeline_assumed_zero_twist_has_only_the_joint_rate_part():
     assert np.all(np.diag(update.covariances.sigma_links.g[0]) > 0.0)
 
 
+def test_a_twist_gone_stale_under_assume_zero_leaves_no_covariance_behind():
+    # The covariance of a twist no longer used must not be published with the zero
+    # twist that replaced it.
+    config = build_config({**PARAMS, 'twist.assume_zero': True, 'twist.input_frame': 'body',
+                           'twist.timeout': 0.5})
+    pipeline = Pipeline(config)
+    names, r, r_dot = ['j1', 'j2', 'j3'], [0.3, -0.2, 0.5], [0.4, -0.3, 0.2]
+    sigma_xi = _spd(np.random.default_rng(5), np.array([0.1, 0.2, 0.3]))
+    assert pipeline.body_twist(1.0, [0.2, 0.0, 0.1], _full(sigma_xi)) is None
+    fresh = pipeline.joint_state(1.0, names, r, r_dot)
+    assert fresh.outcome == PUBLISHED
+    # beta's velocity is the input, so is its covariance.
+    assert np.allclose(fresh.covariances.sigma_beta, sigma_xi, atol=1e-15)
+    # 0.75 s later the twist is older than twist.timeout: xi_beta = 0 is assumed, exactly.
+    stale = pipeline.joint_state(1.75, names, r, r_dot)
+    assert stale.outcome == PUBLISHED
+    assert np.allclose(stale.beta, 0.0, atol=1e-12)
+    assert np.all(stale.covariances.sigma_beta == 0.0)
+    # The links' covariance is that of the joint rates alone: Monte Carlo with xi_beta = 0.
+    variance = np.array(PARAMS['joint_states.velocity_variance'])
+    rng = np.random.default_rng(6)
+    r_dot_samples = np.array(r_dot) + rng.normal(size=(S, 3)) * np.sqrt(variance)
+    links, _ = body_velocities(config.body_frame, np.array(r), r_dot_samples, np.zeros(3),
+                               'body')
+    for point in (0, 1):
+        for i in range(4):
+            _check(np.cov(links[point][:, i, :], rowvar=False),
+                   stale.covariances.sigma_links[point][i])
+
+
 # -- messages -----------------------------------------------------------------------
 
 def test_messages_put_the_planar_block_at_x_y_yaw_and_the_pose_diagonal():
