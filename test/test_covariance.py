@@ -333,6 +333,45 @@ def test_node_publishes_propagated_covariances_and_odometry_covariances(ros_cont
 
 
 @pytest.mark.ros
+def test_covariance_topics_carry_frame_prefix_in_their_frame_ids(ros_context):
+    # A multi-robot filter looks the frame up by these ids: robot2/<link> and robot2/body,
+    # as the parameters name them (read here by a subscriber of another node).
+    params = {**NODE, 'frame_prefix': 'robot2/', 'body_frame.name': 'trunk'}
+    node = KinematicsNode(context=ros_context, parameter_overrides=[
+        Parameter(name, value=value) for name, value in params.items()])
+    probe = rclpy.create_node('frame_id_probe', context=ros_context,
+                              start_parameter_services=False)
+    executor = SingleThreadedExecutor(context=ros_context)
+    try:
+        expected = {f'link_twists_cov/{name}': f'robot2/{name}' for name in 'abcd'}
+        expected['body_frame/twist_cov'] = 'robot2/trunk'
+        received = {topic: [] for topic in expected}
+        for topic in received:
+            probe.create_subscription(TwistWithCovarianceStamped, topic,
+                                      received[topic].append, 10)
+        twists = probe.create_publisher(TwistWithCovarianceStamped, 'body_twist', 10)
+        joints = probe.create_publisher(JointState, 'joint_states', 10)
+        executor.add_node(node)
+        executor.add_node(probe)
+        assert spin_until(executor, lambda: joints.get_subscription_count() > 0
+                          and twists.get_subscription_count() > 0 and all(
+                              probe.count_publishers(t) > 0 for t in received))
+        twist = TwistWithCovarianceStamped()
+        twist.header.stamp = stamp_msg(1.0)
+        twist.twist.covariance = _full(0.01 * np.eye(3))
+        twists.publish(twist)
+        assert spin_until(executor, lambda: node._pipeline.inputs.xi_time == 1.0)
+        joints.publish(JointState(header=twist.header, name=['j1', 'j2', 'j3'],
+                                  position=[0.3, -0.4, 0.8], velocity=[0.5, -1.0, 0.25]))
+        assert spin_until(executor, lambda: all(received.values()))
+        assert {topic: msgs[-1].header.frame_id for topic, msgs in received.items()} == expected
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        probe.destroy_node()
+        node.destroy_node()
+
+
+@pytest.mark.ros
 def test_switching_twist_covariance_at_run_time_changes_the_input_type_and_topics(ros_context):
     params = {**PARAMS, 'twist.covariance': False}
     node = KinematicsNode(context=ros_context, parameter_overrides=[
