@@ -236,3 +236,26 @@ def test_diagnostics_can_be_disabled(harness):
     h.node.set_parameters([Parameter('diagnostics.enabled', value=True)])
     h.status(lambda s: s.level == DiagnosticStatus.WARN
              and s.message == 'no joint_states received yet')
+
+
+@pytest.mark.ros
+def test_joint_states_of_other_drivers_are_not_counted_as_drops(harness):
+    # A gripper driver on the same /joint_states names no chain joint: its messages are
+    # not for this chain, not drops (/diagnostics stayed WARN on any such robot).
+    h = harness(THREE_LINK)
+    assert spin_until(h.executor, lambda: h.probe.matched() and
+                      h.subscription.get_publisher_count() > 0)
+    h.probe.send_twist((0.1, 0.0, 0.2), 1.0)
+    for k in range(20):
+        t = 1.0 + k / 16.0
+        h.probe.send_joints(['alpha1', 'alpha2'], [0.1 * k, 0.2], [0.1, 0.0], t)
+        h.probe.send_joints(['gripper_left', 'gripper_right'], [0.01, 0.02], [0.0, 0.0], t)
+        spin_until(h.executor, lambda: False, 0.02)
+    assert spin_until(h.executor, lambda: len(h.probe.all_outputs()) == 80)
+    # Every one of the 40 JointStates has been counted by the time of this report.
+    status = h.status(lambda s: {kv.key: kv.value for kv in s.values}.get('updates') == '40')
+    v = {kv.key: kv.value for kv in status.values}
+    assert v['dropped'] == '0' and not [key for key in v if key.startswith('dropped: ')], v
+    assert v['messages published'] == '80'
+    assert not [m.status[0].message for m in h.reports
+                if 'not published' in m.status[0].message]
