@@ -128,6 +128,26 @@ def test_stale_body_twist_is_a_warning_only_for_a_mobile_chain():
     assert report.level == OK and values(report)['body_twist rate (Hz)'] == 'not used'
 
 
+@pytest.mark.parametrize('joint_timeout, twist_timeout, stale', [
+    (0.5, 2.0, False),    # stale by joint_states.timeout only
+    (5.0, 0.25, True),    # stale by twist.timeout only
+])
+def test_body_twist_staleness_is_judged_by_twist_timeout(joint_timeout, twist_timeout, stale):
+    # The last body twist at 0.18 s, joint states on until 1.18 s: then the twist is 1.0 s
+    # old, stale exactly when 1.0 > twist.timeout, whatever joint_states.timeout is.
+    health = Health(0.0, mobile=True, joint_timeout=joint_timeout, twist_timeout=twist_timeout)
+    end = stream(health, 0.0, 0.2)
+    end = stream(health, end, 1.0, twist=False)
+    assert (health.last_body_twist, health.last_joint_state) == pytest.approx((0.18, 1.18))
+    report = health.report(1.18)
+    if stale:
+        assert report[:2] == (WARN, 'stale input: body_twist')
+        assert values(report)['stale inputs'] == 'body_twist'
+    else:
+        assert report[:2] == (OK, 'publishing')
+        assert values(report)['stale inputs'] == 'none'
+
+
 def test_dropped_body_twists_and_joint_states_are_counted_by_kind():
     health = Health(0.0)
     stream(health, 0.0, 0.5)
