@@ -154,6 +154,27 @@ def test_clock_jump_back_resets_inputs_and_odometry_before_the_next_message(sim)
     assert len(h.probe.warnings('time jumped back')) == 1
 
 
+def test_a_small_clock_jump_back_resets_inputs_before_the_next_message(sim):
+    # 2.5 s back: beyond TIME_JUMP_TOLERANCE (1 s), far below a simulator restart; the
+    # clock's own jump callback must see it, not only the next JointState.
+    h = sim(MOBILE)
+    h.set_clock(500.0)
+    h.probe.send_twist((0.5, 0.0, 0.25))
+    for k in range(3):
+        h.set_clock(500.0 + 0.25 * (k + 1))
+        h.probe.send_joints(['alpha1', 'alpha2'], [0.1, 0.2], [0.0, 0.0])
+        h.wait_count(k + 1)
+    assert h.node._pipeline.world.odometry.stamp is not None
+    count = len(h.outputs())
+    h.set_clock(498.25)
+    warnings = h.wait_warning('time jumped back by 2.500 s (clock)')
+    assert warnings and 'inputs and odometry reset' in warnings[0], warnings
+    # No JointState since the jump: the reset came from the clock.
+    assert len(h.outputs()) == count
+    assert h.node._pipeline.world.odometry.stamp is None
+    assert h.node._pipeline.inputs.xi is None   # the twist at 500 s is after the new time
+
+
 def test_stamp_jump_back_warns_once_and_answers_a_fresh_start(sim):
     h = sim(dict(MOBILE, **{'twist.timeout': 100.0}), sim_time=False)
     names = ['alpha1', 'alpha2']
