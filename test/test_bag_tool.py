@@ -476,6 +476,18 @@ def test_says_which_enabled_outputs_it_does_not_write(tmp_path, swimmer_bag):
     assert result.returncode == 0 and 'warning' not in result.stderr
 
 
+def test_warns_that_tf_is_not_written(tmp_path, swimmer_bag):
+    # tf.enabled: the node would broadcast /tf; the tool writes the twists only and says so.
+    params = params_file(tmp_path, SWIMMER, **{'tf.enabled': True})
+    result = run_tool(TOOL, '--params', params, swimmer_bag, tmp_path / 'out')
+    assert result.returncode == 0, result.stderr
+    warning = [line for line in result.stderr.splitlines() if 'warning' in line]
+    assert len(warning) == 1 and 'TF (tf)' in warning[0], result.stderr
+    assert 'odometry' not in warning[0]
+    topics = set(read_bag(tmp_path / 'out'))
+    assert topics and not {'/tf', 'tf'} & topics, topics
+
+
 # -- several bags --------------------------------------------------------------------------
 
 @pytest.mark.parametrize('jobs', ['1', '2'])
