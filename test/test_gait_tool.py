@@ -18,7 +18,7 @@ from planar_kinematics.demo import displacements_per_cycle
 from planar_kinematics.parameters import build_config, config_from_file
 from planar_kinematics.swim import swim
 import pytest
-from scipy.integrate import solve_ivp
+from scipy.integrate import quad, solve_ivp
 from tools_support import (CONFIG, input_records, Model, read_bag, REPO, run_tool, write_bag,
                            xi_of)
 import yaml
@@ -74,13 +74,28 @@ def test_swim_equals_an_adaptive_integration_of_the_reconstruction_equation(make
 
 def test_mean_power_is_the_time_average_of_r_dot_m_r_dot():
     config = build_config(dict(SWIMMER, **{'physics.drag_coefficient': 3.0}))
-    gait = gaits.serpenoid(config.chain.joint_names, 0.5, 1.0, 1.0)
-    one = swim(config, gait, cycles=1, steps=200).mean_power
-    fine = swim(config, gait, cycles=1, steps=2000).mean_power
-    assert one == pytest.approx(fine, rel=1e-4)
-    base = build_config(SWIMMER)
-    third = swim(base, gait, cycles=1, steps=200).mean_power
-    assert third == pytest.approx(one / 3.0, rel=1e-12)
+    chain = config.chain
+    # 0.5 Hz over two cycles: 4 s, so that a sum over the steps is not their mean.
+    gait = gaits.serpenoid(chain.joint_names, 0.5, 0.5, 1.0)
+    cycles, seconds = 2, 4.0
+    # From the definition: (1 / T) int_0^T P dt, P the drag power of the links' own
+    # velocities, sum_i xi_i^T D_i xi_i with D_i = c diag(L, k L, k L^3 / 12) written here.
+    c, k, L = 3.0, SWIMMER['physics.drag_ratio'], np.array(SWIMMER['chain.link_lengths'])
+    d = c * np.stack([L, k * L, k * L ** 3 / 12.0], axis=-1)           # (N, 3)
+
+    def power_at(t):
+        r, r_dot = gait.joints(t)
+        xi_b = -local_connection(chain, config.drag, r) @ r_dot
+        xi = chain.body_velocities(r, r_dot, xi_b, points=('medial',)).g   # (N, 3)
+        return float(np.sum(d * xi * xi))
+
+    expected = quad(power_at, 0.0, seconds, limit=200, epsabs=0.0, epsrel=1e-10)[0] / seconds
+    result = swim(config, gait, cycles=cycles, steps=200)
+    assert result.t[-1] == pytest.approx(seconds)
+    assert result.mean_power == pytest.approx(expected, rel=1e-6)
+    # P is linear in c.
+    third = swim(build_config(SWIMMER), gait, cycles=cycles, steps=200).mean_power
+    assert third == pytest.approx(result.mean_power / 3.0, rel=1e-12)
 
 
 def test_ellipse_gait_traces_its_ellipse():
