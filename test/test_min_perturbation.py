@@ -113,8 +113,15 @@ def test_min_perturbation_converges_as_the_grid_is_refined():
     np.testing.assert_allclose(E[-1][0, 2], 0.0, atol=1e-12)        # E_theta(0) = 0
 
 
-def test_tabulated_frame_velocities_agree_across_paths_and_with_finite_differences():
-    frame = mp.min_perturbation_frame(SWIMMER, DRAG, 'centered', 1.0, 41, offset=(0.1, -0.05, 0.2))
+@pytest.mark.parametrize('start, base_link', [('com_mean', 'b'), ('centered', 'a')])
+def test_tabulated_frame_velocities_agree_across_paths_and_with_finite_differences(
+        start, base_link):
+    # beta_0 away from g_b (z != 0), so that the batch path's -i E_dot_theta z term of
+    # v_beta counts (centered on the middle link of a swimmer based there has z = 0).
+    chain = Chain.from_description(['a', 'b', 'c'], [1.0, 1.0, 1.0], ['j1', 'j2'],
+                                   base_link=base_link)
+    frame = mp.min_perturbation_frame(chain, Drag.from_description(chain), start, 1.0, 41,
+                                      offset=(0.1, -0.05, 0.2))
     rng = np.random.default_rng(3)
     for _ in range(4):
         r, r_dot, xi_b = rng.uniform(-0.9, 0.9, 2), rng.normal(size=2), rng.normal(size=3)
