@@ -19,6 +19,7 @@ import numpy as np
 from planar_kinematics import messages
 from planar_kinematics.node import KinematicsNode
 from planar_kinematics.parameters import build_config
+from planar_kinematics.pipeline import frame_ids
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
@@ -298,8 +299,13 @@ def test_tf_parameter_refusals(changes, words):
 
 
 def test_clashing_names_are_fine_with_tf_off():
-    build_config(dict(SNAKE, **{'tf.enabled': False, 'frame_prefix': '',
-                                'chain.link_names': ['body', 'b', 'c', 'd']}))
+    config = build_config(dict(SNAKE, **{'tf.enabled': False, 'frame_prefix': '',
+                                         'chain.link_names': ['body', 'b', 'c', 'd']}))
+    # Nothing is broadcast, so nothing clashes: no frame hangs under beta on /tf, and the
+    # link 'body' and beta both keep the frame id they were given.
+    assert not config.tf_enabled and config.tf_links_frames() == []
+    links, beta = frame_ids(config)
+    assert (links['body'], beta) == ('body', 'body')
 
 
 # -- the per-message poses TF is built from ------------------------------------------
