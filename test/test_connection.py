@@ -29,6 +29,11 @@ def _chain(lengths, types=None, base_link=None, **kwargs):
                                   base_link=base_link, **kwargs)
 
 
+def swimmers(max_links):
+    """Draw chains that swim (mobile, at least one joint): every example reaches the checks."""
+    return chains(max_links=max_links, min_links=2, bases=('mobile',))
+
+
 SWIMMER = _chain([1.0, 1.0, 1.0])
 RNG = np.random.default_rng(11)
 
@@ -113,11 +118,9 @@ def test_wrench_matrix_equals_a_quadrature_of_the_force_density(lengths, types, 
 # -- identities and symmetries ---------------------------------------------------
 
 @PROPERTY_SETTINGS
-@given(chains(max_links=12))
+@given(swimmers(max_links=12))
 def test_the_connection_balances_the_wrench_and_the_fast_path_equals_the_model(case):
     desc, r, r_dot, _ = case
-    if desc['base'] != 'mobile' or len(desc['link_names']) < 2:
-        return
     chain = Chain.from_description(**desc)
     drag = Drag.from_description(chain, 0.7, 2.5)
     A = local_connection(chain, drag, r)
@@ -305,11 +308,9 @@ def test_a_fixed_chain_has_no_connection():
 
 
 @PROPERTY_SETTINGS
-@given(chains(max_links=40))
+@given(swimmers(max_links=40))
 def test_one_configuration_path_equals_the_model(case):
     desc, r, _, _ = case
-    if desc['base'] != 'mobile' or len(desc['link_names']) < 2:
-        return
     chain = Chain.from_description(**desc)
     drag = Drag.from_description(chain, list(np.linspace(0.5, 2.0, chain.N)), 2.5)
     fast = Connection(chain, drag)

@@ -24,10 +24,10 @@ def _floats(low, high):
 
 
 @st.composite
-def chains(draw, max_links=40):
-    """Draw (description, r, r_dot, xi_b) for a random chain."""
-    N = draw(st.integers(1, max_links))
-    base = draw(st.sampled_from(['mobile', 'fixed']))
+def chains(draw, max_links=40, min_links=1, bases=('mobile', 'fixed')):
+    """Draw (description, r, r_dot, xi_b) for a random chain of min_links to max_links."""
+    N = draw(st.integers(min_links, max_links))
+    base = draw(st.sampled_from(list(bases)))
     n = N - 1 if base == 'mobile' else N
     desc = {
         'link_names': [f'link_{i}' for i in range(N)],
