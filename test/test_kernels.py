@@ -11,8 +11,11 @@ the table-based complex kernel, and the iterative Jacobians (the notes' eq.
 from hypothesis import given
 import numpy as np
 from planar_kinematics import se2
+from planar_kinematics.body_frame import body_velocities, BodyFrame
 from planar_kinematics.chain import Chain
+from planar_kinematics.connection import Connection, Drag, local_connection
 from planar_kinematics.kernels import heading, TRIANGLE_MAX_LINKS
+import pytest
 
 from test_properties import _close, chains, PROPERTY_SETTINGS
 
@@ -63,6 +66,36 @@ def test_both_sides_of_the_triangle_limit_agree_with_composition():
         r = np.random.default_rng(N).uniform(-0.5, 0.5, (3, N - 1))
         for a, b in zip(chain.forward_kinematics(r), chain.compose_frames(r)):
             np.testing.assert_allclose(a, b, atol=1e-10)
+
+
+@pytest.mark.parametrize('base', ['mobile', 'fixed'])
+@pytest.mark.parametrize('N', [TRIANGLE_MAX_LINKS, TRIANGLE_MAX_LINKS + 1])
+def test_both_sides_of_the_triangle_limit_agree_on_the_screw_path(N, base):
+    # The screw path (half angles, i g and the joint screws, their sums over joints) has
+    # a triangle-table branch and a cumulative-sum branch: the batch body velocities and
+    # the fast connection against the iterative Jacobians and the readable connection.
+    n = N - 1 if base == 'mobile' else N
+    chain = Chain.from_description(
+        [f'l{i}' for i in range(N)], np.linspace(0.2, 0.4, N), [f'j{i}' for i in range(n)],
+        joint_types=['prismatic' if k % 3 == 1 else 'revolute' for k in range(n)],
+        base=base, base_link=f'l{N // 3}' if base == 'mobile' else None,
+        base_pose=[0.3, -0.2, 0.7])
+    rng = np.random.default_rng(N)
+    r, r_dot = rng.uniform(-0.5, 0.5, (3, n)), rng.normal(size=(3, n))
+    xi_b = rng.normal(size=(3, 3))
+    body_frame = BodyFrame.from_description(chain, 'com_mean')
+    links, beta = body_velocities(body_frame, r, r_dot, xi_b)
+    q_dot = np.concatenate([xi_b, r_dot], axis=-1) if chain.mobile else r_dot
+    for fast, J in zip(links, chain.jacobians(r)):
+        np.testing.assert_allclose(fast, (J @ q_dot[:, None, :, None])[..., 0], atol=1e-10)
+    for k in range(3):
+        _, expected = body_frame.update(r[k].tolist(), r_dot[k].tolist(), xi_b[k].tolist(),
+                                        points=())
+        np.testing.assert_allclose(beta[k], expected, atol=1e-10)
+    if chain.mobile:
+        drag = Drag.from_description(chain, 1.0, 2.5)
+        np.testing.assert_allclose(Connection(chain, drag).local_connection(r),
+                                   local_connection(chain, drag, r), atol=1e-10)
 
 
 def test_heading_is_exp_i_theta_near_pi_and_zero():
