@@ -206,6 +206,36 @@ def test_pipeline_assumed_zero_twist_has_only_the_joint_rate_part():
     assert np.all(np.diag(update.covariances.sigma_links.g[0]) > 0.0)
 
 
+def test_a_twist_gone_stale_under_assume_zero_leaves_no_covariance_behind():
+    # The covariance of a twist no longer used must not be published with the zero
+    # twist that replaced it.
+    config = build_config({**PARAMS, 'twist.assume_zero': True, 'twist.input_frame': 'body',
+                           'twist.timeout': 0.5})
+    pipeline = Pipeline(config)
+    names, r, r_dot = ['j1', 'j2', 'j3'], [0.3, -0.2, 0.5], [0.4, -0.3, 0.2]
+    sigma_xi = _spd(np.random.default_rng(5), np.array([0.1, 0.2, 0.3]))
+    assert pipeline.body_twist(1.0, [0.2, 0.0, 0.1], _full(sigma_xi)) is None
+    fresh = pipeline.joint_state(1.0, names, r, r_dot)
+    assert fresh.outcome == PUBLISHED
+    # beta's velocity is the input, so is its covariance.
+    assert np.allclose(fresh.covariances.sigma_beta, sigma_xi, atol=1e-15)
+    # 0.75 s later the twist is older than twist.timeout: xi_beta = 0 is assumed, exactly.
+    stale = pipeline.joint_state(1.75, names, r, r_dot)
+    assert stale.outcome == PUBLISHED
+    assert np.allclose(stale.beta, 0.0, atol=1e-12)
+    assert np.all(stale.covariances.sigma_beta == 0.0)
+    # The links' covariance is that of the joint rates alone: Monte Carlo with xi_beta = 0.
+    variance = np.array(PARAMS['joint_states.velocity_variance'])
+    rng = np.random.default_rng(6)
+    r_dot_samples = np.array(r_dot) + rng.normal(size=(S, 3)) * np.sqrt(variance)
+    links, _ = body_velocities(config.body_frame, np.array(r), r_dot_samples, np.zeros(3),
+                               'body')
+    for point in (0, 1):
+        for i in range(4):
+            _check(np.cov(links[point][:, i, :], rowvar=False),
+                   stale.covariances.sigma_links[point][i])
+
+
 # -- messages -----------------------------------------------------------------------
 
 def test_messages_put_the_planar_block_at_x_y_yaw_and_the_pose_diagonal():
@@ -296,6 +326,45 @@ def test_node_publishes_propagated_covariances_and_odometry_covariances(ros_cont
                                   position=r, velocity=r_dot))
         spin_for(executor, 0.3)
         assert all(len(v) == 2 for v in received.values())
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        probe.destroy_node()
+        node.destroy_node()
+
+
+@pytest.mark.ros
+def test_covariance_topics_carry_frame_prefix_in_their_frame_ids(ros_context):
+    # A multi-robot filter looks the frame up by these ids: robot2/<link> and robot2/body,
+    # as the parameters name them (read here by a subscriber of another node).
+    params = {**NODE, 'frame_prefix': 'robot2/', 'body_frame.name': 'trunk'}
+    node = KinematicsNode(context=ros_context, parameter_overrides=[
+        Parameter(name, value=value) for name, value in params.items()])
+    probe = rclpy.create_node('frame_id_probe', context=ros_context,
+                              start_parameter_services=False)
+    executor = SingleThreadedExecutor(context=ros_context)
+    try:
+        expected = {f'link_twists_cov/{name}': f'robot2/{name}' for name in 'abcd'}
+        expected['body_frame/twist_cov'] = 'robot2/trunk'
+        received = {topic: [] for topic in expected}
+        for topic in received:
+            probe.create_subscription(TwistWithCovarianceStamped, topic,
+                                      received[topic].append, 10)
+        twists = probe.create_publisher(TwistWithCovarianceStamped, 'body_twist', 10)
+        joints = probe.create_publisher(JointState, 'joint_states', 10)
+        executor.add_node(node)
+        executor.add_node(probe)
+        assert spin_until(executor, lambda: joints.get_subscription_count() > 0
+                          and twists.get_subscription_count() > 0 and all(
+                              probe.count_publishers(t) > 0 for t in received))
+        twist = TwistWithCovarianceStamped()
+        twist.header.stamp = stamp_msg(1.0)
+        twist.twist.covariance = _full(0.01 * np.eye(3))
+        twists.publish(twist)
+        assert spin_until(executor, lambda: node._pipeline.inputs.xi_time == 1.0)
+        joints.publish(JointState(header=twist.header, name=['j1', 'j2', 'j3'],
+                                  position=[0.3, -0.4, 0.8], velocity=[0.5, -1.0, 0.25]))
+        assert spin_until(executor, lambda: all(received.values()))
+        assert {topic: msgs[-1].header.frame_id for topic, msgs in received.items()} == expected
     finally:
         executor.shutdown(timeout_sec=1.0)
         probe.destroy_node()

@@ -128,6 +128,26 @@ def test_stale_body_twist_is_a_warning_only_for_a_mobile_chain():
     assert report.level == OK and values(report)['body_twist rate (Hz)'] == 'not used'
 
 
+@pytest.mark.parametrize('joint_timeout, twist_timeout, stale', [
+    (0.5, 2.0, False),    # stale by joint_states.timeout only
+    (5.0, 0.25, True),    # stale by twist.timeout only
+])
+def test_body_twist_staleness_is_judged_by_twist_timeout(joint_timeout, twist_timeout, stale):
+    # The last body twist at 0.18 s, joint states on until 1.18 s: then the twist is 1.0 s
+    # old, stale exactly when 1.0 > twist.timeout, whatever joint_states.timeout is.
+    health = Health(0.0, mobile=True, joint_timeout=joint_timeout, twist_timeout=twist_timeout)
+    end = stream(health, 0.0, 0.2)
+    end = stream(health, end, 1.0, twist=False)
+    assert (health.last_body_twist, health.last_joint_state) == pytest.approx((0.18, 1.18))
+    report = health.report(1.18)
+    if stale:
+        assert report[:2] == (WARN, 'stale input: body_twist')
+        assert values(report)['stale inputs'] == 'body_twist'
+    else:
+        assert report[:2] == (OK, 'publishing')
+        assert values(report)['stale inputs'] == 'none'
+
+
 def test_dropped_body_twists_and_joint_states_are_counted_by_kind():
     health = Health(0.0)
     stream(health, 0.0, 0.5)
@@ -236,3 +256,26 @@ def test_diagnostics_can_be_disabled(harness):
     h.node.set_parameters([Parameter('diagnostics.enabled', value=True)])
     h.status(lambda s: s.level == DiagnosticStatus.WARN
              and s.message == 'no joint_states received yet')
+
+
+@pytest.mark.ros
+def test_joint_states_of_other_drivers_are_not_counted_as_drops(harness):
+    # A gripper driver on the same /joint_states names no chain joint: its messages are
+    # not for this chain, not drops (/diagnostics stayed WARN on any such robot).
+    h = harness(THREE_LINK)
+    assert spin_until(h.executor, lambda: h.probe.matched() and
+                      h.subscription.get_publisher_count() > 0)
+    h.probe.send_twist((0.1, 0.0, 0.2), 1.0)
+    for k in range(20):
+        t = 1.0 + k / 16.0
+        h.probe.send_joints(['alpha1', 'alpha2'], [0.1 * k, 0.2], [0.1, 0.0], t)
+        h.probe.send_joints(['gripper_left', 'gripper_right'], [0.01, 0.02], [0.0, 0.0], t)
+        spin_until(h.executor, lambda: False, 0.02)
+    assert spin_until(h.executor, lambda: len(h.probe.all_outputs()) == 80)
+    # Every one of the 40 JointStates has been counted by the time of this report.
+    status = h.status(lambda s: {kv.key: kv.value for kv in s.values}.get('updates') == '40')
+    v = {kv.key: kv.value for kv in status.values}
+    assert v['dropped'] == '0' and not [key for key in v if key.startswith('dropped: ')], v
+    assert v['messages published'] == '80'
+    assert not [m.status[0].message for m in h.reports
+                if 'not published' in m.status[0].message]

@@ -9,6 +9,7 @@ URDF; the kinematics of an extracted chain is checked against pinocchio's
 reading of the same URDF (its own parser and joint models).
 """
 
+import itertools
 import math
 
 from builtin_interfaces.msg import Time
@@ -145,6 +146,42 @@ def test_last_link_length_from_cylinder_box_or_parameter_and_mesh_needs_paramete
     assert chain_description(snake(geometry='mesh'), end_link_length=0.3).link_lengths[-1] == 0.3
 
 
+def _hand_rotation(roll, pitch, yaw):
+    """Return URDF's R = Rz(yaw) Ry(pitch) Rx(roll), composed from the three axis rotations."""
+    def about(axis, angle):
+        c, s = math.cos(angle), math.sin(angle)
+        i, j = [k for k in range(3) if k != axis]
+        R = np.eye(3)
+        R[i, i], R[i, j], R[j, i], R[j, j] = c, -s, s, c
+        return R if axis != 1 else R.T   # about y: z -> x is the positive sense
+    return about(2, yaw) @ about(1, pitch) @ about(0, roll)
+
+
+@pytest.mark.parametrize('shape', ['box', 'cylinder'])
+def test_last_link_length_from_geometry_under_a_combined_rpy_rotation(shape):
+    # Under a rotation about one axis R and R^T have entries of equal magnitude; about
+    # three axes they do not, so a transposed rotation gives a wrong length.
+    xyz, rpy = np.array([0.05, 0.01, -0.02]), (0.4, -0.7, 1.1)
+    R = _hand_rotation(*rpy)
+    if shape == 'box':
+        size = np.array([0.3, 0.08, 0.06])
+        geometry = '<box size="0.3 0.08 0.06"/>'
+        corners = np.array(list(itertools.product((-0.5, 0.5), repeat=3))) * size
+        expected = np.max(xyz[0] + corners @ R[0])
+    else:
+        geometry = '<cylinder radius="0.04" length="0.3"/>'
+        # The farthest x of the rims at z = +-l/2, sampled finely around the axis.
+        phi = np.linspace(0.0, 2.0 * math.pi, 200_001)
+        rim = np.stack([0.04 * np.cos(phi), 0.04 * np.sin(phi), np.full_like(phi, 0.15)], -1)
+        expected = xyz[0] + max(np.max(rim @ R[0]), np.max(rim * [1, 1, -1] @ R[0]))
+    origin = (f'<origin xyz="{" ".join(map(str, xyz))}" rpy="{" ".join(map(str, rpy))}"/>')
+    text = ('<robot name="two">' + _link('link_1', 0.4)
+            + f'<link name="link_2"><collision>{origin}<geometry>{geometry}</geometry>'
+            '</collision></link>' + _joint('joint_1', 'link_1', 'link_2', 0.4) + '</robot>')
+    assert chain_description(text).link_lengths == pytest.approx([0.4, expected], abs=1e-9)
+    assert R[0, 1] != pytest.approx(R[1, 0], abs=0.05)   # R is not symmetric
+
+
 def test_prismatic_along_minus_x_and_no_masses():
     d = chain_description(snake(prefix='', masses=None, sensors=False,
                                 types=['revolute', 'prismatic', 'revolute', 'prismatic'],
@@ -206,14 +243,11 @@ def _pinocchio_frames(text, q_urdf, v_urdf, names):
     return np.array(poses), np.array(twists)
 
 
-@pytest.mark.parametrize('seed', range(3))
-def test_extracted_chain_moves_like_pinocchio_reads_the_urdf(seed):
-    """Fixed base: every URDF link frame is f_i; signs applied through the pipeline."""
+def _fixed_arm_moves_like_pinocchio(seed, types, axes):
+    """Check a fixed-base arm URDF: every link frame f_i, signs applied through the pipeline."""
     rng = np.random.default_rng(seed)
     lengths = [0.3, 0.2, 0.25, 0.15]
     links = ''.join(_link(f'arm/link_{i + 1}', lengths[i], 0.5 + i) for i in range(4))
-    types = ['revolute', 'continuous', 'prismatic', 'revolute']
-    axes = ['0 0 1', '0 0 -1', '-1 0 0', '0 0 -1']
     joints = _joint('arm/joint_1', 'arm/base', 'arm/link_1', 0.0, types[0], axes[0])
     for k in range(1, 4):
         joints += _joint(f'arm/joint_{k + 1}', f'arm/link_{k}', f'arm/link_{k + 1}',
@@ -231,8 +265,8 @@ def test_extracted_chain_moves_like_pinocchio_reads_the_urdf(seed):
     names = list(chain.joint_names)
     expected_poses, expected_twists = _pinocchio_frames(
         text, dict(zip(names, q)), dict(zip(names, q_dot)), chain.link_names)
-    # The chain's joint values are alpha = sign q.
-    r = np.array(config.joint_signs) * q
+    # The chain's joint values are alpha = sign q (no signs given: all +1).
+    r = np.array(config.joint_signs or [1.0] * 4) * q
     f = chain.forward_kinematics(r).f
     assert np.allclose(f[:, :2], expected_poses[:, :2], atol=1e-12)
     assert np.allclose(np.angle(np.exp(1j * (f[:, 2] - expected_poses[:, 2]))), 0.0,
@@ -241,6 +275,21 @@ def test_extracted_chain_moves_like_pinocchio_reads_the_urdf(seed):
     update = Pipeline(config).joint_state(1.0, names, q.tolist(), q_dot.tolist())
     assert update.outcome == PUBLISHED
     assert np.allclose(update.links.f, expected_twists, atol=1e-12)
+
+
+@pytest.mark.parametrize('seed', range(3))
+def test_extracted_chain_moves_like_pinocchio_reads_the_urdf(seed):
+    """Fixed base: every URDF link frame is f_i; signs applied through the pipeline."""
+    _fixed_arm_moves_like_pinocchio(seed, ['revolute', 'continuous', 'prismatic', 'revolute'],
+                                    ['0 0 1', '0 0 -1', '-1 0 0', '0 0 -1'])
+
+
+@pytest.mark.parametrize('first', ['revolute', 'continuous'])
+def test_fixed_base_urdf_whose_joint_1_turns_about_minus_z_moves_like_pinocchio(first):
+    # Joint 1 of a fixed base is read on its own path (the ground before it): its sign
+    # must be -1 too, or joint 1 turns the wrong way and every pose, twist and TF with it.
+    _fixed_arm_moves_like_pinocchio(5, [first, 'revolute', 'prismatic', 'revolute'],
+                                    ['0 0 -1', '0 0 1', '1 0 0', '0 0 1'])
 
 
 def test_mobile_snake_relative_poses_match_pinocchio():
