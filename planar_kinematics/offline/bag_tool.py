@@ -2,16 +2,19 @@
 planar_kinematics_bag: the node's computation over recorded bags, into new bags.
 
 Reads joint states (and, for a mobile chain, the body twist) from a rosbag2,
-answers every joint state as the node would (:func:`planar_kinematics.offline.bags.replay_chunks`:
-the node's per-message input handling, the kinematics batched, the node's
-numbers to the bit) and writes the node's twist topics, ``/link_twists/<frame>``
-and ``/body_frame/twist`` (geometry_msgs/msg/TwistStamped, header stamps = the
+answers every joint state as the node would (:func:`planar_kinematics.offline.bags.replay_chunks`
+runs the node's own per-message :class:`~planar_kinematics.pipeline.update.Pipeline`)
+and writes the node's twist topics, ``/link_twists/<frame>`` and
+``/body_frame/twist`` (geometry_msgs/msg/TwistStamped, header stamps = the
 joint states' stamps)::
 
     planar_kinematics_bag --params config/three_link_swimmer.yaml INPUT_BAG OUTPUT_BAG
     planar_kinematics_bag --params P.yaml BAG1 BAG2 ... --output-dir DIR [--jobs 2]
 
-The node's other outputs (odometry, poses, markers, Jacobians, link_twists_all,
+With ``--output-dir`` each bag is written to ``DIR/<its name>``; where input
+names collide (every demo run names its bag ``bag``), to ``DIR/<parent>_<name>``
+(more of the path where that still collides), and the tool says so.  The
+node's other outputs (odometry, poses, markers, Jacobians, link_twists_all,
 TF) are not written; the tool says which of them the params file enables.
 """
 
@@ -19,6 +22,7 @@ import argparse
 from concurrent.futures import ProcessPoolExecutor
 import io
 import multiprocessing
+import os
 from pathlib import Path
 import shutil
 import sys
@@ -48,7 +52,8 @@ def build_parser():
                         help='INPUT_BAG OUTPUT_BAG (rosbag2 directories, or .mcap/.db3 input '
                         'files); with --output-dir, every BAG is an input')
     parser.add_argument('--output-dir', metavar='DIR', default=None,
-                        help='write each input bag to DIR/<its name> (created if missing)')
+                        help='write each input bag to DIR/<its name>, or DIR/<parent>_<name> '
+                        'where input names collide (DIR is created if missing)')
     parser.add_argument('--jobs', '-j', type=int, default=1, metavar='J',
                         help='bags converted in parallel processes (default: %(default)s)')
     parser.add_argument('--joint-states', default='/joint_states', metavar='TOPIC',
@@ -64,26 +69,67 @@ def build_parser():
     return parser
 
 
+def bag_name(source):
+    """Return the name of an input bag: its directory's, or its file's without .mcap/.db3."""
+    return source.stem if source.suffix in ('.mcap', '.db3') else source.name
+
+
+def output_names(sources):
+    """
+    Return one distinct output name per input bag.
+
+    A bag keeps its own name (:func:`bag_name`) unless another input has the
+    same; those are named ``<parent>_<name>``, taking more of their path
+    (``<grandparent>_<parent>_<name>``, ...) until the names differ.  Paths are
+    made absolute without resolving links, so ``demo_output/latest/bag`` and the
+    run it links to are two names.
+
+    :param sources: the input bags (Paths)
+    :return: list of names, in the order of ``sources``
+    :raises ValueError: when two inputs are the same path
+    """
+    parts = [Path(os.path.abspath(source)).parent.parts[1:] + (bag_name(source),)
+             for source in sources]
+    depth = [1] * len(parts)
+    while True:
+        names = ['_'.join(path[-d:]) for path, d in zip(parts, depth)]
+        clashing = [k for k, name in enumerate(names) if names.count(name) > 1]
+        if not clashing:
+            return names
+        for k in clashing:
+            if depth[k] == len(parts[k]):
+                raise ValueError(f'{sources[k]} is given twice')
+            depth[k] += 1
+
+
 def jobs_of(parser, args):
-    """Return [(input, output)] of parsed arguments, or exit with a usage error."""
+    """
+    Return ([(input, output)], note) of parsed arguments, or exit with a usage error.
+
+    :return: the pairs, and a one-line note when some outputs were renamed
+        because input names collide (None otherwise)
+    """
     if args.jobs < 1:
         parser.error(f'--jobs {args.jobs}: must be at least 1')
     if args.output_dir is None:
         if len(args.bags) != 2:
             parser.error(f'{len(args.bags)} bags given: give INPUT_BAG OUTPUT_BAG, or several '
                          'input bags with --output-dir DIR')
-        return [(Path(args.bags[0]), Path(args.bags[1]))]
+        return [(Path(args.bags[0]), Path(args.bags[1]))], None
     directory = Path(args.output_dir)
-    pairs = []
-    for name in args.bags:
-        source = Path(name)
-        stem = source.stem if source.suffix in ('.mcap', '.db3') else source.name
-        pairs.append((source, directory / stem))
-    outputs = [str(output) for _, output in pairs]
-    duplicates = sorted({o for o in outputs if outputs.count(o) > 1})
-    if duplicates:
-        parser.error(f'two input bags would write {duplicates[0]}: give bags of distinct names')
-    return pairs
+    sources = [Path(name) for name in args.bags]
+    try:
+        names = output_names(sources)
+    except ValueError as error:
+        parser.error(f'{error}: give each input bag once')
+    pairs = [(source, directory / name) for source, name in zip(sources, names)]
+    renamed = [f'{source} -> {output}' for (source, output) in pairs
+               if output.name != bag_name(source)]
+    note = None
+    if renamed:
+        note = (f'{PROG}: input bags share a name, so their outputs are named '
+                f'<parent>_<name>: {", ".join(renamed)}')
+    return pairs, note
 
 
 def not_written(config):
@@ -177,7 +223,9 @@ def main(argv=None):
     """Run the command line; exit status 0 on success, 1 on any error (one line each on stderr)."""
     parser = build_parser()
     args = parser.parse_args(argv)
-    pairs = jobs_of(parser, args)
+    pairs, note = jobs_of(parser, args)
+    if note is not None:
+        print(note)
     failed = False
     try:
         config = config_from_file(args.params)

@@ -10,16 +10,12 @@ message for the user.
 
 from collections import namedtuple
 import contextlib
-import copy
-import dataclasses
 import functools
 from pathlib import Path
 import struct
 
 import numpy as np
-from planar_kinematics.core import world
 from planar_kinematics.core.chain import LinkFrames, POINTS
-from planar_kinematics.offline.lockstep import Lockstep
 from planar_kinematics.pipeline.update import frame_ids, Pipeline, PUBLISHED
 from rosbags.rosbag2 import Reader, ReaderError, StoragePlugin, Writer, WriterError
 from rosbags.serde import SerdeError
@@ -29,7 +25,7 @@ JOINT_STATE = 'sensor_msgs/msg/JointState'
 TWIST_STAMPED = 'geometry_msgs/msg/TwistStamped'
 BETA_TOPIC = '/body_frame/twist'
 STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
-# Accepted joint states whose kinematics are computed at once by the bag tool.
+# Published updates written at once by the bag tool (its messages from CDR templates).
 CHUNK = 1024
 
 OutputTopic = namedtuple('OutputTopic', ['topic', 'frame_id', 'point', 'link'])
@@ -232,11 +228,18 @@ def input_connections(reader, config, joint_topic='/joint_states', twist_topic='
     """
     Return the (joint state, body twist) connections a replay of ``config`` reads.
 
-    :raises BagError: when joint states are missing, or a mobile chain's body
-        twist (unless twist.assume_zero), or either has the wrong type
+    The joints are checked first: a params file whose chain joints are in no
+    joint state of the bag is refused for that (:func:`check_joint_names`, the
+    plot tool's verdict), before any optional input such as the body twist.
+
+    :raises BagError: when joint states are missing, name no joint of the
+        chain, lack a mobile chain's body twist (unless twist.assume_zero), or
+        either topic has the wrong type
     """
     joints = connections_of(reader, topic_name(joint_topic), JOINT_STATE,
                             why=' (set --joint-states to the JointState topic)')
+    names_seen, joint_states = joint_names_in(reader, joints, config.chain.joint_names)
+    check_joint_names(reader, config, names_seen, joint_states)
     twists = []
     if config.chain.mobile and config.twist_source == 'topic':   # connection: from the shape
         twists = connections_of(
@@ -244,6 +247,26 @@ def input_connections(reader, config, joint_topic='/joint_states', twist_topic='
             why=(' (a mobile chain needs the body twist: set --body-twist, or '
                  'twist.assume_zero: true in the params file)'))
     return joints, twists
+
+
+def joint_names_in(reader, joints, wanted):
+    """
+    Return (the names the joint states carry, how many were read) until all ``wanted`` show.
+
+    Reads the joint states from the start and stops at the first point where
+    every wanted name has been seen (the first message, for a bag that
+    matches), so a mismatch costs one pass and a match almost nothing.
+    """
+    names_seen, count, missing = set(), 0, set(wanted)
+    # No connections would mean all of them to rosbags.
+    for connection, timestamp, data in (reader.messages(connections=joints) if joints else ()):
+        names = deserialize(connection, timestamp, data).name
+        count += 1
+        names_seen.update(names)
+        missing.difference_update(names)
+        if not missing:
+            break
+    return names_seen, count
 
 
 def _time_of(stamp, timestamp):
@@ -254,26 +277,23 @@ def _time_of(stamp, timestamp):
 def replay_chunks(reader, config, joint_topic='/joint_states', twist_topic='/body_twist',
                   progress=None, counts=None, chunk=CHUNK):
     """
-    Run the node's per-message computation over a bag, giving the updates in chunks.
+    Run the node's per-message update over a bag, giving the published updates in chunks.
 
     Messages are taken in bag (receive) order, as the node would have received
     them; a message's time is its header stamp, or its bag time when the stamp
     is zero (the node uses its clock then).  Every message goes through the
-    node's :class:`~planar_kinematics.pipeline.update.Pipeline` one by one; only the
-    kinematics of the accepted joint states is deferred and computed for up to
-    ``chunk`` of them at once by :class:`~planar_kinematics.offline.lockstep.Lockstep`,
-    which gives the per-message path's numbers to the bit (see
-    :class:`_Batch`).  A config with world-frame outputs (odometry, a
-    representation other than body, ...), publish.aggregate or tf.enabled runs
-    the per-message pipeline throughout.
+    node's own :class:`~planar_kinematics.pipeline.update.Pipeline`, one by
+    one, so the tool answers a stream as the node does (input tracking,
+    timeouts, drops, the kinematics); the chunks only group the results for
+    writing.
 
     :param reader: an open :class:`rosbags.rosbag2.Reader`
     :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
     :param progress: a callable taking the number of messages read since its
         last call, or None
-    :param counts: a dict to fill with ``joint_states``, ``body_twists``,
-        ``outcomes`` / ``reasons`` (outcome -> count / first reason) and
-        ``joint_names`` (every name the joint states carried), or None
+    :param counts: a dict to fill with ``joint_states``, ``body_twists`` and
+        ``outcomes`` / ``reasons`` (outcome -> count / first reason), or None
+    :param chunk: the most updates in one :class:`Chunk`
     :return: iterator of :class:`Chunk`
     :raises BagError: for a missing or mistyped topic, or a bag whose joint
         states never name some chain joint (the params file does not match it)
@@ -281,9 +301,10 @@ def replay_chunks(reader, config, joint_topic='/joint_states', twist_topic='/bod
     joints, twists = input_connections(reader, config, joint_topic, twist_topic)
     twist_ids = {c.id for c in twists}
     counts = {} if counts is None else counts
-    counts.update(joint_states=0, body_twists=0, outcomes={}, reasons={}, joint_names=set())
-    batch = _Batch(config, counts, chunk)
-    names_seen = counts['joint_names']
+    counts.update(joint_states=0, body_twists=0, outcomes={}, reasons={})
+    outcomes, reasons = counts['outcomes'], counts['reasons']
+    pipeline = Pipeline(config)
+    rows = []   # (bag time, (sec, nanosec), Update) of published updates not yet given
     done = 0
     for connection, timestamp, data in reader.messages(connections=joints + twists):
         done += 1
@@ -294,19 +315,23 @@ def replay_chunks(reader, config, joint_topic='/joint_states', twist_topic='/bod
         t = _time_of(stamp, timestamp)
         if connection.id in twist_ids:
             counts['body_twists'] += 1
-            batch.body_twist(t, (msg.twist.linear.x, msg.twist.linear.y, msg.twist.angular.z))
+            pipeline.body_twist(t, (msg.twist.linear.x, msg.twist.linear.y, msg.twist.angular.z))
             continue
         counts['joint_states'] += 1
-        names = list(msg.name)
-        names_seen.update(names)
-        stamp_pair = (stamp.sec, stamp.nanosec) if (stamp.sec or stamp.nanosec) else split_ns(
-            timestamp)
-        yield from batch.joint_state(t, names, msg.position, msg.velocity, timestamp,
-                                     stamp_pair)
-    yield from batch.flush()
+        update = pipeline.joint_state(t, list(msg.name), msg.position, msg.velocity)
+        outcomes[update.outcome] = outcomes.get(update.outcome, 0) + 1
+        if update.outcome != PUBLISHED:
+            reasons.setdefault(update.outcome, update.reason)
+            continue
+        rows.append((timestamp, (stamp.sec, stamp.nanosec) if (stamp.sec or stamp.nanosec)
+                     else split_ns(timestamp), update))
+        if len(rows) == chunk:
+            yield _chunk_of(rows)
+            rows = []
+    if rows:
+        yield _chunk_of(rows)
     if progress is not None:
         progress(done % 256)
-    check_joint_names(reader, config, names_seen, counts['joint_states'])
 
 
 def check_joint_names(reader, config, names_seen, joint_states):
@@ -340,165 +365,6 @@ Chunk = namedtuple('Chunk', ['timestamps', 'sec', 'nanosec', 'links', 'beta'])
 Chunk.__doc__ = ('Consecutive published updates: bag times (ns), header stamps (sec, nanosec '
                  'lists), a LinkFrames of (M, N, 3) twists (None for a point not published) '
                  'and (M, 3) xi_beta.')
-
-
-class _Deferred:
-    """
-    Stands in for the body frame in the batch's pipeline: keeps the update's inputs.
-
-    Its placeholder result (no link twists, a zero beta) is one the pipeline
-    finds finite and publishes (it is not used otherwise without world-frame
-    outputs: :func:`batchable`); :class:`_Batch` replaces it by the lockstep
-    kernel's, and sends a row whose true result is not finite through the real
-    pipeline again.
-    """
-
-    def __init__(self, body_frame):
-        self._body_frame = body_frame
-        self.calls = []
-
-    def update(self, r, r_dot, xi=(0.0, 0.0, 0.0), input_frame='base', points=POINTS):
-        """Record one update's inputs; return the placeholder."""
-        self.calls.append((r, r_dot, xi))
-        return {point: [] for point in points}, (0.0, 0.0, 0.0)
-
-    def __getattr__(self, name):
-        return getattr(self._body_frame, name)
-
-
-def batchable(config):
-    """Return True when the bag tool may batch ``config``'s kinematics (see replay_chunks)."""
-    return not (world.enabled(config) or config.publish_aggregate
-                or getattr(config, 'tf_enabled', False)
-                # The swimmer's connection and a tabulated (min_perturbation) frame are
-                # not in the lockstep path: the per-message pipeline runs them.
-                or config.connection is not None or config.body_frame.table is not None)
-
-
-class _Batch:
-    """
-    The pipeline over a bag, its accepted updates' kinematics computed a chunk at a time.
-
-    Each message goes through a :class:`Pipeline` whose body frame is a
-    :class:`_Deferred`, so the input tracking (timeouts, rate estimation,
-    stale twists, dropped messages) runs per message as in the node.  When
-    ``chunk`` updates are pending, or at the end, :class:`Lockstep` computes
-    them at once.  A non-finite row k means the node would have dropped that
-    update and rolled its input back: the pipeline is restored to the chunk's
-    start (a copy), the messages before k are fed again, k goes through the
-    real body frame, and the messages after it are taken again as new.
-    """
-
-    def __init__(self, config, counts, chunk):
-        self.config, self.counts, self.chunk = config, counts, chunk
-        self.deferred = None
-        if batchable(config):
-            self.deferred = _Deferred(config.body_frame)
-            self.lockstep = Lockstep(config.body_frame)
-            self.batch_config = dataclasses.replace(config, body_frame=self.deferred)
-            self.pipeline = Pipeline(self.batch_config)
-        else:
-            self.pipeline = Pipeline(config)
-        self.events = []      # (kind, args, bag time, stamp) since the chunk's start
-        self.pending = []     # per-message mode: (bag time, stamp, Update) not yet given
-        self.outcomes = []    # per event: (outcome, reason) of joint states, None for twists
-        self.start = self._copy()
-
-    def _copy(self):
-        if self.deferred is None:
-            return None
-        memo = {id(self.config): self.config, id(self.batch_config): self.batch_config}
-        return copy.deepcopy(self.pipeline, memo)
-
-    def _count(self, outcome, reason):
-        outcomes = self.counts['outcomes']
-        outcomes[outcome] = outcomes.get(outcome, 0) + 1
-        if outcome != PUBLISHED:
-            self.counts['reasons'].setdefault(outcome, reason)
-
-    def body_twist(self, t, xi):
-        """Take one body twist."""
-        self.pipeline.body_twist(t, xi)
-        if self.deferred is not None:
-            self.events.append(('twist', (t, xi), None, None))
-            self.outcomes.append(None)
-
-    def joint_state(self, t, names, positions, velocities, timestamp, stamp):
-        """Take one joint state; return an iterator of the chunks it completes."""
-        update = self.pipeline.joint_state(t, names, positions, velocities)
-        if self.deferred is None:
-            self._count(update.outcome, update.reason)
-            if update.outcome == PUBLISHED:
-                self.pending.append((timestamp, stamp, update))
-                if len(self.pending) >= self.chunk:
-                    yield _chunk_of(self.pending)
-                    self.pending = []
-            return
-        self.events.append(('joint', (t, names, positions, velocities), timestamp, stamp))
-        self.outcomes.append((update.outcome, update.reason))
-        if len(self.deferred.calls) >= self.chunk:
-            yield from self.flush()
-
-    def flush(self):
-        """Compute the pending updates; return an iterator of chunks."""
-        if self.pending:
-            yield _chunk_of(self.pending)
-            self.pending = []
-        while self.deferred is not None and self.events:
-            calls = self.deferred.calls
-            published = [k for k, o in enumerate(self.outcomes) if o and o[0] == PUBLISHED]
-            if len(published) != len(calls):
-                raise RuntimeError(f'the pipeline published {len(published)} updates of '
-                                   f'{len(calls)} computed: the batch cannot follow it')
-            links = beta = None
-            bad = len(calls)
-            if calls:
-                r, r_dot, xi = (np.array(a, dtype=float) for a in zip(*calls))
-                links, beta = self.lockstep.update(r, r_dot, xi, self.config.input_frame,
-                                                   self.config.publish_frames)
-                finite = np.isfinite(beta).all(axis=1)
-                for x in links.values():
-                    finite &= np.isfinite(x).all(axis=(1, 2))
-                if not finite.all():
-                    bad = int(np.argmin(finite))
-            end = published[bad] if bad < len(calls) else len(self.events)
-            for outcome in self.outcomes[:end]:
-                if outcome is not None:
-                    self._count(*outcome)
-            if bad:
-                rows = [self.events[k] for k in published[:bad]]
-                yield Chunk([e[2] for e in rows], [e[3][0] for e in rows],
-                            [e[3][1] for e in rows],
-                            LinkFrames(*(links[p][:bad] if p in links else None
-                                         for p in POINTS)), beta[:bad])
-            events = self.events
-            self.events, self.outcomes = [], []
-            del calls[:]
-            if end == len(events):
-                self.start = self._copy()
-                return
-            # Row `bad` is not finite: replay up to it, then give it to the real body frame.
-            self.pipeline = self.start
-            for kind, args, _, _ in events[:end]:
-                (self.pipeline.body_twist if kind == 'twist' else self.pipeline.joint_state)(
-                    *args)
-            del calls[:]
-            self.pipeline.config = self.config
-            _, args, timestamp, stamp = events[end]
-            try:
-                update = self.pipeline.joint_state(*args)
-            finally:
-                self.pipeline.config = self.batch_config
-            self._count(update.outcome, update.reason)
-            if update.outcome == PUBLISHED:
-                yield _chunk_of([(timestamp, stamp, update)])
-            self.start = self._copy()
-            for kind, args, timestamp, stamp in events[end + 1:]:
-                if kind == 'twist':
-                    self.body_twist(*args)
-                else:
-                    for part in self.joint_state(*args, timestamp, stamp):
-                        yield part
 
 
 def _chunk_of(rows):

@@ -1,23 +1,28 @@
 """
 planar_kinematics_bag: input bags written here with rosbags, outputs checked against the core.
 
-Every expected twist is the core's ``body_velocities`` evaluated in the test on
-the inputs the test wrote (or, for the RP arm, the notes' closed form); the
-tool runs as a subprocess, the way users run it.
+The tool runs the node's per-message pipeline; its outputs are checked, to
+1e-12 relative, against routes that do not go through the tool: the core's
+batch path ``body_velocities`` on the inputs the test wrote, the notes' closed
+form for the RP arm, finite differences of forward kinematics multiplied out
+link by link (test/support/reference_kinematics.py), and the node's
+:class:`Pipeline` fed message by message by the test.  The tool runs as a
+subprocess, the way users run it.
 """
 
-import math
+import os
+from pathlib import Path
 
 import numpy as np
-from planar_kinematics.core.body_frame import BodyFrame
-from planar_kinematics.offline.bags import (deserialize, output_topics, reading, replay,
-                                            replay_chunks, split_ns, stamp_seconds)
+from planar_kinematics.offline import bag_tool
+from planar_kinematics.offline.bags import (output_topics, reading, replay, replay_chunks,
+                                            split_ns)
 from planar_kinematics.offline.bags import twist_stamped as build_twist
-from planar_kinematics.offline.lockstep import Lockstep
 from planar_kinematics.pipeline.parameters import config_from_file
 from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
 import pytest
 from rosbags.rosbag2 import Reader
+from support import reference_kinematics as ref
 from support.tools import (assert_clean_error, CONFIG, input_records, JOINT_STATE, joint_state,
                            Model, read_bag, run_tool, smooth_inputs, split, stamp_of,
                            TWIST_STAMPED, twist_stamped, TYPESTORE, write_bag, xi_of)
@@ -28,9 +33,31 @@ RP_ARM = CONFIG / 'rp_arm.yaml'
 TOOL = 'planar_kinematics_bag'
 
 
-def check_outputs(model, output_bag, times, r, r_dot, xi, indices=None, atol=1e-12):
+RTOL = 1e-12
+
+
+def assert_twists_close(actual, expected, rtol=RTOL, atol=0.0, err_msg=''):
+    """
+    Assert twists agree to ``rtol`` relative to each expected twist's largest component.
+
+    A component near zero is held to the twist's scale, not its own (cancellation
+    leaves ~1e-17 there); ``atol`` adds an absolute allowance (estimated rates).
+    """
+    actual, expected = np.asarray(actual, dtype=float), np.asarray(expected, dtype=float)
+    assert actual.shape == expected.shape, (actual.shape, expected.shape, err_msg)
+    scale = np.max(np.abs(expected), axis=-1, keepdims=True)
+    error = np.abs(actual - expected)
+    assert np.all(error <= rtol * scale + atol), (
+        f'{err_msg}: relative error {np.max(error / np.maximum(scale, 1e-300)):.3g}\n'
+        f'actual {actual}\nexpected {expected}')
+
+
+def check_outputs(model, output_bag, times, r, r_dot, xi, indices=None, atol=0.0):
     """
     Assert the output bag holds, for each sample in ``indices``, the core's twists.
+
+    The core's batch path (``body_velocities``) is the expected value: another
+    route than the per-message update the tool runs, held to 1e-12 relative.
 
     :return: topic -> list of records, for further checks
     """
@@ -48,8 +75,7 @@ def check_outputs(model, output_bag, times, r, r_dot, xi, indices=None, atol=1e-
             # The bag time is the joint state's, written 1 us after its stamp.
             assert timestamp == int(round((times[k] + 1e-6) * 1e9))
             expected = model.expected(r[k], r_dot[k], None if xi is None else xi[k])[topic]
-            np.testing.assert_allclose(xi_of(msg), expected, rtol=0, atol=atol,
-                                       err_msg=f'{topic} sample {k}')
+            assert_twists_close(xi_of(msg), expected, atol=atol, err_msg=f'{topic} sample {k}')
             assert (msg.twist.linear.z, msg.twist.angular.x, msg.twist.angular.y) == (0, 0, 0)
     return out
 
@@ -78,8 +104,8 @@ def test_fixed_rp_arm_matches_the_notes_closed_form(tmp_path):
     # The notes: xi_h2 = (delta_dot, (l1 + delta + l2) alpha_dot, alpha_dot), l1 = 1, l2 = 0.5.
     for topic in ('/link_twists/link2_distal', '/body_frame/twist'):
         for (_, _, msg), (alpha, delta), (alpha_dot, delta_dot) in zip(out[topic], r, r_dot):
-            np.testing.assert_allclose(
-                xi_of(msg), [delta_dot, (1.0 + delta + 0.5) * alpha_dot, alpha_dot], atol=1e-12)
+            assert_twists_close(
+                xi_of(msg), [delta_dot, (1.0 + delta + 0.5) * alpha_dot, alpha_dot])
 
 
 def test_rates_are_estimated_without_velocities(tmp_path):
@@ -215,6 +241,44 @@ def test_params_file_that_does_not_match_the_bag(tmp_path, names):
     assert not (tmp_path / 'out').exists()
 
 
+def demo_like_bag(path, seed=30, count=20):
+    """
+    Write a bag laid out as ``make demo`` records it; return (path, times, r, r_dot).
+
+    The swimmer's joint states (alpha1, alpha2) without /body_twist (the demo's
+    twist.source is connection) and the node's recorded beta twist.
+    """
+    model = Model(SWIMMER)
+    times, r, r_dot, xi = smooth_inputs(2, count, seed=seed)
+    records = input_records(model, times, r, r_dot)
+    records += [('/body_frame/twist', TWIST_STAMPED, t + 2e-6, twist_stamped(t, xi[k], 'body'))
+                for k, t in enumerate(times)]
+    return write_bag(path, records), times, r, r_dot
+
+
+def test_wrong_params_file_names_the_joints_before_the_body_twist(tmp_path):
+    # snake_10.yaml (a mobile chain wanting /body_twist) on the demo's swimmer bag:
+    # the decisive problem is the joints, and both tools say that first, alike.
+    source, *_ = demo_like_bag(tmp_path / 'bag')
+    snake = CONFIG / 'snake_10.yaml'
+    result = run_tool(TOOL, '--params', snake, source, tmp_path / 'out')
+    line = assert_clean_error(result, 'the params file does not match the bag',
+                              "the bag's: ['alpha1', 'alpha2']")
+    assert 'body-twist' not in line and 'body_twist' not in line, line
+    assert not (tmp_path / 'out').exists()
+    plot = run_tool('planar_kinematics_plot', '--params', snake, '--bag', source,
+                    '--output', tmp_path / 'x.png')
+    plot_line = assert_clean_error(plot, 'the params file does not match the bag')
+    assert line.split(': error: ', 1)[1] == plot_line.split(': error: ', 1)[1]
+
+
+def test_matching_joints_then_the_missing_body_twist(tmp_path):
+    # The joints match, so the missing body twist is the problem named.
+    source, *_ = demo_like_bag(tmp_path / 'bag')
+    result = run_tool(TOOL, '--params', SWIMMER, source, tmp_path / 'out')
+    assert_clean_error(result, 'no topic /body_twist', 'set --body-twist')
+
+
 def test_bad_params(tmp_path, swimmer_bag):
     with open(SWIMMER, encoding='utf-8') as stream:
         document = yaml.safe_load(stream)
@@ -243,7 +307,7 @@ def test_usage_error_without_params(tmp_path, swimmer_bag):
     assert 'Traceback' not in result.stderr
 
 
-# -- the batch equals the per-message pipeline, to the bit --------------------------------
+# -- the tool answers a stream as the node's pipeline does ---------------------------------
 
 def params_file(tmp_path, base, **overrides):
     """Write a copy of the params file ``base`` with dotted-name overrides; return its path."""
@@ -266,11 +330,11 @@ def hard_stream(model, count, seed):
     Return bag records of a swimmer stream with every kind of message a chunk can hold.
 
     Good joint states and twists (50 Hz), with: twists that stop (stale) and resume,
-    joint states with a wrong length, a NaN position, duplicate names, a
-    non-finite result (a rate of :data:`POISON`, see :func:`poisoned`), partial
-    joint states, zero stamps (bag time used), joint states without velocities,
-    a stretch naming one joint only (the other goes stale) and a time jump back
-    (the stamps restart 10 s earlier at sample 250; the bag times run on).
+    joint states with a wrong length, a NaN position, duplicate names, a rate
+    beyond the input bound (dropped at the door), partial joint states, zero
+    stamps (bag time used), joint states without velocities, a stretch naming
+    one joint only (the other goes stale) and a time jump back (the stamps
+    restart 10 s earlier at sample 250; the bag times run on).
     """
     rng = np.random.default_rng(seed)
     times, r, r_dot, xi = smooth_inputs(model.chain.n, count, seed=seed)
@@ -293,7 +357,7 @@ def hard_stream(model, count, seed):
         elif kind == 4:
             joint_names[-1] = joint_names[0]              # dropped: duplicate names
         elif kind == 5:
-            velocity[0] = POISON                          # a non-finite result (poisoned)
+            velocity[0] = 1e300                           # dropped: beyond the input bound
         elif kind == 6:
             joint_names, position, velocity = joint_names[:1], position[:1], velocity[:1]
         elif kind == 7:
@@ -304,43 +368,22 @@ def hard_stream(model, count, seed):
     return records
 
 
-# A joint rate whose update the fixture `poisoned` makes non-finite.
-POISON = 0.123456789
-
-
-@pytest.fixture
-def poisoned(monkeypatch):
-    """
-    Make the kinematics of a rate r_dot_1 = POISON non-finite, in both paths.
-
-    Since inputs beyond 1e100 are dropped at the door, finite inputs no longer
-    overflow the kinematics; this stands in for such a result, so that the
-    batch's redo of a non-finite row (the node drops it and rolls back) is tested.
-    """
-    update, batch = BodyFrame.update, Lockstep.update
-
-    def single(self, r, r_dot, *args, **kwargs):
-        points, beta = update(self, r, r_dot, *args, **kwargs)
-        return points, ((math.nan,) * 3 if r_dot[0] == POISON else beta)
-
-    def lockstep(self, r, r_dot, *args, **kwargs):
-        links, beta = batch(self, r, r_dot, *args, **kwargs)
-        beta[r_dot[:, 0] == POISON] = math.nan
-        return links, beta
-
-    monkeypatch.setattr(BodyFrame, 'update', single)
-    monkeypatch.setattr(Lockstep, 'update', lockstep)
-
-
 def per_message(config, source):
-    """Return [(bag time, (sec, nanosec), links, beta)] of the node's per-message Pipeline."""
+    """
+    Return [(bag time, (sec, nanosec), links, beta)] of the node's Pipeline, fed by the test.
+
+    Written from the node's callbacks, not from the tool: every message of
+    /joint_states and /body_twist in bag order, its time the header stamp or,
+    when zero, the bag time.
+    """
     pipeline, out = Pipeline(config), []
-    with reading(source) as reader:
-        for connection, timestamp, data in reader.messages():
-            msg = deserialize(connection, timestamp, data)
+    with Reader(source) as reader:
+        inputs = [c for c in reader.connections if c.topic in ('/joint_states', '/body_twist')]
+        for connection, timestamp, data in reader.messages(connections=inputs):
+            msg = TYPESTORE.deserialize_cdr(data, connection.msgtype)
             stamp = msg.header.stamp
             zero = not (stamp.sec or stamp.nanosec)
-            t = timestamp * 1e-9 if zero else stamp_seconds(stamp)
+            t = timestamp * 1e-9 if zero else stamp.sec + 1e-9 * stamp.nanosec
             if connection.topic == '/body_twist':
                 pipeline.body_twist(t, (msg.twist.linear.x, msg.twist.linear.y,
                                         msg.twist.angular.z))
@@ -353,20 +396,15 @@ def per_message(config, source):
     return out
 
 
-def bits(values):
-    return np.asarray(values, dtype=float).tobytes()
-
-
-@pytest.mark.parametrize('chunk', [1, 2, 7, 64, 1024])
+@pytest.mark.parametrize('chunk', [1, 7, 1024])
 @pytest.mark.parametrize('overrides', [
     {}, {'body_frame.type': 'link', 'body_frame.link': 'link1', 'body_frame.point': 'distal',
          'publish.frames': ['proximal', 'medial', 'distal']},
     {'body_frame.type': 'centered', 'twist.input_frame': 'body',
      'body_frame.offset': [0.1, -0.2, 0.3]},
     {'odometry.enabled': True, 'publish.representation': 'world_aligned'}],
-    ids=['com_mean', 'link', 'centered_body', 'per_message_odometry'])
-def test_batch_equals_the_per_message_pipeline_bit_for_bit(tmp_path, chunk, overrides,
-                                                           poisoned):
+    ids=['com_mean', 'link', 'centered_body', 'odometry_world_aligned'])
+def test_replay_equals_the_per_message_pipeline(tmp_path, chunk, overrides):
     params = params_file(tmp_path, SWIMMER, **overrides)
     config = config_from_file(params)
     model = Model(SWIMMER)
@@ -378,24 +416,27 @@ def test_batch_equals_the_per_message_pipeline_bit_for_bit(tmp_path, chunk, over
         reader_chunks = list(replay_chunks(reader, config, chunk=chunk))
     assert max(len(part.timestamps) for part in reader_chunks) <= chunk
     assert 100 < len(expected) < 400   # the stream published some and skipped some
-    assert counts['outcomes'].get('non_finite', 0) > 0
     outcomes = counts['outcomes']
     assert outcomes.get('stale', 0) > 0 and outcomes.get('dropped', 0) > 0
     assert outcomes.get('stale_joints', 0) > 0, outcomes
+    assert sum(outcomes.values()) == counts['joint_states']
+    assert outcomes['published'] == len(expected)
     rows = [(part, m) for part in reader_chunks for m in range(len(part.timestamps))]
     assert len(got) == len(rows) == len(expected)
     for (timestamp, stamp, links, beta), (part, m), e in zip(got, rows, expected):
         assert (timestamp, stamp) == (e[0], e[1])
         assert (timestamp, stamp) == (part.timestamps[m], (part.sec[m], part.nanosec[m]))
-        assert bits(beta) == bits(part.beta[m]) == bits(e[3])
+        assert_twists_close(beta, e[3], err_msg='beta')
+        assert_twists_close(part.beta[m], e[3], err_msg='beta of the chunk')
         for k, twists in enumerate(e[2]):
             if twists is None:
                 assert links[k] is None and part.links[k] is None
             else:
-                assert bits(links[k]) == bits(part.links[k][m]) == bits(twists)
+                assert_twists_close(links[k], twists, err_msg=f'links[{k}]')
+                assert_twists_close(part.links[k][m], twists, err_msg=f'links[{k}] of the chunk')
 
 
-def test_output_bag_bytes_equal_the_per_message_messages(tmp_path):
+def test_output_bag_equals_the_per_message_messages(tmp_path):
     config = config_from_file(SWIMMER)
     model = Model(SWIMMER)
     source = write_bag(tmp_path / 'in', hard_stream(model, 300, seed=11))
@@ -412,10 +453,55 @@ def test_output_bag_bytes_equal_the_per_message_messages(tmp_path):
         assert len(records) == len(expected)
         for (timestamp, data), row in zip(records, expected):
             bag_time, (sec, nanosec), links, beta = row
-            xi = beta if topic.point is None else links[topic.point][topic.link]
             assert timestamp == bag_time
-            message = build_twist(sec, nanosec, topic.frame_id, xi)
+            msg = TYPESTORE.deserialize_cdr(data, TWIST_STAMPED)
+            assert stamp_of(msg) == (sec, nanosec) and msg.header.frame_id == topic.frame_id
+            assert_twists_close(xi_of(msg), beta if topic.point is None
+                                else links[topic.point][topic.link], err_msg=topic.topic)
+            # The CDR template lays the bytes out as rosbags' serializer does.
+            message = build_twist(sec, nanosec, topic.frame_id, xi_of(msg))
             assert data == bytes(TYPESTORE.serialize_cdr(message, TWIST_STAMPED))
+
+
+def test_link_twists_equal_finite_differences_of_forward_kinematics(tmp_path):
+    # Five links of unequal lengths, base link 3 of 5, mixed joints: the twists of
+    # every link frame against d/dt of the frames multiplied out link by link.
+    lengths = [0.4, 0.7, 1.1, 0.5, 0.9]
+    types = ['revolute', 'prismatic', 'revolute', 'revolute']
+    names = [f'q{k}' for k in range(4)]
+    params = {'chain': {'link_names': [f'link{i + 1}' for i in range(5)],
+                        'link_lengths': lengths, 'joint_names': names, 'joint_types': types,
+                        'base': 'mobile', 'base_link': 'link3'},
+              'twist': {'input_frame': 'base'},
+              'publish': {'frames': ['proximal', 'medial', 'distal']}}
+    path = tmp_path / 'five.yaml'
+    path.write_text(yaml.safe_dump({'/**': {'ros__parameters': params}}), encoding='utf-8')
+    config = config_from_file(path)
+    times, r, r_dot, xi = smooth_inputs(4, 12, seed=12)
+    records = []
+    for k, t in enumerate(times):
+        records.append(('/body_twist', TWIST_STAMPED, t, twist_stamped(t, xi[k])))
+        records.append(('/joint_states', JOINT_STATE, t + 1e-6,
+                        joint_state(t, names, r[k], r_dot[k])))
+    source = write_bag(tmp_path / 'in', records)
+    result = run_tool(TOOL, '--params', path, source, tmp_path / 'out')
+    assert result.returncode == 0, result.stderr
+    out = read_bag(tmp_path / 'out')
+
+    def frames_of(R):
+        return np.stack(ref.frames(lengths, types, 'mobile', 2, None, R), axis=-4)
+
+    for k in range(len(times)):
+        F = frames_of(r[k][None])[0]                            # (3 points, 5 links, 3, 3)
+        J = ref.body_fd(lambda R: frames_of(R), r[k])           # (3, 5, 3, n)
+        for p, point in enumerate(('proximal', 'medial', 'distal')):
+            for i in range(5):
+                expected = ref.Ad_inv_of(F[p, i], xi[k]) + J[p, i] @ r_dot[k]
+                frame = f'link{i + 1}' + ('' if point == 'medial' else f'_{point}')
+                _, _, msg = out[f'/link_twists/{frame}'][k]
+                np.testing.assert_allclose(xi_of(msg), expected, rtol=0, atol=1e-8,
+                                           err_msg=f'{frame} sample {k}')
+    assert len(out) == len(output_topics(config))
 
 
 # -- audit: the zero-stamp fallback, twist.assume_zero, what is not written -----------------
@@ -505,3 +591,54 @@ def test_several_bags_into_an_output_dir(tmp_path, jobs):
 def test_two_positionals_without_output_dir_only(tmp_path, swimmer_bag):
     result = run_tool(TOOL, '--params', SWIMMER, swimmer_bag, swimmer_bag, tmp_path / 'x')
     assert result.returncode == 2 and '--output-dir' in result.stderr
+
+
+def test_two_demo_runs_in_one_call(tmp_path):
+    # Every demo run names its bag `bag`; with demo_output/latest linking to the last,
+    # `demo_output/*/bag` names three bags, two of them the same run.
+    runs = tmp_path / 'demo_output'
+    inputs = {name: demo_like_bag(runs / name / 'bag', seed=40 + k, count=10 + k)
+              for k, name in enumerate(('run_20260101-120000', 'run_20260101-120500'))}
+    (runs / 'latest').symlink_to('run_20260101-120500', target_is_directory=True)
+    viscous = CONFIG / 'swimmer_viscous.yaml'
+    config = config_from_file(viscous)
+    argv = [runs / 'latest' / 'bag'] + [runs / name / 'bag' for name in inputs]
+    result = run_tool(TOOL, '--params', viscous, *argv, '--output-dir', tmp_path / 'out')
+    assert result.returncode == 0, result.stderr
+    notes = [line for line in result.stdout.splitlines() if '<parent>_<name>' in line]
+    assert len(notes) == 1, result.stdout
+    expected_names = {'latest_bag', 'run_20260101-120000_bag', 'run_20260101-120500_bag'}
+    assert all(name in notes[0] for name in expected_names), notes[0]
+    assert {path.name for path in (tmp_path / 'out').iterdir()} == expected_names
+    outputs = {'run_20260101-120000': ['run_20260101-120000_bag'],
+               'run_20260101-120500': ['run_20260101-120500_bag', 'latest_bag']}
+    for name, (source, times, _, _) in inputs.items():
+        expected = per_message(config, source)
+        assert len(expected) == len(times)
+        for output in outputs[name]:
+            beta = read_bag(tmp_path / 'out' / output)['/body_frame/twist']
+            assert len(beta) == len(expected)
+            for (_, _, msg), row in zip(beta, expected):
+                assert_twists_close(xi_of(msg), row[3])
+
+
+def test_output_names_are_distinct_and_say_where_from():
+    names = bag_tool.output_names
+    assert names([Path('a/run1'), Path('b/run2.mcap')]) == ['run1', 'run2']
+    assert names([Path('x/run1/bag'), Path('x/run2/bag'), Path('y/other')]) == \
+        ['run1_bag', 'run2_bag', 'other']
+    # Parents alike too: more of the path; a renamed output clashing with a plain name.
+    assert names([Path('a/x/bag'), Path('b/x/bag')]) == ['a_x_bag', 'b_x_bag']
+    assert names([Path('d/run1/bag'), Path('d/run2/bag'), Path('e/run1_bag')]) == \
+        ['d_run1_bag', 'run2_bag', 'e_run1_bag']
+    # Relative paths take their parents from the working directory.
+    assert names([Path('bag'), Path('sub/bag')]) == [f'{Path.cwd().name}_bag', 'sub_bag']
+    with pytest.raises(ValueError, match='given twice'):
+        names([Path('r/bag'), Path(os.path.abspath('r/bag'))])
+
+
+def test_the_same_bag_twice_is_a_usage_error(tmp_path, swimmer_bag):
+    result = run_tool(TOOL, '--params', SWIMMER, swimmer_bag, swimmer_bag,
+                      '--output-dir', tmp_path / 'out')
+    assert result.returncode == 2 and 'given twice' in result.stderr, result.stderr
+    assert 'Traceback' not in result.stderr and not (tmp_path / 'out').exists()

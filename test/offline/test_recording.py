@@ -5,7 +5,7 @@ In one process: the node (``KinematicsNode``), a probe that publishes inputs and
 receives the outputs live, and the demo's ``Recorder`` writing every message as
 received (raw CDR) into a bag with rosbags.  The bag, read back with rosbags'
 deserializer, must hold exactly what arrived live; and planar_kinematics_bag run
-on the recorded inputs must reproduce the live outputs: the same computation.
+on the recorded inputs must reproduce the live outputs (to 1e-12 relative).
 """
 
 import os
@@ -132,7 +132,7 @@ def test_bag_holds_what_arrived_live_and_replays_to_it(tmp_path, ros_context, co
                 assert from_bag.header.frame_id == 'odom'
     assert len(recorded[f'{ns}/joint_states']) == len(times)
 
-    # Offline, from the recorded inputs: the same twists as the node's, bit for bit.
+    # Offline, from the recorded inputs: the same twists as the node's.
     result = run_tool('planar_kinematics_bag', '--params', config, '--joint-states',
                       f'{ns}/joint_states', '--body-twist', f'{ns}/body_twist', bag,
                       tmp_path / 'replayed')
@@ -144,5 +144,8 @@ def test_bag_holds_what_arrived_live_and_replays_to_it(tmp_path, ros_context, co
         assert [stamp_of(m) for _, _, m in again] == [stamp_of(m) for m in live[topic]]
         assert [m.header.frame_id for _, _, m in again] == [m.header.frame_id
                                                             for m in live[topic]]
-        assert [xi_of(m).tolist() for _, _, m in again] == [xi_of(m).tolist()
-                                                            for m in live[topic]], topic
+        got = np.array([xi_of(m) for _, _, m in again])
+        want = np.array([xi_of(m) for m in live[topic]])
+        # The bag tool's promise: the node's twists to 1e-12 relative (of each twist).
+        assert np.all(np.abs(got - want) <= 1e-12 * np.abs(want).max(axis=-1, keepdims=True)), \
+            topic
