@@ -15,6 +15,13 @@ twist before each, then times, alternately and in this process (CPU seconds,
 - for reference, a raw floor: read and deserialize every message and write
   the 11 outputs as bytes serialized once before the timing (no building).
 
+The tool runs the node's per-message ``Pipeline`` on every message.  The
+other design the issue allowed, one batched kernel, is measured where it
+differs: on the same messages decoded beforehand, the per-message Pipeline
+against the core's batch kernel ``body_velocities`` over all joint states at
+once (which a batched tool would still need the per-message input tracking
+beside); their difference bounds what batching could save.
+
 The figures are medians over the repetitions; the target is tool / floor <=
 1.2.  With ``--load`` every core but one runs a busy process meanwhile.  The
 last line is ``bag tool/floor CPU N=10, <M> joint states: <ratio> (<load>)``.
@@ -35,10 +42,12 @@ import tempfile
 import time
 
 import numpy as np
+from planar_kinematics.core.body_frame import body_velocities
 from planar_kinematics.offline import bag_tool
 from planar_kinematics.offline.bags import (add_connection, output_topics, reading, TWIST_STAMPED,
                                             twist_stamped, typestore, writing)
 from planar_kinematics.pipeline.parameters import config_from_file
+from planar_kinematics.pipeline.update import Pipeline
 import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -114,6 +123,44 @@ def tool(config, source, output):
         bag_tool.convert(config, source, output, options, stdout=quiet)
 
 
+def decoded(source):
+    """Return the bag's messages decoded: [(is a twist, t, payload)] in bag order."""
+    store, out = typestore(), []
+    with reading(source) as reader:
+        for connection, _, data in reader.messages():
+            msg = store.deserialize_cdr(data, connection.msgtype)
+            t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+            if connection.msgtype == JOINT_STATE:
+                out.append((False, t, (list(msg.name), msg.position, msg.velocity)))
+            else:
+                out.append((True, t, (msg.twist.linear.x, msg.twist.linear.y,
+                                      msg.twist.angular.z)))
+    return out
+
+
+def per_message(config, messages):
+    """Run the node's Pipeline on decoded messages, one by one."""
+    pipeline = Pipeline(config)
+    for is_twist, t, payload in messages:
+        if is_twist:
+            pipeline.body_twist(t, payload)
+        else:
+            pipeline.joint_state(t, *payload)
+
+
+def batched(config, messages):
+    """Run the core's batch kernel on all joint states at once (each with the last twist)."""
+    xi, rows = (0.0, 0.0, 0.0), []
+    for is_twist, _, payload in messages:
+        if is_twist:
+            xi = payload
+        else:
+            rows.append((payload[1], payload[2], xi))
+    r, r_dot, xi = (np.array(column, dtype=float) for column in zip(*rows))
+    body_velocities(config.body_frame, r, r_dot, xi, config.input_frame,
+                    config.publish_frames)
+
+
 def cpu_of(function, *args):
     """Return the CPU seconds of one call."""
     start = time.process_time()
@@ -143,18 +190,27 @@ def main(argv=None):
                   f'{topics} TwistStamped; {describe(load)}; median of {repeat} runs')
             subjects = {'tool': tool, 'floor': floor,
                         'raw floor': lambda c, s, o: floor(c, s, o, prebuilt=True)}
-            cpu = {name: [] for name in subjects}
+            kinematics = {'pipeline': per_message, 'batch': batched}
+            messages = decoded(source)
+            cpu = {name: [] for name in [*subjects, *kinematics]}
             for k in range(repeat):
                 for name, function in subjects.items():
                     output = directory / f'out_{k}_{name.replace(" ", "_")}'
                     cpu[name].append(cpu_of(function, config, source, output))
                     shutil.rmtree(output)
+                for name, function in kinematics.items():
+                    cpu[name].append(cpu_of(function, config, messages))
     medians = {name: statistics.median(values) for name, values in cpu.items()}
+    pipeline, batch = medians.pop('pipeline'), medians.pop('batch')
     print(f'{"":10} {"CPU s":>8} {"joint states/s":>15} {"us/joint state":>15}')
     for name, seconds in medians.items():
         print(f'{name:10} {seconds:8.3f} {M / seconds:15.0f} {1e6 * seconds / M:15.1f}')
     ratio = medians['tool'] / medians['floor']
     print(f'tool/raw floor: {medians["tool"] / medians["raw floor"]:.2f} (reference)')
+    print(f'kinematics of decoded messages: per-message Pipeline {1e6 * pipeline / M:.1f} '
+          f'us/joint state, batch kernel body_velocities {1e6 * batch / M:.1f} us/joint state: '
+          f'batching could save at most {100 * (pipeline - batch) / medians["tool"]:.0f} % of '
+          'the tool\'s CPU (it would still track inputs per message)')
     print(f'target tool/floor <= {TARGET:g}: {"met" if ratio <= TARGET else "MISSED"}')
     if args.quick:
         print('--quick: 600 joint states, one run; the figures are not meaningful')
