@@ -80,7 +80,8 @@ def output_names(sources):
 
     A bag keeps its own name (:func:`bag_name`) unless another input has the
     same; those are named ``<parent>_<name>``, taking more of their path
-    (``<grandparent>_<parent>_<name>``, ...) until the names differ.  Paths are
+    (``<grandparent>_<parent>_<name>``, ...) until the names differ; files that
+    differ only in their suffix keep it (``run_mcap``, ``run_db3``).  Paths are
     made absolute without resolving links, so ``demo_output/latest/bag`` and the
     run it links to are two names.
 
@@ -97,9 +98,14 @@ def output_names(sources):
         if not clashing:
             return names
         for k in clashing:
-            if depth[k] == len(parts[k]):
+            if depth[k] < len(parts[k]):
+                depth[k] += 1
+            elif parts[k][-1] != sources[k].name.replace('.', '_'):
+                # Only the suffix differs (run.mcap, run.db3): it stays, as '_mcap'.
+                parts[k] = parts[k][:-1] + (sources[k].name.replace('.', '_'),)
+                depth[k] = 1
+            else:
                 raise ValueError(f'{sources[k]} is given twice')
-            depth[k] += 1
 
 
 def jobs_of(parser, args):

@@ -631,6 +631,7 @@ def test_output_names_are_distinct_and_say_where_from():
     assert names([Path('a/x/bag'), Path('b/x/bag')]) == ['a_x_bag', 'b_x_bag']
     assert names([Path('d/run1/bag'), Path('d/run2/bag'), Path('e/run1_bag')]) == \
         ['d_run1_bag', 'run2_bag', 'e_run1_bag']
+    assert names([Path('d/run.mcap'), Path('d/run.db3')]) == ['run_mcap', 'run_db3']
     # Relative paths take their parents from the working directory.
     assert names([Path('bag'), Path('sub/bag')]) == [f'{Path.cwd().name}_bag', 'sub_bag']
     with pytest.raises(ValueError, match='given twice'):
