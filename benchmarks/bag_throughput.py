@@ -210,7 +210,7 @@ def main(argv=None):
     print(f'kinematics of decoded messages: per-message Pipeline {1e6 * pipeline / M:.1f} '
           f'us/joint state, batch kernel body_velocities {1e6 * batch / M:.1f} us/joint state: '
           f'batching could save at most {100 * (pipeline - batch) / medians["tool"]:.0f} % of '
-          'the tool\'s CPU (it would still track inputs per message)')
+          "the tool's CPU (it would still track inputs per message)")
     print(f'target tool/floor <= {TARGET:g}: {"met" if ratio <= TARGET else "MISSED"}')
     if args.quick:
         print('--quick: 600 joint states, one run; the figures are not meaningful')
