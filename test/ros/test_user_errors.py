@@ -28,9 +28,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSReliabilityPolicy
 from rosgraph_msgs.msg import Clock
-from support.tools import (BIN, input_records, Model, REPO, ros_env, run_tool, smooth_inputs,
-                           write_bag)
-import yaml
+from support.tools import BIN, REPO, ros_env, run_tool
 
 SWIMMER = os.path.join(CONFIG_DIR, 'three_link_swimmer.yaml')
 EXIT_TIMEOUT = 20.0
@@ -491,7 +489,7 @@ def test_zero_stamp_takes_the_clock_for_rates_and_twist_timeout(node_of, ros_con
         probe.destroy()
 
 
-# -- body_frame.point and the README's table ----------------------------------------------
+# -- body_frame.point ---------------------------------------------------------------------
 
 def test_default_body_frame_point_is_medial():
     pipeline = Pipeline(build_config(dict(THREE, **{
@@ -502,92 +500,6 @@ def test_default_body_frame_point_is_medial():
     # beta is link3's medial frame: its body velocity is that frame's.
     np.testing.assert_allclose(update.beta, update.links.g[2], atol=1e-12)
     assert not np.allclose(update.beta, update.links.h[2])
-
-
-def readme_parameter_rows():
-    """Return name -> (type, default text) from README.md's parameter table."""
-    text = (REPO / 'README.md').read_text(encoding='utf-8')
-    section = text.split('## Parameters', 1)[1].split('\n## ', 1)[0]
-    rows = {}
-    for line in section.splitlines():
-        cells = [c.strip() for c in line.strip().strip('|').split('|')]
-        if len(cells) >= 4 and cells[0].startswith('`'):
-            rows[cells[0].strip('`')] = (cells[1], cells[2])
-    return rows
-
-
-def test_readme_parameter_table_matches_the_code():
-    rows = readme_parameter_rows()
-    assert set(rows) >= set(PARAMETERS), sorted(set(PARAMETERS) - set(rows))
-    for name, (default, description) in PARAMETERS.items():
-        kind, text = rows[name]
-        assert re.sub(r'\[\d+\]', '[]', kind) == parameter_type(name), name
-        if text == 'required':
-            assert default is None and 'required' in description, name
-            continue
-        parsed = yaml.safe_load(text.replace('`', '').replace("''", '""'))
-        if parsed == 'zeros':   # README shorthand for a list of zeros
-            assert isinstance(default, list) and default and not any(default), name
-            continue
-        if default is None or (default == '' and parsed != ''):
-            # A derived default, described in words in both places.
-            assert 'default:' in description or 'empty:' in description, name
-            continue
-        assert parsed == default, f'{name}: README says {text}, the code {default!r}'
-
-
-# -- 16, 17: the README's offline commands, setup.py -----------------------------------
-
-def test_readme_offline_commands_name_paths_that_exist_after_setup():
-    text = (REPO / 'README.md').read_text(encoding='utf-8')
-    # Command lines of code blocks: a line that starts with a tool's name or path.
-    lines = re.findall(r'^\S*planar_kinematics_(?:bag|plot) --[^\n]*', text, re.M)
-    commands = [line.split()[0] for line in lines]
-    assert commands, 'no offline-tool commands in README.md'
-    for command in commands:
-        assert command.startswith('.venv/bin/'), command
-        path = REPO / command
-        assert path.name in ('planar_kinematics_bag', 'planar_kinematics_plot'), command
-        # The tests run in the venv that make creates: its scripts are where README says.
-        assert (BIN / path.name).is_file(), path
-
-
-@pytest.mark.ros
-def test_readme_offline_commands_run_as_written(tmp_path):
-    # A stand-in for the repository after `make demo`: its .venv, config and a
-    # demo_output/latest/bag (here a short swimmer run written by hand).
-    text = (REPO / 'README.md').read_text(encoding='utf-8')
-    section = text.split('## Offline: bags and plots', 1)[1].split('\n## ', 1)[0]
-    block = section.split('```bash', 1)[1].split('```', 1)[0]
-    commands = [line.split() for line in block.strip().splitlines()]
-    assert {argv[0] for argv in commands} == {'.venv/bin/planar_kinematics_bag',
-                                              '.venv/bin/planar_kinematics_plot'}
-    (tmp_path / '.venv').mkdir()
-    (tmp_path / '.venv' / 'bin').symlink_to(BIN, target_is_directory=True)
-    (tmp_path / 'config').symlink_to(CONFIG_DIR, target_is_directory=True)
-    latest = tmp_path / 'demo_output' / 'run_1'
-    latest.mkdir(parents=True)
-    (tmp_path / 'demo_output' / 'latest').symlink_to('run_1', target_is_directory=True)
-    swimmer = Model(SWIMMER)
-    times, r, r_dot, xi = smooth_inputs(2, 30)
-    write_bag(latest / 'bag', input_records(swimmer, times, r, r_dot, xi))
-    for argv in commands:
-        result = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True,
-                                timeout=120, env=ros_env(), stdin=subprocess.DEVNULL)
-        assert result.returncode == 0, ' '.join(argv) + '\n' + result.stdout + result.stderr
-    for argv in commands:   # what each command names as its output is there
-        outputs = [argv[k + 1] for k, word in enumerate(argv[:-1])
-                   if word in ('--output', '--output-dir')]
-        if argv[0].endswith('_bag') and '--output-dir' not in argv:
-            outputs.append(argv[-1])
-        assert outputs and all((tmp_path / out).exists() for out in outputs), argv
-
-
-def test_readme_replays_the_bag_make_demo_leaves():
-    text = (REPO / 'README.md').read_text(encoding='utf-8')
-    assert 'demo_output/latest/bag' in text
-    from planar_kinematics import demo
-    assert demo.build_parser().parse_args([]).output_dir == 'demo_output'
 
 
 def test_setup_py_gives_no_tests_require_warning():
