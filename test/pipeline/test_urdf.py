@@ -207,8 +207,11 @@ def test_fixed_base_arm_root_and_fixed_mount_are_ground():
     assert d.joint_signs == (1.0, -1.0)
     assert d.link_lengths == pytest.approx([0.4, 0.3])
     assert d.link_masses == pytest.approx([2.0, 1.0])
-    # As a mobile chain the root 'world' would be link 1, and the fixed mount refused.
-    with pytest.raises(ValueError, match=r"^joint 'world_to_base' is fixed but movable"):
+    # As a mobile chain the root 'world' would be link 1, merged with base_link, and the
+    # mount's height puts the shoulder out of the chain's plane.
+    with pytest.raises(ValueError, match=r"^joint 'shoulder': origin z = 0.75 m: not on the x "
+                                         r"axis of link 'world' through fixed joint "
+                                         r"'world_to_base' \(the chain lies in one plane\)$"):
         chain_description(text)
 
 
@@ -388,8 +391,6 @@ REFUSALS = {
     'backwards': (snake(sensors=False).replace('origin xyz="0.3 0.0 0.0"',
                                                'origin xyz="-0.3 0 0"'),
                   r"^joint 'snake/joint_1': origin x = -0.3 m: must be positive"),
-    'fixed in the middle': (snake(types=['revolute', 'fixed', 'revolute', 'revolute']),
-                            r"^joint 'snake/joint_2' is fixed but movable joints follow it"),
     'partial masses': (snake(masses=[1.0, 1.0, None, 1.0, 1.0]),
                        r"^link 'snake/link_3' has no <inertial> mass"),
     'zero mass': (snake(masses=[1.0, 1.0, 0.0, 1.0, 1.0]),
