@@ -366,6 +366,12 @@ def _urdf_description(values, robot_description):
         raise ValueError(f'chain.end_link_length = {end}: must be >= 0 (0: from geometry)')
     try:
         description = urdf.chain_description(text, _string(values, 'chain.base'), end)
+        # A momentum model needs every chain link's inertial, leaves included: refuse
+        # here, naming the link, what it cannot use (urdf.momentum_inertials also
+        # returns the masses, izz and centres of mass for the model).
+        model = values.get('physics.model')
+        if model in urdf.MOMENTUM_MODELS and model in MODELS:
+            urdf.momentum_inertials(description, model)
     except ValueError as error:
         if str(error).startswith('robot_description'):
             raise

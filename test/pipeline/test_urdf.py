@@ -471,3 +471,90 @@ def test_tf_to_the_urdf_root_hangs_robot_state_publishers_tree_on_the_node_frame
     f_beta = np.asarray(update.poses.f)
     assert np.allclose(hung[:, :2], f_beta[:, :2], atol=1e-12)
     assert np.allclose(np.angle(np.exp(1j * (hung[:, 2] - f_beta[:, 2]))), 0.0, atol=1e-12)
+
+
+# -- refusal order: the decisive reason first -------------------------------------
+
+
+def casadi_snake(axes=None, x=0.0, base_mass=False):
+    """
+    Return a URDF written like urdf2casadi's examples/urdf/snake_robot.urdf.
+
+    16 cylinder links after a base_link, joint1..joint16 alternating about z and
+    y, every origin at x (0 there), unit masses with centres of mass at z = 1
+    (base_link's inertial commented out there).
+    """
+    axes = axes or ['0 0 1' if k % 2 == 0 else '0 1 0' for k in range(16)]
+    names = ['base_link'] + [f'link{i}' for i in range(1, 17)]
+    parts = ['<?xml version="1.0"?>', '<robot name="snake_robot">']
+    for i, name in enumerate(names):
+        inertial = '' if i == 0 and not base_mass else (
+            '<inertial><mass value="1"/><origin rpy="0 0 0" xyz="0 0 1"/>'
+            '<inertia ixx="1.0" ixy="0.0" ixz="0.0" iyy="1.0" iyz="0.0" izz="1.0"/></inertial>')
+        parts.append(f'<link name="{name}"><visual><geometry><cylinder length="0.104" '
+                     'radius="0.4285"/></geometry><origin rpy="0 0 0" xyz="0 0 0"/></visual>'
+                     f'{inertial}</link>')
+    for k in range(16):
+        parts.append(f'<joint name="joint{k + 1}" type="revolute"><parent link="{names[k]}"/>'
+                     f'<child link="{names[k + 1]}"/><origin rpy="0 0 0" xyz="{x} 0 0"/>'
+                     f'<axis xyz="{axes[k]}"/><limit effort="300" velocity="1.0" '
+                     'lower="-3.14" upper="3.14"/><dynamics damping="50" friction="1"/>'
+                     '</joint>')
+    parts.append('</robot>')
+    return '\n'.join(parts)
+
+
+def test_urdf2casadi_snake_is_refused_for_its_y_axes_not_its_zero_origins():
+    pattern = r"^joint 'joint2': revolute axis \(0.0, 1.0, 0.0\) is not planar: must be about"
+    with pytest.raises(ValueError, match=pattern):
+        chain_description(casadi_snake())
+    with pytest.raises(ValueError, match=r'^robot_description \(parameter\): ' + pattern[1:]):
+        build_config({'chain.description': 'urdf', 'robot_description': casadi_snake()})
+    # With its axes made planar the origins are what is left, then nothing.
+    with pytest.raises(ValueError, match=r"^joint 'joint1': origin x = 0.0 m: must be positive"):
+        chain_description(casadi_snake(axes=['0 0 1'] * 16))
+    with pytest.raises(ValueError, match=r"^link 'base_link' has no <inertial> mass while"):
+        chain_description(casadi_snake(axes=['0 0 1'] * 16, x=0.2), end_link_length=0.2)
+    d = chain_description(casadi_snake(axes=['0 0 1'] * 16, x=0.2, base_mass=True),
+                          end_link_length=0.2)
+    assert d.link_names == ('base_link',) + tuple(f'link{i}' for i in range(1, 17))
+    assert d.link_lengths == pytest.approx([0.2] * 17)
+
+
+def _one_joint(text, name, old, new):
+    """Return text with old replaced by new inside one _joint()-made joint."""
+    start = text.index(f'<joint name="{name}"')
+    end = text.index('</joint>', start)
+    assert old in text[start:end]
+    return text[:start] + text[start:end].replace(old, new) + text[end:]
+
+
+def _order_case(joint_3, old, new):
+    """Return (joint_1's origin off its axis alone, that and a decisive change to joint_3)."""
+    secondary = _one_joint(snake(sensors=False), 'snake/joint_1', '0.3 0.0 0.0', '0.3 0.05 0.0')
+    return secondary, _one_joint(secondary, joint_3, old, new)
+
+
+# A misplaced origin early in the chain, and a decisive reason later on.
+ORDER = {
+    'type': (_order_case('snake/joint_3', 'type="revolute"', 'type="floating"'),
+             r"^joint 'snake/joint_3': type 'floating' is not planar serial"),
+    'axis': (_order_case('snake/joint_4', '<axis xyz="0 0 1"/>', '<axis xyz="0 1 0"/>'),
+             r"^joint 'snake/joint_4': revolute axis \(0.0, 1.0, 0.0\) is not planar"),
+    'tilt': (_order_case('snake/joint_3', 'rpy="0 0 0"', 'rpy="0.3 0 0"'),
+             r"^joint 'snake/joint_3': origin rpy = \[0.3, 0.0, 0.0\] tilts the z axis out "
+             'of the plane$'),
+    'z offset': (_order_case('snake/joint_3', '0.25 0.0 0.0', '0.25 0.0 0.02'),
+                 r"^joint 'snake/joint_3': origin z = 0.02 m: not on the x axis of link "
+                 "'snake/link_3' \\(the chain lies in one plane\\)$"),
+}
+
+
+@pytest.mark.parametrize('case', sorted(ORDER))
+def test_refusals_check_joint_kinds_and_axes_then_the_plane_then_the_offsets(case):
+    (secondary, both), pattern = ORDER[case]
+    with pytest.raises(ValueError, match=pattern):
+        chain_description(both)
+    # The secondary reason is real: alone, it is named.
+    with pytest.raises(ValueError, match=r"^joint 'snake/joint_1': origin y = 0.05 m: not on"):
+        chain_description(secondary)
