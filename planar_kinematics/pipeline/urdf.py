@@ -400,18 +400,18 @@ class _Body:
         joints = ', '.join(repr(name) for name in self.fixed)
         return f' through fixed joint{"s" if len(self.fixed) > 1 else ""} {joints}'
 
-    def add_leaves(self, links, children, spine_joints):
-        """Add the links fixed to the body off the spine, with their poses."""
-        stack = [(name, self.poses[name]) for name in self.spine]
-        while stack:
-            name, pose = stack.pop()
+    def add_leaves(self, children, spine_joints):
+        """Add the links fixed to the body off the spine, with their poses, in URDF order."""
+        def below(name):
             for joint in children.get(name, ()):
-                if joint.name in spine_joints:
-                    continue
-                child_pose = _compose(pose, _pose(joint, f'joint {joint.name!r}'))
-                self.poses[joint.child] = child_pose
-                self.leaves.append(joint.child)
-                stack.append((joint.child, child_pose))
+                if joint.name not in spine_joints:
+                    self.poses[joint.child] = _compose(
+                        self.poses[name], _pose(joint, f'joint {joint.name!r}'))
+                    self.leaves.append(joint.child)
+                    below(joint.child)
+
+        for name in self.spine:
+            below(name)
 
 
 def _bodies(spine, root, base):
@@ -552,7 +552,7 @@ def chain_description(text, base=MOBILE, end_link_length=0.0):
     spine_names = {joint.name for joint in spine}
     inertials = []
     for body in bodies:
-        body.add_leaves(links, children, spine_names)
+        body.add_leaves(children, spine_names)
         records = [_inertial(links[name], body.poses[name], leaf=name in body.leaves)
                    for name in body.spine + body.leaves]
         inertials.append(tuple(r for r in records if r is not None))

@@ -19,7 +19,7 @@ from planar_kinematics.core.body_frame import BodyFrame
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
-from planar_kinematics.pipeline.urdf import chain_description
+from planar_kinematics.pipeline.urdf import chain_description, momentum_inertials
 from planar_kinematics.ros import messages
 import pytest
 
@@ -558,3 +558,265 @@ def test_refusals_check_joint_kinds_and_axes_then_the_plane_then_the_offsets(cas
     # The secondary reason is real: alone, it is named.
     with pytest.raises(ValueError, match=r"^joint 'snake/joint_1': origin y = 0.05 m: not on"):
         chain_description(secondary)
+
+
+# -- fixed joints merged into chain links, inertials --------------------------------
+
+
+def _inertial_xml(mass, xyz, rpy, tensor):
+    ixx, ixy, ixz, iyy, iyz, izz = tensor
+    return (f'<inertial><origin xyz="{xyz[0]} {xyz[1]} {xyz[2]}" '
+            f'rpy="{rpy[0]} {rpy[1]} {rpy[2]}"/><mass value="{mass}"/>'
+            f'<inertia ixx="{ixx}" ixy="{ixy}" ixz="{ixz}" iyy="{iyy}" iyz="{iyz}" '
+            f'izz="{izz}"/></inertial>')
+
+
+def _body(name, inertial='', box=None):
+    shape = '' if box is None else (
+        f'<collision><origin xyz="{box / 2} 0 0" rpy="0 0 0"/><geometry><box size="{box} 0.08 '
+        '0.06"/></geometry></collision>')
+    return f'<link name="{name}">{shape}{inertial}</link>'
+
+
+def _fixed(name, parent, child, xyz, rpy=(0.0, 0.0, 0.0)):
+    return (f'<joint name="{name}" type="fixed"><parent link="{parent}"/><child link="{child}"/>'
+            f'<origin xyz="{xyz[0]} {xyz[1]} {xyz[2]}" rpy="{rpy[0]} {rpy[1]} {rpy[2]}"/></joint>')
+
+
+# Chain link 2's camera mount: (x, y, yaw) of camera_module in module_2.
+MOUNT = (0.1, 0.02, 0.3)
+MOUNT_LENGTH = 0.18   # chain link 2: module_2's frame to joint_2
+
+
+def _after_mount(length, mount=MOUNT):
+    """Return joint_2's (x, y, yaw) in camera_module that puts it at (length, 0, 0) of module_2."""
+    x, y, yaw = mount
+    c, s = math.cos(yaw), math.sin(yaw)
+    # mount^-1 (length, 0, 0): rotate the remaining offset back by -yaw.
+    dx, dy = length - x, -y
+    return c * dx + s * dy, -s * dx + c * dy, -yaw
+
+
+def kdl_snake(leaves=True, joint_2=None, mount=MOUNT, extra=''):
+    """
+    Return a snake as KDL-based and HEBI descriptions write it.
+
+    A dummy root fixed to the real tail (kdl_dummy_root_to_tail), a camera module
+    fixed between module_2 and joint_2, and leaves: a battery on the tail, an IMU
+    on module_2, a camera optical frame (rolled and yawed, as REP 103 has it) on
+    the camera module, each with an inertial.  Inertial origins are rotated about
+    z, flipped by a roll of pi, or tilted with a tensor that stays planar.
+    """
+    joint_2 = _after_mount(MOUNT_LENGTH, mount) if joint_2 is None else joint_2
+    parts = ['<robot name="kdl_snake">',
+             _body('kdl_dummy_root'),
+             _body('tail', _inertial_xml(1.1, (0.12, 0.01, 0.005), (0.0, 0.0, 0.4),
+                                         (0.002, 0.0003, 0.0, 0.01, 0.0, 0.011)), box=0.3),
+             _body('module_2', _inertial_xml(0.9, (0.07, -0.01, 0.0), (math.pi, 0.0, 0.0),
+                                             (0.001, 0.0002, 0.0, 0.004, 0.0, 0.0045)), 0.1),
+             _body('camera_module', _inertial_xml(0.25, (0.02, -0.01, 0.03), (0.0, 0.0, 0.2),
+                                                  (0.0002, 0.0, 0.0, 0.0003, 0.0, 0.0004))),
+             _body('module_3', _inertial_xml(0.8, (0.11, 0.0, 0.0), (0.0, 0.0, 0.0),
+                                             (0.001, 0.0, 0.0, 0.003, 0.0, 0.0031)), 0.22),
+             _body('head', _inertial_xml(0.6, (0.09, 0.005, 0.0), (0.0, 0.0, -0.7),
+                                         (0.0008, -0.0001, 0.0, 0.002, 0.0, 0.0024)), 0.2),
+             _fixed('kdl_dummy_root_to_tail', 'kdl_dummy_root', 'tail', (0.05, 0.0, 0.0)),
+             _joint('joint_1', 'tail', 'module_2', 0.3),
+             _fixed('cam_mount', 'module_2', 'camera_module', (mount[0], mount[1], 0.0),
+                    (0.0, 0.0, mount[2])),
+             _joint('joint_2', 'camera_module', 'module_3', joint_2[0], 'continuous', '0 0 -1',
+                    y=joint_2[1], rpy=f'0 0 {joint_2[2]}'),
+             _joint('joint_3', 'module_3', 'head', 0.22)]
+    if leaves:
+        parts += [
+            _body('battery', _inertial_xml(0.3, (0.0, 0.0, -0.01), (0.0, 0.0, 0.0),
+                                           (0.0001, 0.0, 0.0, 0.0002, 0.0, 0.00025))),
+            _fixed('battery_mount', 'tail', 'battery', (0.15, -0.02, 0.02), (0.0, 0.0, 1.2)),
+            _body('imu_link', _inertial_xml(0.03, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0),
+                                            (1e-6, 0.0, 0.0, 1e-6, 0.0, 2e-6))),
+            _fixed('imu_joint', 'module_2', 'imu_link', (0.05, 0.01, 0.02)),
+            # The optical frame: z forward, x right, y down; its tensor diag(p, q, r) is
+            # planar in module_2's axes, with izz the optical iyy = q.
+            _body('camera_optical_frame', _inertial_xml(0.02, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0),
+                                                        (3e-6, 0.0, 0.0, 5e-6, 0.0, 7e-6))),
+            _fixed('camera_optical_joint', 'camera_module', 'camera_optical_frame',
+                   (0.01, 0.0, 0.0), (-math.pi / 2, 0.0, -math.pi / 2))]
+    parts += [extra, '</robot>']
+    return '\n'.join(parts)
+
+
+KDL_NAMES = ('kdl_dummy_root', 'module_2', 'module_3', 'head')
+
+
+def test_fixed_joints_merge_into_chain_links_named_after_their_first_link():
+    d = chain_description(kdl_snake())
+    assert d.link_names == KDL_NAMES
+    assert d.merged_links == (('kdl_dummy_root', 'tail', 'battery'),
+                              ('module_2', 'camera_module', 'imu_link', 'camera_optical_frame'),
+                              ('module_3',), ('head',))
+    assert d.joint_names == ('joint_1', 'joint_2', 'joint_3')
+    assert d.joint_signs == (1.0, -1.0, 1.0)
+    # The dummy's offset and the tail's joint add up; the mount's offset, turned and back.
+    assert d.link_lengths == pytest.approx([0.35, MOUNT_LENGTH, 0.22, 0.2], abs=1e-12)
+    # Spine links sum, leaves are left out (no momentum model): the dummy has no mass.
+    assert d.link_masses == pytest.approx([1.1, 0.9 + 0.25, 0.8, 0.6], abs=1e-15)
+
+
+def _pinocchio_model(text):
+    """Return pinocchio's model of a mobile URDF: a planar root joint (x, y, cos, sin)."""
+    pin = pytest.importorskip('pinocchio')
+    return pin, pin.buildModelFromXML(text, pin.JointModelPlanar())
+
+
+def _pinocchio_q(pin, model, values):
+    """Return pinocchio's q for URDF joint values by name (continuous: cos, sin)."""
+    q = pin.neutral(model)
+    for k in range(2, model.njoints):
+        iq, value = model.idx_qs[k], values[model.names[k]]
+        if model.nqs[k] == 2:
+            q[iq:iq + 2] = math.cos(value), math.sin(value)
+        else:
+            q[iq] = value
+    return q
+
+
+def _pose_of(M):
+    return np.array([M.translation[0], M.translation[1],
+                     math.atan2(M.rotation[1, 0], M.rotation[0, 0])])
+
+
+def _same_poses(a, b):
+    a, b = np.asarray(a), np.asarray(b)
+    assert np.allclose(a[..., :2], b[..., :2], atol=1e-12)
+    assert np.allclose(np.angle(np.exp(1j * (a[..., 2] - b[..., 2]))), 0.0, atol=1e-12)
+
+
+@pytest.mark.parametrize('seed', range(3))
+def test_merged_chain_frames_are_robot_state_publishers(seed):
+    """Chain link frames equal pinocchio's link frames; merged links hang off them by hand."""
+    text = kdl_snake()
+    config = build_config({'chain.description': 'urdf', 'robot_description': text})
+    chain = config.chain
+    q = np.random.default_rng(seed).uniform(-2.0, 2.0, 3)
+    pin, model = _pinocchio_model(text)
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, _pinocchio_q(pin, model, dict(zip(
+        chain.joint_names, q))))
+    f = chain.forward_kinematics(np.array(config.joint_signs) * q).f
+    relative = se2.compose(se2.inverse(f[0]), f)   # pinocchio's root is f_1, at the origin
+    _same_poses(relative, [_pose_of(data.oMf[model.getFrameId(name)]) for name in KDL_NAMES])
+    # robot_state_publisher composes each fixed joint's origin onto its parent's frame.
+    x, y, yaw = MOUNT
+    c, s = math.cos(relative[1, 2]), math.sin(relative[1, 2])
+    camera = [relative[1, 0] + c * x - s * y, relative[1, 1] + s * x + c * y,
+              relative[1, 2] + yaw]
+    _same_poses(camera, _pose_of(data.oMf[model.getFrameId('camera_module')]))
+    tail = [relative[0, 0] + 0.05, relative[0, 1], relative[0, 2]]
+    _same_poses(tail, _pose_of(data.oMf[model.getFrameId('tail')]))
+
+
+def _pinocchio_inertias(text, names):
+    """Return pinocchio's (mass, centre of mass x y, izz about it) of each chain link's body."""
+    pin, model = _pinocchio_model(text)
+    # Link 1's body is the root joint's; link i's the body of the joint that moves it.
+    joints = [1] + [model.getJointId(name) for name in names]
+    bodies = [model.inertias[k] for k in joints]
+    return (np.array([b.mass for b in bodies]), np.array([b.lever[:2] for b in bodies]),
+            np.array([b.inertia[2, 2] for b in bodies]))
+
+
+def test_merged_inertials_are_pinocchios_spine_without_leaves_momentum_with():
+    d = chain_description(kdl_snake())
+    # pinocchio merges every link fixed to a body, so leaves-free URDF -> spine sums.
+    masses, coms, izz = _pinocchio_inertias(kdl_snake(leaves=False), d.joint_names)
+    assert np.allclose(d.link_masses, masses, rtol=1e-14, atol=0)
+    assert np.allclose(d.link_coms, coms, rtol=0, atol=1e-15)
+    assert np.allclose(d.link_inertias, izz, rtol=1e-12, atol=0)
+    assert np.allclose(d.com_offsets, coms - np.stack([np.array(d.link_lengths) / 2,
+                                                       np.zeros(4)], -1), atol=1e-15)
+    momentum = momentum_inertials(d, 'floating')
+    masses, coms, izz = _pinocchio_inertias(kdl_snake(), d.joint_names)
+    assert np.allclose(momentum.link_masses, masses, rtol=1e-14, atol=0)
+    assert np.allclose(momentum.link_coms, coms, rtol=0, atol=1e-15)
+    assert np.allclose(momentum.link_inertias, izz, rtol=1e-12, atol=0)
+    assert momentum.link_masses[0] == pytest.approx(1.1 + 0.3, abs=1e-15)   # the battery
+    # The optical frame's tensor diag(p, q, r) turned onto module_2's axes: izz = q.
+    optical = [r for r in d.inertials[1] if r.link == 'camera_optical_frame'][0]
+    assert optical.leaf and optical.tensor[2][2] == pytest.approx(5e-6, abs=1e-20)
+    assert np.allclose(np.array(optical.tensor)[[0, 1], [2, 2]], 0.0, atol=1e-20)
+
+
+@pytest.mark.parametrize('seed', range(3))
+def test_momentum_inertials_give_pinocchios_centre_of_mass_and_locked_inertia(seed):
+    """
+    Check the chain's centre of mass and locked inertia against pinocchio's.
+
+    pinocchio's centerOfMass and the planar root's block of its CRBA (velocity
+    (v_x, v_y, omega) of the root frame f_1) come from its own parser and its
+    composite rigid-body recursion; ours from the extracted masses, centres of
+    mass and izz placed at the chain's frames f_i: M_1 = sum X_i^T M_i X_i with
+    X_i the map from f_1's body twist to f_i's, M_i the planar inertia in f_i.
+    """
+    text = kdl_snake()
+    config = build_config({'chain.description': 'urdf', 'robot_description': text})
+    momentum = momentum_inertials(chain_description(text), 'floating')
+    q = np.random.default_rng(10 + seed).uniform(-2.0, 2.0, 3)
+    pin, model = _pinocchio_model(text)
+    data = model.createData()
+    q_pin = _pinocchio_q(pin, model, dict(zip(config.chain.joint_names, q)))
+    f = config.chain.forward_kinematics(np.array(config.joint_signs) * q).f
+    f = se2.compose(se2.inverse(f[0]), f)   # in f_1, pinocchio's root frame at q_root = 0
+    m = np.array(momentum.link_masses)
+    c, s = np.cos(f[:, 2]), np.sin(f[:, 2])
+    cx, cy = np.array(momentum.link_coms).T
+    com_world = np.stack([f[:, 0] + c * cx - s * cy, f[:, 1] + s * cx + c * cy], -1)
+    expected_com = pin.centerOfMass(model, data, q_pin)[:2]
+    assert np.allclose(m @ com_world / m.sum(), expected_com, atol=1e-14)
+    crba = pin.crba(model, data, q_pin)
+    crba = np.triu(crba) + np.triu(crba, 1).T   # pinocchio fills the upper triangle
+    locked = np.zeros((3, 3))
+    for i in range(4):
+        x, y, theta = f[i]
+        # f_i's body twist from f_1's: Ad_{f_i}^-1, Ad_g = [[R, (y, -x)], [0, 1]].
+        Ad = np.array([[math.cos(theta), -math.sin(theta), y],
+                       [math.sin(theta), math.cos(theta), -x], [0.0, 0.0, 1.0]])
+        X = np.linalg.inv(Ad)
+        mi, (ax, ay), izz = m[i], momentum.link_coms[i], momentum.link_inertias[i]
+        M_i = np.array([[mi, 0.0, -mi * ay], [0.0, mi, mi * ax],
+                        [-mi * ay, mi * ax, izz + mi * (ax * ax + ay * ay)]])
+        locked += X.T @ M_i @ X
+    assert np.allclose(locked, crba[:3, :3], rtol=0, atol=1e-14)
+
+
+def test_off_axis_or_turned_mounts_that_cancel_are_exact_and_those_that_do_not_are_refused():
+    # Not cancelled: joint_2 on camera_module's own x axis, unrotated.
+    with pytest.raises(ValueError, match=r"^joint 'joint_2': origin y = 0.02 m: not on the x "
+                                         r"axis of link 'module_2' through fixed joint "
+                                         r"'cam_mount' \(a planar serial chain"):
+        chain_description(kdl_snake(mount=(0.1, 0.02, 0.0), joint_2=(0.08, 0.0, 0.0)))
+    with pytest.raises(ValueError, match=r"^joint 'joint_2': its frame in link 'module_2' "
+                                         r"through fixed joint 'cam_mount' is turned by 0.3 "
+                                         r"rad: link 'module_3' must be straight at zero"):
+        # On module_2's x axis, but the mount's yaw not taken back.
+        x, y, _ = _after_mount(MOUNT_LENGTH, (0.1, 0.0, 0.3))
+        chain_description(kdl_snake(mount=(0.1, 0.0, 0.3), joint_2=(x, y, 0.0)))
+    with pytest.raises(ValueError, match=r"^joint 'joint_2': origin x = -0.1 m: must be "
+                                         r"positive, the length of link 'module_2' through "
+                                         r"fixed joint 'cam_mount'"):
+        chain_description(kdl_snake(mount=(0.1, 0.0, 0.0), joint_2=(-0.2, 0.0, 0.0)))
+    # Without the yaw, the mount's offsets along x simply add.
+    d = chain_description(kdl_snake(mount=(0.1, 0.0, 0.0), joint_2=(0.07, 0.0, 0.0)))
+    assert d.link_lengths[1] == pytest.approx(0.17, abs=1e-15)
+
+
+def test_tilted_fixed_mount_is_refused_after_every_axis():
+    tilted = kdl_snake().replace('<origin xyz="0.1 0.02 0.0" rpy="0.0 0.0 0.3"/>',
+                                 '<origin xyz="0.1 0.02 0.0" rpy="0.2 0.0 0.3"/>')
+    with pytest.raises(ValueError, match=r"^joint 'joint_2': its frame in link 'module_2' "
+                                         r"through fixed joint 'cam_mount' tilts the z axis out"
+                                         " of the plane$"):
+        chain_description(tilted)
+    # A y axis further on is the decisive reason.
+    y_axis = _one_joint(tilted, 'joint_3', '<axis xyz="0 0 1"/>', '<axis xyz="0 1 0"/>')
+    with pytest.raises(ValueError, match=r"^joint 'joint_3': revolute axis \(0.0, 1.0, 0.0\)"):
+        chain_description(y_axis)
