@@ -365,13 +365,12 @@ def _urdf_description(values, robot_description):
     if end < 0.0:
         raise ValueError(f'chain.end_link_length = {end}: must be >= 0 (0: from geometry)')
     try:
-        description = urdf.chain_description(text, _string(values, 'chain.base'), end)
-        # A momentum model needs every chain link's inertial, leaves included: refuse
-        # here, naming the link, what it cannot use (urdf.momentum_inertials also
-        # returns the masses, izz and centres of mass for the model).
+        # A momentum model needs every chain link's inertial, leaves included (their
+        # masses then count in link_masses; link_inertias, com_offsets for the model).
         model = values.get('physics.model')
-        if model in urdf.MOMENTUM_MODELS and model in MODELS:
-            urdf.momentum_inertials(description, model)
+        momentum = model if model in urdf.MOMENTUM_MODELS and model in MODELS else None
+        description = urdf.chain_description(text, _string(values, 'chain.base'), end,
+                                             momentum)
     except ValueError as error:
         if str(error).startswith('robot_description'):
             raise

@@ -483,6 +483,15 @@ def _last_length(body, links):
     return max(_extent(links[name], body.poses[name], body.first) for name in others)
 
 
+@dataclass(frozen=True)
+class _Named:
+    """What :func:`momentum_inertials` reads of a :class:`UrdfChain`."""
+
+    link_names: tuple
+    link_lengths: tuple
+    inertials: tuple
+
+
 def _spine_inertials(bodies, inertials):
     """Return (masses, centres of mass, izz) of the chain links' spine links, or Nones."""
     spine = [[r for r in records if not r.leaf] for records in inertials]
@@ -508,7 +517,7 @@ def _spine_inertials(bodies, inertials):
     return tuple(masses), tuple(coms), tuple(inertias)
 
 
-def chain_description(text, base=MOBILE, end_link_length=0.0):
+def chain_description(text, base=MOBILE, end_link_length=0.0, momentum=None):
     """
     Extract the planar serial chain of a URDF, merging links joined by fixed joints.
 
@@ -516,6 +525,10 @@ def chain_description(text, base=MOBILE, end_link_length=0.0):
     :param base: ``'mobile'`` (the root is link 1) or ``'fixed'`` (the root is
         the ground, the first movable joint is joint 1)
     :param end_link_length: the last link's length in metres; 0: from its geometry
+    :param momentum: None, or the momentum model (``physics.model``) the chain is
+        for: then leaves count in ``link_masses``, ``link_coms`` and
+        ``link_inertias``, and :func:`momentum_inertials` refuses what the model
+        cannot use
     :return: :class:`UrdfChain`
     :raises ValueError: one line naming the joint or link that is not planar or
         not serial, or why the text is not a URDF; the decisive reason first
@@ -556,7 +569,13 @@ def chain_description(text, base=MOBILE, end_link_length=0.0):
         records = [_inertial(links[name], body.poses[name], leaf=name in body.leaves)
                    for name in body.spine + body.leaves]
         inertials.append(tuple(r for r in records if r is not None))
-    masses, coms, inertias = _spine_inertials(bodies, inertials)
+    inertials = tuple(inertials)
+    if momentum is None:
+        masses, coms, inertias = _spine_inertials(bodies, inertials)
+    else:
+        rigid = momentum_inertials(_Named(tuple(b.first for b in bodies), lengths, inertials),
+                                   momentum)
+        masses, coms, inertias = rigid.link_masses, rigid.link_coms, rigid.link_inertias
     return UrdfChain(robot_name=robot.name, link_names=tuple(b.first for b in bodies),
                      link_lengths=tuple(lengths), link_masses=masses,
                      joint_names=tuple(j.name for j in movable),
@@ -564,7 +583,7 @@ def chain_description(text, base=MOBILE, end_link_length=0.0):
                      joint_signs=tuple(sign for _, sign in kinds),
                      link_coms=coms, link_inertias=inertias,
                      merged_links=tuple(tuple(b.spine + b.leaves) for b in bodies),
-                     inertials=tuple(inertials))
+                     inertials=inertials)
 
 
 @dataclass(frozen=True)

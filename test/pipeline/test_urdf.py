@@ -820,3 +820,88 @@ def test_tilted_fixed_mount_is_refused_after_every_axis():
     y_axis = _one_joint(tilted, 'joint_3', '<axis xyz="0 0 1"/>', '<axis xyz="0 1 0"/>')
     with pytest.raises(ValueError, match=r"^joint 'joint_3': revolute axis \(0.0, 1.0, 0.0\)"):
         chain_description(y_axis)
+
+
+# -- what a momentum model refuses ----------------------------------------------------
+
+
+def _without_inertial(text, link):
+    start = text.index(f'<link name="{link}">')
+    end = text.index('</link>', start)
+    cut = text[start:end]
+    return text[:start] + cut[:cut.index('<inertial>')] + text[end:]
+
+
+def _tilted_tensor(text):
+    # module_3's inertial pitched by 0.4: its anisotropic tensor's axes leave the plane.
+    return text.replace('<inertial><origin xyz="0.11 0.0 0.0" rpy="0.0 0.0 0.0"/>',
+                        '<inertial><origin xyz="0.11 0.0 0.0" rpy="0.0 0.4 0.0"/>')
+
+
+MOMENTUM_REFUSALS = {
+    'no inertial': (kdl_snake(leaves=False).replace(
+        _inertial_xml(0.6, (0.09, 0.005, 0.0), (0.0, 0.0, -0.7),
+                      (0.0008, -0.0001, 0.0, 0.002, 0.0, 0.0024)), ''),
+        r"^link 'head' has no <inertial> \(nor any link fixed to it\): physics.model floating "
+        "needs every chain link's mass and inertia$"),
+    'tilted tensor': (_tilted_tensor(kdl_snake()),
+                      r"^link 'module_3': <inertial> principal axes are turned out of the plane "
+                      r"\(ixz = 0.000753224, iyz = 0.0 kg m\^2 in the axes of link 'module_3'\):"
+                      " physics.model floating needs z to be a principal axis$"),
+    'tilted leaf': (kdl_snake().replace(
+        '<origin xyz="0.15 -0.02 0.02" rpy="0.0 0.0 1.2"/>',
+        '<origin xyz="0.15 -0.02 0.02" rpy="1.2 0.0 0.0"/>'),
+        r"^link 'battery': <inertial> principal axes are turned out of the plane \(.*in the "
+        r"axes of link 'kdl_dummy_root'\)"),
+    'point mass': (kdl_snake(leaves=False).replace(
+        'ixx="0.001" ixy="0.0" ixz="0.0" iyy="0.003" iyz="0.0" izz="0.0031"',
+        'ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"'),
+        r"^link 'module_3': inertial izz about its centre of mass = 0.0 kg m\^2: "
+        "physics.model floating needs it positive$"),
+}
+
+
+@pytest.mark.parametrize('case', sorted(MOMENTUM_REFUSALS))
+def test_momentum_models_refuse_what_they_cannot_use_in_one_line(case):
+    text, pattern = MOMENTUM_REFUSALS[case]
+    with pytest.raises(ValueError, match=pattern) as error:
+        chain_description(text, momentum='floating')
+    assert '\n' not in str(error.value)
+
+
+def test_the_pitched_tensor_is_refused_by_its_product_not_by_its_rpy():
+    # Refused above: the products are those of R I R^T for R = Ry(0.4), by hand.
+    R = _hand_rotation(0.0, 0.4, 0.0)
+    expected = R @ np.diag([0.001, 0.003, 0.0031]) @ R.T
+    record = [r for r in chain_description(_tilted_tensor(kdl_snake())).inertials[2]][0]
+    assert np.allclose(record.tensor, expected, rtol=0, atol=1e-18)
+    # A tensor symmetric about the pitch axis (ixx = izz) has no product: accepted.
+    text = _tilted_tensor(kdl_snake()).replace(
+        'ixx="0.001" ixy="0.0" ixz="0.0" iyy="0.003" iyz="0.0" izz="0.0031"',
+        'ixx="0.0031" ixy="0.0" ixz="0.0" iyy="0.003" iyz="0.0" izz="0.0031"')
+    izz = momentum_inertials(chain_description(text), 'floating').link_inertias[2]
+    assert izz == pytest.approx(0.0031, rel=1e-12)
+    # A leaf-only inertial is enough under a momentum model, not for the spine masses.
+    only_leaf = kdl_snake(extra=_body('head_lamp', _inertial_xml(
+        0.1, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (1e-5, 0.0, 0.0, 1e-5, 0.0, 1e-5)))
+        + _fixed('lamp_mount', 'head', 'head_lamp', (0.2, 0.0, 0.0)))
+    only_leaf = _without_inertial(only_leaf, 'head')
+    with pytest.raises(ValueError, match=r"^link 'head' has no <inertial> mass while other"):
+        chain_description(only_leaf)
+    rigid = chain_description(only_leaf, momentum='perfect_fluid')
+    assert rigid.link_masses[3] == 0.1 and rigid.link_coms[3] == pytest.approx((0.2, 0.0))
+    # Under a momentum model link_masses are the rigid bodies', leaves included.
+    assert rigid.link_masses == momentum_inertials(rigid, 'perfect_fluid').link_masses
+    assert rigid.link_masses[0] == pytest.approx(1.1 + 0.3, abs=1e-15)
+
+
+def test_a_momentum_model_checks_the_urdf_inertials_through_the_parameters(monkeypatch):
+    from planar_kinematics.pipeline import parameters
+    values = {'chain.description': 'urdf', 'physics.model': 'floating'}
+    # Today's parameters know only viscous: nothing is checked for an unknown model.
+    with pytest.raises(ValueError, match=r'^physics.model'):
+        build_config({**values, 'robot_description': _tilted_tensor(kdl_snake())})
+    monkeypatch.setattr(parameters, 'MODELS', parameters.MODELS + ('floating',))
+    with pytest.raises(ValueError, match=r"^robot_description \(parameter\): link 'module_3': "
+                                         '<inertial> principal axes are turned out'):
+        parameters.build_config({**values, 'robot_description': _tilted_tensor(kdl_snake())})
