@@ -441,27 +441,31 @@ def test_body_frame_of_urdf_chain_is_usable():
     assert np.allclose(config.body_frame.weights, np.array(MASSES) / sum(MASSES))
 
 
-def test_tf_to_the_urdf_root_hangs_robot_state_publishers_tree_on_the_node_frames():
+@pytest.mark.parametrize('text, root', [
+    (snake(axes=['0 0 1', '0 0 -1', '0 0 1', '0 0 -1']), 'snake/link_1'),
+    ('kdl', 'kdl_dummy_root')])
+def test_tf_to_the_urdf_root_hangs_robot_state_publishers_tree_on_the_node_frames(text, root):
     """
     Check that the URDF tree hung under beta at its root lands on the node's frames.
 
     tf.links = the URDF root: beta -> root on /tf, then the URDF's own root -> link_k
     (pinocchio, as robot_state_publisher would compute them) give the node's f_k.
+    With merged links (kdl) the chain links' frames are those of their first links.
     """
-    text = snake(axes=['0 0 1', '0 0 -1', '0 0 1', '0 0 -1'])
+    text = kdl_snake() if text == 'kdl' else text
     config = build_config({'chain.description': 'urdf', 'robot_description': text,
-                           'tf.enabled': True, 'tf.links': 'snake/link_1',
+                           'tf.enabled': True, 'tf.links': root,
                            'publish.frames': ['proximal']})
-    assert config.tf_links_frames() == [('proximal', 0, 'snake/link_1')]
+    assert config.tf_links_frames() == [('proximal', 0, root)]
     names = list(config.chain.joint_names)
-    q = np.array([0.4, -0.3, 0.9, 0.2])
+    q = np.array([0.4, -0.3, 0.9, 0.2])[:len(names)]
     pipeline = Pipeline(config)
     pipeline.body_twist(1.0, [0.0, 0.0, 0.0])
-    update = pipeline.joint_state(1.0, names, q.tolist(), [0.0] * 4)
+    update = pipeline.joint_state(1.0, names, q.tolist(), [0.0] * len(names))
     assert update.outcome == PUBLISHED
     message = messages.fill_tf(messages.tf_output(config), Time(sec=1), None, update.poses)
     (transform,) = message.transforms
-    assert (transform.header.frame_id, transform.child_frame_id) == ('body', 'snake/link_1')
+    assert (transform.header.frame_id, transform.child_frame_id) == ('body', root)
     t = transform.transform
     beta_root = [t.translation.x, t.translation.y,
                  2.0 * math.atan2(t.rotation.z, t.rotation.w)]
