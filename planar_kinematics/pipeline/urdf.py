@@ -303,7 +303,7 @@ def _check_inertial(record):
         raise ValueError(f'link {record.link!r}: inertial inertia: must be finite')
     if record.tensor[2][2] < -TOLERANCE * max(abs(v) for row in record.tensor for v in row):
         raise ValueError(f'link {record.link!r}: inertial izz = {record.tensor[2][2]} kg m^2 '
-                         '(in its chain link\'s axes): must be >= 0')
+                         "(in its chain link's axes): must be >= 0")
 
 
 def _sum(records):
@@ -623,7 +623,7 @@ def momentum_inertials(description, model):
     for name, records in zip(description.link_names, description.inertials):
         if not records or sum(r.mass for r in records) <= 0.0:
             raise ValueError(f'link {name!r} has no <inertial> (nor any link fixed to it): '
-                             f'physics.model {model} needs every chain link\'s mass and '
+                             f"physics.model {model} needs every chain link's mass and "
                              'inertia')
         for record in records:
             _check_inertial(record)

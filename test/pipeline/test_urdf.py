@@ -818,7 +818,7 @@ def test_tilted_fixed_mount_is_refused_after_every_axis():
                                  '<origin xyz="0.1 0.02 0.0" rpy="0.2 0.0 0.3"/>')
     with pytest.raises(ValueError, match=r"^joint 'joint_2': its frame in link 'module_2' "
                                          r"through fixed joint 'cam_mount' tilts the z axis out"
-                                         " of the plane$"):
+                                         ' of the plane$'):
         chain_description(tilted)
     # A y axis further on is the decisive reason.
     y_axis = _one_joint(tilted, 'joint_3', '<axis xyz="0 0 1"/>', '<axis xyz="0 1 0"/>')
@@ -843,15 +843,13 @@ def _tilted_tensor(text):
 
 
 MOMENTUM_REFUSALS = {
-    'no inertial': (kdl_snake(leaves=False).replace(
-        _inertial_xml(0.6, (0.09, 0.005, 0.0), (0.0, 0.0, -0.7),
-                      (0.0008, -0.0001, 0.0, 0.002, 0.0, 0.0024)), ''),
-        r"^link 'head' has no <inertial> \(nor any link fixed to it\): physics.model floating "
-        "needs every chain link's mass and inertia$"),
+    'no inertial': (_without_inertial(kdl_snake(leaves=False), 'head'),
+                    r"^link 'head' has no <inertial> \(nor any link fixed to it\): "
+                    "physics.model floating needs every chain link's mass and inertia$"),
     'tilted tensor': (_tilted_tensor(kdl_snake()),
                       r"^link 'module_3': <inertial> principal axes are turned out of the plane "
                       r"\(ixz = 0.000753224, iyz = 0.0 kg m\^2 in the axes of link 'module_3'\):"
-                      " physics.model floating needs z to be a principal axis$"),
+                      ' physics.model floating needs z to be a principal axis$'),
     'tilted leaf': (kdl_snake().replace(
         '<origin xyz="0.15 -0.02 0.02" rpy="0.0 0.0 1.2"/>',
         '<origin xyz="0.15 -0.02 0.02" rpy="1.2 0.0 0.0"/>'),
@@ -861,7 +859,7 @@ MOMENTUM_REFUSALS = {
         'ixx="0.001" ixy="0.0" ixz="0.0" iyy="0.003" iyz="0.0" izz="0.0031"',
         'ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"'),
         r"^link 'module_3': inertial izz about its centre of mass = 0.0 kg m\^2: "
-        "physics.model floating needs it positive$"),
+        'physics.model floating needs it positive$'),
 }
 
 
@@ -877,7 +875,7 @@ def test_the_pitched_tensor_is_refused_by_its_product_not_by_its_rpy():
     # Refused above: the products are those of R I R^T for R = Ry(0.4), by hand.
     R = _hand_rotation(0.0, 0.4, 0.0)
     expected = R @ np.diag([0.001, 0.003, 0.0031]) @ R.T
-    record = [r for r in chain_description(_tilted_tensor(kdl_snake())).inertials[2]][0]
+    record = chain_description(_tilted_tensor(kdl_snake())).inertials[2][0]
     assert np.allclose(record.tensor, expected, rtol=0, atol=1e-18)
     # A tensor symmetric about the pitch axis (ixx = izz) has no product: accepted.
     text = _tilted_tensor(kdl_snake()).replace(
