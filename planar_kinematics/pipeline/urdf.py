@@ -64,7 +64,7 @@ the masses.  A URDF whose joints turn about other axes is told so, not that
 its origins are misplaced.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 
 import numpy as np
@@ -300,7 +300,7 @@ def _check_inertial(record):
         raise ValueError(f'link {record.link!r}: inertial mass = {record.mass} kg: must be '
                          'positive')
     if not all(math.isfinite(v) for row in record.tensor for v in row):
-        raise ValueError(f'link {record.link!r}: inertial inertia: must be finite')
+        raise ValueError(f'link {record.link!r}: <inertia> ixx .. izz must be finite')
     if record.tensor[2][2] < -TOLERANCE * max(abs(v) for row in record.tensor for v in row):
         raise ValueError(f'link {record.link!r}: inertial izz = {record.tensor[2][2]} kg m^2 '
                          "(in its chain link's axes): must be >= 0")
@@ -483,15 +483,6 @@ def _last_length(body, links):
     return max(_extent(links[name], body.poses[name], body.first) for name in others)
 
 
-@dataclass(frozen=True)
-class _Named:
-    """What :func:`momentum_inertials` reads of a :class:`UrdfChain`."""
-
-    link_names: tuple
-    link_lengths: tuple
-    inertials: tuple
-
-
 def _spine_inertials(bodies, inertials):
     """Return (masses, centres of mass, izz) of the chain links' spine links, or Nones."""
     spine = [[r for r in records if not r.leaf] for records in inertials]
@@ -505,12 +496,15 @@ def _spine_inertials(bodies, inertials):
                              'chain links have: give every chain link a mass, or none')
         for record in records:
             _check_inertial(record)
-        mass, com, izz = _sum(records) if sum(r.mass for r in records) > 0.0 else (0.0, 0, 0)
-        if mass <= 0.0:
+        total = sum(r.mass for r in records)
+        if total <= 0.0:
+            if len(records) == 1:
+                raise ValueError(f'link {records[0].link!r}: inertial mass = {total} kg: must '
+                                 'be positive')
             merged = ', '.join(repr(r.link) for r in records)
-            what = (f'inertial mass = {records[0].mass} kg' if len(records) == 1 else
-                    f'inertial masses of links {merged} sum to {mass} kg')
-            raise ValueError(f'link {body.first!r}: {what}: must be positive')
+            raise ValueError(f'link {body.first!r}: the inertial masses of links {merged} sum '
+                             f'to {total} kg: must be positive')
+        mass, com, izz = _sum(records)
         masses.append(mass)
         coms.append(com)
         inertias.append(izz)
@@ -556,34 +550,35 @@ def chain_description(text, base=MOBILE, end_link_length=0.0, momentum=None):
         _check_plane(body)
     # 3. In the plane: joints on each link's x axis, straight at zero, ahead of the last.
     lengths = [_check_length(body) for body in bodies[:-1]]
-    # 4. The last link's length.
+    # 4. The last link's length (from the links fixed to it, when it has no geometry).
+    spine_names = {joint.name for joint in spine}
+    for body in bodies:
+        body.add_leaves(children, spine_names)
     if end_link_length and end_link_length > 0.0:
         lengths.append(float(end_link_length))
     else:
         lengths.append(_last_length(bodies[-1], links))
     # 5. Inertials, in each chain link's frame.
-    spine_names = {joint.name for joint in spine}
     inertials = []
     for body in bodies:
-        body.add_leaves(children, spine_names)
         records = [_inertial(links[name], body.poses[name], leaf=name in body.leaves)
                    for name in body.spine + body.leaves]
         inertials.append(tuple(r for r in records if r is not None))
-    inertials = tuple(inertials)
-    if momentum is None:
-        masses, coms, inertias = _spine_inertials(bodies, inertials)
-    else:
-        rigid = momentum_inertials(_Named(tuple(b.first for b in bodies), lengths, inertials),
-                                   momentum)
-        masses, coms, inertias = rigid.link_masses, rigid.link_coms, rigid.link_inertias
-    return UrdfChain(robot_name=robot.name, link_names=tuple(b.first for b in bodies),
-                     link_lengths=tuple(lengths), link_masses=masses,
-                     joint_names=tuple(j.name for j in movable),
-                     joint_types=tuple(kind for kind, _ in kinds),
-                     joint_signs=tuple(sign for _, sign in kinds),
-                     link_coms=coms, link_inertias=inertias,
-                     merged_links=tuple(tuple(b.spine + b.leaves) for b in bodies),
-                     inertials=inertials)
+    masses, coms, inertias = (None, None, None) if momentum else _spine_inertials(
+        bodies, inertials)
+    description = UrdfChain(robot_name=robot.name, link_names=tuple(b.first for b in bodies),
+                            link_lengths=tuple(lengths), link_masses=masses,
+                            joint_names=tuple(j.name for j in movable),
+                            joint_types=tuple(kind for kind, _ in kinds),
+                            joint_signs=tuple(sign for _, sign in kinds),
+                            link_coms=coms, link_inertias=inertias,
+                            merged_links=tuple(tuple(b.spine + b.leaves) for b in bodies),
+                            inertials=tuple(inertials))
+    if momentum:
+        rigid = momentum_inertials(description, momentum)
+        description = replace(description, link_masses=rigid.link_masses,
+                              link_coms=rigid.link_coms, link_inertias=rigid.link_inertias)
+    return description
 
 
 @dataclass(frozen=True)

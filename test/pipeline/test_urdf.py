@@ -907,3 +907,72 @@ def test_a_momentum_model_checks_the_urdf_inertials_through_the_parameters(monke
     with pytest.raises(ValueError, match=r"^robot_description \(parameter\): link 'module_3': "
                                          '<inertial> principal axes are turned out'):
         parameters.build_config({**values, 'robot_description': _tilted_tensor(kdl_snake())})
+
+
+
+def _with_mass(text, link, mass):
+    start = text.index(f'<link name="{link}">')
+    end = text.index('</link>', start)
+    cut = text[start:end]
+    m = cut.index('<mass value="')
+    close = cut.index('"/>', m)
+    return text[:start] + cut[:m] + f'<mass value="{mass}' + cut[close:] + text[end:]
+
+
+MODULE_3_INERTIA = 'ixx="0.001" ixy="0.0" ixz="0.0" iyy="0.003" iyz="0.0" izz="0.0031"'
+MERGED_REFUSALS = {
+    'zero merged mass': (_with_mass(kdl_snake(), 'tail', 0.0),
+                         r"^link 'tail': inertial mass = 0.0 kg: must be positive$"),
+    'merged masses sum to zero': (
+        _with_mass(_with_mass(kdl_snake(), 'module_2', 0.0), 'camera_module', 0.0),
+        r"^link 'module_2': the inertial masses of links 'module_2', 'camera_module' sum to "
+        r'0.0 kg: must be positive$'),
+    'negative merged mass': (_with_mass(kdl_snake(), 'camera_module', -0.25),
+                             r"^link 'camera_module': inertial mass = -0.25 kg: must be "
+                             'positive$'),
+    'partial merged': (_without_inertial(_without_inertial(kdl_snake(leaves=False), 'module_2'),
+                                         'camera_module'),
+                       r"^link 'module_2' has no <inertial> mass \(nor any link merged into "
+                       r'it\) while other chain links have'),
+    'non-finite inertia': (kdl_snake().replace(MODULE_3_INERTIA, MODULE_3_INERTIA.replace(
+        'izz="0.0031"', 'izz="nan"')), r"^link 'module_3': <inertia> ixx .. izz must be finite$"),
+    'negative izz': (kdl_snake().replace(MODULE_3_INERTIA, MODULE_3_INERTIA.replace(
+        'izz="0.0031"', 'izz="-0.001"')),
+        r"^link 'module_3': inertial izz = -0.001 kg m\^2 \(in its chain link's axes\): "
+        'must be >= 0$'),
+}
+
+
+@pytest.mark.parametrize('case', sorted(MERGED_REFUSALS))
+def test_merged_inertial_refusals_name_the_urdf_link_in_one_line(case):
+    text, pattern = MERGED_REFUSALS[case]
+    with pytest.raises(ValueError, match=pattern):
+        chain_description(text)
+    with pytest.raises(ValueError, match=r'^robot_description \(parameter\): ' + pattern[1:]):
+        build_config({'chain.description': 'urdf', 'robot_description': text})
+
+
+def test_ground_mount_tilted_on_the_way_to_joint_1_is_refused():
+    text = ('<robot name="arm"><link name="world"/><link name="base_link"/>'
+            + _fixed('world_to_base', 'world', 'base_link', (0.5, 0.2, 0.7), (0.0, 0.3, 0.0))
+            + _link('upper', 0.4, 2.0) + _joint('shoulder', 'base_link', 'upper', 0.0)
+            + '</robot>')
+    with pytest.raises(ValueError, match=r"^joint 'shoulder': its axis in the root link "
+                                         r"'world' through fixed joint 'world_to_base' is "
+                                         'tilted out of the plane$'):
+        chain_description(text, base='fixed')
+    # Taken back by the shoulder's origin, the axis is vertical: accepted.
+    text = text.replace('<origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>',
+                        '<origin xyz="0.0 0.0 0.0" rpy="0 -0.3 0"/>')
+    assert chain_description(text, base='fixed').link_names == ('upper',)
+
+
+def test_last_link_without_geometry_takes_the_length_of_the_links_fixed_to_it():
+    shell = (_body('head_shell', box=0.16)
+             + _fixed('head_shell_joint', 'head', 'head_shell', (0.03, 0.0, 0.0)))
+    text = kdl_snake(extra=shell).replace(
+        '<collision><origin xyz="0.1 0 0" rpy="0 0 0"/><geometry><box size="0.2 0.08 0.06"/>'
+        '</geometry></collision>', '')
+    assert chain_description(text).link_lengths[-1] == pytest.approx(0.19, abs=1e-15)
+    # With its own geometry, the head's length is its own.
+    assert chain_description(kdl_snake(extra=shell)).link_lengths[-1] == pytest.approx(0.2)
