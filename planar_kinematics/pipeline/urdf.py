@@ -73,9 +73,9 @@ from planar_kinematics.core.chain import FIXED, MOBILE, PRISMATIC, REVOLUTE
 
 TOLERANCE = 1e-6  # metres or radians: how far a planar quantity may be from exact
 # |ixz|, |iyz| of an inertia tensor (in its chain link's axes) above this fraction of its
-# largest moment: its principal axes are turned out of the plane.  CAD exporters print
-# products of inertia a few 1e-5 of the moments from round-off; a tilt of the axes by
-# 0.1 rad of an anisotropic body gives about 0.1.
+# largest moment: its principal axes are turned out of the plane.  Loose enough for the
+# small products CAD exporters print from round-off; a tilt by 0.1 rad of a body whose
+# moments differ by half the largest gives products of about 0.05 of it.
 PRODUCT_TOLERANCE = 1e-3
 JOINT_TYPES = {'revolute': REVOLUTE, 'continuous': REVOLUTE, 'prismatic': PRISMATIC}
 # Models whose connection comes from the momentum of the links (issue 17): they need

@@ -909,7 +909,6 @@ def test_a_momentum_model_checks_the_urdf_inertials_through_the_parameters(monke
         parameters.build_config({**values, 'robot_description': _tilted_tensor(kdl_snake())})
 
 
-
 def _with_mass(text, link, mass):
     start = text.index(f'<link name="{link}">')
     end = text.index('</link>', start)
