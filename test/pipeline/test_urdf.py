@@ -900,10 +900,11 @@ def test_the_pitched_tensor_is_refused_by_its_product_not_by_its_rpy():
 def test_a_momentum_model_checks_the_urdf_inertials_through_the_parameters(monkeypatch):
     from planar_kinematics.pipeline import parameters
     values = {'chain.description': 'urdf', 'physics.model': 'floating'}
-    # Today's parameters know only viscous: nothing is checked for an unknown model.
-    with pytest.raises(ValueError, match=r'^physics.model'):
-        build_config({**values, 'robot_description': _tilted_tensor(kdl_snake())})
-    monkeypatch.setattr(parameters, 'MODELS', parameters.MODELS + ('floating',))
+    if 'floating' not in parameters.MODELS:
+        # Until the floating model exists its name is refused as such, not checked here.
+        with pytest.raises(ValueError, match=r'^physics.model'):
+            build_config({**values, 'robot_description': _tilted_tensor(kdl_snake())})
+        monkeypatch.setattr(parameters, 'MODELS', parameters.MODELS + ('floating',))
     with pytest.raises(ValueError, match=r"^robot_description \(parameter\): link 'module_3': "
                                          '<inertial> principal axes are turned out'):
         parameters.build_config({**values, 'robot_description': _tilted_tensor(kdl_snake())})
