@@ -177,3 +177,39 @@ def test_parameter_wins_over_the_topic(graph):
     assert graph.configured(params['chain.link_names'])
     graph.listen(params)
     graph.step(Q[:2], Q_DOT[:2], XI, 10.0)
+
+
+def merged_snake():
+    """
+    Return snake(axes=AXES) as a KDL-style description with a camera module.
+
+    A dummy root fixed 0.05 m behind snake/link_1 (kdl_dummy_root_to_tail) and a
+    0.2 kg camera module fixed 0.1 m along snake/link_2, joint_2 0.15 m further:
+    robot_state_publisher takes it, and so must the node.
+    """
+    text = snake(axes=AXES)
+    joint_2 = _joint('snake/joint_2', 'snake/link_2', 'snake/link_3', LENGTHS[1], 'revolute',
+                     AXES[1])
+    assert joint_2 in text
+    text = text.replace(joint_2, _link('snake/camera_module', 0.1, 0.2)
+                        + _joint('snake/cam_mount', 'snake/link_2', 'snake/camera_module', 0.1,
+                                 'fixed', None)
+                        + _joint('snake/joint_2', 'snake/camera_module', 'snake/link_3', 0.15,
+                                 'revolute', AXES[1]))
+    return text.replace('<robot name="snake">', '<robot name="snake"><link name="snake/'
+                        'kdl_dummy_root"/>' + _joint('snake/kdl_dummy_root_to_tail',
+                                                     'snake/kdl_dummy_root', 'snake/link_1',
+                                                     0.05, 'fixed', None))
+
+
+def test_fixed_joints_in_the_description_merge_into_chain_links(graph):
+    graph.description.publish(merged_snake())
+    graph.start()
+    params = _equivalent()
+    # The numbers as written: link 1 from the dummy's frame, link 2 with the camera module.
+    params['chain.link_names'][0] = 'snake/kdl_dummy_root'
+    params['chain.link_lengths'][0] = 0.05 + LENGTHS[0]
+    params['chain.link_masses'][1] = MASSES[1] + 0.2
+    assert spin_until(graph.executor, lambda: graph.configured(params['chain.link_names']))
+    graph.listen(params)
+    graph.step(Q, Q_DOT, XI, 10.0)
