@@ -412,6 +412,17 @@ REFUSALS = {
     'bad joint type': (snake(types=['hinge', 'revolute', 'revolute', 'revolute']),
                        r'^robot_description is not a valid URDF: .*Invalid joint type'),
     'empty': ('  ', r'^robot_description is empty$'),
+    'zero axis': (snake(axes=['0 0 1', '0 0 0', '0 0 1', '0 0 1']),
+                  r"^joint 'snake/joint_2': axis is zero$"),
+    'non-finite origin': (snake(sensors=False).replace('origin xyz="0.25 0.0 0.0"',
+                                                       'origin xyz="0.25 nan 0.0"', 1),
+                          r"^joint 'snake/joint_2': origin xyz = \[0.25, nan, 0.0\]: must be "
+                          'finite$'),
+    'geometry behind the joint': (snake(sensors=False).replace(
+        '<origin xyz="0.175 0 0" rpy="0 0 0"/><geometry><box size="0.35 0.08 0.06"/>',
+        '<origin xyz="-0.3 0 0" rpy="0 0 0"/><geometry><box size="0.35 0.08 0.06"/>'),
+        r"^link 'snake/link_5': its geometry ends at x = -0.125 m, not ahead of its joint: "
+        'set chain.end_link_length$'),
 }
 
 
