@@ -11,7 +11,7 @@ import sys
 
 from geometry_msgs.msg import TwistStamped
 from planar_kinematics.locomotion.gait import gait_from_values, NODE_NAME, PARAMETERS
-from planar_kinematics.ros.node import run
+from planar_kinematics.ros.runtime import run
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy

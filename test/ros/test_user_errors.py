@@ -301,7 +301,7 @@ def test_computation_error_is_not_reported_as_a_parameter_error():
     code = (
         'import sys\n'
         'from rclpy.node import Node\n'
-        'from planar_kinematics.ros.node import run\n'
+        'from planar_kinematics.ros.runtime import run\n'
         'class Broken(Node):\n'
         '    def __init__(self):\n'
         '        super().__init__("broken")\n'

@@ -1,0 +1,152 @@
+"""
+The process runtime of the package's nodes: spin, signals, start-up errors.
+
+``run`` is what every executable's ``main`` calls (kinematics_node,
+gait_driver): the Jazzy init / spin / destroy / try_shutdown pattern on an
+EventsExecutor spun in ``SPIN_STEP`` steps, so that SIGINT and SIGTERM end a
+process with status 0 and a user error at start-up with one fatal line and
+status 1.
+"""
+
+import os
+import signal
+import sys
+import tempfile
+import threading
+import traceback
+
+from planar_kinematics.pipeline.parameters import applies, check_arguments, no_section_message
+from planar_kinematics.pipeline.parameters import ros_arguments
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+
+SPIN_STEP = 0.2  # seconds: longest wait before a signal is noticed
+
+
+def spin(node):
+    """
+    Spin a node on the EventsExecutor until shutdown, SIGINT or SIGTERM.
+
+    The EventsExecutor costs about half of the default executor per callback.
+    Its spin() stays in C++ and never sees SIGINT, so spin in bounded steps.
+    In the main thread, SIGINT and SIGTERM only end the loop (they stay
+    ignored afterwards, while the caller tears down): rclpy's own handlers would
+    shut the context down under a running callback ("publisher's context is
+    invalid") or raise KeyboardInterrupt inside the executor's argument
+    conversion (a RuntimeError), so a signal would end in a traceback.
+    Returns normally after a signal.
+    """
+    signalled = []
+    previous = {}
+    if threading.current_thread() is threading.main_thread():
+        for signum in (signal.SIGINT, signal.SIGTERM):
+            previous[signum] = signal.signal(signum, lambda signum, _: signalled.append(signum))
+    executor = EventsExecutor(context=node.context)
+    executor.add_node(node)
+    try:
+        while not signalled and node.context.ok() and not getattr(node, 'done', False):
+            executor.spin_once(timeout_sec=SPIN_STEP)
+    except Exception:
+        if not (signalled or not node.context.ok()):
+            raise
+        # Shut down while a callback ran: the process is ending anyway.
+    finally:
+        executor.remove_node(node)
+        if not signalled:
+            for signum, handler in previous.items():
+                signal.signal(signum, handler)
+
+
+def run(make_node, name, args=None):
+    """
+    Run a node the Jazzy way: init, spin until done or shutdown, destroy, try_shutdown.
+
+    Ctrl-C and SIGTERM end it with status 0 and no traceback.  Every user error
+    at start-up ends it with one fatal log line and status 1: a params file or
+    ``-p`` value rcl would refuse (checked before ``rclpy.init``, which would
+    print a traceback), params files with no section for the node (which keys
+    they have), a ValueError from the node's constructor (invalid parameters).
+    An exception while spinning is a bug, not a parameter error: its traceback
+    and status 1.  A node with a ``done`` attribute stops spinning when it
+    becomes true.
+
+    :param make_node: the node class (or any callable returning a node)
+    :param name: the node's name, also the logger name of the fatal line
+    :return: the process exit status
+    """
+    logger = rclpy.logging.get_logger(name)
+    arguments = ros_arguments(sys.argv if args is None else args)
+    try:
+        files = check_arguments(arguments)
+    except ValueError as error:
+        logger.fatal(str(error))
+        return 1
+    try:
+        _init_quietly(args)
+    except (_rclpy.RCLError, _rclpy.UnknownROSArgsError) as error:
+        # What check_arguments did not foresee (a bad --log-level, an unknown argument).
+        what = ('unknown ROS arguments ' if isinstance(error, _rclpy.UnknownROSArgsError)
+                else '')
+        logger.fatal(f'cannot start: {what}{str(error).splitlines()[0]}')
+        return 1
+    node, status = None, 0
+    try:
+        try:
+            node = make_node()
+        except ValueError as error:
+            logger.fatal(_startup_error(error, name, arguments, files))
+            status = 1
+        else:
+            spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except Exception as error:
+        traceback.print_exc()
+        logger.fatal(f'internal error (a bug, please report it with the input): '
+                     f'{type(error).__name__}: {error}')
+        status = 1
+    finally:
+        if node is not None:
+            node.destroy_node()
+        try:
+            rclpy.try_shutdown()
+        except _rclpy.RCLError:
+            pass   # shut down meanwhile (rclpy's signal handler): the end we wanted
+    return status
+
+
+def _init_quietly(args):
+    """
+    Call rclpy.init; when it fails, drop rcl's own error line (the exception says it all).
+
+    rcl logs "Failed to parse global arguments" on stderr before raising, which
+    would make a second line; what it writes on success is passed on.
+    """
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with tempfile.TemporaryFile() as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            rclpy.init(args=args)
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+        sink.seek(0)
+        said = sink.read()
+    if said:
+        sys.stderr.buffer.write(said)
+        sys.stderr.flush()
+
+
+def _startup_error(error, name, arguments, files):
+    """Return the fatal line of a constructor's ValueError: a misplaced file, or the error."""
+    name = arguments.node_name or name
+    namespace = (arguments.namespace or '/').rstrip('/')
+    fqn = ('' if namespace.startswith('/') or not namespace else '/') + f'{namespace}/{name}'
+    if files and not any(applies(key, fqn) for _, sections in files for key, _ in sections):
+        return no_section_message([path for path, _ in files],
+                                  [key for _, sections in files for key, _ in sections],
+                                  name, fqn)
+    return f'invalid parameters: {error}'
