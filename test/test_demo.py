@@ -17,7 +17,7 @@ import sys
 import numpy as np
 from planar_kinematics import demo
 from planar_kinematics.locomotion.connection import Drag, local_connection
-from planar_kinematics.pipeline.parameters import load_params_file
+from planar_kinematics.pipeline.params_file import load_params_file
 import pytest
 from support.tools import (alive, children_of, CONFIG, kill_pids, Model, png_size, read_bag,
                            REPO, ros_env, stamp_of, wait_for, xi_of)

@@ -18,8 +18,9 @@ from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 from planar_kinematics.core.chain import POINTS
 from planar_kinematics.pipeline.health import Health
 from planar_kinematics.pipeline.inputs import TIME_JUMP_TOLERANCE
-from planar_kinematics.pipeline.parameters import (build_config, NODE_NAME, parameter_type,
-                                                   PARAMETERS, TOPIC, unknown_parameters)
+from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.params_file import unknown_parameters
+from planar_kinematics.pipeline.schema import NODE_NAME, PARAMETERS, TOPIC
 from planar_kinematics.pipeline.update import (DROPPED, frame_ids, IGNORED, NON_FINITE,
                                                OUTSIDE_GRID, Pipeline, PUBLISHED, STALE,
                                                STALE_JOINTS, WAITING)
@@ -123,16 +124,15 @@ class KinematicsNode(Node):
         when set later), and a required or derived default is an empty value of
         its type ([] for chain.link_masses: the lengths), never NOT_SET.
         """
-        for name, (_, description) in PARAMETERS.items():
+        for name, spec in PARAMETERS.items():
             self.declare_parameter(name, None, ParameterDescriptor(
-                description=description, dynamic_typing=True), ignore_override=True)
+                description=spec.text, dynamic_typing=True), ignore_override=True)
         self.add_pre_set_parameters_callback(_typed)
         # rclpy's parameter overrides of this node (params files, -p, parameter_overrides);
         # declare_parameter reads the same dict.
         overrides = self._parameter_overrides
-        self.set_parameters([
-            overrides[name] if name in overrides else _default(name, default)
-            for name, (default, _) in PARAMETERS.items()])
+        self.set_parameters([overrides[name] if name in overrides else _default(name)
+                             for name in PARAMETERS])
 
     def _warn_unknown_parameters(self):
         """Warn once for every override of this node that names no declared parameter."""
@@ -566,10 +566,10 @@ _ARRAYS = {Parameter.Type.BYTE_ARRAY, Parameter.Type.BOOL_ARRAY, Parameter.Type.
            Parameter.Type.DOUBLE_ARRAY, Parameter.Type.STRING_ARRAY}
 
 
-def _default(name, default):
+def _default(name):
     """Return a parameter's default as a typed Parameter (None: an empty list)."""
-    kind = _ROS_TYPES[parameter_type(name)]
-    return Parameter(name, kind, [] if default is None else default)
+    spec = PARAMETERS[name]
+    return Parameter(name, _ROS_TYPES[spec.kind], [] if spec.default is None else spec.default)
 
 
 def _typed(parameters):
@@ -583,7 +583,7 @@ def _typed(parameters):
     """
     out = []
     for p in parameters:
-        kind = parameter_type(p.name) if p.name in PARAMETERS else None
+        kind = PARAMETERS[p.name].kind if p.name in PARAMETERS else None
         if kind == 'double' and p.type_ == Parameter.Type.INTEGER:
             p = Parameter(p.name, Parameter.Type.DOUBLE, float(p.value))
         elif kind == 'double[]' and p.type_ == Parameter.Type.INTEGER_ARRAY:

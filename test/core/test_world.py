@@ -438,11 +438,11 @@ def test_new_parameters_are_documented_with_their_defaults():
                 'publish.link_poses': False, 'publish.markers': False,
                 'publish.representation': 'body', 'publish.jacobians': False}
     for name, default in expected.items():
-        value, description = PARAMETERS[name]
+        value = PARAMETERS[name].default
         assert value == default and type(value) is type(default), name
-        assert description.split(':')[0] in ('bool', 'string', 'string, non-empty'), name
+        assert PARAMETERS[name].type == type(default).__name__.replace('str', 'string'), name
     for kind in world.REPRESENTATIONS:
-        assert kind in PARAMETERS['publish.representation'][1]
+        assert kind in PARAMETERS['publish.representation'].description
 
 
 @pytest.mark.parametrize('changes, words', [

@@ -18,9 +18,10 @@ import time
 from conftest import CONFIG_DIR, model, NODE_NAME, Probe, spin_until, stamp_msg
 import numpy as np
 from planar_kinematics.core.body_frame import body_velocities
-from planar_kinematics.pipeline.parameters import (build_config, config_from_file,
-                                                   load_params_file, parameter_type, PARAMETERS,
-                                                   ros_arguments)
+from planar_kinematics.pipeline.parameters import build_config, config_from_file
+from planar_kinematics.pipeline.params_file import load_params_file
+from planar_kinematics.pipeline.ros_args import ros_arguments
+from planar_kinematics.pipeline.schema import PARAMETERS, ParameterSpec
 from planar_kinematics.pipeline.update import Pipeline, PUBLISHED, WAITING
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
@@ -387,21 +388,31 @@ def test_parameter_descriptions_are_declared(node_of):
     descriptors = node.describe_parameters(list(PARAMETERS))
     for name, descriptor in zip(PARAMETERS, descriptors):
         assert descriptor.description.strip(), name
-        assert descriptor.description == PARAMETERS[name][1], name
+        assert descriptor.description == PARAMETERS[name].text, name
+        assert descriptor.description.startswith(PARAMETERS[name].type + ': '), name
 
 
-def test_every_description_states_a_type_matching_the_default():
+def test_every_parameter_type_matches_its_default():
     python = {'bool': bool, 'double': float, 'integer': int, 'string': str}
-    for name, (default, description) in PARAMETERS.items():
-        kind = parameter_type(name)
-        assert len(description) > len(kind) + 10, name
-        if default is None:
-            assert kind.endswith('[]'), name
-        elif kind.endswith('[]'):
-            assert isinstance(default, list), name
-            assert all(isinstance(v, python[kind[:-2]]) for v in default), name
+    for name, spec in PARAMETERS.items():
+        assert len(spec.description) > 10, name
+        if spec.default is None:
+            assert spec.kind.endswith('[]'), name
+        elif spec.kind.endswith('[]'):
+            assert isinstance(spec.default, list), name
+            assert all(isinstance(v, python[spec.kind[:-2]]) for v in spec.default), name
+            assert spec.size is None or len(spec.default) == spec.size, name
         else:
-            assert type(default) is python[kind], name
+            assert type(spec.default) is python[spec.kind], name
+
+
+def test_the_type_is_a_field_not_read_from_the_description():
+    spec = ParameterSpec('double[3]', [0.0, 0.0, 0.0], 'string: the words say otherwise')
+    assert (spec.kind, spec.size) == ('double[]', 3)
+    assert spec.text == 'double[3]: string: the words say otherwise'
+    assert ParameterSpec('integer', 3, 'double, a misleading text').kind == 'integer'
+    with pytest.raises(ValueError, match="parameter type 'float'"):
+        ParameterSpec('float', 1.0, 'not a ROS type')
 
 
 @pytest.mark.ros
@@ -519,9 +530,10 @@ def readme_parameter_rows():
 def test_readme_parameter_table_matches_the_code():
     rows = readme_parameter_rows()
     assert set(rows) >= set(PARAMETERS), sorted(set(PARAMETERS) - set(rows))
-    for name, (default, description) in PARAMETERS.items():
+    for name, spec in PARAMETERS.items():
+        default, description = spec.default, spec.description
         kind, text = rows[name]
-        assert re.sub(r'\[\d+\]', '[]', kind) == parameter_type(name), name
+        assert re.sub(r'\[\d+\]', '[]', kind) == spec.kind, name
         if text == 'required':
             assert default is None and 'required' in description, name
             continue
