@@ -150,14 +150,37 @@ def applies(key, fqn):
     return re.fullmatch(pattern, fqn) is not None
 
 
-def no_section_message(paths, keys, node_name=NODE_NAME, fqn=None):
-    """Return the one line for params files none of whose sections applies to the node."""
+def no_section_message(paths, keys, node_name=NODE_NAME, fqn=None, also=()):
+    """
+    Return the one line for params files none of whose sections applies to the node.
+
+    :param also: names of other nodes whose sections the node reads as well
+        (the gait driver reads the kinematics node's)
+    """
     fqn = fqn or '/' + node_name
     found = ', '.join(f'"{k.lstrip("/") if k.count("/") == 1 and k != "/**" else k}:"'
                       for k in keys) or 'none'
+    under = ', '.join(f'"{name}:"' for name in (node_name, *also))
     return (f'{", ".join(str(p) for p in paths)}: no section applies to this node (sections '
             f'found: {found}); the node is named {node_name} ({fqn}): put its parameters '
-            f'under "{node_name}:" or "/**:", then "ros__parameters:"')
+            f'under {under} or "/**:", then "ros__parameters:"')
+
+
+def section_values(sections, fqn):
+    """
+    Return the values of the sections that apply to a node, later over earlier, as rcl does.
+
+    :param sections: (node key, parameter name -> value) in file order, as
+        :func:`read_params_file` returns them (several files: concatenated)
+    :param fqn: the node's fully qualified name (``/planar_kinematics``)
+    :return: parameter name -> value, or None when no section applies
+    """
+    values, found = {}, False
+    for key, flat in sections:
+        if applies(key, fqn):
+            values.update(flat)
+            found = True
+    return values if found else None
 
 
 def load_params_file(path, node_name=NODE_NAME):
@@ -174,13 +197,8 @@ def load_params_file(path, node_name=NODE_NAME):
         with no section for the node
     """
     sections = read_params_file(path)
-    fqn = '/' + node_name
-    values, found = {}, False
-    for key, flat in sections:
-        if applies(key, fqn):
-            values.update(flat)
-            found = True
-    if not found:
+    values = section_values(sections, '/' + node_name)
+    if values is None:
         raise ValueError(no_section_message([path], [key for key, _ in sections], node_name))
     return values
 

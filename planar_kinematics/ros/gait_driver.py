@@ -5,15 +5,25 @@ A thin adapter over :mod:`planar_kinematics.locomotion.gait`.  Run it with the c
 params file so that it drives the chain's joints::
 
     gait_driver --ros-args --params-file config/three_link_swimmer.yaml -p cycles:=2
+
+It reads the sections of its params files keyed ``gait_driver:`` and ``/**:``
+(rcl's own rules) and, for every parameter those and ``-p`` leave unset, the
+section of the kinematics node in the same namespace (``planar_kinematics:``),
+so that one file serves both nodes as ``launch/kinematics.launch.xml`` passes
+it.
 """
 
 import sys
 
 from geometry_msgs.msg import TwistStamped
 from planar_kinematics.locomotion.gait import gait_from_values, NODE_NAME, PARAMETERS
+from planar_kinematics.pipeline.params_file import read_params_file, section_values
+from planar_kinematics.pipeline.ros_args import ros_arguments
+from planar_kinematics.pipeline.schema import NODE_NAME as KINEMATICS_NODE_NAME
 from planar_kinematics.ros.runtime import run
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from sensor_msgs.msg import JointState
 
@@ -25,8 +35,15 @@ QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
 class GaitDriver(Node):
     """Publishes alpha_k(t) = A sin(omega t + k phi) with its rates, at a fixed rate."""
 
-    def __init__(self, **kwargs):
+    def __init__(self, params_files=(), **kwargs):
+        """
+        Declare the parameters, validate the gait, create the publishers and the timer.
+
+        :param params_files: the ``--params-file`` paths of the command line, whose
+            ``planar_kinematics:`` sections fill what rcl's overrides leave unset
+        """
         super().__init__(NODE_NAME, **kwargs)
+        self._read_kinematics_sections(params_files)
         for name, (default, description) in PARAMETERS.items():
             self.declare_parameter(name, default, ParameterDescriptor(
                 description=description, dynamic_typing=True, read_only=True))
@@ -45,6 +62,15 @@ class GaitDriver(Node):
             self._twist_publisher = self.create_publisher(TwistStamped, 'body_twist', QOS)
         self._timer = self.create_timer(1.0 / self.gait.rate, self._tick)
         self.get_logger().info(self.gait.describe())
+
+    def _read_kinematics_sections(self, params_files):
+        """Add the kinematics node's params-file values to the overrides rcl left unset."""
+        fqn = self.get_namespace().rstrip('/') + '/' + KINEMATICS_NODE_NAME
+        sections = [section for path in params_files for section in read_params_file(path)]
+        overrides = self._parameter_overrides   # declare_parameter reads this dict
+        for name, value in (section_values(sections, fqn) or {}).items():
+            if name in PARAMETERS and name not in overrides:
+                overrides[name] = Parameter(name, value=value)
 
     def _tick(self):
         now = self.get_clock().now()
@@ -76,7 +102,9 @@ class GaitDriver(Node):
 
 def main(args=None):
     """Run the driver until the gait ends, Ctrl-C or shutdown; exit 1 on bad parameters."""
-    return run(GaitDriver, NODE_NAME, args)
+    files = ros_arguments(sys.argv if args is None else args).params_files
+    return run(lambda: GaitDriver(params_files=files), NODE_NAME, args,
+               also=(KINEMATICS_NODE_NAME,))
 
 
 if __name__ == '__main__':

@@ -59,7 +59,7 @@ def spin(node):
                 signal.signal(signum, handler)
 
 
-def run(make_node, name, args=None):
+def run(make_node, name, args=None, also=()):
     """
     Run a node the Jazzy way: init, spin until done or shutdown, destroy, try_shutdown.
 
@@ -74,6 +74,8 @@ def run(make_node, name, args=None):
 
     :param make_node: the node class (or any callable returning a node)
     :param name: the node's name, also the logger name of the fatal line
+    :param also: names of other nodes whose params-file sections the node
+        reads too (said in the line for files with no section for it)
     :return: the process exit status
     """
     logger = rclpy.logging.get_logger(name)
@@ -96,7 +98,7 @@ def run(make_node, name, args=None):
         try:
             node = make_node()
         except ValueError as error:
-            logger.fatal(_startup_error(error, name, arguments, files))
+            logger.fatal(_startup_error(error, name, arguments, files, also))
             status = 1
         else:
             spin(node)
@@ -140,13 +142,15 @@ def _init_quietly(args):
         sys.stderr.flush()
 
 
-def _startup_error(error, name, arguments, files):
+def _startup_error(error, name, arguments, files, also=()):
     """Return the fatal line of a constructor's ValueError: a misplaced file, or the error."""
     name = arguments.node_name or name
     namespace = (arguments.namespace or '/').rstrip('/')
-    fqn = ('' if namespace.startswith('/') or not namespace else '/') + f'{namespace}/{name}'
-    if files and not any(applies(key, fqn) for _, sections in files for key, _ in sections):
-        return no_section_message([path for path, _ in files],
-                                  [key for _, sections in files for key, _ in sections],
-                                  name, fqn)
+    if namespace and not namespace.startswith('/'):
+        namespace = '/' + namespace
+    fqn = f'{namespace}/{name}'
+    read = [fqn] + [f'{namespace}/{other}' for other in also]
+    keys = [key for _, sections in files for key, _ in sections]
+    if files and not any(applies(key, node) for key in keys for node in read):
+        return no_section_message([path for path, _ in files], keys, name, fqn, also)
     return f'invalid parameters: {error}'

@@ -163,3 +163,72 @@ def test_gait_driver_without_joint_names_says_how_to_give_them(processes):
     output = processes.output(driver)
     assert 'Traceback' not in output
     assert 'joint_names is empty' in output and '--params-file' in output, output
+
+
+# -- one params file for both nodes (issue 16: the launch file passes it to both) ---------
+
+def _swimmer_file(tmp_path, key, extra=''):
+    """Write config/three_link_swimmer.yaml with its section keyed ``key``; return its path."""
+    text = (CONFIG / 'three_link_swimmer.yaml').read_text(encoding='utf-8')
+    assert text.count('/**:') == 1
+    path = tmp_path / 'chain.yaml'
+    path.write_text(text.replace('/**:', f'{key}:') + extra, encoding='utf-8')
+    return str(path)
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize('key', ['planar_kinematics', '/planar_kinematics', 'gait_driver',
+                                 '/**'])
+def test_gait_driver_reads_a_params_file_keyed_for_either_node(processes, tmp_path, key):
+    path = _swimmer_file(tmp_path, key)
+    driver = processes.start([BIN / 'gait_driver', '--ros-args', '--params-file', path,
+                              '-p', 'duration:=0.1'], 'driver')
+    assert driver.wait(timeout=30) == 0, processes.output(driver)
+    output = processes.output(driver)
+    # The chain's joints, from chain.joint_names of the file's one section.
+    assert "serpenoid gait on ['alpha1', 'alpha2']" in output, output
+    assert 'no section applies' not in output, output
+
+
+@pytest.mark.ros
+def test_gait_driver_keyed_by_its_namespace_reads_the_kinematics_section(processes, tmp_path):
+    path = _swimmer_file(tmp_path, '/robot/planar_kinematics')
+    driver = processes.start([BIN / 'gait_driver', '--ros-args', '--params-file', path,
+                              '-p', 'duration:=0.1', '-r', '__ns:=/robot'], 'driver')
+    assert driver.wait(timeout=30) == 0, processes.output(driver)
+    assert "serpenoid gait on ['alpha1', 'alpha2']" in processes.output(driver)
+
+
+@pytest.mark.ros
+def test_gait_driver_with_no_section_for_either_node_names_both(processes, tmp_path):
+    path = _swimmer_file(tmp_path, 'kinematics_node')
+    driver = processes.start([BIN / 'gait_driver', '--ros-args', '--params-file', path],
+                             'driver')
+    assert driver.wait(timeout=30) == 1
+    output = processes.output(driver)
+    assert 'Traceback' not in output, output
+    assert 'no section applies' in output and '"kinematics_node:"' in output, output
+    assert '"gait_driver:", "planar_kinematics:" or "/**:"' in output, output
+
+
+@pytest.mark.ros
+def test_own_values_win_over_the_kinematics_section(ros_context, tmp_path):
+    from planar_kinematics.ros.gait_driver import GaitDriver
+    from rclpy.parameter import Parameter
+    extra = ('gait_driver:\n  ros__parameters:\n    amplitude: 0.25\n    frequency: 2.0\n'
+             'planar_kinematics:\n  ros__parameters:\n    amplitude: 0.7\n    rate: 20.0\n')
+    path = _swimmer_file(tmp_path, 'planar_kinematics', extra)
+    # In-process, rcl applies no file: the overrides stand for the driver's own section.
+    driver = GaitDriver(params_files=[path], context=ros_context, parameter_overrides=[
+        Parameter('amplitude', value=0.25), Parameter('chain.joint_names', value=['q1', 'q2'])])
+    try:
+        gait = driver.gait
+        assert gait.amplitude == 0.25            # its own value over the kinematics section's
+        assert gait.joint_names == ('q1', 'q2')  # its own, although the file has alpha1, alpha2
+        assert gait.rate == 20.0                 # the later planar_kinematics section's
+        assert gait.frequency == 0.5             # the default: gait_driver sections are rcl's
+    finally:
+        driver.destroy_node()
+    # A driver in another namespace does not read the un-namespaced kinematics section.
+    with pytest.raises(ValueError, match='joint_names is empty'):
+        GaitDriver(params_files=[path], context=ros_context, namespace='/elsewhere')
