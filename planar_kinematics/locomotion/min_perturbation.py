@@ -200,21 +200,33 @@ def cache_key(chain, drag, start, extent, points):
     return digest.hexdigest()[:24]
 
 
+def _cache_path(chain, drag, start, extent, points):
+    key = cache_key(chain, drag, start, extent, points)
+    return cache_directory() / f'min_perturbation_{key}.npz'
+
+
+def load_cached(chain, drag, start, extent, points):
+    """Return the cached table for a chain and grid, or None when the cache has none."""
+    try:
+        with np.load(_cache_path(chain, drag, start, extent, points)) as data:
+            table = ShapeTable(float(data['extent']), data['values'])
+        if table.m == chain.n and table.points == points and _finite(table):
+            return table
+    except (OSError, ValueError, KeyError):
+        pass
+    return None
+
+
 def load_or_compute(chain, drag, start, extent, points, log=None):
     """
     Return the table for a chain and grid, from the cache when it holds it.
 
     A cache that cannot be read or written is skipped (with a line to ``log``).
     """
-    key = cache_key(chain, drag, start, extent, points)
-    path = cache_directory() / f'min_perturbation_{key}.npz'
-    try:
-        with np.load(path) as data:
-            table = ShapeTable(float(data['extent']), data['values'])
-        if table.m == chain.n and table.points == points and _finite(table):
-            return table
-    except (OSError, ValueError, KeyError):
-        pass
+    table = load_cached(chain, drag, start, extent, points)
+    if table is not None:
+        return table
+    path = _cache_path(chain, drag, start, extent, points)
     # A non-finite table (overflow, or scipy's singular-matrix NaNs) is refused just below.
     with np.errstate(all='ignore'), warnings.catch_warnings():
         warnings.simplefilter('ignore', MatrixRankWarning)
@@ -270,7 +282,7 @@ def validate(chain, start, extent, points):
 
 
 def min_perturbation_frame(chain, drag, start='com_mean', extent=1.0, points=31,
-                           offset=(0.0, 0.0, 0.0), log=None):
+                           offset=(0.0, 0.0, 0.0), log=None, tables=load_or_compute):
     """
     Return the minimum-perturbation :class:`~planar_kinematics.core.body_frame.BodyFrame`.
 
@@ -278,8 +290,10 @@ def min_perturbation_frame(chain, drag, start='com_mean', extent=1.0, points=31,
     :param extent: the grid spans +-extent in every shape variable
     :param points: grid nodes per axis
     :param offset: constant pose composed on the right
+    :param tables: where the table comes from, called as :func:`load_or_compute`
+        (the node passes one that only reads the cache, and computes elsewhere)
     """
     start, extent, points = validate(chain, start, extent, points)
-    table = load_or_compute(chain, drag, start, extent, points, log)
+    table = tables(chain, drag, start, extent, points, log)
     return BodyFrame.from_description(chain, 'min_perturbation', offset=offset, table=table,
                                       start=start)

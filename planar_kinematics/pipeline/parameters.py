@@ -10,7 +10,7 @@ path).
 """
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 import re
 import sys
@@ -19,8 +19,8 @@ from planar_kinematics.core.body_frame import BodyFrame, MIN_PERTURBATION
 from planar_kinematics.core.bounds import MAX_MAGNITUDE
 from planar_kinematics.core.chain import Chain, POINTS
 from planar_kinematics.core.world import REPRESENTATIONS
+from planar_kinematics.locomotion import min_perturbation
 from planar_kinematics.locomotion.connection import Connection, Drag, MODELS
-from planar_kinematics.locomotion.min_perturbation import min_perturbation_frame
 from planar_kinematics.pipeline import urdf
 from planar_kinematics.pipeline.params_file import load_params_file, unknown_parameters
 # The schema's names, for the importers of this module.
@@ -234,13 +234,23 @@ def _covariance_options(values, chain):
     return tuple(variance), tuple(diagonal)
 
 
-def build_config(values, robot_description=None):
+def _warn_on_stderr(text):
+    print(f'warning: {text}', file=sys.stderr)
+
+
+def build_config(values, robot_description=None, tables=min_perturbation.load_or_compute,
+                 log=_warn_on_stderr):
     """
     Validate parameter values and build the chain, body frame and node options.
 
     :param values: parameter name -> value; missing names take their defaults
     :param robot_description: the URDF last received on the robot_description
         topic, used by chain.description urdf when the parameter is empty
+    :param tables: the source of a min_perturbation table, called last (after
+        every check) as :func:`~planar_kinematics.locomotion.min_perturbation.load_or_compute`
+        is, the default: from the cache, else computed here (up to ~30 s); the node
+        passes one that only reads the cache and computes in a worker thread
+    :param log: called with a line when the table cannot be cached
     :return: :class:`Config`
     :raises ValueError: whose message names the parameter and the problem
     """
@@ -270,13 +280,17 @@ def build_config(values, robot_description=None):
     drag = Drag.from_description(chain, _per_link_value(values, 'physics.drag_coefficient'),
                                  _per_link_value(values, 'physics.drag_ratio'))
     kind = _string(values, 'body_frame.type')
+    body_frame = minimum_perturbation = None
     if kind == MIN_PERTURBATION:
-        body_frame = min_perturbation_frame(
-            chain, drag, start=_string(values, 'body_frame.min_perturbation.from'),
-            extent=values.get('body_frame.min_perturbation.range'),
-            points=values.get('body_frame.min_perturbation.points'),
-            offset=_number_list(values, 'body_frame.offset', required=True),
-            log=lambda text: print(text, file=sys.stderr))
+        # Checked here, built last: its table (read or computed, up to ~30 s) comes after
+        # every other check, so that a caller that defers the computation has a verdict.
+        start, extent, points = min_perturbation.validate(
+            chain, _string(values, 'body_frame.min_perturbation.from'),
+            values.get('body_frame.min_perturbation.range'),
+            values.get('body_frame.min_perturbation.points'))
+        minimum_perturbation = {
+            'start': start, 'extent': extent, 'points': points,
+            'offset': _number_list(values, 'body_frame.offset', required=True)}
     else:
         body_frame = BodyFrame.from_description(
             chain,
@@ -337,7 +351,7 @@ def build_config(values, robot_description=None):
     tf_enabled = _bool(values, 'tf.enabled')
     tf_links = _tf_links(values, chain)
     variance, pose_diagonal = _covariance_options(values, chain)
-    return Config(
+    config = Config(
         chain=chain,
         body_frame=body_frame,
         body_frame_name=body_frame_name,
@@ -369,6 +383,10 @@ def build_config(values, robot_description=None):
         connection=connection,
         publish_connection=publish_connection,
         publish_power=publish_power)._checked_tf()
+    if minimum_perturbation is not None:
+        config = replace(config, body_frame=min_perturbation.min_perturbation_frame(
+            chain, drag, **minimum_perturbation, log=log, tables=tables))
+    return config
 
 
 def _per_link_value(values, name):
@@ -385,10 +403,6 @@ def _tf_links(values, chain):
         raise ValueError(f'tf.links = {tf_links!r}: must be all, none or a link of '
                          f'chain.link_names {list(chain.link_names)}')
     return tf_links
-
-
-def _warn_on_stderr(text):
-    print(f'warning: {text}', file=sys.stderr)
 
 
 def config_from_file(path, node_name=NODE_NAME, warn=_warn_on_stderr):

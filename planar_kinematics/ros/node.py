@@ -9,13 +9,17 @@ velocity representations, Jacobians) come from
 :class:`~planar_kinematics.core.world.WorldOutputs` the same way.
 """
 
+import array
+from concurrent.futures import Future
 import math
 import sys
+import threading
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 from planar_kinematics.core.chain import POINTS
+from planar_kinematics.locomotion.min_perturbation import cache_key, load_cached, load_or_compute
 from planar_kinematics.pipeline.health import Health
 from planar_kinematics.pipeline.inputs import TIME_JUMP_TOLERANCE
 from planar_kinematics.pipeline.parameters import build_config
@@ -52,6 +56,7 @@ TF_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=100,
                     durability=QoSDurabilityPolicy.VOLATILE)
 DIAGNOSTICS_PERIOD = 1.0  # s between two /diagnostics, on the steady clock
 WARN_PERIOD = 2.0  # seconds between two warnings of one kind
+TABLE_POLL_PERIOD = 0.05  # s between two looks at a min_perturbation table being computed
 
 
 def _seconds(stamp):
@@ -81,10 +86,14 @@ class KinematicsNode(Node):
         self._covariance_outputs = {}
         self._description_subscription = None
         self._robot_description = None   # the latest robot_description from the topic
+        self._values = None     # the parameter values of the configuration being served
+        self._pending = None    # a configuration waiting for its min_perturbation table
+        self._table_job = None  # (cache key, Future) of the table being computed
+        self._table_timer = None
         values = self._parameter_values()
         self._subscribe_description(values)
         if not self._waits_for_description(values):
-            self._apply(build_config(values))
+            self._apply(self._build_now(values), values)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._joint_subscription = self.create_subscription(
             JointState, 'joint_states', self._on_joint_state, qos_profile_sensor_data,
@@ -159,17 +168,109 @@ class KinematicsNode(Node):
             # Nothing to validate the chain against yet: taken, checked on arrival.
             self._subscribe_description(values)
             return SetParametersResult(successful=True)
+        changed = 'parameters changed: ' + ', '.join(p.name for p in changes)
         try:
-            config = build_config(values, self._robot_description)
+            config = self._build(values, self._robot_description)
         except ValueError as error:
             return SetParametersResult(successful=False, reason=str(error))
+        except _TableNeeded as needed:
+            # Valid: every check ran before the table was asked for.  Accepted now,
+            # served once the table is computed; a table that turns out unusable
+            # puts the parameters back.
+            self._subscribe_description(values)
+            self._defer(needed, values, self._robot_description,
+                        ready=lambda config: self.get_logger().info(changed),
+                        refused=self._revert_parameters)
+            return SetParametersResult(successful=True)
         self._subscribe_description(values)
-        self._apply(config)
-        self.get_logger().info('parameters changed: ' + ', '.join(p.name for p in changes))
+        self._apply(config, values)
+        self.get_logger().info(changed)
         return SetParametersResult(successful=True)
 
-    def _apply(self, config):
+    # -- min_perturbation tables, computed off the callbacks ----------------
+
+    def _build(self, values, robot_description=None):
+        """Return build_config's verdict with a min_perturbation table only from the cache."""
+        return build_config(values, robot_description, tables=_cached_table,
+                            log=self.get_logger().warning)
+
+    def _build_now(self, values, robot_description=None):
+        """Return the start-up config, computing its table here: nothing to serve meanwhile."""
+        try:
+            return self._build(values, robot_description)
+        except _TableNeeded as needed:
+            self.get_logger().info(f'{needed}: computing it before the first update')
+            return build_config(values, robot_description, log=self.get_logger().warning)
+
+    def _defer(self, needed, values, robot_description, ready, refused):
+        """
+        Compute a table in a worker thread and switch to its config when it is ready.
+
+        The current config goes on serving meanwhile.  A later request replaces an
+        earlier one; one for the same table waits for the computation under way.
+
+        :param ready: called with the new config once it is applied
+        :param refused: called with the ValueError of a table that is not usable
+        """
+        self._pending = (needed.key, values, robot_description, ready, refused)
+        if self._table_job is not None and self._table_job[0] == needed.key:
+            return
+        self.get_logger().info(f'{needed}: computing it; serving the current configuration '
+                               'until it is ready')
+        future = Future()
+        log = self.get_logger().warning
+
+        def compute():
+            try:
+                future.set_result(load_or_compute(*needed.arguments, log=log))
+            except BaseException as error:   # handed to the executor's thread
+                future.set_exception(error)
+
+        threading.Thread(target=compute, name='min_perturbation', daemon=True).start()
+        self._table_job = (needed.key, future)
+        if self._table_timer is None:
+            self._table_timer = self.create_timer(
+                TABLE_POLL_PERIOD, self._on_table_poll,
+                clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def _on_table_poll(self):
+        """Apply the pending config once its table is computed (in the executor's thread)."""
+        key, future = self._table_job
+        if not future.done():
+            return
+        self._table_job = None
+        self.destroy_timer(self._table_timer)
+        self._table_timer = None
+        if self._pending is None or self._pending[0] != key:
+            return   # superseded by a config that needed no table
+        _, values, robot_description, ready, refused = self._pending
+        self._pending = None
+        try:
+            table = future.result()
+            config = build_config(values, robot_description, log=self.get_logger().warning,
+                                  tables=lambda *arguments: table)
+        except ValueError as error:
+            refused(error)
+            return
+        self._apply(config, values)
+        self.get_logger().info('min_perturbation table ready: switched to the new '
+                               'configuration')
+        ready(config)
+
+    def _revert_parameters(self, error):
+        """Put back the parameters of the config being served after a refused table."""
+        self.get_logger().error(f'{error}: keeping the current configuration and its '
+                                'parameters')
+        if self._values is None:
+            return
+        current = self._parameter_values()
+        self.set_parameters([Parameter(name, value=self._values[name]) for name in PARAMETERS
+                             if _plain(current[name]) != _plain(self._values[name])])
+
+    def _apply(self, config, values):
         """Switch to a validated config: topics, twist subscription, input state."""
+        self._pending = None   # a table still computing is for a config superseded by this
+        self._values = values
         link_ids, beta_id = frame_ids(config)
         wanted = {f'link_twists/{frame}': frame_id for frame, frame_id in link_ids.items()}
         wanted['body_frame/twist'] = beta_id
@@ -233,21 +334,32 @@ class KinematicsNode(Node):
         if values['chain.description'] != 'urdf' or str(values['robot_description']).strip():
             self._robot_description = text   # the parameter is in use; kept for later
             return
-        try:
-            config = build_config(values, text)
-        except ValueError as error:
-            keeping = ('keeping the previous chain' if self._config is not None
-                       else 'still waiting for a valid one')
+        keeping = ('keeping the previous chain' if self._config is not None
+                   else 'still waiting for a valid one')
+
+        def refused(error):
             self.get_logger().warning(f'robot_description refused, {keeping}: {error}')
-            return
+
+        def ready(config):
+            self._robot_description = text
+            if first:
+                self._log_chain()
+            else:
+                self.get_logger().info('robot_description changed: chain of '
+                                       f'{config.chain.N} links {list(config.chain.link_names)}')
+
         first = self._config is None
+        try:
+            config = self._build(values, text)
+        except ValueError as error:
+            refused(error)
+            return
+        except _TableNeeded as needed:
+            self._defer(needed, values, text, ready, refused)
+            return
         self._robot_description = text
-        self._apply(config)
-        if first:
-            self._log_chain()
-        else:
-            self.get_logger().info('robot_description changed: chain of '
-                                   f'{config.chain.N} links {list(config.chain.link_names)}')
+        self._apply(config, values)
+        ready(config)
 
     # -- covariances (twist.covariance) ---------------------------------
 
@@ -593,6 +705,30 @@ def _typed(parameters):
             p = Parameter(p.name, _ROS_TYPES[kind], [])
         out.append(p)
     return out
+
+
+class _TableNeeded(Exception):
+    """Raised by :func:`_cached_table`: the min_perturbation table must be computed."""
+
+    def __init__(self, arguments):
+        chain, _, _, _, points = arguments
+        super().__init__(f'body_frame.type min_perturbation: no cached table for this chain '
+                         f'and grid ({points}^{chain.n} nodes)')
+        self.arguments = arguments
+        self.key = cache_key(*arguments)
+
+
+def _cached_table(chain, drag, start, extent, points, log=None):
+    """Return the cached min_perturbation table; raise _TableNeeded when there is none."""
+    table = load_cached(chain, drag, start, extent, points)
+    if table is None:
+        raise _TableNeeded((chain, drag, start, extent, points))
+    return table
+
+
+def _plain(value):
+    """Return a parameter value comparable with ==: lists and array.arrays as lists."""
+    return list(value) if isinstance(value, (list, tuple, array.array)) else value
 
 
 def _not_published(update):

@@ -1,0 +1,180 @@
+"""
+A min_perturbation table is computed off the parameter callback.
+
+The node's table builder is replaced by one that waits on a gate the test
+opens, so that "while it computes" is a state the test holds, not a timing:
+the parameter change returns with the gate shut, outputs keep coming from the
+old configuration, and the new one is served once the gate opens.  Which
+configuration served a message is told by the body frame's twist, compared
+with :class:`~planar_kinematics.pipeline.update.Pipeline` run on each
+configuration (the numbers themselves are checked in test_min_perturbation.py
+and test_swimmer_pipeline.py).
+"""
+
+import threading
+
+from conftest import Probe, spin_until, stamp_msg
+import numpy as np
+from planar_kinematics.locomotion import min_perturbation
+from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
+from planar_kinematics.ros import node as node_module
+from planar_kinematics.ros.node import KinematicsNode
+import pytest
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+
+pytestmark = pytest.mark.ros
+
+SWIMMER = {
+    'chain.link_names': ['tail', 'middle', 'head'],
+    'chain.link_lengths': [0.3, 0.4, 0.3],
+    'chain.joint_names': ['alpha1', 'alpha2'],
+    'twist.source': 'connection',
+}
+# A small grid: the real computation takes well under a second.
+TABLE = {'body_frame.type': 'min_perturbation', 'body_frame.min_perturbation.range': 0.6,
+         'body_frame.min_perturbation.points': 7}
+R, R_DOT = [0.2, -0.1], [0.5, 0.3]
+GATE_TIMEOUT = 20.0   # s: a broken node must not hang the suite
+
+
+class GatedBuilder:
+    """Stands for min_perturbation.load_or_compute; computes only once the gate opens."""
+
+    def __init__(self, outcome=None):
+        self.gate = threading.Event()
+        self.calls = 0
+        self.finished = threading.Event()
+        self.outcome = outcome    # None: the real table; an exception: raised
+
+    def __call__(self, *arguments, log=None):
+        self.calls += 1
+        try:
+            if not self.gate.wait(GATE_TIMEOUT):
+                raise RuntimeError('the test never opened the gate')
+            if self.outcome is not None:
+                raise self.outcome
+            return min_perturbation.load_or_compute(*arguments, log=log)
+        finally:
+            self.finished.set()
+
+
+@pytest.fixture(autouse=True)
+def cache(tmp_path, monkeypatch):
+    monkeypatch.setenv('PLANAR_KINEMATICS_CACHE', str(tmp_path))
+
+
+@pytest.fixture
+def graph(ros_context):
+    """Return (node, probe, executor) on SWIMMER (com_mean); tear them down after."""
+    node = KinematicsNode(context=ros_context, parameter_overrides=[
+        Parameter(name, value=value) for name, value in SWIMMER.items()])
+    probe = Probe(ros_context, ['body_frame/twist'])
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(node)
+    executor.add_node(probe.node)
+    assert spin_until(executor, lambda: probe.matched(twist=False))
+    try:
+        yield node, probe, executor
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        probe.destroy()
+        node.destroy_node()
+
+
+def _expected_beta(params):
+    update = Pipeline(build_config(params)).joint_state(1.0, SWIMMER['chain.joint_names'], R,
+                                                        R_DOT)
+    assert update.outcome == PUBLISHED
+    return np.array(update.beta)
+
+
+def _beta_at(probe, executor, t):
+    stamp = probe.send_joints(SWIMMER['chain.joint_names'], R, R_DOT, stamp_msg(t))
+    assert spin_until(executor, lambda: probe.outputs_at(stamp))
+    twist = probe.outputs_at(stamp)['body_frame/twist'].twist
+    return np.array([twist.linear.x, twist.linear.y, twist.angular.z])
+
+
+def _infos(probe, *words):
+    return [log.msg for log in probe.logs if all(w in log.msg for w in words)]
+
+
+def test_change_needing_a_table_returns_at_once_and_switches_when_ready(graph, monkeypatch):
+    node, probe, executor = graph
+    builder = GatedBuilder()
+    monkeypatch.setattr(node_module, 'load_or_compute', builder)
+    result = node.set_parameters_atomically([Parameter(name, value=value)
+                                             for name, value in TABLE.items()])
+    # Returned with the gate shut: the callback did not compute the table.
+    assert result.successful, result.reason
+    assert not builder.finished.is_set()
+    assert node.get_parameter('body_frame.type').value == 'min_perturbation'
+    assert spin_until(executor, lambda: _infos(probe, 'computing it', '7^2 nodes',
+                                               'serving the current configuration'))
+    # Meanwhile the old configuration (com_mean) serves.
+    old, new = _expected_beta(SWIMMER), None
+    np.testing.assert_allclose(_beta_at(probe, executor, 1.0), old, rtol=0, atol=1e-12)
+    assert node._config.body_frame.kind == 'com_mean'
+    builder.gate.set()
+    assert spin_until(executor, lambda: node._config.body_frame.kind == 'min_perturbation')
+    assert spin_until(executor, lambda: _infos(probe, 'min_perturbation table ready'))
+    new = _expected_beta(dict(SWIMMER, **TABLE))   # the table the node cached
+    assert np.max(np.abs(new - old)) > 1e-3        # the two frames are told apart
+    np.testing.assert_allclose(_beta_at(probe, executor, 2.0), new, rtol=0, atol=1e-12)
+    assert builder.calls == 1
+    # Back and forth: the table is cached now, the change is served at once.
+    (result,) = node.set_parameters([Parameter('body_frame.type', value='com_mean')])
+    assert result.successful and node._config.body_frame.kind == 'com_mean'
+    (result,) = node.set_parameters([Parameter('body_frame.type', value='min_perturbation')])
+    assert result.successful and node._config.body_frame.kind == 'min_perturbation'
+    assert builder.calls == 1
+
+
+def test_invalid_change_is_refused_at_once_without_computing(graph, monkeypatch):
+    node, probe, executor = graph
+    builder = GatedBuilder()
+    monkeypatch.setattr(node_module, 'load_or_compute', builder)
+    changes = dict(TABLE, **{'twist.timeout': -1.0})
+    results = node.set_parameters_atomically([Parameter(name, value=value)
+                                              for name, value in changes.items()])
+    assert not results.successful and 'twist.timeout = -1.0' in results.reason
+    result = node.set_parameters_atomically([
+        Parameter('body_frame.type', value='min_perturbation'),
+        Parameter('body_frame.min_perturbation.points', value=2)])
+    assert not result.successful and 'points = 2' in result.reason
+    assert builder.calls == 0 and node._config.body_frame.kind == 'com_mean'
+
+
+def test_a_table_that_cannot_be_used_puts_the_parameters_back(graph, monkeypatch):
+    node, probe, executor = graph
+    builder = GatedBuilder(ValueError('body_frame.min_perturbation.range = 0.6: the '
+                                      'minimum-perturbation frame on this grid is not finite'))
+    monkeypatch.setattr(node_module, 'load_or_compute', builder)
+    assert node.set_parameters_atomically([Parameter(name, value=value)
+                                           for name, value in TABLE.items()]).successful
+    builder.gate.set()
+    assert spin_until(executor, lambda: probe.warnings('not finite', 'keeping the current'))
+    assert spin_until(executor, lambda: node.get_parameter('body_frame.type').value
+                      == 'com_mean')
+    assert node.get_parameter('body_frame.min_perturbation.points').value == 31
+    assert node._config.body_frame.kind == 'com_mean'
+    np.testing.assert_allclose(_beta_at(probe, executor, 3.0), _expected_beta(SWIMMER),
+                               rtol=0, atol=1e-12)
+
+
+def test_a_change_needing_no_table_supersedes_the_one_computing(graph, monkeypatch):
+    node, probe, executor = graph
+    builder = GatedBuilder()
+    monkeypatch.setattr(node_module, 'load_or_compute', builder)
+    assert node.set_parameters_atomically([Parameter(name, value=value)
+                                           for name, value in TABLE.items()]).successful
+    (result,) = node.set_parameters([Parameter('body_frame.type', value='centered')])
+    assert result.successful and node._config.body_frame.kind == 'centered'
+    builder.gate.set()
+    assert builder.finished.wait(GATE_TIMEOUT)
+    assert spin_until(executor, lambda: node._table_job is None)
+    assert node._config.body_frame.kind == 'centered'
+    np.testing.assert_allclose(_beta_at(probe, executor, 4.0), _expected_beta(
+        dict(SWIMMER, **{'body_frame.type': 'centered'})), rtol=0, atol=1e-12)
