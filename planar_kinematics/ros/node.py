@@ -1,12 +1,12 @@
 """
 The ROS 2 node: joint states and body twist in, a TwistStamped per link frame out.
 
-A thin adapter: parameters -> :func:`~planar_kinematics.pipeline.parameters.build_config`,
+Wiring only: parameters -> :func:`~planar_kinematics.pipeline.parameters.build_config`,
 messages -> :class:`~planar_kinematics.pipeline.update.Pipeline` (the per-message
-computation the offline tools share), results -> messages.
-The optional world-frame outputs (odometry, link poses, RViz markers, other
-velocity representations, Jacobians) come from
-:class:`~planar_kinematics.core.world.WorldOutputs` the same way.
+computation the offline tools share), its updates -> the publishers of
+:data:`~planar_kinematics.ros.outputs.OUTPUTS` (one table of every output: topic,
+type, QoS, when enabled, what fills it).  The process runtime (spin, signals,
+start-up errors) is :mod:`planar_kinematics.ros.runtime`.
 """
 
 import array
@@ -16,19 +16,17 @@ import sys
 import threading
 import time
 
-from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
-from planar_kinematics.core.chain import POINTS
 from planar_kinematics.locomotion.min_perturbation import cache_key, load_cached, load_or_compute
 from planar_kinematics.pipeline.health import Health
 from planar_kinematics.pipeline.inputs import TIME_JUMP_TOLERANCE
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.params_file import unknown_parameters
 from planar_kinematics.pipeline.schema import NODE_NAME, PARAMETERS, TOPIC
-from planar_kinematics.pipeline.update import (DROPPED, frame_ids, IGNORED, NON_FINITE,
+from planar_kinematics.pipeline.update import (DROPPED, IGNORED, NON_FINITE,
                                                OUTSIDE_GRID, Pipeline, PUBLISHED, STALE,
                                                STALE_JOINTS, WAITING)
-from planar_kinematics.ros import messages
+from planar_kinematics.ros import messages, outputs
 from planar_kinematics.ros.runtime import run
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockChange, ClockType, JumpThreshold
@@ -39,21 +37,13 @@ from rclpy.qos import (qos_profile_sensor_data, QoSDurabilityPolicy, QoSHistoryP
                        QoSReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64, String
+from std_msgs.msg import String
 from std_srvs.srv import Trigger
-from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 # As robot_state_publisher publishes robot_description: latched for late joiners.
 DESCRIPTION_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=1,
                              reliability=QoSReliabilityPolicy.RELIABLE,
                              durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
-OUTPUT_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
-                        reliability=QoSReliabilityPolicy.RELIABLE,
-                        durability=QoSDurabilityPolicy.VOLATILE)
-# As tf2_ros's dynamic broadcaster: reliable, volatile, a deep queue.
-TF_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=100,
-                    reliability=QoSReliabilityPolicy.RELIABLE,
-                    durability=QoSDurabilityPolicy.VOLATILE)
 DIAGNOSTICS_PERIOD = 1.0  # s between two /diagnostics, on the steady clock
 WARN_PERIOD = 2.0  # seconds between two warnings of one kind
 TABLE_POLL_PERIOD = 0.05  # s between two looks at a min_perturbation table being computed
@@ -73,17 +63,12 @@ class KinematicsNode(Node):
         self._warned_components = False
         self._config = None
         self._pipeline = None
-        self._outputs = {}
+        self._output_publishers = {}   # topic -> (outputs.Output, publisher)
+        self._per_update = []
+        self._diagnostics_timer = None
         self._twist_subscription = None
-        self._world_outputs = {}
-        self._aggregate = None
-        self._tf = None
-        self._connection = self._power = None
         self._warned_tf = False
         self._health = Health(time.monotonic())
-        self._sent = 0   # messages published by the current update
-        self._diagnostics = None
-        self._covariance_outputs = {}
         self._description_subscription = None
         self._robot_description = None   # the latest robot_description from the topic
         self._values = None     # the parameter values of the configuration being served
@@ -116,7 +101,8 @@ class KinematicsNode(Node):
         chain = self._config.chain
         self.get_logger().info(
             f'{chain.base} chain of {chain.N} links {list(chain.link_names)}, body frame '
-            f'{self._config.body_frame.kind}, publishing {len(self._link_topics)} link twists'
+            f'{self._config.body_frame.kind}, publishing {len(self._config.link_topics())} link '
+            'twists'
             + (', xi from the local connection (viscous swimmer)'
                if self._config.twist_source != TOPIC else ''))
         self._warn_unknown_parameters()
@@ -271,22 +257,7 @@ class KinematicsNode(Node):
         """Switch to a validated config: topics, twist subscription, input state."""
         self._pending = None   # a table still computing is for a config superseded by this
         self._values = values
-        link_ids, beta_id = frame_ids(config)
-        wanted = {f'link_twists/{frame}': frame_id for frame, frame_id in link_ids.items()}
-        wanted['body_frame/twist'] = beta_id
-        for topic in list(self._outputs):
-            if topic not in wanted:
-                self.destroy_publisher(self._outputs.pop(topic)[0])
-        for topic, frame_id in wanted.items():
-            if topic not in self._outputs:
-                self._outputs[topic] = (
-                    self.create_publisher(TwistStamped, topic, OUTPUT_QOS), TwistStamped())
-            self._outputs[topic][1].header.frame_id = frame_id
-        # Per link frame, in publishing order: (publisher, message, point index, link).
-        self._link_topics = [
-            (*self._outputs[f'link_twists/{frame}'], POINTS.index(point), i)
-            for point, i, frame in config.link_topics()]
-        self._beta_topic = self._outputs['body_frame/twist']
+        self._apply_outputs(config)
         twist_type = TwistWithCovarianceStamped if config.twist_covariance else TwistStamped
         # twist.source connection: xi comes from the shape, no body_twist subscription.
         wants_twist = config.chain.mobile and config.twist_source == TOPIC
@@ -298,14 +269,39 @@ class KinematicsNode(Node):
             self._twist_subscription = self.create_subscription(
                 twist_type, 'body_twist', self._on_body_twist, qos_profile_sensor_data,
                 qos_overriding_options=QoSOverridingOptions.with_default_policies())
-        self._apply_covariance(config)
-        self._apply_world(config)
-        self._apply_physics(config)
-        self._apply_aggregate(config)
-        self._apply_tf(config)
-        self._apply_diagnostics(config)
+        self._health.configure(config.chain.mobile, config.joint_timeout, config.twist_timeout)
         self._pipeline = Pipeline(config, previous=self._pipeline)
         self._config = config
+
+    def _apply_outputs(self, config):
+        """Create the publishers of the outputs a config enables, destroy the others."""
+        wanted = outputs.enabled(config)
+        topics = {topic: output for topic, output, _, _ in wanted}
+        for topic in list(self._output_publishers):
+            if topics.get(topic) is not self._output_publishers[topic][0]:
+                self.destroy_publisher(self._output_publishers.pop(topic)[1])
+        for topic, output in topics.items():
+            if topic not in self._output_publishers:
+                self._output_publishers[topic] = (output, self.create_publisher(
+                    output.msg_type, topic, output.qos))
+        # (publisher, message, slot, output) per topic published on each update.
+        self._per_update = [(self._output_publishers[topic][1], message, slot, output)
+                            for topic, output, message, slot in wanted
+                            if output.fill is not None]
+        if config.tf_enabled and messages.TFMessage is None and not self._warned_tf:
+            self._warned_tf = True   # once: later parameter changes do not repeat it
+            self.get_logger().warning(
+                'tf.enabled = true but tf2_msgs is not installed: not broadcasting /tf '
+                '(a ROS install has it; without one, make venv builds it from interfaces/)')
+        diagnostics = self._output_publishers.get('/diagnostics')
+        if diagnostics is None and self._diagnostics_timer is not None:
+            self.destroy_timer(self._diagnostics_timer)
+            self._diagnostics_timer = None
+        elif diagnostics is not None and self._diagnostics_timer is None:
+            # Steady: the report goes on when a simulated /clock stops, as it should then.
+            self._diagnostics_timer = self.create_timer(
+                DIAGNOSTICS_PERIOD, self._on_diagnostics,
+                clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     # -- the chain from the URDF (chain.description urdf) -----------------
 
@@ -360,42 +356,6 @@ class KinematicsNode(Node):
         self._robot_description = text
         self._apply(config, values)
         ready(config)
-
-    # -- covariances (twist.covariance) ---------------------------------
-
-    def _apply_covariance(self, config):
-        """Create or destroy link_twists_cov/<frame> and body_frame/twist_cov."""
-        wanted = {}
-        if config.twist_covariance:
-            prefix = config.frame_prefix
-            wanted = {f'link_twists_cov/{frame}': prefix + frame
-                      for _, _, frame in config.link_topics()}
-            wanted['body_frame/twist_cov'] = prefix + config.body_frame_name
-        outputs = self._covariance_outputs
-        for topic in list(outputs):
-            if topic not in wanted:
-                self.destroy_publisher(outputs.pop(topic)[0])
-        for topic, frame_id in wanted.items():
-            publisher = (outputs[topic][0] if topic in outputs else self.create_publisher(
-                TwistWithCovarianceStamped, topic, OUTPUT_QOS))
-            outputs[topic] = (publisher, messages.twist_with_covariance_message(frame_id))
-        # (publisher, message, point index, link index) per link frame, then beta's pair.
-        self._covariance_topics = [
-            (*outputs[f'link_twists_cov/{frame}'], POINTS.index(point), i)
-            for point, i, frame in config.link_topics()] if wanted else []
-        self._covariance_beta = outputs.get('body_frame/twist_cov')
-
-    def _publish_covariances(self, stamp, covariances):
-        """Publish the body velocities with their propagated covariances."""
-        links, sigma = covariances.links, covariances.sigma_links
-        for publisher, message, point, i in self._covariance_topics:
-            messages.fill_twist_with_covariance(message, stamp, links[point][i], sigma[point][i])
-            publisher.publish(message)
-        publisher, message = self._covariance_beta
-        messages.fill_twist_with_covariance(message, stamp, covariances.beta,
-                                            covariances.sigma_beta)
-        publisher.publish(message)
-        self._sent += len(self._covariance_topics) + 1
 
     # -- messages --------------------------------------------------------
 
@@ -462,28 +422,15 @@ class KinematicsNode(Node):
         if update.outcome != PUBLISHED:
             self._warn_about(update)
             return
-        links = update.links
-        for publisher, message, point, i in self._link_topics:
-            self._publish(publisher, message, stamp, links[point][i])
-        self._publish(*self._beta_topic, stamp, update.beta)
-        if update.covariances is not None:
-            self._publish_covariances(stamp, update.covariances)
-        if update.world is not None:
-            self._publish_world(stamp, update.world, update.covariances)
-        if update.poses is not None and self._aggregate is not None:
-            self._publish_aggregate(stamp, update)
-        if self._tf is not None:
-            self._publish_tf(stamp, update)
-        if update.connection is not None and self._connection is not None:
-            messages.fill_connection(self._connection[1], update.connection)
-            self._connection[0].publish(self._connection[1])
-            self._sent += 1
-        if update.power is not None and self._power is not None:
-            messages.fill_power(self._power[1], update.power)
-            self._power[0].publish(self._power[1])
-            self._sent += 1
-        self._health.published_message(time.monotonic(), t, self._sent)
-        self._sent = 0
+        sent = 0
+        for publisher, message, slot, output in self._per_update:
+            filled = output.fill(message, stamp, update, slot)
+            if filled is not None:
+                publisher.publish(filled)
+                sent += 1
+                if output.published is not None:
+                    output.published(filled)
+        self._health.published_message(time.monotonic(), t, sent)
 
     def _warn_about(self, update):
         if update.outcome == DROPPED:
@@ -502,158 +449,13 @@ class KinematicsNode(Node):
         elif update.outcome == OUTSIDE_GRID:
             self._warn(OUTSIDE_GRID, update.reason)
 
-    def _publish(self, publisher, message, stamp, xi):
-        messages.fill_twist_stamped(message, stamp, xi)
-        publisher.publish(message)
-        self._sent += 1
-
-    # -- all link frames in one message (publish.aggregate) ----------------
-
-    def _apply_aggregate(self, config):
-        """Create or destroy link_twists_all; one trajectory point, a slot per frame and beta."""
-        if not config.publish_aggregate:
-            if self._aggregate is not None:
-                self.destroy_publisher(self._aggregate[0])
-            self._aggregate = None
-            return
-        publisher = (self._aggregate[0] if self._aggregate is not None
-                     else self.create_publisher(MultiDOFJointTrajectory, 'link_twists_all',
-                                                OUTPUT_QOS))
-        self._aggregate = (publisher, messages.aggregate_message(config))
-
-    def _publish_aggregate(self, stamp, update):
-        publisher, message = self._aggregate
-        slots = [(k, i) for _, _, k, i in self._link_topics]
-        messages.fill_aggregate(message, stamp, slots, update.poses, update.links, update.beta)
-        publisher.publish(message)
-        self._sent += 1
-
-    # -- the viscous swimmer (publish.connection, publish.power) -------------
-
-    def _apply_physics(self, config):
-        """Create or destroy the connection and power publishers."""
-        for attribute, wanted, topic, make in (
-                ('_connection', config.publish_connection, 'connection',
-                 lambda: messages.connection_message(config)),
-                ('_power', config.publish_power, 'power', Float64)):
-            current = getattr(self, attribute, None)
-            if not wanted:
-                if current is not None:
-                    self.destroy_publisher(current[0])
-                setattr(self, attribute, None)
-                continue
-            message = make()
-            publisher = (current[0] if current is not None
-                         else self.create_publisher(type(message), topic, OUTPUT_QOS))
-            setattr(self, attribute, (publisher, message))
-
-    # -- TF (tf.enabled) ------------------------------------------------------
-
-    def _apply_tf(self, config):
-        """Create or destroy the /tf publisher; without tf2_msgs say so and run on."""
-        output = messages.tf_output(config) if (
-            config.tf_enabled and messages.TFMessage is not None) else None
-        if output is not None and not (output.odom or output.links):
-            output = None   # tf.links none without odometry: nothing to broadcast
-        if config.tf_enabled and messages.TFMessage is None and not self._warned_tf:
-            self._warned_tf = True   # once: later parameter changes do not repeat it
-            self.get_logger().warning(
-                'tf.enabled = true but tf2_msgs is not installed: not broadcasting /tf '
-                '(a ROS install has it; without one, make venv builds it from interfaces/)')
-        if output is None:
-            if self._tf is not None:
-                self.destroy_publisher(self._tf[0])
-            self._tf = None
-            return
-        publisher = (self._tf[0] if self._tf is not None
-                     else self.create_publisher(messages.TFMessage, '/tf', TF_QOS))
-        self._tf = (publisher, output)
-
-    def _publish_tf(self, stamp, update):
-        publisher, output = self._tf
-        pose = None
-        if update.world is not None and update.world.pose is not None:
-            pose = update.world.pose.tolist()
-        message = messages.fill_tf(output, stamp, pose, update.poses)
-        if message is not None:
-            publisher.publish(message)
-            self._sent += 1
-
     # -- /diagnostics (diagnostics.enabled) ----------------------------------
-
-    def _apply_diagnostics(self, config):
-        """Create or destroy the /diagnostics publisher and its 1 Hz steady-clock timer."""
-        self._health.configure(config.chain.mobile, config.joint_timeout, config.twist_timeout)
-        if not config.diagnostics_enabled:
-            if self._diagnostics is not None:
-                publisher, timer = self._diagnostics
-                self.destroy_timer(timer)
-                self.destroy_publisher(publisher)
-            self._diagnostics = None
-            return
-        if self._diagnostics is None:
-            # Steady: the report goes on when a simulated /clock stops, as it should then.
-            timer = self.create_timer(DIAGNOSTICS_PERIOD, self._on_diagnostics,
-                                      clock=Clock(clock_type=ClockType.STEADY_TIME))
-            self._diagnostics = (
-                self.create_publisher(DiagnosticArray, '/diagnostics', OUTPUT_QOS), timer)
 
     def _on_diagnostics(self):
         report = self._health.report(time.monotonic())
-        self._diagnostics[0].publish(messages.diagnostic_array(
+        self._output_publishers['/diagnostics'][1].publish(messages.diagnostic_array(
             self.get_clock().now().to_msg(), f'{self.get_name()}: kinematics',
             self._config.frame_prefix.strip('/'), report))
-
-    # -- world-frame outputs (planar_kinematics.core.world) ---------------------
-
-    def _apply_world(self, config):
-        """Create the world-frame publishers a config enables and destroy the others."""
-        wanted, jacobian_topics = messages.world_messages(config)
-        for topic in list(self._world_outputs):
-            if topic not in wanted:
-                self.destroy_publisher(self._world_outputs.pop(topic)[0])
-        for topic, message in wanted.items():
-            publisher = (self._world_outputs[topic][0] if topic in self._world_outputs
-                         else self.create_publisher(type(message), topic, OUTPUT_QOS))
-            self._world_outputs[topic] = (publisher, message)
-        if 'odom' in wanted:
-            messages.set_covariance_diagonal(wanted['odom'].pose.covariance,
-                                             config.pose_covariance_diagonal)
-        # (publisher, message, point index or None for beta, link index)
-        self._jacobian_topics = [
-            (*self._world_outputs[topic], None if point is None else POINTS.index(point), i)
-            for topic, point, i in jacobian_topics]
-
-    def _publish_world(self, stamp, update, covariances=None):
-        """Publish the world-frame outputs of one :class:`world.Update`."""
-        outputs = self._world_outputs
-        if 'odom' in outputs and update.pose is not None:
-            publisher, message = outputs['odom']
-            messages.fill_odometry(message, stamp, update.pose.tolist(), update.xi_beta.tolist())
-            if covariances is not None:
-                messages.set_planar_covariance(message.twist.covariance, covariances.sigma_beta)
-            publisher.publish(message)
-            self._sent += 1
-        for topic, poses in (('link_poses', update.links_beta),
-                             ('link_poses/world', update.links_world)):
-            if topic in outputs and poses is not None:
-                publisher, message = outputs[topic]
-                messages.fill_pose_array(message, stamp, poses.tolist())
-                publisher.publish(message)
-                self._sent += 1
-        if 'markers' in outputs:
-            publisher, message = outputs['markers']
-            messages.fill_markers(message, stamp, update.links_beta.tolist())
-            publisher.publish(message)
-            self._sent += 1
-            messages.markers_published(message)
-        if update.jacobians is not None:
-            J_links, J_beta = update.jacobians
-            for publisher, message, point, i in self._jacobian_topics:
-                J = J_beta if point is None else J_links[point][i]
-                message.data = J.ravel().tolist()
-                publisher.publish(message)
-                self._sent += 1
 
     def _on_odometry_reset(self, request, response):
         """Serve odometry/reset (std_srvs/Trigger): back to the identity."""

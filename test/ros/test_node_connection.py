@@ -87,7 +87,7 @@ def test_switching_to_topic_source_subscribes_body_twist(ros_context):
         assert result.successful
         assert node._twist_subscription is not None
         result = node.set_parameters([Parameter('publish.power', value=False)])[0]
-        assert result.successful and node._power is None
+        assert result.successful and 'power' not in node._output_publishers
     finally:
         node.destroy_node()
 
