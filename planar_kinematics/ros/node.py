@@ -10,14 +10,12 @@ start-up errors) is :mod:`planar_kinematics.ros.runtime`.
 """
 
 import array
-from concurrent.futures import Future
 import math
 import sys
-import threading
 import time
 
 from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
-from planar_kinematics.locomotion.min_perturbation import cache_key, load_cached, load_or_compute
+from planar_kinematics.pipeline import tables
 from planar_kinematics.pipeline.health import Health
 from planar_kinematics.pipeline.inputs import TIME_JUMP_TOLERANCE
 from planar_kinematics.pipeline.parameters import build_config
@@ -159,7 +157,7 @@ class KinematicsNode(Node):
             config = self._build(values, self._robot_description)
         except ValueError as error:
             return SetParametersResult(successful=False, reason=str(error))
-        except _TableNeeded as needed:
+        except tables.TableNeeded as needed:
             # Valid: every check ran before the table was asked for.  Accepted now,
             # served once the table is computed; a table that turns out unusable
             # puts the parameters back.
@@ -177,14 +175,14 @@ class KinematicsNode(Node):
 
     def _build(self, values, robot_description=None):
         """Return build_config's verdict with a min_perturbation table only from the cache."""
-        return build_config(values, robot_description, tables=_cached_table,
+        return build_config(values, robot_description, tables=tables.cached_only,
                             log=self.get_logger().warning)
 
     def _build_now(self, values, robot_description=None):
         """Return the start-up config, computing its table here: nothing to serve meanwhile."""
         try:
             return self._build(values, robot_description)
-        except _TableNeeded as needed:
+        except tables.TableNeeded as needed:
             self.get_logger().info(f'{needed}: computing it before the first update')
             return build_config(values, robot_description, log=self.get_logger().warning)
 
@@ -203,17 +201,7 @@ class KinematicsNode(Node):
             return
         self.get_logger().info(f'{needed}: computing it; serving the current configuration '
                                'until it is ready')
-        future = Future()
-        log = self.get_logger().warning
-
-        def compute():
-            try:
-                future.set_result(load_or_compute(*needed.arguments, log=log))
-            except BaseException as error:   # handed to the executor's thread
-                future.set_exception(error)
-
-        threading.Thread(target=compute, name='min_perturbation', daemon=True).start()
-        self._table_job = (needed.key, future)
+        self._table_job = (needed.key, tables.compute_aside(needed, self.get_logger().warning))
         if self._table_timer is None:
             self._table_timer = self.create_timer(
                 TABLE_POLL_PERIOD, self._on_table_poll,
@@ -232,7 +220,7 @@ class KinematicsNode(Node):
         _, values, robot_description, ready, refused = self._pending
         self._pending = None
         try:
-            table = future.result()
+            table = future.result()   # in this thread: the executor's
             config = build_config(values, robot_description, log=self.get_logger().warning,
                                   tables=lambda *arguments: table)
         except ValueError as error:
@@ -350,7 +338,7 @@ class KinematicsNode(Node):
         except ValueError as error:
             refused(error)
             return
-        except _TableNeeded as needed:
+        except tables.TableNeeded as needed:
             self._defer(needed, values, text, ready, refused)
             return
         self._robot_description = text
@@ -507,25 +495,6 @@ def _typed(parameters):
             p = Parameter(p.name, _ROS_TYPES[kind], [])
         out.append(p)
     return out
-
-
-class _TableNeeded(Exception):
-    """Raised by :func:`_cached_table`: the min_perturbation table must be computed."""
-
-    def __init__(self, arguments):
-        chain, _, _, _, points = arguments
-        super().__init__(f'body_frame.type min_perturbation: no cached table for this chain '
-                         f'and grid ({points}^{chain.n} nodes)')
-        self.arguments = arguments
-        self.key = cache_key(*arguments)
-
-
-def _cached_table(chain, drag, start, extent, points, log=None):
-    """Return the cached min_perturbation table; raise _TableNeeded when there is none."""
-    table = load_cached(chain, drag, start, extent, points)
-    if table is None:
-        raise _TableNeeded((chain, drag, start, extent, points))
-    return table
 
 
 def _plain(value):

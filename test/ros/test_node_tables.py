@@ -18,7 +18,6 @@ import numpy as np
 from planar_kinematics.locomotion import min_perturbation
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
-from planar_kinematics.ros import node as node_module
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
 from rclpy.executors import SingleThreadedExecutor
@@ -37,6 +36,7 @@ TABLE = {'body_frame.type': 'min_perturbation', 'body_frame.min_perturbation.ran
          'body_frame.min_perturbation.points': 7}
 R, R_DOT = [0.2, -0.1], [0.5, 0.3]
 GATE_TIMEOUT = 20.0   # s: a broken node must not hang the suite
+REAL_LOAD_OR_COMPUTE = min_perturbation.load_or_compute
 
 
 class GatedBuilder:
@@ -55,7 +55,7 @@ class GatedBuilder:
                 raise RuntimeError('the test never opened the gate')
             if self.outcome is not None:
                 raise self.outcome
-            return min_perturbation.load_or_compute(*arguments, log=log)
+            return REAL_LOAD_OR_COMPUTE(*arguments, log=log)
         finally:
             self.finished.set()
 
@@ -104,7 +104,7 @@ def _infos(probe, *words):
 def test_change_needing_a_table_returns_at_once_and_switches_when_ready(graph, monkeypatch):
     node, probe, executor = graph
     builder = GatedBuilder()
-    monkeypatch.setattr(node_module, 'load_or_compute', builder)
+    monkeypatch.setattr(min_perturbation, 'load_or_compute', builder)
     result = node.set_parameters_atomically([Parameter(name, value=value)
                                              for name, value in TABLE.items()])
     # Returned with the gate shut: the callback did not compute the table.
@@ -135,7 +135,7 @@ def test_change_needing_a_table_returns_at_once_and_switches_when_ready(graph, m
 def test_invalid_change_is_refused_at_once_without_computing(graph, monkeypatch):
     node, probe, executor = graph
     builder = GatedBuilder()
-    monkeypatch.setattr(node_module, 'load_or_compute', builder)
+    monkeypatch.setattr(min_perturbation, 'load_or_compute', builder)
     changes = dict(TABLE, **{'twist.timeout': -1.0})
     results = node.set_parameters_atomically([Parameter(name, value=value)
                                               for name, value in changes.items()])
@@ -151,7 +151,7 @@ def test_a_table_that_cannot_be_used_puts_the_parameters_back(graph, monkeypatch
     node, probe, executor = graph
     builder = GatedBuilder(ValueError('body_frame.min_perturbation.range = 0.6: the '
                                       'minimum-perturbation frame on this grid is not finite'))
-    monkeypatch.setattr(node_module, 'load_or_compute', builder)
+    monkeypatch.setattr(min_perturbation, 'load_or_compute', builder)
     assert node.set_parameters_atomically([Parameter(name, value=value)
                                            for name, value in TABLE.items()]).successful
     builder.gate.set()
@@ -167,7 +167,7 @@ def test_a_table_that_cannot_be_used_puts_the_parameters_back(graph, monkeypatch
 def test_a_change_needing_no_table_supersedes_the_one_computing(graph, monkeypatch):
     node, probe, executor = graph
     builder = GatedBuilder()
-    monkeypatch.setattr(node_module, 'load_or_compute', builder)
+    monkeypatch.setattr(min_perturbation, 'load_or_compute', builder)
     assert node.set_parameters_atomically([Parameter(name, value=value)
                                            for name, value in TABLE.items()]).successful
     (result,) = node.set_parameters([Parameter('body_frame.type', value='centered')])
