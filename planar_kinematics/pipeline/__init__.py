@@ -1,5 +1,9 @@
 """
 The per-message pipeline: parameters, input tracking, the update, health, URDF extraction.
 
+Parameters in three modules: ``schema`` (name, type, default, meaning),
+``parameters`` (``build_config``), ``params_file`` and ``ros_args`` (what rcl
+reads); ``tables`` computes min_perturbation tables aside for the node.
+
 Everything the node does except talking to ROS: imports core and locomotion, never rclpy.
 """
