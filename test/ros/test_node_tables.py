@@ -1,5 +1,5 @@
 """
-A min_perturbation table is computed off the parameter callback.
+A min_perturbation table is computed off the parameter and robot_description callbacks.
 
 The node's table builder is replaced by one that waits on a gate the test
 opens, so that "while it computes" is a state the test holds, not a timing:
@@ -22,6 +22,8 @@ from planar_kinematics.ros.node import KinematicsNode
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
+from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
+from std_msgs.msg import String
 
 pytestmark = pytest.mark.ros
 
@@ -37,6 +39,10 @@ TABLE = {'body_frame.type': 'min_perturbation', 'body_frame.min_perturbation.ran
 R, R_DOT = [0.2, -0.1], [0.5, 0.3]
 GATE_TIMEOUT = 20.0   # s: a broken node must not hang the suite
 REAL_LOAD_OR_COMPUTE = min_perturbation.load_or_compute
+# As robot_state_publisher publishes robot_description.
+LATCHED = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=1,
+                     reliability=QoSReliabilityPolicy.RELIABLE,
+                     durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
 
 
 class GatedBuilder:
@@ -178,3 +184,51 @@ def test_a_change_needing_no_table_supersedes_the_one_computing(graph, monkeypat
     assert node._config.body_frame.kind == 'centered'
     np.testing.assert_allclose(_beta_at(probe, executor, 4.0), _expected_beta(
         dict(SWIMMER, **{'body_frame.type': 'centered'})), rtol=0, atol=1e-12)
+
+
+def _urdf(lengths):
+    """Return a URDF of a planar serial chain: links l1.., revolute z joints j1.. at x = L."""
+    links = ''.join(f'<link name="l{i + 1}"/>' for i in range(len(lengths)))
+    joints = ''.join(
+        f'<joint name="j{i + 1}" type="revolute"><parent link="l{i + 1}"/>'
+        f'<child link="l{i + 2}"/><origin xyz="{length} 0 0"/><axis xyz="0 0 1"/>'
+        '<limit lower="-3" upper="3" effort="1" velocity="1"/></joint>'
+        for i, length in enumerate(lengths[:-1]))
+    return f'<?xml version="1.0"?><robot name="chain">{links}{joints}</robot>'
+
+
+def test_a_robot_description_needing_a_table_is_computed_aside(ros_context, monkeypatch):
+    params = dict(TABLE, **{'chain.description': 'urdf', 'chain.end_link_length': 0.3,
+                            'twist.source': 'connection'})
+    node = KinematicsNode(context=ros_context, parameter_overrides=[
+        Parameter(name, value=value) for name, value in params.items()])
+    probe = Probe(ros_context)
+    publisher = probe.node.create_publisher(String, 'robot_description', LATCHED)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(node)
+    executor.add_node(probe.node)
+    builder = GatedBuilder()
+    monkeypatch.setattr(min_perturbation, 'load_or_compute', builder)
+    try:
+        publisher.publish(String(data=_urdf([0.3, 0.4, 0.3])))
+        assert spin_until(executor, lambda: _infos(probe, 'computing it'))
+        assert node._config is None and not builder.finished.is_set()
+        builder.gate.set()
+        assert spin_until(executor, lambda: node._config is not None)
+        assert list(node._config.chain.link_names) == ['l1', 'l2', 'l3']
+        assert node._config.body_frame.kind == 'min_perturbation'
+        # Another chain: the first one serves until the second's table is ready.
+        builder.gate.clear()
+        builder.finished.clear()
+        publisher.publish(String(data=_urdf([0.5, 0.2, 0.3])))
+        assert spin_until(executor, lambda: len(_infos(probe, 'computing it')) == 2)
+        assert list(node._config.chain.link_lengths) == [0.3, 0.4, 0.3]
+        builder.gate.set()
+        assert spin_until(executor, lambda: list(node._config.chain.link_lengths)
+                          == [0.5, 0.2, 0.3])
+        assert builder.calls == 2
+    finally:
+        builder.gate.set()
+        executor.shutdown(timeout_sec=1.0)
+        probe.destroy()
+        node.destroy_node()
