@@ -4,9 +4,10 @@ Write the parameter tables of docs/parameters.md from the parameter schemas.
 Usage, from the repository: ``.venv/bin/python docs/generate_parameters.py``
 (``--check``: exit 1 when the file is out of date, writing nothing).  Only the
 text between the BEGIN and END markers of each table is replaced; the prose
-around them is written by hand.  The schemas are the code's truth: each entry
-is name -> (default, description), the description starting with the type
-(``double[3], m: ...``).  To re-point the generator at a moved or extended
+around them is written by hand.  The schemas are the code's truth: the node's
+entries are :class:`~planar_kinematics.pipeline.schema.ParameterSpec` (type,
+default, description); the gait driver's are name -> (default, description), the
+description starting with the type (``double[3], m: ...``).  To re-point the generator at a moved or extended
 schema, change :func:`node_entries` or :func:`gait_driver_entries` only.
 """
 
@@ -25,9 +26,9 @@ _TYPE = re.compile(r'^((?:bool|double|integer|string)(?:\[\d*\])?)(?:, or double
 
 def node_entries():
     """Return the kinematics node's parameters as (name, type, description, default)."""
-    from planar_kinematics.pipeline.parameters import PARAMETERS
-    return [(name, *_split_type(name, description), default)
-            for name, (default, description) in PARAMETERS.items()]
+    from planar_kinematics.pipeline.schema import PARAMETERS
+    return [(name, spec.type, spec.description, spec.default)
+            for name, spec in PARAMETERS.items()]
 
 
 def gait_driver_entries():

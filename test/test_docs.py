@@ -7,13 +7,14 @@ exists; every relative link and its anchor resolves; the README stays a front
 page.  The commands of the documents run in test_readme.py.
 """
 
+import dataclasses
 import importlib
 import pathlib
 import re
 import sys
 
 from planar_kinematics.locomotion import gait
-from planar_kinematics.pipeline import parameters
+from planar_kinematics.pipeline import schema
 import pytest
 import yaml
 
@@ -49,32 +50,38 @@ def test_parameters_md_is_up_to_date():
         f'`{generate_parameters.COMMAND}`')
 
 
-@pytest.mark.parametrize('key, schema', [('kinematics_node', parameters.PARAMETERS),
+def _specs(schema):
+    """Return name -> (type or None, default, description) of a schema's entries."""
+    return {name: (entry.type, entry.default, entry.description) if hasattr(entry, 'type')
+            else (None, *entry) for name, entry in schema.items()}
+
+
+@pytest.mark.parametrize('key, schema', [('kinematics_node', schema.PARAMETERS),
                                          ('gait_driver', gait.PARAMETERS)])
 def test_generated_tables_state_the_schema_defaults_and_types(key, schema):
     rows = generated_rows(key)
-    assert list(rows) == list(schema)
-    for name, (default, description) in schema.items():
+    specs = _specs(schema)
+    assert list(rows) == list(specs)
+    for name, (kind_of_spec, default, description) in specs.items():
         kind, cell = rows[name]
-        assert description.startswith(kind.split(' or ')[0]), name
+        if kind_of_spec is None:   # the gait driver's: the type opens the description
+            assert description.startswith(kind.split(' or ')[0]), name
+        else:
+            assert kind == kind_of_spec, name
         if default is None:
             assert cell in ('required', 'derived (see meaning)'), name
             assert (cell == 'required') == ('required' in description), name
             continue
         # What the table says is what a params file would have to say to change nothing.
         assert yaml.safe_load(cell.strip('`')) == default, f'{name}: {cell} vs {default!r}'
-    if key == 'kinematics_node':   # the node's own reading of the type
-        for name in schema:
-            assert re.sub(r'\[\d+\]', '[]', rows[name][0].split(' or ')[0]) == \
-                parameters.parameter_type(name), name
 
 
 def test_a_schema_change_makes_the_check_fail(monkeypatch):
     text = text_of(generate_parameters.PARAMETERS_MD)
-    changed = dict(parameters.PARAMETERS)
-    default, description = changed['twist.timeout']
-    changed['twist.timeout'] = (default * 2, description)
-    monkeypatch.setattr(parameters, 'PARAMETERS', changed)
+    changed = dict(schema.PARAMETERS)
+    changed['twist.timeout'] = dataclasses.replace(changed['twist.timeout'],
+                                                   default=changed['twist.timeout'].default * 2)
+    monkeypatch.setattr(schema, 'PARAMETERS', changed)
     assert generate_parameters.render(text) != text
     assert generate_parameters.main(['--check']) == 1
 
