@@ -25,7 +25,10 @@ equations are the Galerkin systems, solved with ``scipy.sparse.linalg.spsolve``
 (2-D grids) or its conjugate gradients (3-D grids).
 The table (E at the nodes, interpolated multilinearly: the Q1 solution) is handed to
 :class:`~planar_kinematics.core.body_frame.BodyFrame` as data and cached to a file
-keyed by the chain, drag ratio and grid (:func:`cache_directory`).
+keyed by the chain, the physics model's parameters and grid (:func:`cache_directory`).
+Only A enters the functionals, so the frame is built on top of any physics model
+(:mod:`~planar_kinematics.locomotion.connection`): ``drag`` below is the model's physics
+object (:class:`~planar_kinematics.locomotion.viscous.Drag` for the viscous swimmer).
 
 Cost: the grid has points^m nodes and (points - 1)^m 2^m quadrature points,
 at each of which A is evaluated once; the sparse factorisation grows a little
@@ -42,7 +45,6 @@ import warnings
 
 import numpy as np
 from planar_kinematics.core.body_frame import BodyFrame, ShapeTable
-from planar_kinematics.locomotion.connection import Connection
 from scipy import sparse
 from scipy.sparse.linalg import cg, MatrixRankWarning, spsolve
 
@@ -171,7 +173,7 @@ def solve_translation(grid, A_x, A_y, A_theta):
 
 def connection_on_grid(chain, drag, start_frame, shapes, chunk=4096):
     """Return A in the start frame at shapes ``(Q, m)``, ``(Q, 3, m)``, in chunks."""
-    connection = Connection(chain, drag)
+    connection = drag.connection(chain)
     return np.concatenate([connection.in_body_frame(start_frame, shapes[k:k + chunk])
                            for k in range(0, len(shapes), chunk)])
 
@@ -195,7 +197,7 @@ def cache_key(chain, drag, start, extent, points):
     """Return a hex digest of everything the table depends on."""
     digest = hashlib.sha256()
     for item in (CACHE_VERSION, chain.link_lengths, chain.link_masses, chain.joint_types,
-                 chain.base_link, drag.ratio, start, float(extent), int(points)):
+                 chain.base_link, *drag.cache_items(), start, float(extent), int(points)):
         digest.update(repr(np.asarray(item).tolist()).encode())
     return digest.hexdigest()[:24]
 
@@ -222,6 +224,11 @@ def load_or_compute(chain, drag, start, extent, points, log=None):
     if not _finite(table):
         # Nothing of it could be published (every update would be dropped): refuse the
         # config instead, and cache nothing.
+        if getattr(drag, 'model', None) == 'wheeled':
+            raise ValueError('body_frame.type = min_perturbation: physics.model = wheeled is '
+                             'singular on the grid (body_frame.min_perturbation.range = '
+                             f'{extent:g}: it holds shapes whose wheel axles meet in one point, '
+                             'such as the straight snake), so the frame is not defined there')
         raise ValueError(f'body_frame.min_perturbation.range = {extent:g}: the '
                          f'minimum-perturbation frame on this grid ({points} points per axis) '
                          'is not finite; choose a smaller range (or check chain.link_lengths '

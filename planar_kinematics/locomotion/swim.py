@@ -15,7 +15,7 @@ from collections import namedtuple
 import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.core.bounds import MAX_MAGNITUDE
-from planar_kinematics.locomotion.connection import Connection, connection_in_body_frame
+from planar_kinematics.locomotion.connection import connection_in_body_frame
 
 STEPS_PER_CYCLE = 2000
 
@@ -63,7 +63,7 @@ def _checked(name, values, what):
 
 
 def _swim(config, gait, cycles, steps):
-    connection = config.connection or Connection(config.chain, config.drag)
+    connection = config.connection or (config.physics or config.drag).connection(config.chain)
     period = 1.0 / gait.frequency
     K = int(cycles) * int(steps)
     t = np.linspace(0.0, cycles * period, K + 1)

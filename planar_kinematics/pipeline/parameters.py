@@ -21,7 +21,7 @@ from planar_kinematics.core.body_frame import BodyFrame, MIN_PERTURBATION
 from planar_kinematics.core.bounds import MAX_MAGNITUDE
 from planar_kinematics.core.chain import Chain, POINTS
 from planar_kinematics.core.world import REPRESENTATIONS
-from planar_kinematics.locomotion.connection import Connection, Drag, MODELS
+from planar_kinematics.locomotion.connection import Drag, MODELS, physics_of, VISCOUS
 from planar_kinematics.locomotion.min_perturbation import min_perturbation_frame
 from planar_kinematics.pipeline import urdf
 import yaml
@@ -46,6 +46,10 @@ PARAMETERS = {
     'chain.link_lengths': (None, 'double[], required: link lengths in metres, each > 0'),
     'chain.link_masses': (None, 'double[], kg, each > 0, used by com_mean; default: the '
                                 'lengths (uniform density)'),
+    'chain.link_inertias': (None, 'double[], kg m^2, each > 0: rotational inertia of each link '
+                                  'about its medial point (its centre of mass), used by '
+                                  'physics.model floating and perfect_fluid; default: thin '
+                                  'rods, m L^2/12'),
     'chain.joint_names': (None, 'string[], required: N-1 (mobile) or N (fixed) joint names '
                                 'as they appear in sensor_msgs/JointState'),
     'chain.joint_types': (None, 'string[]: revolute or prismatic, one per joint; default: '
@@ -75,7 +79,21 @@ PARAMETERS = {
                               'xi_b = -A(r) r_dot, the local connection of a drag-dominated '
                               'swimmer, physics.*; needs chain.base mobile)'),
     'physics.model': ('viscous', 'string: viscous (resistive force theory: link i feels '
-                                 '-c diag(L, k L, k L^3/12) xi_i at its midpoint; no inertia)'),
+                                 '-c diag(L, k L, k L^3/12) xi_i at its midpoint; no inertia), '
+                                 'floating (zero total momentum in vacuum; chain.link_masses, '
+                                 'chain.link_inertias), perfect_fluid (zero momentum in an '
+                                 'ideal fluid: each link an ellipse with its added mass; '
+                                 'physics.fluid_density, physics.link_aspect_ratio) or wheeled '
+                                 '(physics.wheels: three links on passive wheels that cannot '
+                                 'slip sideways)'),
+    'physics.fluid_density': (1.0, 'double, kg/m^2, > 0: planar density of the ideal fluid, '
+                                   'physics.model perfect_fluid'),
+    'physics.link_aspect_ratio': (0.1, 'double, or double[] one per link: b/a in (0, 1] of '
+                                       "each link's ellipse (semi-axes a = L/2 along it, b "
+                                       'across), physics.model perfect_fluid'),
+    'physics.wheels': (None, 'string[]: physics.model wheeled: exactly three links of '
+                             'chain.link_names that ride on a passive wheel pair at their '
+                             'medial point (no lateral velocity there)'),
     'physics.drag_coefficient': (1.0, 'double, or double[] one per link: c > 0, longitudinal '
                                       'drag per unit length, N s/m^2 (scales power only, not '
                                       'the motion)'),
@@ -133,7 +151,11 @@ PARAMETERS = {
                                   'needs chain.base mobile'),
     'publish.power': (False, 'bool: publish power (std_msgs/Float64): the dissipated power '
                              'r_dot^T M(r) r_dot of the viscous model, W with c in N s/m^2; '
-                             'needs chain.base mobile'),
+                             'needs chain.base mobile and physics.model viscous'),
+    'publish.kinetic_energy': (False, 'bool: publish kinetic_energy (std_msgs/Float64, J): '
+                                      '1/2 r_dot^T M_r(r) r_dot at zero momentum; needs '
+                                      'chain.base mobile and physics.model floating or '
+                                      'perfect_fluid'),
     'body_frame.min_perturbation.from': ('com_mean', 'string: com_mean or centered: the frame '
                                                      'body_frame.type min_perturbation starts '
                                                      'from'),
@@ -227,6 +249,8 @@ class Config:
     pose_covariance_diagonal: tuple = (0.0,) * 6
     twist_source: str = TOPIC
     drag: object = None           # connection.Drag, mobile chains
+    physics: object = None        # physics.model's validated parameters (connection.physics_of)
+    publish_kinetic_energy: bool = False
     connection: object = None     # connection.Connection when something needs it
     publish_connection: bool = False
     publish_power: bool = False
@@ -425,13 +449,18 @@ def build_config(values, robot_description=None):
         base=_string(values, 'chain.base'),
         base_link=_string(values, 'chain.base_link'),
         base_pose=_number_list(values, 'chain.base_pose', required=True))
-    _choice(values, 'physics.model', MODELS)
+    model = _choice(values, 'physics.model', MODELS)
     drag = Drag.from_description(chain, _per_link_value(values, 'physics.drag_coefficient'),
                                  _per_link_value(values, 'physics.drag_ratio'))
+    physics = drag if model == VISCOUS else physics_of(
+        chain, model, link_inertias=_number_list(values, 'chain.link_inertias'),
+        fluid_density=values.get('physics.fluid_density'),
+        link_aspect_ratio=_per_link_value(values, 'physics.link_aspect_ratio'),
+        wheels=_string_list(values, 'physics.wheels'))
     kind = _string(values, 'body_frame.type')
     if kind == MIN_PERTURBATION:
         body_frame = min_perturbation_frame(
-            chain, drag, start=_string(values, 'body_frame.min_perturbation.from'),
+            chain, physics, start=_string(values, 'body_frame.min_perturbation.from'),
             extent=values.get('body_frame.min_perturbation.range'),
             points=values.get('body_frame.min_perturbation.points'),
             offset=_number_list(values, 'body_frame.offset', required=True),
@@ -446,16 +475,26 @@ def build_config(values, robot_description=None):
     twist_source = _choice(values, 'twist.source', TWIST_SOURCES)
     publish_connection = _bool(values, 'publish.connection')
     publish_power = _bool(values, 'publish.power')
+    publish_kinetic_energy = _bool(values, 'publish.kinetic_energy')
+    for name, wanted, needs in (('publish.power', publish_power, 'viscous'),
+                                ('publish.kinetic_energy', publish_kinetic_energy,
+                                 'floating or perfect_fluid')):
+        output = name.partition('.')[2]
+        if wanted and physics.energy_output != output:
+            raise ValueError(f'{name} = true: needs physics.model {needs}; physics.model = '
+                             f'{model} has no {output.replace("_", " ")}')
     for name, wanted in (('twist.source', twist_source == CONNECTION),
                          ('publish.connection', publish_connection),
-                         ('publish.power', publish_power)):
+                         ('publish.power', publish_power),
+                         ('publish.kinetic_energy', publish_kinetic_energy)):
         if wanted and not chain.mobile:
             value = 'connection' if name == 'twist.source' else 'true'
             raise ValueError(f'{name} = {value}: needs chain.base mobile (a fixed chain does '
                              'not swim: its base does not move, so it has no local connection)')
     connection = None
-    if chain.mobile and (twist_source == CONNECTION or publish_connection or publish_power):
-        connection = Connection(chain, drag)
+    if chain.mobile and (twist_source == CONNECTION or publish_connection or publish_power
+                         or publish_kinetic_energy):
+        connection = physics.connection(chain)
     if twist_source == CONNECTION and _bool(values, 'twist.covariance'):
         raise ValueError('twist.covariance = true: needs twist.source topic (the covariance '
                          "comes from body_twist's; the connection's uncertainty is not "
@@ -525,6 +564,8 @@ def build_config(values, robot_description=None):
         pose_covariance_diagonal=pose_diagonal,
         twist_source=twist_source,
         drag=drag,
+        physics=physics,
+        publish_kinetic_energy=publish_kinetic_energy,
         connection=connection,
         publish_connection=publish_connection,
         publish_power=publish_power)._checked_tf()

@@ -27,7 +27,7 @@ import numpy as np
 from planar_kinematics.core import covariance, world
 from planar_kinematics.core.chain import LinkFrames, POINTS
 from planar_kinematics.core.covariance import planar_block
-from planar_kinematics.locomotion.connection import connection_in_body_frame
+from planar_kinematics.locomotion.connection import connection_in_body_frame, SingularShape
 from planar_kinematics.pipeline.inputs import Dropped, InputTracker, TIME_JUMP_TOLERANCE
 from planar_kinematics.pipeline.parameters import CONNECTION
 
@@ -39,11 +39,12 @@ SKIPPED = 'skipped'         # the odometry skipped the stamp: no re-expressed tw
 NON_FINITE = 'non_finite'   # the kinematics gave inf or nan
 STALE_JOINTS = 'stale_joints'   # some chain joint older than joint_states.timeout
 OUTSIDE_GRID = 'outside_grid'   # a min_perturbation frame's shape off its grid
+SINGULAR = 'singular_shape'     # the physics model's constraints do not fix xi at this shape
 IGNORED = 'ignored'         # the JointState names no chain joint: nothing to update
 
 Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'poses',
-                               'covariances', 'connection', 'power'],
-                    defaults=(None, None, None))
+                               'covariances', 'connection', 'power', 'kinetic_energy'],
+                    defaults=(None, None, None, None))
 Update.__doc__ = (
     'The outcome of one JointState.  When published: ``links`` a LinkFrames of lists of '
     '(v_x, v_y, omega) per link (None for points not published), ``beta`` the (v_x, v_y, '
@@ -51,7 +52,8 @@ Update.__doc__ = (
     'tf.enabled) a LinkFrames of lists of (x, y, theta) relative to beta per link, or '
     'None, ``covariances`` (twist.covariance) a Covariances or None, ``connection`` '
     '(publish.connection) the (3, n) local connection A_beta or None, ``power`` '
-    '(publish.power) r_dot^T M r_dot in W or None.  Otherwise a ``reason`` (its ``kind``, '
+    '(publish.power) r_dot^T M r_dot in W or None, ``kinetic_energy`` '
+    '(publish.kinetic_energy) 1/2 r_dot^T M_r r_dot in J or None.  Otherwise a ``reason`` (its ``kind``, '
     'where it has one, names the problem).')
 Covariances = namedtuple('Covariances', ['links', 'beta', 'sigma_links', 'sigma_beta'])
 Covariances.__doc__ = (
@@ -257,6 +259,13 @@ class Pipeline:
                 with np.errstate(all='ignore'):
                     update = self._compute(t, xi, r_dot)
             bad = non_finite(update)
+        except SingularShape as error:
+            # The wheeled model at a shape whose wheels do not fix xi: nothing to publish.
+            inputs.rollback()
+            self._restore_odometry(odometry)
+            self.jumped = None
+            return Update(SINGULAR, f'{_describe(t, names, positions, velocities)}: {error}',
+                          *_NOTHING)
         except (ArithmeticError, ValueError) as error:
             # A domain error (sin(inf), rect(1, -inf)) is one more non-finite result.
             bad = f'computation ({error})'
@@ -274,13 +283,16 @@ class Pipeline:
         config, inputs = self.config, self.inputs
         r = inputs.r.tolist()
         input_frame = config.input_frame
-        connection = power = None
+        connection = power = kinetic_energy = None
         if config.connection is not None:
-            # The viscous swimmer: xi_b = -A(r) r_dot (planar_kinematics.locomotion.connection).
-            A = None
-            if config.publish_power:
+            # The physics model: xi_b = -A(r) r_dot (planar_kinematics.locomotion.connection).
+            A = rows = None
+            if config.publish_power or config.publish_kinetic_energy:
                 A, M = config.connection.metric(inputs.r)
-                power = float(r_dot @ M @ r_dot)
+                if config.publish_power:
+                    power = float(r_dot @ M @ r_dot)
+                else:
+                    kinetic_energy = 0.5 * float(r_dot @ M @ r_dot)
             if config.twist_source == CONNECTION:
                 rows = config.connection.local_connection_one(r) if A is None else A.tolist()
                 rates = r_dot.tolist()
@@ -288,7 +300,9 @@ class Pipeline:
                 input_frame = 'base'
             if config.publish_connection:
                 if A is None:
-                    A = config.connection.local_connection(inputs.r)
+                    # One configuration's path: it also refuses a singular shape (wheeled).
+                    A = np.array(config.connection.local_connection_one(r) if rows is None
+                                 else rows)
                 connection = connection_in_body_frame(config.body_frame, inputs.r, A)
         points, beta = config.body_frame.update(r, r_dot.tolist(), xi,
                                                 input_frame, config.publish_frames)
@@ -314,7 +328,7 @@ class Pipeline:
             # TF and link_twists_all carry these; joint_state checks them with the rest.
             poses = world.poses_in_beta_of(config.body_frame, r)
         return Update(PUBLISHED, None, links, beta, update, poses, covariances, connection,
-                      power)
+                      power, kinetic_energy)
 
     def _covariances(self, t, r, links, beta):
         """Return the :class:`Covariances` of one update (not yet checked finite)."""

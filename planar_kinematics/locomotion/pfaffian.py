@@ -1,0 +1,274 @@
+"""
+The step every physics model shares: a Pfaffian constraint Omega(r) [xi_b; r_dot] = 0 -> A(r).
+
+Each model (:mod:`~planar_kinematics.locomotion.viscous`,
+:mod:`~planar_kinematics.locomotion.inertial`,
+:mod:`~planar_kinematics.locomotion.wheeled`) gives three rows Omega(r) = [Omega_xi, Omega_r]
+``(..., 3, 3 + n)`` in the base link's medial frame g_b; then
+xi_b = -A(r) r_dot with A = Omega_xi^-1 Omega_r (:func:`pfaffian_connection`), and in a
+body frame beta(r), A_beta = Ad^-1_beta (A - T_beta R_{beta^-1} d beta / d r)
+(:func:`connection_in_body_frame`, the notes' eq. 2.63).
+
+Conventions: A is ``(..., 3, n)`` (rows v_x, v_y, omega; a column per joint).
+
+The fast path :class:`LinkTensorConnection` serves every model whose Omega is
+sum_i (Ad^-1_{g_i})^T T_i J_i with T_i diagonal in the medial frame g_i: the
+viscous drag D_i, a link's inertia (with added mass).  Its locked matrix is
+symmetric positive definite, so it needs no conditioning check; the wheeled
+model's square constraint matrix does (:data:`CONDITION_LIMIT`).
+"""
+
+import math
+
+import numpy as np
+
+from planar_kinematics.core import se2
+from planar_kinematics.core.kernels import heading_of_half
+
+# A shape whose constraint matrix Omega_xi has a 1-norm condition number above this (its
+# moment column measured in units of the chain's length, so the number does not depend
+# on the unit of length) is singular: the solve would lose more than 6 of 16 digits, and
+# the body velocity grows like the condition number, without bound at the singular shape.
+CONDITION_LIMIT = 1e6
+
+
+class SingularShape(ValueError):
+    """The constraints do not fix xi at this shape (Omega_xi singular or ill-conditioned)."""
+
+    def __init__(self, r, condition):
+        """Say which shape and how badly conditioned it is, in one line."""
+        self.r, self.condition = list(r), condition
+        shape = ', '.join(f'{x:.6g}' for x in self.r)
+        number = 'inf' if not math.isfinite(condition) else f'{condition:.3g}'
+        super().__init__(f'shape r = [{shape}]: the constraints do not fix the body velocity '
+                         f'(condition number {number} > {CONDITION_LIMIT:g}); nothing published')
+
+
+def require_mobile(chain):
+    """Refuse a fixed chain: its base velocity is zero, it has no local connection."""
+    if not chain.mobile:
+        raise ValueError('the local connection needs chain.base mobile: a fixed chain does not '
+                         'swim (its base velocity is zero)')
+
+
+def pfaffian_connection(Omega):
+    """
+    Return A = Omega_xi^-1 Omega_r from the constraint rows Omega(r) ``(..., 3, 3 + n)``.
+
+    Omega [xi_b; r_dot] = Omega_xi xi_b + Omega_r r_dot = 0 gives xi_b = -A r_dot.
+
+    :return: ``(..., 3, n)``
+    """
+    Omega = np.asarray(Omega, dtype=float)
+    return np.linalg.solve(Omega[..., :3], Omega[..., 3:])
+
+
+def connection_in_body_frame(body_frame, r, A):
+    """
+    Return A_beta = Ad^-1_beta (A - T_beta R_{beta^-1} d beta / d r): xi_beta = -A_beta r_dot.
+
+    The notes' generalized body frame equation (2.63) with xi_b = -A r_dot:
+    xi_beta = Ad^-1_beta (xi_b + v_beta), v_beta = T_beta R_{beta^-1} (d beta / d r) r_dot.
+
+    :param body_frame: the :class:`~planar_kinematics.core.body_frame.BodyFrame`
+    :param r: joint values ``(..., n)``
+    :param A: the local connection in g_b at r ``(..., 3, n)``
+    :return: ``(..., 3, n)``
+    """
+    beta, S = body_frame.spatial_jacobian(r)
+    return se2.Ad_inv(beta) @ (A - S)
+
+
+def link_tensor_matrix(x, y, w):
+    """Return diag(x, y, w) ``(..., 3, 3)``: a link's tensor in its medial frame."""
+    x, y, w = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x, y, w)))
+    T = np.zeros(x.shape + (3, 3))
+    T[..., 0, 0], T[..., 1, 1], T[..., 2, 2] = x, y, w
+    return T
+
+
+def locked_matrix(chain, T, r):
+    """
+    Return sum_i J_i^T T_i J_i ``(..., 3 + n, 3 + n)``: the tensors T_i pulled back to [xi_b; r_dot].
+
+    With T_i a link's inertia this is the locked inertia M(r) of the notes (the
+    kinetic energy is 1/2 q_dot^T M q_dot); with T_i the drag D_i, minus it is the
+    viscous Omega's square completion.  J_i is the notes' J_{g_i} (the readable chain).
+
+    :param T: ``(N, 3, 3)``, each link's tensor in its medial frame
+    :param r: joint values ``(..., n)``
+    """
+    J = chain.jacobians(np.asarray(r, dtype=float)).g          # (..., N, 3, 3 + n)
+    return np.sum(np.swapaxes(J, -1, -2) @ T @ J, axis=-3)
+
+
+# -- the fast path -----------------------------------------------------------
+
+class LinkTensorConnection:
+    """
+    A and the shape metric of a chain whose links carry diagonal tensors T_i, on the core's tables.
+
+    T_i = diag(x_i, y_i, w_i) in g_i.  The same equations as :func:`locked_matrix` and
+    :func:`pfaffian_connection`, rearranged: J_i = Ad^-1_{g_i} [I, S_i] with S_i the
+    shape-induced spatial-velocity Jacobian of link i in g_b (sign_ij times joint j's
+    screw s_j), so with the link's tensor in g_b, K_i = (Ad^-1_{g_i})^T T_i Ad^-1_{g_i},
+    Omega = [sum_i K_i, sum_j C_j s_j] where C_j = sum_i sign_ij K_i, and the metric
+    [-A; I]^T M [-A; I] = sum_i (S_i - A)^T K_i (S_i - A).  K_i has a closed form from
+    the rows of Ad^-1_{g_i}: (u_x, u_y, -p_y), (-u_y, u_x, p_x), (0, 0, 1), with u the
+    heading of g_i and p = conj(u) g_i, so its six entries are elementwise products on
+    (..., N) arrays and the 3 x 3 solve is by the adjugate.
+    """
+
+    def __init__(self, chain, x, y, w, scale=None):
+        """
+        Build it for a mobile chain; the tensors are kept in units of ``scale``.
+
+        :param x: ``(N,)`` each link's T_00 (along the link); y T_11 (across), w T_22
+        :param scale: a common unit of the tensors; default: their largest entry
+        """
+        require_mobile(chain)
+        self.chain = chain
+        # K is kept in units of the scale (A does not depend on a common scale; the
+        # metric is scaled back), so that the adjugate's cubes cannot overflow.
+        x, y, w = (np.asarray(v, dtype=float) for v in (x, y, w))
+        self._scale = float(max(x.max(), y.max(), w.max()) if scale is None else scale)
+        with np.errstate(all='ignore'):   # overflow: the models refuse it, in one line
+            self._a, self._b, self._c = x / self._scale, y / self._scale, w / self._scale
+        self._sign = chain.kernels.spatial_sign                          # (N, n)
+        # Plain-Python copies for one configuration (local_connection_one).
+        self._abc = list(zip(self._a.tolist(), self._b.tolist(), self._c.tolist()))
+        self._joint_links = chain.joint_link.tolist()
+        self._revolute = chain.kernels.revolute_list
+        self._zeros = [0.0] * chain.n
+
+    def finite_at_rest(self):
+        """Return True when A and the metric are finite at the straight shape (no overflow)."""
+        with np.errstate(all='ignore'):
+            try:
+                A, M = self.metric(np.zeros(self.chain.n))
+                return bool(np.all(np.isfinite(A)) and np.all(np.isfinite(M)) and all(
+                    math.isfinite(a) for row in self.local_connection_one(self._zeros)
+                    for a in row))
+            except ArithmeticError:
+                return False
+
+    def _tables(self, r):
+        """
+        Return K's six entries (6, ..., N) and the joint screws s (3, ..., n) at joints r.
+
+        The entries are K_00, K_01, K_02, K_11, K_12, K_22 of the symmetric K_i; the
+        screws (v_x, v_y, omega) of joint j in g_b (revolute: -i f_j, prismatic: u_j).
+        """
+        kernels = self.chain.kernels
+        u = heading_of_half(np.tan(kernels.half_angles(r)))
+        ig, screws = kernels.i_medial(u, r)                       # i g (..., N), (..., n)
+        c, s = u.real, u.imag
+        p = np.conj(u) * ig                                       # i conj(u) g = i p
+        p_x, p_y = p.imag, -p.real
+        a, b = self._a, self._b
+        ac, bs, as_, bc = a * c, b * s, a * s, b * c
+        K = np.stack([ac * c + bs * s, (ac - bc) * s, -ac * p_y - bs * p_x,
+                      as_ * s + bc * c, -as_ * p_y + bc * p_x,
+                      a * p_y * p_y + b * p_x * p_x + self._c])    # (6, ..., N)
+        omega = np.broadcast_to(self.chain.revolute, screws.shape)
+        return K, np.stack([screws.real, screws.imag, omega])
+
+    def local_connection(self, r):
+        """
+        Return the local connection A(r) in g_b (xi_b = -A r_dot).
+
+        :param r: joint values ``(..., n)``
+        :return: ``(..., 3, n)``
+        """
+        return self._A(*self._tables(np.asarray(r, dtype=float)))
+
+    def _A(self, K, s):
+        # C_j = sum_i sign_ij K_i: the six entries times the sign table, one product.
+        C00, C01, C02, C11, C12, C22 = K @ self._sign                    # (..., n) each
+        s0, s1, s2 = s
+        KS = (C00 * s0 + C01 * s1 + C02 * s2, C01 * s0 + C11 * s1 + C12 * s2,
+              C02 * s0 + C12 * s1 + C22 * s2)
+        # (sum_i K_i)^-1 by its adjugate (symmetric 3 x 3).
+        k00, k01, k02, k11, k12, k22 = K.sum(axis=-1)[..., None]
+        m00, m01, m02 = k11 * k22 - k12 * k12, k02 * k12 - k01 * k22, k01 * k12 - k02 * k11
+        m11, m12, m22 = k00 * k22 - k02 * k02, k01 * k02 - k00 * k12, k00 * k11 - k01 * k01
+        determinant = k00 * m00 + k01 * m01 + k02 * m02
+        x, y, w = KS
+        return np.stack([m00 * x + m01 * y + m02 * w, m01 * x + m11 * y + m12 * w,
+                         m02 * x + m12 * y + m22 * w], axis=-2) / determinant[..., None, :]
+
+    def local_connection_one(self, r):
+        """
+        Return A(r) of one configuration as 3 rows of n floats: the node's per-message path.
+
+        The same equations as :meth:`local_connection` in plain Python on
+        :meth:`~planar_kinematics.core.kernels.Kernels.propagate`'s medial frames: the
+        sums C_j = sum_i sign_ij K_i are suffix sums (joints distal of the base) and
+        minus prefix sums (proximal), a few microseconds where numpy's per-call
+        overhead on one configuration costs tens.
+
+        :param r: n joint values
+        """
+        chain = self.chain
+        e, z, _, _, _ = chain.kernels.propagate(r, self._zeros)
+        # prefix[i]: the six entries of K summed over the links before i, for i = 0..N.
+        x0 = x1 = x2 = x3 = x4 = x5 = 0.0
+        prefix = [(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)]
+        for (a, b, c), u, g in zip(self._abc, e, z):
+            cos, sin = u.real, u.imag
+            p = u.conjugate() * g
+            p_x, p_y = p.real, p.imag
+            a_cos, b_sin, a_sin, b_cos = a * cos, b * sin, a * sin, b * cos
+            x0 += a_cos * cos + b_sin * sin
+            x1 += (a_cos - b_cos) * sin
+            x2 -= a_cos * p_y + b_sin * p_x
+            x3 += a_sin * sin + b_cos * cos
+            x4 += b_cos * p_x - a_sin * p_y
+            x5 += a * p_y * p_y + b * p_x * p_x + c
+            prefix.append((x0, x1, x2, x3, x4, x5))
+        total = prefix[-1]
+        half, b_link = chain.kernels.half_list, chain.base_link
+        columns = []
+        for L, revolute in zip(self._joint_links, self._revolute):
+            if L > b_link:
+                C = [t - q for t, q in zip(total, prefix[L])]
+            else:
+                C = [-q for q in prefix[L]]
+            if revolute:
+                f = z[L] - e[L] * half[L]
+                s0, s1, s2 = f.imag, -f.real, 1.0
+            else:
+                s0, s1, s2 = e[L].real, e[L].imag, 0.0
+            c00, c01, c02, c11, c12, c22 = C
+            columns.append((c00 * s0 + c01 * s1 + c02 * s2, c01 * s0 + c11 * s1 + c12 * s2,
+                            c02 * s0 + c12 * s1 + c22 * s2))
+        k00, k01, k02, k11, k12, k22 = total
+        m00, m01, m02 = k11 * k22 - k12 * k12, k02 * k12 - k01 * k22, k01 * k12 - k02 * k11
+        m11, m12, m22 = k00 * k22 - k02 * k02, k01 * k02 - k00 * k12, k00 * k11 - k01 * k01
+        inverse = 1.0 / (k00 * m00 + k01 * m01 + k02 * m02)
+        rows = ((m00, m01, m02), (m01, m11, m12), (m02, m12, m22))
+        return [[(m0 * x + m1 * y + m2 * w) * inverse for x, y, w in columns]
+                for m0, m1, m2 in rows]
+
+    def in_body_frame(self, body_frame, r):
+        """Return A_beta (..., 3, n) in a body frame (xi_beta = -A_beta r_dot)."""
+        return connection_in_body_frame(body_frame, r, self.local_connection(r))
+
+    def metric(self, r):
+        """
+        Return (A, M): the connection in g_b ``(..., 3, n)`` and the shape metric ``(..., n, n)``.
+
+        M = [-A; I]^T (sum_i J_i^T T_i J_i) [-A; I]: the viscous model's power metric,
+        or the inertial models' M_r (twice the kinetic energy per r_dot^2).
+
+        :param r: joint values ``(..., n)``
+        """
+        K, s = self._tables(np.asarray(r, dtype=float))
+        A = self._A(K, s)
+        k00, k01, k02, k11, k12, k22 = K
+        K = np.stack([np.stack([k00, k01, k02], -1), np.stack([k01, k11, k12], -1),
+                      np.stack([k02, k12, k22], -1)], -2)                # (..., N, 3, 3)
+        S = np.moveaxis(s, 0, -2)                                        # (..., 3, n)
+        Y = S[..., None, :, :] * self._sign[:, None, :] - A[..., None, :, :]  # S_i - A
+        M = np.sum(np.swapaxes(Y, -1, -2) @ K @ Y, axis=-3)
+        return A, self._scale * M
