@@ -93,7 +93,7 @@ PARAMETERS = {
                                        'across), physics.model perfect_fluid'),
     'physics.wheels': (None, 'string[]: physics.model wheeled: exactly three links of '
                              'chain.link_names that ride on a passive wheel pair at their '
-                             'medial point (no lateral velocity there)'),
+                             'medial point (no lateral velocity there); empty: none'),
     'physics.drag_coefficient': (1.0, 'double, or double[] one per link: c > 0, longitudinal '
                                       'drag per unit length, N s/m^2 (scales power only, not '
                                       'the motion)'),
