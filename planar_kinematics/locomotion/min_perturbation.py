@@ -224,11 +224,6 @@ def load_or_compute(chain, drag, start, extent, points, log=None):
     if not _finite(table):
         # Nothing of it could be published (every update would be dropped): refuse the
         # config instead, and cache nothing.
-        if getattr(drag, 'model', None) == 'wheeled':
-            raise ValueError('body_frame.type = min_perturbation: physics.model = wheeled is '
-                             'singular on the grid (body_frame.min_perturbation.range = '
-                             f'{extent:g}: it holds shapes whose wheel axles meet in one point, '
-                             'such as the straight snake), so the frame is not defined there')
         raise ValueError(f'body_frame.min_perturbation.range = {extent:g}: the '
                          f'minimum-perturbation frame on this grid ({points} points per axis) '
                          'is not finite; choose a smaller range (or check chain.link_lengths '
@@ -287,6 +282,12 @@ def min_perturbation_frame(chain, drag, start='com_mean', extent=1.0, points=31,
     :param offset: constant pose composed on the right
     """
     start, extent, points = validate(chain, start, extent, points)
+    if getattr(drag, 'model', None) == 'wheeled':
+        # The grid is centred on the straight shape, where the three wheel axles are
+        # parallel: A is singular there (and along a curve through it) for any chain.
+        raise ValueError('body_frame.type = min_perturbation: physics.model = wheeled is '
+                         'singular on the grid (it is centred on the straight shape, whose '
+                         'wheel axles are parallel), so the frame is not defined there')
     table = load_or_compute(chain, drag, start, extent, points, log)
     return BodyFrame.from_description(chain, 'min_perturbation', offset=offset, table=table,
                                       start=start)

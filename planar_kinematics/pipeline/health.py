@@ -60,6 +60,8 @@ class Health:
         self.last_body_twist = None
         self.last_output = None         # monotonic time of the last published message
         self.last_output_stamp = None   # its header stamp, in seconds
+        # The physics model's last shape that did not fix xi (wheeled), as its one line.
+        self.last_singular_shape = None
         self._start_window(now)
 
     def configure(self, mobile, joint_timeout, twist_timeout):
@@ -174,5 +176,7 @@ class Health:
             ('compute time max (ms)', f'{1e3 * self.compute_max:.3f}' if count else 'no updates'),
             ('window (s)', f'{window:.3f}'),
         ]
+        if self.last_singular_shape is not None:
+            values.append(('last singular shape', self.last_singular_shape))
         self._start_window(now)
         return Report(level, message, values)

@@ -28,8 +28,8 @@ from planar_kinematics.pipeline.parameters import (applies, build_config, check_
                                                    PARAMETERS, ros_arguments, TOPIC,
                                                    unknown_parameters)
 from planar_kinematics.pipeline.update import (DROPPED, frame_ids, IGNORED, NON_FINITE,
-                                               OUTSIDE_GRID, Pipeline, PUBLISHED, STALE,
-                                               STALE_JOINTS, WAITING)
+                                               OUTSIDE_GRID, Pipeline, PUBLISHED, SINGULAR,
+                                               STALE, STALE_JOINTS, WAITING)
 from planar_kinematics.ros import messages
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy
@@ -83,7 +83,7 @@ class KinematicsNode(Node):
         self._world_outputs = {}
         self._aggregate = None
         self._tf = None
-        self._connection = self._power = None
+        self._connection = self._power = self._kinetic_energy = None
         self._warned_tf = False
         self._health = Health(time.monotonic())
         self._sent = 0   # messages published by the current update
@@ -118,7 +118,7 @@ class KinematicsNode(Node):
         self.get_logger().info(
             f'{chain.base} chain of {chain.N} links {list(chain.link_names)}, body frame '
             f'{self._config.body_frame.kind}, publishing {len(self._link_topics)} link twists'
-            + (', xi from the local connection (viscous swimmer)'
+            + (f', xi from the local connection ({self._config.physics.model} model)'
                if self._config.twist_source != TOPIC else ''))
         self._warn_unknown_parameters()
 
@@ -381,6 +381,10 @@ class KinematicsNode(Node):
             messages.fill_power(self._power[1], update.power)
             self._power[0].publish(self._power[1])
             self._sent += 1
+        if update.kinetic_energy is not None and self._kinetic_energy is not None:
+            messages.fill_power(self._kinetic_energy[1], update.kinetic_energy)
+            self._kinetic_energy[0].publish(self._kinetic_energy[1])
+            self._sent += 1
         self._health.published_message(time.monotonic(), t, self._sent)
         self._sent = 0
 
@@ -400,6 +404,9 @@ class KinematicsNode(Node):
             self._warn(WAITING, update.reason)
         elif update.outcome == OUTSIDE_GRID:
             self._warn(OUTSIDE_GRID, update.reason)
+        elif update.outcome == SINGULAR:
+            self._health.last_singular_shape = update.reason
+            self._warn(SINGULAR, update.reason)
 
     def _publish(self, publisher, message, stamp, xi):
         messages.fill_twist_stamped(message, stamp, xi)
@@ -427,14 +434,15 @@ class KinematicsNode(Node):
         publisher.publish(message)
         self._sent += 1
 
-    # -- the viscous swimmer (publish.connection, publish.power) -------------
+    # -- the physics model (publish.connection, power, kinetic_energy) --------
 
     def _apply_physics(self, config):
-        """Create or destroy the connection and power publishers."""
+        """Create or destroy the connection, power and kinetic energy publishers."""
         for attribute, wanted, topic, make in (
                 ('_connection', config.publish_connection, 'connection',
                  lambda: messages.connection_message(config)),
-                ('_power', config.publish_power, 'power', Float64)):
+                ('_power', config.publish_power, 'power', Float64),
+                ('_kinetic_energy', config.publish_kinetic_energy, 'kinetic_energy', Float64)):
             current = getattr(self, attribute, None)
             if not wanted:
                 if current is not None:
