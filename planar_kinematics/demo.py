@@ -32,11 +32,11 @@ from geometry_msgs.msg import TwistStamped
 import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.core.chain import POINTS
-from planar_kinematics.locomotion.gait import serpenoid
+from planar_kinematics.locomotion.gait import gait_from_values, NODE_NAME as GAIT_NODE
 from planar_kinematics.locomotion.swim import describe_displacement, swim
 from planar_kinematics.offline import bags
 from planar_kinematics.offline.plotting import COMPONENTS, plot_run, plotted_topics
-from planar_kinematics.pipeline.parameters import config_from_file, NODE_NAME
+from planar_kinematics.pipeline.parameters import config_from_file, load_params_file, NODE_NAME
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
@@ -406,7 +406,8 @@ def build_parser():
                         help='gait cycles to run (default: %(default)s)')
     parser.add_argument('--frequency', type=float, default=0.5,
                         help='gait frequency in Hz (default: %(default)s)')
-    parser.add_argument('--params', default=None, metavar='PARAMS.yaml',
+    parser.add_argument('--params', '--config', dest='params', default=None,
+                        metavar='PARAMS.yaml',
                         help=f"the chain's params file (default: config/{CONFIG_NAME})")
     parser.add_argument('--output-dir', default='demo_output', metavar='DIR',
                         help='where the run directory goes (default: %(default)s)')
@@ -515,7 +516,7 @@ def run(args, out=sys.stdout):
     except (bags.BagError, ValueError) as error:
         raise DemoError(f'cannot plot {_relative(bag_path)}: {error}') from None
     if odometry is not None and run.joints is not None:
-        print_displacements(config, run.joints.t[0], odometry, args, out)
+        print_displacements(config, run.joints.t[0], odometry, args, out, config_path)
     latest = output_dir / 'latest'
     try:
         if latest.is_symlink():
@@ -616,8 +617,13 @@ def displacements_per_cycle(odometry, t0, period, cycles):
     return se2.relative(g[1:], g[:-1])
 
 
-def print_displacements(config, t0, odometry, args, out):
-    """Print the net displacement per cycle: the node's odometry and the offline model's."""
+def print_displacements(config, t0, odometry, args, out, config_path=None):
+    """
+    Print the net displacement per cycle: the node's odometry and the offline model's.
+
+    The model plays the gait the driver played: its parameters (amplitude, phase,
+    offset) from the params file's sections for the driver, the frequency from args.
+    """
     period = 1.0 / args.frequency
     live = displacements_per_cycle(odometry, t0, period, args.cycles)
     if not len(live):
@@ -627,7 +633,12 @@ def print_displacements(config, t0, odometry, args, out):
     for k, d in enumerate(live):
         print(f'  cycle {k + 1} (odometry):  {describe_displacement(d, length)}', file=out)
     if config.twist_source == 'connection':
-        gait = serpenoid(config.chain.joint_names, frequency=args.frequency)
+        try:
+            values = load_params_file(config_path, GAIT_NODE) if config_path else {}
+        except ValueError:   # no section for the driver: its defaults
+            values = {}
+        gait = gait_from_values({**values, 'joint_names': list(config.chain.joint_names),
+                                 'frequency': args.frequency, 'cycles': 0.0, 'duration': 0.0})
         model = swim(config, gait, cycles=1).displacements[0]
         print(f'  model (planar_kinematics_gait): {describe_displacement(model, length)}',
               file=out)

@@ -1,8 +1,10 @@
 """
 Gaits: the serpenoid the gait driver plays, and an ellipse in shape space.
 
-Serpenoid: joint k (0-based) follows alpha_k(t) = A sin(omega t + k phi),
-omega = 2 pi f, with the analytical rate
+Serpenoid: joint k (0-based) follows alpha_k(t) = c_k + A sin(omega t + k phi),
+omega = 2 pi f, c_k a constant offset (0 by default; a loop off the straight shape, as a
+floating chain needs to turn or a kinematic snake to keep off its singular shapes), with
+the analytical rate
 alpha_dot_k(t) = A omega cos(omega t + k phi); t is seconds since the gait
 started.  Ellipse (:class:`Ellipse`): the first two shape variables trace an
 ellipse about a centre, r(t) = c + R(tilt) (a cos omega t, b sin omega t), the
@@ -24,6 +26,8 @@ PARAMETERS = {
     'amplitude': (0.8, 'double, rad (or m for a prismatic joint): A in A sin(omega t + k phi)'),
     'frequency': (0.5, 'double, Hz, > 0: f = omega / (2 pi)'),
     'phase': (math.pi / 2, 'double, rad: phi, the phase lag from one joint to the next'),
+    'offset': ([0.0], 'double[], rad (or m): c_k in c_k + A sin(omega t + k phi), one value '
+                      'for every joint or one per joint'),
     'rate': (50.0, 'double, Hz, in (0, 1000]: how often joint_states is published'),
     'cycles': (0.0, 'double, >= 0: stop after this many gait cycles; 0: run until stopped'),
     'duration': (0.0, 'double, s, >= 0: stop after this time; 0: run until stopped '
@@ -56,6 +60,7 @@ class Gait:
     body_twist: tuple
     publish_twist: bool
     wait_for_subscribers: int
+    offset: tuple = ()      # c_k per joint, or () for none
 
     @property
     def omega(self):
@@ -71,17 +76,20 @@ class Gait:
         """
         t = np.asarray(t, dtype=float)[..., None]
         angle = self.omega * t + self.phase * np.arange(len(self.joint_names))
-        return (self.amplitude * np.sin(angle),
-                self.amplitude * self.omega * np.cos(angle))
+        r = self.amplitude * np.sin(angle)
+        if self.offset:
+            r = r + np.asarray(self.offset)
+        return r, self.amplitude * self.omega * np.cos(angle)
 
     def describe(self):
         """Return a one-line summary for the log."""
         end = 'until stopped' if self.end_time is None else (
             f'for {self.end_time:g} s ({self.end_time * self.frequency:g} cycles)')
         twist = f', body_twist {self.body_twist}' if self.publish_twist else ''
+        offset = f', offset {list(self.offset)}' if self.offset else ''
         return (f'serpenoid gait on {list(self.joint_names)}: A = {self.amplitude:g}, '
-                f'f = {self.frequency:g} Hz, phi = {self.phase:.4g} rad, at {self.rate:g} Hz '
-                f'{end}{twist}')
+                f'f = {self.frequency:g} Hz, phi = {self.phase:.4g} rad{offset}, at '
+                f'{self.rate:g} Hz {end}{twist}')
 
 
 def _number(values, name, minimum=None, strict=False, maximum=None):
@@ -149,6 +157,7 @@ def gait_from_values(values):
     wait = values.get('wait_for_subscribers')
     if isinstance(wait, bool) or not isinstance(wait, int) or wait < 0:
         raise ValueError(f'wait_for_subscribers = {wait!r}: expected an integer >= 0')
+    offset = _offset(values, len(joint_names))
     return Gait(
         joint_names=joint_names,
         amplitude=_number(values, 'amplitude'),
@@ -158,7 +167,23 @@ def gait_from_values(values):
         end_time=end_time,
         body_twist=tuple(float(v) for v in twist),
         publish_twist=base == 'mobile' and source == 'topic',
-        wait_for_subscribers=wait)
+        wait_for_subscribers=wait,
+        offset=offset)
+
+
+def _offset(values, n):
+    """Return the serpenoid's offsets, one per joint, or () when all are zero."""
+    offset = values.get('offset')
+    if isinstance(offset, (int, float)) and not isinstance(offset, bool):
+        offset = [offset]
+    if isinstance(offset, (str, bytes)) or not isinstance(offset, (list, tuple)) or not all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in offset):
+        raise ValueError(f'offset = {offset!r}: expected a list of numbers')
+    if len(offset) not in (1, n):
+        raise ValueError(f'offset has {len(offset)} values: give one for every joint or one '
+                         f'per joint ({n})')
+    offset = [_number({'offset': v}, 'offset') for v in offset] * (n if len(offset) == 1 else 1)
+    return tuple(offset) if any(offset) else ()
 
 
 @dataclass(frozen=True)
@@ -203,10 +228,10 @@ class Ellipse:
                 f'{list(self.center)}, tilt {self.tilt:g} rad, f = {self.frequency:g} Hz')
 
 
-def serpenoid(joint_names, amplitude=0.8, frequency=0.5, phase=math.pi / 2):
+def serpenoid(joint_names, amplitude=0.8, frequency=0.5, phase=math.pi / 2, offset=(0.0,)):
     """Return the serpenoid :class:`Gait` over joint_names, checked as the driver checks it."""
     return gait_from_values({'joint_names': list(joint_names), 'amplitude': amplitude,
-                             'frequency': frequency, 'phase': phase})
+                             'frequency': frequency, 'phase': phase, 'offset': list(offset)})
 
 
 def ellipse(n, axes=(0.8, 0.8), center=None, tilt=0.0, frequency=0.5):

@@ -183,7 +183,7 @@ def shape_metric(chain, inertia, r):
 
 
 def kinetic_energy(M_r, r_dot):
-    """Return 1/2 r_dot^T M_r r_dot (J) for shape metrics ``(..., n, n)`` and rates ``(..., n)``."""
+    """Return 1/2 r_dot^T M_r r_dot (J): shape metrics ``(..., n, n)``, rates ``(..., n)``."""
     r_dot = np.asarray(r_dot, dtype=float)
     return 0.5 * np.einsum('...i,...ij,...j->...', r_dot, M_r, r_dot)
 

@@ -89,7 +89,7 @@ def link_tensor_matrix(x, y, w):
 
 def locked_matrix(chain, T, r):
     """
-    Return sum_i J_i^T T_i J_i ``(..., 3 + n, 3 + n)``: the tensors T_i pulled back to [xi_b; r_dot].
+    Return sum_i J_i^T T_i J_i ``(..., 3 + n, 3 + n)``: the T_i pulled back to [xi_b; r_dot].
 
     With T_i a link's inertia this is the locked inertia M(r) of the notes (the
     kinetic energy is 1/2 q_dot^T M q_dot); with T_i the drag D_i, minus it is the

@@ -1,13 +1,15 @@
 """
-A drag-dominated swimmer over gait cycles: the reconstruction equation integrated offline.
+A chain over gait cycles under any physics model: the reconstruction equation integrated offline.
 
-With the local connection (:mod:`planar_kinematics.locomotion.connection`) the body
-velocity follows from the shape, xi_beta = -A_beta(r) r_dot, and the world pose
-of beta from the reconstruction equation g_dot = g xi_beta (the notes' T_e L_g).
-Here it is integrated over the samples of a gait with the midpoint rule on
-exact SE(2) exponentials, g_{k+1} = g_k exp(xi_beta(t_k + dt / 2) dt) (second
-order, and exactly a rigid motion), with the same core the node uses; the
-dissipated power r_dot^T M r_dot is averaged the same way.
+With the local connection of ``physics.model``
+(:mod:`planar_kinematics.locomotion.connection`) the body velocity follows from the
+shape, xi_beta = -A_beta(r) r_dot, and the world pose of beta from the reconstruction
+equation g_dot = g xi_beta (the notes' T_e L_g).  Here it is integrated over the
+samples of a gait with the midpoint rule on exact SE(2) exponentials,
+g_{k+1} = g_k exp(xi_beta(t_k + dt / 2) dt) (second order, and exactly a rigid
+motion), with the same core the node uses.  The cost is integrated the same way:
+the dissipated energy int r_dot^T M r_dot dt (viscous), the metric length
+int sqrt(r_dot^T M_r r_dot) dt (floating, perfect_fluid), none (wheeled).
 """
 
 from collections import namedtuple
@@ -15,17 +17,27 @@ from collections import namedtuple
 import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.core.bounds import MAX_MAGNITUDE
-from planar_kinematics.locomotion.connection import connection_in_body_frame
+from planar_kinematics.locomotion.connection import (CONDITION_LIMIT, connection_in_body_frame,
+                                                     SingularShape)
 
 STEPS_PER_CYCLE = 2000
 
-Swim = namedtuple('Swim', ['t', 'r', 'beta', 'links', 'displacements', 'mean_power', 'power'])
+# physics energy output -> (the cost's name, its unit, the unit of its rate).
+COSTS = {'power': ('dissipated energy', 'J', 'W'),
+         'kinetic_energy': ('metric length', 'kg^0.5 m', 'kg^0.5 m/s'),
+         None: (None, None, None)}
+
+Swim = namedtuple('Swim', ['t', 'r', 'beta', 'links', 'displacements', 'mean_power', 'power',
+                           'cost', 'cost_rate', 'cost_name'], defaults=(None, None, None))
 Swim.__doc__ = (
     'Gait cycles integrated: sample times ``t`` (K + 1,), shapes ``r`` (K + 1, n), world '
     'poses of beta ``beta`` (K + 1, 3) from the identity, of the medial frames of the '
     'links ``links`` (K + 1, N, 3), the net displacement of each cycle ``displacements`` '
-    '(cycles, 3) as g(start)^-1 g(end) (in beta at the start of the cycle), the mean power '
-    'over all cycles in W and the power at the step midpoints (K,).')
+    '(cycles, 3) as g(start)^-1 g(end) (in beta at the start of the cycle); viscous: the '
+    'mean power over all cycles in W and the power at the step midpoints (K,), else None; '
+    'the cost over all cycles ``cost`` (the dissipated energy in J, or the metric length '
+    'int sqrt(r_dot^T M_r r_dot) dt; None for wheeled), its rate at the step midpoints '
+    '``cost_rate`` (K,) and its name ``cost_name`` (from COSTS).')
 
 
 def swim(config, gait, cycles=1, steps=STEPS_PER_CYCLE):
@@ -63,22 +75,30 @@ def _checked(name, values, what):
 
 
 def _swim(config, gait, cycles, steps):
-    connection = config.connection or (config.physics or config.drag).connection(config.chain)
+    physics = config.physics or config.drag
+    connection = config.connection or physics.connection(config.chain)
+    energy = physics.energy_output
     period = 1.0 / gait.frequency
     K = int(cycles) * int(steps)
     t = np.linspace(0.0, cycles * period, K + 1)
     dt = np.diff(t)
     middle = 0.5 * (t[:-1] + t[1:])
     r_mid, r_dot_mid = gait.joints(middle)
-    A, M = connection.metric(r_mid)
-    A_beta = connection_in_body_frame(config.body_frame, r_mid, A)
     _checked('gait', (t, r_mid, r_dot_mid), 'its shapes, rates or times (amplitude, '
              'frequency, cycles)')
+    if energy is None:
+        A, M = _nonsingular(connection, r_mid), None
+    else:
+        A, M = connection.metric(r_mid)
+    A_beta = connection_in_body_frame(config.body_frame, r_mid, A)
     xi = -(A_beta @ r_dot_mid[..., None])[..., 0]                  # (K, 3)
     _checked('body velocity', xi, 'a shape outside the min_perturbation grid, or '
              'body_frame.offset, rates or drag parameters too large')
-    power = _checked('power', np.einsum('ki,kij,kj->k', r_dot_mid, M, r_dot_mid),
-                     'rates or drag parameters too large')
+    rate = None if M is None else _checked(
+        'cost', np.einsum('ki,kij,kj->k', r_dot_mid, M, r_dot_mid),
+        'rates or physics parameters too large')
+    if energy == 'kinetic_energy':
+        rate = np.sqrt(np.maximum(rate, 0.0))   # M_r is positive definite: > -1 ulp
     steps_exp = se2.exp(xi * dt[:, None])
     beta = np.zeros((K + 1, 3))
     for k in range(K):
@@ -93,9 +113,39 @@ def _swim(config, gait, cycles, steps):
     displacements = se2.relative(beta[ends[1:]], beta[ends[:-1]])
     _checked('world path', (beta, links), 'body_frame.offset or link lengths too large')
     _checked('displacement', displacements, 'body_frame.offset or link lengths too large')
-    mean_power = float(_checked('mean power', np.sum(power * dt) / (t[-1] - t[0]),
-                                'rates or drag parameters too large'))
-    return Swim(t, r, beta, links, displacements, mean_power, power)
+    cost = None if rate is None else float(_checked(
+        'cost', np.sum(rate * dt), 'rates or physics parameters too large'))
+    power = mean_power = None
+    if energy == 'power':
+        power, mean_power = rate, cost / (t[-1] - t[0])
+    return Swim(t, r, beta, links, displacements, mean_power, power, cost, rate,
+                COSTS[energy][0])
+
+
+def _nonsingular(connection, r):
+    """
+    Return the wheeled A at shapes ``(K, n)``, or refuse the first singular one in one line.
+
+    :raises ValueError: naming the shape and its condition number
+    """
+    A, condition, det = connection.solve(r)
+    bad = np.flatnonzero(~(condition <= CONDITION_LIMIT))
+    if bad.size:
+        k = bad[0]
+        raise ValueError(f'the gait passes through a singular shape of physics.model wheeled: '
+                         f'{SingularShape(r[k].tolist(), float(condition[k]))}'.replace(
+                             '; nothing published', ''))
+    # A step across the singular set (det Omega_xi changes sign): xi grows without bound
+    # there, and no step size integrates it.
+    crossed = np.flatnonzero(np.sign(det[1:]) != np.sign(det[:-1]))
+    if crossed.size:
+        k = crossed[0]
+        shapes = ' and '.join('[' + ', '.join(f'{x:.6g}' for x in r[j]) + ']' for j in (k, k + 1))
+        raise ValueError('the gait crosses the singular shapes of physics.model wheeled '
+                         f'between r = {shapes} (det Omega_xi changes sign: the wheels do not '
+                         'fix the body velocity there); keep the loop off them, e.g. with '
+                         '--offset')
+    return A
 
 
 def describe_displacement(d, length):

@@ -107,7 +107,7 @@ def local_connection(chain, wheels, r):
 
 def condition_number(chain, Omega_xi):
     """
-    Return the 1-norm condition number of Omega_xi ``(..., 3, 3)``, its moment column in chain lengths.
+    Return the 1-norm condition number of Omega_xi ``(..., 3, 3)`` (moment column per length).
 
     Scaling the third column by the chain's length makes the number the same in metres
     or millimetres; a singular matrix gives inf.
@@ -121,7 +121,7 @@ def condition_number(chain, Omega_xi):
 # -- the fast path -----------------------------------------------------------
 
 def _inverse(m00, m01, m02, m10, m11, m12, m20, m21, m22):
-    """Return (the nine entries of the inverse by the adjugate, the determinant); arrays or floats."""
+    """Return (the adjugate's nine entries, the determinant) of a 3 x 3; arrays or floats."""
     a00, a01, a02 = m11 * m22 - m12 * m21, m02 * m21 - m01 * m22, m01 * m12 - m02 * m11
     a10, a11, a12 = m12 * m20 - m10 * m22, m00 * m22 - m02 * m20, m02 * m10 - m00 * m12
     a20, a21, a22 = m10 * m21 - m11 * m20, m01 * m20 - m00 * m21, m00 * m11 - m01 * m10
@@ -175,6 +175,16 @@ class Connection:
 
     def local_connection_and_condition(self, r):
         """Return (A ``(..., 3, n)``, the condition number ``(...)``) in g_b."""
+        A, condition, _ = self.solve(r)
+        return A, condition
+
+    def solve(self, r):
+        """
+        Return (A, the condition number, det Omega_xi) at joint values ``(..., n)``.
+
+        The determinant's sign tells the sides of the singular set apart: a path of
+        shapes along which it changes sign crosses it.
+        """
         r = np.asarray(r, dtype=float)
         kernels = self.chain.kernels
         u = heading_of_half(np.tan(kernels.half_angles(r)))
@@ -198,7 +208,7 @@ class Connection:
             inverse_scaled = list(inverse[:6]) + [x * L for x in inverse[6:]]
             condition = _norm_1(*scaled) * _norm_1(*inverse_scaled) / np.abs(det)
         condition = np.where(np.isfinite(condition), condition, np.inf)
-        return A, condition
+        return A, condition, det
 
     def local_connection_one(self, r):
         """
@@ -241,10 +251,10 @@ class Connection:
                 for k in range(3)]
 
     def in_body_frame(self, body_frame, r):
-        """Return A_beta (..., 3, n) in a body frame (xi_beta = -A_beta r_dot); NaN where singular."""
+        """Return A_beta (..., 3, n) in a body frame (xi_beta = -A_beta r_dot); NaN if singular."""
         return connection_in_body_frame(body_frame, r, self.local_connection(r))
 
     def metric(self, r):
-        """Refuse: the wheeled model has no metric (its constraint forces do no work)."""
+        """Refuse to give a metric: the wheeled model has none (its wheels do no work)."""
         raise ValueError('physics.model = wheeled has no metric: its wheels do no work (no '
                          'power, no kinetic energy)')

@@ -1,5 +1,5 @@
 """
-planar_kinematics_gait: a swimmer's net displacement per gait cycle and its mean power.
+planar_kinematics_gait: a chain's net displacement per gait cycle and its cost, any physics model.
 
 Integrates the reconstruction equation g_dot = g xi_beta, xi_beta = -A_beta(r) r_dot
 (:mod:`planar_kinematics.locomotion.swim`, the same core as the node's ``twist.source:
@@ -8,6 +8,11 @@ connection``) over cycles of a gait from :mod:`planar_kinematics.locomotion.gait
     planar_kinematics_gait --params config/swimmer_viscous.yaml --gait serpenoid
         --amplitude 0.8 --phase 1.5708 --cycles 2 --output swim.png
     planar_kinematics_gait --params config/swimmer_viscous.yaml --gait ellipse --axes 0.8 0.5
+    planar_kinematics_gait --params config/floating_three_link.yaml --offset 0.5 0.3
+
+The cost is the physics model's (:data:`~planar_kinematics.locomotion.swim.COSTS`): the
+dissipated energy (viscous, with the mean power), the metric length
+int sqrt(r_dot^T M_r r_dot) dt (floating, perfect_fluid), none (wheeled).
 """
 
 import argparse
@@ -17,7 +22,7 @@ import sys
 
 import numpy as np
 from planar_kinematics.locomotion import gait as gaits
-from planar_kinematics.locomotion.swim import describe_displacement, STEPS_PER_CYCLE, swim
+from planar_kinematics.locomotion.swim import COSTS, describe_displacement, STEPS_PER_CYCLE, swim
 from planar_kinematics.offline.plotting import plot_swim
 from planar_kinematics.pipeline.parameters import config_from_file
 
@@ -28,8 +33,9 @@ MAX_SAMPLES = 10 ** 6   # cycles x steps: the arrays are held in memory at once
 def build_parser():
     """Return the command-line parser."""
     parser = argparse.ArgumentParser(
-        prog=PROG, description='Integrate a viscous swimmer over gait cycles (xi = -A(r) '
-        'r_dot): print the net displacement per cycle and the mean power, plot the path.')
+        prog=PROG, description='Integrate a mobile chain over gait cycles (xi = -A(r) r_dot of '
+        'its physics.model): print the net displacement and rotation per cycle and the cost '
+        '(dissipated energy, metric length or none), plot the path.')
     parser.add_argument('--params', required=True, metavar='PARAMS.yaml',
                         help="the node's params file: chain, body frame, physics.*")
     parser.add_argument('--gait', choices=('serpenoid', 'ellipse'), default='serpenoid',
@@ -40,6 +46,9 @@ def build_parser():
                         help='serpenoid: A in rad (default: %(default)s)')
     parser.add_argument('--phase', type=float, default=math.pi / 2,
                         help='serpenoid: phi in rad (default: pi/2)')
+    parser.add_argument('--offset', type=float, nargs='+', default=[0.0],
+                        help='serpenoid: c_k in c_k + A sin(omega t + k phi), one value for every '
+                        'joint or one per joint, rad (default: 0)')
     parser.add_argument('--axes', type=float, nargs=2, default=(0.8, 0.8), metavar=('A', 'B'),
                         help='ellipse: semi-axes in rad (default: 0.8 0.8)')
     parser.add_argument('--center', type=float, nargs='+', default=None,
@@ -74,11 +83,13 @@ def main(argv=None):
             raise ValueError(f'{args.params}: chain.base is fixed: a fixed chain does not swim')
         if args.gait == 'serpenoid':
             gait = gaits.serpenoid(chain.joint_names, args.amplitude, args.frequency,
-                                   args.phase)
+                                   args.phase, args.offset)
         else:
             gait = gaits.ellipse(chain.n, args.axes, args.center, args.tilt, args.frequency)
+        offset = f', offset {list(gait.offset)} rad' if args.gait == 'serpenoid' and \
+            gait.offset else ''
         described = (f'serpenoid gait A = {gait.amplitude:g} rad, phi = {gait.phase:.4g} rad, '
-                     f'f = {gait.frequency:g} Hz' if args.gait == 'serpenoid'
+                     f'f = {gait.frequency:g} Hz{offset}' if args.gait == 'serpenoid'
                      else gait.describe())
         result = swim(config, gait, args.cycles, args.steps)
         if args.output is not None:
@@ -93,14 +104,27 @@ def main(argv=None):
     except KeyboardInterrupt:
         return 130
     length = float(np.sum(chain.link_lengths))
-    print(f'{PROG}: {described}; body frame {config.body_frame.kind}, drag ratio '
-          f'{", ".join(f"{k:g}" for k in sorted(set(config.drag.ratio.tolist())))}')
+    physics = config.physics or config.drag
+    if physics.energy_output == 'power':
+        model = ('drag ratio '
+                 f'{", ".join(f"{k:g}" for k in sorted(set(config.drag.ratio.tolist())))}')
+    else:
+        model = f'physics.model {physics.model}'
+    print(f'{PROG}: {described}; body frame {config.body_frame.kind}, {model}')
     print('net displacement per cycle (in beta at the start of the cycle):')
     for k, d in enumerate(result.displacements):
         print(f'  cycle {k + 1}: {describe_displacement(d, length)}')
-    print(f'mean power: {result.mean_power:.6g} W (c = '
-          f'{", ".join(f"{c:g}" for c in sorted(set(config.drag.coefficient.tolist())))} '
-          'N s/m^2)')
+    rotation = float(np.mean(result.displacements[:, 2]))
+    print(f'net rotation per cycle: {rotation:+.6f} rad ({math.degrees(rotation):+.4f} deg)')
+    name, unit, _ = COSTS[physics.energy_output]
+    if name is None:
+        print('cost: none (physics.model wheeled: the wheels do no work)')
+    else:
+        print(f'{name} per cycle: {result.cost / args.cycles:.6g} {unit}')
+    if physics.energy_output == 'power':
+        print(f'mean power: {result.mean_power:.6g} W (c = '
+              f'{", ".join(f"{c:g}" for c in sorted(set(config.drag.coefficient.tolist())))} '
+              'N s/m^2)')
     if args.output is not None:
         print(f'plot: {args.output}')
     return 0

@@ -325,7 +325,7 @@ def world_poses(config, r, beta):
 
 def plot_swim(path, config, swim, period_samples, title=None):
     """
-    Draw a :class:`~planar_kinematics.locomotion.swim.Swim` (world path and power) as a PNG.
+    Draw a :class:`~planar_kinematics.locomotion.swim.Swim` (world path and cost rate) as a PNG.
 
     :return: ``path``
     """
@@ -337,11 +337,19 @@ def plot_swim(path, config, swim, period_samples, title=None):
     ax.set_title('world-frame path of \u03b2 and the links (from the identity)', fontsize=10)
     ax = figure.add_subplot(grid[1])
     middle = 0.5 * (swim.t[:-1] + swim.t[1:])
-    ax.plot(middle, swim.power, color='tab:purple', linewidth=1.4)
-    ax.axhline(swim.mean_power, color='0.4', linestyle='--', linewidth=1.0,
-               label=f'mean {swim.mean_power:.4g} W')
+    if swim.cost_rate is None:   # wheeled: no cost, draw the shape instead
+        for j, name in enumerate(config.chain.joint_names):
+            ax.plot(swim.t, swim.r[:, j], linewidth=1.4, label=name)
+        ax.set_ylabel('shape r')
+    else:
+        rate = swim.cost_rate
+        mean = swim.cost / (swim.t[-1] - swim.t[0])
+        power = swim.power is not None
+        ax.plot(middle, rate, color='tab:purple', linewidth=1.4)
+        ax.axhline(mean, color='0.4', linestyle='--', linewidth=1.0,
+                   label=f'mean {mean:.4g} ' + ('W' if power else 'kg^0.5 m/s'))
+        ax.set_ylabel('power [W]' if power else 'metric speed\n[kg^0.5 m/s]')
     ax.set_xlabel('t [s]')
-    ax.set_ylabel('power [W]')
     ax.grid(True, alpha=0.3)
     ax.legend(loc='best', fontsize=8, frameon=False)
     figure.suptitle(f'{title}\n{describe(config)}' if title else describe(config), fontsize=11)

@@ -53,7 +53,8 @@ Update.__doc__ = (
     'None, ``covariances`` (twist.covariance) a Covariances or None, ``connection`` '
     '(publish.connection) the (3, n) local connection A_beta or None, ``power`` '
     '(publish.power) r_dot^T M r_dot in W or None, ``kinetic_energy`` '
-    '(publish.kinetic_energy) 1/2 r_dot^T M_r r_dot in J or None.  Otherwise a ``reason`` (its ``kind``, '
+    '(publish.kinetic_energy) 1/2 r_dot^T M_r r_dot in J or None.  Otherwise a ``reason`` '
+    '(its ``kind``, '
     'where it has one, names the problem).')
 Covariances = namedtuple('Covariances', ['links', 'beta', 'sigma_links', 'sigma_beta'])
 Covariances.__doc__ = (

@@ -1,5 +1,5 @@
 """
-kinematics_node with the floating, perfect_fluid and wheeled models: kinetic_energy, singular shapes.
+kinematics_node with the floating, perfect_fluid and wheeled models: energy, singular shapes.
 
 In-process, as test_node_connection.py.  The numbers come from the readable models
 (planar_kinematics.locomotion.inertial and .wheeled, which test/locomotion/test_models.py
