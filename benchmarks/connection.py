@@ -1,14 +1,15 @@
 """
-Costs of the viscous swimmer (issue 11): the node with twist.source connection, batched A(r), min-perturbation set-up.
+Costs of every physics model (issues 11, 17): the node with twist.source connection, batched A(r), min-perturbation set-up.
 
 Three figures, each a ratio measured in one run (timings on a shared machine
-are noisy; compare ratios, not absolute times):
+are noisy; compare ratios, not absolute times), the first two for every
+``physics.model`` (viscous, floating, perfect_fluid, wheeled on links 1, 5 and 10):
 
 1. kinematics_node CPU per update with ``twist.source: connection`` against the
    same 10-link snake with ``topic`` (target <= 1.3), both fed joint states at
    a fixed rate by benchmarks/ros_driver.py (the topic node also gets a body
    twist every tenth message);
-2. the batched local connection A(r) (``Connection.local_connection``) for 10^4
+2. the batched local connection A(r) (the model's ``local_connection``) for 10^4
    shapes of a 10-link chain against the batched body-velocity path
    (``body_frame.body_velocities``) per configuration (target <= 3), both with
    one BLAS thread;
@@ -17,8 +18,9 @@ are noisy; compare ratios, not absolute times):
 
 Run: ``.venv/bin/python benchmarks/connection.py [--duration 10] [--rate 500]``;
 ``--quick`` uses tiny sizes (the smoke test).  Last line:
-``connection/topic node CPU N=10: <r>; batch A(r)/body velocities M=<M> N=10: <r>;
-min-perturbation 3 links <P>x<P>: <s> s``.
+``connection/topic node CPU N=10: viscous <r>, floating <r>, perfect_fluid <r>, wheeled <r>;
+batch A(r)/body velocities M=<M> N=10: viscous <r>, ...; min-perturbation 3 links <P>x<P>:
+<s> s``.
 """  # noqa: E501
 
 import argparse
@@ -31,7 +33,7 @@ import numpy as np
 from planar_kinematics.core.body_frame import body_velocities, BodyFrame
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.locomotion import min_perturbation as mp
-from planar_kinematics.locomotion.connection import Connection, Drag
+from planar_kinematics.locomotion.connection import Drag, MODELS, physics_of
 from threadpoolctl import threadpool_limits
 import yaml
 
@@ -50,41 +52,73 @@ def best_of(function, repeats):
     return best
 
 
+# physics.model -> its physics.* parameters for the 10-link snake (links named l1 .. l10 in
+# the batch, link1 .. link10 in the node's params file).
+OPTIONS = {'viscous': {}, 'floating': {}, 'perfect_fluid': {'fluid_density': 1000.0},
+           'wheeled': {'wheels': [1, 5, 10]}}
+
+
+def _physics_parameters(model, prefix):
+    options = dict(OPTIONS[model])
+    if 'wheels' in options:
+        options['wheels'] = [f'{prefix}{i}' for i in options['wheels']]
+    return {'model': model, **options}
+
+
 def node_ratio(args, directory):
-    """Return (topic, connection) CPU seconds per update of the 10-link node."""
+    """Return (topic, {model: connection}) CPU seconds per update of the 10-link node."""
     topic = snake_params(10, directory)
     with open(topic) as stream:
         params = yaml.safe_load(stream)
-    params['/**']['ros__parameters']['twist']['source'] = 'connection'
-    connection = os.path.join(directory, 'snake_10_connection.yaml')
-    with open(connection, 'w') as stream:
-        yaml.safe_dump(params, stream)
+    paths = [('topic', topic)]
+    for model in MODELS:
+        values = params['/**']['ros__parameters']
+        values['twist']['source'] = 'connection'
+        values['physics'] = _physics_parameters(model, 'link')
+        path = os.path.join(directory, f'snake_10_{model}.yaml')
+        with open(path, 'w') as stream:
+            yaml.safe_dump(params, stream)
+        paths.append((model, path))
     figures = {}
-    for name, path in (('topic', topic), ('connection', connection)):
+    for name, path in paths:
         f = measure('node', path, args.rate, args.duration, warmup=args.warmup)
         figures[name] = f['cpu_per_update']
-        print(f'node twist.source {name:10} CPU {1e6 * f["cpu_per_update"]:8.1f} us/update, '
+        source = 'topic' if name == 'topic' else f'connection ({name})'
+        print(f'node twist.source {source:26} CPU {1e6 * f["cpu_per_update"]:8.1f} us/update, '
               f'answered {100 * f["answered"]:6.2f}%', flush=True)
-    return figures['topic'], figures['connection']
+    return figures.pop('topic'), figures
 
 
 def batch_ratio(M, repeats):
-    """Return (body velocities, A(r)) seconds per configuration for M shapes at N = 10."""
+    """Return (body velocities, {model: A(r)}) seconds per configuration, M shapes at N = 10."""
     N = 10
-    chain = Chain.from_description([f'l{i}' for i in range(N)], np.linspace(0.08, 0.12, N),
+    chain = Chain.from_description([f'l{i + 1}' for i in range(N)], np.linspace(0.08, 0.12, N),
                                    [f'j{i}' for i in range(N - 1)])
     body_frame = BodyFrame.from_description(chain, 'com_mean')
-    connection = Connection(chain, Drag.from_description(chain))
     rng = np.random.default_rng(0)
     r = rng.uniform(-1.0, 1.0, (M, chain.n))
     r_dot = rng.normal(size=(M, chain.n))
     xi = rng.normal(size=(M, 3))
+    functions = {'body': lambda: body_velocities(body_frame, r, r_dot, xi)}
+    for model in MODELS:
+        options = _physics_parameters(model, 'l')
+        del options['model']
+        connection = physics_of(chain, model, **options).connection(chain)
+        functions[model] = (lambda connection=connection: connection.local_connection(r))
+    # Interleaved, best of each: a machine shared with other jobs slows all alike.
+    best = dict.fromkeys(functions, float('inf'))
     with threadpool_limits(1):
-        body = best_of(lambda: body_velocities(body_frame, r, r_dot, xi), repeats) / M
-        A = best_of(lambda: connection.local_connection(r), repeats) / M
+        for _ in range(repeats):
+            for name, function in functions.items():
+                start = time.perf_counter()
+                function()
+                best[name] = min(best[name], time.perf_counter() - start)
+    body = best.pop('body') / M
+    figures = {model: seconds / M for model, seconds in best.items()}
     print(f'batch M={M} N=10: body velocities {1e6 * body:.2f} us/config, A(r) '
-          f'{1e6 * A:.2f} us/config', flush=True)
-    return body, A
+          + ', '.join(f'{model} {1e6 * A:.2f}' for model, A in figures.items()) + ' us/config',
+          flush=True)
+    return body, figures
 
 
 def setup_seconds(points, repeats):
@@ -112,13 +146,15 @@ def main():
         args.duration, args.warmup, args.rate = 0.5, 0.3, 200.0
         args.shapes, args.points = 512, 11
     use_loopback(args.domain)
-    repeats = 2 if args.quick else 7
+    repeats = 2 if args.quick else 15
     body, A = batch_ratio(args.shapes, repeats)
     seconds = setup_seconds(args.points, 1 if args.quick else 3)
     with tempfile.TemporaryDirectory() as directory:
         topic, connection = node_ratio(args, directory)
-    print(f'connection/topic node CPU N=10: {connection / topic:.2f}; batch A(r)/body '
-          f'velocities M={args.shapes} N=10: {A / body:.2f}; min-perturbation 3 links '
+    node = ', '.join(f'{model} {cpu / topic:.2f}' for model, cpu in connection.items())
+    batch = ', '.join(f'{model} {a / body:.2f}' for model, a in A.items())
+    print(f'connection/topic node CPU N=10: {node}; batch A(r)/body velocities '
+          f'M={args.shapes} N=10: {batch}; min-perturbation 3 links '
           f'{args.points}x{args.points}: {seconds:.2f} s')
 
 

@@ -106,6 +106,8 @@ def test_fleet_check_catches_a_miswired_node():
 
 def test_connection_quick():
     lines = run_quick('connection.py', '--quick', '--domain', os.environ['ROS_DOMAIN_ID'])
-    pattern = (rf'connection/topic node CPU N=10: {RATIO}; batch A\(r\)/body velocities '
-               rf'M=512 N=10: {RATIO}; min-perturbation 3 links 11x11: [\d.]+ s')
+    models = ', '.join(f'{model} {RATIO}' for model in
+                       ('viscous', 'floating', 'perfect_fluid', 'wheeled'))
+    pattern = (rf'connection/topic node CPU N=10: {models}; batch A\(r\)/body velocities '
+               rf'M=512 N=10: {models}; min-perturbation 3 links 11x11: [\d.]+ s')
     assert re.fullmatch(pattern, lines[-1]), lines[-1]
