@@ -66,11 +66,17 @@ def _physics_parameters(model, prefix):
 
 
 def node_ratio(args, directory):
-    """Return (topic, {model: connection}) CPU seconds per update of the 10-link node."""
+    """
+    Return {model: connection / topic CPU per update} of the 10-link node.
+
+    The topic node runs before and after each model's (T, viscous, T, floating, ..., T)
+    and each model is compared with the mean of its two neighbours: on a machine shared
+    with other jobs the load drifts between runs.
+    """
     topic = snake_params(10, directory)
     with open(topic) as stream:
         params = yaml.safe_load(stream)
-    paths = [('topic', topic)]
+    paths = {}
     for model in MODELS:
         values = params['/**']['ros__parameters']
         values['twist']['source'] = 'connection'
@@ -78,15 +84,21 @@ def node_ratio(args, directory):
         path = os.path.join(directory, f'snake_10_{model}.yaml')
         with open(path, 'w') as stream:
             yaml.safe_dump(params, stream)
-        paths.append((model, path))
-    figures = {}
-    for name, path in paths:
+        paths[model] = path
+
+    def cpu(name, path):
         f = measure('node', path, args.rate, args.duration, warmup=args.warmup)
-        figures[name] = f['cpu_per_update']
         source = 'topic' if name == 'topic' else f'connection ({name})'
         print(f'node twist.source {source:26} CPU {1e6 * f["cpu_per_update"]:8.1f} us/update, '
               f'answered {100 * f["answered"]:6.2f}%', flush=True)
-    return figures.pop('topic'), figures
+        return f['cpu_per_update']
+    ratios, before = {}, cpu('topic', topic)
+    for model, path in paths.items():
+        figure = cpu(model, path)
+        after = cpu('topic', topic)
+        ratios[model] = figure / (0.5 * (before + after))
+        before = after
+    return ratios
 
 
 def batch_ratio(M, repeats):
@@ -150,8 +162,8 @@ def main():
     body, A = batch_ratio(args.shapes, repeats)
     seconds = setup_seconds(args.points, 1 if args.quick else 3)
     with tempfile.TemporaryDirectory() as directory:
-        topic, connection = node_ratio(args, directory)
-    node = ', '.join(f'{model} {cpu / topic:.2f}' for model, cpu in connection.items())
+        ratios = node_ratio(args, directory)
+    node = ', '.join(f'{model} {ratio:.2f}' for model, ratio in ratios.items())
     batch = ', '.join(f'{model} {a / body:.2f}' for model, a in A.items())
     print(f'connection/topic node CPU N=10: {node}; batch A(r)/body velocities '
           f'M={args.shapes} N=10: {batch}; min-perturbation 3 links '
