@@ -14,6 +14,7 @@ The floating, perfect_fluid and wheeled models against independent references.
 
 import math
 
+from hypothesis import assume, given, strategies as st
 import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.core.body_frame import BodyFrame
@@ -26,6 +27,7 @@ from planar_kinematics.pipeline.parameters import build_config
 import pytest
 
 from support import reference_kinematics as ref
+from support.strategies import chains, PROPERTY_SETTINGS
 
 pin = pytest.importorskip('pinocchio')
 from support.pinocchio_inertia import crba, pinocchio_model  # noqa: E402 (needs pinocchio)
@@ -385,3 +387,47 @@ def test_connection_in_a_body_frame_gives_the_body_frames_velocity(model, option
     xi_fd = se2.log(se2.relative(world_beta(eps), world_beta(-eps))) / (2 * eps)
     A_beta = connection.in_body_frame(frame, r)
     np.testing.assert_allclose(-A_beta @ r_dot, xi_fd, atol=1e-8)
+
+
+# -- every model: the fast path is the readable formulation on random chains -----
+
+@PROPERTY_SETTINGS
+@given(chains(max_links=12), st.sampled_from(['floating', 'perfect_fluid', 'wheeled']),
+       st.integers(0, 2 ** 32 - 1))
+def test_fast_paths_equal_the_readable_models(drawn, model, seed):
+    desc, r, _, _ = drawn
+    assume(desc['base'] == 'mobile' and len(desc['link_names']) >= (3 if model == 'wheeled'
+                                                                     else 1))
+    chain = Chain.from_description(**desc)
+    rng = np.random.default_rng(seed)
+    N = chain.N
+    if model == 'wheeled':
+        wheels = sorted(rng.choice(N, 3, replace=False).tolist())
+        physics = physics_of(chain, model, wheels=[chain.link_names[i] for i in wheels])
+        readable = wheeled.local_connection
+    else:
+        physics = physics_of(chain, model, link_inertias=rng.uniform(0.01, 1.0, N).tolist(),
+                             fluid_density=float(rng.uniform(0.1, 50.0)),
+                             link_aspect_ratio=rng.uniform(0.05, 1.0, N).tolist())
+        readable = inertial.local_connection
+    connection = physics.connection(chain)
+    if model == 'wheeled':
+        try:
+            one = np.array(connection.local_connection_one(r.tolist()))
+        except SingularShape:
+            assume(False)
+    else:
+        one = np.array(connection.local_connection_one(r.tolist()))
+    expected = readable(chain, physics, r)
+    scale = max(1.0, np.abs(expected).max(initial=0.0))
+    condition = 1.0
+    if model == 'wheeled':
+        condition = float(wheeled.condition_number(
+            chain, wheeled.constraint_matrix(chain, physics, r)[:, :3]))
+    tolerance = 1e-13 * scale * condition
+    np.testing.assert_allclose(one, expected, atol=tolerance)
+    np.testing.assert_allclose(connection.local_connection(r), expected, atol=tolerance)
+    if model != 'wheeled':
+        _, M_r = connection.metric(r)
+        np.testing.assert_allclose(M_r, inertial.shape_metric(chain, physics, r),
+                                   atol=1e-12 * max(1.0, np.abs(M_r).max(initial=0.0)))

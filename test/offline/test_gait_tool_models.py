@@ -13,6 +13,8 @@ import re
 
 import numpy as np
 from planar_kinematics.demo import build_parser
+from planar_kinematics.locomotion import inertial, wheeled
+from planar_kinematics.locomotion.connection import connection_in_body_frame
 from planar_kinematics.locomotion.gait import gait_from_values, serpenoid
 from planar_kinematics.locomotion.swim import swim
 from planar_kinematics.pipeline.parameters import config_from_file, load_params_file
@@ -20,7 +22,8 @@ import pytest
 
 pin = pytest.importorskip('pinocchio')
 from support.pinocchio_inertia import crba, pinocchio_model  # noqa: E402,I100 (pinocchio)
-from support.tools import CONFIG, run_tool  # noqa: E402
+from support.tools import (CONFIG, joint_state, JOINT_STATE, read_bag, run_tool,  # noqa: E402
+                           stamp_of, write_bag, xi_of)
 
 
 def _pinocchio_M(config):
@@ -146,3 +149,34 @@ def test_new_configs_load_with_their_model(name, model):
     config = config_from_file(CONFIG / name, warn=warnings.append)
     assert config.physics.model == model and config.connection is not None
     assert config.chain.N == 3 and not warnings
+
+
+@pytest.mark.parametrize('name', ['floating_three_link.yaml', 'kinematic_snake.yaml',
+                                  'ideal_fluid_swimmer.yaml'])
+def test_bag_tool_replays_every_model_from_its_config(tmp_path, name):
+    # The bag has joint states only (twist.source connection); the straight snake's
+    # first sample is singular: skipped, and said so.
+    config = config_from_file(CONFIG / name)
+    joints = list(config.chain.joint_names)
+    shapes = [(0.0, 0.0), (0.6, -0.4), (1.1, -0.2), (0.3, -0.9)]
+    rates = [(0.2, 0.1), (0.3, -0.2), (-0.5, 0.4), (0.7, 0.1)]
+    records = [('/joint_states', JOINT_STATE, 1.0 + 0.1 * k, joint_state(1.0 + 0.1 * k, joints,
+                                                                        r, r_dot))
+               for k, (r, r_dot) in enumerate(zip(shapes, rates))]
+    bag = write_bag(tmp_path / 'in', records)
+    result = run_tool('planar_kinematics_bag', '--params', str(CONFIG / name), str(bag),
+                      str(tmp_path / 'out'))
+    assert result.returncode == 0, result.stderr
+    out = read_bag(tmp_path / 'out')
+    twists = [(stamp_of(msg), xi_of(msg)) for _, _, msg in out['/body_frame/twist']]
+    singular = config.physics.model == 'wheeled'
+    assert len(twists) == len(shapes) - singular
+    if singular:
+        assert 'shape r = [0, 0]' in result.stdout + result.stderr
+    module = {'floating': inertial, 'perfect_fluid': inertial, 'wheeled': wheeled}[
+        config.physics.model]
+    for (stamp, xi), r, r_dot in zip(twists, shapes[singular:], rates[singular:]):
+        r, r_dot = np.array(r), np.array(r_dot)
+        A = module.local_connection(config.chain, config.physics, r)
+        A_beta = connection_in_body_frame(config.body_frame, r, A)
+        np.testing.assert_allclose(xi, -A_beta @ r_dot, atol=1e-12)
