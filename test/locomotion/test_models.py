@@ -30,7 +30,7 @@ from support import reference_kinematics as ref
 from support.strategies import chains, PROPERTY_SETTINGS
 
 pin = pytest.importorskip('pinocchio')
-from support.pinocchio_inertia import crba, pinocchio_model  # noqa: E402 (needs pinocchio)
+from support.pinocchio_inertia import crba, pinocchio_model  # noqa: E402,I100 (pinocchio)
 
 
 @pytest.mark.parametrize('N, b, seed', [(2, 0, 1), (3, 1, 2), (4, 1, 3), (5, 4, 4), (6, 2, 5),
@@ -396,8 +396,8 @@ def test_connection_in_a_body_frame_gives_the_body_frames_velocity(model, option
        st.integers(0, 2 ** 32 - 1))
 def test_fast_paths_equal_the_readable_models(drawn, model, seed):
     desc, r, _, _ = drawn
-    assume(desc['base'] == 'mobile' and len(desc['link_names']) >= (3 if model == 'wheeled'
-                                                                     else 1))
+    least = 3 if model == 'wheeled' else 1
+    assume(desc['base'] == 'mobile' and len(desc['link_names']) >= least)
     chain = Chain.from_description(**desc)
     rng = np.random.default_rng(seed)
     N = chain.N

@@ -22,7 +22,7 @@ import pytest
 
 pin = pytest.importorskip('pinocchio')
 from support.pinocchio_inertia import crba, pinocchio_model  # noqa: E402,I100 (pinocchio)
-from support.tools import (CONFIG, joint_state, JOINT_STATE, read_bag, run_tool,  # noqa: E402
+from support.tools import (CONFIG, JOINT_STATE, joint_state, read_bag, run_tool,  # noqa: E402
                            stamp_of, write_bag, xi_of)
 
 
@@ -160,8 +160,8 @@ def test_bag_tool_replays_every_model_from_its_config(tmp_path, name):
     joints = list(config.chain.joint_names)
     shapes = [(0.0, 0.0), (0.6, -0.4), (1.1, -0.2), (0.3, -0.9)]
     rates = [(0.2, 0.1), (0.3, -0.2), (-0.5, 0.4), (0.7, 0.1)]
-    records = [('/joint_states', JOINT_STATE, 1.0 + 0.1 * k, joint_state(1.0 + 0.1 * k, joints,
-                                                                        r, r_dot))
+    records = [('/joint_states', JOINT_STATE, 1.0 + 0.1 * k,
+                joint_state(1.0 + 0.1 * k, joints, r, r_dot))
                for k, (r, r_dot) in enumerate(zip(shapes, rates))]
     bag = write_bag(tmp_path / 'in', records)
     result = run_tool('planar_kinematics_bag', '--params', str(CONFIG / name), str(bag),
