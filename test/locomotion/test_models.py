@@ -77,32 +77,54 @@ FLOATER = {
 }
 
 
+def _link_tensors(config):
+    """
+    Return each link's (T_xx, T_yy, T_thth) in its medial frame ``(N, 3)``: mass, added mass.
+
+    The added mass is Lamb's, written here again (not the model's function).
+    """
+    physics, lengths = config.physics, config.chain.link_lengths
+    m, inertia = physics.masses, physics.inertias
+    rho = physics.fluid_density
+    a = lengths / 2
+    b = physics.aspect_ratio * a
+    return np.stack([m + rho * np.pi * b * b, m + rho * np.pi * a * a,
+                     inertia + rho * np.pi * (a * a - b * b) ** 2 / 8], axis=-1)
+
+
 def _momentum_from_world_poses(config, result, steps):
     """
     Return the total linear and angular momentum (about the world origin) at step midpoints.
 
     Link velocities are central differences of the integrated world poses of their
-    medial points (the centres of mass): independent of A.
+    medial points (the centres of mass): independent of A.  Each link's momentum is its
+    tensor times its body velocity, turned into the world, with the moment of its
+    linear part about the origin; in an ideal fluid this is the links' and the fluid's.
     """
-    physics = config.physics
+    T = _link_tensors(config)                                     # (N, 3)
     poses = result.links                                          # (K + 1, N, 3)
     dt = np.diff(result.t)[:, None]
     middle = 0.5 * (poses[1:] + poses[:-1])
-    v = np.diff(poses[..., :2], axis=0) / dt[..., None]           # (K, N, 2)
-    dtheta = np.diff(np.unwrap(poses[..., 2], axis=0), axis=0)
-    omega = dtheta / dt                                           # (K, N)
-    m = physics.masses
-    linear = np.sum(m[:, None] * v, axis=1)                       # (K, 2)
+    v = np.diff(poses[..., :2], axis=0) / dt[..., None]           # (K, N, 2) world
+    omega = np.diff(np.unwrap(poses[..., 2], axis=0), axis=0) / dt
+    c, s = np.cos(middle[..., 2]), np.sin(middle[..., 2])
+    v_x, v_y = c * v[..., 0] + s * v[..., 1], -s * v[..., 0] + c * v[..., 1]   # body frame
+    p_x, p_y = T[:, 0] * v_x, T[:, 1] * v_y
+    world_x, world_y = c * p_x - s * p_y, s * p_x + c * p_y
     x, y = middle[..., 0], middle[..., 1]
-    angular = np.sum(physics.inertias * omega + m * (x * v[..., 1] - y * v[..., 0]), axis=1)
-    scale = np.sum(m[:, None] * np.abs(v), axis=(1, 2)).max()
-    scale_angular = np.sum(physics.inertias * np.abs(omega) + m * (
-        np.abs(x * v[..., 1]) + np.abs(y * v[..., 0])), axis=1).max()
+    linear = np.stack([world_x.sum(axis=1), world_y.sum(axis=1)], axis=-1)
+    angular = np.sum(T[:, 2] * omega + x * world_y - y * world_x, axis=1)
+    scale = np.sum(np.abs(world_x) + np.abs(world_y), axis=1).max()
+    scale_angular = np.sum(np.abs(T[:, 2] * omega) + np.abs(x * world_y) + np.abs(y * world_x),
+                           axis=1).max()
     return linear, angular, scale, scale_angular
 
 
-def test_floating_chain_keeps_zero_momentum_along_a_gait_and_turns_round():
-    config = build_config(FLOATER)
+@pytest.mark.parametrize('extra', [{}, {'physics.model': 'perfect_fluid',
+                                      'physics.fluid_density': 3.0,
+                                      'physics.link_aspect_ratio': [0.2, 0.5, 0.3]}])
+def test_inertial_chains_keep_zero_momentum_along_a_gait_and_turn_round(extra):
+    config = build_config(dict(FLOATER, **extra))
     gait = ellipse(2, (0.9, 0.6), (0.5, 0.3), 0.0, 0.5)
     steps = 4000
     result = swim(config, gait, cycles=2, steps=steps)
@@ -116,9 +138,10 @@ def test_floating_chain_keeps_zero_momentum_along_a_gait_and_turns_round():
     turn = result.displacements[:, 2]
     assert np.all(np.abs(turn) > 1e-2)
     np.testing.assert_allclose(turn[0], turn[1], rtol=1e-6)
-    com = np.sum(config.physics.masses[:, None] * result.links[..., :2], axis=1) / np.sum(
-        config.physics.masses)
-    assert np.abs(com - com[0]).max() < 1e-6
+    if config.physics.model == 'floating':
+        com = np.sum(config.physics.masses[:, None] * result.links[..., :2], axis=1) / np.sum(
+            config.physics.masses)
+        assert np.abs(com - com[0]).max() < 1e-6
 
 
 def test_momentum_check_catches_a_wrong_connection(monkeypatch):
