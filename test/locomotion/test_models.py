@@ -120,9 +120,11 @@ def _momentum_from_world_poses(config, result, steps):
     return linear, angular, scale, scale_angular
 
 
-@pytest.mark.parametrize('extra', [{}, {'physics.model': 'perfect_fluid',
-                                      'physics.fluid_density': 3.0,
-                                      'physics.link_aspect_ratio': [0.2, 0.5, 0.3]}])
+FLUID = {'physics.model': 'perfect_fluid', 'physics.fluid_density': 3.0,
+         'physics.link_aspect_ratio': [0.2, 0.5, 0.3]}
+
+
+@pytest.mark.parametrize('extra', [{}, FLUID])
 def test_inertial_chains_keep_zero_momentum_along_a_gait_and_turn_round(extra):
     config = build_config(dict(FLOATER, **extra))
     gait = ellipse(2, (0.9, 0.6), (0.5, 0.3), 0.0, 0.5)
