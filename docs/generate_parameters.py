@@ -5,10 +5,11 @@ Usage, from the repository: ``.venv/bin/python docs/generate_parameters.py``
 (``--check``: exit 1 when the file is out of date, writing nothing).  Only the
 text between the BEGIN and END markers of each table is replaced; the prose
 around them is written by hand.  The schemas are the code's truth: the node's
-entries are :class:`~planar_kinematics.pipeline.schema.ParameterSpec` (type,
-default, description); the gait driver's are name -> (default, description), the
-description starting with the type (``double[3], m: ...``).  To re-point the generator at a moved or extended
-schema, change :func:`node_entries` or :func:`gait_driver_entries` only.
+entries are ``ParameterSpec`` (type, default, description) of
+planar_kinematics.pipeline.schema; the gait driver's are name -> (default,
+description), the description starting with the type (``double[3], m: ...``).
+To re-point the generator at a moved or extended schema, change
+:func:`node_entries` or :func:`gait_driver_entries` only.
 """
 
 import argparse

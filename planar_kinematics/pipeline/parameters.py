@@ -20,7 +20,7 @@ from planar_kinematics.core.bounds import MAX_MAGNITUDE
 from planar_kinematics.core.chain import Chain, POINTS
 from planar_kinematics.core.world import REPRESENTATIONS
 from planar_kinematics.locomotion import min_perturbation
-from planar_kinematics.locomotion.connection import Connection, Drag, MODELS
+from planar_kinematics.locomotion.connection import Drag, MODELS, physics_of, VISCOUS
 from planar_kinematics.pipeline import urdf
 from planar_kinematics.pipeline.params_file import load_params_file, unknown_parameters
 # The schema's names, for the importers of this module.
@@ -68,6 +68,8 @@ class Config:
     pose_covariance_diagonal: tuple = (0.0,) * 6
     twist_source: str = TOPIC
     drag: object = None           # connection.Drag, mobile chains
+    physics: object = None        # physics.model's validated parameters (connection.physics_of)
+    publish_kinetic_energy: bool = False
     connection: object = None     # connection.Connection when something needs it
     publish_connection: bool = False
     publish_power: bool = False
@@ -281,9 +283,14 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         base=_string(values, 'chain.base'),
         base_link=_string(values, 'chain.base_link'),
         base_pose=_number_list(values, 'chain.base_pose', required=True))
-    _choice(values, 'physics.model', MODELS)
+    model = _choice(values, 'physics.model', MODELS)
     drag = Drag.from_description(chain, _per_link_value(values, 'physics.drag_coefficient'),
                                  _per_link_value(values, 'physics.drag_ratio'))
+    physics = drag if model == VISCOUS else physics_of(
+        chain, model, link_inertias=_number_list(values, 'chain.link_inertias'),
+        fluid_density=values.get('physics.fluid_density'),
+        link_aspect_ratio=_per_link_value(values, 'physics.link_aspect_ratio'),
+        wheels=_string_list(values, 'physics.wheels'))
     kind = _string(values, 'body_frame.type')
     body_frame = minimum_perturbation = None
     if kind == MIN_PERTURBATION:
@@ -306,16 +313,26 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
     twist_source = _choice(values, 'twist.source', TWIST_SOURCES)
     publish_connection = _bool(values, 'publish.connection')
     publish_power = _bool(values, 'publish.power')
+    publish_kinetic_energy = _bool(values, 'publish.kinetic_energy')
+    for name, wanted, needs in (('publish.power', publish_power, 'viscous'),
+                                ('publish.kinetic_energy', publish_kinetic_energy,
+                                 'floating or perfect_fluid')):
+        output = name.partition('.')[2]
+        if wanted and physics.energy_output != output:
+            raise ValueError(f'{name} = true: needs physics.model {needs}; physics.model = '
+                             f'{model} has no {output.replace("_", " ")}')
     for name, wanted in (('twist.source', twist_source == CONNECTION),
                          ('publish.connection', publish_connection),
-                         ('publish.power', publish_power)):
+                         ('publish.power', publish_power),
+                         ('publish.kinetic_energy', publish_kinetic_energy)):
         if wanted and not chain.mobile:
             value = 'connection' if name == 'twist.source' else 'true'
             raise ValueError(f'{name} = {value}: needs chain.base mobile (a fixed chain does '
                              'not swim: its base does not move, so it has no local connection)')
     connection = None
-    if chain.mobile and (twist_source == CONNECTION or publish_connection or publish_power):
-        connection = Connection(chain, drag)
+    if chain.mobile and (twist_source == CONNECTION or publish_connection or publish_power
+                         or publish_kinetic_energy):
+        connection = physics.connection(chain)
     if twist_source == CONNECTION and _bool(values, 'twist.covariance'):
         raise ValueError('twist.covariance = true: needs twist.source topic (the covariance '
                          "comes from body_twist's; the connection's uncertainty is not "
@@ -385,12 +402,14 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         pose_covariance_diagonal=pose_diagonal,
         twist_source=twist_source,
         drag=drag,
+        physics=physics,
+        publish_kinetic_energy=publish_kinetic_energy,
         connection=connection,
         publish_connection=publish_connection,
         publish_power=publish_power)._checked_tf()
     if minimum_perturbation is not None:
         config = replace(config, body_frame=min_perturbation.min_perturbation_frame(
-            chain, drag, **minimum_perturbation, log=log, tables=tables))
+            chain, physics, **minimum_perturbation, log=log, tables=tables))
     return config
 
 

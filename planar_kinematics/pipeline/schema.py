@@ -75,6 +75,11 @@ PARAMETERS = {
     'chain.link_masses': ParameterSpec(
         'double[]', None,
         'kg, each > 0, used by com_mean; default: the lengths (uniform density)'),
+    'chain.link_inertias': ParameterSpec(
+        'double[]', None,
+        'kg m^2, each > 0: rotational inertia of each link about its medial point (its centre '
+        'of mass), used by physics.model floating and perfect_fluid; default: thin rods, '
+        'm L^2/12'),
     'chain.joint_names': ParameterSpec(
         'string[]', None,
         'required: N-1 (mobile) or N (fixed) joint names as they appear in '
@@ -126,7 +131,21 @@ PARAMETERS = {
     'physics.model': ParameterSpec(
         'string', 'viscous',
         'viscous (resistive force theory: link i feels -c diag(L, k L, k L^3/12) xi_i at its '
-        'midpoint; no inertia)'),
+        'midpoint; no inertia), floating (zero total momentum in vacuum; chain.link_masses, '
+        'chain.link_inertias), perfect_fluid (zero momentum in an ideal fluid: each link an '
+        'ellipse with its added mass; physics.fluid_density, physics.link_aspect_ratio) or '
+        'wheeled (physics.wheels: three links on passive wheels that cannot slip sideways)'),
+    'physics.fluid_density': ParameterSpec(
+        'double', 1.0,
+        'kg/m^2, > 0: planar density of the ideal fluid, physics.model perfect_fluid'),
+    'physics.link_aspect_ratio': ParameterSpec(
+        'double', 0.1,
+        "b/a in (0, 1], one value for all links or a double[] with one per link: each link's "
+        'ellipse (semi-axes a = L/2 along it, b across), physics.model perfect_fluid'),
+    'physics.wheels': ParameterSpec(
+        'string[]', None,
+        'physics.model wheeled: exactly three links of chain.link_names that ride on a passive '
+        'wheel pair at their medial point (no lateral velocity there); empty: none'),
     'physics.drag_coefficient': ParameterSpec(
         'double', 1.0,
         'c > 0, one value for all links or a double[] with one per link: longitudinal drag per '
@@ -204,7 +223,12 @@ PARAMETERS = {
     'publish.power': ParameterSpec(
         'bool', False,
         'publish power (std_msgs/Float64): the dissipated power r_dot^T M(r) r_dot of the '
-        'viscous model, W with c in N s/m^2; needs chain.base mobile'),
+        'viscous model, W with c in N s/m^2; needs chain.base mobile and physics.model '
+        'viscous'),
+    'publish.kinetic_energy': ParameterSpec(
+        'bool', False,
+        'publish kinetic_energy (std_msgs/Float64, J): 1/2 r_dot^T M_r(r) r_dot at zero '
+        'momentum; needs chain.base mobile and physics.model floating or perfect_fluid'),
     'body_frame.min_perturbation.from': ParameterSpec(
         'string', 'com_mean',
         'com_mean or centered: the frame body_frame.type min_perturbation starts from'),

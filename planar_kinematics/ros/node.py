@@ -21,9 +21,9 @@ from planar_kinematics.pipeline.inputs import TIME_JUMP_TOLERANCE
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.params_file import unknown_parameters
 from planar_kinematics.pipeline.schema import NODE_NAME, PARAMETERS, TOPIC
-from planar_kinematics.pipeline.update import (DROPPED, IGNORED, NON_FINITE,
-                                               OUTSIDE_GRID, Pipeline, PUBLISHED, STALE,
-                                               STALE_JOINTS, WAITING)
+from planar_kinematics.pipeline.update import (DROPPED, IGNORED, NON_FINITE, OUTSIDE_GRID,
+                                               Pipeline, PUBLISHED, SINGULAR, STALE, STALE_JOINTS,
+                                               WAITING)
 from planar_kinematics.ros import messages, outputs
 from planar_kinematics.ros.runtime import run
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
@@ -101,7 +101,7 @@ class KinematicsNode(Node):
             f'{chain.base} chain of {chain.N} links {list(chain.link_names)}, body frame '
             f'{self._config.body_frame.kind}, publishing {len(self._config.link_topics())} link '
             'twists'
-            + (', xi from the local connection (viscous swimmer)'
+            + (f', xi from the local connection ({self._config.physics.model} model)'
                if self._config.twist_source != TOPIC else ''))
         self._warn_unknown_parameters()
 
@@ -436,6 +436,9 @@ class KinematicsNode(Node):
             self._warn(WAITING, update.reason)
         elif update.outcome == OUTSIDE_GRID:
             self._warn(OUTSIDE_GRID, update.reason)
+        elif update.outcome == SINGULAR:
+            self._health.last_singular_shape = update.reason
+            self._warn(SINGULAR, update.reason)
 
     # -- /diagnostics (diagnostics.enabled) ----------------------------------
 

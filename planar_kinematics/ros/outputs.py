@@ -214,7 +214,7 @@ def _fill_tf(output, stamp, update, slot):
     return messages.fill_tf(output, stamp, pose, update.poses)
 
 
-# -- the viscous swimmer (publish.connection, publish.power) ---------------------------
+# -- the physics model (publish.connection, publish.power, publish.kinetic_energy) -----
 
 def _connection_topics(config):
     return [('connection', messages.connection_message(config), None)] if (
@@ -239,6 +239,17 @@ def _fill_power(message, stamp, update, slot):
     return message
 
 
+def _kinetic_energy_topics(config):
+    return [('kinetic_energy', Float64(), None)] if config.publish_kinetic_energy else []
+
+
+def _fill_kinetic_energy(message, stamp, update, slot):
+    if update.kinetic_energy is None:
+        return None
+    messages.fill_power(message, update.kinetic_energy)   # a Float64 in J, filled alike
+    return message
+
+
 # -- /diagnostics (diagnostics.enabled): on the node's 1 Hz timer ----------------------
 
 def _diagnostics_topics(config):
@@ -260,6 +271,7 @@ OUTPUTS = (
     Output('tf', messages.TFMessage, TF_QOS, _tf_topics, _fill_tf),
     Output('connection', Float64MultiArray, OUTPUT_QOS, _connection_topics, _fill_connection),
     Output('power', Float64, OUTPUT_QOS, _power_topics, _fill_power),
+    Output('kinetic_energy', Float64, OUTPUT_QOS, _kinetic_energy_topics, _fill_kinetic_energy),
     Output('diagnostics', DiagnosticArray, OUTPUT_QOS, _diagnostics_topics),
 )
 
