@@ -19,8 +19,9 @@ from planar_kinematics import demo
 from planar_kinematics.locomotion.connection import Drag, local_connection
 from planar_kinematics.pipeline.parameters import load_params_file
 import pytest
-from support.tools import (alive, children_of, CONFIG, kill_pids, Model, png_size, read_bag,
-                           REPO, ros_env, stamp_of, wait_for, xi_of)
+from support.model import Model
+from support.tools import (alive, children_of, CONFIG, kill_pids, png_size, read_bag, REPO,
+                           ros_env, stamp_of, wait_for, xi_of)
 import yaml
 
 pytestmark = pytest.mark.ros
@@ -77,16 +78,16 @@ def test_demo_runs_records_and_plots(tmp_path, demo_processes):
     assert bag.parent.parent == tmp_path / 'out'
     assert (tmp_path / 'out' / 'latest').resolve() == bag.parent.resolve()
 
-    model = Model(CONFIG / 'swimmer_viscous.yaml')
+    model = Model.from_file(CONFIG / 'swimmer_viscous.yaml')
     recorded = read_bag(bag)
-    assert set(model.topics()) | {'/joint_states', '/odom', '/connection', '/power'} <= set(
+    assert set(model.topic_table()) | {'/joint_states', '/odom', '/connection', '/power'} <= set(
         recorded)
     assert '/body_twist' not in recorded   # twist.source connection: the driver sends none
     joints = {stamp_of(msg): msg for _, _, msg in recorded['/joint_states']}
     # 0.5 s at 50 Hz, both ends included (a loaded machine may lose ticks).
     assert 10 <= len(joints) <= 26, len(joints)
     drag = Drag.from_description(model.chain, 1.0, 2.0)
-    for topic, (frame_id, _, _) in model.topics().items():
+    for topic, (frame_id, _, _) in model.topic_table().items():
         records = recorded[topic]
         assert len(records) >= len(joints) - 2, topic
         for _, _, msg in records:
@@ -107,7 +108,7 @@ def test_demo_runs_records_and_plots(tmp_path, demo_processes):
     assert model_line and abs(float(model_line.group(1)) - float(line.group(1))) < 0.01
     # The demo turns TF on: odom -> beta -> every published link frame, one TFMessage per
     # update.
-    frames = {frame_id for frame_id, _, _ in model.topics().values()} - {'body'}
+    frames = {frame_id for frame_id, _, _ in model.topic_table().values()} - {'body'}
     assert len(recorded['/tf']) >= len(joints) - 2
     for _, _, msg in recorded['/tf']:
         assert stamp_of(msg.transforms[0]) in joints

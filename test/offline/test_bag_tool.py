@@ -23,9 +23,10 @@ from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
 import pytest
 from rosbags.rosbag2 import Reader
 from support import reference_kinematics as ref
+from support.model import Model
 from support.tools import (assert_clean_error, CONFIG, input_records, JOINT_STATE, joint_state,
-                           Model, read_bag, run_tool, smooth_inputs, split, stamp_of,
-                           TWIST_STAMPED, twist_stamped, TYPESTORE, write_bag, xi_of)
+                           read_bag, run_tool, smooth_inputs, split, stamp_of, TWIST_STAMPED,
+                           twist_stamped, TYPESTORE, write_bag, xi_of)
 import yaml
 
 SWIMMER = CONFIG / 'three_link_swimmer.yaml'
@@ -62,7 +63,7 @@ def check_outputs(model, output_bag, times, r, r_dot, xi, indices=None, atol=0.0
     :return: topic -> list of records, for further checks
     """
     out = read_bag(output_bag)
-    topics = model.topics()
+    topics = model.topic_table()
     assert set(out) == set(topics), sorted(out)
     indices = range(len(times)) if indices is None else list(indices)
     for topic, (frame_id, _, _) in topics.items():
@@ -82,7 +83,7 @@ def check_outputs(model, output_bag, times, r, r_dot, xi, indices=None, atol=0.0
 
 @pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
 def test_mobile_chain_matches_the_core(tmp_path, storage):
-    model = Model(SWIMMER)
+    model = Model.from_file(SWIMMER)
     times, r, r_dot, xi = smooth_inputs(2, 60)
     source = write_bag(tmp_path / 'in', input_records(model, times, r, r_dot, xi), storage)
     result = run_tool(TOOL, '--params', SWIMMER, source, tmp_path / 'out',
@@ -95,7 +96,7 @@ def test_mobile_chain_matches_the_core(tmp_path, storage):
 
 
 def test_fixed_rp_arm_matches_the_notes_closed_form(tmp_path):
-    model = Model(RP_ARM)
+    model = Model.from_file(RP_ARM)
     times, r, r_dot, _ = smooth_inputs(2, 40, seed=4)
     source = write_bag(tmp_path / 'in', input_records(model, times, r, r_dot))
     result = run_tool(TOOL, '--params', RP_ARM, source, tmp_path / 'out')
@@ -109,7 +110,7 @@ def test_fixed_rp_arm_matches_the_notes_closed_form(tmp_path):
 
 
 def test_rates_are_estimated_without_velocities(tmp_path):
-    model = Model(SWIMMER)
+    model = Model.from_file(SWIMMER)
     times, r, _, xi = smooth_inputs(2, 30, seed=2)
     source = write_bag(tmp_path / 'in', input_records(model, times, r, None, xi))
     result = run_tool(TOOL, '--params', SWIMMER, source, tmp_path / 'out')
@@ -124,7 +125,7 @@ def test_rates_are_estimated_without_velocities(tmp_path):
 
 
 def test_stale_twist_skips_joint_states_like_the_node(tmp_path):
-    model = Model(SWIMMER)
+    model = Model.from_file(SWIMMER)
     times, r, r_dot, xi = smooth_inputs(2, 60, seed=3)
     twist_until = times[9]
     source = write_bag(tmp_path / 'in', input_records(model, times, r, r_dot, xi,
@@ -140,7 +141,7 @@ def test_stale_twist_skips_joint_states_like_the_node(tmp_path):
 
 
 def test_non_finite_result_drops_the_joint_state_whole(tmp_path):
-    model = Model(RP_ARM)
+    model = Model.from_file(RP_ARM)
     times, r, r_dot, _ = smooth_inputs(2, 12, seed=6)
     bad = r_dot.copy()
     bad[5] = [1e308, 1e308]   # finite input, but l * alpha_dot would overflow to inf
@@ -155,7 +156,7 @@ def test_non_finite_result_drops_the_joint_state_whole(tmp_path):
 
 
 def test_topic_names_with_or_without_leading_slash(tmp_path):
-    model = Model(SWIMMER)
+    model = Model.from_file(SWIMMER)
     times, r, r_dot, xi = smooth_inputs(2, 10, seed=5)
     records = input_records(model, times, r, r_dot, xi, joint_topic='/robot/js',
                             twist_topic='/robot/twist')
@@ -170,7 +171,7 @@ def test_topic_names_with_or_without_leading_slash(tmp_path):
 
 
 def test_progress_bar_on_request(tmp_path):
-    model = Model(SWIMMER)
+    model = Model.from_file(SWIMMER)
     times, r, r_dot, xi = smooth_inputs(2, 20)
     source = write_bag(tmp_path / 'in', input_records(model, times, r, r_dot, xi))
     result = run_tool(TOOL, '--params', SWIMMER, '--progress', source, tmp_path / 'out')
@@ -184,7 +185,7 @@ def test_progress_bar_on_request(tmp_path):
 @pytest.fixture
 def swimmer_bag(tmp_path):
     """Return a small valid input bag of the swimmer."""
-    model = Model(SWIMMER)
+    model = Model.from_file(SWIMMER)
     times, r, r_dot, xi = smooth_inputs(2, 5)
     return write_bag(tmp_path / 'in', input_records(model, times, r, r_dot, xi))
 
@@ -212,7 +213,7 @@ def test_bag_without_joint_states(tmp_path):
 
 
 def test_mobile_chain_without_body_twist(tmp_path):
-    model = Model(SWIMMER)
+    model = Model.from_file(SWIMMER)
     times, r, r_dot, _ = smooth_inputs(2, 5)
     source = write_bag(tmp_path / 'in', input_records(model, times, r, r_dot, None))
     result = run_tool(TOOL, '--params', SWIMMER, source, tmp_path / 'out')
@@ -248,7 +249,7 @@ def demo_like_bag(path, seed=30, count=20):
     The swimmer's joint states (alpha1, alpha2) without /body_twist (the demo's
     twist.source is connection) and the node's recorded beta twist.
     """
-    model = Model(SWIMMER)
+    model = Model.from_file(SWIMMER)
     times, r, r_dot, xi = smooth_inputs(2, count, seed=seed)
     records = input_records(model, times, r, r_dot)
     records += [('/body_frame/twist', TWIST_STAMPED, t + 2e-6, twist_stamped(t, xi[k], 'body'))
@@ -407,7 +408,7 @@ def per_message(config, source):
 def test_replay_equals_the_per_message_pipeline(tmp_path, chunk, overrides):
     params = params_file(tmp_path, SWIMMER, **overrides)
     config = config_from_file(params)
-    model = Model(SWIMMER)
+    model = Model.from_file(SWIMMER)
     source = write_bag(tmp_path / 'in', hard_stream(model, 400, seed=chunk))
     expected = per_message(config, source)
     counts = {}
@@ -438,7 +439,7 @@ def test_replay_equals_the_per_message_pipeline(tmp_path, chunk, overrides):
 
 def test_output_bag_equals_the_per_message_messages(tmp_path):
     config = config_from_file(SWIMMER)
-    model = Model(SWIMMER)
+    model = Model.from_file(SWIMMER)
     source = write_bag(tmp_path / 'in', hard_stream(model, 300, seed=11))
     expected = per_message(config, source)
     result = run_tool(TOOL, '--params', SWIMMER, source, tmp_path / 'out')
@@ -508,7 +509,7 @@ def test_link_twists_equal_finite_differences_of_forward_kinematics(tmp_path):
 
 def test_zero_stamps_take_the_bag_time(tmp_path):
     # Without velocities the rates come from the bag times; outputs carry the bag time.
-    model = Model(RP_ARM)
+    model = Model.from_file(RP_ARM)
     times, r, r_dot, _ = smooth_inputs(2, 30, seed=8)
     records = [('/joint_states', JOINT_STATE, t, joint_state(0.0, model.joint_names, r[k]))
                for k, t in enumerate(times)]
@@ -517,7 +518,7 @@ def test_zero_stamps_take_the_bag_time(tmp_path):
     assert result.returncode == 0, result.stderr
     out = read_bag(tmp_path / 'out')
     rates = np.diff(r, axis=0) / np.diff(times)[:, None]
-    for topic in model.topics():
+    for topic in model.topic_table():
         assert [stamp_of(msg) for _, _, msg in out[topic]] == [split(t) for t in times[1:]]
         for (_, _, msg), k in zip(out[topic], range(1, 30)):
             np.testing.assert_allclose(xi_of(msg), model.expected(r[k], rates[k - 1])[topic],
@@ -526,7 +527,7 @@ def test_zero_stamps_take_the_bag_time(tmp_path):
 
 def test_zero_stamped_twists_are_fresh_by_bag_time(tmp_path):
     # Stamped joint states at t ~ 100 s; zero-stamped twists must count at their bag time.
-    model = Model(SWIMMER)
+    model = Model.from_file(SWIMMER)
     times, r, r_dot, xi = smooth_inputs(2, 20, seed=9)
     records = []
     for k, t in enumerate(times):
@@ -541,7 +542,7 @@ def test_zero_stamped_twists_are_fresh_by_bag_time(tmp_path):
 
 def test_assume_zero_needs_no_twist_topic(tmp_path):
     params = params_file(tmp_path, SWIMMER, **{'twist.assume_zero': True})
-    model = Model(SWIMMER)
+    model = Model.from_file(SWIMMER)
     times, r, r_dot, _ = smooth_inputs(2, 15, seed=10)
     source = write_bag(tmp_path / 'in', input_records(model, times, r, r_dot, None))
     result = run_tool(TOOL, '--params', params, source, tmp_path / 'out')
@@ -578,7 +579,7 @@ def test_warns_that_tf_is_not_written(tmp_path, swimmer_bag):
 
 @pytest.mark.parametrize('jobs', ['1', '2'])
 def test_several_bags_into_an_output_dir(tmp_path, jobs):
-    model = Model(SWIMMER)
+    model = Model.from_file(SWIMMER)
     inputs = []
     for k, count in enumerate((12, 17)):
         times, r, r_dot, xi = smooth_inputs(2, count, seed=20 + k)

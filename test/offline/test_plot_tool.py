@@ -15,8 +15,9 @@ from planar_kinematics.offline.plotting import (chain_frames_for_plot, plotted_t
                                                 snapshot_indices)
 from planar_kinematics.pipeline.parameters import config_from_file
 import pytest
+from support.model import Model
 from support.tools import (assert_clean_error, CONFIG, input_records, JOINT_STATE, joint_state,
-                           Model, png_size, run_tool, smooth_inputs, TWIST_STAMPED, twist_stamped,
+                           png_size, run_tool, smooth_inputs, TWIST_STAMPED, twist_stamped,
                            write_bag)
 
 SWIMMER = CONFIG / 'three_link_swimmer.yaml'
@@ -26,7 +27,7 @@ TOOL = 'planar_kinematics_plot'
 @pytest.fixture
 def swimmer_input(tmp_path):
     """Return an input bag of the swimmer: 100 joint states and twists at 50 Hz."""
-    model = Model(SWIMMER)
+    model = Model.from_file(SWIMMER)
     times, r, r_dot, xi = smooth_inputs(2, 100)
     return write_bag(tmp_path / 'in', input_records(model, times, r, r_dot, xi))
 
@@ -57,7 +58,7 @@ def test_output_bag_gives_twists_only(tmp_path, swimmer_input):
 
 def test_fixed_chain_and_options(tmp_path):
     params = CONFIG / 'rp_arm.yaml'
-    model = Model(params)
+    model = Model.from_file(params)
     times, r, r_dot, _ = smooth_inputs(2, 60, seed=9)
     bag = write_bag(tmp_path / 'in', input_records(model, times, r, r_dot), 'sqlite3')
     result = run_tool(TOOL, '--params', params, '--bag', bag, '--output', tmp_path / 'rp.png',

@@ -21,8 +21,9 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from sensor_msgs.msg import JointState
-from support.tools import (CONFIG, JOINT_STATE, Model, read_bag, run_tool, smooth_inputs, split,
-                           stamp_of, TWIST_STAMPED, xi_of)
+from support.model import Model
+from support.tools import (CONFIG, JOINT_STATE, read_bag, run_tool, smooth_inputs, split, stamp_of,
+                           TWIST_STAMPED, xi_of)
 import yaml
 
 pytestmark = pytest.mark.ros
@@ -57,9 +58,9 @@ def test_bag_holds_what_arrived_live_and_replays_to_it(tmp_path, ros_context, co
                                                        storage):
     body = config_name != 'world_aligned'
     config = CONFIG / config_name if body else world_aligned_swimmer(tmp_path / 'wa.yaml')
-    model = Model(config)
+    model = Model.from_file(config)
     ns = f'/recording_{os.getpid()}'
-    topics = {f'{ns}{topic}': frame for topic, frame in model.topics().items()}
+    topics = {f'{ns}{topic}': frame for topic, frame in model.topic_table().items()}
     node = KinematicsNode(context=ros_context, cli_args=[
         '--ros-args', '--params-file', str(config), '-r', f'__ns:={ns}'])
     probe = rclpy.create_node('recording_probe', context=ros_context,
@@ -138,7 +139,7 @@ def test_bag_holds_what_arrived_live_and_replays_to_it(tmp_path, ros_context, co
                       tmp_path / 'replayed')
     assert result.returncode == 0, result.stderr
     replayed = read_bag(tmp_path / 'replayed')
-    assert set(replayed) == set(model.topics())
+    assert set(replayed) == set(model.topic_table())
     for topic in topics:
         again = replayed[topic[len(ns):]]
         assert [stamp_of(m) for _, _, m in again] == [stamp_of(m) for m in live[topic]]

@@ -16,7 +16,6 @@ term, a wrong frame) is off by far more than the 2 % that 5 standard errors
 allow on the diagonal.
 """
 
-from conftest import spin_for, spin_until, stamp_msg
 from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 from nav_msgs.msg import Odometry
 import numpy as np
@@ -32,6 +31,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
+from support.harness import spin_for, spin_until, stamp_msg
 
 S = 100_000
 

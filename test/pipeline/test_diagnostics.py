@@ -10,7 +10,6 @@ OK otherwise.  Expected counts and rates are those of the made-up streams.
 import tracemalloc
 
 from builtin_interfaces.msg import Time
-from conftest import harness_fixture, Probe, RELIABLE, spin_until
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from planar_kinematics.pipeline.health import ERROR, Health, OK, WARN
 from planar_kinematics.ros import messages
@@ -18,6 +17,7 @@ from planar_kinematics.ros.node import KinematicsNode
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
+from support.harness import harness_fixture, Probe, RELIABLE, spin_until
 
 
 def values(report):

@@ -1,7 +1,7 @@
 """
 Property test of the pipeline (issue 9, point 4): random input streams, every output on.
 
-Hypothesis streams random JointState and TwistStamped messages (random subsets
+Hypothesis streams (support/fuzz.py) random JointState and TwistStamped messages (random subsets
 of the chain's joints, unknown and duplicate names, wrong lengths, NaN, +-inf,
 1e308, denormals; zero, negative, repeated, decreasing and huge stamps)
 interleaved with good messages (a twist and a full JointState with
@@ -12,12 +12,10 @@ and equal to a fresh pipeline fed only that message's state.  At least 10^4
 messages in all; on failure hypothesis prints the seed and the shrunk stream.
 """
 
-import math
-
-from hypothesis import given, HealthCheck, settings, strategies as st
-import numpy as np
+from hypothesis import given, HealthCheck, settings
 from planar_kinematics.pipeline import update as pl
 from planar_kinematics.pipeline.parameters import build_config
+from support.fuzz import assert_equal_history_free, assert_finite, GOOD_COVARIANCE, stream
 
 CHAIN = {
     'chain.link_names': ['l1', 'l2', 'l3', 'l4', 'l5'],
@@ -39,96 +37,9 @@ CONFIGS = {
                                  'joint_states.velocity_variance': [0.01],
                                  'odometry.pose_covariance_diagonal': [0.1] * 6}),
 }
-GOOD_COVARIANCE = [0.0] * 36
-for _k in (0, 7, 35):
-    GOOD_COVARIANCE[_k] = 0.04
 JOINTS = CHAIN['chain.joint_names']
-NAMES = JOINTS + ['unknown', 'gripper']
 EXAMPLES = 40   # per configuration and round; rounds until 10^4 messages
 MESSAGES = 10 ** 4
-# Fields of a published update that do not depend on the history (odometry pose).
-HISTORY_FREE = ('xi_beta', 'links_beta', 'jacobians')
-
-NASTY = st.sampled_from([math.nan, math.inf, -math.inf, 1e308, -1.5e308, 1e306, 5e-324,
-                         -5e-324, 1e100, 1e101, 0.0, -0.0, 2.2250738585072014e-308])
-VALUE = st.one_of(NASTY, st.floats(-4.0, 4.0),
-                  st.floats(allow_nan=True, allow_infinity=True))
-MODERATE = st.floats(-1.5, 1.5)
-
-
-@st.composite
-def bad_message(draw, last, next_good):
-    """Return ('joints', t, names, positions, velocities) or ('twist', t, xi), mostly bad."""
-    t = draw(st.one_of(
-        st.just(last),                                   # repeated
-        st.floats(last - 0.9, last),                     # slightly out of order
-        st.floats(last, next_good, exclude_max=True),    # in between
-        st.sampled_from([0.0, -5.0, -1e-9, 1e9, 2.0 ** 31, 1e300, math.nan, math.inf,
-                         -math.inf, 5e-324]),
-        st.floats(0.0, last)))                           # decreasing, far back
-    if draw(st.booleans()):
-        covariance = draw(st.one_of(st.none(), st.just(GOOD_COVARIANCE),
-                                    st.lists(VALUE, min_size=36, max_size=36),
-                                    st.lists(VALUE, max_size=40)))
-        return ('twist', t, (draw(VALUE), draw(VALUE), draw(VALUE)), covariance)
-    names = draw(st.lists(st.sampled_from(NAMES), max_size=7))
-    n = len(names)
-    positions = draw(st.one_of(st.lists(VALUE, min_size=n, max_size=n),
-                               st.lists(VALUE, max_size=7)))
-    velocities = draw(st.one_of(st.just([]), st.lists(VALUE, min_size=n, max_size=n),
-                                st.lists(VALUE, max_size=7)))
-    return ('joints', t, names, positions, velocities)
-
-
-@st.composite
-def stream(draw, joints=4, events_between=(40, 80)):
-    """Return a list of events: bad messages and ('good', t, r, r_dot, xi) of ``joints``."""
-    events, last = [], 100.0
-    next_good = last + draw(st.floats(0.01, 0.4))
-    for _ in range(draw(st.integers(*events_between))):
-        if draw(st.integers(0, 2)) == 0:
-            r = draw(st.lists(MODERATE, min_size=joints, max_size=joints))
-            r_dot = draw(st.lists(MODERATE, min_size=joints, max_size=joints))
-            xi = (draw(MODERATE), draw(MODERATE), draw(MODERATE))
-            events.append(('good', next_good, r, r_dot, xi))
-            last, next_good = next_good, next_good + draw(st.floats(0.01, 0.4))
-        else:
-            events.append(draw(bad_message(last, next_good)))
-    return events
-
-
-def assert_finite(value, where='update'):
-    """Assert every number in nested tuples, lists and arrays is finite (not non_finite)."""
-    if value is None or isinstance(value, str):
-        return
-    if isinstance(value, (bool, int, float, np.floating)):
-        assert math.isfinite(value), where
-    elif isinstance(value, np.ndarray):
-        assert np.all(np.isfinite(value)), where
-    else:
-        for k, v in enumerate(value):
-            assert_finite(v, f'{where}[{k}]')
-
-
-def assert_equal_history_free(update, expected, representation):
-    """Assert the fields of two published updates that do not depend on the history."""
-    if representation == 'body' or expected.world is None or (
-            expected.world.pose is None and representation != 'body'):
-        assert update.links == expected.links
-        assert update.beta == expected.beta
-    if expected.world is not None:
-        for field in HISTORY_FREE:
-            a, b = getattr(update.world, field), getattr(expected.world, field)
-            if isinstance(a, tuple):
-                for x, y in zip(a, b):
-                    np.testing.assert_array_equal(np.asarray(x), np.asarray(y))
-            else:
-                np.testing.assert_array_equal(a, b)
-    for a, b in zip(update.poses, expected.poses):
-        np.testing.assert_array_equal(a, b)
-    if expected.covariances is not None:
-        for a, b in zip(update.covariances, expected.covariances):
-            np.testing.assert_array_equal(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
 
 
 def test_random_streams_never_raise_never_publish_non_finite():

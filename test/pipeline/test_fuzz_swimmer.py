@@ -1,7 +1,7 @@
 """
 Property test of the pipeline's newer outputs (issues 10 and 11) under hostile input streams.
 
-The stream strategy of test_fuzz.py (random subsets, unknown and duplicate names,
+The stream strategy of support/fuzz.py (random subsets, unknown and duplicate names,
 wrong lengths, NaN, +-inf, 1e308, denormals; zero, negative, repeated, decreasing
 and huge stamps, random covariances) interleaved with good messages, through
 :class:`~planar_kinematics.pipeline.update.Pipeline` configured with what test_fuzz.py
@@ -18,8 +18,8 @@ import numpy as np
 from planar_kinematics.pipeline import update as pl
 from planar_kinematics.pipeline.parameters import build_config
 import pytest
-import test_fuzz
-from test_fuzz import assert_equal_history_free, assert_finite, GOOD_COVARIANCE
+from support import fuzz
+from support.fuzz import assert_equal_history_free, assert_finite, GOOD_COVARIANCE
 
 URDF = ''.join([
     '<?xml version="1.0"?><robot name="swimmer">',
@@ -64,15 +64,15 @@ def cache(tmp_path, monkeypatch):
 
 @pytest.mark.parametrize('name', sorted(CONFIGS))
 def test_hostile_streams_through_the_newer_outputs(name, monkeypatch):
-    # bad_message draws names from test_fuzz.NAMES: this chain's joints, unknown, repeated.
-    monkeypatch.setattr(test_fuzz, 'NAMES', JOINTS + ['unknown', 'q1'])
+    # bad_message draws names from fuzz.NAMES: this chain's joints, unknown, repeated.
+    monkeypatch.setattr(fuzz, 'NAMES', JOINTS + ['unknown', 'q1'])
     config = build_config(CONFIGS[name])
     published = [0]
 
     @settings(max_examples=60, deadline=None, print_blob=True,
               suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
                                      HealthCheck.large_base_example])
-    @given(test_fuzz.stream(joints=2, events_between=(10, 40)))
+    @given(fuzz.stream(joints=2, events_between=(10, 40)))
     def run(events):
         p = pl.Pipeline(config)
         for event in events:

@@ -4,18 +4,19 @@ Reliability of the per-message pipeline (issue 9, points 1, 2, 5, 6), without rc
 Finite but huge inputs, results that overflow, stale joints and time jumps go
 through :class:`planar_kinematics.pipeline.update.Pipeline` exactly as the node and
 the bag tool feed it.  Expected twists come from finite differences of the
-forward kinematics (conftest.expected_fd), and "answered as a fresh start"
+forward kinematics (support.oracles.expected_fd), and "answered as a fresh start"
 means equal to a new pipeline fed only the good messages.
 """
 
 import math
 
-from conftest import expected_fd, model
 import numpy as np
 from planar_kinematics.core import world
 from planar_kinematics.pipeline import parameters, update as pl
 from planar_kinematics.pipeline.parameters import build_config
 import pytest
+from support.model import model
+from support.oracles import expected_fd
 
 FIVE = {
     'chain.link_names': ['l1', 'l2', 'l3', 'l4', 'l5'],

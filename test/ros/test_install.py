@@ -22,8 +22,9 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from sensor_msgs.msg import JointState
-from support.tools import (assert_clean_error, BIN, CONFIG, input_records, Model,
-                           read_bag, REPO, ros_env, smooth_inputs, write_bag, xi_of)
+from support.model import Model
+from support.tools import (assert_clean_error, BIN, CONFIG, input_records, read_bag, REPO, ros_env,
+                           smooth_inputs, write_bag, xi_of)
 
 pytestmark = pytest.mark.ros
 
@@ -98,7 +99,7 @@ def test_sourcing_the_install_uses_the_installed_package(install):
 
 def test_installed_node_publishes_the_core_twists(install, processes, ros_context):
     config = install / PACKAGE / 'share' / PACKAGE / 'config' / 'three_link_swimmer.yaml'
-    model = Model(config)
+    model = Model.from_file(config)
     ns = f'/installed_{os.getpid()}'
     node = processes.start(sourced(install, f'{PACKAGE}/lib/{PACKAGE}/kinematics_node '
                                             f'--ros-args --params-file {config} '
@@ -108,7 +109,7 @@ def test_installed_node_publishes_the_core_twists(install, processes, ros_contex
     executor.add_node(probe)
     joint_pub = probe.create_publisher(JointState, f'{ns}/joint_states', QOS)
     twist_pub = probe.create_publisher(TwistStamped, f'{ns}/body_twist', QOS)
-    received = {topic: [] for topic in model.topics()}
+    received = {topic: [] for topic in model.topic_table()}
     subscriptions = [probe.create_subscription(TwistStamped, ns + topic, received[topic].append,
                                                QOS) for topic in received]
 
@@ -143,14 +144,14 @@ def test_installed_node_publishes_the_core_twists(install, processes, ros_contex
         probe.destroy_node()
     assert all(received.values()), processes.output(node)
     expected = model.expected(r, r_dot, xi)
-    for topic, (frame_id, _, _) in model.topics().items():
+    for topic, (frame_id, _, _) in model.topic_table().items():
         msg = received[topic][-1]
         assert msg.header.frame_id == frame_id
         np.testing.assert_allclose(xi_of(msg), expected[topic], rtol=0, atol=1e-12)
 
 
 def test_installed_bag_tool_runs(install, tmp_path):
-    model = Model(CONFIG / 'rp_arm.yaml')
+    model = Model.from_file(CONFIG / 'rp_arm.yaml')
     times, r, r_dot, _ = smooth_inputs(2, 5)
     bag = write_bag(tmp_path / 'in', input_records(model, times, r, r_dot))
     config = install / PACKAGE / 'share' / PACKAGE / 'config' / 'rp_arm.yaml'

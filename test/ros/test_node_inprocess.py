@@ -5,7 +5,7 @@ Each test builds the node with ``parameter_overrides``, a probe node that
 publishes joint states and body twists and records every output twist and
 /rosout line, and spins both in one SingleThreadedExecutor with bounded loops.
 Every published twist is checked against the core (``body_velocities``) and
-against finite differences of the core's forward kinematics (conftest).
+against finite differences of the core's forward kinematics (support.oracles).
 
 Stamps are synthetic (seconds with dyadic fractions, exactly representable)
 unless a test is about zero stamps.
@@ -13,14 +13,15 @@ unless a test is about zero stamps.
 
 import math
 
-from conftest import (check_outputs, expected_core, harness_fixture, model, Probe, spin_for,
-                      spin_until, stamp_msg)
 import numpy as np
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSReliabilityPolicy
+from support.harness import harness_fixture, Probe, spin_for, spin_until, stamp_msg
+from support.model import model
+from support.oracles import check_outputs, expected_core
 
 pytestmark = pytest.mark.ros
 

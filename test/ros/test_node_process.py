@@ -10,14 +10,15 @@ executable.  Subprocesses are killed in the ``node_process`` fixture's teardown.
 import os
 import time
 
-from conftest import (check_outputs, CONFIG_DIR, model, NODE_EXECUTABLE, Probe, read_config,
-                      spin_until, write_params)
 import numpy as np
 import pytest
 from rcl_interfaces.msg import Parameter as ParameterMsg
 from rcl_interfaces.srv import SetParameters
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
+from support.harness import NODE_EXECUTABLE, Probe, spin_until
+from support.model import CONFIG_DIR, model, read_config, write_params
+from support.oracles import check_outputs
 
 pytestmark = pytest.mark.ros
 

@@ -14,7 +14,6 @@ import signal
 import time
 
 from builtin_interfaces.msg import Time
-from conftest import Probe, RELIABLE, spin_until
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseArray
 from nav_msgs.msg import Odometry
@@ -22,6 +21,7 @@ import numpy as np
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from std_msgs.msg import Float64MultiArray
+from support.harness import Probe, RELIABLE, spin_until
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 from visualization_msgs.msg import MarkerArray
 

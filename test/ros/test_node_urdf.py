@@ -5,13 +5,11 @@ Another node plays robot_state_publisher: it publishes the URDF on
 ``robot_description`` (std_msgs/String, transient local, reliable, depth 1)
 once, before or after the kinematics node starts.  The outputs are checked
 against the core and finite differences of an equivalent parameter chain
-(the lengths and masses written into the URDF, conftest's model), with the
+(the lengths and masses written into the URDF, support.model's Model), with the
 chain's joint values alpha = -q for the URDF's -z joint.
 """
 
-from conftest import check_outputs, model, Probe, spin_for, spin_until
 import numpy as np
-from pipeline.test_urdf import _joint, _link, LENGTHS, MASSES, snake
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
 import rclpy
@@ -19,6 +17,10 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from std_msgs.msg import String
+from support.harness import Probe, spin_for, spin_until
+from support.model import model
+from support.oracles import check_outputs
+from support.urdf_builders import joint as _joint, LENGTHS, link as _link, MASSES, snake
 
 pytestmark = pytest.mark.ros
 

@@ -13,7 +13,6 @@ frame does not, and every transform carries the stamp of the twists.
 import math
 import time
 
-from conftest import harness_fixture, Probe, spin_for, spin_until, write_params
 from geometry_msgs.msg import PoseArray, TwistStamped
 import numpy as np
 from planar_kinematics.pipeline.parameters import build_config
@@ -24,6 +23,8 @@ import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
+from support.harness import harness_fixture, Probe, spin_for, spin_until
+from support.model import write_params
 from tf2_msgs.msg import TFMessage
 
 pytestmark = pytest.mark.ros

@@ -9,13 +9,13 @@ One rclpy context per test (conftest), a KinematicsNode with
 in bounded loops.  Stamps and clock times are dyadic, so exact in sec + nanosec.
 """
 
-from conftest import Probe, RELIABLE, spin_until, stamp_msg
 from nav_msgs.msg import Odometry
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
+from support.harness import Probe, RELIABLE, spin_until, stamp_msg
 
 pytestmark = pytest.mark.ros
 

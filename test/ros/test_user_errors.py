@@ -15,7 +15,6 @@ import subprocess
 import sys
 import time
 
-from conftest import CONFIG_DIR, model, NODE_NAME, Probe, spin_until, stamp_msg
 import numpy as np
 from planar_kinematics.core.body_frame import body_velocities
 from planar_kinematics.pipeline.parameters import (build_config, config_from_file,
@@ -28,6 +27,8 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSReliabilityPolicy
 from rosgraph_msgs.msg import Clock
+from support.harness import NODE_NAME, Probe, spin_until, stamp_msg
+from support.model import CONFIG_DIR, model
 from support.tools import BIN, REPO, ros_env, run_tool
 
 SWIMMER = os.path.join(CONFIG_DIR, 'three_link_swimmer.yaml')

@@ -4,9 +4,8 @@ Helpers of the demo and tool tests: environment, subprocesses, bags written by h
 Importing this module confines DDS to this host (ROS_AUTOMATIC_DISCOVERY_RANGE
 forced to LOCALHOST) and keeps ROS_DOMAIN_ID when it is set (conftest sets one
 for the test run), else picks one, so every process the tests start stays
-off the network.  Expected values in the tests come from the core
-(``Chain`` / ``BodyFrame`` / ``body_velocities``), built here from the YAML
-by hand rather than through ``parameters``.
+off the network.  The expected values of these tests come from
+:class:`support.model.Model` (``Model.from_file`` of a config file).
 """
 
 import math
@@ -18,11 +17,8 @@ import sys
 import time
 
 import numpy as np
-from planar_kinematics.core.body_frame import body_velocities, BodyFrame
-from planar_kinematics.core.chain import Chain
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from rosbags.typesys import get_typestore, Stores
-import yaml
 
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 if not os.environ.get('ROS_DOMAIN_ID'):
@@ -34,7 +30,6 @@ BIN = Path(sys.executable).parent
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 TWIST_STAMPED = 'geometry_msgs/msg/TwistStamped'
-POINT_INDEX = {'proximal': 0, 'medial': 1, 'distal': 2}
 
 
 def ros_env(**extra):
@@ -63,51 +58,6 @@ def assert_clean_error(result, *words):
     for word in words:
         assert word in lines[0], lines[0]
     return lines[0]
-
-
-# -- the expected values ------------------------------------------------------------
-
-class Model:
-    """The core's chain and body frame of a config file, and the node's output topics."""
-
-    def __init__(self, path):
-        with open(path, encoding='utf-8') as stream:
-            p = yaml.safe_load(stream)['/**']['ros__parameters']
-        chain, frame = p['chain'], p.get('body_frame', {})
-        self.chain = Chain.from_description(
-            link_names=chain['link_names'], link_lengths=chain['link_lengths'],
-            joint_names=chain['joint_names'], joint_types=chain.get('joint_types'),
-            link_masses=chain.get('link_masses'), base=chain.get('base', 'mobile'),
-            base_link=chain.get('base_link') or None,
-            base_pose=chain.get('base_pose', [0.0, 0.0, 0.0]))
-        self.body_frame = BodyFrame.from_description(
-            self.chain, kind=frame.get('type', 'com_mean'), link=frame.get('link', ''),
-            point=frame.get('point', 'medial'), offset=frame.get('offset', [0.0, 0.0, 0.0]))
-        self.body_name = frame.get('name', 'body')
-        self.input_frame = p.get('twist', {}).get('input_frame', 'base')
-        self.timeout = p.get('twist', {}).get('timeout', 0.5)
-        self.frames = p.get('publish', {}).get('frames', ['medial'])
-        self.mobile = self.chain.mobile
-        self.joint_names = list(chain['joint_names'])
-
-    def topics(self):
-        """Return topic -> (frame id, point index or None, link index or None)."""
-        out = {}
-        for point in self.frames:
-            for i, name in enumerate(self.chain.link_names):
-                frame = name if point == 'medial' else f'{name}_{point}'
-                out[f'/link_twists/{frame}'] = (frame, POINT_INDEX[point], i)
-        out['/body_frame/twist'] = (self.body_name, None, None)
-        return out
-
-    def expected(self, r, r_dot, xi=None):
-        """Return topic -> (v_x, v_y, omega) from the core's body_velocities."""
-        links, beta = body_velocities(self.body_frame, np.asarray(r, dtype=float),
-                                      np.asarray(r_dot, dtype=float),
-                                      None if not self.mobile else np.asarray(xi, dtype=float),
-                                      self.input_frame)
-        return {topic: np.asarray(beta) if point is None else np.asarray(links[point][i])
-                for topic, (_, point, i) in self.topics().items()}
 
 
 # -- bags ---------------------------------------------------------------------------

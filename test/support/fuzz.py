@@ -1,0 +1,104 @@
+"""
+Hostile input streams for the pipeline's property tests, and the checks they share.
+
+:func:`stream` draws random JointState and TwistStamped messages (random
+subsets of the joints, unknown and duplicate names, wrong lengths, NaN, +-inf,
+1e308, denormals; zero, negative, repeated, decreasing and huge stamps)
+interleaved with good messages; :func:`assert_finite` and
+:func:`assert_equal_history_free` check what the pipeline published.
+"""
+
+import math
+
+from hypothesis import strategies as st
+import numpy as np
+
+GOOD_COVARIANCE = [0.0] * 36
+for _k in (0, 7, 35):
+    GOOD_COVARIANCE[_k] = 0.04
+# The joints of test_fuzz's chain; test_fuzz_swimmer's q1, q2 are among them.
+JOINTS = ['q1', 'q2', 'q3', 'q4']
+NAMES = JOINTS + ['unknown', 'gripper']
+# Fields of a published update that do not depend on the history (odometry pose).
+HISTORY_FREE = ('xi_beta', 'links_beta', 'jacobians')
+
+NASTY = st.sampled_from([math.nan, math.inf, -math.inf, 1e308, -1.5e308, 1e306, 5e-324,
+                         -5e-324, 1e100, 1e101, 0.0, -0.0, 2.2250738585072014e-308])
+VALUE = st.one_of(NASTY, st.floats(-4.0, 4.0),
+                  st.floats(allow_nan=True, allow_infinity=True))
+MODERATE = st.floats(-1.5, 1.5)
+
+
+@st.composite
+def bad_message(draw, last, next_good):
+    """Return ('joints', t, names, positions, velocities) or ('twist', t, xi), mostly bad."""
+    t = draw(st.one_of(
+        st.just(last),                                   # repeated
+        st.floats(last - 0.9, last),                     # slightly out of order
+        st.floats(last, next_good, exclude_max=True),    # in between
+        st.sampled_from([0.0, -5.0, -1e-9, 1e9, 2.0 ** 31, 1e300, math.nan, math.inf,
+                         -math.inf, 5e-324]),
+        st.floats(0.0, last)))                           # decreasing, far back
+    if draw(st.booleans()):
+        covariance = draw(st.one_of(st.none(), st.just(GOOD_COVARIANCE),
+                                    st.lists(VALUE, min_size=36, max_size=36),
+                                    st.lists(VALUE, max_size=40)))
+        return ('twist', t, (draw(VALUE), draw(VALUE), draw(VALUE)), covariance)
+    names = draw(st.lists(st.sampled_from(NAMES), max_size=7))
+    n = len(names)
+    positions = draw(st.one_of(st.lists(VALUE, min_size=n, max_size=n),
+                               st.lists(VALUE, max_size=7)))
+    velocities = draw(st.one_of(st.just([]), st.lists(VALUE, min_size=n, max_size=n),
+                                st.lists(VALUE, max_size=7)))
+    return ('joints', t, names, positions, velocities)
+
+
+@st.composite
+def stream(draw, joints=4, events_between=(40, 80)):
+    """Return a list of events: bad messages and ('good', t, r, r_dot, xi) of ``joints``."""
+    events, last = [], 100.0
+    next_good = last + draw(st.floats(0.01, 0.4))
+    for _ in range(draw(st.integers(*events_between))):
+        if draw(st.integers(0, 2)) == 0:
+            r = draw(st.lists(MODERATE, min_size=joints, max_size=joints))
+            r_dot = draw(st.lists(MODERATE, min_size=joints, max_size=joints))
+            xi = (draw(MODERATE), draw(MODERATE), draw(MODERATE))
+            events.append(('good', next_good, r, r_dot, xi))
+            last, next_good = next_good, next_good + draw(st.floats(0.01, 0.4))
+        else:
+            events.append(draw(bad_message(last, next_good)))
+    return events
+
+
+def assert_finite(value, where='update'):
+    """Assert every number in nested tuples, lists and arrays is finite (not non_finite)."""
+    if value is None or isinstance(value, str):
+        return
+    if isinstance(value, (bool, int, float, np.floating)):
+        assert math.isfinite(value), where
+    elif isinstance(value, np.ndarray):
+        assert np.all(np.isfinite(value)), where
+    else:
+        for k, v in enumerate(value):
+            assert_finite(v, f'{where}[{k}]')
+
+
+def assert_equal_history_free(update, expected, representation):
+    """Assert the fields of two published updates that do not depend on the history."""
+    if representation == 'body' or expected.world is None or (
+            expected.world.pose is None and representation != 'body'):
+        assert update.links == expected.links
+        assert update.beta == expected.beta
+    if expected.world is not None:
+        for field in HISTORY_FREE:
+            a, b = getattr(update.world, field), getattr(expected.world, field)
+            if isinstance(a, tuple):
+                for x, y in zip(a, b):
+                    np.testing.assert_array_equal(np.asarray(x), np.asarray(y))
+            else:
+                np.testing.assert_array_equal(a, b)
+    for a, b in zip(update.poses, expected.poses):
+        np.testing.assert_array_equal(a, b)
+    if expected.covariances is not None:
+        for a, b in zip(update.covariances, expected.covariances):
+            np.testing.assert_array_equal(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
