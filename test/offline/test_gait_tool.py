@@ -3,7 +3,8 @@ Gait cycles offline: gait.py's ellipse, swim.py's reconstruction integral, plana
 
 The integral is checked against scipy's adaptive Runge-Kutta on the
 reconstruction equation written in coordinates (x_dot = R(theta) v, theta_dot =
-omega), with xi_beta from the readable connection functions.
+omega), with xi_beta from the readable local connection and beta's connection by
+finite differences of beta's world pose (support.oracles).
 """
 
 import math
@@ -14,12 +15,14 @@ import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.demo import displacements_per_cycle
 from planar_kinematics.locomotion import gait as gaits
-from planar_kinematics.locomotion.connection import connection_in_body_frame, local_connection
+from planar_kinematics.locomotion.connection import local_connection
 from planar_kinematics.locomotion.swim import swim
 from planar_kinematics.pipeline.parameters import build_config, config_from_file
 import pytest
 from scipy.integrate import quad, solve_ivp
-from support.tools import CONFIG, input_records, Model, read_bag, REPO, run_tool, write_bag, xi_of
+from support.model import Model
+from support.oracles import fd_connection_in_body_frame
+from support.tools import CONFIG, input_records, read_bag, REPO, run_tool, write_bag, xi_of
 import yaml
 
 SWIMMER = {
@@ -37,7 +40,7 @@ def _reference(config, gait, cycles):
 
     def rate(t, g):
         r, r_dot = gait.joints(t)
-        A_beta = connection_in_body_frame(bf, r, local_connection(chain, drag, r))
+        A_beta = fd_connection_in_body_frame(bf, r, local_connection(chain, drag, r))
         v_x, v_y, omega = -A_beta @ r_dot
         c, s = math.cos(g[2]), math.sin(g[2])
         return [c * v_x - s * v_y, s * v_x + c * v_y, omega]
@@ -192,7 +195,7 @@ def test_gait_tool_refuses_huge_results_in_one_line(tmp_path, args, extra, messa
 def test_bag_tool_replays_a_swimmer_without_body_twist(tmp_path):
     # twist.source connection: the bag has joint states only, as the demo records it.
     params = CONFIG / 'swimmer_viscous.yaml'
-    model = Model(params)
+    model = Model.from_file(params)
     times = np.arange(5) * 0.02 + 1.0
     r = np.stack([0.5 * np.sin(2 * times), 0.5 * np.cos(2 * times)], axis=-1)
     r_dot = np.stack([np.cos(2 * times), -np.sin(2 * times)], axis=-1)
@@ -205,8 +208,8 @@ def test_bag_tool_replays_a_swimmer_without_body_twist(tmp_path):
     beta = read_bag(tmp_path / 'out')['/body_frame/twist']
     assert len(beta) == 5
     for k, (_, _, msg) in enumerate(beta):
-        A_beta = connection_in_body_frame(config.body_frame, r[k],
-                                          local_connection(config.chain, config.drag, r[k]))
+        A_beta = fd_connection_in_body_frame(config.body_frame, r[k],
+                                             local_connection(config.chain, config.drag, r[k]))
         np.testing.assert_allclose(xi_of(msg), -A_beta @ r_dot[k], atol=1e-12)
 
 
@@ -228,7 +231,7 @@ def test_bag_tool_runs_swimmer_configs_without_odometry_per_message(tmp_path, ex
     path = tmp_path / 'params.yaml'
     path.write_text(yaml.safe_dump({'/**': {'ros__parameters': params}}), encoding='utf-8')
     config = config_from_file(path)
-    model = Model(CONFIG / 'swimmer_viscous.yaml')
+    model = Model.from_file(CONFIG / 'swimmer_viscous.yaml')
     times = np.arange(4) * 0.02 + 1.0
     r = np.stack([0.5 * np.sin(2 * times), 0.5 * np.cos(2 * times)], axis=-1)
     r_dot = np.stack([np.cos(2 * times), -np.sin(2 * times)], axis=-1)
@@ -238,6 +241,6 @@ def test_bag_tool_runs_swimmer_configs_without_odometry_per_message(tmp_path, ex
     beta = read_bag(tmp_path / 'out')['/body_frame/twist']
     assert len(beta) == 4
     for k, (_, _, msg) in enumerate(beta):
-        A_beta = connection_in_body_frame(config.body_frame, r[k],
-                                          local_connection(config.chain, config.drag, r[k]))
+        A_beta = fd_connection_in_body_frame(config.body_frame, r[k],
+                                             local_connection(config.chain, config.drag, r[k]))
         np.testing.assert_allclose(xi_of(msg), -A_beta @ r_dot[k], atol=1e-12)

@@ -3,16 +3,18 @@ twist.source connection, physics.*, publish.connection/power in the shared pipel
 
 Expected values from the readable model (planar_kinematics.locomotion.connection's named
 functions, checked against an RFT quadrature in test_connection.py) and the
-core's body velocities; the pipeline must hand exactly those to the node.
+core's body velocities; the connection in beta, which the pipeline computes with
+``connection_in_body_frame``, by finite differences of beta's world pose
+(support.oracles); the pipeline must hand exactly those to the node.
 """
 
 import numpy as np
 from planar_kinematics.core import se2
-from planar_kinematics.locomotion.connection import (connection_in_body_frame, Drag,
-                                                     local_connection, power_metric)
+from planar_kinematics.locomotion.connection import Drag, local_connection, power_metric
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.update import NON_FINITE, OUTSIDE_GRID, Pipeline, PUBLISHED, STALE
 import pytest
+from support.oracles import fd_connection_in_body_frame
 
 SWIMMER = {
     'chain.link_names': ['tail', 'middle', 'head'],
@@ -57,7 +59,7 @@ def test_connection_source_gives_the_model_twists_without_body_twist(extra):
     for got, want in zip(update.links, expected):
         np.testing.assert_allclose(got, want, atol=1e-12)
     np.testing.assert_allclose(update.beta, bf.xi_beta(r, r_dot, xi_b), atol=1e-12)
-    A_beta = connection_in_body_frame(bf, r, A)
+    A_beta = fd_connection_in_body_frame(bf, r, A)
     np.testing.assert_allclose(update.connection, A_beta, atol=1e-12)
     np.testing.assert_allclose(update.beta, -A_beta @ r_dot, atol=1e-12)
     assert update.power == pytest.approx(r_dot @ power_metric(chain, drag, r) @ r_dot,
@@ -73,8 +75,8 @@ def test_odometry_integrates_the_connection_twist():
     _, updates = _run(params, samples)
     assert [u.outcome for u in updates] == [PUBLISHED, PUBLISHED]
     r, r_dot = np.array(samples[0][1]), np.array(samples[0][2])
-    xi_beta = -connection_in_body_frame(config.body_frame, r,
-                                        local_connection(config.chain, drag, r)) @ r_dot
+    xi_beta = -fd_connection_in_body_frame(config.body_frame, r,
+                                           local_connection(config.chain, drag, r)) @ r_dot
     # The odometry holds the first xi_beta over the interval: the exact exponential.
     np.testing.assert_allclose(updates[1].world.pose, se2.exp(0.25 * xi_beta), atol=1e-12)
     assert np.linalg.norm(updates[1].world.pose[:2]) > 1e-3

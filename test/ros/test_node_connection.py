@@ -2,19 +2,20 @@
 kinematics_node with twist.source connection: no body_twist, connection and power topics.
 
 In-process (one rclpy context per test), as test_node_inprocess.py; the numbers
-come from the readable model in planar_kinematics.locomotion.connection.
+come from the readable model in planar_kinematics.locomotion.connection, the
+connection in beta by finite differences of beta's world pose (support.oracles).
 """
 
-from conftest import Probe, spin_until, stamp_msg
 import numpy as np
-from planar_kinematics.locomotion.connection import (connection_in_body_frame, Drag,
-                                                     local_connection, power_metric)
+from planar_kinematics.locomotion.connection import Drag, local_connection, power_metric
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from std_msgs.msg import Float64, Float64MultiArray
+from support.harness import Probe, spin_until, stamp_msg
+from support.oracles import fd_connection_in_body_frame
 
 pytestmark = pytest.mark.ros
 
@@ -61,7 +62,7 @@ def test_connection_source_publishes_the_model(ros_context):
         config = build_config(SWIMMER)
         drag = Drag.from_description(config.chain, 2.5, 2.0)
         A = local_connection(config.chain, drag, np.array(r))
-        A_beta = connection_in_body_frame(config.body_frame, np.array(r), A)
+        A_beta = fd_connection_in_body_frame(config.body_frame, np.array(r), A)
         message = got['connection'][0]
         assert [d.label for d in message.layout.dim] == ['rows:v_x,v_y,omega',
                                                          'columns:alpha1,alpha2']
