@@ -15,11 +15,11 @@ from pathlib import Path
 
 from planar_kinematics.core.body_frame import BodyFrame
 from planar_kinematics.core.chain import Chain
+from support.oracles import expected_core, POINTS
 import yaml
 
 REPO = Path(__file__).resolve().parents[2]
 CONFIG_DIR = str(REPO / 'config')
-POINTS = ('proximal', 'medial', 'distal')
 
 
 class Model:
@@ -89,8 +89,6 @@ class Model:
 
     def expected(self, r, r_dot, xi=None):
         """Return absolute topic -> (v_x, v_y, omega) from the core's body_velocities."""
-        # Imported here: oracles imports this module for POINTS.
-        from support.oracles import expected_core
         return {f'/{topic}': v for topic, v in expected_core(self, r, r_dot, xi).items()}
 
 

@@ -19,11 +19,11 @@ import math
 import numpy as np
 from planar_kinematics.core.body_frame import body_velocities
 from support import reference_kinematics as ref
-from support.model import POINTS
 
 CORE_TOLERANCE = 1e-9
 FD_TOLERANCE = 1e-6
 FD_EPS = 1e-5
+POINTS = ('proximal', 'medial', 'distal')   # the columns f, g, h of the chain's frames
 
 
 def expected_core(m, r, r_dot, xi=None):
