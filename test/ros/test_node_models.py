@@ -6,7 +6,6 @@ In-process, as test_node_connection.py.  The numbers come from the readable mode
 holds to pinocchio's CRBA and to sympy's closed form).
 """
 
-from conftest import Probe, RELIABLE, spin_until, stamp_msg
 from diagnostic_msgs.msg import DiagnosticArray
 import numpy as np
 from planar_kinematics.locomotion import inertial, wheeled
@@ -17,6 +16,7 @@ import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from std_msgs.msg import Float64, Float64MultiArray
+from support.harness import Probe, RELIABLE, spin_until, stamp_msg
 
 pytestmark = pytest.mark.ros
 

@@ -13,7 +13,6 @@ and test_swimmer_pipeline.py).
 
 import threading
 
-from conftest import Probe, spin_until, stamp_msg
 import numpy as np
 from planar_kinematics.locomotion import min_perturbation
 from planar_kinematics.pipeline.parameters import build_config
@@ -24,6 +23,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from std_msgs.msg import String
+from support.harness import Probe, spin_until, stamp_msg
 
 pytestmark = pytest.mark.ros
 
