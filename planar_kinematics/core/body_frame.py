@@ -10,14 +10,17 @@ where ``v_beta = T_beta R_{beta^-1} (d beta / d r) r_dot`` is the shape-induced
 spatial velocity of beta in base coordinates, and its inverse is
 xi_b = Ad_beta xi_beta - v_beta.  For a fixed chain xi_b = 0.
 
-Kinds:
+Kinds (one class each, :data:`START_FRAMES`, giving beta's pose and velocity on
+arrays and on a :class:`~planar_kinematics.core.state.KinematicState`):
 
 - ``link``: a link's proximal, medial or distal frame;
 - ``centered``: odd N, the middle link's medial frame; even N, the middle
   joint's frame h_k rotated by alpha_k / 2 (revolute) or shifted by delta_k / 2
   along x (prismatic);
 - ``com_mean``: the mass-weighted mean of the medial positions with the
-  mass-weighted mean of the (unwrapped, cumulative) link orientations.
+  mass-weighted mean of the (unwrapped, cumulative) link orientations;
+- ``min_perturbation``: one of the last two composed with a tabulated E(r)
+  (:class:`ShapeTable`, :func:`compose_table`).
 
 Every kind may carry a constant offset composed on the right: beta' = beta o.
 A constant right offset leaves v_beta unchanged, so only Ad_beta' changes.
@@ -32,6 +35,7 @@ import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.core.chain import _finite_array, LinkFrames, POINTS
 from planar_kinematics.core.kernels import heading_of_half
+from planar_kinematics.core.state import KinematicState
 from planar_kinematics.core.threads import single_threaded_blas
 
 LINK = 'link'
@@ -62,14 +66,14 @@ class BodyFrame:
             masses = masses / masses.max()
             total = masses.sum()
         self.weights = masses / total
-        self._weight_list = self.weights.tolist()
-        self._offset_list = [float(x) for x in offset]
+        self._offset = (complex(offset[0], offset[1]), float(offset[2]))
         N = chain.N
         # The middle joint for an even chain: the one joining links N/2 and N/2 + 1.
         self.middle_link = N // 2 - 1 if N % 2 == 0 else (N - 1) // 2
         self.middle_joint = None
         if self.start == CENTERED and N % 2 == 0:
             self.middle_joint = int(np.flatnonzero(chain.joint_link == N // 2)[0])
+        self.start_frame = START_FRAMES[self.start](self)
 
     @classmethod
     def from_description(cls, chain, kind='com_mean', link='', point='medial',
@@ -119,77 +123,83 @@ class BodyFrame:
         offset = _finite_array('body_frame.offset', offset, 3)
         return cls(chain, kind, index, point, offset)
 
-    # -- the body frame and its shape-induced spatial velocity --------------
+    # -- beta and its shape-induced spatial velocity ---------------------------
     #
-    # As in chain.py, positions are complex x + i y and a spatial velocity is
-    # (v complex, omega).  _beta is linear in (V_v, V_w), so the same code gives
-    # v_beta from per-link velocities (..., N) and the Jacobian from per-joint
-    # columns (..., n, N) with the geometry broadcast to match.
+    # Positions are complex x + i y and a spatial velocity (in base coordinates)
+    # is (v complex, omega), as in kernels.py.  beta is the start kind's frame
+    # (a class each, below), then E(r) for min_perturbation, then the offset;
+    # the last two are composed by the same functions on numpy arrays (batch)
+    # and on Python numbers (one configuration).
+
+    def _compose(self, beta, E):
+        """Return beta = beta_0 E(r) o from beta_0 and E's terms (or None)."""
+        if E is not None:
+            beta = compose_table(beta, *E)
+        if self.has_offset:
+            beta = compose_offset(beta, self._offset)
+        return beta
 
     def _beta(self, theta, u, frames, V_v, V_w, r, P=None, r_dot=None):
         """
-        Return (z, theta, v, omega) of beta (offset included) and of v_beta.
+        Return (z, theta, v, omega) of beta (offset included) and of v_beta, on arrays.
 
         P, if given, is V_v + i V_w g, the spatial velocities of the medial points,
         and frames then a :class:`_Frames`.  r_dot: the rates that gave V (or, for
         per-joint columns, the identity); a min_perturbation frame needs them.
         """
-        kind = self.start
-        if kind == LINK or (kind == CENTERED and self.middle_joint is None):
-            i, point = ((self.link, self.point) if kind == LINK
-                        else (self.middle_link, 'medial'))
-            z, angle = frames[POINTS.index(point)][..., i], theta[..., i]
-            v_v, v_w = V_v[..., i], V_w[..., i]
-        elif kind == CENTERED:
-            k, j = self.middle_link, self.middle_joint
-            half = 0.5 * r[..., j]
-            z, angle = frames[2][..., k], theta[..., k]
-            if self.chain.revolute[j]:
-                angle = angle + half
-            else:
-                z = z + half * u[..., k]
-            # beta turns (or slides) at half the joint rate about the same screw.
-            v_v = 0.5 * (V_v[..., k] + V_v[..., k + 1])
-            v_w = 0.5 * (V_w[..., k] + V_w[..., k + 1])
-        else:
-            w = self.weights
-            angle, v_w = theta @ w, V_w @ w
-            # beta_dot is the weighted mean of the medial points' velocities
-            # V_v + i omega g_i; its spatial velocity moves the reference to z:
-            # v_beta = sum_i w_i (V_v,i + i omega_i (g_i - z)), the notes' T_beta R_{beta^-1}.
-            if P is None:
-                g = frames[1]
-                z = g @ w
-                v_v = (V_v + 1j * V_w * (g - z[..., None])) @ w
-            else:
-                z = frames.medial_mean(w)
-                v_v = P @ w - 1j * v_w * z
-        if self.table is not None:
-            z, angle, v_v, v_w = self._compose_table(z, angle, v_v, v_w, r, r_dot)
-        if self.has_offset:
-            # A constant right offset moves beta but not its spatial velocity.
-            z = z + np.exp(1j * angle) * complex(self.offset[0], self.offset[1])
-            angle = angle + self.offset[2]
-        return z, angle, v_v, v_w
+        beta = self.start_frame.batch(theta, u, frames, V_v, V_w, r, P)
+        E = None if self.table is None else self.table.terms(r, r_dot)
+        return self._compose(beta, E)
 
-    def _compose_table(self, z, angle, v_v, v_w, r, r_dot):
-        """
-        Return beta = beta_0 E(r) from beta_0's pose and v_beta_0 (spatial, base coordinates).
+    def beta_of_state(self, state):
+        """Return (z, theta, V_v, V_w) of beta from a :class:`KinematicState`, in plain Python."""
+        E = None if self.table is None else self.table.terms_one(state.r, state.r_dot)
+        return self._compose(self.start_frame.one(state), E)
 
-        v_beta = v_beta_0 + Ad_{beta_0} (E_dot E^-1), the spatial velocity of E
-        in beta_0 being (E_dot_xy - i E_dot_theta E_xy, E_dot_theta).  Shapes outside
-        the table's grid give nan.
+    def state(self, r, r_dot, xi=None, input_frame='base'):
         """
-        E, dE = self.table.evaluate(r)
-        E_xy, E_theta = E[..., 0] + 1j * E[..., 1], E[..., 2]
-        u_0 = np.exp(1j * angle)
-        if r_dot is not None:
-            E_dot = (dE @ np.asarray(r_dot, dtype=float)[..., None])[..., 0]
-            E_dot_theta = E_dot[..., 2]
-            v_v = v_v + u_0 * (E_dot[..., 0] + 1j * E_dot[..., 1] - 1j * E_dot_theta * E_xy) \
-                - 1j * E_dot_theta * z
-            v_w = v_w + E_dot_theta
-        return z + u_0 * E_xy, angle + E_theta, v_v, v_w
+        Propagate one configuration once: the :class:`KinematicState` every output reads.
+
+        The per-message path: plain Python on :meth:`Kernels.propagate`, a few
+        microseconds for ten links.  With ``input_frame='body'`` xi is xi_beta,
+        and xi_b = Ad_beta xi_beta - v_beta (:func:`base_from_beta`) is added to
+        the shape-induced state; with xi None (a mobile chain whose xi_b comes
+        later, e.g. from the local connection) the state is shape-induced only:
+        add xi_b with :meth:`KinematicState.add_base_twist`.
+
+        :param r: joint values, n floats
+        :param r_dot: joint rates, n floats
+        :param xi: mobile: input body velocity (v_x, v_y, omega), or None; ignored when fixed
+        :param input_frame: ``'base'`` (xi is xi_b of g_b) or ``'body'`` (xi is xi_beta)
+        :return: :class:`KinematicState` with its ``beta`` set
+        """
+        chain = self.chain
+        if input_frame not in ('base', 'body'):
+            raise ValueError(f"input_frame = {input_frame!r}: must be 'base' or 'body'")
+        base = chain.mobile and xi is not None and input_frame == 'base'
+        state = KinematicState(chain, r, r_dot,
+                               chain.kernels.propagate(r, r_dot, xi if base else _REST))
+        state.beta = self.beta_of_state(state)
+        if chain.mobile and xi is not None and not base:
+            state.add_base_twist(*base_from_beta(state.beta, complex(xi[0], xi[1]), xi[2]))
+        return state
+
+    def update(self, r, r_dot, xi=(0.0, 0.0, 0.0), input_frame='base', points=POINTS):
+        """
+        Return the body velocity of the link frames and of beta for one configuration.
+
+        :meth:`state` read out as floats; :func:`body_velocities` is the batch
+        path and gives the same numbers.
+
+        :param r: joint values, n floats
+        :param r_dot: joint rates, n floats
+        :param xi: mobile: input body velocity (v_x, v_y, omega); ignored when fixed
+        :param input_frame: ``'base'`` (xi is xi_b of g_b) or ``'body'`` (xi is xi_beta)
+        :param points: which of ``'proximal'``, ``'medial'``, ``'distal'`` to give
+        :return: ({point: [(v_x, v_y, omega) per link]}, (v_x, v_y, omega) of beta)
+        """
+        state = self.state(r, r_dot, xi, input_frame)
+        return {point: state.twists(point) for point in points}, state.beta_twist()
 
     @single_threaded_blas
     def beta(self, r):
@@ -211,10 +221,17 @@ class BodyFrame:
         Return (beta, T_beta R_{beta^-1} d beta / d r); the latter is ``(..., 3, n)``.
 
         Column j is the spatial velocity of beta (base coordinates) per unit r_dot_j.
+
+        :param r: joint values ``(..., n)``, or the :class:`KinematicState` of one
+            configuration (its poses are used, nothing is propagated again)
         """
         chain = self.chain
-        r = np.asarray(r, dtype=float)
-        theta, u, *frames = chain.kernels.planar(r)
+        if isinstance(r, KinematicState):
+            theta, u, *frames = r.arrays()
+            r = np.asarray(r.r, dtype=float)
+        else:
+            r = np.asarray(r, dtype=float)
+            theta, u, *frames = chain.kernels.planar(r)
         S_v, S_w = chain.kernels.screws(u, frames[0])
         sign = chain.kernels.spatial_sign.T                                   # (n, N)
         V_v = S_v[..., chain.joint_link, None] * sign                  # (..., n, N)
@@ -241,7 +258,7 @@ class BodyFrame:
         """
         Return J_beta with xi_beta = J_beta [xi_b; r_dot] (mobile) or J_beta r_dot (fixed).
 
-        :param r: joint values ``(..., n)``
+        :param r: joint values ``(..., n)``, or a :class:`KinematicState`
         :return: ``(..., 3, 3 + n)`` or ``(..., 3, n)``
         """
         beta, S = self.spatial_jacobian(r)
@@ -281,105 +298,169 @@ class BodyFrame:
         theta, u, *frames = self.chain.kernels.planar(r)
         V_v, V_w = self.chain.kernels.spatial(u, frames[0], r_dot)
         beta = self._beta(theta, u, frames, V_v, V_w, r, r_dot=r_dot)
-        xi_v, xi_w = _base_from_beta(beta, np.asarray(xi_beta, dtype=float))
+        xi_beta = np.asarray(xi_beta, dtype=float)
+        xi_v, xi_w = base_from_beta(beta, xi_beta[..., 0] + 1j * xi_beta[..., 1],
+                                    xi_beta[..., 2])
         return np.stack(np.broadcast_arrays(xi_v.real, xi_v.imag, xi_w), axis=-1)
 
-    # -- one configuration, in pure Python ------------------------------------
 
-    def _beta_of_state(self, state, r, r_dot):
-        """Return beta's pose (z, theta) and body velocity (v, omega) from propagate()."""
-        e, z, theta, v, omega = state
-        kind = self.start
-        if kind == LINK or (kind == CENTERED and self.middle_joint is None):
-            i, point = ((self.link, self.point) if kind == LINK
-                        else (self.middle_link, 'medial'))
-            x = (POINTS.index(point) - 1) * self.chain.kernels.half_list[i]
-            zb, tb, wb = z[i] + e[i] * x, theta[i], omega[i]
-            vb = v[i] + 1j * wb * x
-        elif kind == CENTERED:
-            k, j = self.middle_link, self.middle_joint
-            x = self.chain.kernels.half_list[k]
-            zb, tb, wb = z[k] + e[k] * x, theta[k], omega[k]
-            vb = v[k] + 1j * wb * x                             # h_k
-            q, q_dot = 0.5 * r[j], 0.5 * r_dot[j]
-            if self.chain.kernels.revolute_list[j]:
-                vb *= complex(math.cos(q), -math.sin(q))
-                tb, wb = tb + q, wb + q_dot
-            else:
-                vb += q_dot + 1j * wb * q
-                zb += e[k] * q
+_REST = (0.0, 0.0, 0.0)
+
+
+def unit(angle):
+    """Return exp(i angle): cmath for a Python float, numpy for arrays."""
+    if isinstance(angle, float):
+        return rect(1.0, angle)
+    return np.exp(1j * angle)
+
+
+def compose_table(beta, E_xy, E_theta, E_dot_xy=None, E_dot_theta=None):
+    """
+    Return beta = beta_0 E(r) from beta_0's pose and v_beta_0 (spatial, base coordinates).
+
+    v_beta = v_beta_0 + Ad_{beta_0} (E_dot E^-1), the spatial velocity of E in
+    beta_0 being (E_dot_xy - i E_dot_theta E_xy, E_dot_theta).  Numbers or arrays.
+    """
+    z, angle, v_v, v_w = beta
+    u_0 = unit(angle)
+    if E_dot_xy is not None:
+        v_v = v_v + u_0 * (E_dot_xy - 1j * E_dot_theta * E_xy) - 1j * E_dot_theta * z
+        v_w = v_w + E_dot_theta
+    return z + u_0 * E_xy, angle + E_theta, v_v, v_w
+
+
+def compose_offset(beta, offset):
+    """
+    Return beta o for a constant offset o = (o_xy complex, o_theta).
+
+    A constant right offset moves beta but not its spatial velocity.  Numbers or arrays.
+    """
+    z, angle, v_v, v_w = beta
+    return z + unit(angle) * offset[0], angle + offset[1], v_v, v_w
+
+
+def base_from_beta(beta, xi_v, xi_w):
+    """
+    Return xi_b = Ad_beta xi_beta - v_beta as (v complex, omega): ``twist.input_frame: body``.
+
+    The notes' eq. (2.63) solved for xi_b.  Numbers or arrays.
+
+    :param beta: (z, theta, V_v, V_w) of beta, its spatial velocity shape-induced only
+    :param xi_v: xi_beta's linear part v_x + i v_y
+    :param xi_w: xi_beta's omega
+    """
+    z, angle, v_v, v_w = beta
+    return unit(angle) * xi_v - 1j * xi_w * z - v_v, xi_w - v_w
+
+
+# -- the kinds of body frame, one class each ---------------------------------
+#
+# Each gives beta's pose (z, theta) and its spatial velocity (V_v, V_w) in base
+# coordinates in two forms: ``batch`` on the arrays of Kernels.planar (linear in
+# (V_v, V_w), so the same code gives v_beta from per-link velocities (..., N) and
+# the spatial Jacobian from per-joint columns (..., n, N), the geometry broadcast
+# to match), and ``one`` on a KinematicState in plain Python.  A new kind is one
+# more class here and its entry in START_FRAMES.
+
+class LinkPoint:
+    """``link``: a link's proximal, medial or distal frame; ``centered`` with N odd: g_{(N+1)/2}."""
+
+    def __init__(self, body_frame, link, point):
+        self.link, self.k = link, POINTS.index(point)
+        self.x = (self.k - 1) * float(body_frame.chain.kernels.half[link])
+
+    def batch(self, theta, u, frames, V_v, V_w, r, P=None):
+        """Return (z, theta, V_v, V_w) of the frame on arrays."""
+        i = self.link
+        return frames[self.k][..., i], theta[..., i], V_v[..., i], V_w[..., i]
+
+    def one(self, state):
+        """Return (z, theta, V_v, V_w) of the frame from a state: every point of a link moves as it."""
+        i = self.link
+        return (state.z[i] + state.e[i] * self.x, state.theta[i]) + state.link_spatial(i)
+
+
+class MiddleJoint:
+    """
+    ``centered`` with N even: h_k of the middle link k, turned by alpha_k / 2 (or moved delta_k / 2).
+
+    beta turns (or slides) at half the joint rate about the same screw: its
+    spatial velocity is the mean of links k and k + 1's.
+    """
+
+    def __init__(self, body_frame, k, j):
+        chain = body_frame.chain
+        self.k, self.j, self.revolute = k, j, bool(chain.revolute[j])
+        self.half = float(chain.kernels.half[k])
+
+    def _pose(self, h, angle, u, q):
+        if self.revolute:
+            return h, angle + 0.5 * q
+        return h + 0.5 * q * u, angle
+
+    def batch(self, theta, u, frames, V_v, V_w, r, P=None):
+        """Return (z, theta, V_v, V_w) of the frame on arrays."""
+        k = self.k
+        z, angle = self._pose(frames[2][..., k], theta[..., k], u[..., k], r[..., self.j])
+        return (z, angle, 0.5 * (V_v[..., k] + V_v[..., k + 1]),
+                0.5 * (V_w[..., k] + V_w[..., k + 1]))
+
+    def one(self, state):
+        """Return (z, theta, V_v, V_w) of the frame from a state."""
+        k = self.k
+        e = state.e[k]
+        z, angle = self._pose(state.z[k] + e * self.half, state.theta[k], e, state.r[self.j])
+        (V_0, W_0), (V_1, W_1) = state.link_spatial(k), state.link_spatial(k + 1)
+        return z, angle, 0.5 * (V_0 + V_1), 0.5 * (W_0 + W_1)
+
+
+class ComMean:
+    """
+    ``com_mean``: the mass-weighted mean of the medial positions and of the link angles.
+
+    beta_dot is the weighted mean of the medial points' velocities; its spatial
+    velocity moves the reference to the origin: v_beta = z_dot - i omega z, the
+    notes' T_beta R_{beta^-1} beta_dot.
+    """
+
+    def __init__(self, body_frame):
+        self.weights = body_frame.weights
+        self._weight_list = self.weights.tolist()
+
+    def batch(self, theta, u, frames, V_v, V_w, r, P=None):
+        """Return (z, theta, V_v, V_w) of the frame on arrays (P: the medial points' velocities)."""
+        w = self.weights
+        angle, v_w = theta @ w, V_w @ w
+        if P is None:
+            g = frames[1]
+            z = g @ w
+            v_v = (V_v + 1j * V_w * (g - z[..., None])) @ w
         else:
-            w = self._weight_list
-            zb, tb, wb = _sum(map(mul, w, z)), _sum(map(mul, w, theta)), _sum(map(mul, w, omega))
-            # beta_dot is the weighted mean of the medial frames' velocities e_i v_i.
-            vb = _sum(map(mul, w, map(mul, e, v))) * rect(1.0, -tb)
-        if self.table is not None:
-            # beta = beta_0 E: xi_beta = Ad_E^-1 xi_beta_0 + E^-1 E_dot.
-            (ex, ey, et), dE = self.table.evaluate_one(r)
-            e_xy = complex(ex, ey)
-            dx, dy, dt = (_sum(map(mul, row, r_dot)) for row in dE)
-            vb = (vb + 1j * wb * e_xy + complex(dx, dy)) * rect(1.0, -et)
-            zb += rect(1.0, tb) * e_xy
-            tb, wb = tb + et, wb + dt
-        if self.has_offset:
-            ox, oy, ot = self._offset_list
-            o = complex(ox, oy)
-            zb += complex(math.cos(tb), math.sin(tb)) * o
-            vb = (vb + 1j * wb * o) * complex(math.cos(ot), -math.sin(ot))
-            tb += ot
-        return zb, tb, vb, wb
+            z = frames.medial_mean(w)
+            v_v = P @ w - 1j * v_w * z
+        return z, angle, v_v, v_w
 
-    def update(self, r, r_dot, xi=(0.0, 0.0, 0.0), input_frame='base', points=POINTS):
-        """
-        Return the body velocity of the link frames and of beta for one configuration.
-
-        The per-message path: plain Python on :meth:`Chain.propagate`, a few
-        microseconds for ten links.  :func:`body_velocities` is the batch path
-        and gives the same numbers.  With ``input_frame='body'`` xi is xi_beta:
-        xi_beta = Ad_beta^-1 xi_b + xi_beta(xi_b = 0) is solved for xi_b.
-
-        :param r: joint values, n floats
-        :param r_dot: joint rates, n floats
-        :param xi: mobile: input body velocity (v_x, v_y, omega); ignored when fixed
-        :param input_frame: ``'base'`` (xi is xi_b of g_b) or ``'body'`` (xi is xi_beta)
-        :param points: which of ``'proximal'``, ``'medial'``, ``'distal'`` to give
-        :return: ({point: [(v_x, v_y, omega) per link]}, (v_x, v_y, omega) of beta)
-        """
-        chain = self.chain
-        if input_frame not in ('base', 'body'):
-            raise ValueError(f"input_frame = {input_frame!r}: must be 'base' or 'body'")
-        if chain.mobile and input_frame == 'body':
-            zb, tb, vb, wb = self._beta_of_state(chain.propagate(r, r_dot), r, r_dot)
-            w_b = xi[2] - wb
-            v_b = (complex(math.cos(tb), math.sin(tb)) * (complex(xi[0], xi[1]) - vb)
-                   - 1j * w_b * zb)
-            xi = (v_b.real, v_b.imag, w_b)
-        state = chain.propagate(r, r_dot, xi)
-        _, _, vb, wb = self._beta_of_state(state, r, r_dot)
-        _, _, _, v, omega = state
-        links = {}
-        for point in points:
-            if point == 'medial':
-                links[point] = [(v_i.real, v_i.imag, w_i) for v_i, w_i in zip(v, omega)]
-                continue
-            sign = 1j if point == 'distal' else -1j
-            links[point] = [((v_i + sign * w_i * h_i).real, (v_i + sign * w_i * h_i).imag, w_i)
-                            for v_i, w_i, h_i in zip(v, omega, chain.kernels.half_list)]
-        return links, (vb.real, vb.imag, wb)
+    def one(self, state):
+        """Return (z, theta, V_v, V_w) of the frame from a state."""
+        w = self._weight_list
+        z = sum(map(mul, w, state.z))
+        w_beta = sum(map(mul, w, state.omega))
+        z_dot = sum(map(mul, w, map(mul, state.e, state.v)))
+        return z, sum(map(mul, w, state.theta)), z_dot - 1j * w_beta * z, w_beta
 
 
-def _sum(terms):
-    """
-    Return 0 + t_0 + t_1 + ... added from the left.
+def _centered(body_frame):
+    if body_frame.middle_joint is None:
+        return LinkPoint(body_frame, body_frame.middle_link, 'medial')
+    return MiddleJoint(body_frame, body_frame.middle_link, body_frame.middle_joint)
 
-    Not the builtin sum, whose rounding depends on the Python version (3.12
-    compensates sums of floats): the bag tool's batch (planar_kinematics.offline.lockstep)
-    repeats these additions and must give the same bits.
-    """
-    total = 0.0
-    for term in terms:
-        total += term
-    return total
+
+# The frame beta starts from, per kind (min_perturbation: its ``from``, then E(r)).
+START_FRAMES = {
+    LINK: lambda body_frame: LinkPoint(body_frame, body_frame.link, body_frame.point),
+    CENTERED: _centered,
+    COM_MEAN: ComMean,
+}
 
 
 class ShapeTable:
@@ -446,6 +527,21 @@ class ShapeTable:
         dE[~inside] = np.nan
         return E, dE
 
+    def terms(self, r, r_dot=None):
+        """Return (E_xy, E_theta, E_dot_xy, E_dot_theta) on arrays for :func:`compose_table`."""
+        E, dE = self.evaluate(r)
+        if r_dot is None:
+            return E[..., 0] + 1j * E[..., 1], E[..., 2]
+        E_dot = (dE @ np.asarray(r_dot, dtype=float)[..., None])[..., 0]
+        return (E[..., 0] + 1j * E[..., 1], E[..., 2], E_dot[..., 0] + 1j * E_dot[..., 1],
+                E_dot[..., 2])
+
+    def terms_one(self, r, r_dot):
+        """Return :meth:`terms` of one shape in plain Python."""
+        (ex, ey, et), dE = self.evaluate_one(r)
+        dx, dy, dt = (sum(map(mul, row, r_dot)) for row in dE)
+        return complex(ex, ey), et, complex(dx, dy), dt
+
     def evaluate_one(self, r):
         """
         Return (E, dE/dr) of one shape on the grid: 3 floats and 3 rows of m floats.
@@ -477,14 +573,6 @@ class ShapeTable:
                 for a in range(3):
                     dE[a][k] += slope * others * node[a]
         return E, dE
-
-
-def _base_from_beta(beta, xi_beta):
-    """Return xi_b = Ad_beta xi_beta - v_beta as (v complex, omega)."""
-    z, angle, v_v, v_w = beta
-    xi_v = xi_beta[..., 0] + 1j * xi_beta[..., 1]
-    xi_w = xi_beta[..., 2]
-    return np.exp(1j * angle) * xi_v - 1j * xi_w * z - v_v, xi_w - v_w
 
 
 # Batches are evaluated this many configurations at a time, so that the
@@ -565,7 +653,7 @@ def _body_velocities(body_frame, r, r_dot, xi, input_frame, links, beta_out):
     z, angle, v_v, v_w = beta
     if chain.mobile:
         if input_frame == 'body':
-            xi_v, xi_w = _base_from_beta(beta, xi)
+            xi_v, xi_w = base_from_beta(beta, xi[:, 0] + 1j * xi[:, 1], xi[:, 2])
         else:
             xi_v, xi_w = xi[:, 0] + 1j * xi[:, 1], xi[:, 2]
         P += ig * xi_w[:, None]
