@@ -30,7 +30,7 @@ import time
 
 from geometry_msgs.msg import TwistStamped
 import numpy as np
-from planar_kinematics.core import se2
+from planar_kinematics.core import se2, world
 from planar_kinematics.core.chain import POINTS
 from planar_kinematics.locomotion.gait import serpenoid
 from planar_kinematics.locomotion.swim import describe_displacement, swim
@@ -612,7 +612,7 @@ def displacements_per_cycle(odometry, t0, period, cycles):
     ends = t0 + period * np.arange(int(np.floor(cycles + 1e-9)) + 1)
     ends = ends[(ends >= t[0]) & (ends <= t[-1] + 2.0 * dt + 1e-9)]
     k = np.clip(np.searchsorted(t, ends, side='right') - 1, 0, len(t) - 1)
-    g = se2.compose(poses[k], se2.exp(xis[k] * (ends - t[k])[:, None]))
+    g = world.integrate(poses[k], xis[k], ends - t[k])
     return se2.relative(g[1:], g[:-1])
 
 

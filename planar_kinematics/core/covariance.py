@@ -17,8 +17,8 @@ link's medial frame), A_p = [M_p J_p] is the body-velocity Jacobian of frame p
 (:meth:`Chain.jacobians <planar_kinematics.core.chain.Chain.jacobians>`,
 :meth:`BodyFrame.jacobian <planar_kinematics.core.body_frame.BodyFrame.jacobian>`):
 every frame on link i has the spatial velocity xi_b + S_i r_dot in base
-coordinates, so A_p = Ad_p^-1 [I S_i], built here from one complex
-forward-kinematics pass (the tests hold it equal to the iterative assembly).
+coordinates, so A_p = Ad_p^-1 [I S_i], built here from the poses of the
+update's kinematic state (the tests hold it equal to the iterative assembly).
 When the input is beta's velocity (``twist.input_frame`` body),
 xi_b = Ad_beta xi_beta - S_beta r_dot (the notes' eq. (2.63) inverted,
 S_beta = T_beta R_{beta^-1} d beta / d r), so A_p is composed with
@@ -35,6 +35,7 @@ from collections import namedtuple
 import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.core.chain import LinkFrames, POINTS
+from planar_kinematics.core.state import KinematicState
 
 PLANAR = (0, 1, 5)   # the x, y, yaw rows and columns of a ROS 6 x 6 covariance
 
@@ -50,7 +51,9 @@ def linear_maps(body_frame, r, input_frame='base', points=POINTS):
     Return A_p with xi_p = A_p [xi; r_dot] (fixed chain: A_p r_dot) for every frame p.
 
     :param body_frame: the :class:`~planar_kinematics.core.body_frame.BodyFrame` (knows its chain)
-    :param r: joint values ``(n,)``
+    :param r: joint values ``(n,)``, or the update's
+        :class:`~planar_kinematics.core.state.KinematicState` (its poses are used:
+        nothing is propagated again)
     :param input_frame: ``'base'`` (xi is xi_b of g_b) or ``'body'`` (xi is xi_beta)
     :param points: which of ``'proximal'``, ``'medial'``, ``'distal'`` to give
     :return: :class:`Maps`
@@ -58,15 +61,17 @@ def linear_maps(body_frame, r, input_frame='base', points=POINTS):
     chain, kernels = body_frame.chain, body_frame.chain.kernels
     N, n = chain.N, chain.n
     col0 = 3 if chain.mobile else 0
-    r = np.asarray(r, dtype=float)
-    # Positions x + i y and headings u = exp(i theta), as in kernels.py.
-    _, u, *frames = kernels.planar(r)                    # each (N,)
+    if not isinstance(r, KinematicState):
+        r = body_frame.state(np.asarray(r, dtype=float).tolist(), [0.0] * n)
+    state = r
+    # Positions x + i y and headings u = exp(i theta), as in kernels.py: the state's poses.
+    _, u, *frames = state.arrays()                       # each (N,)
     S_v, S_w = kernels.screws(u, frames[0])              # each link's preceding joint
     sign = kernels.spatial_sign                          # (N, n)
     V_v = S_v[chain.joint_link] * sign                   # (N, n): S_i, linear part
     V_w = S_w[chain.joint_link] * sign                   # (N, n): S_i, angular part
     u_conj = np.conj(u)[:, None]
-    beta, S_beta = body_frame.spatial_jacobian(r)        # (3,), (3, n)
+    beta, S_beta = body_frame.spatial_jacobian(state)    # (3,), (3, n)
     A_beta = np.zeros((3, col0 + n))
     A_beta[:, col0:] = S_beta
     if chain.mobile:
@@ -128,7 +133,7 @@ def covariances(body_frame, r, sigma_xi, variance, input_frame='base', points=PO
     Return the covariance of every frame's body velocity and of beta's.
 
     :param body_frame: the :class:`~planar_kinematics.core.body_frame.BodyFrame`
-    :param r: joint values ``(n,)``
+    :param r: joint values ``(n,)``, or a :class:`~planar_kinematics.core.state.KinematicState`
     :param sigma_xi: the input twist's covariance ``(3, 3)`` (ignored for a fixed chain)
     :param variance: the joint-rate variances ``(n,)``
     :param input_frame: ``'base'`` or ``'body'``

@@ -1,5 +1,8 @@
 """
-World-frame outputs: odometry of beta, poses relative to beta, velocity representations.
+The world frame: the reconstruction equation, odometry of beta, velocity representations.
+
+(The node's world-frame outputs of one update are assembled from these in
+:mod:`planar_kinematics.pipeline.world_outputs`.)
 
 Frames: W is the world frame (``odometry.world_frame``), beta the body frame and
 p any frame on the chain.  ``g`` is beta's pose in W, ``p_beta`` the pose of p
@@ -26,7 +29,6 @@ world-aligned velocities are then its body velocity).  Jacobians are always the
 body-velocity Jacobians of :meth:`Chain.jacobians` and :meth:`BodyFrame.jacobian`.
 """
 
-from collections import namedtuple
 import math
 
 import numpy as np
@@ -50,6 +52,27 @@ def integrate(g, xi, dt):
     """
     xi = np.asarray(xi, dtype=float)
     return se2.compose(g, se2.exp(xi * np.asarray(dt, dtype=float)[..., None]))
+
+
+def integrate_path(g_0, xi, dt):
+    """
+    Return the poses g_0, g_1, ... reached by :func:`integrate` step after step.
+
+    g_{k+1} = g_k exp(xi_k dt_k): the reconstruction equation over a sampled path,
+    each step's velocity held over its interval (a zero-order hold, or the
+    midpoint rule when xi_k is taken at the interval's middle).
+
+    :param g_0: the first pose ``(3,)``
+    :param xi: body velocities ``(K, 3)``
+    :param dt: durations ``(K,)``
+    :return: poses ``(K + 1, 3)``
+    """
+    steps = integrate(np.zeros(3), xi, dt)                  # exp(xi_k dt_k), all at once
+    g = np.empty((len(steps) + 1, 3))
+    g[0] = g_0
+    for k, step in enumerate(steps):
+        g[k + 1] = se2.compose(g[k], step)
+    return g
 
 
 class Odometry:
@@ -150,36 +173,6 @@ def poses_in_beta(body_frame, r):
     return LinkFrames(*(se2.relative(p, beta) for p in frames))
 
 
-def poses_in_beta_of(body_frame, r):
-    """
-    Return :func:`poses_in_beta` of one configuration in plain Python (the per-message path).
-
-    From :meth:`Chain.propagate`'s medial headings e_i and positions z_i
-    (complex) and beta's (z_beta, theta_beta): g_i relative to beta is
-    ((z_i - z_beta) e^{-i theta_beta}, theta_i - theta_beta), and f_i, h_i are
-    -+ l_i/2 along e_i.  About twenty times cheaper than the numpy path for one
-    configuration; angles are not wrapped.
-
-    :param body_frame: the :class:`~planar_kinematics.core.body_frame.BodyFrame`
-    :param r: joint values, n floats
-    :return: :class:`~planar_kinematics.core.chain.LinkFrames` of lists of (x, y, theta) per link
-    """
-    chain = body_frame.chain
-    rest = [0.0] * len(r)
-    state = chain.propagate(r, rest)
-    e, z, theta = state[:3]
-    z_beta, theta_beta, _, _ = body_frame._beta_of_state(state, r, rest)
-    to_beta = complex(math.cos(theta_beta), -math.sin(theta_beta))
-    frames = []
-    for sign in (-1.0, 0.0, 1.0):
-        points = []
-        for e_i, z_i, theta_i, half in zip(e, z, theta, chain.kernels.half_list):
-            p = (z_i + sign * half * e_i - z_beta) * to_beta
-            points.append((p.real, p.imag, theta_i - theta_beta))
-        frames.append(points)
-    return LinkFrames(*frames)
-
-
 def jacobian_columns(chain):
     """
     Return a label per Jacobian column, in chain.py's column order.
@@ -192,82 +185,3 @@ def jacobian_columns(chain):
     """
     base = ['xi_b.v_x', 'xi_b.v_y', 'xi_b.omega'] if chain.mobile else []
     return base + list(chain.joint_names)
-
-
-def enabled(config):
-    """Return True when a config asks for any world-frame output."""
-    return (config.odometry_enabled or config.publish_link_poses or config.publish_markers
-            or config.publish_jacobians or config.representation != BODY)
-
-
-Update = namedtuple('Update', ['skipped', 'pose', 'xi_beta', 'links_beta', 'links_world',
-                               'twists', 'jacobians'])
-Update.__doc__ = """\
-What one update gives in the world frame; a field not asked for is None.
-
-``skipped``: why the odometry skipped this stamp, else None; ``pose``: beta in
-W (3,) after the update; ``xi_beta``: beta's body velocity (3,); ``links_beta``,
-``links_world``: every link's medial frame (N, 3) relative to beta / in W;
-``twists``: (LinkFrames of (N, 3), beta (3,)) in publish.representation, None for
-``body`` (publish the body velocities as they are) and for a skipped stamp;
-``jacobians``: (LinkFrames of (N, 3, c), J_beta (3, c)), body velocities.
-"""
-
-
-class WorldOutputs:
-    """The world-frame outputs of one config, with the odometry state they need."""
-
-    def __init__(self, config, previous=None):
-        """
-        Start, keeping the integrated pose of ``previous`` while odometry stays on.
-
-        The pose is kept even when the new config changes the chain or the body
-        frame (it is then the old beta's pose): reset the odometry after such a
-        change if the difference matters.
-
-        :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
-        :param previous: the :class:`WorldOutputs` of an earlier config, or None
-        """
-        self.config = config
-        self.odometry = None
-        if config.odometry_enabled:
-            kept = previous.odometry if previous is not None else None
-            self.odometry = kept if kept is not None else Odometry()
-
-    def update(self, t, r, xi_links, xi_beta):
-        """
-        Step the odometry and compute the world-frame outputs of one update.
-
-        :param t: the update's time in seconds
-        :param r: joint values ``(n,)``
-        :param xi_links: :class:`LinkFrames` of body velocities ``(N, 3)`` (None
-            for points not published), as from ``body_velocities``
-        :param xi_beta: beta's body velocity ``(3,)``
-        :return: :class:`Update`
-        """
-        config = self.config
-        xi_beta = np.array(xi_beta, dtype=float)
-        skipped = pose = None
-        if self.odometry is not None:
-            skipped = self.odometry.step(t, xi_beta)
-            if skipped is None:
-                pose = self.odometry.pose.copy()
-        kind = config.representation
-        drawn = config.publish_link_poses or config.publish_markers
-        frames = poses_in_beta(config.body_frame, r) if drawn or kind != BODY else None
-        links_beta = frames.g if drawn else None
-        links_world = None
-        if config.publish_link_poses and pose is not None:
-            links_world = se2.compose(pose, frames.g)
-        twists = None
-        if kind != BODY and skipped is None:
-            # The reference frame: W with odometry, else beta now (beta_beta = e).
-            reference = np.zeros(3) if pose is None else pose
-            links = LinkFrames(*(
-                None if xi is None else representation(kind, se2.compose(reference, p), xi)
-                for p, xi in zip(frames, xi_links)))
-            twists = (links, representation(kind, reference, xi_beta))
-        jacobians = None
-        if config.publish_jacobians:
-            jacobians = (config.chain.jacobians(r), config.body_frame.jacobian(r))
-        return Update(skipped, pose, xi_beta, links_beta, links_world, twists, jacobians)

@@ -14,9 +14,10 @@ N-link systems:
   velocity map, (Ad^-1_{g_i})^T, so that the net wrench on the body is
   Omega(r) [xi_b; r_dot] with Omega = sum_i (Ad^-1_{g_i})^T (-D_i) J_i
   (:func:`net_wrench_matrix`), J_i the Jacobian of g_i (the notes' J_{g_i});
-- with no inertia the net wrench is zero: xi_b = -A(r) r_dot with
-  A = Omega_xi^-1 Omega_r (:func:`local_connection`), Omega_xi the first three
-  columns.  A does not depend on c;
+- with no inertia the net wrench is zero: xi_b = -A(r) r_dot
+  (:func:`body_velocity_from_shape`) with A = Omega_xi^-1 Omega_r
+  (:func:`local_connection`), Omega_xi the first three columns.  A does not
+  depend on c;
 - the dissipated power is P = r_dot^T M(r) r_dot,
   M = sum_i (J_i [-A; I])^T D_i (J_i [-A; I]) (:func:`power_metric`);
 - in a body frame beta(r) the notes' generalized body frame equation gives
@@ -34,11 +35,13 @@ lengths in m, D is in N s / m (force rows) and N m s (moment row), and P in W.
 from dataclasses import dataclass
 import math
 import numbers
+from operator import mul
 
 import numpy as np
 
 from planar_kinematics.core import se2
 from planar_kinematics.core.kernels import heading_of_half
+from planar_kinematics.core.state import KinematicState
 
 VISCOUS = 'viscous'
 MODELS = (VISCOUS,)
@@ -147,6 +150,22 @@ def local_connection(chain, drag, r):
     return np.linalg.solve(Omega[..., :3], Omega[..., 3:])
 
 
+def body_velocity_from_shape(A, r_dot):
+    """
+    Return xi = -A(r) r_dot: the body velocity the local connection gives for shape rates.
+
+    The same equation in g_b (A, xi_b) and in a body frame (A_beta, xi_beta).
+
+    :param A: the local connection ``(..., 3, n)``, or one configuration's as 3 rows
+        of n floats (then the result is 3 floats)
+    :param r_dot: joint rates ``(..., n)``, or n floats
+    :return: ``(..., 3)``, or a list of 3 floats
+    """
+    if isinstance(A, list):
+        return [-sum(map(mul, row, r_dot)) for row in A]
+    return -(np.asarray(A) @ np.asarray(r_dot, dtype=float)[..., None])[..., 0]
+
+
 def power_metric(chain, drag, r, A=None):
     """
     Return M(r) = sum_i (J_i [-A; I])^T D_i (J_i [-A; I]): the dissipated power r_dot^T M r_dot.
@@ -192,6 +211,11 @@ def power(chain, drag, xi_links):
 
 
 # -- the fast path -----------------------------------------------------------
+
+def _joints(r):
+    """Return joint values as an array, or a KinematicState as it is."""
+    return r if isinstance(r, KinematicState) else np.asarray(r, dtype=float)
+
 
 class Connection:
     """
@@ -256,9 +280,17 @@ class Connection:
         The entries are K_00, K_01, K_02, K_11, K_12, K_22 of the symmetric K_i; the
         screws (v_x, v_y, omega) of joint j in g_b (revolute: -i f_j, prismatic: u_j).
         """
-        kernels = self.chain.kernels
-        u = heading_of_half(np.tan(kernels.half_angles(r)))
-        ig, screws = kernels.i_medial(u, r)                       # i g (..., N), (..., n)
+        chain = self.chain
+        kernels = chain.kernels
+        if isinstance(r, KinematicState):
+            # One configuration's poses, as propagated for its update.
+            _, u, f, g, _ = r.arrays()
+            L = chain.joint_link
+            ig = 1j * g
+            screws = np.where(chain.revolute == 1.0, -1j * f[L], u[L])
+        else:
+            u = heading_of_half(np.tan(kernels.half_angles(r)))
+            ig, screws = kernels.i_medial(u, r)                   # i g (..., N), (..., n)
         c, s = u.real, u.imag
         p = np.conj(u) * ig                                       # i conj(u) g = i p
         p_x, p_y = p.imag, -p.real
@@ -274,10 +306,10 @@ class Connection:
         """
         Return the local connection A(r) in g_b (xi_b = -A r_dot).
 
-        :param r: joint values ``(..., n)``
+        :param r: joint values ``(..., n)``, or a :class:`KinematicState`
         :return: ``(..., 3, n)``
         """
-        return self._A(*self._tables(np.asarray(r, dtype=float)))
+        return self._A(*self._tables(_joints(r)))
 
     def _A(self, K, s):
         # C_j = sum_i sign_ij K_i: the six entries times the sign table, one product.
@@ -304,10 +336,14 @@ class Connection:
         minus prefix sums (proximal), a few microseconds where numpy's per-call
         overhead on one configuration costs tens.
 
-        :param r: n joint values
+        :param r: n joint values, or the :class:`KinematicState` of one configuration
+            (its poses are used: nothing is propagated again)
         """
         chain = self.chain
-        e, z, _, _, _ = chain.kernels.propagate(r, self._zeros)
+        if isinstance(r, KinematicState):
+            e, z = r.e, r.z
+        else:
+            e, z, _, _, _ = chain.kernels.propagate(r, self._zeros)
         # prefix[i]: the six entries of K summed over the links before i, for i = 0..N.
         x0 = x1 = x2 = x3 = x4 = x5 = 0.0
         prefix = [(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)]
@@ -355,9 +391,10 @@ class Connection:
         """
         Return (A, M): the connection in g_b ``(..., 3, n)`` and the power metric ``(..., n, n)``.
 
-        :param r: joint values ``(..., n)``
+        :param r: joint values ``(..., n)``, or the :class:`KinematicState` of one
+            configuration (its poses are used: nothing is propagated again)
         """
-        K, s = self._tables(np.asarray(r, dtype=float))
+        K, s = self._tables(_joints(r))
         A = self._A(K, s)
         k00, k01, k02, k11, k12, k22 = K
         K = np.stack([np.stack([k00, k01, k02], -1), np.stack([k01, k11, k12], -1),

@@ -6,16 +6,18 @@ velocity follows from the shape, xi_beta = -A_beta(r) r_dot, and the world pose
 of beta from the reconstruction equation g_dot = g xi_beta (the notes' T_e L_g).
 Here it is integrated over the samples of a gait with the midpoint rule on
 exact SE(2) exponentials, g_{k+1} = g_k exp(xi_beta(t_k + dt / 2) dt) (second
-order, and exactly a rigid motion), with the same core the node uses; the
+order, and exactly a rigid motion; :func:`planar_kinematics.core.world.integrate_path`),
+with the same core the node uses; the
 dissipated power r_dot^T M r_dot is averaged the same way.
 """
 
 from collections import namedtuple
 
 import numpy as np
-from planar_kinematics.core import se2
+from planar_kinematics.core import se2, world
 from planar_kinematics.core.bounds import MAX_MAGNITUDE
-from planar_kinematics.locomotion.connection import Connection, connection_in_body_frame
+from planar_kinematics.locomotion.connection import (body_velocity_from_shape, Connection,
+                                                     connection_in_body_frame)
 
 STEPS_PER_CYCLE = 2000
 
@@ -74,15 +76,12 @@ def _swim(config, gait, cycles, steps):
     A_beta = connection_in_body_frame(config.body_frame, r_mid, A)
     _checked('gait', (t, r_mid, r_dot_mid), 'its shapes, rates or times (amplitude, '
              'frequency, cycles)')
-    xi = -(A_beta @ r_dot_mid[..., None])[..., 0]                  # (K, 3)
+    xi = body_velocity_from_shape(A_beta, r_dot_mid)                # (K, 3)
     _checked('body velocity', xi, 'a shape outside the min_perturbation grid, or '
              'body_frame.offset, rates or drag parameters too large')
     power = _checked('power', np.einsum('ki,kij,kj->k', r_dot_mid, M, r_dot_mid),
                      'rates or drag parameters too large')
-    steps_exp = se2.exp(xi * dt[:, None])
-    beta = np.zeros((K + 1, 3))
-    for k in range(K):
-        beta[k + 1] = se2.compose(beta[k], steps_exp[k])
+    beta = world.integrate_path(np.zeros(3), xi, dt)
     r, _ = gait.joints(t)
     frames = config.chain.forward_kinematics(r).g                   # relative to g_b
     beta_b = config.body_frame.beta(r)                              # beta in g_b

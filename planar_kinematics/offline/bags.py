@@ -17,9 +17,9 @@ from pathlib import Path
 import struct
 
 import numpy as np
-from planar_kinematics.core import world
 from planar_kinematics.core.chain import LinkFrames, POINTS
 from planar_kinematics.offline.lockstep import Lockstep
+from planar_kinematics.pipeline import world_outputs
 from planar_kinematics.pipeline.update import frame_ids, Pipeline, PUBLISHED
 from rosbags.rosbag2 import Reader, ReaderError, StoragePlugin, Writer, WriterError
 from rosbags.serde import SerdeError
@@ -342,6 +342,28 @@ Chunk.__doc__ = ('Consecutive published updates: bag times (ns), header stamps (
                  'and (M, 3) xi_beta.')
 
 
+class _Placeholder:
+    """A deferred update's state: no link twists, a zero beta; anything else from the real one."""
+
+    def __init__(self, body_frame, *arguments):
+        self._body_frame, self._arguments, self._real = body_frame, arguments, None
+
+    def twists(self, point):
+        """Return no twists: the lockstep kernel's replace them."""
+        return []
+
+    def beta_twist(self):
+        """Return a zero twist: the lockstep kernel's replaces it."""
+        return (0.0, 0.0, 0.0)
+
+    def __getattr__(self, name):
+        if name.startswith('_'):
+            raise AttributeError(name)
+        if self._real is None:
+            self._real = self._body_frame.state(*self._arguments)
+        return getattr(self._real, name)
+
+
 class _Deferred:
     """
     Stands in for the body frame in the batch's pipeline: keeps the update's inputs.
@@ -357,10 +379,10 @@ class _Deferred:
         self._body_frame = body_frame
         self.calls = []
 
-    def update(self, r, r_dot, xi=(0.0, 0.0, 0.0), input_frame='base', points=POINTS):
-        """Record one update's inputs; return the placeholder."""
-        self.calls.append((r, r_dot, xi))
-        return {point: [] for point in points}, (0.0, 0.0, 0.0)
+    def state(self, r, r_dot, xi=None, input_frame='base'):
+        """Record one update's inputs; return the placeholder state."""
+        self.calls.append((r, r_dot, (0.0, 0.0, 0.0) if xi is None else xi))
+        return _Placeholder(self._body_frame, r, r_dot, xi, input_frame)
 
     def __getattr__(self, name):
         return getattr(self._body_frame, name)
@@ -368,7 +390,7 @@ class _Deferred:
 
 def batchable(config):
     """Return True when the bag tool may batch ``config``'s kinematics (see replay_chunks)."""
-    return not (world.enabled(config) or config.publish_aggregate
+    return not (world_outputs.enabled(config) or config.publish_aggregate
                 or getattr(config, 'tf_enabled', False)
                 # The swimmer's connection and a tabulated (min_perturbation) frame are
                 # not in the lockstep path: the per-message pipeline runs them.

@@ -4,15 +4,17 @@ One update without rclpy: the node's per-message computation, messages in, twist
 :class:`~planar_kinematics.ros.node.KinematicsNode` and the offline tools (bag and
 plot) both run it, so they answer an input stream the same way, to the bit:
 :class:`~planar_kinematics.pipeline.inputs.InputTracker` takes the message, a mobile
-chain needs a fresh twist, :meth:`~planar_kinematics.core.body_frame.BodyFrame.update`
-computes the twists (the single-configuration path, plain Python floats ready
-for messages) and, when the config enables them,
-:class:`~planar_kinematics.core.world.WorldOutputs` adds odometry, poses, Jacobians
-and re-expresses the twists for ``publish.representation``.
+chain needs a fresh twist, :meth:`~planar_kinematics.core.body_frame.BodyFrame.state`
+propagates the chain once into a
+:class:`~planar_kinematics.core.state.KinematicState` (the single-configuration
+path, plain Python), and every output is read from that state: the twists,
+poses in beta, covariances, the connection and power and, when the config
+enables them, :class:`~planar_kinematics.pipeline.world_outputs.WorldOutputs`
+(odometry, poses, Jacobians, the twists re-expressed for ``publish.representation``).
 
 Nothing non-finite leaves it: :func:`non_finite` checks every number of an
 update (twists, poses, odometry, Jacobians, aggregates, and whatever field is
-added to :class:`Update` or :class:`~planar_kinematics.core.world.Update` later)
+added to :class:`Update` or :class:`~planar_kinematics.pipeline.world_outputs.Update` later)
 before :data:`PUBLISHED` is returned, and an update that fails is dropped
 whole, its JointState and the odometry step rolled back.  Stale joints
 (``joint_states.timeout``) and time jumps back
@@ -21,13 +23,15 @@ whole, its JointState and the odometry step rolled back.  Stale joints
 
 from collections import namedtuple
 import math
-from operator import mul
 
 import numpy as np
-from planar_kinematics.core import covariance, world
+from planar_kinematics.core import covariance
 from planar_kinematics.core.chain import LinkFrames, POINTS
 from planar_kinematics.core.covariance import planar_block
-from planar_kinematics.locomotion.connection import connection_in_body_frame
+from planar_kinematics.core.world import BODY
+from planar_kinematics.locomotion.connection import (body_velocity_from_shape,
+                                                     connection_in_body_frame)
+from planar_kinematics.pipeline import world_outputs
 from planar_kinematics.pipeline.inputs import Dropped, InputTracker, TIME_JUMP_TOLERANCE
 from planar_kinematics.pipeline.parameters import CONNECTION
 
@@ -47,7 +51,7 @@ Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'p
 Update.__doc__ = (
     'The outcome of one JointState.  When published: ``links`` a LinkFrames of lists of '
     '(v_x, v_y, omega) per link (None for points not published), ``beta`` the (v_x, v_y, '
-    'omega) of beta, ``world`` the world.Update or None, ``poses`` (publish.aggregate or '
+    'omega) of beta, ``world`` the world_outputs.Update or None, ``poses`` (publish.aggregate or '
     'tf.enabled) a LinkFrames of lists of (x, y, theta) relative to beta per link, or '
     'None, ``covariances`` (twist.covariance) a Covariances or None, ``connection`` '
     '(publish.connection) the (3, n) local connection A_beta or None, ``power`` '
@@ -140,8 +144,9 @@ class Pipeline:
         # The planar covariance of the latest accepted body twist (twist.covariance).
         self.sigma_xi = np.zeros((3, 3)) if previous is None else previous.sigma_xi
         self.world = None
-        if world.enabled(config):
-            self.world = world.WorldOutputs(config, None if previous is None else previous.world)
+        if world_outputs.enabled(config):
+            self.world = world_outputs.WorldOutputs(
+                config, None if previous is None else previous.world)
         # Seconds by which the last JointState jumped back (inputs and odometry were
         # reset), else None.
         self.jumped = None
@@ -272,58 +277,57 @@ class Pipeline:
     def _compute(self, t, xi, r_dot):
         """Return the Update of the current inputs at time t, not yet checked."""
         config, inputs = self.config, self.inputs
-        r = inputs.r.tolist()
-        input_frame = config.input_frame
-        connection = power = None
-        if config.connection is not None:
-            # The viscous swimmer: xi_b = -A(r) r_dot (planar_kinematics.locomotion.connection).
-            A = None
+        body_frame = config.body_frame
+        r, rates = inputs.r.tolist(), r_dot.tolist()
+        connection = config.connection
+        # The one propagation of this message: every output below is read from it.
+        if config.twist_source == CONNECTION:
+            # The viscous swimmer: xi_b = -A(r) r_dot from the shape-induced state.
+            state = body_frame.state(r, rates)
+            A = connection.local_connection_one(state)
+            xi_b = body_velocity_from_shape(A, rates)
+            state.add_base_twist(complex(xi_b[0], xi_b[1]), xi_b[2])
+        else:
+            state = body_frame.state(r, rates, xi, config.input_frame)
+        links = LinkFrames(*(state.twists(point) if point in config.publish_frames else None
+                             for point in POINTS))
+        beta = state.beta_twist()
+        power = A_beta = None
+        if connection is not None and (config.publish_power or config.publish_connection):
+            A, M = connection.metric(state)
             if config.publish_power:
-                A, M = config.connection.metric(inputs.r)
                 power = float(r_dot @ M @ r_dot)
-            if config.twist_source == CONNECTION:
-                rows = config.connection.local_connection_one(r) if A is None else A.tolist()
-                rates = r_dot.tolist()
-                xi = [-sum(map(mul, row, rates)) for row in rows]
-                input_frame = 'base'
             if config.publish_connection:
-                if A is None:
-                    A = config.connection.local_connection(inputs.r)
-                connection = connection_in_body_frame(config.body_frame, inputs.r, A)
-        points, beta = config.body_frame.update(r, r_dot.tolist(), xi,
-                                                input_frame, config.publish_frames)
-        links = LinkFrames(*(points.get(point) for point in POINTS))
+                A_beta = connection_in_body_frame(body_frame, state, A)
         covariances = None
         if config.twist_covariance:
             # Before the world outputs; checked with everything else by non_finite().
-            covariances = self._covariances(t, r, links, beta)
+            covariances = self._covariances(t, state, links, beta)
+        poses = None
+        if config.publish_aggregate or config.tf_enabled:
+            # TF and link_twists_all carry these; joint_state checks them with the rest.
+            poses = state.poses_in_beta()
         update = None
         if self.world is not None:
-            update = self.world.update(
-                t, inputs.r, LinkFrames(*(None if x is None else np.array(x) for x in links)),
-                np.array(beta))
-            if config.representation != world.BODY:
+            update = self.world.update(t, state, poses)
+            if config.representation != BODY:
                 if update.twists is None:
                     return Update(SKIPPED, f'odometry: {update.skipped}', None, None, update,
                                   None)
                 xi_links, xi_beta = update.twists
                 links = LinkFrames(*(None if x is None else x.tolist() for x in xi_links))
                 beta = xi_beta.tolist()
-        poses = None
-        if config.publish_aggregate or config.tf_enabled:
-            # TF and link_twists_all carry these; joint_state checks them with the rest.
-            poses = world.poses_in_beta_of(config.body_frame, r)
-        return Update(PUBLISHED, None, links, beta, update, poses, covariances, connection,
+        return Update(PUBLISHED, None, links, beta, update, poses, covariances, A_beta,
                       power)
 
-    def _covariances(self, t, r, links, beta):
+    def _covariances(self, t, state, links, beta):
         """Return the :class:`Covariances` of one update (not yet checked finite)."""
         config, inputs = self.config, self.inputs
         fresh = inputs.xi is not None and abs(t - inputs.xi_time) <= config.twist_timeout
         # A twist assumed zero (twist.assume_zero) is taken as exact.
         sigma_xi = self.sigma_xi if fresh else np.zeros((3, 3))
         sigma_links, sigma_beta = covariance.covariances(
-            config.body_frame, r, sigma_xi, config.velocity_variance, config.input_frame,
+            config.body_frame, state, sigma_xi, config.velocity_variance, config.input_frame,
             config.publish_frames)
         return Covariances(links, beta, sigma_links, sigma_beta)
 
@@ -341,7 +345,7 @@ def frame_ids(config):
     prefix = config.frame_prefix
     beta = prefix + config.body_frame_name
     links = {frame: prefix + frame for _, _, frame in config.link_topics()}
-    if config.representation != world.BODY:
+    if config.representation != BODY:
         reference = config.world_frame if config.odometry_enabled else beta
         return dict.fromkeys(links, reference), reference
     return links, beta

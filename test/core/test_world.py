@@ -5,9 +5,8 @@ Odometry is checked against the closed-form constant-twist motion written out
 here (a circle, and a straight line), and against products of matrix
 exponentials (reference_kinematics) when the twist changes.  Representations
 are checked against their definitions on matrices, link poses against forward
-kinematics multiplied out in reference_kinematics, and the re-expressed twists
-and the Jacobians against finite differences of world poses (chain forward
-kinematics placed by the odometry pose).  No expected value is computed by
+kinematics multiplied out in reference_kinematics (one update's world outputs:
+test/pipeline/test_world_outputs.py).  No expected value is computed by
 planar_kinematics.core.world.
 """
 
@@ -15,55 +14,19 @@ import math
 
 import numpy as np
 from planar_kinematics.core import world
-from planar_kinematics.core.body_frame import body_velocities
+from planar_kinematics.pipeline import world_outputs
 from planar_kinematics.pipeline.parameters import build_config, PARAMETERS
 import pytest
 
 from support import reference_kinematics as ref
+from support.world_reference import (assert_pose as _assert_pose, desc as _desc, FIXED_RP,
+                                     POINTS, reference_beta as _reference_beta, THREE_LINK,
+                                     wrap as _wrap)
 
 TOL = 1e-9
 FD_TOL = 1e-6
 EPS = 1e-5
 
-THREE_LINK = {
-    'chain.link_names': ['link1', 'link2', 'link3'],
-    'chain.link_lengths': [1.0, 0.8, 1.2],
-    'chain.link_masses': [1.0, 2.0, 1.5],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-    'chain.base_link': 'link2',
-    'publish.frames': ['proximal', 'medial', 'distal'],
-}
-FOUR_PRISMATIC = {
-    'chain.link_names': ['s1', 's2', 's3', 's4'],
-    'chain.link_lengths': [0.5, 0.75, 0.4, 0.9],
-    'chain.joint_names': ['j1', 'j2', 'j3'],
-    'chain.joint_types': ['revolute', 'prismatic', 'revolute'],
-    'chain.base_link': 's1',
-    'body_frame.type': 'centered',
-    'body_frame.offset': [0.1, -0.2, 0.3],
-    'publish.frames': ['medial', 'distal'],
-}
-FIXED_RP = {
-    'chain.link_names': ['link1', 'link2'],
-    'chain.link_lengths': [1.0, 0.5],
-    'chain.joint_names': ['alpha', 'delta'],
-    'chain.joint_types': ['revolute', 'prismatic'],
-    'chain.base': 'fixed',
-    'chain.base_pose': [0.3, -0.2, 0.5],
-    'body_frame.type': 'link', 'body_frame.link': 'link2', 'body_frame.point': 'distal',
-    'publish.frames': ['medial', 'distal'],
-}
-POINTS = ('proximal', 'medial', 'distal')
-
-
-def _wrap(theta):
-    return math.remainder(theta, 2.0 * math.pi)
-
-
-def _assert_pose(got, expected, tol=TOL):
-    got, expected = np.asarray(got, dtype=float), np.asarray(expected, dtype=float)
-    np.testing.assert_allclose(got[:2], expected[:2], rtol=0, atol=tol)
-    assert abs(_wrap(got[2] - expected[2])) < tol, (got, expected)
 
 
 def _circle(xi, t):
@@ -217,28 +180,6 @@ def test_unknown_representation_is_refused():
 
 # -- poses relative to beta ------------------------------------------------------------
 
-def _desc(config):
-    chain = config.chain
-    return {'link_lengths': chain.link_lengths, 'joint_types': chain.joint_types,
-            'base': chain.base, 'base_link': chain.base_link, 'base_pose': chain.base_pose}
-
-
-def _reference_beta(config, r, f, g, h):
-    """Return beta's matrix for the body frames used here, from the reference frames."""
-    bf = config.body_frame
-    if bf.kind == 'link':
-        B = (f, g, h)[POINTS.index(bf.point)][bf.link]
-    elif bf.kind == 'com_mean':
-        w = config.chain.link_masses / config.chain.link_masses.sum()
-        angles = np.unwrap([math.atan2(G[1, 0], G[0, 0]) for G in g])
-        # Link angles are the cumulative joint angles; unwrap keeps them continuous.
-        xy = np.einsum('i,ij->j', w, g[:, :2, 2])
-        B = ref.mat([xy[0], xy[1], float(w @ angles)])
-    else:
-        pytest.skip('no hand-made reference for this body frame')
-    return B @ ref.mat(bf.offset)
-
-
 @pytest.mark.parametrize('params', [
     dict(THREE_LINK),
     dict(THREE_LINK, **{'body_frame.type': 'link', 'body_frame.link': 'link3',
@@ -256,173 +197,6 @@ def test_poses_in_beta_match_reference_forward_kinematics(params):
         for name, frames in zip('fgh', (f, g, h)):
             for i in range(config.chain.N):
                 _assert_pose(getattr(got, name)[i], ref.xyt(B_inv @ frames[i]), 1e-12)
-
-
-# -- WorldOutputs: one update ----------------------------------------------------------
-
-def test_defaults_ask_for_nothing_in_the_world_frame():
-    config = build_config(THREE_LINK)
-    assert not world.enabled(config)
-    assert (config.odometry_enabled, config.world_frame, config.publish_link_poses,
-            config.publish_markers, config.representation, config.publish_jacobians) == \
-        (False, 'odom', False, False, 'body', False)
-    update = world.WorldOutputs(config).update(1.0, [0.3, -0.4], *_velocities(
-        config, [0.3, -0.4], [0.1, 0.2], [0.1, 0.0, 0.2]))
-    assert update.pose is None and update.twists is None and update.jacobians is None
-    assert update.links_beta is None and update.links_world is None
-
-
-def _velocities(config, r, r_dot, xi):
-    return body_velocities(config.body_frame, r, r_dot, xi, config.input_frame,
-                           config.publish_frames)
-
-
-def world_poses(config, G, r, r_dot, xi_b, s):
-    """
-    Return matrices of every (point, link) and of beta in the world at time s.
-
-    The base moves as W_b(s) = G beta(r)^-1 exp(s xi_b) (so that beta(0) = G),
-    the shape as r + s r_dot; FK from the chain, placed by the odometry pose G.
-    ``config`` is anything with ``.chain`` and ``.body_frame`` (a Config, or
-    conftest's Model in the node tests).
-    """
-    chain, bf = config.chain, config.body_frame
-    r_s = np.asarray(r) + s * np.asarray(r_dot)
-    W_b = ref.mat(G) @ ref.inv(ref.mat(bf.beta(r))) @ ref.expm(ref.hat(s * np.asarray(xi_b)))
-    frames = chain.forward_kinematics(r_s)
-    out = {(point, i): W_b @ ref.mat(getattr(frames, 'fgh'[k])[i])
-           for k, point in enumerate(POINTS) for i in range(chain.N)}
-    out['beta'] = W_b @ ref.mat(bf.beta(r_s))
-    return out
-
-
-def fd_representations(config, G, r, r_dot, xi_b):
-    """Return key -> (spatial, world_aligned) by central differences of world poses."""
-    P0 = world_poses(config, G, r, r_dot, xi_b, 0.0)
-    plus = world_poses(config, G, r, r_dot, xi_b, EPS)
-    minus = world_poses(config, G, r, r_dot, xi_b, -EPS)
-    out = {}
-    for key in P0:
-        spatial = (ref.vee(ref.log_near_identity(plus[key] @ ref.inv(P0[key])))
-                   - ref.vee(ref.log_near_identity(minus[key] @ ref.inv(P0[key])))) / (2 * EPS)
-        diff = ref.xyt(plus[key]) - ref.xyt(minus[key])
-        diff[2] = _wrap(diff[2])
-        out[key] = (spatial, diff / (2 * EPS))
-    return out
-
-
-@pytest.mark.parametrize('kind', ['spatial', 'world_aligned'])
-@pytest.mark.parametrize('odometry', [True, False])
-@pytest.mark.parametrize('params', [THREE_LINK, FOUR_PRISMATIC])
-def test_represented_twists_match_finite_differences_of_world_poses(params, odometry, kind):
-    config = build_config(dict(params, **{'odometry.enabled': odometry,
-                                          'publish.representation': kind}))
-    rng = np.random.default_rng(8)
-    outputs = world.WorldOutputs(config)
-    G = np.array([1.5, -0.7, 2.9]) if odometry else np.zeros(3)
-    if odometry:
-        outputs.odometry = world.Odometry(pose=G)      # away from the identity
-    for _ in range(3):
-        r = ref.random_joints(rng, config.chain.joint_types)
-        r_dot, xi_b = rng.uniform(-1, 1, config.chain.n), rng.uniform(-1, 1, 3)
-        xi_links, xi_beta = _velocities(config, r, r_dot, xi_b)
-        update = outputs.update(5.0, r, xi_links, xi_beta)
-        if odometry:
-            _assert_pose(update.pose, G, 1e-15)       # the first stamp only starts it
-            outputs.odometry = world.Odometry(pose=G)
-        else:
-            assert update.pose is None
-        fd = fd_representations(config, G, r, r_dot, xi_b)
-        links, beta = update.twists
-        column = 0 if kind == 'spatial' else 1
-        for k, point in enumerate(POINTS):
-            if point not in config.publish_frames:
-                assert links[k] is None
-                continue
-            for i in range(config.chain.N):
-                np.testing.assert_allclose(links[k][i], fd[(point, i)][column], atol=FD_TOL,
-                                           err_msg=f'{kind} {point} {i}')
-        np.testing.assert_allclose(beta, fd['beta'][column], atol=FD_TOL, err_msg='beta')
-        np.testing.assert_array_equal(update.xi_beta, xi_beta)
-
-
-def test_link_poses_in_the_world_are_the_odometry_pose_times_poses_in_beta():
-    config = build_config(dict(THREE_LINK, **{'odometry.enabled': True,
-                                              'publish.link_poses': True}))
-    outputs = world.WorldOutputs(config)
-    xi_b = np.array([0.3, 0.1, 0.9])
-    r, r_dot = np.array([0.4, -0.9]), np.zeros(2)
-    for t in (1.0, 1.25, 1.75):
-        update = outputs.update(t, r, *_velocities(config, r, r_dot, xi_b))
-    # Constant shape: beta moves with constant xi_beta, so G = exp(0.75 xi_beta).
-    xi_beta = _velocities(config, r, r_dot, xi_b)[1]
-    G = ref.expm(ref.hat(0.75 * xi_beta))
-    _assert_pose(update.pose, ref.xyt(G), 1e-12)
-    f, g, h = ref.chain_frames(_desc(config), r)
-    B_inv = ref.inv(_reference_beta(config, r, f, g, h))
-    for i in range(3):
-        _assert_pose(update.links_beta[i], ref.xyt(B_inv @ g[i]), 1e-12)
-        _assert_pose(update.links_world[i], ref.xyt(G @ B_inv @ g[i]), 1e-12)
-    assert update.twists is None and update.jacobians is None
-
-
-def test_a_skipped_stamp_gives_no_world_outputs_but_the_body_frame_ones():
-    config = build_config(dict(THREE_LINK, **{
-        'odometry.enabled': True, 'publish.link_poses': True,
-        'publish.representation': 'spatial'}))
-    outputs = world.WorldOutputs(config)
-    r, r_dot, xi_b = np.array([0.4, -0.9]), np.array([0.1, 0.3]), np.array([0.3, 0.1, 0.9])
-    velocities = _velocities(config, r, r_dot, xi_b)
-    assert outputs.update(2.0, r, *velocities).skipped is None
-    update = outputs.update(2.0, r, *velocities)
-    assert 'repeats' in update.skipped
-    assert update.pose is None and update.links_world is None and update.twists is None
-    assert update.links_beta is not None
-
-
-def test_world_outputs_keep_the_odometry_across_configs_while_it_stays_on():
-    on = build_config(dict(THREE_LINK, **{'odometry.enabled': True}))
-    first = world.WorldOutputs(on)
-    first.odometry.pose = np.array([1.0, 2.0, 0.5])
-    assert world.WorldOutputs(on, first).odometry is first.odometry
-    off = world.WorldOutputs(build_config(dict(THREE_LINK, **{'publish.markers': True})), first)
-    assert off.odometry is None
-    again = world.WorldOutputs(on, off)
-    np.testing.assert_array_equal(again.odometry.pose, np.zeros(3))
-
-
-# -- Jacobians -------------------------------------------------------------------------
-
-def fd_jacobians(config, r):
-    """Return key -> body-velocity Jacobian by central differences of FK, column by column."""
-    chain = config.chain
-    columns = []
-    for c in range(chain.n_columns):
-        unit = np.eye(chain.n_columns)[c]
-        xi_b, r_dot = (unit[:3], unit[3:]) if chain.mobile else (np.zeros(3), unit)
-        plus = world_poses(config, np.zeros(3), r, r_dot, xi_b, EPS)
-        minus = world_poses(config, np.zeros(3), r, r_dot, xi_b, -EPS)
-        columns.append({k: ref.vee(ref.log_near_identity(ref.inv(minus[k]) @ plus[k]))
-                        / (2 * EPS) for k in plus})
-    return {k: np.stack([col[k] for col in columns], axis=-1) for k in columns[0]}
-
-
-@pytest.mark.parametrize('params', [THREE_LINK, FOUR_PRISMATIC, FIXED_RP])
-def test_jacobians_match_finite_differences_of_forward_kinematics(params):
-    config = build_config(dict(params, **{'publish.jacobians': True}))
-    rng = np.random.default_rng(9)
-    r = ref.random_joints(rng, config.chain.joint_types)
-    xi_links, xi_beta = _velocities(config, r, np.zeros(config.chain.n), np.zeros(3))
-    J_links, J_beta = world.WorldOutputs(config).update(0.0, r, xi_links, xi_beta).jacobians
-    fd = fd_jacobians(config, r)
-    width = config.chain.n_columns
-    assert width == (3 + config.chain.n if config.chain.mobile else config.chain.n)
-    for k, point in enumerate(POINTS):
-        for i in range(config.chain.N):
-            assert J_links[k][i].shape == (3, width)
-            np.testing.assert_allclose(J_links[k][i], fd[(point, i)], atol=FD_TOL,
-                                       err_msg=f'{point} {i}')
-    np.testing.assert_allclose(J_beta, fd['beta'], atol=FD_TOL)
 
 
 def test_jacobian_column_labels_follow_the_chain_column_order():
@@ -471,4 +245,4 @@ def test_odometry_needs_a_mobile_chain():
     with pytest.raises(ValueError, match='^odometry.enabled.*mobile'):
         build_config(dict(FIXED_RP, **{'odometry.enabled': True}))
     config = build_config(dict(FIXED_RP, **{'publish.representation': 'world_aligned'}))
-    assert config.representation == 'world_aligned' and world.enabled(config)
+    assert config.representation == 'world_aligned' and world_outputs.enabled(config)

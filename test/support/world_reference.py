@@ -1,0 +1,77 @@
+"""
+World-frame test helpers shared by test/core/test_world.py and test/pipeline/test_world_outputs.py.
+
+Chain configs, pose comparison with wrapped angles, and beta's matrix built by
+hand from reference_kinematics' frames (never by the code under test).
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from support import reference_kinematics as ref
+
+TOL = 1e-9
+
+THREE_LINK = {
+    'chain.link_names': ['link1', 'link2', 'link3'],
+    'chain.link_lengths': [1.0, 0.8, 1.2],
+    'chain.link_masses': [1.0, 2.0, 1.5],
+    'chain.joint_names': ['alpha1', 'alpha2'],
+    'chain.base_link': 'link2',
+    'publish.frames': ['proximal', 'medial', 'distal'],
+}
+FOUR_PRISMATIC = {
+    'chain.link_names': ['s1', 's2', 's3', 's4'],
+    'chain.link_lengths': [0.5, 0.75, 0.4, 0.9],
+    'chain.joint_names': ['j1', 'j2', 'j3'],
+    'chain.joint_types': ['revolute', 'prismatic', 'revolute'],
+    'chain.base_link': 's1',
+    'body_frame.type': 'centered',
+    'body_frame.offset': [0.1, -0.2, 0.3],
+    'publish.frames': ['medial', 'distal'],
+}
+FIXED_RP = {
+    'chain.link_names': ['link1', 'link2'],
+    'chain.link_lengths': [1.0, 0.5],
+    'chain.joint_names': ['alpha', 'delta'],
+    'chain.joint_types': ['revolute', 'prismatic'],
+    'chain.base': 'fixed',
+    'chain.base_pose': [0.3, -0.2, 0.5],
+    'body_frame.type': 'link', 'body_frame.link': 'link2', 'body_frame.point': 'distal',
+    'publish.frames': ['medial', 'distal'],
+}
+POINTS = ('proximal', 'medial', 'distal')
+
+
+def wrap(theta):
+    return math.remainder(theta, 2.0 * math.pi)
+
+
+def assert_pose(got, expected, tol=TOL):
+    got, expected = np.asarray(got, dtype=float), np.asarray(expected, dtype=float)
+    np.testing.assert_allclose(got[:2], expected[:2], rtol=0, atol=tol)
+    assert abs(wrap(got[2] - expected[2])) < tol, (got, expected)
+
+
+def desc(config):
+    chain = config.chain
+    return {'link_lengths': chain.link_lengths, 'joint_types': chain.joint_types,
+            'base': chain.base, 'base_link': chain.base_link, 'base_pose': chain.base_pose}
+
+
+def reference_beta(config, r, f, g, h):
+    """Return beta's matrix for the body frames used here, from the reference frames."""
+    bf = config.body_frame
+    if bf.kind == 'link':
+        B = (f, g, h)[POINTS.index(bf.point)][bf.link]
+    elif bf.kind == 'com_mean':
+        w = config.chain.link_masses / config.chain.link_masses.sum()
+        angles = np.unwrap([math.atan2(G[1, 0], G[0, 0]) for G in g])
+        # Link angles are the cumulative joint angles; unwrap keeps them continuous.
+        xy = np.einsum('i,ij->j', w, g[:, :2, 2])
+        B = ref.mat([xy[0], xy[1], float(w @ angles)])
+    else:
+        pytest.skip('no hand-made reference for this body frame')
+    return B @ ref.mat(bf.offset)
