@@ -317,18 +317,20 @@ def poisoned(monkeypatch):
     overflow the kinematics; this stands in for such a result, so that the
     batch's redo of a non-finite row (the node drops it and rolls back) is tested.
     """
-    update, batch = BodyFrame.update, Lockstep.update
+    state_of, batch = BodyFrame.state, Lockstep.update
 
     def single(self, r, r_dot, *args, **kwargs):
-        points, beta = update(self, r, r_dot, *args, **kwargs)
-        return points, ((math.nan,) * 3 if r_dot[0] == POISON else beta)
+        state = state_of(self, r, r_dot, *args, **kwargs)
+        if r_dot[0] == POISON:
+            state.beta = (complex(math.nan, math.nan), math.nan, math.nan, math.nan)
+        return state
 
     def lockstep(self, r, r_dot, *args, **kwargs):
         links, beta = batch(self, r, r_dot, *args, **kwargs)
         beta[r_dot[:, 0] == POISON] = math.nan
         return links, beta
 
-    monkeypatch.setattr(BodyFrame, 'update', single)
+    monkeypatch.setattr(BodyFrame, 'state', single)
     monkeypatch.setattr(Lockstep, 'update', lockstep)
 
 

@@ -15,12 +15,10 @@ from planar_kinematics.pipeline.parameters import build_config
 import pytest
 
 from support import reference_kinematics as ref
-from support.world_reference import (assert_pose as _assert_pose, desc as _desc, FIXED_RP,
+from support.world_reference import (assert_pose as _assert_pose, desc as _desc, FD_TOL,
+                                     fd_jacobians, fd_representations, FIXED_RP,
                                      FOUR_PRISMATIC, POINTS, reference_beta as _reference_beta,
-                                     THREE_LINK, wrap as _wrap)
-
-FD_TOL = 1e-6
-EPS = 1e-5
+                                     THREE_LINK)
 
 
 # -- WorldOutputs: one update ----------------------------------------------------------
@@ -42,40 +40,6 @@ def _state(config, r, r_dot, xi):
     return config.body_frame.state(np.asarray(r, dtype=float).tolist(),
                                    np.asarray(r_dot, dtype=float).tolist(),
                                    np.asarray(xi, dtype=float).tolist(), config.input_frame)
-
-
-def world_poses(config, G, r, r_dot, xi_b, s):
-    """
-    Return matrices of every (point, link) and of beta in the world at time s.
-
-    The base moves as W_b(s) = G beta(r)^-1 exp(s xi_b) (so that beta(0) = G),
-    the shape as r + s r_dot; FK from the chain, placed by the odometry pose G.
-    ``config`` is anything with ``.chain`` and ``.body_frame`` (a Config, or
-    conftest's Model in the node tests).
-    """
-    chain, bf = config.chain, config.body_frame
-    r_s = np.asarray(r) + s * np.asarray(r_dot)
-    W_b = ref.mat(G) @ ref.inv(ref.mat(bf.beta(r))) @ ref.expm(ref.hat(s * np.asarray(xi_b)))
-    frames = chain.forward_kinematics(r_s)
-    out = {(point, i): W_b @ ref.mat(getattr(frames, 'fgh'[k])[i])
-           for k, point in enumerate(POINTS) for i in range(chain.N)}
-    out['beta'] = W_b @ ref.mat(bf.beta(r_s))
-    return out
-
-
-def fd_representations(config, G, r, r_dot, xi_b):
-    """Return key -> (spatial, world_aligned) by central differences of world poses."""
-    P0 = world_poses(config, G, r, r_dot, xi_b, 0.0)
-    plus = world_poses(config, G, r, r_dot, xi_b, EPS)
-    minus = world_poses(config, G, r, r_dot, xi_b, -EPS)
-    out = {}
-    for key in P0:
-        spatial = (ref.vee(ref.log_near_identity(plus[key] @ ref.inv(P0[key])))
-                   - ref.vee(ref.log_near_identity(minus[key] @ ref.inv(P0[key])))) / (2 * EPS)
-        diff = ref.xyt(plus[key]) - ref.xyt(minus[key])
-        diff[2] = _wrap(diff[2])
-        out[key] = (spatial, diff / (2 * EPS))
-    return out
 
 
 @pytest.mark.parametrize('kind', ['spatial', 'world_aligned'])
@@ -159,20 +123,6 @@ def test_world_outputs_keep_the_odometry_across_configs_while_it_stays_on():
 
 
 # -- Jacobians -------------------------------------------------------------------------
-
-def fd_jacobians(config, r):
-    """Return key -> body-velocity Jacobian by central differences of FK, column by column."""
-    chain = config.chain
-    columns = []
-    for c in range(chain.n_columns):
-        unit = np.eye(chain.n_columns)[c]
-        xi_b, r_dot = (unit[:3], unit[3:]) if chain.mobile else (np.zeros(3), unit)
-        plus = world_poses(config, np.zeros(3), r, r_dot, xi_b, EPS)
-        minus = world_poses(config, np.zeros(3), r, r_dot, xi_b, -EPS)
-        columns.append({k: ref.vee(ref.log_near_identity(ref.inv(minus[k]) @ plus[k]))
-                        / (2 * EPS) for k in plus})
-    return {k: np.stack([col[k] for col in columns], axis=-1) for k in columns[0]}
-
 
 @pytest.mark.parametrize('params', [THREE_LINK, FOUR_PRISMATIC, FIXED_RP])
 def test_jacobians_match_finite_differences_of_forward_kinematics(params):

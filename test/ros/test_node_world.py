@@ -9,14 +9,14 @@ twist has a long twist.timeout so that one twist serves a whole test.
 
 Expected values come from closed forms written here (the constant-twist circle,
 the three-link forward kinematics multiplied out by hand) and from finite
-differences of world poses (test_world), never from planar_kinematics.core.world.
+differences of world poses (support.world_reference), never from planar_kinematics.core.world.
 """
 
 import math
 
 from conftest import (check_outputs, expected_fd, harness_fixture, model, Probe, RELIABLE,
                       spin_for, spin_until, stamp_seconds)
-from core.test_world import fd_jacobians, fd_representations
+from support.world_reference import fd_jacobians, fd_representations
 from geometry_msgs.msg import PoseArray
 from nav_msgs.msg import Odometry
 import numpy as np

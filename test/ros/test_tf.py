@@ -305,8 +305,8 @@ def test_clashing_names_are_fine_with_tf_off():
 # -- the per-message poses TF is built from ------------------------------------------
 
 @pytest.mark.parametrize('seed', range(6))
-def test_poses_in_beta_of_equals_the_batch_path(seed):
-    """world.poses_in_beta_of (plain Python, one configuration) vs world.poses_in_beta."""
+def test_poses_in_beta_of_the_state_equal_the_batch_path(seed):
+    """KinematicState.poses_in_beta (plain Python, one configuration) vs world.poses_in_beta."""
     from planar_kinematics.core import world
     rng = np.random.default_rng(seed)
     n_links = int(rng.integers(1, 9))
@@ -331,7 +331,7 @@ def test_poses_in_beta_of_equals_the_batch_path(seed):
     for _ in range(5):
         r = rng.uniform(-3.0, 3.0, n_joints)
         expected = world.poses_in_beta(body_frame, r)
-        got = world.poses_in_beta_of(body_frame, r.tolist())
+        got = body_frame.state(r.tolist(), [0.0] * n_joints).poses_in_beta()
         for point in range(3):
             g = np.array(got[point]).reshape(n_links, 3)
             e = np.asarray(expected[point])
@@ -343,23 +343,24 @@ def test_poses_in_beta_of_equals_the_batch_path(seed):
 
 def test_a_non_finite_link_pose_drops_the_whole_update(harness, monkeypatch):
     """The reliability rule: TF numbers are checked before anything of the update is sent."""
-    from planar_kinematics.core import world
-    real = world.poses_in_beta_of
+    from planar_kinematics.core.state import KinematicState
+    real = KinematicState.poses_in_beta
     calls = {'n': 0}
 
-    def poisoned(body_frame, r):
+    def poisoned(state):
         calls['n'] += 1
-        poses = real(body_frame, r)
+        poses = real(state)
         if calls['n'] == 2:   # the second update: one pose angle is NaN
             poses.g[1] = (poses.g[1][0], poses.g[1][1], math.nan)
         return poses
-    monkeypatch.setattr(world, 'poses_in_beta_of', poisoned)
+    monkeypatch.setattr(KinematicState, 'poses_in_beta', poisoned)
     h = harness(SNAKE)
     first = h.exchange(1.0)
     assert spin_until(h.executor, lambda: len(h.tf) == 1)
-    # The poisoned update: no twist, no /tf, one warning naming the poses.
+    # The poisoned update: no twist, no /tf, one warning naming the poses (the link
+    # poses are read from the same poses in beta, and are checked first).
     bad = h.probe.send_joints(h.joints, [0.2, 0.2, 0.3], [0.0, 0.0, 0.0], 1.5)
-    assert spin_until(h.executor, lambda: h.probe.warnings('poses'))
+    assert spin_until(h.executor, lambda: h.probe.warnings('non-finite world.links_beta'))
     spin_for(h.executor, 0.2)
     assert h.probe.outputs_at(bad, ['link_twists/link2']) == {}
     assert len(h.tf) == 1 and h.tf[0].transforms[0].header.stamp == first

@@ -1,5 +1,5 @@
 """
-World-frame test helpers shared by test/core/test_world.py and test/pipeline/test_world_outputs.py.
+World-frame test helpers shared by the world tests of core, pipeline and ros.
 
 Chain configs, pose comparison with wrapped angles, and beta's matrix built by
 hand from reference_kinematics' frames (never by the code under test).
@@ -13,6 +13,8 @@ import pytest
 from support import reference_kinematics as ref
 
 TOL = 1e-9
+FD_TOL = 1e-6
+EPS = 1e-5
 
 THREE_LINK = {
     'chain.link_names': ['link1', 'link2', 'link3'],
@@ -75,3 +77,51 @@ def reference_beta(config, r, f, g, h):
     else:
         pytest.skip('no hand-made reference for this body frame')
     return B @ ref.mat(bf.offset)
+
+
+def world_poses(config, G, r, r_dot, xi_b, s):
+    """
+    Return matrices of every (point, link) and of beta in the world at time s.
+
+    The base moves as W_b(s) = G beta(r)^-1 exp(s xi_b) (so that beta(0) = G),
+    the shape as r + s r_dot; FK from the chain, placed by the odometry pose G.
+    ``config`` is anything with ``.chain`` and ``.body_frame`` (a Config, or
+    conftest's Model in the node tests).
+    """
+    chain, bf = config.chain, config.body_frame
+    r_s = np.asarray(r) + s * np.asarray(r_dot)
+    W_b = ref.mat(G) @ ref.inv(ref.mat(bf.beta(r))) @ ref.expm(ref.hat(s * np.asarray(xi_b)))
+    frames = chain.forward_kinematics(r_s)
+    out = {(point, i): W_b @ ref.mat(getattr(frames, 'fgh'[k])[i])
+           for k, point in enumerate(POINTS) for i in range(chain.N)}
+    out['beta'] = W_b @ ref.mat(bf.beta(r_s))
+    return out
+
+
+def fd_representations(config, G, r, r_dot, xi_b):
+    """Return key -> (spatial, world_aligned) by central differences of world poses."""
+    P0 = world_poses(config, G, r, r_dot, xi_b, 0.0)
+    plus = world_poses(config, G, r, r_dot, xi_b, EPS)
+    minus = world_poses(config, G, r, r_dot, xi_b, -EPS)
+    out = {}
+    for key in P0:
+        spatial = (ref.vee(ref.log_near_identity(plus[key] @ ref.inv(P0[key])))
+                   - ref.vee(ref.log_near_identity(minus[key] @ ref.inv(P0[key])))) / (2 * EPS)
+        diff = ref.xyt(plus[key]) - ref.xyt(minus[key])
+        diff[2] = wrap(diff[2])
+        out[key] = (spatial, diff / (2 * EPS))
+    return out
+
+
+def fd_jacobians(config, r):
+    """Return key -> body-velocity Jacobian by central differences of FK, column by column."""
+    chain = config.chain
+    columns = []
+    for c in range(chain.n_columns):
+        unit = np.eye(chain.n_columns)[c]
+        xi_b, r_dot = (unit[:3], unit[3:]) if chain.mobile else (np.zeros(3), unit)
+        plus = world_poses(config, np.zeros(3), r, r_dot, xi_b, EPS)
+        minus = world_poses(config, np.zeros(3), r, r_dot, xi_b, -EPS)
+        columns.append({k: ref.vee(ref.log_near_identity(ref.inv(minus[k]) @ plus[k]))
+                        / (2 * EPS) for k in plus})
+    return {k: np.stack([col[k] for col in columns], axis=-1) for k in columns[0]}
