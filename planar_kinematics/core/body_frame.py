@@ -426,6 +426,8 @@ class ComMean:
     def __init__(self, body_frame):
         self.weights = body_frame.weights
         self._weight_list = self.weights.tolist()
+        # Complex copies for the complex sums: complex * complex skips float's failed __mul__.
+        self._complex_weights = [complex(x) for x in self._weight_list]
 
     def batch(self, theta, u, frames, V_v, V_w, r, P=None):
         """Return (z, theta, V_v, V_w) of the frame on arrays (P: the medial points' velocities)."""
@@ -442,10 +444,10 @@ class ComMean:
 
     def one(self, state):
         """Return (z, theta, V_v, V_w) of the frame from a state."""
-        w = self._weight_list
-        z = sum(map(mul, w, state.z))
+        w, w_c = self._weight_list, self._complex_weights
+        z = sum(map(mul, w_c, state.z), 0j)
         w_beta = sum(map(mul, w, state.omega))
-        z_dot = sum(map(mul, w, map(mul, state.e, state.v)))
+        z_dot = sum(map(mul, w_c, map(mul, state.e, state.v)), 0j)
         return z, sum(map(mul, w, state.theta)), z_dot - 1j * w_beta * z, w_beta
 
 

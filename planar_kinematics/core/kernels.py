@@ -130,6 +130,17 @@ class Kernels:
         self._ihalf_list = [1j * h for h in self.half_list]
         self.revolute_list = [bool(x) for x in revolute]
         self._base_heading = complex(math.cos(self._theta_0), math.sin(self._theta_0))
+        # propagate()'s loops, one tuple per link: distally (link i, its preceding joint
+        # j, revolute?, l_i / 2, i l_i / 2) for i = 0..N-1, sliced from the first link
+        # after the base; proximally (link i = joint i, revolute?, l_i / 2, i l_i / 2)
+        # for i = N-1..0, sliced from link b - 1 down.
+        joint = -1 if self.mobile else 0
+        self._distal_plan = [
+            (i, i + joint, self.revolute_list[i + joint] if 0 <= i + joint < n else False,
+             self.half_list[i], self._ihalf_list[i]) for i in range(N)]
+        self._proximal_plan = [
+            (i, self.revolute_list[i] if i < n else False, self.half_list[i],
+             self._ihalf_list[i]) for i in range(N - 1, -1, -1)]
 
     # -- the batch path ------------------------------------------------------
 
@@ -239,7 +250,7 @@ class Kernels:
 
         See :meth:`~planar_kinematics.core.chain.Chain.propagate`, which calls it.
         """
-        N, half, ihalf, revolute = self.N, self.half_list, self._ihalf_list, self.revolute_list
+        N, half, ihalf = self.N, self.half_list, self._ihalf_list
         e, z, theta, v, omega = [1.0 + 0j] * N, [0j] * N, [0.0] * N, [0j] * N, [0.0] * N
         if self.mobile:
             b = self.base_link
@@ -252,39 +263,38 @@ class Kernels:
         else:
             # The ground ends at "h_0" = base_pose, at rest; joint i precedes link i.
             first, ee, zz, t, vv, w = 0, self._base_heading, self._origin, self._theta_0, 0j, 0.0
-        joint = -1 if self.mobile else 0
-        for i in range(first, N):
-            j = i + joint
+        for i, j, revolute_j, hl, ihl in self._distal_plan[first:]:
             q = r[j]
-            if revolute[j]:
+            if revolute_j:
                 c = rect(1.0, q)
                 w += r_dot[j]
                 vv, ee, t = vv * c.conjugate(), ee * c, t + q
             else:
                 vv += r_dot[j] + w * q * 1j
                 zz += ee * q
-            hl, ihl = half[i], ihalf[i]
-            vv += w * ihl
-            zz += ee * hl
+            # Half a link at a time: to g_i, store, then on to h_i.
+            dv, dz = w * ihl, ee * hl
+            vv += dv
+            zz += dz
             e[i], z[i], theta[i], v[i], omega[i] = ee, zz, t, vv, w
-            vv += w * ihl
-            zz += ee * hl
+            vv += dv
+            zz += dz
         if self.mobile:
             # Proximal: start at f_b; joint i joins link i to link i + 1; the steps run backwards.
             ee, zz, t, vv, w = 1.0 + 0j, complex(-half[b]), 0.0, v0 - w0 * ihalf[b], w0
-            for i in range(b - 1, -1, -1):
+            for i, revolute_i, hl, ihl in self._proximal_plan[N - b:]:
                 q = r[i]
-                if revolute[i]:
+                if revolute_i:
                     c = rect(1.0, q)
                     w -= r_dot[i]
                     vv, ee, t = vv * c, ee * c.conjugate(), t - q
                 else:
                     vv -= r_dot[i] + w * q * 1j
                     zz -= ee * q
-                hl, ihl = half[i], ihalf[i]
-                vv -= w * ihl
-                zz -= ee * hl
+                dv, dz = w * ihl, ee * hl
+                vv -= dv
+                zz -= dz
                 e[i], z[i], theta[i], v[i], omega[i] = ee, zz, t, vv, w
-                vv -= w * ihl
-                zz -= ee * hl
+                vv -= dv
+                zz -= dz
         return e, z, theta, v, omega
