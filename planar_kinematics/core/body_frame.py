@@ -649,15 +649,18 @@ def _body_velocities(body_frame, r, r_dot, xi, input_frame, links, beta_out):
     # The sums of screws times rates over the joints between the base and each link.
     V_v = chain.kernels.joint_sum(screws * r_dot)
     V_w = chain.kernels.angular_rates(r_dot)
+    if chain.mobile and input_frame == 'base':
+        # xi_b is known: every spatial velocity gains it (beta's is affine in them), so
+        # beta and the medial points are computed once with it.
+        xi_v, xi_w = xi[:, 0] + 1j * xi[:, 1], xi[:, 2:3]
+        V_v += xi_v[:, None]
+        V_w += xi_w
     P = V_w * ig                                               # i omega g
     P += V_v                                                   # the medial points' velocities
     beta = body_frame._beta(theta, u, _Frames(chain, u, ig), V_v, V_w, r, P, r_dot)
     z, angle, v_v, v_w = beta
-    if chain.mobile:
-        if input_frame == 'body':
-            xi_v, xi_w = base_from_beta(beta, xi[:, 0] + 1j * xi[:, 1], xi[:, 2])
-        else:
-            xi_v, xi_w = xi[:, 0] + 1j * xi[:, 1], xi[:, 2]
+    if chain.mobile and input_frame == 'body':
+        xi_v, xi_w = base_from_beta(beta, xi[:, 0] + 1j * xi[:, 1], xi[:, 2])
         P += ig * xi_w[:, None]
         P += xi_v[:, None]
         V_w = V_w + xi_w[:, None]                              # not in place: beta may be a view
