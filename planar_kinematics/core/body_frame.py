@@ -363,7 +363,7 @@ def base_from_beta(beta, xi_v, xi_w):
 # more class here and its entry in START_FRAMES.
 
 class LinkPoint:
-    """``link``: a link's proximal, medial or distal frame; ``centered`` with N odd: g_{(N+1)/2}."""
+    """``link``: a link's proximal, medial or distal frame (``centered``, N odd: g_{(N+1)/2})."""
 
     def __init__(self, body_frame, link, point):
         self.link, self.k = link, POINTS.index(point)
@@ -375,14 +375,14 @@ class LinkPoint:
         return frames[self.k][..., i], theta[..., i], V_v[..., i], V_w[..., i]
 
     def one(self, state):
-        """Return (z, theta, V_v, V_w) of the frame from a state: every point of a link moves as it."""
+        """Return (z, theta, V_v, V_w) of the frame from a state (points move with the link)."""
         i = self.link
         return (state.z[i] + state.e[i] * self.x, state.theta[i]) + state.link_spatial(i)
 
 
 class MiddleJoint:
     """
-    ``centered`` with N even: h_k of the middle link k, turned by alpha_k / 2 (or moved delta_k / 2).
+    ``centered``, N even: h_k of the middle link k turned by alpha_k / 2 (or moved delta_k / 2).
 
     beta turns (or slides) at half the joint rate about the same screw: its
     spatial velocity is the mean of links k and k + 1's.
@@ -430,7 +430,7 @@ class ComMean:
         self._complex_weights = [complex(x) for x in self._weight_list]
 
     def batch(self, theta, u, frames, V_v, V_w, r, P=None):
-        """Return (z, theta, V_v, V_w) of the frame on arrays (P: the medial points' velocities)."""
+        """Return (z, theta, V_v, V_w) of the frame on arrays (P: medial points' velocities)."""
         w = self.weights
         angle, v_w = theta @ w, V_w @ w
         if P is None:

@@ -117,7 +117,9 @@ class KinematicState:
 
     def arrays(self):
         """
-        Return (theta, u, f, g, h) as numpy arrays (N,), as :meth:`Kernels.planar` gives them.
+        Return the angles, headings and f, g, h positions, each a numpy array of N values.
+
+        The layout of :meth:`Kernels.planar`'s (theta, u, f, g, h).
 
         Converted once per state; the Jacobians, covariances, world poses and the
         connection all read them.

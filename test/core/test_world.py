@@ -20,13 +20,12 @@ import pytest
 
 from support import reference_kinematics as ref
 from support.world_reference import (assert_pose as _assert_pose, desc as _desc, FIXED_RP,
-                                     POINTS, reference_beta as _reference_beta, THREE_LINK,
+                                     reference_beta as _reference_beta, THREE_LINK,
                                      wrap as _wrap)
 
 TOL = 1e-9
 FD_TOL = 1e-6
 EPS = 1e-5
-
 
 
 def _circle(xi, t):

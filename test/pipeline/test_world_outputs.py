@@ -15,8 +15,8 @@ from planar_kinematics.pipeline.parameters import build_config
 import pytest
 
 from support import reference_kinematics as ref
-from support.world_reference import (assert_pose as _assert_pose, desc as _desc, FD_TOL,
-                                     fd_jacobians, fd_representations, FIXED_RP,
+from support.world_reference import (assert_pose as _assert_pose, desc as _desc,
+                                     fd_jacobians, fd_representations, FD_TOL, FIXED_RP,
                                      FOUR_PRISMATIC, POINTS, reference_beta as _reference_beta,
                                      THREE_LINK)
 
@@ -116,7 +116,8 @@ def test_world_outputs_keep_the_odometry_across_configs_while_it_stays_on():
     first = world_outputs.WorldOutputs(on)
     first.odometry.pose = np.array([1.0, 2.0, 0.5])
     assert world_outputs.WorldOutputs(on, first).odometry is first.odometry
-    off = world_outputs.WorldOutputs(build_config(dict(THREE_LINK, **{'publish.markers': True})), first)
+    markers = build_config(dict(THREE_LINK, **{'publish.markers': True}))
+    off = world_outputs.WorldOutputs(markers, first)
     assert off.odometry is None
     again = world_outputs.WorldOutputs(on, off)
     np.testing.assert_array_equal(again.odometry.pose, np.zeros(3))
@@ -142,5 +143,3 @@ def test_jacobians_match_finite_differences_of_forward_kinematics(params):
             np.testing.assert_allclose(J_links[k][i], fd[(point, i)], atol=FD_TOL,
                                        err_msg=f'{point} {i}')
     np.testing.assert_allclose(J_beta, fd['beta'], atol=FD_TOL)
-
-

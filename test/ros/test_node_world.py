@@ -16,7 +16,6 @@ import math
 
 from conftest import (check_outputs, expected_fd, harness_fixture, model, Probe, RELIABLE,
                       spin_for, spin_until, stamp_seconds)
-from support.world_reference import fd_jacobians, fd_representations
 from geometry_msgs.msg import PoseArray
 from nav_msgs.msg import Odometry
 import numpy as np
@@ -27,6 +26,7 @@ from rclpy.parameter import Parameter
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 from support import reference_kinematics as ref
+from support.world_reference import fd_jacobians, fd_representations
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 from visualization_msgs.msg import Marker, MarkerArray
 
