@@ -153,8 +153,11 @@ class BodyFrame:
 
     def beta_of_state(self, state):
         """Return (z, theta, V_v, V_w) of beta from a :class:`KinematicState`, in plain Python."""
+        beta = self.start_frame.one(state)
+        if self.table is None and not self.has_offset:
+            return beta
         E = None if self.table is None else self.table.terms_one(state.r, state.r_dot)
-        return self._compose(self.start_frame.one(state), E)
+        return self._compose(beta, E)
 
     def state(self, r, r_dot, xi=None, input_frame='base'):
         """
@@ -177,8 +180,8 @@ class BodyFrame:
         if input_frame not in ('base', 'body'):
             raise ValueError(f"input_frame = {input_frame!r}: must be 'base' or 'body'")
         base = chain.mobile and xi is not None and input_frame == 'base'
-        state = KinematicState(chain, r, r_dot,
-                               chain.kernels.propagate(r, r_dot, xi if base else _REST))
+        state = KinematicState(chain, r, r_dot, chain.kernels.propagate(
+            r, r_dot, xi if base else _REST, self.start_frame.weights_for_kernel))
         state.beta = self.beta_of_state(state)
         if chain.mobile and xi is not None and not base:
             state.add_base_twist(*base_from_beta(state.beta, complex(xi[0], xi[1]), xi[2]))
@@ -365,6 +368,8 @@ def base_from_beta(beta, xi_v, xi_w):
 class LinkPoint:
     """``link``: a link's proximal, medial or distal frame (``centered``, N odd: g_{(N+1)/2})."""
 
+    weights_for_kernel = None
+
     def __init__(self, body_frame, link, point):
         self.link, self.k = link, POINTS.index(point)
         self.x = (self.k - 1) * float(body_frame.chain.kernels.half[link])
@@ -387,6 +392,8 @@ class MiddleJoint:
     beta turns (or slides) at half the joint rate about the same screw: its
     spatial velocity is the mean of links k and k + 1's.
     """
+
+    weights_for_kernel = None
 
     def __init__(self, body_frame, k, j):
         chain = body_frame.chain
@@ -428,6 +435,8 @@ class ComMean:
         self._weight_list = self.weights.tolist()
         # Complex copies for the complex sums: complex * complex skips float's failed __mul__.
         self._complex_weights = [complex(x) for x in self._weight_list]
+        # Kernels.propagate accumulates the four sums in its own pass.
+        self.weights_for_kernel = (self._weight_list, self._complex_weights)
 
     def batch(self, theta, u, frames, V_v, V_w, r, P=None):
         """Return (z, theta, V_v, V_w) of the frame on arrays (P: medial points' velocities)."""
@@ -444,6 +453,9 @@ class ComMean:
 
     def one(self, state):
         """Return (z, theta, V_v, V_w) of the frame from a state."""
+        if state.sums is not None:
+            z, angle, w_beta, z_dot = state.sums
+            return z, angle, z_dot - 1j * w_beta * z, w_beta
         w, w_c = self._weight_list, self._complex_weights
         z = sum(map(mul, w_c, state.z), 0j)
         w_beta = sum(map(mul, w, state.omega))

@@ -404,7 +404,7 @@ class Chain:
             of g_i (complex, base or fixed frame), angle theta_i, body velocity
             of g_i as linear part v_i (complex) and omega_i
         """
-        return self.kernels.propagate(r, r_dot, xi_b)
+        return self.kernels.propagate(r, r_dot, xi_b)[:5]
 
     # -- shape modes -----------------------------------------------------------
 

@@ -244,14 +244,21 @@ class Kernels:
 
     # -- one configuration, in pure Python ------------------------------------
 
-    def propagate(self, r, r_dot, xi_b=(0.0, 0.0, 0.0)):
+    def propagate(self, r, r_dot, xi_b=(0.0, 0.0, 0.0), weights=None):
         """
         Return each link's medial frame state for one configuration, by the notes' eq. (2.37).
 
         See :meth:`~planar_kinematics.core.chain.Chain.propagate`, which calls it.
+        With ``weights`` (N floats and the same as complex numbers), the weighted
+        sums (sum w_i z_i, sum w_i theta_i, sum w_i omega_i, sum w_i e_i v_i) are
+        accumulated in the same pass and returned sixth (else None): a com_mean
+        frame's sums, cheaper here than four passes over the lists.
         """
         N, half, ihalf = self.N, self.half_list, self._ihalf_list
         e, z, theta, v, omega = [1.0 + 0j] * N, [0j] * N, [0.0] * N, [0j] * N, [0.0] * N
+        s_z, s_t, s_w, s_v = 0j, 0.0, 0.0, 0j
+        if weights is not None:
+            w_list, w_complex = weights
         if self.mobile:
             b = self.base_link
             w0 = float(xi_b[2])
@@ -260,6 +267,9 @@ class Kernels:
             # Distal: start at h_b; joint i - 1 precedes link i.
             first, ee, zz, t = b + 1, 1.0 + 0j, complex(half[b]), 0.0
             vv, w = v0 + w0 * ihalf[b], w0
+            if weights is not None:
+                # The base link's terms: g_b is the origin, at angle 0.
+                s_w, s_v = weights[0][b] * w0, weights[1][b] * v0
         else:
             # The ground ends at "h_0" = base_pose, at rest; joint i precedes link i.
             first, ee, zz, t, vv, w = 0, self._base_heading, self._origin, self._theta_0, 0j, 0.0
@@ -276,7 +286,17 @@ class Kernels:
             dv, dz = w * ihl, ee * hl
             vv += dv
             zz += dz
-            e[i], z[i], theta[i], v[i], omega[i] = ee, zz, t, vv, w
+            e[i] = ee
+            z[i] = zz
+            theta[i] = t
+            v[i] = vv
+            omega[i] = w
+            if weights is not None:
+                w_i, w_c = w_list[i], w_complex[i]
+                s_z += w_c * zz
+                s_t += w_i * t
+                s_w += w_i * w
+                s_v += w_c * (ee * vv)
             vv += dv
             zz += dz
         if self.mobile:
@@ -294,7 +314,18 @@ class Kernels:
                 dv, dz = w * ihl, ee * hl
                 vv -= dv
                 zz -= dz
-                e[i], z[i], theta[i], v[i], omega[i] = ee, zz, t, vv, w
+                e[i] = ee
+                z[i] = zz
+                theta[i] = t
+                v[i] = vv
+                omega[i] = w
+                if weights is not None:
+                    w_i, w_c = w_list[i], w_complex[i]
+                    s_z += w_c * zz
+                    s_t += w_i * t
+                    s_w += w_i * w
+                    s_v += w_c * (ee * vv)
                 vv -= dv
                 zz -= dz
-        return e, z, theta, v, omega
+        sums = None if weights is None else (s_z, s_t, s_w, s_v)
+        return e, z, theta, v, omega, sums

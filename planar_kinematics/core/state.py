@@ -28,7 +28,8 @@ _POINT_SIGN = {'proximal': -1.0, 'medial': 0.0, 'distal': 1.0}
 class KinematicState:
     """Poses and body velocities of every frame of one configuration; see the module."""
 
-    __slots__ = ('chain', 'r', 'r_dot', 'e', 'z', 'theta', 'v', 'omega', 'beta', '_arrays')
+    __slots__ = ('chain', 'r', 'r_dot', 'e', 'z', 'theta', 'v', 'omega', 'sums', 'beta',
+                 '_arrays')
 
     def __init__(self, chain, r, r_dot, propagated):
         """
@@ -37,11 +38,11 @@ class KinematicState:
         :param chain: the :class:`~planar_kinematics.core.chain.Chain`
         :param r: joint values, n floats
         :param r_dot: joint rates, n floats
-        :param propagated: (e, z, theta, v, omega) lists from
-            :meth:`~planar_kinematics.core.kernels.Kernels.propagate`
+        :param propagated: (e, z, theta, v, omega) lists and the weighted sums (or
+            None) from :meth:`~planar_kinematics.core.kernels.Kernels.propagate`
         """
         self.chain, self.r, self.r_dot = chain, r, r_dot
-        self.e, self.z, self.theta, self.v, self.omega = propagated
+        self.e, self.z, self.theta, self.v, self.omega, self.sums = propagated
         self.beta = None      # (z, theta, V_v, V_w), set by the body frame
         self._arrays = None
 
@@ -65,6 +66,7 @@ class KinematicState:
             omega[i] += xi_w
         z, angle, V_v, V_w = self.beta
         self.beta = z, angle, V_v + xi_v, V_w + xi_w
+        self.sums = None     # they were of the velocities before
         self._arrays = None
 
     # -- the outputs, in plain Python ------------------------------------------

@@ -343,7 +343,7 @@ class Connection:
         if isinstance(r, KinematicState):
             e, z = r.e, r.z
         else:
-            e, z, _, _, _ = chain.kernels.propagate(r, self._zeros)
+            e, z = chain.kernels.propagate(r, self._zeros)[:2]
         # prefix[i]: the six entries of K summed over the links before i, for i = 0..N.
         x0 = x1 = x2 = x3 = x4 = x5 = 0.0
         prefix = [(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)]
