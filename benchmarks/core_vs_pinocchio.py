@@ -61,7 +61,7 @@ from load import busy_cores, busy_count, describe  # noqa: E402, I100
 SIZES = (3, 10, 30)
 MEDIAL = ('medial',)
 TOLERANCE = 1e-9
-SINGLE_TARGET = 3.0
+SINGLE_TARGET = 2.5
 BATCH_TARGET = 0.1
 
 

@@ -16,6 +16,7 @@ from planar_kinematics.core.chain import Chain, POINTS
 from planar_kinematics.core.covariance import linear_maps
 from planar_kinematics.locomotion.connection import (body_velocity_from_shape, Connection,
                                                      Drag, local_connection)
+import pytest
 
 from support.strategies import chains, close, PROPERTY_SETTINGS
 
@@ -31,9 +32,10 @@ def _frame(case, kind, data):
     return chain, BodyFrame.from_description(chain, kind, link=link, point=point, offset=offset)
 
 
+@pytest.mark.parametrize('kind', KINDS)
 @PROPERTY_SETTINGS
-@given(chains(max_links=12), st.sampled_from(KINDS), st.data())
-def test_state_twists_equal_jacobians_times_rates_for_either_input_frame(case, kind, data):
+@given(chains(max_links=12), st.data())
+def test_state_twists_equal_jacobians_times_rates_for_either_input_frame(kind, case, data):
     _, r, r_dot, xi_b = case
     chain, bf = _frame(case, kind, data)
     q_dot = np.concatenate([xi_b, r_dot]) if chain.mobile else r_dot
@@ -60,9 +62,10 @@ def test_state_twists_equal_jacobians_times_rates_for_either_input_frame(case, k
         close(np.array(later.beta_twist()), np.array(state.beta_twist()), 1e-12)
 
 
+@pytest.mark.parametrize('kind', KINDS)
 @PROPERTY_SETTINGS
-@given(chains(max_links=12), st.sampled_from(KINDS), st.data())
-def test_state_poses_and_jacobians_equal_the_batch_path(case, kind, data):
+@given(chains(max_links=12), st.data())
+def test_state_poses_and_jacobians_equal_the_batch_path(kind, case, data):
     _, r, r_dot, xi_b = case
     chain, bf = _frame(case, kind, data)
     state = bf.state(r.tolist(), r_dot.tolist(), xi_b.tolist())
