@@ -5,8 +5,10 @@ What it measures, on the same mobile, all-revolute chains (N = 3, 10, 30 links
 of random lengths, random r, r_dot and xi_b):
 
 (a) single update: every medial frame's body velocity plus xi_beta of the
-    ``com_mean`` body frame by the core's single-configuration path, as the
-    node calls it (``BodyFrame.update(r.tolist(), ..., points=('medial',))``),
+    ``com_mean`` body frame by the core's single-configuration path
+    (``BodyFrame.update(r.tolist(), ..., points=('medial',))``: the one
+    propagation into a KinematicState that the pipeline makes per message,
+    read out as floats),
     versus pinocchio's ``forwardKinematics(model, data,
     q, v)`` followed by ``getFrameVelocity(model, data, fid, LOCAL)`` for
     every medial frame;

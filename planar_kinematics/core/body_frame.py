@@ -228,13 +228,15 @@ class BodyFrame:
         :param r: joint values ``(..., n)``, or the :class:`KinematicState` of one
             configuration (its poses are used, nothing is propagated again)
         """
-        chain = self.chain
         if isinstance(r, KinematicState):
-            theta, u, *frames = r.arrays()
-            r = np.asarray(r.r, dtype=float)
-        else:
-            r = np.asarray(r, dtype=float)
-            theta, u, *frames = chain.kernels.planar(r)
+            state = r
+            return state.derived(('spatial_jacobian', id(self)), lambda: self._spatial_jacobian(
+                np.asarray(state.r, dtype=float), *state.arrays()))
+        r = np.asarray(r, dtype=float)
+        return self._spatial_jacobian(r, *self.chain.kernels.planar(r))
+
+    def _spatial_jacobian(self, r, theta, u, *frames):
+        chain = self.chain
         S_v, S_w = chain.kernels.screws(u, frames[0])
         sign = chain.kernels.spatial_sign.T                                   # (n, N)
         V_v = S_v[..., chain.joint_link, None] * sign                  # (..., n, N)

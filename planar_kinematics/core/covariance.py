@@ -58,12 +58,18 @@ def linear_maps(body_frame, r, input_frame='base', points=POINTS):
     :param points: which of ``'proximal'``, ``'medial'``, ``'distal'`` to give
     :return: :class:`Maps`
     """
+    if not isinstance(r, KinematicState):
+        r = body_frame.state(np.asarray(r, dtype=float).tolist(), [0.0] * body_frame.chain.n)
+    # Once per state: the Jacobians and the covariances of one message share them.
+    state = r
+    return state.derived(('linear_maps', id(body_frame), input_frame, tuple(points)),
+                         lambda: _linear_maps(body_frame, state, input_frame, points))
+
+
+def _linear_maps(body_frame, state, input_frame, points):
     chain, kernels = body_frame.chain, body_frame.chain.kernels
     N, n = chain.N, chain.n
     col0 = 3 if chain.mobile else 0
-    if not isinstance(r, KinematicState):
-        r = body_frame.state(np.asarray(r, dtype=float).tolist(), [0.0] * n)
-    state = r
     # Positions x + i y and headings u = exp(i theta), as in kernels.py: the state's poses.
     _, u, *frames = state.arrays()                       # each (N,)
     S_v, S_w = kernels.screws(u, frames[0])              # each link's preceding joint

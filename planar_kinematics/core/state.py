@@ -29,7 +29,7 @@ class KinematicState:
     """Poses and body velocities of every frame of one configuration; see the module."""
 
     __slots__ = ('chain', 'r', 'r_dot', 'e', 'z', 'theta', 'v', 'omega', 'sums', 'beta',
-                 '_arrays')
+                 '_arrays', '_derived')
 
     def __init__(self, chain, r, r_dot, propagated):
         """
@@ -45,6 +45,7 @@ class KinematicState:
         self.e, self.z, self.theta, self.v, self.omega, self.sums = propagated
         self.beta = None      # (z, theta, V_v, V_w), set by the body frame
         self._arrays = None
+        self._derived = {}
 
     def link_spatial(self, i):
         """Return link i's spatial velocity (V_v, V_w) in base coordinates: Ad_{g_i} xi_i."""
@@ -68,6 +69,7 @@ class KinematicState:
         self.beta = z, angle, V_v + xi_v, V_w + xi_w
         self.sums = None     # they were of the velocities before
         self._arrays = None
+        self._derived = {}
 
     # -- the outputs, in plain Python ------------------------------------------
 
@@ -133,6 +135,19 @@ class KinematicState:
             half_u = self.chain.kernels.half * u
             self._arrays = theta, u, g - half_u, g, g + half_u
         return self._arrays
+
+    def derived(self, key, compute):
+        """
+        Return compute() once per state and key: a quantity several outputs read.
+
+        For the pose-only derivations (beta's spatial Jacobian, the linear maps
+        of the Jacobians and covariances), so that each is computed once per
+        message however many outputs use it.
+        """
+        value = self._derived.get(key)
+        if value is None:
+            value = self._derived[key] = compute()
+        return value
 
     def twist_array(self, point):
         """Return the body velocities of one point of every link as an (N, 3) array."""
