@@ -206,7 +206,8 @@ class Kernels:
             return ig, u[..., joints] * self._screw_u + ig[..., joints] * self._screw_g
         x = u @ self._ig_matrix
         p = self._prismatic_joints
-        x += (r[..., p] * u[..., self._prismatic_links]) @ self._ig_prismatic_matrix
+        if p.size:   # an all-revolute chain skips an empty product and a pass over x
+            x += (r[..., p] * u[..., self._prismatic_links]) @ self._ig_prismatic_matrix
         if not self.mobile:
             x += self._i_origin
         return x[..., :self.N], x[..., self.N:]
