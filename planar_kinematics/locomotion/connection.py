@@ -27,7 +27,8 @@ importable from here.
 from planar_kinematics.locomotion import inertial, viscous, wheeled
 from planar_kinematics.locomotion.inertial import FLOATING, PERFECT_FLUID
 from planar_kinematics.locomotion.pfaffian import (  # noqa: F401 (the public names)
-    CONDITION_LIMIT, connection_in_body_frame, pfaffian_connection, SingularShape)
+    body_velocity_from_shape, CONDITION_LIMIT, connection_in_body_frame, pfaffian_connection,
+    SingularShape)
 from planar_kinematics.locomotion.viscous import (  # noqa: F401 (the public names)
     Connection, Drag, drag_matrices, link_drag_matrix, local_connection, net_wrench_matrix, power,
     power_metric, VISCOUS)

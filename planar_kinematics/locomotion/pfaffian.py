@@ -19,11 +19,13 @@ model's square constraint matrix does (:data:`CONDITION_LIMIT`).
 """
 
 import math
+from operator import mul
 
 import numpy as np
 
 from planar_kinematics.core import se2
 from planar_kinematics.core.kernels import heading_of_half
+from planar_kinematics.core.state import KinematicState
 
 # A shape whose constraint matrix Omega_xi has a 1-norm condition number above this (its
 # moment column measured in units of the chain's length, so the number does not depend
@@ -37,6 +39,8 @@ class SingularShape(ValueError):
 
     def __init__(self, r, condition):
         """Say which shape and how badly conditioned it is, in one line."""
+        if isinstance(r, KinematicState):   # one configuration's propagated state
+            r = r.r
         self.r, self.condition = list(r), condition
         shape = ', '.join(f'{x:.6g}' for x in self.r)
         number = 'inf' if not math.isfinite(condition) else f'{condition:.3g}'
@@ -104,6 +108,27 @@ def locked_matrix(chain, T, r):
 
 # -- the fast path -----------------------------------------------------------
 
+def body_velocity_from_shape(A, r_dot):
+    """
+    Return xi = -A(r) r_dot: the body velocity the local connection gives for shape rates.
+
+    The same equation in g_b (A, xi_b) and in a body frame (A_beta, xi_beta).
+
+    :param A: the local connection ``(..., 3, n)``, or one configuration's as 3 rows
+        of n floats (then the result is 3 floats)
+    :param r_dot: joint rates ``(..., n)``, or n floats
+    :return: ``(..., 3)``, or a list of 3 floats
+    """
+    if isinstance(A, list):
+        return [-sum(map(mul, row, r_dot)) for row in A]
+    return -(np.asarray(A) @ np.asarray(r_dot, dtype=float)[..., None])[..., 0]
+
+
+def _joints(r):
+    """Return joint values as an array, or a KinematicState as it is."""
+    return r if isinstance(r, KinematicState) else np.asarray(r, dtype=float)
+
+
 class LinkTensorConnection:
     """
     A and the shape metric of a chain whose links carry diagonal tensors T_i, on the core's tables.
@@ -159,9 +184,17 @@ class LinkTensorConnection:
         The entries are K_00, K_01, K_02, K_11, K_12, K_22 of the symmetric K_i; the
         screws (v_x, v_y, omega) of joint j in g_b (revolute: -i f_j, prismatic: u_j).
         """
-        kernels = self.chain.kernels
-        u = heading_of_half(np.tan(kernels.half_angles(r)))
-        ig, screws = kernels.i_medial(u, r)                       # i g (..., N), (..., n)
+        chain = self.chain
+        if isinstance(r, KinematicState):
+            # One configuration's poses, as propagated for its update.
+            _, u, f, g, _ = r.arrays()
+            ig = 1j * g
+            screws = np.where(chain.revolute == 1.0, -1j * f[chain.joint_link],
+                              u[chain.joint_link])
+        else:
+            kernels = chain.kernels
+            u = heading_of_half(np.tan(kernels.half_angles(r)))
+            ig, screws = kernels.i_medial(u, r)                   # i g (..., N), (..., n)
         c, s = u.real, u.imag
         p = np.conj(u) * ig                                       # i conj(u) g = i p
         p_x, p_y = p.imag, -p.real
@@ -177,10 +210,10 @@ class LinkTensorConnection:
         """
         Return the local connection A(r) in g_b (xi_b = -A r_dot).
 
-        :param r: joint values ``(..., n)``
+        :param r: joint values ``(..., n)``, or a :class:`KinematicState`
         :return: ``(..., 3, n)``
         """
-        return self._A(*self._tables(np.asarray(r, dtype=float)))
+        return self._A(*self._tables(_joints(r)))
 
     def _A(self, K, s):
         # C_j = sum_i sign_ij K_i: the six entries times the sign table, one product.
@@ -207,10 +240,14 @@ class LinkTensorConnection:
         minus prefix sums (proximal), a few microseconds where numpy's per-call
         overhead on one configuration costs tens.
 
-        :param r: n joint values
+        :param r: n joint values, or the :class:`KinematicState` of one configuration
+            (its poses are used: nothing is propagated again)
         """
         chain = self.chain
-        e, z, _, _, _ = chain.kernels.propagate(r, self._zeros)
+        if isinstance(r, KinematicState):
+            e, z = r.e, r.z
+        else:
+            e, z = chain.kernels.propagate(r, self._zeros)[:2]
         # prefix[i]: the six entries of K summed over the links before i, for i = 0..N.
         x0 = x1 = x2 = x3 = x4 = x5 = 0.0
         prefix = [(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)]
@@ -261,9 +298,10 @@ class LinkTensorConnection:
         M = [-A; I]^T (sum_i J_i^T T_i J_i) [-A; I]: the viscous model's power metric,
         or the inertial models' M_r (twice the kinetic energy per r_dot^2).
 
-        :param r: joint values ``(..., n)``
+        :param r: joint values ``(..., n)``, or the :class:`KinematicState` of one
+            configuration (its poses are used: nothing is propagated again)
         """
-        K, s = self._tables(np.asarray(r, dtype=float))
+        K, s = self._tables(_joints(r))
         A = self._A(K, s)
         k00, k01, k02, k11, k12, k22 = K
         K = np.stack([np.stack([k00, k01, k02], -1), np.stack([k01, k11, k12], -1),

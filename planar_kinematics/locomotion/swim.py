@@ -7,7 +7,8 @@ shape, xi_beta = -A_beta(r) r_dot, and the world pose of beta from the reconstru
 equation g_dot = g xi_beta (the notes' T_e L_g).  Here it is integrated over the
 samples of a gait with the midpoint rule on exact SE(2) exponentials,
 g_{k+1} = g_k exp(xi_beta(t_k + dt / 2) dt) (second order, and exactly a rigid
-motion), with the same core the node uses.  The cost is integrated the same way:
+motion; :func:`planar_kinematics.core.world.integrate_path`), with the same core
+the node uses.  The cost is integrated the same way:
 the dissipated energy int r_dot^T M r_dot dt (viscous), the metric length
 int sqrt(r_dot^T M_r r_dot) dt (floating, perfect_fluid), none (wheeled).
 """
@@ -15,9 +16,11 @@ int sqrt(r_dot^T M_r r_dot) dt (floating, perfect_fluid), none (wheeled).
 from collections import namedtuple
 
 import numpy as np
-from planar_kinematics.core import se2
+from planar_kinematics.core import se2, world
 from planar_kinematics.core.bounds import MAX_MAGNITUDE
-from planar_kinematics.locomotion.connection import (CONDITION_LIMIT, connection_in_body_frame,
+from planar_kinematics.locomotion.connection import (body_velocity_from_shape,
+                                                     CONDITION_LIMIT,
+                                                     connection_in_body_frame,
                                                      SingularShape)
 
 STEPS_PER_CYCLE = 2000
@@ -91,7 +94,7 @@ def _swim(config, gait, cycles, steps):
     else:
         A, M = connection.metric(r_mid)
     A_beta = connection_in_body_frame(config.body_frame, r_mid, A)
-    xi = -(A_beta @ r_dot_mid[..., None])[..., 0]                  # (K, 3)
+    xi = body_velocity_from_shape(A_beta, r_dot_mid)                # (K, 3)
     _checked('body velocity', xi, 'a shape outside the min_perturbation grid, or '
              'body_frame.offset, rates or drag parameters too large')
     rate = None if M is None else _checked(
@@ -99,10 +102,7 @@ def _swim(config, gait, cycles, steps):
         'rates or physics parameters too large')
     if energy == 'kinetic_energy':
         rate = np.sqrt(np.maximum(rate, 0.0))   # M_r is positive definite: > -1 ulp
-    steps_exp = se2.exp(xi * dt[:, None])
-    beta = np.zeros((K + 1, 3))
-    for k in range(K):
-        beta[k + 1] = se2.compose(beta[k], steps_exp[k])
+    beta = world.integrate_path(np.zeros(3), xi, dt)
     r, _ = gait.joints(t)
     frames = config.chain.forward_kinematics(r).g                   # relative to g_b
     beta_b = config.body_frame.beta(r)                              # beta in g_b

@@ -26,6 +26,7 @@ import math
 import numpy as np
 
 from planar_kinematics.core.kernels import heading_of_half
+from planar_kinematics.core.state import KinematicState
 from planar_kinematics.locomotion.pfaffian import (CONDITION_LIMIT, connection_in_body_frame,
                                                    pfaffian_connection, require_mobile,
                                                    SingularShape)
@@ -214,11 +215,15 @@ class Connection:
         """
         Return A(r) of one configuration as 3 rows of n floats: the node's per-message path.
 
-        :param r: n joint values
+        :param r: n joint values, or the :class:`KinematicState` of one configuration
+            (its poses are used: nothing is propagated again)
         :raises SingularShape: where the wheels do not fix xi (condition above the limit)
         """
         chain = self.chain
-        e, z, _, _, _ = chain.kernels.propagate(r, self._zeros)
+        if isinstance(r, KinematicState):
+            e, z = r.e, r.z
+        else:
+            e, z = chain.kernels.propagate(r, self._zeros)[:2]
         half = chain.kernels.half_list
         screws = []
         for L, revolute in zip(self._joint_links, self._revolute):
