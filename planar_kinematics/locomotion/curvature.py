@@ -1,0 +1,124 @@
+"""
+Constraint curvature (height functions) of a local connection, with exact derivatives.
+
+Convention: xi_beta = -A_beta(r) r_dot (rows v_x, v_y, omega; a column A_i per shape
+variable) and g_dot = g xi_beta (body velocity).  The constraint curvature of the
+loop orientation r_i -> r_j is
+
+    D(-A)_ij = -(dA_j / dr_i - dA_i / dr_j) + [A_i, A_j],
+
+with the se(2) bracket [(x1, y1, t1), (x2, y2, t2)] = (t2 y1 - t1 y2, t1 x2 - t2 x1, 0),
+the matrix commutator of the hat maps (``se2.ad``).  By Stokes' theorem a small loop
+traced counter-clockwise in (r_i, r_j) moves beta by the integral of D(-A)_ij over
+the area it encloses, expressed in beta at the loop (Hatton & Choset, "Nonconservativity
+and noncommutativity in locomotion"); the tests check this sign on small circles.
+
+Derivatives are analytic.  Every model here shares Omega(r) = -sum_i K_i [I, S_i]
+with K_i = (Ad^-1_{g_i})^T D_i Ad^-1_{g_i} (D_i a constant per-link tensor: drag for
+the viscous model) and S_i the link's spatial Jacobian in g_b
+(:meth:`~planar_kinematics.core.chain.Chain.spatial_jacobians`).  With sigma_ij = S_i[:, j]
+the spatial velocity of link i per unit r_dot_j:
+
+- dK_i / dr_j = -ad(sigma_ij)^T K_i - K_i ad(sigma_ij)   (d Ad_g = ad(sigma) Ad_g);
+- dS_i[:, k] / dr_j = ad(sigma_ij) S_i[:, k] when joint j lies nearer the base than
+  joint k, else 0 (the product-of-exponentials rule);
+- dA / dr_j = Omega_xi^-1 (d Omega_r / dr_j - d Omega_xi / dr_j A).
+
+In a body frame beta = g_b b(r) the curvature is gauge covariant,
+D(-A_beta) = Ad^-1_b D(-A), so only b itself is needed, never its derivatives:
+the same number as the formula above applied to A_beta (the tests check it against
+finite differences of A_beta), and exact for every body frame kind.
+"""
+
+import numpy as np
+
+from planar_kinematics.core import se2
+from planar_kinematics.locomotion.connection import (connection_in_body_frame,
+                                                     drag_matrices)
+
+
+def link_tensors(config):
+    """
+    Return the per-link tensors D_i ``(N, 3, 3)`` of the model the config names.
+
+    :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
+    :raises ValueError: for a chain with no local connection (fixed base)
+    """
+    if not config.chain.mobile:
+        raise ValueError('chain.base is fixed: a fixed chain has no local connection, so no '
+                         'constraint curvature')
+    return drag_matrices(config.chain, config.drag)
+
+
+def lie_bracket(a, b):
+    """
+    Return the se(2) bracket [a, b] = (t2 y1 - t1 y2, t1 x2 - t2 x1, 0) of twists ``(..., 3)``.
+
+    :param a: twists (x1, y1, t1)
+    :param b: twists (x2, y2, t2)
+    """
+    a, b = np.asarray(a), np.asarray(b)
+    x1, y1, t1 = a[..., 0], a[..., 1], a[..., 2]
+    x2, y2, t2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([t2 * y1 - t1 * y2, t1 * x2 - t2 * x1, np.zeros_like(x1 * x2)], axis=-1)
+
+
+def _joint_depth(chain):
+    """Return each joint's distance from the base link, in joints (1: adjacent)."""
+    L, b = chain.joint_link, chain.base_link
+    return np.where(L > b, L - b, b - L + 1)
+
+
+def connection_derivative(chain, D, r):
+    """
+    Return (A, dA): the local connection in g_b and its exact derivatives.
+
+    :param chain: a mobile :class:`~planar_kinematics.core.chain.Chain`
+    :param D: per-link tensors ``(N, 3, 3)`` (:func:`link_tensors`)
+    :param r: joint values ``(..., n)``
+    :return: A ``(..., 3, n)`` and dA ``(..., n, 3, n)``, dA[..., j, :, :] = dA / dr_j
+    """
+    r = np.asarray(r, dtype=float)
+    n = chain.n
+    g = chain.forward_kinematics(r).g                           # (..., N, 3)
+    S = chain.spatial_jacobians(r)                              # (..., N, 3, n)
+    Ad_inv_g = se2.Ad_inv(g)                                    # (..., N, 3, 3)
+    K = np.swapaxes(Ad_inv_g, -1, -2) @ D @ Ad_inv_g            # (..., N, 3, 3)
+    Omega_xi = -K.sum(axis=-3)                                  # (..., 3, 3)
+    Omega_r = -(K @ S).sum(axis=-3)                             # (..., 3, n)
+    A = np.linalg.solve(Omega_xi, Omega_r)
+    ad_sigma = se2.ad(np.swapaxes(S, -1, -2))                   # (..., N, n, 3, 3)
+    K_ = K[..., None, :, :]                                     # (..., N, 1, 3, 3)
+    dK = -np.swapaxes(ad_sigma, -1, -2) @ K_ - K_ @ ad_sigma    # (..., N, n(j), 3, 3)
+    depth = _joint_depth(chain)
+    nearer = (depth[:, None] < depth[None, :]).astype(float)    # (n(j), n(k))
+    dS = (ad_sigma @ S[..., None, :, :]) * nearer[:, None, :]   # (..., N, n(j), 3, n(k))
+    dOmega_xi = -dK.sum(axis=-4)                                # (..., n, 3, 3)
+    dOmega_r = -(dK @ S[..., None, :, :] + K_ @ dS).sum(axis=-4)  # (..., n, 3, n)
+    rhs = dOmega_r - dOmega_xi @ A[..., None, :, :]
+    dA = np.linalg.solve(Omega_xi[..., None, :, :], rhs)
+    assert dA.shape[-3:] == (n, 3, n)
+    return A, dA
+
+
+def constraint_curvature(config, r):
+    """
+    Return (A_beta, D(-A_beta)): the connection and its constraint curvature in beta.
+
+    D(-A)_ij = -(dA_j / dr_i - dA_i / dr_j) + [A_i, A_j], computed in g_b from the
+    analytic derivatives and carried to beta by Ad^-1_b (gauge covariance).
+
+    :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
+    :param r: joint values ``(..., n)``
+    :return: A_beta ``(..., 3, n)`` and the curvature ``(..., 3, n, n)``,
+        ``[..., :, i, j]`` the (x, y, theta) height functions of the orientation r_i -> r_j
+    """
+    r = np.asarray(r, dtype=float)
+    A, dA = connection_derivative(config.chain, link_tensors(config), r)
+    dA_ij = np.einsum('...iaj->...aij', dA)                    # dA_j / dr_i (..., 3, i, j)
+    columns = np.swapaxes(A, -1, -2)                            # (..., n, 3): A_i
+    bracket = lie_bracket(columns[..., :, None, :], columns[..., None, :, :])  # (..., i, j, 3)
+    F_b = -(dA_ij - np.swapaxes(dA_ij, -1, -2)) + np.einsum('...ija->...aij', bracket)
+    Ad_inv_b = se2.Ad_inv(config.body_frame.beta(r))            # b: beta in g_b
+    F = np.einsum('...ab,...bij->...aij', Ad_inv_b, F_b)
+    return connection_in_body_frame(config.body_frame, r, A), F
