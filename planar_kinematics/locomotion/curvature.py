@@ -22,7 +22,9 @@ the spatial velocity of link i per unit r_dot_j:
 - dK_i / dr_j = -ad(sigma_ij)^T K_i - K_i ad(sigma_ij)   (d Ad_g = ad(sigma) Ad_g);
 - dS_i[:, k] / dr_j = ad(sigma_ij) S_i[:, k] when joint j lies nearer the base than
   joint k, else 0 (the product-of-exponentials rule);
-- dA / dr_j = Omega_xi^-1 (d Omega_r / dr_j - d Omega_xi / dr_j A).
+- dA / dr_j = Omega_xi^-1 (d Omega_r / dr_j - d Omega_xi / dr_j A);
+- the metric M = sum_i (S_i - A)^T K_i (S_i - A) (power for the viscous model, kinetic
+  energy for an inertial one) follows by the product rule from the same three.
 
 In a body frame beta = g_b b(r) the curvature is gauge covariant,
 D(-A_beta) = Ad^-1_b D(-A), so only b itself is needed, never its derivatives:
@@ -33,6 +35,7 @@ finite differences of A_beta), and exact for every body frame kind.
 import numpy as np
 
 from planar_kinematics.core import se2
+from planar_kinematics.core.threads import single_threaded_blas
 from planar_kinematics.locomotion.connection import (connection_in_body_frame,
                                                      drag_matrices)
 
@@ -69,17 +72,17 @@ def _joint_depth(chain):
     return np.where(L > b, L - b, b - L + 1)
 
 
-def connection_derivative(chain, D, r):
+def connection_derivative(chain, D, r, metric=False):
     """
-    Return (A, dA): the local connection in g_b and its exact derivatives.
+    Return (A, dA) or, with metric, (A, dA, M, dM): the connection in g_b and the metric.
 
     :param chain: a mobile :class:`~planar_kinematics.core.chain.Chain`
     :param D: per-link tensors ``(N, 3, 3)`` (:func:`link_tensors`)
     :param r: joint values ``(..., n)``
-    :return: A ``(..., 3, n)`` and dA ``(..., n, 3, n)``, dA[..., j, :, :] = dA / dr_j
+    :return: A ``(..., 3, n)``, dA ``(..., n, 3, n)`` with dA[..., j, :, :] = dA / dr_j;
+        M ``(..., n, n)`` and dM ``(..., n, n, n)`` likewise
     """
     r = np.asarray(r, dtype=float)
-    n = chain.n
     g = chain.forward_kinematics(r).g                           # (..., N, 3)
     S = chain.spatial_jacobians(r)                              # (..., N, 3, n)
     Ad_inv_g = se2.Ad_inv(g)                                    # (..., N, 3, 3)
@@ -97,10 +100,20 @@ def connection_derivative(chain, D, r):
     dOmega_r = -(dK @ S[..., None, :, :] + K_ @ dS).sum(axis=-4)  # (..., n, 3, n)
     rhs = dOmega_r - dOmega_xi @ A[..., None, :, :]
     dA = np.linalg.solve(Omega_xi[..., None, :, :], rhs)
-    assert dA.shape[-3:] == (n, 3, n)
-    return A, dA
+    if not metric:
+        return A, dA
+    Y = S - A[..., None, :, :]                                  # (..., N, 3, n)
+    KY = K @ Y
+    M = (np.swapaxes(Y, -1, -2) @ KY).sum(axis=-3)
+    dY = dS - dA[..., None, :, :, :]                            # (..., N, n(j), 3, n)
+    Y_ = Y[..., None, :, :]
+    half = np.swapaxes(dY, -1, -2) @ KY[..., None, :, :]
+    dM = (half + np.swapaxes(half, -1, -2)
+          + np.swapaxes(Y_, -1, -2) @ dK @ Y_).sum(axis=-4)     # (..., n(j), n, n)
+    return A, dA, M, dM
 
 
+@single_threaded_blas
 def constraint_curvature(config, r):
     """
     Return (A_beta, D(-A_beta)): the connection and its constraint curvature in beta.

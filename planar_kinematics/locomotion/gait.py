@@ -1,5 +1,5 @@
 """
-Gaits: the serpenoid the gait driver plays, and an ellipse in shape space.
+Gaits: the serpenoid the gait driver plays, an ellipse in shape space, Fourier-series gaits.
 
 Serpenoid: joint k (0-based) follows alpha_k(t) = A sin(omega t + k phi),
 omega = 2 pi f, with the analytical rate
@@ -9,12 +9,22 @@ ellipse about a centre, r(t) = c + R(tilt) (a cos omega t, b sin omega t), the
 others stay at the centre; counter-clockwise in (r_1, r_2).  Pure Python/numpy (no rclpy), like
 :mod:`planar_kinematics.pipeline.parameters`: every check raises ``ValueError`` whose
 message starts with the parameter's name.
+
+Fourier gait (:class:`FourierGait`, the optimiser's output and ``--gait-file``):
+r_j(phi) = mean_j + sum_k (cos_jk cos k phi + sin_jk sin k phi), k = 1..K, with
+phi = 2 pi t / period.  Its YAML file holds ``joint_names``, ``period`` (s), ``mean``
+(one value per joint), ``cos`` and ``sin`` (one list of K coefficients per joint),
+and, as the optimiser writes it, ``objective``, ``direction``, ``displacement``
+(x, y, theta per cycle, in beta at the start of the cycle), ``cost``, ``efficiency``
+and ``params`` (the params file it was optimised for).
 """
 
 from dataclasses import dataclass
 import math
+import numbers
 
 import numpy as np
+import yaml
 
 NODE_NAME = 'gait_driver'
 
@@ -227,3 +237,139 @@ def ellipse(n, axes=(0.8, 0.8), center=None, tilt=0.0, frequency=0.5):
     center = tuple(_number({'center': v}, 'center') for v in center)
     return Ellipse(n=n, axes=(a, b), center=center, tilt=_number(values, 'tilt'),
                    frequency=_number(values, 'frequency', 0.0, strict=True))
+
+
+@dataclass(frozen=True)
+class FourierGait:
+    """A closed gait r(phi) = mean + sum_k (cos_k cos k phi + sin_k sin k phi), phi = 2 pi t / T."""
+
+    joint_names: tuple
+    period: float
+    mean: np.ndarray       # (n,)
+    cos: np.ndarray        # (n, K)
+    sin: np.ndarray        # (n, K)
+
+    @property
+    def frequency(self):
+        """Return 1 / period in Hz."""
+        return 1.0 / self.period
+
+    @property
+    def harmonics(self):
+        """Return K, the number of harmonics per joint."""
+        return self.cos.shape[1]
+
+    def shape(self, phi):
+        """
+        Return (r, dr / dphi) at gait phases phi (rad), scalar or ``(...,)``.
+
+        :return: two arrays ``(..., n)``
+        """
+        k = np.arange(1, self.harmonics + 1)
+        angle = np.asarray(phi, dtype=float)[..., None] * k          # (..., K)
+        c, s = np.cos(angle), np.sin(angle)
+        r = self.mean + c @ self.cos.T + s @ self.sin.T
+        r_prime = (s * -k) @ self.cos.T + (c * k) @ self.sin.T
+        return r, r_prime
+
+    def joints(self, t):
+        """
+        Return (r, r_dot) at t seconds after the start.
+
+        :param t: time(s) in seconds, scalar or ``(...,)``
+        :return: two arrays ``(..., n)``
+        """
+        omega = 2.0 * math.pi / self.period
+        r, r_prime = self.shape(omega * np.asarray(t, dtype=float))
+        return r, omega * r_prime
+
+    def with_period(self, period):
+        """Return the same loop traced in ``period`` seconds."""
+        period = _number({'period': period}, 'period', 0.0, strict=True)
+        return FourierGait(self.joint_names, period, self.mean, self.cos, self.sin)
+
+    def describe(self):
+        """Return a one-line summary."""
+        return (f'Fourier gait on {list(self.joint_names)}: {self.harmonics} harmonics, '
+                f'period {self.period:g} s')
+
+
+def _coefficients(document, name, n, path, K=None):
+    rows = document.get(name)
+    if not isinstance(rows, list) or len(rows) != n:
+        raise ValueError(f'{path}: {name} = {rows!r}: expected {n} lists, one per joint')
+    values = []
+    for j, row in enumerate(rows):
+        if not isinstance(row, list) or not row or not all(
+                isinstance(v, numbers.Real) and not isinstance(v, bool) for v in row):
+            raise ValueError(f'{path}: {name}[{j}] = {row!r}: expected a list of numbers')
+        values.append([float(v) for v in row])
+    lengths = {len(row) for row in values} | ({K} if K is not None else set())
+    if len(lengths) != 1:
+        raise ValueError(f'{path}: {name}: every joint needs the same number of harmonics '
+                         f'(cos and sin alike); got {sorted(lengths)}')
+    array = np.array(values)
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f'{path}: {name} holds a non-finite value')
+    return array
+
+
+def fourier_gait_from_document(document, path='gait file'):
+    """
+    Validate a gait file's mapping and build the :class:`FourierGait`.
+
+    :param path: named in error messages
+    :raises ValueError: naming the file and the key
+    """
+    if not isinstance(document, dict):
+        raise ValueError(f'{path}: expected a mapping with joint_names, period, mean, cos, sin')
+    for key in ('joint_names', 'period', 'mean', 'cos', 'sin'):
+        if key not in document:
+            raise ValueError(f'{path}: {key} is missing')
+    names = _names(document, 'joint_names')
+    if names is None:
+        raise ValueError(f'{path}: joint_names is empty')
+    n = len(names)
+    try:
+        period = _number(document, 'period', 0.0, strict=True)
+    except ValueError as error:
+        raise ValueError(f'{path}: {error}') from None
+    mean = document['mean']
+    if not isinstance(mean, list) or len(mean) != n or not all(
+            isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v)
+            for v in mean):
+        raise ValueError(f'{path}: mean = {mean!r}: expected {n} finite numbers, one per joint')
+    cos = _coefficients(document, 'cos', n, path)
+    sin = _coefficients(document, 'sin', n, path, cos.shape[1])
+    return FourierGait(names, period, np.array(mean, dtype=float), cos, sin)
+
+
+def read_gait_file(path):
+    """
+    Read a gait file (YAML) into a :class:`FourierGait`.
+
+    :raises ValueError: naming the file and what is wrong; OSError if it cannot be read
+    """
+    with open(path, encoding='utf-8') as stream:
+        try:
+            document = yaml.safe_load(stream)
+        except yaml.YAMLError as error:
+            raise ValueError(f'{path}: not YAML: {error}') from None
+    return fourier_gait_from_document(document, str(path))
+
+
+def write_gait_file(path, gait, **results):
+    """
+    Write a :class:`FourierGait` as YAML, with the optimiser's results after the gait.
+
+    :param results: objective, direction, displacement (3 values), cost, efficiency, params
+    """
+    document = {'joint_names': list(gait.joint_names), 'period': float(gait.period),
+                'mean': [float(v) for v in gait.mean],
+                'cos': [[float(v) for v in row] for row in gait.cos],
+                'sin': [[float(v) for v in row] for row in gait.sin]}
+    for key, value in results.items():
+        document[key] = ([float(v) for v in value] if isinstance(value, (list, tuple, np.ndarray))
+                         else (float(value) if isinstance(value, numbers.Real) else value))
+    with open(path, 'w', encoding='utf-8') as stream:
+        yaml.safe_dump(document, stream, sort_keys=False, default_flow_style=None)
