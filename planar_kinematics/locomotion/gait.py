@@ -66,6 +66,7 @@ class Gait:
     body_twist: tuple
     publish_twist: bool
     wait_for_subscribers: int
+    loop: object = None     # a FourierGait (--gait-file) played instead of the serpenoid
 
     @property
     def omega(self):
@@ -79,6 +80,8 @@ class Gait:
         :param t: time(s) in seconds, scalar or ``(...,)``
         :return: two arrays ``(..., n)``
         """
+        if self.loop is not None:
+            return self.loop.joints(t)
         t = np.asarray(t, dtype=float)[..., None]
         angle = self.omega * t + self.phase * np.arange(len(self.joint_names))
         return (self.amplitude * np.sin(angle),
@@ -89,6 +92,8 @@ class Gait:
         end = 'until stopped' if self.end_time is None else (
             f'for {self.end_time:g} s ({self.end_time * self.frequency:g} cycles)')
         twist = f', body_twist {self.body_twist}' if self.publish_twist else ''
+        if self.loop is not None:
+            return f'{self.loop.describe()}, at {self.rate:g} Hz {end}{twist}'
         return (f'serpenoid gait on {list(self.joint_names)}: A = {self.amplitude:g}, '
                 f'f = {self.frequency:g} Hz, phi = {self.phase:.4g} rad, at {self.rate:g} Hz '
                 f'{end}{twist}')
@@ -123,11 +128,13 @@ def _names(values, name):
     return tuple(value)
 
 
-def gait_from_values(values):
+def gait_from_values(values, loop=None):
     """
     Validate the driver's parameter values and build the :class:`Gait`.
 
     :param values: parameter name -> value; missing names take their defaults
+    :param loop: a :class:`FourierGait` to play (``--gait-file``) at its own period;
+        then amplitude, frequency and phase are not used
     :return: :class:`Gait`
     :raises ValueError: whose message names the parameter and the problem
     """
@@ -138,6 +145,12 @@ def gait_from_values(values):
                          "chain's params file (--ros-args --params-file "
                          "config/three_link_swimmer.yaml) or -p joint_names:=\"['a', 'b']\"")
     frequency = _number(values, 'frequency', 0.0, strict=True)
+    if loop is not None:
+        if list(loop.joint_names) != list(joint_names):
+            raise ValueError(f'--gait-file: its joint_names {list(loop.joint_names)} are not '
+                             f'the driven joints {list(joint_names)} (joint_names or '
+                             'chain.joint_names)')
+        frequency = loop.frequency
     cycles = _number(values, 'cycles', 0.0)
     duration = _number(values, 'duration', 0.0)
     if cycles > 0.0 and duration > 0.0:
@@ -168,7 +181,7 @@ def gait_from_values(values):
         end_time=end_time,
         body_twist=tuple(float(v) for v in twist),
         publish_twist=base == 'mobile' and source == 'topic',
-        wait_for_subscribers=wait)
+        wait_for_subscribers=wait, loop=loop)
 
 
 @dataclass(frozen=True)

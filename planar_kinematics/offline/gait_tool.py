@@ -8,6 +8,13 @@ connection``) over cycles of a gait from :mod:`planar_kinematics.locomotion.gait
     planar_kinematics_gait --params config/swimmer_viscous.yaml --gait serpenoid
         --amplitude 0.8 --phase 1.5708 --cycles 2 --output swim.png
     planar_kinematics_gait --params config/swimmer_viscous.yaml --gait ellipse --axes 0.8 0.5
+    planar_kinematics_gait --params config/swimmer_viscous.yaml --gait-file gait.yaml
+
+``optimize`` finds a Fourier-series gait (:mod:`planar_kinematics.locomotion.optimize`)
+and writes its gait file::
+
+    planar_kinematics_gait optimize --params config/swimmer_viscous.yaml
+        --objective efficiency --direction x --harmonics 4 --out gait.yaml
 """
 
 import argparse
@@ -17,6 +24,7 @@ import sys
 
 import numpy as np
 from planar_kinematics.locomotion import gait as gaits
+from planar_kinematics.locomotion import optimize as optimal
 from planar_kinematics.locomotion.swim import describe_displacement, STEPS_PER_CYCLE, swim
 from planar_kinematics.offline.plotting import plot_swim
 from planar_kinematics.pipeline.parameters import config_from_file
@@ -35,7 +43,11 @@ def build_parser():
     parser.add_argument('--gait', choices=('serpenoid', 'ellipse'), default='serpenoid',
                         help='serpenoid: alpha_k = A sin(omega t + k phi); ellipse: the first '
                         'two joints trace an ellipse (default: %(default)s)')
-    parser.add_argument('--frequency', type=float, default=0.5, help='Hz (default: %(default)s)')
+    parser.add_argument('--gait-file', default=None, metavar='GAIT.yaml',
+                        help='play a Fourier gait file (from optimize) instead of --gait, at '
+                        '--frequency when given, else at its own period')
+    parser.add_argument('--frequency', type=float, default=None,
+                        help='Hz (default: 0.5, or the gait file\'s period)')
     parser.add_argument('--amplitude', type=float, default=0.8,
                         help='serpenoid: A in rad (default: %(default)s)')
     parser.add_argument('--phase', type=float, default=math.pi / 2,
@@ -55,8 +67,70 @@ def build_parser():
     return parser
 
 
+def build_optimize_parser():
+    """Return the parser of the optimize subcommand."""
+    parser = argparse.ArgumentParser(
+        prog=f'{PROG} optimize', description='Find the Fourier-series gait that maximises '
+        "beta's displacement per cycle, or that displacement per unit metric length, and "
+        'write it as a gait file.')
+    parser.add_argument('--params', required=True, metavar='PARAMS.yaml',
+                        help="the node's params file: chain, body frame, physics.*")
+    parser.add_argument('--objective', choices=optimal.OBJECTIVES, default='displacement',
+                        help='displacement per cycle, or efficiency: displacement over the '
+                        'metric length of the cycle (default: %(default)s)')
+    parser.add_argument('--direction', choices=optimal.DIRECTIONS, default='x',
+                        help="beta's x, y or theta at the start of the cycle "
+                        '(default: %(default)s)')
+    parser.add_argument('--harmonics', type=int, default=optimal.DEFAULT_HARMONICS,
+                        metavar='K', help='harmonics per joint (default: %(default)s)')
+    parser.add_argument('--range', type=float, default=optimal.DEFAULT_RANGE, metavar='R',
+                        dest='joint_range', help='|r_j| <= R rad along the cycle '
+                        '(default: 2 pi / 3)')
+    parser.add_argument('--period', type=float, default=2.0, metavar='SECONDS',
+                        help='the period written to the gait file (default: %(default)s)')
+    parser.add_argument('--out', required=True, metavar='GAIT.yaml', help='gait file to write')
+    return parser
+
+
+def optimize_main(argv):
+    """Run ``optimize``; exit status 0 on success, 1 on any error (one line on stderr)."""
+    parser = build_optimize_parser()
+    args = parser.parse_args(argv)
+    if not 0.0 < args.period < math.inf:
+        parser.error(f'--period {args.period}: must be positive and finite (seconds)')
+    try:
+        config = config_from_file(args.params)
+        if not config.chain.mobile:
+            raise ValueError(f'{args.params}: chain.base is fixed: a fixed chain does not swim')
+        result = optimal.optimize(config, args.objective, args.direction, args.harmonics,
+                                  args.joint_range, args.period)
+        gaits.write_gait_file(args.out, result.gait, objective=result.objective,
+                              direction=result.direction,
+                              displacement=result.displacement, cost=result.cost,
+                              efficiency=result.efficiency, params=str(args.params))
+    except (ValueError, OSError) as error:
+        print(f'{PROG}: error: {error}', file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        return 130
+    length = float(np.sum(config.chain.link_lengths))
+    print(f'{PROG}: optimised {result.objective} along {result.direction}: '
+          f'{args.harmonics} harmonics, |r_j| <= {args.joint_range:.4g} rad, body frame '
+          f'{config.body_frame.kind}')
+    print(f'displacement per cycle: {describe_displacement(result.displacement, length)}')
+    print(f'cost (metric length per cycle): {result.cost:.6g}; efficiency: '
+          f'{result.efficiency:.6g} per unit cost')
+    print(f'iterations: {result.iterations} (SLSQP, tolerance {optimal.TOLERANCE:g}); '
+          f'wall time: {result.seconds:.2f} s')
+    print(f'gait file: {args.out}')
+    return 0
+
+
 def main(argv=None):
     """Run the command line; exit status 0 on success, 1 on any error (one line on stderr)."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ['optimize']:
+        return optimize_main(argv[1:])
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.cycles < 1 or args.steps < 8:
@@ -72,14 +146,26 @@ def main(argv=None):
         chain = config.chain
         if not chain.mobile:
             raise ValueError(f'{args.params}: chain.base is fixed: a fixed chain does not swim')
-        if args.gait == 'serpenoid':
-            gait = gaits.serpenoid(chain.joint_names, args.amplitude, args.frequency,
-                                   args.phase)
+        frequency = 0.5 if args.frequency is None else args.frequency
+        if args.gait_file is not None:
+            gait = gaits.read_gait_file(args.gait_file)
+            if list(gait.joint_names) != list(chain.joint_names):
+                raise ValueError(f'--gait-file {args.gait_file}: joint_names '
+                                 f'{list(gait.joint_names)} are not chain.joint_names '
+                                 f'{list(chain.joint_names)} of {args.params}')
+            if args.frequency is not None:
+                if not 0.0 < args.frequency < math.inf:
+                    raise ValueError(f'--frequency {args.frequency}: must be positive and '
+                                     'finite (Hz)')
+                gait = gait.with_period(1.0 / args.frequency)
+            described = gait.describe()
+        elif args.gait == 'serpenoid':
+            gait = gaits.serpenoid(chain.joint_names, args.amplitude, frequency, args.phase)
+            described = (f'serpenoid gait A = {gait.amplitude:g} rad, phi = '
+                         f'{gait.phase:.4g} rad, f = {gait.frequency:g} Hz')
         else:
-            gait = gaits.ellipse(chain.n, args.axes, args.center, args.tilt, args.frequency)
-        described = (f'serpenoid gait A = {gait.amplitude:g} rad, phi = {gait.phase:.4g} rad, '
-                     f'f = {gait.frequency:g} Hz' if args.gait == 'serpenoid'
-                     else gait.describe())
+            gait = gaits.ellipse(chain.n, args.axes, args.center, args.tilt, frequency)
+            described = gait.describe()
         result = swim(config, gait, args.cycles, args.steps)
         if args.output is not None:
             plot_swim(args.output, config, result, args.steps,

@@ -5,12 +5,16 @@ A thin adapter over :mod:`planar_kinematics.locomotion.gait`.  Run it with the c
 params file so that it drives the chain's joints::
 
     gait_driver --ros-args --params-file config/three_link_swimmer.yaml -p cycles:=2
+
+``--gait-file GAIT.yaml [--period SECONDS]`` (before ``--ros-args``) plays a Fourier gait
+file, as ``planar_kinematics_gait optimize`` writes it, at its own period or the given one.
 """
 
 import sys
 
 from geometry_msgs.msg import TwistStamped
-from planar_kinematics.locomotion.gait import gait_from_values, NODE_NAME, PARAMETERS
+from planar_kinematics.locomotion.gait import (gait_from_values, NODE_NAME, PARAMETERS,
+                                               read_gait_file)
 from planar_kinematics.ros.node import run
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
@@ -25,13 +29,13 @@ QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
 class GaitDriver(Node):
     """Publishes alpha_k(t) = A sin(omega t + k phi) with its rates, at a fixed rate."""
 
-    def __init__(self, **kwargs):
+    def __init__(self, loop=None, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
         for name, (default, description) in PARAMETERS.items():
             self.declare_parameter(name, default, ParameterDescriptor(
                 description=description, dynamic_typing=True, read_only=True))
         self.gait = gait_from_values(
-            {name: self.get_parameter(name).value for name in PARAMETERS})
+            {name: self.get_parameter(name).value for name in PARAMETERS}, loop)
         self.done = False
         self._start = None
         self._waiting_logged = False
@@ -74,9 +78,54 @@ class GaitDriver(Node):
         self._joint_publisher.publish(self._joint_state)
 
 
+def gait_file_options(argv):
+    """
+    Return (FourierGait or None, argv without ``--gait-file FILE`` and ``--period S``).
+
+    Only the arguments before ``--ros-args`` are looked at.
+
+    :raises ValueError: naming the option, for a missing value or a bad file
+    """
+    argv = list(argv)
+    end = argv.index('--ros-args') if '--ros-args' in argv else len(argv)
+    options, rest = {}, argv[:1]
+    k = 1
+    while k < end:
+        if argv[k] in ('--gait-file', '--period'):
+            if k + 1 >= end:
+                raise ValueError(f'{argv[k]} needs a value')
+            options[argv[k]] = argv[k + 1]
+            k += 2
+        else:
+            rest.append(argv[k])
+            k += 1
+    rest += argv[end:]
+    if '--gait-file' not in options:
+        if '--period' in options:
+            raise ValueError('--period is for --gait-file (the serpenoid has frequency)')
+        return None, rest
+    try:
+        loop = read_gait_file(options['--gait-file'])
+    except OSError as error:
+        raise ValueError(f'--gait-file {options["--gait-file"]}: cannot read it: '
+                         f'{error.strerror}') from None
+    if '--period' in options:
+        try:
+            period = float(options['--period'])
+        except ValueError:
+            raise ValueError(f'--period {options["--period"]!r}: expected seconds') from None
+        loop = loop.with_period(period)
+    return loop, rest
+
+
 def main(args=None):
     """Run the driver until the gait ends, Ctrl-C or shutdown; exit 1 on bad parameters."""
-    return run(GaitDriver, NODE_NAME, args)
+    try:
+        loop, args = gait_file_options(sys.argv if args is None else args)
+    except ValueError as error:
+        print(f'[FATAL] [{NODE_NAME}]: {error}', file=sys.stderr)
+        return 1
+    return run(lambda: GaitDriver(loop), NODE_NAME, args)
 
 
 if __name__ == '__main__':
