@@ -20,8 +20,8 @@ geometric: neither displacement nor cost depends on the period.
   G^-1 dG = Ad_{G^-1} sum_k Ad_{Q_k} J_r(eta_k) d eta_k, Q_k = exp(eta_0)..exp(eta_k);
   the displacement's body perturbation is Ad_{b0^-1} (G^-1 dG + (I - Ad_{G^-1}) db0 b0^-1).
 - The joint range |r_j(phi)| <= R is linear in p: imposed at CONSTRAINT_POINTS K phases
-  and checked on a four times denser grid afterwards (the gait is shrunk towards 0
-  by the overshoot's ratio if it exceeds R there).
+  and then at the exact maxima of the solution until the exact peak is within R
+  (:func:`_solve`); should rounds run out, the gait is shrunk towards 0 to fit.
 - SLSQP (scipy) from the best of a few serpenoid-like starts, stopping when the
   objective changes by less than TOLERANCE between iterations.  The reported
   displacement and cost are integrated again with REPORT_STEPS (Richardson on the
@@ -46,8 +46,9 @@ DEFAULT_HARMONICS = 4
 STEPS = 96                # integration steps per cycle inside the optimiser
 CONSTRAINT_POINTS = 16    # per harmonic: phases at which |r_j| <= R is imposed
 REPORT_STEPS = 2048
-TOLERANCE = 1e-10         # SLSQP ftol: the objective's change at convergence
+TOLERANCE = 1e-12         # SLSQP ftol: the objective's change at convergence
 MAX_ITERATIONS = 400
+EXCHANGE_ROUNDS = 6        # constraint-exchange rounds (see _solve)
 
 Cycle = namedtuple('Cycle', ['displacement', 'cost', 'd_displacement', 'd_cost'])
 Cycle.__doc__ = ('One cycle of a Fourier gait: displacement (x, y, theta) of beta in beta at '
@@ -225,25 +226,53 @@ def objective_value(cycle, objective, direction, gradient=True):
     return value, cycle.d_displacement[a] / cost - d * cycle.d_cost / cost ** 2
 
 
-def range_constraint(basis, joint_range):
+def range_constraint(basis, joint_range, phi):
     """Return (C, bound): |r_j(phi_m)| <= R for every joint and phase as C p <= bound."""
-    points = CONSTRAINT_POINTS * basis.K
-    phi = 2.0 * math.pi * np.arange(points) / points
-    B, _ = basis.matrices(phi)
+    B, _ = basis.matrices(np.asarray(phi, dtype=float))
     B = B.reshape(-1, basis.size)
     return np.concatenate([B, -B]), np.full(2 * len(B), joint_range)
 
 
+def peak_phases(basis, p):
+    """
+    Return (peak, phases): max_phi max_j |r_j(phi)| and the phases of each joint's maxima.
+
+    The maxima of every joint on a grid of 32 K phases, refined by Newton's method on
+    r_j'(phi) = 0 (the series' own derivatives), so the peak is exact to rounding.
+    """
+    n, K = basis.n, basis.K
+    p = np.asarray(p, dtype=float)
+    k = np.arange(1, K + 1)
+    mean, cos, sin = p[:n], p[n:n + n * K].reshape(n, K), p[n + n * K:].reshape(n, K)
+
+    def series(phi, j):
+        c, s = np.cos(np.multiply.outer(phi, k)), np.sin(np.multiply.outer(phi, k))
+        return (mean[j] + c @ cos[j] + s @ sin[j], s @ (-k * cos[j]) + c @ (k * sin[j]),
+                -(c @ (k * k * cos[j]) + s @ (k * k * sin[j])))
+
+    grid = 2.0 * math.pi * np.arange(32 * K) / (32 * K)
+    top, phases = 0.0, []
+    for j in range(n):
+        r = np.abs(series(grid, j)[0])
+        local = np.flatnonzero((r >= np.roll(r, 1)) & (r >= np.roll(r, -1)))
+        phi = grid[local]
+        for _ in range(6):
+            _, first, second = series(phi, j)
+            step = np.divide(first, second, out=np.zeros_like(first), where=second != 0.0)
+            phi = phi - np.clip(step, -grid[1], grid[1])
+        values = np.abs(series(phi, j)[0])
+        top = max(top, float(values.max()), float(r.max()))
+        phases.extend(phi.tolist())
+    return top, np.mod(phases, 2.0 * math.pi)
+
+
 def peak(basis, p):
-    """Return max_phi max_j |r_j(phi)| on a grid four times as dense as the constraint's."""
-    points = 4 * CONSTRAINT_POINTS * basis.K
-    phi = 2.0 * math.pi * np.arange(points) / points
-    B, _ = basis.matrices(phi)
-    return float(np.abs(B @ p).max())
+    """Return max_phi max_j |r_j(phi)|, exact to rounding (:func:`peak_phases`)."""
+    return peak_phases(basis, p)[0]
 
 
 def within_range(basis, p, joint_range):
-    """Return p shrunk towards zero, if needed, so that the dense peak is <= joint_range."""
+    """Return p shrunk towards zero, if needed, so that the peak is <= joint_range."""
     top = peak(basis, p)
     return p * (joint_range / top) if top > joint_range else p
 
@@ -276,6 +305,31 @@ def starts(basis, joint_range):
     return candidates
 
 
+def _solve(negative, p0, basis, joint_range):
+    """
+    Return (SLSQP's solution, iterations) under |r_j(phi)| <= R at every phase.
+
+    The constraint is imposed at CONSTRAINT_POINTS K phases, then, until the exact
+    peak (:func:`peak_phases`) is within the range, also at the phases of the
+    maxima of the last solution (an exchange method; it ends in two or three rounds).
+    """
+    phi = 2.0 * math.pi * np.arange(CONSTRAINT_POINTS * basis.K) / (CONSTRAINT_POINTS
+                                                                    * basis.K)
+    p, iterations = p0, 0
+    for _ in range(EXCHANGE_ROUNDS):
+        C, bound = range_constraint(basis, joint_range, phi)
+        solution = minimize(negative, p, jac=True, method='SLSQP', constraints=[
+            {'type': 'ineq', 'fun': lambda p: bound - C @ p, 'jac': lambda p: -C}],
+            options={'ftol': TOLERANCE, 'maxiter': MAX_ITERATIONS})
+        iterations += int(solution.nit)
+        p = solution.x
+        top, phases = peak_phases(basis, p)
+        if top <= joint_range * (1.0 + 1e-12):
+            break
+        phi = np.concatenate([phi, phases])
+    return solution, iterations
+
+
 @single_threaded_blas
 def optimize(config, objective='displacement', direction='x', harmonics=DEFAULT_HARMONICS,
              joint_range=DEFAULT_RANGE, period=2.0, joint_names=None, keep=2):
@@ -303,8 +357,6 @@ def optimize(config, objective='displacement', direction='x', harmonics=DEFAULT_
     started = time.perf_counter()
     problem = Problem(config, harmonics)
     basis = problem.basis
-    C, bound = range_constraint(basis, joint_range)
-    constraint = {'type': 'ineq', 'fun': lambda p: bound - C @ p, 'jac': lambda p: -C}
 
     def negative(p):
         value, grad = objective_value(problem.cycle(p), objective, direction)
@@ -314,9 +366,8 @@ def optimize(config, objective='displacement', direction='x', harmonics=DEFAULT_
         problem.cycle(p, gradient=False), objective, direction, gradient=False))
     best, iterations = None, 0
     for p0 in ranked[:keep]:
-        solution = minimize(negative, p0, jac=True, method='SLSQP', constraints=[constraint],
-                            options={'ftol': TOLERANCE, 'maxiter': MAX_ITERATIONS})
-        iterations += int(solution.nit)
+        solution, spent = _solve(negative, p0, basis, joint_range)
+        iterations += spent
         if best is None or solution.fun < best.fun:
             best = solution
     p = within_range(basis, best.x, joint_range)
