@@ -32,6 +32,8 @@ the same number as the formula above applied to A_beta (the tests check it again
 finite differences of A_beta), and exact for every body frame kind.
 """
 
+from collections import namedtuple
+
 import numpy as np
 
 from planar_kinematics.core import se2
@@ -135,3 +137,40 @@ def constraint_curvature(config, r):
     Ad_inv_b = se2.Ad_inv(config.body_frame.beta(r))            # b: beta in g_b
     F = np.einsum('...ab,...bij->...aij', Ad_inv_b, F_b)
     return connection_in_body_frame(config.body_frame, r, A), F
+
+
+HeightFunctions = namedtuple('HeightFunctions', ['r1', 'r2', 'ccf', 'A', 'frame', 'slice'])
+HeightFunctions.__doc__ = (
+    'The height functions on a grid of two shape variables: the axes r1, r2 (rad), ccf '
+    '(3, len(r1), len(r2)) the x, y, theta curvature of the loop orientation r1 -> r2, A '
+    '(3, 2, len(r1), len(r2)) the two columns of A_beta, frame the body frame kind, slice '
+    'the values of the other shape variables.')
+
+
+def height_functions(config, extent, points, slice_values=None, pair=(0, 1)):
+    """
+    Return the :class:`HeightFunctions` on [-extent, extent]^2 in shape variables ``pair``.
+
+    :param extent: half-width of the grid, rad (m for a prismatic joint), > 0
+    :param points: grid nodes per axis, >= 2
+    :param slice_values: the other n - 2 shape variables (default zeros)
+    :raises ValueError: naming the option
+    """
+    n = config.chain.n
+    if n < 2:
+        raise ValueError(f'the chain has {n} shape variable(s): height functions need two')
+    others = [j for j in range(n) if j not in pair]
+    values = np.zeros(len(others)) if slice_values is None else np.asarray(
+        slice_values, dtype=float)
+    if values.shape != (len(others),) or not np.all(np.isfinite(values)):
+        raise ValueError(f'--slice {list(np.atleast_1d(values))}: expected {len(others)} finite '
+                         'values, one per shape variable beyond the plotted two')
+    axis = np.linspace(-extent, extent, points)
+    r = np.zeros((points, points, n))
+    r[..., pair[0]], r[..., pair[1]] = np.meshgrid(axis, axis, indexing='ij')
+    r[..., others] = values
+    A, F = constraint_curvature(config, r)
+    i, j = pair
+    return HeightFunctions(axis, axis.copy(), np.moveaxis(F[..., :, i, j], -1, 0),
+                           np.moveaxis(A[..., :, [i, j]], (-2, -1), (0, 1)),
+                           config.body_frame.kind, values)
