@@ -15,28 +15,13 @@ from planar_kinematics.locomotion.curvature import (connection_derivative,
                                                     link_tensors)
 from planar_kinematics.locomotion.gait import ellipse
 from planar_kinematics.locomotion.swim import swim
-from planar_kinematics.pipeline.parameters import build_config
 import pytest
 
 from support.reference_kinematics import hat, vee
+from support.swimmers import swimmer_config
 
 RNG = np.random.default_rng(18)
 H = 1e-6      # central differences: truncation ~ H^2, rounding ~ 1e-16 / H
-
-
-def swimmer_config(lengths=(1.0, 1.0, 1.0), base_link=1, kind='centered', types=None,
-                   drag_ratio=2.0):
-    """Return a viscous swimmer's Config (twist.source connection)."""
-    N = len(lengths)
-    return build_config({
-        'chain.link_names': [f'l{i}' for i in range(N)],
-        'chain.link_lengths': list(lengths),
-        'chain.joint_names': [f'j{i}' for i in range(N - 1)],
-        'chain.joint_types': list(types or ['revolute'] * (N - 1)),
-        'chain.base': 'mobile', 'chain.base_link': f'l{base_link}',
-        'body_frame.type': kind, 'body_frame.link': 'l0',
-        'twist.source': 'connection', 'physics.model': 'viscous',
-        'physics.drag_ratio': drag_ratio})
 
 
 def _central(fn, r, n):

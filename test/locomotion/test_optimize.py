@@ -29,7 +29,7 @@ from scipy.integrate import quad, solve_ivp
 import yaml
 
 from support.reference_kinematics import expm, hat, inv, log_near_identity, vee
-from test_curvature import swimmer_config
+from support.swimmers import params_file, swimmer_config, swimmer_values
 
 R = optimal.DEFAULT_RANGE
 KEYS = ['joint_names', 'period', 'mean', 'cos', 'sin', 'objective', 'direction',
@@ -78,12 +78,7 @@ def test_cycle_gradients_are_the_derivatives_of_the_cycle(lengths, base_link, ki
 def optimised(tmp_path_factory):
     """Run planar_kinematics_gait optimize for displacement and efficiency along x."""
     folder = tmp_path_factory.mktemp('gaits')
-    params = folder / 'swimmer.yaml'
-    params.write_text(yaml.safe_dump({'/**': {'ros__parameters': {
-        'chain': {'link_names': ['a', 'b', 'c'], 'link_lengths': [1.0, 1.0, 1.0],
-                  'joint_names': ['j1', 'j2'], 'base': 'mobile', 'base_link': 'b'},
-        'body_frame': {'type': 'centered'}, 'twist': {'source': 'connection'},
-        'physics': {'model': 'viscous', 'drag_ratio': 2.0}}}}))
+    params = params_file(folder / 'swimmer.yaml', swimmer_values())
     files = {}
     for objective in optimal.OBJECTIVES:
         files[objective] = folder / f'{objective}.yaml'
@@ -246,7 +241,7 @@ def test_a_bad_gait_file_is_refused_in_one_line(change, words):
 def test_the_driver_plays_the_gait_file_at_its_period_or_a_given_one(optimised):
     config, files = optimised
     loop = read_gait_file(files['displacement'])
-    gait = gait_from_values({'joint_names': ['j1', 'j2'], 'cycles': 2.0}, loop)
+    gait = gait_from_values({'joint_names': ['j0', 'j1'], 'cycles': 2.0}, loop)
     assert gait.end_time == pytest.approx(2 * loop.period)
     t = np.linspace(0.0, loop.period, 7)
     r, r_dot = gait.joints(t)

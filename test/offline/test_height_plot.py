@@ -1,0 +1,116 @@
+"""
+planar_kinematics_plot connection: the height-function figure and its .npz data.
+
+The data are checked against an independent route: central finite differences of
+A_beta from the fast connection at grid nodes, in the formula
+D(-A)_12 = -(dA_2/dr_1 - dA_1/dr_2) + [A_1, A_2].  The bag usage of the tool is
+checked to still work beside the subcommand.
+"""
+
+import numpy as np
+from planar_kinematics.locomotion.connection import Connection, connection_in_body_frame
+from planar_kinematics.locomotion.curvature import lie_bracket
+from planar_kinematics.locomotion.gait import FourierGait, write_gait_file
+from planar_kinematics.offline import plot_tool
+from planar_kinematics.pipeline.parameters import build_config
+import pytest
+from support.swimmers import params_file, swimmer_values
+from support.tools import CONFIG, png_size, run_tool
+
+TOOL = 'planar_kinematics_plot'
+
+
+def _expected_ccf(config, r, pair=(0, 1)):
+    """Return (A_beta, D(-A_beta)_12) at r from finite differences of the fast connection."""
+    connection = Connection(config.chain, config.drag)
+
+    def A_beta(r):
+        return connection_in_body_frame(config.body_frame, r, connection.local_connection(r))
+
+    h, (i, j) = 1e-6, pair
+    e_i, e_j = np.zeros(len(r)), np.zeros(len(r))
+    e_i[i], e_j[j] = h, h
+    dA_i = (A_beta(r + e_i) - A_beta(r - e_i)) / (2 * h)
+    dA_j = (A_beta(r + e_j) - A_beta(r - e_j)) / (2 * h)
+    A = A_beta(r)
+    return A[:, [i, j]], -(dA_i[:, j] - dA_j[:, i]) + lie_bracket(A[:, i], A[:, j])
+
+
+def _run(capsys, *args):
+    """Run the tool in-process; return (status, stdout, stderr)."""
+    try:
+        status = plot_tool.main([str(a) for a in args])
+    except SystemExit as exit_:   # argparse
+        status = exit_.code
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+@pytest.mark.parametrize('kind', ['com_mean', 'centered'])
+def test_data_holds_the_grid_the_height_functions_and_the_connection(tmp_path, kind):
+    values = swimmer_values(kind=kind)
+    params = params_file(tmp_path / 'swimmer.yaml', values)
+    result = run_tool(TOOL, 'connection', '--params', params, '--range', '1.5', '--points',
+                      '21', '--out', tmp_path / 'h.png', '--data', tmp_path / 'h.npz')
+    assert result.returncode == 0, result.stderr
+    assert 'h.png and' in result.stdout
+    data = np.load(tmp_path / 'h.npz')
+    assert sorted(data.files) == ['A', 'ccf', 'frame', 'r1', 'r2', 'slice']
+    np.testing.assert_allclose(data['r1'], np.linspace(-1.5, 1.5, 21))
+    np.testing.assert_allclose(data['r2'], np.linspace(-1.5, 1.5, 21))
+    assert data['ccf'].shape == (3, 21, 21) and data['A'].shape == (3, 2, 21, 21)
+    assert str(data['frame']) == kind and data['slice'].shape == (0,)
+    config = build_config(values)
+    for a, b in [(0, 0), (3, 17), (20, 9), (12, 12)]:
+        r = np.array([data['r1'][a], data['r2'][b]])
+        A, ccf = _expected_ccf(config, r)
+        np.testing.assert_allclose(data['A'][:, :, a, b], A, atol=1e-12)
+        np.testing.assert_allclose(data['ccf'][:, a, b], ccf, atol=1e-8)
+    width, height = png_size(tmp_path / 'h.png')
+    assert width == 1500 and height == 500
+
+
+def test_a_longer_chain_is_sliced_and_a_gait_is_drawn(tmp_path, capsys):
+    values = swimmer_values((0.6, 1.0, 0.8, 1.2), base_link=1, kind='com_mean')
+    params = params_file(tmp_path / 'snake.yaml', values)
+    gait = FourierGait(('j0', 'j1', 'j2'), 2.0, np.array([0.1, 0.0, 0.3]),
+                       np.array([[0.5], [0.0], [0.2]]), np.array([[0.0], [0.5], [0.0]]))
+    write_gait_file(tmp_path / 'gait.yaml', gait)
+    status, _, err = _run(capsys, 'connection', '--params', params, '--points', '11',
+                          '--slice', '0.4', '--gait', tmp_path / 'gait.yaml', '--out',
+                          tmp_path / 'h.png', '--data', tmp_path / 'h.npz')
+    assert status == 0, err
+    data = np.load(tmp_path / 'h.npz')
+    np.testing.assert_allclose(data['slice'], [0.4])
+    config = build_config(values)
+    r = np.array([data['r1'][2], data['r2'][7], 0.4])
+    np.testing.assert_allclose(data['ccf'][:, 2, 7], _expected_ccf(config, r)[1], atol=1e-8)
+    assert (tmp_path / 'h.png').stat().st_size > 50_000
+
+
+@pytest.mark.parametrize('extra, words', [
+    (['--slice', '0.1'], ['--slice', 'expected 0']),
+    (['--points', '1'], ['--points']),
+    (['--gait', 'missing.yaml'], ['missing.yaml']),
+    (['--range', 'inf'], ['--range'])])
+def test_bad_options_are_refused_in_one_line(tmp_path, capsys, extra, words):
+    params = params_file(tmp_path / 'swimmer.yaml', swimmer_values())
+    status, _, err = _run(capsys, 'connection', '--params', params, '--out',
+                          tmp_path / 'h.png', *extra)
+    assert status != 0 and 'Traceback' not in err
+    line = err.strip().splitlines()[-1]     # argparse's usage lines come before it
+    assert all(word in line for word in words), line
+    assert not (tmp_path / 'h.png').exists(), line
+
+
+def test_a_fixed_chain_and_a_gait_of_other_joints_are_refused(tmp_path, capsys):
+    status, _, err = _run(capsys, 'connection', '--params', CONFIG / 'rp_arm.yaml', '--out',
+                          tmp_path / 'h.png')
+    assert status == 1 and len(err.strip().splitlines()) == 1 and 'fixed' in err
+    gait = FourierGait(('a', 'b'), 1.0, np.zeros(2), np.ones((2, 1)), np.zeros((2, 1)))
+    write_gait_file(tmp_path / 'gait.yaml', gait)
+    status, _, err = _run(capsys, 'connection', '--params', params_file(
+        tmp_path / 's.yaml', swimmer_values()), '--gait', tmp_path / 'gait.yaml', '--out',
+        tmp_path / 'h.png')
+    assert status == 1 and len(err.strip().splitlines()) == 1
+    assert '--gait' in err and 'joint_names' in err
