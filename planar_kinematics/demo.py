@@ -32,7 +32,7 @@ from geometry_msgs.msg import TwistStamped
 import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.core.chain import POINTS
-from planar_kinematics.locomotion.gait import serpenoid
+from planar_kinematics.locomotion.gait import read_gait_file, serpenoid
 from planar_kinematics.locomotion.swim import describe_displacement, swim
 from planar_kinematics.offline import bags
 from planar_kinematics.offline.plotting import COMPONENTS, plot_run, plotted_topics
@@ -404,8 +404,11 @@ def build_parser():
         'show the body velocities live, record them to a rosbag2 and plot them.')
     parser.add_argument('--cycles', type=float, default=2.0,
                         help='gait cycles to run (default: %(default)s)')
-    parser.add_argument('--frequency', type=float, default=0.5,
-                        help='gait frequency in Hz (default: %(default)s)')
+    parser.add_argument('--frequency', type=float, default=None,
+                        help='gait frequency in Hz (default: 0.5, or the gait file\'s period)')
+    parser.add_argument('--gait-file', default=None, metavar='GAIT.yaml',
+                        help='drive a Fourier gait file (planar_kinematics_gait optimize) '
+                        'instead of the serpenoid')
     parser.add_argument('--params', default=None, metavar='PARAMS.yaml',
                         help=f"the chain's params file (default: config/{CONFIG_NAME})")
     parser.add_argument('--output-dir', default='demo_output', metavar='DIR',
@@ -441,8 +444,20 @@ def run(args, out=sys.stdout):
     :raises DemoError: for a problem the user should read
     :raises KeyboardInterrupt: on Ctrl-C (after stopping the children)
     """
+    args.loop = None
+    if getattr(args, 'gait_file', None) is not None:
+        try:
+            args.loop = read_gait_file(args.gait_file)
+        except (ValueError, OSError) as error:
+            raise DemoError(f'--gait-file {args.gait_file}: {error}') from None
+        if args.frequency is None:
+            args.frequency = args.loop.frequency
+    if args.frequency is None:
+        args.frequency = 0.5
     if not args.cycles > 0.0 or not args.frequency > 0.0:
         raise DemoError('--cycles and --frequency must be positive')
+    if args.loop is not None:
+        args.loop = args.loop.with_period(1.0 / args.frequency)
     print(f'{PROG}: DDS {ros_environment()}', file=out)
     output_dir = Path(args.output_dir)
     run_dir = output_dir / datetime.now().strftime('run_%Y%m%d-%H%M%S')
@@ -464,6 +479,10 @@ def run(args, out=sys.stdout):
         config = config_from_file(config_path)
     except ValueError as error:
         raise DemoError(str(error)) from None
+    if args.loop is not None and list(args.loop.joint_names) != list(config.chain.joint_names):
+        raise DemoError(f'--gait-file {args.gait_file}: joint_names '
+                        f'{list(args.loop.joint_names)} are not chain.joint_names '
+                        f'{list(config.chain.joint_names)} of {config_path}')
     period = 1.0 / args.frequency
     duration = args.cycles * period
     bag_path, png_path = run_dir / 'bag', run_dir / 'body_velocities.png'
@@ -510,7 +529,9 @@ def run(args, out=sys.stdout):
         run = bags.read_run(bag_path, config)
         odometry = read_odometry(bag_path) if config.odometry_enabled else None
         plot_run(png_path, config, run, period=period,
-                 title=f'{config_path.name}: serpenoid gait at {args.frequency:g} Hz',
+                 title=f'{config_path.name}: '
+                 f'{"serpenoid gait" if args.loop is None else Path(args.gait_file).name} '
+                 f'at {args.frequency:g} Hz',
                  world=odometry)
     except (bags.BagError, ValueError) as error:
         raise DemoError(f'cannot plot {_relative(bag_path)}: {error}') from None
@@ -546,7 +567,9 @@ def _record(args, config_path, run_dir, executor, recorder, children, duration, 
                           + ['-p', 'tf.enabled:=true'],
                           run_dir / 'kinematics_node.log'))
     children.append(Child(
-        'gait_driver', command('gait_driver', 'planar_kinematics.ros.gait_driver') + params
+        'gait_driver', command('gait_driver', 'planar_kinematics.ros.gait_driver')
+        + ([] if args.loop is None else ['--gait-file', str(args.gait_file), '--period',
+                                         repr(args.loop.period)]) + params
         + ['-p', f'cycles:={args.cycles!r}', '-p', f'frequency:={args.frequency!r}',
            '-p', 'wait_for_subscribers:=2'],
         run_dir / 'gait_driver.log'))
@@ -627,7 +650,8 @@ def print_displacements(config, t0, odometry, args, out):
     for k, d in enumerate(live):
         print(f'  cycle {k + 1} (odometry):  {describe_displacement(d, length)}', file=out)
     if config.twist_source == 'connection':
-        gait = serpenoid(config.chain.joint_names, frequency=args.frequency)
+        gait = getattr(args, 'loop', None) or serpenoid(config.chain.joint_names,
+                                                          frequency=args.frequency)
         model = swim(config, gait, cycles=1).displacements[0]
         print(f'  model (planar_kinematics_gait): {describe_displacement(model, length)}',
               file=out)
