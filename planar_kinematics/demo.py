@@ -405,7 +405,7 @@ def build_parser():
     parser.add_argument('--cycles', type=float, default=2.0,
                         help='gait cycles to run (default: %(default)s)')
     parser.add_argument('--frequency', type=float, default=None,
-                        help='gait frequency in Hz (default: 0.5, or the gait file\'s period)')
+                        help="gait frequency in Hz (default: 0.5, or the gait file's period)")
     parser.add_argument('--gait-file', default=None, metavar='GAIT.yaml',
                         help='drive a Fourier gait file (planar_kinematics_gait optimize) '
                         'instead of the serpenoid')
@@ -650,8 +650,8 @@ def print_displacements(config, t0, odometry, args, out):
     for k, d in enumerate(live):
         print(f'  cycle {k + 1} (odometry):  {describe_displacement(d, length)}', file=out)
     if config.twist_source == 'connection':
-        gait = getattr(args, 'loop', None) or serpenoid(config.chain.joint_names,
-                                                          frequency=args.frequency)
+        gait = getattr(args, 'loop', None) or serpenoid(
+            config.chain.joint_names, frequency=args.frequency)
         model = swim(config, gait, cycles=1).displacements[0]
         print(f'  model (planar_kinematics_gait): {describe_displacement(model, length)}',
               file=out)

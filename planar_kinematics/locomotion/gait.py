@@ -254,7 +254,7 @@ def ellipse(n, axes=(0.8, 0.8), center=None, tilt=0.0, frequency=0.5):
 
 @dataclass(frozen=True)
 class FourierGait:
-    """A closed gait r(phi) = mean + sum_k (cos_k cos k phi + sin_k sin k phi), phi = 2 pi t / T."""
+    """A closed gait r(phi) = mean + sum_k (cos_k cos k phi + sin_k sin k phi), phi = 2 pi t/T."""
 
     joint_names: tuple
     period: float

@@ -47,7 +47,7 @@ def build_parser():
                         help='play a Fourier gait file (from optimize) instead of --gait, at '
                         '--frequency when given, else at its own period')
     parser.add_argument('--frequency', type=float, default=None,
-                        help='Hz (default: 0.5, or the gait file\'s period)')
+                        help="Hz (default: 0.5, or the gait file's period)")
     parser.add_argument('--amplitude', type=float, default=0.8,
                         help='serpenoid: A in rad (default: %(default)s)')
     parser.add_argument('--phase', type=float, default=math.pi / 2,

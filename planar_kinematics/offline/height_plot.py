@@ -1,11 +1,12 @@
 """
 The figure of the height functions: x, y and theta constraint curvature over two shape variables.
 
-Each panel is one row of D(-A_beta) (:func:`~planar_kinematics.locomotion.curvature.height_functions`)
-as a colour map (red: a loop traced counter-clockwise in (r1, r2) moves beta in
-+x, +y or +theta; blue: the opposite), with that row of -A_beta as arrows (the
-direction of shape motion that moves beta the most in that direction, to first
-order) and, given one, a gait's loop drawn on top.  Matplotlib's object-oriented API
+Each panel is one row of D(-A_beta)
+(:func:`~planar_kinematics.locomotion.curvature.height_functions`) as a colour map
+(red: a loop traced counter-clockwise in (r1, r2) moves beta in +x, +y or +theta;
+blue: the opposite), with that row of -A_beta as arrows (the direction of shape
+motion that moves beta the most in that direction, to first order) and, given
+one, a gait's loop drawn on top.  Matplotlib's object-oriented API
 on the Agg canvas: no display, no pyplot state.
 """
 

@@ -115,8 +115,8 @@ def connection_main(argv):
         if args.data is not None:
             np.savez(args.data, r1=heights.r1, r2=heights.r2, ccf=heights.ccf, A=heights.A,
                      frame=np.array(heights.frame), slice=heights.slice)
-        sliced = (f', {", ".join(f"{name} = {v:g}" for name, v in zip(chain.joint_names[2:], heights.slice))}'
-                  if len(heights.slice) else '')
+        sliced = ''.join(f', {name} = {v:g}'
+                         for name, v in zip(chain.joint_names[2:], heights.slice))
         plot_height_functions(args.out, heights, chain.joint_names[:2], gait,
                               title=f'{Path(args.params).name}: body frame {heights.frame}'
                               f'{sliced}' + (f', gait {Path(args.gait).name}' if gait else ''))

@@ -26,10 +26,9 @@ from planar_kinematics.locomotion.gait import (fourier_gait_from_document, gait_
 from planar_kinematics.offline import gait_tool
 import pytest
 from scipy.integrate import quad, solve_ivp
-import yaml
-
 from support.reference_kinematics import expm, hat, inv, log_near_identity, vee
 from support.swimmers import params_file, swimmer_config, swimmer_values
+import yaml
 
 R = optimal.DEFAULT_RANGE
 KEYS = ['joint_names', 'period', 'mean', 'cos', 'sin', 'objective', 'direction',
@@ -89,8 +88,11 @@ def optimised(tmp_path_factory):
 
 @single_threaded_blas
 def _ellipses(config, e, steps):
-    """Return beta's displacement (E, 3) and metric length (E,) of r1 = c1 + a1 cos phi,
-    r2 = c2 + a2 cos(phi - psi) for rows (c1, c2, a1, a2, psi) of e."""
+    """
+    Return beta's displacement (E, 3) and metric length (E,) of a batch of ellipses.
+
+    r1 = c1 + a1 cos phi, r2 = c2 + a2 cos(phi - psi) for rows (c1, c2, a1, a2, psi) of e.
+    """
     connection = Connection(config.chain, config.drag)
     phi = 2 * np.pi * (np.arange(steps) + 0.5) / steps
     c1, c2, a1, a2, psi = (x[:, None] for x in np.asarray(e).T)

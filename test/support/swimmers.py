@@ -20,7 +20,7 @@ def swimmer_values(lengths=(1.0, 1.0, 1.0), base_link=1, kind='centered', types=
 
 
 def swimmer_config(*args, **kwargs):
-    """Return the :class:`~planar_kinematics.pipeline.parameters.Config` of :func:`swimmer_values`."""
+    """Return the :class:`~planar_kinematics.pipeline.parameters.Config` of swimmer_values."""
     return build_config(swimmer_values(*args, **kwargs))
 
 
