@@ -38,21 +38,38 @@ import numpy as np
 
 from planar_kinematics.core import se2
 from planar_kinematics.core.threads import single_threaded_blas
-from planar_kinematics.locomotion.connection import (connection_in_body_frame,
+from planar_kinematics.locomotion.connection import (connection_in_body_frame, Drag,
                                                      drag_matrices)
 
 
 def link_tensors(config):
     """
-    Return the per-link tensors D_i ``(N, 3, 3)`` of the model the config names.
+    Return the per-link tensors ``(N, 3, 3)`` of the model the config names, in g_i.
+
+    The viscous drag D_i; with the inertial models (floating, perfect_fluid), each
+    link's inertia (with its added mass).  A model whose constraints are not link
+    tensors (wheeled) has no such tensors: refused in one line.
 
     :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
-    :raises ValueError: for a chain with no local connection (fixed base)
+    :raises ValueError: for a fixed chain, or a model without link tensors
     """
-    if not config.chain.mobile:
+    chain = config.chain
+    if not chain.mobile:
         raise ValueError('chain.base is fixed: a fixed chain has no local connection, so no '
                          'constraint curvature')
-    return drag_matrices(config.chain, config.drag)
+    physics = getattr(config, 'physics', None) or config.drag
+    if isinstance(physics, Drag):
+        return drag_matrices(chain, physics)
+    try:
+        from planar_kinematics.locomotion import inertial
+    except ImportError:   # a release with the viscous model only
+        inertial = None
+    if inertial is not None and isinstance(physics, inertial.Inertia):
+        return inertial.link_inertia_matrices(chain, physics)
+    model = getattr(physics, 'model', type(physics).__name__)
+    raise ValueError(f'physics.model {model}: its constraints are not link tensors, so the '
+                     'curvature and the gait optimiser do not cover it (viscous, floating and '
+                     'perfect_fluid do)')
 
 
 def lie_bracket(a, b):

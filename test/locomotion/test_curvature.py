@@ -9,16 +9,18 @@ against the curvature integrated over the disc it encloses.
 """
 
 import numpy as np
-from planar_kinematics.locomotion.connection import Connection, connection_in_body_frame
+from planar_kinematics.locomotion.connection import (Connection, connection_in_body_frame,
+                                                     MODELS)
 from planar_kinematics.locomotion.curvature import (connection_derivative,
                                                     constraint_curvature, lie_bracket,
                                                     link_tensors)
 from planar_kinematics.locomotion.gait import ellipse
 from planar_kinematics.locomotion.swim import swim
+from planar_kinematics.pipeline.parameters import build_config
 import pytest
 
 from support.reference_kinematics import hat, vee
-from support.swimmers import swimmer_config
+from support.swimmers import swimmer_config, swimmer_values
 
 RNG = np.random.default_rng(18)
 H = 1e-6      # central differences: truncation ~ H^2, rounding ~ 1e-16 / H
@@ -94,14 +96,26 @@ def _disc_integral(config, centre, radius):
     return np.einsum('ija,ij,i->a', F[..., :, 0, 1], R, w_rho) * (2.0 * np.pi / len(phi))
 
 
+INERTIAL = pytest.mark.skipif('floating' not in MODELS, reason='no floating model here')
+
+
+@pytest.mark.parametrize('model, steps', [('viscous', 400), pytest.param(
+    'floating', 4000, marks=INERTIAL)])
 @pytest.mark.parametrize('kind', ['centered', 'com_mean'])
-def test_small_loop_displacement_is_the_curvature_over_the_disc(kind):
-    """Stokes: a circle of radius 0.02 traced r1 -> r2 moves beta by the disc's curvature."""
-    config = swimmer_config(kind=kind)
+def test_small_loop_displacement_is_the_curvature_over_the_disc(kind, model, steps):
+    """
+    Stokes: a circle of radius 0.02 traced r1 -> r2 moves beta by the disc's curvature.
+
+    The floating chain's translations per loop are ~1e-8 (its centre of mass stays put),
+    differences of much larger motions: 4000 steps keep the integration error below 1 %.
+    """
+    values = swimmer_values((1.0, 0.8, 1.2), kind=kind)
+    values['physics.model'] = model
+    config = build_config(values)
     rng = np.random.default_rng(7)
     for centre in rng.uniform(-1.5, 1.5, (10, 2)):
         loop = ellipse(2, (0.02, 0.02), list(centre))     # counter-clockwise in (r1, r2)
-        moved = swim(config, loop, steps=400).displacements[0]
+        moved = swim(config, loop, steps=steps).displacements[0]
         stokes = _disc_integral(config, centre, 0.02)
         assert np.linalg.norm(moved - stokes) <= 0.02 * np.linalg.norm(moved), (centre, moved,
                                                                                 stokes)

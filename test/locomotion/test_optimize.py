@@ -20,10 +20,12 @@ from planar_kinematics.core import se2
 from planar_kinematics.core.threads import single_threaded_blas
 from planar_kinematics.locomotion import optimize as optimal
 from planar_kinematics.locomotion.connection import (Connection, connection_in_body_frame,
-                                                     local_connection, power_metric)
+                                                     local_connection, MODELS, power_metric)
 from planar_kinematics.locomotion.gait import (fourier_gait_from_document, gait_from_values,
                                                read_gait_file)
+from planar_kinematics.locomotion.swim import swim
 from planar_kinematics.offline import gait_tool
+from planar_kinematics.pipeline.parameters import build_config
 import pytest
 from scipy.integrate import quad, solve_ivp
 from support.reference_kinematics import expm, hat, inv, log_near_identity, vee
@@ -257,3 +259,26 @@ def test_the_driver_plays_the_gait_file_at_its_period_or_a_given_one(optimised):
     np.testing.assert_allclose(faster.joints(t / 4.0)[0], r, atol=1e-12)
     with pytest.raises(ValueError, match='joint_names'):
         gait_from_values({'joint_names': ['a', 'b']}, loop)
+
+
+@pytest.mark.skipif('floating' not in MODELS, reason='no floating model here')
+@pytest.mark.parametrize('model, kind', [('floating', 'centered'), ('perfect_fluid', 'com_mean')])
+def test_inertial_models_optimise_with_exact_gradients(model, kind):
+    """The kinetic-energy metric and momentum connection: gradients and an integration by swim."""
+    values = swimmer_values(kind=kind)
+    values['physics.model'] = model
+    config = build_config(values)
+    problem = optimal.Problem(config, harmonics=2, steps=48)
+    p = np.random.default_rng(6).normal(scale=0.4, size=problem.basis.size)
+    cycle, h = problem.cycle(p), 1e-6
+    for i in range(len(p)):
+        e = np.zeros(len(p))
+        e[i] = h
+        plus, minus = problem.cycle(p + e, gradient=False), problem.cycle(p - e, gradient=False)
+        np.testing.assert_allclose(cycle.d_displacement[:, i],
+                                   (plus.displacement - minus.displacement) / (2 * h), atol=1e-8)
+        assert cycle.d_cost[i] == pytest.approx((plus.cost - minus.cost) / (2 * h), abs=1e-8)
+    result = optimal.optimize(config, 'efficiency', 'theta', harmonics=2, keep=1)
+    swum = swim(config, result.gait, steps=4000)
+    np.testing.assert_allclose(result.displacement, swum.displacements[0], atol=1e-6)
+    assert result.cost == pytest.approx(swum.cost, rel=1e-6)
