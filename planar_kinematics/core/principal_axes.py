@@ -1,0 +1,112 @@
+"""
+The virtual chassis (Rollinson & Choset): a body frame on the principal axes of the shape.
+
+Positions are complex x + i y in the base link's medial frame g_b, as in kernels.py.
+With p_i the medial points, w_i the mass fractions and z_i = p_i - c about the
+mean c = sum_i w_i p_i, the second moment's anisotropy is the complex number
+
+    Q = sum_i w_i z_i^2 = (S_xx - S_yy) + 2 i S_xy,
+
+so the major principal axis is at theta = arg(Q) / 2 = atan2(2 S_xy, S_xx - S_yy) / 2,
+turned by pi when needed so that x points from tail to head: the projection
+s = Re(conj(e^{i theta}) (p_head - p_tail)) is positive (tail: the first link's medial
+point, head: the last's).  beta = (c, theta) in g_b.
+
+Derivatives are exact: joint j moves p_i with the point velocity V_ij = v_ij + i omega_ij p_i
+of link i's spatial velocity sigma_ij = (v_ij, omega_ij) (the chain's spatial Jacobian),
+so dc = sum_i w_i V_ij, dQ = 2 sum_i w_i z_i (V_ij - dc), dtheta = Im(dQ / Q) / 2, and
+beta's spatial velocity is (dc - i dtheta c, dtheta).
+
+Undefined shapes: theta is undefined where Q = 0 (an isotropic moment: a chain curled
+into a regular polygon) and its sign where s = 0 (a U whose ends lie across the major
+axis).  Near them theta moves like 1 / |Q| and flips with s, so beta is refused within
+the thresholds :data:`ISOTROPY_LIMIT` (|Q| / tr S, dimensionless in [0, 1]) and
+:data:`SIGN_LIMIT` (|s| / chain length): :meth:`PrincipalAxes.defined` says where.
+"""
+
+import numpy as np
+
+from planar_kinematics.core.threads import single_threaded_blas
+
+PRINCIPAL_AXES = 'principal_axes'
+# |Q| / tr(S) below this: the orientation's rate is more than 10^3 times that of a
+# well-separated shape, so theta is refused (a regular polygon has 0).
+ISOTROPY_LIMIT = 1e-3
+# |s| / (sum of link lengths) below this: the tail-to-head sign is refused (a U has 0).
+SIGN_LIMIT = 1e-3
+
+
+class PrincipalAxes:
+    """beta(r) on the principal axes of a chain's mass-weighted medial points."""
+
+    def __init__(self, chain):
+        """Build it for a chain (mobile or fixed: the points are in its reference frame)."""
+        self.chain = chain
+        masses = chain.link_masses / chain.link_masses.max()
+        self.weights = masses / masses.sum()
+        self.length = float(np.sum(chain.link_lengths))
+
+    def _points(self, r):
+        g = self.chain.forward_kinematics(r).g                      # (..., N, 3)
+        return g[..., 0] + 1j * g[..., 1]
+
+    def _moments(self, p):
+        w = self.weights
+        c = np.sum(w * p, axis=-1)                                  # (...,)
+        z = p - c[..., None]
+        Q = np.sum(w * z * z, axis=-1)
+        trace = np.sum(w * np.abs(z) ** 2, axis=-1)
+        theta = 0.5 * np.angle(Q)
+        ends = p[..., -1] - p[..., 0]
+        s = np.real(np.exp(-1j * theta) * ends)
+        theta = np.where(s < 0.0, theta + np.pi, theta)
+        return c, z, Q, trace, theta, np.abs(s)
+
+    @single_threaded_blas
+    def beta(self, r):
+        """
+        Return beta (x, y, theta) ``(..., 3)`` in the chain's reference frame.
+
+        :param r: joint values ``(..., n)``
+        """
+        c, _, _, _, theta, _ = self._moments(self._points(np.asarray(r, dtype=float)))
+        return np.stack([c.real, c.imag, theta], axis=-1)
+
+    @single_threaded_blas
+    def conditioning(self, r):
+        """
+        Return (|Q| / tr S, |s| / chain length) ``(...,)`` each: both 0 where beta is undefined.
+
+        :param r: joint values ``(..., n)``
+        """
+        _, _, Q, trace, _, s = self._moments(self._points(np.asarray(r, dtype=float)))
+        with np.errstate(invalid='ignore', divide='ignore'):
+            isotropy = np.where(trace > 0.0, np.abs(Q) / trace, 0.0)
+        return isotropy, s / self.length
+
+    def defined(self, r):
+        """Return where beta is defined: both conditioning numbers above their limits."""
+        isotropy, sign = self.conditioning(r)
+        return (isotropy >= ISOTROPY_LIMIT) & (sign >= SIGN_LIMIT)
+
+    @single_threaded_blas
+    def spatial_jacobian(self, r):
+        """
+        Return (beta, its spatial velocity per unit r_dot ``(..., 3, n)``), as BodyFrame does.
+
+        Column j is (v_x, v_y, omega) of beta in the reference frame's coordinates.
+        Where beta is undefined (:meth:`defined`) the values are not meaningful.
+        """
+        r = np.asarray(r, dtype=float)
+        p = self._points(r)
+        c, z, Q, _, theta, _ = self._moments(p)
+        S = self.chain.spatial_jacobians(r)                         # (..., N, 3, n)
+        V = (S[..., 0, :] + 1j * S[..., 1, :]) + 1j * S[..., 2, :] * p[..., None]
+        w = self.weights[:, None]
+        dc = np.sum(w * V, axis=-2)                                 # (..., n)
+        dQ = 2.0 * np.sum(w * z[..., None] * (V - dc[..., None, :]), axis=-2)
+        with np.errstate(invalid='ignore', divide='ignore'):
+            dtheta = 0.5 * np.imag(dQ / Q[..., None])
+        v = dc - 1j * dtheta * c[..., None]
+        beta = np.stack([c.real, c.imag, theta], axis=-1)
+        return beta, np.stack([v.real, v.imag, dtheta], axis=-2)

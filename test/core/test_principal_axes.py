@@ -1,0 +1,117 @@
+"""
+The virtual chassis (planar_kinematics.core.principal_axes) against independent routes.
+
+beta against an SVD of the mass-weighted medial points from the reference forward
+kinematics (matrix products written in the tests' support), its spatial Jacobian
+against central differences of beta, theta's continuity along random smooth shape
+paths clear of the undefined sets, and both undefined cases: a regular polygon
+(isotropic moment) and a U (ends across the major axis).
+"""
+
+import math
+
+import numpy as np
+from planar_kinematics.core import se2
+from planar_kinematics.core.chain import Chain
+from planar_kinematics.core.principal_axes import ISOTROPY_LIMIT, PrincipalAxes, SIGN_LIMIT
+import pytest
+from support.reference_kinematics import frames
+
+RNG = np.random.default_rng(20)
+
+
+def _chain(lengths, masses=None, base_link=None):
+    N = len(lengths)
+    return Chain.from_description([f'l{i}' for i in range(N)], list(lengths),
+                                  [f'j{i}' for i in range(N - 1)], link_masses=masses,
+                                  base_link=base_link)
+
+
+def _svd_beta(chain, r):
+    """Return (x, y, theta) from an SVD of sqrt(w) (p_i - c), with the tail-to-head sign."""
+    _, g, _ = frames(chain.link_lengths, chain.joint_types, 'mobile', chain.base_link, None, r)
+    p = g[..., :2, 2]                                                # (N, 2)
+    w = chain.link_masses / chain.link_masses.sum()
+    c = w @ p
+    _, _, Vt = np.linalg.svd(np.sqrt(w)[:, None] * (p - c))
+    axis = Vt[0] if Vt[0] @ (p[-1] - p[0]) > 0 else -Vt[0]
+    return np.array([c[0], c[1], math.atan2(axis[1], axis[0])])
+
+
+CHAINS = [((1.0, 1.0, 1.0), None, 1), ((0.5, 0.8, 1.1, 0.7, 0.9), (1.0, 2.0, 0.5, 1.5, 1.0), 2),
+          ((0.3,) * 10, None, 0)]
+
+
+@pytest.mark.parametrize('lengths, masses, base_link', CHAINS)
+def test_beta_is_the_svd_of_the_medial_points(lengths, masses, base_link):
+    chain = _chain(lengths, masses, base_link)
+    axes = PrincipalAxes(chain)
+    checked = 0
+    for r in RNG.uniform(-1.0, 1.0, (30, chain.n)):
+        if not axes.defined(r):
+            continue
+        beta, expected = axes.beta(r), _svd_beta(chain, r)
+        np.testing.assert_allclose(beta[:2], expected[:2], atol=1e-12)
+        assert abs(math.remainder(beta[2] - expected[2], 2 * math.pi)) < 1e-9
+        checked += 1
+    assert checked >= 20
+
+
+@pytest.mark.parametrize('lengths, masses, base_link', CHAINS)
+def test_spatial_jacobian_is_the_derivative_of_beta(lengths, masses, base_link):
+    """d beta / d r = T_e R_beta S (as BodyFrame.d_beta_d_r), against central differences."""
+    chain = _chain(lengths, masses, base_link)
+    axes = PrincipalAxes(chain)
+    r = RNG.uniform(-1.0, 1.0, (8, chain.n))
+    r = r[axes.defined(r)]
+    beta, S = axes.spatial_jacobian(r)
+    np.testing.assert_allclose(beta, axes.beta(r), atol=1e-15)
+    h = 1e-6
+    for j in range(chain.n):
+        e = np.zeros(chain.n)
+        e[j] = h
+        difference = axes.beta(r + e) - axes.beta(r - e)
+        difference[:, 2] = np.remainder(difference[:, 2] + math.pi, 2 * math.pi) - math.pi
+        d = difference / (2 * h)
+        np.testing.assert_allclose((se2.T_eR_g(beta) @ S)[..., j], d, atol=1e-7)
+
+
+def test_theta_is_continuous_along_paths_clear_of_the_undefined_shapes():
+    chain = _chain((0.5, 0.8, 1.1, 0.7, 0.9), (1.0, 2.0, 0.5, 1.5, 1.0), 2)
+    axes = PrincipalAxes(chain)
+    t = np.linspace(0.0, 1.0, 2001)
+    paths = 0
+    for _ in range(20):
+        a, phase = RNG.uniform(-1.0, 1.0, (2, 3, chain.n))
+        r = sum(a[k] * np.sin(2 * np.pi * (k + 1) * t[:, None] + phase[k]) for k in range(3))
+        isotropy, sign = axes.conditioning(r)
+        if isotropy.min() < 10 * ISOTROPY_LIMIT or sign.min() < 10 * SIGN_LIMIT:
+            continue
+        theta = axes.beta(r)[:, 2]
+        steps = np.abs(np.remainder(np.diff(theta) + np.pi, 2 * np.pi) - np.pi)
+        assert steps.max() < 0.05, steps.max()
+        paths += 1
+    assert paths >= 5
+
+
+def test_a_regular_polygon_has_no_orientation():
+    """Six equal links turned by 2 pi / 6 each close into a hexagon: isotropic moment."""
+    chain = _chain((1.0,) * 6, None, 2)
+    axes = PrincipalAxes(chain)
+    hexagon = np.full(chain.n, 2 * np.pi / 6)
+    isotropy, _ = axes.conditioning(hexagon)
+    assert isotropy < 1e-12 and not axes.defined(hexagon)
+    near = hexagon + 1e-5 * RNG.normal(size=chain.n)
+    assert not axes.defined(near)
+    assert axes.defined(hexagon * 0.5)
+
+
+def test_a_u_has_no_sign():
+    """Long arms along x joined across: the ends' difference is perpendicular to the major axis."""
+    chain = _chain((3.0, 1.0, 3.0), (1.0, 1.0, 1.0), 1)
+    axes = PrincipalAxes(chain)
+    u_shape = np.array([np.pi / 2, np.pi / 2])
+    isotropy, sign = axes.conditioning(u_shape)
+    assert isotropy > 0.1 and sign < 1e-12 and not axes.defined(u_shape)
+    assert not axes.defined(u_shape + [1e-5, -1e-5])
+    assert axes.defined(u_shape + [0.2, -0.1])
