@@ -199,14 +199,14 @@ def test_the_written_gait_file_integrates_to_the_reported_displacement(optimised
         return [c * v_x - s * v_y, s * v_x + c * v_y, w]
 
     solution = solve_ivp(rate, (0.0, document['period']), [0.0, 0.0, 0.0], method='DOP853',
-                         rtol=1e-12, atol=1e-13)
+                         rtol=1e-10, atol=1e-12)
     np.testing.assert_allclose(document['displacement'], solution.y[:, -1], atol=1e-6)
 
     def speed(t):
         r, r_dot = shape(t)
         return math.sqrt(r_dot @ power_metric(chain, drag, r) @ r_dot)
 
-    cost, _ = quad(speed, 0.0, document['period'], limit=400, epsabs=1e-11, epsrel=1e-11)
+    cost, _ = quad(speed, 0.0, document['period'], limit=200, epsabs=1e-10, epsrel=1e-10)
     assert document['cost'] == pytest.approx(cost, rel=1e-6)
     assert document['efficiency'] == pytest.approx(document['displacement'][0] / cost, rel=1e-6)
     assert (document['objective'], document['direction']) == (objective, 'x')

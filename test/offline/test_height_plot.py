@@ -46,14 +46,20 @@ def _run(capsys, *args):
     return status, out, err
 
 
-@pytest.mark.parametrize('kind', ['com_mean', 'centered'])
-def test_data_holds_the_grid_the_height_functions_and_the_connection(tmp_path, kind):
+@pytest.mark.parametrize('kind, console_script', [('com_mean', True), ('centered', False)])
+def test_data_holds_the_grid_the_height_functions_and_the_connection(tmp_path, capsys, kind,
+                                                                      console_script):
     values = swimmer_values(kind=kind)
     params = params_file(tmp_path / 'swimmer.yaml', values)
-    result = run_tool(TOOL, 'connection', '--params', params, '--range', '1.5', '--points',
-                      '21', '--out', tmp_path / 'h.png', '--data', tmp_path / 'h.npz')
-    assert result.returncode == 0, result.stderr
-    assert 'h.png and' in result.stdout
+    args = ('connection', '--params', params, '--range', '1.5', '--points', '21', '--out',
+            tmp_path / 'h.png', '--data', tmp_path / 'h.npz')
+    if console_script:
+        result = run_tool(TOOL, *args)
+        status, out, err = result.returncode, result.stdout, result.stderr
+    else:
+        status, out, err = _run(capsys, *args)
+    assert status == 0, err
+    assert 'h.png and' in out
     data = np.load(tmp_path / 'h.npz')
     assert sorted(data.files) == ['A', 'ccf', 'frame', 'r1', 'r2', 'slice']
     np.testing.assert_allclose(data['r1'], np.linspace(-1.5, 1.5, 21))
