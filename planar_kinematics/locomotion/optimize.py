@@ -305,6 +305,19 @@ def starts(basis, joint_range):
     return candidates
 
 
+def check_tabulated(config, extent, option='--range'):
+    """
+    Refuse shapes beyond a min_perturbation frame's table: beta is tabulated only on it.
+
+    :raises ValueError: naming the option and body_frame.min_perturbation.range
+    """
+    table = getattr(config.body_frame, 'table', None)
+    if table is not None and extent > table.extent * (1.0 + 1e-12):
+        raise ValueError(f'{option} {extent:g}: beyond body_frame.min_perturbation.range '
+                         f'{table.extent:g}, where the min_perturbation frame is tabulated '
+                         f'(a smaller {option} or a larger table)')
+
+
 def _solve(negative, p0, basis, joint_range):
     """
     Return (SLSQP's solution, iterations) under |r_j(phi)| <= R at every phase.
@@ -354,6 +367,7 @@ def optimize(config, objective='displacement', direction='x', harmonics=DEFAULT_
         raise ValueError(f'--harmonics {harmonics!r}: must be an integer in 1..32')
     if not (isinstance(joint_range, (int, float)) and 0.0 < joint_range <= math.pi):
         raise ValueError(f'--range {joint_range!r}: must be in (0, pi] rad')
+    check_tabulated(config, joint_range)
     started = time.perf_counter()
     problem = Problem(config, harmonics)
     basis = problem.basis
@@ -374,6 +388,9 @@ def optimize(config, objective='displacement', direction='x', harmonics=DEFAULT_
     value = objective_value(problem.cycle(p, gradient=False), objective, direction,
                             gradient=False)
     displacement, cost = problem.report(p)
+    if not (np.all(np.isfinite(displacement)) and math.isfinite(cost)):
+        raise ValueError('the optimised gait\'s displacement or cost is not finite: the model '
+                         'or body frame is not defined along it (a smaller --range)')
     a = DIRECTIONS.index(direction)
     names = config.chain.joint_names if joint_names is None else joint_names
     return Result(gait=basis.gait(p, names, period), objective=objective,

@@ -24,7 +24,7 @@ import numpy as np
 
 from planar_kinematics.locomotion.curvature import height_functions
 from planar_kinematics.locomotion.gait import read_gait_file
-from planar_kinematics.locomotion.optimize import DEFAULT_RANGE
+from planar_kinematics.locomotion.optimize import check_tabulated, DEFAULT_RANGE
 from planar_kinematics.offline.bags import BagError, read_run
 from planar_kinematics.offline.height_plot import plot_height_functions
 from planar_kinematics.offline.plotting import plot_run
@@ -108,6 +108,7 @@ def connection_main(argv):
             if list(gait.joint_names) != list(chain.joint_names):
                 raise ValueError(f'--gait {args.gait}: joint_names {list(gait.joint_names)} '
                                  f'are not chain.joint_names {list(chain.joint_names)}')
+        check_tabulated(config, max([args.extent] + [abs(v) for v in args.slice or []]))
         with np.errstate(all='ignore'):
             heights = height_functions(config, args.extent, args.points, args.slice)
         if not (np.all(np.isfinite(heights.ccf)) and np.all(np.isfinite(heights.A))):

@@ -85,6 +85,21 @@ def test_curvature_is_the_formula_applied_to_A_beta(kind, lengths, base_link, ty
     np.testing.assert_allclose(F, -np.swapaxes(F, -1, -2), atol=1e-15)
 
 
+def test_curvature_in_a_min_perturbation_frame_is_the_formula_within_a_cell():
+    """The tabulated frame: exact for its interpolant inside the cells (faces avoided)."""
+    config = swimmer_config(kind='min_perturbation')
+    r = np.random.default_rng(9).uniform(-0.9, 0.9, (6, 2))
+    fast = Connection(config.chain, config.drag)
+
+    def A_beta(r):
+        return connection_in_body_frame(config.body_frame, r, fast.local_connection(r))
+
+    A, F = constraint_curvature(config, r)
+    dA = _central(A_beta, r, 2)
+    expected = -(dA[..., 0, :, 1] - dA[..., 1, :, 0]) + lie_bracket(A[..., :, 0], A[..., :, 1])
+    np.testing.assert_allclose(F[..., :, 0, 1], expected, atol=1e-7)
+
+
 def _disc_integral(config, centre, radius):
     """Integrate the (r1 -> r2) height functions over a disc: Gauss-Legendre x uniform angle."""
     x, w = np.polynomial.legendre.leggauss(8)

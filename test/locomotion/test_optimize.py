@@ -55,11 +55,12 @@ def test_right_jacobian_is_the_derivative_of_the_exponential():
 
 @pytest.mark.parametrize('lengths, base_link, kind', [
     ((1.0, 1.0, 1.0), 1, 'centered'), ((1.0, 1.0, 1.0), 1, 'com_mean'),
-    ((0.6, 1.0, 0.8, 1.2), 3, 'link')])
+    ((0.6, 1.0, 0.8, 1.2), 3, 'link'), ((1.0, 1.0, 1.0), 1, 'min_perturbation')])
 def test_cycle_gradients_are_the_derivatives_of_the_cycle(lengths, base_link, kind):
     config = swimmer_config(lengths, base_link, kind)
     problem = optimal.Problem(config, harmonics=2, steps=48)
-    p = np.random.default_rng(5).normal(scale=0.4, size=problem.basis.size)
+    # scale 0.2: r(0) stays on a min_perturbation table (range 1), away from its faces
+    p = np.random.default_rng(5).normal(scale=0.2, size=problem.basis.size)
     cycle = problem.cycle(p)
     h = 1e-6
     d_displacement, d_cost = [], []
@@ -227,6 +228,18 @@ def test_other_frames_and_chains_optimise(optimised):
     assert result.value >= start
     assert result.displacement[2] == pytest.approx(result.value, rel=1e-2)
     assert optimal.peak(problem.basis, problem.basis.parameters(result.gait)) <= R + 1e-12
+
+
+def test_a_range_beyond_the_min_perturbation_table_is_refused():
+    config = swimmer_config(kind='min_perturbation')
+    with pytest.raises(ValueError, match='--range 2.094.*body_frame.min_perturbation.range 1'):
+        optimal.optimize(config)
+    for option, value in (('--objective', 'speed'), ('--direction', 'z'), ('--harmonics', 0),
+                          ('--range', -1.0)):
+        arguments = {'--objective': 'objective', '--direction': 'direction',
+                     '--harmonics': 'harmonics', '--range': 'joint_range'}
+        with pytest.raises(ValueError, match=option):
+            optimal.optimize(config, **{arguments[option]: value})
 
 
 @pytest.mark.parametrize('change, words', [
