@@ -65,7 +65,7 @@ class PrincipalAxes:
     @single_threaded_blas
     def beta(self, r):
         """
-        Return beta (x, y, theta) ``(..., 3)`` in the chain's reference frame.
+        Return the pose (x, y, theta) ``(..., 3)`` of the chassis in the chain's reference frame.
 
         :param r: joint values ``(..., n)``
         """

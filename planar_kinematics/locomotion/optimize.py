@@ -389,7 +389,7 @@ def optimize(config, objective='displacement', direction='x', harmonics=DEFAULT_
                             gradient=False)
     displacement, cost = problem.report(p)
     if not (np.all(np.isfinite(displacement)) and math.isfinite(cost)):
-        raise ValueError('the optimised gait\'s displacement or cost is not finite: the model '
+        raise ValueError("the optimised gait's displacement or cost is not finite: the model "
                          'or body frame is not defined along it (a smaller --range)')
     a = DIRECTIONS.index(direction)
     names = config.chain.joint_names if joint_names is None else joint_names

@@ -59,7 +59,7 @@ def test_beta_is_the_svd_of_the_medial_points(lengths, masses, base_link):
 
 @pytest.mark.parametrize('lengths, masses, base_link', CHAINS)
 def test_spatial_jacobian_is_the_derivative_of_beta(lengths, masses, base_link):
-    """d beta / d r = T_e R_beta S (as BodyFrame.d_beta_d_r), against central differences."""
+    """The derivative d beta / d r = T_e R_beta S (as in BodyFrame): central differences."""
     chain = _chain(lengths, masses, base_link)
     axes = PrincipalAxes(chain)
     r = RNG.uniform(-1.0, 1.0, (8, chain.n))

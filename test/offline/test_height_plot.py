@@ -47,8 +47,8 @@ def _run(capsys, *args):
 
 
 @pytest.mark.parametrize('kind, console_script', [('com_mean', True), ('centered', False)])
-def test_data_holds_the_grid_the_height_functions_and_the_connection(tmp_path, capsys, kind,
-                                                                      console_script):
+def test_data_holds_the_grid_the_height_functions_and_the_connection(
+        tmp_path, capsys, kind, console_script):
     values = swimmer_values(kind=kind)
     params = params_file(tmp_path / 'swimmer.yaml', values)
     args = ('connection', '--params', params, '--range', '1.5', '--points', '21', '--out',
