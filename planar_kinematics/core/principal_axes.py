@@ -36,6 +36,40 @@ ISOTROPY_LIMIT = 1e-3
 SIGN_LIMIT = 1e-3
 
 
+def chassis(p, weights, P=None):
+    """
+    Return the chassis (c, theta) of medial points p, and its spatial velocity if P is given.
+
+    The formula of this module on arrays, for a body-frame kind to call with its own
+    medial points and point velocities (batch or per joint).
+
+    :param p: medial points, complex ``(..., N)``
+    :param weights: mass fractions ``(N,)``
+    :param P: point velocities of the medial points, complex ``(..., N)`` or, per joint,
+        ``(..., n, N)`` (p broadcast against them)
+    :return: (c, theta, Q, tr S, |s|) ``(...)`` each, and with P also (v, omega) of
+        beta's spatial velocity (v complex), shaped like P without its last axis
+    """
+    w = weights
+    c = p @ w                                                       # (...,)
+    z = p - c[..., None]
+    Q = (z * z) @ w
+    trace = (np.abs(z) ** 2) @ w
+    theta = 0.5 * np.angle(Q)
+    s = np.real(np.exp(-1j * theta) * (p[..., -1] - p[..., 0]))
+    theta = np.where(s < 0.0, theta + np.pi, theta)
+    if P is None:
+        return c, theta, Q, trace, np.abs(s)
+    extra = P.ndim - p.ndim                                         # 1 for per-joint columns
+    z_, c_, Q_ = (x.reshape(x.shape[:p.ndim - 1] + (1,) * extra + x.shape[p.ndim - 1:])
+                  for x in (z, c[..., None], Q[..., None]))
+    dc = P @ w
+    dQ = 2.0 * ((z_ * (P - dc[..., None])) @ w)
+    with np.errstate(invalid='ignore', divide='ignore'):
+        omega = 0.5 * np.imag(dQ / Q_[..., 0])
+    return c, theta, Q, trace, np.abs(s), dc - 1j * omega * c_[..., 0], omega
+
+
 class PrincipalAxes:
     """beta(r) on the principal axes of a chain's mass-weighted medial points."""
 
@@ -50,18 +84,6 @@ class PrincipalAxes:
         g = self.chain.forward_kinematics(r).g                      # (..., N, 3)
         return g[..., 0] + 1j * g[..., 1]
 
-    def _moments(self, p):
-        w = self.weights
-        c = np.sum(w * p, axis=-1)                                  # (...,)
-        z = p - c[..., None]
-        Q = np.sum(w * z * z, axis=-1)
-        trace = np.sum(w * np.abs(z) ** 2, axis=-1)
-        theta = 0.5 * np.angle(Q)
-        ends = p[..., -1] - p[..., 0]
-        s = np.real(np.exp(-1j * theta) * ends)
-        theta = np.where(s < 0.0, theta + np.pi, theta)
-        return c, z, Q, trace, theta, np.abs(s)
-
     @single_threaded_blas
     def beta(self, r):
         """
@@ -69,7 +91,7 @@ class PrincipalAxes:
 
         :param r: joint values ``(..., n)``
         """
-        c, _, _, _, theta, _ = self._moments(self._points(np.asarray(r, dtype=float)))
+        c, theta, _, _, _ = chassis(self._points(np.asarray(r, dtype=float)), self.weights)
         return np.stack([c.real, c.imag, theta], axis=-1)
 
     @single_threaded_blas
@@ -79,7 +101,7 @@ class PrincipalAxes:
 
         :param r: joint values ``(..., n)``
         """
-        _, _, Q, trace, _, s = self._moments(self._points(np.asarray(r, dtype=float)))
+        _, _, Q, trace, s = chassis(self._points(np.asarray(r, dtype=float)), self.weights)
         with np.errstate(invalid='ignore', divide='ignore'):
             isotropy = np.where(trace > 0.0, np.abs(Q) / trace, 0.0)
         return isotropy, s / self.length
@@ -99,14 +121,9 @@ class PrincipalAxes:
         """
         r = np.asarray(r, dtype=float)
         p = self._points(r)
-        c, z, Q, _, theta, _ = self._moments(p)
-        S = self.chain.spatial_jacobians(r)                         # (..., N, 3, n)
-        V = (S[..., 0, :] + 1j * S[..., 1, :]) + 1j * S[..., 2, :] * p[..., None]
-        w = self.weights[:, None]
-        dc = np.sum(w * V, axis=-2)                                 # (..., n)
-        dQ = 2.0 * np.sum(w * z[..., None] * (V - dc[..., None, :]), axis=-2)
-        with np.errstate(invalid='ignore', divide='ignore'):
-            dtheta = 0.5 * np.imag(dQ / Q[..., None])
-        v = dc - 1j * dtheta * c[..., None]
+        S = np.swapaxes(self.chain.spatial_jacobians(r), -3, -1)    # (..., n, 3, N)
+        # Joint j moves medial point i at v_ij + i omega_ij p_i.
+        P = (S[..., 0, :] + 1j * S[..., 1, :]) + 1j * S[..., 2, :] * p[..., None, :]
+        c, theta, _, _, _, v, omega = chassis(p, self.weights, P)
         beta = np.stack([c.real, c.imag, theta], axis=-1)
-        return beta, np.stack([v.real, v.imag, dtheta], axis=-2)
+        return beta, np.stack([v.real, v.imag, omega], axis=-2)

@@ -13,7 +13,8 @@ import math
 import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.core.chain import Chain
-from planar_kinematics.core.principal_axes import ISOTROPY_LIMIT, PrincipalAxes, SIGN_LIMIT
+from planar_kinematics.core.principal_axes import (chassis, ISOTROPY_LIMIT, PrincipalAxes,
+                                                  SIGN_LIMIT)
 import pytest
 from support.reference_kinematics import frames
 
@@ -115,3 +116,14 @@ def test_a_u_has_no_sign():
     assert isotropy > 0.1 and sign < 1e-12 and not axes.defined(u_shape)
     assert not axes.defined(u_shape + [1e-5, -1e-5])
     assert axes.defined(u_shape + [0.2, -0.1])
+
+
+def test_a_rigid_motion_of_the_points_is_the_chassis_spatial_velocity():
+    """Point velocities v + i omega p_i of a rigid motion give the spatial velocity (v, omega)."""
+    weights = np.array([0.1, 0.3, 0.2, 0.4])
+    p = RNG.normal(size=(5, 4)) + 1j * RNG.normal(size=(5, 4))
+    v = RNG.normal(size=5) + 1j * RNG.normal(size=5)
+    omega = RNG.normal(size=5)
+    *_, v_beta, omega_beta = chassis(p, weights, v[:, None] + 1j * omega[:, None] * p)
+    np.testing.assert_allclose(omega_beta, omega, atol=1e-12)
+    np.testing.assert_allclose(v_beta, v, atol=1e-12)
