@@ -45,7 +45,7 @@ def main(argv=None):
     parser.add_argument('--harmonics', type=int, default=optimal.DEFAULT_HARMONICS)
     parser.add_argument('--quick', action='store_true', help='one harmonic, one start')
     args = parser.parse_args(argv)
-    harmonics, keep = (1, 1) if args.quick else (args.harmonics, 3)
+    harmonics, keep = (1, 1) if args.quick else (args.harmonics, 2)   # 2: optimize()'s default
     config = build_config(SWIMMER)
     walls = {}
     for objective in optimal.OBJECTIVES:

@@ -26,6 +26,13 @@ geometric: neither displacement nor cost depends on the period.
   objective changes by less than TOLERANCE between iterations.  The reported
   displacement and cost are integrated again with REPORT_STEPS (Richardson on the
   second-order rule: error ~ 1e-10 for smooth gaits).
+
+What is optimal is that of the STEPS discretisation (its displacement is within ~1e-3
+relative of the exact cycle's): no feasible perturbation of the result improves that
+objective by more than 1e-8 (the tests' local-optimality check).  SLSQP finds a local
+optimum; the starts wind once round shape space, while per-cycle displacement also
+rewards loops that wind several times (harmonic k traces a loop k times), which the
+optimiser reaches only from nearby starts.
 """
 
 from collections import namedtuple

@@ -217,7 +217,7 @@ def test_the_written_gait_file_integrates_to_the_reported_displacement(optimised
     assert peak <= R + 1e-9
 
 
-def test_other_frames_and_chains_optimise(optimised):
+def test_other_frames_and_chains_optimise():
     """A four-link chain in a link frame, rotation: the optimiser runs and improves its start."""
     config = swimmer_config((0.6, 1.0, 0.8, 1.2), 3, 'link')
     result = optimal.optimize(config, 'displacement', 'theta', harmonics=1, keep=1)
