@@ -38,7 +38,7 @@ SIGN_LIMIT = 1e-3
 
 def chassis(p, weights, P=None):
     """
-    Return the chassis (c, theta) of medial points p, and its spatial velocity if P is given.
+    Return the pose (c, theta) of the chassis of points p, and its spatial velocity given P.
 
     The formula of this module on arrays, for a body-frame kind to call with its own
     medial points and point velocities (batch or per joint).

@@ -14,7 +14,7 @@ import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.core.principal_axes import (chassis, ISOTROPY_LIMIT, PrincipalAxes,
-                                                  SIGN_LIMIT)
+                                                   SIGN_LIMIT)
 import pytest
 from support.reference_kinematics import frames
 
