@@ -11,12 +11,16 @@ It reads the sections of its params files keyed ``gait_driver:`` and ``/**:``
 section of the kinematics node in the same namespace (``planar_kinematics:``),
 so that one file serves both nodes as ``launch/kinematics.launch.xml`` passes
 it.
+
+``--gait-file GAIT.yaml [--period SECONDS]`` (before ``--ros-args``) plays a Fourier gait
+file, as ``planar_kinematics_gait optimize`` writes it, at its own period or the given one.
 """
 
 import sys
 
 from geometry_msgs.msg import TwistStamped
-from planar_kinematics.locomotion.gait import gait_from_values, NODE_NAME, PARAMETERS
+from planar_kinematics.locomotion.gait import (gait_from_values, NODE_NAME, PARAMETERS,
+                                               read_gait_file)
 from planar_kinematics.pipeline.params_file import read_params_file, section_values
 from planar_kinematics.pipeline.ros_args import ros_arguments
 from planar_kinematics.pipeline.schema import NODE_NAME as KINEMATICS_NODE_NAME
@@ -35,12 +39,13 @@ QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
 class GaitDriver(Node):
     """Publishes alpha_k(t) = A sin(omega t + k phi) with its rates, at a fixed rate."""
 
-    def __init__(self, params_files=(), **kwargs):
+    def __init__(self, params_files=(), loop=None, **kwargs):
         """
         Declare the parameters, validate the gait, create the publishers and the timer.
 
         :param params_files: the ``--params-file`` paths of the command line, whose
             ``planar_kinematics:`` sections fill what rcl's overrides leave unset
+        :param loop: a Fourier gait (``--gait-file``) to play instead of the serpenoid, or None
         """
         super().__init__(NODE_NAME, **kwargs)
         self._read_kinematics_sections(params_files)
@@ -48,7 +53,7 @@ class GaitDriver(Node):
             self.declare_parameter(name, default, ParameterDescriptor(
                 description=description, dynamic_typing=True, read_only=True))
         self.gait = gait_from_values(
-            {name: self.get_parameter(name).value for name in PARAMETERS})
+            {name: self.get_parameter(name).value for name in PARAMETERS}, loop)
         self.done = False
         self._start = None
         self._waiting_logged = False
@@ -100,10 +105,55 @@ class GaitDriver(Node):
         self._joint_publisher.publish(self._joint_state)
 
 
+def gait_file_options(argv):
+    """
+    Return (FourierGait or None, argv without ``--gait-file FILE`` and ``--period S``).
+
+    Only the arguments before ``--ros-args`` are looked at.
+
+    :raises ValueError: naming the option, for a missing value or a bad file
+    """
+    argv = list(argv)
+    end = argv.index('--ros-args') if '--ros-args' in argv else len(argv)
+    options, rest = {}, argv[:1]
+    k = 1
+    while k < end:
+        if argv[k] in ('--gait-file', '--period'):
+            if k + 1 >= end:
+                raise ValueError(f'{argv[k]} needs a value')
+            options[argv[k]] = argv[k + 1]
+            k += 2
+        else:
+            rest.append(argv[k])
+            k += 1
+    rest += argv[end:]
+    if '--gait-file' not in options:
+        if '--period' in options:
+            raise ValueError('--period is for --gait-file (the serpenoid has frequency)')
+        return None, rest
+    try:
+        loop = read_gait_file(options['--gait-file'])
+    except OSError as error:
+        raise ValueError(f'--gait-file {options["--gait-file"]}: cannot read it: '
+                         f'{error.strerror}') from None
+    if '--period' in options:
+        try:
+            period = float(options['--period'])
+        except ValueError:
+            raise ValueError(f'--period {options["--period"]!r}: expected seconds') from None
+        loop = loop.with_period(period)
+    return loop, rest
+
+
 def main(args=None):
     """Run the driver until the gait ends, Ctrl-C or shutdown; exit 1 on bad parameters."""
-    files = ros_arguments(sys.argv if args is None else args).params_files
-    return run(lambda: GaitDriver(params_files=files), NODE_NAME, args,
+    try:
+        loop, args = gait_file_options(sys.argv if args is None else args)
+    except ValueError as error:
+        print(f'[FATAL] [{NODE_NAME}]: {error}', file=sys.stderr)
+        return 1
+    files = ros_arguments(args).params_files
+    return run(lambda: GaitDriver(params_files=files, loop=loop), NODE_NAME, args,
                also=(KINEMATICS_NODE_NAME,))
 
 
