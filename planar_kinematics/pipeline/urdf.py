@@ -36,7 +36,9 @@ How a URDF maps onto the chain (chain.py's conventions):
 
 Anything that is not planar or not serial (a branch, a y or z offset, a
 rotated joint origin, an axis off +-z, a floating or planar joint, a cycle) is
-refused with a ``ValueError`` of one line naming the joint or link.
+refused with a ``ValueError`` of one line naming the joint or link.  The
+decisive reason comes first: the tree, then every chain joint's type and axis
+(planarity), and only then the origins and lengths.
 """
 
 from dataclasses import dataclass
@@ -314,20 +316,25 @@ def chain_description(text, base=MOBILE, end_link_length=0.0):
         link, joint = joint.child, continuing(joint.child)
     else:
         link_names, joint_names, types, signs = [link], [], [], []
-    lengths = []
+    # The whole chain's joint types and axes first, then its origins (lengths): a
+    # non-planar axis anywhere is the decisive reason, and an origin error of an
+    # earlier joint would hide it (urdf2casadi's snake: z and y axes, origins 0).
+    chain_joints = []
     while joint is not None:
         if joint.type == 'fixed':
             raise ValueError(f'joint {joint.name!r} is fixed but movable joints follow it: '
                              'merge its links into one (only fixed leaves, e.g. sensor '
                              'frames, are ignored)')
-        kind, sign = _joint_type_and_sign(joint)
-        lengths.append(_check_chain_origin(joint, link))
+        chain_joints.append((link, joint, *_joint_type_and_sign(joint)))
         link = joint.child
-        link_names.append(link)
+        joint = continuing(link)
+    lengths = []
+    for parent, joint, kind, sign in chain_joints:
+        lengths.append(_check_chain_origin(joint, parent))
+        link_names.append(joint.child)
         joint_names.append(joint.name)
         types.append(kind)
         signs.append(sign)
-        joint = continuing(link)
     if end_link_length and end_link_length > 0.0:
         lengths.append(float(end_link_length))
     else:

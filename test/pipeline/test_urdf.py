@@ -421,3 +421,48 @@ def test_tf_to_the_urdf_root_hangs_robot_state_publishers_tree_on_the_node_frame
     f_beta = np.asarray(update.poses.f)
     assert np.allclose(hung[:, :2], f_beta[:, :2], atol=1e-12)
     assert np.allclose(np.angle(np.exp(1j * (hung[:, 2] - f_beta[:, 2]))), 0.0, atol=1e-12)
+
+
+def _stacked_snake(joints=16):
+    """
+    Return a URDF shaped like urdf2casadi's examples/urdf/snake_robot.urdf.
+
+    A base link and ``joints`` links of cylinders, joint1..N revolute with
+    axes alternating z and y, every origin at 0 (the links are stacked, not
+    laid along x): not planar, and its lengths are zero too.
+    """
+    parts = ['<?xml version="1.0"?>', '<robot name="snake_robot">',
+             '<link name="base_link"><collision><geometry><cylinder length="0.62" '
+             'radius="0.143"/></geometry></collision></link>']
+    for k in range(1, joints + 1):
+        parent = 'base_link' if k == 1 else f'link{k - 1}'
+        axis = '0 0 1' if k % 2 else '0 1 0'
+        parts.append(f'<joint name="joint{k}" type="revolute"><parent link="{parent}"/>'
+                     f'<child link="link{k}"/><origin rpy="0 0 0" xyz="0 0 0"/>'
+                     f'<axis xyz="{axis}"/><limit effort="300" velocity="1.0" lower="-3.14" '
+                     'upper="3.14"/></joint>')
+        parts.append(f'<link name="link{k}"><collision><origin rpy="0 0 0" xyz="0 0 1"/>'
+                     '<geometry><cylinder length="0.104" radius="0.4285"/></geometry>'
+                     '</collision><inertial><mass value="1"/><inertia ixx="1" ixy="0" '
+                     'ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>')
+    parts.append('</robot>')
+    return '\n'.join(parts)
+
+
+@pytest.mark.parametrize('base', ['mobile', 'fixed'])
+def test_non_planar_axis_is_named_before_any_origin_or_length(base):
+    # joint1 (about z, origin 0) would be refused for its zero length; joint2's y axis
+    # is the decisive reason and must come first.
+    with pytest.raises(ValueError, match=r"^joint 'joint2': revolute axis \(0.0, 1.0, 0.0\) "
+                                         r'is not planar: must be about \+-z'):
+        chain_description(_stacked_snake(), base=base)
+    # A later non-planar type is also named before an earlier origin.
+    text = snake(sensors=False, types=['revolute', 'revolute', 'revolute', 'floating']).replace(
+        'origin xyz="0.3 0.0 0.0"', 'origin xyz="0 0 0"')
+    with pytest.raises(ValueError, match=r"^joint 'snake/joint_4': type 'floating'"):
+        chain_description(text)
+    # With every axis about z, the origins are judged: joint1's zero length.
+    planar = _stacked_snake().replace('<axis xyz="0 1 0"/>', '<axis xyz="0 0 1"/>')
+    with pytest.raises(ValueError, match=r"^joint 'joint(1|2)': origin x = 0.0 m: must be "
+                                         'positive'):
+        chain_description(planar, base=base)
