@@ -13,10 +13,16 @@ Levels, the first rule that applies:
 - ERROR: joint_states arrive (one within the last ``ERROR_AFTER`` s) but nothing
   was published for ``ERROR_AFTER`` s (or ever, since the first joint_states);
 - WARN: no joint_states for ``ERROR_AFTER`` s (or none yet); an input is stale
-  (joint_states older than ``joint_states.timeout``, for a mobile chain
-  body_twist older than ``twist.timeout``); or a message was dropped or an
-  update not published in the window;
+  (joint_states older than ``joint_states.timeout``, body_twist, where it is
+  subscribed, older than ``twist.timeout``); a message was dropped or an
+  update not published in the window; or the window holds a gap in the
+  joint_states stream (an interval between stamps longer than
+  :data:`~planar_kinematics.pipeline.inputs.GAP_FACTOR` median periods: at
+  least one message missed), the odometry, when on, having crossed it;
 - OK otherwise.
+
+Only subscribed inputs are judged: with ``twist.source: connection`` there is
+no body_twist, and none is reported stale.
 """
 
 from collections import Counter, namedtuple
@@ -60,6 +66,11 @@ class Health:
         self.last_body_twist = None
         self.last_output = None         # monotonic time of the last published message
         self.last_output_stamp = None   # its header stamp, in seconds
+        self.gaps_total = 0             # gaps in the joint_states stream
+        self.missed_total = 0           # messages missed in them (estimated)
+        self.longest_gap = 0.0          # s between the stamps on both sides
+        self.odometry_gaps = 0          # gaps the odometry integrated across
+        self.last_gap = None
         self._start_window(now)
 
     def configure(self, mobile, joint_timeout, twist_timeout):
@@ -74,6 +85,9 @@ class Health:
         self.body_twists = 0
         self.published = 0
         self.dropped = Counter()
+        self.gaps = 0
+        self.missed = 0
+        self.window_odometry_gaps = 0
         # A sum, a count and a maximum, not a list: with diagnostics.enabled false no
         # report ever starts a new window, and a list would grow by one float per message.
         self.compute_sum = 0.0
@@ -108,6 +122,23 @@ class Health:
         else:
             self.dropped[dropped] += 1
             self.dropped_total[dropped] += 1
+
+    def gap(self, gap, odometry=False):
+        """
+        Count one gap in the joint_states stream.
+
+        :param gap: :class:`~planar_kinematics.pipeline.inputs.Gap`
+        :param odometry: whether the odometry integrated across it
+        """
+        self.gaps += 1
+        self.missed += gap.missed
+        self.gaps_total += 1
+        self.missed_total += gap.missed
+        self.longest_gap = max(self.longest_gap, gap.end - gap.start)
+        self.last_gap = gap
+        if odometry:
+            self.odometry_gaps += 1
+            self.window_odometry_gaps += 1
 
     def published_message(self, now, stamp, count=1):
         """Count ``count`` published messages of one update stamped ``stamp`` seconds."""
@@ -144,6 +175,14 @@ class Health:
         if self.dropped:
             return WARN, f'not published in the last {now - self.window_start:.1f} s: ' + \
                 self._dropped_text()
+        if self.gaps:
+            gap = self.last_gap
+            crossed = ('; the odometry crossed it (pose covariance grown)'
+                       if self.window_odometry_gaps else '')
+            return WARN, (f'joint_states gap: {self.gaps} in the last '
+                          f'{now - self.window_start:.1f} s, about {self.missed} missed; the '
+                          f'last {gap.end - gap.start:.3f} s after {gap.start:.3f} s at a median '
+                          f'period of {gap.period:.4f} s{crossed}')
         return OK, 'publishing'
 
     def _dropped_text(self):
@@ -167,6 +206,10 @@ class Health:
                    for kind, count in sorted(self.dropped_total.items())]
         values += [
             ('stale inputs', ', '.join(self.stale_inputs(now)) or 'none'),
+            ('joint_states gaps', str(self.gaps_total)),
+            ('joint_states missed in gaps', str(self.missed_total)),
+            ('joint_states longest gap (s)', f'{self.longest_gap:.3f}'),
+            ('odometry crossed gaps', str(self.odometry_gaps)),
             ('last output stamp (s)', _seconds(self.last_output_stamp)),
             ('time since last output (s)', _seconds(_age(now, self.last_output))),
             ('compute time mean (ms)',

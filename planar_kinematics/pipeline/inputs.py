@@ -16,14 +16,131 @@ reset, a restarted driver): every input stamped after the new time (plus the
 tolerance) is forgotten and the message is taken as a fresh start.  Smaller
 steps back are taken per message (used with velocities; dropped where a rate
 must be estimated from them).
+
+Gaps: :class:`GapDetector` finds missed JointStates from the stamps alone.  An
+interval between two accepted JointStates of one publisher (one set of names)
+longer than :data:`GAP_FACTOR` times the stream's own median period (of its
+last :data:`PERIOD_WINDOW` intervals, judged once :data:`MIN_INTERVALS` are
+known) is a gap of round(interval / period) - 1 missed messages.  Whether they
+were lost on the way or never sent, the shape between the two sides is unknown.
 """
 
+from collections import deque, namedtuple
 import math
+import statistics
 
 import numpy as np
 from planar_kinematics.core.bounds import MAX_MAGNITUDE, MAX_STAMP
+from planar_kinematics.pipeline.parameters import CONNECTION, TOPIC
 
 TIME_JUMP_TOLERANCE = 1.0   # seconds a JointState may be stamped before the newest one
+GAP_FACTOR = 1.5     # an interval longer than this many median periods is a gap
+PERIOD_WINDOW = 64   # intervals of the running median period
+MIN_INTERVALS = 8    # intervals known before a gap is judged
+MEDIAN_EVERY = 8     # intervals between two recomputations of the median
+PUBLISHERS = 8       # name sets followed at once (more: the oldest is forgotten)
+
+Gap = namedtuple('Gap', ['start', 'end', 'missed', 'period'])
+Gap.__doc__ = """A gap in the joint_states stream: the stamps ``start`` and ``end`` (s) of the
+accepted JointStates on both sides, about ``missed`` messages missed between them
+at the stream's median ``period`` (s).
+"""
+
+
+def subscribed_inputs(config):
+    """
+    Return the input topics a config subscribes to, in a fixed order.
+
+    joint_states always; body_twist for a mobile chain whose twist comes from the
+    topic (``twist.source: connection`` computes it from the shape instead).
+    """
+    if config.chain.mobile and config.twist_source == TOPIC:
+        return ('joint_states', 'body_twist')
+    return ('joint_states',)
+
+
+def lossless_inputs(odometry_enabled, twist_source):
+    """
+    Return the inputs whose every message counts: a lost one corrupts the state.
+
+    The odometry integrates every update, so with it on neither a JointState nor
+    a body twist may be lost; with ``twist.source: connection`` the body velocity
+    comes from the joint rates, so JointStates may not be lost either.  Other
+    inputs only need the latest message.
+
+    :param odometry_enabled: the ``odometry.enabled`` parameter
+    :param twist_source: the ``twist.source`` parameter
+    :return: a frozenset of topic names
+    """
+    if odometry_enabled:
+        return frozenset(('joint_states', 'body_twist'))
+    if twist_source == CONNECTION:
+        return frozenset(('joint_states',))
+    return frozenset()
+
+
+def foreign_names_text(names, expected, shown=8):
+    """Return the warning for a JointState that names no chain joint: what came, what is wanted."""
+    def listed(values):
+        values = list(values)
+        more = f' and {len(values) - shown} more' if len(values) > shown else ''
+        return '[' + ', '.join(values[:shown]) + ']' + more
+    return (f'joint_states name no chain joint: received {listed(names)}, the chain expects '
+            f'{listed(expected)} (chain.joint_names); ignored')
+
+
+class GapDetector:
+    """
+    Gaps in the joint_states stream, judged against each publisher's own median period.
+
+    ``gaps``, ``missed`` and ``longest`` (s) count since the start; a publisher
+    is told apart by the names it sends, so that two drivers of parts of one
+    chain do not make each other's intervals look like gaps.
+    """
+
+    def __init__(self):
+        """Start with no stream known."""
+        self._streams = {}
+        self.gaps = 0
+        self.missed = 0
+        self.longest = 0.0
+
+    def take(self, t, names=()):
+        """
+        Take the stamp of an accepted JointState; return the :class:`Gap` it ends, or None.
+
+        :param t: its time in seconds
+        :param names: its joint names (which publisher)
+        """
+        key = tuple(names)
+        stream = self._streams.get(key)
+        if stream is None:
+            if len(self._streams) >= PUBLISHERS:
+                del self._streams[next(iter(self._streams))]
+            stream = self._streams[key] = [None, deque(maxlen=PERIOD_WINDOW), None, 0]
+        last, intervals, period, since = stream
+        stream[0] = t
+        if last is None or t <= last:
+            return None   # the first, or not later (the tracker decided what to do)
+        dt = t - last
+        gap = None
+        if period is not None and dt > GAP_FACTOR * period:
+            gap = Gap(last, t, max(1, round(dt / period) - 1), period)
+            self.gaps += 1
+            self.missed += gap.missed
+            self.longest = max(self.longest, dt)
+        intervals.append(dt)
+        since += 1
+        if len(intervals) >= MIN_INTERVALS and (period is None or since >= MEDIAN_EVERY):
+            stream[2] = statistics.median(intervals)
+            since = 0
+        stream[3] = since
+        return gap
+
+    def restart(self):
+        """Forget the last stamps (time went back): the next interval starts afresh."""
+        for stream in self._streams.values():
+            stream[0] = None
 
 
 class Dropped(str):

@@ -17,6 +17,15 @@ before :data:`PUBLISHED` is returned, and an update that fails is dropped
 whole, its JointState and the odometry step rolled back.  Stale joints
 (``joint_states.timeout``) and time jumps back
 (:data:`~planar_kinematics.pipeline.inputs.TIME_JUMP_TOLERANCE`) are decided here too.
+
+Gaps in the joint_states stream (:class:`~planar_kinematics.pipeline.inputs.GapDetector`)
+are flagged, not bridged: the odometry holds the body velocity of the message
+before a gap across it (the shape in between is unknown), and its pose
+covariance grows by the motion that may have been missed.  Per gap the standard
+deviation of x and of y grows by the larger linear speed |(v_x, v_y)|, that of
+yaw by the larger |omega|, of the two body velocities at the gap's ends, times
+the missed time (the gap less one median period); the variances add up until
+the odometry is reset.
 """
 
 from collections import namedtuple
@@ -28,7 +37,8 @@ from planar_kinematics.core import covariance, world
 from planar_kinematics.core.chain import LinkFrames, POINTS
 from planar_kinematics.core.covariance import planar_block
 from planar_kinematics.locomotion.connection import connection_in_body_frame
-from planar_kinematics.pipeline.inputs import Dropped, InputTracker, TIME_JUMP_TOLERANCE
+from planar_kinematics.pipeline.inputs import (Dropped, GapDetector, InputTracker,
+                                               TIME_JUMP_TOLERANCE)
 from planar_kinematics.pipeline.parameters import CONNECTION
 
 PUBLISHED = 'published'
@@ -145,6 +155,14 @@ class Pipeline:
         # Seconds by which the last JointState jumped back (inputs and odometry were
         # reset), else None.
         self.jumped = None
+        self.gaps = GapDetector() if previous is None else previous.gaps
+        self.gap = None   # the Gap the last JointState ended, else None
+        # Odometry pose variance (x, y, yaw) grown over gaps since the last reset, and the
+        # pose covariance diagonal (x, y, z, roll, pitch, yaw) it gives with
+        # odometry.pose_covariance_diagonal: a new tuple whenever it changes.
+        self.gap_variance = np.zeros(3) if previous is None else previous.gap_variance
+        self.pose_covariance_diagonal = None
+        self._set_pose_variance(self.gap_variance)
 
     def body_twist(self, t, xi, covariance=None):
         """
@@ -182,8 +200,10 @@ class Pipeline:
         Inputs stamped up to TIME_JUMP_TOLERANCE after t stay in use.
         """
         self.inputs.forget_after(t + TIME_JUMP_TOLERANCE)
+        self.gaps.restart()
         if self.world is not None and self.world.odometry is not None:
             self.world.odometry.reset()
+            self._set_pose_variance(np.zeros(3))
 
     def _odometry_state(self):
         odometry = None if self.world is None else self.world.odometry
@@ -206,7 +226,7 @@ class Pipeline:
         :return: :class:`Update`; when :data:`PUBLISHED`, every number in it is finite
         """
         config, inputs = self.config, self.inputs
-        self.jumped = None
+        self.jumped = self.gap = None
         if self._flipped:
             positions, velocities = _signed(self._flipped, names, positions, velocities)
         reason = inputs.joint_state(t, names, positions, velocities)
@@ -217,8 +237,10 @@ class Pipeline:
         odometry = self._odometry_state()
         if inputs.jumped is not None:
             self.jumped = inputs.jumped
+            self.gaps.restart()
             if odometry is not None:
                 odometry[0].reset()
+        self.gap = self.gaps.take(t, names)
         if not inputs.complete:
             return Update(WAITING, _waiting(inputs), *_NOTHING)
         r_dot = inputs.r_dot
@@ -267,7 +289,31 @@ class Pipeline:
             return Update(NON_FINITE, f'{_describe(t, names, positions, velocities)}: the '
                                       f'kinematics gave a non-finite {bad}; dropped',
                           *_NOTHING)
+        if odometry is not None and update.outcome == PUBLISHED:
+            self._grow_pose_variance(odometry, update.world, self.jumped is not None)
         return update
+
+    def _set_pose_variance(self, variance):
+        """Take the gap variance (x, y, yaw) and the pose covariance diagonal it gives."""
+        self.gap_variance = variance
+        diagonal = list(self.config.pose_covariance_diagonal)
+        for k, v in zip((0, 1, 5), variance.tolist()):
+            diagonal[k] += v
+        self.pose_covariance_diagonal = tuple(diagonal)
+
+    def _grow_pose_variance(self, saved, update, restarted):
+        """After a published update: start afresh, or grow the pose variance over a gap."""
+        _, _, stamp, xi_held = saved
+        if stamp is None or restarted:
+            if self.gap_variance.any():   # the integration (re)started here: a reset
+                self._set_pose_variance(np.zeros(3))
+        elif self.gap is not None and update.skipped is None:
+            missed_time = max(0.0, self.gap.end - self.gap.start - self.gap.period)
+            ends = np.abs(np.vstack([xi_held, update.xi_beta]))   # (2, 3)
+            speed = float(np.hypot(ends[:, 0], ends[:, 1]).max())
+            turn = float(ends[:, 2].max())
+            grown = np.array([speed, speed, turn]) * missed_time
+            self._set_pose_variance(self.gap_variance + grown * grown)
 
     def _compute(self, t, xi, r_dot):
         """Return the Update of the current inputs at time t, not yet checked."""

@@ -22,7 +22,8 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 from planar_kinematics.core.chain import POINTS
 from planar_kinematics.pipeline.health import Health
-from planar_kinematics.pipeline.inputs import TIME_JUMP_TOLERANCE
+from planar_kinematics.pipeline.inputs import (foreign_names_text, lossless_inputs,
+                                               subscribed_inputs, TIME_JUMP_TOLERANCE)
 from planar_kinematics.pipeline.parameters import (applies, build_config, check_arguments,
                                                    no_section_message, NODE_NAME, parameter_type,
                                                    PARAMETERS, ros_arguments, TOPIC,
@@ -31,6 +32,7 @@ from planar_kinematics.pipeline.update import (DROPPED, frame_ids, IGNORED, NON_
                                                OUTSIDE_GRID, Pipeline, PUBLISHED, STALE,
                                                STALE_JOINTS, WAITING)
 from planar_kinematics.ros import messages
+from planar_kinematics.ros.qos import incompatible_qos_text, input_qos
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy
 from rclpy.clock import Clock, ClockChange, ClockType, JumpThreshold
@@ -39,9 +41,9 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.parameter import Parameter
-from rclpy.qos import (qos_profile_sensor_data, QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile,
-                       QoSReliabilityPolicy)
+from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, String
@@ -92,13 +94,17 @@ class KinematicsNode(Node):
         self._description_subscription = None
         self._robot_description = None   # the latest robot_description from the topic
         values = self._parameter_values()
+        # Chosen once: rclpy keeps a subscription's QoS override parameters from its first
+        # creation, so a later parameter change cannot change them.
+        lossless = lossless_inputs(values['odometry.enabled'] is True, values['twist.source'])
+        self._input_qos = {topic: input_qos(topic in lossless)
+                           for topic in ('joint_states', 'body_twist')}
         self._subscribe_description(values)
         if not self._waits_for_description(values):
             self._apply(build_config(values))
         self.add_on_set_parameters_callback(self._on_set_parameters)
-        self._joint_subscription = self.create_subscription(
-            JointState, 'joint_states', self._on_joint_state, qos_profile_sensor_data,
-            qos_overriding_options=QoSOverridingOptions.with_default_policies())
+        self._joint_subscription = self._subscribe_input(JointState, 'joint_states',
+                                                         self._on_joint_state)
         self._reset_service = self.create_service(Trigger, 'odometry/reset',
                                                   self._on_odometry_reset)
         # A /clock that goes back (use_sim_time) is seen before the next JointState.
@@ -199,15 +205,14 @@ class KinematicsNode(Node):
         self._beta_topic = self._outputs['body_frame/twist']
         twist_type = TwistWithCovarianceStamped if config.twist_covariance else TwistStamped
         # twist.source connection: xi comes from the shape, no body_twist subscription.
-        wants_twist = config.chain.mobile and config.twist_source == TOPIC
+        wants_twist = 'body_twist' in subscribed_inputs(config)
         if self._twist_subscription is not None and (
                 not wants_twist or self._twist_subscription.msg_type is not twist_type):
             self.destroy_subscription(self._twist_subscription)
             self._twist_subscription = None
         if wants_twist and self._twist_subscription is None:
-            self._twist_subscription = self.create_subscription(
-                twist_type, 'body_twist', self._on_body_twist, qos_profile_sensor_data,
-                qos_overriding_options=QoSOverridingOptions.with_default_policies())
+            self._twist_subscription = self._subscribe_input(twist_type, 'body_twist',
+                                                             self._on_body_twist)
         self._apply_covariance(config)
         self._apply_world(config)
         self._apply_physics(config)
@@ -216,6 +221,16 @@ class KinematicsNode(Node):
         self._apply_diagnostics(config)
         self._pipeline = Pipeline(config, previous=self._pipeline)
         self._config = config
+
+    def _subscribe_input(self, msg_type, topic, callback):
+        """Subscribe an input with its QoS (ros/qos.py), overridable, warning on a mismatch."""
+        def incompatible(_):
+            self._warn(f'qos/{topic}', incompatible_qos_text(topic, subscription.qos_profile))
+        subscription = self.create_subscription(
+            msg_type, topic, callback, self._input_qos[topic],
+            qos_overriding_options=QoSOverridingOptions.with_default_policies(),
+            event_callbacks=SubscriptionEventCallbacks(incompatible_qos=incompatible))
+        return subscription
 
     # -- the chain from the URDF (chain.description urdf) -----------------
 
@@ -352,6 +367,12 @@ class KinematicsNode(Node):
         update = self._pipeline.joint_state(t, msg.name, msg.position, msg.velocity)
         self._health.joint_state(time.monotonic(), _not_published(update),
                                  time.perf_counter() - start)
+        gap = self._pipeline.gap
+        if gap is not None:
+            self._on_gap(gap)
+        if update.outcome == IGNORED and not self._pipeline.inputs.has_r.any():
+            # Until the chain's own joints come: another driver's beside them are normal.
+            self._warn(IGNORED, foreign_names_text(msg.name, self._config.chain.joint_names))
         if self._pipeline.jumped is not None:
             # Throttled too: inputs stamped by two clocks that disagree would jump each time.
             self._warn('time_jump', f'time jumped back by {self._pipeline.jumped:.3f} s: '
@@ -383,6 +404,16 @@ class KinematicsNode(Node):
             self._sent += 1
         self._health.published_message(time.monotonic(), t, self._sent)
         self._sent = 0
+
+    def _on_gap(self, gap):
+        """Count a gap in the joint_states stream and warn, throttled, naming it."""
+        crossed = self._pipeline.world is not None and self._pipeline.world.odometry is not None
+        self._health.gap(gap, crossed)
+        self._warn('gap', f'joint_states gap: {gap.end - gap.start:.3f} s between stamps '
+                          f'{gap.start:.3f} s and {gap.end:.3f} s, about {gap.missed} missed '
+                          f'at the median period {gap.period:.4f} s' + (
+                              '; the odometry held its velocity across it and its pose '
+                              'covariance grew' if crossed else ''))
 
     def _warn_about(self, update):
         if update.outcome == DROPPED:
@@ -482,7 +513,8 @@ class KinematicsNode(Node):
 
     def _apply_diagnostics(self, config):
         """Create or destroy the /diagnostics publisher and its 1 Hz steady-clock timer."""
-        self._health.configure(config.chain.mobile, config.joint_timeout, config.twist_timeout)
+        self._health.configure('body_twist' in subscribed_inputs(config), config.joint_timeout,
+                               config.twist_timeout)
         if not config.diagnostics_enabled:
             if self._diagnostics is not None:
                 publisher, timer = self._diagnostics
@@ -518,6 +550,7 @@ class KinematicsNode(Node):
         if 'odom' in wanted:
             messages.set_covariance_diagonal(wanted['odom'].pose.covariance,
                                              config.pose_covariance_diagonal)
+        self._odom_diagonal = None   # set from the pipeline's at the next odometry
         # (publisher, message, point index or None for beta, link index)
         self._jacobian_topics = [
             (*self._world_outputs[topic], None if point is None else POINTS.index(point), i)
@@ -528,6 +561,10 @@ class KinematicsNode(Node):
         outputs = self._world_outputs
         if 'odom' in outputs and update.pose is not None:
             publisher, message = outputs['odom']
+            diagonal = self._pipeline.pose_covariance_diagonal   # grown over gaps
+            if diagonal is not self._odom_diagonal:
+                self._odom_diagonal = diagonal
+                messages.set_covariance_diagonal(message.pose.covariance, diagonal)
             messages.fill_odometry(message, stamp, update.pose.tolist(), update.xi_beta.tolist())
             if covariances is not None:
                 messages.set_planar_covariance(message.twist.covariance, covariances.sigma_beta)
