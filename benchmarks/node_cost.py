@@ -10,12 +10,23 @@ zero-compute relay, benchmarks/relay.py) and ``node``; ``--alternatives``
 adds the node with a deeper joint_states queue (``depth50``: a qos_overrides
 entry) and on rclpy's SingleThreadedExecutor (``single``) instead of the
 EventsExecutor, to choose the defaults on figures.  With ``--load`` every core
-but one runs a busy process meanwhile.  Targets: p99 <= 2 ms idle, answered
->= 99.5 % loaded.
+but one runs a busy process meanwhile (``--busy N``: N of them).  Targets: p99
+<= 2 ms idle, answered >= 99.5 % loaded.
+
+``--odometry`` measures loss instead: the demo's swimmer (config/swimmer_viscous.yaml:
+twist.source connection, odometry on) fed a serpenoid gait at ``--rate``, with
+the joint_states subscription as the node chooses it (``default``: reliable,
+depth planar_kinematics.ros.qos.LOSSLESS_DEPTH) and as qos_overrides make it:
+the sensor-data profile (best effort, depth 5) and reliable depth 100.  Per
+subject: answered %, the gaps and missed messages the node reported on
+/diagnostics, and the error of its last odometry against the offline pipeline
+fed every message sent (what it would publish had it lost none).
 
 Run: ``.venv/bin/python benchmarks/node_cost.py [--duration 10] [--rate 1000] [--load]
-[--alternatives]``.  The last line is ``node/relay CPU per update N=10: <r>;
-N=30: <r>; answered: <min %>; p99 N=10: <ms> ms; N=30: <ms> ms (<load>)``.
+[--busy N] [--alternatives] [--odometry]``.  The last line is ``node/relay CPU per
+update N=10: <r>; N=30: <r>; answered: <min %>; p99 N=10: <ms> ms; N=30: <ms> ms
+(<load>)``; with ``--odometry``: ``odometry <subject>: answered <%>, gaps <n>
+(<missed> missed), error <mm> mm; ... (<load>)``.
 """
 
 import argparse
@@ -26,12 +37,16 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from load import busy_cores, busy_count, describe  # noqa: E402
-from ros_driver import measure, snake_params, use_loopback  # noqa: E402
+from ros_driver import (measure, measure_odometry, snake_params, swimmer_params,  # noqa: E402
+                        use_loopback)
 
 WARMUP = 2.0
 # subject label -> (subject of ros_driver.measure, joint_states depth or None)
 SUBJECTS = {'relay': ('relay', None), 'node': ('node', None)}
 ALTERNATIVES = {'depth50': ('node', 50), 'single': ('node:single', None)}
+# --odometry: subject label -> joint_states (reliability, depth), None: the node's choice
+QOS_SUBJECTS = {'sensor5': ('best_effort', 5), 'reliable100': ('reliable', 100),
+                'default': None}
 
 
 def main():
@@ -45,15 +60,24 @@ def main():
     parser.add_argument('--domain', type=int, default=73)
     parser.add_argument('--load', action='store_true',
                         help='measure beside one busy process per core but one')
+    parser.add_argument('--busy', type=int, default=None,
+                        help='with --load: this many busy processes (default: one per core '
+                        'but one)')
     parser.add_argument('--alternatives', action='store_true',
                         help='also the node with joint_states depth 50 and on the '
                         'SingleThreadedExecutor')
+    parser.add_argument('--odometry', action='store_true',
+                        help='measure loss with odometry on for three joint_states QoS')
     args = parser.parse_args()
     use_loopback(args.domain)
+    busy = (busy_count() if args.busy is None else args.busy) if args.load else 0
+    if args.odometry:
+        odometry(args, busy)
+        return
     subjects = dict(SUBJECTS, **(ALTERNATIVES if args.alternatives else {}))
     results = {}
     with tempfile.TemporaryDirectory() as directory, \
-            busy_cores(busy_count() if args.load else 0) as load:
+            busy_cores(busy) as load:
         print(f'{describe(load)}; {args.rate:g} Hz for {args.duration:g} s per subject')
         print(f'{"subject":8} {"N":>3} {"rate Hz":>8} {"CPU us/update":>14} {"answered":>9} '
               f'{"p50 ms":>7} {"p99 ms":>7} {"p99.9 ms":>8} {"RSS MiB":>8}')
@@ -71,6 +95,26 @@ def main():
     p99 = '; '.join(f'N={N}: {results["node", N]["p99"]:.2f} ms' for N in args.sizes)
     print(f'node/relay CPU per update {ratios}; answered: {100 * answered:.2f}%; '
           f'p99 {p99} ({describe(load)})')
+
+
+def odometry(args, busy):
+    """Measure answered %, reported gaps and odometry error per joint_states QoS."""
+    results = {}
+    with tempfile.TemporaryDirectory() as directory, busy_cores(busy) as load:
+        print(f'{describe(load)}; swimmer with odometry at {args.rate:g} Hz for '
+              f'{args.duration:g} s per subject')
+        print(f'{"subject":12} {"sent":>6} {"answered":>9} {"gaps":>5} {"missed":>7} '
+              f'{"error mm":>9} {"error %":>8}')
+        for label, qos in QOS_SUBJECTS.items():
+            f = measure_odometry(swimmer_params(directory, qos, tag=f'_{label}'), args.rate,
+                                 args.duration)
+            results[label] = f
+            print(f'{label:12} {f["sent"]:6d} {100 * f["answered"]:8.2f}% {f["gaps"]:5d} '
+                  f'{f["missed"]:7d} {1e3 * f["error"]:9.3f} '
+                  f'{100 * f["error"] / f["distance"]:7.3f}%', flush=True)
+    print('; '.join(f'odometry {label}: answered {100 * f["answered"]:.2f}%, gaps {f["gaps"]} '
+                    f'({f["missed"]} missed), error {1e3 * f["error"]:.3f} mm'
+                    for label, f in results.items()) + f' ({describe(load)})')
 
 
 if __name__ == '__main__':

@@ -222,3 +222,139 @@ def measure(subject, params_file, rate, duration, warmup=2.0, domain_id=None):
             process.kill()
             process.wait()
         log.close()
+
+
+# -- odometry under load (node_cost.py --odometry) ----------------------------------
+
+def swimmer_params(directory, qos=None, tag=''):
+    """
+    Write config/swimmer_viscous.yaml (connection, odometry on) with a joint_states QoS.
+
+    :param qos: None for the node's default, else (reliability, depth) as a
+        ``qos_overrides`` entry, e.g. ('best_effort', 5) for the sensor-data profile
+    """
+    with open(os.path.join(HERE, '..', 'config', 'swimmer_viscous.yaml')) as stream:
+        params = yaml.safe_load(stream)
+    if qos is not None:
+        reliability, depth = qos
+        params['/**']['ros__parameters']['qos_overrides'] = {'/joint_states': {'subscription': {
+            'reliability': reliability, 'depth': depth}}}
+    path = os.path.join(directory, f'swimmer{tag}.yaml')
+    with open(path, 'w') as stream:
+        yaml.safe_dump(params, stream)
+    return path
+
+
+class OdometryDriver:
+    """Publishes a serpenoid gait, reliable, and records /odom and /diagnostics."""
+
+    def __init__(self, config, rate, context):
+        from diagnostic_msgs.msg import DiagnosticArray
+        from nav_msgs.msg import Odometry
+        from planar_kinematics.locomotion.gait import serpenoid
+        from rclpy.qos import QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
+        self.node = rclpy.create_node('odometry_driver', context=context)
+        self.names = list(config.chain.joint_names)
+        self.gait = serpenoid(self.names, frequency=1.0)
+        qos = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=1000,
+                         reliability=QoSReliabilityPolicy.RELIABLE)
+        self.publisher = self.node.create_publisher(JointState, 'joint_states', qos)
+        self.odometry = {}
+        self.reports = []
+        self.node.create_subscription(Odometry, 'odom', self._on_odometry, qos)
+        self.node.create_subscription(DiagnosticArray, '/diagnostics',
+                                      lambda m: self.reports.append(m.status[0]), 100)
+        self.rate = rate
+        self.sent = []   # (t, r, r_dot) of every message sent
+        self.start = 100.0
+
+    def _on_odometry(self, msg):
+        stamp = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+        p, q = msg.pose.pose.position, msg.pose.pose.orientation
+        self.odometry[round(stamp, 6)] = (p.x, p.y, 2.0 * math.atan2(q.z, q.w))
+
+    def matched(self):
+        """Return True when the node subscribes and publishes odometry."""
+        return (self.node.count_subscribers('joint_states') > 0
+                and self.node.count_publishers('odom') > 0)
+
+    def send(self):
+        """Publish the next sample of the gait, stamped on a fixed grid."""
+        k = len(self.sent)
+        t = self.start + k / self.rate
+        r, r_dot = self.gait.joints(np.array([k / self.rate]))
+        msg = JointState()
+        msg.header.stamp.sec = int(t)
+        msg.header.stamp.nanosec = int(round((t - int(t)) * 1e9))
+        msg.name = self.names
+        msg.position = r[0].tolist()
+        msg.velocity = r_dot[0].tolist()
+        self.publisher.publish(msg)
+        self.sent.append((msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec,
+                          msg.position, msg.velocity))
+
+
+def measure_odometry(params_file, rate, duration, drain=5.0):
+    """
+    Run the node with odometry on, fed a gait at rate Hz; return answered, gaps, odometry error.
+
+    The reference is the offline :class:`~planar_kinematics.pipeline.update.Pipeline`
+    fed every message sent: what the node would publish had it lost none.  The
+    error is the distance between the node's last odometry and the reference's
+    at the same stamp.
+
+    :return: dict with sent, answered (fraction), gaps and missed (the node's
+        /diagnostics), error (m), reference distance travelled (m)
+    """
+    from planar_kinematics.pipeline.update import Pipeline
+    config = config_from_file(params_file)
+    log = tempfile.TemporaryFile()
+    process = subprocess.Popen(subject_command('node', params_file), env=dict(os.environ),
+                               stdout=log, stderr=subprocess.STDOUT)
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    executor = EventsExecutor(context=context)
+    driver = OdometryDriver(config, rate, context)
+    executor.add_node(driver.node)
+    try:
+        deadline = time.time() + 20.0
+        while not driver.matched():
+            if process.poll() is not None or time.time() > deadline:
+                log.seek(0)
+                raise RuntimeError(f'node did not come up:\n{log.read().decode()}')
+            executor.spin_once(timeout_sec=0.1)
+        time.sleep(0.5)   # discovery of the reliable endpoints settles
+        drive(executor, driver.send, rate, duration)
+        last = round(driver.sent[-1][0], 6)
+        end = time.perf_counter() + drain
+        while time.perf_counter() < end and last not in driver.odometry:
+            executor.spin_once(timeout_sec=0.05)
+        end = time.perf_counter() + 1.5   # one more /diagnostics report
+        while time.perf_counter() < end:
+            executor.spin_once(timeout_sec=0.05)
+        reference = Pipeline(config)
+        poses = {}
+        for t, r, r_dot in driver.sent:
+            reference.joint_state(t, config.chain.joint_names, r, r_dot)
+            poses[round(t, 6)] = reference.world.odometry.pose.copy()
+        answered = [t for t in poses if t in driver.odometry]
+        error = math.nan
+        if answered:
+            t = max(answered)
+            error = float(np.hypot(*(np.array(driver.odometry[t][:2]) - poses[t][:2])))
+        values = {kv.key: kv.value for kv in driver.reports[-1].values} if driver.reports else {}
+        return {'sent': len(driver.sent), 'answered': len(answered) / len(driver.sent),
+                'gaps': int(values.get('joint_states gaps', 0)),
+                'missed': int(values.get('joint_states missed in gaps', 0)),
+                'error': error, 'distance': float(np.hypot(*poses[last][:2]))}
+    finally:
+        executor.remove_node(driver.node)
+        driver.node.destroy_node()
+        rclpy.shutdown(context=context)
+        process.send_signal(2)
+        try:
+            process.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+        log.close()

@@ -71,6 +71,14 @@ def test_node_cost_alternatives_loaded_briefly():
     assert {'relay', 'node', 'depth50', 'single'} <= labels, lines
 
 
+def test_node_cost_odometry_loaded_briefly():
+    lines = run_quick('node_cost.py', '--odometry', '--load', '--busy', '2', '--duration', '0.5',
+                      '--rate', '100', '--domain', os.environ['ROS_DOMAIN_ID'])
+    one = r'odometry {}: answered [\d.]+%, gaps \d+ \(\d+ missed\), error (\d+\.\d{{3}}|nan) mm'
+    pattern = '; '.join(one.format(label) for label in ('sensor5', 'reliable100', 'default'))
+    assert re.fullmatch(rf'{pattern} \(loaded: 2 busy processes\)', lines[-1]), lines[-1]
+
+
 def test_soak_briefly():
     lines = run_quick('soak.py', '--duration', '0.5', '--warmup', '0.3', '--rate', '200',
                       '--domain', os.environ['ROS_DOMAIN_ID'])
