@@ -5,9 +5,14 @@ The demo runs as a subprocess with this test run's DDS settings; its bag is
 checked against the core: every twist the node published equals
 ``body_velocities`` of the joint state with the same stamp and the swimmer's
 xi_b = -A(r) r_dot (config/swimmer_viscous.yaml: twist.source connection), and
-the net displacement it prints comes from the recorded odometry.
+every recorded odometry pose, relative to the first recorded one, equals the
+exact zero-order-hold integration of those model velocities over the stamps
+the node answered.  Nothing depends on how many messages a busy machine
+delivered: the physics against the swimmer model (within 1 %) is checked on a
+deterministic stream in test/pipeline/test_gaps.py.
 """
 
+import math
 import os
 import re
 import signal
@@ -16,8 +21,11 @@ import sys
 
 import numpy as np
 from planar_kinematics import demo
+from planar_kinematics.core import se2
 from planar_kinematics.locomotion.connection import Drag, local_connection
-from planar_kinematics.pipeline.parameters import load_params_file
+from planar_kinematics.locomotion.gait import serpenoid
+from planar_kinematics.locomotion.swim import swim
+from planar_kinematics.pipeline.parameters import config_from_file, load_params_file
 import pytest
 from support.tools import (alive, children_of, CONFIG, kill_pids, Model, png_size, read_bag,
                            REPO, ros_env, stamp_of, wait_for, xi_of)
@@ -83,32 +91,56 @@ def test_demo_runs_records_and_plots(tmp_path, demo_processes):
         recorded)
     assert '/body_twist' not in recorded   # twist.source connection: the driver sends none
     joints = {stamp_of(msg): msg for _, _, msg in recorded['/joint_states']}
-    # 0.5 s at 50 Hz, both ends included (a loaded machine may lose ticks).
-    assert 10 <= len(joints) <= 26, len(joints)
+    # 0.5 s at 50 Hz, both ends included, at most (a loaded machine may tick less).
+    assert 2 <= len(joints) <= 26, len(joints)
     drag = Drag.from_description(model.chain, 1.0, 2.0)
+
+    def expected_of(joint):
+        xi_b = -local_connection(model.chain, drag, np.array(joint.position)) @ np.array(
+            joint.velocity)
+        return model.expected(joint.position, joint.velocity, xi_b)
     for topic, (frame_id, _, _) in model.topics().items():
         records = recorded[topic]
-        assert len(records) >= len(joints) - 2, topic
+        assert records, topic
         for _, _, msg in records:
             joint = joints[stamp_of(msg)]
             assert list(joint.name) == model.joint_names
             assert msg.header.frame_id == frame_id
-            xi_b = -local_connection(model.chain, drag, np.array(joint.position)) @ np.array(
-                joint.velocity)
-            np.testing.assert_allclose(
-                xi_of(msg), model.expected(joint.position, joint.velocity, xi_b)[topic],
-                rtol=0, atol=1e-12, err_msg=topic)
-    # One cycle at 2 Hz: the swimmer moved forward (+x of beta, towards the head).
+            np.testing.assert_allclose(xi_of(msg), expected_of(joint)[topic], rtol=0,
+                                       atol=1e-12, err_msg=topic)
+    # The odometry integrates the model's xi_beta over the stamps the node answered
+    # (whatever a busy machine lost): g_{k+1} = g_k exp(xi_k (t_{k+1} - t_k)).
+    odometry = sorted((stamp_of(msg), msg.pose.pose) for _, _, msg in recorded['/odom'])
+    answered = sorted({stamp_of(msg) for topic in [*model.topics(), '/odom']
+                       for _, _, msg in recorded[topic]})
+    xi_beta = {stamp: expected_of(joints[stamp])['/body_frame/twist'] for stamp in answered}
+    seconds = {stamp: stamp[0] + 1e-9 * stamp[1] for stamp in answered}
+    g, integrated = np.zeros(3), {}
+    for k, stamp in enumerate(answered):
+        if k:
+            before = answered[k - 1]
+            g = se2.compose(g, se2.exp(xi_beta[before] * (seconds[stamp] - seconds[before])))
+        integrated[stamp] = g
+    first = None
+    for stamp, pose in odometry:
+        g_node = np.array([pose.position.x, pose.position.y,
+                           2.0 * math.atan2(pose.orientation.z, pose.orientation.w)])
+        first = g_node if first is None else first
+        expected = se2.relative(integrated[stamp], integrated[odometry[0][0]])
+        np.testing.assert_allclose(se2.relative(g_node, first), expected, rtol=0, atol=1e-9)
+    # What it prints: the cycle's displacement from that odometry, and the model's.
     line = re.search(r'^  cycle 1 \(odometry\): +x = ([-+0-9.]+) m, y = ([-+0-9.]+) m', stdout,
                      re.M)
-    assert line and float(line.group(1)) > 0.05, stdout
+    assert line, stdout
     model_line = re.search(r'^  model \(planar_kinematics_gait\): x = ([-+0-9.]+) m', stdout,
                            re.M)
-    assert model_line and abs(float(model_line.group(1)) - float(line.group(1))) < 0.01
+    config = config_from_file(CONFIG / 'swimmer_viscous.yaml')
+    swimmer = swim(config, serpenoid(config.chain.joint_names, frequency=2.0))
+    assert model_line and float(model_line.group(1)) == round(swimmer.displacements[0][0], 5)
     # The demo turns TF on: odom -> beta -> every published link frame, one TFMessage per
     # update.
     frames = {frame_id for frame_id, _, _ in model.topics().values()} - {'body'}
-    assert len(recorded['/tf']) >= len(joints) - 2
+    assert recorded['/tf']
     for _, _, msg in recorded['/tf']:
         assert stamp_of(msg.transforms[0]) in joints
         # With the swimmer's odometry, odom -> body too.
