@@ -206,9 +206,10 @@ def test_node_reports_ok_with_its_counts_then_error_without_body_twist(harness):
                       h.subscription.get_publisher_count() > 0)
     h.probe.send_twist((0.1, 0.0, 0.2), 1.0)
     for k in range(10):
+        # One at a time: the inputs are best effort, depth 5, and a busy machine may
+        # delay the executor; the counts below must not depend on it.
         h.probe.send_joints(['alpha1', 'alpha2'], [0.1 * k, 0.2], [0.1, 0.0], 1.0 + k / 8.0)
-        spin_until(h.executor, lambda: False, 0.02)
-    assert spin_until(h.executor, lambda: len(h.probe.all_outputs()) == 40)
+        assert spin_until(h.executor, lambda: len(h.probe.all_outputs()) == 4 * (k + 1))
     # Every message the node published reached the probe: 10 updates x 4 topics.
     status = h.status(lambda s: {kv.key: kv.value for kv in s.values}.get(
         'messages published') == '40')
