@@ -96,8 +96,9 @@ class KinematicsNode(Node):
         values = self._parameter_values()
         # Chosen once: rclpy keeps a subscription's QoS override parameters from its first
         # creation, so a later parameter change cannot change them.
-        lossless = lossless_inputs(values['odometry.enabled'] is True, values['twist.source'])
-        self._input_qos = {topic: input_qos(topic in lossless)
+        self._lossless = lossless_inputs(values['odometry.enabled'] is True,
+                                         values['twist.source'])
+        self._input_qos = {topic: input_qos(topic in self._lossless)
                            for topic in ('joint_states', 'body_twist')}
         self._subscribe_description(values)
         if not self._waits_for_description(values):
@@ -213,6 +214,10 @@ class KinematicsNode(Node):
         if wants_twist and self._twist_subscription is None:
             self._twist_subscription = self._subscribe_input(twist_type, 'body_twist',
                                                              self._on_body_twist)
+        if lossless_inputs(config.odometry_enabled, config.twist_source) != self._lossless:
+            self._warn('qos', 'odometry.enabled or twist.source changed which inputs must not '
+                              'be lost, but the input QoS chosen at start-up stays until the '
+                              f'node restarts (lossless: {sorted(self._lossless) or "none"})')
         self._apply_covariance(config)
         self._apply_world(config)
         self._apply_physics(config)

@@ -28,9 +28,10 @@ import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
-from rclpy.qos import qos_profile_sensor_data, QoSReliabilityPolicy
+from rclpy.qos import qos_profile_sensor_data, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
 from support.tools import CONFIG
 import yaml
 
@@ -38,6 +39,8 @@ pytestmark = pytest.mark.ros
 
 RATE = 50.0
 NAMES = ['alpha1', 'alpha2']
+DEEP = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=1000,
+                  reliability=QoSReliabilityPolicy.RELIABLE)
 
 
 def flat(tree, prefix=''):
@@ -135,6 +138,14 @@ def test_inputs_that_must_not_be_lost_are_reliable_and_deep(harness):
         assert subscription.qos_profile.depth == qos_profile_sensor_data.depth
 
 
+def test_a_later_change_keeps_the_qos_and_says_so(harness):
+    h = harness(params_of('three_link_swimmer.yaml'))
+    h.node.set_parameters([Parameter('odometry.enabled', value=True)])
+    assert spin_until(h.executor, lambda: h.probe.warnings('input QoS chosen at start-up'))
+    assert h.node._joint_subscription.qos_profile.reliability == (
+        QoSReliabilityPolicy.BEST_EFFORT)
+
+
 def test_a_best_effort_publisher_is_told_why_it_cannot_connect(harness):
     h = harness(swimmer_params())
     publisher = h.probe.node.create_publisher(JointState, 'joint_states',
@@ -169,11 +180,12 @@ def test_joint_states_of_other_names_are_warned_with_both_lists(harness):
 def test_a_gap_is_counted_logged_and_grows_the_odometry_covariance(harness):
     h = harness(swimmer_params())
     h.send_gait(missing=range(30, 35))
-    status = h.status(lambda s: s.message.startswith('joint_states gap'))
+    # The counts, not the level: a stale or a dropped input that a busy machine may cause
+    # comes first in the level rules (the gap's WARN line: test/pipeline/test_gaps.py).
+    status = h.status(lambda s: values(s).get('joint_states gaps') == '1')
     assert status.level == DiagnosticStatus.WARN
-    assert 'about 5 missed' in status.message and 'odometry crossed it' in status.message
     v = values(status)
-    assert (v['joint_states gaps'], v['joint_states missed in gaps']) == ('1', '5')
+    assert v['joint_states missed in gaps'] == '5' and v['odometry crossed gaps'] == '1'
     assert v['joint_states longest gap (s)'] == f'{6 / RATE:.3f}'
     warning, = h.probe.warnings('joint_states gap')
     assert f'between stamps {10.0 + 29 / RATE:.3f} s and {10.0 + 35 / RATE:.3f} s' in warning
@@ -210,15 +222,28 @@ def test_odometry_under_load_is_right_or_the_gap_is_reported(node_process, busy_
     context = Context()
     rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
     probe = Probe(context, name='load_driver')
+    # The whole burst fits the publisher's history too (reliable resends from it).
+    probe.node.destroy_publisher(probe.joint_pub)
+    probe.joint_pub = probe.node.create_publisher(JointState, 'joint_states', DEEP)
     try:
         odometry, reports = [], []
-        probe.node.create_subscription(Odometry, 'odom', odometry.append, RELIABLE)
+        probe.node.create_subscription(Odometry, 'odom', odometry.append, DEEP)
         probe.node.create_subscription(DiagnosticArray, '/diagnostics',
                                        lambda m: reports.append(m.status[0]), RELIABLE)
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(probe.node)
         assert spin_until(executor, lambda: probe.matched(twist=False)
                           and probe.node.count_publishers('odom') > 0, 30.0), node.output()
+        # Matched on both sides: one answered message, then the odometry starts afresh
+        # (a first message lost to discovery has no stamp before it to show the gap).
+        reset = probe.node.create_client(Trigger, 'odometry/reset')
+        r, r_dot = gait.joints(np.array([0.0]))
+        probe.send_joints(NAMES, r[0], r_dot[0], 9.0)
+        assert spin_until(executor, lambda: odometry, 30.0), node.output()
+        assert reset.wait_for_service(timeout_sec=10.0)
+        future = reset.call_async(Trigger.Request())
+        assert spin_until(executor, future.done, 10.0) and future.result().success
+        odometry.clear()
         count = int(RATE / gait.frequency) + 1   # one cycle, both ends
         last = 10.0 + (count - 1) / RATE
         start = time.monotonic()
