@@ -181,7 +181,10 @@ def test_random_stream_through_the_process_publishes_only_finite(node_process, r
             send_bad(rng, probe, t)
         if k % 16 == 0:
             recorder.executor.spin_once(timeout_sec=0.001)
-    assert wait_answer(recorder, process, t + 5.0), f'seed {seed}:\n{process.output()}'
+    # The node is subscribed lossless here (odometry on): it works through the whole
+    # backlog first, which takes longer on a busy machine.
+    assert wait_answer(recorder, process, t + 5.0, timeout=60.0), \
+        f'seed {seed}:\n{process.output()}'
     assert process.alive(), f'seed {seed}:\n{process.output()}'
     messages = recorder.messages()
     assert len(messages) > 100
