@@ -17,7 +17,8 @@ import time
 from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 from planar_kinematics.pipeline import tables
 from planar_kinematics.pipeline.health import Health
-from planar_kinematics.pipeline.inputs import TIME_JUMP_TOLERANCE
+from planar_kinematics.pipeline.inputs import (foreign_names_text, lossless_inputs,
+                                               subscribed_inputs, TIME_JUMP_TOLERANCE)
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.params_file import unknown_parameters
 from planar_kinematics.pipeline.schema import NODE_NAME, PARAMETERS, TOPIC
@@ -25,14 +26,15 @@ from planar_kinematics.pipeline.update import (DROPPED, IGNORED, NON_FINITE, OUT
                                                Pipeline, PUBLISHED, SINGULAR, STALE, STALE_JOINTS,
                                                WAITING)
 from planar_kinematics.ros import messages, outputs
+from planar_kinematics.ros.qos import incompatible_qos_text, input_qos
 from planar_kinematics.ros.runtime import run
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockChange, ClockType, JumpThreshold
 from rclpy.duration import Duration
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import (qos_profile_sensor_data, QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile,
-                       QoSReliabilityPolicy)
+from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
@@ -74,13 +76,18 @@ class KinematicsNode(Node):
         self._table_job = None  # (cache key, Future) of the table being computed
         self._table_timer = None
         values = self._parameter_values()
+        # Chosen once: rclpy keeps a subscription's QoS override parameters from its first
+        # creation, so a later parameter change cannot change them.
+        self._lossless = lossless_inputs(values['odometry.enabled'] is True,
+                                         values['twist.source'])
+        self._input_qos = {topic: input_qos(topic in self._lossless)
+                           for topic in ('joint_states', 'body_twist')}
         self._subscribe_description(values)
         if not self._waits_for_description(values):
             self._apply(self._build_now(values), values)
         self.add_on_set_parameters_callback(self._on_set_parameters)
-        self._joint_subscription = self.create_subscription(
-            JointState, 'joint_states', self._on_joint_state, qos_profile_sensor_data,
-            qos_overriding_options=QoSOverridingOptions.with_default_policies())
+        self._joint_subscription = self._subscribe_input(JointState, 'joint_states',
+                                                         self._on_joint_state)
         self._reset_service = self.create_service(Trigger, 'odometry/reset',
                                                   self._on_odometry_reset)
         # A /clock that goes back (use_sim_time) is seen before the next JointState.
@@ -248,16 +255,20 @@ class KinematicsNode(Node):
         self._apply_outputs(config)
         twist_type = TwistWithCovarianceStamped if config.twist_covariance else TwistStamped
         # twist.source connection: xi comes from the shape, no body_twist subscription.
-        wants_twist = config.chain.mobile and config.twist_source == TOPIC
+        wants_twist = 'body_twist' in subscribed_inputs(config)
         if self._twist_subscription is not None and (
                 not wants_twist or self._twist_subscription.msg_type is not twist_type):
             self.destroy_subscription(self._twist_subscription)
             self._twist_subscription = None
         if wants_twist and self._twist_subscription is None:
-            self._twist_subscription = self.create_subscription(
-                twist_type, 'body_twist', self._on_body_twist, qos_profile_sensor_data,
-                qos_overriding_options=QoSOverridingOptions.with_default_policies())
-        self._health.configure(config.chain.mobile, config.joint_timeout, config.twist_timeout)
+            self._twist_subscription = self._subscribe_input(twist_type, 'body_twist',
+                                                             self._on_body_twist)
+        if lossless_inputs(config.odometry_enabled, config.twist_source) != self._lossless:
+            self._warn('qos', 'odometry.enabled or twist.source changed which inputs must not '
+                              'be lost, but the input QoS chosen at start-up stays until the '
+                              f'node restarts (lossless: {sorted(self._lossless) or "none"})')
+        self._health.configure('body_twist' in subscribed_inputs(config), config.joint_timeout,
+                               config.twist_timeout)
         self._pipeline = Pipeline(config, previous=self._pipeline)
         self._config = config
 
@@ -290,6 +301,16 @@ class KinematicsNode(Node):
             self._diagnostics_timer = self.create_timer(
                 DIAGNOSTICS_PERIOD, self._on_diagnostics,
                 clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def _subscribe_input(self, msg_type, topic, callback):
+        """Subscribe an input with its QoS (ros/qos.py), overridable, warning on a mismatch."""
+        def incompatible(_):
+            self._warn(f'qos/{topic}', incompatible_qos_text(topic, subscription.qos_profile))
+        subscription = self.create_subscription(
+            msg_type, topic, callback, self._input_qos[topic],
+            qos_overriding_options=QoSOverridingOptions.with_default_policies(),
+            event_callbacks=SubscriptionEventCallbacks(incompatible_qos=incompatible))
+        return subscription
 
     # -- the chain from the URDF (chain.description urdf) -----------------
 
@@ -401,6 +422,12 @@ class KinematicsNode(Node):
         update = self._pipeline.joint_state(t, msg.name, msg.position, msg.velocity)
         self._health.joint_state(time.monotonic(), _not_published(update),
                                  time.perf_counter() - start)
+        gap = self._pipeline.gap
+        if gap is not None:
+            self._on_gap(gap)
+        if update.outcome == IGNORED and not self._pipeline.inputs.has_r.any():
+            # Until the chain's own joints come: another driver's beside them are normal.
+            self._warn(IGNORED, foreign_names_text(msg.name, self._config.chain.joint_names))
         if self._pipeline.jumped is not None:
             # Throttled too: inputs stamped by two clocks that disagree would jump each time.
             self._warn('time_jump', f'time jumped back by {self._pipeline.jumped:.3f} s: '
@@ -419,6 +446,16 @@ class KinematicsNode(Node):
                 if output.published is not None:
                     output.published(filled)
         self._health.published_message(time.monotonic(), t, sent)
+
+    def _on_gap(self, gap):
+        """Count a gap in the joint_states stream and warn, throttled, naming it."""
+        crossed = self._pipeline.world is not None and self._pipeline.world.odometry is not None
+        self._health.gap(gap, crossed)
+        self._warn('gap', f'joint_states gap: {gap.end - gap.start:.3f} s between stamps '
+                          f'{gap.start:.3f} s and {gap.end:.3f} s, about {gap.missed} missed '
+                          f'at the median period {gap.period:.4f} s' + (
+                              '; the odometry held its velocity across it and its pose '
+                              'covariance grew' if crossed else ''))
 
     def _warn_about(self, update):
         if update.outcome == DROPPED:

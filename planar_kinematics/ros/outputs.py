@@ -125,6 +125,8 @@ def _fill_odometry(message, stamp, update, slot):
     if state is None or state.pose is None:
         return None
     messages.fill_odometry(message, stamp, state.pose.tolist(), state.xi_beta.tolist())
+    if update.pose_covariance is not None:   # odometry.pose_covariance_diagonal, grown over gaps
+        messages.set_covariance_diagonal(message.pose.covariance, update.pose_covariance)
     if update.covariances is not None:
         messages.set_planar_covariance(message.twist.covariance, update.covariances.sigma_beta)
     return message
