@@ -26,7 +26,9 @@ setup(
     description='Kinematics of planar articulated robots on SE(2), with a ROS 2 node.',
     license='BSD-3-Clause',
     # Test dependencies: requirements-test.txt (tests_require is deprecated in setuptools).
-    extras_require={'test': ['pytest']},
+    # 'cluster': planar_kinematics_bag --scheduler (Dask); 'tables': --table / --format parquet.
+    extras_require={'test': ['pytest'], 'cluster': ['dask', 'distributed'],
+                    'tables': ['pyarrow']},
     entry_points={
         'console_scripts': [
             'kinematics_node = planar_kinematics.ros.node:main',

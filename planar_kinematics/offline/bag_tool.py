@@ -10,26 +10,32 @@ joint states' stamps)::
 
     planar_kinematics_bag --params config/three_link_swimmer.yaml INPUT_BAG OUTPUT_BAG
     planar_kinematics_bag --params P.yaml BAG1 BAG2 ... --output-dir DIR [--jobs 2]
+    planar_kinematics_bag --params P.yaml BAG1 ... --output-dir DIR --scheduler tcp://host:8786
+    planar_kinematics_bag --params P.yaml INPUT_BAG --table run.parquet
+    planar_kinematics_bag --params P.yaml BAG1 ... --output-dir DIR --format parquet
 
 With ``--output-dir`` each bag is written to ``DIR/<its name>``; where input
 names collide (every demo run names its bag ``bag``), to ``DIR/<parent>_<name>``
 (more of the path where that still collides), and the tool says so.  The
 node's other outputs (odometry, poses, markers, Jacobians, link_twists_all,
 TF) are not written; the tool says which of them the params file enables.
+``--table`` / ``--format parquet|both`` write one Parquet table per bag
+(:mod:`planar_kinematics.offline.tables`), instead of or beside the bag;
+``--scheduler`` runs one task per bag on a Dask cluster
+(:mod:`planar_kinematics.offline.corpus`).
 """
 
 import argparse
-from concurrent.futures import ProcessPoolExecutor
-import io
-import multiprocessing
+import contextlib
 import os
 from pathlib import Path
-import shutil
 import sys
 
+from planar_kinematics.offline import corpus
 from planar_kinematics.offline.bags import (add_connection, BagError, input_connections,
                                             output_topics, reading, replay_chunks, TWIST_STAMPED,
                                             TwistTemplate, writing)
+from planar_kinematics.offline.corpus import ClusterError, staged, Target
 from planar_kinematics.pipeline.parameters import config_from_file
 from rosbags.rosbag2 import ReaderError, WriterError
 from tqdm import tqdm
@@ -50,12 +56,22 @@ def build_parser():
                         help="the node's params file (e.g. config/three_link_swimmer.yaml)")
     parser.add_argument('bags', nargs='+', metavar='BAG',
                         help='INPUT_BAG OUTPUT_BAG (rosbag2 directories, or .mcap/.db3 input '
-                        'files); with --output-dir, every BAG is an input')
+                        'files), or INPUT_BAG alone with --table; with --output-dir, every BAG '
+                        'is an input')
     parser.add_argument('--output-dir', metavar='DIR', default=None,
                         help='write each input bag to DIR/<its name>, or DIR/<parent>_<name> '
                         'where input names collide (DIR is created if missing)')
     parser.add_argument('--jobs', '-j', type=int, default=1, metavar='J',
                         help='bags converted in parallel processes (default: %(default)s)')
+    parser.add_argument('--scheduler', metavar='ADDRESS', default=None,
+                        help='run one task per bag on the Dask cluster of this scheduler '
+                        "(tcp://host:8786; needs the 'cluster' extra) instead of --jobs")
+    parser.add_argument('--table', metavar='TABLE.parquet', default=None,
+                        help='also (with OUTPUT_BAG) or only (INPUT_BAG alone) write a Parquet '
+                        'table of the run: one row per joint state')
+    parser.add_argument('--format', choices=('bag', 'parquet', 'both'), default='bag',
+                        help='with --output-dir: write DIR/<name> (bag), DIR/<name>.parquet '
+                        '(parquet) or both (default: %(default)s)')
     parser.add_argument('--joint-states', default='/joint_states', metavar='TOPIC',
                         help='sensor_msgs/msg/JointState topic (default: %(default)s)')
     parser.add_argument('--body-twist', default='/body_twist', metavar='TOPIC',
@@ -110,7 +126,7 @@ def output_names(sources):
 
 def jobs_of(parser, args):
     """
-    Return ([(input, output)], note) of parsed arguments, or exit with a usage error.
+    Return ([(input, Target)], note) of parsed arguments, or exit with a usage error.
 
     :return: the pairs, and a one-line note when some outputs were renamed
         because input names collide (None otherwise)
@@ -118,19 +134,31 @@ def jobs_of(parser, args):
     if args.jobs < 1:
         parser.error(f'--jobs {args.jobs}: must be at least 1')
     if args.output_dir is None:
+        if args.format != 'bag':
+            parser.error(f'--format {args.format} goes with --output-dir; for one bag give '
+                         '--table TABLE.parquet')
+        table = None if args.table is None else Path(args.table)
+        if table is not None and len(args.bags) == 1:
+            return [(Path(args.bags[0]), Target(None, table))], None
         if len(args.bags) != 2:
-            parser.error(f'{len(args.bags)} bags given: give INPUT_BAG OUTPUT_BAG, or several '
-                         'input bags with --output-dir DIR')
-        return [(Path(args.bags[0]), Path(args.bags[1]))], None
+            parser.error(f'{len(args.bags)} bags given: give INPUT_BAG OUTPUT_BAG, INPUT_BAG '
+                         '--table TABLE.parquet, or several input bags with --output-dir DIR')
+        return [(Path(args.bags[0]), Target(Path(args.bags[1]), table))], None
+    if args.table is not None:
+        parser.error('--table names one table: with --output-dir give --format parquet '
+                     '(or both) for DIR/<name>.parquet')
     directory = Path(args.output_dir)
     sources = [Path(name) for name in args.bags]
     try:
         names = output_names(sources)
     except ValueError as error:
         parser.error(f'{error}: give each input bag once')
-    pairs = [(source, directory / name) for source, name in zip(sources, names)]
-    renamed = [f'{source} -> {output}' for (source, output) in pairs
-               if output.name != bag_name(source)]
+    bag, table = args.format in ('bag', 'both'), args.format in ('parquet', 'both')
+    pairs = [(source, Target(directory / name if bag else None,
+                             directory / f'{name}.parquet' if table else None))
+             for source, name in zip(sources, names)]
+    renamed = [f'{source} -> {directory / name}' for source, name in zip(sources, names)
+               if name != bag_name(source)]
     note = None
     if renamed:
         note = (f'{PROG}: input bags share a name, so their outputs are named '
@@ -162,67 +190,142 @@ def write_chunk(writer, templates, connections, part):
     return len(part.timestamps)
 
 
-def convert(config, source, output, options, stdout=None, stderr=None, position=None):
+def convert(config, source, target, options, stdout=None, stderr=None, position=None,
+            params=None):
     """
-    Convert one bag; print its summary on ``stdout``.
+    Convert one bag into its bag and/or table; print its summary on ``stdout``.
 
+    Each output is written under a temporary name and renamed when complete
+    (:func:`~planar_kinematics.offline.corpus.staged`): on any error nothing of
+    it is left.
+
+    :param target: :class:`~planar_kinematics.offline.corpus.Target` (a path
+        may be None), or an output bag path
     :param options: parsed arguments (joint_states, body_twist, storage, progress)
     :param position: line of the progress bar (parallel runs), or None
-    :return: the number of twists written
-    :raises BagError: for any bag or topic problem
+    :param params: the params file (its text goes into the table), needed with a table
+    :return: the number of twists computed
+    :raises BagError: for any bag or topic problem, or an output that exists
     """
     stdout = sys.stdout if stdout is None else stdout
     stderr = sys.stderr if stderr is None else stderr
+    if not isinstance(target, Target):
+        target = Target(Path(target), None)
+    for path in corpus.outputs_of(target):
+        if path.exists():
+            raise BagError(f'{path} exists already: choose a new output path (rosbag2 never '
+                           'overwrites)')
     topics = output_topics(config)
     counts = {}
-    with reading(source) as reader:
+    builder = None
+    if target.table is not None:
+        from planar_kinematics.offline.tables import TableBuilder
+        builder = TableBuilder(config, params, source)
+    with reading(source) as reader, contextlib.ExitStack() as stack:
         joints, twists = input_connections(reader, config, options.joint_states,
                                            options.body_twist)
         total = sum(c.msgcount for c in joints + twists)
         enabled = options.progress if options.progress is not None else (
             stderr.isatty() and total >= PROGRESS_MIN_MESSAGES)
-        written, created = 0, False
-        templates = [TwistTemplate(topic) for topic in topics]
-        try:
-            with tqdm(total=total, desc=source.name, unit='msg', file=stderr,
-                      disable=not enabled, position=position, leave=True, mininterval=0.2,
-                      dynamic_ncols=True) as bar, writing(output, options.storage) as writer:
-                created = True
-                connections = [add_connection(writer, topic.topic, TWIST_STAMPED)
-                               for topic in topics]
-                for part in replay_chunks(reader, config, options.joint_states,
-                                          options.body_twist, bar.update, counts):
-                    written += write_chunk(writer, templates, connections, part)
-        except BaseException:
-            if created:   # never remove what was there before
-                shutil.rmtree(output, ignore_errors=True)
-            raise
-    outcomes = counts['outcomes']
-    summary = (f'{PROG}: {source}: {counts["joint_states"]} joint states'
-               + (f', {counts["body_twists"]} body twists' if config.chain.mobile else '')
-               + f' -> {written} updates, {written * len(topics)} twists on {len(topics)} '
-               f'topics')
-    print(summary, file=stdout)
-    for outcome, reason in counts['reasons'].items():
-        print(f'  skipped {outcomes[outcome]} joint state(s): {reason}', file=stdout)
-    if written == 0:
-        shutil.rmtree(output, ignore_errors=True)
-        reason = next(iter(counts['reasons'].values()), 'the bag has no joint states')
-        raise BagError(f'{source}: no twists computed, no bag written: {reason}')
-    print(f'wrote {output}', file=stdout)
+        written = 0
+        bar = stack.enter_context(tqdm(total=total, desc=source.name, unit='msg', file=stderr,
+                                       disable=not enabled, position=position, leave=True,
+                                       mininterval=0.2, dynamic_ncols=True))
+        writer = None
+        if target.bag is not None:
+            staging = stack.enter_context(staged(target.bag))
+            writer = stack.enter_context(writing(staging, options.storage))
+            templates = [TwistTemplate(topic) for topic in topics]
+            connections = [add_connection(writer, topic.topic, TWIST_STAMPED)
+                           for topic in topics]
+        table = None if builder is None else stack.enter_context(staged(target.table))
+        for part in replay_chunks(reader, config, options.joint_states, options.body_twist,
+                                  bar.update, counts,
+                                  observe=None if builder is None else builder.add):
+            if writer is None:
+                written += len(part.timestamps)
+            else:
+                written += write_chunk(writer, templates, connections, part)
+        if written == 0:
+            # Raised inside the stack: the staged outputs are removed, nothing is renamed.
+            reason = next(iter(counts['reasons'].values()), 'the bag has no joint states')
+            _summary(config, source, counts, written, topics, stdout)
+            raise BagError(f'{source}: no twists computed, nothing written: {reason}')
+        if table is not None:
+            builder.write(table)
+    _summary(config, source, counts, written, topics, stdout)
+    for path in corpus.outputs_of(target):
+        print(f'wrote {path}', file=stdout)
     return written * len(topics)
 
 
-def _run_one(params, source, output, options, position):
-    """Convert one bag in a worker process; return (stdout text, error line or None)."""
-    stdout = io.StringIO()
+def _summary(config, source, counts, written, topics, stdout):
+    """Print the summary of one bag: messages in, updates out, what was skipped and why."""
+    outcomes = counts['outcomes']
+    print(f'{PROG}: {source}: {counts["joint_states"]} joint states'
+          + (f', {counts["body_twists"]} body twists' if config.chain.mobile else '')
+          + f' -> {written} updates, {written * len(topics)} twists on {len(topics)} topics',
+          file=stdout)
+    for outcome, reason in counts['reasons'].items():
+        print(f'  skipped {outcomes[outcome]} joint state(s): {reason}', file=stdout)
+
+
+def run(args, pairs):
+    """
+    Convert every (input, Target) of ``pairs``; return True when all succeeded.
+
+    Outputs that exist before the run are refused here, once, so that a task
+    run again after a worker died knows that what it finds is its own.
+    """
+    failed = False
+    tasks = []
+    if any(target.table is not None for _, target in pairs):
+        try:
+            import pyarrow  # noqa: F401
+        except ImportError:
+            raise BagError("tables need pyarrow: install the 'tables' extra (pip install "
+                               "'planar_kinematics[tables]')") from None
+    options = argparse.Namespace(**{k: getattr(args, k) for k in (
+        'joint_states', 'body_twist', 'storage', 'progress')})
+    params = os.path.abspath(args.params)
+    for source, target in pairs:
+        existing = [path for path in corpus.outputs_of(target) if path.exists()]
+        if existing:
+            print(f'{PROG}: error: {existing[0]} exists already: choose a new output path '
+                  '(rosbag2 never overwrites)', file=sys.stderr)
+            failed = True
+            continue
+        # Absolute: a worker's working directory is not ours.
+        tasks.append((params, Path(os.path.abspath(source)),
+                      Target(*(None if p is None else Path(os.path.abspath(p))
+                               for p in target)), options))
+    if not tasks:
+        return not failed
+    many = len(tasks) > 1
+    show = args.progress if args.progress is not None else sys.stderr.isatty()
+    done = 0
     try:
-        # The parent has warned about the params file once already.
-        config = config_from_file(params, warn=lambda text: None)
-        convert(config, source, output, options, stdout=stdout, position=position)
-    except ERRORS as error:
-        return stdout.getvalue(), f'{PROG}: error: {error}'
-    return stdout.getvalue(), None
+        if args.scheduler is not None:
+            results = corpus.run_dask(tasks, args.scheduler, progress=show and many)
+            bar = None
+        else:
+            bar = tqdm(total=len(tasks), desc='bags', unit='bag', file=sys.stderr,
+                       disable=not (show and many), position=len(tasks) if many else None)
+            results = corpus.run_local(tasks, args.jobs, progress=lambda: bar.update(1))
+        for result in results:
+            done += 1
+            sys.stdout.write(result.stdout)
+            if result.error:
+                print(result.error, file=sys.stderr)
+                failed = True
+        if bar is not None:
+            bar.close()
+    finally:
+        corpus.remove_staging([task[2] for task in tasks])
+    if many:
+        print(f'{PROG}: {done} of {len(tasks)} bags done, '
+              f'{"some failed" if failed else "all written"}')
+    return not failed
 
 
 def main(argv=None):
@@ -232,7 +335,6 @@ def main(argv=None):
     pairs, note = jobs_of(parser, args)
     if note is not None:
         print(note)
-    failed = False
     try:
         config = config_from_file(args.params)
         skipped = not_written(config)
@@ -241,34 +343,14 @@ def main(argv=None):
                   f'{", ".join(skipped)}; it writes the twists only', file=sys.stderr)
         if args.output_dir is not None:
             Path(args.output_dir).mkdir(parents=True, exist_ok=True)
-        if args.jobs == 1 or len(pairs) == 1:
-            for source, output in pairs:
-                try:
-                    convert(config, source, output, args)
-                except ERRORS as error:
-                    print(f'{PROG}: error: {error}', file=sys.stderr)
-                    failed = True
-        else:
-            options = argparse.Namespace(**{k: getattr(args, k) for k in (
-                'joint_states', 'body_twist', 'storage', 'progress')})
-            context = multiprocessing.get_context('spawn')
-            with ProcessPoolExecutor(max_workers=min(args.jobs, len(pairs)),
-                                     mp_context=context) as pool:
-                futures = [pool.submit(_run_one, args.params, source, output, options, k)
-                           for k, (source, output) in enumerate(pairs)]
-                for future in futures:
-                    text, error = future.result()
-                    sys.stdout.write(text)
-                    if error:
-                        print(error, file=sys.stderr)
-                        failed = True
-    except ERRORS as error:
+        ok = run(args, pairs)
+    except (ClusterError, *ERRORS) as error:
         print(f'{PROG}: error: {error}', file=sys.stderr)
         return 1
     except KeyboardInterrupt:
-        print(f'{PROG}: interrupted, no bag written', file=sys.stderr)
+        print(f'{PROG}: interrupted, no partial output left', file=sys.stderr)
         return 130
-    return 1 if failed else 0
+    return 0 if ok else 1
 
 
 if __name__ == '__main__':

@@ -275,7 +275,7 @@ def _time_of(stamp, timestamp):
 
 
 def replay_chunks(reader, config, joint_topic='/joint_states', twist_topic='/body_twist',
-                  progress=None, counts=None, chunk=CHUNK):
+                  progress=None, counts=None, chunk=CHUNK, observe=None):
     """
     Run the node's per-message update over a bag, giving the published updates in chunks.
 
@@ -294,6 +294,8 @@ def replay_chunks(reader, config, joint_topic='/joint_states', twist_topic='/bod
     :param counts: a dict to fill with ``joint_states``, ``body_twists`` and
         ``outcomes`` / ``reasons`` (outcome -> count / first reason), or None
     :param chunk: the most updates in one :class:`Chunk`
+    :param observe: a callable taking (bag time ns, time s, the Pipeline, its
+        Update) of every joint state, published or not (the tables), or None
     :return: iterator of :class:`Chunk`
     :raises BagError: for a missing or mistyped topic, or a bag whose joint
         states never name some chain joint (the params file does not match it)
@@ -320,6 +322,8 @@ def replay_chunks(reader, config, joint_topic='/joint_states', twist_topic='/bod
         counts['joint_states'] += 1
         update = pipeline.joint_state(t, list(msg.name), msg.position, msg.velocity)
         outcomes[update.outcome] = outcomes.get(update.outcome, 0) + 1
+        if observe is not None:
+            observe(timestamp, t, pipeline, update)
         if update.outcome != PUBLISHED:
             reasons.setdefault(update.outcome, update.reason)
             continue
