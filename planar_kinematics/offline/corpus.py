@@ -151,7 +151,7 @@ def dask_client(address):
         raise ClusterError(f"--scheduler needs Dask: install the '{EXTRA}' extra (pip install "
                            f"'planar_kinematics[{EXTRA}]', i.e. dask and distributed)") from None
     try:
-        return Client(address, timeout='10s', set_as_default=False)
+        return Client(address, timeout='10s')
     except (OSError, TimeoutError, ValueError) as error:
         raise ClusterError(f'--scheduler {address}: no Dask scheduler answers there '
                            f'({type(error).__name__}: {error})') from None
