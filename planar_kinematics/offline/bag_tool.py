@@ -166,9 +166,13 @@ def jobs_of(parser, args):
     return pairs, note
 
 
-def not_written(config):
-    """Return the node outputs ``config`` enables that this tool does not write."""
-    outputs = [('odometry', config.odometry_enabled and 'odometry (odom)'),
+def not_written(config, tables=False):
+    """
+    Return the node outputs ``config`` enables that this tool does not write.
+
+    :param tables: whether every output is a table too (which holds the odometry)
+    """
+    outputs = [('odometry', config.odometry_enabled and not tables and 'odometry (odom)'),
                ('poses', config.publish_link_poses and 'link poses (link_poses)'),
                ('markers', config.publish_markers and 'markers'),
                ('jacobians', config.publish_jacobians and 'Jacobians (jacobians/*)'),
@@ -337,10 +341,12 @@ def main(argv=None):
         print(note)
     try:
         config = config_from_file(args.params)
-        skipped = not_written(config)
+        tables = all(target.table is not None for _, target in pairs)
+        skipped = not_written(config, tables)
         if skipped:
             print(f'{PROG}: warning: the params file enables outputs this tool does not write: '
-                  f'{", ".join(skipped)}; it writes the twists only', file=sys.stderr)
+                  f'{", ".join(skipped)}; it writes the twists only'
+                  + (' (and the odometry in the tables)' if tables else ''), file=sys.stderr)
         if args.output_dir is not None:
             Path(args.output_dir).mkdir(parents=True, exist_ok=True)
         ok = run(args, pairs)

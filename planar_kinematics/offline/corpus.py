@@ -169,8 +169,8 @@ def run_dask(tasks, address, progress=False):
     :return: iterator of :class:`Result`, as they finish
     :raises ClusterError: see :func:`dask_client`
     """
+    client = dask_client(address)   # first: it says which extra is missing
     from distributed import as_completed as completed, progress as dask_progress
-    client = dask_client(address)
     try:
         run = uuid.uuid4().hex[:8]
         # pure=False: two runs over the same bag are two tasks.
