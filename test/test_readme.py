@@ -52,6 +52,10 @@ NOT_RUN = [
     (r'^(sudo )?(pip|apt|apt-get) install ',
      'installs packages from the network: make test installs colcon from '
      'requirements-test.txt'),
+    (r' --scheduler tcp://',
+     'needs the LocalCluster that the Python block before it starts and keeps running: '
+     'test/offline/test_corpus.py starts that block from docs/offline.md and runs this '
+     'command as written against it'),
     (r'^\.venv/bin/python benchmarks/',
      'minutes of CPU on a shared machine: test/test_benchmarks_smoke.py runs every '
      'benchmark with tiny sizes'),
@@ -205,7 +209,7 @@ def test_every_command_is_run_or_listed_with_its_reason():
     # Every not-run command is one the patterns were written for.
     for command in skipped:
         assert re.match(r'(\w+=\S+ )*(make|ros2|cd ~/ros2_ws|source|pip|sudo|\.venv/bin/python '
-                        r'benchmarks/)', command), command
+                        r'benchmarks/)', command) or ' --scheduler tcp://' in command, command
 
 
 def test_offline_commands_use_the_params_file_the_demo_records_with():
@@ -226,8 +230,15 @@ def test_tool_commands_name_console_scripts_of_the_venv():
             assert f'{pathlib.Path(first).name} = ' in setup, command
 
 
+# A block that starts a Dask cluster for the shell command after it: test_corpus.py runs both.
+CLUSTER_BLOCK = 'LocalCluster('
+
+
 @pytest.mark.parametrize('document, snippet', blocks('python'))
 def test_python_blocks_run(clone, document, snippet):
+    if CLUSTER_BLOCK in snippet:
+        pytest.skip('starts the cluster of the --scheduler command: '
+                    'test/offline/test_corpus.py runs the two together')
     checks = ''.join(check for line, check in PYTHON_CHECKS.items() if line in snippet)
     result = subprocess.run([sys.executable, '-c', snippet + checks], cwd=clone,
                             env=_environment(clone), capture_output=True, text=True,

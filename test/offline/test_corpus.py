@@ -189,9 +189,9 @@ def test_documented_cluster_command_runs_as_written(tmp_path):
     """
     Start the LocalCluster of docs/offline.md's block, then run its cluster command.
 
-    Run as written in a stand-in of the clone (config/, .venv and a bag of
-    the demo's layout at demo_output/latest/bag), with one change: port 8786
-    becomes a free one in both, so that parallel test runs do not collide.
+    Run as written in a stand-in of the clone (config/, .venv and two runs
+    of the demo's bag layout, demo_output/run_*/bag), with one change: port
+    8786 becomes a free one in both, so that parallel test runs do not collide.
     """
     from test_bag_tool import demo_like_bag
     block, command = documented_cluster()
@@ -201,8 +201,9 @@ def test_documented_cluster_command_runs_as_written(tmp_path):
     command = command.replace('8786', str(port))
     for name in ('config', '.venv'):
         (tmp_path / name).symlink_to(REPO / name)
-    (tmp_path / 'demo_output' / 'latest').mkdir(parents=True)
-    demo_like_bag(tmp_path / 'demo_output' / 'latest' / 'bag', count=30)
+    for k, run in enumerate(('run_1', 'run_2')):
+        (tmp_path / 'demo_output' / run).mkdir(parents=True)
+        demo_like_bag(tmp_path / 'demo_output' / run / 'bag', seed=50 + k, count=30)
     starter = subprocess.Popen([sys.executable, '-c', block + '\nprint("ready", flush=True)'
                                 '\ninput()\ncluster.close()\n'], cwd=tmp_path, env=ros_env(),
                                stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
@@ -218,8 +219,10 @@ def test_documented_cluster_command_runs_as_written(tmp_path):
     assert 'Traceback' not in result.stderr
     outputs = [command.split()[k + 1] for k, word in enumerate(command.split())
                if word == '--output-dir']
-    assert outputs and (tmp_path / outputs[0]).is_dir()
-    assert any((tmp_path / outputs[0]).iterdir()), result.stdout
+    assert outputs, command
+    written = sorted(path.name for path in (tmp_path / outputs[0]).iterdir())
+    assert len(written) >= 2 and not strays(tmp_path / outputs[0]), written
+    assert '2 of 2 bags done, all written' in result.stdout, result.stdout
 
 
 def free_port():
