@@ -232,6 +232,9 @@ def test_tool_commands_name_console_scripts_of_the_venv():
 
 # A block that starts a Dask cluster for the shell command after it: test_corpus.py runs both.
 CLUSTER_BLOCK = 'LocalCluster('
+# Files Python blocks read that a documented command writes (keyed by a word of that
+# command): made by it first when the commands test has not (a run of the blocks alone).
+MADE_BY = {'run.parquet': '--table run.parquet'}
 
 
 @pytest.mark.parametrize('document, snippet', blocks('python'))
@@ -239,6 +242,13 @@ def test_python_blocks_run(clone, document, snippet):
     if CLUSTER_BLOCK in snippet:
         pytest.skip('starts the cluster of the --scheduler command: '
                     'test/offline/test_corpus.py runs the two together')
+    for name, word in MADE_BY.items():
+        if f"'{name}'" in snippet and not (clone / name).exists():
+            command = next(c for _, c in shell_commands() if word in c)
+            made = subprocess.run(['bash', '-c', command], cwd=clone, env=_environment(clone),
+                                  capture_output=True, text=True, timeout=300,
+                                  stdin=subprocess.DEVNULL)
+            assert made.returncode == 0, f'{command}\n{made.stderr}'
     checks = ''.join(check for line, check in PYTHON_CHECKS.items() if line in snippet)
     result = subprocess.run([sys.executable, '-c', snippet + checks], cwd=clone,
                             env=_environment(clone), capture_output=True, text=True,
