@@ -86,6 +86,14 @@ def test_bag_throughput_quick(load):
     assert any(line.startswith('tool ') for line in lines)
 
 
+def test_bag_corpus_quick():
+    pytest.importorskip('distributed')
+    lines = run_quick('bag_corpus.py', '--quick')
+    pattern = (rf'bag corpus 8 bags x 50 joint states: 1 worker [\d.]+ bags/s, 2 workers '
+               rf'[\d.]+ bags/s, 2/1: {RATIO}')
+    assert re.fullmatch(pattern, lines[-1]), lines[-1]
+
+
 def test_fleet_briefly():
     lines = run_quick('fleet.py', '--nodes', '2', '--duration', '0.5', '--warmup', '0.3',
                       '--domain', os.environ['ROS_DOMAIN_ID'])

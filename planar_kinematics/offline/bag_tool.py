@@ -288,7 +288,7 @@ def run(args, pairs):
             import pyarrow  # noqa: F401
         except ImportError:
             raise BagError("tables need pyarrow: install the 'tables' extra (pip install "
-                               "'planar_kinematics[tables]')") from None
+                           "'planar_kinematics[tables]')") from None
     options = argparse.Namespace(**{k: getattr(args, k) for k in (
         'joint_states', 'body_twist', 'storage', 'progress')})
     params = os.path.abspath(args.params)

@@ -24,8 +24,8 @@ Columns (units in each field's ``unit`` metadata), in this order:
 A row of a joint state the node would not have published holds its ``t``,
 ``bag_time``, ``outcome`` and ``reason``, and null in every other column (NaN
 in pandas): nothing was computed for it.  The table's metadata holds the
-params file that produced it (``planar_kinematics.params``, its text, and
-``planar_kinematics.params_path``) and the input bag.
+params file that produced it (``params``, its text, and ``params_path``), the
+input bag (``source``) and the units again (``units``, JSON).
 """
 
 from collections import namedtuple
@@ -166,11 +166,11 @@ class TableBuilder:
         arrays += [pa.array(values[:, k], pa.float64(), mask=np.isnan(values[:, k]))
                    for k in range(len(self.columns))]
         metadata = {
-            'planar_kinematics.params': self.params_path.read_text(encoding='utf-8'),
-            'planar_kinematics.params_path': str(self.params_path),
-            'planar_kinematics.source': str(self.source),
-            'planar_kinematics.units': json.dumps({f.name: f.metadata[b'unit'].decode()
-                                                   for f in fields if f.metadata}),
+            'params': self.params_path.read_text(encoding='utf-8'),
+            'params_path': str(self.params_path),
+            'source': str(self.source),
+            'units': json.dumps({f.name: f.metadata[b'unit'].decode()
+                                 for f in fields if f.metadata}),
         }
         return pa.Table.from_arrays(arrays, schema=pa.schema(fields, metadata=metadata))
 

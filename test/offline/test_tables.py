@@ -88,8 +88,8 @@ def test_units_and_params_file_in_the_metadata(tmp_path):
     assert unit[f'r.{delta}'] == 'm' and unit[f'r_dot.{delta}'] == 'm/s'
     assert unit['t'] == 's' and unit['beta.v_x'] == unit['beta.v_y'] == 'm/s'
     assert unit['beta.omega'] == 'rad/s'
-    assert schema.metadata[b'planar_kinematics.params'].decode() == RP_ARM.read_text()
-    assert schema.metadata[b'planar_kinematics.source'].decode() == str(source)
+    assert schema.metadata[b'params'].decode() == RP_ARM.read_text()
+    assert schema.metadata[b'source'].decode() == str(source)
 
 
 def exp_se2(xi, dt):
