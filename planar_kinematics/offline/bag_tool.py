@@ -291,6 +291,8 @@ def run(args, pairs):
                            "'planar_kinematics[tables]')") from None
     options = argparse.Namespace(**{k: getattr(args, k) for k in (
         'joint_states', 'body_twist', 'storage', 'progress')})
+    if args.scheduler is not None:
+        options.progress = False   # Dask's bar shows the bags; a worker's stderr is its log
     params = os.path.abspath(args.params)
     for source, target in pairs:
         existing = [path for path in corpus.outputs_of(target) if path.exists()]

@@ -51,6 +51,7 @@ SCALARS = (
 )
 
 Column = namedtuple('Column', ['name', 'unit'])
+Column.__doc__ = 'A numeric column of a table: its name and unit.'
 
 
 def _joint_units(config):
@@ -91,15 +92,17 @@ def _connection_units(config):
     return units
 
 
-def row_values(config, r, r_dot, update):
+def row_values(config, topics, r, r_dot, update):
     """
     Return the numbers of one published update, in the order of :func:`layout`.
 
     The one place that reads an :class:`~planar_kinematics.pipeline.update.Update`
     (through its public fields links, beta, world, power, connection).
+
+    :param topics: :func:`~planar_kinematics.offline.bags.output_topics` of ``config``
     """
     values = list(r) + list(r_dot)
-    for topic in output_topics_cached(config):
+    for topic in topics:
         values += list(update.beta if topic.point is None
                        else update.links[topic.point][topic.link])
     if config.odometry_enabled:
@@ -108,17 +111,6 @@ def row_values(config, r, r_dot, update):
     if config.publish_connection:
         values += np.asarray(update.connection, dtype=float).reshape(-1).tolist()
     return values
-
-
-_TOPICS = {}
-
-
-def output_topics_cached(config):
-    """Return :func:`~planar_kinematics.offline.bags.output_topics` of ``config``, once."""
-    key = id(config)
-    if key not in _TOPICS or _TOPICS[key][0] is not config:
-        _TOPICS[key] = (config, output_topics(config))
-    return _TOPICS[key][1]
 
 
 class TableBuilder:
@@ -135,6 +127,7 @@ class TableBuilder:
         self.params_path = Path(params_path)
         self.source = Path(source)
         self.columns = layout(config)
+        self.topics = output_topics(config)
         self.t, self.bag_time, self.outcome, self.reason, self.rows = [], [], [], [], []
         self._nothing = [np.nan] * len(self.columns)
 
@@ -149,7 +142,7 @@ class TableBuilder:
             return
         self.reason.append(None)
         r, r_dot = shape_of(pipeline, update)
-        self.rows.append(row_values(self.config, r, r_dot, update))
+        self.rows.append(row_values(self.config, self.topics, r, r_dot, update))
 
     def table(self):
         """Return the :class:`pyarrow.Table` (nulls where nothing was computed)."""
