@@ -14,6 +14,7 @@ them existed.  Dask (``dask.distributed``) is an optional extra: ``pip install
 
 from collections import namedtuple
 from concurrent.futures import as_completed, ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 import contextlib
 import io
 import multiprocessing
@@ -107,7 +108,9 @@ def run_task(params, source, target, options, position=None):
         bag_tool.convert(config, source, left, options, stdout=stdout, position=position,
                          params=params)
     except bag_tool.ERRORS as error:
-        return Result(source, stdout.getvalue(), f'{bag_tool.PROG}: error: {error}')
+        # Every error names its bag, also one raised by a message deep inside it.
+        text = str(error) if str(source) in str(error) else f'{source}: {error}'
+        return Result(source, stdout.getvalue(), f'{bag_tool.PROG}: error: {text}')
     except Exception as error:   # a bag that breaks the reader in an unforeseen way
         return Result(source, stdout.getvalue(),
                       f'{bag_tool.PROG}: error: {source}: {type(error).__name__}: {error}')
@@ -132,11 +135,15 @@ def run_local(tasks, jobs, progress=None):
         return
     context = multiprocessing.get_context('spawn')
     with ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=context) as pool:
-        futures = [pool.submit(run_task, *task, k) for k, task in enumerate(tasks)]
+        futures = {pool.submit(run_task, *task, k): task[1] for k, task in enumerate(tasks)}
         for future in as_completed(futures):
             if progress is not None:
                 progress()
-            yield future.result()
+            try:
+                yield future.result()
+            except BrokenProcessPool as error:   # a worker process was killed
+                yield Result(futures[future], '', f'planar_kinematics_bag: error: '
+                             f'{futures[future]}: its worker process died ({error})')
 
 
 def dask_client(address):

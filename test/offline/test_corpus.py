@@ -18,8 +18,9 @@ import sys
 import time
 
 import pytest
+from rosbags.rosbag2 import StoragePlugin, Writer
 from support.tools import (BIN, CONFIG, input_records, Model, REPO, ros_env, run_tool,
-                           smooth_inputs, wait_for, write_bag)
+                           smooth_inputs, TYPESTORE, wait_for, write_bag)
 
 distributed = pytest.importorskip('distributed')
 
@@ -76,20 +77,34 @@ def test_cluster_equals_local_processes(tmp_path, cluster):
     assert f'{TOOL}: 4 of 4 bags done, all written' in remote.stdout
 
 
-def corrupt_bag(path, good):
-    """Write a copy of the bag ``good`` at ``path`` with its mcap cut to a third."""
-    path.mkdir()
-    (path / 'metadata.yaml').write_text(
-        (good / 'metadata.yaml').read_text(encoding='utf-8').replace(good.name, path.name),
-        encoding='utf-8')
-    data = (good / f'{good.name}.mcap').read_bytes()
-    (path / f'{path.name}.mcap').write_bytes(data[:len(data) // 3])
+def corrupt_bag(path, messages):
+    """
+    Write a swimmer bag whose last joint state is not CDR: it fails after a chunk is written.
+
+    The tool writes its output a chunk of 1024 updates at a time, so with more
+    messages than that before the bad one, a failure leaves a partial bag
+    unless the output is staged.
+    """
+    model = Model(SWIMMER)
+    times, r, r_dot, xi = smooth_inputs(2, messages, seed=90)
+    records = input_records(model, times, r, r_dot, xi)
+    writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
+    writer.open()
+    connections = {}
+    for topic, msgtype, t, msg in records:
+        if topic not in connections:
+            connections[topic] = writer.add_connection(topic, msgtype, typestore=TYPESTORE)
+        writer.write(connections[topic], int(round(t * 1e9)),
+                     TYPESTORE.serialize_cdr(msg, msgtype))
+    writer.write(connections['/joint_states'], int(round((times[-1] + 0.1) * 1e9)),
+                 b'\x00\x01\x00\x00garbage')
+    writer.close()
     return path
 
 
 def test_corrupt_bag_is_reported_and_leaves_no_output(tmp_path, cluster):
     bags = swimmer_bags(tmp_path, 3, 400)
-    broken = corrupt_bag(tmp_path / 'broken', bags[0])
+    broken = corrupt_bag(tmp_path / 'broken', 1500)
     out = tmp_path / 'out'
     result = run_tool(TOOL, '--params', SWIMMER, bags[0], broken, bags[1], bags[2],
                       '--output-dir', out, '--format', 'both',
@@ -97,7 +112,9 @@ def test_corrupt_bag_is_reported_and_leaves_no_output(tmp_path, cluster):
     assert result.returncode == 1, result.stdout + result.stderr
     assert 'Traceback' not in result.stderr
     errors = [line for line in result.stderr.splitlines() if 'error' in line]
-    assert len(errors) == 1 and str(broken) in errors[0], result.stderr
+    assert len(errors) == 1, result.stderr
+    assert f'error: {broken}: /joint_states' in errors[0] and 'not a valid' in errors[0], errors
+    assert 'broken: 1' not in result.stdout   # it did not complete
     assert sorted(path.name for path in out.iterdir()) == sorted(
         [f'run{k}' for k in range(3)] + [f'run{k}.parquet' for k in range(3)])
     assert f'{TOOL}: 4 of 4 bags done, some failed' in result.stdout
@@ -140,11 +157,11 @@ def test_worker_killed_mid_run_still_writes_every_bag_once(tmp_path, cluster):
         assert stdout.count(f'wrote {out / name}\n') == 1, stdout
         assert sorted(p.name for p in (out / name).iterdir()) == sorted(
             [f'{name}.mcap', 'metadata.yaml'])
-    # The same bytes as a run of the tool in this process with nothing killed.
-    reference = run_tool(TOOL, '--params', SWIMMER, bags[3], '--output-dir',
+    # The same bytes as a run with nothing killed (--jobs 1, in the tool's process).
+    reference = run_tool(TOOL, '--params', SWIMMER, *bags, '--output-dir',
                          tmp_path / 'reference')
     assert reference.returncode == 0, reference.stderr
-    assert files_of(out / 'run3') == files_of(tmp_path / 'reference' / 'run3')
+    assert files_of(out) == files_of(tmp_path / 'reference')
 
 
 def test_scheduler_without_dask_names_the_extra(tmp_path):
