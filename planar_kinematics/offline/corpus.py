@@ -100,8 +100,10 @@ def run_task(params, source, target, options, position=None):
     stdout = io.StringIO()
     try:
         left = Target(*(None if path is None or path.exists() else path for path in target))
+        for path in outputs_of(target):
+            if path not in outputs_of(left):
+                print(f'wrote {path} (by an earlier attempt of this task)', file=stdout)
         if not outputs_of(left):
-            print(f'{bag_tool.PROG}: {source}: written by an earlier attempt', file=stdout)
             return Result(source, stdout.getvalue(), None)
         # The tool has warned about the params file once already.
         config = config_from_file(params, warn=lambda text: None)

@@ -154,7 +154,8 @@ def test_worker_killed_mid_run_still_writes_every_bag_once(tmp_path, cluster):
     for k in range(4):
         name = f'run{k}'
         # Once: one summary and one 'wrote' line per bag, however often its task ran.
-        assert stdout.count(f'wrote {out / name}\n') == 1, stdout
+        assert len(re.findall(rf'^wrote {re.escape(str(out / name))}( \(by an earlier '
+                              r'attempt of this task\))?$', stdout, flags=re.M)) == 1, stdout
         assert sorted(p.name for p in (out / name).iterdir()) == sorted(
             [f'{name}.mcap', 'metadata.yaml'])
     # The same bytes as a run with nothing killed (--jobs 1, in the tool's process).
@@ -248,3 +249,41 @@ def free_port():
     with socket.socket() as sock:
         sock.bind(('127.0.0.1', 0))
         return sock.getsockname()[1]
+
+
+# -- staging and attempts, without a cluster ----------------------------------------------
+
+def test_staged_output_appears_only_when_complete(tmp_path):
+    from planar_kinematics.offline.corpus import staged
+    target = tmp_path / 'out'
+    with pytest.raises(RuntimeError):
+        with staged(target) as path:
+            path.mkdir()
+            (path / 'half.mcap').write_bytes(b'partial')
+            assert not target.exists()
+            raise RuntimeError('killed')
+    assert list(tmp_path.iterdir()) == []
+    with staged(target) as path:
+        path.write_bytes(b'whole')
+    assert [p.name for p in tmp_path.iterdir()] == ['out'] and target.read_bytes() == b'whole'
+
+
+def test_a_second_attempt_writes_only_what_the_first_did_not(tmp_path):
+    import argparse
+    from planar_kinematics.offline.corpus import run_task, Target
+    bags = swimmer_bags(tmp_path, 1, 20)
+    options = argparse.Namespace(joint_states='/joint_states', body_twist='/body_twist',
+                                 storage='mcap', progress=False)
+    first = run_tool(TOOL, '--params', SWIMMER, bags[0], tmp_path / 'first')
+    assert first.returncode == 0, first.stderr
+    (tmp_path / 'out').mkdir()
+    (tmp_path / 'first').rename(tmp_path / 'out' / 'bag')   # the first attempt's bag
+    before = files_of(tmp_path / 'out' / 'bag')
+    target = Target(tmp_path / 'out' / 'bag', tmp_path / 'out' / 'bag.parquet')
+    result = run_task(str(SWIMMER), bags[0], target, options)
+    assert result.error is None, result
+    assert f'wrote {target.bag} (by an earlier attempt of this task)' in result.stdout
+    assert f'wrote {target.table}\n' in result.stdout
+    assert files_of(tmp_path / 'out' / 'bag') == before and target.table.is_file()
+    again = run_task(str(SWIMMER), bags[0], target, options)
+    assert again.error is None and 'joint states' not in again.stdout   # nothing to do
