@@ -7,7 +7,8 @@ nine link frames and beta, ten twist topics), M joint states with velocities at
 (``bag_tool.main``, ``--scheduler``) on a ``LocalCluster`` on loopback with 1,
 then 2, worker processes of one thread, and for reference with ``--jobs 1``
 in this process.  Each cluster is started and warmed up (every worker has
-imported the tool) before the clock starts; the time is the wall time of the
+imported the tool, built the message types and read the params file) before
+the clock starts; the time is the wall time of the
 whole run, bags written.  On a shared machine the absolute figures vary with
 the load: the ratio 2 workers / 1 worker, measured in one run, is the figure.
 
@@ -68,6 +69,14 @@ def write_input(path, messages, seed):
                                                                 'sensor_msgs/msg/JointState'))
 
 
+def warm_up():
+    """Import the tool, build the typestore and read the params file (in a worker)."""
+    from planar_kinematics.offline.bags import typestore
+    from planar_kinematics.pipeline.parameters import config_from_file
+    typestore()
+    config_from_file(str(PARAMS), warn=lambda text: None)
+
+
 def timed(argv):
     """Run the tool's command line quietly; return its wall time in seconds."""
     start = time.perf_counter()
@@ -85,8 +94,9 @@ def on_cluster(workers, inputs, output):
     with LocalCluster(n_workers=workers, processes=True, threads_per_worker=1,
                       host='127.0.0.1', dashboard_address=None) as cluster, \
             Client(cluster) as client:
-        # Warm up: every worker imports the tool before the clock starts.
-        client.run(lambda: __import__('planar_kinematics.offline.bag_tool'))
+        # Warm up: every worker has imported the tool, built the message types and read
+        # the params file once before the clock starts (a long-lived cluster has).
+        client.run(warm_up)
         return timed(['--params', str(PARAMS), *map(str, inputs), '--output-dir', str(output),
                       '--scheduler', cluster.scheduler_address, '--no-progress'])
 
