@@ -17,7 +17,8 @@ Columns (units in each field's ``unit`` metadata), in this order:
 - with ``odometry.enabled``: ``odom.x``, ``odom.y`` (m), ``odom.theta`` (rad),
   beta's pose in the world frame;
 - one column per scalar output of :data:`SCALARS` the params file enables
-  (``power``, W, with ``publish.power``);
+  (``power``, W, with ``publish.power``; ``kinetic_energy``, J, with
+  ``publish.kinetic_energy``);
 - with ``publish.connection``: ``connection.<row>.<joint>`` (row ``v_x``,
   ``v_y``, ``omega``), the local connection A in the body frame.
 
@@ -48,6 +49,8 @@ Scalar.__doc__ = ('A scalar output of an update: column name, unit, ``enabled(co
 # (issue 17), is one more entry here: Scalar('kinetic_energy', 'J', ..., ...).
 SCALARS = (
     Scalar('power', 'W', lambda config: config.publish_power, lambda update: update.power),
+    Scalar('kinetic_energy', 'J', lambda config: config.publish_kinetic_energy,
+           lambda update: update.kinetic_energy),
 )
 
 Column = namedtuple('Column', ['name', 'unit'])
