@@ -19,8 +19,9 @@ import time
 
 import pytest
 from rosbags.rosbag2 import StoragePlugin, Writer
-from support.tools import (BIN, CONFIG, input_records, Model, REPO, ros_env, run_tool,
-                           smooth_inputs, TYPESTORE, wait_for, write_bag)
+from support.model import Model
+from support.tools import (BIN, CONFIG, input_records, REPO, ros_env, run_tool, smooth_inputs,
+                           TYPESTORE, wait_for, write_bag)
 
 distributed = pytest.importorskip('distributed')
 
@@ -41,7 +42,7 @@ def cluster():
 
 def swimmer_bags(directory, count, messages, seed=40):
     """Write ``count`` input bags of the swimmer (joint states and body twists); return them."""
-    model = Model(SWIMMER)
+    model = Model.from_file(SWIMMER)
     bags = []
     for k in range(count):
         times, r, r_dot, xi = smooth_inputs(2, messages, seed=seed + k)
@@ -85,7 +86,7 @@ def corrupt_bag(path, messages):
     messages than that before the bad one, a failure leaves a partial bag
     unless the output is staged.
     """
-    model = Model(SWIMMER)
+    model = Model.from_file(SWIMMER)
     times, r, r_dot, xi = smooth_inputs(2, messages, seed=90)
     records = input_records(model, times, r, r_dot, xi)
     writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)

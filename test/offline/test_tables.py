@@ -13,8 +13,9 @@ import math
 
 import numpy as np
 import pytest
-from support.tools import (CONFIG, input_records, JOINT_STATE, joint_state, Model, read_bag,
-                           run_tool, smooth_inputs, stamp_of, write_bag, xi_of)
+from support.model import Model
+from support.tools import (CONFIG, input_records, JOINT_STATE, joint_state, read_bag, run_tool,
+                           smooth_inputs, stamp_of, write_bag, xi_of)
 import yaml
 
 pd = pytest.importorskip('pandas')
@@ -33,7 +34,7 @@ def column_of(topic):
 
 
 def test_table_matches_the_output_bag_row_for_row(tmp_path):
-    model = Model(SWIMMER)
+    model = Model.from_file(SWIMMER)
     times, r, r_dot, xi = smooth_inputs(2, 80, seed=7)
     # Twists stop at t[50]: the later joint states are stale (twist.timeout), not published.
     records = input_records(model, times, r, r_dot, xi, twist_until=times[50])
@@ -72,7 +73,7 @@ def test_table_matches_the_output_bag_row_for_row(tmp_path):
 
 
 def test_units_and_params_file_in_the_metadata(tmp_path):
-    model = Model(RP_ARM)
+    model = Model.from_file(RP_ARM)
     times, r, r_dot, _ = smooth_inputs(2, 10)
     source = write_bag(tmp_path / 'in', input_records(model, times, r, r_dot))
     result = run_tool(TOOL, '--params', RP_ARM, source, '--table', tmp_path / 'arm.parquet')
@@ -108,7 +109,7 @@ def compose(g, h):
 
 
 def test_odometry_power_and_connection_columns(tmp_path):
-    model = Model(VISCOUS)
+    model = Model.from_file(VISCOUS)
     times, r, r_dot, _ = smooth_inputs(2, 40, seed=3)
     source = write_bag(tmp_path / 'in', input_records(model, times, r, r_dot))
     result = run_tool(TOOL, '--params', VISCOUS, source, '--output-dir', tmp_path / 'out',
@@ -141,7 +142,7 @@ def test_odometry_power_and_connection_columns(tmp_path):
 
 
 def test_dropped_joint_state_is_a_row_of_nulls_with_its_reason(tmp_path):
-    model = Model(RP_ARM)
+    model = Model.from_file(RP_ARM)
     times, r, r_dot, _ = smooth_inputs(2, 6)
     records = input_records(model, times, r, r_dot)
     bad = joint_state(times[2] + 0.001, model.joint_names, [float('nan'), 0.1], [0.0, 0.0])
@@ -162,7 +163,7 @@ def test_dropped_joint_state_is_a_row_of_nulls_with_its_reason(tmp_path):
     (['--output-dir', 'D', '--table', 't.parquet'], '--table names one table'),
 ])
 def test_table_usage_errors(tmp_path, args, words):
-    model = Model(RP_ARM)
+    model = Model.from_file(RP_ARM)
     times, r, r_dot, _ = smooth_inputs(2, 3)
     source = write_bag(tmp_path / 'in', input_records(model, times, r, r_dot))
     result = run_tool(TOOL, '--params', RP_ARM, source, tmp_path / 'o', *args, cwd=tmp_path)

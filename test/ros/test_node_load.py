@@ -14,7 +14,6 @@ import math
 import subprocess
 import time
 
-from conftest import harness_fixture, Probe, RELIABLE, spin_until
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from nav_msgs.msg import Odometry
 import numpy as np
@@ -32,6 +31,7 @@ from rclpy.qos import qos_profile_sensor_data, QoSHistoryPolicy, QoSProfile, QoS
 from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
+from support.harness import harness_fixture, Probe, RELIABLE, spin_until
 from support.tools import CONFIG
 import yaml
 
