@@ -19,6 +19,9 @@ arrays and on a :class:`~planar_kinematics.core.state.KinematicState`):
   along x (prismatic);
 - ``com_mean``: the mass-weighted mean of the medial positions with the
   mass-weighted mean of the (unwrapped, cumulative) link orientations;
+- ``principal_axes``: the virtual chassis, the principal axes of the mass-weighted
+  medial points, x from tail to head (:mod:`planar_kinematics.core.principal_axes`);
+  undefined at some shapes, where the per-message path raises :class:`UndefinedFrame`;
 - ``min_perturbation``: one of the last two composed with a tabulated E(r)
   (:class:`ShapeTable`, :func:`compose_table`).
 
@@ -35,6 +38,7 @@ import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.core.chain import _finite_array, LinkFrames, POINTS
 from planar_kinematics.core.kernels import heading_of_half
+from planar_kinematics.core.principal_axes import chassis, chassis_one, PRINCIPAL_AXES
 from planar_kinematics.core.state import KinematicState
 from planar_kinematics.core.threads import single_threaded_blas
 
@@ -42,8 +46,12 @@ LINK = 'link'
 CENTERED = 'centered'
 COM_MEAN = 'com_mean'
 MIN_PERTURBATION = 'min_perturbation'
-KINDS = (LINK, CENTERED, COM_MEAN)
+KINDS = (LINK, CENTERED, COM_MEAN, PRINCIPAL_AXES)
 STARTS = (COM_MEAN, CENTERED)   # the frames a min_perturbation frame may start from
+
+
+class UndefinedFrame(ValueError):
+    """beta has no value at this shape (a principal_axes frame near its undefined sets)."""
 
 
 class BodyFrame:
@@ -82,7 +90,8 @@ class BodyFrame:
         Validate a body-frame description against a chain and build it.
 
         :param chain: the :class:`~planar_kinematics.core.chain.Chain`
-        :param kind: ``'link'``, ``'centered'`` or ``'com_mean'``
+        :param kind: ``'link'``, ``'centered'``, ``'com_mean'``, ``'principal_axes'`` or
+            ``'min_perturbation'``
         :param link: for ``'link'``: a link name (or 0-based index)
         :param point: for ``'link'``: ``'proximal'``, ``'medial'`` or ``'distal'``
         :param offset: constant pose (x, y, theta) composed on the right
@@ -103,7 +112,7 @@ class BodyFrame:
                        _finite_array('body_frame.offset', offset, 3), table, start)
         if kind not in KINDS:
             raise ValueError(f"body_frame.type = {kind!r}: must be 'link', 'centered', "
-                             "'com_mean' or 'min_perturbation'")
+                             "'com_mean', 'principal_axes' or 'min_perturbation'")
         if point not in POINTS:
             raise ValueError(f"body_frame.point = {point!r}: must be 'proximal', 'medial' or "
                              "'distal'")
@@ -465,6 +474,45 @@ class ComMean:
         return z, sum(map(mul, w, state.theta)), z_dot - 1j * w_beta * z, w_beta
 
 
+class PrincipalAxesFrame:
+    """
+    ``principal_axes``: the virtual chassis on the medial points (core/principal_axes.py).
+
+    The medial point of link i moves at P_i = V_i + i W_i g_i in base coordinates
+    ((V_i, W_i) link i's spatial velocity); on a state that is e_i v_i.  At an
+    undefined shape :meth:`one` raises :class:`UndefinedFrame`; :meth:`batch`
+    gives values there that are not meaningful (omega nan at an isotropic moment).
+    """
+
+    weights_for_kernel = None
+
+    def __init__(self, body_frame):
+        self.weights = body_frame.weights
+        self._weight_list = self.weights.tolist()
+        self.length = float(np.sum(body_frame.chain.link_lengths))
+
+    def batch(self, theta, u, frames, V_v, V_w, r, P=None):
+        """Return (z, theta, V_v, V_w) of the frame on arrays (P: medial points' velocities)."""
+        g = frames[1]
+        if P is None:
+            P = V_v + 1j * V_w * g
+        z, angle, _, _, _, v_v, v_w = chassis(g, self.weights, P)
+        return z, angle, v_v, v_w
+
+    def one(self, state):
+        """
+        Return (z, theta, V_v, V_w) of the frame from a state.
+
+        :raises UndefinedFrame: within the thresholds of an undefined shape
+        """
+        beta = chassis_one(self._weight_list, state.z, list(map(mul, state.e, state.v)),
+                           self.length)
+        if isinstance(beta, str):
+            raise UndefinedFrame(f'body_frame.type principal_axes is undefined at this shape: '
+                                 f'{beta}')
+        return beta
+
+
 def _centered(body_frame):
     if body_frame.middle_joint is None:
         return LinkPoint(body_frame, body_frame.middle_link, 'medial')
@@ -476,6 +524,7 @@ START_FRAMES = {
     LINK: lambda body_frame: LinkPoint(body_frame, body_frame.link, body_frame.point),
     CENTERED: _centered,
     COM_MEAN: ComMean,
+    PRINCIPAL_AXES: PrincipalAxesFrame,
 }
 
 

@@ -21,8 +21,12 @@ Undefined shapes: theta is undefined where Q = 0 (an isotropic moment: a chain c
 into a regular polygon) and its sign where s = 0 (a U whose ends lie across the major
 axis).  Near them theta moves like 1 / |Q| and flips with s, so beta is refused within
 the thresholds :data:`ISOTROPY_LIMIT` (|Q| / tr S, dimensionless in [0, 1]) and
-:data:`SIGN_LIMIT` (|s| / chain length): :meth:`PrincipalAxes.defined` says where.
+:data:`SIGN_LIMIT` (|s| / chain length): :meth:`PrincipalAxes.defined` says where, and
+:func:`chassis_one` (the per-message form) says why.
 """
+
+from cmath import rect
+import math
 
 import numpy as np
 
@@ -68,6 +72,41 @@ def chassis(p, weights, P=None):
     with np.errstate(invalid='ignore', divide='ignore'):
         omega = 0.5 * np.imag(dQ / Q_[..., 0])
     return c, theta, Q, trace, np.abs(s), dc - 1j * omega * c_[..., 0], omega
+
+
+def chassis_one(weights, points, point_velocities, length):
+    """
+    Return the chassis of one configuration in plain Python, or why it is undefined.
+
+    The formula of :func:`chassis` on Python numbers, for the per-message path.
+
+    :param weights: N mass fractions
+    :param points: N medial points (complex)
+    :param point_velocities: their N velocities (complex) in the same coordinates
+    :param length: the chain's length (the unit of the sign's projection)
+    :return: (c, theta, v, omega): the pose and spatial velocity of beta (c, v complex);
+        or, within :data:`ISOTROPY_LIMIT` or :data:`SIGN_LIMIT` of an undefined shape,
+        a string saying which condition failed and by how much
+    """
+    c = sum(w * p for w, p in zip(weights, points))
+    zs = [p - c for p in points]
+    Q = sum(w * q * q for w, q in zip(weights, zs))
+    trace = sum(w * (q.real * q.real + q.imag * q.imag) for w, q in zip(weights, zs))
+    isotropy = abs(Q) / trace if trace > 0.0 else 0.0
+    if isotropy < ISOTROPY_LIMIT:
+        return (f'the medial points\' second moment is isotropic (|Q| / tr S = {isotropy:.3g}'
+                f' < ISOTROPY_LIMIT = {ISOTROPY_LIMIT:g}): no orientation')
+    theta = 0.5 * math.atan2(Q.imag, Q.real)
+    s = ((points[-1] - points[0]) * rect(1.0, -theta)).real
+    if abs(s) < SIGN_LIMIT * length:
+        return (f'the tail-to-head projection on the major axis vanishes (|s| / length = '
+                f'{abs(s) / length:.3g} < SIGN_LIMIT = {SIGN_LIMIT:g}): no sign')
+    if s < 0.0:
+        theta += math.pi
+    dc = sum(w * p for w, p in zip(weights, point_velocities))
+    dQ = 2.0 * sum(w * q * (p - dc) for w, q, p in zip(weights, zs, point_velocities))
+    omega = 0.5 * (dQ / Q).imag
+    return c, theta, dc - 1j * omega * c, omega
 
 
 class PrincipalAxes:

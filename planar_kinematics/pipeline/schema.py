@@ -99,7 +99,9 @@ PARAMETERS = {
         'fixed chain: pose (x m, y m, theta rad) of joint 1 in the fixed frame'),
     'body_frame.type': ParameterSpec(
         'string', 'com_mean',
-        'link, centered, com_mean or min_perturbation (the minimum-perturbation frame of the '
+        'link, centered, com_mean, principal_axes (the virtual chassis: the principal axes of '
+        'the mass-weighted medial points, x from tail to head; nothing is published at shapes '
+        'where it is undefined) or min_perturbation (the minimum-perturbation frame of the '
         'viscous model, body_frame.min_perturbation.*, physics.drag_ratio; mobile chains of 2 '
         'to 4 links)'),
     'body_frame.link': ParameterSpec(

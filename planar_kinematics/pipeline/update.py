@@ -26,6 +26,7 @@ import math
 
 import numpy as np
 from planar_kinematics.core import covariance
+from planar_kinematics.core.body_frame import UndefinedFrame
 from planar_kinematics.core.chain import LinkFrames, POINTS
 from planar_kinematics.core.covariance import planar_block
 from planar_kinematics.core.world import BODY
@@ -45,6 +46,7 @@ NON_FINITE = 'non_finite'   # the kinematics gave inf or nan
 STALE_JOINTS = 'stale_joints'   # some chain joint older than joint_states.timeout
 OUTSIDE_GRID = 'outside_grid'   # a min_perturbation frame's shape off its grid
 SINGULAR = 'singular_shape'     # the physics model's constraints do not fix xi at this shape
+UNDEFINED_FRAME = 'undefined_frame'   # beta has no value at this shape (principal_axes)
 IGNORED = 'ignored'         # the JointState names no chain joint: nothing to update
 
 Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'poses',
@@ -266,6 +268,13 @@ class Pipeline:
                 with np.errstate(all='ignore'):
                     update = self._compute(t, xi, r_dot)
             bad = non_finite(update)
+        except UndefinedFrame as error:
+            # The virtual chassis near an isotropic moment or a U: every output reads beta.
+            inputs.rollback()
+            self._restore_odometry(odometry)
+            self.jumped = None
+            return Update(UNDEFINED_FRAME, f'{_describe(t, names, positions, velocities)}: '
+                                           f'{error}; dropped', *_NOTHING)
         except SingularShape as error:
             # The wheeled model at a shape whose wheels do not fix xi: nothing to publish.
             inputs.rollback()

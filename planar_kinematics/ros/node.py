@@ -23,7 +23,7 @@ from planar_kinematics.pipeline.params_file import unknown_parameters
 from planar_kinematics.pipeline.schema import NODE_NAME, PARAMETERS, TOPIC
 from planar_kinematics.pipeline.update import (DROPPED, IGNORED, NON_FINITE, OUTSIDE_GRID,
                                                Pipeline, PUBLISHED, SINGULAR, STALE, STALE_JOINTS,
-                                               WAITING)
+                                               UNDEFINED_FRAME, WAITING)
 from planar_kinematics.ros import messages, outputs
 from planar_kinematics.ros.runtime import run
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
@@ -434,8 +434,8 @@ class KinematicsNode(Node):
                                      'joint_states.hold_stale to hold their last values)')
         elif update.outcome == WAITING:
             self._warn(WAITING, update.reason)
-        elif update.outcome == OUTSIDE_GRID:
-            self._warn(OUTSIDE_GRID, update.reason)
+        elif update.outcome in (OUTSIDE_GRID, UNDEFINED_FRAME):
+            self._warn(update.outcome, update.reason)
         elif update.outcome == SINGULAR:
             self._health.last_singular_shape = update.reason
             self._warn(SINGULAR, update.reason)
