@@ -12,11 +12,12 @@ import math
 
 import numpy as np
 from planar_kinematics.core import se2
+from planar_kinematics.core.body_frame import body_velocities, BodyFrame, UndefinedFrame
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.core.principal_axes import (chassis, ISOTROPY_LIMIT, PrincipalAxes,
                                                    SIGN_LIMIT)
 import pytest
-from support.reference_kinematics import frames
+from support.reference_kinematics import expm, frames, hat, inv, log_near_identity, mat, vee, xyt
 
 RNG = np.random.default_rng(20)
 
@@ -127,3 +128,105 @@ def test_a_rigid_motion_of_the_points_is_the_chassis_spatial_velocity():
     *_, v_beta, omega_beta = chassis(p, weights, v[:, None] + 1j * omega[:, None] * p)
     np.testing.assert_allclose(omega_beta, omega, atol=1e-12)
     np.testing.assert_allclose(v_beta, v, atol=1e-12)
+
+
+# -- as body_frame.type principal_axes ------------------------------------------------
+
+OFFSET = (0.05, 0.1, -0.4)
+
+
+def _frame(chain, offset=(0.0, 0.0, 0.0)):
+    return BodyFrame.from_description(chain, 'principal_axes', offset=offset)
+
+
+@pytest.mark.parametrize('lengths, masses, base_link', CHAINS)
+def test_the_body_frame_kind_is_the_svd_frame_with_its_offset(lengths, masses, base_link):
+    """beta of the kind (batch and per-message paths) against the SVD, composed with the offset."""
+    chain = _chain(lengths, masses, base_link)
+    frame, axes = _frame(chain, OFFSET), PrincipalAxes(chain)
+    checked = 0
+    for r in RNG.uniform(-1.0, 1.0, (12, chain.n)):
+        if not axes.defined(r):
+            continue
+        expected = xyt(mat(_svd_beta(chain, r)) @ mat(OFFSET))
+        state = frame.state(r.tolist(), [0.0] * chain.n)
+        for beta in (frame.beta(r), state.beta_pose()):
+            np.testing.assert_allclose(beta[:2], expected[:2], atol=1e-12)
+            assert abs(math.remainder(beta[2] - expected[2], 2 * math.pi)) < 1e-9
+        checked += 1
+    assert checked >= 8
+
+
+@pytest.mark.parametrize('input_frame', ['base', 'body'])
+@pytest.mark.parametrize('lengths, masses, base_link', CHAINS)
+def test_xi_beta_is_the_rate_of_beta_along_the_motion(lengths, masses, base_link, input_frame):
+    """
+    World beta(t) = exp(t xi_b) b(r + t r_dot), b from the SVD: xi_beta by central differences.
+
+    With input_frame body the input is that xi_beta, and the links' twists must be
+    those of the base input xi_b.
+    """
+    chain = _chain(lengths, masses, base_link)
+    frame, axes = _frame(chain, OFFSET), PrincipalAxes(chain)
+    h = 1e-5
+    checked = 0
+    for _ in range(6):
+        r, r_dot, xi_b = RNG.uniform(-1, 1, chain.n), RNG.normal(size=chain.n), RNG.normal(size=3)
+        if not axes.defined(r):
+            continue
+
+        def world(t):
+            return (expm(hat(xi_b * t)) @ mat(_svd_beta(chain, r + t * r_dot))
+                    @ mat(OFFSET))
+
+        expected = vee(log_near_identity(inv(world(-h)) @ world(h))) / (2 * h)
+        links_base, xi_beta = frame.update(r.tolist(), r_dot.tolist(), xi_b.tolist())
+        np.testing.assert_allclose(xi_beta, expected, atol=1e-8)
+        _, batch = body_velocities(frame, r, r_dot, xi_b)
+        np.testing.assert_allclose(batch, expected, atol=1e-8)
+        if input_frame == 'body':
+            links, xi_out = frame.update(r.tolist(), r_dot.tolist(), expected.tolist(), 'body')
+            np.testing.assert_allclose(xi_out, expected, atol=1e-12)
+            np.testing.assert_allclose(links['medial'], links_base['medial'], atol=1e-7)
+            np.testing.assert_allclose(
+                frame.xi_b_from_xi_beta(r, r_dot, expected), xi_b, atol=1e-7)
+        checked += 1
+    assert checked >= 3
+
+
+def test_theta_of_the_kind_is_continuous_along_paths_clear_of_the_undefined_shapes():
+    """The per-message path along random smooth paths: steps of theta (mod 2 pi) stay small."""
+    chain = _chain((0.5, 0.8, 1.1, 0.7, 0.9), (1.0, 2.0, 0.5, 1.5, 1.0), 2)
+    frame, axes = _frame(chain, OFFSET), PrincipalAxes(chain)
+    t = np.linspace(0.0, 1.0, 1001)
+    paths = 0
+    for _ in range(20):
+        a, phase = RNG.uniform(-1.0, 1.0, (2, 2, chain.n))
+        r = sum(a[k] * np.sin(2 * np.pi * (k + 1) * t[:, None] + phase[k]) for k in range(2))
+        isotropy, sign = axes.conditioning(r)
+        if isotropy.min() < 10 * ISOTROPY_LIMIT or sign.min() < 10 * SIGN_LIMIT:
+            continue
+        theta = [frame.state(q, [0.0] * chain.n).beta[1] for q in r.tolist()]
+        steps = np.abs(np.remainder(np.diff(theta) + np.pi, 2 * np.pi) - np.pi)
+        assert steps.max() < 0.05, steps.max()
+        paths += 1
+    assert paths >= 5
+
+
+def test_the_kind_refuses_both_undefined_shapes_and_their_neighbourhoods():
+    hexagon_chain = _chain((1.0,) * 6, None, 2)
+    hexagon = [2 * np.pi / 6] * 5
+    for shape, words in ((hexagon, 'isotropic'),
+                         ((np.array(hexagon) + 1e-5 * RNG.normal(size=5)).tolist(), 'isotropic')):
+        with pytest.raises(UndefinedFrame, match=f'principal_axes is undefined.*{words}'):
+            _frame(hexagon_chain).state(shape, [0.1] * 5)
+    u_chain = _chain((3.0, 1.0, 3.0), (1.0, 1.0, 1.0), 1)
+    for shape in ([np.pi / 2, np.pi / 2], [np.pi / 2 + 1e-5, np.pi / 2 - 1e-5]):
+        with pytest.raises(UndefinedFrame, match='projection on the major axis vanishes'):
+            _frame(u_chain).state(shape, [0.1, 0.1], (0.1, 0.0, 0.2))
+    # Clear of them, the same chains give finite twists; other kinds are defined at a U.
+    _, xi_beta = _frame(hexagon_chain).update([0.5] * 5, [0.1] * 5)
+    assert np.all(np.isfinite(xi_beta))
+    _, xi_beta = _frame(u_chain).update([np.pi / 2 + 0.2, np.pi / 2 - 0.1], [0.1, 0.1])
+    assert np.all(np.isfinite(xi_beta))
+    BodyFrame.from_description(u_chain, 'com_mean').state([np.pi / 2, np.pi / 2], [0.1, 0.1])
