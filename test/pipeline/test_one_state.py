@@ -63,7 +63,11 @@ def counted(monkeypatch):
     {'twist.input_frame': 'body'},
     {'twist.source': 'connection', 'twist.covariance': False},
     {'body_frame.type': 'centered', 'chain.base_link': 'l1'},
-], ids=['base_input', 'body_input', 'connection', 'centered'])
+    {'body_frame.type': 'principal_axes', 'twist.input_frame': 'body'},
+    {'body_frame.type': 'principal_axes', 'twist.source': 'connection',
+     'twist.covariance': False},
+], ids=['base_input', 'body_input', 'connection', 'centered', 'principal_axes',
+        'principal_axes_connection'])
 def test_every_output_on_propagates_the_chain_once_per_message(counted, extra):
     config = build_config({**SNAKE, **EVERYTHING, **extra})
     pipeline = Pipeline(config)
