@@ -94,7 +94,7 @@ def chassis_one(weights, points, point_velocities, length):
     trace = sum(w * (q.real * q.real + q.imag * q.imag) for w, q in zip(weights, zs))
     isotropy = abs(Q) / trace if trace > 0.0 else 0.0
     if isotropy < ISOTROPY_LIMIT:
-        return (f'the medial points\' second moment is isotropic (|Q| / tr S = {isotropy:.3g}'
+        return (f"the medial points' second moment is isotropic (|Q| / tr S = {isotropy:.3g}"
                 f' < ISOTROPY_LIMIT = {ISOTROPY_LIMIT:g}): no orientation')
     theta = 0.5 * math.atan2(Q.imag, Q.real)
     s = ((points[-1] - points[0]) * rect(1.0, -theta)).real

@@ -141,7 +141,7 @@ def _frame(chain, offset=(0.0, 0.0, 0.0)):
 
 @pytest.mark.parametrize('lengths, masses, base_link', CHAINS)
 def test_the_body_frame_kind_is_the_svd_frame_with_its_offset(lengths, masses, base_link):
-    """beta of the kind (batch and per-message paths) against the SVD, composed with the offset."""
+    """The kind's beta (batch and per-message paths) is the SVD frame composed with the offset."""
     chain = _chain(lengths, masses, base_link)
     frame, axes = _frame(chain, OFFSET), PrincipalAxes(chain)
     checked = 0

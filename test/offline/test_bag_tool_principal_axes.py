@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 from support.model import Model, write_params
-from support.tools import (input_records, read_bag, run_tool, smooth_inputs, stamp_of, split,
+from support.tools import (input_records, read_bag, run_tool, smooth_inputs, split, stamp_of,
                            write_bag, xi_of)
 
 U_CHAIN = {

@@ -67,7 +67,7 @@ def test_an_undefined_shape_drops_the_update_and_the_odometry_resumes(case):
     pose, held = second.world.pose, second.world.xi_beta
     dropped = send(1.2, undefined)
     assert dropped.outcome == UNDEFINED_FRAME
-    assert f'principal_axes is undefined at this shape: the' in dropped.reason
+    assert 'principal_axes is undefined at this shape: the' in dropped.reason
     assert words in dropped.reason and dropped.reason.endswith('; dropped')
     assert all(x is None for x in dropped[2:]), dropped
     after = send(1.3, fine)
