@@ -217,6 +217,7 @@ def test_a_large_drag_ratio_approaches_links_that_cannot_slip_sideways():
     ('centered', '', 'medial', (0.1, -0.2, 0.3)),
     ('link', 'l0', 'distal', (0.0, 0.0, 0.0)),
     ('link', 'l3', 'proximal', (0.2, 0.1, -1.0)),
+    ('principal_axes', '', 'medial', (0.1, 0.2, -0.5)),
 ])
 def test_connection_in_a_body_frame_equals_a_direct_balance_in_that_frame(kind, link, point,
                                                                           offset):

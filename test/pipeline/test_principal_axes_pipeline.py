@@ -74,6 +74,10 @@ def test_an_undefined_shape_drops_the_update_and_the_odometry_resumes(case):
     assert after.outcome == PUBLISHED, after.reason
     for update in (first, second, after):
         assert np.all(np.isfinite(update.beta)) and np.all(np.isfinite(update.connection))
+        if params.get('twist.source') == 'connection':
+            # xi_beta = -A_beta r_dot: the published connection is that of the published beta.
+            np.testing.assert_allclose(update.beta, -np.asarray(update.connection) @ rates,
+                                       atol=1e-12)
     # The dropped stamp never came: the held twist carries the odometry from 1.1 s to 1.3 s.
     expected = xyt(mat(pose) @ expm(hat(np.asarray(held) * 0.2)))
     np.testing.assert_allclose(after.world.pose[:2], expected[:2], atol=1e-12)
