@@ -33,6 +33,8 @@ CONFIGS = {
     'spatial_no_odometry': dict(CHAIN, **{'publish.representation': 'spatial',
                                           'odometry.enabled': False,
                                           'twist.input_frame': 'body'}),
+    'principal_axes': dict(CHAIN, **{'body_frame.type': 'principal_axes',
+                                     'twist.input_frame': 'body'}),
     'covariance': dict(CHAIN, **{'twist.covariance': True,
                                  'joint_states.velocity_variance': [0.01],
                                  'odometry.pose_covariance_diagonal': [0.1] * 6}),
