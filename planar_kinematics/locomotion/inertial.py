@@ -4,13 +4,16 @@ The inertial models: a chain with zero total momentum, in vacuum (floating) or a
 As GeometricSystemPlotter's ``Inertial_connection_discrete``:
 
 - link i is a rigid body of mass m_i and rotational inertia I_i about its centre
-  of mass, which sits at its medial point g_i: M_i = diag(m_i, m_i, I_i) in g_i
-  (:func:`rigid_body_matrix`; default I_i = m_i L_i^2 / 12, a thin rod);
+  of mass, which sits at c_i = (c_x, c_y) in its medial frame g_i (zero from
+  parameters; a URDF's ``<inertial>`` gives it): M_i = [[m, 0, -m c_y], [0, m, m c_x],
+  [-m c_y, m c_x, I + m |c|^2]] in g_i (:func:`rigid_body_matrix`; default
+  I_i = m_i L_i^2 / 12, a thin rod), diag(m, m, I) when c_i = 0;
 - in an ideal fluid of planar density rho (``perfect_fluid``) the link is an
   ellipse with semi-axes a = L_i / 2 along it and b = ratio a across, and carries
   the added mass diag(rho pi b^2, rho pi a^2, rho pi (a^2 - b^2)^2 / 8) in g_i
   (:func:`added_mass_matrix`; Lamb, *Hydrodynamics* section 72; Newman, *Marine
-  Hydrodynamics* table 4.2).  sysplotter's ``Inertia_link`` writes the rotational
+  Hydrodynamics* table 4.2), about the ellipse's centre, the medial point, wherever
+  the link's own centre of mass is.  sysplotter's ``Inertia_link`` writes the rotational
   term rho (a^2 - b^2)^2, without the pi / 8; this is the standard value;
 - the locked inertia M(r) = sum_i J_i^T M_i J_i over [xi_b; r_dot]
   (:func:`locked_inertia`, J_i the notes' J_{g_i}); the kinetic energy is
@@ -24,7 +27,8 @@ As GeometricSystemPlotter's ``Inertial_connection_discrete``:
 3 + n)``, M_r ``(..., n, n)``.  Units: kg, kg m^2, kg/m^2; energy in J.  The functions
 are the readable formulation; :class:`Connection` computes A and M_r on the shared
 tables (:class:`~planar_kinematics.locomotion.pfaffian.LinkTensorConnection`, T_i
-the link's inertia plus added mass), and the tests hold the two equal.
+the link's inertia plus added mass; diagonal when no centre of mass is off its
+medial point, else with T_02 = -m c_y, T_12 = m c_x), and the tests hold the two equal.
 """
 
 from dataclasses import dataclass
@@ -44,25 +48,33 @@ DEFAULT_ASPECT_RATIO = 0.1
 
 @dataclass(frozen=True)
 class Inertia:
-    """Validated inertial parameters, one value per link: m, I, the ellipse ratio b/a; rho."""
+    """
+    Validated inertial parameters, one value per link: m, I, the ellipse ratio b/a; rho.
+
+    ``com_offsets`` ``(N, 2)``: each centre of mass in its medial frame g_i (zeros
+    unless a URDF gives them); ``inertias`` are about those centres of mass.
+    """
 
     model: str
     masses: np.ndarray
     inertias: np.ndarray
     fluid_density: float = 0.0
     aspect_ratio: np.ndarray = None
+    com_offsets: np.ndarray = None
     energy_output = 'kinetic_energy'    # publish.kinetic_energy
 
     @classmethod
     def from_description(cls, chain, model=FLOATING, link_inertias=None, fluid_density=1.0,
-                         link_aspect_ratio=DEFAULT_ASPECT_RATIO):
+                         link_aspect_ratio=DEFAULT_ASPECT_RATIO, com_offsets=None):
         """
         Validate the inertial parameters of a chain (masses: ``chain.link_masses``).
 
         :param model: ``'floating'`` (vacuum; the fluid options are ignored) or
             ``'perfect_fluid'``
-        :param link_inertias: N values > 0 (kg m^2) about each medial point; None or
+        :param link_inertias: N values > 0 (kg m^2) about each centre of mass; None or
             empty: thin rods, m L^2 / 12
+        :param com_offsets: N pairs (c_x, c_y) (m), each centre of mass in its medial
+            frame g_i (a URDF's, validated there); None: at the medial points
         :param fluid_density: rho > 0 (kg/m^2), perfect_fluid
         :param link_aspect_ratio: b/a in (0, 1], one number or one per link, perfect_fluid
         :raises ValueError: naming the offending parameter and value
@@ -76,8 +88,11 @@ class Inertia:
                 raise ValueError(f'chain.link_inertias = {link_inertias!r}: expected a list, '
                                  f'one value per link ({chain.N})')
             inertias = _per_link('chain.link_inertias', link_inertias, chain.N)
+        offsets = np.zeros((chain.N, 2)) if com_offsets is None else np.array(
+            com_offsets, dtype=float).reshape(chain.N, 2)
         if model == FLOATING:
-            return cls(model, masses, inertias, 0.0, np.full(chain.N, DEFAULT_ASPECT_RATIO))
+            return cls(model, masses, inertias, 0.0, np.full(chain.N, DEFAULT_ASPECT_RATIO),
+                       offsets)
         if isinstance(fluid_density, bool) or not isinstance(fluid_density, numbers.Real) \
                 or not math.isfinite(fluid_density) or fluid_density <= 0.0:
             raise ValueError(f'physics.fluid_density = {fluid_density!r}: must be a positive, '
@@ -90,11 +105,14 @@ class Inertia:
                          else f'physics.link_aspect_ratio[{i}]')
                 raise ValueError(f'{where} = {value}: must be in (0, 1] (b / a: the ellipse '
                                  'of each link is longest along it)')
-        return cls(model, masses, inertias, float(fluid_density), ratio)
+        return cls(model, masses, inertias, float(fluid_density), ratio, offsets)
 
     def cache_items(self):
         """Return what a min_perturbation table depends on besides the chain."""
-        return (self.model, self.inertias, self.fluid_density, self.aspect_ratio)
+        if not np.any(self.com_offsets):   # the same key as before offsets existed
+            return (self.model, self.inertias, self.fluid_density, self.aspect_ratio)
+        return (self.model, self.inertias, self.fluid_density, self.aspect_ratio,
+                self.com_offsets)
 
     def connection(self, chain):
         """Return the fast :class:`Connection` of this model on ``chain``."""
@@ -102,26 +120,37 @@ class Inertia:
 
 
 def physics(chain, model, link_inertias=None, fluid_density=1.0,
-            link_aspect_ratio=DEFAULT_ASPECT_RATIO, **_):
+            link_aspect_ratio=DEFAULT_ASPECT_RATIO, com_offsets=None, **_):
     """Return the validated :class:`Inertia` of ``model`` (other models' options ignored)."""
     return Inertia.from_description(chain, model, link_inertias, fluid_density,
-                                    link_aspect_ratio)
+                                    link_aspect_ratio, com_offsets)
 
 
 # -- the model, one equation per function ------------------------------------
 
-def rigid_body_matrix(mass, inertia):
+def rigid_body_matrix(mass, inertia, offset=(0.0, 0.0)):
     """
-    Return M_i = diag(m, m, I) ``(..., 3, 3)``: a link's inertia in its medial frame.
+    Return M_i ``(..., 3, 3)``: a link's inertia in its medial frame g_i.
 
-    The centre of mass is at the medial point, so the kinetic energy of a body
-    velocity xi = (v_x, v_y, omega) there is 1/2 (m (v_x^2 + v_y^2) + I omega^2).
+    With the centre of mass at c = (c_x, c_y) in g_i and a body velocity
+    xi = (v_x, v_y, omega) of g_i, the centre of mass moves at
+    (v_x - omega c_y, v_y + omega c_x), so the kinetic energy
+    1/2 (m |v_c|^2 + I omega^2) is 1/2 xi^T M_i xi with
+    M_i = [[m, 0, -m c_y], [0, m, m c_x], [-m c_y, m c_x, I + m |c|^2]]:
+    diag(m, m, I) when the centre of mass is at the medial point.
+
+    :param inertia: I about the centre of mass (kg m^2)
+    :param offset: c ``(..., 2)`` (m)
     """
-    mass, inertia = np.broadcast_arrays(np.asarray(mass, dtype=float),
-                                        np.asarray(inertia, dtype=float))
+    offset = np.asarray(offset, dtype=float)
+    mass, inertia, c_x, c_y = np.broadcast_arrays(
+        np.asarray(mass, dtype=float), np.asarray(inertia, dtype=float),
+        offset[..., 0], offset[..., 1])
     M = np.zeros(mass.shape + (3, 3))
     M[..., 0, 0] = M[..., 1, 1] = mass
-    M[..., 2, 2] = inertia
+    M[..., 0, 2] = M[..., 2, 0] = -mass * c_y
+    M[..., 1, 2] = M[..., 2, 1] = mass * c_x
+    M[..., 2, 2] = inertia + mass * (c_x * c_x + c_y * c_y)
     return M
 
 
@@ -145,7 +174,7 @@ def added_mass_matrix(density, a, b):
 
 def link_inertia_matrices(chain, inertia):
     """Return every link's inertia plus added mass in its medial frame ``(N, 3, 3)``."""
-    M = rigid_body_matrix(inertia.masses, inertia.inertias)
+    M = rigid_body_matrix(inertia.masses, inertia.inertias, inertia.com_offsets)
     if inertia.fluid_density > 0.0:
         a = 0.5 * chain.link_lengths
         M = M + added_mass_matrix(inertia.fluid_density, a, inertia.aspect_ratio * a)
@@ -195,14 +224,19 @@ def kinetic_energy_of_links(chain, inertia, xi_links):
     Equal to 1/2 r_dot^T M_r r_dot when the xi_i follow from xi_b = -A r_dot.
     """
     xi = np.asarray(xi_links, dtype=float)
-    d = np.einsum('...ii->...i', link_inertia_matrices(chain, inertia))   # (N, 3)
-    return 0.5 * np.sum(d * xi * xi, axis=(-1, -2))
+    M = link_inertia_matrices(chain, inertia)                             # (N, 3, 3)
+    return 0.5 * np.einsum('...ni,nij,...nj->...', xi, M, xi)
 
 
 # -- the fast path -----------------------------------------------------------
 
 class Connection(LinkTensorConnection):
-    """A and M_r of an inertial model on the shared tables (T_i = M_i plus added mass)."""
+    """
+    A and M_r of an inertial model on the shared tables (T_i = M_i plus added mass).
+
+    The tables' diagonal path when every centre of mass is at its medial point; else
+    the general one, T_02 = -m c_y and T_12 = m c_x.
+    """
 
     def __init__(self, chain, inertia):
         """
@@ -214,9 +248,10 @@ class Connection(LinkTensorConnection):
         require_mobile(chain)
         self.inertia = inertia
         with np.errstate(all='ignore'):
-            T = np.einsum('...ii->...i', link_inertia_matrices(chain, inertia))   # (N, 3)
-        super().__init__(chain, *T.T)
-        if not np.all(np.isfinite(T)) or not self.finite_at_rest():
+            M = link_inertia_matrices(chain, inertia)                     # (N, 3, 3)
+        T = np.einsum('...ii->...i', M)                                   # (N, 3)
+        super().__init__(chain, *T.T, d=M[:, 0, 2], e=M[:, 1, 2])
+        if not np.all(np.isfinite(M)) or not self.finite_at_rest():
             raise ValueError(
                 f'chain.link_masses {inertia.masses.tolist()}, chain.link_inertias '
                 f'{inertia.inertias.tolist()} and chain.link_lengths '

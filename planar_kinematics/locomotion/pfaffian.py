@@ -12,8 +12,9 @@ body frame beta(r), A_beta = Ad^-1_beta (A - T_beta R_{beta^-1} d beta / d r)
 Conventions: A is ``(..., 3, n)`` (rows v_x, v_y, omega; a column per joint).
 
 The fast path :class:`LinkTensorConnection` serves every model whose Omega is
-sum_i (Ad^-1_{g_i})^T T_i J_i with T_i diagonal in the medial frame g_i: the
-viscous drag D_i, a link's inertia (with added mass).  Its locked matrix is
+sum_i (Ad^-1_{g_i})^T T_i J_i with T_i symmetric in the medial frame g_i and
+T_01 = 0: the viscous drag D_i (diagonal), a link's inertia (with added mass;
+T_02, T_12 from a centre of mass off the medial point).  Its locked matrix is
 symmetric positive definite, so it needs no conditioning check; the wheeled
 model's square constraint matrix does (:data:`CONDITION_LIMIT`).
 """
@@ -131,9 +132,11 @@ def _joints(r):
 
 class LinkTensorConnection:
     """
-    A and the shape metric of a chain whose links carry diagonal tensors T_i, on the core's tables.
+    A and the shape metric of a chain whose links carry tensors T_i, on the core's tables.
 
-    T_i = diag(x_i, y_i, w_i) in g_i.  The same equations as :func:`locked_matrix` and
+    T_i = [[x_i, 0, d_i], [0, y_i, e_i], [d_i, e_i, w_i]] in g_i (d = e = 0: diagonal,
+    the drag; a rigid body whose centre of mass is off g_i has d = -m c_y, e = m c_x).
+    The same equations as :func:`locked_matrix` and
     :func:`pfaffian_connection`, rearranged: J_i = Ad^-1_{g_i} [I, S_i] with S_i the
     shape-induced spatial-velocity Jacobian of link i in g_b (sign_ij times joint j's
     screw s_j), so with the link's tensor in g_b, K_i = (Ad^-1_{g_i})^T T_i Ad^-1_{g_i},
@@ -141,15 +144,19 @@ class LinkTensorConnection:
     [-A; I]^T M [-A; I] = sum_i (S_i - A)^T K_i (S_i - A).  K_i has a closed form from
     the rows of Ad^-1_{g_i}: (u_x, u_y, -p_y), (-u_y, u_x, p_x), (0, 0, 1), with u the
     heading of g_i and p = conj(u) g_i, so its six entries are elementwise products on
-    (..., N) arrays and the 3 x 3 solve is by the adjugate.
+    (..., N) arrays and the 3 x 3 solve is by the adjugate.  The off-diagonal d_i, e_i
+    add d (r_0 r_2^T + r_2 r_0^T) + e (r_1 r_2^T + r_2 r_1^T) to K_i: (d c - e s) to K_02,
+    (d s + e c) to K_12, 2 (e p_x - d p_y) to K_22; with every d_i = e_i = 0 these terms
+    are skipped (the diagonal path).
     """
 
-    def __init__(self, chain, x, y, w, scale=None):
+    def __init__(self, chain, x, y, w, scale=None, d=None, e=None):
         """
         Build it for a mobile chain; the tensors are kept in units of ``scale``.
 
         :param x: ``(N,)`` each link's T_00 (along the link); y T_11 (across), w T_22
         :param scale: a common unit of the tensors; default: their largest entry
+        :param d: ``(N,)`` each link's T_02, or None (zero); e: T_12
         """
         require_mobile(chain)
         self.chain = chain
@@ -159,9 +166,15 @@ class LinkTensorConnection:
         self._scale = float(max(x.max(), y.max(), w.max()) if scale is None else scale)
         with np.errstate(all='ignore'):   # overflow: the models refuse it, in one line
             self._a, self._b, self._c = x / self._scale, y / self._scale, w / self._scale
+            zero = np.zeros_like(x)
+            self._d, self._e = (zero if v is None else np.asarray(v, dtype=float) / self._scale
+                                for v in (d, e))
+        # The general path only where a tensor has off-diagonal entries.
+        self._offdiagonal = bool(np.any(self._d != 0.0) or np.any(self._e != 0.0))
         self._sign = chain.kernels.spatial_sign                          # (N, n)
         # Plain-Python copies for one configuration (local_connection_one).
         self._abc = list(zip(self._a.tolist(), self._b.tolist(), self._c.tolist()))
+        self._de = list(zip(self._d.tolist(), self._e.tolist()))
         self._joint_links = chain.joint_link.tolist()
         self._revolute = chain.kernels.revolute_list
         self._zeros = [0.0] * chain.n
@@ -203,6 +216,11 @@ class LinkTensorConnection:
         K = np.stack([ac * c + bs * s, (ac - bc) * s, -ac * p_y - bs * p_x,
                       as_ * s + bc * c, -as_ * p_y + bc * p_x,
                       a * p_y * p_y + b * p_x * p_x + self._c])    # (6, ..., N)
+        if self._offdiagonal:
+            d, e = self._d, self._e
+            K[2] += d * c - e * s
+            K[4] += d * s + e * c
+            K[5] += 2.0 * (e * p_x - d * p_y)
         omega = np.broadcast_to(self.chain.revolute, screws.shape)
         return K, np.stack([screws.real, screws.imag, omega])
 
@@ -251,6 +269,7 @@ class LinkTensorConnection:
         # prefix[i]: the six entries of K summed over the links before i, for i = 0..N.
         x0 = x1 = x2 = x3 = x4 = x5 = 0.0
         prefix = [(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)]
+        offdiagonal, off = self._offdiagonal, iter(self._de)
         for (a, b, c), u, g in zip(self._abc, e, z):
             cos, sin = u.real, u.imag
             p = u.conjugate() * g
@@ -262,6 +281,11 @@ class LinkTensorConnection:
             x3 += a_sin * sin + b_cos * cos
             x4 += b_cos * p_x - a_sin * p_y
             x5 += a * p_y * p_y + b * p_x * p_x + c
+            if offdiagonal:
+                t02, t12 = next(off)
+                x2 += t02 * cos - t12 * sin
+                x4 += t02 * sin + t12 * cos
+                x5 += 2.0 * (t12 * p_x - t02 * p_y)
             prefix.append((x0, x1, x2, x3, x4, x5))
         total = prefix[-1]
         half, b_link = chain.kernels.half_list, chain.base_link

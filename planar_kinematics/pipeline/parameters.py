@@ -194,7 +194,7 @@ def _bool(values, name):
 
 def _urdf_description(values, robot_description):
     """
-    Return the chain keywords and joint signs of chain.description urdf.
+    Return the chain keywords, joint signs and :class:`~.urdf.UrdfChain` of chain.description urdf.
 
     :param robot_description: the latest robot_description topic message, or None
     """
@@ -218,7 +218,27 @@ def _urdf_description(values, robot_description):
         if str(error).startswith('robot_description'):
             raise
         raise ValueError(f'robot_description ({source}): {error}') from None
-    return description.chain_keywords(), description.joint_signs
+    return description.chain_keywords(), description.joint_signs, description
+
+
+def _momentum_options(values, model, urdf_chain):
+    """
+    Return the inertial keywords of a momentum model: from the URDF, or the parameter.
+
+    With chain.description urdf the URDF's ``<inertial>`` elements give each link's
+    izz and centre of mass (its masses are already in the chain); a
+    ``chain.link_inertias`` beside them would say the same thing twice, perhaps
+    differently, so it is refused rather than silently preferred.
+    """
+    link_inertias = _number_list(values, 'chain.link_inertias')
+    if urdf_chain is None or model not in urdf.MOMENTUM_MODELS:
+        return {'link_inertias': link_inertias}
+    if link_inertias is not None:
+        raise ValueError(f'chain.link_inertias = {link_inertias}: chain.description urdf with '
+                         f'physics.model {model} takes each link\'s izz from its <inertial>; '
+                         'leave chain.link_inertias empty (or edit the URDF)')
+    return {'link_inertias': list(urdf_chain.link_inertias),
+            'com_offsets': [list(c) for c in urdf_chain.com_offsets]}
 
 
 def _covariance_options(values, chain):
@@ -262,10 +282,10 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
     :raises ValueError: whose message names the parameter and the problem
     """
     values = {**{name: p.default for name, p in PARAMETERS.items()}, **values}
-    joint_signs = ()
+    joint_signs, urdf_chain = (), None
     from_urdf = _choice(values, 'chain.description', DESCRIPTIONS) == 'urdf'
     if from_urdf:
-        description, joint_signs = _urdf_description(values, robot_description)
+        description, joint_signs, urdf_chain = _urdf_description(values, robot_description)
         # First, so that a bad name is named rather than a consequence of it
         # (e.g. chain.base_link not found among the names).
         _topic_tokens('robot_description link names', description['link_names'])
@@ -287,7 +307,7 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
     drag = Drag.from_description(chain, _per_link_value(values, 'physics.drag_coefficient'),
                                  _per_link_value(values, 'physics.drag_ratio'))
     physics = drag if model == VISCOUS else physics_of(
-        chain, model, link_inertias=_number_list(values, 'chain.link_inertias'),
+        chain, model, **_momentum_options(values, model, urdf_chain),
         fluid_density=values.get('physics.fluid_density'),
         link_aspect_ratio=_per_link_value(values, 'physics.link_aspect_ratio'),
         wheels=_string_list(values, 'physics.wheels'))
