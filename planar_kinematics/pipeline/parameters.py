@@ -235,7 +235,7 @@ def _momentum_options(values, model, urdf_chain):
         return {'link_inertias': link_inertias}
     if link_inertias is not None:
         raise ValueError(f'chain.link_inertias = {link_inertias}: chain.description urdf with '
-                         f'physics.model {model} takes each link\'s izz from its <inertial>; '
+                         f"physics.model {model} takes each link's izz from its <inertial>; "
                          'leave chain.link_inertias empty (or edit the URDF)')
     return {'link_inertias': list(urdf_chain.link_inertias),
             'com_offsets': [list(c) for c in urdf_chain.com_offsets]}

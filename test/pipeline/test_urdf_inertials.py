@@ -13,8 +13,6 @@ References, never the models' own output:
   stays zero, and so the chain's centre of mass stays put.
 """
 
-import math
-
 from hypothesis import given, strategies as st
 import numpy as np
 from planar_kinematics.core.chain import Chain
@@ -26,13 +24,10 @@ from planar_kinematics.pipeline.parameters import build_config
 import pytest
 
 from support import reference_kinematics as ref
-from support.com_offset_urdf import com_offset_snake, LENGTHS
+from support.com_offset_urdf import com_offset_snake, pinocchio_locked_inertia, URDF
 from support.strategies import PROPERTY_SETTINGS
 
-pin = pytest.importorskip('pinocchio')
-
-URDF = {'chain.description': 'urdf', 'robot_description': com_offset_snake(),
-        'chain.base_link': 'tail', 'twist.source': 'connection', 'physics.model': 'floating'}
+pytest.importorskip('pinocchio')
 
 
 def test_rigid_body_matrix_is_the_kinetic_energy_of_its_point_masses():
@@ -48,39 +43,6 @@ def test_rigid_body_matrix_is_the_kinetic_energy_of_its_point_masses():
         v = np.stack([v_x - omega * points[:, 1], v_y + omega * points[:, 0]], -1)
         assert 0.5 * xi @ M @ xi == pytest.approx(0.5 * np.sum(masses * np.sum(v * v, -1)),
                                                   rel=1e-13)
-
-
-def _pinocchio_q(model, q_by_name):
-    q = pin.neutral(model)
-    for k in range(2, model.njoints):
-        iq, value = model.idx_qs[k], q_by_name[model.names[k]]
-        if model.nqs[k] == 2:   # continuous: cos, sin
-            q[iq:iq + 2] = math.cos(value), math.sin(value)
-        else:
-            q[iq] = value
-    return q
-
-
-def pinocchio_locked_inertia(text, config, r):
-    """
-    Return pinocchio's joint-space inertia of the URDF at shape r, in [xi_b; r_dot].
-
-    pinocchio's planar root is the tail's URDF frame f_1 with its LOCAL twist; the
-    base frame is the tail's medial frame g_1 = f_1 (L_1 / 2, 0, 0), so the root's
-    twist is (v_x, v_y - omega L_1 / 2, omega) of xi_b, and each URDF joint's velocity
-    is its sign times r_dot (alpha = sign q).
-    """
-    model = pin.buildModelFromXML(text, pin.JointModelPlanar())
-    signs = np.array(config.joint_signs or (1.0,) * config.chain.n)
-    q = _pinocchio_q(model, dict(zip(config.chain.joint_names, signs * r)))
-    M = pin.crba(model, model.createData(), q)
-    M = np.triu(M) + np.triu(M, 1).T                  # pinocchio fills the upper triangle
-    n = config.chain.n
-    T = np.zeros((model.nv, 3 + n))
-    T[:3, :3] = [[1.0, 0.0, 0.0], [0.0, 1.0, -LENGTHS[0] / 2], [0.0, 0.0, 1.0]]
-    for j, name in enumerate(config.chain.joint_names):
-        T[model.idx_vs[model.getJointId(name)], 3 + j] = signs[j]
-    return T.T @ M @ T
 
 
 @pytest.mark.parametrize('seed', range(4))
@@ -224,7 +186,7 @@ def test_momentum_of_the_urdf_chain_stays_zero_along_a_gait():
 
 
 def test_link_inertias_beside_a_urdf_are_refused_under_a_momentum_model():
-    with pytest.raises(ValueError, match=r"^chain\.link_inertias = \[0\.1, 0\.2, 0\.3\]: "
+    with pytest.raises(ValueError, match=r'^chain\.link_inertias = \[0\.1, 0\.2, 0\.3\]: '
                                          r'chain\.description urdf with physics\.model '
                                          r"floating takes each link's izz from its "
                                          r'<inertial>; leave chain\.link_inertias empty'

@@ -6,6 +6,10 @@ and is turned about z, joint_2 turns about -z (continuous), and a battery is fix
 to the tail off its axis.  pinocchio's parser reads the same text.
 """
 
+import math
+
+import numpy as np
+
 LENGTHS = (0.4, 0.3, 0.35)
 
 
@@ -44,3 +48,43 @@ def com_offset_snake(battery=True):
             '<child link="battery"/><origin xyz="0.3 -0.05 0.02" rpy="0 0 0.8"/></joint>']
     parts.append('</robot>')
     return '\n'.join(parts)
+
+
+# The floating chain of this URDF as the node's parameters give it, base link the tail.
+URDF = {'chain.description': 'urdf', 'robot_description': com_offset_snake(),
+        'chain.base_link': 'tail', 'twist.source': 'connection', 'physics.model': 'floating'}
+
+
+def _pinocchio_q(model, q_by_name):
+    import pinocchio as pin
+    q = pin.neutral(model)
+    for k in range(2, model.njoints):
+        iq, value = model.idx_qs[k], q_by_name[model.names[k]]
+        if model.nqs[k] == 2:   # continuous: cos, sin
+            q[iq:iq + 2] = math.cos(value), math.sin(value)
+        else:
+            q[iq] = value
+    return q
+
+
+def pinocchio_locked_inertia(text, config, r):
+    """
+    Return pinocchio's joint-space inertia of the URDF at shape r, in [xi_b; r_dot].
+
+    pinocchio's planar root is the tail's URDF frame f_1 with its LOCAL twist; the
+    base frame is the tail's medial frame g_1 = f_1 (L_1 / 2, 0, 0), so the root's
+    twist is (v_x, v_y - omega L_1 / 2, omega) of xi_b, and each URDF joint's velocity
+    is its sign times r_dot (alpha = sign q).
+    """
+    import pinocchio as pin   # only the tests that skip without it call this
+    model = pin.buildModelFromXML(text, pin.JointModelPlanar())
+    signs = np.array(config.joint_signs or (1.0,) * config.chain.n)
+    q = _pinocchio_q(model, dict(zip(config.chain.joint_names, signs * r)))
+    M = pin.crba(model, model.createData(), q)
+    M = np.triu(M) + np.triu(M, 1).T                  # pinocchio fills the upper triangle
+    n = config.chain.n
+    T = np.zeros((model.nv, 3 + n))
+    T[:3, :3] = [[1.0, 0.0, 0.0], [0.0, 1.0, -LENGTHS[0] / 2], [0.0, 0.0, 1.0]]
+    for j, name in enumerate(config.chain.joint_names):
+        T[model.idx_vs[model.getJointId(name)], 3 + j] = signs[j]
+    return T.T @ M @ T
