@@ -79,7 +79,8 @@ PARAMETERS = {
         'double[]', None,
         'kg m^2, each > 0: rotational inertia of each link about its medial point (its centre '
         'of mass), used by physics.model floating and perfect_fluid; default: thin rods, '
-        'm L^2/12'),
+        'm L^2/12; with chain.description urdf these models take izz and the centre of mass '
+        'from each <inertial>, and refuse this parameter'),
     'chain.joint_names': ParameterSpec(
         'string[]', None,
         'required: N-1 (mobile) or N (fixed) joint names as they appear in '

@@ -84,7 +84,7 @@ def test_pinocchio_check_fails_without_the_offsets():
     r = np.array([0.6, -1.1])
     expected = pinocchio_locked_inertia(URDF['robot_description'], config, r)
     got = inertial.locked_inertia(config.chain, centred, r)
-    assert np.abs(got - expected).max() > 1e-3 * np.abs(expected).max()
+    assert np.abs(got - expected).max() > 1e-2 * np.abs(expected).max()
 
 
 def test_battery_leaf_counts_in_the_tail():
