@@ -111,3 +111,9 @@ def test_connection_quick():
     pattern = (rf'connection/topic node CPU N=10: {models}; batch A\(r\)/body velocities '
                rf'M=512 N=10: {models}; min-perturbation 3 links 11x11: [\d.]+ s')
     assert re.fullmatch(pattern, lines[-1]), lines[-1]
+
+
+def test_com_offsets_quick():
+    lines = run_quick('com_offsets.py')
+    pattern = rf'offsets/diagonal N=10: one {RATIO}; batch M=256 A {RATIO}; metric {RATIO}'
+    assert re.fullmatch(pattern, lines[-1]), lines[-1]
