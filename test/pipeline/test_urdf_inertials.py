@@ -10,7 +10,9 @@ References, never the models' own output:
   A = M_xixi^-1 M_xir from it, equal the models';
 - along a gait integrated with the reconstruction equation, the links' total
   momentum from finite differences of their centres of mass' world positions
-  stays zero, and so the chain's centre of mass stays put.
+  stays zero, and so the chain's centre of mass stays put;
+- the curvature's dA / dr (the gait optimiser's) is central differences of
+  pinocchio's A.
 """
 
 from hypothesis import given, strategies as st
@@ -18,6 +20,7 @@ import numpy as np
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.locomotion import inertial
 from planar_kinematics.locomotion.connection import physics_of
+from planar_kinematics.locomotion.curvature import connection_derivative, link_tensors
 from planar_kinematics.locomotion.gait import ellipse
 from planar_kinematics.locomotion.swim import swim
 from planar_kinematics.pipeline.parameters import build_config
@@ -206,3 +209,20 @@ def test_a_urdf_link_without_inertial_is_refused_under_a_momentum_model():
     with pytest.raises(ValueError, match=r"^robot_description \(parameter\): link 'middle' has "
                                          r'no <inertial> .*physics\.model perfect_fluid needs'):
         build_config(dict(URDF, robot_description=text, **{'physics.model': 'perfect_fluid'}))
+
+
+def test_curvature_and_the_gait_optimiser_see_the_offsets():
+    # The curvature's A and dA / dr (its own sum of K_i) are pinocchio's A and its
+    # central differences.
+    config = build_config(URDF)
+    text, r, h = URDF['robot_description'], np.array([0.4, -0.9]), 1e-6
+
+    def A_pin(r):
+        M = pinocchio_locked_inertia(text, config, r)
+        return np.linalg.solve(M[:3, :3], M[:3, 3:])
+    A, dA = connection_derivative(config.chain, link_tensors(config), r)
+    np.testing.assert_allclose(A, A_pin(r), rtol=0, atol=1e-13)
+    for j in range(2):
+        step = h * np.eye(2)[j]
+        np.testing.assert_allclose(dA[j], (A_pin(r + step) - A_pin(r - step)) / (2 * h),
+                                   rtol=0, atol=1e-8)
