@@ -174,7 +174,8 @@ def added_mass_matrix(density, a, b):
 
 def link_inertia_matrices(chain, inertia):
     """Return every link's inertia plus added mass in its medial frame ``(N, 3, 3)``."""
-    M = rigid_body_matrix(inertia.masses, inertia.inertias, inertia.com_offsets)
+    offsets = (0.0, 0.0) if inertia.com_offsets is None else inertia.com_offsets
+    M = rigid_body_matrix(inertia.masses, inertia.inertias, offsets)
     if inertia.fluid_density > 0.0:
         a = 0.5 * chain.link_lengths
         M = M + added_mass_matrix(inertia.fluid_density, a, inertia.aspect_ratio * a)
