@@ -15,8 +15,7 @@ from pathlib import Path
 
 import numpy as np
 from planar_kinematics.offline import bag_tool
-from planar_kinematics.offline.bags import (output_topics, reading, replay, replay_chunks,
-                                            split_ns)
+from planar_kinematics.offline.bags import output_topics, reading, replay, replay_chunks, split_ns
 from planar_kinematics.offline.bags import twist_stamped as build_twist
 from planar_kinematics.pipeline.parameters import config_from_file
 from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
@@ -24,9 +23,9 @@ import pytest
 from rosbags.rosbag2 import Reader
 from support import reference_kinematics as ref
 from support.model import Model
-from support.tools import (assert_clean_error, CONFIG, input_records, JOINT_STATE, joint_state,
-                           read_bag, run_tool, smooth_inputs, split, stamp_of, TWIST_STAMPED,
-                           twist_stamped, TYPESTORE, write_bag, xi_of)
+from support.tools import (assert_clean_error, CONFIG, demo_like_bag, input_records, JOINT_STATE,
+                           joint_state, read_bag, run_tool, smooth_inputs, split, stamp_of,
+                           TWIST_STAMPED, twist_stamped, TYPESTORE, write_bag, xi_of)
 import yaml
 
 SWIMMER = CONFIG / 'three_link_swimmer.yaml'
@@ -240,21 +239,6 @@ def test_params_file_that_does_not_match_the_bag(tmp_path, names):
                               f"the bag's: {sorted(names)}")
     assert 'no twists computed' not in line
     assert not (tmp_path / 'out').exists()
-
-
-def demo_like_bag(path, seed=30, count=20):
-    """
-    Write a bag laid out as ``make demo`` records it; return (path, times, r, r_dot).
-
-    The swimmer's joint states (alpha1, alpha2) without /body_twist (the demo's
-    twist.source is connection) and the node's recorded beta twist.
-    """
-    model = Model.from_file(SWIMMER)
-    times, r, r_dot, xi = smooth_inputs(2, count, seed=seed)
-    records = input_records(model, times, r, r_dot)
-    records += [('/body_frame/twist', TWIST_STAMPED, t + 2e-6, twist_stamped(t, xi[k], 'body'))
-                for k, t in enumerate(times)]
-    return write_bag(path, records), times, r, r_dot
 
 
 def test_wrong_params_file_names_the_joints_before_the_body_twist(tmp_path):

@@ -20,8 +20,8 @@ import time
 import pytest
 from rosbags.rosbag2 import StoragePlugin, Writer
 from support.model import Model
-from support.tools import (BIN, CONFIG, input_records, REPO, ros_env, run_tool, smooth_inputs,
-                           TYPESTORE, wait_for, write_bag)
+from support.tools import (BIN, CONFIG, demo_like_bag, input_records, REPO, ros_env, run_tool,
+                           smooth_inputs, TYPESTORE, wait_for, write_bag)
 
 distributed = pytest.importorskip('distributed')
 
@@ -212,7 +212,6 @@ def test_documented_cluster_command_runs_as_written(tmp_path):
     of the demo's bag layout, demo_output/run_*/bag), with one change: port
     8786 becomes a free one in both, so that parallel test runs do not collide.
     """
-    from test_bag_tool import demo_like_bag
     block, command = documented_cluster()
     assert 'scheduler_port=8786' in block and 'tcp://127.0.0.1:8786' in command
     port = free_port()

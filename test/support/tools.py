@@ -263,3 +263,19 @@ def wait_for(predicate, timeout, interval=0.05):
             return bool(predicate())
         time.sleep(interval)
     return True
+
+
+def demo_like_bag(path, seed=30, count=20):
+    """
+    Write a bag laid out as ``make demo`` records it; return (path, times, r, r_dot).
+
+    The swimmer's joint states (alpha1, alpha2) without /body_twist (the demo's
+    twist.source is connection) and the node's recorded beta twist.
+    """
+    from support.model import Model   # support.model does not import this module
+    model = Model.from_file(CONFIG / 'three_link_swimmer.yaml')
+    times, r, r_dot, xi = smooth_inputs(2, count, seed=seed)
+    records = input_records(model, times, r, r_dot)
+    records += [('/body_frame/twist', TWIST_STAMPED, t + 2e-6, twist_stamped(t, xi[k], 'body'))
+                for k, t in enumerate(times)]
+    return write_bag(path, records), times, r, r_dot
