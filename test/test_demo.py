@@ -113,7 +113,7 @@ def test_demo_runs_records_and_plots(tmp_path, demo_processes):
     # The odometry integrates the model's xi_beta over the stamps the node answered
     # (whatever a busy machine lost): g_{k+1} = g_k exp(xi_k (t_{k+1} - t_k)).
     odometry = sorted((stamp_of(msg), msg.pose.pose) for _, _, msg in recorded['/odom'])
-    answered = sorted({stamp_of(msg) for topic in [*model.topics(), '/odom']
+    answered = sorted({stamp_of(msg) for topic in [*model.topic_table(), '/odom']
                        for _, _, msg in recorded[topic]})
     xi_beta = {stamp: expected_of(joints[stamp])['/body_frame/twist'] for stamp in answered}
     seconds = {stamp: stamp[0] + 1e-9 * stamp[1] for stamp in answered}
