@@ -43,7 +43,7 @@ import time
 
 import numpy as np
 from planar_kinematics.core.body_frame import body_velocities
-from planar_kinematics.offline import bag_tool
+from planar_kinematics.offline import bag_tool, convert
 from planar_kinematics.offline.bags import (add_connection, output_topics, reading, TWIST_STAMPED,
                                             twist_stamped, typestore, writing)
 from planar_kinematics.pipeline.parameters import config_from_file
@@ -120,7 +120,7 @@ def tool(config, source, output):
     options = bag_tool.build_parser().parse_args(['--params', 'unused', str(source),
                                                   str(output), '--no-progress'])
     with open(os.devnull, 'w') as quiet:
-        bag_tool.convert(config, source, output, options, stdout=quiet)
+        convert.convert(config, source, output, options, stdout=quiet)
 
 
 def decoded(source):

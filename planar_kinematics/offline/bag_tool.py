@@ -26,24 +26,17 @@ TF) are not written; the tool says which of them the params file enables.
 """
 
 import argparse
-import contextlib
 import os
 from pathlib import Path
 import sys
 
 from planar_kinematics.offline import corpus
-from planar_kinematics.offline.bags import (add_connection, BagError, input_connections,
-                                            output_topics, reading, replay_chunks, TWIST_STAMPED,
-                                            TwistTemplate, writing)
-from planar_kinematics.offline.corpus import ClusterError, staged, Target
+from planar_kinematics.offline.bags import BagError
+from planar_kinematics.offline.convert import (ERRORS, outputs_of, PROG, PROGRESS_MIN_MESSAGES,
+                                               Target)
+from planar_kinematics.offline.corpus import ClusterError
 from planar_kinematics.pipeline.parameters import config_from_file
-from rosbags.rosbag2 import ReaderError, WriterError
 from tqdm import tqdm
-
-PROG = 'planar_kinematics_bag'
-# Below this many input messages the run is too short for a progress bar.
-PROGRESS_MIN_MESSAGES = 2000
-ERRORS = (BagError, ValueError, ReaderError, WriterError, OSError)
 
 
 def build_parser():
@@ -181,99 +174,6 @@ def not_written(config, tables=False):
     return [text for _, text in outputs if text]
 
 
-def write_chunk(writer, templates, connections, part):
-    """Write one :class:`~planar_kinematics.offline.bags.Chunk`: every topic of each update."""
-    columns = [template.messages(part.sec, part.nanosec,
-                                 part.beta if template.point is None
-                                 else part.links[template.point][:, template.link])
-               for template in templates]
-    write = writer.write
-    for m, timestamp in enumerate(part.timestamps):
-        for connection, column in zip(connections, columns):
-            write(connection, timestamp, column[m])
-    return len(part.timestamps)
-
-
-def convert(config, source, target, options, stdout=None, stderr=None, position=None,
-            params=None):
-    """
-    Convert one bag into its bag and/or table; print its summary on ``stdout``.
-
-    Each output is written under a temporary name and renamed when complete
-    (:func:`~planar_kinematics.offline.corpus.staged`): on any error nothing of
-    it is left.
-
-    :param target: :class:`~planar_kinematics.offline.corpus.Target` (a path
-        may be None), or an output bag path
-    :param options: parsed arguments (joint_states, body_twist, storage, progress)
-    :param position: line of the progress bar (parallel runs), or None
-    :param params: the params file (its text goes into the table), needed with a table
-    :return: the number of twists computed
-    :raises BagError: for any bag or topic problem, or an output that exists
-    """
-    stdout = sys.stdout if stdout is None else stdout
-    stderr = sys.stderr if stderr is None else stderr
-    if not isinstance(target, Target):
-        target = Target(Path(target), None)
-    for path in corpus.outputs_of(target):
-        if path.exists():
-            raise BagError(f'{path} exists already: choose a new output path (rosbag2 never '
-                           'overwrites)')
-    topics = output_topics(config)
-    counts = {}
-    builder = None
-    if target.table is not None:
-        from planar_kinematics.offline.tables import TableBuilder
-        builder = TableBuilder(config, params, source)
-    with reading(source) as reader, contextlib.ExitStack() as stack:
-        joints, twists = input_connections(reader, config, options.joint_states,
-                                           options.body_twist)
-        total = sum(c.msgcount for c in joints + twists)
-        enabled = options.progress if options.progress is not None else (
-            stderr.isatty() and total >= PROGRESS_MIN_MESSAGES)
-        written = 0
-        bar = stack.enter_context(tqdm(total=total, desc=source.name, unit='msg', file=stderr,
-                                       disable=not enabled, position=position, leave=True,
-                                       mininterval=0.2, dynamic_ncols=True))
-        writer = None
-        if target.bag is not None:
-            staging = stack.enter_context(staged(target.bag))
-            writer = stack.enter_context(writing(staging, options.storage))
-            templates = [TwistTemplate(topic) for topic in topics]
-            connections = [add_connection(writer, topic.topic, TWIST_STAMPED)
-                           for topic in topics]
-        table = None if builder is None else stack.enter_context(staged(target.table))
-        for part in replay_chunks(reader, config, options.joint_states, options.body_twist,
-                                  bar.update, counts,
-                                  observe=None if builder is None else builder.add):
-            if writer is None:
-                written += len(part.timestamps)
-            else:
-                written += write_chunk(writer, templates, connections, part)
-        if written == 0:
-            # Raised inside the stack: the staged outputs are removed, nothing is renamed.
-            reason = next(iter(counts['reasons'].values()), 'the bag has no joint states')
-            _summary(config, source, counts, written, topics, stdout)
-            raise BagError(f'{source}: no twists computed, nothing written: {reason}')
-        if table is not None:
-            builder.write(table)
-    _summary(config, source, counts, written, topics, stdout)
-    for path in corpus.outputs_of(target):
-        print(f'wrote {path}', file=stdout)
-    return written * len(topics)
-
-
-def _summary(config, source, counts, written, topics, stdout):
-    """Print the summary of one bag: messages in, updates out, what was skipped and why."""
-    outcomes = counts['outcomes']
-    print(f'{PROG}: {source}: {counts["joint_states"]} joint states'
-          + (f', {counts["body_twists"]} body twists' if config.chain.mobile else '')
-          + f' -> {written} updates, {written * len(topics)} twists on {len(topics)} topics',
-          file=stdout)
-    for outcome, reason in counts['reasons'].items():
-        print(f'  skipped {outcomes[outcome]} joint state(s): {reason}', file=stdout)
-
-
 def run(args, pairs):
     """
     Convert every (input, Target) of ``pairs``; return True when all succeeded.
@@ -295,7 +195,7 @@ def run(args, pairs):
         options.progress = False   # Dask's bar shows the bags; a worker's stderr is its log
     params = os.path.abspath(args.params)
     for source, target in pairs:
-        existing = [path for path in corpus.outputs_of(target) if path.exists()]
+        existing = [path for path in outputs_of(target) if path.exists()]
         if existing:
             print(f'{PROG}: error: {existing[0]} exists already: choose a new output path '
                   '(rosbag2 never overwrites)', file=sys.stderr)

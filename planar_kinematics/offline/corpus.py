@@ -1,9 +1,11 @@
 """
 A corpus of bags: one task per bag, on local processes or on a Dask cluster.
 
-Both schedulers run the same :func:`run_task` (so their outputs are the same
-bytes), and every output is written under a temporary name beside its final
-path and renamed when complete (:func:`staged`): a task that fails or is
+Both schedulers run the same
+:func:`~planar_kinematics.offline.convert.run_task` (so their outputs are the
+same bytes), and every output is written under a temporary name beside its
+final path and renamed when complete
+(:func:`~planar_kinematics.offline.convert.staged`): a task that fails or is
 killed leaves no partial bag or table, and :func:`remove_staging` clears what
 a killed task left once the run is over.  A task that runs again (Dask
 reschedules the tasks of a worker that died) writes only the outputs its
@@ -12,60 +14,19 @@ them existed.  Dask (``dask.distributed``) is an optional extra: ``pip install
 'planar_kinematics[cluster]'``.
 """
 
-from collections import namedtuple
 from concurrent.futures import as_completed, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
-import contextlib
-import io
 import multiprocessing
-import os
-from pathlib import Path
 import shutil
 import uuid
 
-from planar_kinematics.offline.bags import BagError
+from planar_kinematics.offline.convert import outputs_of, PARTIAL, Result, run_task
 
 EXTRA = 'cluster'
-PARTIAL = '.partial-'
-
-Target = namedtuple('Target', ['bag', 'table'])
-Target.__doc__ = 'The outputs of one input bag: its bag and its table (Paths, or None).'
-
-Result = namedtuple('Result', ['source', 'stdout', 'error'])
-Result.__doc__ = ("One task's outcome: the input bag, its summary text, and its one-line error "
-                  'or None.')
 
 
 class ClusterError(Exception):
     """The cluster cannot be used (Dask missing, scheduler unreachable): one line for the user."""
-
-
-def outputs_of(target):
-    """Return the output paths of a :class:`Target`."""
-    return [path for path in target if path is not None]
-
-
-@contextlib.contextmanager
-def staged(path):
-    """
-    Give a temporary path beside ``path`` to write into; rename it to ``path`` when done.
-
-    The temporary directory ``.<name>.partial-<random>`` beside ``path`` holds
-    the output under its own name, so a bag's files inside are named as they
-    will be.  On any exception it is removed and nothing appears at ``path``.
-
-    :raises BagError: when ``path`` appeared meanwhile
-    """
-    path = Path(path)
-    staging = path.parent / f'.{path.name}{PARTIAL}{uuid.uuid4().hex[:12]}'
-    staging.mkdir(parents=True)
-    try:
-        yield staging / path.name
-        if path.exists():
-            raise BagError(f'{path} exists already: choose a new output path')
-        os.rename(staging / path.name, path)
-    finally:
-        shutil.rmtree(staging, ignore_errors=True)
 
 
 def remove_staging(targets):
@@ -77,46 +38,6 @@ def remove_staging(targets):
                 shutil.rmtree(stray, ignore_errors=True)
                 removed += 1
     return removed
-
-
-def run_task(params, source, target, options, position=None):
-    """
-    Convert one bag into its outputs; never raises.
-
-    Runs in the tool's process, a local worker process or a Dask worker, with
-    the same arguments and the same code.  Outputs that exist already were
-    written by an earlier attempt of this run (the tool refuses outputs that
-    exist before it starts), so only the others are written.
-
-    :param params: the params file (a path the worker can read)
-    :param target: the :class:`Target` of the bag
-    :param options: the parsed options of the tool the conversion needs
-    :param position: line of the bag's progress bar, or None
-    :return: :class:`Result`
-    """
-    # Imported here: a Dask worker unpickles this function by its module.
-    from planar_kinematics.offline import bag_tool
-    from planar_kinematics.pipeline.parameters import config_from_file
-    stdout = io.StringIO()
-    try:
-        left = Target(*(None if path is None or path.exists() else path for path in target))
-        for path in outputs_of(target):
-            if path not in outputs_of(left):
-                print(f'wrote {path} (by an earlier attempt of this task)', file=stdout)
-        if not outputs_of(left):
-            return Result(source, stdout.getvalue(), None)
-        # The tool has warned about the params file once already.
-        config = config_from_file(params, warn=lambda text: None)
-        bag_tool.convert(config, source, left, options, stdout=stdout, position=position,
-                         params=params)
-    except bag_tool.ERRORS as error:
-        # Every error names its bag, also one raised by a message deep inside it.
-        text = str(error) if str(source) in str(error) else f'{source}: {error}'
-        return Result(source, stdout.getvalue(), f'{bag_tool.PROG}: error: {text}')
-    except Exception as error:   # a bag that breaks the reader in an unforeseen way
-        return Result(source, stdout.getvalue(),
-                      f'{bag_tool.PROG}: error: {source}: {type(error).__name__}: {error}')
-    return Result(source, stdout.getvalue(), None)
 
 
 def run_local(tasks, jobs, progress=None):

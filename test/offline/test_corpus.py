@@ -254,7 +254,7 @@ def free_port():
 # -- staging and attempts, without a cluster ----------------------------------------------
 
 def test_staged_output_appears_only_when_complete(tmp_path):
-    from planar_kinematics.offline.corpus import staged
+    from planar_kinematics.offline.convert import staged
     target = tmp_path / 'out'
     with pytest.raises(RuntimeError):
         with staged(target) as path:
@@ -270,7 +270,7 @@ def test_staged_output_appears_only_when_complete(tmp_path):
 
 def test_a_second_attempt_writes_only_what_the_first_did_not(tmp_path):
     import argparse
-    from planar_kinematics.offline.corpus import run_task, Target
+    from planar_kinematics.offline.convert import run_task, Target
     bags = swimmer_bags(tmp_path, 1, 20)
     options = argparse.Namespace(joint_states='/joint_states', body_twist='/body_twist',
                                  storage='mcap', progress=False)
