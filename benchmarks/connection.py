@@ -81,6 +81,11 @@ def node_ratio(args, directory):
         values = params['/**']['ros__parameters']
         values['twist']['source'] = 'connection'
         values['physics'] = _physics_parameters(model, 'link')
+        # Connection mode subscribes joint_states reliable, depth 1000 (ros/qos.py), and
+        # the driver publishes best effort: give it topic mode's profile, so that the two
+        # modes differ by their computation only.
+        values['qos_overrides'] = {'/joint_states': {'subscription': {
+            'reliability': 'best_effort', 'depth': 5}}}
         path = os.path.join(directory, f'snake_10_{model}.yaml')
         with open(path, 'w') as stream:
             yaml.safe_dump(params, stream)

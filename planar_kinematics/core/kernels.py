@@ -21,7 +21,6 @@ has no preceding joint).  Two paths:
 
 from cmath import rect
 import math
-from operator import mul
 
 import numpy as np
 
@@ -253,11 +252,14 @@ class Kernels:
         See :meth:`~planar_kinematics.core.chain.Chain.propagate`, which calls it.
         With ``weights`` (N floats and the same as complex numbers), the weighted
         sums (sum w_i z_i, sum w_i theta_i, sum w_i omega_i, sum w_i e_i v_i) are
-        returned sixth (else None): a com_mean frame's sums, from one pass over
-        the frames just stored.
+        accumulated in the same pass and returned sixth (else None): a com_mean
+        frame's sums, cheaper here than four passes over the lists.
         """
         N, half, ihalf = self.N, self.half_list, self._ihalf_list
         e, z, theta, v, omega = [1.0 + 0j] * N, [0j] * N, [0.0] * N, [0j] * N, [0.0] * N
+        s_z, s_t, s_w, s_v = 0j, 0.0, 0.0, 0j
+        if weights is not None:
+            w_list, w_complex = weights
         if self.mobile:
             b = self.base_link
             w0 = float(xi_b[2])
@@ -266,6 +268,9 @@ class Kernels:
             # Distal: start at h_b; joint i - 1 precedes link i.
             first, ee, zz, t = b + 1, 1.0 + 0j, complex(half[b]), 0.0
             vv, w = v0 + w0 * ihalf[b], w0
+            if weights is not None:
+                # The base link's terms: g_b is the origin, at angle 0.
+                s_w, s_v = weights[0][b] * w0, weights[1][b] * v0
         else:
             # The ground ends at "h_0" = base_pose, at rest; joint i precedes link i.
             first, ee, zz, t, vv, w = 0, self._base_heading, self._origin, self._theta_0, 0j, 0.0
@@ -287,6 +292,12 @@ class Kernels:
             theta[i] = t
             v[i] = vv
             omega[i] = w
+            if weights is not None:
+                w_i, w_c = w_list[i], w_complex[i]
+                s_z += w_c * zz
+                s_t += w_i * t
+                s_w += w_i * w
+                s_v += w_c * (ee * vv)
             vv += dv
             zz += dz
         if self.mobile:
@@ -309,12 +320,13 @@ class Kernels:
                 theta[i] = t
                 v[i] = vv
                 omega[i] = w
+                if weights is not None:
+                    w_i, w_c = w_list[i], w_complex[i]
+                    s_z += w_c * zz
+                    s_t += w_i * t
+                    s_w += w_i * w
+                    s_v += w_c * (ee * vv)
                 vv -= dv
                 zz -= dz
-        if weights is None:
-            return e, z, theta, v, omega, None
-        w_list, w_complex = weights   # one pass over the stored frames
-        sums = (sum(map(mul, w_complex, z)), sum(map(mul, w_list, theta)),
-                sum(map(mul, w_list, omega)),
-                sum(w_c * (ee * vv) for w_c, ee, vv in zip(w_complex, e, v)))
+        sums = None if weights is None else (s_z, s_t, s_w, s_v)
         return e, z, theta, v, omega, sums
