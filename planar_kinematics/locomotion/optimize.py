@@ -233,6 +233,29 @@ def objective_value(cycle, objective, direction, gradient=True):
     return value, cycle.d_displacement[a] / cost - d * cycle.d_cost / cost ** 2
 
 
+def default_range(config):
+    """
+    Return the default joint range R and where it comes from: the URDF's limits, or 2 pi / 3.
+
+    With ``chain.description: urdf`` the largest symmetric range inside every
+    joint's limits (min over the limited joints of min(-lower, upper)), capped at
+    pi; a joint whose limits exclude the straight shape (0) is refused.
+
+    :return: (R, a few words naming the source)
+    """
+    pairs = zip(config.chain.joint_names, getattr(config, 'joint_limits', ()))
+    limited = [(name, limits) for name, limits in pairs if limits is not None]
+    if not limited:
+        return DEFAULT_RANGE, 'default 2 pi / 3'
+    for name, (lower, upper) in limited:
+        if not lower < 0.0 < upper:
+            raise ValueError(f'joint {name!r}: URDF limits [{lower:g}, {upper:g}] exclude the '
+                             'straight shape 0, which every gait loop here is centred near: '
+                             'give --range')
+    R = min(min(-lower, upper) for _, (lower, upper) in limited)
+    return min(R, math.pi), 'the URDF joint limits'
+
+
 def range_constraint(basis, joint_range, phi):
     """Return (C, bound): |r_j(phi_m)| <= R for every joint and phase as C p <= bound."""
     B, _ = basis.matrices(np.asarray(phi, dtype=float))

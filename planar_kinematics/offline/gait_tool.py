@@ -92,9 +92,10 @@ def build_optimize_parser():
                         '(default: %(default)s)')
     parser.add_argument('--harmonics', type=int, default=optimal.DEFAULT_HARMONICS,
                         metavar='K', help='harmonics per joint (default: %(default)s)')
-    parser.add_argument('--range', type=float, default=optimal.DEFAULT_RANGE, metavar='R',
-                        dest='joint_range', help='|r_j| <= R rad along the cycle '
-                        '(default: 2 pi / 3)')
+    parser.add_argument('--range', type=float, default=None, metavar='R',
+                        dest='joint_range', help='|r_j| <= R rad along the cycle (default: '
+                        '2 pi / 3, or with chain.description urdf the largest range within '
+                        'the limits of every joint)')
     parser.add_argument('--period', type=float, default=2.0, metavar='SECONDS',
                         help='the period written to the gait file (default: %(default)s)')
     parser.add_argument('--out', required=True, metavar='GAIT.yaml', help='gait file to write')
@@ -111,6 +112,9 @@ def optimize_main(argv):
         config = config_from_file(args.params)
         if not config.chain.mobile:
             raise ValueError(f'{args.params}: chain.base is fixed: a fixed chain does not swim')
+        source = '--range'
+        if args.joint_range is None:
+            args.joint_range, source = optimal.default_range(config)
         result = optimal.optimize(config, args.objective, args.direction, args.harmonics,
                                   args.joint_range, args.period)
         gaits.write_gait_file(args.out, result.gait, objective=result.objective,
@@ -124,7 +128,8 @@ def optimize_main(argv):
         return 130
     length = float(np.sum(config.chain.link_lengths))
     print(f'{PROG}: optimised {result.objective} along {result.direction}: '
-          f'{args.harmonics} harmonics, |r_j| <= {args.joint_range:.4g} rad, body frame '
+          f'{args.harmonics} harmonics, |r_j| <= {args.joint_range:.4g} rad ({source}), '
+          'body frame '
           f'{config.body_frame.kind}')
     print(f'displacement per cycle: {describe_displacement(result.displacement, length)}')
     print(f'cost (metric length per cycle): {result.cost:.6g}; efficiency: '

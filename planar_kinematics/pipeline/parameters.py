@@ -63,6 +63,7 @@ class Config:
     joint_signs: tuple = ()
     # chain.description urdf: each chain link's URDF frame is its proximal frame f_i.
     from_urdf: bool = False
+    joint_limits: tuple = ()      # chain.description urdf: (lower, upper) or None per joint
     twist_covariance: bool = False
     velocity_variance: tuple = ()
     pose_covariance_diagonal: tuple = (0.0,) * 6
@@ -417,6 +418,7 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         diagnostics_enabled=_bool(values, 'diagnostics.enabled'),
         joint_signs=joint_signs if -1.0 in joint_signs else (),
         from_urdf=from_urdf,
+        joint_limits=() if urdf_chain is None else urdf_chain.joint_limits,
         twist_covariance=_bool(values, 'twist.covariance'),
         velocity_variance=variance,
         pose_covariance_diagonal=pose_diagonal,

@@ -112,7 +112,8 @@ class UrdfChain:
     the chain link keeps) first, merged spine links next, leaves last;
     ``inertials`` per chain link its :class:`Inertial` records, leaves
     included; ``joint_signs`` is +1.0 or -1.0 per joint (-1: the URDF joint
-    turns or slides the other way).
+    turns or slides the other way); ``joint_limits`` per joint its (lower,
+    upper) ``<limit>`` in the chain's sign, or None (continuous, or no limit).
     """
 
     robot_name: str
@@ -126,6 +127,7 @@ class UrdfChain:
     link_inertias: tuple = None
     merged_links: tuple = ()
     inertials: tuple = ()
+    joint_limits: tuple = ()
 
     @property
     def com_offsets(self):
@@ -140,6 +142,22 @@ class UrdfChain:
         return {'link_names': list(self.link_names), 'link_lengths': list(self.link_lengths),
                 'link_masses': None if self.link_masses is None else list(self.link_masses),
                 'joint_names': list(self.joint_names), 'joint_types': list(self.joint_types)}
+
+
+def _limits(joint, sign):
+    """
+    Return a movable joint's (lower, upper) position limits in the chain's sign, or None.
+
+    None for a continuous joint or one without a finite ``<limit>``; a joint
+    turning the other way (sign -1: alpha = -q) has its limits negated and swapped.
+    """
+    limit = joint.limit
+    if joint.type == 'continuous' or limit is None or limit.lower is None or limit.upper is None:
+        return None
+    lower, upper = float(limit.lower), float(limit.upper)
+    if not (math.isfinite(lower) and math.isfinite(upper)) or lower >= upper:
+        return None
+    return (lower, upper) if sign > 0.0 else (-upper, -lower)
 
 
 def _parse(text):
@@ -573,6 +591,8 @@ def chain_description(text, base=MOBILE, end_link_length=0.0, momentum=None):
                             joint_signs=tuple(sign for _, sign in kinds),
                             link_coms=coms, link_inertias=inertias,
                             merged_links=tuple(tuple(b.spine + b.leaves) for b in bodies),
+                            joint_limits=tuple(_limits(joint, sign) for joint, (_, sign)
+                                               in zip(movable, kinds)),
                             inertials=tuple(inertials))
     if momentum:
         rigid = momentum_inertials(description, momentum)

@@ -8,6 +8,8 @@ in beta) against the displacement the optimiser reported.
 
 import re
 
+import numpy as np
+
 from planar_kinematics import demo
 from planar_kinematics.locomotion.gait import FourierGait, write_gait_file
 from planar_kinematics.offline import gait_tool
@@ -74,3 +76,59 @@ def test_gait_file_of_other_joints_is_refused_by_the_tool_and_the_demo(tmp_path,
     lines = [line for line in capsys.readouterr().err.splitlines() if 'error' in line]
     assert len(lines) == 3 and all('gait' in line for line in lines), lines
     assert 'joint_names' in lines[1] and 'none.yaml' in lines[2]
+
+
+def _limited_swimmer_urdf():
+    """Return a three-link swimmer URDF with joint limits; joint 2 turns about -z."""
+    def link(name):
+        return (f'<link name="{name}"><collision><origin xyz="0.5 0 0"/><geometry>'
+                '<box size="1.0 0.05 0.05"/></geometry></collision></link>')
+
+    def joint(name, parent, child, axis, lower, upper):
+        return (f'<joint name="{name}" type="revolute"><parent link="{parent}"/>'
+                f'<child link="{child}"/><origin xyz="1.0 0 0"/><axis xyz="{axis}"/>'
+                f'<limit lower="{lower}" upper="{upper}" effort="1" velocity="1"/></joint>')
+    return ('<?xml version="1.0"?><robot name="swimmer">' + link('l0') + link('l1')
+            + link('l2') + joint('j0', 'l0', 'l1', '0 0 1', -0.6, 0.9)
+            + joint('j1', 'l1', 'l2', '0 0 -1', -1.2, 0.5) + '</robot>')
+
+
+def test_urdf_joint_limits_in_the_chain_sign():
+    from planar_kinematics.pipeline import urdf
+    description = urdf.chain_description(_limited_swimmer_urdf())
+    # j1 turns about -z, so alpha = -q: its limits [-1.2, 0.5] become [-0.5, 1.2].
+    assert description.joint_limits == ((-0.6, 0.9), (-0.5, 1.2))
+
+
+def test_optimize_defaults_to_the_largest_range_within_the_urdf_limits(tmp_path, capsys):
+    values = {'chain.description': 'urdf', 'robot_description': _limited_swimmer_urdf(),
+              'chain.base': 'mobile', 'chain.base_link': 'l1', 'body_frame.type': 'centered',
+              'twist.source': 'connection', 'physics.model': 'viscous'}
+    params = params_file(tmp_path / 'limited.yaml', values)
+    out = tmp_path / 'gait.yaml'
+    assert gait_tool.main(['optimize', '--params', str(params), '--harmonics', '2',
+                           '--out', str(out)]) == 0
+    printed = capsys.readouterr().out
+    # min over the joints of min(-lower, upper) in the chain's sign: min(0.6, 0.9, 0.5, 1.2).
+    assert '|r_j| <= 0.5 rad (the URDF joint limits)' in printed, printed
+    gait = yaml.safe_load(out.read_text())
+    phi = np.linspace(0.0, 2.0 * np.pi, 4097)
+    k = np.arange(1, len(gait['cos'][0]) + 1)
+    for j, (lower, upper) in enumerate([(-0.6, 0.9), (-0.5, 1.2)]):
+        r = (gait['mean'][j] + np.cos(np.outer(phi, k)) @ np.array(gait['cos'][j])
+             + np.sin(np.outer(phi, k)) @ np.array(gait['sin'][j]))
+        assert np.all(np.abs(r) <= 0.5 + 1e-9) and lower < r.min() and r.max() < upper, j
+    # The optimum uses the range it is given: some joint reaches its bound.
+    assert max(np.abs(gait['mean'][j]) + np.abs(gait['cos'][j]).sum()
+               + np.abs(gait['sin'][j]).sum() for j in range(2)) > 0.45
+
+
+def test_urdf_limits_that_exclude_the_straight_shape_are_refused(tmp_path, capsys):
+    text = _limited_swimmer_urdf().replace('lower="-0.6" upper="0.9"', 'lower="0.1" upper="0.9"')
+    values = {'chain.description': 'urdf', 'robot_description': text, 'chain.base': 'mobile',
+              'chain.base_link': 'l1', 'twist.source': 'connection'}
+    params = params_file(tmp_path / 'limited.yaml', values)
+    assert gait_tool.main(['optimize', '--params', str(params), '--out',
+                           str(tmp_path / 'g.yaml')]) == 1
+    error = capsys.readouterr().err.strip().splitlines()
+    assert len(error) == 1 and "joint 'j0'" in error[0] and '--range' in error[0], error
