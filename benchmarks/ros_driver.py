@@ -8,6 +8,7 @@ and this process get ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and the domain
 chosen by the calling script.
 """
 
+import contextlib
 import math
 import os
 import subprocess
@@ -159,22 +160,22 @@ class Driver:
         self.count += 1
 
 
-def measure(subject, params_file, rate, duration, warmup=2.0, domain_id=None):
+@contextlib.contextmanager
+def running(subject, params_file, make_driver):
     """
-    Run one subject under load and return its figures.
+    Start ``subject`` on a params file and a driver node beside it; stop both afterwards.
 
-    :return: dict with cpu_per_update (s), answered (fraction), p50, p99 and
-        p999 latency (ms), rss_start and rss_end (MiB), updates
+    :param make_driver: a callable taking the rclpy Context, returning a driver with
+        ``node`` and ``matched()``
+    :return: (the subject's process, the EventsExecutor, the driver) once matched
     """
-    config = config_from_file(params_file)
-    env = dict(os.environ)
     log = tempfile.TemporaryFile()
-    process = subprocess.Popen(subject_command(subject, params_file), env=env,
+    process = subprocess.Popen(subject_command(subject, params_file), env=dict(os.environ),
                                stdout=log, stderr=subprocess.STDOUT)
     context = rclpy.Context()
     rclpy.init(context=context)
     executor = EventsExecutor(context=context)
-    driver = Driver(config, rate, context)
+    driver = make_driver(context)
     executor.add_node(driver.node)
     try:
         deadline = time.time() + 20.0
@@ -183,6 +184,30 @@ def measure(subject, params_file, rate, duration, warmup=2.0, domain_id=None):
                 log.seek(0)
                 raise RuntimeError(f'{subject} did not come up:\n{log.read().decode()}')
             executor.spin_once(timeout_sec=0.1)
+        yield process, executor, driver
+    finally:
+        executor.remove_node(driver.node)
+        driver.node.destroy_node()
+        rclpy.shutdown(context=context)
+        process.send_signal(2)
+        try:
+            process.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+        log.close()
+
+
+def measure(subject, params_file, rate, duration, warmup=2.0, domain_id=None):
+    """
+    Run one subject under load and return its figures.
+
+    :return: dict with cpu_per_update (s), answered (fraction), p50, p99 and
+        p999 latency (ms), rss_start and rss_end (MiB), updates
+    """
+    config = config_from_file(params_file)
+    with running(subject, params_file, lambda context: Driver(config, rate, context)) as (
+            process, executor, driver):
         phases = {'warmup': warmup, 'measure': duration}
         figures = {}
         for phase, length in phases.items():
@@ -211,17 +236,6 @@ def measure(subject, params_file, rate, duration, warmup=2.0, domain_id=None):
             'rss_end': rss_1,
         }
         return figures
-    finally:
-        executor.remove_node(driver.node)
-        driver.node.destroy_node()
-        rclpy.shutdown(context=context)
-        process.send_signal(2)
-        try:
-            process.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            process.wait()
-        log.close()
 
 
 # -- odometry under load (node_cost.py --odometry) ----------------------------------
@@ -308,21 +322,8 @@ def measure_odometry(params_file, rate, duration, drain=5.0):
     """
     from planar_kinematics.pipeline.update import Pipeline
     config = config_from_file(params_file)
-    log = tempfile.TemporaryFile()
-    process = subprocess.Popen(subject_command('node', params_file), env=dict(os.environ),
-                               stdout=log, stderr=subprocess.STDOUT)
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    executor = EventsExecutor(context=context)
-    driver = OdometryDriver(config, rate, context)
-    executor.add_node(driver.node)
-    try:
-        deadline = time.time() + 20.0
-        while not driver.matched():
-            if process.poll() is not None or time.time() > deadline:
-                log.seek(0)
-                raise RuntimeError(f'node did not come up:\n{log.read().decode()}')
-            executor.spin_once(timeout_sec=0.1)
+    with running('node', params_file, lambda context: OdometryDriver(config, rate, context)) as (
+            process, executor, driver):
         time.sleep(0.5)   # discovery of the reliable endpoints settles
         drive(executor, driver.send, rate, duration)
         last = round(driver.sent[-1][0], 6)
@@ -347,14 +348,3 @@ def measure_odometry(params_file, rate, duration, drain=5.0):
                 'gaps': int(values.get('joint_states gaps', 0)),
                 'missed': int(values.get('joint_states missed in gaps', 0)),
                 'error': error, 'distance': float(np.hypot(*poses[last][:2]))}
-    finally:
-        executor.remove_node(driver.node)
-        driver.node.destroy_node()
-        rclpy.shutdown(context=context)
-        process.send_signal(2)
-        try:
-            process.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            process.wait()
-        log.close()
