@@ -12,10 +12,10 @@ from collections import namedtuple
 import contextlib
 import functools
 from pathlib import Path
-import struct
 
 import numpy as np
 from planar_kinematics.core.chain import LinkFrames, POINTS
+from planar_kinematics.pipeline import wire
 from planar_kinematics.pipeline.update import frame_ids, Pipeline, PUBLISHED
 from rosbags.rosbag2 import Reader, ReaderError, StoragePlugin, Writer, WriterError
 from rosbags.serde import SerdeError
@@ -112,22 +112,19 @@ class TwistTemplate:
     """
     The CDR bytes of the TwistStamped messages of one output topic, built a chunk at a time.
 
-    A message of one frame id has a constant length: encapsulation header,
-    stamp (int32 sec, uint32 nanosec), the frame id string, padding, then the
-    six doubles of the twist (CDR aligns them to 8 bytes from the end of the
-    encapsulation header).  Only the stamp, v_x, v_y and omega change, so the
-    bytes are a template with those fields filled in for all updates at once
-    (the same bytes as ``serialize_cdr`` of :func:`twist_stamped`, checked by
-    the tests).
+    A message of one frame id has a constant length (its layout:
+    :func:`~planar_kinematics.pipeline.wire.twist_stamped_layout`, as the node
+    writes it).  Only the stamp, v_x, v_y and omega change, so the bytes are a
+    template with those fields filled in for all updates at once (the same
+    bytes as ``serialize_cdr`` of :func:`twist_stamped`, checked by the tests).
     """
 
     def __init__(self, topic):
         """Lay out the bytes of ``topic`` (an :class:`OutputTopic`)."""
         self.point, self.link = topic.point, topic.link
-        frame = topic.frame_id.encode('utf-8') + b'\0'
-        head = b'\x00\x01\x00\x00' + bytes(8) + struct.pack('<I', len(frame)) + frame
-        offset = len(head) + (-(len(head) - 4) % 8)
+        middle, offset = wire.twist_stamped_layout(topic.frame_id)
         self.size = offset + 48
+        head = wire.ENCAPSULATION + bytes(8) + middle
         self.template = np.frombuffer(head.ljust(self.size, b'\0'), dtype=np.uint8)
         self.dtype = np.dtype({'names': ['sec', 'nanosec', 'twist'],
                                'formats': ['<i4', '<u4', ('<f8', (6,))],

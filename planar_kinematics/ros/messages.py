@@ -57,12 +57,6 @@ def _rows(poses):
     return poses.tolist() if hasattr(poses, 'tolist') else poses
 
 
-def fill_twist_stamped(message, stamp, xi):
-    """Write one update into a geometry_msgs/TwistStamped."""
-    message.header.stamp = stamp
-    set_twist(message.twist, xi)
-
-
 # -- world-frame outputs (planar_kinematics.core.world) ---------------------------
 
 def odometry_message(config):

@@ -15,7 +15,7 @@ import sys
 import time
 
 from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
-from planar_kinematics.pipeline import tables
+from planar_kinematics.pipeline import tables, wire
 from planar_kinematics.pipeline.health import Health
 from planar_kinematics.pipeline.inputs import (foreign_names_text, lossless_inputs,
                                                subscribed_inputs, TIME_JUMP_TOLERANCE)
@@ -36,6 +36,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
@@ -49,8 +50,10 @@ WARN_PERIOD = 2.0  # seconds between two warnings of one kind
 TABLE_POLL_PERIOD = 0.05  # s between two looks at a min_perturbation table being computed
 
 
-def _seconds(stamp):
-    return stamp.sec + 1e-9 * stamp.nanosec
+def _fields_of(msg):
+    """Return the :data:`~planar_kinematics.pipeline.wire.JointStateFields` of a JointState."""
+    return wire.JointStateFields(msg.header.stamp.sec, msg.header.stamp.nanosec, msg.name,
+                                 msg.position, msg.velocity)
 
 
 class KinematicsNode(Node):
@@ -86,8 +89,10 @@ class KinematicsNode(Node):
         if not self._waits_for_description(values):
             self._apply(self._build_now(values), values)
         self.add_on_set_parameters_callback(self._on_set_parameters)
+        # Serialized: the fields the pipeline needs are read from the bytes (pipeline/wire.py).
+        self._joint_state_reader = wire.JointStateReader()
         self._joint_subscription = self._subscribe_input(JointState, 'joint_states',
-                                                         self._on_joint_state)
+                                                         self._on_joint_state, raw=True)
         self._reset_service = self.create_service(Trigger, 'odometry/reset',
                                                   self._on_odometry_reset)
         # A /clock that goes back (use_sim_time) is seen before the next JointState.
@@ -302,14 +307,14 @@ class KinematicsNode(Node):
                 DIAGNOSTICS_PERIOD, self._on_diagnostics,
                 clock=Clock(clock_type=ClockType.STEADY_TIME))
 
-    def _subscribe_input(self, msg_type, topic, callback):
+    def _subscribe_input(self, msg_type, topic, callback, raw=False):
         """Subscribe an input with its QoS (ros/qos.py), overridable, warning on a mismatch."""
         def incompatible(_):
             self._warn(f'qos/{topic}', incompatible_qos_text(topic, subscription.qos_profile))
         subscription = self.create_subscription(
             msg_type, topic, callback, self._input_qos[topic],
             qos_overriding_options=QoSOverridingOptions.with_default_policies(),
-            event_callbacks=SubscriptionEventCallbacks(incompatible_qos=incompatible))
+            event_callbacks=SubscriptionEventCallbacks(incompatible_qos=incompatible), raw=raw)
         return subscription
 
     # -- the chain from the URDF (chain.description urdf) -----------------
@@ -374,12 +379,13 @@ class KinematicsNode(Node):
             self._last_warning[kind] = now
             self.get_logger().warning(text)
 
-    def _time_of(self, stamp):
-        """Return (seconds, stamp) of a header stamp; a zero stamp takes the node's clock."""
-        if stamp.sec == 0 and stamp.nanosec == 0:
+    def _time_of(self, sec, nanosec):
+        """Return (seconds, :class:`~planar_kinematics.ros.outputs.Stamp`); 0 takes the clock."""
+        if sec == 0 and nanosec == 0:
             now = self.get_clock().now()
-            return now.nanoseconds * 1e-9, now.to_msg()
-        return _seconds(stamp), stamp
+            sec, nanosec = divmod(now.nanoseconds, 1_000_000_000)
+            return now.nanoseconds * 1e-9, outputs.Stamp(sec, nanosec)
+        return sec + 1e-9 * nanosec, outputs.Stamp(sec, nanosec)
 
     def _on_clock_jump(self, jump):
         """Reset the inputs and odometry when the clock goes back or changes source."""
@@ -400,7 +406,8 @@ class KinematicsNode(Node):
         if isinstance(msg, TwistWithCovarianceStamped):
             twist, covariance = twist.twist, twist.covariance
         linear, angular = twist.linear, twist.angular
-        reason = self._pipeline.body_twist(self._time_of(msg.header.stamp)[0],
+        stamp = msg.header.stamp
+        reason = self._pipeline.body_twist(self._time_of(stamp.sec, stamp.nanosec)[0],
                                            (linear.x, linear.y, angular.z), covariance)
         self._health.body_twist(time.monotonic(), None if reason is None
                                 else f'body_twist/{getattr(reason, "kind", "invalid")}')
@@ -412,12 +419,15 @@ class KinematicsNode(Node):
                 'body_twist has non-zero linear.z, angular.x or angular.y: a planar chain '
                 'uses only linear.x, linear.y and angular.z; the others are ignored')
 
-    def _on_joint_state(self, msg):
+    def _on_joint_state(self, data):
         if self._pipeline is None:
             self._warn('robot_description', 'joint_states ignored: waiting for '
                                             'robot_description (chain.description urdf)')
             return
-        t, stamp = self._time_of(msg.header.stamp)
+        msg = self._joint_state_reader.read(data)
+        if msg is None:   # not the layout wire.py reads (another encapsulation): rclpy's way
+            msg = _fields_of(deserialize_message(data, JointState))
+        t, stamp = self._time_of(msg.sec, msg.nanosec)
         start = time.perf_counter()
         update = self._pipeline.joint_state(t, msg.name, msg.position, msg.velocity)
         self._health.joint_state(time.monotonic(), _not_published(update),

@@ -6,20 +6,24 @@ which topics a configuration enables, each with the message (made once per
 configuration by a builder of :mod:`planar_kinematics.ros.messages`) and a
 slot (which frame of the update it carries); ``fill(message, stamp, update,
 slot)`` writes one :class:`~planar_kinematics.pipeline.update.Update` into it
-and returns the message to publish, or None when this update has nothing for
-it.  The node creates and destroys publishers from this table and publishes
-in its order; adding an output is adding an entry.  No rclpy node here: every
-entry is tested on plain updates.
+and returns the message to publish (or its serialized bytes: the link twists,
+written by :mod:`planar_kinematics.pipeline.wire`, the one output of every
+update), or None when this update has nothing for it.  The node creates and
+destroys publishers from this table and publishes in its order; adding an
+output is adding an entry.  No rclpy node here: every entry is tested on plain
+updates.
 """
 
 from dataclasses import dataclass
 from typing import Callable
 
+from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseArray, TwistStamped, TwistWithCovarianceStamped
 from nav_msgs.msg import Odometry
 from planar_kinematics.core import world
 from planar_kinematics.core.chain import POINTS
+from planar_kinematics.pipeline import wire
 from planar_kinematics.pipeline.update import frame_ids
 from planar_kinematics.ros import messages
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
@@ -37,6 +41,25 @@ TF_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=100,
 BETA = None   # the slot of beta, where a link frame's is (point index, link index)
 
 
+class Stamp:
+    """The header stamp of one update: its 8 CDR bytes, and a builtin_interfaces/Time."""
+
+    __slots__ = ('sec', 'nanosec', 'wire', '_message')
+
+    def __init__(self, sec, nanosec):
+        """Take the stamp's seconds and nanoseconds."""
+        self.sec, self.nanosec = sec, nanosec
+        self.wire = wire.stamp(sec, nanosec)
+        self._message = None
+
+    @property
+    def message(self):
+        """Return the stamp as a builtin_interfaces/Time, made when a message output asks."""
+        if self._message is None:
+            self._message = Time(sec=self.sec, nanosec=self.nanosec)
+        return self._message
+
+
 @dataclass(frozen=True)
 class Output:
     """
@@ -46,8 +69,9 @@ class Output:
     :param msg_type: the message class of its topics
     :param qos: the QoS of its publishers
     :param topics: config -> [(topic, message, slot)], empty when disabled
-    :param fill: (message, stamp, update, slot) -> the message to publish or None;
-        None for an output published on a timer (diagnostics), not per update
+    :param fill: (message, stamp, update, slot) -> the message (or its bytes) to
+        publish, or None; ``stamp`` a :class:`Stamp`.  None for an output published
+        on a timer (diagnostics), not per update
     :param published: called with the message after it is published, or None
     """
 
@@ -66,23 +90,16 @@ def _link_slots(config):
 
 # -- link twists and beta's (always) ---------------------------------------------------
 
-def _twist_message(frame_id):
-    message = TwistStamped()
-    message.header.frame_id = frame_id
-    return message
-
-
 def _twist_topics(config):
     link_ids, beta_id = frame_ids(config)
-    return [(f'link_twists/{frame}', _twist_message(link_ids[frame]), slot)
+    return [(f'link_twists/{frame}', wire.TwistStamped(link_ids[frame]), slot)
             for frame, slot in _link_slots(config)] + [
-        ('body_frame/twist', _twist_message(beta_id), BETA)]
+        ('body_frame/twist', wire.TwistStamped(beta_id), BETA)]
 
 
 def _fill_twist(message, stamp, update, slot):
     xi = update.beta if slot is BETA else update.links[slot[0]][slot[1]]
-    messages.fill_twist_stamped(message, stamp, xi)
-    return message
+    return message.serialize(stamp.wire, xi)
 
 
 # -- the same with their covariances (twist.covariance) --------------------------------
@@ -106,7 +123,7 @@ def _fill_covariance(message, stamp, update, slot):
     else:
         k, i = slot
         xi, sigma = covariances.links[k][i], covariances.sigma_links[k][i]
-    messages.fill_twist_with_covariance(message, stamp, xi, sigma)
+    messages.fill_twist_with_covariance(message, stamp.message, xi, sigma)
     return message
 
 
@@ -124,7 +141,7 @@ def _fill_odometry(message, stamp, update, slot):
     state = update.world
     if state is None or state.pose is None:
         return None
-    messages.fill_odometry(message, stamp, state.pose.tolist(), state.xi_beta.tolist())
+    messages.fill_odometry(message, stamp.message, state.pose.tolist(), state.xi_beta.tolist())
     if update.pose_covariance is not None:   # odometry.pose_covariance_diagonal, grown over gaps
         messages.set_covariance_diagonal(message.pose.covariance, update.pose_covariance)
     if update.covariances is not None:
@@ -147,7 +164,7 @@ def _fill_link_poses(message, stamp, update, slot):
     poses = None if update.world is None else getattr(update.world, slot)
     if poses is None:
         return None
-    messages.fill_pose_array(message, stamp, poses.tolist())
+    messages.fill_pose_array(message, stamp.message, poses.tolist())
     return message
 
 
@@ -161,7 +178,7 @@ def _marker_topics(config):
 def _fill_markers(message, stamp, update, slot):
     if update.world is None or update.world.links_beta is None:
         return None
-    messages.fill_markers(message, stamp, update.world.links_beta.tolist())
+    messages.fill_markers(message, stamp.message, update.world.links_beta.tolist())
     return message
 
 
@@ -194,7 +211,7 @@ def _aggregate_topics(config):
 def _fill_aggregate(message, stamp, update, slots):
     if update.poses is None:
         return None
-    messages.fill_aggregate(message, stamp, slots, update.poses, update.links, update.beta)
+    messages.fill_aggregate(message, stamp.message, slots, update.poses, update.links, update.beta)
     return message
 
 
@@ -213,7 +230,7 @@ def _fill_tf(output, stamp, update, slot):
     pose = None
     if update.world is not None and update.world.pose is not None:
         pose = update.world.pose.tolist()
-    return messages.fill_tf(output, stamp, pose, update.poses)
+    return messages.fill_tf(output, stamp.message, pose, update.poses)
 
 
 # -- the physics model (publish.connection, publish.power, publish.kinetic_energy) -----

@@ -224,6 +224,25 @@ def test_outputs_match_core_and_finite_differences(harness, case):
     assert link_topics() == wanted
 
 
+def test_joint_states_the_wire_reader_declines_take_rclpys_way(harness):
+    # The node reads joint_states from their bytes (pipeline/wire.py); a layout the
+    # reader does not expect goes to rclpy's deserializer, with the same answers.
+    h = harness(CASES['mobile3_com_mean_base_prefix'])
+    declined = []
+
+    class Declining:
+        def read(self, data):
+            declined.append(len(data))
+            return None
+    h.node._joint_state_reader = Declining()
+    rng = np.random.default_rng(7)
+    for k in range(2):
+        r, r_dot, xi = random_state(rng, h.model)
+        h.twist(xi, 50.0 + k)
+        h.step(r, r_dot, 50.0 + k, xi)
+    assert len(declined) == 2
+
+
 def test_fixed_chain_ignores_body_twist_topic(harness):
     h = harness(FIXED_THREE)
     node = h.probe.node

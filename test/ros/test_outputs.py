@@ -15,10 +15,12 @@ from geometry_msgs.msg import PoseArray, TwistStamped, TwistWithCovarianceStampe
 from nav_msgs.msg import Odometry
 import numpy as np
 from planar_kinematics.core.chain import POINTS
+from planar_kinematics.pipeline import wire
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
 from planar_kinematics.ros import messages, outputs
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSReliabilityPolicy
+from rclpy.serialization import deserialize_message
 from std_msgs.msg import Float64, Float64MultiArray
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 from visualization_msgs.msg import MarkerArray
@@ -69,7 +71,9 @@ def test_every_output_of_an_all_on_config_keeps_its_topic_type_and_qos():
         assert output.qos.reliability == QoSReliabilityPolicy.RELIABLE, topic
         assert output.qos.durability == QoSDurabilityPolicy.VOLATILE, topic
         assert output.qos.history == QoSHistoryPolicy.KEEP_LAST, topic
-        if output.kind != 'tf':   # tf's is a TfOutput: its message inside
+        if output.kind == 'link_twists':   # serialized (pipeline/wire.py), of its frame
+            assert isinstance(message, wire.TwistStamped), topic
+        elif output.kind != 'tf':   # tf's is a TfOutput: its message inside
             assert isinstance(message, output.msg_type), topic
     assert len({topic for topic, *_ in enabled}) == len(enabled)   # one entry per topic
 
@@ -104,14 +108,15 @@ def _update(config):
 def test_fillers_put_each_slot_on_its_topic():
     config = build_config(EVERYTHING)
     update = _update(config)
-    stamp = TwistStamped().header.stamp
-    stamp.sec, stamp.nanosec = 1, 0
     filled = {}
     for topic, output, message, slot in outputs.enabled(config):
         if output.fill is None:
             continue
-        result = output.fill(message, stamp, update, slot)
+        result = output.fill(message, outputs.Stamp(1, 0), update, slot)
         assert result is not None, topic
+        if isinstance(result, bytes):   # serialized by pipeline/wire.py: read back by rclpy
+            result = deserialize_message(result, output.msg_type)
+        assert isinstance(result, output.msg_type), topic
         filled[topic] = result
     for k, point in enumerate(['proximal', 'medial']):
         for i, link in enumerate(['tail', 'mid', 'head']):
@@ -156,8 +161,8 @@ def test_pieces_an_update_lacks_are_not_published():
     assert 'power' not in by_topic   # disabled: not in the table's answer at all
     for topic in ('link_twists/mid', 'body_frame/twist'):
         output, message, slot = by_topic[topic]
-        assert output.fill(message, TwistStamped().header.stamp, update, slot) is not None
+        assert output.fill(message, outputs.Stamp(1, 0), update, slot) is not None
     no_world = update._replace(world=None)
     for topic in ('odom', 'link_poses', 'link_poses/world'):
         output, message, slot = by_topic[topic]
-        assert output.fill(message, TwistStamped().header.stamp, no_world, slot) is None, topic
+        assert output.fill(message, outputs.Stamp(1, 0), no_world, slot) is None, topic

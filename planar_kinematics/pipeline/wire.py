@@ -1,0 +1,146 @@
+"""
+The CDR wire form of the two messages of every update: JointState in, TwistStamped out.
+
+ROS 2 sends a message as a 4-byte encapsulation header (``00 01``: CDR, little
+endian; ``00 00``: big endian) and then its fields in order, each aligned to its
+own size counted from the end of that header (XCDR1, what rmw_fastrtps and
+rosbag2 write).  A string is a uint32 length (with its NUL) and the bytes; a
+sequence is a uint32 count and the elements.
+
+Reading a JointState and writing a TwistStamped here, with :mod:`struct`, costs a
+fraction of building message objects and converting them: the node and the bag
+tool do it for every message.  What the reader does not expect (another
+encapsulation, lengths that run past the end) it hands back as None, for the
+caller's full deserializer.  The tests hold both to rclpy's and rosbags'
+serializers.  No rclpy here.
+"""
+
+from collections import namedtuple
+import struct
+
+ENCAPSULATION = b'\x00\x01\x00\x00'   # CDR, little endian, no options
+_HEADER = 4                           # alignment counts from the end of the encapsulation
+_TWIST = struct.Struct('<6d')
+_STAMP = struct.Struct('<iI')
+
+JointStateFields = namedtuple('JointStateFields', ['sec', 'nanosec', 'name', 'position',
+                                                   'velocity'])
+JointStateFields.__doc__ = (
+    'What the node uses of a sensor_msgs/JointState: the header stamp, the joint names (a '
+    'tuple) and the position and velocity (tuples of floats, velocity possibly empty).')
+
+
+def _padding(offset, size):
+    """Return the bytes of padding before a field of ``size`` bytes at ``offset``."""
+    return -(offset - _HEADER) % size
+
+
+def stamp(sec, nanosec):
+    """Return the 8 bytes of a builtin_interfaces/Time (int32 sec, uint32 nanosec)."""
+    return _STAMP.pack(sec, nanosec)
+
+
+def twist_stamped_layout(frame_id):
+    """
+    Return how a geometry_msgs/TwistStamped of ``frame_id`` is laid out.
+
+    :return: (the bytes between the stamp and the twist: the frame id string and
+        its padding; the offset of the six doubles from the start of the message)
+    """
+    frame = frame_id.encode('utf-8') + b'\0'
+    middle = struct.pack('<I', len(frame)) + frame
+    end = len(ENCAPSULATION) + _STAMP.size + len(middle)
+    middle += bytes(_padding(end, 8))
+    return middle, end + _padding(end, 8)
+
+
+class TwistStamped:
+    """The serialized geometry_msgs/TwistStamped of one frame id."""
+
+    def __init__(self, frame_id):
+        """Lay out the constant part: the frame id and its padding."""
+        self.frame_id = frame_id
+        self._middle = twist_stamped_layout(frame_id)[0]
+
+    def serialize(self, stamp_bytes, xi):
+        """
+        Return the message of one update.
+
+        :param stamp_bytes: :func:`stamp` of the header stamp
+        :param xi: (v_x, v_y, omega): linear.x, linear.y, angular.z; the others are zero
+        """
+        return (ENCAPSULATION + stamp_bytes + self._middle
+                + _TWIST.pack(xi[0], xi[1], 0.0, 0.0, 0.0, xi[2]))
+
+
+class JointStateReader:
+    """
+    Read serialized sensor_msgs/JointState messages into :data:`JointStateFields`.
+
+    The names of a stream rarely change: the bytes of the last names are kept,
+    and a message that starts its names with the same bytes gets the same
+    tuple without decoding them again.
+    """
+
+    def __init__(self):
+        """Start with no names known."""
+        self._names_bytes = None
+        self._names = ()
+
+    def read(self, data):
+        """
+        Return the fields of one message, or None when it is not laid out as expected.
+
+        :param data: the serialized message (bytes)
+        """
+        try:
+            return self._read(data)
+        except (struct.error, UnicodeDecodeError, IndexError):
+            return None
+
+    def _read(self, data):
+        if len(data) < 16 or data[0] != 0 or data[1] not in (0, 1):
+            return None
+        order = '<' if data[1] == 1 else '>'
+        uint32 = struct.Struct(order + 'I')
+        sec, nanosec, length = struct.unpack_from(order + 'iII', data, 4)
+        offset = 16 + length                       # past header.frame_id
+        offset += _padding(offset, 4)
+        start = offset
+        known = self._names_bytes
+        if known is not None and data.startswith(known, start):
+            names, offset = self._names, start + len(known)
+        else:
+            (count,) = uint32.unpack_from(data, offset)
+            offset += 4
+            names = []
+            for _ in range(count):
+                offset += _padding(offset, 4)
+                (length,) = uint32.unpack_from(data, offset)
+                end = offset + 4 + length
+                if length == 0 or end > len(data):
+                    return None
+                names.append(data[offset + 4:end - 1].decode('utf-8'))
+                offset = end
+            names = tuple(names)
+            self._names_bytes, self._names = bytes(data[start:offset]), names
+        position, offset = _doubles(data, offset, order, uint32)
+        if position is None:
+            return None
+        velocity, offset = _doubles(data, offset, order, uint32)
+        if velocity is None:
+            return None
+        return JointStateFields(sec, nanosec, names, position, velocity)
+
+
+def _doubles(data, offset, order, uint32):
+    """Return (the float64 sequence at offset, the offset after it), or (None, offset)."""
+    offset += _padding(offset, 4)
+    (count,) = uint32.unpack_from(data, offset)
+    offset += 4
+    if count:
+        offset += _padding(offset, 8)
+    end = offset + 8 * count
+    if end > len(data):
+        return None, offset
+    return struct.unpack_from(f'{order}{count}d', data, offset), end
