@@ -135,12 +135,14 @@ class Kernels:
         # after the base; proximally (link i = joint i, revolute?, l_i / 2, i l_i / 2)
         # for i = N-1..0, sliced from link b - 1 down.
         joint = -1 if self.mobile else 0
+        # (link, joint, revolute, forward, half length, i half length) per step of
+        # propagate's two walks; backwards the half lengths are negated.
         self._distal_plan = [
             (i, i + joint, self.revolute_list[i + joint] if 0 <= i + joint < n else False,
-             self.half_list[i], self._ihalf_list[i]) for i in range(N)]
+             True, self.half_list[i], self._ihalf_list[i]) for i in range(N)]
         self._proximal_plan = [
-            (i, self.revolute_list[i] if i < n else False, self.half_list[i],
-             self._ihalf_list[i]) for i in range(N - 1, -1, -1)]
+            (i, i, self.revolute_list[i] if i < n else False, False, -self.half_list[i],
+             -self._ihalf_list[i]) for i in range(N - 1, -1, -1)]
 
     # -- the batch path ------------------------------------------------------
 
@@ -274,47 +276,30 @@ class Kernels:
         else:
             # The ground ends at "h_0" = base_pose, at rest; joint i precedes link i.
             first, ee, zz, t, vv, w = 0, self._base_heading, self._origin, self._theta_0, 0j, 0.0
-        for i, j, revolute_j, hl, ihl in self._distal_plan[first:]:
-            q = r[j]
-            if revolute_j:
-                c = rect(1.0, q)
-                w += r_dot[j]
-                vv, ee, t = vv * c.conjugate(), ee * c, t + q
-            else:
-                vv += r_dot[j] + w * q * 1j
-                zz += ee * q
-            # Half a link at a time: to g_i, store, then on to h_i.
-            dv, dz = w * ihl, ee * hl
-            vv += dv
-            zz += dz
-            e[i] = ee
-            z[i] = zz
-            theta[i] = t
-            v[i] = vv
-            omega[i] = w
-            if weights is not None:
-                w_i, w_c = w_list[i], w_complex[i]
-                s_z += w_c * zz
-                s_t += w_i * t
-                s_w += w_i * w
-                s_v += w_c * (ee * vv)
-            vv += dv
-            zz += dz
+        passes = [(self._distal_plan[first:], (ee, zz, t, vv, w))]
         if self.mobile:
-            # Proximal: start at f_b; joint i joins link i to link i + 1; the steps run backwards.
-            ee, zz, t, vv, w = 1.0 + 0j, complex(-half[b]), 0.0, v0 - w0 * ihalf[b], w0
-            for i, revolute_i, hl, ihl in self._proximal_plan[N - b:]:
-                q = r[i]
-                if revolute_i:
+            # Proximal: start at f_b; joint i joins link i to link i + 1, walked backwards.
+            passes.append((self._proximal_plan[N - b:],
+                           (1.0 + 0j, complex(-half[b]), 0.0, v0 - w0 * ihalf[b], w0)))
+        for plan, (ee, zz, t, vv, w) in passes:
+            for i, j, revolute_j, forward, hl, ihl in plan:
+                # Backwards the joint turns (slides) the other way and hl, ihl are negated.
+                q = r[j]
+                q_dot = r_dot[j]
+                if not forward:
+                    q = -q
+                    q_dot = -q_dot
+                if revolute_j:
                     c = rect(1.0, q)
-                    w -= r_dot[i]
-                    vv, ee, t = vv * c, ee * c.conjugate(), t - q
+                    w += q_dot
+                    vv, ee, t = vv * c.conjugate(), ee * c, t + q
                 else:
-                    vv -= r_dot[i] + w * q * 1j
-                    zz -= ee * q
+                    vv += q_dot + w * q * 1j
+                    zz += ee * q
+                # Half a link at a time: to g_i, store, then on to h_i (f_i backwards).
                 dv, dz = w * ihl, ee * hl
-                vv -= dv
-                zz -= dz
+                vv += dv
+                zz += dz
                 e[i] = ee
                 z[i] = zz
                 theta[i] = t
@@ -326,7 +311,7 @@ class Kernels:
                     s_t += w_i * t
                     s_w += w_i * w
                     s_v += w_c * (ee * vv)
-                vv -= dv
-                zz -= dz
+                vv += dv
+                zz += dz
         sums = None if weights is None else (s_z, s_t, s_w, s_v)
         return e, z, theta, v, omega, sums

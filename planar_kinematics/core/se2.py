@@ -232,6 +232,12 @@ def ad(xi):
     return _stack3x3(0.0, -w, vy, w, 0.0, -vx, 0.0, 0.0, 0.0)
 
 
+def _pose_and_twist(g, xi):
+    """Return x, y, cos theta, sin theta of poses g and v_x, v_y, omega of twists xi."""
+    x, y, t = _xyt(g)
+    return (x, y, np.cos(t), np.sin(t), *_xyt(xi))
+
+
 def Ad_inv_apply(g, xi):
     """
     Return Ad_g^-1 xi without forming the matrix (the per-message fast path).
@@ -240,9 +246,7 @@ def Ad_inv_apply(g, xi):
     :param xi: twists ``(..., 3)``
     :return: twists ``(..., 3)``
     """
-    x, y, t = _xyt(g)
-    vx, vy, w = _xyt(xi)
-    c, s = np.cos(t), np.sin(t)
+    x, y, c, s, vx, vy, w = _pose_and_twist(g, xi)
     # Velocity of the point (x, y) under xi, rotated into g: R^T (v + w z x p).
     px, py = vx - w * y, vy + w * x
     return np.stack(np.broadcast_arrays(c * px + s * py, -s * px + c * py, w), axis=-1)
@@ -256,8 +260,6 @@ def Ad_apply(g, xi):
     :param xi: twists ``(..., 3)``
     :return: twists ``(..., 3)``
     """
-    x, y, t = _xyt(g)
-    vx, vy, w = _xyt(xi)
-    c, s = np.cos(t), np.sin(t)
+    x, y, c, s, vx, vy, w = _pose_and_twist(g, xi)
     return np.stack(np.broadcast_arrays(c * vx - s * vy + w * y, s * vx + c * vy - w * x, w),
                     axis=-1)

@@ -252,12 +252,9 @@ class Connection(LinkTensorConnection):
             M = link_inertia_matrices(chain, inertia)                     # (N, 3, 3)
         T = np.einsum('...ii->...i', M)                                   # (N, 3)
         super().__init__(chain, *T.T, d=M[:, 0, 2], e=M[:, 1, 2])
-        if not np.all(np.isfinite(M)) or not self.finite_at_rest():
-            raise ValueError(
-                f'chain.link_masses {inertia.masses.tolist()}, chain.link_inertias '
-                f'{inertia.inertias.tolist()} and chain.link_lengths '
-                f'{chain.link_lengths.tolist()}: the local connection is not finite even at '
-                'the straight shape (the inertias overflow or vanish)')
+        self.refuse_unless_finite(M, f'chain.link_masses {inertia.masses.tolist()}, '
+                                     f'chain.link_inertias {inertia.inertias.tolist()}',
+                                  'inertias')
 
     def kinetic_energy(self, r, r_dot):
         """Return 1/2 r_dot^T M_r(r) r_dot (J) for joint values and rates ``(..., n)``."""

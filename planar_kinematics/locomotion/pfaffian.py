@@ -190,6 +190,24 @@ class LinkTensorConnection:
             except ArithmeticError:
                 return False
 
+    def refuse_unless_finite(self, tensors, parameters, what):
+        """
+        Raise unless the link tensors are finite and so is A at the straight shape.
+
+        Finite but extreme parameters (1e308, lengths of 1e-300) make the tensors
+        overflow or vanish for every shape: refused once, not once per message.
+
+        :param tensors: the link tensors the model was built from
+        :param parameters: the model's parameters and their values, as said in the error
+        :param what: the tensors' name in the error
+        :raises ValueError: naming them
+        """
+        if not np.all(np.isfinite(tensors)) or not self.finite_at_rest():
+            raise ValueError(
+                f'{parameters} and chain.link_lengths {self.chain.link_lengths.tolist()}: the '
+                f'local connection is not finite even at the straight shape (the {what} '
+                'overflow or vanish)')
+
     def _tables(self, r):
         """
         Return K's six entries (6, ..., N) and the joint screws s (3, ..., n) at joints r.

@@ -203,11 +203,6 @@ class Connection(LinkTensorConnection):
             D = np.einsum('...ii->...i', drag_matrices(chain, drag))    # (N, 3)
         # In units of the largest c, as the drag ratio k decides the motion.
         super().__init__(chain, *D.T, scale=float(drag.coefficient.max()))
-        # Finite but extreme drag or lengths (k = 1e308, L = 1e-300) make Omega_xi
-        # overflow or vanish for every shape: refuse them here, not once per message.
-        if not np.all(np.isfinite(D)) or not self.finite_at_rest():
-            raise ValueError(
-                f'physics.drag_ratio {drag.ratio.tolist()}, physics.drag_coefficient '
-                f'{drag.coefficient.tolist()} and chain.link_lengths '
-                f'{chain.link_lengths.tolist()}: the local connection is not finite even at '
-                'the straight shape (the drag matrices overflow or vanish)')
+        self.refuse_unless_finite(D, f'physics.drag_ratio {drag.ratio.tolist()}, '
+                                     f'physics.drag_coefficient {drag.coefficient.tolist()}',
+                                  'drag matrices')
