@@ -27,6 +27,7 @@ were lost on the way or never sent, the shape between the two sides is unknown.
 
 from collections import deque, namedtuple
 import math
+from operator import itemgetter
 import statistics
 
 import numpy as np
@@ -153,12 +154,18 @@ class Dropped(str):
 
 
 def _bad_values(names, k, values):
-    """Return the names whose value is not finite or beyond +-MAX_MAGNITUDE."""
-    values = values.tolist()
-    if all(-MAX_MAGNITUDE <= v <= MAX_MAGNITUDE for v in values):   # NaN compares False
+    """
+    Return the names whose value is not finite or beyond +-MAX_MAGNITUDE.
+
+    :param names: the message's names
+    :param k: the message index of each value
+    :param values: floats, one per index in k (at least one)
+    """
+    # One sum shows inf or nan anywhere (bounded values cannot overflow it), one max
+    # the huge: two C calls on the common path.
+    if math.isfinite(sum(values)) and max(map(abs, values)) <= MAX_MAGNITUDE:
         return []
-    return [names[kk] for kk, v in zip(k.tolist(), values)
-            if not -MAX_MAGNITUDE <= v <= MAX_MAGNITUDE]
+    return [names[kk] for kk, v in zip(k, values) if not -MAX_MAGNITUDE <= v <= MAX_MAGNITUDE]
 
 
 def bad_stamp(t):
@@ -168,8 +175,57 @@ def bad_stamp(t):
     return None
 
 
+class _NameMap:
+    """
+    What one JointState's names mean for the chain, kept while the next ones are equal.
+
+    ``j`` and ``k`` are the chain and message indices of the chain joints named,
+    in message order; ``pick`` takes their values out of a message's array (None:
+    every value, in order); ``whole`` says they are every chain joint in chain order.
+    """
+
+    __slots__ = ('key', 'duplicates', 'j', 'k', 'pick', 'whole')
+
+    def __init__(self, names, joint_index):
+        # A copy (a tuple cannot change): a caller that refills one list in place
+        # must not find the map of its old names.  Other sequences are never matched.
+        self.key = names if type(names) is tuple else list(names) if type(names) is list \
+            else None
+        self.duplicates = len(set(names)) != len(names)
+        pairs = [(joint_index[name], k) for k, name in enumerate(names) if name in joint_index]
+        self.j = tuple(j for j, _ in pairs)
+        self.k = tuple(k for _, k in pairs)
+        if self.k == tuple(range(len(names))) or not self.k:   # every value, or none used
+            self.pick = None
+        elif len(self.k) == 1:
+            self.pick = itemgetter(slice(self.k[0], self.k[0] + 1))   # still a sequence
+        else:
+            self.pick = itemgetter(*self.k)
+        self.whole = self.pick is None and self.j == tuple(range(len(joint_index)))
+
+    def matches(self, names):
+        """Return True when names are those this map was made of."""
+        return names is self.key or (type(names) is type(self.key) and names == self.key)
+
+
+def _scatter(values, j, new):
+    """Return a copy of the list values with values[j[i]] = new[i]."""
+    values = values.copy()
+    for jj, v in zip(j, new):
+        values[jj] = v
+    return values
+
+
 class InputTracker:
-    """Latest r, r_dot and xi of one chain, with velocity estimation and staleness."""
+    """
+    Latest r, r_dot and xi of one chain, with velocity estimation and staleness.
+
+    The state is kept in plain Python lists (``r_list``, ``r_dot_list``,
+    ``has_r_list``, ``has_r_dot_list``, ``stamp_list``, ``xi_list``), the
+    per-message path: each is replaced, never changed in place, so a list read
+    once stays valid and a rollback restores references.  ``r``, ``r_dot``,
+    ``has_r``, ``has_r_dot``, ``stamp`` and ``xi`` are numpy copies of them.
+    """
 
     def __init__(self, config, previous=None):
         """
@@ -182,28 +238,60 @@ class InputTracker:
         names = config.chain.joint_names
         self.joint_index = {name: j for j, name in enumerate(names)}
         n = len(names)
-        self.r = np.zeros(n)
-        self.r_dot = np.zeros(n)
-        self.has_r = np.zeros(n, dtype=bool)
-        self.has_r_dot = np.zeros(n, dtype=bool)
-        self.stamp = np.full(n, -math.inf)
-        self.xi = None
+        self.r_list = [0.0] * n
+        self.r_dot_list = [0.0] * n
+        self.has_r_list = [False] * n
+        self.has_r_dot_list = [False] * n
+        self.stamp_list = [-math.inf] * n
+        self.xi_list = None
         self.xi_time = None
         self.complete = n == 0
         self.latest = -math.inf   # the newest accepted JointState time
         self.jumped = None        # seconds the last JointState jumped back, else None
         self.ignored = False      # the last JointState named no chain joint
         self._saved = None
+        self._names = _NameMap((), self.joint_index)
         if previous is not None:
             for name, j in self.joint_index.items():
                 k = previous.joint_index.get(name)
                 if k is not None:
-                    self.r[j], self.r_dot[j] = previous.r[k], previous.r_dot[k]
-                    self.has_r[j], self.has_r_dot[j] = previous.has_r[k], previous.has_r_dot[k]
-                    self.stamp[j] = previous.stamp[k]
-            self.xi, self.xi_time = previous.xi, previous.xi_time
-            self.complete = bool(self.has_r.all() and self.has_r_dot.all())
+                    self.r_list[j], self.r_dot_list[j] = previous.r_list[k], previous.r_dot_list[k]
+                    self.has_r_list[j] = previous.has_r_list[k]
+                    self.has_r_dot_list[j] = previous.has_r_dot_list[k]
+                    self.stamp_list[j] = previous.stamp_list[k]
+            self.xi_list, self.xi_time = previous.xi_list, previous.xi_time
+            self.complete = all(self.has_r_list) and all(self.has_r_dot_list)
             self.latest = previous.latest
+
+    @property
+    def r(self):
+        """Return the joint values, a new (n,) array."""
+        return np.array(self.r_list, dtype=float)
+
+    @property
+    def r_dot(self):
+        """Return the joint rates, a new (n,) array."""
+        return np.array(self.r_dot_list, dtype=float)
+
+    @property
+    def has_r(self):
+        """Return which joints have a value, a new (n,) bool array."""
+        return np.array(self.has_r_list, dtype=bool)
+
+    @property
+    def has_r_dot(self):
+        """Return which joints have a rate, a new (n,) bool array."""
+        return np.array(self.has_r_dot_list, dtype=bool)
+
+    @property
+    def stamp(self):
+        """Return each joint's last stamp in seconds (-inf: none), a new (n,) array."""
+        return np.array(self.stamp_list, dtype=float)
+
+    @property
+    def xi(self):
+        """Return the latest body twist (v_x, v_y, omega), a new array, or None."""
+        return None if self.xi_list is None else np.array(self.xi_list, dtype=float)
 
     def joint_state(self, t, names, positions, velocities):
         """
@@ -216,9 +304,9 @@ class InputTracker:
         input stamped after it (``jumped`` then holds by how many seconds).
 
         :param t: the message's time in seconds
-        :param names: joint names
-        :param positions: one per name
-        :param velocities: one per name, or empty
+        :param names: joint names (a list or tuple)
+        :param positions: one number per name (a sequence or an array)
+        :param velocities: one number per name, or empty
         """
         self.jumped = None
         self.ignored = False
@@ -227,12 +315,13 @@ class InputTracker:
                                         'name/position length mismatch')
         if len(velocities) not in (0, len(names)):
             return Dropped('velocities', f'{len(names)} names but {len(velocities)} velocities')
-        if len(set(names)) != len(names):
+        seen = self._names
+        if not seen.matches(names):
+            seen = self._names = _NameMap(names, self.joint_index)
+        if seen.duplicates:
             duplicates = sorted({name for name in names if names.count(name) > 1})
             return Dropped('duplicates', f'duplicate joint names {duplicates}')
-        chain_joints = [(self.joint_index[name], k) for k, name in enumerate(names)
-                        if name in self.joint_index]
-        if not chain_joints:
+        if not seen.j:
             # Another driver's joints: nothing of the chain changed, and its stamp
             # (unchecked) must not become the time of an update or of the odometry.
             self.ignored = True
@@ -240,16 +329,15 @@ class InputTracker:
         reason = bad_stamp(t)
         if reason is not None:
             return reason
-        j, k = (np.array(a, dtype=int) for a in zip(*chain_joints))
-        r = np.asarray(positions, dtype=float)[k]
-        bad = _bad_values(names, k, r)
+        r = list(map(float, positions if seen.pick is None else seen.pick(positions)))
+        bad = _bad_values(names, seen.k, r)
         if bad:
             return Dropped('position', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) '
                                        f'position of {bad}')
         r_dot = None
         if len(velocities):
-            r_dot = np.asarray(velocities, dtype=float)[k]
-            bad = _bad_values(names, k, r_dot)
+            r_dot = list(map(float, velocities if seen.pick is None else seen.pick(velocities)))
+            bad = _bad_values(names, seen.k, r_dot)
             if bad:
                 return Dropped('velocity', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) '
                                            f'velocity of {bad}')
@@ -259,49 +347,61 @@ class InputTracker:
             self.forget_after(t + TIME_JUMP_TOLERANCE)
         else:
             jumped = None
-        reason = self._take(t, names, j, k, r, r_dot)
+        reason = self._take(t, names, seen, r, r_dot)
         if reason is not None:
             self._restore(saved)    # dropped whole, the reset too
             return reason
         self._saved, self.jumped = saved, jumped
         return None
 
-    def _take(self, t, names, j, k, r, r_dot):
+    def _take(self, t, names, seen, r, r_dot):
         """Estimate the rates if needed and store the values; return None or why dropped."""
-        if r_dot is not None:
-            has_r_dot = np.ones(len(j), dtype=bool)
-        elif self.config.estimate_velocity:
-            dt = t - self.stamp[j]
-            known = self.has_r[j]
-            if np.any(known & (dt <= 0.0)):
-                bad = [names[kk] for kk, ok in zip(k, known & (dt <= 0.0)) if ok]
-                return Dropped('stamp', f'stamp {t:.9f} s is not after the previous one of '
-                                        f'{bad}: cannot estimate velocity')
-            with np.errstate(over='ignore', invalid='ignore'):
-                r_dot = np.where(known, (r - self.r[j]) / np.where(known, dt, 1.0), 0.0)
-            bad = _bad_values(names, k, r_dot)
-            if bad:
-                return Dropped('velocity', f'estimated velocity of {bad} overflows (beyond '
-                                           f'+-{MAX_MAGNITUDE:g})')
-            has_r_dot = known
+        j = seen.j
+        rated = None   # which joints of the message have a rate now: None, all
+        t_s = float(t)
+        if r_dot is None:
+            if self.config.estimate_velocity:
+                r_old, stamp, has_r = self.r_list, self.stamp_list, self.has_r_list
+                late = [names[kk] for jj, kk in zip(j, seen.k)
+                        if has_r[jj] and t_s - stamp[jj] <= 0.0]
+                if late:
+                    return Dropped('stamp', f'stamp {t:.9f} s is not after the previous one of '
+                                            f'{late}: cannot estimate velocity')
+                # A float division that overflows gives +-inf (no exception): caught below.
+                r_dot = [(v - r_old[jj]) / (t_s - stamp[jj]) if has_r[jj] else 0.0
+                         for jj, v in zip(j, r)]
+                bad = _bad_values(names, seen.k, r_dot)
+                if bad:
+                    return Dropped('velocity', f'estimated velocity of {bad} overflows (beyond '
+                                               f'+-{MAX_MAGNITUDE:g})')
+                rated = [has_r[jj] for jj in j]
+            else:
+                r_dot = [0.0] * len(j)
+        if seen.whole:
+            self.r_list, self.r_dot_list = r, r_dot
+            self.stamp_list = [t_s] * len(j)
         else:
-            r_dot = np.zeros(len(j))
-            has_r_dot = np.ones(len(j), dtype=bool)
-        self.r[j], self.stamp[j], self.has_r[j] = r, t, True
-        self.r_dot[j] = r_dot
-        self.has_r_dot[j] |= has_r_dot
-        if not self.complete:
-            self.complete = bool(self.has_r.all() and self.has_r_dot.all())
-        self.latest = max(self.latest, t)
+            self.r_list = _scatter(self.r_list, j, r)
+            self.r_dot_list = _scatter(self.r_dot_list, j, r_dot)
+            self.stamp_list = _scatter(self.stamp_list, j, [t_s] * len(j))
+        if not self.complete:   # complete: every has_r and has_r_dot is True already
+            self.has_r_list = _scatter(self.has_r_list, j, [True] * len(j))
+            has_r_dot = self.has_r_dot_list
+            self.has_r_dot_list = _scatter(has_r_dot, j, [True] * len(j) if rated is None else
+                                           [has_r_dot[jj] or ok for jj, ok in zip(j, rated)])
+            self.complete = all(self.has_r_list) and all(self.has_r_dot_list)
+        if t > self.latest:
+            self.latest = t
         return None
 
     def _state(self):
-        return (self.r.copy(), self.r_dot.copy(), self.has_r.copy(), self.has_r_dot.copy(),
-                self.stamp.copy(), self.complete, self.latest, self.xi, self.xi_time)
+        # References suffice: the lists are replaced, never changed in place.
+        return (self.r_list, self.r_dot_list, self.has_r_list, self.has_r_dot_list,
+                self.stamp_list, self.complete, self.latest, self.xi_list, self.xi_time)
 
     def _restore(self, state):
-        (self.r, self.r_dot, self.has_r, self.has_r_dot, self.stamp, self.complete,
-         self.latest, self.xi, self.xi_time) = state
+        (self.r_list, self.r_dot_list, self.has_r_list, self.has_r_dot_list, self.stamp_list,
+         self.complete, self.latest, self.xi_list, self.xi_time) = state
 
     def rollback(self):
         """Undo the last accepted joint state (its result was unusable): drop it whole."""
@@ -317,19 +417,20 @@ class InputTracker:
         Inputs already stamped at (or before) t stay in use, such as the body
         twist that arrived just before the JointState revealing the jump.
         """
-        late = self.stamp > t
-        self.has_r[late] = self.has_r_dot[late] = False
-        self.stamp[late] = -math.inf
+        late = [s > t for s in self.stamp_list]
+        self.has_r_list = [ok and not x for ok, x in zip(self.has_r_list, late)]
+        self.has_r_dot_list = [ok and not x for ok, x in zip(self.has_r_dot_list, late)]
+        self.stamp_list = [-math.inf if x else s for s, x in zip(self.stamp_list, late)]
         if self.xi_time is not None and self.xi_time > t:
-            self.xi = self.xi_time = None
-        self.complete = bool(self.has_r.all() and self.has_r_dot.all())
-        self.latest = float(self.stamp.max()) if len(self.stamp) else -math.inf
+            self.xi_list = self.xi_time = None
+        self.complete = all(self.has_r_list) and all(self.has_r_dot_list)
+        self.latest = max(self.stamp_list) if self.stamp_list else -math.inf
         self._saved = None
 
     def missing(self):
         """Return the chain joints that still lack a position or a velocity."""
         return [name for name, j in self.joint_index.items()
-                if not (self.has_r[j] and self.has_r_dot[j])]
+                if not (self.has_r_list[j] and self.has_r_dot_list[j])]
 
     def stale(self, timeout):
         """
@@ -337,11 +438,11 @@ class InputTracker:
 
         :param timeout: joint_states.timeout in seconds
         """
-        if not len(self.stamp) or self.latest - self.stamp.min() <= timeout:
+        stamp = self.stamp_list
+        if not stamp or self.latest - min(stamp) <= timeout:
             return []
-        age = self.latest - self.stamp
-        return [(name, float(age[j])) for name, j in self.joint_index.items()
-                if age[j] > timeout]
+        return [(name, float(self.latest - stamp[j])) for name, j in self.joint_index.items()
+                if self.latest - stamp[j] > timeout]
 
     def body_twist(self, t, xi):
         """
@@ -356,14 +457,14 @@ class InputTracker:
         reason = bad_stamp(t)
         if reason is not None:
             return Dropped('twist', f'{reason}; the previous twist stays in use')
-        self.xi = np.array(xi, dtype=float)
+        self.xi_list = [float(v) for v in xi]
         self.xi_time = t
         return None
 
     def twist_at(self, t):
-        """Return the twist to use at time t, or None when there is no fresh one."""
-        if self.xi is not None and abs(t - self.xi_time) <= self.config.twist_timeout:
-            return self.xi
+        """Return the twist (a list of 3 floats) to use at time t, or None when none is fresh."""
+        if self.xi_list is not None and abs(t - self.xi_time) <= self.config.twist_timeout:
+            return self.xi_list
         if self.config.assume_zero:
-            return np.zeros(3)
+            return [0.0, 0.0, 0.0]
         return None

@@ -254,7 +254,7 @@ class Pipeline:
         self.gap = self.gaps.take(t, names)
         if not inputs.complete:
             return Update(WAITING, _waiting(inputs), *_NOTHING)
-        r_dot = inputs.r_dot
+        r_dot = inputs.r_dot_list
         stale = inputs.stale(config.joint_timeout)
         if stale:
             if not config.hold_stale:
@@ -262,11 +262,12 @@ class Pipeline:
                 return Update(STALE_JOINTS, f'stale joint_states of {ages}: older than '
                                             f'joint_states.timeout = {config.joint_timeout} s',
                               *_NOTHING)
-            r_dot = r_dot.copy()
-            r_dot[[inputs.joint_index[name] for name, _ in stale]] = 0.0
+            r_dot = r_dot.copy()   # the tracker's list is never changed in place
+            for name, _ in stale:
+                r_dot[inputs.joint_index[name]] = 0.0
         xi = (0.0, 0.0, 0.0)
         table = config.body_frame.table
-        if table is not None and not table.contains(inputs.r.tolist()):
+        if table is not None and not table.contains(inputs.r_list):
             inputs.rollback()
             self._restore_odometry(odometry)   # a time-jump reset is undone with it
             self.jumped = None
@@ -282,7 +283,6 @@ class Pipeline:
             if xi is None:
                 return Update(STALE, f'no body_twist within twist.timeout = '
                                      f'{config.twist_timeout} s', *_NOTHING)
-            xi = xi.tolist()
         try:
             if self.world is None and not config.twist_covariance:   # plain Python floats
                 update = self._compute(t, xi, r_dot)
@@ -346,7 +346,7 @@ class Pipeline:
         """Return the Update of the current inputs at time t, not yet checked."""
         config, inputs = self.config, self.inputs
         body_frame = config.body_frame
-        r, rates = inputs.r.tolist(), r_dot.tolist()
+        r, rates = inputs.r_list, r_dot   # plain floats, never changed in place
         connection = config.connection
         A = None
         # The one propagation of this message: every output below is read from it.
@@ -366,7 +366,8 @@ class Pipeline:
         if connection is not None:
             if config.publish_power or config.publish_kinetic_energy:
                 A, M = connection.metric(state)
-                energy = float(r_dot @ M @ r_dot)
+                rates_array = np.array(rates)
+                energy = float(rates_array @ M @ rates_array)
                 if config.publish_power:
                     power = energy
                 else:
@@ -431,7 +432,7 @@ def _waiting(inputs):
     """Say which joints are missing; when they only lack rates, why the rates are missing."""
     missing = inputs.missing()
     text = f'waiting for joint_states of {missing}'
-    if all(inputs.has_r[inputs.joint_index[name]] for name in missing):
+    if all(inputs.has_r_list[inputs.joint_index[name]] for name in missing):
         text += (': they have positions but no velocities; a second stamped JointState is '
                  'needed to estimate the rates')
     return text
