@@ -83,12 +83,7 @@ _NOTHING = (None, None, None, None)   # links, beta, world, poses of an update n
 
 def _all_finite(value):
     """Return True when every number in value (nested tuples, lists, arrays) is finite."""
-    if value is None or isinstance(value, (str, bool, int)):
-        return True
-    if isinstance(value, float):
-        return math.isfinite(value)
-    if isinstance(value, np.ndarray):
-        return value.dtype.kind not in 'fc' or bool(np.isfinite(value).all())
+    # Sequences first: they are what the per-message twists and poses are.
     if isinstance(value, (list, tuple)):
         # One sum for floats, or lists of floats: inf or nan anywhere shows (so would an
         # overflow, which bounded inputs cannot reach).
@@ -101,7 +96,11 @@ def _all_finite(value):
         except TypeError:
             pass
         return all(_all_finite(v) for v in value)
-    return True
+    if isinstance(value, float):
+        return math.isfinite(value)
+    if isinstance(value, np.ndarray):
+        return value.dtype.kind not in 'fc' or bool(np.isfinite(value).all())
+    return True   # None, str, bool, int: nothing to check
 
 
 def non_finite(update):
@@ -116,6 +115,8 @@ def non_finite(update):
     :return: e.g. ``'world.pose'``, or None when every number is finite
     """
     for name, value in zip(update._fields, update):
+        if value is None:   # most fields of most updates: skipped without a call
+            continue
         if isinstance(value, tuple) and hasattr(value, '_fields'):
             inner = non_finite(value)
             if inner is not None:
