@@ -1,5 +1,5 @@
 """
-The CDR wire form of the two messages of every update: JointState in, TwistStamped out.
+The CDR wire form of the messages of every update: JointState and twists in, TwistStamped out.
 
 ROS 2 sends a message as a 4-byte encapsulation header (``00 01``: CDR, little
 endian; ``00 00``: big endian) and then its fields in order, each aligned to its
@@ -7,9 +7,10 @@ own size counted from the end of that header (XCDR1, what rmw_fastrtps and
 rosbag2 write).  A string is a uint32 length (with its NUL) and the bytes; a
 sequence is a uint32 count and the elements.
 
-Reading a JointState and writing a TwistStamped here, with :mod:`struct`, costs a
-fraction of building message objects and converting them: the node and the bag
-tool do it for every message.  What the reader does not expect (another
+Reading a JointState or a body twist (TwistStamped, TwistWithCovarianceStamped)
+and writing a TwistStamped here, with :mod:`struct`, costs a fraction of building
+message objects and converting them: the node does it for every message, and
+the bag tool lays out its TwistStamped the same way.  What the reader does not expect (another
 encapsulation, lengths that run past the end) it hands back as None, for the
 caller's full deserializer.  The tests hold both to rclpy's and rosbags'
 serializers.  No rclpy here.
@@ -25,6 +26,11 @@ _STAMP = struct.Struct('<iI')
 
 JointStateFields = namedtuple('JointStateFields', ['sec', 'nanosec', 'name', 'position',
                                                    'velocity'])
+TwistFields = namedtuple('TwistFields', ['sec', 'nanosec', 'twist', 'covariance'])
+TwistFields.__doc__ = (
+    'What the node uses of a geometry_msgs/TwistStamped or TwistWithCovarianceStamped: the '
+    'header stamp, the twist (linear x, y, z, angular x, y, z) and, of the latter, the '
+    'row-major 6 x 6 covariance (36 floats), else None.')
 JointStateFields.__doc__ = (
     'What the node uses of a sensor_msgs/JointState: the header stamp, the joint names (a '
     'tuple) and the position and velocity (tuples of floats, velocity possibly empty).')
@@ -71,6 +77,28 @@ class TwistStamped:
         """
         return (ENCAPSULATION + stamp_bytes + self._middle
                 + _TWIST.pack(xi[0], xi[1], 0.0, 0.0, 0.0, xi[2]))
+
+
+def read_twist(data, covariance=False):
+    """
+    Return the :data:`TwistFields` of a serialized twist, or None when not laid out as expected.
+
+    :param data: a TwistStamped, or with ``covariance`` a TwistWithCovarianceStamped
+    """
+    try:
+        if len(data) < 16 or data[0] != 0 or data[1] not in (0, 1):
+            return None
+        order = '<' if data[1] == 1 else '>'
+        sec, nanosec, length = struct.unpack_from(order + 'iII', data, 4)
+        offset = 16 + length                       # past header.frame_id
+        offset += _padding(offset, 8)
+        count = 42 if covariance else 6            # the twist, then the covariance
+        if offset + 8 * count > len(data):
+            return None
+        values = struct.unpack_from(f'{order}{count}d', data, offset)
+    except struct.error:
+        return None
+    return TwistFields(sec, nanosec, values[:6], values[6:] if covariance else None)
 
 
 class JointStateReader:

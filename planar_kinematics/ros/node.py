@@ -56,6 +56,17 @@ def _fields_of(msg):
                                  msg.position, msg.velocity)
 
 
+def _twist_fields_of(msg):
+    """Return the :data:`~planar_kinematics.pipeline.wire.TwistFields` of a body twist."""
+    twist, covariance = msg.twist, None
+    if isinstance(msg, TwistWithCovarianceStamped):
+        twist, covariance = twist.twist, list(twist.covariance)
+    linear, angular = twist.linear, twist.angular
+    return wire.TwistFields(msg.header.stamp.sec, msg.header.stamp.nanosec,
+                            (linear.x, linear.y, linear.z, angular.x, angular.y, angular.z),
+                            covariance)
+
+
 class KinematicsNode(Node):
     """Publishes the body velocity of every link frame and of the body frame beta."""
 
@@ -267,7 +278,7 @@ class KinematicsNode(Node):
             self._twist_subscription = None
         if wants_twist and self._twist_subscription is None:
             self._twist_subscription = self._subscribe_input(twist_type, 'body_twist',
-                                                             self._on_body_twist)
+                                                             self._on_body_twist, raw=True)
         if lossless_inputs(config.odometry_enabled, config.twist_source) != self._lossless:
             self._warn('qos', 'odometry.enabled or twist.source changed which inputs must not '
                               'be lost, but the input QoS chosen at start-up stays until the '
@@ -401,19 +412,19 @@ class KinematicsNode(Node):
             self.get_logger().warning(f'time jumped back by {-jump.delta.nanoseconds * 1e-9:.3f}'
                                       ' s (clock): inputs and odometry reset')
 
-    def _on_body_twist(self, msg):
-        twist, covariance = msg.twist, None
-        if isinstance(msg, TwistWithCovarianceStamped):
-            twist, covariance = twist.twist, twist.covariance
-        linear, angular = twist.linear, twist.angular
-        stamp = msg.header.stamp
-        reason = self._pipeline.body_twist(self._time_of(stamp.sec, stamp.nanosec)[0],
-                                           (linear.x, linear.y, angular.z), covariance)
+    def _on_body_twist(self, data):
+        msg_type = self._twist_subscription.msg_type
+        msg = wire.read_twist(data, msg_type is TwistWithCovarianceStamped)
+        if msg is None:   # not the layout wire.py reads (another encapsulation): rclpy's way
+            msg = _twist_fields_of(deserialize_message(data, msg_type))
+        v_x, v_y, linear_z, angular_x, angular_y, omega = msg.twist
+        reason = self._pipeline.body_twist(self._time_of(msg.sec, msg.nanosec)[0],
+                                           (v_x, v_y, omega), msg.covariance)
         self._health.body_twist(time.monotonic(), None if reason is None
                                 else f'body_twist/{getattr(reason, "kind", "invalid")}')
         if reason is not None:
             self._warn('body_twist', f'body_twist dropped: {reason}')
-        elif not self._warned_components and (linear.z or angular.x or angular.y):
+        elif not self._warned_components and (linear_z or angular_x or angular_y):
             self._warned_components = True
             self.get_logger().warning(
                 'body_twist has non-zero linear.z, angular.x or angular.y: a planar chain '
@@ -447,14 +458,16 @@ class KinematicsNode(Node):
         if update.outcome != PUBLISHED:
             self._warn_about(update)
             return
+        filled = [(publisher, output, output.fill(message, stamp, update, slot))
+                  for publisher, message, slot, output in self._per_update]
+        # Published back to back: the middleware's threads wake for the burst, not each one.
         sent = 0
-        for publisher, message, slot, output in self._per_update:
-            filled = output.fill(message, stamp, update, slot)
-            if filled is not None:
-                publisher.publish(filled)
+        for publisher, output, message in filled:
+            if message is not None:
+                publisher.publish(message)
                 sent += 1
                 if output.published is not None:
-                    output.published(filled)
+                    output.published(message)
         self._health.published_message(time.monotonic(), t, sent)
 
     def _on_gap(self, gap):

@@ -11,7 +11,7 @@ exactly (it writes zero padding, as wire.py does).
 import struct
 
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import TwistStamped
+from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 from hypothesis import given, settings, strategies as st
 import numpy as np
 from planar_kinematics.pipeline import wire
@@ -134,3 +134,33 @@ def test_the_twist_writer_writes_rosbags_bytes_that_rclpy_reads(frame_id, sec, n
     reference = TwistStamped()
     reference.header.frame_id = frame_id
     assert len(data) == len(serialize_message(reference))
+
+
+@given(st.text(max_size=12).filter(lambda s: '\0' not in s), st.integers(-2**31, 2**31 - 1),
+       st.integers(0, 999_999_999), st.lists(floats, min_size=6, max_size=6),
+       st.lists(floats, min_size=36, max_size=36), st.booleans())
+@settings(max_examples=200, deadline=None)
+def test_the_twist_reader_gives_what_rclpy_deserializes(frame_id, sec, nanosec, twist, sigma,
+                                                        with_covariance):
+    msg = TwistWithCovarianceStamped() if with_covariance else TwistStamped()
+    msg.header.stamp = Time(sec=sec, nanosec=nanosec)
+    msg.header.frame_id = frame_id
+    inner = msg.twist.twist if with_covariance else msg.twist
+    (inner.linear.x, inner.linear.y, inner.linear.z,
+     inner.angular.x, inner.angular.y, inner.angular.z) = twist
+    if with_covariance:
+        msg.twist.covariance = sigma
+    data = serialize_message(msg)
+    fields = wire.read_twist(data, with_covariance)
+    back = deserialize_message(data, type(msg))
+    inner = back.twist.twist if with_covariance else back.twist
+    assert (fields.sec, fields.nanosec) == (back.header.stamp.sec, back.header.stamp.nanosec)
+    assert _same(fields.twist, [inner.linear.x, inner.linear.y, inner.linear.z,
+                                inner.angular.x, inner.angular.y, inner.angular.z])
+    if with_covariance:
+        assert _same(fields.covariance, back.twist.covariance)
+    else:
+        assert fields.covariance is None
+    for cut in (0, 15, len(data) - 1):
+        assert wire.read_twist(data[:cut], with_covariance) is None
+    assert wire.read_twist(b'\x00\x07' + data[2:], with_covariance) is None

@@ -14,6 +14,7 @@ unless a test is about zero stamps.
 import math
 
 import numpy as np
+from planar_kinematics.pipeline import wire
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
 from rclpy.executors import SingleThreadedExecutor
@@ -224,9 +225,9 @@ def test_outputs_match_core_and_finite_differences(harness, case):
     assert link_topics() == wanted
 
 
-def test_joint_states_the_wire_reader_declines_take_rclpys_way(harness):
-    # The node reads joint_states from their bytes (pipeline/wire.py); a layout the
-    # reader does not expect goes to rclpy's deserializer, with the same answers.
+def test_inputs_the_wire_readers_decline_take_rclpys_way(harness, monkeypatch):
+    # The node reads joint_states and body_twist from their bytes (pipeline/wire.py); a
+    # layout the readers do not expect goes to rclpy's deserializer, with the same answers.
     h = harness(CASES['mobile3_com_mean_base_prefix'])
     declined = []
 
@@ -235,12 +236,13 @@ def test_joint_states_the_wire_reader_declines_take_rclpys_way(harness):
             declined.append(len(data))
             return None
     h.node._joint_state_reader = Declining()
+    monkeypatch.setattr(wire, 'read_twist', lambda data, covariance: declined.append(0))
     rng = np.random.default_rng(7)
     for k in range(2):
         r, r_dot, xi = random_state(rng, h.model)
         h.twist(xi, 50.0 + k)
         h.step(r, r_dot, 50.0 + k, xi)
-    assert len(declined) == 2
+    assert len(declined) == 4 and declined.count(0) == 2   # two twists, two joint states
 
 
 def test_fixed_chain_ignores_body_twist_topic(harness):
