@@ -9,7 +9,9 @@ the receipt of its body_frame/twist, RSS.  Subjects: ``relay`` (a naive
 zero-compute relay, benchmarks/relay.py) and ``node``; ``--alternatives``
 adds the node with a deeper joint_states queue (``depth50``: a qos_overrides
 entry) and on rclpy's SingleThreadedExecutor (``single``) instead of the
-EventsExecutor, to choose the defaults on figures.  With ``--load`` every core
+EventsExecutor, to choose the defaults on figures, and ``floor``: the relay
+with the node's executor and bytes in and out (``relay.py --floor``), the least
+rclpy and the middleware cost for this traffic.  With ``--load`` every core
 but one runs a busy process meanwhile (``--busy N``: N of them).  Targets: p99
 <= 2 ms idle, answered >= 99.5 % loaded.
 
@@ -43,7 +45,8 @@ from ros_driver import (measure, measure_odometry, snake_params, swimmer_params,
 WARMUP = 2.0
 # subject label -> (subject of ros_driver.measure, joint_states depth or None)
 SUBJECTS = {'relay': ('relay', None), 'node': ('node', None)}
-ALTERNATIVES = {'depth50': ('node', 50), 'single': ('node:single', None)}
+ALTERNATIVES = {'depth50': ('node', 50), 'single': ('node:single', None),
+                'floor': ('relay:floor', None)}
 # --odometry: subject label -> joint_states (reliability, depth), None: the node's choice
 QOS_SUBJECTS = {'sensor5': ('best_effort', 5), 'reliable100': ('reliable', 100),
                 'default': None}

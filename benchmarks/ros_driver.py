@@ -93,8 +93,9 @@ def subject_command(subject, params_file):
     """
     Return the command line of a subject.
 
-    'node' (kinematics_node as installed), 'relay' (relay.py), or
-    'node:<executor>' (the node on another rclpy executor, node_variant.py).
+    'node' (kinematics_node as installed), 'relay' (relay.py), 'relay:floor'
+    (relay.py --floor), or 'node:<executor>' (the node on another rclpy
+    executor, node_variant.py).
     """
     if subject == 'node':
         executable = os.path.join(os.path.dirname(sys.executable), 'kinematics_node')
@@ -104,7 +105,8 @@ def subject_command(subject, params_file):
         command = [sys.executable, os.path.join(HERE, 'node_variant.py'),
                    subject.split(':', 1)[1]]
     else:
-        command = [sys.executable, os.path.join(HERE, 'relay.py')]
+        command = [sys.executable, os.path.join(HERE, 'relay.py')] + (
+            ['--floor'] if subject == 'relay:floor' else [])
     return command + ['--ros-args', '--params-file', params_file]
 
 

@@ -68,7 +68,7 @@ def test_node_cost_alternatives_loaded_briefly():
                         rf'p99 N=10: (\d+\.\d{{2}}|nan) ms {LOAD}', lines[-1]), lines[-1]
     assert '(loaded: ' in lines[-1]
     labels = {line.split()[0] for line in lines[2:-1]}
-    assert {'relay', 'node', 'depth50', 'single'} <= labels, lines
+    assert {'relay', 'node', 'depth50', 'single', 'floor'} <= labels, lines
 
 
 def test_node_cost_odometry_loaded_briefly():

@@ -23,6 +23,10 @@ ENCAPSULATION = b'\x00\x01\x00\x00'   # CDR, little endian, no options
 _HEADER = 4                           # alignment counts from the end of the encapsulation
 _TWIST = struct.Struct('<6d')
 _STAMP = struct.Struct('<iI')
+# The second encapsulation byte -> (byte order, uint32, header stamp and frame id length).
+_ORDERS = {order: (char, struct.Struct(char + 'I'), struct.Struct(char + 'iII'))
+           for order, char in ((1, '<'), (0, '>'))}
+_DOUBLES = {}   # (byte order, count) -> the Struct of count float64
 
 JointStateFields = namedtuple('JointStateFields', ['sec', 'nanosec', 'name', 'position',
                                                    'velocity'])
@@ -42,8 +46,8 @@ def _padding(offset, size):
 
 
 def stamp(sec, nanosec):
-    """Return the 8 bytes of a builtin_interfaces/Time (int32 sec, uint32 nanosec)."""
-    return _STAMP.pack(sec, nanosec)
+    """Return the first 12 bytes of a message with this header stamp: encapsulation, stamp."""
+    return ENCAPSULATION + _STAMP.pack(sec, nanosec)
 
 
 def twist_stamped_layout(frame_id):
@@ -68,15 +72,14 @@ class TwistStamped:
         self.frame_id = frame_id
         self._middle = twist_stamped_layout(frame_id)[0]
 
-    def serialize(self, stamp_bytes, xi):
+    def serialize(self, start, xi):
         """
         Return the message of one update.
 
-        :param stamp_bytes: :func:`stamp` of the header stamp
+        :param start: :func:`stamp` of the header stamp
         :param xi: (v_x, v_y, omega): linear.x, linear.y, angular.z; the others are zero
         """
-        return (ENCAPSULATION + stamp_bytes + self._middle
-                + _TWIST.pack(xi[0], xi[1], 0.0, 0.0, 0.0, xi[2]))
+        return start + self._middle + _TWIST.pack(xi[0], xi[1], 0.0, 0.0, 0.0, xi[2])
 
 
 def read_twist(data, covariance=False):
@@ -127,11 +130,10 @@ class JointStateReader:
             return None
 
     def _read(self, data):
-        if len(data) < 16 or data[0] != 0 or data[1] not in (0, 1):
+        if len(data) < 16 or data[0] != 0 or data[1] not in _ORDERS:
             return None
-        order = '<' if data[1] == 1 else '>'
-        uint32 = struct.Struct(order + 'I')
-        sec, nanosec, length = struct.unpack_from(order + 'iII', data, 4)
+        order, uint32, head = _ORDERS[data[1]]
+        sec, nanosec, length = head.unpack_from(data, 4)
         offset = 16 + length                       # past header.frame_id
         offset += _padding(offset, 4)
         start = offset
@@ -171,4 +173,9 @@ def _doubles(data, offset, order, uint32):
     end = offset + 8 * count
     if end > len(data):
         return None, offset
-    return struct.unpack_from(f'{order}{count}d', data, offset), end
+    doubles = _DOUBLES.get((order, count))
+    if doubles is None:
+        if len(_DOUBLES) >= 64:   # a stream whose lengths keep changing: no unbounded cache
+            _DOUBLES.clear()
+        doubles = _DOUBLES[order, count] = struct.Struct(f'{order}{count}d')
+    return doubles.unpack_from(data, offset), end

@@ -42,7 +42,7 @@ BETA = None   # the slot of beta, where a link frame's is (point index, link ind
 
 
 class Stamp:
-    """The header stamp of one update: its 8 CDR bytes, and a builtin_interfaces/Time."""
+    """The header stamp of one update: the start of its CDR messages, a builtin_interfaces/Time."""
 
     __slots__ = ('sec', 'nanosec', 'wire', '_message')
 
