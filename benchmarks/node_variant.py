@@ -8,7 +8,7 @@ kinematics_node on another rclpy executor, for benchmarks/node_cost.py's alterna
 
 import sys
 
-from planar_kinematics.ros import node
+from planar_kinematics.ros import node, runtime
 from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
 
 EXECUTORS = {'single': SingleThreadedExecutor, 'multi': MultiThreadedExecutor}
@@ -16,7 +16,7 @@ EXECUTORS = {'single': SingleThreadedExecutor, 'multi': MultiThreadedExecutor}
 
 def main():
     """Swap the executor the node's spin() builds, then run the node's main."""
-    node.EventsExecutor = EXECUTORS[sys.argv.pop(1)]
+    runtime.EventsExecutor = EXECUTORS[sys.argv.pop(1)]
     return node.main()
 
 
