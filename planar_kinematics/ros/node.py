@@ -385,10 +385,16 @@ class KinematicsNode(Node):
     # -- messages --------------------------------------------------------
 
     def _warn(self, kind, text):
+        if self._may_warn(kind):
+            self.get_logger().warning(text)
+
+    def _may_warn(self, kind):
+        """Return True (and count it) when a warning of this kind is not throttled now."""
         now = time.monotonic()
         if now - self._last_warning.get(kind, -math.inf) >= WARN_PERIOD:
             self._last_warning[kind] = now
-            self.get_logger().warning(text)
+            return True
+        return False
 
     def _time_of(self, sec, nanosec):
         """Return (seconds, :class:`~planar_kinematics.ros.outputs.Stamp`); 0 takes the clock."""
@@ -474,11 +480,13 @@ class KinematicsNode(Node):
         """Count a gap in the joint_states stream and warn, throttled, naming it."""
         crossed = self._pipeline.world is not None and self._pipeline.world.odometry is not None
         self._health.gap(gap, crossed)
-        self._warn('gap', f'joint_states gap: {gap.end - gap.start:.3f} s between stamps '
-                          f'{gap.start:.3f} s and {gap.end:.3f} s, about {gap.missed} missed '
-                          f'at the median period {gap.period:.4f} s' + (
-                              '; the odometry held its velocity across it and its pose '
-                              'covariance grew' if crossed else ''))
+        if not self._may_warn('gap'):   # throttled: not even formatted
+            return
+        self.get_logger().warning(
+            f'joint_states gap: {gap.end - gap.start:.3f} s between stamps {gap.start:.3f} s '
+            f'and {gap.end:.3f} s, about {gap.missed} missed at the median period '
+            f'{gap.period:.4f} s' + ('; the odometry held its velocity across it and its pose '
+                                     'covariance grew' if crossed else ''))
 
     def _warn_about(self, update):
         if update.outcome == DROPPED:

@@ -45,8 +45,12 @@ def spin(node):
             previous[signum] = signal.signal(signum, lambda signum, _: signalled.append(signum))
     executor = EventsExecutor(context=node.context)
     executor.add_node(node)
+    # Looked at after every event: flags, not calls (Context.ok() takes two locks).
+    stopped = [] if node.context.ok() else [True]
+    node.context.on_shutdown(lambda: stopped.append(True))
+    has_done = hasattr(node, 'done')
     try:
-        while not signalled and node.context.ok() and not getattr(node, 'done', False):
+        while not (signalled or stopped or (has_done and node.done)):
             executor.spin_once(timeout_sec=SPIN_STEP)
     except Exception:
         if not (signalled or not node.context.ok()):
