@@ -216,6 +216,11 @@ def _scatter(values, j, new):
     return values
 
 
+def _array_of(attribute, dtype, doc):
+    """Return a read-only property: the list ``attribute`` as a new numpy array."""
+    return property(lambda self: np.array(getattr(self, attribute), dtype=dtype), doc=doc)
+
+
 class InputTracker:
     """
     Latest r, r_dot and xi of one chain, with velocity estimation and staleness.
@@ -263,30 +268,13 @@ class InputTracker:
             self.complete = all(self.has_r_list) and all(self.has_r_dot_list)
             self.latest = previous.latest
 
-    @property
-    def r(self):
-        """Return the joint values, a new (n,) array."""
-        return np.array(self.r_list, dtype=float)
-
-    @property
-    def r_dot(self):
-        """Return the joint rates, a new (n,) array."""
-        return np.array(self.r_dot_list, dtype=float)
-
-    @property
-    def has_r(self):
-        """Return which joints have a value, a new (n,) bool array."""
-        return np.array(self.has_r_list, dtype=bool)
-
-    @property
-    def has_r_dot(self):
-        """Return which joints have a rate, a new (n,) bool array."""
-        return np.array(self.has_r_dot_list, dtype=bool)
-
-    @property
-    def stamp(self):
-        """Return each joint's last stamp in seconds (-inf: none), a new (n,) array."""
-        return np.array(self.stamp_list, dtype=float)
+    r = _array_of('r_list', float, 'The joint values, a new (n,) array.')
+    r_dot = _array_of('r_dot_list', float, 'The joint rates, a new (n,) array.')
+    has_r = _array_of('has_r_list', bool, 'Which joints have a value, a new (n,) bool array.')
+    has_r_dot = _array_of('has_r_dot_list', bool,
+                          'Which joints have a rate, a new (n,) bool array.')
+    stamp = _array_of('stamp_list', float,
+                      "Each joint's last stamp in seconds (-inf: none), a new (n,) array.")
 
     @property
     def xi(self):
