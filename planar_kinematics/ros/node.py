@@ -422,7 +422,10 @@ class KinematicsNode(Node):
         msg_type = self._twist_subscription.msg_type
         msg = wire.read_twist(data, msg_type is TwistWithCovarianceStamped)
         if msg is None:   # not the layout wire.py reads (another encapsulation): rclpy's way
-            msg = _twist_fields_of(deserialize_message(data, msg_type))
+            msg = self._deserialize(data, msg_type, 'body_twist')
+            if msg is None:
+                return
+            msg = _twist_fields_of(msg)
         v_x, v_y, linear_z, angular_x, angular_y, omega = msg.twist
         reason = self._pipeline.body_twist(self._time_of(msg.sec, msg.nanosec)[0],
                                            (v_x, v_y, omega), msg.covariance)
@@ -436,6 +439,20 @@ class KinematicsNode(Node):
                 'body_twist has non-zero linear.z, angular.x or angular.y: a planar chain '
                 'uses only linear.x, linear.y and angular.z; the others are ignored')
 
+    def _deserialize(self, data, msg_type, topic):
+        """Return the message of serialized bytes, or None (warned, counted) if they are none."""
+        try:
+            return deserialize_message(data, msg_type)
+        except Exception as error:   # rclpy raises RMWError (Fast CDR's), others other kinds
+            count = (self._health.joint_state if topic == 'joint_states'
+                     else self._health.body_twist)
+            count(time.monotonic(), f'{topic}/undecodable')
+            self._warn(f'{topic}/undecodable',
+                       f'{topic}: a message of {len(data)} bytes is not a '
+                       f'{msg_type.__module__.split(".")[0]}/{msg_type.__name__} '
+                       f'({str(error).splitlines()[0]}); dropped')
+            return None
+
     def _on_joint_state(self, data):
         if self._pipeline is None:
             self._warn('robot_description', 'joint_states ignored: waiting for '
@@ -443,7 +460,10 @@ class KinematicsNode(Node):
             return
         msg = self._joint_state_reader.read(data)
         if msg is None:   # not the layout wire.py reads (another encapsulation): rclpy's way
-            msg = _fields_of(deserialize_message(data, JointState))
+            msg = self._deserialize(data, JointState, 'joint_states')
+            if msg is None:
+                return
+            msg = _fields_of(msg)
         t, stamp = self._time_of(msg.sec, msg.nanosec)
         start = time.perf_counter()
         update = self._pipeline.joint_state(t, msg.name, msg.position, msg.velocity)

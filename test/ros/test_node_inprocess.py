@@ -245,6 +245,24 @@ def test_inputs_the_wire_readers_decline_take_rclpys_way(harness, monkeypatch):
     assert len(declined) == 4 and declined.count(0) == 2   # two twists, two joint states
 
 
+def test_bytes_that_are_no_message_are_dropped_with_a_warning(harness):
+    # A publisher can send any bytes (rclpy's publish of bytes): neither wire.py nor rclpy
+    # can read these; the node warns, counts them and answers the next good message.
+    h = harness(CASES['mobile3_com_mean_base_prefix'])
+    garbage = b'\x00\x01\x00\x00\xff\xff'
+    h.probe.joint_pub.publish(garbage)
+    h.probe.twist_pub.publish(garbage)
+    for topic, kind in (('joint_states', 'sensor_msgs/JointState'),
+                        ('body_twist', 'geometry_msgs/TwistStamped')):
+        (line,) = h.wait_warning(f'{topic}: a message of 6 bytes is not a {kind}')
+        assert line.endswith('; dropped'), line
+    assert h.node._health.dropped['joint_states/undecodable'] == 1
+    assert h.node._health.dropped['body_twist/undecodable'] == 1
+    r, r_dot, xi = random_state(np.random.default_rng(3), h.model)
+    h.twist(xi, 60.0)
+    h.step(r, r_dot, 60.0, xi)
+
+
 def test_fixed_chain_ignores_body_twist_topic(harness):
     h = harness(FIXED_THREE)
     node = h.probe.node
