@@ -10,6 +10,7 @@ start-up errors) is :mod:`planar_kinematics.ros.runtime`.
 """
 
 import array
+import functools
 import math
 import sys
 import time
@@ -277,8 +278,11 @@ class KinematicsNode(Node):
             self.destroy_subscription(self._twist_subscription)
             self._twist_subscription = None
         if wants_twist and self._twist_subscription is None:
-            self._twist_subscription = self._subscribe_input(twist_type, 'body_twist',
-                                                             self._on_body_twist, raw=True)
+            # The type goes with the subscription: bytes it queued before a change that
+            # replaced it are still read as what they are.
+            self._twist_subscription = self._subscribe_input(
+                twist_type, 'body_twist', functools.partial(self._on_body_twist, twist_type),
+                raw=True)
         if lossless_inputs(config.odometry_enabled, config.twist_source) != self._lossless:
             self._warn('qos', 'odometry.enabled or twist.source changed which inputs must not '
                               'be lost, but the input QoS chosen at start-up stays until the '
@@ -418,8 +422,7 @@ class KinematicsNode(Node):
             self.get_logger().warning(f'time jumped back by {-jump.delta.nanoseconds * 1e-9:.3f}'
                                       ' s (clock): inputs and odometry reset')
 
-    def _on_body_twist(self, data):
-        msg_type = self._twist_subscription.msg_type
+    def _on_body_twist(self, msg_type, data):
         msg = wire.read_twist(data, msg_type is TwistWithCovarianceStamped)
         if msg is None:   # not the layout wire.py reads (another encapsulation): rclpy's way
             msg = self._deserialize(data, msg_type, 'body_twist')

@@ -45,12 +45,11 @@ def spin(node):
             previous[signum] = signal.signal(signum, lambda signum, _: signalled.append(signum))
     executor = EventsExecutor(context=node.context)
     executor.add_node(node)
-    # Looked at after every event: flags, not calls (Context.ok() takes two locks).
+    # Looked at after every event: a flag, not Context.ok() (which takes two locks).
     stopped = [] if node.context.ok() else [True]
     node.context.on_shutdown(lambda: stopped.append(True))
-    has_done = hasattr(node, 'done')
     try:
-        while not (signalled or stopped or (has_done and node.done)):
+        while not (signalled or stopped or getattr(node, 'done', False)):
             executor.spin_once(timeout_sec=SPIN_STEP)
     except Exception:
         if not (signalled or not node.context.ok()):

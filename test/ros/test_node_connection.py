@@ -6,13 +6,19 @@ come from the readable model in planar_kinematics.locomotion.connection, the
 connection in beta by finite differences of beta's world pose (support.oracles).
 """
 
+import time
+
+from geometry_msgs.msg import TwistStamped
 import numpy as np
 from planar_kinematics.locomotion.connection import Drag, local_connection, power_metric
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
+import rclpy
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
+from rclpy.qos import qos_profile_sensor_data
 from std_msgs.msg import Float64, Float64MultiArray
 from support.harness import Probe, spin_until, stamp_msg
 from support.oracles import fd_connection_in_body_frame
@@ -90,6 +96,42 @@ def test_switching_to_topic_source_subscribes_body_twist(ros_context):
         result = node.set_parameters([Parameter('publish.power', value=False)])[0]
         assert result.successful and 'power' not in node._output_publishers
     finally:
+        node.destroy_node()
+
+
+def test_body_twists_queued_before_switching_to_connection_source_are_harmless(ros_context):
+    # The EventsExecutor delivers what a subscription queued even after it is destroyed:
+    # the node must still read them as twists, not fail on the subscription now gone.
+    node = _node(ros_context, dict(SWIMMER, **{'twist.source': 'topic',
+                                               'odometry.enabled': False}))
+    source = rclpy.create_node('twist_source', context=ros_context)
+    executor = EventsExecutor(context=ros_context)
+    try:
+        publisher = source.create_publisher(TwistStamped, 'body_twist', qos_profile_sensor_data)
+        executor.add_node(node)
+        executor.add_node(source)
+        deadline = time.monotonic() + 5.0
+        while publisher.get_subscription_count() == 0 and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        assert publisher.get_subscription_count() == 1
+        for _ in range(10):   # and the node's side matches the publisher
+            executor.spin_once(timeout_sec=0.05)
+        for k in range(5):
+            message = TwistStamped()
+            message.header.stamp = stamp_msg(1.0 + k)
+            message.twist.linear.x = 0.1
+            publisher.publish(message)
+        time.sleep(0.2)   # queued in the executor
+        assert node.set_parameters([Parameter('twist.source', value='connection')])[0].successful
+        assert node._twist_subscription is None
+        for _ in range(10):
+            executor.spin_once(timeout_sec=0.05)   # raised AttributeError before the fix
+        # Taken as the twists they are (stamped 1 to 5 s), before or after the switch.
+        assert node._pipeline.inputs.xi_time in (1.0, 2.0, 3.0, 4.0, 5.0)
+        assert node._pipeline.inputs.xi.tolist() == [0.1, 0.0, 0.0]
+    finally:
+        executor.shutdown()
+        source.destroy_node()
         node.destroy_node()
 
 
