@@ -36,7 +36,7 @@ def main():
     publishers.append(node.create_publisher(TwistStamped, 'body_frame/twist', 10))
 
     floor = '--floor' in args[:args.index('--ros-args')]
-    writers = [wire.TwistStamped('') for _ in publishers]
+    writer = wire.TwistStamped('')   # every answer the same bytes but the stamp
 
     def on_joint_state(msg):
         for publisher in publishers:
@@ -46,7 +46,7 @@ def main():
 
     def on_joint_state_bytes(data):
         stamp = data[:12]   # the encapsulation and the header stamp, as they came
-        for publisher, writer in zip(publishers, writers):
+        for publisher in publishers:
             publisher.publish(writer.serialize(stamp, (0.0, 0.0, 0.0)))
 
     node.create_subscription(JointState, 'joint_states',

@@ -89,19 +89,41 @@ def read_twist(data, covariance=False):
     :param data: a TwistStamped, or with ``covariance`` a TwistWithCovarianceStamped
     """
     try:
-        if len(data) < 16 or data[0] != 0 or data[1] not in (0, 1):
+        header = _header(data)
+        if header is None:
             return None
-        order = '<' if data[1] == 1 else '>'
-        sec, nanosec, length = struct.unpack_from(order + 'iII', data, 4)
-        offset = 16 + length                       # past header.frame_id
+        order, _, sec, nanosec, offset = header
         offset += _padding(offset, 8)
         count = 42 if covariance else 6            # the twist, then the covariance
         if offset + 8 * count > len(data):
             return None
-        values = struct.unpack_from(f'{order}{count}d', data, offset)
+        values = _float64s(order, count).unpack_from(data, offset)
     except struct.error:
         return None
     return TwistFields(sec, nanosec, values[:6], values[6:] if covariance else None)
+
+
+def _header(data):
+    """
+    Return (byte order, its uint32, sec, nanosec, the offset past header.frame_id), or None.
+
+    :raises struct.error: when the bytes end inside the header
+    """
+    if len(data) < 16 or data[0] != 0 or data[1] not in _ORDERS:
+        return None
+    order, uint32, head = _ORDERS[data[1]]
+    sec, nanosec, length = head.unpack_from(data, 4)
+    return order, uint32, sec, nanosec, 16 + length
+
+
+def _float64s(order, count):
+    """Return the Struct of ``count`` float64 in a byte order, made once per length."""
+    doubles = _DOUBLES.get((order, count))
+    if doubles is None:
+        if len(_DOUBLES) >= 64:   # a stream whose lengths keep changing: no unbounded cache
+            _DOUBLES.clear()
+        doubles = _DOUBLES[order, count] = struct.Struct(f'{order}{count}d')
+    return doubles
 
 
 class JointStateReader:
@@ -130,11 +152,10 @@ class JointStateReader:
             return None
 
     def _read(self, data):
-        if len(data) < 16 or data[0] != 0 or data[1] not in _ORDERS:
+        header = _header(data)
+        if header is None:
             return None
-        order, uint32, head = _ORDERS[data[1]]
-        sec, nanosec, length = head.unpack_from(data, 4)
-        offset = 16 + length                       # past header.frame_id
+        order, uint32, sec, nanosec, offset = header
         offset += _padding(offset, 4)
         start = offset
         known = self._names_bytes
@@ -173,9 +194,4 @@ def _doubles(data, offset, order, uint32):
     end = offset + 8 * count
     if end > len(data):
         return None, offset
-    doubles = _DOUBLES.get((order, count))
-    if doubles is None:
-        if len(_DOUBLES) >= 64:   # a stream whose lengths keep changing: no unbounded cache
-            _DOUBLES.clear()
-        doubles = _DOUBLES[order, count] = struct.Struct(f'{order}{count}d')
-    return doubles.unpack_from(data, offset), end
+    return _float64s(order, count).unpack_from(data, offset), end
