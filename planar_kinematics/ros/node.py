@@ -425,7 +425,7 @@ class KinematicsNode(Node):
     def _on_body_twist(self, msg_type, data):
         msg = wire.read_twist(data, msg_type is TwistWithCovarianceStamped)
         if msg is None:   # not the layout wire.py reads (another encapsulation): rclpy's way
-            msg = self._deserialize(data, msg_type, 'body_twist')
+            msg = self._deserialize(data, msg_type, 'body_twist', self._health.body_twist)
             if msg is None:
                 return
             msg = _twist_fields_of(msg)
@@ -442,13 +442,15 @@ class KinematicsNode(Node):
                 'body_twist has non-zero linear.z, angular.x or angular.y: a planar chain '
                 'uses only linear.x, linear.y and angular.z; the others are ignored')
 
-    def _deserialize(self, data, msg_type, topic):
-        """Return the message of serialized bytes, or None (warned, counted) if they are none."""
+    def _deserialize(self, data, msg_type, topic, count):
+        """
+        Return the message of serialized bytes, or None (warned, counted) if they are none.
+
+        :param count: the Health method counting a message of the topic, with a drop kind
+        """
         try:
             return deserialize_message(data, msg_type)
         except Exception as error:   # rclpy raises RMWError (Fast CDR's), others other kinds
-            count = (self._health.joint_state if topic == 'joint_states'
-                     else self._health.body_twist)
             count(time.monotonic(), f'{topic}/undecodable')
             self._warn(f'{topic}/undecodable',
                        f'{topic}: a message of {len(data)} bytes is not a '
@@ -463,7 +465,7 @@ class KinematicsNode(Node):
             return
         msg = self._joint_state_reader.read(data)
         if msg is None:   # not the layout wire.py reads (another encapsulation): rclpy's way
-            msg = self._deserialize(data, JointState, 'joint_states')
+            msg = self._deserialize(data, JointState, 'joint_states', self._health.joint_state)
             if msg is None:
                 return
             msg = _fields_of(msg)
