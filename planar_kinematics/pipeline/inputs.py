@@ -153,6 +153,14 @@ class Dropped(str):
         return reason
 
 
+def _in_bounds(values):
+    """Return True when every float of a non-empty list is finite and within +-MAX_MAGNITUDE."""
+    # One sum shows inf or nan anywhere (bounded values cannot overflow it), then the
+    # extremes: three C calls.
+    return math.isfinite(sum(values)) and -MAX_MAGNITUDE <= min(values) and \
+        max(values) <= MAX_MAGNITUDE
+
+
 def _bad_values(names, k, values):
     """
     Return the names whose value is not finite or beyond +-MAX_MAGNITUDE.
@@ -161,9 +169,7 @@ def _bad_values(names, k, values):
     :param k: the message index of each value
     :param values: floats, one per index in k (at least one)
     """
-    # One sum shows inf or nan anywhere (bounded values cannot overflow it), one max
-    # the huge: two C calls on the common path.
-    if math.isfinite(sum(values)) and max(map(abs, values)) <= MAX_MAGNITUDE:
+    if _in_bounds(values):
         return []
     return [names[kk] for kk, v in zip(k, values) if not -MAX_MAGNITUDE <= v <= MAX_MAGNITUDE]
 
@@ -314,21 +320,20 @@ class InputTracker:
             # (unchecked) must not become the time of an update or of the odometry.
             self.ignored = True
             return None
-        reason = bad_stamp(t)
-        if reason is not None:
-            return reason
-        r = list(map(float, positions if seen.pick is None else seen.pick(positions)))
-        bad = _bad_values(names, seen.k, r)
-        if bad:
-            return Dropped('position', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) '
-                                       f'position of {bad}')
+        if not -MAX_STAMP <= t <= MAX_STAMP:   # nan fails it too
+            return bad_stamp(t)
+        pick = seen.pick
+        r = list(map(float, positions if pick is None else pick(positions)))
         r_dot = None
         if len(velocities):
-            r_dot = list(map(float, velocities if seen.pick is None else seen.pick(velocities)))
-            bad = _bad_values(names, seen.k, r_dot)
+            r_dot = list(map(float, velocities if pick is None else pick(velocities)))
+        if not _in_bounds(r if r_dot is None else r + r_dot):
+            bad = _bad_values(names, seen.k, r)
             if bad:
-                return Dropped('velocity', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) '
-                                           f'velocity of {bad}')
+                return Dropped('position', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) '
+                                           f'position of {bad}')
+            return Dropped('velocity', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) '
+                                       f'velocity of {_bad_values(names, seen.k, r_dot)}')
         saved = self._state()
         if t < self.latest - TIME_JUMP_TOLERANCE:
             jumped = self.latest - t

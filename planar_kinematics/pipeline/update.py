@@ -31,6 +31,7 @@ the odometry is reset.
 """
 
 from collections import namedtuple
+from itertools import chain
 import math
 
 import numpy as np
@@ -83,23 +84,28 @@ _NOTHING = (None, None, None, None)   # links, beta, world, poses of an update n
 
 def _all_finite(value):
     """Return True when every number in value (nested tuples, lists, arrays) is finite."""
-    # Sequences first: they are what the per-message twists and poses are.
-    if isinstance(value, (list, tuple)):
-        # One sum for floats, or lists of floats: inf or nan anywhere shows (so would an
+    kind = type(value)
+    if kind is list or kind is tuple:   # what the per-message twists and poses are
+        if not value:
+            return True
+        first = value[0]
+        # One sum for floats, or rows of floats: inf or nan anywhere shows (so would an
         # overflow, which bounded inputs cannot reach).
-        first = value[0] if value else None
         try:
             if type(first) is float:
                 return math.isfinite(sum(value))
-            if type(first) in (list, tuple) and first and type(first[0]) is float:
-                return math.isfinite(sum(map(sum, value)))
+            if (type(first) is tuple or type(first) is list) and first and \
+                    type(first[0]) is float:
+                return math.isfinite(sum(chain.from_iterable(value)))
         except TypeError:
             pass
-        return all(_all_finite(v) for v in value)
-    if isinstance(value, float):
+        return all(map(_all_finite, value))
+    if kind is float or isinstance(value, float):
         return math.isfinite(value)
     if isinstance(value, np.ndarray):
         return value.dtype.kind not in 'fc' or bool(np.isfinite(value).all())
+    if isinstance(value, (list, tuple)):   # subclasses
+        return all(map(_all_finite, value))
     return True   # None, str, bool, int: nothing to check
 
 
@@ -115,9 +121,9 @@ def non_finite(update):
     :return: e.g. ``'world.pose'``, or None when every number is finite
     """
     for name, value in zip(update._fields, update):
-        if value is None:   # most fields of most updates: skipped without a call
+        if value is None or type(value) is str:   # most fields of most updates
             continue
-        if isinstance(value, tuple) and hasattr(value, '_fields'):
+        if hasattr(type(value), '_fields'):   # a named tuple: by field name
             inner = non_finite(value)
             if inner is not None:
                 return f'{name}.{inner}'
@@ -175,6 +181,11 @@ class Pipeline:
         self.gap_variance = np.zeros(3) if previous is None else previous.gap_variance
         self.pose_covariance_diagonal = None
         self._set_pose_variance(self.gap_variance)
+        # What every message asks of the config, looked up once.
+        self._from_shape = config.twist_source == CONNECTION
+        self._needs_twist = config.chain.mobile and not self._from_shape
+        self._plain = self.world is None and not config.twist_covariance   # floats only
+        self._points = tuple(point in config.publish_frames for point in POINTS)
 
     def body_twist(self, t, xi, covariance=None):
         """
@@ -246,7 +257,7 @@ class Pipeline:
             return Update(DROPPED, reason, *_NOTHING)
         if inputs.ignored:
             return Update(IGNORED, 'names no chain joint', *_NOTHING)
-        odometry = self._odometry_state()
+        odometry = None if self.world is None else self._odometry_state()
         if inputs.jumped is not None:
             self.jumped = inputs.jumped
             self.gaps.restart()
@@ -277,15 +288,15 @@ class Pipeline:
                                         f'{table.extent} in every joint: '
                                         'body_frame.min_perturbation.range); dropped',
                           *_NOTHING)
-        if config.twist_source == CONNECTION:
+        if self._from_shape:
             xi = None   # from the shape: _compute
-        elif config.chain.mobile:
+        elif self._needs_twist:
             xi = inputs.twist_at(t)
             if xi is None:
                 return Update(STALE, f'no body_twist within twist.timeout = '
                                      f'{config.twist_timeout} s', *_NOTHING)
         try:
-            if self.world is None and not config.twist_covariance:   # plain Python floats
+            if self._plain:   # plain Python floats
                 update = self._compute(t, xi, r_dot)
             else:
                 with np.errstate(all='ignore'):
@@ -351,7 +362,7 @@ class Pipeline:
         connection = config.connection
         A = None
         # The one propagation of this message: every output below is read from it.
-        if config.twist_source == CONNECTION:
+        if self._from_shape:
             # The physics model: xi_b = -A(r) r_dot from the shape-induced state.  The
             # one-configuration path refuses a shape the model's constraints do not fix.
             state = body_frame.state(r, rates)
@@ -360,8 +371,10 @@ class Pipeline:
             state.add_base_twist(complex(xi_b[0], xi_b[1]), xi_b[2])
         else:
             state = body_frame.state(r, rates, xi, config.input_frame)
-        links = LinkFrames(*(state.twists(point) if point in config.publish_frames else None
-                             for point in POINTS))
+        f, g, h = self._points
+        links = LinkFrames(state.twists('proximal') if f else None,
+                           state.twists('medial') if g else None,
+                           state.twists('distal') if h else None)
         beta = state.beta_twist()
         power = kinetic_energy = A_beta = None
         if connection is not None:

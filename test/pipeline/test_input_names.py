@@ -219,7 +219,10 @@ def test_a_bad_value_anywhere_is_found_and_named(bad, where):
     assert update.outcome == pl.DROPPED and update.reason.kind == 'velocity'
     assert update.reason == ('non-finite or huge (beyond +-1e+100) velocity of '
                              f"['{JOINTS[where]}']")
-    assert p.inputs.latest == 1.04   # neither was taken
+    # Both bad: the positions are named, as they are checked first.
+    update = p.joint_state(2.0, names, message, message)
+    assert update.reason.kind == 'position' and f"['{JOINTS[where]}']" in update.reason
+    assert p.inputs.latest == 1.04   # none was taken
 
 
 def test_the_bounds_themselves_are_accepted():
