@@ -13,7 +13,10 @@ EventsExecutor, to choose the defaults on figures, and ``floor``: the relay
 with the node's executor and bytes in and out (``relay.py --floor``), the least
 rclpy and the middleware cost for this traffic.  With ``--load`` every core
 but one runs a busy process meanwhile (``--busy N``: N of them).  Targets: p99
-<= 2 ms idle, answered >= 99.5 % loaded.
+<= 2 ms idle, answered >= 99.5 % loaded.  A relay that answers less than 99 %
+cannot keep up on the machine: its CPU per update is then the share it was
+given, not its cost, and the output warns that the ratio means nothing at
+that ``--rate``.
 
 ``--odometry`` measures loss instead: the demo's swimmer (config/swimmer_viscous.yaml:
 twist.source connection, odometry on) fed a serpenoid gait at ``--rate``, with
@@ -43,6 +46,7 @@ from ros_driver import (measure, measure_odometry, snake_params, swimmer_params,
                         use_loopback)
 
 WARMUP = 2.0
+KEPT_UP = 0.99   # the relay's answered fraction below which its CPU figure is starved
 # subject label -> (subject of ros_driver.measure, joint_states depth or None)
 SUBJECTS = {'relay': ('relay', None), 'node': ('node', None)}
 ALTERNATIVES = {'depth50': ('node', 50), 'single': ('node:single', None),
@@ -96,6 +100,13 @@ def main():
     ratios = '; '.join(f'N={N}: {cpu["node", N] / cpu["relay", N]:.2f}' for N in args.sizes)
     answered = min(results['node', N]['answered'] for N in args.sizes)
     p99 = '; '.join(f'N={N}: {results["node", N]["p99"]:.2f} ms' for N in args.sizes)
+    for N in args.sizes:
+        relay = results['relay', N]['answered']
+        if relay < KEPT_UP:
+            # Starved, the relay's CPU per update is the share it got, not what it needs.
+            print(f'WARNING N={N}: the relay answered {100 * relay:.2f}% at {args.rate:g} Hz: '
+                  'this machine cannot run it at that rate, so the ratio is not of its cost; '
+                  'measure at a --rate it keeps up with')
     print(f'node/relay CPU per update {ratios}; answered: {100 * answered:.2f}%; '
           f'p99 {p99} ({describe(load)})')
 
