@@ -28,14 +28,18 @@ subject: answered %, the gaps and missed messages the node reported on
 fed every message sent (what it would publish had it lost none).
 
 Run: ``.venv/bin/python benchmarks/node_cost.py [--duration 10] [--rate 1000] [--load]
-[--busy N] [--alternatives] [--odometry]``.  The last line is ``node/relay CPU per
-update N=10: <r>; N=30: <r>; answered: <min %>; p99 N=10: <ms> ms; N=30: <ms> ms
-(<load>)``; with ``--odometry``: ``odometry <subject>: answered <%>, gaps <n>
+[--busy N] [--alternatives] [--rounds K] [--odometry]``.  On a machine whose speed
+drifts between subjects (a shared VM), ``--rounds K`` measures every subject K
+times in turn and takes the median of the K node/relay ratios of the rounds.
+The last line is ``node/relay CPU per update N=10: <r>; N=30: <r>; answered: <min
+%>; p99 N=10: <ms> ms; N=30: <ms> ms (<load>)`` (with rounds: the median ratio and
+p99, the least answered); with ``--odometry``: ``odometry <subject>: answered <%>, gaps <n>
 (<missed> missed), error <mm> mm; ... (<load>)``.
 """
 
 import argparse
 import os
+import statistics
 import sys
 import tempfile
 
@@ -64,6 +68,9 @@ def main():
     parser.add_argument('--rate', type=float, default=1000.0, help='input rate in Hz')
     parser.add_argument('--sizes', type=int, nargs='+', default=[10, 30])
     parser.add_argument('--warmup', type=float, default=WARMUP, help='unmeasured seconds first')
+    parser.add_argument('--rounds', type=int, default=1,
+                        help='measure every subject this many times, in turn; the ratio is the '
+                        'median of the rounds\' node/relay ratios')
     parser.add_argument('--domain', type=int, default=73)
     parser.add_argument('--load', action='store_true',
                         help='measure beside one busy process per core but one')
@@ -89,19 +96,26 @@ def main():
         print(f'{"subject":8} {"N":>3} {"rate Hz":>8} {"CPU us/update":>14} {"answered":>9} '
               f'{"p50 ms":>7} {"p99 ms":>7} {"p99.9 ms":>8} {"RSS MiB":>8}')
         for N in args.sizes:
-            for label, (subject, depth) in subjects.items():
-                params = snake_params(N, directory, input_depth=depth, tag=f'_{label}')
-                f = measure(subject, params, args.rate, args.duration, warmup=args.warmup)
-                results[label, N] = f
-                print(f'{label:8} {N:3d} {f["rate"]:8.1f} {1e6 * f["cpu_per_update"]:14.1f} '
-                      f'{100 * f["answered"]:8.2f}% {f["p50"]:7.2f} {f["p99"]:7.2f} '
-                      f'{f["p999"]:8.2f} {f["rss_end"]:8.1f}', flush=True)
-    cpu = {key: f['cpu_per_update'] for key, f in results.items()}
-    ratios = '; '.join(f'N={N}: {cpu["node", N] / cpu["relay", N]:.2f}' for N in args.sizes)
-    answered = min(results['node', N]['answered'] for N in args.sizes)
-    p99 = '; '.join(f'N={N}: {results["node", N]["p99"]:.2f} ms' for N in args.sizes)
+            for _ in range(args.rounds):
+                for label, (subject, depth) in subjects.items():
+                    params = snake_params(N, directory, input_depth=depth, tag=f'_{label}')
+                    f = measure(subject, params, args.rate, args.duration, warmup=args.warmup)
+                    results.setdefault((label, N), []).append(f)
+                    print(f'{label:8} {N:3d} {f["rate"]:8.1f} {1e6 * f["cpu_per_update"]:14.1f} '
+                          f'{100 * f["answered"]:8.2f}% {f["p50"]:7.2f} {f["p99"]:7.2f} '
+                          f'{f["p999"]:8.2f} {f["rss_end"]:8.1f}', flush=True)
+    # Each round's node against the relay measured beside it, the median of the rounds.
+    ratio = {N: [node['cpu_per_update'] / relay['cpu_per_update'] for node, relay in
+                 zip(results['node', N], results['relay', N])] for N in args.sizes}
+    if args.rounds > 1:
+        for N in args.sizes:
+            print(f'node/relay N={N} per round: ' + ', '.join(f'{r:.2f}' for r in ratio[N]))
+    ratios = '; '.join(f'N={N}: {statistics.median(ratio[N]):.2f}' for N in args.sizes)
+    answered = min(f['answered'] for N in args.sizes for f in results['node', N])
+    p99 = '; '.join(f'N={N}: {statistics.median(f["p99"] for f in results["node", N]):.2f} ms'
+                    for N in args.sizes)
     for N in args.sizes:
-        relay = results['relay', N]['answered']
+        relay = min(f['answered'] for f in results['relay', N])
         if relay < KEPT_UP:
             # Starved, the relay's CPU per update is the share it got, not what it needs.
             print(f'WARNING N={N}: the relay answered {100 * relay:.2f}% at {args.rate:g} Hz: '

@@ -60,6 +60,22 @@ def test_node_cost_briefly():
     assert any('p99.9 ms' in line for line in lines)
 
 
+def test_node_cost_rounds_briefly():
+    lines = run_quick('node_cost.py', '--duration', '0.3', '--warmup', '0.3', '--rate', '200',
+                      '--sizes', '10', '--rounds', '2', '--domain', os.environ['ROS_DOMAIN_ID'])
+    rows = [line.split()[0] for line in lines[2:] if line.split()[0] in ('relay', 'node')]
+    assert rows == ['relay', 'node', 'relay', 'node'], lines
+    # A warning may follow it, when the relay could not keep up on a busy machine.
+    found = [re.fullmatch(rf'node/relay N=10 per round: ({RATIO}), ({RATIO})', line)
+             for line in lines]
+    per_round = next(filter(None, found), None)
+    assert per_round, lines
+    median = re.fullmatch(rf'node/relay CPU per update N=10: ({RATIO}); .*', lines[-1])
+    # The median of two rounds is their mean.
+    expected = (float(per_round.group(1)) + float(per_round.group(2))) / 2
+    assert median and abs(float(median.group(1)) - expected) <= 0.006, lines
+
+
 def test_node_cost_alternatives_loaded_briefly():
     lines = run_quick('node_cost.py', '--duration', '0.5', '--warmup', '0.3', '--rate', '200',
                       '--sizes', '10', '--load', '--alternatives',
