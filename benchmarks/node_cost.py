@@ -13,10 +13,10 @@ EventsExecutor, to choose the defaults on figures, and ``floor``: the relay
 with the node's executor and bytes in and out (``relay.py --floor``), the least
 rclpy and the middleware cost for this traffic.  With ``--load`` every core
 but one runs a busy process meanwhile (``--busy N``: N of them).  Targets: p99
-<= 2 ms idle, answered >= 99.5 % loaded.  A relay that answers less than 99 %
+<= 2 ms idle, answered >= 99.5 % loaded.  A relay that answers less than 98 %
 cannot keep up on the machine: its CPU per update is then the share it was
-given, not its cost, and the output warns that the ratio means nothing at
-that ``--rate``.
+given, short of its cost by about the fraction it missed, and the output
+warns that the ratio is not of its cost at that ``--rate``.
 
 ``--odometry`` measures loss instead: the demo's swimmer (config/swimmer_viscous.yaml:
 twist.source connection, odometry on) fed a serpenoid gait at ``--rate``, with
@@ -50,7 +50,9 @@ from ros_driver import (measure, measure_odometry, snake_params, swimmer_params,
                         use_loopback)
 
 WARMUP = 2.0
-KEPT_UP = 0.99   # the relay's answered fraction below which its CPU figure is starved
+# The relay's answered fraction below which it is starved: its CPU per update is then
+# what it got, short of its cost by about the fraction it did not answer.
+KEPT_UP = 0.98
 # subject label -> (subject of ros_driver.measure, joint_states depth or None)
 SUBJECTS = {'relay': ('relay', None), 'node': ('node', None)}
 ALTERNATIVES = {'depth50': ('node', 50), 'single': ('node:single', None),
