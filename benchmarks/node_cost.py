@@ -72,7 +72,7 @@ def main():
     parser.add_argument('--warmup', type=float, default=WARMUP, help='unmeasured seconds first')
     parser.add_argument('--rounds', type=int, default=1,
                         help='measure every subject this many times, in turn; the ratio is the '
-                        'median of the rounds\' node/relay ratios')
+                        "median of the rounds' node/relay ratios")
     parser.add_argument('--domain', type=int, default=73)
     parser.add_argument('--load', action='store_true',
                         help='measure beside one busy process per core but one')
@@ -85,6 +85,8 @@ def main():
     parser.add_argument('--odometry', action='store_true',
                         help='measure loss with odometry on for three joint_states QoS')
     args = parser.parse_args()
+    if args.rounds < 1:
+        parser.error(f'--rounds {args.rounds}: at least one round is needed')
     use_loopback(args.domain)
     busy = (busy_count() if args.busy is None else args.busy) if args.load else 0
     if args.odometry:

@@ -100,7 +100,7 @@ def _all_finite(value):
         except TypeError:
             pass
         return all(map(_all_finite, value))
-    if kind is float or isinstance(value, float):
+    if isinstance(value, float):
         return math.isfinite(value)
     if isinstance(value, np.ndarray):
         return value.dtype.kind not in 'fc' or bool(np.isfinite(value).all())
@@ -123,7 +123,7 @@ def non_finite(update):
     for name, value in zip(update._fields, update):
         if value is None or type(value) is str:   # most fields of most updates
             continue
-        if hasattr(type(value), '_fields'):   # a named tuple: by field name
+        if isinstance(value, tuple) and hasattr(type(value), '_fields'):   # by field name
             inner = non_finite(value)
             if inner is not None:
                 return f'{name}.{inner}'
