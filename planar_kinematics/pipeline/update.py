@@ -31,7 +31,7 @@ the odometry is reset.
 """
 
 from collections import namedtuple
-from itertools import chain
+import itertools
 import math
 
 import numpy as np
@@ -96,7 +96,7 @@ def _all_finite(value):
                 return math.isfinite(sum(value))
             if (type(first) is tuple or type(first) is list) and first and \
                     type(first[0]) is float:
-                return math.isfinite(sum(chain.from_iterable(value)))
+                return math.isfinite(sum(itertools.chain.from_iterable(value)))
         except TypeError:
             pass
         return all(map(_all_finite, value))
