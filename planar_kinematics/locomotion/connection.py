@@ -2,7 +2,8 @@
 The physics models of ``twist.source: connection``, one table: ``physics.model`` -> its module.
 
 Every model gives the body velocity from the shape, xi_b = -A(r) r_dot, through a
-Pfaffian Omega(r) [xi_b; r_dot] = 0 (:mod:`~planar_kinematics.locomotion.pfaffian`):
+Pfaffian Omega(r) [xi_b; r_dot] = 0 (:mod:`~planar_kinematics.locomotion.pfaffian`),
+or, for a measured connection, from a table:
 
 ========================  ==================================================  ==============
 ``physics.model``         Omega(r)                                            energy output
@@ -15,6 +16,9 @@ Pfaffian Omega(r) [xi_b; r_dot] = 0 (:mod:`~planar_kinematics.locomotion.pfaffia
                           (:mod:`~planar_kinematics.locomotion.inertial`)
 ``wheeled``               the wheels' lateral velocities                      none
                           (:mod:`~planar_kinematics.locomotion.wheeled`)
+``table``                 none: A(r) measured, read from a file               ``power`` if
+                          (:mod:`~planar_kinematics.locomotion.table`)        the file has
+                                                                              a metric
 ========================  ==================================================  ==============
 
 :func:`physics_of` validates a model's parameters into its physics object, which
@@ -24,11 +28,12 @@ names its ``model`` and ``energy_output`` and builds the model's fast connection
 importable from here.
 """
 
-from planar_kinematics.locomotion import inertial, viscous, wheeled
+from planar_kinematics.locomotion import inertial, table, viscous, wheeled
 from planar_kinematics.locomotion.inertial import FLOATING, PERFECT_FLUID
 from planar_kinematics.locomotion.pfaffian import (  # noqa: F401 (the public names)
     body_velocity_from_shape, CONDITION_LIMIT, connection_in_body_frame, pfaffian_connection,
     SingularShape)
+from planar_kinematics.locomotion.table import OutsideGrid, TABLE  # noqa: F401
 from planar_kinematics.locomotion.viscous import (  # noqa: F401 (the public names)
     Connection, Drag, drag_matrices, link_drag_matrix, local_connection, net_wrench_matrix, power,
     power_metric, VISCOUS)
@@ -36,7 +41,7 @@ from planar_kinematics.locomotion.wheeled import WHEELED
 
 # physics.model -> the module whose ``physics(chain, model, **options)`` validates it.
 MODEL_MODULES = {VISCOUS: viscous, FLOATING: inertial, PERFECT_FLUID: inertial,
-                 WHEELED: wheeled}
+                 WHEELED: wheeled, TABLE: table}
 MODELS = tuple(MODEL_MODULES)
 
 
@@ -47,7 +52,8 @@ def physics_of(chain, model, **options):
     :param model: one of :data:`MODELS`
     :param options: the ``physics.*`` (and ``chain.link_inertias``) values by their
         last name: drag_coefficient, drag_ratio, link_inertias, fluid_density,
-        link_aspect_ratio, wheels; each model reads its own
+        link_aspect_ratio, wheels, connection_table, table_length_scale,
+        table_symmetry, table_interpolation; each model reads its own
     :raises ValueError: naming the offending parameter
     """
     if model not in MODEL_MODULES:

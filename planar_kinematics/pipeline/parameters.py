@@ -12,6 +12,7 @@ path).
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 import math
+from pathlib import Path
 import re
 import sys
 
@@ -311,7 +312,11 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         chain, model, **_momentum_options(values, model, urdf_chain),
         fluid_density=values.get('physics.fluid_density'),
         link_aspect_ratio=_per_link_value(values, 'physics.link_aspect_ratio'),
-        wheels=_string_list(values, 'physics.wheels'))
+        wheels=_string_list(values, 'physics.wheels'),
+        connection_table=table_path(_string(values, 'physics.connection_table')),
+        table_length_scale=values.get('physics.table_length_scale'),
+        table_symmetry=_string(values, 'physics.table_symmetry'),
+        table_interpolation=_string(values, 'physics.table_interpolation'))
     kind = _string(values, 'body_frame.type')
     body_frame = minimum_perturbation = None
     if kind == MIN_PERTURBATION:
@@ -433,6 +438,30 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         config = replace(config, body_frame=min_perturbation.min_perturbation_frame(
             chain, physics, **minimum_perturbation, log=log, tables=tables))
     return config
+
+
+def table_path(value):
+    """
+    Return physics.connection_table as a path: as given, else in the package's config directory.
+
+    A relative path that does not exist from the working directory is looked up in
+    the source tree's config/ and in the installed share/planar_kinematics/config, so
+    that an installed params file may name ``measured/<file>`` beside it.
+    """
+    if not value or Path(value).is_absolute() or Path(value).exists():
+        return value
+    # The source tree, a pip install's data_files, then a colcon install's share.
+    directories = [Path(__file__).resolve().parents[2] / 'config',
+                   Path(sys.prefix) / 'share' / NODE_NAME / 'config']
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        directories.append(Path(get_package_share_directory(NODE_NAME)) / 'config')
+    except (ImportError, LookupError, OSError, ValueError):
+        pass
+    for directory in directories:
+        if (directory / value).exists():
+            return str(directory / value)
+    return value
 
 
 def _per_link_value(values, name):

@@ -137,7 +137,26 @@ PARAMETERS = {
         'midpoint; no inertia), floating (zero total momentum in vacuum; chain.link_masses, '
         'chain.link_inertias), perfect_fluid (zero momentum in an ideal fluid: each link an '
         'ellipse with its added mass; physics.fluid_density, physics.link_aspect_ratio) or '
-        'wheeled (physics.wheels: three links on passive wheels that cannot slip sideways)'),
+        'wheeled (physics.wheels: three links on passive wheels that cannot slip sideways) or '
+        'table (A(r) measured: physics.connection_table)'),
+    'physics.connection_table': ParameterSpec(
+        'string', '',
+        'physics.model table: path of the connection table, a .npz (r1..rn, A, frame; '
+        'optional samples, residual, metric) or a GeometricSystemPlotter .mat (alpha1, alpha2, '
+        'Ax1..Atheta2); relative: to the working directory, else to the installed config '
+        'directory'),
+    'physics.table_length_scale': ParameterSpec(
+        'double', 1.0,
+        '> 0: factor on the x and y rows of a .mat table (sysplotter divides by its body '
+        'length: 1/3 for three unit links)'),
+    'physics.table_symmetry': ParameterSpec(
+        'string', 'none',
+        'none, three_link or even_odd: average a two-joint table over the four reflected and '
+        "rotated copies of its field, as sysplotter's four_way_symmetry (None, 3link, EvenOdd)"),
+    'physics.table_interpolation': ParameterSpec(
+        'string', 'linear',
+        "linear (multilinear, as sysplotter's interpn) or cubic (not-a-knot tensor spline) "
+        'between the grid points of physics.connection_table'),
     'physics.fluid_density': ParameterSpec(
         'double', 1.0,
         'kg/m^2, > 0: planar density of the ideal fluid, physics.model perfect_fluid'),

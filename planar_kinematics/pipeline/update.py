@@ -41,7 +41,8 @@ from planar_kinematics.core.chain import LinkFrames, POINTS
 from planar_kinematics.core.covariance import planar_block
 from planar_kinematics.core.world import BODY
 from planar_kinematics.locomotion.connection import (body_velocity_from_shape,
-                                                     connection_in_body_frame, SingularShape)
+                                                     connection_in_body_frame, OutsideGrid,
+                                                     SingularShape)
 from planar_kinematics.pipeline import world_outputs
 from planar_kinematics.pipeline.inputs import (Dropped, GapDetector, InputTracker,
                                                TIME_JUMP_TOLERANCE)
@@ -54,7 +55,7 @@ STALE = 'stale'             # mobile chain without a fresh body twist
 SKIPPED = 'skipped'         # the odometry skipped the stamp: no re-expressed twists
 NON_FINITE = 'non_finite'   # the kinematics gave inf or nan
 STALE_JOINTS = 'stale_joints'   # some chain joint older than joint_states.timeout
-OUTSIDE_GRID = 'outside_grid'   # a min_perturbation frame's shape off its grid
+OUTSIDE_GRID = 'outside_grid'   # a shape off a min_perturbation or connection table's grid
 SINGULAR = 'singular_shape'     # the physics model's constraints do not fix xi at this shape
 UNDEFINED_FRAME = 'undefined_frame'   # beta has no value at this shape (principal_axes)
 IGNORED = 'ignored'         # the JointState names no chain joint: nothing to update
@@ -302,13 +303,15 @@ class Pipeline:
                 with np.errstate(all='ignore'):
                     update = self._compute(t, xi, r_dot)
             bad = non_finite(update)
-        except UndefinedFrame as error:
-            # The virtual chassis near an isotropic moment or a U: every output reads beta.
+        except (UndefinedFrame, OutsideGrid) as error:
+            # The virtual chassis near an isotropic moment or a U: every output reads beta;
+            # physics.model table at a shape off its grid: it has no A there.
             inputs.rollback()
             self._restore_odometry(odometry)
             self.jumped = None
-            return Update(UNDEFINED_FRAME, f'{_describe(t, names, positions, velocities)}: '
-                                           f'{error}; dropped', *_NOTHING)
+            outcome = OUTSIDE_GRID if isinstance(error, OutsideGrid) else UNDEFINED_FRAME
+            return Update(outcome, f'{_describe(t, names, positions, velocities)}: '
+                                   f'{error}; dropped', *_NOTHING)
         except SingularShape as error:
             # The wheeled model at a shape whose wheels do not fix xi: nothing to publish.
             inputs.rollback()

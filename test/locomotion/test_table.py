@@ -1,0 +1,267 @@
+"""
+physics.model table: a measured connection from a file, through the node's pipeline.
+
+The reference for sysplotter's granular swimmer is GeometricSystemPlotter's own
+``four_way_symmetry`` run in Octave (test/data/README.md says how); the frame
+conversion is held against the viscous model; bad tables are refused in one line and
+shapes off the grid are dropped whole, never a NaN.
+"""
+
+import math
+from pathlib import Path
+
+import numpy as np
+from planar_kinematics.locomotion.table import Connection, read_table
+from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.update import non_finite, OUTSIDE_GRID, Pipeline, PUBLISHED
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+MAT = ROOT / 'config' / 'measured' / 'Granular_Local_Connection_Matrix.mat'
+REFERENCE = ROOT / 'test' / 'data' / 'sysplotter_granular_reference.csv'
+MODES = {1: 'none', 2: 'three_link', 3: 'even_odd'}
+NAMES = ['alpha1', 'alpha2']
+GRANULAR = {
+    'chain.link_names': ['tail', 'middle', 'head'],
+    'chain.link_lengths': [1.0 / 3.0] * 3,
+    'chain.joint_names': NAMES,
+    # The base is the tail: the table's centered frame is not g_b, so the node moves
+    # A from the table's frame to g_b and back to beta.
+    'chain.base_link': 'tail',
+    'body_frame.type': 'centered',
+    'twist.source': 'connection',
+    'physics.model': 'table',
+    'physics.connection_table': str(MAT),
+    'physics.table_length_scale': 1.0 / 3.0,
+    'publish.connection': True,
+    'odometry.enabled': True,
+}
+
+
+@pytest.fixture(autouse=True)
+def cache(tmp_path, monkeypatch):
+    monkeypatch.setenv('PLANAR_KINEMATICS_CACHE', str(tmp_path))
+
+
+def _reference():
+    rows = np.loadtxt(REFERENCE, delimiter=',', comments='#')
+    assert rows.shape == (144, 14) and np.all(np.isfinite(rows))
+    return rows
+
+
+@pytest.mark.parametrize('mode', sorted(MODES))
+def test_the_node_gives_sysplotters_four_way_symmetry(mode):
+    rows = _reference()
+    rows = rows[rows[:, 0] == mode]
+    pipeline = Pipeline(build_config(dict(GRANULAR, **{
+        'physics.table_symmetry': MODES[mode]})))
+    for k, (_, a1, a2, adot1, adot2, *expected) in enumerate(rows):
+        update = pipeline.joint_state(1.0 + 0.01 * k, NAMES, [a1, a2], [adot1, adot2])
+        assert update.outcome == PUBLISHED, update.reason
+        A = np.asarray(update.connection)
+        np.testing.assert_allclose(A.ravel(), expected[:6], rtol=0.0, atol=1e-9)
+        np.testing.assert_allclose(update.beta, expected[6:], rtol=0.0, atol=1e-9)
+
+
+def test_the_symmetry_modes_differ_on_the_granular_data():
+    # Otherwise the test above would not tell the modes apart.
+    rows = _reference()
+    xi = {mode: rows[rows[:, 0] == mode, 11:] for mode in MODES}
+    assert np.abs(xi[1] - xi[2]).max() > 1e-3 and np.abs(xi[2] - xi[3]).max() > 1e-3
+
+
+def test_shapes_off_the_grid_are_dropped_whole_and_nothing_is_nan():
+    pipeline = Pipeline(build_config(dict(GRANULAR, **{'physics.table_symmetry': 'three_link'})))
+    first = pipeline.joint_state(1.0, NAMES, [0.5, 0.5], [1.0, -1.0])
+    assert first.outcome == PUBLISHED
+    pose = pipeline.world.odometry.pose.copy() if hasattr(pipeline.world.odometry, 'pose') \
+        else None
+    for k, r in enumerate([[2.6, 0.0], [0.0, -2.5000001], [1e9, 0.0], [-3.0, 3.0]]):
+        update = pipeline.joint_state(1.01 + 0.01 * k, NAMES, r, [1.0, 1.0])
+        assert update.outcome == OUTSIDE_GRID
+        assert 'outside the grid of physics.connection_table' in update.reason
+        assert '[-2.5, 2.5], [-2.5, 2.5]' in update.reason and '\n' not in update.reason
+        assert update.beta is None and update.connection is None
+    if pose is not None:
+        np.testing.assert_array_equal(pipeline.world.odometry.pose, pose)
+    back = pipeline.joint_state(1.1, NAMES, [2.5, -2.5], [1.0, 1.0])   # the boundary is in
+    assert back.outcome == PUBLISHED and non_finite(back) is None
+    assert all(math.isfinite(x) for row in back.connection for x in row)
+
+
+def _write(path, **arrays):
+    np.savez(path, **arrays)
+    return str(path)
+
+
+def _good(n=2, points=5, frame='centered'):
+    axes = {f'r{k + 1}': np.linspace(-1.0, 1.0, points) for k in range(n)}
+    return dict(axes, A=np.zeros((3, n) + (points,) * n), frame=np.array(frame))
+
+
+def _bad_tables(tmp_path):
+    good = _good()
+    nan = good['A'].copy()
+    nan[1, 0, 2, 3] = np.nan
+    cases = {
+        'no_A': ({k: v for k, v in good.items() if k != 'A'}, r"has no 'A'"),
+        'no_frame': ({k: v for k, v in good.items() if k != 'frame'}, r"has no 'frame'"),
+        'decreasing': (dict(good, r2=np.linspace(1.0, -1.0, 5)), r'r2 must be an increasing'),
+        'repeated': (dict(good, r1=np.array([-1.0, 0.0, 0.0, 0.5, 1.0])),
+                     r'r1 must be an increasing'),
+        'nan': (dict(good, A=nan), r'A is not finite everywhere'),
+        'shape': (dict(good, A=np.zeros((3, 2, 5, 4))),
+                  r'A has shape \(3, 2, 5, 4\): expected \(3, 2, 5, 5\)'),
+        'frame': (dict(good, frame=np.array('wobbly')), r"frame = 'wobbly': must be one of"),
+        'joints': (_good(n=3), r'the table has 3 joint axes, the chain 2 joints'),
+        'residual': (dict(good, residual=-np.ones((3, 2, 5, 5))), r'residual .* negative'),
+    }
+    return {name: (_write(tmp_path / f'{name}.npz', **arrays), words)
+            for name, (arrays, words) in cases.items()}
+
+
+@pytest.mark.parametrize('name', ['no_A', 'no_frame', 'decreasing', 'repeated', 'nan', 'shape',
+                                  'frame', 'joints', 'residual'])
+def test_bad_tables_are_refused_in_one_line_naming_the_key(tmp_path, name):
+    path, words = _bad_tables(tmp_path)[name]
+    with pytest.raises(ValueError, match=r'physics\.connection_table = .*' + words) as error:
+        build_config(dict(GRANULAR, **{'physics.connection_table': path,
+                                       'physics.table_length_scale': 1.0}))
+    assert '\n' not in str(error.value)
+
+
+@pytest.mark.parametrize('extra, words', [
+    ({'physics.connection_table': ''}, r'physics\.connection_table is empty'),
+    ({'physics.connection_table': '/nonexistent/table.npz'},
+     r'physics\.connection_table = .*cannot be read'),
+    ({'physics.connection_table': 'table.csv'}, r'must be a \.npz .* or \.mat'),
+    ({'physics.table_symmetry': 'radial'}, r"physics\.table_symmetry = 'radial': must be one"),
+    ({'physics.table_interpolation': 'nearest'},
+     r"physics\.table_interpolation = 'nearest': must be one of linear, cubic"),
+    ({'physics.table_length_scale': 0.0}, r'physics\.table_length_scale = 0\.0: must be'),
+    ({'publish.kinetic_energy': True},
+     r'publish\.kinetic_energy = true: .*physics\.model = table has no kinetic energy'),
+    ({'publish.power': True}, r'publish\.power = true: .*physics\.model = table has no power'),
+])
+def test_bad_table_parameters_are_refused_in_one_line(extra, words):
+    with pytest.raises(ValueError, match=words) as error:
+        build_config(dict(GRANULAR, **extra))
+    assert '\n' not in str(error.value)
+
+
+def test_a_mat_file_without_a_field_is_refused(tmp_path):
+    from scipy.io import loadmat, savemat
+    contents = {k: v for k, v in loadmat(MAT).items() if not k.startswith('__')}
+    del contents['Ay2']
+    savemat(tmp_path / 'broken.mat', contents)
+    with pytest.raises(ValueError, match=r"physics\.connection_table = .*has no 'Ay2'"):
+        build_config(dict(GRANULAR, **{'physics.connection_table': str(tmp_path / 'broken.mat')}))
+
+
+def test_three_link_symmetry_needs_a_symmetric_grid(tmp_path):
+    good = _good()
+    path = _write(tmp_path / 'lopsided.npz', **dict(good, r1=np.linspace(-1.0, 2.0, 5)))
+    with pytest.raises(ValueError, match=r'physics\.table_symmetry = three_link: the grid'):
+        build_config(dict(GRANULAR, **{'physics.connection_table': path,
+                                       'physics.table_symmetry': 'three_link'}))
+
+
+def _viscous_table(tmp_path, frame, points=9, extent=1.2, metric=False):
+    """Tabulate the viscous swimmer's A in ``frame`` (and its power metric) on a grid."""
+    viscous = build_config(dict(GRANULAR, **{'physics.model': 'viscous',
+                                             'body_frame.type': frame}))
+    axis = np.linspace(-extent, extent, points)
+    r = np.stack(np.meshgrid(axis, axis, indexing='ij'), axis=-1)          # (P, P, 2)
+    A, M = viscous.connection.metric(r)
+    A_frame = viscous.connection.in_body_frame(viscous.body_frame, r)      # (P, P, 3, 2)
+    arrays = {'r1': axis, 'r2': axis, 'A': np.moveaxis(A_frame, (-2, -1), (0, 1)),
+              'frame': np.array(frame)}
+    if metric:
+        arrays['metric'] = np.moveaxis(M, (-2, -1), (0, 1))
+    return _write(tmp_path / f'viscous_{frame}.npz', **arrays), axis
+
+
+@pytest.mark.parametrize('table_frame, node_frame', [('com_mean', 'centered'),
+                                                     ('centered', 'com_mean'),
+                                                     ('com_mean', 'principal_axes')])
+def test_a_table_moves_between_frames_as_the_analytic_model(tmp_path, table_frame, node_frame):
+    # At grid nodes the interpolant is the node: the table's node must give what the
+    # viscous model gives in the node's frame, moved through g_b.
+    path, axis = _viscous_table(tmp_path, table_frame, metric=True)
+    common = {'body_frame.type': node_frame, 'publish.power': True,
+              'publish.frames': ['proximal', 'medial', 'distal']}
+    viscous = Pipeline(build_config(dict(GRANULAR, **common, **{'physics.model': 'viscous'})))
+    table = Pipeline(build_config(dict(GRANULAR, **common, **{
+        'physics.connection_table': path, 'physics.table_length_scale': 1.0})))
+    rng = np.random.default_rng(3)
+    for k in range(30):
+        r = list(rng.choice(axis, size=2))
+        r_dot = list(rng.normal(size=2))
+        expected = viscous.joint_state(1.0 + 0.01 * k, NAMES, r, r_dot)
+        got = table.joint_state(1.0 + 0.01 * k, NAMES, r, r_dot)
+        assert got.outcome == PUBLISHED == expected.outcome, got.reason
+        np.testing.assert_allclose(got.beta, expected.beta, rtol=0.0, atol=1e-12)
+        np.testing.assert_allclose(got.connection, expected.connection, rtol=0.0, atol=1e-12)
+        np.testing.assert_allclose(got.power, expected.power, rtol=1e-12)
+        for mine, theirs in zip(got.links, expected.links):
+            np.testing.assert_allclose(mine, theirs, rtol=0.0, atol=1e-12)
+    assert got.world is not None   # the odometry integrated the table's xi
+
+
+def test_the_per_message_and_batch_paths_agree(tmp_path):
+    path, axis = _viscous_table(tmp_path, 'com_mean', points=7)
+    for interpolation in ('linear', 'cubic'):
+        config = build_config(dict(GRANULAR, **{
+            'physics.connection_table': path, 'physics.table_length_scale': 1.0,
+            'physics.table_interpolation': interpolation}))
+        r = np.random.default_rng(4).uniform(-1.2, 1.2, size=(50, 2))
+        batch = config.connection.local_connection(r)
+        one = np.array([config.connection.local_connection_one(list(q)) for q in r])
+        np.testing.assert_allclose(one, batch, rtol=0.0, atol=1e-13)
+        assert np.all(np.isnan(config.connection.local_connection(np.array([1.3, 0.0]))))
+
+
+def test_cubic_interpolation_reproduces_cubic_polynomials(tmp_path):
+    # The not-a-knot spline is exact on cubics; multilinear interpolation is not.
+    axes = [np.linspace(-1.0, 1.0, 6), np.array([-2.0, -1.2, -0.1, 0.4, 1.5, 2.0]),
+            np.linspace(0.0, 1.0, 5)]
+    grid = np.meshgrid(*axes, indexing='ij')
+
+    def cubic(x, y, z):
+        columns = np.stack([x ** 3 - y * z, y ** 2 * x + 1.0, z ** 3 * y])
+        return np.stack([factor * columns for factor in (1.0, -2.0, 0.5)])   # (3, 3, ...)
+
+    path = _write(tmp_path / 'cubic.npz', r1=axes[0], r2=axes[1], r3=axes[2],
+                  A=cubic(*grid), frame=np.array('centered'))
+    chain = build_config({'chain.link_names': ['a', 'b', 'c', 'd'],
+                          'chain.link_lengths': [0.3] * 4,
+                          'chain.joint_names': ['j1', 'j2', 'j3']}).chain
+    rng = np.random.default_rng(8)
+    points = np.column_stack([rng.uniform(-1, 1, 20), rng.uniform(-2, 2, 20),
+                              rng.uniform(0, 1, 20)])
+    expected = np.moveaxis(cubic(*points.T), -1, 0).reshape(20, -1)
+    errors = {}
+    for interpolation in ('cubic', 'linear'):
+        connection = Connection(chain, read_table(path, interpolation=interpolation))
+        got = np.array([connection.nodes_one(list(q))[:9] for q in points])
+        errors[interpolation] = np.abs(got - expected).max()
+    assert errors['cubic'] < 1e-12 < 1e-3 < errors['linear']
+
+
+def test_a_four_joint_table_on_21_points_per_axis_loads_and_answers(tmp_path):
+    axis = np.linspace(-1.0, 1.0, 21)
+    A = np.random.default_rng(1).normal(size=(3, 4) + (21,) * 4)
+    path = _write(tmp_path / 'five_link.npz', r1=axis, r2=axis, r3=axis, r4=axis, A=A,
+                  frame=np.array('com_mean'))
+    config = build_config({'chain.link_names': [f'l{k}' for k in range(5)],
+                           'chain.link_lengths': [0.2] * 5,
+                           'chain.joint_names': [f'j{k}' for k in range(4)],
+                           'twist.source': 'connection', 'physics.model': 'table',
+                           'physics.connection_table': path})
+    # At a node the interpolant is that node.
+    index = (3, 20, 0, 11)
+    r = [axis[k] for k in index]
+    np.testing.assert_allclose(config.connection.nodes_one(r)[:12],
+                               A[(slice(None), slice(None)) + index].ravel(), rtol=0, atol=1e-15)
+    update = Pipeline(config).joint_state(1.0, config.chain.joint_names, r, [0.1] * 4)
+    assert update.outcome == PUBLISHED and non_finite(update) is None
