@@ -13,6 +13,8 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', glob('config/*.yaml')),
+        # Measured connections (physics.connection_table), with their sources and licences.
+        ('share/' + package_name + '/config/measured', glob('config/measured/*')),
         ('share/' + package_name + '/launch', glob('launch/*.launch.xml')),
     ],
     # rclpy and the message packages come from the ROS installation (apt or the

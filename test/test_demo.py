@@ -171,6 +171,25 @@ def test_ctrl_c_stops_everything_cleanly(tmp_path, demo_processes):
     png_size(REPO / re.search(r'^  plot: (\S+)', stdout, re.M).group(1))
 
 
+def test_demo_runs_the_granular_swimmer_from_sysplotters_table(tmp_path, demo_processes):
+    # config/granular_swimmer.yaml: physics.model table on the unedited .mat (the node's
+    # numbers against sysplotter's are in test/locomotion/test_table.py).
+    process = start_demo(tmp_path, '--config', 'config/granular_swimmer.yaml', '--cycles', '1',
+                         '--frequency', '2')
+    demo_processes['processes'].append(process)
+    assert process.wait(timeout=120) == 0, read_output(tmp_path, process)
+    stdout, stderr = read_output(tmp_path, process)
+    assert 'Traceback' not in stderr and 'outside the grid' not in stdout + stderr, stderr
+    recorded = read_bag(REPO / re.search(r'^  bag:  (\S+)', stdout, re.M).group(1))
+    assert {'/body_frame/twist', '/odom', '/connection'} <= set(recorded)
+    assert all(np.all(np.isfinite(xi_of(msg))) for _, _, msg in recorded['/body_frame/twist'])
+    live = re.search(r'^  cycle 1 \(odometry\): +x = ([-+0-9.]+) m', stdout, re.M)
+    model = re.search(r'^  model \(planar_kinematics_gait\): x = ([-+0-9.]+) m', stdout, re.M)
+    assert live and model and float(model.group(1)) > 0.05, stdout
+    # The live odometry (50 Hz zero-order hold) against the offline midpoint rule.
+    assert float(live.group(1)) == pytest.approx(float(model.group(1)), rel=0.05), stdout
+
+
 def test_embedded_config_is_the_swimmer_file(tmp_path):
     path = tmp_path / 'embedded.yaml'
     path.write_text(demo.EMBEDDED_CONFIG, encoding='utf-8')

@@ -21,7 +21,7 @@ from planar_kinematics.core.bounds import MAX_MAGNITUDE
 from planar_kinematics.locomotion.connection import (body_velocity_from_shape,
                                                      CONDITION_LIMIT,
                                                      connection_in_body_frame,
-                                                     SingularShape)
+                                                     SingularShape, TABLE)
 
 STEPS_PER_CYCLE = 2000
 
@@ -89,14 +89,17 @@ def _swim(config, gait, cycles, steps):
     r_mid, r_dot_mid = gait.joints(middle)
     _checked('gait', (t, r_mid, r_dot_mid), 'its shapes, rates or times (amplitude, '
              'frequency, cycles)')
-    if energy is None:
-        A, M = _nonsingular(connection, r_mid), None
-    else:
+    if energy is not None:
         A, M = connection.metric(r_mid)
+    elif physics.model == TABLE:   # NaN off its grid, refused with the body velocity below
+        A, M = connection.local_connection(r_mid), None
+    else:
+        A, M = _nonsingular(connection, r_mid), None
     A_beta = connection_in_body_frame(config.body_frame, r_mid, A)
     xi = body_velocity_from_shape(A_beta, r_dot_mid)                # (K, 3)
-    _checked('body velocity', xi, 'a shape outside the min_perturbation grid, or '
-             'body_frame.offset, rates or drag parameters too large')
+    _checked('body velocity', xi, 'a shape outside the min_perturbation grid or the grid of '
+             'physics.connection_table, or body_frame.offset, rates or drag parameters too '
+             'large')
     rate = None if M is None else _checked(
         'cost', np.einsum('ki,kij,kj->k', r_dot_mid, M, r_dot_mid),
         'rates or physics parameters too large')

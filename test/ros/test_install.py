@@ -81,6 +81,9 @@ def test_installed_files(install):
     assert (share / 'package.xml').is_file()
     assert sorted(p.name for p in (share / 'config').glob('*.yaml')) == sorted(
         p.name for p in CONFIG.glob('*.yaml'))
+    # The measured connections, unedited, with their sources and licences.
+    for path in (CONFIG / 'measured').iterdir():
+        assert (share / 'config' / 'measured' / path.name).read_bytes() == path.read_bytes()
     assert (share / 'launch' / 'kinematics.launch.xml').is_file()
     assert (install / 'setup.bash').is_file()
 
