@@ -1,7 +1,7 @@
 """
-Costs of every physics model (issues 11, 17): the node with twist.source connection, batched A(r), min-perturbation set-up.
+Costs of every physics model (issues 11, 17, 28): the node with twist.source connection, batched A(r), min-perturbation set-up, a measured table.
 
-Three figures, each a ratio measured in one run (timings on a shared machine
+Four figures, each a ratio measured in one run (timings on a shared machine
 are noisy; compare ratios, not absolute times), the first two for every
 ``physics.model`` (viscous, floating, perfect_fluid, wheeled on links 1, 5 and 10):
 
@@ -14,13 +14,20 @@ are noisy; compare ratios, not absolute times), the first two for every
    (``body_frame.body_velocities``) per configuration (target <= 3), both with
    one BLAS thread;
 3. the minimum-perturbation set-up of a 3-link chain on a 31 x 31 grid, in
-   seconds (target: a couple of seconds at most).
+   seconds (target: a couple of seconds at most);
+4. ``physics.model: table`` on a 5-link chain (4 joints) with 21^4 grid points
+   (the viscous model's A tabulated in com_mean): the seconds to read, validate
+   and build it, its size in MB, and its cost per update against the viscous
+   model on the same chain, in the node (CPU per update, both twist.source
+   connection, fed alike) and in the pipeline alone (``Pipeline.joint_state``)
+   (target <= 1.3: within the node's usual per-update cost).
 
 Run: ``.venv/bin/python benchmarks/connection.py [--duration 10] [--rate 500]``;
 ``--quick`` uses tiny sizes (the smoke test).  Last line:
 ``connection/topic node CPU N=10: viscous <r>, floating <r>, perfect_fluid <r>, wheeled <r>;
 batch A(r)/body velocities M=<M> N=10: viscous <r>, ...; min-perturbation 3 links <P>x<P>:
-<s> s``.
+<s> s; table 5 links 21^4: load <s> s, <MB> MB, node table/viscous <r>, update
+table/viscous <r>``.
 """  # noqa: E501
 
 import argparse
@@ -33,7 +40,9 @@ import numpy as np
 from planar_kinematics.core.body_frame import body_velocities, BodyFrame
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.locomotion import min_perturbation as mp
-from planar_kinematics.locomotion.connection import Drag, MODELS, physics_of
+from planar_kinematics.locomotion.connection import Drag, MODELS, physics_of, TABLE
+from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
 from threadpoolctl import threadpool_limits
 import yaml
 
@@ -56,6 +65,8 @@ def best_of(function, repeats):
 # the batch, link1 .. link10 in the node's params file).
 OPTIONS = {'viscous': {}, 'floating': {}, 'perfect_fluid': {'fluid_density': 1000.0},
            'wheeled': {'wheels': [1, 5, 10]}}
+# A table on nine joints would need points^9 nodes: the table has figure 4 of its own.
+ANALYTIC = tuple(model for model in MODELS if model != TABLE)
 
 
 def _physics_parameters(model, prefix):
@@ -77,7 +88,7 @@ def node_ratio(args, directory):
     with open(topic) as stream:
         params = yaml.safe_load(stream)
     paths = {}
-    for model in MODELS:
+    for model in ANALYTIC:
         values = params['/**']['ros__parameters']
         values['twist']['source'] = 'connection'
         values['physics'] = _physics_parameters(model, 'link')
@@ -117,7 +128,7 @@ def batch_ratio(M, repeats):
     r_dot = rng.normal(size=(M, chain.n))
     xi = rng.normal(size=(M, 3))
     functions = {'body': lambda: body_velocities(body_frame, r, r_dot, xi)}
-    for model in MODELS:
+    for model in ANALYTIC:
         options = _physics_parameters(model, 'l')
         del options['model']
         connection = physics_of(chain, model, **options).connection(chain)
@@ -148,6 +159,85 @@ def setup_seconds(points, repeats):
     return seconds
 
 
+def _five_link_table(directory, points):
+    """Write the viscous 5-link swimmer's A in com_mean on points^4 shapes; return the params."""
+    names = [f'link{i + 1}' for i in range(5)]
+    values = {'chain.link_names': names, 'chain.link_lengths': [0.1] * 5,
+              'chain.joint_names': [f'joint{k + 1}' for k in range(4)],
+              'body_frame.type': 'com_mean', 'twist.source': 'connection'}
+    viscous = build_config(values)
+    axis = np.linspace(-1.0, 1.0, points)
+    r = np.stack(np.meshgrid(*[axis] * 4, indexing='ij'), axis=-1)
+    A = viscous.connection.in_body_frame(viscous.body_frame, r)          # (..., 3, 4)
+    path = os.path.join(directory, f'five_link_{points}.npz')
+    np.savez(path, r1=axis, r2=axis, r3=axis, r4=axis, A=np.moveaxis(A, (-2, -1), (0, 1)),
+             frame=np.array('com_mean'))
+    return values, dict(values, **{'physics.model': TABLE, 'physics.connection_table': path})
+
+
+def _params_file(values, directory, name):
+    """Write dotted parameter values as a params file for the node."""
+    parameters = {}
+    for dotted, value in values.items():
+        *sections, key = dotted.split('.')
+        node = parameters
+        for section in sections:
+            node = node.setdefault(section, {})
+        node[key] = value
+    parameters['publish'] = {'frames': ['medial']}
+    # As node_ratio: the same subscription profile in both, so they differ by computation.
+    parameters['qos_overrides'] = {'/joint_states': {'subscription': {
+        'reliability': 'best_effort', 'depth': 5}}}
+    path = os.path.join(directory, f'{name}.yaml')
+    with open(path, 'w') as stream:
+        yaml.safe_dump({'/**': {'ros__parameters': parameters}}, stream)
+    return path
+
+
+def _update_seconds(values, updates, repeats):
+    """Return the best time per Pipeline.joint_state of a 5-link swimmer fed a gait."""
+    names = values['chain.joint_names']
+    k = np.arange(4)
+    shapes = [(0.5 * np.sin(0.01 * i + 0.7 * k)).tolist() for i in range(updates)]
+    rates = [np.cos(0.01 * i + 0.7 * k).tolist() for i in range(updates)]
+    pipeline = Pipeline(build_config(values))
+
+    def run():
+        for i in range(updates):
+            assert pipeline.joint_state(1.0 + 0.002 * i, names, shapes[i],
+                                        rates[i]).outcome == PUBLISHED
+    return best_of(run, repeats) / updates
+
+
+def table_figures(args, directory):
+    """Return (load s, MB, node table/viscous, update table/viscous) of the 5-link table."""
+    viscous, table = _five_link_table(directory, args.table_points)
+    chain = build_config(viscous).chain
+    load = best_of(lambda: physics_of(chain, TABLE, connection_table=table[
+        'physics.connection_table']).connection(chain), 3)
+    megabytes = os.path.getsize(table['physics.connection_table']) / 2 ** 20
+    updates = 200 if args.quick else 2000
+    repeats = 2 if args.quick else 5
+    with threadpool_limits(1):
+        seconds = {name: _update_seconds(values, updates, repeats)
+                   for name, values in (('viscous', viscous), ('table', table))}
+    update = seconds['table'] / seconds['viscous']
+    print(f'table 5 links {args.table_points}^4: load {load:.3f} s, {megabytes:.1f} MB; '
+          f'Pipeline.joint_state viscous {1e6 * seconds["viscous"]:.1f} us, table '
+          f'{1e6 * seconds["table"]:.1f} us', flush=True)
+    paths = {name: _params_file(values, directory, f'five_link_{name}')
+             for name, values in (('viscous', viscous), ('table', table))}
+    cpu = {}
+    for name in ('viscous', 'table', 'viscous_again'):
+        f = measure('node', paths[name.replace('_again', '')], args.rate, args.duration,
+                    warmup=args.warmup)
+        cpu[name] = f['cpu_per_update']
+        print(f'node 5 links {name:14} CPU {1e6 * f["cpu_per_update"]:8.1f} us/update, '
+              f'answered {100 * f["answered"]:6.2f}%', flush=True)
+    node = cpu['table'] / (0.5 * (cpu['viscous'] + cpu['viscous_again']))
+    return load, megabytes, node, update
+
+
 def main():
     """Measure the three figures and print the summary line."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
@@ -156,23 +246,27 @@ def main():
     parser.add_argument('--warmup', type=float, default=2.0, help='node: unmeasured seconds')
     parser.add_argument('--shapes', type=int, default=10_000, help='batch: configurations')
     parser.add_argument('--points', type=int, default=31, help='min-perturbation grid')
+    parser.add_argument('--table-points', type=int, default=21, help='table: points per axis')
     parser.add_argument('--domain', type=int, default=74)
     parser.add_argument('--quick', action='store_true', help='tiny sizes (smoke test)')
     args = parser.parse_args()
     if args.quick:
         args.duration, args.warmup, args.rate = 0.5, 0.3, 200.0
-        args.shapes, args.points = 512, 11
+        args.shapes, args.points, args.table_points = 512, 11, 5
     use_loopback(args.domain)
     repeats = 2 if args.quick else 15
     body, A = batch_ratio(args.shapes, repeats)
     seconds = setup_seconds(args.points, 1 if args.quick else 3)
     with tempfile.TemporaryDirectory() as directory:
         ratios = node_ratio(args, directory)
+        load, megabytes, table_node, table_update = table_figures(args, directory)
     node = ', '.join(f'{model} {ratio:.2f}' for model, ratio in ratios.items())
     batch = ', '.join(f'{model} {a / body:.2f}' for model, a in A.items())
     print(f'connection/topic node CPU N=10: {node}; batch A(r)/body velocities '
           f'M={args.shapes} N=10: {batch}; min-perturbation 3 links '
-          f'{args.points}x{args.points}: {seconds:.2f} s')
+          f'{args.points}x{args.points}: {seconds:.2f} s; table 5 links {args.table_points}^4: '
+          f'load {load:.2f} s, {megabytes:.1f} MB, node table/viscous {table_node:.2f}, '
+          f'update table/viscous {table_update:.2f}')
 
 
 if __name__ == '__main__':

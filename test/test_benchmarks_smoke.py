@@ -141,7 +141,9 @@ def test_connection_quick():
     models = ', '.join(f'{model} {RATIO}' for model in
                        ('viscous', 'floating', 'perfect_fluid', 'wheeled'))
     pattern = (rf'connection/topic node CPU N=10: {models}; batch A\(r\)/body velocities '
-               rf'M=512 N=10: {models}; min-perturbation 3 links 11x11: [\d.]+ s')
+               rf'M=512 N=10: {models}; min-perturbation 3 links 11x11: [\d.]+ s; '
+               rf'table 5 links 5\^4: load [\d.]+ s, [\d.]+ MB, node table/viscous {RATIO}, '
+               rf'update table/viscous {RATIO}')
     assert re.fullmatch(pattern, lines[-1]), lines[-1]
 
 

@@ -24,6 +24,7 @@ A_b = Ad_F A_F + T_F R_{F^-1} dF/dr.
 """
 
 from bisect import bisect_right
+from cmath import rect
 from dataclasses import dataclass
 import hashlib
 import math
@@ -291,6 +292,10 @@ class Connection:
         self.frame = BodyFrame.from_description(chain, kind=table.frame)
         n = chain.n
         self._n = n
+        self._zeros = [0.0] * n
+        self._sign = chain.kernels.spatial_sign.tolist()                 # (N, n)
+        self._joint_links = chain.joint_link.tolist()
+        self._revolute = chain.kernels.revolute_list
         self._axes = [axis.tolist() for axis in table.axes]
         self._lows = [axis[0] for axis in self._axes]
         self._highs = [axis[-1] for axis in self._axes]
@@ -334,16 +339,14 @@ class Connection:
                               f'physics.connection_table ({self._describe_grid()})')
         if self._spline is not None:
             return self._spline(np.asarray(r, dtype=float)[None, :])[0]
-        base, weights = 0, np.ones(len(self._corners))
-        fractions = []
+        # The 2^n corner weights, axis by axis, in the order of self._corners.
+        base, weights = 0, [1.0]
         for q, axis, stride in zip(r, self._axes, self._strides):
             k = min(max(bisect_right(axis, q) - 1, 0), len(axis) - 2)
             base += k * stride
-            fractions.append((q - axis[k]) / (axis[k + 1] - axis[k]))
-        w = [math.prod(f if c else 1.0 - f for f, c in zip(fractions, corner))
-             for corner in self._corners]
-        weights[:] = w
-        return weights @ self._flat[base + self._offsets]
+            f = (q - axis[k]) / (axis[k + 1] - axis[k])
+            weights = [x for w in weights for x in (w * (1.0 - f), w * f)]
+        return np.dot(weights, self._flat[self._offsets + base])
 
     def nodes(self, r):
         """Return the interpolated node values at shapes ``(..., n)``: NaN off the grid."""
@@ -355,9 +358,39 @@ class Connection:
         return self._linear(r)
 
     def _to_base(self, r, A_F):
-        """Return A_b = Ad_F A_F + S_F (the inverse of connection_in_body_frame)."""
+        """Return A_b = Ad_F A_F + S_F (the inverse of connection_in_body_frame), on arrays."""
         beta, S = self.frame.spatial_jacobian(r)
         return se2.Ad(beta) @ A_F + S
+
+    def _to_base_one(self, state, A_F):
+        """
+        Return A_b = Ad_F A_F + S_F of one configuration as 3 rows of n floats.
+
+        Plain Python on the state's poses: column j of S_F is F's spatial velocity
+        when joint j alone moves at unit rate, which moves link i with sign_ij times
+        joint j's screw (-i f_j, 1) about its proximal point f_j (revolute) or (e_j, 0)
+        (prismatic); F's own rule (its ``one``) turns the links' velocities into F's.
+        """
+        chain, start = self.chain, self.frame.start_frame
+        e, z = state.e, state.z
+        z_F, theta_F = start.one(state)[:2]
+        u_F = rect(1.0, theta_F)
+        half = chain.kernels.half_list
+        rows = ([], [], [])
+        for j, (L, revolute) in enumerate(zip(self._joint_links, self._revolute)):
+            s_v, s_w = (-1j * (z[L] - e[L] * half[L]), 1.0) if revolute else (e[L], 0.0)
+            omega = [sign[j] * s_w for sign in self._sign]
+            # Link i's body velocity from its spatial one: v_i = conj(e_i) (V_i + i W_i z_i).
+            v = [(sign[j] * s_v + 1j * w * z_i) * e_i.conjugate()
+                 for sign, w, z_i, e_i in zip(self._sign, omega, z, e)]
+            unit = KinematicState(chain, state.r, None, (e, z, state.theta, v, omega, None))
+            S_v, S_w = start.one(unit)[2:]
+            a0, a1, a2 = A_F[j], A_F[self._n + j], A_F[2 * self._n + j]
+            V = u_F * complex(a0, a1) - 1j * a2 * z_F + S_v
+            rows[0].append(V.real)
+            rows[1].append(V.imag)
+            rows[2].append(a2 + S_w)
+        return [list(row) for row in rows]
 
     def local_connection(self, r):
         """
@@ -377,10 +410,8 @@ class Connection:
         :param r: n joint values, or the :class:`KinematicState` of one configuration
         :raises OutsideGrid: for a shape off the grid
         """
-        shape = r.r if isinstance(r, KinematicState) else r
-        n = self._n
-        A_F = self.nodes_one(shape)[:3 * n].reshape(3, n)
-        return self._to_base(r, A_F).tolist()
+        state = r if isinstance(r, KinematicState) else self.frame.state(list(r), self._zeros)
+        return self._to_base_one(state, self.nodes_one(state.r)[:3 * self._n].tolist())
 
     def in_body_frame(self, body_frame, r):
         """Return A_beta ``(..., 3, n)`` in a body frame (xi_beta = -A_beta r_dot); NaN off it."""
@@ -400,8 +431,8 @@ class Connection:
         n = self._n
         if isinstance(r, KinematicState):
             values = self.nodes_one(r.r)
-            A_F, M = values[:3 * n].reshape(3, n), values[3 * n:].reshape(n, n)
-            return self._to_base(r, A_F), M
+            return (np.array(self._to_base_one(r, values[:3 * n].tolist())),
+                    values[3 * n:].reshape(n, n))
         r = np.asarray(r, dtype=float)
         values = self.nodes(r)
         A_F = values[..., :3 * n].reshape(r.shape[:-1] + (3, n))

@@ -208,6 +208,41 @@ def test_a_table_moves_between_frames_as_the_analytic_model(tmp_path, table_fram
     assert got.world is not None   # the odometry integrated the table's xi
 
 
+@pytest.mark.parametrize('chain', [
+    {'chain.link_names': ['a', 'b', 'c', 'd'], 'chain.link_lengths': [0.3, 0.5, 0.2, 0.4],
+     'chain.joint_names': ['j1', 'j2', 'j3'], 'chain.base_link': 'd'},     # centered: a joint
+    {'chain.joint_types': ['prismatic', 'revolute'], 'chain.base_link': 'head'},
+])
+@pytest.mark.parametrize('table_frame, node_frame', [('centered', 'com_mean'),
+                                                     ('com_mean', 'centered')])
+def test_frames_of_other_chains_and_joints(tmp_path, chain, table_frame, node_frame):
+    # Nodes only: the table's per-message frame change against the viscous model's.
+    base = dict(GRANULAR, **chain)
+    n = len(base['chain.joint_names'])
+    viscous_table = build_config(dict(base, **{'physics.model': 'viscous',
+                                               'body_frame.type': table_frame}))
+    axis = np.linspace(-0.6, 0.6, 3)
+    r = np.stack(np.meshgrid(*[axis] * n, indexing='ij'), axis=-1)
+    A = viscous_table.connection.in_body_frame(viscous_table.body_frame, r)
+    path = _write(tmp_path / 'table.npz', **{f'r{k + 1}': axis for k in range(n)},
+                  A=np.moveaxis(A, (-2, -1), (0, 1)), frame=np.array(table_frame))
+    node = {'body_frame.type': node_frame, 'publish.frames': ['medial']}
+    viscous = Pipeline(build_config(dict(base, **node, **{'physics.model': 'viscous'})))
+    table = Pipeline(build_config(dict(base, **node, **{'physics.connection_table': path,
+                                                        'physics.table_length_scale': 1.0})))
+    rng = np.random.default_rng(6)
+    names = base['chain.joint_names']
+    for k in range(20):
+        shape, rates = list(rng.choice(axis, size=n)), list(rng.normal(size=n))
+        expected = viscous.joint_state(1.0 + 0.01 * k, names, shape, rates)
+        got = table.joint_state(1.0 + 0.01 * k, names, shape, rates)
+        assert got.outcome == PUBLISHED, got.reason
+        np.testing.assert_allclose(got.beta, expected.beta, rtol=0.0, atol=1e-12)
+        np.testing.assert_allclose(got.connection, expected.connection, rtol=0.0, atol=1e-12)
+        np.testing.assert_allclose(got.links.g, expected.links.g, rtol=0.0,
+                                   atol=1e-12)
+
+
 def test_the_per_message_and_batch_paths_agree(tmp_path):
     path, axis = _viscous_table(tmp_path, 'com_mean', points=7)
     for interpolation in ('linear', 'cubic'):
