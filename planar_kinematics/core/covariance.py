@@ -134,7 +134,8 @@ def propagate(A, sigma_in):
     return A @ sigma_in @ np.swapaxes(A, -1, -2)
 
 
-def covariances(body_frame, r, sigma_xi, variance, input_frame='base', points=POINTS):
+def covariances(body_frame, r, sigma_xi, variance, input_frame='base', points=POINTS,
+                sigma_in=None):
     """
     Return the covariance of every frame's body velocity and of beta's.
 
@@ -144,10 +145,14 @@ def covariances(body_frame, r, sigma_xi, variance, input_frame='base', points=PO
     :param variance: the joint-rate variances ``(n,)``
     :param input_frame: ``'base'`` or ``'body'``
     :param points: which link frames to give
+    :param sigma_in: the inputs' joint covariance ``(3 + n, 3 + n)`` instead of
+        blockdiag(sigma_xi, diag(variance)), for inputs that are not independent (a
+        measured connection's xi_b = -A r_dot + noise)
     :return: (LinkFrames of ``(N, 3, 3)`` or None, beta's ``(3, 3)``)
     """
     maps = linear_maps(body_frame, r, input_frame, points)
-    sigma_in = input_covariance(sigma_xi, variance, body_frame.chain.mobile)
+    if sigma_in is None:
+        sigma_in = input_covariance(sigma_xi, variance, body_frame.chain.mobile)
     links = LinkFrames(*(None if A is None else propagate(A, sigma_in) for A in maps.links))
     return links, propagate(maps.beta, sigma_in)
 

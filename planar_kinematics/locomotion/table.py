@@ -300,10 +300,17 @@ class Connection:
         self._lows = [axis[0] for axis in self._axes]
         self._highs = [axis[-1] for axis in self._axes]
         grid = tuple(axis.size for axis in table.axes)
-        # The nodes as rows (3 n values, then the metric's n n) in C order of the grid.
+        # The nodes as rows (3 n values of A, then the metric's n n, then the residual's
+        # 3 n) in C order of the grid.
         blocks = [table.A.reshape(3 * n, -1)]
         if table.metric is not None:
             blocks.append(table.metric.reshape(n * n, -1))
+        self._metric = slice(3 * n, 3 * n + n * n)
+        self._residual = None
+        if table.residual is not None:
+            start = 3 * n + (0 if table.metric is None else n * n)
+            self._residual = slice(start, start + 3 * n)
+            blocks.append(table.residual.reshape(3 * n, -1))
         values = np.ascontiguousarray(np.concatenate(blocks).T)          # (nodes, width)
         self._width = values.shape[1]
         self._flat = values
@@ -432,11 +439,34 @@ class Connection:
         if isinstance(r, KinematicState):
             values = self.nodes_one(r.r)
             return (np.array(self._to_base_one(r, values[:3 * n].tolist())),
-                    values[3 * n:].reshape(n, n))
+                    values[self._metric].reshape(n, n))
         r = np.asarray(r, dtype=float)
         values = self.nodes(r)
         A_F = values[..., :3 * n].reshape(r.shape[:-1] + (3, n))
-        return self._to_base(r, A_F), values[..., 3 * n:].reshape(r.shape[:-1] + (n, n))
+        return self._to_base(r, A_F), values[..., self._metric].reshape(r.shape[:-1] + (n, n))
+
+    def input_covariance(self, state, variance):
+        """
+        Return the covariance of [xi_b; r_dot] ``(3 + n, 3 + n)`` of one configuration.
+
+        xi_b = -A_b r_dot + Ad_F eps with eps_k = -sum_j E_kj r_dot_j, the entries E_kj of
+        A_F's error independent with the table's standard deviations ``residual``, and
+        r_dot measured with ``variance``: the two inputs are correlated through A_b.
+
+        :param state: the update's :class:`KinematicState` (its r_dot the rates used)
+        :param variance: the joint-rate variances ``(n,)``
+        """
+        n = self._n
+        values = self.nodes_one(state.r)
+        A_b = np.array(self._to_base_one(state, values[:3 * n].tolist()))
+        sd = values[self._residual].reshape(3, n)
+        sigma_F = np.diag((sd * sd) @ np.square(state.r_dot))
+        z_F, theta_F = self.frame.start_frame.one(state)[:2]
+        Ad = se2.Ad(np.array([z_F.real, z_F.imag, theta_F]))
+        sigma_r = np.diag(np.asarray(variance, dtype=float))
+        cross = -A_b @ sigma_r                                             # Cov(xi_b, r_dot)
+        return np.block([[A_b @ sigma_r @ A_b.T + Ad @ sigma_F @ Ad.T, cross],
+                         [cross.T, sigma_r]])
 
 
 def _cubic_spline(axes, gridded):

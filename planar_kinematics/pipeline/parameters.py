@@ -359,10 +359,11 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
     if chain.mobile and (twist_source == CONNECTION or publish_connection or publish_power
                          or publish_kinetic_energy):
         connection = physics.connection(chain)
-    if twist_source == CONNECTION and _bool(values, 'twist.covariance'):
+    if (twist_source == CONNECTION and _bool(values, 'twist.covariance')
+            and getattr(physics, 'residual', None) is None):
         raise ValueError('twist.covariance = true: needs twist.source topic (the covariance '
                          "comes from body_twist's; the connection's uncertainty is not "
-                         'modelled)')
+                         'modelled, but for a physics.model table with a residual)')
     body_frame_name = _string(values, 'body_frame.name')
     if not body_frame_name.strip():
         raise ValueError('body_frame.name is empty: it is the frame id of the body frame')

@@ -420,9 +420,13 @@ class Pipeline:
         fresh = inputs.xi is not None and abs(t - inputs.xi_time) <= config.twist_timeout
         # A twist assumed zero (twist.assume_zero) is taken as exact.
         sigma_xi = self.sigma_xi if fresh else np.zeros((3, 3))
+        input_frame, sigma_in = config.input_frame, None
+        if self._from_shape:   # a table with a residual: xi_b = -A r_dot + its noise
+            input_frame = 'base'
+            sigma_in = config.connection.input_covariance(state, config.velocity_variance)
         sigma_links, sigma_beta = covariance.covariances(
-            config.body_frame, state, sigma_xi, config.velocity_variance, config.input_frame,
-            config.publish_frames)
+            config.body_frame, state, sigma_xi, config.velocity_variance, input_frame,
+            config.publish_frames, sigma_in)
         return Covariances(links, beta, sigma_links, sigma_beta)
 
 

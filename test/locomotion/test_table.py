@@ -300,3 +300,55 @@ def test_a_four_joint_table_on_21_points_per_axis_loads_and_answers(tmp_path):
                                A[(slice(None), slice(None)) + index].ravel(), rtol=0, atol=1e-15)
     update = Pipeline(config).joint_state(1.0, config.chain.joint_names, r, [0.1] * 4)
     assert update.outcome == PUBLISHED and non_finite(update) is None
+
+
+def test_the_residual_gives_the_twist_covariance_the_node_publishes(tmp_path):
+    # xi_beta is linear in the table's entries and in the rates: its covariance is
+    # sum_kj sd_kj^2 (d xi / d A_kj)(...)^T + sum_j var_j (d xi / d r_dot_j)(...)^T, the
+    # derivatives taken here from the node's own xi on tables shifted entry by entry
+    # (exact differences of a linear map), not from the covariance code.
+    path, axis = _viscous_table(tmp_path, 'com_mean', points=5)
+    with np.load(path) as data:
+        arrays = {name: data[name] for name in data.files}
+    sd = np.array([[0.01, 0.02], [0.03, 0.005], [0.2, 0.1]])
+    residual = np.broadcast_to(sd[:, :, None, None], arrays['A'].shape)
+    variance = [0.04, 0.09]
+    common = {'body_frame.type': 'centered', 'publish.frames': ['medial'],
+              'physics.table_length_scale': 1.0, 'twist.covariance': True,
+              'joint_states.velocity_variance': variance}
+
+    def xi_of(A, r, r_dot, extra=None):
+        table = _write(tmp_path / 'shifted.npz', **dict(arrays, A=A, **(extra or {})))
+        pipeline = Pipeline(build_config(dict(GRANULAR, **common, **{
+            'physics.connection_table': table})))
+        return pipeline.joint_state(1.0, NAMES, r, r_dot)
+
+    r, r_dot = [axis[1], axis[3]], [0.7, -1.3]
+    published = xi_of(arrays['A'], r, r_dot, {'residual': residual})
+    assert published.outcome == PUBLISHED, published.reason
+    base = np.array(published.beta)
+    expected = np.zeros((3, 3))
+    for k in range(3):
+        for j in range(2):
+            shifted = arrays['A'].copy()
+            shifted[k, j] += 1.0
+            d = np.array(xi_of(shifted, r, r_dot, {'residual': residual}).beta) - base
+            expected += sd[k, j] ** 2 * np.outer(d, d)
+    for j in range(2):
+        rates = list(r_dot)
+        rates[j] += 1.0
+        d = np.array(xi_of(arrays['A'], r, rates, {'residual': residual}).beta) - base
+        expected += variance[j] * np.outer(d, d)
+    np.testing.assert_allclose(published.covariances.sigma_beta, expected, rtol=1e-9,
+                               atol=1e-15)
+    # And the links' twists carry theirs (positive semi-definite, not all zero).
+    sigma = np.asarray(published.covariances.sigma_links.g)
+    assert np.all(np.linalg.eigvalsh(sigma) > -1e-15) and sigma.max() > 0.0
+
+
+def test_without_a_residual_the_connection_covariance_is_refused(tmp_path):
+    path, _ = _viscous_table(tmp_path, 'com_mean', points=3)
+    with pytest.raises(ValueError, match=r'twist\.covariance = true: needs twist\.source topic'
+                                         r'.*but for a physics\.model table with a residual'):
+        build_config(dict(GRANULAR, **{'physics.connection_table': path,
+                                       'twist.covariance': True}))
