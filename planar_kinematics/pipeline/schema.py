@@ -283,7 +283,8 @@ PARAMETERS = {
         'bool', False,
         'body_twist is geometry_msgs/TwistWithCovarianceStamped and link_twists_cov/<frame>, '
         'body_frame/twist_cov (TwistWithCovarianceStamped) and the odometry twist carry its '
-        'covariance propagated through the kinematics'),
+        'covariance propagated through the kinematics; with twist.source connection only for '
+        "physics.model table with a residual (the table's uncertainty and the joint rates')"),
     'joint_states.velocity_variance': ParameterSpec(
         'double[]', [0.0],
         '>= 0, (rad/s)^2 or (m/s)^2: variance of each joint rate, one value for all joints or '
