@@ -89,9 +89,11 @@ def _swim(config, gait, cycles, steps):
     r_mid, r_dot_mid = gait.joints(middle)
     _checked('gait', (t, r_mid, r_dot_mid), 'its shapes, rates or times (amplitude, '
              'frequency, cycles)')
+    if physics.model == TABLE:
+        _on_grid(connection, r_mid)
     if energy is not None:
         A, M = connection.metric(r_mid)
-    elif physics.model == TABLE:   # NaN off its grid, refused with the body velocity below
+    elif physics.model == TABLE:
         A, M = connection.local_connection(r_mid), None
     else:
         A, M = _nonsingular(connection, r_mid), None
@@ -123,6 +125,16 @@ def _swim(config, gait, cycles, steps):
         power, mean_power = rate, cost / (t[-1] - t[0])
     return Swim(t, r, beta, links, displacements, mean_power, power, cost, rate,
                 COSTS[energy][0])
+
+
+def _on_grid(connection, r):
+    """Refuse, in one line, a gait with a shape ``(K, n)`` off a table's grid."""
+    outside = np.flatnonzero(~connection.inside(r))
+    if outside.size:
+        shape = ', '.join(f'{x:.6g}' for x in r[outside[0]])
+        raise ValueError(f'the gait leaves the grid of physics.connection_table '
+                         f'({connection.describe_grid()}) at r = [{shape}]: keep its '
+                         'amplitude and offset inside it')
 
 
 def _nonsingular(connection, r):

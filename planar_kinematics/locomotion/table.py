@@ -331,7 +331,13 @@ class Connection:
         """Return whether one shape (n floats) lies on the grid, its boundary included."""
         return all(low <= q <= high for q, low, high in zip(r, self._lows, self._highs))
 
-    def _describe_grid(self):
+    def inside(self, r):
+        """Return whether each of the shapes ``(..., n)`` lies on the grid ``(...)``."""
+        r = np.asarray(r, dtype=float)
+        return np.all((r >= self._lows) & (r <= self._highs), axis=-1)
+
+    def describe_grid(self):
+        """Return the grid's extent as text: ``[low, high]`` per joint."""
         return ', '.join(f'[{low:g}, {high:g}]' for low, high in zip(self._lows, self._highs))
 
     def nodes_one(self, r):
@@ -343,7 +349,7 @@ class Connection:
         if not self.contains(r):
             shape = ', '.join(f'{q:.6g}' for q in r)
             raise OutsideGrid(f'shape r = [{shape}] is outside the grid of '
-                              f'physics.connection_table ({self._describe_grid()})')
+                              f'physics.connection_table ({self.describe_grid()})')
         if self._spline is not None:
             return self._spline(np.asarray(r, dtype=float)[None, :])[0]
         # The 2^n corner weights, axis by axis, in the order of self._corners.
@@ -359,9 +365,8 @@ class Connection:
         """Return the interpolated node values at shapes ``(..., n)``: NaN off the grid."""
         r = np.asarray(r, dtype=float)
         if self._spline is not None:
-            inside = np.all((r >= self._lows) & (r <= self._highs), axis=-1)
             values = self._spline(np.clip(r, self._lows, self._highs))
-            return np.where(inside[..., None], values, np.nan)
+            return np.where(self.inside(r)[..., None], values, np.nan)
         return self._linear(r)
 
     def _to_base(self, r, A_F):

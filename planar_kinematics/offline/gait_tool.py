@@ -209,7 +209,9 @@ def main(argv=None):
     print(f'net rotation per cycle: {rotation:+.6f} rad ({math.degrees(rotation):+.4f} deg)')
     name, unit, _ = COSTS[physics.energy_output]
     if name is None:
-        print('cost: none (physics.model wheeled: the wheels do no work)')
+        print(f'cost: none (physics.model {physics.model}: '
+              + ('its file has no metric)' if physics.model == 'table'
+                 else 'the wheels do no work)'))
     else:
         print(f'{name} per cycle: {result.cost / args.cycles:.6g} {unit}')
     if physics.energy_output == 'power':

@@ -352,3 +352,34 @@ def test_without_a_residual_the_connection_covariance_is_refused(tmp_path):
                                          r'.*but for a physics\.model table with a residual'):
         build_config(dict(GRANULAR, **{'physics.connection_table': path,
                                        'twist.covariance': True}))
+
+
+def test_a_tabulated_viscous_swimmer_swims_as_the_viscous_model(tmp_path):
+    from planar_kinematics.locomotion.gait import serpenoid
+    from planar_kinematics.locomotion.swim import swim
+    path, _ = _viscous_table(tmp_path, 'com_mean', points=41, extent=1.0, metric=True)
+    frame = {'body_frame.type': 'centered'}
+    viscous = build_config(dict(GRANULAR, **frame, **{'physics.model': 'viscous'}))
+    results = {}
+    for interpolation in ('linear', 'cubic'):
+        table = build_config(dict(GRANULAR, **frame, **{
+            'physics.connection_table': path, 'physics.table_length_scale': 1.0,
+            'physics.table_interpolation': interpolation}))
+        gait = serpenoid(table.chain.joint_names, amplitude=0.8)
+        results[interpolation] = swim(table, gait, steps=500)
+    expected = swim(viscous, serpenoid(viscous.chain.joint_names, amplitude=0.8), steps=500)
+    scale = np.abs(expected.displacements[0]).max()
+    errors = {name: np.abs(result.displacements[0] - expected.displacements[0]).max() / scale
+              for name, result in results.items()}
+    assert errors['linear'] < 1e-3 and errors['cubic'] < 1e-6, errors   # 3.4e-4, 8.6e-9
+    assert results['cubic'].mean_power == pytest.approx(expected.mean_power, rel=1e-4)
+
+
+def test_a_gait_off_the_grid_is_refused_in_one_line():
+    from planar_kinematics.locomotion.gait import serpenoid
+    from planar_kinematics.locomotion.swim import swim
+    config = build_config(GRANULAR)
+    with pytest.raises(ValueError, match=r'the gait leaves the grid of physics\.connection_table '
+                                         r'\(\[-2\.5, 2\.5\], \[-2\.5, 2\.5\]\) at r = \[') as e:
+        swim(config, serpenoid(config.chain.joint_names, amplitude=2.6))
+    assert '\n' not in str(e.value)
