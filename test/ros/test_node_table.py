@@ -1,0 +1,65 @@
+"""
+kinematics_node with physics.model table: sysplotter's granular swimmer, off-grid shapes.
+
+In-process, as test_node_models.py.  The reference twist is GeometricSystemPlotter's
+four_way_symmetry run in Octave (test/data/README.md).
+"""
+
+from diagnostic_msgs.msg import DiagnosticArray
+import numpy as np
+from planar_kinematics.ros.node import KinematicsNode
+import pytest
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from support.harness import Probe, RELIABLE, spin_until, stamp_msg
+from support.tools import CONFIG, REPO
+
+pytestmark = pytest.mark.ros
+
+NAMES = ['alpha1', 'alpha2']
+PARAMS = {
+    'chain.link_names': ['tail', 'middle', 'head'],
+    'chain.link_lengths': [1.0 / 3.0] * 3,
+    'chain.joint_names': NAMES,
+    'body_frame.type': 'centered',
+    'twist.source': 'connection',
+    'physics.model': 'table',
+    'physics.connection_table': str(CONFIG / 'measured' / 'Granular_Local_Connection_Matrix.mat'),
+    'physics.table_length_scale': 1.0 / 3.0,
+    'physics.table_symmetry': 'three_link',
+}
+
+
+def test_the_node_publishes_sysplotters_twist_and_drops_shapes_off_the_grid(ros_context):
+    rows = np.loadtxt(REPO / 'test' / 'data' / 'sysplotter_granular_reference.csv',
+                      delimiter=',', comments='#')
+    _, a1, a2, adot1, adot2, *reference = rows[(rows[:, 0] == 2)][10]   # 3link, a random shape
+    node = KinematicsNode(context=ros_context, parameter_overrides=[
+        Parameter(name, value=value) for name, value in PARAMS.items()])
+    probe = Probe(ros_context, ['body_frame/twist'])
+    diagnostics = []
+    probe.node.create_subscription(DiagnosticArray, '/diagnostics', diagnostics.append, RELIABLE)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(node)
+    executor.add_node(probe.node)
+    try:
+        assert spin_until(executor, lambda: probe.matched(twist=False))
+        probe.send_joints(NAMES, [2.7, 0.0], [0.3, -0.2], stamp_msg(1.0))     # off the grid
+        stamp = probe.send_joints(NAMES, [a1, a2], [adot1, adot2], stamp_msg(2.0))
+        assert spin_until(executor, lambda: probe.received['body_frame/twist'])
+        assert [m.header.stamp for m in probe.received['body_frame/twist']] == [stamp]
+        twist = probe.received['body_frame/twist'][0].twist
+        np.testing.assert_allclose([twist.linear.x, twist.linear.y, twist.angular.z],
+                                   reference[6:], rtol=0.0, atol=1e-9)
+        assert spin_until(executor, lambda: probe.warnings(
+            'shape r = [2.7, 0] is outside the grid of physics.connection_table'))
+
+        def counted():
+            return any(value.key == 'dropped: outside_grid' and value.value == '1'
+                       for report in diagnostics for status in report.status
+                       for value in status.values)
+        assert spin_until(executor, counted, timeout=4.0)
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        probe.destroy()
+        node.destroy_node()
