@@ -7,7 +7,8 @@ the file names.  Two formats (:func:`read_table`):
 
 - ours, ``.npz``: ``r1 .. rn`` (one increasing axis per joint, chain order), ``A``
   ``(3, n, len(r1), .., len(rn))``, ``frame`` (a body frame type, :data:`FRAMES`),
-  optional ``samples`` (per grid point), ``residual`` ``(3, n, ...)`` (the standard
+  optional ``samples`` (per grid point; 0 marks a point without an estimate, where A
+  may be NaN: shapes in its cells are refused), ``residual`` ``(3, n, ...)`` (the standard
   deviation of each entry of A) and ``metric`` ``(n, n, ...)`` (the power metric:
   power = r_dot^T M r_dot in W, the only energy output of a table);
 - GeometricSystemPlotter's ``.mat`` as it ships: ``alpha1``, ``alpha2`` (ndgrid) and
@@ -95,6 +96,11 @@ class Table:
     model = TABLE
 
     @property
+    def marked(self):
+        """Return whether some grid points have no estimate (A NaN where samples is 0)."""
+        return bool(np.isnan(self.A).any())
+
+    @property
     def energy_output(self):
         """Return ``'power'`` when the file gave a metric, else None (no energy output)."""
         return None if self.metric is None else 'power'
@@ -133,6 +139,10 @@ def physics(chain, model=TABLE, connection_table=None, table_length_scale=1.0,
                          'path of a .npz or .mat connection table')
     require_mobile(chain)
     table = read_table(connection_table, float(scale), table_symmetry, table_interpolation)
+    if table_interpolation == 'cubic' and table.marked:
+        raise ValueError('physics.table_interpolation = cubic: physics.connection_table marks '
+                         'grid points without an estimate (samples 0, A NaN), which a spline '
+                         'would spread over the whole grid; use linear')
     if len(table.axes) != chain.n:
         raise _refuse('physics.connection_table', connection_table,
                       f'the table has {len(table.axes)} joint axes, the chain '
@@ -183,7 +193,13 @@ def _axes(path, contents, names):
     return tuple(axes)
 
 
-def _grid_array(path, contents, name, leading, grid):
+def _grid_array(path, contents, name, leading, grid, unknown=None):
+    """
+    Return a per-grid-point array of the file, checked: shape, and finite.
+
+    :param unknown: grid points ``grid`` without an estimate (samples 0), where NaN
+        (and only NaN) is allowed: the file marks them so
+    """
     try:
         value = np.asarray(contents[name], dtype=float)
     except (TypeError, ValueError):
@@ -192,8 +208,12 @@ def _grid_array(path, contents, name, leading, grid):
     if value is None or value.shape != shape:
         got = 'not numbers' if value is None else f'shape {value.shape}'
         raise _refuse('physics.connection_table', path, f'{name} has {got}: expected {shape}')
-    if not np.all(np.isfinite(value)):
-        raise _refuse('physics.connection_table', path, f'{name} is not finite everywhere')
+    finite = np.isfinite(value)
+    if unknown is not None:
+        finite |= np.isnan(value) & unknown
+    if not np.all(finite):
+        where = '' if unknown is None else ' where samples > 0 (NaN marks samples 0 only)'
+        raise _refuse('physics.connection_table', path, f'{name} is not finite everywhere{where}')
     return value
 
 
@@ -207,15 +227,20 @@ def _npz_contents(path, contents):
             raise _refuse(key, path, f'has no {name!r} (keys: {", ".join(sorted(contents))})')
     axes = _axes(path, contents, [f'r{k + 1}' for k in range(n)])
     grid = tuple(axis.size for axis in axes)
-    A = _grid_array(path, contents, 'A', (3, n), grid)
+    extra, unknown = {}, None
+    if 'samples' in contents:
+        extra['samples'] = _grid_array(path, contents, 'samples', (), grid)
+        if np.any(extra['samples'] < 0.0):
+            raise _refuse(key, path, 'samples is negative somewhere')
+        unknown = extra['samples'] == 0.0
+    A = _grid_array(path, contents, 'A', (3, n), grid, unknown)
     frame = contents['frame']
     frame = str(frame.item()) if frame.dtype.kind == 'U' and frame.size == 1 else None
     if frame not in FRAMES:
         raise _refuse(key, path, f'frame = {frame!r}: must be one of {", ".join(FRAMES)}')
-    extra = {}
-    for name, leading in (('residual', (3, n)), ('metric', (n, n)), ('samples', ())):
+    for name, leading in (('residual', (3, n)), ('metric', (n, n))):
         if name in contents:
-            extra[name] = _grid_array(path, contents, name, leading, grid)
+            extra[name] = _grid_array(path, contents, name, leading, grid, unknown)
     if 'residual' in extra and np.any(extra['residual'] < 0.0):
         raise _refuse(key, path, 'residual (a standard deviation) is negative somewhere')
     return axes, A, frame, extra
@@ -289,6 +314,7 @@ class Connection:
         require_mobile(chain)
         self.chain, self.table = chain, table
         self.energy_output = table.energy_output
+        self._marked = table.marked
         self.frame = BodyFrame.from_description(chain, kind=table.frame)
         n = chain.n
         self._n = n
@@ -359,7 +385,12 @@ class Connection:
             base += k * stride
             f = (q - axis[k]) / (axis[k + 1] - axis[k])
             weights = [x for w in weights for x in (w * (1.0 - f), w * f)]
-        return np.dot(weights, self._flat[self._offsets + base])
+        values = np.dot(weights, self._flat[self._offsets + base])
+        if self._marked and np.isnan(values[:3 * self._n]).any():
+            shape = ', '.join(f'{q:.6g}' for q in r)
+            raise OutsideGrid(f'shape r = [{shape}] has no estimate in physics.connection_table '
+                              '(a grid point of its cell has samples 0)')
+        return values
 
     def nodes(self, r):
         """Return the interpolated node values at shapes ``(..., n)``: NaN off the grid."""

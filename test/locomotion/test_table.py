@@ -383,3 +383,33 @@ def test_a_gait_off_the_grid_is_refused_in_one_line():
                                          r'\(\[-2\.5, 2\.5\], \[-2\.5, 2\.5\]\) at r = \[') as e:
         swim(config, serpenoid(config.chain.joint_names, amplitude=2.6))
     assert '\n' not in str(e.value)
+
+
+def test_grid_points_without_samples_are_marked_and_their_cells_dropped(tmp_path):
+    # A fit that had no data near a grid point says so: samples 0 there and A NaN.
+    path, axis = _viscous_table(tmp_path, 'com_mean', points=5)
+    with np.load(path) as data:
+        arrays = {name: data[name] for name in data.files}
+    samples = np.full((5, 5), 12.0)
+    samples[4, 4] = 0.0                                     # the corner (1.2, 1.2)
+    A = arrays['A'].copy()
+    A[..., 4, 4] = np.nan
+    marked = _write(tmp_path / 'marked.npz', **dict(arrays, A=A, samples=samples))
+    pipeline = Pipeline(build_config(dict(GRANULAR, **{
+        'physics.connection_table': marked, 'physics.table_length_scale': 1.0})))
+    dropped = pipeline.joint_state(1.0, NAMES, [1.0, 1.1], [0.5, 0.5])     # the corner's cell
+    assert dropped.outcome == OUTSIDE_GRID and 'has no estimate' in dropped.reason
+    assert 'samples 0' in dropped.reason and '\n' not in dropped.reason
+    kept = pipeline.joint_state(1.01, NAMES, [0.2, 1.1], [0.5, 0.5])
+    assert kept.outcome == PUBLISHED and non_finite(kept) is None
+    # NaN where there are samples, or inf anywhere, is still refused; so is a spline.
+    for bad, words in ((dict(arrays, A=A), r'A is not finite everywhere'),
+                       (dict(arrays, A=np.where(np.isnan(A), np.inf, A), samples=samples),
+                        r'A is not finite everywhere where samples > 0'),
+                       (dict(arrays, samples=-samples), r'samples is negative')):
+        with pytest.raises(ValueError, match=words):
+            build_config(dict(GRANULAR, **{'physics.connection_table': _write(
+                tmp_path / 'bad.npz', **bad), 'physics.table_length_scale': 1.0}))
+    with pytest.raises(ValueError, match=r'physics\.table_interpolation = cubic: .*marks grid'):
+        build_config(dict(GRANULAR, **{'physics.connection_table': marked,
+                                       'physics.table_interpolation': 'cubic'}))
