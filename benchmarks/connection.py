@@ -41,7 +41,7 @@ from planar_kinematics.core.body_frame import body_velocities, BodyFrame
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.locomotion import min_perturbation as mp
 from planar_kinematics.locomotion.connection import Drag, MODELS, physics_of, TABLE
-from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.parameters import config_from_file
 from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
 from threadpoolctl import threadpool_limits
 import yaml
@@ -76,6 +76,23 @@ def _physics_parameters(model, prefix):
     return {'model': model, **options}
 
 
+def connection_params(base, physics, path):
+    """Write the params file ``base`` with twist.source connection and ``physics``; return path."""
+    with open(base) as stream:
+        params = yaml.safe_load(stream)
+    values = params['/**']['ros__parameters']
+    values['twist']['source'] = 'connection'
+    values['physics'] = physics
+    # Connection mode subscribes joint_states reliable, depth 1000 (ros/qos.py), and
+    # the driver publishes best effort: give it topic mode's profile, so that the two
+    # modes differ by their computation only.
+    values['qos_overrides'] = {'/joint_states': {'subscription': {
+        'reliability': 'best_effort', 'depth': 5}}}
+    with open(path, 'w') as stream:
+        yaml.safe_dump(params, stream)
+    return path
+
+
 def node_ratio(args, directory):
     """
     Return {model: connection / topic CPU per update} of the 10-link node.
@@ -85,22 +102,9 @@ def node_ratio(args, directory):
     with other jobs the load drifts between runs.
     """
     topic = snake_params(10, directory)
-    with open(topic) as stream:
-        params = yaml.safe_load(stream)
-    paths = {}
-    for model in ANALYTIC:
-        values = params['/**']['ros__parameters']
-        values['twist']['source'] = 'connection'
-        values['physics'] = _physics_parameters(model, 'link')
-        # Connection mode subscribes joint_states reliable, depth 1000 (ros/qos.py), and
-        # the driver publishes best effort: give it topic mode's profile, so that the two
-        # modes differ by their computation only.
-        values['qos_overrides'] = {'/joint_states': {'subscription': {
-            'reliability': 'best_effort', 'depth': 5}}}
-        path = os.path.join(directory, f'snake_10_{model}.yaml')
-        with open(path, 'w') as stream:
-            yaml.safe_dump(params, stream)
-        paths[model] = path
+    paths = {model: connection_params(topic, _physics_parameters(model, 'link'),
+                                      os.path.join(directory, f'snake_10_{model}.yaml'))
+             for model in ANALYTIC}
 
     def cpu(name, path):
         f = measure('node', path, args.rate, args.duration, warmup=args.warmup)
@@ -160,47 +164,34 @@ def setup_seconds(points, repeats):
 
 
 def _five_link_table(directory, points):
-    """Write the viscous 5-link swimmer's A in com_mean on points^4 shapes; return the params."""
-    names = [f'link{i + 1}' for i in range(5)]
-    values = {'chain.link_names': names, 'chain.link_lengths': [0.1] * 5,
-              'chain.joint_names': [f'joint{k + 1}' for k in range(4)],
-              'body_frame.type': 'com_mean', 'twist.source': 'connection'}
-    viscous = build_config(values)
+    """
+    Tabulate the viscous 5-link swimmer's A in com_mean on points^4 shapes.
+
+    :return: {'viscous': params file, 'table': params file}
+    """
+    base = snake_params(5, directory)
+    paths = {'viscous': connection_params(base, {'model': 'viscous'},
+                                          os.path.join(directory, 'five_link_viscous.yaml'))}
+    viscous = config_from_file(paths['viscous'])
     axis = np.linspace(-1.0, 1.0, points)
     r = np.stack(np.meshgrid(*[axis] * 4, indexing='ij'), axis=-1)
     A = viscous.connection.in_body_frame(viscous.body_frame, r)          # (..., 3, 4)
-    path = os.path.join(directory, f'five_link_{points}.npz')
-    np.savez(path, r1=axis, r2=axis, r3=axis, r4=axis, A=np.moveaxis(A, (-2, -1), (0, 1)),
+    table = os.path.join(directory, f'five_link_{points}.npz')
+    np.savez(table, r1=axis, r2=axis, r3=axis, r4=axis, A=np.moveaxis(A, (-2, -1), (0, 1)),
              frame=np.array('com_mean'))
-    return values, dict(values, **{'physics.model': TABLE, 'physics.connection_table': path})
+    paths['table'] = connection_params(base, {'model': TABLE, 'connection_table': table},
+                                       os.path.join(directory, 'five_link_table.yaml'))
+    return paths, table
 
 
-def _params_file(values, directory, name):
-    """Write dotted parameter values as a params file for the node."""
-    parameters = {}
-    for dotted, value in values.items():
-        *sections, key = dotted.split('.')
-        node = parameters
-        for section in sections:
-            node = node.setdefault(section, {})
-        node[key] = value
-    parameters['publish'] = {'frames': ['medial']}
-    # As node_ratio: the same subscription profile in both, so they differ by computation.
-    parameters['qos_overrides'] = {'/joint_states': {'subscription': {
-        'reliability': 'best_effort', 'depth': 5}}}
-    path = os.path.join(directory, f'{name}.yaml')
-    with open(path, 'w') as stream:
-        yaml.safe_dump({'/**': {'ros__parameters': parameters}}, stream)
-    return path
-
-
-def _update_seconds(values, updates, repeats):
+def _update_seconds(path, updates, repeats):
     """Return the best time per Pipeline.joint_state of a 5-link swimmer fed a gait."""
-    names = values['chain.joint_names']
+    config = config_from_file(path)
+    names = list(config.chain.joint_names)
     k = np.arange(4)
     shapes = [(0.5 * np.sin(0.01 * i + 0.7 * k)).tolist() for i in range(updates)]
     rates = [np.cos(0.01 * i + 0.7 * k).tolist() for i in range(updates)]
-    pipeline = Pipeline(build_config(values))
+    pipeline = Pipeline(config)
 
     def run():
         for i in range(updates):
@@ -211,22 +202,18 @@ def _update_seconds(values, updates, repeats):
 
 def table_figures(args, directory):
     """Return (load s, MB, node table/viscous, update table/viscous) of the 5-link table."""
-    viscous, table = _five_link_table(directory, args.table_points)
-    chain = build_config(viscous).chain
-    load = best_of(lambda: physics_of(chain, TABLE, connection_table=table[
-        'physics.connection_table']).connection(chain), 3)
-    megabytes = os.path.getsize(table['physics.connection_table']) / 2 ** 20
+    paths, table = _five_link_table(directory, args.table_points)
+    chain = config_from_file(paths['viscous']).chain
+    load = best_of(lambda: physics_of(chain, TABLE, connection_table=table).connection(chain), 3)
+    megabytes = os.path.getsize(table) / 2 ** 20
     updates = 200 if args.quick else 2000
     repeats = 2 if args.quick else 5
     with threadpool_limits(1):
-        seconds = {name: _update_seconds(values, updates, repeats)
-                   for name, values in (('viscous', viscous), ('table', table))}
+        seconds = {name: _update_seconds(path, updates, repeats) for name, path in paths.items()}
     update = seconds['table'] / seconds['viscous']
     print(f'table 5 links {args.table_points}^4: load {load:.3f} s, {megabytes:.1f} MB; '
           f'Pipeline.joint_state viscous {1e6 * seconds["viscous"]:.1f} us, table '
           f'{1e6 * seconds["table"]:.1f} us', flush=True)
-    paths = {name: _params_file(values, directory, f'five_link_{name}')
-             for name, values in (('viscous', viscous), ('table', table))}
     cpu = {}
     for name in ('viscous', 'table', 'viscous_again'):
         f = measure('node', paths[name.replace('_again', '')], args.rate, args.duration,
