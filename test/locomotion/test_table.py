@@ -8,34 +8,15 @@ shapes off the grid are dropped whole, never a NaN.
 """
 
 import math
-from pathlib import Path
 
 import numpy as np
 from planar_kinematics.locomotion.table import Connection, read_table
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.update import non_finite, OUTSIDE_GRID, Pipeline, PUBLISHED
 import pytest
+from support.granular import GRANULAR, MAT, MODES, NAMES, reference_rows
 
-ROOT = Path(__file__).resolve().parents[2]
-MAT = ROOT / 'config' / 'measured' / 'Granular_Local_Connection_Matrix.mat'
-REFERENCE = ROOT / 'test' / 'data' / 'sysplotter_granular_reference.csv'
-MODES = {1: 'none', 2: 'three_link', 3: 'even_odd'}
-NAMES = ['alpha1', 'alpha2']
-GRANULAR = {
-    'chain.link_names': ['tail', 'middle', 'head'],
-    'chain.link_lengths': [1.0 / 3.0] * 3,
-    'chain.joint_names': NAMES,
-    # The base is the tail: the table's centered frame is not g_b, so the node moves
-    # A from the table's frame to g_b and back to beta.
-    'chain.base_link': 'tail',
-    'body_frame.type': 'centered',
-    'twist.source': 'connection',
-    'physics.model': 'table',
-    'physics.connection_table': str(MAT),
-    'physics.table_length_scale': 1.0 / 3.0,
-    'publish.connection': True,
-    'odometry.enabled': True,
-}
+GRANULAR = dict(GRANULAR, **{'publish.connection': True, 'odometry.enabled': True})
 
 
 @pytest.fixture(autouse=True)
@@ -43,16 +24,9 @@ def cache(tmp_path, monkeypatch):
     monkeypatch.setenv('PLANAR_KINEMATICS_CACHE', str(tmp_path))
 
 
-def _reference():
-    rows = np.loadtxt(REFERENCE, delimiter=',', comments='#')
-    assert rows.shape == (144, 14) and np.all(np.isfinite(rows))
-    return rows
-
-
 @pytest.mark.parametrize('mode', sorted(MODES))
 def test_the_node_gives_sysplotters_four_way_symmetry(mode):
-    rows = _reference()
-    rows = rows[rows[:, 0] == mode]
+    rows = reference_rows(mode)
     pipeline = Pipeline(build_config(dict(GRANULAR, **{
         'physics.table_symmetry': MODES[mode]})))
     for k, (_, a1, a2, adot1, adot2, *expected) in enumerate(rows):
@@ -65,8 +39,7 @@ def test_the_node_gives_sysplotters_four_way_symmetry(mode):
 
 def test_the_symmetry_modes_differ_on_the_granular_data():
     # Otherwise the test above would not tell the modes apart.
-    rows = _reference()
-    xi = {mode: rows[rows[:, 0] == mode, 11:] for mode in MODES}
+    xi = {mode: reference_rows(mode)[:, 11:] for mode in MODES}
     assert np.abs(xi[1] - xi[2]).max() > 1e-3 and np.abs(xi[2] - xi[3]).max() > 1e-3
 
 

@@ -11,29 +11,16 @@ from planar_kinematics.ros.node import KinematicsNode
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
+from support.granular import GRANULAR, NAMES, reference_rows
 from support.harness import Probe, RELIABLE, spin_until, stamp_msg
-from support.tools import CONFIG, REPO
 
 pytestmark = pytest.mark.ros
 
-NAMES = ['alpha1', 'alpha2']
-PARAMS = {
-    'chain.link_names': ['tail', 'middle', 'head'],
-    'chain.link_lengths': [1.0 / 3.0] * 3,
-    'chain.joint_names': NAMES,
-    'body_frame.type': 'centered',
-    'twist.source': 'connection',
-    'physics.model': 'table',
-    'physics.connection_table': str(CONFIG / 'measured' / 'Granular_Local_Connection_Matrix.mat'),
-    'physics.table_length_scale': 1.0 / 3.0,
-    'physics.table_symmetry': 'three_link',
-}
+PARAMS = dict(GRANULAR, **{'physics.table_symmetry': 'three_link'})
 
 
 def test_the_node_publishes_sysplotters_twist_and_drops_shapes_off_the_grid(ros_context):
-    rows = np.loadtxt(REPO / 'test' / 'data' / 'sysplotter_granular_reference.csv',
-                      delimiter=',', comments='#')
-    _, a1, a2, adot1, adot2, *reference = rows[(rows[:, 0] == 2)][10]   # 3link, a random shape
+    _, a1, a2, adot1, adot2, *reference = reference_rows(2)[10]   # 3link, a random shape
     node = KinematicsNode(context=ros_context, parameter_overrides=[
         Parameter(name, value=value) for name, value in PARAMS.items()])
     probe = Probe(ros_context, ['body_frame/twist'])
@@ -54,11 +41,10 @@ def test_the_node_publishes_sysplotters_twist_and_drops_shapes_off_the_grid(ros_
         assert spin_until(executor, lambda: probe.warnings(
             'shape r = [2.7, 0] is outside the grid of physics.connection_table'))
 
-        def counted():
-            return any(value.key == 'dropped: outside_grid' and value.value == '1'
-                       for report in diagnostics for status in report.status
-                       for value in status.values)
-        assert spin_until(executor, counted, timeout=4.0)
+        assert spin_until(executor, lambda: diagnostics, timeout=4.0)
+        assert spin_until(executor, lambda: {'dropped': '1', 'dropped: outside_grid': '1'}.items()
+                          <= {(v.key, v.value) for v in diagnostics[-1].status[0].values},
+                          timeout=4.0)
     finally:
         executor.shutdown(timeout_sec=1.0)
         probe.destroy()
