@@ -302,6 +302,11 @@ def min_perturbation_frame(chain, drag, start='com_mean', extent=1.0, points=31,
         raise ValueError('body_frame.type = min_perturbation: physics.model = wheeled is '
                          'singular on the grid (it is centred on the straight shape, whose '
                          'wheel axles are parallel), so the frame is not defined there')
+    if getattr(drag, 'model', None) == 'table' and not all(
+            axis[0] <= -extent and extent <= axis[-1] for axis in drag.axes):
+        grid = ', '.join(f'[{axis[0]:g}, {axis[-1]:g}]' for axis in drag.axes)
+        raise ValueError(f'body_frame.min_perturbation.range = {extent:g}: beyond the grid of '
+                         f'physics.connection_table ({grid}), where the table has no A')
     table = tables(chain, drag, start, extent, points, log)
     return BodyFrame.from_description(chain, 'min_perturbation', offset=offset, table=table,
                                       start=start)

@@ -386,3 +386,15 @@ def test_grid_points_without_samples_are_marked_and_their_cells_dropped(tmp_path
     with pytest.raises(ValueError, match=r'physics\.table_interpolation = cubic: .*marks grid'):
         build_config(dict(GRANULAR, **{'physics.connection_table': marked,
                                        'physics.table_interpolation': 'cubic'}))
+
+
+def test_a_min_perturbation_frame_on_a_table_stays_on_its_grid():
+    params = dict(GRANULAR, **{'body_frame.type': 'min_perturbation',
+                               'body_frame.min_perturbation.from': 'centered',
+                               'body_frame.min_perturbation.points': 7})
+    config = build_config(dict(params, **{'body_frame.min_perturbation.range': 2.0}))
+    update = Pipeline(config).joint_state(1.0, NAMES, [0.4, -0.3], [0.2, 0.1])
+    assert update.outcome == PUBLISHED and non_finite(update) is None
+    with pytest.raises(ValueError, match=r'body_frame\.min_perturbation\.range = 3: beyond the '
+                                         r'grid of physics\.connection_table \(\[-2\.5, 2\.5\]'):
+        build_config(dict(params, **{'body_frame.min_perturbation.range': 3.0}))
