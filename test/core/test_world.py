@@ -59,7 +59,8 @@ def test_odometry_follows_the_closed_form_circle_over_1000_irregular_steps(xi):
         t += rng.choice([0.001, 0.01, 0.02]) * rng.uniform(0.1, 1.0)   # irregular dt
         assert odometry.step(t, xi) is None
         _assert_pose(odometry.pose, _circle(xi, t - t0))
-    assert abs(odometry.pose[2]) <= math.pi, 'theta is wrapped'
+        # Wrapped at every step, not only where the last one happens to land.
+        assert abs(odometry.pose[2]) <= math.pi, f'theta = {odometry.pose[2]} is not wrapped'
     assert odometry.stamp == t
 
 
