@@ -44,9 +44,19 @@ def test_jitter_is_no_gap_and_missing_messages_are_counted():
 
 
 def test_no_judgement_before_the_period_is_known_and_none_across_a_restart():
+    # The first MIN_INTERVALS intervals only teach the period, however long: each is
+    # longer than GAP_FACTOR times the median of those before it, so a judged one is a gap.
     detector = GapDetector()
-    # The first MIN_INTERVALS intervals only teach the period, however long.
-    assert all(detector.take(10.0 + 0.1 * k ** 2) is None for k in range(MIN_INTERVALS))
+    stamps = [10.0 + 0.1 * k ** 2 for k in range(MIN_INTERVALS + 1)]
+    assert [detector.take(t) for t in stamps] == [None] * (MIN_INTERVALS + 1)
+    assert detector.gaps == 0
+    # One past the boundary: the interval after the first MIN_INTERVALS is judged.
+    detector = GapDetector()
+    stamps = [10.0 + k / RATE for k in range(MIN_INTERVALS + 1)]
+    assert [detector.take(t) for t in stamps] == [None] * (MIN_INTERVALS + 1)
+    gap = detector.take(stamps[-1] + 3.0 / RATE)
+    assert gap is not None, f'no gap at interval {MIN_INTERVALS + 1}, the first judged'
+    assert (gap.start, gap.missed) == (stamps[-1], 2) and detector.gaps == 1
     detector = GapDetector()
     for k in range(20):
         detector.take(10.0 + k / RATE)
