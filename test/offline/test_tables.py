@@ -33,6 +33,13 @@ def column_of(topic):
     return 'beta' if topic == '/body_frame/twist' else topic.rsplit('/', 1)[1]
 
 
+def parquet_nulls(path):
+    """Return {column: which rows are null} as the Parquet file holds them (NaN is no null)."""
+    table = pq.read_table(path)
+    return {name: table[name].is_null().to_numpy(zero_copy_only=False)
+            for name in table.column_names}
+
+
 def test_table_matches_the_output_bag_row_for_row(tmp_path):
     model = Model.from_file(SWIMMER)
     times, r, r_dot, xi = smooth_inputs(2, 80, seed=7)
@@ -70,6 +77,15 @@ def test_table_matches_the_output_bag_row_for_row(tmp_path):
         assert numbers.isna().all().all()
         assert published['reason'].isna().all()
         assert not published.drop(columns=['reason']).isna().any().any()
+    # Nulls in the file itself, not NaN (which pandas' isna() would also pass).
+    stale = (frames[0]['outcome'] != 'published').to_numpy()
+    for name, null in parquet_nulls(tmp_path / 'run.parquet').items():
+        if name in ('t', 'bag_time', 'outcome'):
+            assert not null.any(), name
+        elif name == 'reason':
+            np.testing.assert_array_equal(null, ~stale, err_msg=name)
+        else:
+            np.testing.assert_array_equal(null, stale, err_msg=f'{name}: nulls where stale')
 
 
 def test_units_and_params_file_in_the_metadata(tmp_path):
@@ -156,6 +172,10 @@ def test_dropped_joint_state_is_a_row_of_nulls_with_its_reason(tmp_path):
     assert row['outcome'] == 'dropped' and 'non-finite' in row['reason']
     assert row.drop(['t', 'bag_time', 'outcome', 'reason']).isna().all()
     assert (table.drop(index=3)['outcome'] == 'published').all()
+    # Nulls in the file, not NaN: pyarrow counts them (pandas' isna() passes NaN too).
+    nulls = parquet_nulls(tmp_path / 'arm.parquet')
+    for name in table.columns.drop(['t', 'bag_time', 'outcome', 'reason']):
+        assert nulls[name].tolist() == [k == 3 for k in range(7)], f'{name}: {nulls[name]}'
 
 
 @pytest.mark.parametrize('args, words', [
