@@ -22,6 +22,7 @@ from planar_kinematics.locomotion import inertial
 from planar_kinematics.locomotion.connection import physics_of
 from planar_kinematics.locomotion.curvature import connection_derivative, link_tensors
 from planar_kinematics.locomotion.gait import ellipse
+from planar_kinematics.locomotion.min_perturbation import cache_key
 from planar_kinematics.locomotion.swim import swim
 from planar_kinematics.pipeline.parameters import build_config
 import pytest
@@ -140,6 +141,12 @@ def test_zero_offsets_keep_the_diagonal_path_and_its_numbers():
     # The same min_perturbation cache key as before offsets existed.
     assert len(zeros.cache_items()) == 4 and all(
         np.array_equal(a, b) for a, b in zip(centred.cache_items(), zeros.cache_items()))
+    # Offsets change A, so E: chains differing only in them must not share a table.
+    keys = {cache_key(chain, physics_of(chain, 'floating', com_offsets=offsets), 'com_mean',
+                      1.0, 9)
+            for offsets in (np.zeros((4, 2)), [[0.05, 0.0]] * 4, [[0.0, 0.05]] * 4,
+                            [[0.0, 0.0]] * 3 + [[0.05, 0.0]])}
+    assert len(keys) == 4, 'non-zero com_offsets left the min_perturbation cache key as it was'
     r = ref.random_joints(rng, desc['joint_types'], size=(5,))
     for got, want in zip(zeros.connection(chain).metric(r), centred.connection(chain).metric(r)):
         np.testing.assert_array_equal(got, want)
