@@ -17,6 +17,7 @@ from planar_kinematics.core.chain import Chain
 from planar_kinematics.core.principal_axes import (chassis, ISOTROPY_LIMIT, PrincipalAxes,
                                                    SIGN_LIMIT)
 import pytest
+from scipy.optimize import brentq
 from support.reference_kinematics import expm, frames, hat, inv, log_near_identity, mat, vee, xyt
 
 RNG = np.random.default_rng(20)
@@ -230,3 +231,44 @@ def test_the_kind_refuses_both_undefined_shapes_and_their_neighbourhoods():
     _, xi_beta = _frame(u_chain).update([np.pi / 2 + 0.2, np.pi / 2 - 0.1], [0.1, 0.1])
     assert np.all(np.isfinite(xi_beta))
     BodyFrame.from_description(u_chain, 'com_mean').state([np.pi / 2, np.pi / 2], [0.1, 0.1])
+
+
+def _svd_conditioning(chain, r):
+    """Return (|Q| / tr S, |s| / length) from an SVD of sqrt(w) (p_i - c): (s1^2 - s2^2) / sum."""
+    _, g, _ = frames(chain.link_lengths, chain.joint_types, 'mobile', chain.base_link, None,
+                     np.asarray(r, dtype=float))
+    p = g[..., :2, 2]
+    w = chain.link_masses / chain.link_masses.sum()
+    _, sigma, Vt = np.linalg.svd(np.sqrt(w)[:, None] * (p - w @ p))
+    return ((sigma[0] ** 2 - sigma[1] ** 2) / (sigma @ sigma),
+            abs(Vt[0] @ (p[-1] - p[0])) / chain.link_lengths.sum())
+
+
+def _shape_at(chain, start, direction, which, target):
+    """Return start + eps direction where the SVD's conditioning number `which` is target."""
+    def gap(eps):
+        return _svd_conditioning(chain, start + eps * np.asarray(direction))[which] - target
+    eps = brentq(gap, 0.0, 0.1, xtol=1e-15, rtol=1e-15)
+    return (start + eps * np.asarray(direction)).tolist()
+
+
+@pytest.mark.parametrize('scale', [0.1, 1.0, 10.0])
+def test_undefined_shapes_are_refused_exactly_below_their_thresholds_at_every_length(scale):
+    """Both limits are ratios: 1e-6 above them beta is defined, 1e-6 below refused (both paths)."""
+    cases = [(_chain(np.array([3.0, 1.0, 3.0]) * scale, None, 1), [np.pi / 2] * 2, [1.0, -1.0],
+              1, SIGN_LIMIT, 'projection on the major axis vanishes'),
+             (_chain(np.full(6, scale), None, 2), [np.pi / 3] * 5, [1.0, -1.0, 0.0, 0.0, 0.0],
+              0, ISOTROPY_LIMIT, 'isotropic')]
+    for chain, start, direction, which, limit, words in cases:
+        frame, axes = _frame(chain), PrincipalAxes(chain)
+        above = _shape_at(chain, np.array(start), direction, which, limit * (1.0 + 1e-6))
+        below = _shape_at(chain, np.array(start), direction, which, limit * (1.0 - 1e-6))
+        length = chain.link_lengths.sum()
+        try:
+            _, xi_beta = frame.update(above, [0.1] * chain.n)
+        except UndefinedFrame as error:
+            raise AssertionError(f'length {length:g}: refused 1e-6 above the limit: {error}')
+        assert np.all(np.isfinite(xi_beta)) and axes.defined(np.array(above))
+        with pytest.raises(UndefinedFrame, match=words):
+            frame.state(below, [0.1] * chain.n)
+        assert not axes.defined(np.array(below)), f'length {length:g}: defined below the limit'
