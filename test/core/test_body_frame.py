@@ -12,7 +12,7 @@ import math
 import zlib
 
 import numpy as np
-from planar_kinematics.core.body_frame import body_velocities, BodyFrame
+from planar_kinematics.core.body_frame import body_velocities, BodyFrame, ShapeTable
 from planar_kinematics.core.chain import Chain
 import pytest
 
@@ -378,3 +378,29 @@ def test_com_mean_weights_of_huge_masses_are_their_ratios():
     assert np.abs(expected).max() > 0.1
     np.testing.assert_allclose(body_velocities(frames[0], r, r_dot, [0.1, 0.2, 0.3])[1],
                                expected, rtol=1e-14, atol=1e-15)
+
+
+@pytest.mark.parametrize('extent, points', [(1.0, 9), (0.7, 5), (2.5, 11)])
+def test_shape_table_is_exact_for_affine_e_up_to_both_edges_of_its_grid(extent, points):
+    """Multilinear interpolation of E(r) = a + B r is E itself, the edges +-range included."""
+    rng = np.random.default_rng(points)
+    a, B = rng.normal(size=3), rng.normal(size=(3, 2))
+    nodes = np.linspace(-extent, extent, points)
+    grid = np.stack(np.meshgrid(nodes, nodes, indexing='ij'), axis=-1)   # (points, points, 2)
+    table = ShapeTable(extent, a + grid @ B.T)
+    shapes = np.array([[extent, extent], [-extent, -extent], [extent, -extent],
+                       [-extent, extent], [extent, 0.3 * extent], [0.1, -extent],
+                       [0.37 * extent, -0.81 * extent]])
+    E, dE = table.evaluate(shapes)
+    assert np.all(np.isfinite(E)), f'NaN on the grid: {shapes[~np.isfinite(E).all(-1)]}'
+    np.testing.assert_allclose(E, a + shapes @ B.T, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(dE, np.broadcast_to(B, dE.shape), rtol=0, atol=1e-12)
+    for r, E_r, dE_r in zip(shapes.tolist(), E, dE):   # the per-message path agrees
+        one, d_one = table.evaluate_one(r)
+        np.testing.assert_allclose(one, E_r, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(d_one, dE_r, rtol=0, atol=1e-12)
+    outside = [[extent * (1.0 + 1e-6), 0.0], [0.0, -extent * (1.0 + 1e-6)]]
+    assert np.isnan(table.evaluate(outside)[0]).all()
+    for r in outside:
+        with pytest.raises(ValueError, match='outside the min_perturbation grid'):
+            table.evaluate_one(r)
