@@ -16,8 +16,8 @@ from planar_kinematics.core.body_frame import BodyFrame
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.locomotion.connection import (Connection, connection_in_body_frame, Drag,
                                                      drag_matrices, link_drag_matrix,
-                                                     local_connection, net_wrench_matrix, power,
-                                                     power_metric)
+                                                     local_connection, net_wrench_matrix,
+                                                     physics_of, power, power_metric)
 import pytest
 
 from support.strategies import chains, close as _close, PROPERTY_SETTINGS
@@ -298,6 +298,16 @@ def test_a_connection_that_is_not_finite_even_when_straight_is_refused(lengths, 
     chain = _chain(lengths)
     with pytest.raises(ValueError, match='local connection is not finite even at the straight'):
         Connection(chain, Drag.from_description(chain, 1.0, k))
+
+
+@pytest.mark.parametrize('model', ['stokes', 'Viscous', '', None, 3])
+def test_physics_of_an_unknown_model_is_one_line_naming_the_models(model):
+    # Called directly (the gait tools, a library user), not only behind build_config's check.
+    with pytest.raises(ValueError) as error:
+        physics_of(SWIMMER, model)
+    text = str(error.value)
+    assert text.startswith(f'physics.model = {model!r}: must be one of ') and '\n' not in text
+    assert all(name in text for name in ('viscous', 'floating', 'perfect_fluid', 'wheeled'))
 
 
 def test_a_fixed_chain_has_no_connection():
