@@ -364,6 +364,23 @@ def test_zero_stamp_uses_node_clock(harness):
     check_outputs(h.model, outputs, [0.4, -0.6], [0.5, 0.25], xi, stamp)
 
 
+def test_stamp_of_zero_seconds_and_some_nanoseconds_is_the_message_time(harness):
+    # Only (0 s, 0 ns) means "no stamp": (0 s, 250 ms) is a time like any other (a simulator
+    # starting at zero), on the twist and on the joint state.
+    h = harness(dict(THREE_LINK, **{'publish.frames': ['medial']}))
+    stamp = stamp_msg(0.25)
+    assert (stamp.sec, stamp.nanosec) == (0, 250_000_000)
+    xi = np.array([0.1, 0.2, -0.3])
+    h.twist(xi, stamp)
+    h.joints([0.4, -0.6], [0.5, 0.25], stamp)
+    topics = h.model.topics()
+    assert spin_until(h.executor, lambda: all(h.probe.received[t] for t in topics))
+    outputs = {t: h.probe.received[t][0] for t in topics}
+    got = {t: (m.header.stamp.sec, m.header.stamp.nanosec) for t, m in outputs.items()}
+    assert got == dict.fromkeys(topics, (0, 250_000_000)), f'stamps replaced: {got}'
+    check_outputs(h.model, outputs, [0.4, -0.6], [0.5, 0.25], xi, stamp)
+
+
 # -- body twist ----------------------------------------------------------------------
 
 def test_no_twist_publishes_nothing_and_stale_twist_too(harness):
