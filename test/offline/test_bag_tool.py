@@ -381,6 +381,24 @@ def per_message(config, source):
     return out
 
 
+def test_a_stamp_of_zero_seconds_and_some_nanoseconds_is_the_message_time(tmp_path):
+    # Only (0 s, 0 ns) takes the bag time: a stream stamped from t = 0 (a simulator) has
+    # (0 s, n ns) for its first second, as the node reads it too.
+    model = Model.from_file(RP_ARM)
+    times, r, r_dot, _ = smooth_inputs(2, 10, start=0.02)   # 0.02 s .. 0.2 s
+    records = [(topic, kind, t + 100.0, msg)   # bag times 100 s later
+               for topic, kind, t, msg in input_records(model, times, r, r_dot)]
+    assert {stamp_of(msg)[0] for *_, msg in records} == {0}
+    observed = []
+    with reading(write_bag(tmp_path / 'in', records)) as reader:
+        chunks = list(replay_chunks(reader, config_from_file(RP_ARM),
+                                    observe=lambda bag_time, t, *_: observed.append(t)))
+    np.testing.assert_allclose(observed, times, rtol=0, atol=1e-9,
+                               err_msg='the time of a (0 s, n ns) stamp is not its stamp')
+    assert [(part.sec[m], part.nanosec[m]) for part in chunks
+            for m in range(len(part.timestamps))] == [split(t) for t in times]
+
+
 @pytest.mark.parametrize('chunk', [1, 7, 1024])
 @pytest.mark.parametrize('overrides', [
     {}, {'body_frame.type': 'link', 'body_frame.link': 'link1', 'body_frame.point': 'distal',
