@@ -237,6 +237,49 @@ def test_mobile_snake_relative_poses_match_pinocchio():
     assert np.allclose(np.angle(np.exp(1j * (relative[:, 2] - poses[:, 2]))), 0.0, atol=1e-12)
 
 
+def _same_pose(a, b):
+    return np.allclose(a[:, :2], b[:, :2], atol=1e-12) and np.allclose(
+        np.angle(np.exp(1j * (a[:, 2] - b[:, 2]))), 0.0, atol=1e-12)
+
+
+def test_joint_limits_bound_the_same_poses_as_pinocchio_reads_the_urdf_limits():
+    """At each end of a joint's chain limits the arm is where pinocchio puts it at a URDF end."""
+    pin = pytest.importorskip('pinocchio')
+    lengths = [0.3, 0.2, 0.25, 0.15]
+    kinds = [('revolute', '0 0 1', (-0.6, 0.9)), ('revolute', '0 0 -1', (-1.2, 0.5)),
+             ('prismatic', '-1 0 0', (-0.05, 0.2)), ('continuous', '0 0 -1', None)]
+    links = ''.join(_link(f'arm/link_{i + 1}', lengths[i], 0.5 + i) for i in range(4))
+    joints = ''.join(_joint(f'arm/joint_{k + 1}', 'arm/base' if k == 0 else f'arm/link_{k}',
+                            f'arm/link_{k + 1}', 0.0 if k == 0 else lengths[k - 1], kind, axis,
+                            limits=limits)
+                     for k, (kind, axis, limits) in enumerate(kinds))
+    text = f'<robot name="arm"><link name="arm/base"/>{links}{joints}</robot>'
+    config = build_config({'chain.description': 'urdf', 'robot_description': text,
+                           'chain.base': 'fixed', 'body_frame.type': 'link',
+                           'body_frame.link': 'arm/link_1'})
+    chain, names = config.chain, list(config.chain.joint_names)
+    assert config.joint_limits[3] is None   # continuous: no limits
+    model = pin.buildModelFromXML(text)
+    for j, (_, _, (low, high)) in enumerate(kinds[:3]):
+        k = model.getJointId(names[j])
+        assert (model.lowerPositionLimit[model.idx_qs[k]],
+                model.upperPositionLimit[model.idx_qs[k]]) == (low, high)   # as written
+        lower, upper = config.joint_limits[j]
+        assert lower < upper, f'{names[j]}: limits ({lower}, {upper}) are not an interval'
+        ends = []
+        for alpha in (lower, upper):
+            r = np.zeros(4)
+            r[j] = alpha
+            ends.append(chain.forward_kinematics(r).f)
+        expected = [_pinocchio_frames(text, dict(zip(names, np.eye(4)[j] * q)),
+                                      dict.fromkeys(names, 0.0), chain.link_names)[0]
+                    for q in (low, high)]
+        # The same two poses, in either order (-z and -x joints swap the ends).
+        assert (_same_pose(ends[0], expected[0]) and _same_pose(ends[1], expected[1])) or (
+            _same_pose(ends[0], expected[1]) and _same_pose(ends[1], expected[0])), \
+            f'{names[j]}: chain limits ({lower}, {upper}) are not the URDF limits ({low}, {high})'
+
+
 # -- parameters ---------------------------------------------------------------
 
 

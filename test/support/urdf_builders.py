@@ -40,10 +40,11 @@ def link(name, length, mass=None, geometry='box', collision=True):
     return ''.join(parts)
 
 
-def joint(name, parent, child, x, kind='revolute', axis='0 0 1', y=0.0, z=0.0, rpy='0 0 0'):
+def joint(name, parent, child, x, kind='revolute', axis='0 0 1', y=0.0, z=0.0, rpy='0 0 0',
+          limits=(-1.57, 1.57)):
     """Return a URDF joint at (x, y, z), rpy from parent to child; axis None for none."""
     axis_element = '' if axis is None else f'<axis xyz="{axis}"/>'
-    limit = ('<limit lower="-1.57" upper="1.57" effort="10" velocity="3"/>'
+    limit = (f'<limit lower="{limits[0]}" upper="{limits[1]}" effort="10" velocity="3"/>'
              if kind in ('revolute', 'prismatic') else '')
     return (f'<joint name="{name}" type="{kind}"><parent link="{parent}"/>'
             f'<child link="{child}"/><origin xyz="{x} {y} {z}" rpy="{rpy}"/>'
