@@ -149,6 +149,23 @@ def test_fillers_put_each_slot_on_its_topic():
             assert (message.header.stamp.sec, message.header.stamp.nanosec) == (1, 0), topic
 
 
+def test_beta_s_twist_with_covariance_carries_the_prefixed_body_frame_id():
+    # A multi-robot filter fuses body_frame/twist_cov by its frame id: robot 2's beta.
+    config = build_config(dict(THREE, **{'frame_prefix': 'robot2/', 'body_frame.name': 'trunk',
+                                         'twist.covariance': True}))
+    update = _update(config)
+    by_topic = {topic: (output, message, slot)
+                for topic, output, message, slot in outputs.enabled(config)}
+    output, message, slot = by_topic['body_frame/twist_cov']
+    filled = output.fill(message, outputs.Stamp(1, 0), update, slot)
+    assert filled.header.frame_id == 'robot2/trunk'
+    np.testing.assert_array_equal(
+        [filled.twist.twist.linear.x, filled.twist.twist.linear.y, filled.twist.twist.angular.z],
+        update.covariances.beta)
+    covariance = np.array(filled.twist.covariance).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
+    np.testing.assert_array_equal(covariance, update.covariances.sigma_beta)
+
+
 def test_pieces_an_update_lacks_are_not_published():
     # An update without world outputs (as when odometry has nothing to integrate) or power.
     config = build_config(dict(THREE, **{'odometry.enabled': True, 'publish.link_poses': True}))
