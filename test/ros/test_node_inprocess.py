@@ -13,6 +13,7 @@ unless a test is about zero stamps.
 
 import math
 
+from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 import numpy as np
 from planar_kinematics.pipeline import wire
 from planar_kinematics.ros.node import KinematicsNode
@@ -20,7 +21,8 @@ import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSReliabilityPolicy
-from support.harness import harness_fixture, Probe, spin_for, spin_until, stamp_msg
+from support.harness import (harness_fixture, Probe, RELIABLE, spin_for, spin_until,
+                             stamp_msg)
 from support.model import model
 from support.oracles import check_outputs, expected_core
 
@@ -620,6 +622,59 @@ REJECTED_CHANGES = {
                              ('chain.joint_names', ['a1', 'a2', 'a3', 'a4'])],
                             ['chain.link_lengths']),
 }
+
+
+def _body_twist_types(h):
+    """Return the types body_twist is subscribed with (graph introspection of the probe)."""
+    return [info.topic_type for info in h.probe.node.get_subscriptions_info_by_topic('body_twist')]
+
+
+def test_switching_twist_covariance_resubscribes_body_twist_with_its_type(harness):
+    # twist.covariance changes body_twist's type: the node must subscribe again, or a
+    # TwistWithCovarianceStamped never matches (and back: a TwistStamped never does).
+    # One process is one DDS participant: the probe drops its publisher of the old type.
+    params = dict(THREE_LINK, **{'publish.frames': ['medial'], 'twist.input_frame': 'body'})
+    h = harness(params)
+    probe = h.probe.node
+    rng = np.random.default_rng(25)
+    r, r_dot, xi = random_state(rng, h.model)
+    h.twist(xi, 80.0)
+    h.step(r, r_dot, 80.0, xi)
+    probe.destroy_publisher(h.probe.twist_pub)
+    set_ok(h, ('twist.covariance', True))
+    with_covariance = ['geometry_msgs/msg/TwistWithCovarianceStamped']
+    assert spin_until(h.executor, lambda: _body_twist_types(h) == with_covariance), \
+        f'body_twist subscribed as {_body_twist_types(h)} after twist.covariance true'
+    h.probe.twist_pub = probe.create_publisher(TwistWithCovarianceStamped, 'body_twist', RELIABLE)
+    received = []
+    probe.create_subscription(TwistWithCovarianceStamped, 'body_frame/twist_cov',
+                              received.append, RELIABLE)
+    h.use(dict(params, **{'twist.covariance': True}))
+    assert spin_until(h.executor, lambda: probe.count_publishers('body_frame/twist_cov') > 0)
+    r, r_dot, xi = random_state(rng, h.model)
+    message = TwistWithCovarianceStamped()
+    message.header.stamp = stamp_msg(81.0)
+    message.twist.twist.linear.x, message.twist.twist.linear.y = xi[0], xi[1]
+    message.twist.twist.angular.z = xi[2]
+    message.twist.covariance = np.diag([0.01, 0.02, 1e3, 1e3, 1e3, 0.03]).ravel().tolist()
+    h.probe.twist_pub.publish(message)
+    assert spin_until(h.executor, lambda: h.node._pipeline.inputs.xi_time == 81.0), \
+        'the node did not take the TwistWithCovarianceStamped'
+    h.step(r, r_dot, 81.0, xi)
+    assert spin_until(h.executor, lambda: received)
+    # Beta's velocity is the input (twist.input_frame body): so is its covariance.
+    planar = np.array(received[-1].twist.covariance).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
+    np.testing.assert_array_equal(planar, np.diag([0.01, 0.02, 0.03]))
+    probe.destroy_publisher(h.probe.twist_pub)
+    set_ok(h, ('twist.covariance', False))
+    plain = ['geometry_msgs/msg/TwistStamped']
+    assert spin_until(h.executor, lambda: _body_twist_types(h) == plain), \
+        f'body_twist subscribed as {_body_twist_types(h)} after twist.covariance false'
+    h.probe.twist_pub = probe.create_publisher(TwistStamped, 'body_twist', RELIABLE)
+    h.use(params)
+    r, r_dot, xi = random_state(rng, h.model)
+    h.twist(xi, 82.0)
+    h.step(r, r_dot, 82.0, xi)
 
 
 @pytest.mark.parametrize('case', sorted(REJECTED_CHANGES))
