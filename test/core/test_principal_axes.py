@@ -214,25 +214,6 @@ def test_theta_of_the_kind_is_continuous_along_paths_clear_of_the_undefined_shap
     assert paths >= 5
 
 
-def test_the_kind_refuses_both_undefined_shapes_and_their_neighbourhoods():
-    hexagon_chain = _chain((1.0,) * 6, None, 2)
-    hexagon = [2 * np.pi / 6] * 5
-    for shape, words in ((hexagon, 'isotropic'),
-                         ((np.array(hexagon) + 1e-5 * RNG.normal(size=5)).tolist(), 'isotropic')):
-        with pytest.raises(UndefinedFrame, match=f'principal_axes is undefined.*{words}'):
-            _frame(hexagon_chain).state(shape, [0.1] * 5)
-    u_chain = _chain((3.0, 1.0, 3.0), (1.0, 1.0, 1.0), 1)
-    for shape in ([np.pi / 2, np.pi / 2], [np.pi / 2 + 1e-5, np.pi / 2 - 1e-5]):
-        with pytest.raises(UndefinedFrame, match='projection on the major axis vanishes'):
-            _frame(u_chain).state(shape, [0.1, 0.1], (0.1, 0.0, 0.2))
-    # Clear of them, the same chains give finite twists; other kinds are defined at a U.
-    _, xi_beta = _frame(hexagon_chain).update([0.5] * 5, [0.1] * 5)
-    assert np.all(np.isfinite(xi_beta))
-    _, xi_beta = _frame(u_chain).update([np.pi / 2 + 0.2, np.pi / 2 - 0.1], [0.1, 0.1])
-    assert np.all(np.isfinite(xi_beta))
-    BodyFrame.from_description(u_chain, 'com_mean').state([np.pi / 2, np.pi / 2], [0.1, 0.1])
-
-
 def _svd_conditioning(chain, r):
     """Return (|Q| / tr S, |s| / length) from an SVD of sqrt(w) (p_i - c): (s1^2 - s2^2) / sum."""
     _, g, _ = frames(chain.link_lengths, chain.joint_types, 'mobile', chain.base_link, None,
@@ -253,12 +234,18 @@ def _shape_at(chain, start, direction, which, target):
 
 
 @pytest.mark.parametrize('scale', [0.1, 1.0, 10.0])
-def test_undefined_shapes_are_refused_exactly_below_their_thresholds_at_every_length(scale):
-    """Both limits are ratios: 1e-6 above them beta is defined, 1e-6 below refused (both paths)."""
-    cases = [(_chain(np.array([3.0, 1.0, 3.0]) * scale, None, 1), [np.pi / 2] * 2, [1.0, -1.0],
-              1, SIGN_LIMIT, 'projection on the major axis vanishes'),
-             (_chain(np.full(6, scale), None, 2), [np.pi / 3] * 5, [1.0, -1.0, 0.0, 0.0, 0.0],
-              0, ISOTROPY_LIMIT, 'isotropic')]
+def test_the_kind_refuses_both_undefined_shapes_and_their_neighbourhoods(scale):
+    """At a regular hexagon and a U, and up to their limits (ratios: at every chain length)."""
+    hexagon_chain, hexagon = _chain(np.full(6, scale), None, 2), [2 * np.pi / 6] * 5
+    u_chain, u = _chain(np.array([3.0, 1.0, 3.0]) * scale, (1.0, 1.0, 1.0), 1), [np.pi / 2] * 2
+    with pytest.raises(UndefinedFrame, match='principal_axes is undefined.*isotropic'):
+        _frame(hexagon_chain).state(hexagon, [0.1] * 5)
+    with pytest.raises(UndefinedFrame, match='projection on the major axis vanishes'):
+        _frame(u_chain).state(u, [0.1, 0.1], (0.1, 0.0, 0.2))
+    # The neighbourhoods end at the limits: 1e-6 inside refused, 1e-6 outside defined, both
+    # on the per-message path (state, update) and the batch one (defined).
+    cases = [(hexagon_chain, hexagon, [1.0, -1.0, 0.0, 0.0, 0.0], 0, ISOTROPY_LIMIT, 'isotropic'),
+             (u_chain, u, [1.0, -1.0], 1, SIGN_LIMIT, 'projection on the major axis vanishes')]
     for chain, start, direction, which, limit, words in cases:
         frame, axes = _frame(chain), PrincipalAxes(chain)
         above = _shape_at(chain, np.array(start), direction, which, limit * (1.0 + 1e-6))
@@ -267,8 +254,14 @@ def test_undefined_shapes_are_refused_exactly_below_their_thresholds_at_every_le
         try:
             _, xi_beta = frame.update(above, [0.1] * chain.n)
         except UndefinedFrame as error:
-            raise AssertionError(f'length {length:g}: refused 1e-6 above the limit: {error}')
+            raise AssertionError(f'length {length:g}: refused 1e-6 outside the limit: {error}')
         assert np.all(np.isfinite(xi_beta)) and axes.defined(np.array(above))
         with pytest.raises(UndefinedFrame, match=words):
             frame.state(below, [0.1] * chain.n)
-        assert not axes.defined(np.array(below)), f'length {length:g}: defined below the limit'
+        assert not axes.defined(np.array(below)), f'length {length:g}: defined inside the limit'
+    # Clear of them, the same chains give finite twists; other kinds are defined at a U.
+    _, xi_beta = _frame(hexagon_chain).update([0.5] * 5, [0.1] * 5)
+    assert np.all(np.isfinite(xi_beta))
+    _, xi_beta = _frame(u_chain).update([np.pi / 2 + 0.2, np.pi / 2 - 0.1], [0.1, 0.1])
+    assert np.all(np.isfinite(xi_beta))
+    BodyFrame.from_description(u_chain, 'com_mean').state(u, [0.1, 0.1])
