@@ -12,7 +12,7 @@ import numpy as np
 from planar_kinematics.core.body_frame import BodyFrame, ShapeTable
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.locomotion import min_perturbation as mp
-from planar_kinematics.locomotion.connection import Connection, Drag
+from planar_kinematics.locomotion.connection import Connection, Drag, physics_of
 import pytest
 
 SWIMMER = Chain.from_description(['a', 'b', 'c'], [1.0, 1.0, 1.0], ['j1', 'j2'])
@@ -181,6 +181,21 @@ def test_min_perturbation_cache_key_includes_drag_ratio(cache, tmp_path, monkeyp
     np.testing.assert_array_equal(again.table.values, fresh.table.values)
     # And it is the better frame for k = 8 in the norm it minimises (finer quadrature).
     assert _norms(again, 0.8, drag=snake).sum() < _norms(slender, 0.8, drag=snake).sum()
+
+
+def test_min_perturbation_cache_key_includes_the_com_offsets(cache, tmp_path, monkeypatch):
+    # Offsets change a momentum model's A, so E: chains that differ only in their centres
+    # of mass must not share a table.
+    centred = physics_of(SWIMMER, 'floating')
+    offset = physics_of(SWIMMER, 'floating', com_offsets=[[0.2, 0.1], [0.0, 0.0], [-0.1, 0.15]])
+    first = mp.min_perturbation_frame(SWIMMER, centred, extent=0.8, points=15)
+    again = mp.min_perturbation_frame(SWIMMER, offset, extent=0.8, points=15)
+    assert len(list(cache.glob('min_perturbation_*.npz'))) == 2, 'one table for both chains'
+    # Expected: the same description solved in an empty cache, and not the centred table.
+    monkeypatch.setenv('PLANAR_KINEMATICS_CACHE', str(tmp_path / 'empty'))
+    fresh = mp.min_perturbation_frame(SWIMMER, offset, extent=0.8, points=15)
+    np.testing.assert_array_equal(again.table.values, fresh.table.values)
+    assert np.abs(fresh.table.values - first.table.values).max() > 1e-3
 
 
 def test_an_unwritable_cache_is_skipped_with_a_message(tmp_path, monkeypatch):
