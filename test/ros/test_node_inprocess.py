@@ -629,10 +629,22 @@ def _body_twist_types(h):
     return [info.topic_type for info in h.probe.node.get_subscriptions_info_by_topic('body_twist')]
 
 
+def _switch_twist_covariance(h, params, on):
+    """Set twist.covariance; check body_twist's new type; give the probe a publisher of it."""
+    # One process is one DDS participant: the probe drops its publisher of the old type.
+    msg_type = TwistWithCovarianceStamped if on else TwistStamped
+    h.probe.node.destroy_publisher(h.probe.twist_pub)
+    set_ok(h, ('twist.covariance', on))
+    wanted = [f'geometry_msgs/msg/{msg_type.__name__}']
+    assert spin_until(h.executor, lambda: _body_twist_types(h) == wanted), \
+        f'body_twist subscribed as {_body_twist_types(h)} after twist.covariance {on}'
+    h.probe.twist_pub = h.probe.node.create_publisher(msg_type, 'body_twist', RELIABLE)
+    h.use(dict(params, **{'twist.covariance': on}))
+
+
 def test_switching_twist_covariance_resubscribes_body_twist_with_its_type(harness):
     # twist.covariance changes body_twist's type: the node must subscribe again, or a
     # TwistWithCovarianceStamped never matches (and back: a TwistStamped never does).
-    # One process is one DDS participant: the probe drops its publisher of the old type.
     params = dict(THREE_LINK, **{'publish.frames': ['medial'], 'twist.input_frame': 'body'})
     h = harness(params)
     probe = h.probe.node
@@ -640,16 +652,10 @@ def test_switching_twist_covariance_resubscribes_body_twist_with_its_type(harnes
     r, r_dot, xi = random_state(rng, h.model)
     h.twist(xi, 80.0)
     h.step(r, r_dot, 80.0, xi)
-    probe.destroy_publisher(h.probe.twist_pub)
-    set_ok(h, ('twist.covariance', True))
-    with_covariance = ['geometry_msgs/msg/TwistWithCovarianceStamped']
-    assert spin_until(h.executor, lambda: _body_twist_types(h) == with_covariance), \
-        f'body_twist subscribed as {_body_twist_types(h)} after twist.covariance true'
-    h.probe.twist_pub = probe.create_publisher(TwistWithCovarianceStamped, 'body_twist', RELIABLE)
     received = []
     probe.create_subscription(TwistWithCovarianceStamped, 'body_frame/twist_cov',
                               received.append, RELIABLE)
-    h.use(dict(params, **{'twist.covariance': True}))
+    _switch_twist_covariance(h, params, True)
     assert spin_until(h.executor, lambda: probe.count_publishers('body_frame/twist_cov') > 0)
     r, r_dot, xi = random_state(rng, h.model)
     message = TwistWithCovarianceStamped()
@@ -665,13 +671,7 @@ def test_switching_twist_covariance_resubscribes_body_twist_with_its_type(harnes
     # Beta's velocity is the input (twist.input_frame body): so is its covariance.
     planar = np.array(received[-1].twist.covariance).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
     np.testing.assert_array_equal(planar, np.diag([0.01, 0.02, 0.03]))
-    probe.destroy_publisher(h.probe.twist_pub)
-    set_ok(h, ('twist.covariance', False))
-    plain = ['geometry_msgs/msg/TwistStamped']
-    assert spin_until(h.executor, lambda: _body_twist_types(h) == plain), \
-        f'body_twist subscribed as {_body_twist_types(h)} after twist.covariance false'
-    h.probe.twist_pub = probe.create_publisher(TwistStamped, 'body_twist', RELIABLE)
-    h.use(params)
+    _switch_twist_covariance(h, params, False)
     r, r_dot, xi = random_state(rng, h.model)
     h.twist(xi, 82.0)
     h.step(r, r_dot, 82.0, xi)
