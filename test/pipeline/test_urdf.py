@@ -277,7 +277,8 @@ def test_joint_limits_bound_the_same_poses_as_pinocchio_reads_the_urdf_limits():
         # The same two poses, in either order (-z and -x joints swap the ends).
         assert (_same_pose(ends[0], expected[0]) and _same_pose(ends[1], expected[1])) or (
             _same_pose(ends[0], expected[1]) and _same_pose(ends[1], expected[0])), \
-            f'{names[j]}: chain limits ({lower}, {upper}) are not the URDF limits ({low}, {high})'
+            f"{names[j]}: the arm at its chain limits ({lower}, {upper}) is not pinocchio's at " \
+            f'the URDF limits ({low}, {high})'
 
 
 # -- parameters ---------------------------------------------------------------
