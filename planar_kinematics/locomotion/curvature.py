@@ -40,6 +40,7 @@ from planar_kinematics.core import se2
 from planar_kinematics.core.threads import single_threaded_blas
 from planar_kinematics.locomotion.connection import (connection_in_body_frame, Drag,
                                                      drag_matrices)
+from planar_kinematics.locomotion.errors import ArgumentError
 
 
 def link_tensors(config):
@@ -171,7 +172,7 @@ def height_functions(config, extent, points, slice_values=None, pair=(0, 1)):
     :param extent: half-width of the grid, rad (m for a prismatic joint), > 0
     :param points: grid nodes per axis, >= 2
     :param slice_values: the other n - 2 shape variables (default zeros)
-    :raises ValueError: naming the option
+    :raises ArgumentError: naming slice_values
     """
     n = config.chain.n
     if n < 2:
@@ -180,8 +181,9 @@ def height_functions(config, extent, points, slice_values=None, pair=(0, 1)):
     values = np.zeros(len(others)) if slice_values is None else np.asarray(
         slice_values, dtype=float)
     if values.shape != (len(others),) or not np.all(np.isfinite(values)):
-        raise ValueError(f'--slice {list(np.atleast_1d(values))}: expected {len(others)} finite '
-                         'values, one per shape variable beyond the plotted two')
+        raise ArgumentError('slice_values', np.atleast_1d(values).tolist(), f'expected '
+                            f'{len(others)} finite values, one per shape variable beyond the '
+                            'plotted two')
     axis = np.linspace(-extent, extent, points)
     r = np.zeros((points, points, n))
     r[..., pair[0]], r[..., pair[1]] = np.meshgrid(axis, axis, indexing='ij')

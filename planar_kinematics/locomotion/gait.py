@@ -154,10 +154,8 @@ def gait_from_values(values, loop=None):
                          "config/three_link_swimmer.yaml) or -p joint_names:=\"['a', 'b']\"")
     frequency = _number(values, 'frequency', 0.0, strict=True)
     if loop is not None:
-        if list(loop.joint_names) != list(joint_names):
-            raise ValueError(f'--gait-file: its joint_names {list(loop.joint_names)} are not '
-                             f'the driven joints {list(joint_names)} (joint_names or '
-                             'chain.joint_names)')
+        check_joint_names(loop, joint_names, 'the driven joints (joint_names or '
+                          'chain.joint_names)')
         frequency = loop.frequency
     cycles = _number(values, 'cycles', 0.0)
     duration = _number(values, 'duration', 0.0)
@@ -192,6 +190,18 @@ def gait_from_values(values, loop=None):
         publish_twist=base == 'mobile' and source == 'topic',
         wait_for_subscribers=wait,
         offset=offset, loop=loop)
+
+
+def check_joint_names(gait, joint_names, whose='chain.joint_names'):
+    """
+    Refuse a gait that drives other joints than ``joint_names``, or in another order.
+
+    :param whose: names ``joint_names`` in the message
+    :raises ValueError: saying both lists
+    """
+    if list(gait.joint_names) != list(joint_names):
+        raise ValueError(f'its joint_names {list(gait.joint_names)} are not {whose} '
+                         f'{list(joint_names)}')
 
 
 def _offset(values, n):
@@ -264,7 +274,7 @@ def ellipse(n, axes=(0.8, 0.8), center=None, tilt=0.0, frequency=0.5):
     :raises ValueError: naming the offending option
     """
     if n < 2:
-        raise ValueError(f'--gait ellipse needs at least two shape variables; the chain has {n}')
+        raise ValueError(f'an ellipse gait needs at least two shape variables; the chain has {n}')
     values = {'axes': axes, 'tilt': tilt, 'frequency': frequency}
     if len(axes) != 2:
         raise ValueError(f'axes = {list(axes)}: expected two semi-axes')

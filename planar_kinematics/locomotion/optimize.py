@@ -43,6 +43,7 @@ import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.core.threads import single_threaded_blas
 from planar_kinematics.locomotion.curvature import connection_derivative, link_tensors
+from planar_kinematics.locomotion.errors import ArgumentError, NO_VALUE
 from planar_kinematics.locomotion.gait import FourierGait
 from scipy.optimize import minimize
 
@@ -249,9 +250,9 @@ def default_range(config):
         return DEFAULT_RANGE, 'default 2 pi / 3'
     for name, (lower, upper) in limited:
         if not lower < 0.0 < upper:
-            raise ValueError(f'joint {name!r}: URDF limits [{lower:g}, {upper:g}] exclude the '
-                             'straight shape 0, which every gait loop here is centred near: '
-                             'give --range')
+            raise ArgumentError('joint_range', NO_VALUE, f'joint {name!r}: URDF limits '
+                                f'[{lower:g}, {upper:g}] exclude the straight shape 0, which '
+                                'every gait loop here is centred near: give {name}')
     R = min(min(-lower, upper) for _, (lower, upper) in limited)
     return min(R, math.pi), 'the URDF joint limits'
 
@@ -335,17 +336,18 @@ def starts(basis, joint_range):
     return candidates
 
 
-def check_tabulated(config, extent, option='--range'):
+def check_tabulated(config, extent, name='joint_range'):
     """
     Refuse shapes beyond a min_perturbation frame's table: beta is tabulated only on it.
 
-    :raises ValueError: naming the option and body_frame.min_perturbation.range
+    :param name: the caller's name of ``extent``, for the message
+    :raises ArgumentError: naming ``name`` and body_frame.min_perturbation.range
     """
     table = getattr(config.body_frame, 'table', None)
     if table is not None and extent > table.extent * (1.0 + 1e-12):
-        raise ValueError(f'{option} {extent:g}: beyond body_frame.min_perturbation.range '
-                         f'{table.extent:g}, where the min_perturbation frame is tabulated '
-                         f'(a smaller {option} or a larger table)')
+        raise ArgumentError(name, float(extent), 'beyond body_frame.min_perturbation.range '
+                            f'{table.extent:g}, where the min_perturbation frame is tabulated '
+                            '(a smaller {name} or a larger table)')
 
 
 def _solve(negative, p0, basis, joint_range):
@@ -386,17 +388,16 @@ def optimize(config, objective='displacement', direction='x', harmonics=DEFAULT_
     :param harmonics: K >= 1 per joint
     :param joint_range: R > 0: |r_j| <= R along the cycle
     :param period: written to the gait (s); the optimum does not depend on it
-    :param keep: how many of the best starts to optimise
-    :raises ValueError: naming the offending option
+    :raises ArgumentError: naming the offending argument
     """
     if objective not in OBJECTIVES:
-        raise ValueError(f'--objective {objective!r}: must be one of {", ".join(OBJECTIVES)}')
+        raise ArgumentError('objective', objective, f'must be one of {", ".join(OBJECTIVES)}')
     if direction not in DIRECTIONS:
-        raise ValueError(f'--direction {direction!r}: must be one of {", ".join(DIRECTIONS)}')
+        raise ArgumentError('direction', direction, f'must be one of {", ".join(DIRECTIONS)}')
     if not isinstance(harmonics, int) or not 1 <= harmonics <= 32:
-        raise ValueError(f'--harmonics {harmonics!r}: must be an integer in 1..32')
+        raise ArgumentError('harmonics', harmonics, 'must be an integer in 1..32')
     if not (isinstance(joint_range, (int, float)) and 0.0 < joint_range <= math.pi):
-        raise ValueError(f'--range {joint_range!r}: must be in (0, pi] rad')
+        raise ArgumentError('joint_range', joint_range, 'must be in (0, pi] rad')
     check_tabulated(config, joint_range)
     started = time.perf_counter()
     problem = Problem(config, harmonics)
@@ -419,8 +420,9 @@ def optimize(config, objective='displacement', direction='x', harmonics=DEFAULT_
                             gradient=False)
     displacement, cost = problem.report(p)
     if not (np.all(np.isfinite(displacement)) and math.isfinite(cost)):
-        raise ValueError("the optimised gait's displacement or cost is not finite: the model "
-                         'or body frame is not defined along it (a smaller --range)')
+        raise ArgumentError('joint_range', joint_range, "the optimised gait's displacement or "
+                            'cost is not finite: the model or body frame is not defined along '
+                            'it (a smaller {name})')
     a = DIRECTIONS.index(direction)
     names = config.chain.joint_names if joint_names is None else joint_names
     return Result(gait=basis.gait(p, names, period), objective=objective,

@@ -143,8 +143,8 @@ def _nonsingular(connection, r):
         shapes = ' and '.join('[' + ', '.join(f'{x:.6g}' for x in r[j]) + ']' for j in (k, k + 1))
         raise ValueError('the gait crosses the singular shapes of physics.model wheeled '
                          f'between r = {shapes} (det Omega_xi changes sign: the wheels do not '
-                         'fix the body velocity there); keep the loop off them, e.g. with '
-                         '--offset')
+                         'fix the body velocity there); keep the loop off them, e.g. with an '
+                         'offset')
     return A
 
 

@@ -30,7 +30,7 @@ import os
 from pathlib import Path
 import sys
 
-from planar_kinematics.offline import corpus
+from planar_kinematics.offline import cli, corpus
 from planar_kinematics.offline.bags import BagError
 from planar_kinematics.offline.convert import (ERRORS, outputs_of, PROG, PROGRESS_MIN_MESSAGES,
                                                Target)
@@ -39,14 +39,9 @@ from planar_kinematics.pipeline.parameters import config_from_file
 from tqdm import tqdm
 
 
-def build_parser():
-    """Return the command-line parser."""
-    parser = argparse.ArgumentParser(
-        prog=PROG, description='Compute the body velocities of every link frame and of the '
-        'body frame from bags of joint states (and body twists), as kinematics_node would, '
-        'and write them to new bags: INPUT_BAG OUTPUT_BAG, or INPUT_BAG... --output-dir DIR.')
-    parser.add_argument('--params', required=True, metavar='PARAMS.yaml',
-                        help="the node's params file (e.g. config/three_link_swimmer.yaml)")
+def add_arguments(parser):
+    """Add the bag tool's arguments to ``parser``."""
+    cli.add_params(parser)
     parser.add_argument('bags', nargs='+', metavar='BAG',
                         help='INPUT_BAG OUTPUT_BAG (rosbag2 directories, or .mcap/.db3 input '
                         'files), or INPUT_BAG alone with --table; with --output-dir, every BAG '
@@ -65,17 +60,11 @@ def build_parser():
     parser.add_argument('--format', choices=('bag', 'parquet', 'both'), default='bag',
                         help='with --output-dir: write DIR/<name> (bag), DIR/<name>.parquet '
                         '(parquet) or both (default: %(default)s)')
-    parser.add_argument('--joint-states', default='/joint_states', metavar='TOPIC',
-                        help='sensor_msgs/msg/JointState topic (default: %(default)s)')
-    parser.add_argument('--body-twist', default='/body_twist', metavar='TOPIC',
-                        help='geometry_msgs/msg/TwistStamped topic of a mobile chain '
-                        '(default: %(default)s)')
-    parser.add_argument('--storage', choices=('mcap', 'sqlite3'), default='mcap',
-                        help='storage of the output bags (default: %(default)s)')
+    cli.add_topics(parser)
+    cli.add_storage(parser, 'storage of the output bags')
     parser.add_argument('--progress', action=argparse.BooleanOptionalAction, default=None,
                         help='a progress bar per bag on stderr (default: on a terminal, for '
                         f'bags of {PROGRESS_MIN_MESSAGES} messages or more)')
-    return parser
 
 
 def bag_name(source):
@@ -117,35 +106,37 @@ def output_names(sources):
                 raise ValueError(f'{sources[k]} is given twice')
 
 
-def jobs_of(parser, args):
+def jobs_of(args):
     """
-    Return ([(input, Target)], note) of parsed arguments, or exit with a usage error.
+    Return ([(input, Target)], note) of parsed arguments.
 
     :return: the pairs, and a one-line note when some outputs were renamed
         because input names collide (None otherwise)
+    :raises UsageError: for options that do not go together
     """
+    error = cli.UsageError
     if args.jobs < 1:
-        parser.error(f'--jobs {args.jobs}: must be at least 1')
+        raise error(f'--jobs {args.jobs}: must be at least 1')
     if args.output_dir is None:
         if args.format != 'bag':
-            parser.error(f'--format {args.format} goes with --output-dir; for one bag give '
-                         '--table TABLE.parquet')
+            raise error(f'--format {args.format} goes with --output-dir; for one bag give '
+                        '--table TABLE.parquet')
         table = None if args.table is None else Path(args.table)
         if table is not None and len(args.bags) == 1:
             return [(Path(args.bags[0]), Target(None, table))], None
         if len(args.bags) != 2:
-            parser.error(f'{len(args.bags)} bags given: give INPUT_BAG OUTPUT_BAG, INPUT_BAG '
-                         '--table TABLE.parquet, or several input bags with --output-dir DIR')
+            raise error(f'{len(args.bags)} bags given: give INPUT_BAG OUTPUT_BAG, INPUT_BAG '
+                        '--table TABLE.parquet, or several input bags with --output-dir DIR')
         return [(Path(args.bags[0]), Target(Path(args.bags[1]), table))], None
     if args.table is not None:
-        parser.error('--table names one table: with --output-dir give --format parquet '
-                     '(or both) for DIR/<name>.parquet')
+        raise error('--table names one table: with --output-dir give --format parquet '
+                    '(or both) for DIR/<name>.parquet')
     directory = Path(args.output_dir)
     sources = [Path(name) for name in args.bags]
     try:
         names = output_names(sources)
-    except ValueError as error:
-        parser.error(f'{error}: give each input bag once')
+    except ValueError as clash:
+        raise error(f'{clash}: give each input bag once') from None
     bag, table = args.format in ('bag', 'both'), args.format in ('parquet', 'both')
     pairs = [(source, Target(directory / name if bag else None,
                              directory / f'{name}.parquet' if table else None))
@@ -187,8 +178,8 @@ def run(args, pairs):
         try:
             import pyarrow  # noqa: F401
         except ImportError:
-            raise BagError("tables need pyarrow: install the 'tables' extra (pip install "
-                           "'planar_kinematics[tables]')") from None
+            raise BagError('tables need pyarrow: pip install pyarrow (in a checkout: pip install '
+                           '-r requirements.txt, as make demo does)') from None
     options = argparse.Namespace(**{k: getattr(args, k) for k in (
         'joint_states', 'body_twist', 'storage', 'progress')})
     if args.scheduler is not None:
@@ -234,14 +225,20 @@ def run(args, pairs):
     return not failed
 
 
-def main(argv=None):
-    """Run the command line; exit status 0 on success, 1 on any error (one line each on stderr)."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    pairs, note = jobs_of(parser, args)
-    if note is not None:
-        print(note)
-    try:
+class BagVerb(cli.Verb):
+    """The bag tool's only command."""
+
+    errors = (ClusterError, *ERRORS)
+
+    def add_arguments(self, parser):
+        """Add the bags, the params file and the outputs."""
+        add_arguments(parser)
+
+    def main(self, args):
+        """Convert the bags; 0 when every one was written."""
+        pairs, note = jobs_of(args)
+        if note is not None:
+            print(note)
         config = config_from_file(args.params)
         tables = all(target.table is not None for _, target in pairs)
         skipped = not_written(config, tables)
@@ -251,14 +248,19 @@ def main(argv=None):
                   + (' (and the odometry in the tables)' if tables else ''), file=sys.stderr)
         if args.output_dir is not None:
             Path(args.output_dir).mkdir(parents=True, exist_ok=True)
-        ok = run(args, pairs)
-    except (ClusterError, *ERRORS) as error:
-        print(f'{PROG}: error: {error}', file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        print(f'{PROG}: interrupted, no partial output left', file=sys.stderr)
-        return 130
-    return 0 if ok else 1
+        try:
+            ok = run(args, pairs)
+        except KeyboardInterrupt:
+            print(f'{PROG}: interrupted, no partial output left', file=sys.stderr)
+            return 130
+        return 0 if ok else 1
+
+
+main = cli.Tool(PROG, 'Compute the body velocities of every link frame and of the body frame '
+                'from bags of joint states (and body twists), as kinematics_node would, and '
+                'write them to new bags: INPUT_BAG OUTPUT_BAG, or INPUT_BAG... --output-dir DIR.',
+                [BagVerb()])
+build_parser = main.build_parser
 
 
 if __name__ == '__main__':

@@ -22,7 +22,6 @@ and writes its gait file::
         --objective efficiency --direction x --harmonics 4 --out gait.yaml
 """
 
-import argparse
 import math
 from pathlib import Path
 import sys
@@ -31,6 +30,7 @@ import numpy as np
 from planar_kinematics.locomotion import gait as gaits
 from planar_kinematics.locomotion import optimize as optimal
 from planar_kinematics.locomotion.swim import COSTS, describe_displacement, STEPS_PER_CYCLE, swim
+from planar_kinematics.offline import cli
 from planar_kinematics.offline.plotting import plot_swim
 from planar_kinematics.pipeline.parameters import config_from_file
 
@@ -38,163 +38,88 @@ PROG = 'planar_kinematics_gait'
 MAX_SAMPLES = 10 ** 6   # cycles x steps: the arrays are held in memory at once
 
 
-def build_parser():
-    """Return the command-line parser."""
-    parser = argparse.ArgumentParser(
-        prog=PROG, description='Integrate a mobile chain over gait cycles (xi = -A(r) r_dot of '
-        'its physics.model): print the net displacement and rotation per cycle and the cost '
-        '(dissipated energy, metric length or none), plot the path.')
-    parser.add_argument('--params', required=True, metavar='PARAMS.yaml',
-                        help="the node's params file: chain, body frame, physics.*")
-    parser.add_argument('--gait', choices=('serpenoid', 'ellipse'), default='serpenoid',
-                        help='serpenoid: alpha_k = A sin(omega t + k phi); ellipse: the first '
-                        'two joints trace an ellipse (default: %(default)s)')
-    parser.add_argument('--gait-file', default=None, metavar='GAIT.yaml',
-                        help='play a Fourier gait file (from optimize) instead of --gait, at '
-                        '--frequency when given, else at its own period')
-    parser.add_argument('--frequency', type=float, default=None,
-                        help="Hz (default: 0.5, or the gait file's period)")
-    parser.add_argument('--amplitude', type=float, default=0.8,
-                        help='serpenoid: A in rad (default: %(default)s)')
-    parser.add_argument('--phase', type=float, default=math.pi / 2,
-                        help='serpenoid: phi in rad (default: pi/2)')
-    parser.add_argument('--offset', type=float, nargs='+', default=[0.0],
-                        help='serpenoid: c_k in c_k + A sin(omega t + k phi), one value for every '
-                        'joint or one per joint, rad (default: 0)')
-    parser.add_argument('--axes', type=float, nargs=2, default=(0.8, 0.8), metavar=('A', 'B'),
-                        help='ellipse: semi-axes in rad (default: 0.8 0.8)')
-    parser.add_argument('--center', type=float, nargs='+', default=None,
-                        help='ellipse: centre, one value per joint (default: zeros)')
-    parser.add_argument('--tilt', type=float, default=0.0,
-                        help='ellipse: angle of the first axis from joint 1 towards joint 2, '
-                        'rad (default: 0)')
-    parser.add_argument('--cycles', type=int, default=1, help='cycles (default: %(default)s)')
-    parser.add_argument('--steps', type=int, default=STEPS_PER_CYCLE,
-                        help='integration steps per cycle (default: %(default)s)')
-    parser.add_argument('--output', default=None, metavar='FILE.png',
-                        help='also plot the world path of beta and the links, and the power')
-    return parser
+class SwimVerb(cli.Verb):
+    """The main command: integrate a gait, print the displacement per cycle and the cost."""
 
+    def add_arguments(self, parser):
+        """Add the params file, the gait and its parameters, the integration and the plot."""
+        cli.add_params(parser, text="the node's params file: chain, body frame, physics.*")
+        parser.add_argument('--gait', choices=('serpenoid', 'ellipse'), default='serpenoid',
+                            help='serpenoid: alpha_k = A sin(omega t + k phi); ellipse: the '
+                            'first two joints trace an ellipse (default: %(default)s)')
+        parser.add_argument('--gait-file', default=None, metavar='GAIT.yaml',
+                            help='play a Fourier gait file (from optimize) instead of --gait, '
+                            'at --frequency when given, else at its own period')
+        parser.add_argument('--frequency', type=float, default=None,
+                            help="Hz (default: 0.5, or the gait file's period)")
+        parser.add_argument('--amplitude', type=float, default=0.8,
+                            help='serpenoid: A in rad (default: %(default)s)')
+        parser.add_argument('--phase', type=float, default=math.pi / 2,
+                            help='serpenoid: phi in rad (default: pi/2)')
+        parser.add_argument('--offset', type=float, nargs='+', default=[0.0],
+                            help='serpenoid: c_k in c_k + A sin(omega t + k phi), one value for '
+                            'every joint or one per joint, rad (default: 0)')
+        parser.add_argument('--axes', type=float, nargs=2, default=(0.8, 0.8),
+                            metavar=('A', 'B'),
+                            help='ellipse: semi-axes in rad (default: 0.8 0.8)')
+        parser.add_argument('--center', type=float, nargs='+', default=None,
+                            help='ellipse: centre, one value per joint (default: zeros)')
+        parser.add_argument('--tilt', type=float, default=0.0,
+                            help='ellipse: angle of the first axis from joint 1 towards joint '
+                            '2, rad (default: 0)')
+        parser.add_argument('--cycles', type=int, default=1,
+                            help='cycles (default: %(default)s)')
+        parser.add_argument('--steps', type=int, default=STEPS_PER_CYCLE,
+                            help='integration steps per cycle (default: %(default)s)')
+        cli.add_output_png(parser, required=False, old=(), text='also plot the world path of '
+                           'beta and the links, and the power')
 
-def build_optimize_parser():
-    """Return the parser of the optimize subcommand."""
-    parser = argparse.ArgumentParser(
-        prog=f'{PROG} optimize', description='Find the Fourier-series gait that maximises '
-        "beta's displacement per cycle, or that displacement per unit metric length, and "
-        'write it as a gait file.')
-    parser.add_argument('--params', required=True, metavar='PARAMS.yaml',
-                        help="the node's params file: chain, body frame, physics.*")
-    parser.add_argument('--objective', choices=optimal.OBJECTIVES, default='displacement',
-                        help='displacement per cycle, or efficiency: displacement over the '
-                        'metric length of the cycle (default: %(default)s)')
-    parser.add_argument('--direction', choices=optimal.DIRECTIONS, default='x',
-                        help="beta's x, y or theta at the start of the cycle "
-                        '(default: %(default)s)')
-    parser.add_argument('--harmonics', type=int, default=optimal.DEFAULT_HARMONICS,
-                        metavar='K', help='harmonics per joint (default: %(default)s)')
-    parser.add_argument('--range', type=float, default=None, metavar='R',
-                        dest='joint_range', help='|r_j| <= R rad along the cycle (default: '
-                        '2 pi / 3, or with chain.description urdf the largest range within '
-                        'the limits of every joint)')
-    parser.add_argument('--period', type=float, default=2.0, metavar='SECONDS',
-                        help='the period written to the gait file (default: %(default)s)')
-    parser.add_argument('--out', required=True, metavar='GAIT.yaml', help='gait file to write')
-    return parser
-
-
-def optimize_main(argv):
-    """Run ``optimize``; exit status 0 on success, 1 on any error (one line on stderr)."""
-    parser = build_optimize_parser()
-    args = parser.parse_args(argv)
-    if not 0.0 < args.period < math.inf:
-        parser.error(f'--period {args.period}: must be positive and finite (seconds)')
-    try:
-        config = config_from_file(args.params)
-        if not config.chain.mobile:
-            raise ValueError(f'{args.params}: chain.base is fixed: a fixed chain does not swim')
-        source = '--range'
-        if args.joint_range is None:
-            args.joint_range, source = optimal.default_range(config)
-        result = optimal.optimize(config, args.objective, args.direction, args.harmonics,
-                                  args.joint_range, args.period)
-        gaits.write_gait_file(args.out, result.gait, objective=result.objective,
-                              direction=result.direction,
-                              displacement=result.displacement, cost=result.cost,
-                              efficiency=result.efficiency, params=str(args.params))
-    except (ValueError, OSError) as error:
-        print(f'{PROG}: error: {error}', file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        return 130
-    length = float(np.sum(config.chain.link_lengths))
-    print(f'{PROG}: optimised {result.objective} along {result.direction}: '
-          f'{args.harmonics} harmonics, |r_j| <= {args.joint_range:.4g} rad ({source}), '
-          'body frame '
-          f'{config.body_frame.kind}')
-    print(f'displacement per cycle: {describe_displacement(result.displacement, length)}')
-    print(f'cost (metric length per cycle): {result.cost:.6g}; efficiency: '
-          f'{result.efficiency:.6g} per unit cost')
-    print(f'iterations: {result.iterations} (SLSQP, tolerance {optimal.TOLERANCE:g}); '
-          f'wall time: {result.seconds:.2f} s')
-    print(f'gait file: {args.out}')
-    return 0
-
-
-def main(argv=None):
-    """Run the command line; exit status 0 on success, 1 on any error (one line on stderr)."""
-    argv = sys.argv[1:] if argv is None else list(argv)
-    if argv[:1] == ['optimize']:
-        return optimize_main(argv[1:])
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    if args.cycles < 1 or args.steps < 8:
-        parser.error('--cycles must be >= 1 and --steps >= 8')
-    if args.output is not None and Path(args.output).suffix.lower() != '.png':
-        parser.error(f'--output {args.output}: must end in .png')
-    try:
+    def main(self, args):
+        """Swim the gait; print the displacement per cycle and the cost."""
+        if args.cycles < 1 or args.steps < 8:
+            raise cli.UsageError('--cycles must be >= 1 and --steps >= 8')
         if args.cycles * args.steps > MAX_SAMPLES:
-            raise ValueError(f'--cycles {args.cycles} x --steps {args.steps} exceeds '
-                             f'{MAX_SAMPLES} integration steps (all held in memory): fewer '
-                             'cycles or steps')
-        config = config_from_file(args.params)
-        chain = config.chain
-        if not chain.mobile:
-            raise ValueError(f'{args.params}: chain.base is fixed: a fixed chain does not swim')
-        frequency = 0.5 if args.frequency is None else args.frequency
-        if args.gait_file is not None:
-            gait = gaits.read_gait_file(args.gait_file)
-            if list(gait.joint_names) != list(chain.joint_names):
-                raise ValueError(f'--gait-file {args.gait_file}: joint_names '
-                                 f'{list(gait.joint_names)} are not chain.joint_names '
-                                 f'{list(chain.joint_names)} of {args.params}')
-            if args.frequency is not None:
-                if not 0.0 < args.frequency < math.inf:
-                    raise ValueError(f'--frequency {args.frequency}: must be positive and '
-                                     'finite (Hz)')
-                gait = gait.with_period(1.0 / args.frequency)
-            described = gait.describe()
-        elif args.gait == 'serpenoid':
-            gait = gaits.serpenoid(chain.joint_names, args.amplitude, frequency, args.phase,
-                                   args.offset)
-            offset = f', offset {list(gait.offset)} rad' if gait.offset else ''
-            described = (f'serpenoid gait A = {gait.amplitude:g} rad, phi = '
-                         f'{gait.phase:.4g} rad, f = {gait.frequency:g} Hz{offset}')
-        else:
-            gait = gaits.ellipse(chain.n, args.axes, args.center, args.tilt, frequency)
-            described = gait.describe()
-        result = swim(config, gait, args.cycles, args.steps)
+            raise cli.CommandError(f'--cycles {args.cycles} x --steps {args.steps} exceeds '
+                                   f'{MAX_SAMPLES} integration steps (all held in memory): '
+                                   'fewer cycles or steps')
+        config = cli.mobile_config(config_from_file(args.params), args.params)
+        gait, described = self.gait(args, config.chain)
+        try:
+            result = swim(config, gait, args.cycles, args.steps)
+        except MemoryError:
+            raise cli.CommandError('out of memory: fewer --cycles or --steps') from None
         if args.output is not None:
             plot_swim(args.output, config, result, args.steps,
                       title=f'{Path(args.params).name}: {described}')
-    except (ValueError, OSError) as error:
-        print(f'{PROG}: error: {error}', file=sys.stderr)
-        return 1
-    except MemoryError:
-        print(f'{PROG}: error: out of memory: fewer --cycles or --steps', file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        return 130
-    length = float(np.sum(chain.link_lengths))
+        print_swim(config, described, result, args.cycles)
+        if args.output is not None:
+            print(f'plot: {args.output}')
+
+    @staticmethod
+    def gait(args, chain):
+        """Return (the gait the options name, its one-line description)."""
+        frequency = 0.5 if args.frequency is None else args.frequency
+        if args.gait_file is not None:
+            gait = cli.gait_file_for(args.gait_file, chain.joint_names, params=args.params)
+            if args.frequency is not None:
+                if not 0.0 < args.frequency < math.inf:
+                    raise cli.CommandError(f'--frequency {args.frequency}: must be positive '
+                                           'and finite (Hz)')
+                gait = gait.with_period(1.0 / args.frequency)
+            return gait, gait.describe()
+        if args.gait == 'serpenoid':
+            gait = gaits.serpenoid(chain.joint_names, args.amplitude, frequency, args.phase,
+                                   args.offset)
+            offset = f', offset {list(gait.offset)} rad' if gait.offset else ''
+            return gait, (f'serpenoid gait A = {gait.amplitude:g} rad, phi = '
+                          f'{gait.phase:.4g} rad, f = {gait.frequency:g} Hz{offset}')
+        gait = gaits.ellipse(chain.n, args.axes, args.center, args.tilt, frequency)
+        return gait, gait.describe()
+
+
+def print_swim(config, described, result, cycles):
+    """Print the model, the displacement and rotation per cycle, and the cost."""
+    length = float(np.sum(config.chain.link_lengths))
     physics = config.physics or config.drag
     if physics.energy_output == 'power':
         model = ('drag ratio '
@@ -211,14 +136,71 @@ def main(argv=None):
     if name is None:
         print('cost: none (physics.model wheeled: the wheels do no work)')
     else:
-        print(f'{name} per cycle: {result.cost / args.cycles:.6g} {unit}')
+        print(f'{name} per cycle: {result.cost / cycles:.6g} {unit}')
     if physics.energy_output == 'power':
         print(f'mean power: {result.mean_power:.6g} W (c = '
               f'{", ".join(f"{c:g}" for c in sorted(set(config.drag.coefficient.tolist())))} '
               'N s/m^2)')
-    if args.output is not None:
-        print(f'plot: {args.output}')
-    return 0
+
+
+class OptimizeVerb(cli.Verb):
+    """``optimize``: the best Fourier-series gait, written as a gait file."""
+
+    name = 'optimize'
+    summary = 'find the Fourier-series gait that maximises an objective; write its gait file'
+    description = ("Find the Fourier-series gait that maximises beta's displacement per "
+                   'cycle, or that displacement per unit metric length, and write it as a gait '
+                   'file.')
+
+    def add_arguments(self, parser):
+        """Add the params file, the objective, the basis, the range and the output."""
+        cli.add_params(parser, text="the node's params file: chain, body frame, physics.*")
+        parser.add_argument('--objective', choices=optimal.OBJECTIVES, default='displacement',
+                            help='displacement per cycle, or efficiency: displacement over the '
+                            'metric length of the cycle (default: %(default)s)')
+        parser.add_argument('--direction', choices=optimal.DIRECTIONS, default='x',
+                            help="beta's x, y or theta at the start of the cycle "
+                            '(default: %(default)s)')
+        parser.add_argument('--harmonics', type=int, default=optimal.DEFAULT_HARMONICS,
+                            metavar='K', help='harmonics per joint (default: %(default)s)')
+        parser.add_argument('--range', type=float, default=None, metavar='R',
+                            dest='joint_range', help='|r_j| <= R rad along the cycle (default: '
+                            '2 pi / 3, or with chain.description urdf the largest range within '
+                            'the limits of every joint)')
+        parser.add_argument('--period', type=cli.positive_seconds, default=2.0,
+                            metavar='SECONDS',
+                            help='the period written to the gait file (default: %(default)s)')
+        parser.add_argument('--out', required=True, metavar='GAIT.yaml',
+                            help='gait file to write')
+
+    def main(self, args):
+        """Optimise; write the gait file; print the result."""
+        config = cli.mobile_config(config_from_file(args.params), args.params)
+        source, joint_range = '--range', args.joint_range
+        if joint_range is None:
+            joint_range, source = optimal.default_range(config)
+        result = optimal.optimize(config, args.objective, args.direction, args.harmonics,
+                                  joint_range, args.period)
+        gaits.write_gait_file(args.out, result.gait, objective=result.objective,
+                              direction=result.direction,
+                              displacement=result.displacement, cost=result.cost,
+                              efficiency=result.efficiency, params=str(args.params))
+        length = float(np.sum(config.chain.link_lengths))
+        print(f'{PROG}: optimised {result.objective} along {result.direction}: '
+              f'{args.harmonics} harmonics, |r_j| <= {joint_range:.4g} rad ({source}), '
+              f'body frame {config.body_frame.kind}')
+        print(f'displacement per cycle: {describe_displacement(result.displacement, length)}')
+        print(f'cost (metric length per cycle): {result.cost:.6g}; efficiency: '
+              f'{result.efficiency:.6g} per unit cost')
+        print(f'iterations: {result.iterations} (SLSQP, tolerance {optimal.TOLERANCE:g}); '
+              f'wall time: {result.seconds:.2f} s')
+        print(f'gait file: {args.out}')
+
+
+main = cli.Tool(PROG, 'Integrate a mobile chain over gait cycles (xi = -A(r) r_dot of its '
+                'physics.model): print the net displacement and rotation per cycle and the '
+                'cost (dissipated energy, metric length or none), plot the path; or, with '
+                'optimize, find the best Fourier-series gait.', [SwimVerb(), OptimizeVerb()])
 
 
 if __name__ == '__main__':

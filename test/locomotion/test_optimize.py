@@ -21,6 +21,7 @@ from planar_kinematics.core.threads import single_threaded_blas
 from planar_kinematics.locomotion import optimize as optimal
 from planar_kinematics.locomotion.connection import (Connection, connection_in_body_frame,
                                                      local_connection, MODELS, power_metric)
+from planar_kinematics.locomotion.errors import ArgumentError
 from planar_kinematics.locomotion.gait import (fourier_gait_from_document, gait_from_values,
                                                read_gait_file)
 from planar_kinematics.locomotion.swim import swim
@@ -232,14 +233,17 @@ def test_other_frames_and_chains_optimise():
 
 def test_a_range_beyond_the_min_perturbation_table_is_refused():
     config = swimmer_config(kind='min_perturbation')
-    with pytest.raises(ValueError, match='--range 2.094.*body_frame.min_perturbation.range 1'):
+    # The library names its parameters; the command line spells them as flags.
+    with pytest.raises(ArgumentError, match='joint_range = 2.094.*body_frame.min_perturbation.'
+                       'range 1') as caught:
         optimal.optimize(config)
-    for option, value in (('--objective', 'speed'), ('--direction', 'z'), ('--harmonics', 0),
-                          ('--range', -1.0)):
-        arguments = {'--objective': 'objective', '--direction': 'direction',
-                     '--harmonics': 'harmonics', '--range': 'joint_range'}
-        with pytest.raises(ValueError, match=option):
-            optimal.optimize(config, **{arguments[option]: value})
+    assert caught.value.spelled('--range').startswith('--range 2.094')
+    assert 'a smaller --range' in caught.value.spelled('--range')
+    for name, value in (('objective', 'speed'), ('direction', 'z'), ('harmonics', 0),
+                        ('joint_range', -1.0)):
+        with pytest.raises(ArgumentError, match=f'^{name} = ') as caught:
+            optimal.optimize(config, **{name: value})
+        assert caught.value.name == name and '--' not in str(caught.value)
 
 
 @pytest.mark.parametrize('change, words', [

@@ -51,7 +51,7 @@ def test_data_holds_the_grid_the_height_functions_and_the_connection(
         tmp_path, capsys, kind, console_script):
     values = swimmer_values(kind=kind)
     params = params_file(tmp_path / 'swimmer.yaml', values)
-    args = ('connection', '--params', params, '--range', '1.5', '--points', '21', '--out',
+    args = ('connection', '--params', params, '--range', '1.5', '--points', '21', '--output',
             tmp_path / 'h.png', '--data', tmp_path / 'h.npz')
     if console_script:
         result = run_tool(TOOL, *args)
@@ -83,7 +83,7 @@ def test_a_longer_chain_is_sliced_and_a_gait_is_drawn(tmp_path, capsys):
                        np.array([[0.5], [0.0], [0.2]]), np.array([[0.0], [0.5], [0.0]]))
     write_gait_file(tmp_path / 'gait.yaml', gait)
     status, _, err = _run(capsys, 'connection', '--params', params, '--points', '11',
-                          '--slice', '0.4', '--gait', tmp_path / 'gait.yaml', '--out',
+                          '--slice', '0.4', '--gait', tmp_path / 'gait.yaml', '--output',
                           tmp_path / 'h.png', '--data', tmp_path / 'h.npz')
     assert status == 0, err
     data = np.load(tmp_path / 'h.npz')
@@ -101,7 +101,7 @@ def test_a_longer_chain_is_sliced_and_a_gait_is_drawn(tmp_path, capsys):
     (['--range', 'inf'], ['--range'])])
 def test_bad_options_are_refused_in_one_line(tmp_path, capsys, extra, words):
     params = params_file(tmp_path / 'swimmer.yaml', swimmer_values())
-    status, _, err = _run(capsys, 'connection', '--params', params, '--out',
+    status, _, err = _run(capsys, 'connection', '--params', params, '--output',
                           tmp_path / 'h.png', *extra)
     assert status != 0 and 'Traceback' not in err
     line = err.strip().splitlines()[-1]     # argparse's usage lines come before it
@@ -110,13 +110,35 @@ def test_bad_options_are_refused_in_one_line(tmp_path, capsys, extra, words):
 
 
 def test_a_fixed_chain_and_a_gait_of_other_joints_are_refused(tmp_path, capsys):
-    status, _, err = _run(capsys, 'connection', '--params', CONFIG / 'rp_arm.yaml', '--out',
+    status, _, err = _run(capsys, 'connection', '--params', CONFIG / 'rp_arm.yaml', '--output',
                           tmp_path / 'h.png')
     assert status == 1 and len(err.strip().splitlines()) == 1 and 'fixed' in err
     gait = FourierGait(('a', 'b'), 1.0, np.zeros(2), np.ones((2, 1)), np.zeros((2, 1)))
     write_gait_file(tmp_path / 'gait.yaml', gait)
     status, _, err = _run(capsys, 'connection', '--params', params_file(
-        tmp_path / 's.yaml', swimmer_values()), '--gait', tmp_path / 'gait.yaml', '--out',
+        tmp_path / 's.yaml', swimmer_values()), '--gait', tmp_path / 'gait.yaml', '--output',
         tmp_path / 'h.png')
     assert status == 1 and len(err.strip().splitlines()) == 1
     assert '--gait' in err and 'joint_names' in err
+
+
+def test_output_is_spelled_alike_on_both_commands_and_out_is_deprecated(tmp_path, capsys):
+    params = params_file(tmp_path / 'swimmer.yaml', swimmer_values())
+    status, _, err = _run(capsys, 'connection', '--params', params, '--points', '5', '--out',
+                          tmp_path / 'old.png')
+    assert status == 0 and (tmp_path / 'old.png').exists(), err
+    assert err.strip() == ('planar_kinematics_plot connection: warning: --out is deprecated: '
+                           'use --output')
+    status, _, err = _run(capsys, 'connection', '--params', params, '--points', '5',
+                          '--output', tmp_path / 'new.png')
+    assert status == 0 and (tmp_path / 'new.png').exists() and err == ''
+    # The main command takes --output and, deprecated, --out.
+    status, _, err = _run(capsys, '--params', params, '--bag', tmp_path / 'none', '--out',
+                          tmp_path / 'bag.png')
+    assert status == 1 and 'warning: --out is deprecated: use --output' in err, err
+    assert 'the following arguments are required' not in err
+
+
+def test_help_lists_the_connection_command(capsys):
+    status, out, _ = _run(capsys, '--help')
+    assert status == 0 and 'connection' in out and '--output' in out, out
