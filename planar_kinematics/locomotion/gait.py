@@ -12,7 +12,7 @@ others stay at the centre; counter-clockwise in (r_1, r_2).  Pure Python/numpy (
 :mod:`planar_kinematics.pipeline.parameters`: every check raises ``ValueError`` whose
 message starts with the parameter's name.
 
-Fourier gait (:class:`FourierGait`, the optimiser's output and ``--gait-file``):
+Fourier gait (:class:`FourierGait`, the optimiser's output, read from a gait file):
 r_j(phi) = mean_j + sum_k (cos_jk cos k phi + sin_jk sin k phi), k = 1..K, with
 phi = 2 pi t / period.  Its YAML file holds ``joint_names``, ``period`` (s), ``mean``
 (one value per joint), ``cos`` and ``sin`` (one list of K coefficients per joint),
@@ -24,6 +24,7 @@ and ``params`` (the params file it was optimised for).
 from dataclasses import dataclass
 import math
 import numbers
+from typing import Protocol
 
 import numpy as np
 import yaml
@@ -57,21 +58,32 @@ PARAMETERS = {
 }
 
 
+class Gait(Protocol):
+    """
+    A gait: the joints' path r(t) and rate r_dot(t), t seconds after its start.
+
+    :class:`Serpenoid`, :class:`Ellipse` and :class:`FourierGait` are gaits; the
+    driver, the swimming model and the optimiser take any of them.
+    """
+
+    frequency: float       # Hz: cycles per second
+
+    def joints(self, t):
+        """Return (r, r_dot) at times ``t`` (s), two arrays ``(..., n)``."""
+
+    def describe(self):
+        """Return a one-line summary."""
+
+
 @dataclass(frozen=True)
-class Gait:
-    """A validated serpenoid gait and what the driver publishes with it."""
+class Serpenoid:
+    """The serpenoid gait alpha_k(t) = c_k + A sin(omega t + k phi)."""
 
     joint_names: tuple
     amplitude: float
     frequency: float
     phase: float
-    rate: float
-    end_time: object        # seconds after the start, or None: run until stopped
-    body_twist: tuple
-    publish_twist: bool
-    wait_for_subscribers: int
     offset: tuple = ()      # c_k per joint, or () for none
-    loop: object = None     # a FourierGait (--gait-file) played instead of the serpenoid
 
     @property
     def omega(self):
@@ -85,8 +97,6 @@ class Gait:
         :param t: time(s) in seconds, scalar or ``(...,)``
         :return: two arrays ``(..., n)``
         """
-        if self.loop is not None:
-            return self.loop.joints(t)
         t = np.asarray(t, dtype=float)[..., None]
         angle = self.omega * t + self.phase * np.arange(len(self.joint_names))
         r = self.amplitude * np.sin(angle)
@@ -95,19 +105,19 @@ class Gait:
         return r, self.amplitude * self.omega * np.cos(angle)
 
     def describe(self):
-        """Return a one-line summary for the log."""
-        end = 'until stopped' if self.end_time is None else (
-            f'for {self.end_time:g} s ({self.end_time * self.frequency:g} cycles)')
-        twist = f', body_twist {self.body_twist}' if self.publish_twist else ''
-        if self.loop is not None:
-            return f'{self.loop.describe()}, at {self.rate:g} Hz {end}{twist}'
+        """Return a one-line summary."""
         offset = f', offset {list(self.offset)}' if self.offset else ''
         return (f'serpenoid gait on {list(self.joint_names)}: A = {self.amplitude:g}, '
-                f'f = {self.frequency:g} Hz, phi = {self.phase:.4g} rad{offset}, at '
-                f'{self.rate:g} Hz {end}{twist}')
+                f'f = {self.frequency:g} Hz, phi = {self.phase:.4g} rad{offset}')
 
 
-def _number(values, name, minimum=None, strict=False, maximum=None):
+def number(values, name, minimum=None, strict=False, maximum=None):
+    """
+    Return ``values[name]`` as a finite float within its bounds.
+
+    :param strict: whether ``minimum`` itself is refused
+    :raises ValueError: naming ``name``
+    """
     value = values.get(name)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ValueError(f'{name} = {value!r}: expected a number')
@@ -122,7 +132,12 @@ def _number(values, name, minimum=None, strict=False, maximum=None):
     return value
 
 
-def _names(values, name):
+def name_list(values, name):
+    """
+    Return ``values[name]`` as a tuple of distinct non-empty strings, or None if empty.
+
+    :raises ValueError: naming ``name`` (and the index of a bad entry)
+    """
     value = values.get(name)
     if value is None or (isinstance(value, (list, tuple)) and len(value) == 0):
         return None
@@ -136,60 +151,35 @@ def _names(values, name):
     return tuple(value)
 
 
+def defaults(values):
+    """Return the driver's parameter values with every missing one at its default."""
+    return {**{name: default for name, (default, _) in PARAMETERS.items()}, **values}
+
+
 def gait_from_values(values, loop=None):
     """
-    Validate the driver's parameter values and build the :class:`Gait`.
+    Return the gait the driver's parameter values name: their serpenoid, or ``loop``.
 
     :param values: parameter name -> value; missing names take their defaults
-    :param loop: a :class:`FourierGait` to play (``--gait-file``) at its own period;
-        then amplitude, frequency and phase are not used
-    :return: :class:`Gait`
+    :param loop: a :class:`FourierGait` to play (the driver's gait file) at its own
+        period; then amplitude, frequency, phase and offset are not used
+    :return: :class:`Serpenoid`, or ``loop`` once its joints are checked
     :raises ValueError: whose message names the parameter and the problem
     """
-    values = {**{name: default for name, (default, _) in PARAMETERS.items()}, **values}
-    joint_names = _names(values, 'joint_names') or _names(values, 'chain.joint_names')
+    values = defaults(values)
+    joint_names = name_list(values, 'joint_names') or name_list(values, 'chain.joint_names')
     if joint_names is None:
         raise ValueError('joint_names is empty and there is no chain.joint_names: pass the '
                          "chain's params file (--ros-args --params-file "
                          "config/three_link_swimmer.yaml) or -p joint_names:=\"['a', 'b']\"")
-    frequency = _number(values, 'frequency', 0.0, strict=True)
     if loop is not None:
         check_joint_names(loop, joint_names, 'the driven joints (joint_names or '
                           'chain.joint_names)')
-        frequency = loop.frequency
-    cycles = _number(values, 'cycles', 0.0)
-    duration = _number(values, 'duration', 0.0)
-    if cycles > 0.0 and duration > 0.0:
-        raise ValueError(f'cycles = {cycles:g} and duration = {duration:g}: set one of them, '
-                         'not both (0 means run until stopped)')
-    end_time = cycles / frequency if cycles > 0.0 else (duration if duration > 0.0 else None)
-    twist = values.get('body_twist')
-    if isinstance(twist, (str, bytes)) or not isinstance(twist, (list, tuple)) or len(
-            twist) != 3 or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
-                                   and math.isfinite(v) for v in twist):
-        raise ValueError(f'body_twist = {twist!r}: expected three finite numbers '
-                         '(v_x, v_y, omega)')
-    base = values.get('chain.base')
-    if base not in ('mobile', 'fixed'):
-        raise ValueError(f'chain.base = {base!r}: must be mobile or fixed')
-    source = values.get('twist.source')
-    if source not in ('topic', 'connection'):
-        raise ValueError(f'twist.source = {source!r}: must be topic or connection')
-    wait = values.get('wait_for_subscribers')
-    if isinstance(wait, bool) or not isinstance(wait, int) or wait < 0:
-        raise ValueError(f'wait_for_subscribers = {wait!r}: expected an integer >= 0')
-    offset = _offset(values, len(joint_names))
-    return Gait(
-        joint_names=joint_names,
-        amplitude=_number(values, 'amplitude'),
-        frequency=frequency,
-        phase=_number(values, 'phase'),
-        rate=_number(values, 'rate', 0.0, strict=True, maximum=1000.0),
-        end_time=end_time,
-        body_twist=tuple(float(v) for v in twist),
-        publish_twist=base == 'mobile' and source == 'topic',
-        wait_for_subscribers=wait,
-        offset=offset, loop=loop)
+        return loop
+    return Serpenoid(joint_names=joint_names, amplitude=number(values, 'amplitude'),
+                     frequency=number(values, 'frequency', 0.0, strict=True),
+                     phase=number(values, 'phase'),
+                     offset=_offset(values, len(joint_names)))
 
 
 def check_joint_names(gait, joint_names, whose='chain.joint_names'):
@@ -215,7 +205,7 @@ def _offset(values, n):
     if len(offset) not in (1, n):
         raise ValueError(f'offset has {len(offset)} values: give one for every joint or one '
                          f'per joint ({n})')
-    offset = [_number({'offset': v}, 'offset') for v in offset] * (n if len(offset) == 1 else 1)
+    offset = [number({'offset': v}, 'offset') for v in offset] * (n if len(offset) == 1 else 1)
     return tuple(offset) if any(offset) else ()
 
 
@@ -262,7 +252,7 @@ class Ellipse:
 
 
 def serpenoid(joint_names, amplitude=0.8, frequency=0.5, phase=math.pi / 2, offset=(0.0,)):
-    """Return the serpenoid :class:`Gait` over joint_names, checked as the driver checks it."""
+    """Return the :class:`Serpenoid` over joint_names, checked as the driver checks it."""
     return gait_from_values({'joint_names': list(joint_names), 'amplitude': amplitude,
                              'frequency': frequency, 'phase': phase, 'offset': list(offset)})
 
@@ -278,13 +268,13 @@ def ellipse(n, axes=(0.8, 0.8), center=None, tilt=0.0, frequency=0.5):
     values = {'axes': axes, 'tilt': tilt, 'frequency': frequency}
     if len(axes) != 2:
         raise ValueError(f'axes = {list(axes)}: expected two semi-axes')
-    a, b = (_number({'axes': v}, 'axes') for v in axes)
+    a, b = (number({'axes': v}, 'axes') for v in axes)
     center = [0.0] * n if center is None else list(center)
     if len(center) != n:
         raise ValueError(f'center has {len(center)} values, expected {n} (one per joint)')
-    center = tuple(_number({'center': v}, 'center') for v in center)
-    return Ellipse(n=n, axes=(a, b), center=center, tilt=_number(values, 'tilt'),
-                   frequency=_number(values, 'frequency', 0.0, strict=True))
+    center = tuple(number({'center': v}, 'center') for v in center)
+    return Ellipse(n=n, axes=(a, b), center=center, tilt=number(values, 'tilt'),
+                   frequency=number(values, 'frequency', 0.0, strict=True))
 
 
 @dataclass(frozen=True)
@@ -333,7 +323,7 @@ class FourierGait:
 
     def with_period(self, period):
         """Return the same loop traced in ``period`` seconds."""
-        period = _number({'period': period}, 'period', 0.0, strict=True)
+        period = number({'period': period}, 'period', 0.0, strict=True)
         return FourierGait(self.joint_names, period, self.mean, self.cos, self.sin)
 
     def describe(self):
@@ -374,12 +364,12 @@ def fourier_gait_from_document(document, path='gait file'):
     for key in ('joint_names', 'period', 'mean', 'cos', 'sin'):
         if key not in document:
             raise ValueError(f'{path}: {key} is missing')
-    names = _names(document, 'joint_names')
+    names = name_list(document, 'joint_names')
     if names is None:
         raise ValueError(f'{path}: joint_names is empty')
     n = len(names)
     try:
-        period = _number(document, 'period', 0.0, strict=True)
+        period = number(document, 'period', 0.0, strict=True)
     except ValueError as error:
         raise ValueError(f'{path}: {error}') from None
     mean = document['mean']

@@ -14,13 +14,18 @@ it.
 
 ``--gait-file GAIT.yaml [--period SECONDS]`` (before ``--ros-args``) plays a Fourier gait
 file, as ``planar_kinematics_gait optimize`` writes it, at its own period or the given one.
+The driver's own options (rate, when to stop, when to start, the body twist) are
+:class:`DriverOptions`; the gait is any :class:`~planar_kinematics.locomotion.gait.Gait`.
 """
 
+import argparse
+from dataclasses import dataclass
+import math
 import sys
 
 from geometry_msgs.msg import TwistStamped
-from planar_kinematics.locomotion.gait import (gait_from_values, NODE_NAME, PARAMETERS,
-                                               read_gait_file)
+from planar_kinematics.locomotion.gait import (defaults, gait_from_values, NODE_NAME, number,
+                                               PARAMETERS, read_gait_file)
 from planar_kinematics.pipeline.params_file import read_params_file, section_values
 from planar_kinematics.pipeline.ros_args import ros_arguments
 from planar_kinematics.pipeline.schema import NODE_NAME as KINEMATICS_NODE_NAME
@@ -36,8 +41,63 @@ QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
                  durability=QoSDurabilityPolicy.VOLATILE)
 
 
+@dataclass(frozen=True)
+class DriverOptions:
+    """How the driver plays a gait: its rate, when it ends and starts, the body twist."""
+
+    rate: float                  # Hz at which joint_states is published
+    end_time: object             # seconds after the start, or None: run until stopped
+    body_twist: tuple            # (v_x, v_y, omega) published on body_twist
+    publish_twist: bool          # whether body_twist is published at all
+    wait_for_subscribers: int    # joint_states subscribers to wait for before starting
+
+    def describe(self, frequency):
+        """Return the options' part of the driver's one-line summary, for a gait at frequency."""
+        end = 'until stopped' if self.end_time is None else (
+            f'for {self.end_time:g} s ({self.end_time * frequency:g} cycles)')
+        twist = f', body_twist {self.body_twist}' if self.publish_twist else ''
+        return f'at {self.rate:g} Hz {end}{twist}'
+
+
+def driver_options(values, gait):
+    """
+    Validate the driver's own parameter values against the gait it plays.
+
+    :param values: parameter name -> value; missing names take their defaults
+    :param gait: the :class:`~planar_kinematics.locomotion.gait.Gait` (its frequency
+        turns ``cycles`` into an end time)
+    :raises ValueError: whose message names the parameter and the problem
+    """
+    values = defaults(values)
+    cycles = number(values, 'cycles', 0.0)
+    duration = number(values, 'duration', 0.0)
+    if cycles > 0.0 and duration > 0.0:
+        raise ValueError(f'cycles = {cycles:g} and duration = {duration:g}: set one of them, '
+                         'not both (0 means run until stopped)')
+    twist = values.get('body_twist')
+    if isinstance(twist, (str, bytes)) or not isinstance(twist, (list, tuple)) or len(
+            twist) != 3 or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                   and math.isfinite(v) for v in twist):
+        raise ValueError(f'body_twist = {twist!r}: expected three finite numbers '
+                         '(v_x, v_y, omega)')
+    base, source = values.get('chain.base'), values.get('twist.source')
+    if base not in ('mobile', 'fixed'):
+        raise ValueError(f'chain.base = {base!r}: must be mobile or fixed')
+    if source not in ('topic', 'connection'):
+        raise ValueError(f'twist.source = {source!r}: must be topic or connection')
+    wait = values.get('wait_for_subscribers')
+    if isinstance(wait, bool) or not isinstance(wait, int) or wait < 0:
+        raise ValueError(f'wait_for_subscribers = {wait!r}: expected an integer >= 0')
+    end_time = (cycles / gait.frequency if cycles > 0.0
+                else (duration if duration > 0.0 else None))
+    return DriverOptions(rate=number(values, 'rate', 0.0, strict=True, maximum=1000.0),
+                         end_time=end_time, body_twist=tuple(float(v) for v in twist),
+                         publish_twist=base == 'mobile' and source == 'topic',
+                         wait_for_subscribers=wait)
+
+
 class GaitDriver(Node):
-    """Publishes alpha_k(t) = A sin(omega t + k phi) with its rates, at a fixed rate."""
+    """Publishes a gait's r(t) and r_dot(t) on joint_states at a fixed rate."""
 
     def __init__(self, params_files=(), loop=None, **kwargs):
         """
@@ -52,21 +112,23 @@ class GaitDriver(Node):
         for name, (default, description) in PARAMETERS.items():
             self.declare_parameter(name, default, ParameterDescriptor(
                 description=description, dynamic_typing=True, read_only=True))
-        self.gait = gait_from_values(
-            {name: self.get_parameter(name).value for name in PARAMETERS}, loop)
+        values = {name: self.get_parameter(name).value for name in PARAMETERS}
+        self.gait = gait_from_values(values, loop)
+        self.options = options = driver_options(values, self.gait)
         self.done = False
         self._start = None
         self._waiting_logged = False
         self._joint_state = JointState(name=list(self.gait.joint_names))
         self._joint_publisher = self.create_publisher(JointState, 'joint_states', QOS)
         self._twist_publisher = None
-        if self.gait.publish_twist:
+        if options.publish_twist:
             self._twist = TwistStamped()
             (self._twist.twist.linear.x, self._twist.twist.linear.y,
-             self._twist.twist.angular.z) = self.gait.body_twist
+             self._twist.twist.angular.z) = options.body_twist
             self._twist_publisher = self.create_publisher(TwistStamped, 'body_twist', QOS)
-        self._timer = self.create_timer(1.0 / self.gait.rate, self._tick)
-        self.get_logger().info(self.gait.describe())
+        self._timer = self.create_timer(1.0 / options.rate, self._tick)
+        self.get_logger().info(f'{self.gait.describe()}, '
+                               f'{options.describe(self.gait.frequency)}')
 
     def _read_kinematics_sections(self, params_files):
         """Add the kinematics node's params-file values to the overrides rcl left unset."""
@@ -80,7 +142,7 @@ class GaitDriver(Node):
     def _tick(self):
         now = self.get_clock().now()
         if self._start is None:
-            wanted = self.gait.wait_for_subscribers
+            wanted = self.options.wait_for_subscribers
             if self._joint_publisher.get_subscription_count() < wanted:
                 if not self._waiting_logged:
                     self._waiting_logged = True
@@ -88,9 +150,10 @@ class GaitDriver(Node):
                 return
             self._start = now
         t = (now - self._start).nanoseconds * 1e-9
-        if self.gait.end_time is not None and t > self.gait.end_time + 1e-9:
+        end_time = self.options.end_time
+        if end_time is not None and t > end_time + 1e-9:
             if not self.done:
-                self.get_logger().info(f'gait finished after {self.gait.end_time:g} s')
+                self.get_logger().info(f'gait finished after {end_time:g} s')
             self.done = True
             return
         r, r_dot = self.gait.joints(t)
@@ -105,43 +168,58 @@ class GaitDriver(Node):
         self._joint_publisher.publish(self._joint_state)
 
 
+class _OptionsParser(argparse.ArgumentParser):
+    """argparse whose errors are raised, so that main says them as the node's FATAL line."""
+
+    def error(self, message):
+        """Raise ``message`` as a ValueError."""
+        raise ValueError(message)
+
+
+def options_parser():
+    """Return the parser of the options before ``--ros-args``."""
+    parser = _OptionsParser(
+        prog=NODE_NAME, allow_abbrev=False,
+        usage=f'{NODE_NAME} [-h] [--gait-file GAIT.yaml [--period SECONDS]] '
+        '[--ros-args --params-file PARAMS.yaml -p NAME:=VALUE ...]',
+        description='Publish a gait on joint_states (and a constant body twist on body_twist '
+        'for a mobile chain), for kinematics_node.',
+        epilog='Its parameters (amplitude, frequency, phase, offset, rate, cycles, duration, '
+        'joint_names, body_twist, wait_for_subscribers) are ROS parameters: see '
+        'docs/parameters.md.')
+    parser.add_argument('--gait-file', metavar='GAIT.yaml', default=None,
+                        help='play this Fourier gait file (planar_kinematics_gait optimize) '
+                        'instead of the serpenoid')
+    parser.add_argument('--period', metavar='SECONDS', type=float, default=None,
+                        help='with --gait-file: play it in SECONDS per cycle (default: the '
+                        "file's period)")
+    return parser
+
+
 def gait_file_options(argv):
     """
     Return (FourierGait or None, argv without ``--gait-file FILE`` and ``--period S``).
 
-    Only the arguments before ``--ros-args`` are looked at.
+    Only the arguments before ``--ros-args`` are looked at; ``--help`` prints the
+    help and exits.
 
     :raises ValueError: naming the option, for a missing value or a bad file
     """
     argv = list(argv)
     end = argv.index('--ros-args') if '--ros-args' in argv else len(argv)
-    options, rest = {}, argv[:1]
-    k = 1
-    while k < end:
-        if argv[k] in ('--gait-file', '--period'):
-            if k + 1 >= end:
-                raise ValueError(f'{argv[k]} needs a value')
-            options[argv[k]] = argv[k + 1]
-            k += 2
-        else:
-            rest.append(argv[k])
-            k += 1
-    rest += argv[end:]
-    if '--gait-file' not in options:
-        if '--period' in options:
+    options, others = options_parser().parse_known_args(argv[1:end])
+    rest = argv[:1] + others + argv[end:]
+    if options.gait_file is None:
+        if options.period is not None:
             raise ValueError('--period is for --gait-file (the serpenoid has frequency)')
         return None, rest
     try:
-        loop = read_gait_file(options['--gait-file'])
+        loop = read_gait_file(options.gait_file)
     except OSError as error:
-        raise ValueError(f'--gait-file {options["--gait-file"]}: cannot read it: '
+        raise ValueError(f'--gait-file {options.gait_file}: cannot read it: '
                          f'{error.strerror}') from None
-    if '--period' in options:
-        try:
-            period = float(options['--period'])
-        except ValueError:
-            raise ValueError(f'--period {options["--period"]!r}: expected seconds') from None
-        loop = loop.with_period(period)
+    if options.period is not None:
+        loop = loop.with_period(options.period)
     return loop, rest
 
 

@@ -263,7 +263,7 @@ def test_the_driver_plays_the_gait_file_at_its_period_or_a_given_one(optimised):
     config, files = optimised
     loop = read_gait_file(files['displacement'])
     gait = gait_from_values({'joint_names': ['j0', 'j1'], 'cycles': 2.0}, loop)
-    assert gait.end_time == pytest.approx(2 * loop.period)
+    assert gait is loop
     t = np.linspace(0.0, loop.period, 7)
     r, r_dot = gait.joints(t)
     np.testing.assert_allclose(r, loop.joints(t)[0])

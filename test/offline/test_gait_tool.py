@@ -114,14 +114,6 @@ def test_ellipse_gait_traces_its_ellipse():
         gaits.ellipse(3, center=[0.0, 0.0])
 
 
-def test_gait_driver_sends_no_body_twist_for_the_connection():
-    assert gaits.gait_from_values({'joint_names': ['a'], 'twist.source': 'topic'}).publish_twist
-    assert not gaits.gait_from_values({'joint_names': ['a'],
-                                       'twist.source': 'connection'}).publish_twist
-    with pytest.raises(ValueError, match="twist.source = 'wind'"):
-        gaits.gait_from_values({'joint_names': ['a'], 'twist.source': 'wind'})
-
-
 def test_demo_displacements_follow_the_odometry_hold_rule():
     # Odometry samples of a constant twist: the displacement over one period is exp(T xi).
     xi = np.array([0.3, 0.1, 0.5])

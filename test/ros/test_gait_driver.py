@@ -14,7 +14,8 @@ import time
 
 from geometry_msgs.msg import TwistStamped
 import numpy as np
-from planar_kinematics.locomotion.gait import gait_from_values
+from planar_kinematics.locomotion.gait import FourierGait, gait_from_values, Serpenoid
+from planar_kinematics.ros.gait_driver import driver_options
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -42,16 +43,40 @@ def test_serpenoid_matches_its_definition():
     np.testing.assert_allclose(r_dot, fd, atol=1e-7)
 
 
+def _gait_and_options(values):
+    gait = gait_from_values(values)
+    return gait, driver_options(values, gait)
+
+
 def test_gait_defaults_and_derived_values():
-    gait = gait_from_values({'chain.joint_names': ['alpha1', 'alpha2']})
-    assert gait.joint_names == ('alpha1', 'alpha2')
-    assert gait.end_time is None and gait.publish_twist
-    gait = gait_from_values({'chain.joint_names': ['q1'], 'joint_names': ['x', 'y'],
-                             'cycles': 3, 'frequency': 2, 'chain.base': 'fixed'})
+    gait, options = _gait_and_options({'chain.joint_names': ['alpha1', 'alpha2']})
+    assert isinstance(gait, Serpenoid) and gait.joint_names == ('alpha1', 'alpha2')
+    assert options.end_time is None and options.publish_twist
+    gait, options = _gait_and_options({'chain.joint_names': ['q1'], 'joint_names': ['x', 'y'],
+                                       'cycles': 3, 'frequency': 2, 'chain.base': 'fixed'})
     assert gait.joint_names == ('x', 'y')
-    assert gait.end_time == pytest.approx(1.5)
-    assert not gait.publish_twist
-    assert gait_from_values({'joint_names': ['x'], 'duration': 2.5}).end_time == 2.5
+    assert options.end_time == pytest.approx(1.5)
+    assert not options.publish_twist
+    assert _gait_and_options({'joint_names': ['x'], 'duration': 2.5})[1].end_time == 2.5
+    # The driver's options are not the gait's: a gait holds its shape only.
+    assert not hasattr(gait, 'rate') and not hasattr(gait, 'body_twist')
+
+
+def test_gait_driver_sends_no_body_twist_for_the_connection():
+    def publishes(source):
+        return _gait_and_options({'joint_names': ['a'], 'twist.source': source})[1].publish_twist
+
+    assert publishes('topic') and not publishes('connection')
+    with pytest.raises(ValueError, match="twist.source = 'wind'"):
+        publishes('wind')
+
+
+def test_a_gait_file_ends_after_its_cycles_at_its_period(tmp_path):
+    loop = FourierGait(('j0', 'j1'), 4.0, np.zeros(2), np.array([[0.5], [0.0]]),
+                       np.array([[0.0], [0.5]]))
+    gait = gait_from_values({'joint_names': ['j0', 'j1']}, loop)
+    assert gait is loop
+    assert driver_options({'cycles': 2.0}, gait).end_time == pytest.approx(8.0)
 
 
 @pytest.mark.parametrize('values, words', [
@@ -72,7 +97,7 @@ def test_bad_gait_parameters_are_named(values, words):
     if 'joint_names' not in values and values:
         values = {'joint_names': ['a', 'b'], **values}
     with pytest.raises(ValueError) as error:
-        gait_from_values(values)
+        _gait_and_options(values)
     for word in words:
         assert word in str(error.value)
 
@@ -230,7 +255,7 @@ def test_own_values_win_over_the_kinematics_section(ros_context, tmp_path):
         gait = driver.gait
         assert gait.amplitude == 0.25            # its own value over the kinematics section's
         assert gait.joint_names == ('q1', 'q2')  # its own, although the file has alpha1, alpha2
-        assert gait.rate == 20.0                 # the later planar_kinematics section's
+        assert driver.options.rate == 20.0       # the later planar_kinematics section's
         assert gait.frequency == 0.5             # the default: gait_driver sections are rcl's
     finally:
         driver.destroy_node()

@@ -27,10 +27,10 @@ def test_the_options_are_removed_and_the_ros_arguments_kept(gait_file):
 
 
 @pytest.mark.parametrize('argv, words', [
-    (['--gait-file'], '--gait-file needs a value'),
+    (['--gait-file'], '--gait-file: expected one argument'),
     (['--gait-file', 'missing.yaml'], 'missing.yaml'),
     (['--period', '1.0'], '--period is for --gait-file'),
-    (['--gait-file', 'GAIT', '--period', 'soon'], "--period 'soon'"),
+    (['--gait-file', 'GAIT', '--period', 'soon'], "--period: invalid float value: 'soon'"),
     (['--gait-file', 'GAIT', '--period', '-1'], 'period = -1')])
 def test_bad_options_are_one_line_errors(gait_file, argv, words):
     argv = [str(gait_file) if a == 'GAIT' else a for a in argv]
