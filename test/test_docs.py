@@ -177,7 +177,7 @@ def test_layout_sections_describe_the_tree_as_it_is():
         layout = text_of(path).split('## Layout', 1)[1].split('\n## ', 1)[0]
         named = set(re.findall(r'^ {4}(\w+)/', layout, re.M))
         assert named == packages, f'{path.name}: layout names {named}, the tree has {packages}'
-        assert 'demo.py' in layout and 'test/support/' in layout, path.name
+        assert 'test/support/' in layout, path.name
     development = text_of(ROOT / 'docs' / 'development.md').split('## Layout', 1)[1]
     for package in packages:
         for module in (ROOT / 'planar_kinematics' / package).glob('*.py'):

@@ -39,7 +39,7 @@ DOCUMENTS = [ROOT / 'README.md', *sorted((ROOT / 'docs').glob('*.md'))]
 NOT_RUN = [
     (r'^(\w+=\S+ )*make (demo|test)\b',
      'make creates or updates .venv (the test run is already inside it) and runs the live '
-     'demo or the whole suite: test/test_demo.py runs the demo module make demo runs, this '
+     'demo or the whole suite: test/demo/test_demo.py runs the demo module make demo runs, this '
      'test makes its bag with it, and make test is the run this test belongs to'),
     (r'^ros2 ', 'the ros2 CLI is not on PyPI: test/ros/test_install.py starts the installed '
                 'executable as ros2 run does, test/ros/test_launch_file.py checks the launch '

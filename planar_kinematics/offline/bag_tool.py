@@ -30,7 +30,7 @@ import os
 from pathlib import Path
 import sys
 
-from planar_kinematics.offline import cli, corpus
+from planar_kinematics.offline import cli, corpus, recorded
 from planar_kinematics.offline.bags import BagError
 from planar_kinematics.offline.convert import (ERRORS, outputs_of, PROG, PROGRESS_MIN_MESSAGES,
                                                Target)
@@ -240,6 +240,8 @@ class BagVerb(cli.Verb):
         if note is not None:
             print(note)
         config = config_from_file(args.params)
+        for source, _ in pairs:
+            recorded.check_replay(source, args.params, cli.warning(PROG))
         tables = all(target.table is not None for _, target in pairs)
         skipped = not_written(config, tables)
         if skipped:

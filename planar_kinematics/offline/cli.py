@@ -183,6 +183,11 @@ class Renamed(argparse.Action):
         setattr(namespace, self.dest, values)
 
 
+def warning(prog):
+    """Return a function that prints one ``<prog>: warning: ...`` line on stderr."""
+    return lambda text: print(f'{prog}: warning: {text}', file=sys.stderr)
+
+
 def suffixed(suffix):
     """Return an argparse type: a path that must end in ``suffix`` (any case)."""
     def check(text):

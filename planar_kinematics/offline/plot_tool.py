@@ -25,7 +25,7 @@ import numpy as np
 
 from planar_kinematics.locomotion.curvature import height_functions
 from planar_kinematics.locomotion.optimize import check_tabulated, DEFAULT_RANGE
-from planar_kinematics.offline import cli
+from planar_kinematics.offline import cli, recorded
 from planar_kinematics.offline.bags import BagError, read_run
 from planar_kinematics.offline.height_plot import plot_height_functions
 from planar_kinematics.offline.plotting import plot_run
@@ -62,6 +62,7 @@ class PlotVerb(cli.Verb):
         if args.snapshots < 1:
             raise cli.UsageError(f'--snapshots {args.snapshots}: must be at least 1')
         config = config_from_file(args.params)
+        recorded.check_replay(args.bag, args.params, cli.warning(PROG))
         run = read_run(args.bag, config, args.joint_states, args.body_twist)
         plot_run(args.output, config, run, period=args.period, snapshots=args.snapshots,
                  title=args.title or f'{Path(args.bag).name} ({Path(args.params).name})',

@@ -13,10 +13,10 @@ import sys
 
 import numpy as np
 from planar_kinematics.core import se2
-from planar_kinematics.demo import displacements_per_cycle
 from planar_kinematics.locomotion import gait as gaits
 from planar_kinematics.locomotion.connection import local_connection
 from planar_kinematics.locomotion.swim import swim
+from planar_kinematics.offline.displacement import displacements_per_cycle
 from planar_kinematics.pipeline.parameters import build_config, config_from_file
 import pytest
 from scipy.integrate import quad, solve_ivp

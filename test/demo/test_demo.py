@@ -30,7 +30,7 @@ from planar_kinematics.pipeline.params_file import load_params_file
 import pytest
 from support.model import Model
 from support.tools import (alive, children_of, CONFIG, kill_pids, png_size, read_bag, REPO,
-                           ros_env, stamp_of, wait_for, xi_of)
+                           ros_env, run_tool, stamp_of, wait_for, xi_of)
 import yaml
 
 pytestmark = pytest.mark.ros
@@ -148,6 +148,19 @@ def test_demo_runs_records_and_plots(tmp_path, demo_processes):
         # With the swimmer's odometry, odom -> body too.
         assert {t.header.frame_id for t in msg.transforms} == {'body', 'odom'}
         assert {t.child_frame_id for t in msg.transforms} == frames | {'body'}
+    # The bag keeps the parameters it was made with; a replay with others is warned of.
+    custom = yaml.safe_load((bag / 'metadata.yaml').read_text(encoding='utf-8'))[
+        'rosbag2_bagfile_information']['custom_data']
+    assert yaml.safe_load(custom['planar_kinematics.parameters']) == load_params_file(
+        CONFIG / 'swimmer_viscous.yaml', 'planar_kinematics')
+    assert yaml.safe_load(custom['planar_kinematics.overrides']) == {'tf.enabled': True}
+    same = run_tool('planar_kinematics_bag', '--params', CONFIG / 'swimmer_viscous.yaml', bag,
+                    '--table', tmp_path / 'same.parquet')
+    assert same.returncode == 0 and 'warning' not in same.stderr, same.stderr
+    other = run_tool('planar_kinematics_plot', '--params', CONFIG / 'floating_three_link.yaml',
+                     '--bag', bag, '--output', tmp_path / 'other.png')
+    warned = [line for line in other.stderr.splitlines() if 'recorded with other' in line]
+    assert len(warned) == 1 and "physics.model: recorded 'viscous', here 'floating'" in warned[0]
 
 
 def test_ctrl_c_stops_everything_cleanly(tmp_path, demo_processes):
