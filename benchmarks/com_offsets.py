@@ -1,5 +1,5 @@
 """
-Cost of centre-of-mass offsets in the momentum models (issue 17 item 5): general vs diagonal path.
+Cost of centre-of-mass offsets in the momentum models : general vs diagonal path.
 
 The same 10-link floating chain twice, its centres of mass at the medial points (the
 shared kernel's diagonal path) and off them (T_02, T_12 non-zero: the general path),

@@ -1,5 +1,5 @@
 """
-Costs of every physics model (issues 11, 17): the node with twist.source connection, batched A(r), min-perturbation set-up.
+Costs of every physics model: the node with twist.source connection, batched A(r), min-perturbation set-up.
 
 Three figures, each a ratio measured in one run (timings on a shared machine
 are noisy; compare ratios, not absolute times), the first two for every

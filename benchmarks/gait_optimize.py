@@ -1,5 +1,5 @@
 """
-Gait optimisation time (issue 18): a three-link viscous swimmer, 4 harmonics, target < 60 s.
+Gait optimisation time: a three-link viscous swimmer, 4 harmonics, target < 60 s.
 
 Runs ``optimize`` (planar_kinematics.locomotion.optimize) for both objectives along x
 on the three-link swimmer of the tests (equal links, drag ratio 2, centered frame)

@@ -1,7 +1,8 @@
 """
 Kinematics of planar articulated robots on SE(2).
 
-The core (:mod:`se2`, :mod:`chain`, :mod:`body_frame`) is pure numpy and never
+The core (:mod:`~planar_kinematics.core.se2`, :mod:`~planar_kinematics.core.chain`,
+:mod:`~planar_kinematics.core.body_frame`) is pure numpy and never
 imports rclpy; :mod:`planar_kinematics.ros.node` is the ROS 2 adapter.
 """
 

@@ -36,7 +36,7 @@ from operator import mul
 import numpy as np
 
 from planar_kinematics.core import se2
-from planar_kinematics.core.chain import _finite_array, LinkFrames, POINTS
+from planar_kinematics.core.chain import finite_array, LinkFrames, POINTS
 from planar_kinematics.core.kernels import heading_of_half
 from planar_kinematics.core.principal_axes import chassis, chassis_one, PRINCIPAL_AXES
 from planar_kinematics.core.state import KinematicState
@@ -109,7 +109,7 @@ class BodyFrame:
                 raise ValueError(f'body_frame.min_perturbation.from = {start!r}: must be '
                                  'com_mean or centered')
             return cls(chain, kind, None, point,
-                       _finite_array('body_frame.offset', offset, 3), table, start)
+                       finite_array('body_frame.offset', offset, 3), table, start)
         if kind not in KINDS:
             raise ValueError(f"body_frame.type = {kind!r}: must be 'link', 'centered', "
                              "'com_mean', 'principal_axes' or 'min_perturbation'")
@@ -129,7 +129,7 @@ class BodyFrame:
             else:
                 raise ValueError(f'body_frame.link = {link!r} is not in chain.link_names '
                                  f'{list(chain.link_names)}')
-        offset = _finite_array('body_frame.offset', offset, 3)
+        offset = finite_array('body_frame.offset', offset, 3)
         return cls(chain, kind, index, point, offset)
 
     # -- beta and its shape-induced spatial velocity ---------------------------

@@ -53,7 +53,14 @@ def _is_list(values):
     return isinstance(values, (list, tuple, np.ndarray))
 
 
-def _finite_array(field, values, length=None, positive=False):
+def finite_array(field, values, length=None, positive=False):
+    """
+    Return ``values`` as a 1-D float array of finite numbers, or refuse it naming ``field``.
+
+    :param length: the number of values required, or None for any
+    :param positive: whether each value must be > 0
+    :raises ValueError: ``<field> ...: <what is wrong>``
+    """
     try:
         if not _is_list(values):
             raise TypeError
@@ -144,11 +151,11 @@ class Chain:
         N = len(link_names)
         if N == 0:
             raise ValueError('chain.link_names is empty: a chain needs at least one link')
-        link_lengths = _finite_array('chain.link_lengths', link_lengths, N, positive=True)
+        link_lengths = finite_array('chain.link_lengths', link_lengths, N, positive=True)
         if link_masses is None or (_is_list(link_masses) and len(link_masses) == 0):
             link_masses = link_lengths.copy()
         else:
-            link_masses = _finite_array('chain.link_masses', link_masses, N, positive=True)
+            link_masses = finite_array('chain.link_masses', link_masses, N, positive=True)
         n = N - 1 if base == MOBILE else N
         joint_names = _names('chain.joint_names', joint_names)
         if len(joint_names) != n:
@@ -177,7 +184,7 @@ class Chain:
             b = link_names.index(base_link)
         else:
             raise ValueError(f'chain.base_link = {base_link!r} is not in chain.link_names')
-        base_pose = _finite_array('chain.base_pose', base_pose, 3)
+        base_pose = finite_array('chain.base_pose', base_pose, 3)
         if modes is not None:
             try:
                 modes = np.array(modes, dtype=float)

@@ -4,7 +4,7 @@ Fast kernels of a :class:`~planar_kinematics.core.chain.Chain`: tables, complex 
 The readable formulation (the notes' forward kinematics by composition and
 their iterative Jacobians, eq. 2.37) is in :mod:`planar_kinematics.core.chain`;
 this module computes the same quantities faster, and the property tests
-(test/test_kernels.py, test/test_properties.py) hold the two equal on random chains.
+(test/core/test_kernels.py, test/core/test_properties.py) hold the two equal on random chains.
 
 Internally a planar position is the complex number x + i y and a heading the
 unit complex u = exp(i theta): a rotation is a product, and a spatial velocity

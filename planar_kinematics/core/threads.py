@@ -5,7 +5,7 @@ numpy hands every matrix product to its BLAS (OpenBLAS in the wheels), which
 splits products of a few hundred rows over all cores.  The batch path's
 products are small and many; on a machine whose other cores are busy (a
 robot computer) the BLAS threads wait for those cores and the batch path
-gets about ten times slower (issue 12).  :func:`single_threaded_blas` wraps
+gets about ten times slower (docs/performance.md).  :func:`single_threaded_blas` wraps
 the public batch entry points so that their products run on one thread and
 restores the caller's BLAS threads afterwards.  A nested call (a batch entry
 point calling another) limits once.

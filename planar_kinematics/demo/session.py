@@ -32,7 +32,7 @@ from rclpy.signals import SignalHandlerOptions
 PROG = 'planar_kinematics.demo'
 CONFIG_NAME = 'swimmer_viscous.yaml'
 # config/swimmer_viscous.yaml, for when neither the source tree nor an
-# installed share directory is at hand (test/test_demo.py checks they agree).
+# installed share directory is at hand (test/demo/test_demo.py checks they agree).
 EMBEDDED_CONFIG = """\
 /**:
   ros__parameters:

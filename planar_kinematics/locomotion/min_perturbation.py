@@ -6,13 +6,13 @@ computes them, on a grid over the shape region |r_k| <= range (m <= 3 shape
 variables), by Q1 finite elements (multilinear on each grid cell, 2-point
 Gauss quadrature per axis) and scipy's sparse direct solver.  With the stored
 convention xi_beta = -A_beta r_dot and beta = beta_0 E, E = (E_x, E_y, E_theta)
-a pose in beta_0 (:meth:`~planar_kinematics.core.body_frame.BodyFrame._compose_table`),
+a pose in beta_0 (:func:`~planar_kinematics.core.body_frame.compose_table`),
 
     A_beta,theta = A_theta - grad E_theta,
     A_beta,xy    = R(-E_theta) (A_x - grad E_x - E_y A_theta, A_y - grad E_y + E_x A_theta),
 
-with A = A_beta_0.  So, in this order (the issue's functionals, their signs
-written for the stored convention):
+with A = A_beta_0.  So, in this order (Hatton & Choset's functionals, their
+signs written for the stored convention):
 
 1. E_theta minimises int |A_theta - grad E_theta|^2: the Neumann Poisson problem
    lap E_theta = div A_theta, dE_theta/dn = A_theta . n, pinned by E_theta(0) = 0;

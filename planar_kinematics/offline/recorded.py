@@ -4,9 +4,9 @@ The parameters a bag was recorded with, kept in its metadata, and a replay's che
 The demo writes the kinematics node's params-file values into the bag's
 ``metadata.yaml`` ``custom_data`` (rosbag2 format 6 and later;
 :meth:`rosbags.rosbag2.Writer.set_custom_data`), under
-``planar_kinematics.parameters`` (YAML), with the file's path under
-``planar_kinematics.params_file`` and the command line's ``-p`` values under
-``planar_kinematics.overrides``.  A replay with another params file is warned
+``planar_kinematics/parameters`` (YAML), with the file's path under
+``planar_kinematics/params_file`` and the command line's ``-p`` values under
+``planar_kinematics/overrides``.  A replay with another params file is warned
 of the parameters that differ (:func:`differences`), defaults filled in on both
 sides so that a value left at its default and the default spelled out agree.
 """
@@ -17,7 +17,7 @@ from planar_kinematics.pipeline.params_file import load_params_file
 from planar_kinematics.pipeline.schema import NODE_NAME, PARAMETERS
 import yaml
 
-KEY = 'planar_kinematics.'
+KEY = 'planar_kinematics/'
 
 
 def record(writer, values, params_file=None, overrides=None):

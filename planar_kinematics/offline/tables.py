@@ -45,8 +45,7 @@ POSE = (('x', 'm'), ('y', 'm'), ('theta', 'rad'))
 Scalar = namedtuple('Scalar', ['column', 'unit', 'enabled', 'value'])
 Scalar.__doc__ = ('A scalar output of an update: column name, unit, ``enabled(config)`` and '
                   '``value(update)``.')
-# The node's scalar outputs, one entry each.  Kinetic energy, once the models give it
-# (issue 17), is one more entry here: Scalar('kinetic_energy', 'J', ..., ...).
+# The node's scalar outputs, one entry each: a new one is one more entry here.
 SCALARS = (
     Scalar('power', 'W', lambda config: config.publish_power, lambda update: update.power),
     Scalar('kinetic_energy', 'J', lambda config: config.publish_kinetic_energy,

@@ -38,7 +38,7 @@ class ParameterSpec:
     :param description: what it means, units and bounds first
     """
 
-    type: str  # noqa: A003 (the schema field the issue names)
+    type: str  # noqa: A003 (the word ROS parameter descriptors use)
     default: object
     description: str
 

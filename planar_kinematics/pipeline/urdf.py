@@ -78,7 +78,7 @@ TOLERANCE = 1e-6  # metres or radians: how far a planar quantity may be from exa
 # moments differ by half the largest gives products of about 0.05 of it.
 PRODUCT_TOLERANCE = 1e-3
 JOINT_TYPES = {'revolute': REVOLUTE, 'continuous': REVOLUTE, 'prismatic': PRISMATIC}
-# Models whose connection comes from the momentum of the links (issue 17): they need
+# Models whose connection comes from the momentum of the links: they need
 # every chain link's mass, centre of mass and izz, leaves included.
 MOMENTUM_MODELS = ('floating', 'perfect_fluid')
 

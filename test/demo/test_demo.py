@@ -151,9 +151,9 @@ def test_demo_runs_records_and_plots(tmp_path, demo_processes):
     # The bag keeps the parameters it was made with; a replay with others is warned of.
     custom = yaml.safe_load((bag / 'metadata.yaml').read_text(encoding='utf-8'))[
         'rosbag2_bagfile_information']['custom_data']
-    assert yaml.safe_load(custom['planar_kinematics.parameters']) == load_params_file(
+    assert yaml.safe_load(custom['planar_kinematics/parameters']) == load_params_file(
         CONFIG / 'swimmer_viscous.yaml', 'planar_kinematics')
-    assert yaml.safe_load(custom['planar_kinematics.overrides']) == {'tf.enabled': True}
+    assert yaml.safe_load(custom['planar_kinematics/overrides']) == {'tf.enabled': True}
     same = run_tool('planar_kinematics_bag', '--params', CONFIG / 'swimmer_viscous.yaml', bag,
                     '--table', tmp_path / 'same.parquet')
     assert same.returncode == 0 and 'warning' not in same.stderr, same.stderr

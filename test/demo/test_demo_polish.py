@@ -1,5 +1,5 @@
 """
-The demo's live table and the run plot say what they show (issue 9, point 15).
+The demo's live table and the run plot say what they show.
 
 The table names the frames, the components and their units, and every row
 the time of the sample it prints; the plot names the chain in its title, has

@@ -1,5 +1,5 @@
 """
-Property test of the pipeline (issue 9, point 4): random input streams, every output on.
+Property test of the pipeline: random input streams, every output on.
 
 Hypothesis streams (support/fuzz.py) random JointState and TwistStamped messages (random subsets
 of the chain's joints, unknown and duplicate names, wrong lengths, NaN, +-inf,

@@ -1,5 +1,5 @@
 """
-Property test of the pipeline's newer outputs (issues 10 and 11) under hostile input streams.
+Property test of the pipeline's physics-model and world outputs under hostile input streams.
 
 The stream strategy of support/fuzz.py (random subsets, unknown and duplicate names,
 wrong lengths, NaN, +-inf, 1e308, denormals; zero, negative, repeated, decreasing
@@ -106,7 +106,7 @@ def test_hostile_streams_through_the_newer_outputs(name, monkeypatch):
 @pytest.mark.parametrize('names', [[], ['gripper']])
 @pytest.mark.parametrize('name', ['connection', 'connection_world_aligned'])
 def test_a_far_future_joint_state_naming_no_chain_joint_costs_at_most_one_reset(name, names):
-    # Issue 9.6: one bad far-future stamp followed by normal ones costs at most the one
+    # One bad far-future stamp followed by normal ones costs at most the one
     # reset.  A JointState naming no chain joint (another driver's) used to be published
     # at its stamp: the odometry integrated up to 1e9 s and then skipped every later stamp
     # as "before the last integrated one", so /odom and odom -> beta stopped for good.

@@ -1,5 +1,5 @@
 """
-Reliability of the per-message pipeline (issue 9, points 1, 2, 5, 6), without rclpy.
+Reliability of the per-message pipeline, without rclpy.
 
 Finite but huge inputs, results that overflow, stale joints and time jumps go
 through :class:`planar_kinematics.pipeline.update.Pipeline` exactly as the node and

@@ -195,7 +195,7 @@ def test_gait_driver_without_joint_names_says_how_to_give_them(processes):
     assert 'joint_names is empty' in output and '--params-file' in output, output
 
 
-# -- one params file for both nodes (issue 16: the launch file passes it to both) ---------
+# -- one params file for both nodes (the launch file passes it to both) -------------------
 
 def _swimmer_file(tmp_path, key, extra=''):
     """Write config/three_link_swimmer.yaml with its section keyed ``key``; return its path."""

@@ -1,5 +1,5 @@
 """
-The real ``kinematics_node`` under bad input and signals (issue 9, points 1-4).
+The real ``kinematics_node`` under bad input and signals.
 
 A random stream (with the issue's exact reproductions first) goes to a
 subprocess with every output enabled; a probe records every output message of

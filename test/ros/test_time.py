@@ -1,5 +1,5 @@
 """
-Time in the node (issue 9, points 5, 6, 7): sim time, clock and stamp jumps, stale joints.
+Time in the node: sim time, clock and stamp jumps, stale joints.
 
 use_sim_time with a /clock publisher, a stopped clock, a /clock that goes
 back, a stamp that jumps back, a driver that goes stale.

@@ -1,5 +1,5 @@
 """
-Errors a careless user makes, and the edges of the parameter handling (issue 9).
+Errors a careless user makes, and the edges of the parameter handling.
 
 Each start-up user error must end ``kinematics_node`` with status 1 and one
 line naming the problem and the fix, and the offline tools must give the same
