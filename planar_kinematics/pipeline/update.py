@@ -57,6 +57,9 @@ STALE_JOINTS = 'stale_joints'   # some chain joint older than joint_states.timeo
 OUTSIDE_GRID = 'outside_grid'   # a min_perturbation frame's shape off its grid
 SINGULAR = 'singular_shape'     # the physics model's constraints do not fix xi at this shape
 UNDEFINED_FRAME = 'undefined_frame'   # beta has no value at this shape (principal_axes)
+# The end of a WAITING reason when only the rates are missing: the first JointState of a
+# stream without velocities, a normal start.
+RATES_PENDING = 'a second stamped JointState is needed to estimate the rates'
 IGNORED = 'ignored'         # the JointState names no chain joint: nothing to update
 
 Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'poses',
@@ -447,6 +450,5 @@ def _waiting(inputs):
     missing = inputs.missing()
     text = f'waiting for joint_states of {missing}'
     if all(inputs.has_r_list[inputs.joint_index[name]] for name in missing):
-        text += (': they have positions but no velocities; a second stamped JointState is '
-                 'needed to estimate the rates')
+        text += f': they have positions but no velocities; {RATES_PENDING}'
     return text

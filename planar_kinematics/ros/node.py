@@ -24,8 +24,8 @@ from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.params_file import unknown_parameters
 from planar_kinematics.pipeline.schema import NODE_NAME, PARAMETERS, TOPIC
 from planar_kinematics.pipeline.update import (DROPPED, IGNORED, NON_FINITE, OUTSIDE_GRID,
-                                               Pipeline, PUBLISHED, SINGULAR, STALE, STALE_JOINTS,
-                                               UNDEFINED_FRAME, WAITING)
+                                               Pipeline, PUBLISHED, RATES_PENDING, SINGULAR, STALE,
+                                               STALE_JOINTS, UNDEFINED_FRAME, WAITING)
 from planar_kinematics.ros import messages, outputs
 from planar_kinematics.ros.qos import incompatible_qos_text, input_qos
 from planar_kinematics.ros.runtime import run
@@ -525,6 +525,9 @@ class KinematicsNode(Node):
         elif update.outcome == STALE_JOINTS:
             self._warn(STALE_JOINTS, f'{update.reason}: not publishing (set '
                                      'joint_states.hold_stale to hold their last values)')
+        elif update.outcome == WAITING and update.reason.endswith(RATES_PENDING):
+            if self._may_warn(WAITING):   # a stream without velocities starts so: no warning
+                self.get_logger().info(update.reason)
         elif update.outcome == WAITING:
             self._warn(WAITING, update.reason)
         elif update.outcome in (OUTSIDE_GRID, UNDEFINED_FRAME):

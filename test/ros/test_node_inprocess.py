@@ -17,6 +17,7 @@ import numpy as np
 from planar_kinematics.pipeline import wire
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
+from rcl_interfaces.msg import Log
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSReliabilityPolicy
@@ -327,6 +328,18 @@ def test_velocity_estimated_from_consecutive_stamps(harness):
     # A velocity array wins over the estimate.
     s4 = h.joints([0.5, 0.5], [1.5, -2.0], 21.0)
     check_outputs(h.model, h.wait(s4), [0.5, 0.5], [1.5, -2.0], None, s4)
+
+
+def test_a_start_without_velocities_is_no_warning(harness):
+    # A driver that sends positions only: its first JointState waits for the second.
+    h = harness(CASES['fixed_rp_arm'])
+    h.joints([0.5, 0.25], None, 20.0)
+    s2 = h.joints([0.625, 0.125], None, 20.25)
+    h.wait(s2)
+    spin_until(h.executor, lambda: any('second stamped' in log.msg for log in h.probe.logs))
+    said = [log for log in h.probe.logs if 'second stamped' in log.msg]
+    assert len(said) == 1 and said[0].level == Log.INFO, [(log.level, log.msg) for log in said]
+    assert not h.probe.warnings(), h.probe.warnings()
 
 
 def test_repeated_stamp_without_velocity_publishes_nothing_non_finite(harness):
