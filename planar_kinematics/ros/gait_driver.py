@@ -18,7 +18,6 @@ The driver's own options (rate, when to stop, when to start, the body twist) are
 :class:`DriverOptions`; the gait is any :class:`~planar_kinematics.locomotion.gait.Gait`.
 """
 
-import argparse
 from dataclasses import dataclass
 import math
 import sys
@@ -29,7 +28,7 @@ from planar_kinematics.locomotion.gait import (defaults, gait_from_values, NODE_
 from planar_kinematics.pipeline.params_file import read_params_file, section_values
 from planar_kinematics.pipeline.ros_args import ros_arguments
 from planar_kinematics.pipeline.schema import NODE_NAME as KINEMATICS_NODE_NAME
-from planar_kinematics.ros.runtime import run
+from planar_kinematics.ros.runtime import node_options, OptionsParser, run
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -168,17 +167,9 @@ class GaitDriver(Node):
         self._joint_publisher.publish(self._joint_state)
 
 
-class _OptionsParser(argparse.ArgumentParser):
-    """argparse whose errors are raised, so that main says them as the node's FATAL line."""
-
-    def error(self, message):
-        """Raise ``message`` as a ValueError."""
-        raise ValueError(message)
-
-
 def options_parser():
     """Return the parser of the options before ``--ros-args``."""
-    parser = _OptionsParser(
+    parser = OptionsParser(
         prog=NODE_NAME, allow_abbrev=False,
         usage=f'{NODE_NAME} [-h] [--gait-file GAIT.yaml [--period SECONDS]] '
         '[--ros-args --params-file PARAMS.yaml -p NAME:=VALUE ...]',
@@ -205,10 +196,7 @@ def gait_file_options(argv):
 
     :raises ValueError: naming the option, for a missing value or a bad file
     """
-    argv = list(argv)
-    end = argv.index('--ros-args') if '--ros-args' in argv else len(argv)
-    options, others = options_parser().parse_known_args(argv[1:end])
-    rest = argv[:1] + others + argv[end:]
+    options, rest = node_options(options_parser(), argv)
     if options.gait_file is None:
         if options.period is not None:
             raise ValueError('--period is for --gait-file (the serpenoid has frequency)')

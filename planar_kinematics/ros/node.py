@@ -28,7 +28,7 @@ from planar_kinematics.pipeline.update import (DROPPED, IGNORED, NON_FINITE, OUT
                                                STALE_JOINTS, UNDEFINED_FRAME, WAITING)
 from planar_kinematics.ros import messages, outputs
 from planar_kinematics.ros.qos import incompatible_qos_text, input_qos
-from planar_kinematics.ros.runtime import run
+from planar_kinematics.ros.runtime import node_options, OptionsParser, run
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockChange, ClockType, JumpThreshold
 from rclpy.duration import Duration
@@ -610,8 +610,27 @@ def _not_published(update):
     return update.outcome
 
 
+def options_parser():
+    """Return the parser of kinematics_node's command line before ``--ros-args``: its help."""
+    return OptionsParser(
+        prog='kinematics_node', allow_abbrev=False,
+        usage='kinematics_node [-h] --ros-args --params-file PARAMS.yaml [-p NAME:=VALUE ...]',
+        description='Publish the body velocity of every link frame of a planar chain and of its '
+        'body frame (link_twists/<frame>, body_frame/twist) from joint_states, and, for a '
+        'mobile chain, body_twist or (twist.source: connection) its physics model.',
+        epilog='Its parameters are ROS parameters: a params file needs at least '
+        'chain.link_names, chain.link_lengths and chain.joint_names (e.g. '
+        'config/three_link_swimmer.yaml); every parameter: docs/parameters.md.')
+
+
 def main(args=None):
     """Run kinematics_node until Ctrl-C or shutdown; exit 1 on a start-up error."""
+    argv = sys.argv if args is None else args
+    try:
+        node_options(options_parser(), argv)   # --help prints the help and exits
+    except ValueError as error:
+        print(f'[FATAL] [{NODE_NAME}]: {error}', file=sys.stderr)
+        return 1
     return run(KinematicsNode, NODE_NAME, args)
 
 

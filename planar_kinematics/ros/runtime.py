@@ -8,6 +8,7 @@ process with status 0 and a user error at start-up with one fatal line and
 status 1.
 """
 
+import argparse
 import os
 import signal
 import sys
@@ -23,6 +24,28 @@ from rclpy.experimental import EventsExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 
 SPIN_STEP = 0.2  # seconds: longest wait before a signal is noticed
+
+
+class OptionsParser(argparse.ArgumentParser):
+    """The parser of a node's options before ``--ros-args``; its errors are raised."""
+
+    def error(self, message):
+        """Raise ``message`` as a ValueError, for the node's one fatal line."""
+        raise ValueError(message)
+
+
+def node_options(parser, argv):
+    """
+    Parse the options before ``--ros-args``; ``--help`` prints the help and exits 0.
+
+    :param argv: the whole command line, the program's name first
+    :return: (the parsed options, argv without them: its name, other words, the ROS arguments)
+    :raises ValueError: for a bad option (from :class:`OptionsParser`)
+    """
+    argv = list(argv)
+    end = argv.index('--ros-args') if '--ros-args' in argv else len(argv)
+    options, others = parser.parse_known_args(argv[1:end])
+    return options, argv[:1] + others + argv[end:]
 
 
 def spin(node):
