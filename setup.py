@@ -9,6 +9,9 @@ setup(
     name=package_name,
     version='0.1.0',
     packages=find_packages(exclude=['test', 'test.*', 'benchmarks', 'benchmarks.*']),
+    # Said outright, the flat layout lets an editable install (make demo's pip install -e .)
+    # be a plain .pth entry: setuptools then has no BuildBackendWarning to print.
+    package_dir={'': '.'},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),

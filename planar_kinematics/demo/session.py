@@ -10,6 +10,7 @@ per cycle (:mod:`planar_kinematics.offline.displacement`).
 from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
+import shutil
 import signal
 import sys
 import time
@@ -18,7 +19,6 @@ from planar_kinematics.demo.live_table import LiveTable
 from planar_kinematics.demo.processes import (Child, command, console_script, DemoError,
                                               relative, ros_environment, wait)
 from planar_kinematics.demo.recorder import Recorder
-from planar_kinematics.locomotion.gait import check_joint_names, read_gait_file
 from planar_kinematics.offline import bags, cli, recorded
 from planar_kinematics.offline.displacement import (displacement_lines, driver_gait,
                                                     read_odometry)
@@ -121,23 +121,14 @@ class Plan:
         return self.run_dir / 'body_velocities.png'
 
 
-def _gait_file(args):
-    """Return (the gait file's FourierGait or None, the frequency of the run)."""
-    loop = None
-    if args.gait_file is not None:
-        try:
-            loop = read_gait_file(args.gait_file)
-        except OSError as error:
-            raise DemoError(f'--gait-file {args.gait_file}: cannot read it: '
-                            f'{error.strerror}') from None
-        except ValueError as error:
-            raise DemoError(f'--gait-file {args.gait_file}: {error}') from None
+def _frequency(args, loop):
+    """Return the run's frequency: --frequency, else the gait file's, else 0.5 Hz."""
     frequency = args.frequency
     if frequency is None:
         frequency = loop.frequency if loop is not None else 0.5
     if not args.cycles > 0.0 or not frequency > 0.0:
         raise DemoError('--cycles and --frequency must be positive')
-    return (None if loop is None else loop.with_period(1.0 / frequency)), frequency
+    return frequency
 
 
 def _new_run_dir(output_dir):
@@ -151,31 +142,37 @@ def _new_run_dir(output_dir):
     return run_dir
 
 
+def _config(args, run_dir, out):
+    """Return (the params file, its Config): --params, else the installed swimmer's."""
+    config_path = Path(args.params) if args.params is not None else find_config()
+    if config_path is None:
+        config_path = run_dir / CONFIG_NAME
+        config_path.write_text(EMBEDDED_CONFIG, encoding='utf-8')
+        print(f'{PROG}: config/{CONFIG_NAME} not found, using the built-in copy', file=out)
+    try:
+        return config_path, config_from_file(config_path)
+    except ValueError as error:
+        raise DemoError(str(error)) from None
+
+
 def plan(args, out=sys.stdout):
     """
     Return the :class:`Plan` of the parsed options; create the run's directory.
 
-    :raises DemoError: for an option or a params file the user should fix
+    :raises DemoError: for an option or a params file the user should fix (and then
+        no run directory is left)
     """
-    loop, frequency = _gait_file(args)
     run_dir = _new_run_dir(Path(args.output_dir))
-    if args.params is not None:
-        config_path = Path(args.params)
-    else:
-        config_path = find_config()
-        if config_path is None:
-            config_path = run_dir / CONFIG_NAME
-            config_path.write_text(EMBEDDED_CONFIG, encoding='utf-8')
-            print(f'{PROG}: config/{CONFIG_NAME} not found, using the built-in copy',
-                  file=out)
     try:
-        config = config_from_file(config_path)
-        if loop is not None:
-            check_joint_names(loop, config.chain.joint_names)
-    except ValueError as error:
-        where = '' if loop is None else f'--gait-file {args.gait_file}: '
-        raise DemoError(f'{where}{error}' + (f' of {config_path}' if where else '')) from None
-    return Plan(config_path=config_path, config=config, gait_file=args.gait_file, loop=loop,
+        config_path, config = _config(args, run_dir, out)
+        loop = None if args.gait_file is None else cli.gait_file_for(
+            args.gait_file, config.chain.joint_names, params=config_path)
+        frequency = _frequency(args, loop)
+    except cli.CommandError:
+        shutil.rmtree(run_dir, ignore_errors=True)
+        raise
+    return Plan(config_path=config_path, config=config, gait_file=args.gait_file,
+                loop=None if loop is None else loop.with_period(1.0 / frequency),
                 frequency=frequency, cycles=args.cycles, run_dir=run_dir, storage=args.storage)
 
 

@@ -78,8 +78,8 @@ def dask_client(address):
     try:
         from distributed import Client
     except ImportError:
-        raise ClusterError(f"--scheduler needs Dask: install the '{EXTRA}' extra (pip install "
-                           f"'planar_kinematics[{EXTRA}]', i.e. dask and distributed)") from None
+        raise ClusterError(f'--scheduler needs Dask: pip install dask distributed (or install '
+                           f"the '{EXTRA}' extra)") from None
     try:
         return Client(address, timeout='10s')
     except (OSError, TimeoutError, ValueError) as error:
