@@ -1,73 +1,45 @@
 """
-Write the parameter tables of docs/parameters.md from the parameter schemas.
+Write the parameter tables of docs/parameters.md from the one declaration of both nodes.
 
 Usage, from the repository: ``.venv/bin/python docs/generate_parameters.py``
 (``--check``: exit 1 when the file is out of date, writing nothing).  Only the
 text between the BEGIN and END markers of each table is replaced; the prose
-around them is written by hand.  The schemas are the code's truth: the node's
-entries are ``ParameterSpec`` (type, default, description) of
-planar_kinematics.pipeline.schema; the gait driver's are name -> (default,
-description), the description starting with the type (``double[3], m: ...``).
-To re-point the generator at a moved or extended schema, change
-:func:`node_entries` or :func:`gait_driver_entries` only.
+around them is written by hand.  The declaration is the code's truth: every
+parameter of the kinematics node and of the gait driver is a ``ParameterSpec``
+(type, default, validators, description) of planar_kinematics.pipeline.schema.
 """
 
 import argparse
 import pathlib
-import re
 import sys
 
 import yaml
 
 PARAMETERS_MD = pathlib.Path(__file__).resolve().parent / 'parameters.md'
 COMMAND = '.venv/bin/python docs/generate_parameters.py'
-_TYPE = re.compile(r'^((?:bool|double|integer|string)(?:\[\d*\])?)(?:, or double\[\][^:,]*)?'
-                   r'[,:]\s*')
 
 
-def node_entries():
-    """Return the kinematics node's parameters as (name, type, description, default)."""
-    from planar_kinematics.pipeline.schema import PARAMETERS
-    return [(name, spec.type, spec.description, spec.default)
-            for name, spec in PARAMETERS.items()]
+def declarations():
+    """Return table key -> the declaration (name -> ParameterSpec) it documents."""
+    from planar_kinematics.pipeline import schema
+    return {'kinematics_node': schema.PARAMETERS, 'gait_driver': schema.GAIT_DRIVER_PARAMETERS}
 
 
-def gait_driver_entries():
-    """Return the gait driver's parameters as (name, type, description, default)."""
-    from planar_kinematics.locomotion.gait import PARAMETERS
-    return [(name, *_split_type(name, description), default)
-            for name, (default, description) in PARAMETERS.items()]
-
-
-TABLES = {'kinematics_node': node_entries, 'gait_driver': gait_driver_entries}
-
-
-def _split_type(name, description):
-    """Return (type, the rest of the description) of a schema description."""
-    match = _TYPE.match(description)
-    if match is None:
-        raise ValueError(f'{name}: the description must start with its type: {description!r}')
-    kind = match.group(1)
-    if ', or double[]' in match.group(0):   # a number or one per link
-        kind += ' or double[]'
-    return kind, description[match.end():]
-
-
-def default_cell(default, description):
+def default_cell(spec):
     """Return the default as a user writes it in a params file (YAML), or how it is derived."""
-    if default is None:
-        return 'required' if 'required' in description else 'derived (see meaning)'
-    text = yaml.safe_dump(default, default_flow_style=True, width=1000).strip()
+    if spec.default is None:
+        return 'required' if spec.required else 'derived (see meaning)'
+    text = yaml.safe_dump(spec.default, default_flow_style=True, width=1000).strip()
     return '`' + text.removesuffix('\n...').strip() + '`'
 
 
-def table(entries):
-    """Return the markdown table of (name, type, description, default) entries."""
-    lines = ['| name | type | default | meaning |', '|---|---|---|---|']
-    for name, kind, description, default in entries:
-        meaning = description.removeprefix('required: ').replace('|', '\\|')
-        cells = (f'`{name}`', kind, default_cell(default, description), meaning)
-        lines.append('| ' + ' | '.join(cells) + ' |')
+def table(declaration):
+    """Return the markdown table of a declaration: name, type, default, validation, meaning."""
+    lines = ['| name | type | default | valid | meaning |', '|---|---|---|---|---|']
+    for name, spec in declaration.items():
+        cells = (f'`{name}`', spec.type_text, default_cell(spec), spec.constraints,
+                 spec.description)
+        lines.append('| ' + ' | '.join(cell.replace('|', '\\|') for cell in cells) + ' |')
     return '\n'.join(lines)
 
 
@@ -79,12 +51,12 @@ def markers(key):
 
 def render(text):
     """Return ``text`` with every generated table replaced by the schema's current one."""
-    for key, entries in TABLES.items():
+    for key, declaration in declarations().items():
         begin, end = markers(key)
         head, found, rest = text.partition(begin + '\n')
         if not found or end not in rest:
             raise ValueError(f'{PARAMETERS_MD.name}: no {begin!r} ... {end!r} block')
-        text = head + begin + '\n' + table(entries()) + '\n' + end + rest.split(end, 1)[1]
+        text = head + begin + '\n' + table(declaration) + '\n' + end + rest.split(end, 1)[1]
     return text
 
 

@@ -13,7 +13,6 @@ import pathlib
 import re
 import sys
 
-from planar_kinematics.locomotion import gait
 from planar_kinematics.pipeline import schema
 import pytest
 import yaml
@@ -31,13 +30,13 @@ def text_of(path):
 
 
 def generated_rows(key):
-    """Return name -> (type, default cell) of one generated table of docs/parameters.md."""
+    """Return name -> (type, default, validation) cells of one generated table of parameters.md."""
     begin, end = generate_parameters.markers(key)
     block = text_of(generate_parameters.PARAMETERS_MD).split(begin, 1)[1].split(end, 1)[0]
     rows = {}
     for line in block.strip().splitlines()[2:]:
         cells = [cell.strip() for cell in line.strip().strip('|').split(' | ')]
-        rows[cells[0].strip('`')] = (cells[1], cells[2])
+        rows[cells[0].strip('`')] = (cells[1], cells[2], cells[3])
     return rows
 
 
@@ -50,38 +49,35 @@ def test_parameters_md_is_up_to_date():
         f'`{generate_parameters.COMMAND}`')
 
 
-def _specs(schema):
-    """Return name -> (type or None, default, description) of a schema's entries."""
-    return {name: (entry.type, entry.default, entry.description) if hasattr(entry, 'type')
-            else (None, *entry) for name, entry in schema.items()}
-
-
-@pytest.mark.parametrize('key, schema', [('kinematics_node', schema.PARAMETERS),
-                                         ('gait_driver', gait.PARAMETERS)])
-def test_generated_tables_state_the_schema_defaults_and_types(key, schema):
+@pytest.mark.parametrize('key, declaration', [('kinematics_node', schema.PARAMETERS),
+                                              ('gait_driver', schema.GAIT_DRIVER_PARAMETERS)])
+def test_generated_tables_state_the_declared_defaults_types_and_validation(key, declaration):
     rows = generated_rows(key)
-    specs = _specs(schema)
-    assert list(rows) == list(specs)
-    for name, (kind_of_spec, default, description) in specs.items():
-        kind, cell = rows[name]
-        if kind_of_spec is None:   # the gait driver's: the type opens the description
-            assert description.startswith(kind.split(' or ')[0]), name
-        else:
-            assert kind == kind_of_spec, name
-        if default is None:
-            assert cell in ('required', 'derived (see meaning)'), name
-            assert (cell == 'required') == ('required' in description), name
+    assert list(rows) == list(declaration)
+    for name, spec in declaration.items():
+        kind, cell, valid = rows[name]
+        assert kind.split(' or ')[0] == spec.type, name
+        assert valid == spec.constraints, name
+        if spec.default is None:
+            assert cell == ('required' if spec.required else 'derived (see meaning)'), name
             continue
         # What the table says is what a params file would have to say to change nothing.
-        assert yaml.safe_load(cell.strip('`')) == default, f'{name}: {cell} vs {default!r}'
+        assert yaml.safe_load(cell.strip('`')) == spec.default, f'{name}: {cell}'
+        # ... and a value the declaration's own validators accept.
+        spec.read(name, spec.default)
 
 
-def test_a_schema_change_makes_the_check_fail(monkeypatch):
+@pytest.mark.parametrize('declaration, name, change', [
+    ('PARAMETERS', 'twist.timeout', {'default': 1.0}),
+    ('PARAMETERS', 'twist.timeout', {'gt': None, 'ge': 0.1}),
+    ('GAIT_DRIVER_PARAMETERS', 'rate', {'le': 500.0}),
+    ('GAIT_DRIVER_PARAMETERS', 'chain.base', {'description': 'mobile or fixed'}),
+])
+def test_a_declaration_change_makes_the_check_fail(monkeypatch, declaration, name, change):
     text = text_of(generate_parameters.PARAMETERS_MD)
-    changed = dict(schema.PARAMETERS)
-    changed['twist.timeout'] = dataclasses.replace(changed['twist.timeout'],
-                                                   default=changed['twist.timeout'].default * 2)
-    monkeypatch.setattr(schema, 'PARAMETERS', changed)
+    changed = dict(getattr(schema, declaration))
+    changed[name] = dataclasses.replace(changed[name], **change)
+    monkeypatch.setattr(schema, declaration, changed)
     assert generate_parameters.render(text) != text
     assert generate_parameters.main(['--check']) == 1
 

@@ -29,34 +29,6 @@ from typing import Protocol
 import numpy as np
 import yaml
 
-NODE_NAME = 'gait_driver'
-
-# name -> (default, description).  chain.joint_names and chain.base are the
-# kinematics node's parameters, read from the same params file when given.
-PARAMETERS = {
-    'amplitude': (0.8, 'double, rad (or m for a prismatic joint): A in A sin(omega t + k phi)'),
-    'frequency': (0.5, 'double, Hz, > 0: f = omega / (2 pi)'),
-    'phase': (math.pi / 2, 'double, rad: phi, the phase lag from one joint to the next'),
-    'offset': ([0.0], 'double[], rad (or m): c_k in c_k + A sin(omega t + k phi), one value '
-                      'for every joint or one per joint'),
-    'rate': (50.0, 'double, Hz, in (0, 1000]: how often joint_states is published'),
-    'cycles': (0.0, 'double, >= 0: stop after this many gait cycles; 0: run until stopped'),
-    'duration': (0.0, 'double, s, >= 0: stop after this time; 0: run until stopped '
-                      '(set cycles or duration, not both)'),
-    'joint_names': (None, 'string[]: joints to drive, in order k = 0, 1, ...; default: '
-                          'chain.joint_names of the same params file'),
-    'body_twist': ([0.2, 0.0, 0.0], 'double[3]: constant (v_x m/s, v_y m/s, omega rad/s) '
-                                    'published on body_twist for a mobile chain'),
-    'wait_for_subscribers': (0, 'integer, >= 0: start the gait clock only once joint_states '
-                                'has this many subscribers'),
-    'twist.source': ('topic', "string: the kinematics node's twist.source (from its params "
-                              'file): body_twist is published only with topic'),
-    'chain.joint_names': (None, "string[]: the kinematics node's joint names (from its "
-                                'params file), the default of joint_names'),
-    'chain.base': ('mobile', 'string: mobile or fixed; body_twist is published only for '
-                             'a mobile chain'),
-}
-
 
 class Gait(Protocol):
     """
@@ -151,37 +123,6 @@ def name_list(values, name):
     return tuple(value)
 
 
-def defaults(values):
-    """Return the driver's parameter values with every missing one at its default."""
-    return {**{name: default for name, (default, _) in PARAMETERS.items()}, **values}
-
-
-def gait_from_values(values, loop=None):
-    """
-    Return the gait the driver's parameter values name: their serpenoid, or ``loop``.
-
-    :param values: parameter name -> value; missing names take their defaults
-    :param loop: a :class:`FourierGait` to play (the driver's gait file) at its own
-        period; then amplitude, frequency, phase and offset are not used
-    :return: :class:`Serpenoid`, or ``loop`` once its joints are checked
-    :raises ValueError: whose message names the parameter and the problem
-    """
-    values = defaults(values)
-    joint_names = name_list(values, 'joint_names') or name_list(values, 'chain.joint_names')
-    if joint_names is None:
-        raise ValueError('joint_names is empty and there is no chain.joint_names: pass the '
-                         "chain's params file (--ros-args --params-file "
-                         "config/three_link_swimmer.yaml) or -p joint_names:=\"['a', 'b']\"")
-    if loop is not None:
-        check_joint_names(loop, joint_names, 'the driven joints (joint_names or '
-                          'chain.joint_names)')
-        return loop
-    return Serpenoid(joint_names=joint_names, amplitude=number(values, 'amplitude'),
-                     frequency=number(values, 'frequency', 0.0, strict=True),
-                     phase=number(values, 'phase'),
-                     offset=_offset(values, len(joint_names)))
-
-
 def check_joint_names(gait, joint_names, whose='chain.joint_names'):
     """
     Refuse a gait that drives other joints than ``joint_names``, or in another order.
@@ -192,21 +133,6 @@ def check_joint_names(gait, joint_names, whose='chain.joint_names'):
     if list(gait.joint_names) != list(joint_names):
         raise ValueError(f'its joint_names {list(gait.joint_names)} are not {whose} '
                          f'{list(joint_names)}')
-
-
-def _offset(values, n):
-    """Return the serpenoid's offsets, one per joint, or () when all are zero."""
-    offset = values.get('offset')
-    if isinstance(offset, (int, float)) and not isinstance(offset, bool):
-        offset = [offset]
-    if isinstance(offset, (str, bytes)) or not isinstance(offset, (list, tuple)) or not all(
-            isinstance(v, (int, float)) and not isinstance(v, bool) for v in offset):
-        raise ValueError(f'offset = {offset!r}: expected a list of numbers')
-    if len(offset) not in (1, n):
-        raise ValueError(f'offset has {len(offset)} values: give one for every joint or one '
-                         f'per joint ({n})')
-    offset = [number({'offset': v}, 'offset') for v in offset] * (n if len(offset) == 1 else 1)
-    return tuple(offset) if any(offset) else ()
 
 
 @dataclass(frozen=True)
@@ -252,9 +178,24 @@ class Ellipse:
 
 
 def serpenoid(joint_names, amplitude=0.8, frequency=0.5, phase=math.pi / 2, offset=(0.0,)):
-    """Return the :class:`Serpenoid` over joint_names, checked as the driver checks it."""
-    return gait_from_values({'joint_names': list(joint_names), 'amplitude': amplitude,
-                             'frequency': frequency, 'phase': phase, 'offset': list(offset)})
+    """
+    Return the :class:`Serpenoid` over joint_names, checked.
+
+    :param offset: c_k, one value for every joint or one per joint
+    :raises ValueError: naming the offending argument (the driver's parameter names)
+    """
+    joint_names = name_list({'joint_names': list(joint_names)}, 'joint_names')
+    n = len(joint_names or ())
+    offset = list(offset)
+    if len(offset) not in (1, n):
+        raise ValueError(f'offset has {len(offset)} values: give one for every joint or one '
+                         f'per joint ({n})')
+    offset = [number({'offset': v}, 'offset') for v in offset] * (n if len(offset) == 1 else 1)
+    return Serpenoid(joint_names=joint_names, amplitude=number({'amplitude': amplitude},
+                                                               'amplitude'),
+                     frequency=number({'frequency': frequency}, 'frequency', 0.0, strict=True),
+                     phase=number({'phase': phase}, 'phase'),
+                     offset=tuple(offset) if any(offset) else ())
 
 
 def ellipse(n, axes=(0.8, 0.8), center=None, tilt=0.0, frequency=0.5):

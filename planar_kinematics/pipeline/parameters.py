@@ -1,25 +1,23 @@
 """
 The node's parameters validated into a :class:`Config`: :func:`build_config`.
 
-Pure Python (no rclpy).  The schema (names, types, defaults, descriptions) is
-:mod:`planar_kinematics.pipeline.schema`, params files are read by
+Pure Python (no rclpy).  Each parameter is declared once (type, default,
+validators, meaning) in :mod:`planar_kinematics.pipeline.schema`, whose
+:meth:`~planar_kinematics.pipeline.schema.ParameterSpec.read` checks and types
+each value; here are the cross-checks between parameters.  Params files are read by
 :mod:`~planar_kinematics.pipeline.params_file` and ``--ros-args`` by
 :mod:`~planar_kinematics.pipeline.ros_args`.  Every check raises
 ``ValueError`` whose message starts with the parameter's name (or the file's
 path).
 """
 
-from collections.abc import Sequence
 from dataclasses import dataclass, replace
-import math
 from pathlib import Path
 import re
 import sys
 
 from planar_kinematics.core.body_frame import BodyFrame, MIN_PERTURBATION
-from planar_kinematics.core.bounds import MAX_MAGNITUDE
-from planar_kinematics.core.chain import Chain, POINTS
-from planar_kinematics.core.world import REPRESENTATIONS
+from planar_kinematics.core.chain import Chain
 from planar_kinematics.locomotion import min_perturbation
 from planar_kinematics.locomotion.connection import Drag, MODELS, physics_of, VISCOUS
 from planar_kinematics.pipeline import urdf
@@ -29,10 +27,8 @@ from planar_kinematics.pipeline.schema import (CONNECTION, NODE_NAME, parameter_
                                                PARAMETERS, QOS_OVERRIDES, ROS_NODE_PARAMETERS,
                                                TF_ALL, TF_NONE, TOPIC, TWIST_SOURCES)
 
-INPUT_FRAMES = ('base', 'body')
 # One token, or tokens joined by '/' (xacro-prefixed names like snake/link_1).
 TOPIC_TOKEN = re.compile(r'^[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*$')
-DESCRIPTIONS = ('parameters', 'urdf')
 
 
 @dataclass(frozen=True)
@@ -115,58 +111,9 @@ class Config:
                  self.chain.link_names.index(self.tf_links), self.tf_links)]
 
 
-def _string(values, name):
-    value = values.get(name)
-    if not isinstance(value, str):
-        raise ValueError(f'{name} = {value!r}: expected a string')
-    return value
-
-
-def _choice(values, name, allowed):
-    value = _string(values, name)
-    if value not in allowed:
-        raise ValueError(f'{name} = {value!r}: must be one of {", ".join(allowed)}')
-    return value
-
-
-def _list(values, name, required):
-    # rclpy gives arrays as list or array.array (over the parameter services).
-    value = values.get(name)
-    is_list = isinstance(value, Sequence) and not isinstance(value, (str, bytes))
-    if value is None or (is_list and len(value) == 0):
-        if required:
-            raise ValueError(f'{name} is required ({PARAMETERS[name].description})')
-        return None
-    if not is_list:
-        raise ValueError(f'{name} = {value!r}: expected a list')
-    return list(value)
-
-
-def _string_list(values, name, required=False):
-    value = _list(values, name, required)
-    if value is not None and not all(isinstance(v, str) for v in value):
-        raise ValueError(f'{name} = {value!r}: expected a list of strings')
-    return None if value is None else list(value)
-
-
-def _number_list(values, name, required=False):
-    value = _list(values, name, required)
-    if value is None:
-        return None
-    if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
-        raise ValueError(f'{name} = {value!r}: expected a list of numbers')
-    for k, v in enumerate(value):
-        _check_magnitude(f'{name}[{k}]', v)
-    return [float(v) for v in value]
-
-
-def _check_magnitude(name, value):
-    # As for inputs: a finite but huge value (1e308) only overflows later, in every update.
-    if not math.isfinite(value):
-        raise ValueError(f'{name} = {value}: must be finite')
-    if abs(value) > MAX_MAGNITUDE:
-        raise ValueError(f'{name} = {value:g}: beyond +-{MAX_MAGNITUDE:g}, no chain has such '
-                         'a value (products of it overflow)')
+def _read(values, name):
+    """Return one parameter's value, read by its declaration's ``ParameterSpec.read``."""
+    return PARAMETERS[name].read(name, values.get(name))
 
 
 def _topic_tokens(name, names):
@@ -179,42 +126,25 @@ def _topic_tokens(name, names):
                              'part of a topic name)')
 
 
-def _number(values, name):
-    value = values.get(name)
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f'{name} = {value!r}: expected a number')
-    _check_magnitude(name, value)
-    return float(value)
-
-
-def _bool(values, name):
-    value = values.get(name)
-    if not isinstance(value, bool):
-        raise ValueError(f'{name} = {value!r}: expected true or false')
-    return value
-
-
 def _urdf_description(values, robot_description):
     """
     Return the chain keywords, joint signs and :class:`~.urdf.UrdfChain` of chain.description urdf.
 
     :param robot_description: the latest robot_description topic message, or None
     """
-    text, source = _string(values, 'robot_description'), 'parameter'
+    text, source = _read(values, 'robot_description'), 'parameter'
     if not text.strip():
         if robot_description is None:
             raise ValueError('robot_description: chain.description = urdf, but the parameter '
                              'is empty and nothing came on the robot_description topic yet')
         text, source = robot_description, 'topic'
-    end = _number(values, 'chain.end_link_length')
-    if end < 0.0:
-        raise ValueError(f'chain.end_link_length = {end}: must be >= 0 (0: from geometry)')
+    end = _read(values, 'chain.end_link_length')
     try:
         # A momentum model needs every chain link's inertial, leaves included (their
         # masses then count in link_masses; link_inertias, com_offsets for the model).
         model = values.get('physics.model')
         momentum = model if model in urdf.MOMENTUM_MODELS and model in MODELS else None
-        description = urdf.chain_description(text, _string(values, 'chain.base'), end,
+        description = urdf.chain_description(text, _read(values, 'chain.base'), end,
                                              momentum)
     except ValueError as error:
         if str(error).startswith('robot_description'):
@@ -232,35 +162,26 @@ def _momentum_options(values, model, urdf_chain):
     ``chain.link_inertias`` beside them would say the same thing twice, perhaps
     differently, so it is refused rather than silently preferred.
     """
-    link_inertias = _number_list(values, 'chain.link_inertias')
+    link_inertias = _read(values, 'chain.link_inertias')
     if urdf_chain is None or model not in urdf.MOMENTUM_MODELS:
         return {'link_inertias': link_inertias}
     if link_inertias is not None:
-        raise ValueError(f'chain.link_inertias = {link_inertias}: chain.description urdf with '
-                         f"physics.model {model} takes each link's izz from its <inertial>; "
-                         'leave chain.link_inertias empty (or edit the URDF)')
+        raise ValueError(f'chain.link_inertias = {list(link_inertias)}: chain.description '
+                         f"urdf with physics.model {model} takes each link's izz from its "
+                         '<inertial>; leave chain.link_inertias empty (or edit the URDF)')
     return {'link_inertias': list(urdf_chain.link_inertias),
             'com_offsets': [list(c) for c in urdf_chain.com_offsets]}
 
 
 def _covariance_options(values, chain):
     """Return (velocity variances per joint, pose covariance diagonal)."""
-    variance = _number_list(values, 'joint_states.velocity_variance') or [0.0]
+    variance = _read(values, 'joint_states.velocity_variance') or (0.0,)
     if len(variance) == 1:
         variance = variance * chain.n
     elif len(variance) != chain.n:
         raise ValueError(f'joint_states.velocity_variance has {len(variance)} values: give one '
                          f'for all joints or one per chain joint ({chain.n})')
-    diagonal = _number_list(values, 'odometry.pose_covariance_diagonal', required=True)
-    if len(diagonal) != 6:
-        raise ValueError(f'odometry.pose_covariance_diagonal has {len(diagonal)} values, '
-                         'expected 6 (x, y, z, roll, pitch, yaw)')
-    for name, numbers in (('joint_states.velocity_variance', variance),
-                          ('odometry.pose_covariance_diagonal', diagonal)):
-        for k, v in enumerate(numbers):
-            if not math.isfinite(v) or v < 0.0:
-                raise ValueError(f'{name}[{k}] = {v}: must be finite and >= 0')
-    return tuple(variance), tuple(diagonal)
+    return variance, _read(values, 'odometry.pose_covariance_diagonal')
 
 
 def _warn_on_stderr(text):
@@ -285,61 +206,61 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
     """
     values = {**{name: p.default for name, p in PARAMETERS.items()}, **values}
     joint_signs, urdf_chain = (), None
-    from_urdf = _choice(values, 'chain.description', DESCRIPTIONS) == 'urdf'
+    from_urdf = _read(values, 'chain.description') == 'urdf'
     if from_urdf:
         description, joint_signs, urdf_chain = _urdf_description(values, robot_description)
         # First, so that a bad name is named rather than a consequence of it
         # (e.g. chain.base_link not found among the names).
         _topic_tokens('robot_description link names', description['link_names'])
     else:
-        link_names = _string_list(values, 'chain.link_names', required=True)
+        link_names = _read(values, 'chain.link_names')
         _topic_tokens('chain.link_names', link_names)
         description = {
             'link_names': link_names,
-            'link_lengths': _number_list(values, 'chain.link_lengths', required=True),
-            'joint_names': _string_list(values, 'chain.joint_names', required=True) or [],
-            'joint_types': _string_list(values, 'chain.joint_types'),
-            'link_masses': _number_list(values, 'chain.link_masses')}
+            'link_lengths': _read(values, 'chain.link_lengths'),
+            'joint_names': _read(values, 'chain.joint_names') or [],
+            'joint_types': _read(values, 'chain.joint_types'),
+            'link_masses': _read(values, 'chain.link_masses')}
     chain = Chain.from_description(
         **description,
-        base=_string(values, 'chain.base'),
-        base_link=_string(values, 'chain.base_link'),
-        base_pose=_number_list(values, 'chain.base_pose', required=True))
-    model = _choice(values, 'physics.model', MODELS)
-    drag = Drag.from_description(chain, _per_link_value(values, 'physics.drag_coefficient'),
-                                 _per_link_value(values, 'physics.drag_ratio'))
+        base=_read(values, 'chain.base'),
+        base_link=_read(values, 'chain.base_link'),
+        base_pose=_read(values, 'chain.base_pose'))
+    model = _read(values, 'physics.model')
+    drag = Drag.from_description(chain, _read(values, 'physics.drag_coefficient'),
+                                 _read(values, 'physics.drag_ratio'))
     physics = drag if model == VISCOUS else physics_of(
         chain, model, **_momentum_options(values, model, urdf_chain),
-        fluid_density=values.get('physics.fluid_density'),
-        link_aspect_ratio=_per_link_value(values, 'physics.link_aspect_ratio'),
-        wheels=_string_list(values, 'physics.wheels'),
-        connection_table=table_path(_string(values, 'physics.connection_table')),
-        table_length_scale=values.get('physics.table_length_scale'),
-        table_symmetry=_string(values, 'physics.table_symmetry'),
-        table_interpolation=_string(values, 'physics.table_interpolation'))
-    kind = _string(values, 'body_frame.type')
+        fluid_density=_read(values, 'physics.fluid_density'),
+        link_aspect_ratio=_read(values, 'physics.link_aspect_ratio'),
+        wheels=_read(values, 'physics.wheels'),
+        connection_table=table_path(_read(values, 'physics.connection_table')),
+        table_length_scale=_read(values, 'physics.table_length_scale'),
+        table_symmetry=_read(values, 'physics.table_symmetry'),
+        table_interpolation=_read(values, 'physics.table_interpolation'))
+    kind = _read(values, 'body_frame.type')
     body_frame = minimum_perturbation = None
     if kind == MIN_PERTURBATION:
         # Checked here, built last: its table (read or computed, up to ~30 s) comes after
         # every other check, so that a caller that defers the computation has a verdict.
         start, extent, points = min_perturbation.validate(
-            chain, _string(values, 'body_frame.min_perturbation.from'),
-            values.get('body_frame.min_perturbation.range'),
-            values.get('body_frame.min_perturbation.points'))
+            chain, _read(values, 'body_frame.min_perturbation.from'),
+            _read(values, 'body_frame.min_perturbation.range'),
+            _read(values, 'body_frame.min_perturbation.points'))
         minimum_perturbation = {
             'start': start, 'extent': extent, 'points': points,
-            'offset': _number_list(values, 'body_frame.offset', required=True)}
+            'offset': _read(values, 'body_frame.offset')}
     else:
         body_frame = BodyFrame.from_description(
             chain,
             kind=kind,
-            link=_string(values, 'body_frame.link'),
-            point=_string(values, 'body_frame.point'),
-            offset=_number_list(values, 'body_frame.offset', required=True))
-    twist_source = _choice(values, 'twist.source', TWIST_SOURCES)
-    publish_connection = _bool(values, 'publish.connection')
-    publish_power = _bool(values, 'publish.power')
-    publish_kinetic_energy = _bool(values, 'publish.kinetic_energy')
+            link=_read(values, 'body_frame.link'),
+            point=_read(values, 'body_frame.point'),
+            offset=_read(values, 'body_frame.offset'))
+    twist_source = _read(values, 'twist.source')
+    publish_connection = _read(values, 'publish.connection')
+    publish_power = _read(values, 'publish.power')
+    publish_kinetic_energy = _read(values, 'publish.kinetic_energy')
     for name, wanted, needs in (('publish.power', publish_power, 'viscous'),
                                 ('publish.kinetic_energy', publish_kinetic_energy,
                                  'floating or perfect_fluid')):
@@ -359,30 +280,20 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
     if chain.mobile and (twist_source == CONNECTION or publish_connection or publish_power
                          or publish_kinetic_energy):
         connection = physics.connection(chain)
-    if (twist_source == CONNECTION and _bool(values, 'twist.covariance')
+    if (twist_source == CONNECTION and _read(values, 'twist.covariance')
             and getattr(physics, 'residual', None) is None):
         raise ValueError('twist.covariance = true: needs twist.source topic (the covariance '
                          "comes from body_twist's; the connection's uncertainty is not "
                          'modelled, but for a physics.model table with a residual)')
-    body_frame_name = _string(values, 'body_frame.name')
+    body_frame_name = _read(values, 'body_frame.name')
     if not body_frame_name.strip():
         raise ValueError('body_frame.name is empty: it is the frame id of the body frame')
-    timeout = _number(values, 'twist.timeout')
-    if timeout <= 0.0:
-        raise ValueError(f'twist.timeout = {timeout}: must be positive (seconds)')
-    joint_timeout = _number(values, 'joint_states.timeout')
-    if joint_timeout <= 0.0:
-        raise ValueError(f'joint_states.timeout = {joint_timeout}: must be positive (seconds)')
-    frames = _string_list(values, 'publish.frames') or []
-    for k, point in enumerate(frames):
-        if point not in POINTS:
-            raise ValueError(f'publish.frames[{k}] = {point!r}: must be one of '
-                             f'{", ".join(POINTS)}')
-        if frames.index(point) != k:
-            raise ValueError(f'publish.frames[{k}] = {point!r} is a duplicate')
-    prefix = _string(values, 'frame_prefix')
-    odometry_enabled = _bool(values, 'odometry.enabled')
-    world_frame = _string(values, 'odometry.world_frame')
+    timeout = _read(values, 'twist.timeout')
+    joint_timeout = _read(values, 'joint_states.timeout')
+    frames = _read(values, 'publish.frames') or ()
+    prefix = _read(values, 'frame_prefix')
+    odometry_enabled = _read(values, 'odometry.enabled')
+    world_frame = _read(values, 'odometry.world_frame')
     if not world_frame.strip():
         raise ValueError('odometry.world_frame is empty: it is the frame id of the world frame')
     if odometry_enabled:
@@ -392,40 +303,40 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         if world_frame == prefix + body_frame_name:
             raise ValueError(f'odometry.world_frame = {world_frame!r} is the body frame id '
                              '(frame_prefix + body_frame.name): they must differ')
-    publish_jacobians = _bool(values, 'publish.jacobians')
+    publish_jacobians = _read(values, 'publish.jacobians')
     # A medial frame is named after its link, so only a link 'body_frame' could clash.
     if publish_jacobians and 'medial' in frames and 'body_frame' in chain.link_names:
         raise ValueError("publish.jacobians = true: the link 'body_frame' would share the "
                          'topic jacobians/body_frame with beta')
-    tf_enabled = _bool(values, 'tf.enabled')
+    tf_enabled = _read(values, 'tf.enabled')
     tf_links = _tf_links(values, chain)
     variance, pose_diagonal = _covariance_options(values, chain)
     config = Config(
         chain=chain,
         body_frame=body_frame,
         body_frame_name=body_frame_name,
-        input_frame=_choice(values, 'twist.input_frame', INPUT_FRAMES),
+        input_frame=_read(values, 'twist.input_frame'),
         twist_timeout=timeout,
-        assume_zero=_bool(values, 'twist.assume_zero'),
-        estimate_velocity=_bool(values, 'joint_states.estimate_velocity'),
+        assume_zero=_read(values, 'twist.assume_zero'),
+        estimate_velocity=_read(values, 'joint_states.estimate_velocity'),
         joint_timeout=joint_timeout,
-        hold_stale=_bool(values, 'joint_states.hold_stale'),
+        hold_stale=_read(values, 'joint_states.hold_stale'),
         publish_frames=tuple(frames),
         frame_prefix=prefix,
         odometry_enabled=odometry_enabled,
         world_frame=world_frame,
-        publish_link_poses=_bool(values, 'publish.link_poses'),
-        publish_markers=_bool(values, 'publish.markers'),
-        representation=_choice(values, 'publish.representation', REPRESENTATIONS),
+        publish_link_poses=_read(values, 'publish.link_poses'),
+        publish_markers=_read(values, 'publish.markers'),
+        representation=_read(values, 'publish.representation'),
         publish_jacobians=publish_jacobians,
-        publish_aggregate=_bool(values, 'publish.aggregate'),
+        publish_aggregate=_read(values, 'publish.aggregate'),
         tf_enabled=tf_enabled,
         tf_links=tf_links,
-        diagnostics_enabled=_bool(values, 'diagnostics.enabled'),
+        diagnostics_enabled=_read(values, 'diagnostics.enabled'),
         joint_signs=joint_signs if -1.0 in joint_signs else (),
         from_urdf=from_urdf,
         joint_limits=() if urdf_chain is None else urdf_chain.joint_limits,
-        twist_covariance=_bool(values, 'twist.covariance'),
+        twist_covariance=_read(values, 'twist.covariance'),
         velocity_variance=variance,
         pose_covariance_diagonal=pose_diagonal,
         twist_source=twist_source,
@@ -465,16 +376,8 @@ def table_path(value):
     return value
 
 
-def _per_link_value(values, name):
-    # A number for every link, or a list (rclpy: list or array.array) one per link.
-    value = values.get(name)
-    if isinstance(value, Sequence) and not isinstance(value, (str, bytes)):
-        return list(value)
-    return value
-
-
 def _tf_links(values, chain):
-    tf_links = _string(values, 'tf.links')
+    tf_links = _read(values, 'tf.links')
     if tf_links not in (TF_ALL, TF_NONE) and tf_links not in chain.link_names:
         raise ValueError(f'tf.links = {tf_links!r}: must be all, none or a link of '
                          f'chain.link_names {list(chain.link_names)}')

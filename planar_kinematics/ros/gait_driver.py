@@ -15,18 +15,20 @@ it.
 ``--gait-file GAIT.yaml [--period SECONDS]`` (before ``--ros-args``) plays a Fourier gait
 file, as ``planar_kinematics_gait optimize`` writes it, at its own period or the given one.
 The driver's own options (rate, when to stop, when to start, the body twist) are
-:class:`DriverOptions`; the gait is any :class:`~planar_kinematics.locomotion.gait.Gait`.
+:class:`~planar_kinematics.pipeline.driver_config.DriverOptions`; the gait is any
+:class:`~planar_kinematics.locomotion.gait.Gait`.  Both are read from the parameters
+declared in :data:`~planar_kinematics.pipeline.schema.GAIT_DRIVER_PARAMETERS`.
 """
 
-from dataclasses import dataclass
-import math
 import sys
 
 from geometry_msgs.msg import TwistStamped
-from planar_kinematics.locomotion.gait import (defaults, gait_from_values, NODE_NAME, number,
-                                               PARAMETERS, read_gait_file)
+from planar_kinematics.locomotion.gait import read_gait_file
+from planar_kinematics.pipeline.driver_config import driver_options, gait_from_values
 from planar_kinematics.pipeline.params_file import read_params_file, section_values
 from planar_kinematics.pipeline.ros_args import ros_arguments
+from planar_kinematics.pipeline.schema import GAIT_DRIVER_NAME as NODE_NAME
+from planar_kinematics.pipeline.schema import GAIT_DRIVER_PARAMETERS as PARAMETERS
 from planar_kinematics.pipeline.schema import NODE_NAME as KINEMATICS_NODE_NAME
 from planar_kinematics.ros.runtime import node_options, OptionsParser, run
 from rcl_interfaces.msg import ParameterDescriptor
@@ -38,61 +40,6 @@ from sensor_msgs.msg import JointState
 QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
                  reliability=QoSReliabilityPolicy.RELIABLE,
                  durability=QoSDurabilityPolicy.VOLATILE)
-
-
-@dataclass(frozen=True)
-class DriverOptions:
-    """How the driver plays a gait: its rate, when it ends and starts, the body twist."""
-
-    rate: float                  # Hz at which joint_states is published
-    end_time: object             # seconds after the start, or None: run until stopped
-    body_twist: tuple            # (v_x, v_y, omega) published on body_twist
-    publish_twist: bool          # whether body_twist is published at all
-    wait_for_subscribers: int    # joint_states subscribers to wait for before starting
-
-    def describe(self, frequency):
-        """Return the options' part of the driver's one-line summary, for a gait at frequency."""
-        end = 'until stopped' if self.end_time is None else (
-            f'for {self.end_time:g} s ({self.end_time * frequency:g} cycles)')
-        twist = f', body_twist {self.body_twist}' if self.publish_twist else ''
-        return f'at {self.rate:g} Hz {end}{twist}'
-
-
-def driver_options(values, gait):
-    """
-    Validate the driver's own parameter values against the gait it plays.
-
-    :param values: parameter name -> value; missing names take their defaults
-    :param gait: the :class:`~planar_kinematics.locomotion.gait.Gait` (its frequency
-        turns ``cycles`` into an end time)
-    :raises ValueError: whose message names the parameter and the problem
-    """
-    values = defaults(values)
-    cycles = number(values, 'cycles', 0.0)
-    duration = number(values, 'duration', 0.0)
-    if cycles > 0.0 and duration > 0.0:
-        raise ValueError(f'cycles = {cycles:g} and duration = {duration:g}: set one of them, '
-                         'not both (0 means run until stopped)')
-    twist = values.get('body_twist')
-    if isinstance(twist, (str, bytes)) or not isinstance(twist, (list, tuple)) or len(
-            twist) != 3 or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
-                                   and math.isfinite(v) for v in twist):
-        raise ValueError(f'body_twist = {twist!r}: expected three finite numbers '
-                         '(v_x, v_y, omega)')
-    base, source = values.get('chain.base'), values.get('twist.source')
-    if base not in ('mobile', 'fixed'):
-        raise ValueError(f'chain.base = {base!r}: must be mobile or fixed')
-    if source not in ('topic', 'connection'):
-        raise ValueError(f'twist.source = {source!r}: must be topic or connection')
-    wait = values.get('wait_for_subscribers')
-    if isinstance(wait, bool) or not isinstance(wait, int) or wait < 0:
-        raise ValueError(f'wait_for_subscribers = {wait!r}: expected an integer >= 0')
-    end_time = (cycles / gait.frequency if cycles > 0.0
-                else (duration if duration > 0.0 else None))
-    return DriverOptions(rate=number(values, 'rate', 0.0, strict=True, maximum=1000.0),
-                         end_time=end_time, body_twist=tuple(float(v) for v in twist),
-                         publish_twist=base == 'mobile' and source == 'topic',
-                         wait_for_subscribers=wait)
 
 
 class GaitDriver(Node):
@@ -108,9 +55,10 @@ class GaitDriver(Node):
         """
         super().__init__(NODE_NAME, **kwargs)
         self._read_kinematics_sections(params_files)
-        for name, (default, description) in PARAMETERS.items():
-            self.declare_parameter(name, default, ParameterDescriptor(
-                description=description, dynamic_typing=True, read_only=True))
+        for name, spec in PARAMETERS.items():
+            self.declare_parameter(name, spec.default, ParameterDescriptor(
+                description=spec.text, additional_constraints=spec.constraints,
+                dynamic_typing=True, read_only=True))
         values = {name: self.get_parameter(name).value for name in PARAMETERS}
         self.gait = gait_from_values(values, loop)
         self.options = options = driver_options(values, self.gait)

@@ -143,7 +143,8 @@ class KinematicsNode(Node):
         """
         for name, spec in PARAMETERS.items():
             self.declare_parameter(name, None, ParameterDescriptor(
-                description=spec.text, dynamic_typing=True), ignore_override=True)
+                description=spec.text, additional_constraints=spec.constraints,
+                dynamic_typing=True), ignore_override=True)
         self.add_pre_set_parameters_callback(_typed)
         # rclpy's parameter overrides of this node (params files, -p, parameter_overrides);
         # declare_parameter reads the same dict.

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 from planar_kinematics.core import world
-from planar_kinematics.pipeline import parameters, update as pl
+from planar_kinematics.pipeline import schema, update as pl
 from planar_kinematics.pipeline.parameters import build_config
 import pytest
 from support.model import model
@@ -149,7 +149,7 @@ def test_odometry_interval_that_overflows_is_skipped_and_integration_restarts():
 def test_non_finite_result_rolls_back_inputs_and_odometry(monkeypatch):
     # Links of 1e300 m: finite inputs, but the link velocities overflow.  The parameters
     # refuse such lengths (beyond 1e100); lift that bound to reach the pipeline's check.
-    monkeypatch.setattr(parameters, 'MAX_MAGNITUDE', math.inf)
+    monkeypatch.setattr(schema, 'MAX_MAGNITUDE', math.inf)
     params = dict(THREE, **{'chain.link_lengths': [1e300, 1e300, 1e300],
                             'odometry.enabled': True, 'body_frame.type': 'link',
                             'body_frame.link': 'link2'})

@@ -8,9 +8,12 @@ core's body velocities; the connection in beta, which the pipeline computes with
 (support.oracles); the pipeline must hand exactly those to the node.
 """
 
+import math
+
 import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.locomotion.connection import Drag, local_connection, power_metric
+from planar_kinematics.pipeline import schema
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.update import NON_FINITE, OUTSIDE_GRID, Pipeline, PUBLISHED, STALE
 import pytest
@@ -92,8 +95,10 @@ def test_topic_source_still_needs_body_twist_and_publishes_the_connection():
     assert update.power is None
 
 
-def test_a_non_finite_power_drops_the_update_whole():
-    # The twists stay finite (A does not depend on c), only the power overflows.
+def test_a_non_finite_power_drops_the_update_whole(monkeypatch):
+    # The twists stay finite (A does not depend on c), only the power overflows.  The
+    # parameters refuse a c beyond 1e100; lift that bound to reach the pipeline's check.
+    monkeypatch.setattr(schema, 'MAX_MAGNITUDE', math.inf)
     params = dict(SWIMMER, **{'publish.power': True, 'odometry.enabled': True,
                               'physics.drag_coefficient': 1e300})
     pipeline, (first, bad, after) = _run(params, [

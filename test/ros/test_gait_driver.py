@@ -14,8 +14,8 @@ import time
 
 from geometry_msgs.msg import TwistStamped
 import numpy as np
-from planar_kinematics.locomotion.gait import FourierGait, gait_from_values, Serpenoid
-from planar_kinematics.ros.gait_driver import driver_options
+from planar_kinematics.locomotion.gait import FourierGait, Serpenoid
+from planar_kinematics.pipeline.driver_config import driver_options, gait_from_values
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -83,12 +83,12 @@ def test_a_gait_file_ends_after_its_cycles_at_its_period(tmp_path):
     ({}, ['joint_names is empty', '--params-file']),
     ({'frequency': 0.0}, ['frequency = 0', 'positive']),
     ({'frequency': -2}, ['frequency = -2', 'positive']),
-    ({'rate': 5000.0}, ['rate = 5000', '<= 1000']),
+    ({'rate': 5000.0}, ['rate = 5000', 'in (0, 1000]']),
     ({'amplitude': 'big'}, ['amplitude', 'expected a number']),
     ({'amplitude': float('nan')}, ['amplitude', 'finite']),
     ({'cycles': 1, 'duration': 2}, ['cycles = 1 and duration = 2', 'not both']),
     ({'cycles': -1}, ['cycles = -1', '>= 0']),
-    ({'body_twist': [1.0, 2.0]}, ['body_twist', 'three finite numbers']),
+    ({'body_twist': [1.0, 2.0]}, ['body_twist has 2 values, expected 3']),
     ({'joint_names': ['a', 'a']}, ['joint_names[1]', 'duplicate']),
     ({'wait_for_subscribers': -1}, ['wait_for_subscribers']),
     ({'chain.base': 'floating'}, ['chain.base']),

@@ -388,7 +388,8 @@ def test_parameter_descriptions_are_declared(node_of):
     for name, descriptor in zip(PARAMETERS, descriptors):
         assert descriptor.description.strip(), name
         assert descriptor.description == PARAMETERS[name].text, name
-        assert descriptor.description.startswith(PARAMETERS[name].type + ': '), name
+        assert descriptor.description.startswith(PARAMETERS[name].type_text + ': '), name
+        assert descriptor.additional_constraints == PARAMETERS[name].constraints, name
 
 
 def test_every_parameter_type_matches_its_default():
