@@ -10,7 +10,7 @@ import math
 
 from planar_kinematics.pipeline.driver_config import driver_options, gait_from_values
 from planar_kinematics.pipeline.parameters import build_config
-from planar_kinematics.pipeline.schema import GAIT_DRIVER_PARAMETERS, ParameterSpec, PARAMETERS
+from planar_kinematics.pipeline.schema import GAIT_DRIVER_PARAMETERS, PARAMETERS, ParameterSpec
 import pytest
 
 THREE = {'chain.link_names': ['link1', 'link2', 'link3'], 'chain.link_lengths': [1.0, 1.0, 1.0],
@@ -77,8 +77,8 @@ def test_values_are_typed_by_their_declaration():
 def test_constraints_say_the_validators_in_words():
     assert ParameterSpec('double', 1.0, '', gt=0.0, le=1.0).constraints == 'in (0, 1]'
     assert ParameterSpec('double', 1.0, '', ge=0.0).constraints == '>= 0'
-    assert ParameterSpec('string[]', None, '', choices=('a', 'b'), distinct=True,
-                         required=True).constraints == 'one of: a, b, distinct, non-empty, required'
+    spec = ParameterSpec('string[]', None, '', choices=('a', 'b'), distinct=True, required=True)
+    assert spec.constraints == 'one of: a, b, distinct, non-empty, required'
 
 
 @pytest.mark.parametrize('name, value, message', [
