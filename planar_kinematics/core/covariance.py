@@ -7,7 +7,10 @@ and the joint rates r_dot,
     xi_p = M_p xi + J_p r_dot = A_p [xi; r_dot],
 
 so for independent inputs with covariances Sigma_xi (3 x 3) and
-Sigma_rdot = diag(joint_states.velocity_variance) the output covariance is
+Sigma_rdot = diag(joint-rate variances: joint_states.velocity_variance for
+rates that came with the JointState, the estimator's own for rates estimated
+from positions, :mod:`~planar_kinematics.core.rate_estimators`) the output
+covariance is
 exactly
 
     Sigma_p = M_p Sigma_xi M_p^T + J_p Sigma_rdot J_p^T = A_p Sigma_in A_p^T,

@@ -10,6 +10,16 @@ is zero).
 Bad input: a value that is not finite or beyond +-:data:`MAX_MAGNITUDE` (no
 joint, rate or velocity is that large, and products of such values overflow), or
 a stamp that is not finite or beyond +-:data:`MAX_STAMP`, drops the message.
+A NaN velocity is not bad: it says that this joint has no velocity (ros2_control's
+joint_state_broadcaster sends NaN for a joint without a velocity state
+interface), and its rate is estimated from its positions like that of a message
+without a velocity array, while the finite rates of the others are kept.  A NaN
+position still drops the message (there is nothing to estimate from).
+
+Rates estimated from positions (joint_states.velocity_estimator, one estimator
+of :mod:`planar_kinematics.core.rate_estimators` per joint) come with their
+variance, which replaces joint_states.velocity_variance for that joint in the
+propagated covariances (``r_dot_variance_list``).
 Time jumps: a JointState stamped more than :data:`TIME_JUMP_TOLERANCE` before
 the newest one accepted means that time went back (a looped bag, a simulator
 reset, a restarted driver): every input stamped after the new time (plus the
@@ -32,6 +42,7 @@ import statistics
 
 import numpy as np
 from planar_kinematics.core.bounds import MAX_MAGNITUDE, MAX_STAMP
+from planar_kinematics.core.rate_estimators import ESTIMATORS
 from planar_kinematics.pipeline.parameters import CONNECTION, TOPIC
 
 TIME_JUMP_TOLERANCE = 1.0   # seconds a JointState may be stamped before the newest one
@@ -232,7 +243,8 @@ class InputTracker:
     Latest r, r_dot and xi of one chain, with velocity estimation and staleness.
 
     The state is kept in plain Python lists (``r_list``, ``r_dot_list``,
-    ``has_r_list``, ``has_r_dot_list``, ``stamp_list``, ``xi_list``), the
+    ``has_r_list``, ``has_r_dot_list``, ``stamp_list``, ``xi_list``,
+    ``r_dot_variance_list``, the rate estimators' ``estimate_list``), the
     per-message path: each is replaced, never changed in place, so a list read
     once stays valid and a rollback restores references.  ``r``, ``r_dot``,
     ``has_r``, ``has_r_dot``, ``stamp`` and ``xi`` are numpy copies of them.
@@ -254,6 +266,12 @@ class InputTracker:
         self.has_r_list = [False] * n
         self.has_r_dot_list = [False] * n
         self.stamp_list = [-math.inf] * n
+        # The variance of each rate: joint_states.velocity_variance for given rates (this
+        # very list while every rate is given), the estimator's for estimated ones.
+        self._given_variance = list(config.velocity_variance) or [0.0] * n
+        self.r_dot_variance_list = self._given_variance
+        self.estimator = ESTIMATORS[config.velocity_estimator]
+        self.estimate_list = [None] * n   # each joint's estimator state
         self.xi_list = None
         self.xi_time = None
         self.complete = n == 0
@@ -270,6 +288,8 @@ class InputTracker:
                     self.has_r_list[j] = previous.has_r_list[k]
                     self.has_r_dot_list[j] = previous.has_r_dot_list[k]
                     self.stamp_list[j] = previous.stamp_list[k]
+                    if previous.estimator is self.estimator:
+                        self.estimate_list[j] = previous.estimate_list[k]
             self.xi_list, self.xi_time = previous.xi_list, previous.xi_time
             self.complete = all(self.has_r_list) and all(self.has_r_dot_list)
             self.latest = previous.latest
@@ -291,9 +311,10 @@ class InputTracker:
         """
         Take one JointState; return None, or the reason it was dropped.
 
-        Names not in the chain are ignored.  Without a velocity array the rate
-        is estimated from this and the previous stamped position of each joint
-        (when joint_states.estimate_velocity), or taken as zero.  A stamp more
+        Names not in the chain are ignored.  Without a velocity array, or
+        for a joint whose velocity is NaN, the rate is estimated from the
+        joint's stamped positions by joint_states.velocity_estimator (when
+        joint_states.estimate_velocity), or taken as zero.  A stamp more
         than TIME_JUMP_TOLERANCE before the newest one first forgets every
         input stamped after it (``jumped`` then holds by how many seconds).
 
@@ -324,7 +345,7 @@ class InputTracker:
             return bad_stamp(t)
         pick = seen.pick
         r = list(map(float, positions if pick is None else pick(positions)))
-        r_dot = None
+        r_dot = missing = None
         if len(velocities):
             r_dot = list(map(float, velocities if pick is None else pick(velocities)))
         if not _in_bounds(r if r_dot is None else r + r_dot):
@@ -332,44 +353,95 @@ class InputTracker:
             if bad:
                 return Dropped('position', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) '
                                            f'position of {bad}')
-            return Dropped('velocity', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) '
-                                       f'velocity of {_bad_values(names, seen.k, r_dot)}')
+            # NaN: this joint has no velocity (ros2_control); +-inf and huge are refused.
+            bad = [names[kk] for kk, v in zip(seen.k, r_dot)
+                   if v == v and not -MAX_MAGNITUDE <= v <= MAX_MAGNITUDE]
+            if bad:
+                return Dropped('velocity', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) '
+                                           f'velocity of {bad}')
+            missing = [i for i, v in enumerate(r_dot) if v != v]
+            if len(missing) == len(r_dot):
+                r_dot = missing = None   # as without a velocity array
         saved = self._state()
         if t < self.latest - TIME_JUMP_TOLERANCE:
             jumped = self.latest - t
             self.forget_after(t + TIME_JUMP_TOLERANCE)
         else:
             jumped = None
-        reason = self._take(t, names, seen, r, r_dot)
+        reason = self._take(t, names, seen, r, r_dot, missing)
         if reason is not None:
             self._restore(saved)    # dropped whole, the reset too
             return reason
         self._saved, self.jumped = saved, jumped
         return None
 
-    def _take(self, t, names, seen, r, r_dot):
+    def _take(self, t, names, seen, r, r_dot, missing):
         """Estimate the rates if needed and store the values; return None or why dropped."""
         j = seen.j
         rated = None   # which joints of the message have a rate now: None, all
+        variance = None   # the variance of each rate of the message: None, the given ones
+        estimate = None   # (chain index, estimator state) of each rate estimated
         t_s = float(t)
-        if r_dot is None:
+        if r_dot is None or missing is not None:
+            which = range(len(j)) if r_dot is None else missing
             if self.config.estimate_velocity:
-                r_old, stamp, has_r = self.r_list, self.stamp_list, self.has_r_list
-                late = [names[kk] for jj, kk in zip(j, seen.k)
-                        if has_r[jj] and t_s - stamp[jj] <= 0.0]
-                if late:
-                    return Dropped('stamp', f'stamp {t:.9f} s is not after the previous one of '
-                                            f'{late}: cannot estimate velocity')
-                # A float division that overflows gives +-inf (no exception): caught below.
-                r_dot = [(v - r_old[jj]) / (t_s - stamp[jj]) if has_r[jj] else 0.0
-                         for jj, v in zip(j, r)]
-                bad = _bad_values(names, seen.k, r_dot)
-                if bad:
-                    return Dropped('velocity', f'estimated velocity of {bad} overflows (beyond '
-                                               f'+-{MAX_MAGNITUDE:g})')
-                rated = [has_r[jj] for jj in j]
+                estimated = self._estimate(t, names, seen, r, which)
+                if type(estimated) is Dropped:
+                    return estimated
+                rates, variances, rated_which, estimate = estimated
             else:
-                r_dot = [0.0] * len(j)
+                rates, variances, rated_which = [0.0] * len(which), None, None
+            if r_dot is None:
+                r_dot, rated, variance = rates, rated_which, variances
+            else:
+                r_dot = r_dot.copy()
+                for i, v in zip(which, rates):
+                    r_dot[i] = v
+                if rated_which is not None:
+                    rated = [True] * len(j)
+                    variance = [self._given_variance[jj] for jj in j]
+                    for i, ok, var in zip(which, rated_which, variances):
+                        rated[i], variance[i] = ok, var
+        self._store(t_s, seen, r, r_dot, rated, variance, estimate)
+        if t > self.latest:
+            self.latest = t
+        return None
+
+    def _estimate(self, t, names, seen, r, which):
+        """
+        Return (rates, variances, rated, [(j, state)]) of the message indices which, or why not.
+
+        A joint with no earlier position has no rate yet (0.0, not rated).
+        """
+        j, k, t_s = seen.j, seen.k, float(t)
+        r_old, stamp, has_r = self.r_list, self.stamp_list, self.has_r_list
+        late = [names[k[i]] for i in which if has_r[j[i]] and t_s - stamp[j[i]] <= 0.0]
+        if late:
+            return Dropped('stamp', f'stamp {t:.9f} s is not after the previous one of '
+                                    f'{late}: cannot estimate velocity')
+        step, states, given = self.estimator.step, self.estimate_list, self._given_variance
+        rates, variances, rated, estimate = [], [], [], []
+        for i in which:
+            jj = j[i]
+            if has_r[jj]:
+                # A float division that overflows gives +-inf (no exception): caught below.
+                state, rate, var = step(states[jj], t_s, r[i], stamp[jj], r_old[jj])
+                estimate.append((jj, state))
+            else:
+                rate, var = 0.0, given[jj]
+            rates.append(rate)
+            variances.append(var)
+            rated.append(has_r[jj])
+        bad = [names[k[i]] for i, v in zip(which, rates)
+               if not -MAX_MAGNITUDE <= v <= MAX_MAGNITUDE]
+        if bad:
+            return Dropped('velocity', f'estimated velocity of {bad} overflows (beyond '
+                                       f'+-{MAX_MAGNITUDE:g})')
+        return rates, variances, rated, estimate
+
+    def _store(self, t_s, seen, r, r_dot, rated, variance, estimate):
+        """Store one message's values, rates and their variances (None: the given ones)."""
+        j = seen.j
         if seen.whole:
             self.r_list, self.r_dot_list = r, r_dot
             self.stamp_list = [t_s] * len(j)
@@ -377,24 +449,30 @@ class InputTracker:
             self.r_list = _scatter(self.r_list, j, r)
             self.r_dot_list = _scatter(self.r_dot_list, j, r_dot)
             self.stamp_list = _scatter(self.stamp_list, j, [t_s] * len(j))
+        if variance is not None:
+            self.r_dot_variance_list = _scatter(self.r_dot_variance_list, j, variance)
+        elif self.r_dot_variance_list is not self._given_variance:
+            self.r_dot_variance_list = self._given_variance if seen.whole else _scatter(
+                self.r_dot_variance_list, j, [self._given_variance[jj] for jj in j])
+        if estimate:
+            self.estimate_list = _scatter(self.estimate_list, *zip(*estimate))
         if not self.complete:   # complete: every has_r and has_r_dot is True already
             self.has_r_list = _scatter(self.has_r_list, j, [True] * len(j))
             has_r_dot = self.has_r_dot_list
             self.has_r_dot_list = _scatter(has_r_dot, j, [True] * len(j) if rated is None else
                                            [has_r_dot[jj] or ok for jj, ok in zip(j, rated)])
             self.complete = all(self.has_r_list) and all(self.has_r_dot_list)
-        if t > self.latest:
-            self.latest = t
-        return None
 
     def _state(self):
         # References suffice: the lists are replaced, never changed in place.
         return (self.r_list, self.r_dot_list, self.has_r_list, self.has_r_dot_list,
-                self.stamp_list, self.complete, self.latest, self.xi_list, self.xi_time)
+                self.stamp_list, self.complete, self.latest, self.xi_list, self.xi_time,
+                self.r_dot_variance_list, self.estimate_list)
 
     def _restore(self, state):
         (self.r_list, self.r_dot_list, self.has_r_list, self.has_r_dot_list, self.stamp_list,
-         self.complete, self.latest, self.xi_list, self.xi_time) = state
+         self.complete, self.latest, self.xi_list, self.xi_time, self.r_dot_variance_list,
+         self.estimate_list) = state
 
     def rollback(self):
         """Undo the last accepted joint state (its result was unusable): drop it whole."""

@@ -18,6 +18,7 @@ import sys
 from planar_kinematics.core.body_frame import BodyFrame, MIN_PERTURBATION
 from planar_kinematics.core.bounds import MAX_MAGNITUDE
 from planar_kinematics.core.chain import Chain, POINTS
+from planar_kinematics.core.rate_estimators import DEFAULT as DEFAULT_ESTIMATOR, ESTIMATORS
 from planar_kinematics.core.world import REPRESENTATIONS
 from planar_kinematics.locomotion import min_perturbation
 from planar_kinematics.locomotion.connection import Drag, MODELS, physics_of, VISCOUS
@@ -74,6 +75,7 @@ class Config:
     connection: object = None     # connection.Connection when something needs it
     publish_connection: bool = False
     publish_power: bool = False
+    velocity_estimator: str = DEFAULT_ESTIMATOR   # a kind of core.rate_estimators
 
     def link_topics(self):
         """
@@ -402,6 +404,7 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         twist_timeout=timeout,
         assume_zero=_bool(values, 'twist.assume_zero'),
         estimate_velocity=_bool(values, 'joint_states.estimate_velocity'),
+        velocity_estimator=_choice(values, 'joint_states.velocity_estimator', ESTIMATORS),
         joint_timeout=joint_timeout,
         hold_stale=_bool(values, 'joint_states.hold_stale'),
         publish_frames=tuple(frames),

@@ -160,8 +160,16 @@ PARAMETERS = {
         'sideways, a wheeled snake)'),
     'joint_states.estimate_velocity': ParameterSpec(
         'bool', True,
-        'when a JointState has no velocity array, estimate r_dot by finite differences of '
-        'consecutive stamped positions'),
+        'when a JointState has no velocity array, or a NaN velocity for a joint (ros2_control: '
+        'no velocity state interface), estimate that r_dot from the stamped positions with '
+        'joint_states.velocity_estimator; false: take it as zero'),
+    'joint_states.velocity_estimator': ParameterSpec(
+        'string', 'adaptive_kalman',
+        'adaptive_kalman (a Kalman filter of position, rate and acceleration per joint that '
+        'tunes its bandwidth and noise to the motion; causal, no lag of half a step) or '
+        'finite_difference (backward difference of the last two stamped positions): how '
+        'joint_states.estimate_velocity estimates a rate; the estimated rates carry their '
+        'variance into twist.covariance'),
     'joint_states.timeout': ParameterSpec(
         'double', 0.5,
         's, > 0: a chain joint whose last JointState is older than this (header stamps, against'

@@ -418,7 +418,7 @@ class Pipeline:
         # A twist assumed zero (twist.assume_zero) is taken as exact.
         sigma_xi = self.sigma_xi if fresh else np.zeros((3, 3))
         sigma_links, sigma_beta = covariance.covariances(
-            config.body_frame, state, sigma_xi, config.velocity_variance, config.input_frame,
+            config.body_frame, state, sigma_xi, inputs.r_dot_variance_list, config.input_frame,
             config.publish_frames)
         return Covariances(links, beta, sigma_links, sigma_beta)
 

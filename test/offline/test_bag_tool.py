@@ -108,11 +108,23 @@ def test_fixed_rp_arm_matches_the_notes_closed_form(tmp_path):
                 xi_of(msg), [delta_dot, (1.0 + delta + 0.5) * alpha_dot, alpha_dot])
 
 
+def finite_difference(params, tmp_path):
+    """Return a copy of a params file with joint_states.velocity_estimator finite_difference."""
+    with open(params, encoding='utf-8') as stream:
+        document = yaml.safe_load(stream)
+    document['/**']['ros__parameters'].setdefault('joint_states', {})['velocity_estimator'] = \
+        'finite_difference'
+    path = tmp_path / f'finite_difference_{params.name}'
+    path.write_text(yaml.safe_dump(document), encoding='utf-8')
+    return path
+
+
 def test_rates_are_estimated_without_velocities(tmp_path):
     model = Model.from_file(SWIMMER)
     times, r, _, xi = smooth_inputs(2, 30, seed=2)
     source = write_bag(tmp_path / 'in', input_records(model, times, r, None, xi))
-    result = run_tool(TOOL, '--params', SWIMMER, source, tmp_path / 'out')
+    result = run_tool(TOOL, '--params', finite_difference(SWIMMER, tmp_path), source,
+                      tmp_path / 'out')
     assert result.returncode == 0, result.stderr
     assert '-> 29 updates' in result.stdout
     assert 'skipped 1 joint state(s): waiting for joint_states of' in result.stdout
@@ -498,7 +510,8 @@ def test_zero_stamps_take_the_bag_time(tmp_path):
     records = [('/joint_states', JOINT_STATE, t, joint_state(0.0, model.joint_names, r[k]))
                for k, t in enumerate(times)]
     source = write_bag(tmp_path / 'in', records)
-    result = run_tool(TOOL, '--params', RP_ARM, source, tmp_path / 'out')
+    result = run_tool(TOOL, '--params', finite_difference(RP_ARM, tmp_path), source,
+                      tmp_path / 'out')
     assert result.returncode == 0, result.stderr
     out = read_bag(tmp_path / 'out')
     rates = np.diff(r, axis=0) / np.diff(times)[:, None]

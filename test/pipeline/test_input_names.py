@@ -27,7 +27,8 @@ FIVE = {
     'chain.joint_names': ['q1', 'q2', 'q3', 'q4'],
     'twist.timeout': 1000.0,
 }
-ESTIMATING = dict(FIVE, **{'joint_states.estimate_velocity': True})
+ESTIMATING = dict(FIVE, **{'joint_states.estimate_velocity': True,
+                           'joint_states.velocity_estimator': 'finite_difference'})
 JOINTS = ['q1', 'q2', 'q3', 'q4']
 XI = (0.2, -0.1, 0.3)
 
@@ -215,10 +216,16 @@ def test_a_bad_value_anywhere_is_found_and_named(bad, where):
     assert update.outcome == pl.DROPPED and update.reason.kind == 'position'
     assert update.reason == ('non-finite or huge (beyond +-1e+100) position of '
                              f"['{JOINTS[where]}']")
-    update = p.joint_state(2.0, names, [0.0] * 5, message)
-    assert update.outcome == pl.DROPPED and update.reason.kind == 'velocity'
-    assert update.reason == ('non-finite or huge (beyond +-1e+100) velocity of '
-                             f"['{JOINTS[where]}']")
+    if math.isnan(bad):
+        # A NaN velocity is no velocity (ros2_control): estimated, not a bad value.
+        assert p.joint_state(2.0, names, [0.0] * 5, message).outcome == pl.PUBLISHED
+        p = make()
+        warm(p)
+    else:
+        update = p.joint_state(2.0, names, [0.0] * 5, message)
+        assert update.outcome == pl.DROPPED and update.reason.kind == 'velocity'
+        assert update.reason == ('non-finite or huge (beyond +-1e+100) velocity of '
+                                 f"['{JOINTS[where]}']")
     # Both bad: the positions are named, as they are checked first.
     update = p.joint_state(2.0, names, message, message)
     assert update.reason.kind == 'position' and f"['{JOINTS[where]}']" in update.reason

@@ -315,7 +315,8 @@ def test_non_finite_value_of_unrelated_joint_is_not_an_error(harness):
 
 
 def test_velocity_estimated_from_consecutive_stamps(harness):
-    h = harness(CASES['fixed_rp_arm'])
+    h = harness(dict(CASES['fixed_rp_arm'],
+                     **{'joint_states.velocity_estimator': 'finite_difference'}))
     q1, q2 = np.array([0.5, 0.25]), np.array([0.625, 0.125])
     h.joints(q1, None, 20.0)
     s2 = h.joints(q2, None, 20.25)
@@ -451,7 +452,8 @@ BAD_JOINT_STATES = {
     'velocity_length_mismatch': (['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0] * 2, ['velocit']),
     'nan_position': (['a1', 'a2', 'a3'], [0.1, NAN, 0.3], [0.0] * 3, ['position', 'a2']),
     'inf_position': (['a1', 'a2', 'a3'], [-INF, 0.2, 0.3], [], ['position', 'a1']),
-    'nan_velocity': (['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0, 0.0, NAN], ['velocity', 'a3']),
+    'huge_velocity': (['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0, 0.0, -1e101],
+                      ['velocity', 'a3']),
     'inf_velocity': (['a3', 'a1'], [0.1, 0.2], [INF, 0.0], ['velocity', 'a3']),
     'duplicate_names': (['a1', 'a2', 'a3', 'a2'], [0.1, 0.2, 0.3, 0.4], [], ['duplicate', 'a2']),
     # Finite inputs whose result overflows: 2 m lever arm at 1e308 rad/s.
@@ -480,7 +482,7 @@ def test_distinct_bad_joint_states_each_warned(harness):
     h.step([0.5, -0.25, 1.0], [0.1, 0.2, -0.3], 70.0)
     h.probe.send_joints(['a1', 'a2', 'a3'], [0.1, 0.2], [], 70.125)
     assert h.wait_warning('position'), 'no warning about the length mismatch'
-    h.probe.send_joints(['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0, NAN, 0.0], 70.25)
+    h.probe.send_joints(['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0, INF, 0.0], 70.25)
     assert h.wait_warning('velocity', 'a2'), \
         ('a second, different problem within the warning period got no warning; warnings: '
          f'{h.probe.warnings()}')
