@@ -149,3 +149,12 @@ def test_com_offsets_quick():
     lines = run_quick('com_offsets.py')
     pattern = rf'offsets/diagonal N=10: one {RATIO}; batch M=256 A {RATIO}; metric {RATIO}'
     assert re.fullmatch(pattern, lines[-1]), lines[-1]
+
+
+def test_velocity_estimator_quick():
+    lines = run_quick('velocity_estimator.py')
+    streams = '; '.join(f'{kind} {RATIO}' for kind in ('smooth', 'fast', 'noisy', 'irregular'))
+    pattern = (rf'adaptive_kalman/finite_difference RMS twist error: {streams}; '
+               r'answered [\d.]+%')
+    assert re.fullmatch(pattern, lines[-1]), lines[-1]
+    assert sum(' ratio ' in line for line in lines) == 4, lines
