@@ -330,6 +330,27 @@ def test_velocity_estimated_from_consecutive_stamps(harness):
     check_outputs(h.model, h.wait(s4), [0.5, 0.5], [1.5, -2.0], None, s4)
 
 
+def test_ros2_control_nan_velocities_are_estimated_the_finite_ones_kept(harness):
+    # joint_state_broadcaster sends NaN for a joint without a velocity state interface.
+    h = harness(dict(FIXED_THREE, **{'joint_states.velocity_estimator': 'finite_difference'}))
+    h.joints([0.5, -0.25, 1.0], [0.1, NAN, NAN], 30.0)
+    sent = h.joints([0.625, -0.125, 0.75], [0.2, NAN, NAN], 30.25)
+    check_outputs(h.model, h.wait(sent), [0.625, -0.125, 0.75], [0.2, 0.5, -1.0], None, sent)
+    h.all_finite()
+
+
+def test_a_ros2_control_stream_is_answered_by_the_default_estimator(harness):
+    h = harness(FIXED_THREE)
+    answered = 0
+    for k in range(20):
+        t = 40.0 + 0.01 * k
+        sent = h.joints([0.5 + 0.1 * t, -0.25, math.sin(t)], [NAN, 0.0, NAN], t)
+        if k:
+            answered += len(h.wait(sent)) == len(h.model.topics())
+    assert answered == 19   # all but the first, which starts the estimate
+    h.all_finite()
+
+
 def test_repeated_stamp_without_velocity_publishes_nothing_non_finite(harness):
     h = harness(CASES['fixed_rp_arm'])
     h.joints([0.5, 0.25], None, 20.0)
@@ -599,6 +620,8 @@ REJECTED_CHANGES = {
     'timeout_negative': ([('twist.timeout', -1.0)], ['twist.timeout']),
     'timeout_inf': ([('twist.timeout', INF)], ['twist.timeout']),
     'frames_enum': ([('publish.frames', ['medial', 'tip'])], ['publish.frames']),
+    'estimator_enum': ([('joint_states.velocity_estimator', 'kalman')],
+                       ['joint_states.velocity_estimator', 'adaptive_kalman']),
     'link_names_not_a_topic': ([('chain.link_names', ['a-1', 'a-2', 'a-3']),
                                 ('body_frame.link', 'a-3')], ['chain.link_names']),
     'atomic_inconsistent': ([('chain.link_names', ['a1_link', 'a2_link', 'a3_link', 'a4']),
