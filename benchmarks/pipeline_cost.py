@@ -11,7 +11,9 @@ offline tools share (message filling and publishing are not included), for
   markers, spatial representation, Jacobians, link_twists_all, TF, propagated
   covariances, the connection and the power;
 - ``all, body input``: the same with ``twist.input_frame`` body;
-- ``all, connection``: the same with ``twist.source`` connection (xi_b = -A r_dot).
+- ``all, connection``: the same with ``twist.source`` connection (xi_b = -A r_dot);
+- ``twists, NaN rates``: the defaults fed NaN velocities, as ros2_control sends them
+  for position-only joints: every rate estimated (joint_states.velocity_estimator).
 
 Every sample times a block of updates; the configurations' samples are
 interleaved in one run and the table gives medians in microseconds per update
@@ -54,7 +56,9 @@ CONFIGURATIONS = {
     'all': ALL,
     'all, body input': dict(ALL, **{'twist.input_frame': 'body'}),
     'all, connection': dict(ALL, **{'twist.source': 'connection', 'twist.covariance': False}),
+    'twists, NaN rates': {},
 }
+NAN_RATES = ('twists, NaN rates',)   # fed NaN velocities
 
 
 def snake(N, rng):
@@ -67,13 +71,13 @@ def snake(N, rng):
 class Feed:
     """One configuration's pipeline and an endless stream of inputs for it."""
 
-    def __init__(self, values, rng, count=256):
+    def __init__(self, values, rng, count=256, nan=False):
         self.config = build_config(values)
         self.pipeline = Pipeline(self.config)
         n = self.config.chain.n
         self.names = list(self.config.chain.joint_names)
         self.r = rng.uniform(-0.8, 0.8, size=(count, n)).tolist()
-        self.r_dot = rng.normal(size=(count, n)).tolist()
+        self.r_dot = [[float('nan')] * n] * count if nan else rng.normal(size=(count, n)).tolist()
         self.xi = rng.normal(size=(count, 3)).tolist()
         self.covariance = (0.01 * np.eye(6)).ravel().tolist()
         self.k = 0
@@ -98,8 +102,10 @@ def main(argv=None):
     args = parser.parse_args(argv)
     rng = np.random.default_rng(args.seed)
     chain = snake(args.links, rng)
-    feeds = {label: Feed(dict(chain, **extra), rng) for label, extra in CONFIGURATIONS.items()}
+    feeds = {label: Feed(dict(chain, **extra), rng, nan=label in NAN_RATES)
+             for label, extra in CONFIGURATIONS.items()}
     for label, feed in feeds.items():
+        feed()   # estimated rates need a second position
         update = feed()
         if update.outcome != PUBLISHED:
             sys.exit(f'ABORT {label}: the update was not published ({update.reason})')

@@ -99,16 +99,20 @@ class AdaptiveKalman:
             return cls._restart(t, z, dt, z_prev, log_ratio, scale, min(dt, period))
         R = POSITION_VARIANCE * scale
         q = math.exp(log_ratio) * R
-        # Predict: F P F^T + Q, written out for the symmetric 3 x 3 P.
-        c = 0.5 * dt * dt
+        # Predict: F P F^T + Q, written out for the symmetric 3 x 3 P (products, not
+        # powers or min/max calls: this runs per joint and message).
+        dt2 = dt * dt
+        c = 0.5 * dt2
+        q1 = q * dt
+        q3 = q1 * dt2
         b01 = p01 + dt * p11 + c * p12
         b02 = p02 + dt * p12 + c * p22
-        p00 = p00 + dt * p01 + c * p02 + dt * b01 + c * b02 + q * dt ** 5 / 20.0
-        p01 = b01 + dt * b02 + q * dt ** 4 / 8.0
-        p02 = b02 + q * dt ** 3 / 6.0
-        p11 = p11 + 2.0 * dt * p12 + dt * dt * p22 + q * dt ** 3 / 3.0
+        p00 = p00 + dt * p01 + c * p02 + dt * b01 + c * b02 + q3 * dt2 / 20.0
+        p01 = b01 + dt * b02 + q3 * dt / 8.0
+        p02 = b02 + q3 / 6.0
+        p11 = p11 + 2.0 * dt * p12 + dt2 * p22 + q3 / 3.0
         p12 = p12 + dt * p22 + q * c
-        p22 = p22 + q * dt
+        p22 = p22 + q1
         x, v = x + dt * v + c * a, v + dt * a
         # Update with the position: P - k P[0, :] with the gain k = P[:, 0] / S.
         S = p00 + R
@@ -118,15 +122,19 @@ class AdaptiveKalman:
         p11, p12, p22 = p11 - k1 * p01, p12 - k1 * p02, p22 - k2 * p02
         p00, p01, p02 = p00 - k0 * p00, p01 - k0 * p01, p02 - k0 * p02
         u = nu / math.sqrt(S)
+        correlation = u * u_prev
+        correlation = 3.0 if correlation > 3.0 else -3.0 if correlation < -3.0 else correlation
+        log_ratio += cls.RATIO_RATE * correlation
         low, high = cls.RATIO_RANGE
-        correlation = max(-3.0, min(3.0, u * u_prev))
-        log_ratio = min(high, max(low, log_ratio + cls.RATIO_RATE * correlation))
+        log_ratio = high if log_ratio > high else low if log_ratio < low else log_ratio
+        energy = u * u - 1.0
+        scale *= math.exp(cls.NOISE_RATE * (30.0 if energy > 30.0 else energy))
         low, high = cls.NOISE_RANGE
-        scale = min(high, max(low, scale * math.exp(cls.NOISE_RATE * min(u * u - 1.0, 30.0))))
+        scale = high if scale > high else low if scale < low else scale
         # The usual interval: shrinks at once, grows slowly (a gap is not a new period).
-        period = min(dt, period + 0.1 * (dt - period))
+        period = dt if dt < period else period + 0.1 * (dt - period)
         return ((t, x, v, a, p00, p01, p02, p11, p12, p22, log_ratio, scale, u, period),
-                v, max(p11, 0.0))
+                v, p11 if p11 > 0.0 else 0.0)
 
     @staticmethod
     def _restart(t, z, dt, z_prev, log_ratio, scale, period):
