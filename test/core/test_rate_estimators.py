@@ -163,3 +163,17 @@ def test_a_still_joint_and_a_sudden_start_stay_finite_and_follow():
     fd, _, _ = run(FiniteDifference, times, quantised(r))
     after = slice(600, None)
     assert np.mean((rates - r_dot[1:])[after] ** 2) <= np.mean((fd - r_dot[1:])[after] ** 2)
+
+
+def test_hostile_stamps_and_positions_give_finite_rates_and_variances():
+    # Intervals from a nanosecond to an hour, positions from still to wild, in any order.
+    rng = np.random.default_rng(11)
+    for _ in range(20):
+        steps = 10.0 ** rng.uniform(-9, 3.5, 400)
+        times = 1e6 + np.cumsum(steps)
+        wild = rng.normal(scale=10.0 ** rng.uniform(-6, 3), size=400)
+        z = np.where(rng.random(400) < 0.5, 0.3, wild)
+        rates, variances, states = run(AdaptiveKalman, times, z)
+        assert np.all(np.isfinite(rates)) and np.all(np.isfinite(variances))
+        assert np.all(variances >= 0.0)
+        assert all(np.all(np.isfinite(state[1:])) for state in states)
