@@ -185,6 +185,29 @@ def _bad_values(names, k, values):
     return [names[kk] for kk, v in zip(k, values) if not -MAX_MAGNITUDE <= v <= MAX_MAGNITUDE]
 
 
+def _missing_rates(names, k, r, r_dot):
+    """
+    Return (r_dot, the indices of its NaN rates), or why a message out of bounds is dropped.
+
+    NaN is a joint without a velocity (ros2_control): to be estimated; +-inf and
+    huge rates, and any position out of bounds (NaN too), drop the message.  All
+    NaN: (None, None), as without a velocity array.
+
+    :param k: the message index of each value
+    """
+    bad = _bad_values(names, k, r)
+    if bad:
+        return Dropped('position', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) '
+                                   f'position of {bad}')
+    bad = [names[kk] for kk, v in zip(k, r_dot)
+           if v == v and not -MAX_MAGNITUDE <= v <= MAX_MAGNITUDE]
+    if bad:
+        return Dropped('velocity', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) '
+                                   f'velocity of {bad}')
+    missing = [i for i, v in enumerate(r_dot) if v != v]
+    return (None, None) if len(missing) == len(r_dot) else (r_dot, missing)
+
+
 def bad_stamp(t):
     """Return why a time t (seconds) is unusable, or None."""
     if not (math.isfinite(t) and abs(t) <= MAX_STAMP):
@@ -349,19 +372,10 @@ class InputTracker:
         if len(velocities):
             r_dot = list(map(float, velocities if pick is None else pick(velocities)))
         if not _in_bounds(r if r_dot is None else r + r_dot):
-            bad = _bad_values(names, seen.k, r)
-            if bad:
-                return Dropped('position', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) '
-                                           f'position of {bad}')
-            # NaN: this joint has no velocity (ros2_control); +-inf and huge are refused.
-            bad = [names[kk] for kk, v in zip(seen.k, r_dot)
-                   if v == v and not -MAX_MAGNITUDE <= v <= MAX_MAGNITUDE]
-            if bad:
-                return Dropped('velocity', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) '
-                                           f'velocity of {bad}')
-            missing = [i for i, v in enumerate(r_dot) if v != v]
-            if len(missing) == len(r_dot):
-                r_dot = missing = None   # as without a velocity array
+            checked = _missing_rates(names, seen.k, r, r_dot)
+            if type(checked) is Dropped:
+                return checked
+            r_dot, missing = checked
         saved = self._state()
         if t < self.latest - TIME_JUMP_TOLERANCE:
             jumped = self.latest - t
