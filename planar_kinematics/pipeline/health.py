@@ -8,10 +8,19 @@ message, key/value pairs) that :func:`planar_kinematics.ros.messages.diagnostic_
 turns into a diagnostic_msgs/DiagnosticArray.  Times are seconds of one
 monotonic clock, passed in, so the rules are tested with made-up times.
 
+Every message taken gets one outcome, counted by input so that they add up to
+what arrived: a joint_states message is answered (its update published),
+ignored (:data:`IGNORED_KINDS`: it names no chain joint, or no chain is known
+yet) or dropped by kind; a body_twist is taken or dropped by kind; a
+robot_description is accepted, refused or ignored (unchanged, or the parameter
+is in use).
+
 Levels, the first rule that applies:
 
-- ERROR: joint_states arrive (one within the last ``ERROR_AFTER`` s) but nothing
-  was published for ``ERROR_AFTER`` s (or ever, since the first joint_states);
+- ERROR (the watchdog): joint_states arrive (one within the last
+  ``max(ERROR_AFTER, joint_states.timeout)`` s) but none was answered for longer
+  than ``joint_states.timeout``; the message names the last drop and its reason,
+  or says how many arrived unanswered;
 - WARN: no joint_states for ``ERROR_AFTER`` s (or none yet); an input is stale
   (joint_states older than ``joint_states.timeout``, body_twist, where it is
   subscribed, older than ``twist.timeout``); a message was dropped or an
@@ -30,7 +39,14 @@ import math
 
 OK, WARN, ERROR = 0, 1, 2           # diagnostic_msgs/DiagnosticStatus levels
 LEVEL_NAMES = {OK: 'OK', WARN: 'WARN', ERROR: 'ERROR'}
-ERROR_AFTER = 1.0   # s without output while inputs arrive (and without any input) that count
+ERROR_AFTER = 1.0   # s without any joint_states that counts as "no joint_states"
+# Not answering these is no fault: another driver's joints, or no chain yet (urdf).
+NOT_THIS_CHAIN = 'joint_states/not_this_chain'
+NO_CHAIN_YET = 'joint_states/no_chain_yet'
+IGNORED_KINDS = frozenset({NOT_THIS_CHAIN, NO_CHAIN_YET})
+# A reliable input silent while a publisher is matched is subscribed again after its
+# timeout, then after twice as long each time it stays silent, at most this long.
+RESUBSCRIBE_MAX_WAIT = 10.0   # s
 
 Report = namedtuple('Report', ['level', 'message', 'values'])
 Report.__doc__ = """\
@@ -62,8 +78,22 @@ class Health:
         self.published_total = 0
         self.updates_total = 0
         self.dropped_total = Counter()
+        # Outcomes of every message taken, by input; the node counts the arrivals itself.
+        self.joint_states_received = 0
+        self.answered_total = 0
+        self.ignored_total = Counter()
+        self.body_twists_received = 0
+        self.body_twists_taken = 0
+        self.descriptions = Counter()   # robot_description: accepted, refused, ignored
+        self.resubscribed = Counter()   # input -> times subscribed again after a silence
+        # The watchdog: joint states since the last answered one, the first one's time,
+        # and the last drop (kind, reason) among them.
+        self.unanswered = 0
+        self.unanswered_since = None
+        self.last_drop = None
         self.last_joint_state = None
         self.last_body_twist = None
+        self.last_body_twist_arrival = None   # taken or dropped
         self.last_output = None         # monotonic time of the last published message
         self.last_output_stamp = None   # its header stamp, in seconds
         # The physics model's last shape that did not fix xi (wheeled), as its one line.
@@ -96,31 +126,46 @@ class Health:
         self.compute_count = 0
         self.compute_max = 0.0
 
-    def joint_state(self, now, outcome=None, compute_time=None):
+    def joint_state(self, now, outcome=None, compute_time=None, reason=None):
         """
-        Count one joint_states message and its update.
+        Count one joint_states message and its outcome.
 
-        :param outcome: None (published) or what kept it from being published
-            (e.g. ``joint_states/length``, ``stale``, ``non_finite``)
+        :param outcome: None (answered: its update published), one of
+            :data:`IGNORED_KINDS`, or the kind of drop that kept it from being
+            published (e.g. ``joint_states/length``, ``stale``, ``non_finite``)
         :param compute_time: seconds the update took, or None
+        :param reason: what says why it was dropped (its ``str`` is one line), kept
+            unformatted for the watchdog's message
         """
         self.joint_states += 1
         self.last_joint_state = now
         self.updates_total += 1
-        if outcome is not None:
-            self.dropped[outcome] += 1
-            self.dropped_total[outcome] += 1
+        if outcome is None:
+            self.answered_total += 1
+            self.unanswered = 0
+        else:
+            if not self.unanswered:
+                self.unanswered_since = now
+            self.unanswered += 1
+            if outcome in IGNORED_KINDS:
+                self.ignored_total[outcome] += 1
+            else:
+                self.dropped[outcome] += 1
+                self.dropped_total[outcome] += 1
+                self.last_drop = (outcome, reason)
         if compute_time is not None:
             self.compute_sum += compute_time
             self.compute_count += 1
             if compute_time > self.compute_max:
                 self.compute_max = compute_time
 
-    def body_twist(self, now, dropped=None):
+    def body_twist(self, now, dropped=None, reason=None):
         """Count one body_twist message; ``dropped`` the kind when it was dropped."""
         self.body_twists += 1
+        self.last_body_twist_arrival = now
         if dropped is None:
             self.last_body_twist = now
+            self.body_twists_taken += 1
         else:
             self.dropped[dropped] += 1
             self.dropped_total[dropped] += 1
@@ -142,6 +187,10 @@ class Health:
             self.odometry_gaps += 1
             self.window_odometry_gaps += 1
 
+    def description(self, outcome):
+        """Count one robot_description message: ``accepted``, ``refused`` or ``ignored``."""
+        self.descriptions[outcome] += 1
+
     def published_message(self, now, stamp, count=1):
         """Count ``count`` published messages of one update stamped ``stamp`` seconds."""
         self.published += count
@@ -158,15 +207,29 @@ class Health:
             stale.append('body_twist')
         return stale
 
+    def watchdog(self, now):
+        """Return the ERROR line when joint_states arrive but none is answered, else None."""
+        input_age = _age(now, self.last_joint_state)
+        if not self.unanswered or input_age > max(ERROR_AFTER, self.joint_timeout):
+            return None
+        silent = now - self.unanswered_since
+        if silent <= self.joint_timeout:
+            return None
+        text = (f'no update in {silent:.1f} s while {self.unanswered} joint_states arrived '
+                f'(joint_states.timeout {self.joint_timeout:g} s)')
+        if self.last_drop is None:
+            ignored = ', '.join(f'{count} {kind}' for kind, count in
+                                sorted(self.ignored_total.items()))
+            return text + (f'; ignored so far: {ignored}' if ignored else '')
+        kind, reason = self.last_drop
+        return text + f'; the last dropped: {kind}' + (f': {reason}' if reason else '')
+
     def level(self, now):
         """Return (level, one-line reason) by the rules of the module docstring."""
         input_age = _age(now, self.last_joint_state)
-        output_age = _age(now, self.last_output)
-        if input_age <= ERROR_AFTER and output_age >= ERROR_AFTER:
-            silent = ('nothing published yet' if self.last_output is None
-                      else f'nothing published for {output_age:.1f} s')
-            why = self._dropped_text()
-            return ERROR, f'{silent} while joint_states arrive' + (f' ({why})' if why else '')
+        silent = self.watchdog(now)
+        if silent is not None:
+            return ERROR, silent
         if input_age > ERROR_AFTER:
             if self.last_joint_state is None:
                 return WARN, 'no joint_states received yet'
@@ -206,6 +269,7 @@ class Health:
         ]
         values += [(f'dropped: {kind}', str(count))
                    for kind, count in sorted(self.dropped_total.items())]
+        values += self._outcome_values()
         values += [
             ('stale inputs', ', '.join(self.stale_inputs(now)) or 'none'),
             ('joint_states gaps', str(self.gaps_total)),
@@ -223,3 +287,78 @@ class Health:
             values.append(('last singular shape', self.last_singular_shape))
         self._start_window(now)
         return Report(level, message, values)
+
+    def _outcome_values(self):
+        """
+        Return the outcome counts of every input: each input's received is the sum of the rest.
+
+        The drops by kind are the ``dropped: <kind>`` values: ``body_twist/...``
+        for body_twist, every other kind for joint_states.
+        """
+        twist_dropped = sum(count for kind, count in self.dropped_total.items()
+                            if kind.startswith('body_twist/'))
+        joint_dropped = sum(self.dropped_total.values()) - twist_dropped
+        values = [
+            ('joint_states received', str(self.joint_states_received)),
+            ('joint_states answered', str(self.answered_total)),
+            ('joint_states ignored', str(sum(self.ignored_total.values()))),
+            ('joint_states dropped', str(joint_dropped)),
+        ]
+        values += [(f'ignored: {kind}', str(count))
+                   for kind, count in sorted(self.ignored_total.items())]
+        values += [
+            ('body_twist received', str(self.body_twists_received)),
+            ('body_twist taken', str(self.body_twists_taken)),
+            ('body_twist dropped', str(twist_dropped)),
+        ]
+        values += [(f'robot_description {outcome}', str(self.descriptions[outcome]))
+                   for outcome in ('received', 'accepted', 'refused', 'ignored')]
+        values += [(f'{topic} subscribed again', str(count))
+                   for topic, count in sorted(self.resubscribed.items())]
+        return values
+
+
+class Resubscription:
+    """
+    When to subscribe a silent reliable input again: a stalled stream is not silence.
+
+    rmw_fastrtps (Fast DDS 2.14) writes a 0-byte serialized message as a DATA
+    submessage whose payload every other process's receiver rejects as invalid
+    before any reader sees it.  A reliable reader delivers a writer's samples in
+    order: it asks for the missing one again and again, the writer resends it,
+    and every later sample of that writer waits behind it, never reaching a
+    callback, until the writer's history lets it go (KEEP_LAST: ``depth`` newer
+    samples; KEEP_ALL: never).  A new reader is matched afresh (volatile: only
+    samples written after the match), so subscribing again ends the stall.
+    From the subscription's side, a stalled stream looks like a silent one; so a
+    reliable input silent for its timeout while a publisher is matched is
+    subscribed again, then after twice as long each time it stays silent (at
+    most :data:`RESUBSCRIBE_MAX_WAIT`), and after the timeout again once a message
+    came.  Nothing is lost that was not already held back.
+    """
+
+    def __init__(self, now, timeout):
+        """
+        Start waiting at ``now`` (the subscription's creation).
+
+        :param timeout: s of silence before the first new subscription
+        """
+        self.timeout = min(timeout, RESUBSCRIBE_MAX_WAIT)
+        self.wait = self.timeout
+        self.since = now   # the subscription's creation, or the last one made again
+
+    def due(self, now, last_message, publishers):
+        """
+        Return True (and count it as done) when the input should be subscribed again now.
+
+        :param last_message: monotonic time of its last message, or None
+        :param publishers: how many publishers its subscription is matched with
+        """
+        if last_message is not None and last_message >= self.since:
+            self.wait = self.timeout    # it spoke since: a silence starts afresh
+            self.since = last_message
+        if not publishers or now - self.since < self.wait:
+            return False
+        self.since = now
+        self.wait = min(2.0 * self.wait, RESUBSCRIBE_MAX_WAIT)
+        return True

@@ -17,7 +17,8 @@ import time
 
 from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 from planar_kinematics.pipeline import tables, wire
-from planar_kinematics.pipeline.health import Health
+from planar_kinematics.pipeline.health import (Health, NO_CHAIN_YET, NOT_THIS_CHAIN,
+                                               Resubscription)
 from planar_kinematics.pipeline.inputs import (foreign_names_text, lossless_inputs,
                                                subscribed_inputs, TIME_JUMP_TOLERANCE)
 from planar_kinematics.pipeline.parameters import build_config
@@ -49,6 +50,7 @@ DESCRIPTION_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=1,
 DIAGNOSTICS_PERIOD = 1.0  # s between two /diagnostics, on the steady clock
 WARN_PERIOD = 2.0  # seconds between two warnings of one kind
 TABLE_POLL_PERIOD = 0.05  # s between two looks at a min_perturbation table being computed
+SILENCE_CHECK_PERIOD = 0.25  # s between two looks for a stalled reliable input (health.py)
 
 
 def _fields_of(msg):
@@ -84,6 +86,7 @@ class KinematicsNode(Node):
         self._twist_subscription = None
         self._warned_tf = False
         self._health = Health(time.monotonic())
+        self._resubscriptions = {}   # reliable input -> its Resubscription (health.py)
         self._description_subscription = None
         self._robot_description = None   # the latest robot_description from the topic
         self._values = None     # the parameter values of the configuration being served
@@ -105,6 +108,9 @@ class KinematicsNode(Node):
         self._joint_state_reader = wire.JointStateReader()
         self._joint_subscription = self._subscribe_input(JointState, 'joint_states',
                                                          self._on_joint_state, raw=True)
+        if self._lossless:
+            self.create_timer(SILENCE_CHECK_PERIOD, self._on_silence_check,
+                              clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._reset_service = self.create_service(Trigger, 'odometry/reset',
                                                   self._on_odometry_reset)
         # A /clock that goes back (use_sim_time) is seen before the next JointState.
@@ -330,7 +336,42 @@ class KinematicsNode(Node):
             msg_type, topic, callback, self._input_qos[topic],
             qos_overriding_options=QoSOverridingOptions.with_default_policies(),
             event_callbacks=SubscriptionEventCallbacks(incompatible_qos=incompatible), raw=raw)
+        if topic in self._lossless:
+            self._resubscriptions[topic] = Resubscription(
+                time.monotonic(), self._health.joint_timeout if topic == 'joint_states'
+                else self._health.twist_timeout)
         return subscription
+
+    def _on_silence_check(self):
+        """Subscribe a reliable input again when it is silent while published (health.py)."""
+        now = time.monotonic()
+        for topic, subscription, last in (
+                ('joint_states', self._joint_subscription, self._health.last_joint_state),
+                ('body_twist', self._twist_subscription,
+                 self._health.last_body_twist_arrival)):
+            if subscription is None or topic not in self._resubscriptions:
+                continue
+            publishers = subscription.get_publisher_count()
+            if not self._resubscriptions[topic].due(now, last, publishers):
+                continue
+            self.destroy_subscription(subscription)
+            msg_type = subscription.msg_type
+            callback = (self._on_joint_state if topic == 'joint_states'
+                        else functools.partial(self._on_body_twist, msg_type))
+            made = self._subscribe_input(msg_type, topic, callback, raw=True)
+            if topic == 'joint_states':
+                self._joint_subscription = made
+            else:
+                self._twist_subscription = made
+            self._health.resubscribed[topic] += 1
+            if last is None:   # a publisher that has not begun: usual, not worth a warning
+                self.get_logger().debug(f'{topic}: nothing yet from its {publishers} '
+                                        'publisher(s): subscribed again')
+                continue
+            self._warn(f'silent/{topic}', (
+                f'{topic}: nothing from its {publishers} publisher(s) for {now - last:.1f} s: '
+                'subscribed again (a reliable stream stalls behind a message DDS cannot '
+                'deliver, e.g. 0 bytes)'))
 
     # -- the chain from the URDF (chain.description urdf) -----------------
 
@@ -345,24 +386,33 @@ class KinematicsNode(Node):
         wanted = values['chain.description'] == 'urdf'
         if wanted and self._description_subscription is None:
             self._description_subscription = self.create_subscription(
-                String, 'robot_description', self._on_robot_description, DESCRIPTION_QOS)
+                String, 'robot_description', self._on_robot_description, DESCRIPTION_QOS,
+                raw=True)
         elif not wanted and self._description_subscription is not None:
             self.destroy_subscription(self._description_subscription)
             self._description_subscription = None
 
-    def _on_robot_description(self, msg):
+    def _on_robot_description(self, data):
         """Apply a new URDF from the topic like a validated parameter change."""
-        text = msg.data
-        if text == self._robot_description:
+        self._health.description('received')
+        msg = self._deserialize(data, String, 'robot_description',
+                                lambda now, kind, reason: self._health.description('refused'))
+        if msg is None:
             return
+        text = msg.data
         values = self._parameter_values()
-        if values['chain.description'] != 'urdf' or str(values['robot_description']).strip():
-            self._robot_description = text   # the parameter is in use; kept for later
+        if text == self._robot_description or values['chain.description'] != 'urdf' or str(
+                values['robot_description']).strip():
+            self._health.description('ignored')   # unchanged, or the parameter is in use
+            self._robot_description = text   # kept for later
             return
         keeping = ('keeping the previous chain' if self._config is not None
                    else 'still waiting for a valid one')
+        self._health.description('accepted')   # refused below, if it is
 
         def refused(error):
+            self._health.descriptions['accepted'] -= 1
+            self._health.description('refused')
             self.get_logger().warning(f'robot_description refused, {keeping}: {error}')
 
         def ready(config):
@@ -423,6 +473,7 @@ class KinematicsNode(Node):
                                       ' s (clock): inputs and odometry reset')
 
     def _on_body_twist(self, msg_type, data):
+        self._health.body_twists_received += 1
         msg = wire.read_twist(data, msg_type is TwistWithCovarianceStamped)
         if msg is None:   # not the layout wire.py reads (another encapsulation): rclpy's way
             msg = self._deserialize(data, msg_type, 'body_twist', self._health.body_twist)
@@ -451,15 +502,17 @@ class KinematicsNode(Node):
         try:
             return deserialize_message(data, msg_type)
         except Exception as error:   # rclpy raises RMWError (Fast CDR's), others other kinds
-            count(time.monotonic(), f'{topic}/undecodable')
-            self._warn(f'{topic}/undecodable',
-                       f'{topic}: a message of {len(data)} bytes is not a '
-                       f'{msg_type.__module__.split(".")[0]}/{msg_type.__name__} '
-                       f'({str(error).splitlines()[0]}); dropped')
+            text = (f'a message of {len(data)} bytes is not a '
+                    f'{msg_type.__module__.split(".")[0]}/{msg_type.__name__} '
+                    f'({str(error).splitlines()[0]})')
+            count(time.monotonic(), f'{topic}/undecodable', reason=text)
+            self._warn(f'{topic}/undecodable', f'{topic}: {text}; dropped')
             return None
 
     def _on_joint_state(self, data):
+        self._health.joint_states_received += 1   # each path below counts its outcome
         if self._pipeline is None:
+            self._health.joint_state(time.monotonic(), NO_CHAIN_YET)
             self._warn('robot_description', 'joint_states ignored: waiting for '
                                             'robot_description (chain.description urdf)')
             return
@@ -473,7 +526,7 @@ class KinematicsNode(Node):
         start = time.perf_counter()
         update = self._pipeline.joint_state(t, msg.name, msg.position, msg.velocity)
         self._health.joint_state(time.monotonic(), _not_published(update),
-                                 time.perf_counter() - start)
+                                 time.perf_counter() - start, update.reason)
         gap = self._pipeline.gap
         if gap is not None:
             self._on_gap(gap)
@@ -600,8 +653,10 @@ def _plain(value):
 
 def _not_published(update):
     """Return None for a published update, else its kind for the diagnostics' counts."""
-    if update.outcome in (PUBLISHED, IGNORED):   # another driver's joints are not a drop
+    if update.outcome == PUBLISHED:
         return None
+    if update.outcome == IGNORED:   # another driver's joints are not a drop
+        return NOT_THIS_CHAIN
     if update.outcome == DROPPED:
         return f'joint_states/{getattr(update.reason, "kind", "invalid")}'
     return update.outcome

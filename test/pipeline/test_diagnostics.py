@@ -2,7 +2,7 @@
 /diagnostics: the health rules with made-up times (no graph), the message, and the node.
 
 The level rules are those of planar_kinematics.pipeline.health' docstring (and the
-README): ERROR when joint_states arrive but nothing was published for 1 s,
+README): ERROR when joint_states arrive but none was answered for joint_states.timeout,
 WARN for no joint_states, a stale input or anything dropped in the window,
 OK otherwise.  Expected counts and rates are those of the made-up streams.
 """
@@ -11,7 +11,8 @@ import tracemalloc
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from planar_kinematics.pipeline.health import ERROR, Health, OK, WARN
+from planar_kinematics.pipeline.health import (ERROR, Health, OK, RESUBSCRIBE_MAX_WAIT,
+                                               Resubscription, WARN)
 from planar_kinematics.ros import messages
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
@@ -85,28 +86,113 @@ def test_counting_without_reports_takes_constant_memory():
     assert v['compute time mean (ms)'] == '3.000' and v['compute time max (ms)'] == '4.000'
 
 
-def test_inputs_without_output_for_a_second_is_an_error_naming_the_drops():
+def test_inputs_without_output_for_the_input_timeout_is_an_error_naming_the_drops():
     health = Health(0.0)
     end = stream(health, 0.0, 1.2, outcome='stale', twist=False)
     report = health.report(end)
     assert report.level == ERROR
-    assert report.message == 'nothing published yet while joint_states arrive (60 stale)'
+    assert report.message == ('no update in 1.2 s while 60 joint_states arrived '
+                              '(joint_states.timeout 0.5 s); the last dropped: stale')
     v = values(report)
     assert v['dropped'] == '60' and v['dropped: stale'] == '60'
     assert v['stale inputs'] == 'body_twist'
 
 
-def test_output_stopping_is_a_warning_then_an_error():
-    health = Health(0.0)
+def test_output_stopping_is_a_warning_then_an_error_after_the_input_timeout():
+    health = Health(0.0, joint_timeout=0.75)
     end = stream(health, 0.0, 1.0)
     health.report(end)
     end = stream(health, end, 0.5, outcome='non_finite')
     report = health.report(end)
     assert report.level == WARN and report.message.startswith('not published in the last')
     assert '25 non_finite' in report.message
-    end = stream(health, end, 0.6, outcome='non_finite')
+    end = stream(health, end, 0.4, outcome='non_finite')
     report = health.report(end)
-    assert report.level == ERROR and report.message.startswith('nothing published for 1.1 s')
+    assert report.level == ERROR and report.message.startswith(
+        'no update in 0.9 s while 45 joint_states arrived (joint_states.timeout 0.75 s)')
+
+
+def test_the_watchdog_names_the_last_drop_and_its_reason():
+    # The reason is kept as given (its str is the one line) and formatted only for the report.
+    class Reason:
+        def __str__(self):
+            return 'non-finite or huge velocity of [\'j1\']'
+    health = Health(0.0, mobile=False, joint_timeout=0.2)
+    health.joint_state(0.0)
+    health.published_message(0.0, 1.0)
+    health.joint_state(0.1, 'joint_states/length', reason='3 names, 2 positions')
+    for k in range(2, 6):
+        health.joint_state(0.1 * k, 'joint_states/non_finite', reason=Reason())
+    assert health.level(0.25)[0] == WARN   # 0.15 s without an answer: within the timeout
+    level, message = health.level(0.55)
+    assert level == ERROR and message == (
+        'no update in 0.5 s while 5 joint_states arrived (joint_states.timeout 0.2 s); the '
+        "last dropped: joint_states/non_finite: non-finite or huge velocity of ['j1']")
+    # Inputs that stop are no longer the watchdog's: no joint_states is a warning.
+    assert health.level(5.0) == (WARN, 'no joint_states for 4.5 s')
+    # One answered message ends it (the window's drops are still a warning).
+    health.joint_state(5.0)
+    health.published_message(5.0, 6.0)
+    assert health.level(5.01)[:2] == (WARN, 'not published in the last 5.0 s: 1 '
+                                      'joint_states/length, 4 joint_states/non_finite')
+
+
+def test_the_watchdog_names_ignored_joint_states_when_none_was_dropped():
+    health = Health(0.0, mobile=False, joint_timeout=0.5)
+    for k in range(30):
+        health.joint_state(k / 20.0, 'joint_states/not_this_chain')
+    level, message = health.level(1.5)
+    assert level == ERROR and message == (
+        'no update in 1.5 s while 30 joint_states arrived (joint_states.timeout 0.5 s); '
+        'ignored so far: 30 joint_states/not_this_chain')
+    v = values(health.report(1.5))
+    assert v['dropped'] == '0' and v['ignored: joint_states/not_this_chain'] == '30'
+
+
+def test_every_outcome_is_counted_once_and_they_add_up_to_what_arrived():
+    health = Health(0.0)
+    outcomes = [None] * 7 + ['stale'] * 3 + ['joint_states/length'] * 2 + [
+        'joint_states/not_this_chain'] * 4 + ['joint_states/no_chain_yet']
+    for k, outcome in enumerate(outcomes):
+        health.joint_states_received += 1
+        health.joint_state(k / 100.0, outcome)
+    for k, dropped in enumerate([None] * 5 + ['body_twist/twist', 'body_twist/undecodable']):
+        health.body_twists_received += 1
+        health.body_twist(k / 100.0, dropped)
+    for outcome in ('accepted', 'refused', 'refused', 'ignored'):
+        health.description('received')
+        health.description(outcome)
+    v = values(health.report(0.2))
+    assert (v['joint_states received'], v['joint_states answered'], v['joint_states ignored'],
+            v['joint_states dropped']) == ('17', '7', '5', '5')
+    assert v['dropped: stale'] == '3' and v['dropped: joint_states/length'] == '2'
+    assert (v['body_twist received'], v['body_twist taken'], v['body_twist dropped']) == (
+        '7', '5', '2')
+    assert v['dropped'] == '7'   # both inputs' drops
+    assert (v['robot_description received'], v['robot_description accepted'],
+            v['robot_description refused'], v['robot_description ignored']) == (
+        '4', '1', '2', '1')
+
+
+def test_a_silent_reliable_input_is_subscribed_again_with_a_growing_wait():
+    guard = Resubscription(0.0, timeout=0.5)
+    assert not guard.due(0.4, None, publishers=1)
+    assert not guard.due(0.6, None, publishers=0)       # nobody publishes: silence is normal
+    assert guard.due(0.6, None, publishers=1)           # 0.5 s since the subscription
+    assert not guard.due(1.5, None, publishers=1)       # then 1 s
+    assert guard.due(1.6, None, publishers=1)
+    assert not guard.due(3.5, None, publishers=1) and guard.due(3.6, None, publishers=1)
+    for _ in range(10):                                 # ... at most RESUBSCRIBE_MAX_WAIT
+        assert guard.due(guard.since + guard.wait + 0.01, None, publishers=1)
+    assert guard.wait == RESUBSCRIBE_MAX_WAIT
+    # A message since the last one: the wait starts afresh from it.
+    start = guard.since
+    assert not guard.due(start + 0.3, start + 0.2, publishers=1)
+    assert not guard.due(start + 0.6, start + 0.2, publishers=1)
+    assert guard.due(start + 0.71, start + 0.2, publishers=1)
+    # A stream that goes on is never subscribed again.
+    guard = Resubscription(0.0, timeout=0.5)
+    assert not any(guard.due(k / 100.0, k / 100.0 - 0.01, 1) for k in range(1, 1000))
 
 
 def test_joint_states_stopping_is_a_warning():
@@ -246,7 +332,7 @@ def test_node_reports_ok_with_its_counts_then_error_without_body_twist(harness):
         if any(m.status[0].level == DiagnosticStatus.ERROR for m in h.reports):
             break
     status = h.status(lambda s: s.level == DiagnosticStatus.ERROR)
-    assert 'while joint_states arrive' in status.message and 'stale' in status.message
+    assert 'joint_states arrived' in status.message and 'stale' in status.message
 
 
 @pytest.mark.ros
