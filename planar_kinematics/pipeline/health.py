@@ -44,9 +44,13 @@ ERROR_AFTER = 1.0   # s without any joint_states that counts as "no joint_states
 NOT_THIS_CHAIN = 'joint_states/not_this_chain'
 NO_CHAIN_YET = 'joint_states/no_chain_yet'
 IGNORED_KINDS = frozenset({NOT_THIS_CHAIN, NO_CHAIN_YET})
-# A reliable input silent while a publisher is matched is subscribed again after its
-# timeout, then after twice as long each time it stays silent, at most this long.
-RESUBSCRIBE_MAX_WAIT = 10.0   # s
+# StallWatch: a reliable input silent this long (its timeout, at most STALL_MAX_WAIT s)
+# while a publisher is matched is listened to best effort; a stall is what the listener
+# hears at least STALL_HEARD times over STALL_HEARD_FOR s while the input hears nothing.
+STALL_MAX_WAIT = 5.0
+STALL_HEARD = 2
+STALL_HEARD_FOR = 0.1
+LISTEN, STOP_LISTENING, SUBSCRIBE_AGAIN = 'listen', 'stop listening', 'subscribe again'
 
 Report = namedtuple('Report', ['level', 'message', 'values'])
 Report.__doc__ = """\
@@ -318,47 +322,67 @@ class Health:
         return values
 
 
-class Resubscription:
+class StallWatch:
     """
-    When to subscribe a silent reliable input again: a stalled stream is not silence.
+    Tell a stalled reliable input from a silent one, and say when to subscribe it again.
 
     rmw_fastrtps (Fast DDS 2.14) writes a 0-byte serialized message as a DATA
-    submessage whose payload every other process's receiver rejects as invalid
-    before any reader sees it.  A reliable reader delivers a writer's samples in
-    order: it asks for the missing one again and again, the writer resends it,
-    and every later sample of that writer waits behind it, never reaching a
-    callback, until the writer's history lets it go (KEEP_LAST: ``depth`` newer
-    samples; KEEP_ALL: never).  A new reader is matched afresh (volatile: only
-    samples written after the match), so subscribing again ends the stall.
-    From the subscription's side, a stalled stream looks like a silent one; so a
-    reliable input silent for its timeout while a publisher is matched is
-    subscribed again, then after twice as long each time it stays silent (at
-    most :data:`RESUBSCRIBE_MAX_WAIT`), and after the timeout again once a message
-    came.  Nothing is lost that was not already held back.
+    submessage whose payload the receiver of every other process rejects as
+    invalid, before any reader sees it.  A reliable reader delivers a writer's
+    samples in order: it asks for the missing one again and again, the writer
+    resends it, and every later sample of that writer waits behind it, never
+    reaching a callback, until the writer's history lets it go (KEEP_LAST:
+    ``depth`` newer samples; KEEP_ALL: never).  A best-effort reader does not
+    wait, and a new reliable reader is matched afresh (volatile: only samples
+    written after the match), which ends the stall.
+
+    So when the input has been silent for its timeout while a publisher is
+    matched, the node listens to the topic best effort (:data:`LISTEN`); if the
+    listener hears the topic (:data:`STALL_HEARD` messages over
+    :data:`STALL_HEARD_FOR` s) while the input still hears nothing, the input is
+    stalled: :data:`SUBSCRIBE_AGAIN`.  If the input speaks, or loses its
+    publishers, :data:`STOP_LISTENING`.  A silent publisher costs nothing but the
+    idle listener, and nothing is ever lost that was not already held back.
     """
 
     def __init__(self, now, timeout):
         """
-        Start waiting at ``now`` (the subscription's creation).
+        Start watching at ``now`` (the subscription's creation).
 
-        :param timeout: s of silence before the first new subscription
+        :param timeout: s of silence before listening
         """
-        self.timeout = min(timeout, RESUBSCRIBE_MAX_WAIT)
-        self.wait = self.timeout
-        self.since = now   # the subscription's creation, or the last one made again
-
-    def due(self, now, last_message, publishers):
-        """
-        Return True (and count it as done) when the input should be subscribed again now.
-
-        :param last_message: monotonic time of its last message, or None
-        :param publishers: how many publishers its subscription is matched with
-        """
-        if last_message is not None and last_message >= self.since:
-            self.wait = self.timeout    # it spoke since: a silence starts afresh
-            self.since = last_message
-        if not publishers or now - self.since < self.wait:
-            return False
+        self.timeout = min(timeout, STALL_MAX_WAIT)
         self.since = now
-        self.wait = min(2.0 * self.wait, RESUBSCRIBE_MAX_WAIT)
-        return True
+        self.listening = None   # when the listener was made, or None
+        self.heard = 0
+        self.first_heard = None
+
+    def listened(self, now):
+        """Count one message the listener heard."""
+        self.heard += 1
+        if self.first_heard is None:
+            self.first_heard = now
+
+    def check(self, now, last_message, publishers):
+        """
+        Return what to do now: None, LISTEN, STOP_LISTENING or SUBSCRIBE_AGAIN.
+
+        After :data:`SUBSCRIBE_AGAIN` the listener goes too; the new subscription
+        gets a new StallWatch.
+
+        :param last_message: monotonic time of the input's last message, or None
+        :param publishers: how many publishers the input's subscription is matched with
+        """
+        last = self.since if last_message is None else max(last_message, self.since)
+        if self.listening is None:
+            if publishers and now - last >= self.timeout:
+                self.listening, self.heard, self.first_heard = now, 0, None
+                return LISTEN
+            return None
+        if last > self.listening or not publishers:
+            self.listening = None
+            return STOP_LISTENING
+        if self.heard >= STALL_HEARD and now - self.first_heard >= STALL_HEARD_FOR:
+            self.listening = None
+            return SUBSCRIBE_AGAIN
+        return None

@@ -17,8 +17,8 @@ import time
 
 from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 from planar_kinematics.pipeline import tables, wire
-from planar_kinematics.pipeline.health import (Health, NO_CHAIN_YET, NOT_THIS_CHAIN,
-                                               Resubscription)
+from planar_kinematics.pipeline.health import (Health, LISTEN, NO_CHAIN_YET, NOT_THIS_CHAIN,
+                                               StallWatch, SUBSCRIBE_AGAIN)
 from planar_kinematics.pipeline.inputs import (foreign_names_text, lossless_inputs,
                                                subscribed_inputs, TIME_JUMP_TOLERANCE)
 from planar_kinematics.pipeline.parameters import build_config
@@ -36,7 +36,8 @@ from rclpy.duration import Duration
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
+from rclpy.qos import (qos_profile_sensor_data, QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile,
+                       QoSReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
@@ -50,7 +51,7 @@ DESCRIPTION_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=1,
 DIAGNOSTICS_PERIOD = 1.0  # s between two /diagnostics, on the steady clock
 WARN_PERIOD = 2.0  # seconds between two warnings of one kind
 TABLE_POLL_PERIOD = 0.05  # s between two looks at a min_perturbation table being computed
-SILENCE_CHECK_PERIOD = 0.25  # s between two looks for a stalled reliable input (health.py)
+SILENCE_CHECK_PERIOD = 0.1  # s between two looks for a stalled reliable input (health.py)
 
 
 def _fields_of(msg):
@@ -86,7 +87,8 @@ class KinematicsNode(Node):
         self._twist_subscription = None
         self._warned_tf = False
         self._health = Health(time.monotonic())
-        self._resubscriptions = {}   # reliable input -> its Resubscription (health.py)
+        self._stall_watches = {}   # reliable input -> its StallWatch (health.py)
+        self._listeners = {}       # reliable input -> its best-effort listener while silent
         self._description_subscription = None
         self._robot_description = None   # the latest robot_description from the topic
         self._values = None     # the parameter values of the configuration being served
@@ -337,41 +339,50 @@ class KinematicsNode(Node):
             qos_overriding_options=QoSOverridingOptions.with_default_policies(),
             event_callbacks=SubscriptionEventCallbacks(incompatible_qos=incompatible), raw=raw)
         if topic in self._lossless:
-            self._resubscriptions[topic] = Resubscription(
+            if topic in self._listeners:   # the previous subscription's
+                self.destroy_subscription(self._listeners.pop(topic))
+            self._stall_watches[topic] = StallWatch(
                 time.monotonic(), self._health.joint_timeout if topic == 'joint_states'
                 else self._health.twist_timeout)
         return subscription
 
     def _on_silence_check(self):
-        """Subscribe a reliable input again when it is silent while published (health.py)."""
+        """Listen to a silent reliable input; subscribe it again if stalled (health.py)."""
         now = time.monotonic()
         for topic, subscription, last in (
                 ('joint_states', self._joint_subscription, self._health.last_joint_state),
                 ('body_twist', self._twist_subscription,
                  self._health.last_body_twist_arrival)):
-            if subscription is None or topic not in self._resubscriptions:
+            watch = self._stall_watches.get(topic)
+            if subscription is None or watch is None:
                 continue
-            publishers = subscription.get_publisher_count()
-            if not self._resubscriptions[topic].due(now, last, publishers):
-                continue
-            self.destroy_subscription(subscription)
-            msg_type = subscription.msg_type
-            callback = (self._on_joint_state if topic == 'joint_states'
-                        else functools.partial(self._on_body_twist, msg_type))
-            made = self._subscribe_input(msg_type, topic, callback, raw=True)
-            if topic == 'joint_states':
-                self._joint_subscription = made
-            else:
-                self._twist_subscription = made
-            self._health.resubscribed[topic] += 1
-            if last is None:   # a publisher that has not begun: usual, not worth a warning
-                self.get_logger().debug(f'{topic}: nothing yet from its {publishers} '
-                                        'publisher(s): subscribed again')
-                continue
-            self._warn(f'silent/{topic}', (
-                f'{topic}: nothing from its {publishers} publisher(s) for {now - last:.1f} s: '
-                'subscribed again (a reliable stream stalls behind a message DDS cannot '
-                'deliver, e.g. 0 bytes)'))
+            action = watch.check(now, last, subscription.get_publisher_count())
+            if action == LISTEN:
+                self._listeners[topic] = self.create_subscription(
+                    subscription.msg_type, topic, lambda _, watch=watch: watch.listened(
+                        time.monotonic()), qos_profile_sensor_data, raw=True)
+            elif action is not None:
+                self.destroy_subscription(self._listeners.pop(topic))
+            if action == SUBSCRIBE_AGAIN:
+                self._subscribe_again(topic, subscription, last)
+
+    def _subscribe_again(self, topic, subscription, last):
+        """Replace a stalled reliable input's subscription by a new one, with a warning."""
+        publishers = subscription.get_publisher_count()
+        self.destroy_subscription(subscription)
+        msg_type = subscription.msg_type
+        if topic == 'joint_states':
+            self._joint_subscription = self._subscribe_input(
+                msg_type, topic, self._on_joint_state, raw=True)
+        else:
+            self._twist_subscription = self._subscribe_input(
+                msg_type, topic, functools.partial(self._on_body_twist, msg_type), raw=True)
+        self._health.resubscribed[topic] += 1
+        silent = 'ever' if last is None else f'for {time.monotonic() - last:.1f} s'
+        self._warn(f'stalled/{topic}', (
+            f'{topic}: heard on the topic but nothing reached the reliable subscription '
+            f'{silent} from its {publishers} publisher(s): subscribed again (a reliable stream '
+            'stalls behind a message DDS cannot deliver, e.g. one of 0 bytes)'))
 
     # -- the chain from the URDF (chain.description urdf) -----------------
 

@@ -11,8 +11,9 @@ import tracemalloc
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from planar_kinematics.pipeline.health import (ERROR, Health, OK, RESUBSCRIBE_MAX_WAIT,
-                                               Resubscription, WARN)
+from planar_kinematics.pipeline.health import (ERROR, Health, LISTEN, OK, STALL_MAX_WAIT,
+                                               StallWatch, STOP_LISTENING,
+                                               SUBSCRIBE_AGAIN, WARN)
 from planar_kinematics.ros import messages
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
@@ -116,7 +117,7 @@ def test_the_watchdog_names_the_last_drop_and_its_reason():
     # The reason is kept as given (its str is the one line) and formatted only for the report.
     class Reason:
         def __str__(self):
-            return 'non-finite or huge velocity of [\'j1\']'
+            return "non-finite or huge velocity of ['j1']"
     health = Health(0.0, mobile=False, joint_timeout=0.2)
     health.joint_state(0.0)
     health.published_message(0.0, 1.0)
@@ -174,25 +175,30 @@ def test_every_outcome_is_counted_once_and_they_add_up_to_what_arrived():
         '4', '1', '2', '1')
 
 
-def test_a_silent_reliable_input_is_subscribed_again_with_a_growing_wait():
-    guard = Resubscription(0.0, timeout=0.5)
-    assert not guard.due(0.4, None, publishers=1)
-    assert not guard.due(0.6, None, publishers=0)       # nobody publishes: silence is normal
-    assert guard.due(0.6, None, publishers=1)           # 0.5 s since the subscription
-    assert not guard.due(1.5, None, publishers=1)       # then 1 s
-    assert guard.due(1.6, None, publishers=1)
-    assert not guard.due(3.5, None, publishers=1) and guard.due(3.6, None, publishers=1)
-    for _ in range(10):                                 # ... at most RESUBSCRIBE_MAX_WAIT
-        assert guard.due(guard.since + guard.wait + 0.01, None, publishers=1)
-    assert guard.wait == RESUBSCRIBE_MAX_WAIT
-    # A message since the last one: the wait starts afresh from it.
-    start = guard.since
-    assert not guard.due(start + 0.3, start + 0.2, publishers=1)
-    assert not guard.due(start + 0.6, start + 0.2, publishers=1)
-    assert guard.due(start + 0.71, start + 0.2, publishers=1)
-    # A stream that goes on is never subscribed again.
-    guard = Resubscription(0.0, timeout=0.5)
-    assert not any(guard.due(k / 100.0, k / 100.0 - 0.01, 1) for k in range(1, 1000))
+def test_a_silent_reliable_input_is_listened_to_and_subscribed_again_only_when_stalled():
+    watch = StallWatch(0.0, timeout=0.5)
+    assert watch.check(0.4, None, publishers=1) is None
+    assert watch.check(0.6, None, publishers=0) is None   # nobody publishes: silence is normal
+    assert watch.check(0.6, None, publishers=1) == LISTEN
+    assert watch.check(5.0, None, publishers=1) is None   # a silent publisher: only listened to
+    watch.listened(5.0)
+    watch.listened(5.05)
+    assert watch.check(5.09, None, publishers=1) is None  # heard over less than STALL_HEARD_FOR
+    assert watch.check(5.11, None, publishers=1) == SUBSCRIBE_AGAIN
+    # The input speaks again while listened to: stop listening, nothing else.
+    watch = StallWatch(0.0, timeout=0.5)
+    assert watch.check(1.0, 0.2, publishers=1) == LISTEN   # 0.8 s since its last message
+    watch.listened(1.1)
+    assert watch.check(1.2, 1.1, publishers=1) == STOP_LISTENING
+    assert watch.check(1.3, 1.1, publishers=1) is None
+    # ... or loses its publishers.
+    assert watch.check(1.7, 1.1, publishers=1) == LISTEN
+    assert watch.check(1.8, 1.1, publishers=0) == STOP_LISTENING
+    # A stream that goes on is never listened to.
+    watch = StallWatch(0.0, timeout=0.5)
+    assert not any(watch.check(k / 100.0, k / 100.0 - 0.01, 1) for k in range(1, 1000))
+    # A long input timeout waits at most STALL_MAX_WAIT.
+    assert StallWatch(0.0, timeout=1e6).check(STALL_MAX_WAIT, None, 1) == LISTEN
 
 
 def test_joint_states_stopping_is_a_warning():

@@ -6,9 +6,12 @@ subsets of the joints, unknown and duplicate names, wrong lengths, NaN, +-inf,
 1e308, denormals; zero, negative, repeated, decreasing and huge stamps)
 interleaved with good messages; :func:`assert_finite` and
 :func:`assert_equal_history_free` check what the pipeline published.
+:func:`raw_payloads` makes the bytes a publisher can send instead of a message
+(empty, truncated, bit-flipped, random, huge lengths, foreign encapsulations).
 """
 
 import math
+import struct
 
 from hypothesis import strategies as st
 import numpy as np
@@ -102,3 +105,82 @@ def assert_equal_history_free(update, expected, representation):
     if expected.covariances is not None:
         for a, b in zip(update.covariances, expected.covariances):
             np.testing.assert_array_equal(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+
+
+# -- raw payloads: bytes as any publisher can send them (rclpy publishes bytes as they are) --
+
+MAX_UINT32 = 2 ** 32 - 1
+# The encapsulation ids ROS 2 does not write for these types: CDR big endian (claimed by
+# little-endian bytes), PL_CDR, XCDR2 plain, delimited and parameter-list, and nonsense.
+FOREIGN_ENCAPSULATIONS = [b'\x00\x00', b'\x00\x02', b'\x00\x03', b'\x00\x06', b'\x00\x07',
+                          b'\x00\x08', b'\x00\x0a', b'\x00\x0b', b'\x01\x01', b'\xff\xff']
+
+
+def length_offsets(data, fields, stamp=True):
+    """
+    Return the offsets of every uint32 length or count of a little-endian CDR message.
+
+    :param fields: the message's variable fields in order, after the header stamp
+        (with ``stamp``): ``string``, ``strings`` (a sequence of strings) or
+        ``doubles`` (a sequence of float64); fixed fields after the last are not
+        needed
+    """
+    def aligned(offset, size):
+        return offset + (-(offset - 4) % size)   # alignment counts from the header's end
+
+    offsets, offset = [], 12 if stamp else 4
+    for kind in fields:
+        offset = aligned(offset, 4)
+        offsets.append(offset)
+        (count,) = struct.unpack_from('<I', data, offset)
+        offset += 4
+        if kind == 'string':
+            offset += count
+        elif kind == 'strings':
+            for _ in range(count):
+                offset = aligned(offset, 4)
+                offsets.append(offset)
+                (length,) = struct.unpack_from('<I', data, offset)
+                offset += 4 + length
+        else:
+            offset = aligned(offset, 8) if count else offset
+            offset += 8 * count
+    return offsets
+
+
+def raw_payloads(rng, valid, fields, stamp=True, truncated=20, flipped=30, random=15,
+                 flip_within=None):
+    """
+    Return [(kind, bytes)]: hostile forms of one valid serialized message, seeded by ``rng``.
+
+    Empty; truncated at ``truncated`` lengths; 1 to 3 bits flipped (within the first
+    ``flip_within`` bytes, all by default) ``flipped`` times; ``random`` random
+    buffers (half of them behind a valid encapsulation); every length or count
+    set to 2^32 - 1, 2^31, a million, and one less and one more than it is (a
+    string without its NUL); every foreign encapsulation in front of the rest.
+
+    :param fields: the layout, as :func:`length_offsets` takes it
+    """
+    payloads = [('empty', b'')]
+    for k in sorted(rng.choice(np.arange(1, len(valid)), size=min(truncated, len(valid) - 1),
+                               replace=False)):
+        payloads.append((f'truncated to {k} of {len(valid)} bytes', valid[:k]))
+    bits = 8 * (flip_within or len(valid))
+    for _ in range(flipped):
+        data = bytearray(valid)
+        for bit in rng.choice(bits, size=int(rng.integers(1, 4)), replace=False):
+            data[bit // 8] ^= 1 << (bit % 8)
+        payloads.append(('bit flips', bytes(data)))
+    for k in range(random):
+        data = rng.bytes(int(rng.integers(1, 2 * len(valid))))
+        payloads.append(('random', (valid[:4] + data) if k % 2 else data))
+    for offset in length_offsets(valid, fields, stamp):
+        (actual,) = struct.unpack_from('<I', valid, offset)
+        for value in (MAX_UINT32, 2 ** 31, 1_000_000, actual - 1, actual + 1):
+            if 0 <= value <= MAX_UINT32 and value != actual:
+                data = bytearray(valid)
+                struct.pack_into('<I', data, offset, value)
+                payloads.append((f'length {value} at byte {offset}', bytes(data)))
+    for encapsulation in FOREIGN_ENCAPSULATIONS:
+        payloads.append((f'encapsulation {encapsulation.hex()}', encapsulation + valid[2:]))
+    return payloads
