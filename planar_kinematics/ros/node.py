@@ -354,6 +354,8 @@ class KinematicsNode(Node):
                 ('body_twist', self._twist_subscription,
                  self._health.last_body_twist_arrival)):
             watch = self._stall_watches.get(topic)
+            if subscription is None and topic in self._listeners:   # body_twist not wanted
+                self.destroy_subscription(self._listeners.pop(topic))
             if subscription is None or watch is None:
                 continue
             action = watch.check(now, last, subscription.get_publisher_count())
@@ -419,11 +421,8 @@ class KinematicsNode(Node):
             return
         keeping = ('keeping the previous chain' if self._config is not None
                    else 'still waiting for a valid one')
-        self._health.description('accepted')   # refused below, if it is
 
         def refused(error):
-            self._health.descriptions['accepted'] -= 1
-            self._health.description('refused')
             self.get_logger().warning(f'robot_description refused, {keeping}: {error}')
 
         def ready(config):
@@ -438,11 +437,16 @@ class KinematicsNode(Node):
         try:
             config = self._build(values, text)
         except ValueError as error:
+            self._health.description('refused')
             refused(error)
             return
         except tables.TableNeeded as needed:
+            # Valid (every check ran before the table was asked for); a table that turns
+            # out unusable later is refused in its own line.
+            self._health.description('accepted')
             self._defer(needed, values, text, ready, refused)
             return
+        self._health.description('accepted')
         self._robot_description = text
         self._apply(config, values)
         ready(config)
