@@ -7,6 +7,7 @@ WARN for no joint_states, a stale input or anything dropped in the window,
 OK otherwise.  Expected counts and rates are those of the made-up streams.
 """
 
+import re
 import tracemalloc
 
 from builtin_interfaces.msg import Time
@@ -338,7 +339,10 @@ def test_node_reports_ok_with_its_counts_then_error_without_body_twist(harness):
         if any(m.status[0].level == DiagnosticStatus.ERROR for m in h.reports):
             break
     status = h.status(lambda s: s.level == DiagnosticStatus.ERROR)
-    assert 'joint_states arrived' in status.message and 'stale' in status.message
+    # The watchdog names the last drop and its reason.
+    assert re.fullmatch(r'no update in \d+\.\d s while \d+ joint_states arrived \(joint_states'
+                        r'\.timeout 0\.5 s\); the last dropped: stale: no body_twist within '
+                        r'twist\.timeout = 0\.1 s', status.message), status.message
 
 
 @pytest.mark.ros

@@ -34,7 +34,8 @@ from rosbags.typesys import get_typestore, Stores
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from support.fuzz import raw_payloads
-from support.harness import Probe, RELIABLE, spin_for, spin_until, stamp_msg
+from support.harness import (harness_fixture, Probe, RELIABLE, spin_for, spin_until,
+                             stamp_msg)
 from support.model import model
 from support.oracles import expected_core, expected_fd, FD_TOLERANCE, twist_of
 from support.urdf_builders import LENGTHS, MASSES, snake
@@ -203,20 +204,8 @@ class Fuzzer:
         return found()[-1]
 
 
-@pytest.fixture
-def fuzzer(ros_context):
-    """Return a factory of :class:`Fuzzer` for a node process; destroy them in teardown."""
-    made = []
-
-    def make(process):
-        made.append(Fuzzer(ros_context, process))
-        return made[-1]
-
-    try:
-        yield make
-    finally:
-        for f in made:
-            f.destroy()
+# fuzzer(process): a Fuzzer talking to a node process, destroyed in teardown.
+fuzzer = harness_fixture(Fuzzer)
 
 
 def counts(values, topic, outcomes):
