@@ -363,7 +363,7 @@ class StallWatch:
         if self.first_heard is None:
             self.first_heard = now
 
-    def check(self, now, last_message, publishers):
+    def check(self, now, last_message, publishers, listener_publishers=0):
         """
         Return what to do now: None, LISTEN, STOP_LISTENING or SUBSCRIBE_AGAIN.
 
@@ -372,6 +372,9 @@ class StallWatch:
 
         :param last_message: monotonic time of the input's last message, or None
         :param publishers: how many publishers the input's subscription is matched with
+        :param listener_publishers: how many the listener is matched with: when more
+            (best-effort publishers, which a reliable subscription cannot match), what
+            it hears may be theirs, and no stall is concluded
         """
         last = self.since if last_message is None else max(last_message, self.since)
         if self.listening is None:
@@ -382,7 +385,8 @@ class StallWatch:
         if last > self.listening or not publishers:
             self.listening = None
             return STOP_LISTENING
-        if self.heard >= STALL_HEARD and now - self.first_heard >= STALL_HEARD_FOR:
+        if (self.heard >= STALL_HEARD and now - self.first_heard >= STALL_HEARD_FOR
+                and listener_publishers <= publishers):
             self.listening = None
             return SUBSCRIBE_AGAIN
         return None

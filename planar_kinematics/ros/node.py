@@ -358,7 +358,9 @@ class KinematicsNode(Node):
                 self.destroy_subscription(self._listeners.pop(topic))
             if subscription is None or watch is None:
                 continue
-            action = watch.check(now, last, subscription.get_publisher_count())
+            listener = self._listeners.get(topic)
+            action = watch.check(now, last, subscription.get_publisher_count(),
+                                 0 if listener is None else listener.get_publisher_count())
             if action == LISTEN:
                 self._listeners[topic] = self.create_subscription(
                     subscription.msg_type, topic, lambda _, watch=watch: watch.listened(

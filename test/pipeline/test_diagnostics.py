@@ -8,6 +8,7 @@ OK otherwise.  Expected counts and rates are those of the made-up streams.
 """
 
 import re
+import time
 import tracemalloc
 
 from builtin_interfaces.msg import Time
@@ -20,6 +21,8 @@ from planar_kinematics.ros.node import KinematicsNode
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
+from rclpy.qos import qos_profile_sensor_data
+from sensor_msgs.msg import JointState
 from support.harness import harness_fixture, Probe, RELIABLE, spin_until
 
 
@@ -185,7 +188,9 @@ def test_a_silent_reliable_input_is_listened_to_and_subscribed_again_only_when_s
     watch.listened(5.0)
     watch.listened(5.05)
     assert watch.check(5.09, None, publishers=1) is None  # heard over less than STALL_HEARD_FOR
-    assert watch.check(5.11, None, publishers=1) == SUBSCRIBE_AGAIN
+    # A best-effort publisher the input cannot match may be what the listener hears.
+    assert watch.check(5.11, None, publishers=1, listener_publishers=2) is None
+    assert watch.check(5.11, None, publishers=1, listener_publishers=1) == SUBSCRIBE_AGAIN
     # The input speaks again while listened to: stop listening, nothing else.
     watch = StallWatch(0.0, timeout=0.5)
     assert watch.check(1.0, 0.2, publishers=1) == LISTEN   # 0.8 s since its last message
@@ -376,3 +381,27 @@ def test_joint_states_of_other_drivers_are_not_counted_as_drops(harness):
     assert v['messages published'] == '80'
     assert not [m.status[0].message for m in h.reports
                 if 'not published' in m.status[0].message]
+
+
+@pytest.mark.ros
+def test_a_best_effort_publisher_beside_a_silent_reliable_one_is_no_stall(harness):
+    # With odometry on joint_states is reliable: a best-effort publisher cannot connect
+    # (warned), and the silent reliable one leaves the input silent.  The best-effort
+    # listener hears the former, but that is no stall: the input is not subscribed again.
+    h = harness(dict(THREE_LINK, **{'odometry.enabled': True}))
+    best_effort = h.probe.node.create_publisher(JointState, 'joint_states',
+                                                qos_profile_sensor_data)
+    assert spin_until(h.executor, lambda: h.probe.matched() and
+                      h.subscription.get_publisher_count() > 0)
+    deadline = time.monotonic() + 2.0
+    k = 0
+    while time.monotonic() < deadline:
+        best_effort.publish(JointState(name=['alpha1', 'alpha2'], position=[0.1, 0.2],
+                                       velocity=[0.0, 0.0]))
+        spin_until(h.executor, lambda: False, 0.02)
+        k += 1
+    assert h.node._listeners, 'the silent reliable input was not listened to'
+    status = h.status(lambda s: {kv.key: kv.value for kv in s.values}.get(
+        'joint_states received') == '0')
+    v = {kv.key: kv.value for kv in status.values}
+    assert 'joint_states subscribed again' not in v and k > 50, v
