@@ -363,7 +363,7 @@ class StallWatch:
         if self.first_heard is None:
             self.first_heard = now
 
-    def check(self, now, last_message, publishers, listener_publishers=0):
+    def check(self, now, last_message, publishers, listener_publishers=0, timeout=None):
         """
         Return what to do now: None, LISTEN, STOP_LISTENING or SUBSCRIBE_AGAIN.
 
@@ -375,7 +375,10 @@ class StallWatch:
         :param listener_publishers: how many the listener is matched with: when more
             (best-effort publishers, which a reliable subscription cannot match), what
             it hears may be theirs, and no stall is concluded
+        :param timeout: the input's timeout now, if it changed (a parameter set)
         """
+        if timeout is not None:
+            self.timeout = min(timeout, STALL_MAX_WAIT)
         last = self.since if last_message is None else max(last_message, self.since)
         if self.listening is None:
             if publishers and now - last >= self.timeout:

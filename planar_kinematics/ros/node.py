@@ -360,7 +360,9 @@ class KinematicsNode(Node):
                 continue
             listener = self._listeners.get(topic)
             action = watch.check(now, last, subscription.get_publisher_count(),
-                                 0 if listener is None else listener.get_publisher_count())
+                                 0 if listener is None else listener.get_publisher_count(),
+                                 self._health.joint_timeout if topic == 'joint_states'
+                                 else self._health.twist_timeout)
             if action == LISTEN:
                 self._listeners[topic] = self.create_subscription(
                     subscription.msg_type, topic, lambda _, watch=watch: watch.listened(

@@ -205,6 +205,8 @@ def test_a_silent_reliable_input_is_listened_to_and_subscribed_again_only_when_s
     assert not any(watch.check(k / 100.0, k / 100.0 - 0.01, 1) for k in range(1, 1000))
     # A long input timeout waits at most STALL_MAX_WAIT.
     assert StallWatch(0.0, timeout=1e6).check(STALL_MAX_WAIT, None, 1) == LISTEN
+    # The timeout as it is now (joint_states.timeout set meanwhile).
+    assert StallWatch(0.0, timeout=0.5).check(0.6, None, 1, timeout=0.7) is None
 
 
 def test_joint_states_stopping_is_a_warning():
