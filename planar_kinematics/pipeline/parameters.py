@@ -18,6 +18,7 @@ import sys
 
 from planar_kinematics.core.body_frame import BodyFrame, MIN_PERTURBATION
 from planar_kinematics.core.chain import Chain
+from planar_kinematics.core.rate_estimators import DEFAULT as DEFAULT_ESTIMATOR
 from planar_kinematics.locomotion import min_perturbation
 from planar_kinematics.locomotion.connection import Drag, MODELS, physics_of, VISCOUS
 from planar_kinematics.pipeline import urdf
@@ -71,6 +72,7 @@ class Config:
     connection: object = None     # connection.Connection when something needs it
     publish_connection: bool = False
     publish_power: bool = False
+    velocity_estimator: str = DEFAULT_ESTIMATOR   # a kind of core.rate_estimators
 
     def link_topics(self):
         """
@@ -319,6 +321,7 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         twist_timeout=timeout,
         assume_zero=_read(values, 'twist.assume_zero'),
         estimate_velocity=_read(values, 'joint_states.estimate_velocity'),
+        velocity_estimator=_read(values, 'joint_states.velocity_estimator'),
         joint_timeout=joint_timeout,
         hold_stale=_read(values, 'joint_states.hold_stale'),
         publish_frames=tuple(frames),

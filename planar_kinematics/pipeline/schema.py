@@ -24,6 +24,7 @@ import re
 from planar_kinematics.core.body_frame import KINDS, MIN_PERTURBATION, STARTS
 from planar_kinematics.core.bounds import MAX_MAGNITUDE
 from planar_kinematics.core.chain import BASES, JOINT_TYPES, POINTS
+from planar_kinematics.core.rate_estimators import ESTIMATORS
 from planar_kinematics.core.world import REPRESENTATIONS
 from planar_kinematics.locomotion.connection import MODELS
 from planar_kinematics.locomotion.table import INTERPOLATIONS, SYMMETRIES
@@ -66,7 +67,7 @@ class ParameterSpec:
     :param distinct: the strings of a list are non-empty and none repeats
     """
 
-    type: str  # noqa: A003 (the word ROS parameter descriptors use)
+    type: str  # noqa: A003 (the schema field the issue names)
     default: object
     description: str
     choices: tuple = ()
@@ -369,8 +370,17 @@ PARAMETERS = {
         gt=0.0, or_list=True),
     'joint_states.estimate_velocity': ParameterSpec(
         'bool', True,
-        'when a JointState has no velocity array, estimate r_dot by finite differences of '
-        'consecutive stamped positions'),
+        'when a JointState has no velocity array, or a NaN velocity for a joint (ros2_control: '
+        'no velocity state interface), estimate that r_dot from the stamped positions with '
+        'joint_states.velocity_estimator; false: take it as zero'),
+    'joint_states.velocity_estimator': ParameterSpec(
+        'string', 'adaptive_kalman',
+        'adaptive_kalman (a Kalman filter of position, rate and acceleration per joint that '
+        'tunes its bandwidth and noise to the motion; causal, no lag of half a step) or '
+        'finite_difference (backward difference of the last two stamped positions): how '
+        'joint_states.estimate_velocity estimates a rate; the estimated rates carry their '
+        'variance into twist.covariance',
+        choices=ESTIMATORS),
     'joint_states.timeout': ParameterSpec(
         'double', 0.5,
         's: a chain joint whose last JointState is older than this (header stamps, against'

@@ -424,11 +424,12 @@ class Pipeline:
         # A twist assumed zero (twist.assume_zero) is taken as exact.
         sigma_xi = self.sigma_xi if fresh else np.zeros((3, 3))
         input_frame, sigma_in = config.input_frame, None
+        variance = inputs.r_dot_variance_list
         if self._from_shape:   # a table with a residual: xi_b = -A r_dot + its noise
             input_frame = 'base'
-            sigma_in = config.connection.input_covariance(state, config.velocity_variance)
+            sigma_in = config.connection.input_covariance(state, variance)
         sigma_links, sigma_beta = covariance.covariances(
-            config.body_frame, state, sigma_xi, config.velocity_variance, input_frame,
+            config.body_frame, state, sigma_xi, variance, input_frame,
             config.publish_frames, sigma_in)
         return Covariances(links, beta, sigma_links, sigma_beta)
 
