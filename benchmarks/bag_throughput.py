@@ -157,8 +157,8 @@ def batched(config, messages):
         else:
             rows.append((payload[1], payload[2], xi))
     r, r_dot, xi = (np.array(column, dtype=float) for column in zip(*rows))
-    body_velocities(config.body_frame, r, r_dot, xi, config.input_frame,
-                    config.publish_frames)
+    body_velocities(config.body_frame.frame, r, r_dot, xi, config.twist.input_frame,
+                    config.publish.frames)
 
 
 def cpu_of(function, *args):

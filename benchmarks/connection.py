@@ -175,7 +175,7 @@ def _five_link_table(directory, points):
     viscous = config_from_file(paths['viscous'])
     axis = np.linspace(-1.0, 1.0, points)
     r = np.stack(np.meshgrid(*[axis] * 4, indexing='ij'), axis=-1)
-    A = viscous.connection.in_body_frame(viscous.body_frame, r)          # (..., 3, 4)
+    A = viscous.physics.connection.in_body_frame(viscous.body_frame.frame, r)   # (..., 3, 4)
     table = os.path.join(directory, f'five_link_{points}.npz')
     np.savez(table, r1=axis, r2=axis, r3=axis, r4=axis, A=np.moveaxis(A, (-2, -1), (0, 1)),
              frame=np.array('com_mean'))

@@ -53,7 +53,7 @@ class LiveTable:
 
     def _kind(self):
         """Return what the numbers are: body velocities, or the representation chosen."""
-        representation = self.config.representation
+        representation = self.config.publish.representation
         return ('body velocities' if representation == 'body'
                 else f'{representation} velocities')
 
@@ -65,7 +65,7 @@ class LiveTable:
         ends with the time of the samples it shows (header stamp, s after the
         first joint state).
         """
-        points = list(self.config.publish_frames)
+        points = list(self.config.publish.frames)
         by_key = {(t.point, t.link): t.topic for t in self.topics}
         cells = ' '.join(f'{"v_x":>7} {"v_y":>7} {OMEGA:>7}' for _ in points)
         names = [f'{p + " frames":^23}' for p in points]
@@ -87,7 +87,8 @@ class LiveTable:
         xi = None if sample is None else sample[1]
         beta = ' '.join(_number(v) for v in (xi or (None,) * 3))
         lines.append(f'{"beta":<{width}}' + f'{beta:<{len(cells)}} ' + _time(sample)
-                     + f'   ({self.config.body_frame.kind}, frame {self.config.body_frame_name})')
+                     + f'   ({self.config.body_frame.frame.kind}, '
+                       f'frame {self.config.body_frame.name})')
         return lines
 
     def header(self):

@@ -211,7 +211,7 @@ def record(plan, executor, recorder, started, table):
         if not recorder.record(topic, type_name):
             print(f'{PROG}: not recording {topic}: type {type_name} unknown here',
                   file=table.stream)
-    if plan.config.chain.mobile and plan.config.twist_source == 'topic':
+    if plan.config.chain.mobile and plan.config.twist.source == 'topic':
         recorder.record('/body_twist', bags.TWIST_STAMPED)
     recorder.record('/joint_states', bags.JOINT_STATE)
     wait(executor, started, lambda: not driver.running(), plan.duration + STARTUP_TIMEOUT,
@@ -270,7 +270,7 @@ def report(plan, recorder, out=sys.stdout):
           f'{len(recorder.counts)} topics', file=out)
     try:
         run = bags.read_run(plan.bag_path, config)
-        odometry = read_odometry(plan.bag_path) if config.odometry_enabled else None
+        odometry = read_odometry(plan.bag_path) if config.odometry.enabled else None
         gait = 'serpenoid gait' if plan.loop is None else Path(plan.gait_file).name
         plot_run(plan.png_path, config, run, period=plan.period, world=odometry,
                  title=f'{plan.config_path.name}: {gait} at {plan.frequency:g} Hz')

@@ -28,6 +28,8 @@ names its ``model`` and ``energy_output`` and builds the model's fast connection
 importable from here.
 """
 
+from typing import Protocol
+
 from planar_kinematics.locomotion import inertial, table, viscous, wheeled
 from planar_kinematics.locomotion.inertial import FLOATING, PERFECT_FLUID
 from planar_kinematics.locomotion.pfaffian import (  # noqa: F401 (the public names)
@@ -43,6 +45,23 @@ from planar_kinematics.locomotion.wheeled import WHEELED
 MODEL_MODULES = {VISCOUS: viscous, FLOATING: inertial, PERFECT_FLUID: inertial,
                  WHEELED: wheeled, TABLE: table}
 MODELS = tuple(MODEL_MODULES)
+
+
+class FastConnection(Protocol):
+    """A model's fast connection on one chain, as the per-message pipeline calls it."""
+
+    def local_connection_one(self, r):
+        """Return A(r) ``(3, n)`` at one shape."""
+
+
+class PhysicsModel(Protocol):
+    """A validated ``physics.model``: what :func:`physics_of` returns."""
+
+    model: str              # its physics.model name
+    energy_output: object   # 'power', 'kinetic_energy' or None
+
+    def connection(self, chain):
+        """Return its :class:`FastConnection` on ``chain``."""
 
 
 def physics_of(chain, model, **options):

@@ -58,7 +58,7 @@ def link_tensors(config):
     if not chain.mobile:
         raise ValueError('chain.base is fixed: a fixed chain has no local connection, so no '
                          'constraint curvature')
-    physics = getattr(config, 'physics', None) or config.drag
+    physics = config.physics.model
     if isinstance(physics, Drag):
         return drag_matrices(chain, physics)
     try:
@@ -152,9 +152,9 @@ def constraint_curvature(config, r):
     columns = np.swapaxes(A, -1, -2)                            # (..., n, 3): A_i
     bracket = lie_bracket(columns[..., :, None, :], columns[..., None, :, :])  # (..., i, j, 3)
     F_b = -(dA_ij - np.swapaxes(dA_ij, -1, -2)) + np.einsum('...ija->...aij', bracket)
-    Ad_inv_b = se2.Ad_inv(config.body_frame.beta(r))            # b: beta in g_b
+    Ad_inv_b = se2.Ad_inv(config.body_frame.frame.beta(r))            # b: beta in g_b
     F = np.einsum('...ab,...bij->...aij', Ad_inv_b, F_b)
-    return connection_in_body_frame(config.body_frame, r, A), F
+    return connection_in_body_frame(config.body_frame.frame, r, A), F
 
 
 HeightFunctions = namedtuple('HeightFunctions', ['r1', 'r2', 'ccf', 'A', 'frame', 'slice'])
@@ -192,4 +192,4 @@ def height_functions(config, extent, points, slice_values=None, pair=(0, 1)):
     i, j = pair
     return HeightFunctions(axis, axis.copy(), np.moveaxis(F[..., :, i, j], -1, 0),
                            np.moveaxis(A[..., :, [i, j]], (-2, -1), (0, 1)),
-                           config.body_frame.kind, values)
+                           config.body_frame.frame.kind, values)

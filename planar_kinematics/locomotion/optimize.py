@@ -187,7 +187,7 @@ class Problem:
         Q = _prefix_products(se2.exp(eta))
         G = Q[-1]
         B0, _ = self.basis.matrices(np.zeros(1))
-        b0, S0 = self.config.body_frame.spatial_jacobian(B0[0] @ p)
+        b0, S0 = self.config.body_frame.frame.spatial_jacobian(B0[0] @ p)
         displacement = se2.compose(se2.inverse(b0), se2.compose(G, b0))
         q = np.einsum('ki,kij,kj->k', r_prime, M, r_prime)
         speed = np.sqrt(np.maximum(q, 0.0))
@@ -244,7 +244,7 @@ def default_range(config):
 
     :return: (R, a few words naming the source)
     """
-    pairs = zip(config.chain.joint_names, getattr(config, 'joint_limits', ()))
+    pairs = zip(config.chain.joint_names, config.description.joint_limits)
     limited = [(name, limits) for name, limits in pairs if limits is not None]
     if not limited:
         return DEFAULT_RANGE, 'default 2 pi / 3'
@@ -343,7 +343,7 @@ def check_tabulated(config, extent, name='joint_range'):
     :param name: the caller's name of ``extent``, for the message
     :raises ArgumentError: naming ``name`` and body_frame.min_perturbation.range
     """
-    table = getattr(config.body_frame, 'table', None)
+    table = getattr(config.body_frame.frame, 'table', None)
     if table is not None and extent > table.extent * (1.0 + 1e-12):
         raise ArgumentError(name, float(extent), 'beyond body_frame.min_perturbation.range '
                             f'{table.extent:g}, where the min_perturbation frame is tabulated '

@@ -78,8 +78,8 @@ def _checked(name, values, what):
 
 
 def _swim(config, gait, cycles, steps):
-    physics = config.physics or config.drag
-    connection = config.connection or physics.connection(config.chain)
+    physics = config.physics.model
+    connection = config.physics.connection or physics.connection(config.chain)
     energy = physics.energy_output
     period = 1.0 / gait.frequency
     K = int(cycles) * int(steps)
@@ -97,7 +97,7 @@ def _swim(config, gait, cycles, steps):
         A, M = connection.local_connection(r_mid), None
     else:
         A, M = _nonsingular(connection, r_mid), None
-    A_beta = connection_in_body_frame(config.body_frame, r_mid, A)
+    A_beta = connection_in_body_frame(config.body_frame.frame, r_mid, A)
     xi = body_velocity_from_shape(A_beta, r_dot_mid)                # (K, 3)
     _checked('body velocity', xi, 'a shape outside the min_perturbation grid or the grid of '
              'physics.connection_table, or body_frame.offset, rates or drag parameters too '
@@ -110,7 +110,7 @@ def _swim(config, gait, cycles, steps):
     beta = world.integrate_path(np.zeros(3), xi, dt)
     r, _ = gait.joints(t)
     frames = config.chain.forward_kinematics(r).g                   # relative to g_b
-    beta_b = config.body_frame.beta(r)                              # beta in g_b
+    beta_b = config.body_frame.frame.beta(r)                              # beta in g_b
     # World pose of g_b = beta beta_b^-1, then the links.
     g_b = se2.compose(beta, se2.inverse(beta_b))
     links = se2.compose(g_b[:, None, :], frames)

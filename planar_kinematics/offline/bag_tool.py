@@ -156,12 +156,12 @@ def not_written(config, tables=False):
 
     :param tables: whether every output is a table too (which holds the odometry)
     """
-    outputs = [('odometry', config.odometry_enabled and not tables and 'odometry (odom)'),
-               ('poses', config.publish_link_poses and 'link poses (link_poses)'),
-               ('markers', config.publish_markers and 'markers'),
-               ('jacobians', config.publish_jacobians and 'Jacobians (jacobians/*)'),
-               ('aggregate', config.publish_aggregate and 'link_twists_all'),
-               ('tf', getattr(config, 'tf_enabled', False) and 'TF (tf)')]
+    outputs = [('odometry', config.odometry.enabled and not tables and 'odometry (odom)'),
+               ('poses', config.publish.link_poses and 'link poses (link_poses)'),
+               ('markers', config.publish.markers and 'markers'),
+               ('jacobians', config.publish.jacobians and 'Jacobians (jacobians/*)'),
+               ('aggregate', config.publish.aggregate and 'link_twists_all'),
+               ('tf', config.tf.enabled and 'TF (tf)')]
     return [text for _, text in outputs if text]
 
 

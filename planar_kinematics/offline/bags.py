@@ -238,9 +238,9 @@ def input_connections(reader, config, joint_topic='/joint_states', twist_topic='
     names_seen, joint_states = joint_names_in(reader, joints, config.chain.joint_names)
     check_joint_names(reader, config, names_seen, joint_states)
     twists = []
-    if config.chain.mobile and config.twist_source == 'topic':   # connection: from the shape
+    if config.chain.mobile and config.twist.source == 'topic':   # connection: from the shape
         twists = connections_of(
-            reader, topic_name(twist_topic), TWIST_STAMPED, required=not config.assume_zero,
+            reader, topic_name(twist_topic), TWIST_STAMPED, required=not config.twist.assume_zero,
             why=(' (a mobile chain needs the body twist: set --body-twist, or '
                  'twist.assume_zero: true in the params file)'))
     return joints, twists

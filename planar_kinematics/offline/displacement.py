@@ -92,7 +92,7 @@ def displacement_lines(config, odometry, t0, period, cycles, gait=None):
     lines = ['net displacement per cycle (in beta at the start of the cycle):']
     lines += [f'  cycle {k + 1} (odometry):  {describe_displacement(d, length)}'
               for k, d in enumerate(live)]
-    if gait is not None and config.twist_source == 'connection':
+    if gait is not None and config.twist.source == 'connection':
         model = swim(config, gait, cycles=1).displacements[0]
         lines.append(f'  model (planar_kinematics_gait): {describe_displacement(model, length)}')
     return lines

@@ -120,13 +120,13 @@ class SwimVerb(cli.Verb):
 def print_swim(config, described, result, cycles):
     """Print the model, the displacement and rotation per cycle, and the cost."""
     length = float(np.sum(config.chain.link_lengths))
-    physics = config.physics or config.drag
+    physics = config.physics.model
     if physics.energy_output == 'power':
         model = ('drag ratio '
-                 f'{", ".join(f"{k:g}" for k in sorted(set(config.drag.ratio.tolist())))}')
+                 f'{", ".join(f"{k:g}" for k in sorted(set(config.physics.drag.ratio.tolist())))}')
     else:
         model = f'physics.model {physics.model}'
-    print(f'{PROG}: {described}; body frame {config.body_frame.kind}, {model}')
+    print(f'{PROG}: {described}; body frame {config.body_frame.frame.kind}, {model}')
     print('net displacement per cycle (in beta at the start of the cycle):')
     for k, d in enumerate(result.displacements):
         print(f'  cycle {k + 1}: {describe_displacement(d, length)}')
@@ -140,9 +140,9 @@ def print_swim(config, described, result, cycles):
     else:
         print(f'{name} per cycle: {result.cost / cycles:.6g} {unit}')
     if physics.energy_output == 'power':
+        coefficients = sorted(set(config.physics.drag.coefficient.tolist()))
         print(f'mean power: {result.mean_power:.6g} W (c = '
-              f'{", ".join(f"{c:g}" for c in sorted(set(config.drag.coefficient.tolist())))} '
-              'N s/m^2)')
+              f'{", ".join(f"{c:g}" for c in coefficients)} N s/m^2)')
 
 
 class OptimizeVerb(cli.Verb):
@@ -190,7 +190,7 @@ class OptimizeVerb(cli.Verb):
         length = float(np.sum(config.chain.link_lengths))
         print(f'{PROG}: optimised {result.objective} along {result.direction}: '
               f'{args.harmonics} harmonics, |r_j| <= {joint_range:.4g} rad ({source}), '
-              f'body frame {config.body_frame.kind}')
+              f'body frame {config.body_frame.frame.kind}')
         print(f'displacement per cycle: {describe_displacement(result.displacement, length)}')
         print(f'cost (metric length per cycle): {result.cost:.6g}; efficiency: '
               f'{result.efficiency:.6g} per unit cost')

@@ -73,7 +73,7 @@ def chain_frames_for_plot(config, r):
     if not chain.mobile:
         base = np.broadcast_to(chain.base_pose, (len(r), 3))
         return frames.f, frames.h, base
-    beta = config.body_frame.beta(r)[:, None, :]
+    beta = config.body_frame.frame.beta(r)[:, None, :]
     return (se2.relative(frames.f, beta), se2.relative(frames.h, beta),
             np.zeros((len(r), 3)))
 
@@ -143,7 +143,7 @@ class _Snapshots:
         ax.set_yticks([])
         for side in ax.spines.values():
             side.set_visible(False)
-        where = (f'in the body frame \u03b2 ({self.config.body_frame.kind}; red x, green y)'
+        where = (f'in the body frame \u03b2 ({self.config.body_frame.frame.kind}; red x, green y)'
                  if chain.mobile else 'in the fixed frame (triangle: joint 1)')
         ax.set_title(f'configurations {where}', fontsize=10, pad=18)
 
@@ -185,7 +185,7 @@ def describe(config):
     names = chain.link_names
     links = ', '.join(names) if len(names) <= 6 else f'{names[0]}, ..., {names[-1]}'
     return (f'{chain.N}-link {chain.base} chain [{links}], body frame '
-            f'{config.body_frame.kind} ({config.body_frame_name})')
+            f'{config.body_frame.frame.kind} ({config.body_frame.name})')
 
 
 def plot_run(path, config, run, period=None, snapshots=6, title=None, span=None, world=None):
@@ -319,7 +319,7 @@ def draw_world_path(ax, config, beta, links, period_samples, snapshots_per_cycle
 def world_poses(config, r, beta):
     """Return the world poses of the links' medial frames ``(K, N, 3)`` from beta's ``(K, 3)``."""
     g = config.chain.forward_kinematics(r).g
-    g_b = se2.compose(beta, se2.inverse(config.body_frame.beta(r)))
+    g_b = se2.compose(beta, se2.inverse(config.body_frame.frame.beta(r)))
     return se2.compose(g_b[:, None, :], g)
 
 

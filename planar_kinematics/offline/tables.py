@@ -47,8 +47,8 @@ Scalar.__doc__ = ('A scalar output of an update: column name, unit, ``enabled(co
                   '``value(update)``.')
 # The node's scalar outputs, one entry each: a new one is one more entry here.
 SCALARS = (
-    Scalar('power', 'W', lambda config: config.publish_power, lambda update: update.power),
-    Scalar('kinetic_energy', 'J', lambda config: config.publish_kinetic_energy,
+    Scalar('power', 'W', lambda config: config.publish.power, lambda update: update.power),
+    Scalar('kinetic_energy', 'J', lambda config: config.publish.kinetic_energy,
            lambda update: update.kinetic_energy),
 )
 
@@ -74,10 +74,10 @@ def layout(config):
     for topic in output_topics(config):
         frame = 'beta' if topic.point is None else topic.topic.rsplit('/', 1)[1]
         columns += [Column(f'{frame}.{axis}', unit) for axis, unit in TWIST]
-    if config.odometry_enabled:
+    if config.odometry.enabled:
         columns += [Column(f'odom.{axis}', unit) for axis, unit in POSE]
     columns += [Column(s.column, s.unit) for s in SCALARS if s.enabled(config)]
-    if config.publish_connection:
+    if config.publish.connection:
         units = iter(_connection_units(config))
         columns += [Column(f'connection.{row}.{name}', next(units))
                     for row, _ in TWIST for name in config.chain.joint_names]
@@ -107,10 +107,10 @@ def row_values(config, topics, r, r_dot, update):
     for topic in topics:
         values += list(update.beta if topic.point is None
                        else update.links[topic.point][topic.link])
-    if config.odometry_enabled:
+    if config.odometry.enabled:
         values += list(update.world.pose)
     values += [s.value(update) for s in SCALARS if s.enabled(config)]
-    if config.publish_connection:
+    if config.publish.connection:
         values += np.asarray(update.connection, dtype=float).reshape(-1).tolist()
     return values
 
@@ -189,7 +189,7 @@ def shape_of(pipeline, update):
         r = inputs.r
     if r_dot is None:
         r_dot = np.array(inputs.r_dot, dtype=float)
-        if pipeline.config.hold_stale:
-            for name, _ in inputs.stale(pipeline.config.joint_timeout):
+        if pipeline.config.joint_states.hold_stale:
+            for name, _ in inputs.stale(pipeline.config.joint_states.timeout):
                 r_dot[inputs.joint_index[name]] = 0.0
     return np.asarray(r, dtype=float).tolist(), np.asarray(r_dot, dtype=float).tolist()

@@ -66,7 +66,7 @@ def subscribed_inputs(config):
     joint_states always; body_twist for a mobile chain whose twist comes from the
     topic (``twist.source: connection`` computes it from the shape instead).
     """
-    if config.chain.mobile and config.twist_source == TOPIC:
+    if config.chain.mobile and config.twist.source == TOPIC:
         return ('joint_states', 'body_twist')
     return ('joint_states',)
 
@@ -291,9 +291,9 @@ class InputTracker:
         self.stamp_list = [-math.inf] * n
         # The variance of each rate: joint_states.velocity_variance for given rates (this
         # very list while every rate is given), the estimator's for estimated ones.
-        self._given_variance = list(config.velocity_variance) or [0.0] * n
+        self._given_variance = list(config.joint_states.velocity_variance) or [0.0] * n
         self.r_dot_variance_list = self._given_variance
-        self.estimator = ESTIMATORS[config.velocity_estimator]
+        self.estimator = ESTIMATORS[config.joint_states.velocity_estimator]
         self.estimate_list = [None] * n   # each joint's estimator state
         self.xi_list = None
         self.xi_time = None
@@ -398,7 +398,7 @@ class InputTracker:
         t_s = float(t)
         if r_dot is None or missing is not None:
             which = range(len(j)) if r_dot is None else missing
-            if self.config.estimate_velocity:
+            if self.config.joint_states.estimate_velocity:
                 estimated = self._estimate(t, names, seen, r, which)
                 if type(estimated) is Dropped:
                     return estimated
@@ -548,8 +548,8 @@ class InputTracker:
 
     def twist_at(self, t):
         """Return the twist (a list of 3 floats) to use at time t, or None when none is fresh."""
-        if self.xi_list is not None and abs(t - self.xi_time) <= self.config.twist_timeout:
+        if self.xi_list is not None and abs(t - self.xi_time) <= self.config.twist.timeout:
             return self.xi_list
-        if self.config.assume_zero:
+        if self.config.twist.assume_zero:
             return [0.0, 0.0, 0.0]
         return None

@@ -18,7 +18,6 @@ import sys
 
 from planar_kinematics.core.body_frame import BodyFrame, MIN_PERTURBATION
 from planar_kinematics.core.chain import Chain
-from planar_kinematics.core.rate_estimators import DEFAULT as DEFAULT_ESTIMATOR
 from planar_kinematics.locomotion import min_perturbation
 from planar_kinematics.locomotion.connection import Drag, MODELS, physics_of, VISCOUS
 from planar_kinematics.pipeline import urdf
@@ -27,6 +26,10 @@ from planar_kinematics.pipeline.params_file import load_params_file, unknown_par
 from planar_kinematics.pipeline.schema import (CONNECTION, NODE_NAME, parameter_type,  # noqa: F401
                                                PARAMETERS, QOS_OVERRIDES, ROS_NODE_PARAMETERS,
                                                TF_ALL, TF_NONE, TOPIC, TWIST_SOURCES)
+from planar_kinematics.pipeline.sections import (BodyFrameSection, DescriptionSection,
+                                                 DiagnosticsSection, JointStatesSection,
+                                                 OdometrySection, PhysicsSection, PublishSection,
+                                                 TfSection, TwistSection)
 
 # One token, or tokens joined by '/' (xacro-prefixed names like snake/link_1).
 TOPIC_TOKEN = re.compile(r'^[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*$')
@@ -34,45 +37,24 @@ TOPIC_TOKEN = re.compile(r'^[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*$')
 
 @dataclass(frozen=True)
 class Config:
-    """A validated node configuration."""
+    """A validated node configuration: the chain and one section per parameter prefix."""
 
     chain: Chain
-    body_frame: BodyFrame
-    body_frame_name: str
-    input_frame: str
-    twist_timeout: float
-    assume_zero: bool
-    estimate_velocity: bool
-    publish_frames: tuple
-    frame_prefix: str
-    joint_timeout: float = 0.5
-    hold_stale: bool = False
-    odometry_enabled: bool = False
-    world_frame: str = 'odom'
-    publish_link_poses: bool = False
-    publish_markers: bool = False
-    representation: str = 'body'
-    publish_jacobians: bool = False
-    publish_aggregate: bool = False
-    tf_enabled: bool = False
-    tf_links: str = TF_ALL
-    diagnostics_enabled: bool = True
-    # -1.0 where a URDF joint turns about -z (or slides along -x): alpha = -q.
-    joint_signs: tuple = ()
-    # chain.description urdf: each chain link's URDF frame is its proximal frame f_i.
-    from_urdf: bool = False
-    joint_limits: tuple = ()      # chain.description urdf: (lower, upper) or None per joint
-    twist_covariance: bool = False
-    velocity_variance: tuple = ()
-    pose_covariance_diagonal: tuple = (0.0,) * 6
-    twist_source: str = TOPIC
-    drag: object = None           # connection.Drag, mobile chains
-    physics: object = None        # physics.model's validated parameters (connection.physics_of)
-    publish_kinetic_energy: bool = False
-    connection: object = None     # connection.Connection when something needs it
-    publish_connection: bool = False
-    publish_power: bool = False
-    velocity_estimator: str = DEFAULT_ESTIMATOR   # a kind of core.rate_estimators
+    body_frame: BodyFrameSection
+    physics: PhysicsSection
+    twist: TwistSection = TwistSection()
+    joint_states: JointStatesSection = JointStatesSection()
+    odometry: OdometrySection = OdometrySection()
+    publish: PublishSection = PublishSection()
+    tf: TfSection = TfSection()
+    diagnostics: DiagnosticsSection = DiagnosticsSection()
+    description: DescriptionSection = DescriptionSection()
+    frame_prefix: str = ''
+
+    @property
+    def beta_id(self):
+        """Return the frame id of the body frame beta: frame_prefix + body_frame.name."""
+        return self.frame_prefix + self.body_frame.name
 
     def link_topics(self):
         """
@@ -82,19 +64,19 @@ class Config:
         and ``<link>_distal``.
         """
         return [(point, i, name if point == 'medial' else f'{name}_{point}')
-                for point in self.publish_frames
+                for point in self.publish.frames
                 for i, name in enumerate(self.chain.link_names)]
 
     def _checked_tf(self):
         # TF needs one tree: no broadcast child may carry beta's or the world's frame id.
-        beta = self.frame_prefix + self.body_frame_name
+        world = self.odometry.world_frame
         for _, _, frame in self.tf_links_frames():
-            if self.frame_prefix + frame == beta:
+            if self.frame_prefix + frame == self.beta_id:
                 raise ValueError(f'tf.enabled = true: link frame {frame!r} has the frame id of '
-                                 f'beta ({beta!r}); rename the link or body_frame.name')
-            if self.odometry_enabled and self.frame_prefix + frame == self.world_frame:
+                                 f'beta ({self.beta_id!r}); rename the link or body_frame.name')
+            if self.odometry.enabled and self.frame_prefix + frame == world:
                 raise ValueError(f'tf.enabled = true: link frame {frame!r} has the frame id of '
-                                 f'odometry.world_frame ({self.world_frame!r})')
+                                 f'odometry.world_frame ({world!r})')
         return self
 
     def tf_links_frames(self):
@@ -105,12 +87,12 @@ class Config:
         (with chain.description urdf: its URDF frame, the proximal frame f_i, so that
         robot_state_publisher's tree hangs under beta); none: nothing.
         """
-        if not self.tf_enabled or self.tf_links == TF_NONE:
+        if not self.tf.enabled or self.tf.links == TF_NONE:
             return []
-        if self.tf_links == TF_ALL:
+        if self.tf.links == TF_ALL:
             return self.link_topics()
-        return [('proximal' if self.from_urdf else 'medial',
-                 self.chain.link_names.index(self.tf_links), self.tf_links)]
+        return [('proximal' if self.description.from_urdf else 'medial',
+                 self.chain.link_names.index(self.tf.links), self.tf.links)]
 
 
 def _read(values, name):
@@ -175,17 +157,6 @@ def _momentum_options(values, model, urdf_chain):
             'com_offsets': [list(c) for c in urdf_chain.com_offsets]}
 
 
-def _covariance_options(values, chain):
-    """Return (velocity variances per joint, pose covariance diagonal)."""
-    variance = _read(values, 'joint_states.velocity_variance') or (0.0,)
-    if len(variance) == 1:
-        variance = variance * chain.n
-    elif len(variance) != chain.n:
-        raise ValueError(f'joint_states.velocity_variance has {len(variance)} values: give one '
-                         f'for all joints or one per chain joint ({chain.n})')
-    return variance, _read(values, 'odometry.pose_covariance_diagonal')
-
-
 def _warn_on_stderr(text):
     print(f'warning: {text}', file=sys.stderr)
 
@@ -207,6 +178,33 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
     :raises ValueError: whose message names the parameter and the problem
     """
     values = {**{name: p.default for name, p in PARAMETERS.items()}, **values}
+
+    def read(name):
+        return _read(values, name)
+
+    chain, description, urdf_chain = _chain(values, robot_description)
+    physics = _physics(read, values, chain, urdf_chain)
+    frame, minimum_perturbation = _body_frame(read, chain)
+    twist, publish = TwistSection.from_values(read), PublishSection.from_values(read, chain)
+    physics = physics.checked_outputs(chain, twist, publish)
+    body_frame = BodyFrameSection(frame, BodyFrameSection.name_from(read))
+    prefix = read('frame_prefix')
+    config = Config(
+        chain=chain, body_frame=body_frame, physics=physics, twist=twist,
+        joint_states=JointStatesSection.from_values(read, chain),
+        odometry=OdometrySection.from_values(read, chain, prefix + body_frame.name),
+        publish=publish, tf=TfSection.from_values(read, chain),
+        diagnostics=DiagnosticsSection(read('diagnostics.enabled')),
+        description=description, frame_prefix=prefix)._checked_tf()
+    if minimum_perturbation is not None:
+        frame = min_perturbation.min_perturbation_frame(
+            chain, physics.model, **minimum_perturbation, log=log, tables=tables)
+        config = replace(config, body_frame=replace(body_frame, frame=frame))
+    return config
+
+
+def _chain(values, robot_description):
+    """Return the chain, its ``DescriptionSection`` and the URDF's chain (or None)."""
     joint_signs, urdf_chain = (), None
     from_urdf = _read(values, 'chain.description') == 'urdf'
     if from_urdf:
@@ -228,131 +226,47 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         base=_read(values, 'chain.base'),
         base_link=_read(values, 'chain.base_link'),
         base_pose=_read(values, 'chain.base_pose'))
-    model = _read(values, 'physics.model')
-    drag = Drag.from_description(chain, _read(values, 'physics.drag_coefficient'),
-                                 _read(values, 'physics.drag_ratio'))
+    return chain, DescriptionSection(
+        from_urdf=from_urdf, joint_signs=joint_signs if -1.0 in joint_signs else (),
+        joint_limits=() if urdf_chain is None else urdf_chain.joint_limits), urdf_chain
+
+
+def _physics(read, values, chain, urdf_chain):
+    """Return the ``PhysicsSection`` of the ``physics.*`` values, without its connection."""
+    model = read('physics.model')
+    drag = Drag.from_description(chain, read('physics.drag_coefficient'),
+                                 read('physics.drag_ratio'))
     physics = drag if model == VISCOUS else physics_of(
         chain, model, **_momentum_options(values, model, urdf_chain),
-        fluid_density=_read(values, 'physics.fluid_density'),
-        link_aspect_ratio=_read(values, 'physics.link_aspect_ratio'),
-        wheels=_read(values, 'physics.wheels'),
-        connection_table=table_path(_read(values, 'physics.connection_table')),
-        table_length_scale=_read(values, 'physics.table_length_scale'),
-        table_symmetry=_read(values, 'physics.table_symmetry'),
-        table_interpolation=_read(values, 'physics.table_interpolation'))
-    kind = _read(values, 'body_frame.type')
-    body_frame = minimum_perturbation = None
+        fluid_density=read('physics.fluid_density'),
+        link_aspect_ratio=read('physics.link_aspect_ratio'),
+        wheels=read('physics.wheels'),
+        connection_table=table_path(read('physics.connection_table')),
+        table_length_scale=read('physics.table_length_scale'),
+        table_symmetry=read('physics.table_symmetry'),
+        table_interpolation=read('physics.table_interpolation'))
+    return PhysicsSection(physics, drag)
+
+
+def _body_frame(read, chain):
+    """
+    Return (the body frame, None), or (None, the min_perturbation frame's arguments).
+
+    A min_perturbation frame is checked here and built last: its table (read or
+    computed, up to ~30 s) comes after every other check, so that a caller that
+    defers the computation has a verdict.
+    """
+    kind = read('body_frame.type')
     if kind == MIN_PERTURBATION:
-        # Checked here, built last: its table (read or computed, up to ~30 s) comes after
-        # every other check, so that a caller that defers the computation has a verdict.
         start, extent, points = min_perturbation.validate(
-            chain, _read(values, 'body_frame.min_perturbation.from'),
-            _read(values, 'body_frame.min_perturbation.range'),
-            _read(values, 'body_frame.min_perturbation.points'))
-        minimum_perturbation = {
-            'start': start, 'extent': extent, 'points': points,
-            'offset': _read(values, 'body_frame.offset')}
-    else:
-        body_frame = BodyFrame.from_description(
-            chain,
-            kind=kind,
-            link=_read(values, 'body_frame.link'),
-            point=_read(values, 'body_frame.point'),
-            offset=_read(values, 'body_frame.offset'))
-    twist_source = _read(values, 'twist.source')
-    publish_connection = _read(values, 'publish.connection')
-    publish_power = _read(values, 'publish.power')
-    publish_kinetic_energy = _read(values, 'publish.kinetic_energy')
-    for name, wanted, needs in (('publish.power', publish_power, 'viscous'),
-                                ('publish.kinetic_energy', publish_kinetic_energy,
-                                 'floating or perfect_fluid')):
-        output = name.partition('.')[2]
-        if wanted and physics.energy_output != output:
-            raise ValueError(f'{name} = true: needs physics.model {needs}; physics.model = '
-                             f'{model} has no {output.replace("_", " ")}')
-    for name, wanted in (('twist.source', twist_source == CONNECTION),
-                         ('publish.connection', publish_connection),
-                         ('publish.power', publish_power),
-                         ('publish.kinetic_energy', publish_kinetic_energy)):
-        if wanted and not chain.mobile:
-            value = 'connection' if name == 'twist.source' else 'true'
-            raise ValueError(f'{name} = {value}: needs chain.base mobile (a fixed chain does '
-                             'not swim: its base does not move, so it has no local connection)')
-    connection = None
-    if chain.mobile and (twist_source == CONNECTION or publish_connection or publish_power
-                         or publish_kinetic_energy):
-        connection = physics.connection(chain)
-    if (twist_source == CONNECTION and _read(values, 'twist.covariance')
-            and getattr(physics, 'residual', None) is None):
-        raise ValueError('twist.covariance = true: needs twist.source topic (the covariance '
-                         "comes from body_twist's; the connection's uncertainty is not "
-                         'modelled, but for a physics.model table with a residual)')
-    body_frame_name = _read(values, 'body_frame.name')
-    if not body_frame_name.strip():
-        raise ValueError('body_frame.name is empty: it is the frame id of the body frame')
-    timeout = _read(values, 'twist.timeout')
-    joint_timeout = _read(values, 'joint_states.timeout')
-    frames = _read(values, 'publish.frames') or ()
-    prefix = _read(values, 'frame_prefix')
-    odometry_enabled = _read(values, 'odometry.enabled')
-    world_frame = _read(values, 'odometry.world_frame')
-    if not world_frame.strip():
-        raise ValueError('odometry.world_frame is empty: it is the frame id of the world frame')
-    if odometry_enabled:
-        if not chain.mobile:
-            raise ValueError('odometry.enabled = true: needs chain.base mobile (a fixed '
-                             "chain's poses are already in its fixed frame)")
-        if world_frame == prefix + body_frame_name:
-            raise ValueError(f'odometry.world_frame = {world_frame!r} is the body frame id '
-                             '(frame_prefix + body_frame.name): they must differ')
-    publish_jacobians = _read(values, 'publish.jacobians')
-    # A medial frame is named after its link, so only a link 'body_frame' could clash.
-    if publish_jacobians and 'medial' in frames and 'body_frame' in chain.link_names:
-        raise ValueError("publish.jacobians = true: the link 'body_frame' would share the "
-                         'topic jacobians/body_frame with beta')
-    tf_enabled = _read(values, 'tf.enabled')
-    tf_links = _tf_links(values, chain)
-    variance, pose_diagonal = _covariance_options(values, chain)
-    config = Config(
-        chain=chain,
-        body_frame=body_frame,
-        body_frame_name=body_frame_name,
-        input_frame=_read(values, 'twist.input_frame'),
-        twist_timeout=timeout,
-        assume_zero=_read(values, 'twist.assume_zero'),
-        estimate_velocity=_read(values, 'joint_states.estimate_velocity'),
-        velocity_estimator=_read(values, 'joint_states.velocity_estimator'),
-        joint_timeout=joint_timeout,
-        hold_stale=_read(values, 'joint_states.hold_stale'),
-        publish_frames=tuple(frames),
-        frame_prefix=prefix,
-        odometry_enabled=odometry_enabled,
-        world_frame=world_frame,
-        publish_link_poses=_read(values, 'publish.link_poses'),
-        publish_markers=_read(values, 'publish.markers'),
-        representation=_read(values, 'publish.representation'),
-        publish_jacobians=publish_jacobians,
-        publish_aggregate=_read(values, 'publish.aggregate'),
-        tf_enabled=tf_enabled,
-        tf_links=tf_links,
-        diagnostics_enabled=_read(values, 'diagnostics.enabled'),
-        joint_signs=joint_signs if -1.0 in joint_signs else (),
-        from_urdf=from_urdf,
-        joint_limits=() if urdf_chain is None else urdf_chain.joint_limits,
-        twist_covariance=_read(values, 'twist.covariance'),
-        velocity_variance=variance,
-        pose_covariance_diagonal=pose_diagonal,
-        twist_source=twist_source,
-        drag=drag,
-        physics=physics,
-        publish_kinetic_energy=publish_kinetic_energy,
-        connection=connection,
-        publish_connection=publish_connection,
-        publish_power=publish_power)._checked_tf()
-    if minimum_perturbation is not None:
-        config = replace(config, body_frame=min_perturbation.min_perturbation_frame(
-            chain, physics, **minimum_perturbation, log=log, tables=tables))
-    return config
+            chain, read('body_frame.min_perturbation.from'),
+            read('body_frame.min_perturbation.range'),
+            read('body_frame.min_perturbation.points'))
+        return None, {'start': start, 'extent': extent, 'points': points,
+                      'offset': read('body_frame.offset')}
+    return BodyFrame.from_description(
+        chain, kind=kind, link=read('body_frame.link'), point=read('body_frame.point'),
+        offset=read('body_frame.offset')), None
 
 
 def table_path(value):
@@ -377,14 +291,6 @@ def table_path(value):
         if (directory / value).exists():
             return str(directory / value)
     return value
-
-
-def _tf_links(values, chain):
-    tf_links = _read(values, 'tf.links')
-    if tf_links not in (TF_ALL, TF_NONE) and tf_links not in chain.link_names:
-        raise ValueError(f'tf.links = {tf_links!r}: must be all, none or a link of '
-                         f'chain.link_names {list(chain.link_names)}')
-    return tf_links
 
 
 def config_from_file(path, node_name=NODE_NAME, warn=_warn_on_stderr):

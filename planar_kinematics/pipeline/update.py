@@ -165,8 +165,8 @@ class Pipeline:
         """
         self.config = config
         # URDF joints about -z (or along -x): the chain's alpha is -q.
-        self._flipped = frozenset(name for name, sign in zip(config.chain.joint_names,
-                                                             config.joint_signs) if sign < 0.0)
+        signs = zip(config.chain.joint_names, config.description.joint_signs)
+        self._flipped = frozenset(name for name, sign in signs if sign < 0.0)
         self.inputs = InputTracker(config, None if previous is None else previous.inputs)
         # The planar covariance of the latest accepted body twist (twist.covariance).
         self.sigma_xi = np.zeros((3, 3)) if previous is None else previous.sigma_xi
@@ -186,10 +186,10 @@ class Pipeline:
         self.pose_covariance_diagonal = None
         self._set_pose_variance(self.gap_variance)
         # What every message asks of the config, looked up once.
-        self._from_shape = config.twist_source == CONNECTION
+        self._from_shape = config.twist.source == CONNECTION
         self._needs_twist = config.chain.mobile and not self._from_shape
-        self._plain = self.world is None and not config.twist_covariance   # floats only
-        self._points = tuple(point in config.publish_frames for point in POINTS)
+        self._plain = self.world is None and not config.twist.covariance   # floats only
+        self._points = tuple(point in config.publish.frames for point in POINTS)
 
     def body_twist(self, t, xi, covariance=None):
         """
@@ -199,7 +199,7 @@ class Pipeline:
             covariance (36 numbers), of which the (x, y, yaw) block is used
         """
         sigma = None
-        if self.config.twist_covariance and covariance is not None:
+        if self.config.twist.covariance and covariance is not None:
             sigma = planar_block(covariance) if len(covariance) == 36 else None
             if sigma is None or not np.all(np.isfinite(sigma)):
                 return Dropped('covariance', 'twist covariance must be 36 finite numbers; the '
@@ -271,18 +271,19 @@ class Pipeline:
         if not inputs.complete:
             return Update(WAITING, _waiting(inputs), *_NOTHING)
         r_dot = inputs.r_dot_list
-        stale = inputs.stale(config.joint_timeout)
+        stale = inputs.stale(config.joint_states.timeout)
         if stale:
-            if not config.hold_stale:
+            if not config.joint_states.hold_stale:
                 ages = ', '.join(f'{name} ({age:.3f} s old)' for name, age in stale)
+                timeout = config.joint_states.timeout
                 return Update(STALE_JOINTS, f'stale joint_states of {ages}: older than '
-                                            f'joint_states.timeout = {config.joint_timeout} s',
+                                            f'joint_states.timeout = {timeout} s',
                               *_NOTHING)
             r_dot = r_dot.copy()   # the tracker's list is never changed in place
             for name, _ in stale:
                 r_dot[inputs.joint_index[name]] = 0.0
         xi = (0.0, 0.0, 0.0)
-        table = config.body_frame.table
+        table = config.body_frame.frame.table
         if table is not None and not table.contains(inputs.r_list):
             inputs.rollback()
             self._restore_odometry(odometry)   # a time-jump reset is undone with it
@@ -298,7 +299,7 @@ class Pipeline:
             xi = inputs.twist_at(t)
             if xi is None:
                 return Update(STALE, f'no body_twist within twist.timeout = '
-                                     f'{config.twist_timeout} s', *_NOTHING)
+                                     f'{config.twist.timeout} s', *_NOTHING)
         try:
             if self._plain:   # plain Python floats
                 update = self._compute(t, xi, r_dot)
@@ -341,7 +342,7 @@ class Pipeline:
     def _set_pose_variance(self, variance):
         """Take the gap variance (x, y, yaw) and the pose covariance diagonal it gives."""
         self.gap_variance = variance
-        diagonal = list(self.config.pose_covariance_diagonal)
+        diagonal = list(self.config.odometry.pose_covariance_diagonal)
         for k, v in zip((0, 1, 5), variance.tolist()):
             diagonal[k] += v
         self.pose_covariance_diagonal = tuple(diagonal)
@@ -363,9 +364,9 @@ class Pipeline:
     def _compute(self, t, xi, r_dot):
         """Return the Update of the current inputs at time t, not yet checked."""
         config, inputs = self.config, self.inputs
-        body_frame = config.body_frame
+        body_frame = config.body_frame.frame
         r, rates = inputs.r_list, r_dot   # plain floats, never changed in place
-        connection = config.connection
+        connection = config.physics.connection
         A = None
         # The one propagation of this message: every output below is read from it.
         if self._from_shape:
@@ -376,7 +377,7 @@ class Pipeline:
             xi_b = body_velocity_from_shape(A, rates)
             state.add_base_twist(complex(xi_b[0], xi_b[1]), xi_b[2])
         else:
-            state = body_frame.state(r, rates, xi, config.input_frame)
+            state = body_frame.state(r, rates, xi, config.twist.input_frame)
         f, g, h = self._points
         links = LinkFrames(state.twists('proximal') if f else None,
                            state.twists('medial') if g else None,
@@ -384,30 +385,30 @@ class Pipeline:
         beta = state.beta_twist()
         power = kinetic_energy = A_beta = None
         if connection is not None:
-            if config.publish_power or config.publish_kinetic_energy:
+            if config.publish.power or config.publish.kinetic_energy:
                 A, M = connection.metric(state)
                 rates_array = np.array(rates)
                 energy = float(rates_array @ M @ rates_array)
-                if config.publish_power:
+                if config.publish.power:
                     power = energy
                 else:
                     kinetic_energy = 0.5 * energy
-            if config.publish_connection:
+            if config.publish.connection:
                 if A is None:
                     A = connection.local_connection_one(state)
                 A_beta = connection_in_body_frame(body_frame, state, np.asarray(A))
         covariances = None
-        if config.twist_covariance:
+        if config.twist.covariance:
             # Before the world outputs; checked with everything else by non_finite().
             covariances = self._covariances(t, state, links, beta)
         poses = None
-        if config.publish_aggregate or config.tf_enabled:
+        if config.publish.aggregate or config.tf.enabled:
             # TF and link_twists_all carry these; joint_state checks them with the rest.
             poses = state.poses_in_beta()
         update = None
         if self.world is not None:
             update = self.world.update(t, state, poses)
-            if config.representation != BODY:
+            if config.publish.representation != BODY:
                 if update.twists is None:
                     return Update(SKIPPED, f'odometry: {update.skipped}', None, None, update,
                                   None)
@@ -420,17 +421,17 @@ class Pipeline:
     def _covariances(self, t, state, links, beta):
         """Return the :class:`Covariances` of one update (not yet checked finite)."""
         config, inputs = self.config, self.inputs
-        fresh = inputs.xi is not None and abs(t - inputs.xi_time) <= config.twist_timeout
+        fresh = inputs.xi is not None and abs(t - inputs.xi_time) <= config.twist.timeout
         # A twist assumed zero (twist.assume_zero) is taken as exact.
         sigma_xi = self.sigma_xi if fresh else np.zeros((3, 3))
-        input_frame, sigma_in = config.input_frame, None
+        input_frame, sigma_in = config.twist.input_frame, None
         variance = inputs.r_dot_variance_list
         if self._from_shape:   # a table with a residual: xi_b = -A r_dot + its noise
             input_frame = 'base'
-            sigma_in = config.connection.input_covariance(state, variance)
+            sigma_in = config.physics.connection.input_covariance(state, variance)
         sigma_links, sigma_beta = covariance.covariances(
-            config.body_frame, state, sigma_xi, variance, input_frame,
-            config.publish_frames, sigma_in)
+            config.body_frame.frame, state, sigma_xi, variance, input_frame,
+            config.publish.frames, sigma_in)
         return Covariances(links, beta, sigma_links, sigma_beta)
 
 
@@ -445,10 +446,10 @@ def frame_ids(config):
     :return: (dict link frame name -> frame id, beta's frame id)
     """
     prefix = config.frame_prefix
-    beta = prefix + config.body_frame_name
+    beta = prefix + config.body_frame.name
     links = {frame: prefix + frame for _, _, frame in config.link_topics()}
-    if config.representation != BODY:
-        reference = config.world_frame if config.odometry_enabled else beta
+    if config.publish.representation != BODY:
+        reference = config.odometry.world_frame if config.odometry.enabled else beta
         return dict.fromkeys(links, reference), reference
     return links, beta
 

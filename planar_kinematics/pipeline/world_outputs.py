@@ -20,8 +20,8 @@ from planar_kinematics.core.world import BODY, Odometry, representation
 
 def enabled(config):
     """Return True when a config asks for any world-frame output."""
-    return (config.odometry_enabled or config.publish_link_poses or config.publish_markers
-            or config.publish_jacobians or config.representation != BODY)
+    return (config.odometry.enabled or config.publish.link_poses or config.publish.markers
+            or config.publish.jacobians or config.publish.representation != BODY)
 
 
 Update = namedtuple('Update', ['skipped', 'pose', 'xi_beta', 'links_beta', 'links_world',
@@ -54,7 +54,7 @@ class WorldOutputs:
         """
         self.config = config
         self.odometry = None
-        if config.odometry_enabled:
+        if config.odometry.enabled:
             kept = previous.odometry if previous is not None else None
             self.odometry = kept if kept is not None else Odometry()
 
@@ -76,15 +76,15 @@ class WorldOutputs:
             skipped = self.odometry.step(t, xi_beta)
             if skipped is None:
                 pose = self.odometry.pose.copy()
-        kind = config.representation
-        drawn = config.publish_link_poses or config.publish_markers
+        kind = config.publish.representation
+        drawn = config.publish.link_poses or config.publish.markers
         frames = None
         if drawn or kind != BODY:
             poses = state.poses_in_beta() if poses is None else poses
             frames = LinkFrames(*(np.array(p) for p in poses))
         links_beta = frames.g if drawn else None
         links_world = None
-        if config.publish_link_poses and pose is not None:
+        if config.publish.link_poses and pose is not None:
             links_world = se2.compose(pose, frames.g)
         twists = None
         if kind != BODY and skipped is None:
@@ -92,11 +92,11 @@ class WorldOutputs:
             reference = np.zeros(3) if pose is None else pose
             links = LinkFrames(*(
                 representation(kind, se2.compose(reference, p), state.twist_array(point))
-                if point in config.publish_frames else None
+                if point in config.publish.frames else None
                 for point, p in zip(POINTS, frames)))
             twists = (links, representation(kind, reference, xi_beta))
         jacobians = None
-        if config.publish_jacobians:
-            maps = linear_maps(config.body_frame, state, 'base', config.publish_frames)
+        if config.publish.jacobians:
+            maps = linear_maps(config.body_frame.frame, state, 'base', config.publish.frames)
             jacobians = (maps.links, maps.beta)
         return Update(skipped, pose, xi_beta, links_beta, links_world, twists, jacobians)

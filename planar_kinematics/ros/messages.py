@@ -62,8 +62,8 @@ def _rows(poses):
 def odometry_message(config):
     """Return the nav_msgs/Odometry of a config: world frame -> beta (with frame_prefix)."""
     message = Odometry()
-    message.header.frame_id = config.world_frame
-    message.child_frame_id = config.frame_prefix + config.body_frame_name
+    message.header.frame_id = config.odometry.world_frame
+    message.child_frame_id = config.frame_prefix + config.body_frame.name
     return message
 
 
@@ -152,18 +152,18 @@ def world_messages(config):
     :return: (dict topic -> message, list of (jacobian topic, point or None for
         beta, link index or None))
     """
-    body_id = config.frame_prefix + config.body_frame_name
+    body_id = config.frame_prefix + config.body_frame.name
     messages = {}
-    if config.odometry_enabled:
+    if config.odometry.enabled:
         messages['odom'] = odometry_message(config)
-    if config.publish_link_poses:
+    if config.publish.link_poses:
         messages['link_poses'] = pose_array(body_id, config.chain.N)
-        if config.odometry_enabled:
-            messages['link_poses/world'] = pose_array(config.world_frame, config.chain.N)
-    if config.publish_markers:
+        if config.odometry.enabled:
+            messages['link_poses/world'] = pose_array(config.odometry.world_frame, config.chain.N)
+    if config.publish.markers:
         messages['markers'] = markers(config, body_id)
     jacobian_topics = []
-    if config.publish_jacobians:
+    if config.publish.jacobians:
         columns = world.jacobian_columns(config.chain)
         for point, i, frame in config.link_topics() + [(None, None, 'body_frame')]:
             messages[f'jacobians/{frame}'] = jacobian_message(columns)
@@ -204,9 +204,9 @@ def aggregate_message(config):
     """
     prefix = config.frame_prefix
     message = MultiDOFJointTrajectory()
-    message.header.frame_id = prefix + config.body_frame_name
+    message.header.frame_id = prefix + config.body_frame.name
     message.joint_names = [prefix + frame for _, _, frame in config.link_topics()] + [
-        prefix + config.body_frame_name]
+        prefix + config.body_frame.name]
     point = MultiDOFJointTrajectoryPoint()
     point.transforms = [Transform() for _ in message.joint_names]
     point.velocities = [Twist() for _ in message.joint_names]
@@ -250,11 +250,11 @@ def tf_output(config):
     Parents and children as ``config.tf_links_frames()`` says, with frame_prefix;
     the world frame keeps its name (as on odom).
     """
-    beta = config.frame_prefix + config.body_frame_name
+    beta = config.frame_prefix + config.body_frame.name
     odom = None
-    if config.tf_enabled and config.odometry_enabled:
+    if config.tf.enabled and config.odometry.enabled:
         odom = TransformStamped(child_frame_id=beta)
-        odom.header.frame_id = config.world_frame
+        odom.header.frame_id = config.odometry.world_frame
     links = []
     for point, i, frame in config.tf_links_frames():
         transform = TransformStamped(child_frame_id=config.frame_prefix + frame)

@@ -131,10 +131,10 @@ class KinematicsNode(Node):
         chain = self._config.chain
         self.get_logger().info(
             f'{chain.base} chain of {chain.N} links {list(chain.link_names)}, body frame '
-            f'{self._config.body_frame.kind}, publishing {len(self._config.link_topics())} link '
-            'twists'
-            + (f', xi from the local connection ({self._config.physics.model} model)'
-               if self._config.twist_source != TOPIC else ''))
+            f'{self._config.body_frame.frame.kind}, publishing '
+            f'{len(self._config.link_topics())} link twists'
+            + (f', xi from the local connection ({self._config.physics.name} model)'
+               if self._config.twist.source != TOPIC else ''))
         self._warn_unknown_parameters()
 
     # -- configuration ---------------------------------------------------
@@ -279,7 +279,7 @@ class KinematicsNode(Node):
         self._pending = None   # a table still computing is for a config superseded by this
         self._values = values
         self._apply_outputs(config)
-        twist_type = TwistWithCovarianceStamped if config.twist_covariance else TwistStamped
+        twist_type = TwistWithCovarianceStamped if config.twist.covariance else TwistStamped
         # twist.source connection: xi comes from the shape, no body_twist subscription.
         wants_twist = 'body_twist' in subscribed_inputs(config)
         if self._twist_subscription is not None and (
@@ -292,12 +292,12 @@ class KinematicsNode(Node):
             self._twist_subscription = self._subscribe_input(
                 twist_type, 'body_twist', functools.partial(self._on_body_twist, twist_type),
                 raw=True)
-        if lossless_inputs(config.odometry_enabled, config.twist_source) != self._lossless:
+        if lossless_inputs(config.odometry.enabled, config.twist.source) != self._lossless:
             self._warn('qos', 'odometry.enabled or twist.source changed which inputs must not '
                               'be lost, but the input QoS chosen at start-up stays until the '
                               f'node restarts (lossless: {sorted(self._lossless) or "none"})')
-        self._health.configure('body_twist' in subscribed_inputs(config), config.joint_timeout,
-                               config.twist_timeout)
+        self._health.configure('body_twist' in subscribed_inputs(config),
+                               config.joint_states.timeout, config.twist.timeout)
         self._pipeline = Pipeline(config, previous=self._pipeline)
         self._config = config
 
@@ -316,7 +316,7 @@ class KinematicsNode(Node):
         self._per_update = [(self._output_publishers[topic][1], message, slot, output)
                             for topic, output, message, slot in wanted
                             if output.fill is not None]
-        if config.tf_enabled and messages.TFMessage is None and not self._warned_tf:
+        if config.tf.enabled and messages.TFMessage is None and not self._warned_tf:
             self._warned_tf = True   # once: later parameter changes do not repeat it
             self.get_logger().warning(
                 'tf.enabled = true but tf2_msgs is not installed: not broadcasting /tf '

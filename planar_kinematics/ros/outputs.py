@@ -105,13 +105,13 @@ def _fill_twist(message, stamp, update, slot):
 # -- the same with their covariances (twist.covariance) --------------------------------
 
 def _covariance_topics(config):
-    if not config.twist_covariance:
+    if not config.twist.covariance:
         return []
     prefix = config.frame_prefix
     topics = [(f'link_twists_cov/{frame}', messages.twist_with_covariance_message(prefix + frame),
                slot) for frame, slot in _link_slots(config)]
     return topics + [('body_frame/twist_cov', messages.twist_with_covariance_message(
-        prefix + config.body_frame_name), BETA)]
+        prefix + config.body_frame.name), BETA)]
 
 
 def _fill_covariance(message, stamp, update, slot):
@@ -130,10 +130,11 @@ def _fill_covariance(message, stamp, update, slot):
 # -- world-frame outputs (planar_kinematics.core.world) --------------------------------
 
 def _odometry_topics(config):
-    if not config.odometry_enabled:
+    if not config.odometry.enabled:
         return []
     message = messages.odometry_message(config)
-    messages.set_covariance_diagonal(message.pose.covariance, config.pose_covariance_diagonal)
+    messages.set_covariance_diagonal(message.pose.covariance,
+                                     config.odometry.pose_covariance_diagonal)
     return [('odom', message, None)]
 
 
@@ -150,12 +151,12 @@ def _fill_odometry(message, stamp, update, slot):
 
 
 def _link_pose_topics(config):
-    if not config.publish_link_poses:
+    if not config.publish.link_poses:
         return []
-    topics = [('link_poses', messages.pose_array(config.frame_prefix + config.body_frame_name,
+    topics = [('link_poses', messages.pose_array(config.frame_prefix + config.body_frame.name,
                                                  config.chain.N), 'links_beta')]
-    if config.odometry_enabled:
-        topics.append(('link_poses/world', messages.pose_array(config.world_frame,
+    if config.odometry.enabled:
+        topics.append(('link_poses/world', messages.pose_array(config.odometry.world_frame,
                                                                config.chain.N), 'links_world'))
     return topics
 
@@ -169,9 +170,9 @@ def _fill_link_poses(message, stamp, update, slot):
 
 
 def _marker_topics(config):
-    if not config.publish_markers:
+    if not config.publish.markers:
         return []
-    return [('markers', messages.markers(config, config.frame_prefix + config.body_frame_name),
+    return [('markers', messages.markers(config, config.frame_prefix + config.body_frame.name),
              None)]
 
 
@@ -183,7 +184,7 @@ def _fill_markers(message, stamp, update, slot):
 
 
 def _jacobian_topics(config):
-    if not config.publish_jacobians:
+    if not config.publish.jacobians:
         return []
     columns = world.jacobian_columns(config.chain)
     return [(f'jacobians/{frame}', messages.jacobian_message(columns), slot)
@@ -202,7 +203,7 @@ def _fill_jacobian(message, stamp, update, slot):
 # -- all link frames in one message (publish.aggregate) --------------------------------
 
 def _aggregate_topics(config):
-    if not config.publish_aggregate:
+    if not config.publish.aggregate:
         return []
     return [('link_twists_all', messages.aggregate_message(config),
              [slot for _, slot in _link_slots(config)])]
@@ -218,7 +219,7 @@ def _fill_aggregate(message, stamp, update, slots):
 # -- TF (tf.enabled) -------------------------------------------------------------------
 
 def _tf_topics(config):
-    if not config.tf_enabled or messages.TFMessage is None:
+    if not config.tf.enabled or messages.TFMessage is None:
         return []   # without tf2_msgs the node says so once and runs on
     output = messages.tf_output(config)
     if not (output.odom or output.links):
@@ -237,7 +238,7 @@ def _fill_tf(output, stamp, update, slot):
 
 def _connection_topics(config):
     return [('connection', messages.connection_message(config), None)] if (
-        config.publish_connection) else []
+        config.publish.connection) else []
 
 
 def _fill_connection(message, stamp, update, slot):
@@ -248,7 +249,7 @@ def _fill_connection(message, stamp, update, slot):
 
 
 def _power_topics(config):
-    return [('power', Float64(), None)] if config.publish_power else []
+    return [('power', Float64(), None)] if config.publish.power else []
 
 
 def _fill_power(message, stamp, update, slot):
@@ -259,7 +260,7 @@ def _fill_power(message, stamp, update, slot):
 
 
 def _kinetic_energy_topics(config):
-    return [('kinetic_energy', Float64(), None)] if config.publish_kinetic_energy else []
+    return [('kinetic_energy', Float64(), None)] if config.publish.kinetic_energy else []
 
 
 def _fill_kinetic_energy(message, stamp, update, slot):
@@ -272,7 +273,7 @@ def _fill_kinetic_energy(message, stamp, update, slot):
 # -- /diagnostics (diagnostics.enabled): on the node's 1 Hz timer ----------------------
 
 def _diagnostics_topics(config):
-    return [('/diagnostics', DiagnosticArray(), None)] if config.diagnostics_enabled else []
+    return [('/diagnostics', DiagnosticArray(), None)] if config.diagnostics.enabled else []
 
 
 # In publishing order: the link twists first, as subscribers of one update expect.

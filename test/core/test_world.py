@@ -193,7 +193,7 @@ def test_poses_in_beta_match_reference_forward_kinematics(params):
         r = ref.random_joints(rng, config.chain.joint_types)
         f, g, h = ref.chain_frames(_desc(config), r)
         B_inv = ref.inv(_reference_beta(config, r, f, g, h))
-        got = world.poses_in_beta(config.body_frame, r)
+        got = world.poses_in_beta(config.body_frame.frame, r)
         for name, frames in zip('fgh', (f, g, h)):
             for i in range(config.chain.N):
                 _assert_pose(getattr(got, name)[i], ref.xyt(B_inv @ frames[i]), 1e-12)
@@ -245,4 +245,4 @@ def test_odometry_needs_a_mobile_chain():
     with pytest.raises(ValueError, match='^odometry.enabled.*mobile'):
         build_config(dict(FIXED_RP, **{'odometry.enabled': True}))
     config = build_config(dict(FIXED_RP, **{'publish.representation': 'world_aligned'}))
-    assert config.representation == 'world_aligned' and world_outputs.enabled(config)
+    assert config.publish.representation == 'world_aligned' and world_outputs.enabled(config)

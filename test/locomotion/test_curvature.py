@@ -46,7 +46,7 @@ def test_connection_derivative_is_the_derivative_of_the_connection(lengths, base
     config = swimmer_config(lengths, base_link, types=types)
     n = config.chain.n
     r = RNG.uniform(-1.2, 1.2, (5, n))
-    fast = Connection(config.chain, config.drag)
+    fast = Connection(config.chain, config.physics.drag)
     A, dA = connection_derivative(config.chain, link_tensors(config), r)
     np.testing.assert_allclose(A, fast.local_connection(r), atol=1e-14)
     expected = _central(fast.local_connection, r, n)
@@ -68,10 +68,10 @@ def test_curvature_is_the_formula_applied_to_A_beta(kind, lengths, base_link, ty
     config = swimmer_config(lengths, base_link, kind, types)
     n = config.chain.n
     r = RNG.uniform(-1.2, 1.2, (4, n))
-    fast = Connection(config.chain, config.drag)
+    fast = Connection(config.chain, config.physics.drag)
 
     def A_beta(r):
-        return connection_in_body_frame(config.body_frame, r, fast.local_connection(r))
+        return connection_in_body_frame(config.body_frame.frame, r, fast.local_connection(r))
 
     A, F = constraint_curvature(config, r)
     np.testing.assert_allclose(A, A_beta(r), atol=1e-13)
@@ -89,10 +89,10 @@ def test_curvature_in_a_min_perturbation_frame_is_the_formula_within_a_cell():
     """The tabulated frame: exact for its interpolant inside the cells (faces avoided)."""
     config = swimmer_config(kind='min_perturbation')
     r = np.random.default_rng(9).uniform(-0.9, 0.9, (6, 2))
-    fast = Connection(config.chain, config.drag)
+    fast = Connection(config.chain, config.physics.drag)
 
     def A_beta(r):
-        return connection_in_body_frame(config.body_frame, r, fast.local_connection(r))
+        return connection_in_body_frame(config.body_frame.frame, r, fast.local_connection(r))
 
     A, F = constraint_curvature(config, r)
     dA = _central(A_beta, r, 2)

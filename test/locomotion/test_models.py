@@ -83,7 +83,7 @@ def _link_tensors(config):
 
     The added mass is Lamb's, written here again (not the model's function).
     """
-    physics, lengths = config.physics, config.chain.link_lengths
+    physics, lengths = config.physics.model, config.chain.link_lengths
     m, inertia = physics.masses, physics.inertias
     rho = physics.fluid_density
     a = lengths / 2
@@ -140,16 +140,16 @@ def test_inertial_chains_keep_zero_momentum_along_a_gait_and_turn_round(extra):
     turn = result.displacements[:, 2]
     assert np.all(np.abs(turn) > 1e-2)
     np.testing.assert_allclose(turn[0], turn[1], rtol=1e-6)
-    if config.physics.model == 'floating':
-        com = np.sum(config.physics.masses[:, None] * result.links[..., :2], axis=1) / np.sum(
-            config.physics.masses)
+    if config.physics.name == 'floating':
+        masses = config.physics.model.masses
+        com = np.sum(masses[:, None] * result.links[..., :2], axis=1) / np.sum(masses)
         assert np.abs(com - com[0]).max() < 1e-6
 
 
 def test_momentum_check_catches_a_wrong_connection(monkeypatch):
     # The same check with A's rotation row halved: the momentum is no longer zero.
     config = build_config(FLOATER)
-    connection = config.connection
+    connection = config.physics.connection
     original = type(connection).metric
 
     def wrong(self, r):

@@ -97,13 +97,13 @@ def _ellipses(config, e, steps):
 
     r1 = c1 + a1 cos phi, r2 = c2 + a2 cos(phi - psi) for rows (c1, c2, a1, a2, psi) of e.
     """
-    connection = Connection(config.chain, config.drag)
+    connection = Connection(config.chain, config.physics.drag)
     phi = 2 * np.pi * (np.arange(steps) + 0.5) / steps
     c1, c2, a1, a2, psi = (x[:, None] for x in np.asarray(e).T)
     r = np.stack([c1 + a1 * np.cos(phi), c2 + a2 * np.cos(phi - psi)], axis=-1)
     r_prime = np.stack([-a1 * np.sin(phi) + 0 * c2, -a2 * np.sin(phi - psi)], axis=-1)
     A, M = connection.metric(r)
-    A_beta = connection_in_body_frame(config.body_frame, r, A)
+    A_beta = connection_in_body_frame(config.body_frame.frame, r, A)
     steps_exp = se2.exp(-(A_beta @ r_prime[..., None])[..., 0] * (2 * np.pi / steps))
     g = np.zeros((len(e), 3))
     for k in range(steps):
@@ -191,7 +191,7 @@ def test_the_written_gait_file_integrates_to_the_reported_displacement(optimised
         c, s = np.cos(k * omega * t), np.sin(k * omega * t)
         return mean + cos @ c + sin @ s, omega * (sin @ (k * c) - cos @ (k * s))
 
-    chain, drag, body_frame = config.chain, config.drag, config.body_frame
+    chain, drag, body_frame = config.chain, config.physics.drag, config.body_frame.frame
 
     def rate(t, g):
         r, r_dot = shape(t)

@@ -145,8 +145,8 @@ def _viscous_table(tmp_path, frame, points=9, extent=1.2, metric=False):
                                              'body_frame.type': frame}))
     axis = np.linspace(-extent, extent, points)
     r = np.stack(np.meshgrid(axis, axis, indexing='ij'), axis=-1)          # (P, P, 2)
-    A, M = viscous.connection.metric(r)
-    A_frame = viscous.connection.in_body_frame(viscous.body_frame, r)      # (P, P, 3, 2)
+    A, M = viscous.physics.connection.metric(r)
+    A_frame = viscous.physics.connection.in_body_frame(viscous.body_frame.frame, r)  # (P, P, 3, 2)
     arrays = {'r1': axis, 'r2': axis, 'A': np.moveaxis(A_frame, (-2, -1), (0, 1)),
               'frame': np.array(frame)}
     if metric:
@@ -196,7 +196,7 @@ def test_frames_of_other_chains_and_joints(tmp_path, chain, table_frame, node_fr
                                                'body_frame.type': table_frame}))
     axis = np.linspace(-0.6, 0.6, 3)
     r = np.stack(np.meshgrid(*[axis] * n, indexing='ij'), axis=-1)
-    A = viscous_table.connection.in_body_frame(viscous_table.body_frame, r)
+    A = viscous_table.physics.connection.in_body_frame(viscous_table.body_frame.frame, r)
     path = _write(tmp_path / 'table.npz', **{f'r{k + 1}': axis for k in range(n)},
                   A=np.moveaxis(A, (-2, -1), (0, 1)), frame=np.array(table_frame))
     node = {'body_frame.type': node_frame, 'publish.frames': ['medial']}
@@ -223,10 +223,10 @@ def test_the_per_message_and_batch_paths_agree(tmp_path):
             'physics.connection_table': path, 'physics.table_length_scale': 1.0,
             'physics.table_interpolation': interpolation}))
         r = np.random.default_rng(4).uniform(-1.2, 1.2, size=(50, 2))
-        batch = config.connection.local_connection(r)
-        one = np.array([config.connection.local_connection_one(list(q)) for q in r])
+        batch = config.physics.connection.local_connection(r)
+        one = np.array([config.physics.connection.local_connection_one(list(q)) for q in r])
         np.testing.assert_allclose(one, batch, rtol=0.0, atol=1e-13)
-        assert np.all(np.isnan(config.connection.local_connection(np.array([1.3, 0.0]))))
+        assert np.all(np.isnan(config.physics.connection.local_connection(np.array([1.3, 0.0]))))
 
 
 def test_cubic_interpolation_reproduces_cubic_polynomials(tmp_path):
@@ -269,7 +269,7 @@ def test_a_four_joint_table_on_21_points_per_axis_loads_and_answers(tmp_path):
     # At a node the interpolant is that node.
     index = (3, 20, 0, 11)
     r = [axis[k] for k in index]
-    np.testing.assert_allclose(config.connection.nodes_one(r)[:12],
+    np.testing.assert_allclose(config.physics.connection.nodes_one(r)[:12],
                                A[(slice(None), slice(None)) + index].ravel(), rtol=0, atol=1e-15)
     update = Pipeline(config).joint_state(1.0, config.chain.joint_names, r, [0.1] * 4)
     assert update.outcome == PUBLISHED and non_finite(update) is None

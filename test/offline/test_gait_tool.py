@@ -36,7 +36,7 @@ SWIMMER = {
 
 def _reference(config, gait, cycles):
     """Return beta's world pose after ``cycles`` cycles by solve_ivp at tight tolerances."""
-    chain, drag, bf = config.chain, config.drag, config.body_frame
+    chain, drag, bf = config.chain, config.physics.drag, config.body_frame.frame
 
     def rate(t, g):
         r, r_dot = gait.joints(t)
@@ -69,7 +69,7 @@ def test_swim_equals_an_adaptive_integration_of_the_reconstruction_equation(make
     np.testing.assert_allclose(whole, result.beta[-1], atol=1e-12)
     # The links in the world: beta (world) beta(r)^-1 g_i(r).
     g = config.chain.forward_kinematics(result.r[-1]).g
-    beta_b = config.body_frame.beta(result.r[-1])
+    beta_b = config.body_frame.frame.beta(result.r[-1])
     expected = se2.compose(se2.compose(result.beta[-1], se2.inverse(beta_b)), g)
     np.testing.assert_allclose(result.links[-1], expected, atol=1e-12)
 
@@ -87,7 +87,7 @@ def test_mean_power_is_the_time_average_of_r_dot_m_r_dot():
 
     def power_at(t):
         r, r_dot = gait.joints(t)
-        xi_b = -local_connection(chain, config.drag, r) @ r_dot
+        xi_b = -local_connection(chain, config.physics.drag, r) @ r_dot
         xi = chain.body_velocities(r, r_dot, xi_b, points=('medial',)).g   # (N, 3)
         return float(np.sum(d * xi * xi))
 
@@ -200,8 +200,8 @@ def test_bag_tool_replays_a_swimmer_without_body_twist(tmp_path):
     beta = read_bag(tmp_path / 'out')['/body_frame/twist']
     assert len(beta) == 5
     for k, (_, _, msg) in enumerate(beta):
-        A_beta = fd_connection_in_body_frame(config.body_frame, r[k],
-                                             local_connection(config.chain, config.drag, r[k]))
+        A = local_connection(config.chain, config.physics.drag, r[k])
+        A_beta = fd_connection_in_body_frame(config.body_frame.frame, r[k], A)
         np.testing.assert_allclose(xi_of(msg), -A_beta @ r_dot[k], atol=1e-12)
 
 
@@ -233,6 +233,6 @@ def test_bag_tool_runs_swimmer_configs_without_odometry_per_message(tmp_path, ex
     beta = read_bag(tmp_path / 'out')['/body_frame/twist']
     assert len(beta) == 4
     for k, (_, _, msg) in enumerate(beta):
-        A_beta = fd_connection_in_body_frame(config.body_frame, r[k],
-                                             local_connection(config.chain, config.drag, r[k]))
+        A = local_connection(config.chain, config.physics.drag, r[k])
+        A_beta = fd_connection_in_body_frame(config.body_frame.frame, r[k], A)
         np.testing.assert_allclose(xi_of(msg), -A_beta @ r_dot[k], atol=1e-12)

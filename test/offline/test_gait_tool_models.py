@@ -31,8 +31,8 @@ def _pinocchio_M(config):
     """Return a function r -> pinocchio's CRBA of the config's chain, in [xi_b; r_dot]."""
     chain = config.chain
     desc = {'link_lengths': chain.link_lengths, 'joint_types': chain.joint_types,
-            'link_masses': config.physics.masses, 'base_link': chain.base_link}
-    model, joints = pinocchio_model(desc, config.physics.inertias)
+            'link_masses': config.physics.model.masses, 'base_link': chain.base_link}
+    model, joints = pinocchio_model(desc, config.physics.model.inertias)
     return lambda r: crba(model, joints, r)
 
 
@@ -148,7 +148,7 @@ def test_demo_takes_config_as_params():
 def test_new_configs_load_with_their_model(name, model):
     warnings = []
     config = config_from_file(CONFIG / name, warn=warnings.append)
-    assert config.physics.model == model and config.connection is not None
+    assert config.physics.name == model and config.physics.connection is not None
     assert config.chain.N == 3 and not warnings
 
 
@@ -170,14 +170,14 @@ def test_bag_tool_replays_every_model_from_its_config(tmp_path, name):
     assert result.returncode == 0, result.stderr
     out = read_bag(tmp_path / 'out')
     twists = [(stamp_of(msg), xi_of(msg)) for _, _, msg in out['/body_frame/twist']]
-    singular = config.physics.model == 'wheeled'
+    singular = config.physics.name == 'wheeled'
     assert len(twists) == len(shapes) - singular
     if singular:
         assert 'shape r = [0, 0]' in result.stdout + result.stderr
     module = {'floating': inertial, 'perfect_fluid': inertial, 'wheeled': wheeled}[
-        config.physics.model]
+        config.physics.name]
     for (stamp, xi), r, r_dot in zip(twists, shapes[singular:], rates[singular:]):
         r, r_dot = np.array(r), np.array(r_dot)
-        A = module.local_connection(config.chain, config.physics, r)
-        A_beta = connection_in_body_frame(config.body_frame, r, A)
+        A = module.local_connection(config.chain, config.physics.model, r)
+        A_beta = connection_in_body_frame(config.body_frame.frame, r, A)
         np.testing.assert_allclose(xi, -A_beta @ r_dot, atol=1e-12)

@@ -22,10 +22,10 @@ TOOL = 'planar_kinematics_plot'
 
 def _expected_ccf(config, r, pair=(0, 1)):
     """Return (A_beta, D(-A_beta)_12) at r from finite differences of the fast connection."""
-    connection = Connection(config.chain, config.drag)
+    connection = Connection(config.chain, config.physics.drag)
 
     def A_beta(r):
-        return connection_in_body_frame(config.body_frame, r, connection.local_connection(r))
+        return connection_in_body_frame(config.body_frame.frame, r, connection.local_connection(r))
 
     h, (i, j) = 1e-6, pair
     e_i, e_j = np.zeros(len(r)), np.zeros(len(r))

@@ -166,7 +166,8 @@ def test_pipeline_covariances_match_monte_carlo(input_frame):
     variance = np.array(PARAMS['joint_states.velocity_variance'])
     xi_samples = rng.multivariate_normal(xi, sigma_xi, size=S)
     r_dot_samples = r_dot + rng.normal(size=(S, 3)) * np.sqrt(variance)
-    links, beta = body_velocities(config.body_frame, r, r_dot_samples, xi_samples, input_frame)
+    links, beta = body_velocities(config.body_frame.frame, r, r_dot_samples, xi_samples,
+                                  input_frame)
     for point in (0, 1):
         for i in range(4):
             _check(np.cov(links[point][:, i, :], rowvar=False), c.sigma_links[point][i])
@@ -228,7 +229,7 @@ def test_a_twist_gone_stale_under_assume_zero_leaves_no_covariance_behind():
     variance = np.array(PARAMS['joint_states.velocity_variance'])
     rng = np.random.default_rng(6)
     r_dot_samples = np.array(r_dot) + rng.normal(size=(S, 3)) * np.sqrt(variance)
-    links, _ = body_velocities(config.body_frame, np.array(r), r_dot_samples, np.zeros(3),
+    links, _ = body_velocities(config.body_frame.frame, np.array(r), r_dot_samples, np.zeros(3),
                                'body')
     for point in (0, 1):
         for i in range(4):
@@ -308,7 +309,7 @@ def test_node_publishes_propagated_covariances_and_odometry_covariances(ros_cont
                               np.diag(NODE['odometry.pose_covariance_diagonal']))
         # The links: the Monte Carlo-checked propagation, on the twists of link_twists.
         config = node._config
-        expected, _ = covariances(config.body_frame, r, sigma_xi,
+        expected, _ = covariances(config.body_frame.frame, r, sigma_xi,
                                   PARAMS['joint_states.velocity_variance'], 'body')
         for i, name in enumerate('abcd'):
             message = received[f'link_twists_cov/{name}'][-1]

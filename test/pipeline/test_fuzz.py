@@ -48,7 +48,7 @@ def test_random_streams_never_raise_never_publish_non_finite():
     counted = [0]
 
     def check(config):
-        representation = config.representation
+        representation = config.publish.representation
 
         @settings(max_examples=EXAMPLES, deadline=None, print_blob=True,
                   suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,

@@ -89,16 +89,16 @@ def test_hostile_streams_through_the_newer_outputs(name, monkeypatch):
                 fresh = pl.Pipeline(config)
                 fresh.body_twist(t, xi, GOOD_COVARIANCE)
                 expected = fresh.joint_state(t, JOINTS, r, r_dot)
-                assert_equal_history_free(update, expected, config.representation)
+                assert_equal_history_free(update, expected, config.publish.representation)
                 np.testing.assert_array_equal(update.connection, expected.connection)
                 assert update.power == expected.power
             if update.outcome == pl.PUBLISHED:
                 published[0] += 1
                 assert_finite(tuple(update))
                 assert pl.non_finite(update) is None
-                if config.publish_connection:
+                if config.publish.connection:
                     assert update.connection.shape == (3, 2)
-                    assert (update.power is not None) == config.publish_power
+                    assert (update.power is not None) == config.publish.power
     run()
     assert published[0] > 60
 

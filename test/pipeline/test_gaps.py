@@ -126,7 +126,7 @@ def test_odometry_pose_covariance_grows_over_a_gap_and_resets_with_the_odometry(
     # A reset starts the covariance afresh from odometry.pose_covariance_diagonal.
     holed.world.odometry.reset()
     _drive(holed, gait, start=20.0, cycles=0.1)
-    assert holed.pose_covariance_diagonal == config.pose_covariance_diagonal
+    assert holed.pose_covariance_diagonal == config.odometry.pose_covariance_diagonal
 
 
 def test_health_warns_for_a_gap_in_its_window_and_keeps_the_counts():

@@ -104,7 +104,7 @@ def test_singular_snake_shapes_publish_nothing_and_nothing_non_finite_is_publish
     shapes += [list(x) for x in rng.uniform(-3.0, 3.0, size=(200, 2))]
     shapes += [[x, x * (1 + d)] for x in (0.3, -1.1) for d in (1e-2, 1e-6, 1e-10, 0.0)]
     outcomes = {PUBLISHED: 0, SINGULAR: 0}
-    connection = config.connection
+    connection = config.physics.connection
     for k, r in enumerate(shapes):
         r_dot = rng.normal(size=2)
         update = pipeline.joint_state(1.0 + 0.01 * k, NAMES, r, r_dot)
@@ -112,8 +112,8 @@ def test_singular_snake_shapes_publish_nothing_and_nothing_non_finite_is_publish
         outcomes[update.outcome] += 1
         _, condition = connection.local_connection_and_condition(np.array(r))
         expected = wheeled.condition_number(
-            config.chain, wheeled.constraint_matrix(config.chain, config.physics, np.array(r))[
-                :, :3])
+            config.chain,
+            wheeled.constraint_matrix(config.chain, config.physics.model, np.array(r))[:, :3])
         if update.outcome == SINGULAR:
             assert 'shape r = [' in update.reason and 'condition number' in update.reason
             assert not expected <= CONDITION_LIMIT * (1 + 1e-6)
@@ -148,10 +148,11 @@ def test_min_perturbation_frame_on_top_of_the_floating_model():
     config = build_config(params)
     start = BodyFrame.from_description(config.chain, 'com_mean')
     r = np.random.default_rng(3).uniform(-0.7, 0.7, size=(200, 2))
-    A = config.physics.connection(config.chain).local_connection(r)
-    optimised = connection_in_body_frame(config.body_frame, r, A)
+    A = config.physics.model.connection(config.chain).local_connection(r)
+    optimised = connection_in_body_frame(config.body_frame.frame, r, A)
     original = connection_in_body_frame(start, r, A)
     assert np.sum(optimised[:, 2] ** 2) < 0.9 * np.sum(original[:, 2] ** 2)
     # Inertial and viscous tables are cached apart.
     viscous = build_config(dict(params, **{'physics.model': 'viscous'}))
-    assert not np.allclose(viscous.body_frame.table.values, config.body_frame.table.values)
+    assert not np.allclose(viscous.body_frame.frame.table.values,
+                           config.body_frame.frame.table.values)

@@ -85,7 +85,7 @@ def test_every_output_on_propagates_the_chain_once_per_message(counted, extra):
         assert all(x is not None for x in update.links)
         assert update.poses is not None and update.connection is not None
         assert update.power is not None and update.world.jacobians is not None
-        assert (update.covariances is not None) == config.twist_covariance
+        assert (update.covariances is not None) == config.twist.covariance
         if k:
             assert update.world.twists is not None and update.world.pose is not None
         spent = {name: counted[name] - before[name] for name in ONCE}

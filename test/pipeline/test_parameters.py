@@ -28,8 +28,8 @@ def test_the_world_frame_may_not_be_beta_s_frame_id(prefix, body):
     # The bare name under a prefix is another frame id: accepted.
     if prefix:
         config = build_config(dict(values, **{'odometry.world_frame': body}))
-        assert config.world_frame == body
-        assert config.frame_prefix + config.body_frame_name != config.world_frame
+        assert config.odometry.world_frame == body
+        assert config.frame_prefix + config.body_frame.name != config.odometry.world_frame
 
 
 def test_the_world_frame_may_not_be_a_broadcast_link_s_frame_id():
@@ -38,4 +38,5 @@ def test_the_world_frame_may_not_be_a_broadcast_link_s_frame_id():
     with pytest.raises(ValueError, match="^tf.enabled = true: link frame 'mid' has the frame id "
                                          r"of odometry.world_frame \('r/mid'\)"):
         build_config(dict(values, **{'odometry.world_frame': 'r/mid'}))
-    assert build_config(dict(values, **{'odometry.world_frame': 'mid'})).world_frame == 'mid'
+    config = build_config(dict(values, **{'odometry.world_frame': 'mid'}))
+    assert config.odometry.world_frame == 'mid'

@@ -50,7 +50,7 @@ def _run(params, samples):
 def test_connection_source_gives_the_model_twists_without_body_twist(extra):
     params = dict(SWIMMER, **extra, **{'publish.connection': True, 'publish.power': True})
     config = build_config(params)
-    chain, bf = config.chain, config.body_frame
+    chain, bf = config.chain, config.body_frame.frame
     drag = Drag.from_description(chain, params['physics.drag_coefficient'],
                                  params['physics.drag_ratio'])
     r, r_dot = np.array([0.4, -0.7]), np.array([0.9, 0.3])
@@ -78,7 +78,7 @@ def test_odometry_integrates_the_connection_twist():
     _, updates = _run(params, samples)
     assert [u.outcome for u in updates] == [PUBLISHED, PUBLISHED]
     r, r_dot = np.array(samples[0][1]), np.array(samples[0][2])
-    xi_beta = -fd_connection_in_body_frame(config.body_frame, r,
+    xi_beta = -fd_connection_in_body_frame(config.body_frame.frame, r,
                                            local_connection(config.chain, drag, r)) @ r_dot
     # The odometry holds the first xi_beta over the interval: the exact exponential.
     np.testing.assert_allclose(updates[1].world.pose, se2.exp(0.25 * xi_beta), atol=1e-12)

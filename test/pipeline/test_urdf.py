@@ -197,7 +197,7 @@ def _fixed_arm_moves_like_pinocchio(seed, types, axes):
     expected_poses, expected_twists = _pinocchio_frames(
         text, dict(zip(names, q)), dict(zip(names, q_dot)), chain.link_names)
     # The chain's joint values are alpha = sign q (no signs given: all +1).
-    r = np.array(config.joint_signs or [1.0] * 4) * q
+    r = np.array(config.description.joint_signs or [1.0] * 4) * q
     f = chain.forward_kinematics(r).f
     assert np.allclose(f[:, :2], expected_poses[:, :2], atol=1e-12)
     assert np.allclose(np.angle(np.exp(1j * (f[:, 2] - expected_poses[:, 2]))), 0.0,
@@ -230,7 +230,7 @@ def test_mobile_snake_relative_poses_match_pinocchio():
     names = list(config.chain.joint_names)
     poses, _ = _pinocchio_frames(text, dict(zip(names, q)), dict.fromkeys(names, 0.0),
                                  config.chain.link_names)
-    f = config.chain.forward_kinematics(np.array(config.joint_signs) * q).f
+    f = config.chain.forward_kinematics(np.array(config.description.joint_signs) * q).f
     # Chain poses are relative to g_b; pinocchio's to the root link's frame, f_1.
     relative = se2.compose(se2.inverse(f[0]), f)
     assert np.allclose(relative[:, :2], poses[:, :2], atol=1e-12)
@@ -258,13 +258,13 @@ def test_joint_limits_bound_the_same_poses_as_pinocchio_reads_the_urdf_limits():
                            'chain.base': 'fixed', 'body_frame.type': 'link',
                            'body_frame.link': 'arm/link_1'})
     chain, names = config.chain, list(config.chain.joint_names)
-    assert config.joint_limits[3] is None   # continuous: no limits
+    assert config.description.joint_limits[3] is None   # continuous: no limits
     model = pin.buildModelFromXML(text)
     for j, (_, _, (low, high)) in enumerate(kinds[:3]):
         k = model.getJointId(names[j])
         assert (model.lowerPositionLimit[model.idx_qs[k]],
                 model.upperPositionLimit[model.idx_qs[k]]) == (low, high)   # as written
-        lower, upper = config.joint_limits[j]
+        lower, upper = config.description.joint_limits[j]
         assert lower < upper, f'{names[j]}: limits ({lower}, {upper}) are not an interval'
         ends = []
         for alpha in (lower, upper):
@@ -298,8 +298,8 @@ def test_build_config_reads_parameter_then_topic_and_keeps_other_parameters():
     for config in (from_topic, from_parameter):
         assert config.chain.link_names[1] == 'snake/link_2'
         assert config.chain.base_link == 1
-        assert config.body_frame.link == 3
-        assert config.joint_signs == ()   # no -z joint: nothing to negate
+        assert config.body_frame.frame.link == 3
+        assert config.description.joint_signs == ()   # no -z joint: nothing to negate
     with pytest.raises(ValueError, match=r"^robot_description \(topic\): link 'snake/link_3' "
                                          'branches'):
         build_config(values, robot_description=snake(extra=_link('snake/fin', 0.1) + _joint(
@@ -420,8 +420,8 @@ def test_fixed_chain_without_movable_joint_is_refused():
 def test_body_frame_of_urdf_chain_is_usable():
     config = build_config({'chain.description': 'urdf', 'robot_description': snake(),
                            'body_frame.type': 'com_mean'})
-    assert isinstance(config.body_frame, BodyFrame)
-    assert np.allclose(config.body_frame.weights, np.array(MASSES) / sum(MASSES))
+    assert isinstance(config.body_frame.frame, BodyFrame)
+    assert np.allclose(config.body_frame.frame.weights, np.array(MASSES) / sum(MASSES))
 
 
 @pytest.mark.parametrize('text, root', [
@@ -689,7 +689,7 @@ def test_merged_chain_frames_are_robot_state_publishers(seed):
     data = model.createData()
     pin.framesForwardKinematics(model, data, _pinocchio_q(pin, model, dict(zip(
         chain.joint_names, q))))
-    f = chain.forward_kinematics(np.array(config.joint_signs) * q).f
+    f = chain.forward_kinematics(np.array(config.description.joint_signs) * q).f
     relative = se2.compose(se2.inverse(f[0]), f)   # pinocchio's root is f_1, at the origin
     _same_poses(relative, [_pose_of(data.oMf[model.getFrameId(name)]) for name in KDL_NAMES])
     # robot_state_publisher composes each fixed joint's origin onto its parent's frame.
@@ -751,7 +751,7 @@ def test_momentum_inertials_give_pinocchios_centre_of_mass_and_locked_inertia(se
     pin, model = _pinocchio_model(text)
     data = model.createData()
     q_pin = _pinocchio_q(pin, model, dict(zip(config.chain.joint_names, q)))
-    f = config.chain.forward_kinematics(np.array(config.joint_signs) * q).f
+    f = config.chain.forward_kinematics(np.array(config.description.joint_signs) * q).f
     f = se2.compose(se2.inverse(f[0]), f)   # in f_1, pinocchio's root frame at q_root = 0
     m = np.array(momentum.link_masses)
     c, s = np.cos(f[:, 2]), np.sin(f[:, 2])

@@ -52,22 +52,22 @@ def test_rigid_body_matrix_is_the_kinetic_energy_of_its_point_masses():
 @pytest.mark.parametrize('seed', range(4))
 def test_locked_inertia_and_connection_are_pinocchios_on_the_urdf(seed):
     config = build_config(URDF)
-    assert config.joint_signs == (1.0, -1.0)         # joint_2 turns about -z
-    assert np.any(config.physics.com_offsets != 0.0)
+    assert config.description.joint_signs == (1.0, -1.0)         # joint_2 turns about -z
+    assert np.any(config.physics.model.com_offsets != 0.0)
     r = np.random.default_rng(seed).uniform(-2.0, 2.0, 2)
     expected = pinocchio_locked_inertia(URDF['robot_description'], config, r)
     scale = np.abs(expected).max()
-    np.testing.assert_allclose(inertial.locked_inertia(config.chain, config.physics, r),
+    np.testing.assert_allclose(inertial.locked_inertia(config.chain, config.physics.model, r),
                                expected, rtol=0, atol=1e-14 * scale)
     A_pin = np.linalg.solve(expected[:3, :3], expected[:3, 3:])
-    connection = config.connection
+    connection = config.physics.connection
     A, M_r = connection.metric(r)
     atol = 1e-13 * max(1.0, np.abs(A_pin).max())
     np.testing.assert_allclose(A, A_pin, rtol=0, atol=atol)
     np.testing.assert_allclose(connection.local_connection(r), A_pin, rtol=0, atol=atol)
     np.testing.assert_allclose(connection.local_connection_one(r.tolist()), A_pin, rtol=0,
                                atol=atol)
-    np.testing.assert_allclose(inertial.local_connection(config.chain, config.physics, r),
+    np.testing.assert_allclose(inertial.local_connection(config.chain, config.physics.model, r),
                                A_pin, rtol=0, atol=atol)
     M_r_pin = expected[3:, 3:] - expected[3:, :3] @ A_pin
     np.testing.assert_allclose(M_r, M_r_pin, rtol=0, atol=1e-13 * np.abs(M_r_pin).max())
@@ -75,7 +75,7 @@ def test_locked_inertia_and_connection_are_pinocchios_on_the_urdf(seed):
     r_dot = np.array([0.7, -1.2])
     q_dot = np.concatenate([-A_pin @ r_dot, r_dot])
     links = config.chain.body_velocities(r, r_dot, -A_pin @ r_dot).g
-    assert inertial.kinetic_energy_of_links(config.chain, config.physics, links) == \
+    assert inertial.kinetic_energy_of_links(config.chain, config.physics.model, links) == \
         pytest.approx(0.5 * q_dot @ expected @ q_dot, rel=1e-12)
     assert connection.kinetic_energy(r, r_dot) == pytest.approx(0.5 * q_dot @ expected @ q_dot,
                                                                 rel=1e-12)
@@ -84,7 +84,8 @@ def test_locked_inertia_and_connection_are_pinocchios_on_the_urdf(seed):
 def test_pinocchio_check_fails_without_the_offsets():
     # The same URDF with the offsets dropped from the model: pinocchio disagrees.
     config = build_config(URDF)
-    centred = physics_of(config.chain, 'floating', link_inertias=config.physics.inertias.tolist())
+    centred = physics_of(config.chain, 'floating',
+                         link_inertias=config.physics.model.inertias.tolist())
     r = np.array([0.6, -1.1])
     expected = pinocchio_locked_inertia(URDF['robot_description'], config, r)
     got = inertial.locked_inertia(config.chain, centred, r)
@@ -92,8 +93,9 @@ def test_pinocchio_check_fails_without_the_offsets():
 
 
 def test_battery_leaf_counts_in_the_tail():
-    with_battery = build_config(URDF).physics
-    without = build_config(dict(URDF, robot_description=com_offset_snake(battery=False))).physics
+    with_battery = build_config(URDF).physics.model
+    without = build_config(dict(URDF, robot_description=com_offset_snake(battery=False)))
+    without = without.physics.model
     assert with_battery.masses[0] == pytest.approx(without.masses[0] + 0.5, abs=1e-15)
     # Its mass, 0.3 m along the 0.4 m tail and 0.05 m to the right, moves the tail's
     # centre of mass: (1.3 (0.13, 0.03) + 0.5 (0.3, -0.05)) / 1.8 - (0.2, 0).
@@ -161,7 +163,7 @@ def _centre_of_mass_momentum(config, result):
     Each link's centre of mass in the world is its medial pose composed with its offset;
     velocities are central differences of those positions and of the headings.
     """
-    physics = config.physics
+    physics = config.physics.model
     poses = result.links                                          # (K + 1, N, 3)
     c, s = np.cos(poses[..., 2]), np.sin(poses[..., 2])
     c_x, c_y = physics.com_offsets.T
@@ -186,7 +188,7 @@ def test_momentum_of_the_urdf_chain_stays_zero_along_a_gait():
     # Finite differences of a second-order integration: O(dt^2) of the momentum scale.
     assert np.abs(linear).max() < 1e-5 * scale
     assert np.abs(angular).max() < 1e-5 * scale_angular
-    m = config.physics.masses
+    m = config.physics.model.masses
     total = np.sum(m[:, None] * com, axis=1) / m.sum()
     assert np.abs(total - total[0]).max() < 1e-6
     # The medial points' mass-weighted mean is not the centre of mass: it moves.

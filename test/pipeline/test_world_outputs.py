@@ -26,8 +26,8 @@ from support.world_reference import (assert_pose as _assert_pose, desc as _desc,
 def test_defaults_ask_for_nothing_in_the_world_frame():
     config = build_config(THREE_LINK)
     assert not world_outputs.enabled(config)
-    assert (config.odometry_enabled, config.world_frame, config.publish_link_poses,
-            config.publish_markers, config.representation, config.publish_jacobians) == \
+    assert (config.odometry.enabled, config.odometry.world_frame, config.publish.link_poses,
+            config.publish.markers, config.publish.representation, config.publish.jacobians) == \
         (False, 'odom', False, False, 'body', False)
     update = world_outputs.WorldOutputs(config).update(1.0, _state(
         config, [0.3, -0.4], [0.1, 0.2], [0.1, 0.0, 0.2]))
@@ -37,9 +37,10 @@ def test_defaults_ask_for_nothing_in_the_world_frame():
 
 def _state(config, r, r_dot, xi):
     """Return the update's KinematicState, as the pipeline builds it."""
-    return config.body_frame.state(np.asarray(r, dtype=float).tolist(),
-                                   np.asarray(r_dot, dtype=float).tolist(),
-                                   np.asarray(xi, dtype=float).tolist(), config.input_frame)
+    return config.body_frame.frame.state(np.asarray(r, dtype=float).tolist(),
+                                         np.asarray(r_dot, dtype=float).tolist(),
+                                         np.asarray(xi, dtype=float).tolist(),
+                                         config.twist.input_frame)
 
 
 @pytest.mark.parametrize('kind', ['spatial', 'world_aligned'])
@@ -67,7 +68,7 @@ def test_represented_twists_match_finite_differences_of_world_poses(params, odom
         links, beta = update.twists
         column = 0 if kind == 'spatial' else 1
         for k, point in enumerate(POINTS):
-            if point not in config.publish_frames:
+            if point not in config.publish.frames:
                 assert links[k] is None
                 continue
             for i in range(config.chain.N):

@@ -68,7 +68,7 @@ def test_connection_source_publishes_the_model(ros_context):
         config = build_config(SWIMMER)
         drag = Drag.from_description(config.chain, 2.5, 2.0)
         A = local_connection(config.chain, drag, np.array(r))
-        A_beta = fd_connection_in_body_frame(config.body_frame, np.array(r), A)
+        A_beta = fd_connection_in_body_frame(config.body_frame.frame, np.array(r), A)
         message = got['connection'][0]
         assert [d.label for d in message.layout.dim] == ['rows:v_x,v_y,omega',
                                                          'columns:alpha1,alpha2']

@@ -56,20 +56,20 @@ def test_inertial_models_publish_their_connection_and_kinetic_energy(ros_context
         assert spin_until(executor, lambda: probe.received['body_frame/twist'] and all(
             got.values()))
         config = build_config(params)
-        A = inertial.local_connection(config.chain, config.physics, r)
-        A_beta = connection_in_body_frame(config.body_frame, r, A)
+        A = inertial.local_connection(config.chain, config.physics.model, r)
+        A_beta = connection_in_body_frame(config.body_frame.frame, r, A)
         np.testing.assert_allclose(np.reshape(got['connection'][0].data, (3, 2)), A_beta,
                                    atol=1e-12)
         twist = probe.received['body_frame/twist'][0].twist
         np.testing.assert_allclose([twist.linear.x, twist.linear.y, twist.angular.z],
                                    -A_beta @ r_dot, atol=1e-12)
-        M_r = inertial.shape_metric(config.chain, config.physics, r)
+        M_r = inertial.shape_metric(config.chain, config.physics.model, r)
         assert got['kinetic_energy'][0].data == pytest.approx(0.5 * r_dot @ M_r @ r_dot,
                                                               rel=1e-12)
         # The same energy as the links' own: sum 1/2 xi_i^T M_i xi_i at zero momentum.
         links = config.chain.body_velocities(r, r_dot, -A @ r_dot).g
         assert got['kinetic_energy'][0].data == pytest.approx(
-            inertial.kinetic_energy_of_links(config.chain, config.physics, links), rel=1e-12)
+            inertial.kinetic_energy_of_links(config.chain, config.physics.model, links), rel=1e-12)
     finally:
         executor.shutdown(timeout_sec=1.0)
         probe.destroy()
@@ -101,9 +101,10 @@ def test_wheeled_snake_publishes_nothing_at_a_singular_shape(ros_context):
         assert [m.header.stamp for m in probe.received['body_frame/twist']] == [stamp]
         assert len(got['connection']) == 1
         config = build_config(params)
-        A = wheeled.local_connection(config.chain, config.physics, r)
+        A = wheeled.local_connection(config.chain, config.physics.model, r)
         np.testing.assert_allclose(np.reshape(got['connection'][0].data, (3, 2)),
-                                   connection_in_body_frame(config.body_frame, r, A), atol=1e-12)
+                                   connection_in_body_frame(config.body_frame.frame, r, A),
+                                   atol=1e-12)
         assert spin_until(executor, lambda: probe.warnings('shape r = [0, 0]', 'condition number'))
 
         def singular_reported():

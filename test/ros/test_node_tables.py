@@ -122,9 +122,9 @@ def test_change_needing_a_table_returns_at_once_and_switches_when_ready(graph, m
     # Meanwhile the old configuration (com_mean) serves.
     old, new = _expected_beta(SWIMMER), None
     np.testing.assert_allclose(_beta_at(probe, executor, 1.0), old, rtol=0, atol=1e-12)
-    assert node._config.body_frame.kind == 'com_mean'
+    assert node._config.body_frame.frame.kind == 'com_mean'
     builder.gate.set()
-    assert spin_until(executor, lambda: node._config.body_frame.kind == 'min_perturbation')
+    assert spin_until(executor, lambda: node._config.body_frame.frame.kind == 'min_perturbation')
     assert spin_until(executor, lambda: _infos(probe, 'min_perturbation table ready'))
     new = _expected_beta(dict(SWIMMER, **TABLE))   # the table the node cached
     assert np.max(np.abs(new - old)) > 1e-3        # the two frames are told apart
@@ -132,9 +132,9 @@ def test_change_needing_a_table_returns_at_once_and_switches_when_ready(graph, m
     assert builder.calls == 1
     # Back and forth: the table is cached now, the change is served at once.
     (result,) = node.set_parameters([Parameter('body_frame.type', value='com_mean')])
-    assert result.successful and node._config.body_frame.kind == 'com_mean'
+    assert result.successful and node._config.body_frame.frame.kind == 'com_mean'
     (result,) = node.set_parameters([Parameter('body_frame.type', value='min_perturbation')])
-    assert result.successful and node._config.body_frame.kind == 'min_perturbation'
+    assert result.successful and node._config.body_frame.frame.kind == 'min_perturbation'
     assert builder.calls == 1
 
 
@@ -150,7 +150,7 @@ def test_invalid_change_is_refused_at_once_without_computing(graph, monkeypatch)
         Parameter('body_frame.type', value='min_perturbation'),
         Parameter('body_frame.min_perturbation.points', value=2)])
     assert not result.successful and 'points = 2' in result.reason
-    assert builder.calls == 0 and node._config.body_frame.kind == 'com_mean'
+    assert builder.calls == 0 and node._config.body_frame.frame.kind == 'com_mean'
 
 
 def test_a_table_that_cannot_be_used_puts_the_parameters_back(graph, monkeypatch):
@@ -165,7 +165,7 @@ def test_a_table_that_cannot_be_used_puts_the_parameters_back(graph, monkeypatch
     assert spin_until(executor, lambda: node.get_parameter('body_frame.type').value
                       == 'com_mean')
     assert node.get_parameter('body_frame.min_perturbation.points').value == 31
-    assert node._config.body_frame.kind == 'com_mean'
+    assert node._config.body_frame.frame.kind == 'com_mean'
     np.testing.assert_allclose(_beta_at(probe, executor, 3.0), _expected_beta(SWIMMER),
                                rtol=0, atol=1e-12)
 
@@ -177,11 +177,11 @@ def test_a_change_needing_no_table_supersedes_the_one_computing(graph, monkeypat
     assert node.set_parameters_atomically([Parameter(name, value=value)
                                            for name, value in TABLE.items()]).successful
     (result,) = node.set_parameters([Parameter('body_frame.type', value='centered')])
-    assert result.successful and node._config.body_frame.kind == 'centered'
+    assert result.successful and node._config.body_frame.frame.kind == 'centered'
     builder.gate.set()
     assert builder.finished.wait(GATE_TIMEOUT)
     assert spin_until(executor, lambda: node._table_job is None)
-    assert node._config.body_frame.kind == 'centered'
+    assert node._config.body_frame.frame.kind == 'centered'
     np.testing.assert_allclose(_beta_at(probe, executor, 4.0), _expected_beta(
         dict(SWIMMER, **{'body_frame.type': 'centered'})), rtol=0, atol=1e-12)
 
@@ -216,7 +216,7 @@ def test_a_robot_description_needing_a_table_is_computed_aside(ros_context, monk
         builder.gate.set()
         assert spin_until(executor, lambda: node._config is not None)
         assert list(node._config.chain.link_names) == ['l1', 'l2', 'l3']
-        assert node._config.body_frame.kind == 'min_perturbation'
+        assert node._config.body_frame.frame.kind == 'min_perturbation'
         # Another chain: the first one serves until the second's table is ready.
         builder.gate.clear()
         builder.finished.clear()

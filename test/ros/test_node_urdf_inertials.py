@@ -38,13 +38,13 @@ def test_node_publishes_the_twists_pinocchios_connection_predicts(ros_context):
                           and node.count_subscribers('connection'))
         config = build_config(params)
         r, r_dot = np.array([0.8, -1.3]), np.array([0.5, 1.1])
-        signs = np.array(config.joint_signs)
+        signs = np.array(config.description.joint_signs)
         # JointState carries the URDF's q: joint_2 turns about -z, q = -alpha.
         probe.send_joints(list(config.chain.joint_names), signs * r, signs * r_dot,
                           stamp_msg(2.0))
         assert spin_until(executor, lambda: probe.received['body_frame/twist'] and got)
         M = pinocchio_locked_inertia(URDF['robot_description'], config, r)
-        A_beta = connection_in_body_frame(config.body_frame, r,
+        A_beta = connection_in_body_frame(config.body_frame.frame, r,
                                           np.linalg.solve(M[:3, :3], M[:3, 3:]))
         np.testing.assert_allclose(np.reshape(got[0].data, (3, 2)), A_beta, atol=1e-12)
         twist = probe.received['body_frame/twist'][0].twist

@@ -304,7 +304,7 @@ def test_clashing_names_are_fine_with_tf_off():
                                          'chain.link_names': ['body', 'b', 'c', 'd']}))
     # Nothing is broadcast, so nothing clashes: no frame hangs under beta on /tf, and the
     # link 'body' and beta both keep the frame id they were given.
-    assert not config.tf_enabled and config.tf_links_frames() == []
+    assert not config.tf.enabled and config.tf_links_frames() == []
     links, beta = frame_ids(config)
     assert (links['body'], beta) == ('body', 'body')
 
@@ -334,7 +334,7 @@ def test_poses_in_beta_of_the_state_equal_the_batch_path(seed):
         'body_frame.point': str(rng.choice(['proximal', 'medial', 'distal'])),
         'body_frame.offset': rng.uniform(-0.5, 0.5, 3).tolist(),
     }
-    body_frame = build_config(params).body_frame
+    body_frame = build_config(params).body_frame.frame
     for _ in range(5):
         r = rng.uniform(-3.0, 3.0, n_joints)
         expected = world.poses_in_beta(body_frame, r)

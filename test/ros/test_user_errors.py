@@ -130,7 +130,7 @@ def test_integer_lists_and_numbers_are_accepted_by_the_tools(tmp_path):
         'link_lengths: [1.0, 1.0, 1.0]': 'link_lengths: [1, 2, 1]', 'timeout: 0.5': 'timeout: 2'}))
     config = config_from_file(path)
     np.testing.assert_array_equal(config.chain.link_lengths, [1.0, 2.0, 1.0])
-    assert config.twist_timeout == 2.0
+    assert config.twist.timeout == 2.0
     config = build_config(dict(THREE, **{'chain.base_pose': [0, 1, 0], 'chain.base': 'fixed',
                                          'chain.joint_names': ['a', 'b', 'c']}))
     np.testing.assert_array_equal(config.chain.base_pose, [0.0, 1.0, 0.0])
@@ -211,7 +211,7 @@ def test_unknown_parameters_warned_by_the_tools_with_the_closest_name(tmp_path):
                                                         '      link_lengths:'}))
     warnings = []
     config = config_from_file(path, warn=warnings.append)
-    assert config.twist_timeout == 0.5   # the misspelt one is ignored
+    assert config.twist.timeout == 0.5   # the misspelt one is ignored
     assert len(warnings) == 2, warnings
     assert any('twist.timout' in w and 'twist.timeout' in w for w in warnings), warnings
     assert any('chain.link_lenghts' in w and 'chain.link_lengths' in w for w in warnings)

@@ -78,7 +78,7 @@ def pinocchio_locked_inertia(text, config, r):
     """
     import pinocchio as pin   # only the tests that skip without it call this
     model = pin.buildModelFromXML(text, pin.JointModelPlanar())
-    signs = np.array(config.joint_signs or (1.0,) * config.chain.n)
+    signs = np.array(config.description.joint_signs or (1.0,) * config.chain.n)
     q = _pinocchio_q(model, dict(zip(config.chain.joint_names, signs * r)))
     M = pin.crba(model, model.createData(), q)
     M = np.triu(M) + np.triu(M, 1).T                  # pinocchio fills the upper triangle

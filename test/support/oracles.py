@@ -160,6 +160,11 @@ def check_outputs(m, outputs, r, r_dot, xi=None, stamp=None):
 
 # -- world outputs and Jacobians ------------------------------------------------
 
+def body_frame_of(config):
+    """Return the body frame of a Config (its body_frame section's) or of a support Model."""
+    return getattr(config.body_frame, 'frame', config.body_frame)
+
+
 def world_poses(config, G, r, r_dot, xi_b, s):
     """
     Return matrices of every (point, link) and of beta in the world at time s.
@@ -169,7 +174,7 @@ def world_poses(config, G, r, r_dot, xi_b, s):
     ``config`` is anything with ``.chain`` and ``.body_frame`` (a Config, or
     support.model.Model in the node tests).
     """
-    chain, bf = config.chain, config.body_frame
+    chain, bf = config.chain, body_frame_of(config)
     r_s = np.asarray(r) + s * np.asarray(r_dot)
     W_b = ref.mat(G) @ ref.inv(ref.mat(bf.beta(r))) @ ref.expm(ref.hat(s * np.asarray(xi_b)))
     frames = chain.forward_kinematics(r_s)

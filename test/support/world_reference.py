@@ -66,7 +66,7 @@ def desc(config):
 
 def reference_beta(config, r, f, g, h):
     """Return beta's matrix for the body frames used here, from the reference frames."""
-    bf = config.body_frame
+    bf = config.body_frame.frame
     if bf.kind == 'link':
         B = (f, g, h)[POINTS.index(bf.point)][bf.link]
     elif bf.kind == 'com_mean':
