@@ -131,7 +131,7 @@ class Chain:
         :param link_lengths: N lengths in metres, > 0
         :param joint_names: N-1 (mobile) or N (fixed) names
         :param joint_types: ``'revolute'`` or ``'prismatic'`` per joint
-        :param link_masses: N masses in kg, > 0
+        :param link_masses: N masses in kg, >= 0 with a positive total
         :param base: ``'mobile'`` or ``'fixed'``
         :param base_link: mobile: name (or 0-based index) of the base link
         :param base_pose: fixed: pose (x, y, theta) of joint 1
@@ -148,7 +148,11 @@ class Chain:
         if link_masses is None or (_is_list(link_masses) and len(link_masses) == 0):
             link_masses = link_lengths.copy()
         else:
-            link_masses = _finite_array('chain.link_masses', link_masses, N, positive=True)
+            # A URDF link without <inertial> is massless: zeros, but not all of them.
+            link_masses = _finite_array('chain.link_masses', link_masses, N, positive=False)
+            if np.any(link_masses < 0.0) or link_masses.sum() <= 0.0:
+                raise ValueError(f'chain.link_masses = {link_masses.tolist()}: must be >= 0 '
+                                 'with a positive total')
         n = N - 1 if base == MOBILE else N
         joint_names = _names('chain.joint_names', joint_names)
         if len(joint_names) != n:

@@ -15,10 +15,13 @@ import math
 import re
 import sys
 
+import numpy as np
+
 from planar_kinematics.core.body_frame import BodyFrame, MIN_PERTURBATION
 from planar_kinematics.core.bounds import MAX_MAGNITUDE
+from planar_kinematics.core import se2
 from planar_kinematics.core.chain import Chain, POINTS
-from planar_kinematics.core.world import REPRESENTATIONS
+from planar_kinematics.core.world import BODY, REPRESENTATIONS
 from planar_kinematics.locomotion import min_perturbation
 from planar_kinematics.locomotion.connection import Drag, MODELS, physics_of, VISCOUS
 from planar_kinematics.pipeline import urdf
@@ -61,8 +64,10 @@ class Config:
     diagnostics_enabled: bool = True
     # -1.0 where a URDF joint turns about -z (or slides along -x): alpha = -q.
     joint_signs: tuple = ()
-    # chain.description urdf: each chain link's URDF frame is its proximal frame f_i.
+    # chain.description urdf: each chain link's URDF frame is its 'proximal' point.
     from_urdf: bool = False
+    urdf: object = None           # chain.description urdf: the urdf.UrdfChain
+    notices: tuple = ()           # INFO lines to say once when the config is applied
     joint_limits: tuple = ()      # chain.description urdf: (lower, upper) or None per joint
     twist_covariance: bool = False
     velocity_variance: tuple = ()
@@ -79,9 +84,17 @@ class Config:
         """
         Return (point, link index, frame name) for every published link frame.
 
-        The medial frame is named after its link; the others ``<link>_proximal``
-        and ``<link>_distal``.
+        From parameters the medial frame is named after its link, the others
+        ``<link>_proximal`` and ``<link>_distal``.  With chain.description urdf the
+        proximal point is the URDF link's own frame, under its name, and the
+        chain's own frames are ``<link>_medial`` and ``<link>_distal`` (not the
+        last link's while its length is unknown).
         """
+        if self.urdf is not None:
+            last = self.chain.N - 1
+            return [(point, i, name) for point in self.publish_frames
+                    for i, name in enumerate(urdf.frame_names(self.urdf, point))
+                    if point == 'proximal' or i != last or self.urdf.end_length_known]
         return [(point, i, name if point == 'medial' else f'{name}_{point}')
                 for point in self.publish_frames
                 for i, name in enumerate(self.chain.link_names)]
@@ -109,7 +122,9 @@ class Config:
         if not self.tf_enabled or self.tf_links == TF_NONE:
             return []
         if self.tf_links == TF_ALL:
-            return self.link_topics()
+            # robot_state_publisher owns the URDF's frames: only the chain's own ones here.
+            return [topic for topic in self.link_topics()
+                    if self.urdf is None or topic[0] != 'proximal']
         return [('proximal' if self.from_urdf else 'medial',
                  self.chain.link_names.index(self.tf_links), self.tf_links)]
 
@@ -299,11 +314,16 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
             'joint_names': _string_list(values, 'chain.joint_names', required=True) or [],
             'joint_types': _string_list(values, 'chain.joint_types'),
             'link_masses': _number_list(values, 'chain.link_masses')}
+    base_pose = _number_list(values, 'chain.base_pose', required=True)
+    if urdf_chain is not None and len(base_pose) == 3:
+        # The parameter places the URDF ground's plane frame; joint 1 sits in it where
+        # the URDF puts it.
+        base_pose = se2.compose(np.array(base_pose), np.array(urdf_chain.base_pose)).tolist()
     chain = Chain.from_description(
         **description,
         base=_string(values, 'chain.base'),
         base_link=_string(values, 'chain.base_link'),
-        base_pose=_number_list(values, 'chain.base_pose', required=True))
+        base_pose=base_pose)
     model = _choice(values, 'physics.model', MODELS)
     drag = Drag.from_description(chain, _per_link_value(values, 'physics.drag_coefficient'),
                                  _per_link_value(values, 'physics.drag_ratio'))
@@ -419,6 +439,8 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         joint_signs=joint_signs if -1.0 in joint_signs else (),
         from_urdf=from_urdf,
         joint_limits=() if urdf_chain is None else urdf_chain.joint_limits,
+        urdf=urdf_chain,
+        notices=_urdf_notices(urdf_chain),
         twist_covariance=_bool(values, 'twist.covariance'),
         velocity_variance=variance,
         pose_covariance_diagonal=pose_diagonal,
@@ -429,10 +451,69 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         connection=connection,
         publish_connection=publish_connection,
         publish_power=publish_power)._checked_tf()
+    if urdf_chain is not None:
+        _check_urdf_frames(config, values)
     if minimum_perturbation is not None:
         config = replace(config, body_frame=min_perturbation.min_perturbation_frame(
             chain, physics, **minimum_perturbation, log=log, tables=tables))
     return config
+
+
+def _urdf_notices(description):
+    """Return the INFO lines of a URDF chain: the last link's length, when unknown."""
+    if description is None or description.end_length_known:
+        return ()
+    name = description.link_names[-1]
+    return (f'robot_description: link {name!r} (the last) has no length in the URDF (a mesh, '
+            f'or no geometry): its URDF frame is published; {name}{urdf.MEDIAL_SUFFIX} and '
+            f'{name}{urdf.DISTAL_SUFFIX} come once chain.end_link_length is given',)
+
+
+def _needs_end_length(config, values):
+    """Return what needs the last link's length (a parameter's setting), or None."""
+    kind = values.get('body_frame.type')
+    if kind == MIN_PERTURBATION:
+        return f'body_frame.type = {kind}'
+    if config.connection is not None:
+        return ('the physics model (twist.source connection, publish.connection, '
+                'publish.power or publish.kinetic_energy)')
+    frame = config.body_frame
+    if kind != 'link':
+        return f'body_frame.type = {kind}'
+    if frame.link == config.chain.N - 1 and frame.point != 'proximal':
+        return f'body_frame.type = link at its {frame.point} point'
+    for name in ('publish.link_poses', 'publish.markers'):
+        if values.get(name) is True:
+            return f'{name} = true'
+    return None
+
+
+def _check_urdf_frames(config, values):
+    """
+    Refuse what a URDF chain cannot give: names taken by URDF links, an unknown length.
+
+    The chain's own medial and distal frames are ``<link>_medial`` and
+    ``<link>_distal``: a URDF link of that name would be two frames under one id.
+    """
+    description, taken = config.urdf, set(config.urdf.urdf_links)
+    for point, i, frame in config.link_topics():
+        if point != 'proximal' and frame in taken:
+            raise ValueError(f'publish.frames: {point} frame {frame!r} of link '
+                             f'{config.chain.link_names[i]!r} has the name of a URDF link; '
+                             f'leave {point} out of publish.frames')
+    if not description.end_length_known:
+        needs = _needs_end_length(config, values)
+        if needs is not None:
+            raise ValueError(f'chain.end_link_length = 0: {needs} needs the length of link '
+                             f'{config.chain.link_names[-1]!r}, the last, which the URDF does '
+                             'not give (a mesh, or no geometry): set chain.end_link_length')
+    for name, wanted in (('publish.jacobians', config.publish_jacobians),
+                         ('publish.aggregate', config.publish_aggregate),
+                         ('twist.covariance', config.twist_covariance),
+                         ('publish.representation', config.representation != BODY)):
+        if wanted and 'proximal' in config.publish_frames:
+            raise ValueError(f'{name}: not yet for the URDF frames (publish.frames proximal '
+                             'with chain.description urdf); publish medial or distal frames')
 
 
 def _per_link_value(values, name):

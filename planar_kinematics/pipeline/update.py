@@ -43,6 +43,7 @@ from planar_kinematics.core.world import BODY
 from planar_kinematics.locomotion.connection import (body_velocity_from_shape,
                                                      connection_in_body_frame, SingularShape)
 from planar_kinematics.pipeline import world_outputs
+from planar_kinematics.pipeline.urdf_frames import frame_twist, UrdfInputs
 from planar_kinematics.pipeline.inputs import (Dropped, GapDetector, InputTracker,
                                                TIME_JUMP_TOLERANCE)
 from planar_kinematics.pipeline.parameters import CONNECTION
@@ -186,6 +187,13 @@ class Pipeline:
         self._needs_twist = config.chain.mobile and not self._from_shape
         self._plain = self.world is None and not config.twist_covariance   # floats only
         self._points = tuple(point in config.publish_frames for point in POINTS)
+        # chain.description urdf: mimic and axial joints, and the URDF frames' 6-D twists.
+        self.urdf_inputs = None
+        if config.urdf is not None and (config.urdf.mimics or config.urdf.axial_joints):
+            self.urdf_inputs = UrdfInputs(config.urdf, None if previous is None
+                                          else previous.urdf_inputs)
+        self._urdf_frames = config.urdf.frames if config.urdf is not None and \
+            self._points[0] and config.representation == BODY else None
 
     def body_twist(self, t, xi, covariance=None):
         """
@@ -250,6 +258,9 @@ class Pipeline:
         """
         config, inputs = self.config, self.inputs
         self.jumped = self.gap = None
+        if self.urdf_inputs is not None:
+            names, positions, velocities = self.urdf_inputs.take(t, names, positions,
+                                                                 velocities)
         if self._flipped:
             positions, velocities = _signed(self._flipped, names, positions, velocities)
         reason = inputs.joint_state(t, names, positions, velocities)
@@ -372,7 +383,10 @@ class Pipeline:
         else:
             state = body_frame.state(r, rates, xi, config.input_frame)
         f, g, h = self._points
-        links = LinkFrames(state.twists('proximal') if f else None,
+        proximal = state.twists('proximal') if f else None
+        if self._urdf_frames is not None:
+            proximal = self._urdf_twists(proximal)
+        links = LinkFrames(proximal,
                            state.twists('medial') if g else None,
                            state.twists('distal') if h else None)
         beta = state.beta_twist()
@@ -410,6 +424,13 @@ class Pipeline:
                 beta = xi_beta.tolist()
         return Update(PUBLISHED, None, links, beta, update, poses, covariances, A_beta,
                       power, kinetic_energy)
+
+    def _urdf_twists(self, planar):
+        """Return the 6-D twists of the chain links' URDF frames from their f_i's."""
+        inputs = self.urdf_inputs
+        return [frame_twist(frame, xi, 0.0 if inputs is None or not frame.axial
+                            else inputs.along(frame)[1])
+                for frame, xi in zip(self._urdf_frames, planar)]
 
     def _covariances(self, t, state, links, beta):
         """Return the :class:`Covariances` of one update (not yet checked finite)."""

@@ -77,8 +77,11 @@ class TwistStamped:
         Return the message of one update.
 
         :param start: :func:`stamp` of the header stamp
-        :param xi: (v_x, v_y, omega): linear.x, linear.y, angular.z; the others are zero
+        :param xi: (v_x, v_y, omega): linear.x, linear.y, angular.z, the others zero;
+            or all six (a URDF frame's twist, :mod:`~planar_kinematics.pipeline.urdf_frames`)
         """
+        if len(xi) == 6:
+            return start + self._middle + _TWIST.pack(*xi)
         return start + self._middle + _TWIST.pack(xi[0], xi[1], 0.0, 0.0, 0.0, xi[2])
 
 

@@ -48,8 +48,12 @@ def set_transform(transform, p):
 
 
 def set_twist(twist, xi):
-    """Set a geometry_msgs/Twist from (v_x, v_y, omega)."""
-    twist.linear.x, twist.linear.y, twist.angular.z = xi
+    """Set a geometry_msgs/Twist from (v_x, v_y, omega), or all six of a URDF frame's."""
+    if len(xi) == 6:
+        (twist.linear.x, twist.linear.y, twist.linear.z,
+         twist.angular.x, twist.angular.y, twist.angular.z) = xi
+    else:
+        twist.linear.x, twist.linear.y, twist.angular.z = xi
 
 
 def _rows(poses):
