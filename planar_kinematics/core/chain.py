@@ -1,23 +1,34 @@
 """
 Serial planar chains: description, forward kinematics, body-velocity Jacobians.
 
-Conventions (Hatton & Choset, ch. 2):
+Conventions (Hatton & Choset, ch. 2, with joints anywhere in the plane):
 
 - Links 1..N run proximal (tail) to distal (head).  Link i carries a proximal
-  frame f_i, a medial frame g_i = f_i (l_i/2, 0, 0) and a distal frame
-  h_i = f_i (l_i, 0, 0), all with x along the link.
-- A joint joins link k to link k+1 at h_k.  Revolute: f_{k+1} = h_k (0, 0, alpha_k),
-  i.e. link k+1 is rotated by +alpha_k.  Prismatic: f_{k+1} = h_k (delta_k, 0, 0).
+  frame f_i (the frame of the joint that precedes it: a URDF link frame), and
+  the pose P_i = (x_i, y_i, theta_i) of its distal joint's frame in f_i
+  (``joint_origins``; the seeds' P_i = (l_i, 0, 0)).  Its segment runs from
+  the joint at f_i to the joint at P_i, at angle phi_i = atan2(y_i, x_i) in f_i,
+  of length l_i = hypot(x_i, y_i); the last link's segment lies along its
+  proximal x axis (phi = 0), of length ``link_lengths[-1]``.  The medial and
+  distal frames lie on the segment with x along it:
+  g_i = f_i (0, 0, phi_i) (l_i/2, 0, 0) and h_i = f_i (0, 0, phi_i) (l_i, 0, 0).
+- A joint joins link k to link k+1 at f_k P_k.  Revolute: f_{k+1} = f_k P_k (0, 0, alpha_k),
+  i.e. link k+1 is rotated by +alpha_k about the joint's z.  Prismatic:
+  f_{k+1} = f_k P_k (delta_k cos a_k, delta_k sin a_k, 0), sliding at the
+  angle a_k (``prismatic_angles``, default 0) in the joint's frame.  With the
+  seeds' layout these are f_{k+1} = h_k (0, 0, alpha_k) and h_k (delta_k, 0, 0).
 - ``mobile``: N-1 joints, Q = SE(2) x M.  Poses are relative to the base link's
   medial frame g_b, and the input is its body velocity xi_b.
 - ``fixed``: N joints; joint 1 sits at ``base_pose`` and carries f_1
-  (f_1 = base_pose (0, 0, alpha_1) or base_pose (delta_1, 0, 0)), joint k > 1
-  joins link k-1 to link k.  Poses are in the fixed frame.
+  (f_1 = base_pose (0, 0, alpha_1) or base_pose (delta_1 cos a_1, delta_1 sin a_1, 0)),
+  joint k > 1 joins link k-1 to link k.  Poses are in the fixed frame.
 - Jacobian columns: mobile ``[xi_b (v_x, v_y, omega), r_dot_1 .. r_dot_n]`` (3 + n),
   fixed ``[r_dot_1 .. r_dot_n]`` (n).  Rows are body velocities (v_x, v_y, omega).
 
-Indices in the API are 0-based (link 0 is the notes' link 1).  Arrays of joint
-values ``r`` have shape ``(..., n)``; link poses and twists ``(..., N, 3)``.
+Indices in the API are 0-based (link 0 is the notes' link 1); ``joint_origins[i]``
+is P_i of link i (i < N - 1), ``prismatic_angles[j]`` belongs to joint j as
+``joint_types[j]`` does.  Arrays of joint values ``r`` have shape ``(..., n)``;
+link poses and twists ``(..., N, 3)``.
 
 This module is the description and the readable formulation in the notes'
 notation: :meth:`Chain.compose_frames` (forward kinematics by composition) and
@@ -72,6 +83,42 @@ def _finite_array(field, values, length=None, positive=False):
     return array
 
 
+def _is_empty(values):
+    return values is None or (_is_list(values) and len(values) == 0)
+
+
+def _joint_origins(origins, link_lengths, N):
+    """Return validated P_i (N - 1, 3) and the link lengths they give (see from_description)."""
+    field = 'chain.joint_origins'
+    try:
+        origins = np.array(origins, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f'{field} = {origins!r}: expected poses (x, y, theta)') from None
+    if origins.ndim == 1 and origins.size == 3 * (N - 1):
+        origins = origins.reshape(N - 1, 3)
+    if origins.shape != (N - 1, 3):
+        raise ValueError(f'{field} has shape {origins.shape}: a chain of {N} links needs '
+                         f'{N - 1} poses (x, y, theta), {3 * (N - 1)} numbers')
+    for i, (x, y, theta) in enumerate(origins):
+        if not all(map(math.isfinite, (x, y, theta))):
+            raise ValueError(f'{field}[{i}] = ({x}, {y}, {theta}): must be finite')
+        if math.hypot(x, y) == 0.0:
+            raise ValueError(f'{field}[{i}] = ({x}, {y}, {theta}): the next joint is on the '
+                             f'joint of link {i} (length 0): links need a positive length')
+    derived = np.hypot(origins[:, 0], origins[:, 1])
+    if _is_list(link_lengths) and len(link_lengths) == 1 and N > 1:
+        last = _finite_array('chain.link_lengths', link_lengths, 1, positive=True)
+        return origins, np.append(derived, last)
+    link_lengths = _finite_array('chain.link_lengths', link_lengths, N, positive=True)
+    for i, length in enumerate(derived):
+        if abs(link_lengths[i] - length) > 1e-9:
+            raise ValueError(f'chain.link_lengths[{i}] = {link_lengths[i]} but '
+                             f'{field}[{i}] puts the next joint at {length} m: give '
+                             'hypot(x, y), or the last link length alone')
+    # The lengths the origins give, so that P_i and (l_i, phi_i) agree to the last bit.
+    return origins, np.append(derived, link_lengths[-1])
+
+
 def _names(field, names, length=None):
     if not _is_list(names) or not all(isinstance(name, str) for name in names):
         raise ValueError(f'{field} = {names!r}: expected a list of strings')
@@ -95,7 +142,7 @@ class Chain:
     """
 
     def __init__(self, link_names, link_lengths, link_masses, joint_names, joint_types,
-                 base, base_link, base_pose, modes):
+                 base, base_link, base_pose, modes, joint_origins=None, prismatic_angles=None):
         self.link_names = link_names
         self.link_lengths = link_lengths
         self.link_masses = link_masses
@@ -107,6 +154,15 @@ class Chain:
         self.modes = modes
         N, n = len(link_names), len(joint_names)
         self.N, self.n = N, n
+        # P_i, the pose of link i's distal joint in f_i (N - 1, 3); the seeds' (l_i, 0, 0).
+        self.seeds_layout = joint_origins is None and prismatic_angles is None
+        if joint_origins is None:
+            joint_origins = np.zeros((N - 1, 3))
+            joint_origins[:, 0] = link_lengths[:-1]
+        self.joint_origins = joint_origins
+        self.prismatic_angles = np.zeros(n) if prismatic_angles is None else prismatic_angles
+        # phi_i: the segment's angle in f_i (the last link's: 0).
+        self.segment_angles = np.append(np.arctan2(joint_origins[:, 1], joint_origins[:, 0]), 0.0)
         self.mobile = base == MOBILE
         # joint_link[j]: the link that joint j moves (its distal neighbour).
         self.joint_link = np.arange(n) + (1 if self.mobile else 0)
@@ -119,16 +175,21 @@ class Chain:
     @classmethod
     def from_description(cls, link_names, link_lengths, joint_names, joint_types=None,
                          link_masses=None, base=MOBILE, base_link=None,
-                         base_pose=(0.0, 0.0, 0.0), modes=None):
+                         base_pose=(0.0, 0.0, 0.0), modes=None, joint_origins=None,
+                         prismatic_angles=None):
         """
         Validate a chain description and build the chain.
 
         Field names match the node's ``chain.*`` parameters.  Empty
-        ``joint_types``, ``link_masses`` or ``base_link`` take their defaults:
-        all revolute, masses proportional to length, the middle link ceil(N/2).
+        ``joint_types``, ``link_masses``, ``base_link``, ``joint_origins`` or
+        ``prismatic_angles`` take their defaults: all revolute, masses
+        proportional to length, the middle link ceil(N/2), the seeds' layout
+        P_i = (l_i, 0, 0), slides along the joint's x.
 
         :param link_names: N names, tail to head
-        :param link_lengths: N lengths in metres, > 0
+        :param link_lengths: N lengths in metres, > 0.  With ``joint_origins``
+            either N values, each l_i = hypot(x_i, y_i) within 1e-9 but the
+            last, or the last link's length alone (the others are derived)
         :param joint_names: N-1 (mobile) or N (fixed) names
         :param joint_types: ``'revolute'`` or ``'prismatic'`` per joint
         :param link_masses: N masses in kg, > 0
@@ -136,6 +197,10 @@ class Chain:
         :param base_link: mobile: name (or 0-based index) of the base link
         :param base_pose: fixed: pose (x, y, theta) of joint 1
         :param modes: optional (n, m) matrix B with joint values r = B s
+        :param joint_origins: N - 1 poses (x, y, theta), or 3 (N - 1) numbers: P_i, the
+            pose of the joint joining link i to link i + 1 in link i's proximal frame f_i
+        :param prismatic_angles: n angles a_j in radians: joint j slides along
+            (cos a_j, sin a_j) of its frame (ignored for a revolute joint)
         :raises ValueError: naming the offending field and value
         """
         if base not in BASES:
@@ -144,7 +209,11 @@ class Chain:
         N = len(link_names)
         if N == 0:
             raise ValueError('chain.link_names is empty: a chain needs at least one link')
-        link_lengths = _finite_array('chain.link_lengths', link_lengths, N, positive=True)
+        if _is_empty(joint_origins):
+            joint_origins = None
+            link_lengths = _finite_array('chain.link_lengths', link_lengths, N, positive=True)
+        else:
+            joint_origins, link_lengths = _joint_origins(joint_origins, link_lengths, N)
         if link_masses is None or (_is_list(link_masses) and len(link_masses) == 0):
             link_masses = link_lengths.copy()
         else:
@@ -178,6 +247,10 @@ class Chain:
         else:
             raise ValueError(f'chain.base_link = {base_link!r} is not in chain.link_names')
         base_pose = _finite_array('chain.base_pose', base_pose, 3)
+        if not _is_empty(prismatic_angles):
+            prismatic_angles = _finite_array('chain.prismatic_angles', prismatic_angles, n)
+        else:
+            prismatic_angles = None
         if modes is not None:
             try:
                 modes = np.array(modes, dtype=float)
@@ -191,9 +264,44 @@ class Chain:
             if not np.all(np.isfinite(modes)):
                 raise ValueError('modes contains a non-finite value')
         return cls(link_names, link_lengths, link_masses, joint_names, joint_types,
-                   base, b, base_pose, modes)
+                   base, b, base_pose, modes, joint_origins, prismatic_angles)
 
     # -- forward kinematics ------------------------------------------------
+
+    def segment_poses(self, i):
+        """
+        Return link i's medial and distal poses in f_i: (0, 0, phi_i) (l_i/2 or l_i, 0, 0).
+
+        :return: ``{'f': identity, 'g': f_i^-1 g_i, 'h': f_i^-1 h_i}``, each ``(3,)``
+        """
+        phi, length = self.segment_angles[i], self.link_lengths[i]
+        c, s = math.cos(phi), math.sin(phi)
+        return {'f': np.zeros(3), 'g': np.array([0.5 * length * c, 0.5 * length * s, phi]),
+                'h': np.array([length * c, length * s, phi])}
+
+    def joint_motion(self, j, q):
+        """
+        Return J_j(q), the pose joint j adds at value q: (0, 0, q) or (q cos a_j, q sin a_j, 0).
+
+        :param q: joint values ``(...)``
+        :return: poses ``(..., 3)``
+        """
+        q = np.asarray(q, dtype=float)
+        pose = np.zeros(q.shape + (3,))
+        if self.revolute[j]:
+            pose[..., 2] = q
+        else:
+            a = self.prismatic_angles[j]
+            pose[..., 0], pose[..., 1] = q * math.cos(a), q * math.sin(a)
+        return pose
+
+    def joint_twist(self, j):
+        """Return joint j's body twist per unit rate: (0, 0, 1) or (cos a_j, sin a_j, 0)."""
+        return self.joint_motion(j, 1.0)
+
+    def joint_frame(self, i):
+        """Return the pose in f_i (link i < N - 1) of the joint that carries f_{i+1}: P_i."""
+        return self.joint_origins[i]
 
     @single_threaded_blas
     def compose_frames(self, r):
@@ -201,9 +309,10 @@ class Chain:
         Return the poses of every f_i, g_i, h_i by the notes' composition of link transforms.
 
         The readable formulation (the batch kernel :meth:`forward_kinematics`
-        gives the same poses): along a link g_i = f_i (l_i/2, 0, 0) and
-        h_i = f_i (l_i, 0, 0); across joint k, f_{k+1} = h_k (0, 0, alpha_k) or
-        h_k (delta_k, 0, 0), and towards the tail h_k = f_{k+1} (joint k)^-1.
+        gives the same poses), with the SE(2) elements of the module's
+        conventions composed literally: along a link g_i = f_i (0, 0, phi_i)
+        (l_i/2, 0, 0) and h_i = f_i (0, 0, phi_i) (l_i, 0, 0); across joint k,
+        f_{k+1} = f_k P_k J_k(q_k), and towards the tail f_k = f_{k+1} J_k^-1 P_k^-1.
 
         :param r: joint values ``(..., n)``
         :return: :class:`LinkFrames` of poses, each ``(..., N, 3)``
@@ -213,32 +322,29 @@ class Chain:
         f, g, h = ([None] * self.N for _ in range(3))
 
         def joint(j):
-            # The joint's relative pose: (0, 0, alpha_j) or (delta_j, 0, 0).
-            pose = np.zeros(batch + (3,))
-            pose[..., 2 if self.revolute[j] else 0] = r[..., j]
-            return pose
-
-        def along(x):
-            return np.array([x, 0.0, 0.0])
+            return self.joint_motion(j, r[..., j])
 
         def fill_link(i, f_i):
+            segment = self.segment_poses(i)
             f[i] = f_i
-            g[i] = se2.compose(f_i, along(0.5 * self.link_lengths[i]))
-            h[i] = se2.compose(f_i, along(self.link_lengths[i]))
+            g[i] = se2.compose(f_i, segment['g'])
+            h[i] = se2.compose(f_i, segment['h'])
 
         if self.mobile:
             b = self.base_link
-            fill_link(b, np.broadcast_to(along(-0.5 * self.link_lengths[b]), batch + (3,)))
+            fill_link(b, np.broadcast_to(se2.inverse(self.segment_poses(b)['g']), batch + (3,)))
             for i in range(b + 1, self.N):
-                fill_link(i, se2.compose(h[i - 1], joint(i - 1)))
+                fill_link(i, se2.compose(se2.compose(f[i - 1], self.joint_frame(i - 1)),
+                                         joint(i - 1)))
             for i in range(b - 1, -1, -1):
-                # h_i = f_{i+1} (joint i)^-1, then f_i = h_i (-l_i, 0, 0).
-                h_i = se2.compose(f[i + 1], se2.inverse(joint(i)))
-                fill_link(i, se2.compose(h_i, along(-self.link_lengths[i])))
+                # f_i = f_{i+1} (joint i)^-1 P_i^-1.
+                fill_link(i, se2.compose(se2.compose(f[i + 1], se2.inverse(joint(i))),
+                                         se2.inverse(self.joint_frame(i))))
         else:
             fill_link(0, se2.compose(self.base_pose, joint(0)))
             for i in range(1, self.N):
-                fill_link(i, se2.compose(h[i - 1], joint(i)))
+                fill_link(i, se2.compose(se2.compose(f[i - 1], self.joint_frame(i - 1)),
+                                         joint(i)))
         return LinkFrames(*(np.stack(x, axis=-2) for x in (f, g, h)))
 
     @single_threaded_blas
@@ -330,11 +436,14 @@ class Chain:
         """
         Return every frame's body-velocity Jacobian by iterative assembly.
 
-        The notes' eq. (2.37) run outward from the base link in both directions:
-        xi_{f'_{k+1}} = xi_{h_k} + v_k, xi_{f_{k+1}} = Ad^-1_{f_{k+1}, f'_{k+1}} xi_{f'_{k+1}}
-        distally, and xi_{h'_k} = xi_{f_{k+1}} - v_k, xi_{h_k} = Ad^-1_{h_k, h'_k} xi_{h'_k}
-        proximally, where v_k is (0, 0, alpha_dot_k) or (delta_dot_k, 0, 0).  Frames
-        on one link are related by Ad^-1 of their constant relative pose.
+        The notes' eq. (2.37) run outward from the base link in both directions,
+        on the SE(2) elements of :meth:`compose_frames`: the body velocity of a
+        product A B is Ad_B^-1 xi_A + xi_B, so distally
+        xi_{f_{k+1}} = Ad^-1_{J_k} Ad^-1_{P_k} xi_{f_k} + v_k, and proximally
+        xi_{f_k} = Ad^-1_{P_k^-1} (Ad^-1_{J_k^-1} xi_{f_{k+1}} - v_k), where v_k is
+        joint k's twist times its rate, (0, 0, alpha_dot_k) or delta_dot_k
+        (cos a_k, sin a_k, 0).  Frames on one link are related by Ad^-1 of their
+        constant relative pose.
 
         :param r: joint values ``(..., n)``
         :return: :class:`LinkFrames` of Jacobians, each ``(..., N, 3, 3 + n)``
@@ -344,42 +453,40 @@ class Chain:
         batch = r.shape[:-1]
         J = LinkFrames(*(np.zeros(batch + (self.N, 3, self.n_columns)) for _ in range(3)))
         col0 = 3 if self.mobile else 0
-        zeros = np.zeros(batch + (3,))
 
-        def along(x):
-            return se2.Ad_inv(np.array([x, 0.0, 0.0]))
+        def distal(J_f, i, j):
+            # From f_i (or the ground, i None) across joint j to the next link's f.
+            J_joint = J_f if i is None else se2.Ad_inv(self.joint_frame(i)) @ J_f
+            J_next = se2.Ad_inv(self.joint_motion(j, r[..., j])) @ J_joint
+            J_next[..., :, col0 + j] += self.joint_twist(j)
+            return J_next
 
-        def joint_pose(j, sign):
-            pose = zeros.copy()
-            pose[..., 2 if self.revolute[j] else 0] = sign * r[..., j]
-            return se2.Ad_inv(pose)
-
-        def across(J_from, j, sign):
-            # xi_{g'} = xi_from + sign * v_j, then the joint's own relative pose.
-            J_prime = J_from.copy()
-            J_prime[..., 2 if self.revolute[j] else 0, col0 + j] += sign
-            return joint_pose(j, sign) @ J_prime
+        def proximal(J_f, i):
+            # From f_{i+1} back across joint i to f_i.
+            J_joint = se2.Ad_inv(self.joint_motion(i, -r[..., i])) @ J_f
+            J_joint[..., :, col0 + i] -= self.joint_twist(i)
+            return se2.Ad_inv(se2.inverse(self.joint_frame(i))) @ J_joint
 
         def fill_link(i, known, J_known):
             # Frames on one rigid body: Ad^-1 of their constant relative pose.
-            offsets = {'f': 0.0, 'g': 0.5 * self.link_lengths[i], 'h': self.link_lengths[i]}
+            segment = self.segment_poses(i)
+            to_f = se2.Ad_inv(se2.inverse(segment[known])) @ J_known
             for name in 'fgh':
-                J._asdict()[name][..., i, :, :] = along(offsets[name] - offsets[known]) @ J_known
+                J._asdict()[name][..., i, :, :] = se2.Ad_inv(segment[name]) @ to_f
 
         if self.mobile:
             b = self.base_link
             J_g_b = np.zeros(batch + (3, self.n_columns))
             J_g_b[..., :, :3] = np.eye(3)
             fill_link(b, 'g', J_g_b)
-            first = b + 1
+            for i in range(b + 1, self.N):
+                fill_link(i, 'f', distal(J.f[..., i - 1, :, :], i - 1, i - 1))
+            for i in range(b - 1, -1, -1):
+                fill_link(i, 'f', proximal(J.f[..., i + 1, :, :], i))
         else:
-            fill_link(0, 'f', across(np.zeros(batch + (3, self.n_columns)), 0, 1.0))
-            first = 1
-        for i in range(first, self.N):
-            fill_link(i, 'f', across(J.h[..., i - 1, :, :], i - 1 if self.mobile else i, 1.0))
-        if self.mobile:
-            for i in range(self.base_link - 1, -1, -1):
-                fill_link(i, 'h', across(J.f[..., i + 1, :, :], i, -1.0))
+            fill_link(0, 'f', distal(np.zeros(batch + (3, self.n_columns)), None, 0))
+            for i in range(1, self.N):
+                fill_link(i, 'f', distal(J.f[..., i - 1, :, :], i - 1, i))
         return J
 
     # -- one configuration, in pure Python ------------------------------------

@@ -42,3 +42,27 @@ def close(actual, expected, tol):
     # Absolute tolerance scaled by the size of the values (long chains reach ~100 m).
     scale = 1.0 + np.max(np.abs(expected), initial=0.0)
     np.testing.assert_allclose(actual, expected, atol=tol * scale, rtol=0.0)
+
+
+@st.composite
+def layouts(draw, max_links=40, min_links=1, bases=('mobile', 'fixed')):
+    """
+    Draw (description, r, r_dot, xi_b) of a chain with its joints anywhere in the plane.
+
+    Each joint between links is, at random, the seeds' (l, 0, 0), a turned one
+    (l, 0, theta) or a free one (l cos phi, l sin phi, theta) (offsets off x,
+    bent zero poses), and every prismatic joint slides at a random angle.
+    """
+    desc, r, r_dot, xi_b = draw(chains(max_links, min_links, bases))
+    origins = []
+    for length in desc['link_lengths'][:-1]:
+        kind = draw(st.sampled_from(['seeds', 'turned', 'free']))
+        theta = 0.0 if kind == 'seeds' else draw(floats(-np.pi, np.pi))
+        phi = draw(floats(-np.pi, np.pi)) if kind == 'free' else 0.0
+        origins.append((length * np.cos(phi), length * np.sin(phi), theta))
+    desc['joint_origins'] = np.array(origins).reshape(-1, 3)
+    desc['link_lengths'] = np.append(np.hypot(*desc['joint_origins'][:, :2].T),
+                                     desc['link_lengths'][-1])
+    desc['prismatic_angles'] = np.array(draw(st.lists(
+        floats(-np.pi, np.pi), min_size=len(r), max_size=len(r))))
+    return desc, r, r_dot, xi_b
