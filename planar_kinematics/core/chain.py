@@ -358,7 +358,9 @@ class Chain:
         :return: :class:`LinkFrames` of poses, each ``(..., N, 3)``
         """
         theta, _, f, g, h = self.kernels.planar(np.asarray(r, dtype=float))
-        return LinkFrames(*(np.stack([p.real, p.imag, theta], axis=-1) for p in (f, g, h)))
+        # f_i is the segment-aligned f'_i turned back by phi_i.
+        return LinkFrames(*(np.stack([p.real, p.imag, theta - phi], axis=-1)
+                            for p, phi in ((f, self.segment_angles), (g, 0.0), (h, 0.0))))
 
     @single_threaded_blas
     def joint_screws(self, frames):
@@ -371,8 +373,8 @@ class Chain:
 
         :param frames: :class:`LinkFrames` from :meth:`forward_kinematics`
         """
-        f = frames.f
-        S_v, S_w = self.kernels.screws(np.exp(1j * f[..., 2]), f[..., 0] + 1j * f[..., 1])
+        f, g = frames.f, frames.g
+        S_v, S_w = self.kernels.screws(np.exp(1j * g[..., 2]), f[..., 0] + 1j * f[..., 1])
         return np.stack([S_v.real, S_v.imag, S_w + 0.0 * f[..., 2]], axis=-1)
 
     @single_threaded_blas
@@ -400,8 +402,8 @@ class Chain:
         :param frames: :class:`LinkFrames` from :meth:`forward_kinematics`
         :param r_dot: joint rates ``(..., n)``
         """
-        f = frames.f
-        V_v, V_w = self.kernels.spatial(np.exp(1j * f[..., 2]), f[..., 0] + 1j * f[..., 1], r_dot)
+        f, g = frames.f, frames.g
+        V_v, V_w = self.kernels.spatial(np.exp(1j * g[..., 2]), f[..., 0] + 1j * f[..., 1], r_dot)
         return np.stack([V_v.real, V_v.imag, V_w + 0.0 * f[..., 2]], axis=-1)
 
     # -- body velocities -----------------------------------------------------
@@ -428,8 +430,10 @@ class Chain:
             xi_b = np.asarray(xi_b, dtype=float)
             W_v = W_v + (xi_b[..., 0] + 1j * xi_b[..., 1])[..., None]
             W_w = W_w + xi_b[..., 2:3]
-        return LinkFrames(*(kernels.body(u, p, W_v, W_w) if point in points else None
-                            for point, p in zip(POINTS, frames)))
+        turn = kernels.proximal_turn
+        return LinkFrames(*(kernels.body(u if k or turn is None else u * turn, p, W_v, W_w)
+                            if point in points else None
+                            for k, (point, p) in enumerate(zip(POINTS, frames))))
 
     @single_threaded_blas
     def jacobians(self, r):

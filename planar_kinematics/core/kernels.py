@@ -8,9 +8,13 @@ this module computes the same quantities faster, and the property tests
 
 Internally a planar position is the complex number x + i y and a heading the
 unit complex u = exp(i theta): a rotation is a product, and a spatial velocity
-is (v complex, omega).  Arrays are laid out per link ``(..., N)`` or per joint
-``(..., n)``; joint j moves link ``joint_link[j]`` (a mobile chain's link 1
-has no preceding joint).  Two paths:
+is (v complex, omega).  Every link is carried in its segment-aligned frame
+f'_i = f_i (0, 0, phi_i), whose heading g_i and h_i share: there a joint with
+origin P_i is the seeds' joint with constant turns before and after it
+(:meth:`Kernels.joint_turns`), so the kernels keep the seeds' structure plus
+constant angle offsets, and f_i itself is f'_i turned back by phi_i.  Arrays
+are laid out per link ``(..., N)`` or per joint ``(..., n)``; joint j moves
+link ``joint_link[j]`` (a mobile chain's link 1 has no preceding joint).  Two paths:
 
 - the batch path, a handful of vectorised numpy calls per chunk of
   configurations: :meth:`Kernels.planar` and the spatial velocities, with
@@ -69,11 +73,21 @@ class Kernels:
         self.joint_link = chain.joint_link
         link_lengths = self.link_lengths = chain.link_lengths
         revolute = self.revolute = chain.revolute
+        pre, post = self.joint_turns(chain)
+        # Joints whose turns are not zero take propagate()'s general step.
+        self._general = np.flatnonzero((pre != 0.0) | (post != 0.0))
         # Per link: is its preceding joint revolute / prismatic (a link with none: 0).
         incidence = np.zeros((n, N))
         incidence[np.arange(n), self.joint_link] = 1.0
         self.link_revolute = revolute @ incidence
-        self.link_prismatic = (1.0 - revolute) @ incidence
+        # A prismatic joint slides along exp(-i post) of the next link's segment heading.
+        slide = 1.0 - revolute
+        if np.any(post[revolute == 0.0] != 0.0):
+            slide = slide * np.exp(-1j * post)
+        self.link_prismatic = slide @ incidence
+        # f_i's heading relative to the segment's (f_i = f'_i (0, 0, -phi_i)), if not 1.
+        phi = chain.segment_angles
+        self.proximal_turn = np.exp(-1j * phi) if np.any(phi != 0.0) else None
         self._link_revolute_i = -1j * self.link_revolute   # revolute screw: v = -i p
         # sign[i, j]: +1 or -1 when joint j lies between the base and link i.
         reached = (self.joint_link[None, :] <= np.arange(N)[:, None]).astype(float)
@@ -93,6 +107,11 @@ class Kernels:
             if self.mobile:
                 T = T - T[:, [base_link]]
             self._triangle, self._triangle_complex = T, T.astype(complex)
+        # The angles' constant part: the cumulative joint turns and the base's angle
+        # (None if zero, a scalar for the seeds' layout).
+        self._theta_offset = self._theta_0 or None
+        if self._general.size:
+            self._theta_offset = self.cumulative((pre + post) @ incidence) + self._theta_0
         # For the batch body-velocity path: per-joint forms of the same sums.
         # Joint j moves link joint_link[j] (a contiguous run of links), so a sum
         # over joints of x_j times row joint_link[j] of the triangle is the
@@ -104,7 +123,7 @@ class Kernels:
         self._prismatic_joints = np.flatnonzero(revolute == 0.0)
         self._prismatic_links = self.joint_link[self._prismatic_joints]
         # Screw times rate: r_dot_j (c_j u_j - rev_j i g_j), the revolute one -i f_j.
-        self._screw_u = (1.0 - revolute) + 0.5j * revolute * link_lengths[self.joint_link]
+        self._screw_u = (slide + 0.5j * revolute * link_lengths[self.joint_link])
         self._screw_g = -revolute
         if self._triangle is not None:
             Tj = T[self.joint_link]                                     # (n, N)
@@ -119,7 +138,8 @@ class Kernels:
             screws = -revolute * iG[:, self.joint_link]
             screws[self.joint_link, np.arange(n)] += self._screw_u
             self._ig_matrix = np.concatenate([iG, screws], axis=1)             # (N, N + n)
-            iP = 1j * Tj[self._prismatic_joints]
+            p = self._prismatic_joints
+            iP = 1j * (slide[p, None] * Tj[p])
             # A fixed chain's positions start at the origin of joint 1.
             self._i_origin = np.concatenate([np.full(N, 1j * self._origin),
                                              -revolute * 1j * self._origin])
@@ -137,12 +157,47 @@ class Kernels:
         joint = -1 if self.mobile else 0
         # (link, joint, revolute, forward, half length, i half length) per step of
         # propagate's two walks; backwards the half lengths are negated.
+        kind = [None if j in self._general else x for j, x in enumerate(self.revolute_list)]
         self._distal_plan = [
-            (i, i + joint, self.revolute_list[i + joint] if 0 <= i + joint < n else False,
+            (i, i + joint, kind[i + joint] if 0 <= i + joint < n else False,
              True, self.half_list[i], self._ihalf_list[i]) for i in range(N)]
         self._proximal_plan = [
-            (i, i, self.revolute_list[i] if i < n else False, False, -self.half_list[i],
+            (i, i, kind[i] if i < n else False, False, -self.half_list[i],
              -self._ihalf_list[i]) for i in range(N - 1, -1, -1)]
+        # The general joints' steps, (j, forward): revolute? and the turns before and
+        # after J(q) as (angle, exp(-i angle)); backwards they run the other way round.
+        self._turns = {}
+        for j in self._general.tolist():
+            steps = [(float(x), rect(1.0, -float(x))) for x in (pre[j], post[j])]
+            backwards = [(-x, c.conjugate()) for x, c in reversed(steps)]
+            self._turns[j, True] = (self.revolute_list[j],) + tuple(steps)
+            self._turns[j, False] = (self.revolute_list[j],) + tuple(backwards)
+
+    @staticmethod
+    def joint_turns(chain):
+        """
+        Return (pre, post) (n,): joint j's constant turns in the segment-aligned frames.
+
+        Joint j joins link p to link i (a fixed chain's first joint joins the
+        ground at ``base_pose`` to link 0: P = identity, phi_p = 0), with origin
+        P_p = (x, y, theta) and slide angle a_j (0 for a revolute joint).  As
+        f'_p = f_p (0, 0, phi_p), h_p = f'_p (l_p, 0, 0) and P_p = (0, 0, phi_p)
+        (l_p, 0, 0) (0, 0, theta - phi_p),
+
+            f'_i = h_p (0, 0, pre_j) J(q_j) (0, 0, post_j),  J = (0, 0, q) or (q, 0, 0),
+
+        with pre_j = theta - phi_p + a_j and post_j = phi_i - a_j: the seeds'
+        joint with constant turns about it, both zero in the seeds' layout.
+        """
+        phi, n = chain.segment_angles, chain.n
+        a = np.where(chain.revolute == 1.0, 0.0, chain.prismatic_angles)
+        links = chain.joint_link
+        parent_turn = np.zeros(n)
+        between = links > 0                           # a fixed chain's joint 0 has no parent
+        p = links[between] - 1
+        parent_turn[between] = chain.joint_origins[p, 2] - phi[p]
+        pre = parent_turn + a
+        return pre, phi[links] - a
 
     # -- the batch path ------------------------------------------------------
 
@@ -170,8 +225,8 @@ class Kernels:
         """Return (theta, u, f, g, h): angles, headings and complex positions (..., N)."""
         q = self.per_link(r)
         theta = self.cumulative(q * self.link_revolute)
-        if self._theta_0:
-            theta = theta + self._theta_0
+        if self._theta_offset is not None:
+            theta = theta + self._theta_offset
         u = heading(theta)
         half_u = self.half * u
         g = self._medial_positions(u, q, half_u)
@@ -191,8 +246,8 @@ class Kernels:
             half = r @ self._half_angle_matrix
         else:
             half = 0.5 * self.cumulative(self.per_link(r) * self.link_revolute)
-        if self._theta_0:
-            half += 0.5 * self._theta_0
+        if self._theta_offset is not None:
+            half += 0.5 * self._theta_offset
         return half
 
     def i_medial(self, u, r):
@@ -293,9 +348,21 @@ class Kernels:
                     c = rect(1.0, q)
                     w += q_dot
                     vv, ee, t = vv * c.conjugate(), ee * c, t + q
-                else:
+                elif revolute_j is False:
                     vv += q_dot + w * q * 1j
                     zz += ee * q
+                else:
+                    # A joint off the seeds' layout: turn, J(q), turn (Kernels.joint_turns).
+                    revolute_j, (a_0, c_0), (a_1, c_1) = self._turns[j, forward]
+                    vv, ee, t = vv * c_0, ee * c_0.conjugate(), t + a_0
+                    if revolute_j:
+                        c = rect(1.0, q)
+                        w += q_dot
+                        vv, ee, t = vv * c.conjugate(), ee * c, t + q
+                    else:
+                        vv += q_dot + w * q * 1j
+                        zz += ee * q
+                    vv, ee, t = vv * c_1, ee * c_1.conjugate(), t + a_1
                 # Half a link at a time: to g_i, store, then on to h_i (f_i backwards).
                 dv, dz = w * ihl, ee * hl
                 vv += dv

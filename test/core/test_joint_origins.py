@@ -171,7 +171,6 @@ def test_jacobians_are_finite_differences_of_the_composed_poses(case):
             close(J[k][..., :3], base, 1e-6)
 
 
-@pytest.mark.xfail(strict=True, reason='the kernels are generalised in the next commit')
 @PROPERTY_SETTINGS
 @given(layouts())
 def test_kernels_equal_the_readable_formulation(case):
