@@ -159,8 +159,11 @@ class UrdfChain:
 
     def chain_keywords(self):
         """Return the description as keyword arguments of Chain.from_description."""
+        # With joint origins the chain takes l_i = hypot(x_i, y_i) from them, to the last
+        # bit: only the last length is given.
+        lengths = self.link_lengths if self.joint_origins is None else self.link_lengths[-1:]
         keywords = {
-            'link_names': list(self.link_names), 'link_lengths': list(self.link_lengths),
+            'link_names': list(self.link_names), 'link_lengths': list(lengths),
             'link_masses': None if self.link_masses is None else list(self.link_masses),
             'joint_names': list(self.joint_names), 'joint_types': list(self.joint_types)}
         if self.joint_origins is not None:
@@ -323,12 +326,17 @@ def _geometry_in_plane(bodies, base):
 
 
 def _lengths(origins, last):
-    """Return the link lengths and joint origins (None when every one is on x)."""
+    """
+    Return the link lengths and joint origins (None when every one is on x).
+
+    Lengths are hypot(x, y) of the origins (the chain derives them again).
+    """
     on_x = all(abs(y) <= TOLERANCE and abs(theta) <= TOLERANCE and x > TOLERANCE
                for x, y, theta in origins)
-    lengths = [float(o[0]) if on_x else math.hypot(o[0], o[1]) for o in origins]
-    joint_origins = None if on_x else tuple(tuple(float(v) for v in o) for o in origins)
-    return lengths + [last], joint_origins
+    if on_x:
+        return [float(o[0]) for o in origins] + [last], None
+    return ([math.hypot(o[0], o[1]) for o in origins] + [last],
+            tuple(tuple(float(v) for v in o) for o in origins))
 
 
 def chain_description(text, base=MOBILE, end_link_length=0.0, momentum=None):
@@ -366,6 +374,13 @@ def chain_description(text, base=MOBILE, end_link_length=0.0, momentum=None):
     _place(bodies, poses, P)
     # 2. In the plane: the joint origins, lengths, the last length.
     ground, chain, origins, base_pose = _geometry_in_plane(bodies, base)
+    for body, origin in zip(chain, origins):
+        if math.hypot(origin[0], origin[1]) <= TOLERANCE:
+            raise ValueError(f'joint {body.exit.joint.name!r}: at the origin of link '
+                             f'{body.first!r} in the plane, so that link has length 0, which '
+                             'the chain does not take'
+                             + (' (chain.base fixed makes the root the ground)'
+                                if base == MOBILE and body is chain[0] else ''))
     last = float(end_link_length) if end_link_length and end_link_length > 0.0 else \
         _last_length(chain[-1], links)
     lengths, joint_origins = _lengths(origins, PLACEHOLDER_LENGTH if last is None else last)

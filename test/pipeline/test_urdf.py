@@ -59,7 +59,7 @@ def test_snake_with_sensors_prefixes_and_a_minus_z_joint(capsys):
     assert chain.N == 5 and chain.n == 4
 
 
-def test_last_link_length_from_cylinder_box_or_parameter_and_mesh_needs_parameter():
+def test_last_link_length_from_cylinder_box_or_parameter_and_a_mesh_waits_for_it():
     assert chain_description(snake(geometry='cylinder')).link_lengths[-1] == \
         pytest.approx(LENGTHS[-1], abs=1e-9)
     # Visual only (no collision): the visual gives the extent.
@@ -69,9 +69,10 @@ def test_last_link_length_from_cylinder_box_or_parameter_and_mesh_needs_paramete
     assert 'link_5"><visual>' in text and text.count('<collision>') == 4
     assert chain_description(text).link_lengths[-1] == pytest.approx(0.35)
     assert chain_description(snake(), end_link_length=0.5).link_lengths[-1] == 0.5
-    with pytest.raises(ValueError, match=r"^link 'snake/link_5'.*mesh.*chain.end_link_length$"):
-        chain_description(snake(geometry='mesh'))
-    assert chain_description(snake(geometry='mesh'), end_link_length=0.3).link_lengths[-1] == 0.3
+    # A mesh: accepted, its length unknown until the parameter gives it.
+    assert not chain_description(snake(geometry='mesh')).end_length_known
+    given = chain_description(snake(geometry='mesh'), end_link_length=0.3)
+    assert given.end_length_known and given.link_lengths[-1] == 0.3
 
 
 def _hand_rotation(roll, pitch, yaw):
@@ -135,19 +136,21 @@ def test_fixed_base_arm_root_and_fixed_mount_are_ground():
     assert d.joint_signs == (1.0, -1.0)
     assert d.link_lengths == pytest.approx([0.4, 0.3])
     assert d.link_masses == pytest.approx([2.0, 1.0])
-    # As a mobile chain the root 'world' would be link 1, merged with base_link, and the
-    # mount's height puts the shoulder out of the chain's plane.
-    with pytest.raises(ValueError, match=r"^joint 'shoulder': origin z = 0.75 m: not on the x "
-                                         r"axis of link 'world' through fixed joint "
-                                         r"'world_to_base' \(the chain lies in one plane\)$"):
-        chain_description(text)
+    # Joint 1 sits where the mount puts it in the ground's plane frame (its height is
+    # the lift's); as a mobile chain the root 'world', merged with base_link, is link 1
+    # and the mount is its joint origin.
+    assert d.base_pose == pytest.approx((0.5, 0.2, 0.3))
+    mobile = chain_description(text)
+    assert mobile.link_names == ('world', 'upper', 'fore')
+    assert mobile.joint_origins[0] == pytest.approx((0.5, 0.2, 0.3))
+    assert mobile.frames[1].position == pytest.approx((0.0, 0.0, 0.75))
 
 
 # -- against pinocchio ----------------------------------------------------------
 
 
 def _pinocchio_frames(text, q_urdf, v_urdf, names):
-    """Return pinocchio's (x, y, yaw) and LOCAL (v_x, v_y, omega) of each named frame."""
+    """Return pinocchio's (x, y, yaw) and LOCAL 6-D twist (linear, angular) of each named frame."""
     pin = pytest.importorskip('pinocchio')
     model = pin.buildModelFromXML(text)
     data = model.createData()
@@ -170,7 +173,7 @@ def _pinocchio_frames(text, q_urdf, v_urdf, names):
         poses.append([M.translation[0], M.translation[1],
                       math.atan2(M.rotation[1, 0], M.rotation[0, 0])])
         motion = pin.getFrameVelocity(model, data, fid, pin.LOCAL)
-        twists.append([motion.linear[0], motion.linear[1], motion.angular[2]])
+        twists.append(list(motion.linear) + list(motion.angular))
     return np.array(poses), np.array(twists)
 
 
@@ -287,45 +290,43 @@ REFUSALS = {
     'branch': (snake(sensors=False, extra=_link('snake/leg', 0.1) + _joint(
         'snake/leg_joint', 'snake/link_2', 'snake/leg', 0.1, 'revolute', '0 0 1')),
         r"^link 'snake/link_2' branches: joints 'snake/joint_2', 'snake/leg_joint'"),
-    'y offset': (snake(sensors=False).replace('origin xyz="0.25 0.0 0.0"',
-                                              'origin xyz="0.25 0.01 0"', 1),
-                 r"^joint 'snake/joint_2': origin y = 0.01 m: not on the x axis of link "
-                 "'snake/link_2'"),
-    'z offset': (snake(sensors=False).replace('origin xyz="0.3 0.0 0.0"',
-                                              'origin xyz="0.3 0 0.02"'),
-                 r"^joint 'snake/joint_1': origin z = 0.02 m"),
     'x axis': (snake(axes=['0 0 1', '1 0 0', '0 0 1', '0 0 1']),
-               r"^joint 'snake/joint_2': revolute axis \(1.0, 0.0, 0.0\) is not planar"),
+               r"^joint 'snake/joint_2': revolute axis \(1.0, 0.0, 0.0\) is not parallel to "
+               r"joint 'snake/joint_1''s: not planar \(in root link 'snake/link_1' they turn "
+               r"about \(1.0, 0.0, 0.0\) and \(0.0, 0.0, 1.0\)\)$"),
     'tilted axis': (snake(axes=['0 0 1', '0 0 1', '0 0.1 1', '0 0 1']),
-                    r"^joint 'snake/joint_3': revolute axis .* is not planar: must be about"),
+                    r"^joint 'snake/joint_3': revolute axis .* is not parallel to joint "
+                    "'snake/joint_1''s: not planar"),
     'missing axis': (snake(axes=['0 0 1', '0 0 1', '0 0 1', None]),
-                     r"^joint 'snake/joint_4': revolute axis absent, so \(1, 0, 0\)"),
-    'prismatic along z': (snake(types=['revolute', 'prismatic', 'revolute', 'revolute']),
-                          r"^joint 'snake/joint_2': prismatic axis .* must be along \+-x"),
+                     r"^joint 'snake/joint_4': revolute axis absent, so \(1, 0, 0\) is not "
+                     'parallel'),
+    'tilted prismatic': (snake(types=['revolute', 'prismatic', 'revolute', 'revolute'],
+                               axes=['0 0 1', '1 0 1', '0 0 1', '0 0 1']),
+                         r"^joint 'snake/joint_2': prismatic axis \(1.0, 0.0, 1.0\) is "
+                         r'neither in the plane nor along its axis \(0.0, 0.0, 1.0\)'),
+    'zero length': (snake(sensors=False).replace('origin xyz="0.25 0.0 0.0"',
+                                                 'origin xyz="0 0 0.1"', 1),
+                    r"^joint 'snake/joint_2': at the origin of link 'snake/link_2' in the "
+                    'plane, so that link has length 0'),
+    'massless': (snake(masses=[0.0] * 5),
+                 r"^links \['snake/link_1', .*\]: every <inertial> mass is 0 kg"),
+    'negative mass': (snake(masses=[1.0, 1.0, -1.0, 1.0, 1.0]),
+                      r"^link 'snake/link_3': inertial mass = -1.0 kg: must be >= 0$"),
+    'mimic of nothing': (snake(sensors=False).replace(
+        '<limit lower', '<mimic joint="ghost" multiplier="2"/><limit lower', 1),
+        r"^joint 'snake/joint_1': <mimic joint='ghost'> names no joint of the URDF$"),
+    'external entity': ('<?xml version="1.0"?><!DOCTYPE r [<!ENTITY x SYSTEM '
+                        '"file:///etc/hostname">]><robot name="r"><link name="a&x;"/></robot>',
+                        r'^robot_description is not a valid URDF: .*external entity'),
+    'entity bomb': ('<?xml version="1.0"?><!DOCTYPE r [<!ENTITY a "aaaaaaaaaa">'
+                    + ''.join(f'<!ENTITY {b} "{("&" + a + ";") * 10}">'
+                              for a, b in zip('abcdefgh', 'bcdefghi'))
+                    + ']><robot name="&i;"><link name="x"/></robot>',
+                    r'^robot_description is not a valid URDF: '),
     'floating': (snake(types=['revolute', 'floating', 'revolute', 'revolute']),
                  r"^joint 'snake/joint_2': type 'floating' is not planar serial"),
     'planar': (snake(types=['planar', 'revolute', 'revolute', 'revolute']),
                r"^joint 'snake/joint_1': type 'planar' is not planar serial"),
-    'yaw at zero': (snake(sensors=False).replace('origin xyz="0.25 0.0 0.0" rpy="0 0 0"',
-                                                 'origin xyz="0.25 0.0 0.0" rpy="0 0 0.2"', 1),
-                    r"^joint 'snake/joint_2': origin rpy = \[0.0, 0.0, 0.2\] turns link "
-                    "'snake/link_3' at zero position"),
-    'roll': (snake(sensors=False).replace('origin xyz="0.3 0.0 0.0" rpy="0 0 0"',
-                                          'origin xyz="0.3 0.0 0.0" rpy="0.5 0 0"', 1),
-             r"^joint 'snake/joint_1': origin rpy = .* tilts the z axis out of the plane"),
-    'flipped': (snake(sensors=False).replace('origin xyz="0.3 0.0 0.0" rpy="0 0 0"',
-                                             f'origin xyz="0.3 0.0 0.0" rpy="0 0 {math.pi}"', 1),
-                r"^joint 'snake/joint_1': origin rpy = .* turns link"),
-    'backwards': (snake(sensors=False).replace('origin xyz="0.3 0.0 0.0"',
-                                               'origin xyz="-0.3 0 0"'),
-                  r"^joint 'snake/joint_1': origin x = -0.3 m: must be positive"),
-    'partial masses': (snake(masses=[1.0, 1.0, None, 1.0, 1.0]),
-                       r"^link 'snake/link_3' has no <inertial> mass"),
-    'zero mass': (snake(masses=[1.0, 1.0, 0.0, 1.0, 1.0]),
-                  r"^link 'snake/link_3': inertial mass = 0.0 kg: must be positive"),
-    'no geometry': (snake(sensors=False).replace(
-        _link('snake/link_5', 0.35, 1.5), '<link name="snake/link_5"/>'),
-        r"^link 'snake/link_5' is the last link and has no geometry"),
     'undefined link': (snake(sensors=False, extra=_joint('snake/ghost_joint', 'snake/link_5',
                                                          'snake/ghost', 0.1, 'fixed', None)),
                        r"^joint 'snake/ghost_joint': child link 'snake/ghost' is not defined"),
@@ -346,11 +347,6 @@ REFUSALS = {
                                                        'origin xyz="0.25 nan 0.0"', 1),
                           r"^joint 'snake/joint_2': origin xyz = \[0.25, nan, 0.0\]: must be "
                           'finite$'),
-    'geometry behind the joint': (snake(sensors=False).replace(
-        '<origin xyz="0.175 0 0" rpy="0 0 0"/><geometry><box size="0.35 0.08 0.06"/>',
-        '<origin xyz="-0.3 0 0" rpy="0 0 0"/><geometry><box size="0.35 0.08 0.06"/>'),
-        r"^link 'snake/link_5': its geometry ends at x = -0.125 m, not ahead of its joint: "
-        'set chain.end_link_length$'),
 }
 
 
@@ -448,16 +444,20 @@ def casadi_snake(axes=None, x=0.0, base_mass=False):
 
 
 def test_urdf2casadi_snake_is_refused_for_its_y_axes_not_its_zero_origins():
-    pattern = r"^joint 'joint2': revolute axis \(0.0, 1.0, 0.0\) is not planar: must be about"
+    pattern = (r"^joint 'joint2': revolute axis \(0.0, 1.0, 0.0\) is not parallel to joint "
+               r"'joint1''s: not planar")
     with pytest.raises(ValueError, match=pattern):
         chain_description(casadi_snake())
     with pytest.raises(ValueError, match=r'^robot_description \(parameter\): ' + pattern[1:]):
         build_config({'chain.description': 'urdf', 'robot_description': casadi_snake()})
-    # With its axes made planar the origins are what is left, then nothing.
-    with pytest.raises(ValueError, match=r"^joint 'joint1': origin x = 0.0 m: must be positive"):
+    # With its axes made planar the origins are what is left: every joint on the last.
+    with pytest.raises(ValueError, match=r"^joint 'joint1': at the origin of link 'base_link' "
+                                         'in the plane, so that link has length 0'):
         chain_description(casadi_snake(axes=['0 0 1'] * 16))
-    with pytest.raises(ValueError, match=r"^link 'base_link' has no <inertial> mass while"):
-        chain_description(casadi_snake(axes=['0 0 1'] * 16, x=0.2), end_link_length=0.2)
+    # A base_link without inertial is massless.
+    massless = chain_description(casadi_snake(axes=['0 0 1'] * 16, x=0.2),
+                                 end_link_length=0.2)
+    assert massless.link_masses == (0.0,) + (1.0,) * 16
     d = chain_description(casadi_snake(axes=['0 0 1'] * 16, x=0.2, base_mass=True),
                           end_link_length=0.2)
     assert d.link_names == ('base_link',) + tuple(f'link{i}' for i in range(1, 17))
@@ -473,8 +473,8 @@ def _one_joint(text, name, old, new):
 
 
 def _order_case(joint_3, old, new):
-    """Return (joint_1's origin off its axis alone, that and a decisive change to joint_3)."""
-    secondary = _one_joint(snake(sensors=False), 'snake/joint_1', '0.3 0.0 0.0', '0.3 0.05 0.0')
+    """Return (link_1 of length 0 alone, that and a decisive change to joint_3)."""
+    secondary = _one_joint(snake(sensors=False), 'snake/joint_1', '0.3 0.0 0.0', '0 0 0.05')
     return secondary, _one_joint(secondary, joint_3, old, new)
 
 
@@ -483,13 +483,12 @@ ORDER = {
     'type': (_order_case('snake/joint_3', 'type="revolute"', 'type="floating"'),
              r"^joint 'snake/joint_3': type 'floating' is not planar serial"),
     'axis': (_order_case('snake/joint_4', '<axis xyz="0 0 1"/>', '<axis xyz="0 1 0"/>'),
-             r"^joint 'snake/joint_4': revolute axis \(0.0, 1.0, 0.0\) is not planar"),
+             r"^joint 'snake/joint_4': revolute axis \(0.0, 1.0, 0.0\) is not parallel"),
+    # A roll tilts joint_3's axis, and joint_4's with it, off joint_1's and joint_2's.
     'tilt': (_order_case('snake/joint_3', 'rpy="0 0 0"', 'rpy="0.3 0 0"'),
-             r"^joint 'snake/joint_3': origin rpy = \[0.3, 0.0, 0.0\] tilts the z axis out "
-             'of the plane$'),
-    'z offset': (_order_case('snake/joint_3', '0.25 0.0 0.0', '0.25 0.0 0.02'),
-                 r"^joint 'snake/joint_3': origin z = 0.02 m: not on the x axis of link "
-                 "'snake/link_3' \\(the chain lies in one plane\\)$"),
+             r"^joint 'snake/joint_3': revolute axis \(0.0, 0.0, 1.0\) is not parallel to "
+             r"joint 'snake/joint_1''s: not planar \(in root link 'snake/link_1' they turn "
+             r'about \(0.0, -0.295520207, 0.955336489\) and \(0.0, 0.0, 1.0\)\)$'),
 }
 
 
@@ -499,7 +498,7 @@ def test_refusals_check_joint_kinds_and_axes_then_the_plane_then_the_offsets(cas
     with pytest.raises(ValueError, match=pattern):
         chain_description(both)
     # The secondary reason is real: alone, it is named.
-    with pytest.raises(ValueError, match=r"^joint 'snake/joint_1': origin y = 0.05 m: not on"):
+    with pytest.raises(ValueError, match=r"^joint 'snake/joint_1': at the origin of link "):
         chain_description(secondary)
 
 
@@ -731,38 +730,30 @@ def test_momentum_inertials_give_pinocchios_centre_of_mass_and_locked_inertia(se
     assert np.allclose(locked, crba[:3, :3], rtol=0, atol=1e-14)
 
 
-def test_off_axis_or_turned_mounts_that_cancel_are_exact_and_those_that_do_not_are_refused():
-    # Not cancelled: joint_2 on camera_module's own x axis, unrotated.
-    with pytest.raises(ValueError, match=r"^joint 'joint_2': origin y = 0.02 m: not on the x "
-                                         r"axis of link 'module_2' through fixed joint "
-                                         r"'cam_mount' \(a planar serial chain"):
-        chain_description(kdl_snake(mount=(0.1, 0.02, 0.0), joint_2=(0.08, 0.0, 0.0)))
-    with pytest.raises(ValueError, match=r"^joint 'joint_2': its frame in link 'module_2' "
-                                         r"through fixed joint 'cam_mount' is turned by 0.3 "
-                                         r"rad: link 'module_3' must be straight at zero"):
-        # On module_2's x axis, but the mount's yaw not taken back.
-        x, y, _ = _after_mount(MOUNT_LENGTH, (0.1, 0.0, 0.3))
-        chain_description(kdl_snake(mount=(0.1, 0.0, 0.3), joint_2=(x, y, 0.0)))
-    with pytest.raises(ValueError, match=r"^joint 'joint_2': origin x = -0.1 m: must be "
-                                         r"positive, the length of link 'module_2' through "
-                                         r"fixed joint 'cam_mount'"):
-        chain_description(kdl_snake(mount=(0.1, 0.0, 0.0), joint_2=(-0.2, 0.0, 0.0)))
-    # Without the yaw, the mount's offsets along x simply add.
+def test_mounts_that_do_not_cancel_give_joint_origins_off_x_or_turned():
+    # joint_2 on camera_module's own x axis, the mount 0.02 m off module_2's.
+    d = chain_description(kdl_snake(mount=(0.1, 0.02, 0.0), joint_2=(0.08, 0.0, 0.0)))
+    assert d.joint_origins[1] == pytest.approx((0.18, 0.02, 0.0), abs=1e-15)
+    assert d.link_lengths[1] == pytest.approx(math.hypot(0.18, 0.02), abs=1e-15)
+    # On module_2's x axis, but the mount's yaw not taken back: link 3 turned at zero.
+    x, y, _ = _after_mount(MOUNT_LENGTH, (0.1, 0.0, 0.3))
+    d = chain_description(kdl_snake(mount=(0.1, 0.0, 0.3), joint_2=(x, y, 0.0)))
+    assert d.joint_origins[1] == pytest.approx((MOUNT_LENGTH, 0.0, 0.3), abs=1e-15)
+    # Behind: a link pointing back along -x.
+    d = chain_description(kdl_snake(mount=(0.1, 0.0, 0.0), joint_2=(-0.2, 0.0, 0.0)))
+    assert d.joint_origins[1] == pytest.approx((-0.1, 0.0, 0.0), abs=1e-15)
+    assert d.segment_angles()[1] == pytest.approx(math.pi)
+    # Without the yaw, the mount's offsets along x simply add: the seeds' layout.
     d = chain_description(kdl_snake(mount=(0.1, 0.0, 0.0), joint_2=(0.07, 0.0, 0.0)))
-    assert d.link_lengths[1] == pytest.approx(0.17, abs=1e-15)
+    assert d.joint_origins is None and d.link_lengths[1] == pytest.approx(0.17, abs=1e-15)
 
 
-def test_tilted_fixed_mount_is_refused_after_every_axis():
+def test_tilted_fixed_mount_tilts_the_joints_after_it_out_of_parallel():
     tilted = kdl_snake().replace('<origin xyz="0.1 0.02 0.0" rpy="0.0 0.0 0.3"/>',
                                  '<origin xyz="0.1 0.02 0.0" rpy="0.2 0.0 0.3"/>')
-    with pytest.raises(ValueError, match=r"^joint 'joint_2': its frame in link 'module_2' "
-                                         r"through fixed joint 'cam_mount' tilts the z axis out"
-                                         ' of the plane$'):
+    with pytest.raises(ValueError, match=r"^joint 'joint_2': continuous axis \(0.0, 0.0, -1.0\) "
+                                         r"is not parallel to joint 'joint_1''s: not planar"):
         chain_description(tilted)
-    # A y axis further on is the decisive reason.
-    y_axis = _one_joint(tilted, 'joint_3', '<axis xyz="0 0 1"/>', '<axis xyz="0 1 0"/>')
-    with pytest.raises(ValueError, match=r"^joint 'joint_3': revolute axis \(0.0, 1.0, 0.0\)"):
-        chain_description(y_axis)
 
 
 # -- what a momentum model refuses ----------------------------------------------------
@@ -783,8 +774,9 @@ def _tilted_tensor(text):
 
 MOMENTUM_REFUSALS = {
     'no inertial': (_without_inertial(kdl_snake(leaves=False), 'head'),
-                    r"^link 'head' has no <inertial> \(nor any link fixed to it\): "
-                    "physics.model floating needs every chain link's mass and inertia$"),
+                    r"^link 'head' is massless \(no <inertial> in it nor in any link fixed to "
+                    r"it\): physics.model floating needs every chain link's mass and inertia "
+                    r'\(choose physics.model viscous\)$'),
     'tilted tensor': (_tilted_tensor(kdl_snake()),
                       r"^link 'module_3': <inertial> principal axes are turned out of the plane "
                       r"\(ixz = 0.000753224, iyz = 0.0 kg m\^2 in the axes of link 'module_3'\):"
@@ -827,8 +819,7 @@ def test_the_pitched_tensor_is_refused_by_its_product_not_by_its_rpy():
         0.1, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (1e-5, 0.0, 0.0, 1e-5, 0.0, 1e-5)))
         + _fixed('lamp_mount', 'head', 'head_lamp', (0.2, 0.0, 0.0)))
     only_leaf = _without_inertial(only_leaf, 'head')
-    with pytest.raises(ValueError, match=r"^link 'head' has no <inertial> mass while other"):
-        chain_description(only_leaf)
+    assert chain_description(only_leaf).link_masses[3] == 0.0   # massless on the spine
     rigid = chain_description(only_leaf, momentum='perfect_fluid')
     assert rigid.link_masses[3] == 0.1 and rigid.link_coms[3] == pytest.approx((0.2, 0.0))
     # Under a momentum model link_masses are the rigid bodies', leaves included.
@@ -860,19 +851,9 @@ def _with_mass(text, link, mass):
 
 MODULE_3_INERTIA = 'ixx="0.001" ixy="0.0" ixz="0.0" iyy="0.003" iyz="0.0" izz="0.0031"'
 MERGED_REFUSALS = {
-    'zero merged mass': (_with_mass(kdl_snake(), 'tail', 0.0),
-                         r"^link 'tail': inertial mass = 0.0 kg: must be positive$"),
-    'merged masses sum to zero': (
-        _with_mass(_with_mass(kdl_snake(), 'module_2', 0.0), 'camera_module', 0.0),
-        r"^link 'module_2': the inertial masses of links 'module_2', 'camera_module' sum to "
-        r'0.0 kg: must be positive$'),
     'negative merged mass': (_with_mass(kdl_snake(), 'camera_module', -0.25),
                              r"^link 'camera_module': inertial mass = -0.25 kg: must be "
-                             'positive$'),
-    'partial merged': (_without_inertial(_without_inertial(kdl_snake(leaves=False), 'module_2'),
-                                         'camera_module'),
-                       r"^link 'module_2' has no <inertial> mass \(nor any link merged into "
-                       r'it\) while other chain links have'),
+                             '>= 0$'),
     'non-finite inertia': (kdl_snake().replace(MODULE_3_INERTIA, MODULE_3_INERTIA.replace(
         'izz="0.0031"', 'izz="nan"')), r"^link 'module_3': <inertia> ixx .. izz must be finite$"),
     'negative izz': (kdl_snake().replace(MODULE_3_INERTIA, MODULE_3_INERTIA.replace(
@@ -880,6 +861,26 @@ MERGED_REFUSALS = {
         r"^link 'module_3': inertial izz = -0.001 kg m\^2 \(in its chain link's axes\): "
         'must be >= 0$'),
 }
+
+
+def test_links_without_inertial_or_mass_are_massless():
+    """A URDF link without <inertial> (or of mass 0) weighs nothing; its chain link may too."""
+    assert chain_description(_with_mass(kdl_snake(), 'tail', 0.0)).link_masses[0] >= 0.0
+    both = _with_mass(_with_mass(kdl_snake(), 'module_2', 0.0), 'camera_module', 0.0)
+    assert chain_description(both).link_masses[1] == 0.0
+    partial = _without_inertial(_without_inertial(kdl_snake(leaves=False), 'module_2'),
+                                'camera_module')
+    d = chain_description(partial)
+    assert d.link_masses[1] == 0.0 and all(m > 0.0 for k, m in enumerate(d.link_masses)
+                                           if k != 1)
+    config = build_config({'chain.description': 'urdf', 'robot_description': partial})
+    assert config.body_frame.weights[1] == 0.0
+    assert config.body_frame.weights.sum() == pytest.approx(1.0)
+    # Under a momentum model a massless chain link has no M_i to invert: refused by name.
+    with pytest.raises(ValueError, match=r"^robot_description \(parameter\): link 'module_2' "
+                                         r'is massless .*physics.model floating needs'):
+        build_config({'chain.description': 'urdf', 'robot_description': partial,
+                      'physics.model': 'floating'})
 
 
 @pytest.mark.parametrize('case', sorted(MERGED_REFUSALS))
@@ -891,19 +892,18 @@ def test_merged_inertial_refusals_name_the_urdf_link_in_one_line(case):
         build_config({'chain.description': 'urdf', 'robot_description': text})
 
 
-def test_ground_mount_tilted_on_the_way_to_joint_1_is_refused():
+def test_ground_mount_tilted_on_the_way_to_joint_1_tilts_the_plane():
     text = ('<robot name="arm"><link name="world"/><link name="base_link"/>'
             + _fixed('world_to_base', 'world', 'base_link', (0.5, 0.2, 0.7), (0.0, 0.3, 0.0))
             + _link('upper', 0.4, 2.0) + _joint('shoulder', 'base_link', 'upper', 0.0)
             + '</robot>')
-    with pytest.raises(ValueError, match=r"^joint 'shoulder': its axis in the root link "
-                                         r"'world' through fixed joint 'world_to_base' is "
-                                         'tilted out of the plane$'):
-        chain_description(text, base='fixed')
-    # Taken back by the shoulder's origin, the axis is vertical: accepted.
+    d = chain_description(text, base='fixed')
+    assert d.axis == pytest.approx((math.sin(0.3), 0.0, math.cos(0.3)), abs=1e-15)
+    # Taken back by the shoulder's origin, the axis is the root's z.
     text = text.replace('<origin xyz="0.0 0.0 0.0" rpy="0 0 0"/>',
                         '<origin xyz="0.0 0.0 0.0" rpy="0 -0.3 0"/>')
-    assert chain_description(text, base='fixed').link_names == ('upper',)
+    d = chain_description(text, base='fixed')
+    assert d.link_names == ('upper',) and d.axis == pytest.approx((0.0, 0.0, 1.0), abs=1e-15)
 
 
 def test_last_link_without_geometry_takes_the_length_of_the_links_fixed_to_it():

@@ -206,8 +206,8 @@ def test_a_urdf_link_without_inertial_is_refused_under_a_momentum_model():
         '<inertia ixx="0.001" ixy="0.0" ixz="0" iyy="0.006" iyz="0" izz="0.0065"/></inertial>',
         '')
     assert text != com_offset_snake()
-    with pytest.raises(ValueError, match=r"^robot_description \(parameter\): link 'middle' has "
-                                         r'no <inertial> .*physics\.model perfect_fluid needs'):
+    with pytest.raises(ValueError, match=r"^robot_description \(parameter\): link 'middle' is "
+                                         r'massless .*physics\.model perfect_fluid needs'):
         build_config(dict(URDF, robot_description=text, **{'physics.model': 'perfect_fluid'}))
 
 

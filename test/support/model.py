@@ -65,9 +65,15 @@ class Model:
     def link_frames(self):
         """Return (topic, frame_id, point, link index) of every link twist topic."""
         out = []
+        # With chain.description urdf the URDF link's name is its own frame (proximal)
+        # and the chain's frames are <link>_medial and <link>_distal.
+        urdf = self.params.get('chain.description') == 'urdf'
         for point in self.frames:
             for i, name in enumerate(self.link_names):
-                frame = name if point == 'medial' else f'{name}_{point}'
+                if urdf:
+                    frame = name if point == 'proximal' else f'{name}_{point}'
+                else:
+                    frame = name if point == 'medial' else f'{name}_{point}'
                 out.append((f'link_twists/{frame}', self.prefix + frame, point, i))
         return out
 
