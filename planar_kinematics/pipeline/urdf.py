@@ -69,6 +69,10 @@ DISTAL_SUFFIX = '_distal'
 # The length given to the chain for a last link without one (end_length_known False):
 # nothing published depends on it, and what would is refused (parameters.py).
 PLACEHOLDER_LENGTH = 1.0
+# Below this an origin's y and turn, or a prismatic angle, count as the seeds' zero: far
+# below what a published twist is held to (1e-9), unlike TOLERANCE, which decides
+# whether axes are parallel.
+EXACT = 1e-12
 
 
 @dataclass(frozen=True)
@@ -331,7 +335,7 @@ def _lengths(origins, last):
 
     Lengths are hypot(x, y) of the origins (the chain derives them again).
     """
-    on_x = all(abs(y) <= TOLERANCE and abs(theta) <= TOLERANCE and x > TOLERANCE
+    on_x = all(abs(y) <= EXACT and abs(theta) <= EXACT and x > TOLERANCE
                for x, y, theta in origins)
     if on_x:
         return [float(o[0]) for o in origins] + [last], None
@@ -394,7 +398,7 @@ def chain_description(text, base=MOBILE, end_link_length=0.0, momentum=None):
         merged_links=tuple(tuple(b.spine + b.leaves) for b in chain),
         joint_limits=tuple(_limits(m.joint, m.sign) for m in joints),
         joint_origins=joint_origins,
-        prismatic_angles=angles if any(abs(a) > TOLERANCE for a in angles) else None,
+        prismatic_angles=angles if any(abs(a) > EXACT for a in angles) else None,
         base_pose=base_pose, end_length_known=last is not None,
         frames=tuple(_link_frame(b, b.first, i) for i, b in enumerate(chain)),
         root_frame=_link_frame(bodies[0], root, -1 if ground is not None else 0),

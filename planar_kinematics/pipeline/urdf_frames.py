@@ -107,6 +107,7 @@ class UrdfInputs:
             k = index.get(mimic.leader)
             if k is None or mimic.joint in index or k >= len(positions):
                 continue
+            index[mimic.joint] = len(names)   # a mimic of this mimic follows it
             names.append(mimic.joint)
             positions.append(mimic.multiplier * positions[k] + mimic.offset)
             if rates is not None:

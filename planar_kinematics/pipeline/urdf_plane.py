@@ -61,8 +61,9 @@ def common_axis(movable, poses, root):
     Return n, the unit common axis of the revolute joints in the root's frame, or refuse.
 
     Its sign makes it point along the root axis it is nearest (+z for a chain
-    about z or -z).  Without revolute joints, n is the first root axis (z, y, x)
-    perpendicular to every prismatic one.
+    about z or -z).  Without revolute joints, n is the first of the joints' own z
+    axes, then of the root's axes (z, y, x), to which every prismatic one is
+    perpendicular or parallel.
     """
     first, n = None, None
     for joint in movable:
@@ -81,10 +82,15 @@ def common_axis(movable, poses, root):
                 f'{_vector(a)} and {_vector(n)})')
     if n is not None:
         return n
+    # Prismatic joints alone: the first of the joint frames' z axes, then the root's
+    # axes (z, y, x), perpendicular to every direction.
     directions = [poses[j.child][0] @ urdf_tree.axis(j)[0] for j in movable]
-    for k in (2, 1, 0):
-        if all(abs(d[k]) <= TOLERANCE for d in directions):
-            return np.eye(3)[k]
+    candidates = [poses[j.child][0][:, 2] for j in movable] + [np.eye(3)[k] for k in (2, 1, 0)]
+    for c in candidates:
+        # Each one in the plane or (a quill) along its axis.
+        if all(abs(d @ c) <= TOLERANCE or np.linalg.norm(np.cross(d, c)) <= TOLERANCE
+               for d in directions):
+            return c if c[_root_axis(c)] > 0.0 else -c
     raise ValueError(f'joints {[j.name for j in movable]}: prismatic axes in root link '
                      f'{root!r} that span space: not planar')
 
