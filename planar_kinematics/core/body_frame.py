@@ -15,10 +15,10 @@ arrays and on a :class:`~planar_kinematics.core.state.KinematicState`):
 
 - ``link``: a link's proximal, medial or distal frame;
 - ``centered``: odd N, the middle link's medial frame; even N, the middle
-  joint's frame h_k rotated by alpha_k / 2 (revolute) or shifted by delta_k / 2
-  along x (prismatic);
+  joint's frame f_k P_k rotated by alpha_k / 2 (revolute) or shifted by
+  delta_k / 2 along its slide (prismatic) (the seeds' layout: h_k);
 - ``com_mean``: the mass-weighted mean of the medial positions with the
-  mass-weighted mean of the (unwrapped, cumulative) link orientations;
+  mass-weighted mean of the (unwrapped, cumulative) medial orientations;
 - ``principal_axes``: the virtual chassis, the principal axes of the mass-weighted
   medial points, x from tail to head (:mod:`planar_kinematics.core.principal_axes`);
   undefined at some shapes, where the per-message path raises :class:`UndefinedFrame`;
@@ -382,24 +382,30 @@ class LinkPoint:
     weights_for_kernel = None
 
     def __init__(self, body_frame, link, point):
+        chain = body_frame.chain
         self.link, self.k = link, POINTS.index(point)
-        self.x = (self.k - 1) * float(body_frame.chain.kernels.half[link])
+        self.x = (self.k - 1) * float(chain.kernels.half[link])
+        # f_i is turned back from its segment by phi_i (kernels.py).
+        self.turn = float(chain.segment_angles[link]) if self.k == 0 else 0.0
 
     def batch(self, theta, u, frames, V_v, V_w, r, P=None):
         """Return (z, theta, V_v, V_w) of the frame on arrays."""
         i = self.link
-        return frames[self.k][..., i], theta[..., i], V_v[..., i], V_w[..., i]
+        angle = theta[..., i] - self.turn if self.turn else theta[..., i]
+        return frames[self.k][..., i], angle, V_v[..., i], V_w[..., i]
 
     def one(self, state):
         """Return (z, theta, V_v, V_w) of the frame from a state (points move with the link)."""
         i = self.link
-        return (state.z[i] + state.e[i] * self.x, state.theta[i]) + state.link_spatial(i)
+        angle = state.theta[i] - self.turn if self.turn else state.theta[i]
+        return (state.z[i] + state.e[i] * self.x, angle) + state.link_spatial(i)
 
 
 class MiddleJoint:
     """
-    ``centered``, N even: h_k of the middle link k turned by alpha_k / 2 (or moved delta_k / 2).
+    ``centered``, N even: the middle joint's frame turned by alpha_k / 2 (or moved delta_k / 2).
 
+    The joint's frame f_k P_k is h_k turned by Kernels.joint_turns' pre_k - a_k;
     beta turns (or slides) at half the joint rate about the same screw: its
     spatial velocity is the mean of links k and k + 1's.
     """
@@ -410,11 +416,15 @@ class MiddleJoint:
         chain = body_frame.chain
         self.k, self.j, self.revolute = k, j, bool(chain.revolute[j])
         self.half = float(chain.kernels.half[k])
+        pre = float(chain.kernels.pre_turn[j])
+        # The slide direction on h_k's heading, and the joint frame's angle on h_k's.
+        self.slide = rect(1.0, pre)
+        self.turn = pre if self.revolute else pre - float(chain.prismatic_angles[j])
 
     def _pose(self, h, angle, u, q):
         if self.revolute:
-            return h, angle + 0.5 * q
-        return h + 0.5 * q * u, angle
+            return h, angle + (0.5 * q + self.turn)
+        return h + 0.5 * q * (u * self.slide), angle + self.turn
 
     def batch(self, theta, u, frames, V_v, V_w, r, P=None):
         """Return (z, theta, V_v, V_w) of the frame on arrays."""
@@ -730,6 +740,12 @@ def _body_velocities(body_frame, r, r_dot, xi, input_frame, links, beta_out):
         v_v, v_w = v_v + xi_v, v_w + xi_w
     # Ad_g^-1: rotate into the medial frame; f and h differ by -+ omega l / 2 along y.
     P *= np.conj(u)
+    turn = chain.kernels.proximal_turn
+    if links[0] is not None and turn is not None:
+        # f_i = g_i (-l_i / 2, 0, 0) (0, 0, -phi_i): turned by +phi_i.
+        v_f = (P - 1j * chain.kernels.half * V_w) * np.conj(turn)
+        links[0][..., 0], links[0][..., 1], links[0][..., 2] = v_f.real, v_f.imag, V_w
+        links = [None] + list(links[1:])
     for k, out in enumerate(links):
         if out is not None:
             out[..., 0] = P.real

@@ -94,16 +94,22 @@ def _joint_origins(origins, link_lengths, N):
         origins = np.array(origins, dtype=float)
     except (TypeError, ValueError):
         raise ValueError(f'{field} = {origins!r}: expected poses (x, y, theta)') from None
-    if origins.ndim == 1 and origins.size == 3 * (N - 1):
+    flat = origins.ndim == 1
+    if flat and origins.size == 3 * (N - 1):
         origins = origins.reshape(N - 1, 3)
     if origins.shape != (N - 1, 3):
         raise ValueError(f'{field} has shape {origins.shape}: a chain of {N} links needs '
                          f'{N - 1} poses (x, y, theta), {3 * (N - 1)} numbers')
+
+    def name(i):
+        # A flat list (the parameter) is named by its entries, poses by their index.
+        return f'{field}[{3 * i}:{3 * i + 3}]' if flat else f'{field}[{i}]'
+
     for i, (x, y, theta) in enumerate(origins):
         if not all(map(math.isfinite, (x, y, theta))):
-            raise ValueError(f'{field}[{i}] = ({x}, {y}, {theta}): must be finite')
+            raise ValueError(f'{name(i)} = ({x}, {y}, {theta}): must be finite')
         if math.hypot(x, y) == 0.0:
-            raise ValueError(f'{field}[{i}] = ({x}, {y}, {theta}): the next joint is on the '
+            raise ValueError(f'{name(i)} = ({x}, {y}, {theta}): the next joint is on the '
                              f'joint of link {i} (length 0): links need a positive length')
     derived = np.hypot(origins[:, 0], origins[:, 1])
     if _is_list(link_lengths) and len(link_lengths) == 1 and N > 1:
@@ -113,7 +119,7 @@ def _joint_origins(origins, link_lengths, N):
     for i, length in enumerate(derived):
         if abs(link_lengths[i] - length) > 1e-9:
             raise ValueError(f'chain.link_lengths[{i}] = {link_lengths[i]} but '
-                             f'{field}[{i}] puts the next joint at {length} m: give '
+                             f'{name(i)} puts the next joint at {length} m: give '
                              'hypot(x, y), or the last link length alone')
     # The lengths the origins give, so that P_i and (l_i, phi_i) agree to the last bit.
     return origins, np.append(derived, link_lengths[-1])

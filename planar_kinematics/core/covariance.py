@@ -91,7 +91,7 @@ def _linear_maps(body_frame, state, input_frame, points):
         T[:3, 3:] = -S_beta
         A_beta = np.eye(3, 3 + n)                        # beta's velocity is the input
 
-    def maps(P):
+    def maps(P, u_conj=u_conj):
         # Ad_p^-1 of a spatial twist (a_v, a_w): v = conj(u) (a_v + i a_w P), omega = a_w.
         A = np.zeros((N, 3, col0 + n))
         if chain.mobile:
@@ -102,8 +102,12 @@ def _linear_maps(body_frame, state, input_frame, points):
         A[:, 0, col0:], A[:, 1, col0:], A[:, 2, col0:] = v.real, v.imag, V_w
         return A if T is None else A @ T
 
-    return Maps(LinkFrames(*(maps(P) if point in points else None
-                             for point, P in zip(POINTS, frames))), A_beta)
+    headings = [u_conj] * 3
+    if kernels.proximal_turn is not None:
+        # f_i is turned back from its segment by phi_i (kernels.py).
+        headings[0] = np.conj(u * kernels.proximal_turn)[:, None]
+    return Maps(LinkFrames(*(maps(P, heading) if point in points else None
+                             for point, P, heading in zip(POINTS, frames, headings))), A_beta)
 
 
 def input_covariance(sigma_xi, variance, mobile=True):

@@ -85,9 +85,18 @@ class Kernels:
         if np.any(post[revolute == 0.0] != 0.0):
             slide = slide * np.exp(-1j * post)
         self.link_prismatic = slide @ incidence
+        # Per joint, for the plain-Python screws: the slide direction on the segment heading.
+        self.slide_list = [complex(x) if np.iscomplexobj(slide) else float(x) for x in slide]
         # f_i's heading relative to the segment's (f_i = f'_i (0, 0, -phi_i)), if not 1.
         phi = chain.segment_angles
         self.proximal_turn = np.exp(-1j * phi) if np.any(phi != 0.0) else None
+        # Plain-Python copies: exp(+i phi_i) turns a velocity from f'_i's axes into f_i's.
+        self.proximal_turn_list = self.proximal_angle_list = None
+        if self.proximal_turn is not None:
+            self.proximal_turn_list = np.conj(self.proximal_turn).tolist()
+            self.proximal_angle_list = phi.tolist()
+        # The turn from h_p to the frame of joint j (theta - phi_p + a_j), for beta.
+        self.pre_turn = pre
         self._link_revolute_i = -1j * self.link_revolute   # revolute screw: v = -i p
         # sign[i, j]: +1 or -1 when joint j lies between the base and link i.
         reached = (self.joint_link[None, :] <= np.arange(N)[:, None]).astype(float)

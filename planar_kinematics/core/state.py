@@ -8,7 +8,8 @@ x + i y, a heading the unit complex e = exp(i theta), a body velocity
 mobile chain, to the fixed frame otherwise) and its body velocity (v_i,
 omega_i), and beta's pose (z, theta) with its spatial velocity (V_v, V_w) in
 base coordinates.  Every output of a message is derived from it: link twists
-at f_i, g_i, h_i (f_i, h_i are g_i -+ (l_i / 2, 0, 0)), xi_beta, poses in beta,
+at f_i, g_i, h_i (h_i is g_i (l_i / 2, 0, 0), f_i is g_i (-l_i / 2, 0, -phi_i):
+turned back by its segment's angle phi_i in f_i), xi_beta, poses in beta,
 and, through :meth:`KinematicState.arrays`, the numpy derivations (world poses,
 Jacobians, covariances, the connection).  Numbers become (v_x, v_y, omega)
 tuples of floats only in :meth:`twists`, for the messages.
@@ -79,6 +80,14 @@ class KinematicState:
             return [(v_i.real, v_i.imag, w_i) for v_i, w_i in zip(self.v, self.omega)]
         sign = 1j * _POINT_SIGN[point]
         out = []
+        turns = self.chain.kernels.proximal_turn_list
+        if point == 'proximal' and turns is not None:
+            # f_i = f'_i (0, 0, -phi_i), f'_i = g_i (-l_i / 2, 0, 0): turned by +phi_i.
+            for v_i, w_i, half, turn in zip(self.v, self.omega, self.chain.kernels.half_list,
+                                            turns):
+                p = (v_i + sign * w_i * half) * turn
+                out.append((p.real, p.imag, w_i))
+            return out
         for v_i, w_i, half in zip(self.v, self.omega, self.chain.kernels.half_list):
             # Ad^-1 of (-+ l_i / 2, 0, 0): the linear part gains -+ i omega l_i / 2.
             p = v_i + sign * w_i * half
@@ -107,13 +116,16 @@ class KinematicState:
         z_beta, theta_beta = self.beta[:2]
         to_beta = rect(1.0, -theta_beta)
         frames = []
+        kernels = self.chain.kernels
         for point in POINTS:
             sign = _POINT_SIGN[point]
             rows = []
-            for e_i, z_i, theta_i, half in zip(self.e, self.z, self.theta,
-                                               self.chain.kernels.half_list):
+            for e_i, z_i, theta_i, half in zip(self.e, self.z, self.theta, kernels.half_list):
                 p = (z_i + sign * half * e_i - z_beta) * to_beta
                 rows.append((p.real, p.imag, theta_i - theta_beta))
+            if point == 'proximal' and kernels.proximal_turn_list is not None:
+                rows = [(x, y, t - phi) for (x, y, t), phi in zip(rows,
+                                                                  kernels.proximal_angle_list)]
             frames.append(rows)
         return LinkFrames(*frames)
 
@@ -154,6 +166,8 @@ class KinematicState:
         v = np.array(self.v)
         omega = np.array(self.omega)
         v = v + (1j * _POINT_SIGN[point]) * omega * self.chain.kernels.half
+        if point == 'proximal' and self.chain.kernels.proximal_turn is not None:
+            v = v * np.conj(self.chain.kernels.proximal_turn)
         return np.stack([v.real, v.imag, omega], axis=-1)
 
     def beta_pose(self):

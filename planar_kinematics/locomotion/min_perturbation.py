@@ -196,8 +196,11 @@ def compute_table(chain, drag, start, extent, points):
 def cache_key(chain, drag, start, extent, points):
     """Return a hex digest of everything the table depends on."""
     digest = hashlib.sha256()
+    # The joints' layout counts only off the seeds' one, so that older tables stay found.
+    layout = () if chain.seeds_layout else (chain.joint_origins, chain.prismatic_angles)
     for item in (CACHE_VERSION, chain.link_lengths, chain.link_masses, chain.joint_types,
-                 chain.base_link, *drag.cache_items(), start, float(extent), int(points)):
+                 chain.base_link, *drag.cache_items(), start, float(extent), int(points),
+                 *layout):
         digest.update(repr(np.asarray(item).tolist()).encode())
     return digest.hexdigest()[:24]
 

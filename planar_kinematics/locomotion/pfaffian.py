@@ -221,7 +221,7 @@ class LinkTensorConnection:
             _, u, f, g, _ = r.arrays()
             ig = 1j * g
             screws = np.where(chain.revolute == 1.0, -1j * f[chain.joint_link],
-                              u[chain.joint_link])
+                              u[chain.joint_link] * chain.kernels.link_prismatic[chain.joint_link])
         else:
             kernels = chain.kernels
             u = heading_of_half(np.tan(kernels.half_angles(r)))
@@ -308,7 +308,8 @@ class LinkTensorConnection:
         total = prefix[-1]
         half, b_link = chain.kernels.half_list, chain.base_link
         columns = []
-        for L, revolute in zip(self._joint_links, self._revolute):
+        for L, revolute, slide in zip(self._joint_links, self._revolute,
+                                      chain.kernels.slide_list):
             if L > b_link:
                 C = [t - q for t, q in zip(total, prefix[L])]
             else:
@@ -317,7 +318,8 @@ class LinkTensorConnection:
                 f = z[L] - e[L] * half[L]
                 s0, s1, s2 = f.imag, -f.real, 1.0
             else:
-                s0, s1, s2 = e[L].real, e[L].imag, 0.0
+                u = e[L] * slide
+                s0, s1, s2 = u.real, u.imag, 0.0
             c00, c01, c02, c11, c12, c22 = C
             columns.append((c00 * s0 + c01 * s1 + c02 * s2, c01 * s0 + c11 * s1 + c12 * s2,
                             c02 * s0 + c12 * s1 + c22 * s2))

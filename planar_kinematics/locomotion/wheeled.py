@@ -226,12 +226,14 @@ class Connection:
             e, z = chain.kernels.propagate(r, self._zeros)[:2]
         half = chain.kernels.half_list
         screws = []
-        for L, revolute in zip(self._joint_links, self._revolute):
+        for L, revolute, slide in zip(self._joint_links, self._revolute,
+                                      chain.kernels.slide_list):
             if revolute:
                 f = z[L] - e[L] * half[L]
                 screws.append((f.imag, -f.real, 1.0))
             else:
-                screws.append((e[L].real, e[L].imag, 0.0))
+                u = e[L] * slide
+                screws.append((u.real, u.imag, 0.0))
         W, R = [], []
         for i, signs in zip(self._links, self._sign_list):
             u, g = e[i], z[i]

@@ -7,14 +7,21 @@ URDF frame is f_i, joint i's ``<origin>`` is P_i (xyz, rpy yaw), a prismatic
 joint's ``<axis>`` is (cos a, sin a, 0), and g_i, h_i are operational frames at
 (0, 0, phi_i)(l_i/2 or l_i, 0, 0) in f_i, with phi_i and l_i worked out here
 from the origins.  The Jacobians are also held to finite differences of the
-poses, and the fast kernels to the readable formulation.
+poses, and the fast kernels to the readable formulation.  Every body frame
+kind, on such chains: its per-message path equals its batch path, its pose the
+one written here from the composed frames, and xi_beta the finite difference
+of that pose.
 """
 
 import math
 
-from hypothesis import given
+from hypothesis import given, strategies as st
 import numpy as np
+from planar_kinematics.core import se2
+from planar_kinematics.core.body_frame import body_velocities, BodyFrame, UndefinedFrame
 from planar_kinematics.core.chain import Chain
+from planar_kinematics.core.covariance import linear_maps
+from planar_kinematics.core.world import poses_in_beta
 import pytest
 
 from support import reference_kinematics as ref
@@ -231,3 +238,96 @@ def test_the_seeds_origins_given_explicitly_are_the_seeds_chain_bit_for_bit():
             np.testing.assert_array_equal(a, b)
         assert seeds.propagate(r[0].tolist(), r_dot[0].tolist(), xi_b[0].tolist()) == \
             explicit.propagate(r[0].tolist(), r_dot[0].tolist(), xi_b[0].tolist())
+
+
+def reference_beta(desc, chain, kind, link, point, r):
+    """Return beta's pose (..., 3) written from the composed frames (None: no reference)."""
+    frames = chain.compose_frames(r)
+    N = chain.N
+    if kind == 'link':
+        return frames._asdict()[{'proximal': 'f', 'medial': 'g', 'distal': 'h'}[point]][
+            ..., link, :]
+    if kind == 'com_mean':
+        w = np.asarray(desc['link_masses']) / np.sum(desc['link_masses'])
+        return np.einsum('...ia,i->...a', frames.g, w)
+    if kind == 'centered':
+        if N % 2:
+            return frames.g[..., N // 2, :]
+        # The middle joint's frame f_k P_k, moved by half its value.
+        k = N // 2 - 1
+        j = k if chain.mobile else k + 1
+        q = 0.5 * np.asarray(r)[..., j]
+        if desc['joint_types'][j] == 'revolute':
+            half = np.stack(np.broadcast_arrays(0.0 * q, 0.0 * q, q), axis=-1)
+        else:
+            a = desc['prismatic_angles'][j]
+            half = np.stack([q * math.cos(a), q * math.sin(a), 0.0 * q], axis=-1)
+        return se2.compose(se2.compose(frames.f[..., k, :], desc['joint_origins'][k]), half)
+    return None
+
+
+@PROPERTY_SETTINGS
+@given(layouts(max_links=9), st.integers(0, 100))
+def test_body_frames_on_joints_anywhere(case, pick):
+    desc, r, r_dot, xi_b = case
+    chain = Chain.from_description(**desc)
+    kinds = [('link', point) for point in ('proximal', 'medial', 'distal')]
+    for kind, point in kinds + [('centered', ''), ('com_mean', ''), ('principal_axes', '')]:
+        check_body_frame(desc, chain, r, r_dot, xi_b, kind, pick % chain.N, point or 'medial')
+
+
+@pytest.mark.parametrize('base', ['mobile', 'fixed'])
+@pytest.mark.parametrize('middle', ['revolute', 'prismatic'])
+def test_centered_frame_of_an_even_chain_is_its_middle_joint_frame(base, middle):
+    rng = np.random.default_rng(5)
+    desc = ref.random_chain(rng, 4, base, all_types='revolute', base_link=1)
+    desc['joint_types'][1 if base == 'mobile' else 2] = middle
+    desc['joint_origins'] = np.array([(0.3, 0.2, 0.4), (0.5, -0.6, -1.1), (0.2, 0.7, 2.0)])
+    desc['link_lengths'] = [desc['link_lengths'][-1]]
+    desc['prismatic_angles'] = rng.uniform(-3, 3, len(desc['joint_names']))
+    r = ref.random_joints(rng, desc['joint_types'])
+    chain = Chain.from_description(**desc)
+    desc['link_lengths'] = chain.link_lengths
+    desc['link_masses'] = chain.link_masses
+    check_body_frame(desc, chain, r, rng.normal(size=chain.n), rng.normal(size=3),
+                     'centered', 0, 'medial')
+
+
+def check_body_frame(desc, chain, r, r_dot, xi_b, kind, link, point):
+    """Hold one body frame's paths to each other, to its reference pose and to differences."""
+    body_frame = BodyFrame.from_description(chain, kind, link=link, point=point)
+    try:
+        state = body_frame.state(r.tolist(), r_dot.tolist(), xi_b.tolist())
+    except UndefinedFrame:
+        return
+    links, xi_beta = body_velocities(body_frame, r, r_dot, xi_b)
+    rates = np.concatenate([xi_b, r_dot]) if chain.mobile else r_dot
+    J = chain.jacobians(r)
+    for name, fast, J_k in zip(('proximal', 'medial', 'distal'), links, J):
+        close(fast, J_k @ rates, 1e-9)
+        close(np.array(state.twists(name)), fast, 1e-9)
+        close(state.twist_array(name), fast, 1e-9)
+    close(np.array(state.beta_twist()), xi_beta, 1e-9)
+    beta = body_frame.beta(r)
+    close(np.array(state.beta_pose()), beta, 1e-9)
+    expected = reference_beta(desc, chain, kind, link, point, r)
+    if expected is not None:
+        close(beta, expected, 1e-9)
+    # xi_beta: the body velocity of beta(r) (moved by g_b when mobile), by differences.
+    shape = ref.body_fd(lambda R: ref.mat(body_frame.beta(R)), r) if chain.n else 0.0
+    expected_xi = np.zeros(3) if not chain.n else shape @ r_dot
+    if chain.mobile:
+        expected_xi = expected_xi + ref.Ad_inv_of(ref.mat(beta), xi_b)
+    close(xi_beta, expected_xi, 1e-6)
+    # Poses in beta and the linear maps (Jacobians and covariances) of the state.
+    in_beta = poses_in_beta(body_frame, r)
+    for fast, slow in zip(state.poses_in_beta(), in_beta):
+        close(np.array(fast), slow, 1e-9)
+    for k, name in enumerate('fgh'):
+        p = chain.compose_frames(r)[k]
+        relative = se2.relative(p, beta[None, :])
+        close(in_beta[k], relative, 1e-9)
+    maps = linear_maps(body_frame, state)
+    for A, J_k in zip(maps.links, J):
+        close(A, J_k, 1e-9)
+    close(maps.beta @ rates, xi_beta, 1e-9)
