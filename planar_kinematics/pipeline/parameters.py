@@ -298,7 +298,8 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
             'link_lengths': _number_list(values, 'chain.link_lengths', required=True),
             'joint_names': _string_list(values, 'chain.joint_names', required=True) or [],
             'joint_types': _string_list(values, 'chain.joint_types'),
-            'link_masses': _number_list(values, 'chain.link_masses')}
+            'link_masses': _number_list(values, 'chain.link_masses'),
+            'joint_origins': _number_list(values, 'chain.joint_origins')}
     chain = Chain.from_description(
         **description,
         base=_string(values, 'chain.base'),

@@ -71,7 +71,9 @@ PARAMETERS = {
         'required: links 1..N, tail to head; used in topic names and frame ids'),
     'chain.link_lengths': ParameterSpec(
         'double[]', None,
-        'required: link lengths in metres, each > 0'),
+        'required: link lengths in metres, each > 0; with chain.joint_origins either N values '
+        '(each but the last equal to hypot(x, y) of the origin of the joint after it, within '
+        '1e-9) or the length of the last link alone'),
     'chain.link_masses': ParameterSpec(
         'double[]', None,
         'kg, each > 0, used by com_mean; default: the lengths (uniform density)'),
@@ -88,6 +90,13 @@ PARAMETERS = {
     'chain.joint_types': ParameterSpec(
         'string[]', None,
         'revolute or prismatic, one per joint; default: all revolute'),
+    'chain.joint_origins': ParameterSpec(
+        'double[]', None,
+        'x m, y m, theta rad per joint between links, 3 (N - 1) values: the pose of the joint '
+        'joining link i to link i + 1 in the proximal frame of link i (the frame of the joint '
+        'before it); a link runs from joint to joint, its medial and distal frames on that '
+        'segment with x along it; empty: each at (l_i, 0, 0), every joint on the x axis of '
+        'the link before it'),
     'chain.base': ParameterSpec(
         'string', 'mobile',
         'mobile (free-floating, needs body_twist) or fixed (joint 1 at chain.base_pose)'),
