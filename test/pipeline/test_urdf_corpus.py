@@ -84,18 +84,8 @@ def _random_state(model, rng):
     return names, q, v
 
 
-# Until i26core's state.py turns f_i's twist back by phi_i (its working tree passes all).
-PENDING_CORE = {('drake_pendulum.urdf', 'mobile'), ('erd_asr_twodofs.urdf', 'mobile'),
-                ('erd_double_pendulum.urdf', 'mobile'),
-                ('erd_double_pendulum_continuous.urdf', 'mobile'),
-                ('guozia_scara.urdf', 'fixed'), ('slither_snake.urdf', 'fixed'),
-                ('slither_snake.urdf', 'mobile'), ('trep_rrbot.urdf', 'mobile')}
-
-
-@pytest.mark.parametrize('name, base', [
-    pytest.param(name, base, marks=pytest.mark.xfail(
-        (name, base) in PENDING_CORE, reason='needs i26core: f_i twists turned by phi_i'))
-    for name in sorted(PLANAR) for base in PLANAR[name]])
+@pytest.mark.parametrize('name, base', [(name, base) for name in sorted(PLANAR)
+                                        for base in PLANAR[name]])
 def test_every_published_urdf_frame_twist_is_pinocchios(name, base):
     data = (DATA / name).read_bytes()
     text = data.decode('utf-8')
