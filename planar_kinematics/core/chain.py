@@ -225,9 +225,13 @@ class Chain:
         else:
             # A URDF link without <inertial> is massless: zeros, but not all of them.
             link_masses = _finite_array('chain.link_masses', link_masses, N, positive=False)
-            if np.any(link_masses < 0.0) or link_masses.sum() <= 0.0:
-                raise ValueError(f'chain.link_masses = {link_masses.tolist()}: must be >= 0 '
-                                 'with a positive total')
+            for k, mass in enumerate(link_masses):
+                if mass < 0.0:
+                    raise ValueError(f'chain.link_masses[{k}] = {mass}: must be positive '
+                                     '(or 0: a massless link)')
+            if link_masses.sum() <= 0.0:
+                raise ValueError(f'chain.link_masses = {link_masses.tolist()}: every link '
+                                 'massless; the chain needs a positive total mass')
         n = N - 1 if base == MOBILE else N
         joint_names = _names('chain.joint_names', joint_names)
         if len(joint_names) != n:
