@@ -17,9 +17,9 @@ import sys
 
 import numpy as np
 
+from planar_kinematics.core import se2
 from planar_kinematics.core.body_frame import BodyFrame, MIN_PERTURBATION
 from planar_kinematics.core.bounds import MAX_MAGNITUDE
-from planar_kinematics.core import se2
 from planar_kinematics.core.chain import Chain, POINTS
 from planar_kinematics.core.world import BODY, REPRESENTATIONS
 from planar_kinematics.locomotion import min_perturbation

@@ -43,10 +43,10 @@ from planar_kinematics.core.world import BODY
 from planar_kinematics.locomotion.connection import (body_velocity_from_shape,
                                                      connection_in_body_frame, SingularShape)
 from planar_kinematics.pipeline import world_outputs
-from planar_kinematics.pipeline.urdf_frames import frame_twist, UrdfInputs
 from planar_kinematics.pipeline.inputs import (Dropped, GapDetector, InputTracker,
                                                TIME_JUMP_TOLERANCE)
 from planar_kinematics.pipeline.parameters import CONNECTION
+from planar_kinematics.pipeline.urdf_frames import frame_twist, UrdfInputs
 
 PUBLISHED = 'published'
 DROPPED = 'dropped'         # the JointState itself was bad

@@ -55,7 +55,7 @@ def frame_pose(frame, planar, axial_position=0.0):
 
 
 def quaternion(R):
-    """Return the unit quaternion (x, y, z, w) of a rotation matrix (rows)."""
+    """Return the unit quaternion of a rotation matrix (rows) as (x, y, z, w)."""
     trace = R[0][0] + R[1][1] + R[2][2]
     if trace > 0.0:
         k = 0.5 / math.sqrt(trace + 1.0)

@@ -158,9 +158,10 @@ def classify(joint, poses, P, child_planar):
     if abs(abs(along) - 1.0) <= TOLERANCE:
         return Movable(joint, AXIAL, 1.0 if along > 0.0 else -1.0)
     if abs(along) > TOLERANCE:
+        degrees = math.degrees(math.acos(max(-1.0, min(1.0, along))))
         raise ValueError(f'joint {joint.name!r}: prismatic axis {shown} is neither in the '
-                         f'plane nor along its axis {_vector(n)} (it makes {urdf_tree.show(math.degrees(math.acos(max(-1.0, min(1.0, along)))))} '
-                         'degrees with it): not planar')
+                         f'plane nor along its axis {_vector(n)} (it makes '
+                         f'{urdf_tree.show(degrees)} degrees with it): not planar')
     d = P.T @ a
     angle = _wrap(math.atan2(d[1], d[0]) - child_planar[2])
     if abs(angle) > 0.5 * math.pi + TOLERANCE:

@@ -17,7 +17,7 @@ IDENTITY = (np.eye(3), np.zeros(3))
 
 
 def parse(text):
-    """Return the urdf_parser_py Robot of a URDF (str or bytes); any failure is a ValueError."""
+    """Return the urdf_parser_py Robot of a URDF text (str or bytes); failures: ValueError."""
     try:
         from lxml import etree
         from urdf_parser_py import urdf
@@ -64,7 +64,7 @@ def rotation(rpy):
 
 
 def origin(element):
-    """Return the (xyz, rpy) lists of an element's origin (zeros when absent)."""
+    """Return the xyz and rpy lists of an element's pose; zeros when it has none."""
     found = element.origin
     if found is None:
         return [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]

@@ -293,10 +293,10 @@ REFUSALS = {
     'x axis': (snake(axes=['0 0 1', '1 0 0', '0 0 1', '0 0 1']),
                r"^joint 'snake/joint_2': revolute axis \(1.0, 0.0, 0.0\) is not parallel to "
                r"joint 'snake/joint_1''s: not planar \(in root link 'snake/link_1' they turn "
-               r"about \(1.0, 0.0, 0.0\) and \(0.0, 0.0, 1.0\)\)$"),
+               r'about \(1.0, 0.0, 0.0\) and \(0.0, 0.0, 1.0\)\)$'),
     'tilted axis': (snake(axes=['0 0 1', '0 0 1', '0 0.1 1', '0 0 1']),
                     r"^joint 'snake/joint_3': revolute axis .* is not parallel to joint "
-                    "'snake/joint_1''s: not planar"),
+                    r"'snake/joint_1''s: not planar"),
     'missing axis': (snake(axes=['0 0 1', '0 0 1', '0 0 1', None]),
                      r"^joint 'snake/joint_4': revolute axis absent, so \(1, 0, 0\) is not "
                      'parallel'),

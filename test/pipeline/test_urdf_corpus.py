@@ -15,11 +15,10 @@ from pathlib import Path
 import re
 
 import numpy as np
-import pytest
-
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
 from planar_kinematics.pipeline.urdf import chain_description
+import pytest
 from support import urdf_oracle
 
 DATA = Path(__file__).resolve().parents[1] / 'data' / 'urdf'

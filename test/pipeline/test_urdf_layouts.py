@@ -63,8 +63,8 @@ def layouts(draw):
         # The chain joint, its origin a planar pose with a height, well away from the last.
         r, heading = draw(st.floats(0.1, 0.5)), draw(angles)
         xyz = (r * math.cos(heading), r * math.sin(heading), draw(numbers))
-        rpy = (*tilt, draw(angles)) if k == 0 else (draw(st.sampled_from([0.0, math.pi])),
-                                                   0.0, draw(angles))
+        roll = draw(st.sampled_from([0.0, math.pi]))
+        rpy = (*tilt, draw(angles)) if k == 0 else (roll, 0.0, draw(angles))
         kind = draw(st.sampled_from(['revolute', 'continuous', 'prismatic']))
         if kind == 'prismatic':
             a = draw(angles)
@@ -75,8 +75,9 @@ def layouts(draw):
         if joints and draw(st.integers(0, 3)) == 0:
             mimic = (draw(st.sampled_from(joints)), draw(st.floats(-2.0, 2.0)),
                      draw(st.floats(-0.5, 0.5)))
-        parts += [_link(f'link{k + 1}', 0.5 + k), _joint(f'joint{k + 1}', kind, parent,
-                                                       f'link{k + 1}', xyz, rpy, axis, mimic)]
+        child = f'link{k + 1}'
+        parts += [_link(child, 0.5 + k),
+                  _joint(f'joint{k + 1}', kind, parent, child, xyz, rpy, axis, mimic)]
         joints.append(f'joint{k + 1}')
         parent = f'link{k + 1}'
         # A quill after it: a prismatic joint along the axis, then the chain goes on.
