@@ -315,16 +315,11 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
             'joint_types': _string_list(values, 'chain.joint_types'),
             'link_masses': _number_list(values, 'chain.link_masses'),
             'joint_origins': _number_list(values, 'chain.joint_origins')}
-    base_pose = _number_list(values, 'chain.base_pose', required=True)
-    if urdf_chain is not None and len(base_pose) == 3:
-        # The parameter places the URDF ground's plane frame; joint 1 sits in it where
-        # the URDF puts it.
-        base_pose = se2.compose(np.array(base_pose), np.array(urdf_chain.base_pose)).tolist()
     chain = Chain.from_description(
         **description,
         base=_string(values, 'chain.base'),
         base_link=_string(values, 'chain.base_link'),
-        base_pose=base_pose)
+        base_pose=_base_pose(values, urdf_chain))
     model = _choice(values, 'physics.model', MODELS)
     drag = Drag.from_description(chain, _per_link_value(values, 'physics.drag_coefficient'),
                                  _per_link_value(values, 'physics.drag_ratio'))
@@ -460,6 +455,19 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
     return config
 
 
+def _base_pose(values, description):
+    """
+    Return joint 1's pose: chain.base_pose, or with a URDF the URDF's in the parameter's.
+
+    With chain.description urdf the parameter places the URDF ground's plane
+    frame in the fixed frame, and joint 1 sits in it where the URDF puts it.
+    """
+    base_pose = _number_list(values, 'chain.base_pose', required=True)
+    if description is None or len(base_pose) != 3:
+        return base_pose
+    return se2.compose(np.array(base_pose), np.array(description.base_pose)).tolist()
+
+
 def _urdf_notices(description):
     """Return the INFO lines of a URDF chain: the last link's length, when unknown."""
     if description is None or description.end_length_known:
@@ -508,6 +516,12 @@ def _check_urdf_frames(config, values):
             raise ValueError(f'chain.end_link_length = 0: {needs} needs the length of link '
                              f'{config.chain.link_names[-1]!r}, the last, which the URDF does '
                              'not give (a mesh, or no geometry): set chain.end_link_length')
+    root = description.root_frame.name
+    if config.tf_enabled and config.tf_links not in (TF_ALL, TF_NONE) and (
+            config.tf_links != root or not config.chain.mobile):
+        raise ValueError(f'tf.links = {config.tf_links!r}: with chain.description urdf only '
+                         f'the URDF root {root!r} of a mobile chain (robot_state_publisher '
+                         'publishes every other URDF link from its parent)')
     for name, wanted in (('publish.jacobians', config.publish_jacobians),
                          ('publish.aggregate', config.publish_aggregate),
                          ('twist.covariance', config.twist_covariance),

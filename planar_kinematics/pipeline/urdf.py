@@ -322,6 +322,13 @@ def _geometry_in_plane(bodies, base):
     ground, chain = (bodies[0], bodies[1:]) if base == FIXED else (None, bodies)
     origins = [urdf_plane.planar_relative(a.planar, b.planar)
                for a, b in zip(chain[:-1], chain[1:])]
+    for body, origin in zip(chain, origins):
+        if math.hypot(origin[0], origin[1]) <= TOLERANCE:
+            raise ValueError(f'joint {body.exit.joint.name!r}: at the origin of link '
+                             f'{body.first!r} in the plane, so that link has length 0, which '
+                             'the chain does not take'
+                             + (' (chain.base fixed makes the root the ground)'
+                                if base == MOBILE and body is chain[0] else ''))
     base_pose = (0.0, 0.0, 0.0)
     if ground is not None:
         base_pose = tuple(float(v) for v in urdf_plane.planar_relative(
@@ -378,13 +385,6 @@ def chain_description(text, base=MOBILE, end_link_length=0.0, momentum=None):
     _place(bodies, poses, P)
     # 2. In the plane: the joint origins, lengths, the last length.
     ground, chain, origins, base_pose = _geometry_in_plane(bodies, base)
-    for body, origin in zip(chain, origins):
-        if math.hypot(origin[0], origin[1]) <= TOLERANCE:
-            raise ValueError(f'joint {body.exit.joint.name!r}: at the origin of link '
-                             f'{body.first!r} in the plane, so that link has length 0, which '
-                             'the chain does not take'
-                             + (' (chain.base fixed makes the root the ground)'
-                                if base == MOBILE and body is chain[0] else ''))
     last = float(end_link_length) if end_link_length and end_link_length > 0.0 else \
         _last_length(chain[-1], links)
     lengths, joint_origins = _lengths(origins, PLACEHOLDER_LENGTH if last is None else last)

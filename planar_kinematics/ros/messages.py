@@ -19,6 +19,7 @@ from nav_msgs.msg import Odometry
 from planar_kinematics.core import world
 from planar_kinematics.core.chain import POINTS
 from planar_kinematics.core.covariance import PLANAR
+from planar_kinematics.pipeline.urdf_frames import frame_pose
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 from visualization_msgs.msg import Marker, MarkerArray
@@ -54,6 +55,13 @@ def set_twist(twist, xi):
          twist.angular.x, twist.angular.y, twist.angular.z) = xi
     else:
         twist.linear.x, twist.linear.y, twist.angular.z = xi
+
+
+def set_transform_3d(transform, translation, quaternion):
+    """Set a geometry_msgs/Transform from a translation (x, y, z) and a quaternion (x, y, z, w)."""
+    t, q = transform.translation, transform.rotation
+    t.x, t.y, t.z = translation
+    q.x, q.y, q.z, q.w = quaternion
 
 
 def _rows(poses):
@@ -243,7 +251,8 @@ TfOutput = namedtuple('TfOutput', ['message', 'odom', 'links'])
 TfOutput.__doc__ = """\
 The TFMessage of a config and its parts: ``odom`` the world frame -> beta
 TransformStamped (None without odometry), ``links`` (TransformStamped, point
-index, link index) of every beta -> link frame transform.
+index, link index, URDF LinkFrame or None) of every beta -> link frame transform
+(a URDF frame is placed in 3-D on its chain link's proximal frame).
 """
 
 
@@ -263,7 +272,9 @@ def tf_output(config):
     for point, i, frame in config.tf_links_frames():
         transform = TransformStamped(child_frame_id=config.frame_prefix + frame)
         transform.header.frame_id = beta
-        links.append((transform, POINTS.index(point), i))
+        # chain.description urdf: the proximal point is the URDF link's own frame.
+        frame = None if config.urdf is None or point != 'proximal' else config.urdf.frames[i]
+        links.append((transform, POINTS.index(point), i, frame))
     return TfOutput(TFMessage(), odom, links)
 
 
@@ -282,9 +293,12 @@ def fill_tf(output, stamp, pose, poses):
         transforms.append(output.odom)
     if output.links:
         poses = [_rows(p) for p in poses]
-        for transform, k, i in output.links:
+        for transform, k, i, frame in output.links:
             transform.header.stamp = stamp
-            set_transform(transform.transform, poses[k][i])
+            if frame is None:
+                set_transform(transform.transform, poses[k][i])
+            else:
+                set_transform_3d(transform.transform, *frame_pose(frame, poses[k][i]))
             transforms.append(transform)
     output.message.transforms = transforms
     return output.message if transforms else None

@@ -121,3 +121,51 @@ def test_non_planar_descriptions_are_refused_in_one_line(name):
         if not pattern.startswith(r'^robot_description'):
             pattern = r'^robot_description \(parameter\): ' + pattern[1:]
         assert re.match(pattern, message), message
+
+
+def _matrix(translation, quaternion):
+    x, y, z, w = quaternion
+    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                  [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                  [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    M = np.eye(4)
+    M[:3, :3], M[:3, 3] = R, translation
+    return M
+
+
+@pytest.mark.parametrize('name', ['trep_rrbot.urdf', 'erd_double_pendulum.urdf',
+                                  'slither_snake.urdf'])
+def test_tf_to_the_urdf_root_carries_robot_state_publishers_tree_in_3d(name):
+    """
+    beta -> the URDF root on /tf, then the URDF's own root -> link (pinocchio, as
+    robot_state_publisher composes it) lands each URDF frame where the node puts it.
+
+    These files swing about y or x, or lie along -y: the plane is tilted against
+    the root's axes, so the transform has a height and a roll or pitch.
+    """
+    from builtin_interfaces.msg import Time
+    from planar_kinematics.pipeline.urdf_frames import frame_pose
+    from planar_kinematics.ros import messages
+    data = (DATA / name).read_bytes()
+    description = chain_description(data, 'mobile')
+    root = description.root_frame.name
+    config = build_config({'chain.description': 'urdf', 'robot_description': data.decode(),
+                           'tf.enabled': True, 'tf.links': root,
+                           'publish.frames': ['proximal'], 'body_frame.type': 'link',
+                           'body_frame.link': description.link_names[0]})
+    model = urdf_oracle.model(data, False)
+    rng = np.random.default_rng(7)
+    names, q, v = _random_state(model, rng)
+    pipeline = Pipeline(config)
+    pipeline.body_twist(1.0, [0.1, 0.2, 0.3])
+    update = pipeline.joint_state(1.0, names, [q[n] for n in names], [v[n] for n in names])
+    assert update.outcome == PUBLISHED
+    message = messages.fill_tf(messages.tf_output(config), Time(sec=1), None, update.poses)
+    (transform,) = message.transforms
+    assert (transform.header.frame_id, transform.child_frame_id) == ('body', root)
+    t, r = transform.transform.translation, transform.transform.rotation
+    beta_root = _matrix((t.x, t.y, t.z), (r.x, r.y, r.z, r.w))
+    placements = urdf_oracle.placements(model, q, config.chain.link_names)
+    for k, frame in enumerate(description.frames):
+        ours = _matrix(*frame_pose(frame, update.poses.f[k]))
+        assert np.allclose(beta_root @ placements[frame.name], ours, rtol=0, atol=1e-12)

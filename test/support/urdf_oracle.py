@@ -63,3 +63,18 @@ def frame_velocities(model, q_urdf, v_urdf, names, root_twist=None):
 def movable_joints(model):
     """Return the names of the model's movable joints (not the free-flyer)."""
     return [model.names[j] for j in range(1, model.njoints) if model.names[j] != 'root_joint']
+
+
+def placements(model, q_urdf, names):
+    """Return {link name: 4 x 4 pose in the root link} at URDF joint positions (fixed root)."""
+    pin = _pinocchio()
+    data = model.createData()
+    q = pin.neutral(model)
+    for j in range(1, model.njoints):
+        joint, value = model.joints[j], q_urdf[model.names[j]]
+        if joint.nq == 2:
+            q[joint.idx_q:joint.idx_q + 2] = np.cos(value), np.sin(value)
+        else:
+            q[joint.idx_q] = value
+    pin.framesForwardKinematics(model, data, q)
+    return {name: data.oMf[model.getFrameId(name)].homogeneous for name in names}
