@@ -132,7 +132,7 @@ class TestTf:
                    publish__frames=['proximal', 'medial'])
         output = messages.tf_output(c)
         assert (output.odom.header.frame_id, output.odom.child_frame_id) == ('odom', 'r1/beta')
-        assert [(t.header.frame_id, t.child_frame_id, k, i) for t, k, i in output.links] == [
+        assert [(t.header.frame_id, t.child_frame_id, k, i) for t, k, i, _ in output.links] == [
             ('r1/beta', 'r1/a_proximal', 0, 0), ('r1/beta', 'r1/b_proximal', 0, 1),
             ('r1/beta', 'r1/c_proximal', 0, 2), ('r1/beta', 'r1/a', 1, 0),
             ('r1/beta', 'r1/b', 1, 1), ('r1/beta', 'r1/c', 1, 2)]
@@ -155,7 +155,7 @@ class TestTf:
         c = config(tf__enabled=True, tf__links='c', publish__frames=['distal'])
         output = messages.tf_output(c)
         assert output.odom is None
-        assert [(t.child_frame_id, k, i) for t, k, i in output.links] == [('r1/c', 1, 2)]
+        assert [(t.child_frame_id, k, i) for t, k, i, _ in output.links] == [('r1/c', 1, 2)]
 
     def test_none_and_off(self):
         output = messages.tf_output(config(tf__enabled=True, tf__links='none'))
