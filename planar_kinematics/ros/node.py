@@ -289,6 +289,10 @@ class KinematicsNode(Node):
                               f'node restarts (lossless: {sorted(self._lossless) or "none"})')
         self._health.configure('body_twist' in subscribed_inputs(config), config.joint_timeout,
                                config.twist_timeout)
+        previous = () if self._config is None else self._config.notices
+        for line in config.notices:
+            if line not in previous:   # once, when a config brings it
+                self.get_logger().info(line)
         self._pipeline = Pipeline(config, previous=self._pipeline)
         self._config = config
 

@@ -18,7 +18,7 @@ from planar_kinematics.core import se2
 from planar_kinematics.core.body_frame import BodyFrame
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.pipeline.parameters import build_config
-from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
+from planar_kinematics.pipeline.update import frame_ids, Pipeline, PUBLISHED
 from planar_kinematics.pipeline.urdf import chain_description, momentum_inertials
 from planar_kinematics.ros import messages
 import pytest
@@ -915,3 +915,74 @@ def test_last_link_without_geometry_takes_the_length_of_the_links_fixed_to_it():
     assert chain_description(text).link_lengths[-1] == pytest.approx(0.19, abs=1e-15)
     # With its own geometry, the head's length is its own.
     assert chain_description(kdl_snake(extra=shell)).link_lengths[-1] == pytest.approx(0.2)
+
+
+# -- a last link without length; frame names -----------------------------------------
+
+
+def test_a_last_link_without_length_publishes_its_urdf_frame_and_waits_for_the_rest():
+    text = snake(geometry='mesh', sensors=False)
+    values = {'chain.description': 'urdf', 'robot_description': text,
+              'publish.frames': ['proximal', 'medial', 'distal'], 'body_frame.type': 'link',
+              'body_frame.link': 'snake/link_1'}
+    config = build_config(values)
+    last = 'snake/link_5'
+    frames = [frame for _, _, frame in config.link_topics()]
+    assert last in frames
+    assert f'{last}_medial' not in frames and f'{last}_distal' not in frames
+    assert 'snake/link_4_medial' in frames and 'snake/link_4_distal' in frames
+    (notice,) = config.notices
+    assert notice.startswith(f"robot_description: link '{last}' (the last) has no length")
+    assert 'chain.end_link_length' in notice and '\n' not in notice
+    pipeline = Pipeline(config)
+    pipeline.body_twist(1.0, [0.1, 0.0, 0.2])
+    names = list(config.chain.joint_names)
+    update = pipeline.joint_state(1.0, names, [0.1, 0.2, 0.3, 0.4], [0.5] * 4)
+    assert update.outcome == PUBLISHED and len(update.links.f[-1]) == 6
+    # What needs the length is refused, naming the parameter.
+    for extra, what in (({'body_frame.type': 'com_mean'}, 'body_frame.type = com_mean'),
+                        ({'body_frame.link': last, 'body_frame.point': 'medial'},
+                         'body_frame.type = link at its medial point'),
+                        ({'twist.source': 'connection'}, 'the physics model'),
+                        ({'publish.markers': True}, 'publish.markers = true')):
+        with pytest.raises(ValueError, match=r'^chain.end_link_length = 0: ' + what) as error:
+            build_config({**values, **extra})
+        assert str(error.value).endswith('set chain.end_link_length')
+    # Given, everything comes.
+    config = build_config({**values, 'chain.end_link_length': 0.3, 'body_frame.type': 'com_mean'})
+    assert f'{last}_distal' in [frame for _, _, frame in config.link_topics()]
+    assert config.notices == ()
+
+
+def test_frame_names_tell_urdf_frames_from_the_chains_own():
+    text = snake(sensors=False)
+    config = build_config({'chain.description': 'urdf', 'robot_description': text,
+                           'publish.frames': ['proximal', 'medial', 'distal'],
+                           'frame_prefix': 'r1/'})
+    link_ids, _ = frame_ids(config)
+    assert link_ids['snake/link_2'] == 'r1/snake/link_2'            # the URDF frame
+    assert link_ids['snake/link_2_medial'] == 'r1/snake/link_2_medial'
+    assert link_ids['snake/link_2_distal'] == 'r1/snake/link_2_distal'
+    # TF: never a URDF frame, only the chain's own.
+    tf = build_config({'chain.description': 'urdf', 'robot_description': text,
+                       'publish.frames': ['proximal', 'medial'], 'tf.enabled': True})
+    assert {frame for _, _, frame in tf.tf_links_frames()} == {
+        f'snake/link_{i}_medial' for i in range(1, 6)}
+    with pytest.raises(ValueError, match=r"^tf.links = 'snake/link_2': with chain.description "
+                                         r"urdf only the URDF root 'snake/link_1'"):
+        build_config({'chain.description': 'urdf', 'robot_description': text,
+                      'tf.enabled': True, 'tf.links': 'snake/link_2'})
+    # A URDF link that has a chain frame's name is refused when that frame is published.
+    taken = snake(sensors=False, extra='<link name="snake/link_3_distal"/>' + _joint(
+        'snake/tip', 'snake/link_3', 'snake/link_3_distal', 0.25, 'fixed', None))
+    build_config({'chain.description': 'urdf', 'robot_description': taken})
+    with pytest.raises(ValueError, match=r"^publish.frames: distal frame 'snake/link_3_distal' "
+                                         r"of link 'snake/link_3' has the name of a URDF link"):
+        build_config({'chain.description': 'urdf', 'robot_description': taken,
+                      'publish.frames': ['distal']})
+    # From parameters, names mean what they meant.
+    plain = build_config({'chain.link_names': ['a', 'b'], 'chain.link_lengths': [1, 1],
+                          'chain.joint_names': ['j'],
+                          'publish.frames': ['proximal', 'medial', 'distal']})
+    assert [frame for _, _, frame in plain.link_topics()] == [
+        'a_proximal', 'b_proximal', 'a', 'b', 'a_distal', 'b_distal']
