@@ -181,7 +181,9 @@ PARAMETERS = {
         'use a stale joint with its last position and zero rate instead of not publishing'),
     'publish.frames': ParameterSpec(
         'string[]', ['medial'],
-        'which of proximal, medial, distal get a link_twists topic per link'),
+        'which of proximal, medial, distal get a link_twists topic per link (with '
+        'chain.description urdf: proximal is the URDF link frame, link_twists/<link>, its '
+        '6-D twist; medial and distal are <link>_medial, <link>_distal)'),
     'frame_prefix': ParameterSpec(
         'string', '',
         'prefix of every published frame id (multi-robot)'),
@@ -225,8 +227,10 @@ PARAMETERS = {
         'names'),
     'tf.links': ParameterSpec(
         'string', 'all',
-        'all (beta -> every published link frame), none, or a chain link name (beta -> that '
-        "link's medial frame only: the URDF root link beside robot_state_publisher)"),
+        'all (beta -> every published link frame; with chain.description urdf only the '
+        "chain's own medial and distal frames), none, or a chain link name (beta -> that "
+        "link's medial frame only; with chain.description urdf the URDF root of a mobile "
+        'chain: beta -> its URDF frame in 3-D, beside robot_state_publisher)'),
     'publish.connection': ParameterSpec(
         'bool', False,
         'publish connection (std_msgs/Float64MultiArray, 3 x n row-major, labelled like the '
