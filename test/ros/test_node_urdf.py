@@ -215,3 +215,45 @@ def test_fixed_joints_in_the_description_merge_into_chain_links(graph):
     assert spin_until(graph.executor, lambda: graph.configured(params['chain.link_names']))
     graph.listen(params)
     graph.step(Q, Q_DOT, XI, 10.0)
+
+
+def test_a_published_urdf_frame_twist_has_all_six_components_as_pinocchio(graph):
+    """
+    A published SCARA (guoziA's): its quill and link_twists/<URDF link> on the wire.
+
+    The quill slides link4 along the axis, so its twist has linear.z; every
+    URDF frame's twist equals pinocchio's LOCAL frame velocity.  link4 has no
+    geometry: its unknown length is said once at INFO, naming chain.end_link_length.
+    """
+    from pathlib import Path
+    from support import urdf_oracle
+    path = Path(__file__).resolve().parents[1] / 'data' / 'urdf' / 'guozia_scara.urdf'
+    data = path.read_bytes()
+    graph.description.publish(data.decode('utf-8'))
+    graph.start({'chain.description': 'urdf', 'chain.base': 'fixed',
+                 'publish.frames': ['proximal'], 'body_frame.type': 'link',
+                 'body_frame.link': 'link1', 'body_frame.point': 'proximal'})
+    links = ['link1', 'link2', 'link4']
+    assert spin_until(graph.executor, lambda: graph.configured(links))
+    topics = [f'link_twists/{name}' for name in links]
+    graph.probe = Probe(graph.context, topics)
+    graph.executor.add_node(graph.probe.node)
+    assert spin_until(graph.executor, lambda: graph.probe.matched(topics, twist=False))
+    model = urdf_oracle.model(data, False)
+    names = urdf_oracle.movable_joints(model)
+    q = dict(zip(names, [0.4, -0.7, -0.05, 1.1]))
+    v = dict(zip(names, [0.3, -1.2, 0.02, 0.8]))
+    sent = graph.probe.send_joints(names, [q[n] for n in names], [v[n] for n in names], 5.0)
+    assert spin_until(graph.executor,
+                      lambda: len(graph.probe.outputs_at(sent, topics)) == len(topics))
+    expected = urdf_oracle.frame_velocities(model, q, v, links)
+    for topic, msg in graph.probe.outputs_at(sent, topics).items():
+        name = topic.split('/', 1)[1]
+        assert msg.header.frame_id == name
+        t = msg.twist
+        got = [t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z]
+        assert np.allclose(got, expected[name], rtol=0.0, atol=1e-9), (name, got)
+    # The quill moves link4 along the axis: linear.z is its rate.
+    assert abs(expected['link4'][2]) > 1e-3
+    infos = [log.msg for log in graph.probe.logs if 'chain.end_link_length' in log.msg]
+    assert len(infos) == 1 and "link 'link4' (the last) has no length" in infos[0], infos
