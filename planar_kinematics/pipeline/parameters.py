@@ -522,13 +522,10 @@ def _check_urdf_frames(config, values):
         raise ValueError(f'tf.links = {config.tf_links!r}: with chain.description urdf only '
                          f'the URDF root {root!r} of a mobile chain (robot_state_publisher '
                          'publishes every other URDF link from its parent)')
-    for name, wanted in (('publish.jacobians', config.publish_jacobians),
-                         ('publish.aggregate', config.publish_aggregate),
-                         ('twist.covariance', config.twist_covariance),
-                         ('publish.representation', config.representation != BODY)):
-        if wanted and 'proximal' in config.publish_frames:
-            raise ValueError(f'{name}: not yet for the URDF frames (publish.frames proximal '
-                             'with chain.description urdf); publish medial or distal frames')
+    if config.representation != BODY and 'proximal' in config.publish_frames:
+        raise ValueError(f'publish.representation = {config.representation}: not yet for the '
+                         'URDF frames (publish.frames proximal with chain.description urdf); '
+                         'publish their medial or distal frames, or the body representation')
 
 
 def _per_link_value(values, name):

@@ -46,7 +46,7 @@ from planar_kinematics.pipeline import world_outputs
 from planar_kinematics.pipeline.inputs import (Dropped, GapDetector, InputTracker,
                                                TIME_JUMP_TOLERANCE)
 from planar_kinematics.pipeline.parameters import CONNECTION
-from planar_kinematics.pipeline.urdf_frames import frame_twist, UrdfInputs
+from planar_kinematics.pipeline.urdf_frames import frame_twist, lift_matrices, UrdfInputs
 
 PUBLISHED = 'published'
 DROPPED = 'dropped'         # the JointState itself was bad
@@ -194,6 +194,7 @@ class Pipeline:
                                           else previous.urdf_inputs)
         self._urdf_frames = config.urdf.frames if config.urdf is not None and \
             self._points[0] and config.representation == BODY else None
+        self._lift = None if self._urdf_frames is None else lift_matrices(self._urdf_frames)
 
     def body_twist(self, t, xi, covariance=None):
         """
@@ -415,6 +416,11 @@ class Pipeline:
         update = None
         if self.world is not None:
             update = self.world.update(t, state, poses)
+            if self._urdf_frames is not None and update.jacobians is not None:
+                # The URDF frames' 6-row Jacobians, L J.
+                J_links, J_beta = update.jacobians
+                update = update._replace(jacobians=(J_links._replace(f=self._lift @ J_links.f),
+                                                    J_beta))
             if config.representation != BODY:
                 if update.twists is None:
                     return Update(SKIPPED, f'odometry: {update.skipped}', None, None, update,
@@ -441,6 +447,10 @@ class Pipeline:
         sigma_links, sigma_beta = covariance.covariances(
             config.body_frame, state, sigma_xi, config.velocity_variance, config.input_frame,
             config.publish_frames)
+        if self._urdf_frames is not None:
+            # The URDF frames' 6 x 6 covariances, L Sigma L^T (the quills' rates exact).
+            L = self._lift
+            sigma_links = sigma_links._replace(f=L @ sigma_links.f @ L.transpose(0, 2, 1))
         return Covariances(links, beta, sigma_links, sigma_beta)
 
 

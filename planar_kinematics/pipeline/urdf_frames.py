@@ -18,6 +18,8 @@ multiplier q_dot_leader), as robot_state_publisher does.
 
 import math
 
+import numpy as np
+
 
 def frame_twist(frame, xi, axial_rate=0.0):
     """
@@ -34,6 +36,26 @@ def frame_twist(frame, xi, axial_rate=0.0):
             R[0][1] * u[0] + R[1][1] * u[1] + R[2][1] * u[2],
             R[0][2] * u[0] + R[1][2] * u[1] + R[2][2] * u[2],
             R[2][0] * w, R[2][1] * w, R[2][2] * w)
+
+
+def lift_matrix(frame):
+    """
+    Return L (6, 3): a URDF frame's 6-D twist from its f_i's planar one, L (v_x, v_y, omega).
+
+    :func:`frame_twist` as a matrix (without the axial rate): for the
+    covariances, L Sigma L^T, and the Jacobians, L J.
+    """
+    R, (px, py, _) = np.array(frame.rotation), frame.position
+    L = np.zeros((6, 3))
+    L[:3, 0], L[:3, 1] = R[0], R[1]            # R^T e_x, R^T e_y: rows of R
+    L[:3, 2] = R.T @ np.array([-py, px, 0.0])  # R^T (e_z x p)
+    L[3:, 2] = R[2]                            # R^T e_z
+    return L
+
+
+def lift_matrices(frames):
+    """Return the (N, 6, 3) :func:`lift_matrix` of every chain link's URDF frame."""
+    return np.stack([lift_matrix(frame) for frame in frames])
 
 
 def frame_pose(frame, planar, axial_position=0.0):

@@ -146,11 +146,17 @@ def markers_published(message):
         message.markers = message.markers[1:]
 
 
-def jacobian_message(columns):
-    """Return a Float64MultiArray with the row-major layout of a 3 x len(columns) Jacobian."""
+def jacobian_message(columns, rows='v_x,v_y,omega'):
+    """
+    Return a Float64MultiArray with the row-major layout of a rows x len(columns) Jacobian.
+
+    :param rows: the rows' labels; a URDF frame's are its 6-D twist's,
+        ``v_x,v_y,v_z,w_x,w_y,w_z``
+    """
     message = Float64MultiArray()
+    size = len(rows.split(','))
     message.layout.dim = [
-        MultiArrayDimension(label='rows:v_x,v_y,omega', size=3, stride=3 * len(columns)),
+        MultiArrayDimension(label='rows:' + rows, size=size, stride=size * len(columns)),
         MultiArrayDimension(label='columns:' + ','.join(columns), size=len(columns),
                             stride=len(columns))]
     message.layout.data_offset = 0
@@ -231,16 +237,20 @@ def fill_aggregate(message, stamp, slots, poses, links, beta):
     """
     Write one update into an :func:`aggregate_message`.
 
-    :param slots: (point index, link index) per published link frame, in order
+    :param slots: (point index, link index, URDF LinkFrame or None) per published link
+        frame, in order (a URDF frame is placed in 3-D on its proximal frame)
     :param poses: LinkFrames of (N, 3) poses relative to beta (arrays or lists of rows)
-    :param links: LinkFrames of lists of (v_x, v_y, omega)
+    :param links: LinkFrames of lists of (v_x, v_y, omega), or a URDF frame's six
     :param beta: (v_x, v_y, omega) of beta
     """
     message.header.stamp = stamp
     point = message.points[0]
     poses = [_rows(p) for p in poses]
-    for (k, i), transform, twist in zip(slots, point.transforms, point.velocities):
-        set_transform(transform, poses[k][i])
+    for (k, i, frame), transform, twist in zip(slots, point.transforms, point.velocities):
+        if frame is None:
+            set_transform(transform, poses[k][i])
+        else:
+            set_transform_3d(transform, *frame_pose(frame, poses[k][i]))
         set_twist(twist, links[k][i])
     set_twist(point.velocities[-1], beta)
 
@@ -350,7 +360,14 @@ def set_covariance_diagonal(covariance, diagonal):
 
 
 def fill_twist_with_covariance(message, stamp, xi, sigma):
-    """Write one update into a TwistWithCovarianceStamped: the twist and its planar block."""
+    """
+    Write one update into a TwistWithCovarianceStamped: the twist and its covariance.
+
+    :param sigma: the planar (3, 3) block, or a URDF frame's whole (6, 6)
+    """
     message.header.stamp = stamp
     set_twist(message.twist.twist, xi)
-    set_planar_covariance(message.twist.covariance, sigma)
+    if len(sigma) == 6:
+        message.twist.covariance = [float(v) for row in sigma for v in row]
+    else:
+        set_planar_covariance(message.twist.covariance, sigma)

@@ -23,6 +23,7 @@ from geometry_msgs.msg import PoseArray, TwistStamped, TwistWithCovarianceStampe
 from nav_msgs.msg import Odometry
 from planar_kinematics.core import world
 from planar_kinematics.core.chain import POINTS
+from planar_kinematics.core.world import BODY
 from planar_kinematics.pipeline import wire
 from planar_kinematics.pipeline.update import frame_ids
 from planar_kinematics.ros import messages
@@ -81,6 +82,16 @@ class Output:
     topics: Callable
     fill: Callable = None
     published: Callable = None
+
+
+URDF_ROWS = 'v_x,v_y,v_z,w_x,w_y,w_z'   # a URDF frame's Jacobian rows: its 6-D twist
+
+
+def _urdf_frame(config, slot):
+    """Return the URDF LinkFrame of a slot's frame (a URDF's proximal point), or None."""
+    if config.urdf is None or slot is BETA or slot[0] != 0 or config.representation != BODY:
+        return None
+    return config.urdf.frames[slot[1]]
 
 
 def _link_slots(config):
@@ -186,8 +197,9 @@ def _jacobian_topics(config):
     if not config.publish_jacobians:
         return []
     columns = world.jacobian_columns(config.chain)
-    return [(f'jacobians/{frame}', messages.jacobian_message(columns), slot)
-            for frame, slot in _link_slots(config) + [('body_frame', BETA)]]
+    return [(f'jacobians/{frame}', messages.jacobian_message(
+        columns, URDF_ROWS if _urdf_frame(config, slot) is not None else 'v_x,v_y,omega'), slot)
+        for frame, slot in _link_slots(config) + [('body_frame', BETA)]]
 
 
 def _fill_jacobian(message, stamp, update, slot):
@@ -205,7 +217,7 @@ def _aggregate_topics(config):
     if not config.publish_aggregate:
         return []
     return [('link_twists_all', messages.aggregate_message(config),
-             [slot for _, slot in _link_slots(config)])]
+             [(*slot, _urdf_frame(config, slot)) for _, slot in _link_slots(config)])]
 
 
 def _fill_aggregate(message, stamp, update, slots):

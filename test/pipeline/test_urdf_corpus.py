@@ -169,3 +169,33 @@ def test_tf_to_the_urdf_root_carries_robot_state_publishers_tree_in_3d(name):
     for k, frame in enumerate(description.frames):
         ours = _matrix(*frame_pose(frame, update.poses.f[k]))
         assert np.allclose(beta_root @ placements[frame.name], ours, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize('name', ['erd_double_pendulum.urdf', 'trep_rrbot.urdf',
+                                  'drake_double_pendulum.urdf'])
+def test_urdf_frame_jacobians_and_covariances_are_pinocchios(name):
+    """
+    jacobians/<URDF link> has six rows: pinocchio's LOCAL frame Jacobian, its columns
+    per the chain's alpha (a joint turning the other way negated); the covariance of
+    its twist is J diag(joint_states.velocity_variance) J^T.
+    """
+    data = (DATA / name).read_bytes()
+    variance = [0.01, 0.04]
+    config = _config(data.decode(), 'fixed', **{
+        'body_frame.link': chain_description(data, 'fixed').link_names[0],
+        'publish.jacobians': True, 'twist.covariance': True,
+        'joint_states.velocity_variance': variance})
+    model = urdf_oracle.model(data, False)
+    names, q, v = _random_state(model, np.random.default_rng(11))
+    update = Pipeline(config).joint_state(1.0, names, [q[n] for n in names],
+                                          [v[n] for n in names])
+    assert update.outcome == PUBLISHED, update.reason
+    links = list(config.chain.link_names)
+    theirs, column = urdf_oracle.frame_jacobians(model, q, links)
+    J_links = update.world.jacobians[0].f            # (N, 6, n)
+    signs = np.array(config.joint_signs or [1.0] * config.chain.n)
+    for k, link in enumerate(links):
+        J = theirs[link][:, [column[j] for j in config.chain.joint_names]] * signs
+        assert np.allclose(J_links[k], J, rtol=0.0, atol=1e-12), link
+        sigma = update.covariances.sigma_links.f[k]
+        assert np.allclose(sigma, J @ np.diag(variance) @ J.T, rtol=0.0, atol=1e-12), link

@@ -83,6 +83,18 @@ def assert_finite(value, where='update'):
             assert_finite(v, f'{where}[{k}]')
 
 
+def _assert_same(a, b):
+    """Assert two nested outputs equal: tuples (LinkFrames) element by element, arrays exactly."""
+    if isinstance(a, tuple) and not hasattr(a, 'shape'):
+        assert isinstance(b, tuple) and len(a) == len(b)
+        for x, y in zip(a, b):
+            _assert_same(x, y)
+    elif a is None or b is None:
+        assert a is None and b is None
+    else:
+        np.testing.assert_array_equal(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+
+
 def assert_equal_history_free(update, expected, representation):
     """Assert the fields of two published updates that do not depend on the history."""
     if representation == 'body' or expected.world is None or (
@@ -91,14 +103,8 @@ def assert_equal_history_free(update, expected, representation):
         assert update.beta == expected.beta
     if expected.world is not None:
         for field in HISTORY_FREE:
-            a, b = getattr(update.world, field), getattr(expected.world, field)
-            if isinstance(a, tuple):
-                for x, y in zip(a, b):
-                    np.testing.assert_array_equal(np.asarray(x), np.asarray(y))
-            else:
-                np.testing.assert_array_equal(a, b)
+            _assert_same(getattr(update.world, field), getattr(expected.world, field))
     for a, b in zip(update.poses, expected.poses):
         np.testing.assert_array_equal(a, b)
     if expected.covariances is not None:
-        for a, b in zip(update.covariances, expected.covariances):
-            np.testing.assert_array_equal(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+        _assert_same(tuple(update.covariances), tuple(expected.covariances))

@@ -78,3 +78,22 @@ def placements(model, q_urdf, names):
             q[joint.idx_q] = value
     pin.framesForwardKinematics(model, data, q)
     return {name: data.oMf[model.getFrameId(name)].homogeneous for name in names}
+
+
+def frame_jacobians(model, q_urdf, names):
+    """Return {link name: its LOCAL frame Jacobian (6, nv)} and the joints' velocity indices."""
+    pin = _pinocchio()
+    data = model.createData()
+    q = pin.neutral(model)
+    for j in range(1, model.njoints):
+        joint, value = model.joints[j], q_urdf[model.names[j]]
+        if joint.nq == 2:
+            q[joint.idx_q:joint.idx_q + 2] = np.cos(value), np.sin(value)
+        else:
+            q[joint.idx_q] = value
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    out = {name: pin.getFrameJacobian(model, data, model.getFrameId(name), pin.LOCAL)
+           for name in names}
+    columns = {model.names[j]: model.joints[j].idx_v for j in range(1, model.njoints)}
+    return out, columns
