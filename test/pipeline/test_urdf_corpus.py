@@ -137,10 +137,10 @@ def _matrix(translation, quaternion):
                                   'slither_snake.urdf'])
 def test_tf_to_the_urdf_root_carries_robot_state_publishers_tree_in_3d(name):
     """
-    beta -> the URDF root on /tf, then the URDF's own root -> link (pinocchio, as
-    robot_state_publisher composes it) lands each URDF frame where the node puts it.
+    Check that beta -> the URDF root on /tf carries robot_state_publisher's tree.
 
-    These files swing about y or x, or lie along -y: the plane is tilted against
+    Then the URDF's own root -> link (pinocchio, as robot_state_publisher composes
+    it) lands each URDF frame where the node puts it.  These files swing about y or x, or lie along -y: the plane is tilted against
     the root's axes, so the transform has a height and a roll or pitch.
     """
     from builtin_interfaces.msg import Time
@@ -175,9 +175,11 @@ def test_tf_to_the_urdf_root_carries_robot_state_publishers_tree_in_3d(name):
                                   'drake_double_pendulum.urdf'])
 def test_urdf_frame_jacobians_and_covariances_are_pinocchios(name):
     """
-    jacobians/<URDF link> has six rows: pinocchio's LOCAL frame Jacobian, its columns
-    per the chain's alpha (a joint turning the other way negated); the covariance of
-    its twist is J diag(joint_states.velocity_variance) J^T.
+    Check jacobians/<URDF link> and its twist's covariance against pinocchio.
+
+    Six rows: pinocchio's LOCAL frame Jacobian, its columns per the chain's alpha
+    (a joint turning the other way negated); the covariance of its twist is
+    J diag(joint_states.velocity_variance) J^T.
     """
     data = (DATA / name).read_bytes()
     variance = [0.01, 0.04]
