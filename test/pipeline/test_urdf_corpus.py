@@ -140,8 +140,9 @@ def test_tf_to_the_urdf_root_carries_robot_state_publishers_tree_in_3d(name):
     Check that beta -> the URDF root on /tf carries robot_state_publisher's tree.
 
     Then the URDF's own root -> link (pinocchio, as robot_state_publisher composes
-    it) lands each URDF frame where the node puts it.  These files swing about y or x, or lie along -y: the plane is tilted against
-    the root's axes, so the transform has a height and a roll or pitch.
+    it) lands each URDF frame where the node puts it.  These files swing about y
+    or x, or lie along -y: the plane is tilted against the root's axes, so the
+    transform has a height and a roll or pitch.
     """
     from builtin_interfaces.msg import Time
     from planar_kinematics.pipeline.urdf_frames import frame_pose
