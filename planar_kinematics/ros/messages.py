@@ -237,8 +237,8 @@ def fill_aggregate(message, stamp, slots, poses, links, beta):
     """
     Write one update into an :func:`aggregate_message`.
 
-    :param slots: (point index, link index, URDF LinkFrame or None) per published link
-        frame, in order (a URDF frame is placed in 3-D on its proximal frame)
+    :param slots: (point index, link index[, URDF LinkFrame or None]) per published
+        link frame, in order (a URDF frame is placed in 3-D on its proximal frame)
     :param poses: LinkFrames of (N, 3) poses relative to beta (arrays or lists of rows)
     :param links: LinkFrames of lists of (v_x, v_y, omega), or a URDF frame's six
     :param beta: (v_x, v_y, omega) of beta
@@ -246,7 +246,8 @@ def fill_aggregate(message, stamp, slots, poses, links, beta):
     message.header.stamp = stamp
     point = message.points[0]
     poses = [_rows(p) for p in poses]
-    for (k, i, frame), transform, twist in zip(slots, point.transforms, point.velocities):
+    for slot, transform, twist in zip(slots, point.transforms, point.velocities):
+        k, i, frame = slot if len(slot) == 3 else (*slot, None)
         if frame is None:
             set_transform(transform, poses[k][i])
         else:
