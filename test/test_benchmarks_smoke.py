@@ -141,7 +141,9 @@ def test_connection_quick():
     models = ', '.join(f'{model} {RATIO}' for model in
                        ('viscous', 'floating', 'perfect_fluid', 'wheeled'))
     pattern = (rf'connection/topic node CPU N=10: {models}; batch A\(r\)/body velocities '
-               rf'M=512 N=10: {models}; min-perturbation 3 links 11x11: [\d.]+ s')
+               rf'M=512 N=10: {models}; min-perturbation 3 links 11x11: [\d.]+ s; '
+               rf'table 5 links 5\^4: load [\d.]+ s, [\d.]+ MB, node table/viscous {RATIO}, '
+               rf'update table/viscous {RATIO}')
     assert re.fullmatch(pattern, lines[-1]), lines[-1]
 
 
@@ -149,3 +151,12 @@ def test_com_offsets_quick():
     lines = run_quick('com_offsets.py')
     pattern = rf'offsets/diagonal N=10: one {RATIO}; batch M=256 A {RATIO}; metric {RATIO}'
     assert re.fullmatch(pattern, lines[-1]), lines[-1]
+
+
+def test_velocity_estimator_quick():
+    lines = run_quick('velocity_estimator.py')
+    streams = '; '.join(f'{kind} {RATIO}' for kind in ('smooth', 'fast', 'noisy', 'irregular'))
+    pattern = (rf'adaptive_kalman/finite_difference RMS twist error: {streams}; '
+               r'answered [\d.]+%')
+    assert re.fullmatch(pattern, lines[-1]), lines[-1]
+    assert sum(' ratio ' in line for line in lines) == 4, lines

@@ -7,7 +7,10 @@ and the joint rates r_dot,
     xi_p = M_p xi + J_p r_dot = A_p [xi; r_dot],
 
 so for independent inputs with covariances Sigma_xi (3 x 3) and
-Sigma_rdot = diag(joint_states.velocity_variance) the output covariance is
+Sigma_rdot = diag(joint-rate variances: joint_states.velocity_variance for
+rates that came with the JointState, the estimator's own for rates estimated
+from positions, :mod:`~planar_kinematics.core.rate_estimators`) the output
+covariance is
 exactly
 
     Sigma_p = M_p Sigma_xi M_p^T + J_p Sigma_rdot J_p^T = A_p Sigma_in A_p^T,
@@ -138,7 +141,8 @@ def propagate(A, sigma_in):
     return A @ sigma_in @ np.swapaxes(A, -1, -2)
 
 
-def covariances(body_frame, r, sigma_xi, variance, input_frame='base', points=POINTS):
+def covariances(body_frame, r, sigma_xi, variance, input_frame='base', points=POINTS,
+                sigma_in=None):
     """
     Return the covariance of every frame's body velocity and of beta's.
 
@@ -148,10 +152,14 @@ def covariances(body_frame, r, sigma_xi, variance, input_frame='base', points=PO
     :param variance: the joint-rate variances ``(n,)``
     :param input_frame: ``'base'`` or ``'body'``
     :param points: which link frames to give
+    :param sigma_in: the inputs' joint covariance ``(3 + n, 3 + n)`` instead of
+        blockdiag(sigma_xi, diag(variance)), for inputs that are not independent (a
+        measured connection's xi_b = -A r_dot + noise)
     :return: (LinkFrames of ``(N, 3, 3)`` or None, beta's ``(3, 3)``)
     """
     maps = linear_maps(body_frame, r, input_frame, points)
-    sigma_in = input_covariance(sigma_xi, variance, body_frame.chain.mobile)
+    if sigma_in is None:
+        sigma_in = input_covariance(sigma_xi, variance, body_frame.chain.mobile)
     links = LinkFrames(*(None if A is None else propagate(A, sigma_in) for A in maps.links))
     return links, propagate(maps.beta, sigma_in)
 

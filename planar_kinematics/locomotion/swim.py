@@ -21,7 +21,7 @@ from planar_kinematics.core.bounds import MAX_MAGNITUDE
 from planar_kinematics.locomotion.connection import (body_velocity_from_shape,
                                                      CONDITION_LIMIT,
                                                      connection_in_body_frame,
-                                                     SingularShape)
+                                                     SingularShape, TABLE)
 
 STEPS_PER_CYCLE = 2000
 
@@ -89,14 +89,19 @@ def _swim(config, gait, cycles, steps):
     r_mid, r_dot_mid = gait.joints(middle)
     _checked('gait', (t, r_mid, r_dot_mid), 'its shapes, rates or times (amplitude, '
              'frequency, cycles)')
-    if energy is None:
-        A, M = _nonsingular(connection, r_mid), None
-    else:
+    if physics.model == TABLE:
+        _on_grid(connection, r_mid)
+    if energy is not None:
         A, M = connection.metric(r_mid)
+    elif physics.model == TABLE:
+        A, M = connection.local_connection(r_mid), None
+    else:
+        A, M = _nonsingular(connection, r_mid), None
     A_beta = connection_in_body_frame(config.body_frame, r_mid, A)
     xi = body_velocity_from_shape(A_beta, r_dot_mid)                # (K, 3)
-    _checked('body velocity', xi, 'a shape outside the min_perturbation grid, or '
-             'body_frame.offset, rates or drag parameters too large')
+    _checked('body velocity', xi, 'a shape outside the min_perturbation grid or the grid of '
+             'physics.connection_table, or body_frame.offset, rates or drag parameters too '
+             'large')
     rate = None if M is None else _checked(
         'cost', np.einsum('ki,kij,kj->k', r_dot_mid, M, r_dot_mid),
         'rates or physics parameters too large')
@@ -120,6 +125,16 @@ def _swim(config, gait, cycles, steps):
         power, mean_power = rate, cost / (t[-1] - t[0])
     return Swim(t, r, beta, links, displacements, mean_power, power, cost, rate,
                 COSTS[energy][0])
+
+
+def _on_grid(connection, r):
+    """Refuse, in one line, a gait with a shape ``(K, n)`` off a table's grid."""
+    outside = np.flatnonzero(~connection.inside(r))
+    if outside.size:
+        shape = ', '.join(f'{x:.6g}' for x in r[outside[0]])
+        raise ValueError(f'the gait leaves the grid of physics.connection_table '
+                         f'({connection.describe_grid()}) at r = [{shape}]: keep its '
+                         'amplitude and offset inside it')
 
 
 def _nonsingular(connection, r):

@@ -12,6 +12,7 @@ path).
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 import math
+from pathlib import Path
 import re
 import sys
 
@@ -21,6 +22,7 @@ from planar_kinematics.core import se2
 from planar_kinematics.core.body_frame import BodyFrame, MIN_PERTURBATION
 from planar_kinematics.core.bounds import MAX_MAGNITUDE
 from planar_kinematics.core.chain import Chain, POINTS
+from planar_kinematics.core.rate_estimators import DEFAULT as DEFAULT_ESTIMATOR, ESTIMATORS
 from planar_kinematics.core.world import BODY, REPRESENTATIONS
 from planar_kinematics.locomotion import min_perturbation
 from planar_kinematics.locomotion.connection import Drag, MODELS, physics_of, VISCOUS
@@ -79,6 +81,7 @@ class Config:
     connection: object = None     # connection.Connection when something needs it
     publish_connection: bool = False
     publish_power: bool = False
+    velocity_estimator: str = DEFAULT_ESTIMATOR   # a kind of core.rate_estimators
 
     def link_topics(self):
         """
@@ -327,7 +330,11 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         chain, model, **_momentum_options(values, model, urdf_chain),
         fluid_density=values.get('physics.fluid_density'),
         link_aspect_ratio=_per_link_value(values, 'physics.link_aspect_ratio'),
-        wheels=_string_list(values, 'physics.wheels'))
+        wheels=_string_list(values, 'physics.wheels'),
+        connection_table=table_path(_string(values, 'physics.connection_table')),
+        table_length_scale=values.get('physics.table_length_scale'),
+        table_symmetry=_string(values, 'physics.table_symmetry'),
+        table_interpolation=_string(values, 'physics.table_interpolation'))
     kind = _string(values, 'body_frame.type')
     body_frame = minimum_perturbation = None
     if kind == MIN_PERTURBATION:
@@ -370,10 +377,11 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
     if chain.mobile and (twist_source == CONNECTION or publish_connection or publish_power
                          or publish_kinetic_energy):
         connection = physics.connection(chain)
-    if twist_source == CONNECTION and _bool(values, 'twist.covariance'):
+    if (twist_source == CONNECTION and _bool(values, 'twist.covariance')
+            and getattr(physics, 'residual', None) is None):
         raise ValueError('twist.covariance = true: needs twist.source topic (the covariance '
                          "comes from body_twist's; the connection's uncertainty is not "
-                         'modelled)')
+                         'modelled, but for a physics.model table with a residual)')
     body_frame_name = _string(values, 'body_frame.name')
     if not body_frame_name.strip():
         raise ValueError('body_frame.name is empty: it is the frame id of the body frame')
@@ -418,6 +426,7 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         twist_timeout=timeout,
         assume_zero=_bool(values, 'twist.assume_zero'),
         estimate_velocity=_bool(values, 'joint_states.estimate_velocity'),
+        velocity_estimator=_choice(values, 'joint_states.velocity_estimator', ESTIMATORS),
         joint_timeout=joint_timeout,
         hold_stale=_bool(values, 'joint_states.hold_stale'),
         publish_frames=tuple(frames),
@@ -526,6 +535,30 @@ def _check_urdf_frames(config, values):
         raise ValueError(f'publish.representation = {config.representation}: not yet for the '
                          'URDF frames (publish.frames proximal with chain.description urdf); '
                          'publish their medial or distal frames, or the body representation')
+
+
+def table_path(value):
+    """
+    Return physics.connection_table as a path: as given, else in the package's config directory.
+
+    A relative path that does not exist from the working directory is looked up in
+    the source tree's config/ and in the installed share/planar_kinematics/config, so
+    that an installed params file may name ``measured/<file>`` beside it.
+    """
+    if not value or Path(value).is_absolute() or Path(value).exists():
+        return value
+    # The source tree, a pip install's data_files, then a colcon install's share.
+    directories = [Path(__file__).resolve().parents[2] / 'config',
+                   Path(sys.prefix) / 'share' / NODE_NAME / 'config']
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        directories.append(Path(get_package_share_directory(NODE_NAME)) / 'config')
+    except (ImportError, LookupError, OSError, ValueError):
+        pass
+    for directory in directories:
+        if (directory / value).exists():
+            return str(directory / value)
+    return value
 
 
 def _per_link_value(values, name):

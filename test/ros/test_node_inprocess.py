@@ -13,6 +13,7 @@ unless a test is about zero stamps.
 
 import math
 
+from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 import numpy as np
 from planar_kinematics.pipeline import wire
 from planar_kinematics.ros.node import KinematicsNode
@@ -20,7 +21,8 @@ import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSReliabilityPolicy
-from support.harness import harness_fixture, Probe, spin_for, spin_until, stamp_msg
+from support.harness import (harness_fixture, Probe, RELIABLE, spin_for, spin_until,
+                             stamp_msg)
 from support.model import model
 from support.oracles import check_outputs, expected_core
 
@@ -315,7 +317,8 @@ def test_non_finite_value_of_unrelated_joint_is_not_an_error(harness):
 
 
 def test_velocity_estimated_from_consecutive_stamps(harness):
-    h = harness(CASES['fixed_rp_arm'])
+    h = harness(dict(CASES['fixed_rp_arm'],
+                     **{'joint_states.velocity_estimator': 'finite_difference'}))
     q1, q2 = np.array([0.5, 0.25]), np.array([0.625, 0.125])
     h.joints(q1, None, 20.0)
     s2 = h.joints(q2, None, 20.25)
@@ -327,6 +330,27 @@ def test_velocity_estimated_from_consecutive_stamps(harness):
     # A velocity array wins over the estimate.
     s4 = h.joints([0.5, 0.5], [1.5, -2.0], 21.0)
     check_outputs(h.model, h.wait(s4), [0.5, 0.5], [1.5, -2.0], None, s4)
+
+
+def test_ros2_control_nan_velocities_are_estimated_the_finite_ones_kept(harness):
+    # joint_state_broadcaster sends NaN for a joint without a velocity state interface.
+    h = harness(dict(FIXED_THREE, **{'joint_states.velocity_estimator': 'finite_difference'}))
+    h.joints([0.5, -0.25, 1.0], [0.1, NAN, NAN], 30.0)
+    sent = h.joints([0.625, -0.125, 0.75], [0.2, NAN, NAN], 30.25)
+    check_outputs(h.model, h.wait(sent), [0.625, -0.125, 0.75], [0.2, 0.5, -1.0], None, sent)
+    h.all_finite()
+
+
+def test_a_ros2_control_stream_is_answered_by_the_default_estimator(harness):
+    h = harness(FIXED_THREE)
+    answered = 0
+    for k in range(20):
+        t = 40.0 + 0.01 * k
+        sent = h.joints([0.5 + 0.1 * t, -0.25, math.sin(t)], [NAN, 0.0, NAN], t)
+        if k:
+            answered += len(h.wait(sent)) == len(h.model.topics())
+    assert answered == 19   # all but the first, which starts the estimate
+    h.all_finite()
 
 
 def test_repeated_stamp_without_velocity_publishes_nothing_non_finite(harness):
@@ -361,6 +385,23 @@ def test_zero_stamp_uses_node_clock(harness):
     outputs = {t: h.probe.received[t][0] for t in topics}
     stamp = outputs['body_frame/twist'].header.stamp
     assert before <= stamp.sec * 10 ** 9 + stamp.nanosec <= after
+    check_outputs(h.model, outputs, [0.4, -0.6], [0.5, 0.25], xi, stamp)
+
+
+def test_stamp_of_zero_seconds_and_some_nanoseconds_is_the_message_time(harness):
+    # Only (0 s, 0 ns) means "no stamp": (0 s, 250 ms) is a time like any other (a simulator
+    # starting at zero), on the twist and on the joint state.
+    h = harness(dict(THREE_LINK, **{'publish.frames': ['medial']}))
+    stamp = stamp_msg(0.25)
+    assert (stamp.sec, stamp.nanosec) == (0, 250_000_000)
+    xi = np.array([0.1, 0.2, -0.3])
+    h.twist(xi, stamp)
+    h.joints([0.4, -0.6], [0.5, 0.25], stamp)
+    topics = h.model.topics()
+    assert spin_until(h.executor, lambda: all(h.probe.received[t] for t in topics))
+    outputs = {t: h.probe.received[t][0] for t in topics}
+    got = {t: (m.header.stamp.sec, m.header.stamp.nanosec) for t, m in outputs.items()}
+    assert got == dict.fromkeys(topics, (0, 250_000_000)), f'stamps replaced: {got}'
     check_outputs(h.model, outputs, [0.4, -0.6], [0.5, 0.25], xi, stamp)
 
 
@@ -451,7 +492,8 @@ BAD_JOINT_STATES = {
     'velocity_length_mismatch': (['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0] * 2, ['velocit']),
     'nan_position': (['a1', 'a2', 'a3'], [0.1, NAN, 0.3], [0.0] * 3, ['position', 'a2']),
     'inf_position': (['a1', 'a2', 'a3'], [-INF, 0.2, 0.3], [], ['position', 'a1']),
-    'nan_velocity': (['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0, 0.0, NAN], ['velocity', 'a3']),
+    'huge_velocity': (['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0, 0.0, -1e101],
+                      ['velocity', 'a3']),
     'inf_velocity': (['a3', 'a1'], [0.1, 0.2], [INF, 0.0], ['velocity', 'a3']),
     'duplicate_names': (['a1', 'a2', 'a3', 'a2'], [0.1, 0.2, 0.3, 0.4], [], ['duplicate', 'a2']),
     # Finite inputs whose result overflows: 2 m lever arm at 1e308 rad/s.
@@ -480,7 +522,7 @@ def test_distinct_bad_joint_states_each_warned(harness):
     h.step([0.5, -0.25, 1.0], [0.1, 0.2, -0.3], 70.0)
     h.probe.send_joints(['a1', 'a2', 'a3'], [0.1, 0.2], [], 70.125)
     assert h.wait_warning('position'), 'no warning about the length mismatch'
-    h.probe.send_joints(['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0, NAN, 0.0], 70.25)
+    h.probe.send_joints(['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0, INF, 0.0], 70.25)
     assert h.wait_warning('velocity', 'a2'), \
         ('a second, different problem within the warning period got no warning; warnings: '
          f'{h.probe.warnings()}')
@@ -597,12 +639,67 @@ REJECTED_CHANGES = {
     'timeout_negative': ([('twist.timeout', -1.0)], ['twist.timeout']),
     'timeout_inf': ([('twist.timeout', INF)], ['twist.timeout']),
     'frames_enum': ([('publish.frames', ['medial', 'tip'])], ['publish.frames']),
+    'estimator_enum': ([('joint_states.velocity_estimator', 'kalman')],
+                       ['joint_states.velocity_estimator', 'adaptive_kalman']),
     'link_names_not_a_topic': ([('chain.link_names', ['a-1', 'a-2', 'a-3']),
                                 ('body_frame.link', 'a-3')], ['chain.link_names']),
     'atomic_inconsistent': ([('chain.link_names', ['a1_link', 'a2_link', 'a3_link', 'a4']),
                              ('chain.joint_names', ['a1', 'a2', 'a3', 'a4'])],
                             ['chain.link_lengths']),
 }
+
+
+def _body_twist_types(h):
+    """Return the types body_twist is subscribed with (graph introspection of the probe)."""
+    return [info.topic_type for info in h.probe.node.get_subscriptions_info_by_topic('body_twist')]
+
+
+def _switch_twist_covariance(h, params, on):
+    """Set twist.covariance; check body_twist's new type; give the probe a publisher of it."""
+    # One process is one DDS participant: the probe drops its publisher of the old type.
+    msg_type = TwistWithCovarianceStamped if on else TwistStamped
+    h.probe.node.destroy_publisher(h.probe.twist_pub)
+    set_ok(h, ('twist.covariance', on))
+    wanted = [f'geometry_msgs/msg/{msg_type.__name__}']
+    assert spin_until(h.executor, lambda: _body_twist_types(h) == wanted), \
+        f'body_twist subscribed as {_body_twist_types(h)} after twist.covariance {on}'
+    h.probe.twist_pub = h.probe.node.create_publisher(msg_type, 'body_twist', RELIABLE)
+    h.use(dict(params, **{'twist.covariance': on}))
+
+
+def test_switching_twist_covariance_resubscribes_body_twist_with_its_type(harness):
+    # twist.covariance changes body_twist's type: the node must subscribe again, or a
+    # TwistWithCovarianceStamped never matches (and back: a TwistStamped never does).
+    params = dict(THREE_LINK, **{'publish.frames': ['medial'], 'twist.input_frame': 'body'})
+    h = harness(params)
+    probe = h.probe.node
+    rng = np.random.default_rng(25)
+    r, r_dot, xi = random_state(rng, h.model)
+    h.twist(xi, 80.0)
+    h.step(r, r_dot, 80.0, xi)
+    received = []
+    probe.create_subscription(TwistWithCovarianceStamped, 'body_frame/twist_cov',
+                              received.append, RELIABLE)
+    _switch_twist_covariance(h, params, True)
+    assert spin_until(h.executor, lambda: probe.count_publishers('body_frame/twist_cov') > 0)
+    r, r_dot, xi = random_state(rng, h.model)
+    message = TwistWithCovarianceStamped()
+    message.header.stamp = stamp_msg(81.0)
+    message.twist.twist.linear.x, message.twist.twist.linear.y = xi[0], xi[1]
+    message.twist.twist.angular.z = xi[2]
+    message.twist.covariance = np.diag([0.01, 0.02, 1e3, 1e3, 1e3, 0.03]).ravel().tolist()
+    h.probe.twist_pub.publish(message)
+    assert spin_until(h.executor, lambda: h.node._pipeline.inputs.xi_time == 81.0), \
+        'the node did not take the TwistWithCovarianceStamped'
+    h.step(r, r_dot, 81.0, xi)
+    assert spin_until(h.executor, lambda: received)
+    # Beta's velocity is the input (twist.input_frame body): so is its covariance.
+    planar = np.array(received[-1].twist.covariance).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
+    np.testing.assert_array_equal(planar, np.diag([0.01, 0.02, 0.03]))
+    _switch_twist_covariance(h, params, False)
+    r, r_dot, xi = random_state(rng, h.model)
+    h.twist(xi, 82.0)
+    h.step(r, r_dot, 82.0, xi)
 
 
 @pytest.mark.parametrize('case', sorted(REJECTED_CHANGES))
