@@ -21,9 +21,7 @@ from planar_kinematics.core import se2
 from planar_kinematics.core.body_frame import body_velocities, BodyFrame, UndefinedFrame
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.core.covariance import linear_maps
-from planar_kinematics.core.kernels import TRIANGLE_MAX_LINKS
 from planar_kinematics.core.world import poses_in_beta
-from planar_kinematics.locomotion.connection import Connection, Drag, local_connection
 import pytest
 
 from support import reference_kinematics as ref
@@ -333,37 +331,3 @@ def check_body_frame(desc, chain, r, r_dot, xi_b, kind, link, point):
     for A, J_k in zip(maps.links, J):
         close(A, J_k, 1e-9)
     close(maps.beta @ rates, xi_beta, 1e-9)
-
-
-@pytest.mark.parametrize('base', ['mobile', 'fixed'])
-@pytest.mark.parametrize('N', [TRIANGLE_MAX_LINKS, TRIANGLE_MAX_LINKS + 1])
-def test_both_sides_of_the_triangle_limit_agree_with_origins(N, base):
-    # The batch screw path (half angles, i g, the screws) has a triangle-table branch
-    # and a cumulative-sum branch: each against the readable formulation.
-    rng = np.random.default_rng(N)
-    n = N - 1 if base == 'mobile' else N
-    origins = np.stack([rng.uniform(-0.4, 0.4, N - 1), rng.uniform(-0.4, 0.4, N - 1),
-                        rng.uniform(-3, 3, N - 1)], axis=-1)
-    chain = Chain.from_description(
-        [f'l{i}' for i in range(N)], [0.3], [f'j{i}' for i in range(n)],
-        joint_types=['prismatic' if k % 3 == 1 else 'revolute' for k in range(n)],
-        base=base, base_link=f'l{N // 3}' if base == 'mobile' else None,
-        base_pose=[0.3, -0.2, 0.7], joint_origins=origins,
-        prismatic_angles=rng.uniform(-3, 3, n))
-    r, r_dot = rng.uniform(-0.5, 0.5, (3, n)), rng.normal(size=(3, n))
-    xi_b = rng.normal(size=(3, 3))
-    for fast, readable in zip(chain.forward_kinematics(r), chain.compose_frames(r)):
-        np.testing.assert_allclose(fast, readable, atol=1e-10)
-    body_frame = BodyFrame.from_description(chain, 'com_mean')
-    links, beta = body_velocities(body_frame, r, r_dot, xi_b)
-    q_dot = np.concatenate([xi_b, r_dot], axis=-1) if chain.mobile else r_dot
-    for fast, J in zip(links, chain.jacobians(r)):
-        np.testing.assert_allclose(fast, (J @ q_dot[:, None, :, None])[..., 0], atol=1e-10)
-    for k in range(3):
-        _, expected = body_frame.update(r[k].tolist(), r_dot[k].tolist(), xi_b[k].tolist(),
-                                        points=())
-        np.testing.assert_allclose(beta[k], expected, atol=1e-10)
-    if chain.mobile:
-        drag = Drag.from_description(chain, 1.0, 2.5)
-        np.testing.assert_allclose(Connection(chain, drag).local_connection(r),
-                                   local_connection(chain, drag, r), atol=1e-10)

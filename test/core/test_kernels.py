@@ -68,19 +68,26 @@ def test_both_sides_of_the_triangle_limit_agree_with_composition():
             np.testing.assert_allclose(a, b, atol=1e-10)
 
 
+@pytest.mark.parametrize('layout', ['seeds', 'joint_origins'])
 @pytest.mark.parametrize('base', ['mobile', 'fixed'])
 @pytest.mark.parametrize('N', [TRIANGLE_MAX_LINKS, TRIANGLE_MAX_LINKS + 1])
-def test_both_sides_of_the_triangle_limit_agree_on_the_screw_path(N, base):
+def test_both_sides_of_the_triangle_limit_agree_on_the_screw_path(N, base, layout):
     # The screw path (half angles, i g and the joint screws, their sums over joints) has
     # a triangle-table branch and a cumulative-sum branch: the batch body velocities and
-    # the fast connection against the iterative Jacobians and the readable connection.
+    # the fast connection against the iterative Jacobians and the readable connection;
+    # on the seeds' layout and with joints anywhere in the plane, slides at angles.
     n = N - 1 if base == 'mobile' else N
+    rng = np.random.default_rng(N)
+    lengths, layout_fields = np.linspace(0.2, 0.4, N), {}
+    if layout == 'joint_origins':
+        turns = rng.uniform(-3, 3, (2, N - 1))
+        layout_fields = {'prismatic_angles': rng.uniform(-3, 3, n), 'joint_origins': np.stack(
+            [lengths[:-1] * np.cos(turns[0]), lengths[:-1] * np.sin(turns[0]), turns[1]], -1)}
     chain = Chain.from_description(
-        [f'l{i}' for i in range(N)], np.linspace(0.2, 0.4, N), [f'j{i}' for i in range(n)],
+        [f'l{i}' for i in range(N)], lengths, [f'j{i}' for i in range(n)],
         joint_types=['prismatic' if k % 3 == 1 else 'revolute' for k in range(n)],
         base=base, base_link=f'l{N // 3}' if base == 'mobile' else None,
-        base_pose=[0.3, -0.2, 0.7])
-    rng = np.random.default_rng(N)
+        base_pose=[0.3, -0.2, 0.7], **layout_fields)
     r, r_dot = rng.uniform(-0.5, 0.5, (3, n)), rng.normal(size=(3, n))
     xi_b = rng.normal(size=(3, 3))
     body_frame = BodyFrame.from_description(chain, 'com_mean')
