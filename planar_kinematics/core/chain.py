@@ -8,8 +8,9 @@ Conventions (Hatton & Choset, ch. 2, with joints anywhere in the plane):
   the pose P_i = (x_i, y_i, theta_i) of its distal joint's frame in f_i
   (``joint_origins``; the seeds' P_i = (l_i, 0, 0)).  Its segment runs from
   the joint at f_i to the joint at P_i, at angle phi_i = atan2(y_i, x_i) in f_i,
-  of length l_i = hypot(x_i, y_i); the last link's segment lies along its
-  proximal x axis (phi = 0), of length ``link_lengths[-1]``.  The medial and
+  of length l_i = hypot(x_i, y_i) (0 for two joints at one point, phi_i = 0);
+  the last link's segment lies along its proximal x axis (phi = 0), of length
+  ``link_lengths[-1]`` > 0.  The medial and
   distal frames lie on the segment with x along it:
   g_i = f_i (0, 0, phi_i) (l_i/2, 0, 0) and h_i = f_i (0, 0, phi_i) (l_i, 0, 0).
 - A joint joins link k to link k+1 at f_k P_k.  Revolute: f_{k+1} = f_k P_k (0, 0, alpha_k),
@@ -108,14 +109,14 @@ def _joint_origins(origins, link_lengths, N):
     for i, (x, y, theta) in enumerate(origins):
         if not all(map(math.isfinite, (x, y, theta))):
             raise ValueError(f'{name(i)} = ({x}, {y}, {theta}): must be finite')
-        if math.hypot(x, y) == 0.0:
-            raise ValueError(f'{name(i)} = ({x}, {y}, {theta}): the next joint is on the '
-                             f'joint of link {i} (length 0): links need a positive length')
+    # Two joints at one point make a link of length 0: its g_i and h_i are f_i (phi_i = 0).
     derived = np.hypot(origins[:, 0], origins[:, 1])
     if _is_list(link_lengths) and len(link_lengths) == 1 and N > 1:
         last = _finite_array('chain.link_lengths', link_lengths, 1, positive=True)
         return origins, np.append(derived, last)
-    link_lengths = _finite_array('chain.link_lengths', link_lengths, N, positive=True)
+    link_lengths = _finite_array('chain.link_lengths', link_lengths, N)
+    if not link_lengths[-1] > 0.0:
+        raise ValueError(f'chain.link_lengths[{N - 1}] = {link_lengths[-1]}: must be positive')
     for i, length in enumerate(derived):
         if abs(link_lengths[i] - length) > 1e-9:
             raise ValueError(f'chain.link_lengths[{i}] = {link_lengths[i]} but '
@@ -194,8 +195,8 @@ class Chain:
 
         :param link_names: N names, tail to head
         :param link_lengths: N lengths in metres, > 0.  With ``joint_origins``
-            either N values, each l_i = hypot(x_i, y_i) within 1e-9 but the
-            last, or the last link's length alone (the others are derived)
+            either N values, each l_i = hypot(x_i, y_i) within 1e-9 (>= 0) but
+            the last, or the last link's length alone (the others are derived)
         :param joint_names: N-1 (mobile) or N (fixed) names
         :param joint_types: ``'revolute'`` or ``'prismatic'`` per joint
         :param link_masses: N masses in kg, > 0

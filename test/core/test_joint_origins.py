@@ -209,8 +209,12 @@ def test_origins_validate_in_one_line_and_may_give_the_lengths():
     with pytest.raises(ValueError, match=r'^chain.joint_origins has shape \(1, 3\): a chain '
                        'of 3 links needs 2 poses'):
         Chain.from_description(names, [0.25], joints, joint_origins=origins[:1])
-    with pytest.raises(ValueError, match=r'^chain.joint_origins\[0\] = \(0.0, 0.0, 0.1\): '):
-        Chain.from_description(names, [0.25], joints, joint_origins=[(0, 0, 0.1), (1, 0, 0)])
+    coincident = Chain.from_description(names, [0.0, 1.0, 0.25], joints,
+                                        joint_origins=[(0, 0, 0.1), (1, 0, 0)])
+    np.testing.assert_array_equal(coincident.link_lengths, [0.0, 1.0, 0.25])
+    with pytest.raises(ValueError, match=r'^chain.link_lengths\[2\] = 0.0: must be positive'):
+        Chain.from_description(names, [0.0, 1.0, 0.0], joints,
+                               joint_origins=[(0, 0, 0.1), (1, 0, 0)])
     with pytest.raises(ValueError, match=r'^chain.joint_origins\[1\] = \(1.0, nan, 0.0\): '
                        'must be finite'):
         Chain.from_description(names, [0.25], joints, joint_origins=[(1, 0, 0), (1, np.nan, 0)])

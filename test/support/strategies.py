@@ -50,15 +50,17 @@ def layouts(draw, max_links=40, min_links=1, bases=('mobile', 'fixed')):
     Draw (description, r, r_dot, xi_b) of a chain with its joints anywhere in the plane.
 
     Each joint between links is, at random, the seeds' (l, 0, 0), a turned one
-    (l, 0, theta) or a free one (l cos phi, l sin phi, theta) (offsets off x,
-    bent zero poses), and every prismatic joint slides at a random angle.
+    (l, 0, theta), a free one (l cos phi, l sin phi, theta) (offsets off x,
+    bent zero poses) or one at the previous joint (0, 0, theta), a link of length
+    0; every prismatic joint slides at a random angle.
     """
     desc, r, r_dot, xi_b = draw(chains(max_links, min_links, bases))
     origins = []
     for length in desc['link_lengths'][:-1]:
-        kind = draw(st.sampled_from(['seeds', 'turned', 'free']))
+        kind = draw(st.sampled_from(['seeds', 'turned', 'free', 'free', 'coincident']))
         theta = 0.0 if kind == 'seeds' else draw(floats(-np.pi, np.pi))
         phi = draw(floats(-np.pi, np.pi)) if kind == 'free' else 0.0
+        length = 0.0 if kind == 'coincident' else length
         origins.append((length * np.cos(phi), length * np.sin(phi), theta))
     desc['joint_origins'] = np.array(origins).reshape(-1, 3)
     desc['link_lengths'] = np.append(np.hypot(*desc['joint_origins'][:, :2].T),
