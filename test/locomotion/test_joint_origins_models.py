@@ -154,9 +154,14 @@ def test_joint_origins_parameter_is_checked_in_one_line():
                        r'links needs 3 poses \(x, y, theta\), 9 numbers$'):
         build_config({**bent_values, 'chain.joint_origins': [0.1] * 8})
     origins = list(bent_values['chain.joint_origins'])
-    origins[3:5] = [0.0, 0.0]
-    with pytest.raises(ValueError, match=r'^chain.joint_origins\[3:6\] = \(0.0, 0.0, '):
-        build_config({**bent_values, 'chain.joint_origins': origins})
+    lengths = [math.hypot(*origins[3 * i:3 * i + 2]) for i in range(3)] + [0.5]
+    lengths[1] += 1e-6
+    with pytest.raises(ValueError, match=r'^chain.link_lengths\[1\] = .* but '
+                       r'chain.joint_origins\[3:6\] puts the next joint at'):
+        build_config({**bent_values, 'chain.link_lengths': lengths})
+    origins[3:5] = [0.0, 0.0]        # two joints at one point: a link of length 0
+    assert build_config({**bent_values, 'chain.joint_origins': origins}).chain.link_lengths[
+        1] == 0.0
     with pytest.raises(ValueError, match=r'^chain.joint_origins\[4\] = nan: must be finite$'):
         nan = origins[:4] + [math.nan] + origins[5:]
         build_config({**bent_values, 'chain.joint_origins': nan})
