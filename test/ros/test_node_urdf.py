@@ -229,15 +229,16 @@ def test_a_published_urdf_frame_twist_has_all_six_components_as_pinocchio(graph)
     from support import urdf_oracle
     path = Path(__file__).resolve().parents[1] / 'data' / 'urdf' / 'guozia_scara.urdf'
     data = path.read_bytes()
+    links = ['link1', 'link2', 'link4']
+    topics = [f'link_twists/{name}' for name in links]
+    graph.probe = Probe(graph.context, topics)   # first: it hears the start-up INFO line
+    graph.executor.add_node(graph.probe.node)
+    spin_for(graph.executor, 0.2)
     graph.description.publish(data.decode('utf-8'))
     graph.start({'chain.description': 'urdf', 'chain.base': 'fixed',
                  'publish.frames': ['proximal'], 'body_frame.type': 'link',
                  'body_frame.link': 'link1', 'body_frame.point': 'proximal'})
-    links = ['link1', 'link2', 'link4']
     assert spin_until(graph.executor, lambda: graph.configured(links))
-    topics = [f'link_twists/{name}' for name in links]
-    graph.probe = Probe(graph.context, topics)
-    graph.executor.add_node(graph.probe.node)
     assert spin_until(graph.executor, lambda: graph.probe.matched(topics, twist=False))
     model = urdf_oracle.model(data, False)
     names = urdf_oracle.movable_joints(model)
@@ -255,5 +256,8 @@ def test_a_published_urdf_frame_twist_has_all_six_components_as_pinocchio(graph)
         assert np.allclose(got, expected[name], rtol=0.0, atol=1e-9), (name, got)
     # The quill moves link4 along the axis: linear.z is its rate.
     assert abs(expected['link4'][2]) > 1e-3
-    infos = [log.msg for log in graph.probe.logs if 'chain.end_link_length' in log.msg]
+    assert spin_until(graph.executor, lambda: any(
+        'chain.end_link_length' in log.msg for log in graph.probe.logs))
+    infos = [log.msg for log in graph.probe.logs if 'chain.end_link_length' in log.msg
+             and log.name == graph.node.get_logger().name]
     assert len(infos) == 1 and "link 'link4' (the last) has no length" in infos[0], infos
