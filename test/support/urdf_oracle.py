@@ -39,18 +39,13 @@ def frame_velocities(model, q_urdf, v_urdf, names, root_twist=None):
     """
     pin = _pinocchio()
     data = model.createData()
-    q, v = pin.neutral(model), np.zeros(model.nv)
+    q, v = configuration(model, q_urdf), np.zeros(model.nv)
     for j in range(1, model.njoints):
         joint, name = model.joints[j], model.names[j]
         if name == 'root_joint':
             v[joint.idx_v:joint.idx_v + 6] = root_twist
-            continue
-        value = q_urdf[name]
-        if joint.nq == 2:   # continuous: (cos, sin)
-            q[joint.idx_q:joint.idx_q + 2] = np.cos(value), np.sin(value)
         else:
-            q[joint.idx_q] = value
-        v[joint.idx_v] = v_urdf[name]
+            v[joint.idx_v] = v_urdf[name]
     pin.forwardKinematics(model, data, q, v)
     pin.updateFramePlacements(model, data)
     out = {}
@@ -69,14 +64,7 @@ def placements(model, q_urdf, names):
     """Return {link name: 4 x 4 pose in the root link} at URDF joint positions (fixed root)."""
     pin = _pinocchio()
     data = model.createData()
-    q = pin.neutral(model)
-    for j in range(1, model.njoints):
-        joint, value = model.joints[j], q_urdf[model.names[j]]
-        if joint.nq == 2:
-            q[joint.idx_q:joint.idx_q + 2] = np.cos(value), np.sin(value)
-        else:
-            q[joint.idx_q] = value
-    pin.framesForwardKinematics(model, data, q)
+    pin.framesForwardKinematics(model, data, configuration(model, q_urdf))
     return {name: data.oMf[model.getFrameId(name)].homogeneous for name in names}
 
 
@@ -84,16 +72,23 @@ def frame_jacobians(model, q_urdf, names):
     """Return {link name: its LOCAL frame Jacobian (6, nv)} and the joints' velocity indices."""
     pin = _pinocchio()
     data = model.createData()
-    q = pin.neutral(model)
-    for j in range(1, model.njoints):
-        joint, value = model.joints[j], q_urdf[model.names[j]]
-        if joint.nq == 2:
-            q[joint.idx_q:joint.idx_q + 2] = np.cos(value), np.sin(value)
-        else:
-            q[joint.idx_q] = value
-    pin.computeJointJacobians(model, data, q)
+    pin.computeJointJacobians(model, data, configuration(model, q_urdf))
     pin.updateFramePlacements(model, data)
     out = {name: pin.getFrameJacobian(model, data, model.getFrameId(name), pin.LOCAL)
            for name in names}
     columns = {model.names[j]: model.joints[j].idx_v for j in range(1, model.njoints)}
     return out, columns
+
+
+def configuration(model, q_urdf):
+    """Return pinocchio's q of URDF joint positions by name (continuous: cos, sin)."""
+    q = _pinocchio().neutral(model)
+    for j in range(1, model.njoints):
+        joint, name = model.joints[j], model.names[j]
+        if name == 'root_joint':
+            continue
+        if joint.nq == 2:
+            q[joint.idx_q:joint.idx_q + 2] = np.cos(q_urdf[name]), np.sin(q_urdf[name])
+        else:
+            q[joint.idx_q] = q_urdf[name]
+    return q
