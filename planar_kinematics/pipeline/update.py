@@ -47,7 +47,7 @@ from planar_kinematics.pipeline import world_outputs
 from planar_kinematics.pipeline.inputs import (Dropped, GapDetector, InputTracker,
                                                TIME_JUMP_TOLERANCE)
 from planar_kinematics.pipeline.parameters import CONNECTION
-from planar_kinematics.pipeline.urdf_frames import frame_twist, lift_matrices, UrdfInputs
+from planar_kinematics.pipeline.urdf_frames import lift_matrices, UrdfInputs
 
 PUBLISHED = 'published'
 DROPPED = 'dropped'         # the JointState itself was bad
@@ -196,6 +196,9 @@ class Pipeline:
         self._urdf_frames = config.urdf.frames if config.urdf is not None and \
             self._points[0] and config.representation == BODY else None
         self._lift = None if self._urdf_frames is None else lift_matrices(self._urdf_frames)
+        # Frames a quill moves along the axis: R^T n = the lift's angular column.
+        self._after_quills = [] if self._urdf_frames is None else [
+            (k, frame) for k, frame in enumerate(self._urdf_frames) if frame.axial]
 
     def body_twist(self, t, xi, covariance=None):
         """
@@ -435,11 +438,19 @@ class Pipeline:
                       power, kinetic_energy)
 
     def _urdf_twists(self, planar):
-        """Return the 6-D twists of the chain links' URDF frames from their f_i's."""
-        inputs = self.urdf_inputs
-        return [frame_twist(frame, xi, 0.0 if inputs is None or not frame.axial
-                            else inputs.along(frame)[1])
-                for frame, xi in zip(self._urdf_frames, planar)]
+        """
+        Return the 6-D twists of the chain links' URDF frames from their f_i's.
+
+        urdf_frames.frame_twist for every frame at once: L (v_x, v_y, omega), plus
+        the axial rate times the frame's axis column for frames after a quill.
+        """
+        with np.errstate(all='ignore'):   # non_finite() checks the result
+            twists = np.einsum('nij,nj->ni', self._lift, np.array(planar))
+            inputs = self.urdf_inputs
+            if inputs is not None:
+                for k, frame in self._after_quills:
+                    twists[k, :3] += inputs.along(frame)[1] * self._lift[k, 3:, 2]
+        return twists.tolist()
 
     def _covariances(self, t, state, links, beta):
         """Return the :class:`Covariances` of one update (not yet checked finite)."""

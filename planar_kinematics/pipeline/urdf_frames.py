@@ -1,7 +1,7 @@
 """
 The URDF's own frames riding on the planar chain: their 6-D twists and 3-D poses.
 
-Pure Python (no rclpy, no numpy on the per-message path).  Twists are
+Pure Python and numpy (no rclpy).  Twists are
 (v_x, v_y, v_z, w_x, w_y, w_z): a frame's body velocity in its own axes, as
 pinocchio's ``getFrameVelocity(..., LOCAL)`` gives it.  A URDF frame sits at
 C = (R, p) in the lift of its chain link's f_i (z along the plane's axis n,

@@ -136,3 +136,21 @@ def test_generated_layouts_publish_pinocchios_frame_twists(layout, seed):
     for frame, twist in ours.items():
         assert np.allclose(twist, theirs[frame], rtol=0.0, atol=1e-9), (frame, twist,
                                                                         theirs[frame])
+
+
+@PROPERTY_SETTINGS
+@given(layouts(), st.integers(0, 2 ** 32 - 1))
+def test_the_readable_frame_twist_is_the_lift_the_pipeline_uses(layout, seed):
+    """urdf_frames.frame_twist (one frame, plain Python) = L xi + a R^T n (all frames, numpy)."""
+    from planar_kinematics.pipeline.urdf_frames import frame_twist, lift_matrix
+    text, base = layout
+    try:
+        frames = chain_description(text, base).frames
+    except ValueError:
+        assume(False)
+    rng = np.random.default_rng(seed)
+    for frame in frames:
+        xi, a = rng.normal(size=3), float(rng.normal())
+        L = lift_matrix(frame)
+        expected = L @ xi + a * np.concatenate([L[3:, 2], np.zeros(3)])
+        assert np.allclose(frame_twist(frame, xi, a), expected, rtol=0.0, atol=1e-14)
