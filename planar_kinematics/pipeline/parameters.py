@@ -114,6 +114,19 @@ class Config:
                                  f'odometry.world_frame ({self.world_frame!r})')
         return self
 
+    def tf_ground(self):
+        """
+        Return the URDF root's frame when /tf carries the URDF root -> beta, else None.
+
+        With chain.description urdf, a fixed chain and ``tf.links`` naming the URDF
+        root (the ground), beta hangs under robot_state_publisher's root; the
+        chain's own frames hang under beta as ``tf.links`` all would put them.
+        """
+        if (not self.tf_enabled or self.urdf is None or self.chain.mobile
+                or self.tf_links != self.urdf.root_frame.name):
+            return None
+        return self.urdf.root_frame
+
     def tf_links_frames(self):
         """
         Return (point, link index, frame name) of every frame broadcast under beta on /tf.
@@ -128,6 +141,8 @@ class Config:
             # robot_state_publisher owns the URDF's frames: only the chain's own ones here.
             return [topic for topic in self.link_topics()
                     if self.urdf is None or topic[0] != 'proximal']
+        if self.tf_ground() is not None:   # under beta: the chain's own frames
+            return [topic for topic in self.link_topics() if topic[0] != 'proximal']
         return [('proximal' if self.from_urdf else 'medial',
                  self.chain.link_names.index(self.tf_links), self.tf_links)]
 
@@ -416,7 +431,7 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         raise ValueError("publish.jacobians = true: the link 'body_frame' would share the "
                          'topic jacobians/body_frame with beta')
     tf_enabled = _bool(values, 'tf.enabled')
-    tf_links = _tf_links(values, chain)
+    tf_links = _tf_links(values, chain, urdf_chain)
     variance, pose_diagonal = _covariance_options(values, chain)
     config = Config(
         chain=chain,
@@ -526,11 +541,10 @@ def _check_urdf_frames(config, values):
                              f'{config.chain.link_names[-1]!r}, the last, which the URDF does '
                              'not give (a mesh, or no geometry): set chain.end_link_length')
     root = description.root_frame.name
-    if config.tf_enabled and config.tf_links not in (TF_ALL, TF_NONE) and (
-            config.tf_links != root or not config.chain.mobile):
+    if config.tf_enabled and config.tf_links not in (TF_ALL, TF_NONE, root):
         raise ValueError(f'tf.links = {config.tf_links!r}: with chain.description urdf only '
-                         f'the URDF root {root!r} of a mobile chain (robot_state_publisher '
-                         'publishes every other URDF link from its parent)')
+                         f'the URDF root {root!r} (robot_state_publisher publishes every other '
+                         'URDF link from its parent)')
     if config.representation != BODY and 'proximal' in config.publish_frames:
         raise ValueError(f'publish.representation = {config.representation}: not yet for the '
                          'URDF frames (publish.frames proximal with chain.description urdf); '
@@ -569,8 +583,10 @@ def _per_link_value(values, name):
     return value
 
 
-def _tf_links(values, chain):
+def _tf_links(values, chain, description=None):
     tf_links = _string(values, 'tf.links')
+    if description is not None and not chain.mobile and tf_links == description.root_frame.name:
+        return tf_links   # a fixed chain's ground: the URDF root -> beta
     if tf_links not in (TF_ALL, TF_NONE) and tf_links not in chain.link_names:
         raise ValueError(f'tf.links = {tf_links!r}: must be all, none or a link of '
                          f'chain.link_names {list(chain.link_names)}')

@@ -256,8 +256,9 @@ PARAMETERS = {
         'string', 'all',
         'all (beta -> every published link frame; with chain.description urdf only the '
         "chain's own medial and distal frames), none, or a chain link name (beta -> that "
-        "link's medial frame only; with chain.description urdf the URDF root of a mobile "
-        'chain: beta -> its URDF frame in 3-D, beside robot_state_publisher)'),
+        "link's medial frame only; with chain.description urdf the URDF root: mobile, beta -> "
+        "its URDF frame in 3-D; fixed, the root -> beta and the chain's own frames under beta; "
+        'beside robot_state_publisher)'),
     'publish.connection': ParameterSpec(
         'bool', False,
         'publish connection (std_msgs/Float64MultiArray, 3 x n row-major, labelled like the '

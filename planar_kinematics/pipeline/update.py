@@ -35,7 +35,7 @@ import itertools
 import math
 
 import numpy as np
-from planar_kinematics.core import covariance
+from planar_kinematics.core import covariance, se2
 from planar_kinematics.core.body_frame import UndefinedFrame
 from planar_kinematics.core.chain import LinkFrames, POINTS
 from planar_kinematics.core.covariance import planar_block
@@ -63,8 +63,8 @@ IGNORED = 'ignored'         # the JointState names no chain joint: nothing to up
 
 Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'poses',
                                'covariances', 'connection', 'power', 'kinetic_energy',
-                               'pose_covariance'],
-                    defaults=(None, None, None, None, None))
+                               'pose_covariance', 'ground'],
+                    defaults=(None, None, None, None, None, None))
 Update.__doc__ = (
     'The outcome of one JointState.  When published: ``links`` a LinkFrames of lists of '
     '(v_x, v_y, omega) per link (None for points not published), ``beta`` the (v_x, v_y, '
@@ -74,7 +74,9 @@ Update.__doc__ = (
     '(publish.connection) the (3, n) local connection A_beta or None, ``power`` '
     '(publish.power) r_dot^T M r_dot in W or None, ``kinetic_energy`` '
     '(publish.kinetic_energy) 1/2 r_dot^T M_r r_dot in J or None, ``pose_covariance`` (with '
-    'odometry) the pose covariance diagonal, grown over joint_states gaps.  Otherwise a '
+    'odometry) the pose covariance diagonal, grown over joint_states gaps, ``ground`` '
+    "(a fixed URDF chain with tf.links its root) beta's (x, y, theta) in the plane frame of "
+    'the URDF ground.  Otherwise a '
     '``reason`` (its ``kind``, where it has one, names the problem).')
 Covariances = namedtuple('Covariances', ['links', 'beta', 'sigma_links', 'sigma_beta'])
 Covariances.__doc__ = (
@@ -196,6 +198,12 @@ class Pipeline:
         self._urdf_frames = config.urdf.frames if config.urdf is not None and \
             self._points[0] and config.representation == BODY else None
         self._lift = None if self._urdf_frames is None else lift_matrices(self._urdf_frames)
+        # TF's URDF root -> beta (a fixed chain): the ground's plane frame G^-1 in the fixed
+        # frame, G = chain.base_pose (URDF joint 1)^-1.
+        self._ground = None
+        if config.tf_ground() is not None:
+            self._ground = se2.inverse(se2.compose(
+                config.chain.base_pose, se2.inverse(np.array(config.urdf.base_pose))))
         # Frames a quill moves along the axis: R^T n = the lift's angular column.
         self._after_quills = [] if self._urdf_frames is None else [
             (k, frame) for k, frame in enumerate(self._urdf_frames) if frame.axial]
@@ -434,8 +442,11 @@ class Pipeline:
                 xi_links, xi_beta = update.twists
                 links = LinkFrames(*(None if x is None else x.tolist() for x in xi_links))
                 beta = xi_beta.tolist()
+        ground = None
+        if self._ground is not None:
+            ground = se2.compose(self._ground, state.beta_pose()).tolist()
         return Update(PUBLISHED, None, links, beta, update, poses, covariances, A_beta,
-                      power, kinetic_energy)
+                      power, kinetic_energy, None, ground)
 
     def _urdf_twists(self, planar):
         """

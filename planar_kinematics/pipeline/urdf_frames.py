@@ -76,6 +76,21 @@ def frame_pose(frame, planar, axial_position=0.0):
     return translation, quaternion(rows)
 
 
+def pose_in_frame(frame, planar):
+    """
+    Return the lift of a planar pose in a URDF frame, C^-1 lift(planar): (translation, quaternion).
+
+    The inverse of :func:`frame_pose` (without axial motion): e.g. beta in the
+    URDF root's frame, from beta's planar pose in the root's chain link's frame.
+    """
+    x, y, theta = planar
+    c, s = math.cos(theta), math.sin(theta)
+    R, p = np.array(frame.rotation), np.array(frame.position)
+    Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    rotation = R.T @ Rz
+    return tuple((R.T @ (np.array([x, y, 0.0]) - p)).tolist()), quaternion(rotation.tolist())
+
+
 def quaternion(R):
     """Return the unit quaternion of a rotation matrix (rows) as (x, y, z, w)."""
     trace = R[0][0] + R[1][1] + R[2][2]

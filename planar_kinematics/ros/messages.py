@@ -19,7 +19,7 @@ from nav_msgs.msg import Odometry
 from planar_kinematics.core import world
 from planar_kinematics.core.chain import POINTS
 from planar_kinematics.core.covariance import PLANAR
-from planar_kinematics.pipeline.urdf_frames import frame_pose
+from planar_kinematics.pipeline.urdf_frames import frame_pose, pose_in_frame
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 from visualization_msgs.msg import Marker, MarkerArray
@@ -258,12 +258,14 @@ def fill_aggregate(message, stamp, slots, poses, links, beta):
 
 # -- TF (tf.enabled) ---------------------------------------------------------
 
-TfOutput = namedtuple('TfOutput', ['message', 'odom', 'links'])
+TfOutput = namedtuple('TfOutput', ['message', 'odom', 'links', 'ground'], defaults=(None,))
 TfOutput.__doc__ = """\
 The TFMessage of a config and its parts: ``odom`` the world frame -> beta
 TransformStamped (None without odometry), ``links`` (TransformStamped, point
 index, link index, URDF LinkFrame or None) of every beta -> link frame transform
-(a URDF frame is placed in 3-D on its chain link's proximal frame).
+(a URDF frame is placed in 3-D on its chain link's proximal frame), ``ground``
+(a fixed URDF chain, ``tf.links`` its root) (TransformStamped, the root's
+LinkFrame) of the URDF root -> beta transform, else None.
 """
 
 
@@ -286,18 +288,29 @@ def tf_output(config):
         # chain.description urdf: the proximal point is the URDF link's own frame.
         frame = None if config.urdf is None or point != 'proximal' else config.urdf.frames[i]
         links.append((transform, POINTS.index(point), i, frame))
-    return TfOutput(TFMessage(), odom, links)
+    ground, root = None, config.tf_ground()
+    if root is not None:
+        transform = TransformStamped(child_frame_id=beta)
+        transform.header.frame_id = config.frame_prefix + root.name
+        ground = (transform, root)
+    return TfOutput(TFMessage(), odom, links, ground)
 
 
-def fill_tf(output, stamp, pose, poses):
+def fill_tf(output, stamp, pose, poses, ground=None):
     """
     Write one update into a :func:`tf_output`'s message; return the message or None if empty.
 
     :param pose: beta's (x, y, theta) in the world frame, or None (no odometry
         this update: the world frame -> beta transform is left out)
     :param poses: LinkFrames of (N, 3) poses relative to beta (arrays or lists of rows)
+    :param ground: beta's (x, y, theta) in the URDF ground's plane frame (Update.ground)
     """
     transforms = []
+    if output.ground is not None and ground is not None:
+        transform, root = output.ground
+        transform.header.stamp = stamp
+        set_transform_3d(transform.transform, *pose_in_frame(root, ground))
+        transforms.append(transform)
     if output.odom is not None and pose is not None:
         output.odom.header.stamp = stamp
         set_transform(output.odom.transform, pose)

@@ -233,7 +233,7 @@ def _tf_topics(config):
     if not config.tf_enabled or messages.TFMessage is None:
         return []   # without tf2_msgs the node says so once and runs on
     output = messages.tf_output(config)
-    if not (output.odom or output.links):
+    if not (output.odom or output.links or output.ground):
         return []   # tf.links none without odometry: nothing to broadcast
     return [('/tf', output, None)]
 
@@ -242,7 +242,7 @@ def _fill_tf(output, stamp, update, slot):
     pose = None
     if update.world is not None and update.world.pose is not None:
         pose = update.world.pose.tolist()
-    return messages.fill_tf(output, stamp.message, pose, update.poses)
+    return messages.fill_tf(output, stamp.message, pose, update.poses, update.ground)
 
 
 # -- the physics model (publish.connection, publish.power, publish.kinetic_energy) -----

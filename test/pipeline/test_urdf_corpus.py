@@ -202,3 +202,45 @@ def test_urdf_frame_jacobians_and_covariances_are_pinocchios(name):
         assert np.allclose(J_links[k], J, rtol=0.0, atol=1e-12), link
         sigma = update.covariances.sigma_links.f[k]
         assert np.allclose(sigma, J @ np.diag(variance) @ J.T, rtol=0.0, atol=1e-12), link
+
+
+@pytest.mark.parametrize('name', ['erd_double_pendulum.urdf', 'trep_rrbot.urdf',
+                                  'rbe500_scara.urdf'])
+def test_a_fixed_chain_hangs_beta_under_the_urdf_root_on_tf(name):
+    """
+    Check that /tf's URDF root -> beta puts every URDF frame where pinocchio does.
+
+    A fixed chain's URDF root is robot_state_publisher's ground: the node publishes
+    root -> beta (3-D) and, under beta, only the chain's own frames.  Composed with
+    the node's pose of each URDF frame in beta it gives pinocchio's root -> link.
+    """
+    from builtin_interfaces.msg import Time
+    from planar_kinematics.pipeline.urdf_frames import frame_pose
+    from planar_kinematics.ros import messages
+    data = (DATA / name).read_bytes()
+    description = chain_description(data, 'fixed')
+    root = description.root_frame.name
+    config = build_config({'chain.description': 'urdf', 'robot_description': data.decode(),
+                           'chain.base': 'fixed', 'tf.enabled': True, 'tf.links': root,
+                           'publish.frames': ['proximal', 'medial'],
+                           'body_frame.type': 'link', 'body_frame.point': 'proximal',
+                           'body_frame.link': description.link_names[-1],
+                           'chain.base_pose': [0.3, -0.2, 0.7]})
+    model = urdf_oracle.model(data, False)
+    names, q, v = _random_state(model, np.random.default_rng(13))
+    update = Pipeline(config).joint_state(1.0, names, [q[n] for n in names],
+                                          [v[n] for n in names])
+    assert update.outcome == PUBLISHED, update.reason
+    message = messages.fill_tf(messages.tf_output(config), Time(sec=1), None, update.poses,
+                               update.ground)
+    ground, *links = message.transforms
+    assert (ground.header.frame_id, ground.child_frame_id) == (root, 'body')
+    assert {t.child_frame_id for t in links} == {f'{n}_medial' for n in config.chain.link_names
+                                                 if config.urdf.end_length_known
+                                                 or n != config.chain.link_names[-1]}
+    t, r = ground.transform.translation, ground.transform.rotation
+    root_beta = _matrix((t.x, t.y, t.z), (r.x, r.y, r.z, r.w))
+    placements = urdf_oracle.placements(model, q, config.chain.link_names)
+    for k, frame in enumerate(description.frames):
+        ours = root_beta @ _matrix(*frame_pose(frame, update.poses.f[k]))
+        assert np.allclose(ours, placements[frame.name], rtol=0, atol=1e-12), frame.name
