@@ -45,6 +45,9 @@ from planar_kinematics.locomotion.wheeled import WHEELED
 MODEL_MODULES = {VISCOUS: viscous, FLOATING: inertial, PERFECT_FLUID: inertial,
                  WHEELED: wheeled, TABLE: table}
 MODELS = tuple(MODEL_MODULES)
+# The models that need each link's inertial (mass, centre of mass, izz): their modules say so.
+INERTIAL_MODELS = tuple(name for name, module in MODEL_MODULES.items()
+                        if getattr(module, 'NEEDS_INERTIALS', False))
 
 
 class FastConnection(Protocol):

@@ -43,6 +43,9 @@ from planar_kinematics.locomotion.viscous import _per_link
 
 FLOATING = 'floating'
 PERFECT_FLUID = 'perfect_fluid'
+# Both models' connection comes from the momentum of the links: they need every chain
+# link's mass, centre of mass and izz, leaves included (from a URDF, its <inertial>s).
+NEEDS_INERTIALS = True
 DEFAULT_ASPECT_RATIO = 0.1
 
 

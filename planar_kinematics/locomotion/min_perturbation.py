@@ -44,7 +44,7 @@ from pathlib import Path
 import warnings
 
 import numpy as np
-from planar_kinematics.core.body_frame import BodyFrame, ShapeTable
+from planar_kinematics.core.body_frame import BodyFrame, ShapeTable, STARTS
 from scipy import sparse
 from scipy.sparse.linalg import cg, MatrixRankWarning, spsolve
 
@@ -196,8 +196,11 @@ def compute_table(chain, drag, start, extent, points):
 def cache_key(chain, drag, start, extent, points):
     """Return a hex digest of everything the table depends on."""
     digest = hashlib.sha256()
+    # The joints' layout counts only off the seeds' one, so that older tables stay found.
+    layout = () if chain.seeds_layout else (chain.joint_origins, chain.prismatic_angles)
     for item in (CACHE_VERSION, chain.link_lengths, chain.link_masses, chain.joint_types,
-                 chain.base_link, *drag.cache_items(), start, float(extent), int(points)):
+                 chain.base_link, *drag.cache_items(), start, float(extent), int(points),
+                 *layout):
         digest.update(repr(np.asarray(item).tolist()).encode())
     return digest.hexdigest()[:24]
 
@@ -267,9 +270,9 @@ def validate(chain, start, extent, points):
     if not 1 <= chain.n <= MAX_SHAPE_VARIABLES:
         raise ValueError(f'body_frame.type = min_perturbation: needs 1 to '
                          f'{MAX_SHAPE_VARIABLES} shape variables, this chain has {chain.n}')
-    if start not in ('com_mean', 'centered'):
-        raise ValueError(f'body_frame.min_perturbation.from = {start!r}: must be com_mean or '
-                         'centered')
+    if start not in STARTS:
+        raise ValueError(f'body_frame.min_perturbation.from = {start!r}: must be one of '
+                         f'{", ".join(STARTS)}')
     if isinstance(extent, bool) or not isinstance(extent, (int, float)) \
             or not math.isfinite(extent) or extent <= 0.0:
         raise ValueError(f'body_frame.min_perturbation.range = {extent!r}: must be a positive '

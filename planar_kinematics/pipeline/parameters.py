@@ -16,10 +16,14 @@ from pathlib import Path
 import re
 import sys
 
+import numpy as np
+
+from planar_kinematics.core import se2
 from planar_kinematics.core.body_frame import BodyFrame, MIN_PERTURBATION
 from planar_kinematics.core.chain import Chain
+from planar_kinematics.core.world import BODY
 from planar_kinematics.locomotion import min_perturbation
-from planar_kinematics.locomotion.connection import Drag, MODELS, physics_of, VISCOUS
+from planar_kinematics.locomotion.connection import Drag, INERTIAL_MODELS, physics_of, VISCOUS
 from planar_kinematics.pipeline import urdf
 from planar_kinematics.pipeline.params_file import load_params_file, unknown_parameters
 # The schema's names, for the importers of this module.
@@ -42,14 +46,15 @@ class Config:
     chain: Chain
     body_frame: BodyFrameSection
     physics: PhysicsSection
-    twist: TwistSection = TwistSection()
-    joint_states: JointStatesSection = JointStatesSection()
-    odometry: OdometrySection = OdometrySection()
-    publish: PublishSection = PublishSection()
-    tf: TfSection = TfSection()
-    diagnostics: DiagnosticsSection = DiagnosticsSection()
-    description: DescriptionSection = DescriptionSection()
-    frame_prefix: str = ''
+    twist: TwistSection
+    joint_states: JointStatesSection
+    odometry: OdometrySection
+    publish: PublishSection
+    tf: TfSection
+    diagnostics: DiagnosticsSection
+    description: DescriptionSection
+    frame_prefix: str
+    notices: tuple                # INFO lines to say once when the config is applied
 
     @property
     def beta_id(self):
@@ -60,9 +65,18 @@ class Config:
         """
         Return (point, link index, frame name) for every published link frame.
 
-        The medial frame is named after its link; the others ``<link>_proximal``
-        and ``<link>_distal``.
+        From parameters the medial frame is named after its link, the others
+        ``<link>_proximal`` and ``<link>_distal``.  With chain.description urdf the
+        proximal point is the URDF link's own frame, under its name, and the
+        chain's own frames are ``<link>_medial`` and ``<link>_distal`` (not the
+        last link's while its length is unknown).
         """
+        description = self.description.urdf
+        if description is not None:
+            last = self.chain.N - 1
+            return [(point, i, name) for point in self.publish.frames
+                    for i, name in enumerate(urdf.frame_names(description, point))
+                    if point == 'proximal' or i != last or description.end_length_known]
         return [(point, i, name if point == 'medial' else f'{name}_{point}')
                 for point in self.publish.frames
                 for i, name in enumerate(self.chain.link_names)]
@@ -79,6 +93,20 @@ class Config:
                                  f'odometry.world_frame ({world!r})')
         return self
 
+    def tf_ground(self):
+        """
+        Return the URDF root's frame when /tf carries the URDF root -> beta, else None.
+
+        With chain.description urdf, a fixed chain and ``tf.links`` naming the URDF
+        root (the ground), beta hangs under robot_state_publisher's root; the
+        chain's own frames hang under beta as ``tf.links`` all would put them.
+        """
+        description = self.description.urdf
+        if (not self.tf.enabled or description is None or self.chain.mobile
+                or self.tf.links != description.root_frame.name):
+            return None
+        return description.root_frame
+
     def tf_links_frames(self):
         """
         Return (point, link index, frame name) of every frame broadcast under beta on /tf.
@@ -89,8 +117,11 @@ class Config:
         """
         if not self.tf.enabled or self.tf.links == TF_NONE:
             return []
-        if self.tf.links == TF_ALL:
-            return self.link_topics()
+        if self.tf.links == TF_ALL or self.tf_ground() is not None:
+            # robot_state_publisher owns the URDF's frames: only the chain's own ones here
+            # (and under beta, with the URDF root -> beta).
+            return [topic for topic in self.link_topics()
+                    if self.description.urdf is None or topic[0] != 'proximal']
         return [('proximal' if self.description.from_urdf else 'medial',
                  self.chain.link_names.index(self.tf.links), self.tf.links)]
 
@@ -127,7 +158,7 @@ def _urdf_description(values, robot_description):
         # A momentum model needs every chain link's inertial, leaves included (their
         # masses then count in link_masses; link_inertias, com_offsets for the model).
         model = values.get('physics.model')
-        momentum = model if model in urdf.MOMENTUM_MODELS and model in MODELS else None
+        momentum = model if model in INERTIAL_MODELS else None
         description = urdf.chain_description(text, _read(values, 'chain.base'), end,
                                              momentum)
     except ValueError as error:
@@ -147,7 +178,7 @@ def _momentum_options(values, model, urdf_chain):
     differently, so it is refused rather than silently preferred.
     """
     link_inertias = _read(values, 'chain.link_inertias')
-    if urdf_chain is None or model not in urdf.MOMENTUM_MODELS:
+    if urdf_chain is None or model not in INERTIAL_MODELS:
         return {'link_inertias': link_inertias}
     if link_inertias is not None:
         raise ValueError(f'chain.link_inertias = {list(link_inertias)}: chain.description '
@@ -182,7 +213,8 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
     def read(name):
         return _read(values, name)
 
-    chain, description, urdf_chain = _chain(values, robot_description)
+    chain, description = _chain(values, robot_description)
+    urdf_chain = description.urdf
     physics = _physics(read, values, chain, urdf_chain)
     frame, minimum_perturbation = _body_frame(read, chain)
     twist, publish = TwistSection.from_values(read), PublishSection.from_values(read, chain)
@@ -193,9 +225,12 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         chain=chain, body_frame=body_frame, physics=physics, twist=twist,
         joint_states=JointStatesSection.from_values(read, chain),
         odometry=OdometrySection.from_values(read, chain, prefix + body_frame.name),
-        publish=publish, tf=TfSection.from_values(read, chain),
-        diagnostics=DiagnosticsSection(read('diagnostics.enabled')),
-        description=description, frame_prefix=prefix)._checked_tf()
+        publish=publish, tf=TfSection.from_values(read, chain, urdf_chain),
+        diagnostics=DiagnosticsSection.from_values(read),
+        description=description, frame_prefix=prefix,
+        notices=_urdf_notices(urdf_chain))._checked_tf()
+    if urdf_chain is not None:
+        _check_urdf_frames(config, values)
     if minimum_perturbation is not None:
         frame = min_perturbation.min_perturbation_frame(
             chain, physics.model, **minimum_perturbation, log=log, tables=tables)
@@ -204,7 +239,7 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
 
 
 def _chain(values, robot_description):
-    """Return the chain, its ``DescriptionSection`` and the URDF's chain (or None)."""
+    """Return the chain and its ``DescriptionSection`` (with the URDF's chain, or None)."""
     joint_signs, urdf_chain = (), None
     from_urdf = _read(values, 'chain.description') == 'urdf'
     if from_urdf:
@@ -220,15 +255,90 @@ def _chain(values, robot_description):
             'link_lengths': _read(values, 'chain.link_lengths'),
             'joint_names': _read(values, 'chain.joint_names') or [],
             'joint_types': _read(values, 'chain.joint_types'),
-            'link_masses': _read(values, 'chain.link_masses')}
+            'link_masses': _read(values, 'chain.link_masses'),
+            'joint_origins': _read(values, 'chain.joint_origins')}
     chain = Chain.from_description(
         **description,
         base=_read(values, 'chain.base'),
         base_link=_read(values, 'chain.base_link'),
-        base_pose=_read(values, 'chain.base_pose'))
+        base_pose=_base_pose(values, urdf_chain))
     return chain, DescriptionSection(
         from_urdf=from_urdf, joint_signs=joint_signs if -1.0 in joint_signs else (),
-        joint_limits=() if urdf_chain is None else urdf_chain.joint_limits), urdf_chain
+        joint_limits=() if urdf_chain is None else urdf_chain.joint_limits, urdf=urdf_chain)
+
+
+def _base_pose(values, description):
+    """
+    Return joint 1's pose: chain.base_pose, or with a URDF the URDF's in the parameter's.
+
+    With chain.description urdf the parameter places the URDF ground's plane
+    frame in the fixed frame, and joint 1 sits in it where the URDF puts it.
+    """
+    base_pose = _read(values, 'chain.base_pose')
+    if description is None:
+        return base_pose
+    return se2.compose(np.array(base_pose), np.array(description.base_pose)).tolist()
+
+
+def _urdf_notices(description):
+    """Return the INFO lines of a URDF chain: the last link's length, when unknown."""
+    if description is None or description.end_length_known:
+        return ()
+    name = description.link_names[-1]
+    return (f'robot_description: link {name!r} (the last) has no length in the URDF (a mesh, '
+            f'or no geometry): its URDF frame is published; {name}{urdf.MEDIAL_SUFFIX} and '
+            f'{name}{urdf.DISTAL_SUFFIX} come once chain.end_link_length is given',)
+
+
+def _needs_end_length(config, values):
+    """Return what needs the last link's length (a parameter's setting), or None."""
+    kind = values.get('body_frame.type')
+    if kind == MIN_PERTURBATION:
+        return f'body_frame.type = {kind}'
+    if config.physics.connection is not None:
+        return ('the physics model (twist.source connection, publish.connection, '
+                'publish.power or publish.kinetic_energy)')
+    frame = config.body_frame.frame
+    if kind != 'link':
+        return f'body_frame.type = {kind}'
+    if frame.link == config.chain.N - 1 and frame.point != 'proximal':
+        return f'body_frame.type = link at its {frame.point} point'
+    for name in ('publish.link_poses', 'publish.markers'):
+        if values.get(name) is True:
+            return f'{name} = true'
+    return None
+
+
+def _check_urdf_frames(config, values):
+    """
+    Refuse what a URDF chain cannot give: names taken by URDF links, an unknown length.
+
+    The chain's own medial and distal frames are ``<link>_medial`` and
+    ``<link>_distal``: a URDF link of that name would be two frames under one id.
+    """
+    description = config.description.urdf
+    taken = set(description.urdf_links)
+    for point, i, frame in config.link_topics():
+        if point != 'proximal' and frame in taken:
+            raise ValueError(f'publish.frames: {point} frame {frame!r} of link '
+                             f'{config.chain.link_names[i]!r} has the name of a URDF link; '
+                             f'leave {point} out of publish.frames')
+    if not description.end_length_known:
+        needs = _needs_end_length(config, values)
+        if needs is not None:
+            raise ValueError(f'chain.end_link_length = 0: {needs} needs the length of link '
+                             f'{config.chain.link_names[-1]!r}, the last, which the URDF does '
+                             'not give (a mesh, or no geometry): set chain.end_link_length')
+    root, tf = description.root_frame.name, config.tf
+    if tf.enabled and tf.links not in (TF_ALL, TF_NONE, root):
+        raise ValueError(f'tf.links = {tf.links!r}: with chain.description urdf only '
+                         f'the URDF root {root!r} (robot_state_publisher publishes every other '
+                         'URDF link from its parent)')
+    representation = config.publish.representation
+    if representation != BODY and 'proximal' in config.publish.frames:
+        raise ValueError(f'publish.representation = {representation}: not yet for the '
+                         'URDF frames (publish.frames proximal with chain.description urdf); '
+                         'publish their medial or distal frames, or the body representation')
 
 
 def _physics(read, values, chain, urdf_chain):
@@ -245,7 +355,7 @@ def _physics(read, values, chain, urdf_chain):
         table_length_scale=read('physics.table_length_scale'),
         table_symmetry=read('physics.table_symmetry'),
         table_interpolation=read('physics.table_interpolation'))
-    return PhysicsSection(physics, drag)
+    return PhysicsSection(physics, drag, None)
 
 
 def _body_frame(read, chain):

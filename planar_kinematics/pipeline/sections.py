@@ -9,11 +9,19 @@ parameter's value checked by its declaration
 rclpy.  Every check raises ``ValueError`` whose message starts with the parameter's name.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 
 from planar_kinematics.core.body_frame import BodyFrame
 from planar_kinematics.locomotion.connection import Drag, FastConnection, PhysicsModel
-from planar_kinematics.pipeline.schema import CONNECTION, TF_ALL, TF_NONE, TOPIC
+from planar_kinematics.pipeline.schema import CONNECTION, TF_ALL, TF_NONE
+from planar_kinematics.pipeline.urdf import UrdfChain
+
+
+def read_section(cls, prefix, read, **given):
+    """Return a section ``cls``: each field not ``given`` is the parameter ``<prefix>.<field>``."""
+    return cls(**{field.name: given[field.name] if field.name in given
+                  else read(f'{prefix}.{field.name}') for field in fields(cls)})
+
 
 _NO_SWIMMING = ('needs chain.base mobile (a fixed chain does not swim: its base does not '
                 'move, so it has no local connection)')
@@ -26,6 +34,7 @@ class DescriptionSection:
     from_urdf: bool = False       # each chain link's URDF frame is its proximal frame f_i
     joint_signs: tuple = ()       # -1.0 where a URDF joint turns about -z: alpha = -q; () none
     joint_limits: tuple = ()      # (lower, upper) or None per joint, from a URDF
+    urdf: UrdfChain | None = None  # chain.description urdf: what the URDF says of the chain
 
 
 @dataclass(frozen=True)
@@ -50,7 +59,7 @@ class PhysicsSection:
 
     model: PhysicsModel           # the viscous model is its Drag
     drag: Drag
-    connection: FastConnection | None = None
+    connection: FastConnection | None
 
     @property
     def name(self):
@@ -83,7 +92,7 @@ class PhysicsSection:
                              "comes from body_twist's; the connection's uncertainty is not "
                              'modelled, but for a physics.model table with a residual)')
         if any(on for _, on in wanted):
-            return PhysicsSection(self.model, self.drag, self.model.connection(chain))
+            return replace(self, connection=self.model.connection(chain))
         return self
 
 
@@ -91,29 +100,27 @@ class PhysicsSection:
 class TwistSection:
     """``twist.*``: where xi comes from and how it is read."""
 
-    source: str = TOPIC
-    input_frame: str = 'base'
-    timeout: float = 0.5
-    assume_zero: bool = False
-    covariance: bool = False
+    source: str
+    input_frame: str
+    timeout: float
+    assume_zero: bool
+    covariance: bool
 
     @classmethod
     def from_values(cls, read):
         """Return the section of the ``twist.*`` values."""
-        return cls(source=read('twist.source'), input_frame=read('twist.input_frame'),
-                   timeout=read('twist.timeout'), assume_zero=read('twist.assume_zero'),
-                   covariance=read('twist.covariance'))
+        return read_section(cls, 'twist', read)
 
 
 @dataclass(frozen=True)
 class JointStatesSection:
     """``joint_states.*``: rates, staleness and the rates' variances."""
 
-    estimate_velocity: bool = True
-    velocity_estimator: str = 'adaptive_kalman'
-    timeout: float = 0.5
-    hold_stale: bool = False
-    velocity_variance: tuple = ()   # one per chain joint
+    estimate_velocity: bool
+    velocity_estimator: str
+    timeout: float
+    hold_stale: bool
+    velocity_variance: tuple   # one per chain joint
 
     @classmethod
     def from_values(cls, read, chain):
@@ -124,19 +131,16 @@ class JointStatesSection:
         elif len(variance) != chain.n:
             raise ValueError(f'joint_states.velocity_variance has {len(variance)} values: give '
                              f'one for all joints or one per chain joint ({chain.n})')
-        return cls(estimate_velocity=read('joint_states.estimate_velocity'),
-                   velocity_estimator=read('joint_states.velocity_estimator'),
-                   timeout=read('joint_states.timeout'),
-                   hold_stale=read('joint_states.hold_stale'), velocity_variance=variance)
+        return read_section(cls, 'joint_states', read, velocity_variance=variance)
 
 
 @dataclass(frozen=True)
 class OdometrySection:
     """``odometry.*``: beta's pose integrated in the world frame."""
 
-    enabled: bool = False
-    world_frame: str = 'odom'
-    pose_covariance_diagonal: tuple = (0.0,) * 6
+    enabled: bool
+    world_frame: str
+    pose_covariance_diagonal: tuple
 
     @classmethod
     def from_values(cls, read, chain, beta):
@@ -155,23 +159,22 @@ class OdometrySection:
         if enabled and world_frame == beta:
             raise ValueError(f'odometry.world_frame = {world_frame!r} is the body frame id '
                              '(frame_prefix + body_frame.name): they must differ')
-        return cls(enabled=enabled, world_frame=world_frame,
-                   pose_covariance_diagonal=read('odometry.pose_covariance_diagonal'))
+        return read_section(cls, 'odometry', read)
 
 
 @dataclass(frozen=True)
 class PublishSection:
     """``publish.*``: which outputs the node publishes, and how velocities are expressed."""
 
-    frames: tuple = ('medial',)
-    link_poses: bool = False
-    markers: bool = False
-    representation: str = 'body'
-    jacobians: bool = False
-    aggregate: bool = False
-    connection: bool = False
-    power: bool = False
-    kinetic_energy: bool = False
+    frames: tuple
+    link_poses: bool
+    markers: bool
+    representation: str
+    jacobians: bool
+    aggregate: bool
+    connection: bool
+    power: bool
+    kinetic_energy: bool
 
     @classmethod
     def from_values(cls, read, chain):
@@ -182,32 +185,41 @@ class PublishSection:
         if jacobians and 'medial' in frames and 'body_frame' in chain.link_names:
             raise ValueError("publish.jacobians = true: the link 'body_frame' would share the "
                              'topic jacobians/body_frame with beta')
-        return cls(frames=frames, link_poses=read('publish.link_poses'),
-                   markers=read('publish.markers'),
-                   representation=read('publish.representation'), jacobians=jacobians,
-                   aggregate=read('publish.aggregate'), connection=read('publish.connection'),
-                   power=read('publish.power'), kinetic_energy=read('publish.kinetic_energy'))
+        return read_section(cls, 'publish', read, frames=frames)
 
 
 @dataclass(frozen=True)
 class TfSection:
     """``tf.*``: what the node broadcasts on /tf."""
 
-    enabled: bool = False
-    links: str = TF_ALL
+    enabled: bool
+    links: str
 
     @classmethod
-    def from_values(cls, read, chain):
-        """Return the section; tf.links is all, none or a link of the chain."""
+    def from_values(cls, read, chain, description=None):
+        """
+        Return the section; tf.links is all, none or a link of the chain.
+
+        :param description: the URDF's chain, or None: a fixed chain's tf.links may then
+            name the URDF root (the ground), the root -> beta
+        """
         links = read('tf.links')
+        if description is not None and not chain.mobile and links == \
+                description.root_frame.name:
+            return read_section(cls, 'tf', read, links=links)
         if links not in (TF_ALL, TF_NONE) and links not in chain.link_names:
             raise ValueError(f'tf.links = {links!r}: must be all, none or a link of '
                              f'chain.link_names {list(chain.link_names)}')
-        return cls(enabled=read('tf.enabled'), links=links)
+        return read_section(cls, 'tf', read, links=links)
 
 
 @dataclass(frozen=True)
 class DiagnosticsSection:
     """``diagnostics.*``: whether /diagnostics is published."""
 
-    enabled: bool = True
+    enabled: bool
+
+    @classmethod
+    def from_values(cls, read):
+        """Return the section of the ``diagnostics.*`` values."""
+        return read_section(cls, 'diagnostics', read)

@@ -35,7 +35,7 @@ import itertools
 import math
 
 import numpy as np
-from planar_kinematics.core import covariance
+from planar_kinematics.core import covariance, se2
 from planar_kinematics.core.body_frame import UndefinedFrame
 from planar_kinematics.core.chain import LinkFrames, POINTS
 from planar_kinematics.core.covariance import planar_block
@@ -47,6 +47,7 @@ from planar_kinematics.pipeline import world_outputs
 from planar_kinematics.pipeline.inputs import (Dropped, GapDetector, InputTracker,
                                                TIME_JUMP_TOLERANCE)
 from planar_kinematics.pipeline.parameters import CONNECTION
+from planar_kinematics.pipeline.urdf_frames import lift_matrices, UrdfInputs
 
 PUBLISHED = 'published'
 DROPPED = 'dropped'         # the JointState itself was bad
@@ -65,8 +66,8 @@ IGNORED = 'ignored'         # the JointState names no chain joint: nothing to up
 
 Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'poses',
                                'covariances', 'connection', 'power', 'kinetic_energy',
-                               'pose_covariance'],
-                    defaults=(None, None, None, None, None))
+                               'pose_covariance', 'ground'],
+                    defaults=(None, None, None, None, None, None))
 Update.__doc__ = (
     'The outcome of one JointState.  When published: ``links`` a LinkFrames of lists of '
     '(v_x, v_y, omega) per link (None for points not published), ``beta`` the (v_x, v_y, '
@@ -76,7 +77,9 @@ Update.__doc__ = (
     '(publish.connection) the (3, n) local connection A_beta or None, ``power`` '
     '(publish.power) r_dot^T M r_dot in W or None, ``kinetic_energy`` '
     '(publish.kinetic_energy) 1/2 r_dot^T M_r r_dot in J or None, ``pose_covariance`` (with '
-    'odometry) the pose covariance diagonal, grown over joint_states gaps.  Otherwise a '
+    'odometry) the pose covariance diagonal, grown over joint_states gaps, ``ground`` '
+    "(a fixed URDF chain with tf.links its root) beta's (x, y, theta) in the plane frame of "
+    'the URDF ground.  Otherwise a '
     '``reason`` (its ``kind``, where it has one, names the problem).')
 Covariances = namedtuple('Covariances', ['links', 'beta', 'sigma_links', 'sigma_beta'])
 Covariances.__doc__ = (
@@ -190,6 +193,24 @@ class Pipeline:
         self._needs_twist = config.chain.mobile and not self._from_shape
         self._plain = self.world is None and not config.twist.covariance   # floats only
         self._points = tuple(point in config.publish.frames for point in POINTS)
+        # chain.description urdf: mimic and axial joints, and the URDF frames' 6-D twists.
+        self.urdf_inputs = None
+        description = config.description.urdf
+        if description is not None and (description.mimics or description.axial_joints):
+            self.urdf_inputs = UrdfInputs(description, None if previous is None
+                                          else previous.urdf_inputs)
+        self._urdf_frames = description.frames if description is not None and \
+            self._points[0] and config.publish.representation == BODY else None
+        self._lift = None if self._urdf_frames is None else lift_matrices(self._urdf_frames)
+        # TF's URDF root -> beta (a fixed chain): the ground's plane frame G^-1 in the fixed
+        # frame, G = chain.base_pose (URDF joint 1)^-1.
+        self._ground = None
+        if config.tf_ground() is not None:
+            self._ground = se2.inverse(se2.compose(
+                config.chain.base_pose, se2.inverse(np.array(config.description.urdf.base_pose))))
+        # Frames a quill moves along the axis: R^T n = the lift's angular column.
+        self._after_quills = [] if self._urdf_frames is None else [
+            (k, frame) for k, frame in enumerate(self._urdf_frames) if frame.axial]
 
     def body_twist(self, t, xi, covariance=None):
         """
@@ -254,6 +275,9 @@ class Pipeline:
         """
         config, inputs = self.config, self.inputs
         self.jumped = self.gap = None
+        if self.urdf_inputs is not None:
+            names, positions, velocities = self.urdf_inputs.take(t, names, positions,
+                                                                 velocities)
         if self._flipped:
             positions, velocities = _signed(self._flipped, names, positions, velocities)
         reason = inputs.joint_state(t, names, positions, velocities)
@@ -379,7 +403,10 @@ class Pipeline:
         else:
             state = body_frame.state(r, rates, xi, config.twist.input_frame)
         f, g, h = self._points
-        links = LinkFrames(state.twists('proximal') if f else None,
+        proximal = state.twists('proximal') if f else None
+        if self._urdf_frames is not None:
+            proximal = self._urdf_twists(proximal)
+        links = LinkFrames(proximal,
                            state.twists('medial') if g else None,
                            state.twists('distal') if h else None)
         beta = state.beta_twist()
@@ -408,6 +435,11 @@ class Pipeline:
         update = None
         if self.world is not None:
             update = self.world.update(t, state, poses)
+            if self._urdf_frames is not None and update.jacobians is not None:
+                # The URDF frames' 6-row Jacobians, L J.
+                J_links, J_beta = update.jacobians
+                update = update._replace(jacobians=(J_links._replace(f=self._lift @ J_links.f),
+                                                    J_beta))
             if config.publish.representation != BODY:
                 if update.twists is None:
                     return Update(SKIPPED, f'odometry: {update.skipped}', None, None, update,
@@ -415,8 +447,26 @@ class Pipeline:
                 xi_links, xi_beta = update.twists
                 links = LinkFrames(*(None if x is None else x.tolist() for x in xi_links))
                 beta = xi_beta.tolist()
+        ground = None
+        if self._ground is not None:
+            ground = se2.compose(self._ground, state.beta_pose()).tolist()
         return Update(PUBLISHED, None, links, beta, update, poses, covariances, A_beta,
-                      power, kinetic_energy)
+                      power, kinetic_energy, None, ground)
+
+    def _urdf_twists(self, planar):
+        """
+        Return the 6-D twists of the chain links' URDF frames from their f_i's.
+
+        urdf_frames.frame_twist for every frame at once: L (v_x, v_y, omega), plus
+        the axial rate times the frame's axis column for frames after a quill.
+        """
+        with np.errstate(all='ignore'):   # non_finite() checks the result
+            twists = np.einsum('nij,nj->ni', self._lift, np.array(planar))
+            inputs = self.urdf_inputs
+            if inputs is not None:
+                for k, frame in self._after_quills:
+                    twists[k, :3] += inputs.along(frame)[1] * self._lift[k, 3:, 2]
+        return twists.tolist()
 
     def _covariances(self, t, state, links, beta):
         """Return the :class:`Covariances` of one update (not yet checked finite)."""
@@ -432,6 +482,10 @@ class Pipeline:
         sigma_links, sigma_beta = covariance.covariances(
             config.body_frame.frame, state, sigma_xi, variance, input_frame,
             config.publish.frames, sigma_in)
+        if self._urdf_frames is not None:
+            # The URDF frames' 6 x 6 covariances, L Sigma L^T (the quills' rates exact).
+            L = self._lift
+            sigma_links = sigma_links._replace(f=L @ sigma_links.f @ L.transpose(0, 2, 1))
         return Covariances(links, beta, sigma_links, sigma_beta)
 
 

@@ -23,6 +23,7 @@ from geometry_msgs.msg import PoseArray, TwistStamped, TwistWithCovarianceStampe
 from nav_msgs.msg import Odometry
 from planar_kinematics.core import world
 from planar_kinematics.core.chain import POINTS
+from planar_kinematics.core.world import BODY
 from planar_kinematics.pipeline import wire
 from planar_kinematics.pipeline.update import frame_ids
 from planar_kinematics.ros import messages
@@ -81,6 +82,17 @@ class Output:
     topics: Callable
     fill: Callable = None
     published: Callable = None
+
+
+URDF_ROWS = 'v_x,v_y,v_z,w_x,w_y,w_z'   # a URDF frame's Jacobian rows: its 6-D twist
+
+
+def _urdf_frame(config, slot):
+    """Return the URDF LinkFrame of a slot's frame (a URDF's proximal point), or None."""
+    if (config.description.urdf is None or slot is BETA or slot[0] != 0
+            or config.publish.representation != BODY):
+        return None
+    return config.description.urdf.frames[slot[1]]
 
 
 def _link_slots(config):
@@ -187,8 +199,9 @@ def _jacobian_topics(config):
     if not config.publish.jacobians:
         return []
     columns = world.jacobian_columns(config.chain)
-    return [(f'jacobians/{frame}', messages.jacobian_message(columns), slot)
-            for frame, slot in _link_slots(config) + [('body_frame', BETA)]]
+    return [(f'jacobians/{frame}', messages.jacobian_message(
+        columns, URDF_ROWS if _urdf_frame(config, slot) is not None else 'v_x,v_y,omega'), slot)
+        for frame, slot in _link_slots(config) + [('body_frame', BETA)]]
 
 
 def _fill_jacobian(message, stamp, update, slot):
@@ -206,7 +219,7 @@ def _aggregate_topics(config):
     if not config.publish.aggregate:
         return []
     return [('link_twists_all', messages.aggregate_message(config),
-             [slot for _, slot in _link_slots(config)])]
+             [(*slot, _urdf_frame(config, slot)) for _, slot in _link_slots(config)])]
 
 
 def _fill_aggregate(message, stamp, update, slots):
@@ -222,7 +235,7 @@ def _tf_topics(config):
     if not config.tf.enabled or messages.TFMessage is None:
         return []   # without tf2_msgs the node says so once and runs on
     output = messages.tf_output(config)
-    if not (output.odom or output.links):
+    if not (output.odom or output.links or output.ground):
         return []   # tf.links none without odometry: nothing to broadcast
     return [('/tf', output, None)]
 
@@ -231,7 +244,7 @@ def _fill_tf(output, stamp, update, slot):
     pose = None
     if update.world is not None and update.world.pose is not None:
         pose = update.world.pose.tolist()
-    return messages.fill_tf(output, stamp.message, pose, update.poses)
+    return messages.fill_tf(output, stamp.message, pose, update.poses, update.ground)
 
 
 # -- the physics model (publish.connection, publish.power, publish.kinetic_energy) -----

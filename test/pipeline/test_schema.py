@@ -6,10 +6,11 @@ size, required, distinct, or_list) refuses what it names in one line that starts
 the parameter's name; build_config and the gait driver's readers refuse through it.
 """
 
+import dataclasses
 import math
 
 from planar_kinematics.pipeline.driver_config import driver_options, gait_from_values
-from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.parameters import build_config, Config
 from planar_kinematics.pipeline.schema import GAIT_DRIVER_PARAMETERS, PARAMETERS, ParameterSpec
 import pytest
 
@@ -108,3 +109,28 @@ def test_the_gait_driver_reads_its_declaration(values, message):
     with pytest.raises(ValueError) as error:
         driver_options(values, gait_from_values(values))
     assert str(error.value).startswith(message)
+
+
+def test_the_config_is_sections_of_typed_fields_none_an_object():
+    sections = [field.type for field in dataclasses.fields(Config)
+                if dataclasses.is_dataclass(field.type)]
+    for section in [Config, *sections]:
+        for field in dataclasses.fields(section):
+            assert field.type not in (object, 'object'), f'{section.__name__}.{field.name}'
+
+
+def test_each_section_holds_its_parameters_as_declared():
+    config = build_config(THREE)
+    sections = {'twist': config.twist, 'joint_states': config.joint_states,
+                'odometry': config.odometry, 'publish': config.publish, 'tf': config.tf,
+                'diagnostics': config.diagnostics}
+    for prefix, section in sections.items():
+        for field in dataclasses.fields(section):
+            name = f'{prefix}.{field.name}'
+            if name == 'joint_states.velocity_variance':   # one per joint
+                assert getattr(section, field.name) == (0.0, 0.0)
+                continue
+            spec = PARAMETERS[name]
+            assert getattr(section, field.name) == spec.read(name, spec.default), name
+    assert config.body_frame.name == 'body' and config.body_frame.frame.kind == 'com_mean'
+    assert config.physics.name == 'viscous' and config.physics.connection is None
