@@ -13,21 +13,17 @@ traced counter-clockwise in (r_i, r_j) moves beta by the integral of D(-A)_ij ov
 the area it encloses, expressed in beta at the loop (Hatton & Choset, "Nonconservativity
 and noncommutativity in locomotion"); the tests check this sign on small circles.
 
-Derivatives are analytic.  Every model here shares Omega(r) = -sum_i K_i [I, S_i]
-with K_i = (Ad^-1_{g_i})^T D_i Ad^-1_{g_i} (D_i a constant per-link tensor: drag for
-the viscous model) and S_i the link's spatial Jacobian in g_b
-(:meth:`~planar_kinematics.core.chain.Chain.spatial_jacobians`).  With sigma_ij = S_i[:, j]
-the spatial velocity of link i per unit r_dot_j:
+The derivatives are the model's own (``physics.connection(chain).derivative(r)``, a
+:class:`~planar_kinematics.locomotion.pfaffian.Derivative`): analytic for every Pfaffian
+model (viscous, floating, perfect_fluid, wheeled:
+:func:`~planar_kinematics.locomotion.pfaffian.pfaffian_derivative`), the exact derivative
+of the interpolant for a measured table (within a cell for linear, the spline's for
+cubic: :mod:`~planar_kinematics.locomotion.table`).  Each model gives A in its own frame c
+(g_b, or the frame the table names).  The wheeled model's singular shapes give NaN: the
+height functions have a gap there.
 
-- dK_i / dr_j = -ad(sigma_ij)^T K_i - K_i ad(sigma_ij)   (d Ad_g = ad(sigma) Ad_g);
-- dS_i[:, k] / dr_j = ad(sigma_ij) S_i[:, k] when joint j lies nearer the base than
-  joint k, else 0 (the product-of-exponentials rule);
-- dA / dr_j = Omega_xi^-1 (d Omega_r / dr_j - d Omega_xi / dr_j A);
-- the metric M = sum_i (S_i - A)^T K_i (S_i - A) (power for the viscous model, kinetic
-  energy for an inertial one) follows by the product rule from the same three.
-
-In a body frame beta = g_b b(r) the curvature is gauge covariant,
-D(-A_beta) = Ad^-1_b D(-A), so only b itself is needed, never its derivatives:
+In a body frame beta = g_c e(r) the curvature is gauge covariant,
+D(-A_beta) = Ad^-1_e D(-A_c), so only e itself is needed, never its derivatives:
 the same number as the formula above applied to A_beta (the tests check it against
 finite differences of A_beta), and exact for every body frame kind.
 """
@@ -38,39 +34,38 @@ import numpy as np
 
 from planar_kinematics.core import se2
 from planar_kinematics.core.threads import single_threaded_blas
-from planar_kinematics.locomotion.connection import (connection_in_body_frame, Drag,
-                                                     drag_matrices)
 from planar_kinematics.locomotion.errors import ArgumentError
 
 
-def link_tensors(config):
+def model_connection(config):
     """
-    Return the per-link tensors ``(N, 3, 3)`` of the model the config names, in g_i.
-
-    The viscous drag D_i; with the inertial models (floating, perfect_fluid), each
-    link's inertia (with its added mass).  A model whose constraints are not link
-    tensors (wheeled) has no such tensors: refused in one line.
+    Return the fast connection of the config's physics model (its ``derivative`` seam).
 
     :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
-    :raises ValueError: for a fixed chain, or a model without link tensors
+    :raises ValueError: for a fixed chain
     """
-    chain = config.chain
-    if not chain.mobile:
+    if not config.chain.mobile:
         raise ValueError('chain.base is fixed: a fixed chain has no local connection, so no '
                          'constraint curvature')
-    physics = getattr(config, 'physics', None) or config.drag
-    if isinstance(physics, Drag):
-        return drag_matrices(chain, physics)
-    try:
-        from planar_kinematics.locomotion import inertial
-    except ImportError:   # a release with the viscous model only
-        inertial = None
-    if inertial is not None and isinstance(physics, inertial.Inertia):
-        return inertial.link_inertia_matrices(chain, physics)
-    model = getattr(physics, 'model', type(physics).__name__)
-    raise ValueError(f'physics.model {model}: its constraints are not link tensors, so the '
-                     'curvature and the gait optimiser do not cover it (viscous, floating and '
-                     'perfect_fluid do)')
+    physics = config.physics or config.drag
+    return getattr(config, 'connection', None) or physics.connection(config.chain)
+
+
+def frame_in_model_frame(body_frame, model_frame, r):
+    """
+    Return (e, S_e): beta relative to the model's frame c, and its spatial Jacobian in c.
+
+    e = c^-1 b, S_e = Ad_{c^-1} (S_b - S_c) (d e e^-1 = that times r_dot), with b, c
+    beta's and the model's frame in g_b; c = g_b (None): e = b.
+
+    :param model_frame: a :class:`~planar_kinematics.core.body_frame.BodyFrame`, or None
+    :param r: joint values ``(..., n)``
+    """
+    b, S_b = body_frame.spatial_jacobian(r)
+    if model_frame is None:
+        return b, S_b
+    c, S_c = model_frame.spatial_jacobian(r)
+    return se2.relative(b, c), se2.Ad_inv(c) @ (S_b - S_c)
 
 
 def lie_bracket(a, b):
@@ -86,51 +81,17 @@ def lie_bracket(a, b):
     return np.stack([t2 * y1 - t1 * y2, t1 * x2 - t2 * x1, np.zeros_like(x1 * x2)], axis=-1)
 
 
-def _joint_depth(chain):
-    """Return each joint's distance from the base link, in joints (1: adjacent)."""
-    L, b = chain.joint_link, chain.base_link
-    return np.where(L > b, L - b, b - L + 1)
-
-
-def connection_derivative(chain, D, r, metric=False):
+def curvature_of(A, dA):
     """
-    Return (A, dA) or, with metric, (A, dA, M, dM): the connection in g_b and the metric.
+    Return D(-A)_ij = -(dA_j / dr_i - dA_i / dr_j) + [A_i, A_j] ``(..., 3, n, n)``.
 
-    :param chain: a mobile :class:`~planar_kinematics.core.chain.Chain`
-    :param D: per-link tensors ``(N, 3, 3)`` (:func:`link_tensors`)
-    :param r: joint values ``(..., n)``
-    :return: A ``(..., 3, n)``, dA ``(..., n, 3, n)`` with dA[..., j, :, :] = dA / dr_j;
-        M ``(..., n, n)`` and dM ``(..., n, n, n)`` likewise
+    :param A: ``(..., 3, n)``
+    :param dA: ``(..., n, 3, n)``, dA[..., i, :, j] = dA_j / dr_i
     """
-    r = np.asarray(r, dtype=float)
-    g = chain.forward_kinematics(r).g                           # (..., N, 3)
-    S = chain.spatial_jacobians(r)                              # (..., N, 3, n)
-    Ad_inv_g = se2.Ad_inv(g)                                    # (..., N, 3, 3)
-    K = np.swapaxes(Ad_inv_g, -1, -2) @ D @ Ad_inv_g            # (..., N, 3, 3)
-    Omega_xi = -K.sum(axis=-3)                                  # (..., 3, 3)
-    Omega_r = -(K @ S).sum(axis=-3)                             # (..., 3, n)
-    A = np.linalg.solve(Omega_xi, Omega_r)
-    ad_sigma = se2.ad(np.swapaxes(S, -1, -2))                   # (..., N, n, 3, 3)
-    K_ = K[..., None, :, :]                                     # (..., N, 1, 3, 3)
-    dK = -np.swapaxes(ad_sigma, -1, -2) @ K_ - K_ @ ad_sigma    # (..., N, n(j), 3, 3)
-    depth = _joint_depth(chain)
-    nearer = (depth[:, None] < depth[None, :]).astype(float)    # (n(j), n(k))
-    dS = (ad_sigma @ S[..., None, :, :]) * nearer[:, None, :]   # (..., N, n(j), 3, n(k))
-    dOmega_xi = -dK.sum(axis=-4)                                # (..., n, 3, 3)
-    dOmega_r = -(dK @ S[..., None, :, :] + K_ @ dS).sum(axis=-4)  # (..., n, 3, n)
-    rhs = dOmega_r - dOmega_xi @ A[..., None, :, :]
-    dA = np.linalg.solve(Omega_xi[..., None, :, :], rhs)
-    if not metric:
-        return A, dA
-    Y = S - A[..., None, :, :]                                  # (..., N, 3, n)
-    KY = K @ Y
-    M = (np.swapaxes(Y, -1, -2) @ KY).sum(axis=-3)
-    dY = dS - dA[..., None, :, :, :]                            # (..., N, n(j), 3, n)
-    Y_ = Y[..., None, :, :]
-    half = np.swapaxes(dY, -1, -2) @ KY[..., None, :, :]
-    dM = (half + np.swapaxes(half, -1, -2)
-          + np.swapaxes(Y_, -1, -2) @ dK @ Y_).sum(axis=-4)     # (..., n(j), n, n)
-    return A, dA, M, dM
+    dA_ij = np.einsum('...iaj->...aij', dA)                    # dA_j / dr_i (..., 3, i, j)
+    columns = np.swapaxes(A, -1, -2)                            # (..., n, 3): A_i
+    bracket = lie_bracket(columns[..., :, None, :], columns[..., None, :, :])  # (..., i, j, 3)
+    return -(dA_ij - np.swapaxes(dA_ij, -1, -2)) + np.einsum('...ija->...aij', bracket)
 
 
 @single_threaded_blas
@@ -138,8 +99,9 @@ def constraint_curvature(config, r):
     """
     Return (A_beta, D(-A_beta)): the connection and its constraint curvature in beta.
 
-    D(-A)_ij = -(dA_j / dr_i - dA_i / dr_j) + [A_i, A_j], computed in g_b from the
-    analytic derivatives and carried to beta by Ad^-1_b (gauge covariance).
+    D(-A)_ij = -(dA_j / dr_i - dA_i / dr_j) + [A_i, A_j], computed in the model's frame
+    from its own derivatives and carried to beta by Ad^-1 (gauge covariance).  NaN at
+    shapes where the model has no connection (wheeled: singular; table: off its grid).
 
     :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
     :param r: joint values ``(..., n)``
@@ -147,14 +109,13 @@ def constraint_curvature(config, r):
         ``[..., :, i, j]`` the (x, y, theta) height functions of the orientation r_i -> r_j
     """
     r = np.asarray(r, dtype=float)
-    A, dA = connection_derivative(config.chain, link_tensors(config), r)
-    dA_ij = np.einsum('...iaj->...aij', dA)                    # dA_j / dr_i (..., 3, i, j)
-    columns = np.swapaxes(A, -1, -2)                            # (..., n, 3): A_i
-    bracket = lie_bracket(columns[..., :, None, :], columns[..., None, :, :])  # (..., i, j, 3)
-    F_b = -(dA_ij - np.swapaxes(dA_ij, -1, -2)) + np.einsum('...ija->...aij', bracket)
-    Ad_inv_b = se2.Ad_inv(config.body_frame.beta(r))            # b: beta in g_b
-    F = np.einsum('...ab,...bij->...aij', Ad_inv_b, F_b)
-    return connection_in_body_frame(config.body_frame, r, A), F
+    connection = model_connection(config)
+    with np.errstate(invalid='ignore'):
+        d = connection.derivative(r)
+        e, S_e = frame_in_model_frame(config.body_frame, connection.frame, r)
+        Ad_inv_e = se2.Ad_inv(e)
+        F = np.einsum('...ab,...bij->...aij', Ad_inv_e, curvature_of(d.A, d.dA))
+        return Ad_inv_e @ (d.A - S_e), F
 
 
 HeightFunctions = namedtuple('HeightFunctions', ['r1', 'r2', 'ccf', 'A', 'frame', 'slice'])

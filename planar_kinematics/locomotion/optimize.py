@@ -42,7 +42,7 @@ import time
 import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.core.threads import single_threaded_blas
-from planar_kinematics.locomotion.curvature import connection_derivative, link_tensors
+from planar_kinematics.locomotion.curvature import frame_in_model_frame, model_connection
 from planar_kinematics.locomotion.errors import ArgumentError, NO_VALUE
 from planar_kinematics.locomotion.gait import FourierGait
 from scipy.optimize import minimize
@@ -57,16 +57,30 @@ REPORT_STEPS = 2048
 TOLERANCE = 1e-12         # SLSQP ftol: the objective's change at convergence
 MAX_ITERATIONS = 400
 EXCHANGE_ROUNDS = 6        # constraint-exchange rounds (see _solve)
+MIN_SPEED = 0.25          # the loop's speed floor, in units of its rms speed
+LOOP_POINTS = 512         # phases at which a result's loop is checked
+SINGULAR_MARGIN = 0.1     # a loop's least |det Omega_xi| / L (wheeled: singular_constraints)
+# physics energy output -> the metric of the cost; EUCLIDEAN for a model without one.
+METRICS = {'power': 'power metric', 'kinetic_energy': 'kinetic-energy metric'}
+EUCLIDEAN = 'Euclidean shape-space metric (the model has none)'
 
-Cycle = namedtuple('Cycle', ['displacement', 'cost', 'd_displacement', 'd_cost'])
+Cycle = namedtuple('Cycle', ['displacement', 'cost', 'd_displacement', 'd_cost', 'action',
+                             'd_action'], defaults=(None, None))
 Cycle.__doc__ = ('One cycle of a Fourier gait: displacement (x, y, theta) of beta in beta at '
-                 'the start, the metric length, and their gradients (3, P) and (P,) in p.')
+                 'the start, the metric length, their gradients (3, P) and (P,) in p, and '
+                 'the action int r\'^T M r\' dphi with its gradient (the mean power is '
+                 '2 pi / period^2 times it).')
 
 Result = namedtuple('Result', ['gait', 'objective', 'direction', 'displacement', 'cost',
-                               'efficiency', 'value', 'iterations', 'seconds', 'message'])
+                               'efficiency', 'value', 'iterations', 'seconds', 'message',
+                               'metric', 'mean_power', 'loop', 'warnings'],
+                    defaults=(None, None, None, ()))
 Result.__doc__ = ('An optimised gait: the FourierGait, what was maximised, the displacement '
                   'per cycle (3,), its cost and efficiency (REPORT_STEPS), the objective value '
-                  'the optimiser reached, its iterations, wall time and exit message.')
+                  'the optimiser reached, its iterations, wall time and exit message; the '
+                  'metric the cost is measured in, the mean power at the period (W; models '
+                  'with a power metric, else None), the :class:`Loop` check and the '
+                  'one-line warnings about the constraints it violates.')
 
 
 class Basis:
@@ -156,14 +170,30 @@ class Problem:
         """
         Prepare the tables for a mobile chain.
 
+        The model's own connection and derivative
+        (:func:`~planar_kinematics.locomotion.curvature.model_connection`), in its frame;
+        the cost in its metric, or, for a model without one (wheeled, a table without a
+        metric), the Euclidean length of the loop in shape space.
+
         :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
         :raises ValueError: for a fixed chain
         """
         self.config = config
-        self.D = link_tensors(config)
+        self.connection = model_connection(config)
+        physics = config.physics or config.drag
+        self.metric = METRICS.get(physics.energy_output, EUCLIDEAN)
         self.basis = Basis(config.chain.n, harmonics)
         self.steps = steps
         self._tables = {}
+
+    def derivative(self, r):
+        """Return the model's Derivative at shapes r ``(M, n)``, with a metric (Euclidean if none)."""
+        d = self.connection.derivative(r, metric=True)
+        if d.M is not None:
+            return d
+        n = r.shape[-1]
+        M = np.broadcast_to(np.eye(n), r.shape[:-1] + (n, n))
+        return d._replace(M=M, dM=np.zeros(r.shape[:-1] + (n, n, n)))
 
     def _samples(self, steps):
         if steps not in self._tables:
@@ -182,18 +212,21 @@ class Problem:
         dphi = 2.0 * math.pi / steps
         p = np.asarray(p, dtype=float)
         r, r_prime = B @ p, B_prime @ p                                    # (M, n)
-        A, dA, M, dM = connection_derivative(self.config.chain, self.D, r, metric=True)
+        A, dA, M, dM = self.derivative(r)                                 # in the model's frame
         eta = -(A @ r_prime[:, :, None])[:, :, 0] * dphi                   # (M, 3)
         Q = _prefix_products(se2.exp(eta))
         G = Q[-1]
         B0, _ = self.basis.matrices(np.zeros(1))
-        b0, S0 = self.config.body_frame.spatial_jacobian(B0[0] @ p)
+        # beta relative to the model's frame c at the start: beta moves by b0^-1 G b0.
+        b0, S0 = frame_in_model_frame(self.config.body_frame, self.connection.frame,
+                                      B0[0] @ p)
         displacement = se2.compose(se2.inverse(b0), se2.compose(G, b0))
         q = np.einsum('ki,kij,kj->k', r_prime, M, r_prime)
         speed = np.sqrt(np.maximum(q, 0.0))
         cost = float(np.sum(speed) * dphi)
+        action = float(np.sum(q) * dphi)
         if not gradient:
-            return Cycle(displacement, cost, None, None)
+            return Cycle(displacement, cost, None, None, action)
         d_eta = -dphi * (np.einsum('kjal,kl,kjp->kap', dA, r_prime, B)
                          + A @ B_prime)                                    # (M, 3, P)
         Ad_G_inv = se2.Ad_inv(G)
@@ -205,7 +238,8 @@ class Problem:
         dq = (2.0 * np.einsum('ki,kij,kjp->kp', r_prime, M, B_prime)
               + np.einsum('ka,kjab,kb,kjp->kp', r_prime, dM, r_prime, B))
         weight = np.divide(0.5 * dphi, speed, out=np.zeros_like(speed), where=speed > 0.0)
-        return Cycle(displacement, cost, d_displacement, weight @ dq)
+        return Cycle(displacement, cost, d_displacement, weight @ dq, action,
+                     dphi * dq.sum(axis=0))
 
     def report(self, p):
         """Return (displacement, cost) integrated finely (Richardson on REPORT_STEPS)."""
@@ -350,13 +384,149 @@ def check_tabulated(config, extent, name='joint_range'):
                             '(a smaller {name} or a larger table)')
 
 
-def _solve(negative, p0, basis, joint_range):
+Loop = namedtuple('Loop', ['turning', 'crossings'])
+Loop.__doc__ = ('A gait loop as a robot runs it: the turning number of its tangent (+1 or '
+                '-1 for one simple loop per cycle, k for a loop that winds k times) and the '
+                'number of its self-crossings, in its plane (the two joints, or the plane of '
+                'the two principal axes of a longer chain\'s loop).')
+
+
+def loop_check(basis, p, points=LOOP_POINTS):
+    """
+    Return the :class:`Loop` of parameters p, sampled at ``points`` phases.
+
+    The turning number sums the tangent's turns between samples (each wrapped to
+    (-pi, pi]); crossings are the pairs of non-adjacent chords of the sampled
+    polygon that cross.
+    """
+    phi = 2.0 * math.pi * (np.arange(points) + 0.5) / points
+    B, B_prime = basis.matrices(phi)
+    r, r_prime = B @ p, B_prime @ p                                        # (M, n)
+    if basis.n > 2:     # the plane of the loop's two principal axes
+        plane = np.linalg.svd(r - r.mean(axis=0), full_matrices=False)[2][:2].T
+        r, r_prime = r @ plane, r_prime @ plane
+    angle = np.arctan2(r_prime[:, 1], r_prime[:, 0])
+    turns = np.angle(np.exp(1j * (np.roll(angle, -1) - angle)))
+    turning = int(round(float(turns.sum()) / (2.0 * math.pi)))
+    a, b = r, np.roll(r, -1, axis=0)                                       # chords a_k -> b_k
+
+    def side(p, q, x):                                                     # orientation of pqx
+        return ((q[..., 0] - p[..., 0]) * (x[..., 1] - p[..., 1])
+                - (q[..., 1] - p[..., 1]) * (x[..., 0] - p[..., 0]))
+
+    i, j = np.triu_indices(points, 2)
+    keep = (j - i) % points != points - 1                                  # not adjacent
+    i, j = i[keep], j[keep]
+    crosses = ((side(a[i], b[i], a[j]) * side(a[i], b[i], b[j]) < 0.0)
+               & (side(a[j], b[j], a[i]) * side(a[j], b[j], b[i]) < 0.0))
+    return Loop(turning, int(crosses.sum()))
+
+
+def speed_constraint(basis):
+    """
+    Return the SLSQP constraint |r'(phi_k)|^2 >= MIN_SPEED^2 mean_k |r'(phi_k)|^2.
+
+    A loop whose speed never vanishes keeps its turning number along the optimiser's
+    path (a regular homotopy: Whitney-Graustein), so the once-winding starts stay
+    once-winding; :func:`loop_check` checks the result.
+    """
+    phi = 2.0 * math.pi * np.arange(CONSTRAINT_POINTS * basis.K) / (CONSTRAINT_POINTS
+                                                                    * basis.K)
+    _, B_prime = basis.matrices(phi)                                       # (M, n, P)
+
+    def value(p):
+        q = np.sum((B_prime @ p) ** 2, axis=-1)
+        return q - MIN_SPEED ** 2 * q.mean()
+
+    def jacobian(p):
+        dq = 2.0 * np.einsum('kn,knp->kp', B_prime @ p, B_prime)
+        return dq - MIN_SPEED ** 2 * dq.mean(axis=0)
+
+    return {'type': 'ineq', 'fun': value, 'jac': jacobian}
+
+
+def bound_constraints(problem, max_power=None, max_length=None, period=2.0):
+    """
+    Return the SLSQP constraints of the bounds given: mean power (W) and metric length.
+
+    The mean power at the period is 2 pi / period^2 int r'^T M r' dphi (the power
+    metric); the length is the cost, the metric length per cycle.
+
+    :raises ArgumentError: naming max_power for a model without a power metric
+    """
+    constraints, last = [], {}
+
+    def cycle(p):
+        key = p.tobytes()
+        if key not in last:
+            last.clear()
+            last[key] = problem.cycle(p)
+        return last[key]
+
+    if max_power is not None:
+        physics = problem.config.physics or problem.config.drag
+        if physics.energy_output != 'power':
+            raise ArgumentError('max_power', max_power, f'physics.model {physics.model} has '
+                                'no power metric: bound the metric length instead')
+        scale = 2.0 * math.pi / period ** 2
+        constraints.append({'type': 'ineq', 'fun': lambda p: max_power - scale * cycle(
+            p).action, 'jac': lambda p: -scale * cycle(p).d_action})
+    if max_length is not None:
+        constraints.append({'type': 'ineq', 'fun': lambda p: max_length - cycle(p).cost,
+                            'jac': lambda p: -cycle(p).d_cost})
+    return constraints
+
+
+def singular_constraints(problem, p0):
+    """
+    Return the SLSQP constraint that keeps a loop off the model's singular set, if it has one.
+
+    A model with a ``singular_margin`` (wheeled: det Omega_xi, of one sign on each side
+    of its singular shapes) keeps that sign of the start's loop, at least
+    SINGULAR_MARGIN, at the constraint phases: near the singular set the
+    displacement per cycle grows without bound, and no robot follows it there.
+    """
+    margin = getattr(problem.connection, 'singular_margin', None)
+    if margin is None:
+        return []
+    basis = problem.basis
+    phi = 2.0 * math.pi * np.arange(CONSTRAINT_POINTS * basis.K) / (CONSTRAINT_POINTS
+                                                                    * basis.K)
+    B, _ = basis.matrices(phi)
+    sign = 1.0 if np.median(margin(B @ p0)[0]) >= 0.0 else -1.0
+
+    def value(p):
+        return sign * margin(B @ p)[0] - SINGULAR_MARGIN
+
+    def jacobian(p):
+        return sign * np.einsum('kn,knp->kp', margin(B @ p)[1], B)
+
+    return [{'type': 'ineq', 'fun': value, 'jac': jacobian}]
+
+
+def violations(result_loop, mean_power, cost, max_power=None, max_length=None):
+    """Return one line per constraint the result violates (loop, power, length)."""
+    lines = []
+    if abs(result_loop.turning) != 1 or result_loop.crossings:
+        lines.append(f'the gait loop is not one simple loop per cycle: it winds '
+                     f'{result_loop.turning} time(s) and crosses itself '
+                     f'{result_loop.crossings} time(s); a robot runs it as a knot')
+    if max_power is not None and mean_power > max_power * (1.0 + 1e-6):
+        lines.append(f'mean power {mean_power:.6g} W exceeds max_power {max_power:g} W')
+    if max_length is not None and cost > max_length * (1.0 + 1e-6):
+        lines.append(f'metric length {cost:.6g} exceeds max_length {max_length:g}')
+    return lines
+
+
+def _solve(negative, p0, basis, joint_range, extra=()):
     """
     Return (SLSQP's solution, iterations) under |r_j(phi)| <= R at every phase.
 
     The constraint is imposed at CONSTRAINT_POINTS K phases, then, until the exact
     peak (:func:`peak_phases`) is within the range, also at the phases of the
     maxima of the last solution (an exchange method; it ends in two or three rounds).
+
+    :param extra: further SLSQP constraints (the loop's speed, the bounds)
     """
     phi = 2.0 * math.pi * np.arange(CONSTRAINT_POINTS * basis.K) / (CONSTRAINT_POINTS
                                                                     * basis.K)
@@ -364,7 +534,7 @@ def _solve(negative, p0, basis, joint_range):
     for _ in range(EXCHANGE_ROUNDS):
         C, bound = range_constraint(basis, joint_range, phi)
         solution = minimize(negative, p, jac=True, method='SLSQP', constraints=[
-            {'type': 'ineq', 'fun': lambda p: bound - C @ p, 'jac': lambda p: -C}],
+            {'type': 'ineq', 'fun': lambda p: bound - C @ p, 'jac': lambda p: -C}, *extra],
             options={'ftol': TOLERANCE, 'maxiter': MAX_ITERATIONS})
         iterations += int(solution.nit)
         p = solution.x
@@ -375,21 +545,8 @@ def _solve(negative, p0, basis, joint_range):
     return solution, iterations
 
 
-@single_threaded_blas
-def optimize(config, objective='displacement', direction='x', harmonics=DEFAULT_HARMONICS,
-             joint_range=DEFAULT_RANGE, period=2.0, joint_names=None, keep=2):
-    """
-    Return the :class:`Result` of maximising the objective over Fourier gaits.
-
-    :param config: :class:`~planar_kinematics.pipeline.parameters.Config` of a mobile chain
-    :param objective: 'displacement' (beta's displacement per cycle along direction) or
-        'efficiency' (that displacement over the cycle's metric length)
-    :param direction: 'x', 'y' or 'theta'
-    :param harmonics: K >= 1 per joint
-    :param joint_range: R > 0: |r_j| <= R along the cycle
-    :param period: written to the gait (s); the optimum does not depend on it
-    :raises ArgumentError: naming the offending argument
-    """
+def _check_arguments(objective, direction, harmonics, joint_range, max_power, max_length):
+    """Refuse a bad argument in one line naming it."""
     if objective not in OBJECTIVES:
         raise ArgumentError('objective', objective, f'must be one of {", ".join(OBJECTIVES)}')
     if direction not in DIRECTIONS:
@@ -398,6 +555,43 @@ def optimize(config, objective='displacement', direction='x', harmonics=DEFAULT_
         raise ArgumentError('harmonics', harmonics, 'must be an integer in 1..32')
     if not (isinstance(joint_range, (int, float)) and 0.0 < joint_range <= math.pi):
         raise ArgumentError('joint_range', joint_range, 'must be in (0, pi] rad')
+    for name, value in (('max_power', max_power), ('max_length', max_length)):
+        if value is not None and not (isinstance(value, (int, float)) and 0.0 < value < math.inf):
+            raise ArgumentError(name, value, 'must be positive and finite')
+
+
+def _finite_value(problem, p, objective, direction):
+    """Return the objective of p without gradient, -inf where it is not finite."""
+    with np.errstate(all='ignore'):
+        value = objective_value(problem.cycle(p, gradient=False), objective, direction,
+                                gradient=False)
+    return value if math.isfinite(value) else -math.inf
+
+
+@single_threaded_blas
+def optimize(config, objective='displacement', direction='x', harmonics=DEFAULT_HARMONICS,
+             joint_range=DEFAULT_RANGE, period=2.0, joint_names=None, keep=2, max_power=None,
+             max_length=None):
+    """
+    Return the :class:`Result` of maximising the objective over Fourier gaits.
+
+    Every loop is kept regular (:func:`speed_constraint`), and of the solutions from
+    the ``keep`` best starts the best that is one simple loop within the bounds wins
+    (else the best, with warnings: :attr:`Result.warnings`).
+
+    :param config: :class:`~planar_kinematics.pipeline.parameters.Config` of a mobile chain
+    :param objective: 'displacement' (beta's displacement per cycle along direction) or
+        'efficiency' (that displacement over the cycle's metric length)
+    :param direction: 'x', 'y' or 'theta'
+    :param harmonics: K >= 1 per joint
+    :param joint_range: R > 0: |r_j| <= R along the cycle
+    :param period: written to the gait (s); the optimum does not depend on it, but for
+        max_power
+    :param max_power: a bound on the mean power at the period (W), or None
+    :param max_length: a bound on the metric length per cycle (the cost), or None
+    :raises ArgumentError: naming the offending argument
+    """
+    _check_arguments(objective, direction, harmonics, joint_range, max_power, max_length)
     check_tabulated(config, joint_range)
     started = time.perf_counter()
     problem = Problem(config, harmonics)
@@ -407,26 +601,44 @@ def optimize(config, objective='displacement', direction='x', harmonics=DEFAULT_
         value, grad = objective_value(problem.cycle(p), objective, direction)
         return -value, -grad
 
-    ranked = sorted(starts(basis, joint_range), key=lambda p: -objective_value(
-        problem.cycle(p, gradient=False), objective, direction, gradient=False))
-    best, iterations = None, 0
+    extra = [speed_constraint(basis), *bound_constraints(problem, max_power, max_length,
+                                                         period)]
+    ranked = sorted(starts(basis, joint_range),
+                    key=lambda p: -_finite_value(problem, p, objective, direction))
+    candidates, iterations = [], 0
     for p0 in ranked[:keep]:
-        solution, spent = _solve(negative, p0, basis, joint_range)
+        solution, spent = _solve(negative, p0, basis, joint_range,
+                                 extra + singular_constraints(problem, p0))
         iterations += spent
-        if best is None or solution.fun < best.fun:
-            best = solution
-    p = within_range(basis, best.x, joint_range)
-    value = objective_value(problem.cycle(p, gradient=False), objective, direction,
-                            gradient=False)
-    displacement, cost = problem.report(p)
-    if not (np.all(np.isfinite(displacement)) and math.isfinite(cost)):
-        raise ArgumentError('joint_range', joint_range, "the optimised gait's displacement or "
-                            'cost is not finite: the model or body frame is not defined along '
-                            'it (a smaller {name})')
+        candidates.append(_candidate(problem, solution, joint_range, period, max_power,
+                                     max_length))
+    ok = [c for c in candidates if not c[3]] or candidates
+    best, p, report, warnings = max(ok, key=lambda c: -c[0].fun)
+    displacement, cost, mean_power, loop = report
     a = DIRECTIONS.index(direction)
     names = config.chain.joint_names if joint_names is None else joint_names
     return Result(gait=basis.gait(p, names, period), objective=objective,
                   direction=direction, displacement=displacement, cost=float(cost),
                   efficiency=float(displacement[a] / cost) if cost > 0.0 else 0.0,
-                  value=float(value), iterations=iterations,
-                  seconds=time.perf_counter() - started, message=str(best.message))
+                  value=-float(best.fun), iterations=iterations,
+                  seconds=time.perf_counter() - started, message=str(best.message),
+                  metric=problem.metric, mean_power=mean_power, loop=loop,
+                  warnings=tuple(warnings))
+
+
+def _candidate(problem, solution, joint_range, period, max_power, max_length):
+    """Return (solution, p within range, (displacement, cost, mean power, loop), warnings)."""
+    p = within_range(problem.basis, solution.x, joint_range)
+    displacement, cost = problem.report(p)
+    if not (np.all(np.isfinite(displacement)) and math.isfinite(cost)):
+        raise ArgumentError('joint_range', joint_range, "the optimised gait's displacement or "
+                            'cost is not finite: the model or body frame is not defined along '
+                            'it (a smaller {name})')
+    physics = problem.config.physics or problem.config.drag
+    mean_power = None
+    if physics.energy_output == 'power':
+        fine = problem.cycle(p, REPORT_STEPS, gradient=False)
+        mean_power = 2.0 * math.pi / period ** 2 * fine.action
+    loop = loop_check(problem.basis, p)
+    return solution, p, (displacement, cost, mean_power, loop), violations(
+        loop, mean_power, cost, max_power, max_length)

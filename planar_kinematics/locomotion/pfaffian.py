@@ -17,7 +17,24 @@ T_01 = 0: the viscous drag D_i (diagonal), a link's inertia (with added mass;
 T_02, T_12 from a centre of mass off the medial point).  Its locked matrix is
 symmetric positive definite, so it needs no conditioning check; the wheeled
 model's square constraint matrix does (:data:`CONDITION_LIMIT`).
+
+The derivative dA/dr every Pfaffian model shares (:func:`pfaffian_derivative`, what the
+constraint curvature and the gait optimiser need): each model writes its Omega as
+sum_i L_i(r) [I, S_i], S_i the link's spatial Jacobian in g_b
+(:meth:`~planar_kinematics.core.chain.Chain.spatial_jacobians`), L_i = -(Ad^-1_{g_i})^T
+T_i Ad^-1_{g_i} for link tensors, W_i Ad^-1_{g_i} (W_i constant) for wheels.  With
+sigma_ij = S_i[:, j], the spatial velocity of link i per unit r_dot_j:
+
+- d Ad^-1_{g_i} / dr_j = -Ad^-1_{g_i} ad(sigma_ij)   (d Ad_g = ad(sigma) Ad_g), so each
+  model's dL_i / dr_j follows (:func:`link_tensor_rows`);
+- dS_i[:, k] / dr_j = ad(sigma_ij) S_i[:, k] when joint j lies nearer the base than
+  joint k, else 0 (the product-of-exponentials rule);
+- dA / dr_j = Omega_xi^-1 (d Omega_r / dr_j - d Omega_xi / dr_j A);
+- the metric M = sum_i (S_i - A)^T K_i (S_i - A), K_i = -L_i (power for the viscous model,
+  kinetic energy for an inertial one) follows by the product rule from the same three.
 """
+
+from collections import namedtuple
 
 import math
 from operator import mul
@@ -33,6 +50,13 @@ from planar_kinematics.core.state import KinematicState
 # on the unit of length) is singular: the solve would lose more than 6 of 16 digits, and
 # the body velocity grows like the condition number, without bound at the singular shape.
 CONDITION_LIMIT = 1e6
+
+Derivative = namedtuple('Derivative', ['A', 'dA', 'M', 'dM'])
+Derivative.__doc__ = (
+    'A model\'s connection and its exact derivative in the model\'s frame (g_b, or a '
+    'table\'s frame): A ``(..., 3, n)``, dA ``(..., n, 3, n)`` with dA[..., j, :, :] = '
+    'dA / dr_j; the shape metric M ``(..., n, n)`` and dM ``(..., n, n, n)`` (dM[..., j] '
+    '= dM / dr_j first), or None for a model without one.')
 
 
 class SingularShape(ValueError):
@@ -107,6 +131,69 @@ def locked_matrix(chain, T, r):
     return np.sum(np.swapaxes(J, -1, -2) @ T @ J, axis=-3)
 
 
+def _joint_depth(chain):
+    """Return each joint's distance from the base link, in joints (1: adjacent)."""
+    L, b = chain.joint_link, chain.base_link
+    return np.where(L > b, L - b, b - L + 1)
+
+
+def link_tensor_rows(T):
+    """
+    Return the rows function of link tensors T_i ``(N, 3, 3)``: L_i = -(Ad^-1)^T T_i Ad^-1.
+
+    dL_i / dr_j = -ad(sigma_ij)^T L_i - L_i ad(sigma_ij), from d Ad^-1 = -Ad^-1 ad(sigma).
+    """
+    def rows(Ad_inv_g, ad_sigma):
+        L = -(np.swapaxes(Ad_inv_g, -1, -2) @ T @ Ad_inv_g)       # (..., N, 3, 3)
+        L_ = L[..., None, :, :]
+        return L, -np.swapaxes(ad_sigma, -1, -2) @ L_ - L_ @ ad_sigma
+    return rows
+
+
+def pfaffian_derivative(chain, rows, r, metric=False, valid=None):
+    """
+    Return the :class:`Derivative` of Omega = sum_i L_i [I, S_i] in g_b (module docstring).
+
+    :param rows: ``rows(Ad_inv_g, ad_sigma) -> (L, dL)``, ``(..., N, 3, 3)`` and
+        ``(..., N, n, 3, 3)``: the model's share of Omega per link and its derivative
+    :param r: joint values ``(..., n)``
+    :param metric: also M = sum_i (S_i - A)^T (-L_i) (S_i - A) and its derivative (link
+        tensors only: -L_i is then K_i)
+    :param valid: ``(...)`` booleans, shapes where Omega_xi may be inverted (the others
+        give NaN), or None: all
+    """
+    r = np.asarray(r, dtype=float)
+    S = chain.spatial_jacobians(r)                              # (..., N, 3, n)
+    ad_sigma = se2.ad(np.swapaxes(S, -1, -2))                   # (..., N, n, 3, 3)
+    L, dL = rows(se2.Ad_inv(chain.forward_kinematics(r).g), ad_sigma)
+    depth = _joint_depth(chain)
+    nearer = (depth[:, None] < depth[None, :]).astype(float)    # (n(j), n(k))
+    dS = (ad_sigma @ S[..., None, :, :]) * nearer[:, None, :]   # (..., N, n(j), 3, n(k))
+    Omega_xi, Omega_r = L.sum(axis=-3), (L @ S).sum(axis=-3)    # (..., 3, 3), (..., 3, n)
+    if valid is not None:
+        Omega_xi = np.where(valid[..., None, None], Omega_xi, np.eye(3))
+    A = np.linalg.solve(Omega_xi, Omega_r)
+    L_ = L[..., None, :, :]
+    dOmega_r = (dL @ S[..., None, :, :] + L_ @ dS).sum(axis=-4)  # (..., n, 3, n)
+    dA = np.linalg.solve(Omega_xi[..., None, :, :], dOmega_r - dL.sum(axis=-4) @ A[
+        ..., None, :, :])
+    if valid is not None:
+        A = np.where(valid[..., None, None], A, np.nan)
+        dA = np.where(valid[..., None, None, None], dA, np.nan)
+    if not metric:
+        return Derivative(A, dA, None, None)
+    K, dK = -L, -dL
+    Y = S - A[..., None, :, :]                                  # (..., N, 3, n)
+    KY = K @ Y
+    M = (np.swapaxes(Y, -1, -2) @ KY).sum(axis=-3)
+    dY = dS - dA[..., None, :, :, :]                            # (..., N, n(j), 3, n)
+    Y_ = Y[..., None, :, :]
+    half = np.swapaxes(dY, -1, -2) @ KY[..., None, :, :]
+    dM = (half + np.swapaxes(half, -1, -2)
+          + np.swapaxes(Y_, -1, -2) @ dK @ Y_).sum(axis=-4)     # (..., n(j), n, n)
+    return Derivative(A, dA, M, dM)
+
+
 # -- the fast path -----------------------------------------------------------
 
 def body_velocity_from_shape(A, r_dot):
@@ -178,6 +265,29 @@ class LinkTensorConnection:
         self._joint_links = chain.joint_link.tolist()
         self._revolute = chain.kernels.revolute_list
         self._zeros = [0.0] * chain.n
+
+    # The frame A and its derivative are in: None, the base link's g_b.
+    frame = None
+
+    def tensors(self):
+        """Return the link tensors T_i ``(N, 3, 3)`` in g_i, in units of the scale."""
+        T = link_tensor_matrix(self._a, self._b, self._c)
+        T[:, 0, 2] = T[:, 2, 0] = self._d
+        T[:, 1, 2] = T[:, 2, 1] = self._e
+        return T
+
+    def derivative(self, r, metric=False):
+        """
+        Return the :class:`Derivative` in g_b: A, dA / dr (and the metric and its derivative).
+
+        The readable equations of :func:`pfaffian_derivative` on this connection's tensors.
+
+        :param r: joint values ``(..., n)``
+        """
+        d = pfaffian_derivative(self.chain, link_tensor_rows(self.tensors()), r, metric)
+        if not metric:
+            return d
+        return Derivative(d.A, d.dA, self._scale * d.M, self._scale * d.dM)
 
     def finite_at_rest(self):
         """Return True when A and the metric are finite at the straight shape (no overflow)."""

@@ -35,7 +35,8 @@ import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.core.body_frame import BodyFrame, CENTERED, COM_MEAN
 from planar_kinematics.core.state import KinematicState
-from planar_kinematics.locomotion.pfaffian import connection_in_body_frame, require_mobile
+from planar_kinematics.locomotion.pfaffian import (connection_in_body_frame, Derivative,
+                                                   require_mobile)
 from scipy.interpolate import make_interp_spline, NdBSpline, RegularGridInterpolator
 
 TABLE = 'table'
@@ -399,6 +400,63 @@ class Connection:
             values = self._spline(np.clip(r, self._lows, self._highs))
             return np.where(self.inside(r)[..., None], values, np.nan)
         return self._linear(r)
+
+    def _nodes_and_slopes(self, r):
+        """
+        Return the interpolant's node values ``(..., width)`` and d / dr_j ``(..., n, width)``.
+
+        Exact derivatives of the interpolant: linear, within the shape's cell (the cell
+        :meth:`nodes_one` picks, so one-sided on a face); cubic, the spline's own.
+        NaN off the grid.
+        """
+        inside = self.inside(r)
+        n = self._n
+        if self._spline is not None:
+            clipped = np.clip(r, self._lows, self._highs)
+            values = self._spline(clipped)
+            slopes = np.stack([self._spline(clipped, nu=tuple(int(d == j) for d in range(n)))
+                               for j in range(n)], axis=-2)
+        else:
+            base, fractions, widths = 0, [], []
+            for d, axis in enumerate(self.table.axes):
+                k = np.clip(np.searchsorted(axis, r[..., d], side='right') - 1, 0,
+                            axis.size - 2)
+                widths.append(axis[k + 1] - axis[k])
+                fractions.append((r[..., d] - axis[k]) / widths[-1])
+                base = base + k * self._strides[d]
+            values = 0.0
+            slopes = [0.0] * n
+            for corner, offset in zip(self._corners, self._offsets):
+                node = self._flat[np.where(inside, base, 0) + offset]        # (..., width)
+                factors = [f if bit else 1.0 - f for f, bit in zip(fractions, corner)]
+                values = values + np.prod(factors, axis=0)[..., None] * node
+                for j in range(n):
+                    others = factors[:j] + [(1.0 if corner[j] else -1.0) / widths[j]] \
+                        + factors[j + 1:]
+                    slopes[j] = slopes[j] + np.prod(others, axis=0)[..., None] * node
+            slopes = np.stack(slopes, axis=-2)
+        return (np.where(inside[..., None], values, np.nan),
+                np.where(inside[..., None, None], slopes, np.nan))
+
+    def derivative(self, r, metric=False):
+        """
+        Return the :class:`~planar_kinematics.locomotion.pfaffian.Derivative` in the table's frame.
+
+        A_F and dA_F / dr of the interpolant (linear or cubic) in the frame F the file
+        names (:attr:`frame`), and with metric the file's power metric and its derivative
+        (None when the file has none).  NaN off the grid.
+
+        :param r: joint values ``(..., n)``
+        """
+        r = np.asarray(r, dtype=float)
+        n, batch = self._n, r.shape[:-1]
+        values, slopes = self._nodes_and_slopes(r)
+        A = values[..., :3 * n].reshape(batch + (3, n))
+        dA = slopes[..., :3 * n].reshape(batch + (n, 3, n))
+        if not metric or self.table.metric is None:
+            return Derivative(A, dA, None, None)
+        return Derivative(A, dA, values[..., self._metric].reshape(batch + (n, n)),
+                          slopes[..., self._metric].reshape(batch + (n, n, n)))
 
     def _to_base(self, r, A_F):
         """Return A_b = Ad_F A_F + S_F (the inverse of connection_in_body_frame), on arrays."""

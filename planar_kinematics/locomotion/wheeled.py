@@ -28,8 +28,8 @@ import numpy as np
 from planar_kinematics.core.kernels import heading_of_half
 from planar_kinematics.core.state import KinematicState
 from planar_kinematics.locomotion.pfaffian import (CONDITION_LIMIT, connection_in_body_frame,
-                                                   pfaffian_connection, require_mobile,
-                                                   SingularShape)
+                                                   pfaffian_connection, pfaffian_derivative,
+                                                   require_mobile, SingularShape)
 
 WHEELED = 'wheeled'
 WHEELS_NEEDED = 3
@@ -148,6 +148,7 @@ class Connection:
     """
 
     energy_output = None
+    frame = None    # A and its derivative are in g_b
 
     def __init__(self, chain, wheels):
         """
@@ -254,6 +255,49 @@ class Connection:
         return [[(inverse[3 * k] * R[0][j] + inverse[3 * k + 1] * R[1][j]
                   + inverse[3 * k + 2] * R[2][j]) / det for j in range(chain.n)]
                 for k in range(3)]
+
+    def derivative(self, r, metric=False):
+        """
+        Return the :class:`~planar_kinematics.locomotion.pfaffian.Derivative` in g_b.
+
+        Omega = sum_i W_i Ad^-1_{g_i} [I, S_i], W_i putting wheeled link i's lateral row
+        into its row of Omega (zero for the other links), so L_i = W_i Ad^-1_{g_i} and
+        dL_i / dr_j = -L_i ad(sigma_ij).  A and dA are NaN at the singular shapes (a
+        condition number above the limit, as :meth:`local_connection`); no metric.
+
+        :param r: joint values ``(..., n)``
+        :param metric: ignored: M and dM are None (the wheels do no work)
+        """
+        W = np.zeros((self.chain.N, 3, 3))
+        for k, link in enumerate(self._links):
+            W[link, k, 1] = 1.0
+
+        def rows(Ad_inv_g, ad_sigma):
+            L = W @ Ad_inv_g
+            return L, -L[..., None, :, :] @ ad_sigma
+
+        _, condition, _ = self.solve(r)
+        return pfaffian_derivative(self.chain, rows, r, valid=condition <= CONDITION_LIMIT)
+
+    def singular_margin(self, r):
+        """
+        Return (det Omega_xi / L, its gradient ``(..., n)``): how far shapes are from singular.
+
+        The determinant of the constraint rows with the moment column in chain lengths
+        L: zero on the singular set, of one sign on each side of it (0.1 is a
+        condition number of about 40 on the three-link snake).  The gradient is a
+        central difference (step 1e-6 rad), exact to ~1e-10.
+
+        :param r: joint values ``(..., n)``
+        """
+        r = np.asarray(r, dtype=float)
+        L, h = self._length, 1e-6
+        columns = []
+        for j in range(self.chain.n):
+            step = np.zeros(self.chain.n)
+            step[j] = h
+            columns.append((self.solve(r + step)[2] - self.solve(r - step)[2]) / (2.0 * h * L))
+        return self.solve(r)[2] / L, np.stack(columns, axis=-1)
 
     def in_body_frame(self, body_frame, r):
         """Return A_beta (..., 3, n) in a body frame (xi_beta = -A_beta r_dot); NaN if singular."""

@@ -172,6 +172,12 @@ class OptimizeVerb(cli.Verb):
         parser.add_argument('--period', type=cli.positive_seconds, default=2.0,
                             metavar='SECONDS',
                             help='the period written to the gait file (default: %(default)s)')
+        parser.add_argument('--max-power', type=float, default=None, metavar='W',
+                            dest='max_power', help='bound the mean power at --period (models '
+                            'with a power metric: viscous, a table with a metric)')
+        parser.add_argument('--max-length', type=float, default=None, metavar='L',
+                            dest='max_length', help='bound the metric length per cycle (the '
+                            'cost)')
         parser.add_argument('--out', required=True, metavar='GAIT.yaml',
                             help='gait file to write')
 
@@ -182,21 +188,37 @@ class OptimizeVerb(cli.Verb):
         if joint_range is None:
             joint_range, source = optimal.default_range(config)
         result = optimal.optimize(config, args.objective, args.direction, args.harmonics,
-                                  joint_range, args.period)
+                                  joint_range, args.period, max_power=args.max_power,
+                                  max_length=args.max_length)
         gaits.write_gait_file(args.out, result.gait, objective=result.objective,
                               direction=result.direction,
                               displacement=result.displacement, cost=result.cost,
                               efficiency=result.efficiency, params=str(args.params))
-        length = float(np.sum(config.chain.link_lengths))
-        print(f'{PROG}: optimised {result.objective} along {result.direction}: '
-              f'{args.harmonics} harmonics, |r_j| <= {joint_range:.4g} rad ({source}), '
-              f'body frame {config.body_frame.kind}')
-        print(f'displacement per cycle: {describe_displacement(result.displacement, length)}')
-        print(f'cost (metric length per cycle): {result.cost:.6g}; efficiency: '
-              f'{result.efficiency:.6g} per unit cost')
-        print(f'iterations: {result.iterations} (SLSQP, tolerance {optimal.TOLERANCE:g}); '
-              f'wall time: {result.seconds:.2f} s')
+        print_optimum(config, result, args, joint_range, source)
         print(f'gait file: {args.out}')
+
+
+def print_optimum(config, result, args, joint_range, source):
+    """Print what was optimised, the gait's displacement, rotation, cost and loop; warn."""
+    length = float(np.sum(config.chain.link_lengths))
+    physics = config.physics or config.drag
+    print(f'{PROG}: optimised {result.objective} along {result.direction} '
+          f'(physics.model {physics.model}): {args.harmonics} harmonics, |r_j| <= '
+          f'{joint_range:.4g} rad ({source}), body frame {config.body_frame.kind}')
+    print(f'displacement per cycle: {describe_displacement(result.displacement, length)}')
+    rotation = float(result.displacement[2])
+    print(f'rotation per cycle: {rotation:+.6f} rad ({math.degrees(rotation):+.4f} deg)')
+    print(f'cost (metric length per cycle, {result.metric}): {result.cost:.6g}; efficiency: '
+          f'{result.efficiency:.6g} per unit cost')
+    if result.mean_power is not None:
+        print(f'mean power at period {args.period:g} s: {result.mean_power:.6g} W')
+    print(f'loop: winds {result.loop.turning:+d} time(s), {result.loop.crossings} '
+          'self-crossing(s)')
+    print(f'iterations: {result.iterations} (SLSQP, tolerance {optimal.TOLERANCE:g}); '
+          f'wall time: {result.seconds:.2f} s')
+    warn = cli.warning(PROG)
+    for line in result.warnings:
+        warn(line.replace('max_power', '--max-power').replace('max_length', '--max-length'))
 
 
 main = cli.Tool(PROG, 'Integrate a mobile chain over gait cycles (xi = -A(r) r_dot of its '

@@ -114,8 +114,7 @@ class ConnectionVerb(cli.Verb):
                         'extent')
         with np.errstate(all='ignore'):
             heights = height_functions(config, args.extent, args.points, args.slice_values)
-        if not (np.all(np.isfinite(heights.ccf)) and np.all(np.isfinite(heights.A))):
-            raise ValueError('the connection is not finite on the grid: a smaller --range')
+        blank = blank_shapes(config, heights)
         if args.data is not None:
             np.savez(args.data, r1=heights.r1, r2=heights.r2, ccf=heights.ccf, A=heights.A,
                      frame=np.array(heights.frame), slice=heights.slice)
@@ -127,6 +126,32 @@ class ConnectionVerb(cli.Verb):
         written = args.output + (f' and {args.data}' if args.data else '')
         print(f'{PROG}: height functions of {chain.joint_names[0]} -> {chain.joint_names[1]} '
               f'({args.points} x {args.points}, body frame {heights.frame}) -> {written}')
+        if blank:
+            print(f'{PROG}: {blank}')
+
+
+def blank_shapes(config, heights):
+    """
+    Return a line saying which grid points are blank (no connection there), or ''.
+
+    The wheeled model's singular shapes and a table's shapes off its grid (or without
+    an estimate) have no connection: NaN in the data, blank in the figure.  Any other
+    value that is not finite is refused.
+
+    :raises ValueError: when a model that has a connection everywhere gives a NaN, or
+        no grid point has one
+    """
+    finite = np.all(np.isfinite(heights.ccf), axis=0) & np.all(np.isfinite(heights.A),
+                                                                axis=(0, 1))
+    if finite.all():
+        return ''
+    physics = config.physics or config.drag
+    why = {'wheeled': 'singular shapes of physics.model wheeled: the wheels do not fix the '
+           'body velocity there', 'table': 'shapes off the grid of physics.connection_table, '
+           'or without an estimate'}.get(physics.model)
+    if why is None or not finite.any():
+        raise ValueError('the connection is not finite on the grid: a smaller --range')
+    return f'{int((~finite).sum())} of {finite.size} grid points blank ({why})'
 
 
 main = cli.Tool(PROG, "Plot a chain's configurations over a cycle and the body velocities of "

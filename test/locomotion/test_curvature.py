@@ -11,9 +11,7 @@ against the curvature integrated over the disc it encloses.
 import numpy as np
 from planar_kinematics.locomotion.connection import (Connection, connection_in_body_frame,
                                                      MODELS)
-from planar_kinematics.locomotion.curvature import (connection_derivative,
-                                                    constraint_curvature, lie_bracket,
-                                                    link_tensors)
+from planar_kinematics.locomotion.curvature import constraint_curvature, lie_bracket
 from planar_kinematics.locomotion.gait import ellipse
 from planar_kinematics.locomotion.swim import swim
 from planar_kinematics.pipeline.parameters import build_config
@@ -47,7 +45,7 @@ def test_connection_derivative_is_the_derivative_of_the_connection(lengths, base
     n = config.chain.n
     r = RNG.uniform(-1.2, 1.2, (5, n))
     fast = Connection(config.chain, config.drag)
-    A, dA = connection_derivative(config.chain, link_tensors(config), r)
+    A, dA = fast.derivative(r)[:2]
     np.testing.assert_allclose(A, fast.local_connection(r), atol=1e-14)
     expected = _central(fast.local_connection, r, n)
     np.testing.assert_allclose(dA, expected, atol=1e-8 * np.abs(expected).max())

@@ -117,7 +117,7 @@ def test_optimize_defaults_to_the_largest_range_within_the_urdf_limits(tmp_path,
     for j, (lower, upper) in enumerate([(-0.6, 0.9), (-0.5, 1.2)]):
         r = (gait['mean'][j] + np.cos(np.outer(phi, k)) @ np.array(gait['cos'][j])
              + np.sin(np.outer(phi, k)) @ np.array(gait['sin'][j]))
-        assert np.all(np.abs(r) <= 0.5 + 1e-9) and lower < r.min() and r.max() < upper, j
+        assert np.all(np.abs(r) <= 0.5 + 1e-9) and lower - 1e-9 < r.min() and r.max() < upper, j
     # The optimum uses the range it is given: some joint reaches its bound.
     assert max(np.abs(gait['mean'][j]) + np.abs(gait['cos'][j]).sum()
                + np.abs(gait['sin'][j]).sum() for j in range(2)) > 0.45

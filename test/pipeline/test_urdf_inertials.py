@@ -20,7 +20,6 @@ import numpy as np
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.locomotion import inertial
 from planar_kinematics.locomotion.connection import physics_of
-from planar_kinematics.locomotion.curvature import connection_derivative, link_tensors
 from planar_kinematics.locomotion.gait import ellipse
 from planar_kinematics.locomotion.min_perturbation import cache_key
 from planar_kinematics.locomotion.swim import swim
@@ -227,7 +226,7 @@ def test_curvature_and_the_gait_optimiser_see_the_offsets():
     def A_pin(r):
         M = pinocchio_locked_inertia(text, config, r)
         return np.linalg.solve(M[:3, :3], M[:3, 3:])
-    A, dA = connection_derivative(config.chain, link_tensors(config), r)
+    A, dA = config.physics.connection(config.chain).derivative(r)[:2]
     np.testing.assert_allclose(A, A_pin(r), rtol=0, atol=1e-13)
     for j in range(2):
         step = h * np.eye(2)[j]
