@@ -9,13 +9,13 @@ geometric: neither displacement nor cost depends on the period.
 - Displacement: the reconstruction equation g_dot = g xi_b, xi_b = -A(r) r_dot, in the
   base frame g_b, integrated over phi with the midpoint rule on exact SE(2)
   exponentials, G = prod_k exp(eta_k), eta_k = -A(r(phi_k)) r'(phi_k) dphi (second
-  order, as :mod:`planar_kinematics.locomotion.swim`).  beta = g_b b(r) moves by
-  b0^-1 G b0 over a closed cycle (b0 = b(r(0))), so every body frame needs only b
-  and its spatial Jacobian at the start: the displacement is in beta at the start
-  of the cycle.
+  order, as :mod:`planar_kinematics.locomotion.swim`).  beta = g_c b(r) (c the
+  model's frame: g_b, or a table's) moves by b0^-1 G b0 over a closed cycle
+  (b0 = b(r(0))), so every body frame needs only b and its spatial Jacobian at
+  the start: the displacement is in beta at the start of the cycle.
 - Cost: the metric length sum_k sqrt(r'^T M r') dphi, M the model's metric.
 - Gradients are exact for this discretisation: the analytic dA/dr and dM/dr
-  (:func:`~planar_kinematics.locomotion.curvature.connection_derivative`), the
+  (the model's ``connection.derivative``, in its frame c: beta = g_c e(r)), the
   right Jacobian of the SE(2) exponential and the adjoint for each factor:
   G^-1 dG = Ad_{G^-1} sum_k Ad_{Q_k} J_r(eta_k) d eta_k, Q_k = exp(eta_0)..exp(eta_k);
   the displacement's body perturbation is Ad_{b0^-1} (G^-1 dG + (I - Ad_{G^-1}) db0 b0^-1).
@@ -31,8 +31,14 @@ What is optimal is that of the STEPS discretisation (its displacement is within 
 relative of the exact cycle's): no feasible perturbation of the result improves that
 objective by more than 1e-8 (the tests' local-optimality check).  SLSQP finds a local
 optimum; the starts wind once round shape space, while per-cycle displacement also
-rewards loops that wind several times (harmonic k traces a loop k times), which the
-optimiser reaches only from nearby starts.
+rewards loops that wind several times (harmonic k traces a loop k times).  A robot runs
+one simple loop per cycle: every loop is kept regular (:func:`speed_constraint`, so it
+keeps the starts' winding), a wheeled one off the singular set
+(:func:`singular_constraints`), within optional bounds on the mean power and the metric
+length (:func:`bound_constraints`); the result's winding and self-crossings are checked
+(:func:`loop_check`) and what it violates is said in one line each (:func:`violations`).
+The model is any ``physics.model``: its own connection and derivative in its own frame
+(``connection.derivative``), its metric, or the Euclidean one for a model without one.
 """
 
 from collections import namedtuple
@@ -68,7 +74,7 @@ Cycle = namedtuple('Cycle', ['displacement', 'cost', 'd_displacement', 'd_cost',
                              'd_action'], defaults=(None, None))
 Cycle.__doc__ = ('One cycle of a Fourier gait: displacement (x, y, theta) of beta in beta at '
                  'the start, the metric length, their gradients (3, P) and (P,) in p, and '
-                 'the action int r\'^T M r\' dphi with its gradient (the mean power is '
+                 "the action int r'^T M r' dphi with its gradient (the mean power is "
                  '2 pi / period^2 times it).')
 
 Result = namedtuple('Result', ['gait', 'objective', 'direction', 'displacement', 'cost',
@@ -187,7 +193,7 @@ class Problem:
         self._tables = {}
 
     def derivative(self, r):
-        """Return the model's Derivative at shapes r ``(M, n)``, with a metric (Euclidean if none)."""
+        """Return the model's Derivative at shapes r ``(M, n)``, with a metric (else Euclidean)."""
         d = self.connection.derivative(r, metric=True)
         if d.M is not None:
             return d
@@ -388,7 +394,7 @@ Loop = namedtuple('Loop', ['turning', 'crossings'])
 Loop.__doc__ = ('A gait loop as a robot runs it: the turning number of its tangent (+1 or '
                 '-1 for one simple loop per cycle, k for a loop that winds k times) and the '
                 'number of its self-crossings, in its plane (the two joints, or the plane of '
-                'the two principal axes of a longer chain\'s loop).')
+                "the two principal axes of a longer chain's loop).")
 
 
 def loop_check(basis, p, points=LOOP_POINTS):

@@ -53,8 +53,8 @@ CONDITION_LIMIT = 1e6
 
 Derivative = namedtuple('Derivative', ['A', 'dA', 'M', 'dM'])
 Derivative.__doc__ = (
-    'A model\'s connection and its exact derivative in the model\'s frame (g_b, or a '
-    'table\'s frame): A ``(..., 3, n)``, dA ``(..., n, 3, n)`` with dA[..., j, :, :] = '
+    "A model's connection and its exact derivative in the model's frame (g_b, or a "
+    "table's frame): A ``(..., 3, n)``, dA ``(..., n, 3, n)`` with dA[..., j, :, :] = "
     'dA / dr_j; the shape metric M ``(..., n, n)`` and dM ``(..., n, n, n)`` (dM[..., j] '
     '= dM / dr_j first), or None for a model without one.')
 

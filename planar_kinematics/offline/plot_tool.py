@@ -141,8 +141,8 @@ def blank_shapes(config, heights):
     :raises ValueError: when a model that has a connection everywhere gives a NaN, or
         no grid point has one
     """
-    finite = np.all(np.isfinite(heights.ccf), axis=0) & np.all(np.isfinite(heights.A),
-                                                                axis=(0, 1))
+    finite = (np.all(np.isfinite(heights.ccf), axis=0)
+              & np.all(np.isfinite(heights.A), axis=(0, 1)))
     if finite.all():
         return ''
     physics = config.physics or config.drag

@@ -1,6 +1,7 @@
 """
-Curvature and gait optimisation on every physics model (issue 28): viscous, floating,
-perfect_fluid, wheeled and a measured table.
+Curvature and gait optimisation on every physics model.
+
+Viscous, floating, perfect_fluid, wheeled and a measured table.
 
 Expected values come from outside the code under test: central finite differences of
 each model's own A_beta (``connection.in_body_frame``, the node's path), the se(2)
