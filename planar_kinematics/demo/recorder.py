@@ -52,6 +52,10 @@ class Recorder(Node):
             message_type, topic, self._recorder(topic, connection), RECORD_QOS, raw=True)
         return True
 
+    def answered(self):
+        """Return whether beta's twists received are as many as the joint states."""
+        return self.counts.get(bags.BETA_TOPIC, 0) >= self.counts.get('/joint_states', 0)
+
     def _recorder(self, topic, connection):
         def record(data):
             now = self.get_clock().now().nanoseconds

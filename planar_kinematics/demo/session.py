@@ -61,7 +61,8 @@ EMBEDDED_CONFIG = """\
       power: true
 """
 STARTUP_TIMEOUT = 20.0   # s for the node to come up and the gait to start
-LINGER = 0.4             # s to keep recording after the gait ends
+LINGER = 0.4             # s to keep recording after the node answered the gait's end
+ANSWER_TIMEOUT = 3.0     # s to wait for the node to answer the last joint state
 SETTLE = 0.3             # s more of discovery once the node's twist topics show
 # The node's parameters the demo sets on its command line, beside the params file's.
 NODE_OVERRIDES = {'tf.enabled': True}   # the bag gets /tf (beta -> every link frame)
@@ -219,6 +220,11 @@ def record(plan, executor, recorder, started, table):
     if driver.process.returncode != 0:
         raise DemoError(f'gait_driver exited with status {driver.process.returncode}:\n'
                         f'{driver.log_tail()}')
+    # The node's first answers can come late on a busy machine: until it has answered every
+    # joint state (or ANSWER_TIMEOUT), then LINGER more.
+    deadline = time.monotonic() + ANSWER_TIMEOUT
+    wait(executor, started, lambda: recorder.answered() or time.monotonic() > deadline,
+         2 * ANSWER_TIMEOUT, 'the last answers')
     linger = time.monotonic() + LINGER
     wait(executor, started, lambda: time.monotonic() > linger, 2 * LINGER, 'the last messages')
     table.refresh(force=True)

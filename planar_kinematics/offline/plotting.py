@@ -247,9 +247,20 @@ def plot_run(path, config, run, period=None, snapshots=6, title=None, span=None,
             samples = max(1, int(round(period / max(np.median(np.diff(joints.t)), 1e-9))))
         draw_world_path(ax, config, *path_in_world, samples)
         ax.set_title('world-frame path of β (odometry) and the links', fontsize=10)
-    axes, first = [], len(heights) - len(COMPONENTS)
+    _draw_velocities(figure, [grid[k] for k in range(len(heights) - len(COMPONENTS),
+                                                     len(heights))],
+                     run, topics, window, snaps, span, colors)
+    # Always name the chain, so that a figure says what it shows without its file name.
+    figure.suptitle(f'{title}\n{describe(config)}' if title else describe(config), fontsize=11)
+    figure.savefig(path, dpi=100)
+    return path
+
+
+def _draw_velocities(figure, cells, run, topics, window, snaps, span, colors):
+    """Draw one plot per twist component in ``cells``, the snapshot times marked, a legend."""
+    axes = []
     for c, (_, label) in enumerate(COMPONENTS):
-        ax = figure.add_subplot(grid[first + c], sharex=axes[0] if axes else None)
+        ax = figure.add_subplot(cells[c], sharex=axes[0] if axes else None)
         axes.append(ax)
         for topic in topics:
             t, values = window(run.twists[topic.topic])
@@ -268,18 +279,14 @@ def plot_run(path, config, run, period=None, snapshots=6, title=None, span=None,
         if c < len(COMPONENTS) - 1:
             ax.tick_params(labelbottom=False)
     axes[-1].set_xlabel('t [s]')
-    if topics:
-        point = next((t.point for t in topics if t.point is not None), None)
-        frames = f'link {POINTS[point]} frames and ' if point is not None else ''
-        axes[0].set_title(f'body velocities of the {frames}\u03b2', fontsize=10)
-        handles, labels = axes[0].get_legend_handles_labels()
-        figure.legend(handles, labels, loc='outside right center', fontsize=8, frameon=False)
-    else:
+    if not topics:
         axes[0].set_title('no twists in the bag', fontsize=10)
-    # Always name the chain, so that a figure says what it shows without its file name.
-    figure.suptitle(f'{title}\n{describe(config)}' if title else describe(config), fontsize=11)
-    figure.savefig(path, dpi=100)
-    return path
+        return
+    point = next((t.point for t in topics if t.point is not None), None)
+    frames = f'link {POINTS[point]} frames and ' if point is not None else ''
+    axes[0].set_title(f'body velocities of the {frames}\u03b2', fontsize=10)
+    handles, labels = axes[0].get_legend_handles_labels()
+    figure.legend(handles, labels, loc='outside right center', fontsize=8, frameon=False)
 
 
 # -- the swimmer in the world (twist.source connection, planar_kinematics_gait) ----
