@@ -1,5 +1,6 @@
 """
-Costs of every physics model: the node with twist.source connection, batched A(r), min-perturbation set-up, a measured table.
+Costs of every physics model: the node with twist.source connection, batched A(r),
+min-perturbation set-up, a measured table.
 
 Four figures, each a ratio measured in one run (timings on a shared machine
 are noisy; compare ratios, not absolute times), the first two for every
