@@ -190,6 +190,8 @@ def test_command_runs_as_written(clone, document, command):
         assert result.returncode == 0, f'{document}: {command}\n{output}'
     assert 'Traceback' not in output and 'ERROR' not in output and 'FATAL' not in output, \
         f'{document}: {command}\n{output}'
+    if ' optimize ' in command:     # a documented gait is one a robot can run
+        assert 'warning:' not in output, f'{document}: {command}\n{output}'
     for path in _outputs(argv):
         assert (clone / path).exists(), f'{document}: {command} did not write {path}'
 

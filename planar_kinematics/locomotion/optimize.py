@@ -65,6 +65,7 @@ MAX_ITERATIONS = 400
 EXCHANGE_ROUNDS = 6        # constraint-exchange rounds (see _solve)
 MIN_SPEED = 0.25          # the loop's speed floor, in units of its rms speed
 LOOP_POINTS = 512         # phases at which a result's loop is checked
+MORE_STARTS = 3           # further starts tried while every solution violates a constraint
 SINGULAR_MARGIN = 0.1     # a loop's least |det Omega_xi| / L (wheeled: singular_constraints)
 # physics energy output -> the metric of the cost; EUCLIDEAN for a model without one.
 METRICS = {'power': 'power metric', 'kinetic_energy': 'kinetic-energy metric'}
@@ -582,8 +583,9 @@ def optimize(config, objective='displacement', direction='x', harmonics=DEFAULT_
     Return the :class:`Result` of maximising the objective over Fourier gaits.
 
     Every loop is kept regular (:func:`speed_constraint`), and of the solutions from
-    the ``keep`` best starts the best that is one simple loop within the bounds wins
-    (else the best, with warnings: :attr:`Result.warnings`).
+    the ``keep`` best starts the best that is one simple loop within the bounds wins;
+    while none is, up to MORE_STARTS further starts are tried, and if none is then,
+    the best, with warnings (:attr:`Result.warnings`).
 
     :param config: :class:`~planar_kinematics.pipeline.parameters.Config` of a mobile chain
     :param objective: 'displacement' (beta's displacement per cycle along direction) or
@@ -612,7 +614,9 @@ def optimize(config, objective='displacement', direction='x', harmonics=DEFAULT_
     ranked = sorted(starts(basis, joint_range),
                     key=lambda p: -_finite_value(problem, p, objective, direction))
     candidates, iterations = [], 0
-    for p0 in ranked[:keep]:
+    for k, p0 in enumerate(ranked[:keep + MORE_STARTS]):
+        if k >= keep and any(not c[3] for c in candidates):
+            break      # beyond keep only while every solution so far violates something
         solution, spent = _solve(negative, p0, basis, joint_range,
                                  extra + singular_constraints(problem, p0))
         iterations += spent

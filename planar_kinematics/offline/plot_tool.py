@@ -97,7 +97,7 @@ class ConnectionVerb(cli.Verb):
                             '(default: zeros)')
         cli.add_output_png(parser)
         parser.add_argument('--data', default=None, metavar='FILE.npz', type=cli.suffixed('.npz'),
-                            help='also write r1, r2, ccf, A, frame and slice as .npz')
+                            help='also write r1, r2, ccf, A, blank, frame and slice as .npz')
 
     def main(self, args):
         """Compute and plot the height functions; print what was written."""
@@ -116,7 +116,12 @@ class ConnectionVerb(cli.Verb):
             heights = height_functions(config, args.extent, args.points, args.slice_values)
         blank = blank_shapes(config, heights)
         if args.data is not None:
-            np.savez(args.data, r1=heights.r1, r2=heights.r2, ccf=heights.ccf, A=heights.A,
+            # NaN-free: a blank shape's values are 0 and ``blank`` marks it.
+            blank_at = ~(np.all(np.isfinite(heights.ccf), axis=0)
+                         & np.all(np.isfinite(heights.A), axis=(0, 1)))
+            np.savez(args.data, r1=heights.r1, r2=heights.r2,
+                     ccf=np.where(blank_at, 0.0, heights.ccf),
+                     A=np.where(blank_at, 0.0, heights.A), blank=blank_at,
                      frame=np.array(heights.frame), slice=heights.slice)
         sliced = ''.join(f', {name} = {v:g}'
                          for name, v in zip(chain.joint_names[2:], heights.slice))

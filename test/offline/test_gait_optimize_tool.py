@@ -6,16 +6,19 @@ with ``--gait-file`` (swim.py's integral, a different discretisation in time and
 in beta) against the displacement the optimiser reported.
 """
 
+import argparse
 import re
 
 import numpy as np
 
 from planar_kinematics import demo
+from planar_kinematics.locomotion import optimize as optimal
 from planar_kinematics.locomotion.gait import FourierGait, write_gait_file
 from planar_kinematics.offline import gait_tool
+from planar_kinematics.pipeline.parameters import build_config
 import pytest
 from support.swimmers import params_file, swimmer_values
-from support.tools import run_tool
+from support.tools import REPO, run_tool
 import yaml
 
 NUMBER = r'([-+]?\d+\.\d+)'
@@ -132,3 +135,48 @@ def test_urdf_limits_that_exclude_the_straight_shape_are_refused(tmp_path, capsy
                            str(tmp_path / 'g.yaml')]) == 1
     error = capsys.readouterr().err.strip().splitlines()
     assert len(error) == 1 and "joint 'j0'" in error[0] and '--range' in error[0], error
+
+
+def test_the_granular_swimmers_best_gait_is_the_one_in_the_docs_and_plays(tmp_path):
+    """The docs' command on sysplotter's measured swimmer, then the gait file replayed."""
+    out = tmp_path / 'granular_gait.yaml'
+    result = run_tool('planar_kinematics_gait', 'optimize', '--params',
+                      'config/granular_swimmer.yaml', '--objective', 'displacement',
+                      '--direction', 'x', '--out', out)
+    assert result.returncode == 0 and 'warning' not in result.stderr, result.stderr
+    assert 'optimised displacement along x (physics.model table)' in result.stdout
+    assert 'Euclidean shape-space metric' in result.stdout
+    assert re.search(r'loop: winds [+-]1 time\(s\), 0 self-crossing\(s\)', result.stdout)
+    assert re.search(r'rotation per cycle: [-+]\d\.\d{6} rad', result.stdout)
+    document = yaml.safe_load(out.read_text())
+    docs = yaml.safe_load((REPO / 'docs' / 'granular_gait.yaml').read_text())
+    assert document['objective'] == docs['objective'] == 'displacement'
+    np.testing.assert_allclose(document['displacement'], docs['displacement'], atol=1e-9)
+    assert document['displacement'][0] > 0.1     # m per cycle, a body 1 m long
+    played = run_tool('planar_kinematics_gait', '--params', 'config/granular_swimmer.yaml',
+                      '--gait-file', out, '--steps', '4000')
+    assert played.returncode == 0, played.stderr
+    cycle = re.search(rf'cycle 1: x = {NUMBER} m, y = {NUMBER} m, theta = {NUMBER} rad',
+                      played.stdout)
+    assert [float(v) for v in cycle.groups()] == pytest.approx(document['displacement'],
+                                                               abs=2e-5)
+
+
+def test_a_result_that_breaks_a_constraint_is_flagged_in_one_line_each(capsys):
+    """The warnings name the flags (--max-power), one line each, after the figures."""
+    loop = optimal.Loop(-4, 15)
+    lines = optimal.violations(loop, 135.0, 22.4, max_power=5.0, max_length=10.0)
+    gait = FourierGait(('j0', 'j1'), 2.0, [0.0, 0.0], [[0.5], [0.0]], [[0.0], [0.5]])
+    result = optimal.Result(gait, 'displacement', 'x', np.array([1.22, -0.02, -0.18]), 22.4,
+                            0.054, 1.22, 10, 0.1, 'ok', 'power metric', 135.0, loop,
+                            tuple(lines))
+    args = argparse.Namespace(harmonics=1, period=2.0)
+    gait_tool.print_optimum(build_config(swimmer_values()), result, args, 2.0, '--range')
+    out, err = capsys.readouterr()
+    assert 'rotation per cycle: -0.180000 rad (-10.3132 deg)' in out
+    assert 'mean power at period 2 s: 135 W' in out and 'loop: winds -4 time(s), 15' in out
+    warnings = err.strip().splitlines()
+    assert len(warnings) == 3 and all(w.startswith('planar_kinematics_gait: warning: ')
+                                      for w in warnings)
+    assert 'winds -4 time(s) and crosses itself 15 time(s)' in warnings[0]
+    assert 'exceeds --max-power 5 W' in warnings[1] and '--max-length 10' in warnings[2]

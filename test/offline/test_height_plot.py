@@ -12,7 +12,8 @@ from planar_kinematics.locomotion.connection import Connection, connection_in_bo
 from planar_kinematics.locomotion.curvature import lie_bracket
 from planar_kinematics.locomotion.gait import FourierGait, write_gait_file
 from planar_kinematics.offline import plot_tool
-from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.locomotion.connection import CONDITION_LIMIT
+from planar_kinematics.pipeline.parameters import build_config, config_from_file
 import pytest
 from support.swimmers import params_file, swimmer_values
 from support.tools import CONFIG, png_size, run_tool
@@ -61,7 +62,8 @@ def test_data_holds_the_grid_the_height_functions_and_the_connection(
     assert status == 0, err
     assert 'h.png and' in out
     data = np.load(tmp_path / 'h.npz')
-    assert sorted(data.files) == ['A', 'ccf', 'frame', 'r1', 'r2', 'slice']
+    assert sorted(data.files) == ['A', 'blank', 'ccf', 'frame', 'r1', 'r2', 'slice']
+    assert not data['blank'].any()
     np.testing.assert_allclose(data['r1'], np.linspace(-1.5, 1.5, 21))
     np.testing.assert_allclose(data['r2'], np.linspace(-1.5, 1.5, 21))
     assert data['ccf'].shape == (3, 21, 21) and data['A'].shape == (3, 2, 21, 21)
@@ -137,6 +139,45 @@ def test_output_is_spelled_alike_on_both_commands_and_out_is_deprecated(tmp_path
                           tmp_path / 'bag.png')
     assert status == 1 and 'warning: --out is deprecated: use --output' in err, err
     assert 'the following arguments are required' not in err
+
+
+@pytest.mark.parametrize('name', ['kinematic_snake', 'granular_swimmer', 'floating_three_link',
+                                  'ideal_fluid_swimmer', 'swimmer_viscous'])
+def test_every_model_plots_and_the_wheeled_singular_set_is_blank(tmp_path, capsys, name):
+    """Every physics.model plots; the wheeled singular shapes are blank, the data NaN-free."""
+    params = CONFIG / f'{name}.yaml'
+    status, out, err = _run(capsys, 'connection', '--params', params, '--range', '1.5',
+                            '--points', '21', '--output', tmp_path / 'h.png', '--data',
+                            tmp_path / 'h.npz')
+    assert status == 0 and err == '', err
+    data = np.load(tmp_path / 'h.npz')
+    assert np.all(np.isfinite(data['ccf'])) and np.all(np.isfinite(data['A']))
+    config = config_from_file(params)
+    r = np.stack(np.meshgrid(data['r1'], data['r2'], indexing='ij'), axis=-1)
+    if name != 'kinematic_snake':
+        assert not data['blank'].any() and 'blank' not in out
+        return
+    # The equal-link snake is singular on alpha1 = alpha2: the grid's diagonal.
+    _, condition, _ = config.connection.solve(r)
+    singular = ~(condition <= CONDITION_LIMIT)
+    assert singular.sum() == 21 and singular[np.diag_indices(21)].all()
+    np.testing.assert_array_equal(data['blank'], singular)
+    assert np.all(data['ccf'][:, singular] == 0.0)
+    assert '21 of 441 grid points blank (singular shapes of physics.model wheeled' in out
+    k = (3, 17)                          # off the singular set: the formula's value
+    np.testing.assert_allclose(data['ccf'][:, k[0], k[1]], _expected_wheeled_ccf(config, r[k]),
+                               rtol=1e-7, atol=1e-9)
+
+
+def _expected_wheeled_ccf(config, r):
+    """Return D(-A_beta)_12 from central differences of the wheeled model's A_beta."""
+    def A_beta(r):
+        return config.connection.in_body_frame(config.body_frame, r)
+
+    h = 1e-6
+    dA = [(A_beta(r + h * e) - A_beta(r - h * e)) / (2 * h) for e in np.eye(2)]
+    A = A_beta(r)
+    return -(dA[0][:, 1] - dA[1][:, 0]) + lie_bracket(A[:, 0], A[:, 1])
 
 
 def test_help_lists_the_connection_command(capsys):
