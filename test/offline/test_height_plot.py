@@ -8,11 +8,11 @@ checked to still work beside the subcommand.
 """
 
 import numpy as np
-from planar_kinematics.locomotion.connection import Connection, connection_in_body_frame
+from planar_kinematics.locomotion.connection import (CONDITION_LIMIT, Connection,
+                                                     connection_in_body_frame)
 from planar_kinematics.locomotion.curvature import lie_bracket
 from planar_kinematics.locomotion.gait import FourierGait, write_gait_file
 from planar_kinematics.offline import plot_tool
-from planar_kinematics.locomotion.connection import CONDITION_LIMIT
 from planar_kinematics.pipeline.parameters import build_config, config_from_file
 import pytest
 from support.swimmers import params_file, swimmer_values
