@@ -1,6 +1,8 @@
 """
-Costs of every physics model: the node with twist.source connection, batched A(r),
-min-perturbation set-up, a measured table.
+Costs of every physics model: the node on the connection, batched A(r), set-ups, a table.
+
+The node with twist.source connection, batched A(r), the min-perturbation set-up and a
+measured connection table.
 
 Four figures, each a ratio measured in one run (timings on a shared machine
 are noisy; compare ratios, not absolute times), the first two for every
