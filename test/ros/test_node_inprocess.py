@@ -318,7 +318,8 @@ def test_non_finite_value_of_unrelated_joint_is_not_an_error(harness):
 
 
 def test_velocity_estimated_from_consecutive_stamps(harness):
-    h = harness(CASES['fixed_rp_arm'])
+    h = harness(dict(CASES['fixed_rp_arm'],
+                     **{'joint_states.velocity_estimator': 'finite_difference'}))
     q1, q2 = np.array([0.5, 0.25]), np.array([0.625, 0.125])
     h.joints(q1, None, 20.0)
     s2 = h.joints(q2, None, 20.25)
@@ -342,6 +343,27 @@ def test_a_start_without_velocities_is_no_warning(harness):
     said = [log for log in h.probe.logs if 'second stamped' in log.msg]
     assert len(said) == 1 and said[0].level == Log.INFO, [(log.level, log.msg) for log in said]
     assert not h.probe.warnings(), h.probe.warnings()
+
+
+def test_ros2_control_nan_velocities_are_estimated_the_finite_ones_kept(harness):
+    # joint_state_broadcaster sends NaN for a joint without a velocity state interface.
+    h = harness(dict(FIXED_THREE, **{'joint_states.velocity_estimator': 'finite_difference'}))
+    h.joints([0.5, -0.25, 1.0], [0.1, NAN, NAN], 30.0)
+    sent = h.joints([0.625, -0.125, 0.75], [0.2, NAN, NAN], 30.25)
+    check_outputs(h.model, h.wait(sent), [0.625, -0.125, 0.75], [0.2, 0.5, -1.0], None, sent)
+    h.all_finite()
+
+
+def test_a_ros2_control_stream_is_answered_by_the_default_estimator(harness):
+    h = harness(FIXED_THREE)
+    answered = 0
+    for k in range(20):
+        t = 40.0 + 0.01 * k
+        sent = h.joints([0.5 + 0.1 * t, -0.25, math.sin(t)], [NAN, 0.0, NAN], t)
+        if k:
+            answered += len(h.wait(sent)) == len(h.model.topics())
+    assert answered == 19   # all but the first, which starts the estimate
+    h.all_finite()
 
 
 def test_repeated_stamp_without_velocity_publishes_nothing_non_finite(harness):
@@ -483,7 +505,8 @@ BAD_JOINT_STATES = {
     'velocity_length_mismatch': (['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0] * 2, ['velocit']),
     'nan_position': (['a1', 'a2', 'a3'], [0.1, NAN, 0.3], [0.0] * 3, ['position', 'a2']),
     'inf_position': (['a1', 'a2', 'a3'], [-INF, 0.2, 0.3], [], ['position', 'a1']),
-    'nan_velocity': (['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0, 0.0, NAN], ['velocity', 'a3']),
+    'huge_velocity': (['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0, 0.0, -1e101],
+                      ['velocity', 'a3']),
     'inf_velocity': (['a3', 'a1'], [0.1, 0.2], [INF, 0.0], ['velocity', 'a3']),
     'duplicate_names': (['a1', 'a2', 'a3', 'a2'], [0.1, 0.2, 0.3, 0.4], [], ['duplicate', 'a2']),
     # Finite inputs whose result overflows: 2 m lever arm at 1e308 rad/s.
@@ -512,7 +535,7 @@ def test_distinct_bad_joint_states_each_warned(harness):
     h.step([0.5, -0.25, 1.0], [0.1, 0.2, -0.3], 70.0)
     h.probe.send_joints(['a1', 'a2', 'a3'], [0.1, 0.2], [], 70.125)
     assert h.wait_warning('position'), 'no warning about the length mismatch'
-    h.probe.send_joints(['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0, NAN, 0.0], 70.25)
+    h.probe.send_joints(['a1', 'a2', 'a3'], [0.1, 0.2, 0.3], [0.0, INF, 0.0], 70.25)
     assert h.wait_warning('velocity', 'a2'), \
         ('a second, different problem within the warning period got no warning; warnings: '
          f'{h.probe.warnings()}')
@@ -629,6 +652,8 @@ REJECTED_CHANGES = {
     'timeout_negative': ([('twist.timeout', -1.0)], ['twist.timeout']),
     'timeout_inf': ([('twist.timeout', INF)], ['twist.timeout']),
     'frames_enum': ([('publish.frames', ['medial', 'tip'])], ['publish.frames']),
+    'estimator_enum': ([('joint_states.velocity_estimator', 'kalman')],
+                       ['joint_states.velocity_estimator', 'adaptive_kalman']),
     'link_names_not_a_topic': ([('chain.link_names', ['a-1', 'a-2', 'a-3']),
                                 ('body_frame.link', 'a-3')], ['chain.link_names']),
     'atomic_inconsistent': ([('chain.link_names', ['a1_link', 'a2_link', 'a3_link', 'a4']),
