@@ -22,8 +22,7 @@ from planar_kinematics.core.body_frame import body_velocities, BodyFrame
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.locomotion import inertial, viscous, wheeled
 from planar_kinematics.locomotion.connection import physics_of
-from planar_kinematics.locomotion.curvature import (connection_derivative,
-                                                    constraint_curvature, link_tensors)
+from planar_kinematics.locomotion.curvature import constraint_curvature
 from planar_kinematics.locomotion.gait import ellipse
 from planar_kinematics.locomotion.swim import swim
 from planar_kinematics.pipeline.parameters import build_config
@@ -125,7 +124,7 @@ def test_the_bent_connection_derivative_is_its_finite_difference():
     bent = build_config(descriptions('viscous', 'com_mean', 11, N=5)[0])
     fast = bent.physics.connection(bent.chain)
     r = np.random.default_rng(4).uniform(-1.0, 1.0, (3, bent.chain.n))
-    A, dA = connection_derivative(bent.chain, link_tensors(bent), r)
+    A, dA = fast.derivative(r)[:2]
     np.testing.assert_allclose(A, fast.local_connection(r), atol=1e-13)
     H = 1e-6
     for j in range(bent.chain.n):
