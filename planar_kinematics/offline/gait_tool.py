@@ -16,7 +16,10 @@ dissipated energy (viscous, with the mean power), the metric length
 int sqrt(r_dot^T M_r r_dot) dt (floating, perfect_fluid), none (wheeled).
 
 ``optimize`` finds a Fourier-series gait (:mod:`planar_kinematics.locomotion.optimize`)
-and writes its gait file::
+on any physics model and writes its gait file; it prints the rotation per cycle, the
+metric of the cost, the mean power (a power metric) and the loop's winding and
+self-crossings, and warns in one line about each constraint the result breaks (one
+simple loop, ``--max-power``, ``--max-length``)::
 
     planar_kinematics_gait optimize --params config/swimmer_viscous.yaml
         --objective efficiency --direction x --harmonics 4 --out gait.yaml

@@ -234,3 +234,20 @@ def test_the_power_and_length_bounds_hold():
     wheeled = build_config(_values('wheeled'))
     with pytest.raises(ValueError, match='^max_power = 1: physics.model wheeled has no power'):
         optimal.optimize(wheeled, max_power=1.0)
+
+
+def test_a_longer_chains_loop_is_checked_in_its_principal_plane():
+    """Three joints: a travelling wave is one simple loop; its fourth harmonic winds four times."""
+    psi = 2 * np.pi / 3
+    cos = [[np.cos(j * psi)] for j in range(3)]
+    sin = [[np.sin(j * psi)] for j in range(3)]
+    basis = optimal.Basis(3, 1)
+    loop = optimal.loop_check(basis, np.concatenate([np.zeros(3), np.ravel(cos), np.ravel(sin)]))
+    assert abs(loop.turning) == 1 and loop.crossings == 0
+    basis = optimal.Basis(3, 4)
+    wound = np.zeros(basis.size)
+    for j in range(3):
+        wound[3 + 4 * j + 3], wound[3 + 12 + 4 * j + 3] = np.cos(j * psi), np.sin(j * psi)
+        wound[3 + 4 * j] = 0.1 * np.cos(j * psi)
+    loop = optimal.loop_check(basis, wound)
+    assert abs(loop.turning) == 4 and loop.crossings > 0
