@@ -22,8 +22,7 @@ from planar_kinematics.core.body_frame import body_velocities, BodyFrame
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.locomotion import inertial, viscous, wheeled
 from planar_kinematics.locomotion.connection import physics_of
-from planar_kinematics.locomotion.curvature import (connection_derivative,
-                                                    constraint_curvature, link_tensors)
+from planar_kinematics.locomotion.curvature import constraint_curvature
 from planar_kinematics.locomotion.gait import ellipse
 from planar_kinematics.locomotion.swim import swim
 from planar_kinematics.pipeline.parameters import build_config
@@ -70,14 +69,16 @@ def test_every_model_agrees_with_the_same_chain_on_the_x_axes(model, kind):
     rng = np.random.default_rng(1)
     r = rng.uniform(-0.6, 0.6, (5, bent.chain.n))
     r_dot = rng.normal(size=r.shape)
-    fast_b, fast_s = bent.physics.connection(bent.chain), seeds.physics.connection(seeds.chain)
+    fast_b = bent.physics.model.connection(bent.chain)
+    fast_s = seeds.physics.model.connection(seeds.chain)
     A = fast_b.local_connection(r)
     np.testing.assert_allclose(A, fast_s.local_connection(r + offset), atol=1e-10)
     for k in range(len(r)):
         np.testing.assert_allclose(fast_b.local_connection_one(r[k].tolist()), A[k],
                                    atol=1e-10)
-    np.testing.assert_allclose(fast_b.in_body_frame(bent.body_frame, r),
-                               fast_s.in_body_frame(seeds.body_frame, r + offset), atol=1e-10)
+    np.testing.assert_allclose(fast_b.in_body_frame(bent.body_frame.frame, r),
+                               fast_s.in_body_frame(seeds.body_frame.frame, r + offset),
+                               atol=1e-10)
     if model != 'wheeled':
         for a, b in zip(fast_b.metric(r), fast_s.metric(r + offset)):
             np.testing.assert_allclose(a, b, atol=1e-10)
@@ -85,8 +86,8 @@ def test_every_model_agrees_with_the_same_chain_on_the_x_axes(model, kind):
             np.testing.assert_allclose(a, b, atol=1e-9)
     # And the state of a message: the node's twist.source connection path.
     for k in range(len(r)):
-        state_b = bent.body_frame.state(r[k].tolist(), r_dot[k].tolist())
-        state_s = seeds.body_frame.state((r[k] + offset).tolist(), r_dot[k].tolist())
+        state_b = bent.body_frame.frame.state(r[k].tolist(), r_dot[k].tolist())
+        state_s = seeds.body_frame.frame.state((r[k] + offset).tolist(), r_dot[k].tolist())
         for got, want in zip(fast_b.local_connection_one(state_b),
                              fast_s.local_connection_one(state_s)):
             np.testing.assert_allclose(got, want, atol=1e-10)
@@ -106,11 +107,12 @@ def test_frames_and_beta_agree_and_the_proximal_frames_turn_by_phi(base):
     np.testing.assert_allclose(frames_b.h, frames_s.h, atol=1e-12)
     np.testing.assert_allclose(frames_b.f, se2.compose(frames_s.f, np.stack(
         [0.0 * phi, 0.0 * phi, -phi], axis=-1)), atol=1e-12)
-    (links_b, beta_b), (links_s, beta_s) = (body_velocities(bent.body_frame, r, r_dot, xi),
-                                            body_velocities(seeds.body_frame, r + offset,
+    (links_b, beta_b), (links_s, beta_s) = (body_velocities(bent.body_frame.frame, r, r_dot, xi),
+                                            body_velocities(seeds.body_frame.frame, r + offset,
                                                             r_dot, xi))
     np.testing.assert_allclose(beta_b, beta_s, atol=1e-12)
-    np.testing.assert_allclose(bent.body_frame.beta(r), seeds.body_frame.beta(r + offset),
+    np.testing.assert_allclose(bent.body_frame.frame.beta(r),
+                               seeds.body_frame.frame.beta(r + offset),
                                atol=1e-12)
     np.testing.assert_allclose(links_b.g, links_s.g, atol=1e-12)
     np.testing.assert_allclose(links_b.h, links_s.h, atol=1e-12)
@@ -123,9 +125,9 @@ def test_frames_and_beta_agree_and_the_proximal_frames_turn_by_phi(base):
 
 def test_the_bent_connection_derivative_is_its_finite_difference():
     bent = build_config(descriptions('viscous', 'com_mean', 11, N=5)[0])
-    fast = bent.physics.connection(bent.chain)
+    fast = bent.physics.model.connection(bent.chain)
     r = np.random.default_rng(4).uniform(-1.0, 1.0, (3, bent.chain.n))
-    A, dA = connection_derivative(bent.chain, link_tensors(bent), r)
+    A, dA = fast.derivative(r)[:2]
     np.testing.assert_allclose(A, fast.local_connection(r), atol=1e-13)
     H = 1e-6
     for j in range(bent.chain.n):
