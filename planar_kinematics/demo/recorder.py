@@ -52,9 +52,15 @@ class Recorder(Node):
             message_type, topic, self._recorder(topic, connection), RECORD_QOS, raw=True)
         return True
 
+    def matched(self):
+        """Return whether every topic recorded so far has a publisher matched to it."""
+        return all(subscription.get_publisher_count() > 0
+                   for subscription in self.subscriptions_by_topic.values())
+
     def answered(self):
-        """Return whether beta's twists received are as many as the joint states."""
-        return self.counts.get(bags.BETA_TOPIC, 0) >= self.counts.get('/joint_states', 0)
+        """Return whether joint states arrived and as many of beta's twists as them."""
+        joints = self.counts.get('/joint_states', 0)
+        return joints > 0 and self.counts.get(bags.BETA_TOPIC, 0) >= joints
 
     def _recorder(self, topic, connection):
         def record(data):

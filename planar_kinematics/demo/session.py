@@ -212,6 +212,12 @@ def record(plan, executor, recorder, started, table):
         if not recorder.record(topic, type_name):
             print(f'{PROG}: not recording {topic}: type {type_name} unknown here',
                   file=table.stream)
+    # The recorder subscribes to joint_states, which starts the gait, only once it sees the
+    # node's publishers of what it records, and SETTLE later: the node's side of that
+    # discovery may lag, and what a volatile publisher sends before it matched is lost.
+    wait(executor, started, recorder.matched, STARTUP_TIMEOUT, "the node's topics to match")
+    settle = time.monotonic() + SETTLE
+    wait(executor, started, lambda: time.monotonic() > settle, 2 * SETTLE, 'discovery')
     if plan.config.chain.mobile and plan.config.twist_source == 'topic':
         recorder.record('/body_twist', bags.TWIST_STAMPED)
     recorder.record('/joint_states', bags.JOINT_STATE)

@@ -47,8 +47,9 @@ PARAMETERS = {
                           'chain.joint_names of the same params file'),
     'body_twist': ([0.2, 0.0, 0.0], 'double[3]: constant (v_x m/s, v_y m/s, omega rad/s) '
                                     'published on body_twist for a mobile chain'),
-    'wait_for_subscribers': (0, 'integer, >= 0: start the gait clock only once joint_states '
-                                'has this many subscribers'),
+    'wait_for_subscribers': (0, 'integer, >= 0: start the gait clock only once this many '
+                                'nodes subscribe to joint_states (a node with two '
+                                'subscriptions counts once)'),
     'twist.source': ('topic', "string: the kinematics node's twist.source (from its params "
                               'file): body_twist is published only with topic'),
     'chain.joint_names': (None, "string[]: the kinematics node's joint names (from its "

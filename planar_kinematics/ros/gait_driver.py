@@ -30,11 +30,14 @@ from planar_kinematics.pipeline.ros_args import ros_arguments
 from planar_kinematics.pipeline.schema import NODE_NAME as KINEMATICS_NODE_NAME
 from planar_kinematics.ros.runtime import node_options, OptionsParser, run
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from sensor_msgs.msg import JointState
 
+UNKNOWN_NODE = '_NODE_NAME_UNKNOWN_'   # rmw's name of a node not discovered yet
+ACK_TIMEOUT = 2.0    # s the driver waits, at the gait's end, for its messages to be taken
 QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=10,
                  reliability=QoSReliabilityPolicy.RELIABLE,
                  durability=QoSDurabilityPolicy.VOLATILE)
@@ -138,11 +141,25 @@ class GaitDriver(Node):
             if name in PARAMETERS and name not in overrides:
                 overrides[name] = Parameter(name, value=value)
 
+    def _subscribed_by(self, wanted):
+        """
+        Return whether ``wanted`` nodes subscribe to joint_states, each matched.
+
+        Nodes, not subscriptions: kinematics_node adds a second, best-effort one to a
+        silent reliable input (its stall watch), which must not start the gait alone.
+        """
+        if self._joint_publisher.get_subscription_count() < wanted:
+            return False
+        infos = self.get_subscriptions_info_by_topic(self._joint_publisher.topic_name)
+        # A subscription whose node is not discovered yet has no name: it is not counted.
+        return len({(info.node_namespace, info.node_name) for info in infos
+                    if info.node_name != UNKNOWN_NODE}) >= wanted
+
     def _tick(self):
         now = self.get_clock().now()
         if self._start is None:
             wanted = self.options.wait_for_subscribers
-            if self._joint_publisher.get_subscription_count() < wanted:
+            if wanted and not self._subscribed_by(wanted):
                 if not self._waiting_logged:
                     self._waiting_logged = True
                     self.get_logger().info(f'waiting for {wanted} subscriber(s) of joint_states')
@@ -153,6 +170,11 @@ class GaitDriver(Node):
         if end_time is not None and t > end_time + 1e-9:
             if not self.done:
                 self.get_logger().info(f'gait finished after {end_time:g} s')
+                # Before the process ends: a subscriber still matching the publisher (a
+                # short gait just after discovery) gets what was published, not nothing.
+                for publisher in (self._joint_publisher, self._twist_publisher):
+                    if publisher is not None:
+                        publisher.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT))
             self.done = True
             return
         r, r_dot = self.gait.joints(t)
