@@ -16,11 +16,14 @@ from pathlib import Path
 import re
 import sys
 
+import numpy as np
+
+from planar_kinematics.core import se2
 from planar_kinematics.core.body_frame import BodyFrame, MIN_PERTURBATION
 from planar_kinematics.core.bounds import MAX_MAGNITUDE
 from planar_kinematics.core.chain import Chain, POINTS
 from planar_kinematics.core.rate_estimators import DEFAULT as DEFAULT_ESTIMATOR, ESTIMATORS
-from planar_kinematics.core.world import REPRESENTATIONS
+from planar_kinematics.core.world import BODY, REPRESENTATIONS
 from planar_kinematics.locomotion import min_perturbation
 from planar_kinematics.locomotion.connection import Drag, MODELS, physics_of, VISCOUS
 from planar_kinematics.pipeline import urdf
@@ -63,8 +66,10 @@ class Config:
     diagnostics_enabled: bool = True
     # -1.0 where a URDF joint turns about -z (or slides along -x): alpha = -q.
     joint_signs: tuple = ()
-    # chain.description urdf: each chain link's URDF frame is its proximal frame f_i.
+    # chain.description urdf: each chain link's URDF frame is its 'proximal' point.
     from_urdf: bool = False
+    urdf: object = None           # chain.description urdf: the urdf.UrdfChain
+    notices: tuple = ()           # INFO lines to say once when the config is applied
     joint_limits: tuple = ()      # chain.description urdf: (lower, upper) or None per joint
     twist_covariance: bool = False
     velocity_variance: tuple = ()
@@ -82,9 +87,17 @@ class Config:
         """
         Return (point, link index, frame name) for every published link frame.
 
-        The medial frame is named after its link; the others ``<link>_proximal``
-        and ``<link>_distal``.
+        From parameters the medial frame is named after its link, the others
+        ``<link>_proximal`` and ``<link>_distal``.  With chain.description urdf the
+        proximal point is the URDF link's own frame, under its name, and the
+        chain's own frames are ``<link>_medial`` and ``<link>_distal`` (not the
+        last link's while its length is unknown).
         """
+        if self.urdf is not None:
+            last = self.chain.N - 1
+            return [(point, i, name) for point in self.publish_frames
+                    for i, name in enumerate(urdf.frame_names(self.urdf, point))
+                    if point == 'proximal' or i != last or self.urdf.end_length_known]
         return [(point, i, name if point == 'medial' else f'{name}_{point}')
                 for point in self.publish_frames
                 for i, name in enumerate(self.chain.link_names)]
@@ -101,6 +114,19 @@ class Config:
                                  f'odometry.world_frame ({self.world_frame!r})')
         return self
 
+    def tf_ground(self):
+        """
+        Return the URDF root's frame when /tf carries the URDF root -> beta, else None.
+
+        With chain.description urdf, a fixed chain and ``tf.links`` naming the URDF
+        root (the ground), beta hangs under robot_state_publisher's root; the
+        chain's own frames hang under beta as ``tf.links`` all would put them.
+        """
+        if (not self.tf_enabled or self.urdf is None or self.chain.mobile
+                or self.tf_links != self.urdf.root_frame.name):
+            return None
+        return self.urdf.root_frame
+
     def tf_links_frames(self):
         """
         Return (point, link index, frame name) of every frame broadcast under beta on /tf.
@@ -112,7 +138,11 @@ class Config:
         if not self.tf_enabled or self.tf_links == TF_NONE:
             return []
         if self.tf_links == TF_ALL:
-            return self.link_topics()
+            # robot_state_publisher owns the URDF's frames: only the chain's own ones here.
+            return [topic for topic in self.link_topics()
+                    if self.urdf is None or topic[0] != 'proximal']
+        if self.tf_ground() is not None:   # under beta: the chain's own frames
+            return [topic for topic in self.link_topics() if topic[0] != 'proximal']
         return [('proximal' if self.from_urdf else 'medial',
                  self.chain.link_names.index(self.tf_links), self.tf_links)]
 
@@ -301,12 +331,13 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
             'link_lengths': _number_list(values, 'chain.link_lengths', required=True),
             'joint_names': _string_list(values, 'chain.joint_names', required=True) or [],
             'joint_types': _string_list(values, 'chain.joint_types'),
-            'link_masses': _number_list(values, 'chain.link_masses')}
+            'link_masses': _number_list(values, 'chain.link_masses'),
+            'joint_origins': _number_list(values, 'chain.joint_origins')}
     chain = Chain.from_description(
         **description,
         base=_string(values, 'chain.base'),
         base_link=_string(values, 'chain.base_link'),
-        base_pose=_number_list(values, 'chain.base_pose', required=True))
+        base_pose=_base_pose(values, urdf_chain))
     model = _choice(values, 'physics.model', MODELS)
     drag = Drag.from_description(chain, _per_link_value(values, 'physics.drag_coefficient'),
                                  _per_link_value(values, 'physics.drag_ratio'))
@@ -400,7 +431,7 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         raise ValueError("publish.jacobians = true: the link 'body_frame' would share the "
                          'topic jacobians/body_frame with beta')
     tf_enabled = _bool(values, 'tf.enabled')
-    tf_links = _tf_links(values, chain)
+    tf_links = _tf_links(values, chain, urdf_chain)
     variance, pose_diagonal = _covariance_options(values, chain)
     config = Config(
         chain=chain,
@@ -428,6 +459,8 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         joint_signs=joint_signs if -1.0 in joint_signs else (),
         from_urdf=from_urdf,
         joint_limits=() if urdf_chain is None else urdf_chain.joint_limits,
+        urdf=urdf_chain,
+        notices=_urdf_notices(urdf_chain),
         twist_covariance=_bool(values, 'twist.covariance'),
         velocity_variance=variance,
         pose_covariance_diagonal=pose_diagonal,
@@ -438,10 +471,84 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         connection=connection,
         publish_connection=publish_connection,
         publish_power=publish_power)._checked_tf()
+    if urdf_chain is not None:
+        _check_urdf_frames(config, values)
     if minimum_perturbation is not None:
         config = replace(config, body_frame=min_perturbation.min_perturbation_frame(
             chain, physics, **minimum_perturbation, log=log, tables=tables))
     return config
+
+
+def _base_pose(values, description):
+    """
+    Return joint 1's pose: chain.base_pose, or with a URDF the URDF's in the parameter's.
+
+    With chain.description urdf the parameter places the URDF ground's plane
+    frame in the fixed frame, and joint 1 sits in it where the URDF puts it.
+    """
+    base_pose = _number_list(values, 'chain.base_pose', required=True)
+    if description is None or len(base_pose) != 3:
+        return base_pose
+    return se2.compose(np.array(base_pose), np.array(description.base_pose)).tolist()
+
+
+def _urdf_notices(description):
+    """Return the INFO lines of a URDF chain: the last link's length, when unknown."""
+    if description is None or description.end_length_known:
+        return ()
+    name = description.link_names[-1]
+    return (f'robot_description: link {name!r} (the last) has no length in the URDF (a mesh, '
+            f'or no geometry): its URDF frame is published; {name}{urdf.MEDIAL_SUFFIX} and '
+            f'{name}{urdf.DISTAL_SUFFIX} come once chain.end_link_length is given',)
+
+
+def _needs_end_length(config, values):
+    """Return what needs the last link's length (a parameter's setting), or None."""
+    kind = values.get('body_frame.type')
+    if kind == MIN_PERTURBATION:
+        return f'body_frame.type = {kind}'
+    if config.connection is not None:
+        return ('the physics model (twist.source connection, publish.connection, '
+                'publish.power or publish.kinetic_energy)')
+    frame = config.body_frame
+    if kind != 'link':
+        return f'body_frame.type = {kind}'
+    if frame.link == config.chain.N - 1 and frame.point != 'proximal':
+        return f'body_frame.type = link at its {frame.point} point'
+    for name in ('publish.link_poses', 'publish.markers'):
+        if values.get(name) is True:
+            return f'{name} = true'
+    return None
+
+
+def _check_urdf_frames(config, values):
+    """
+    Refuse what a URDF chain cannot give: names taken by URDF links, an unknown length.
+
+    The chain's own medial and distal frames are ``<link>_medial`` and
+    ``<link>_distal``: a URDF link of that name would be two frames under one id.
+    """
+    description, taken = config.urdf, set(config.urdf.urdf_links)
+    for point, i, frame in config.link_topics():
+        if point != 'proximal' and frame in taken:
+            raise ValueError(f'publish.frames: {point} frame {frame!r} of link '
+                             f'{config.chain.link_names[i]!r} has the name of a URDF link; '
+                             f'leave {point} out of publish.frames')
+    if not description.end_length_known:
+        needs = _needs_end_length(config, values)
+        if needs is not None:
+            raise ValueError(f'chain.end_link_length = 0: {needs} needs the length of link '
+                             f'{config.chain.link_names[-1]!r}, the last, which the URDF does '
+                             'not give (a mesh, or no geometry): set chain.end_link_length')
+    root = description.root_frame.name
+    if config.tf_enabled and config.tf_links not in (TF_ALL, TF_NONE, root):
+        raise ValueError(f'tf.links = {config.tf_links!r}: with chain.description urdf only '
+                         f'the URDF root {root!r} (robot_state_publisher publishes every other '
+                         'URDF link from its parent)')
+    if config.representation != BODY and 'proximal' in config.publish_frames:
+        raise ValueError(f'publish.representation = {config.representation}: not yet for the '
+                         'URDF frames (publish.frames proximal with chain.description urdf); '
+                         'publish their medial or distal frames, or the body representation')
 
 
 def table_path(value):
@@ -476,8 +583,10 @@ def _per_link_value(values, name):
     return value
 
 
-def _tf_links(values, chain):
+def _tf_links(values, chain, description=None):
     tf_links = _string(values, 'tf.links')
+    if description is not None and not chain.mobile and tf_links == description.root_frame.name:
+        return tf_links   # a fixed chain's ground: the URDF root -> beta
     if tf_links not in (TF_ALL, TF_NONE) and tf_links not in chain.link_names:
         raise ValueError(f'tf.links = {tf_links!r}: must be all, none or a link of '
                          f'chain.link_names {list(chain.link_names)}')

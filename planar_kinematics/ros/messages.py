@@ -19,6 +19,7 @@ from nav_msgs.msg import Odometry
 from planar_kinematics.core import world
 from planar_kinematics.core.chain import POINTS
 from planar_kinematics.core.covariance import PLANAR
+from planar_kinematics.pipeline.urdf_frames import frame_pose, pose_in_frame
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 from visualization_msgs.msg import Marker, MarkerArray
@@ -48,8 +49,19 @@ def set_transform(transform, p):
 
 
 def set_twist(twist, xi):
-    """Set a geometry_msgs/Twist from (v_x, v_y, omega)."""
-    twist.linear.x, twist.linear.y, twist.angular.z = xi
+    """Set a geometry_msgs/Twist from (v_x, v_y, omega), or all six of a URDF frame's."""
+    if len(xi) == 6:
+        (twist.linear.x, twist.linear.y, twist.linear.z,
+         twist.angular.x, twist.angular.y, twist.angular.z) = xi
+    else:
+        twist.linear.x, twist.linear.y, twist.angular.z = xi
+
+
+def set_transform_3d(transform, translation, quaternion):
+    """Set a geometry_msgs/Transform from a translation (x, y, z) and a quaternion (x, y, z, w)."""
+    t, q = transform.translation, transform.rotation
+    t.x, t.y, t.z = translation
+    q.x, q.y, q.z, q.w = quaternion
 
 
 def _rows(poses):
@@ -134,11 +146,17 @@ def markers_published(message):
         message.markers = message.markers[1:]
 
 
-def jacobian_message(columns):
-    """Return a Float64MultiArray with the row-major layout of a 3 x len(columns) Jacobian."""
+def jacobian_message(columns, rows='v_x,v_y,omega'):
+    """
+    Return a Float64MultiArray with the row-major layout of a rows x len(columns) Jacobian.
+
+    :param rows: the rows' labels; a URDF frame's are its 6-D twist's,
+        ``v_x,v_y,v_z,w_x,w_y,w_z``
+    """
     message = Float64MultiArray()
+    size = len(rows.split(','))
     message.layout.dim = [
-        MultiArrayDimension(label='rows:v_x,v_y,omega', size=3, stride=3 * len(columns)),
+        MultiArrayDimension(label='rows:' + rows, size=size, stride=size * len(columns)),
         MultiArrayDimension(label='columns:' + ','.join(columns), size=len(columns),
                             stride=len(columns))]
     message.layout.data_offset = 0
@@ -219,27 +237,35 @@ def fill_aggregate(message, stamp, slots, poses, links, beta):
     """
     Write one update into an :func:`aggregate_message`.
 
-    :param slots: (point index, link index) per published link frame, in order
+    :param slots: (point index, link index[, URDF LinkFrame or None]) per published
+        link frame, in order (a URDF frame is placed in 3-D on its proximal frame)
     :param poses: LinkFrames of (N, 3) poses relative to beta (arrays or lists of rows)
-    :param links: LinkFrames of lists of (v_x, v_y, omega)
+    :param links: LinkFrames of lists of (v_x, v_y, omega), or a URDF frame's six
     :param beta: (v_x, v_y, omega) of beta
     """
     message.header.stamp = stamp
     point = message.points[0]
     poses = [_rows(p) for p in poses]
-    for (k, i), transform, twist in zip(slots, point.transforms, point.velocities):
-        set_transform(transform, poses[k][i])
+    for slot, transform, twist in zip(slots, point.transforms, point.velocities):
+        k, i, frame = slot if len(slot) == 3 else (*slot, None)
+        if frame is None:
+            set_transform(transform, poses[k][i])
+        else:
+            set_transform_3d(transform, *frame_pose(frame, poses[k][i]))
         set_twist(twist, links[k][i])
     set_twist(point.velocities[-1], beta)
 
 
 # -- TF (tf.enabled) ---------------------------------------------------------
 
-TfOutput = namedtuple('TfOutput', ['message', 'odom', 'links'])
+TfOutput = namedtuple('TfOutput', ['message', 'odom', 'links', 'ground'], defaults=(None,))
 TfOutput.__doc__ = """\
 The TFMessage of a config and its parts: ``odom`` the world frame -> beta
 TransformStamped (None without odometry), ``links`` (TransformStamped, point
-index, link index) of every beta -> link frame transform.
+index, link index, URDF LinkFrame or None) of every beta -> link frame transform
+(a URDF frame is placed in 3-D on its chain link's proximal frame), ``ground``
+(a fixed URDF chain, ``tf.links`` its root) (TransformStamped, the root's
+LinkFrame) of the URDF root -> beta transform, else None.
 """
 
 
@@ -259,28 +285,44 @@ def tf_output(config):
     for point, i, frame in config.tf_links_frames():
         transform = TransformStamped(child_frame_id=config.frame_prefix + frame)
         transform.header.frame_id = beta
-        links.append((transform, POINTS.index(point), i))
-    return TfOutput(TFMessage(), odom, links)
+        # chain.description urdf: the proximal point is the URDF link's own frame.
+        frame = None if config.urdf is None or point != 'proximal' else config.urdf.frames[i]
+        links.append((transform, POINTS.index(point), i, frame))
+    ground, root = None, config.tf_ground()
+    if root is not None:
+        transform = TransformStamped(child_frame_id=beta)
+        transform.header.frame_id = config.frame_prefix + root.name
+        ground = (transform, root)
+    return TfOutput(TFMessage(), odom, links, ground)
 
 
-def fill_tf(output, stamp, pose, poses):
+def fill_tf(output, stamp, pose, poses, ground=None):
     """
     Write one update into a :func:`tf_output`'s message; return the message or None if empty.
 
     :param pose: beta's (x, y, theta) in the world frame, or None (no odometry
         this update: the world frame -> beta transform is left out)
     :param poses: LinkFrames of (N, 3) poses relative to beta (arrays or lists of rows)
+    :param ground: beta's (x, y, theta) in the URDF ground's plane frame (Update.ground)
     """
     transforms = []
+    if output.ground is not None and ground is not None:
+        transform, root = output.ground
+        transform.header.stamp = stamp
+        set_transform_3d(transform.transform, *pose_in_frame(root, ground))
+        transforms.append(transform)
     if output.odom is not None and pose is not None:
         output.odom.header.stamp = stamp
         set_transform(output.odom.transform, pose)
         transforms.append(output.odom)
     if output.links:
         poses = [_rows(p) for p in poses]
-        for transform, k, i in output.links:
+        for transform, k, i, frame in output.links:
             transform.header.stamp = stamp
-            set_transform(transform.transform, poses[k][i])
+            if frame is None:
+                set_transform(transform.transform, poses[k][i])
+            else:
+                set_transform_3d(transform.transform, *frame_pose(frame, poses[k][i]))
             transforms.append(transform)
     output.message.transforms = transforms
     return output.message if transforms else None
@@ -332,7 +374,14 @@ def set_covariance_diagonal(covariance, diagonal):
 
 
 def fill_twist_with_covariance(message, stamp, xi, sigma):
-    """Write one update into a TwistWithCovarianceStamped: the twist and its planar block."""
+    """
+    Write one update into a TwistWithCovarianceStamped: the twist and its covariance.
+
+    :param sigma: the planar (3, 3) block, or a URDF frame's whole (6, 6)
+    """
     message.header.stamp = stamp
     set_twist(message.twist.twist, xi)
-    set_planar_covariance(message.twist.covariance, sigma)
+    if len(sigma) == 6:
+        message.twist.covariance = [float(v) for row in sigma for v in row]
+    else:
+        set_planar_covariance(message.twist.covariance, sigma)
