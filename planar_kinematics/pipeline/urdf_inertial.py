@@ -21,7 +21,7 @@ TOLERANCE = 1e-6
 # small products CAD exporters print from round-off; a tilt by 0.1 rad of a body whose
 # moments differ by half the largest gives products of about 0.05 of it.
 PRODUCT_TOLERANCE = 1e-3
-# Models whose connection comes from the momentum of the links (issue 17): they need
+# Models whose connection comes from the momentum of the links: they need
 # every chain link's mass, centre of mass and izz, leaves included.
 MOMENTUM_MODELS = ('floating', 'perfect_fluid')
 
