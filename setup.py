@@ -36,6 +36,7 @@ setup(
             'planar_kinematics_bag = planar_kinematics.offline.bag_tool:main',
             'planar_kinematics_plot = planar_kinematics.offline.plot_tool:main',
             'planar_kinematics_gait = planar_kinematics.offline.gait_tool:main',
+            'planar_kinematics_fit = planar_kinematics.offline.fit_tool:main',
         ],
     },
 )

@@ -293,7 +293,8 @@ def test_named_files_and_executables_exist():
                                r'(?:yaml|py|xml|png|cmake|md))', text):
             assert (ROOT / name).exists(), f'{path.name}: {name}'
     for executable in ('kinematics_node', 'gait_driver', 'planar_kinematics_bag',
-                       'planar_kinematics_plot', 'planar_kinematics_gait'):
+                       'planar_kinematics_plot', 'planar_kinematics_gait',
+                       'planar_kinematics_fit'):
         assert f'{executable} = ' in setup, executable
     for target in ('demo', 'test'):
         assert re.search(rf'^{target}:', (ROOT / 'Makefile').read_text(), flags=re.M), target

@@ -44,9 +44,9 @@ TABLE_KEYS = ('A', 'frame', 'samples', 'residual')
 
 Options = namedtuple('Options', [
     'pose_topic', 'twist_topic', 'pose_frame', 'tf_child', 'joint_topic', 'rates', 'window',
-    'extent', 'points', 'bandwidth', 'min_samples', 'block', 'frame'],
-    defaults=(None, None, streams.BETA, None, '/joint_states', 'smoothed', 0.08, 1.0, 11, 1.0,
-              8, 2.0, None))
+    'extent', 'points', 'bandwidth', 'min_samples', 'block', 'frame', 'degree'],
+    defaults=(None, None, streams.BETA, None, '/joint_states', 'smoothed', 0.2, 1.0, 11, 0.8,
+              8, 2.0, None, 2))
 Options.__doc__ = (
     'What a fit reads and how: ``pose_topic`` (world poses) or ``twist_topic`` (body twists) '
     'of the chain frame ``pose_frame`` (TF: the child frame ``tf_child``); ``rates`` one of '
@@ -168,11 +168,17 @@ def grid_of(n, extent, points, bandwidth):
     return Grid((axis,) * n, spacing, bandwidth * spacing)
 
 
-def _basis(d):
-    """Return the local quadratic basis [1, d_k, d_k d_l (k <= l)] of offsets d (M, n)."""
+def basis_size(n, degree):
+    """Return how many terms the local polynomial of ``degree`` (1 or 2) in n joints has."""
+    return 1 + n + (n * (n + 1) // 2 if degree == 2 else 0)
+
+
+def _basis(d, degree):
+    """Return the local basis [1, d_k, (degree 2:) d_k d_l (k <= l)] of offsets d (M, n)."""
     n = d.shape[1]
     terms = [np.ones(len(d))] + [d[:, k] for k in range(n)]
-    terms += [d[:, k] * d[:, m] for k in range(n) for m in range(k, n)]
+    if degree == 2:
+        terms += [d[:, k] * d[:, m] for k in range(n) for m in range(k, n)]
     return np.column_stack(terms)
 
 
@@ -187,7 +193,7 @@ def add(a, b):
     return Statistics(*(x + y for x, y in zip(a, b)))
 
 
-def statistics(samples, grid, progress=None):
+def statistics(samples, grid, degree=2, progress=None):
     """
     Return the :class:`Statistics` of ``samples`` on ``grid``.
 
@@ -196,7 +202,7 @@ def statistics(samples, grid, progress=None):
     axes, n = grid.axes, len(grid.axes)
     shape = tuple(len(a) for a in axes)
     G = int(np.prod(shape))
-    p = n * (1 + n + n * (n + 1) // 2)
+    p = n * basis_size(n, degree)
     XX, XY = np.zeros((G, p, p)), np.zeros((G, p, 3))
     YY, weight = np.zeros((G, 3)), np.zeros(G)
     count, near = np.zeros(G, np.int64), np.zeros(G, np.int64)
@@ -214,7 +220,7 @@ def statistics(samples, grid, progress=None):
         g = np.array([axes[k][index[k]] for k in range(n)])
         d = (r[mask] - g) / grid.sigma
         w = np.exp(-0.5 * np.sum(d * d, axis=1))
-        X = -(r_dot[mask][:, :, None] * _basis(d)[:, None, :]).reshape(len(d), p)
+        X = -(r_dot[mask][:, :, None] * _basis(d, degree)[:, None, :]).reshape(len(d), p)
         Y = xi[mask]
         Xw = X * w[:, None]
         XX[flat], XY[flat] = Xw.T @ X, Xw.T @ Y
@@ -257,13 +263,16 @@ def reduce_bag(params, source, options, progress=False):
         bar = _bar(source, grid, progress)
         try:
             tick = None if bar is None else bar.update
-            stats = statistics(train, grid, tick), statistics(test, grid, tick)
+            stats = (statistics(train, grid, options.degree, tick),
+                     statistics(test, grid, options.degree, tick))
         finally:
             if bar is not None:
                 bar.close()
         return BagResult(str(source), stats[0], stats[1], test, len(samples.t), None)
     except (BagError, ValueError, OSError) as error:
-        return BagResult(str(source), None, None, None, 0, f'{source}: {error}')
+        text = str(error)
+        return BagResult(str(source), None, None, None, 0,
+                         text if text.startswith(str(source)) else f'{source}: {text}')
 
 
 def _bar(source, grid, progress):

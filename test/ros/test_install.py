@@ -33,7 +33,7 @@ PACKAGE = 'planar_kinematics'
 SOURCES = ('setup.py', 'setup.cfg', 'package.xml', 'resource', 'planar_kinematics', 'config',
            'launch')
 EXECUTABLES = ('kinematics_node', 'gait_driver', 'planar_kinematics_bag',
-               'planar_kinematics_plot')
+               'planar_kinematics_plot', 'planar_kinematics_fit')
 QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=50,
                  reliability=QoSReliabilityPolicy.RELIABLE,
                  durability=QoSDurabilityPolicy.VOLATILE)

@@ -14,9 +14,9 @@ positions at 50 Hz (no velocities), written with rosbags' writer.
 import math
 
 import numpy as np
-from planar_kinematics.core import se2, world
+from planar_kinematics.core import se2
 from planar_kinematics.locomotion.connection import connection_in_body_frame
-from support.tools import joint_state, split, TYPESTORE, write_bag
+from support.tools import joint_state, split, TWIST_STAMPED, twist_stamped, TYPESTORE, write_bag
 
 POSE_STAMPED = 'geometry_msgs/msg/PoseStamped'
 TF_MESSAGE = 'tf2_msgs/msg/TFMessage'
@@ -54,6 +54,25 @@ def model_connection(config):
     return A_beta
 
 
+def integrated(xi, dt):
+    """
+    Return the poses (K + 1, 3) of g_{k+1} = g_k exp(xi_k dt) from the identity.
+
+    Vectorised: the headings add up, and each step's displacement exp(xi_k dt)
+    (v dt times (sin(w dt) / (w dt), (1 - cos(w dt)) / (w dt)) turned) is
+    carried into the world by the heading before it.
+    """
+    w = xi[:, 2] * dt
+    theta = np.concatenate([[0.0], np.cumsum(w)])
+    small = np.abs(w) < 1e-8
+    safe = np.where(small, 1.0, w)
+    a = np.where(small, 1.0 - w * w / 6.0, np.sin(safe) / safe)
+    b = np.where(small, w / 2.0, (1.0 - np.cos(safe)) / safe)
+    v = (xi[:, 0] + 1j * xi[:, 1]) * dt * (a + 1j * b)
+    z = np.concatenate([[0.0], np.cumsum(np.exp(1j * theta[:-1]) * v)])
+    return np.column_stack([z.real, z.imag, theta])
+
+
 def world_poses(config, A_beta, r, r_dot, duration, frame=None):
     """
     Return (t (K,), poses (K, 3)) of ``frame`` (a BodyFrame; None: beta) at 2 kHz.
@@ -64,7 +83,7 @@ def world_poses(config, A_beta, r, r_dot, duration, frame=None):
     t = np.arange(K + 1) / INTEGRATION_RATE
     middle = 0.5 * (t[1:] + t[:-1])
     xi = -np.einsum('kij,kj->ki', A_beta(r(middle)), r_dot(middle))
-    beta = world.integrate_path(np.zeros(3), xi, np.diff(t))
+    beta = integrated(xi, 1.0 / INTEGRATION_RATE)
     if frame is None or frame is config.body_frame:
         return t, beta
     shapes = r(t)
@@ -105,7 +124,7 @@ def tf_message(t, pose, child, parent='world'):
 def recording(path, config, duration, low, high, seed=0, A_beta=None, frame=None,
               pose_noise=(5e-4, math.radians(0.1)), pose_rate=100.0, joint_rate=50.0,
               pose_topic='/mocap/pose', tf_child=None, start=50.0, joint_offset=0.003,
-              drop=None):
+              drop=None, glitches=(), twist_topic=None):
     """
     Write a synthetic recording; return its path.
 
@@ -114,19 +133,29 @@ def recording(path, config, duration, low, high, seed=0, A_beta=None, frame=None
     :param tf_child: write a TFMessage to this child frame id instead of PoseStamped
     :param joint_offset: the joint states' clock offset from the poses' (s)
     :param drop: a function of time, True where neither stream has a message (a gap)
+    :param glitches: indices of pose messages moved by 5 cm and 5 deg (marker swaps)
+    :param twist_topic: write beta's body twists (TwistStamped, same noise per second of
+        the pose's over 0.1 s) there instead of poses
     """
     n = config.chain.n
     r, r_dot = shape_path(n, duration, low, high, seed)
-    t, poses = world_poses(config, A_beta or model_connection(config), r, r_dot, duration,
-                           frame)
+    connection = A_beta or model_connection(config)
+    t, poses = world_poses(config, connection, r, r_dot, duration, frame)
     rng = np.random.default_rng(seed + 1000)
     records = []
     step = int(round(INTEGRATION_RATE / pose_rate))
-    for k in range(0, len(t), step):
+    glitches = set(glitches)
+    for m, k in enumerate(range(0, len(t), step)):
         if drop is not None and drop(t[k]):
             continue
-        noisy = poses[k] + rng.normal(0.0, 1.0, 3) * np.array(
-            [pose_noise[0], pose_noise[0], pose_noise[1]])
+        noise = rng.normal(0.0, 1.0, 3) * np.array([pose_noise[0], pose_noise[0], pose_noise[1]])
+        if twist_topic is not None:
+            xi = -connection(r(t[k])) @ r_dot(t[k]) + noise / 0.1
+            records.append((start + t[k], (twist_topic, TWIST_STAMPED, start + t[k],
+                                           twist_stamped(start + t[k], xi))))
+            continue
+        noisy = poses[k] + noise + (np.array([0.05, 0.0, math.radians(5.0)]) if m in glitches
+                                    else 0.0)
         noisy[2] = math.atan2(math.sin(noisy[2]), math.cos(noisy[2]))   # as mocap sends it
         msg = (tf_message(start + t[k], noisy, tf_child) if tf_child else
                pose_message(start + t[k], noisy))
