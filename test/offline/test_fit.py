@@ -17,7 +17,8 @@ import numpy as np
 import pytest
 from planar_kinematics.core.body_frame import BodyFrame
 from planar_kinematics.locomotion.connection import connection_in_body_frame
-from planar_kinematics.offline import fit
+from planar_kinematics.offline import fit, streams
+from planar_kinematics.offline.bags import reading
 from planar_kinematics.pipeline.parameters import config_from_file
 from scipy.interpolate import RegularGridInterpolator
 from support.recordings import model_connection, model_table, recording
@@ -107,16 +108,21 @@ def test_measured_body_twists(tmp_path):
 
 
 def test_glitches_and_gaps_do_not_spoil_the_fit(tmp_path):
-    # Ten marker swaps (5 cm, 5 deg) and two gaps of both streams and one of the poses.
+    # Ten marker swaps (5 cm, 5 deg) and two gaps of both streams; the heading starts at
+    # 3.1 rad and crosses +-pi (mocap sends it wrapped).
     params = CONFIG / MODELS['viscous']
     config = config_from_file(params)
     rng = np.random.default_rng(9)
     bag = recording(tmp_path / 'bag', config, DURATION, *box('viscous'), seed=3,
                     glitches=rng.choice(12000, 10, replace=False),
-                    drop=lambda t: 30.0 < t < 32.5 or 70.0 < t < 71.0)
+                    drop=lambda t: 30.0 < t < 32.5 or 70.0 < t < 71.0,
+                    origin=(1.0, -2.0, 3.1))
     result, config = fitted(params, [bag])
     truth = model_table(config, result.table.axes)
     assert relative_error(result.table, truth) < TOLERANCE
+    with reading(bag) as reader:
+        heading = streams.read_poses(reader, '/mocap/pose').values[:, 2]
+    assert heading.max() > math.pi and np.abs(np.diff(heading)).max() < 0.2   # unwrapped
     # No sample from inside a gap, or from a window across one.
     t = fit.bag_samples(bag, config, fit.Options(pose_topic='/mocap/pose')).t - 50.0
     assert not np.any((t > 30.0 - 0.2) & (t < 32.5 + 0.2))

@@ -124,7 +124,7 @@ def tf_message(t, pose, child, parent='world'):
 def recording(path, config, duration, low, high, seed=0, A_beta=None, frame=None,
               pose_noise=(5e-4, math.radians(0.1)), pose_rate=100.0, joint_rate=50.0,
               pose_topic='/mocap/pose', tf_child=None, start=50.0, joint_offset=0.003,
-              drop=None, glitches=(), twist_topic=None):
+              drop=None, glitches=(), twist_topic=None, origin=(0.0, 0.0, 0.0)):
     """
     Write a synthetic recording; return its path.
 
@@ -133,6 +133,7 @@ def recording(path, config, duration, low, high, seed=0, A_beta=None, frame=None
     :param tf_child: write a TFMessage to this child frame id instead of PoseStamped
     :param joint_offset: the joint states' clock offset from the poses' (s)
     :param drop: a function of time, True where neither stream has a message (a gap)
+    :param origin: the world pose of beta at the start
     :param glitches: indices of pose messages moved by 5 cm and 5 deg (marker swaps)
     :param twist_topic: write beta's body twists (TwistStamped, same noise per second of
         the pose's over 0.1 s) there instead of poses
@@ -141,6 +142,7 @@ def recording(path, config, duration, low, high, seed=0, A_beta=None, frame=None
     r, r_dot = shape_path(n, duration, low, high, seed)
     connection = A_beta or model_connection(config)
     t, poses = world_poses(config, connection, r, r_dot, duration, frame)
+    poses = se2.compose(np.asarray(origin, dtype=float), poses)
     rng = np.random.default_rng(seed + 1000)
     records = []
     step = int(round(INTEGRATION_RATE / pose_rate))
