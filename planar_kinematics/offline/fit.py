@@ -31,6 +31,9 @@ from collections import namedtuple
 import math
 
 import numpy as np
+from planar_kinematics.core.body_frame import BodyFrame, CENTERED
+from planar_kinematics.locomotion.errors import ArgumentError
+from planar_kinematics.locomotion.table import FRAMES
 from planar_kinematics.offline import streams
 from planar_kinematics.offline.bags import BagError, reading
 from planar_kinematics.offline.streams import Samples
@@ -58,8 +61,8 @@ Options.__doc__ = (
 Table = namedtuple('Table', ['axes', 'A', 'frame', 'samples', 'residual', 'estimated'])
 Table.__doc__ = ('A fitted connection: ``axes`` n increasing (K,) arrays, ``A`` (3, n, K, ..., '
                  'K), ``frame`` its body frame type, ``samples`` (K, ..., K) the samples each '
-                 'estimate used (0: none), ``residual`` (3, K, ..., K) the RMS of xi about the '
-                 'local fit (m/s, m/s, rad/s), ``estimated`` (K, ..., K) bool.')
+                 'estimate used (0: none), ``residual`` (3, n, K, ..., K) the standard '
+                 'deviation of each entry of A, ``estimated`` (K, ..., K) bool.')
 
 Heldout = namedtuple('Heldout', ['samples', 'rms_error', 'rms_xi', 'outside'])
 Heldout.__doc__ = ('The table of the training blocks on the held-out samples: how many it '
@@ -75,17 +78,14 @@ def table_frame(config, frame=None):
     """
     Return the body frame type of the table and its BodyFrame on the chain.
 
-    The params file's body frame when a type alone names it (centered, com_mean,
-    principal_axes, without offset), else centered.
+    The params file's body frame when a table may be expressed in it
+    (:data:`~planar_kinematics.locomotion.table.FRAMES`, without offset), else centered.
     """
-    from planar_kinematics.core.body_frame import BodyFrame, CENTERED, COM_MEAN
-    from planar_kinematics.core.principal_axes import PRINCIPAL_AXES
     own = config.body_frame
     if frame is None:
-        plain = own.kind in (CENTERED, COM_MEAN, PRINCIPAL_AXES) and not own.has_offset
-        frame = own.kind if plain else CENTERED
-    if frame not in (CENTERED, COM_MEAN, PRINCIPAL_AXES):
-        raise FitError(f'table frame {frame!r}: must be centered, com_mean or principal_axes')
+        frame = own.kind if own.kind in FRAMES and not own.has_offset else CENTERED
+    if frame not in FRAMES:
+        raise ArgumentError('frame', frame, f'the table frame must be one of {", ".join(FRAMES)}')
     if frame == own.kind and not own.has_offset:
         return frame, own
     return frame, BodyFrame.from_description(config.chain, frame)
@@ -158,11 +158,12 @@ Grid = namedtuple('Grid', ['axes', 'spacing', 'sigma'])
 def grid_of(n, extent, points, bandwidth):
     """Return the :class:`Grid` of ``points`` per joint over +-``extent``."""
     if not (math.isfinite(extent) and extent > 0.0):
-        raise FitError(f'range {extent}: must be a positive number (rad, m for prismatic)')
+        raise ArgumentError('extent', float(extent), 'must be a positive number (rad, m for '
+                            'prismatic): the grid spans +-{name} in every joint')
     if points < 3:
-        raise FitError(f'points {points}: at least 3 per joint')
-    if not bandwidth > 0.0:
-        raise FitError(f'bandwidth {bandwidth}: must be positive (grid spacings)')
+        raise ArgumentError('points', points, 'at least 3 grid points per joint')
+    if not (math.isfinite(bandwidth) and bandwidth > 0.0):
+        raise ArgumentError('bandwidth', float(bandwidth), 'must be positive (grid spacings)')
     axis = np.linspace(-extent, extent, points)
     spacing = axis[1] - axis[0]
     return Grid((axis,) * n, spacing, bandwidth * spacing)
@@ -182,10 +183,11 @@ def _basis(d, degree):
     return np.column_stack(terms)
 
 
-Statistics = namedtuple('Statistics', ['XX', 'XY', 'YY', 'weight', 'count', 'near'])
+Statistics = namedtuple('Statistics', ['XX', 'XY', 'YY', 'XX2', 'weight', 'count', 'near'])
 Statistics.__doc__ = ('Weighted sums of one set of samples at every grid point G: XX (G, p, '
-                      'p), XY (G, p, 3), YY (G, 3), weight (G,), count (G,) samples in the '
-                      'support, near (G,) samples within half a spacing.')
+                      'p) = sum w x x^T, XY (G, p, 3), YY (G, 3), XX2 (G, p, p) = sum w^2 x '
+                      'x^T (for the estimate\'s variance), weight (G,), count (G,) samples in '
+                      'the support, near (G,) samples within half a spacing.')
 
 
 def add(a, b):
@@ -203,7 +205,7 @@ def statistics(samples, grid, degree=2, progress=None):
     shape = tuple(len(a) for a in axes)
     G = int(np.prod(shape))
     p = n * basis_size(n, degree)
-    XX, XY = np.zeros((G, p, p)), np.zeros((G, p, 3))
+    XX, XY, XX2 = np.zeros((G, p, p)), np.zeros((G, p, 3)), np.zeros((G, p, p))
     YY, weight = np.zeros((G, 3)), np.zeros(G)
     count, near = np.zeros(G, np.int64), np.zeros(G, np.int64)
     r, r_dot, xi = samples.r, samples.r_dot, samples.xi
@@ -223,14 +225,14 @@ def statistics(samples, grid, degree=2, progress=None):
         X = -(r_dot[mask][:, :, None] * _basis(d, degree)[:, None, :]).reshape(len(d), p)
         Y = xi[mask]
         Xw = X * w[:, None]
-        XX[flat], XY[flat] = Xw.T @ X, Xw.T @ Y
+        XX[flat], XY[flat], XX2[flat] = Xw.T @ X, Xw.T @ Y, Xw.T @ Xw
         YY[flat], weight[flat] = w @ (Y * Y), w.sum()
         count[flat] = len(d)
         near[flat] = np.count_nonzero(np.all(np.abs(d) <= 0.5 * grid.spacing / grid.sigma,
                                              axis=1))
     if progress is not None:
         progress(G % 64)
-    return Statistics(XX, XY, YY, weight, count, near)
+    return Statistics(XX, XY, YY, XX2, weight, count, near)
 
 
 def held_out_mask(t, block):
@@ -287,10 +289,13 @@ def _bar(source, grid, progress):
 
 def solve(stats, grid, n, min_samples):
     """
-    Return (A (3, n, G), residual (3, G), estimated (G,)) of summed :class:`Statistics`.
+    Return (A (3, n, G), residual (3, n, G), estimated (G,)) of summed :class:`Statistics`.
 
-    Every grid point's normal equations are scaled to unit diagonal before the
-    condition check and the solve.
+    Every grid point's normal equations N = X^T W X are scaled to unit diagonal
+    before the condition check and the solve.  ``residual`` is the standard
+    deviation of each entry of A: the weighted least squares' sandwich
+    s_k^2 N^-1 (X^T W^2 X) N^-1 with s_k^2 the weighted mean squared residual of
+    component k.
     """
     G, p = stats.XX.shape[:2]
     q = p // n
@@ -304,15 +309,16 @@ def solve(stats, grid, n, min_samples):
         condition[estimated] = np.linalg.cond(N[estimated])
     estimated &= condition < CONDITION_LIMIT
     N[~estimated] = np.eye(p)
-    b = stats.XY * scale[:, :, None]
-    c = np.linalg.solve(N, b) * scale[:, :, None]                  # (G, p, 3)
+    inverse = np.linalg.inv(N) * scale[:, :, None] * scale[:, None, :]   # N^-1 (G, p, p)
+    c = inverse @ stats.XY                                           # (G, p, 3)
     # Weighted residual sum of squares per component: Y'WY - 2 c'X'WY + c'X'WX c.
     rss = stats.YY - 2.0 * np.einsum('gpk,gpk->gk', c, stats.XY) + \
         np.einsum('gpk,gpq,gqk->gk', c, stats.XX, c)
-    residual = np.sqrt(np.maximum(rss, 0.0) /
-                       np.where(stats.weight > 0.0, stats.weight, 1.0)[:, None])
+    variance = np.maximum(rss, 0.0) / np.where(stats.weight > 0.0, stats.weight, 1.0)[:, None]
+    sandwich = np.einsum('gii->gi', inverse @ stats.XX2 @ inverse)[:, 0::q]   # (G, n)
+    residual = np.sqrt(variance[:, :, None] * np.maximum(sandwich, 0.0)[:, None, :])
     A = np.transpose(c[:, 0::q, :], (2, 1, 0))                     # (3, n, G)
-    return A, residual.T, estimated
+    return A, np.transpose(residual, (1, 2, 0)), estimated
 
 
 def table_of(stats, grid, frame, min_samples):
@@ -322,7 +328,7 @@ def table_of(stats, grid, frame, min_samples):
     shape = tuple(len(a) for a in grid.axes)
     A, residual, estimated = solve(stats, grid, n, min_samples)
     A = A.reshape((3, n) + shape)
-    residual = residual.reshape((3,) + shape)
+    residual = residual.reshape((3, n) + shape)
     estimated = estimated.reshape(shape)
     samples = np.where(estimated, stats.count.reshape(shape), 0)
     if not estimated.any():
@@ -335,7 +341,7 @@ def table_of(stats, grid, frame, min_samples):
         nearest = distance_transform_edt(~estimated, return_distances=False,
                                          return_indices=True)
         A = A[(slice(None), slice(None)) + tuple(nearest)]
-        residual = residual[(slice(None),) + tuple(nearest)]
+        residual = residual[(slice(None), slice(None)) + tuple(nearest)]
     return Table(grid.axes, A, frame, samples.astype(np.int64), residual, estimated)
 
 

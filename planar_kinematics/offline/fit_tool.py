@@ -23,26 +23,24 @@ import sys
 import uuid
 
 import numpy as np
-from planar_kinematics.offline import corpus, fit, streams
+from planar_kinematics.offline import cli, corpus, fit, streams
 from planar_kinematics.offline.bags import BagError
 from planar_kinematics.offline.corpus import ClusterError
 from planar_kinematics.pipeline.parameters import config_from_file
 
 PROG = 'planar_kinematics_fit'
-ERRORS = (BagError, ClusterError, ValueError, OSError)
 
 
-class FitVerb:
-    """The fit as one command: its arguments and its run (the shared shell's Verb shape)."""
+class FitVerb(cli.Verb):
+    """The fit as one command: its arguments and its run."""
 
-    name = None
     summary = 'Fit the local connection A(r) of a chain to recordings of its motion.'
+    errors = (BagError, ClusterError)
 
     def add_arguments(self, parser):
         """Add the fit's arguments to ``parser``."""
         defaults = fit.Options()
-        parser.add_argument('--params', required=True, metavar='PARAMS.yaml',
-                            help="the node's params file of the recorded chain")
+        cli.add_params(parser, "the node's params file of the recorded chain")
         parser.add_argument('bags', nargs='+', metavar='BAG', help='rosbag2 recordings')
         body = parser.add_mutually_exclusive_group(required=True)
         body.add_argument('--pose-topic', metavar='TOPIC', help='world poses of the pose frame '
@@ -58,11 +56,11 @@ class FitVerb:
                             "(default: the topic's only child)")
         parser.add_argument('--joint-states', default=defaults.joint_topic, metavar='TOPIC',
                             help='the JointState topic (default: %(default)s)')
-        parser.add_argument('--range', type=float, required=True, metavar='R',
+        parser.add_argument('--range', dest='extent', type=float, required=True, metavar='R',
                             help='the grid spans +-R in every joint (rad, m for prismatic)')
         parser.add_argument('--points', type=int, required=True, metavar='K',
                             help='grid points per joint (K^n in all)')
-        parser.add_argument('--out', required=True, metavar='TABLE.npz',
+        parser.add_argument('--out', required=True, metavar='TABLE.npz', type=cli.suffixed('.npz'),
                             help='the table to write (physics.connection_table)')
         parser.add_argument('--frame', default=None, help='body frame type of the table: '
                             "centered, com_mean or principal_axes (default: the params file's "
@@ -90,15 +88,13 @@ class FitVerb:
 
     def main(self, args):
         """Run the fit; return the exit status."""
-        if not str(args.out).endswith('.npz'):
-            raise ValueError(f'--out {args.out}: the table is an .npz file')
         if args.jobs < 1:
-            raise ValueError(f'--jobs {args.jobs}: at least 1')
+            raise cli.CommandError(f'--jobs {args.jobs}: at least 1')
         config = config_from_file(args.params)
         options = fit.Options(
             pose_topic=args.pose_topic, twist_topic=args.twist_topic, pose_frame=args.pose_frame,
             tf_child=args.tf_child, joint_topic=args.joint_states, rates=args.rates,
-            window=args.window, extent=args.range, points=args.points,
+            window=args.window, extent=args.extent, points=args.points,
             bandwidth=args.bandwidth, min_samples=args.min_samples, frame=args.frame)
         check(config, options)
         progress = sys.stderr.isatty() if args.progress is None else args.progress
@@ -116,7 +112,8 @@ class FitVerb:
                   file=sys.stderr)
         if failed:
             return 1
-        result = fit.combine(results, config, options)
+        with np.errstate(all='ignore'):   # the figures are checked finite by the table
+            result = fit.combine(results, config, options)
         report(result, config, options)
         written(args.out, result, config, options)
         print(f'{PROG}: wrote {args.out}')
@@ -132,7 +129,7 @@ def check(config, options):
     fit.table_frame(config, options.frame)
     fit.grid_of(config.chain.n, options.extent, options.points, options.bandwidth)
     if not options.window > 0.0:
-        raise ValueError(f'--window {options.window}: must be positive (s)')
+        raise cli.CommandError(f'--window {options.window}: must be positive (s)')
 
 
 def locally(params, bags, options, jobs, progress):
@@ -216,26 +213,8 @@ def written(path, result, config, options):
         partial.unlink(missing_ok=True)
 
 
-def build_parser():
-    """Return the command-line parser."""
-    verb = FitVerb()
-    parser = argparse.ArgumentParser(prog=PROG, description=verb.summary)
-    verb.add_arguments(parser)
-    return parser
-
-
-def main(argv=None):
-    """Run the command line; exit status 0 on success, 1 on an error (one line on stderr)."""
-    args = build_parser().parse_args(argv)
-    try:
-        with np.errstate(all='ignore'):
-            return FitVerb().main(args)
-    except ERRORS as error:
-        print(f'{PROG}: error: {error}', file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        print(f'{PROG}: interrupted, nothing written', file=sys.stderr)
-        return 130
+main = cli.Tool(PROG, FitVerb.summary + ' Writes the table physics.model table loads.',
+               [FitVerb()])
 
 
 if __name__ == '__main__':

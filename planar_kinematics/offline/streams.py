@@ -22,6 +22,7 @@ import math
 
 import numpy as np
 from planar_kinematics.core.body_frame import BodyFrame
+from planar_kinematics.locomotion.errors import ArgumentError
 from planar_kinematics.offline.bags import (BagError, connections_of, deserialize, JOINT_STATE,
                                             stamp_seconds, topic_name)
 from planar_kinematics.pipeline.inputs import InputTracker
@@ -281,7 +282,7 @@ def frame_of(config, name):
     Link frames are named as on ``link_twists/<frame>``: the link's name for its
     medial frame, ``<link>_proximal``, ``<link>_distal``.
 
-    :raises ValueError: for a name that is no chain frame
+    :raises ArgumentError: for a name that is no chain frame
     """
     if name in (BETA, config.body_frame_name):
         return config.body_frame
@@ -290,9 +291,9 @@ def frame_of(config, name):
         for point in ('proximal', 'medial', 'distal'):
             if name == (link if point == 'medial' else f'{link}_{point}'):
                 return BodyFrame.from_description(chain, 'link', link=link, point=point)
-    raise ValueError(f'pose frame {name!r} is no chain frame: beta, {config.body_frame_name}, '
-                     f'a link name ({", ".join(chain.link_names)}), or <link>_proximal, '
-                     '<link>_distal')
+    raise ArgumentError('pose_frame', name, f'no chain frame: beta, {config.body_frame_name}, '
+                        f'a link name ({", ".join(chain.link_names)}), or <link>_proximal, '
+                        '<link>_distal')
 
 
 def body_twist_of_poses(value, derivative):

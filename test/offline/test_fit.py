@@ -19,9 +19,11 @@ from planar_kinematics.core.body_frame import BodyFrame
 from planar_kinematics.locomotion.connection import connection_in_body_frame
 from planar_kinematics.offline import fit, streams
 from planar_kinematics.offline.bags import reading
-from planar_kinematics.pipeline.parameters import config_from_file
+from planar_kinematics.pipeline.parameters import build_config, config_from_file
+from planar_kinematics.pipeline.params_file import load_params_file
+from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
 from scipy.interpolate import RegularGridInterpolator
-from support.recordings import model_connection, model_table, recording
+from support.recordings import model_connection, model_table, recording, shape_path
 from support.tools import (assert_clean_error, CONFIG, joint_state, REPO, ros_env, write_bag)
 
 MODELS = {'viscous': 'swimmer_viscous.yaml', 'floating': 'floating_three_link.yaml',
@@ -64,6 +66,39 @@ def box(model):
     return np.array(low, dtype=float), np.array(high, dtype=float)
 
 
+@pytest.fixture(autouse=True)
+def cache(tmp_path, monkeypatch):
+    monkeypatch.setenv('PLANAR_KINEMATICS_CACHE', str(tmp_path))
+
+
+def node_on_table(params, path, config, model, seed=11, duration=30.0):
+    """
+    Return (xi the node's pipeline publishes, the model's xi) along a new 50 Hz path.
+
+    The params file with ``physics.model: table`` on the fitted file; the path keeps
+    inside the recorded box, shrunk by 10 % about its centre (wheeled: inside the grid
+    cells whose corners are all estimated, alpha1 >= 1/3 >= -alpha2).
+    """
+    values = {name: value for name, value in load_params_file(params).items()
+              if not name.startswith('physics.') and name not in (
+                  'publish.power', 'publish.kinetic_energy')}
+    values.update({'physics.model': 'table', 'physics.connection_table': str(path)})
+    pipeline = Pipeline(build_config(values))
+    low, high = ((0.36, -0.95), (0.95, -0.36)) if model == 'wheeled' else box(model)
+    low, high = np.array(low), np.array(high)
+    centre, half = 0.5 * (low + high), 0.45 * (high - low)
+    r, r_dot = shape_path(config.chain.n, duration, centre - half, centre + half, seed)
+    t = np.arange(0.0, duration, 0.02)
+    names = list(config.chain.joint_names)
+    published = []
+    for k, tk in enumerate(t):
+        update = pipeline.joint_state(1.0 + tk, names, r(tk).tolist(), r_dot(tk).tolist())
+        assert update.outcome == PUBLISHED, update.reason
+        published.append(update.beta)
+    truth = -np.einsum('kij,kj->ki', model_connection(config)(r(t)), r_dot(t))
+    return np.array(published), truth
+
+
 @pytest.mark.parametrize('model', sorted(MODELS))
 def test_fit_is_within_2_percent_of_each_analytic_model(tmp_path, model):
     params = CONFIG / MODELS[model]
@@ -71,6 +106,11 @@ def test_fit_is_within_2_percent_of_each_analytic_model(tmp_path, model):
     bag = recording(tmp_path / 'bag', config, DURATION, *box(model), seed=3)
     result, config = fitted(params, [bag])
     table = result.table
+    # The node on the fitted table predicts xi within 5 % (RMS error over RMS xi).
+    path = tmp_path / 'table.npz'
+    fit.save(path, result, config, fit.Options(extent=RANGE, points=POINTS))
+    xi, truth = node_on_table(params, path, config, model)
+    assert np.sqrt(np.mean((xi - truth) ** 2)) / np.sqrt(np.mean(truth ** 2)) < 0.05
     assert table.frame == 'com_mean'
     assert relative_error(table, model_table(config, table.axes)) < TOLERANCE
     # The box covers the grid but for its corners' neighbours (wheeled: a quadrant).
@@ -164,7 +204,7 @@ def test_the_tool_writes_the_table_format(tmp_path):
             assert np.array_equal(table[key], np.linspace(-1.0, 1.0, 5))
         assert str(table['frame']) == 'com_mean'
         assert table['samples'].shape == (5, 5) and table['samples'].dtype.kind == 'i'
-        assert table['residual'].shape == (3, 5, 5)
+        assert table['residual'].shape == (3, 2, 5, 5)
         assert np.all(np.isfinite(table['A'])) and np.all(np.isfinite(table['residual']))
         assert list(table['joint_names']) == ['alpha1', 'alpha2']
         assert table['heldout_rms_error'].shape == (3,)
@@ -224,9 +264,10 @@ def test_bad_bags_are_one_line_and_exit_1(tmp_path, case):
 
 def test_bad_options_are_one_line(tmp_path):
     bag = pose_only_bag(tmp_path / 'bag', [0.0])
-    for args, words in ((('--pose-frame', 'tail'), ("pose frame 'tail'",)),
-                        (('--frame', 'link'), ("table frame 'link'",)),
-                        (('--range', '-1'), ('range -1.0',))):
+    for args, words in ((('--pose-frame', 'tail'), ("--pose-frame 'tail': no chain frame",)),
+                        (('--frame', 'link'), ("--frame 'link': the table frame",)),
+                        (('--range', '-1'), ('--range -1: must be a positive',)),
+                        (('--points', '2'), ('--points 2: at least 3',))):
         argv = ['--params', CONFIG / MODELS['viscous'], bag, '--pose-topic', '/p', '--range',
                 '1', '--points', '5', '--out', tmp_path / 't.npz', *args]
         assert_clean_error(run_fit(*argv), *words)
