@@ -56,7 +56,7 @@ Options.__doc__ = (
     'streams.RATES; ``window`` the half-width (s) of the local polynomial; the grid: '
     '``points`` per joint over +-``extent``; ``bandwidth`` the kernel width in grid spacings; '
     '``min_samples`` near a grid point for an estimate; ``block`` (s) of the hold-out split; '
-    '``frame`` the body frame type of the table (None: the params file\'s, or centered).')
+    "``frame`` the body frame type of the table (None: the params file's, or centered).")
 
 Table = namedtuple('Table', ['axes', 'A', 'frame', 'samples', 'residual', 'estimated'])
 Table.__doc__ = ('A fitted connection: ``axes`` n increasing (K,) arrays, ``A`` (3, n, K, ..., '
@@ -186,7 +186,7 @@ def _basis(d, degree):
 Statistics = namedtuple('Statistics', ['XX', 'XY', 'YY', 'XX2', 'weight', 'count', 'near'])
 Statistics.__doc__ = ('Weighted sums of one set of samples at every grid point G: XX (G, p, '
                       'p) = sum w x x^T, XY (G, p, 3), YY (G, 3), XX2 (G, p, p) = sum w^2 x '
-                      'x^T (for the estimate\'s variance), weight (G,), count (G,) samples in '
+                      "x^T (for the estimate's variance), weight (G,), count (G,) samples in "
                       'the support, near (G,) samples within half a spacing.')
 
 
@@ -332,7 +332,8 @@ def table_of(stats, grid, frame, min_samples):
     estimated = estimated.reshape(shape)
     samples = np.where(estimated, stats.count.reshape(shape), 0)
     if not estimated.any():
-        raise FitError(f'no grid point has enough data: no point of the {"x".join(map(str, shape))}'
+        size = 'x'.join(map(str, shape))
+        raise FitError(f'no grid point has enough data: no point of the {size}'
                        f' grid over +-{grid.axes[0][-1]:g} has {min_samples} samples within half'
                        ' a spacing with rates that excite every joint (widen the range, use '
                        'fewer points, or record longer)')

@@ -214,7 +214,7 @@ def written(path, result, config, options):
 
 
 main = cli.Tool(PROG, FitVerb.summary + ' Writes the table physics.model table loads.',
-               [FitVerb()])
+                [FitVerb()])
 
 
 if __name__ == '__main__':

@@ -14,7 +14,6 @@ import subprocess
 import sys
 
 import numpy as np
-import pytest
 from planar_kinematics.core.body_frame import BodyFrame
 from planar_kinematics.locomotion.connection import connection_in_body_frame
 from planar_kinematics.offline import fit, streams
@@ -22,6 +21,7 @@ from planar_kinematics.offline.bags import reading
 from planar_kinematics.pipeline.parameters import build_config, config_from_file
 from planar_kinematics.pipeline.params_file import load_params_file
 from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
+import pytest
 from scipy.interpolate import RegularGridInterpolator
 from support.recordings import model_connection, model_table, recording, shape_path
 from support.tools import (assert_clean_error, CONFIG, joint_state, REPO, ros_env, write_bag)

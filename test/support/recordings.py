@@ -50,7 +50,8 @@ def shape_path(n, duration, low, high, seed):
 def model_connection(config):
     """Return A_beta(r) (..., 3, n) of the config's physics model in its body frame."""
     def A_beta(r):
-        return connection_in_body_frame(config.body_frame, r, config.connection.local_connection(r))
+        A = config.connection.local_connection(r)
+        return connection_in_body_frame(config.body_frame, r, A)
     return A_beta
 
 
