@@ -22,7 +22,6 @@ from planar_kinematics.pipeline.parameters import build_config, config_from_file
 from planar_kinematics.pipeline.params_file import load_params_file
 from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
 import pytest
-from scipy.interpolate import RegularGridInterpolator
 from support.recordings import model_connection, model_table, recording, shape_path
 from support.tools import (assert_clean_error, CONFIG, joint_state, REPO, ros_env, write_bag)
 
@@ -79,11 +78,7 @@ def node_on_table(params, path, config, model, seed=11, duration=30.0):
     inside the recorded box, shrunk by 10 % about its centre (wheeled: inside the grid
     cells whose corners are all estimated, alpha1 >= 1/3 >= -alpha2).
     """
-    values = {name: value for name, value in load_params_file(params).items()
-              if not name.startswith('physics.') and name not in (
-                  'publish.power', 'publish.kinetic_energy')}
-    values.update({'physics.model': 'table', 'physics.connection_table': str(path)})
-    pipeline = Pipeline(build_config(values))
+    pipeline = Pipeline(table_config(params, path))
     low, high = ((0.36, -0.95), (0.95, -0.36)) if model == 'wheeled' else box(model)
     low, high = np.array(low), np.array(high)
     centre, half = 0.5 * (low + high), 0.45 * (high - low)
@@ -168,19 +163,27 @@ def test_glitches_and_gaps_do_not_spoil_the_fit(tmp_path):
     assert not np.any((t > 30.0 - 0.2) & (t < 32.5 + 0.2))
 
 
+def table_config(params, path):
+    """Return the Config of ``params`` with ``physics.model: table`` on the file ``path``."""
+    values = {name: value for name, value in load_params_file(params).items()
+              if not name.startswith('physics.') and name not in (
+                  'publish.power', 'publish.kinetic_energy')}
+    values.update({'physics.model': 'table', 'physics.connection_table': str(path)})
+    return build_config(values)
+
+
 def test_a_table_round_trips_through_a_recording(tmp_path):
-    # A table (the viscous model on the grid) drives the swimmer through its multilinear
-    # interpolant, as the node would; noise-free poses; the fit gives the table back.
+    # A table (the viscous model on the grid) drives the swimmer through the node's own
+    # physics.model table (its multilinear interpolant); noise-free poses are recorded; the
+    # fit gives the table back.
     params = CONFIG / MODELS['viscous']
     config = config_from_file(params)
     axes = (np.linspace(-RANGE, RANGE, POINTS),) * 2
     table = model_table(config, axes)
-    interpolant = RegularGridInterpolator(axes, np.moveaxis(table.reshape(6, POINTS, POINTS),
-                                                            0, -1))
-
-    def A_beta(r):
-        return interpolant(np.clip(r, -RANGE, RANGE)).reshape(r.shape[:-1] + (3, 2))
-    bag = recording(tmp_path / 'bag', config, DURATION, -RANGE, RANGE, seed=4, A_beta=A_beta,
+    path = tmp_path / 'table.npz'
+    np.savez(path, r1=axes[0], r2=axes[1], A=table, frame=np.array('com_mean'))
+    node = table_config(params, path)
+    bag = recording(tmp_path / 'bag', node, DURATION, -RANGE, RANGE, seed=4,
                     pose_noise=(0.0, 0.0))
     result, _ = fitted(params, [bag])
     assert result.table.estimated.all()
