@@ -41,6 +41,7 @@ from planar_kinematics.offline.streams import Samples
 SUPPORT = 2.5          # kernel widths either side of a grid point
 HOLD_OUT_EVERY = 5     # every 5th block is held out
 CONDITION_LIMIT = 1e8  # of a grid point's scaled normal matrix
+MEMORY_LIMIT = 2e9     # bytes of the sums of one bag's training and held-out samples
 COMPONENTS = ('v_x', 'v_y', 'omega')
 # A grid point's table entries: the fit writes them all, the node reads A (and the rest).
 TABLE_KEYS = ('A', 'frame', 'samples', 'residual')
@@ -167,6 +168,23 @@ def grid_of(n, extent, points, bandwidth):
     axis = np.linspace(-extent, extent, points)
     spacing = axis[1] - axis[0]
     return Grid((axis,) * n, spacing, bandwidth * spacing)
+
+
+def check_size(n, points, degree, limit=MEMORY_LIMIT):
+    """
+    Refuse a grid whose sums would not fit in memory (four matrices p x p per grid point).
+
+    :raises ArgumentError: naming the points per joint, with what the sums would take
+    """
+    if degree not in (1, 2):
+        raise ArgumentError('degree', degree, 'the local polynomial is 1 (affine) or 2 '
+                            '(quadratic)')
+    p = n * basis_size(n, degree)
+    need = 4 * points ** n * p * p * 8
+    if need > limit:
+        raise ArgumentError('points', points, f'a {points}^{n} grid needs {need / 1e9:.1f} GB '
+                            f'for its sums with the degree {degree} local polynomial (the limit '
+                            f'is {limit / 1e9:g} GB): fewer points per joint, or degree 1')
 
 
 def basis_size(n, degree):

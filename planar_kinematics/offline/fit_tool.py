@@ -76,6 +76,9 @@ class FitVerb(cli.Verb):
         parser.add_argument('--bandwidth', type=float, default=defaults.bandwidth,
                             metavar='B', help='kernel width in grid spacings (default: '
                             '%(default)s)')
+        parser.add_argument('--degree', type=int, choices=(1, 2), default=defaults.degree,
+                            help='the local polynomial in the shape about each grid point: 2 '
+                            '(quadratic, default) or 1 (affine: less memory, more bias)')
         parser.add_argument('--min-samples', type=int, default=defaults.min_samples,
                             metavar='N', help='samples within half a spacing of a grid point '
                             'for an estimate there (default: %(default)s)')
@@ -95,7 +98,8 @@ class FitVerb(cli.Verb):
             pose_topic=args.pose_topic, twist_topic=args.twist_topic, pose_frame=args.pose_frame,
             tf_child=args.tf_child, joint_topic=args.joint_states, rates=args.rates,
             window=args.window, extent=args.extent, points=args.points,
-            bandwidth=args.bandwidth, min_samples=args.min_samples, frame=args.frame)
+            bandwidth=args.bandwidth, min_samples=args.min_samples, frame=args.frame,
+            degree=args.degree)
         check(config, options)
         progress = sys.stderr.isatty() if args.progress is None else args.progress
         params = os.path.abspath(args.params)
@@ -128,6 +132,7 @@ def check(config, options):
     streams.frame_of(config, options.pose_frame)
     fit.table_frame(config, options.frame)
     fit.grid_of(config.chain.n, options.extent, options.points, options.bandwidth)
+    fit.check_size(config.chain.n, options.points, options.degree)
     if not options.window > 0.0:
         raise cli.CommandError(f'--window {options.window}: must be positive (s)')
 

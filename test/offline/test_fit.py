@@ -270,7 +270,8 @@ def test_bad_options_are_one_line(tmp_path):
     for args, words in ((('--pose-frame', 'tail'), ("--pose-frame 'tail': no chain frame",)),
                         (('--frame', 'link'), ("--frame 'link': the table frame",)),
                         (('--range', '-1'), ('--range -1: must be a positive',)),
-                        (('--points', '2'), ('--points 2: at least 3',))):
+                        (('--points', '2'), ('--points 2: at least 3',)),
+                        (('--points', '2000'), ('--points 2000: a 2000^2 grid needs',))):
         argv = ['--params', CONFIG / MODELS['viscous'], bag, '--pose-topic', '/p', '--range',
                 '1', '--points', '5', '--out', tmp_path / 't.npz', *args]
         assert_clean_error(run_fit(*argv), *words)
