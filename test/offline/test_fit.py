@@ -22,7 +22,8 @@ from planar_kinematics.pipeline.parameters import build_config, config_from_file
 from planar_kinematics.pipeline.params_file import load_params_file
 from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
 import pytest
-from support.recordings import model_connection, model_table, recording, shape_path
+from support.recordings import (model_connection, model_table, ODOMETRY, POSE_COVARIANCE,
+                                POSE_STAMPED, recording, shape_path, TF_MESSAGE)
 from support.tools import (assert_clean_error, CONFIG, joint_state, REPO, ros_env, write_bag)
 
 MODELS = {'viscous': 'swimmer_viscous.yaml', 'floating': 'floating_three_link.yaml',
@@ -131,6 +132,39 @@ def test_pose_of_a_link_frame_on_tf_and_a_table_in_another_frame(tmp_path):
     truth = np.moveaxis(np.moveaxis(truth, -2, 0), -1, 1)
     assert result.table.frame == 'centered'
     assert relative_error(result.table, truth) < TOLERANCE
+
+
+def test_every_pose_type_gives_the_same_samples(tmp_path):
+    # PoseStamped, Odometry, PoseWithCovarianceStamped and TF of one motion: one stream.
+    params = CONFIG / MODELS['viscous']
+    config = config_from_file(params)
+    samples = {}
+    for kind in (POSE_STAMPED, ODOMETRY, POSE_COVARIANCE, TF_MESSAGE):
+        bag = recording(tmp_path / kind.replace('/', '_'), config, 10.0, -0.97, 0.97, seed=2,
+                        pose_type=kind if kind != TF_MESSAGE else POSE_STAMPED,
+                        tf_child='mocap_body' if kind == TF_MESSAGE else None)
+        samples[kind] = fit.bag_samples(bag, config, fit.Options(pose_topic='/mocap/pose'))
+    for kind, got in samples.items():
+        for name, expected in zip(got._fields, samples[POSE_STAMPED]):
+            np.testing.assert_array_equal(getattr(got, name), expected, err_msg=kind)
+    assert len(samples[ODOMETRY].t) > 400
+
+
+def test_tf_with_several_children_needs_the_child_named(tmp_path):
+    from support.recordings import tf_message
+    records = [('/tf', TF_MESSAGE, 1.0 + 0.01 * k, tf_message(1.0 + 0.01 * k, (0.0, 0.0, 0.0),
+                                                              child))
+               for k in range(10) for child in ('a', 'b')]
+    records += [('/joint_states', 'sensor_msgs/msg/JointState', 1.0 + 0.02 * k,
+                 joint_state(1.0 + 0.02 * k, ['alpha1', 'alpha2'], [0.0, 0.0]))
+                for k in range(5)]
+    bag = write_bag(tmp_path / 'bag', sorted(records, key=lambda record: record[2]))
+    out = tmp_path / 't.npz'
+    common = ('--params', CONFIG / MODELS['viscous'], bag, '--pose-topic', '/tf', '--range', 1,
+              '--points', 5, '--out', out)
+    assert_clean_error(run_fit(*common), "transforms to several frames ['a', 'b']")
+    assert_clean_error(run_fit(*common, '--tf-child', 'c'), "no transform to 'c'")
+    assert not out.exists()
 
 
 def test_measured_body_twists(tmp_path):

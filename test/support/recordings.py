@@ -20,6 +20,8 @@ from support.tools import joint_state, split, TWIST_STAMPED, twist_stamped, TYPE
 
 POSE_STAMPED = 'geometry_msgs/msg/PoseStamped'
 TF_MESSAGE = 'tf2_msgs/msg/TFMessage'
+ODOMETRY = 'nav_msgs/msg/Odometry'
+POSE_COVARIANCE = 'geometry_msgs/msg/PoseWithCovarianceStamped'
 INTEGRATION_RATE = 2000.0
 
 
@@ -106,6 +108,23 @@ def pose_message(t, pose, frame_id='world'):
                 x=0.0, y=0.0, z=math.sin(pose[2] / 2), w=math.cos(pose[2] / 2))))
 
 
+def odometry_message(t, pose, covariance=False, frame_id='world'):
+    """Return a rosbags nav_msgs/Odometry (or PoseWithCovarianceStamped) of a planar pose."""
+    types = TYPESTORE.types
+    stamped = pose_message(t, pose, frame_id)
+    with_covariance = types['geometry_msgs/msg/PoseWithCovariance'](
+        pose=stamped.pose, covariance=np.zeros(36))
+    if covariance:
+        return types[POSE_COVARIANCE](header=stamped.header, pose=with_covariance)
+    twist = types['geometry_msgs/msg/TwistWithCovariance'](
+        twist=types['geometry_msgs/msg/Twist'](
+            linear=types['geometry_msgs/msg/Vector3'](x=0.0, y=0.0, z=0.0),
+            angular=types['geometry_msgs/msg/Vector3'](x=0.0, y=0.0, z=0.0)),
+        covariance=np.zeros(36))
+    return types[ODOMETRY](header=stamped.header, child_frame_id='body', pose=with_covariance,
+                           twist=twist)
+
+
 def tf_message(t, pose, child, parent='world'):
     """Return a rosbags TFMessage with one transform parent -> child of a planar pose."""
     types = TYPESTORE.types
@@ -125,13 +144,15 @@ def tf_message(t, pose, child, parent='world'):
 def recording(path, config, duration, low, high, seed=0, A_beta=None, frame=None,
               pose_noise=(5e-4, math.radians(0.1)), pose_rate=100.0, joint_rate=50.0,
               pose_topic='/mocap/pose', tf_child=None, start=50.0, joint_offset=0.003,
-              drop=None, glitches=(), twist_topic=None, origin=(0.0, 0.0, 0.0)):
+              drop=None, glitches=(), twist_topic=None, origin=(0.0, 0.0, 0.0),
+              pose_type=POSE_STAMPED):
     """
     Write a synthetic recording; return its path.
 
     :param A_beta: the connection to follow (default: the config's model)
     :param frame: the BodyFrame whose pose is recorded (default beta)
     :param tf_child: write a TFMessage to this child frame id instead of PoseStamped
+    :param pose_type: PoseStamped, Odometry or PoseWithCovarianceStamped (without tf_child)
     :param joint_offset: the joint states' clock offset from the poses' (s)
     :param drop: a function of time, True where neither stream has a message (a gap)
     :param origin: the world pose of beta at the start
@@ -160,10 +181,14 @@ def recording(path, config, duration, low, high, seed=0, A_beta=None, frame=None
         noisy = poses[k] + noise + (np.array([0.05, 0.0, math.radians(5.0)]) if m in glitches
                                     else 0.0)
         noisy[2] = math.atan2(math.sin(noisy[2]), math.cos(noisy[2]))   # as mocap sends it
-        msg = (tf_message(start + t[k], noisy, tf_child) if tf_child else
-               pose_message(start + t[k], noisy))
-        records.append((start + t[k], (pose_topic, TF_MESSAGE if tf_child else POSE_STAMPED,
-                                       start + t[k], msg)))
+        if tf_child:
+            kind, msg = TF_MESSAGE, tf_message(start + t[k], noisy, tf_child)
+        elif pose_type == POSE_STAMPED:
+            kind, msg = pose_type, pose_message(start + t[k], noisy)
+        else:
+            kind, msg = pose_type, odometry_message(start + t[k], noisy,
+                                                    pose_type == POSE_COVARIANCE)
+        records.append((start + t[k], (pose_topic, kind, start + t[k], msg)))
     for tj in np.arange(joint_offset, duration - 1e-9, 1.0 / joint_rate):
         if drop is not None and drop(tj):
             continue
