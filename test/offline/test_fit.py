@@ -249,14 +249,14 @@ def test_the_tool_writes_the_table_format(tmp_path):
 
 
 def test_node_rates_give_the_causal_estimate(tmp_path):
-    # --rates node: the node's own estimator (a backward difference today) lags half a
-    # sample behind the poses' fit, which costs accuracy but still makes a table.
+    # --rates node: the node's own causal estimator, through its input tracker (1.19 % with
+    # the backward difference, 1.08 % with the adaptive Kalman filter; smoothed: 1.00 %).
     params = CONFIG / MODELS['viscous']
     config = config_from_file(params)
     bag = recording(tmp_path / 'bag', config, DURATION, *box('viscous'), seed=3)
     result, config = fitted(params, [bag], rates='node')
     error = relative_error(result.table, model_table(config, result.table.axes))
-    assert error < 0.05
+    assert error < TOLERANCE
 
 
 # -- bad input: one line, exit 1, nothing written --------------------------------------
