@@ -545,8 +545,8 @@ GAIT_DRIVER_PARAMETERS = {
         'double[3]', [0.2, 0.0, 0.0], 'constant (v_x m/s, v_y m/s, omega rad/s) published '
         'on body_twist for a mobile chain'),
     'wait_for_subscribers': ParameterSpec(
-        'integer', 0, 'start the gait clock only once joint_states has this many subscribers',
-        ge=0),
+        'integer', 0, 'start the gait clock only once this many nodes subscribe to '
+        'joint_states (a node with two subscriptions counts once)', ge=0),
     'twist.source': ParameterSpec(
         'string', TOPIC, "the kinematics node's twist.source (from its params file): "
         'body_twist is published only with topic', choices=TWIST_SOURCES),
