@@ -71,6 +71,7 @@ class Kernels:
         self.N, self.n, self.mobile = N, n, chain.mobile
         self.base_link = base_link = chain.base_link
         self.joint_link = chain.joint_link
+        self._joint_link_list = chain.joint_link.tolist()
         link_lengths = self.link_lengths = chain.link_lengths
         revolute = self.revolute = chain.revolute
         pre, post = self.joint_turns(chain)
@@ -293,6 +294,26 @@ class Kernels:
     def screws(self, u, f):
         """Return each link's preceding-joint screw as (v complex, omega) (..., N)."""
         return self._link_revolute_i * f + self.link_prismatic * u, self.link_revolute
+
+    def screws_one(self, e, z):
+        """
+        Return each joint's screw (v_x, v_y, omega) of one configuration, as n tuples.
+
+        Plain Python on the poses' headings e and positions z (lists of complex):
+        joint j moving link L at unit rate turns it about its proximal point
+        f_L = z_L - e_L l_L / 2, v = -i f_L and omega = 1 (revolute), or slides it
+        along e_L times the joint's slide direction, omega = 0 (prismatic).
+        """
+        half, screws = self.half_list, []
+        for L, revolute, slide in zip(self._joint_link_list, self.revolute_list,
+                                      self.slide_list):
+            if revolute:
+                f = z[L] - e[L] * half[L]
+                screws.append((f.imag, -f.real, 1.0))
+            else:
+                u = e[L] * slide
+                screws.append((u.real, u.imag, 0.0))
+        return screws
 
     def spatial(self, u, f, r_dot):
         """Return each link's shape-induced spatial velocity V_i as (v, omega) (..., N)."""

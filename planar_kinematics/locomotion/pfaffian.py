@@ -176,7 +176,6 @@ class LinkTensorConnection:
         self._abc = list(zip(self._a.tolist(), self._b.tolist(), self._c.tolist()))
         self._de = list(zip(self._d.tolist(), self._e.tolist()))
         self._joint_links = chain.joint_link.tolist()
-        self._revolute = chain.kernels.revolute_list
         self._zeros = [0.0] * chain.n
 
     def finite_at_rest(self):
@@ -306,20 +305,13 @@ class LinkTensorConnection:
                 x5 += 2.0 * (t12 * p_x - t02 * p_y)
             prefix.append((x0, x1, x2, x3, x4, x5))
         total = prefix[-1]
-        half, b_link = chain.kernels.half_list, chain.base_link
+        b_link = chain.base_link
         columns = []
-        for L, revolute, slide in zip(self._joint_links, self._revolute,
-                                      chain.kernels.slide_list):
+        for L, (s0, s1, s2) in zip(self._joint_links, chain.kernels.screws_one(e, z)):
             if L > b_link:
                 C = [t - q for t, q in zip(total, prefix[L])]
             else:
                 C = [-q for q in prefix[L]]
-            if revolute:
-                f = z[L] - e[L] * half[L]
-                s0, s1, s2 = f.imag, -f.real, 1.0
-            else:
-                u = e[L] * slide
-                s0, s1, s2 = u.real, u.imag, 0.0
             c00, c01, c02, c11, c12, c22 = C
             columns.append((c00 * s0 + c01 * s1 + c02 * s2, c01 * s0 + c11 * s1 + c12 * s2,
                             c02 * s0 + c12 * s1 + c22 * s2))

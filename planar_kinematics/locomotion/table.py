@@ -320,8 +320,6 @@ class Connection:
         self._n = n
         self._zeros = [0.0] * n
         self._sign = chain.kernels.spatial_sign.tolist()                 # (N, n)
-        self._joint_links = chain.joint_link.tolist()
-        self._revolute = chain.kernels.revolute_list
         self._axes = [axis.tolist() for axis in table.axes]
         self._lows = [axis[0] for axis in self._axes]
         self._highs = [axis[-1] for axis in self._axes]
@@ -418,10 +416,9 @@ class Connection:
         e, z = state.e, state.z
         z_F, theta_F = start.one(state)[:2]
         u_F = rect(1.0, theta_F)
-        half = chain.kernels.half_list
         rows = ([], [], [])
-        for j, (L, revolute) in enumerate(zip(self._joint_links, self._revolute)):
-            s_v, s_w = (-1j * (z[L] - e[L] * half[L]), 1.0) if revolute else (e[L], 0.0)
+        for j, (s0, s1, s_w) in enumerate(chain.kernels.screws_one(e, z)):
+            s_v = complex(s0, s1)
             omega = [sign[j] * s_w for sign in self._sign]
             # Link i's body velocity from its spatial one: v_i = conj(e_i) (V_i + i W_i z_i).
             v = [(sign[j] * s_v + 1j * w * z_i) * e_i.conjugate()

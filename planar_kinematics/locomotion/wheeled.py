@@ -161,8 +161,6 @@ class Connection:
         self._sign = chain.kernels.spatial_sign[self._links]            # (3, n)
         self._sign_list = self._sign.tolist()
         self._length = float(np.sum(chain.link_lengths))
-        self._joint_links = chain.joint_link.tolist()
-        self._revolute = chain.kernels.revolute_list
         self._zeros = [0.0] * chain.n
 
     def local_connection(self, r):
@@ -224,16 +222,7 @@ class Connection:
             e, z = r.e, r.z
         else:
             e, z = chain.kernels.propagate(r, self._zeros)[:2]
-        half = chain.kernels.half_list
-        screws = []
-        for L, revolute, slide in zip(self._joint_links, self._revolute,
-                                      chain.kernels.slide_list):
-            if revolute:
-                f = z[L] - e[L] * half[L]
-                screws.append((f.imag, -f.real, 1.0))
-            else:
-                u = e[L] * slide
-                screws.append((u.real, u.imag, 0.0))
+        screws = chain.kernels.screws_one(e, z)
         W, R = [], []
         for i, signs in zip(self._links, self._sign_list):
             u, g = e[i], z[i]

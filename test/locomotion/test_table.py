@@ -10,6 +10,9 @@ shapes off the grid are dropped whole, never a NaN.
 import math
 
 import numpy as np
+from planar_kinematics.core import se2
+from planar_kinematics.core.body_frame import BodyFrame
+from planar_kinematics.core.chain import Chain
 from planar_kinematics.locomotion.table import Connection, read_table
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.update import non_finite, OUTSIDE_GRID, Pipeline, PUBLISHED
@@ -185,6 +188,9 @@ def test_a_table_moves_between_frames_as_the_analytic_model(tmp_path, table_fram
     {'chain.link_names': ['a', 'b', 'c', 'd'], 'chain.link_lengths': [0.3, 0.5, 0.2, 0.4],
      'chain.joint_names': ['j1', 'j2', 'j3'], 'chain.base_link': 'd'},     # centered: a joint
     {'chain.joint_types': ['prismatic', 'revolute'], 'chain.base_link': 'head'},
+    # Joint origins off x: the slide is off the segment heading (YAML only).
+    {'chain.joint_types': ['prismatic', 'revolute'], 'chain.link_lengths': [0.4],
+     'chain.joint_origins': [0.3, 0.1, 0.2, 0.35, -0.15, 0.3]},
 ])
 @pytest.mark.parametrize('table_frame, node_frame', [('centered', 'com_mean'),
                                                      ('com_mean', 'centered')])
@@ -227,6 +233,33 @@ def test_the_per_message_and_batch_paths_agree(tmp_path):
         one = np.array([config.connection.local_connection_one(list(q)) for q in r])
         np.testing.assert_allclose(one, batch, rtol=0.0, atol=1e-13)
         assert np.all(np.isnan(config.connection.local_connection(np.array([1.3, 0.0]))))
+
+
+@pytest.mark.parametrize('frame', ['centered', 'com_mean'])
+def test_slides_off_the_heading_against_finite_differences(tmp_path, frame):
+    # A_b = Ad_F A_F + S_F with S_F's column j F's spatial velocity for joint j at unit
+    # rate, by central differences of F's pose; slides at an angle and off-x origins.
+    chain = Chain.from_description(
+        ['a', 'b', 'c', 'd'], [1.0], ['j1', 'j2', 'j3'], ['prismatic', 'revolute', 'prismatic'],
+        base='mobile', prismatic_angles=[0.4, 0.0, 0.3],
+        joint_origins=[1.0, 0.3, 0.2, 0.8, -0.2, 0.5, 0.5, 0.1, 0.1])
+    axis = np.linspace(-1.0, 1.0, 5)
+    A_F = np.random.default_rng(2).normal(size=(3, 3, 5, 5, 5))
+    path = _write(tmp_path / 't.npz', r1=axis, r2=axis, r3=axis, A=A_F, frame=np.array(frame))
+    connection = Connection(chain, read_table(path))
+    F = BodyFrame.from_description(chain, kind=frame)
+    r, eps = np.array([0.3, -0.2, 0.4]), 1e-6
+    pose = F.beta(r)
+    S = np.zeros((3, 3))
+    for j in range(3):
+        step = eps * np.eye(3)[j]
+        d = (F.beta(r + step) - F.beta(r - step)) / (2.0 * eps)
+        v = complex(d[0], d[1]) - 1j * d[2] * complex(pose[0], pose[1])
+        S[:, j] = v.real, v.imag, d[2]
+    expected = se2.Ad(pose) @ connection.nodes(r)[:9].reshape(3, 3) + S
+    np.testing.assert_allclose(connection.local_connection(r), expected, rtol=0.0, atol=1e-8)
+    np.testing.assert_allclose(connection.local_connection_one(list(r)), expected, rtol=0.0,
+                               atol=1e-8)
 
 
 def test_cubic_interpolation_reproduces_cubic_polynomials(tmp_path):
