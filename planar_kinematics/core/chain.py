@@ -88,6 +88,24 @@ def _is_empty(values):
     return values is None or (_is_list(values) and len(values) == 0)
 
 
+def _wrapped_turns(origins, phi):
+    """
+    Return the joint origins P_i, each theta_i moved by a multiple of 2 pi.
+
+    The turn between the segments, theta_i - phi_i + phi_{i+1}, then lies in
+    (-pi, pi].  The poses are the same SE(2) elements; the cumulative segment angles (and the body
+    frames that average them, com_mean) then do not depend on how theta is written, nor
+    on which side of pi atan2 puts a segment angle.
+    """
+    turn = origins[:, 2] - phi[:-1] + phi[1:]
+    k = np.ceil((turn - math.pi) / (2.0 * math.pi))
+    if not np.any(k):
+        return origins
+    origins = np.array(origins, dtype=float)
+    origins[:, 2] -= 2.0 * math.pi * k
+    return origins
+
+
 def _joint_origins(origins, link_lengths, N):
     """Return validated P_i (N - 1, 3) and the link lengths they give (see from_description)."""
     field = 'chain.joint_origins'
@@ -166,10 +184,10 @@ class Chain:
         if joint_origins is None:
             joint_origins = np.zeros((N - 1, 3))
             joint_origins[:, 0] = link_lengths[:-1]
-        self.joint_origins = joint_origins
         self.prismatic_angles = np.zeros(n) if prismatic_angles is None else prismatic_angles
         # phi_i: the segment's angle in f_i (the last link's: 0).
         self.segment_angles = np.append(np.arctan2(joint_origins[:, 1], joint_origins[:, 0]), 0.0)
+        self.joint_origins = _wrapped_turns(joint_origins, self.segment_angles)
         self.mobile = base == MOBILE
         # joint_link[j]: the link that joint j moves (its distal neighbour).
         self.joint_link = np.arange(n) + (1 if self.mobile else 0)

@@ -198,6 +198,7 @@ class Kernels:
 
         with pre_j = theta - phi_p + a_j and post_j = phi_i - a_j: the seeds'
         joint with constant turns about it, both zero in the seeds' layout.
+        pre_j + post_j lies in (-pi, pi]: the chain took theta modulo 2 pi.
         """
         phi, n = chain.segment_angles, chain.n
         a = np.where(chain.revolute == 1.0, 0.0, chain.prismatic_angles)

@@ -266,7 +266,12 @@ def reference_beta(desc, chain, kind, link, point, r):
         else:
             a = desc['prismatic_angles'][j]
             half = np.stack([q * math.cos(a), q * math.sin(a), 0.0 * q], axis=-1)
-        return se2.compose(se2.compose(frames.f[..., k, :], desc['joint_origins'][k]), half)
+        P_k = np.array(desc['joint_origins'][k], dtype=float)
+        # theta_k modulo 2 pi: the turn between the segments in (-pi, pi] (math.md).
+        phi = [math.atan2(P[1], P[0]) for P in desc['joint_origins']] + [0.0]
+        turn = P_k[2] - phi[k] + phi[k + 1]
+        P_k[2] -= 2.0 * math.pi * math.ceil((turn - math.pi) / (2.0 * math.pi))
+        return se2.compose(se2.compose(frames.f[..., k, :], P_k), half)
     return None
 
 
@@ -335,3 +340,35 @@ def check_body_frame(desc, chain, r, r_dot, xi_b, kind, link, point):
     for A, J_k in zip(maps.links, J):
         close(A, J_k, 1e-9)
     close(maps.beta @ rates, xi_beta, 1e-9)
+
+
+KINDS = [('link', 'proximal'), ('link', 'medial'), ('link', 'distal'), ('centered', 'medial'),
+         ('com_mean', 'medial'), ('principal_axes', 'medial')]
+
+
+@pytest.mark.parametrize('base', ['mobile', 'fixed'])
+def test_a_turn_written_another_way_is_the_same_robot(base):
+    # theta and theta + 2 pi are one pose; so are segment angles of pi and -pi (atan2 of
+    # y = +-1e-17 with x < 0).  Every body frame's beta and xi_beta, and the readable
+    # poses, must not see how they were written.
+    origins = np.array([(0.3, 0.1, 0.4), (-0.25, 1e-17, 2.9), (0.2, -0.3, -2.8)])
+    written = [origins.copy() for _ in range(3)]
+    written[1][:, 2] += np.array([2.0, -2.0, 4.0]) * math.pi
+    written[2][1, 1] = -1e-17
+    rng = np.random.default_rng(9)
+    desc = ref.random_chain(rng, 4, base, all_types='revolute', base_link=1)
+    desc['link_lengths'] = [0.4]
+    r = rng.uniform(-1.0, 1.0, size=(5, len(desc['joint_names'])))
+    r_dot, xi_b = rng.normal(size=r.shape), rng.normal(size=(5, 3))
+    results = []
+    for joint_origins in written:
+        chain = Chain.from_description(**dict(desc, joint_origins=joint_origins))
+        frames = chain.compose_frames(r)
+        result = [np.concatenate([frames.g, frames.h], axis=-2)]
+        for kind, point in KINDS:
+            body_frame = BodyFrame.from_description(chain, kind, link=2, point=point)
+            result += [body_frame.beta(r), body_velocities(body_frame, r, r_dot, xi_b)[1]]
+        results.append(result)
+    for other in results[1:]:
+        for a, b in zip(results[0], other):
+            np.testing.assert_allclose(b, a, rtol=0.0, atol=1e-12)

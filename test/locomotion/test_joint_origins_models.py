@@ -41,7 +41,10 @@ def descriptions(model, kind, seed, base='mobile', N=4):
     theta = rng.uniform(-math.pi, math.pi, N - 1)
     origins = np.stack([lengths[:-1] * np.cos(phi[:-1]), lengths[:-1] * np.sin(phi[:-1]),
                         theta], axis=-1)
+    # The turns between segments, modulo 2 pi into (-pi, pi] as the chain takes them
+    # (com_mean averages the cumulative angles, so the multiple of 2 pi matters).
     offset = theta - phi[:-1] + phi[1:]
+    offset -= 2.0 * math.pi * np.ceil((offset - math.pi) / (2.0 * math.pi))
     n = N - 1 if base == 'mobile' else N
     if base == 'fixed':
         offset = np.append(phi[0], offset)

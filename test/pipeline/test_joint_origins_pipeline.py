@@ -23,6 +23,8 @@ LENGTHS = np.array([0.5, 0.75, 0.4, 0.9, 0.6])
 PHI = np.array([0.4, -1.2, 2.5, 0.3, 0.0])          # the last link lies along its x
 THETA = np.array([0.9, -0.4, 1.7, -2.2])
 OFFSET = THETA - PHI[:-1] + PHI[1:]
+# The turns between segments, as the chain takes them: modulo 2 pi into (-pi, pi].
+OFFSET -= 2.0 * np.pi * np.ceil((OFFSET - np.pi) / (2.0 * np.pi))
 STRAIGHT = {
     'chain.link_names': [f'l{i}' for i in range(N)],
     'chain.link_lengths': LENGTHS.tolist(),
