@@ -34,7 +34,7 @@ Only subscribed inputs are judged: with ``twist.source: connection`` there is
 no body_twist, and none is reported stale.
 """
 
-from collections import Counter, namedtuple
+from collections import Counter, deque, namedtuple
 import math
 
 OK, WARN, ERROR = 0, 1, 2           # diagnostic_msgs/DiagnosticStatus levels
@@ -44,10 +44,13 @@ ERROR_AFTER = 1.0   # s without any joint_states that counts as "no joint_states
 NOT_THIS_CHAIN = 'joint_states/not_this_chain'
 NO_CHAIN_YET = 'joint_states/no_chain_yet'
 IGNORED_KINDS = frozenset({NOT_THIS_CHAIN, NO_CHAIN_YET})
-# StallWatch: a reliable input silent this long (its timeout, at most STALL_MAX_WAIT s)
-# while a publisher is matched is listened to best effort; a stall is what the listener
+# StallWatch: a reliable input silent this long (its timeout, but at least STALL_PERIODS
+# of the longest of its last STALL_GAPS gaps between messages, and at most STALL_MAX_WAIT
+# s) while a publisher is matched is listened to best effort; a stall is what the listener
 # hears at least STALL_HEARD times over STALL_HEARD_FOR s while the input hears nothing.
 STALL_MAX_WAIT = 5.0
+STALL_PERIODS = 3.0
+STALL_GAPS = 8
 STALL_HEARD = 2
 STALL_HEARD_FOR = 0.1
 LISTEN, STOP_LISTENING, SUBSCRIBE_AGAIN = 'listen', 'stop listening', 'subscribe again'
@@ -343,6 +346,9 @@ class StallWatch:
     stalled: :data:`SUBSCRIBE_AGAIN`.  If the input speaks, or loses its
     publishers, :data:`STOP_LISTENING`.  A silent publisher costs nothing but the
     idle listener, and nothing is ever lost that was not already held back.
+    A timeout shorter than the stream's period (allowed: every joint in one
+    message is never stale) would find a healthy stream silent between its
+    messages, so the wait is at least :data:`STALL_PERIODS` of the gaps seen.
     """
 
     def __init__(self, now, timeout):
@@ -351,11 +357,17 @@ class StallWatch:
 
         :param timeout: s of silence before listening
         """
-        self.timeout = min(timeout, STALL_MAX_WAIT)
+        self.timeout = timeout
         self.since = now
+        self._last, self._gaps = None, deque(maxlen=STALL_GAPS)
         self.listening = None   # when the listener was made, or None
         self.heard = 0
         self.first_heard = None
+
+    def wait(self):
+        """Return the s of silence before listening: the timeout, floored by the gaps seen."""
+        floor = STALL_PERIODS * max(self._gaps, default=0.0)
+        return min(max(self.timeout, floor), STALL_MAX_WAIT)
 
     def listened(self, now):
         """Count one message the listener heard."""
@@ -378,10 +390,14 @@ class StallWatch:
         :param timeout: the input's timeout now, if it changed (a parameter set)
         """
         if timeout is not None:
-            self.timeout = min(timeout, STALL_MAX_WAIT)
+            self.timeout = timeout
+        if last_message is not None and last_message != self._last:
+            if self._last is not None:
+                self._gaps.append(last_message - self._last)
+            self._last = last_message
         last = self.since if last_message is None else max(last_message, self.since)
         if self.listening is None:
-            if publishers and now - last >= self.timeout:
+            if publishers and now - last >= self.wait():
                 self.listening, self.heard, self.first_heard = now, 0, None
                 return LISTEN
             return None

@@ -7,6 +7,7 @@ WARN for no joint_states, a stale input or anything dropped in the window,
 OK otherwise.  Expected counts and rates are those of the made-up streams.
 """
 
+import math
 import re
 import time
 import tracemalloc
@@ -197,9 +198,10 @@ def test_a_silent_reliable_input_is_listened_to_and_subscribed_again_only_when_s
     watch.listened(1.1)
     assert watch.check(1.2, 1.1, publishers=1) == STOP_LISTENING
     assert watch.check(1.3, 1.1, publishers=1) is None
-    # ... or loses its publishers.
-    assert watch.check(1.7, 1.1, publishers=1) == LISTEN
-    assert watch.check(1.8, 1.1, publishers=0) == STOP_LISTENING
+    # ... or loses its publishers; silence is now judged on its 0.9 s gap, not the timeout.
+    assert watch.check(1.7, 1.1, publishers=1) is None
+    assert watch.check(3.9, 1.1, publishers=1) == LISTEN
+    assert watch.check(4.0, 1.1, publishers=0) == STOP_LISTENING
     # A stream that goes on is never listened to.
     watch = StallWatch(0.0, timeout=0.5)
     assert not any(watch.check(k / 100.0, k / 100.0 - 0.01, 1) for k in range(1, 1000))
@@ -207,6 +209,25 @@ def test_a_silent_reliable_input_is_listened_to_and_subscribed_again_only_when_s
     assert StallWatch(0.0, timeout=1e6).check(STALL_MAX_WAIT, None, 1) == LISTEN
     # The timeout as it is now (joint_states.timeout set meanwhile).
     assert StallWatch(0.0, timeout=0.5).check(0.6, None, 1, timeout=0.7) is None
+
+
+@pytest.mark.parametrize('rate', [10.0, 1.0])
+def test_a_healthy_stream_slower_than_its_timeout_is_never_listened_to(rate):
+    # joint_states.timeout 0.05 s below the stream's period; the node checks every 0.1 s
+    # with some jitter; every message arrives.
+    watch, actions = StallWatch(0.0, timeout=0.05), []
+    for k in range(1, 101 if rate == 10.0 else 401):
+        now = 0.1 * k + 0.0371 * (k % 3)
+        action = watch.check(now, math.floor(now * rate) / rate, publishers=1)
+        if action == LISTEN:
+            watch.listened(now)
+        actions += [(now, action)] if action else []
+    # Before the first gap between messages is seen, the timeout alone; never after.
+    assert all(when < 1.5 for when, _ in actions), actions
+    # When it stops (a stall), it is listened to within STALL_PERIODS of its period.
+    now = math.floor(now * rate) / rate
+    assert watch.check(now + 2.9 / rate, now, publishers=1) is None
+    assert watch.check(now + 3.1 / rate, now, publishers=1) == LISTEN
 
 
 def test_joint_states_stopping_is_a_warning():
