@@ -319,7 +319,8 @@ class Connection:
         n = chain.n
         self._n = n
         self._zeros = [0.0] * n
-        self._sign = chain.kernels.spatial_sign.tolist()                 # (N, n)
+        self._sign_columns = chain.kernels.spatial_sign.T.tolist()       # (n, N)
+        self._last = (None, None)   # nodes_one's last (shape, values), swapped whole
         self._axes = [axis.tolist() for axis in table.axes]
         self._lows = [axis[0] for axis in self._axes]
         self._highs = [axis[-1] for axis in self._axes]
@@ -368,8 +369,21 @@ class Connection:
         """
         Return the interpolated node values at one shape: A_F's 3 n entries (then M's).
 
+        The last shape's values are kept: a message's A, metric and residual share one
+        interpolation.  The array returned is not to be written to.
+
         :raises OutsideGrid: for a shape off the grid
         """
+        shape, last = tuple(r), self._last
+        if shape == last[0]:
+            return last[1]
+        values = self._interpolate(r)
+        values.flags.writeable = False
+        self._last = (shape, values)
+        return values
+
+    def _interpolate(self, r):
+        """Return :meth:`nodes_one`'s values, interpolated afresh."""
         if not self.contains(r):
             shape = ', '.join(f'{q:.6g}' for q in r)
             raise OutsideGrid(f'shape r = [{shape}] is outside the grid of '
@@ -416,13 +430,14 @@ class Connection:
         e, z = state.e, state.z
         z_F, theta_F = start.one(state)[:2]
         u_F = rect(1.0, theta_F)
-        rows = ([], [], [])
-        for j, (s0, s1, s_w) in enumerate(chain.kernels.screws_one(e, z)):
+        e_bar = [e_i.conjugate() for e_i in e]
+        rows, screws = ([], [], []), chain.kernels.screws_one(e, z)
+        for j, ((s0, s1, s_w), signs) in enumerate(zip(screws, self._sign_columns)):
             s_v = complex(s0, s1)
-            omega = [sign[j] * s_w for sign in self._sign]
+            omega = [sign * s_w for sign in signs]
             # Link i's body velocity from its spatial one: v_i = conj(e_i) (V_i + i W_i z_i).
-            v = [(sign[j] * s_v + 1j * w * z_i) * e_i.conjugate()
-                 for sign, w, z_i, e_i in zip(self._sign, omega, z, e)]
+            v = [(sign * s_v + 1j * w * z_i) * e_i
+                 for sign, w, z_i, e_i in zip(signs, omega, z, e_bar)]
             unit = KinematicState(chain, state.r, None, (e, z, state.theta, v, omega, None))
             S_v, S_w = start.one(unit)[2:]
             a0, a1, a2 = A_F[j], A_F[self._n + j], A_F[2 * self._n + j]
@@ -478,7 +493,7 @@ class Connection:
         A_F = values[..., :3 * n].reshape(r.shape[:-1] + (3, n))
         return self._to_base(r, A_F), values[..., self._metric].reshape(r.shape[:-1] + (n, n))
 
-    def input_covariance(self, state, variance):
+    def input_covariance(self, state, variance, A_b=None):
         """
         Return the covariance of [xi_b; r_dot] ``(3 + n, 3 + n)`` of one configuration.
 
@@ -488,10 +503,13 @@ class Connection:
 
         :param state: the update's :class:`KinematicState` (its r_dot the rates used)
         :param variance: the joint-rate variances ``(n,)``
+        :param A_b: the update's A in g_b (3 rows of n), if it has it already
         """
         n = self._n
         values = self.nodes_one(state.r)
-        A_b = np.array(self._to_base_one(state, values[:3 * n].tolist()))
+        if A_b is None:
+            A_b = self._to_base_one(state, values[:3 * n].tolist())
+        A_b = np.asarray(A_b, dtype=float)
         sd = values[self._residual].reshape(3, n)
         sigma_F = np.diag((sd * sd) @ np.square(state.r_dot))
         z_F, theta_F = self.frame.start_frame.one(state)[:2]

@@ -422,7 +422,7 @@ class Pipeline:
         covariances = None
         if config.twist_covariance:
             # Before the world outputs; checked with everything else by non_finite().
-            covariances = self._covariances(t, state, links, beta)
+            covariances = self._covariances(t, state, links, beta, A)
         poses = None
         if config.publish_aggregate or config.tf_enabled:
             # TF and link_twists_all carry these; joint_state checks them with the rest.
@@ -463,8 +463,8 @@ class Pipeline:
                     twists[k, :3] += inputs.along(frame)[1] * self._lift[k, 3:, 2]
         return twists.tolist()
 
-    def _covariances(self, t, state, links, beta):
-        """Return the :class:`Covariances` of one update (not yet checked finite)."""
+    def _covariances(self, t, state, links, beta, A=None):
+        """Return the :class:`Covariances` of one update (A: its A in g_b, if computed)."""
         config, inputs = self.config, self.inputs
         fresh = inputs.xi is not None and abs(t - inputs.xi_time) <= config.twist_timeout
         # A twist assumed zero (twist.assume_zero) is taken as exact.
@@ -473,7 +473,7 @@ class Pipeline:
         variance = inputs.r_dot_variance_list
         if self._from_shape:   # a table with a residual: xi_b = -A r_dot + its noise
             input_frame = 'base'
-            sigma_in = config.connection.input_covariance(state, variance)
+            sigma_in = config.connection.input_covariance(state, variance, A)
         sigma_links, sigma_beta = covariance.covariances(
             config.body_frame, state, sigma_xi, variance, input_frame,
             config.publish_frames, sigma_in)

@@ -352,6 +352,32 @@ def test_the_residual_gives_the_twist_covariance_the_node_publishes(tmp_path):
     assert np.all(np.linalg.eigvalsh(sigma) > -1e-15) and sigma.max() > 0.0
 
 
+def test_one_interpolation_and_one_frame_change_per_message(tmp_path, monkeypatch):
+    # With twist.covariance the residual's covariance reuses the message's A_b and its
+    # interpolation; the covariance is the same as computed afresh.
+    path, axis = _viscous_table(tmp_path, 'com_mean', points=5)
+    with np.load(path) as data:
+        arrays = dict({name: data[name] for name in data.files},
+                      residual=np.full((3, 2, 5, 5), 0.01))
+    table = _write(tmp_path / 'residual.npz', **arrays)
+    config = build_config(dict(GRANULAR, **{
+        'physics.connection_table': table, 'physics.table_length_scale': 1.0,
+        'twist.covariance': True, 'joint_states.velocity_variance': [0.04, 0.09]}))
+    connection, calls = config.connection, []
+    for name in ('contains', '_to_base_one'):
+        method = getattr(connection, name)
+        monkeypatch.setattr(connection, name,
+                            lambda *a, m=method, k=name: calls.append(k) or m(*a))
+    pipeline = Pipeline(config)
+    r, r_dot = [0.3, -0.45], [0.7, -1.3]
+    got = pipeline.joint_state(1.0, NAMES, r, r_dot)
+    assert got.outcome == PUBLISHED, got.reason
+    assert sorted(calls) == ['_to_base_one', 'contains']   # contains: each interpolation
+    state = config.body_frame.state(r, r_dot)
+    fresh = Connection(config.chain, read_table(table)).input_covariance(state, [0.04, 0.09])
+    np.testing.assert_array_equal(connection.input_covariance(state, [0.04, 0.09]), fresh)
+
+
 def test_without_a_residual_the_connection_covariance_is_refused(tmp_path):
     path, _ = _viscous_table(tmp_path, 'com_mean', points=3)
     with pytest.raises(ValueError, match=r'twist\.covariance = true: needs twist\.source topic'
