@@ -45,6 +45,7 @@ import warnings
 
 import numpy as np
 from planar_kinematics.core.body_frame import BodyFrame, ShapeTable
+from planar_kinematics.locomotion.table import TABLE
 from scipy import sparse
 from scipy.sparse.linalg import cg, MatrixRankWarning, spsolve
 
@@ -305,7 +306,7 @@ def min_perturbation_frame(chain, drag, start='com_mean', extent=1.0, points=31,
         raise ValueError('body_frame.type = min_perturbation: physics.model = wheeled is '
                          'singular on the grid (it is centred on the straight shape, whose '
                          'wheel axles are parallel), so the frame is not defined there')
-    if getattr(drag, 'model', None) == 'table' and not all(
+    if getattr(drag, 'model', None) == TABLE and not all(
             axis[0] <= -extent and extent <= axis[-1] for axis in drag.axes):
         grid = ', '.join(f'[{axis[0]:g}, {axis[-1]:g}]' for axis in drag.axes)
         raise ValueError(f'body_frame.min_perturbation.range = {extent:g}: beyond the grid of '

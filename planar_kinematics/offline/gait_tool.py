@@ -31,6 +31,7 @@ import numpy as np
 from planar_kinematics.locomotion import gait as gaits
 from planar_kinematics.locomotion import optimize as optimal
 from planar_kinematics.locomotion.swim import COSTS, describe_displacement, STEPS_PER_CYCLE, swim
+from planar_kinematics.locomotion.table import TABLE
 from planar_kinematics.offline.plotting import plot_swim
 from planar_kinematics.pipeline.parameters import config_from_file
 
@@ -210,7 +211,7 @@ def main(argv=None):
     name, unit, _ = COSTS[physics.energy_output]
     if name is None:
         print(f'cost: none (physics.model {physics.model}: '
-              + ('its file has no metric)' if physics.model == 'table'
+              + ('its file has no metric)' if physics.model == TABLE
                  else 'the wheels do no work)'))
     else:
         print(f'{name} per cycle: {result.cost / args.cycles:.6g} {unit}')

@@ -11,6 +11,8 @@ A type is ``bool``, ``integer``, ``double``, ``string``, ``double[]`` or
 from dataclasses import dataclass
 import re
 
+from planar_kinematics.core import rate_estimators
+
 NODE_NAME = 'planar_kinematics'
 # Parameters every rclpy node declares itself (not in PARAMETERS).
 ROS_NODE_PARAMETERS = ('use_sim_time', 'start_type_description_service')
@@ -192,7 +194,7 @@ PARAMETERS = {
         'no velocity state interface), estimate that r_dot from the stamped positions with '
         'joint_states.velocity_estimator; false: take it as zero'),
     'joint_states.velocity_estimator': ParameterSpec(
-        'string', 'adaptive_kalman',
+        'string', rate_estimators.DEFAULT,
         'adaptive_kalman (a Kalman filter of position, rate and acceleration per joint that '
         'tunes its bandwidth and noise to the motion; causal, no lag of half a step) or '
         'finite_difference (backward difference of the last two stamped positions): how '

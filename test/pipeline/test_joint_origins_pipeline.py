@@ -17,6 +17,7 @@ import numpy as np
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
 import pytest
+from support.outputs import EVERY_OUTPUT
 
 N = 5
 LENGTHS = np.array([0.5, 0.75, 0.4, 0.9, 0.6])
@@ -30,17 +31,7 @@ STRAIGHT = {
     'chain.link_lengths': LENGTHS.tolist(),
     'chain.joint_names': [f'j{k}' for k in range(N - 1)],
     'chain.base_link': 'l2',
-    'publish.frames': ['proximal', 'medial', 'distal'],
-    'odometry.enabled': True,
-    'publish.link_poses': True,
-    'publish.markers': True,
-    'publish.jacobians': True,
-    'publish.aggregate': True,
-    'tf.enabled': True,
-    'twist.covariance': True,
-    'joint_states.velocity_variance': [0.01],
-    'publish.connection': True,
-    'publish.power': True,
+    **EVERY_OUTPUT,
 }
 BENT = {**STRAIGHT, 'chain.link_lengths': [float(LENGTHS[-1])],
         'chain.joint_origins': np.stack([LENGTHS[:-1] * np.cos(PHI[:-1]),

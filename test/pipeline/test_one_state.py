@@ -15,6 +15,7 @@ from planar_kinematics.core.kernels import Kernels
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
 import pytest
+from support.outputs import EVERY_OUTPUT
 
 ENTRY_POINTS = {Kernels: ('propagate', 'planar', 'half_angles', 'i_medial'),
                 Chain: ('compose_frames', 'jacobians')}
@@ -27,20 +28,7 @@ SNAKE = {
     'chain.joint_types': ['revolute', 'prismatic', 'revolute', 'revolute'],
     'body_frame.offset': [0.1, -0.05, 0.3],
 }
-EVERYTHING = {
-    'publish.frames': ['proximal', 'medial', 'distal'],
-    'odometry.enabled': True,
-    'publish.link_poses': True,
-    'publish.markers': True,
-    'publish.representation': 'spatial',
-    'publish.jacobians': True,
-    'publish.aggregate': True,
-    'tf.enabled': True,
-    'twist.covariance': True,
-    'joint_states.velocity_variance': [0.01],
-    'publish.connection': True,
-    'publish.power': True,
-}
+EVERYTHING = dict(EVERY_OUTPUT, **{'publish.representation': 'spatial'})
 
 
 @pytest.fixture

@@ -22,6 +22,7 @@ from planar_kinematics.ros import messages, outputs
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from std_msgs.msg import Float64, Float64MultiArray
+from support.outputs import EVERY_OUTPUT
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 from visualization_msgs.msg import MarkerArray
 
@@ -31,18 +32,7 @@ THREE = {
     'chain.joint_names': ['a1', 'a2'],
     'frame_prefix': 'r1/',
 }
-EVERYTHING = dict(THREE, **{
-    'publish.frames': ['proximal', 'medial'],
-    'twist.covariance': True,
-    'odometry.enabled': True,
-    'publish.link_poses': True,
-    'publish.markers': True,
-    'publish.jacobians': True,
-    'publish.aggregate': True,
-    'tf.enabled': True,
-    'publish.connection': True,
-    'publish.power': True,
-})
+EVERYTHING = {**THREE, **EVERY_OUTPUT, 'publish.frames': ['proximal', 'medial']}
 LINK_FRAMES = ['tail_proximal', 'mid_proximal', 'head_proximal', 'tail', 'mid', 'head']
 
 
