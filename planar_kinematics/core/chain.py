@@ -88,6 +88,66 @@ def _is_empty(values):
     return values is None or (_is_list(values) and len(values) == 0)
 
 
+def _link_masses(link_masses, link_lengths, N):
+    """Return the N link masses, >= 0 with a positive total (default: the lengths)."""
+    if link_masses is None or (_is_list(link_masses) and len(link_masses) == 0):
+        return link_lengths.copy()
+    # A URDF link without <inertial> is massless: zeros, but not all of them.
+    link_masses = _finite_array('chain.link_masses', link_masses, N, positive=False)
+    for k, mass in enumerate(link_masses):
+        if mass < 0.0:
+            raise ValueError(f'chain.link_masses[{k}] = {mass}: must be positive '
+                             '(or 0: a massless link)')
+    if link_masses.sum() <= 0.0:
+        raise ValueError(f'chain.link_masses = {link_masses.tolist()}: every link '
+                         'massless; the chain needs a positive total mass')
+    return link_masses
+
+
+def _joint_types(joint_types, n):
+    """Return the n joint types as a tuple (default: all revolute)."""
+    if joint_types is None or (_is_list(joint_types) and len(joint_types) == 0):
+        return (REVOLUTE,) * n
+    if not _is_list(joint_types):
+        raise ValueError(f'chain.joint_types = {joint_types!r}: expected a list of strings')
+    if len(joint_types) != n:
+        raise ValueError(f'chain.joint_types has {len(joint_types)} entries, expected {n}')
+    for k, joint_type in enumerate(joint_types):
+        if joint_type not in JOINT_TYPES:
+            raise ValueError(f'chain.joint_types[{k}] = {joint_type!r}: must be '
+                             'revolute or prismatic')
+    return tuple(joint_types)
+
+
+def _base_link_index(base_link, link_names):
+    """Return the base link's 0-based index from its name or index (default: the middle)."""
+    N = len(link_names)
+    if base_link is None or base_link == '':
+        return (N + 1) // 2 - 1
+    if isinstance(base_link, numbers.Integral) and not isinstance(base_link, bool):
+        if not 0 <= base_link < N:
+            raise ValueError(f'chain.base_link = {base_link}: no such link index')
+        return int(base_link)
+    if base_link in link_names:
+        return link_names.index(base_link)
+    raise ValueError(f'chain.base_link = {base_link!r} is not in chain.link_names')
+
+
+def _modes(modes, n):
+    """Return the mode matrix B as an (n, m) array of finite numbers."""
+    try:
+        modes = np.array(modes, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f'modes = {modes!r}: expected an (n, m) matrix of numbers') from None
+    if modes.ndim == 1:
+        modes = modes[:, None]
+    if modes.ndim != 2 or modes.shape[0] != n:
+        raise ValueError(f'modes has shape {modes.shape}, expected ({n}, m)')
+    if not np.all(np.isfinite(modes)):
+        raise ValueError('modes contains a non-finite value')
+    return modes
+
+
 def _wrapped_turns(origins, phi):
     """
     Return the joint origins P_i, each theta_i moved by a multiple of 2 pi.
@@ -239,18 +299,7 @@ class Chain:
             link_lengths = _finite_array('chain.link_lengths', link_lengths, N, positive=True)
         else:
             joint_origins, link_lengths = _joint_origins(joint_origins, link_lengths, N)
-        if link_masses is None or (_is_list(link_masses) and len(link_masses) == 0):
-            link_masses = link_lengths.copy()
-        else:
-            # A URDF link without <inertial> is massless: zeros, but not all of them.
-            link_masses = _finite_array('chain.link_masses', link_masses, N, positive=False)
-            for k, mass in enumerate(link_masses):
-                if mass < 0.0:
-                    raise ValueError(f'chain.link_masses[{k}] = {mass}: must be positive '
-                                     '(or 0: a massless link)')
-            if link_masses.sum() <= 0.0:
-                raise ValueError(f'chain.link_masses = {link_masses.tolist()}: every link '
-                                 'massless; the chain needs a positive total mass')
+        link_masses = _link_masses(link_masses, link_lengths, N)
         n = N - 1 if base == MOBILE else N
         joint_names = _names('chain.joint_names', joint_names)
         if len(joint_names) != n:
@@ -258,44 +307,14 @@ class Chain:
             raise ValueError(
                 f'chain.joint_names has {len(joint_names)} names: a {base} chain of {N} links '
                 f'needs {count} = {n}')
-        if joint_types is None or (_is_list(joint_types) and len(joint_types) == 0):
-            joint_types = (REVOLUTE,) * n
-        if not _is_list(joint_types):
-            raise ValueError(f'chain.joint_types = {joint_types!r}: expected a list of strings')
-        if len(joint_types) != n:
-            raise ValueError(f'chain.joint_types has {len(joint_types)} entries, expected {n}')
-        for k, joint_type in enumerate(joint_types):
-            if joint_type not in JOINT_TYPES:
-                raise ValueError(f'chain.joint_types[{k}] = {joint_type!r}: must be '
-                                 'revolute or prismatic')
-        joint_types = tuple(joint_types)
-        if base_link is None or base_link == '':
-            b = (N + 1) // 2 - 1
-        elif isinstance(base_link, numbers.Integral) and not isinstance(base_link, bool):
-            if not 0 <= base_link < N:
-                raise ValueError(f'chain.base_link = {base_link}: no such link index')
-            b = int(base_link)
-        elif base_link in link_names:
-            b = link_names.index(base_link)
-        else:
-            raise ValueError(f'chain.base_link = {base_link!r} is not in chain.link_names')
+        joint_types = _joint_types(joint_types, n)
+        b = _base_link_index(base_link, link_names)
         base_pose = _finite_array('chain.base_pose', base_pose, 3)
         if not _is_empty(prismatic_angles):
             prismatic_angles = _finite_array('chain.prismatic_angles', prismatic_angles, n)
         else:
             prismatic_angles = None
-        if modes is not None:
-            try:
-                modes = np.array(modes, dtype=float)
-            except (TypeError, ValueError):
-                raise ValueError(f'modes = {modes!r}: expected an (n, m) matrix of numbers') \
-                    from None
-            if modes.ndim == 1:
-                modes = modes[:, None]
-            if modes.ndim != 2 or modes.shape[0] != n:
-                raise ValueError(f'modes has shape {modes.shape}, expected ({n}, m)')
-            if not np.all(np.isfinite(modes)):
-                raise ValueError('modes contains a non-finite value')
+        modes = None if modes is None else _modes(modes, n)
         return cls(link_names, link_lengths, link_masses, joint_names, joint_types,
                    base, b, base_pose, modes, joint_origins, prismatic_angles)
 
