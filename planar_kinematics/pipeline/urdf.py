@@ -322,13 +322,10 @@ def _geometry_in_plane(bodies, base):
     ground, chain = (bodies[0], bodies[1:]) if base == FIXED else (None, bodies)
     origins = [urdf_plane.planar_relative(a.planar, b.planar)
                for a, b in zip(chain[:-1], chain[1:])]
-    for body, origin in zip(chain, origins):
-        if math.hypot(origin[0], origin[1]) <= TOLERANCE:
-            raise ValueError(f'joint {body.exit.joint.name!r}: at the origin of link '
-                             f'{body.first!r} in the plane, so that link has length 0, which '
-                             'the chain does not take'
-                             + (' (chain.base fixed makes the root the ground)'
-                                if base == MOBILE and body is chain[0] else ''))
+    # A joint at its parent's origin (within TOLERANCE) makes a link of length 0, exactly:
+    # its medial and distal frames are its URDF frame, not turned by a rounding's atan2.
+    origins = [(0.0, 0.0, float(o[2])) if math.hypot(o[0], o[1]) <= TOLERANCE else o
+               for o in origins]
     base_pose = (0.0, 0.0, 0.0)
     if ground is not None:
         base_pose = tuple(float(v) for v in urdf_plane.planar_relative(

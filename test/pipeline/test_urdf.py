@@ -348,10 +348,6 @@ REFUSALS = {
                                axes=['0 0 1', '1 0 1', '0 0 1', '0 0 1']),
                          r"^joint 'snake/joint_2': prismatic axis \(1.0, 0.0, 1.0\) is "
                          r'neither in the plane nor along its axis \(0.0, 0.0, 1.0\)'),
-    'zero length': (snake(sensors=False).replace('origin xyz="0.25 0.0 0.0"',
-                                                 'origin xyz="0 0 0.1"', 1),
-                    r"^joint 'snake/joint_2': at the origin of link 'snake/link_2' in the "
-                    'plane, so that link has length 0'),
     'massless': (snake(masses=[0.0] * 5),
                  r"^links \['snake/link_1', .*\]: every <inertial> mass is 0 kg"),
     'negative mass': (snake(masses=[1.0, 1.0, -1.0, 1.0, 1.0]),
@@ -494,10 +490,11 @@ def test_urdf2casadi_snake_is_refused_for_its_y_axes_not_its_zero_origins():
         chain_description(casadi_snake())
     with pytest.raises(ValueError, match=r'^robot_description \(parameter\): ' + pattern[1:]):
         build_config({'chain.description': 'urdf', 'robot_description': casadi_snake()})
-    # With its axes made planar the origins are what is left: every joint on the last.
-    with pytest.raises(ValueError, match=r"^joint 'joint1': at the origin of link 'base_link' "
-                                         'in the plane, so that link has length 0'):
-        chain_description(casadi_snake(axes=['0 0 1'] * 16))
+    # With its axes made planar every joint sits on the last: links of length 0 but the
+    # last, whose frames are their URDF frames.
+    stacked = chain_description(casadi_snake(axes=['0 0 1'] * 16), end_link_length=0.2)
+    assert stacked.link_lengths == (0.0,) * 16 + (0.2,)
+    assert [o[:2] for o in stacked.joint_origins] == [(0.0, 0.0)] * 16
     # A base_link without inertial is massless.
     massless = chain_description(casadi_snake(axes=['0 0 1'] * 16, x=0.2),
                                  end_link_length=0.2)
@@ -541,9 +538,10 @@ def test_refusals_check_joint_kinds_and_axes_then_the_plane_then_the_offsets(cas
     (secondary, both), pattern = ORDER[case]
     with pytest.raises(ValueError, match=pattern):
         chain_description(both)
-    # The secondary reason is real: alone, it is named.
-    with pytest.raises(ValueError, match=r"^joint 'snake/joint_1': at the origin of link "):
-        chain_description(secondary)
+    # The early origin alone is taken: link_1 has length 0, exactly.
+    description = chain_description(secondary)
+    assert description.link_lengths[0] == 0.0
+    assert description.joint_origins[0] == (0.0, 0.0, 0.0)
 
 
 # -- fixed joints merged into chain links, inertials --------------------------------
@@ -709,6 +707,40 @@ def _pinocchio_inertias(text, names):
     bodies = [model.inertias[k] for k in joints]
     return (np.array([b.mass for b in bodies]), np.array([b.lever[:2] for b in bodies]),
             np.array([b.inertia[2, 2] for b in bodies]))
+
+
+def test_centres_of_mass_off_a_segment_at_an_angle_are_pinocchios_in_g():
+    # Joints off x (phi_i != 0) and one at its parent's origin (a link of length 0): the
+    # offset of link i's centre of mass c from its medial frame, in g_i, is g_i^-1 c with
+    # g_i = f_i (0, 0, phi_i)(l_i / 2, 0, 0), phi_i and l_i written here from the origins
+    # and c pinocchio's lever of the body in f_i (the joint's frame).
+    origins = [(0.3, 0.12, 0.4), (0.0, 0.0, -0.7), (-0.2, 0.25, 1.1)]
+    coms = [(0.1, 0.05), (-0.04, 0.02), (0.2, -0.1), (0.15, 0.03)]
+    parts = ['<?xml version="1.0"?>', '<robot name="bent">']
+    for i, (x, y) in enumerate(coms):
+        parts.append(f'<link name="l{i}"><inertial><origin xyz="{x} {y} 0"/><mass value="1"/>'
+                     '<inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="0.5"/></inertial>'
+                     '</link>')
+    for k, (x, y, theta) in enumerate(origins):
+        parts.append(f'<joint name="j{k}" type="revolute"><parent link="l{k}"/>'
+                     f'<child link="l{k + 1}"/><origin xyz="{x} {y} 0" rpy="0 0 {theta}"/>'
+                     '<axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/>'
+                     '</joint>')
+    text = '\n'.join(parts + ['</robot>'])
+    d = chain_description(text, end_link_length=0.4)
+    _, levers, _ = _pinocchio_inertias(text, d.joint_names)
+    expected = []
+    for i, c in enumerate(levers):
+        x, y = origins[i][:2] if i < len(origins) else (0.4, 0.0)
+        phi, length = math.atan2(y, x), math.hypot(x, y)
+        g = np.array([[math.cos(phi), -math.sin(phi), 0.5 * length * math.cos(phi)],
+                      [math.sin(phi), math.cos(phi), 0.5 * length * math.sin(phi)],
+                      [0.0, 0.0, 1.0]])
+        expected.append((np.linalg.inv(g) @ np.array([c[0], c[1], 1.0]))[:2])
+    assert d.link_lengths[1] == 0.0
+    np.testing.assert_allclose(d.com_offsets, expected, rtol=0.0, atol=1e-15)
+    momentum = momentum_inertials(d, 'floating')
+    np.testing.assert_allclose(momentum.com_offsets, expected, rtol=0.0, atol=1e-15)
 
 
 def test_merged_inertials_are_pinocchios_spine_without_leaves_momentum_with():

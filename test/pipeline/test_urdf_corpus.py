@@ -22,20 +22,22 @@ import pytest
 from support import urdf_oracle
 
 DATA = Path(__file__).resolve().parents[1] / 'data' / 'urdf'
-# File -> the bases it is read with.  A fixed-base robot (welded to a world link) is
-# read fixed; those whose root is free to move, mobile as well.
+# File -> the bases it is read with: fixed (the root is the ground) and mobile (the root
+# is link 1, free to move), also for arms whose first joint sits at the root's origin (a
+# link of length 0, as the cart of the cart-pole whose pole pivots at the cart's origin).
 PLANAR = {
-    'drake_double_pendulum.urdf': ('fixed',),
+    'bullet_cartpole.urdf': ('fixed', 'mobile'),
+    'drake_double_pendulum.urdf': ('fixed', 'mobile'),
     'drake_pendulum.urdf': ('fixed', 'mobile'),
     'erd_asr_twodofs.urdf': ('fixed', 'mobile'),
     'erd_double_pendulum.urdf': ('fixed', 'mobile'),
     'erd_double_pendulum_continuous.urdf': ('fixed', 'mobile'),
-    'erd_double_pendulum_simple.urdf': ('fixed',),
-    'guozia_scara.urdf': ('fixed',),
-    'kunal_rrbot.urdf': ('fixed',),
-    'rbe500_scara.urdf': ('fixed',),
+    'erd_double_pendulum_simple.urdf': ('fixed', 'mobile'),
+    'guozia_scara.urdf': ('fixed', 'mobile'),
+    'kunal_rrbot.urdf': ('fixed', 'mobile'),
+    'rbe500_scara.urdf': ('fixed', 'mobile'),
     'slither_snake.urdf': ('fixed', 'mobile'),
-    'sorydi3_theta_theta.urdf': ('fixed',),
+    'sorydi3_theta_theta.urdf': ('fixed', 'mobile'),
     'trep_rrbot.urdf': ('fixed', 'mobile'),
 }
 REFUSED = {
@@ -51,9 +53,6 @@ REFUSED = {
     # rpy="1.57 0 0" is not pi/2: its prismatic joint leaves the plane by 0.046 degrees.
     'sorydi3_theta_rho.urdf': r"^joint 'd2': prismatic axis \(0.0, 0.0, 1.0\) is neither in "
                               'the plane nor along its axis',
-    # The pole pivots at the cart's own origin: a link of length 0.
-    'bullet_cartpole.urdf': r"^joint '(cart_to_pole|slider_to_cart)': at the origin of link "
-                            "'(cart|slideBar)' in the plane, so that link has length 0",
 }
 
 

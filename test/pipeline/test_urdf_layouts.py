@@ -60,8 +60,10 @@ def layouts(draw):
                 f'mount_joint{index}', 'fixed', parent, f'mount{index}',
                 (draw(numbers), draw(numbers), draw(numbers)), (roll, 0.0, draw(angles)))]
             parent = f'mount{index}'
-        # The chain joint, its origin a planar pose with a height, well away from the last.
-        r, heading = draw(st.floats(0.1, 0.5)), draw(angles)
+        # The chain joint, its origin a planar pose with a height, well away from the last
+        # or (r = 0) at the previous frame's origin in the plane: a link of length 0 if no
+        # mount moved it.
+        r, heading = draw(st.just(0.0) | st.floats(0.1, 0.5)), draw(angles)
         xyz = (r * math.cos(heading), r * math.sin(heading), draw(numbers))
         roll = draw(st.sampled_from([0.0, math.pi]))
         rpy = (*tilt, draw(angles)) if k == 0 else (roll, 0.0, draw(angles))
@@ -109,12 +111,8 @@ def _values(model, mimics, rng):
 @given(layouts(), st.integers(0, 2 ** 32 - 1))
 def test_generated_layouts_publish_pinocchios_frame_twists(layout, seed):
     text, base = layout
-    try:
-        description = chain_description(text, base)
-    except ValueError as error:
-        # Two chain joints at one point of the plane (a link of length 0) is refused.
-        assume('length 0' not in str(error))
-        raise
+    # Two chain joints at one point of the plane make a link of length 0: taken.
+    description = chain_description(text, base)
     config = build_config({'chain.description': 'urdf', 'robot_description': text,
                            'chain.base': base, 'chain.end_link_length': 0.2,
                            'publish.frames': ['proximal'], 'body_frame.type': 'link',
