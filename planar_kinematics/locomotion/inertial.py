@@ -71,8 +71,9 @@ class Inertia:
 
         :param model: ``'floating'`` (vacuum; the fluid options are ignored) or
             ``'perfect_fluid'``
-        :param link_inertias: N values > 0 (kg m^2) about each centre of mass; None or
-            empty: thin rods, m L^2 / 12
+        :param link_inertias: N values >= 0 (kg m^2) about each centre of mass; None or
+            empty: thin rods, m L^2 / 12.  A link may be massless, or a point mass, so
+            long as the locked inertia is not singular
         :param com_offsets: N pairs (c_x, c_y) (m), each centre of mass in its medial
             frame g_i (a URDF's, validated there); None: at the medial points
         :param fluid_density: rho > 0 (kg/m^2), perfect_fluid
@@ -87,12 +88,12 @@ class Inertia:
             if isinstance(link_inertias, numbers.Real):
                 raise ValueError(f'chain.link_inertias = {link_inertias!r}: expected a list, '
                                  f'one value per link ({chain.N})')
-            inertias = _per_link('chain.link_inertias', link_inertias, chain.N)
+            inertias = _per_link('chain.link_inertias', link_inertias, chain.N, zero=True)
         offsets = np.zeros((chain.N, 2)) if com_offsets is None else np.array(
             com_offsets, dtype=float).reshape(chain.N, 2)
         if model == FLOATING:
-            return cls(model, masses, inertias, 0.0, np.full(chain.N, DEFAULT_ASPECT_RATIO),
-                       offsets)
+            return _invertible(chain, cls(model, masses, inertias, 0.0,
+                                          np.full(chain.N, DEFAULT_ASPECT_RATIO), offsets))
         if isinstance(fluid_density, bool) or not isinstance(fluid_density, numbers.Real) \
                 or not math.isfinite(fluid_density) or fluid_density <= 0.0:
             raise ValueError(f'physics.fluid_density = {fluid_density!r}: must be a positive, '
@@ -105,7 +106,8 @@ class Inertia:
                          else f'physics.link_aspect_ratio[{i}]')
                 raise ValueError(f'{where} = {value}: must be in (0, 1] (b / a: the ellipse '
                                  'of each link is longest along it)')
-        return cls(model, masses, inertias, float(fluid_density), ratio, offsets)
+        return _invertible(chain, cls(model, masses, inertias, float(fluid_density), ratio,
+                                      offsets))
 
     def cache_items(self):
         """Return what a min_perturbation table depends on besides the chain."""
@@ -117,6 +119,28 @@ class Inertia:
     def connection(self, chain):
         """Return the fast :class:`Connection` of this model on ``chain``."""
         return Connection(chain, self)
+
+
+def _invertible(chain, inertia):
+    """
+    Return ``inertia``, or refuse it when its locked inertia M_xixi is singular.
+
+    M_xixi sums every link's M_i moved to the base: positive definite at every shape
+    when one M_i is (a link with mass and izz > 0, or in a fluid), else judged at the
+    straight shape.  Massless links and point masses are otherwise taken.
+    """
+    M = link_inertia_matrices(chain, inertia)                             # (N, 3, 3)
+    if np.any(np.linalg.eigvalsh(M)[:, 0] > 0.0) or not chain.mobile:
+        return inertia
+    eigenvalues = np.linalg.eigvalsh(locked_inertia(chain, inertia, np.zeros(chain.n))[:3, :3])
+    if eigenvalues[0] > 1e-12 * max(eigenvalues[-1], 0.0):
+        return inertia
+    light = [name for name, m, i in zip(chain.link_names, inertia.masses, inertia.inertias)
+             if m <= 0.0 or i <= 0.0]
+    raise ValueError(f'physics.model {inertia.model}: the locked inertia is singular (links '
+                     f'{light} are massless or point masses, and no link has both mass and '
+                     'izz): give them mass in chain.link_masses and izz in '
+                     'chain.link_inertias (with a URDF: their <inertial>)')
 
 
 def physics(chain, model, link_inertias=None, fluid_density=1.0,

@@ -84,7 +84,7 @@ def physics(chain, model=VISCOUS, drag_coefficient=1.0, drag_ratio=2.0, **_):
     return Drag.from_description(chain, drag_coefficient, drag_ratio)
 
 
-def _per_link(field, value, N):
+def _per_link(field, value, N, zero=False):
     if isinstance(value, numbers.Real) and not isinstance(value, bool):
         values = [float(value)] * N
     elif isinstance(value, (list, tuple, np.ndarray)) and all(
@@ -97,9 +97,10 @@ def _per_link(field, value, N):
         raise ValueError(f'{field} = {value!r}: expected a number or a list of numbers, one '
                          'per link')
     for i, v in enumerate(values):
-        if not math.isfinite(v) or v <= 0.0:
+        if not math.isfinite(v) or v < 0.0 or (v == 0.0 and not zero):
             where = field if len(set(values)) == 1 else f'{field}[{i}]'
-            raise ValueError(f'{where} = {v}: must be positive and finite')
+            raise ValueError(f'{where} = {v}: must be positive and finite'
+                             + (' (or 0)' if zero else ''))
     return np.array(values)
 
 

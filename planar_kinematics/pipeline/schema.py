@@ -81,10 +81,10 @@ PARAMETERS = {
         'kg, each > 0, used by com_mean; default: the lengths (uniform density)'),
     'chain.link_inertias': ParameterSpec(
         'double[]', None,
-        'kg m^2, each > 0: rotational inertia of each link about its medial point (its centre '
-        'of mass), used by physics.model floating and perfect_fluid; default: thin rods, '
-        'm L^2/12; with chain.description urdf these models take izz and the centre of mass '
-        'from each <inertial>, and refuse this parameter'),
+        'kg m^2, each >= 0 (0: a point mass): rotational inertia of each link about its '
+        'medial point (its centre of mass), used by physics.model floating and perfect_fluid; '
+        'default: thin rods, m L^2/12; with chain.description urdf these models take izz '
+        'and the centre of mass from each <inertial>, and refuse this parameter'),
     'chain.joint_names': ParameterSpec(
         'string[]', None,
         'required: N-1 (mobile) or N (fixed) joint names as they appear in '

@@ -151,8 +151,9 @@ def momentum_inertials(link_names, inertials, model):
     batteries) add their mass and inertia here.  The planar models use izz
     about the plane's axis: an inertia tensor whose principal axes are turned
     out of the plane (ixz or iyz in the chain link's axes beyond
-    :data:`PRODUCT_TOLERANCE` of its largest moment) is refused, and so is a
-    chain link without mass or izz, whose M_i the models cannot invert.
+    :data:`PRODUCT_TOLERANCE` of its largest moment) is refused.  A chain link
+    without mass (no ``<inertial>``) or izz is taken: the model refuses only a
+    singular locked inertia (:class:`~planar_kinematics.locomotion.inertial.Inertia`).
 
     :param link_names: the chain links' names
     :param inertials: per chain link its :class:`Inertial` records
@@ -162,17 +163,13 @@ def momentum_inertials(link_names, inertials, model):
     """
     masses, inertias, coms = [], [], []
     for name, records in zip(link_names, inertials):
-        if not records or sum(r.mass for r in records) <= 0.0:
-            raise ValueError(f'link {name!r} is massless (no <inertial> in it nor in any '
-                             f'link fixed to it): physics.model {model} needs every chain '
-                             "link's mass and inertia (choose physics.model viscous)")
         for record in records:
             check(record)
             _check_tilt(record, name, model)
         mass, com, izz = total(records)
-        if izz <= 0.0:
+        if izz < 0.0:
             raise ValueError(f'link {name!r}: inertial izz about its centre of mass = '
-                             f'{show(izz)} kg m^2: physics.model {model} needs it positive')
+                             f'{show(izz)} kg m^2: physics.model {model} needs it >= 0')
         masses.append(mass)
         inertias.append(izz)
         coms.append(com)

@@ -36,8 +36,10 @@ def cache(tmp_path, monkeypatch):
 @pytest.mark.parametrize('extra, words', [
     ({'physics.model': 'floating', 'chain.link_inertias': [0.1, -0.2, 0.1]},
      r'chain\.link_inertias\[1\] = -0\.2: must be positive'),
-    ({'physics.model': 'floating', 'chain.link_inertias': [0.1, 0.0, 0.1]},
-     r'chain\.link_inertias\[1\] = 0\.0: must be positive'),
+    ({'physics.model': 'floating', 'chain.link_inertias': [0.0, 0.0, 0.0],
+      'chain.link_masses': [0.0, 1.0, 0.0]},
+     r"^physics.model floating: the locked inertia is singular \(links \['tail', 'middle', "
+     r"'head'\] are massless or point masses"),
     ({'physics.model': 'perfect_fluid', 'chain.link_inertias': [0.1, 0.2]},
      r'chain\.link_inertias has 2 values'),
     ({'physics.model': 'perfect_fluid', 'physics.fluid_density': 0.0},

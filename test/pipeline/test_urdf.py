@@ -849,10 +849,6 @@ def _tilted_tensor(text):
 
 
 MOMENTUM_REFUSALS = {
-    'no inertial': (_without_inertial(kdl_snake(leaves=False), 'head'),
-                    r"^link 'head' is massless \(no <inertial> in it nor in any link fixed to "
-                    r"it\): physics.model floating needs every chain link's mass and inertia "
-                    r'\(choose physics.model viscous\)$'),
     'tilted tensor': (_tilted_tensor(kdl_snake()),
                       r"^link 'module_3': <inertial> principal axes are turned out of the plane "
                       r"\(ixz = 0.000753224, iyz = 0.0 kg m\^2 in the axes of link 'module_3'\):"
@@ -862,11 +858,6 @@ MOMENTUM_REFUSALS = {
         '<origin xyz="0.15 -0.02 0.02" rpy="1.2 0.0 0.0"/>'),
         r"^link 'battery': <inertial> principal axes are turned out of the plane \(.*in the "
         r"axes of link 'kdl_dummy_root'\)"),
-    'point mass': (kdl_snake(leaves=False).replace(
-        'ixx="0.001" ixy="0.0" ixz="0.0" iyy="0.003" iyz="0.0" izz="0.0031"',
-        'ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"'),
-        r"^link 'module_3': inertial izz about its centre of mass = 0.0 kg m\^2: "
-        'physics.model floating needs it positive$'),
 }
 
 
@@ -952,11 +943,10 @@ def test_links_without_inertial_or_mass_are_massless():
     config = build_config({'chain.description': 'urdf', 'robot_description': partial})
     assert config.body_frame.weights[1] == 0.0
     assert config.body_frame.weights.sum() == pytest.approx(1.0)
-    # Under a momentum model a massless chain link has no M_i to invert: refused by name.
-    with pytest.raises(ValueError, match=r"^robot_description \(parameter\): link 'module_2' "
-                                         r'is massless .*physics.model floating needs'):
-        build_config({'chain.description': 'urdf', 'robot_description': partial,
-                      'physics.model': 'floating'})
+    # Under a momentum model too: the others' locked inertia is not singular.
+    floating = build_config({'chain.description': 'urdf', 'robot_description': partial,
+                             'physics.model': 'floating'})
+    assert floating.physics.masses[1] == 0.0 and floating.physics.inertias[1] == 0.0
 
 
 @pytest.mark.parametrize('case', sorted(MERGED_REFUSALS))

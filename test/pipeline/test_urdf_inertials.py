@@ -207,15 +207,41 @@ def test_link_inertias_beside_a_urdf_are_refused_under_a_momentum_model():
                                'physics.model': 'viscous'}))
 
 
-def test_a_urdf_link_without_inertial_is_refused_under_a_momentum_model():
+def test_a_urdf_link_without_inertial_is_massless_under_a_momentum_model():
+    # The locked inertia of the others is not singular: A is pinocchio's, whose URDF
+    # body is massless too.
     text = com_offset_snake().replace(
         '<inertial><origin xyz="0.2 -0.04 0.0" rpy="0 0 -0.3"/><mass value="0.9"/>'
         '<inertia ixx="0.001" ixy="0.0" ixz="0" iyy="0.006" iyz="0" izz="0.0065"/></inertial>',
         '')
     assert text != com_offset_snake()
-    with pytest.raises(ValueError, match=r"^robot_description \(parameter\): link 'middle' is "
-                                         r'massless .*physics\.model perfect_fluid needs'):
-        build_config(dict(URDF, robot_description=text, **{'physics.model': 'perfect_fluid'}))
+    config = build_config(dict(URDF, robot_description=text))
+    assert config.chain.link_masses[1] == 0.0 and config.physics.inertias[1] == 0.0
+    build_config(dict(URDF, robot_description=text, **{'physics.model': 'perfect_fluid'}))
+    for seed in range(3):
+        r = np.random.default_rng(seed).uniform(-2.0, 2.0, 2)
+        M = pinocchio_locked_inertia(text, config, r)
+        A_pin = np.linalg.solve(M[:3, :3], M[:3, 3:])
+        np.testing.assert_allclose(config.connection.local_connection_one(r.tolist()), A_pin,
+                                   rtol=0, atol=1e-13 * max(1.0, np.abs(A_pin).max()))
+        np.testing.assert_allclose(config.connection.local_connection(r), A_pin, rtol=0,
+                                   atol=1e-13 * max(1.0, np.abs(A_pin).max()))
+
+
+def test_only_a_singular_locked_inertia_is_refused_naming_the_links_and_parameters():
+    chain = Chain.from_description(['a', 'b', 'c'], [0.3, 0.4, 0.5], ['j1', 'j2'],
+                                   link_masses=[0.0, 1.0, 0.0])
+    # b a point mass, a and c massless: nothing resists a turn about b's centre.
+    with pytest.raises(ValueError, match=r'^physics.model floating: the locked inertia is '
+                                         r"singular \(links \['a', 'b', 'c'\] are massless or "
+                                         r'point masses.*chain.link_masses.*chain.link_inertias'):
+        physics_of(chain, 'floating', link_inertias=[0.0, 0.0, 0.0])
+    # Two point masses apart are not singular; nor is one rigid body among massless links.
+    physics_of(Chain.from_description(['a', 'b', 'c'], [0.3, 0.4, 0.5], ['j1', 'j2'],
+                                      link_masses=[1.0, 0.0, 1.0]),
+               'floating', link_inertias=[0.0, 0.0, 0.0])
+    physics_of(chain, 'floating', link_inertias=[0.0, 0.1, 0.0])
+    physics_of(chain, 'perfect_fluid', link_inertias=[0.0, 0.0, 0.0])   # the fluid's mass
 
 
 def test_curvature_and_the_gait_optimiser_see_the_offsets():
