@@ -25,11 +25,11 @@ from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.params_file import unknown_parameters
 from planar_kinematics.pipeline.schema import NODE_NAME, PARAMETERS, TOPIC
 from planar_kinematics.pipeline.update import (DROPPED, IGNORED, NON_FINITE, OUTSIDE_GRID,
-                                               Pipeline, PUBLISHED, SINGULAR, STALE, STALE_JOINTS,
-                                               UNDEFINED_FRAME, WAITING)
+                                               Pipeline, PUBLISHED, RATES_PENDING, SINGULAR, STALE,
+                                               STALE_JOINTS, UNDEFINED_FRAME, WAITING)
 from planar_kinematics.ros import messages, outputs
 from planar_kinematics.ros.qos import incompatible_qos_text, input_qos
-from planar_kinematics.ros.runtime import run
+from planar_kinematics.ros.runtime import node_options, OptionsParser, run
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockChange, ClockType, JumpThreshold
 from rclpy.duration import Duration
@@ -601,6 +601,9 @@ class KinematicsNode(Node):
         elif update.outcome == STALE_JOINTS:
             self._warn(STALE_JOINTS, f'{update.reason}: not publishing (set '
                                      'joint_states.hold_stale to hold their last values)')
+        elif update.outcome == WAITING and update.reason.endswith(RATES_PENDING):
+            if self._may_warn(WAITING):   # a stream without velocities starts so: no warning
+                self.get_logger().info(update.reason)
         elif update.outcome == WAITING:
             self._warn(WAITING, update.reason)
         elif update.outcome in (OUTSIDE_GRID, UNDEFINED_FRAME):
@@ -685,8 +688,27 @@ def _not_published(update):
     return update.outcome
 
 
+def options_parser():
+    """Return the parser of kinematics_node's command line before ``--ros-args``: its help."""
+    return OptionsParser(
+        prog='kinematics_node', allow_abbrev=False,
+        usage='kinematics_node [-h] --ros-args --params-file PARAMS.yaml [-p NAME:=VALUE ...]',
+        description='Publish the body velocity of every link frame of a planar chain and of its '
+        'body frame (link_twists/<frame>, body_frame/twist) from joint_states, and, for a '
+        'mobile chain, body_twist or (twist.source: connection) its physics model.',
+        epilog='Its parameters are ROS parameters: a params file needs at least '
+        'chain.link_names, chain.link_lengths and chain.joint_names (e.g. '
+        'config/three_link_swimmer.yaml); every parameter: docs/parameters.md.')
+
+
 def main(args=None):
     """Run kinematics_node until Ctrl-C or shutdown; exit 1 on a start-up error."""
+    argv = sys.argv if args is None else args
+    try:
+        node_options(options_parser(), argv)   # --help prints the help and exits
+    except ValueError as error:
+        print(f'[FATAL] [{NODE_NAME}]: {error}', file=sys.stderr)
+        return 1
     return run(KinematicsNode, NODE_NAME, args)
 
 

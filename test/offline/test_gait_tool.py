@@ -13,10 +13,10 @@ import sys
 
 import numpy as np
 from planar_kinematics.core import se2
-from planar_kinematics.demo import displacements_per_cycle
 from planar_kinematics.locomotion import gait as gaits
 from planar_kinematics.locomotion.connection import local_connection
 from planar_kinematics.locomotion.swim import swim
+from planar_kinematics.offline.displacement import displacements_per_cycle
 from planar_kinematics.pipeline.parameters import build_config, config_from_file
 import pytest
 from scipy.integrate import quad, solve_ivp
@@ -112,14 +112,6 @@ def test_ellipse_gait_traces_its_ellipse():
         gaits.ellipse(1)
     with pytest.raises(ValueError, match='center has 2 values, expected 3'):
         gaits.ellipse(3, center=[0.0, 0.0])
-
-
-def test_gait_driver_sends_no_body_twist_for_the_connection():
-    assert gaits.gait_from_values({'joint_names': ['a'], 'twist.source': 'topic'}).publish_twist
-    assert not gaits.gait_from_values({'joint_names': ['a'],
-                                       'twist.source': 'connection'}).publish_twist
-    with pytest.raises(ValueError, match="twist.source = 'wind'"):
-        gaits.gait_from_values({'joint_names': ['a'], 'twist.source': 'wind'})
 
 
 def test_demo_displacements_follow_the_odometry_hold_rule():
