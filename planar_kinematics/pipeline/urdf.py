@@ -322,9 +322,10 @@ def _geometry_in_plane(bodies, base):
     ground, chain = (bodies[0], bodies[1:]) if base == FIXED else (None, bodies)
     origins = [urdf_plane.planar_relative(a.planar, b.planar)
                for a, b in zip(chain[:-1], chain[1:])]
-    # A joint at its parent's origin (within TOLERANCE) makes a link of length 0, exactly:
-    # its medial and distal frames are its URDF frame, not turned by a rounding's atan2.
-    origins = [(0.0, 0.0, float(o[2])) if math.hypot(o[0], o[1]) <= TOLERANCE else o
+    # A joint at its parent's origin makes a link of length 0, exactly (rounding of the
+    # projection, within EXACT, is no length): its medial and distal frames are its URDF
+    # frame, not turned by an atan2 of rounding.  Any longer offset is the URDF's own.
+    origins = [(0.0, 0.0, float(o[2])) if math.hypot(o[0], o[1]) <= EXACT else o
                for o in origins]
     base_pose = (0.0, 0.0, 0.0)
     if ground is not None:
