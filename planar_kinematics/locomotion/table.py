@@ -235,6 +235,10 @@ def _npz_contents(path, contents):
             raise _refuse(key, path, 'samples is negative somewhere')
         unknown = extra['samples'] == 0.0
     A = _grid_array(path, contents, 'A', (3, n), grid, unknown)
+    if unknown is not None:
+        # samples 0 says "no estimate", whatever a writer filled in there (the fit fills
+        # the nearest estimate to keep its file finite): the node serves no such cell.
+        A[:, :, unknown] = np.nan
     frame = contents['frame']
     frame = str(frame.item()) if frame.dtype.kind == 'U' and frame.size == 1 else None
     if frame not in FRAMES:
@@ -242,6 +246,8 @@ def _npz_contents(path, contents):
     for name, leading in (('residual', (3, n)), ('metric', (n, n))):
         if name in contents:
             extra[name] = _grid_array(path, contents, name, leading, grid, unknown)
+            if unknown is not None:
+                extra[name][..., unknown] = np.nan
     if 'residual' in extra and np.any(extra['residual'] < 0.0):
         raise _refuse(key, path, 'residual (a standard deviation) is negative somewhere')
     return axes, A, frame, extra

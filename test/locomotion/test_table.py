@@ -434,6 +434,14 @@ def test_grid_points_without_samples_are_marked_and_their_cells_dropped(tmp_path
     assert 'samples 0' in dropped.reason and '\n' not in dropped.reason
     kept = pipeline.joint_state(1.01, NAMES, [0.2, 1.1], [0.5, 0.5])
     assert kept.outcome == PUBLISHED and non_finite(kept) is None
+    # planar_kinematics_fit keeps its file finite: the nearest estimate filled in where
+    # samples is 0.  samples 0 still means no estimate there.
+    filled = _write(tmp_path / 'filled.npz', **dict(arrays, samples=samples))
+    pipeline = Pipeline(build_config(dict(GRANULAR, **{
+        'physics.connection_table': filled, 'physics.table_length_scale': 1.0})))
+    dropped = pipeline.joint_state(1.0, NAMES, [1.0, 1.1], [0.5, 0.5])
+    assert dropped.outcome == OUTSIDE_GRID and 'has no estimate' in dropped.reason
+    assert pipeline.joint_state(1.01, NAMES, [0.2, 1.1], [0.5, 0.5]).outcome == PUBLISHED
     # NaN where there are samples, or inf anywhere, is still refused; so is a spline.
     for bad, words in ((dict(arrays, A=A), r'A is not finite everywhere'),
                        (dict(arrays, A=np.where(np.isnan(A), np.inf, A), samples=samples),
