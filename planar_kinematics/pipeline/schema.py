@@ -24,7 +24,7 @@ import re
 from planar_kinematics.core.body_frame import KINDS, MIN_PERTURBATION, STARTS
 from planar_kinematics.core.bounds import MAX_MAGNITUDE
 from planar_kinematics.core.chain import BASES, JOINT_TYPES, POINTS
-from planar_kinematics.core.rate_estimators import ESTIMATORS
+from planar_kinematics.core.rate_estimators import DEFAULT as DEFAULT_ESTIMATOR, ESTIMATORS
 from planar_kinematics.core.world import REPRESENTATIONS
 from planar_kinematics.locomotion.connection import MODELS
 from planar_kinematics.locomotion.table import INTERPOLATIONS, SYMMETRIES
@@ -249,15 +249,13 @@ PARAMETERS = {
         required=True),
     'chain.link_masses': ParameterSpec(
         'double[]', None,
-        'kg, used by com_mean; default: the lengths (uniform density)',
-        gt=0.0),
+        'kg, each > 0, used by com_mean; default: the lengths (uniform density)'),
     'chain.link_inertias': ParameterSpec(
         'double[]', None,
-        'kg m^2: rotational inertia of each link about its medial point (its centre '
-        'of mass), used by physics.model floating and perfect_fluid; default: thin rods, '
-        'm L^2/12; with chain.description urdf these models take izz and the centre of mass '
-        'from each <inertial>, and refuse this parameter',
-        gt=0.0),
+        'kg m^2, each >= 0 (0: a point mass): rotational inertia of each link about its '
+        'medial point (its centre of mass), used by physics.model floating and perfect_fluid; '
+        'default: thin rods, m L^2/12; with chain.description urdf these models take izz '
+        'and the centre of mass from each <inertial>, and refuse this parameter'),
     'chain.joint_names': ParameterSpec(
         'string[]', None,
         'N-1 (mobile) or N (fixed) joint names as they appear in '
@@ -383,7 +381,7 @@ PARAMETERS = {
         'no velocity state interface), estimate that r_dot from the stamped positions with '
         'joint_states.velocity_estimator; false: take it as zero'),
     'joint_states.velocity_estimator': ParameterSpec(
-        'string', 'adaptive_kalman',
+        'string', DEFAULT_ESTIMATOR,
         'adaptive_kalman (a Kalman filter of position, rate and acceleration per joint that '
         'tunes its bandwidth and noise to the motion; causal, no lag of half a step) or '
         'finite_difference (backward difference of the last two stamped positions): how '

@@ -427,7 +427,7 @@ class Pipeline:
         covariances = None
         if config.twist.covariance:
             # Before the world outputs; checked with everything else by non_finite().
-            covariances = self._covariances(t, state, links, beta)
+            covariances = self._covariances(t, state, links, beta, A)
         poses = None
         if config.publish.aggregate or config.tf.enabled:
             # TF and link_twists_all carry these; joint_state checks them with the rest.
@@ -468,8 +468,8 @@ class Pipeline:
                     twists[k, :3] += inputs.along(frame)[1] * self._lift[k, 3:, 2]
         return twists.tolist()
 
-    def _covariances(self, t, state, links, beta):
-        """Return the :class:`Covariances` of one update (not yet checked finite)."""
+    def _covariances(self, t, state, links, beta, A=None):
+        """Return the :class:`Covariances` of one update (A: its A in g_b, if computed)."""
         config, inputs = self.config, self.inputs
         fresh = inputs.xi is not None and abs(t - inputs.xi_time) <= config.twist.timeout
         # A twist assumed zero (twist.assume_zero) is taken as exact.
@@ -478,7 +478,7 @@ class Pipeline:
         variance = inputs.r_dot_variance_list
         if self._from_shape:   # a table with a residual: xi_b = -A r_dot + its noise
             input_frame = 'base'
-            sigma_in = config.physics.connection.input_covariance(state, variance)
+            sigma_in = config.physics.connection.input_covariance(state, variance, A)
         sigma_links, sigma_beta = covariance.covariances(
             config.body_frame.frame, state, sigma_xi, variance, input_frame,
             config.publish.frames, sigma_in)

@@ -10,6 +10,9 @@ shapes off the grid are dropped whole, never a NaN.
 import math
 
 import numpy as np
+from planar_kinematics.core import se2
+from planar_kinematics.core.body_frame import BodyFrame
+from planar_kinematics.core.chain import Chain
 from planar_kinematics.locomotion.table import Connection, read_table
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.update import non_finite, OUTSIDE_GRID, Pipeline, PUBLISHED
@@ -185,6 +188,9 @@ def test_a_table_moves_between_frames_as_the_analytic_model(tmp_path, table_fram
     {'chain.link_names': ['a', 'b', 'c', 'd'], 'chain.link_lengths': [0.3, 0.5, 0.2, 0.4],
      'chain.joint_names': ['j1', 'j2', 'j3'], 'chain.base_link': 'd'},     # centered: a joint
     {'chain.joint_types': ['prismatic', 'revolute'], 'chain.base_link': 'head'},
+    # Joint origins off x: the slide is off the segment heading (YAML only).
+    {'chain.joint_types': ['prismatic', 'revolute'], 'chain.link_lengths': [0.4],
+     'chain.joint_origins': [0.3, 0.1, 0.2, 0.35, -0.15, 0.3]},
 ])
 @pytest.mark.parametrize('table_frame, node_frame', [('centered', 'com_mean'),
                                                      ('com_mean', 'centered')])
@@ -227,6 +233,33 @@ def test_the_per_message_and_batch_paths_agree(tmp_path):
         one = np.array([config.physics.connection.local_connection_one(list(q)) for q in r])
         np.testing.assert_allclose(one, batch, rtol=0.0, atol=1e-13)
         assert np.all(np.isnan(config.physics.connection.local_connection(np.array([1.3, 0.0]))))
+
+
+@pytest.mark.parametrize('frame', ['centered', 'com_mean'])
+def test_slides_off_the_heading_against_finite_differences(tmp_path, frame):
+    # A_b = Ad_F A_F + S_F with S_F's column j F's spatial velocity for joint j at unit
+    # rate, by central differences of F's pose; slides at an angle and off-x origins.
+    chain = Chain.from_description(
+        ['a', 'b', 'c', 'd'], [1.0], ['j1', 'j2', 'j3'], ['prismatic', 'revolute', 'prismatic'],
+        base='mobile', prismatic_angles=[0.4, 0.0, 0.3],
+        joint_origins=[1.0, 0.3, 0.2, 0.8, -0.2, 0.5, 0.5, 0.1, 0.1])
+    axis = np.linspace(-1.0, 1.0, 5)
+    A_F = np.random.default_rng(2).normal(size=(3, 3, 5, 5, 5))
+    path = _write(tmp_path / 't.npz', r1=axis, r2=axis, r3=axis, A=A_F, frame=np.array(frame))
+    connection = Connection(chain, read_table(path))
+    F = BodyFrame.from_description(chain, kind=frame)
+    r, eps = np.array([0.3, -0.2, 0.4]), 1e-6
+    pose = F.beta(r)
+    S = np.zeros((3, 3))
+    for j in range(3):
+        step = eps * np.eye(3)[j]
+        d = (F.beta(r + step) - F.beta(r - step)) / (2.0 * eps)
+        v = complex(d[0], d[1]) - 1j * d[2] * complex(pose[0], pose[1])
+        S[:, j] = v.real, v.imag, d[2]
+    expected = se2.Ad(pose) @ connection.nodes(r)[:9].reshape(3, 3) + S
+    np.testing.assert_allclose(connection.local_connection(r), expected, rtol=0.0, atol=1e-8)
+    np.testing.assert_allclose(connection.local_connection_one(list(r)), expected, rtol=0.0,
+                               atol=1e-8)
 
 
 def test_cubic_interpolation_reproduces_cubic_polynomials(tmp_path):
@@ -319,6 +352,32 @@ def test_the_residual_gives_the_twist_covariance_the_node_publishes(tmp_path):
     assert np.all(np.linalg.eigvalsh(sigma) > -1e-15) and sigma.max() > 0.0
 
 
+def test_one_interpolation_and_one_frame_change_per_message(tmp_path, monkeypatch):
+    # With twist.covariance the residual's covariance reuses the message's A_b and its
+    # interpolation; the covariance is the same as computed afresh.
+    path, axis = _viscous_table(tmp_path, 'com_mean', points=5)
+    with np.load(path) as data:
+        arrays = dict({name: data[name] for name in data.files},
+                      residual=np.full((3, 2, 5, 5), 0.01))
+    table = _write(tmp_path / 'residual.npz', **arrays)
+    config = build_config(dict(GRANULAR, **{
+        'physics.connection_table': table, 'physics.table_length_scale': 1.0,
+        'twist.covariance': True, 'joint_states.velocity_variance': [0.04, 0.09]}))
+    connection, calls = config.physics.connection, []
+    for name in ('contains', '_to_base_one'):
+        method = getattr(connection, name)
+        monkeypatch.setattr(connection, name,
+                            lambda *a, m=method, k=name: calls.append(k) or m(*a))
+    pipeline = Pipeline(config)
+    r, r_dot = [0.3, -0.45], [0.7, -1.3]
+    got = pipeline.joint_state(1.0, NAMES, r, r_dot)
+    assert got.outcome == PUBLISHED, got.reason
+    assert sorted(calls) == ['_to_base_one', 'contains']   # contains: each interpolation
+    state = config.body_frame.frame.state(r, r_dot)
+    fresh = Connection(config.chain, read_table(table)).input_covariance(state, [0.04, 0.09])
+    np.testing.assert_array_equal(connection.input_covariance(state, [0.04, 0.09]), fresh)
+
+
 def test_without_a_residual_the_connection_covariance_is_refused(tmp_path):
     path, _ = _viscous_table(tmp_path, 'com_mean', points=3)
     with pytest.raises(ValueError, match=r'twist\.covariance = true: needs twist\.source topic'
@@ -375,6 +434,14 @@ def test_grid_points_without_samples_are_marked_and_their_cells_dropped(tmp_path
     assert 'samples 0' in dropped.reason and '\n' not in dropped.reason
     kept = pipeline.joint_state(1.01, NAMES, [0.2, 1.1], [0.5, 0.5])
     assert kept.outcome == PUBLISHED and non_finite(kept) is None
+    # planar_kinematics_fit keeps its file finite: the nearest estimate filled in where
+    # samples is 0.  samples 0 still means no estimate there.
+    filled = _write(tmp_path / 'filled.npz', **dict(arrays, samples=samples))
+    pipeline = Pipeline(build_config(dict(GRANULAR, **{
+        'physics.connection_table': filled, 'physics.table_length_scale': 1.0})))
+    dropped = pipeline.joint_state(1.0, NAMES, [1.0, 1.1], [0.5, 0.5])
+    assert dropped.outcome == OUTSIDE_GRID and 'has no estimate' in dropped.reason
+    assert pipeline.joint_state(1.01, NAMES, [0.2, 1.1], [0.5, 0.5]).outcome == PUBLISHED
     # NaN where there are samples, or inf anywhere, is still refused; so is a spline.
     for bad, words in ((dict(arrays, A=A), r'A is not finite everywhere'),
                        (dict(arrays, A=np.where(np.isnan(A), np.inf, A), samples=samples),
