@@ -3,7 +3,8 @@ The latest joint values and body twist, checked message by message.
 
 Pure Python/numpy, shared by the node and the bag tool so that both answer the
 same input stream the same way.  A message that is bad in any way is dropped
-whole and the reason returned; the state is then as if it never arrived.
+whole, with a :class:`~planar_kinematics.pipeline.errors.Rejected` saying why; the
+state is then as if it never arrived.
 Times are seconds (a message's stamp, or the receiver's clock where the stamp
 is zero).
 
@@ -43,6 +44,7 @@ import statistics
 import numpy as np
 from planar_kinematics.core.bounds import MAX_MAGNITUDE, MAX_STAMP
 from planar_kinematics.core.rate_estimators import ESTIMATORS
+from planar_kinematics.pipeline.errors import DROPPED, Rejected
 from planar_kinematics.pipeline.parameters import CONNECTION, TOPIC
 
 TIME_JUMP_TOLERANCE = 1.0   # seconds a JointState may be stamped before the newest one
@@ -155,15 +157,6 @@ class GapDetector:
             stream[0] = None
 
 
-class Dropped(str):
-    """Why a message was dropped: the text, with a ``kind`` for throttling warnings."""
-
-    def __new__(cls, kind, text):
-        reason = super().__new__(cls, text)
-        reason.kind = kind
-        return reason
-
-
 def _in_bounds(values):
     """Return True when every float of a non-empty list is finite and within +-MAX_MAGNITUDE."""
     # One sum shows inf or nan anywhere (bounded values cannot overflow it), then the
@@ -187,23 +180,24 @@ def _bad_values(names, k, values):
 
 def _missing_rates(names, k, r, r_dot):
     """
-    Return (r_dot, the indices of its NaN rates), or why a message out of bounds is dropped.
+    Return (r_dot, the indices of its NaN rates); refuse a message out of bounds.
 
     NaN is a joint without a velocity (ros2_control): to be estimated; +-inf and
     huge rates, and any position out of bounds (NaN too), drop the message.  All
     NaN: (None, None), as without a velocity array.
 
     :param k: the message index of each value
+    :raises Rejected: :data:`DROPPED`, kind ``'position'`` or ``'velocity'``
     """
     bad = _bad_values(names, k, r)
     if bad:
-        return Dropped('position', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) '
-                                   f'position of {bad}')
+        raise Rejected(DROPPED, f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) position '
+                                f'of {bad}', 'position')
     bad = [names[kk] for kk, v in zip(k, r_dot)
            if v == v and not -MAX_MAGNITUDE <= v <= MAX_MAGNITUDE]
     if bad:
-        return Dropped('velocity', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) '
-                                   f'velocity of {bad}')
+        raise Rejected(DROPPED, f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) velocity '
+                                f'of {bad}', 'velocity')
     missing = [i for i, v in enumerate(r_dot) if v != v]
     return (None, None) if len(missing) == len(r_dot) else (r_dot, missing)
 
@@ -211,7 +205,7 @@ def _missing_rates(names, k, r, r_dot):
 def bad_stamp(t):
     """Return why a time t (seconds) is unusable, or None."""
     if not (math.isfinite(t) and abs(t) <= MAX_STAMP):
-        return Dropped('stamp', f'stamp {t} s is not finite or beyond +-{MAX_STAMP:g} s')
+        return f'stamp {t} s is not finite or beyond +-{MAX_STAMP:g} s'
     return None
 
 
@@ -332,7 +326,7 @@ class InputTracker:
 
     def joint_state(self, t, names, positions, velocities):
         """
-        Take one JointState; return None, or the reason it was dropped.
+        Take one JointState, or refuse it whole (nothing of it is kept).
 
         Names not in the chain are ignored.  Without a velocity array, or
         for a joint whose velocity is NaN, the rate is estimated from the
@@ -345,52 +339,51 @@ class InputTracker:
         :param names: joint names (a list or tuple)
         :param positions: one number per name (a sequence or an array)
         :param velocities: one number per name, or empty
+        :raises Rejected: :data:`DROPPED`, its kind saying what was wrong
         """
-        self.jumped = None
+        self.jumped = self._saved = None
         self.ignored = False
         if len(positions) != len(names):
-            return Dropped('positions', f'{len(names)} names but {len(positions)} positions: '
-                                        'name/position length mismatch')
+            raise Rejected(DROPPED, f'{len(names)} names but {len(positions)} positions: '
+                                    'name/position length mismatch', 'positions')
         if len(velocities) not in (0, len(names)):
-            return Dropped('velocities', f'{len(names)} names but {len(velocities)} velocities')
+            raise Rejected(DROPPED, f'{len(names)} names but {len(velocities)} velocities',
+                           'velocities')
         seen = self._names
         if not seen.matches(names):
             seen = self._names = _NameMap(names, self.joint_index)
         if seen.duplicates:
             duplicates = sorted({name for name in names if names.count(name) > 1})
-            return Dropped('duplicates', f'duplicate joint names {duplicates}')
+            raise Rejected(DROPPED, f'duplicate joint names {duplicates}', 'duplicates')
         if not seen.j:
             # Another driver's joints: nothing of the chain changed, and its stamp
             # (unchecked) must not become the time of an update or of the odometry.
             self.ignored = True
             return None
         if not -MAX_STAMP <= t <= MAX_STAMP:   # nan fails it too
-            return bad_stamp(t)
+            raise Rejected(DROPPED, bad_stamp(t), 'stamp')
         pick = seen.pick
         r = list(map(float, positions if pick is None else pick(positions)))
         r_dot = missing = None
         if len(velocities):
             r_dot = list(map(float, velocities if pick is None else pick(velocities)))
         if not _in_bounds(r if r_dot is None else r + r_dot):
-            checked = _missing_rates(names, seen.k, r, r_dot)
-            if type(checked) is Dropped:
-                return checked
-            r_dot, missing = checked
+            r_dot, missing = _missing_rates(names, seen.k, r, r_dot)
         saved = self._state()
         if t < self.latest - TIME_JUMP_TOLERANCE:
             jumped = self.latest - t
             self.forget_after(t + TIME_JUMP_TOLERANCE)
         else:
             jumped = None
-        reason = self._take(t, names, seen, r, r_dot, missing)
-        if reason is not None:
+        try:
+            self._take(t, names, seen, r, r_dot, missing)
+        except Rejected:
             self._restore(saved)    # dropped whole, the reset too
-            return reason
+            raise
         self._saved, self.jumped = saved, jumped
-        return None
 
     def _take(self, t, names, seen, r, r_dot, missing):
-        """Estimate the rates if needed and store the values; return None or why dropped."""
+        """Estimate the rates if needed and store the values, or raise :class:`Rejected`."""
         j = seen.j
         rated = None   # which joints of the message have a rate now: None, all
         variance = None   # the variance of each rate of the message: None, the given ones
@@ -399,10 +392,8 @@ class InputTracker:
         if r_dot is None or missing is not None:
             which = range(len(j)) if r_dot is None else missing
             if self.config.estimate_velocity:
-                estimated = self._estimate(t, names, seen, r, which)
-                if type(estimated) is Dropped:
-                    return estimated
-                rates, variances, rated_which, estimate = estimated
+                rates, variances, rated_which, estimate = self._estimate(t, names, seen, r,
+                                                                         which)
             else:
                 rates, variances, rated_which = [0.0] * len(which), None, None
             if r_dot is None:
@@ -419,11 +410,10 @@ class InputTracker:
         self._store(t_s, seen, r, r_dot, rated, variance, estimate)
         if t > self.latest:
             self.latest = t
-        return None
 
     def _estimate(self, t, names, seen, r, which):
         """
-        Return (rates, variances, rated, [(j, state)]) of the message indices which, or why not.
+        Return (rates, variances, rated, [(j, state)]) of the message indices which, or refuse.
 
         A joint with no earlier position has no rate yet (0.0, not rated).
         """
@@ -431,8 +421,8 @@ class InputTracker:
         r_old, stamp, has_r = self.r_list, self.stamp_list, self.has_r_list
         late = [names[k[i]] for i in which if has_r[j[i]] and t_s - stamp[j[i]] <= 0.0]
         if late:
-            return Dropped('stamp', f'stamp {t:.9f} s is not after the previous one of '
-                                    f'{late}: cannot estimate velocity')
+            raise Rejected(DROPPED, f'stamp {t:.9f} s is not after the previous one of {late}: '
+                                    'cannot estimate velocity', 'stamp')
         step, states, given = self.estimator.step, self.estimate_list, self._given_variance
         rates, variances, rated, estimate = [], [], [], []
         for i in which:
@@ -449,8 +439,8 @@ class InputTracker:
         bad = [names[k[i]] for i, v in zip(which, rates)
                if not -MAX_MAGNITUDE <= v <= MAX_MAGNITUDE]
         if bad:
-            return Dropped('velocity', f'estimated velocity of {bad} overflows (beyond '
-                                       f'+-{MAX_MAGNITUDE:g})')
+            raise Rejected(DROPPED, f'estimated velocity of {bad} overflows (beyond '
+                                    f'+-{MAX_MAGNITUDE:g})', 'velocity')
         return rates, variances, rated, estimate
 
     def _store(self, t_s, seen, r, r_dot, rated, variance, estimate):
@@ -489,7 +479,7 @@ class InputTracker:
          self.estimate_list) = state
 
     def rollback(self):
-        """Undo the last accepted joint state (its result was unusable): drop it whole."""
+        """Undo the last joint_state call, if it was taken (its result was unusable)."""
         if self._saved is not None:
             self._restore(self._saved)
             self._saved = None
@@ -531,20 +521,19 @@ class InputTracker:
 
     def body_twist(self, t, xi):
         """
-        Take one body twist (v_x, v_y, omega); return None or why it was dropped.
+        Take one body twist (v_x, v_y, omega), or raise :class:`Rejected` (kind ``'twist'``).
 
         :param t: the message's time in seconds
         :param xi: three numbers
         """
         if not all(math.isfinite(v) and abs(v) <= MAX_MAGNITUDE for v in xi):
-            return Dropped('twist', f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) component '
-                                    f'in {tuple(xi)}; the previous twist stays in use')
+            raise Rejected(DROPPED, f'non-finite or huge (beyond +-{MAX_MAGNITUDE:g}) component '
+                                    f'in {tuple(xi)}; the previous twist stays in use', 'twist')
         reason = bad_stamp(t)
         if reason is not None:
-            return Dropped('twist', f'{reason}; the previous twist stays in use')
+            raise Rejected(DROPPED, f'{reason}; the previous twist stays in use', 'twist')
         self.xi_list = [float(v) for v in xi]
         self.xi_time = t
-        return None
 
     def twist_at(self, t):
         """Return the twist (a list of 3 floats) to use at time t, or None when none is fresh."""

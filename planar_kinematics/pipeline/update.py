@@ -16,7 +16,10 @@ Nothing non-finite leaves it: :func:`non_finite` checks every number of an
 update (twists, poses, odometry, Jacobians, aggregates, and whatever field is
 added to :class:`Update` or :class:`~planar_kinematics.pipeline.world_outputs.Update` later)
 before :data:`PUBLISHED` is returned, and an update that fails is dropped
-whole, its JointState and the odometry step rolled back.  Stale joints
+whole, its JointState and the odometry step rolled back.  Each JointState is
+one transaction (:meth:`Pipeline.joint_state`): whatever refuses it raises a
+:class:`~planar_kinematics.pipeline.errors.Rejected`, and one place turns that
+into the :class:`Update` and undoes what the message changed.  Stale joints
 (``joint_states.timeout``) and time jumps back
 (:data:`~planar_kinematics.pipeline.inputs.TIME_JUMP_TOLERANCE`) are decided here too.
 
@@ -44,12 +47,12 @@ from planar_kinematics.locomotion.connection import (body_velocity_from_shape,
                                                      connection_in_body_frame, OutsideGrid,
                                                      SingularShape)
 from planar_kinematics.pipeline import world_outputs
-from planar_kinematics.pipeline.inputs import (Dropped, GapDetector, InputTracker,
-                                               TIME_JUMP_TOLERANCE)
+from planar_kinematics.pipeline.errors import DROPPED, Rejected
+from planar_kinematics.pipeline.inputs import GapDetector, InputTracker, TIME_JUMP_TOLERANCE
 from planar_kinematics.pipeline.parameters import CONNECTION
 
 PUBLISHED = 'published'
-DROPPED = 'dropped'         # the JointState itself was bad
+# DROPPED (pipeline.errors): the JointState itself was bad; Update.kind says how
 WAITING = 'waiting'         # some chain joint has no position or rate yet
 STALE = 'stale'             # mobile chain without a fresh body twist
 SKIPPED = 'skipped'         # the odometry skipped the stamp: no re-expressed twists
@@ -59,28 +62,55 @@ OUTSIDE_GRID = 'outside_grid'   # a shape off a min_perturbation or connection t
 SINGULAR = 'singular_shape'     # the physics model's constraints do not fix xi at this shape
 UNDEFINED_FRAME = 'undefined_frame'   # beta has no value at this shape (principal_axes)
 IGNORED = 'ignored'         # the JointState names no chain joint: nothing to update
+# The rejections of a JointState taken whose shape or result is unusable: dropped whole, its
+# inputs, odometry step and time-jump reset undone.  The tracker keeps nothing of a message
+# it refuses or ignores; one WAITING, STALE or STALE_JOINTS stays taken (the next completes it).
+DROPPED_WHOLE = frozenset({OUTSIDE_GRID, UNDEFINED_FRAME, SINGULAR, NON_FINITE})
+# The refusals at one shape of the core and of the physics models: outcome, end of the reason.
+_AT_SHAPE = ((UndefinedFrame, UNDEFINED_FRAME, '; dropped'), (OutsideGrid, OUTSIDE_GRID,
+                                                              '; dropped'),
+             (SingularShape, SINGULAR, ''))
 
-Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'poses',
-                               'covariances', 'connection', 'power', 'kinetic_energy',
-                               'pose_covariance'],
-                    defaults=(None, None, None, None, None))
-Update.__doc__ = (
-    'The outcome of one JointState.  When published: ``links`` a LinkFrames of lists of '
-    '(v_x, v_y, omega) per link (None for points not published), ``beta`` the (v_x, v_y, '
-    'omega) of beta, ``world`` the world_outputs.Update or None, ``poses`` (publish.aggregate or '
-    'tf.enabled) a LinkFrames of lists of (x, y, theta) relative to beta per link, or '
-    'None, ``covariances`` (twist.covariance) a Covariances or None, ``connection`` '
-    '(publish.connection) the (3, n) local connection A_beta or None, ``power`` '
-    '(publish.power) r_dot^T M r_dot in W or None, ``kinetic_energy`` '
-    '(publish.kinetic_energy) 1/2 r_dot^T M_r r_dot in J or None, ``pose_covariance`` (with '
-    'odometry) the pose covariance diagonal, grown over joint_states gaps.  Otherwise a '
-    '``reason`` (its ``kind``, where it has one, names the problem).')
+_Fields = namedtuple('Update', ['outcome', 'reason', 'kind', 'links', 'beta', 'world', 'poses',
+                                'covariances', 'connection', 'power', 'kinetic_energy',
+                                'pose_covariance'],
+                     defaults=(None,) * 11)
+
+
+class Update(_Fields):
+    """
+    The outcome of one JointState, built by keyword only.
+
+    When published: ``links`` a LinkFrames of lists of (v_x, v_y, omega) per link
+    (None for points not published), ``beta`` the (v_x, v_y, omega) of beta,
+    ``world`` the world_outputs.Update or None, ``poses`` (publish.aggregate or
+    tf.enabled) a LinkFrames of lists of (x, y, theta) relative to beta per link,
+    or None, ``covariances`` (twist.covariance) a Covariances or None,
+    ``connection`` (publish.connection) the (3, n) local connection A_beta or None,
+    ``power`` (publish.power) r_dot^T M r_dot in W or None, ``kinetic_energy``
+    (publish.kinetic_energy) 1/2 r_dot^T M_r r_dot in J or None,
+    ``pose_covariance`` (with odometry) the pose covariance diagonal, grown over
+    joint_states gaps.  Otherwise the one-line ``reason`` and, when
+    :data:`DROPPED`, the ``kind`` of problem (``'position'``, ``'stamp'``, ...).
+    """
+
+    __slots__ = ()
+
+    # Spelled out, not **fields: a third of the time per update (a test holds it to _fields).
+    def __new__(cls, *, outcome, reason=None, kind=None, links=None, beta=None, world=None,
+                poses=None, covariances=None, connection=None, power=None, kinetic_energy=None,
+                pose_covariance=None):
+        """Take the fields by name: ``Update(outcome=PUBLISHED, links=..., beta=...)``."""
+        return tuple.__new__(cls, (outcome, reason, kind, links, beta, world, poses,
+                                   covariances, connection, power, kinetic_energy,
+                                   pose_covariance))
+
+
 Covariances = namedtuple('Covariances', ['links', 'beta', 'sigma_links', 'sigma_beta'])
 Covariances.__doc__ = (
     'Body velocities and their covariances (twist.covariance): ``links`` a LinkFrames of '
     'lists of (v_x, v_y, omega) (None for points not published), ``beta`` that of beta, '
     '``sigma_links`` a LinkFrames of (N, 3, 3) arrays, ``sigma_beta`` (3, 3).')
-_NOTHING = (None, None, None, None)   # links, beta, world, poses of an update not published
 
 
 def _all_finite(value):
@@ -141,6 +171,30 @@ def _describe(t, names, positions, velocities):
         + ')'
 
 
+def _planar_covariance(covariance):
+    """
+    Return the (x, y, yaw) block of a body twist's 6 x 6 covariance, or refuse it.
+
+    :raises Rejected: :data:`DROPPED`, kind ``'covariance'``: not 36 finite numbers,
+        a negative variance, or not symmetric positive semi-definite
+    """
+    sigma = planar_block(covariance) if len(covariance) == 36 else None
+    if sigma is None or not np.all(np.isfinite(sigma)):
+        problem = 'twist covariance must be 36 finite numbers'
+    elif np.any(np.diag(sigma) < 0.0):
+        problem = (f'negative variance in the twist covariance (x, y, yaw) diagonal '
+                   f'{np.diag(sigma).tolist()}')
+    else:
+        # A covariance is symmetric positive semi-definite (up to rounding).
+        scale = float(np.abs(sigma).max())
+        if np.allclose(sigma, sigma.T, rtol=0.0, atol=1e-9 * scale) and not (
+                scale > 0.0 and np.linalg.eigvalsh(sigma).min() < -1e-9 * scale):
+            return sigma
+        problem = (f'the twist covariance (x, y, yaw) block {sigma.tolist()} is not '
+                   'symmetric positive semi-definite')
+    raise Rejected(DROPPED, f'{problem}; the previous twist stays in use', 'covariance')
+
+
 def _signed(flipped, names, positions, velocities):
     """Return positions and velocities negated for the joints in flipped."""
     def sign(values):
@@ -190,32 +244,23 @@ class Pipeline:
 
     def body_twist(self, t, xi, covariance=None):
         """
-        Take one body twist (v_x, v_y, omega) at t seconds; return None or why dropped.
+        Take one body twist (v_x, v_y, omega) at t seconds.
 
         :param covariance: with twist.covariance, the message's row-major 6 x 6
             covariance (36 numbers), of which the (x, y, yaw) block is used
+        :return: None, or the :class:`~planar_kinematics.pipeline.errors.Rejected`
+            saying why it was dropped (kind ``'twist'`` or ``'covariance'``)
         """
-        sigma = None
-        if self.config.twist_covariance and covariance is not None:
-            sigma = planar_block(covariance) if len(covariance) == 36 else None
-            if sigma is None or not np.all(np.isfinite(sigma)):
-                return Dropped('covariance', 'twist covariance must be 36 finite numbers; the '
-                                             'previous twist stays in use')
-            if np.any(np.diag(sigma) < 0.0):
-                return Dropped('covariance', f'negative variance in the twist covariance '
-                                             f'(x, y, yaw) diagonal {np.diag(sigma).tolist()}; '
-                                             'the previous twist stays in use')
-            # A covariance is symmetric positive semi-definite (up to rounding).
-            scale = float(np.abs(sigma).max())
-            if not np.allclose(sigma, sigma.T, rtol=0.0, atol=1e-9 * scale) or (
-                    scale > 0.0 and np.linalg.eigvalsh(sigma).min() < -1e-9 * scale):
-                return Dropped('covariance', 'the twist covariance (x, y, yaw) block '
-                                             f'{sigma.tolist()} is not symmetric positive '
-                                             'semi-definite; the previous twist stays in use')
-        reason = self.inputs.body_twist(t, xi)
-        if reason is None and sigma is not None:
+        try:
+            sigma = None
+            if self.config.twist_covariance and covariance is not None:
+                sigma = _planar_covariance(covariance)
+            self.inputs.body_twist(t, xi)
+        except Rejected as rejected:
+            return rejected
+        if sigma is not None:
             self.sigma_xi = sigma
-        return reason
+        return None
 
     def time_jumped(self, t):
         """
@@ -235,67 +280,67 @@ class Pipeline:
             return None
         return odometry, odometry.pose.copy(), odometry.stamp, odometry.xi
 
-    @staticmethod
-    def _restore_odometry(saved):
-        if saved is not None:
-            odometry, odometry.pose, odometry.stamp, odometry.xi = saved
-
     def joint_state(self, t, names, positions, velocities):
         """
         Take one JointState at t seconds and return what to publish.
+
+        One transaction: the message's inputs, the odometry step and the time-jump
+        reset are kept together, or, when it is dropped whole
+        (:data:`DROPPED_WHOLE`), all undone here, whatever refused it.
 
         :param names: joint names
         :param positions: one per name
         :param velocities: one per name, or empty
         :return: :class:`Update`; when :data:`PUBLISHED`, every number in it is finite
         """
-        config, inputs = self.config, self.inputs
         self.jumped = self.gap = None
         if self._flipped:
             positions, velocities = _signed(self._flipped, names, positions, velocities)
-        reason = inputs.joint_state(t, names, positions, velocities)
-        if reason is not None:
-            return Update(DROPPED, reason, *_NOTHING)
+        saved = self._odometry_state()
+        try:
+            update = self._take(t, names, positions, velocities, saved)
+        except Rejected as rejected:
+            if rejected.outcome in DROPPED_WHOLE:   # the next message starts from before it
+                self.inputs.rollback()
+                if saved is not None:
+                    odometry, odometry.pose, odometry.stamp, odometry.xi = saved
+                self.jumped = None
+            return Update(outcome=rejected.outcome, reason=rejected.reason, kind=rejected.kind)
+        if saved is not None and update.outcome == PUBLISHED:
+            self._grow_pose_variance(saved, update.world, self.jumped is not None)
+            # The odometry's pose covariance diagonal, grown over the gaps it crossed.
+            update = update._replace(pose_covariance=self.pose_covariance_diagonal)
+        return update
+
+    def _take(self, t, names, positions, velocities, saved):
+        """Take the JointState into the inputs and return its update, or raise Rejected."""
+        config, inputs = self.config, self.inputs
+        inputs.joint_state(t, names, positions, velocities)
         if inputs.ignored:
-            return Update(IGNORED, 'names no chain joint', *_NOTHING)
-        odometry = None if self.world is None else self._odometry_state()
+            raise Rejected(IGNORED, 'names no chain joint')
         if inputs.jumped is not None:
             self.jumped = inputs.jumped
             self.gaps.restart()
-            if odometry is not None:
-                odometry[0].reset()
+            if saved is not None:
+                saved[0].reset()
         self.gap = self.gaps.take(t, names)
         if not inputs.complete:
-            return Update(WAITING, _waiting(inputs), *_NOTHING)
-        r_dot = inputs.r_dot_list
-        stale = inputs.stale(config.joint_timeout)
-        if stale:
-            if not config.hold_stale:
-                ages = ', '.join(f'{name} ({age:.3f} s old)' for name, age in stale)
-                return Update(STALE_JOINTS, f'stale joint_states of {ages}: older than '
-                                            f'joint_states.timeout = {config.joint_timeout} s',
-                              *_NOTHING)
-            r_dot = r_dot.copy()   # the tracker's list is never changed in place
-            for name, _ in stale:
-                r_dot[inputs.joint_index[name]] = 0.0
-        xi = (0.0, 0.0, 0.0)
+            raise Rejected(WAITING, _waiting(inputs))
+        r_dot = self._rates()
         table = config.body_frame.table
         if table is not None and not table.contains(inputs.r_list):
-            inputs.rollback()
-            self._restore_odometry(odometry)   # a time-jump reset is undone with it
-            self.jumped = None
-            return Update(OUTSIDE_GRID, f'{_describe(t, names, positions, velocities)}: the '
-                                        'shape is outside the min_perturbation grid (+-'
-                                        f'{table.extent} in every joint: '
-                                        'body_frame.min_perturbation.range); dropped',
-                          *_NOTHING)
+            raise Rejected(OUTSIDE_GRID, f'{_describe(t, names, positions, velocities)}: the '
+                                         'shape is outside the min_perturbation grid (+-'
+                                         f'{table.extent} in every joint: '
+                                         'body_frame.min_perturbation.range); dropped')
+        xi = (0.0, 0.0, 0.0)
         if self._from_shape:
             xi = None   # from the shape: _compute
         elif self._needs_twist:
             xi = inputs.twist_at(t)
             if xi is None:
-                return Update(STALE, f'no body_twist within twist.timeout = '
-                                     f'{config.twist_timeout} s', *_NOTHING)
+                raise Rejected(STALE, f'no body_twist within twist.timeout = '
+                                      f'{config.twist_timeout} s')
         try:
             if self._plain:   # plain Python floats
                 update = self._compute(t, xi, r_dot)
@@ -303,37 +348,36 @@ class Pipeline:
                 with np.errstate(all='ignore'):
                     update = self._compute(t, xi, r_dot)
             bad = non_finite(update)
-        except (UndefinedFrame, OutsideGrid) as error:
+        except (UndefinedFrame, OutsideGrid, SingularShape) as error:
             # The virtual chassis near an isotropic moment or a U: every output reads beta;
-            # physics.model table at a shape off its grid: it has no A there.
-            inputs.rollback()
-            self._restore_odometry(odometry)
-            self.jumped = None
-            outcome = OUTSIDE_GRID if isinstance(error, OutsideGrid) else UNDEFINED_FRAME
-            return Update(outcome, f'{_describe(t, names, positions, velocities)}: '
-                                   f'{error}; dropped', *_NOTHING)
-        except SingularShape as error:
-            # The wheeled model at a shape whose wheels do not fix xi: nothing to publish.
-            inputs.rollback()
-            self._restore_odometry(odometry)
-            self.jumped = None
-            return Update(SINGULAR, f'{_describe(t, names, positions, velocities)}: {error}',
-                          *_NOTHING)
+            # physics.model table at a shape off its grid: it has no A there; the wheeled
+            # model at a shape whose wheels do not fix xi: nothing to publish.
+            outcome, end = next((o, e) for kind, o, e in _AT_SHAPE if isinstance(error, kind))
+            raise Rejected(outcome, f'{_describe(t, names, positions, velocities)}: '
+                                    f'{error}{end}') from None
         except (ArithmeticError, ValueError) as error:
             # A domain error (sin(inf), rect(1, -inf)) is one more non-finite result.
             bad = f'computation ({error})'
         if bad is not None:
-            inputs.rollback()   # dropped whole: the next message starts from before it
-            self._restore_odometry(odometry)
-            self.jumped = None
-            return Update(NON_FINITE, f'{_describe(t, names, positions, velocities)}: the '
-                                      f'kinematics gave a non-finite {bad}; dropped',
-                          *_NOTHING)
-        if odometry is not None and update.outcome == PUBLISHED:
-            self._grow_pose_variance(odometry, update.world, self.jumped is not None)
-            # The odometry's pose covariance diagonal, grown over the gaps it crossed.
-            update = update._replace(pose_covariance=self.pose_covariance_diagonal)
+            raise Rejected(NON_FINITE, f'{_describe(t, names, positions, velocities)}: the '
+                                       f'kinematics gave a non-finite {bad}; dropped')
         return update
+
+    def _rates(self):
+        """Return the joint rates, those of stale joints zero (hold_stale), or refuse them."""
+        config, inputs = self.config, self.inputs
+        r_dot = inputs.r_dot_list
+        stale = inputs.stale(config.joint_timeout)
+        if not stale:
+            return r_dot
+        if not config.hold_stale:
+            ages = ', '.join(f'{name} ({age:.3f} s old)' for name, age in stale)
+            raise Rejected(STALE_JOINTS, f'stale joint_states of {ages}: older than '
+                                         f'joint_states.timeout = {config.joint_timeout} s')
+        r_dot = r_dot.copy()   # the tracker's list is never changed in place
+        for name, _ in stale:
+            r_dot[inputs.joint_index[name]] = 0.0
+        return r_dot
 
     def _set_pose_variance(self, variance):
         """Take the gap variance (x, y, yaw) and the pose covariance diagonal it gives."""
@@ -406,13 +450,14 @@ class Pipeline:
             update = self.world.update(t, state, poses)
             if config.representation != BODY:
                 if update.twists is None:
-                    return Update(SKIPPED, f'odometry: {update.skipped}', None, None, update,
-                                  None)
+                    return Update(outcome=SKIPPED, reason=f'odometry: {update.skipped}',
+                                  world=update)
                 xi_links, xi_beta = update.twists
                 links = LinkFrames(*(None if x is None else x.tolist() for x in xi_links))
                 beta = xi_beta.tolist()
-        return Update(PUBLISHED, None, links, beta, update, poses, covariances, A_beta,
-                      power, kinetic_energy)
+        return Update(outcome=PUBLISHED, links=links, beta=beta, world=update, poses=poses,
+                      covariances=covariances, connection=A_beta, power=power,
+                      kinetic_energy=kinetic_energy)
 
     def _covariances(self, t, state, links, beta):
         """Return the :class:`Covariances` of one update (not yet checked finite)."""

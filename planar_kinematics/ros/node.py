@@ -500,12 +500,12 @@ class KinematicsNode(Node):
                 return
             msg = _twist_fields_of(msg)
         v_x, v_y, linear_z, angular_x, angular_y, omega = msg.twist
-        reason = self._pipeline.body_twist(self._time_of(msg.sec, msg.nanosec)[0],
-                                           (v_x, v_y, omega), msg.covariance)
-        self._health.body_twist(time.monotonic(), None if reason is None
-                                else f'body_twist/{getattr(reason, "kind", "invalid")}')
-        if reason is not None:
-            self._warn('body_twist', f'body_twist dropped: {reason}')
+        rejected = self._pipeline.body_twist(self._time_of(msg.sec, msg.nanosec)[0],
+                                             (v_x, v_y, omega), msg.covariance)
+        self._health.body_twist(time.monotonic(), None if rejected is None
+                                else f'body_twist/{rejected.kind}')
+        if rejected is not None:
+            self._warn('body_twist', f'body_twist dropped: {rejected.reason}')
         elif not self._warned_components and (linear_z or angular_x or angular_y):
             self._warned_components = True
             self.get_logger().warning(
@@ -587,7 +587,7 @@ class KinematicsNode(Node):
 
     def _warn_about(self, update):
         if update.outcome == DROPPED:
-            self._warn(f'joint_states/{update.reason.kind}',
+            self._warn(f'joint_states/{update.kind}',
                        f'joint_states dropped: {update.reason}')
         elif update.outcome == NON_FINITE:
             self._warn(NON_FINITE, f'joint_states dropped: {update.reason}')
@@ -677,7 +677,7 @@ def _not_published(update):
     if update.outcome == IGNORED:   # another driver's joints are not a drop
         return NOT_THIS_CHAIN
     if update.outcome == DROPPED:
-        return f'joint_states/{getattr(update.reason, "kind", "invalid")}'
+        return f'joint_states/{update.kind}'
     return update.outcome
 
 

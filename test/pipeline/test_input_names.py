@@ -136,13 +136,13 @@ def test_duplicate_names_after_the_map_was_made_drop_the_message_whole():
     names = ['q1', 'q2', 'q1', 'q3', 'q4']
     update = p.joint_state(2.0, names, [9.0] * 5, [9.0] * 5)
     assert update.outcome == pl.DROPPED
-    assert update.reason == "duplicate joint names ['q1']" and update.reason.kind == 'duplicates'
+    assert update.reason == "duplicate joint names ['q1']" and update.kind == 'duplicates'
     np.testing.assert_array_equal(p.inputs.r, before[0])
     np.testing.assert_array_equal(p.inputs.r_dot, before[1])
     np.testing.assert_array_equal(p.inputs.stamp, before[2])
     assert p.inputs.latest == before[3]
     # The same duplicates again (the map of them is kept), then good names.
-    assert p.joint_state(2.01, list(names), [9.0] * 5, []).reason.kind == 'duplicates'
+    assert p.joint_state(2.01, list(names), [9.0] * 5, []).kind == 'duplicates'
     update = p.joint_state(2.02, list(JOINTS), [0.1, 0.2, 0.3, 0.4], [0.0] * 4)
     assert update == fresh_update(2.02, [0.1, 0.2, 0.3, 0.4], [0.0] * 4)
 
@@ -162,7 +162,7 @@ def test_estimated_velocities_of_a_subset_after_the_map_was_made():
     assert update == fresh_update(1.2, r, r_dot, ESTIMATING)
     # A repeated stamp cannot give a rate: named, dropped whole.
     update = p.joint_state(1.2, ['q3', 'q2'], [0.6, -0.3], [])
-    assert update.reason.kind == 'stamp' and "of ['q3', 'q2']" in update.reason
+    assert update.kind == 'stamp' and "of ['q3', 'q2']" in update.reason
     assert p.inputs.r_list == r
 
 
@@ -213,7 +213,7 @@ def test_a_bad_value_anywhere_is_found_and_named(bad, where):
     values[where] = bad
     message = values[:1] + [0.0] + values[1:]
     update = p.joint_state(2.0, names, message, [0.0] * 5)
-    assert update.outcome == pl.DROPPED and update.reason.kind == 'position'
+    assert update.outcome == pl.DROPPED and update.kind == 'position'
     assert update.reason == ('non-finite or huge (beyond +-1e+100) position of '
                              f"['{JOINTS[where]}']")
     if math.isnan(bad):
@@ -223,12 +223,12 @@ def test_a_bad_value_anywhere_is_found_and_named(bad, where):
         warm(p)
     else:
         update = p.joint_state(2.0, names, [0.0] * 5, message)
-        assert update.outcome == pl.DROPPED and update.reason.kind == 'velocity'
+        assert update.outcome == pl.DROPPED and update.kind == 'velocity'
         assert update.reason == ('non-finite or huge (beyond +-1e+100) velocity of '
                                  f"['{JOINTS[where]}']")
     # Both bad: the positions are named, as they are checked first.
     update = p.joint_state(2.0, names, message, message)
-    assert update.reason.kind == 'position' and f"['{JOINTS[where]}']" in update.reason
+    assert update.kind == 'position' and f"['{JOINTS[where]}']" in update.reason
     assert p.inputs.latest == 1.04   # none was taken
 
 

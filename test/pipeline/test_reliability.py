@@ -8,6 +8,7 @@ forward kinematics (support.oracles.expected_fd), and "answered as a fresh start
 means equal to a new pipeline fed only the good messages.
 """
 
+import inspect
 import math
 
 import numpy as np
@@ -168,6 +169,65 @@ def test_non_finite_result_rolls_back_inputs_and_odometry(monkeypatch):
     assert odometry.stamp == before[1]
     np.testing.assert_array_equal(p.inputs.r, before[2])
     np.testing.assert_array_equal(p.inputs.r_dot, before[3])
+
+
+def test_a_message_dropped_whole_takes_its_time_jump_with_it(monkeypatch):
+    # A JointState 98 s back (a jump: inputs forgotten, odometry reset) whose result
+    # overflows: its inputs, the odometry reset and the jump are undone together.
+    monkeypatch.setattr(parameters, 'MAX_MAGNITUDE', math.inf)
+    params = dict(THREE, **{'chain.link_lengths': [1e300, 1e300, 1e300],
+                            'odometry.enabled': True, 'body_frame.type': 'link',
+                            'body_frame.link': 'link2'})
+    p = make(params)
+    names = ['alpha1', 'alpha2']
+    for t in (100.0, 100.05):
+        p.body_twist(t, (0.0, 0.0, 1e-300))
+        assert p.joint_state(t, names, [0.1, 0.2], [0.0, 0.0]).outcome == pl.PUBLISHED
+    odometry = p.world.odometry
+    before = (odometry.pose.copy(), odometry.stamp, odometry.xi, p.inputs.r_list,
+              p.inputs.stamp_list, p.inputs.latest)
+    assert before[1] == 100.05 and np.any(before[0] != 0.0)
+    p.body_twist(2.0, (0.0, 0.0, 1e10))
+    update = p.joint_state(2.0, names, [0.3, 0.4], [5.0, 5.0])
+    assert update.outcome == pl.NON_FINITE and update.kind is None
+    assert p.jumped is None and p.inputs.jumped is None
+    np.testing.assert_array_equal(odometry.pose, before[0])
+    assert (odometry.stamp, odometry.xi) == before[1:3]
+    assert (p.inputs.r_list, p.inputs.stamp_list, p.inputs.latest) == before[3:]
+    # The next message continues from 100.05 s: no jump, the odometry not reset.
+    p.body_twist(100.1, (0.0, 0.0, 1e-300))
+    update = p.joint_state(100.1, names, [0.1, 0.2], [0.0, 0.0])
+    assert update.outcome == pl.PUBLISHED and p.jumped is None
+    assert odometry.stamp == 100.1
+
+
+def test_a_message_taken_but_waiting_keeps_its_time_jump():
+    p = make(dict(THREE, **{'odometry.enabled': True}))
+    names = ['alpha1', 'alpha2']
+    for t in (100.0, 100.05):
+        p.body_twist(t, GOOD_XI)
+        p.joint_state(t, names, [0.1, 0.2], [0.0, 0.0])
+    assert p.world.odometry.stamp == 100.05
+    # Half the chain, 95 s back: taken (waiting for alpha2), so the jump's reset stays.
+    update = p.joint_state(5.0, ['alpha1'], [0.1], [0.0])
+    assert update.outcome == pl.WAITING and update.kind is None
+    assert p.jumped == pytest.approx(95.05)
+    assert p.world.odometry.stamp is None and p.inputs.latest == 5.0
+
+
+def test_update_is_built_by_keyword_only():
+    with pytest.raises(TypeError):
+        pl.Update(pl.PUBLISHED, None)
+    parameters = inspect.signature(pl.Update).parameters
+    assert tuple(parameters) == pl.Update._fields
+    assert {p.kind for p in parameters.values()} == {inspect.Parameter.KEYWORD_ONLY}
+    whole = pl.Update(**{name: k for k, name in enumerate(pl.Update._fields)})
+    assert whole == tuple(range(len(pl.Update._fields)))   # each value in its field
+    update = pl.Update(outcome=pl.STALE, reason='no body_twist')
+    assert (update.outcome, update.reason, update.kind, update.links) == (
+        pl.STALE, 'no body_twist', None, None)
+    assert update._replace(reason='other').reason == 'other'
+    assert type(update._replace(reason='other')) is pl.Update
 
 
 def test_non_finite_walks_every_field_even_new_ones():

@@ -110,11 +110,11 @@ def test_infinite_or_huge_velocities_stay_refused_and_a_nan_position_too(bad):
     p = make(ARM)
     p.joint_state(1.0, NAMES, [0.1, 0.2, 0.3], [0.0] * 3)
     update = p.joint_state(1.01, NAMES, [0.1, 0.2, 0.3], [NAN, bad, NAN])
-    assert update.outcome == pl.DROPPED and update.reason.kind == 'velocity'
+    assert update.outcome == pl.DROPPED and update.kind == 'velocity'
     assert update.reason.endswith("velocity of ['j2']"), update.reason
     # ros2_control can send a NaN position too: nothing to estimate from, dropped whole.
     update = p.joint_state(1.01, NAMES, [0.1, NAN, 0.3], [NAN] * 3)
-    assert update.outcome == pl.DROPPED and update.reason.kind == 'position'
+    assert update.outcome == pl.DROPPED and update.kind == 'position'
     assert p.inputs.latest == 1.0
 
 
