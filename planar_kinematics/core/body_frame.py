@@ -37,6 +37,7 @@ import numpy as np
 
 from planar_kinematics.core import se2
 from planar_kinematics.core.chain import _finite_array, LinkFrames, POINTS
+from planar_kinematics.core.errors import ChainError, OutsideGrid, UndefinedFrame
 from planar_kinematics.core.kernels import heading_of_half
 from planar_kinematics.core.principal_axes import chassis, chassis_one, PRINCIPAL_AXES
 from planar_kinematics.core.state import KinematicState
@@ -48,10 +49,6 @@ COM_MEAN = 'com_mean'
 MIN_PERTURBATION = 'min_perturbation'
 KINDS = (LINK, CENTERED, COM_MEAN, PRINCIPAL_AXES)
 STARTS = (COM_MEAN, CENTERED)   # the frames a min_perturbation frame may start from
-
-
-class UndefinedFrame(ValueError):
-    """beta has no value at this shape (a principal_axes frame near its undefined sets)."""
 
 
 class BodyFrame:
@@ -99,22 +96,22 @@ class BodyFrame:
             computed above this module (planar_kinematics.locomotion.min_perturbation)
         :param start: for ``'min_perturbation'``: ``'com_mean'`` or ``'centered'``, the
             frame E(r) is composed onto
-        :raises ValueError: naming the offending field and value
+        :raises ChainError: naming the offending field and value
         """
         if kind == MIN_PERTURBATION:
             if not isinstance(table, ShapeTable) or table.m != chain.n:
-                raise ValueError('body_frame.type min_perturbation needs its table of E(r) '
+                raise ChainError('body_frame.type min_perturbation needs its table of E(r) '
                                  f'over the {chain.n} shape variables')
             if start not in STARTS:
-                raise ValueError(f'body_frame.min_perturbation.from = {start!r}: must be '
+                raise ChainError(f'body_frame.min_perturbation.from = {start!r}: must be '
                                  'com_mean or centered')
             return cls(chain, kind, None, point,
                        _finite_array('body_frame.offset', offset, 3), table, start)
         if kind not in KINDS:
-            raise ValueError(f"body_frame.type = {kind!r}: must be 'link', 'centered', "
+            raise ChainError(f"body_frame.type = {kind!r}: must be 'link', 'centered', "
                              "'com_mean', 'principal_axes' or 'min_perturbation'")
         if point not in POINTS:
-            raise ValueError(f"body_frame.point = {point!r}: must be 'proximal', 'medial' or "
+            raise ChainError(f"body_frame.point = {point!r}: must be 'proximal', 'medial' or "
                              "'distal'")
         index = None
         if kind == LINK:
@@ -124,10 +121,10 @@ class BodyFrame:
             elif link in chain.link_names:
                 index = chain.link_names.index(link)
             elif link == '':
-                raise ValueError("body_frame.link is empty: body_frame.type 'link' needs a "
+                raise ChainError("body_frame.link is empty: body_frame.type 'link' needs a "
                                  'link name from chain.link_names')
             else:
-                raise ValueError(f'body_frame.link = {link!r} is not in chain.link_names '
+                raise ChainError(f'body_frame.link = {link!r} is not in chain.link_names '
                                  f'{list(chain.link_names)}')
         offset = _finite_array('body_frame.offset', offset, 3)
         return cls(chain, kind, index, point, offset)
@@ -187,7 +184,7 @@ class BodyFrame:
         """
         chain = self.chain
         if input_frame not in ('base', 'body'):
-            raise ValueError(f"input_frame = {input_frame!r}: must be 'base' or 'body'")
+            raise ChainError(f"input_frame = {input_frame!r}: must be 'base' or 'body'")
         base = chain.mobile and xi is not None and input_frame == 'base'
         state = KinematicState(chain, r, r_dot, chain.kernels.propagate(
             r, r_dot, xi if base else _REST, self.start_frame.weights_for_kernel))
@@ -621,11 +618,11 @@ class ShapeTable:
         """
         Return (E, dE/dr) of one shape on the grid: 3 floats and 3 rows of m floats.
 
-        :raises ValueError: for a shape off the grid
+        :raises OutsideGrid: for a shape off the grid
         """
         if not self.contains(r):
-            raise ValueError(f'shape {list(r)} is outside the min_perturbation grid '
-                             f'(+-{self.extent} in every shape variable)')
+            raise OutsideGrid(f'shape {list(r)} is outside the min_perturbation grid '
+                              f'(+-{self.extent} in every shape variable)')
         m = self.m
         cells, fractions = [], []
         for q in r:
@@ -676,7 +673,7 @@ def body_velocities(body_frame, r, r_dot, xi=None, input_frame='base', points=PO
     """
     chain = body_frame.chain
     if input_frame not in ('base', 'body'):
-        raise ValueError(f"input_frame = {input_frame!r}: must be 'base' or 'body'")
+        raise ChainError(f"input_frame = {input_frame!r}: must be 'base' or 'body'")
     r, r_dot = np.asarray(r, dtype=float), np.asarray(r_dot, dtype=float)
     xi = np.zeros(3) if xi is None or not chain.mobile else np.asarray(xi, dtype=float)
     batch = np.broadcast_shapes(r.shape[:-1], r_dot.shape[:-1], xi.shape[:-1])

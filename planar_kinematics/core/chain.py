@@ -46,6 +46,7 @@ import numbers
 import numpy as np
 
 from planar_kinematics.core import se2
+from planar_kinematics.core.errors import ChainError
 from planar_kinematics.core.kernels import Kernels
 from planar_kinematics.core.threads import single_threaded_blas
 
@@ -73,14 +74,14 @@ def _finite_array(field, values, length=None, positive=False):
         if array.ndim != 1:
             raise TypeError
     except (TypeError, ValueError):
-        raise ValueError(f'{field} = {values!r}: expected a list of numbers') from None
+        raise ChainError(f'{field} = {values!r}: expected a list of numbers') from None
     if length is not None and array.size != length:
-        raise ValueError(f'{field} has {array.size} values, expected {length}')
+        raise ChainError(f'{field} has {array.size} values, expected {length}')
     for k, value in enumerate(array):
         if not math.isfinite(value):
-            raise ValueError(f'{field}[{k}] = {value}: must be finite')
+            raise ChainError(f'{field}[{k}] = {value}: must be finite')
         if positive and value <= 0.0:
-            raise ValueError(f'{field}[{k}] = {value}: must be positive')
+            raise ChainError(f'{field}[{k}] = {value}: must be positive')
     return array
 
 
@@ -94,12 +95,12 @@ def _joint_origins(origins, link_lengths, N):
     try:
         origins = np.array(origins, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(f'{field} = {origins!r}: expected poses (x, y, theta)') from None
+        raise ChainError(f'{field} = {origins!r}: expected poses (x, y, theta)') from None
     flat = origins.ndim == 1
     if flat and origins.size == 3 * (N - 1):
         origins = origins.reshape(N - 1, 3)
     if origins.shape != (N - 1, 3):
-        raise ValueError(f'{field} has shape {origins.shape}: a chain of {N} links needs '
+        raise ChainError(f'{field} has shape {origins.shape}: a chain of {N} links needs '
                          f'{N - 1} poses (x, y, theta), {3 * (N - 1)} numbers')
 
     def name(i):
@@ -108,7 +109,7 @@ def _joint_origins(origins, link_lengths, N):
 
     for i, (x, y, theta) in enumerate(origins):
         if not all(map(math.isfinite, (x, y, theta))):
-            raise ValueError(f'{name(i)} = ({x}, {y}, {theta}): must be finite')
+            raise ChainError(f'{name(i)} = ({x}, {y}, {theta}): must be finite')
     # Two joints at one point make a link of length 0: its g_i and h_i are f_i (phi_i = 0).
     derived = np.hypot(origins[:, 0], origins[:, 1])
     if _is_list(link_lengths) and len(link_lengths) == 1 and N > 1:
@@ -116,10 +117,10 @@ def _joint_origins(origins, link_lengths, N):
         return origins, np.append(derived, last)
     link_lengths = _finite_array('chain.link_lengths', link_lengths, N)
     if not link_lengths[-1] > 0.0:
-        raise ValueError(f'chain.link_lengths[{N - 1}] = {link_lengths[-1]}: must be positive')
+        raise ChainError(f'chain.link_lengths[{N - 1}] = {link_lengths[-1]}: must be positive')
     for i, length in enumerate(derived):
         if abs(link_lengths[i] - length) > 1e-9:
-            raise ValueError(f'chain.link_lengths[{i}] = {link_lengths[i]} but '
+            raise ChainError(f'chain.link_lengths[{i}] = {link_lengths[i]} but '
                              f'{name(i)} puts the next joint at {length} m: give '
                              'hypot(x, y), or the last link length alone')
     # The lengths the origins give, so that P_i and (l_i, phi_i) agree to the last bit.
@@ -128,15 +129,15 @@ def _joint_origins(origins, link_lengths, N):
 
 def _names(field, names, length=None):
     if not _is_list(names) or not all(isinstance(name, str) for name in names):
-        raise ValueError(f'{field} = {names!r}: expected a list of strings')
+        raise ChainError(f'{field} = {names!r}: expected a list of strings')
     names = tuple(names)
     if length is not None and len(names) != length:
-        raise ValueError(f'{field} has {len(names)} names, expected {length}')
+        raise ChainError(f'{field} has {len(names)} names, expected {length}')
     for k, name in enumerate(names):
         if not name.strip():
-            raise ValueError(f'{field}[{k}] is empty')
+            raise ChainError(f'{field}[{k}] is empty')
         if names.index(name) != k:
-            raise ValueError(f'{field}[{k}] = {name!r} is a duplicate')
+            raise ChainError(f'{field}[{k}] = {name!r} is a duplicate')
     return names
 
 
@@ -208,14 +209,14 @@ class Chain:
             pose of the joint joining link i to link i + 1 in link i's proximal frame f_i
         :param prismatic_angles: n angles a_j in radians: joint j slides along
             (cos a_j, sin a_j) of its frame (ignored for a revolute joint)
-        :raises ValueError: naming the offending field and value
+        :raises ChainError: naming the offending field and value
         """
         if base not in BASES:
-            raise ValueError(f'chain.base = {base!r}: must be mobile or fixed')
+            raise ChainError(f'chain.base = {base!r}: must be mobile or fixed')
         link_names = _names('chain.link_names', link_names)
         N = len(link_names)
         if N == 0:
-            raise ValueError('chain.link_names is empty: a chain needs at least one link')
+            raise ChainError('chain.link_names is empty: a chain needs at least one link')
         if _is_empty(joint_origins):
             joint_origins = None
             link_lengths = _finite_array('chain.link_lengths', link_lengths, N, positive=True)
@@ -229,30 +230,30 @@ class Chain:
         joint_names = _names('chain.joint_names', joint_names)
         if len(joint_names) != n:
             count = 'N - 1' if base == MOBILE else 'N'
-            raise ValueError(
+            raise ChainError(
                 f'chain.joint_names has {len(joint_names)} names: a {base} chain of {N} links '
                 f'needs {count} = {n}')
         if joint_types is None or (_is_list(joint_types) and len(joint_types) == 0):
             joint_types = (REVOLUTE,) * n
         if not _is_list(joint_types):
-            raise ValueError(f'chain.joint_types = {joint_types!r}: expected a list of strings')
+            raise ChainError(f'chain.joint_types = {joint_types!r}: expected a list of strings')
         if len(joint_types) != n:
-            raise ValueError(f'chain.joint_types has {len(joint_types)} entries, expected {n}')
+            raise ChainError(f'chain.joint_types has {len(joint_types)} entries, expected {n}')
         for k, joint_type in enumerate(joint_types):
             if joint_type not in JOINT_TYPES:
-                raise ValueError(f'chain.joint_types[{k}] = {joint_type!r}: must be '
+                raise ChainError(f'chain.joint_types[{k}] = {joint_type!r}: must be '
                                  'revolute or prismatic')
         joint_types = tuple(joint_types)
         if base_link is None or base_link == '':
             b = (N + 1) // 2 - 1
         elif isinstance(base_link, numbers.Integral) and not isinstance(base_link, bool):
             if not 0 <= base_link < N:
-                raise ValueError(f'chain.base_link = {base_link}: no such link index')
+                raise ChainError(f'chain.base_link = {base_link}: no such link index')
             b = int(base_link)
         elif base_link in link_names:
             b = link_names.index(base_link)
         else:
-            raise ValueError(f'chain.base_link = {base_link!r} is not in chain.link_names')
+            raise ChainError(f'chain.base_link = {base_link!r} is not in chain.link_names')
         base_pose = _finite_array('chain.base_pose', base_pose, 3)
         if not _is_empty(prismatic_angles):
             prismatic_angles = _finite_array('chain.prismatic_angles', prismatic_angles, n)
@@ -262,14 +263,14 @@ class Chain:
             try:
                 modes = np.array(modes, dtype=float)
             except (TypeError, ValueError):
-                raise ValueError(f'modes = {modes!r}: expected an (n, m) matrix of numbers') \
+                raise ChainError(f'modes = {modes!r}: expected an (n, m) matrix of numbers') \
                     from None
             if modes.ndim == 1:
                 modes = modes[:, None]
             if modes.ndim != 2 or modes.shape[0] != n:
-                raise ValueError(f'modes has shape {modes.shape}, expected ({n}, m)')
+                raise ChainError(f'modes has shape {modes.shape}, expected ({n}, m)')
             if not np.all(np.isfinite(modes)):
-                raise ValueError('modes contains a non-finite value')
+                raise ChainError('modes contains a non-finite value')
         return cls(link_names, link_lengths, link_masses, joint_names, joint_types,
                    base, b, base_pose, modes, joint_origins, prismatic_angles)
 
@@ -547,4 +548,4 @@ class Chain:
 
     def _require_modes(self):
         if self.modes is None:
-            raise ValueError('this chain has no shape modes (modes = None)')
+            raise ChainError('this chain has no shape modes (modes = None)')

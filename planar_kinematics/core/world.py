@@ -34,6 +34,7 @@ import math
 import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.core.chain import LinkFrames
+from planar_kinematics.core.errors import ChainError
 
 BODY = 'body'
 SPATIAL = 'spatial'
@@ -157,7 +158,7 @@ def representation(kind, g, xi):
         return se2.Ad_apply(g, xi)
     if kind == WORLD_ALIGNED:
         return np.einsum('...ij,...j->...i', se2.T_eL_g(g), xi)
-    raise ValueError(f'representation {kind!r}: must be one of {", ".join(REPRESENTATIONS)}')
+    raise ChainError(f'representation {kind!r}: must be one of {", ".join(REPRESENTATIONS)}')
 
 
 def poses_in_beta(body_frame, r):

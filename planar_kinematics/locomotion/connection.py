@@ -29,11 +29,12 @@ importable from here.
 """
 
 from planar_kinematics.locomotion import inertial, table, viscous, wheeled
+from planar_kinematics.locomotion.errors import ModelError, OutsideGrid  # noqa: F401
 from planar_kinematics.locomotion.inertial import FLOATING, PERFECT_FLUID
 from planar_kinematics.locomotion.pfaffian import (  # noqa: F401 (the public names)
     body_velocity_from_shape, CONDITION_LIMIT, connection_in_body_frame, pfaffian_connection,
     SingularShape)
-from planar_kinematics.locomotion.table import OutsideGrid, TABLE  # noqa: F401
+from planar_kinematics.locomotion.table import TABLE
 from planar_kinematics.locomotion.viscous import (  # noqa: F401 (the public names)
     Connection, Drag, drag_matrices, link_drag_matrix, local_connection, net_wrench_matrix, power,
     power_metric, VISCOUS)
@@ -54,8 +55,8 @@ def physics_of(chain, model, **options):
         last name: drag_coefficient, drag_ratio, link_inertias, fluid_density,
         link_aspect_ratio, wheels, connection_table, table_length_scale,
         table_symmetry, table_interpolation; each model reads its own
-    :raises ValueError: naming the offending parameter
+    :raises ModelError: naming the offending parameter
     """
     if model not in MODEL_MODULES:
-        raise ValueError(f'physics.model = {model!r}: must be one of {", ".join(MODELS)}')
+        raise ModelError(f'physics.model = {model!r}: must be one of {", ".join(MODELS)}')
     return MODEL_MODULES[model].physics(chain, model, **options)

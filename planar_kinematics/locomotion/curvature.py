@@ -40,6 +40,7 @@ from planar_kinematics.core import se2
 from planar_kinematics.core.threads import single_threaded_blas
 from planar_kinematics.locomotion.connection import (connection_in_body_frame, Drag,
                                                      drag_matrices)
+from planar_kinematics.locomotion.errors import ModelError
 
 
 def link_tensors(config):
@@ -51,11 +52,11 @@ def link_tensors(config):
     tensors (wheeled) has no such tensors: refused in one line.
 
     :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
-    :raises ValueError: for a fixed chain, or a model without link tensors
+    :raises ModelError: for a fixed chain, or a model without link tensors
     """
     chain = config.chain
     if not chain.mobile:
-        raise ValueError('chain.base is fixed: a fixed chain has no local connection, so no '
+        raise ModelError('chain.base is fixed: a fixed chain has no local connection, so no '
                          'constraint curvature')
     physics = getattr(config, 'physics', None) or config.drag
     if isinstance(physics, Drag):
@@ -67,7 +68,7 @@ def link_tensors(config):
     if inertial is not None and isinstance(physics, inertial.Inertia):
         return inertial.link_inertia_matrices(chain, physics)
     model = getattr(physics, 'model', type(physics).__name__)
-    raise ValueError(f'physics.model {model}: its constraints are not link tensors, so the '
+    raise ModelError(f'physics.model {model}: its constraints are not link tensors, so the '
                      'curvature and the gait optimiser do not cover it (viscous, floating and '
                      'perfect_fluid do)')
 
@@ -171,16 +172,16 @@ def height_functions(config, extent, points, slice_values=None, pair=(0, 1)):
     :param extent: half-width of the grid, rad (m for a prismatic joint), > 0
     :param points: grid nodes per axis, >= 2
     :param slice_values: the other n - 2 shape variables (default zeros)
-    :raises ValueError: naming the option
+    :raises ModelError: naming the option
     """
     n = config.chain.n
     if n < 2:
-        raise ValueError(f'the chain has {n} shape variable(s): height functions need two')
+        raise ModelError(f'the chain has {n} shape variable(s): height functions need two')
     others = [j for j in range(n) if j not in pair]
     values = np.zeros(len(others)) if slice_values is None else np.asarray(
         slice_values, dtype=float)
     if values.shape != (len(others),) or not np.all(np.isfinite(values)):
-        raise ValueError(f'--slice {list(np.atleast_1d(values))}: expected {len(others)} finite '
+        raise ModelError(f'--slice {list(np.atleast_1d(values))}: expected {len(others)} finite '
                          'values, one per shape variable beyond the plotted two')
     axis = np.linspace(-extent, extent, points)
     r = np.zeros((points, points, n))

@@ -37,6 +37,7 @@ import numbers
 
 import numpy as np
 
+from planar_kinematics.locomotion.errors import ModelError
 from planar_kinematics.locomotion.pfaffian import (LinkTensorConnection, locked_matrix,
                                                    pfaffian_connection, require_mobile)
 from planar_kinematics.locomotion.viscous import _per_link
@@ -77,7 +78,7 @@ class Inertia:
             frame g_i (a URDF's, validated there); None: at the medial points
         :param fluid_density: rho > 0 (kg/m^2), perfect_fluid
         :param link_aspect_ratio: b/a in (0, 1], one number or one per link, perfect_fluid
-        :raises ValueError: naming the offending parameter and value
+        :raises ModelError: naming the offending parameter and value
         """
         masses = np.asarray(chain.link_masses, dtype=float)
         if link_inertias is None or (not isinstance(link_inertias, numbers.Real)
@@ -85,7 +86,7 @@ class Inertia:
             inertias = masses * chain.link_lengths ** 2 / 12.0
         else:
             if isinstance(link_inertias, numbers.Real):
-                raise ValueError(f'chain.link_inertias = {link_inertias!r}: expected a list, '
+                raise ModelError(f'chain.link_inertias = {link_inertias!r}: expected a list, '
                                  f'one value per link ({chain.N})')
             inertias = _per_link('chain.link_inertias', link_inertias, chain.N)
         offsets = np.zeros((chain.N, 2)) if com_offsets is None else np.array(
@@ -95,7 +96,7 @@ class Inertia:
                        offsets)
         if isinstance(fluid_density, bool) or not isinstance(fluid_density, numbers.Real) \
                 or not math.isfinite(fluid_density) or fluid_density <= 0.0:
-            raise ValueError(f'physics.fluid_density = {fluid_density!r}: must be a positive, '
+            raise ModelError(f'physics.fluid_density = {fluid_density!r}: must be a positive, '
                              'finite number (kg/m^2; physics.model floating for a vacuum)')
         ratio = _per_link('physics.link_aspect_ratio', link_aspect_ratio, chain.N)
         for i, value in enumerate(ratio):
@@ -103,7 +104,7 @@ class Inertia:
                 where = ('physics.link_aspect_ratio' if isinstance(link_aspect_ratio,
                                                                    numbers.Real)
                          else f'physics.link_aspect_ratio[{i}]')
-                raise ValueError(f'{where} = {value}: must be in (0, 1] (b / a: the ellipse '
+                raise ModelError(f'{where} = {value}: must be in (0, 1] (b / a: the ellipse '
                                  'of each link is longest along it)')
         return cls(model, masses, inertias, float(fluid_density), ratio, offsets)
 
@@ -244,7 +245,7 @@ class Connection(LinkTensorConnection):
         Build it for a mobile chain.
 
         :param inertia: :class:`Inertia`
-        :raises ValueError: for a fixed chain, or inertias that overflow at every shape
+        :raises ModelError: for a fixed chain, or inertias that overflow at every shape
         """
         require_mobile(chain)
         self.inertia = inertia

@@ -45,6 +45,7 @@ import warnings
 
 import numpy as np
 from planar_kinematics.core.body_frame import BodyFrame, ShapeTable
+from planar_kinematics.locomotion.errors import ModelError
 from scipy import sparse
 from scipy.sparse.linalg import cg, MatrixRankWarning, spsolve
 
@@ -65,7 +66,7 @@ def _solve(matrix, rhs):
     x, info = cg(matrix, rhs, rtol=CG_TOLERANCE, maxiter=50 * matrix.shape[0],
                  M=sparse.diags(1.0 / matrix.diagonal()))
     if info != 0:
-        raise ValueError(f'min_perturbation: the conjugate-gradient solve did not converge '
+        raise ModelError(f'min_perturbation: the conjugate-gradient solve did not converge '
                          f'({info} iterations); use fewer body_frame.min_perturbation.points')
     return x
 
@@ -239,7 +240,7 @@ def load_or_compute(chain, drag, start, extent, points, log=None):
     if not _finite(table):
         # Nothing of it could be published (every update would be dropped): refuse the
         # config instead, and cache nothing.
-        raise ValueError(f'body_frame.min_perturbation.range = {extent:g}: the '
+        raise ModelError(f'body_frame.min_perturbation.range = {extent:g}: the '
                          f'minimum-perturbation frame on this grid ({points} points per axis) '
                          'is not finite; choose a smaller range (or check chain.link_lengths '
                          'and physics.*)')
@@ -261,27 +262,27 @@ def _finite(table):
 
 def validate(chain, start, extent, points):
     """
-    Check a min_perturbation description; raise ValueError naming the parameter.
+    Check a min_perturbation description; raise ModelError naming the parameter.
 
     :return: (start, extent, points)
     """
     if not chain.mobile:
-        raise ValueError('body_frame.type = min_perturbation: needs chain.base mobile')
+        raise ModelError('body_frame.type = min_perturbation: needs chain.base mobile')
     if not 1 <= chain.n <= MAX_SHAPE_VARIABLES:
-        raise ValueError(f'body_frame.type = min_perturbation: needs 1 to '
+        raise ModelError(f'body_frame.type = min_perturbation: needs 1 to '
                          f'{MAX_SHAPE_VARIABLES} shape variables, this chain has {chain.n}')
     if start not in ('com_mean', 'centered'):
-        raise ValueError(f'body_frame.min_perturbation.from = {start!r}: must be com_mean or '
+        raise ModelError(f'body_frame.min_perturbation.from = {start!r}: must be com_mean or '
                          'centered')
     if isinstance(extent, bool) or not isinstance(extent, (int, float)) \
             or not math.isfinite(extent) or extent <= 0.0:
-        raise ValueError(f'body_frame.min_perturbation.range = {extent!r}: must be a positive '
+        raise ModelError(f'body_frame.min_perturbation.range = {extent!r}: must be a positive '
                          'number (rad; m for a prismatic joint)')
     if isinstance(points, bool) or not isinstance(points, int) or points < 3:
-        raise ValueError(f'body_frame.min_perturbation.points = {points!r}: must be an '
+        raise ModelError(f'body_frame.min_perturbation.points = {points!r}: must be an '
                          'integer >= 3')
     if points ** chain.n > MAX_NODES:
-        raise ValueError(f'body_frame.min_perturbation.points = {points}: {points}^{chain.n} '
+        raise ModelError(f'body_frame.min_perturbation.points = {points}: {points}^{chain.n} '
                          f'grid nodes exceed {MAX_NODES}')
     return start, float(extent), points
 
@@ -302,13 +303,13 @@ def min_perturbation_frame(chain, drag, start='com_mean', extent=1.0, points=31,
     if getattr(drag, 'model', None) == 'wheeled':
         # The grid is centred on the straight shape, where the three wheel axles are
         # parallel: A is singular there (and along a curve through it) for any chain.
-        raise ValueError('body_frame.type = min_perturbation: physics.model = wheeled is '
+        raise ModelError('body_frame.type = min_perturbation: physics.model = wheeled is '
                          'singular on the grid (it is centred on the straight shape, whose '
                          'wheel axles are parallel), so the frame is not defined there')
     if getattr(drag, 'model', None) == 'table' and not all(
             axis[0] <= -extent and extent <= axis[-1] for axis in drag.axes):
         grid = ', '.join(f'[{axis[0]:g}, {axis[-1]:g}]' for axis in drag.axes)
-        raise ValueError(f'body_frame.min_perturbation.range = {extent:g}: beyond the grid of '
+        raise ModelError(f'body_frame.min_perturbation.range = {extent:g}: beyond the grid of '
                          f'physics.connection_table ({grid}), where the table has no A')
     table = tables(chain, drag, start, extent, points, log)
     return BodyFrame.from_description(chain, 'min_perturbation', offset=offset, table=table,

@@ -27,6 +27,7 @@ import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.core.kernels import heading_of_half
 from planar_kinematics.core.state import KinematicState
+from planar_kinematics.locomotion.errors import ModelError, SingularShape  # noqa: F401
 
 # A shape whose constraint matrix Omega_xi has a 1-norm condition number above this (its
 # moment column measured in units of the chain's length, so the number does not depend
@@ -35,24 +36,10 @@ from planar_kinematics.core.state import KinematicState
 CONDITION_LIMIT = 1e6
 
 
-class SingularShape(ValueError):
-    """The constraints do not fix xi at this shape (Omega_xi singular or ill-conditioned)."""
-
-    def __init__(self, r, condition):
-        """Say which shape and how badly conditioned it is, in one line."""
-        if isinstance(r, KinematicState):   # one configuration's propagated state
-            r = r.r
-        self.r, self.condition = list(r), condition
-        shape = ', '.join(f'{x:.6g}' for x in self.r)
-        number = 'inf' if not math.isfinite(condition) else f'{condition:.3g}'
-        super().__init__(f'shape r = [{shape}]: the constraints do not fix the body velocity '
-                         f'(condition number {number} > {CONDITION_LIMIT:g}); nothing published')
-
-
 def require_mobile(chain):
     """Refuse a fixed chain: its base velocity is zero, it has no local connection."""
     if not chain.mobile:
-        raise ValueError('the local connection needs chain.base mobile: a fixed chain does not '
+        raise ModelError('the local connection needs chain.base mobile: a fixed chain does not '
                          'swim (its base velocity is zero)')
 
 
@@ -200,10 +187,10 @@ class LinkTensorConnection:
         :param tensors: the link tensors the model was built from
         :param parameters: the model's parameters and their values, as said in the error
         :param what: the tensors' name in the error
-        :raises ValueError: naming them
+        :raises ModelError: naming them
         """
         if not np.all(np.isfinite(tensors)) or not self.finite_at_rest():
-            raise ValueError(
+            raise ModelError(
                 f'{parameters} and chain.link_lengths {self.chain.link_lengths.tolist()}: the '
                 f'local connection is not finite even at the straight shape (the {what} '
                 'overflow or vanish)')

@@ -22,6 +22,7 @@ from planar_kinematics.locomotion.connection import (body_velocity_from_shape,
                                                      CONDITION_LIMIT,
                                                      connection_in_body_frame,
                                                      SingularShape, TABLE)
+from planar_kinematics.locomotion.errors import ModelError
 
 STEPS_PER_CYCLE = 2000
 
@@ -53,7 +54,7 @@ def swim(config, gait, cycles=1, steps=STEPS_PER_CYCLE):
     :param cycles: whole cycles, >= 1
     :param steps: integration steps per cycle
     :return: :class:`Swim`
-    :raises ValueError: for a fixed chain, or a shape the body frame cannot take
+    :raises ModelError: for a fixed chain, or a shape the body frame cannot take
     """
     with np.errstate(all='ignore'):   # overflow is checked on the results, by name
         return _swim(config, gait, cycles, steps)
@@ -67,12 +68,12 @@ def _checked(name, values, what):
     printout and the plot (matplotlib overflows on such axis ranges).
 
     :param values: an array, or a tuple of arrays of any shapes
-    :raises ValueError: naming the quantity and what probably caused it
+    :raises ModelError: naming the quantity and what probably caused it
     """
     for value in values if isinstance(values, tuple) else (values,):
         value = np.asarray(value)
         if not np.all(np.isfinite(value)) or np.any(np.abs(value) > MAX_MAGNITUDE):
-            raise ValueError(f'the {name} is not finite (or beyond +-{MAX_MAGNITUDE:g}) '
+            raise ModelError(f'the {name} is not finite (or beyond +-{MAX_MAGNITUDE:g}) '
                              f'along the gait: {what}')
     return values
 
@@ -132,7 +133,7 @@ def _on_grid(connection, r):
     outside = np.flatnonzero(~connection.inside(r))
     if outside.size:
         shape = ', '.join(f'{x:.6g}' for x in r[outside[0]])
-        raise ValueError(f'the gait leaves the grid of physics.connection_table '
+        raise ModelError(f'the gait leaves the grid of physics.connection_table '
                          f'({connection.describe_grid()}) at r = [{shape}]: keep its '
                          'amplitude and offset inside it')
 
@@ -141,22 +142,22 @@ def _nonsingular(connection, r):
     """
     Return the wheeled A at shapes ``(K, n)``, or refuse the first singular one in one line.
 
-    :raises ValueError: naming the shape and its condition number
+    :raises ModelError: naming the shape and its condition number
     """
     A, condition, det = connection.solve(r)
     bad = np.flatnonzero(~(condition <= CONDITION_LIMIT))
     if bad.size:
         k = bad[0]
-        raise ValueError(f'the gait passes through a singular shape of physics.model wheeled: '
-                         f'{SingularShape(r[k].tolist(), float(condition[k]))}'.replace(
-                             '; nothing published', ''))
+        singular = SingularShape(r[k].tolist(), float(condition[k]), CONDITION_LIMIT)
+        raise ModelError(f'the gait passes through a singular shape of physics.model wheeled: '
+                         f'{singular}'.replace('; nothing published', ''))
     # A step across the singular set (det Omega_xi changes sign): xi grows without bound
     # there, and no step size integrates it.
     crossed = np.flatnonzero(np.sign(det[1:]) != np.sign(det[:-1]))
     if crossed.size:
         k = crossed[0]
         shapes = ' and '.join('[' + ', '.join(f'{x:.6g}' for x in r[j]) + ']' for j in (k, k + 1))
-        raise ValueError('the gait crosses the singular shapes of physics.model wheeled '
+        raise ModelError('the gait crosses the singular shapes of physics.model wheeled '
                          f'between r = {shapes} (det Omega_xi changes sign: the wheels do not '
                          'fix the body velocity there); keep the loop off them, e.g. with '
                          '--offset')

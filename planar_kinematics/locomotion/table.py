@@ -34,7 +34,9 @@ from pathlib import Path
 import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.core.body_frame import BodyFrame, CENTERED, COM_MEAN
+from planar_kinematics.core.errors import OutsideGrid
 from planar_kinematics.core.state import KinematicState
+from planar_kinematics.locomotion.errors import ModelError
 from planar_kinematics.locomotion.pfaffian import connection_in_body_frame, require_mobile
 from scipy.interpolate import make_interp_spline, NdBSpline, RegularGridInterpolator
 
@@ -66,12 +68,8 @@ _TRANSFORMS = {
 }
 
 
-class OutsideGrid(ValueError):
-    """A shape off the table's grid: the table has no A there."""
-
-
 def _refuse(key, path, problem):
-    return ValueError(f'{key} = {str(path)!r}: {problem}')
+    return ModelError(f'{key} = {str(path)!r}: {problem}')
 
 
 @dataclass(frozen=True, eq=False)
@@ -122,25 +120,25 @@ def physics(chain, model=TABLE, connection_table=None, table_length_scale=1.0,
     """
     Read and validate ``physics.connection_table`` once: the :class:`Table` of ``chain``.
 
-    :raises ValueError: one line naming the parameter (or the file's key) at fault
+    :raises ModelError: one line naming the parameter (or the file's key) at fault
     """
     if table_interpolation not in INTERPOLATIONS:
-        raise ValueError(f'physics.table_interpolation = {table_interpolation!r}: must be '
+        raise ModelError(f'physics.table_interpolation = {table_interpolation!r}: must be '
                          f'one of {", ".join(INTERPOLATIONS)}')
     if table_symmetry not in SYMMETRIES:
-        raise ValueError(f'physics.table_symmetry = {table_symmetry!r}: must be one of '
+        raise ModelError(f'physics.table_symmetry = {table_symmetry!r}: must be one of '
                          f'{", ".join(SYMMETRIES)}')
     scale = table_length_scale
     if isinstance(scale, bool) or not isinstance(scale, (int, float)) or not (
             math.isfinite(scale) and scale > 0.0):
-        raise ValueError(f'physics.table_length_scale = {scale!r}: must be a positive number')
+        raise ModelError(f'physics.table_length_scale = {scale!r}: must be a positive number')
     if not connection_table:
-        raise ValueError('physics.connection_table is empty: physics.model table needs the '
+        raise ModelError('physics.connection_table is empty: physics.model table needs the '
                          'path of a .npz or .mat connection table')
     require_mobile(chain)
     table = read_table(connection_table, float(scale), table_symmetry, table_interpolation)
     if table_interpolation == 'cubic' and table.marked:
-        raise ValueError('physics.table_interpolation = cubic: physics.connection_table marks '
+        raise ModelError('physics.table_interpolation = cubic: physics.connection_table marks '
                          'grid points without an estimate (samples 0, A NaN), which a spline '
                          'would spread over the whole grid; use linear')
     if len(table.axes) != chain.n:
@@ -157,7 +155,7 @@ def read_table(path, length_scale=1.0, symmetry='none', interpolation='linear'):
     :param length_scale: the x and y rows' factor (``.mat`` only: sysplotter's lengthscale)
     :param symmetry: one of :data:`SYMMETRIES`, averaging a two-joint table's field
     :param interpolation: one of :data:`INTERPOLATIONS`
-    :raises ValueError: naming physics.connection_table, the file and the problem
+    :raises ModelError: naming physics.connection_table, the file and the problem
     """
     key = 'physics.connection_table'
     suffix = Path(path).suffix.lower()
@@ -276,16 +274,16 @@ def _symmetric(path, axes, A, symmetry):
     """
     key = 'physics.table_symmetry'
     if len(axes) != 2:
-        raise ValueError(f'{key} = {symmetry}: needs a two-joint table, this one has '
+        raise ModelError(f'{key} = {symmetry}: needs a two-joint table, this one has '
                          f'{len(axes)} joints')
     if not all(np.allclose(axis, -axis[::-1], rtol=0.0, atol=1e-12 * np.abs(axis).max())
                for axis in axes):
-        raise ValueError(f'{key} = {symmetry}: the grid of {path!r} is not symmetric about '
+        raise ModelError(f'{key} = {symmetry}: the grid of {path!r} is not symmetric about '
                          'r = 0 in each joint')
     if symmetry == 'three_link' and (axes[0].shape != axes[1].shape
                                      or not np.allclose(axes[0], axes[1], rtol=0.0,
                                                         atol=1e-12 * np.abs(axes[0]).max())):
-        raise ValueError(f'{key} = three_link: the two joint axes of {path!r} differ (the '
+        raise ModelError(f'{key} = three_link: the two joint axes of {path!r} differ (the '
                          'copy with the joints swapped is off the grid)')
     total = np.zeros_like(A)
     for (swap, flip1, flip2), perm, signs in _TRANSFORMS[symmetry]:
@@ -465,11 +463,11 @@ class Connection:
         Return (A in g_b, the power metric M ``(..., n, n)``) from the table's ``metric``.
 
         :param r: joint values ``(..., n)``, or one configuration's KinematicState
-        :raises ValueError: when the file gave no metric
+        :raises ModelError: when the file gave no metric
         :raises OutsideGrid: for one configuration off the grid
         """
         if self.table.metric is None:
-            raise ValueError(f'physics.connection_table = {self.table.path!r} has no metric: '
+            raise ModelError(f'physics.connection_table = {self.table.path!r} has no metric: '
                              'no power (and no kinetic energy) for this table')
         n = self._n
         if isinstance(r, KinematicState):

@@ -39,6 +39,7 @@ import numbers
 import numpy as np
 
 from planar_kinematics.core import se2
+from planar_kinematics.locomotion.errors import ModelError
 from planar_kinematics.locomotion.pfaffian import (LinkTensorConnection, pfaffian_connection,
                                                    require_mobile)
 
@@ -73,7 +74,7 @@ class Drag:
         :param drag_ratio: k > 0, lateral over longitudinal drag (2: slender body in a
             viscous fluid; large: a snake whose links cannot slip sideways)
         :param field: the parameter prefix named in error messages
-        :raises ValueError: naming the offending field and value
+        :raises ModelError: naming the offending field and value
         """
         return cls(_per_link(f'{field}.drag_coefficient', drag_coefficient, chain.N),
                    _per_link(f'{field}.drag_ratio', drag_ratio, chain.N))
@@ -91,15 +92,15 @@ def _per_link(field, value, N):
             isinstance(v, numbers.Real) and not isinstance(v, bool) for v in value):
         values = [float(v) for v in value]
         if len(values) != N:
-            raise ValueError(f'{field} has {len(values)} values: expected one number or one '
+            raise ModelError(f'{field} has {len(values)} values: expected one number or one '
                              f'per link ({N})')
     else:
-        raise ValueError(f'{field} = {value!r}: expected a number or a list of numbers, one '
+        raise ModelError(f'{field} = {value!r}: expected a number or a list of numbers, one '
                          'per link')
     for i, v in enumerate(values):
         if not math.isfinite(v) or v <= 0.0:
             where = field if len(set(values)) == 1 else f'{field}[{i}]'
-            raise ValueError(f'{where} = {v}: must be positive and finite')
+            raise ModelError(f'{where} = {v}: must be positive and finite')
     return np.array(values)
 
 
@@ -195,7 +196,7 @@ class Connection(LinkTensorConnection):
 
         :param chain: the :class:`~planar_kinematics.core.chain.Chain`
         :param drag: :class:`Drag`
-        :raises ValueError: for a fixed chain, or drag that overflows at every shape
+        :raises ModelError: for a fixed chain, or drag that overflows at every shape
         """
         require_mobile(chain)
         self.drag = drag

@@ -27,6 +27,7 @@ import numpy as np
 
 from planar_kinematics.core.kernels import heading_of_half
 from planar_kinematics.core.state import KinematicState
+from planar_kinematics.locomotion.errors import ModelError
 from planar_kinematics.locomotion.pfaffian import (CONDITION_LIMIT, connection_in_body_frame,
                                                    pfaffian_connection, require_mobile,
                                                    SingularShape)
@@ -49,23 +50,23 @@ class Wheels:
         Validate ``physics.wheels``: three distinct link names of a mobile chain.
 
         :param wheels: link names (an empty list or None: none)
-        :raises ValueError: naming physics.wheels (under-determined, over-constrained,
+        :raises ModelError: naming physics.wheels (under-determined, over-constrained,
             a name that is not a link, a name given twice)
         """
         names = list(wheels or [])
         if not all(isinstance(name, str) for name in names):
-            raise ValueError(f'physics.wheels = {names!r}: expected a list of link names')
+            raise ModelError(f'physics.wheels = {names!r}: expected a list of link names')
         for name in names:
             if name not in chain.link_names:
-                raise ValueError(f'physics.wheels = {names}: {name!r} is not a link of '
+                raise ModelError(f'physics.wheels = {names}: {name!r} is not a link of '
                                  f'chain.link_names {list(chain.link_names)}')
             if names.count(name) > 1:
-                raise ValueError(f'physics.wheels = {names}: {name!r} is named twice')
+                raise ModelError(f'physics.wheels = {names}: {name!r} is named twice')
         if len(names) < WHEELS_NEEDED:
-            raise ValueError(f'physics.wheels = {names}: {len(names)} wheeled link(s) leave the '
+            raise ModelError(f'physics.wheels = {names}: {len(names)} wheeled link(s) leave the '
                              'body velocity under-determined: name exactly three links')
         if len(names) > WHEELS_NEEDED:
-            raise ValueError(f'physics.wheels = {names}: {len(names)} wheeled links make the '
+            raise ModelError(f'physics.wheels = {names}: {len(names)} wheeled links make the '
                              'chain over-constrained (it could not change shape freely): name '
                              'exactly three links')
         return cls(tuple(chain.link_names.index(name) for name in names))
@@ -249,10 +250,10 @@ class Connection:
                            abs(inverse[1]) + abs(inverse[4]) + abs(inverse[7]) * L,
                            abs(inverse[2]) + abs(inverse[5]) + abs(inverse[8]) * L)
         if det == 0.0 or not math.isfinite(det):
-            raise SingularShape(r, math.inf)
+            raise SingularShape(r, math.inf, CONDITION_LIMIT)
         condition = norm * norm_inverse / abs(det)
         if not condition <= CONDITION_LIMIT:
-            raise SingularShape(r, condition)
+            raise SingularShape(r, condition, CONDITION_LIMIT)
         return [[(inverse[3 * k] * R[0][j] + inverse[3 * k + 1] * R[1][j]
                   + inverse[3 * k + 2] * R[2][j]) / det for j in range(chain.n)]
                 for k in range(3)]
@@ -263,5 +264,5 @@ class Connection:
 
     def metric(self, r):
         """Refuse to give a metric: the wheeled model has none (its wheels do no work)."""
-        raise ValueError('physics.model = wheeled has no metric: its wheels do no work (no '
+        raise ModelError('physics.model = wheeled has no metric: its wheels do no work (no '
                          'power, no kinetic energy)')

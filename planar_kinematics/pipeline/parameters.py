@@ -4,9 +4,9 @@ The node's parameters validated into a :class:`Config`: :func:`build_config`.
 Pure Python (no rclpy).  The schema (names, types, defaults, descriptions) is
 :mod:`planar_kinematics.pipeline.schema`, params files are read by
 :mod:`~planar_kinematics.pipeline.params_file` and ``--ros-args`` by
-:mod:`~planar_kinematics.pipeline.ros_args`.  Every check raises
-``ValueError`` whose message starts with the parameter's name (or the file's
-path).
+:mod:`~planar_kinematics.pipeline.ros_args`.  Every check raises a
+:class:`~planar_kinematics.pipeline.errors.ConfigError` (a ``ValueError``) whose
+message starts with the parameter's name (or the file's path).
 """
 
 from collections.abc import Sequence
@@ -24,6 +24,7 @@ from planar_kinematics.core.world import REPRESENTATIONS
 from planar_kinematics.locomotion import min_perturbation
 from planar_kinematics.locomotion.connection import Drag, MODELS, physics_of, VISCOUS
 from planar_kinematics.pipeline import urdf
+from planar_kinematics.pipeline.errors import ConfigError, DescriptionError, refused_as_config
 from planar_kinematics.pipeline.params_file import load_params_file, unknown_parameters
 # The schema's names, for the importers of this module.
 from planar_kinematics.pipeline.schema import (CONNECTION, NODE_NAME, parameter_type,  # noqa: F401
@@ -94,11 +95,11 @@ class Config:
         beta = self.frame_prefix + self.body_frame_name
         for _, _, frame in self.tf_links_frames():
             if self.frame_prefix + frame == beta:
-                raise ValueError(f'tf.enabled = true: link frame {frame!r} has the frame id of '
-                                 f'beta ({beta!r}); rename the link or body_frame.name')
+                raise ConfigError(f'tf.enabled = true: link frame {frame!r} has the frame id of '
+                                  f'beta ({beta!r}); rename the link or body_frame.name')
             if self.odometry_enabled and self.frame_prefix + frame == self.world_frame:
-                raise ValueError(f'tf.enabled = true: link frame {frame!r} has the frame id of '
-                                 f'odometry.world_frame ({self.world_frame!r})')
+                raise ConfigError(f'tf.enabled = true: link frame {frame!r} has the frame id of '
+                                  f'odometry.world_frame ({self.world_frame!r})')
         return self
 
     def tf_links_frames(self):
@@ -120,14 +121,14 @@ class Config:
 def _string(values, name):
     value = values.get(name)
     if not isinstance(value, str):
-        raise ValueError(f'{name} = {value!r}: expected a string')
+        raise ConfigError(f'{name} = {value!r}: expected a string')
     return value
 
 
 def _choice(values, name, allowed):
     value = _string(values, name)
     if value not in allowed:
-        raise ValueError(f'{name} = {value!r}: must be one of {", ".join(allowed)}')
+        raise ConfigError(f'{name} = {value!r}: must be one of {", ".join(allowed)}')
     return value
 
 
@@ -137,17 +138,17 @@ def _list(values, name, required):
     is_list = isinstance(value, Sequence) and not isinstance(value, (str, bytes))
     if value is None or (is_list and len(value) == 0):
         if required:
-            raise ValueError(f'{name} is required ({PARAMETERS[name].description})')
+            raise ConfigError(f'{name} is required ({PARAMETERS[name].description})')
         return None
     if not is_list:
-        raise ValueError(f'{name} = {value!r}: expected a list')
+        raise ConfigError(f'{name} = {value!r}: expected a list')
     return list(value)
 
 
 def _string_list(values, name, required=False):
     value = _list(values, name, required)
     if value is not None and not all(isinstance(v, str) for v in value):
-        raise ValueError(f'{name} = {value!r}: expected a list of strings')
+        raise ConfigError(f'{name} = {value!r}: expected a list of strings')
     return None if value is None else list(value)
 
 
@@ -156,7 +157,7 @@ def _number_list(values, name, required=False):
     if value is None:
         return None
     if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
-        raise ValueError(f'{name} = {value!r}: expected a list of numbers')
+        raise ConfigError(f'{name} = {value!r}: expected a list of numbers')
     for k, v in enumerate(value):
         _check_magnitude(f'{name}[{k}]', v)
     return [float(v) for v in value]
@@ -165,10 +166,10 @@ def _number_list(values, name, required=False):
 def _check_magnitude(name, value):
     # As for inputs: a finite but huge value (1e308) only overflows later, in every update.
     if not math.isfinite(value):
-        raise ValueError(f'{name} = {value}: must be finite')
+        raise ConfigError(f'{name} = {value}: must be finite')
     if abs(value) > MAX_MAGNITUDE:
-        raise ValueError(f'{name} = {value:g}: beyond +-{MAX_MAGNITUDE:g}, no chain has such '
-                         'a value (products of it overflow)')
+        raise ConfigError(f'{name} = {value:g}: beyond +-{MAX_MAGNITUDE:g}, no chain has such '
+                          'a value (products of it overflow)')
 
 
 def _topic_tokens(name, names):
@@ -176,15 +177,15 @@ def _topic_tokens(name, names):
     # letters, digits and underscores, not starting with a digit.
     for k, token in enumerate(names):
         if not TOPIC_TOKEN.match(token):
-            raise ValueError(f'{name}[{k}] = {token!r}: must be letters, digits and underscores, '
-                             "not starting with a digit, or such parts joined by '/' (it is "
-                             'part of a topic name)')
+            raise ConfigError(f'{name}[{k}] = {token!r}: must be letters, digits and underscores, '
+                              "not starting with a digit, or such parts joined by '/' (it is "
+                              'part of a topic name)')
 
 
 def _number(values, name):
     value = values.get(name)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f'{name} = {value!r}: expected a number')
+        raise ConfigError(f'{name} = {value!r}: expected a number')
     _check_magnitude(name, value)
     return float(value)
 
@@ -192,7 +193,7 @@ def _number(values, name):
 def _bool(values, name):
     value = values.get(name)
     if not isinstance(value, bool):
-        raise ValueError(f'{name} = {value!r}: expected true or false')
+        raise ConfigError(f'{name} = {value!r}: expected true or false')
     return value
 
 
@@ -205,12 +206,12 @@ def _urdf_description(values, robot_description):
     text, source = _string(values, 'robot_description'), 'parameter'
     if not text.strip():
         if robot_description is None:
-            raise ValueError('robot_description: chain.description = urdf, but the parameter '
-                             'is empty and nothing came on the robot_description topic yet')
+            raise ConfigError('robot_description: chain.description = urdf, but the parameter '
+                              'is empty and nothing came on the robot_description topic yet')
         text, source = robot_description, 'topic'
     end = _number(values, 'chain.end_link_length')
     if end < 0.0:
-        raise ValueError(f'chain.end_link_length = {end}: must be >= 0 (0: from geometry)')
+        raise ConfigError(f'chain.end_link_length = {end}: must be >= 0 (0: from geometry)')
     try:
         # A momentum model needs every chain link's inertial, leaves included (their
         # masses then count in link_masses; link_inertias, com_offsets for the model).
@@ -218,10 +219,10 @@ def _urdf_description(values, robot_description):
         momentum = model if model in urdf.MOMENTUM_MODELS and model in MODELS else None
         description = urdf.chain_description(text, _string(values, 'chain.base'), end,
                                              momentum)
-    except ValueError as error:
-        if str(error).startswith('robot_description'):
-            raise
-        raise ValueError(f'robot_description ({source}): {error}') from None
+    except ValueError as error:   # urdf.py's refusals (DescriptionError once it raises them)
+        text = str(error)
+        raise DescriptionError(text if text.startswith('robot_description')
+                               else f'robot_description ({source}): {text}') from None
     return description.chain_keywords(), description.joint_signs, description
 
 
@@ -238,9 +239,9 @@ def _momentum_options(values, model, urdf_chain):
     if urdf_chain is None or model not in urdf.MOMENTUM_MODELS:
         return {'link_inertias': link_inertias}
     if link_inertias is not None:
-        raise ValueError(f'chain.link_inertias = {link_inertias}: chain.description urdf with '
-                         f"physics.model {model} takes each link's izz from its <inertial>; "
-                         'leave chain.link_inertias empty (or edit the URDF)')
+        raise ConfigError(f'chain.link_inertias = {link_inertias}: chain.description urdf with '
+                          f"physics.model {model} takes each link's izz from its <inertial>; "
+                          'leave chain.link_inertias empty (or edit the URDF)')
     return {'link_inertias': list(urdf_chain.link_inertias),
             'com_offsets': [list(c) for c in urdf_chain.com_offsets]}
 
@@ -251,17 +252,17 @@ def _covariance_options(values, chain):
     if len(variance) == 1:
         variance = variance * chain.n
     elif len(variance) != chain.n:
-        raise ValueError(f'joint_states.velocity_variance has {len(variance)} values: give one '
-                         f'for all joints or one per chain joint ({chain.n})')
+        raise ConfigError(f'joint_states.velocity_variance has {len(variance)} values: give one '
+                          f'for all joints or one per chain joint ({chain.n})')
     diagonal = _number_list(values, 'odometry.pose_covariance_diagonal', required=True)
     if len(diagonal) != 6:
-        raise ValueError(f'odometry.pose_covariance_diagonal has {len(diagonal)} values, '
-                         'expected 6 (x, y, z, roll, pitch, yaw)')
+        raise ConfigError(f'odometry.pose_covariance_diagonal has {len(diagonal)} values, '
+                          'expected 6 (x, y, z, roll, pitch, yaw)')
     for name, numbers in (('joint_states.velocity_variance', variance),
                           ('odometry.pose_covariance_diagonal', diagonal)):
         for k, v in enumerate(numbers):
             if not math.isfinite(v) or v < 0.0:
-                raise ValueError(f'{name}[{k}] = {v}: must be finite and >= 0')
+                raise ConfigError(f'{name}[{k}] = {v}: must be finite and >= 0')
     return tuple(variance), tuple(diagonal)
 
 
@@ -269,6 +270,7 @@ def _warn_on_stderr(text):
     print(f'warning: {text}', file=sys.stderr)
 
 
+@refused_as_config
 def build_config(values, robot_description=None, tables=min_perturbation.load_or_compute,
                  log=_warn_on_stderr):
     """
@@ -283,7 +285,7 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         passes one that only reads the cache and computes in a worker thread
     :param log: called with a line when the table cannot be cached
     :return: :class:`Config`
-    :raises ValueError: whose message names the parameter and the problem
+    :raises ConfigError: whose message names the parameter and the problem
     """
     values = {**{name: p.default for name, p in PARAMETERS.items()}, **values}
     joint_signs, urdf_chain = (), None
@@ -348,58 +350,58 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
                                  'floating or perfect_fluid')):
         output = name.partition('.')[2]
         if wanted and physics.energy_output != output:
-            raise ValueError(f'{name} = true: needs physics.model {needs}; physics.model = '
-                             f'{model} has no {output.replace("_", " ")}')
+            raise ConfigError(f'{name} = true: needs physics.model {needs}; physics.model = '
+                              f'{model} has no {output.replace("_", " ")}')
     for name, wanted in (('twist.source', twist_source == CONNECTION),
                          ('publish.connection', publish_connection),
                          ('publish.power', publish_power),
                          ('publish.kinetic_energy', publish_kinetic_energy)):
         if wanted and not chain.mobile:
             value = 'connection' if name == 'twist.source' else 'true'
-            raise ValueError(f'{name} = {value}: needs chain.base mobile (a fixed chain does '
-                             'not swim: its base does not move, so it has no local connection)')
+            raise ConfigError(f'{name} = {value}: needs chain.base mobile (a fixed chain does '
+                              'not swim: its base does not move, so it has no local connection)')
     connection = None
     if chain.mobile and (twist_source == CONNECTION or publish_connection or publish_power
                          or publish_kinetic_energy):
         connection = physics.connection(chain)
     if (twist_source == CONNECTION and _bool(values, 'twist.covariance')
             and getattr(physics, 'residual', None) is None):
-        raise ValueError('twist.covariance = true: needs twist.source topic (the covariance '
-                         "comes from body_twist's; the connection's uncertainty is not "
-                         'modelled, but for a physics.model table with a residual)')
+        raise ConfigError('twist.covariance = true: needs twist.source topic (the covariance '
+                          "comes from body_twist's; the connection's uncertainty is not "
+                          'modelled, but for a physics.model table with a residual)')
     body_frame_name = _string(values, 'body_frame.name')
     if not body_frame_name.strip():
-        raise ValueError('body_frame.name is empty: it is the frame id of the body frame')
+        raise ConfigError('body_frame.name is empty: it is the frame id of the body frame')
     timeout = _number(values, 'twist.timeout')
     if timeout <= 0.0:
-        raise ValueError(f'twist.timeout = {timeout}: must be positive (seconds)')
+        raise ConfigError(f'twist.timeout = {timeout}: must be positive (seconds)')
     joint_timeout = _number(values, 'joint_states.timeout')
     if joint_timeout <= 0.0:
-        raise ValueError(f'joint_states.timeout = {joint_timeout}: must be positive (seconds)')
+        raise ConfigError(f'joint_states.timeout = {joint_timeout}: must be positive (seconds)')
     frames = _string_list(values, 'publish.frames') or []
     for k, point in enumerate(frames):
         if point not in POINTS:
-            raise ValueError(f'publish.frames[{k}] = {point!r}: must be one of '
-                             f'{", ".join(POINTS)}')
+            raise ConfigError(f'publish.frames[{k}] = {point!r}: must be one of '
+                              f'{", ".join(POINTS)}')
         if frames.index(point) != k:
-            raise ValueError(f'publish.frames[{k}] = {point!r} is a duplicate')
+            raise ConfigError(f'publish.frames[{k}] = {point!r} is a duplicate')
     prefix = _string(values, 'frame_prefix')
     odometry_enabled = _bool(values, 'odometry.enabled')
     world_frame = _string(values, 'odometry.world_frame')
     if not world_frame.strip():
-        raise ValueError('odometry.world_frame is empty: it is the frame id of the world frame')
+        raise ConfigError('odometry.world_frame is empty: it is the frame id of the world frame')
     if odometry_enabled:
         if not chain.mobile:
-            raise ValueError('odometry.enabled = true: needs chain.base mobile (a fixed '
-                             "chain's poses are already in its fixed frame)")
+            raise ConfigError('odometry.enabled = true: needs chain.base mobile (a fixed '
+                              "chain's poses are already in its fixed frame)")
         if world_frame == prefix + body_frame_name:
-            raise ValueError(f'odometry.world_frame = {world_frame!r} is the body frame id '
-                             '(frame_prefix + body_frame.name): they must differ')
+            raise ConfigError(f'odometry.world_frame = {world_frame!r} is the body frame id '
+                              '(frame_prefix + body_frame.name): they must differ')
     publish_jacobians = _bool(values, 'publish.jacobians')
     # A medial frame is named after its link, so only a link 'body_frame' could clash.
     if publish_jacobians and 'medial' in frames and 'body_frame' in chain.link_names:
-        raise ValueError("publish.jacobians = true: the link 'body_frame' would share the "
-                         'topic jacobians/body_frame with beta')
+        raise ConfigError("publish.jacobians = true: the link 'body_frame' would share the "
+                          'topic jacobians/body_frame with beta')
     tf_enabled = _bool(values, 'tf.enabled')
     tf_links = _tf_links(values, chain)
     variance, pose_diagonal = _covariance_options(values, chain)
@@ -480,8 +482,8 @@ def _per_link_value(values, name):
 def _tf_links(values, chain):
     tf_links = _string(values, 'tf.links')
     if tf_links not in (TF_ALL, TF_NONE) and tf_links not in chain.link_names:
-        raise ValueError(f'tf.links = {tf_links!r}: must be all, none or a link of '
-                         f'chain.link_names {list(chain.link_names)}')
+        raise ConfigError(f'tf.links = {tf_links!r}: must be all, none or a link of '
+                          f'chain.link_names {list(chain.link_names)}')
     return tf_links
 
 

@@ -12,6 +12,7 @@ warned about with the closest name.
 import difflib
 import re
 
+from planar_kinematics.pipeline.errors import ConfigError
 from planar_kinematics.pipeline.schema import NODE_NAME
 import yaml
 
@@ -36,25 +37,25 @@ def check_value(name, value):
     """
     Refuse a parameter value that rcl refuses, with one line saying how to fix it.
 
-    :raises ValueError: for no value, a nested list or map in a list, or a list
+    :raises ConfigError: for no value, a nested list or map in a list, or a list
         whose elements are not all of one type
     """
     if value is None:
-        raise ValueError(f'{name} has no value: give one (rcl refuses an empty entry)')
+        raise ConfigError(f'{name} has no value: give one (rcl refuses an empty entry)')
     if not isinstance(value, list):
         return
     kinds = [_kind(v) for v in value]
     if None in kinds:
-        raise ValueError(f'{name} = {value!r}: the elements of a list must be numbers, '
-                         'strings or booleans')
+        raise ConfigError(f'{name} = {value!r}: the elements of a list must be numbers, '
+                          'strings or booleans')
     if len(set(kinds)) > 1:
         if set(kinds) == {'integer', 'double'}:
             k = kinds.index('integer')
-            raise ValueError(f'{name} = {_yaml_list(value)}: write {value[k]}.0 for '
-                             f'{value[k]}: rcl needs all elements of a list to have one type')
-        raise ValueError(f'{name} = {_yaml_list(value)} mixes {kinds[0]} and '
-                         f'{next(k for k in kinds if k != kinds[0])} elements: rcl needs all '
-                         'elements of a list to have one type')
+            raise ConfigError(f'{name} = {_yaml_list(value)}: write {value[k]}.0 for '
+                              f'{value[k]}: rcl needs all elements of a list to have one type')
+        raise ConfigError(f'{name} = {_yaml_list(value)} mixes {kinds[0]} and '
+                          f'{next(k for k in kinds if k != kinds[0])} elements: rcl needs all '
+                          'elements of a list to have one type')
 
 
 def yaml_value(text):
@@ -90,49 +91,49 @@ def read_params_file(path):
     :return: list of (node key, parameter name -> value), in file order; a key
         is absolute as rcl makes it (``/planar_kinematics``, ``/**``); nested
         keys are namespaces
-    :raises ValueError: one line, naming the file and the problem
+    :raises ConfigError: one line, naming the file and the problem
     """
     try:
         with open(path, encoding='utf-8') as stream:
             document = yaml.load(stream, Loader=_Loader)
     except OSError as error:
-        raise ValueError(f'{path}: cannot read params file: '
-                         f'{error.strerror or error}') from None
+        raise ConfigError(f'{path}: cannot read params file: '
+                          f'{error.strerror or error}') from None
     except UnicodeDecodeError as error:
-        raise ValueError(f'{path}: cannot read params file: not UTF-8 text ({error.reason})'
-                         ) from None
+        raise ConfigError(f'{path}: cannot read params file: not UTF-8 text ({error.reason})'
+                          ) from None
     except yaml.YAMLError as error:
         mark = getattr(error, 'problem_mark', None)
         where = f' at line {mark.line + 1}, column {mark.column + 1}' if mark else ''
         problem = getattr(error, 'problem', None) or str(error).splitlines()[0]
-        raise ValueError(f'{path}: invalid YAML: {problem}{where}') from None
+        raise ConfigError(f'{path}: invalid YAML: {problem}{where}') from None
     if document is None:
         return []
     if not isinstance(document, dict):
-        raise ValueError(f'{path}: not a ROS 2 params file: expected node names as keys, '
-                         f'e.g. "{NODE_NAME}: ros__parameters: ..."')
+        raise ConfigError(f'{path}: not a ROS 2 params file: expected node names as keys, '
+                          f'e.g. "{NODE_NAME}: ros__parameters: ..."')
     sections = []
 
     def walk(tree, keys):
         for key, value in tree.items():
             if key == 'ros__parameters' and keys:
                 if not isinstance(value, dict):
-                    raise ValueError(f'{path}: {"/".join(keys)}: ros__parameters must be a '
-                                     'mapping of parameter names to values')
+                    raise ConfigError(f'{path}: {"/".join(keys)}: ros__parameters must be a '
+                                      'mapping of parameter names to values')
                 flat = _flatten(value)
                 for name, leaf in flat.items():
                     try:
                         check_value(name, leaf)
-                    except ValueError as error:
-                        raise ValueError(f'{path}: {error}') from None
+                    except ConfigError as error:
+                        raise ConfigError(f'{path}: {error}') from None
                 node = '/'.join(str(k) for k in keys)
                 sections.append((node if node.startswith('/') else '/' + node, flat))
             elif isinstance(value, dict):
                 walk(value, keys + [str(key)])
             else:
-                raise ValueError(f'{path}: no ros__parameters above '
-                                 f'{"/".join(keys + [str(key)])}: a params file reads '
-                                 '"<node name>: ros__parameters: <parameters>"')
+                raise ConfigError(f'{path}: no ros__parameters above '
+                                  f'{"/".join(keys + [str(key)])}: a params file reads '
+                                  '"<node name>: ros__parameters: <parameters>"')
     walk(document, [])
     return sections
 
@@ -193,13 +194,13 @@ def load_params_file(path, node_name=NODE_NAME):
 
     :param path: a YAML file with ``<node>: ros__parameters: ...``
     :return: parameter name -> value
-    :raises ValueError: when the file is unreadable, one rcl would refuse, or one
+    :raises ConfigError: when the file is unreadable, one rcl would refuse, or one
         with no section for the node
     """
     sections = read_params_file(path)
     values = section_values(sections, '/' + node_name)
     if values is None:
-        raise ValueError(no_section_message([path], [key for key, _ in sections], node_name))
+        raise ConfigError(no_section_message([path], [key for key, _ in sections], node_name))
     return values
 
 

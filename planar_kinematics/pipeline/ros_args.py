@@ -58,7 +58,7 @@ def check_arguments(arguments):
 
     :param arguments: :class:`RosArguments`
     :return: the sections of each params file, (path, [(node key, values)])
-    :raises ValueError: one line, for what rcl would refuse with a traceback
+    :raises ConfigError: one line, for what rcl would refuse with a traceback
     """
     files = [(path, read_params_file(path)) for path in arguments.params_files]
     for name, text in arguments.parameters:

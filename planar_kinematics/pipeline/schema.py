@@ -11,6 +11,8 @@ A type is ``bool``, ``integer``, ``double``, ``string``, ``double[]`` or
 from dataclasses import dataclass
 import re
 
+from planar_kinematics.pipeline.errors import ConfigError
+
 NODE_NAME = 'planar_kinematics'
 # Parameters every rclpy node declares itself (not in PARAMETERS).
 ROS_NODE_PARAMETERS = ('use_sim_time', 'start_type_description_service')
@@ -44,8 +46,8 @@ class ParameterSpec:
 
     def __post_init__(self):
         if self.kind not in TYPES:
-            raise ValueError(f'parameter type {self.type!r}: must be one of {", ".join(TYPES)}'
-                             ' (or double[K])')
+            raise ConfigError(f'parameter type {self.type!r}: must be one of {", ".join(TYPES)}'
+                              ' (or double[K])')
 
     @property
     def kind(self):

@@ -13,9 +13,10 @@ from concurrent.futures import Future
 import threading
 
 from planar_kinematics.locomotion import min_perturbation
+from planar_kinematics.pipeline.errors import PipelineError, refused_as_config
 
 
-class TableNeeded(Exception):
+class TableNeeded(PipelineError):
     """Raised by :func:`cached_only`: the table is not in the cache and must be computed."""
 
     def __init__(self, arguments):
@@ -40,13 +41,15 @@ def compute_aside(needed, log=None):
 
     :param log: called with a line when the table cannot be cached
     :return: a :class:`concurrent.futures.Future` of the table; its exception is
-        the ValueError of a table that is not usable (not finite)
+        the :class:`~planar_kinematics.pipeline.errors.ConfigError` of a table that
+        is not usable (not finite)
     """
     future = Future()
+    load_or_compute = refused_as_config(min_perturbation.load_or_compute)
 
     def compute():
         try:
-            future.set_result(min_perturbation.load_or_compute(*needed.arguments, log=log))
+            future.set_result(load_or_compute(*needed.arguments, log=log))
         except BaseException as error:   # handed to whoever looks at the future
             future.set_exception(error)
 

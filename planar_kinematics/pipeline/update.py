@@ -39,13 +39,13 @@ import math
 
 import numpy as np
 from planar_kinematics.core import covariance
-from planar_kinematics.core.body_frame import UndefinedFrame
 from planar_kinematics.core.chain import LinkFrames, POINTS
 from planar_kinematics.core.covariance import planar_block
+from planar_kinematics.core.errors import OutsideGrid, UndefinedFrame
 from planar_kinematics.core.world import BODY
 from planar_kinematics.locomotion.connection import (body_velocity_from_shape,
-                                                     connection_in_body_frame, OutsideGrid,
-                                                     SingularShape)
+                                                     connection_in_body_frame)
+from planar_kinematics.locomotion.errors import SingularShape
 from planar_kinematics.pipeline import world_outputs
 from planar_kinematics.pipeline.errors import DROPPED, Rejected
 from planar_kinematics.pipeline.inputs import GapDetector, InputTracker, TIME_JUMP_TOLERANCE

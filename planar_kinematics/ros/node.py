@@ -17,6 +17,7 @@ import time
 
 from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 from planar_kinematics.pipeline import tables, wire
+from planar_kinematics.pipeline.errors import ConfigError
 from planar_kinematics.pipeline.health import (Health, LISTEN, NO_CHAIN_YET, NOT_THIS_CHAIN,
                                                StallWatch, SUBSCRIBE_AGAIN)
 from planar_kinematics.pipeline.inputs import (foreign_names_text, lossless_inputs,
@@ -187,7 +188,7 @@ class KinematicsNode(Node):
         changed = 'parameters changed: ' + ', '.join(p.name for p in changes)
         try:
             config = self._build(values, self._robot_description)
-        except ValueError as error:
+        except ConfigError as error:
             return SetParametersResult(successful=False, reason=str(error))
         except tables.TableNeeded as needed:
             # Valid: every check ran before the table was asked for.  Accepted now,
@@ -255,7 +256,7 @@ class KinematicsNode(Node):
             table = future.result()   # in this thread: the executor's
             config = build_config(values, robot_description, log=self.get_logger().warning,
                                   tables=lambda *arguments: table)
-        except ValueError as error:
+        except ConfigError as error:
             refused(error)
             return
         self._apply(config, values)
@@ -440,7 +441,7 @@ class KinematicsNode(Node):
         first = self._config is None
         try:
             config = self._build(values, text)
-        except ValueError as error:
+        except ConfigError as error:
             self._health.description('refused')
             refused(error)
             return
