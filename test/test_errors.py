@@ -26,8 +26,8 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / 'planar_kinematics'
 LAYERS = {core_errors: core_errors.CoreError, locomotion_errors: locomotion_errors.LocomotionError,
           pipeline_errors: pipeline_errors.PipelineError}
-# Modules that still raise bare ValueError: rewritten on other branches, converted after.
-PENDING = {'pipeline/urdf.py', 'locomotion/gait.py', 'locomotion/optimize.py'}
+# Modules that still raise bare ValueError: rewritten on another branch, converted after.
+PENDING = {'locomotion/gait.py', 'locomotion/optimize.py'}
 TWO_LINKS = {'chain.link_names': ['a', 'b'], 'chain.link_lengths': [1.0, 0.5],
              'chain.joint_names': ['q']}
 

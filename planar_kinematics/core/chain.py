@@ -200,7 +200,7 @@ class Chain:
             the last, or the last link's length alone (the others are derived)
         :param joint_names: N-1 (mobile) or N (fixed) names
         :param joint_types: ``'revolute'`` or ``'prismatic'`` per joint
-        :param link_masses: N masses in kg, > 0
+        :param link_masses: N masses in kg, >= 0 with a positive total
         :param base: ``'mobile'`` or ``'fixed'``
         :param base_link: mobile: name (or 0-based index) of the base link
         :param base_pose: fixed: pose (x, y, theta) of joint 1
@@ -225,7 +225,15 @@ class Chain:
         if link_masses is None or (_is_list(link_masses) and len(link_masses) == 0):
             link_masses = link_lengths.copy()
         else:
-            link_masses = _finite_array('chain.link_masses', link_masses, N, positive=True)
+            # A URDF link without <inertial> is massless: zeros, but not all of them.
+            link_masses = _finite_array('chain.link_masses', link_masses, N, positive=False)
+            for k, mass in enumerate(link_masses):
+                if mass < 0.0:
+                    raise ChainError(f'chain.link_masses[{k}] = {mass}: must be positive '
+                                     '(or 0: a massless link)')
+            if link_masses.sum() <= 0.0:
+                raise ChainError(f'chain.link_masses = {link_masses.tolist()}: every link '
+                                 'massless; the chain needs a positive total mass')
         n = N - 1 if base == MOBILE else N
         joint_names = _names('chain.joint_names', joint_names)
         if len(joint_names) != n:

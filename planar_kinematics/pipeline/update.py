@@ -38,7 +38,7 @@ import itertools
 import math
 
 import numpy as np
-from planar_kinematics.core import covariance
+from planar_kinematics.core import covariance, se2
 from planar_kinematics.core.chain import LinkFrames, POINTS
 from planar_kinematics.core.covariance import planar_block
 from planar_kinematics.core.errors import OutsideGrid, UndefinedFrame
@@ -50,6 +50,7 @@ from planar_kinematics.pipeline import world_outputs
 from planar_kinematics.pipeline.errors import DROPPED, Rejected
 from planar_kinematics.pipeline.inputs import GapDetector, InputTracker, TIME_JUMP_TOLERANCE
 from planar_kinematics.pipeline.parameters import CONNECTION
+from planar_kinematics.pipeline.urdf_frames import lift_matrices, UrdfInputs
 
 PUBLISHED = 'published'
 # DROPPED (pipeline.errors): the JointState itself was bad; Update.kind says how
@@ -62,10 +63,10 @@ OUTSIDE_GRID = 'outside_grid'   # a shape off a min_perturbation or connection t
 SINGULAR = 'singular_shape'     # the physics model's constraints do not fix xi at this shape
 UNDEFINED_FRAME = 'undefined_frame'   # beta has no value at this shape (principal_axes)
 IGNORED = 'ignored'         # the JointState names no chain joint: nothing to update
-# The rejections of a JointState taken whose shape or result is unusable: dropped whole, its
-# inputs, odometry step and time-jump reset undone.  The tracker keeps nothing of a message
-# it refuses or ignores; one WAITING, STALE or STALE_JOINTS stays taken (the next completes it).
-DROPPED_WHOLE = frozenset({OUTSIDE_GRID, UNDEFINED_FRAME, SINGULAR, NON_FINITE})
+# The rejections that drop a JointState whole: its inputs (a URDF's axial joints too), odometry
+# step and time-jump reset undone.  Kept are one WAITING, STALE or STALE_JOINTS (taken: the
+# next message completes it) and one IGNORED (no chain joint; a URDF's axial joints count).
+DROPPED_WHOLE = frozenset({DROPPED, OUTSIDE_GRID, UNDEFINED_FRAME, SINGULAR, NON_FINITE})
 # The refusals at one shape of the core and of the physics models: outcome, end of the reason.
 _AT_SHAPE = ((UndefinedFrame, UNDEFINED_FRAME, '; dropped'), (OutsideGrid, OUTSIDE_GRID,
                                                               '; dropped'),
@@ -73,8 +74,8 @@ _AT_SHAPE = ((UndefinedFrame, UNDEFINED_FRAME, '; dropped'), (OutsideGrid, OUTSI
 
 _Fields = namedtuple('Update', ['outcome', 'reason', 'kind', 'links', 'beta', 'world', 'poses',
                                 'covariances', 'connection', 'power', 'kinetic_energy',
-                                'pose_covariance'],
-                     defaults=(None,) * 11)
+                                'pose_covariance', 'ground'],
+                     defaults=(None,) * 12)
 
 
 class Update(_Fields):
@@ -90,7 +91,9 @@ class Update(_Fields):
     ``power`` (publish.power) r_dot^T M r_dot in W or None, ``kinetic_energy``
     (publish.kinetic_energy) 1/2 r_dot^T M_r r_dot in J or None,
     ``pose_covariance`` (with odometry) the pose covariance diagonal, grown over
-    joint_states gaps.  Otherwise the one-line ``reason`` and, when
+    joint_states gaps, ``ground`` (a fixed URDF chain with tf.links its root) beta's
+    (x, y, theta) in the plane frame of the URDF ground.  Otherwise the one-line
+    ``reason`` and, when
     :data:`DROPPED`, the ``kind`` of problem (``'position'``, ``'stamp'``, ...).
     """
 
@@ -99,11 +102,11 @@ class Update(_Fields):
     # Spelled out, not **fields: a third of the time per update (a test holds it to _fields).
     def __new__(cls, *, outcome, reason=None, kind=None, links=None, beta=None, world=None,
                 poses=None, covariances=None, connection=None, power=None, kinetic_energy=None,
-                pose_covariance=None):
+                pose_covariance=None, ground=None):
         """Take the fields by name: ``Update(outcome=PUBLISHED, links=..., beta=...)``."""
         return tuple.__new__(cls, (outcome, reason, kind, links, beta, world, poses,
                                    covariances, connection, power, kinetic_energy,
-                                   pose_covariance))
+                                   pose_covariance, ground))
 
 
 Covariances = namedtuple('Covariances', ['links', 'beta', 'sigma_links', 'sigma_beta'])
@@ -241,6 +244,23 @@ class Pipeline:
         self._needs_twist = config.chain.mobile and not self._from_shape
         self._plain = self.world is None and not config.twist_covariance   # floats only
         self._points = tuple(point in config.publish_frames for point in POINTS)
+        # chain.description urdf: mimic and axial joints, and the URDF frames' 6-D twists.
+        self.urdf_inputs = None
+        if config.urdf is not None and (config.urdf.mimics or config.urdf.axial_joints):
+            self.urdf_inputs = UrdfInputs(config.urdf, None if previous is None
+                                          else previous.urdf_inputs)
+        self._urdf_frames = config.urdf.frames if config.urdf is not None and \
+            self._points[0] and config.representation == BODY else None
+        self._lift = None if self._urdf_frames is None else lift_matrices(self._urdf_frames)
+        # TF's URDF root -> beta (a fixed chain): the ground's plane frame G^-1 in the fixed
+        # frame, G = chain.base_pose (URDF joint 1)^-1.
+        self._ground = None
+        if config.tf_ground() is not None:
+            self._ground = se2.inverse(se2.compose(
+                config.chain.base_pose, se2.inverse(np.array(config.urdf.base_pose))))
+        # Frames a quill moves along the axis: R^T n = the lift's angular column.
+        self._after_quills = [] if self._urdf_frames is None else [
+            (k, frame) for k, frame in enumerate(self._urdf_frames) if frame.axial]
 
     def body_twist(self, t, xi, covariance=None):
         """
@@ -285,7 +305,7 @@ class Pipeline:
         Take one JointState at t seconds and return what to publish.
 
         One transaction: the message's inputs, the odometry step and the time-jump
-        reset are kept together, or, when it is dropped whole
+        reset are kept together or, when it is dropped whole
         (:data:`DROPPED_WHOLE`), all undone here, whatever refused it.
 
         :param names: joint names
@@ -294,16 +314,22 @@ class Pipeline:
         :return: :class:`Update`; when :data:`PUBLISHED`, every number in it is finite
         """
         self.jumped = self.gap = None
+        saved, axial = self._odometry_state(), None
+        urdf_inputs = self.urdf_inputs
+        if urdf_inputs is not None:
+            axial = urdf_inputs.axial.copy()   # (stamp, q, rate) tuples: a copy suffices
+            names, positions, velocities = urdf_inputs.take(t, names, positions, velocities)
         if self._flipped:
             positions, velocities = _signed(self._flipped, names, positions, velocities)
-        saved = self._odometry_state()
         try:
             update = self._take(t, names, positions, velocities, saved)
         except Rejected as rejected:
             if rejected.outcome in DROPPED_WHOLE:   # the next message starts from before it
-                self.inputs.rollback()
+                self.inputs.rollback()   # nothing to undo when the tracker refused it
                 if saved is not None:
                     odometry, odometry.pose, odometry.stamp, odometry.xi = saved
+                if axial is not None:
+                    urdf_inputs.axial = axial
                 self.jumped = None
             return Update(outcome=rejected.outcome, reason=rejected.reason, kind=rejected.kind)
         if saved is not None and update.outcome == PUBLISHED:
@@ -419,7 +445,10 @@ class Pipeline:
         else:
             state = body_frame.state(r, rates, xi, config.input_frame)
         f, g, h = self._points
-        links = LinkFrames(state.twists('proximal') if f else None,
+        proximal = state.twists('proximal') if f else None
+        if self._urdf_frames is not None:
+            proximal = self._urdf_twists(proximal)
+        links = LinkFrames(proximal,
                            state.twists('medial') if g else None,
                            state.twists('distal') if h else None)
         beta = state.beta_twist()
@@ -448,6 +477,11 @@ class Pipeline:
         update = None
         if self.world is not None:
             update = self.world.update(t, state, poses)
+            if self._urdf_frames is not None and update.jacobians is not None:
+                # The URDF frames' 6-row Jacobians, L J.
+                J_links, J_beta = update.jacobians
+                update = update._replace(jacobians=(J_links._replace(f=self._lift @ J_links.f),
+                                                    J_beta))
             if config.representation != BODY:
                 if update.twists is None:
                     return Update(outcome=SKIPPED, reason=f'odometry: {update.skipped}',
@@ -455,9 +489,27 @@ class Pipeline:
                 xi_links, xi_beta = update.twists
                 links = LinkFrames(*(None if x is None else x.tolist() for x in xi_links))
                 beta = xi_beta.tolist()
+        ground = None
+        if self._ground is not None:
+            ground = se2.compose(self._ground, state.beta_pose()).tolist()
         return Update(outcome=PUBLISHED, links=links, beta=beta, world=update, poses=poses,
                       covariances=covariances, connection=A_beta, power=power,
-                      kinetic_energy=kinetic_energy)
+                      kinetic_energy=kinetic_energy, ground=ground)
+
+    def _urdf_twists(self, planar):
+        """
+        Return the 6-D twists of the chain links' URDF frames from their f_i's.
+
+        urdf_frames.frame_twist for every frame at once: L (v_x, v_y, omega), plus
+        the axial rate times the frame's axis column for frames after a quill.
+        """
+        with np.errstate(all='ignore'):   # non_finite() checks the result
+            twists = np.einsum('nij,nj->ni', self._lift, np.array(planar))
+            inputs = self.urdf_inputs
+            if inputs is not None:
+                for k, frame in self._after_quills:
+                    twists[k, :3] += inputs.along(frame)[1] * self._lift[k, 3:, 2]
+        return twists.tolist()
 
     def _covariances(self, t, state, links, beta):
         """Return the :class:`Covariances` of one update (not yet checked finite)."""
@@ -473,6 +525,10 @@ class Pipeline:
         sigma_links, sigma_beta = covariance.covariances(
             config.body_frame, state, sigma_xi, variance, input_frame,
             config.publish_frames, sigma_in)
+        if self._urdf_frames is not None:
+            # The URDF frames' 6 x 6 covariances, L Sigma L^T (the quills' rates exact).
+            L = self._lift
+            sigma_links = sigma_links._replace(f=L @ sigma_links.f @ L.transpose(0, 2, 1))
         return Covariances(links, beta, sigma_links, sigma_beta)
 
 
