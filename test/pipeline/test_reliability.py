@@ -374,3 +374,32 @@ def test_clock_jump_forgets_only_later_inputs():
     assert p.inputs.xi is None and not p.inputs.complete
     assert p.joint_state(3.1, names, [0.1, 0.2], [0.0, 0.0]).outcome == pl.STALE
     assert p.jumped is None   # already reset: no second reset
+
+
+QUILL = '\n'.join([
+    '<robot name="quill">', '<link name="root"/>', '<link name="link1"/>', '<link name="quill1"/>',
+    '<link name="link2"/>',
+    '<joint name="joint1" type="continuous"><parent link="root"/><child link="link1"/>'
+    '<origin xyz="0.3 0 0"/><axis xyz="0 0 1"/></joint>',
+    '<joint name="quill_joint1" type="prismatic"><parent link="link1"/><child link="quill1"/>'
+    '<origin xyz="0 0 0.1"/><axis xyz="0 0 1"/>'
+    '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>',
+    '<joint name="joint2" type="continuous"><parent link="quill1"/><child link="link2"/>'
+    '<origin xyz="0.4 0 0"/><axis xyz="0 0 1"/></joint>', '</robot>'])
+
+
+def test_a_dropped_message_leaves_a_urdf_axial_joint_as_it_was():
+    p = make({'chain.description': 'urdf', 'robot_description': QUILL, 'chain.base': 'fixed',
+              'chain.end_link_length': 0.2, 'publish.frames': ['proximal']})
+    names = ['joint1', 'quill_joint1', 'joint2']
+    update = p.joint_state(1.0, names, [0.1, 0.05, 0.2], [0.0, 0.5, 0.0])
+    assert update.outcome == pl.PUBLISHED, update.reason
+    before = dict(p.urdf_inputs.axial)
+    assert before['quill_joint1'] == (1.0, 0.05, 0.5)
+    update = p.joint_state(2.0, names, [math.nan, 0.07, 0.2], [0.0, 0.3, 0.0])
+    assert (update.outcome, update.kind) == (pl.DROPPED, 'position')
+    assert p.urdf_inputs.axial == before   # dropped whole, the quill's position too
+    # The quill alone names no shape variable: ignored by the chain, its position kept.
+    update = p.joint_state(3.0, ['quill_joint1'], [0.09], [0.1])
+    assert update.outcome == pl.IGNORED
+    assert p.urdf_inputs.axial['quill_joint1'] == (3.0, 0.09, 0.1)
