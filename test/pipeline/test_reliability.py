@@ -147,14 +147,18 @@ def test_odometry_interval_that_overflows_is_skipped_and_integration_restarts():
     np.testing.assert_allclose(odometry.pose, [2.0 ** 1000, 0.0, 0.0], rtol=1e-12)
 
 
-def test_non_finite_result_rolls_back_inputs_and_odometry(monkeypatch):
+def overflowing(monkeypatch):
+    """Return a Pipeline with odometry whose link velocities overflow at a large omega."""
     # Links of 1e300 m: finite inputs, but the link velocities overflow.  The parameters
     # refuse such lengths (beyond 1e100); lift that bound to reach the pipeline's check.
     monkeypatch.setattr(parameters, 'MAX_MAGNITUDE', math.inf)
-    params = dict(THREE, **{'chain.link_lengths': [1e300, 1e300, 1e300],
-                            'odometry.enabled': True, 'body_frame.type': 'link',
-                            'body_frame.link': 'link2'})
-    p = make(params)
+    return make(dict(THREE, **{'chain.link_lengths': [1e300, 1e300, 1e300],
+                               'odometry.enabled': True, 'body_frame.type': 'link',
+                               'body_frame.link': 'link2'}))
+
+
+def test_non_finite_result_rolls_back_inputs_and_odometry(monkeypatch):
+    p = overflowing(monkeypatch)
     p.body_twist(1.0, (0.0, 0.0, 0.0))
     ok = p.joint_state(1.0, ['alpha1', 'alpha2'], [0.1, 0.2], [0.0, 0.0])
     assert ok.outcome == pl.PUBLISHED, ok.reason
@@ -174,11 +178,7 @@ def test_non_finite_result_rolls_back_inputs_and_odometry(monkeypatch):
 def test_a_message_dropped_whole_takes_its_time_jump_with_it(monkeypatch):
     # A JointState 98 s back (a jump: inputs forgotten, odometry reset) whose result
     # overflows: its inputs, the odometry reset and the jump are undone together.
-    monkeypatch.setattr(parameters, 'MAX_MAGNITUDE', math.inf)
-    params = dict(THREE, **{'chain.link_lengths': [1e300, 1e300, 1e300],
-                            'odometry.enabled': True, 'body_frame.type': 'link',
-                            'body_frame.link': 'link2'})
-    p = make(params)
+    p = overflowing(monkeypatch)
     names = ['alpha1', 'alpha2']
     for t in (100.0, 100.05):
         p.body_twist(t, (0.0, 0.0, 1e-300))
