@@ -454,18 +454,7 @@ class Pipeline:
         beta = state.beta_twist()
         power = kinetic_energy = A_beta = None
         if connection is not None:
-            if config.publish_power or config.publish_kinetic_energy:
-                A, M = connection.metric(state)
-                rates_array = np.array(rates)
-                energy = float(rates_array @ M @ rates_array)
-                if config.publish_power:
-                    power = energy
-                else:
-                    kinetic_energy = 0.5 * energy
-            if config.publish_connection:
-                if A is None:
-                    A = connection.local_connection_one(state)
-                A_beta = connection_in_body_frame(body_frame, state, np.asarray(A))
+            power, kinetic_energy, A_beta = self._physics_outputs(state, rates, A)
         covariances = None
         if config.twist_covariance:
             # Before the world outputs; checked with everything else by non_finite().
@@ -495,6 +484,28 @@ class Pipeline:
         return Update(outcome=PUBLISHED, links=links, beta=beta, world=update, poses=poses,
                       covariances=covariances, connection=A_beta, power=power,
                       kinetic_energy=kinetic_energy, ground=ground)
+
+    def _physics_outputs(self, state, rates, A):
+        """
+        Return (power, kinetic energy, A_beta) of one state, each None unless published.
+
+        :param A: the local connection A(r) if the twist came from it, else None
+        """
+        config, connection = self.config, self.config.connection
+        power = kinetic_energy = A_beta = None
+        if config.publish_power or config.publish_kinetic_energy:
+            A, M = connection.metric(state)
+            rates_array = np.array(rates)
+            energy = float(rates_array @ M @ rates_array)
+            if config.publish_power:
+                power = energy
+            else:
+                kinetic_energy = 0.5 * energy
+        if config.publish_connection:
+            if A is None:
+                A = connection.local_connection_one(state)
+            A_beta = connection_in_body_frame(config.body_frame, state, np.asarray(A))
+        return power, kinetic_energy, A_beta
 
     def _urdf_twists(self, planar):
         """
