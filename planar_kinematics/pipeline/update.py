@@ -352,7 +352,10 @@ class Pipeline:
         self.gap = self.gaps.take(t, names)
         if not inputs.complete:
             raise Rejected(WAITING, _waiting(inputs))
-        r_dot = self._rates()
+        r_dot = inputs.r_dot_list
+        stale = inputs.stale(config.joint_timeout)
+        if stale:
+            r_dot = self._stale_rates(stale, r_dot)
         table = config.body_frame.table
         if table is not None and not table.contains(inputs.r_list):
             raise Rejected(OUTSIDE_GRID, f'{_describe(t, names, positions, velocities)}: the '
@@ -389,13 +392,9 @@ class Pipeline:
                                        f'kinematics gave a non-finite {bad}; dropped')
         return update
 
-    def _rates(self):
-        """Return the joint rates, those of stale joints zero (hold_stale), or refuse them."""
+    def _stale_rates(self, stale, r_dot):
+        """Return the joint rates with those of stale joints zero (hold_stale), or refuse them."""
         config, inputs = self.config, self.inputs
-        r_dot = inputs.r_dot_list
-        stale = inputs.stale(config.joint_timeout)
-        if not stale:
-            return r_dot
         if not config.hold_stale:
             ages = ', '.join(f'{name} ({age:.3f} s old)' for name, age in stale)
             raise Rejected(STALE_JOINTS, f'stale joint_states of {ages}: older than '
