@@ -26,8 +26,6 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / 'planar_kinematics'
 LAYERS = {core_errors: core_errors.CoreError, locomotion_errors: locomotion_errors.LocomotionError,
           pipeline_errors: pipeline_errors.PipelineError}
-# Modules that still raise bare ValueError: rewritten on another branch, converted after.
-PENDING = {'locomotion/gait.py', 'locomotion/optimize.py'}
 TWO_LINKS = {'chain.link_names': ['a', 'b'], 'chain.link_lengths': [1.0, 0.5],
              'chain.joint_names': ['q']}
 
@@ -41,6 +39,7 @@ def test_each_layer_defines_its_errors_under_the_project_base():
         for error in defined:
             assert issubclass(error, base), error
     for error in (core_errors.ChainError, core_errors.OutsideGrid, core_errors.UndefinedFrame,
+                  locomotion_errors.ArgumentError, locomotion_errors.GaitError,
                   locomotion_errors.ModelError, locomotion_errors.SingularShape,
                   pipeline_errors.ConfigError, pipeline_errors.DescriptionError):
         assert issubclass(error, ValueError), error   # as the bare ValueErrors were
@@ -55,7 +54,7 @@ def test_no_bare_value_error_below_ros():
                 if isinstance(node, ast.Raise) and isinstance(node.exc, ast.Call) and \
                         getattr(node.exc.func, 'id', None) == 'ValueError':
                     raising.add(f'{layer}/{path.name}')
-    assert raising == PENDING   # a module converted leaves PENDING
+    assert not raising
 
 
 def test_a_chain_refuses_with_a_chain_error():

@@ -39,7 +39,7 @@ DOCUMENTS = [ROOT / 'README.md', *sorted((ROOT / 'docs').glob('*.md'))]
 NOT_RUN = [
     (r'^(\w+=\S+ )*make (demo|test)\b',
      'make creates or updates .venv (the test run is already inside it) and runs the live '
-     'demo or the whole suite: test/test_demo.py runs the demo module make demo runs, this '
+     'demo or the whole suite: test/demo/test_demo.py runs the demo module make demo runs, this '
      'test makes its bag with it, and make test is the run this test belongs to'),
     (r'^ros2 ', 'the ros2 CLI is not on PyPI: test/ros/test_install.py starts the installed '
                 'executable as ros2 run does, test/ros/test_launch_file.py checks the launch '
@@ -190,6 +190,8 @@ def test_command_runs_as_written(clone, document, command):
         assert result.returncode == 0, f'{document}: {command}\n{output}'
     assert 'Traceback' not in output and 'ERROR' not in output and 'FATAL' not in output, \
         f'{document}: {command}\n{output}'
+    if ' optimize ' in command:     # a documented gait is one a robot can run
+        assert 'warning:' not in output, f'{document}: {command}\n{output}'
     for path in _outputs(argv):
         assert (clone / path).exists(), f'{document}: {command} did not write {path}'
 
@@ -293,7 +295,8 @@ def test_named_files_and_executables_exist():
                                r'(?:yaml|py|xml|png|cmake|md))', text):
             assert (ROOT / name).exists(), f'{path.name}: {name}'
     for executable in ('kinematics_node', 'gait_driver', 'planar_kinematics_bag',
-                       'planar_kinematics_plot', 'planar_kinematics_gait'):
+                       'planar_kinematics_plot', 'planar_kinematics_gait',
+                       'planar_kinematics_fit'):
         assert f'{executable} = ' in setup, executable
     for target in ('demo', 'test'):
         assert re.search(rf'^{target}:', (ROOT / 'Makefile').read_text(), flags=re.M), target

@@ -66,7 +66,14 @@ def _is_list(values):
     return isinstance(values, (list, tuple, np.ndarray))
 
 
-def _finite_array(field, values, length=None, positive=False):
+def finite_array(field, values, length=None, positive=False):
+    """
+    Return ``values`` as a 1-D float array of finite numbers, or refuse it naming ``field``.
+
+    :param length: the number of values required, or None for any
+    :param positive: whether each value must be > 0
+    :raises ChainError: ``<field> ...: <what is wrong>``
+    """
     try:
         if not _is_list(values):
             raise TypeError
@@ -113,9 +120,9 @@ def _joint_origins(origins, link_lengths, N):
     # Two joints at one point make a link of length 0: its g_i and h_i are f_i (phi_i = 0).
     derived = np.hypot(origins[:, 0], origins[:, 1])
     if _is_list(link_lengths) and len(link_lengths) == 1 and N > 1:
-        last = _finite_array('chain.link_lengths', link_lengths, 1, positive=True)
+        last = finite_array('chain.link_lengths', link_lengths, 1, positive=True)
         return origins, np.append(derived, last)
-    link_lengths = _finite_array('chain.link_lengths', link_lengths, N)
+    link_lengths = finite_array('chain.link_lengths', link_lengths, N)
     if not link_lengths[-1] > 0.0:
         raise ChainError(f'chain.link_lengths[{N - 1}] = {link_lengths[-1]}: must be positive')
     for i, length in enumerate(derived):
@@ -219,14 +226,14 @@ class Chain:
             raise ChainError('chain.link_names is empty: a chain needs at least one link')
         if _is_empty(joint_origins):
             joint_origins = None
-            link_lengths = _finite_array('chain.link_lengths', link_lengths, N, positive=True)
+            link_lengths = finite_array('chain.link_lengths', link_lengths, N, positive=True)
         else:
             joint_origins, link_lengths = _joint_origins(joint_origins, link_lengths, N)
         if link_masses is None or (_is_list(link_masses) and len(link_masses) == 0):
             link_masses = link_lengths.copy()
         else:
             # A URDF link without <inertial> is massless: zeros, but not all of them.
-            link_masses = _finite_array('chain.link_masses', link_masses, N, positive=False)
+            link_masses = finite_array('chain.link_masses', link_masses, N, positive=False)
             for k, mass in enumerate(link_masses):
                 if mass < 0.0:
                     raise ChainError(f'chain.link_masses[{k}] = {mass}: must be positive '
@@ -262,9 +269,9 @@ class Chain:
             b = link_names.index(base_link)
         else:
             raise ChainError(f'chain.base_link = {base_link!r} is not in chain.link_names')
-        base_pose = _finite_array('chain.base_pose', base_pose, 3)
+        base_pose = finite_array('chain.base_pose', base_pose, 3)
         if not _is_empty(prismatic_angles):
-            prismatic_angles = _finite_array('chain.prismatic_angles', prismatic_angles, n)
+            prismatic_angles = finite_array('chain.prismatic_angles', prismatic_angles, n)
         else:
             prismatic_angles = None
         if modes is not None:
