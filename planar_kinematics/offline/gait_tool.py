@@ -33,6 +33,7 @@ import numpy as np
 from planar_kinematics.locomotion import gait as gaits
 from planar_kinematics.locomotion import optimize as optimal
 from planar_kinematics.locomotion.swim import COSTS, describe_displacement, STEPS_PER_CYCLE, swim
+from planar_kinematics.locomotion.table import TABLE
 from planar_kinematics.offline import cli
 from planar_kinematics.offline.plotting import plot_swim
 from planar_kinematics.pipeline.parameters import config_from_file
@@ -138,7 +139,7 @@ def print_swim(config, described, result, cycles):
     name, unit, _ = COSTS[physics.energy_output]
     if name is None:
         print(f'cost: none (physics.model {physics.model}: '
-              + ('its file has no metric)' if physics.model == 'table'
+              + ('its file has no metric)' if physics.model == TABLE
                  else 'the wheels do no work)'))
     else:
         print(f'{name} per cycle: {result.cost / cycles:.6g} {unit}')

@@ -11,6 +11,7 @@ A type is ``bool``, ``integer``, ``double``, ``string``, ``double[]`` or
 from dataclasses import dataclass
 import re
 
+from planar_kinematics.core import rate_estimators
 from planar_kinematics.pipeline.errors import ConfigError
 
 NODE_NAME = 'planar_kinematics'
@@ -81,10 +82,10 @@ PARAMETERS = {
         'kg, each > 0, used by com_mean; default: the lengths (uniform density)'),
     'chain.link_inertias': ParameterSpec(
         'double[]', None,
-        'kg m^2, each > 0: rotational inertia of each link about its medial point (its centre '
-        'of mass), used by physics.model floating and perfect_fluid; default: thin rods, '
-        'm L^2/12; with chain.description urdf these models take izz and the centre of mass '
-        'from each <inertial>, and refuse this parameter'),
+        'kg m^2, each >= 0 (0: a point mass): rotational inertia of each link about its '
+        'medial point (its centre of mass), used by physics.model floating and perfect_fluid; '
+        'default: thin rods, m L^2/12; with chain.description urdf these models take izz '
+        'and the centre of mass from each <inertial>, and refuse this parameter'),
     'chain.joint_names': ParameterSpec(
         'string[]', None,
         'required: N-1 (mobile) or N (fixed) joint names as they appear in '
@@ -194,7 +195,7 @@ PARAMETERS = {
         'no velocity state interface), estimate that r_dot from the stamped positions with '
         'joint_states.velocity_estimator; false: take it as zero'),
     'joint_states.velocity_estimator': ParameterSpec(
-        'string', 'adaptive_kalman',
+        'string', rate_estimators.DEFAULT,
         'adaptive_kalman (a Kalman filter of position, rate and acceleration per joint that '
         'tunes its bandwidth and noise to the motion; causal, no lag of half a step) or '
         'finite_difference (backward difference of the last two stamped positions): how '
