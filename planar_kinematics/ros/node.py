@@ -9,21 +9,21 @@ type, QoS, when enabled, what fills it).  The process runtime (spin, signals,
 start-up errors) is :mod:`planar_kinematics.ros.runtime`.
 """
 
-import array
 import functools
 import math
 import sys
 import time
 
 from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
-from planar_kinematics.pipeline import tables, wire
+from planar_kinematics.pipeline import wire
 from planar_kinematics.pipeline.health import (Health, LISTEN, NO_CHAIN_YET, NOT_THIS_CHAIN,
                                                StallWatch, SUBSCRIBE_AGAIN)
 from planar_kinematics.pipeline.inputs import (foreign_names_text, lossless_inputs,
                                                subscribed_inputs, TIME_JUMP_TOLERANCE)
-from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.manager import (chain_text, ConfigManager, INFO, UNSET,
+                                                wants_description, WARNING)
 from planar_kinematics.pipeline.params_file import unknown_parameters
-from planar_kinematics.pipeline.schema import NODE_NAME, PARAMETERS, TOPIC
+from planar_kinematics.pipeline.schema import NODE_NAME, PARAMETERS
 from planar_kinematics.pipeline.update import (DROPPED, IGNORED, NON_FINITE, OUTSIDE_GRID,
                                                Pipeline, PUBLISHED, RATES_PENDING, SINGULAR, STALE,
                                                STALE_JOINTS, UNDEFINED_FRAME, WAITING)
@@ -90,11 +90,9 @@ class KinematicsNode(Node):
         self._stall_watches = {}   # reliable input -> its StallWatch (health.py)
         self._listeners = {}       # reliable input -> its best-effort listener while silent
         self._description_subscription = None
-        self._robot_description = None   # the latest robot_description from the topic
-        self._values = None     # the parameter values of the configuration being served
-        self._pending = None    # a configuration waiting for its min_perturbation table
-        self._table_job = None  # (cache key, Future) of the table being computed
         self._table_timer = None
+        # Every configuration decision (parameters, robot_description, tables): manager.py.
+        self._manager = ConfigManager(log=self.get_logger().warning)
         values = self._parameter_values()
         # Chosen once: rclpy keeps a subscription's QoS override parameters from its first
         # creation, so a later parameter change cannot change them.
@@ -103,8 +101,7 @@ class KinematicsNode(Node):
         self._input_qos = {topic: input_qos(topic in self._lossless)
                            for topic in ('joint_states', 'body_twist')}
         self._subscribe_description(values)
-        if not self._waits_for_description(values):
-            self._apply(self._build_now(values), values)
+        self._carry(self._manager.start(values, self._log))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         # Serialized: the fields the pipeline needs are read from the bytes (pipeline/wire.py).
         self._joint_state_reader = wire.JointStateReader()
@@ -128,13 +125,7 @@ class KinematicsNode(Node):
             self._log_chain()
 
     def _log_chain(self):
-        chain = self._config.chain
-        self.get_logger().info(
-            f'{chain.base} chain of {chain.N} links {list(chain.link_names)}, body frame '
-            f'{self._config.body_frame.kind}, publishing {len(self._config.link_topics())} link '
-            'twists'
-            + (f', xi from the local connection ({self._config.physics.model} model)'
-               if self._config.twist_source != TOPIC else ''))
+        self.get_logger().info(chain_text(self._config))
         self._warn_unknown_parameters()
 
     # -- configuration ---------------------------------------------------
@@ -171,112 +162,52 @@ class KinematicsNode(Node):
         return values
 
     def _on_set_parameters(self, changes):
-        if not any(p.name in PARAMETERS for p in changes):
-            return SetParametersResult(successful=True)
-        for p in changes:
-            if p.name in PARAMETERS and p.type_ == Parameter.Type.NOT_SET:
-                # rclpy would undeclare it; an empty list restores a derived default.
-                return SetParametersResult(
-                    successful=False, reason=f'{p.name} cannot be unset; set it to [] or a '
-                                             'value instead')
-        values = self._parameter_values(changes)
-        if self._waits_for_description(values):
-            # Nothing to validate the chain against yet: taken, checked on arrival.
-            self._subscribe_description(values)
-            return SetParametersResult(successful=True)
-        changed = 'parameters changed: ' + ', '.join(p.name for p in changes)
-        try:
-            config = self._build(values, self._robot_description)
-        except ValueError as error:
-            return SetParametersResult(successful=False, reason=str(error))
-        except tables.TableNeeded as needed:
-            # Valid: every check ran before the table was asked for.  Accepted now,
-            # served once the table is computed; a table that turns out unusable
-            # puts the parameters back.
-            self._subscribe_description(values)
-            self._defer(needed, values, self._robot_description,
-                        ready=lambda config: self.get_logger().info(changed),
-                        refused=self._revert_parameters)
-            return SetParametersResult(successful=True)
-        self._subscribe_description(values)
-        self._apply(config, values)
-        self.get_logger().info(changed)
-        return SetParametersResult(successful=True)
+        decision = self._manager.parameters(
+            {p.name: UNSET if p.type_ == Parameter.Type.NOT_SET else p.value for p in changes},
+            self._parameter_values(changes))
+        if decision.accepted and any(p.name in PARAMETERS for p in changes):
+            self._subscribe_description(self._parameter_values(changes))
+        self._carry(decision)
+        return SetParametersResult(successful=decision.accepted, reason=decision.reason)
 
-    # -- min_perturbation tables, computed off the callbacks ----------------
-
-    def _build(self, values, robot_description=None):
-        """Return build_config's verdict with a min_perturbation table only from the cache."""
-        return build_config(values, robot_description, tables=tables.cached_only,
-                            log=self.get_logger().warning)
-
-    def _build_now(self, values, robot_description=None):
-        """Return the start-up config, computing its table here: nothing to serve meanwhile."""
-        try:
-            return self._build(values, robot_description)
-        except tables.TableNeeded as needed:
-            self.get_logger().info(f'{needed}: computing it before the first update')
-            return build_config(values, robot_description, log=self.get_logger().warning)
-
-    def _defer(self, needed, values, robot_description, ready, refused):
-        """
-        Compute a table in a worker thread and switch to its config when it is ready.
-
-        The current config goes on serving meanwhile.  A later request replaces an
-        earlier one; one for the same table waits for the computation under way.
-
-        :param ready: called with the new config once it is applied
-        :param refused: called with the ValueError of a table that is not usable
-        """
-        self._pending = (needed.key, values, robot_description, ready, refused)
-        if self._table_job is not None and self._table_job[0] == needed.key:
-            return
-        self.get_logger().info(f'{needed}: computing it; serving the current configuration '
-                               'until it is ready')
-        self._table_job = (needed.key, tables.compute_aside(needed, self.get_logger().warning))
-        if self._table_timer is None:
+    def _carry(self, decision):
+        """Carry out a :class:`~planar_kinematics.pipeline.manager.Decision`."""
+        if decision.description is not None:
+            self._health.description(decision.description)
+        if decision.config is not None:
+            self._apply(decision.config)
+        for level, text in decision.logs:
+            self._log(level, text)
+        if decision.first_chain:
+            self._warn_unknown_parameters()
+        if decision.revert:
+            self.set_parameters([Parameter(name, value=value)
+                                 for name, value in decision.revert.items()])
+        if self._manager.computing and self._table_timer is None:
             self._table_timer = self.create_timer(
                 TABLE_POLL_PERIOD, self._on_table_poll,
                 clock=Clock(clock_type=ClockType.STEADY_TIME))
 
+    def _log(self, level, text):
+        # One call per level: rclpy's logger refuses a second severity from one line.
+        if level == INFO:
+            self.get_logger().info(text)
+        elif level == WARNING:
+            self.get_logger().warning(text)
+        else:
+            self.get_logger().error(text)
+
     def _on_table_poll(self):
-        """Apply the pending config once its table is computed (in the executor's thread)."""
-        key, future = self._table_job
-        if not future.done():
-            return
-        self._table_job = None
-        self.destroy_timer(self._table_timer)
-        self._table_timer = None
-        if self._pending is None or self._pending[0] != key:
-            return   # superseded by a config that needed no table
-        _, values, robot_description, ready, refused = self._pending
-        self._pending = None
-        try:
-            table = future.result()   # in this thread: the executor's
-            config = build_config(values, robot_description, log=self.get_logger().warning,
-                                  tables=lambda *arguments: table)
-        except ValueError as error:
-            refused(error)
-            return
-        self._apply(config, values)
-        self.get_logger().info('min_perturbation table ready: switched to the new '
-                               'configuration')
-        ready(config)
+        """Look at the table being computed (in the executor's thread, as every callback)."""
+        decision = self._manager.table_poll(self._parameter_values())
+        if not self._manager.computing:
+            self.destroy_timer(self._table_timer)
+            self._table_timer = None
+        if decision is not None:
+            self._carry(decision)
 
-    def _revert_parameters(self, error):
-        """Put back the parameters of the config being served after a refused table."""
-        self.get_logger().error(f'{error}: keeping the current configuration and its '
-                                'parameters')
-        if self._values is None:
-            return
-        current = self._parameter_values()
-        self.set_parameters([Parameter(name, value=self._values[name]) for name in PARAMETERS
-                             if _plain(current[name]) != _plain(self._values[name])])
-
-    def _apply(self, config, values):
+    def _apply(self, config):
         """Switch to a validated config: topics, twist subscription, input state."""
-        self._pending = None   # a table still computing is for a config superseded by this
-        self._values = values
         self._apply_outputs(config)
         twist_type = TwistWithCovarianceStamped if config.twist_covariance else TwistStamped
         # twist.source connection: xi comes from the shape, no body_twist subscription.
@@ -392,15 +323,9 @@ class KinematicsNode(Node):
 
     # -- the chain from the URDF (chain.description urdf) -----------------
 
-    def _waits_for_description(self, values):
-        """Whether these values need a robot_description that has not come yet."""
-        return (values['chain.description'] == 'urdf'
-                and not str(values['robot_description']).strip()
-                and self._robot_description is None)
-
     def _subscribe_description(self, values):
         """Subscribe to robot_description with chain.description urdf, else unsubscribe."""
-        wanted = values['chain.description'] == 'urdf'
+        wanted = wants_description(values)
         if wanted and self._description_subscription is None:
             self._description_subscription = self.create_subscription(
                 String, 'robot_description', self._on_robot_description, DESCRIPTION_QOS,
@@ -416,44 +341,7 @@ class KinematicsNode(Node):
                                 lambda now, kind, reason: self._health.description('refused'))
         if msg is None:
             return
-        text = msg.data
-        values = self._parameter_values()
-        if text == self._robot_description or values['chain.description'] != 'urdf' or str(
-                values['robot_description']).strip():
-            self._health.description('ignored')   # unchanged, or the parameter is in use
-            self._robot_description = text   # kept for later
-            return
-        keeping = ('keeping the previous chain' if self._config is not None
-                   else 'still waiting for a valid one')
-
-        def refused(error):
-            self.get_logger().warning(f'robot_description refused, {keeping}: {error}')
-
-        def ready(config):
-            self._robot_description = text
-            if first:
-                self._log_chain()
-            else:
-                self.get_logger().info('robot_description changed: chain of '
-                                       f'{config.chain.N} links {list(config.chain.link_names)}')
-
-        first = self._config is None
-        try:
-            config = self._build(values, text)
-        except ValueError as error:
-            self._health.description('refused')
-            refused(error)
-            return
-        except tables.TableNeeded as needed:
-            # Valid (every check ran before the table was asked for); a table that turns
-            # out unusable later is refused in its own line.
-            self._health.description('accepted')
-            self._defer(needed, values, text, ready, refused)
-            return
-        self._health.description('accepted')
-        self._robot_description = text
-        self._apply(config, values)
-        ready(config)
+        self._carry(self._manager.description(msg.data, self._parameter_values()))
 
     # -- messages --------------------------------------------------------
 
@@ -666,11 +554,6 @@ def _typed(parameters):
             p = Parameter(p.name, _ROS_TYPES[kind], [])
         out.append(p)
     return out
-
-
-def _plain(value):
-    """Return a parameter value comparable with ==: lists and array.arrays as lists."""
-    return list(value) if isinstance(value, (list, tuple, array.array)) else value
 
 
 def _not_published(update):

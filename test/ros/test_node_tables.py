@@ -180,7 +180,7 @@ def test_a_change_needing_no_table_supersedes_the_one_computing(graph, monkeypat
     assert result.successful and node._config.body_frame.kind == 'centered'
     builder.gate.set()
     assert builder.finished.wait(GATE_TIMEOUT)
-    assert spin_until(executor, lambda: node._table_job is None)
+    assert spin_until(executor, lambda: not node._manager.computing)
     assert node._config.body_frame.kind == 'centered'
     np.testing.assert_allclose(_beta_at(probe, executor, 4.0), _expected_beta(
         dict(SWIMMER, **{'body_frame.type': 'centered'})), rtol=0, atol=1e-12)
