@@ -8,7 +8,9 @@ old configuration, and the new one is served once the gate opens.  Which
 configuration served a message is told by the body frame's twist, compared
 with :class:`~planar_kinematics.pipeline.update.Pipeline` run on each
 configuration (the numbers themselves are checked in test_min_perturbation.py
-and test_swimmer_pipeline.py).
+and test_swimmer_pipeline.py).  The decisions themselves (which configuration, which
+parameters go back) are held in test/pipeline/test_manager.py without rclpy; here
+the node's wiring of them: parameter results, topics, log lines.
 """
 
 import threading
@@ -23,7 +25,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from std_msgs.msg import String
-from support.harness import Probe, spin_until, stamp_msg
+from support.harness import Probe, spin_for, spin_until, stamp_msg
 
 pytestmark = pytest.mark.ros
 
@@ -122,9 +124,7 @@ def test_change_needing_a_table_returns_at_once_and_switches_when_ready(graph, m
     # Meanwhile the old configuration (com_mean) serves.
     old, new = _expected_beta(SWIMMER), None
     np.testing.assert_allclose(_beta_at(probe, executor, 1.0), old, rtol=0, atol=1e-12)
-    assert node._config.body_frame.kind == 'com_mean'
     builder.gate.set()
-    assert spin_until(executor, lambda: node._config.body_frame.kind == 'min_perturbation')
     assert spin_until(executor, lambda: _infos(probe, 'min_perturbation table ready'))
     new = _expected_beta(dict(SWIMMER, **TABLE))   # the table the node cached
     assert np.max(np.abs(new - old)) > 1e-3        # the two frames are told apart
@@ -132,9 +132,11 @@ def test_change_needing_a_table_returns_at_once_and_switches_when_ready(graph, m
     assert builder.calls == 1
     # Back and forth: the table is cached now, the change is served at once.
     (result,) = node.set_parameters([Parameter('body_frame.type', value='com_mean')])
-    assert result.successful and node._config.body_frame.kind == 'com_mean'
+    assert result.successful
+    np.testing.assert_allclose(_beta_at(probe, executor, 3.0), old, rtol=0, atol=1e-12)
     (result,) = node.set_parameters([Parameter('body_frame.type', value='min_perturbation')])
-    assert result.successful and node._config.body_frame.kind == 'min_perturbation'
+    assert result.successful
+    np.testing.assert_allclose(_beta_at(probe, executor, 4.0), new, rtol=0, atol=1e-12)
     assert builder.calls == 1
 
 
@@ -150,7 +152,9 @@ def test_invalid_change_is_refused_at_once_without_computing(graph, monkeypatch)
         Parameter('body_frame.type', value='min_perturbation'),
         Parameter('body_frame.min_perturbation.points', value=2)])
     assert not result.successful and 'points = 2' in result.reason
-    assert builder.calls == 0 and node._config.body_frame.kind == 'com_mean'
+    assert builder.calls == 0
+    np.testing.assert_allclose(_beta_at(probe, executor, 1.0), _expected_beta(SWIMMER),
+                               rtol=0, atol=1e-12)
 
 
 def test_a_table_that_cannot_be_used_puts_the_parameters_back(graph, monkeypatch):
@@ -165,7 +169,6 @@ def test_a_table_that_cannot_be_used_puts_the_parameters_back(graph, monkeypatch
     assert spin_until(executor, lambda: node.get_parameter('body_frame.type').value
                       == 'com_mean')
     assert node.get_parameter('body_frame.min_perturbation.points').value == 31
-    assert node._config.body_frame.kind == 'com_mean'
     np.testing.assert_allclose(_beta_at(probe, executor, 3.0), _expected_beta(SWIMMER),
                                rtol=0, atol=1e-12)
 
@@ -177,13 +180,14 @@ def test_a_change_needing_no_table_supersedes_the_one_computing(graph, monkeypat
     assert node.set_parameters_atomically([Parameter(name, value=value)
                                            for name, value in TABLE.items()]).successful
     (result,) = node.set_parameters([Parameter('body_frame.type', value='centered')])
-    assert result.successful and node._config.body_frame.kind == 'centered'
+    assert result.successful
+    centered = _expected_beta(dict(SWIMMER, **{'body_frame.type': 'centered'}))
+    np.testing.assert_allclose(_beta_at(probe, executor, 3.0), centered, rtol=0, atol=1e-12)
     builder.gate.set()
     assert builder.finished.wait(GATE_TIMEOUT)
-    assert spin_until(executor, lambda: not node._manager.computing)
-    assert node._config.body_frame.kind == 'centered'
-    np.testing.assert_allclose(_beta_at(probe, executor, 4.0), _expected_beta(
-        dict(SWIMMER, **{'body_frame.type': 'centered'})), rtol=0, atol=1e-12)
+    spin_for(executor, 0.3)   # the node looks at the finished table meanwhile
+    assert not _infos(probe, 'min_perturbation table ready')
+    np.testing.assert_allclose(_beta_at(probe, executor, 4.0), centered, rtol=0, atol=1e-12)
 
 
 def _urdf(lengths):
@@ -212,20 +216,18 @@ def test_a_robot_description_needing_a_table_is_computed_aside(ros_context, monk
     try:
         publisher.publish(String(data=_urdf([0.3, 0.4, 0.3])))
         assert spin_until(executor, lambda: _infos(probe, 'computing it'))
-        assert node._config is None and not builder.finished.is_set()
+        assert not builder.finished.is_set()
         builder.gate.set()
-        assert spin_until(executor, lambda: node._config is not None)
-        assert list(node._config.chain.link_names) == ['l1', 'l2', 'l3']
-        assert node._config.body_frame.kind == 'min_perturbation'
+        assert spin_until(executor, lambda: _infos(
+            probe, "chain of 3 links ['l1', 'l2', 'l3'], body frame min_perturbation"))
         # Another chain: the first one serves until the second's table is ready.
         builder.gate.clear()
         builder.finished.clear()
         publisher.publish(String(data=_urdf([0.5, 0.2, 0.3])))
         assert spin_until(executor, lambda: len(_infos(probe, 'computing it')) == 2)
-        assert list(node._config.chain.link_lengths) == [0.3, 0.4, 0.3]
+        assert not _infos(probe, 'robot_description changed')
         builder.gate.set()
-        assert spin_until(executor, lambda: list(node._config.chain.link_lengths)
-                          == [0.5, 0.2, 0.3])
+        assert spin_until(executor, lambda: _infos(probe, 'robot_description changed'))
         assert builder.calls == 2
     finally:
         builder.gate.set()
