@@ -44,8 +44,8 @@ from planar_kinematics.locomotion.connection import (body_velocity_from_shape,
                                                      connection_in_body_frame, OutsideGrid,
                                                      SingularShape)
 from planar_kinematics.pipeline import world_outputs
-from planar_kinematics.pipeline.inputs import (Dropped, GapDetector, InputTracker,
-                                               TIME_JUMP_TOLERANCE)
+from planar_kinematics.pipeline.inputs import (Dropped, foreign_names_text, GapDetector,
+                                               InputTracker, TIME_JUMP_TOLERANCE)
 from planar_kinematics.pipeline.parameters import CONNECTION
 
 PUBLISHED = 'published'
@@ -62,11 +62,24 @@ UNDEFINED_FRAME = 'undefined_frame'   # beta has no value at this shape (princip
 # stream without velocities, a normal start.
 RATES_PENDING = 'a second stamped JointState is needed to estimate the rates'
 IGNORED = 'ignored'         # the JointState names no chain joint: nothing to update
+# Events of an update beside its outcome (Update.events).
+GAP = 'gap'                 # the JointState ended a gap in the stream
+TIME_JUMP = 'time_jump'     # its stamp jumped back: inputs and odometry reset
+ODOMETRY_SKIPPED = 'odometry_skipped'   # the odometry did not integrate this stamp
+
+Event = namedtuple('Event', ['kind', 'value', 'odometry'], defaults=(False,))
+Event.__doc__ = (
+    'Something an update tells beside its outputs: ``kind`` GAP (``value`` the '
+    'inputs.Gap, ``odometry`` whether the odometry held its velocity across it), '
+    'TIME_JUMP (the seconds it jumped back), ODOMETRY_SKIPPED (why), or the outcome of '
+    'an update not published (``value`` its reason; IGNORED only while no chain joint '
+    'has come, with the names that came instead).')
+_NO_EVENTS = ()
 
 Update = namedtuple('Update', ['outcome', 'reason', 'links', 'beta', 'world', 'poses',
                                'covariances', 'connection', 'power', 'kinetic_energy',
-                               'pose_covariance'],
-                    defaults=(None, None, None, None, None))
+                               'pose_covariance', 'events'],
+                    defaults=(None, None, None, None, None, _NO_EVENTS))
 Update.__doc__ = (
     'The outcome of one JointState.  When published: ``links`` a LinkFrames of lists of '
     '(v_x, v_y, omega) per link (None for points not published), ``beta`` the (v_x, v_y, '
@@ -77,7 +90,8 @@ Update.__doc__ = (
     '(publish.power) r_dot^T M r_dot in W or None, ``kinetic_energy`` '
     '(publish.kinetic_energy) 1/2 r_dot^T M_r r_dot in J or None, ``pose_covariance`` (with '
     'odometry) the pose covariance diagonal, grown over joint_states gaps.  Otherwise a '
-    '``reason`` (its ``kind``, where it has one, names the problem).')
+    '``reason`` (its ``kind``, where it has one, names the problem).  ``events``: the '
+    'Events of the update, in the order they happened.')
 Covariances = namedtuple('Covariances', ['links', 'beta', 'sigma_links', 'sigma_beta'])
 Covariances.__doc__ = (
     'Body velocities and their covariances (twist.covariance): ``links`` a LinkFrames of '
@@ -250,8 +264,36 @@ class Pipeline:
         :param names: joint names
         :param positions: one per name
         :param velocities: one per name, or empty
-        :return: :class:`Update`; when :data:`PUBLISHED`, every number in it is finite
+        :return: :class:`Update`, with its :class:`Event` values; when
+            :data:`PUBLISHED`, every number in it is finite
         """
+        update = self._joint_state(t, names, positions, velocities)
+        if update.outcome == PUBLISHED and self.gap is None and self.jumped is None and (
+                update.world is None or update.world.skipped is None):
+            return update   # most messages: nothing else to tell
+        return update._replace(events=self._events(update, names))
+
+    def _events(self, update, names):
+        """Return the :class:`Event` values of an update, in the order they happened."""
+        events = []
+        if self.gap is not None:
+            events.append(Event(GAP, self.gap, self.world is not None
+                                and self.world.odometry is not None))
+        if self.jumped is not None:
+            events.append(Event(TIME_JUMP, self.jumped))
+        if update.world is not None and update.world.skipped is not None:
+            events.append(Event(ODOMETRY_SKIPPED, update.world.skipped))
+        if update.outcome == IGNORED:
+            if not self.inputs.has_r.any():
+                # Until the chain's own joints come: another driver's beside them are normal.
+                events.append(Event(IGNORED, foreign_names_text(
+                    names, self.config.chain.joint_names)))
+        elif update.outcome not in (PUBLISHED, SKIPPED):
+            events.append(Event(update.outcome, update.reason))
+        return tuple(events)
+
+    def _joint_state(self, t, names, positions, velocities):
+        """Take one JointState and return its :class:`Update`, without its events."""
         config, inputs = self.config, self.inputs
         self.jumped = self.gap = None
         if self._flipped:

@@ -16,18 +16,17 @@ import time
 
 from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 from planar_kinematics.pipeline import wire
-from planar_kinematics.pipeline.health import (Health, LISTEN, NO_CHAIN_YET, NOT_THIS_CHAIN,
-                                               StallWatch, SUBSCRIBE_AGAIN)
-from planar_kinematics.pipeline.inputs import (foreign_names_text, lossless_inputs,
-                                               subscribed_inputs, TIME_JUMP_TOLERANCE)
+from planar_kinematics.pipeline.health import (Health, LISTEN, NO_CHAIN_YET, StallWatch,
+                                               SUBSCRIBE_AGAIN)
+from planar_kinematics.pipeline.inputs import (lossless_inputs, subscribed_inputs,
+                                               TIME_JUMP_TOLERANCE)
 from planar_kinematics.pipeline.manager import (chain_text, ConfigManager, INFO, UNSET,
                                                 wants_description, WARNING)
 from planar_kinematics.pipeline.params_file import unknown_parameters
 from planar_kinematics.pipeline.schema import NODE_NAME, PARAMETERS
-from planar_kinematics.pipeline.update import (DROPPED, IGNORED, NON_FINITE, OUTSIDE_GRID,
-                                               Pipeline, PUBLISHED, RATES_PENDING, SINGULAR, STALE,
-                                               STALE_JOINTS, UNDEFINED_FRAME, WAITING)
+from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
 from planar_kinematics.ros import messages, outputs
+from planar_kinematics.ros.events import EVENTS, not_published, throttle_kind
 from planar_kinematics.ros.qos import incompatible_qos_text, input_qos
 from planar_kinematics.ros.runtime import node_options, OptionsParser, run
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
@@ -432,22 +431,11 @@ class KinematicsNode(Node):
         t, stamp = self._time_of(msg.sec, msg.nanosec)
         start = time.perf_counter()
         update = self._pipeline.joint_state(t, msg.name, msg.position, msg.velocity)
-        self._health.joint_state(time.monotonic(), _not_published(update),
+        self._health.joint_state(time.monotonic(), not_published(update),
                                  time.perf_counter() - start, update.reason)
-        gap = self._pipeline.gap
-        if gap is not None:
-            self._on_gap(gap)
-        if update.outcome == IGNORED and not self._pipeline.inputs.has_r.any():
-            # Until the chain's own joints come: another driver's beside them are normal.
-            self._warn(IGNORED, foreign_names_text(msg.name, self._config.chain.joint_names))
-        if self._pipeline.jumped is not None:
-            # Throttled too: inputs stamped by two clocks that disagree would jump each time.
-            self._warn('time_jump', f'time jumped back by {self._pipeline.jumped:.3f} s: '
-                                    'inputs and odometry reset')
-        if update.world is not None and update.world.skipped is not None:
-            self._warn('odometry', f'odometry: {update.world.skipped}')
+        for event in update.events:
+            self._on_event(event)
         if update.outcome != PUBLISHED:
-            self._warn_about(update)
             return
         filled = [(publisher, output, output.fill(message, stamp, update, slot))
                   for publisher, message, slot, output in self._per_update]
@@ -461,40 +449,19 @@ class KinematicsNode(Node):
                     output.published(message)
         self._health.published_message(time.monotonic(), t, sent)
 
-    def _on_gap(self, gap):
-        """Count a gap in the joint_states stream and warn, throttled, naming it."""
-        crossed = self._pipeline.world is not None and self._pipeline.world.odometry is not None
-        self._health.gap(gap, crossed)
-        if not self._may_warn('gap'):   # throttled: not even formatted
+    def _on_event(self, event):
+        """Count an update's event and log its line, throttled (ros/events.py)."""
+        rule = EVENTS.get(event.kind)
+        if rule is None:
             return
-        self.get_logger().warning(
-            f'joint_states gap: {gap.end - gap.start:.3f} s between stamps {gap.start:.3f} s '
-            f'and {gap.end:.3f} s, about {gap.missed} missed at the median period '
-            f'{gap.period:.4f} s' + ('; the odometry held its velocity across it and its pose '
-                                     'covariance grew' if crossed else ''))
-
-    def _warn_about(self, update):
-        if update.outcome == DROPPED:
-            self._warn(f'joint_states/{update.reason.kind}',
-                       f'joint_states dropped: {update.reason}')
-        elif update.outcome == NON_FINITE:
-            self._warn(NON_FINITE, f'joint_states dropped: {update.reason}')
-        elif update.outcome == STALE:
-            self._warn(STALE, f'{update.reason}: not publishing (set twist.assume_zero to '
-                              'use zero)')
-        elif update.outcome == STALE_JOINTS:
-            self._warn(STALE_JOINTS, f'{update.reason}: not publishing (set '
-                                     'joint_states.hold_stale to hold their last values)')
-        elif update.outcome == WAITING and update.reason.endswith(RATES_PENDING):
-            if self._may_warn(WAITING):   # a stream without velocities starts so: no warning
-                self.get_logger().info(update.reason)
-        elif update.outcome == WAITING:
-            self._warn(WAITING, update.reason)
-        elif update.outcome in (OUTSIDE_GRID, UNDEFINED_FRAME):
-            self._warn(update.outcome, update.reason)
-        elif update.outcome == SINGULAR:
-            self._health.last_singular_shape = update.reason
-            self._warn(SINGULAR, update.reason)
+        if rule.count is not None:
+            rule.count(self._health, event)
+        if not self._may_warn(throttle_kind(rule, event)):   # throttled: not even formatted
+            return
+        if rule.info is not None and rule.info(event):
+            self.get_logger().info(rule.text(event))
+        else:
+            self.get_logger().warning(rule.text(event))
 
     # -- /diagnostics (diagnostics.enabled) ----------------------------------
 
@@ -554,17 +521,6 @@ def _typed(parameters):
             p = Parameter(p.name, _ROS_TYPES[kind], [])
         out.append(p)
     return out
-
-
-def _not_published(update):
-    """Return None for a published update, else its kind for the diagnostics' counts."""
-    if update.outcome == PUBLISHED:
-        return None
-    if update.outcome == IGNORED:   # another driver's joints are not a drop
-        return NOT_THIS_CHAIN
-    if update.outcome == DROPPED:
-        return f'joint_states/{getattr(update.reason, "kind", "invalid")}'
-    return update.outcome
 
 
 def options_parser():
