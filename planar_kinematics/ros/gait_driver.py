@@ -31,7 +31,6 @@ from planar_kinematics.pipeline.schema import NODE_NAME as KINEMATICS_NODE_NAME
 from planar_kinematics.ros.runtime import node_options, OptionsParser, run
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from sensor_msgs.msg import JointState
 
@@ -107,9 +106,10 @@ class GaitDriver(Node):
         :param loop: a Fourier gait (``--gait-file``) to play instead of the serpenoid, or None
         """
         super().__init__(NODE_NAME, **kwargs)
-        self._read_kinematics_sections(params_files)
+        # An override (params files, -p) wins over the kinematics node's section.
+        fallback = self._kinematics_sections(params_files)
         for name, (default, description) in PARAMETERS.items():
-            self.declare_parameter(name, default, ParameterDescriptor(
+            self.declare_parameter(name, fallback.get(name, default), ParameterDescriptor(
                 description=description, dynamic_typing=True, read_only=True))
         values = {name: self.get_parameter(name).value for name in PARAMETERS}
         self.gait = gait_from_values(values, loop)
@@ -129,14 +129,12 @@ class GaitDriver(Node):
         self.get_logger().info(f'{self.gait.describe()}, '
                                f'{options.describe(self.gait.frequency)}')
 
-    def _read_kinematics_sections(self, params_files):
-        """Add the kinematics node's params-file values to the overrides rcl left unset."""
+    def _kinematics_sections(self, params_files):
+        """Return the kinematics node's params-file values of this node's parameters."""
         fqn = self.get_namespace().rstrip('/') + '/' + KINEMATICS_NODE_NAME
         sections = [section for path in params_files for section in read_params_file(path)]
-        overrides = self._parameter_overrides   # declare_parameter reads this dict
-        for name, value in (section_values(sections, fqn) or {}).items():
-            if name in PARAMETERS and name not in overrides:
-                overrides[name] = Parameter(name, value=value)
+        return {name: value for name, value in (section_values(sections, fqn) or {}).items()
+                if name in PARAMETERS}
 
     def _tick(self):
         now = self.get_clock().now()

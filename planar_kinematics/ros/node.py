@@ -28,7 +28,7 @@ from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
 from planar_kinematics.ros import messages, outputs
 from planar_kinematics.ros.events import EVENTS, not_published, throttle_kind
 from planar_kinematics.ros.qos import incompatible_qos_text, input_qos
-from planar_kinematics.ros.runtime import node_options, OptionsParser, run
+from planar_kinematics.ros.runtime import node_options, OptionsParser, parameter_overrides, run
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockChange, ClockType, JumpThreshold
 from rclpy.duration import Duration
@@ -137,22 +137,22 @@ class KinematicsNode(Node):
         names the parameter; but a number where a double is expected is stored as
         a double (1 -> 1.0, [1, 2] -> [1.0, 2.0], by a pre-set callback, so also
         when set later), and a required or derived default is an empty value of
-        its type ([] for chain.link_masses: the lengths), never NOT_SET.
+        its type ([] for chain.link_masses: the lengths), never NOT_SET (``[]`` in a
+        params file, which rcl gives as NOT_SET, is an empty list of the parameter's
+        type).
         """
-        for name, spec in PARAMETERS.items():
-            self.declare_parameter(name, None, ParameterDescriptor(
-                description=spec.text, dynamic_typing=True), ignore_override=True)
+        # Each takes its override (params files, -p, parameter_overrides) or its default;
+        # set again below, through the pre-set callback that types them.
+        declared = [self.declare_parameter(name, _default(name).value, ParameterDescriptor(
+            description=spec.text, dynamic_typing=True)) for name, spec in PARAMETERS.items()]
         self.add_pre_set_parameters_callback(_typed)
-        # rclpy's parameter overrides of this node (params files, -p, parameter_overrides);
-        # declare_parameter reads the same dict.
-        overrides = self._parameter_overrides
-        self.set_parameters([overrides[name] if name in overrides else _default(name)
-                             for name in PARAMETERS])
+        self.set_parameters([_empty(p) if p.type_ == Parameter.Type.NOT_SET else p
+                             for p in declared])
 
     def _warn_unknown_parameters(self):
         """Warn once for every override of this node that names no declared parameter."""
         declared = self.list_parameters([], 0).names
-        for text in unknown_parameters(self._parameter_overrides, declared):
+        for text in unknown_parameters(parameter_overrides(self), declared):
             self.get_logger().warning(text)
 
     def _parameter_values(self, changes=()):
@@ -498,6 +498,13 @@ def _default(name):
     """Return a parameter's default as a typed Parameter (None: an empty list)."""
     spec = PARAMETERS[name]
     return Parameter(name, _ROS_TYPES[spec.kind], [] if spec.default is None else spec.default)
+
+
+def _empty(parameter):
+    """Return an empty list of a parameter's type (rcl's NOT_SET of ``[]`` in a params file)."""
+    kind = PARAMETERS[parameter.name].kind
+    return Parameter(parameter.name, _ROS_TYPES[kind] if kind.endswith('[]')
+                     else Parameter.Type.STRING_ARRAY, [])   # not a list: build_config names it
 
 
 def _typed(parameters):

@@ -21,7 +21,6 @@ from planar_kinematics.pipeline.ros_args import check_arguments, ros_arguments
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 
 SPIN_STEP = 0.2  # seconds: longest wait before a signal is noticed
 
@@ -85,6 +84,31 @@ def spin(node):
                 signal.signal(signum, handler)
 
 
+def parameter_overrides(node):
+    """
+    Return the parameter overrides rclpy holds for a node: name -> Parameter.
+
+    They are what params files, ``-p`` and the constructor's ``parameter_overrides``
+    set for the node.  rclpy's public API gives each declared parameter its
+    override (``declare_parameter``) but has no accessor for those that name no
+    declared parameter, which the node warns about, nor for adding to them (the
+    gait driver's fallback to the kinematics node's section); so this one
+    function reads rclpy's private dict, the one ``declare_parameter`` reads.
+    """
+    return node._parameter_overrides
+
+
+def rcl_errors():
+    """
+    Return rclpy's (RCLError, UnknownROSArgsError): rcl refused the arguments, or is down.
+
+    rclpy raises them from its C extension and exports neither (``rclpy.exceptions``
+    has no such class), so this one function imports them from it.
+    """
+    from rclpy.impl.implementation_singleton import rclpy_implementation
+    return rclpy_implementation.RCLError, rclpy_implementation.UnknownROSArgsError
+
+
 def run(make_node, name, args=None, also=()):
     """
     Run a node the Jazzy way: init, spin until done or shutdown, destroy, try_shutdown.
@@ -111,12 +135,12 @@ def run(make_node, name, args=None, also=()):
     except ValueError as error:
         logger.fatal(str(error))
         return 1
+    rcl_error, unknown_arguments = rcl_errors()
     try:
         _init_quietly(args)
-    except (_rclpy.RCLError, _rclpy.UnknownROSArgsError) as error:
+    except (rcl_error, unknown_arguments) as error:
         # What check_arguments did not foresee (a bad --log-level, an unknown argument).
-        what = ('unknown ROS arguments ' if isinstance(error, _rclpy.UnknownROSArgsError)
-                else '')
+        what = 'unknown ROS arguments ' if isinstance(error, unknown_arguments) else ''
         logger.fatal(f'cannot start: {what}{str(error).splitlines()[0]}')
         return 1
     node, status = None, 0
@@ -140,7 +164,7 @@ def run(make_node, name, args=None, also=()):
             node.destroy_node()
         try:
             rclpy.try_shutdown()
-        except _rclpy.RCLError:
+        except rcl_error:
             pass   # shut down meanwhile (rclpy's signal handler): the end we wanted
     return status
 
@@ -150,7 +174,9 @@ def _init_quietly(args):
     Call rclpy.init; when it fails, drop rcl's own error line (the exception says it all).
 
     rcl logs "Failed to parse global arguments" on stderr before raising, which
-    would make a second line; what it writes on success is passed on.
+    would make a second line; what it writes on success is passed on.  Neither
+    rcl nor rclpy has a way to silence it (rcutils writes it before any logging
+    is set up), so this one function swaps file descriptor 2 around the call.
     """
     sys.stderr.flush()
     saved = os.dup(2)

@@ -352,6 +352,24 @@ def test_derived_defaults_are_typed_not_unset(node_of):
 
 
 @pytest.mark.ros
+def test_an_empty_list_in_a_params_file_is_an_empty_list_of_the_parameter_s_type(node_of):
+    # rcl reads `chain.link_masses: []` in a params file as NOT_SET (a node once died of it).
+    node = node_of(dict(THREE, **{'chain.link_masses': None, 'publish.frames': None}))
+    assert node.get_parameter('chain.link_masses').type_ == Parameter.Type.DOUBLE_ARRAY
+    assert list(node.get_parameter('chain.link_masses').value) == []   # the lengths
+    assert node.get_parameter('publish.frames').type_ == Parameter.Type.STRING_ARRAY
+    assert list(node.get_parameter('publish.frames').value) == []
+
+
+@pytest.mark.ros
+def test_an_empty_list_for_a_number_is_named(ros_context):
+    with pytest.raises(ValueError, match='twist.timeout'):
+        KinematicsNode(context=ros_context, parameter_overrides=[
+            Parameter(name, value=value) for name, value in THREE.items()]
+            + [Parameter('twist.timeout')])
+
+
+@pytest.mark.ros
 def test_integer_for_a_double_keeps_the_parameter_double(node_of):
     node = node_of(dict(THREE, **{'twist.timeout': 2}))
     assert node.get_parameter('twist.timeout').type_ == Parameter.Type.DOUBLE
