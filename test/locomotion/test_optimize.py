@@ -30,7 +30,8 @@ from planar_kinematics.pipeline.parameters import build_config
 import pytest
 from scipy.integrate import quad, solve_ivp
 from support.reference_kinematics import expm, hat, inv, log_near_identity, vee
-from support.swimmers import params_file, swimmer_config, swimmer_values
+from support.model import write_params
+from support.swimmers import swimmer_config, swimmer_values
 import yaml
 
 R = optimal.DEFAULT_RANGE
@@ -81,7 +82,7 @@ def test_cycle_gradients_are_the_derivatives_of_the_cycle(lengths, base_link, ki
 def optimised(tmp_path_factory):
     """Run planar_kinematics_gait optimize for displacement and efficiency along x."""
     folder = tmp_path_factory.mktemp('gaits')
-    params = params_file(folder / 'swimmer.yaml', swimmer_values())
+    params = write_params(folder / 'swimmer.yaml', swimmer_values())
     files = {}
     for objective in optimal.OBJECTIVES:
         files[objective] = folder / f'{objective}.yaml'

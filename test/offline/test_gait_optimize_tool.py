@@ -14,7 +14,8 @@ from planar_kinematics import demo
 from planar_kinematics.locomotion.gait import FourierGait, write_gait_file
 from planar_kinematics.offline import gait_tool
 import pytest
-from support.swimmers import params_file, swimmer_values
+from support.model import write_params
+from support.swimmers import swimmer_values
 from support.tools import run_tool
 import yaml
 
@@ -22,7 +23,7 @@ NUMBER = r'([-+]?\d+\.\d+)'
 
 
 def test_optimize_prints_the_results_and_the_file_plays_them(tmp_path):
-    params = params_file(tmp_path / 'swimmer.yaml', swimmer_values(kind='com_mean'))
+    params = write_params(tmp_path / 'swimmer.yaml', swimmer_values(kind='com_mean'))
     result = run_tool('planar_kinematics_gait', 'optimize', '--params', params, '--objective',
                       'efficiency', '--direction', 'x', '--harmonics', '2', '--period', '4',
                       '--out', tmp_path / 'gait.yaml')
@@ -51,7 +52,7 @@ def test_optimize_prints_the_results_and_the_file_plays_them(tmp_path):
     (['--harmonics', '0'], '--harmonics'), (['--range', '4'], '--range'),
     (['--period', '0'], '--period')])
 def test_optimize_refuses_bad_options_in_one_line(tmp_path, capsys, extra, words):
-    params = params_file(tmp_path / 'swimmer.yaml', swimmer_values())
+    params = write_params(tmp_path / 'swimmer.yaml', swimmer_values())
     try:
         status = gait_tool.main(['optimize', '--params', str(params), '--out',
                                  str(tmp_path / 'gait.yaml'), *extra])
@@ -64,7 +65,7 @@ def test_optimize_refuses_bad_options_in_one_line(tmp_path, capsys, extra, words
 
 
 def test_gait_file_of_other_joints_is_refused_by_the_tool_and_the_demo(tmp_path, capsys):
-    params = params_file(tmp_path / 'swimmer.yaml', swimmer_values())
+    params = write_params(tmp_path / 'swimmer.yaml', swimmer_values())
     gait = FourierGait(('a', 'b'), 2.0, [0.0, 0.0], [[0.5], [0.0]], [[0.0], [0.5]])
     write_gait_file(tmp_path / 'gait.yaml', gait)
     assert gait_tool.main(['--params', str(params), '--gait-file',
@@ -104,7 +105,7 @@ def test_optimize_defaults_to_the_largest_range_within_the_urdf_limits(tmp_path,
     values = {'chain.description': 'urdf', 'robot_description': _limited_swimmer_urdf(),
               'chain.base': 'mobile', 'chain.base_link': 'l1', 'body_frame.type': 'centered',
               'twist.source': 'connection', 'physics.model': 'viscous'}
-    params = params_file(tmp_path / 'limited.yaml', values)
+    params = write_params(tmp_path / 'limited.yaml', values)
     out = tmp_path / 'gait.yaml'
     assert gait_tool.main(['optimize', '--params', str(params), '--harmonics', '2',
                            '--out', str(out)]) == 0
@@ -127,7 +128,7 @@ def test_urdf_limits_that_exclude_the_straight_shape_are_refused(tmp_path, capsy
     text = _limited_swimmer_urdf().replace('lower="-0.6" upper="0.9"', 'lower="0.1" upper="0.9"')
     values = {'chain.description': 'urdf', 'robot_description': text, 'chain.base': 'mobile',
               'chain.base_link': 'l1', 'twist.source': 'connection'}
-    params = params_file(tmp_path / 'limited.yaml', values)
+    params = write_params(tmp_path / 'limited.yaml', values)
     assert gait_tool.main(['optimize', '--params', str(params), '--out',
                            str(tmp_path / 'g.yaml')]) == 1
     error = capsys.readouterr().err.strip().splitlines()

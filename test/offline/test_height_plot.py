@@ -14,7 +14,8 @@ from planar_kinematics.locomotion.gait import FourierGait, write_gait_file
 from planar_kinematics.offline import plot_tool
 from planar_kinematics.pipeline.parameters import build_config
 import pytest
-from support.swimmers import params_file, swimmer_values
+from support.model import write_params
+from support.swimmers import swimmer_values
 from support.tools import CONFIG, png_size, run_tool
 
 TOOL = 'planar_kinematics_plot'
@@ -50,7 +51,7 @@ def _run(capsys, *args):
 def test_data_holds_the_grid_the_height_functions_and_the_connection(
         tmp_path, capsys, kind, console_script):
     values = swimmer_values(kind=kind)
-    params = params_file(tmp_path / 'swimmer.yaml', values)
+    params = write_params(tmp_path / 'swimmer.yaml', values)
     args = ('connection', '--params', params, '--range', '1.5', '--points', '21', '--output',
             tmp_path / 'h.png', '--data', tmp_path / 'h.npz')
     if console_script:
@@ -78,7 +79,7 @@ def test_data_holds_the_grid_the_height_functions_and_the_connection(
 
 def test_a_longer_chain_is_sliced_and_a_gait_is_drawn(tmp_path, capsys):
     values = swimmer_values((0.6, 1.0, 0.8, 1.2), base_link=1, kind='com_mean')
-    params = params_file(tmp_path / 'snake.yaml', values)
+    params = write_params(tmp_path / 'snake.yaml', values)
     gait = FourierGait(('j0', 'j1', 'j2'), 2.0, np.array([0.1, 0.0, 0.3]),
                        np.array([[0.5], [0.0], [0.2]]), np.array([[0.0], [0.5], [0.0]]))
     write_gait_file(tmp_path / 'gait.yaml', gait)
@@ -100,7 +101,7 @@ def test_a_longer_chain_is_sliced_and_a_gait_is_drawn(tmp_path, capsys):
     (['--gait', 'missing.yaml'], ['missing.yaml']),
     (['--range', 'inf'], ['--range'])])
 def test_bad_options_are_refused_in_one_line(tmp_path, capsys, extra, words):
-    params = params_file(tmp_path / 'swimmer.yaml', swimmer_values())
+    params = write_params(tmp_path / 'swimmer.yaml', swimmer_values())
     status, _, err = _run(capsys, 'connection', '--params', params, '--output',
                           tmp_path / 'h.png', *extra)
     assert status != 0 and 'Traceback' not in err
@@ -115,7 +116,7 @@ def test_a_fixed_chain_and_a_gait_of_other_joints_are_refused(tmp_path, capsys):
     assert status == 1 and len(err.strip().splitlines()) == 1 and 'fixed' in err
     gait = FourierGait(('a', 'b'), 1.0, np.zeros(2), np.ones((2, 1)), np.zeros((2, 1)))
     write_gait_file(tmp_path / 'gait.yaml', gait)
-    status, _, err = _run(capsys, 'connection', '--params', params_file(
+    status, _, err = _run(capsys, 'connection', '--params', write_params(
         tmp_path / 's.yaml', swimmer_values()), '--gait', tmp_path / 'gait.yaml', '--output',
         tmp_path / 'h.png')
     assert status == 1 and len(err.strip().splitlines()) == 1
@@ -123,7 +124,7 @@ def test_a_fixed_chain_and_a_gait_of_other_joints_are_refused(tmp_path, capsys):
 
 
 def test_output_is_spelled_alike_on_both_commands_and_out_is_deprecated(tmp_path, capsys):
-    params = params_file(tmp_path / 'swimmer.yaml', swimmer_values())
+    params = write_params(tmp_path / 'swimmer.yaml', swimmer_values())
     status, _, err = _run(capsys, 'connection', '--params', params, '--points', '5', '--out',
                           tmp_path / 'old.png')
     assert status == 0 and (tmp_path / 'old.png').exists(), err

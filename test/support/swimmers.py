@@ -1,7 +1,6 @@
 """Viscous swimmers for the curvature and gait-optimisation tests, built from parameter values."""
 
 from planar_kinematics.pipeline.parameters import build_config
-import yaml
 
 
 def swimmer_values(lengths=(1.0, 1.0, 1.0), base_link=1, kind='centered', types=None,
@@ -22,16 +21,3 @@ def swimmer_values(lengths=(1.0, 1.0, 1.0), base_link=1, kind='centered', types=
 def swimmer_config(*args, **kwargs):
     """Return the :class:`~planar_kinematics.pipeline.parameters.Config` of swimmer_values."""
     return build_config(swimmer_values(*args, **kwargs))
-
-
-def params_file(path, values):
-    """Write parameter values (dotted names) as a params file for every node; return path."""
-    tree = {}
-    for name, value in values.items():
-        node = tree
-        *parents, leaf = name.split('.')
-        for key in parents:
-            node = node.setdefault(key, {})
-        node[leaf] = value
-    path.write_text(yaml.safe_dump({'/**': {'ros__parameters': tree}}))
-    return path
