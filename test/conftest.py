@@ -23,7 +23,7 @@ import pytest
 import rclpy
 from rclpy.context import Context
 from rclpy.signals import SignalHandlerOptions
-from support.harness import NodeProcess
+from support.harness import Graph, NodeProcess
 from support.tools import Processes
 
 # -- network confinement: before anything initialises rclpy ---------------------
@@ -74,6 +74,26 @@ def ros_context():
         yield context
     finally:
         rclpy.try_shutdown(context=context)
+
+
+@pytest.fixture
+def graph_of(ros_context):
+    """
+    Return a factory of :class:`~support.harness.Graph` (node, probe, executor).
+
+    ``graph_of(params, topics=(), **probe)``; every graph it made is torn down after.
+    """
+    made = []
+
+    def make(params, topics=(), **probe):
+        made.append(Graph(ros_context, params, topics, **probe))
+        return made[-1]
+
+    try:
+        yield make
+    finally:
+        for graph in made:
+            graph.destroy()
 
 
 # -- hypothesis profiles -------------------------------------------------------------

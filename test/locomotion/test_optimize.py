@@ -29,8 +29,8 @@ from planar_kinematics.offline import gait_tool
 from planar_kinematics.pipeline.parameters import build_config
 import pytest
 from scipy.integrate import quad, solve_ivp
-from support.reference_kinematics import expm, hat, inv, log_near_identity, vee
 from support.model import write_params
+from support.reference_kinematics import expm, hat, inv, log_near_identity, vee
 from support.swimmers import swimmer_config, swimmer_values
 import yaml
 

@@ -15,12 +15,11 @@ from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
 import rclpy
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import qos_profile_sensor_data
 from std_msgs.msg import Float64, Float64MultiArray
-from support.harness import Probe, spin_until, stamp_msg
+from support.harness import spin_until, stamp_msg
 from support.oracles import fd_connection_in_body_frame
 
 pytestmark = pytest.mark.ros
@@ -47,43 +46,35 @@ def _node(context, params):
         Parameter(name, value=value) for name, value in params.items()])
 
 
-def test_connection_source_publishes_the_model(ros_context):
-    node = _node(ros_context, SWIMMER)
-    probe = Probe(ros_context, ['body_frame/twist'])
+def test_connection_source_publishes_the_model(graph_of):
+    graph = graph_of(SWIMMER, ['body_frame/twist'])
+    node, probe, executor = graph.node, graph.probe, graph.executor
     got = {'connection': [], 'power': []}
     probe.node.create_subscription(Float64MultiArray, 'connection', got['connection'].append, 10)
     probe.node.create_subscription(Float64, 'power', got['power'].append, 10)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    executor.add_node(probe.node)
-    try:
-        assert spin_until(executor, lambda: probe.matched(twist=False) and all(
-            node.count_subscribers(topic) for topic in ('connection', 'power')))
-        assert node.count_subscribers('body_twist') == 0   # the probe publishes one
-        assert not node.get_subscriptions_info_by_topic('body_twist')
-        r, r_dot = [0.4, -0.7], [0.9, 0.3]
-        stamp = probe.send_joints(SWIMMER['chain.joint_names'], r, r_dot, stamp_msg(2.0))
-        assert spin_until(executor, lambda: probe.received['body_frame/twist'] and
-                          got['connection'] and got['power'])
-        config = build_config(SWIMMER)
-        drag = Drag.from_description(config.chain, 2.5, 2.0)
-        A = local_connection(config.chain, drag, np.array(r))
-        A_beta = fd_connection_in_body_frame(config.body_frame, np.array(r), A)
-        message = got['connection'][0]
-        assert [d.label for d in message.layout.dim] == ['rows:v_x,v_y,omega',
-                                                         'columns:alpha1,alpha2']
-        assert [d.size for d in message.layout.dim] == [3, 2]
-        np.testing.assert_allclose(np.reshape(message.data, (3, 2)), A_beta, atol=1e-12)
-        twist = probe.received['body_frame/twist'][0]
-        assert twist.header.stamp == stamp
-        np.testing.assert_allclose([twist.twist.linear.x, twist.twist.linear.y,
-                                    twist.twist.angular.z], -A_beta @ r_dot, atol=1e-12)
-        assert got['power'][0].data == pytest.approx(
-            np.array(r_dot) @ power_metric(config.chain, drag, np.array(r)) @ r_dot, rel=1e-12)
-    finally:
-        executor.shutdown(timeout_sec=1.0)
-        probe.destroy()
-        node.destroy_node()
+    assert spin_until(executor, lambda: probe.matched(twist=False) and all(
+        node.count_subscribers(topic) for topic in ('connection', 'power')))
+    assert node.count_subscribers('body_twist') == 0   # the probe publishes one
+    assert not node.get_subscriptions_info_by_topic('body_twist')
+    r, r_dot = [0.4, -0.7], [0.9, 0.3]
+    stamp = probe.send_joints(SWIMMER['chain.joint_names'], r, r_dot, stamp_msg(2.0))
+    assert spin_until(executor, lambda: probe.received['body_frame/twist'] and
+                      got['connection'] and got['power'])
+    config = build_config(SWIMMER)
+    drag = Drag.from_description(config.chain, 2.5, 2.0)
+    A = local_connection(config.chain, drag, np.array(r))
+    A_beta = fd_connection_in_body_frame(config.body_frame, np.array(r), A)
+    message = got['connection'][0]
+    assert [d.label for d in message.layout.dim] == ['rows:v_x,v_y,omega',
+                                                     'columns:alpha1,alpha2']
+    assert [d.size for d in message.layout.dim] == [3, 2]
+    np.testing.assert_allclose(np.reshape(message.data, (3, 2)), A_beta, atol=1e-12)
+    twist = probe.received['body_frame/twist'][0]
+    assert twist.header.stamp == stamp
+    np.testing.assert_allclose([twist.twist.linear.x, twist.twist.linear.y,
+                                twist.twist.angular.z], -A_beta @ r_dot, atol=1e-12)
+    assert got['power'][0].data == pytest.approx(
+        np.array(r_dot) @ power_metric(config.chain, drag, np.array(r)) @ r_dot, rel=1e-12)
 
 
 def test_switching_to_topic_source_subscribes_body_twist(ros_context):
@@ -143,25 +134,17 @@ def test_fixed_chain_refuses_connection_at_start(ros_context):
         _node(ros_context, arm)
 
 
-def test_min_perturbation_node_warns_about_shapes_off_its_grid(ros_context):
+def test_min_perturbation_node_warns_about_shapes_off_its_grid(graph_of):
     params = dict(SWIMMER, **{'body_frame.type': 'min_perturbation',
                               'body_frame.min_perturbation.range': 0.5,
                               'body_frame.min_perturbation.points': 11})
-    node = _node(ros_context, params)
-    probe = Probe(ros_context, ['body_frame/twist'])
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    executor.add_node(probe.node)
-    try:
-        assert spin_until(executor, lambda: probe.matched(twist=False))
-        names = SWIMMER['chain.joint_names']
-        probe.send_joints(names, [0.9, 0.0], [0.1, 0.1], stamp_msg(1.0))
-        assert spin_until(executor, lambda: probe.warnings('outside the min_perturbation grid'))
-        assert not probe.received['body_frame/twist']
-        inside = probe.send_joints(names, [0.2, -0.1], [0.1, 0.1], stamp_msg(1.5))
-        assert spin_until(executor, lambda: probe.received['body_frame/twist'])
-        assert probe.received['body_frame/twist'][0].header.stamp == inside
-    finally:
-        executor.shutdown(timeout_sec=1.0)
-        probe.destroy()
-        node.destroy_node()
+    graph = graph_of(params, ['body_frame/twist'])
+    probe, executor = graph.probe, graph.executor
+    assert spin_until(executor, lambda: probe.matched(twist=False))
+    names = SWIMMER['chain.joint_names']
+    probe.send_joints(names, [0.9, 0.0], [0.1, 0.1], stamp_msg(1.0))
+    assert spin_until(executor, lambda: probe.warnings('outside the min_perturbation grid'))
+    assert not probe.received['body_frame/twist']
+    inside = probe.send_joints(names, [0.2, -0.1], [0.1, 0.1], stamp_msg(1.5))
+    assert spin_until(executor, lambda: probe.received['body_frame/twist'])
+    assert probe.received['body_frame/twist'][0].header.stamp == inside

@@ -38,42 +38,34 @@ def _node(context, params):
     ('floating', {'chain.link_masses': [1.0, 2.0, 1.5], 'chain.link_inertias': [0.05, 0.2, 0.08]}),
     ('perfect_fluid', {'physics.fluid_density': 4.0, 'physics.link_aspect_ratio': 0.2}),
 ])
-def test_inertial_models_publish_their_connection_and_kinetic_energy(ros_context, model, extra):
+def test_inertial_models_publish_their_connection_and_kinetic_energy(graph_of, model, extra):
     params = dict(CHAIN, **extra, **{'physics.model': model, 'publish.kinetic_energy': True})
-    node = _node(ros_context, params)
-    probe = Probe(ros_context, ['body_frame/twist'])
+    graph = graph_of(params, ['body_frame/twist'])
+    node, probe, executor = graph.node, graph.probe, graph.executor
     got = {'connection': [], 'kinetic_energy': []}
     probe.node.create_subscription(Float64MultiArray, 'connection', got['connection'].append, 10)
     probe.node.create_subscription(Float64, 'kinetic_energy', got['kinetic_energy'].append, 10)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    executor.add_node(probe.node)
-    try:
-        assert spin_until(executor, lambda: probe.matched(twist=False) and all(
-            node.count_subscribers(topic) for topic in got))
-        r, r_dot = np.array([0.4, -0.7]), np.array([0.9, 0.3])
-        probe.send_joints(CHAIN['chain.joint_names'], r, r_dot, stamp_msg(2.0))
-        assert spin_until(executor, lambda: probe.received['body_frame/twist'] and all(
-            got.values()))
-        config = build_config(params)
-        A = inertial.local_connection(config.chain, config.physics, r)
-        A_beta = connection_in_body_frame(config.body_frame, r, A)
-        np.testing.assert_allclose(np.reshape(got['connection'][0].data, (3, 2)), A_beta,
-                                   atol=1e-12)
-        twist = probe.received['body_frame/twist'][0].twist
-        np.testing.assert_allclose([twist.linear.x, twist.linear.y, twist.angular.z],
-                                   -A_beta @ r_dot, atol=1e-12)
-        M_r = inertial.shape_metric(config.chain, config.physics, r)
-        assert got['kinetic_energy'][0].data == pytest.approx(0.5 * r_dot @ M_r @ r_dot,
-                                                              rel=1e-12)
-        # The same energy as the links' own: sum 1/2 xi_i^T M_i xi_i at zero momentum.
-        links = config.chain.body_velocities(r, r_dot, -A @ r_dot).g
-        assert got['kinetic_energy'][0].data == pytest.approx(
-            inertial.kinetic_energy_of_links(config.chain, config.physics, links), rel=1e-12)
-    finally:
-        executor.shutdown(timeout_sec=1.0)
-        probe.destroy()
-        node.destroy_node()
+    assert spin_until(executor, lambda: probe.matched(twist=False) and all(
+        node.count_subscribers(topic) for topic in got))
+    r, r_dot = np.array([0.4, -0.7]), np.array([0.9, 0.3])
+    probe.send_joints(CHAIN['chain.joint_names'], r, r_dot, stamp_msg(2.0))
+    assert spin_until(executor, lambda: probe.received['body_frame/twist'] and all(
+        got.values()))
+    config = build_config(params)
+    A = inertial.local_connection(config.chain, config.physics, r)
+    A_beta = connection_in_body_frame(config.body_frame, r, A)
+    np.testing.assert_allclose(np.reshape(got['connection'][0].data, (3, 2)), A_beta,
+                               atol=1e-12)
+    twist = probe.received['body_frame/twist'][0].twist
+    np.testing.assert_allclose([twist.linear.x, twist.linear.y, twist.angular.z],
+                               -A_beta @ r_dot, atol=1e-12)
+    M_r = inertial.shape_metric(config.chain, config.physics, r)
+    assert got['kinetic_energy'][0].data == pytest.approx(0.5 * r_dot @ M_r @ r_dot,
+                                                          rel=1e-12)
+    # The same energy as the links' own: sum 1/2 xi_i^T M_i xi_i at zero momentum.
+    links = config.chain.body_velocities(r, r_dot, -A @ r_dot).g
+    assert got['kinetic_energy'][0].data == pytest.approx(
+        inertial.kinetic_energy_of_links(config.chain, config.physics, links), rel=1e-12)
 
 
 def test_wheeled_snake_publishes_nothing_at_a_singular_shape(ros_context):

@@ -19,13 +19,11 @@ import numpy as np
 from planar_kinematics.locomotion import min_perturbation
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
-from planar_kinematics.ros.node import KinematicsNode
 import pytest
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from std_msgs.msg import String
-from support.harness import Probe, spin_for, spin_until, stamp_msg
+from support.harness import spin_for, spin_until, stamp_msg
 
 pytestmark = pytest.mark.ros
 
@@ -74,21 +72,11 @@ def cache(tmp_path, monkeypatch):
 
 
 @pytest.fixture
-def graph(ros_context):
-    """Return (node, probe, executor) on SWIMMER (com_mean); tear them down after."""
-    node = KinematicsNode(context=ros_context, parameter_overrides=[
-        Parameter(name, value=value) for name, value in SWIMMER.items()])
-    probe = Probe(ros_context, ['body_frame/twist'])
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    executor.add_node(probe.node)
-    assert spin_until(executor, lambda: probe.matched(twist=False))
-    try:
-        yield node, probe, executor
-    finally:
-        executor.shutdown(timeout_sec=1.0)
-        probe.destroy()
-        node.destroy_node()
+def graph(graph_of):
+    """Return (node, probe, executor) on SWIMMER (com_mean), matched."""
+    made = graph_of(SWIMMER, ['body_frame/twist'])
+    assert made.spin_until(lambda: made.probe.matched(twist=False))
+    return made.node, made.probe, made.executor
 
 
 def _expected_beta(params):
@@ -201,16 +189,12 @@ def _urdf(lengths):
     return f'<?xml version="1.0"?><robot name="chain">{links}{joints}</robot>'
 
 
-def test_a_robot_description_needing_a_table_is_computed_aside(ros_context, monkeypatch):
+def test_a_robot_description_needing_a_table_is_computed_aside(graph_of, monkeypatch):
     params = dict(TABLE, **{'chain.description': 'urdf', 'chain.end_link_length': 0.3,
                             'twist.source': 'connection'})
-    node = KinematicsNode(context=ros_context, parameter_overrides=[
-        Parameter(name, value=value) for name, value in params.items()])
-    probe = Probe(ros_context)
+    graph = graph_of(params)
+    probe, executor = graph.probe, graph.executor
     publisher = probe.node.create_publisher(String, 'robot_description', LATCHED)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    executor.add_node(probe.node)
     builder = GatedBuilder()
     monkeypatch.setattr(min_perturbation, 'load_or_compute', builder)
     try:
@@ -231,6 +215,3 @@ def test_a_robot_description_needing_a_table_is_computed_aside(ros_context, monk
         assert builder.calls == 2
     finally:
         builder.gate.set()
-        executor.shutdown(timeout_sec=1.0)
-        probe.destroy()
-        node.destroy_node()

@@ -6,6 +6,8 @@ The ROS side of the node tests: QoS profiles, a probe node, spin loops, node sub
 - :func:`spin_until`, :func:`spin_for`: bounded spin loops;
 - :class:`NodeProcess`: ``kinematics_node`` as a subprocess with its output in
   files (conftest's ``node_process`` fixture starts and stops them);
+- :class:`Graph`: a KinematicsNode, a Probe and one executor spinning both
+  (conftest's ``graph_of`` fixture makes them and tears them down);
 - :func:`harness_fixture`: a fixture factory of in-process harnesses.
 
 The DDS confinement (loopback, a private domain) is conftest's, at import time.
@@ -20,9 +22,12 @@ import time
 
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import TwistStamped
+from planar_kinematics.ros.node import KinematicsNode
 import pytest
 from rcl_interfaces.msg import Log
 import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from sensor_msgs.msg import JointState
 from support.model import REPO
@@ -155,6 +160,33 @@ class Probe:
 
 
 # -- subprocesses ------------------------------------------------------------------
+
+class Graph:
+    """
+    A KinematicsNode of parameter overrides, a :class:`Probe` and an executor of both.
+
+    :param params: parameter name -> value of the node
+    :param topics: output topics the probe records
+    """
+
+    def __init__(self, context, params, topics=(), **probe):
+        self.node = KinematicsNode(context=context, parameter_overrides=[
+            Parameter(name, value=value) for name, value in params.items()])
+        self.probe = Probe(context, topics, **probe)
+        self.executor = SingleThreadedExecutor(context=context)
+        self.executor.add_node(self.node)
+        self.executor.add_node(self.probe.node)
+
+    def spin_until(self, predicate, timeout=5.0):
+        """Spin until predicate() is true; return whether it became so in time."""
+        return spin_until(self.executor, predicate, timeout)
+
+    def destroy(self):
+        """Shut the executor down, destroy the probe and the node."""
+        self.executor.shutdown(timeout_sec=1.0)
+        self.probe.destroy()
+        self.node.destroy_node()
+
 
 class NodeProcess:
     """A ``kinematics_node`` subprocess with stdout and stderr in files."""
