@@ -113,6 +113,9 @@ class ConfigManager:
 
     def _switch(self, config, values, decision):
         """Serve a validated config: any table still computing is for a superseded one."""
+        previous = () if self.config is None else self.config.notices
+        # Its notices first, once, when a config brings them.
+        decision.logs[:0] = [(INFO, line) for line in config.notices if line not in previous]
         self._pending = None
         self.config, self.values = config, values
         decision.config, decision.values = config, values
