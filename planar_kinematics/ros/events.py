@@ -52,7 +52,7 @@ EVENTS = {
                                    'odometry reset'),
     ODOMETRY_SKIPPED: Rule('odometry', lambda event: f'odometry: {event.value}'),
     IGNORED: Rule(IGNORED, _reason),
-    DROPPED: Rule(lambda event: f'joint_states/{event.value.kind}', _dropped),
+    DROPPED: Rule(lambda event: f'joint_states/{event.problem}', _dropped),
     NON_FINITE: Rule(NON_FINITE, _dropped),
     STALE: Rule(STALE, lambda event: f'{event.value}: not publishing (set twist.assume_zero '
                                      'to use zero)'),
@@ -79,5 +79,5 @@ def not_published(update):
     if update.outcome == IGNORED:   # another driver's joints are not a drop
         return NOT_THIS_CHAIN
     if update.outcome == DROPPED:
-        return f'joint_states/{getattr(update.reason, "kind", "invalid")}'
+        return f'joint_states/{update.kind}'
     return update.outcome

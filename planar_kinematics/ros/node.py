@@ -387,12 +387,12 @@ class KinematicsNode(Node):
                 return
             msg = _twist_fields_of(msg)
         v_x, v_y, linear_z, angular_x, angular_y, omega = msg.twist
-        reason = self._pipeline.body_twist(self._time_of(msg.sec, msg.nanosec)[0],
-                                           (v_x, v_y, omega), msg.covariance)
-        self._health.body_twist(time.monotonic(), None if reason is None
-                                else f'body_twist/{getattr(reason, "kind", "invalid")}')
-        if reason is not None:
-            self._warn('body_twist', f'body_twist dropped: {reason}')
+        rejected = self._pipeline.body_twist(self._time_of(msg.sec, msg.nanosec)[0],
+                                             (v_x, v_y, omega), msg.covariance)
+        self._health.body_twist(time.monotonic(), None if rejected is None
+                                else f'body_twist/{rejected.kind}')
+        if rejected is not None:
+            self._warn('body_twist', f'body_twist dropped: {rejected.reason}')
         elif not self._warned_components and (linear_z or angular_x or angular_y):
             self._warned_components = True
             self.get_logger().warning(

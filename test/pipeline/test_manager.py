@@ -13,6 +13,7 @@ import sys
 import threading
 import time
 
+import numpy as np
 from planar_kinematics.locomotion import min_perturbation
 from planar_kinematics.pipeline.manager import (ConfigManager, ERROR, INFO, UNSET, WARNING)
 from planar_kinematics.pipeline.schema import PARAMETERS
@@ -236,7 +237,7 @@ def test_the_chain_waits_for_robot_description_and_takes_a_valid_one():
     bad = manager.description('<robot', values(SWIMMER, URDF))
     assert texts(bad, WARNING)[0].startswith('robot_description refused, keeping the '
                                              'previous chain: ')
-    assert list(manager.config.chain.link_lengths) == [0.5, 0.2, 0.3]
+    np.testing.assert_allclose(manager.config.chain.link_lengths, [0.5, 0.2, 0.3], atol=1e-12)
 
 
 def test_a_robot_description_is_ignored_while_the_parameter_holds_one():
@@ -263,11 +264,12 @@ def test_a_robot_description_needing_a_table_is_computed_aside(builder):
     # Another chain: the first serves until the second's table is ready.
     builder.gate.clear()
     manager.description(_urdf([0.5, 0.2, 0.3]), params)
-    assert list(manager.config.chain.link_lengths) == [0.3, 0.4, 0.3]
+    np.testing.assert_allclose(manager.config.chain.link_lengths, [0.3, 0.4, 0.3], atol=1e-12)
     builder.gate.set()
     second = poll(manager, params)
     assert not second.first_chain
-    assert list(manager.config.chain.link_lengths) == [0.5, 0.2, 0.3] and builder.calls == 2
+    np.testing.assert_allclose(manager.config.chain.link_lengths, [0.5, 0.2, 0.3], atol=1e-12)
+    assert builder.calls == 2
 
 
 def test_a_robot_description_whose_table_cannot_be_used_is_refused_in_its_own_line(builder):

@@ -76,7 +76,8 @@ def test_an_update_not_published_tells_its_outcome_and_reason():
     assert waiting.events == (pl.Event(pl.WAITING, waiting.reason),)
     dropped = p.joint_state(1.1, NAMES, [0.1], [])
     assert dropped.outcome == pl.DROPPED
-    assert dropped.events == (pl.Event(pl.DROPPED, dropped.reason),)
+    assert dropped.events == (pl.Event(pl.DROPPED, dropped.reason, problem=dropped.kind),)
+    assert dropped.kind == 'positions'   # one position for two names
     stale = pl.Pipeline(build_config(MOBILE)).joint_state(1.0, NAMES, [0.1, 0.2], [0.0, 0.0])
     assert stale.outcome == pl.STALE and kinds(stale) == [pl.STALE]
 

@@ -10,7 +10,7 @@ their input streams in test/pipeline/test_update_events.py; the lines reaching
 
 from planar_kinematics.pipeline import update as pl
 from planar_kinematics.pipeline.health import Health, NOT_THIS_CHAIN
-from planar_kinematics.pipeline.inputs import Dropped, Gap
+from planar_kinematics.pipeline.inputs import Gap
 from planar_kinematics.ros.events import EVENTS, not_published, throttle_kind
 import pytest
 
@@ -47,7 +47,7 @@ def test_lines_of_the_other_events():
         'time_jump', 'warning', 'time jumped back by 2.500 s: inputs and odometry reset')
     assert said(pl.Event(pl.ODOMETRY_SKIPPED, 'stamp repeats')) == (
         'odometry', 'warning', 'odometry: stamp repeats')
-    assert said(pl.Event(pl.DROPPED, Dropped('position', 'joint_states at 1 s: bad'))) == (
+    assert said(pl.Event(pl.DROPPED, 'joint_states at 1 s: bad', problem='position')) == (
         'joint_states/position', 'warning', 'joint_states dropped: joint_states at 1 s: bad')
     assert said(pl.Event(pl.STALE, 'no body_twist within twist.timeout = 0.5 s'))[2] == (
         'no body_twist within twist.timeout = 0.5 s: not publishing (set twist.assume_zero to '
@@ -70,13 +70,12 @@ def test_a_singular_shape_is_kept_for_the_diagnostics():
     assert health.last_singular_shape == 'the wheels do not fix xi'
 
 
-def _update(outcome, reason):
-    return pl.Update(outcome=outcome, reason=reason, links=None, beta=None, world=None,
-                     poses=None)
+def _update(outcome, reason, kind=None):
+    return pl.Update(outcome=outcome, reason=reason, kind=kind)
 
 
 def test_the_diagnostics_kind_of_an_update():
     assert not_published(_update(pl.PUBLISHED, None)) is None
     assert not_published(_update(pl.IGNORED, 'names no chain joint')) == NOT_THIS_CHAIN
-    assert not_published(_update(pl.DROPPED, Dropped('stamp', 'x'))) == 'joint_states/stamp'
+    assert not_published(_update(pl.DROPPED, 'x', 'stamp')) == 'joint_states/stamp'
     assert not_published(_update(pl.STALE, 'x')) == pl.STALE
