@@ -91,9 +91,8 @@ def parameter_overrides(node):
     They are what params files, ``-p`` and the constructor's ``parameter_overrides``
     set for the node.  rclpy's public API gives each declared parameter its
     override (``declare_parameter``) but has no accessor for those that name no
-    declared parameter, which the node warns about, nor for adding to them (the
-    gait driver's fallback to the kinematics node's section); so this one
-    function reads rclpy's private dict, the one ``declare_parameter`` reads.
+    declared parameter, which the node warns about; so this one function reads
+    rclpy's private dict, the one ``declare_parameter`` reads.
     """
     return node._parameter_overrides
 
