@@ -10,7 +10,6 @@ test opens, so that "while it computes" is a state the test holds, not a timing.
 
 import subprocess
 import sys
-import threading
 import time
 
 import numpy as np
@@ -18,36 +17,9 @@ from planar_kinematics.locomotion import min_perturbation
 from planar_kinematics.pipeline.manager import (ConfigManager, ERROR, INFO, UNSET, WARNING)
 from planar_kinematics.pipeline.schema import PARAMETERS
 import pytest
+from support.gated_tables import GATE_TIMEOUT, GatedBuilder, serial_urdf, SWIMMER, TABLE
 
-SWIMMER = {
-    'chain.link_names': ['tail', 'middle', 'head'],
-    'chain.link_lengths': [0.3, 0.4, 0.3],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-    'twist.source': 'connection',
-}
-# A small grid: the real computation takes well under a second.
-TABLE = {'body_frame.type': 'min_perturbation', 'body_frame.min_perturbation.range': 0.6,
-         'body_frame.min_perturbation.points': 7}
 URDF = {'chain.description': 'urdf', 'chain.end_link_length': 0.3}
-GATE_TIMEOUT = 20.0   # s: a broken manager must not hang the suite
-REAL_LOAD_OR_COMPUTE = min_perturbation.load_or_compute
-
-
-class GatedBuilder:
-    """Stands for min_perturbation.load_or_compute; computes only once the gate opens."""
-
-    def __init__(self, outcome=None):
-        self.gate = threading.Event()
-        self.calls = 0
-        self.outcome = outcome    # None: the real table; an exception: raised
-
-    def __call__(self, *arguments, log=None):
-        self.calls += 1
-        if not self.gate.wait(GATE_TIMEOUT):
-            raise RuntimeError('the test never opened the gate')
-        if self.outcome is not None:
-            raise self.outcome
-        return REAL_LOAD_OR_COMPUTE(*arguments, log=log)
 
 
 @pytest.fixture(autouse=True)
@@ -91,17 +63,6 @@ def poll(manager, current):
 
 def texts(decision, level=None):
     return [text for lv, text in decision.logs if level in (None, lv)]
-
-
-def _urdf(lengths):
-    """Return a URDF of a planar serial chain: links l1.., revolute z joints j1.. at x = L."""
-    links = ''.join(f'<link name="l{i + 1}"/>' for i in range(len(lengths)))
-    joints = ''.join(
-        f'<joint name="j{i + 1}" type="revolute"><parent link="l{i + 1}"/>'
-        f'<child link="l{i + 2}"/><origin xyz="{length} 0 0"/><axis xyz="0 0 1"/>'
-        '<limit lower="-3" upper="3" effort="1" velocity="1"/></joint>'
-        for i, length in enumerate(lengths[:-1]))
-    return f'<?xml version="1.0"?><robot name="chain">{links}{joints}</robot>'
 
 
 def test_the_manager_runs_without_rclpy():
@@ -223,15 +184,15 @@ def test_the_chain_waits_for_robot_description_and_takes_a_valid_one():
     assert refused.description == 'refused' and refused.config is None
     assert texts(refused, WARNING)[0].startswith('robot_description refused, still waiting '
                                                  'for a valid one: ')
-    first = manager.description(_urdf([0.3, 0.4, 0.3]), values(SWIMMER, URDF))
+    first = manager.description(serial_urdf([0.3, 0.4, 0.3]), values(SWIMMER, URDF))
     assert first.description == 'accepted' and first.first_chain
     assert list(first.config.chain.link_names) == ['l1', 'l2', 'l3']
     assert texts(first, INFO) == ["mobile chain of 3 links ['l1', 'l2', 'l3'], body frame "
                                   'com_mean, publishing 3 link twists, xi from the local '
                                   'connection (viscous model)']
-    again = manager.description(_urdf([0.3, 0.4, 0.3]), values(SWIMMER, URDF))
+    again = manager.description(serial_urdf([0.3, 0.4, 0.3]), values(SWIMMER, URDF))
     assert again.description == 'ignored' and again.config is None
-    second = manager.description(_urdf([0.5, 0.2, 0.3]), values(SWIMMER, URDF))
+    second = manager.description(serial_urdf([0.5, 0.2, 0.3]), values(SWIMMER, URDF))
     assert not second.first_chain and texts(second, INFO) == [
         "robot_description changed: chain of 3 links ['l1', 'l2', 'l3']"]
     bad = manager.description('<robot', values(SWIMMER, URDF))
@@ -241,18 +202,18 @@ def test_the_chain_waits_for_robot_description_and_takes_a_valid_one():
 
 
 def test_a_robot_description_is_ignored_while_the_parameter_holds_one():
-    manager, decision = started(SWIMMER, URDF, {'robot_description': _urdf([0.3, 0.4, 0.3])})
+    manager, decision = started(SWIMMER, URDF, {'robot_description': serial_urdf([0.3, 0.4, 0.3])})
     assert decision.config is not None
-    ignored = manager.description(_urdf([0.5, 0.2, 0.3]), values(
-        SWIMMER, URDF, {'robot_description': _urdf([0.3, 0.4, 0.3])}))
+    ignored = manager.description(serial_urdf([0.5, 0.2, 0.3]), values(
+        SWIMMER, URDF, {'robot_description': serial_urdf([0.3, 0.4, 0.3])}))
     assert ignored.description == 'ignored' and ignored.config is None
-    assert manager.robot_description == _urdf([0.5, 0.2, 0.3])   # kept for later
+    assert manager.robot_description == serial_urdf([0.5, 0.2, 0.3])   # kept for later
 
 
 def test_a_robot_description_needing_a_table_is_computed_aside(builder):
     params = values(SWIMMER, URDF, TABLE)
     manager, _ = started(SWIMMER, URDF, TABLE)
-    decision = manager.description(_urdf([0.3, 0.4, 0.3]), params)
+    decision = manager.description(serial_urdf([0.3, 0.4, 0.3]), params)
     assert decision.description == 'accepted' and decision.config is None
     assert manager.computing and manager.config is None
     builder.gate.set()
@@ -263,7 +224,7 @@ def test_a_robot_description_needing_a_table_is_computed_aside(builder):
     assert texts(ready, INFO)[1].startswith("mobile chain of 3 links ['l1', 'l2', 'l3']")
     # Another chain: the first serves until the second's table is ready.
     builder.gate.clear()
-    manager.description(_urdf([0.5, 0.2, 0.3]), params)
+    manager.description(serial_urdf([0.5, 0.2, 0.3]), params)
     np.testing.assert_allclose(manager.config.chain.link_lengths, [0.3, 0.4, 0.3], atol=1e-12)
     builder.gate.set()
     second = poll(manager, params)
@@ -276,7 +237,7 @@ def test_a_robot_description_whose_table_cannot_be_used_is_refused_in_its_own_li
     builder.outcome = ValueError('the minimum-perturbation frame on this grid is not finite')
     params = values(SWIMMER, URDF, TABLE)
     manager, _ = started(SWIMMER, URDF, TABLE)
-    assert manager.description(_urdf([0.3, 0.4, 0.3]), params).description == 'accepted'
+    assert manager.description(serial_urdf([0.3, 0.4, 0.3]), params).description == 'accepted'
     builder.gate.set()
     refused = poll(manager, params)
     assert refused.description is None and refused.revert is None and manager.config is None

@@ -10,18 +10,13 @@ test/ros/test_events.py.
 from planar_kinematics.pipeline import update as pl
 from planar_kinematics.pipeline.parameters import build_config
 import pytest
+from support.model import read_config
 
-MOBILE = {
-    'chain.link_names': ['link1', 'link2', 'link3'],
-    'chain.link_lengths': [1.0, 1.0, 1.0],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-    'twist.timeout': 1000.0,
-}
-FIXED = {
-    'chain.link_names': ['a', 'b'], 'chain.link_lengths': [1.0, 0.5],
-    'chain.joint_names': ['alpha1', 'alpha2'], 'chain.base': 'fixed',
-}
-NAMES = ['alpha1', 'alpha2']
+# The shipped examples: a three-link swimmer (mobile) and the RP arm (fixed).
+MOBILE = dict(read_config('three_link_swimmer.yaml'), **{'twist.timeout': 1000.0})
+FIXED = read_config('rp_arm.yaml')
+NAMES = MOBILE['chain.joint_names']
+ARM = FIXED['chain.joint_names']
 XI = (0.2, -0.1, 0.3)
 
 
@@ -32,17 +27,17 @@ def kinds(update):
 def test_a_normal_stream_has_no_events():
     p = pl.Pipeline(build_config(FIXED))
     for k in range(20):
-        update = p.joint_state(1.0 + 0.01 * k, NAMES, [0.01 * k, 0.2], [1.0, 0.0])
+        update = p.joint_state(1.0 + 0.01 * k, ARM, [0.01 * k, 0.2], [1.0, 0.0])
         assert update.outcome == pl.PUBLISHED and update.events == ()
 
 
 def test_a_stamp_that_jumps_back_is_one_time_jump_event():
     p = pl.Pipeline(build_config(FIXED))
-    p.joint_state(100.0, NAMES, [0.1, 0.2], [0.0, 0.0])
-    jumped = p.joint_state(5.0, NAMES, [0.1, 0.2], [0.0, 0.0])
+    p.joint_state(100.0, ARM, [0.1, 0.2], [0.0, 0.0])
+    jumped = p.joint_state(5.0, ARM, [0.1, 0.2], [0.0, 0.0])
     assert kinds(jumped) == [pl.TIME_JUMP]
     assert jumped.events[0].value == pytest.approx(95.0)
-    assert p.joint_state(5.1, NAMES, [0.1, 0.2], [0.0, 0.0]).events == ()
+    assert p.joint_state(5.1, ARM, [0.1, 0.2], [0.0, 0.0]).events == ()
 
 
 @pytest.mark.parametrize('odometry', [False, True])
@@ -63,18 +58,18 @@ def test_another_driver_s_joints_are_an_event_only_until_the_chain_s_come():
     update = p.joint_state(1.0, ['gripper'], [0.1], [])
     assert update.outcome == pl.IGNORED and kinds(update) == [pl.IGNORED]
     assert update.events[0].value.startswith('joint_states name no chain joint: received '
-                                             '[gripper], the chain expects [alpha1, alpha2]')
-    p.joint_state(1.1, NAMES, [0.1, 0.2], [0.0, 0.0])
+                                             '[gripper], the chain expects [alpha, delta]')
+    p.joint_state(1.1, ARM, [0.1, 0.2], [0.0, 0.0])
     later = p.joint_state(1.2, ['gripper'], [0.1], [])
     assert later.outcome == pl.IGNORED and later.events == ()
 
 
 def test_an_update_not_published_tells_its_outcome_and_reason():
     p = pl.Pipeline(build_config(FIXED))
-    waiting = p.joint_state(1.0, NAMES, [0.1, 0.2], [])
+    waiting = p.joint_state(1.0, ARM, [0.1, 0.2], [])
     assert waiting.outcome == pl.WAITING
     assert waiting.events == (pl.Event(pl.WAITING, waiting.reason),)
-    dropped = p.joint_state(1.1, NAMES, [0.1], [])
+    dropped = p.joint_state(1.1, ARM, [0.1], [])
     assert dropped.outcome == pl.DROPPED
     assert dropped.events == (pl.Event(pl.DROPPED, dropped.reason, problem=dropped.kind),)
     assert dropped.kind == 'positions'   # one position for two names

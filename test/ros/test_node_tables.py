@@ -13,8 +13,6 @@ parameters go back) are held in test/pipeline/test_manager.py without rclpy; her
 the node's wiring of them: parameter results, topics, log lines.
 """
 
-import threading
-
 import numpy as np
 from planar_kinematics.locomotion import min_perturbation
 from planar_kinematics.pipeline.parameters import build_config
@@ -23,47 +21,16 @@ import pytest
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from std_msgs.msg import String
+from support.gated_tables import GATE_TIMEOUT, GatedBuilder, serial_urdf, SWIMMER, TABLE
 from support.harness import spin_for, spin_until, stamp_msg
 
 pytestmark = pytest.mark.ros
 
-SWIMMER = {
-    'chain.link_names': ['tail', 'middle', 'head'],
-    'chain.link_lengths': [0.3, 0.4, 0.3],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-    'twist.source': 'connection',
-}
-# A small grid: the real computation takes well under a second.
-TABLE = {'body_frame.type': 'min_perturbation', 'body_frame.min_perturbation.range': 0.6,
-         'body_frame.min_perturbation.points': 7}
 R, R_DOT = [0.2, -0.1], [0.5, 0.3]
-GATE_TIMEOUT = 20.0   # s: a broken node must not hang the suite
-REAL_LOAD_OR_COMPUTE = min_perturbation.load_or_compute
 # As robot_state_publisher publishes robot_description.
 LATCHED = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=1,
                      reliability=QoSReliabilityPolicy.RELIABLE,
                      durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
-
-
-class GatedBuilder:
-    """Stands for min_perturbation.load_or_compute; computes only once the gate opens."""
-
-    def __init__(self, outcome=None):
-        self.gate = threading.Event()
-        self.calls = 0
-        self.finished = threading.Event()
-        self.outcome = outcome    # None: the real table; an exception: raised
-
-    def __call__(self, *arguments, log=None):
-        self.calls += 1
-        try:
-            if not self.gate.wait(GATE_TIMEOUT):
-                raise RuntimeError('the test never opened the gate')
-            if self.outcome is not None:
-                raise self.outcome
-            return REAL_LOAD_OR_COMPUTE(*arguments, log=log)
-        finally:
-            self.finished.set()
 
 
 @pytest.fixture(autouse=True)
@@ -178,17 +145,6 @@ def test_a_change_needing_no_table_supersedes_the_one_computing(graph, monkeypat
     np.testing.assert_allclose(_beta_at(probe, executor, 4.0), centered, rtol=0, atol=1e-12)
 
 
-def _urdf(lengths):
-    """Return a URDF of a planar serial chain: links l1.., revolute z joints j1.. at x = L."""
-    links = ''.join(f'<link name="l{i + 1}"/>' for i in range(len(lengths)))
-    joints = ''.join(
-        f'<joint name="j{i + 1}" type="revolute"><parent link="l{i + 1}"/>'
-        f'<child link="l{i + 2}"/><origin xyz="{length} 0 0"/><axis xyz="0 0 1"/>'
-        '<limit lower="-3" upper="3" effort="1" velocity="1"/></joint>'
-        for i, length in enumerate(lengths[:-1]))
-    return f'<?xml version="1.0"?><robot name="chain">{links}{joints}</robot>'
-
-
 def test_a_robot_description_needing_a_table_is_computed_aside(graph_of, monkeypatch):
     params = dict(TABLE, **{'chain.description': 'urdf', 'chain.end_link_length': 0.3,
                             'twist.source': 'connection'})
@@ -198,7 +154,7 @@ def test_a_robot_description_needing_a_table_is_computed_aside(graph_of, monkeyp
     builder = GatedBuilder()
     monkeypatch.setattr(min_perturbation, 'load_or_compute', builder)
     try:
-        publisher.publish(String(data=_urdf([0.3, 0.4, 0.3])))
+        publisher.publish(String(data=serial_urdf([0.3, 0.4, 0.3])))
         assert spin_until(executor, lambda: _infos(probe, 'computing it'))
         assert not builder.finished.is_set()
         builder.gate.set()
@@ -207,7 +163,7 @@ def test_a_robot_description_needing_a_table_is_computed_aside(graph_of, monkeyp
         # Another chain: the first one serves until the second's table is ready.
         builder.gate.clear()
         builder.finished.clear()
-        publisher.publish(String(data=_urdf([0.5, 0.2, 0.3])))
+        publisher.publish(String(data=serial_urdf([0.5, 0.2, 0.3])))
         assert spin_until(executor, lambda: len(_infos(probe, 'computing it')) == 2)
         assert not _infos(probe, 'robot_description changed')
         builder.gate.set()
