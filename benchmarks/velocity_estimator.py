@@ -1,5 +1,5 @@
 """
-Accuracy of the estimated joint rates (issue 26 item 2): twists against ground truth.
+Accuracy of the estimated joint rates: twists against ground truth.
 
 A fixed three-link arm (revolute joints, lengths 0.4, 0.3, 0.2 m) driven by
 known smooth joint trajectories; its encoders give positions quantised to 4096

@@ -1,5 +1,5 @@
 """
-ros2_control's joint states (issue 26 item 2): NaN velocities are estimated, the rest kept.
+ros2_control's joint states: NaN velocities are estimated, the rest kept.
 
 joint_state_broadcaster publishes NaN as the velocity of a joint without a
 velocity state interface.  Fed through the pipeline as the node and the bag

@@ -1,5 +1,5 @@
 """
-Raw bytes on every input of the real node (issue 26): no message silences it.
+Raw bytes on every input of the real node: no message silences it.
 
 Any publisher can send any bytes (rclpy's ``publish`` sends bytes as the
 serialized message).  The node runs as a subprocess, as on a robot: a 0-byte
@@ -238,7 +238,7 @@ def assert_outcomes_add_up(f):
 
 
 def test_an_empty_payload_on_reliable_inputs_does_not_silence_the_node(node_process, fuzzer):
-    # Issue 26: with odometry on, one 0-byte payload on joint_states and the node answered
+    # Once, with odometry on, one 0-byte payload on joint_states and the node answered
     # nothing more from that publisher, logged nothing, and kept running.
     process = node_process(*node_args({**NODE, **QOS['reliable']}))
     f = fuzzer(process)
