@@ -48,7 +48,8 @@ from planar_kinematics.locomotion.connection import (body_velocity_from_shape,
 from planar_kinematics.locomotion.errors import SingularShape
 from planar_kinematics.pipeline import world_outputs
 from planar_kinematics.pipeline.errors import DROPPED, Rejected
-from planar_kinematics.pipeline.inputs import GapDetector, InputTracker, TIME_JUMP_TOLERANCE
+from planar_kinematics.pipeline.inputs import (foreign_names_text, GapDetector, InputTracker,
+                                               TIME_JUMP_TOLERANCE)
 from planar_kinematics.pipeline.parameters import CONNECTION
 from planar_kinematics.pipeline.urdf_frames import lift_matrices, UrdfInputs
 
@@ -66,6 +67,21 @@ UNDEFINED_FRAME = 'undefined_frame'   # beta has no value at this shape (princip
 # stream without velocities, a normal start.
 RATES_PENDING = 'a second stamped JointState is needed to estimate the rates'
 IGNORED = 'ignored'         # the JointState names no chain joint: nothing to update
+# Events of an update beside its outcome (Update.events).
+GAP = 'gap'                 # the JointState ended a gap in the stream
+TIME_JUMP = 'time_jump'     # its stamp jumped back: inputs and odometry reset
+ODOMETRY_SKIPPED = 'odometry_skipped'   # the odometry did not integrate this stamp
+
+Event = namedtuple('Event', ['kind', 'value', 'odometry', 'problem'], defaults=(False, None))
+Event.__doc__ = (
+    'Something an update tells beside its outputs: ``kind`` GAP (``value`` the '
+    'inputs.Gap, ``odometry`` whether the odometry held its velocity across it), '
+    'TIME_JUMP (the seconds it jumped back), ODOMETRY_SKIPPED (why), or the outcome of '
+    'an update not published (``value`` its reason, ``problem`` the Update.kind of a '
+    'DROPPED one; IGNORED only while no chain joint has come, with the names that came '
+    'instead).')
+_NO_EVENTS = ()
+
 # The rejections that drop a JointState whole: its inputs (a URDF's axial joints too), odometry
 # step and time-jump reset undone.  Kept are one WAITING, STALE or STALE_JOINTS (taken: the
 # next message completes it) and one IGNORED (no chain joint; a URDF's axial joints count).
@@ -77,8 +93,8 @@ _AT_SHAPE = ((UndefinedFrame, UNDEFINED_FRAME, '; dropped'), (OutsideGrid, OUTSI
 
 _Fields = namedtuple('Update', ['outcome', 'reason', 'kind', 'links', 'beta', 'world', 'poses',
                                 'covariances', 'connection', 'power', 'kinetic_energy',
-                                'pose_covariance', 'ground'],
-                     defaults=(None,) * 12)
+                                'pose_covariance', 'ground', 'events'],
+                     defaults=(None,) * 12 + (_NO_EVENTS,))
 
 
 class Update(_Fields):
@@ -94,10 +110,11 @@ class Update(_Fields):
     ``power`` (publish.power) r_dot^T M r_dot in W or None, ``kinetic_energy``
     (publish.kinetic_energy) 1/2 r_dot^T M_r r_dot in J or None,
     ``pose_covariance`` (with odometry) the pose covariance diagonal, grown over
-    joint_states gaps, ``ground`` (a fixed URDF chain with tf.links its root) beta's
-    (x, y, theta) in the plane frame of the URDF ground.  Otherwise the one-line
-    ``reason`` and, when
-    :data:`DROPPED`, the ``kind`` of problem (``'position'``, ``'stamp'``, ...).
+    joint_states gaps, ``ground`` (a fixed URDF chain with tf.links its root)
+    beta's (x, y, theta) in the plane frame of the URDF ground.  Otherwise the
+    one-line ``reason`` and, when :data:`DROPPED`, the ``kind`` of problem
+    (``'position'``, ``'stamp'``, ...).  ``events``: the :class:`Event` values of
+    the update, in the order they happened.
     """
 
     __slots__ = ()
@@ -105,11 +122,11 @@ class Update(_Fields):
     # Spelled out, not **fields: a third of the time per update (a test holds it to _fields).
     def __new__(cls, *, outcome, reason=None, kind=None, links=None, beta=None, world=None,
                 poses=None, covariances=None, connection=None, power=None, kinetic_energy=None,
-                pose_covariance=None, ground=None):
+                pose_covariance=None, ground=None, events=_NO_EVENTS):
         """Take the fields by name: ``Update(outcome=PUBLISHED, links=..., beta=...)``."""
         return tuple.__new__(cls, (outcome, reason, kind, links, beta, world, poses,
                                    covariances, connection, power, kinetic_energy,
-                                   pose_covariance, ground))
+                                   pose_covariance, ground, events))
 
 
 Covariances = namedtuple('Covariances', ['links', 'beta', 'sigma_links', 'sigma_beta'])
@@ -314,8 +331,36 @@ class Pipeline:
         :param names: joint names
         :param positions: one per name
         :param velocities: one per name, or empty
-        :return: :class:`Update`; when :data:`PUBLISHED`, every number in it is finite
+        :return: :class:`Update`, with its :class:`Event` values; when
+            :data:`PUBLISHED`, every number in it is finite
         """
+        update = self._joint_state(t, names, positions, velocities)
+        if update.outcome == PUBLISHED and self.gap is None and self.jumped is None and (
+                update.world is None or update.world.skipped is None):
+            return update   # most messages: nothing else to tell
+        return update._replace(events=self._events(update, names))
+
+    def _events(self, update, names):
+        """Return the :class:`Event` values of an update, in the order they happened."""
+        events = []
+        if self.gap is not None:
+            events.append(Event(GAP, self.gap, self.world is not None
+                                and self.world.odometry is not None))
+        if self.jumped is not None:
+            events.append(Event(TIME_JUMP, self.jumped))
+        if update.world is not None and update.world.skipped is not None:
+            events.append(Event(ODOMETRY_SKIPPED, update.world.skipped))
+        if update.outcome == IGNORED:
+            if not self.inputs.has_r.any():
+                # Until the chain's own joints come: another driver's beside them are normal.
+                events.append(Event(IGNORED, foreign_names_text(
+                    names, self.config.chain.joint_names)))
+        elif update.outcome not in (PUBLISHED, SKIPPED):
+            events.append(Event(update.outcome, update.reason, problem=update.kind))
+        return tuple(events)
+
+    def _joint_state(self, t, names, positions, velocities):
+        """Take one JointState and return its :class:`Update`, without its events."""
         self.jumped = self.gap = None
         saved, axial = self._odometry_state(), None
         urdf_inputs = self.urdf_inputs

@@ -8,62 +8,29 @@ old configuration, and the new one is served once the gate opens.  Which
 configuration served a message is told by the body frame's twist, compared
 with :class:`~planar_kinematics.pipeline.update.Pipeline` run on each
 configuration (the numbers themselves are checked in test_min_perturbation.py
-and test_swimmer_pipeline.py).
+and test_swimmer_pipeline.py).  The decisions themselves (which configuration, which
+parameters go back) are held in test/pipeline/test_manager.py without rclpy; here
+the node's wiring of them: parameter results, topics, log lines.
 """
-
-import threading
 
 import numpy as np
 from planar_kinematics.locomotion import min_perturbation
 from planar_kinematics.pipeline.parameters import build_config
 from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
-from planar_kinematics.ros.node import KinematicsNode
 import pytest
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from std_msgs.msg import String
-from support.harness import Probe, spin_until, stamp_msg
+from support.gated_tables import GATE_TIMEOUT, GatedBuilder, serial_urdf, SWIMMER, TABLE
+from support.harness import spin_for, spin_until, stamp_msg
 
 pytestmark = pytest.mark.ros
 
-SWIMMER = {
-    'chain.link_names': ['tail', 'middle', 'head'],
-    'chain.link_lengths': [0.3, 0.4, 0.3],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-    'twist.source': 'connection',
-}
-# A small grid: the real computation takes well under a second.
-TABLE = {'body_frame.type': 'min_perturbation', 'body_frame.min_perturbation.range': 0.6,
-         'body_frame.min_perturbation.points': 7}
 R, R_DOT = [0.2, -0.1], [0.5, 0.3]
-GATE_TIMEOUT = 20.0   # s: a broken node must not hang the suite
-REAL_LOAD_OR_COMPUTE = min_perturbation.load_or_compute
 # As robot_state_publisher publishes robot_description.
 LATCHED = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=1,
                      reliability=QoSReliabilityPolicy.RELIABLE,
                      durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
-
-
-class GatedBuilder:
-    """Stands for min_perturbation.load_or_compute; computes only once the gate opens."""
-
-    def __init__(self, outcome=None):
-        self.gate = threading.Event()
-        self.calls = 0
-        self.finished = threading.Event()
-        self.outcome = outcome    # None: the real table; an exception: raised
-
-    def __call__(self, *arguments, log=None):
-        self.calls += 1
-        try:
-            if not self.gate.wait(GATE_TIMEOUT):
-                raise RuntimeError('the test never opened the gate')
-            if self.outcome is not None:
-                raise self.outcome
-            return REAL_LOAD_OR_COMPUTE(*arguments, log=log)
-        finally:
-            self.finished.set()
 
 
 @pytest.fixture(autouse=True)
@@ -72,21 +39,11 @@ def cache(tmp_path, monkeypatch):
 
 
 @pytest.fixture
-def graph(ros_context):
-    """Return (node, probe, executor) on SWIMMER (com_mean); tear them down after."""
-    node = KinematicsNode(context=ros_context, parameter_overrides=[
-        Parameter(name, value=value) for name, value in SWIMMER.items()])
-    probe = Probe(ros_context, ['body_frame/twist'])
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    executor.add_node(probe.node)
-    assert spin_until(executor, lambda: probe.matched(twist=False))
-    try:
-        yield node, probe, executor
-    finally:
-        executor.shutdown(timeout_sec=1.0)
-        probe.destroy()
-        node.destroy_node()
+def graph(graph_of):
+    """Return (node, probe, executor) on SWIMMER (com_mean), matched."""
+    made = graph_of(SWIMMER, ['body_frame/twist'])
+    assert made.spin_until(lambda: made.probe.matched(twist=False))
+    return made.node, made.probe, made.executor
 
 
 def _expected_beta(params):
@@ -122,9 +79,7 @@ def test_change_needing_a_table_returns_at_once_and_switches_when_ready(graph, m
     # Meanwhile the old configuration (com_mean) serves.
     old, new = _expected_beta(SWIMMER), None
     np.testing.assert_allclose(_beta_at(probe, executor, 1.0), old, rtol=0, atol=1e-12)
-    assert node._config.body_frame.kind == 'com_mean'
     builder.gate.set()
-    assert spin_until(executor, lambda: node._config.body_frame.kind == 'min_perturbation')
     assert spin_until(executor, lambda: _infos(probe, 'min_perturbation table ready'))
     new = _expected_beta(dict(SWIMMER, **TABLE))   # the table the node cached
     assert np.max(np.abs(new - old)) > 1e-3        # the two frames are told apart
@@ -132,9 +87,11 @@ def test_change_needing_a_table_returns_at_once_and_switches_when_ready(graph, m
     assert builder.calls == 1
     # Back and forth: the table is cached now, the change is served at once.
     (result,) = node.set_parameters([Parameter('body_frame.type', value='com_mean')])
-    assert result.successful and node._config.body_frame.kind == 'com_mean'
+    assert result.successful
+    np.testing.assert_allclose(_beta_at(probe, executor, 3.0), old, rtol=0, atol=1e-12)
     (result,) = node.set_parameters([Parameter('body_frame.type', value='min_perturbation')])
-    assert result.successful and node._config.body_frame.kind == 'min_perturbation'
+    assert result.successful
+    np.testing.assert_allclose(_beta_at(probe, executor, 4.0), new, rtol=0, atol=1e-12)
     assert builder.calls == 1
 
 
@@ -150,7 +107,9 @@ def test_invalid_change_is_refused_at_once_without_computing(graph, monkeypatch)
         Parameter('body_frame.type', value='min_perturbation'),
         Parameter('body_frame.min_perturbation.points', value=2)])
     assert not result.successful and 'points = 2' in result.reason
-    assert builder.calls == 0 and node._config.body_frame.kind == 'com_mean'
+    assert builder.calls == 0
+    np.testing.assert_allclose(_beta_at(probe, executor, 1.0), _expected_beta(SWIMMER),
+                               rtol=0, atol=1e-12)
 
 
 def test_a_table_that_cannot_be_used_puts_the_parameters_back(graph, monkeypatch):
@@ -165,7 +124,6 @@ def test_a_table_that_cannot_be_used_puts_the_parameters_back(graph, monkeypatch
     assert spin_until(executor, lambda: node.get_parameter('body_frame.type').value
                       == 'com_mean')
     assert node.get_parameter('body_frame.min_perturbation.points').value == 31
-    assert node._config.body_frame.kind == 'com_mean'
     np.testing.assert_allclose(_beta_at(probe, executor, 3.0), _expected_beta(SWIMMER),
                                rtol=0, atol=1e-12)
 
@@ -177,58 +135,39 @@ def test_a_change_needing_no_table_supersedes_the_one_computing(graph, monkeypat
     assert node.set_parameters_atomically([Parameter(name, value=value)
                                            for name, value in TABLE.items()]).successful
     (result,) = node.set_parameters([Parameter('body_frame.type', value='centered')])
-    assert result.successful and node._config.body_frame.kind == 'centered'
+    assert result.successful
+    centered = _expected_beta(dict(SWIMMER, **{'body_frame.type': 'centered'}))
+    np.testing.assert_allclose(_beta_at(probe, executor, 3.0), centered, rtol=0, atol=1e-12)
     builder.gate.set()
     assert builder.finished.wait(GATE_TIMEOUT)
-    assert spin_until(executor, lambda: node._table_job is None)
-    assert node._config.body_frame.kind == 'centered'
-    np.testing.assert_allclose(_beta_at(probe, executor, 4.0), _expected_beta(
-        dict(SWIMMER, **{'body_frame.type': 'centered'})), rtol=0, atol=1e-12)
+    spin_for(executor, 0.3)   # the node looks at the finished table meanwhile
+    assert not _infos(probe, 'min_perturbation table ready')
+    np.testing.assert_allclose(_beta_at(probe, executor, 4.0), centered, rtol=0, atol=1e-12)
 
 
-def _urdf(lengths):
-    """Return a URDF of a planar serial chain: links l1.., revolute z joints j1.. at x = L."""
-    links = ''.join(f'<link name="l{i + 1}"/>' for i in range(len(lengths)))
-    joints = ''.join(
-        f'<joint name="j{i + 1}" type="revolute"><parent link="l{i + 1}"/>'
-        f'<child link="l{i + 2}"/><origin xyz="{length} 0 0"/><axis xyz="0 0 1"/>'
-        '<limit lower="-3" upper="3" effort="1" velocity="1"/></joint>'
-        for i, length in enumerate(lengths[:-1]))
-    return f'<?xml version="1.0"?><robot name="chain">{links}{joints}</robot>'
-
-
-def test_a_robot_description_needing_a_table_is_computed_aside(ros_context, monkeypatch):
+def test_a_robot_description_needing_a_table_is_computed_aside(graph_of, monkeypatch):
     params = dict(TABLE, **{'chain.description': 'urdf', 'chain.end_link_length': 0.3,
                             'twist.source': 'connection'})
-    node = KinematicsNode(context=ros_context, parameter_overrides=[
-        Parameter(name, value=value) for name, value in params.items()])
-    probe = Probe(ros_context)
+    graph = graph_of(params)
+    probe, executor = graph.probe, graph.executor
     publisher = probe.node.create_publisher(String, 'robot_description', LATCHED)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    executor.add_node(probe.node)
     builder = GatedBuilder()
     monkeypatch.setattr(min_perturbation, 'load_or_compute', builder)
     try:
-        publisher.publish(String(data=_urdf([0.3, 0.4, 0.3])))
+        publisher.publish(String(data=serial_urdf([0.3, 0.4, 0.3])))
         assert spin_until(executor, lambda: _infos(probe, 'computing it'))
-        assert node._config is None and not builder.finished.is_set()
+        assert not builder.finished.is_set()
         builder.gate.set()
-        assert spin_until(executor, lambda: node._config is not None)
-        assert list(node._config.chain.link_names) == ['l1', 'l2', 'l3']
-        assert node._config.body_frame.kind == 'min_perturbation'
+        assert spin_until(executor, lambda: _infos(
+            probe, "chain of 3 links ['l1', 'l2', 'l3'], body frame min_perturbation"))
         # Another chain: the first one serves until the second's table is ready.
         builder.gate.clear()
         builder.finished.clear()
-        publisher.publish(String(data=_urdf([0.5, 0.2, 0.3])))
+        publisher.publish(String(data=serial_urdf([0.5, 0.2, 0.3])))
         assert spin_until(executor, lambda: len(_infos(probe, 'computing it')) == 2)
-        assert list(node._config.chain.link_lengths) == [0.3, 0.4, 0.3]
+        assert not _infos(probe, 'robot_description changed')
         builder.gate.set()
-        assert spin_until(executor, lambda: list(node._config.chain.link_lengths)
-                          == [0.5, 0.2, 0.3])
+        assert spin_until(executor, lambda: _infos(probe, 'robot_description changed'))
         assert builder.calls == 2
     finally:
         builder.gate.set()
-        executor.shutdown(timeout_sec=1.0)
-        probe.destroy()
-        node.destroy_node()
