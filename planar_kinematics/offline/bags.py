@@ -301,7 +301,6 @@ def replay_chunks(reader, config, joint_topic='/joint_states', twist_topic='/bod
     twist_ids = {c.id for c in twists}
     counts = {} if counts is None else counts
     counts.update(joint_states=0, body_twists=0, outcomes={}, reasons={})
-    outcomes, reasons = counts['outcomes'], counts['reasons']
     pipeline = Pipeline(config)
     rows = []   # (bag time, (sec, nanosec), Update) of published updates not yet given
     done = 0
@@ -310,22 +309,11 @@ def replay_chunks(reader, config, joint_topic='/joint_states', twist_topic='/bod
         if progress is not None and done % 256 == 0:
             progress(256)
         msg = deserialize(connection, timestamp, data)
-        stamp = msg.header.stamp
-        t = _time_of(stamp, timestamp)
-        if connection.id in twist_ids:
-            counts['body_twists'] += 1
-            pipeline.body_twist(t, (msg.twist.linear.x, msg.twist.linear.y, msg.twist.angular.z))
+        row = _replay_message(pipeline, msg, timestamp, connection.id in twist_ids, counts,
+                              observe)
+        if row is None:
             continue
-        counts['joint_states'] += 1
-        update = pipeline.joint_state(t, list(msg.name), msg.position, msg.velocity)
-        outcomes[update.outcome] = outcomes.get(update.outcome, 0) + 1
-        if observe is not None:
-            observe(timestamp, t, pipeline, update)
-        if update.outcome != PUBLISHED:
-            reasons.setdefault(update.outcome, update.reason)
-            continue
-        rows.append((timestamp, (stamp.sec, stamp.nanosec) if (stamp.sec or stamp.nanosec)
-                     else split_ns(timestamp), update))
+        rows.append(row)
         if len(rows) == chunk:
             yield _chunk_of(rows)
             rows = []
@@ -333,6 +321,33 @@ def replay_chunks(reader, config, joint_topic='/joint_states', twist_topic='/bod
         yield _chunk_of(rows)
     if progress is not None:
         progress(done % 256)
+
+
+def _replay_message(pipeline, msg, timestamp, is_twist, counts, observe):
+    """
+    Give one bag message to ``pipeline``, counting it in ``counts``.
+
+    :param is_twist: whether ``msg`` is a body twist (else a joint state)
+    :return: the row (bag time, (sec, nanosec), Update) of a published update,
+        or None
+    """
+    stamp = msg.header.stamp
+    t = _time_of(stamp, timestamp)
+    if is_twist:
+        counts['body_twists'] += 1
+        pipeline.body_twist(t, (msg.twist.linear.x, msg.twist.linear.y, msg.twist.angular.z))
+        return None
+    counts['joint_states'] += 1
+    update = pipeline.joint_state(t, list(msg.name), msg.position, msg.velocity)
+    outcomes = counts['outcomes']
+    outcomes[update.outcome] = outcomes.get(update.outcome, 0) + 1
+    if observe is not None:
+        observe(timestamp, t, pipeline, update)
+    if update.outcome != PUBLISHED:
+        counts['reasons'].setdefault(update.outcome, update.reason)
+        return None
+    return (timestamp, (stamp.sec, stamp.nanosec) if (stamp.sec or stamp.nanosec)
+            else split_ns(timestamp), update)
 
 
 def check_joint_names(reader, config, names_seen, joint_states):
