@@ -104,10 +104,7 @@ def convert(config, source, target, options, stdout=None, stderr=None, position=
     stderr = sys.stderr if stderr is None else stderr
     if not isinstance(target, Target):
         target = Target(Path(target), None)
-    for path in outputs_of(target):
-        if path.exists():
-            raise BagError(f'{path} exists already: choose a new output path (rosbag2 never '
-                           'overwrites)')
+    _refuse_existing(target)
     topics = output_topics(config)
     counts = {}
     builder = None
@@ -117,20 +114,10 @@ def convert(config, source, target, options, stdout=None, stderr=None, position=
     with reading(source) as reader, contextlib.ExitStack() as stack:
         joints, twists = input_connections(reader, config, options.joint_states,
                                            options.body_twist)
-        total = sum(c.msgcount for c in joints + twists)
-        enabled = options.progress if options.progress is not None else (
-            stderr.isatty() and total >= PROGRESS_MIN_MESSAGES)
+        bar = _progress_bar(stack, source, sum(c.msgcount for c in joints + twists), options,
+                            stderr, position)
         written = 0
-        bar = stack.enter_context(tqdm(total=total, desc=source.name, unit='msg', file=stderr,
-                                       disable=not enabled, position=position, leave=True,
-                                       mininterval=0.2, dynamic_ncols=True))
-        writer = None
-        if target.bag is not None:
-            staging = stack.enter_context(staged(target.bag))
-            writer = stack.enter_context(writing(staging, options.storage))
-            templates = [TwistTemplate(topic) for topic in topics]
-            connections = [add_connection(writer, topic.topic, TWIST_STAMPED)
-                           for topic in topics]
+        writer, templates, connections = _open_bag(stack, target, options, topics)
         table = None if builder is None else stack.enter_context(staged(target.table))
         for part in replay_chunks(reader, config, options.joint_states, options.body_twist,
                                   bar.update, counts,
@@ -150,6 +137,44 @@ def convert(config, source, target, options, stdout=None, stderr=None, position=
     for path in outputs_of(target):
         print(f'wrote {path}', file=stdout)
     return written * len(topics)
+
+
+def _refuse_existing(target):
+    """Raise :class:`BagError` when an output of ``target`` exists already."""
+    for path in outputs_of(target):
+        if path.exists():
+            raise BagError(f'{path} exists already: choose a new output path (rosbag2 never '
+                           'overwrites)')
+
+
+def _progress_bar(stack, source, total, options, stderr, position):
+    """
+    Enter and return the progress bar of one bag of ``total`` messages on ``stderr``.
+
+    It shows when ``options.progress`` says so, or (None) when ``stderr`` is a
+    terminal and the bag has at least :data:`PROGRESS_MIN_MESSAGES` messages.
+    """
+    enabled = options.progress if options.progress is not None else (
+        stderr.isatty() and total >= PROGRESS_MIN_MESSAGES)
+    return stack.enter_context(tqdm(total=total, desc=source.name, unit='msg', file=stderr,
+                                    disable=not enabled, position=position, leave=True,
+                                    mininterval=0.2, dynamic_ncols=True))
+
+
+def _open_bag(stack, target, options, topics):
+    """
+    Enter the staged output bag of ``target``, with a connection per output topic.
+
+    :return: (writer, templates, connections), or three Nones when ``target``
+        has no bag
+    """
+    if target.bag is None:
+        return None, None, None
+    staging = stack.enter_context(staged(target.bag))
+    writer = stack.enter_context(writing(staging, options.storage))
+    templates = [TwistTemplate(topic) for topic in topics]
+    connections = [add_connection(writer, topic.topic, TWIST_STAMPED) for topic in topics]
+    return writer, templates, connections
 
 
 def _summary(config, source, counts, written, topics, stdout):
