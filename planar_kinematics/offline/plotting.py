@@ -210,10 +210,8 @@ def plot_run(path, config, run, period=None, snapshots=6, title=None, span=None,
     joints = run.joints if run.joints is not None and len(run.joints.t) else None
     if not topics and joints is None:
         raise ValueError('nothing to plot: no joint states and no twists of this params file')
-    starts = [run.twists[topic.topic].t[0] for topic in topics]
-    if joints is not None:
-        starts.append(joints.t[0])
-    t0 = min(starts)
+    t0 = min([run.twists[topic.topic].t[0] for topic in topics]
+             + ([joints.t[0]] if joints is not None else []))
 
     def window(series):
         keep = series.t - t0 <= span if span is not None else slice(None)
@@ -230,10 +228,7 @@ def plot_run(path, config, run, period=None, snapshots=6, title=None, span=None,
         heights.insert(0, float(np.clip(0.8 * width * snaps.aspect(), 0.35, 3.6)) + 0.45)
     path_in_world = None
     if world is not None and joints is not None and len(world[0]):
-        # beta's odometry at the joint-state stamps (the node stamps it with them).
-        beta = np.stack([np.interp(joints.t, world[0], world[1][:, k]) for k in range(3)],
-                        axis=-1)
-        path_in_world = (beta, world_poses(config, joints.values, beta))
+        path_in_world = _path_in_world(config, joints, world)
         heights.insert(1 if snaps is not None else 0, 3.2)
     figure = Figure(figsize=(width, sum(heights) + 0.9), layout='constrained')
     FigureCanvasAgg(figure)
@@ -241,12 +236,8 @@ def plot_run(path, config, run, period=None, snapshots=6, title=None, span=None,
     if snaps is not None:
         snaps.draw(figure.add_subplot(grid[0]), colors)
     if path_in_world is not None:
-        ax = figure.add_subplot(grid[1 if snaps is not None else 0])
-        samples = None
-        if period:
-            samples = max(1, int(round(period / max(np.median(np.diff(joints.t)), 1e-9))))
-        draw_world_path(ax, config, *path_in_world, samples)
-        ax.set_title('world-frame path of β (odometry) and the links', fontsize=10)
+        _draw_path_in_world(figure.add_subplot(grid[1 if snaps is not None else 0]), config,
+                            path_in_world, joints.t, period)
     _draw_velocities(figure, [grid[k] for k in range(len(heights) - len(COMPONENTS),
                                                      len(heights))],
                      run, topics, window, snaps, span, colors)
@@ -254,6 +245,28 @@ def plot_run(path, config, run, period=None, snapshots=6, title=None, span=None,
     figure.suptitle(f'{title}\n{describe(config)}' if title else describe(config), fontsize=11)
     figure.savefig(path, dpi=100)
     return path
+
+
+def _path_in_world(config, joints, world):
+    """Return (beta's world poses ``(K, 3)``, the links' ``world_poses``) at the K joint states."""
+    # beta's odometry at the joint-state stamps (the node stamps it with them).
+    beta = np.stack([np.interp(joints.t, world[0], world[1][:, k]) for k in range(3)],
+                    axis=-1)
+    return beta, world_poses(config, joints.values, beta)
+
+
+def _draw_path_in_world(ax, config, path_in_world, t, period):
+    """
+    Draw a :func:`_path_in_world` of joint-state times ``t`` on ``ax``.
+
+    :param period: gait period in seconds, which spaces the drawn chains by
+        cycle, or None
+    """
+    samples = None
+    if period:
+        samples = max(1, int(round(period / max(np.median(np.diff(t)), 1e-9))))
+    draw_world_path(ax, config, *path_in_world, samples)
+    ax.set_title('world-frame path of β (odometry) and the links', fontsize=10)
 
 
 def _draw_velocities(figure, cells, run, topics, window, snaps, span, colors):
