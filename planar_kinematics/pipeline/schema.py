@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import re
 
 from planar_kinematics.core import rate_estimators
+from planar_kinematics.pipeline.errors import ConfigError
 
 NODE_NAME = 'planar_kinematics'
 # Parameters every rclpy node declares itself (not in PARAMETERS).
@@ -46,8 +47,8 @@ class ParameterSpec:
 
     def __post_init__(self):
         if self.kind not in TYPES:
-            raise ValueError(f'parameter type {self.type!r}: must be one of {", ".join(TYPES)}'
-                             ' (or double[K])')
+            raise ConfigError(f'parameter type {self.type!r}: must be one of {", ".join(TYPES)}'
+                              ' (or double[K])')
 
     @property
     def kind(self):

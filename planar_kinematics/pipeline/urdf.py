@@ -43,7 +43,8 @@ How a URDF maps onto the chain (chain.py's conventions):
   robot_state_publisher's) TF frames; xacro-expanded names with ``/``
   (``snake/link_1``) are accepted.
 
-Refusals are a ``ValueError`` of one line naming the joint or link, the
+Refusals are a :class:`~planar_kinematics.pipeline.errors.DescriptionError` (a
+``ValueError``) of one line naming the joint or link, the
 decisive reason first: the text, the tree (one tree, serial), every joint's
 type and axis (parallel revolute axes; prismatic ones in the plane or along
 its axis), the last length and the masses.
@@ -56,6 +57,7 @@ import numpy as np
 
 from planar_kinematics.core.chain import FIXED, MOBILE
 from planar_kinematics.pipeline import urdf_inertial, urdf_plane, urdf_tree
+from planar_kinematics.pipeline.errors import DescriptionError
 # The inertials' names, for the importers of this module.
 from planar_kinematics.pipeline.urdf_inertial import (Inertial, MOMENTUM_MODELS,  # noqa: F401
                                                       MomentumInertials, PRODUCT_TOLERANCE)
@@ -307,8 +309,8 @@ def _mimics(robot, movable):
         if mimic is None:
             continue
         if mimic.joint not in names:
-            raise ValueError(f'joint {joint.name!r}: <mimic joint={mimic.joint!r}> names no '
-                             'joint of the URDF')
+            raise DescriptionError(f'joint {joint.name!r}: <mimic joint={mimic.joint!r}> names no '
+                                   'joint of the URDF')
         multiplier = 1.0 if mimic.multiplier is None else float(mimic.multiplier)
         offset = 0.0 if mimic.offset is None else float(mimic.offset)
         urdf_tree.finite(f'joint {joint.name!r}: <mimic> multiplier, offset',
@@ -360,11 +362,11 @@ def chain_description(text, base=MOBILE, end_link_length=0.0, momentum=None):
         for: then leaves count in ``link_masses``, ``link_coms`` and
         ``link_inertias``, and the inertials are checked for that model
     :return: :class:`UrdfChain`
-    :raises ValueError: one line naming the joint or link that is not planar or
+    :raises DescriptionError: one line naming the joint or link that is not planar or
         not serial, or why the text is not a URDF; the decisive reason first
     """
     if base not in (MOBILE, FIXED):
-        raise ValueError(f'chain.base = {base!r}: must be mobile or fixed')
+        raise DescriptionError(f'chain.base = {base!r}: must be mobile or fixed')
     robot = urdf_tree.parse(text)
     links, children, root = urdf_tree.tree(robot)
     spine = urdf_tree.spine(children, root)
@@ -375,8 +377,8 @@ def chain_description(text, base=MOBILE, end_link_length=0.0, momentum=None):
     P = urdf_plane.plane_frame(n)
     bodies, axial = _bodies(spine, root, poses, P)
     if base == FIXED and len(bodies) < 2:
-        raise ValueError(f'robot_description ({robot.name!r}) has no movable joint in the '
-                         'plane: a fixed chain needs at least one')
+        raise DescriptionError(f'robot_description ({robot.name!r}) has no movable joint in the '
+                               'plane: a fixed chain needs at least one')
     spine_names = {joint.name for joint in spine}
     for body in bodies:
         body.add_leaves(children, spine_names)

@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from planar_kinematics.pipeline.errors import DescriptionError
 from planar_kinematics.pipeline.urdf_tree import compose, pose, show
 
 TOLERANCE = 1e-6
@@ -65,13 +66,13 @@ def inertial(link, frame, leaf):
 def check(record):
     """Refuse a negative or non-finite mass or tensor, naming the URDF link."""
     if not math.isfinite(record.mass) or record.mass < 0.0:
-        raise ValueError(f'link {record.link!r}: inertial mass = {record.mass} kg: must be '
-                         '>= 0')
+        raise DescriptionError(f'link {record.link!r}: inertial mass = {record.mass} kg: must be '
+                               '>= 0')
     if not all(math.isfinite(v) for row in record.tensor for v in row):
-        raise ValueError(f'link {record.link!r}: <inertia> ixx .. izz must be finite')
+        raise DescriptionError(f'link {record.link!r}: <inertia> ixx .. izz must be finite')
     if record.tensor[2][2] < -TOLERANCE * max(abs(v) for row in record.tensor for v in row):
-        raise ValueError(f'link {record.link!r}: inertial izz = {record.tensor[2][2]} kg m^2 '
-                         "(in its chain link's axes): must be >= 0")
+        raise DescriptionError(f'link {record.link!r}: inertial izz = {record.tensor[2][2]} '
+                               "kg m^2 (in its chain link's axes): must be >= 0")
 
 
 def total(records):
@@ -112,8 +113,8 @@ def spine_inertials(names, inertials):
         coms.append(com)
         inertias.append(izz)
     if sum(masses) <= 0.0:
-        raise ValueError(f'links {list(names)}: every <inertial> mass is 0 kg: the chain '
-                         'needs a positive total mass (give one in the URDF)')
+        raise DescriptionError(f'links {list(names)}: every <inertial> mass is 0 kg: the chain '
+                               'needs a positive total mass (give one in the URDF)')
     return tuple(masses), tuple(coms), tuple(inertias)
 
 
@@ -137,7 +138,7 @@ def _check_tilt(record, name, model):
     T = record.tensor
     scale = max(abs(T[0][0]), abs(T[1][1]), abs(T[2][2]))
     if max(abs(T[0][2]), abs(T[1][2])) > PRODUCT_TOLERANCE * scale:
-        raise ValueError(
+        raise DescriptionError(
             f'link {record.link!r}: <inertial> principal axes are turned out of the '
             f'plane (ixz = {show(T[0][2])}, iyz = {show(T[1][2])} kg m^2 in the axes '
             f'of link {name!r}): physics.model {model} needs z to be a principal axis')
@@ -159,7 +160,7 @@ def momentum_inertials(link_names, inertials, model):
     :param inertials: per chain link its :class:`Inertial` records
     :param model: the ``physics.model`` (for the messages)
     :return: :class:`MomentumInertials`
-    :raises ValueError: one line naming the link and ``physics.model``
+    :raises DescriptionError: one line naming the link and ``physics.model``
     """
     masses, inertias, coms = [], [], []
     for name, records in zip(link_names, inertials):
@@ -168,8 +169,8 @@ def momentum_inertials(link_names, inertials, model):
             _check_tilt(record, name, model)
         mass, com, izz = total(records)
         if izz < 0.0:
-            raise ValueError(f'link {name!r}: inertial izz about its centre of mass = '
-                             f'{show(izz)} kg m^2: physics.model {model} needs it >= 0')
+            raise DescriptionError(f'link {name!r}: inertial izz about its centre of mass = '
+                                   f'{show(izz)} kg m^2: physics.model {model} needs it >= 0')
         masses.append(mass)
         inertias.append(izz)
         coms.append(com)

@@ -13,27 +13,29 @@ import math
 
 import numpy as np
 
+from planar_kinematics.pipeline.errors import DescriptionError
+
 IDENTITY = (np.eye(3), np.zeros(3))
 
 
 def parse(text):
-    """Return the urdf_parser_py Robot of a URDF text (str or bytes); failures: ValueError."""
+    """Return the urdf_parser_py Robot of a URDF text (str or bytes), or DescriptionError."""
     try:
         from lxml import etree
         from urdf_parser_py import urdf
         from urdf_parser_py.xml_reflection import core
     except ImportError:   # pragma: no cover - dependencies of the package
-        raise ValueError('robot_description: urdf_parser_py is not installed (pip package '
-                         'urdfdom-py)') from None
+        raise DescriptionError('robot_description: urdf_parser_py is not installed (pip package '
+                               'urdfdom-py)') from None
     if isinstance(text, str):
         # A str from ROS is Unicode already: read it as UTF-8, whatever the declaration says.
         data, encoding = text.encode('utf-8'), 'utf-8'
     elif isinstance(text, (bytes, bytearray)):
         data, encoding = bytes(text), None
     else:
-        raise ValueError(f'robot_description = {type(text).__name__}: expected a string')
+        raise DescriptionError(f'robot_description = {type(text).__name__}: expected a string')
     if not data.strip():
-        raise ValueError('robot_description is empty')
+        raise DescriptionError('robot_description is empty')
     messages = []
     previous = core.on_error
     # The parser reports unknown tags through this hook (stderr by default);
@@ -48,7 +50,7 @@ def parse(text):
     except Exception as error:   # lxml syntax errors, ParseError, AssertionError
         first = str(error).strip().splitlines()
         detail = ' '.join(line.strip() for line in first) if first else type(error).__name__
-        raise ValueError(f'robot_description is not a valid URDF: {detail}') from None
+        raise DescriptionError(f'robot_description is not a valid URDF: {detail}') from None
     finally:
         core.on_error = previous
 
@@ -76,7 +78,7 @@ def origin(element):
 def finite(what, values):
     """Refuse a list with a non-finite number, naming it."""
     if not all(math.isfinite(v) for v in values):
-        raise ValueError(f'{what} = {values}: must be finite')
+        raise DescriptionError(f'{what} = {values}: must be finite')
 
 
 def pose(element, what):
@@ -113,25 +115,27 @@ def tree(robot):
     links = {}
     for link in robot.links:
         if link.name in links:
-            raise ValueError(f'link {link.name!r} is defined twice')
+            raise DescriptionError(f'link {link.name!r} is defined twice')
         links[link.name] = link
     children, parent_of, seen = {}, {}, set()
     for joint in robot.joints:
         if joint.name in seen:
-            raise ValueError(f'joint {joint.name!r} is defined twice')
+            raise DescriptionError(f'joint {joint.name!r} is defined twice')
         seen.add(joint.name)
         for role, name in (('parent', joint.parent), ('child', joint.child)):
             if name not in links:
-                raise ValueError(f'joint {joint.name!r}: {role} link {name!r} is not defined')
+                raise DescriptionError(f'joint {joint.name!r}: {role} link {name!r} is not '
+                                       'defined')
         if joint.child in parent_of:
-            raise ValueError(f'link {joint.child!r} has two parent joints, '
-                             f'{parent_of[joint.child].name!r} and {joint.name!r}: not a tree')
+            raise DescriptionError(f'link {joint.child!r} has two parent joints, '
+                                   f'{parent_of[joint.child].name!r} and {joint.name!r}: not a '
+                                   'tree')
         parent_of[joint.child] = joint
         children.setdefault(joint.parent, []).append(joint)
     roots = [name for name in links if name not in parent_of]
     if len(roots) != 1:
         what = 'no root link (a cycle)' if not roots else f'several root links {roots}'
-        raise ValueError(f'robot_description has {what}: needs one tree')
+        raise DescriptionError(f'robot_description has {what}: needs one tree')
     _check_connected(links, children, roots[0])
     return links, children, roots[0]
 
@@ -144,8 +148,8 @@ def _check_connected(links, children, root):
         stack.extend(j.child for j in children.get(name, ()) if j.child not in reached)
     if len(reached) != len(links):
         stray = sorted(set(links) - reached)
-        raise ValueError(f'links {stray} are not connected to the root link {root!r} '
-                         '(a cycle)')
+        raise DescriptionError(f'links {stray} are not connected to the root link {root!r} '
+                               '(a cycle)')
 
 
 def spine(children, root):
@@ -160,8 +164,8 @@ def spine(children, root):
         onward = [j for j in children.get(link, ()) if movable_below(j)]
         if len(onward) > 1:
             names = ', '.join(repr(j.name) for j in onward)
-            raise ValueError(f'link {link!r} branches: joints {names} each lead to '
-                             'movable joints (the chain must be serial)')
+            raise DescriptionError(f'link {link!r} branches: joints {names} each lead to '
+                                   'movable joints (the chain must be serial)')
         if not onward:
             return joints
         joints.append(onward[0])
@@ -187,5 +191,5 @@ def axis(joint):
     finite(f'joint {joint.name!r}: axis', values)
     norm = math.sqrt(sum(a * a for a in values))
     if norm == 0.0:
-        raise ValueError(f'joint {joint.name!r}: axis is zero')
+        raise DescriptionError(f'joint {joint.name!r}: axis is zero')
     return np.array(values) / norm, shown

@@ -17,6 +17,7 @@ import time
 
 from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 from planar_kinematics.pipeline import tables, wire
+from planar_kinematics.pipeline.errors import ConfigError
 from planar_kinematics.pipeline.health import (Health, LISTEN, NO_CHAIN_YET, NOT_THIS_CHAIN,
                                                StallWatch, SUBSCRIBE_AGAIN)
 from planar_kinematics.pipeline.inputs import (foreign_names_text, lossless_inputs,
@@ -187,7 +188,7 @@ class KinematicsNode(Node):
         changed = 'parameters changed: ' + ', '.join(p.name for p in changes)
         try:
             config = self._build(values, self._robot_description)
-        except ValueError as error:
+        except ConfigError as error:
             return SetParametersResult(successful=False, reason=str(error))
         except tables.TableNeeded as needed:
             # Valid: every check ran before the table was asked for.  Accepted now,
@@ -255,7 +256,7 @@ class KinematicsNode(Node):
             table = future.result()   # in this thread: the executor's
             config = build_config(values, robot_description, log=self.get_logger().warning,
                                   tables=lambda *arguments: table)
-        except ValueError as error:
+        except ConfigError as error:
             refused(error)
             return
         self._apply(config, values)
@@ -444,7 +445,7 @@ class KinematicsNode(Node):
         first = self._config is None
         try:
             config = self._build(values, text)
-        except ValueError as error:
+        except ConfigError as error:
             self._health.description('refused')
             refused(error)
             return
@@ -504,12 +505,12 @@ class KinematicsNode(Node):
                 return
             msg = _twist_fields_of(msg)
         v_x, v_y, linear_z, angular_x, angular_y, omega = msg.twist
-        reason = self._pipeline.body_twist(self._time_of(msg.sec, msg.nanosec)[0],
-                                           (v_x, v_y, omega), msg.covariance)
-        self._health.body_twist(time.monotonic(), None if reason is None
-                                else f'body_twist/{getattr(reason, "kind", "invalid")}')
-        if reason is not None:
-            self._warn('body_twist', f'body_twist dropped: {reason}')
+        rejected = self._pipeline.body_twist(self._time_of(msg.sec, msg.nanosec)[0],
+                                             (v_x, v_y, omega), msg.covariance)
+        self._health.body_twist(time.monotonic(), None if rejected is None
+                                else f'body_twist/{rejected.kind}')
+        if rejected is not None:
+            self._warn('body_twist', f'body_twist dropped: {rejected.reason}')
         elif not self._warned_components and (linear_z or angular_x or angular_y):
             self._warned_components = True
             self.get_logger().warning(
@@ -591,7 +592,7 @@ class KinematicsNode(Node):
 
     def _warn_about(self, update):
         if update.outcome == DROPPED:
-            self._warn(f'joint_states/{update.reason.kind}',
+            self._warn(f'joint_states/{update.kind}',
                        f'joint_states dropped: {update.reason}')
         elif update.outcome == NON_FINITE:
             self._warn(NON_FINITE, f'joint_states dropped: {update.reason}')
@@ -684,7 +685,7 @@ def _not_published(update):
     if update.outcome == IGNORED:   # another driver's joints are not a drop
         return NOT_THIS_CHAIN
     if update.outcome == DROPPED:
-        return f'joint_states/{getattr(update.reason, "kind", "invalid")}'
+        return f'joint_states/{update.kind}'
     return update.outcome
 
 
