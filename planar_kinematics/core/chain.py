@@ -46,6 +46,7 @@ import numbers
 import numpy as np
 
 from planar_kinematics.core import se2
+from planar_kinematics.core.errors import ChainError
 from planar_kinematics.core.kernels import Kernels
 from planar_kinematics.core.threads import single_threaded_blas
 
@@ -71,7 +72,7 @@ def finite_array(field, values, length=None, positive=False):
 
     :param length: the number of values required, or None for any
     :param positive: whether each value must be > 0
-    :raises ValueError: ``<field> ...: <what is wrong>``
+    :raises ChainError: ``<field> ...: <what is wrong>``
     """
     try:
         if not _is_list(values):
@@ -80,14 +81,14 @@ def finite_array(field, values, length=None, positive=False):
         if array.ndim != 1:
             raise TypeError
     except (TypeError, ValueError):
-        raise ValueError(f'{field} = {values!r}: expected a list of numbers') from None
+        raise ChainError(f'{field} = {values!r}: expected a list of numbers') from None
     if length is not None and array.size != length:
-        raise ValueError(f'{field} has {array.size} values, expected {length}')
+        raise ChainError(f'{field} has {array.size} values, expected {length}')
     for k, value in enumerate(array):
         if not math.isfinite(value):
-            raise ValueError(f'{field}[{k}] = {value}: must be finite')
+            raise ChainError(f'{field}[{k}] = {value}: must be finite')
         if positive and value <= 0.0:
-            raise ValueError(f'{field}[{k}] = {value}: must be positive')
+            raise ChainError(f'{field}[{k}] = {value}: must be positive')
     return array
 
 
@@ -103,10 +104,10 @@ def _link_masses(link_masses, link_lengths, N):
     link_masses = finite_array('chain.link_masses', link_masses, N, positive=False)
     for k, mass in enumerate(link_masses):
         if mass < 0.0:
-            raise ValueError(f'chain.link_masses[{k}] = {mass}: must be positive '
+            raise ChainError(f'chain.link_masses[{k}] = {mass}: must be positive '
                              '(or 0: a massless link)')
     if link_masses.sum() <= 0.0:
-        raise ValueError(f'chain.link_masses = {link_masses.tolist()}: every link '
+        raise ChainError(f'chain.link_masses = {link_masses.tolist()}: every link '
                          'massless; the chain needs a positive total mass')
     return link_masses
 
@@ -116,12 +117,12 @@ def _joint_types(joint_types, n):
     if joint_types is None or (_is_list(joint_types) and len(joint_types) == 0):
         return (REVOLUTE,) * n
     if not _is_list(joint_types):
-        raise ValueError(f'chain.joint_types = {joint_types!r}: expected a list of strings')
+        raise ChainError(f'chain.joint_types = {joint_types!r}: expected a list of strings')
     if len(joint_types) != n:
-        raise ValueError(f'chain.joint_types has {len(joint_types)} entries, expected {n}')
+        raise ChainError(f'chain.joint_types has {len(joint_types)} entries, expected {n}')
     for k, joint_type in enumerate(joint_types):
         if joint_type not in JOINT_TYPES:
-            raise ValueError(f'chain.joint_types[{k}] = {joint_type!r}: must be '
+            raise ChainError(f'chain.joint_types[{k}] = {joint_type!r}: must be '
                              'revolute or prismatic')
     return tuple(joint_types)
 
@@ -133,11 +134,11 @@ def _base_link_index(base_link, link_names):
         return (N + 1) // 2 - 1
     if isinstance(base_link, numbers.Integral) and not isinstance(base_link, bool):
         if not 0 <= base_link < N:
-            raise ValueError(f'chain.base_link = {base_link}: no such link index')
+            raise ChainError(f'chain.base_link = {base_link}: no such link index')
         return int(base_link)
     if base_link in link_names:
         return link_names.index(base_link)
-    raise ValueError(f'chain.base_link = {base_link!r} is not in chain.link_names')
+    raise ChainError(f'chain.base_link = {base_link!r} is not in chain.link_names')
 
 
 def _modes(modes, n):
@@ -145,13 +146,13 @@ def _modes(modes, n):
     try:
         modes = np.array(modes, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(f'modes = {modes!r}: expected an (n, m) matrix of numbers') from None
+        raise ChainError(f'modes = {modes!r}: expected an (n, m) matrix of numbers') from None
     if modes.ndim == 1:
         modes = modes[:, None]
     if modes.ndim != 2 or modes.shape[0] != n:
-        raise ValueError(f'modes has shape {modes.shape}, expected ({n}, m)')
+        raise ChainError(f'modes has shape {modes.shape}, expected ({n}, m)')
     if not np.all(np.isfinite(modes)):
-        raise ValueError('modes contains a non-finite value')
+        raise ChainError('modes contains a non-finite value')
     return modes
 
 
@@ -179,12 +180,12 @@ def _joint_origins(origins, link_lengths, N):
     try:
         origins = np.array(origins, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(f'{field} = {origins!r}: expected poses (x, y, theta)') from None
+        raise ChainError(f'{field} = {origins!r}: expected poses (x, y, theta)') from None
     flat = origins.ndim == 1
     if flat and origins.size == 3 * (N - 1):
         origins = origins.reshape(N - 1, 3)
     if origins.shape != (N - 1, 3):
-        raise ValueError(f'{field} has shape {origins.shape}: a chain of {N} links needs '
+        raise ChainError(f'{field} has shape {origins.shape}: a chain of {N} links needs '
                          f'{N - 1} poses (x, y, theta), {3 * (N - 1)} numbers')
 
     def name(i):
@@ -193,7 +194,7 @@ def _joint_origins(origins, link_lengths, N):
 
     for i, (x, y, theta) in enumerate(origins):
         if not all(map(math.isfinite, (x, y, theta))):
-            raise ValueError(f'{name(i)} = ({x}, {y}, {theta}): must be finite')
+            raise ChainError(f'{name(i)} = ({x}, {y}, {theta}): must be finite')
     # Two joints at one point make a link of length 0: its g_i and h_i are f_i (phi_i = 0).
     derived = np.hypot(origins[:, 0], origins[:, 1])
     if _is_list(link_lengths) and len(link_lengths) == 1 and N > 1:
@@ -201,10 +202,10 @@ def _joint_origins(origins, link_lengths, N):
         return origins, np.append(derived, last)
     link_lengths = finite_array('chain.link_lengths', link_lengths, N)
     if not link_lengths[-1] > 0.0:
-        raise ValueError(f'chain.link_lengths[{N - 1}] = {link_lengths[-1]}: must be positive')
+        raise ChainError(f'chain.link_lengths[{N - 1}] = {link_lengths[-1]}: must be positive')
     for i, length in enumerate(derived):
         if abs(link_lengths[i] - length) > 1e-9:
-            raise ValueError(f'chain.link_lengths[{i}] = {link_lengths[i]} but '
+            raise ChainError(f'chain.link_lengths[{i}] = {link_lengths[i]} but '
                              f'{name(i)} puts the next joint at {length} m: give '
                              'hypot(x, y), or the last link length alone')
     # The lengths the origins give, so that P_i and (l_i, phi_i) agree to the last bit.
@@ -213,15 +214,15 @@ def _joint_origins(origins, link_lengths, N):
 
 def _names(field, names, length=None):
     if not _is_list(names) or not all(isinstance(name, str) for name in names):
-        raise ValueError(f'{field} = {names!r}: expected a list of strings')
+        raise ChainError(f'{field} = {names!r}: expected a list of strings')
     names = tuple(names)
     if length is not None and len(names) != length:
-        raise ValueError(f'{field} has {len(names)} names, expected {length}')
+        raise ChainError(f'{field} has {len(names)} names, expected {length}')
     for k, name in enumerate(names):
         if not name.strip():
-            raise ValueError(f'{field}[{k}] is empty')
+            raise ChainError(f'{field}[{k}] is empty')
         if names.index(name) != k:
-            raise ValueError(f'{field}[{k}] = {name!r} is a duplicate')
+            raise ChainError(f'{field}[{k}] = {name!r} is a duplicate')
     return names
 
 
@@ -293,14 +294,14 @@ class Chain:
             pose of the joint joining link i to link i + 1 in link i's proximal frame f_i
         :param prismatic_angles: n angles a_j in radians: joint j slides along
             (cos a_j, sin a_j) of its frame (ignored for a revolute joint)
-        :raises ValueError: naming the offending field and value
+        :raises ChainError: naming the offending field and value
         """
         if base not in BASES:
-            raise ValueError(f'chain.base = {base!r}: must be mobile or fixed')
+            raise ChainError(f'chain.base = {base!r}: must be mobile or fixed')
         link_names = _names('chain.link_names', link_names)
         N = len(link_names)
         if N == 0:
-            raise ValueError('chain.link_names is empty: a chain needs at least one link')
+            raise ChainError('chain.link_names is empty: a chain needs at least one link')
         if _is_empty(joint_origins):
             joint_origins = None
             link_lengths = finite_array('chain.link_lengths', link_lengths, N, positive=True)
@@ -311,7 +312,7 @@ class Chain:
         joint_names = _names('chain.joint_names', joint_names)
         if len(joint_names) != n:
             count = 'N - 1' if base == MOBILE else 'N'
-            raise ValueError(
+            raise ChainError(
                 f'chain.joint_names has {len(joint_names)} names: a {base} chain of {N} links '
                 f'needs {count} = {n}')
         joint_types = _joint_types(joint_types, n)
@@ -599,4 +600,4 @@ class Chain:
 
     def _require_modes(self):
         if self.modes is None:
-            raise ValueError('this chain has no shape modes (modes = None)')
+            raise ChainError('this chain has no shape modes (modes = None)')

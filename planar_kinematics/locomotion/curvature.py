@@ -34,7 +34,7 @@ import numpy as np
 
 from planar_kinematics.core import se2
 from planar_kinematics.core.threads import single_threaded_blas
-from planar_kinematics.locomotion.errors import ArgumentError
+from planar_kinematics.locomotion.errors import ArgumentError, ModelError
 
 
 def model_connection(config):
@@ -42,10 +42,10 @@ def model_connection(config):
     Return the fast connection of the config's physics model (its ``derivative`` seam).
 
     :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
-    :raises ValueError: for a fixed chain
+    :raises ModelError: for a fixed chain
     """
     if not config.chain.mobile:
-        raise ValueError('chain.base is fixed: a fixed chain has no local connection, so no '
+        raise ModelError('chain.base is fixed: a fixed chain has no local connection, so no '
                          'constraint curvature')
     return config.physics.connection or config.physics.model.connection(config.chain)
 
@@ -136,7 +136,7 @@ def height_functions(config, extent, points, slice_values=None, pair=(0, 1)):
     """
     n = config.chain.n
     if n < 2:
-        raise ValueError(f'the chain has {n} shape variable(s): height functions need two')
+        raise ModelError(f'the chain has {n} shape variable(s): height functions need two')
     others = [j for j in range(n) if j not in pair]
     values = np.zeros(len(others)) if slice_values is None else np.asarray(
         slice_values, dtype=float)

@@ -9,7 +9,8 @@ alpha_dot_k(t) = A omega cos(omega t + k phi); t is seconds since the gait
 started.  Ellipse (:class:`Ellipse`): the first two shape variables trace an
 ellipse about a centre, r(t) = c + R(tilt) (a cos omega t, b sin omega t), the
 others stay at the centre; counter-clockwise in (r_1, r_2).  Pure Python/numpy (no rclpy), like
-:mod:`planar_kinematics.pipeline.parameters`: every check raises ``ValueError`` whose
+:mod:`planar_kinematics.pipeline.parameters`: every check raises a
+:class:`~planar_kinematics.locomotion.errors.GaitError` (a ``ValueError``) whose
 message starts with the parameter's name.
 
 Fourier gait (:class:`FourierGait`, the optimiser's output, read from a gait file):
@@ -27,6 +28,7 @@ import numbers
 from typing import Protocol
 
 import numpy as np
+from planar_kinematics.locomotion.errors import GaitError
 import yaml
 
 
@@ -88,19 +90,19 @@ def number(values, name, minimum=None, strict=False, maximum=None):
     Return ``values[name]`` as a finite float within its bounds.
 
     :param strict: whether ``minimum`` itself is refused
-    :raises ValueError: naming ``name``
+    :raises GaitError: naming ``name``
     """
     value = values.get(name)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f'{name} = {value!r}: expected a number')
+        raise GaitError(f'{name} = {value!r}: expected a number')
     value = float(value)
     if not math.isfinite(value):
-        raise ValueError(f'{name} = {value}: must be finite')
+        raise GaitError(f'{name} = {value}: must be finite')
     if minimum is not None and (value <= minimum if strict else value < minimum):
         bound = 'positive' if strict and minimum == 0.0 else f'>= {minimum:g}'
-        raise ValueError(f'{name} = {value:g}: must be {bound}')
+        raise GaitError(f'{name} = {value:g}: must be {bound}')
     if maximum is not None and value > maximum:
-        raise ValueError(f'{name} = {value:g}: must be <= {maximum:g}')
+        raise GaitError(f'{name} = {value:g}: must be <= {maximum:g}')
     return value
 
 
@@ -108,18 +110,18 @@ def name_list(values, name):
     """
     Return ``values[name]`` as a tuple of distinct non-empty strings, or None if empty.
 
-    :raises ValueError: naming ``name`` (and the index of a bad entry)
+    :raises GaitError: naming ``name`` (and the index of a bad entry)
     """
     value = values.get(name)
     if value is None or (isinstance(value, (list, tuple)) and len(value) == 0):
         return None
     if isinstance(value, str) or not all(isinstance(v, str) for v in value):
-        raise ValueError(f'{name} = {value!r}: expected a list of strings')
+        raise GaitError(f'{name} = {value!r}: expected a list of strings')
     for k, joint in enumerate(value):
         if not joint.strip():
-            raise ValueError(f'{name}[{k}] is empty')
+            raise GaitError(f'{name}[{k}] is empty')
         if list(value).index(joint) != k:
-            raise ValueError(f'{name}[{k}] = {joint!r} is a duplicate')
+            raise GaitError(f'{name}[{k}] = {joint!r} is a duplicate')
     return tuple(value)
 
 
@@ -128,11 +130,11 @@ def check_joint_names(gait, joint_names, whose='chain.joint_names'):
     Refuse a gait that drives other joints than ``joint_names``, or in another order.
 
     :param whose: names ``joint_names`` in the message
-    :raises ValueError: saying both lists
+    :raises GaitError: saying both lists
     """
     if list(gait.joint_names) != list(joint_names):
-        raise ValueError(f'its joint_names {list(gait.joint_names)} are not {whose} '
-                         f'{list(joint_names)}')
+        raise GaitError(f'its joint_names {list(gait.joint_names)} are not {whose} '
+                        f'{list(joint_names)}')
 
 
 @dataclass(frozen=True)
@@ -182,14 +184,14 @@ def serpenoid(joint_names, amplitude=0.8, frequency=0.5, phase=math.pi / 2, offs
     Return the :class:`Serpenoid` over joint_names, checked.
 
     :param offset: c_k, one value for every joint or one per joint
-    :raises ValueError: naming the offending argument (the driver's parameter names)
+    :raises GaitError: naming the offending argument (the driver's parameter names)
     """
     joint_names = name_list({'joint_names': list(joint_names)}, 'joint_names')
     n = len(joint_names or ())
     offset = list(offset)
     if len(offset) not in (1, n):
-        raise ValueError(f'offset has {len(offset)} values: give one for every joint or one '
-                         f'per joint ({n})')
+        raise GaitError(f'offset has {len(offset)} values: give one for every joint or one '
+                        f'per joint ({n})')
     offset = [number({'offset': v}, 'offset') for v in offset] * (n if len(offset) == 1 else 1)
     return Serpenoid(joint_names=joint_names, amplitude=number({'amplitude': amplitude},
                                                                'amplitude'),
@@ -202,17 +204,17 @@ def ellipse(n, axes=(0.8, 0.8), center=None, tilt=0.0, frequency=0.5):
     """
     Return an :class:`Ellipse` gait for n >= 2 shape variables, checked.
 
-    :raises ValueError: naming the offending option
+    :raises GaitError: naming the offending option
     """
     if n < 2:
-        raise ValueError(f'an ellipse gait needs at least two shape variables; the chain has {n}')
+        raise GaitError(f'an ellipse gait needs at least two shape variables; the chain has {n}')
     values = {'axes': axes, 'tilt': tilt, 'frequency': frequency}
     if len(axes) != 2:
-        raise ValueError(f'axes = {list(axes)}: expected two semi-axes')
+        raise GaitError(f'axes = {list(axes)}: expected two semi-axes')
     a, b = (number({'axes': v}, 'axes') for v in axes)
     center = [0.0] * n if center is None else list(center)
     if len(center) != n:
-        raise ValueError(f'center has {len(center)} values, expected {n} (one per joint)')
+        raise GaitError(f'center has {len(center)} values, expected {n} (one per joint)')
     center = tuple(number({'center': v}, 'center') for v in center)
     return Ellipse(n=n, axes=(a, b), center=center, tilt=number(values, 'tilt'),
                    frequency=number(values, 'frequency', 0.0, strict=True))
@@ -276,20 +278,20 @@ class FourierGait:
 def _coefficients(document, name, n, path, K=None):
     rows = document.get(name)
     if not isinstance(rows, list) or len(rows) != n:
-        raise ValueError(f'{path}: {name} = {rows!r}: expected {n} lists, one per joint')
+        raise GaitError(f'{path}: {name} = {rows!r}: expected {n} lists, one per joint')
     values = []
     for j, row in enumerate(rows):
         if not isinstance(row, list) or not row or not all(
                 isinstance(v, numbers.Real) and not isinstance(v, bool) for v in row):
-            raise ValueError(f'{path}: {name}[{j}] = {row!r}: expected a list of numbers')
+            raise GaitError(f'{path}: {name}[{j}] = {row!r}: expected a list of numbers')
         values.append([float(v) for v in row])
     lengths = {len(row) for row in values} | ({K} if K is not None else set())
     if len(lengths) != 1:
-        raise ValueError(f'{path}: {name}: every joint needs the same number of harmonics '
-                         f'(cos and sin alike); got {sorted(lengths)}')
+        raise GaitError(f'{path}: {name}: every joint needs the same number of harmonics '
+                        f'(cos and sin alike); got {sorted(lengths)}')
     array = np.array(values)
     if not np.all(np.isfinite(array)):
-        raise ValueError(f'{path}: {name} holds a non-finite value')
+        raise GaitError(f'{path}: {name} holds a non-finite value')
     return array
 
 
@@ -298,26 +300,26 @@ def fourier_gait_from_document(document, path='gait file'):
     Validate a gait file's mapping and build the :class:`FourierGait`.
 
     :param path: named in error messages
-    :raises ValueError: naming the file and the key
+    :raises GaitError: naming the file and the key
     """
     if not isinstance(document, dict):
-        raise ValueError(f'{path}: expected a mapping with joint_names, period, mean, cos, sin')
+        raise GaitError(f'{path}: expected a mapping with joint_names, period, mean, cos, sin')
     for key in ('joint_names', 'period', 'mean', 'cos', 'sin'):
         if key not in document:
-            raise ValueError(f'{path}: {key} is missing')
+            raise GaitError(f'{path}: {key} is missing')
     names = name_list(document, 'joint_names')
     if names is None:
-        raise ValueError(f'{path}: joint_names is empty')
+        raise GaitError(f'{path}: joint_names is empty')
     n = len(names)
     try:
         period = number(document, 'period', 0.0, strict=True)
-    except ValueError as error:
-        raise ValueError(f'{path}: {error}') from None
+    except GaitError as error:
+        raise GaitError(f'{path}: {error}') from None
     mean = document['mean']
     if not isinstance(mean, list) or len(mean) != n or not all(
             isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v)
             for v in mean):
-        raise ValueError(f'{path}: mean = {mean!r}: expected {n} finite numbers, one per joint')
+        raise GaitError(f'{path}: mean = {mean!r}: expected {n} finite numbers, one per joint')
     cos = _coefficients(document, 'cos', n, path)
     sin = _coefficients(document, 'sin', n, path, cos.shape[1])
     return FourierGait(names, period, np.array(mean, dtype=float), cos, sin)
@@ -327,13 +329,13 @@ def read_gait_file(path):
     """
     Read a gait file (YAML) into a :class:`FourierGait`.
 
-    :raises ValueError: naming the file and what is wrong; OSError if it cannot be read
+    :raises GaitError: naming the file and what is wrong; OSError if it cannot be read
     """
     with open(path, encoding='utf-8') as stream:
         try:
             document = yaml.safe_load(stream)
         except yaml.YAMLError as error:
-            raise ValueError(f'{path}: not YAML: {error}') from None
+            raise GaitError(f'{path}: not YAML: {error}') from None
     return fourier_gait_from_document(document, str(path))
 
 

@@ -4,13 +4,15 @@ The gait driver's parameters read into its gait and :class:`DriverOptions`.
 Pure Python (no rclpy), as :mod:`planar_kinematics.pipeline.parameters` is for the
 kinematics node: each value is read by its declaration in
 :data:`~planar_kinematics.pipeline.schema.GAIT_DRIVER_PARAMETERS`, then the
-cross-checks.  Every check raises ``ValueError`` whose message starts with the
-parameter's name.
+cross-checks.  Every check raises a
+:class:`~planar_kinematics.pipeline.errors.ConfigError` whose message starts with
+the parameter's name.
 """
 
 from dataclasses import dataclass
 
 from planar_kinematics.locomotion.gait import check_joint_names, serpenoid
+from planar_kinematics.pipeline.errors import ConfigError
 from planar_kinematics.pipeline.schema import GAIT_DRIVER_PARAMETERS, read_all, TOPIC
 
 
@@ -42,14 +44,14 @@ def gait_from_values(values, loop=None):
         offset are not used
     :return: :class:`~planar_kinematics.locomotion.gait.Serpenoid`, or ``loop`` once its
         joints are checked
-    :raises ValueError: whose message names the parameter and the problem
+    :raises ConfigError: whose message names the parameter and the problem
     """
     read = read_all(GAIT_DRIVER_PARAMETERS, values)
     joint_names = read['joint_names'] or read['chain.joint_names']
     if joint_names is None:
-        raise ValueError('joint_names is empty and there is no chain.joint_names: pass the '
-                         "chain's params file (--ros-args --params-file "
-                         "config/three_link_swimmer.yaml) or -p joint_names:=\"['a', 'b']\"")
+        raise ConfigError('joint_names is empty and there is no chain.joint_names: pass the '
+                          "chain's params file (--ros-args --params-file "
+                          "config/three_link_swimmer.yaml) or -p joint_names:=\"['a', 'b']\"")
     if loop is not None:
         check_joint_names(loop, joint_names, 'the driven joints (joint_names or '
                           'chain.joint_names)')
@@ -66,13 +68,13 @@ def driver_options(values, gait):
     :param values: parameter name -> value; missing names take their defaults
     :param gait: the :class:`~planar_kinematics.locomotion.gait.Gait` (its frequency
         turns ``cycles`` into an end time)
-    :raises ValueError: whose message names the parameter and the problem
+    :raises ConfigError: whose message names the parameter and the problem
     """
     read = read_all(GAIT_DRIVER_PARAMETERS, values)
     cycles, duration = read['cycles'], read['duration']
     if cycles > 0.0 and duration > 0.0:
-        raise ValueError(f'cycles = {cycles:g} and duration = {duration:g}: set one of them, '
-                         'not both (0 means run until stopped)')
+        raise ConfigError(f'cycles = {cycles:g} and duration = {duration:g}: set one of them, '
+                          'not both (0 means run until stopped)')
     end_time = (cycles / gait.frequency if cycles > 0.0
                 else (duration if duration > 0.0 else None))
     return DriverOptions(rate=read['rate'], end_time=end_time, body_twist=read['body_twist'],

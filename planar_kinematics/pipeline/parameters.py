@@ -6,9 +6,9 @@ validators, meaning) in :mod:`planar_kinematics.pipeline.schema`, whose
 :meth:`~planar_kinematics.pipeline.schema.ParameterSpec.read` checks and types
 each value; here are the cross-checks between parameters.  Params files are read by
 :mod:`~planar_kinematics.pipeline.params_file` and ``--ros-args`` by
-:mod:`~planar_kinematics.pipeline.ros_args`.  Every check raises
-``ValueError`` whose message starts with the parameter's name (or the file's
-path).
+:mod:`~planar_kinematics.pipeline.ros_args`.  Every check raises a
+:class:`~planar_kinematics.pipeline.errors.ConfigError` (a ``ValueError``) whose
+message starts with the parameter's name (or the file's path).
 """
 
 from dataclasses import dataclass, replace
@@ -25,6 +25,7 @@ from planar_kinematics.core.world import BODY
 from planar_kinematics.locomotion import min_perturbation
 from planar_kinematics.locomotion.connection import Drag, INERTIAL_MODELS, physics_of, VISCOUS
 from planar_kinematics.pipeline import urdf
+from planar_kinematics.pipeline.errors import ConfigError, DescriptionError, refused_as_config
 from planar_kinematics.pipeline.params_file import load_params_file, unknown_parameters
 # The schema's names, for the importers of this module.
 from planar_kinematics.pipeline.schema import (CONNECTION, NODE_NAME, parameter_type,  # noqa: F401
@@ -86,11 +87,11 @@ class Config:
         world = self.odometry.world_frame
         for _, _, frame in self.tf_links_frames():
             if self.frame_prefix + frame == self.beta_id:
-                raise ValueError(f'tf.enabled = true: link frame {frame!r} has the frame id of '
-                                 f'beta ({self.beta_id!r}); rename the link or body_frame.name')
+                raise ConfigError(f'tf.enabled = true: link frame {frame!r} has the frame id of '
+                                  f'beta ({self.beta_id!r}); rename the link or body_frame.name')
             if self.odometry.enabled and self.frame_prefix + frame == world:
-                raise ValueError(f'tf.enabled = true: link frame {frame!r} has the frame id of '
-                                 f'odometry.world_frame ({world!r})')
+                raise ConfigError(f'tf.enabled = true: link frame {frame!r} has the frame id of '
+                                  f'odometry.world_frame ({world!r})')
         return self
 
     def tf_ground(self):
@@ -136,9 +137,9 @@ def _topic_tokens(name, names):
     # letters, digits and underscores, not starting with a digit.
     for k, token in enumerate(names):
         if not TOPIC_TOKEN.match(token):
-            raise ValueError(f'{name}[{k}] = {token!r}: must be letters, digits and underscores, '
-                             "not starting with a digit, or such parts joined by '/' (it is "
-                             'part of a topic name)')
+            raise ConfigError(f'{name}[{k}] = {token!r}: must be letters, digits and underscores, '
+                              "not starting with a digit, or such parts joined by '/' (it is "
+                              'part of a topic name)')
 
 
 def _urdf_description(values, robot_description):
@@ -150,8 +151,8 @@ def _urdf_description(values, robot_description):
     text, source = _read(values, 'robot_description'), 'parameter'
     if not text.strip():
         if robot_description is None:
-            raise ValueError('robot_description: chain.description = urdf, but the parameter '
-                             'is empty and nothing came on the robot_description topic yet')
+            raise ConfigError('robot_description: chain.description = urdf, but the parameter '
+                              'is empty and nothing came on the robot_description topic yet')
         text, source = robot_description, 'topic'
     end = _read(values, 'chain.end_link_length')
     try:
@@ -161,10 +162,10 @@ def _urdf_description(values, robot_description):
         momentum = model if model in INERTIAL_MODELS else None
         description = urdf.chain_description(text, _read(values, 'chain.base'), end,
                                              momentum)
-    except ValueError as error:
-        if str(error).startswith('robot_description'):
-            raise
-        raise ValueError(f'robot_description ({source}): {error}') from None
+    except DescriptionError as error:
+        text = str(error)
+        raise DescriptionError(text if text.startswith('robot_description')
+                               else f'robot_description ({source}): {text}') from None
     return description.chain_keywords(), description.joint_signs, description
 
 
@@ -181,9 +182,9 @@ def _momentum_options(values, model, urdf_chain):
     if urdf_chain is None or model not in INERTIAL_MODELS:
         return {'link_inertias': link_inertias}
     if link_inertias is not None:
-        raise ValueError(f'chain.link_inertias = {list(link_inertias)}: chain.description '
-                         f"urdf with physics.model {model} takes each link's izz from its "
-                         '<inertial>; leave chain.link_inertias empty (or edit the URDF)')
+        raise ConfigError(f'chain.link_inertias = {list(link_inertias)}: chain.description '
+                          f"urdf with physics.model {model} takes each link's izz from its "
+                          '<inertial>; leave chain.link_inertias empty (or edit the URDF)')
     return {'link_inertias': list(urdf_chain.link_inertias),
             'com_offsets': [list(c) for c in urdf_chain.com_offsets]}
 
@@ -192,6 +193,7 @@ def _warn_on_stderr(text):
     print(f'warning: {text}', file=sys.stderr)
 
 
+@refused_as_config
 def build_config(values, robot_description=None, tables=min_perturbation.load_or_compute,
                  log=_warn_on_stderr):
     """
@@ -206,7 +208,7 @@ def build_config(values, robot_description=None, tables=min_perturbation.load_or
         passes one that only reads the cache and computes in a worker thread
     :param log: called with a line when the table cannot be cached
     :return: :class:`Config`
-    :raises ValueError: whose message names the parameter and the problem
+    :raises ConfigError: whose message names the parameter and the problem
     """
     values = {**{name: p.default for name, p in PARAMETERS.items()}, **values}
 
@@ -320,25 +322,25 @@ def _check_urdf_frames(config, values):
     taken = set(description.urdf_links)
     for point, i, frame in config.link_topics():
         if point != 'proximal' and frame in taken:
-            raise ValueError(f'publish.frames: {point} frame {frame!r} of link '
-                             f'{config.chain.link_names[i]!r} has the name of a URDF link; '
-                             f'leave {point} out of publish.frames')
+            raise ConfigError(f'publish.frames: {point} frame {frame!r} of link '
+                              f'{config.chain.link_names[i]!r} has the name of a URDF link; '
+                              f'leave {point} out of publish.frames')
     if not description.end_length_known:
         needs = _needs_end_length(config, values)
         if needs is not None:
-            raise ValueError(f'chain.end_link_length = 0: {needs} needs the length of link '
-                             f'{config.chain.link_names[-1]!r}, the last, which the URDF does '
-                             'not give (a mesh, or no geometry): set chain.end_link_length')
+            raise ConfigError(f'chain.end_link_length = 0: {needs} needs the length of link '
+                              f'{config.chain.link_names[-1]!r}, the last, which the URDF does '
+                              'not give (a mesh, or no geometry): set chain.end_link_length')
     root, tf = description.root_frame.name, config.tf
     if tf.enabled and tf.links not in (TF_ALL, TF_NONE, root):
-        raise ValueError(f'tf.links = {tf.links!r}: with chain.description urdf only '
-                         f'the URDF root {root!r} (robot_state_publisher publishes every other '
-                         'URDF link from its parent)')
+        raise ConfigError(f'tf.links = {tf.links!r}: with chain.description urdf only '
+                          f'the URDF root {root!r} (robot_state_publisher publishes every other '
+                          'URDF link from its parent)')
     representation = config.publish.representation
     if representation != BODY and 'proximal' in config.publish.frames:
-        raise ValueError(f'publish.representation = {representation}: not yet for the '
-                         'URDF frames (publish.frames proximal with chain.description urdf); '
-                         'publish their medial or distal frames, or the body representation')
+        raise ConfigError(f'publish.representation = {representation}: not yet for the '
+                          'URDF frames (publish.frames proximal with chain.description urdf); '
+                          'publish their medial or distal frames, or the body representation')
 
 
 def _physics(read, values, chain, urdf_chain):

@@ -28,6 +28,7 @@ from planar_kinematics.core.rate_estimators import DEFAULT as DEFAULT_ESTIMATOR,
 from planar_kinematics.core.world import REPRESENTATIONS
 from planar_kinematics.locomotion.connection import MODELS
 from planar_kinematics.locomotion.table import INTERPOLATIONS, SYMMETRIES
+from planar_kinematics.pipeline.errors import ConfigError
 
 NODE_NAME = 'planar_kinematics'
 GAIT_DRIVER_NAME = 'gait_driver'
@@ -80,8 +81,8 @@ class ParameterSpec:
 
     def __post_init__(self):
         if self.kind not in TYPES:
-            raise ValueError(f'parameter type {self.type!r}: must be one of {", ".join(TYPES)}'
-                             ' (or double[K])')
+            raise ConfigError(f'parameter type {self.type!r}: must be one of {", ".join(TYPES)}'
+                              ' (or double[K])')
 
     @property
     def kind(self):
@@ -125,7 +126,7 @@ class ParameterSpec:
         :param name: the parameter's name, which every error names
         :return: bool, int, float or str; a tuple for a list (for a ``or_list``
             double: a float or a tuple)
-        :raises ValueError: one line naming the parameter and the problem
+        :raises ConfigError: one line naming the parameter and the problem
         """
         if self.or_list and _is_list(value):
             return tuple(self._checked(f'{name}[{k}]', _number(f'{name}[{k}]', v))
@@ -137,17 +138,17 @@ class ParameterSpec:
     def _read_list(self, name, value):
         if self.size is None and (value is None or (_is_list(value) and len(value) == 0)):
             if self.required:
-                raise ValueError(f'{name} is required ({self.description})')
+                raise ConfigError(f'{name} is required ({self.description})')
             return None
         if not _is_list(value):
-            raise ValueError(f'{name} = {value!r}: expected a list')
+            raise ConfigError(f'{name} = {value!r}: expected a list')
         if self.kind == 'string[]':
             if not all(isinstance(v, str) for v in value):
-                raise ValueError(f'{name} = {list(value)!r}: expected a list of strings')
+                raise ConfigError(f'{name} = {list(value)!r}: expected a list of strings')
         elif not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
-            raise ValueError(f'{name} = {list(value)!r}: expected a list of numbers')
+            raise ConfigError(f'{name} = {list(value)!r}: expected a list of numbers')
         if self.size is not None and len(value) != self.size:
-            raise ValueError(f'{name} has {len(value)} values, expected {self.size}')
+            raise ConfigError(f'{name} has {len(value)} values, expected {self.size}')
         if self.kind == 'double[]':
             value = [_number(f'{name}[{k}]', v) for k, v in enumerate(value)]
         if self.distinct:
@@ -156,11 +157,11 @@ class ParameterSpec:
 
     def _checked(self, name, value):
         if self.choices and value not in self.choices:
-            raise ValueError(f'{name} = {value!r}: must be one of {", ".join(self.choices)}')
+            raise ConfigError(f'{name} = {value!r}: must be one of {", ".join(self.choices)}')
         if any(bound is not None and not holds(value, bound)
                for bound, holds in ((self.gt, operator.gt), (self.ge, operator.ge),
                                     (self.le, operator.le))):
-            raise ValueError(f'{name} = {value}: must be {self._bounds_text(words=True)}')
+            raise ConfigError(f'{name} = {value}: must be {self._bounds_text(words=True)}')
         return value
 
     def _bounds_text(self, words=False):
@@ -181,40 +182,40 @@ def _is_list(value):
 
 def _bool(name, value):
     if not isinstance(value, bool):
-        raise ValueError(f'{name} = {value!r}: expected true or false')
+        raise ConfigError(f'{name} = {value!r}: expected true or false')
     return value
 
 
 def _integer(name, value):
     if isinstance(value, bool) or not isinstance(value, int):
-        raise ValueError(f'{name} = {value!r}: expected an integer')
+        raise ConfigError(f'{name} = {value!r}: expected an integer')
     return value
 
 
 def _number(name, value):
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f'{name} = {value!r}: expected a number')
+        raise ConfigError(f'{name} = {value!r}: expected a number')
     # As for inputs: a finite but huge value (1e308) only overflows later, in every update.
     if not math.isfinite(value):
-        raise ValueError(f'{name} = {value}: must be finite')
+        raise ConfigError(f'{name} = {value}: must be finite')
     if abs(value) > MAX_MAGNITUDE:
-        raise ValueError(f'{name} = {value:g}: beyond +-{MAX_MAGNITUDE:g}, no chain has such '
-                         'a value (products of it overflow)')
+        raise ConfigError(f'{name} = {value:g}: beyond +-{MAX_MAGNITUDE:g}, no chain has such '
+                          'a value (products of it overflow)')
     return float(value)
 
 
 def _string(name, value):
     if not isinstance(value, str):
-        raise ValueError(f'{name} = {value!r}: expected a string')
+        raise ConfigError(f'{name} = {value!r}: expected a string')
     return value
 
 
 def _distinct(name, value):
     for k, item in enumerate(value):
         if not item.strip():
-            raise ValueError(f'{name}[{k}] is empty')
+            raise ConfigError(f'{name}[{k}] is empty')
         if list(value).index(item) != k:
-            raise ValueError(f'{name}[{k}] = {item!r} is a duplicate')
+            raise ConfigError(f'{name}[{k}] = {item!r} is a duplicate')
 
 
 _SCALARS = {'bool': _bool, 'integer': _integer, 'double': _number, 'string': _string}
@@ -230,7 +231,7 @@ def read_all(declaration, values):
     Return every parameter of ``declaration`` read (:meth:`ParameterSpec.read`) from ``values``.
 
     :param values: parameter name -> value; missing names take their defaults
-    :raises ValueError: naming the first parameter that is not valid, in declaration order
+    :raises ConfigError: naming the first parameter that is not valid, in declaration order
     """
     values = with_defaults(declaration, values)
     return {name: spec.read(name, values[name]) for name, spec in declaration.items()}

@@ -6,13 +6,15 @@ Each section is a frozen dataclass of typed, validated values, built by its
 ``joint_states.*``...) with its own cross-checks; ``read(name)`` returns one
 parameter's value checked by its declaration
 (:meth:`~planar_kinematics.pipeline.schema.ParameterSpec.read`).  Pure Python, no
-rclpy.  Every check raises ``ValueError`` whose message starts with the parameter's name.
+rclpy.  Every check raises a :class:`~planar_kinematics.pipeline.errors.ConfigError`
+whose message starts with the parameter's name.
 """
 
 from dataclasses import dataclass, fields, replace
 
 from planar_kinematics.core.body_frame import BodyFrame
 from planar_kinematics.locomotion.connection import Drag, FastConnection, PhysicsModel
+from planar_kinematics.pipeline.errors import ConfigError
 from planar_kinematics.pipeline.schema import CONNECTION, TF_ALL, TF_NONE
 from planar_kinematics.pipeline.urdf import UrdfChain
 
@@ -49,7 +51,7 @@ class BodyFrameSection:
         """Return body_frame.name, refusing an empty one."""
         name = read('body_frame.name')
         if not name.strip():
-            raise ValueError('body_frame.name is empty: it is the frame id of the body frame')
+            raise ConfigError('body_frame.name is empty: it is the frame id of the body frame')
         return name
 
 
@@ -70,27 +72,27 @@ class PhysicsSection:
         """
         Return the section with its connection, when twist.source or an output needs it.
 
-        :raises ValueError: for an output the model does not have, or a fixed chain
+        :raises ConfigError: for an output the model does not have, or a fixed chain
         """
         energy = (('publish.power', publish.power, 'viscous'),
                   ('publish.kinetic_energy', publish.kinetic_energy, 'floating or perfect_fluid'))
         for name, wanted, needs in energy:
             output = name.partition('.')[2]
             if wanted and self.model.energy_output != output:
-                raise ValueError(f'{name} = true: needs physics.model {needs}; physics.model = '
-                                 f'{self.model.model} has no {output.replace("_", " ")}')
+                raise ConfigError(f'{name} = true: needs physics.model {needs}; physics.model = '
+                                  f'{self.model.model} has no {output.replace("_", " ")}')
         wanted = [('twist.source = connection', twist.source == CONNECTION),
                   ('publish.connection = true', publish.connection),
                   ('publish.power = true', publish.power),
                   ('publish.kinetic_energy = true', publish.kinetic_energy)]
         for setting, on in wanted:
             if on and not chain.mobile:
-                raise ValueError(f'{setting}: {_NO_SWIMMING}')
+                raise ConfigError(f'{setting}: {_NO_SWIMMING}')
         if twist.covariance and twist.source == CONNECTION and getattr(
                 self.model, 'residual', None) is None:
-            raise ValueError('twist.covariance = true: needs twist.source topic (the covariance '
-                             "comes from body_twist's; the connection's uncertainty is not "
-                             'modelled, but for a physics.model table with a residual)')
+            raise ConfigError('twist.covariance = true: needs twist.source topic (the covariance '
+                              "comes from body_twist's; the connection's uncertainty is not "
+                              'modelled, but for a physics.model table with a residual)')
         if any(on for _, on in wanted):
             return replace(self, connection=self.model.connection(chain))
         return self
@@ -129,8 +131,8 @@ class JointStatesSection:
         if len(variance) == 1:
             variance = variance * chain.n
         elif len(variance) != chain.n:
-            raise ValueError(f'joint_states.velocity_variance has {len(variance)} values: give '
-                             f'one for all joints or one per chain joint ({chain.n})')
+            raise ConfigError(f'joint_states.velocity_variance has {len(variance)} values: give '
+                              f'one for all joints or one per chain joint ({chain.n})')
         return read_section(cls, 'joint_states', read, velocity_variance=variance)
 
 
@@ -147,18 +149,18 @@ class OdometrySection:
         """
         Return the section; ``beta`` is the body frame's frame id (with frame_prefix).
 
-        :raises ValueError: for an empty world frame, a fixed chain, or the id of beta
+        :raises ConfigError: for an empty world frame, a fixed chain, or the id of beta
         """
         enabled, world_frame = read('odometry.enabled'), read('odometry.world_frame')
         if not world_frame.strip():
-            raise ValueError('odometry.world_frame is empty: it is the frame id of the world '
-                             'frame')
+            raise ConfigError('odometry.world_frame is empty: it is the frame id of the world '
+                              'frame')
         if enabled and not chain.mobile:
-            raise ValueError('odometry.enabled = true: needs chain.base mobile (a fixed '
-                             "chain's poses are already in its fixed frame)")
+            raise ConfigError('odometry.enabled = true: needs chain.base mobile (a fixed '
+                              "chain's poses are already in its fixed frame)")
         if enabled and world_frame == beta:
-            raise ValueError(f'odometry.world_frame = {world_frame!r} is the body frame id '
-                             '(frame_prefix + body_frame.name): they must differ')
+            raise ConfigError(f'odometry.world_frame = {world_frame!r} is the body frame id '
+                              '(frame_prefix + body_frame.name): they must differ')
         return read_section(cls, 'odometry', read)
 
 
@@ -183,8 +185,8 @@ class PublishSection:
         jacobians = read('publish.jacobians')
         # A medial frame is named after its link, so only a link 'body_frame' could clash.
         if jacobians and 'medial' in frames and 'body_frame' in chain.link_names:
-            raise ValueError("publish.jacobians = true: the link 'body_frame' would share the "
-                             'topic jacobians/body_frame with beta')
+            raise ConfigError("publish.jacobians = true: the link 'body_frame' would share the "
+                              'topic jacobians/body_frame with beta')
         return read_section(cls, 'publish', read, frames=frames)
 
 
@@ -208,8 +210,8 @@ class TfSection:
                 description.root_frame.name:
             return read_section(cls, 'tf', read, links=links)
         if links not in (TF_ALL, TF_NONE) and links not in chain.link_names:
-            raise ValueError(f'tf.links = {links!r}: must be all, none or a link of '
-                             f'chain.link_names {list(chain.link_names)}')
+            raise ConfigError(f'tf.links = {links!r}: must be all, none or a link of '
+                              f'chain.link_names {list(chain.link_names)}')
         return read_section(cls, 'tf', read, links=links)
 
 

@@ -21,6 +21,7 @@ import numpy as np
 
 from planar_kinematics.core.chain import PRISMATIC, REVOLUTE
 from planar_kinematics.pipeline import urdf_tree
+from planar_kinematics.pipeline.errors import DescriptionError
 from planar_kinematics.pipeline.urdf_tree import relative
 
 TOLERANCE = 1e-6   # metres or radians: how far a planar quantity may be from exact
@@ -52,8 +53,8 @@ def _root_axis(n):
 
 
 def _refuse_type(joint):
-    raise ValueError(f'joint {joint.name!r}: type {joint.type!r} is not planar serial '
-                     '(revolute, continuous or prismatic)')
+    raise DescriptionError(f'joint {joint.name!r}: type {joint.type!r} is not planar serial '
+                           '(revolute, continuous or prismatic)')
 
 
 def common_axis(movable, poses, root):
@@ -76,7 +77,7 @@ def common_axis(movable, poses, root):
         if n is None:
             first, n = joint, a if a[_root_axis(a)] > 0.0 else -a
         elif np.linalg.norm(np.cross(a, n)) > TOLERANCE:
-            raise ValueError(
+            raise DescriptionError(
                 f'joint {joint.name!r}: {joint.type} axis {shown} is not parallel to joint '
                 f"{first.name!r}'s: not planar (in root link {root!r} they turn about "
                 f'{_vector(a)} and {_vector(n)})')
@@ -91,8 +92,8 @@ def common_axis(movable, poses, root):
         if all(abs(d @ c) <= TOLERANCE or np.linalg.norm(np.cross(d, c)) <= TOLERANCE
                for d in directions):
             return c if c[_root_axis(c)] > 0.0 else -c
-    raise ValueError(f'joints {[j.name for j in movable]}: prismatic axes in root link '
-                     f'{root!r} that span space: not planar')
+    raise DescriptionError(f'joints {[j.name for j in movable]}: prismatic axes in root link '
+                           f'{root!r} that span space: not planar')
 
 
 def _vector(a):
@@ -159,9 +160,9 @@ def classify(joint, poses, P, child_planar):
         return Movable(joint, AXIAL, 1.0 if along > 0.0 else -1.0)
     if abs(along) > TOLERANCE:
         degrees = math.degrees(math.acos(max(-1.0, min(1.0, along))))
-        raise ValueError(f'joint {joint.name!r}: prismatic axis {shown} is neither in the '
-                         f'plane nor along its axis {_vector(n)} (it makes '
-                         f'{urdf_tree.show(degrees)} degrees with it): not planar')
+        raise DescriptionError(f'joint {joint.name!r}: prismatic axis {shown} is neither in the '
+                               f'plane nor along its axis {_vector(n)} (it makes '
+                               f'{urdf_tree.show(degrees)} degrees with it): not planar')
     d = P.T @ a
     angle = _wrap(math.atan2(d[1], d[0]) - child_planar[2])
     if abs(angle) > 0.5 * math.pi + TOLERANCE:

@@ -9,27 +9,26 @@ type, QoS, when enabled, what fills it).  The process runtime (spin, signals,
 start-up errors) is :mod:`planar_kinematics.ros.runtime`.
 """
 
-import array
 import functools
 import math
 import sys
 import time
 
 from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
-from planar_kinematics.pipeline import tables, wire
-from planar_kinematics.pipeline.health import (Health, LISTEN, NO_CHAIN_YET, NOT_THIS_CHAIN,
-                                               StallWatch, SUBSCRIBE_AGAIN)
-from planar_kinematics.pipeline.inputs import (foreign_names_text, lossless_inputs,
-                                               subscribed_inputs, TIME_JUMP_TOLERANCE)
-from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline import wire
+from planar_kinematics.pipeline.health import (Health, LISTEN, NO_CHAIN_YET, StallWatch,
+                                               SUBSCRIBE_AGAIN)
+from planar_kinematics.pipeline.inputs import (lossless_inputs, subscribed_inputs,
+                                               TIME_JUMP_TOLERANCE)
+from planar_kinematics.pipeline.manager import (chain_text, ConfigManager, INFO, UNSET,
+                                                wants_description, WARNING)
 from planar_kinematics.pipeline.params_file import unknown_parameters
-from planar_kinematics.pipeline.schema import NODE_NAME, PARAMETERS, TOPIC
-from planar_kinematics.pipeline.update import (DROPPED, IGNORED, NON_FINITE, OUTSIDE_GRID,
-                                               Pipeline, PUBLISHED, RATES_PENDING, SINGULAR, STALE,
-                                               STALE_JOINTS, UNDEFINED_FRAME, WAITING)
+from planar_kinematics.pipeline.schema import NODE_NAME, PARAMETERS
+from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
 from planar_kinematics.ros import messages, outputs
+from planar_kinematics.ros.events import EVENTS, not_published, throttle_kind
 from planar_kinematics.ros.qos import incompatible_qos_text, input_qos
-from planar_kinematics.ros.runtime import node_options, OptionsParser, run
+from planar_kinematics.ros.runtime import node_options, OptionsParser, parameter_overrides, run
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockChange, ClockType, JumpThreshold
 from rclpy.duration import Duration
@@ -90,11 +89,9 @@ class KinematicsNode(Node):
         self._stall_watches = {}   # reliable input -> its StallWatch (health.py)
         self._listeners = {}       # reliable input -> its best-effort listener while silent
         self._description_subscription = None
-        self._robot_description = None   # the latest robot_description from the topic
-        self._values = None     # the parameter values of the configuration being served
-        self._pending = None    # a configuration waiting for its min_perturbation table
-        self._table_job = None  # (cache key, Future) of the table being computed
         self._table_timer = None
+        # Every configuration decision (parameters, robot_description, tables): manager.py.
+        self._manager = ConfigManager(log=self.get_logger().warning)
         values = self._parameter_values()
         # Chosen once: rclpy keeps a subscription's QoS override parameters from its first
         # creation, so a later parameter change cannot change them.
@@ -103,8 +100,7 @@ class KinematicsNode(Node):
         self._input_qos = {topic: input_qos(topic in self._lossless)
                            for topic in ('joint_states', 'body_twist')}
         self._subscribe_description(values)
-        if not self._waits_for_description(values):
-            self._apply(self._build_now(values), values)
+        self._carry(self._manager.start(values, self._log))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         # Serialized: the fields the pipeline needs are read from the bytes (pipeline/wire.py).
         self._joint_state_reader = wire.JointStateReader()
@@ -128,13 +124,7 @@ class KinematicsNode(Node):
             self._log_chain()
 
     def _log_chain(self):
-        chain = self._config.chain
-        self.get_logger().info(
-            f'{chain.base} chain of {chain.N} links {list(chain.link_names)}, body frame '
-            f'{self._config.body_frame.frame.kind}, publishing '
-            f'{len(self._config.link_topics())} link twists'
-            + (f', xi from the local connection ({self._config.physics.name} model)'
-               if self._config.twist.source != TOPIC else ''))
+        self.get_logger().info(chain_text(self._config))
         self._warn_unknown_parameters()
 
     # -- configuration ---------------------------------------------------
@@ -147,23 +137,23 @@ class KinematicsNode(Node):
         names the parameter; but a number where a double is expected is stored as
         a double (1 -> 1.0, [1, 2] -> [1.0, 2.0], by a pre-set callback, so also
         when set later), and a required or derived default is an empty value of
-        its type ([] for chain.link_masses: the lengths), never NOT_SET.
+        its type ([] for chain.link_masses: the lengths), never NOT_SET (``[]`` in a
+        params file, which rcl gives as NOT_SET, is an empty list of the parameter's
+        type).
         """
-        for name, spec in PARAMETERS.items():
-            self.declare_parameter(name, None, ParameterDescriptor(
-                description=spec.text, additional_constraints=spec.constraints,
-                dynamic_typing=True), ignore_override=True)
+        # Each takes its override (params files, -p, parameter_overrides) or its default;
+        # set again below, through the pre-set callback that types them.
+        declared = [self.declare_parameter(name, _default(name).value, ParameterDescriptor(
+            description=spec.text, additional_constraints=spec.constraints,
+            dynamic_typing=True)) for name, spec in PARAMETERS.items()]
         self.add_pre_set_parameters_callback(_typed)
-        # rclpy's parameter overrides of this node (params files, -p, parameter_overrides);
-        # declare_parameter reads the same dict.
-        overrides = self._parameter_overrides
-        self.set_parameters([overrides[name] if name in overrides else _default(name)
-                             for name in PARAMETERS])
+        self.set_parameters([_empty(p) if p.type_ == Parameter.Type.NOT_SET else p
+                             for p in declared])
 
     def _warn_unknown_parameters(self):
         """Warn once for every override of this node that names no declared parameter."""
         declared = self.list_parameters([], 0).names
-        for text in unknown_parameters(self._parameter_overrides, declared):
+        for text in unknown_parameters(parameter_overrides(self), declared):
             self.get_logger().warning(text)
 
     def _parameter_values(self, changes=()):
@@ -172,112 +162,52 @@ class KinematicsNode(Node):
         return values
 
     def _on_set_parameters(self, changes):
-        if not any(p.name in PARAMETERS for p in changes):
-            return SetParametersResult(successful=True)
-        for p in changes:
-            if p.name in PARAMETERS and p.type_ == Parameter.Type.NOT_SET:
-                # rclpy would undeclare it; an empty list restores a derived default.
-                return SetParametersResult(
-                    successful=False, reason=f'{p.name} cannot be unset; set it to [] or a '
-                                             'value instead')
-        values = self._parameter_values(changes)
-        if self._waits_for_description(values):
-            # Nothing to validate the chain against yet: taken, checked on arrival.
-            self._subscribe_description(values)
-            return SetParametersResult(successful=True)
-        changed = 'parameters changed: ' + ', '.join(p.name for p in changes)
-        try:
-            config = self._build(values, self._robot_description)
-        except ValueError as error:
-            return SetParametersResult(successful=False, reason=str(error))
-        except tables.TableNeeded as needed:
-            # Valid: every check ran before the table was asked for.  Accepted now,
-            # served once the table is computed; a table that turns out unusable
-            # puts the parameters back.
-            self._subscribe_description(values)
-            self._defer(needed, values, self._robot_description,
-                        ready=lambda config: self.get_logger().info(changed),
-                        refused=self._revert_parameters)
-            return SetParametersResult(successful=True)
-        self._subscribe_description(values)
-        self._apply(config, values)
-        self.get_logger().info(changed)
-        return SetParametersResult(successful=True)
+        decision = self._manager.parameters(
+            {p.name: UNSET if p.type_ == Parameter.Type.NOT_SET else p.value for p in changes},
+            self._parameter_values(changes))
+        if decision.accepted and any(p.name in PARAMETERS for p in changes):
+            self._subscribe_description(self._parameter_values(changes))
+        self._carry(decision)
+        return SetParametersResult(successful=decision.accepted, reason=decision.reason)
 
-    # -- min_perturbation tables, computed off the callbacks ----------------
-
-    def _build(self, values, robot_description=None):
-        """Return build_config's verdict with a min_perturbation table only from the cache."""
-        return build_config(values, robot_description, tables=tables.cached_only,
-                            log=self.get_logger().warning)
-
-    def _build_now(self, values, robot_description=None):
-        """Return the start-up config, computing its table here: nothing to serve meanwhile."""
-        try:
-            return self._build(values, robot_description)
-        except tables.TableNeeded as needed:
-            self.get_logger().info(f'{needed}: computing it before the first update')
-            return build_config(values, robot_description, log=self.get_logger().warning)
-
-    def _defer(self, needed, values, robot_description, ready, refused):
-        """
-        Compute a table in a worker thread and switch to its config when it is ready.
-
-        The current config goes on serving meanwhile.  A later request replaces an
-        earlier one; one for the same table waits for the computation under way.
-
-        :param ready: called with the new config once it is applied
-        :param refused: called with the ValueError of a table that is not usable
-        """
-        self._pending = (needed.key, values, robot_description, ready, refused)
-        if self._table_job is not None and self._table_job[0] == needed.key:
-            return
-        self.get_logger().info(f'{needed}: computing it; serving the current configuration '
-                               'until it is ready')
-        self._table_job = (needed.key, tables.compute_aside(needed, self.get_logger().warning))
-        if self._table_timer is None:
+    def _carry(self, decision):
+        """Carry out a :class:`~planar_kinematics.pipeline.manager.Decision`."""
+        if decision.description is not None:
+            self._health.description(decision.description)
+        if decision.config is not None:
+            self._apply(decision.config)
+        for level, text in decision.logs:
+            self._log(level, text)
+        if decision.first_chain:
+            self._warn_unknown_parameters()
+        if decision.revert:
+            self.set_parameters([Parameter(name, value=value)
+                                 for name, value in decision.revert.items()])
+        if self._manager.computing and self._table_timer is None:
             self._table_timer = self.create_timer(
                 TABLE_POLL_PERIOD, self._on_table_poll,
                 clock=Clock(clock_type=ClockType.STEADY_TIME))
 
+    def _log(self, level, text):
+        # One call per level: rclpy's logger refuses a second severity from one line.
+        if level == INFO:
+            self.get_logger().info(text)
+        elif level == WARNING:
+            self.get_logger().warning(text)
+        else:
+            self.get_logger().error(text)
+
     def _on_table_poll(self):
-        """Apply the pending config once its table is computed (in the executor's thread)."""
-        key, future = self._table_job
-        if not future.done():
-            return
-        self._table_job = None
-        self.destroy_timer(self._table_timer)
-        self._table_timer = None
-        if self._pending is None or self._pending[0] != key:
-            return   # superseded by a config that needed no table
-        _, values, robot_description, ready, refused = self._pending
-        self._pending = None
-        try:
-            table = future.result()   # in this thread: the executor's
-            config = build_config(values, robot_description, log=self.get_logger().warning,
-                                  tables=lambda *arguments: table)
-        except ValueError as error:
-            refused(error)
-            return
-        self._apply(config, values)
-        self.get_logger().info('min_perturbation table ready: switched to the new '
-                               'configuration')
-        ready(config)
+        """Look at the table being computed (in the executor's thread, as every callback)."""
+        decision = self._manager.table_poll(self._parameter_values())
+        if not self._manager.computing:
+            self.destroy_timer(self._table_timer)
+            self._table_timer = None
+        if decision is not None:
+            self._carry(decision)
 
-    def _revert_parameters(self, error):
-        """Put back the parameters of the config being served after a refused table."""
-        self.get_logger().error(f'{error}: keeping the current configuration and its '
-                                'parameters')
-        if self._values is None:
-            return
-        current = self._parameter_values()
-        self.set_parameters([Parameter(name, value=self._values[name]) for name in PARAMETERS
-                             if _plain(current[name]) != _plain(self._values[name])])
-
-    def _apply(self, config, values):
+    def _apply(self, config):
         """Switch to a validated config: topics, twist subscription, input state."""
-        self._pending = None   # a table still computing is for a config superseded by this
-        self._values = values
         self._apply_outputs(config)
         twist_type = TwistWithCovarianceStamped if config.twist.covariance else TwistStamped
         # twist.source connection: xi comes from the shape, no body_twist subscription.
@@ -298,10 +228,6 @@ class KinematicsNode(Node):
                               f'node restarts (lossless: {sorted(self._lossless) or "none"})')
         self._health.configure('body_twist' in subscribed_inputs(config),
                                config.joint_states.timeout, config.twist.timeout)
-        previous = () if self._config is None else self._config.notices
-        for line in config.notices:
-            if line not in previous:   # once, when a config brings it
-                self.get_logger().info(line)
         self._pipeline = Pipeline(config, previous=self._pipeline)
         self._config = config
 
@@ -397,15 +323,9 @@ class KinematicsNode(Node):
 
     # -- the chain from the URDF (chain.description urdf) -----------------
 
-    def _waits_for_description(self, values):
-        """Whether these values need a robot_description that has not come yet."""
-        return (values['chain.description'] == 'urdf'
-                and not str(values['robot_description']).strip()
-                and self._robot_description is None)
-
     def _subscribe_description(self, values):
         """Subscribe to robot_description with chain.description urdf, else unsubscribe."""
-        wanted = values['chain.description'] == 'urdf'
+        wanted = wants_description(values)
         if wanted and self._description_subscription is None:
             self._description_subscription = self.create_subscription(
                 String, 'robot_description', self._on_robot_description, DESCRIPTION_QOS,
@@ -421,44 +341,7 @@ class KinematicsNode(Node):
                                 lambda now, kind, reason: self._health.description('refused'))
         if msg is None:
             return
-        text = msg.data
-        values = self._parameter_values()
-        if text == self._robot_description or values['chain.description'] != 'urdf' or str(
-                values['robot_description']).strip():
-            self._health.description('ignored')   # unchanged, or the parameter is in use
-            self._robot_description = text   # kept for later
-            return
-        keeping = ('keeping the previous chain' if self._config is not None
-                   else 'still waiting for a valid one')
-
-        def refused(error):
-            self.get_logger().warning(f'robot_description refused, {keeping}: {error}')
-
-        def ready(config):
-            self._robot_description = text
-            if first:
-                self._log_chain()
-            else:
-                self.get_logger().info('robot_description changed: chain of '
-                                       f'{config.chain.N} links {list(config.chain.link_names)}')
-
-        first = self._config is None
-        try:
-            config = self._build(values, text)
-        except ValueError as error:
-            self._health.description('refused')
-            refused(error)
-            return
-        except tables.TableNeeded as needed:
-            # Valid (every check ran before the table was asked for); a table that turns
-            # out unusable later is refused in its own line.
-            self._health.description('accepted')
-            self._defer(needed, values, text, ready, refused)
-            return
-        self._health.description('accepted')
-        self._robot_description = text
-        self._apply(config, values)
-        ready(config)
+        self._carry(self._manager.description(msg.data, self._parameter_values()))
 
     # -- messages --------------------------------------------------------
 
@@ -505,12 +388,12 @@ class KinematicsNode(Node):
                 return
             msg = _twist_fields_of(msg)
         v_x, v_y, linear_z, angular_x, angular_y, omega = msg.twist
-        reason = self._pipeline.body_twist(self._time_of(msg.sec, msg.nanosec)[0],
-                                           (v_x, v_y, omega), msg.covariance)
-        self._health.body_twist(time.monotonic(), None if reason is None
-                                else f'body_twist/{getattr(reason, "kind", "invalid")}')
-        if reason is not None:
-            self._warn('body_twist', f'body_twist dropped: {reason}')
+        rejected = self._pipeline.body_twist(self._time_of(msg.sec, msg.nanosec)[0],
+                                             (v_x, v_y, omega), msg.covariance)
+        self._health.body_twist(time.monotonic(), None if rejected is None
+                                else f'body_twist/{rejected.kind}')
+        if rejected is not None:
+            self._warn('body_twist', f'body_twist dropped: {rejected.reason}')
         elif not self._warned_components and (linear_z or angular_x or angular_y):
             self._warned_components = True
             self.get_logger().warning(
@@ -549,22 +432,11 @@ class KinematicsNode(Node):
         t, stamp = self._time_of(msg.sec, msg.nanosec)
         start = time.perf_counter()
         update = self._pipeline.joint_state(t, msg.name, msg.position, msg.velocity)
-        self._health.joint_state(time.monotonic(), _not_published(update),
+        self._health.joint_state(time.monotonic(), not_published(update),
                                  time.perf_counter() - start, update.reason)
-        gap = self._pipeline.gap
-        if gap is not None:
-            self._on_gap(gap)
-        if update.outcome == IGNORED and not self._pipeline.inputs.has_r.any():
-            # Until the chain's own joints come: another driver's beside them are normal.
-            self._warn(IGNORED, foreign_names_text(msg.name, self._config.chain.joint_names))
-        if self._pipeline.jumped is not None:
-            # Throttled too: inputs stamped by two clocks that disagree would jump each time.
-            self._warn('time_jump', f'time jumped back by {self._pipeline.jumped:.3f} s: '
-                                    'inputs and odometry reset')
-        if update.world is not None and update.world.skipped is not None:
-            self._warn('odometry', f'odometry: {update.world.skipped}')
+        for event in update.events:
+            self._on_event(event)
         if update.outcome != PUBLISHED:
-            self._warn_about(update)
             return
         filled = [(publisher, output, output.fill(message, stamp, update, slot))
                   for publisher, message, slot, output in self._per_update]
@@ -578,40 +450,19 @@ class KinematicsNode(Node):
                     output.published(message)
         self._health.published_message(time.monotonic(), t, sent)
 
-    def _on_gap(self, gap):
-        """Count a gap in the joint_states stream and warn, throttled, naming it."""
-        crossed = self._pipeline.world is not None and self._pipeline.world.odometry is not None
-        self._health.gap(gap, crossed)
-        if not self._may_warn('gap'):   # throttled: not even formatted
+    def _on_event(self, event):
+        """Count an update's event and log its line, throttled (ros/events.py)."""
+        rule = EVENTS.get(event.kind)
+        if rule is None:
             return
-        self.get_logger().warning(
-            f'joint_states gap: {gap.end - gap.start:.3f} s between stamps {gap.start:.3f} s '
-            f'and {gap.end:.3f} s, about {gap.missed} missed at the median period '
-            f'{gap.period:.4f} s' + ('; the odometry held its velocity across it and its pose '
-                                     'covariance grew' if crossed else ''))
-
-    def _warn_about(self, update):
-        if update.outcome == DROPPED:
-            self._warn(f'joint_states/{update.reason.kind}',
-                       f'joint_states dropped: {update.reason}')
-        elif update.outcome == NON_FINITE:
-            self._warn(NON_FINITE, f'joint_states dropped: {update.reason}')
-        elif update.outcome == STALE:
-            self._warn(STALE, f'{update.reason}: not publishing (set twist.assume_zero to '
-                              'use zero)')
-        elif update.outcome == STALE_JOINTS:
-            self._warn(STALE_JOINTS, f'{update.reason}: not publishing (set '
-                                     'joint_states.hold_stale to hold their last values)')
-        elif update.outcome == WAITING and update.reason.endswith(RATES_PENDING):
-            if self._may_warn(WAITING):   # a stream without velocities starts so: no warning
-                self.get_logger().info(update.reason)
-        elif update.outcome == WAITING:
-            self._warn(WAITING, update.reason)
-        elif update.outcome in (OUTSIDE_GRID, UNDEFINED_FRAME):
-            self._warn(update.outcome, update.reason)
-        elif update.outcome == SINGULAR:
-            self._health.last_singular_shape = update.reason
-            self._warn(SINGULAR, update.reason)
+        if rule.count is not None:
+            rule.count(self._health, event)
+        if not self._may_warn(throttle_kind(rule, event)):   # throttled: not even formatted
+            return
+        if rule.info is not None and rule.info(event):
+            self.get_logger().info(rule.text(event))
+        else:
+            self.get_logger().warning(rule.text(event))
 
     # -- /diagnostics (diagnostics.enabled) ----------------------------------
 
@@ -650,6 +501,13 @@ def _default(name):
     return Parameter(name, _ROS_TYPES[spec.kind], [] if spec.default is None else spec.default)
 
 
+def _empty(parameter):
+    """Return an empty list of a parameter's type (rcl's NOT_SET of ``[]`` in a params file)."""
+    kind = PARAMETERS[parameter.name].kind
+    return Parameter(parameter.name, _ROS_TYPES[kind] if kind.endswith('[]')
+                     else Parameter.Type.STRING_ARRAY, [])   # not a list: build_config names it
+
+
 def _typed(parameters):
     """
     Pre-set callback: numbers where doubles are expected become doubles.
@@ -671,22 +529,6 @@ def _typed(parameters):
             p = Parameter(p.name, _ROS_TYPES[kind], [])
         out.append(p)
     return out
-
-
-def _plain(value):
-    """Return a parameter value comparable with ==: lists and array.arrays as lists."""
-    return list(value) if isinstance(value, (list, tuple, array.array)) else value
-
-
-def _not_published(update):
-    """Return None for a published update, else its kind for the diagnostics' counts."""
-    if update.outcome == PUBLISHED:
-        return None
-    if update.outcome == IGNORED:   # another driver's joints are not a drop
-        return NOT_THIS_CHAIN
-    if update.outcome == DROPPED:
-        return f'joint_states/{getattr(update.reason, "kind", "invalid")}'
-    return update.outcome
 
 
 def options_parser():

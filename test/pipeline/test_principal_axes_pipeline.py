@@ -69,7 +69,9 @@ def test_an_undefined_shape_drops_the_update_and_the_odometry_resumes(case):
     assert dropped.outcome == UNDEFINED_FRAME
     assert 'principal_axes is undefined at this shape: the' in dropped.reason
     assert words in dropped.reason and dropped.reason.endswith('; dropped')
-    assert all(x is None for x in dropped[2:]), dropped
+    assert all(getattr(dropped, name) is None for name in dropped._fields
+               if name not in ('outcome', 'reason', 'events')), dropped
+    assert [event.kind for event in dropped.events] == [UNDEFINED_FRAME]
     after = send(1.3, fine)
     assert after.outcome == PUBLISHED, after.reason
     for update in (first, second, after):
