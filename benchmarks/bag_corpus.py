@@ -72,7 +72,7 @@ def write_input(path, messages, seed):
 def warm_up():
     """Import the tool, build the typestore and read the params file (in a worker)."""
     from planar_kinematics.offline.bags import typestore
-    from planar_kinematics.pipeline.parameters import config_from_file
+    from planar_kinematics.pipeline.config.parameters import config_from_file
     typestore()
     config_from_file(str(PARAMS), warn=lambda text: None)
 

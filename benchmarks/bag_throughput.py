@@ -46,8 +46,8 @@ from planar_kinematics.core.body_frame import body_velocities
 from planar_kinematics.offline import bag_tool, convert
 from planar_kinematics.offline.bags import (add_connection, output_topics, reading, TWIST_STAMPED,
                                             twist_stamped, typestore, writing)
-from planar_kinematics.pipeline.parameters import config_from_file
-from planar_kinematics.pipeline.update import Pipeline
+from planar_kinematics.pipeline.config.parameters import config_from_file
+from planar_kinematics.pipeline.runtime.update import Pipeline
 import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))

@@ -44,8 +44,8 @@ from planar_kinematics.core.body_frame import body_velocities, BodyFrame
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.locomotion import min_perturbation as mp
 from planar_kinematics.locomotion.connection import Drag, MODELS, physics_of, TABLE
-from planar_kinematics.pipeline.parameters import config_from_file
-from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
+from planar_kinematics.pipeline.config.parameters import config_from_file
+from planar_kinematics.pipeline.runtime.update import Pipeline, PUBLISHED
 from threadpoolctl import threadpool_limits
 import yaml
 

@@ -33,7 +33,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from geometry_msgs.msg import TwistStamped  # noqa: E402, I100
 from load import busy_cores, busy_count, describe  # noqa: E402
 import numpy as np  # noqa: E402
-from planar_kinematics.pipeline.parameters import config_from_file  # noqa: E402
+from planar_kinematics.pipeline.config.parameters import config_from_file  # noqa: E402
 import rclpy  # noqa: E402
 from rclpy.experimental import EventsExecutor  # noqa: E402
 from rclpy.qos import qos_profile_sensor_data  # noqa: E402

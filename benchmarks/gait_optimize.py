@@ -19,7 +19,7 @@ import time
 
 import numpy as np
 from planar_kinematics.locomotion import optimize as optimal
-from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.config.parameters import build_config
 
 TARGET = 60.0
 SWIMMER = {

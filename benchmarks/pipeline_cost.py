@@ -34,8 +34,8 @@ import time
 import numpy as np
 
 import planar_kinematics
-from planar_kinematics.pipeline.parameters import build_config
-from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
+from planar_kinematics.pipeline.config.parameters import build_config
+from planar_kinematics.pipeline.runtime.update import Pipeline, PUBLISHED
 
 ALL = {
     'publish.frames': ['proximal', 'medial', 'distal'],

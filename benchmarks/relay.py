@@ -17,7 +17,7 @@ import sys
 
 from geometry_msgs.msg import TwistStamped
 from planar_kinematics.pipeline import wire
-from planar_kinematics.pipeline.parameters import config_from_file
+from planar_kinematics.pipeline.config.parameters import config_from_file
 from planar_kinematics.ros.runtime import spin
 import rclpy
 from rclpy.executors import ExternalShutdownException

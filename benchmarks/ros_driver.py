@@ -18,7 +18,7 @@ import time
 
 from geometry_msgs.msg import TwistStamped
 import numpy as np
-from planar_kinematics.pipeline.parameters import config_from_file
+from planar_kinematics.pipeline.config.parameters import config_from_file
 import rclpy
 from rclpy.experimental import EventsExecutor
 from rclpy.qos import qos_profile_sensor_data
@@ -314,7 +314,7 @@ def measure_odometry(params_file, rate, duration, drain=5.0):
     """
     Run the node with odometry on, fed a gait at rate Hz; return answered, gaps, odometry error.
 
-    The reference is the offline :class:`~planar_kinematics.pipeline.update.Pipeline`
+    The reference is the offline :class:`~planar_kinematics.pipeline.runtime.update.Pipeline`
     fed every message sent: what the node would publish had it lost none.  The
     error is the distance between the node's last odometry and the reference's
     at the same stamp.
@@ -322,7 +322,7 @@ def measure_odometry(params_file, rate, duration, drain=5.0):
     :return: dict with sent, answered (fraction), gaps and missed (the node's
         /diagnostics), error (m), reference distance travelled (m)
     """
-    from planar_kinematics.pipeline.update import Pipeline
+    from planar_kinematics.pipeline.runtime.update import Pipeline
     config = config_from_file(params_file)
     with running('node', params_file, lambda context: OdometryDriver(config, rate, context)) as (
             process, executor, driver):

@@ -36,8 +36,8 @@ import sys
 
 import numpy as np
 from planar_kinematics.core.rate_estimators import COUNTS_PER_TURN
-from planar_kinematics.pipeline.parameters import build_config
-from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
+from planar_kinematics.pipeline.config.parameters import build_config
+from planar_kinematics.pipeline.runtime.update import Pipeline, PUBLISHED
 
 COUNT = 2.0 * math.pi / COUNTS_PER_TURN
 RATE = 100.0

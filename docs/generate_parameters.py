@@ -6,7 +6,7 @@ Usage, from the repository: ``.venv/bin/python docs/generate_parameters.py``
 text between the BEGIN and END markers of each table is replaced; the prose
 around them is written by hand.  The declaration is the code's truth: every
 parameter of the kinematics node and of the gait driver is a ``ParameterSpec``
-(type, default, validators, description) of planar_kinematics.pipeline.schema.
+(type, default, validators, description) of planar_kinematics.pipeline.config.schema.
 """
 
 import argparse
@@ -21,7 +21,7 @@ COMMAND = '.venv/bin/python docs/generate_parameters.py'
 
 def declarations():
     """Return table key -> the declaration (name -> ParameterSpec) it documents."""
-    from planar_kinematics.pipeline import schema
+    from planar_kinematics.pipeline.config import schema
     return {'kinematics_node': schema.PARAMETERS, 'gait_driver': schema.GAIT_DRIVER_PARAMETERS}
 
 

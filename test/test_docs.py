@@ -13,7 +13,7 @@ import pathlib
 import re
 import sys
 
-from planar_kinematics.pipeline import schema
+from planar_kinematics.pipeline.config import schema
 import pytest
 import yaml
 

@@ -18,9 +18,9 @@ from planar_kinematics.core.chain import Chain
 from planar_kinematics.locomotion import errors as locomotion_errors
 from planar_kinematics.locomotion.connection import physics_of
 from planar_kinematics.pipeline import errors as pipeline_errors
-from planar_kinematics.pipeline import update as pl
-from planar_kinematics.pipeline.parameters import build_config
-from planar_kinematics.pipeline.params_file import check_value
+from planar_kinematics.pipeline.config.parameters import build_config
+from planar_kinematics.pipeline.config.params_file import check_value
+from planar_kinematics.pipeline.runtime import update as pl
 import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / 'planar_kinematics'

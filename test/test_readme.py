@@ -25,9 +25,9 @@ import subprocess
 import sys
 import time
 
-from planar_kinematics.pipeline.parameters import (config_from_file, load_params_file,
-                                                   PARAMETERS, ROS_NODE_PARAMETERS,
-                                                   unknown_parameters)
+from planar_kinematics.pipeline.config.parameters import (config_from_file, load_params_file,
+                                                          PARAMETERS, ROS_NODE_PARAMETERS,
+                                                          unknown_parameters)
 import pytest
 from support.tools import ros_env
 import yaml

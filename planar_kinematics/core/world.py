@@ -2,7 +2,7 @@
 The world frame: the reconstruction equation, odometry of beta, velocity representations.
 
 (The node's world-frame outputs of one update are assembled from these in
-:mod:`planar_kinematics.pipeline.world_outputs`.)
+:mod:`planar_kinematics.pipeline.runtime.world_outputs`.)
 
 Frames: W is the world frame (``odometry.world_frame``), beta the body frame and
 p any frame on the chain.  ``g`` is beta's pose in W, ``p_beta`` the pose of p

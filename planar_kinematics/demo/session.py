@@ -16,14 +16,14 @@ import sys
 import time
 
 from planar_kinematics.demo.live_table import LiveTable
-from planar_kinematics.demo.processes import (Child, command, console_script, DemoError,
-                                              relative, ros_environment, wait)
+from planar_kinematics.demo.processes import (Child, command, console_script, DemoError, relative,
+                                              ros_environment, wait)
 from planar_kinematics.demo.recorder import Recorder
 from planar_kinematics.offline import bags, cli, recorded
-from planar_kinematics.offline.displacement import (displacement_lines, driver_gait,
-                                                    read_odometry)
+from planar_kinematics.offline.displacement import displacement_lines, driver_gait, read_odometry
 from planar_kinematics.offline.plotting import plot_run
-from planar_kinematics.pipeline.parameters import config_from_file, load_params_file, NODE_NAME
+from planar_kinematics.pipeline.config.parameters import (config_from_file, load_params_file,
+                                                          NODE_NAME)
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor

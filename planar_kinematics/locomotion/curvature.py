@@ -41,7 +41,7 @@ def model_connection(config):
     """
     Return the fast connection of the config's physics model (its ``derivative`` seam).
 
-    :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
+    :param config: :class:`~planar_kinematics.pipeline.config.parameters.Config`
     :raises ModelError: for a fixed chain
     """
     if not config.chain.mobile:
@@ -102,7 +102,7 @@ def constraint_curvature(config, r):
     from its own derivatives and carried to beta by Ad^-1 (gauge covariance).  NaN at
     shapes where the model has no connection (wheeled: singular; table: off its grid).
 
-    :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
+    :param config: :class:`~planar_kinematics.pipeline.config.parameters.Config`
     :param r: joint values ``(..., n)``
     :return: A_beta ``(..., 3, n)`` and the curvature ``(..., 3, n, n)``,
         ``[..., :, i, j]`` the (x, y, theta) height functions of the orientation r_i -> r_j

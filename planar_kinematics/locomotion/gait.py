@@ -9,7 +9,7 @@ alpha_dot_k(t) = A omega cos(omega t + k phi); t is seconds since the gait
 started.  Ellipse (:class:`Ellipse`): the first two shape variables trace an
 ellipse about a centre, r(t) = c + R(tilt) (a cos omega t, b sin omega t), the
 others stay at the centre; counter-clockwise in (r_1, r_2).  Pure Python/numpy (no rclpy), like
-:mod:`planar_kinematics.pipeline.parameters`: every check raises a
+:mod:`planar_kinematics.pipeline.config.parameters`: every check raises a
 :class:`~planar_kinematics.locomotion.errors.GaitError` (a ``ValueError``) whose
 message starts with the parameter's name.
 

@@ -182,7 +182,7 @@ class Problem:
         the cost in its metric, or, for a model without one (wheeled, a table without a
         metric), the Euclidean length of the loop in shape space.
 
-        :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
+        :param config: :class:`~planar_kinematics.pipeline.config.parameters.Config`
         :raises ValueError: for a fixed chain
         """
         self.config = config
@@ -587,7 +587,7 @@ def optimize(config, objective='displacement', direction='x', harmonics=DEFAULT_
     while none is, up to MORE_STARTS further starts are tried, and if none is then,
     the best, with warnings (:attr:`Result.warnings`).
 
-    :param config: :class:`~planar_kinematics.pipeline.parameters.Config` of a mobile chain
+    :param config: :class:`~planar_kinematics.pipeline.config.parameters.Config` of a mobile chain
     :param objective: 'displacement' (beta's displacement per cycle along direction) or
         'efficiency' (that displacement over the cycle's metric length)
     :param direction: 'x', 'y' or 'theta'

@@ -18,10 +18,9 @@ from collections import namedtuple
 import numpy as np
 from planar_kinematics.core import se2, world
 from planar_kinematics.core.bounds import MAX_MAGNITUDE
-from planar_kinematics.locomotion.connection import (body_velocity_from_shape,
-                                                     CONDITION_LIMIT,
-                                                     connection_in_body_frame,
-                                                     SingularShape, TABLE)
+from planar_kinematics.locomotion.connection import (body_velocity_from_shape, CONDITION_LIMIT,
+                                                     connection_in_body_frame, SingularShape,
+                                                     TABLE)
 from planar_kinematics.locomotion.errors import ModelError
 
 STEPS_PER_CYCLE = 2000
@@ -48,7 +47,8 @@ def swim(config, gait, cycles=1, steps=STEPS_PER_CYCLE):
     """
     Integrate the reconstruction equation over ``cycles`` cycles of ``gait``.
 
-    :param config: :class:`~planar_kinematics.pipeline.parameters.Config` (chain, body frame, drag)
+    :param config: :class:`~planar_kinematics.pipeline.config.parameters.Config` (chain, body
+        frame, drag)
     :param gait: anything with ``frequency`` and ``joints(t) -> (r, r_dot)``, from
         :mod:`planar_kinematics.locomotion.gait`
     :param cycles: whole cycles, >= 1

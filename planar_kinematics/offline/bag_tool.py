@@ -3,7 +3,7 @@ planar_kinematics_bag: the node's computation over recorded bags, into new bags.
 
 Reads joint states (and, for a mobile chain, the body twist) from a rosbag2,
 answers every joint state as the node would (:func:`planar_kinematics.offline.bags.replay_chunks`
-runs the node's own per-message :class:`~planar_kinematics.pipeline.update.Pipeline`)
+runs the node's own per-message :class:`~planar_kinematics.pipeline.runtime.update.Pipeline`)
 and writes the node's twist topics, ``/link_twists/<frame>`` and
 ``/body_frame/twist`` (geometry_msgs/msg/TwistStamped, header stamps = the
 joint states' stamps)::
@@ -35,7 +35,7 @@ from planar_kinematics.offline.bags import BagError
 from planar_kinematics.offline.convert import (ERRORS, outputs_of, PROG, PROGRESS_MIN_MESSAGES,
                                                Target)
 from planar_kinematics.offline.corpus import ClusterError
-from planar_kinematics.pipeline.parameters import config_from_file
+from planar_kinematics.pipeline.config.parameters import config_from_file
 from tqdm import tqdm
 
 

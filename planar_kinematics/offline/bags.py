@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 from planar_kinematics.core.chain import LinkFrames, POINTS
 from planar_kinematics.pipeline import wire
-from planar_kinematics.pipeline.update import frame_ids, Pipeline, PUBLISHED
+from planar_kinematics.pipeline.runtime.update import frame_ids, Pipeline, PUBLISHED
 from rosbags.rosbag2 import Reader, ReaderError, StoragePlugin, Writer, WriterError
 from rosbags.serde import SerdeError
 from rosbags.typesys import get_typestore, Stores
@@ -59,7 +59,7 @@ def output_topics(config):
     """
     Return the :class:`OutputTopic` of every twist the node publishes for ``config``.
 
-    :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
+    :param config: :class:`~planar_kinematics.pipeline.config.parameters.Config`
     """
     link_ids, beta_id = frame_ids(config)
     topics = [OutputTopic(f'/link_twists/{frame}', link_ids[frame], POINTS.index(point), i)
@@ -279,13 +279,13 @@ def replay_chunks(reader, config, joint_topic='/joint_states', twist_topic='/bod
     Messages are taken in bag (receive) order, as the node would have received
     them; a message's time is its header stamp, or its bag time when the stamp
     is zero (the node uses its clock then).  Every message goes through the
-    node's own :class:`~planar_kinematics.pipeline.update.Pipeline`, one by
+    node's own :class:`~planar_kinematics.pipeline.runtime.update.Pipeline`, one by
     one, so the tool answers a stream as the node does (input tracking,
     timeouts, drops, the kinematics); the chunks only group the results for
     writing.
 
     :param reader: an open :class:`rosbags.rosbag2.Reader`
-    :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
+    :param config: :class:`~planar_kinematics.pipeline.config.parameters.Config`
     :param progress: a callable taking the number of messages read since its
         last call, or None
     :param counts: a dict to fill with ``joint_states``, ``body_twists`` and

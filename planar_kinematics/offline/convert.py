@@ -3,7 +3,7 @@ One bag in, its outputs out: the conversion every scheduler of the bag tool runs
 
 :func:`convert` answers every joint state of a bag as the node would
 (:func:`~planar_kinematics.offline.bags.replay_chunks` runs the node's own
-per-message :class:`~planar_kinematics.pipeline.update.Pipeline`) and writes its
+per-message :class:`~planar_kinematics.pipeline.runtime.update.Pipeline`) and writes its
 bag and/or Parquet table; :func:`run_task` is one bag's task, the same on the
 tool's process, a local worker process or a Dask worker (so their outputs are
 the same bytes).  Every output is written under a temporary name beside its
@@ -23,7 +23,7 @@ import uuid
 from planar_kinematics.offline.bags import (add_connection, BagError, input_connections,
                                             output_topics, reading, replay_chunks, TWIST_STAMPED,
                                             TwistTemplate, writing)
-from planar_kinematics.pipeline.parameters import config_from_file
+from planar_kinematics.pipeline.config.parameters import config_from_file
 from rosbags.rosbag2 import ReaderError, WriterError
 from tqdm import tqdm
 

@@ -14,9 +14,9 @@ import numpy as np
 from planar_kinematics.core import se2, world
 from planar_kinematics.locomotion.swim import describe_displacement, swim
 from planar_kinematics.offline import bags
-from planar_kinematics.pipeline.driver_config import gait_from_values
-from planar_kinematics.pipeline.parameters import load_params_file
-from planar_kinematics.pipeline.schema import GAIT_DRIVER_NAME as GAIT_NODE
+from planar_kinematics.pipeline.config.driver_config import gait_from_values
+from planar_kinematics.pipeline.config.parameters import load_params_file
+from planar_kinematics.pipeline.config.schema import GAIT_DRIVER_NAME as GAIT_NODE
 
 
 def read_odometry(bag_path):

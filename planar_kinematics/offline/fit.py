@@ -272,7 +272,7 @@ def reduce_bag(params, source, options, progress=False):
 
     :param params: the params file's path (the worker reads it, as the bag tool's do)
     """
-    from planar_kinematics.pipeline.parameters import config_from_file
+    from planar_kinematics.pipeline.config.parameters import config_from_file
     try:
         config = config_from_file(params, warn=lambda text: None)
         samples = bag_samples(source, config, options)

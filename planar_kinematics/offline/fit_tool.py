@@ -26,7 +26,7 @@ import numpy as np
 from planar_kinematics.offline import cli, corpus, fit, streams
 from planar_kinematics.offline.bags import BagError
 from planar_kinematics.offline.corpus import ClusterError
-from planar_kinematics.pipeline.parameters import config_from_file
+from planar_kinematics.pipeline.config.parameters import config_from_file
 
 PROG = 'planar_kinematics_fit'
 

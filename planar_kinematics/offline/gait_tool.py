@@ -36,7 +36,7 @@ from planar_kinematics.locomotion.swim import COSTS, describe_displacement, STEP
 from planar_kinematics.locomotion.table import TABLE
 from planar_kinematics.offline import cli
 from planar_kinematics.offline.plotting import plot_swim
-from planar_kinematics.pipeline.parameters import config_from_file
+from planar_kinematics.pipeline.config.parameters import config_from_file
 
 PROG = 'planar_kinematics_gait'
 MAX_SAMPLES = 10 ** 6   # cycles x steps: the arrays are held in memory at once

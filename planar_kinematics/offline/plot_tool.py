@@ -29,7 +29,7 @@ from planar_kinematics.offline import cli, recorded
 from planar_kinematics.offline.bags import BagError, read_run
 from planar_kinematics.offline.height_plot import plot_height_functions
 from planar_kinematics.offline.plotting import plot_run
-from planar_kinematics.pipeline.parameters import config_from_file
+from planar_kinematics.pipeline.config.parameters import config_from_file
 from rosbags.rosbag2 import ReaderError
 
 PROG = 'planar_kinematics_plot'

@@ -193,7 +193,7 @@ def plot_run(path, config, run, period=None, snapshots=6, title=None, span=None,
     Draw a run and save it as PNG.
 
     :param path: output file (``.png``)
-    :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
+    :param config: :class:`~planar_kinematics.pipeline.config.parameters.Config`
     :param run: :class:`~planar_kinematics.offline.bags.Run`; ``run.joints`` may be None
     :param period: gait period in seconds: the snapshots cover one period
     :param snapshots: how many configurations to draw

@@ -13,8 +13,8 @@ sides so that a value left at its default and the default spelled out agree.
 
 from pathlib import Path
 
-from planar_kinematics.pipeline.params_file import load_params_file
-from planar_kinematics.pipeline.schema import NODE_NAME, PARAMETERS
+from planar_kinematics.pipeline.config.params_file import load_params_file
+from planar_kinematics.pipeline.config.schema import NODE_NAME, PARAMETERS
 import yaml
 
 KEY = 'planar_kinematics/'

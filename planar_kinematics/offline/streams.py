@@ -25,7 +25,7 @@ from planar_kinematics.core.body_frame import BodyFrame
 from planar_kinematics.locomotion.errors import ArgumentError
 from planar_kinematics.offline.bags import (BagError, connections_of, deserialize, JOINT_STATE,
                                             stamp_seconds, topic_name)
-from planar_kinematics.pipeline.inputs import InputTracker
+from planar_kinematics.pipeline.runtime.inputs import InputTracker
 
 POSE_STAMPED = 'geometry_msgs/msg/PoseStamped'
 POSE_COVARIANCE = 'geometry_msgs/msg/PoseWithCovarianceStamped'
@@ -255,7 +255,7 @@ def node_rates(config, messages, at):
     Return the rates the node's own estimator gives at the stamps ``at`` (M, n).
 
     Every JointState goes through the node's
-    :class:`~planar_kinematics.pipeline.inputs.InputTracker` in stamp order
+    :class:`~planar_kinematics.pipeline.runtime.inputs.InputTracker` in stamp order
     (whatever estimator ``joint_states.*`` chooses); a stamp it drops or leaves
     without a rate is nan.
     """

@@ -7,7 +7,7 @@ Columns (units in each field's ``unit`` metadata), in this order:
   stamp is zero (as the bag tool takes it); ``bag_time`` (ns, int64);
 - ``outcome``: ``published`` or why the node would not have published
   (``dropped``, ``waiting``, ``stale``, ... of
-  :mod:`planar_kinematics.pipeline.update`), ``reason`` its one line (null
+  :mod:`planar_kinematics.pipeline.runtime.update`), ``reason`` its one line (null
   when published);
 - ``r.<joint>``, ``r_dot.<joint>`` (rad, rad/s; m, m/s for a prismatic joint):
   the shape and its rate the update used;
@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 from planar_kinematics.core.chain import PRISMATIC
 from planar_kinematics.offline.bags import output_topics
-from planar_kinematics.pipeline.update import PUBLISHED
+from planar_kinematics.pipeline.runtime.update import PUBLISHED
 
 TWIST = (('v_x', 'm/s'), ('v_y', 'm/s'), ('omega', 'rad/s'))
 POSE = (('x', 'm'), ('y', 'm'), ('theta', 'rad'))
@@ -66,7 +66,7 @@ def layout(config):
     """
     Return the numeric :class:`Column` of a table of ``config``, after t, bag_time, outcome.
 
-    :param config: :class:`~planar_kinematics.pipeline.parameters.Config`
+    :param config: :class:`~planar_kinematics.pipeline.config.parameters.Config`
     """
     joints = list(zip(config.chain.joint_names, _joint_units(config)))
     columns = [Column(f'r.{name}', unit) for name, (unit, _) in joints]
@@ -98,7 +98,7 @@ def row_values(config, topics, r, r_dot, update):
     """
     Return the numbers of one published update, in the order of :func:`layout`.
 
-    The one place that reads an :class:`~planar_kinematics.pipeline.update.Update`
+    The one place that reads an :class:`~planar_kinematics.pipeline.runtime.update.Update`
     (through its public fields links, beta, world, power, connection).
 
     :param topics: :func:`~planar_kinematics.offline.bags.output_topics` of ``config``

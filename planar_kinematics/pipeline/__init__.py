@@ -1,14 +1,22 @@
 """
-The per-message pipeline: parameters, input tracking, the update, health, URDF extraction.
+The per-message pipeline: everything the node does except talking to ROS, never rclpy.
 
-Parameters in three modules: ``schema`` (name, type, default, meaning),
-``parameters`` (``build_config``), ``params_file`` and ``ros_args`` (what rcl
-reads); ``tables`` computes min_perturbation tables aside for the node.
+Split by job, each sub-package importing only those before it
+(description < config < runtime):
 
-Everything the node does except talking to ROS: imports core and locomotion, never rclpy.
-Its errors (:mod:`~planar_kinematics.pipeline.errors`): ``ConfigError`` (a configuration
-refused, whatever refused it), ``DescriptionError`` (a robot_description refused) and
-``Rejected`` (a message not published, with its outcome and reason).
+- :mod:`~planar_kinematics.pipeline.description`: a URDF into a planar chain.
+- :mod:`~planar_kinematics.pipeline.config`: both nodes' parameters, declared once and
+  built into a ``Config``.
+- :mod:`~planar_kinematics.pipeline.runtime`: the update per message, inputs, health, the
+  configuration manager and the min_perturbation tables computed aside.
+- :mod:`~planar_kinematics.pipeline.wire`: CDR bytes in and out (imports nothing of pipeline).
+
+Its errors (:mod:`~planar_kinematics.pipeline.errors`, shared by the sub-packages):
+``ConfigError`` (a configuration refused, whatever refused it), ``DescriptionError`` (a
+robot_description refused) and ``Rejected`` (a message not published, with its outcome and
+reason). The old module paths (``pipeline.parameters``, ``pipeline.schema``,
+``pipeline.params_file``, ``pipeline.update``, ``pipeline.urdf``) still import, with a
+DeprecationWarning (:mod:`~planar_kinematics.pipeline.moved`).
 """
 
 from planar_kinematics.pipeline.errors import (ConfigError, DescriptionError, PipelineError,

@@ -3,11 +3,11 @@ The pipeline's errors: a refused configuration or robot description, a rejected 
 
 :class:`ConfigError` and :class:`DescriptionError` are ``ValueError`` subclasses:
 callers that catch ``ValueError`` still catch them.  Whatever a configuration is
-refused for, :func:`~planar_kinematics.pipeline.parameters.build_config` raises a
+refused for, :func:`~planar_kinematics.pipeline.config.parameters.build_config` raises a
 :class:`ConfigError` (:func:`refused_as_config`).  :class:`Rejected` is the
 per-message path's: raised only when a message is not published, and turned into
-an :class:`~planar_kinematics.pipeline.update.Update` in one place,
-:meth:`~planar_kinematics.pipeline.update.Pipeline.joint_state`.
+an :class:`~planar_kinematics.pipeline.runtime.update.Update` in one place,
+:meth:`~planar_kinematics.pipeline.runtime.update.Pipeline.joint_state`.
 """
 
 import functools
@@ -34,7 +34,7 @@ class Rejected(PipelineError):
     A message not published: its outcome and the one-line reason.
 
     :param outcome: e.g. :data:`DROPPED`, or one of
-        :mod:`~planar_kinematics.pipeline.update`'s outcomes
+        :mod:`~planar_kinematics.pipeline.runtime.update`'s outcomes
     :param reason: the text the node logs
     :param kind: of a :data:`DROPPED` message, what was wrong (``'position'``,
         ``'stamp'``, ``'covariance'``, ...): the node counts and throttles by it

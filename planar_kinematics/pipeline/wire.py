@@ -78,7 +78,8 @@ class TwistStamped:
 
         :param start: :func:`stamp` of the header stamp
         :param xi: (v_x, v_y, omega): linear.x, linear.y, angular.z, the others zero;
-            or all six (a URDF frame's twist, :mod:`~planar_kinematics.pipeline.urdf_frames`)
+            or all six (a URDF frame's twist,
+            :mod:`~planar_kinematics.pipeline.description.urdf_frames`)
         """
         if len(xi) == 6:
             return start + self._middle + _TWIST.pack(*xi)

@@ -1,20 +1,21 @@
 """
 What the node says about the events of an update: one table, as OUTPUTS is for outputs.
 
-Each :class:`~planar_kinematics.pipeline.update.Event` kind is one :data:`EVENTS`
+Each :class:`~planar_kinematics.pipeline.runtime.update.Event` kind is one :data:`EVENTS`
 entry: the kind of warning it is throttled under, its line (formatted only
 when not throttled), whether the line is INFO rather than a warning, and what
-it counts in the diagnostics (:class:`~planar_kinematics.pipeline.health.Health`).
+it counts in the diagnostics (:class:`~planar_kinematics.pipeline.runtime.health.Health`).
 Pure Python: the node passes the logger and the clock.
 """
 
 from collections import namedtuple
 
-from planar_kinematics.pipeline.health import NOT_THIS_CHAIN
-from planar_kinematics.pipeline.update import (DROPPED, GAP, IGNORED, NON_FINITE,
-                                               ODOMETRY_SKIPPED, OUTSIDE_GRID, PUBLISHED,
-                                               RATES_PENDING, SINGULAR, STALE, STALE_JOINTS,
-                                               TIME_JUMP, UNDEFINED_FRAME, WAITING)
+from planar_kinematics.pipeline.runtime.health import NOT_THIS_CHAIN
+from planar_kinematics.pipeline.runtime.update import (DROPPED, GAP, IGNORED, NON_FINITE,
+                                                       ODOMETRY_SKIPPED, OUTSIDE_GRID, PUBLISHED,
+                                                       RATES_PENDING, SINGULAR, STALE,
+                                                       STALE_JOINTS, TIME_JUMP, UNDEFINED_FRAME,
+                                                       WAITING)
 
 Rule = namedtuple('Rule', ['throttle', 'text', 'info', 'count'], defaults=(None, None))
 Rule.__doc__ = (

@@ -15,21 +15,21 @@ it.
 ``--gait-file GAIT.yaml [--period SECONDS]`` (before ``--ros-args``) plays a Fourier gait
 file, as ``planar_kinematics_gait optimize`` writes it, at its own period or the given one.
 The driver's own options (rate, when to stop, when to start, the body twist) are
-:class:`~planar_kinematics.pipeline.driver_config.DriverOptions`; the gait is any
+:class:`~planar_kinematics.pipeline.config.driver_config.DriverOptions`; the gait is any
 :class:`~planar_kinematics.locomotion.gait.Gait`.  Both are read from the parameters
-declared in :data:`~planar_kinematics.pipeline.schema.GAIT_DRIVER_PARAMETERS`.
+declared in :data:`~planar_kinematics.pipeline.config.schema.GAIT_DRIVER_PARAMETERS`.
 """
 
 import sys
 
 from geometry_msgs.msg import TwistStamped
 from planar_kinematics.locomotion.gait import read_gait_file
-from planar_kinematics.pipeline.driver_config import driver_options, gait_from_values
-from planar_kinematics.pipeline.params_file import read_params_file, section_values
-from planar_kinematics.pipeline.ros_args import ros_arguments
-from planar_kinematics.pipeline.schema import GAIT_DRIVER_NAME as NODE_NAME
-from planar_kinematics.pipeline.schema import GAIT_DRIVER_PARAMETERS as PARAMETERS
-from planar_kinematics.pipeline.schema import NODE_NAME as KINEMATICS_NODE_NAME
+from planar_kinematics.pipeline.config.driver_config import driver_options, gait_from_values
+from planar_kinematics.pipeline.config.params_file import read_params_file, section_values
+from planar_kinematics.pipeline.config.ros_args import ros_arguments
+from planar_kinematics.pipeline.config.schema import GAIT_DRIVER_NAME as NODE_NAME
+from planar_kinematics.pipeline.config.schema import GAIT_DRIVER_PARAMETERS as PARAMETERS
+from planar_kinematics.pipeline.config.schema import NODE_NAME as KINEMATICS_NODE_NAME
 from planar_kinematics.ros.runtime import node_options, OptionsParser, run
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.duration import Duration

@@ -19,7 +19,7 @@ from nav_msgs.msg import Odometry
 from planar_kinematics.core import world
 from planar_kinematics.core.chain import POINTS
 from planar_kinematics.core.covariance import PLANAR
-from planar_kinematics.pipeline.urdf_frames import frame_pose, pose_in_frame
+from planar_kinematics.pipeline.description.urdf_frames import frame_pose, pose_in_frame
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 from visualization_msgs.msg import Marker, MarkerArray
@@ -333,7 +333,7 @@ def fill_tf(output, stamp, pose, poses, ground=None):
 
 def diagnostic_array(stamp, name, hardware_id, report):
     """
-    Return the DiagnosticArray of one :class:`~planar_kinematics.pipeline.health.Report`.
+    Return the DiagnosticArray of one :class:`~planar_kinematics.pipeline.runtime.health.Report`.
 
     :param name: the status name, ``<node name>: <what>`` as diagnostic_updater names them
     :param hardware_id: the robot or device, may be empty

@@ -1,8 +1,8 @@
 """
 The ROS 2 node: joint states and body twist in, a TwistStamped per link frame out.
 
-Wiring only: parameters -> :func:`~planar_kinematics.pipeline.parameters.build_config`,
-messages -> :class:`~planar_kinematics.pipeline.update.Pipeline` (the per-message
+Wiring only: parameters -> :func:`~planar_kinematics.pipeline.config.parameters.build_config`,
+messages -> :class:`~planar_kinematics.pipeline.runtime.update.Pipeline` (the per-message
 computation the offline tools share), its updates -> the publishers of
 :data:`~planar_kinematics.ros.outputs.OUTPUTS` (one table of every output: topic,
 type, QoS, when enabled, what fills it).  The process runtime (spin, signals,
@@ -16,15 +16,15 @@ import time
 
 from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 from planar_kinematics.pipeline import wire
-from planar_kinematics.pipeline.health import (Health, LISTEN, NO_CHAIN_YET, StallWatch,
-                                               SUBSCRIBE_AGAIN)
-from planar_kinematics.pipeline.inputs import (lossless_inputs, subscribed_inputs,
-                                               TIME_JUMP_TOLERANCE)
-from planar_kinematics.pipeline.manager import (chain_text, ConfigManager, INFO, UNSET,
-                                                wants_description, WARNING)
-from planar_kinematics.pipeline.params_file import unknown_parameters
-from planar_kinematics.pipeline.schema import NODE_NAME, PARAMETERS
-from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
+from planar_kinematics.pipeline.config.params_file import unknown_parameters
+from planar_kinematics.pipeline.config.schema import NODE_NAME, PARAMETERS
+from planar_kinematics.pipeline.runtime.health import (Health, LISTEN, NO_CHAIN_YET, StallWatch,
+                                                       SUBSCRIBE_AGAIN)
+from planar_kinematics.pipeline.runtime.inputs import (lossless_inputs, subscribed_inputs,
+                                                       TIME_JUMP_TOLERANCE)
+from planar_kinematics.pipeline.runtime.manager import (chain_text, ConfigManager, INFO, UNSET,
+                                                        wants_description, WARNING)
+from planar_kinematics.pipeline.runtime.update import Pipeline, PUBLISHED
 from planar_kinematics.ros import messages, outputs
 from planar_kinematics.ros.events import EVENTS, not_published, throttle_kind
 from planar_kinematics.ros.qos import incompatible_qos_text, input_qos
@@ -171,7 +171,7 @@ class KinematicsNode(Node):
         return SetParametersResult(successful=decision.accepted, reason=decision.reason)
 
     def _carry(self, decision):
-        """Carry out a :class:`~planar_kinematics.pipeline.manager.Decision`."""
+        """Carry out a :class:`~planar_kinematics.pipeline.runtime.manager.Decision`."""
         if decision.description is not None:
             self._health.description(decision.description)
         if decision.config is not None:

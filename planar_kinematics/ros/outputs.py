@@ -5,7 +5,7 @@ Each entry of :data:`OUTPUTS` is one kind of output.  ``topics(config)`` says
 which topics a configuration enables, each with the message (made once per
 configuration by a builder of :mod:`planar_kinematics.ros.messages`) and a
 slot (which frame of the update it carries); ``fill(message, stamp, update,
-slot)`` writes one :class:`~planar_kinematics.pipeline.update.Update` into it
+slot)`` writes one :class:`~planar_kinematics.pipeline.runtime.update.Update` into it
 and returns the message to publish (or its serialized bytes: the link twists,
 written by :mod:`planar_kinematics.pipeline.wire`, the one output of every
 update), or None when this update has nothing for it.  The node creates and
@@ -25,7 +25,7 @@ from planar_kinematics.core import world
 from planar_kinematics.core.chain import POINTS
 from planar_kinematics.core.world import BODY
 from planar_kinematics.pipeline import wire
-from planar_kinematics.pipeline.update import frame_ids
+from planar_kinematics.pipeline.runtime.update import frame_ids
 from planar_kinematics.ros import messages
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from std_msgs.msg import Float64, Float64MultiArray

@@ -2,7 +2,7 @@
 The QoS of the node's inputs: lossless where a lost message corrupts the state.
 
 Which inputs those are is the pipeline's rule
-(:func:`~planar_kinematics.pipeline.inputs.lossless_inputs`): with odometry on,
+(:func:`~planar_kinematics.pipeline.runtime.inputs.lossless_inputs`): with odometry on,
 joint_states and body_twist; with ``twist.source: connection``, joint_states.
 They are subscribed reliable with a deep queue (:data:`LOSSLESS_DEPTH`), so that
 a busy CPU delays them instead of dropping them (benchmarks/node_cost.py

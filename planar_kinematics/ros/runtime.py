@@ -16,8 +16,8 @@ import tempfile
 import threading
 import traceback
 
-from planar_kinematics.pipeline.params_file import applies, no_section_message
-from planar_kinematics.pipeline.ros_args import check_arguments, ros_arguments
+from planar_kinematics.pipeline.config.params_file import applies, no_section_message
+from planar_kinematics.pipeline.config.ros_args import check_arguments, ros_arguments
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor

@@ -6,7 +6,7 @@ here (a circle, and a straight line), and against products of matrix
 exponentials (reference_kinematics) when the twist changes.  Representations
 are checked against their definitions on matrices, link poses against forward
 kinematics multiplied out in reference_kinematics (one update's world outputs:
-test/pipeline/test_world_outputs.py).  No expected value is computed by
+test/pipeline/runtime/test_world_outputs.py).  No expected value is computed by
 planar_kinematics.core.world.
 """
 
@@ -14,8 +14,8 @@ import math
 
 import numpy as np
 from planar_kinematics.core import world
-from planar_kinematics.pipeline import world_outputs
-from planar_kinematics.pipeline.parameters import build_config, PARAMETERS
+from planar_kinematics.pipeline.config.parameters import build_config, PARAMETERS
+from planar_kinematics.pipeline.runtime import world_outputs
 import pytest
 
 from support import reference_kinematics as ref

@@ -9,7 +9,7 @@ every recorded odometry pose, relative to the first recorded one, equals the
 exact zero-order-hold integration of those model velocities over the stamps
 the node answered.  Nothing depends on how many messages a busy machine
 delivered: the physics against the swimmer model (within 1 %) is checked on a
-deterministic stream in test/pipeline/test_gaps.py.
+deterministic stream in test/pipeline/runtime/test_gaps.py.
 """
 
 import math
@@ -25,8 +25,8 @@ from planar_kinematics.core import se2
 from planar_kinematics.locomotion.connection import Drag, local_connection
 from planar_kinematics.locomotion.gait import serpenoid
 from planar_kinematics.locomotion.swim import swim
-from planar_kinematics.pipeline.parameters import config_from_file
-from planar_kinematics.pipeline.params_file import load_params_file
+from planar_kinematics.pipeline.config.parameters import config_from_file
+from planar_kinematics.pipeline.config.params_file import load_params_file
 import pytest
 from support.model import Model
 from support.tools import (alive, children_of, CONFIG, kill_pids, png_size, read_bag, REPO,

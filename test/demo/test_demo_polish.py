@@ -14,7 +14,7 @@ import numpy as np
 from planar_kinematics.demo import LiveTable
 from planar_kinematics.offline import bags
 from planar_kinematics.offline.plotting import plot_run, scale_bar_length
-from planar_kinematics.pipeline.parameters import config_from_file
+from planar_kinematics.pipeline.config.parameters import config_from_file
 import pytest
 from support.tools import CONFIG
 

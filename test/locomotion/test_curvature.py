@@ -9,12 +9,11 @@ against the curvature integrated over the disc it encloses.
 """
 
 import numpy as np
-from planar_kinematics.locomotion.connection import (Connection, connection_in_body_frame,
-                                                     MODELS)
+from planar_kinematics.locomotion.connection import Connection, connection_in_body_frame, MODELS
 from planar_kinematics.locomotion.curvature import constraint_curvature, lie_bracket
 from planar_kinematics.locomotion.gait import ellipse
 from planar_kinematics.locomotion.swim import swim
-from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.config.parameters import build_config
 import pytest
 
 from support.reference_kinematics import hat, vee

@@ -15,7 +15,7 @@ from planar_kinematics.core.threads import single_threaded_blas
 from planar_kinematics.locomotion import optimize as optimal
 from planar_kinematics.locomotion.connection import CONDITION_LIMIT
 from planar_kinematics.locomotion.curvature import constraint_curvature, height_functions
-from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.config.parameters import build_config
 import pytest
 from support.reference_kinematics import hat, vee
 from support.swimmers import swimmer_values

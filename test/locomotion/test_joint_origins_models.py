@@ -25,7 +25,7 @@ from planar_kinematics.locomotion.connection import physics_of
 from planar_kinematics.locomotion.curvature import constraint_curvature
 from planar_kinematics.locomotion.gait import ellipse
 from planar_kinematics.locomotion.swim import swim
-from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.config.parameters import build_config
 import pytest
 
 MODELS = [('viscous', 'com_mean'), ('viscous', 'principal_axes'), ('floating', 'com_mean'),

@@ -23,7 +23,7 @@ from planar_kinematics.locomotion import inertial, wheeled
 from planar_kinematics.locomotion.connection import physics_of, SingularShape
 from planar_kinematics.locomotion.gait import ellipse
 from planar_kinematics.locomotion.swim import swim
-from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.config.parameters import build_config
 import pytest
 
 from support import reference_kinematics as ref

@@ -25,8 +25,8 @@ from planar_kinematics.locomotion.errors import ArgumentError
 from planar_kinematics.locomotion.gait import fourier_gait_from_document, read_gait_file
 from planar_kinematics.locomotion.swim import swim
 from planar_kinematics.offline import gait_tool
-from planar_kinematics.pipeline.driver_config import gait_from_values
-from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.config.driver_config import gait_from_values
+from planar_kinematics.pipeline.config.parameters import build_config
 import pytest
 from scipy.integrate import quad, solve_ivp
 from support.model import write_params

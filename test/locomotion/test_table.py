@@ -14,8 +14,8 @@ from planar_kinematics.core import se2
 from planar_kinematics.core.body_frame import BodyFrame
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.locomotion.table import Connection, read_table
-from planar_kinematics.pipeline.parameters import build_config
-from planar_kinematics.pipeline.update import non_finite, OUTSIDE_GRID, Pipeline, PUBLISHED
+from planar_kinematics.pipeline.config.parameters import build_config
+from planar_kinematics.pipeline.runtime.update import non_finite, OUTSIDE_GRID, Pipeline, PUBLISHED
 import pytest
 from support.granular import GRANULAR, MAT, MODES, NAMES, reference_rows
 

@@ -17,8 +17,8 @@ import numpy as np
 from planar_kinematics.offline import bag_tool
 from planar_kinematics.offline.bags import output_topics, reading, replay, replay_chunks, split_ns
 from planar_kinematics.offline.bags import twist_stamped as build_twist
-from planar_kinematics.pipeline.parameters import config_from_file
-from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
+from planar_kinematics.pipeline.config.parameters import config_from_file
+from planar_kinematics.pipeline.runtime.update import Pipeline, PUBLISHED
 import pytest
 from rosbags.rosbag2 import Reader
 from support import reference_kinematics as ref

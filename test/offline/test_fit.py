@@ -18,9 +18,9 @@ from planar_kinematics.core.body_frame import BodyFrame
 from planar_kinematics.locomotion.connection import connection_in_body_frame
 from planar_kinematics.offline import fit, streams
 from planar_kinematics.offline.bags import reading
-from planar_kinematics.pipeline.parameters import build_config, config_from_file
-from planar_kinematics.pipeline.params_file import load_params_file
-from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
+from planar_kinematics.pipeline.config.parameters import build_config, config_from_file
+from planar_kinematics.pipeline.config.params_file import load_params_file
+from planar_kinematics.pipeline.runtime.update import Pipeline, PUBLISHED
 import pytest
 from support.recordings import (model_connection, model_table, ODOMETRY, POSE_COVARIANCE,
                                 POSE_STAMPED, recording, shape_path, TF_MESSAGE)

@@ -9,7 +9,7 @@ import subprocess
 import sys
 
 import numpy as np
-from planar_kinematics.pipeline.parameters import config_from_file
+from planar_kinematics.pipeline.config.parameters import config_from_file
 import pytest
 from support.recordings import recording
 from support.tools import assert_clean_error, CONFIG, REPO, ros_env

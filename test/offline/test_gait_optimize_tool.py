@@ -15,7 +15,7 @@ from planar_kinematics import demo
 from planar_kinematics.locomotion import optimize as optimal
 from planar_kinematics.locomotion.gait import FourierGait, write_gait_file
 from planar_kinematics.offline import gait_tool
-from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.config.parameters import build_config
 import pytest
 from support.model import write_params
 from support.swimmers import swimmer_values
@@ -98,7 +98,7 @@ def _limited_swimmer_urdf():
 
 
 def test_urdf_joint_limits_in_the_chain_sign():
-    from planar_kinematics.pipeline import urdf
+    from planar_kinematics.pipeline.description import urdf
     description = urdf.chain_description(_limited_swimmer_urdf())
     # j1 turns about -z, so alpha = -q: its limits [-1.2, 0.5] become [-0.5, 1.2].
     assert description.joint_limits == ((-0.6, 0.9), (-0.5, 1.2))

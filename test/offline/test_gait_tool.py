@@ -17,7 +17,7 @@ from planar_kinematics.locomotion import gait as gaits
 from planar_kinematics.locomotion.connection import local_connection
 from planar_kinematics.locomotion.swim import swim
 from planar_kinematics.offline.displacement import displacements_per_cycle
-from planar_kinematics.pipeline.parameters import build_config, config_from_file
+from planar_kinematics.pipeline.config.parameters import build_config, config_from_file
 import pytest
 from scipy.integrate import quad, solve_ivp
 from support.model import Model

@@ -17,8 +17,8 @@ from planar_kinematics.locomotion import inertial, wheeled
 from planar_kinematics.locomotion.connection import connection_in_body_frame
 from planar_kinematics.locomotion.gait import serpenoid
 from planar_kinematics.locomotion.swim import swim
-from planar_kinematics.pipeline.driver_config import gait_from_values
-from planar_kinematics.pipeline.parameters import config_from_file, load_params_file
+from planar_kinematics.pipeline.config.driver_config import gait_from_values
+from planar_kinematics.pipeline.config.parameters import config_from_file, load_params_file
 import pytest
 
 pin = pytest.importorskip('pinocchio')

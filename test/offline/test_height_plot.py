@@ -13,7 +13,7 @@ from planar_kinematics.locomotion.connection import (CONDITION_LIMIT, Connection
 from planar_kinematics.locomotion.curvature import lie_bracket
 from planar_kinematics.locomotion.gait import FourierGait, write_gait_file
 from planar_kinematics.offline import plot_tool
-from planar_kinematics.pipeline.parameters import build_config, config_from_file
+from planar_kinematics.pipeline.config.parameters import build_config, config_from_file
 import pytest
 from support.model import write_params
 from support.swimmers import swimmer_values

@@ -13,7 +13,7 @@ import numpy as np
 from planar_kinematics.offline import plot_tool
 from planar_kinematics.offline.plotting import (chain_frames_for_plot, plotted_topics,
                                                 snapshot_indices)
-from planar_kinematics.pipeline.parameters import config_from_file
+from planar_kinematics.pipeline.config.parameters import config_from_file
 import pytest
 from support.model import Model
 from support.tools import (assert_clean_error, CONFIG, input_records, JOINT_STATE, joint_state,

@@ -4,13 +4,13 @@ The node's table of what it says about an update's events (planar_kinematics.ros
 Without a graph: each event kind an update can carry has one rule, its line is
 the one the node has always logged, and events of one kind are throttled
 together (a drop per kind of problem).  The events themselves are held to
-their input streams in test/pipeline/test_update_events.py; the lines reaching
+their input streams in test/pipeline/runtime/test_update_events.py; the lines reaching
 /rosout through a running node in test_node_raw_payloads.py and test_time.py.
 """
 
-from planar_kinematics.pipeline import update as pl
-from planar_kinematics.pipeline.health import Health, NOT_THIS_CHAIN
-from planar_kinematics.pipeline.inputs import Gap
+from planar_kinematics.pipeline.runtime import update as pl
+from planar_kinematics.pipeline.runtime.health import Health, NOT_THIS_CHAIN
+from planar_kinematics.pipeline.runtime.inputs import Gap
 from planar_kinematics.ros.events import EVENTS, not_published, throttle_kind
 import pytest
 

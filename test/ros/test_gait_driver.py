@@ -15,7 +15,7 @@ import time
 from geometry_msgs.msg import TwistStamped
 import numpy as np
 from planar_kinematics.locomotion.gait import FourierGait, Serpenoid
-from planar_kinematics.pipeline.driver_config import driver_options, gait_from_values
+from planar_kinematics.pipeline.config.driver_config import driver_options, gait_from_values
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor

@@ -11,7 +11,7 @@ import math
 from builtin_interfaces.msg import Time
 import numpy as np
 from planar_kinematics.core.chain import LinkFrames
-from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.config.parameters import build_config
 from planar_kinematics.ros import messages
 import pytest
 from visualization_msgs.msg import Marker

@@ -11,7 +11,7 @@ import time
 from geometry_msgs.msg import TwistStamped
 import numpy as np
 from planar_kinematics.locomotion.connection import Drag, local_connection, power_metric
-from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.config.parameters import build_config
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
 import rclpy

@@ -19,7 +19,7 @@ from nav_msgs.msg import Odometry
 import numpy as np
 from planar_kinematics.locomotion.gait import serpenoid
 from planar_kinematics.locomotion.swim import swim
-from planar_kinematics.pipeline.parameters import config_from_file
+from planar_kinematics.pipeline.config.parameters import config_from_file
 from planar_kinematics.ros.node import KinematicsNode
 from planar_kinematics.ros.qos import LOSSLESS_DEPTH
 import pytest
@@ -181,7 +181,7 @@ def test_a_gap_is_counted_logged_and_grows_the_odometry_covariance(harness):
     h = harness(swimmer_params())
     h.send_gait(missing=range(30, 35))
     # The counts, not the level: a stale or a dropped input that a busy machine may cause
-    # comes first in the level rules (the gap's WARN line: test/pipeline/test_gaps.py).
+    # comes first in the level rules (the gap's WARN line: test/pipeline/runtime/test_gaps.py).
     status = h.status(lambda s: values(s).get('joint_states gaps') == '1')
     assert status.level == DiagnosticStatus.WARN
     v = values(status)

@@ -10,7 +10,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 import numpy as np
 from planar_kinematics.locomotion import inertial, wheeled
 from planar_kinematics.locomotion.connection import connection_in_body_frame
-from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.config.parameters import build_config
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
 from rclpy.executors import SingleThreadedExecutor

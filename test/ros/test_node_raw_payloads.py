@@ -5,7 +5,7 @@ Any publisher can send any bytes (rclpy's ``publish`` sends bytes as the
 serialized message).  The node runs as a subprocess, as on a robot: a 0-byte
 payload reaches another process's reliable subscription as a stall of its
 publisher's whole stream (Fast DDS drops the sample and the reader waits for it:
-see :class:`planar_kinematics.pipeline.health.StallWatch`), which a publisher in
+see :class:`planar_kinematics.pipeline.runtime.health.StallWatch`), which a publisher in
 the node's own process never shows, since Fast DDS delivers it intra-process.
 
 - The empty payload: on reliable joint_states and body_twist (``odometry.enabled``)

@@ -6,17 +6,17 @@ opens, so that "while it computes" is a state the test holds, not a timing:
 the parameter change returns with the gate shut, outputs keep coming from the
 old configuration, and the new one is served once the gate opens.  Which
 configuration served a message is told by the body frame's twist, compared
-with :class:`~planar_kinematics.pipeline.update.Pipeline` run on each
+with :class:`~planar_kinematics.pipeline.runtime.update.Pipeline` run on each
 configuration (the numbers themselves are checked in test_min_perturbation.py
 and test_swimmer_pipeline.py).  The decisions themselves (which configuration, which
-parameters go back) are held in test/pipeline/test_manager.py without rclpy; here
+parameters go back) are held in test/pipeline/runtime/test_manager.py without rclpy; here
 the node's wiring of them: parameter results, topics, log lines.
 """
 
 import numpy as np
 from planar_kinematics.locomotion import min_perturbation
-from planar_kinematics.pipeline.parameters import build_config
-from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
+from planar_kinematics.pipeline.config.parameters import build_config
+from planar_kinematics.pipeline.runtime.update import Pipeline, PUBLISHED
 import pytest
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy

@@ -2,14 +2,14 @@
 kinematics_node on a URDF with centre-of-mass offsets and a leaf battery, floating model.
 
 In-process, as test_node_models.py.  The expected twists come from pinocchio's CRBA
-on the same URDF (support/com_offset_urdf.py; test/pipeline/test_urdf_inertials.py holds the
-models to it): A =
+on the same URDF (support/com_offset_urdf.py;
+test/pipeline/description/test_urdf_inertials.py holds the models to it): A =
 M_xixi^-1 M_xir, carried to the body frame by the notes' eq. (2.63).
 """
 
 import numpy as np
 from planar_kinematics.locomotion.connection import connection_in_body_frame
-from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.config.parameters import build_config
 import pytest
 from std_msgs.msg import Float64MultiArray
 from support.com_offset_urdf import pinocchio_locked_inertia, URDF

@@ -16,8 +16,8 @@ from nav_msgs.msg import Odometry
 import numpy as np
 from planar_kinematics.core.chain import POINTS
 from planar_kinematics.pipeline import wire
-from planar_kinematics.pipeline.parameters import build_config
-from planar_kinematics.pipeline.update import Pipeline, PUBLISHED
+from planar_kinematics.pipeline.config.parameters import build_config
+from planar_kinematics.pipeline.runtime.update import Pipeline, PUBLISHED
 from planar_kinematics.ros import messages, outputs
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSReliabilityPolicy
 from rclpy.serialization import deserialize_message

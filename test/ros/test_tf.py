@@ -15,8 +15,8 @@ import time
 
 from geometry_msgs.msg import PoseArray, TwistStamped
 import numpy as np
-from planar_kinematics.pipeline.parameters import build_config
-from planar_kinematics.pipeline.update import frame_ids
+from planar_kinematics.pipeline.config.parameters import build_config
+from planar_kinematics.pipeline.runtime.update import frame_ids
 from planar_kinematics.ros import messages
 from planar_kinematics.ros.node import KinematicsNode
 import pytest

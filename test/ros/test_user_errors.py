@@ -17,11 +17,11 @@ import time
 
 import numpy as np
 from planar_kinematics.core.body_frame import body_velocities
-from planar_kinematics.pipeline.parameters import build_config, config_from_file
-from planar_kinematics.pipeline.params_file import load_params_file
-from planar_kinematics.pipeline.ros_args import ros_arguments
-from planar_kinematics.pipeline.schema import PARAMETERS, ParameterSpec
-from planar_kinematics.pipeline.update import Pipeline, PUBLISHED, WAITING
+from planar_kinematics.pipeline.config.parameters import build_config, config_from_file
+from planar_kinematics.pipeline.config.params_file import load_params_file
+from planar_kinematics.pipeline.config.ros_args import ros_arguments
+from planar_kinematics.pipeline.config.schema import PARAMETERS, ParameterSpec
+from planar_kinematics.pipeline.runtime.update import Pipeline, PUBLISHED, WAITING
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
 from rclpy.executors import SingleThreadedExecutor

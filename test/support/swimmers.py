@@ -1,6 +1,6 @@
 """Viscous swimmers for the curvature and gait-optimisation tests, built from parameter values."""
 
-from planar_kinematics.pipeline.parameters import build_config
+from planar_kinematics.pipeline.config.parameters import build_config
 
 
 def swimmer_values(lengths=(1.0, 1.0, 1.0), base_link=1, kind='centered', types=None,
@@ -19,5 +19,5 @@ def swimmer_values(lengths=(1.0, 1.0, 1.0), base_link=1, kind='centered', types=
 
 
 def swimmer_config(*args, **kwargs):
-    """Return the :class:`~planar_kinematics.pipeline.parameters.Config` of swimmer_values."""
+    """Return the swimmer_values' :class:`~planar_kinematics.pipeline.config.parameters.Config`."""
     return build_config(swimmer_values(*args, **kwargs))
