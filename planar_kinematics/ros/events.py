@@ -5,12 +5,14 @@ Each :class:`~planar_kinematics.pipeline.update.Event` kind is one :data:`EVENTS
 entry: the kind of warning it is throttled under, its line (formatted only
 when not throttled), whether the line is INFO rather than a warning, and what
 it counts in the diagnostics (:class:`~planar_kinematics.pipeline.health.Health`).
-Pure Python: the node passes the logger and the clock.
+Pure Python: the node passes the logger and the clock (:class:`Throttle`).
 """
 
 from collections import namedtuple
+import math
 
 from planar_kinematics.pipeline.health import NOT_THIS_CHAIN
+from planar_kinematics.pipeline.manager import INFO, WARNING
 from planar_kinematics.pipeline.update import (DROPPED, GAP, IGNORED, NON_FINITE,
                                                ODOMETRY_SKIPPED, OUTSIDE_GRID, PUBLISHED,
                                                RATES_PENDING, SINGULAR, STALE, STALE_JOINTS,
@@ -81,3 +83,64 @@ def not_published(update):
     if update.outcome == DROPPED:
         return f'joint_states/{update.kind}'
     return update.outcome
+
+
+class Throttle:
+    """
+    The node's warnings, at most one of each kind per period, and its events' lines.
+
+    :param logger: the node's logger
+    :param clock: a function returning seconds on a steady clock
+    """
+
+    def __init__(self, logger, clock, period):
+        self._logger = logger
+        self._clock = clock
+        self._period = period
+        self._last = {}
+
+    def may_warn(self, kind):
+        """Return True (and count it) when a warning of this kind is not throttled now."""
+        now = self._clock()
+        if now - self._last.get(kind, -math.inf) >= self._period:
+            self._last[kind] = now
+            return True
+        return False
+
+    def warn(self, kind, text):
+        """Log a warning unless one of its kind went out within the period."""
+        if self.may_warn(kind):
+            self._logger.warning(text)
+
+    def event(self, event, health):
+        """Count an update's event and log its line, throttled (:data:`EVENTS`)."""
+        rule = EVENTS.get(event.kind)
+        if rule is None:
+            return
+        if rule.count is not None:
+            rule.count(health, event)
+        if not self.may_warn(throttle_kind(rule, event)):   # throttled: not even formatted
+            return
+        if rule.info is not None and rule.info(event):
+            self._logger.info(rule.text(event))
+        else:
+            self._logger.warning(rule.text(event))
+
+
+def log(logger, level, text):
+    """Log a line of the configuration manager at its level."""
+    # One call per level: rclpy's logger refuses a second severity from one line.
+    if level == INFO:
+        logger.info(text)
+    elif level == WARNING:
+        logger.warning(text)
+    else:
+        logger.error(text)
+
+
+def clock_jump_text(jump):
+    """Return the warning of a clock jump (rclpy's TimeJump): back, or another source."""
+    if jump.clock_change.name in ('ROS_TIME_ACTIVATED', 'ROS_TIME_DEACTIVATED'):
+        return f'clock changed ({jump.clock_change.name}): inputs and odometry reset'
+    return (f'time jumped back by {-jump.delta.nanoseconds * 1e-9:.3f} s (clock): inputs and '
+            'odometry reset')

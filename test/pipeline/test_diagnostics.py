@@ -423,7 +423,7 @@ def test_a_best_effort_publisher_beside_a_silent_reliable_one_is_no_stall(harnes
                                        velocity=[0.0, 0.0]))
         spin_until(h.executor, lambda: False, 0.02)
         k += 1
-    assert h.node._listeners, 'the silent reliable input was not listened to'
+    assert h.node._inputs.listeners, 'the silent reliable input was not listened to'
     status = h.status(lambda s: {kv.key: kv.value for kv in s.values}.get(
         'joint_states received') == '0')
     v = {kv.key: kv.value for kv in status.values}

@@ -11,7 +11,7 @@ their input streams in test/pipeline/test_update_events.py; the lines reaching
 from planar_kinematics.pipeline import update as pl
 from planar_kinematics.pipeline.health import Health, NOT_THIS_CHAIN
 from planar_kinematics.pipeline.inputs import Gap
-from planar_kinematics.ros.events import EVENTS, not_published, throttle_kind
+from planar_kinematics.ros.events import EVENTS, not_published, Throttle, throttle_kind
 import pytest
 
 OUTCOMES = [pl.DROPPED, pl.WAITING, pl.STALE, pl.NON_FINITE, pl.STALE_JOINTS, pl.OUTSIDE_GRID,
@@ -79,3 +79,41 @@ def test_the_diagnostics_kind_of_an_update():
     assert not_published(_update(pl.IGNORED, 'names no chain joint')) == NOT_THIS_CHAIN
     assert not_published(_update(pl.DROPPED, 'x', 'stamp')) == 'joint_states/stamp'
     assert not_published(_update(pl.STALE, 'x')) == pl.STALE
+
+
+class Logger:
+    """Collects (level, line) as rclpy's logger would log them."""
+
+    def __init__(self):
+        self.lines = []
+
+    def info(self, text):
+        self.lines.append(('info', text))
+
+    def warning(self, text):
+        self.lines.append(('warning', text))
+
+
+def test_the_throttle_lets_one_warning_of_a_kind_through_per_period():
+    now = [0.0]
+    logger = Logger()
+    throttle = Throttle(logger, lambda: now[0], 2.0)
+    throttle.warn('a', 'first')
+    throttle.warn('a', 'again')   # within the period: not logged
+    throttle.warn('b', 'other kind')
+    now[0] = 2.0
+    throttle.warn('a', 'after the period')
+    assert logger.lines == [('warning', 'first'), ('warning', 'other kind'),
+                            ('warning', 'after the period')]
+
+
+def test_the_throttle_counts_an_event_even_when_its_line_is_throttled():
+    logger = Logger()
+    throttle = Throttle(logger, lambda: 0.0, 2.0)
+    health = Health(0.0)
+    event = pl.Event(pl.GAP, Gap(1.0, 1.5, 49, 0.01), odometry=False)
+    throttle.event(event, health)
+    throttle.event(event, health)
+    assert [level for level, _ in logger.lines] == ['warning']
+    assert logger.lines[0][1] == said(event)[2]
+    assert health.gaps == 2

@@ -83,9 +83,9 @@ def test_switching_to_topic_source_subscribes_body_twist(ros_context):
         assert not node.get_subscriptions_info_by_topic('body_twist')
         result = node.set_parameters([Parameter('twist.source', value='topic')])[0]
         assert result.successful
-        assert node._twist_subscription is not None
+        assert node._inputs.subscriptions['body_twist'] is not None
         result = node.set_parameters([Parameter('publish.power', value=False)])[0]
-        assert result.successful and 'power' not in node._output_publishers
+        assert result.successful and 'power' not in node._outputs.by_topic
     finally:
         node.destroy_node()
 
@@ -114,7 +114,7 @@ def test_body_twists_queued_before_switching_to_connection_source_are_harmless(r
             publisher.publish(message)
         time.sleep(0.2)   # queued in the executor
         assert node.set_parameters([Parameter('twist.source', value='connection')])[0].successful
-        assert node._twist_subscription is None
+        assert node._inputs.subscriptions['body_twist'] is None
         for _ in range(10):
             executor.spin_once(timeout_sec=0.05)   # raised AttributeError before the fix
         # Taken as the twists they are (stamped 1 to 5 s), before or after the switch.

@@ -124,16 +124,17 @@ def values(status):
 def test_inputs_that_must_not_be_lost_are_reliable_and_deep(harness):
     # The demo's config: connection and odometry, no body_twist subscription.
     h = harness(swimmer_params())
-    joints = h.node._joint_subscription
+    joints = h.node._inputs.subscriptions['joint_states']
     assert joints.qos_profile.reliability == QoSReliabilityPolicy.RELIABLE
     assert joints.qos_profile.depth == LOSSLESS_DEPTH
-    assert h.node._twist_subscription is None
+    assert h.node._inputs.subscriptions['body_twist'] is None
     # The body twist with odometry too; without odometry or connection the sensor profile.
     h = harness(params_of('three_link_swimmer.yaml', **{'odometry.enabled': True}))
-    assert h.node._twist_subscription.qos_profile.reliability == QoSReliabilityPolicy.RELIABLE
-    assert h.node._joint_subscription.qos_profile.reliability == QoSReliabilityPolicy.RELIABLE
+    subscriptions = h.node._inputs.subscriptions
+    assert subscriptions['body_twist'].qos_profile.reliability == QoSReliabilityPolicy.RELIABLE
+    assert subscriptions['joint_states'].qos_profile.reliability == QoSReliabilityPolicy.RELIABLE
     h = harness(params_of('three_link_swimmer.yaml', **{'odometry.enabled': False}))
-    for subscription in (h.node._joint_subscription, h.node._twist_subscription):
+    for subscription in h.node._inputs.subscriptions.values():
         assert subscription.qos_profile.reliability == QoSReliabilityPolicy.BEST_EFFORT
         assert subscription.qos_profile.depth == qos_profile_sensor_data.depth
 
@@ -142,7 +143,7 @@ def test_a_later_change_keeps_the_qos_and_says_so(harness):
     h = harness(params_of('three_link_swimmer.yaml'))
     h.node.set_parameters([Parameter('odometry.enabled', value=True)])
     assert spin_until(h.executor, lambda: h.probe.warnings('input QoS chosen at start-up'))
-    assert h.node._joint_subscription.qos_profile.reliability == (
+    assert h.node._inputs.subscriptions['joint_states'].qos_profile.reliability == (
         QoSReliabilityPolicy.BEST_EFFORT)
 
 
