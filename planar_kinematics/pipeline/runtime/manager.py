@@ -110,6 +110,13 @@ class ConfigManager:
         return (wants_description(values) and not str(values['robot_description']).strip()
                 and self.robot_description is None)
 
+    @property
+    def latest_description(self):
+        """Return the newest robot_description: the one waiting for its table, else the served."""
+        if self._pending is not None and self._pending.robot_description is not None:
+            return self._pending.robot_description
+        return self.robot_description
+
     def _build(self, values, robot_description, source=min_perturbation_tables.cached_only):
         return build_config(values, robot_description, tables=source, log=self._log)
 
@@ -156,13 +163,15 @@ class ConfigManager:
         if self.waits_for_description(values):
             return Decision()   # nothing to check the chain against yet: checked on arrival
         changed = [(INFO, 'parameters changed: ' + ', '.join(changes))]
+        # A description still waiting for its table is the newest: a change builds on it.
+        latest = self.latest_description
         try:
-            config = self._build(values, self.robot_description)
+            config = self._build(values, latest)
         except ConfigError as error:
             return Decision(False, str(error))
         except min_perturbation_tables.TableNeeded as needed:
-            return self._defer(needed, values, self.robot_description, lambda config: changed,
-                               self._revert)
+            return self._defer(needed, values, latest, lambda config: changed, self._revert)
+        self.robot_description = latest
         decision = self._switch(config, values, Decision())
         decision.logs.extend(changed)
         return decision
@@ -183,7 +192,7 @@ class ConfigManager:
         :param text: the URDF of the message
         :param values: the parameters' values now
         """
-        if text == self.robot_description or not wants_description(values) or str(
+        if text == self.latest_description or not wants_description(values) or str(
                 values['robot_description']).strip():
             self.robot_description = text   # unchanged, or the parameter is in use: kept
             return Decision(description='ignored')
@@ -244,6 +253,8 @@ class ConfigManager:
                                  lambda *arguments: table)
         except ConfigError as error:
             return pending.refused(error, current)
+        if pending.robot_description is not None:
+            self.robot_description = pending.robot_description   # the one now served
         decision = self._switch(config, pending.values, Decision(
             first_chain=pending.robot_description is not None and self.config is None))
         decision.logs.append((INFO, 'min_perturbation table ready: switched to the new '

@@ -235,6 +235,42 @@ def test_a_robot_description_needing_a_table_is_computed_aside(builder):
     assert builder.calls == 2
 
 
+def _serving_d1_while_d2_computes(builder):
+    params = values(SWIMMER, URDF, TABLE)
+    manager, _ = started(SWIMMER, URDF, TABLE)
+    d1 = serial_urdf([0.3, 0.4, 0.3])
+    manager.description(d1, params)
+    builder.gate.set()
+    poll(manager, params)
+    builder.gate.clear()
+    assert manager.description(serial_urdf([0.5, 0.2, 0.3]), params).description == 'accepted'
+    return manager, params, d1
+
+
+def test_a_change_while_a_description_computes_builds_on_that_description(builder):
+    # The description waiting for its table is the newest: a parameter change made
+    # meanwhile must not bring back the one served before it.
+    manager, params, _ = _serving_d1_while_d2_computes(builder)
+    changed = {**params, 'frame_prefix': 'r1/'}
+    manager.parameters({'frame_prefix': 'r1/'}, changed)
+    builder.gate.set()
+    if manager.computing:
+        poll(manager, changed)
+    np.testing.assert_allclose(manager.config.chain.link_lengths, [0.5, 0.2, 0.3], atol=1e-12)
+    assert manager.config.frame_prefix == 'r1/'
+
+
+def test_the_served_description_again_supersedes_the_one_computing(builder):
+    # D1 served, D2 computing, then D1 republished: D1 is the newest, D2 must not follow.
+    manager, params, d1 = _serving_d1_while_d2_computes(builder)
+    again = manager.description(d1, params)
+    assert again.description == 'accepted'
+    builder.gate.set()
+    if manager.computing:
+        poll(manager, params)
+    np.testing.assert_allclose(manager.config.chain.link_lengths, [0.3, 0.4, 0.3], atol=1e-12)
+
+
 def test_a_robot_description_whose_table_cannot_be_used_is_refused_in_its_own_line(builder):
     builder.outcome = ValueError('the minimum-perturbation frame on this grid is not finite')
     params = values(SWIMMER, URDF, TABLE)
