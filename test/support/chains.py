@@ -1,0 +1,40 @@
+"""
+The chains the tests run on, as node parameters, each written once.
+
+A test module that needs more settings adds them to a copy:
+``dict(THREE_LINK, **{'odometry.enabled': True})``.  The values are plain
+choices (no reference derives from them); what a test checks comes from its
+oracle.
+
+- :data:`THREE_LINK`: the seeds' three-link chain of unit links, mobile;
+- :data:`FIVE_LINK`: five unequal links, mobile;
+- :data:`TWO_LINK_ARM`: two links on a fixed base;
+- :data:`SWIMMER`: a three-link swimmer answering through the viscous connection;
+- :data:`UNEQUAL_SWIMMER`: the same joints on unequal links (0.5, 0.8, 0.6).
+"""
+
+THREE_LINK = {
+    'chain.link_names': ['link1', 'link2', 'link3'],
+    'chain.link_lengths': [1.0, 1.0, 1.0],
+    'chain.joint_names': ['alpha1', 'alpha2'],
+}
+
+FIVE_LINK = {
+    'chain.link_names': ['l1', 'l2', 'l3', 'l4', 'l5'],
+    'chain.link_lengths': [0.5, 0.7, 0.4, 0.9, 0.3],
+    'chain.joint_names': ['q1', 'q2', 'q3', 'q4'],
+}
+
+TWO_LINK_ARM = {
+    'chain.link_names': ['a', 'b'], 'chain.link_lengths': [1.0, 0.5],
+    'chain.joint_names': ['alpha1', 'alpha2'], 'chain.base': 'fixed',
+}
+
+SWIMMER = {
+    'chain.link_names': ['tail', 'middle', 'head'],
+    'chain.link_lengths': [0.3, 0.4, 0.3],
+    'chain.joint_names': ['alpha1', 'alpha2'],
+    'twist.source': 'connection',
+}
+
+UNEQUAL_SWIMMER = dict(SWIMMER, **{'chain.link_lengths': [0.5, 0.8, 0.6]})
