@@ -64,13 +64,7 @@ class BodyFrame:
         # min_perturbation: beta = (the start frame) E(r) (offset), E tabulated.
         self.table = table
         self.start = start if kind == MIN_PERTURBATION else kind
-        masses = chain.link_masses
-        with np.errstate(over='ignore'):
-            total = masses.sum()
-        if not math.isfinite(total):   # huge masses (1e308 kg): the weights are ratios
-            masses = masses / masses.max()
-            total = masses.sum()
-        self.weights = masses / total
+        self.weights = chain.kernels.mass_fractions
         self._offset = (complex(offset[0], offset[1]), float(offset[2]))
         N = chain.N
         # The middle joint for an even chain: the one joining links N/2 and N/2 + 1.
@@ -187,7 +181,7 @@ class BodyFrame:
             raise ChainError(f"input_frame = {input_frame!r}: must be 'base' or 'body'")
         base = chain.mobile and xi is not None and input_frame == 'base'
         state = KinematicState(chain, r, r_dot, chain.kernels.propagate(
-            r, r_dot, xi if base else _REST, self.start_frame.weights_for_kernel))
+            r, r_dot, xi if base else _REST, self.start_frame.uses_means))
         state.beta = self.beta_of_state(state)
         if chain.mobile and xi is not None and not base:
             state.add_base_twist(*base_from_beta(state.beta, complex(xi[0], xi[1]), xi[2]))
@@ -376,7 +370,7 @@ def base_from_beta(beta, xi_v, xi_w):
 class LinkPoint:
     """``link``: a link's proximal, medial or distal frame (``centered``, N odd: g_{(N+1)/2})."""
 
-    weights_for_kernel = None
+    uses_means = False
 
     def __init__(self, body_frame, link, point):
         chain = body_frame.chain
@@ -407,7 +401,7 @@ class MiddleJoint:
     spatial velocity is the mean of links k and k + 1's.
     """
 
-    weights_for_kernel = None
+    uses_means = False
 
     def __init__(self, body_frame, k, j):
         chain = body_frame.chain
@@ -445,16 +439,14 @@ class ComMean:
 
     beta_dot is the weighted mean of the medial points' velocities; its spatial
     velocity moves the reference to the origin: v_beta = z_dot - i omega z, the
-    notes' T_beta R_{beta^-1} beta_dot.
+    notes' T_beta R_{beta^-1} beta_dot.  They are the state's medial means,
+    propagated with it (``uses_means``).
     """
+
+    uses_means = True
 
     def __init__(self, body_frame):
         self.weights = body_frame.weights
-        self._weight_list = self.weights.tolist()
-        # Complex copies for the complex sums: complex * complex skips float's failed __mul__.
-        self._complex_weights = [complex(x) for x in self._weight_list]
-        # Kernels.propagate accumulates the four sums in its own pass.
-        self.weights_for_kernel = (self._weight_list, self._complex_weights)
 
     def batch(self, theta, u, frames, V_v, V_w, r, P=None):
         """Return (z, theta, V_v, V_w) of the frame on arrays (P: medial points' velocities)."""
@@ -471,14 +463,8 @@ class ComMean:
 
     def one(self, state):
         """Return (z, theta, V_v, V_w) of the frame from a state."""
-        if state.sums is not None:
-            z, angle, w_beta, z_dot = state.sums
-            return z, angle, z_dot - 1j * w_beta * z, w_beta
-        w, w_c = self._weight_list, self._complex_weights
-        z = sum(map(mul, w_c, state.z), 0j)
-        w_beta = sum(map(mul, w, state.omega))
-        z_dot = sum(map(mul, w_c, map(mul, state.e, state.v)), 0j)
-        return z, sum(map(mul, w, state.theta)), z_dot - 1j * w_beta * z, w_beta
+        z, angle, w_beta, z_dot = state.means or state.medial_means()
+        return z, angle, z_dot - 1j * w_beta * z, w_beta
 
 
 class PrincipalAxesFrame:
@@ -491,7 +477,7 @@ class PrincipalAxesFrame:
     gives values there that are not meaningful (omega nan at an isotropic moment).
     """
 
-    weights_for_kernel = None
+    uses_means = False
 
     def __init__(self, body_frame):
         self.weights = body_frame.weights

@@ -106,7 +106,7 @@ def _link_masses(link_masses, link_lengths, N):
         if mass < 0.0:
             raise ChainError(f'chain.link_masses[{k}] = {mass}: must be positive '
                              '(or 0: a massless link)')
-    if link_masses.sum() <= 0.0:
+    if not np.any(link_masses > 0.0):   # not the sum: 1e308 kg twice overflows it
         raise ChainError(f'chain.link_masses = {link_masses.tolist()}: every link '
                          'massless; the chain needs a positive total mass')
     return link_masses

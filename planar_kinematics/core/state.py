@@ -18,6 +18,7 @@ Build one with :meth:`BodyFrame.state <planar_kinematics.core.body_frame.BodyFra
 """
 
 from cmath import rect
+from operator import mul
 
 import numpy as np
 from planar_kinematics.core.chain import LinkFrames, POINTS
@@ -29,7 +30,7 @@ _POINT_SIGN = {'proximal': -1.0, 'medial': 0.0, 'distal': 1.0}
 class KinematicState:
     """Poses and body velocities of every frame of one configuration; see the module."""
 
-    __slots__ = ('chain', 'r', 'r_dot', 'e', 'z', 'theta', 'v', 'omega', 'sums', 'beta',
+    __slots__ = ('chain', 'r', 'r_dot', 'e', 'z', 'theta', 'v', 'omega', 'means', 'beta',
                  '_arrays', '_derived')
 
     def __init__(self, chain, r, r_dot, propagated):
@@ -39,11 +40,11 @@ class KinematicState:
         :param chain: the :class:`~planar_kinematics.core.chain.Chain`
         :param r: joint values, n floats
         :param r_dot: joint rates, n floats
-        :param propagated: (e, z, theta, v, omega) lists and the weighted sums (or
-            None) from :meth:`~planar_kinematics.core.kernels.Kernels.propagate`
+        :param propagated: (e, z, theta, v, omega) lists and the medial frames' mass-weighted
+            means (or None) from :meth:`~planar_kinematics.core.kernels.Kernels.propagate`
         """
         self.chain, self.r, self.r_dot = chain, r, r_dot
-        self.e, self.z, self.theta, self.v, self.omega, self.sums = propagated
+        self.e, self.z, self.theta, self.v, self.omega, self.means = propagated
         self.beta = None      # (z, theta, V_v, V_w), set by the body frame
         self._arrays = None
         self._derived = {}
@@ -68,9 +69,24 @@ class KinematicState:
             omega[i] += xi_w
         z, angle, V_v, V_w = self.beta
         self.beta = z, angle, V_v + xi_v, V_w + xi_w
-        self.sums = None     # they were of the velocities before
+        self.means = None    # they were of the velocities before
         self._arrays = None
         self._derived = {}
+
+    def medial_means(self):
+        """
+        Return the medial frames' mass-weighted means (z, theta, omega, e v), w_i = m_i / sum m.
+
+        The sums sum w_i z_i, sum w_i theta_i, sum w_i omega_i and sum w_i e_i v_i
+        (the mean medial point's position, the mean angle and angular rate, the
+        mean point's velocity in base coordinates): propagated with the state when
+        it was asked for, else summed here over the lists.
+        """
+        if self.means is not None:
+            return self.means
+        w, w_c = self.chain.kernels.mean_weight_lists
+        return (sum(map(mul, w_c, self.z), 0j), sum(map(mul, w, self.theta)),
+                sum(map(mul, w, self.omega)), sum(map(mul, w_c, map(mul, self.e, self.v)), 0j))
 
     # -- the outputs, in plain Python ------------------------------------------
 

@@ -8,6 +8,8 @@ the table-based complex kernel, and the iterative Jacobians (the notes' eq.
 (``propagate``) and the batch path of :meth:`Chain.body_velocities`.
 """
 
+import pathlib
+
 from hypothesis import given
 import numpy as np
 from planar_kinematics.core import se2
@@ -42,6 +44,38 @@ def test_propagate_equals_iterative_jacobians(case):
     g = chain.compose_frames(r).g
     _close(np.stack([np.real(z), np.imag(z), theta], axis=-1), g, 1e-9)
     _close(np.array(e), np.exp(1j * g[:, 2]), 1e-9)
+
+
+@PROPERTY_SETTINGS
+@given(chains())
+def test_propagated_means_are_the_mass_weighted_means_of_the_composed_medial_frames(case):
+    # The readable side: g_i composed link by link, its velocity J_g q_dot turned
+    # into base coordinates; the weights m_i / sum m from the description.
+    desc, r, r_dot, xi_b = case
+    chain = Chain.from_description(**desc)
+    q_dot = np.concatenate([xi_b, r_dot]) if chain.mobile else r_dot
+    g = chain.compose_frames(r).g                                   # (N, 3)
+    xi_g = chain.jacobians(r).g @ q_dot                             # (N, 3)
+    w = np.asarray(desc['link_masses'], dtype=float)
+    w = w / w.sum()
+    e = np.exp(1j * g[:, 2])
+    expected = (w @ (g[:, 0] + 1j * g[:, 1]), w @ g[:, 2], w @ xi_g[:, 2],
+                w @ (e * (xi_g[:, 0] + 1j * xi_g[:, 1])))
+    means = chain.kernels.propagate(r.tolist(), r_dot.tolist(), xi_b.tolist(), means=True)[5]
+    _close(np.array(means), np.array(expected), 1e-9)
+    assert chain.kernels.propagate(r.tolist(), r_dot.tolist(), xi_b.tolist())[5] is None
+
+
+def test_the_kernels_name_no_kind_of_body_frame():
+    # A body frame asks for what it needs (uses_means); the kernels serve any.
+    from planar_kinematics.core import body_frame, kernels
+    source = pathlib.Path(kernels.__file__).read_text(encoding='utf-8')
+    # Every kind's name but 'link', a word the kernels use for links.
+    kinds = (set(body_frame.START_FRAMES) | {body_frame.MIN_PERTURBATION}) - {body_frame.LINK}
+    classes = {'ComMean', 'PrincipalAxesFrame', 'LinkPoint', 'MiddleJoint', 'ShapeTable'}
+    named = sorted(word for word in kinds | classes
+                   if word in source or word.replace('_', ' ') in source)
+    assert not named, f'core/kernels.py names kinds of body frame: {named}'
 
 
 @PROPERTY_SETTINGS

@@ -45,9 +45,9 @@ def test_state_twists_equal_jacobians_times_rates_for_either_input_frame(kind, c
         close(state.twist_array(point), J @ q_dot, 1e-9)
     xi_beta = bf.jacobian(r) @ q_dot
     close(np.array(state.beta_twist()), xi_beta, 1e-9)
-    # beta from the kernel's fused sums (com_mean) and from the state's lists agree.
+    # beta from the means propagated with the state (com_mean) and summed after agree.
     fused = bf.beta_of_state(state)
-    state.sums = None
+    state.means = None
     close(np.array(bf.beta_of_state(state)), np.array(fused), 1e-12)
     if chain.mobile:
         # xi given as beta's velocity: the state is the same motion.
