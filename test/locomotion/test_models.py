@@ -27,6 +27,7 @@ from planar_kinematics.pipeline.config.parameters import build_config
 import pytest
 
 from support import reference_kinematics as ref
+from support.chains import UNEQUAL_SWIMMER
 from support.strategies import chains, PROPERTY_SETTINGS
 
 pin = pytest.importorskip('pinocchio')
@@ -66,15 +67,11 @@ def test_default_link_inertia_is_a_thin_rod():
     np.testing.assert_allclose(physics.inertias, [2.0 * 0.36 / 12, 3.0 * 1.44 / 12])
 
 
-FLOATER = {
-    'chain.link_names': ['tail', 'middle', 'head'],
-    'chain.link_lengths': [0.5, 0.8, 0.6],
+FLOATER = dict(UNEQUAL_SWIMMER, **{
     'chain.link_masses': [1.0, 2.0, 1.5],
     'chain.link_inertias': [0.05, 0.2, 0.08],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-    'twist.source': 'connection',
     'physics.model': 'floating',
-}
+})
 
 
 def _link_tensors(config):

@@ -13,16 +13,13 @@ import math
 
 import numpy as np
 import pytest
+from support import chains
 from support.model import Model, write_params
 from support.tools import (input_records, read_bag, run_tool, smooth_inputs, split, stamp_of,
                            write_bag, xi_of)
 
-U_CHAIN = {
-    'chain.link_names': ['tail', 'middle', 'head'], 'chain.link_lengths': [3.0, 1.0, 3.0],
-    'chain.joint_names': ['j1', 'j2'], 'chain.base_link': 'middle',
-    'body_frame.type': 'principal_axes', 'body_frame.offset': [0.2, 0.0, -0.3],
-    'publish.frames': ['medial', 'distal'],
-}
+U_CHAIN = dict(chains.U_CHAIN, **{'body_frame.offset': [0.2, 0.0, -0.3],
+                                  'publish.frames': ['medial', 'distal']})
 UNDEFINED = 4
 
 

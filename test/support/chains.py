@@ -10,7 +10,10 @@ oracle.
 - :data:`FIVE_LINK`: five unequal links, mobile;
 - :data:`TWO_LINK_ARM`: two links on a fixed base;
 - :data:`SWIMMER`: a three-link swimmer answering through the viscous connection;
-- :data:`UNEQUAL_SWIMMER`: the same joints on unequal links (0.5, 0.8, 0.6).
+- :data:`UNEQUAL_SWIMMER`: the same joints on unequal links (0.5, 0.8, 0.6);
+- :data:`U_CHAIN`: long end links on a short middle one (3, 1, 3) with the
+  principal_axes body frame: at (pi/2, pi/2) a U, whose ends lie across the
+  major axis, so the frame is undefined there.
 """
 
 THREE_LINK = {
@@ -38,3 +41,9 @@ SWIMMER = {
 }
 
 UNEQUAL_SWIMMER = dict(SWIMMER, **{'chain.link_lengths': [0.5, 0.8, 0.6]})
+
+U_CHAIN = {
+    'chain.link_names': ['tail', 'middle', 'head'], 'chain.link_lengths': [3.0, 1.0, 3.0],
+    'chain.joint_names': ['j1', 'j2'], 'chain.base_link': 'middle',
+    'body_frame.type': 'principal_axes',
+}

@@ -11,13 +11,10 @@ such a chain.  Used by the configuration manager's tests and the node's.
 import threading
 
 from planar_kinematics.locomotion import min_perturbation
+# The shared swimmer, named here beside TABLE: test/pipeline/runtime/test_manager.py and
+# test/ros/test_node_tables.py import both from this module.
+from support.chains import SWIMMER  # noqa: F401
 
-SWIMMER = {
-    'chain.link_names': ['tail', 'middle', 'head'],
-    'chain.link_lengths': [0.3, 0.4, 0.3],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-    'twist.source': 'connection',
-}
 TABLE = {'body_frame.type': 'min_perturbation', 'body_frame.min_perturbation.range': 0.6,
          'body_frame.min_perturbation.points': 7}
 GATE_TIMEOUT = 20.0   # s: a broken caller must not hang the suite

@@ -15,17 +15,15 @@ messages in all; on failure hypothesis prints the seed and the shrunk stream.
 from hypothesis import given, HealthCheck, settings
 from planar_kinematics.pipeline.config.parameters import build_config
 from planar_kinematics.pipeline.runtime import update as pl
+from support.chains import FIVE_LINK
 from support.fuzz import assert_equal_history_free, assert_finite, GOOD_COVARIANCE, stream
 
-CHAIN = {
-    'chain.link_names': ['l1', 'l2', 'l3', 'l4', 'l5'],
-    'chain.link_lengths': [0.5, 0.7, 0.4, 0.9, 0.3],
-    'chain.joint_names': ['q1', 'q2', 'q3', 'q4'],
+CHAIN = dict(FIVE_LINK, **{
     'chain.joint_types': ['revolute', 'prismatic', 'revolute', 'revolute'],
     'odometry.enabled': True, 'publish.link_poses': True, 'publish.markers': True,
     'publish.jacobians': True, 'publish.aggregate': True, 'tf.enabled': True,
     'publish.frames': ['proximal', 'medial', 'distal'],
-}
+})
 CONFIGS = {
     'body': CHAIN,
     'world_aligned': dict(CHAIN, **{'publish.representation': 'world_aligned',

@@ -20,13 +20,9 @@ from planar_kinematics.core.chain import LinkFrames
 from planar_kinematics.pipeline.config.parameters import build_config
 from planar_kinematics.pipeline.runtime import update as pl
 import pytest
+from support.chains import FIVE_LINK
 
-FIVE = {
-    'chain.link_names': ['l1', 'l2', 'l3', 'l4', 'l5'],
-    'chain.link_lengths': [0.5, 0.7, 0.4, 0.9, 0.3],
-    'chain.joint_names': ['q1', 'q2', 'q3', 'q4'],
-    'twist.timeout': 1000.0,
-}
+FIVE = dict(FIVE_LINK, **{'twist.timeout': 1000.0})
 ESTIMATING = dict(FIVE, **{'joint_states.estimate_velocity': True,
                            'joint_states.velocity_estimator': 'finite_difference'})
 JOINTS = ['q1', 'q2', 'q3', 'q4']

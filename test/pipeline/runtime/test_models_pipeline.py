@@ -15,13 +15,8 @@ from planar_kinematics.locomotion.connection import CONDITION_LIMIT, connection_
 from planar_kinematics.pipeline.config.parameters import build_config
 from planar_kinematics.pipeline.runtime.update import non_finite, Pipeline, PUBLISHED, SINGULAR
 import pytest
+from support.chains import UNEQUAL_SWIMMER as CHAIN
 
-CHAIN = {
-    'chain.link_names': ['tail', 'middle', 'head'],
-    'chain.link_lengths': [0.5, 0.8, 0.6],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-    'twist.source': 'connection',
-}
 NAMES = CHAIN['chain.joint_names']
 SNAKE = dict(CHAIN, **{'physics.model': 'wheeled', 'physics.wheels': ['tail', 'middle', 'head'],
                        'publish.connection': True, 'odometry.enabled': True,

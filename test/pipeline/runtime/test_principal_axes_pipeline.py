@@ -15,17 +15,13 @@ import numpy as np
 from planar_kinematics.pipeline.config.parameters import build_config
 from planar_kinematics.pipeline.runtime.update import Pipeline, PUBLISHED, UNDEFINED_FRAME
 import pytest
+from support.chains import U_CHAIN
 from support.reference_kinematics import expm, hat, mat, xyt
 
 HEXAGON = {
     'chain.link_names': [f'l{i}' for i in range(6)], 'chain.link_lengths': [1.0] * 6,
     'chain.joint_names': [f'j{i}' for i in range(5)], 'chain.base_link': 'l2',
     'body_frame.type': 'principal_axes', 'body_frame.offset': [0.1, -0.05, 0.3],
-}
-U_CHAIN = {
-    'chain.link_names': ['tail', 'middle', 'head'], 'chain.link_lengths': [3.0, 1.0, 3.0],
-    'chain.joint_names': ['j1', 'j2'], 'chain.base_link': 'middle',
-    'body_frame.type': 'principal_axes',
 }
 EVERYTHING = {
     'publish.frames': ['proximal', 'medial', 'distal'],

@@ -17,30 +17,17 @@ from planar_kinematics.pipeline.config import schema
 from planar_kinematics.pipeline.config.parameters import build_config
 from planar_kinematics.pipeline.runtime import update as pl
 import pytest
+from support.chains import FIVE_LINK, THREE_LINK, TWO_LINK_ARM
 from support.model import model
 from support.oracles import expected_fd
 
-FIVE = {
-    'chain.link_names': ['l1', 'l2', 'l3', 'l4', 'l5'],
-    'chain.link_lengths': [0.5, 0.7, 0.4, 0.9, 0.3],
-    'chain.joint_names': ['q1', 'q2', 'q3', 'q4'],
-}
 EVERYTHING = {
     'odometry.enabled': True, 'publish.link_poses': True, 'publish.markers': True,
     'publish.jacobians': True, 'publish.aggregate': True,
     'publish.frames': ['proximal', 'medial', 'distal'],
 }
-THREE = {
-    'chain.link_names': ['link1', 'link2', 'link3'],
-    'chain.link_lengths': [1.0, 1.0, 1.0],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-    'twist.timeout': 1000.0,
-}
-FIXED = {
-    'chain.link_names': ['a', 'b'], 'chain.link_lengths': [1.0, 0.5],
-    'chain.joint_names': ['alpha1', 'alpha2'], 'chain.base': 'fixed',
-    'publish.frames': ['medial', 'distal'],
-}
+THREE = dict(THREE_LINK, **{'twist.timeout': 1000.0})
+FIXED = dict(TWO_LINK_ARM, **{'publish.frames': ['medial', 'distal']})
 JOINTS4 = ['q1', 'q2', 'q3', 'q4']
 GOOD_R = [0.3, -0.4, 0.5, -0.2]
 GOOD_RATE = [0.1, 0.2, -0.3, 0.4]
@@ -87,8 +74,8 @@ def answered_like_fresh(update, params, t, r, r_dot, xi=None, names=JOINTS4):
 # -- 1, 2: never crash, never publish non-finite ----------------------------------
 
 @pytest.mark.parametrize('params, positions', [
-    (FIVE, [0.0, 0.0, 1e308, 1e308]),   # body_frame.py: rect(1.0, -inf)
-    (dict(FIVE, **{'publish.link_poses': True}), [-1.5e308, 0.0, -1.5e308, 0.0]),
+    (FIVE_LINK, [0.0, 0.0, 1e308, 1e308]),   # body_frame.py: rect(1.0, -inf)
+    (dict(FIVE_LINK, **{'publish.link_poses': True}), [-1.5e308, 0.0, -1.5e308, 0.0]),
 ])
 def test_huge_positions_are_dropped_and_the_next_message_answered(params, positions):
     p = make(params)
@@ -101,7 +88,7 @@ def test_huge_positions_are_dropped_and_the_next_message_answered(params, positi
 
 
 def test_huge_twist_then_late_joint_state_with_odometry():
-    params = dict(FIVE, **{'odometry.enabled': True, 'twist.timeout': 1e7})
+    params = dict(FIVE_LINK, **{'odometry.enabled': True, 'twist.timeout': 1e7})
     p = make(params)
     p.body_twist(0.0, (0.0, 0.0, 1e306))
     update = p.joint_state(0.0, JOINTS4, GOOD_R, GOOD_RATE)   # world.py: remainder(inf)
@@ -114,9 +101,9 @@ def test_huge_twist_then_late_joint_state_with_odometry():
 
 def test_odometry_never_turns_nan_and_recovers():
     # The reproduction: twist (1e306, 0, 0) at t = 1, a normal one at t = 1e6.
-    params = dict(FIVE, **{'odometry.enabled': True, 'publish.link_poses': True,
-                           'twist.timeout': 1e7, 'body_frame.type': 'link',
-                           'body_frame.link': 'l3'})
+    params = dict(FIVE_LINK, **{'odometry.enabled': True, 'publish.link_poses': True,
+                                'twist.timeout': 1e7, 'body_frame.type': 'link',
+                                'body_frame.link': 'l3'})
     p = make(params)
     p.body_twist(1.0, (1e306, 0.0, 0.0))
     finite_numbers(p.joint_state(1.0, JOINTS4, GOOD_R, [0.0] * 4))

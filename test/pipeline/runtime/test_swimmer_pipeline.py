@@ -18,17 +18,14 @@ from planar_kinematics.pipeline.config.parameters import build_config
 from planar_kinematics.pipeline.runtime.update import (NON_FINITE, OUTSIDE_GRID, Pipeline,
                                                        PUBLISHED, STALE)
 import pytest
+from support import chains
 from support.oracles import fd_connection_in_body_frame
 
-SWIMMER = {
-    'chain.link_names': ['tail', 'middle', 'head'],
-    'chain.link_lengths': [0.3, 0.4, 0.3],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-    'twist.source': 'connection',
+SWIMMER = dict(chains.SWIMMER, **{
     'physics.drag_coefficient': 2.5,
     'physics.drag_ratio': 3.0,
     'publish.frames': ['proximal', 'medial', 'distal'],
-}
+})
 NAMES = SWIMMER['chain.joint_names']
 
 
