@@ -22,11 +22,10 @@ from planar_kinematics.pipeline.runtime.update import Pipeline, PUBLISHED
 import pytest
 from rosbags.rosbag2 import Reader
 from support import reference_kinematics as ref
-from support.model import Model
+from support.model import Model, read_params_file, write_params
 from support.tools import (assert_clean_error, CONFIG, demo_like_bag, input_records, JOINT_STATE,
                            joint_state, read_bag, run_tool, smooth_inputs, split, stamp_of,
                            TWIST_STAMPED, twist_stamped, TYPESTORE, write_bag, xi_of)
-import yaml
 
 SWIMMER = CONFIG / 'three_link_swimmer.yaml'
 RP_ARM = CONFIG / 'rp_arm.yaml'
@@ -110,13 +109,8 @@ def test_fixed_rp_arm_matches_the_notes_closed_form(tmp_path):
 
 def finite_difference(params, tmp_path):
     """Return a copy of a params file with joint_states.velocity_estimator finite_difference."""
-    with open(params, encoding='utf-8') as stream:
-        document = yaml.safe_load(stream)
-    document['/**']['ros__parameters'].setdefault('joint_states', {})['velocity_estimator'] = \
-        'finite_difference'
-    path = tmp_path / f'finite_difference_{params.name}'
-    path.write_text(yaml.safe_dump(document), encoding='utf-8')
-    return path
+    return params_file(tmp_path, params,
+                       **{'joint_states.velocity_estimator': 'finite_difference'})
 
 
 def test_rates_are_estimated_without_velocities(tmp_path):
@@ -277,11 +271,7 @@ def test_matching_joints_then_the_missing_body_twist(tmp_path):
 
 
 def test_bad_params(tmp_path, swimmer_bag):
-    with open(SWIMMER, encoding='utf-8') as stream:
-        document = yaml.safe_load(stream)
-    document['/**']['ros__parameters']['chain']['link_lengths'] = [1.0, -0.5, 1.0]
-    params = tmp_path / 'bad.yaml'
-    params.write_text(yaml.safe_dump(document), encoding='utf-8')
+    params = params_file(tmp_path, SWIMMER, **{'chain.link_lengths': [1.0, -0.5, 1.0]})
     result = run_tool(TOOL, '--params', params, swimmer_bag, tmp_path / 'out')
     assert_clean_error(result, 'chain.link_lengths[1] = -0.5', 'must be positive')
     result = run_tool(TOOL, '--params', tmp_path / 'missing.yaml', swimmer_bag, tmp_path / 'out')
@@ -308,17 +298,8 @@ def test_usage_error_without_params(tmp_path, swimmer_bag):
 
 def params_file(tmp_path, base, **overrides):
     """Write a copy of the params file ``base`` with dotted-name overrides; return its path."""
-    with open(base, encoding='utf-8') as stream:
-        document = yaml.safe_load(stream)
-    params = document['/**']['ros__parameters']
-    for name, value in overrides.items():
-        *groups, leaf = name.split('.')
-        node = params
-        for group in groups:
-            node = node.setdefault(group, {})
-        node[leaf] = value
     path = tmp_path / f'{base.stem}_{len(list(tmp_path.iterdir()))}.yaml'
-    path.write_text(yaml.safe_dump(document), encoding='utf-8')
+    write_params(path, dict(read_params_file(base), **overrides))
     return path
 
 
@@ -484,13 +465,12 @@ def test_link_twists_equal_finite_differences_of_forward_kinematics(tmp_path):
     lengths = [0.4, 0.7, 1.1, 0.5, 0.9]
     types = ['revolute', 'prismatic', 'revolute', 'revolute']
     names = [f'q{k}' for k in range(4)]
-    params = {'chain': {'link_names': [f'link{i + 1}' for i in range(5)],
-                        'link_lengths': lengths, 'joint_names': names, 'joint_types': types,
-                        'base': 'mobile', 'base_link': 'link3'},
-              'twist': {'input_frame': 'base'},
-              'publish': {'frames': ['proximal', 'medial', 'distal']}}
     path = tmp_path / 'five.yaml'
-    path.write_text(yaml.safe_dump({'/**': {'ros__parameters': params}}), encoding='utf-8')
+    write_params(path, {
+        'chain.link_names': [f'link{i + 1}' for i in range(5)], 'chain.link_lengths': lengths,
+        'chain.joint_names': names, 'chain.joint_types': types, 'chain.base': 'mobile',
+        'chain.base_link': 'link3', 'twist.input_frame': 'base',
+        'publish.frames': ['proximal', 'medial', 'distal']})
     config = config_from_file(path)
     times, r, r_dot, xi = smooth_inputs(4, 12, seed=12)
     records = []

@@ -20,10 +20,10 @@ from planar_kinematics.offline.displacement import displacements_per_cycle
 from planar_kinematics.pipeline.config.parameters import build_config, config_from_file
 import pytest
 from scipy.integrate import quad, solve_ivp
-from support.model import Model
+from support.chains import THREE_LINK
+from support.model import Model, read_params_file, write_params
 from support.oracles import fd_connection_in_body_frame
 from support.tools import CONFIG, input_records, read_bag, REPO, run_tool, write_bag, xi_of
-import yaml
 
 SWIMMER = {
     'chain.link_names': ['a', 'b', 'c', 'd'],
@@ -168,15 +168,13 @@ def test_gait_tool_errors_are_one_line(args, message):
     (['--gait', 'ellipse', '--axes', '1e160', '1'], {}, 'the gait is not finite'),
     # A 1e308 m offset: matplotlib raised OverflowError with a traceback while plotting;
     # now the parameters refuse it (beyond 1e100).
-    ([], {'offset': [1e308, 0.0, 1e308]}, 'body_frame.offset[0] = 1e+308: beyond'),
+    ([], {'body_frame.offset': [1e308, 0.0, 1e308]}, 'body_frame.offset[0] = 1e+308: beyond'),
     # The period overflows: times are inf.
     (['--frequency', '1e-308', '--cycles', '2'], {}, 'the gait is not finite'),
 ])
 def test_gait_tool_refuses_huge_results_in_one_line(tmp_path, args, extra, message):
-    params = yaml.safe_load((CONFIG / 'swimmer_viscous.yaml').read_text())
-    params['/**']['ros__parameters']['body_frame'].update(extra)
-    path = tmp_path / 'params.yaml'
-    path.write_text(yaml.safe_dump(params))
+    path = write_params(tmp_path / 'params.yaml',
+                        dict(read_params_file(CONFIG / 'swimmer_viscous.yaml'), **extra))
     result = _tool('--params', str(path), '--steps', '16', '--output', str(tmp_path / 'a.png'),
                    *args)
     assert result.returncode == 1 and message in result.stderr, result.stderr
@@ -194,9 +192,7 @@ def test_bag_tool_replays_a_swimmer_without_body_twist(tmp_path):
     source = write_bag(tmp_path / 'in', input_records(model, times, r, r_dot))
     result = run_tool('planar_kinematics_bag', '--params', params, source, tmp_path / 'out')
     assert result.returncode == 0, result.stderr
-    config = build_config({**{'chain.link_names': ['link1', 'link2', 'link3'],
-                              'chain.link_lengths': [1.0, 1.0, 1.0],
-                              'chain.joint_names': ['alpha1', 'alpha2']}})
+    config = build_config(THREE_LINK)
     beta = read_bag(tmp_path / 'out')['/body_frame/twist']
     assert len(beta) == 5
     for k, (_, _, msg) in enumerate(beta):
@@ -210,18 +206,8 @@ def test_bag_tool_replays_a_swimmer_without_body_twist(tmp_path):
 def test_bag_tool_runs_swimmer_configs_without_odometry_per_message(tmp_path, extra):
     # Without odometry the bag tool would batch; the connection and a tabulated frame
     # are not in its lockstep path, so it must fall back to the node's pipeline.
-    params = {'chain': {'link_names': ['link1', 'link2', 'link3'],
-                        'link_lengths': [1.0, 1.0, 1.0], 'joint_names': ['alpha1', 'alpha2']},
-              'twist': {'source': 'connection'}}
-    for name, value in extra.items():
-        section, key = name.split('.', 1)
-        node = params.setdefault(section, {})
-        *path, last = key.split('.')
-        for part in path:
-            node = node.setdefault(part, {})
-        node[last] = value
-    path = tmp_path / 'params.yaml'
-    path.write_text(yaml.safe_dump({'/**': {'ros__parameters': params}}), encoding='utf-8')
+    path = write_params(tmp_path / 'params.yaml',
+                        dict(THREE_LINK, **{'twist.source': 'connection'}, **extra))
     config = config_from_file(path)
     model = Model.from_file(CONFIG / 'swimmer_viscous.yaml')
     times = np.arange(4) * 0.02 + 1.0

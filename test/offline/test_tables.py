@@ -13,10 +13,9 @@ import math
 
 import numpy as np
 import pytest
-from support.model import Model
+from support.model import Model, read_params_file
 from support.tools import (CONFIG, input_records, JOINT_STATE, joint_state, read_bag, run_tool,
                            smooth_inputs, stamp_of, write_bag, xi_of)
-import yaml
 
 pd = pytest.importorskip('pandas')
 pl = pytest.importorskip('polars')
@@ -98,9 +97,9 @@ def test_units_and_params_file_in_the_metadata(tmp_path):
     schema = pq.read_schema(tmp_path / 'arm.parquet')
     unit = {name: schema.field(name).metadata[b'unit'].decode()
             for name in schema.names if schema.field(name).metadata}
-    joints = yaml.safe_load(RP_ARM.read_text())['/**']['ros__parameters']['chain']
-    assert joints['joint_types'] == ['revolute', 'prismatic']
-    alpha, delta = joints['joint_names']
+    joints = read_params_file(RP_ARM)
+    assert joints['chain.joint_types'] == ['revolute', 'prismatic']
+    alpha, delta = joints['chain.joint_names']
     assert unit[f'r.{alpha}'] == 'rad' and unit[f'r_dot.{alpha}'] == 'rad/s'
     assert unit[f'r.{delta}'] == 'm' and unit[f'r_dot.{delta}'] == 'm/s'
     assert unit['t'] == 's' and unit['beta.v_x'] == unit['beta.v_y'] == 'm/s'
