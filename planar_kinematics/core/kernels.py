@@ -69,12 +69,34 @@ class Kernels:
         """
         N, n = chain.N, chain.n
         self.N, self.n, self.mobile = N, n, chain.mobile
-        self.base_link = base_link = chain.base_link
+        self.base_link = chain.base_link
         self.joint_link = chain.joint_link
         self._joint_link_list = chain.joint_link.tolist()
-        link_lengths = self.link_lengths = chain.link_lengths
-        revolute = self.revolute = chain.revolute
+        self.link_lengths = chain.link_lengths
+        self.revolute = chain.revolute
         pre, post = self.joint_turns(chain)
+        base_pose = chain.base_pose
+        self._theta_0 = 0.0 if self.mobile else float(base_pose[2])
+        self._origin = 0.0 if self.mobile else complex(base_pose[0], base_pose[1])
+        self.half = 0.5 * self.link_lengths
+        incidence, slide = self._link_tables(chain, pre, post)
+        self._batch_tables(incidence, slide, pre, post)
+        self._propagate_tables(pre, post)
+        # The links' mass fractions m_i / sum m, the weights of propagate()'s means.
+        masses = chain.link_masses
+        with np.errstate(over='ignore'):
+            total = masses.sum()
+        if not math.isfinite(total):   # huge masses (1e308 kg): the weights are ratios
+            masses = masses / masses.max()
+            total = masses.sum()
+        self.mass_fractions = masses / total
+        weight_list = self.mass_fractions.tolist()
+        # Complex copies for the complex sums: complex * complex skips float's failed __mul__.
+        self.mean_weight_lists = (weight_list, [complex(x) for x in weight_list])
+
+    def _link_tables(self, chain, pre, post):
+        """Set the per-link and per-joint tables both paths read; return (incidence, slide)."""
+        N, n, revolute, base_link = self.N, self.n, self.revolute, self.base_link
         # Joints whose turns are not zero take propagate()'s general step.
         self._general = np.flatnonzero((pre != 0.0) | (post != 0.0))
         # Per link: is its preceding joint revolute / prismatic (a link with none: 0).
@@ -104,10 +126,12 @@ class Kernels:
         if self.mobile:
             reached = reached - (self.joint_link <= base_link)[None, :]
         self.spatial_sign = reached
-        base_pose = chain.base_pose
-        self._theta_0 = 0.0 if self.mobile else float(base_pose[2])
-        self._origin = 0.0 if self.mobile else complex(base_pose[0], base_pose[1])
-        self.half = 0.5 * link_lengths
+        return incidence, slide
+
+    def _batch_tables(self, incidence, slide, pre, post):
+        """Set the batch path's constant matrices: triangles, angle and position products."""
+        N, n, base_link = self.N, self.n, self.base_link
+        revolute, link_lengths = self.revolute, self.link_lengths
         # Cumulative sums relative to the base as one product with a triangle
         # (a @ T)_i = sum_{k <= i} a_k - sum_{k <= b} a_k; only for short chains,
         # so that the cost stays linear in N.
@@ -155,21 +179,14 @@ class Kernels:
                                              -revolute * 1j * self._origin])
             self._ig_prismatic_matrix = np.concatenate(
                 [iP, -revolute * iP[:, self.joint_link]], axis=1)
+
+    def _propagate_tables(self, pre, post):
+        """Set propagate()'s plain-Python lists: half lengths, its two walks, the turns."""
+        N, n = self.N, self.n
         # Plain-Python copies for propagate().
         self.half_list = self.half.tolist()
         self._ihalf_list = [1j * h for h in self.half_list]
-        self.revolute_list = [bool(x) for x in revolute]
-        # The links' mass fractions m_i / sum m, the weights of propagate()'s means.
-        masses = chain.link_masses
-        with np.errstate(over='ignore'):
-            total = masses.sum()
-        if not math.isfinite(total):   # huge masses (1e308 kg): the weights are ratios
-            masses = masses / masses.max()
-            total = masses.sum()
-        self.mass_fractions = masses / total
-        weight_list = self.mass_fractions.tolist()
-        # Complex copies for the complex sums: complex * complex skips float's failed __mul__.
-        self.mean_weight_lists = (weight_list, [complex(x) for x in weight_list])
+        self.revolute_list = [bool(x) for x in self.revolute]
         self._base_heading = complex(math.cos(self._theta_0), math.sin(self._theta_0))
         # propagate()'s loops, one tuple per link: distally (link i, its preceding joint
         # j, revolute?, l_i / 2, i l_i / 2) for i = 0..N-1, sliced from the first link
