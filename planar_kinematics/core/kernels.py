@@ -373,6 +373,11 @@ class Kernels:
         passes over the lists afterwards 1.84 us (:meth:`KinematicState.medial_means
         <planar_kinematics.core.state.KinematicState.medial_means>` is that
         fallback), which the core's 2.5x-pinocchio target cannot spare.
+
+        One function of over 60 lines on purpose: its loop is the per-message hot
+        path, and a call per link step (34 ns bare on this machine, more with its
+        arguments and results, times 2N steps) would cost more than the 2.5x target
+        leaves (the single update measures 2.46-2.50x).
         """
         N, half, ihalf = self.N, self.half_list, self._ihalf_list
         e, z, theta, v, omega = [1.0 + 0j] * N, [0j] * N, [0.0] * N, [0j] * N, [0.0] * N
