@@ -376,7 +376,7 @@ class Kernels:
 
         One function of over 60 lines on purpose: its loop is the per-message hot
         path, and a call per link step (34 ns bare on this machine, more with its
-        arguments and results, times 2N steps) would cost more than the 2.5x target
+        arguments and results, once per link) would cost more than the 2.5x target
         leaves (the single update measures 2.46-2.50x).
         """
         N, half, ihalf = self.N, self.half_list, self._ihalf_list
