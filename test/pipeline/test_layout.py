@@ -11,8 +11,11 @@ PIPELINE = Path(planar_kinematics.pipeline.__file__).parent
 # Shared by every sub-package, importing none of them; then the sub-packages in order.
 ORDER = {'errors': 0, 'wire': 0, 'moved': 0, 'description': 1, 'config': 2, 'runtime': 3}
 # The old module paths, kept importing with a DeprecationWarning: each is its new module.
-MOVED = {'parameters': 'config', 'schema': 'config', 'params_file': 'config',
-         'update': 'runtime', 'urdf': 'description'}
+MOVED = {'parameters': 'config.parameters', 'schema': 'config.schema',
+         'params_file': 'config.params_file', 'ros_args': 'config.ros_args',
+         'update': 'runtime.update', 'inputs': 'runtime.inputs', 'health': 'runtime.health',
+         'world_outputs': 'runtime.world_outputs', 'tables': 'runtime.min_perturbation_tables',
+         'urdf': 'description.urdf'}
 
 
 def imported(path):
@@ -43,10 +46,10 @@ def test_sub_packages_import_only_those_before_them_and_nothing_above_pipeline()
 
 
 def test_each_old_module_path_warns_and_is_the_module_it_moved_to(recwarn):
-    for old, package in MOVED.items():
+    for old, path in MOVED.items():
         sys.modules.pop(f'planar_kinematics.pipeline.{old}', None)
         module = importlib.import_module(f'planar_kinematics.pipeline.{old}')
-        new = importlib.import_module(f'planar_kinematics.pipeline.{package}.{old}')
+        new = importlib.import_module(f'planar_kinematics.pipeline.{path}')
         assert module is new
-        assert any(f'pipeline.{package}.{old}' in str(w.message) for w in recwarn.list
+        assert any(f'pipeline.{path}' in str(w.message) for w in recwarn.list
                    if issubclass(w.category, DeprecationWarning)), old
