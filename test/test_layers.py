@@ -91,3 +91,29 @@ def test_the_checks_see_the_package():
             'planar_kinematics.demo.session'} <= set(MODULES)
     assert any(target == 'planar_kinematics.core.kernels'
                for _, target in imports(MODULES['planar_kinematics.core.chain']))
+
+
+# The per-message hot loop, kept whole where a call per link step costs measured
+# time (its docstring gives the figure).
+LONG_ON_PURPOSE = {'planar_kinematics.core.kernels:Kernels.propagate'}
+MAX_FUNCTION_LINES = 60
+
+
+def test_no_function_is_over_sixty_lines_but_the_hot_loop_that_says_why():
+    long = []
+    for name, path in MODULES.items():
+        tree = ast.parse(path.read_text(encoding='utf-8'))
+        for parent in ast.walk(tree):
+            for node in ast.iter_child_nodes(parent):
+                if not isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                    continue
+                owner = f'{parent.name}.' if isinstance(parent, ast.ClassDef) else ''
+                where = f'{name}:{owner}{node.name}'
+                lines = node.end_lineno - node.lineno + 1
+                if lines > MAX_FUNCTION_LINES and where not in LONG_ON_PURPOSE:
+                    long.append(f'{where}: {lines} lines')
+    assert not long, long
+    kernels = ast.parse(MODULES['planar_kinematics.core.kernels'].read_text(encoding='utf-8'))
+    propagate = next(node for node in ast.walk(kernels)
+                     if isinstance(node, ast.FunctionDef) and node.name == 'propagate')
+    assert 'on purpose' in ast.get_docstring(propagate)
