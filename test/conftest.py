@@ -81,12 +81,13 @@ def graph_of(ros_context):
     """
     Return a factory of :class:`~support.harness.Graph` (node, probe, executor).
 
-    ``graph_of(params, topics=(), **probe)``; every graph it made is torn down after.
+    ``graph_of(params=None, topics=(), cli_args=None, sim_time=False, subscribe=None,
+    start=True, match=True, **probe)``; every graph it made is torn down after.
     """
     made = []
 
-    def make(params, topics=(), **probe):
-        made.append(Graph(ros_context, params, topics, **probe))
+    def make(*args, **kwargs):
+        made.append(Graph(ros_context, *args, **kwargs))
         return made[-1]
 
     try:

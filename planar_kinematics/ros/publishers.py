@@ -10,8 +10,6 @@ enabled.
 from planar_kinematics.ros import messages, outputs
 from rclpy.clock import Clock, ClockType
 
-DIAGNOSTICS_PERIOD = 1.0  # s between two /diagnostics, on the steady clock
-
 
 class Publishers:
     """The publishers of the outputs a configuration enables, and the /diagnostics timer."""
@@ -22,6 +20,7 @@ class Publishers:
         self.by_topic = {}    # topic -> (outputs.Output, publisher)
         self._per_update = []
         self._diagnostics_timer = None
+        self._diagnostics_period = None
         self._warned_tf = False
 
     def apply(self, config):
@@ -45,18 +44,19 @@ class Publishers:
             node.get_logger().warning(
                 'tf.enabled = true but tf2_msgs is not installed: not broadcasting /tf '
                 '(a ROS install has it; without one, make venv builds it from interfaces/)')
-        self._apply_diagnostics()
+        self._apply_diagnostics(config.diagnostics.period)
 
-    def _apply_diagnostics(self):
+    def _apply_diagnostics(self, period):
         diagnostics = self.by_topic.get('/diagnostics')
-        if diagnostics is None and self._diagnostics_timer is not None:
+        if self._diagnostics_timer is not None and (
+                diagnostics is None or period != self._diagnostics_period):
             self._node.destroy_timer(self._diagnostics_timer)
             self._diagnostics_timer = None
-        elif diagnostics is not None and self._diagnostics_timer is None:
+        if diagnostics is not None and self._diagnostics_timer is None:
             # Steady: the report goes on when a simulated /clock stops, as it should then.
             self._diagnostics_timer = self._node.create_timer(
-                DIAGNOSTICS_PERIOD, self._on_diagnostics,
-                clock=Clock(clock_type=ClockType.STEADY_TIME))
+                period, self._on_diagnostics, clock=Clock(clock_type=ClockType.STEADY_TIME))
+            self._diagnostics_period = period
 
     def publish(self, stamp, update):
         """Publish a published update on every enabled topic; return how many messages went."""

@@ -138,7 +138,7 @@ def test_min_perturbation_node_warns_about_shapes_off_its_grid(graph_of):
     params = dict(SWIMMER, **{'body_frame.type': 'min_perturbation',
                               'body_frame.min_perturbation.range': 0.5,
                               'body_frame.min_perturbation.points': 11})
-    graph = graph_of(params, ['body_frame/twist'])
+    graph = graph_of(params, ['body_frame/twist'], model=False)
     probe, executor = graph.probe, graph.executor
     assert spin_until(executor, lambda: probe.matched(twist=False))
     names = SWIMMER['chain.joint_names']

@@ -6,8 +6,10 @@ The ROS side of the node tests: QoS profiles, a probe node, spin loops, node sub
 - :func:`spin_until`, :func:`spin_for`: bounded spin loops;
 - :class:`NodeProcess`: ``kinematics_node`` as a subprocess with its output in
   files (conftest's ``node_process`` fixture starts and stops them);
-- :class:`Graph`: a KinematicsNode, a Probe and one executor spinning both
-  (conftest's ``graph_of`` fixture makes them and tears them down);
+- :class:`Graph`: the one in-process node fixture: a KinematicsNode (now or
+  later), a Probe and one executor spinning both, with the model-aware steps and
+  the public seams (topics, /diagnostics, parameters, the ROS graph) the tests
+  observe the node through (conftest's ``graph_of`` makes them and tears them down);
 - :func:`harness_fixture`: a fixture factory of in-process harnesses.
 
 The DDS confinement (loopback, a private domain) is conftest's, at import time.
@@ -21,6 +23,7 @@ import sys
 import time
 
 from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
@@ -29,8 +32,11 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
+from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
-from support.model import REPO
+from std_msgs.msg import String
+from support.model import model, REPO
+from support.oracles import check_outputs
 from support.tools import ros_env
 
 NODE_EXECUTABLE = os.path.join(os.path.dirname(sys.executable), 'kinematics_node')
@@ -39,6 +45,12 @@ NODE_NAME = 'planar_kinematics'
 RELIABLE = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=50,
                       reliability=QoSReliabilityPolicy.RELIABLE,
                       durability=QoSDurabilityPolicy.VOLATILE)
+# As robot_state_publisher publishes robot_description: latched for late joiners.
+LATCHED = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=1,
+                     reliability=QoSReliabilityPolicy.RELIABLE,
+                     durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
+# s between two /diagnostics of a Graph's node: Graph.twist waits for one.
+FAST_DIAGNOSTICS = 0.02
 ROSOUT = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=1000,
                     reliability=QoSReliabilityPolicy.RELIABLE,
                     durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
@@ -89,6 +101,7 @@ class Probe:
         self.received = {}
         self.subscriptions = {}
         self.logs = []
+        self.twists_sent = 0
         self.node.create_subscription(Log, '/rosout', self._on_log, ROSOUT)
         self.listen(topics)
 
@@ -136,6 +149,7 @@ class Probe:
         msg.twist.linear.z, msg.twist.angular.x, msg.twist.angular.y = (
             float(linear_z), float(angular_x), float(angular_y))
         self.twist_pub.publish(msg)
+        self.twists_sent += 1
         return msg.header.stamp
 
     def outputs_at(self, stamp, topics=None):
@@ -159,33 +173,233 @@ class Probe:
                 if log.level >= Log.WARN and all(w.lower() in log.msg.lower() for w in words)]
 
 
-# -- subprocesses ------------------------------------------------------------------
+# -- the in-process graph, subprocesses -------------------------------------------
 
 class Graph:
     """
-    A KinematicsNode of parameter overrides, a :class:`Probe` and an executor of both.
+    The one in-process node fixture: a KinematicsNode, a :class:`Probe`, one executor.
 
-    :param params: parameter name -> value of the node
-    :param topics: output topics the probe records
+    The node is reached only through public seams: topics, parameters, the ROS
+    graph.  ``body_twist taken`` on /diagnostics tells when the node took a
+    twist, so the fixture runs the node with a short ``diagnostics.period``
+    unless the parameters set one.
+
+    :param params: parameter name -> value of the node (``parameter_overrides``)
+    :param topics: TwistStamped output topics the probe records
+    :param cli_args: the node's command line, e.g. ``['--ros-args', '--params-file', path]``
+    :param sim_time: run the node on ``use_sim_time`` with a /clock publisher on the probe
+    :param subscribe: topic -> message type (or (type, QoS)) the probe records as well
+    :param start: create the node now; False: the probe only, :meth:`start` the node later
+    :param model: with chain parameters, expect their :mod:`support.model` Model
+        (:meth:`use`); False for a chain it cannot build (a min_perturbation frame)
+    :param match: spin until the node and probe are matched (only when started now)
+    :param probe: keyword arguments of :class:`Probe` (name, joint_topic, twist_topic)
     """
 
-    def __init__(self, context, params, topics=(), **probe):
-        self.node = KinematicsNode(context=context, parameter_overrides=[
-            Parameter(name, value=value) for name, value in params.items()])
+    def __init__(self, context, params=None, topics=(), cli_args=None, sim_time=False,
+                 subscribe=None, start=True, match=True, model=True, **probe):
+        self.context = context
+        self.sim_time = sim_time
+        self.node = None
+        self.model = None
+        self._twist_wanted = False   # until a model says so (use)
         self.probe = Probe(context, topics, **probe)
         self.executor = SingleThreadedExecutor(context=context)
-        self.executor.add_node(self.node)
         self.executor.add_node(self.probe.node)
+        self.clock_pub = (self.probe.node.create_publisher(Clock, '/clock', RELIABLE)
+                          if sim_time else None)
+        self.messages = {}
+        self._subscriptions = {}
+        self.subscribe(dict(subscribe or {}, **{'/diagnostics': DiagnosticArray}))
+        self._publishers = {}
+        self._twists_taken = 0
+        if start:
+            self.start(params, cli_args, model)
+            if match:
+                assert self.spin_until(self.matched), 'node and probe did not match'
+
+    # -- set-up ------------------------------------------------------------------
+
+    def start(self, params=None, cli_args=None, model=True):
+        """Create the node (params as overrides, cli_args its command line); return it."""
+        params = dict(params or {})
+        overrides = dict(params)
+        overrides.setdefault('diagnostics.period', FAST_DIAGNOSTICS)
+        if self.sim_time:
+            overrides['use_sim_time'] = True
+        self.node = KinematicsNode(context=self.context, cli_args=cli_args, parameter_overrides=[
+            Parameter(name, value=value) for name, value in overrides.items()])
+        self.executor.add_node(self.node)
+        if model and 'chain.link_names' in params:
+            self.use(params, match=False)
+        return self.node
+
+    def use(self, params, match=True):
+        """Expect the chain of these parameters (support.model) and record its twist topics."""
+        self.model = model(params)
+        self._twist_wanted = self.model.mobile and params.get('twist.source', 'topic') == 'topic'
+        self.probe.listen(self.model.topics())
+        if match:
+            assert self.spin_until(self.matched), 'new output topics did not match'
+
+    def subscribe(self, topics, qos=RELIABLE):
+        """
+        Record messages of more topics: {topic: type or (type, QoS)}; see :attr:`messages`.
+
+        :return: the list of the (last) topic's messages
+        """
+        got = None
+        for topic, kind in topics.items():
+            kind, profile = kind if isinstance(kind, tuple) else (kind, qos)
+            if topic not in self._subscriptions:
+                self.messages[topic] = []
+                self._subscriptions[topic] = self.probe.node.create_subscription(
+                    kind, topic, self.messages[topic].append, profile)
+            got = self.messages[topic]
+        return got
+
+    def publisher(self, topic, msg_type, qos=RELIABLE):
+        """Return the probe's publisher of a topic (made once), e.g. robot_description."""
+        if topic not in self._publishers:
+            self._publishers[topic] = self.probe.node.create_publisher(msg_type, topic, qos)
+        return self._publishers[topic]
+
+    def describe(self, text):
+        """Publish a robot_description, latched as robot_state_publisher does."""
+        self.publisher('robot_description', String, LATCHED).publish(String(data=text))
+
+    def matched(self):
+        """Return True when the node's inputs and recorded outputs (not /diagnostics) match."""
+        return self.probe.matched(twist=self._twist_wanted) and all(
+            s.get_publisher_count() > 0 for topic, s in self._subscriptions.items()
+            if topic != '/diagnostics') and (
+            self.clock_pub is None or self.clock_pub.get_subscription_count() > 0)
+
+    # -- spinning ------------------------------------------------------------------
 
     def spin_until(self, predicate, timeout=5.0):
         """Spin until predicate() is true; return whether it became so in time."""
         return spin_until(self.executor, predicate, timeout)
 
+    def spin_for(self, seconds):
+        """Spin for a fixed, short time (to let stray messages arrive)."""
+        spin_for(self.executor, seconds)
+
+    def set_clock(self, t):
+        """Publish /clock = t (sim_time) and spin until the node's clock reads it."""
+        self.clock_pub.publish(Clock(clock=stamp_msg(t)))
+        target = round(t * 1e9)
+        assert self.spin_until(lambda: self.node.get_clock().now().nanoseconds == target), \
+            f'the node clock did not reach {t}'
+
+    # -- inputs and outputs ----------------------------------------------------------
+
+    def joints(self, r, r_dot=None, stamp=0.0, names=None):
+        """Publish a JointState with every joint of the model, or with names; return its stamp."""
+        names = self.model.joint_names if names is None else names
+        return self.probe.send_joints(names, r, () if r_dot is None else r_dot, stamp)
+
+    def twist(self, xi, stamp=0.0, **extra):
+        """
+        Publish a body twist and spin until the node has taken it (/diagnostics says so).
+
+        A following JointState cannot overtake it then.  Fails when the node
+        received it but did not take it (dropped).
+        """
+        sent = self.probe.send_twist(xi, stamp, **extra)
+        self.twist_taken()
+        return sent
+
+    def twist_taken(self, timeout=5.0):
+        """Spin until the node received every twist sent; assert it took one more since."""
+        values = self.wait_diagnostics(
+            lambda v: int(v['body_twist received']) >= self.probe.twists_sent, timeout)
+        taken = int(values['body_twist taken'])
+        assert taken > self._twists_taken, f'the node did not take the body twist: {values}'
+        self._twists_taken = taken
+
+    def wait(self, stamp, topics=None, timeout=5.0):
+        """Spin until every twist topic (the model's) has a message of this stamp; return them."""
+        topics = self.model.topics() if topics is None else topics
+        self.spin_until(lambda: len(self.probe.outputs_at(stamp, topics)) == len(topics),
+                        timeout)
+        return self.probe.outputs_at(stamp, topics)
+
+    def step(self, r, r_dot, stamp, xi=None):
+        """Send one complete JointState; check the answer against the model's core and FD."""
+        sent = self.joints(r, r_dot, stamp)
+        outputs = self.wait(sent)
+        check_outputs(self.model, outputs, r, r_dot, xi, sent)
+        return outputs
+
+    def at(self, topic, stamp, timeout=5.0):
+        """Spin until a recorded (:meth:`subscribe`) message with this stamp arrives; return it."""
+        key = (stamp.sec, stamp.nanosec)
+
+        def found():
+            return [m for m in self.messages[topic]
+                    if (m.header.stamp.sec, m.header.stamp.nanosec) == key]
+        assert self.spin_until(found, timeout), f'no {topic} at {key}'
+        return found()[-1]
+
+    def wait_warning(self, *words, timeout=5.0):
+        """Spin until the node logged a warning containing every word; return them."""
+        self.spin_until(lambda: self.probe.warnings(*words), timeout)
+        return self.probe.warnings(*words)
+
+    def no_output_at(self, stamp):
+        """Assert that no twist output carries this stamp."""
+        got = self.probe.outputs_at(stamp)
+        assert not got, f'unexpected output for stamp {stamp}: {sorted(got)}'
+
+    def all_finite(self):
+        """Assert that every twist output received so far is finite."""
+        for msg in self.probe.all_outputs():
+            values = [msg.twist.linear.x, msg.twist.linear.y, msg.twist.linear.z,
+                      msg.twist.angular.x, msg.twist.angular.y, msg.twist.angular.z]
+            assert all(math.isfinite(v) for v in values), msg
+
+    # -- /diagnostics, parameters, the ROS graph ---------------------------------------
+
+    def diagnostics(self):
+        """Return the key -> value of every /diagnostics report received, oldest first."""
+        return [{kv.key: kv.value for kv in m.status[0].values}
+                for m in self.messages['/diagnostics'] if m.status]
+
+    def wait_diagnostics(self, predicate=lambda values: True, timeout=5.0):
+        """Spin until a new /diagnostics report satisfies predicate(values); return its values."""
+        seen = len(self.messages['/diagnostics'])
+
+        def found():
+            return [v for v in self.diagnostics()[seen:] if predicate(v)]
+        assert self.spin_until(found, timeout), \
+            f'no /diagnostics report as awaited; last: {self.diagnostics()[-1:]}'
+        return found()[-1]
+
+    def set_parameters(self, params):
+        """Set parameters of the node; return the SetParametersResults."""
+        return self.node.set_parameters([Parameter(n, value=v) for n, v in params.items()])
+
+    def subscription_qos(self, topic):
+        """Return the QoS profile of the node's subscription of a topic (the ROS graph's)."""
+        infos = self.endpoints(topic, publishers=False)
+        assert infos, f'the node has no subscription of {topic}'
+        return infos[-1].qos_profile
+
+    def endpoints(self, topic, publishers=True):
+        """Return the ROS graph's endpoint infos of the node under test on a topic."""
+        node = self.probe.node
+        name = self.probe.node.resolve_topic_name(topic)
+        infos = (node.get_publishers_info_by_topic(name) if publishers
+                 else node.get_subscriptions_info_by_topic(name))
+        return [i for i in infos if i.node_name == NODE_NAME]
+
     def destroy(self):
         """Shut the executor down, destroy the probe and the node."""
         self.executor.shutdown(timeout_sec=1.0)
         self.probe.destroy()
-        self.node.destroy_node()
+        if self.node is not None:
+            self.node.destroy_node()
 
 
 class NodeProcess:

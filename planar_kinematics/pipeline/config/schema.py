@@ -483,9 +483,14 @@ PARAMETERS = {
         ge=3),
     'diagnostics.enabled': ParameterSpec(
         'bool', True,
-        'publish /diagnostics (diagnostic_msgs/DiagnosticArray) once a second: input rates, '
-        'messages published, dropped by kind, stale inputs, last output, compute time; level '
-        'OK, WARN or ERROR'),
+        'publish /diagnostics (diagnostic_msgs/DiagnosticArray) every diagnostics.period: input '
+        'rates, messages published, dropped by kind, stale inputs, last output, compute time; '
+        'level OK, WARN or ERROR'),
+    'diagnostics.period': ParameterSpec(
+        'double', 1.0,
+        's (steady clock) between two /diagnostics reports (diagnostic_updater: '
+        'diagnostic_updater.period)',
+        gt=0.0),
     'chain.description': ParameterSpec(
         'string', 'parameters',
         'parameters (chain.link_names ... chain.joint_types) or urdf (the chain from the URDF: '

@@ -219,9 +219,10 @@ class TfSection:
 
 @dataclass(frozen=True)
 class DiagnosticsSection:
-    """``diagnostics.*``: whether /diagnostics is published."""
+    """``diagnostics.*``: whether /diagnostics is published, and how often."""
 
     enabled: bool
+    period: float
 
     @classmethod
     def from_values(cls, read):

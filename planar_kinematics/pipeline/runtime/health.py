@@ -1,5 +1,5 @@
 """
-The node's health, counted without rclpy: what /diagnostics reports once a second.
+The node's health, counted without rclpy: what /diagnostics reports every diagnostics.period.
 
 The node tells a :class:`Health` about every input, every update's outcome and
 compute time, and every message it publishes; :meth:`Health.report` sums up
