@@ -1,9 +1,11 @@
 """
 In-process tests of KinematicsNode: one rclpy context, node and probe per test.
 
-Each test builds the node with ``parameter_overrides``, a probe node that
-publishes joint states and body twists and records every output twist and
-/rosout line, and spins both in one SingleThreadedExecutor with bounded loops.
+Each test builds the node with ``parameter_overrides`` through conftest's
+``graph_of`` (support.harness.Graph): a probe node that publishes joint states
+and body twists and records every output twist, /rosout line and /diagnostics
+report, both spun in one SingleThreadedExecutor with bounded loops.  The node is
+observed only through its topics, parameters and the ROS graph.
 Every published twist is checked against the core (``body_velocities``) and
 against finite differences of the core's forward kinematics (support.oracles).
 
@@ -12,32 +14,26 @@ unless a test is about zero stamps.
 """
 
 import math
+import struct
 
 from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 import numpy as np
 from planar_kinematics.pipeline import wire
-from planar_kinematics.ros.node import KinematicsNode
 import pytest
 from rcl_interfaces.msg import Log
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSReliabilityPolicy
-from support.harness import (harness_fixture, Probe, RELIABLE, spin_for, spin_until,
-                             stamp_msg)
-from support.model import model
+from support import chains
+from support.chains import FIVE_LINK
+from support.harness import RELIABLE, stamp_msg
 from support.oracles import check_outputs, expected_core
 
 pytestmark = pytest.mark.ros
 
 NAN, INF = float('nan'), float('inf')
 
-THREE_LINK = {
-    'chain.link_names': ['link1', 'link2', 'link3'],
-    'chain.link_lengths': [1.0, 1.0, 1.0],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-    'chain.base_link': 'link2',
-    'publish.frames': ['proximal', 'medial', 'distal'],
-}
+THREE_LINK = dict(chains.THREE_LINK, **{'chain.base_link': 'link2',
+                                         'publish.frames': ['proximal', 'medial', 'distal']})
 FIXED_THREE = {
     'chain.link_names': ['a1_link', 'a2_link', 'a3_link'],
     'chain.link_lengths': [2.0, 1.0, 0.5],
@@ -67,15 +63,13 @@ CASES = {
     'mobile4_centered_revolute_middle_body': dict(
         MOBILE_FOUR, **{'body_frame.type': 'centered', 'twist.input_frame': 'body',
                         'chain.base_link': 's4', 'publish.frames': ['proximal']}),
-    'mobile5_link_distal_offset_body': {
-        'chain.link_names': ['l1', 'l2', 'l3', 'l4', 'l5'],
-        'chain.link_lengths': [0.5, 0.7, 0.4, 0.9, 0.3],
-        'chain.joint_names': ['q1', 'q2', 'q3', 'q4'],
-        'chain.joint_types': ['revolute', 'revolute', 'prismatic', 'revolute'],
-        'body_frame.type': 'link', 'body_frame.link': 'l4', 'body_frame.point': 'distal',
-        'body_frame.offset': [0.1, -0.2, 0.3], 'body_frame.name': 'head',
-        'twist.input_frame': 'body', 'publish.frames': ['proximal', 'medial', 'distal'],
-        'frame_prefix': 'snake/'},
+    'mobile5_link_distal_offset_body': dict(
+        FIVE_LINK, **{'chain.joint_types': ['revolute', 'revolute', 'prismatic', 'revolute'],
+                      'body_frame.type': 'link', 'body_frame.link': 'l4',
+                      'body_frame.point': 'distal', 'body_frame.offset': [0.1, -0.2, 0.3],
+                      'body_frame.name': 'head', 'twist.input_frame': 'body',
+                      'publish.frames': ['proximal', 'medial', 'distal'],
+                      'frame_prefix': 'snake/'}),
     'mobile3_centered_odd_body': dict(THREE_LINK, **{'body_frame.type': 'centered',
                                                      'twist.input_frame': 'body'}),
     'mobile4_com_mean_offset_body': dict(
@@ -107,91 +101,6 @@ CASES = {
 }
 
 
-class Harness:
-    """One KinematicsNode, one probe and an executor spinning both."""
-
-    def __init__(self, context, params):
-        self.params = dict(params)
-        self.model = model(params)
-        self.node = KinematicsNode(context=context, parameter_overrides=[
-            Parameter(name, value=value) for name, value in params.items()])
-        self.probe = Probe(context, self.model.topics())
-        self.executor = SingleThreadedExecutor(context=context)
-        self.executor.add_node(self.node)
-        self.executor.add_node(self.probe.node)
-        assert spin_until(self.executor, lambda: self.probe.matched(twist=self.model.mobile)), \
-            'node and probe did not match'
-
-    def destroy(self):
-        """Tear down the executor and both nodes."""
-        self.executor.shutdown(timeout_sec=1.0)
-        self.probe.destroy()
-        self.node.destroy_node()
-
-    def use(self, params):
-        """Switch the expected model (after a runtime parameter change) and listen."""
-        self.params = dict(params)
-        self.model = model(params)
-        self.probe.listen(self.model.topics())
-        assert spin_until(self.executor, lambda: self.probe.matched(twist=self.model.mobile)), \
-            'new output topics did not match'
-
-    def joints(self, r, r_dot=None, stamp=0.0, names=None):
-        """Publish a JointState with every chain joint, or with names; return its stamp."""
-        names = self.model.joint_names if names is None else names
-        velocities = () if r_dot is None else r_dot
-        return self.probe.send_joints(names, r, velocities, stamp)
-
-    def wait(self, stamp, timeout=5.0):
-        """Spin until every output topic has a message with this stamp; return them."""
-        topics = self.model.topics()
-        spin_until(self.executor,
-                   lambda: len(self.probe.outputs_at(stamp, topics)) == len(topics), timeout)
-        return self.probe.outputs_at(stamp, topics)
-
-    def step(self, r, r_dot, stamp, xi=None):
-        """Send one complete JointState and check the answer against the expectations."""
-        sent = self.joints(r, r_dot, stamp)
-        outputs = self.wait(sent)
-        check_outputs(self.model, outputs, r, r_dot, xi, sent)
-        return outputs
-
-    def twist(self, xi, stamp=0.0, **extra):
-        """
-        Publish a body twist and spin until the node has taken it.
-
-        White-box synchronisation only: the node's input tracker is peeked at so
-        that a following JointState cannot overtake the twist.
-        """
-        self.probe.send_twist(xi, stamp, **extra)
-        expected = np.asarray(xi, dtype=float)
-
-        def taken():
-            xi = self.node._pipeline.inputs.xi
-            return xi is not None and np.array_equal(xi, expected)
-        assert spin_until(self.executor, taken), 'the node did not take the body twist'
-
-    def wait_warning(self, *words, timeout=5.0):
-        """Spin until the node logged a warning containing every word; return them."""
-        spin_until(self.executor, lambda: self.probe.warnings(*words), timeout)
-        return self.probe.warnings(*words)
-
-    def no_output_at(self, stamp):
-        """Assert that no output carries this stamp."""
-        got = self.probe.outputs_at(stamp)
-        assert not got, f'unexpected output for stamp {stamp}: {sorted(got)}'
-
-    def all_finite(self):
-        """Assert that every output received so far is finite."""
-        for msg in self.probe.all_outputs():
-            values = [msg.twist.linear.x, msg.twist.linear.y, msg.twist.linear.z,
-                      msg.twist.angular.x, msg.twist.angular.y, msg.twist.angular.z]
-            assert all(math.isfinite(v) for v in values), msg
-
-
-harness = harness_fixture(Harness)
-
-
 def random_state(rng, m):
     """Return (r, r_dot, xi) away from singular or trivial values."""
     n = len(m.joint_names)
@@ -204,8 +113,8 @@ def random_state(rng, m):
 # -- outputs against the core and finite differences ---------------------------------
 
 @pytest.mark.parametrize('case', sorted(CASES))
-def test_outputs_match_core_and_finite_differences(harness, case):
-    h = harness(CASES[case])
+def test_outputs_match_core_and_finite_differences(graph_of, case):
+    h = graph_of(CASES[case])
     rng = np.random.default_rng(sorted(CASES).index(case))
     for k in range(2):
         r, r_dot, xi = random_state(rng, h.model)
@@ -224,34 +133,69 @@ def test_outputs_match_core_and_finite_differences(harness, case):
     def link_topics():
         return {name for name, _ in h.probe.node.get_topic_names_and_types()
                 if name.startswith('/link_twists/')}
-    spin_until(h.executor, lambda: link_topics() == wanted, 2.0)
+    h.spin_until(lambda: link_topics() == wanted, 2.0)
     assert link_topics() == wanted
 
 
-def test_inputs_the_wire_readers_decline_take_rclpys_way(harness, monkeypatch):
-    # The node reads joint_states and body_twist from their bytes (pipeline/wire.py); a
-    # layout the readers do not expect goes to rclpy's deserializer, with the same answers.
-    h = harness(CASES['mobile3_com_mean_base_prefix'])
-    declined = []
+def _xcdr2(fields):
+    """
+    Return fields as PLAIN_CDR2, little endian (encapsulation 00 07), as DDS-XTypes 1.3 lays it.
 
-    class Declining:
-        def read(self, data):
-            declined.append(len(data))
-            return None
-    h.node._joint_state_reader = Declining()
-    monkeypatch.setattr(wire, 'read_twist', lambda data, covariance: declined.append(0))
+    XCDR2 aligns no field past 4 bytes and, for these final types, adds no
+    delimiter; rclpy (Fast CDR 2) reads it, pipeline/wire.py reads only XCDR1.
+
+    :param fields: (struct format of one field, values) in order; 's' a string
+    """
+    data = b'\x00\x07\x00\x00'
+    for kind, values in fields:
+        data += b'\0' * (-(len(data) - 4) % 4)
+        if kind == 's':
+            text = values.encode('utf-8') + b'\0'
+            data += struct.pack('<I', len(text)) + text
+        else:
+            data += struct.pack('<' + kind, *values)
+    return data
+
+
+def xcdr2_twist(stamp, xi):
+    """Return a TwistStamped (frame id 'base') as XCDR2."""
+    return _xcdr2([('iI', (stamp.sec, stamp.nanosec)), ('s', 'base'),
+                   ('6d', (xi[0], xi[1], 0.0, 0.0, 0.0, xi[2]))])
+
+
+def xcdr2_joint_state(stamp, names, r, r_dot):
+    """Return a JointState (no efforts) as XCDR2."""
+    fields = [('iI', (stamp.sec, stamp.nanosec)), ('s', ''), ('I', (len(names),))]
+    fields += [('s', name) for name in names]
+    for values in (r, r_dot, ()):
+        fields += [('I', (len(values),)), (f'{len(values)}d', tuple(values))]
+    return _xcdr2(fields)
+
+
+def test_inputs_the_wire_readers_decline_take_rclpys_way(graph_of):
+    # The node reads joint_states and body_twist from their bytes (pipeline/wire.py); a
+    # layout the readers do not expect (XCDR2, which a DDS set to XTypes 1.3 data
+    # representation writes) goes to rclpy's deserializer, with the same answers.
+    h = graph_of(CASES['mobile3_com_mean_base_prefix'])
     rng = np.random.default_rng(7)
     for k in range(2):
         r, r_dot, xi = random_state(rng, h.model)
-        h.twist(xi, 50.0 + k)
-        h.step(r, r_dot, 50.0 + k, xi)
-    assert len(declined) == 4 and declined.count(0) == 2   # two twists, two joint states
+        stamp = stamp_msg(50.0 + k)
+        twist_bytes = xcdr2_twist(stamp, xi)
+        joint_bytes = xcdr2_joint_state(stamp, h.model.joint_names, r, r_dot)
+        # The premise: these are bytes the wire readers decline.
+        assert wire.read_twist(twist_bytes, False) is None
+        assert wire.JointStateReader().read(joint_bytes) is None
+        h.probe.send_twist_bytes(twist_bytes)
+        h.twist_taken()
+        h.probe.joint_pub.publish(joint_bytes)
+        check_outputs(h.model, h.wait(stamp), r, r_dot, xi, stamp)
 
 
-def test_bytes_that_are_no_message_are_dropped_with_a_warning(harness):
+def test_bytes_that_are_no_message_are_dropped_with_a_warning(graph_of):
     # A publisher can send any bytes (rclpy's publish of bytes): neither wire.py nor rclpy
     # can read these; the node warns, counts them and answers the next good message.
-    h = harness(CASES['mobile3_com_mean_base_prefix'])
+    h = graph_of(CASES['mobile3_com_mean_base_prefix'])
     garbage = b'\x00\x01\x00\x00\xff\xff'
     h.probe.joint_pub.publish(garbage)
     h.probe.twist_pub.publish(garbage)
@@ -259,29 +203,29 @@ def test_bytes_that_are_no_message_are_dropped_with_a_warning(harness):
                         ('body_twist', 'geometry_msgs/TwistStamped')):
         (line,) = h.wait_warning(f'{topic}: a message of 6 bytes is not a {kind}')
         assert line.endswith('; dropped'), line
-    assert h.node._health.dropped['joint_states/undecodable'] == 1
-    assert h.node._health.dropped['body_twist/undecodable'] == 1
+    h.wait_diagnostics(lambda v: v.get('dropped: joint_states/undecodable') == '1'
+                       and v.get('dropped: body_twist/undecodable') == '1')
     r, r_dot, xi = random_state(np.random.default_rng(3), h.model)
     h.twist(xi, 60.0)
     h.step(r, r_dot, 60.0, xi)
 
 
-def test_fixed_chain_ignores_body_twist_topic(harness):
-    h = harness(FIXED_THREE)
+def test_fixed_chain_ignores_body_twist_topic(graph_of):
+    h = graph_of(FIXED_THREE)
     node = h.probe.node
-    assert spin_until(h.executor, lambda: node.count_subscribers('/joint_states') >= 1)
+    assert h.spin_until(lambda: node.count_subscribers('/joint_states') >= 1)
     assert node.count_subscribers('/body_twist') == 0
 
 
-def test_qos_of_inputs_and_outputs(harness):
-    h = harness(THREE_LINK)
+def test_qos_of_inputs_and_outputs(graph_of):
+    h = graph_of(THREE_LINK)
     node = h.probe.node
 
     def info(kind, topic):
         getter = getattr(node, f'get_{kind}_info_by_topic')
         return [i for i in getter(topic) if i.node_name == 'planar_kinematics']
 
-    assert spin_until(h.executor, lambda: info('subscriptions', '/body_twist')
+    assert h.spin_until(lambda: info('subscriptions', '/body_twist')
                       and info('subscriptions', '/joint_states')
                       and info('publishers', '/link_twists/link2')
                       and info('publishers', '/body_frame/twist'))
@@ -296,8 +240,8 @@ def test_qos_of_inputs_and_outputs(harness):
 
 # -- joint-state handling ----------------------------------------------------------------
 
-def test_subset_joint_states_with_unrelated_joints(harness):
-    h = harness(MOBILE_FOUR)
+def test_subset_joint_states_with_unrelated_joints(graph_of):
+    h = graph_of(MOBILE_FOUR)
     xi = np.array([0.3, -0.2, 0.5])
     h.twist(xi, 10.0)
     a = h.joints([0.3, 5.0], [0.1, 1.0], 10.0, names=['j2', 'gripper'])
@@ -310,15 +254,15 @@ def test_subset_joint_states_with_unrelated_joints(harness):
     h.no_output_at(a)
 
 
-def test_non_finite_value_of_unrelated_joint_is_not_an_error(harness):
-    h = harness(FIXED_THREE)
+def test_non_finite_value_of_unrelated_joint_is_not_an_error(graph_of):
+    h = graph_of(FIXED_THREE)
     r, r_dot = [0.5, -0.25, 1.0], [0.1, 0.2, -0.3]
     sent = h.joints(r + [NAN], r_dot + [INF], 5.0, names=['a1', 'a2', 'a3', 'camera_tilt'])
     check_outputs(h.model, h.wait(sent), r, r_dot, None, sent)
 
 
-def test_velocity_estimated_from_consecutive_stamps(harness):
-    h = harness(dict(CASES['fixed_rp_arm'],
+def test_velocity_estimated_from_consecutive_stamps(graph_of):
+    h = graph_of(dict(CASES['fixed_rp_arm'],
                      **{'joint_states.velocity_estimator': 'finite_difference'}))
     q1, q2 = np.array([0.5, 0.25]), np.array([0.625, 0.125])
     h.joints(q1, None, 20.0)
@@ -333,29 +277,29 @@ def test_velocity_estimated_from_consecutive_stamps(harness):
     check_outputs(h.model, h.wait(s4), [0.5, 0.5], [1.5, -2.0], None, s4)
 
 
-def test_a_start_without_velocities_is_no_warning(harness):
+def test_a_start_without_velocities_is_no_warning(graph_of):
     # A driver that sends positions only: its first JointState waits for the second.
-    h = harness(CASES['fixed_rp_arm'])
+    h = graph_of(CASES['fixed_rp_arm'])
     h.joints([0.5, 0.25], None, 20.0)
     s2 = h.joints([0.625, 0.125], None, 20.25)
     h.wait(s2)
-    spin_until(h.executor, lambda: any('second stamped' in log.msg for log in h.probe.logs))
+    h.spin_until(lambda: any('second stamped' in log.msg for log in h.probe.logs))
     said = [log for log in h.probe.logs if 'second stamped' in log.msg]
     assert len(said) == 1 and said[0].level == Log.INFO, [(log.level, log.msg) for log in said]
     assert not h.probe.warnings(), h.probe.warnings()
 
 
-def test_ros2_control_nan_velocities_are_estimated_the_finite_ones_kept(harness):
+def test_ros2_control_nan_velocities_are_estimated_the_finite_ones_kept(graph_of):
     # joint_state_broadcaster sends NaN for a joint without a velocity state interface.
-    h = harness(dict(FIXED_THREE, **{'joint_states.velocity_estimator': 'finite_difference'}))
+    h = graph_of(dict(FIXED_THREE, **{'joint_states.velocity_estimator': 'finite_difference'}))
     h.joints([0.5, -0.25, 1.0], [0.1, NAN, NAN], 30.0)
     sent = h.joints([0.625, -0.125, 0.75], [0.2, NAN, NAN], 30.25)
     check_outputs(h.model, h.wait(sent), [0.625, -0.125, 0.75], [0.2, 0.5, -1.0], None, sent)
     h.all_finite()
 
 
-def test_a_ros2_control_stream_is_answered_by_the_default_estimator(harness):
-    h = harness(FIXED_THREE)
+def test_a_ros2_control_stream_is_answered_by_the_default_estimator(graph_of):
+    h = graph_of(FIXED_THREE)
     answered = 0
     for k in range(20):
         t = 40.0 + 0.01 * k
@@ -366,8 +310,8 @@ def test_a_ros2_control_stream_is_answered_by_the_default_estimator(harness):
     h.all_finite()
 
 
-def test_repeated_stamp_without_velocity_publishes_nothing_non_finite(harness):
-    h = harness(CASES['fixed_rp_arm'])
+def test_repeated_stamp_without_velocity_publishes_nothing_non_finite(graph_of):
+    h = graph_of(CASES['fixed_rp_arm'])
     h.joints([0.5, 0.25], None, 20.0)
     s2 = h.joints([0.625, 0.125], None, 20.25)
     h.wait(s2)
@@ -378,40 +322,41 @@ def test_repeated_stamp_without_velocity_publishes_nothing_non_finite(harness):
     h.all_finite()
 
 
-def test_velocity_zero_without_estimation(harness):
-    h = harness(dict(CASES['fixed_rp_arm'], **{'joint_states.estimate_velocity': False}))
+def test_velocity_zero_without_estimation(graph_of):
+    h = graph_of(dict(CASES['fixed_rp_arm'], **{'joint_states.estimate_velocity': False}))
     sent = h.joints([0.5, 0.25], None, 20.0)
     check_outputs(h.model, h.wait(sent), [0.5, 0.25], [0.0, 0.0], None, sent)
     sent = h.joints([0.75, 0.5], None, 20.5)
     check_outputs(h.model, h.wait(sent), [0.75, 0.5], [0.0, 0.0], None, sent)
 
 
-def test_zero_stamp_uses_node_clock(harness):
-    h = harness(dict(THREE_LINK, **{'publish.frames': ['medial']}))
+def test_zero_stamp_uses_node_clock(graph_of):
+    h = graph_of(dict(THREE_LINK, **{'publish.frames': ['medial']}))
     xi = np.array([0.1, 0.2, -0.3])
-    before = h.node.get_clock().now().nanoseconds
+    clock = h.probe.node.get_clock()   # the system time, as the node's (no use_sim_time)
+    before = clock.now().nanoseconds
     h.twist(xi, 0.0)
     h.joints([0.4, -0.6], [0.5, 0.25], 0.0)
     topics = h.model.topics()
-    assert spin_until(h.executor, lambda: all(h.probe.received[t] for t in topics))
-    after = h.node.get_clock().now().nanoseconds
+    assert h.spin_until(lambda: all(h.probe.received[t] for t in topics))
+    after = clock.now().nanoseconds
     outputs = {t: h.probe.received[t][0] for t in topics}
     stamp = outputs['body_frame/twist'].header.stamp
     assert before <= stamp.sec * 10 ** 9 + stamp.nanosec <= after
     check_outputs(h.model, outputs, [0.4, -0.6], [0.5, 0.25], xi, stamp)
 
 
-def test_stamp_of_zero_seconds_and_some_nanoseconds_is_the_message_time(harness):
+def test_stamp_of_zero_seconds_and_some_nanoseconds_is_the_message_time(graph_of):
     # Only (0 s, 0 ns) means "no stamp": (0 s, 250 ms) is a time like any other (a simulator
     # starting at zero), on the twist and on the joint state.
-    h = harness(dict(THREE_LINK, **{'publish.frames': ['medial']}))
+    h = graph_of(dict(THREE_LINK, **{'publish.frames': ['medial']}))
     stamp = stamp_msg(0.25)
     assert (stamp.sec, stamp.nanosec) == (0, 250_000_000)
     xi = np.array([0.1, 0.2, -0.3])
     h.twist(xi, stamp)
     h.joints([0.4, -0.6], [0.5, 0.25], stamp)
     topics = h.model.topics()
-    assert spin_until(h.executor, lambda: all(h.probe.received[t] for t in topics))
+    assert h.spin_until(lambda: all(h.probe.received[t] for t in topics))
     outputs = {t: h.probe.received[t][0] for t in topics}
     got = {t: (m.header.stamp.sec, m.header.stamp.nanosec) for t, m in outputs.items()}
     assert got == dict.fromkeys(topics, (0, 250_000_000)), f'stamps replaced: {got}'
@@ -420,8 +365,8 @@ def test_stamp_of_zero_seconds_and_some_nanoseconds_is_the_message_time(harness)
 
 # -- body twist ----------------------------------------------------------------------
 
-def test_no_twist_publishes_nothing_and_stale_twist_too(harness):
-    h = harness(THREE_LINK)
+def test_no_twist_publishes_nothing_and_stale_twist_too(graph_of):
+    h = graph_of(THREE_LINK)
     r, r_dot = [0.3, -0.5], [0.2, 0.1]
     none = h.joints(r, r_dot, 29.0)
     assert h.wait_warning('twist'), 'no warning about the missing body_twist'
@@ -439,8 +384,8 @@ def test_no_twist_publishes_nothing_and_stale_twist_too(harness):
     h.no_output_at(stale)
 
 
-def test_twist_timeout_parameter(harness):
-    h = harness(dict(THREE_LINK, **{'twist.timeout': 2.0}))
+def test_twist_timeout_parameter(graph_of):
+    h = graph_of(dict(THREE_LINK, **{'twist.timeout': 2.0}))
     xi = np.array([0.5, 0.1, -0.2])
     h.twist(xi, 30.0)
     late = h.joints([0.1, 0.2], [0.3, 0.4], 31.5)
@@ -452,8 +397,8 @@ def test_twist_timeout_parameter(harness):
     h.no_output_at(stale)
 
 
-def test_assume_zero(harness):
-    h = harness(dict(THREE_LINK, **{'twist.assume_zero': True}))
+def test_assume_zero(graph_of):
+    h = graph_of(dict(THREE_LINK, **{'twist.assume_zero': True}))
     r, r_dot = [0.3, -0.5], [0.2, 0.1]
     s = h.joints(r, r_dot, 40.0)
     check_outputs(h.model, h.wait(s), r, r_dot, np.zeros(3), s)
@@ -467,8 +412,8 @@ def test_assume_zero(harness):
 
 @pytest.mark.parametrize('bad', [(NAN, 0.0, 0.0), (0.0, INF, 0.0), (0.0, 0.0, -INF)],
                          ids=['nan_x', 'inf_y', 'minus_inf_omega'])
-def test_non_finite_twist_keeps_previous(harness, bad):
-    h = harness(THREE_LINK)
+def test_non_finite_twist_keeps_previous(graph_of, bad):
+    h = graph_of(THREE_LINK)
     r, r_dot = [0.3, -0.5], [0.2, 0.1]
     xi = np.array([0.5, 0.1, -0.2])
     h.twist(xi, 50.0)
@@ -481,8 +426,8 @@ def test_non_finite_twist_keeps_previous(harness, bad):
     h.all_finite()
 
 
-def test_ignored_twist_components_warn_once(harness):
-    h = harness(THREE_LINK)
+def test_ignored_twist_components_warn_once(graph_of):
+    h = graph_of(THREE_LINK)
     r, r_dot = [0.3, -0.5], [0.2, 0.1]
     xi = np.array([0.5, 0.1, -0.2])
     h.probe.send_twist(xi, 60.0, linear_z=0.5, angular_x=0.25)
@@ -493,7 +438,7 @@ def test_ignored_twist_components_warn_once(harness):
     h.twist(xi2, 60.25, angular_y=-1.0)
     s = h.joints(r, r_dot, 60.25)
     check_outputs(h.model, h.wait(s), r, r_dot, xi2, s)
-    spin_for(h.executor, 0.3)
+    h.spin_for(0.3)
     assert len(h.probe.warnings('ignored')) == 1, h.probe.warnings('ignored')
 
 
@@ -515,8 +460,8 @@ BAD_JOINT_STATES = {
 
 
 @pytest.mark.parametrize('case', sorted(BAD_JOINT_STATES))
-def test_bad_joint_state_dropped_with_warning(harness, case):
-    h = harness(FIXED_THREE)
+def test_bad_joint_state_dropped_with_warning(graph_of, case):
+    h = graph_of(FIXED_THREE)
     names, positions, velocities, words = BAD_JOINT_STATES[case]
     r, r_dot = np.array([0.5, -0.25, 1.0]), np.array([0.1, 0.2, -0.3])
     h.step(r, r_dot, 70.0)
@@ -530,8 +475,8 @@ def test_bad_joint_state_dropped_with_warning(harness, case):
     h.all_finite()
 
 
-def test_distinct_bad_joint_states_each_warned(harness):
-    h = harness(FIXED_THREE)
+def test_distinct_bad_joint_states_each_warned(graph_of):
+    h = graph_of(FIXED_THREE)
     h.step([0.5, -0.25, 1.0], [0.1, 0.2, -0.3], 70.0)
     h.probe.send_joints(['a1', 'a2', 'a3'], [0.1, 0.2], [], 70.125)
     assert h.wait_warning('position'), 'no warning about the length mismatch'
@@ -580,11 +525,11 @@ ACCEPTED_CHANGES = {
 
 
 @pytest.mark.parametrize('case', sorted(ACCEPTED_CHANGES))
-def test_runtime_change_applies_to_next_joint_state(harness, case):
+def test_runtime_change_applies_to_next_joint_state(graph_of, case):
     params, changes, atomically = ACCEPTED_CHANGES[case]
     params = dict(params, **{'publish.frames': ['medial']}) if case == 'publish_frames' \
         else params
-    h = harness(params)
+    h = graph_of(params)
     rng = np.random.default_rng(sorted(ACCEPTED_CHANGES).index(case))
     r, r_dot, xi = random_state(rng, h.model)
     if h.model.mobile:
@@ -608,18 +553,18 @@ def test_runtime_change_applies_to_next_joint_state(harness, case):
                    for t in outputs), 'test case does not change the output'
     graph = h.probe.node
     if case == 'mobile_to_fixed':
-        assert spin_until(h.executor, lambda: graph.count_subscribers('/body_twist') == 0), \
+        assert h.spin_until(lambda: graph.count_subscribers('/body_twist') == 0), \
             'a fixed chain must not subscribe to body_twist'
     if case == 'fixed_to_mobile':
-        assert spin_until(h.executor, lambda: graph.count_subscribers('/body_twist') == 1)
+        assert h.spin_until(lambda: graph.count_subscribers('/body_twist') == 1)
     if case in ('grow_chain', 'publish_frames'):
         wanted = {'/' + t for t in h.model.topics()}
-        assert spin_until(h.executor, lambda: wanted <= {
+        assert h.spin_until(lambda: wanted <= {
             n for n, _ in graph.get_topic_names_and_types()}), 'new output topics missing'
 
 
-def test_publish_frames_removes_topics(harness):
-    h = harness(THREE_LINK)
+def test_publish_frames_removes_topics(graph_of):
+    h = graph_of(THREE_LINK)
     set_ok(h, ('publish.frames', ['distal']))
     graph = h.probe.node
 
@@ -628,7 +573,7 @@ def test_publish_frames_removes_topics(harness):
                             '/link_twists/link2_distal')
                 if any(i.node_name == 'planar_kinematics'
                        for i in graph.get_publishers_info_by_topic(n))}
-    assert spin_until(h.executor, lambda: published() == {'/link_twists/link2_distal'}), \
+    assert h.spin_until(lambda: published() == {'/link_twists/link2_distal'}), \
         published()
 
 
@@ -674,17 +619,17 @@ def _switch_twist_covariance(h, params, on):
     h.probe.node.destroy_publisher(h.probe.twist_pub)
     set_ok(h, ('twist.covariance', on))
     wanted = [f'geometry_msgs/msg/{msg_type.__name__}']
-    assert spin_until(h.executor, lambda: _body_twist_types(h) == wanted), \
+    assert h.spin_until(lambda: _body_twist_types(h) == wanted), \
         f'body_twist subscribed as {_body_twist_types(h)} after twist.covariance {on}'
     h.probe.twist_pub = h.probe.node.create_publisher(msg_type, 'body_twist', RELIABLE)
     h.use(dict(params, **{'twist.covariance': on}))
 
 
-def test_switching_twist_covariance_resubscribes_body_twist_with_its_type(harness):
+def test_switching_twist_covariance_resubscribes_body_twist_with_its_type(graph_of):
     # twist.covariance changes body_twist's type: the node must subscribe again, or a
     # TwistWithCovarianceStamped never matches (and back: a TwistStamped never does).
     params = dict(THREE_LINK, **{'publish.frames': ['medial'], 'twist.input_frame': 'body'})
-    h = harness(params)
+    h = graph_of(params)
     probe = h.probe.node
     rng = np.random.default_rng(25)
     r, r_dot, xi = random_state(rng, h.model)
@@ -694,18 +639,11 @@ def test_switching_twist_covariance_resubscribes_body_twist_with_its_type(harnes
     probe.create_subscription(TwistWithCovarianceStamped, 'body_frame/twist_cov',
                               received.append, RELIABLE)
     _switch_twist_covariance(h, params, True)
-    assert spin_until(h.executor, lambda: probe.count_publishers('body_frame/twist_cov') > 0)
+    assert h.spin_until(lambda: probe.count_publishers('body_frame/twist_cov') > 0)
     r, r_dot, xi = random_state(rng, h.model)
-    message = TwistWithCovarianceStamped()
-    message.header.stamp = stamp_msg(81.0)
-    message.twist.twist.linear.x, message.twist.twist.linear.y = xi[0], xi[1]
-    message.twist.twist.angular.z = xi[2]
-    message.twist.covariance = np.diag([0.01, 0.02, 1e3, 1e3, 1e3, 0.03]).ravel().tolist()
-    h.probe.twist_pub.publish(message)
-    assert spin_until(h.executor, lambda: h.node._pipeline.inputs.xi_time == 81.0), \
-        'the node did not take the TwistWithCovarianceStamped'
+    h.twist(xi, 81.0, covariance=np.diag([0.01, 0.02, 1e3, 1e3, 1e3, 0.03]).ravel())
     h.step(r, r_dot, 81.0, xi)
-    assert spin_until(h.executor, lambda: received)
+    assert h.spin_until(lambda: received)
     # Beta's velocity is the input (twist.input_frame body): so is its covariance.
     planar = np.array(received[-1].twist.covariance).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
     np.testing.assert_array_equal(planar, np.diag([0.01, 0.02, 0.03]))
@@ -716,8 +654,8 @@ def test_switching_twist_covariance_resubscribes_body_twist_with_its_type(harnes
 
 
 @pytest.mark.parametrize('case', sorted(REJECTED_CHANGES))
-def test_runtime_change_rejected(harness, case):
-    h = harness(FIXED_THREE)
+def test_runtime_change_rejected(graph_of, case):
+    h = graph_of(FIXED_THREE)
     changes, words = REJECTED_CHANGES[case]
     r, r_dot = np.array([0.5, -0.25, 1.0]), np.array([0.1, 0.2, -0.3])
     h.step(r, r_dot, 90.0)
@@ -740,8 +678,8 @@ def test_runtime_change_rejected(harness, case):
     h.step(r + 0.25, r_dot, 90.25)
 
 
-def test_unsetting_optional_parameter_keeps_node_configurable(harness):
-    h = harness(dict(THREE_LINK, **{'chain.link_masses': [1.0, 2.0, 3.0]}))
+def test_unsetting_optional_parameter_keeps_node_configurable(graph_of):
+    h = graph_of(dict(THREE_LINK, **{'chain.link_masses': [1.0, 2.0, 3.0]}))
     try:
         h.node.set_parameters([Parameter('chain.link_masses', Parameter.Type.NOT_SET)])
         results = h.node.set_parameters([Parameter('twist.timeout', value=1.5)])

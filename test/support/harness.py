@@ -24,7 +24,7 @@ import time
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import TwistStamped
+from geometry_msgs.msg import TwistStamped, TwistWithCovarianceStamped
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
 from rcl_interfaces.msg import Log
@@ -94,10 +94,10 @@ class Probe:
     """
 
     def __init__(self, context, topics=(), joint_topic='joint_states', twist_topic='body_twist',
-                 name='probe'):
+                 name='probe', twist_type=TwistStamped):
         self.node = rclpy.create_node(name, context=context, start_parameter_services=False)
         self.joint_pub = self.node.create_publisher(JointState, joint_topic, RELIABLE)
-        self.twist_pub = self.node.create_publisher(TwistStamped, twist_topic, RELIABLE)
+        self.twist_pub = self.node.create_publisher(twist_type, twist_topic, RELIABLE)
         self.received = {}
         self.subscriptions = {}
         self.logs = []
@@ -140,17 +140,39 @@ class Probe:
         self.joint_pub.publish(msg)
         return msg.header.stamp
 
-    def send_twist(self, xi, stamp=0.0, linear_z=0.0, angular_x=0.0, angular_y=0.0):
-        """Publish one body twist (v_x, v_y, omega)."""
-        msg = TwistStamped()
+    def use_twist_type(self, twist_type):
+        """Publish body twists as twist_type (TwistStamped or TwistWithCovarianceStamped)."""
+        # One process is one DDS participant: the publisher of the old type goes first.
+        topic = self.twist_pub.topic_name
+        self.node.destroy_publisher(self.twist_pub)
+        self.twist_pub = self.node.create_publisher(twist_type, topic, RELIABLE)
+
+    def send_twist(self, xi, stamp=0.0, linear_z=0.0, angular_x=0.0, angular_y=0.0,
+                   covariance=None):
+        """
+        Publish one body twist (v_x, v_y, omega) of the publisher's type; return its stamp.
+
+        :param covariance: the 36 row-major values of a TwistWithCovarianceStamped (zeros)
+        """
+        msg = self.twist_pub.msg_type()
         msg.header.stamp = stamp if not isinstance(stamp, (int, float)) else stamp_msg(stamp)
         msg.header.frame_id = 'base'
-        msg.twist.linear.x, msg.twist.linear.y, msg.twist.angular.z = (float(v) for v in xi)
-        msg.twist.linear.z, msg.twist.angular.x, msg.twist.angular.y = (
+        twist = msg.twist
+        if isinstance(msg, TwistWithCovarianceStamped):
+            twist = msg.twist.twist
+            if covariance is not None:
+                msg.twist.covariance = [float(v) for v in covariance]
+        twist.linear.x, twist.linear.y, twist.angular.z = (float(v) for v in xi)
+        twist.linear.z, twist.angular.x, twist.angular.y = (
             float(linear_z), float(angular_x), float(angular_y))
         self.twist_pub.publish(msg)
         self.twists_sent += 1
         return msg.header.stamp
+
+    def send_twist_bytes(self, data):
+        """Publish serialized bytes on the twist topic (counted in :attr:`twists_sent`)."""
+        self.twist_pub.publish(data)
+        self.twists_sent += 1
 
     def outputs_at(self, stamp, topics=None):
         """Return topic -> the message with this stamp, for topics that have one."""
