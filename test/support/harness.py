@@ -69,6 +69,11 @@ def stamp_seconds(stamp):
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
+def status_values(status):
+    """Return a DiagnosticStatus's key -> value."""
+    return {kv.key: kv.value for kv in status.values}
+
+
 def spin_until(executor, predicate, timeout=5.0):
     """Spin the executor until predicate() or the deadline; return predicate()."""
     deadline = time.monotonic() + timeout
@@ -383,20 +388,30 @@ class Graph:
 
     # -- /diagnostics, parameters, the ROS graph ---------------------------------------
 
+    def statuses(self):
+        """Return the DiagnosticStatus of every /diagnostics report received, oldest first."""
+        return [m.status[0] for m in self.messages['/diagnostics'] if m.status]
+
     def diagnostics(self):
         """Return the key -> value of every /diagnostics report received, oldest first."""
-        return [{kv.key: kv.value for kv in m.status[0].values}
-                for m in self.messages['/diagnostics'] if m.status]
+        return [status_values(status) for status in self.statuses()]
+
+    def wait_status(self, predicate, timeout=5.0, since=0):
+        """
+        Spin until a report from the since-th on satisfies predicate(status); return the first.
+
+        The first: the report of the window in which what it counts happened.
+        """
+        def found():
+            return [s for s in self.statuses()[since:] if predicate(s)]
+        assert self.spin_until(found, timeout), \
+            f'no /diagnostics report as awaited; last: {self.diagnostics()[-1:]}'
+        return found()[0]
 
     def wait_diagnostics(self, predicate=lambda values: True, timeout=5.0):
         """Spin until a new /diagnostics report satisfies predicate(values); return its values."""
-        seen = len(self.messages['/diagnostics'])
-
-        def found():
-            return [v for v in self.diagnostics()[seen:] if predicate(v)]
-        assert self.spin_until(found, timeout), \
-            f'no /diagnostics report as awaited; last: {self.diagnostics()[-1:]}'
-        return found()[-1]
+        return status_values(self.wait_status(lambda s: predicate(status_values(s)), timeout,
+                                              since=len(self.statuses())))
 
     def set_parameters(self, params):
         """Set parameters of the node; return the SetParametersResults."""
