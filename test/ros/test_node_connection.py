@@ -12,28 +12,20 @@ from geometry_msgs.msg import TwistStamped
 import numpy as np
 from planar_kinematics.locomotion.connection import Drag, local_connection, power_metric
 from planar_kinematics.pipeline.config.parameters import build_config
-from planar_kinematics.ros.node import KinematicsNode
 import pytest
-import rclpy
 from rclpy.experimental import EventsExecutor
-from rclpy.parameter import Parameter
 from rclpy.qos import qos_profile_sensor_data
 from std_msgs.msg import Float64, Float64MultiArray
+from support import chains
+from support.chains import TWO_LINK_ARM
 from support.harness import spin_until, stamp_msg
 from support.oracles import fd_connection_in_body_frame
 
 pytestmark = pytest.mark.ros
 
-SWIMMER = {
-    'chain.link_names': ['tail', 'middle', 'head'],
-    'chain.link_lengths': [0.3, 0.4, 0.3],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-    'twist.source': 'connection',
-    'physics.drag_coefficient': 2.5,
-    'publish.connection': True,
-    'publish.power': True,
-    'odometry.enabled': True,
-}
+SWIMMER = dict(chains.SWIMMER, **{'physics.drag_coefficient': 2.5, 'publish.connection': True,
+                                  'publish.power': True, 'odometry.enabled': True})
+OUTPUTS = {'connection': Float64MultiArray, 'power': Float64}
 
 
 @pytest.fixture(autouse=True)
@@ -41,21 +33,11 @@ def cache(tmp_path, monkeypatch):
     monkeypatch.setenv('PLANAR_KINEMATICS_CACHE', str(tmp_path))
 
 
-def _node(context, params):
-    return KinematicsNode(context=context, parameter_overrides=[
-        Parameter(name, value=value) for name, value in params.items()])
-
-
 def test_connection_source_publishes_the_model(graph_of):
-    graph = graph_of(SWIMMER, ['body_frame/twist'])
-    node, probe, executor = graph.node, graph.probe, graph.executor
-    got = {'connection': [], 'power': []}
-    probe.node.create_subscription(Float64MultiArray, 'connection', got['connection'].append, 10)
-    probe.node.create_subscription(Float64, 'power', got['power'].append, 10)
-    assert spin_until(executor, lambda: probe.matched(twist=False) and all(
-        node.count_subscribers(topic) for topic in ('connection', 'power')))
-    assert node.count_subscribers('body_twist') == 0   # the probe publishes one
-    assert not node.get_subscriptions_info_by_topic('body_twist')
+    graph = graph_of(SWIMMER, ['body_frame/twist'], subscribe=OUTPUTS)
+    probe, executor, got = graph.probe, graph.executor, graph.messages
+    assert probe.node.count_subscribers('body_twist') == 0   # the probe publishes one
+    assert not graph.endpoints('body_twist', publishers=False)
     r, r_dot = [0.4, -0.7], [0.9, 0.3]
     stamp = probe.send_joints(SWIMMER['chain.joint_names'], r, r_dot, stamp_msg(2.0))
     assert spin_until(executor, lambda: probe.received['body_frame/twist'] and
@@ -77,61 +59,46 @@ def test_connection_source_publishes_the_model(graph_of):
         np.array(r_dot) @ power_metric(config.chain, drag, np.array(r)) @ r_dot, rel=1e-12)
 
 
-def test_switching_to_topic_source_subscribes_body_twist(ros_context):
-    node = _node(ros_context, SWIMMER)
-    try:
-        assert not node.get_subscriptions_info_by_topic('body_twist')
-        result = node.set_parameters([Parameter('twist.source', value='topic')])[0]
-        assert result.successful
-        assert node._inputs.subscriptions['body_twist'] is not None
-        result = node.set_parameters([Parameter('publish.power', value=False)])[0]
-        assert result.successful and 'power' not in node._outputs.by_topic
-    finally:
-        node.destroy_node()
+def test_switching_to_topic_source_subscribes_body_twist(graph_of):
+    graph = graph_of(SWIMMER, subscribe=OUTPUTS)
+    assert not graph.endpoints('body_twist', publishers=False)
+    result = graph.set_parameters({'twist.source': 'topic'})[0]
+    assert result.successful
+    assert graph.spin_until(lambda: graph.endpoints('body_twist', publishers=False))
+    result = graph.set_parameters({'publish.power': False})[0]
+    assert result.successful
+    assert graph.spin_until(lambda: not graph.endpoints('power'))
+    assert graph.endpoints('connection')
 
 
-def test_body_twists_queued_before_switching_to_connection_source_are_harmless(ros_context):
+def test_body_twists_queued_before_switching_to_connection_source_are_harmless(graph_of):
     # The EventsExecutor delivers what a subscription queued even after it is destroyed:
     # the node must still read them as twists, not fail on the subscription now gone.
-    node = _node(ros_context, dict(SWIMMER, **{'twist.source': 'topic',
-                                               'odometry.enabled': False}))
-    source = rclpy.create_node('twist_source', context=ros_context)
-    executor = EventsExecutor(context=ros_context)
-    try:
-        publisher = source.create_publisher(TwistStamped, 'body_twist', qos_profile_sensor_data)
-        executor.add_node(node)
-        executor.add_node(source)
-        deadline = time.monotonic() + 5.0
-        while publisher.get_subscription_count() == 0 and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.05)
-        assert publisher.get_subscription_count() == 1
-        for _ in range(10):   # and the node's side matches the publisher
-            executor.spin_once(timeout_sec=0.05)
-        for k in range(5):
-            message = TwistStamped()
-            message.header.stamp = stamp_msg(1.0 + k)
-            message.twist.linear.x = 0.1
-            publisher.publish(message)
-        time.sleep(0.2)   # queued in the executor
-        assert node.set_parameters([Parameter('twist.source', value='connection')])[0].successful
-        assert node._inputs.subscriptions['body_twist'] is None
-        for _ in range(10):
-            executor.spin_once(timeout_sec=0.05)   # raised AttributeError before the fix
-        # Taken as the twists they are (stamped 1 to 5 s), before or after the switch.
-        assert node._pipeline.inputs.xi_time in (1.0, 2.0, 3.0, 4.0, 5.0)
-        assert node._pipeline.inputs.xi.tolist() == [0.1, 0.0, 0.0]
-    finally:
-        executor.shutdown()
-        source.destroy_node()
-        node.destroy_node()
+    graph = graph_of(dict(SWIMMER, **{'twist.source': 'topic', 'odometry.enabled': False}),
+                     executor=EventsExecutor, match=False)
+    publisher = graph.publisher('body_twist', TwistStamped, qos_profile_sensor_data)
+    assert graph.spin_until(lambda: publisher.get_subscription_count() == 1)
+    graph.spin_for(0.5)   # and the node's side matches the publisher
+    for k in range(5):
+        message = TwistStamped()
+        message.header.stamp = stamp_msg(1.0 + k)
+        message.twist.linear.x = 0.1
+        publisher.publish(message)
+    time.sleep(0.2)   # queued in the executor
+    assert graph.set_parameters({'twist.source': 'connection'})[0].successful
+    assert graph.spin_until(lambda: not graph.endpoints('body_twist', publishers=False))
+    graph.spin_for(0.5)   # raised AttributeError before the fix
+    # Taken as the twists they are, before or after the switch: none dropped.
+    values = graph.wait_diagnostics()
+    assert int(values['body_twist taken']) >= 1, values
+    assert values['body_twist taken'] == values['body_twist received'], values
+    assert values['body_twist dropped'] == '0', values
 
 
-def test_fixed_chain_refuses_connection_at_start(ros_context):
-    arm = {'chain.link_names': ['a', 'b'], 'chain.link_lengths': [1.0, 1.0],
-           'chain.joint_names': ['j1', 'j2'], 'chain.base': 'fixed',
-           'twist.source': 'connection'}
+def test_fixed_chain_refuses_connection_at_start(graph_of):
+    arm = dict(TWO_LINK_ARM, **{'twist.source': 'connection'})
     with pytest.raises(ValueError, match='twist.source = connection: needs chain.base mobile'):
-        _node(ros_context, arm)
+        graph_of(arm)
 
 
 def test_min_perturbation_node_warns_about_shapes_off_its_grid(graph_of):
@@ -140,7 +107,6 @@ def test_min_perturbation_node_warns_about_shapes_off_its_grid(graph_of):
                               'body_frame.min_perturbation.points': 11})
     graph = graph_of(params, ['body_frame/twist'], model=False)
     probe, executor = graph.probe, graph.executor
-    assert spin_until(executor, lambda: probe.matched(twist=False))
     names = SWIMMER['chain.joint_names']
     probe.send_joints(names, [0.9, 0.0], [0.1, 0.1], stamp_msg(1.0))
     assert spin_until(executor, lambda: probe.warnings('outside the min_perturbation grid'))

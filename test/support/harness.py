@@ -220,18 +220,21 @@ class Graph:
     :param model: with chain parameters, expect their :mod:`support.model` Model
         (:meth:`use`); False for a chain it cannot build (a min_perturbation frame)
     :param match: spin until the node and probe are matched (only when started now)
-    :param probe: keyword arguments of :class:`Probe` (name, joint_topic, twist_topic)
+    :param executor: the executor class (rclpy.experimental.EventsExecutor, say)
+    :param probe: keyword arguments of :class:`Probe` (name, joint_topic, twist_topic,
+        twist_type)
     """
 
     def __init__(self, context, params=None, topics=(), cli_args=None, sim_time=False,
-                 subscribe=None, start=True, match=True, model=True, **probe):
+                 subscribe=None, start=True, match=True, model=True,
+                 executor=SingleThreadedExecutor, **probe):
         self.context = context
         self.sim_time = sim_time
         self.node = None
         self.model = None
         self._twist_wanted = False   # until a model says so (use)
         self.probe = Probe(context, topics, **probe)
-        self.executor = SingleThreadedExecutor(context=context)
+        self.executor = executor(context=context)
         self.executor.add_node(self.probe.node)
         self.clock_pub = (self.probe.node.create_publisher(Clock, '/clock', RELIABLE)
                           if sim_time else None)
@@ -241,7 +244,11 @@ class Graph:
         self._publishers = {}
         self._twists_taken = 0
         if start:
-            self.start(params, cli_args, model)
+            try:
+                self.start(params, cli_args, model)
+            except Exception:   # a node refusing its parameters: no probe left behind
+                self.destroy()
+                raise
             if match:
                 assert self.spin_until(self.matched), 'node and probe did not match'
 
