@@ -32,8 +32,8 @@ pytestmark = pytest.mark.ros
 
 NAN, INF = float('nan'), float('inf')
 
-THREE_LINK = dict(chains.THREE_LINK, **{'chain.base_link': 'link2',
-                                         'publish.frames': ['proximal', 'medial', 'distal']})
+THREE_LINK = dict(chains.THREE_LINK, **{
+    'chain.base_link': 'link2', 'publish.frames': ['proximal', 'medial', 'distal']})
 FIXED_THREE = {
     'chain.link_names': ['a1_link', 'a2_link', 'a3_link'],
     'chain.link_lengths': [2.0, 1.0, 0.5],
@@ -219,16 +219,14 @@ def test_fixed_chain_ignores_body_twist_topic(graph_of):
 
 def test_qos_of_inputs_and_outputs(graph_of):
     h = graph_of(THREE_LINK)
-    node = h.probe.node
 
     def info(kind, topic):
-        getter = getattr(node, f'get_{kind}_info_by_topic')
-        return [i for i in getter(topic) if i.node_name == 'planar_kinematics']
+        return h.endpoints(topic, publishers=kind == 'publishers')
 
     assert h.spin_until(lambda: info('subscriptions', '/body_twist')
-                      and info('subscriptions', '/joint_states')
-                      and info('publishers', '/link_twists/link2')
-                      and info('publishers', '/body_frame/twist'))
+                        and info('subscriptions', '/joint_states')
+                        and info('publishers', '/link_twists/link2')
+                        and info('publishers', '/body_frame/twist'))
     for topic in ('/joint_states', '/body_twist'):
         (sub,) = info('subscriptions', topic)
         assert sub.qos_profile.reliability == QoSReliabilityPolicy.BEST_EFFORT, topic
@@ -263,7 +261,7 @@ def test_non_finite_value_of_unrelated_joint_is_not_an_error(graph_of):
 
 def test_velocity_estimated_from_consecutive_stamps(graph_of):
     h = graph_of(dict(CASES['fixed_rp_arm'],
-                     **{'joint_states.velocity_estimator': 'finite_difference'}))
+                      **{'joint_states.velocity_estimator': 'finite_difference'}))
     q1, q2 = np.array([0.5, 0.25]), np.array([0.625, 0.125])
     h.joints(q1, None, 20.0)
     s2 = h.joints(q2, None, 20.25)

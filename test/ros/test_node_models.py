@@ -19,6 +19,7 @@ pytestmark = pytest.mark.ros
 
 CHAIN = dict(UNEQUAL_SWIMMER, **{'publish.connection': True})
 
+
 @pytest.mark.parametrize('model, extra', [
     ('floating', {'chain.link_masses': [1.0, 2.0, 1.5], 'chain.link_inertias': [0.05, 0.2, 0.08]}),
     ('perfect_fluid', {'physics.fluid_density': 4.0, 'physics.link_aspect_ratio': 0.2}),

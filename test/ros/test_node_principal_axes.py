@@ -10,13 +10,9 @@ shape publishes finite twists and transforms again.
 
 import math
 
-from diagnostic_msgs.msg import DiagnosticArray
 import numpy as np
-from planar_kinematics.ros.node import KinematicsNode
 import pytest
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.parameter import Parameter
-from support.harness import Probe, RELIABLE, spin_for, spin_until, stamp_msg
+from support.harness import spin_for, spin_until, stamp_msg
 from tf2_msgs.msg import TFMessage
 
 pytestmark = pytest.mark.ros
@@ -29,52 +25,34 @@ HEXAGON = {
 }
 
 
-def test_an_undefined_shape_warns_publishes_nothing_and_is_counted(ros_context):
-    node = KinematicsNode(context=ros_context, parameter_overrides=[
-        Parameter(name, value=value) for name, value in HEXAGON.items()])
-    probe = Probe(ros_context, ['body_frame/twist'])
-    got = {'tf': [], 'diagnostics': []}
-    probe.node.create_subscription(TFMessage, '/tf', got['tf'].append, 100)
-    probe.node.create_subscription(DiagnosticArray, '/diagnostics', got['diagnostics'].append,
-                                   RELIABLE)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    executor.add_node(probe.node)
+def test_an_undefined_shape_warns_publishes_nothing_and_is_counted(graph_of):
+    graph = graph_of(HEXAGON, ['body_frame/twist'], model=False,
+                     subscribe={'/tf': (TFMessage, 100)})
+    probe, executor = graph.probe, graph.executor
+    got = {'tf': graph.messages['/tf']}
 
     def stamps(messages):
         return {(t.header.stamp.sec, t.header.stamp.nanosec)
                 for m in messages for t in getattr(m, 'transforms', [m])}
 
-    try:
-        assert spin_until(executor, lambda: probe.matched(twist=False)
-                          and node.count_subscribers('/tf'))
-        names = HEXAGON['chain.joint_names']
-        first = probe.send_joints(names, [0.4] * 5, [0.1] * 5, stamp_msg(1.0))
-        assert spin_until(executor, lambda: probe.received['body_frame/twist'] and got['tf'])
-        hexagon = probe.send_joints(names, [2 * math.pi / 6] * 5, [0.1] * 5, stamp_msg(1.5))
-        assert spin_until(executor, lambda: probe.warnings('principal_axes is undefined',
-                                                           'isotropic'))
-        fine = probe.send_joints(names, [0.5] * 5, [0.1] * 5, stamp_msg(2.0))
-        assert spin_until(executor, lambda: len(probe.received['body_frame/twist']) == 2)
-        spin_for(executor, 0.2)
-        key = (hexagon.sec, hexagon.nanosec)
-        assert [m.header.stamp for m in probe.received['body_frame/twist']] == [first, fine]
-        assert key not in stamps(got['tf']) and (fine.sec, fine.nanosec) in stamps(got['tf'])
-        for message in got['tf']:
-            for t in message.transforms:
-                values = [t.transform.translation.x, t.transform.translation.y,
-                          t.transform.rotation.z, t.transform.rotation.w]
-                assert np.all(np.isfinite(values))
-        twist = probe.received['body_frame/twist'][1].twist
-        assert np.all(np.isfinite([twist.linear.x, twist.linear.y, twist.angular.z]))
-        assert node._health.dropped_total['undefined_frame'] == 1
-
-        def counted():
-            return any(value.key == 'dropped: undefined_frame' and value.value == '1'
-                       for report in got['diagnostics'] for status in report.status
-                       for value in status.values)
-        assert spin_until(executor, counted, timeout=4.0)
-    finally:
-        executor.shutdown(timeout_sec=1.0)
-        probe.destroy()
-        node.destroy_node()
+    names = HEXAGON['chain.joint_names']
+    first = probe.send_joints(names, [0.4] * 5, [0.1] * 5, stamp_msg(1.0))
+    assert spin_until(executor, lambda: probe.received['body_frame/twist'] and got['tf'])
+    hexagon = probe.send_joints(names, [2 * math.pi / 6] * 5, [0.1] * 5, stamp_msg(1.5))
+    assert spin_until(executor, lambda: probe.warnings('principal_axes is undefined',
+                                                       'isotropic'))
+    fine = probe.send_joints(names, [0.5] * 5, [0.1] * 5, stamp_msg(2.0))
+    assert spin_until(executor, lambda: len(probe.received['body_frame/twist']) == 2)
+    spin_for(executor, 0.2)
+    key = (hexagon.sec, hexagon.nanosec)
+    assert [m.header.stamp for m in probe.received['body_frame/twist']] == [first, fine]
+    assert key not in stamps(got['tf']) and (fine.sec, fine.nanosec) in stamps(got['tf'])
+    for message in got['tf']:
+        for t in message.transforms:
+            values = [t.transform.translation.x, t.transform.translation.y,
+                      t.transform.rotation.z, t.transform.rotation.w]
+            assert np.all(np.isfinite(values))
+    twist = probe.received['body_frame/twist'][1].twist
+    assert np.all(np.isfinite([twist.linear.x, twist.linear.y, twist.angular.z]))
+    values = graph.wait_diagnostics()   # a report after the three: the count is final
+    assert values['dropped: undefined_frame'] == '1', values
