@@ -25,13 +25,9 @@ from planar_kinematics.core.covariance import covariances, linear_maps, PLANAR, 
 from planar_kinematics.pipeline.config.parameters import build_config
 from planar_kinematics.pipeline.runtime.update import NON_FINITE, Pipeline, PUBLISHED
 from planar_kinematics.ros import messages
-from planar_kinematics.ros.node import KinematicsNode
 import pytest
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.parameter import Parameter
-from sensor_msgs.msg import JointState
-from support.harness import spin_for, spin_until, stamp_msg
+from support.harness import stamp_msg
+from support.model import model
 
 S = 100_000
 
@@ -266,135 +262,91 @@ COV_TOPICS = ['link_twists_cov/a', 'link_twists_cov/b', 'link_twists_cov/c',
               'link_twists_cov/d', 'body_frame/twist_cov']
 
 
-@pytest.mark.ros
-def test_node_publishes_propagated_covariances_and_odometry_covariances(ros_context):
-    node = KinematicsNode(context=ros_context, parameter_overrides=[
-        Parameter(name, value=value) for name, value in NODE.items()])
-    probe = rclpy.create_node('covariance_probe', context=ros_context,
-                              start_parameter_services=False)
-    executor = SingleThreadedExecutor(context=ros_context)
-    try:
-        received = {topic: [] for topic in COV_TOPICS + ['odom', 'link_twists/b']}
-        for topic in received:
-            kind = (Odometry if topic == 'odom' else TwistStamped if topic == 'link_twists/b'
-                    else TwistWithCovarianceStamped)
-            probe.create_subscription(kind, topic, received[topic].append, 10)
-        twists = probe.create_publisher(TwistWithCovarianceStamped, 'body_twist', 10)
-        joints = probe.create_publisher(JointState, 'joint_states', 10)
-        executor.add_node(node)
-        executor.add_node(probe)
-        assert spin_until(executor, lambda: joints.get_subscription_count() > 0
-                          and twists.get_subscription_count() > 0 and all(
-                              probe.count_publishers(t) > 0 for t in received))
-        rng = np.random.default_rng(3)
-        sigma_xi = _spd(rng, np.array([0.1, 0.2, 0.3]))
-        r, r_dot = [0.3, -0.4, 0.8], [0.5, -1.0, 0.25]
-        for k, t in enumerate((1.0, 1.25)):
-            twist = TwistWithCovarianceStamped()
-            twist.header.stamp = stamp_msg(t)
-            twist.twist.twist.linear.x, twist.twist.twist.angular.z = 0.4, 0.1
-            twist.twist.covariance = _full(sigma_xi)
-            twists.publish(twist)
-            assert spin_until(executor, lambda: node._pipeline.inputs.xi_time == t)
-            joints.publish(JointState(header=twist.header, name=['j1', 'j2', 'j3'],
-                                      position=r, velocity=r_dot))
-            assert spin_until(executor, lambda: all(len(v) == k + 1 for v in received.values()))
-        # Independent of the propagation: beta's velocity is the input, so is its covariance.
-        beta = received['body_frame/twist_cov'][-1]
-        assert beta.header.frame_id == 'body'
-        assert np.allclose(planar_block(beta.twist.covariance), sigma_xi, atol=1e-15)
-        odom = received['odom'][-1]
-        assert np.allclose(planar_block(odom.twist.covariance), sigma_xi, atol=1e-15)
-        assert np.array_equal(np.array(odom.pose.covariance).reshape(6, 6),
-                              np.diag(NODE['odometry.pose_covariance_diagonal']))
-        # The links: the Monte Carlo-checked propagation, on the twists of link_twists.
-        config = node._config
-        expected, _ = covariances(config.body_frame.frame, r, sigma_xi,
-                                  PARAMS['joint_states.velocity_variance'], 'body')
-        for i, name in enumerate('abcd'):
-            message = received[f'link_twists_cov/{name}'][-1]
-            assert message.header.frame_id == name
-            assert np.allclose(planar_block(message.twist.covariance), expected.g[i],
-                               rtol=1e-12, atol=1e-15)
-        plain, with_covariance = received['link_twists/b'][-1], received['link_twists_cov/b'][-1]
-        assert plain.twist == with_covariance.twist.twist
-        # An update whose covariance overflows publishes nothing at all.
-        twist.header.stamp = stamp_msg(1.5)
-        twist.twist.covariance = _full(1e308 * np.ones((3, 3)))
-        twists.publish(twist)
-        assert spin_until(executor, lambda: node._pipeline.inputs.xi_time == 1.5)
-        joints.publish(JointState(header=twist.header, name=['j1', 'j2', 'j3'],
-                                  position=r, velocity=r_dot))
-        spin_for(executor, 0.3)
-        assert all(len(v) == 2 for v in received.values())
-    finally:
-        executor.shutdown(timeout_sec=1.0)
-        probe.destroy_node()
-        node.destroy_node()
+def _graph(graph_of, params, topics):
+    """Return a Graph of the node on params, sending twists with covariance, recording topics."""
+    return graph_of(params, model=False, twist_type=TwistWithCovarianceStamped,
+                    subscribe=topics)
 
 
 @pytest.mark.ros
-def test_covariance_topics_carry_frame_prefix_in_their_frame_ids(ros_context):
+def test_node_publishes_propagated_covariances_and_odometry_covariances(graph_of):
+    topics = dict.fromkeys(COV_TOPICS, TwistWithCovarianceStamped)
+    topics.update({'odom': Odometry, 'link_twists/b': TwistStamped})
+    graph = _graph(graph_of, NODE, topics)
+    received = graph.messages
+    rng = np.random.default_rng(3)
+    sigma_xi = _spd(rng, np.array([0.1, 0.2, 0.3]))
+    r, r_dot = [0.3, -0.4, 0.8], [0.5, -1.0, 0.25]
+    for k, t in enumerate((1.0, 1.25)):
+        stamp = graph.twist((0.4, 0.0, 0.1), t, covariance=_full(sigma_xi))
+        graph.probe.send_joints(['j1', 'j2', 'j3'], r, r_dot, stamp)
+        assert graph.spin_until(lambda: all(len(received[topic]) == k + 1 for topic in topics))
+    # Independent of the propagation: beta's velocity is the input, so is its covariance.
+    beta = received['body_frame/twist_cov'][-1]
+    assert beta.header.frame_id == 'body'
+    assert np.allclose(planar_block(beta.twist.covariance), sigma_xi, atol=1e-15)
+    odom = received['odom'][-1]
+    assert np.allclose(planar_block(odom.twist.covariance), sigma_xi, atol=1e-15)
+    assert np.array_equal(np.array(odom.pose.covariance).reshape(6, 6),
+                          np.diag(NODE['odometry.pose_covariance_diagonal']))
+    # The links: the Monte Carlo-checked propagation, on the twists of link_twists, for the
+    # body frame the parameters describe (support.model builds it from the core directly).
+    expected, _ = covariances(model(NODE).body_frame, r, sigma_xi,
+                              PARAMS['joint_states.velocity_variance'], 'body')
+    for i, name in enumerate('abcd'):
+        message = received[f'link_twists_cov/{name}'][-1]
+        assert message.header.frame_id == name
+        assert np.allclose(planar_block(message.twist.covariance), expected.g[i],
+                           rtol=1e-12, atol=1e-15)
+    plain, with_covariance = received['link_twists/b'][-1], received['link_twists_cov/b'][-1]
+    assert plain.twist == with_covariance.twist.twist
+    # An update whose covariance overflows publishes nothing at all.
+    stamp = graph.twist((0.4, 0.0, 0.1), 1.5, covariance=_full(1e308 * np.ones((3, 3))))
+    graph.probe.send_joints(['j1', 'j2', 'j3'], r, r_dot, stamp)
+    graph.spin_for(0.3)
+    assert all(len(received[topic]) == 2 for topic in topics)
+
+
+@pytest.mark.ros
+def test_covariance_topics_carry_frame_prefix_in_their_frame_ids(graph_of):
     # A multi-robot filter looks the frame up by these ids: robot2/<link> and robot2/body,
     # as the parameters name them (read here by a subscriber of another node).
     params = {**NODE, 'frame_prefix': 'robot2/', 'body_frame.name': 'trunk'}
-    node = KinematicsNode(context=ros_context, parameter_overrides=[
-        Parameter(name, value=value) for name, value in params.items()])
-    probe = rclpy.create_node('frame_id_probe', context=ros_context,
-                              start_parameter_services=False)
-    executor = SingleThreadedExecutor(context=ros_context)
-    try:
-        expected = {f'link_twists_cov/{name}': f'robot2/{name}' for name in 'abcd'}
-        expected['body_frame/twist_cov'] = 'robot2/trunk'
-        received = {topic: [] for topic in expected}
-        for topic in received:
-            probe.create_subscription(TwistWithCovarianceStamped, topic,
-                                      received[topic].append, 10)
-        twists = probe.create_publisher(TwistWithCovarianceStamped, 'body_twist', 10)
-        joints = probe.create_publisher(JointState, 'joint_states', 10)
-        executor.add_node(node)
-        executor.add_node(probe)
-        assert spin_until(executor, lambda: joints.get_subscription_count() > 0
-                          and twists.get_subscription_count() > 0 and all(
-                              probe.count_publishers(t) > 0 for t in received))
-        twist = TwistWithCovarianceStamped()
-        twist.header.stamp = stamp_msg(1.0)
-        twist.twist.covariance = _full(0.01 * np.eye(3))
-        twists.publish(twist)
-        assert spin_until(executor, lambda: node._pipeline.inputs.xi_time == 1.0)
-        joints.publish(JointState(header=twist.header, name=['j1', 'j2', 'j3'],
-                                  position=[0.3, -0.4, 0.8], velocity=[0.5, -1.0, 0.25]))
-        assert spin_until(executor, lambda: all(received.values()))
-        assert {topic: msgs[-1].header.frame_id for topic, msgs in received.items()} == expected
-    finally:
-        executor.shutdown(timeout_sec=1.0)
-        probe.destroy_node()
-        node.destroy_node()
+    expected = {f'link_twists_cov/{name}': f'robot2/{name}' for name in 'abcd'}
+    expected['body_frame/twist_cov'] = 'robot2/trunk'
+    graph = _graph(graph_of, params, dict.fromkeys(expected, TwistWithCovarianceStamped))
+    received = graph.messages
+    stamp = graph.twist((0.0, 0.0, 0.0), 1.0, covariance=_full(0.01 * np.eye(3)))
+    graph.probe.send_joints(['j1', 'j2', 'j3'], [0.3, -0.4, 0.8], [0.5, -1.0, 0.25], stamp)
+    assert graph.spin_until(lambda: all(received[topic] for topic in expected))
+    assert {topic: received[topic][-1].header.frame_id for topic in expected} == expected
 
 
 @pytest.mark.ros
-def test_switching_twist_covariance_at_run_time_changes_the_input_type_and_topics(ros_context):
+def test_switching_twist_covariance_at_run_time_changes_the_input_type_and_topics(graph_of):
     params = {**PARAMS, 'twist.covariance': False}
-    node = KinematicsNode(context=ros_context, parameter_overrides=[
-        Parameter(name, value=value) for name, value in params.items()])
-    try:
-        def body_twist_type():
-            (info,) = node.get_subscriptions_info_by_topic('body_twist')
-            return info.topic_type
+    graph = graph_of(params, model=False)
+    # One process is one DDS participant: no probe publisher of either type on body_twist.
+    graph.probe.node.destroy_publisher(graph.probe.twist_pub)
 
-        assert body_twist_type() == 'geometry_msgs/msg/TwistStamped'
-        assert not node.get_publishers_info_by_topic('body_frame/twist_cov')
-        result = node.set_parameters([Parameter('twist.covariance', value=True)])[0]
-        assert result.successful, result.reason
-        assert body_twist_type() == 'geometry_msgs/msg/TwistWithCovarianceStamped'
-        assert node.get_publishers_info_by_topic('link_twists_cov/a_proximal')
-        assert node.get_publishers_info_by_topic('body_frame/twist_cov')
-        result = node.set_parameters([Parameter('joint_states.velocity_variance',
-                                                value=[0.1, 0.2])])[0]
-        assert not result.successful
-        assert result.reason.startswith('joint_states.velocity_variance has 2 values')
-        node.set_parameters([Parameter('twist.covariance', value=False)])
-        assert body_twist_type() == 'geometry_msgs/msg/TwistStamped'
-        assert not node.get_publishers_info_by_topic('body_frame/twist_cov')
-    finally:
-        node.destroy_node()
+    def body_twist_type():
+        infos = graph.endpoints('body_twist', publishers=False)
+        return [info.topic_type for info in infos]
+
+    def published(topic):
+        return bool(graph.endpoints(topic))
+
+    assert body_twist_type() == ['geometry_msgs/msg/TwistStamped']
+    assert not published('body_frame/twist_cov')
+    result = graph.set_parameters({'twist.covariance': True})[0]
+    assert result.successful, result.reason
+    assert graph.spin_until(
+        lambda: body_twist_type() == ['geometry_msgs/msg/TwistWithCovarianceStamped'])
+    assert graph.spin_until(lambda: published('link_twists_cov/a_proximal')
+                            and published('body_frame/twist_cov'))
+    result = graph.set_parameters({'joint_states.velocity_variance': [0.1, 0.2]})[0]
+    assert not result.successful
+    assert result.reason.startswith('joint_states.velocity_variance has 2 values')
+    graph.set_parameters({'twist.covariance': False})
+    assert graph.spin_until(lambda: body_twist_type() == ['geometry_msgs/msg/TwistStamped'])
+    assert graph.spin_until(lambda: not published('body_frame/twist_cov'))
