@@ -175,7 +175,7 @@ class Probe:
         return msg.header.stamp
 
     def send_twist_bytes(self, data):
-        """Publish serialized bytes on the twist topic (counted in :attr:`twists_sent`)."""
+        """Publish serialized bytes on the twist topic (counted in ``twists_sent``)."""
         self.twist_pub.publish(data)
         self.twists_sent += 1
 
@@ -216,9 +216,9 @@ class Graph:
     :param cli_args: the node's command line, e.g. ``['--ros-args', '--params-file', path]``
     :param sim_time: run the node on ``use_sim_time`` with a /clock publisher on the probe
     :param subscribe: topic -> message type (or (type, QoS)) the probe records as well
-    :param start: create the node now; False: the probe only, :meth:`start` the node later
+    :param start: create the node now; False: the probe only, ``start`` the node later
     :param model: with chain parameters, expect their :mod:`support.model` Model
-        (:meth:`use`); False for a chain it cannot build (a min_perturbation frame)
+        (``use``); False for a chain it cannot build (a min_perturbation frame)
     :param match: spin until the node and probe are matched (only when started now)
     :param executor: the executor class (rclpy.experimental.EventsExecutor, say)
     :param probe: keyword arguments of :class:`Probe` (name, joint_topic, twist_topic,
@@ -278,7 +278,7 @@ class Graph:
 
     def subscribe(self, topics, qos=RELIABLE):
         """
-        Record messages of more topics: {topic: type or (type, QoS)}; see :attr:`messages`.
+        Record messages of more topics: {topic: type or (type, QoS)}; see ``messages``.
 
         :return: the list of the (last) topic's messages
         """
@@ -367,7 +367,7 @@ class Graph:
         return outputs
 
     def at(self, topic, stamp, timeout=5.0):
-        """Spin until a recorded (:meth:`subscribe`) message with this stamp arrives; return it."""
+        """Spin until a recorded (``subscribe``) message with this stamp arrives; return it."""
         key = (stamp.sec, stamp.nanosec)
 
         def found():

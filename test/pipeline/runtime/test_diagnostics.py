@@ -18,13 +18,11 @@ from planar_kinematics.pipeline.runtime.health import (ERROR, Health, LISTEN, OK
                                                        StallWatch, STOP_LISTENING, SUBSCRIBE_AGAIN,
                                                        WARN)
 from planar_kinematics.ros import messages
-from planar_kinematics.ros.node import KinematicsNode
 import pytest
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.parameter import Parameter
-from rclpy.qos import qos_profile_sensor_data
+from rclpy.qos import qos_profile_sensor_data, QoSReliabilityPolicy
 from sensor_msgs.msg import JointState
-from support.harness import harness_fixture, Probe, RELIABLE, spin_until
+from support import chains
+from support.harness import status_values
 
 
 def values(report):
@@ -299,74 +297,39 @@ def test_diagnostic_array_message():
 
 # -- the node -------------------------------------------------------------------------
 
-THREE_LINK = {
-    'chain.link_names': ['link1', 'link2', 'link3'],
-    'chain.link_lengths': [1.0, 1.0, 1.0],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-    'twist.timeout': 1000.0,
-}
+THREE_LINK = dict(chains.THREE_LINK, **{'twist.timeout': 1000.0})
 
 
-class Harness:
-    """A KinematicsNode and a probe listening on /diagnostics, on one executor."""
-
-    def __init__(self, context, params):
-        self.node = KinematicsNode(context=context, parameter_overrides=[
-            Parameter(name, value=value) for name, value in params.items()])
-        self.topics = [f'link_twists/link{i}' for i in (1, 2, 3)] + ['body_frame/twist']
-        self.probe = Probe(context, self.topics, name='diagnostics_probe')
-        self.reports = []
-        self.subscription = self.probe.node.create_subscription(
-            DiagnosticArray, '/diagnostics', self.reports.append, RELIABLE)
-        self.executor = SingleThreadedExecutor(context=context)
-        self.executor.add_node(self.node)
-        self.executor.add_node(self.probe.node)
-
-    def status(self, predicate, timeout=5.0):
-        """Spin until a report's status satisfies predicate; return it."""
-        def found():
-            return [m.status[0] for m in self.reports if predicate(m.status[0])]
-        assert spin_until(self.executor, found, timeout), [
-            (m.status[0].level, m.status[0].message) for m in self.reports]
-        return found()[-1]
-
-    def destroy(self):
-        """Tear down."""
-        self.executor.shutdown(timeout_sec=1.0)
-        self.probe.destroy()
-        self.node.destroy_node()
-
-
-harness = harness_fixture(Harness)
+def diagnosed(graph_of, params):
+    """Return a Graph of the node on params: a probe of its twists and /diagnostics."""
+    return graph_of(params, name='diagnostics_probe')
 
 
 @pytest.mark.ros
-def test_node_reports_ok_with_its_counts_then_error_without_body_twist(harness):
-    h = harness(dict(THREE_LINK, **{'frame_prefix': 'robot1/'}))
-    assert spin_until(h.executor, lambda: h.probe.matched() and
-                      h.subscription.get_publisher_count() > 0)
+def test_node_reports_ok_with_its_counts_then_error_without_body_twist(graph_of):
+    h = diagnosed(graph_of, dict(THREE_LINK, **{'frame_prefix': 'robot1/'}))
     h.probe.send_twist((0.1, 0.0, 0.2), 1.0)
     for k in range(10):
         # One at a time: the inputs are best effort, depth 5, and a busy machine may
         # delay the executor; the counts below must not depend on it.
         h.probe.send_joints(['alpha1', 'alpha2'], [0.1 * k, 0.2], [0.1, 0.0], 1.0 + k / 8.0)
-        assert spin_until(h.executor, lambda: len(h.probe.all_outputs()) == 4 * (k + 1))
+        assert h.spin_until(lambda: len(h.probe.all_outputs()) == 4 * (k + 1))
     # Every message the node published reached the probe: 10 updates x 4 topics.
-    status = h.status(lambda s: {kv.key: kv.value for kv in s.values}.get(
+    status = h.wait_status(lambda s: status_values(s).get(
         'messages published') == '40')
     assert status.name == 'planar_kinematics: kinematics' and status.hardware_id == 'robot1'
-    v = {kv.key: kv.value for kv in status.values}
+    v = status_values(status)
     assert v['updates'] == '10' and v['dropped'] == '0'
     assert float(v['last output stamp (s)']) == pytest.approx(1.0 + 9 / 8.0)
     assert float(v['compute time max (ms)']) > 0.0
     # Joint states keep coming but the body twist is stale: nothing published -> ERROR.
-    h.node.set_parameters([Parameter('twist.timeout', value=0.1)])
+    h.set_parameters({'twist.timeout': 0.1})
     for k in range(60):
         h.probe.send_joints(['alpha1', 'alpha2'], [0.1, 0.2], [0.0, 0.0], 10.0 + k / 16.0)
-        spin_until(h.executor, lambda: False, 0.04)
-        if any(m.status[0].level == DiagnosticStatus.ERROR for m in h.reports):
+        h.spin_until(lambda: False, 0.04)
+        if any(s.level == DiagnosticStatus.ERROR for s in h.statuses()):
             break
-    status = h.status(lambda s: s.level == DiagnosticStatus.ERROR)
+    status = h.wait_status(lambda s: s.level == DiagnosticStatus.ERROR)
     # The watchdog names the last drop and its reason.
     assert re.fullmatch(r'no update in \d+\.\d s while \d+ joint_states arrived \(joint_states'
                         r'\.timeout 0\.5 s\); the last dropped: stale: no body_twist within '
@@ -374,57 +337,74 @@ def test_node_reports_ok_with_its_counts_then_error_without_body_twist(harness):
 
 
 @pytest.mark.ros
-def test_diagnostics_can_be_disabled(harness):
-    h = harness(dict(THREE_LINK, **{'diagnostics.enabled': False}))
-    spin_until(h.executor, lambda: False, 1.5)
-    assert h.subscription.get_publisher_count() == 0 and h.reports == []
-    h.node.set_parameters([Parameter('diagnostics.enabled', value=True)])
-    h.status(lambda s: s.level == DiagnosticStatus.WARN
-             and s.message == 'no joint_states received yet')
+def test_diagnostics_can_be_disabled(graph_of):
+    h = diagnosed(graph_of, dict(THREE_LINK, **{'diagnostics.enabled': False}))
+    h.spin_for(1.5)
+    assert h.endpoints('/diagnostics') == [] and h.statuses() == []
+    h.set_parameters({'diagnostics.enabled': True})
+    h.wait_status(lambda s: s.level == DiagnosticStatus.WARN
+                  and s.message == 'no joint_states received yet')
 
 
 @pytest.mark.ros
-def test_joint_states_of_other_drivers_are_not_counted_as_drops(harness):
+def test_joint_states_of_other_drivers_are_not_counted_as_drops(graph_of):
     # A gripper driver on the same /joint_states names no chain joint: its messages are
     # not for this chain, not drops (/diagnostics stayed WARN on any such robot).
-    h = harness(THREE_LINK)
-    assert spin_until(h.executor, lambda: h.probe.matched() and
-                      h.subscription.get_publisher_count() > 0)
+    h = diagnosed(graph_of, THREE_LINK)
     h.probe.send_twist((0.1, 0.0, 0.2), 1.0)
     for k in range(20):
         t = 1.0 + k / 16.0
         h.probe.send_joints(['alpha1', 'alpha2'], [0.1 * k, 0.2], [0.1, 0.0], t)
         h.probe.send_joints(['gripper_left', 'gripper_right'], [0.01, 0.02], [0.0, 0.0], t)
-        spin_until(h.executor, lambda: False, 0.02)
-    assert spin_until(h.executor, lambda: len(h.probe.all_outputs()) == 80)
+        h.spin_until(lambda: False, 0.02)
+    assert h.spin_until(lambda: len(h.probe.all_outputs()) == 80)
     # Every one of the 40 JointStates has been counted by the time of this report.
-    status = h.status(lambda s: {kv.key: kv.value for kv in s.values}.get('updates') == '40')
-    v = {kv.key: kv.value for kv in status.values}
+    status = h.wait_status(lambda s: status_values(s).get('updates') == '40')
+    v = status_values(status)
     assert v['dropped'] == '0' and not [key for key in v if key.startswith('dropped: ')], v
     assert v['messages published'] == '80'
-    assert not [m.status[0].message for m in h.reports
-                if 'not published' in m.status[0].message]
+    assert not [s.message for s in h.statuses() if 'not published' in s.message]
 
 
 @pytest.mark.ros
-def test_a_best_effort_publisher_beside_a_silent_reliable_one_is_no_stall(harness):
+def test_a_best_effort_publisher_beside_a_silent_reliable_one_is_no_stall(graph_of):
     # With odometry on joint_states is reliable: a best-effort publisher cannot connect
     # (warned), and the silent reliable one leaves the input silent.  The best-effort
     # listener hears the former, but that is no stall: the input is not subscribed again.
-    h = harness(dict(THREE_LINK, **{'odometry.enabled': True}))
+    h = diagnosed(graph_of, dict(THREE_LINK, **{'odometry.enabled': True}))
     best_effort = h.probe.node.create_publisher(JointState, 'joint_states',
                                                 qos_profile_sensor_data)
-    assert spin_until(h.executor, lambda: h.probe.matched() and
-                      h.subscription.get_publisher_count() > 0)
     deadline = time.monotonic() + 2.0
     k = 0
     while time.monotonic() < deadline:
         best_effort.publish(JointState(name=['alpha1', 'alpha2'], position=[0.1, 0.2],
                                        velocity=[0.0, 0.0]))
-        spin_until(h.executor, lambda: False, 0.02)
+        h.spin_until(lambda: False, 0.02)
         k += 1
-    assert h.node._inputs.listeners, 'the silent reliable input was not listened to'
-    status = h.status(lambda s: {kv.key: kv.value for kv in s.values}.get(
+    # The listener: a best-effort subscription of the node's beside its reliable one.
+    listeners = [i for i in h.endpoints('joint_states', publishers=False)
+                 if i.qos_profile.reliability == QoSReliabilityPolicy.BEST_EFFORT]
+    assert listeners, 'the silent reliable input was not listened to'
+    status = h.wait_status(lambda s: status_values(s).get(
         'joint_states received') == '0')
-    v = {kv.key: kv.value for kv in status.values}
+    v = status_values(status)
     assert 'joint_states subscribed again' not in v and k > 50, v
+
+
+@pytest.mark.ros
+def test_diagnostics_period_sets_the_report_rate_at_start_and_at_run_time(graph_of):
+    # As diagnostic_updater.period: the seconds between two reports, on the steady clock.
+    h = diagnosed(graph_of, dict(THREE_LINK, **{'diagnostics.period': 0.05}))
+
+    def reports_in(seconds):
+        before = len(h.statuses())
+        h.spin_for(seconds)
+        return len(h.statuses()) - before
+
+    assert h.wait_status(lambda s: True)
+    assert 10 <= reports_in(1.0) <= 22   # 20 on an idle machine, fewer when it is busy
+    assert h.set_parameters({'diagnostics.period': 0.5})[0].successful
+    h.spin_for(0.1)   # a report of the old timer may be on its way
+    assert 1 <= reports_in(1.6) <= 4
+    (result,) = h.set_parameters({'diagnostics.period': 0.0})
+    assert not result.successful and 'diagnostics.period' in result.reason, result.reason
