@@ -489,8 +489,9 @@ PARAMETERS = {
     'diagnostics.period': ParameterSpec(
         'double', 1.0,
         's (steady clock) between two /diagnostics reports (diagnostic_updater: '
-        'diagnostic_updater.period)',
-        gt=0.0),
+        'diagnostic_updater.period); at least 0.01 s, so that no parameter change can keep '
+        'the node busy reporting',
+        ge=0.01),
     'chain.description': ParameterSpec(
         'string', 'parameters',
         'parameters (chain.link_names ... chain.joint_types) or urdf (the chain from the URDF: '

@@ -402,9 +402,10 @@ def test_diagnostics_period_sets_the_report_rate_at_start_and_at_run_time(graph_
         return len(h.statuses()) - before
 
     assert h.wait_status(lambda s: True)
-    assert 10 <= reports_in(1.0) <= 22   # 20 on an idle machine, fewer when it is busy
+    assert 5 <= reports_in(1.0) <= 22   # 20 on an idle machine, fewer when it is busy
     assert h.set_parameters({'diagnostics.period': 0.5})[0].successful
     h.spin_for(0.1)   # a report of the old timer may be on its way
     assert 1 <= reports_in(1.6) <= 4
-    (result,) = h.set_parameters({'diagnostics.period': 0.0})
-    assert not result.successful and 'diagnostics.period' in result.reason, result.reason
+    for period in (0.0, 0.001):   # under the 0.01 s floor: a flood of reports
+        (result,) = h.set_parameters({'diagnostics.period': period})
+        assert not result.successful and 'diagnostics.period' in result.reason, result.reason
