@@ -17,15 +17,18 @@ from planar_kinematics.core.body_frame import BodyFrame
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.locomotion import errors as locomotion_errors
 from planar_kinematics.locomotion.connection import physics_of
+from planar_kinematics.offline import errors as offline_errors
 from planar_kinematics.pipeline import errors as pipeline_errors
 from planar_kinematics.pipeline.config.parameters import build_config
 from planar_kinematics.pipeline.config.params_file import check_value
 from planar_kinematics.pipeline.runtime import update as pl
+from planar_kinematics.ros import errors as ros_errors
 import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / 'planar_kinematics'
 LAYERS = {core_errors: core_errors.CoreError, locomotion_errors: locomotion_errors.LocomotionError,
-          pipeline_errors: pipeline_errors.PipelineError}
+          pipeline_errors: pipeline_errors.PipelineError, ros_errors: ros_errors.RosError,
+          offline_errors: offline_errors.OfflineError}
 TWO_LINKS = {'chain.link_names': ['a', 'b'], 'chain.link_lengths': [1.0, 0.5],
              'chain.joint_names': ['q']}
 
@@ -41,20 +44,31 @@ def test_each_layer_defines_its_errors_under_the_project_base():
     for error in (core_errors.ChainError, core_errors.OutsideGrid, core_errors.UndefinedFrame,
                   locomotion_errors.ArgumentError, locomotion_errors.GaitError,
                   locomotion_errors.ModelError, locomotion_errors.SingularShape,
-                  pipeline_errors.ConfigError, pipeline_errors.DescriptionError):
+                  pipeline_errors.ConfigError, pipeline_errors.DescriptionError,
+                  ros_errors.OptionError, offline_errors.InputError):
         assert issubclass(error, ValueError), error   # as the bare ValueErrors were
     assert not issubclass(pipeline_errors.Rejected, ValueError)   # the per-message path's
 
 
-def test_no_bare_value_error_below_ros():
+def test_no_bare_value_error_in_any_layer():
     raising = set()
-    for layer in ('core', 'locomotion', 'pipeline'):
-        for path in (PACKAGE / layer).glob('*.py'):
-            for node in ast.walk(ast.parse(path.read_text())):
-                if isinstance(node, ast.Raise) and isinstance(node.exc, ast.Call) and \
-                        getattr(node.exc.func, 'id', None) == 'ValueError':
-                    raising.add(f'{layer}/{path.name}')
+    for path in PACKAGE.rglob('*.py'):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Raise) and isinstance(node.exc, ast.Call) and \
+                    getattr(node.exc.func, 'id', None) == 'ValueError':
+                raising.add(str(path.relative_to(PACKAGE)))
     assert not raising
+
+
+def test_the_offline_tools_errors_are_the_packages():
+    from planar_kinematics.demo.processes import DemoError
+    from planar_kinematics.offline.bags import BagError
+    from planar_kinematics.offline.cli import CommandError, UsageError
+    from planar_kinematics.offline.corpus import ClusterError
+    from planar_kinematics.offline.fit import FitError
+    for error in (BagError, FitError, ClusterError, CommandError, UsageError, DemoError):
+        assert issubclass(error, offline_errors.OfflineError), error
+    assert issubclass(FitError, ValueError)   # as it was
 
 
 def test_a_chain_refuses_with_a_chain_error():

@@ -19,11 +19,13 @@ from planar_kinematics.demo.live_table import LiveTable
 from planar_kinematics.demo.processes import (Child, command, console_script, DemoError, relative,
                                               ros_environment, wait)
 from planar_kinematics.demo.recorder import Recorder
+from planar_kinematics.errors import PlanarKinematicsError
 from planar_kinematics.offline import bags, cli, recorded
 from planar_kinematics.offline.displacement import displacement_lines, driver_gait, read_odometry
 from planar_kinematics.offline.plotting import plot_run
 from planar_kinematics.pipeline.config.parameters import (config_from_file, load_params_file,
                                                           NODE_NAME)
+from planar_kinematics.pipeline.errors import ConfigError
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
@@ -152,7 +154,7 @@ def _config(args, run_dir, out):
         print(f'{PROG}: config/{CONFIG_NAME} not found, using the built-in copy', file=out)
     try:
         return config_path, config_from_file(config_path)
-    except ValueError as error:
+    except ConfigError as error:
         raise DemoError(str(error)) from None
 
 
@@ -286,7 +288,7 @@ def report(plan, recorder, out=sys.stdout):
         gait = 'serpenoid gait' if plan.loop is None else Path(plan.gait_file).name
         plot_run(plan.png_path, config, run, period=plan.period, world=odometry,
                  title=f'{plan.config_path.name}: {gait} at {plan.frequency:g} Hz')
-    except (bags.BagError, ValueError) as error:
+    except PlanarKinematicsError as error:   # a BagError, nothing to plot, ...
         raise DemoError(f'cannot plot {relative(plan.bag_path)}: {error}') from None
     if odometry is not None and run.joints is not None:
         gait = plan.loop or driver_gait(config, plan.config_path, plan.frequency)

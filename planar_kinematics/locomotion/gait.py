@@ -334,7 +334,10 @@ def read_gait_file(path):
     with open(path, encoding='utf-8') as stream:
         try:
             document = yaml.safe_load(stream)
-        except yaml.YAMLError as error:
+        except UnicodeDecodeError as error:
+            raise GaitError(f'{path}: not UTF-8 text ({error.reason})') from None
+        except (yaml.YAMLError, ValueError) as error:
+            # ValueError: a value PyYAML cannot build (a date 2020-13-45, !!float x).
             raise GaitError(f'{path}: not YAML: {error}') from None
     return fourier_gait_from_document(document, str(path))
 

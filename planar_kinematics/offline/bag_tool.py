@@ -35,6 +35,7 @@ from planar_kinematics.offline.bags import BagError
 from planar_kinematics.offline.convert import (ERRORS, outputs_of, PROG, PROGRESS_MIN_MESSAGES,
                                                Target)
 from planar_kinematics.offline.corpus import ClusterError
+from planar_kinematics.offline.errors import InputError
 from planar_kinematics.pipeline.config.parameters import config_from_file
 from tqdm import tqdm
 
@@ -85,7 +86,7 @@ def output_names(sources):
 
     :param sources: the input bags (Paths)
     :return: list of names, in the order of ``sources``
-    :raises ValueError: when two inputs are the same path
+    :raises InputError: when two inputs are the same path
     """
     parts = [Path(os.path.abspath(source)).parent.parts[1:] + (bag_name(source),)
              for source in sources]
@@ -103,7 +104,7 @@ def output_names(sources):
                 parts[k] = parts[k][:-1] + (sources[k].name.replace('.', '_'),)
                 depth[k] = 1
             else:
-                raise ValueError(f'{sources[k]} is given twice')
+                raise InputError(f'{sources[k]} is given twice')
 
 
 def jobs_of(args):
@@ -135,7 +136,7 @@ def jobs_of(args):
     sources = [Path(name) for name in args.bags]
     try:
         names = output_names(sources)
-    except ValueError as clash:
+    except InputError as clash:
         raise error(f'{clash}: give each input bag once') from None
     bag, table = args.format in ('bag', 'both'), args.format in ('parquet', 'both')
     pairs = [(source, Target(directory / name if bag else None,

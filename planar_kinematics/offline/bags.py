@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 from planar_kinematics.core.chain import LinkFrames, POINTS
+from planar_kinematics.offline.errors import OfflineError
 from planar_kinematics.pipeline import wire
 from planar_kinematics.pipeline.runtime.update import frame_ids, Pipeline, PUBLISHED
 from rosbags.rosbag2 import Reader, ReaderError, StoragePlugin, Writer, WriterError
@@ -33,7 +34,7 @@ OutputTopic.__doc__ = ('One published twist: topic, frame id, point index into L
                        '(None for beta) and link index (None for beta).')
 
 
-class BagError(Exception):
+class BagError(OfflineError):
     """A bag, topic or message problem, with a message meant for the user."""
 
 

@@ -4,8 +4,10 @@ The command-line shell of the bag, plot, gait and demo tools: verbs, option type
 As ros2cli does it, each command is one :class:`Verb` (``add_arguments(parser)``
 and ``main(args)``), and one :class:`Tool` per executable builds the argparse
 parser (a main verb's options at the top, the other verbs as subcommands) and
-runs the chosen verb inside :func:`shell`: an expected error is one line on
-stderr and exit status 1, Ctrl-C is status 130.  A new tool is a list of verbs::
+runs the chosen verb inside :func:`shell`: an expected error (one the package
+raises on purpose, a :class:`~planar_kinematics.errors.PlanarKinematicsError`, or an
+``OSError``) is one line on stderr and exit status 1, Ctrl-C is status 130; any other
+exception is a bug, said so after its traceback.  A new tool is a list of verbs::
 
     main = Tool('planar_kinematics_fit', 'Fit a connection.', [FitVerb()])
 
@@ -17,16 +19,19 @@ is spelled with the flag whose ``dest`` is its name.
 import argparse
 from pathlib import Path
 import sys
+import traceback
 
-from planar_kinematics.locomotion.errors import ArgumentError
+from planar_kinematics.errors import PlanarKinematicsError
+from planar_kinematics.locomotion.errors import ArgumentError, GaitError
 from planar_kinematics.locomotion.gait import check_joint_names, read_gait_file
+from planar_kinematics.offline.errors import OfflineError
 
 
-class CommandError(Exception):
+class CommandError(OfflineError):
     """Something the user should read in one line; the tool exits with status 1."""
 
 
-class UsageError(Exception):
+class UsageError(OfflineError):
     """A bad combination of options: argparse's usage message and exit status 2."""
 
 
@@ -72,7 +77,10 @@ class Verb:
         raise NotImplementedError
 
 
-ERRORS = (CommandError, ValueError, OSError)
+# What the tools refuse, as one line: the package's own refusals (CommandError among them)
+# and the system's.  A bare ValueError is not here: raised by the package it is a bug.
+ERRORS = (PlanarKinematicsError, OSError)
+INTERNAL = 'internal error (a bug, please report it with the input)'
 
 
 def shell(prog, call, errors=(), parser=None):
@@ -82,7 +90,8 @@ def shell(prog, call, errors=(), parser=None):
     :param errors: exception types, beyond :data:`ERRORS`, whose text is the line
     :param parser: a :class:`Parser`: :class:`UsageError` becomes its usage error (exit
         2), and an :class:`ArgumentError` is spelled with its flags
-    :return: ``call()``'s status (0 for None), 1 on an error, 130 on Ctrl-C
+    :return: ``call()``'s status (0 for None), 1 on an error, 130 on Ctrl-C; any other
+        exception is a bug: its traceback, a line saying so, and 1
     """
     try:
         status = call()
@@ -104,6 +113,10 @@ def shell(prog, call, errors=(), parser=None):
         return 1
     except KeyboardInterrupt:
         return 130
+    except Exception as error:
+        traceback.print_exc()
+        print(f'{prog}: {INTERNAL}: {type(error).__name__}: {error}', file=sys.stderr)
+        return 1
     return 0 if status is None else status
 
 
@@ -253,11 +266,11 @@ def gait_file_for(path, joint_names, flag='--gait-file', params=None):
         gait = read_gait_file(path)
     except OSError as error:
         raise CommandError(f'{flag} {path}: cannot read it: {error.strerror}') from None
-    except ValueError as error:
+    except GaitError as error:
         raise CommandError(f'{flag} {path}: {error}') from None
     try:
         check_joint_names(gait, joint_names)
-    except ValueError as error:
+    except GaitError as error:
         raise CommandError(f'{flag} {path}: {error}'
                            + (f' of {params}' if params is not None else '')) from None
     return gait

@@ -20,6 +20,7 @@ import shutil
 import sys
 import uuid
 
+from planar_kinematics.errors import PlanarKinematicsError
 from planar_kinematics.offline.bags import (add_connection, BagError, input_connections,
                                             output_topics, reading, replay_chunks, TWIST_STAMPED,
                                             TwistTemplate, writing)
@@ -31,7 +32,8 @@ PARTIAL = '.partial-'
 PROG = 'planar_kinematics_bag'
 # Below this many input messages the run is too short for a progress bar.
 PROGRESS_MIN_MESSAGES = 2000
-ERRORS = (BagError, ValueError, ReaderError, WriterError, OSError)
+# A bag's refusals, one line each (a BagError is a PlanarKinematicsError); the rest: run_task.
+ERRORS = (PlanarKinematicsError, ReaderError, WriterError, OSError)
 
 
 Target = namedtuple('Target', ['bag', 'table'])

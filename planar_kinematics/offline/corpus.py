@@ -21,11 +21,12 @@ import shutil
 import uuid
 
 from planar_kinematics.offline.convert import outputs_of, PARTIAL, Result, run_task
+from planar_kinematics.offline.errors import OfflineError
 
 EXTRA = 'cluster'
 
 
-class ClusterError(Exception):
+class ClusterError(OfflineError):
     """The cluster cannot be used (Dask missing, scheduler unreachable): one line for the user."""
 
 

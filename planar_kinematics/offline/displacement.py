@@ -17,6 +17,7 @@ from planar_kinematics.offline import bags
 from planar_kinematics.pipeline.config.driver_config import gait_from_values
 from planar_kinematics.pipeline.config.parameters import load_params_file
 from planar_kinematics.pipeline.config.schema import GAIT_DRIVER_NAME as GAIT_NODE
+from planar_kinematics.pipeline.errors import ConfigError
 
 
 def read_odometry(bag_path):
@@ -71,7 +72,7 @@ def driver_gait(config, params_path, frequency):
     """
     try:
         values = load_params_file(params_path, GAIT_NODE) if params_path else {}
-    except ValueError:   # no section for the driver: its defaults
+    except ConfigError:   # no section for the driver: its defaults
         values = {}
     return gait_from_values({**values, 'joint_names': list(config.chain.joint_names),
                              'frequency': frequency})

@@ -32,10 +32,12 @@ import math
 
 import numpy as np
 from planar_kinematics.core.body_frame import BodyFrame, CENTERED
+from planar_kinematics.errors import PlanarKinematicsError
 from planar_kinematics.locomotion.errors import ArgumentError
 from planar_kinematics.locomotion.table import FRAMES
 from planar_kinematics.offline import streams
 from planar_kinematics.offline.bags import BagError, reading
+from planar_kinematics.offline.errors import OfflineError
 from planar_kinematics.offline.streams import Samples
 
 SUPPORT = 2.5          # kernel widths either side of a grid point
@@ -71,7 +73,7 @@ Heldout.__doc__ = ('The table of the training blocks on the held-out samples: ho
                    'where it has no estimate.')
 
 
-class FitError(ValueError):
+class FitError(OfflineError, ValueError):
     """A fit that cannot be made (no data, no overlap, bad options): one line for the user."""
 
 
@@ -289,7 +291,7 @@ def reduce_bag(params, source, options, progress=False):
             if bar is not None:
                 bar.close()
         return BagResult(str(source), stats[0], stats[1], test, len(samples.t), None)
-    except (BagError, ValueError, OSError) as error:
+    except (PlanarKinematicsError, OSError) as error:   # a BagError, the params file's ...
         text = str(error)
         return BagResult(str(source), None, None, None, 0,
                          text if text.startswith(str(source)) else f'{source}: {text}')

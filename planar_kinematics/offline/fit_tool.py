@@ -26,6 +26,7 @@ import numpy as np
 from planar_kinematics.offline import cli, corpus, fit, streams
 from planar_kinematics.offline.bags import BagError
 from planar_kinematics.offline.corpus import ClusterError
+from planar_kinematics.offline.errors import InputError
 from planar_kinematics.pipeline.config.parameters import config_from_file
 
 PROG = 'planar_kinematics_fit'
@@ -127,7 +128,7 @@ class FitVerb(cli.Verb):
 def check(config, options):
     """Refuse, before any bag is read, what no bag can make right."""
     if not config.chain.mobile:
-        raise ValueError('the local connection needs chain.base mobile: a fixed chain does not '
+        raise InputError('the local connection needs chain.base mobile: a fixed chain does not '
                          'locomote')
     streams.frame_of(config, options.pose_frame)
     fit.table_frame(config, options.frame)

@@ -27,6 +27,7 @@ from planar_kinematics.locomotion.curvature import height_functions
 from planar_kinematics.locomotion.optimize import check_tabulated, DEFAULT_RANGE
 from planar_kinematics.offline import cli, recorded
 from planar_kinematics.offline.bags import BagError, read_run
+from planar_kinematics.offline.errors import InputError
 from planar_kinematics.offline.height_plot import plot_height_functions
 from planar_kinematics.offline.plotting import plot_run
 from planar_kinematics.pipeline.config.parameters import config_from_file
@@ -143,7 +144,7 @@ def blank_shapes(config, heights):
     an estimate) have no connection: NaN in the data, blank in the figure.  Any other
     value that is not finite is refused.
 
-    :raises ValueError: when a model that has a connection everywhere gives a NaN, or
+    :raises InputError: when a model that has a connection everywhere gives a NaN, or
         no grid point has one
     """
     finite = (np.all(np.isfinite(heights.ccf), axis=0)
@@ -155,7 +156,7 @@ def blank_shapes(config, heights):
            'body velocity there', 'table': 'shapes off the grid of physics.connection_table, '
            'or without an estimate'}.get(physics.model)
     if why is None or not finite.any():
-        raise ValueError('the connection is not finite on the grid: a smaller --range')
+        raise InputError('the connection is not finite on the grid: a smaller --range')
     return f'{int((~finite).sum())} of {finite.size} grid points blank ({why})'
 
 

@@ -15,6 +15,7 @@ import numpy as np
 from planar_kinematics.core import se2
 from planar_kinematics.core.chain import POINTS
 from planar_kinematics.offline.bags import output_topics
+from planar_kinematics.offline.errors import InputError
 
 COMPONENTS = (('v_x', 'v_x [m/s]'), ('v_y', 'v_y [m/s]'), ('omega', '\u03c9 [rad/s]'))
 
@@ -203,13 +204,13 @@ def plot_run(path, config, run, period=None, snapshots=6, title=None, span=None,
     :param world: the odometry of beta, (stamps ``(K,)``, world poses ``(K, 3)``, ...), or None:
         adds the world-frame path of beta and the links over the run
     :return: ``path``
-    :raises ValueError: when the run has no twists and no joint states
+    :raises InputError: when the run has no twists and no joint states
     """
     chain = config.chain
     topics = [topic for topic in plotted_topics(config) if topic.topic in run.twists]
     joints = run.joints if run.joints is not None and len(run.joints.t) else None
     if not topics and joints is None:
-        raise ValueError('nothing to plot: no joint states and no twists of this params file')
+        raise InputError('nothing to plot: no joint states and no twists of this params file')
     t0 = min([run.twists[topic.topic].t[0] for topic in topics]
              + ([joints.t[0]] if joints is not None else []))
 

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from planar_kinematics.pipeline.config.params_file import load_params_file
 from planar_kinematics.pipeline.config.schema import NODE_NAME, PARAMETERS
+from planar_kinematics.pipeline.errors import ConfigError
 import yaml
 
 KEY = 'planar_kinematics/'
@@ -48,8 +49,8 @@ def recorded(path):
             metadata = yaml.safe_load(stream)
         custom = metadata['rosbag2_bagfile_information'].get('custom_data') or {}
         values = yaml.safe_load(custom[KEY + 'parameters'])
-    except (OSError, yaml.YAMLError, TypeError, KeyError, AttributeError):
-        return None
+    except (OSError, yaml.YAMLError, ValueError, TypeError, KeyError, AttributeError):
+        return None   # ValueError: not UTF-8, or a value PyYAML cannot build
     return (values, custom.get(KEY + 'params_file')) if isinstance(values, dict) else None
 
 
@@ -77,7 +78,7 @@ def check_replay(bag, params_file, warn):
     recorded_values, recorded_file = found
     try:
         values = load_params_file(params_file, NODE_NAME)
-    except (ValueError, OSError):
+    except ConfigError:
         return   # the replay refuses the params file itself
     changed = differences(recorded_values, values)
     if not changed:

@@ -23,6 +23,7 @@ declared in :data:`~planar_kinematics.pipeline.config.schema.GAIT_DRIVER_PARAMET
 import sys
 
 from geometry_msgs.msg import TwistStamped
+from planar_kinematics.errors import PlanarKinematicsError
 from planar_kinematics.locomotion.gait import read_gait_file
 from planar_kinematics.pipeline.config.driver_config import driver_options, gait_from_values
 from planar_kinematics.pipeline.config.params_file import read_params_file, section_values
@@ -30,6 +31,7 @@ from planar_kinematics.pipeline.config.ros_args import ros_arguments
 from planar_kinematics.pipeline.config.schema import GAIT_DRIVER_NAME as NODE_NAME
 from planar_kinematics.pipeline.config.schema import GAIT_DRIVER_PARAMETERS as PARAMETERS
 from planar_kinematics.pipeline.config.schema import NODE_NAME as KINEMATICS_NODE_NAME
+from planar_kinematics.ros.errors import OptionError
 from planar_kinematics.ros.runtime import node_options, OptionsParser, run
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.duration import Duration
@@ -162,18 +164,19 @@ def gait_file_options(argv):
     Only the arguments before ``--ros-args`` are looked at; ``--help`` prints the
     help and exits.
 
-    :raises ValueError: naming the option, for a missing value or a bad file
+    :raises OptionError: naming the option, for a bad option or an unreadable file
+    :raises GaitError: naming the file, for a gait file refused
     """
     options, rest = node_options(options_parser(), argv)
     if options.gait_file is None:
         if options.period is not None:
-            raise ValueError('--period is for --gait-file (the serpenoid has frequency)')
+            raise OptionError('--period is for --gait-file (the serpenoid has frequency)')
         return None, rest
     try:
         loop = read_gait_file(options.gait_file)
     except OSError as error:
-        raise ValueError(f'--gait-file {options.gait_file}: cannot read it: '
-                         f'{error.strerror}') from None
+        raise OptionError(f'--gait-file {options.gait_file}: cannot read it: '
+                          f'{error.strerror}') from None
     if options.period is not None:
         loop = loop.with_period(options.period)
     return loop, rest
@@ -183,7 +186,7 @@ def main(args=None):
     """Run the driver until the gait ends, Ctrl-C or shutdown; exit 1 on bad parameters."""
     try:
         loop, args = gait_file_options(sys.argv if args is None else args)
-    except ValueError as error:
+    except PlanarKinematicsError as error:
         print(f'[FATAL] [{NODE_NAME}]: {error}', file=sys.stderr)
         return 1
     files = ros_arguments(args).params_files

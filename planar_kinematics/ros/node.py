@@ -26,6 +26,7 @@ from planar_kinematics.pipeline.runtime.inputs import (lossless_inputs, subscrib
 from planar_kinematics.pipeline.runtime.manager import chain_text, ConfigManager
 from planar_kinematics.pipeline.runtime.update import Pipeline, PUBLISHED
 from planar_kinematics.ros import declarations, messages, outputs
+from planar_kinematics.ros.errors import OptionError
 from planar_kinematics.ros.events import clock_jump_text, log, not_published, Throttle
 from planar_kinematics.ros.publishers import Publishers
 from planar_kinematics.ros.runtime import node_options, OptionsParser, run
@@ -270,7 +271,7 @@ def main(args=None):
     argv = sys.argv if args is None else args
     try:
         node_options(options_parser(), argv)   # --help prints the help and exits
-    except ValueError as error:
+    except OptionError as error:
         print(f'[FATAL] [{NODE_NAME}]: {error}', file=sys.stderr)
         return 1
     return run(KinematicsNode, NODE_NAME, args)

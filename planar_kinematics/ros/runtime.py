@@ -16,8 +16,11 @@ import tempfile
 import threading
 import traceback
 
+from planar_kinematics.errors import PlanarKinematicsError
 from planar_kinematics.pipeline.config.params_file import applies, no_section_message
 from planar_kinematics.pipeline.config.ros_args import check_arguments, ros_arguments
+from planar_kinematics.pipeline.errors import ConfigError
+from planar_kinematics.ros.errors import OptionError
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
@@ -29,8 +32,8 @@ class OptionsParser(argparse.ArgumentParser):
     """The parser of a node's options before ``--ros-args``; its errors are raised."""
 
     def error(self, message):
-        """Raise ``message`` as a ValueError, for the node's one fatal line."""
-        raise ValueError(message)
+        """Raise ``message`` as an :class:`OptionError`, for the node's one fatal line."""
+        raise OptionError(message)
 
 
 def node_options(parser, argv):
@@ -39,7 +42,7 @@ def node_options(parser, argv):
 
     :param argv: the whole command line, the program's name first
     :return: (the parsed options, argv without them: its name, other words, the ROS arguments)
-    :raises ValueError: for a bad option (from :class:`OptionsParser`)
+    :raises OptionError: for a bad option (from :class:`OptionsParser`)
     """
     argv = list(argv)
     end = argv.index('--ros-args') if '--ros-args' in argv else len(argv)
@@ -116,10 +119,10 @@ def run(make_node, name, args=None, also=()):
     at start-up ends it with one fatal log line and status 1: a params file or
     ``-p`` value rcl would refuse (checked before ``rclpy.init``, which would
     print a traceback), params files with no section for the node (which keys
-    they have), a ValueError from the node's constructor (invalid parameters).
-    An exception while spinning is a bug, not a parameter error: its traceback
-    and status 1.  A node with a ``done`` attribute stops spinning when it
-    becomes true.
+    they have), a :class:`~planar_kinematics.errors.PlanarKinematicsError` from
+    the node's constructor (invalid parameters).  Any other exception, at start-up
+    or while spinning, is a bug, not a parameter error: its traceback and status 1.
+    A node with a ``done`` attribute stops spinning when it becomes true.
 
     :param make_node: the node class (or any callable returning a node)
     :param name: the node's name, also the logger name of the fatal line
@@ -131,7 +134,7 @@ def run(make_node, name, args=None, also=()):
     arguments = ros_arguments(sys.argv if args is None else args)
     try:
         files = check_arguments(arguments)
-    except ValueError as error:
+    except ConfigError as error:
         logger.fatal(str(error))
         return 1
     rcl_error, unknown_arguments = rcl_errors()
@@ -146,7 +149,7 @@ def run(make_node, name, args=None, also=()):
     try:
         try:
             node = make_node()
-        except ValueError as error:
+        except PlanarKinematicsError as error:
             logger.fatal(_startup_error(error, name, arguments, files, also))
             status = 1
         else:
@@ -194,7 +197,7 @@ def _init_quietly(args):
 
 
 def _startup_error(error, name, arguments, files, also=()):
-    """Return the fatal line of a constructor's ValueError: a misplaced file, or the error."""
+    """Return the fatal line of a constructor's refusal: a misplaced file, or the error."""
     name = arguments.node_name or name
     namespace = (arguments.namespace or '/').rstrip('/')
     if namespace and not namespace.startswith('/'):

@@ -2,6 +2,7 @@
 
 import numpy as np
 from planar_kinematics.locomotion.gait import FourierGait, write_gait_file
+from planar_kinematics.ros import gait_driver
 from planar_kinematics.ros.gait_driver import gait_file_options
 import pytest
 
@@ -37,3 +38,18 @@ def test_bad_options_are_one_line_errors(gait_file, argv, words):
     with pytest.raises(ValueError, match=words.replace('(', r'\(')) as error:
         gait_file_options(['gait_driver', *argv])
     assert '\n' not in str(error.value)
+
+
+@pytest.mark.parametrize('text, words', [
+    (b'\xff\xfe not text', 'not UTF-8 text'),
+    (b'period: !!float soon\n', 'not YAML'),
+    (b'period: 2020-13-45\n', 'not YAML')], ids=['bytes', 'tag', 'date'])
+def test_an_unreadable_gait_file_is_one_fatal_line(tmp_path, capsys, text, words):
+    # PyYAML raises a bare ValueError (UnicodeDecodeError, float('soon'), a 13th month) for
+    # these: main reports the package's refusals only, so read_gait_file must refuse them.
+    path = tmp_path / 'gait.yaml'
+    path.write_bytes(text)
+    assert gait_driver.main(['gait_driver', '--gait-file', str(path)]) == 1
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith('[FATAL] [gait_driver]: '), lines
+    assert f'{path}: {words}' in lines[0], lines

@@ -63,6 +63,7 @@ def yaml_value(text):
     Return the value of one ``-p name:=value`` as rcl reads it (YAML, ``1e3`` a double).
 
     :raises yaml.YAMLError: for text that is not YAML (rcl takes it as a string)
+    :raises ValueError: for a value PyYAML cannot build (``2020-13-45``; rcl: a string)
     """
     return yaml.load(text, Loader=_Loader)
 
@@ -107,6 +108,9 @@ def read_params_file(path):
         where = f' at line {mark.line + 1}, column {mark.column + 1}' if mark else ''
         problem = getattr(error, 'problem', None) or str(error).splitlines()[0]
         raise ConfigError(f'{path}: invalid YAML: {problem}{where}') from None
+    except ValueError as error:   # a value PyYAML cannot build: a date 2020-13-45, !!float x
+        raise ConfigError(f'{path}: a value YAML cannot read ({error}): quote it if it is a '
+                          'string') from None
     if document is None:
         return []
     if not isinstance(document, dict):

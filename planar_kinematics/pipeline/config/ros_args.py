@@ -64,7 +64,7 @@ def check_arguments(arguments):
     for name, text in arguments.parameters:
         try:
             value = yaml_value(text)
-        except yaml.YAMLError:
+        except (yaml.YAMLError, ValueError):
             continue   # rcl takes it as a string
         check_value(name, value)
     return files
