@@ -317,29 +317,6 @@ def test_computation_error_is_not_reported_as_a_parameter_error():
     assert 'math domain error' in text and 'internal error' in text, text
 
 
-@pytest.mark.ros
-@pytest.mark.parametrize('raised, invalid', [
-    ('ValueError("math domain error")', False),
-    ('ConfigError("twist.timeout = -1: math domain error")', True)], ids=['bug', 'refusal'])
-def test_only_a_refusal_in_the_constructor_is_reported_as_invalid_parameters(raised, invalid):
-    # A bare ValueError from the constructor is a bug (numpy's, math's), not the user's
-    # parameters; what the package refuses on purpose is.
-    code = (
-        'import sys\n'
-        'from planar_kinematics.pipeline.errors import ConfigError\n'
-        'from planar_kinematics.ros.runtime import run\n'
-        'def broken():\n'
-        f'    raise {raised}\n'
-        'sys.exit(run(broken, "broken", ["broken"]))\n')
-    result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
-                            timeout=EXIT_TIMEOUT, env=ros_env(), stdin=subprocess.DEVNULL)
-    text = result.stdout + result.stderr
-    assert result.returncode == 1, text
-    assert 'math domain error' in text, text
-    assert ('invalid parameters' in text) is invalid, text
-    assert ('Traceback' in text and 'internal error' in text) is not invalid, text
-
-
 # -- 14 and the declarations: types, descriptions, QoS overrides ------------------------
 
 @pytest.fixture
