@@ -35,22 +35,10 @@ import numpy as np
 
 import planar_kinematics
 from planar_kinematics.pipeline.config.parameters import build_config
+from planar_kinematics.pipeline.config.schema import EVERY_OUTPUT
 from planar_kinematics.pipeline.runtime.update import Pipeline, PUBLISHED
 
-ALL = {
-    'publish.frames': ['proximal', 'medial', 'distal'],
-    'odometry.enabled': True,
-    'publish.link_poses': True,
-    'publish.markers': True,
-    'publish.representation': 'spatial',
-    'publish.jacobians': True,
-    'publish.aggregate': True,
-    'tf.enabled': True,
-    'twist.covariance': True,
-    'joint_states.velocity_variance': [0.01],
-    'publish.connection': True,
-    'publish.power': True,
-}
+ALL = dict(EVERY_OUTPUT, **{'publish.representation': 'spatial'})
 CONFIGURATIONS = {
     'twists': {},
     'all': ALL,

@@ -17,12 +17,12 @@ import numpy as np
 from planar_kinematics.core.chain import POINTS
 from planar_kinematics.pipeline import wire
 from planar_kinematics.pipeline.config.parameters import build_config
+from planar_kinematics.pipeline.config.schema import EVERY_OUTPUT
 from planar_kinematics.pipeline.runtime.update import Pipeline, PUBLISHED
 from planar_kinematics.ros import messages, outputs
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from std_msgs.msg import Float64, Float64MultiArray
-from support.outputs import EVERY_OUTPUT
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 from visualization_msgs.msg import MarkerArray
 

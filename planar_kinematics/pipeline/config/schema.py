@@ -16,7 +16,7 @@ values.  Validators by name, as generate_parameter_library's: ``gt``, ``ge``, ``
 """
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 import operator
 import re
@@ -518,9 +518,33 @@ PARAMETERS = {
         ge=0.0),
 }
 
+# The values that turn on every output of a mobile chain under the default physics.model
+# viscous (its power; kinetic_energy is the inertial models'), with covariances: the most
+# work per message, as the tests and benchmarks/pipeline_cost.py run it.  A new output's
+# switch belongs here too (test/pipeline/config/test_schema.py holds every publish.* bool).
+EVERY_OUTPUT = {
+    'publish.frames': ['proximal', 'medial', 'distal'],
+    'odometry.enabled': True,
+    'publish.link_poses': True,
+    'publish.markers': True,
+    'publish.jacobians': True,
+    'publish.aggregate': True,
+    'tf.enabled': True,
+    'twist.covariance': True,
+    'joint_states.velocity_variance': [0.01],
+    'publish.connection': True,
+    'publish.power': True,
+}
+
+
+def _kinematics_nodes(name, description, **changes):
+    """Return the kinematics node's parameter ``name`` as the gait driver declares it."""
+    return replace(PARAMETERS[name], description=description, required=False, **changes)
+
 
 # The gait driver's parameters.  chain.joint_names, chain.base and twist.source are
-# the kinematics node's, read from the same params file when given.
+# the kinematics node's (their type, default and choices), read from the same params
+# file when given.
 GAIT_DRIVER_PARAMETERS = {
     'amplitude': ParameterSpec(
         'double', 0.8, 'rad (or m for a prismatic joint): A in A sin(omega t + k phi)'),
@@ -546,15 +570,14 @@ GAIT_DRIVER_PARAMETERS = {
     'wait_for_subscribers': ParameterSpec(
         'integer', 0, 'start the gait clock only once this many nodes subscribe to '
         'joint_states (a node with two subscriptions counts once)', ge=0),
-    'twist.source': ParameterSpec(
-        'string', TOPIC, "the kinematics node's twist.source (from its params file): "
-        'body_twist is published only with topic', choices=TWIST_SOURCES),
-    'chain.joint_names': ParameterSpec(
-        'string[]', None, "the kinematics node's joint names (from its params file), the "
+    'twist.source': _kinematics_nodes(
+        'twist.source', "the kinematics node's twist.source (from its params file): "
+        'body_twist is published only with topic'),
+    'chain.joint_names': _kinematics_nodes(
+        'chain.joint_names', "the kinematics node's joint names (from its params file), the "
         'default of joint_names', distinct=True),
-    'chain.base': ParameterSpec(
-        'string', 'mobile', 'body_twist is published only for a mobile chain',
-        choices=BASES),
+    'chain.base': _kinematics_nodes(
+        'chain.base', 'body_twist is published only for a mobile chain'),
 }
 
 

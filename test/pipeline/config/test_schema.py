@@ -11,8 +11,8 @@ import math
 
 from planar_kinematics.pipeline.config.driver_config import driver_options, gait_from_values
 from planar_kinematics.pipeline.config.parameters import build_config, Config
-from planar_kinematics.pipeline.config.schema import (GAIT_DRIVER_PARAMETERS, PARAMETERS,
-                                                      ParameterSpec)
+from planar_kinematics.pipeline.config.schema import (EVERY_OUTPUT, GAIT_DRIVER_PARAMETERS,
+                                                      PARAMETERS, ParameterSpec)
 import pytest
 
 THREE = {'chain.link_names': ['link1', 'link2', 'link3'], 'chain.link_lengths': [1.0, 1.0, 1.0],
@@ -110,6 +110,24 @@ def test_the_gait_driver_reads_its_declaration(values, message):
     with pytest.raises(ValueError) as error:
         driver_options(values, gait_from_values(values))
     assert str(error.value).startswith(message)
+
+
+def test_the_driver_reads_the_kinematics_nodes_parameters_as_the_node_declares_them():
+    for name in ('twist.source', 'chain.joint_names', 'chain.base'):
+        node, driver = PARAMETERS[name], GAIT_DRIVER_PARAMETERS[name]
+        assert (driver.type, driver.default, driver.choices) == \
+            (node.type, node.default, node.choices), name
+        assert not driver.required, name   # the driver runs without the node's params file
+
+
+def test_every_output_turns_on_each_publish_switch_of_the_viscous_model():
+    switches = {name for name, spec in PARAMETERS.items()
+                if name.startswith('publish.') and spec.kind == 'bool'}
+    off = {name for name in switches if EVERY_OUTPUT.get(name) is not True}
+    assert off == {'publish.kinetic_energy'}   # the inertial models' output, not viscous's
+    config = build_config({**THREE, **EVERY_OUTPUT})
+    assert config.odometry.enabled and config.tf.enabled and config.twist.covariance
+    assert tuple(config.publish.frames) == ('proximal', 'medial', 'distal')
 
 
 def test_the_config_is_sections_of_typed_fields_none_an_object():

@@ -15,9 +15,9 @@ import math
 
 import numpy as np
 from planar_kinematics.pipeline.config.parameters import build_config
+from planar_kinematics.pipeline.config.schema import EVERY_OUTPUT
 from planar_kinematics.pipeline.runtime.update import Pipeline, PUBLISHED
 import pytest
-from support.outputs import EVERY_OUTPUT
 
 N = 5
 LENGTHS = np.array([0.5, 0.75, 0.4, 0.9, 0.6])

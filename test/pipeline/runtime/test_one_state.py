@@ -13,9 +13,9 @@ import numpy as np
 from planar_kinematics.core.chain import Chain
 from planar_kinematics.core.kernels import Kernels
 from planar_kinematics.pipeline.config.parameters import build_config
+from planar_kinematics.pipeline.config.schema import EVERY_OUTPUT
 from planar_kinematics.pipeline.runtime.update import Pipeline, PUBLISHED
 import pytest
-from support.outputs import EVERY_OUTPUT
 
 ENTRY_POINTS = {Kernels: ('propagate', 'planar', 'half_angles', 'i_medial'),
                 Chain: ('compose_frames', 'jacobians')}
