@@ -69,12 +69,34 @@ class Kernels:
         """
         N, n = chain.N, chain.n
         self.N, self.n, self.mobile = N, n, chain.mobile
-        self.base_link = base_link = chain.base_link
+        self.base_link = chain.base_link
         self.joint_link = chain.joint_link
         self._joint_link_list = chain.joint_link.tolist()
-        link_lengths = self.link_lengths = chain.link_lengths
-        revolute = self.revolute = chain.revolute
+        self.link_lengths = chain.link_lengths
+        self.revolute = chain.revolute
         pre, post = self.joint_turns(chain)
+        base_pose = chain.base_pose
+        self._theta_0 = 0.0 if self.mobile else float(base_pose[2])
+        self._origin = 0.0 if self.mobile else complex(base_pose[0], base_pose[1])
+        self.half = 0.5 * self.link_lengths
+        incidence, slide = self._link_tables(chain, pre, post)
+        self._batch_tables(incidence, slide, pre, post)
+        self._propagate_tables(pre, post)
+        # The links' mass fractions m_i / sum m, the weights of propagate()'s means.
+        masses = chain.link_masses
+        with np.errstate(over='ignore'):
+            total = masses.sum()
+        if not math.isfinite(total):   # huge masses (1e308 kg): the weights are ratios
+            masses = masses / masses.max()
+            total = masses.sum()
+        self.mass_fractions = masses / total
+        weight_list = self.mass_fractions.tolist()
+        # Complex copies for the complex sums: complex * complex skips float's failed __mul__.
+        self.mean_weight_lists = (weight_list, [complex(x) for x in weight_list])
+
+    def _link_tables(self, chain, pre, post):
+        """Set the per-link and per-joint tables both paths read; return (incidence, slide)."""
+        N, n, revolute, base_link = self.N, self.n, self.revolute, self.base_link
         # Joints whose turns are not zero take propagate()'s general step.
         self._general = np.flatnonzero((pre != 0.0) | (post != 0.0))
         # Per link: is its preceding joint revolute / prismatic (a link with none: 0).
@@ -104,10 +126,12 @@ class Kernels:
         if self.mobile:
             reached = reached - (self.joint_link <= base_link)[None, :]
         self.spatial_sign = reached
-        base_pose = chain.base_pose
-        self._theta_0 = 0.0 if self.mobile else float(base_pose[2])
-        self._origin = 0.0 if self.mobile else complex(base_pose[0], base_pose[1])
-        self.half = 0.5 * link_lengths
+        return incidence, slide
+
+    def _batch_tables(self, incidence, slide, pre, post):
+        """Set the batch path's constant matrices: triangles, angle and position products."""
+        N, n, base_link = self.N, self.n, self.base_link
+        revolute, link_lengths = self.revolute, self.link_lengths
         # Cumulative sums relative to the base as one product with a triangle
         # (a @ T)_i = sum_{k <= i} a_k - sum_{k <= b} a_k; only for short chains,
         # so that the cost stays linear in N.
@@ -155,10 +179,14 @@ class Kernels:
                                              -revolute * 1j * self._origin])
             self._ig_prismatic_matrix = np.concatenate(
                 [iP, -revolute * iP[:, self.joint_link]], axis=1)
+
+    def _propagate_tables(self, pre, post):
+        """Set propagate()'s plain-Python lists: half lengths, its two walks, the turns."""
+        N, n = self.N, self.n
         # Plain-Python copies for propagate().
         self.half_list = self.half.tolist()
         self._ihalf_list = [1j * h for h in self.half_list]
-        self.revolute_list = [bool(x) for x in revolute]
+        self.revolute_list = [bool(x) for x in self.revolute]
         self._base_heading = complex(math.cos(self._theta_0), math.sin(self._theta_0))
         # propagate()'s loops, one tuple per link: distally (link i, its preceding joint
         # j, revolute?, l_i / 2, i l_i / 2) for i = 0..N-1, sliced from the first link
@@ -333,21 +361,29 @@ class Kernels:
 
     # -- one configuration, in pure Python ------------------------------------
 
-    def propagate(self, r, r_dot, xi_b=(0.0, 0.0, 0.0), weights=None):
+    def propagate(self, r, r_dot, xi_b=(0.0, 0.0, 0.0), means=False):
         """
         Return each link's medial frame state for one configuration, by the notes' eq. (2.37).
 
         See :meth:`~planar_kinematics.core.chain.Chain.propagate`, which calls it.
-        With ``weights`` (N floats and the same as complex numbers), the weighted
-        sums (sum w_i z_i, sum w_i theta_i, sum w_i omega_i, sum w_i e_i v_i) are
-        accumulated in the same pass and returned sixth (else None): a com_mean
-        frame's sums, cheaper here than four passes over the lists.
+        With ``means``, the mass-weighted means of the medial frames (sum w_i z_i,
+        sum w_i theta_i, sum w_i omega_i, sum w_i e_i v_i, with w_i =
+        ``self.mass_fractions``) are accumulated in the same pass and returned
+        sixth (else None): in the loop they cost 1.25 us for ten links, four
+        passes over the lists afterwards 1.84 us (:meth:`KinematicState.medial_means
+        <planar_kinematics.core.state.KinematicState.medial_means>` is that
+        fallback), which the core's 2.5x-pinocchio target cannot spare.
+
+        One function of over 60 lines on purpose: its loop is the per-message hot
+        path, and a call per link step (34 ns bare on this machine, more with its
+        arguments and results, once per link) would cost more than the 2.5x target
+        leaves (the single update measures 2.46-2.50x).
         """
         N, half, ihalf = self.N, self.half_list, self._ihalf_list
         e, z, theta, v, omega = [1.0 + 0j] * N, [0j] * N, [0.0] * N, [0j] * N, [0.0] * N
         s_z, s_t, s_w, s_v = 0j, 0.0, 0.0, 0j
-        if weights is not None:
-            w_list, w_complex = weights
+        if means:
+            w_list, w_complex = self.mean_weight_lists
         if self.mobile:
             b = self.base_link
             w0 = float(xi_b[2])
@@ -356,9 +392,9 @@ class Kernels:
             # Distal: start at h_b; joint i - 1 precedes link i.
             first, ee, zz, t = b + 1, 1.0 + 0j, complex(half[b]), 0.0
             vv, w = v0 + w0 * ihalf[b], w0
-            if weights is not None:
+            if means:
                 # The base link's terms: g_b is the origin, at angle 0.
-                s_w, s_v = weights[0][b] * w0, weights[1][b] * v0
+                s_w, s_v = w_list[b] * w0, w_complex[b] * v0
         else:
             # The ground ends at "h_0" = base_pose, at rest; joint i precedes link i.
             first, ee, zz, t, vv, w = 0, self._base_heading, self._origin, self._theta_0, 0j, 0.0
@@ -376,9 +412,10 @@ class Kernels:
                     q = -q
                     q_dot = -q_dot
                 if revolute_j:
+                    # vv / c turns vv back by q (|c| = 1), 13 ns cheaper than * c.conjugate().
                     c = rect(1.0, q)
                     w += q_dot
-                    vv, ee, t = vv * c.conjugate(), ee * c, t + q
+                    vv, ee, t = vv / c, ee * c, t + q
                 elif revolute_j is False:
                     vv += q_dot + w * q * 1j
                     zz += ee * q
@@ -389,7 +426,7 @@ class Kernels:
                     if revolute_j:
                         c = rect(1.0, q)
                         w += q_dot
-                        vv, ee, t = vv * c.conjugate(), ee * c, t + q
+                        vv, ee, t = vv / c, ee * c, t + q
                     else:
                         vv += q_dot + w * q * 1j
                         zz += ee * q
@@ -403,7 +440,7 @@ class Kernels:
                 theta[i] = t
                 v[i] = vv
                 omega[i] = w
-                if weights is not None:
+                if means:
                     w_i, w_c = w_list[i], w_complex[i]
                     s_z += w_c * zz
                     s_t += w_i * t
@@ -411,5 +448,4 @@ class Kernels:
                     s_v += w_c * (ee * vv)
                 vv += dv
                 zz += dz
-        sums = None if weights is None else (s_z, s_t, s_w, s_v)
-        return e, z, theta, v, omega, sums
+        return e, z, theta, v, omega, ((s_z, s_t, s_w, s_v) if means else None)
