@@ -11,7 +11,6 @@ import time
 from geometry_msgs.msg import TwistStamped
 import numpy as np
 from planar_kinematics.locomotion.connection import Drag, local_connection, power_metric
-from planar_kinematics.pipeline.config.parameters import build_config
 import pytest
 from rclpy.experimental import EventsExecutor
 from rclpy.qos import qos_profile_sensor_data
@@ -19,6 +18,7 @@ from std_msgs.msg import Float64, Float64MultiArray
 from support import chains
 from support.chains import TWO_LINK_ARM
 from support.harness import spin_until, stamp_msg
+from support.model import model
 from support.oracles import fd_connection_in_body_frame
 
 pytestmark = pytest.mark.ros
@@ -42,10 +42,11 @@ def test_connection_source_publishes_the_model(graph_of):
     stamp = probe.send_joints(SWIMMER['chain.joint_names'], r, r_dot, stamp_msg(2.0))
     assert spin_until(executor, lambda: probe.received['body_frame/twist'] and
                       got['connection'] and got['power'])
-    config = build_config(SWIMMER)
-    drag = Drag.from_description(config.chain, 2.5, 2.0)
-    A = local_connection(config.chain, drag, np.array(r))
-    A_beta = fd_connection_in_body_frame(config.body_frame.frame, np.array(r), A)
+    # The chain and body frame built by hand from the parameters (support.model).
+    expected = model(SWIMMER)
+    drag = Drag.from_description(expected.chain, 2.5, 2.0)
+    A = local_connection(expected.chain, drag, np.array(r))
+    A_beta = fd_connection_in_body_frame(expected.body_frame, np.array(r), A)
     message = got['connection'][0]
     assert [d.label for d in message.layout.dim] == ['rows:v_x,v_y,omega',
                                                      'columns:alpha1,alpha2']
@@ -56,7 +57,7 @@ def test_connection_source_publishes_the_model(graph_of):
     np.testing.assert_allclose([twist.twist.linear.x, twist.twist.linear.y,
                                 twist.twist.angular.z], -A_beta @ r_dot, atol=1e-12)
     assert got['power'][0].data == pytest.approx(
-        np.array(r_dot) @ power_metric(config.chain, drag, np.array(r)) @ r_dot, rel=1e-12)
+        np.array(r_dot) @ power_metric(expected.chain, drag, np.array(r)) @ r_dot, rel=1e-12)
 
 
 def test_switching_to_topic_source_subscribes_body_twist(graph_of):

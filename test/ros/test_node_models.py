@@ -9,11 +9,11 @@ holds to pinocchio's CRBA and to sympy's closed form).
 import numpy as np
 from planar_kinematics.locomotion import inertial, wheeled
 from planar_kinematics.locomotion.connection import connection_in_body_frame
-from planar_kinematics.pipeline.config.parameters import build_config
 import pytest
 from std_msgs.msg import Float64, Float64MultiArray
 from support.chains import UNEQUAL_SWIMMER
 from support.harness import spin_until, stamp_msg
+from support.model import model as hand_built
 
 pytestmark = pytest.mark.ros
 
@@ -34,21 +34,28 @@ def test_inertial_models_publish_their_connection_and_kinetic_energy(graph_of, m
     probe.send_joints(CHAIN['chain.joint_names'], r, r_dot, stamp_msg(2.0))
     assert spin_until(executor, lambda: probe.received['body_frame/twist'] and all(
         got.values()))
-    config = build_config(params)
-    A = inertial.local_connection(config.chain, config.physics.model, r)
-    A_beta = connection_in_body_frame(config.body_frame.frame, r, A)
+    # The chain, body frame and inertias built by hand from the parameters.
+    expected = hand_built(params)
+    chain = expected.chain
+    physics = inertial.Inertia.from_description(
+        chain, model, link_inertias=extra.get('chain.link_inertias'),
+        fluid_density=extra.get('physics.fluid_density', 1.0),
+        **({'link_aspect_ratio': extra['physics.link_aspect_ratio']}
+           if 'physics.link_aspect_ratio' in extra else {}))
+    A = inertial.local_connection(chain, physics, r)
+    A_beta = connection_in_body_frame(expected.body_frame, r, A)
     np.testing.assert_allclose(np.reshape(got['connection'][0].data, (3, 2)), A_beta,
                                atol=1e-12)
     twist = probe.received['body_frame/twist'][0].twist
     np.testing.assert_allclose([twist.linear.x, twist.linear.y, twist.angular.z],
                                -A_beta @ r_dot, atol=1e-12)
-    M_r = inertial.shape_metric(config.chain, config.physics.model, r)
+    M_r = inertial.shape_metric(chain, physics, r)
     assert got['kinetic_energy'][0].data == pytest.approx(0.5 * r_dot @ M_r @ r_dot,
                                                           rel=1e-12)
     # The same energy as the links' own: sum 1/2 xi_i^T M_i xi_i at zero momentum.
-    links = config.chain.body_velocities(r, r_dot, -A @ r_dot).g
+    links = chain.body_velocities(r, r_dot, -A @ r_dot).g
     assert got['kinetic_energy'][0].data == pytest.approx(
-        inertial.kinetic_energy_of_links(config.chain, config.physics.model, links), rel=1e-12)
+        inertial.kinetic_energy_of_links(chain, physics, links), rel=1e-12)
 
 
 def test_wheeled_snake_publishes_nothing_at_a_singular_shape(graph_of):
@@ -66,10 +73,11 @@ def test_wheeled_snake_publishes_nothing_at_a_singular_shape(graph_of):
         'connection'])
     assert [m.header.stamp for m in probe.received['body_frame/twist']] == [stamp]
     assert len(got['connection']) == 1
-    config = build_config(params)
-    A = wheeled.local_connection(config.chain, config.physics.model, r)
+    expected = hand_built(params)
+    wheels = wheeled.Wheels.from_description(expected.chain, ['tail', 'middle', 'head'])
+    A = wheeled.local_connection(expected.chain, wheels, r)
     np.testing.assert_allclose(np.reshape(got['connection'][0].data, (3, 2)),
-                               connection_in_body_frame(config.body_frame.frame, r, A),
+                               connection_in_body_frame(expected.body_frame, r, A),
                                atol=1e-12)
     assert spin_until(executor, lambda: probe.warnings('shape r = [0, 0]', 'condition number'))
 
