@@ -24,21 +24,17 @@ from planar_kinematics.pipeline.config.schema import PARAMETERS, ParameterSpec
 from planar_kinematics.pipeline.runtime.update import Pipeline, PUBLISHED, WAITING
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSReliabilityPolicy
 from rosgraph_msgs.msg import Clock
-from support.harness import NODE_NAME, Probe, spin_until, stamp_msg
+from support.chains import THREE_LINK
+from support.harness import NODE_NAME, stamp_msg
 from support.model import CONFIG_DIR, model
+from support.oracles import check_outputs
 from support.tools import BIN, REPO, ros_env, run_tool
 
 SWIMMER = os.path.join(CONFIG_DIR, 'three_link_swimmer.yaml')
 EXIT_TIMEOUT = 20.0
-THREE = {
-    'chain.link_names': ['link1', 'link2', 'link3'],
-    'chain.link_lengths': [1.0, 1.0, 1.0],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-}
 
 
 def run_node(*args, timeout=EXIT_TIMEOUT):
@@ -131,8 +127,9 @@ def test_integer_lists_and_numbers_are_accepted_by_the_tools(tmp_path):
     config = config_from_file(path)
     np.testing.assert_array_equal(config.chain.link_lengths, [1.0, 2.0, 1.0])
     assert config.twist.timeout == 2.0
-    config = build_config(dict(THREE, **{'chain.base_pose': [0, 1, 0], 'chain.base': 'fixed',
-                                         'chain.joint_names': ['a', 'b', 'c']}))
+    config = build_config(dict(THREE_LINK, **{'chain.base_pose': [0, 1, 0],
+                                              'chain.base': 'fixed',
+                                              'chain.joint_names': ['a', 'b', 'c']}))
     np.testing.assert_array_equal(config.chain.base_pose, [0.0, 1.0, 0.0])
 
 
@@ -265,8 +262,8 @@ def test_qos_override_parameters_are_not_unknown_to_the_tools(tmp_path):
 # -- 11, 12: the first error, and why it waits ----------------------------------------
 
 def test_dash_in_link_name_is_the_error_reported():
-    values = dict(THREE, **{'chain.link_names': ['link-1', 'link-2', 'link-3'],
-                            'chain.base_link': 'link2'})
+    values = dict(THREE_LINK, **{'chain.link_names': ['link-1', 'link-2', 'link-3'],
+                                 'chain.base_link': 'link2'})
     with pytest.raises(ValueError) as raised:
         build_config(values)
     message = str(raised.value)
@@ -275,14 +272,14 @@ def test_dash_in_link_name_is_the_error_reported():
 
 
 def test_waiting_for_rates_says_a_second_stamped_message_is_needed():
-    pipeline = Pipeline(build_config(dict(THREE, **{'twist.assume_zero': True})))
+    pipeline = Pipeline(build_config(dict(THREE_LINK, **{'twist.assume_zero': True})))
     update = pipeline.joint_state(10.0, ['alpha1', 'alpha2'], [0.1, 0.2], [])
     assert update.outcome == WAITING
     assert 'second stamped' in update.reason and 'estimate' in update.reason, update.reason
     update = pipeline.joint_state(10.5, ['alpha1', 'alpha2'], [0.2, 0.4], [])
     assert update.outcome == PUBLISHED
     # A joint never seen at all: no word of rates.
-    pipeline = Pipeline(build_config(dict(THREE, **{'twist.assume_zero': True})))
+    pipeline = Pipeline(build_config(dict(THREE_LINK, **{'twist.assume_zero': True})))
     update = pipeline.joint_state(10.0, ['alpha1'], [0.1], [])
     assert update.outcome == WAITING and 'second stamped' not in update.reason
 
@@ -319,27 +316,9 @@ def test_computation_error_is_not_reported_as_a_parameter_error():
 
 # -- 14 and the declarations: types, descriptions, QoS overrides ------------------------
 
-@pytest.fixture
-def node_of(ros_context):
-    """Return a factory of KinematicsNode with parameter overrides; destroy them after."""
-    made = []
-
-    def make(params):
-        node = KinematicsNode(context=ros_context, parameter_overrides=[
-            Parameter(name, value=value) for name, value in params.items()])
-        made.append(node)
-        return node
-
-    try:
-        yield make
-    finally:
-        for node in made:
-            node.destroy_node()
-
-
 @pytest.mark.ros
-def test_derived_defaults_are_typed_not_unset(node_of):
-    node = node_of(THREE)
+def test_derived_defaults_are_typed_not_unset(graph_of):
+    node = graph_of(THREE_LINK).node
     expected = {'chain.link_masses': Parameter.Type.DOUBLE_ARRAY,
                 'chain.joint_types': Parameter.Type.STRING_ARRAY,
                 'chain.base_link': Parameter.Type.STRING}
@@ -352,9 +331,10 @@ def test_derived_defaults_are_typed_not_unset(node_of):
 
 
 @pytest.mark.ros
-def test_an_empty_list_in_a_params_file_is_an_empty_list_of_the_parameter_s_type(node_of):
+def test_an_empty_list_in_a_params_file_is_an_empty_list_of_the_parameter_s_type(graph_of):
     # rcl reads `chain.link_masses: []` in a params file as NOT_SET (a node once died of it).
-    node = node_of(dict(THREE, **{'chain.link_masses': None, 'publish.frames': None}))
+    params = dict(THREE_LINK, **{'chain.link_masses': None, 'publish.frames': None})
+    node = graph_of(params).node
     assert node.get_parameter('chain.link_masses').type_ == Parameter.Type.DOUBLE_ARRAY
     assert list(node.get_parameter('chain.link_masses').value) == []   # the lengths
     assert node.get_parameter('publish.frames').type_ == Parameter.Type.STRING_ARRAY
@@ -365,13 +345,13 @@ def test_an_empty_list_in_a_params_file_is_an_empty_list_of_the_parameter_s_type
 def test_an_empty_list_for_a_number_is_named(ros_context):
     with pytest.raises(ValueError, match='twist.timeout'):
         KinematicsNode(context=ros_context, parameter_overrides=[
-            Parameter(name, value=value) for name, value in THREE.items()]
+            Parameter(name, value=value) for name, value in THREE_LINK.items()]
             + [Parameter('twist.timeout')])
 
 
 @pytest.mark.ros
-def test_integer_for_a_double_keeps_the_parameter_double(node_of):
-    node = node_of(dict(THREE, **{'twist.timeout': 2}))
+def test_integer_for_a_double_keeps_the_parameter_double(graph_of):
+    node = graph_of(dict(THREE_LINK, **{'twist.timeout': 2})).node
     assert node.get_parameter('twist.timeout').type_ == Parameter.Type.DOUBLE
     assert node.get_parameter('twist.timeout').value == 2.0
     (result,) = node.set_parameters([Parameter('twist.timeout', value=3)])
@@ -386,22 +366,49 @@ def test_integer_for_a_double_keeps_the_parameter_double(node_of):
     assert node.get_parameter('chain.link_masses').type_ == Parameter.Type.DOUBLE_ARRAY
 
 
+def answer(graph, params, r, r_dot, t):
+    """
+    Send one JointState at t; check the outputs against the chain of params (support.model).
+
+    The body twist is zero (``twist.assume_zero``): body_frame/twist is then the
+    body frame's velocity from the shape alone, which com_mean weighs by the
+    link masses and lengths in use.
+    """
+    m = model(params)
+    sent = graph.probe.send_joints(m.joint_names, r, r_dot, t)
+    topics = m.topics()
+    graph.spin_until(lambda: len(graph.probe.outputs_at(sent, topics)) == len(topics))
+    check_outputs(m, graph.probe.outputs_at(sent, topics), r, r_dot, [0.0, 0.0, 0.0], sent)
+
+
+def answering(graph_of, params):
+    """Return a graph of a node of params with twist.assume_zero, matched with its probe."""
+    params = dict(params, **{'twist.assume_zero': True})
+    graph = graph_of(params, model(params).topics())
+    assert graph.spin_until(graph.probe.matched), 'node and probe did not match'
+    return graph
+
+
 @pytest.mark.ros
-def test_empty_list_restores_a_derived_default_and_keeps_the_type(node_of):
-    node = node_of(dict(THREE, **{'chain.link_lengths': [1.0, 2.0, 0.5]}))
+def test_empty_list_restores_a_derived_default_and_keeps_the_type(graph_of):
+    params = dict(THREE_LINK, **{'chain.link_lengths': [1.0, 2.0, 0.5]})
+    graph = answering(graph_of, params)
+    node = graph.node
     (result,) = node.set_parameters([Parameter('chain.link_masses', value=[3.0, 1.0, 1.0])])
     assert result.successful, result.reason
-    np.testing.assert_array_equal(node._config.chain.link_masses, [3.0, 1.0, 1.0])
+    r, r_dot = [0.6, -0.9], [0.8, 0.5]
+    answer(graph, dict(params, **{'chain.link_masses': [3.0, 1.0, 1.0]}), r, r_dot, 1.0)
     # [] as rclpy types it (a byte array): stored as an empty double array.
     (result,) = node.set_parameters([Parameter('chain.link_masses', value=[])])
     assert result.successful, result.reason
     assert node.get_parameter('chain.link_masses').type_ == Parameter.Type.DOUBLE_ARRAY
-    np.testing.assert_array_equal(node._config.chain.link_masses, [1.0, 2.0, 0.5])
+    # The derived default: the masses are the lengths again.
+    answer(graph, dict(params, **{'chain.link_masses': [1.0, 2.0, 0.5]}), r, r_dot, 2.0)
 
 
 @pytest.mark.ros
-def test_parameter_descriptions_are_declared(node_of):
-    node = node_of(THREE)
+def test_parameter_descriptions_are_declared(graph_of):
+    node = graph_of(THREE_LINK).node
     descriptors = node.describe_parameters(list(PARAMETERS))
     for name, descriptor in zip(PARAMETERS, descriptors):
         assert descriptor.description.strip(), name
@@ -434,96 +441,86 @@ def test_the_type_is_a_field_not_read_from_the_description():
 
 
 @pytest.mark.ros
-def test_qos_override_parameter_takes_effect(node_of, ros_context):
-    node = node_of(dict(THREE, **{
+def test_qos_override_parameter_takes_effect(graph_of):
+    graph = graph_of(dict(THREE_LINK, **{
         'qos_overrides./joint_states.subscription.reliability': 'reliable',
         'qos_overrides./body_twist.subscription.depth': 3}))
-    probe = Probe(ros_context)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(probe.node)
-    executor.add_node(node)
-    try:
-        def info(topic):
-            return [i for i in probe.node.get_subscriptions_info_by_topic(topic)
-                    if i.node_name == NODE_NAME]
-        assert spin_until(executor, lambda: info('/joint_states') and info('/body_twist'))
-        (joints,) = info('/joint_states')
-        (twist,) = info('/body_twist')
-        assert joints.qos_profile.reliability == QoSReliabilityPolicy.RELIABLE
-        # Depth is not in the discovery data: the subscription's own profile has it.
-        (subscription,) = [s for s in node.subscriptions if s.topic_name == '/body_twist']
-        assert subscription.qos_profile.depth == 3
-        assert twist.qos_profile.reliability == QoSReliabilityPolicy.BEST_EFFORT
-    finally:
-        executor.shutdown(timeout_sec=1.0)
-        probe.destroy()
+
+    def info(topic):
+        return [i for i in graph.probe.node.get_subscriptions_info_by_topic(topic)
+                if i.node_name == NODE_NAME]
+    assert graph.spin_until(lambda: info('/joint_states') and info('/body_twist'))
+    (joints,) = info('/joint_states')
+    (twist,) = info('/body_twist')
+    assert joints.qos_profile.reliability == QoSReliabilityPolicy.RELIABLE
+    # Depth is not in the discovery data: the subscription's own profile (rclpy's) has it.
+    (subscription,) = [s for s in graph.node.subscriptions if s.topic_name == '/body_twist']
+    assert subscription.qos_profile.depth == 3
+    assert twist.qos_profile.reliability == QoSReliabilityPolicy.BEST_EFFORT
 
 
 @pytest.mark.ros
-def test_integer_lists_are_accepted_where_doubles_are_expected(node_of):
-    params = dict(THREE, **{'chain.link_lengths': [1, 2, 1], 'chain.link_masses': [2, 1, 1],
-                            'body_frame.offset': [0, 1, 0]})
-    node = node_of(params)
-    assert node.get_parameter('chain.link_lengths').value == [1.0, 2.0, 1.0]
-    chain = node._config.chain
-    np.testing.assert_array_equal(chain.link_lengths, [1.0, 2.0, 1.0])
-    np.testing.assert_array_equal(chain.link_masses, [2.0, 1.0, 1.0])
+def test_integer_lists_are_accepted_where_doubles_are_expected(graph_of):
+    params = dict(THREE_LINK, **{'chain.link_lengths': [1, 2, 1], 'chain.link_masses': [2, 1, 1],
+                                 'body_frame.offset': [0, 1, 0]})
+    graph = answering(graph_of, params)
+    assert graph.node.get_parameter('chain.link_lengths').value == [1.0, 2.0, 1.0]
+    # The chain in use: the outputs are those of the same chain written in doubles.
+    answer(graph, dict(params, **{'chain.link_lengths': [1.0, 2.0, 1.0],
+                                  'chain.link_masses': [2.0, 1.0, 1.0],
+                                  'body_frame.offset': [0.0, 1.0, 0.0]}),
+           [0.4, -0.3], [0.7, -0.2], 1.0)
 
 
 # -- the zero-stamp fallback: the node's clock is the time of the message ---------------
 
 @pytest.mark.ros
-def test_zero_stamp_takes_the_clock_for_rates_and_twist_timeout(node_of, ros_context):
-    params = dict(THREE, **{'publish.frames': ['medial'], 'twist.timeout': 0.5})
-    node = node_of(dict(params, use_sim_time=True))
-    probe = Probe(ros_context, model(params).topics())
-    clock = probe.node.create_publisher(Clock, '/clock', 10)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(probe.node)
-    executor.add_node(node)
+def test_zero_stamp_takes_the_clock_for_rates_and_twist_timeout(graph_of):
+    params = dict(THREE_LINK, **{'publish.frames': ['medial'], 'twist.timeout': 0.5})
     m = model(params)
+    graph = graph_of(dict(params, use_sim_time=True), m.topics())
+    probe = graph.probe
+    clock = probe.node.create_publisher(Clock, '/clock', 10)
 
     def set_clock(t):
         clock.publish(Clock(clock=stamp_msg(t)))
-        assert spin_until(executor, lambda: node.get_clock().now().nanoseconds ==
-                          round(t * 1e9)), f'the node did not see /clock = {t}'
+        assert graph.spin_until(lambda: graph.node.get_clock().now().nanoseconds ==
+                                round(t * 1e9)), f'the node did not see /clock = {t}'
 
     def outputs(t):
         stamp = stamp_msg(t)
         topics = m.topics()
-        spin_until(executor, lambda: len(probe.outputs_at(stamp, topics)) == len(topics), 3.0)
+        graph.spin_until(lambda: len(probe.outputs_at(stamp, topics)) == len(topics), 3.0)
         return probe.outputs_at(stamp, topics)
 
-    try:
-        assert spin_until(executor, lambda: probe.matched())
-        xi = [0.1, 0.2, -0.3]
-        set_clock(100.0)
-        probe.send_twist(xi, 0.0)
-        probe.send_joints(['alpha1', 'alpha2'], [0.1, 0.2], (), 0.0)
-        spin_until(executor, lambda: node._pipeline.inputs.has_r.all(), 3.0)
-        set_clock(100.25)
-        probe.send_joints(['alpha1', 'alpha2'], [0.2, 0.0], (), 0.0)
-        got = outputs(100.25)
-        assert len(got) == len(m.topics()), 'no answer at the clock time'
-        # Rates from the clock times: (0.2 - 0.1) / 0.25 and (0.0 - 0.2) / 0.25.
-        r_dot = np.array([0.4, -0.8])
-        _, xi_beta = body_velocities(m.body_frame, np.array([0.2, 0.0]), r_dot, np.array(xi))
-        beta = got['body_frame/twist'].twist
-        np.testing.assert_allclose([beta.linear.x, beta.linear.y, beta.angular.z],
-                                   xi_beta, atol=1e-9)
-        # The twist was taken at 100.0: at 100.75 it is older than twist.timeout.
-        set_clock(100.75)
-        probe.send_joints(['alpha1', 'alpha2'], [0.3, 0.0], (), 0.0)
-        assert not outputs(100.75), 'a twist older than twist.timeout (by clock) was used'
-    finally:
-        executor.shutdown(timeout_sec=1.0)
-        probe.destroy()
+    assert graph.spin_until(lambda: probe.matched())
+    xi = [0.1, 0.2, -0.3]
+    set_clock(100.0)
+    probe.send_twist(xi, 0.0)
+    probe.send_joints(['alpha1', 'alpha2'], [0.1, 0.2], (), 0.0)
+    # Taken at 100.0: the node says (INFO) that it waits for a second one for the rates.
+    assert graph.spin_until(lambda: any('estimate the rates' in log.msg for log in probe.logs),
+                            3.0), 'the first JointState was not taken'
+    set_clock(100.25)
+    probe.send_joints(['alpha1', 'alpha2'], [0.2, 0.0], (), 0.0)
+    got = outputs(100.25)
+    assert len(got) == len(m.topics()), 'no answer at the clock time'
+    # Rates from the clock times: (0.2 - 0.1) / 0.25 and (0.0 - 0.2) / 0.25.
+    r_dot = np.array([0.4, -0.8])
+    _, xi_beta = body_velocities(m.body_frame, np.array([0.2, 0.0]), r_dot, np.array(xi))
+    beta = got['body_frame/twist'].twist
+    np.testing.assert_allclose([beta.linear.x, beta.linear.y, beta.angular.z],
+                               xi_beta, atol=1e-9)
+    # The twist was taken at 100.0: at 100.75 it is older than twist.timeout.
+    set_clock(100.75)
+    probe.send_joints(['alpha1', 'alpha2'], [0.3, 0.0], (), 0.0)
+    assert not outputs(100.75), 'a twist older than twist.timeout (by clock) was used'
 
 
 # -- body_frame.point ---------------------------------------------------------------------
 
 def test_default_body_frame_point_is_medial():
-    pipeline = Pipeline(build_config(dict(THREE, **{
+    pipeline = Pipeline(build_config(dict(THREE_LINK, **{
         'body_frame.type': 'link', 'body_frame.link': 'link3', 'twist.assume_zero': True,
         'publish.frames': ['proximal', 'medial', 'distal']})))
     update = pipeline.joint_state(1.0, ['alpha1', 'alpha2'], [0.3, -0.7], [0.5, 0.25])
@@ -605,6 +602,6 @@ def test_thorough_profile_has_more_examples_a_fresh_seed_and_a_reproducer(tmp_pa
 def test_finite_but_huge_parameter_values_are_refused_naming_them(name, value):
     # Accepted before, they made every update overflow and be dropped (or the plot
     # tool end on NaN axis limits); refused like the inputs beyond 1e100.
-    params = dict(THREE, **{name: value})
+    params = dict(THREE_LINK, **{name: value})
     with pytest.raises(ValueError, match=re.escape(name) + r'(\[\d\])? = .*beyond'):
         build_config(params)
