@@ -1,10 +1,9 @@
 """
 In-process tests of the node's world-frame outputs (odometry, poses, markers, Jacobians).
 
-As in test_node_inprocess: one rclpy context per test (conftest keeps DDS on
-loopback in a domain of this run), a KinematicsNode built with
-``parameter_overrides`` and a probe node on one SingleThreadedExecutor, spun
-in bounded loops.  Stamps are dyadic (exact in sec + nanosec), and every body
+As in test_node_inprocess: conftest's ``graph_of`` (support.harness.Graph), the
+node seen only through its topics, /diagnostics, parameters, odometry/reset
+and the ROS graph.  Stamps are dyadic (exact in sec + nanosec), and every body
 twist has a long twist.timeout so that one twist serves a whole test.
 
 Expected values come from closed forms written here (the constant-twist circle,
@@ -19,12 +18,12 @@ from nav_msgs.msg import Odometry
 import numpy as np
 from planar_kinematics.ros.node import KinematicsNode
 import pytest
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 from support import reference_kinematics as ref
-from support.harness import harness_fixture, Probe, RELIABLE, spin_for, spin_until, stamp_seconds
+from support.chains import THREE_LINK
+from support.harness import stamp_seconds
 from support.model import model
 from support.oracles import check_outputs, expected_fd, fd_jacobians, fd_representations
 from trajectory_msgs.msg import MultiDOFJointTrajectory
@@ -35,15 +34,11 @@ pytestmark = pytest.mark.ros
 TOL = 1e-9
 FD_TOL = 1e-6
 
-THREE_LINK = {
-    'chain.link_names': ['link1', 'link2', 'link3'],
-    'chain.link_lengths': [1.0, 0.8, 1.2],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-    'chain.base_link': 'link2',
-    'twist.timeout': 1000.0,
-}
+# Unequal links on link2; one body twist serves a whole test.
+CHAIN = dict(THREE_LINK, **{'chain.link_lengths': [1.0, 0.8, 1.2], 'chain.base_link': 'link2',
+                            'twist.timeout': 1000.0})
 # beta = the base link's medial frame, so xi_beta is the input twist itself.
-BETA_IS_BASE = dict(THREE_LINK, **{'body_frame.type': 'link', 'body_frame.link': 'link2',
+BETA_IS_BASE = dict(CHAIN, **{'body_frame.type': 'link', 'body_frame.link': 'link2',
                                    'body_frame.point': 'medial', 'odometry.enabled': True,
                                    'odometry.world_frame': 'world', 'frame_prefix': 'robot1/'})
 FIXED_RP = {
@@ -76,78 +71,21 @@ def world_topics(params):
     return topics
 
 
-class Harness:
-    """One KinematicsNode, a probe recording twists and world outputs, one executor."""
-
-    def __init__(self, context, params):
-        self.params = dict(params)
-        self.model = model(params)
-        self.node = KinematicsNode(context=context, parameter_overrides=[
-            Parameter(name, value=value) for name, value in params.items()])
-        self.probe = Probe(context, self.model.topics())
-        self.world = {}
-        self._world_subscriptions = {}
-        for topic, kind in world_topics(params).items():
-            self.world[topic] = []
-            self._world_subscriptions[topic] = self.probe.node.create_subscription(
-                kind, topic, lambda msg, topic=topic: self.world[topic].append(msg), RELIABLE)
-        self.executor = SingleThreadedExecutor(context=context)
-        self.executor.add_node(self.node)
-        self.executor.add_node(self.probe.node)
-        assert spin_until(self.executor, self.matched), 'node and probe did not match'
-
-    def matched(self):
-        """Return True when every input and output endpoint is matched."""
-        return self.probe.matched(twist=self.model.mobile) and all(
-            s.get_publisher_count() > 0 for s in self._world_subscriptions.values())
-
-    def destroy(self):
-        """Tear down the executor and both nodes."""
-        self.executor.shutdown(timeout_sec=1.0)
-        self.probe.destroy()
-        self.node.destroy_node()
-
-    def twist(self, xi, stamp):
-        """Publish a body twist and spin until the node has taken it (white-box sync)."""
-        self.probe.send_twist(xi, stamp)
-        expected = np.asarray(xi, dtype=float)
-        assert spin_until(self.executor, lambda: self.node._pipeline.inputs.xi is not None
-                          and np.array_equal(self.node._pipeline.inputs.xi, expected))
-
-    def joints(self, r, r_dot, stamp):
-        """Publish a complete JointState with rates; return its stamp."""
-        return self.probe.send_joints(self.model.joint_names, r, r_dot, stamp)
-
-    def at(self, topic, stamp, timeout=5.0):
-        """Spin until a stamped world output with this stamp arrives; return it."""
-        key = (stamp.sec, stamp.nanosec)
-
-        def found():
-            return [m for m in self.world[topic]
-                    if (m.header.stamp.sec, m.header.stamp.nanosec) == key]
-        assert spin_until(self.executor, found, timeout), f'no {topic} at {key}'
-        return found()[-1]
-
-    def twists_at(self, stamp):
-        """Spin until every twist topic has a message with this stamp; return them."""
-        topics = self.model.topics()
-        spin_until(self.executor,
-                   lambda: len(self.probe.outputs_at(stamp, topics)) == len(topics))
-        return self.probe.outputs_at(stamp, topics)
-
-    def reset(self):
-        """Call odometry/reset and return the response."""
-        client = self.probe.node.create_client(Trigger, 'odometry/reset')
-        try:
-            assert spin_until(self.executor, client.service_is_ready), 'no odometry/reset'
-            future = client.call_async(Trigger.Request())
-            assert spin_until(self.executor, future.done), 'odometry/reset did not answer'
-            return future.result()
-        finally:
-            self.probe.node.destroy_client(client)
+def world_graph(graph_of, params):
+    """Return a Graph of params whose probe records every world output they enable."""
+    return graph_of(params, subscribe=world_topics(params))
 
 
-harness = harness_fixture(Harness)
+def reset(graph):
+    """Call odometry/reset and return the response."""
+    client = graph.probe.node.create_client(Trigger, 'odometry/reset')
+    try:
+        assert graph.spin_until(client.service_is_ready), 'no odometry/reset'
+        future = client.call_async(Trigger.Request())
+        assert graph.spin_until(future.done), 'odometry/reset did not answer'
+        return future.result()
+    finally:
+        graph.probe.node.destroy_client(client)
 
 
 def circle(xi, t):
@@ -193,24 +131,23 @@ def three_link_medial_in_beta(params, r):
 
 # -- everything off: today's behaviour ---------------------------------------------------
 
-def test_world_outputs_are_off_by_default_and_twists_unchanged(harness):
-    h = harness(THREE_LINK)
+def test_world_outputs_are_off_by_default_and_twists_unchanged(graph_of):
+    h = world_graph(graph_of, CHAIN)
     xi, r, r_dot = np.array([0.3, -0.1, 0.6]), [0.4, -0.7], [0.2, 0.5]
     h.twist(xi, 3.0)
     sent = h.joints(r, r_dot, 3.0)
-    check_outputs(h.model, h.twists_at(sent), r, r_dot, xi, sent)
+    check_outputs(h.model, h.wait(sent), r, r_dot, xi, sent)
     names = {name for name, _ in h.probe.node.get_topic_names_and_types()}
     assert not {n for n in names if n in ('/odom', '/markers') or n.startswith(
         ('/link_poses', '/jacobians'))}, sorted(names)
-    assert h.node._pipeline.world is None
-    response = h.reset()
+    response = reset(h)
     assert not response.success and 'odometry.enabled' in response.message
 
 
 # -- odometry ----------------------------------------------------------------------------
 
-def test_odometry_follows_the_closed_form_circle(harness):
-    h = harness(BETA_IS_BASE)
+def test_odometry_follows_the_closed_form_circle(graph_of):
+    h = world_graph(graph_of, BETA_IS_BASE)
     xi = np.array([0.4, -0.25, 1.3])
     r = [0.3, -0.2]
     h.twist(xi, 1.0)
@@ -229,11 +166,11 @@ def test_odometry_follows_the_closed_form_circle(harness):
         assert (v.linear.z, v.angular.x, v.angular.y) == (0.0, 0.0, 0.0)
         if k == 0:
             # The body-frame twists are as without odometry.
-            check_outputs(h.model, h.twists_at(sent), r, [0.0, 0.0], xi, sent)
+            check_outputs(h.model, h.wait(sent), r, [0.0, 0.0], xi, sent)
 
 
-def test_out_of_order_and_repeated_stamps_are_skipped_with_a_warning(harness):
-    h = harness(BETA_IS_BASE)
+def test_out_of_order_and_repeated_stamps_are_skipped_with_a_warning(graph_of):
+    h = world_graph(graph_of, BETA_IS_BASE)
     xi = np.array([-0.3, 0.5, 0.9])
     r = [0.1, 0.6]
     h.twist(xi, 1.0)
@@ -242,22 +179,22 @@ def test_out_of_order_and_repeated_stamps_are_skipped_with_a_warning(harness):
     early = h.joints(r, [0.0, 0.0], 10.25)
     h.joints(r, [0.0, 0.0], 10.5)
     last = h.at('odom', h.joints(r, [0.0, 0.0], 11.0))
-    assert [stamp_seconds(m.header.stamp) for m in h.world['odom']] == [10.0, 10.5, 11.0]
+    assert [stamp_seconds(m.header.stamp) for m in h.messages['odom']] == [10.0, 10.5, 11.0]
     assert_pose(pose_of(last.pose.pose), circle(xi, 1.0))
-    assert spin_until(h.executor, lambda: h.probe.warnings('odometry', 'skipped'))
+    assert h.spin_until(lambda: h.probe.warnings('odometry', 'skipped'))
     # publish.representation body: the twists of the skipped stamp are published as today.
-    check_outputs(h.model, h.twists_at(early), r, [0.0, 0.0], xi, early)
+    check_outputs(h.model, h.wait(early), r, [0.0, 0.0], xi, early)
 
 
-def test_reset_service_restarts_at_the_identity(harness):
-    h = harness(BETA_IS_BASE)
+def test_reset_service_restarts_at_the_identity(graph_of):
+    h = world_graph(graph_of, BETA_IS_BASE)
     xi = np.array([0.5, 0.2, -0.7])
     r = [0.0, 0.0]
     h.twist(xi, 1.0)
     h.at('odom', h.joints(r, [0.0, 0.0], 30.0))
     moved = h.at('odom', h.joints(r, [0.0, 0.0], 31.5))
     assert np.linalg.norm(pose_of(moved.pose.pose)) > 0.5
-    response = h.reset()
+    response = reset(h)
     assert response.success, response.message
     start = h.at('odom', h.joints(r, [0.0, 0.0], 32.0))
     assert_pose(pose_of(start.pose.pose), np.zeros(3))
@@ -274,10 +211,10 @@ def test_fixed_chain_refuses_odometry(ros_context):
 
 # -- link poses and markers ----------------------------------------------------------------
 
-def test_link_poses_in_beta_and_in_the_world(harness):
-    params = dict(THREE_LINK, **{'odometry.enabled': True, 'publish.link_poses': True,
+def test_link_poses_in_beta_and_in_the_world(graph_of):
+    params = dict(CHAIN, **{'odometry.enabled': True, 'publish.link_poses': True,
                                  'frame_prefix': 'r1/'})
-    h = harness(params)
+    h = world_graph(graph_of, params)
     xi, r = np.array([0.35, 0.15, 0.8]), [0.45, -0.9]
     h.twist(xi, 1.0)
     h.at('odom', h.joints(r, [0.0, 0.0], 7.0))
@@ -295,15 +232,15 @@ def test_link_poses_in_beta_and_in_the_world(harness):
         assert_pose(pose_of(world.poses[i]), ref.xyt(ref.mat(G) @ expected[i]))
 
 
-def test_markers_draw_every_link_and_beta_with_stable_ids(harness):
-    params = dict(THREE_LINK, **{'publish.markers': True, 'frame_prefix': 'r1/'})
-    h = harness(params)
+def test_markers_draw_every_link_and_beta_with_stable_ids(graph_of):
+    params = dict(CHAIN, **{'publish.markers': True, 'frame_prefix': 'r1/'})
+    h = world_graph(graph_of, params)
     h.twist([0.1, 0.0, 0.2], 1.0)
     arrays = []
     for k, (t, r) in enumerate(((4.0, [0.3, 0.5]), (4.25, [-0.6, 1.1]))):
         sent = h.joints(r, [0.0, 0.0], t)
-        assert spin_until(h.executor, lambda: len(h.world['markers']) > k)
-        arrays.append((r, h.world['markers'][k].markers))
+        assert h.spin_until(lambda: len(h.messages['markers']) > k)
+        arrays.append((r, h.messages['markers'][k].markers))
         assert all(m.header.stamp == sent for m in arrays[-1][1])
     first, second = arrays[0][1], arrays[1][1]
     assert first[0].action == Marker.DELETEALL, 'the first array clears older markers'
@@ -328,11 +265,11 @@ def test_markers_draw_every_link_and_beta_with_stable_ids(harness):
 
 @pytest.mark.parametrize('odometry', [True, False], ids=['odometry', 'no_odometry'])
 @pytest.mark.parametrize('kind', ['spatial', 'world_aligned'])
-def test_represented_twists_match_finite_differences_of_world_poses(harness, kind, odometry):
-    params = dict(THREE_LINK, **{'publish.representation': kind, 'odometry.enabled': odometry,
+def test_represented_twists_match_finite_differences_of_world_poses(graph_of, kind, odometry):
+    params = dict(CHAIN, **{'publish.representation': kind, 'odometry.enabled': odometry,
                                  'publish.frames': ['proximal', 'medial', 'distal'],
                                  'body_frame.offset': [0.2, -0.1, 0.4], 'frame_prefix': 'r1/'})
-    h = harness(params)
+    h = world_graph(graph_of, params)
     rng = np.random.default_rng(12)
     reference = 'odom' if odometry else 'r1/body'
     for k, t in enumerate((9.0, 9.5, 9.75)):
@@ -340,7 +277,7 @@ def test_represented_twists_match_finite_differences_of_world_poses(harness, kin
         xi_b = rng.uniform(-1.0, 1.0, 3)
         h.twist(xi_b, t)
         sent = h.joints(r, r_dot, t)
-        outputs = h.twists_at(sent)
+        outputs = h.wait(sent)
         assert set(outputs) == set(h.model.topics())
         G = pose_of(h.at('odom', sent).pose.pose) if odometry else np.zeros(3)
         if odometry and k == 0:
@@ -356,14 +293,14 @@ def test_represented_twists_match_finite_differences_of_world_poses(harness, kin
                                        err_msg=f'{kind} {topic} at {t}')
 
 
-def test_skipped_stamp_publishes_no_represented_twists(harness):
+def test_skipped_stamp_publishes_no_represented_twists(graph_of):
     params = dict(BETA_IS_BASE, **{'publish.representation': 'spatial'})
-    h = harness(params)
+    h = world_graph(graph_of, params)
     h.twist([0.2, 0.1, 0.3], 1.0)
-    h.twists_at(h.joints([0.1, 0.2], [0.0, 0.0], 12.0))
+    h.wait(h.joints([0.1, 0.2], [0.0, 0.0], 12.0))
     repeated = h.joints([0.1, 0.2], [0.3, 0.0], 12.0)
     sentinel = h.joints([0.1, 0.2], [0.0, 0.0], 12.5)
-    h.twists_at(sentinel)
+    h.wait(sentinel)
     stamps = [stamp_seconds(m.header.stamp) for m in h.probe.received['body_frame/twist']]
     assert stamps == [12.0, 12.5], f'{stamps}: the repeated stamp {repeated} was published'
 
@@ -371,18 +308,18 @@ def test_skipped_stamp_publishes_no_represented_twists(harness):
 # -- Jacobians -------------------------------------------------------------------------------
 
 @pytest.mark.parametrize('params', [
-    dict(THREE_LINK, **{'publish.frames': ['proximal', 'medial', 'distal']}),
+    dict(CHAIN, **{'publish.frames': ['proximal', 'medial', 'distal']}),
     FIXED_RP], ids=['mobile3', 'fixed_rp'])
-def test_jacobian_messages_layout_and_values(harness, params):
+def test_jacobian_messages_layout_and_values(graph_of, params):
     params = dict(params, **{'publish.jacobians': True})
-    h = harness(params)
+    h = world_graph(graph_of, params)
     m = h.model
     r = [0.7, -0.4] if m.mobile else [0.7, 0.3]
     if m.mobile:
         h.twist([0.1, 0.2, 0.3], 1.0)
     h.joints(r, [0.5, -0.5], 2.0)
     topics = world_topics(params)
-    assert spin_until(h.executor, lambda: all(h.world[t] for t in topics))
+    assert h.spin_until(lambda: all(h.messages[t] for t in topics))
     fd = fd_jacobians(m, np.array(r))
     columns = (['xi_b.v_x', 'xi_b.v_y', 'xi_b.omega'] if m.mobile else []) + m.joint_names
     width = len(columns)
@@ -391,7 +328,7 @@ def test_jacobian_messages_layout_and_values(harness, params):
     keys['jacobians/body_frame'] = 'beta'
     assert set(keys) == set(topics)
     for topic, key in keys.items():
-        (msg,) = h.world[topic]
+        (msg,) = h.messages[topic]
         rows, cols = msg.layout.dim
         assert (rows.label, rows.size, rows.stride) == ('rows:v_x,v_y,omega', 3, 3 * width)
         assert (cols.label, cols.size, cols.stride) == (
@@ -403,41 +340,38 @@ def test_jacobian_messages_layout_and_values(harness, params):
 
 # -- runtime parameter changes -------------------------------------------------------------
 
-def test_outputs_follow_runtime_parameter_changes(harness):
-    h = harness(dict(THREE_LINK, **{'publish.markers': True}))
-    graph = h.probe.node
-
+def test_outputs_follow_runtime_parameter_changes(graph_of):
+    h = world_graph(graph_of, dict(CHAIN, **{'publish.markers': True}))
     def publishers(topic):
-        return graph.count_publishers(topic)
-    assert spin_until(h.executor, lambda: publishers('/markers') == 1)
+        return len(h.endpoints(topic))
+    assert h.spin_until(lambda: publishers('/markers') == 1)
     assert publishers('/odom') == 0
-    results = h.node.set_parameters([Parameter('publish.markers', value=False),
-                                     Parameter('odometry.enabled', value=True),
-                                     Parameter('publish.jacobians', value=True)])
+    results = h.set_parameters({'publish.markers': False, 'odometry.enabled': True,
+                                'publish.jacobians': True})
     assert all(result.successful for result in results), results
-    assert spin_until(h.executor, lambda: publishers('/markers') == 0
+    assert h.spin_until(lambda: publishers('/markers') == 0
                       and publishers('/odom') == 1
                       and publishers('/jacobians/body_frame') == 1)
-    (result,) = h.node.set_parameters([Parameter('publish.representation', value='local')])
+    (result,) = h.set_parameters({'publish.representation': 'local'})
     assert not result.successful and result.reason.startswith('publish.representation')
-    h.node.set_parameters([Parameter('publish.jacobians', value=False),
-                           Parameter('odometry.enabled', value=False)])
-    assert spin_until(h.executor, lambda: publishers('/odom') == 0
+    h.set_parameters({'publish.jacobians': False, 'odometry.enabled': False})
+    assert h.spin_until(lambda: publishers('/odom') == 0
                       and publishers('/jacobians/body_frame') == 0)
-    assert h.node._pipeline.world is None
-    spin_for(h.executor, 0.05)
+    response = reset(h)
+    assert not response.success and 'odometry.enabled' in response.message
+    h.spin_for(0.05)
 
 
 # -- every link frame in one message -----------------------------------------------------
 
-def test_aggregate_holds_every_twist_and_pose_in_one_message(harness):
-    params = dict(THREE_LINK, **{'publish.aggregate': True, 'frame_prefix': 'r1/',
+def test_aggregate_holds_every_twist_and_pose_in_one_message(graph_of):
+    params = dict(CHAIN, **{'publish.aggregate': True, 'frame_prefix': 'r1/',
                                  'publish.frames': ['medial', 'distal']})
-    h = harness(params)
+    h = world_graph(graph_of, params)
     xi, r, r_dot = np.array([0.3, -0.1, 0.6]), [0.4, -0.7], [0.2, 0.5]
     h.twist(xi, 1.0)
     sent = h.joints(r, r_dot, 2.0)
-    twists = h.twists_at(sent)
+    twists = h.wait(sent)
     message = h.at('link_twists_all', sent)
     frames = [frame for _, frame, _, _ in h.model.link_frames()] + ['r1/body']
     assert message.header.frame_id == 'r1/body'

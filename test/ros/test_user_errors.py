@@ -26,11 +26,9 @@ from planar_kinematics.ros.node import KinematicsNode
 import pytest
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSReliabilityPolicy
-from rosgraph_msgs.msg import Clock
 from support.chains import THREE_LINK
 from support.harness import NODE_NAME, stamp_msg
-from support.model import CONFIG_DIR, model
-from support.oracles import check_outputs
+from support.model import CONFIG_DIR
 from support.tools import BIN, REPO, ros_env, run_tool
 
 SWIMMER = os.path.join(CONFIG_DIR, 'three_link_swimmer.yaml')
@@ -334,7 +332,7 @@ def test_derived_defaults_are_typed_not_unset(graph_of):
 def test_an_empty_list_in_a_params_file_is_an_empty_list_of_the_parameter_s_type(graph_of):
     # rcl reads `chain.link_masses: []` in a params file as NOT_SET (a node once died of it).
     params = dict(THREE_LINK, **{'chain.link_masses': None, 'publish.frames': None})
-    node = graph_of(params).node
+    node = graph_of(params, model=False).node
     assert node.get_parameter('chain.link_masses').type_ == Parameter.Type.DOUBLE_ARRAY
     assert list(node.get_parameter('chain.link_masses').value) == []   # the lengths
     assert node.get_parameter('publish.frames').type_ == Parameter.Type.STRING_ARRAY
@@ -366,44 +364,25 @@ def test_integer_for_a_double_keeps_the_parameter_double(graph_of):
     assert node.get_parameter('chain.link_masses').type_ == Parameter.Type.DOUBLE_ARRAY
 
 
-def answer(graph, params, r, r_dot, t):
-    """
-    Send one JointState at t; check the outputs against the chain of params (support.model).
-
-    The body twist is zero (``twist.assume_zero``): body_frame/twist is then the
-    body frame's velocity from the shape alone, which com_mean weighs by the
-    link masses and lengths in use.
-    """
-    m = model(params)
-    sent = graph.probe.send_joints(m.joint_names, r, r_dot, t)
-    topics = m.topics()
-    graph.spin_until(lambda: len(graph.probe.outputs_at(sent, topics)) == len(topics))
-    check_outputs(m, graph.probe.outputs_at(sent, topics), r, r_dot, [0.0, 0.0, 0.0], sent)
-
-
-def answering(graph_of, params):
-    """Return a graph of a node of params with twist.assume_zero, matched with its probe."""
-    params = dict(params, **{'twist.assume_zero': True})
-    graph = graph_of(params, model(params).topics())
-    assert graph.spin_until(graph.probe.matched), 'node and probe did not match'
-    return graph
-
-
 @pytest.mark.ros
 def test_empty_list_restores_a_derived_default_and_keeps_the_type(graph_of):
-    params = dict(THREE_LINK, **{'chain.link_lengths': [1.0, 2.0, 0.5]})
-    graph = answering(graph_of, params)
-    node = graph.node
-    (result,) = node.set_parameters([Parameter('chain.link_masses', value=[3.0, 1.0, 1.0])])
+    # With a zero body twist, body_frame/twist is com_mean's velocity from the shape alone,
+    # weighed by the link masses in use: the outputs tell which masses those are.
+    params = dict(THREE_LINK, **{'chain.link_lengths': [1.0, 2.0, 0.5],
+                                 'twist.assume_zero': True})
+    graph = graph_of(params)
+    r, r_dot, xi = [0.6, -0.9], [0.8, 0.5], [0.0, 0.0, 0.0]
+    (result,) = graph.set_parameters({'chain.link_masses': [3.0, 1.0, 1.0]})
     assert result.successful, result.reason
-    r, r_dot = [0.6, -0.9], [0.8, 0.5]
-    answer(graph, dict(params, **{'chain.link_masses': [3.0, 1.0, 1.0]}), r, r_dot, 1.0)
+    graph.use(dict(params, **{'chain.link_masses': [3.0, 1.0, 1.0]}))
+    graph.step(r, r_dot, 1.0, xi)
     # [] as rclpy types it (a byte array): stored as an empty double array.
-    (result,) = node.set_parameters([Parameter('chain.link_masses', value=[])])
+    (result,) = graph.set_parameters({'chain.link_masses': []})
     assert result.successful, result.reason
-    assert node.get_parameter('chain.link_masses').type_ == Parameter.Type.DOUBLE_ARRAY
+    assert graph.node.get_parameter('chain.link_masses').type_ == Parameter.Type.DOUBLE_ARRAY
     # The derived default: the masses are the lengths again.
-    answer(graph, dict(params, **{'chain.link_masses': [1.0, 2.0, 0.5]}), r, r_dot, 2.0)
+    graph.use(dict(params, **{'chain.link_masses': [1.0, 2.0, 0.5]}))
+    graph.step(r, r_dot, 2.0, xi)
 
 
 @pytest.mark.ros
@@ -445,31 +424,24 @@ def test_qos_override_parameter_takes_effect(graph_of):
     graph = graph_of(dict(THREE_LINK, **{
         'qos_overrides./joint_states.subscription.reliability': 'reliable',
         'qos_overrides./body_twist.subscription.depth': 3}))
-
-    def info(topic):
-        return [i for i in graph.probe.node.get_subscriptions_info_by_topic(topic)
-                if i.node_name == NODE_NAME]
-    assert graph.spin_until(lambda: info('/joint_states') and info('/body_twist'))
-    (joints,) = info('/joint_states')
-    (twist,) = info('/body_twist')
-    assert joints.qos_profile.reliability == QoSReliabilityPolicy.RELIABLE
+    assert graph.subscription_qos('joint_states').reliability == QoSReliabilityPolicy.RELIABLE
+    assert graph.subscription_qos('body_twist').reliability == QoSReliabilityPolicy.BEST_EFFORT
     # Depth is not in the discovery data: the subscription's own profile (rclpy's) has it.
     (subscription,) = [s for s in graph.node.subscriptions if s.topic_name == '/body_twist']
     assert subscription.qos_profile.depth == 3
-    assert twist.qos_profile.reliability == QoSReliabilityPolicy.BEST_EFFORT
 
 
 @pytest.mark.ros
 def test_integer_lists_are_accepted_where_doubles_are_expected(graph_of):
     params = dict(THREE_LINK, **{'chain.link_lengths': [1, 2, 1], 'chain.link_masses': [2, 1, 1],
-                                 'body_frame.offset': [0, 1, 0]})
-    graph = answering(graph_of, params)
+                                 'body_frame.offset': [0, 1, 0], 'twist.assume_zero': True})
+    graph = graph_of(params)
     assert graph.node.get_parameter('chain.link_lengths').value == [1.0, 2.0, 1.0]
     # The chain in use: the outputs are those of the same chain written in doubles.
-    answer(graph, dict(params, **{'chain.link_lengths': [1.0, 2.0, 1.0],
-                                  'chain.link_masses': [2.0, 1.0, 1.0],
-                                  'body_frame.offset': [0.0, 1.0, 0.0]}),
-           [0.4, -0.3], [0.7, -0.2], 1.0)
+    graph.use(dict(params, **{'chain.link_lengths': [1.0, 2.0, 1.0],
+                              'chain.link_masses': [2.0, 1.0, 1.0],
+                              'body_frame.offset': [0.0, 1.0, 0.0]}))
+    graph.step([0.4, -0.3], [0.7, -0.2], 1.0, [0.0, 0.0, 0.0])
 
 
 # -- the zero-stamp fallback: the node's clock is the time of the message ---------------
@@ -477,33 +449,17 @@ def test_integer_lists_are_accepted_where_doubles_are_expected(graph_of):
 @pytest.mark.ros
 def test_zero_stamp_takes_the_clock_for_rates_and_twist_timeout(graph_of):
     params = dict(THREE_LINK, **{'publish.frames': ['medial'], 'twist.timeout': 0.5})
-    m = model(params)
-    graph = graph_of(dict(params, use_sim_time=True), m.topics())
-    probe = graph.probe
-    clock = probe.node.create_publisher(Clock, '/clock', 10)
-
-    def set_clock(t):
-        clock.publish(Clock(clock=stamp_msg(t)))
-        assert graph.spin_until(lambda: graph.node.get_clock().now().nanoseconds ==
-                                round(t * 1e9)), f'the node did not see /clock = {t}'
-
-    def outputs(t):
-        stamp = stamp_msg(t)
-        topics = m.topics()
-        graph.spin_until(lambda: len(probe.outputs_at(stamp, topics)) == len(topics), 3.0)
-        return probe.outputs_at(stamp, topics)
-
-    assert graph.spin_until(lambda: probe.matched())
+    graph = graph_of(params, sim_time=True)
+    m = graph.model
     xi = [0.1, 0.2, -0.3]
-    set_clock(100.0)
-    probe.send_twist(xi, 0.0)
-    probe.send_joints(['alpha1', 'alpha2'], [0.1, 0.2], (), 0.0)
-    # Taken at 100.0: the node says (INFO) that it waits for a second one for the rates.
-    assert graph.spin_until(lambda: any('estimate the rates' in log.msg for log in probe.logs),
-                            3.0), 'the first JointState was not taken'
-    set_clock(100.25)
-    probe.send_joints(['alpha1', 'alpha2'], [0.2, 0.0], (), 0.0)
-    got = outputs(100.25)
+    graph.set_clock(100.0)
+    graph.twist(xi, 0.0)
+    graph.joints([0.1, 0.2], stamp=0.0)
+    # Taken at 100.0 (before the clock moves on): /diagnostics counts it.
+    graph.wait_diagnostics(lambda values: values['joint_states received'] == '1')
+    graph.set_clock(100.25)
+    graph.joints([0.2, 0.0], stamp=0.0)
+    got = graph.wait(stamp_msg(100.25), timeout=3.0)
     assert len(got) == len(m.topics()), 'no answer at the clock time'
     # Rates from the clock times: (0.2 - 0.1) / 0.25 and (0.0 - 0.2) / 0.25.
     r_dot = np.array([0.4, -0.8])
@@ -512,9 +468,10 @@ def test_zero_stamp_takes_the_clock_for_rates_and_twist_timeout(graph_of):
     np.testing.assert_allclose([beta.linear.x, beta.linear.y, beta.angular.z],
                                xi_beta, atol=1e-9)
     # The twist was taken at 100.0: at 100.75 it is older than twist.timeout.
-    set_clock(100.75)
-    probe.send_joints(['alpha1', 'alpha2'], [0.3, 0.0], (), 0.0)
-    assert not outputs(100.75), 'a twist older than twist.timeout (by clock) was used'
+    graph.set_clock(100.75)
+    graph.joints([0.3, 0.0], stamp=0.0)
+    assert not graph.wait(stamp_msg(100.75), timeout=3.0), \
+        'a twist older than twist.timeout (by clock) was used'
 
 
 # -- body_frame.point ---------------------------------------------------------------------
