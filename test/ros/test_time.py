@@ -4,66 +4,33 @@ Time in the node: sim time, clock and stamp jumps, stale joints.
 use_sim_time with a /clock publisher, a stopped clock, a /clock that goes
 back, a stamp that jumps back, a driver that goes stale.
 
-One rclpy context per test (conftest), a KinematicsNode with
-``parameter_overrides``, a probe and a /clock publisher on one executor spun
-in bounded loops.  Stamps and clock times are dyadic, so exact in sec + nanosec.
+conftest's ``graph_of`` (support.harness.Graph: the node, a probe with a
+/clock publisher, one executor); the node is seen through its outputs, /odom
+and /rosout only.  Stamps and clock times are dyadic, so exact in sec + nanosec.
 """
 
 from nav_msgs.msg import Odometry
-from planar_kinematics.ros.node import KinematicsNode
 import pytest
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.parameter import Parameter
-from rosgraph_msgs.msg import Clock
-from support.harness import Probe, RELIABLE, spin_until, stamp_msg
+from support.chains import THREE_LINK, TWO_LINK_ARM
 
 pytestmark = pytest.mark.ros
 
-FIXED = {
-    'chain.link_names': ['a', 'b'], 'chain.link_lengths': [1.0, 0.5],
-    'chain.joint_names': ['alpha1', 'alpha2'], 'chain.base': 'fixed',
-}
-MOBILE = {
-    'chain.link_names': ['link1', 'link2', 'link3'],
-    'chain.link_lengths': [1.0, 1.0, 1.0],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-    'odometry.enabled': True,
-}
+MOBILE = dict(THREE_LINK, **{'odometry.enabled': True})
+# A twist this long valid is still in use after a jump back unless the jump forgot it.
+LONG_TWIST = {'twist.timeout': 1000.0}
 
 
-class SimHarness:
-    """A node (optionally on sim time), a probe recording outputs, a /clock publisher."""
+class Sim:
+    """A Graph of a node (optionally on sim time) with the outputs, /odom and warnings read."""
 
-    def __init__(self, context, params, sim_time=True, topics=('body_frame/twist',)):
-        overrides = [Parameter(name, value=value) for name, value in params.items()]
-        if sim_time:
-            overrides.append(Parameter('use_sim_time', value=True))
-        self.node = KinematicsNode(context=context, parameter_overrides=overrides)
-        self.mobile = params.get('chain.base', 'mobile') == 'mobile'
-        self.probe = Probe(context, topics)
-        self.clock_pub = self.probe.node.create_publisher(Clock, '/clock', RELIABLE)
-        self.odom = []
-        if params.get('odometry.enabled'):
-            self.probe.node.create_subscription(Odometry, 'odom', self.odom.append, RELIABLE)
-        self.executor = SingleThreadedExecutor(context=context)
-        self.executor.add_node(self.node)
-        self.executor.add_node(self.probe.node)
-        assert spin_until(self.executor, lambda: self.probe.matched(twist=self.mobile)
-                          and (not sim_time or self.clock_pub.get_subscription_count() > 0))
-
-    def destroy(self):
-        """Tear down."""
-        self.executor.shutdown(timeout_sec=1.0)
-        self.probe.destroy()
-        self.node.destroy_node()
-
-    def set_clock(self, t):
-        """Publish /clock = t and spin until the node's clock reads it."""
-        self.clock_pub.publish(Clock(clock=stamp_msg(t)))
-        target = round(t * 1e9)
-        assert spin_until(self.executor,
-                          lambda: self.node.get_clock().now().nanoseconds == target), \
-            f'the node clock did not reach {t}'
+    def __init__(self, graph_of, params, sim_time=True):
+        self.graph = graph_of(params, sim_time=sim_time,
+                              subscribe={'odom': Odometry} if params.get('odometry.enabled')
+                              else None)
+        self.probe = self.graph.probe
+        self.odom = self.graph.messages.get('odom')
+        self.set_clock = self.graph.set_clock
+        self.spin_until = self.graph.spin_until
 
     def outputs(self):
         """Return the stamps (sec, nanosec) of every body_frame/twist received."""
@@ -72,34 +39,55 @@ class SimHarness:
 
     def wait_count(self, count, timeout=5.0):
         """Spin until count body twists arrived; return the stamps."""
-        spin_until(self.executor, lambda: len(self.outputs()) >= count, timeout)
+        self.spin_until(lambda: len(self.outputs()) >= count, timeout)
         return self.outputs()
 
     def wait_warning(self, *words, timeout=5.0):
         """Spin until a warning with every word; return them."""
-        spin_until(self.executor, lambda: self.probe.warnings(*words), timeout)
-        return self.probe.warnings(*words)
+        return self.graph.wait_warning(*words, timeout=timeout)
+
+    def joints(self):
+        """Send both joints of MOBILE, zero stamp (the clock's time), zero rates."""
+        self.probe.send_joints(['alpha1', 'alpha2'], [0.1, 0.2], [0.0, 0.0])
+
+    def odometry_started(self, count):
+        """Spin until count /odom messages arrived; return whether they did."""
+        return self.spin_until(lambda: len(self.odom) >= count)
+
+    def twist_forgotten(self):
+        """
+        Assert that a JointState now is not answered for want of a body twist.
+
+        The twist of before the jump is within twist.timeout (LONG_TWIST) of
+        any time since: only forgetting it explains the refusal.
+        """
+        count = len(self.outputs())
+        self.joints()
+        warnings = self.wait_warning('no body_twist within twist.timeout')
+        assert warnings, 'the body twist of before the jump is still in use'
+        assert len(self.outputs()) == count
+
+    def odometry_restarts_at(self, t):
+        """Send a twist and joints at clock t; assert its /odom starts at the identity."""
+        count = len(self.outputs())
+        self.graph.twist((0.5, 0.0, 0.25))
+        self.joints()
+        sec, nanosec = divmod(round(t * 1e9), 1_000_000_000)
+        assert self.wait_count(count + 1)[-1] == (sec, nanosec)
+        assert self.spin_until(lambda: self.odom and (
+            self.odom[-1].header.stamp.sec, self.odom[-1].header.stamp.nanosec) == (sec, nanosec))
+        pose = self.odom[-1].pose.pose
+        assert (pose.position.x, pose.position.y, pose.orientation.z) == (0.0, 0.0, 0.0)
 
 
 @pytest.fixture
-def sim(ros_context):
-    """Return a factory of :class:`SimHarness`; destroy them in teardown."""
-    made = []
-
-    def make(*args, **kwargs):
-        h = SimHarness(ros_context, *args, **kwargs)
-        made.append(h)
-        return h
-
-    try:
-        yield make
-    finally:
-        for h in made:
-            h.destroy()
+def sim(graph_of):
+    """Return a factory of :class:`Sim` (its graphs are graph_of's: torn down after)."""
+    return lambda *args, **kwargs: Sim(graph_of, *args, **kwargs)
 
 
 def test_sim_time_stamps_outputs_and_a_stopped_clock_keeps_inputs_fresh(sim):
-    h = sim(FIXED)
+    h = sim(TWO_LINK_ARM)
     h.set_clock(1000.25)
     # Two drivers, one joint each, zero stamps: both take the sim time.
     h.probe.send_joints(['alpha1'], [0.1], [0.5])
@@ -128,51 +116,45 @@ def test_sim_time_stamps_outputs_and_a_stopped_clock_keeps_inputs_fresh(sim):
 
 
 def test_clock_jump_back_resets_inputs_and_odometry_before_the_next_message(sim):
-    h = sim(MOBILE)
+    h = sim(dict(MOBILE, **LONG_TWIST))
     h.set_clock(500.0)
     h.probe.send_twist((0.5, 0.0, 0.25))
     for k in range(3):
         h.set_clock(500.0 + 0.25 * (k + 1))
-        h.probe.send_joints(['alpha1', 'alpha2'], [0.1, 0.2], [0.0, 0.0])
+        h.joints()
         h.wait_count(k + 1)
-    assert h.node._pipeline.world.odometry.stamp is not None
+    assert h.odometry_started(3)
     # The simulator restarts: /clock goes back to 10 s.
     h.set_clock(10.0)
     warnings = h.wait_warning('time jumped back by 490.750 s')
     assert warnings and 'inputs and odometry reset' in warnings[0], warnings
-    assert h.node._pipeline.world.odometry.stamp is None
-    assert h.node._pipeline.inputs.xi is None   # the twist of the old run is forgotten
+    h.twist_forgotten()   # the twist of the old run is forgotten
     # A fresh start on the new time; odometry from the identity.
-    count = len(h.outputs())
-    h.probe.send_twist((0.5, 0.0, 0.25))
-    spin_until(h.executor, lambda: h.node._pipeline.inputs.xi is not None)
-    h.probe.send_joints(['alpha1', 'alpha2'], [0.1, 0.2], [0.0, 0.0])
-    assert h.wait_count(count + 1)[-1] == (10, 0)
-    assert spin_until(h.executor, lambda: h.odom and h.odom[-1].header.stamp.sec == 10)
-    pose = h.odom[-1].pose.pose
-    assert (pose.position.x, pose.position.y, pose.orientation.z) == (0.0, 0.0, 0.0)
+    h.odometry_restarts_at(10.0)
     assert len(h.probe.warnings('time jumped back')) == 1
 
 
 def test_a_small_clock_jump_back_resets_inputs_before_the_next_message(sim):
     # 2.5 s back: beyond TIME_JUMP_TOLERANCE (1 s), far below a simulator restart; the
     # clock's own jump callback must see it, not only the next JointState.
-    h = sim(MOBILE)
+    h = sim(dict(MOBILE, **LONG_TWIST))
     h.set_clock(500.0)
     h.probe.send_twist((0.5, 0.0, 0.25))
     for k in range(3):
         h.set_clock(500.0 + 0.25 * (k + 1))
-        h.probe.send_joints(['alpha1', 'alpha2'], [0.1, 0.2], [0.0, 0.0])
+        h.joints()
         h.wait_count(k + 1)
-    assert h.node._pipeline.world.odometry.stamp is not None
+    assert h.odometry_started(3)
     count = len(h.outputs())
     h.set_clock(498.25)
     warnings = h.wait_warning('time jumped back by 2.500 s (clock)')
     assert warnings and 'inputs and odometry reset' in warnings[0], warnings
     # No JointState since the jump: the reset came from the clock.
     assert len(h.outputs()) == count
-    assert h.node._pipeline.world.odometry.stamp is None
-    assert h.node._pipeline.inputs.xi is None   # the twist at 500 s is after the new time
+    h.twist_forgotten()   # the twist at 500 s is after the new time
+    h.odometry_restarts_at(498.25)
+    # The JointStates after it found nothing to reset: the clock's was the only jump.
+    assert len(h.probe.warnings('time jumped back')) == 1
 
 
 def test_stamp_jump_back_warns_once_and_answers_a_fresh_start(sim):
@@ -195,4 +177,4 @@ def test_stamp_jump_back_warns_once_and_answers_a_fresh_start(sim):
     warnings = h.wait_warning('time jumped back by 100.875 s')   # /rosout may lag
     assert len(warnings) == 1 and 'inputs and odometry reset' in warnings[0], warnings
     assert len(h.probe.warnings('time jumped back')) == 1
-    assert spin_until(h.executor, lambda: h.odom and h.odom[-1].header.stamp.sec == 100)
+    assert h.spin_until(lambda: h.odom and h.odom[-1].header.stamp.sec == 100)
