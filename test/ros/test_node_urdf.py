@@ -1,32 +1,24 @@
 """
 The node with chain.description urdf: robot_description from a transient-local topic.
 
-Another node plays robot_state_publisher: it publishes the URDF on
+The probe plays robot_state_publisher (Graph.describe): it publishes the URDF on
 ``robot_description`` (std_msgs/String, transient local, reliable, depth 1)
 once, before or after the kinematics node starts.  The outputs are checked
 against the core and finite differences of an equivalent parameter chain
 (the lengths and masses written into the URDF, support.model's Model), with the
-chain's joint values alpha = -q for the URDF's -z joint.
+chain's joint values alpha = -q for the URDF's -z joint.  Which chain the node
+serves is read from the ROS graph: the link_twists/... topics it publishes.
 """
 
 import numpy as np
-from planar_kinematics.ros.node import KinematicsNode
 import pytest
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.parameter import Parameter
-from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
-from std_msgs.msg import String
-from support.harness import Probe, spin_for, spin_until
+from support.harness import NODE_NAME
 from support.model import model
 from support.oracles import check_outputs
 from support.urdf_builders import joint as _joint, LENGTHS, link as _link, MASSES, snake
 
 pytestmark = pytest.mark.ros
 
-LATCHED = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=1,
-                     reliability=QoSReliabilityPolicy.RELIABLE,
-                     durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
 AXES = ['0 0 1', '0 0 -1', '0 0 1', '0 0 1']
 SIGNS = np.array([1.0, -1.0, 1.0, 1.0])
 NODE_PARAMS = {'chain.description': 'urdf', 'publish.frames': ['medial', 'distal']}
@@ -41,79 +33,40 @@ def _equivalent(prefix='snake/', lengths=LENGTHS):
             'chain.joint_names': [f'{prefix}joint_{k + 1}' for k in range(N - 1)]}
 
 
-class Description:
-    """A robot_state_publisher stand-in: publishes robot_description, latched."""
-
-    def __init__(self, context):
-        self.node = rclpy.create_node('description_publisher', context=context,
-                                      start_parameter_services=False)
-        self.publisher = self.node.create_publisher(String, 'robot_description', LATCHED)
-
-    def publish(self, text):
-        """Publish one robot_description."""
-        self.publisher.publish(String(data=text))
+def published(graph):
+    """Return the topics the node publishes, as the ROS graph has them (relative names)."""
+    if NODE_NAME not in graph.probe.node.get_node_names():
+        return set()
+    return {name[1:] for name, _ in graph.probe.node.get_publisher_names_and_types_by_node(
+        NODE_NAME, '/')}
 
 
-class Graph:
-    """Kinematics node, probe and description publisher in one executor."""
+def configured(graph, topics):
+    """Return True when the node publishes the link twists of these topics and no others."""
+    return {t for t in published(graph) if t.startswith('link_twists/')} == {
+        t for t in topics if t.startswith('link_twists/')}
 
-    def __init__(self, context):
-        self.context = context
-        self.executor = SingleThreadedExecutor(context=context)
-        self.description = Description(context)
-        self.executor.add_node(self.description.node)
-        self.node = None
-        self.probe = None
 
-    def start(self, params=NODE_PARAMS):
-        self.node = KinematicsNode(context=self.context, parameter_overrides=[
-            Parameter(name, value=value) for name, value in params.items()])
-        self.executor.add_node(self.node)
+def use(graph, params):
+    """Expect the chain of params (graph.use); wait until its twist topics match."""
+    graph.use(params, match=False)   # Graph.matched would wait for an old chain's topics too
+    assert graph.spin_until(lambda: graph.probe.matched(graph.model.topics())), \
+        'the new chain\'s topics did not match'
 
-    def listen(self, params):
-        self.model = model(params)
-        if self.probe is None:
-            self.probe = Probe(self.context, self.model.topics())
-            self.executor.add_node(self.probe.node)
-        else:
-            self.probe.listen(self.model.topics())
-        topics = self.model.topics()
-        assert spin_until(self.executor, lambda: self.probe.matched(topics, twist=True)), \
-            'node and probe did not match'
 
-    def configured(self, names):
-        return (self.node._config is not None
-                and list(self.node._config.chain.link_names) == list(names))
-
-    def step(self, q, q_dot, xi, stamp):
-        """Send URDF joint values; check the outputs against the equivalent chain."""
-        self.probe.send_twist(xi, stamp)
-        spin_until(self.executor, lambda: self.node._pipeline.inputs.xi_time == stamp)
-        sent = self.probe.send_joints(self.model.joint_names, q, q_dot, stamp)
-        topics = self.model.topics()
-        spin_until(self.executor,
-                   lambda: len(self.probe.outputs_at(sent, topics)) == len(topics))
-        outputs = self.probe.outputs_at(sent, topics)
-        signs = SIGNS[:len(q)]
-        check_outputs(self.model, outputs, signs * np.array(q), signs * np.array(q_dot), xi,
-                      sent)
-
-    def destroy(self):
-        self.executor.shutdown(timeout_sec=1.0)
-        for node in (self.node, self.description.node):
-            if node is not None:
-                node.destroy_node()
-        if self.probe is not None:
-            self.probe.destroy()
+def step(graph, q, q_dot, xi, stamp):
+    """Send URDF joint values; check the outputs against the equivalent chain (graph.use)."""
+    graph.twist(xi, stamp)
+    sent = graph.joints(q, q_dot, stamp)
+    outputs = graph.wait(sent)
+    signs = SIGNS[:len(q)]
+    check_outputs(graph.model, outputs, signs * np.array(q), signs * np.array(q_dot), xi, sent)
 
 
 @pytest.fixture
-def graph(ros_context):
-    g = Graph(ros_context)
-    try:
-        yield g
-    finally:
-        g.destroy()
+def graph(graph_of):
+    """Return a Graph without its node: the tests start it (:meth:`Graph.start`) when due."""
+    return graph_of(start=False)
 
 
 Q = [0.3, -0.6, 0.2, 0.9]
@@ -122,63 +75,63 @@ XI = [0.2, -0.1, 0.3]
 
 
 def test_description_published_before_the_node_starts(graph):
-    graph.description.publish(snake(axes=AXES))
-    spin_for(graph.executor, 0.2)
-    graph.start()
+    graph.describe(snake(axes=AXES))
+    graph.spin_for(0.2)
+    graph.start(NODE_PARAMS)
     params = _equivalent()
-    assert spin_until(graph.executor, lambda: graph.configured(params['chain.link_names']))
-    graph.listen(params)
-    graph.step(Q, Q_DOT, XI, 10.0)
+    assert graph.spin_until(lambda: configured(graph, model(params).topics()))
+    use(graph, params)
+    step(graph, Q, Q_DOT, XI, 10.0)
 
 
 def test_description_published_after_the_node_starts_then_changed_then_refused(graph):
-    graph.start()
-    spin_for(graph.executor, 0.3)
-    assert graph.node._config is None   # waiting, not failing
-    graph.description.publish(snake(axes=AXES))
+    graph.start(NODE_PARAMS)
+    # Waiting, not failing: the node is up and publishes no link twist yet.
+    assert graph.spin_until(lambda: 'rosout' in published(graph))
+    graph.spin_for(0.3)
+    assert configured(graph, []), published(graph)
+    graph.describe(snake(axes=AXES))
     params = _equivalent()
-    assert spin_until(graph.executor, lambda: graph.configured(params['chain.link_names']))
-    graph.listen(params)
-    graph.step(Q, Q_DOT, XI, 10.0)
+    assert graph.spin_until(lambda: configured(graph, model(params).topics()))
+    use(graph, params)
+    step(graph, Q, Q_DOT, XI, 10.0)
     # A new description (another robot, other lengths, no prefix) replaces the chain.
     lengths = [0.4, 0.3, 0.5]
-    graph.description.publish(snake(prefix='', lengths=lengths, axes=AXES[:2]))
+    graph.describe(snake(prefix='', lengths=lengths, axes=AXES[:2]))
     params = _equivalent('', lengths)
-    assert spin_until(graph.executor, lambda: graph.configured(params['chain.link_names']))
-    graph.listen(params)
-    graph.step(Q[:2], Q_DOT[:2], XI, 11.0)
+    assert graph.spin_until(lambda: configured(graph, model(params).topics()))
+    use(graph, params)
+    step(graph, Q[:2], Q_DOT[:2], XI, 11.0)
     # A refused one (a branch) keeps that chain, with one warning naming the link.
-    graph.description.publish(snake(prefix='', lengths=lengths, axes=AXES[:2], extra=_link(
+    graph.describe(snake(prefix='', lengths=lengths, axes=AXES[:2], extra=_link(
         'fin', 0.1) + _joint('fin_joint', 'link_2', 'fin', 0.1)))
-    assert spin_until(graph.executor, lambda: graph.probe.warnings('robot_description refused'))
-    spin_for(graph.executor, 0.2)
+    assert graph.spin_until(lambda: graph.probe.warnings('robot_description refused'))
+    graph.spin_for(0.2)
     warnings = graph.probe.warnings('robot_description refused')
     assert len(warnings) == 1 and "link 'link_2' branches" in warnings[0], warnings
     assert 'keeping the previous chain' in warnings[0]
-    graph.step(Q[:2], Q_DOT[:2], XI, 12.0)
+    step(graph, Q[:2], Q_DOT[:2], XI, 12.0)
 
 
 def test_joint_states_before_any_description_are_ignored_with_a_warning(graph):
-    graph.start()
-    probe = Probe(graph.context)
-    graph.probe = probe
-    graph.executor.add_node(probe.node)
-    assert spin_until(graph.executor, lambda: probe.joint_pub.get_subscription_count() > 0)
+    graph.start(NODE_PARAMS)
+    probe = graph.probe
+    assert graph.spin_until(lambda: probe.joint_pub.get_subscription_count() > 0)
     probe.send_joints(['snake/joint_1'], [0.1], [0.0], 1.0)
-    assert spin_until(graph.executor, lambda: probe.warnings('waiting for robot_description'))
+    assert graph.spin_until(lambda: probe.warnings('waiting for robot_description'))
 
 
 def test_parameter_wins_over_the_topic(graph):
     lengths = [0.4, 0.3, 0.5]
-    graph.description.publish(snake(axes=AXES))
+    graph.describe(snake(axes=AXES))
     graph.start({**NODE_PARAMS, 'robot_description': snake(prefix='arm_', lengths=lengths,
                                                            axes=AXES[:2])})
     params = _equivalent('arm_', lengths)
-    assert graph.configured(params['chain.link_names'])
-    spin_for(graph.executor, 0.3)   # the latched topic arrives and is not used
-    assert graph.configured(params['chain.link_names'])
-    graph.listen(params)
-    graph.step(Q[:2], Q_DOT[:2], XI, 10.0)
+    assert graph.spin_until(lambda: configured(graph, model(params).topics()))
+    graph.spin_for(0.3)   # the latched topic arrives and is not used
+    assert configured(graph, model(params).topics()), published(graph)
+    use(graph, params)
+    step(graph, Q[:2], Q_DOT[:2], XI, 10.0)
 
 
 def merged_snake():
@@ -205,16 +158,16 @@ def merged_snake():
 
 
 def test_fixed_joints_in_the_description_merge_into_chain_links(graph):
-    graph.description.publish(merged_snake())
-    graph.start()
+    graph.describe(merged_snake())
+    graph.start(NODE_PARAMS)
     params = _equivalent()
     # The numbers as written: link 1 from the dummy's frame, link 2 with the camera module.
     params['chain.link_names'][0] = 'snake/kdl_dummy_root'
     params['chain.link_lengths'][0] = 0.05 + LENGTHS[0]
     params['chain.link_masses'][1] = MASSES[1] + 0.2
-    assert spin_until(graph.executor, lambda: graph.configured(params['chain.link_names']))
-    graph.listen(params)
-    graph.step(Q, Q_DOT, XI, 10.0)
+    assert graph.spin_until(lambda: configured(graph, model(params).topics()))
+    use(graph, params)
+    step(graph, Q, Q_DOT, XI, 10.0)
 
 
 def test_a_published_urdf_frame_twist_has_all_six_components_as_pinocchio(graph):
@@ -231,22 +184,20 @@ def test_a_published_urdf_frame_twist_has_all_six_components_as_pinocchio(graph)
     data = path.read_bytes()
     links = ['link1', 'link2', 'link4']
     topics = [f'link_twists/{name}' for name in links]
-    graph.probe = Probe(graph.context, topics)   # first: it hears the start-up INFO line
-    graph.executor.add_node(graph.probe.node)
-    spin_for(graph.executor, 0.2)
-    graph.description.publish(data.decode('utf-8'))
+    graph.probe.listen(topics)   # before the node: it hears the start-up INFO line
+    graph.spin_for(0.2)
+    graph.describe(data.decode('utf-8'))
     graph.start({'chain.description': 'urdf', 'chain.base': 'fixed',
                  'publish.frames': ['proximal'], 'body_frame.type': 'link',
                  'body_frame.link': 'link1', 'body_frame.point': 'proximal'})
-    assert spin_until(graph.executor, lambda: graph.configured(links))
-    assert spin_until(graph.executor, lambda: graph.probe.matched(topics, twist=False))
+    assert graph.spin_until(lambda: configured(graph, topics))
+    assert graph.spin_until(lambda: graph.probe.matched(topics, twist=False))
     model = urdf_oracle.model(data, False)
     names = urdf_oracle.movable_joints(model)
     q = dict(zip(names, [0.4, -0.7, -0.05, 1.1]))
     v = dict(zip(names, [0.3, -1.2, 0.02, 0.8]))
     sent = graph.probe.send_joints(names, [q[n] for n in names], [v[n] for n in names], 5.0)
-    assert spin_until(graph.executor,
-                      lambda: len(graph.probe.outputs_at(sent, topics)) == len(topics))
+    assert len(graph.wait(sent, topics)) == len(topics)
     expected = urdf_oracle.frame_velocities(model, q, v, links)
     for topic, msg in graph.probe.outputs_at(sent, topics).items():
         name = topic.split('/', 1)[1]
@@ -256,7 +207,7 @@ def test_a_published_urdf_frame_twist_has_all_six_components_as_pinocchio(graph)
         assert np.allclose(got, expected[name], rtol=0.0, atol=1e-9), (name, got)
     # The quill moves link4 along the axis: linear.z is its rate.
     assert abs(expected['link4'][2]) > 1e-3
-    assert spin_until(graph.executor, lambda: any(
+    assert graph.spin_until(lambda: any(
         'chain.end_link_length' in log.msg for log in graph.probe.logs))
     infos = [log.msg for log in graph.probe.logs if 'chain.end_link_length' in log.msg
              and log.name == graph.node.get_logger().name]
