@@ -18,12 +18,8 @@ import numpy as np
 from planar_kinematics.pipeline.config.parameters import build_config
 from planar_kinematics.pipeline.runtime.update import frame_ids
 from planar_kinematics.ros import messages
-from planar_kinematics.ros.node import KinematicsNode
 import pytest
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
-from support.harness import harness_fixture, Probe, spin_for, spin_until
 from support.model import write_params
 from tf2_msgs.msg import TFMessage
 
@@ -71,86 +67,54 @@ def of_transform(t):
     return planar(t.translation, t.rotation)
 
 
-class TfListener:
-    """A probe in the test process: publishes inputs, records /tf, link_poses/world, twists."""
-
-    def __init__(self, context, params):
-        self.params = params
-        self.probe = Probe(context, name='tf_probe')
-        node = self.probe.node
-        self.tf, self.world, self.twists = [], [], []
-        self.subscriptions = [
-            node.create_subscription(TFMessage, '/tf', self.tf.append, DEEP),
-            node.create_subscription(PoseArray, 'link_poses/world', self.world.append, DEEP),
-            node.create_subscription(TwistStamped, 'link_twists/link2', self.twists.append,
-                                     DEEP)]
-        self.executor = SingleThreadedExecutor(context=context)
-        self.executor.add_node(node)
-
-    def matched(self):
-        """Return True when the node's endpoints are matched with the probe's."""
-        return self.probe.matched(topics={}) and all(
-            s.get_publisher_count() > 0 for s in self.subscriptions)
-
-    def destroy(self):
-        """Tear down the executor and the probe."""
-        self.executor.shutdown(timeout_sec=1.0)
-        self.probe.destroy()
-
-    def run(self, process, stamps=8):
-        """Send a twist and joint states with moving joints until `stamps` answers arrive."""
-        assert spin_until(self.executor, lambda: self.matched() or not process.alive(), 20.0), \
-            f'no match with the node:\n{process.output()}'
-        assert process.alive(), process.output()
-        joints = self.params['chain.joint_names']
-        rng = np.random.default_rng(7)
-        r_dot = rng.uniform(-1.0, 1.0, len(joints))
-        deadline = time.monotonic() + 20.0
-        k = 0
-        while len(self.answered()) < stamps and time.monotonic() < deadline:
-            t = 10.0 + k / 16.0
-            self.probe.send_twist((0.3, -0.1, 0.4), t)
-            r = np.array([0.4, 0.2, -0.7]) + (k / 16.0) * r_dot
-            self.probe.send_joints(joints, r, r_dot, t)
-            k += 1
-            spin_for(self.executor, 0.05)
-        spin_for(self.executor, 0.3)
-        assert len(self.answered()) >= stamps, f'only {len(self.answered())} answers'
-
-    def answered(self):
-        """Return the stamps that have /tf, link_poses/world and a twist."""
-        def keys(msgs, stamp_of):
-            return {(s.sec, s.nanosec) for s in map(stamp_of, msgs)}
-        tf = keys(self.tf, lambda m: m.transforms[0].header.stamp)
-        world = keys(self.world, lambda m: m.header.stamp)
-        twists = keys(self.twists, lambda m: m.header.stamp)
-        return sorted(tf & world & twists)
+def listening(graph_of):
+    """Return a Graph without a node, recording /tf, link_poses/world and a twist (DEEP)."""
+    return graph_of(start=False, name='tf_probe', subscribe={
+        '/tf': (TFMessage, DEEP), 'link_poses/world': (PoseArray, DEEP),
+        'link_twists/link2': (TwistStamped, DEEP)})
 
 
-@pytest.fixture
-def listener(ros_context):
-    """Return a factory of :class:`TfListener`; destroy them in teardown."""
-    made = []
+def run(graph, process, params, stamps=8):
+    """Send a twist and joint states with moving joints until `stamps` answers arrive."""
+    probe = graph.probe
+    assert graph.spin_until(lambda: (graph.matched() and probe.twist_pub.get_subscription_count())
+                            or not process.alive(), 20.0), \
+        f'no match with the node:\n{process.output()}'
+    assert process.alive(), process.output()
+    joints = params['chain.joint_names']
+    rng = np.random.default_rng(7)
+    r_dot = rng.uniform(-1.0, 1.0, len(joints))
+    deadline = time.monotonic() + 20.0
+    k = 0
+    while len(answered(graph)) < stamps and time.monotonic() < deadline:
+        t = 10.0 + k / 16.0
+        probe.send_twist((0.3, -0.1, 0.4), t)
+        r = np.array([0.4, 0.2, -0.7]) + (k / 16.0) * r_dot
+        probe.send_joints(joints, r, r_dot, t)
+        k += 1
+        graph.spin_for(0.05)
+    graph.spin_for(0.3)
+    assert len(answered(graph)) >= stamps, f'only {len(answered(graph))} answers'
 
-    def make(params):
-        made.append(TfListener(ros_context, params))
-        return made[-1]
 
-    try:
-        yield make
-    finally:
-        for listener in made:
-            listener.destroy()
+def answered(graph):
+    """Return the stamps that have /tf, link_poses/world and a twist."""
+    def keys(topic, stamp_of):
+        return {(s.sec, s.nanosec) for s in map(stamp_of, graph.messages[topic])}
+    tf = keys('/tf', lambda m: m.transforms[0].header.stamp)
+    world = keys('link_poses/world', lambda m: m.header.stamp)
+    twists = keys('link_twists/link2', lambda m: m.header.stamp)
+    return sorted(tf & world & twists)
 
 
 @pytest.mark.parametrize('use', sorted(USES))
-def test_tf_from_another_process_composes_to_world_poses(node_process, listener, tmp_path,
+def test_tf_from_another_process_composes_to_world_poses(node_process, graph_of, tmp_path,
                                                          use):
     params = USES[use]
     process = node_process('--ros-args', '--params-file',
                            write_params(tmp_path / 'params.yaml', params))
-    tf = listener(params)
-    tf.run(process)
+    graph = listening(graph_of)
+    run(graph, process, params)
     prefix, names = params['frame_prefix'], params['chain.link_names']
     lengths = params['chain.link_lengths']
     beta = prefix + 'body'
@@ -160,12 +124,13 @@ def test_tf_from_another_process_composes_to_world_poses(node_process, listener,
     else:
         children = {prefix + 'link1': (0, '')}
     by_stamp = {}
-    for message in tf.tf:
+    for message in graph.messages['/tf']:
         stamps = {(t.header.stamp.sec, t.header.stamp.nanosec) for t in message.transforms}
         assert len(stamps) == 1, 'one TFMessage, one stamp'
         by_stamp[stamps.pop()] = message
-    world = {(m.header.stamp.sec, m.header.stamp.nanosec): m for m in tf.world}
-    for key in tf.answered():
+    world = {(m.header.stamp.sec, m.header.stamp.nanosec): m
+             for m in graph.messages['link_poses/world']}
+    for key in answered(graph):
         message = by_stamp[key]
         pairs = [(t.header.frame_id, t.child_frame_id) for t in message.transforms]
         # odom keeps its name; beta and the links carry frame_prefix; no frame twice.
@@ -182,105 +147,90 @@ def test_tf_from_another_process_composes_to_world_poses(node_process, listener,
             np.testing.assert_allclose(composed, medial @ matrix(along, 0.0, 0.0), rtol=0,
                                        atol=TOL, err_msg=f'{t.child_frame_id} at {key}')
     # The odometry moved: the test did not pass at the identity.
-    last = of_transform(by_stamp[tf.answered()[-1]].transforms[0].transform)
+    last = of_transform(by_stamp[answered(graph)[-1]].transforms[0].transform)
     assert np.linalg.norm(last[:2, 2]) > 0.05
     assert 'Traceback' not in process.output()
 
 
 # -- in-process: off by default, none, no tf2_msgs, refusals ------------------------
 
-class Harness:
-    """A KinematicsNode and a probe listening on /tf, on one executor."""
+def tf_graph(graph_of, params):
+    """
+    Return a Graph of params whose probe records /tf (graph.messages['/tf']), matched.
 
-    def __init__(self, context, params):
-        self.node = KinematicsNode(context=context, parameter_overrides=[
-            Parameter(name, value=value) for name, value in params.items()])
-        self.probe = Probe(context, ['link_twists/link2'], name='tf_probe')
-        self.tf = []
-        self.probe.node.create_subscription(TFMessage, '/tf', self.tf.append, DEEP)
-        self.executor = SingleThreadedExecutor(context=context)
-        self.executor.add_node(self.node)
-        self.executor.add_node(self.probe.node)
-        self.joints = params['chain.joint_names']
-
-    def exchange(self, t):
-        """Send a twist and a joint state at t; spin until its twist arrives."""
-        assert spin_until(self.executor, self.probe.matched)
-        stamp = self.probe.send_twist((0.1, 0.0, 0.2), t)
-        self.probe.send_joints(self.joints, [0.1, 0.2, 0.3], [0.0, 0.0, 0.0], t)
-        assert spin_until(self.executor,
-                          lambda: self.probe.outputs_at(stamp, ['link_twists/link2']))
-        spin_for(self.executor, 0.1)
-        return stamp
-
-    def destroy(self):
-        """Tear down."""
-        self.executor.shutdown(timeout_sec=1.0)
-        self.probe.destroy()
-        self.node.destroy_node()
+    /tf is waited for only where it is broadcast (tf.enabled, tf2_msgs installed):
+    Graph.matched would wait for it always.
+    """
+    graph = graph_of(params, subscribe={'/tf': (TFMessage, DEEP)}, name='tf_probe', match=False)
+    assert graph.spin_until(lambda: graph.probe.matched(graph.model.topics()) and (
+        not (params.get('tf.enabled') and messages.TFMessage) or publishers_of_tf(graph))), 'node and probe did not match'
+    return graph
 
 
-harness = harness_fixture(Harness)
+def exchange(graph, t):
+    """Send a twist (taken) and a joint state at t; spin until its link2 twist arrives."""
+    graph.twist((0.1, 0.0, 0.2), t)
+    stamp = graph.joints([0.1, 0.2, 0.3], [0.0, 0.0, 0.0], t)
+    assert graph.wait(stamp, ['link_twists/link2']), f'no answer at {t}'
+    graph.spin_for(0.1)
+    return stamp
 
 
-def publishers_of_tf(h):
+def publishers_of_tf(graph):
     """Return how many publishers /tf has from the node under test."""
-    return len([i for i in h.probe.node.get_publishers_info_by_topic('/tf')
-                if i.node_name == 'planar_kinematics'])
+    return len(graph.endpoints('/tf'))
 
 
-def test_tf_is_off_by_default(harness):
+def test_tf_is_off_by_default(graph_of):
     params = {k: v for k, v in SNAKE.items() if not k.startswith('tf.')}
-    h = harness(params)
-    h.exchange(1.0)
-    assert publishers_of_tf(h) == 0 and h.tf == []
+    h = tf_graph(graph_of, params)
+    exchange(h, 1.0)
+    assert publishers_of_tf(h) == 0 and h.messages['/tf'] == []
 
 
-def test_tf_links_none_broadcasts_only_odom_to_beta(harness):
-    h = harness(dict(SNAKE, **{'tf.links': 'none'}))
-    stamp = h.exchange(1.0)
-    assert spin_until(h.executor, lambda: h.tf)
-    transforms = h.tf[-1].transforms
+def test_tf_links_none_broadcasts_only_odom_to_beta(graph_of):
+    h = tf_graph(graph_of, dict(SNAKE, **{'tf.links': 'none'}))
+    stamp = exchange(h, 1.0)
+    assert h.spin_until(lambda: h.messages['/tf'])
+    transforms = h.messages['/tf'][-1].transforms
     assert [(t.header.frame_id, t.child_frame_id) for t in transforms] == [
         ('odom', 'robot1/body')]
     assert transforms[0].header.stamp == stamp
 
 
-def test_tf_without_odometry_has_beta_as_root(harness):
-    h = harness(dict(SNAKE, **{'odometry.enabled': False}))
-    h.exchange(1.0)
-    assert spin_until(h.executor, lambda: h.tf)
-    assert {t.header.frame_id for t in h.tf[-1].transforms} == {'robot1/body'}
-    assert len(h.tf[-1].transforms) == 4
+def test_tf_without_odometry_has_beta_as_root(graph_of):
+    h = tf_graph(graph_of, dict(SNAKE, **{'odometry.enabled': False}))
+    exchange(h, 1.0)
+    assert h.spin_until(lambda: h.messages['/tf'])
+    assert {t.header.frame_id for t in h.messages['/tf'][-1].transforms} == {'robot1/body'}
+    assert len(h.messages['/tf'][-1].transforms) == 4
 
 
-def test_tf_without_tf2_msgs_says_so_once_and_runs_on(harness, monkeypatch):
+def test_tf_without_tf2_msgs_says_so_once_and_runs_on(graph_of, monkeypatch):
     monkeypatch.setattr(messages, 'TFMessage', None)
-    h = harness(SNAKE)
-    h.exchange(1.0)   # the twists still arrive
-    assert spin_until(h.executor, lambda: h.probe.warnings('tf2_msgs'))
+    h = tf_graph(graph_of, SNAKE)
+    exchange(h, 1.0)   # the twists still arrive
+    assert h.spin_until(lambda: h.probe.warnings('tf2_msgs'))
     lines = h.probe.warnings('tf2_msgs')
     assert len(lines) == 1 and '\n' not in lines[0], lines
     assert 'tf.enabled' in lines[0] and 'not broadcasting /tf' in lines[0]
     assert publishers_of_tf(h) == 0
     # A later parameter change does not repeat it.
-    assert all(r.successful for r in h.node.set_parameters([
-        Parameter('twist.timeout', value=500.0)]))
-    h.exchange(2.0)
+    assert all(r.successful for r in h.set_parameters({'twist.timeout': 500.0}))
+    exchange(h, 2.0)
     assert len(h.probe.warnings('tf2_msgs')) == 1
 
 
-def test_tf_enabled_by_parameter_change(harness):
+def test_tf_enabled_by_parameter_change(graph_of):
     params = {k: v for k, v in SNAKE.items() if not k.startswith('tf.')}
-    h = harness(params)
-    h.exchange(1.0)
-    assert h.tf == []
-    result = h.node.set_parameters([Parameter('tf.enabled', value=True),
-                                    Parameter('tf.links', value='link3')])
+    h = tf_graph(graph_of, params)
+    exchange(h, 1.0)
+    assert h.messages['/tf'] == []
+    result = h.set_parameters({'tf.enabled': True, 'tf.links': 'link3'})
     assert all(r.successful for r in result)
-    stamp = h.exchange(2.0)
-    assert spin_until(h.executor, lambda: h.tf)
-    assert [(t.child_frame_id, t.header.stamp) for t in h.tf[-1].transforms] == [
+    stamp = exchange(h, 2.0)
+    assert h.spin_until(lambda: h.messages['/tf'])
+    assert [(t.child_frame_id, t.header.stamp) for t in h.messages['/tf'][-1].transforms] == [
         ('robot1/body', stamp), ('robot1/link3', stamp)]
 
 
@@ -348,7 +298,7 @@ def test_poses_in_beta_of_the_state_equal_the_batch_path(seed):
                                        np.pi, rtol=0, atol=1e-12)
 
 
-def test_a_non_finite_link_pose_drops_the_whole_update(harness, monkeypatch):
+def test_a_non_finite_link_pose_drops_the_whole_update(graph_of, monkeypatch):
     """The reliability rule: TF numbers are checked before anything of the update is sent."""
     from planar_kinematics.core.state import KinematicState
     real = KinematicState.poses_in_beta
@@ -361,18 +311,18 @@ def test_a_non_finite_link_pose_drops_the_whole_update(harness, monkeypatch):
             poses.g[1] = (poses.g[1][0], poses.g[1][1], math.nan)
         return poses
     monkeypatch.setattr(KinematicState, 'poses_in_beta', poisoned)
-    h = harness(SNAKE)
-    first = h.exchange(1.0)
-    assert spin_until(h.executor, lambda: len(h.tf) == 1)
+    h = tf_graph(graph_of, SNAKE)
+    first = exchange(h, 1.0)
+    assert h.spin_until(lambda: len(h.messages['/tf']) == 1)
     # The poisoned update: no twist, no /tf, one warning naming the poses (the link
     # poses are read from the same poses in beta, and are checked first).
-    bad = h.probe.send_joints(h.joints, [0.2, 0.2, 0.3], [0.0, 0.0, 0.0], 1.5)
-    assert spin_until(h.executor, lambda: h.probe.warnings('non-finite world.links_beta'))
-    spin_for(h.executor, 0.2)
+    bad = h.joints([0.2, 0.2, 0.3], [0.0, 0.0, 0.0], 1.5)
+    assert h.spin_until(lambda: h.probe.warnings('non-finite world.links_beta'))
+    h.spin_for(0.2)
     assert h.probe.outputs_at(bad, ['link_twists/link2']) == {}
-    assert len(h.tf) == 1 and h.tf[0].transforms[0].header.stamp == first
-    third = h.exchange(2.0)
-    assert spin_until(h.executor, lambda: len(h.tf) == 2)
-    assert h.tf[1].transforms[0].header.stamp == third
-    assert all(math.isfinite(v) for t in h.tf[1].transforms
+    assert len(h.messages['/tf']) == 1 and h.messages['/tf'][0].transforms[0].header.stamp == first
+    third = exchange(h, 2.0)
+    assert h.spin_until(lambda: len(h.messages['/tf']) == 2)
+    assert h.messages['/tf'][1].transforms[0].header.stamp == third
+    assert all(math.isfinite(v) for t in h.messages['/tf'][1].transforms
                for v in (t.transform.translation.x, t.transform.rotation.z))
