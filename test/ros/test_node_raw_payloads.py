@@ -23,28 +23,21 @@ import math
 import re
 import time
 
-from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped
 import numpy as np
 import pytest
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from rclpy.serialization import serialize_message
 from rosbags.typesys import get_typestore, Stores
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from support.fuzz import raw_payloads
-from support.harness import (harness_fixture, Probe, RELIABLE, spin_for, spin_until,
-                             stamp_msg)
+from support.harness import LATCHED, stamp_msg
 from support.model import model
 from support.oracles import expected_core, expected_fd, FD_TOLERANCE, twist_of
 from support.urdf_builders import LENGTHS, MASSES, snake
 
 pytestmark = pytest.mark.ros
 
-LATCHED = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=1,
-                     reliability=QoSReliabilityPolicy.RELIABLE,
-                     durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
 N = len(LENGTHS)
 JOINTS = [f'snake/joint_{k + 1}' for k in range(N - 1)]
 # The URDF's chain as parameters (support.model), and the node's: its body frame is the
@@ -120,38 +113,33 @@ def big_endian(t, r=None, r_dot=None, xi=None):
 
 
 class Fuzzer:
-    """The test's side: a probe on joint_states, body_twist and body_frame/twist, and more."""
+    """
+    The fuzz's bookkeeping on a Graph without a node (the node is a process).
 
-    def __init__(self, context, process):
+    What was sent, empty or answered, the rounds' stamps and the URDF's variants;
+    the graph's probe publishes the inputs and records body_frame/twist and
+    /diagnostics.
+    """
+
+    def __init__(self, graph, process):
         self.process = process
+        self.graph = graph
         self.model = model(CHAIN)
-        self.probe = Probe(context, [TOPIC], name='fuzz_probe')
-        node = self.probe.node
-        self.description_pub = node.create_publisher(String, 'robot_description', LATCHED)
-        self.reports = []
-        self.diagnostics = node.create_subscription(DiagnosticArray, '/diagnostics',
-                                                    self.reports.append, RELIABLE)
-        self.executor = SingleThreadedExecutor(context=context)
-        self.executor.add_node(node)
+        self.probe = graph.probe
         self.round = FIRST_ROUND
         self.variant = 0
         self.sent = {'joint_states': 0, 'body_twist': 0, 'robot_description': 0}
         self.empty = dict.fromkeys(self.sent, 0)
         self.answered = 0
         self.publish_description()
-        assert spin_until(self.executor, lambda: self.probe.matched() and
-                          self.probe.subscriptions[TOPIC].get_publisher_count() > 0 or
-                          not process.alive(), 20.0), process.output()
-
-    def destroy(self):
-        """Tear down the probe."""
-        self.executor.shutdown(timeout_sec=1.0)
-        self.probe.destroy()
+        assert graph.spin_until(lambda: self.probe.matched() or not process.alive(), 20.0), \
+            process.output()
 
     def publish(self, topic, data):
         """Publish one message or raw payload on an input, counting it."""
         publisher = {'joint_states': self.probe.joint_pub, 'body_twist': self.probe.twist_pub,
-                     'robot_description': self.description_pub}[topic]
+                     'robot_description': self.graph.publisher('robot_description', String,
+                                                               LATCHED)}[topic]
         publisher.publish(data)
         self.sent[topic] += 1
         self.empty[topic] += isinstance(data, bytes) and not data
@@ -182,7 +170,7 @@ class Fuzzer:
             else:
                 self.publish('body_twist', twist(self.round))
                 self.publish('joint_states', joint_state(self.round, r, r_dot))
-            if spin_until(self.executor, lambda: self.probe.outputs_at(stamp), 0.3):
+            if self.graph.spin_until(lambda: self.probe.outputs_at(stamp), 0.3):
                 got = twist_of(self.probe.outputs_at(stamp)[TOPIC])
                 core = expected_core(self.model, r, r_dot, XI)[TOPIC]
                 fd = expected_fd(self.model, r, r_dot, XI)[TOPIC]
@@ -198,14 +186,16 @@ class Fuzzer:
     def status(self, predicate, timeout=5.0):
         """Spin until a /diagnostics report's values satisfy predicate; return them."""
         def found():
-            reports = [{kv.key: kv.value for kv in m.status[0].values} for m in self.reports]
-            return [values for values in reports if predicate(values)]
-        assert spin_until(self.executor, found, timeout), self.reports[-1:]
+            return [values for values in self.graph.diagnostics() if predicate(values)]
+        assert self.graph.spin_until(found, timeout), self.graph.diagnostics()[-1:]
         return found()[-1]
 
 
-# fuzzer(process): a Fuzzer talking to a node process, destroyed in teardown.
-fuzzer = harness_fixture(Fuzzer)
+@pytest.fixture
+def fuzzer(graph_of):
+    """Return fuzzer(process): a Fuzzer talking to a node process (its graph torn down after)."""
+    return lambda process: Fuzzer(graph_of(start=False, topics=[TOPIC], name='fuzz_probe'),
+                                  process)
 
 
 def counts(values, topic, outcomes):
@@ -308,7 +298,7 @@ def test_hostile_payloads_on_every_input_are_survived_and_counted(node_process, 
         topic, kind, data = plan[k]
         f.publish(topic, data)
         if topic == 'robot_description':
-            spin_for(f.executor, 0.02)
+            f.graph.spin_for(0.02)
             f.publish_description()
         f.answer(rng, context=f'{kind} ({len(data)} bytes) on {topic}')
     elapsed = time.monotonic() - start
