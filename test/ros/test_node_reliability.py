@@ -14,42 +14,37 @@ import signal
 import time
 
 from builtin_interfaces.msg import Time
-from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseArray
 from nav_msgs.msg import Odometry
 import numpy as np
 import pytest
-from rclpy.executors import SingleThreadedExecutor
 from std_msgs.msg import Float64MultiArray
-from support.harness import Probe, RELIABLE, spin_until
+from support.chains import FIVE_LINK
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 from visualization_msgs.msg import MarkerArray
 
 pytestmark = pytest.mark.ros
 
-LINKS = ['l1', 'l2', 'l3', 'l4', 'l5']
-JOINTS = ['q1', 'q2', 'q3', 'q4']
-PARAMS = [
-    'chain.link_names:=[l1, l2, l3, l4, l5]', 'chain.link_lengths:=[0.5, 0.7, 0.4, 0.9, 0.3]',
-    'chain.joint_names:=[q1, q2, q3, q4]', 'odometry.enabled:=true',
-    'publish.link_poses:=true', 'publish.markers:=true', 'publish.jacobians:=true',
-    'publish.aggregate:=true', 'tf.enabled:=true', 'twist.timeout:=10000000.0',
-    'publish.frames:=[proximal, medial, distal]',
-]
+LINKS = FIVE_LINK['chain.link_names']
+JOINTS = FIVE_LINK['chain.joint_names']
+EVERY_OUTPUT = dict(FIVE_LINK, **{
+    'odometry.enabled': True, 'publish.link_poses': True, 'publish.markers': True,
+    'publish.jacobians': True, 'publish.aggregate': True, 'tf.enabled': True,
+    'twist.timeout': 10000000.0, 'publish.frames': ['proximal', 'medial', 'distal']})
 TWIST_TOPICS = ([f'link_twists/{name}{suffix}' for name in LINKS
                  for suffix in ('', '_proximal', '_distal')] + ['body_frame/twist'])
 OTHER_TOPICS = {'odom': Odometry, 'link_poses': PoseArray, 'link_poses/world': PoseArray,
                 'markers': MarkerArray, 'link_twists_all': MultiDOFJointTrajectory,
-                '/diagnostics': DiagnosticArray,
                 **{f'jacobians/{name}': Float64MultiArray for name in LINKS + ['body_frame']}}
 NASTY = [math.nan, math.inf, -math.inf, 1e308, -1.5e308, 1e306, 5e-324, 1e101, 0.0]
 
 
-def node_args():
-    """Return the command line of the node with every output enabled."""
+def node_args(params=EVERY_OUTPUT):
+    """Return the node's command line (``-p name:=value``), by default every output enabled."""
     args = ['--ros-args']
-    for p in PARAMS:
-        args += ['-p', p]
+    for name, value in params.items():
+        text = str(value).lower() if isinstance(value, bool) else str(value)
+        args += ['-p', f'{name}:={text}']
     return args
 
 
@@ -65,43 +60,22 @@ def numbers(value):
             yield from numbers(getattr(value, field))
 
 
-class Recorder:
-    """A probe with a subscription to every output of every type."""
-
-    def __init__(self, context):
-        self.probe = Probe(context, TWIST_TOPICS)
-        self.other = {topic: [] for topic in OTHER_TOPICS}
-        for topic, kind in OTHER_TOPICS.items():
-            self.probe.node.create_subscription(kind, topic, self.other[topic].append, RELIABLE)
-        self.tf = []
-        try:
-            from tf2_msgs.msg import TFMessage
-        except ImportError:
-            pass
-        else:
-            self.probe.node.create_subscription(TFMessage, '/tf', self.tf.append, RELIABLE)
-        self.executor = SingleThreadedExecutor(context=context)
-        self.executor.add_node(self.probe.node)
-
-    def messages(self):
-        """Return every output message received."""
-        return (self.probe.all_outputs() + [m for ms in self.other.values() for m in ms]
-                + self.tf)
-
-    def destroy(self):
-        """Tear down."""
-        self.executor.shutdown(timeout_sec=1.0)
-        self.probe.destroy()
+def every_message(graph):
+    """Return every output message the graph recorded (twists, other outputs, /diagnostics)."""
+    return graph.probe.all_outputs() + [m for ms in graph.messages.values() for m in ms]
 
 
 @pytest.fixture
-def recorder(ros_context):
-    """Return a :class:`Recorder`; destroy it in teardown."""
-    r = Recorder(ros_context)
+def recorder(graph_of):
+    """Return a Graph without a node, recording every output of every type."""
+    other = dict(OTHER_TOPICS)
     try:
-        yield r
-    finally:
-        r.destroy()
+        from tf2_msgs.msg import TFMessage
+    except ImportError:
+        pass
+    else:
+        other['/tf'] = TFMessage
+    return graph_of(start=False, topics=TWIST_TOPICS, subscribe=other)
 
 
 def random_stamp(rng, t):
@@ -144,7 +118,7 @@ def wait_answer(recorder, process, t, timeout=10.0):
         recorder.probe.send_twist([0.1, 0.0, 0.2], stamp)
         recorder.probe.send_joints(JOINTS, [0.1, 0.2, -0.3, 0.4], [0.1, 0.0, 0.2, 0.0], stamp)
         k += 1
-        if spin_until(recorder.executor, lambda: recorder.probe.outputs_at(
+        if recorder.spin_until(lambda: recorder.probe.outputs_at(
                 stamp, ['body_frame/twist']), 0.1):
             return True
     return False
@@ -155,7 +129,7 @@ def test_random_stream_through_the_process_publishes_only_finite(node_process, r
     rng = np.random.default_rng(seed)
     process = node_process(*node_args())
     probe = recorder.probe
-    assert spin_until(recorder.executor, lambda: probe.matched() or not process.alive(), 20.0)
+    assert recorder.spin_until(lambda: probe.matched() or not process.alive(), 20.0)
     assert wait_answer(recorder, process, 1000.0), process.output()
     # The issue's reproductions, each followed by good input.
     probe.send_twist([0.1, 0.0, 0.2], 1000.5)
@@ -165,7 +139,7 @@ def test_random_stream_through_the_process_publishes_only_finite(node_process, r
     probe.send_joints(JOINTS, [0.1, 0.2, 0.3, 0.4], [0.0] * 4, 1001.0)
     probe.send_twist([1e306, 0.0, 0.0], 1002.0)
     probe.send_joints(JOINTS, [0.1, 0.2, 0.3, 0.4], [0.0] * 4, 1002.0)
-    spin_until(recorder.executor, lambda: False, 0.2)
+    recorder.spin_until(lambda: False, 0.2)
     probe.send_twist([0.1, 0.0, 0.2], 1e6)
     probe.send_joints(JOINTS, [0.1, 0.2, 0.3, 0.4], [0.0] * 4, 1e6)
     assert wait_answer(recorder, process, 1e6 + 1.0), process.output()
@@ -186,12 +160,12 @@ def test_random_stream_through_the_process_publishes_only_finite(node_process, r
     assert wait_answer(recorder, process, t + 5.0, timeout=60.0), \
         f'seed {seed}:\n{process.output()}'
     assert process.alive(), f'seed {seed}:\n{process.output()}'
-    messages = recorder.messages()
+    messages = every_message(recorder)
     assert len(messages) > 100
     for msg in messages:
         bad = [v for v in numbers(msg) if not math.isfinite(v)]
         assert not bad, f'seed {seed}: {type(msg).__name__} with {bad}'
-    assert recorder.other['odom'] and recorder.other['link_poses/world']
+    assert recorder.messages['odom'] and recorder.messages['link_poses/world']
     # SIGTERM while joint states arrive.
     for _ in range(200):
         send_bad(rng, probe, t)
@@ -210,14 +184,11 @@ def test_signals_while_joint_states_arrive_exit_zero_every_time(node_process, re
     rng = random.Random()
     probe = recorder.probe
     for attempt in range(4):
-        process = node_process('--ros-args', '-p', 'chain.link_names:=[l1, l2, l3, l4, l5]',
-                               '-p', 'chain.link_lengths:=[0.5, 0.7, 0.4, 0.9, 0.3]',
-                               '-p', 'chain.joint_names:=[q1, q2, q3, q4]',
-                               '-p', 'twist.assume_zero:=true', '-p', 'odometry.enabled:=true',
-                               '-p', 'publish.aggregate:=true', label=f'{signum.name}{attempt}')
-        assert spin_until(recorder.executor,
-                          lambda: probe.joint_pub.get_subscription_count() > 0
-                          or not process.alive(), 20.0)
+        process = node_process(*node_args(dict(FIVE_LINK, **{
+            'twist.assume_zero': True, 'odometry.enabled': True, 'publish.aggregate': True})),
+            label=f'{signum.name}{attempt}')
+        assert recorder.spin_until(lambda: probe.joint_pub.get_subscription_count() > 0
+                                   or not process.alive(), 20.0)
         start, when, sent = time.monotonic(), rng.uniform(0.1, 1.0), False
         k = 0
         while process.alive() and time.monotonic() - start < 25.0:
