@@ -193,7 +193,7 @@ class Fuzzer:
 
 @pytest.fixture
 def fuzzer(graph_of):
-    """Return fuzzer(process): a Fuzzer talking to a node process (its graph torn down after)."""
+    """Return a factory of :class:`Fuzzer` talking to a node process (graphs torn down after)."""
     return lambda process: Fuzzer(graph_of(start=False, topics=[TOPIC], name='fuzz_probe'),
                                   process)
 

@@ -51,7 +51,7 @@ def use(graph, params):
     """Expect the chain of params (graph.use); wait until its twist topics match."""
     graph.use(params, match=False)   # Graph.matched would wait for an old chain's topics too
     assert graph.spin_until(lambda: graph.probe.matched(graph.model.topics())), \
-        'the new chain\'s topics did not match'
+        "the new chain's topics did not match"
 
 
 def step(graph, q, q_dot, xi, stamp):

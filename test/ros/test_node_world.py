@@ -39,8 +39,8 @@ CHAIN = dict(THREE_LINK, **{'chain.link_lengths': [1.0, 0.8, 1.2], 'chain.base_l
                             'twist.timeout': 1000.0})
 # beta = the base link's medial frame, so xi_beta is the input twist itself.
 BETA_IS_BASE = dict(CHAIN, **{'body_frame.type': 'link', 'body_frame.link': 'link2',
-                                   'body_frame.point': 'medial', 'odometry.enabled': True,
-                                   'odometry.world_frame': 'world', 'frame_prefix': 'robot1/'})
+                              'body_frame.point': 'medial', 'odometry.enabled': True,
+                              'odometry.world_frame': 'world', 'frame_prefix': 'robot1/'})
 FIXED_RP = {
     'chain.link_names': ['link1', 'link2'], 'chain.link_lengths': [1.0, 0.5],
     'chain.joint_names': ['alpha', 'delta'], 'chain.joint_types': ['revolute', 'prismatic'],
@@ -213,7 +213,7 @@ def test_fixed_chain_refuses_odometry(ros_context):
 
 def test_link_poses_in_beta_and_in_the_world(graph_of):
     params = dict(CHAIN, **{'odometry.enabled': True, 'publish.link_poses': True,
-                                 'frame_prefix': 'r1/'})
+                            'frame_prefix': 'r1/'})
     h = world_graph(graph_of, params)
     xi, r = np.array([0.35, 0.15, 0.8]), [0.45, -0.9]
     h.twist(xi, 1.0)
@@ -267,8 +267,8 @@ def test_markers_draw_every_link_and_beta_with_stable_ids(graph_of):
 @pytest.mark.parametrize('kind', ['spatial', 'world_aligned'])
 def test_represented_twists_match_finite_differences_of_world_poses(graph_of, kind, odometry):
     params = dict(CHAIN, **{'publish.representation': kind, 'odometry.enabled': odometry,
-                                 'publish.frames': ['proximal', 'medial', 'distal'],
-                                 'body_frame.offset': [0.2, -0.1, 0.4], 'frame_prefix': 'r1/'})
+                            'publish.frames': ['proximal', 'medial', 'distal'],
+                            'body_frame.offset': [0.2, -0.1, 0.4], 'frame_prefix': 'r1/'})
     h = world_graph(graph_of, params)
     rng = np.random.default_rng(12)
     reference = 'odom' if odometry else 'r1/body'
@@ -342,6 +342,7 @@ def test_jacobian_messages_layout_and_values(graph_of, params):
 
 def test_outputs_follow_runtime_parameter_changes(graph_of):
     h = world_graph(graph_of, dict(CHAIN, **{'publish.markers': True}))
+
     def publishers(topic):
         return len(h.endpoints(topic))
     assert h.spin_until(lambda: publishers('/markers') == 1)
@@ -350,13 +351,13 @@ def test_outputs_follow_runtime_parameter_changes(graph_of):
                                 'publish.jacobians': True})
     assert all(result.successful for result in results), results
     assert h.spin_until(lambda: publishers('/markers') == 0
-                      and publishers('/odom') == 1
-                      and publishers('/jacobians/body_frame') == 1)
+                        and publishers('/odom') == 1
+                        and publishers('/jacobians/body_frame') == 1)
     (result,) = h.set_parameters({'publish.representation': 'local'})
     assert not result.successful and result.reason.startswith('publish.representation')
     h.set_parameters({'publish.jacobians': False, 'odometry.enabled': False})
     assert h.spin_until(lambda: publishers('/odom') == 0
-                      and publishers('/jacobians/body_frame') == 0)
+                        and publishers('/jacobians/body_frame') == 0)
     response = reset(h)
     assert not response.success and 'odometry.enabled' in response.message
     h.spin_for(0.05)
@@ -366,7 +367,7 @@ def test_outputs_follow_runtime_parameter_changes(graph_of):
 
 def test_aggregate_holds_every_twist_and_pose_in_one_message(graph_of):
     params = dict(CHAIN, **{'publish.aggregate': True, 'frame_prefix': 'r1/',
-                                 'publish.frames': ['medial', 'distal']})
+                            'publish.frames': ['medial', 'distal']})
     h = world_graph(graph_of, params)
     xi, r, r_dot = np.array([0.3, -0.1, 0.6]), [0.4, -0.7], [0.2, 0.5]
     h.twist(xi, 1.0)

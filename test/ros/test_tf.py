@@ -162,8 +162,9 @@ def tf_graph(graph_of, params):
     Graph.matched would wait for it always.
     """
     graph = graph_of(params, subscribe={'/tf': (TFMessage, DEEP)}, name='tf_probe', match=False)
+    broadcast = params.get('tf.enabled') and messages.TFMessage is not None
     assert graph.spin_until(lambda: graph.probe.matched(graph.model.topics()) and (
-        not (params.get('tf.enabled') and messages.TFMessage) or publishers_of_tf(graph))), 'node and probe did not match'
+        not broadcast or publishers_of_tf(graph))), 'node and probe did not match'
     return graph
 
 
