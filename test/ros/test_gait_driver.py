@@ -10,15 +10,12 @@ messages), which hold whatever its start time.
 
 import math
 import os
-import time
 
 from geometry_msgs.msg import TwistStamped
 import numpy as np
 from planar_kinematics.locomotion.gait import FourierGait, Serpenoid
 from planar_kinematics.pipeline.config.driver_config import driver_options, gait_from_values
 import pytest
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from sensor_msgs.msg import JointState
 from support.tools import BIN, CONFIG
@@ -105,29 +102,20 @@ def test_bad_gait_parameters_are_named(values, words):
 # -- the executable ---------------------------------------------------------------------
 
 @pytest.mark.ros
-def test_gait_driver_publishes_the_serpenoid(processes, ros_context):
+def test_gait_driver_publishes_the_serpenoid(processes, graph_of):
     ns = f'/gait_test_{os.getpid()}'
     amplitude, frequency, phase, rate, duration = 0.6, 1.25, 0.9, 40.0, 1.0
-    node = rclpy.create_node('gait_probe', context=ros_context, start_parameter_services=False)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    joints, twists = [], []
-    node.create_subscription(JointState, f'{ns}/joint_states', joints.append, QOS)
-    node.create_subscription(TwistStamped, f'{ns}/body_twist', twists.append, QOS)
+    # No kinematics node: the graph's probe records what the driver publishes.
+    graph = graph_of(start=False, name='gait_probe', subscribe={
+        f'{ns}/joint_states': (JointState, QOS), f'{ns}/body_twist': (TwistStamped, QOS)})
+    joints, twists = graph.messages[f'{ns}/joint_states'], graph.messages[f'{ns}/body_twist']
     driver = processes.start(
         [BIN / 'gait_driver', '--ros-args', '--params-file', CONFIG / 'three_link_swimmer.yaml',
          '-r', f'__ns:={ns}', '-p', f'amplitude:={amplitude}', '-p', f'frequency:={frequency}',
          '-p', f'phase:={phase}', '-p', f'rate:={rate}', '-p', f'duration:={duration}',
          '-p', 'wait_for_subscribers:=1', '-p', 'body_twist:=[0.3, -0.1, 0.05]'], 'driver')
-    try:
-        deadline = time.monotonic() + 30.0
-        while driver.poll() is None and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.05)
-        for _ in range(20):   # the last messages
-            executor.spin_once(timeout_sec=0.02)
-    finally:
-        executor.shutdown()
-        node.destroy_node()
+    graph.spin_until(lambda: driver.poll() is not None, 30.0)
+    graph.spin_for(0.4)   # the last messages
     output = processes.output(driver)
     assert driver.returncode == 0, output
     assert 'gait finished after 1 s' in output

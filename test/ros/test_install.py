@@ -13,15 +13,9 @@ from pathlib import Path
 import shutil
 import subprocess
 import sys
-import time
 
-from geometry_msgs.msg import TwistStamped
 import numpy as np
 import pytest
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
-from sensor_msgs.msg import JointState
 from support.model import Model
 from support.tools import (assert_clean_error, BIN, CONFIG, input_records, read_bag, REPO, ros_env,
                            smooth_inputs, write_bag, xi_of)
@@ -34,9 +28,6 @@ SOURCES = ('setup.py', 'setup.cfg', 'package.xml', 'resource', 'planar_kinematic
            'launch')
 EXECUTABLES = ('kinematics_node', 'gait_driver', 'planar_kinematics_bag',
                'planar_kinematics_plot', 'planar_kinematics_fit')
-QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=50,
-                 reliability=QoSReliabilityPolicy.RELIABLE,
-                 durability=QoSDurabilityPolicy.VOLATILE)
 
 
 @pytest.fixture(scope='module')
@@ -100,51 +91,33 @@ def test_sourcing_the_install_uses_the_installed_package(install):
     assert Path(share) == install / PACKAGE / 'share' / PACKAGE
 
 
-def test_installed_node_publishes_the_core_twists(install, processes, ros_context):
+def test_installed_node_publishes_the_core_twists(install, processes, graph_of):
     config = install / PACKAGE / 'share' / PACKAGE / 'config' / 'three_link_swimmer.yaml'
     model = Model.from_file(config)
     ns = f'/installed_{os.getpid()}'
     node = processes.start(sourced(install, f'{PACKAGE}/lib/{PACKAGE}/kinematics_node '
                                             f'--ros-args --params-file {config} '
                                             f'-r __ns:={ns}'), 'node', cwd=install)
-    probe = rclpy.create_node('install_probe', context=ros_context, start_parameter_services=False)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(probe)
-    joint_pub = probe.create_publisher(JointState, f'{ns}/joint_states', QOS)
-    twist_pub = probe.create_publisher(TwistStamped, f'{ns}/body_twist', QOS)
-    received = {topic: [] for topic in model.topic_table()}
-    subscriptions = [probe.create_subscription(TwistStamped, ns + topic, received[topic].append,
-                                               QOS) for topic in received]
+    # The node is the installed process: the graph is the probe and its executor only.
+    graph = graph_of(start=False, topics=[ns + topic for topic in model.topic_table()],
+                     name='install_probe', joint_topic=f'{ns}/joint_states',
+                     twist_topic=f'{ns}/body_twist')
+    probe = graph.probe
+    received = {topic: probe.received[ns + topic] for topic in model.topic_table()}
 
     def spin_until(predicate, timeout):
-        deadline = time.monotonic() + timeout
-        while not predicate() and time.monotonic() < deadline and node.poll() is None:
-            executor.spin_once(timeout_sec=0.02)
-        return predicate()
+        return graph.spin_until(lambda: predicate() or node.poll() is not None,
+                                timeout) and predicate()
 
     r, r_dot, xi = [0.4, -0.7], [1.1, 0.3], [0.25, -0.05, 0.4]
-    try:
-        assert spin_until(lambda: joint_pub.get_subscription_count() and
-                          twist_pub.get_subscription_count() and
-                          all(s.get_publisher_count() for s in subscriptions), 30), \
-            processes.output(node)
-        # Resend (new stamps) until answered: the node's inputs are best effort.
-        for attempt in range(20):
-            stamp = TwistStamped().header.stamp
-            stamp.sec, stamp.nanosec = 500 + attempt, 0
-            twist = TwistStamped()
-            twist.header.stamp = stamp
-            twist.twist.linear.x, twist.twist.linear.y, twist.twist.angular.z = xi
-            twist_pub.publish(twist)
-            executor.spin_once(timeout_sec=0.05)
-            joints = JointState(name=model.joint_names, position=r, velocity=r_dot)
-            joints.header.stamp = stamp
-            joint_pub.publish(joints)
-            if spin_until(lambda: all(received.values()), 1.0):
-                break
-    finally:
-        executor.shutdown()
-        probe.destroy_node()
+    assert spin_until(lambda: probe.matched(), 30), processes.output(node)
+    # Resend (new stamps) until answered: the node's inputs are best effort.
+    for attempt in range(20):
+        stamp = probe.send_twist(xi, 500.0 + attempt)
+        graph.spin_for(0.05)
+        probe.send_joints(model.joint_names, r, r_dot, stamp)
+        if spin_until(lambda: all(received.values()), 1.0):
+            break
     assert all(received.values()), processes.output(node)
     expected = model.expected(r, r_dot, xi)
     for topic, (frame_id, _, _) in model.topic_table().items():
