@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 from rcl_interfaces.msg import Parameter as ParameterMsg
 from rcl_interfaces.srv import SetParameters
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
-from support.harness import NODE_EXECUTABLE, Probe, spin_until
+from support.chains import THREE_LINK
+from support.harness import NODE_EXECUTABLE
 from support.model import CONFIG_DIR, model, read_config, write_params
 from support.oracles import check_outputs
 
@@ -32,29 +32,27 @@ def config_path(name):
 
 
 class Remote:
-    """A probe talking to one node subprocess; topics under a namespace."""
+    """
+    A Graph without a node talking to one node subprocess; topics under a namespace.
 
-    def __init__(self, context, process, params, namespace='', joint_topic=None):
+    :param graph_of: conftest's factory: the graph (probe and executor) is torn down after
+    """
+
+    def __init__(self, graph_of, process, params, namespace='', joint_topic=None):
         self.process = process
         self.model = model(params)
         self.ns = namespace.rstrip('/')
         self.topics = [f'{self.ns}/{t}' for t in self.model.topics()]
-        self.probe = Probe(context, self.topics,
-                           joint_topic=joint_topic or f'{self.ns}/joint_states',
-                           twist_topic=f'{self.ns}/body_twist')
-        self.executor = SingleThreadedExecutor(context=context)
-        self.executor.add_node(self.probe.node)
+        self.graph = graph_of(start=False, topics=self.topics,
+                              joint_topic=joint_topic or f'{self.ns}/joint_states',
+                              twist_topic=f'{self.ns}/body_twist')
+        self.probe = self.graph.probe
         self.clock = 100.0
-        matched = spin_until(self.executor,
-                             lambda: self.probe.matched(twist=self.model.mobile) or not
-                             process.alive(), DISCOVERY_TIMEOUT)
+        matched = self.graph.spin_until(
+            lambda: self.probe.matched(twist=self.model.mobile) or not process.alive(),
+            DISCOVERY_TIMEOUT)
         assert process.alive(), f'node exited early:\n{process.output()}'
         assert matched, f'no match with the node within {DISCOVERY_TIMEOUT} s'
-
-    def destroy(self):
-        """Tear down the probe."""
-        self.executor.shutdown(timeout_sec=1.0)
-        self.probe.destroy()
 
     def exchange(self, r, r_dot, xi=None, timeout=15.0):
         """
@@ -76,7 +74,7 @@ class Remote:
                 self.probe.send_twist(xi, t)
             sent.append(self.probe.send_joints(self.model.joint_names, r, r_dot, t))
             k += 1
-            spin_until(self.executor, lambda: any(
+            self.graph.spin_until(lambda: any(
                 len(self.probe.outputs_at(s, self.topics)) == len(self.topics) for s in sent),
                 0.1)
             for s in sent:
@@ -97,20 +95,9 @@ class Remote:
 
 
 @pytest.fixture
-def remote(ros_context):
-    """Return a factory of :class:`Remote`; destroy them in teardown."""
-    made = []
-
-    def make(*args, **kwargs):
-        r = Remote(ros_context, *args, **kwargs)
-        made.append(r)
-        return r
-
-    try:
-        yield make
-    finally:
-        for r in made:
-            r.destroy()
+def remote(graph_of):
+    """Return a factory of :class:`Remote` (their graphs are graph_of's: torn down after)."""
+    return lambda *args, **kwargs: Remote(graph_of, *args, **kwargs)
 
 
 def assert_no_traceback(process):
@@ -166,12 +153,6 @@ def test_parameter_overrides_on_command_line(node_process, remote):
     r.check(np.random.default_rng(9))
 
 
-VALID = {
-    'chain.link_names': ['link1', 'link2', 'link3'],
-    'chain.link_lengths': [1.0, 1.0, 1.0],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-}
-
 INVALID_FILES = {
     # name: (parameter changes (None removes), the parameter the log line must name)
     'base_enum': ({'chain.base': 'floating'}, 'chain.base'),
@@ -207,7 +188,7 @@ def assert_clean_failure(process, parameter):
 @pytest.mark.parametrize('case', sorted(INVALID_FILES))
 def test_invalid_params_file_fails_cleanly(node_process, tmp_path, case):
     changes, parameter = INVALID_FILES[case]
-    params = {k: v for k, v in dict(VALID, **changes).items() if v is not None}
+    params = {k: v for k, v in dict(THREE_LINK, **changes).items() if v is not None}
     path = write_params(tmp_path / 'params.yaml', params)
     process = node_process('--ros-args', '--params-file', path)
     assert_clean_failure(process, parameter)
@@ -234,7 +215,7 @@ def test_sigint_while_idle_exits_zero(node_process, remote):
 def set_parameters_client(remote_):
     """Return a SetParameters client on /planar_kinematics/set_parameters, ready."""
     client = remote_.probe.node.create_client(SetParameters, '/planar_kinematics/set_parameters')
-    assert spin_until(remote_.executor, client.service_is_ready, DISCOVERY_TIMEOUT), \
+    assert remote_.graph.spin_until(client.service_is_ready, DISCOVERY_TIMEOUT), \
         'no /planar_kinematics/set_parameters service'
     return client
 
@@ -245,7 +226,7 @@ def call_set_parameters(remote_, client, parameters, timeout=10.0):
     request.parameters = [p if isinstance(p, ParameterMsg) else p.to_parameter_msg()
                           for p in parameters]
     future = client.call_async(request)
-    spin_until(remote_.executor, lambda: future.done() or not remote_.process.alive(), timeout)
+    remote_.graph.spin_until(lambda: future.done() or not remote_.process.alive(), timeout)
     if not future.done():
         client.remove_pending_request(future)
         return None
