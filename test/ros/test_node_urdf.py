@@ -65,7 +65,7 @@ def step(graph, q, q_dot, xi, stamp):
 
 @pytest.fixture
 def graph(graph_of):
-    """Return a Graph without its node: the tests start it (:meth:`Graph.start`) when due."""
+    """Return a Graph without its node: each test starts it (graph.start) when due."""
     return graph_of(start=False)
 
 
