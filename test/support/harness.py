@@ -69,6 +69,11 @@ def stamp_seconds(stamp):
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
+def status_values(status):
+    """Return a DiagnosticStatus's key -> value."""
+    return {kv.key: kv.value for kv in status.values}
+
+
 def spin_until(executor, predicate, timeout=5.0):
     """Spin the executor until predicate() or the deadline; return predicate()."""
     deadline = time.monotonic() + timeout
@@ -170,7 +175,7 @@ class Probe:
         return msg.header.stamp
 
     def send_twist_bytes(self, data):
-        """Publish serialized bytes on the twist topic (counted in :attr:`twists_sent`)."""
+        """Publish serialized bytes on the twist topic (counted in ``twists_sent``)."""
         self.twist_pub.publish(data)
         self.twists_sent += 1
 
@@ -211,22 +216,25 @@ class Graph:
     :param cli_args: the node's command line, e.g. ``['--ros-args', '--params-file', path]``
     :param sim_time: run the node on ``use_sim_time`` with a /clock publisher on the probe
     :param subscribe: topic -> message type (or (type, QoS)) the probe records as well
-    :param start: create the node now; False: the probe only, :meth:`start` the node later
+    :param start: create the node now; False: the probe only, ``start`` the node later
     :param model: with chain parameters, expect their :mod:`support.model` Model
-        (:meth:`use`); False for a chain it cannot build (a min_perturbation frame)
+        (``use``); False for a chain it cannot build (a min_perturbation frame)
     :param match: spin until the node and probe are matched (only when started now)
-    :param probe: keyword arguments of :class:`Probe` (name, joint_topic, twist_topic)
+    :param executor: the executor class (rclpy.experimental.EventsExecutor, say)
+    :param probe: keyword arguments of :class:`Probe` (name, joint_topic, twist_topic,
+        twist_type)
     """
 
     def __init__(self, context, params=None, topics=(), cli_args=None, sim_time=False,
-                 subscribe=None, start=True, match=True, model=True, **probe):
+                 subscribe=None, start=True, match=True, model=True,
+                 executor=SingleThreadedExecutor, **probe):
         self.context = context
         self.sim_time = sim_time
         self.node = None
         self.model = None
         self._twist_wanted = False   # until a model says so (use)
         self.probe = Probe(context, topics, **probe)
-        self.executor = SingleThreadedExecutor(context=context)
+        self.executor = executor(context=context)
         self.executor.add_node(self.probe.node)
         self.clock_pub = (self.probe.node.create_publisher(Clock, '/clock', RELIABLE)
                           if sim_time else None)
@@ -236,7 +244,11 @@ class Graph:
         self._publishers = {}
         self._twists_taken = 0
         if start:
-            self.start(params, cli_args, model)
+            try:
+                self.start(params, cli_args, model)
+            except Exception:   # a node refusing its parameters: no probe left behind
+                self.destroy()
+                raise
             if match:
                 assert self.spin_until(self.matched), 'node and probe did not match'
 
@@ -266,7 +278,7 @@ class Graph:
 
     def subscribe(self, topics, qos=RELIABLE):
         """
-        Record messages of more topics: {topic: type or (type, QoS)}; see :attr:`messages`.
+        Record messages of more topics: {topic: type or (type, QoS)}; see ``messages``.
 
         :return: the list of the (last) topic's messages
         """
@@ -355,7 +367,7 @@ class Graph:
         return outputs
 
     def at(self, topic, stamp, timeout=5.0):
-        """Spin until a recorded (:meth:`subscribe`) message with this stamp arrives; return it."""
+        """Spin until a recorded (``subscribe``) message with this stamp arrives; return it."""
         key = (stamp.sec, stamp.nanosec)
 
         def found():
@@ -383,20 +395,30 @@ class Graph:
 
     # -- /diagnostics, parameters, the ROS graph ---------------------------------------
 
+    def statuses(self):
+        """Return the DiagnosticStatus of every /diagnostics report received, oldest first."""
+        return [m.status[0] for m in self.messages['/diagnostics'] if m.status]
+
     def diagnostics(self):
         """Return the key -> value of every /diagnostics report received, oldest first."""
-        return [{kv.key: kv.value for kv in m.status[0].values}
-                for m in self.messages['/diagnostics'] if m.status]
+        return [status_values(status) for status in self.statuses()]
+
+    def wait_status(self, predicate, timeout=5.0, since=0):
+        """
+        Spin until a report from the since-th on satisfies predicate(status); return the first.
+
+        The first: the report of the window in which what it counts happened.
+        """
+        def found():
+            return [s for s in self.statuses()[since:] if predicate(s)]
+        assert self.spin_until(found, timeout), \
+            f'no /diagnostics report as awaited; last: {self.diagnostics()[-1:]}'
+        return found()[0]
 
     def wait_diagnostics(self, predicate=lambda values: True, timeout=5.0):
         """Spin until a new /diagnostics report satisfies predicate(values); return its values."""
-        seen = len(self.messages['/diagnostics'])
-
-        def found():
-            return [v for v in self.diagnostics()[seen:] if predicate(v)]
-        assert self.spin_until(found, timeout), \
-            f'no /diagnostics report as awaited; last: {self.diagnostics()[-1:]}'
-        return found()[-1]
+        return status_values(self.wait_status(lambda s: predicate(status_values(s)), timeout,
+                                              since=len(self.statuses())))
 
     def set_parameters(self, params):
         """Set parameters of the node; return the SetParametersResults."""
