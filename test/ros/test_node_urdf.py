@@ -47,13 +47,6 @@ def configured(graph, topics):
         t for t in topics if t.startswith('link_twists/')}
 
 
-def use(graph, params):
-    """Expect the chain of params (graph.use); wait until its twist topics match."""
-    graph.use(params, match=False)   # Graph.matched would wait for an old chain's topics too
-    assert graph.spin_until(lambda: graph.probe.matched(graph.model.topics())), \
-        "the new chain's topics did not match"
-
-
 def step(graph, q, q_dot, xi, stamp):
     """Send URDF joint values; check the outputs against the equivalent chain (graph.use)."""
     graph.twist(xi, stamp)
@@ -80,7 +73,7 @@ def test_description_published_before_the_node_starts(graph):
     graph.start(NODE_PARAMS)
     params = _equivalent()
     assert graph.spin_until(lambda: configured(graph, model(params).topics()))
-    use(graph, params)
+    graph.use(params)
     step(graph, Q, Q_DOT, XI, 10.0)
 
 
@@ -93,14 +86,14 @@ def test_description_published_after_the_node_starts_then_changed_then_refused(g
     graph.describe(snake(axes=AXES))
     params = _equivalent()
     assert graph.spin_until(lambda: configured(graph, model(params).topics()))
-    use(graph, params)
+    graph.use(params)
     step(graph, Q, Q_DOT, XI, 10.0)
     # A new description (another robot, other lengths, no prefix) replaces the chain.
     lengths = [0.4, 0.3, 0.5]
     graph.describe(snake(prefix='', lengths=lengths, axes=AXES[:2]))
     params = _equivalent('', lengths)
     assert graph.spin_until(lambda: configured(graph, model(params).topics()))
-    use(graph, params)
+    graph.use(params)
     step(graph, Q[:2], Q_DOT[:2], XI, 11.0)
     # A refused one (a branch) keeps that chain, with one warning naming the link.
     graph.describe(snake(prefix='', lengths=lengths, axes=AXES[:2], extra=_link(
@@ -130,7 +123,7 @@ def test_parameter_wins_over_the_topic(graph):
     assert graph.spin_until(lambda: configured(graph, model(params).topics()))
     graph.spin_for(0.3)   # the latched topic arrives and is not used
     assert configured(graph, model(params).topics()), published(graph)
-    use(graph, params)
+    graph.use(params)
     step(graph, Q[:2], Q_DOT[:2], XI, 10.0)
 
 
@@ -166,7 +159,7 @@ def test_fixed_joints_in_the_description_merge_into_chain_links(graph):
     params['chain.link_lengths'][0] = 0.05 + LENGTHS[0]
     params['chain.link_masses'][1] = MASSES[1] + 0.2
     assert graph.spin_until(lambda: configured(graph, model(params).topics()))
-    use(graph, params)
+    graph.use(params)
     step(graph, Q, Q_DOT, XI, 10.0)
 
 

@@ -158,14 +158,12 @@ def tf_graph(graph_of, params):
     """
     Return a Graph of params whose probe records /tf (graph.messages['/tf']), matched.
 
-    /tf is waited for only where it is broadcast (tf.enabled, tf2_msgs installed):
-    Graph.matched would wait for it always.
+    /tf is waited for only where it is broadcast (tf.enabled, tf2_msgs installed);
+    elsewhere it is one of the Graph's ``unmatched`` topics.
     """
-    graph = graph_of(params, subscribe={'/tf': (TFMessage, DEEP)}, name='tf_probe', match=False)
     broadcast = params.get('tf.enabled') and messages.TFMessage is not None
-    assert graph.spin_until(lambda: graph.probe.matched(graph.model.topics()) and (
-        not broadcast or publishers_of_tf(graph))), 'node and probe did not match'
-    return graph
+    return graph_of(params, subscribe={'/tf': (TFMessage, DEEP)}, name='tf_probe',
+                    unmatched=() if broadcast else ('/tf',))
 
 
 def exchange(graph, t):

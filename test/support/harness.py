@@ -220,13 +220,14 @@ class Graph:
     :param model: with chain parameters, expect their :mod:`support.model` Model
         (``use``); False for a chain it cannot build (a min_perturbation frame)
     :param match: spin until the node and probe are matched (only when started now)
+    :param unmatched: recorded topics not waited for (published later, or perhaps never)
     :param executor: the executor class (rclpy.experimental.EventsExecutor, say)
     :param probe: keyword arguments of :class:`Probe` (name, joint_topic, twist_topic,
         twist_type)
     """
 
     def __init__(self, context, params=None, topics=(), cli_args=None, sim_time=False,
-                 subscribe=None, start=True, match=True, model=True,
+                 subscribe=None, start=True, match=True, model=True, unmatched=(),
                  executor=SingleThreadedExecutor, **probe):
         self.context = context
         self.sim_time = sim_time
@@ -240,6 +241,7 @@ class Graph:
                           if sim_time else None)
         self.messages = {}
         self._subscriptions = {}
+        self._unmatched = {'/diagnostics', *unmatched}
         self.subscribe(dict(subscribe or {}, **{'/diagnostics': DiagnosticArray}))
         self._publishers = {}
         self._twists_taken = 0
@@ -303,10 +305,16 @@ class Graph:
         self.publisher('robot_description', String, LATCHED).publish(String(data=text))
 
     def matched(self):
-        """Return True when the node's inputs and recorded outputs (not /diagnostics) match."""
-        return self.probe.matched(twist=self._twist_wanted) and all(
+        """
+        Return True when the node's inputs and recorded outputs match the probe's.
+
+        The outputs are the current model's twist topics (not those of a chain
+        it served before) and the recorded topics but /diagnostics and ``unmatched``.
+        """
+        twists = None if self.model is None else self.model.topics()
+        return self.probe.matched(twists, twist=self._twist_wanted) and all(
             s.get_publisher_count() > 0 for topic, s in self._subscriptions.items()
-            if topic != '/diagnostics') and (
+            if topic not in self._unmatched) and (
             self.clock_pub is None or self.clock_pub.get_subscription_count() > 0)
 
     # -- spinning ------------------------------------------------------------------

@@ -381,14 +381,16 @@ def test_a_best_effort_publisher_beside_a_silent_reliable_one_is_no_stall(graph_
                                        velocity=[0.0, 0.0]))
         h.spin_until(lambda: False, 0.02)
         k += 1
-    # The listener: a best-effort subscription of the node's beside its reliable one.
-    listeners = [i for i in h.endpoints('joint_states', publishers=False)
-                 if i.qos_profile.reliability == QoSReliabilityPolicy.BEST_EFFORT]
-    assert listeners, 'the silent reliable input was not listened to'
-    status = h.wait_status(lambda s: status_values(s).get(
-        'joint_states received') == '0')
-    v = status_values(status)
-    assert 'joint_states subscribed again' not in v and k > 50, v
+    # The listener: a best-effort subscription of the node's beside its reliable one
+    # (seen once discovery has carried it to the probe).
+    assert h.spin_until(lambda: any(
+        i.qos_profile.reliability == QoSReliabilityPolicy.BEST_EFFORT
+        for i in h.endpoints('joint_states', publishers=False))), \
+        'the silent reliable input was not listened to'
+    # A report made after the best-effort stream: nothing taken, nothing subscribed again.
+    v = h.wait_diagnostics()
+    assert v.get('joint_states received') == '0', v
+    assert 'joint_states subscribed again' not in v and k > 50, (k, v)
 
 
 @pytest.mark.ros
