@@ -133,7 +133,7 @@ def clone(tmp_path_factory):
         stdin=subprocess.DEVNULL)
     assert result.returncode == 0, result.stdout + result.stderr
     assert (root / 'demo_output' / 'latest' / 'bag' / 'metadata.yaml').is_file(), result.stdout
-    for name, body in saved_files().items():
+    for name, body in saved_files().items():   # the README's blocks, as a user saves them
         (root / name).write_text(body, encoding='utf-8')
     return root
 
@@ -271,7 +271,7 @@ def test_yaml_blocks_that_configure_the_node_name_declared_parameters(tmp_path, 
     if not {'planar_kinematics', '/**'} & set(tree):
         return   # another node's file (robot_localization's)
     path = tmp_path / 'params.yaml'
-    path.write_text(text, encoding='utf-8')
+    path.write_text(text, encoding='utf-8')   # the README block's own text is under test
     values = load_params_file(str(path))
     assert values, text
     declared = list(PARAMETERS) + list(ROS_NODE_PARAMETERS)
@@ -282,7 +282,7 @@ def test_saved_params_file_gives_a_valid_config(tmp_path):
     files = saved_files()
     assert 'my_chain.yaml' in files, 'README.md: no "save it as `my_chain.yaml`" block'
     path = tmp_path / 'my_chain.yaml'
-    path.write_text(files['my_chain.yaml'], encoding='utf-8')
+    path.write_text(files['my_chain.yaml'], encoding='utf-8')   # the README block as saved
     config = config_from_file(str(path), warn=pytest.fail)
     assert config.chain.N == 3
 

@@ -205,6 +205,7 @@ def test_demo_runs_the_granular_swimmer_from_sysplotters_table(tmp_path, demo_pr
 
 def test_embedded_config_is_the_swimmer_file(tmp_path):
     path = tmp_path / 'embedded.yaml'
+    # Hand-written: the demo's embedded text itself is what is compared.
     path.write_text(demo.EMBEDDED_CONFIG, encoding='utf-8')
     assert load_params_file(path) == load_params_file(CONFIG / 'swimmer_viscous.yaml')
     assert yaml.safe_load(demo.EMBEDDED_CONFIG) == yaml.safe_load(

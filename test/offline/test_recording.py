@@ -16,22 +16,18 @@ import numpy as np
 from planar_kinematics.demo import Recorder
 from planar_kinematics.offline.bags import writing
 import pytest
-from support.model import Model
+from support.model import Model, read_config, write_params
 from support.tools import (CONFIG, JOINT_STATE, read_bag, run_tool, smooth_inputs, split, stamp_of,
                            TWIST_STAMPED, xi_of)
-import yaml
 
 pytestmark = pytest.mark.ros
 
 
 def world_aligned_swimmer(path):
     """Write the swimmer's params with odometry and world-aligned twists; return the path."""
-    document = yaml.safe_load((CONFIG / 'three_link_swimmer.yaml').read_text(encoding='utf-8'))
-    parameters = document['/**']['ros__parameters']
-    parameters['odometry'] = {'enabled': True, 'world_frame': 'odom'}
-    parameters['publish']['representation'] = 'world_aligned'
-    path.write_text(yaml.safe_dump(document), encoding='utf-8')
-    return path
+    return write_params(path, dict(read_config('three_link_swimmer.yaml'), **{
+        'odometry.enabled': True, 'odometry.world_frame': 'odom',
+        'publish.representation': 'world_aligned'}))
 
 
 @pytest.mark.parametrize('config_name, storage', [('three_link_swimmer.yaml', 'mcap'),

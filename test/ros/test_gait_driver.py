@@ -18,6 +18,7 @@ from planar_kinematics.pipeline.config.driver_config import driver_options, gait
 import pytest
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy
 from sensor_msgs.msg import JointState
+from support.model import read_config, write_params
 from support.tools import BIN, CONFIG
 
 QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=500,
@@ -185,13 +186,10 @@ def test_gait_driver_without_joint_names_says_how_to_give_them(processes):
 
 # -- one params file for both nodes (the launch file passes it to both) -------------------
 
-def _swimmer_file(tmp_path, key, extra=''):
+def _swimmer_file(tmp_path, key, then=()):
     """Write config/three_link_swimmer.yaml with its section keyed ``key``; return its path."""
-    text = (CONFIG / 'three_link_swimmer.yaml').read_text(encoding='utf-8')
-    assert text.count('/**:') == 1
-    path = tmp_path / 'chain.yaml'
-    path.write_text(text.replace('/**:', f'{key}:') + extra, encoding='utf-8')
-    return str(path)
+    return write_params(tmp_path / 'chain.yaml', read_config('three_link_swimmer.yaml'),
+                        key=key, then=then)
 
 
 @pytest.mark.ros
@@ -233,9 +231,9 @@ def test_gait_driver_with_no_section_for_either_node_names_both(processes, tmp_p
 def test_own_values_win_over_the_kinematics_section(ros_context, tmp_path):
     from planar_kinematics.ros.gait_driver import GaitDriver
     from rclpy.parameter import Parameter
-    extra = ('gait_driver:\n  ros__parameters:\n    amplitude: 0.25\n    frequency: 2.0\n'
-             'planar_kinematics:\n  ros__parameters:\n    amplitude: 0.7\n    rate: 20.0\n')
-    path = _swimmer_file(tmp_path, 'planar_kinematics', extra)
+    path = _swimmer_file(tmp_path, 'planar_kinematics', then=[
+        ('gait_driver', {'amplitude': 0.25, 'frequency': 2.0}),
+        ('planar_kinematics', {'amplitude': 0.7, 'rate': 20.0})])
     # In-process, rcl applies no file: the overrides stand for the driver's own section.
     driver = GaitDriver(params_files=[path], context=ros_context, parameter_overrides=[
         Parameter('amplitude', value=0.25), Parameter('chain.joint_names', value=['q1', 'q2'])])

@@ -26,8 +26,8 @@ from rclpy.qos import qos_profile_sensor_data, QoSHistoryPolicy, QoSProfile, QoS
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 from support.harness import spin_until, status_values as values
+from support.model import read_config
 from support.tools import CONFIG
-import yaml
 
 pytestmark = pytest.mark.ros
 
@@ -37,23 +37,9 @@ DEEP = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=1000,
                   reliability=QoSReliabilityPolicy.RELIABLE)
 
 
-def flat(tree, prefix=''):
-    """Return the dotted parameter names and values of a params file's tree."""
-    out = {}
-    for key, value in tree.items():
-        if isinstance(value, dict):
-            out.update(flat(value, f'{prefix}{key}.'))
-        else:
-            out[prefix + key] = value
-    return out
-
-
 def params_of(name, **changes):
     """Return the parameters of config/<name> (flattened), with changes."""
-    with open(CONFIG / name, encoding='utf-8') as stream:
-        values = flat(yaml.safe_load(stream)['/**']['ros__parameters'])
-    values.update(changes)
-    return values
+    return dict(read_config(name), **changes)
 
 
 def swimmer_params(**changes):

@@ -28,7 +28,7 @@ from rclpy.parameter import Parameter
 from rclpy.qos import QoSReliabilityPolicy
 from support.chains import THREE_LINK
 from support.harness import NODE_NAME, stamp_msg
-from support.model import CONFIG_DIR
+from support.model import CONFIG_DIR, read_config, write_params
 from support.tools import BIN, REPO, ros_env, run_tool
 
 SWIMMER = os.path.join(CONFIG_DIR, 'three_link_swimmer.yaml')
@@ -62,19 +62,20 @@ def tool_error(result, prog='planar_kinematics_bag'):
 
 
 def write_text(path, text):
-    """Write a file; return its path as a string."""
+    """Write a file that no params file writer would write; return its path as a string."""
     path.write_text(text, encoding='utf-8')
     return str(path)
 
 
-def swimmer_text(**replace):
-    """Return config/three_link_swimmer.yaml's text with some lines replaced."""
-    with open(SWIMMER, encoding='utf-8') as stream:
-        text = stream.read()
-    for old, new in replace.items():
-        assert old in text
-        text = text.replace(old, new)
-    return text
+def swimmer_file(path, key='/**', **changes):
+    """Write config/three_link_swimmer.yaml's parameters, with changes, keyed ``key``."""
+    params = read_config('three_link_swimmer.yaml')
+    for name, value in changes.items():
+        if value is None:
+            del params[name]
+        else:
+            params[name] = value
+    return write_params(path, params, key=key)
 
 
 # -- 8, 10: files the node cannot use: one line, status 1, the tools agree --------------
@@ -83,17 +84,18 @@ def bad_files(tmp_path):
     """Return case -> (path, words the one line must hold)."""
     return {
         'missing': (str(tmp_path / 'no_such.yaml'), ['no_such.yaml', 'cannot read']),
+        # Hand-written: an unclosed list and a file without ros__parameters are the point.
         'invalid_yaml': (write_text(tmp_path / 'invalid.yaml',
                                     '/**:\n  ros__parameters:\n    chain: [1, 2\n'),
                          ['invalid.yaml', 'invalid YAML', 'line']),
-        'mixed_list': (write_text(tmp_path / 'mixed.yaml', swimmer_text(**{
-            'link_lengths: [1.0, 1.0, 1.0]': 'link_lengths: [1, 1.5, 1]'})),
+        'mixed_list': (swimmer_file(tmp_path / 'mixed.yaml', **{
+            'chain.link_lengths': [1, 1.5, 1]}),
             ['chain.link_lengths', 'write 1.0 for 1',
              'rcl needs all elements of a list to have one type']),
-        'executable_key': (write_text(tmp_path / 'exe.yaml', swimmer_text(**{
-            '/**:': 'kinematics_node:'})), ['kinematics_node', 'named planar_kinematics']),
-        'other_node_key': (write_text(tmp_path / 'other.yaml', swimmer_text(**{
-            '/**:': 'my_robot:'})), ['my_robot', 'named planar_kinematics']),
+        'executable_key': (swimmer_file(tmp_path / 'exe.yaml', 'kinematics_node'),
+                           ['kinematics_node', 'named planar_kinematics']),
+        'other_node_key': (swimmer_file(tmp_path / 'other.yaml', 'my_robot'),
+                           ['my_robot', 'named planar_kinematics']),
         'directory': (str(tmp_path), [str(tmp_path), 'cannot read']),
         'no_ros_parameters': (write_text(tmp_path / 'flat.yaml',
                                          '/**:\n  chain:\n    link_names: [a]\n'),
@@ -120,8 +122,8 @@ def test_unusable_params_file_one_line_status_one_same_verdict_as_tools(tmp_path
 
 
 def test_integer_lists_and_numbers_are_accepted_by_the_tools(tmp_path):
-    path = write_text(tmp_path / 'ints.yaml', swimmer_text(**{
-        'link_lengths: [1.0, 1.0, 1.0]': 'link_lengths: [1, 2, 1]', 'timeout: 0.5': 'timeout: 2'}))
+    path = swimmer_file(tmp_path / 'ints.yaml',
+                        **{'chain.link_lengths': [1, 2, 1], 'twist.timeout': 2})
     config = config_from_file(path)
     np.testing.assert_array_equal(config.chain.link_lengths, [1.0, 2.0, 1.0])
     assert config.twist.timeout == 2.0
@@ -143,8 +145,7 @@ def test_other_rcl_refusals_are_one_line_too(args, words):
 
 
 def test_mixed_list_refused_by_the_tools_as_by_rcl(tmp_path):
-    path = write_text(tmp_path / 'mixed.yaml', swimmer_text(**{
-        'timeout: 0.5': 'timeout: 0.5\n    body_frame:\n      offset: [0, 0.5, 0]'}))
+    path = swimmer_file(tmp_path / 'mixed.yaml', **{'body_frame.offset': [0, 0.5, 0]})
     with pytest.raises(ValueError, match=r'body_frame\.offset = \[0, 0\.5, 0\]: write 0\.0 '
                                          r'for 0: rcl needs all elements'):
         config_from_file(path)
@@ -158,7 +159,7 @@ def test_mixed_list_on_the_command_line_is_one_line(tmp_path):
 
 
 def test_no_section_names_the_keys_found_and_the_node(tmp_path):
-    path = write_text(tmp_path / 'exe.yaml', swimmer_text(**{'/**:': 'kinematics_node:'}))
+    path = swimmer_file(tmp_path / 'exe.yaml', 'kinematics_node')
     with pytest.raises(ValueError) as raised:
         load_params_file(path)
     message = str(raised.value)
@@ -169,14 +170,14 @@ def test_no_section_names_the_keys_found_and_the_node(tmp_path):
 @pytest.mark.parametrize('key', ['/**', 'planar_kinematics', '/planar_kinematics', '/*',
                                  '/**/planar_kinematics'])
 def test_keys_that_apply_to_the_node(tmp_path, key):
-    path = write_text(tmp_path / 'p.yaml', swimmer_text(**{'/**:': f'"{key}":'}))
+    path = swimmer_file(tmp_path / 'p.yaml', key)
     assert load_params_file(path)['chain.link_names'] == ['link1', 'link2', 'link3']
 
 
 @pytest.mark.parametrize('key', ['robot/planar_kinematics', '/*/planar_kinematics',
                                  'planar_kinematics_2'])
 def test_keys_that_do_not_apply_to_the_node(tmp_path, key):
-    path = write_text(tmp_path / 'p.yaml', swimmer_text(**{'/**:': f'"{key}":'}))
+    path = swimmer_file(tmp_path / 'p.yaml', key)
     with pytest.raises(ValueError, match='no section applies'):
         load_params_file(path)
 
@@ -192,8 +193,7 @@ def test_ros_arguments_are_read_like_rcl():
 
 @pytest.mark.ros
 def test_no_section_for_a_namespaced_node_names_its_full_name(tmp_path):
-    path = write_text(tmp_path / 'p.yaml',
-                      swimmer_text(**{'/**:': '/other_ns/planar_kinematics:'}))
+    path = swimmer_file(tmp_path / 'p.yaml', '/other_ns/planar_kinematics')
     message = node_error(run_node('--ros-args', '--params-file', path, '-r', '__ns:=/robot'))
     assert '/robot/planar_kinematics' in message and '/other_ns/planar_kinematics' in message
 
@@ -201,9 +201,8 @@ def test_no_section_for_a_namespaced_node_names_its_full_name(tmp_path):
 # -- 9: misspelt parameters --------------------------------------------------------------
 
 def test_unknown_parameters_warned_by_the_tools_with_the_closest_name(tmp_path):
-    path = write_text(tmp_path / 'typo.yaml', swimmer_text(**{
-        'timeout: 0.5': 'timout: 1.5', 'link_lengths:': 'link_lenghts: [1.0, 1.0, 1.0]\n'
-                                                        '      link_lengths:'}))
+    path = swimmer_file(tmp_path / 'typo.yaml', **{
+        'twist.timeout': None, 'twist.timout': 1.5, 'chain.link_lenghts': [1.0, 1.0, 1.0]})
     warnings = []
     config = config_from_file(path, warn=warnings.append)
     assert config.twist.timeout == 0.5   # the misspelt one is ignored
@@ -214,7 +213,7 @@ def test_unknown_parameters_warned_by_the_tools_with_the_closest_name(tmp_path):
 
 @pytest.mark.ros
 def test_unknown_parameter_warned_by_node_and_tool_alike(tmp_path):
-    path = write_text(tmp_path / 'typo.yaml', swimmer_text(**{'timeout: 0.5': 'timout: 1.5'}))
+    path = swimmer_file(tmp_path / 'typo.yaml', **{'twist.timeout': None, 'twist.timout': 1.5})
     env_args = ['--ros-args', '--params-file', path]
     process = subprocess.Popen([str(BIN / 'kinematics_node'), *env_args], cwd=REPO,
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
@@ -249,9 +248,8 @@ def test_unknown_parameter_warned_by_node_and_tool_alike(tmp_path):
 
 
 def test_qos_override_parameters_are_not_unknown_to_the_tools(tmp_path):
-    path = write_text(tmp_path / 'qos.yaml', swimmer_text(**{
-        'timeout: 0.5': 'timeout: 0.5\n    qos_overrides:\n      /joint_states:\n'
-                        '        subscription:\n          reliability: reliable'}))
+    path = swimmer_file(tmp_path / 'qos.yaml', **{
+        'qos_overrides./joint_states.subscription.reliability': 'reliable'})
     warnings = []
     config_from_file(path, warn=warnings.append)
     assert warnings == []

@@ -6,8 +6,8 @@ onto ``Chain.from_description`` / ``BodyFrame.from_description`` directly, not
 through the node's parameter code, with the node's defaults; it is built from a
 dict (:meth:`Model.from_params`, the node tests) or from a params file
 (:meth:`Model.from_file`, the demo, tool and install tests).  It also names the
-output topics and frame ids the node should use.  Also here: reading and
-writing flat ``/**`` params files.
+output topics and frame ids the node should use.  Also here: reading flat
+``/**`` params files, and the tests' one writer of params files.
 """
 
 import os
@@ -125,8 +125,21 @@ def read_config(name):
     return read_params_file(os.path.join(CONFIG_DIR, name))
 
 
-def write_params(path, params, key='/**'):
-    """Write a params file with flat dotted parameters under one node key."""
+def write_params(path, params, key='/**', then=()):
+    """
+    Write a params file with flat dotted parameters under one node key; return its path.
+
+    :param then: further ``(key, params)`` sections, written after the first in
+        order; a key may come again (rcl applies a node's sections in turn), which
+        one YAML mapping could not hold.
+    """
+    with open(path, 'w', encoding='utf-8') as stream:
+        for section_key, section in [(key, params), *then]:
+            yaml.safe_dump({section_key: {'ros__parameters': _nest(section)}}, stream)
+    return str(path)
+
+
+def _nest(params):
     tree = {}
     for name, value in params.items():
         node = tree
@@ -134,6 +147,4 @@ def write_params(path, params, key='/**'):
         for part in parents:
             node = node.setdefault(part, {})
         node[leaf] = value
-    with open(path, 'w', encoding='utf-8') as stream:
-        yaml.safe_dump({key: {'ros__parameters': tree}}, stream)
-    return str(path)
+    return tree

@@ -18,6 +18,7 @@ import pytest
                          ids=['date', 'tag'])
 def test_a_value_yaml_cannot_build_is_a_config_error_naming_the_file(tmp_path, value, words):
     path = tmp_path / 'p.yaml'
+    # Hand-written: the unbuildable value's own YAML text (a tag, a date) is the point.
     path.write_text(f'planar_kinematics:\n  ros__parameters:\n    chain.base: {value}\n',
                     encoding='utf-8')
     with pytest.raises(ConfigError) as raised:
