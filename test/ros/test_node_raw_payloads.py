@@ -31,7 +31,7 @@ from rosbags.typesys import get_typestore, Stores
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from support.fuzz import raw_payloads
-from support.harness import LATCHED, stamp_msg
+from support.harness import LATCHED, node_args, stamp_msg
 from support.model import model
 from support.oracles import expected_core, expected_fd, FD_TOLERANCE, twist_of
 from support.urdf_builders import LENGTHS, MASSES, snake
@@ -59,15 +59,6 @@ HOSTILE = 1.0
 ANSWER_TIMEOUT = 10.0      # s: a stall is over after about joint_states.timeout + 0.2 s
 TOPIC = 'body_frame/twist'
 JOINT_FIELDS = ['string', 'strings', 'doubles', 'doubles', 'doubles']
-
-
-def node_args(params):
-    """Return the node's command line for these parameters."""
-    args = ['--ros-args']
-    for name, value in params.items():
-        text = str(value).lower() if isinstance(value, bool) else str(value)
-        args += ['-p', f'{name}:={text}']
-    return args
 
 
 def joint_state(t, r, r_dot, names=JOINTS):

@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 from std_msgs.msg import Float64MultiArray
 from support.chains import FIVE_LINK
+from support.harness import node_args
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 from visualization_msgs.msg import MarkerArray
 
@@ -37,15 +38,6 @@ OTHER_TOPICS = {'odom': Odometry, 'link_poses': PoseArray, 'link_poses/world': P
                 'markers': MarkerArray, 'link_twists_all': MultiDOFJointTrajectory,
                 **{f'jacobians/{name}': Float64MultiArray for name in LINKS + ['body_frame']}}
 NASTY = [math.nan, math.inf, -math.inf, 1e308, -1.5e308, 1e306, 5e-324, 1e101, 0.0]
-
-
-def node_args(params=EVERY_OUTPUT):
-    """Return the node's command line (``-p name:=value``), by default every output enabled."""
-    args = ['--ros-args']
-    for name, value in params.items():
-        text = str(value).lower() if isinstance(value, bool) else str(value)
-        args += ['-p', f'{name}:={text}']
-    return args
 
 
 def numbers(value):
@@ -127,7 +119,7 @@ def wait_answer(recorder, process, t, timeout=10.0):
 def test_random_stream_through_the_process_publishes_only_finite(node_process, recorder):
     seed = random.randrange(2 ** 32)
     rng = np.random.default_rng(seed)
-    process = node_process(*node_args())
+    process = node_process(*node_args(EVERY_OUTPUT))
     probe = recorder.probe
     assert recorder.spin_until(lambda: probe.matched() or not process.alive(), 20.0)
     assert wait_answer(recorder, process, 1000.0), process.output()

@@ -5,7 +5,8 @@ The ROS side of the node tests: QoS profiles, a probe node, spin loops, node sub
   twists, records every output twist and every /rosout line of the node;
 - :func:`spin_until`, :func:`spin_for`: bounded spin loops;
 - :class:`NodeProcess`: ``kinematics_node`` as a subprocess with its output in
-  files (conftest's ``node_process`` fixture starts and stops them);
+  files (conftest's ``node_process`` fixture starts and stops them), and
+  :func:`node_args`, its command line for a dict of parameters;
 - :class:`Graph`: the one in-process node fixture: a KinematicsNode (now or
   later), a Probe and one executor spinning both, with the model-aware steps and
   the public seams (topics, /diagnostics, parameters, the ROS graph) the tests
@@ -452,6 +453,15 @@ class Graph:
         self.probe.destroy()
         if self.node is not None:
             self.node.destroy_node()
+
+
+def node_args(params):
+    """Return the node's command line (``--ros-args -p name:=value ...``) for these parameters."""
+    args = ['--ros-args']
+    for name, value in params.items():
+        text = str(value).lower() if isinstance(value, bool) else str(value)
+        args += ['-p', f'{name}:={text}']
+    return args
 
 
 class NodeProcess:
