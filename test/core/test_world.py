@@ -19,7 +19,8 @@ from planar_kinematics.pipeline.runtime import world_outputs
 import pytest
 
 from support import reference_kinematics as ref
-from support.world_reference import (assert_pose as _assert_pose, desc as _desc, FIXED_RP,
+from support.chains import FIXED_RP
+from support.world_reference import (assert_pose as _assert_pose, desc as _desc,
                                      reference_beta as _reference_beta, THREE_LINK,
                                      wrap as _wrap)
 

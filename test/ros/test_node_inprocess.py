@@ -24,7 +24,7 @@ from rcl_interfaces.msg import Log
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSDurabilityPolicy, QoSReliabilityPolicy
 from support import chains
-from support.chains import FIVE_LINK
+from support.chains import FIVE_LINK, FIXED_RP_TOOL, FOUR_LINK
 from support.harness import RELIABLE, stamp_msg
 from support.oracles import check_outputs, expected_core
 
@@ -46,13 +46,8 @@ FIXED_THREE = {
     'body_frame.name': 'tool',
     'publish.frames': ['medial', 'distal'],
 }
-MOBILE_FOUR = {
-    'chain.link_names': ['s1', 's2', 's3', 's4'],
-    'chain.link_lengths': [0.5, 0.75, 0.4, 0.9],
-    'chain.link_masses': [1.0, 2.0, 1.5, 0.5],
-    'chain.joint_names': ['j1', 'j2', 'j3'],
-    'publish.frames': ['medial'],
-}
+MOBILE_FOUR = dict(FOUR_LINK, **{'chain.link_masses': [1.0, 2.0, 1.5, 0.5],
+                                 'publish.frames': ['medial']})
 
 CASES = {
     'mobile3_com_mean_base_prefix': dict(THREE_LINK, frame_prefix='robot1/'),
@@ -79,12 +74,7 @@ CASES = {
                                                       'body_frame.link': 'link1',
                                                       'body_frame.point': 'proximal',
                                                       'chain.base_link': 'link3'}),
-    'fixed_rp_arm': {
-        'chain.link_names': ['link1', 'link2'], 'chain.link_lengths': [1.0, 0.5],
-        'chain.joint_names': ['alpha', 'delta'], 'chain.joint_types': ['revolute', 'prismatic'],
-        'chain.base': 'fixed', 'chain.base_pose': [0.3, -0.2, 0.5],
-        'body_frame.type': 'link', 'body_frame.link': 'link2', 'body_frame.point': 'distal',
-        'body_frame.name': 'tool', 'publish.frames': ['medial', 'distal']},
+    'fixed_rp_arm': FIXED_RP_TOOL,
     'fixed3_com_mean_offset_prefix': dict(
         FIXED_THREE, **{'body_frame.type': 'com_mean', 'body_frame.offset': [0.5, 0.25, 1.0],
                         'chain.link_masses': [3.0, 1.0, 2.0], 'frame_prefix': 'arm/',

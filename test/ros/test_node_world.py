@@ -22,7 +22,7 @@ from rclpy.parameter import Parameter
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 from support import reference_kinematics as ref
-from support.chains import THREE_LINK
+from support.chains import FIXED_RP_TOOL, UNEQUAL_THREE
 from support.harness import stamp_seconds
 from support.model import model
 from support.oracles import check_outputs, expected_fd, fd_jacobians, fd_representations
@@ -35,19 +35,11 @@ TOL = 1e-9
 FD_TOL = 1e-6
 
 # Unequal links on link2; one body twist serves a whole test.
-CHAIN = dict(THREE_LINK, **{'chain.link_lengths': [1.0, 0.8, 1.2], 'chain.base_link': 'link2',
-                            'twist.timeout': 1000.0})
+CHAIN = dict(UNEQUAL_THREE, **{'twist.timeout': 1000.0})
 # beta = the base link's medial frame, so xi_beta is the input twist itself.
 BETA_IS_BASE = dict(CHAIN, **{'body_frame.type': 'link', 'body_frame.link': 'link2',
                               'body_frame.point': 'medial', 'odometry.enabled': True,
                               'odometry.world_frame': 'world', 'frame_prefix': 'robot1/'})
-FIXED_RP = {
-    'chain.link_names': ['link1', 'link2'], 'chain.link_lengths': [1.0, 0.5],
-    'chain.joint_names': ['alpha', 'delta'], 'chain.joint_types': ['revolute', 'prismatic'],
-    'chain.base': 'fixed', 'chain.base_pose': [0.3, -0.2, 0.5],
-    'body_frame.type': 'link', 'body_frame.link': 'link2', 'body_frame.point': 'distal',
-    'body_frame.name': 'tool', 'publish.frames': ['medial', 'distal'],
-}
 
 
 def world_topics(params):
@@ -206,7 +198,7 @@ def test_fixed_chain_refuses_odometry(ros_context):
     with pytest.raises(ValueError, match='odometry.enabled'):
         KinematicsNode(context=ros_context, parameter_overrides=[
             Parameter(name, value=value)
-            for name, value in dict(FIXED_RP, **{'odometry.enabled': True}).items()])
+            for name, value in dict(FIXED_RP_TOOL, **{'odometry.enabled': True}).items()])
 
 
 # -- link poses and markers ----------------------------------------------------------------
@@ -309,7 +301,7 @@ def test_skipped_stamp_publishes_no_represented_twists(graph_of):
 
 @pytest.mark.parametrize('params', [
     dict(CHAIN, **{'publish.frames': ['proximal', 'medial', 'distal']}),
-    FIXED_RP], ids=['mobile3', 'fixed_rp'])
+    FIXED_RP_TOOL], ids=['mobile3', 'fixed_rp'])
 def test_jacobian_messages_layout_and_values(graph_of, params):
     params = dict(params, **{'publish.jacobians': True})
     h = world_graph(graph_of, params)

@@ -23,15 +23,11 @@ from planar_kinematics.ros import messages, outputs
 from rclpy.qos import QoSDurabilityPolicy, QoSHistoryPolicy, QoSReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from std_msgs.msg import Float64, Float64MultiArray
+from support.chains import TAIL_MID_HEAD
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 from visualization_msgs.msg import MarkerArray
 
-THREE = {
-    'chain.link_names': ['tail', 'mid', 'head'],
-    'chain.link_lengths': [0.3, 0.4, 0.5],
-    'chain.joint_names': ['a1', 'a2'],
-    'frame_prefix': 'r1/',
-}
+THREE = dict(TAIL_MID_HEAD, **{'frame_prefix': 'r1/'})
 EVERYTHING = {**THREE, **EVERY_OUTPUT, 'publish.frames': ['proximal', 'medial']}
 LINK_FRAMES = ['tail_proximal', 'mid_proximal', 'head_proximal', 'tail', 'mid', 'head']
 

@@ -1,8 +1,9 @@
 """
 World-frame test helpers shared by the world tests of core, pipeline and ros.
 
-Chain configs, pose comparison with wrapped angles, and beta's matrix built by
-hand from reference_kinematics' frames (never by the code under test).
+Chain configs (built on support.chains'), pose comparison with wrapped angles,
+and beta's matrix built by hand from reference_kinematics' frames (never by the
+code under test).
 """
 
 import math
@@ -11,40 +12,24 @@ import numpy as np
 import pytest
 
 from support import reference_kinematics as ref
+from support.chains import FOUR_LINK, UNEQUAL_THREE
 from support.oracles import fd_jacobians, fd_representations, world_poses  # noqa: F401
 
 TOL = 1e-9
 FD_TOL = 1e-6
 EPS = 1e-5
 
-THREE_LINK = {
-    'chain.link_names': ['link1', 'link2', 'link3'],
-    'chain.link_lengths': [1.0, 0.8, 1.2],
+THREE_LINK = dict(UNEQUAL_THREE, **{
     'chain.link_masses': [1.0, 2.0, 1.5],
-    'chain.joint_names': ['alpha1', 'alpha2'],
-    'chain.base_link': 'link2',
     'publish.frames': ['proximal', 'medial', 'distal'],
-}
-FOUR_PRISMATIC = {
-    'chain.link_names': ['s1', 's2', 's3', 's4'],
-    'chain.link_lengths': [0.5, 0.75, 0.4, 0.9],
-    'chain.joint_names': ['j1', 'j2', 'j3'],
+})
+FOUR_PRISMATIC = dict(FOUR_LINK, **{
     'chain.joint_types': ['revolute', 'prismatic', 'revolute'],
     'chain.base_link': 's1',
     'body_frame.type': 'centered',
     'body_frame.offset': [0.1, -0.2, 0.3],
     'publish.frames': ['medial', 'distal'],
-}
-FIXED_RP = {
-    'chain.link_names': ['link1', 'link2'],
-    'chain.link_lengths': [1.0, 0.5],
-    'chain.joint_names': ['alpha', 'delta'],
-    'chain.joint_types': ['revolute', 'prismatic'],
-    'chain.base': 'fixed',
-    'chain.base_pose': [0.3, -0.2, 0.5],
-    'body_frame.type': 'link', 'body_frame.link': 'link2', 'body_frame.point': 'distal',
-    'publish.frames': ['medial', 'distal'],
-}
+})
 POINTS = ('proximal', 'medial', 'distal')
 
 

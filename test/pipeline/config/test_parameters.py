@@ -9,13 +9,9 @@ own frames, and may equal a name that the prefix turns into another id.
 
 from planar_kinematics.pipeline.config.parameters import build_config
 import pytest
+from support.chains import TAIL_MID_HEAD
 
-CHAIN = {
-    'chain.link_names': ['tail', 'mid', 'head'],
-    'chain.link_lengths': [0.3, 0.4, 0.5],
-    'chain.joint_names': ['a1', 'a2'],
-    'odometry.enabled': True,
-}
+CHAIN = dict(TAIL_MID_HEAD, **{'odometry.enabled': True})
 
 
 @pytest.mark.parametrize('prefix, body', [('', 'body'), ('r/', 'body'), ('fleet/r2/', 'trunk')])

@@ -17,8 +17,9 @@ from planar_kinematics.pipeline.runtime import world_outputs
 import pytest
 
 from support import reference_kinematics as ref
+from support.chains import FIXED_RP
 from support.world_reference import (assert_pose as _assert_pose, desc as _desc,
-                                     fd_jacobians, fd_representations, FD_TOL, FIXED_RP,
+                                     fd_jacobians, fd_representations, FD_TOL,
                                      FOUR_PRISMATIC, POINTS, reference_beta as _reference_beta,
                                      THREE_LINK)
 
