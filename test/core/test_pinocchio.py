@@ -20,6 +20,7 @@ import pytest
 from support import reference_kinematics as ref
 
 pin = pytest.importorskip('pinocchio')
+from support.pinocchio_inertia import joint_model  # noqa: E402,I100 (pinocchio)
 
 TOL = 1e-10
 
@@ -28,14 +29,6 @@ def _se3(x, y, theta=0.0):
     c, s = np.cos(theta), np.sin(theta)
     return pin.SE3(np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]),
                    np.array([x, y, 0.0]))
-
-
-def _joint_model(kind, proximal):
-    if kind == 'revolute':
-        return pin.JointModelRevoluteUnaligned(0.0, 0.0, -1.0) if proximal else \
-            pin.JointModelRZ()
-    return pin.JointModelPrismaticUnaligned(np.array([-1.0, 0.0, 0.0])) if proximal else \
-        pin.JointModelPX()
 
 
 def build_model(desc):
@@ -59,7 +52,7 @@ def build_model(desc):
         # Joint k = link k - 1's h_k: the joint frame is f_{k+1} on the next link.
         for i in range(first, N):
             k = i - 1 if desc['base'] == 'mobile' else i
-            parent = model.addJoint(parent, _joint_model(types[k], False), _se3(x_of_h, 0.0),
+            parent = model.addJoint(parent, joint_model(types[k], False), _se3(x_of_h, 0.0),
                                     f'joint_{k}')
             joint_ids[k] = parent
             add_frames(i, parent, (0.0, lengths[i] / 2, lengths[i]))
@@ -67,7 +60,7 @@ def build_model(desc):
 
     if desc['base'] == 'fixed':
         x, y, theta = desc['base_pose']
-        joint = model.addJoint(0, _joint_model(types[0], False), _se3(x, y, theta), 'joint_0')
+        joint = model.addJoint(0, joint_model(types[0], False), _se3(x, y, theta), 'joint_0')
         joint_ids[0] = joint
         add_frames(0, joint, (0.0, lengths[0] / 2, lengths[0]))
         add_distal(1, joint, lengths[0])
@@ -79,7 +72,7 @@ def build_model(desc):
     # Proximal links: joint k sits at f_{k+1}; its frame is h_k.
     parent, x_of_f = root, -lengths[b] / 2
     for i in range(b - 1, -1, -1):
-        parent = model.addJoint(parent, _joint_model(types[i], True), _se3(x_of_f, 0.0),
+        parent = model.addJoint(parent, joint_model(types[i], True), _se3(x_of_f, 0.0),
                                 f'joint_{i}')
         joint_ids[i] = parent
         add_frames(i, parent, (-lengths[i], -lengths[i] / 2, 0.0))

@@ -18,10 +18,9 @@ import sys
 import time
 
 import pytest
-from rosbags.rosbag2 import StoragePlugin, Writer
 from support.model import Model
 from support.tools import (BIN, CONFIG, demo_like_bag, input_records, REPO, ros_env, run_tool,
-                           smooth_inputs, TYPESTORE, wait_for, write_bag)
+                           smooth_inputs, wait_for, write_bag)
 
 distributed = pytest.importorskip('distributed')
 
@@ -89,18 +88,9 @@ def corrupt_bag(path, messages):
     model = Model.from_file(SWIMMER)
     times, r, r_dot, xi = smooth_inputs(2, messages, seed=90)
     records = input_records(model, times, r, r_dot, xi)
-    writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
-    writer.open()
-    connections = {}
-    for topic, msgtype, t, msg in records:
-        if topic not in connections:
-            connections[topic] = writer.add_connection(topic, msgtype, typestore=TYPESTORE)
-        writer.write(connections[topic], int(round(t * 1e9)),
-                     TYPESTORE.serialize_cdr(msg, msgtype))
-    writer.write(connections['/joint_states'], int(round((times[-1] + 0.1) * 1e9)),
-                 b'\x00\x01\x00\x00garbage')
-    writer.close()
-    return path
+    joint_type = next(msgtype for topic, msgtype, _, _ in records if topic == '/joint_states')
+    garbage = ('/joint_states', joint_type, times[-1] + 0.1, b'\x00\x01\x00\x00garbage')
+    return write_bag(path, list(records) + [garbage])
 
 
 def test_corrupt_bag_is_reported_and_leaves_no_output(tmp_path, cluster):

@@ -1,6 +1,9 @@
 """
 The locked inertia of a planar chain by pinocchio's CRBA: an independent reference.
 
+Also :func:`joint_model`, the pinocchio joint of a chain joint, which
+test/core/test_pinocchio.py's kinematic tree uses too.
+
 A tree rooted at the base link's medial frame g_b (a JointModelPlanar: q = [x, y,
 cos, sin], v = its LOCAL twist = xi_b), as test/core/test_pinocchio.py builds it,
 each link a rigid body at its medial point.  CRBA computes M by its own recursion,
@@ -15,7 +18,8 @@ def _se3(x, y=0.0):
     return pin.SE3(np.eye(3), np.array([x, y, 0.0]))
 
 
-def _joint_model(kind, proximal):
+def joint_model(kind, proximal):
+    """Return the pinocchio joint of a chain joint: distally RZ / PX, proximally reversed."""
     if kind == 'revolute':
         return pin.JointModelRevoluteUnaligned(0.0, 0.0, -1.0) if proximal else \
             pin.JointModelRZ()
@@ -44,7 +48,7 @@ def pinocchio_model(desc, inertias):
     model.appendBodyToJoint(root, _body(masses[b], inertias[b], 0.0), pin.SE3.Identity())
     parent, x = root, lengths[b] / 2
     for i in range(b + 1, N):
-        parent = model.addJoint(parent, _joint_model(types[i - 1], False), _se3(x),
+        parent = model.addJoint(parent, joint_model(types[i - 1], False), _se3(x),
                                 f'joint_{i - 1}')
         joints[i - 1] = parent
         model.appendBodyToJoint(parent, _body(masses[i], inertias[i], lengths[i] / 2),
@@ -52,7 +56,7 @@ def pinocchio_model(desc, inertias):
         x = lengths[i]
     parent, x = root, -lengths[b] / 2
     for i in range(b - 1, -1, -1):
-        parent = model.addJoint(parent, _joint_model(types[i], True), _se3(x), f'joint_{i}')
+        parent = model.addJoint(parent, joint_model(types[i], True), _se3(x), f'joint_{i}')
         joints[i] = parent
         model.appendBodyToJoint(parent, _body(masses[i], inertias[i], -lengths[i] / 2),
                                 pin.SE3.Identity())

@@ -96,6 +96,8 @@ def write_bag(path, records, storage='mcap'):
     """
     Write (topic, msgtype, bag time in s, rosbags message) records into a new rosbag2.
 
+    A record whose message is bytes is written as they are (a payload no reader decodes).
+
     :param storage: 'mcap' or 'sqlite3'
     """
     plugin = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}[storage]
@@ -105,8 +107,8 @@ def write_bag(path, records, storage='mcap'):
     for topic, msgtype, t, msg in records:
         if topic not in connections:
             connections[topic] = writer.add_connection(topic, msgtype, typestore=TYPESTORE)
-        writer.write(connections[topic], int(round(t * 1e9)),
-                     TYPESTORE.serialize_cdr(msg, msgtype))
+        data = msg if isinstance(msg, bytes) else TYPESTORE.serialize_cdr(msg, msgtype)
+        writer.write(connections[topic], int(round(t * 1e9)), data)
     writer.close()
     return path
 
