@@ -115,7 +115,8 @@ def test_sim_time_stamps_outputs_and_a_stopped_clock_keeps_inputs_fresh(sim):
     assert h.wait_count(count + 1)[-1] == (7, 500000000)
 
 
-def test_clock_jump_back_resets_inputs_and_odometry_before_the_next_message(sim):
+def running_at_500_s(sim):
+    """Return a mobile graph on sim time at 500.75 s: a twist, three answers, odometry on."""
     h = sim(dict(MOBILE, **LONG_TWIST))
     h.set_clock(500.0)
     h.probe.send_twist((0.5, 0.0, 0.25))
@@ -124,6 +125,11 @@ def test_clock_jump_back_resets_inputs_and_odometry_before_the_next_message(sim)
         h.joints()
         h.wait_count(k + 1)
     assert h.odometry_started(3)
+    return h
+
+
+def test_clock_jump_back_resets_inputs_and_odometry_before_the_next_message(sim):
+    h = running_at_500_s(sim)
     # The simulator restarts: /clock goes back to 10 s.
     h.set_clock(10.0)
     warnings = h.wait_warning('time jumped back by 490.750 s')
@@ -137,14 +143,7 @@ def test_clock_jump_back_resets_inputs_and_odometry_before_the_next_message(sim)
 def test_a_small_clock_jump_back_resets_inputs_before_the_next_message(sim):
     # 2.5 s back: beyond TIME_JUMP_TOLERANCE (1 s), far below a simulator restart; the
     # clock's own jump callback must see it, not only the next JointState.
-    h = sim(dict(MOBILE, **LONG_TWIST))
-    h.set_clock(500.0)
-    h.probe.send_twist((0.5, 0.0, 0.25))
-    for k in range(3):
-        h.set_clock(500.0 + 0.25 * (k + 1))
-        h.joints()
-        h.wait_count(k + 1)
-    assert h.odometry_started(3)
+    h = running_at_500_s(sim)
     count = len(h.outputs())
     h.set_clock(498.25)
     warnings = h.wait_warning('time jumped back by 2.500 s (clock)')
