@@ -490,8 +490,8 @@ PARAMETERS = {
         'double', 1.0,
         's (steady clock) between two /diagnostics reports (diagnostic_updater: '
         'diagnostic_updater.period); at least 0.01 s, so that no parameter change can keep '
-        'the node busy reporting',
-        ge=0.01),
+        'the node busy reporting; at most a day (rclpy holds a timer period in int64 ns)',
+        ge=0.01, le=86400.0),
     'chain.description': ParameterSpec(
         'string', 'parameters',
         'parameters (chain.link_names ... chain.joint_types) or urdf (the chain from the URDF: '

@@ -91,6 +91,10 @@ def test_constraints_say_the_validators_in_words():
      'odometry.pose_covariance_diagonal has 5 values, expected 6'),
     ('joint_states.velocity_variance', [-1.0], 'joint_states.velocity_variance[0] = -1.0: must'),
     ('publish.frames', ['middle'], "publish.frames[0] = 'middle': must be one of proximal,"),
+    # rclpy's timer holds its period in int64 ns (at most 9.2e9 s): 1e10 s raised a
+    # TypeError from create_timer, at start-up and in the set_parameters callback.
+    ('diagnostics.period', 1e10,
+     'diagnostics.period = 10000000000.0: must be >= 0.01 and <= 86400'),
 ])
 def test_build_config_refuses_through_the_declaration(name, value, message):
     with pytest.raises(ValueError, match='^' + message.replace('[', r'\[').replace(']', r'\]')

@@ -411,3 +411,8 @@ def test_diagnostics_period_sets_the_report_rate_at_start_and_at_run_time(graph_
     for period in (0.0, 0.001):   # under the 0.01 s floor: a flood of reports
         (result,) = h.set_parameters({'diagnostics.period': period})
         assert not result.successful and 'diagnostics.period' in result.reason, result.reason
+    # Beyond what rclpy's timer holds (int64 ns, 9.2e9 s): refused, not a TypeError out of
+    # the parameter callback; the reports go on at the period before.
+    (result,) = h.set_parameters({'diagnostics.period': 1e10})
+    assert not result.successful and 'diagnostics.period' in result.reason, result.reason
+    assert 1 <= reports_in(1.6) <= 4
