@@ -14,6 +14,7 @@ import functools
 from pathlib import Path
 
 import numpy as np
+from planar_kinematics.core.bounds import MAX_MAGNITUDE
 from planar_kinematics.core.chain import LinkFrames, POINTS
 from planar_kinematics.offline.errors import OfflineError
 from planar_kinematics.pipeline import wire
@@ -443,9 +444,13 @@ def read_run(path, config, joint_topic='/joint_states', twist_topic='/body_twist
             names_seen.update(msg.name)
             position = dict(zip(msg.name, msg.position))
             if all(name in position for name in index):
+                r = [position[name] for name in config.chain.joint_names]
+                # Drawn only as the node takes it: no NaN or huge position (nor snapshot).
+                if not all(abs(value) <= MAX_MAGNITUDE for value in r):
+                    continue
                 stamp = msg.header.stamp
                 joint_t.append(_time_of(stamp, timestamp))
-                joint_r.append([position[name] for name in config.chain.joint_names])
+                joint_r.append(r)
         check_joint_names(reader, config, names_seen, joint_states)
         samples = {topic: ([], []) for topic in wanted}
         if recorded:

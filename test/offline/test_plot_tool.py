@@ -88,6 +88,25 @@ def test_errors_are_one_line(tmp_path, swimmer_input):
     assert result.returncode == 2 and 'must end in .png' in result.stderr
 
 
+def test_joint_states_the_node_refuses_are_not_drawn(tmp_path):
+    # A NaN position (a driver's missing encoder) is refused by the node; the plot drew
+    # it, and a NaN snapshot made matplotlib refuse the figure size (a traceback).
+    model = Model.from_file(SWIMMER)
+    times, r, r_dot, xi = smooth_inputs(2, 100)
+    r = np.array(r, dtype=float)
+    r[::3, 0] = np.nan
+    bag = write_bag(tmp_path / 'some', input_records(model, times, r, r_dot, xi))
+    result = run_tool(TOOL, '--params', SWIMMER, '--bag', bag, '--output', tmp_path / 's.png',
+                      '--period', '1.0')
+    assert result.returncode == 0, result.stderr
+    assert png_size(tmp_path / 's.png')[0] == 1000
+    r[:, 0] = np.nan
+    bag = write_bag(tmp_path / 'all', input_records(model, times, r, r_dot, xi))
+    result = run_tool(TOOL, '--params', SWIMMER, '--bag', bag, '--output', tmp_path / 'a.png')
+    assert_clean_error(result, 'nothing to plot')
+    assert not (tmp_path / 'a.png').exists()
+
+
 def test_snapshot_frames_are_centred_on_a_com_mean_beta():
     config = config_from_file(SWIMMER)
     _, r, _, _ = smooth_inputs(2, 7, seed=11)
