@@ -104,7 +104,8 @@ def bag_samples(path, config, options):
     (:func:`~planar_kinematics.offline.streams.local_polynomial`), its body
     velocity carried to the table's frame through the chain.
 
-    :raises BagError: for missing topics, or a bag whose streams do not overlap
+    :raises BagError: for missing topics, one without a finite sample, or a bag whose
+        streams do not overlap
     """
     _, target = table_frame(config, options.frame)
     pose_frame = streams.frame_of(config, options.pose_frame)
@@ -116,6 +117,11 @@ def bag_samples(path, config, options):
             body = streams.read_twists(reader, options.twist_topic)
         else:
             body = streams.read_poses(reader, options.pose_topic, options.tf_child)
+    # The streams keep finite samples only: a topic of NaN values is left empty.
+    for stream, topic in ((positions, options.joint_topic),
+                          (body, options.twist_topic or options.pose_topic)):
+        if not len(stream.t):
+            raise BagError(f'{path}: no message on {topic} has finite values')
     positions = streams.cleaned(positions, window)
     body = streams.cleaned(body, window)
     at = positions.t

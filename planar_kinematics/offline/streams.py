@@ -67,7 +67,7 @@ def _sorted_stream(t, values, width):
     t, values = t[keep], values[keep]
     order = np.argsort(t, kind='stable')
     t, values = t[order], values[order]
-    later = np.concatenate([[True], np.diff(t) > 0.0])   # the first of equal stamps
+    later = np.diff(t, prepend=-np.inf) > 0.0   # the first of equal stamps (none: empty)
     return Stream(t[later], values[later])
 
 

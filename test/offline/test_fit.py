@@ -269,21 +269,31 @@ def pose_only_bag(path, times):
                             for t in times])
 
 
-def joints_and_poses(path, joint_times, pose_times):
-    """Write a bag of joint states and poses at the given times."""
+def joints_and_poses(path, joint_times, pose_times, nan=None):
+    """Write a bag of joint states and poses at the given times (``nan``: 'poses' or 'joints' NaN)."""
     from support.recordings import pose_message, POSE_STAMPED
-    records = [('/mocap/pose', POSE_STAMPED, t, pose_message(t, (0.1 * t, 0.0, 0.0)))
+    x = math.nan if nan == 'poses' else 0.1
+    alpha1 = math.nan if nan == 'joints' else 0.1
+    records = [('/mocap/pose', POSE_STAMPED, t, pose_message(t, (x * t, 0.0, 0.0)))
                for t in pose_times]
     records += [('/joint_states', 'sensor_msgs/msg/JointState', t,
-                 joint_state(t, ['alpha1', 'alpha2'], [0.1 * math.sin(t), 0.2]))
+                 joint_state(t, ['alpha1', 'alpha2'], [alpha1 * math.sin(t), 0.2]))
                 for t in joint_times]
     return write_bag(path, sorted(records, key=lambda record: record[2]))
 
 
-@pytest.mark.parametrize('case', ['no_joint_states', 'no_pose_topic', 'no_overlap'])
+@pytest.mark.parametrize('case', ['no_joint_states', 'no_pose_topic', 'no_overlap',
+                                  'nan_poses', 'nan_joints'])
 def test_bad_bags_are_one_line_and_exit_1(tmp_path, case):
     params = CONFIG / MODELS['viscous']
-    if case == 'no_joint_states':
+    if case.startswith('nan_'):
+        # Every sample dropped as not finite: the empty streams were an IndexError.
+        what = case[len('nan_'):]
+        bag = joints_and_poses(tmp_path / 'bag', np.arange(0.0, 5.0, 0.02),
+                               np.arange(0.0, 5.0, 0.01), nan=what)
+        words = (f'no message on {"/mocap/pose" if what == "poses" else "/joint_states"} has '
+                 'finite values',)
+    elif case == 'no_joint_states':
         bag = pose_only_bag(tmp_path / 'bag', np.arange(0.0, 5.0, 0.01))
         words = ('no topic /joint_states',)
     elif case == 'no_pose_topic':
