@@ -411,6 +411,30 @@ def _series(times, values, width):
     return Series(np.asarray(times)[order], np.asarray(values, dtype=float)[order])
 
 
+def _joint_positions(reader, config, joints):
+    """
+    Return (stamps, chain positions) of the joint states on ``joints`` that name every joint.
+
+    Only those the node takes: no NaN or huge position (a snapshot of one cannot be drawn).
+    """
+    joint_t, joint_r = [], []
+    # No connections would mean all of them to rosbags: read joints only if present.
+    names_seen, joint_states = set(), 0
+    for connection, timestamp, data in (reader.messages(connections=joints) if joints
+                                        else ()):
+        msg = deserialize(connection, timestamp, data)
+        joint_states += 1
+        names_seen.update(msg.name)
+        position = dict(zip(msg.name, msg.position))
+        if all(name in position for name in config.chain.joint_names):
+            r = [position[name] for name in config.chain.joint_names]
+            if all(abs(value) <= MAX_MAGNITUDE for value in r):
+                joint_t.append(_time_of(msg.header.stamp, timestamp))
+                joint_r.append(r)
+    check_joint_names(reader, config, names_seen, joint_states)
+    return joint_t, joint_r
+
+
 def read_run(path, config, joint_topic='/joint_states', twist_topic='/body_twist'):
     """
     Read what a plot of ``path`` needs: the joint values and the node's twists.
@@ -433,25 +457,7 @@ def read_run(path, config, joint_topic='/joint_states', twist_topic='/body_twist
             listing = ', '.join(sorted(present)) or 'none'
             raise BagError(f'{reader.path}: neither {joint_topic} nor any twist topic of this '
                            f'params file (e.g. {BETA_TOPIC}); topics in the bag: {listing}')
-        index = {name: j for j, name in enumerate(config.chain.joint_names)}
-        joint_t, joint_r = [], []
-        # No connections would mean all of them to rosbags: read joints only if present.
-        names_seen, joint_states = set(), 0
-        for connection, timestamp, data in (reader.messages(connections=joints) if joints
-                                            else ()):
-            msg = deserialize(connection, timestamp, data)
-            joint_states += 1
-            names_seen.update(msg.name)
-            position = dict(zip(msg.name, msg.position))
-            if all(name in position for name in index):
-                r = [position[name] for name in config.chain.joint_names]
-                # Drawn only as the node takes it: no NaN or huge position (nor snapshot).
-                if not all(abs(value) <= MAX_MAGNITUDE for value in r):
-                    continue
-                stamp = msg.header.stamp
-                joint_t.append(_time_of(stamp, timestamp))
-                joint_r.append(r)
-        check_joint_names(reader, config, names_seen, joint_states)
+        joint_t, joint_r = _joint_positions(reader, config, joints)
         samples = {topic: ([], []) for topic in wanted}
         if recorded:
             source = 'recorded'

@@ -270,7 +270,7 @@ def pose_only_bag(path, times):
 
 
 def joints_and_poses(path, joint_times, pose_times, nan=None):
-    """Write a bag of joint states and poses at the given times (``nan``: 'poses' or 'joints' NaN)."""
+    """Write a bag of joint states and poses at the given times (``nan``: which are NaN)."""
     from support.recordings import pose_message, POSE_STAMPED
     x = math.nan if nan == 'poses' else 0.1
     alpha1 = math.nan if nan == 'joints' else 0.1
