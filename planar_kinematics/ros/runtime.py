@@ -42,11 +42,16 @@ def node_options(parser, argv):
 
     :param argv: the whole command line, the program's name first
     :return: (the parsed options, argv without them: its name, other words, the ROS arguments)
-    :raises OptionError: for a bad option (from :class:`OptionsParser`)
+    :raises OptionError: for a bad option (from :class:`OptionsParser`), or an option the
+        node does not have (a misspelt ``--gait-fil``, a ROS argument without ``--ros-args``)
     """
     argv = list(argv)
     end = argv.index('--ros-args') if '--ros-args' in argv else len(argv)
     options, others = parser.parse_known_args(argv[1:end])
+    unknown = [word for word in others if word.startswith('-')]
+    if unknown:
+        raise OptionError(f'unrecognized arguments: {" ".join(unknown)} (ROS arguments go '
+                          f'after --ros-args; {parser.prog} --help lists the options)')
     return options, argv[:1] + others + argv[end:]
 
 
