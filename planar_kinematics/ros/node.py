@@ -65,15 +65,15 @@ class KinematicsNode(Node):
         # Every configuration decision (parameters, robot_description, tables): manager.py.
         self._manager = ConfigManager(log=self.get_logger().warning)
         values = declarations.values(self)
-        # Chosen once: rclpy keeps a subscription's QoS override parameters from its first
-        # creation, so a later parameter change cannot change them.
-        self._inputs = Inputs(self, self._health, lossless_inputs(
-            values['odometry.enabled'] is True, values['twist.source']),
-            {'joint_states': self._on_joint_state, 'body_twist': self._on_body_twist,
-             'robot_description': self._on_robot_description},
-            self._throttle.warn)
-        self._inputs.description(values)
         try:
+            # Chosen once: rclpy keeps a subscription's QoS override parameters from its
+            # first creation, so a later parameter change cannot change them.
+            self._inputs = Inputs(self, self._health, lossless_inputs(
+                values['odometry.enabled'] is True, values['twist.source']),
+                {'joint_states': self._on_joint_state, 'body_twist': self._on_body_twist,
+                 'robot_description': self._on_robot_description},
+                self._throttle.warn)
+            self._inputs.description(values)
             self._carry(self._manager.start(values, self._log))
         except Exception:
             # Destroyed now, not whenever the collector frees its cycles (inputs, publishers):

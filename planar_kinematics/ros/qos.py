@@ -8,17 +8,53 @@ They are subscribed reliable with a deep queue (:data:`LOSSLESS_DEPTH`), so that
 a busy CPU delays them instead of dropping them (benchmarks/node_cost.py
 ``--load`` measures it); the others keep the sensor-data profile (best effort,
 depth 5: only the latest counts).  ``qos_overrides./<topic>.subscription.*``
-still overrides either.  A reliable subscription does not match a best-effort
+still overrides either (:func:`check_overrides` refuses a value rclpy cannot take,
+before a subscription is made).  A reliable subscription does not match a best-effort
 publisher: :func:`incompatible_qos_text` says so, and what to change.
 """
 
-from rclpy.qos import (qos_profile_sensor_data, QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile,
-                       QoSReliabilityPolicy)
+from planar_kinematics.pipeline.errors import ConfigError
+from rclpy.parameter import Parameter
+from rclpy.qos import (HistoryPolicy, qos_profile_sensor_data, QoSDurabilityPolicy,
+                       QoSHistoryPolicy, QoSProfile, QoSReliabilityPolicy, ReliabilityPolicy)
 
 LOSSLESS_DEPTH = 1000   # messages: 1 s of joint_states at 1 kHz, 20 s at the demo's 50 Hz
 LOSSLESS_INPUT_QOS = QoSProfile(history=QoSHistoryPolicy.KEEP_LAST, depth=LOSSLESS_DEPTH,
                                 reliability=QoSReliabilityPolicy.RELIABLE,
                                 durability=QoSDurabilityPolicy.VOLATILE)
+
+
+# The policies the inputs' overrides may set (QoSOverridingOptions.with_default_policies):
+# each a string naming one of its policy's values, or a depth.
+OVERRIDE_POLICIES = {'history': HistoryPolicy, 'reliability': ReliabilityPolicy}
+MAX_DEPTH = 2 ** 31 - 1   # what rclpy's QoS profile passes on to rcl
+
+
+def check_overrides(overrides):
+    """
+    Refuse a ``qos_overrides.<topic>.subscription.*`` value rclpy would fail on, in one line.
+
+    rclpy reads the overrides only when it makes a subscription, and then fails
+    with a traceback (a RuntimeError for an unknown policy name, an RCLError for
+    a negative depth, a type error); at run time that subscription may be made
+    in a parameter callback.  So they are checked once, at start-up.
+
+    :param overrides: parameter name -> rclpy Parameter, as given to the node
+    :raises ConfigError: naming the parameter, its value and what it may be
+    """
+    for name, parameter in overrides.items():
+        words = name.split('.')
+        if words[0] != 'qos_overrides' or words[-2:-1] != ['subscription']:
+            continue
+        policy, value = words[-1], parameter.value
+        if policy == 'depth':
+            if parameter.type_ != Parameter.Type.INTEGER or not 0 <= value <= MAX_DEPTH:
+                raise ConfigError(f'{name} = {value!r}: must be a whole number of messages, '
+                                  f'0 to {MAX_DEPTH}')
+        elif policy in OVERRIDE_POLICIES:
+            names = [m.lower() for m in OVERRIDE_POLICIES[policy].__members__ if m != 'UNKNOWN']
+            if parameter.type_ != Parameter.Type.STRING or value.lower() not in names:
+                raise ConfigError(f'{name} = {value!r}: must be one of {", ".join(names)}')
 
 
 def input_qos(lossless):

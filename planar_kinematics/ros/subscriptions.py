@@ -17,7 +17,8 @@ from geometry_msgs.msg import TwistWithCovarianceStamped
 from planar_kinematics.pipeline import wire
 from planar_kinematics.pipeline.runtime.health import LISTEN, StallWatch, SUBSCRIBE_AGAIN
 from planar_kinematics.pipeline.runtime.manager import wants_description
-from planar_kinematics.ros.qos import incompatible_qos_text, input_qos
+from planar_kinematics.ros.qos import check_overrides, incompatible_qos_text, input_qos
+from planar_kinematics.ros.runtime import parameter_overrides
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.qos import (qos_profile_sensor_data, QoSDurabilityPolicy, QoSHistoryPolicy, QoSProfile,
                        QoSReliabilityPolicy)
@@ -41,9 +42,11 @@ class Inputs:
         type first) and robot_description
     :param lossless: the inputs subscribed reliable (chosen once, at start-up)
     :param warn: the node's throttled warning, (kind, text)
+    :raises ConfigError: for a QoS override rclpy cannot take (:func:`check_overrides`)
     """
 
     def __init__(self, node, health, lossless, callbacks, warn):
+        check_overrides(parameter_overrides(node))   # before any subscription reads them
         self._node = node
         self._health = health
         self.lossless = lossless

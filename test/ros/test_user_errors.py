@@ -247,6 +247,23 @@ def test_unknown_parameter_warned_by_node_and_tool_alike(tmp_path):
     assert f'warning: {node_text}' in tool.stderr.splitlines(), tool.stderr
 
 
+@pytest.mark.ros
+@pytest.mark.parametrize('override, words', [
+    # rclpy's own failures were a RuntimeError, an RCLError and a type error, with tracebacks.
+    ('qos_overrides./joint_states.subscription.reliability:=bogus', ['reliable', 'best_effort']),
+    ('qos_overrides./body_twist.subscription.history:=keep_most', ['keep_last', 'keep_all']),
+    ('qos_overrides./joint_states.subscription.depth:=-1', ['whole number', '0 to']),
+    ('qos_overrides./joint_states.subscription.depth:=deep', ['whole number']),
+])
+def test_a_qos_override_rclpy_cannot_take_is_one_fatal_line(override, words):
+    # body_twist's subscription is made later (twist.source topic after connection, say):
+    # its override is checked at start-up all the same.
+    message = node_error(run_node('--ros-args', '--params-file', SWIMMER, '-p', override))
+    name, value = override.split(':=')
+    assert message.startswith(f'invalid parameters: {name} = '), message
+    assert value in message and all(word in message for word in words), message
+
+
 def test_qos_override_parameters_are_not_unknown_to_the_tools(tmp_path):
     path = swimmer_file(tmp_path / 'qos.yaml', **{
         'qos_overrides./joint_states.subscription.reliability': 'reliable'})
