@@ -13,6 +13,8 @@ before a subscription is made).  A reliable subscription does not match a best-e
 publisher: :func:`incompatible_qos_text` says so, and what to change.
 """
 
+import copy
+
 from planar_kinematics.pipeline.errors import ConfigError
 from rclpy.parameter import Parameter
 from rclpy.qos import (HistoryPolicy, qos_profile_sensor_data, QoSDurabilityPolicy,
@@ -58,8 +60,14 @@ def check_overrides(overrides):
 
 
 def input_qos(lossless):
-    """Return the subscription QoS of an input: reliable and deep when ``lossless``."""
-    return LOSSLESS_INPUT_QOS if lossless else qos_profile_sensor_data
+    """
+    Return the subscription QoS of an input: reliable and deep when ``lossless``.
+
+    A copy of its own: rclpy writes a subscription's QoS overrides into the profile
+    it is given, which would change rclpy's qos_profile_sensor_data for every later
+    subscription in the process.
+    """
+    return copy.copy(LOSSLESS_INPUT_QOS if lossless else qos_profile_sensor_data)
 
 
 def incompatible_qos_text(topic, profile):

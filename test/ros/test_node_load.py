@@ -83,14 +83,31 @@ def test_inputs_that_must_not_be_lost_are_reliable_and_deep(graph_of):
     h = load_graph(graph_of, swimmer_params())
     assert input_qos(h, 'joint_states') == (QoSReliabilityPolicy.RELIABLE, LOSSLESS_DEPTH)
     assert h.endpoints('body_twist', publishers=False) == []
+    h.destroy()   # one node of the name at a time in the ROS graph
     # The body twist with odometry too; without odometry or connection the sensor profile.
     h = load_graph(graph_of, params_of('three_link_swimmer.yaml', **{'odometry.enabled': True}))
     assert input_qos(h, 'body_twist')[0] == QoSReliabilityPolicy.RELIABLE
     assert input_qos(h, 'joint_states')[0] == QoSReliabilityPolicy.RELIABLE
+    h.destroy()
     h = load_graph(graph_of, params_of('three_link_swimmer.yaml', **{'odometry.enabled': False}))
     for topic in ('joint_states', 'body_twist'):
         assert input_qos(h, topic) == (QoSReliabilityPolicy.BEST_EFFORT,
                                        qos_profile_sensor_data.depth), topic
+
+
+def test_an_override_changes_this_node_s_input_and_no_later_one(graph_of):
+    # rclpy writes the overrides into the profile it is given: the node hands it a copy,
+    # or the next subscription in the process (a listener, a node) would be reliable too.
+    sensor = (qos_profile_sensor_data.reliability, qos_profile_sensor_data.depth)
+    h = load_graph(graph_of, params_of('three_link_swimmer.yaml', **{
+        'qos_overrides./joint_states.subscription.reliability': 'reliable',
+        'qos_overrides./joint_states.subscription.depth': 7}))
+    assert input_qos(h, 'joint_states') == (QoSReliabilityPolicy.RELIABLE, 7)
+    assert (qos_profile_sensor_data.reliability, qos_profile_sensor_data.depth) == sensor
+    h.destroy()
+    h = load_graph(graph_of, params_of('three_link_swimmer.yaml'))
+    assert input_qos(h, 'joint_states') == (QoSReliabilityPolicy.BEST_EFFORT,
+                                            qos_profile_sensor_data.depth)
 
 
 def test_a_later_change_keeps_the_qos_and_says_so(graph_of):

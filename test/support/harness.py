@@ -448,8 +448,11 @@ class Graph:
         return [i for i in infos if i.node_name == NODE_NAME]
 
     def destroy(self):
-        """Shut the executor down, destroy the probe and the node."""
+        """Shut the executor down, destroy the probe and the node (once; again: nothing)."""
+        if self.executor is None:
+            return
         self.executor.shutdown(timeout_sec=1.0)
+        self.executor = None
         self.probe.destroy()
         if self.node is not None:
             self.node.destroy_node()
