@@ -439,8 +439,11 @@ def test_qos_override_parameter_takes_effect(graph_of):
     graph = graph_of(dict(THREE_LINK, **{
         'qos_overrides./joint_states.subscription.reliability': 'reliable',
         'qos_overrides./body_twist.subscription.depth': 3}))
-    assert graph.subscription_qos('joint_states').reliability == QoSReliabilityPolicy.RELIABLE
-    assert graph.subscription_qos('body_twist').reliability == QoSReliabilityPolicy.BEST_EFFORT
+    # One subscription each (the ROS graph's): the override made that one reliable, no other.
+    (joints,) = graph.endpoints('joint_states', publishers=False)
+    (twist,) = graph.endpoints('body_twist', publishers=False)
+    assert joints.qos_profile.reliability == QoSReliabilityPolicy.RELIABLE
+    assert twist.qos_profile.reliability == QoSReliabilityPolicy.BEST_EFFORT
     # Depth is not in the discovery data: the subscription's own profile (rclpy's) has it.
     (subscription,) = [s for s in graph.node.subscriptions if s.topic_name == '/body_twist']
     assert subscription.qos_profile.depth == 3
