@@ -246,6 +246,7 @@ class Graph:
         self.subscribe(dict(subscribe or {}, **{'/diagnostics': DiagnosticArray}))
         self._publishers = {}
         self._twists_taken = 0
+        self._twists_counted = 0   # probe.twists_sent when _twists_taken was read
         if start:
             try:
                 self.start(params, cli_args, model)
@@ -347,11 +348,27 @@ class Graph:
         Publish a body twist and spin until the node has taken it (/diagnostics says so).
 
         A following JointState cannot overtake it then.  Fails when the node
-        received it but did not take it (dropped).
+        received it but did not take it (dropped), also after twists the probe
+        sent without this step (their count is read first).
         """
+        self.twists_counted()
         sent = self.probe.send_twist(xi, stamp, **extra)
         self.twist_taken()
         return sent
+
+    def twists_counted(self, timeout=5.0):
+        """
+        Spin until the node received every twist sent so far; note how many it took.
+
+        ``twist_taken`` then asserts one more than these: without this, a twist the
+        probe sent on its own and the node took would pass for a later one dropped.
+        """
+        if self.probe.twists_sent == self._twists_counted:
+            return
+        values = self.wait_diagnostics(
+            lambda v: int(v['body_twist received']) >= self.probe.twists_sent, timeout)
+        self._twists_taken = int(values['body_twist taken'])
+        self._twists_counted = self.probe.twists_sent
 
     def twist_taken(self, timeout=5.0):
         """Spin until the node received every twist sent; assert it took one more since."""
@@ -360,6 +377,7 @@ class Graph:
         taken = int(values['body_twist taken'])
         assert taken > self._twists_taken, f'the node did not take the body twist: {values}'
         self._twists_taken = taken
+        self._twists_counted = self.probe.twists_sent
 
     def wait(self, stamp, topics=None, timeout=5.0):
         """Spin until every twist topic (the model's) has a message of this stamp; return them."""
