@@ -14,6 +14,7 @@ import numpy as np
 from planar_kinematics.core import world
 from planar_kinematics.pipeline.config.parameters import build_config
 from planar_kinematics.pipeline.runtime import world_outputs
+from planar_kinematics.pipeline.runtime.update import Pipeline
 import pytest
 
 from support import reference_kinematics as ref
@@ -113,6 +114,14 @@ def test_a_skipped_stamp_gives_no_world_outputs_but_the_body_frame_ones():
     assert 'repeats' in update.skipped
     assert update.pose is None and update.links_world is None and update.twists is None
     assert update.links_beta is not None
+
+
+def test_a_pipeline_without_world_outputs_computes_none_and_drops_them_when_switched_off():
+    # The node's "nothing world-related is computed" (no topic shows it): the pipeline's.
+    assert Pipeline(build_config(THREE_LINK)).world is None
+    on = Pipeline(build_config(dict(THREE_LINK, **{'odometry.enabled': True})))
+    assert on.world is not None and on.world.odometry is not None
+    assert Pipeline(build_config(THREE_LINK), previous=on).world is None
 
 
 def test_world_outputs_keep_the_odometry_across_configs_while_it_stays_on():
