@@ -53,3 +53,11 @@ def test_each_old_module_path_warns_and_is_the_module_it_moved_to(recwarn):
         assert module is new
         assert any(f'pipeline.{path}' in str(w.message) for w in recwarn.list
                    if issubclass(w.category, DeprecationWarning)), old
+
+
+def test_the_warning_names_the_line_that_imports_the_old_path(recwarn):
+    # CPython's warn skips importlib's frames: the user's own import line is named.
+    sys.modules.pop('planar_kinematics.pipeline.urdf', None)
+    exec(compile('import planar_kinematics.pipeline.urdf\n', 'user_script.py', 'exec'), {})
+    (warning,) = [w for w in recwarn.list if issubclass(w.category, DeprecationWarning)]
+    assert (warning.filename, warning.lineno) == ('user_script.py', 1)
