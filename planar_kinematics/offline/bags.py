@@ -14,7 +14,7 @@ import functools
 from pathlib import Path
 
 import numpy as np
-from planar_kinematics.core.bounds import MAX_MAGNITUDE
+from planar_kinematics.core.bounds import in_bounds
 from planar_kinematics.core.chain import LinkFrames, POINTS
 from planar_kinematics.offline.errors import OfflineError
 from planar_kinematics.pipeline import wire
@@ -428,7 +428,7 @@ def _joint_positions(reader, config, joints):
         position = dict(zip(msg.name, msg.position))
         if all(name in position for name in config.chain.joint_names):
             r = [position[name] for name in config.chain.joint_names]
-            if all(abs(value) <= MAX_MAGNITUDE for value in r):
+            if in_bounds(r):
                 joint_t.append(_time_of(msg.header.stamp, timestamp))
                 joint_r.append(r)
     check_joint_names(reader, config, names_seen, joint_states)

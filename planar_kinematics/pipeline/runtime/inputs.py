@@ -42,7 +42,7 @@ from operator import itemgetter
 import statistics
 
 import numpy as np
-from planar_kinematics.core.bounds import MAX_MAGNITUDE, MAX_STAMP
+from planar_kinematics.core.bounds import in_bounds, MAX_MAGNITUDE, MAX_STAMP
 from planar_kinematics.core.rate_estimators import ESTIMATORS
 from planar_kinematics.pipeline.config.parameters import CONNECTION, TOPIC
 from planar_kinematics.pipeline.errors import DROPPED, Rejected
@@ -157,14 +157,6 @@ class GapDetector:
             stream[0] = None
 
 
-def _in_bounds(values):
-    """Return True when every float of a non-empty list is finite and within +-MAX_MAGNITUDE."""
-    # One sum shows inf or nan anywhere (bounded values cannot overflow it), then the
-    # extremes: three C calls.
-    return math.isfinite(sum(values)) and -MAX_MAGNITUDE <= min(values) and \
-        max(values) <= MAX_MAGNITUDE
-
-
 def _bad_values(names, k, values):
     """
     Return the names whose value is not finite or beyond +-MAX_MAGNITUDE.
@@ -173,7 +165,7 @@ def _bad_values(names, k, values):
     :param k: the message index of each value
     :param values: floats, one per index in k (at least one)
     """
-    if _in_bounds(values):
+    if in_bounds(values):
         return []
     return [names[kk] for kk, v in zip(k, values) if not -MAX_MAGNITUDE <= v <= MAX_MAGNITUDE]
 
@@ -367,7 +359,7 @@ class InputTracker:
         r_dot = missing = None
         if len(velocities):
             r_dot = list(map(float, velocities if pick is None else pick(velocities)))
-        if not _in_bounds(r if r_dot is None else r + r_dot):
+        if not in_bounds(r if r_dot is None else r + r_dot):
             r_dot, missing = _missing_rates(names, seen.k, r, r_dot)
         saved = self._state()
         if t < self.latest - TIME_JUMP_TOLERANCE:
