@@ -72,7 +72,10 @@ def test_the_kernels_name_no_kind_of_body_frame():
     source = pathlib.Path(kernels.__file__).read_text(encoding='utf-8')
     # Every kind's name but 'link', a word the kernels use for links.
     kinds = (set(body_frame.START_FRAMES) | {body_frame.MIN_PERTURBATION}) - {body_frame.LINK}
-    classes = {'ComMean', 'PrincipalAxesFrame', 'LinkPoint', 'MiddleJoint', 'ShapeTable'}
+    # Every frame kind's class: those that say whether they read the means.
+    classes = {name for name, value in vars(body_frame).items()
+               if isinstance(value, type) and hasattr(value, 'uses_means')} | {'ShapeTable'}
+    assert len(classes) == 5, classes
     named = sorted(word for word in kinds | classes
                    if word in source or word.replace('_', ' ') in source)
     assert not named, f'core/kernels.py names kinds of body frame: {named}'
